@@ -1,0 +1,51 @@
+//! The image being rendered: linear RGB pixels, and their conversion for display.
+
+use crate::color::{Rgb, linear_to_srgb};
+
+/// A linear RGB image, row-major from the top-left pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` pixels.
+    pub pixels: Vec<Rgb>,
+}
+
+impl Image {
+    /// A black image.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![Rgb::ZERO; width as usize * height as usize],
+        }
+    }
+
+    /// The pixel at column `x`, row `y`.
+    pub fn get(&self, x: u32, y: u32) -> Rgb {
+        self.pixels[y as usize * self.width as usize + x as usize]
+    }
+
+    /// 8-bit sRGB bytes (RGB, row-major), after multiplying by `2^exposure` and clamping.
+    pub fn to_srgb8(&self, exposure: f32) -> Vec<u8> {
+        let scale = exposure.exp2();
+        self.pixels
+            .iter()
+            .flat_map(|p| p.to_array())
+            .map(|v| (linear_to_srgb(v * scale) * 255.0 + 0.5) as u8)
+            .collect()
+    }
+
+    /// Mean over a rectangle of pixels `[x0, x1) × [y0, y1)`.
+    pub fn mean(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> Rgb {
+        let mut sum = Rgb::ZERO;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                sum += self.get(x, y);
+            }
+        }
+        sum / ((x1 - x0) * (y1 - y0)).max(1) as f32
+    }
+}

@@ -1,0 +1,182 @@
+//! Rays, hits, bounds and transforms: the vocabulary every other module speaks.
+//!
+//! All geometry is single precision (`glam::Vec3A`, SIMD-aligned); robustness against
+//! self-intersection comes from offsetting spawned ray origins along the surface normal
+//! ([`Ray::spawn`]), not from double precision.
+
+pub mod shape;
+mod transform;
+
+pub use transform::Transform;
+
+/// A point or direction in world or object space.
+pub type Vec3 = glam::Vec3A;
+
+/// Relative size of the offset that moves a spawned ray off the surface it leaves.
+///
+/// The offset is `SPAWN_EPSILON * max(1, |p|_inf)`: f32 hit points carry an error of a few ulps of
+/// their largest coordinate, so the offset scales with it.
+pub const SPAWN_EPSILON: f32 = 1e-4;
+
+/// A half-line `origin + t * dir`, `t > 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Where the ray starts.
+    pub origin: Vec3,
+    /// Direction; unit length for rays in world space, arbitrary length in object space.
+    pub dir: Vec3,
+}
+
+impl Ray {
+    /// A ray from `origin` along `dir`.
+    pub fn new(origin: Vec3, dir: Vec3) -> Self {
+        Self { origin, dir }
+    }
+
+    /// The point at parameter `t`.
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + self.dir * t
+    }
+
+    /// A ray leaving the surface at `point` (with geometric normal `normal`) in direction `dir`,
+    /// its origin pushed off the surface to the side `dir` points to, so that it cannot hit the
+    /// surface it leaves.
+    pub fn spawn(point: Vec3, normal: Vec3, dir: Vec3) -> Self {
+        let scale = SPAWN_EPSILON * point.abs().max_element().max(1.0);
+        let side = if dir.dot(normal) >= 0.0 { 1.0 } else { -1.0 };
+        Self::new(point + normal * (scale * side), dir)
+    }
+
+    /// A ray from a surface point towards `target` (for shadow rays): returns the ray (unit
+    /// direction) and the distance to stop short of the target.
+    pub fn spawn_to(point: Vec3, normal: Vec3, target: Vec3) -> (Self, f32) {
+        let to = target - point;
+        let dist = to.length();
+        let dir = to / dist;
+        let ray = Self::spawn(point, normal, dir);
+        let remaining = (target - ray.origin).length();
+        (ray, remaining * (1.0 - SPAWN_EPSILON))
+    }
+}
+
+/// Where a ray meets a surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// The hit point in world space.
+    pub point: Vec3,
+    /// Unit geometric normal, always pointing out of the shape (for a plane: along its normal),
+    /// whichever side the ray came from.
+    pub normal: Vec3,
+}
+
+/// An axis-aligned bounding box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Smallest corner.
+    pub min: Vec3,
+    /// Largest corner.
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// The empty box, which [`Aabb::union`] with anything leaves that thing.
+    pub const EMPTY: Self = Self {
+        min: Vec3::splat(f32::INFINITY),
+        max: Vec3::splat(f32::NEG_INFINITY),
+    };
+
+    /// The smallest box holding both.
+    pub fn union(self, other: Self) -> Self {
+        Self {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
+    }
+
+    /// The smallest box holding `self` and `p`.
+    pub fn grow(self, p: Vec3) -> Self {
+        Self {
+            min: self.min.min(p),
+            max: self.max.max(p),
+        }
+    }
+
+    /// Centre of the box.
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// Whether the box holds nothing.
+    pub fn is_empty(&self) -> bool {
+        self.min.cmpgt(self.max).any()
+    }
+}
+
+/// An orthonormal frame around a unit normal, for turning local directions into world ones.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    /// First tangent.
+    pub s: Vec3,
+    /// Second tangent.
+    pub t: Vec3,
+    /// The normal.
+    pub n: Vec3,
+}
+
+impl Frame {
+    /// A frame with `n` as its third axis (Duff et al. 2017, branchless).
+    pub fn from_normal(n: Vec3) -> Self {
+        let sign = 1.0f32.copysign(n.z);
+        let a = -1.0 / (sign + n.z);
+        let b = n.x * n.y * a;
+        let s = Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+        let t = Vec3::new(b, sign + n.y * n.y * a, -n.y);
+        Self { s, t, n }
+    }
+
+    /// Local coordinates to world.
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        self.s * v.x + self.t * v.y + self.n * v.z
+    }
+
+    /// World coordinates to local.
+    pub fn to_local(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_is_orthonormal_for_any_normal() {
+        for n in [
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::new(0.3, -0.4, 0.5).normalize(),
+            Vec3::new(1e-6, 1e-6, -1.0).normalize(),
+        ] {
+            let f = Frame::from_normal(n);
+            assert!((f.s.length() - 1.0).abs() < 1e-5);
+            assert!((f.t.length() - 1.0).abs() < 1e-5);
+            assert!(f.s.dot(f.t).abs() < 1e-5);
+            assert!(f.s.dot(n).abs() < 1e-5);
+            assert!(f.t.dot(n).abs() < 1e-5);
+            let v = Vec3::new(0.2, 0.5, -0.7);
+            assert!((f.to_local(f.to_world(v)) - v).length() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn spawned_ray_leaves_on_the_side_it_points_to() {
+        let p = Vec3::new(0.0, 0.0, 0.0);
+        let n = Vec3::Y;
+        assert!(Ray::spawn(p, n, Vec3::Y).origin.y > 0.0);
+        assert!(Ray::spawn(p, n, -Vec3::Y).origin.y < 0.0);
+    }
+}

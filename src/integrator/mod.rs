@@ -1,0 +1,3 @@
+//! Camera passes: turn a scene plus the photon pass's results into pixel values.
+
+pub mod whitted;

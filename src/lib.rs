@@ -1,0 +1,31 @@
+//! caustic: renders transparent objects and the caustics they cast, by backward (Whitted) ray
+//! tracing plus a caustic photon map.
+//!
+//! Data flows one way: scene file → [`scene::Scene`] (validated once) → photon pass
+//! ([`photon::trace`]) → photon map ([`photon::map`]) → camera pass ([`integrator`]) →
+//! [`film::Image`] → image file ([`io::image`]). [`render::render`] runs the passes.
+//!
+//! ```no_run
+//! let scene = caustic::io::load_scene(std::path::Path::new("scenes/seed-spheres.toml"))?;
+//! let out = caustic::render::render(&scene, &caustic::progress::Progress::hidden());
+//! caustic::io::image::write_image(&out.image, std::path::Path::new("out.png"), 0.0)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod camera;
+pub mod color;
+pub mod film;
+pub mod geometry;
+pub mod integrator;
+pub mod io;
+pub mod light;
+pub mod material;
+pub mod optics;
+pub mod photon;
+pub mod progress;
+pub mod render;
+pub mod sampling;
+pub mod scene;
+pub mod scenes;

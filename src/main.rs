@@ -1,0 +1,182 @@
+//! The `caustic` command line.
+
+use anyhow::Context;
+use caustic::io::{LoadError, load_scene, scene_toml};
+use caustic::progress::Progress;
+use caustic::scene::Scene;
+use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "caustic", version, about = "Renders transparent objects and their caustics")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a scene to an image.
+    Render(RenderArgs),
+    /// List the built-in scenes.
+    Scenes,
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// A scene file (.toml), or the name of a built-in scene (see `caustic scenes`).
+    scene: String,
+    /// Output image; the extension picks the format (.png).
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+    /// Image width in pixels (overrides the scene).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (overrides the scene).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Samples per pixel (overrides the scene).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Photons emitted by all lights together (overrides the scene).
+    #[arg(long)]
+    photons: Option<u64>,
+    /// Seed of every random choice (overrides the scene).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Exposure in stops applied before writing a PNG.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    exposure: f32,
+    /// Print the statistics as one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// A failure and the exit code it maps to.
+enum Failure {
+    /// Bad input: exit code 2.
+    Input(anyhow::Error),
+    /// Something went wrong inside: exit code 1.
+    Internal(anyhow::Error),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+        Command::Scenes => {
+            for s in caustic::scenes::BUILTIN {
+                println!("{:<16} {}", s.name, s.summary);
+            }
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Internal(e)) => {
+            eprintln!("internal error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn load(name: &str) -> Result<Scene, LoadError> {
+    let path = Path::new(name);
+    if path.exists() {
+        return load_scene(path);
+    }
+    if let Some(builtin) = caustic::scenes::find(name) {
+        let file = PathBuf::from(format!("<built-in {}>", builtin.name));
+        return Ok(scene_toml::parse(builtin.source, &file)?);
+    }
+    if path.extension().is_some() {
+        return load_scene(path);
+    }
+    Err(LoadError::NotFound(name.to_string()))
+}
+
+fn render(args: RenderArgs) -> Result<(), Failure> {
+    let input = |e: anyhow::Error| Failure::Input(e);
+    // Check the output format before spending time on the render.
+    caustic::io::image::ImageFormat::from_path(&args.output).map_err(|e| input(e.into()))?;
+    let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
+    let positive = |name: &str, v: Option<u32>| match v {
+        Some(0) => Err(input(anyhow::anyhow!("--{name} must be at least 1"))),
+        other => Ok(other),
+    };
+    if let Some(w) = positive("width", args.width)? {
+        scene.camera.width = w;
+    }
+    if let Some(h) = positive("height", args.height)? {
+        scene.camera.height = h;
+    }
+    if let Some(spp) = positive("spp", args.spp)? {
+        scene.settings.samples_per_pixel = spp;
+    }
+    if let Some(p) = args.photons {
+        scene.settings.photons = p;
+    }
+    if let Some(s) = args.seed {
+        scene.settings.seed = s;
+    }
+    let threads = match args.threads {
+        Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
+        Some(t) => t,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")
+        .map_err(Failure::Internal)?;
+    let progress = if std::io::stderr().is_terminal() && !args.json {
+        Progress::terminal()
+    } else {
+        Progress::hidden()
+    };
+    let rendered = pool.install(|| caustic::render::render(&scene, &progress));
+    caustic::io::image::write_image(&rendered.image, &args.output, args.exposure)
+        .map_err(|e| Failure::Internal(e.into()))?;
+    let stats = &rendered.stats;
+    if args.json {
+        let json = serde_json::json!({
+            "scene": args.scene,
+            "output": args.output,
+            "stats": stats,
+        });
+        println!("{json}");
+    } else {
+        let t = &stats.times;
+        println!(
+            "{}: {}x{} at {} spp, {} photons emitted, {} stored, {} threads",
+            args.output.display(),
+            stats.width,
+            stats.height,
+            stats.samples_per_pixel,
+            stats.photons_emitted,
+            stats.photons_stored,
+            stats.threads
+        );
+        println!(
+            "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
+            t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
+        );
+    }
+    Ok(())
+}

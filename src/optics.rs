@@ -1,0 +1,122 @@
+//! Reflection and refraction directions and Fresnel equations.
+
+use crate::geometry::Vec3;
+
+/// Mirror reflection of the incident direction `d` (pointing at the surface) about the unit
+/// normal `n` (either side): `d - 2 (d·n) n`. Equivalent to the seed's `R = 2(N·L)N − L` with
+/// `L = -d`.
+#[inline]
+pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
+    d - n * (2.0 * d.dot(n))
+}
+
+/// Refraction of the unit incident direction `d` through a surface with unit normal `n`, going
+/// from index `n1` into index `n2` (Snell: `n1 sin θ1 = n2 sin θ2`). `n` may face either way.
+/// `None` means total internal reflection.
+#[inline]
+pub fn refract(d: Vec3, n: Vec3, n1: f32, n2: f32) -> Option<Vec3> {
+    // Orient the normal against the incident direction.
+    let (n, cos_i) = {
+        let c = -d.dot(n);
+        if c >= 0.0 { (n, c) } else { (-n, -c) }
+    };
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i).max(0.0);
+    if sin2_t > 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    Some((d * eta + n * (eta * cos_i - cos_t)).normalize())
+}
+
+/// Unpolarised Fresnel reflectance of a dielectric interface, for light arriving from the side
+/// of index `n1` at `cos_i = |cos θ_i|` onto index `n2`. 1 under total internal reflection.
+pub fn fresnel_dielectric(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    let cos_i = cos_i.clamp(0.0, 1.0);
+    let eta = n1 / n2;
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        return 1.0;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    let rp = (n2 * cos_i - n1 * cos_t) / (n2 * cos_i + n1 * cos_t);
+    0.5 * (rs * rs + rp * rp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir_from_angle(theta_deg: f32) -> Vec3 {
+        let t = theta_deg.to_radians();
+        // Incident direction pointing down onto the plane y = 0, in the xy plane.
+        Vec3::new(t.sin(), -t.cos(), 0.0)
+    }
+
+    #[test]
+    fn reflection_mirrors_the_angle_and_keeps_the_tangent() {
+        for theta in [0.0f32, 10.0, 45.0, 80.0] {
+            let d = dir_from_angle(theta);
+            let r = reflect(d, Vec3::Y);
+            assert!((r.x - d.x).abs() < 1e-6);
+            assert!((r.y + d.y).abs() < 1e-6);
+            // Either normal orientation gives the same result.
+            assert!((reflect(d, -Vec3::Y) - r).length() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn refraction_obeys_snell_law() {
+        for theta in [0.0f32, 15.0, 30.0, 60.0, 85.0] {
+            for (n1, n2) in [(1.0f32, 1.5f32), (1.0, 1.25), (1.33, 1.0)] {
+                let d = dir_from_angle(theta);
+                let Some(t) = refract(d, Vec3::Y, n1, n2) else {
+                    let critical = (n2 / n1).asin().to_degrees();
+                    assert!(n1 > n2 && theta > critical);
+                    continue;
+                };
+                let sin_i = d.x;
+                let sin_t = t.x;
+                assert!((n1 * sin_i - n2 * sin_t).abs() < 1e-5, "θ {theta}, {n1}->{n2}");
+                assert!(t.y < 0.0, "stays on the far side");
+                assert!((t.length() - 1.0).abs() < 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn refraction_at_80_degrees_matches_mitsuba_oracle() {
+        let d = dir_from_angle(80.0);
+        let t = refract(d, Vec3::Y, 1.0, 1.5).unwrap();
+        let angle = (t.x as f64).asin().to_degrees();
+        assert!((angle - 41.036_410_525_203_35).abs() < 1e-4, "{angle}");
+    }
+
+    #[test]
+    fn total_internal_reflection_beyond_the_critical_angle() {
+        let critical = (1.0f32 / 1.5).asin().to_degrees();
+        assert!(refract(dir_from_angle(critical - 0.5), Vec3::Y, 1.5, 1.0).is_some());
+        assert!(refract(dir_from_angle(critical + 0.5), Vec3::Y, 1.5, 1.0).is_none());
+        assert_eq!(fresnel_dielectric((critical + 0.5).to_radians().cos(), 1.5, 1.0), 1.0);
+    }
+
+    #[test]
+    fn equal_indices_leave_the_direction_unchanged() {
+        for theta in [0.0f32, 33.0, 89.0] {
+            let d = dir_from_angle(theta);
+            let t = refract(d, Vec3::Y, 1.4, 1.4).unwrap();
+            assert!((t - d).length() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn fresnel_at_normal_incidence_is_the_closed_form() {
+        let r = fresnel_dielectric(1.0, 1.0, 1.5);
+        assert!((r - 0.04).abs() < 1e-6);
+        // Reciprocity at normal incidence.
+        assert!((fresnel_dielectric(1.0, 1.5, 1.0) - 0.04).abs() < 1e-6);
+        // Grazing incidence reflects everything.
+        assert!((fresnel_dielectric(0.0, 1.0, 1.5) - 1.0).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,211 @@
+//! One render, end to end: photon pass, photon map, camera pass, with phase timings.
+
+use crate::color::sanitize;
+use crate::film::Image;
+use crate::geometry::Vec3;
+use crate::geometry::shape::Shape;
+use crate::integrator::whitted::{Caustics, Whitted};
+use crate::photon::illumination::IlluminationMap;
+use crate::photon::map::PhotonMap;
+use crate::photon::trace::trace_photons;
+use crate::progress::Progress;
+use crate::sampling::{Rng, hammersley};
+use crate::scene::Scene;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Side of the square image tiles the camera pass hands out to threads.
+pub const TILE: u32 = 16;
+
+/// Random-stream domain of the camera pass.
+const DOMAIN_PIXELS: u64 = 2;
+
+/// Wall-clock time of each phase, in milliseconds.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct PhaseTimes {
+    /// Tracing photons from the lights.
+    pub photon_tracing_ms: f64,
+    /// Building the kd-tree and illumination maps.
+    pub tree_build_ms: f64,
+    /// Tracing camera rays.
+    pub camera_pass_ms: f64,
+    /// Everything, from the first photon to the last pixel.
+    pub total_ms: f64,
+}
+
+/// What a render reports besides its image.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct RenderStats {
+    /// Photons emitted by all lights.
+    pub photons_emitted: u64,
+    /// Photons stored in the caustic map.
+    pub photons_stored: u64,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub samples_per_pixel: u32,
+    /// Threads used.
+    pub threads: usize,
+    /// Phase timings.
+    pub times: PhaseTimes,
+}
+
+/// A finished render.
+pub struct Rendered {
+    /// The linear image.
+    pub image: Image,
+    /// Counts and timings.
+    pub stats: RenderStats,
+}
+
+fn millis(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+/// Renders `scene` on the current rayon thread pool.
+pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
+    let start = Instant::now();
+    let settings = &scene.settings;
+
+    let bar = progress.phase("photons", settings.photons);
+    let pass = trace_photons(scene, settings.photons, &|n| bar.inc(n));
+    bar.finish();
+    let photon_tracing_ms = millis(start);
+
+    let build_start = Instant::now();
+    let illumination = build_illumination_maps(scene, &pass.photons, &pass.objects);
+    let photons_stored = pass.photons.len() as u64;
+    let map = PhotonMap::build(pass.photons);
+    let tree_build_ms = millis(build_start);
+
+    let camera_start = Instant::now();
+    let whitted = Whitted::new(
+        scene,
+        Caustics {
+            map: &map,
+            illumination: &illumination,
+        },
+    );
+    let image = camera_pass(scene, progress, |ray, scratch| {
+        whitted.radiance(ray, scratch)
+    });
+    let camera_pass_ms = millis(camera_start);
+
+    Rendered {
+        image,
+        stats: RenderStats {
+            photons_emitted: pass.emitted,
+            photons_stored,
+            width: scene.camera.width,
+            height: scene.camera.height,
+            samples_per_pixel: settings.samples_per_pixel,
+            threads: rayon::current_num_threads(),
+            times: PhaseTimes {
+                photon_tracing_ms,
+                tree_build_ms,
+                camera_pass_ms,
+                total_ms: millis(start),
+            },
+        },
+    }
+}
+
+/// The illumination map of every plane that asks for one (indexed like the scene's objects).
+pub fn build_illumination_maps(
+    scene: &Scene,
+    photons: &[crate::photon::Photon],
+    objects: &[u32],
+) -> Vec<Option<IlluminationMap>> {
+    let rays = scene.camera.rays();
+    let bounds = scene.bounds();
+    let (focus, limit) = if bounds.is_empty() {
+        (scene.camera.look_at, 1e3)
+    } else {
+        let lights = scene
+            .lights
+            .iter()
+            .fold(bounds, |b, l| b.grow(l.position()));
+        (bounds.center(), 2.0 * (lights.max - lights.min).length())
+    };
+    let mut maps: Vec<Option<IlluminationMap>> = scene
+        .objects
+        .iter()
+        .map(|o| match (&o.shape, o.map_scale) {
+            (Shape::Plane(plane), Some(scale)) => Some(IlluminationMap::over_visible_extent(
+                plane,
+                scale,
+                &rays,
+                (scene.camera.width, scene.camera.height),
+                focus,
+                limit,
+            )),
+            _ => None,
+        })
+        .collect();
+    for (photon, &object) in photons.iter().zip(objects) {
+        if let Some(Some(map)) = maps.get_mut(object as usize) {
+            map.splat(photon);
+        }
+    }
+    maps
+}
+
+/// Runs `radiance` for every sample of every pixel, tile by tile in parallel. Each pixel's
+/// samples come from a generator seeded by the pixel's coordinates, so the image does not
+/// depend on how tiles are spread over threads.
+pub fn camera_pass<F>(scene: &Scene, progress: &Progress, radiance: F) -> Image
+where
+    F: Fn(&crate::geometry::Ray, &mut Vec<crate::photon::map::Neighbor>) -> Vec3 + Sync,
+{
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let spp = scene.settings.samples_per_pixel.max(1);
+    let seed = scene.settings.seed;
+    let rays = scene.camera.rays();
+    let tiles_x = width.div_ceil(TILE);
+    let tiles_y = height.div_ceil(TILE);
+    let bar = progress.phase("camera", (tiles_x * tiles_y) as u64);
+    let tiles: Vec<(u32, u32, Vec<Vec3>)> = (0..tiles_x * tiles_y)
+        .into_par_iter()
+        .map_init(Vec::new, |scratch, tile| {
+            let x0 = (tile % tiles_x) * TILE;
+            let y0 = (tile / tiles_x) * TILE;
+            let x1 = (x0 + TILE).min(width);
+            let y1 = (y0 + TILE).min(height);
+            let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let pixel = y as u64 * width as u64 + x as u64;
+                    let mut rng = Rng::for_item(seed, DOMAIN_PIXELS, pixel);
+                    let offset = (rng.next_f32(), rng.next_f32());
+                    let mut sum = Vec3::ZERO;
+                    for s in 0..spp {
+                        let (u, v) = if spp == 1 {
+                            (0.5, 0.5)
+                        } else {
+                            hammersley(s, spp, offset)
+                        };
+                        let ray = rays.ray(x as f32 + u, y as f32 + v);
+                        sum += sanitize(radiance(&ray, scratch));
+                    }
+                    out.push(sum / spp as f32);
+                }
+            }
+            bar.inc(1);
+            (x0, y0, out)
+        })
+        .collect();
+    bar.finish();
+    let mut image = Image::new(width, height);
+    for (x0, y0, pixels) in tiles {
+        let tile_width = (x0 + TILE).min(width) - x0;
+        for (i, p) in pixels.into_iter().enumerate() {
+            let x = x0 + i as u32 % tile_width;
+            let y = y0 + i as u32 / tile_width;
+            image.pixels[(y * width + x) as usize] = p;
+        }
+    }
+    image
+}

@@ -1,0 +1,139 @@
+//! The validated, in-memory scene: what every render phase reads.
+//!
+//! A `Scene` is built once by a loader ([`crate::io`]) that has checked every value, so the
+//! render phases never validate again.
+
+use crate::camera::Camera;
+use crate::color::Rgb;
+use crate::geometry::shape::Shape;
+use crate::geometry::{Aabb, Hit, Ray};
+use crate::light::Light;
+use crate::material::Material;
+
+/// A shape with its material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// The geometry.
+    pub shape: Shape,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+    /// For planes: the world area one texel of the plane's illumination map stands for; `None`
+    /// for no map.
+    pub map_scale: Option<f32>,
+}
+
+/// Where the camera pass reads the caustic on surfaces that have an illumination map.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CausticLookup {
+    /// Nearest photons in the kd-tree, everywhere (the seed's method).
+    #[default]
+    KdTree,
+    /// The filtered illumination map on planes that have one, the kd-tree elsewhere.
+    IlluminationMap,
+}
+
+/// Settings of the two passes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Samples per pixel (stratified).
+    pub samples_per_pixel: u32,
+    /// Photons emitted by all lights together, shared in proportion to their energy.
+    pub photons: u64,
+    /// Longest photon path, in surface interactions.
+    pub max_photon_bounces: u32,
+    /// Deepest recursion of reflected and refracted camera rays.
+    pub max_depth: u32,
+    /// Photons gathered for one caustic estimate (k of the k-nearest query).
+    pub gather_count: usize,
+    /// Largest gather radius in world units.
+    pub gather_radius: f32,
+    /// Where the caustic on mapped planes comes from.
+    pub caustic_lookup: CausticLookup,
+    /// Seed of every random choice.
+    pub seed: u64,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            samples_per_pixel: 1,
+            photons: 1_000_000,
+            max_photon_bounces: 16,
+            max_depth: 8,
+            gather_count: 50,
+            gather_radius: 1.0,
+            caustic_lookup: CausticLookup::KdTree,
+            seed: 0,
+        }
+    }
+}
+
+/// Everything needed to render one image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The viewpoint and image size.
+    pub camera: Camera,
+    /// Colour of rays that hit nothing.
+    pub background: Rgb,
+    /// Light sources.
+    pub lights: Vec<Light>,
+    /// Materials, referenced by index from objects.
+    pub materials: Vec<Material>,
+    /// The shapes.
+    pub objects: Vec<Object>,
+    /// Pass settings.
+    pub settings: RenderSettings,
+}
+
+/// A hit together with the object that was hit.
+#[derive(Clone, Copy, Debug)]
+pub struct SceneHit<'a> {
+    /// Geometry of the hit.
+    pub hit: Hit,
+    /// Index of the object in [`Scene::objects`].
+    pub object_index: usize,
+    /// The object.
+    pub object: &'a Object,
+}
+
+impl Scene {
+    /// The nearest hit along `ray` closer than `t_max`.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SceneHit<'_>> {
+        let mut best: Option<SceneHit<'_>> = None;
+        let mut t_max = t_max;
+        for (object_index, object) in self.objects.iter().enumerate() {
+            if let Some(hit) = object.shape.intersect(ray, t_max) {
+                t_max = hit.t;
+                best = Some(SceneHit {
+                    hit,
+                    object_index,
+                    object,
+                });
+            }
+        }
+        best
+    }
+
+    /// Whether anything lies along `ray` closer than `t_max` (for shadow rays).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        self.objects
+            .iter()
+            .any(|o| o.shape.intersect(ray, t_max).is_some())
+    }
+
+    /// The material of an object.
+    #[inline]
+    pub fn material_of(&self, object: &Object) -> &Material {
+        &self.materials[object.material]
+    }
+
+    /// Bounds of every bounded object (planes excluded).
+    pub fn bounds(&self) -> Aabb {
+        self.objects
+            .iter()
+            .filter_map(|o| o.shape.bounds())
+            .fold(Aabb::EMPTY, Aabb::union)
+    }
+}
