@@ -47,6 +47,10 @@ pub struct RenderSettings {
     pub gather_count: usize,
     /// Largest gather radius in world units.
     pub gather_radius: f32,
+    /// Factor on the caustic term of the classic model. The seed gives light energies in
+    /// unstated units, and its direct Phong terms have no inverse-square falloff while photon
+    /// densities do, so only the scene's author can say how the two scales relate.
+    pub caustic_scale: f32,
     /// Where the caustic on mapped planes comes from.
     pub caustic_lookup: CausticLookup,
     /// Seed of every random choice.
@@ -62,6 +66,7 @@ impl Default for RenderSettings {
             max_depth: 8,
             gather_count: 50,
             gather_radius: 1.0,
+            caustic_scale: 1.0,
             caustic_lookup: CausticLookup::KdTree,
             seed: 0,
         }

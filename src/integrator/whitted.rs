@@ -67,7 +67,7 @@ impl<'a> Whitted<'a> {
                 normal,
                 to_viewer,
             };
-            color += self.caustic(found.object_index, &at, m, scratch);
+            color += scene.settings.caustic_scale * self.caustic(found.object_index, &at, m, scratch);
         }
 
         if depth + 1 >= scene.settings.max_depth {

@@ -74,6 +74,7 @@ struct RenderSpec {
     max_photon_bounces: Option<u32>,
     gather_count: Option<usize>,
     gather_radius: Option<f32>,
+    caustic_scale: Option<f32>,
     caustic_lookup: Option<CausticLookupSpec>,
     seed: Option<u64>,
 }
@@ -387,7 +388,7 @@ fn build(spec: SceneSpec, at: &Locator) -> Result<Scene, SceneError> {
         if m.specular_exponent < 0.0 {
             return Err(at.invalid(&path.key("specular_exponent"), "must not be negative"));
         }
-        if !(m.refractive_index >= 1.0) {
+        if m.refractive_index.is_nan() || m.refractive_index < 1.0 {
             return Err(at.invalid(&path.key("refractive_index"), "must be at least 1"));
         }
         if m.color.iter().any(|c| *c < 0.0) {
@@ -529,6 +530,7 @@ fn build(spec: SceneSpec, at: &Locator) -> Result<Scene, SceneError> {
         max_depth: r.max_depth.unwrap_or(defaults.max_depth),
         gather_count: r.gather_count.unwrap_or(defaults.gather_count),
         gather_radius: defaults.gather_radius,
+        caustic_scale: r.caustic_scale.unwrap_or(defaults.caustic_scale),
         caustic_lookup: match r.caustic_lookup {
             None | Some(CausticLookupSpec::KdTree) => CausticLookup::KdTree,
             Some(CausticLookupSpec::IlluminationMap) => CausticLookup::IlluminationMap,
@@ -537,6 +539,12 @@ fn build(spec: SceneSpec, at: &Locator) -> Result<Scene, SceneError> {
     };
     if settings.gather_count == 0 {
         return Err(at.invalid(&render_path.key("gather_count"), "must be at least 1"));
+    }
+    if !(settings.caustic_scale >= 0.0 && settings.caustic_scale.is_finite()) {
+        return Err(at.invalid(
+            &render_path.key("caustic_scale"),
+            "must be a finite number, not negative",
+        ));
     }
     if settings.max_depth == 0 {
         return Err(at.invalid(&render_path.key("max_depth"), "must be at least 1"));

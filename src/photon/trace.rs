@@ -122,8 +122,7 @@ pub fn trace_one(
     store: &mut dyn FnMut(Photon, u32),
 ) {
     let max_bounces = scene.settings.max_photon_bounces;
-    let mut specular_bounces = 0u32;
-    for _ in 0..max_bounces {
+    for specular_bounces in 0..max_bounces {
         let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
             return;
         };
@@ -169,6 +168,5 @@ pub fn trace_one(
             };
             ray = Ray::spawn(hit.point, hit.normal, dir);
         }
-        specular_bounces += 1;
     }
 }

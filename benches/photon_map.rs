@@ -1,0 +1,2 @@
+//! Photon-map benchmarks (filled in by the photon-map work).
+fn main() {}
