@@ -18,6 +18,26 @@ pub const BUILTIN: &[BuiltinScene] = &[
         summary: "the paper's two spheres over a plane: a green glass ball and a red one",
         source: include_str!("../scenes/seed-spheres.toml"),
     },
+    BuiltinScene {
+        name: "seed-cylinder",
+        summary: "a glass cylinder on its side, focusing a bright line on the floor",
+        source: include_str!("../scenes/seed-cylinder.toml"),
+    },
+    BuiltinScene {
+        name: "seed-box",
+        summary: "a tilted glass box throwing prism-like bright patches",
+        source: include_str!("../scenes/seed-box.toml"),
+    },
+    BuiltinScene {
+        name: "seed-cone",
+        summary: "a glass cone standing on its base, with a ring caustic",
+        source: include_str!("../scenes/seed-cone.toml"),
+    },
+    BuiltinScene {
+        name: "seed-all",
+        summary: "all four transparent shapes in a row, each with its caustic",
+        source: include_str!("../scenes/seed-all.toml"),
+    },
 ];
 
 /// The built-in scene called `name`.

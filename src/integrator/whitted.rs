@@ -67,7 +67,8 @@ impl<'a> Whitted<'a> {
                 normal,
                 to_viewer,
             };
-            color += scene.settings.caustic_scale * self.caustic(found.object_index, &at, m, scratch);
+            color +=
+                scene.settings.caustic_scale * self.caustic(found.object_index, &at, m, scratch);
         }
 
         if depth + 1 >= scene.settings.max_depth {
@@ -84,7 +85,8 @@ impl<'a> Whitted<'a> {
             } else {
                 (m.refractive_index, 1.0)
             };
-            let dir = refract(ray.dir, hit.normal, n1, n2).unwrap_or_else(|| reflect(ray.dir, normal));
+            let dir =
+                refract(ray.dir, hit.normal, n1, n2).unwrap_or_else(|| reflect(ray.dir, normal));
             let r = Ray::spawn(hit.point, hit.normal, dir);
             color += m.transparency * self.trace(&r, depth + 1, weight * m.transparency, scratch);
         }

@@ -47,7 +47,8 @@ pub fn seed_caustic(
         }
         let h = (l + at.to_viewer).normalize_or_zero();
         let spec = at.normal.dot(h).max(0.0).powf(material.specular_exponent);
-        let weight = material.color * (material.diffuse * cos) + Rgb::splat(material.specular * spec);
+        let weight =
+            material.color * (material.diffuse * cos) + Rgb::splat(material.specular * spec);
         sum += weight * photon.power;
     }
     sum / (PI * r2)
@@ -89,7 +90,9 @@ fn gather(
         return None;
     }
     let r2 = if scratch.len() == k {
-        scratch.iter().fold(0.0f32, |m, n| m.max(n.distance_squared))
+        scratch
+            .iter()
+            .fold(0.0f32, |m, n| m.max(n.distance_squared))
     } else {
         max_radius * max_radius
     };
