@@ -72,7 +72,10 @@ impl CameraRays {
         }
         let sx = v.dot(self.right) / (z * self.right.length_squared());
         let sy = v.dot(self.up) / (z * self.up.length_squared());
-        Some(((sx + 1.0) * 0.5 * self.width, (1.0 - sy) * 0.5 * self.height))
+        Some((
+            (sx + 1.0) * 0.5 * self.width,
+            (1.0 - sy) * 0.5 * self.height,
+        ))
     }
 }
 

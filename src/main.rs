@@ -10,7 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "caustic", version, about = "Renders transparent objects and their caustics")]
+#[command(
+    name = "caustic",
+    version,
+    about = "Renders transparent objects and their caustics"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -22,15 +26,30 @@ enum Command {
     Render(RenderArgs),
     /// List the built-in scenes.
     Scenes,
+    /// Render scenes repeatedly and print the median time of each phase.
+    Bench(BenchArgs),
 }
 
 #[derive(clap::Args)]
-struct RenderArgs {
-    /// A scene file (.toml), or the name of a built-in scene (see `caustic scenes`).
-    scene: String,
-    /// Output image; the extension picks the format (.png).
-    #[arg(short, long, default_value = "out.png")]
-    output: PathBuf,
+struct BenchArgs {
+    /// Scene files or built-in scene names (default: every built-in scene).
+    scenes: Vec<String>,
+    /// Measured runs per scene and thread count (after one warm-up run).
+    #[arg(long, default_value_t = 5)]
+    runs: usize,
+    /// Thread counts to measure, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    threads: Vec<usize>,
+    #[command(flatten)]
+    overrides: Overrides,
+    /// Print the results as JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Settings that override a scene's own.
+#[derive(clap::Args)]
+struct Overrides {
     /// Image width in pixels (overrides the scene).
     #[arg(long)]
     width: Option<u32>,
@@ -46,6 +65,17 @@ struct RenderArgs {
     /// Seed of every random choice (overrides the scene).
     #[arg(long)]
     seed: Option<u64>,
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// A scene file (.toml), or the name of a built-in scene (see `caustic scenes`).
+    scene: String,
+    /// Output image; the extension picks the format (.png).
+    #[arg(short, long, default_value = "out.png")]
+    output: PathBuf,
+    #[command(flatten)]
+    overrides: Overrides,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -76,6 +106,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Render(args) => render(args),
+        Command::Bench(args) => bench(args),
         Command::Scenes => {
             for s in caustic::scenes::BUILTIN {
                 println!("{:<16} {}", s.name, s.summary);
@@ -116,35 +147,13 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
     // Check the output format before spending time on the render.
     caustic::io::image::ImageFormat::from_path(&args.output).map_err(|e| input(e.into()))?;
     let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
-    let positive = |name: &str, v: Option<u32>| match v {
-        Some(0) => Err(input(anyhow::anyhow!("--{name} must be at least 1"))),
-        other => Ok(other),
-    };
-    if let Some(w) = positive("width", args.width)? {
-        scene.camera.width = w;
-    }
-    if let Some(h) = positive("height", args.height)? {
-        scene.camera.height = h;
-    }
-    if let Some(spp) = positive("spp", args.spp)? {
-        scene.settings.samples_per_pixel = spp;
-    }
-    if let Some(p) = args.photons {
-        scene.settings.photons = p;
-    }
-    if let Some(s) = args.seed {
-        scene.settings.seed = s;
-    }
+    args.overrides.apply(&mut scene)?;
     let threads = match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
         Some(t) => t,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the worker threads")
-        .map_err(Failure::Internal)?;
+    let pool = thread_pool(threads)?;
     let progress = if std::io::stderr().is_terminal() && !args.json {
         Progress::terminal()
     } else {
@@ -177,6 +186,83 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
             "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
             t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
         );
+    }
+    Ok(())
+}
+
+impl Overrides {
+    /// Applies the overrides given on the command line to `scene`.
+    fn apply(&self, scene: &mut Scene) -> Result<(), Failure> {
+        let positive = |name: &str, v: Option<u32>| match v {
+            Some(0) => Err(Failure::Input(anyhow::anyhow!(
+                "--{name} must be at least 1"
+            ))),
+            other => Ok(other),
+        };
+        if let Some(w) = positive("width", self.width)? {
+            scene.camera.width = w;
+        }
+        if let Some(h) = positive("height", self.height)? {
+            scene.camera.height = h;
+        }
+        if let Some(spp) = positive("spp", self.spp)? {
+            scene.settings.samples_per_pixel = spp;
+        }
+        if let Some(p) = self.photons {
+            scene.settings.photons = p;
+        }
+        if let Some(s) = self.seed {
+            scene.settings.seed = s;
+        }
+        Ok(())
+    }
+}
+
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")
+        .map_err(Failure::Internal)
+}
+
+fn bench(args: BenchArgs) -> Result<(), Failure> {
+    let names: Vec<String> = if args.scenes.is_empty() {
+        caustic::scenes::BUILTIN
+            .iter()
+            .map(|s| s.name.to_string())
+            .collect()
+    } else {
+        args.scenes.clone()
+    };
+    if args.threads.contains(&0) {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--threads must be at least 1"
+        )));
+    }
+    let mut rows = Vec::new();
+    for name in &names {
+        let mut scene = load(name).map_err(|e| Failure::Input(e.into()))?;
+        args.overrides.apply(&mut scene)?;
+        for &threads in &args.threads {
+            let pool = thread_pool(threads)?;
+            let row = pool.install(|| caustic::bench::bench_scene(name, &scene, args.runs));
+            if !args.json {
+                eprintln!(
+                    "{name}: {threads} thread(s), median total {:.1} ms",
+                    row.median.total_ms
+                );
+            }
+            rows.push(row);
+        }
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&rows).map_err(|e| Failure::Internal(e.into()))?
+        );
+    } else {
+        print!("{}", caustic::bench::format_table(&rows));
     }
     Ok(())
 }
