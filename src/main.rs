@@ -193,22 +193,28 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
 impl Overrides {
     /// Applies the overrides given on the command line to `scene`.
     fn apply(&self, scene: &mut Scene) -> Result<(), Failure> {
-        let positive = |name: &str, v: Option<u32>| match v {
-            Some(0) => Err(Failure::Input(anyhow::anyhow!(
-                "--{name} must be at least 1"
+        let in_range = |name: &str, v: Option<u32>, max: u32| match v {
+            Some(v) if v == 0 || v > max => Err(Failure::Input(anyhow::anyhow!(
+                "--{name} must be between 1 and {max}, found {v}"
             ))),
             other => Ok(other),
         };
-        if let Some(w) = positive("width", self.width)? {
+        if let Some(w) = in_range("width", self.width, scene_toml::MAX_IMAGE_SIZE)? {
             scene.camera.width = w;
         }
-        if let Some(h) = positive("height", self.height)? {
+        if let Some(h) = in_range("height", self.height, scene_toml::MAX_IMAGE_SIZE)? {
             scene.camera.height = h;
         }
-        if let Some(spp) = positive("spp", self.spp)? {
+        if let Some(spp) = in_range("spp", self.spp, scene_toml::MAX_SAMPLES_PER_PIXEL)? {
             scene.settings.samples_per_pixel = spp;
         }
         if let Some(p) = self.photons {
+            if p > scene_toml::MAX_PHOTONS {
+                return Err(Failure::Input(anyhow::anyhow!(
+                    "--photons must be at most {}, found {p}",
+                    scene_toml::MAX_PHOTONS
+                )));
+            }
             scene.settings.photons = p;
         }
         if let Some(s) = self.seed {

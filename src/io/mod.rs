@@ -6,6 +6,9 @@ pub mod scene_toml;
 use std::path::{Path, PathBuf};
 
 /// An error in a scene file, located precisely enough for a user to fix it.
+///
+/// It displays as `file:line:column: field: message`, the form editors and terminals turn into
+/// a link to the spot.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}:{line}:{column}: {field}: {message}")]
 pub struct SceneError {
@@ -13,12 +16,50 @@ pub struct SceneError {
     pub file: PathBuf,
     /// 1-based line.
     pub line: usize,
-    /// 1-based column.
+    /// 1-based column, counted in characters (not bytes), as editors count them.
     pub column: usize,
-    /// Dotted path of the offending field (`shapes[2].radius`), or `-` for the whole file.
+    /// Dotted path of the offending field (`shapes[2].radius`), or `-` for the whole file (a
+    /// file that is not TOML at all).
     pub field: String,
-    /// What is wrong.
+    /// What is wrong, and what was expected.
     pub message: String,
+}
+
+impl SceneError {
+    /// An error about the byte `offset` of `text`, the contents of `file`.
+    ///
+    /// The offset is turned into a line and a column here, so that readers only ever deal in
+    /// the byte spans their parsers report.
+    pub fn at_offset(
+        file: &Path,
+        text: &str,
+        offset: usize,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        let (line, column) = line_column(text, offset);
+        Self {
+            file: file.to_path_buf(),
+            line,
+            column,
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// The 1-based line and character column of byte `offset` in `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(text.len());
+    // Spans always fall on character boundaries; stepping back keeps a stray one safe.
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |nl| nl + 1);
+    let column = before[line_start..].chars().count() + 1;
+    (line, column)
 }
 
 /// Why a scene could not be loaded.
@@ -41,10 +82,45 @@ pub enum LoadError {
 }
 
 /// Loads a scene from a path, choosing the reader by extension.
+///
+/// A file that is not text (not UTF-8) is reported as a [`SceneError`] at the first byte that
+/// is not, like any other file that is not a scene, rather than as an I/O failure.
 pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
-    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+    let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),
         source,
     })?;
+    let text = match String::from_utf8(bytes) {
+        Ok(text) => text,
+        Err(e) => {
+            let valid = e.utf8_error().valid_up_to();
+            let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]);
+            return Err(SceneError::at_offset(
+                path,
+                &prefix,
+                valid,
+                "-",
+                format!(
+                    "not a text file: byte {valid} is not valid UTF-8 (a scene is a TOML text file)"
+                ),
+            )
+            .into());
+        }
+    };
     Ok(scene_toml::parse(&text, path)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::line_column;
+
+    #[test]
+    fn lines_and_columns_are_one_based_and_count_characters() {
+        let text = "ab\nçd = 1\n";
+        assert_eq!(line_column(text, 0), (1, 1));
+        assert_eq!(line_column(text, 3), (2, 1));
+        // `d` is the fifth byte of line 2 but its second character.
+        assert_eq!(line_column(text, 5), (2, 2));
+        assert_eq!(line_column(text, text.len()), (3, 1));
+    }
 }

@@ -1,579 +1,1118 @@
-//! The TOML scene format (documented field by field in `docs/scene-format.md`).
+//! The TOML scene format, documented field by field in `docs/scene-format.md`.
 //!
-//! Parsing happens in two steps: serde reads the file into the `*Spec` structs below (every
-//! struct denies unknown fields), then [`build`] checks every value and produces a [`Scene`].
-//! Every error is located at a line and column of the file through the span of the offending
-//! key, found again in the document by its path.
+//! The file is parsed into toml's span-carrying tree ([`DeTable`]) and read by hand rather than
+//! through a serde derive. That is deliberate: serde buffers internally tagged enums (the `type`
+//! of shapes and lights), so its errors lose the position of the offending key, and it cannot
+//! name the field a problem is in. Reading the tree directly keeps the span of every key and
+//! value, so each [`SceneError`] names the dotted field path (`shapes[2].radius`) and points at
+//! the exact line and column:
+//!
+//! - an unknown field at its key;
+//! - a missing field at the table that lacks it (its `[header]`, or the `{` of an inline table);
+//! - a wrong type or a value out of range at the value (at the component, for vectors).
+//!
+//! Every value is validated here, once: the render phases trust the [`Scene`] they get and never
+//! check again.
 
 use super::SceneError;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Plane, Shape, Sphere};
-use crate::geometry::{Transform, Vec3};
+use crate::geometry::{Aabb, Transform, Vec3};
 use crate::light::{Light, PointLight};
 use crate::material::{ClassicMaterial, Material};
 use crate::scene::{CausticLookup, Object, RenderSettings, Scene};
-use serde::Deserialize;
-use std::collections::BTreeMap;
+use std::collections::HashMap;
+use std::fmt::Display;
+use std::ops::{Range, RangeInclusive};
 use std::path::Path;
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SceneSpec {
-    camera: CameraSpec,
-    #[serde(default)]
-    render: RenderSpec,
-    #[serde(default)]
-    lights: Vec<LightSpec>,
-    #[serde(default)]
-    materials: BTreeMap<String, MaterialSpec>,
-    #[serde(default)]
-    shapes: Vec<ShapeSpec>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CameraSpec {
-    position: [f32; 3],
-    look_at: [f32; 3],
-    #[serde(default = "default_up")]
-    up: [f32; 3],
-    #[serde(default = "default_fov")]
-    fov: f32,
-    #[serde(default = "default_width")]
-    width: u32,
-    #[serde(default = "default_height")]
-    height: u32,
-    #[serde(default = "default_spp")]
-    samples_per_pixel: u32,
-    #[serde(default)]
-    background: [f32; 3],
-}
-
-fn default_up() -> [f32; 3] {
-    [0.0, 1.0, 0.0]
-}
-fn default_fov() -> f32 {
-    45.0
-}
-fn default_width() -> u32 {
-    640
-}
-fn default_height() -> u32 {
-    480
-}
-fn default_spp() -> u32 {
-    1
-}
-
-#[derive(Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct RenderSpec {
-    photons: Option<u64>,
-    max_depth: Option<u32>,
-    max_photon_bounces: Option<u32>,
-    gather_count: Option<usize>,
-    gather_radius: Option<f32>,
-    caustic_scale: Option<f32>,
-    caustic_lookup: Option<CausticLookupSpec>,
-    seed: Option<u64>,
-}
-
-#[derive(Deserialize, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-enum CausticLookupSpec {
-    KdTree,
-    IlluminationMap,
-}
-
-#[derive(Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
-enum LightSpec {
-    Point {
-        position: [f32; 3],
-        #[serde(default = "white")]
-        color: [f32; 3],
-        energy: f32,
-        #[serde(default)]
-        ambient: [f32; 3],
-        #[serde(default = "white")]
-        diffuse: [f32; 3],
-        #[serde(default = "white")]
-        specular: [f32; 3],
-    },
-}
-
-fn white() -> [f32; 3] {
-    [1.0; 3]
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MaterialSpec {
-    #[serde(default = "white")]
-    color: [f32; 3],
-    #[serde(default)]
-    ambient: f32,
-    #[serde(default)]
-    diffuse: f32,
-    #[serde(default)]
-    specular: f32,
-    #[serde(default = "default_exponent")]
-    specular_exponent: f32,
-    #[serde(default)]
-    reflectivity: f32,
-    #[serde(default)]
-    transparency: f32,
-    #[serde(default = "one")]
-    refractive_index: f32,
-}
-
-fn default_exponent() -> f32 {
-    32.0
-}
-fn one() -> f32 {
-    1.0
-}
-
-#[derive(Deserialize, Default, Clone, Copy)]
-#[serde(deny_unknown_fields)]
-struct TransformSpec {
-    #[serde(default)]
-    translate: [f32; 3],
-    #[serde(default)]
-    rotate: [f32; 3],
-    #[serde(default = "white")]
-    scale: [f32; 3],
-}
-
-#[derive(Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
-enum ShapeSpec {
-    Sphere {
-        material: String,
-        center: [f32; 3],
-        radius: f32,
-    },
-    Plane {
-        material: String,
-        #[serde(default)]
-        point: [f32; 3],
-        #[serde(default = "default_up")]
-        normal: [f32; 3],
-        map_scale: Option<f32>,
-    },
-    Box {
-        material: String,
-        #[serde(default = "white")]
-        size: [f32; 3],
-        #[serde(default)]
-        transform: TransformSpec,
-    },
-    Cylinder {
-        material: String,
-        #[serde(default = "one")]
-        radius: f32,
-        #[serde(default = "one")]
-        height: f32,
-        #[serde(default)]
-        transform: TransformSpec,
-    },
-    Cone {
-        material: String,
-        #[serde(default = "one")]
-        radius: f32,
-        #[serde(default = "one")]
-        height: f32,
-        #[serde(default)]
-        transform: TransformSpec,
-    },
-}
-
-/// One step of a path to a value in the document.
-#[derive(Clone, Debug)]
-enum Key {
-    Name(String),
-    Index(usize),
-}
-
-/// Path to the value a message is about, for locating it and naming it.
-#[derive(Clone, Debug, Default)]
-struct FieldPath(Vec<Key>);
-
-impl FieldPath {
-    fn of(parts: &[&str]) -> Self {
-        Self(parts.iter().map(|p| Key::Name(p.to_string())).collect())
-    }
-    fn at(&self, index: usize) -> Self {
-        let mut p = self.clone();
-        p.0.push(Key::Index(index));
-        p
-    }
-    fn key(&self, name: &str) -> Self {
-        let mut p = self.clone();
-        p.0.push(Key::Name(name.to_string()));
-        p
-    }
-    fn dotted(&self) -> String {
-        let mut s = String::new();
-        for k in &self.0 {
-            match k {
-                Key::Name(n) => {
-                    if !s.is_empty() {
-                        s.push('.');
-                    }
-                    s.push_str(n);
-                }
-                Key::Index(i) => s.push_str(&format!("[{i}]")),
-            }
-        }
-        if s.is_empty() { "-".to_string() } else { s }
-    }
-}
+/// Largest image width or height, in pixels. A typo such as `width = 6400000` would otherwise
+/// ask for an allocation of terabytes before the first pixel is traced.
+pub const MAX_IMAGE_SIZE: u32 = 16_384;
+/// Most samples per pixel; far beyond what a Whitted render needs, low enough that a typo does
+/// not start a render that never ends.
+pub const MAX_SAMPLES_PER_PIXEL: u32 = 65_536;
+/// Most photons a scene may emit: each light's photons are indexed by 32 bits (their stratified
+/// pattern), and only a fraction of emitted photons is stored.
+pub const MAX_PHOTONS: u64 = u32::MAX as u64;
+/// Deepest recursion of camera rays. Camera rays recurse on the stack, and contributions past a
+/// few dozen bounces are invisible.
+pub const MAX_DEPTH: u32 = 64;
+/// Most surface interactions of one photon.
+pub const MAX_PHOTON_BOUNCES: u32 = 1024;
+/// Most photons gathered for one estimate; every estimate sorts that many neighbours.
+pub const MAX_GATHER_COUNT: u32 = 10_000;
 
 /// Parses and validates a TOML scene; `file` names the file in errors.
 pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
-    let locate = Locator::new(text, file);
-    let spec: SceneSpec = toml::from_str(text).map_err(|e| locate.serde_error(&e))?;
-    build(spec, &locate)
-}
-
-/// Turns byte offsets and field paths into line and column.
-struct Locator<'a> {
-    text: &'a str,
-    file: &'a Path,
-    doc: Option<toml_edit::Document<&'a str>>,
-}
-
-impl<'a> Locator<'a> {
-    fn new(text: &'a str, file: &'a Path) -> Self {
-        Self {
-            text,
-            file,
-            doc: toml_edit::Document::parse(text).ok(),
-        }
-    }
-
-    fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
-        let before = &self.text[..offset];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rfind('\n').map_or(offset, |nl| offset - nl - 1) + 1;
-        (line, column)
-    }
-
-    fn error_at(&self, offset: usize, field: String, message: String) -> SceneError {
-        let (line, column) = self.line_col(offset);
-        SceneError {
-            file: self.file.to_path_buf(),
-            line,
-            column,
-            field,
-            message,
-        }
-    }
-
-    /// The byte offset of the value at `path`, or of its nearest ancestor that exists.
-    fn offset_of(&self, path: &FieldPath) -> usize {
-        let Some(doc) = &self.doc else { return 0 };
-        let mut item: &toml_edit::Item = doc.as_item();
-        let mut best = 0;
-        for key in &path.0 {
-            let next = match key {
-                Key::Name(n) => item.get(n.as_str()),
-                Key::Index(i) => item.get(*i),
-            };
-            match next {
-                Some(next) => {
-                    item = next;
-                    if let Some(span) = item.span() {
-                        best = span.start;
-                    } else if let Some(table) = item.as_table() {
-                        // A [header] table: point at its first key.
-                        if let Some(span) = table.span() {
-                            best = span.start;
-                        }
-                    }
-                    // Prefer the key's own position when the parent can give it.
-                }
-                None => break,
-            }
-        }
-        best
-    }
-
-    fn invalid(&self, path: &FieldPath, message: impl Into<String>) -> SceneError {
-        self.error_at(self.offset_of(path), path.dotted(), message.into())
-    }
-
-    fn serde_error(&self, e: &toml::de::Error) -> SceneError {
+    let doc = DeTable::parse(text).map_err(|e| {
         let offset = e.span().map_or(0, |s| s.start);
-        let message = e.message().to_string();
-        self.error_at(offset, "-".to_string(), message)
+        SceneError::at_offset(
+            file,
+            text,
+            offset,
+            "-",
+            format!("not valid TOML: {}", e.message()),
+        )
+    })?;
+    read_scene(doc.get_ref())
+        .map_err(|p| SceneError::at_offset(file, text, p.span.start, p.field, p.message))
+}
+
+/// Byte range of a key or value in the file.
+type Span = Range<usize>;
+
+/// A value of the parsed tree, with its span.
+type Value<'i> = Spanned<DeValue<'i>>;
+
+/// A problem found while reading the tree, before its span is turned into a line and column.
+#[derive(Debug)]
+struct Problem {
+    span: Span,
+    field: String,
+    message: String,
+}
+
+/// The result of reading part of the tree.
+type Read<T> = Result<T, Problem>;
+
+/// Where a value is: its dotted field path and the bytes it came from. For a field that was
+/// left out (and took its default) the bytes are those of the table it is missing from.
+#[derive(Clone, Debug)]
+struct At {
+    field: String,
+    span: Span,
+}
+
+impl At {
+    fn problem(&self, message: impl Into<String>) -> Problem {
+        Problem {
+            span: self.span.clone(),
+            field: self.field.clone(),
+            message: message.into(),
+        }
     }
 }
 
-fn vec3(a: [f32; 3]) -> Vec3 {
-    Vec3::from_array(a)
-}
-
-fn build(spec: SceneSpec, at: &Locator) -> Result<Scene, SceneError> {
-    let cam = &spec.camera;
-    let camera_path = FieldPath::of(&["camera"]);
-    let camera = Camera {
-        position: vec3(cam.position),
-        look_at: vec3(cam.look_at),
-        up: vec3(cam.up),
-        fov_y_degrees: cam.fov,
-        width: cam.width,
-        height: cam.height,
+/// The dotted path of field `name` of the table at `parent` (`""` for the top level). Names
+/// that are not bare TOML keys are quoted, as they would be in the file.
+fn child(parent: &str, name: &str) -> String {
+    let bare = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    let name = if bare {
+        name.to_string()
+    } else {
+        format!("{name:?}")
     };
-    if (camera.look_at - camera.position).length() <= 1e-6 {
-        return Err(at.invalid(
-            &camera_path.key("look_at"),
-            "look_at must differ from position",
-        ));
+    if parent.is_empty() {
+        name
+    } else {
+        format!("{parent}.{name}")
     }
-    if (camera.look_at - camera.position)
-        .normalize()
-        .cross(camera.up.normalize_or_zero())
-        .length()
-        < 1e-6
-    {
-        return Err(at.invalid(
-            &camera_path.key("up"),
-            "up must not be parallel to the view direction",
-        ));
-    }
-    if !(cam.fov > 0.0 && cam.fov < 180.0) {
-        return Err(at.invalid(
-            &camera_path.key("fov"),
-            "must be between 0 and 180 degrees",
-        ));
-    }
-    if cam.width == 0 {
-        return Err(at.invalid(&camera_path.key("width"), "must be at least 1"));
-    }
-    if cam.height == 0 {
-        return Err(at.invalid(&camera_path.key("height"), "must be at least 1"));
-    }
-    if cam.samples_per_pixel == 0 {
-        return Err(at.invalid(
-            &camera_path.key("samples_per_pixel"),
-            "must be at least 1",
-        ));
-    }
+}
 
-    let mut materials = Vec::new();
-    let mut material_index = BTreeMap::new();
-    for (name, m) in &spec.materials {
-        let path = FieldPath::of(&["materials", name]);
-        for (field, value) in [
-            ("ambient", m.ambient),
-            ("diffuse", m.diffuse),
-            ("specular", m.specular),
-            ("reflectivity", m.reflectivity),
-            ("transparency", m.transparency),
-        ] {
-            if !(0.0..=1.0).contains(&value) {
-                return Err(at.invalid(&path.key(field), "must be between 0 and 1"));
-            }
-        }
-        if m.reflectivity + m.transparency > 1.0 {
-            return Err(at.invalid(
-                &path.key("transparency"),
-                "reflectivity + transparency must not exceed 1",
-            ));
-        }
-        if m.specular_exponent < 0.0 {
-            return Err(at.invalid(&path.key("specular_exponent"), "must not be negative"));
-        }
-        if m.refractive_index.is_nan() || m.refractive_index < 1.0 {
-            return Err(at.invalid(&path.key("refractive_index"), "must be at least 1"));
-        }
-        if m.color.iter().any(|c| *c < 0.0) {
-            return Err(at.invalid(&path.key("color"), "components must not be negative"));
-        }
-        material_index.insert(name.clone(), materials.len());
-        materials.push(Material::Classic(ClassicMaterial {
-            color: vec3(m.color),
-            ambient: m.ambient,
-            diffuse: m.diffuse,
-            specular: m.specular,
-            specular_exponent: m.specular_exponent,
-            reflectivity: m.reflectivity,
-            transparency: m.transparency,
-            refractive_index: m.refractive_index,
-        }));
-    }
+/// The path of element `index` (0-based) of the array at `parent`.
+fn element(parent: &str, index: usize) -> String {
+    format!("{parent}[{index}]")
+}
 
-    let mut lights = Vec::new();
-    for (i, l) in spec.lights.iter().enumerate() {
-        let path = FieldPath::of(&["lights"]).at(i);
-        let LightSpec::Point {
-            position,
-            color,
-            energy,
-            ambient,
-            diffuse,
-            specular,
-        } = l;
-        if *energy < 0.0 {
-            return Err(at.invalid(&path.key("energy"), "must not be negative"));
+/// A kind of table: how messages name it and which fields it may have.
+struct Schema {
+    name: &'static str,
+    fields: &'static [&'static str],
+}
+
+const SCENE: Schema = Schema {
+    name: "the scene",
+    fields: &["camera", "render", "lights", "materials", "shapes"],
+};
+const CAMERA: Schema = Schema {
+    name: "[camera]",
+    fields: &[
+        "position",
+        "look_at",
+        "up",
+        "fov",
+        "width",
+        "height",
+        "samples_per_pixel",
+        "background",
+    ],
+};
+const RENDER: Schema = Schema {
+    name: "[render]",
+    fields: &[
+        "photons",
+        "max_depth",
+        "max_photon_bounces",
+        "gather_count",
+        "gather_radius",
+        "caustic_scale",
+        "caustic_lookup",
+        "seed",
+    ],
+};
+const MATERIAL: Schema = Schema {
+    name: "a material",
+    fields: &[
+        "color",
+        "ambient",
+        "diffuse",
+        "specular",
+        "specular_exponent",
+        "reflectivity",
+        "transparency",
+        "refractive_index",
+    ],
+};
+const POINT_LIGHT: Schema = Schema {
+    name: "a point light",
+    fields: &[
+        "type", "position", "color", "energy", "ambient", "diffuse", "specular",
+    ],
+};
+const SPHERE: Schema = Schema {
+    name: "a sphere",
+    fields: &["type", "material", "center", "radius"],
+};
+const PLANE: Schema = Schema {
+    name: "a plane",
+    fields: &["type", "material", "point", "normal", "map_scale"],
+};
+const BOX: Schema = Schema {
+    name: "a box",
+    fields: &["type", "material", "size", "transform"],
+};
+const CYLINDER: Schema = Schema {
+    name: "a cylinder",
+    fields: &["type", "material", "radius", "height", "transform"],
+};
+const CONE: Schema = Schema {
+    name: "a cone",
+    fields: &["type", "material", "radius", "height", "transform"],
+};
+const TRANSFORM: Schema = Schema {
+    name: "a transform",
+    fields: &["translate", "rotate", "scale"],
+};
+
+/// The kinds of light, by their `type`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum LightKind {
+    Point,
+}
+
+const LIGHT_KINDS: &[(&str, LightKind)] = &[("point", LightKind::Point)];
+
+/// The kinds of shape, by their `type`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ShapeKind {
+    Sphere,
+    Plane,
+    Box,
+    Cylinder,
+    Cone,
+}
+
+const SHAPE_KINDS: &[(&str, ShapeKind)] = &[
+    ("sphere", ShapeKind::Sphere),
+    ("plane", ShapeKind::Plane),
+    ("box", ShapeKind::Box),
+    ("cylinder", ShapeKind::Cylinder),
+    ("cone", ShapeKind::Cone),
+];
+
+impl ShapeKind {
+    fn schema(self) -> &'static Schema {
+        match self {
+            ShapeKind::Sphere => &SPHERE,
+            ShapeKind::Plane => &PLANE,
+            ShapeKind::Box => &BOX,
+            ShapeKind::Cylinder => &CYLINDER,
+            ShapeKind::Cone => &CONE,
         }
-        lights.push(Light::Point(PointLight {
-            position: vec3(*position),
-            color: vec3(*color),
-            energy: *energy,
-            ambient: vec3(*ambient),
-            diffuse: vec3(*diffuse),
-            specular: vec3(*specular),
-        }));
     }
+}
 
-    let mut objects = Vec::new();
-    for (i, s) in spec.shapes.iter().enumerate() {
-        let path = FieldPath::of(&["shapes"]).at(i);
-        let material_name = match s {
-            ShapeSpec::Sphere { material, .. }
-            | ShapeSpec::Plane { material, .. }
-            | ShapeSpec::Box { material, .. }
-            | ShapeSpec::Cylinder { material, .. }
-            | ShapeSpec::Cone { material, .. } => material,
-        };
-        let material = *material_index.get(material_name).ok_or_else(|| {
-            at.invalid(
-                &path.key("material"),
-                format!("no material named `{material_name}` in [materials]"),
-            )
-        })?;
-        let placed = |t: &TransformSpec, base_scale: [f32; 3]| {
-            let scale = vec3(t.scale) * vec3(base_scale);
-            Transform::from_srt(scale, vec3(t.rotate), vec3(t.translate))
-                .ok_or_else(|| at.invalid(&path.key("transform"), "scale must not be zero"))
-        };
-        let positive = |field: &str, v: f32| {
-            if v > 0.0 && v.is_finite() {
-                Ok(v)
-            } else {
-                Err(at.invalid(&path.key(field), "must be positive"))
-            }
-        };
-        let (shape, map_scale) = match s {
-            ShapeSpec::Sphere { center, radius, .. } => (
-                Shape::Sphere(Sphere::new(vec3(*center), positive("radius", *radius)?)),
-                None,
-            ),
-            ShapeSpec::Plane {
-                point,
-                normal,
-                map_scale,
-                ..
-            } => {
-                if vec3(*normal).length() < 1e-12 {
-                    return Err(at.invalid(&path.key("normal"), "must not be zero"));
-                }
-                if let Some(scale) = map_scale {
-                    positive("map_scale", *scale)?;
-                }
-                (
-                    Shape::Plane(Plane::new(vec3(*point), vec3(*normal))),
-                    *map_scale,
-                )
-            }
-            ShapeSpec::Box {
-                size, transform, ..
-            } => {
-                for v in size {
-                    positive("size", *v)?;
-                }
-                (Shape::Cuboid(Cuboid::new(placed(transform, *size)?)), None)
-            }
-            ShapeSpec::Cylinder {
-                radius,
-                height,
-                transform,
-                ..
-            } => {
-                let r = positive("radius", *radius)?;
-                let h = positive("height", *height)?;
-                (
-                    Shape::Cylinder(Cylinder::new(placed(transform, [r, h, r])?)),
-                    None,
-                )
-            }
-            ShapeSpec::Cone {
-                radius,
-                height,
-                transform,
-                ..
-            } => {
-                let r = positive("radius", *radius)?;
-                let h = positive("height", *height)?;
-                (Shape::Cone(Cone::new(placed(transform, [r, h, r])?)), None)
-            }
-        };
-        objects.push(Object {
-            shape,
-            material,
-            map_scale,
-        });
-    }
+/// The values of `caustic_lookup`.
+const CAUSTIC_LOOKUPS: &[(&str, CausticLookup)] = &[
+    ("kd-tree", CausticLookup::KdTree),
+    ("illumination-map", CausticLookup::IlluminationMap),
+];
 
-    let defaults = RenderSettings::default();
-    let r = &spec.render;
-    let render_path = FieldPath::of(&["render"]);
-    let mut settings = RenderSettings {
-        samples_per_pixel: cam.samples_per_pixel,
-        photons: r.photons.unwrap_or(defaults.photons),
-        max_photon_bounces: r.max_photon_bounces.unwrap_or(defaults.max_photon_bounces),
-        max_depth: r.max_depth.unwrap_or(defaults.max_depth),
-        gather_count: r.gather_count.unwrap_or(defaults.gather_count),
-        gather_radius: defaults.gather_radius,
-        caustic_scale: r.caustic_scale.unwrap_or(defaults.caustic_scale),
-        caustic_lookup: match r.caustic_lookup {
-            None | Some(CausticLookupSpec::KdTree) => CausticLookup::KdTree,
-            Some(CausticLookupSpec::IlluminationMap) => CausticLookup::IlluminationMap,
+/// How a value reads in a message: its type, and its text when short.
+fn describe(value: &DeValue) -> String {
+    match value {
+        DeValue::String(s) => format!("the string {s:?}"),
+        DeValue::Integer(i) => format!("the integer {i}"),
+        DeValue::Float(f) => format!("the float {f}"),
+        DeValue::Boolean(b) => format!("the boolean {b}"),
+        DeValue::Datetime(d) => format!("the date-time {d}"),
+        DeValue::Array(a) => match a.len() {
+            1 => "an array of 1 element".to_string(),
+            n => format!("an array of {n} elements"),
         },
-        seed: r.seed.unwrap_or(defaults.seed),
-    };
-    if settings.gather_count == 0 {
-        return Err(at.invalid(&render_path.key("gather_count"), "must be at least 1"));
+        DeValue::Table(_) => "a table".to_string(),
     }
-    if !(settings.caustic_scale >= 0.0 && settings.caustic_scale.is_finite()) {
-        return Err(at.invalid(
-            &render_path.key("caustic_scale"),
-            "must be a finite number, not negative",
-        ));
+}
+
+/// `a`, `b` and `c` quoted with `quote` and joined by commas, for lists in messages.
+fn list<'k>(items: impl IntoIterator<Item = &'k str>, quote: &str) -> String {
+    items
+        .into_iter()
+        .map(|i| format!("{quote}{i}{quote}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A vector as a message shows it, in TOML's notation.
+fn show_vector(v: Vec3) -> String {
+    format!("[{}, {}, {}]", v.x, v.y, v.z)
+}
+
+/// An integer with `_` between groups of three digits, as TOML allows, so that limits such as
+/// 100_000_000 can be read at a glance.
+fn grouped(n: impl Display) -> String {
+    let text = n.to_string();
+    let (sign, digits) = text.split_at(usize::from(text.starts_with('-')));
+    if digits.len() <= 4 {
+        return text;
     }
-    if settings.max_depth == 0 {
-        return Err(at.invalid(&render_path.key("max_depth"), "must be at least 1"));
+    let mut out = sign.to_string();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push('_');
+        }
+        out.push(c);
     }
-    let scene_size = {
-        let b = objects
-            .iter()
-            .filter_map(|o: &Object| o.shape.bounds())
-            .fold(crate::geometry::Aabb::EMPTY, crate::geometry::Aabb::union);
-        if b.is_empty() {
-            1.0
+    out
+}
+
+/// The candidate that `word` is most likely a misspelling or a synonym of, if any is close.
+fn suggestion<'k>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'k str> + Clone,
+) -> Option<&'k str> {
+    /// Names other renderers use for fields this format spells differently.
+    const SYNONYMS: &[(&str, &str)] = &[
+        ("ior", "refractive_index"),
+        ("index_of_refraction", "refractive_index"),
+        ("colour", "color"),
+        ("centre", "center"),
+        ("intensity", "energy"),
+        ("power", "energy"),
+        ("target", "look_at"),
+        ("eye", "position"),
+        ("translation", "translate"),
+        ("rotation", "rotate"),
+    ];
+    let word_lower = word.to_ascii_lowercase();
+    if let Some(&(_, to)) = SYNONYMS.iter().find(|(from, _)| *from == word_lower) {
+        if let Some(c) = candidates.clone().into_iter().find(|c| *c == to) {
+            return Some(c);
+        }
+    }
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(&word_lower, c), c))
+        .filter(|&(d, c)| d <= (c.chars().count() / 3).max(1))
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c)
+}
+
+/// Levenshtein distance between `a` and `b`, in characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != *cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
+/// ` (did you mean `x`?)` when `word` is close to one of `candidates`, else nothing.
+fn did_you_mean<'k>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'k str> + Clone,
+    quote: &str,
+) -> String {
+    suggestion(word, candidates).map_or(String::new(), |s| {
+        format!(" (did you mean {quote}{s}{quote}?)")
+    })
+}
+
+/// A number read from the file, with where it came from so that checks can point at it.
+struct Num {
+    value: f32,
+    at: At,
+}
+
+impl Num {
+    /// The value if `ok` holds for it; otherwise a problem saying it must be `rule`.
+    fn check(self, ok: impl FnOnce(f32) -> bool, rule: &str) -> Read<f32> {
+        if ok(self.value) {
+            Ok(self.value)
         } else {
-            (b.max - b.min).length()
+            Err(self
+                .at
+                .problem(format!("must be {rule}, found {}", self.value)))
+        }
+    }
+}
+
+/// A 3-vector read from the file, with where it and each of its components came from.
+struct Vector {
+    value: Vec3,
+    /// Whether the file gave it (rather than it taking its default).
+    given: bool,
+    at: At,
+    components: [At; 3],
+}
+
+impl Vector {
+    /// The value if `ok` holds for every component; otherwise a problem at the first component
+    /// that fails, saying it must be `rule`.
+    fn check_each(self, ok: impl Fn(f32) -> bool, rule: &str) -> Read<Vec3> {
+        for (value, at) in self.value.to_array().into_iter().zip(&self.components) {
+            if !ok(value) {
+                return Err(at.problem(format!("must be {rule}, found {value}")));
+            }
+        }
+        Ok(self.value)
+    }
+}
+
+/// A string read from the file, with where it came from.
+struct Text<'a> {
+    value: &'a str,
+    at: At,
+}
+
+/// A table of the file being read against its [`Schema`].
+struct Table<'a, 'i> {
+    entries: &'a DeTable<'i>,
+    /// Dotted path of the table (`""` for the top level).
+    path: String,
+    /// Where the table starts: its `[header]`, the `{` of an inline table, or the key of a
+    /// table made by dotted keys. Fields missing from the table are reported here.
+    span: Span,
+    schema: &'static Schema,
+}
+
+impl<'a, 'i> Table<'a, 'i> {
+    /// `entries` read as a `schema`; fails at the first key (in file order) it does not know.
+    fn from_entries(
+        entries: &'a DeTable<'i>,
+        path: String,
+        span: Span,
+        schema: &'static Schema,
+    ) -> Read<Self> {
+        let table = Self {
+            entries,
+            path,
+            span,
+            schema,
+        };
+        let unknown = entries
+            .iter()
+            .map(|(key, _)| key)
+            .filter(|key| !schema.fields.contains(&key.get_ref().as_ref()))
+            .min_by_key(|key| key.span().start);
+        if let Some(key) = unknown {
+            let name: &str = key.get_ref();
+            let mut message = format!(
+                "unknown field `{name}`{}; {} takes {}",
+                did_you_mean(name, schema.fields.iter().copied(), "`"),
+                schema.name,
+                list(schema.fields.iter().copied(), "`"),
+            );
+            if name == "map_scale" {
+                message.push_str(" (`map_scale` sets the texel area of a plane's illumination map, so only planes have it)");
+            }
+            return Err(Problem {
+                span: key.span(),
+                field: child(&table.path, name),
+                message,
+            });
+        }
+        Ok(table)
+    }
+
+    /// `value`, which must be a table, read as a `schema`.
+    fn new(value: &'a Value<'i>, path: String, schema: &'static Schema) -> Read<Self> {
+        match value.get_ref() {
+            DeValue::Table(entries) => Self::from_entries(entries, path, value.span(), schema),
+            other => Err(Problem {
+                span: value.span(),
+                field: path,
+                message: format!(
+                    "expected a table ({}), found {}",
+                    schema.name,
+                    describe(other)
+                ),
+            }),
+        }
+    }
+
+    fn get(&self, name: &str) -> Option<&'a Value<'i>> {
+        debug_assert!(
+            self.schema.fields.contains(&name),
+            "`{name}` is read but not in the schema of {}",
+            self.schema.name
+        );
+        self.entries.get(name)
+    }
+
+    /// Where field `name` is: its value if given, else this table.
+    fn at(&self, name: &str) -> At {
+        At {
+            field: child(&self.path, name),
+            span: self.get(name).map_or(self.span.clone(), |v| v.span()),
+        }
+    }
+
+    /// The problem of field `name` missing; `expected` says what it should be.
+    fn missing(&self, name: &str, expected: &str) -> Problem {
+        self.at(name)
+            .problem(format!("missing field `{name}`; expected {expected}"))
+    }
+
+    /// Field `name` as a finite number; `default` if it is left out, or an error if there is
+    /// no default.
+    fn number(&self, name: &str, default: Option<f32>) -> Read<Num> {
+        let at = self.at(name);
+        match (self.get(name), default) {
+            (Some(v), _) => Ok(Num {
+                value: number(v, &at)?,
+                at,
+            }),
+            (None, Some(value)) => Ok(Num { value, at }),
+            (None, None) => Err(self.missing(name, "a number")),
+        }
+    }
+
+    /// Field `name`, if given, as a finite number.
+    fn optional_number(&self, name: &str) -> Read<Option<Num>> {
+        match self.get(name) {
+            Some(_) => self.number(name, None).map(Some),
+            None => Ok(None),
+        }
+    }
+
+    /// Field `name` as an `[x, y, z]` of finite numbers; `default` if it is left out, or an
+    /// error if there is no default.
+    fn vector(&self, name: &str, default: Option<[f32; 3]>) -> Read<Vector> {
+        let at = self.at(name);
+        let Some(value) = self.get(name) else {
+            let Some(default) = default else {
+                return Err(self.missing(name, "[x, y, z], an array of 3 numbers"));
+            };
+            return Ok(Vector {
+                value: Vec3::from_array(default),
+                given: false,
+                components: [0, 1, 2].map(|i| At {
+                    field: element(&at.field, i),
+                    span: at.span.clone(),
+                }),
+                at,
+            });
+        };
+        let items = match value.get_ref() {
+            DeValue::Array(items) if items.len() == 3 => items,
+            other => {
+                return Err(at.problem(format!(
+                    "expected [x, y, z], an array of 3 numbers, found {}",
+                    describe(other)
+                )));
+            }
+        };
+        let components = [0, 1, 2].map(|i| At {
+            field: element(&at.field, i),
+            span: items[i].span(),
+        });
+        let mut xyz = [0.0; 3];
+        for ((out, item), item_at) in xyz.iter_mut().zip(items.iter()).zip(&components) {
+            *out = number(item, item_at)?;
+        }
+        Ok(Vector {
+            value: Vec3::from_array(xyz),
+            given: true,
+            at,
+            components,
+        })
+    }
+
+    /// Field `name` as a colour: `[r, g, b]`, each component finite and not negative (colours
+    /// above 1 are allowed: they are linear, not display, values).
+    fn color(&self, name: &str, default: [f32; 3]) -> Read<Rgb> {
+        self.vector(name, Some(default))?
+            .check_each(|c| c >= 0.0, "at least 0 (colours are not negative)")
+    }
+
+    /// Field `name` as a whole number in `range`; `default` if it is left out.
+    fn integer<T>(&self, name: &str, default: T, range: RangeInclusive<T>) -> Read<T>
+    where
+        T: Copy + Display + Into<i128> + TryFrom<i128>,
+    {
+        let Some(value) = self.get(name) else {
+            return Ok(default);
+        };
+        let at = self.at(name);
+        let (low, high) = ((*range.start()).into(), (*range.end()).into());
+        // TOML integers stop at i64::MAX, so a larger bound is no bound as far as users see.
+        let rule = if high >= i128::from(i64::MAX) {
+            format!("at least {}", grouped(range.start()))
+        } else {
+            format!(
+                "between {} and {}",
+                grouped(range.start()),
+                grouped(range.end())
+            )
+        };
+        match value.get_ref() {
+            DeValue::Integer(i) => {
+                let n = i128::from_str_radix(i.as_str(), i.radix()).ok();
+                match n.filter(|n| (low..=high).contains(n)).map(T::try_from) {
+                    Some(Ok(n)) => Ok(n),
+                    _ => {
+                        let found = match n {
+                            Some(n) if i.radix() == 10 => grouped(n),
+                            _ => i.to_string(),
+                        };
+                        Err(at.problem(format!("must be {rule}, found {found}")))
+                    }
+                }
+            }
+            DeValue::Float(f) => {
+                let hint = if f.as_str().parse::<f64>().is_ok_and(|x| x.fract() == 0.0) {
+                    " (write it without a decimal point)"
+                } else {
+                    ""
+                };
+                Err(at.problem(format!(
+                    "expected a whole number {rule}, found the float {f}{hint}"
+                )))
+            }
+            other => Err(at.problem(format!(
+                "expected a whole number {rule}, found {}",
+                describe(other)
+            ))),
+        }
+    }
+
+    /// Field `name`, if given, as a string.
+    fn text(&self, name: &str) -> Read<Option<Text<'a>>> {
+        let Some(value) = self.get(name) else {
+            return Ok(None);
+        };
+        let at = self.at(name);
+        match value.get_ref() {
+            DeValue::String(s) => Ok(Some(Text { value: s, at })),
+            other => Err(at.problem(format!("expected a string, found {}", describe(other)))),
+        }
+    }
+
+    /// Field `name`, if given, as a `schema` table.
+    fn table(&self, name: &str, schema: &'static Schema) -> Read<Option<Table<'a, 'i>>> {
+        self.get(name)
+            .map(|value| Table::new(value, child(&self.path, name), schema))
+            .transpose()
+    }
+
+    /// Field `name` as an array of tables (`[[name]]` sections), each with its path; empty if
+    /// it is left out.
+    fn tables(&self, name: &str) -> Read<Vec<(String, &'a Value<'i>)>> {
+        let Some(value) = self.get(name) else {
+            return Ok(Vec::new());
+        };
+        let path = child(&self.path, name);
+        let DeValue::Array(items) = value.get_ref() else {
+            let hint = if value.get_ref().is_table() {
+                format!(" (write each entry as [[{name}]], with double brackets)")
+            } else {
+                String::new()
+            };
+            return Err(self.at(name).problem(format!(
+                "expected an array of tables, found {}{hint}",
+                describe(value.get_ref())
+            )));
+        };
+        Ok(items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| (element(&path, i), item))
+            .collect())
+    }
+}
+
+/// `value` as a finite `f32`. TOML integers are numbers too (`fov = 45`).
+fn number(value: &Value, at: &At) -> Read<f32> {
+    // The text as written, for messages: `nan` and `1e400` are clearer than what they parse to.
+    let (x, text) = match value.get_ref() {
+        DeValue::Float(f) => (f.as_str().parse::<f64>().ok(), f.to_string()),
+        DeValue::Integer(i) => (
+            i64::from_str_radix(i.as_str(), i.radix())
+                .ok()
+                .map(|i| i as f64),
+            i.to_string(),
+        ),
+        other => {
+            return Err(at.problem(format!("expected a number, found {}", describe(other))));
         }
     };
-    settings.gather_radius = match r.gather_radius {
-        Some(v) if v > 0.0 && v.is_finite() => v,
-        Some(_) => {
-            return Err(at.invalid(&render_path.key("gather_radius"), "must be positive"));
+    match x {
+        Some(x) if !x.is_finite() => {
+            Err(at.problem(format!("expected a finite number, found {text}")))
         }
-        None => 0.05 * scene_size,
+        Some(x) if (x as f32).is_finite() => Ok(x as f32),
+        _ => Err(at.problem(format!(
+            "{text} is too large; numbers must be within ±{:e}",
+            f32::MAX
+        ))),
+    }
+}
+
+/// The kind named by the `type` of the table `value` at `path`, one of `kinds`; `family`
+/// (`shape`, `light`) names them in messages.
+fn tag<K: Copy>(value: &Value, path: &str, family: &str, kinds: &[(&str, K)]) -> Read<K> {
+    let names = || kinds.iter().map(|(name, _)| *name);
+    let DeValue::Table(entries) = value.get_ref() else {
+        return Err(Problem {
+            span: value.span(),
+            field: path.to_string(),
+            message: format!(
+                "expected a table (a {family}), found {}",
+                describe(value.get_ref())
+            ),
+        });
     };
+    let Some(tag) = entries.get("type") else {
+        return Err(Problem {
+            span: value.span(),
+            field: child(path, "type"),
+            message: format!(
+                "missing field `type`; expected the kind of {family}, one of {}",
+                list(names(), "\"")
+            ),
+        });
+    };
+    let at = At {
+        field: child(path, "type"),
+        span: tag.span(),
+    };
+    let DeValue::String(name) = tag.get_ref() else {
+        return Err(at.problem(format!(
+            "expected a string, one of {}, found {}",
+            list(names(), "\""),
+            describe(tag.get_ref())
+        )));
+    };
+    kinds
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|&(_, kind)| kind)
+        .ok_or_else(|| {
+            at.problem(format!(
+                "unknown {family} type {name:?}{}; expected one of {}",
+                did_you_mean(name, names(), "\""),
+                list(names(), "\"")
+            ))
+        })
+}
+
+/// Reads and validates the whole scene.
+fn read_scene(doc: &DeTable) -> Read<Scene> {
+    let root = Table::from_entries(doc, String::new(), 0..0, &SCENE)?;
+    let camera = root.table("camera", &CAMERA)?.ok_or_else(|| {
+        root.missing(
+            "camera",
+            "a [camera] table with at least `position` and `look_at`",
+        )
+    })?;
+    let (camera, background, samples_per_pixel) = read_camera(&camera)?;
+
+    let (materials, material_index) = read_materials(&root)?;
+
+    let lights = root
+        .tables("lights")?
+        .into_iter()
+        .map(|(path, value)| read_light(value, path))
+        .collect::<Read<Vec<_>>>()?;
+
+    let objects = root
+        .tables("shapes")?
+        .into_iter()
+        .map(|(path, value)| read_shape(value, path, &material_index))
+        .collect::<Read<Vec<_>>>()?;
+
+    // A scene without [render] takes every default, as an empty [render] would.
+    let no_render = DeTable::new();
+    let render = match root.table("render", &RENDER)? {
+        Some(render) => render,
+        None => Table::from_entries(&no_render, "render".to_string(), 0..0, &RENDER)?,
+    };
+    let mut settings = read_render(&render, &objects)?;
+    settings.samples_per_pixel = samples_per_pixel;
 
     Ok(Scene {
         camera,
-        background: Rgb::from_array(cam.background),
+        background,
         lights,
         materials,
         objects,
         settings,
     })
+}
+
+/// The camera, the background colour and the samples per pixel (which live in [camera]).
+fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
+    let position = t.vector("position", None)?;
+    let look_at = t.vector("look_at", None)?;
+    let up = t.vector("up", Some([0.0, 1.0, 0.0]))?;
+    let fov = t.number("fov", Some(45.0))?.check(
+        |f| f > 0.0 && f < 180.0,
+        "strictly between 0 and 180 degrees",
+    )?;
+    let width = t.integer("width", 640, 1..=MAX_IMAGE_SIZE)?;
+    let height = t.integer("height", 480, 1..=MAX_IMAGE_SIZE)?;
+    let samples_per_pixel = t.integer("samples_per_pixel", 1, 1..=MAX_SAMPLES_PER_PIXEL)?;
+    let background = t.color("background", [0.0; 3])?;
+
+    let view = look_at.value - position.value;
+    let Some(forward) = view.try_normalize() else {
+        let message = if view == Vec3::ZERO {
+            format!(
+                "must differ from `position` (both are {}): the camera would look nowhere",
+                show_vector(position.value)
+            )
+        } else {
+            "is too far from `position`: their distance overflows".to_string()
+        };
+        return Err(look_at.at.problem(message));
+    };
+    let default_note = if up.given {
+        ""
+    } else {
+        " (the default up is [0, 1, 0]; set `up` in [camera])"
+    };
+    let Some(up_dir) = up.value.try_normalize() else {
+        return Err(up
+            .at
+            .problem("must be a non-zero direction, found [0, 0, 0]"));
+    };
+    if forward.cross(up_dir).length() < 1e-6 {
+        return Err(up.at.problem(format!(
+            "must not be parallel to the view direction from `position` to `look_at`, {}{default_note}",
+            show_vector(forward)
+        )));
+    }
+    let camera = Camera {
+        position: position.value,
+        look_at: look_at.value,
+        up: up.value,
+        fov_y_degrees: fov,
+        width,
+        height,
+    };
+    Ok((camera, background, samples_per_pixel))
+}
+
+/// The materials, and the index of each by name.
+fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a str, usize>)> {
+    let mut materials = Vec::new();
+    let mut index = HashMap::new();
+    let Some(value) = root.get("materials") else {
+        return Ok((materials, index));
+    };
+    let DeValue::Table(entries) = value.get_ref() else {
+        return Err(root.at("materials").problem(format!(
+            "expected a table of named materials ([materials.NAME] sections), found {}",
+            describe(value.get_ref())
+        )));
+    };
+    let mut entries: Vec<_> = entries.iter().collect();
+    entries.sort_by_key(|(key, _)| key.span().start);
+    for (key, value) in entries {
+        let name: &'a str = key.get_ref();
+        let t = Table::new(value, child("materials", name), &MATERIAL)?;
+        let fraction = |field: &str| {
+            t.number(field, Some(0.0))?
+                .check(|v| (0.0..=1.0).contains(&v), "between 0 and 1")
+        };
+        let color = t.color("color", [1.0; 3])?;
+        let ambient = fraction("ambient")?;
+        let diffuse = fraction("diffuse")?;
+        let specular = fraction("specular")?;
+        let specular_exponent = t
+            .number("specular_exponent", Some(32.0))?
+            .check(|e| e >= 0.0, "at least 0")?;
+        let reflectivity = fraction("reflectivity")?;
+        let transparency = fraction("transparency")?;
+        if reflectivity + transparency > 1.0 {
+            return Err(t.at("transparency").problem(format!(
+                "reflectivity + transparency must be at most 1 (they share the light leaving \
+                 the surface), found {reflectivity} + {transparency}"
+            )));
+        }
+        let refractive_index = t
+            .number("refractive_index", Some(1.0))?
+            .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")?;
+        index.insert(name, materials.len());
+        materials.push(Material::Classic(ClassicMaterial {
+            color,
+            ambient,
+            diffuse,
+            specular,
+            specular_exponent,
+            reflectivity,
+            transparency,
+            refractive_index,
+        }));
+    }
+    Ok((materials, index))
+}
+
+/// One `[[lights]]` entry.
+fn read_light(value: &Value, path: String) -> Read<Light> {
+    match tag(value, &path, "light", LIGHT_KINDS)? {
+        LightKind::Point => {
+            let t = Table::new(value, path, &POINT_LIGHT)?;
+            let position = t.vector("position", None)?.value;
+            let color = t.color("color", [1.0; 3])?;
+            let energy = t
+                .number("energy", None)?
+                .check(|e| e >= 0.0, "at least 0")?;
+            let ambient = t.color("ambient", [0.0; 3])?;
+            let diffuse = t.color("diffuse", [1.0; 3])?;
+            let specular = t.color("specular", [1.0; 3])?;
+            Ok(Light::Point(PointLight {
+                position,
+                color,
+                energy,
+                ambient,
+                diffuse,
+                specular,
+            }))
+        }
+    }
+}
+
+/// One `[[shapes]]` entry; `materials` maps names to indices.
+fn read_shape(value: &Value, path: String, materials: &HashMap<&str, usize>) -> Read<Object> {
+    let kind = tag(value, &path, "shape", SHAPE_KINDS)?;
+    let t = Table::new(value, path, kind.schema())?;
+    let name = t
+        .text("material")?
+        .ok_or_else(|| t.missing("material", "the name of a [materials] entry"))?;
+    let material = *materials.get(name.value).ok_or_else(|| {
+        let message = if materials.is_empty() {
+            format!(
+                "no material named {:?}: the scene has no [materials]",
+                name.value
+            )
+        } else {
+            let mut names: Vec<&str> = materials.keys().copied().collect();
+            names.sort_unstable();
+            format!(
+                "no material named {:?}{}; [materials] defines {}",
+                name.value,
+                did_you_mean(name.value, names.iter().copied(), "\""),
+                list(names.iter().copied(), "\"")
+            )
+        };
+        name.at.problem(message)
+    })?;
+    let positive = |field: &str, default: Option<f32>| {
+        t.number(field, default)?
+            .check(|v| v > 0.0, "greater than 0")
+    };
+    let mut map_scale = None;
+    let shape = match kind {
+        ShapeKind::Sphere => {
+            let center = t.vector("center", None)?.value;
+            Shape::Sphere(Sphere::new(center, positive("radius", None)?))
+        }
+        ShapeKind::Plane => {
+            let point = t.vector("point", Some([0.0; 3]))?.value;
+            let normal = t.vector("normal", Some([0.0, 1.0, 0.0]))?;
+            if normal.value.try_normalize().is_none() {
+                return Err(normal.at.problem(format!(
+                    "must be a non-zero direction, found {}",
+                    show_vector(normal.value)
+                )));
+            }
+            map_scale = t
+                .optional_number("map_scale")?
+                .map(|m| m.check(|v| v > 0.0, "greater than 0 (world units² per texel)"))
+                .transpose()?;
+            Shape::Plane(Plane::new(point, normal.value))
+        }
+        ShapeKind::Box => {
+            let size = t
+                .vector("size", Some([1.0; 3]))?
+                .check_each(|v| v > 0.0, "greater than 0")?;
+            Shape::Cuboid(Cuboid::new(read_transform(&t, size)?))
+        }
+        ShapeKind::Cylinder | ShapeKind::Cone => {
+            let r = positive("radius", Some(1.0))?;
+            let h = positive("height", Some(1.0))?;
+            let transform = read_transform(&t, Vec3::new(r, h, r))?;
+            if kind == ShapeKind::Cylinder {
+                Shape::Cylinder(Cylinder::new(transform))
+            } else {
+                Shape::Cone(Cone::new(transform))
+            }
+        }
+    };
+    Ok(Object {
+        shape,
+        material,
+        map_scale,
+    })
+}
+
+/// The `transform` of shape `t`, applied to its canonical form already scaled by `base` (the
+/// box's size, or radius-height-radius).
+fn read_transform(t: &Table, base: Vec3) -> Read<Transform> {
+    let no_transform = DeTable::new();
+    let transform = match t.table("transform", &TRANSFORM)? {
+        Some(transform) => transform,
+        None => Table::from_entries(
+            &no_transform,
+            child(&t.path, "transform"),
+            t.span.clone(),
+            &TRANSFORM,
+        )?,
+    };
+    let translate = transform.vector("translate", Some([0.0; 3]))?.value;
+    let rotate = transform.vector("rotate", Some([0.0; 3]))?.value;
+    let scale = transform.vector("scale", Some([1.0; 3]))?;
+    let at = scale.at.clone();
+    let scale = scale.check_each(|s| s != 0.0, "non-zero (a zero scale flattens the shape)")?;
+    Transform::from_srt(scale * base, rotate, translate).ok_or_else(|| {
+        at.problem(format!(
+            "makes the shape degenerate: its scaled size {} is too small or too large to invert",
+            show_vector(scale * base)
+        ))
+    })
+}
+
+/// The [render] settings; the gather radius defaults to a fraction of the size of `objects`.
+fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
+    let defaults = RenderSettings::default();
+    let photons = t.integer("photons", defaults.photons, 0..=MAX_PHOTONS)?;
+    let max_depth = t.integer("max_depth", defaults.max_depth, 1..=MAX_DEPTH)?;
+    let max_photon_bounces = t.integer(
+        "max_photon_bounces",
+        defaults.max_photon_bounces,
+        0..=MAX_PHOTON_BOUNCES,
+    )?;
+    let default_gather = u32::try_from(defaults.gather_count).unwrap_or(MAX_GATHER_COUNT);
+    let gather_count = t.integer("gather_count", default_gather, 1..=MAX_GATHER_COUNT)?;
+    let gather_radius = t
+        .optional_number("gather_radius")?
+        .map(|r| r.check(|v| v > 0.0, "greater than 0"))
+        .transpose()?;
+    let caustic_scale = t
+        .number("caustic_scale", Some(defaults.caustic_scale))?
+        .check(|s| s >= 0.0, "at least 0")?;
+    let caustic_lookup = match t.text("caustic_lookup")? {
+        None => defaults.caustic_lookup,
+        Some(text) => CAUSTIC_LOOKUPS
+            .iter()
+            .find(|(name, _)| *name == text.value)
+            .map(|&(_, lookup)| lookup)
+            .ok_or_else(|| {
+                let names = CAUSTIC_LOOKUPS.iter().map(|(name, _)| *name);
+                text.at.problem(format!(
+                    "unknown caustic lookup {:?}{}; expected one of {}",
+                    text.value,
+                    did_you_mean(text.value, names.clone(), "\""),
+                    list(names, "\"")
+                ))
+            })?,
+    };
+    let seed = t.integer("seed", defaults.seed, 0..=u64::MAX)?;
+
+    // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
+    // enough to find photons, narrow enough not to blur a caustic across the scene.
+    let gather_radius = match gather_radius {
+        Some(r) => r,
+        None => {
+            let bounds = objects
+                .iter()
+                .filter_map(|o| o.shape.bounds())
+                .fold(Aabb::EMPTY, Aabb::union);
+            let size = if bounds.is_empty() {
+                1.0
+            } else {
+                (bounds.max - bounds.min).length()
+            };
+            let r = 0.05 * size;
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(t.at("gather_radius").problem(format!(
+                    "cannot default to 5% of the scene's size ({size}); set it"
+                )));
+            }
+            r
+        }
+    };
+    Ok(RenderSettings {
+        samples_per_pixel: defaults.samples_per_pixel,
+        photons,
+        max_photon_bounces,
+        max_depth,
+        gather_count: gather_count as usize,
+        gather_radius,
+        caustic_scale,
+        caustic_lookup,
+        seed,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_catch_typos_and_synonyms_but_not_unrelated_words() {
+        let fields = ["radius", "center", "material"];
+        assert_eq!(suggestion("radus", fields), Some("radius"));
+        assert_eq!(suggestion("Centre", fields), Some("center"));
+        assert_eq!(suggestion("colour", ["color", "ambient"]), Some("color"));
+        assert_eq!(
+            suggestion("ior", ["refractive_index"]),
+            Some("refractive_index")
+        );
+        assert_eq!(suggestion("banana", fields), None);
+    }
+
+    #[test]
+    fn field_paths_quote_names_that_are_not_bare_keys() {
+        assert_eq!(child("", "camera"), "camera");
+        assert_eq!(child("materials", "green-glass"), "materials.green-glass");
+        assert_eq!(child("materials", "my glass"), "materials.\"my glass\"");
+        assert_eq!(element("shapes", 2), "shapes[2]");
+    }
+
+    #[test]
+    fn limits_are_grouped_like_toml_integers() {
+        assert_eq!(grouped(16_384u32), "16_384");
+        assert_eq!(grouped(100_000_000u64), "100_000_000");
+        assert_eq!(grouped(1024u32), "1024");
+        assert_eq!(grouped(-100_000i64), "-100_000");
+    }
 }

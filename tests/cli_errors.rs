@@ -1,0 +1,146 @@
+//! The command line on bad input: exit code 2, a message naming the file, line, column and
+//! field, and no output image left behind.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A fresh, empty directory for one test, under cargo's scratch directory for tests.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_errors-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `caustic render SCENE -o OUTPUT` plus `extra`.
+fn render(scene: &Path, output: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(scene)
+        .arg("-o")
+        .arg(output)
+        .args(extra)
+        .output()
+        .expect("the binary runs")
+}
+
+/// Checks that `out` is a failure on bad input whose message contains every one of `words`,
+/// and that `output` was not written.
+#[track_caller]
+fn assert_rejected(out: &Output, output: &Path, words: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    for w in words {
+        assert!(stderr.contains(w), "`{w}` not in stderr: {stderr}");
+    }
+    assert!(!output.exists(), "{} was written", output.display());
+}
+
+/// A small valid scene: a glass sphere over a floor, lit by one light.
+const TINY: &str = r#"[camera]
+position = [0.0, 2.0, 8.0]
+look_at = [0.0, 0.0, 0.0]
+
+[[lights]]
+type = "point"
+position = [0.0, 6.0, 0.0]
+energy = 10.0
+
+[materials.floor]
+diffuse = 0.8
+
+[materials.glass]
+transparency = 0.9
+refractive_index = 1.5
+
+[[shapes]]
+type = "plane"
+material = "floor"
+point = [0.0, -1.0, 0.0]
+
+[[shapes]]
+type = "sphere"
+material = "glass"
+center = [0.0, 0.0, 0.0]
+radius = 1.0
+"#;
+
+#[test]
+fn a_bad_value_names_file_line_column_and_field_and_writes_nothing() {
+    let dir = scratch("bad-value");
+    let scene = dir.join("bad.toml");
+    std::fs::write(&scene, TINY.replace("radius = 1.0", "radius = -1.0")).unwrap();
+    let output = dir.join("out.png");
+    let out = render(&scene, &output, &[]);
+    let place = format!("{}:26:10: shapes[1].radius: ", scene.display());
+    assert_rejected(&out, &output, &[&place, "must be greater than 0"]);
+}
+
+#[test]
+fn an_unknown_field_is_an_error() {
+    let dir = scratch("unknown-field");
+    let scene = dir.join("bad.toml");
+    std::fs::write(&scene, TINY.replace("diffuse = 0.8", "difuse = 0.8")).unwrap();
+    let output = dir.join("out.png");
+    let out = render(&scene, &output, &[]);
+    let place = format!("{}:11:1: materials.floor.difuse: ", scene.display());
+    assert_rejected(&out, &output, &[&place, "did you mean `diffuse`?"]);
+}
+
+#[test]
+fn a_file_that_is_not_toml_is_an_error() {
+    let dir = scratch("not-toml");
+    let scene = dir.join("notes.toml");
+    std::fs::write(&scene, "# a scene\nsphere at the origin, radius 1\n").unwrap();
+    let output = dir.join("out.png");
+    let out = render(&scene, &output, &[]);
+    let place = format!("{}:2:8: -: not valid TOML", scene.display());
+    assert_rejected(&out, &output, &[&place]);
+}
+
+#[test]
+fn a_missing_scene_file_is_an_error() {
+    let dir = scratch("missing-scene");
+    let scene = dir.join("nowhere.toml");
+    let output = dir.join("out.png");
+    let out = render(&scene, &output, &[]);
+    assert_rejected(&out, &output, &["nowhere.toml"]);
+}
+
+#[test]
+fn an_unknown_output_format_is_an_error_before_rendering() {
+    let dir = scratch("output-format");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let output = dir.join("out.bmp");
+    let out = render(&scene, &output, &[]);
+    assert_rejected(&out, &output, &["out.bmp", "unsupported image format"]);
+}
+
+#[test]
+fn a_tiny_render_succeeds_and_leaves_only_the_image() {
+    let dir = scratch("tiny-render");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let output = dir.join("out.png");
+    let out = render(
+        &scene,
+        &output,
+        &["--width", "32", "--height", "24", "--photons", "1000"],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&output).expect("the image was written");
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
+    // The image was written through a temporary file; nothing of it is left over.
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["out.png", "tiny.toml"]);
+}
