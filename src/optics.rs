@@ -78,7 +78,10 @@ mod tests {
                 };
                 let sin_i = d.x;
                 let sin_t = t.x;
-                assert!((n1 * sin_i - n2 * sin_t).abs() < 1e-5, "θ {theta}, {n1}->{n2}");
+                assert!(
+                    (n1 * sin_i - n2 * sin_t).abs() < 1e-5,
+                    "θ {theta}, {n1}->{n2}"
+                );
                 assert!(t.y < 0.0, "stays on the far side");
                 assert!((t.length() - 1.0).abs() < 1e-5);
             }
@@ -98,7 +101,10 @@ mod tests {
         let critical = (1.0f32 / 1.5).asin().to_degrees();
         assert!(refract(dir_from_angle(critical - 0.5), Vec3::Y, 1.5, 1.0).is_some());
         assert!(refract(dir_from_angle(critical + 0.5), Vec3::Y, 1.5, 1.0).is_none());
-        assert_eq!(fresnel_dielectric((critical + 0.5).to_radians().cos(), 1.5, 1.0), 1.0);
+        assert_eq!(
+            fresnel_dielectric((critical + 0.5).to_radians().cos(), 1.5, 1.0),
+            1.0
+        );
     }
 
     #[test]

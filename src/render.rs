@@ -5,6 +5,7 @@ use crate::film::Image;
 use crate::geometry::Vec3;
 use crate::geometry::shape::Shape;
 use crate::integrator::whitted::{Caustics, Whitted};
+use crate::light::Light;
 use crate::photon::illumination::IlluminationMap;
 use crate::photon::map::PhotonMap;
 use crate::photon::trace::trace_photons;
@@ -127,7 +128,11 @@ pub fn build_illumination_maps(
         let lights = scene
             .lights
             .iter()
-            .fold(bounds, |b, l| b.grow(l.position()));
+            .fold(bounds, |b, l| match l {
+                Light::Point(p) => b.grow(p.position),
+                Light::Spot(p) => b.grow(p.position),
+                Light::Area(_) => b,
+            });
         (bounds.center(), 2.0 * (lights.max - lights.min).length())
     };
     let mut maps: Vec<Option<IlluminationMap>> = scene

@@ -20,6 +20,9 @@ pub struct Object {
     /// For planes: the world area one texel of the plane's illumination map stands for; `None`
     /// for no map.
     pub map_scale: Option<f32>,
+    /// Radiance emitted from the front side, for area lights (the light that samples it is in
+    /// [`Scene::lights`]).
+    pub emission: Option<Rgb>,
 }
 
 /// Where the camera pass reads the caustic on surfaces that have an illumination map.
@@ -30,6 +33,18 @@ pub enum CausticLookup {
     KdTree,
     /// The filtered illumination map on planes that have one, the kd-tree elsewhere.
     IlluminationMap,
+}
+
+/// Which camera pass renders the scene.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// The seed's Whitted ray tracer with the classic Phong model and the seed's caustic
+    /// formula.
+    #[default]
+    Whitted,
+    /// Physically based: direct light, Fresnel-weighted specular paths, the caustic map and
+    /// (optionally) the global photon map through a final gather; linear radiance out.
+    PhotonMapping,
 }
 
 /// Settings of the two passes.
@@ -55,6 +70,15 @@ pub struct RenderSettings {
     pub caustic_lookup: CausticLookup,
     /// Seed of every random choice.
     pub seed: u64,
+    /// The camera pass.
+    pub integrator: Integrator,
+    /// Physically based mode: whether a global photon map gives indirect diffuse light
+    /// through a final gather (otherwise only direct light, caustics and specular paths).
+    pub global_map: bool,
+    /// Physically based mode: photons gathered for a global-map radiance estimate.
+    pub global_gather_count: usize,
+    /// Physically based mode: final-gather rays per camera sample at the first diffuse hit.
+    pub final_gather_rays: u32,
 }
 
 impl Default for RenderSettings {
@@ -69,6 +93,10 @@ impl Default for RenderSettings {
             caustic_scale: 1.0,
             caustic_lookup: CausticLookup::KdTree,
             seed: 0,
+            integrator: Integrator::Whitted,
+            global_map: true,
+            global_gather_count: 100,
+            final_gather_rays: 4,
         }
     }
 }

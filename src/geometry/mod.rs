@@ -115,7 +115,7 @@ impl Aabb {
 }
 
 /// An orthonormal frame around a unit normal, for turning local directions into world ones.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame {
     /// First tangent.
     pub s: Vec3,

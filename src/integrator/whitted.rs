@@ -12,7 +12,8 @@
 
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
-use crate::material::{ClassicMaterial, Material};
+use crate::light::{Light, PointLight};
+use crate::material::ClassicMaterial;
 use crate::optics::{reflect, refract};
 use crate::photon::estimate::{ShadingPoint, seed_caustic};
 use crate::photon::illumination::IlluminationMap;
@@ -53,8 +54,9 @@ impl<'a> Whitted<'a> {
             return scene.background;
         };
         let hit = found.hit;
-        let Material::Classic(m) = scene.material_of(found.object);
         let entering = ray.dir.dot(hit.normal) < 0.0;
+        let material = scene.material_of(found.object);
+        let m: &ClassicMaterial = &material.as_classic(ray.dir.dot(hit.normal).abs(), entering);
         // Shading normal faces the viewer.
         let normal = if entering { hit.normal } else { -hit.normal };
         let to_viewer = -ray.dir;
@@ -97,7 +99,23 @@ impl<'a> Whitted<'a> {
     fn local(&self, point: Vec3, normal: Vec3, to_viewer: Vec3, m: &ClassicMaterial) -> Rgb {
         let mut color = Rgb::ZERO;
         for light in &self.scene.lights {
-            let crate::light::Light::Point(light) = light;
+            // Spot lights shade like white point lights dimmed by their falloff; area lights
+            // reach the classic model only through their photons.
+            let light = match light {
+                Light::Point(l) => std::borrow::Cow::Borrowed(l),
+                Light::Spot(s) => {
+                    let dir = (point - s.position).normalize_or_zero();
+                    let f = Rgb::splat(s.falloff(dir.dot(s.frame.n)));
+                    std::borrow::Cow::Owned(PointLight {
+                        position: s.position,
+                        intensity: s.intensity,
+                        ambient: Rgb::ZERO,
+                        diffuse: f,
+                        specular: f,
+                    })
+                }
+                Light::Area(_) => continue,
+            };
             color += light.ambient * m.color * m.ambient;
             let to_light = light.position - point;
             let cos = normal.dot(to_light);

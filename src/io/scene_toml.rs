@@ -898,10 +898,10 @@ fn read_light(value: &Value, path: String) -> Read<Light> {
             let ambient = t.color("ambient", [0.0; 3])?;
             let diffuse = t.color("diffuse", [1.0; 3])?;
             let specular = t.color("specular", [1.0; 3])?;
+            // The seed's energy is the light's flux: intensity = energy · colour / 4π.
             Ok(Light::Point(PointLight {
                 position,
-                color,
-                energy,
+                intensity: color * (energy / (4.0 * std::f32::consts::PI)),
                 ambient,
                 diffuse,
                 specular,
@@ -981,6 +981,7 @@ fn read_shape(value: &Value, path: String, materials: &HashMap<&str, usize>) -> 
         shape,
         material,
         map_scale,
+        emission: None,
     })
 }
 
@@ -1080,6 +1081,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         caustic_scale,
         caustic_lookup,
         seed,
+        ..defaults
     })
 }
 

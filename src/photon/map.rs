@@ -1,16 +1,20 @@
 //! The photon map: a kd-tree over stored photons with bucketed leaves and a k-nearest query
 //! bounded by a maximum radius.
 //!
-//! Backed by `kiddo`'s immutable kd-tree (balanced, 32 photons per leaf).
+//! Two backends answer the same query (see [`Backend`]): our own implicit kd-tree, built for
+//! photons lying on surfaces, and `kiddo`'s immutable kd-tree, the baseline it is measured
+//! against in `benches/photon_map.rs`. [`PhotonMap::build`] uses the faster, [`Backend::Implicit`].
+
+mod implicit;
+mod kiddo_tree;
+#[cfg(test)]
+mod tests;
+pub mod workload;
 
 use super::Photon;
 use crate::geometry::Vec3;
-use kiddo::SquaredEuclidean;
-use kiddo::immutable::float::kdtree::ImmutableKdTree;
-use std::num::NonZero;
-
-/// Photons per kd-tree leaf.
-const BUCKET: usize = 32;
+use implicit::ImplicitKdTree;
+use kiddo_tree::KiddoTree;
 
 /// One photon found by a query.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,18 +25,71 @@ pub struct Neighbor {
     pub distance_squared: f32,
 }
 
+/// Which search structure a [`PhotonMap`] is built on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Backend {
+    /// Our implicit balanced kd-tree: median splits on the widest axis of each cell, leaves of at
+    /// most 12 photons, photons stored in tree order, no allocation per query. Several times
+    /// faster than [`Backend::Kiddo`] on photons on surfaces (see `benches/photon_map.rs`).
+    #[default]
+    Implicit,
+    /// `kiddo`'s immutable kd-tree (axes split in turn, 32 photons per leaf), the baseline.
+    Kiddo,
+}
+
+/// The search structure, by backend.
+enum Index {
+    Implicit(ImplicitKdTree),
+    Kiddo(KiddoTree),
+}
+
 /// Stored photons and the kd-tree over their positions, built once.
 pub struct PhotonMap {
     photons: Vec<Photon>,
-    tree: ImmutableKdTree<f32, u32, 3, BUCKET>,
+    index: Index,
 }
 
 impl PhotonMap {
-    /// Builds the tree over `photons`.
+    /// Builds the tree over `photons` with the default (fastest) backend. The photons may be
+    /// reordered: [`PhotonMap::photons`] gives the order [`Neighbor::index`] refers to.
     pub fn build(photons: Vec<Photon>) -> Self {
-        let points: Vec<[f32; 3]> = photons.iter().map(|p| p.position.to_array()).collect();
-        let tree = ImmutableKdTree::new_from_slice(&points);
-        Self { photons, tree }
+        Self::build_with(photons, Backend::default())
+    }
+
+    /// Builds the tree over `photons` with `backend`. The implicit tree reorders the photons
+    /// into tree order (a leaf is then a contiguous run of photons); `kiddo` keeps their order.
+    ///
+    /// # Panics
+    /// If there are more than `u32::MAX` photons.
+    pub fn build_with(photons: Vec<Photon>, backend: Backend) -> Self {
+        let bucket = std::env::var("CAUSTIC_BUCKET").ok().and_then(|s| s.parse().ok()).unwrap_or(implicit::DEFAULT_BUCKET);
+        Self::build_implicit_or(photons, backend, bucket)
+    }
+
+    /// [`PhotonMap::build_with`], with `bucket` photons per leaf at most for the implicit tree.
+    fn build_implicit_or(mut photons: Vec<Photon>, backend: Backend, bucket: usize) -> Self {
+        let index = match backend {
+            Backend::Implicit => Index::Implicit(ImplicitKdTree::build(&mut photons, bucket)),
+            Backend::Kiddo => Index::Kiddo(KiddoTree::build(&photons)),
+        };
+        Self { photons, index }
+    }
+
+    /// The backend this map was built with.
+    pub fn backend(&self) -> Backend {
+        match self.index {
+            Index::Implicit(_) => Backend::Implicit,
+            Index::Kiddo(_) => Backend::Kiddo,
+        }
+    }
+
+    /// Bytes the search structure holds besides the photons, when the backend can tell (our
+    /// implicit tree can; `kiddo` keeps its storage private).
+    pub fn index_bytes(&self) -> Option<usize> {
+        match &self.index {
+            Index::Implicit(tree) => Some(tree.heap_bytes()),
+            Index::Kiddo(_) => None,
+        }
     }
 
     /// The stored photons, in the order the indices of [`Neighbor`] refer to.
@@ -50,23 +107,22 @@ impl PhotonMap {
         self.photons.is_empty()
     }
 
-    /// The (at most) `k` photons nearest to `point` within `max_radius`, nearest first, written
-    /// into `out` (cleared first).
+    /// The (at most) `k` photons nearest to `point` within `max_radius` (inclusive), nearest
+    /// first, written into `out` (cleared first). Among photons at the same distance as the
+    /// farthest one returned, which are returned is unspecified. A negative or NaN radius finds
+    /// nothing.
+    ///
+    /// With the default backend this does not allocate once `out` has room for `k`
+    /// neighbours, so reuse one `out` per thread.
     pub fn k_nearest(&self, point: Vec3, k: usize, max_radius: f32, out: &mut Vec<Neighbor>) {
         out.clear();
-        let Some(k) = NonZero::new(k) else { return };
-        if self.photons.is_empty() {
+        if k == 0 || self.photons.is_empty() || !(max_radius >= 0.0) {
             return;
         }
-        let found = self.tree.nearest_n_within::<SquaredEuclidean>(
-            &point.to_array(),
-            max_radius * max_radius,
-            k,
-            true,
-        );
-        out.extend(found.into_iter().map(|n| Neighbor {
-            index: n.item,
-            distance_squared: n.distance,
-        }));
+        let max_r2 = max_radius * max_radius;
+        match &self.index {
+            Index::Implicit(tree) => tree.k_nearest(point, k, max_r2, out),
+            Index::Kiddo(tree) => tree.k_nearest(point, k, self.photons.len(), max_r2, out),
+        }
     }
 }

@@ -11,12 +11,13 @@
 
 use super::Photon;
 use crate::color::{Rgb, luminance};
-use crate::geometry::Ray;
-use crate::material::Material;
+use crate::geometry::{Frame, Ray};
+use crate::light::Light;
 use crate::optics::{reflect, refract};
-use crate::sampling::{Rng, hammersley, mix64, uniform_sphere};
-use crate::scene::Scene;
+use crate::sampling::{Rng, cosine_hemisphere, hammersley, mix64, uniform_cone, uniform_sphere};
+use crate::scene::{Integrator, Scene};
 use rayon::prelude::*;
+use std::f32::consts::PI;
 
 /// Random-stream domain of the photon pass.
 const DOMAIN: u64 = 1;
@@ -30,23 +31,43 @@ const MIN_POWER: f32 = 1e-12;
 /// What the photon pass produced.
 #[derive(Clone, Debug, Default)]
 pub struct PhotonPass {
-    /// The stored photons.
+    /// The caustic map's photons: landed on a diffuse surface after specular bounces only.
     pub photons: Vec<Photon>,
-    /// For each stored photon, the index of the object it landed on.
+    /// For each caustic photon, the index of the object it landed on.
     pub objects: Vec<u32>,
+    /// The global map's photons (physically based mode with the global map on): every landing
+    /// on a diffuse surface, direct ones included.
+    pub global: Vec<Photon>,
     /// Photons emitted by all lights.
     pub emitted: u64,
-    /// Energy emitted by all lights.
+    /// Energy (flux) emitted by all lights.
     pub emitted_energy: Rgb,
 }
 
-/// How many of `total` photons each light emits: in proportion to its energy, at least one
-/// for any light that emits at all.
-pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
-    let weights: Vec<f64> = scene
+/// Where a photon was deposited.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Deposit {
+    /// Into the caustic map (and, in physically based mode, the global map too).
+    Caustic,
+    /// Into the global map only.
+    Global,
+}
+
+/// The flux of every light, given the scene (area lights need their shape's area).
+pub fn light_fluxes(scene: &Scene) -> Vec<Rgb> {
+    scene
         .lights
         .iter()
-        .map(|l| luminance(l.photon_energy()).max(0.0) as f64)
+        .map(|l| l.flux(|object| scene.objects[object].shape.area().unwrap_or(0.0)))
+        .collect()
+}
+
+/// How many of `total` photons each light emits: in proportion to its flux, at least one
+/// for any light that emits at all.
+pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
+    let weights: Vec<f64> = light_fluxes(scene)
+        .iter()
+        .map(|f| luminance(*f).max(0.0) as f64)
         .collect();
     let sum: f64 = weights.iter().sum();
     if sum <= 0.0 || total == 0 {
@@ -64,56 +85,102 @@ pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
         .collect()
 }
 
+/// The ray and power of photon `i` of the `count` a light emits; `(u, v)` is the photon's
+/// stratified sample, `rng` supplies any further dimensions. `None` if the light emits
+/// nothing in that direction.
+fn emit(scene: &Scene, light: &Light, count: u64, u: f32, v: f32, rng: &mut Rng) -> Option<(Ray, Rgb)> {
+    match light {
+        Light::Point(l) => {
+            let power = l.intensity * (4.0 * PI / count as f32);
+            Some((Ray::new(l.position, uniform_sphere(u, v)), power))
+        }
+        Light::Spot(l) => {
+            let cos_cutoff = l.cutoff.cos();
+            let local = uniform_cone(u, v, cos_cutoff);
+            let solid_angle = 2.0 * PI * (1.0 - cos_cutoff);
+            let power = l.intensity * (l.falloff(local.z) * solid_angle / count as f32);
+            if power.max_element() <= 0.0 {
+                return None;
+            }
+            Some((Ray::new(l.position, l.frame.to_world(local)), power))
+        }
+        Light::Area(l) => {
+            let shape = &scene.objects[l.object].shape;
+            let area = shape.area()?;
+            let (point, normal) = shape.sample(rng.next_f32(), rng.next_f32())?;
+            let frame = Frame::from_normal(normal);
+            let dir = frame.to_world(cosine_hemisphere(u, v));
+            let power = l.radiance * (PI * area / count as f32);
+            Some((Ray::spawn(point, normal, dir), power))
+        }
+    }
+}
+
 /// Traces `total` photons from the scene's lights. `on_chunk` is called with the number of
 /// photons finished, for progress reporting.
 pub fn trace_photons(scene: &Scene, total: u64, on_chunk: &(dyn Fn(u64) + Sync)) -> PhotonPass {
     let counts = photons_per_light(scene, total);
+    let fluxes = light_fluxes(scene);
     let seed = scene.settings.seed;
+    let physical = scene.settings.integrator == Integrator::PhotonMapping;
+    let keep_global = physical && scene.settings.global_map;
     let mut pass = PhotonPass::default();
     let mut first_index = 0u64;
     for (light_index, (light, &count)) in scene.lights.iter().zip(&counts).enumerate() {
         if count == 0 {
             continue;
         }
-        let energy = light.photon_energy();
-        let power = energy / count as f32;
-        let origin = light.position();
         // A random rotation of the stratified pattern per light and seed.
         let mut pattern_rng = Rng::for_item(seed, DOMAIN, mix64(light_index as u64) ^ u64::MAX);
         let offset = (pattern_rng.next_f32(), pattern_rng.next_f32());
         let chunks = count.div_ceil(CHUNK);
-        let results: Vec<(Vec<Photon>, Vec<u32>)> = (0..chunks)
+        let results: Vec<PhotonPass> = (0..chunks)
             .into_par_iter()
             .map(|chunk| {
                 let start = chunk * CHUNK;
                 let end = (start + CHUNK).min(count);
-                let mut photons = Vec::new();
-                let mut objects = Vec::new();
+                let mut out = PhotonPass::default();
                 for i in start..end {
                     let mut rng = Rng::for_item(seed, DOMAIN, first_index + i);
                     let (u, v) = hammersley(i as u32, count as u32, offset);
-                    let ray = Ray::new(origin, uniform_sphere(u, v));
-                    trace_one(scene, ray, power, &mut rng, &mut |photon, object| {
-                        photons.push(photon);
-                        objects.push(object);
-                    });
+                    let Some((ray, power)) = emit(scene, light, count, u, v, &mut rng) else {
+                        continue;
+                    };
+                    let mut store = |photon: Photon, object: u32, deposit: Deposit| {
+                        if deposit == Deposit::Caustic {
+                            out.photons.push(photon);
+                            out.objects.push(object);
+                        }
+                        if keep_global {
+                            out.global.push(photon);
+                        }
+                    };
+                    if physical {
+                        trace_physical(scene, ray, power, &mut rng, &mut store);
+                    } else {
+                        trace_one(scene, ray, power, &mut rng, &mut |p, o| {
+                            store(p, o, Deposit::Caustic)
+                        });
+                    }
                 }
                 on_chunk(end - start);
-                (photons, objects)
+                out
             })
             .collect();
-        for (photons, objects) in results {
-            pass.photons.extend(photons);
-            pass.objects.extend(objects);
+        for part in results {
+            pass.photons.extend(part.photons);
+            pass.objects.extend(part.objects);
+            pass.global.extend(part.global);
         }
         pass.emitted += count;
-        pass.emitted_energy += energy;
+        pass.emitted_energy += fluxes[light_index];
         first_index += count;
     }
     pass
 }
 
-/// Follows one photon through the scene, calling `store` for each deposit.
+/// Follows one photon of the seed's classic model through the scene, calling `store` for
+/// each deposit (see the module documentation for the energy bookkeeping).
 pub fn trace_one(
     scene: &Scene,
     mut ray: Ray,
@@ -127,7 +194,8 @@ pub fn trace_one(
             return;
         };
         let hit = found.hit;
-        let Material::Classic(m) = scene.material_of(found.object);
+        let cos = ray.dir.dot(hit.normal);
+        let m = scene.material_of(found.object).as_classic(cos.abs(), cos < 0.0);
         if !m.is_transparent() {
             let kept = power * (1.0 - m.reflectivity);
             if specular_bounces > 0 && kept.max_element() > 0.0 {
@@ -169,4 +237,81 @@ pub fn trace_one(
             ray = Ray::spawn(hit.point, hit.normal, dir);
         }
     }
+}
+
+/// Follows one photon with physically based scattering: at every surface it continues along
+/// one lobe chosen with probability equal to the lobe's mean weight (Russian roulette), its
+/// power multiplied by weight / probability, so that the expected power is exact and a
+/// surviving photon keeps roughly its power. Power through a dielectric is *not* scaled by
+/// η²: photons carry importance-transported flux, not radiance.
+///
+/// Deposits: on every diffuse surface into the global map; into the caustic map as well when
+/// every bounce so far was specular and there was at least one.
+pub fn trace_physical(
+    scene: &Scene,
+    mut ray: Ray,
+    mut power: Rgb,
+    rng: &mut Rng,
+    store: &mut dyn FnMut(Photon, u32, Deposit),
+) {
+    let mut specular_only = true;
+    for bounce in 0..scene.settings.max_photon_bounces {
+        let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+            return;
+        };
+        let hit = found.hit;
+        let material = scene.material_of(found.object);
+        let cos = ray.dir.dot(hit.normal);
+        let front = cos < 0.0;
+        if !front {
+            // The photon crossed the inside of this object: Beer–Lambert absorption.
+            let sigma = material.absorption();
+            if sigma.max_element() > 0.0 {
+                power *= (-sigma * hit.t).exp();
+            }
+        }
+        let lobes = material.lobes(cos.abs(), front);
+        if lobes.diffuse.max_element() > 0.0 {
+            let photon = Photon {
+                position: hit.point,
+                direction: ray.dir,
+                power,
+            };
+            let deposit = if specular_only && bounce > 0 {
+                Deposit::Caustic
+            } else {
+                Deposit::Global
+            };
+            store(photon, found.object_index as u32, deposit);
+        }
+        let facing = if front { hit.normal } else { -hit.normal };
+        let p_diffuse = mean(lobes.diffuse);
+        let p_mirror = mean(lobes.mirror);
+        let p_transmit = mean(lobes.transmit);
+        let xi = rng.next_f32();
+        let dir = if xi < p_diffuse {
+            specular_only = false;
+            power *= lobes.diffuse / p_diffuse;
+            let (u, v) = (rng.next_f32(), rng.next_f32());
+            Frame::from_normal(facing).to_world(cosine_hemisphere(u, v))
+        } else if xi < p_diffuse + p_mirror {
+            power *= lobes.mirror / p_mirror;
+            reflect(ray.dir, facing)
+        } else if xi < p_diffuse + p_mirror + p_transmit {
+            power *= lobes.transmit / p_transmit;
+            refract(ray.dir, hit.normal, 1.0, 1.0 / lobes.eta)
+                .unwrap_or_else(|| reflect(ray.dir, facing))
+        } else {
+            return;
+        };
+        if power.max_element() < MIN_POWER {
+            return;
+        }
+        ray = Ray::spawn(hit.point, hit.normal, dir);
+    }
+}
+
+#[inline]
+fn mean(c: Rgb) -> f32 {
+    (c.x + c.y + c.z) * (1.0 / 3.0)
 }

@@ -13,8 +13,7 @@ use caustic::scene::{Object, RenderSettings, Scene};
 pub fn point_light(position: Vec3, energy: f32) -> Light {
     Light::Point(PointLight {
         position,
-        color: Rgb::ONE,
-        energy,
+        intensity: Rgb::splat(energy / (4.0 * std::f32::consts::PI)),
         ambient: Rgb::ZERO,
         diffuse: Rgb::ONE,
         specular: Rgb::ONE,
@@ -69,11 +68,13 @@ pub fn ball_over_floor(radius: f32, n: f32, floor_y: f32, light: Vec3, photons: 
                 shape: Shape::Sphere(Sphere::new(Vec3::ZERO, radius)),
                 material: 0,
                 map_scale: None,
+                emission: None,
             },
             Object {
                 shape: Shape::Plane(Plane::new(Vec3::new(0.0, floor_y, 0.0), Vec3::Y)),
                 material: 1,
                 map_scale: None,
+                emission: None,
             },
         ],
         settings: RenderSettings {

@@ -33,33 +33,52 @@ impl Cuboid {
     }
 }
 
-/// Slab test against the canonical cube; the face is the axis on which the hit point lies
-/// farthest out.
+/// Slab test against the canonical cube (Kay and Kajiya; robust form after pbrt-v4).
+///
+/// The face hit is the slab that set the entry (or, from inside, the exit), not the axis on
+/// which the hit point lies farthest out: near an edge rounding can make the latter pick the
+/// neighbouring face, whose normal may then point along the ray, so that an entering ray
+/// looks like an exiting one. Axes the ray is parallel to are tested directly, so that a
+/// zero direction component (whose reciprocal is infinite, and `0 * inf` NaN for an origin on
+/// the face's plane) never enters the comparisons.
 fn canonical(ray: &Ray, t_max: f32) -> Option<ObjectHit> {
-    let inv = ray.dir.recip();
-    let t_a = (Vec3::splat(-HALF) - ray.origin) * inv;
-    let t_b = (Vec3::splat(HALF) - ray.origin) * inv;
-    let t_near = t_a.min(t_b).max_element();
-    let t_far = t_a.max(t_b).min_element();
-    if t_near > t_far {
+    // (t, axis, sign of the face's normal) of the entry and the exit.
+    let mut enter = (f32::NEG_INFINITY, 0, 0.0);
+    let mut exit = (f32::INFINITY, 0, 0.0);
+    for axis in 0..3 {
+        let (o, d) = (ray.origin[axis], ray.dir[axis]);
+        if d == 0.0 {
+            if o.abs() > HALF {
+                return None;
+            }
+            continue;
+        }
+        let inv = d.recip();
+        let (t_low, t_high) = ((-HALF - o) * inv, (HALF - o) * inv);
+        let (near, far, sign) = if d > 0.0 {
+            (t_low, t_high, -1.0)
+        } else {
+            (t_high, t_low, 1.0)
+        };
+        if near > enter.0 {
+            enter = (near, axis, sign);
+        }
+        if far < exit.0 {
+            exit = (far, axis, -sign);
+        }
+    }
+    // Widen the exit by the rounding error of the slab distances (pbrt-v4's 1 + 2 gamma(3)),
+    // so that a ray through an edge is not lost between its two faces.
+    if enter.0 > exit.0 * (1.0 + 6.0 * f32::EPSILON) {
         return None;
     }
-    let t = if t_near > 0.0 { t_near } else { t_far };
+    let (t, axis, sign) = if enter.0 > 0.0 { enter } else { exit };
     if !(t > 0.0 && t < t_max) {
         return None;
     }
-    let p = ray.at(t).clamp(Vec3::splat(-HALF), Vec3::splat(HALF));
-    let a = p.abs();
-    let axis = if a.x >= a.y && a.x >= a.z {
-        0
-    } else if a.y >= a.z {
-        1
-    } else {
-        2
-    };
+    let mut point = ray.at(t).clamp(Vec3::splat(-HALF), Vec3::splat(HALF));
+    point[axis] = HALF * sign;
     let mut normal = Vec3::ZERO;
-    normal[axis] = p[axis].signum();
-    let mut point = p;
-    point[axis] = HALF * p[axis].signum();
+    normal[axis] = sign;
     Some(ObjectHit { t, point, normal })
 }

@@ -1,6 +1,6 @@
 //! The closed cylinder: a canonical cylinder with both caps, placed by a transform.
 
-use super::{ObjectHit, intersect_transformed, solve_quadratic};
+use super::{ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, quadric_span};
 use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
 
 /// Radius 1 about the +y axis, from y = 0 to y = 1, closed by discs at both ends; a scale of
@@ -32,40 +32,43 @@ impl Cylinder {
     }
 }
 
+/// The closed canonical cylinder as the infinite solid `x² + z² <= 1` clipped by the slab
+/// `0 <= y <= 1`: the ray's parameter intervals through both are intersected, so the rims are
+/// watertight, and the coefficients are formed in f64, where the f32 products are exact.
 fn canonical(ray: &Ray, t_max: f32) -> Option<ObjectHit> {
-    let (o, d) = (ray.origin, ray.dir);
-    let mut best: Option<ObjectHit> = None;
-    let mut consider = |t: f32, point: Vec3, normal: Vec3| {
-        if t > 0.0 && t < t_max && best.as_ref().is_none_or(|b| t < b.t) {
-            best = Some(ObjectHit { t, point, normal });
-        }
-    };
-    // Side: x² + z² = 1 with 0 <= y <= 1.
+    let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
     let a = d.x * d.x + d.z * d.z;
     let b = 2.0 * (o.x * d.x + o.z * d.z);
     let c = o.x * o.x + o.z * o.z - 1.0;
-    if let Some((t0, t1)) = solve_quadratic(a, b, c) {
-        for t in [t0, t1] {
-            let p = o + d * t;
-            if (0.0..=1.0).contains(&p.y) {
-                let radial = Vec3::new(p.x, 0.0, p.z);
-                let len = radial.length();
-                if len > 0.0 {
-                    let n = radial / len;
-                    consider(t, Vec3::new(n.x, p.y, n.z), n);
-                }
-            }
+    // `a >= 0`, so the side's span is a single interval (the whole line for a ray along the
+    // axis inside the side).
+    let side = match quadric_span(a, b, c) {
+        Span::Between(t0, t1) => (t0, t1),
+        Span::Empty | Span::Outside(..) => return None,
+    };
+    let hit = clip_to_slab(side, o.y, d.y, t_max)?;
+    let p = o + d * hit.t64;
+    let (point, normal) = match hit.piece {
+        Piece::Side => {
+            let r = (p.x * p.x + p.z * p.z).sqrt();
+            // On the side r is 1 up to rounding, never 0.
+            let n = Vec3::new((p.x / r) as f32, 0.0, (p.z / r) as f32);
+            (Vec3::new(n.x, p.y.clamp(0.0, 1.0) as f32, n.z), n)
         }
-    }
-    // Caps: y = 0 (normal -y) and y = 1 (normal +y), inside the unit disc.
-    if d.y != 0.0 {
-        for (y, ny) in [(0.0f32, -1.0f32), (1.0, 1.0)] {
-            let t = (y - o.y) / d.y;
-            let p = o + d * t;
-            if p.x * p.x + p.z * p.z <= 1.0 {
-                consider(t, Vec3::new(p.x, y, p.z), Vec3::new(0.0, ny, 0.0));
-            }
-        }
-    }
-    best
+        Piece::Bottom => (on_disc(p, 0.0), -Vec3::Y),
+        Piece::Top => (on_disc(p, 1.0), Vec3::Y),
+    };
+    Some(ObjectHit {
+        t: hit.t,
+        point,
+        normal,
+    })
+}
+
+/// `p` moved onto the unit disc at height `y` (the interval test leaves it at most a rounding
+/// error outside the rim).
+fn on_disc(p: glam::DVec3, y: f32) -> Vec3 {
+    let r2 = p.x * p.x + p.z * p.z;
+    let s = if r2 > 1.0 { r2.sqrt().recip() } else { 1.0 };
+    Vec3::new((p.x * s) as f32, y, (p.z * s) as f32)
 }

@@ -4,11 +4,14 @@
 //! what box holds it ([`Shape::bounds`]). Sphere and plane are stored in world space; box,
 //! cylinder and cone are canonical shapes placed by a [`Transform`].
 
+mod area;
 mod cone;
 mod cuboid;
 mod cylinder;
 mod plane;
 mod sphere;
+#[cfg(test)]
+mod tests;
 
 pub use cone::Cone;
 pub use cuboid::Cuboid;
@@ -77,30 +80,142 @@ impl Shape {
 
 /// Real roots of `a t² + b t + c = 0`, smaller first, computed without cancellation
 /// (Numerical Recipes §5.6); `None` when there are none or the equation is degenerate.
+///
+/// In f64: callers form the coefficients from f32 rays in f64, where the products are exact,
+/// so that near-double roots (rays grazing a side, or passing by the cone's apex, where an
+/// error `e` in `c` moves the roots by `sqrt(e)`) keep f32 accuracy.
 #[inline]
-pub(crate) fn solve_quadratic(a: f32, b: f32, c: f32) -> Option<(f32, f32)> {
-    if a.abs() < 1e-20 {
-        if b.abs() < 1e-20 {
+pub(crate) fn solve_quadratic(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
+    if a == 0.0 {
+        if b == 0.0 {
             return None;
         }
         let t = -c / b;
         return Some((t, t));
     }
-    // Products in f64: the discriminant is where f32 loses most.
-    let (a64, b64, c64) = (a as f64, b as f64, c as f64);
-    let disc = b64 * b64 - 4.0 * a64 * c64;
+    let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
         return None;
     }
-    let q = -0.5 * (b64 + disc.sqrt().copysign(b64));
+    let q = -0.5 * (b + disc.sqrt().copysign(b));
     let (r0, r1) = if q == 0.0 {
-        let r = -b64 / (2.0 * a64);
+        let r = -b / (2.0 * a);
         (r, r)
     } else {
-        (q / a64, c64 / q)
+        (q / a, c / q)
     };
-    let (t0, t1) = if r0 <= r1 { (r0, r1) } else { (r1, r0) };
-    Some((t0 as f32, t1 as f32))
+    Some(if r0 <= r1 { (r0, r1) } else { (r1, r0) })
+}
+
+/// Where along a line `t ↦ o + t d` a quadric solid `{q <= 0}` is, given
+/// `q(o + t d) = a t² + b t + c`.
+///
+/// The closed cylinder and cone are intersections of such a solid with the slab
+/// `0 <= y <= 1`; intersecting parameter intervals (as the box's slab test does) instead of
+/// accepting each surface piece by its own range test leaves no crack along the rims for a
+/// ray to slip through.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Span {
+    /// Nowhere on the line.
+    Empty,
+    /// On `[t0, t1]`; either bound may be infinite.
+    Between(f64, f64),
+    /// On `(-inf, t0]` and on `[t1, inf)` (a line through both nappes of a double cone).
+    Outside(f64, f64),
+}
+
+/// The [`Span`] of `{t : a t² + b t + c <= 0}`.
+///
+/// Without real roots the sign of `a` holds everywhere; a line that rounding makes miss a
+/// cone's apex by a hair (`a < 0`, no roots) thus counts as inside the double cone, and the
+/// caller's slab then clips it at the apex instead of letting it through.
+pub(crate) fn quadric_span(a: f64, b: f64, c: f64) -> Span {
+    const ALL: Span = Span::Between(f64::NEG_INFINITY, f64::INFINITY);
+    if a == 0.0 {
+        return if b == 0.0 {
+            if c <= 0.0 { ALL } else { Span::Empty }
+        } else if b > 0.0 {
+            Span::Between(f64::NEG_INFINITY, -c / b)
+        } else {
+            Span::Between(-c / b, f64::INFINITY)
+        };
+    }
+    match solve_quadratic(a, b, c) {
+        None if a > 0.0 => Span::Empty,
+        None => ALL,
+        Some((t0, t1)) if a > 0.0 => Span::Between(t0, t1),
+        Some((t0, t1)) => Span::Outside(t0, t1),
+    }
+}
+
+/// Which piece of a closed quadric's surface bounds a parameter interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Piece {
+    /// The curved side.
+    Side,
+    /// The plane y = 0.
+    Bottom,
+    /// The plane y = 1.
+    Top,
+}
+
+/// Where a ray crosses a closed quadric, as found by [`clip_to_slab`].
+pub(crate) struct SlabCrossing {
+    /// The ray parameter, as reported.
+    pub t: f32,
+    /// The same at full precision, to place the point with.
+    pub t64: f64,
+    /// The piece of surface crossed.
+    pub piece: Piece,
+    /// Whether the ray enters there (rather than leaves).
+    pub entering: bool,
+}
+
+/// Clips the interval `[t_in, t_out]` (bounded by the side) with the slab `0 <= y <= 1`, and
+/// picks the first crossing in `(0, t_max)`: the entry, or the exit for a ray that starts
+/// inside. Returns the crossing: its `t` in f32, as reported, and in f64, to place the point
+/// with, the piece it lies on and whether it is the entry.
+pub(crate) fn clip_to_slab(
+    (mut t_in, mut t_out): (f64, f64),
+    oy: f64,
+    dy: f64,
+    t_max: f32,
+) -> Option<SlabCrossing> {
+    let (mut in_piece, mut out_piece) = (Piece::Side, Piece::Side);
+    if dy == 0.0 {
+        if !(0.0..=1.0).contains(&oy) {
+            return None;
+        }
+    } else {
+        let (t_bottom, t_top) = (-oy / dy, (1.0 - oy) / dy);
+        let (near, far) = if dy > 0.0 {
+            ((t_bottom, Piece::Bottom), (t_top, Piece::Top))
+        } else {
+            ((t_top, Piece::Top), (t_bottom, Piece::Bottom))
+        };
+        if near.0 > t_in {
+            (t_in, in_piece) = near;
+        }
+        if far.0 < t_out {
+            (t_out, out_piece) = far;
+        }
+    }
+    if t_in > t_out {
+        return None;
+    }
+    // Decide in f32: an entry at a t that rounds to 0 is the surface the ray starts on.
+    let (t64, piece, entering) = if t_in as f32 > 0.0 {
+        (t_in, in_piece, true)
+    } else {
+        (t_out, out_piece, false)
+    };
+    let t = t64 as f32;
+    (t > 0.0 && t < t_max).then_some(SlabCrossing {
+        t,
+        t64,
+        piece,
+        entering,
+    })
 }
 
 /// A hit found in object space, before it is carried to world space.

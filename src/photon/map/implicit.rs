@@ -1,0 +1,461 @@
+//! Our own photon kd-tree: an implicit, balanced tree with bucketed leaves, built for photons
+//! that lie on surfaces.
+//!
+//! # Layout
+//!
+//! The photons themselves are permuted into tree order, so a leaf is a contiguous run of
+//! photons and a [`Neighbor`] index is simply a position in that order: no index array, no
+//! indirection, and the photons a gather returns sit next to each other in memory. Their
+//! positions are copied into three arrays (`xs`, `ys`, `zs`, structure of arrays) so a leaf
+//! scan streams through contiguous floats and the distance loop vectorises.
+//!
+//! The tree is complete: every leaf sits at the same depth `d`, and the photons in tree order are
+//! cut into `2^d` leaves of (almost) equal size, leaf `j` holding `[j·n / 2^d, (j+1)·n / 2^d)`.
+//! Because the ranges follow from the count alone, leaves store nothing; only the `2^d - 1`
+//! internal nodes do, as one split value and one axis each (8 bytes), in depth-first preorder
+//! (a node's left child follows it, its right child follows the whole left subtree). Preorder
+//! keeps each subtree contiguous, which lets the build hand disjoint halves of the node array to
+//! two threads and keeps the near child next to its parent during a query. `d` is the smallest
+//! depth whose leaves hold at most the bucket size, so leaves hold between half and all of it.
+//!
+//! # Split rule
+//!
+//! Each node splits its photons at the median (the exact position dictated by the leaf ranges)
+//! along the axis of the **largest extent of the photons' bounding box**. Generic trees that
+//! cycle x, y, z waste every third level on photons that lie on a plane (all y equal): the split
+//! separates nothing and the query must visit both halves. Splitting on the largest extent
+//! never picks a degenerate axis while another has spread, so flat and curved surfaces alike are
+//! cut into compact cells along the surface, and median splits keep the tree balanced however
+//! clustered the photons are (a caustic's bright spot just gets smaller cells).
+//!
+//! # Query
+//!
+//! The k nearest are kept in a bounded max-heap (the caller's `Vec`, reused, so a lookup does not
+//! allocate once it has grown to `k`): its top is the farthest photon kept, so a closer candidate
+//! replaces it in `O(log k)`, and once the heap is full the search radius shrinks to that top.
+//! The traversal is depth first, nearer child first, with an explicit fixed-size stack of the
+//! farther children; each deferred child carries the squared distance from the query to its
+//! cell per axis (Arya and Mount's incremental distance), so it is skipped when popped if the
+//! radius has meanwhile shrunk below it. The cell distance is summed in the same order as the
+//! photon distances, and rounding is monotonic, so it never exceeds the distance of a photon in
+//! the cell: pruning is exact, not approximate.
+
+use super::Neighbor;
+use crate::geometry::Vec3;
+use crate::photon::Photon;
+use rayon::prelude::*;
+
+/// Default photons per leaf (at most): leaves hold between half and all of it.
+///
+/// Chosen by measurement (see `benches/photon_map.rs`): small enough that a k = 50 gather over
+/// flat photons visits few photons outside its radius, large enough that the tree is shallow and
+/// the distance loop runs on full vectors.
+pub(super) const DEFAULT_BUCKET: usize = 12;
+
+/// Largest bucket the leaf scan's distance buffer holds.
+pub(super) const MAX_BUCKET: usize = 64;
+
+/// Deepest tree: the explicit stack holds one deferred child per level.
+const MAX_DEPTH: usize = 40;
+
+/// Subtrees with fewer photons than this are built on the calling thread.
+const PARALLEL_MIN: usize = 1 << 15;
+
+/// One internal node: the plane `position[axis] = split`. Photons on the left have
+/// `position[axis] <= split`, photons on the right `>= split` (duplicates of the median may fall
+/// on either side, which is why the bound uses the distance to the plane, not an open interval).
+#[derive(Clone, Copy, Debug, Default)]
+struct Node {
+    split: f32,
+    axis: u32,
+}
+
+/// A photon position with its index in the input, as moved around by the build.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct Record {
+    position: [f32; 3],
+    index: u32,
+}
+
+/// An implicit balanced kd-tree over photon positions with bucketed leaves.
+#[derive(Clone, Debug)]
+pub(super) struct ImplicitKdTree {
+    /// Photon positions leaf by leaf, each leaf's block holding its x coordinates, then its
+    /// y, then its z (`3 * len` floats, the block of photons `lo..hi` at `3 * lo..3 * hi`).
+    coords: Vec<f32>,
+    /// Number of photons.
+    len: usize,
+    /// Internal nodes in depth-first preorder; `2^depth - 1` of them.
+    nodes: Vec<Node>,
+    /// Depth of the leaves (0: the root is a leaf).
+    depth: u32,
+}
+
+/// The smallest depth whose `2^depth` leaves hold at most `bucket` of `n` photons each.
+fn depth_for(n: usize, bucket: usize) -> u32 {
+    let mut depth = 0;
+    while n.div_ceil(1 << depth) > bucket {
+        depth += 1;
+    }
+    depth
+}
+
+/// Start (in tree order) of node `pos` (counted from the left) of `level`, for `n` photons.
+#[inline]
+fn range_start(n: usize, level: u32, pos: u32) -> usize {
+    ((pos as u64 * n as u64) >> level) as usize
+}
+
+/// `f32::next_up` for finite non-negative values (that method needs a newer Rust than ours).
+fn next_up(x: f32) -> f32 {
+    debug_assert!(x >= 0.0 && x.is_finite());
+    f32::from_bits(x.to_bits() + 1)
+}
+
+impl ImplicitKdTree {
+    /// Builds the tree over `photons` with leaves of at most `bucket` photons, and permutes
+    /// `photons` into tree order (the order [`Neighbor::index`] refers to).
+    ///
+    /// The result depends on the photons alone, not on how many threads build it.
+    ///
+    /// # Panics
+    /// If `bucket` is 0 or above [`MAX_BUCKET`], or there are more than `u32::MAX` photons.
+    pub(super) fn build(photons: &mut Vec<Photon>, bucket: usize) -> Self {
+        assert!(
+            (1..=MAX_BUCKET).contains(&bucket),
+            "bucket size {bucket} outside 1..={MAX_BUCKET}"
+        );
+        let n = photons.len();
+        assert!(u32::try_from(n).is_ok(), "{n} photons do not fit u32 indices");
+        let depth = depth_for(n, bucket);
+        assert!(depth as usize <= MAX_DEPTH);
+
+        let mut records: Vec<Record> = photons
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| Record {
+                position: p.position.to_array(),
+                index: i as u32,
+            })
+            .collect();
+        let mut nodes = vec![Node::default(); (1usize << depth) - 1];
+        let mut coords = vec![0.0; 3 * n];
+        let shape = Shape { n, depth };
+        shape.build(&mut records, &mut nodes, &mut coords, 0, 0);
+
+        let ordered: Vec<Photon> = records
+            .par_iter()
+            .map(|r| photons[r.index as usize])
+            .collect();
+        *photons = ordered;
+        Self {
+            coords,
+            len: n,
+            nodes,
+            depth,
+        }
+    }
+
+    /// Bytes held by the tree (positions and nodes), not counting the photons.
+    pub(super) fn heap_bytes(&self) -> usize {
+        self.coords.capacity() * size_of::<f32>()
+            + self.nodes.capacity() * size_of::<Node>()
+    }
+
+    /// The at most `k` photons nearest to `point` with squared distance `<= max_r2`, nearest
+    /// first, into `out` (which the caller cleared). Distances are `dx·dx + dy·dy + dz·dz` in
+    /// `f32`, summed in that order.
+    pub(super) fn k_nearest(&self, point: Vec3, k: usize, max_r2: f32, out: &mut Vec<Neighbor>) {
+        let k = k.min(self.len);
+        if k == 0 || max_r2.is_nan() || max_r2 < 0.0 {
+            return;
+        }
+        out.reserve(k);
+        let query = point.to_array();
+        // A candidate is taken when `d2 < bound`: first the (inclusive) radius, then, once `k`
+        // are held, the farthest held (a tie with it gains nothing).
+        let mut bound = if max_r2.is_finite() {
+            next_up(max_r2)
+        } else {
+            f32::INFINITY
+        };
+
+        let mut stack = [Pending::default(); MAX_DEPTH + 1];
+        let mut top = 0;
+        let mut next = Pending::default();
+        loop {
+            let Pending {
+                mut node,
+                mut pos,
+                mut level,
+                offsets,
+            } = next;
+            // Descend to the leaf on the query's side, deferring every farther child.
+            while level < self.depth {
+                let Node { split, axis } = self.nodes[node as usize];
+                let axis = axis as usize;
+                let diff = query[axis] - split;
+                let right_near = diff >= 0.0;
+                let left = node + 1;
+                let right = node + (1 << (self.depth - level - 1));
+                let mut far_offsets = offsets;
+                far_offsets[axis] = diff * diff;
+                let far_d2 = cell_distance(far_offsets);
+                let (near, far) = if right_near {
+                    (right, left)
+                } else {
+                    (left, right)
+                };
+                if !(far_d2 >= bound) {
+                    stack[top] = Pending {
+                        node: far,
+                        pos: 2 * pos + u32::from(!right_near),
+                        level: level + 1,
+                        offsets: far_offsets,
+                    };
+                    top += 1;
+                }
+                node = near;
+                pos = 2 * pos + u32::from(right_near);
+                level += 1;
+            }
+            self.scan_leaf(&query, pos, k, &mut bound, out);
+
+            // The next deferred child still closer than the (shrunk) radius.
+            loop {
+                if top == 0 {
+                    if std::env::var_os("NOSORT").is_none() { out.sort_unstable_by(|a, b| a.distance_squared.total_cmp(&b.distance_squared)); }
+                    return;
+                }
+                top -= 1;
+                if !(cell_distance(stack[top].offsets) >= bound) {
+                    next = stack[top];
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Offers the photons of leaf `pos` to the heap in `out`.
+    #[inline]
+    fn scan_leaf(
+        &self,
+        query: &[f32; 3],
+        pos: u32,
+        k: usize,
+        bound: &mut f32,
+        out: &mut Vec<Neighbor>,
+    ) {
+        let lo = range_start(self.len, self.depth, pos);
+        let hi = range_start(self.len, self.depth, pos + 1);
+        let block = &self.coords[3 * lo..3 * hi];
+        let (xs, rest) = block.split_at(hi - lo);
+        let (ys, zs) = rest.split_at(hi - lo);
+        // Distances first, in a loop without branches that the compiler vectorises; then the
+        // (rarer) heap updates.
+        let mut d2 = [0.0f32; MAX_BUCKET];
+        let d2 = &mut d2[..xs.len()];
+        for (((d, &x), &y), &z) in d2.iter_mut().zip(xs).zip(ys).zip(zs) {
+            let (dx, dy, dz) = (x - query[0], y - query[1], z - query[2]);
+            *d = dx * dx + dy * dy + dz * dz;
+        }
+        for (i, &d) in d2.iter().enumerate() {
+            if d < *bound {
+                let candidate = Neighbor {
+                    index: (lo + i) as u32,
+                    distance_squared: d,
+                };
+                if out.len() < k {
+                    heap_push(out, candidate);
+                    if out.len() == k {
+                        *bound = out[0].distance_squared;
+                    }
+                } else {
+                    heap_replace_top(out, candidate);
+                    *bound = out[0].distance_squared;
+                }
+            }
+        }
+    }
+}
+
+/// The squared distance from the query to a cell, from its per-axis squared offsets, summed in
+/// the order photon distances are, so that it never exceeds theirs after rounding.
+#[inline]
+fn cell_distance(offsets: [f32; 3]) -> f32 {
+    offsets[0] + offsets[1] + offsets[2]
+}
+
+/// A subtree deferred by the query: where it is, and the query's squared distance to its cell
+/// along each axis.
+#[derive(Clone, Copy, Debug, Default)]
+struct Pending {
+    /// Preorder index of its root.
+    node: u32,
+    /// Position of its root within its level, counted from the left.
+    pos: u32,
+    /// Level of its root.
+    level: u32,
+    offsets: [f32; 3],
+}
+
+/// What the build needs to place subtrees: the photon count and the leaf depth.
+#[derive(Clone, Copy)]
+struct Shape {
+    n: usize,
+    depth: u32,
+}
+
+impl Shape {
+    /// Builds the subtree of node `pos` at `level`, whose photons are `records`, whose
+    /// preorder nodes are `nodes` and whose leaf blocks are `coords`.
+    fn build(
+        self,
+        records: &mut [Record],
+        nodes: &mut [Node],
+        coords: &mut [f32],
+        level: u32,
+        pos: u32,
+    ) {
+        if level == self.depth {
+            let len = records.len();
+            for (i, r) in records.iter().enumerate() {
+                coords[i] = r.position[0];
+                coords[len + i] = r.position[1];
+                coords[2 * len + i] = r.position[2];
+            }
+            return;
+        }
+        let len = records.len();
+        let axis = widest_axis(records);
+        let start = range_start(self.n, level, pos);
+        let mid = range_start(self.n, level + 1, 2 * pos + 1) - start;
+        // With fewer photons than leaves (tiny maps, small buckets) the right side may be
+        // empty: a split at +∞ sends every query left and prunes the right.
+        let split = if mid < len {
+            let (_, median, _) = records.select_nth_unstable_by(mid, |a, b| {
+                a.position[axis].total_cmp(&b.position[axis])
+            });
+            median.position[axis]
+        } else {
+            f32::INFINITY
+        };
+        nodes[0] = Node {
+            split,
+            axis: axis as u32,
+        };
+        let half = (nodes.len() - 1) / 2;
+        let (left_nodes, right_nodes) = nodes[1..].split_at_mut(half);
+        let (left, right) = records.split_at_mut(mid);
+        let (left_coords, right_coords) = coords.split_at_mut(3 * mid);
+        let (level, pos) = (level + 1, 2 * pos);
+        if len >= PARALLEL_MIN {
+            rayon::join(
+                || self.build(left, left_nodes, left_coords, level, pos),
+                || self.build(right, right_nodes, right_coords, level, pos + 1),
+            );
+        } else {
+            self.build(left, left_nodes, left_coords, level, pos);
+            self.build(right, right_nodes, right_coords, level, pos + 1);
+        }
+    }
+}
+
+/// The axis along which the bounding box of `records` is widest (x on ties).
+fn widest_axis(records: &[Record]) -> usize {
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for r in records {
+        for a in 0..3 {
+            lo[a] = lo[a].min(r.position[a]);
+            hi[a] = hi[a].max(r.position[a]);
+        }
+    }
+    let extent = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+    let mut axis = 0;
+    for a in 1..3 {
+        if extent[a] > extent[axis] {
+            axis = a;
+        }
+    }
+    axis
+}
+
+/// Pushes onto the max-heap (by distance) in `heap`.
+#[inline]
+fn heap_push(heap: &mut Vec<Neighbor>, item: Neighbor) {
+    let mut i = heap.len();
+    heap.push(item);
+    while i > 0 {
+        let parent = (i - 1) / 2;
+        if heap[parent].distance_squared >= item.distance_squared {
+            break;
+        }
+        heap[i] = heap[parent];
+        i = parent;
+    }
+    heap[i] = item;
+}
+
+/// Replaces the farthest in the (non-empty) max-heap `heap` by `item` and restores the heap.
+#[inline]
+fn heap_replace_top(heap: &mut [Neighbor], item: Neighbor) {
+    let len = heap.len();
+    let mut i = 0;
+    loop {
+        let left = 2 * i + 1;
+        if left >= len {
+            break;
+        }
+        let right = left + 1;
+        let child = if right < len && heap[right].distance_squared > heap[left].distance_squared
+        {
+            right
+        } else {
+            left
+        };
+        if heap[child].distance_squared <= item.distance_squared {
+            break;
+        }
+        heap[i] = heap[child];
+        i = child;
+    }
+    heap[i] = item;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depth_holds_the_bucket() {
+        for n in [0, 1, 2, 11, 12, 13, 24, 25, 1000, 12_345] {
+            for bucket in [1, 2, 3, 12, 64] {
+                let d = depth_for(n, bucket);
+                assert!(n.div_ceil(1 << d) <= bucket);
+                if d > 0 {
+                    assert!(n.div_ceil(1 << (d - 1)) > bucket);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn children_ranges_tile_the_parent() {
+        let n = 1003;
+        for level in 0..6 {
+            for pos in 0..(1u32 << level) {
+                assert_eq!(
+                    range_start(n, level, pos),
+                    range_start(n, level + 1, 2 * pos)
+                );
+                assert_eq!(
+                    range_start(n, level, pos + 1),
+                    range_start(n, level + 1, 2 * pos + 2)
+                );
+            }
+        }
+        assert_eq!(range_start(n, 5, 32), n);
+    }
+}
