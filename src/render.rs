@@ -4,6 +4,7 @@ use crate::color::sanitize;
 use crate::film::Image;
 use crate::geometry::Vec3;
 use crate::geometry::shape::Shape;
+use crate::integrator::photon::{Maps, PhotonMapping};
 use crate::integrator::whitted::{Caustics, Whitted};
 use crate::light::Light;
 use crate::photon::illumination::IlluminationMap;
@@ -11,7 +12,7 @@ use crate::photon::map::PhotonMap;
 use crate::photon::trace::trace_photons;
 use crate::progress::Progress;
 use crate::sampling::{Rng, hammersley};
-use crate::scene::Scene;
+use crate::scene::{Integrator, Scene};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -42,6 +43,8 @@ pub struct RenderStats {
     pub photons_emitted: u64,
     /// Photons stored in the caustic map.
     pub photons_stored: u64,
+    /// Photons stored in the global map (physically based mode with the global map on).
+    pub global_photons_stored: u64,
     /// Image width in pixels.
     pub width: u32,
     /// Image height in pixels.
@@ -79,20 +82,41 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     let build_start = Instant::now();
     let illumination = build_illumination_maps(scene, &pass.photons, &pass.objects);
     let photons_stored = pass.photons.len() as u64;
-    let map = PhotonMap::build(pass.photons);
+    let global_photons_stored = pass.global.len() as u64;
+    let physical = settings.integrator == Integrator::PhotonMapping;
+    let (map, global) = rayon::join(
+        || PhotonMap::build(pass.photons),
+        || (physical && settings.global_map).then(|| PhotonMap::build(pass.global)),
+    );
     let tree_build_ms = millis(build_start);
 
     let camera_start = Instant::now();
-    let whitted = Whitted::new(
-        scene,
-        Caustics {
-            map: &map,
-            illumination: &illumination,
-        },
-    );
-    let image = camera_pass(scene, progress, |ray, scratch| {
-        whitted.radiance(ray, scratch)
-    });
+    let image = match settings.integrator {
+        Integrator::Whitted => {
+            let whitted = Whitted::new(
+                scene,
+                Caustics {
+                    map: &map,
+                    illumination: &illumination,
+                },
+            );
+            camera_pass(scene, progress, |ray, _rng, scratch| {
+                whitted.radiance(ray, scratch)
+            })
+        }
+        Integrator::PhotonMapping => {
+            let pm = PhotonMapping::new(
+                scene,
+                Maps {
+                    caustic: &map,
+                    global: global.as_ref(),
+                },
+            );
+            camera_pass(scene, progress, |ray, rng, scratch| {
+                pm.radiance(ray, rng, scratch)
+            })
+        }
+    };
     let camera_pass_ms = millis(camera_start);
 
     Rendered {
@@ -100,6 +124,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
         stats: RenderStats {
             photons_emitted: pass.emitted,
             photons_stored,
+            global_photons_stored,
             width: scene.camera.width,
             height: scene.camera.height,
             samples_per_pixel: settings.samples_per_pixel,
@@ -125,14 +150,11 @@ pub fn build_illumination_maps(
     let (focus, limit) = if bounds.is_empty() {
         (scene.camera.look_at, 1e3)
     } else {
-        let lights = scene
-            .lights
-            .iter()
-            .fold(bounds, |b, l| match l {
-                Light::Point(p) => b.grow(p.position),
-                Light::Spot(p) => b.grow(p.position),
-                Light::Area(_) => b,
-            });
+        let lights = scene.lights.iter().fold(bounds, |b, l| match l {
+            Light::Point(p) => b.grow(p.position),
+            Light::Spot(p) => b.grow(p.position),
+            Light::Area(_) => b,
+        });
         (bounds.center(), 2.0 * (lights.max - lights.min).length())
     };
     let mut maps: Vec<Option<IlluminationMap>> = scene
@@ -163,7 +185,7 @@ pub fn build_illumination_maps(
 /// depend on how tiles are spread over threads.
 pub fn camera_pass<F>(scene: &Scene, progress: &Progress, radiance: F) -> Image
 where
-    F: Fn(&crate::geometry::Ray, &mut Vec<crate::photon::map::Neighbor>) -> Vec3 + Sync,
+    F: Fn(&crate::geometry::Ray, &mut Rng, &mut Vec<crate::photon::map::Neighbor>) -> Vec3 + Sync,
 {
     let (width, height) = (scene.camera.width, scene.camera.height);
     let spp = scene.settings.samples_per_pixel.max(1);
@@ -193,7 +215,7 @@ where
                             hammersley(s, spp, offset)
                         };
                         let ray = rays.ray(x as f32 + u, y as f32 + v);
-                        sum += sanitize(radiance(&ray, scratch));
+                        sum += sanitize(radiance(&ray, &mut rng, scratch));
                     }
                     out.push(sum / spp as f32);
                 }

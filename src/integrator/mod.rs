@@ -1,3 +1,4 @@
 //! Camera passes: turn a scene plus the photon pass's results into pixel values.
 
+pub mod photon;
 pub mod whitted;

@@ -98,3 +98,107 @@ fn gather(
     };
     (r2 > 0.0).then_some(r2)
 }
+
+/// Simpson's kernel `K(d) = 3/(π r²) · (1 − d²/r²)²`, normalised so that it integrates to one
+/// over the disc of radius `r` (Silverman 1986; Mitsuba 0.6's photon map uses it). Smoother than
+/// a box, so caustic edges blur less than their noise.
+#[inline]
+pub fn simpson_kernel(distance_squared: f32, radius_squared: f32) -> f32 {
+    let x = 1.0 - distance_squared / radius_squared;
+    if x <= 0.0 {
+        0.0
+    } else {
+        3.0 / (PI * radius_squared) * x * x
+    }
+}
+
+/// The reflected radiance a Lambertian surface of albedo `albedo` sends towards the viewer,
+/// estimated from the photons near `position`: `L = Σ (ρ/π) Φ_p K(d_p)` over the `k` nearest
+/// within `max_radius`, with Simpson's kernel and the gather radius `r` of [`gather`].
+/// Photons that arrived from behind the surface (`direction · normal ≥ 0`, with `normal`
+/// facing the viewer) are rejected: they lit the other side, or another surface.
+pub fn radiance(
+    map: &PhotonMap,
+    position: Vec3,
+    normal: Vec3,
+    albedo: Rgb,
+    k: usize,
+    max_radius: f32,
+    scratch: &mut Vec<Neighbor>,
+) -> Rgb {
+    let Some(r2) = gather(map, position, k, max_radius, scratch) else {
+        return Rgb::ZERO;
+    };
+    let photons = map.photons();
+    let mut sum = Rgb::ZERO;
+    for n in scratch.iter() {
+        let p = &photons[n.index as usize];
+        if p.direction.dot(normal) >= 0.0 {
+            continue;
+        }
+        sum += p.power * simpson_kernel(n.distance_squared, r2);
+    }
+    sum * albedo * (1.0 / PI)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::photon::Photon;
+
+    #[test]
+    fn simpson_kernel_integrates_to_one_over_its_disc() {
+        let r2 = 0.7f32;
+        let r = r2.sqrt();
+        let steps = 400;
+        let mut integral = 0.0f64;
+        for i in 0..steps {
+            let d = (i as f32 + 0.5) / steps as f32 * r;
+            let ring = 2.0 * PI * d * (r / steps as f32);
+            integral += (simpson_kernel(d * d, r2) * ring) as f64;
+        }
+        assert!((integral - 1.0).abs() < 1e-3, "{integral}");
+        assert_eq!(simpson_kernel(r2 * 1.01, r2), 0.0);
+    }
+
+    #[test]
+    fn radiance_of_a_uniform_photon_field_is_albedo_times_irradiance_over_pi() {
+        // Photons on a grid over the plane y = 0 with irradiance E = 1 (power per unit area):
+        // a Lambertian surface of albedo 0.5 reflects L = 0.5 / π.
+        let spacing = 0.02f32;
+        let mut photons = Vec::new();
+        for i in -100..=100 {
+            for j in -100..=100 {
+                photons.push(Photon {
+                    position: Vec3::new(i as f32 * spacing, 0.0, j as f32 * spacing),
+                    direction: Vec3::new(0.3, -1.0, 0.0).normalize(),
+                    power: Rgb::splat(spacing * spacing),
+                });
+            }
+        }
+        // A few from behind, which must be ignored.
+        for i in 0..50 {
+            photons.push(Photon {
+                position: Vec3::new(i as f32 * 0.001, 0.0, 0.0),
+                direction: Vec3::Y,
+                power: Rgb::splat(100.0),
+            });
+        }
+        let map = PhotonMap::build(photons);
+        let mut scratch = Vec::new();
+        let l = radiance(
+            &map,
+            Vec3::ZERO,
+            Vec3::Y,
+            Rgb::splat(0.5),
+            400,
+            1.0,
+            &mut scratch,
+        );
+        let expected = 0.5 / PI;
+        assert!(
+            (l.x - expected).abs() / expected < 0.05,
+            "{l:?} vs {expected}"
+        );
+    }
+}

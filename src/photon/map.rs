@@ -62,7 +62,10 @@ impl PhotonMap {
     /// # Panics
     /// If there are more than `u32::MAX` photons.
     pub fn build_with(photons: Vec<Photon>, backend: Backend) -> Self {
-        let bucket = std::env::var("CAUSTIC_BUCKET").ok().and_then(|s| s.parse().ok()).unwrap_or(implicit::DEFAULT_BUCKET);
+        let bucket = std::env::var("CAUSTIC_BUCKET")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(implicit::DEFAULT_BUCKET);
         Self::build_implicit_or(photons, backend, bucket)
     }
 

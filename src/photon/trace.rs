@@ -88,7 +88,14 @@ pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
 /// The ray and power of photon `i` of the `count` a light emits; `(u, v)` is the photon's
 /// stratified sample, `rng` supplies any further dimensions. `None` if the light emits
 /// nothing in that direction.
-fn emit(scene: &Scene, light: &Light, count: u64, u: f32, v: f32, rng: &mut Rng) -> Option<(Ray, Rgb)> {
+fn emit(
+    scene: &Scene,
+    light: &Light,
+    count: u64,
+    u: f32,
+    v: f32,
+    rng: &mut Rng,
+) -> Option<(Ray, Rgb)> {
     match light {
         Light::Point(l) => {
             let power = l.intensity * (4.0 * PI / count as f32);
@@ -195,7 +202,9 @@ pub fn trace_one(
         };
         let hit = found.hit;
         let cos = ray.dir.dot(hit.normal);
-        let m = scene.material_of(found.object).as_classic(cos.abs(), cos < 0.0);
+        let m = scene
+            .material_of(found.object)
+            .as_classic(cos.abs(), cos < 0.0);
         if !m.is_transparent() {
             let kept = power * (1.0 - m.reflectivity);
             if specular_bounces > 0 && kept.max_element() > 0.0 {

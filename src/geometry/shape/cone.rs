@@ -1,7 +1,10 @@
 //! The closed cone: a canonical cone with its base disc, placed by a transform.
 
-use super::{ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, quadric_span};
+use super::{
+    ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
+};
 use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use glam::DVec3;
 
 /// Base disc of radius 1 in the plane y = 0, apex at (0, 1, 0); a scale of `(r, h, r)` gives
 /// base radius `r` and height `h`.
@@ -61,32 +64,24 @@ fn canonical(ray: &Ray, t_max: f32) -> Option<ObjectHit> {
     let p = o + d * hit.t64;
     let (point, normal) = match hit.piece {
         Piece::Side => {
-            let y = p.y.clamp(0.0, 1.0);
             let r = (p.x * p.x + p.z * p.z).sqrt();
             // The point carries the rounding error of the object-space ray, so near the apex
             // its radial direction, and with it the side's normal, is noise.
             let err = f64::from(f32::EPSILON)
                 * (o.abs().max_element() + (d * hit.t64).abs().max_element());
-            // The gradient of x² + z² - (1 - y)², with 1 - y = r on the surface, is along
-            // (x/r, 1, z/r).
-            let normal = glam::DVec3::new(p.x / r, 1.0, p.z / r);
             if r < APEX_NOISE * err {
                 apex(d, hit.entering)
             } else {
-                // Keep the height, set the radius to 1 - y.
+                // Keep the height, set the radius to 1 - y. The gradient of
+                // x² + z² - (1 - y)², with 1 - y = r on the surface, is along (x/r, 1, z/r).
+                let y = p.y.clamp(0.0, 1.0);
                 let s = (1.0 - y) / r;
                 let point = Vec3::new((p.x * s) as f32, y as f32, (p.z * s) as f32);
+                let normal = DVec3::new(p.x / r, 1.0, p.z / r);
                 (point, agree(normal, d, hit.entering).as_vec3a())
             }
         }
-        Piece::Bottom => {
-            let r2 = p.x * p.x + p.z * p.z;
-            let s = if r2 > 1.0 { r2.sqrt().recip() } else { 1.0 };
-            (
-                Vec3::new((p.x * s) as f32, 0.0, (p.z * s) as f32),
-                -Vec3::Y,
-            )
-        }
+        Piece::Bottom => (onto_unit_disc(p, 0.0), -Vec3::Y),
         // The slab's top plane bounds the interval only where it touches the cone.
         Piece::Top => apex(d, hit.entering),
     };
@@ -114,7 +109,7 @@ const AGREE_MARGIN: f64 = 1e-4;
 /// the apex (the noise of the point over its distance from the axis). Turning it by the least
 /// angle, to just past perpendicular to the ray, keeps it as close to the exact normal as the
 /// noise allows.
-fn agree(normal: glam::DVec3, d: glam::DVec3, entering: bool) -> glam::DVec3 {
+fn agree(normal: DVec3, d: DVec3, entering: bool) -> DVec3 {
     let (n, d) = (normal.normalize(), d.normalize());
     let sign = if entering { -1.0 } else { 1.0 };
     let cos = n.dot(d);
@@ -141,10 +136,10 @@ fn agree(normal: glam::DVec3, d: glam::DVec3, entering: bool) -> glam::DVec3 {
 /// shallower angle (it may climb, grazing the apex from outside) gets the side's normal on the
 /// generator facing it, `(-d_xz / |d_xz|, 1)`, for which `d·n = d.y - |d_xz| < 0`; its mirror
 /// serves a leaving ray that rounding made shallow.
-fn apex(d: glam::DVec3, entering: bool) -> (Vec3, Vec3) {
+fn apex(d: DVec3, entering: bool) -> (Vec3, Vec3) {
     let r = (d.x * d.x + d.z * d.z).sqrt();
     let sign = if entering { -1.0 } else { 1.0 };
-    let normal = if sign * d.y >= r {
+    let normal = if sign * d.y >= r || r == 0.0 {
         Vec3::Y
     } else {
         let s = sign / r;

@@ -1,6 +1,8 @@
 //! The closed cylinder: a canonical cylinder with both caps, placed by a transform.
 
-use super::{ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, quadric_span};
+use super::{
+    ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
+};
 use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
 
 /// Radius 1 about the +y axis, from y = 0 to y = 1, closed by discs at both ends; a scale of
@@ -55,20 +57,12 @@ fn canonical(ray: &Ray, t_max: f32) -> Option<ObjectHit> {
             let n = Vec3::new((p.x / r) as f32, 0.0, (p.z / r) as f32);
             (Vec3::new(n.x, p.y.clamp(0.0, 1.0) as f32, n.z), n)
         }
-        Piece::Bottom => (on_disc(p, 0.0), -Vec3::Y),
-        Piece::Top => (on_disc(p, 1.0), Vec3::Y),
+        Piece::Bottom => (onto_unit_disc(p, 0.0), -Vec3::Y),
+        Piece::Top => (onto_unit_disc(p, 1.0), Vec3::Y),
     };
     Some(ObjectHit {
         t: hit.t,
         point,
         normal,
     })
-}
-
-/// `p` moved onto the unit disc at height `y` (the interval test leaves it at most a rounding
-/// error outside the rim).
-fn on_disc(p: glam::DVec3, y: f32) -> Vec3 {
-    let r2 = p.x * p.x + p.z * p.z;
-    let s = if r2 > 1.0 { r2.sqrt().recip() } else { 1.0 };
-    Vec3::new((p.x * s) as f32, y, (p.z * s) as f32)
 }

@@ -218,6 +218,14 @@ pub(crate) fn clip_to_slab(
     })
 }
 
+/// `p` moved onto the unit disc about the y axis at height `y`: a cap or base hit, which the
+/// interval test leaves at most a rounding error outside the rim.
+pub(crate) fn onto_unit_disc(p: glam::DVec3, y: f32) -> glam::Vec3A {
+    let r2 = p.x * p.x + p.z * p.z;
+    let s = if r2 > 1.0 { r2.sqrt().recip() } else { 1.0 };
+    glam::Vec3A::new((p.x * s) as f32, y, (p.z * s) as f32)
+}
+
 /// A hit found in object space, before it is carried to world space.
 pub(crate) struct ObjectHit {
     pub t: f32,

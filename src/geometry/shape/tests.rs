@@ -69,7 +69,10 @@ impl Kind {
                 .flat_map(|i| {
                     let mut e = Vec3::ZERO;
                     e[i] = 1.0;
-                    [piece(p[i] - 0.5, Some(e), 0.0), piece(-p[i] - 0.5, Some(-e), 0.0)]
+                    [
+                        piece(p[i] - 0.5, Some(e), 0.0),
+                        piece(-p[i] - 0.5, Some(-e), 0.0),
+                    ]
                 })
                 .collect(),
             Kind::Cylinder => vec![
@@ -195,8 +198,7 @@ struct Case {
     kind: Kind,
     world_from_object: Affine3A,
     object_from_world: Affine3A,
-    /// The smallest scale factor of the map: an object-space error `e` is at most a world-space
-    /// error of `e * min_scale`... and conversely a world error `w` is at most `w / min_scale`
+    /// The smallest scale factor of the map: a world-space error `w` is at most `w / min_scale`
     /// in object space.
     min_scale: f32,
 }
@@ -463,7 +465,10 @@ fn random_rays_hit_the_surface(case: &Case) {
             // The target is on the plane: the hit is there, up to rounding over the cosine.
             let cos = a.ray.dir.dot(hit.normal).abs();
             let slack = 1e-5 * (1.0 + a.ray.origin.abs().max_element() + reach) / cos;
-            assert!((hit.t - reach).abs() <= slack, "hit {hit:?} not at its target");
+            assert!(
+                (hit.t - reach).abs() <= slack,
+                "hit {hit:?} not at its target"
+            );
         } else if a.must_hit {
             assert!(hit.t <= reach * (1.0 + 1e-5), "hit {hit:?} past its target");
         }
@@ -555,7 +560,10 @@ fn inward_spawned_rays_hit_the_far_side(case: &Case) {
             }
             let ray = Ray::spawn(hit.point, hit.normal, dir);
             rays += 1;
-            if case.kind.implicit(case.to_object(ray.origin)) > -case.tolerance(ray.origin) {
+            // Outside, or too close to the surface to tell (a tenth of the tolerance is still
+            // well above the rounding of the origin, and well below the offset).
+            let depth = -case.kind.implicit(case.to_object(ray.origin));
+            if depth < 0.1 * case.tolerance(ray.origin) {
                 spawned_outside += 1;
                 continue;
             }
@@ -790,7 +798,7 @@ shape_suite!(cone cone_needle: Case::cone([0.2, 3.0, 0.2], [45.0, 0.0, 0.0], [2.
 /// Closed-form cases: distances and normals worked out by hand.
 mod analytic {
     use super::*;
-    use std::f32::consts::{FRAC_1_SQRT_2, SQRT_2};
+    use std::f32::consts::SQRT_2;
 
     fn v(x: f32, y: f32, z: f32) -> Vec3 {
         Vec3::new(x, y, z)
@@ -907,7 +915,10 @@ mod analytic {
         // point reported the neighbour's normal, along the ray, for a third of them.
         let shapes = [
             (Transform::IDENTITY, 1.0),
-            (placed([1.0, 2.0, 3.0], [10.0, 90.0, 0.0], [0.5, 0.0, 0.0]), 3.0),
+            (
+                placed([1.0, 2.0, 3.0], [10.0, 90.0, 0.0], [0.5, 0.0, 0.0]),
+                3.0,
+            ),
         ];
         for (transform, size) in shapes {
             let b = Shape::Cuboid(Cuboid::new(transform));
@@ -918,11 +929,7 @@ mod analytic {
                 let ulps = (rng.next_f32() * 9.0) as i32 - 4;
                 let x = 0.5 + ulps as f32 * f32::EPSILON / 4.0;
                 let target = v(x, 0.5, rng.next_f32() - 0.5);
-                let dir = v(
-                    rng.next_f32(),
-                    -rng.next_f32() - 0.01,
-                    rng.next_f32() - 0.5,
-                );
+                let dir = v(rng.next_f32(), -rng.next_f32() - 0.01, rng.next_f32() - 0.5);
                 let axes = [[0, 1, 2], [1, 2, 0], [2, 0, 1]][(rng.next_f32() * 3.0) as usize];
                 let signs = v(
                     signed_half(rng.next_f32()),
@@ -1048,14 +1055,15 @@ mod analytic {
 
     #[test]
     fn transformed_cones_hit_where_expected() {
-        // Radius 2, height 4, upside down (180° about x) and moved to stand on z... apex at
-        // (0, -4, 0) + (1, 1, 1), base disc at y = 1.
+        // Radius 2, height 4, upside down (180° about x) and moved by (1, 1, 1): the base disc
+        // at y = 1 faces +y, the apex is at (1, -3, 1).
         let c = cone([2.0, 4.0, 2.0], [180.0, 0.0, 0.0], [1.0, 1.0, 1.0]);
         expect_hit(&c, v(1.5, 10.0, 1.0), -Vec3::Y, 9.0, Vec3::Y);
+        // Up the axis into the apex, which reports the axis as its normal.
         expect_hit(&c, v(1.0, -10.0, 1.0), Vec3::Y, 7.0, -Vec3::Y);
-        // Half way down (y = -1) the radius is 1; the side's normal is along the gradient of
-        // x² + z² - (2 - ((1 - y)/2)·2)²... in world terms (2, -1) per unit of (radial, y)
-        // direction for a base radius 2 over height 4: slope normal (4, -2) ∝ (2, -1).
+        // Half way up from the apex (y = -1) the radius is 1. In the (x, y) plane the side runs
+        // from the apex (1, -3) to the rim (3, 1), along (2, 4), so its outward normal is
+        // along (4, -2).
         expect_hit(&c, v(10.0, -1.0, 1.0), -Vec3::X, 8.0, v(2.0, -1.0, 0.0));
         // Elliptic: radii 1 (x) and 0.5 (z), height 2; at y = 1 the radii halve.
         let e = cone([1.0, 2.0, 0.5], [0.0; 3], [0.0; 3]);
@@ -1086,7 +1094,6 @@ mod analytic {
             v(1.0, 1.0, 0.0),
         );
         expect_miss(&t, Vec3::ZERO, v(1.0, -1.0, 0.0));
-        let _ = FRAC_1_SQRT_2;
     }
 
     #[test]

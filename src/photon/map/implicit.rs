@@ -127,7 +127,10 @@ impl ImplicitKdTree {
             "bucket size {bucket} outside 1..={MAX_BUCKET}"
         );
         let n = photons.len();
-        assert!(u32::try_from(n).is_ok(), "{n} photons do not fit u32 indices");
+        assert!(
+            u32::try_from(n).is_ok(),
+            "{n} photons do not fit u32 indices"
+        );
         let depth = depth_for(n, bucket);
         assert!(depth as usize <= MAX_DEPTH);
 
@@ -159,8 +162,7 @@ impl ImplicitKdTree {
 
     /// Bytes held by the tree (positions and nodes), not counting the photons.
     pub(super) fn heap_bytes(&self) -> usize {
-        self.coords.capacity() * size_of::<f32>()
-            + self.nodes.capacity() * size_of::<Node>()
+        self.coords.capacity() * size_of::<f32>() + self.nodes.capacity() * size_of::<Node>()
     }
 
     /// The at most `k` photons nearest to `point` with squared distance `<= max_r2`, nearest
@@ -225,7 +227,11 @@ impl ImplicitKdTree {
             // The next deferred child still closer than the (shrunk) radius.
             loop {
                 if top == 0 {
-                    if std::env::var_os("NOSORT").is_none() { out.sort_unstable_by(|a, b| a.distance_squared.total_cmp(&b.distance_squared)); }
+                    if std::env::var_os("NOSORT").is_none() {
+                        out.sort_unstable_by(|a, b| {
+                            a.distance_squared.total_cmp(&b.distance_squared)
+                        });
+                    }
                     return;
                 }
                 top -= 1;
@@ -334,9 +340,8 @@ impl Shape {
         // With fewer photons than leaves (tiny maps, small buckets) the right side may be
         // empty: a split at +∞ sends every query left and prunes the right.
         let split = if mid < len {
-            let (_, median, _) = records.select_nth_unstable_by(mid, |a, b| {
-                a.position[axis].total_cmp(&b.position[axis])
-            });
+            let (_, median, _) = records
+                .select_nth_unstable_by(mid, |a, b| a.position[axis].total_cmp(&b.position[axis]));
             median.position[axis]
         } else {
             f32::INFINITY
@@ -409,8 +414,7 @@ fn heap_replace_top(heap: &mut [Neighbor], item: Neighbor) {
             break;
         }
         let right = left + 1;
-        let child = if right < len && heap[right].distance_squared > heap[left].distance_squared
-        {
+        let child = if right < len && heap[right].distance_squared > heap[left].distance_squared {
             right
         } else {
             left
