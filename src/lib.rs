@@ -14,6 +14,7 @@
 
 #![warn(missing_docs)]
 
+pub mod accel;
 pub mod bench;
 pub mod camera;
 pub mod color;

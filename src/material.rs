@@ -116,6 +116,20 @@ impl Default for ClassicMaterial {
 }
 
 impl ClassicMaterial {
+    /// The Phong lobe `cos^specular_exponent` for `cos = max(R·V, 0)`. Integral exponents (the
+    /// usual case) take repeated multiplication instead of `powf`, which profiles showed as a
+    /// sixth of the camera pass.
+    #[inline]
+    pub fn phong(&self, cos: f32) -> f32 {
+        let cos = cos.max(0.0);
+        let e = self.specular_exponent;
+        if e.fract() == 0.0 && e <= 1024.0 {
+            cos.powi(e as i32)
+        } else {
+            cos.powf(e)
+        }
+    }
+
     /// Whether photons and camera rays pass through it.
     pub fn is_transparent(&self) -> bool {
         self.transparency > 0.0
@@ -277,6 +291,21 @@ mod tests {
             two_sided: true,
         });
         assert_eq!(two.lobes(1.0, false).diffuse, Rgb::splat(0.5));
+    }
+
+    #[test]
+    fn phong_lobe_matches_powf_for_integral_and_fractional_exponents() {
+        for e in [0.0f32, 1.0, 3.0, 32.0, 2.5, 60.25] {
+            let m = ClassicMaterial {
+                specular_exponent: e,
+                ..ClassicMaterial::default()
+            };
+            for cos in [0.0f32, 0.3, 0.9, 1.0] {
+                let want = cos.powf(e);
+                assert!((m.phong(cos) - want).abs() <= 1e-6 * want.max(1.0), "{cos}^{e}");
+            }
+            assert_eq!(m.phong(-0.5), if e == 0.0 { 1.0 } else { 0.0 });
+        }
     }
 
     #[test]

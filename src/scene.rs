@@ -3,6 +3,7 @@
 //! A `Scene` is built once by a loader ([`crate::io`]) that has checked every value, so the
 //! render phases never validate again.
 
+use crate::accel::Accel;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::geometry::shape::Shape;
@@ -116,6 +117,10 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Pass settings.
     pub settings: RenderSettings,
+    /// The tree over [`Scene::objects`] that [`Scene::intersect`] and [`Scene::occluded`] use,
+    /// built on the first query: the objects must not be changed after that (set this field to
+    /// `Default::default()` to have it rebuilt). Build scenes with `accel: Default::default()`.
+    pub accel: Accel,
 }
 
 /// A hit together with the object that was hit.
@@ -130,30 +135,22 @@ pub struct SceneHit<'a> {
 }
 
 impl Scene {
-    /// The nearest hit along `ray` closer than `t_max`.
+    /// The nearest hit along `ray` closer than `t_max`; among hits at the same distance, the
+    /// object listed first. Builds the acceleration structure on the first call.
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SceneHit<'_>> {
-        let mut best: Option<SceneHit<'_>> = None;
-        let mut t_max = t_max;
-        for (object_index, object) in self.objects.iter().enumerate() {
-            if let Some(hit) = object.shape.intersect(ray, t_max) {
-                t_max = hit.t;
-                best = Some(SceneHit {
-                    hit,
-                    object_index,
-                    object,
-                });
-            }
-        }
-        best
+        let (hit, object_index) = self.accel.get(&self.objects).intersect(&self.objects, ray, t_max)?;
+        Some(SceneHit {
+            hit,
+            object_index,
+            object: &self.objects[object_index],
+        })
     }
 
     /// Whether anything lies along `ray` closer than `t_max` (for shadow rays).
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        self.objects
-            .iter()
-            .any(|o| o.shape.intersect(ray, t_max).is_some())
+        self.accel.get(&self.objects).occluded(&self.objects, ray, t_max)
     }
 
     /// The material of an object.

@@ -61,6 +61,7 @@ fn furnace(global_map: bool) -> Scene {
             max_photon_bounces: 64,
             ..RenderSettings::default()
         },
+        accel: Default::default(),
     }
 }
 

@@ -442,11 +442,11 @@ fn ranges_are_checked() {
             "at least 0",
         ),
         (
-            "[[lights]]\ntype = \"spot\"\n",
+            "[[lights]]\ntype = \"sun\"\n",
             5,
             8,
             "lights[0].type",
-            "expected one of \"point\"",
+            "expected one of \"point\", \"spot\"",
         ),
         (
             "[[lights]]\nposition = [0, 5, 0]\n",

@@ -4,6 +4,7 @@
 //! self-intersection comes from offsetting spawned ray origins along the surface normal
 //! ([`Ray::spawn`]), not from double precision.
 
+pub mod bvh;
 pub mod shape;
 mod transform;
 
@@ -69,6 +70,26 @@ pub struct Hit {
     /// Unit geometric normal, always pointing out of the shape (for a plane: along its normal),
     /// whichever side the ray came from.
     pub normal: Vec3,
+    /// Unit normal for shading: the interpolated vertex normal of a smooth mesh, turned to the
+    /// side of [`Hit::normal`] if it was not there; equal to `normal` for analytic shapes.
+    ///
+    /// It is kept apart from the geometric normal because the two serve different ends: the
+    /// geometric one says which side of the surface a ray is on (and so where spawned rays must
+    /// start), the shading one only bends the BSDF's frame.
+    pub shading_normal: Vec3,
+}
+
+impl Hit {
+    /// A hit whose shading normal is its geometric normal (every analytic shape).
+    #[inline]
+    pub fn flat(t: f32, point: Vec3, normal: Vec3) -> Self {
+        Self {
+            t,
+            point,
+            normal,
+            shading_normal: normal,
+        }
+    }
 }
 
 /// An axis-aligned bounding box.
@@ -111,6 +132,25 @@ impl Aabb {
     /// Whether the box holds nothing.
     pub fn is_empty(&self) -> bool {
         self.min.cmpgt(self.max).any()
+    }
+
+    /// Edge lengths (negative for the empty box).
+    pub fn extent(&self) -> Vec3 {
+        self.max - self.min
+    }
+
+    /// Surface area, the probability weight of the surface area heuristic; 0 for the empty box.
+    pub fn surface_area(&self) -> f32 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let e = self.extent();
+        2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+    }
+
+    /// Whether `p` lies in the box (boundary included).
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
 }
 

@@ -129,7 +129,7 @@ impl<'a> Whitted<'a> {
             let l = shadow.dir;
             let diffuse = light.diffuse * m.color * (m.diffuse * normal.dot(l));
             let r = reflect(-l, normal);
-            let spec = r.dot(to_viewer).max(0.0).powf(m.specular_exponent);
+            let spec = m.phong(r.dot(to_viewer));
             color += diffuse + light.specular * (m.specular * spec);
         }
         color

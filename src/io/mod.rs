@@ -1,6 +1,8 @@
 //! Reading scenes and writing images.
 
 pub mod image;
+pub mod mesh;
+pub mod mitsuba;
 pub mod scene_toml;
 
 use std::path::{Path, PathBuf};
@@ -81,11 +83,15 @@ pub enum LoadError {
     NotFound(String),
 }
 
-/// Loads a scene from a path, choosing the reader by extension.
+/// Loads a scene from a path, choosing the reader by extension: `.xml` is a Mitsuba 3 scene
+/// ([`mitsuba`]), anything else the TOML format ([`scene_toml`]).
 ///
 /// A file that is not text (not UTF-8) is reported as a [`SceneError`] at the first byte that
 /// is not, like any other file that is not a scene, rather than as an I/O failure.
 pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
+    let xml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
     let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),
         source,
@@ -95,19 +101,26 @@ pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
         Err(e) => {
             let valid = e.utf8_error().valid_up_to();
             let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]);
+            let kind = if xml {
+                "a Mitsuba scene is an XML text file"
+            } else {
+                "a scene is a TOML text file"
+            };
             return Err(SceneError::at_offset(
                 path,
                 &prefix,
                 valid,
                 "-",
-                format!(
-                    "not a text file: byte {valid} is not valid UTF-8 (a scene is a TOML text file)"
-                ),
+                format!("not a text file: byte {valid} is not valid UTF-8 ({kind})"),
             )
             .into());
         }
     };
-    Ok(scene_toml::parse(&text, path)?)
+    if xml {
+        Ok(mitsuba::parse(&text, path)?)
+    } else {
+        Ok(scene_toml::parse(&text, path)?)
+    }
 }
 
 #[cfg(test)]

@@ -18,10 +18,10 @@ use super::SceneError;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Plane, Shape, Sphere};
-use crate::geometry::{Aabb, Transform, Vec3};
-use crate::light::{Light, PointLight};
-use crate::material::{ClassicMaterial, Material};
-use crate::scene::{CausticLookup, Object, RenderSettings, Scene};
+use crate::geometry::{Aabb, Frame, Transform, Vec3};
+use crate::light::{AreaLight, Light, PointLight, SpotLight};
+use crate::material::{ClassicMaterial, Conductor, Dielectric, Diffuse, Material};
+use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
 use std::collections::HashMap;
 use std::fmt::Display;
 use std::ops::{Range, RangeInclusive};
@@ -155,11 +155,16 @@ const RENDER: Schema = Schema {
         "caustic_scale",
         "caustic_lookup",
         "seed",
+        "integrator",
+        "global_map",
+        "global_gather_count",
+        "final_gather_rays",
     ],
 };
 const MATERIAL: Schema = Schema {
-    name: "a material",
+    name: "a classic material",
     fields: &[
+        "type",
         "color",
         "ambient",
         "diffuse",
@@ -170,15 +175,45 @@ const MATERIAL: Schema = Schema {
         "refractive_index",
     ],
 };
+const DIFFUSE: Schema = Schema {
+    name: "a diffuse material",
+    fields: &["type", "reflectance", "two_sided"],
+};
+const DIELECTRIC: Schema = Schema {
+    name: "a dielectric material",
+    fields: &["type", "int_ior", "ext_ior", "absorption"],
+};
+const CONDUCTOR: Schema = Schema {
+    name: "a conductor material",
+    fields: &["type", "reflectance", "two_sided"],
+};
 const POINT_LIGHT: Schema = Schema {
     name: "a point light",
     fields: &[
-        "type", "position", "color", "energy", "ambient", "diffuse", "specular",
+        "type",
+        "position",
+        "color",
+        "energy",
+        "intensity",
+        "ambient",
+        "diffuse",
+        "specular",
+    ],
+};
+const SPOT_LIGHT: Schema = Schema {
+    name: "a spot light",
+    fields: &[
+        "type",
+        "position",
+        "look_at",
+        "intensity",
+        "cutoff_angle",
+        "beam_width",
     ],
 };
 const SPHERE: Schema = Schema {
     name: "a sphere",
-    fields: &["type", "material", "center", "radius"],
+    fields: &["type", "material", "center", "radius", "emission"],
 };
 const PLANE: Schema = Schema {
     name: "a plane",
@@ -205,9 +240,32 @@ const TRANSFORM: Schema = Schema {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum LightKind {
     Point,
+    Spot,
 }
 
-const LIGHT_KINDS: &[(&str, LightKind)] = &[("point", LightKind::Point)];
+const LIGHT_KINDS: &[(&str, LightKind)] = &[("point", LightKind::Point), ("spot", LightKind::Spot)];
+
+/// The kinds of material, by their `type` (`classic` when it is left out).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum MaterialKind {
+    Classic,
+    Diffuse,
+    Dielectric,
+    Conductor,
+}
+
+const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
+    ("classic", MaterialKind::Classic),
+    ("diffuse", MaterialKind::Diffuse),
+    ("dielectric", MaterialKind::Dielectric),
+    ("conductor", MaterialKind::Conductor),
+];
+
+/// The values of `integrator`.
+const INTEGRATORS: &[(&str, Integrator)] = &[
+    ("whitted", Integrator::Whitted),
+    ("photon-mapping", Integrator::PhotonMapping),
+];
 
 /// The kinds of shape, by their `type`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -613,6 +671,19 @@ impl<'a, 'i> Table<'a, 'i> {
         }
     }
 
+    /// Field `name` as a boolean; `default` if it is left out.
+    fn boolean(&self, name: &str, default: bool) -> Read<bool> {
+        match self.get(name) {
+            None => Ok(default),
+            Some(value) => match value.get_ref() {
+                DeValue::Boolean(b) => Ok(*b),
+                other => Err(self
+                    .at(name)
+                    .problem(format!("expected true or false, found {}", describe(other)))),
+            },
+        }
+    }
+
     /// Field `name`, if given, as a string.
     fn text(&self, name: &str) -> Read<Option<Text<'a>>> {
         let Some(value) = self.get(name) else {
@@ -757,6 +828,13 @@ fn read_scene(doc: &DeTable) -> Read<Scene> {
         .into_iter()
         .map(|(path, value)| read_shape(value, path, &material_index))
         .collect::<Read<Vec<_>>>()?;
+    // Every emitting shape is an area light.
+    let mut lights = lights;
+    for (object, o) in objects.iter().enumerate() {
+        if let Some(radiance) = o.emission {
+            lights.push(Light::Area(AreaLight { object, radiance }));
+        }
+    }
 
     // A scene without [render] takes every default, as an empty [render] would.
     let no_render = DeTable::new();
@@ -774,6 +852,7 @@ fn read_scene(doc: &DeTable) -> Read<Scene> {
         materials,
         objects,
         settings,
+        accel: Default::default(),
     })
 }
 
@@ -847,42 +926,90 @@ fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a 
     entries.sort_by_key(|(key, _)| key.span().start);
     for (key, value) in entries {
         let name: &'a str = key.get_ref();
-        let t = Table::new(value, child("materials", name), &MATERIAL)?;
-        let fraction = |field: &str| {
-            t.number(field, Some(0.0))?
-                .check(|v| (0.0..=1.0).contains(&v), "between 0 and 1")
+        let path = child("materials", name);
+        let kind = match value.get_ref() {
+            DeValue::Table(entries) if entries.get("type").is_some() => {
+                tag(value, &path, "material", MATERIAL_KINDS)?
+            }
+            _ => MaterialKind::Classic,
         };
-        let color = t.color("color", [1.0; 3])?;
-        let ambient = fraction("ambient")?;
-        let diffuse = fraction("diffuse")?;
-        let specular = fraction("specular")?;
-        let specular_exponent = t
-            .number("specular_exponent", Some(32.0))?
-            .check(|e| e >= 0.0, "at least 0")?;
-        let reflectivity = fraction("reflectivity")?;
-        let transparency = fraction("transparency")?;
-        if reflectivity + transparency > 1.0 {
-            return Err(t.at("transparency").problem(format!(
-                "reflectivity + transparency must be at most 1 (they share the light leaving \
-                 the surface), found {reflectivity} + {transparency}"
-            )));
-        }
-        let refractive_index = t
-            .number("refractive_index", Some(1.0))?
-            .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")?;
+        let material = match kind {
+            MaterialKind::Classic => read_classic_material(&Table::new(value, path, &MATERIAL)?)?,
+            MaterialKind::Diffuse => {
+                let t = Table::new(value, path, &DIFFUSE)?;
+                Material::Diffuse(Diffuse {
+                    reflectance: albedo(&t, "reflectance", [0.5; 3])?,
+                    two_sided: t.boolean("two_sided", false)?,
+                })
+            }
+            MaterialKind::Conductor => {
+                let t = Table::new(value, path, &CONDUCTOR)?;
+                Material::Conductor(Conductor {
+                    reflectance: albedo(&t, "reflectance", [1.0; 3])?,
+                    two_sided: t.boolean("two_sided", false)?,
+                })
+            }
+            MaterialKind::Dielectric => {
+                let t = Table::new(value, path, &DIELECTRIC)?;
+                let ior = |field: &str, default: f32| {
+                    t.number(field, Some(default))?
+                        .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")
+                };
+                Material::Dielectric(Dielectric {
+                    int_ior: ior("int_ior", 1.5)?,
+                    ext_ior: ior("ext_ior", 1.0)?,
+                    absorption: t.color("absorption", [0.0; 3])?,
+                })
+            }
+        };
         index.insert(name, materials.len());
-        materials.push(Material::Classic(ClassicMaterial {
-            color,
-            ambient,
-            diffuse,
-            specular,
-            specular_exponent,
-            reflectivity,
-            transparency,
-            refractive_index,
-        }));
+        materials.push(material);
     }
     Ok((materials, index))
+}
+
+/// The fields of a classic (seed) material.
+fn read_classic_material(t: &Table) -> Read<Material> {
+    let fraction = |field: &str| {
+        t.number(field, Some(0.0))?
+            .check(|v| (0.0..=1.0).contains(&v), "between 0 and 1")
+    };
+    let color = t.color("color", [1.0; 3])?;
+    let ambient = fraction("ambient")?;
+    let diffuse = fraction("diffuse")?;
+    let specular = fraction("specular")?;
+    let specular_exponent = t
+        .number("specular_exponent", Some(32.0))?
+        .check(|e| e >= 0.0, "at least 0")?;
+    let reflectivity = fraction("reflectivity")?;
+    let transparency = fraction("transparency")?;
+    if reflectivity + transparency > 1.0 {
+        return Err(t.at("transparency").problem(format!(
+            "reflectivity + transparency must be at most 1 (they share the light leaving \
+             the surface), found {reflectivity} + {transparency}"
+        )));
+    }
+    let refractive_index = t
+        .number("refractive_index", Some(1.0))?
+        .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")?;
+    Ok(Material::Classic(ClassicMaterial {
+        color,
+        ambient,
+        diffuse,
+        specular,
+        specular_exponent,
+        reflectivity,
+        transparency,
+        refractive_index,
+    }))
+}
+
+/// A reflectance: a colour with every channel in [0, 1] (more would create energy).
+fn albedo(t: &Table, name: &str, default: [f32; 3]) -> Read<Rgb> {
+    t.vector(name, Some(default))?.check_each(
+        |c| (0.0..=1.0).contains(&c),
+        "between 0 and 1 (a surface cannot reflect more light than it receives)",
+    )
 }
 
 /// One `[[lights]]` entry.
@@ -892,19 +1019,61 @@ fn read_light(value: &Value, path: String) -> Read<Light> {
             let t = Table::new(value, path, &POINT_LIGHT)?;
             let position = t.vector("position", None)?.value;
             let color = t.color("color", [1.0; 3])?;
-            let energy = t
-                .number("energy", None)?
-                .check(|e| e >= 0.0, "at least 0")?;
+            // A classic light gives its flux as `energy` (intensity = energy · colour / 4π);
+            // a physical one its radiant intensity in W/sr. Exactly one of the two.
+            let intensity = match (t.get("energy"), t.get("intensity")) {
+                (Some(_), Some(_)) => {
+                    return Err(t.at("intensity").problem(
+                        "give either `energy` (the seed's flux) or `intensity` (W/sr), not both",
+                    ));
+                }
+                (None, Some(_)) => t.color("intensity", [0.0; 3])? * color,
+                (_, None) => {
+                    let energy = t
+                        .number("energy", None)
+                        .map_err(|_| {
+                            t.missing(
+                                "energy",
+                                "a number (the seed's flux), or `intensity` in W/sr",
+                            )
+                        })?
+                        .check(|e| e >= 0.0, "at least 0")?;
+                    color * (energy / (4.0 * std::f32::consts::PI))
+                }
+            };
             let ambient = t.color("ambient", [0.0; 3])?;
             let diffuse = t.color("diffuse", [1.0; 3])?;
             let specular = t.color("specular", [1.0; 3])?;
-            // The seed's energy is the light's flux: intensity = energy · colour / 4π.
             Ok(Light::Point(PointLight {
                 position,
-                intensity: color * (energy / (4.0 * std::f32::consts::PI)),
+                intensity,
                 ambient,
                 diffuse,
                 specular,
+            }))
+        }
+        LightKind::Spot => {
+            let t = Table::new(value, path, &SPOT_LIGHT)?;
+            let position = t.vector("position", None)?.value;
+            let target = t.vector("look_at", None)?;
+            let Some(axis) = (target.value - position).try_normalize() else {
+                return Err(target
+                    .at
+                    .problem("must differ from `position`: the spot would point nowhere"));
+            };
+            let intensity = t.color("intensity", [1.0; 3])?;
+            let cutoff = t
+                .number("cutoff_angle", Some(20.0))?
+                .check(|a| a > 0.0 && a <= 180.0, "between 0 (excluded) and 180 degrees")?;
+            let beam_width = t
+                .number("beam_width", Some(cutoff * 0.75))?
+                .check(|a| a > 0.0 && a <= cutoff, "greater than 0 and at most cutoff_angle")?;
+            Ok(Light::Spot(SpotLight {
+                position,
+                frame: Frame::from_normal(axis),
+                intensity,
+                cutoff: cutoff.to_radians(),
+                beam_width: beam_width.to_radians(),
             }))
         }
     }
@@ -977,11 +1146,17 @@ fn read_shape(value: &Value, path: String, materials: &HashMap<&str, usize>) -> 
             }
         }
     };
+    // Only shapes that can be sampled by area have `emission` in their schema.
+    let emission = if t.schema.fields.contains(&"emission") && t.get("emission").is_some() {
+        Some(t.color("emission", [0.0; 3])?)
+    } else {
+        None
+    };
     Ok(Object {
         shape,
         material,
         map_scale,
-        emission: None,
+        emission,
     })
 }
 
@@ -1047,6 +1222,29 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
             })?,
     };
     let seed = t.integer("seed", defaults.seed, 0..=u64::MAX)?;
+    let integrator = match t.text("integrator")? {
+        None => defaults.integrator,
+        Some(text) => INTEGRATORS
+            .iter()
+            .find(|(name, _)| *name == text.value)
+            .map(|&(_, i)| i)
+            .ok_or_else(|| {
+                let names = INTEGRATORS.iter().map(|(name, _)| *name);
+                text.at.problem(format!(
+                    "unknown integrator {:?}{}; expected one of {}",
+                    text.value,
+                    did_you_mean(text.value, names.clone(), "\""),
+                    list(names, "\"")
+                ))
+            })?,
+    };
+    let global_map = t.boolean("global_map", defaults.global_map)?;
+    let global_gather_count = t.integer(
+        "global_gather_count",
+        defaults.global_gather_count as u32,
+        1..=MAX_GATHER_COUNT,
+    )? as usize;
+    let final_gather_rays = t.integer("final_gather_rays", defaults.final_gather_rays, 1..=4096)?;
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1081,7 +1279,10 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         caustic_scale,
         caustic_lookup,
         seed,
-        ..defaults
+        integrator,
+        global_map,
+        global_gather_count,
+        final_gather_rays,
     })
 }
 

@@ -46,7 +46,7 @@ pub fn seed_caustic(
             continue;
         }
         let h = (l + at.to_viewer).normalize_or_zero();
-        let spec = at.normal.dot(h).max(0.0).powf(material.specular_exponent);
+        let spec = material.phong(at.normal.dot(h));
         let weight =
             material.color * (material.diffuse * cos) + Rgb::splat(material.specular * spec);
         sum += weight * photon.power;

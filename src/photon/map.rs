@@ -17,7 +17,10 @@ use implicit::ImplicitKdTree;
 use kiddo_tree::KiddoTree;
 
 /// One photon found by a query.
-#[derive(Clone, Copy, Debug, PartialEq)]
+// `repr(C)` with the index first: `key` packs the same 8 bytes, which the compiler turns into a
+// single load, so heap and sort comparisons are one integer comparison.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(8))]
 pub struct Neighbor {
     /// Index into [`PhotonMap::photons`].
     pub index: u32,
@@ -25,11 +28,20 @@ pub struct Neighbor {
     pub distance_squared: f32,
 }
 
+impl Neighbor {
+    /// Orders by distance, then index: the bits of a non-negative `f32` order as the number
+    /// does, so the distance's bits above the index give one `u64` that compares like the pair.
+    #[inline]
+    fn key(&self) -> u64 {
+        (u64::from(self.distance_squared.to_bits()) << 32) | u64::from(self.index)
+    }
+}
+
 /// Which search structure a [`PhotonMap`] is built on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Backend {
     /// Our implicit balanced kd-tree: median splits on the widest axis of each cell, leaves of at
-    /// most 12 photons, photons stored in tree order, no allocation per query. Several times
+    /// most 32 photons, photons stored in tree order, no allocation per query. Several times
     /// faster than [`Backend::Kiddo`] on photons on surfaces (see `benches/photon_map.rs`).
     #[default]
     Implicit,
@@ -62,11 +74,7 @@ impl PhotonMap {
     /// # Panics
     /// If there are more than `u32::MAX` photons.
     pub fn build_with(photons: Vec<Photon>, backend: Backend) -> Self {
-        let bucket = std::env::var("CAUSTIC_BUCKET")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(implicit::DEFAULT_BUCKET);
-        Self::build_implicit_or(photons, backend, bucket)
+        Self::build_implicit_or(photons, backend, implicit::DEFAULT_BUCKET)
     }
 
     /// [`PhotonMap::build_with`], with `bucket` photons per leaf at most for the implicit tree.

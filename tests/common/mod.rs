@@ -81,5 +81,6 @@ pub fn ball_over_floor(radius: f32, n: f32, floor_y: f32, light: Vec3, photons: 
             photons,
             ..RenderSettings::default()
         },
+        accel: Default::default(),
     }
 }

@@ -11,10 +11,10 @@
     </integrator>
 
     <sensor type="perspective">
-        <float name="fov" value="40"/>
+        <float name="fov" value="50"/>
         <string name="fov_axis" value="x"/>
         <transform name="to_world">
-            <lookat origin="1.5, 4.5, 5.5" target="-0.8, 0.6, 0" up="0, 1, 0"/>
+            <lookat origin="1.0, 3.6, 4.6" target="-0.7, 0.4, 0" up="0, 1, 0"/>
         </transform>
         <sampler type="independent">
             <integer name="sample_count" value="$spp"/>
@@ -27,8 +27,8 @@
     </sensor>
 
     <emitter type="point">
-        <point name="position" x="3" y="8" z="0"/>
-        <rgb name="intensity" value="100, 100, 100"/>
+        <point name="position" x="1.5" y="4.5" z="0"/>
+        <rgb name="intensity" value="30, 30, 30"/>
     </emitter>
 
     <bsdf type="diffuse" id="floor_white">
@@ -50,7 +50,7 @@
     </shape>
 
     <shape type="sphere">
-        <point name="center" x="0" y="2" z="0"/>
+        <point name="center" x="0" y="1.9" z="0"/>
         <float name="radius" value="1"/>
         <ref id="glass"/>
     </shape>

@@ -1,28 +1,48 @@
-//! The closed cylinder: a canonical cylinder with both caps, placed by a transform.
+//! The cylinder: a canonical cylinder, closed by both caps or open (Mitsuba's), placed by a
+//! transform.
 
 use super::{
     ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
+    solve_quadratic,
 };
 use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
 
-/// Radius 1 about the +y axis, from y = 0 to y = 1, closed by discs at both ends; a scale of
-/// `(r, h, r)` gives radius `r` and height `h`.
+/// Radius 1 about the +y axis, from y = 0 to y = 1, closed by discs at both ends or open; a
+/// scale of `(r, h, r)` gives radius `r` and height `h`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cylinder {
     /// Object to world.
     pub transform: Transform,
+    /// Whether the ends are closed by caps (a solid) or open (a tube: Mitsuba's `cylinder`).
+    pub closed: bool,
 }
 
 impl Cylinder {
-    /// A cylinder placed by `transform`.
+    /// A closed cylinder placed by `transform`.
     pub fn new(transform: Transform) -> Self {
-        Self { transform }
+        Self {
+            transform,
+            closed: true,
+        }
+    }
+
+    /// An open cylinder (the side only, as Mitsuba 3's `cylinder`, which has no caps) placed
+    /// by `transform`. Its normal points away from the axis whichever side a ray comes from.
+    pub fn open(transform: Transform) -> Self {
+        Self {
+            transform,
+            closed: false,
+        }
     }
 
     /// Nearest hit in `(0, t_max)`.
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
-        intersect_transformed(&self.transform, ray, t_max, canonical)
+        if self.closed {
+            intersect_transformed(&self.transform, ray, t_max, canonical)
+        } else {
+            intersect_transformed(&self.transform, ray, t_max, canonical_open)
+        }
     }
 
     /// World-space bounds.
@@ -65,4 +85,35 @@ fn canonical(ray: &Ray, t_max: f32) -> Option<ObjectHit> {
         point,
         normal,
     })
+}
+
+/// The open canonical cylinder: the first root of `x² + z² = 1` in `(0, t_max)` whose point
+/// lies in `0 <= y <= 1` (a ray can enter through an open end and meet the inside of the
+/// wall). Coefficients in f64, as for the closed one.
+fn canonical_open(ray: &Ray, t_max: f32) -> Option<ObjectHit> {
+    let (o, d) = (ray.origin.as_dvec3(), ray.dir.as_dvec3());
+    let a = d.x * d.x + d.z * d.z;
+    let b = 2.0 * (o.x * d.x + o.z * d.z);
+    let c = o.x * o.x + o.z * o.z - 1.0;
+    // A ray along the axis (a = b = 0) never meets the side.
+    let (t0, t1) = solve_quadratic(a, b, c)?;
+    for t64 in [t0, t1] {
+        // Decide in f32, as reported: a root that rounds to 0 is the surface the ray starts on.
+        let t = t64 as f32;
+        if !(t > 0.0 && t < t_max) {
+            continue;
+        }
+        let p = o + d * t64;
+        if !(0.0..=1.0).contains(&p.y) {
+            continue;
+        }
+        let r = (p.x * p.x + p.z * p.z).sqrt();
+        let n = Vec3::new((p.x / r) as f32, 0.0, (p.z / r) as f32);
+        return Some(ObjectHit {
+            t,
+            point: Vec3::new(n.x, p.y as f32, n.z),
+            normal: n,
+        });
+    }
+    None
 }

@@ -1,14 +1,17 @@
 //! The closed set of shapes a scene is made of.
 //!
 //! Each shape answers two questions: where does a ray first meet it ([`Shape::intersect`]) and
-//! what box holds it ([`Shape::bounds`]). Sphere and plane are stored in world space; box,
-//! cylinder and cone are canonical shapes placed by a [`Transform`].
+//! what box holds it ([`Shape::bounds`]). Sphere, plane and mesh are stored in world space; box,
+//! cylinder, cone, rectangle and disk are canonical shapes placed by a [`Transform`].
 
 mod area;
 mod cone;
 mod cuboid;
 mod cylinder;
+mod disk;
+pub(crate) mod mesh;
 mod plane;
+mod rectangle;
 mod sphere;
 #[cfg(test)]
 mod tests;
@@ -16,7 +19,10 @@ mod tests;
 pub use cone::Cone;
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
+pub use disk::Disk;
+pub use mesh::{Mesh, MeshError};
 pub use plane::Plane;
+pub use rectangle::Rectangle;
 pub use sphere::Sphere;
 
 use super::{Aabb, Hit, Ray, Transform};
@@ -30,11 +36,17 @@ pub enum Shape {
     Plane(Plane),
     /// A box: the unit cube `[-0.5, 0.5]^3` placed by a transform.
     Cuboid(Cuboid),
-    /// A closed cylinder: radius 1, axis +y from y = 0 to y = 1, with both caps, placed by a
+    /// A cylinder: radius 1, axis +y from y = 0 to y = 1, with both caps or open, placed by a
     /// transform.
     Cylinder(Cylinder),
     /// A closed cone: base disc of radius 1 at y = 0, apex at (0, 1, 0), placed by a transform.
     Cone(Cone),
+    /// Mitsuba's rectangle: the square `[-1, 1]²` at z = 0, normal +z, placed by a transform.
+    Rectangle(Rectangle),
+    /// Mitsuba's disk: the unit disc at z = 0, normal +z, placed by a transform.
+    Disk(Disk),
+    /// A triangle mesh in world space.
+    Mesh(Mesh),
 }
 
 impl Shape {
@@ -47,6 +59,19 @@ impl Shape {
             Shape::Cuboid(s) => s.intersect(ray, t_max),
             Shape::Cylinder(s) => s.intersect(ray, t_max),
             Shape::Cone(s) => s.intersect(ray, t_max),
+            Shape::Rectangle(s) => s.intersect(ray, t_max),
+            Shape::Disk(s) => s.intersect(ray, t_max),
+            Shape::Mesh(s) => s.intersect(ray, t_max),
+        }
+    }
+
+    /// Whether any part of the shape lies along `ray` in `(0, t_max)` (for shadow rays: a
+    /// mesh stops at the first triangle it finds).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        match self {
+            Shape::Mesh(s) => s.occluded(ray, t_max),
+            _ => self.intersect(ray, t_max).is_some(),
         }
     }
 
@@ -58,12 +83,22 @@ impl Shape {
             Shape::Cuboid(s) => Some(s.bounds()),
             Shape::Cylinder(s) => Some(s.bounds()),
             Shape::Cone(s) => Some(s.bounds()),
+            Shape::Rectangle(s) => Some(s.bounds()),
+            Shape::Disk(s) => Some(s.bounds()),
+            Shape::Mesh(s) => Some(s.bounds()),
         }
     }
 
-    /// Whether the shape encloses a volume (has an inside a ray can travel through).
+    /// Whether the shape encloses a volume (has an inside a ray can travel through): not the
+    /// plane, rectangle, disk or open cylinder, and a mesh only if it is closed and consistently
+    /// oriented ([`Mesh::is_closed`]).
     pub fn is_closed(&self) -> bool {
-        !matches!(self, Shape::Plane(_))
+        match self {
+            Shape::Plane(_) | Shape::Rectangle(_) | Shape::Disk(_) => false,
+            Shape::Cylinder(c) => c.closed,
+            Shape::Mesh(m) => m.is_closed(),
+            Shape::Sphere(_) | Shape::Cuboid(_) | Shape::Cone(_) => true,
+        }
     }
 
     /// A short name for messages and statistics.
@@ -72,8 +107,12 @@ impl Shape {
             Shape::Sphere(_) => "sphere",
             Shape::Plane(_) => "plane",
             Shape::Cuboid(_) => "box",
-            Shape::Cylinder(_) => "cylinder",
+            Shape::Cylinder(c) if c.closed => "cylinder",
+            Shape::Cylinder(_) => "open cylinder",
             Shape::Cone(_) => "cone",
+            Shape::Rectangle(_) => "rectangle",
+            Shape::Disk(_) => "disk",
+            Shape::Mesh(_) => "mesh",
         }
     }
 }
@@ -246,9 +285,9 @@ pub(crate) fn intersect_transformed(
 ) -> Option<Hit> {
     let local = transform.ray_to_object(ray);
     let hit = canonical(&local, t_max)?;
-    Some(Hit {
-        t: hit.t,
-        point: transform.point_to_world(hit.point),
-        normal: transform.normal_to_world(hit.normal),
-    })
+    Some(Hit::flat(
+        hit.t,
+        transform.point_to_world(hit.point),
+        transform.normal_to_world(hit.normal),
+    ))
 }

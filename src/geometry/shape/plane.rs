@@ -35,10 +35,6 @@ impl Plane {
         let hit = ray.at(t);
         // Remove the error along the normal: the point lies on the plane to rounding.
         let point = hit - self.normal * (hit - self.point).dot(self.normal);
-        Some(Hit {
-            t,
-            point,
-            normal: self.normal,
-        })
+        Some(Hit::flat(t, point, self.normal))
     }
 }

@@ -50,7 +50,7 @@ impl Sphere {
         // Project back onto the surface: removes the error of the root along the ray.
         let normal = (point - self.center).normalize();
         let point = self.center + normal * self.radius;
-        Some(Hit { t, point, normal })
+        Some(Hit::flat(t, point, normal))
     }
 
     /// World-space bounds.

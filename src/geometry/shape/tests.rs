@@ -10,7 +10,8 @@
 //! body (which holds on faces, edges and the cone's apex alike) and, away from edges, the
 //! gradient of the active face; the closed-form cases work their distances out by hand.
 
-use super::{Cone, Cuboid, Cylinder, Plane, Shape, Sphere};
+use super::mesh::fixtures;
+use super::{Cone, Cuboid, Cylinder, Disk, Mesh, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Hit, Ray, SPAWN_EPSILON, Transform, Vec3};
 use crate::sampling::{Rng, uniform_sphere};
 use glam::{Affine3A, Quat};
@@ -33,6 +34,50 @@ enum Kind {
     Cylinder,
     /// Base disc radius 1 at y = 0, apex (0, 1, 0).
     Cone,
+    /// The square `[-1, 1]²` at z = 0, normal +z.
+    Rectangle,
+    /// The unit disc at z = 0, normal +z.
+    Disk,
+    /// Radius 1 about +y, y in `[0, 1]`, no caps.
+    OpenCylinder,
+    /// A convex polyhedron (a tessellated sphere as a mesh).
+    Polyhedron(&'static Polyhedron),
+}
+
+/// A convex polyhedron described independently of the mesh that renders it: the planes of its
+/// faces, its vertices and its edges.
+#[derive(Debug, PartialEq)]
+struct Polyhedron {
+    /// Outward unit normal and offset of each face's plane: the body is `n·p <= d`.
+    planes: Vec<(Vec3, f32)>,
+    vertices: Vec<Vec3>,
+    edges: Vec<(Vec3, Vec3)>,
+}
+
+impl Polyhedron {
+    /// The polyhedron of a closed convex triangle mesh (leaked: the suite's kinds are `Copy`).
+    fn of(positions: &[Vec3], faces: &[[u32; 3]]) -> &'static Self {
+        let planes = faces
+            .iter()
+            .map(|f| {
+                let [a, b, c] = f.map(|i| positions[i as usize]);
+                let n = (b - a).cross(c - a).normalize();
+                (n, n.dot(a))
+            })
+            .collect();
+        let edges = faces
+            .iter()
+            .flat_map(|f| {
+                let [a, b, c] = f.map(|i| positions[i as usize]);
+                [(a, b), (b, c), (c, a)]
+            })
+            .collect();
+        Box::leak(Box::new(Self {
+            planes,
+            vertices: positions.to_vec(),
+            edges,
+        }))
+    }
 }
 
 /// One smooth piece of a canonical surface, evaluated at a point.
@@ -90,6 +135,40 @@ impl Kind {
                 ),
                 piece(-p.y, Some(-Vec3::Y), 0.0),
             ],
+            // Open surfaces: their one piece; the rim is checked by `within_rim`.
+            Kind::Rectangle | Kind::Disk => vec![piece(p.z, Some(Vec3::Z), 0.0)],
+            Kind::OpenCylinder => vec![piece(r - 1.0, radial, 1.0)],
+            Kind::Polyhedron(poly) => poly
+                .planes
+                .iter()
+                .map(|&(n, d)| piece(n.dot(p) - d, Some(n), 0.0))
+                .collect(),
+        }
+    }
+
+    /// Whether the surface is flat (a ray meets it at most once).
+    fn is_flat(self) -> bool {
+        matches!(self, Kind::Plane | Kind::Rectangle | Kind::Disk)
+    }
+
+    /// Whether the shape bounds a solid.
+    fn is_solid(self) -> bool {
+        !self.is_flat() && self != Kind::OpenCylinder
+    }
+
+    /// Whether rays can start inside it: solids and the tube.
+    fn has_inside(self) -> bool {
+        !self.is_flat()
+    }
+
+    /// Whether object-space `p`, on the surface's plane or quadric, lies within its rim (up to
+    /// `tol`): the open shapes' extent, which their one piece does not describe.
+    fn within_rim(self, p: Vec3, tol: f32) -> bool {
+        match self {
+            Kind::Rectangle => p.x.abs() <= 1.0 + tol && p.y.abs() <= 1.0 + tol,
+            Kind::Disk => (p.x * p.x + p.y * p.y).sqrt() <= 1.0 + tol,
+            Kind::OpenCylinder => (-tol..=1.0 + tol).contains(&p.y),
+            _ => true,
         }
     }
 
@@ -117,8 +196,22 @@ impl Kind {
                 }
             }
             Kind::Cube => 0.5 * n.abs().element_sum(),
-            Kind::Cylinder => n_xz + n.y.max(0.0),
+            // The tube's normals are those of the solid's side.
+            Kind::Cylinder | Kind::OpenCylinder => n_xz + n.y.max(0.0),
             Kind::Cone => n_xz.max(n.y),
+            // Only +z, as for the plane.
+            Kind::Rectangle | Kind::Disk => {
+                if n.x.hypot(n.y) < 1e-6 && n.z > 0.0 {
+                    0.0
+                } else {
+                    f32::INFINITY
+                }
+            }
+            Kind::Polyhedron(poly) => poly
+                .vertices
+                .iter()
+                .map(|v| n.dot(*v))
+                .fold(f32::NEG_INFINITY, f32::max),
         }
     }
 
@@ -128,7 +221,14 @@ impl Kind {
             Kind::Sphere => (Vec3::splat(-1.0), Vec3::splat(1.0)),
             Kind::Plane => (Vec3::new(-5.0, 0.0, -5.0), Vec3::new(5.0, 0.0, 5.0)),
             Kind::Cube => (Vec3::splat(-0.5), Vec3::splat(0.5)),
-            Kind::Cylinder | Kind::Cone => (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 1.0, 1.0)),
+            Kind::Cylinder | Kind::Cone | Kind::OpenCylinder => {
+                (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 1.0, 1.0))
+            }
+            Kind::Rectangle | Kind::Disk => (Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0)),
+            Kind::Polyhedron(poly) => {
+                let b = poly.vertices.iter().fold(Aabb::EMPTY, |b, v| b.grow(*v));
+                (b.min, b.max)
+            }
         };
         Aabb { min, max }
     }
@@ -140,9 +240,28 @@ impl Kind {
         let b = self.object_bounds();
         loop {
             let p = b.min + (b.max - b.min) * random_vec(rng);
-            if self == Kind::Plane || self.implicit(p) < -1e-4 {
+            let inside = match self {
+                Kind::Plane => true,
+                // On the flat shapes, away from the rim.
+                Kind::Rectangle | Kind::Disk => self.within_rim(p, -1e-4),
+                Kind::OpenCylinder => Kind::Cylinder.implicit(p) < -1e-4,
+                _ => self.implicit(p) < -1e-4,
+            };
+            if inside {
                 return p;
             }
+        }
+    }
+
+    /// A random object-space point that a ray from outside aimed at it must reach or hit
+    /// something before: inside a solid, on an open surface.
+    fn random_target(self, rng: &mut Rng) -> Vec3 {
+        match self {
+            Kind::OpenCylinder => {
+                let phi = std::f32::consts::TAU * rng.next_f32();
+                Vec3::new(phi.cos(), 0.01 + 0.98 * rng.next_f32(), phi.sin())
+            }
+            _ => self.random_inside(rng),
         }
     }
 
@@ -165,13 +284,29 @@ impl Kind {
                 p[axis] = u - 0.5;
                 p
             }
-            Kind::Cylinder => rim + Vec3::new(0.0, if v < 0.5 { 0.0 } else { 1.0 }, 0.0),
+            Kind::Cylinder | Kind::OpenCylinder => {
+                rim + Vec3::new(0.0, if v < 0.5 { 0.0 } else { 1.0 }, 0.0)
+            }
             Kind::Cone => {
                 if v < 0.2 {
                     Vec3::Y
                 } else {
                     rim
                 }
+            }
+            Kind::Rectangle => {
+                // A random side, then a random point along it.
+                let s = 2.0 * rng.next_f32() - 1.0;
+                let side = (v * 4.0) as usize % 4;
+                let (x, y) = [(s, -1.0), (s, 1.0), (-1.0, s), (1.0, s)][side];
+                Vec3::new(x, y, 0.0)
+            }
+            Kind::Disk => Vec3::new(rim.x, rim.z, 0.0),
+            Kind::Polyhedron(poly) => {
+                let (a, b) = poly.edges[(v * poly.edges.len() as f32) as usize % poly.edges.len()];
+                // Vertices too, a tenth of the time.
+                let s = if u < 0.1 { 0.0 } else { u };
+                a + (b - a) * s
             }
         }
     }
@@ -249,7 +384,12 @@ impl Case {
             Kind::Cube => Shape::Cuboid(Cuboid::new(t)),
             Kind::Cylinder => Shape::Cylinder(Cylinder::new(t)),
             Kind::Cone => Shape::Cone(Cone::new(t)),
-            Kind::Sphere | Kind::Plane => unreachable!("sphere and plane are not placed"),
+            Kind::Rectangle => Shape::Rectangle(Rectangle::new(t)),
+            Kind::Disk => Shape::Disk(Disk::new(t)),
+            Kind::OpenCylinder => Shape::Cylinder(Cylinder::open(t)),
+            Kind::Sphere | Kind::Plane | Kind::Polyhedron(_) => {
+                unreachable!("sphere, plane and meshes are not placed")
+            }
         };
         let min_scale = Vec3::from(scale).abs().min_element();
         Self::new(shape, kind, t.matrix(), min_scale)
@@ -265,6 +405,53 @@ impl Case {
 
     fn cone(scale: [f32; 3], rotate: [f32; 3], translate: [f32; 3]) -> Self {
         Self::placed(Kind::Cone, scale, rotate, translate)
+    }
+
+    fn rectangle(scale: [f32; 3], rotate: [f32; 3], translate: [f32; 3]) -> Self {
+        Self::placed(Kind::Rectangle, scale, rotate, translate)
+    }
+
+    fn disk(scale: [f32; 3], rotate: [f32; 3], translate: [f32; 3]) -> Self {
+        Self::placed(Kind::Disk, scale, rotate, translate)
+    }
+
+    fn open_cylinder(scale: [f32; 3], rotate: [f32; 3], translate: [f32; 3]) -> Self {
+        Self::placed(Kind::OpenCylinder, scale, rotate, translate)
+    }
+
+    /// The unit cube as a 12-triangle mesh, checked against the canonical cube.
+    fn mesh_cube(scale: [f32; 3], rotate: [f32; 3], translate: [f32; 3]) -> Self {
+        let t = Transform::from_srt(scale.into(), rotate.into(), translate.into()).unwrap();
+        let min_scale = Vec3::from(scale).abs().min_element();
+        Self::new(
+            Shape::Mesh(fixtures::cube(&t)),
+            Kind::Cube,
+            t.matrix(),
+            min_scale,
+        )
+    }
+
+    /// A tessellated unit sphere (an icosphere of `level`), with the sphere's normals as
+    /// vertex normals if `smooth`, checked against its own polyhedron.
+    fn icosphere(
+        level: u32,
+        smooth: bool,
+        scale: [f32; 3],
+        rotate: [f32; 3],
+        translate: [f32; 3],
+    ) -> Self {
+        let t = Transform::from_srt(scale.into(), rotate.into(), translate.into()).unwrap();
+        let (positions, faces) = fixtures::icosphere(level);
+        let poly = Polyhedron::of(&positions, &faces);
+        let normals = smooth.then(|| positions.clone());
+        let mesh = Mesh::new(positions, normals, faces, &t).unwrap();
+        let min_scale = Vec3::from(scale).abs().min_element();
+        Self::new(
+            Shape::Mesh(mesh),
+            Kind::Polyhedron(poly),
+            t.matrix(),
+            min_scale,
+        )
     }
 
     fn to_object(&self, p: Vec3) -> Vec3 {
@@ -350,7 +537,7 @@ fn outside_rays(case: &Case, seed: u64) -> Vec<Aimed> {
             let origin = center + random_dir(&mut rng) * (radius * (1.5 + 3.0 * rng.next_f32()));
             let must_hit = i % 2 == 1;
             let target = if must_hit {
-                case.kind.random_inside(&mut rng)
+                case.kind.random_target(&mut rng)
             } else {
                 let b = case.kind.object_bounds();
                 b.min + (b.max - b.min) * random_vec(&mut rng)
@@ -402,12 +589,27 @@ fn check_hit(case: &Case, ray: &Ray, hit: &Hit, t_max: f32, what: &str) {
         ctx()
     );
 
+    assert!(
+        (hit.shading_normal.length() - 1.0).abs() < 1e-5
+            && hit.shading_normal.dot(hit.normal) >= 0.0,
+        "shading normal not unit or on the other side, {}",
+        ctx()
+    );
+    if !matches!(case.shape, Shape::Mesh(_)) {
+        assert_eq!(hit.shading_normal, hit.normal, "analytic shapes shade flat");
+    }
+
     let p = case.to_object(hit.point);
     let tol = case.tolerance(hit.point);
     let off = case.kind.implicit(p);
     assert!(
         off.abs() <= tol,
         "point off the surface by {off} (object space, tolerance {tol}), {}",
+        ctx()
+    );
+    assert!(
+        case.kind.within_rim(p, tol),
+        "point {p} beyond the rim, {}",
         ctx()
     );
     let n = case.normal_to_object(hit.normal);
@@ -454,14 +656,14 @@ fn random_rays_hit_the_surface(case: &Case) {
         let Some(hit) = hit else { continue };
         hits += 1;
         check_hit(case, &a.ray, &hit, f32::INFINITY, "outside ray");
-        if case.kind != Kind::Plane {
+        if case.kind.is_solid() {
             assert!(
                 a.ray.dir.dot(hit.normal) <= 1e-4,
                 "entering hit with a normal along the ray: {hit:?}"
             );
         }
         let reach = a.target.distance(a.ray.origin);
-        if case.kind == Kind::Plane {
+        if case.kind.is_flat() {
             // The target is on the plane: the hit is there, up to rounding over the cosine.
             let cos = a.ray.dir.dot(hit.normal).abs();
             let slack = 1e-5 * (1.0 + a.ray.origin.abs().max_element() + reach) / cos;
@@ -488,7 +690,7 @@ fn rays_pointing_away_miss(case: &Case) {
 /// A hit at `t` is reported for any `t_max > t` and for none `<= t`.
 fn t_max_is_respected(case: &Case) {
     let mut rays: Vec<Ray> = outside_rays(case, 13).into_iter().map(|a| a.ray).collect();
-    if case.shape.is_closed() {
+    if case.kind.has_inside() {
         rays.extend(inside_rays(case, 13));
     }
     for ray in rays {
@@ -512,7 +714,7 @@ fn surface_hits(case: &Case, seed: u64) -> Vec<Hit> {
         .iter()
         .filter_map(|a| case.intersect(&a.ray, f32::INFINITY))
         .collect();
-    if case.shape.is_closed() {
+    if case.kind.has_inside() {
         hits.extend(
             inside_rays(case, seed)
                 .iter()
@@ -523,13 +725,13 @@ fn surface_hits(case: &Case, seed: u64) -> Vec<Hit> {
 }
 
 /// pbrt-v4's "reintersect": a ray spawned from a hit point into the outward hemisphere never
-/// hits the (convex) shape again. For the plane, both hemispheres.
+/// hits the (convex) shape again. For flat shapes, both hemispheres.
 fn spawned_rays_do_not_reintersect(case: &Case) {
     for (i, hit) in surface_hits(case, 14).iter().enumerate() {
         for j in 0..DIRS_PER_HIT {
             let mut rng = Rng::for_item(14, 3, i as u64 * DIRS_PER_HIT + j);
             let mut dir = random_dir(&mut rng);
-            if case.shape.is_closed() && dir.dot(hit.normal) < 0.0 {
+            if !case.kind.is_flat() && dir.dot(hit.normal) < 0.0 {
                 dir = -dir;
             }
             let ray = Ray::spawn(hit.point, hit.normal, dir);
@@ -589,10 +791,13 @@ fn inward_spawned_rays_hit_the_far_side(case: &Case) {
     );
 }
 
-/// A ray spawned through the plane does not hit it again.
+/// A ray spawned through a flat shape does not hit it again.
 fn spawned_rays_through_the_plane_do_not_hit_it(case: &Case) {
     for (i, a) in outside_rays(case, 16).iter().enumerate() {
-        let hit = case.intersect(&a.ray, f32::INFINITY).unwrap();
+        let Some(hit) = case.intersect(&a.ray, f32::INFINITY) else {
+            assert!(!a.must_hit, "{:?} missed", a.ray);
+            continue;
+        };
         let mut rng = Rng::for_item(16, 3, i as u64);
         let mut dir = random_dir(&mut rng);
         if dir.dot(a.ray.dir) < 0.0 {
@@ -600,6 +805,88 @@ fn spawned_rays_through_the_plane_do_not_hit_it(case: &Case) {
         }
         let through = Ray::spawn(hit.point, hit.normal, dir);
         assert!(case.intersect(&through, f32::INFINITY).is_none());
+    }
+}
+
+/// A ray spawned from the open cylinder into the tube meets, if anything, the far side of the
+/// wall from inside (its outward normal along the ray), never the spot it left.
+fn inward_spawned_rays_leave_their_start(case: &Case) {
+    let mut hits = 0;
+    for (i, hit) in surface_hits(case, 15).iter().enumerate() {
+        for j in 0..DIRS_PER_HIT {
+            let mut rng = Rng::for_item(15, 3, i as u64 * DIRS_PER_HIT + j);
+            let mut dir = random_dir(&mut rng);
+            if dir.dot(hit.normal) > 0.0 {
+                dir = -dir;
+            }
+            let ray = Ray::spawn(hit.point, hit.normal, dir);
+            let Some(far) = case.intersect(&ray, f32::INFINITY) else {
+                continue;
+            };
+            hits += 1;
+            check_hit(case, &ray, &far, f32::INFINITY, "inward spawned ray");
+            assert!(
+                dir.dot(far.normal) >= -1e-4,
+                "from {hit:?}, {ray:?} -> {far:?}"
+            );
+            let offset = Case::spawn_offset(hit.point);
+            assert!(
+                far.point.distance(hit.point) > 0.1 * offset,
+                "inward ray from {hit:?} came back to its start: {far:?}"
+            );
+        }
+    }
+    assert!(hits > 0);
+}
+
+/// The rim of an open shape holds: rays aimed at points just inside it hit (at the point, for
+/// flat shapes), and for flat shapes rays aimed just outside it miss.
+fn rims_hold(case: &Case) {
+    let (center, radius) = case.bounding_sphere();
+    for i in 0..RAYS {
+        let mut rng = Rng::for_item(19, 4, i);
+        let edge = case.kind.random_edge_point(&mut rng);
+        let nudge = 10f32.powf(-1.0 - 6.0 * rng.next_f32());
+        // Along the surface: towards (or, for `sign` -1, away from) another surface point for
+        // the flat shapes, along the axis for the tube.
+        let step = |sign: f32, rng: &mut Rng| {
+            if case.kind == Kind::OpenCylinder {
+                let towards_middle = if edge.y < 0.5 { Vec3::Y } else { -Vec3::Y };
+                towards_middle * (0.5 * nudge * sign)
+            } else {
+                (case.kind.random_inside(rng) - edge) * (nudge * sign)
+            }
+        };
+        let origin = center + random_dir(&mut rng) * (2.0 * radius);
+        for sign in [1.0, -1.0] {
+            if sign < 0.0 && !case.kind.is_flat() {
+                continue;
+            }
+            let step = step(sign, &mut rng);
+            let target_obj = edge + step;
+            let target = case.to_world(target_obj);
+            let ray = Ray::new(origin, (target - origin).normalize());
+            let clear = step.length() > 10.0 * case.tolerance(target);
+            let hit = case.intersect(&ray, f32::INFINITY);
+            if let Some(hit) = hit {
+                check_hit(case, &ray, &hit, f32::INFINITY, "ray aimed at a rim");
+                assert!(
+                    sign > 0.0 || !clear,
+                    "{ray:?} aimed outside the rim at {target_obj} hit {hit:?}"
+                );
+                if case.kind.is_flat() {
+                    let reach = target.distance(origin);
+                    let cos = ray.dir.dot(hit.normal).abs();
+                    let slack = 1e-5 * (1.0 + origin.abs().max_element() + reach) / cos;
+                    assert!((hit.t - reach).abs() <= slack, "{hit:?} not at its target");
+                }
+            } else {
+                assert!(
+                    sign < 0.0 || !clear,
+                    "{ray:?} aimed just inside the rim at {target_obj} missed"
+                );
+            }
+        }
     }
 }
 
@@ -741,6 +1028,48 @@ macro_rules! shape_suite {
             }
         }
     };
+    (flat $name:ident: $case:expr) => {
+        mod $name {
+            use super::*;
+            fn case() -> Case {
+                $case
+            }
+            shape_suite!(@common);
+            shape_suite!(@bounded_open);
+            #[test]
+            fn spawned_rays_through_it_do_not_hit_it() {
+                super::spawned_rays_through_the_plane_do_not_hit_it(&case());
+            }
+        }
+    };
+    (tube $name:ident: $case:expr) => {
+        mod $name {
+            use super::*;
+            fn case() -> Case {
+                $case
+            }
+            shape_suite!(@common);
+            shape_suite!(@bounded_open);
+            #[test]
+            fn inward_spawned_rays_leave_their_start() {
+                super::inward_spawned_rays_leave_their_start(&case());
+            }
+        }
+    };
+    (@bounded_open) => {
+        #[test]
+        fn bounds_contain_every_hit() {
+            super::bounds_contain_every_hit(&case());
+        }
+        #[test]
+        fn rims_hold() {
+            super::rims_hold(&case());
+        }
+        #[test]
+        fn is_open() {
+            assert!(!case().shape.is_closed());
+        }
+    };
     (@common) => {
         #[test]
         fn random_rays_hit_the_surface() {
@@ -776,6 +1105,10 @@ macro_rules! shape_suite {
         fn edges_do_not_leak() {
             super::edges_do_not_leak(&case());
         }
+        #[test]
+        fn is_closed() {
+            assert!(case().shape.is_closed());
+        }
     };
 }
 
@@ -794,6 +1127,19 @@ shape_suite!(closed cylinder_disc: Case::cylinder([3.0, 0.1, 2.0], [10.0, 20.0, 
 shape_suite!(cone cone_unit: Case::cone([1.0; 3], [0.0; 3], [0.0; 3]));
 shape_suite!(cone cone_placed: Case::cone([1.5, 0.5, 0.7], [-20.0, 70.0, 10.0], [0.0, -3.0, 1.0]));
 shape_suite!(cone cone_needle: Case::cone([0.2, 3.0, 0.2], [45.0, 0.0, 0.0], [2.0, 1.0, -1.0]));
+shape_suite!(flat rectangle_unit: Case::rectangle([1.0; 3], [0.0; 3], [0.0; 3]));
+shape_suite!(flat rectangle_placed: Case::rectangle([2.0, 0.5, 3.0], [30.0, 45.0, 60.0], [1.0, 2.0, -3.0]));
+shape_suite!(flat rectangle_far: Case::rectangle([10.0, 4.0, 1.0], [-90.0, 0.0, 15.0], [20.0, -5.0, 40.0]));
+shape_suite!(flat disk_unit: Case::disk([1.0; 3], [0.0; 3], [0.0; 3]));
+shape_suite!(flat disk_placed: Case::disk([0.5, 2.0, 1.0], [10.0, 20.0, 30.0], [-1.0, 0.5, 2.0]));
+shape_suite!(tube open_cylinder_unit: Case::open_cylinder([1.0; 3], [0.0; 3], [0.0; 3]));
+shape_suite!(tube open_cylinder_placed: Case::open_cylinder([0.5, 2.0, 0.5], [90.0, 0.0, 30.0], [-1.0, 0.5, 2.0]));
+shape_suite!(tube open_cylinder_ring: Case::open_cylinder([3.0, 0.1, 2.0], [10.0, 20.0, 30.0], [5.0, -5.0, 5.0]));
+shape_suite!(closed mesh_cube_unit: Case::mesh_cube([1.0; 3], [0.0; 3], [0.0; 3]));
+shape_suite!(closed mesh_cube_placed: Case::mesh_cube([2.0, 0.5, 3.0], [30.0, 45.0, 60.0], [1.0, 2.0, -3.0]));
+shape_suite!(closed mesh_cube_thin_far: Case::mesh_cube([10.0, 0.2, 4.0], [0.0, 0.0, 15.0], [20.0, -5.0, 40.0]));
+shape_suite!(closed icosphere_flat: Case::icosphere(2, false, [1.0; 3], [0.0; 3], [0.0; 3]));
+shape_suite!(closed icosphere_smooth: Case::icosphere(3, true, [2.0, 1.0, 0.5], [10.0, 70.0, -30.0], [3.0, -2.0, 5.0]));
 
 /// Closed-form cases: distances and normals worked out by hand.
 mod analytic {

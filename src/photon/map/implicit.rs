@@ -5,40 +5,43 @@
 //!
 //! The photons themselves are permuted into tree order, so a leaf is a contiguous run of
 //! photons and a [`Neighbor`] index is simply a position in that order: no index array, no
-//! indirection, and the photons a gather returns sit next to each other in memory. Their
-//! positions are copied into three arrays (`xs`, `ys`, `zs`, structure of arrays) so a leaf
-//! scan streams through contiguous floats and the distance loop vectorises.
+//! indirection, and the photons a gather returns sit next to each other in memory for the
+//! caller's shading loop too.
 //!
-//! The tree is complete: every leaf sits at the same depth `d`, and the photons in tree order are
-//! cut into `2^d` leaves of (almost) equal size, leaf `j` holding `[j·n / 2^d, (j+1)·n / 2^d)`.
-//! Because the ranges follow from the count alone, leaves store nothing; only the `2^d - 1`
-//! internal nodes do, as one split value and one axis each (8 bytes), in depth-first preorder
+//! The tree is complete: every leaf sits at the same depth `d`, and the photons in tree order
+//! are cut into `2^d` leaves of (almost) equal size, leaf `j` holding `[j·n / 2^d, (j+1)·n /
+//! 2^d)`. Because the ranges follow from the count alone, leaves store nothing; only the `2^d -
+//! 1` internal nodes do, as one split value and one axis each (8 bytes), in depth-first preorder
 //! (a node's left child follows it, its right child follows the whole left subtree). Preorder
 //! keeps each subtree contiguous, which lets the build hand disjoint halves of the node array to
-//! two threads and keeps the near child next to its parent during a query. `d` is the smallest
-//! depth whose leaves hold at most the bucket size, so leaves hold between half and all of it.
+//! two threads. `d` is the smallest depth whose leaves hold at most the bucket size, so leaves
+//! hold between half and all of it.
+//!
+//! Positions are copied out of the photons leaf by leaf (12 bytes a photon): each leaf's block
+//! holds its x coordinates, then its y, then its z, so a leaf scan reads one contiguous block
+//! and its distance loop vectorises.
 //!
 //! # Split rule
 //!
-//! Each node splits its photons at the median (the exact position dictated by the leaf ranges)
-//! along the axis of the **largest extent of the photons' bounding box**. Generic trees that
-//! cycle x, y, z waste every third level on photons that lie on a plane (all y equal): the split
-//! separates nothing and the query must visit both halves. Splitting on the largest extent
-//! never picks a degenerate axis while another has spread, so flat and curved surfaces alike are
-//! cut into compact cells along the surface, and median splits keep the tree balanced however
+//! Each node splits its photons at the median (the exact position the leaf ranges dictate)
+//! along the axis of the **largest extent of its photons' bounding box**. Generic trees that
+//! cycle x, y, z waste every third level on photons that lie on a plane (all y equal): that
+//! split separates nothing, and every query must visit both halves. The largest extent never
+//! picks a degenerate axis while another has spread, so flat and curved surfaces alike are cut
+//! into compact cells along the surface, and median splits keep the tree balanced however
 //! clustered the photons are (a caustic's bright spot just gets smaller cells).
 //!
 //! # Query
 //!
-//! The k nearest are kept in a bounded max-heap (the caller's `Vec`, reused, so a lookup does not
-//! allocate once it has grown to `k`): its top is the farthest photon kept, so a closer candidate
-//! replaces it in `O(log k)`, and once the heap is full the search radius shrinks to that top.
-//! The traversal is depth first, nearer child first, with an explicit fixed-size stack of the
-//! farther children; each deferred child carries the squared distance from the query to its
-//! cell per axis (Arya and Mount's incremental distance), so it is skipped when popped if the
-//! radius has meanwhile shrunk below it. The cell distance is summed in the same order as the
-//! photon distances, and rounding is monotonic, so it never exceeds the distance of a photon in
-//! the cell: pruning is exact, not approximate.
+//! The k nearest are kept in a bounded max-heap (in the caller's `Vec`, reused, so a lookup does
+//! not allocate once it has grown to `k`): its top is the farthest photon kept, so a nearer
+//! candidate replaces it in `O(log k)`, and once the heap is full the search radius shrinks to
+//! that top. The traversal is depth first, nearer child first, with an explicit fixed-size stack
+//! of the farther children; each deferred child carries the squared distance from the query to
+//! its cell along each axis (Arya and Mount's incremental distance), so it is skipped when
+//! popped if the radius has meanwhile shrunk below it. The cell distance is summed in the same
+//! order as photon distances, and rounding is monotonic, so it never exceeds the distance of a
+//! photon in the cell: pruning is exact, not approximate.
 
 use super::Neighbor;
 use crate::geometry::Vec3;
@@ -47,16 +50,19 @@ use rayon::prelude::*;
 
 /// Default photons per leaf (at most): leaves hold between half and all of it.
 ///
-/// Chosen by measurement (see `benches/photon_map.rs`): small enough that a k = 50 gather over
-/// flat photons visits few photons outside its radius, large enough that the tree is shallow and
-/// the distance loop runs on full vectors.
-pub(super) const DEFAULT_BUCKET: usize = 12;
+/// Lookup speed barely depends on it (8 to 64 measured within a few percent at k = 50 and 200:
+/// the heap, not the leaf scan, dominates); larger buckets make a shallower tree, which builds
+/// faster and takes less memory (about 0.3 bytes of nodes a photon here).
+pub(super) const DEFAULT_BUCKET: usize = 32;
 
-/// Largest bucket the leaf scan's distance buffer holds.
+/// Largest bucket the leaf scan's buffers hold.
 pub(super) const MAX_BUCKET: usize = 64;
 
 /// Deepest tree: the explicit stack holds one deferred child per level.
 const MAX_DEPTH: usize = 40;
+
+/// Records sampled (about) to choose a node's split axis.
+const EXTENT_SAMPLES: usize = 4096;
 
 /// Subtrees with fewer photons than this are built on the calling thread.
 const PARALLEL_MIN: usize = 1 << 15;
@@ -81,13 +87,13 @@ struct Record {
 /// An implicit balanced kd-tree over photon positions with bucketed leaves.
 #[derive(Clone, Debug)]
 pub(super) struct ImplicitKdTree {
-    /// Photon positions leaf by leaf, each leaf's block holding its x coordinates, then its
-    /// y, then its z (`3 * len` floats, the block of photons `lo..hi` at `3 * lo..3 * hi`).
+    /// Photon positions leaf by leaf, each leaf's block holding its x coordinates, then its y,
+    /// then its z (the block of photons `lo..hi` is `3 * lo..3 * hi`).
     coords: Vec<f32>,
-    /// Number of photons.
-    len: usize,
     /// Internal nodes in depth-first preorder; `2^depth - 1` of them.
     nodes: Vec<Node>,
+    /// Number of photons.
+    len: usize,
     /// Depth of the leaves (0: the root is a leaf).
     depth: u32,
 }
@@ -104,7 +110,7 @@ fn depth_for(n: usize, bucket: usize) -> u32 {
 /// Start (in tree order) of node `pos` (counted from the left) of `level`, for `n` photons.
 #[inline]
 fn range_start(n: usize, level: u32, pos: u32) -> usize {
-    ((pos as u64 * n as u64) >> level) as usize
+    ((u64::from(pos) * n as u64) >> level) as usize
 }
 
 /// `f32::next_up` for finite non-negative values (that method needs a newer Rust than ours).
@@ -154,8 +160,8 @@ impl ImplicitKdTree {
         *photons = ordered;
         Self {
             coords,
-            len: n,
             nodes,
+            len: n,
             depth,
         }
     }
@@ -173,16 +179,27 @@ impl ImplicitKdTree {
         if k == 0 || max_r2.is_nan() || max_r2 < 0.0 {
             return;
         }
-        out.reserve(k);
-        let query = point.to_array();
-        // A candidate is taken when `d2 < bound`: first the (inclusive) radius, then, once `k`
-        // are held, the farthest held (a tie with it gains nothing).
-        let mut bound = if max_r2.is_finite() {
-            next_up(max_r2)
-        } else {
-            f32::INFINITY
+        // The heap lives in `out`'s buffer, grown once to `k` and reused by later queries.
+        out.resize(k, Neighbor::default());
+        let mut heap = Heap {
+            items: &mut out[..],
+            len: 0,
+            // A candidate is taken when `d2 < bound`: first the (inclusive) radius, then, once
+            // `k` are held, the farthest held (a tie with it gains nothing).
+            bound: if max_r2.is_finite() {
+                next_up(max_r2)
+            } else {
+                f32::INFINITY
+            },
         };
+        self.search(point.to_array(), &mut heap);
+        let found = heap.len;
+        out.truncate(found);
+        out.sort_unstable_by_key(Neighbor::key);
+    }
 
+    /// The depth-first search proper, nearer child first.
+    fn search(&self, query: [f32; 3], heap: &mut Heap<'_>) {
         let mut stack = [Pending::default(); MAX_DEPTH + 1];
         let mut top = 0;
         let mut next = Pending::default();
@@ -201,15 +218,14 @@ impl ImplicitKdTree {
                 let right_near = diff >= 0.0;
                 let left = node + 1;
                 let right = node + (1 << (self.depth - level - 1));
-                let mut far_offsets = offsets;
-                far_offsets[axis] = diff * diff;
-                let far_d2 = cell_distance(far_offsets);
                 let (near, far) = if right_near {
                     (right, left)
                 } else {
                     (left, right)
                 };
-                if !(far_d2 >= bound) {
+                let mut far_offsets = offsets;
+                far_offsets[axis] = diff * diff;
+                if !(cell_distance(far_offsets) >= heap.bound) {
                     stack[top] = Pending {
                         node: far,
                         pos: 2 * pos + u32::from(!right_near),
@@ -222,20 +238,15 @@ impl ImplicitKdTree {
                 pos = 2 * pos + u32::from(right_near);
                 level += 1;
             }
-            self.scan_leaf(&query, pos, k, &mut bound, out);
+            self.scan_leaf(&query, pos, heap);
 
             // The next deferred child still closer than the (shrunk) radius.
             loop {
                 if top == 0 {
-                    if std::env::var_os("NOSORT").is_none() {
-                        out.sort_unstable_by(|a, b| {
-                            a.distance_squared.total_cmp(&b.distance_squared)
-                        });
-                    }
                     return;
                 }
                 top -= 1;
-                if !(cell_distance(stack[top].offsets) >= bound) {
+                if !(cell_distance(stack[top].offsets) >= heap.bound) {
                     next = stack[top];
                     break;
                 }
@@ -243,45 +254,35 @@ impl ImplicitKdTree {
         }
     }
 
-    /// Offers the photons of leaf `pos` to the heap in `out`.
+    /// Offers the photons of leaf `pos` to `heap`.
     #[inline]
-    fn scan_leaf(
-        &self,
-        query: &[f32; 3],
-        pos: u32,
-        k: usize,
-        bound: &mut f32,
-        out: &mut Vec<Neighbor>,
-    ) {
+    fn scan_leaf(&self, query: &[f32; 3], pos: u32, heap: &mut Heap<'_>) {
         let lo = range_start(self.len, self.depth, pos);
         let hi = range_start(self.len, self.depth, pos + 1);
         let block = &self.coords[3 * lo..3 * hi];
         let (xs, rest) = block.split_at(hi - lo);
         let (ys, zs) = rest.split_at(hi - lo);
-        // Distances first, in a loop without branches that the compiler vectorises; then the
-        // (rarer) heap updates.
+        // Distances first, in a loop without branches that the compiler vectorises.
         let mut d2 = [0.0f32; MAX_BUCKET];
         let d2 = &mut d2[..xs.len()];
         for (((d, &x), &y), &z) in d2.iter_mut().zip(xs).zip(ys).zip(zs) {
             let (dx, dy, dz) = (x - query[0], y - query[1], z - query[2]);
             *d = dx * dx + dy * dy + dz * dz;
         }
+        // Then the candidates, compacted without a branch on each (which would mispredict half
+        // the time), and offered.
+        let mut hits = [0u8; MAX_BUCKET];
+        let mut count = 0;
+        let limit = heap.bound;
         for (i, &d) in d2.iter().enumerate() {
-            if d < *bound {
-                let candidate = Neighbor {
-                    index: (lo + i) as u32,
-                    distance_squared: d,
-                };
-                if out.len() < k {
-                    heap_push(out, candidate);
-                    if out.len() == k {
-                        *bound = out[0].distance_squared;
-                    }
-                } else {
-                    heap_replace_top(out, candidate);
-                    *bound = out[0].distance_squared;
-                }
-            }
+            hits[count] = i as u8;
+            count += usize::from(d < limit);
+        }
+        for &i in &hits[..count] {
+            heap.offer(Neighbor {
+                index: (lo + usize::from(i)) as u32,
+                distance_squared: d2[usize::from(i)],
+            });
         }
     }
 }
@@ -306,6 +307,92 @@ struct Pending {
     offsets: [f32; 3],
 }
 
+/// The `k` nearest so far: a max-heap by [`Neighbor::key`] over a buffer of `k` slots, the
+/// first `len` of them used. Its top is the farthest kept, so a nearer candidate replaces it in
+/// `O(log k)`.
+struct Heap<'a> {
+    items: &'a mut [Neighbor],
+    len: usize,
+    /// Candidates must be nearer than this: past the radius until the heap is full, then its
+    /// top.
+    bound: f32,
+}
+
+impl Heap<'_> {
+    /// Keeps `item` if it is nearer than the bound.
+    #[inline]
+    fn offer(&mut self, item: Neighbor) {
+        if !(item.distance_squared < self.bound) {
+            return;
+        }
+        let k = self.items.len();
+        if self.len < k {
+            self.push(item);
+            if self.len == k {
+                self.bound = self.items[0].distance_squared;
+            }
+        } else {
+            self.replace_top(item);
+            self.bound = self.items[0].distance_squared;
+        }
+    }
+
+    /// Adds `item` in the first free slot and lets it rise.
+    #[inline]
+    fn push(&mut self, item: Neighbor) {
+        let heap = &mut *self.items;
+        let key = item.key();
+        let mut hole = self.len;
+        self.len += 1;
+        while hole > 0 {
+            let parent = (hole - 1) / 2;
+            if heap[parent].key() >= key {
+                break;
+            }
+            heap[hole] = heap[parent];
+            hole = parent;
+        }
+        heap[hole] = item;
+    }
+
+    /// Replaces the farthest (the full heap's top) by the nearer `item`.
+    ///
+    /// Floyd's bottom-up variant: the hole left by the top walks down the path of larger
+    /// children to the bottom without comparing against `item` (one comparison per level,
+    /// compiled to a conditional move), then `item` rises from there. A candidate nearer than
+    /// the farthest usually belongs near the bottom and rises a level or two: fewer comparisons
+    /// and far fewer mispredicted branches than the textbook sift-down.
+    #[inline]
+    fn replace_top(&mut self, item: Neighbor) {
+        let heap = &mut *self.items;
+        let len = heap.len();
+        let key = item.key();
+        let mut hole = 0;
+        loop {
+            let left = 2 * hole + 1;
+            if left + 1 >= len {
+                if left < len {
+                    heap[hole] = heap[left];
+                    hole = left;
+                }
+                break;
+            }
+            let child = left + usize::from(heap[left + 1].key() > heap[left].key());
+            heap[hole] = heap[child];
+            hole = child;
+        }
+        while hole > 0 {
+            let parent = (hole - 1) / 2;
+            if heap[parent].key() >= key {
+                break;
+            }
+            heap[hole] = heap[parent];
+            hole = parent;
+        }
+        heap[hole] = item;
+    }
+}
+
 /// What the build needs to place subtrees: the photon count and the leaf depth.
 #[derive(Clone, Copy)]
 struct Shape {
@@ -314,8 +401,8 @@ struct Shape {
 }
 
 impl Shape {
-    /// Builds the subtree of node `pos` at `level`, whose photons are `records`, whose
-    /// preorder nodes are `nodes` and whose leaf blocks are `coords`.
+    /// Builds the subtree of node `pos` at `level`, whose photons are `records`, whose preorder
+    /// nodes are `nodes` and whose leaf blocks are `coords`.
     fn build(
         self,
         records: &mut [Record],
@@ -324,8 +411,8 @@ impl Shape {
         level: u32,
         pos: u32,
     ) {
+        let len = records.len();
         if level == self.depth {
-            let len = records.len();
             for (i, r) in records.iter().enumerate() {
                 coords[i] = r.position[0];
                 coords[len + i] = r.position[1];
@@ -333,7 +420,6 @@ impl Shape {
             }
             return;
         }
-        let len = records.len();
         let axis = widest_axis(records);
         let start = range_start(self.n, level, pos);
         let mid = range_start(self.n, level + 1, 2 * pos + 1) - start;
@@ -368,10 +454,15 @@ impl Shape {
 }
 
 /// The axis along which the bounding box of `records` is widest (x on ties).
+///
+/// Large ranges are sampled (about [`EXTENT_SAMPLES`] records, evenly spaced): the axis is a
+/// heuristic that any choice keeps correct, and a full pass per node would cost as much as the
+/// median selection itself.
 fn widest_axis(records: &[Record]) -> usize {
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
-    for r in records {
+    let step = (records.len() / EXTENT_SAMPLES).max(1);
+    for r in records.iter().step_by(step) {
         for a in 0..3 {
             lo[a] = lo[a].min(r.position[a]);
             hi[a] = hi[a].max(r.position[a]);
@@ -385,47 +476,6 @@ fn widest_axis(records: &[Record]) -> usize {
         }
     }
     axis
-}
-
-/// Pushes onto the max-heap (by distance) in `heap`.
-#[inline]
-fn heap_push(heap: &mut Vec<Neighbor>, item: Neighbor) {
-    let mut i = heap.len();
-    heap.push(item);
-    while i > 0 {
-        let parent = (i - 1) / 2;
-        if heap[parent].distance_squared >= item.distance_squared {
-            break;
-        }
-        heap[i] = heap[parent];
-        i = parent;
-    }
-    heap[i] = item;
-}
-
-/// Replaces the farthest in the (non-empty) max-heap `heap` by `item` and restores the heap.
-#[inline]
-fn heap_replace_top(heap: &mut [Neighbor], item: Neighbor) {
-    let len = heap.len();
-    let mut i = 0;
-    loop {
-        let left = 2 * i + 1;
-        if left >= len {
-            break;
-        }
-        let right = left + 1;
-        let child = if right < len && heap[right].distance_squared > heap[left].distance_squared {
-            right
-        } else {
-            left
-        };
-        if heap[child].distance_squared <= item.distance_squared {
-            break;
-        }
-        heap[i] = heap[child];
-        i = child;
-    }
-    heap[i] = item;
 }
 
 #[cfg(test)]
@@ -461,5 +511,16 @@ mod tests {
             }
         }
         assert_eq!(range_start(n, 5, 32), n);
+    }
+
+    #[test]
+    fn widest_axis_ignores_the_flat_one() {
+        let records: Vec<Record> = (0..10_000)
+            .map(|i| Record {
+                position: [(i % 100) as f32, 0.5, (i / 100) as f32 * 1.5],
+                index: i,
+            })
+            .collect();
+        assert_eq!(widest_axis(&records), 2);
     }
 }

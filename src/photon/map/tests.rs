@@ -306,18 +306,7 @@ fn quick_comparison() {
         .unwrap_or(1_000_000);
     for workload in [Workload::PlaneCaustic, Workload::Sphere] {
         let photons = workload.photons(n, 1);
-        let mut queries = workload.queries(20_000, 2);
-        if std::env::var("COHERENT").is_ok() {
-            queries.sort_by_cached_key(|q| {
-                let m = |v: f32| ((v + 1.0) * 512.0) as u64;
-                let (x, y, z) = (m(q.x), m(q.y), m(q.z));
-                let mut key = 0u64;
-                for b in (0..11).rev() {
-                    key = (key << 3) | ((x >> b) & 1) << 2 | ((y >> b) & 1) << 1 | ((z >> b) & 1);
-                }
-                key
-            });
-        }
+        let queries = workload.queries(20_000, 2);
         for backend in BACKENDS {
             let start = Instant::now();
             let map = PhotonMap::build_with(photons.clone(), backend);

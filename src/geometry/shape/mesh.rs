@@ -1,0 +1,824 @@
+//! Triangle meshes: world-space triangles under their own bounding volume hierarchy.
+//!
+//! Rays meet triangles by the watertight test of Woop, Benthin and Wald ("Watertight
+//! ray/triangle intersection", JCGT 2013): vertices are moved into a frame where the ray runs
+//! along +z, and a point is inside when three edge functions share a sign. Each edge function
+//! depends only on the edge's two (transformed) vertices, so two triangles sharing an edge agree
+//! on which side of it a ray passes, and no ray slips between them.
+
+use crate::geometry::bvh::Bvh;
+use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use glam::Mat3A;
+use std::fmt;
+use std::path::PathBuf;
+use std::sync::{Arc, OnceLock};
+
+/// Most triangles in one leaf of a mesh's tree.
+const MAX_LEAF: usize = 4;
+
+/// Relative distance within which two triangle hits count as one crossing of an edge (8 ulps:
+/// the rounding of the two triangles' `t`, which are computed from different planes).
+const TIE: f32 = 8.0 * f32::EPSILON;
+
+/// Why a mesh could not be built or loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The mesh file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The mesh file is not a valid mesh of its format.
+    #[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the fault, where the format is text and the line is known.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
+    /// The mesh data of a file are inconsistent (see the inner error).
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with its data.
+        source: Box<MeshError>,
+    },
+    /// There are no triangles.
+    #[error("the mesh has no triangles")]
+    Empty,
+    /// A triangle names a vertex that does not exist.
+    #[error("triangle {triangle} refers to vertex {index}, but there are only {vertices} vertices")]
+    IndexOutOfRange {
+        /// The triangle, counted from 0 in input order.
+        triangle: usize,
+        /// The offending vertex index.
+        index: u32,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// The normals do not match the vertices one to one.
+    #[error("{normals} vertex normals for {vertices} vertices: there must be one per vertex")]
+    NormalCount {
+        /// How many normals were given.
+        normals: usize,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// A vertex position or normal is infinite or NaN.
+    #[error("vertex {index} has a non-finite {what}")]
+    NonFinite {
+        /// The vertex, counted from 0.
+        index: usize,
+        /// `position` or `normal`.
+        what: &'static str,
+    },
+    /// More vertices than 32-bit indices can address.
+    #[error("{vertices} vertices: at most 2^32 - 1 are supported")]
+    TooLarge {
+        /// How many vertices there are.
+        vertices: usize,
+    },
+}
+
+/// A triangle mesh in world space, with optional per-vertex normals for smooth shading.
+///
+/// Cheap to clone: the data sit behind an [`Arc`] and are never changed after construction.
+/// The triangles are stored in the order of the mesh's tree, not the order they were given in.
+#[derive(Clone)]
+pub struct Mesh {
+    data: Arc<MeshData>,
+}
+
+struct MeshData {
+    positions: Vec<Vec3>,
+    /// Unit (or zero, where the input had no usable normal) world-space vertex normals.
+    normals: Option<Vec<Vec3>>,
+    /// Vertex indices of each triangle, in tree order, wound counter-clockwise seen from the
+    /// side the geometric normal points to.
+    indices: Vec<[u32; 3]>,
+    /// The triangles' corners, in tree order, so that traversal reads one contiguous record.
+    corners: Vec<[Vec3; 3]>,
+    bvh: Bvh,
+    bounds: Aabb,
+    /// Whether the surface is closed and consistently oriented; computed on first request.
+    closed: OnceLock<bool>,
+    /// Cumulative areas for sampling; built on first request (only emitters need it).
+    areas: OnceLock<AreaTable>,
+}
+
+/// Triangle areas, summed: for picking a triangle in proportion to its area.
+struct AreaTable {
+    /// `cdf[i]`: the area of triangles `0..=i` over the total.
+    cdf: Vec<f32>,
+    total: f32,
+}
+
+impl Mesh {
+    /// A mesh of `indices` into `positions` (with one normal per position, if any), placed by
+    /// `transform`.
+    ///
+    /// A transform that mirrors (negative determinant) would turn the triangles' winding, and
+    /// with it their normals, inwards; the winding is reversed to keep them pointing out.
+    /// Zero-length normals are kept and fall back to the geometric normal where they weigh.
+    pub fn new(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        indices: Vec<[u32; 3]>,
+        transform: &Transform,
+    ) -> Result<Mesh, MeshError> {
+        let vertices = positions.len();
+        if u32::try_from(vertices).is_err() {
+            return Err(MeshError::TooLarge { vertices });
+        }
+        if indices.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        if let Some(index) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::NonFinite {
+                index,
+                what: "position",
+            });
+        }
+        if let Some(n) = &normals {
+            if n.len() != vertices {
+                return Err(MeshError::NormalCount {
+                    normals: n.len(),
+                    vertices,
+                });
+            }
+            if let Some(index) = n.iter().position(|n| !n.is_finite()) {
+                return Err(MeshError::NonFinite {
+                    index,
+                    what: "normal",
+                });
+            }
+        }
+        for (triangle, tri) in indices.iter().enumerate() {
+            if let Some(&index) = tri.iter().find(|&&i| i as usize >= vertices) {
+                return Err(MeshError::IndexOutOfRange {
+                    triangle,
+                    index,
+                    vertices,
+                });
+            }
+        }
+
+        let positions: Vec<Vec3> = positions
+            .into_iter()
+            .map(|p| transform.point_to_world(p))
+            .collect();
+        let normals = normals.map(|n| {
+            n.into_iter()
+                .map(|n| {
+                    if n == Vec3::ZERO {
+                        n
+                    } else {
+                        transform.normal_to_world(n)
+                    }
+                })
+                .collect()
+        });
+        let mirrored = transform.matrix().matrix3.determinant() < 0.0;
+        let indices: Vec<[u32; 3]> = if mirrored {
+            indices.into_iter().map(|[a, b, c]| [a, c, b]).collect()
+        } else {
+            indices
+        };
+
+        let corners_of = |t: &[u32; 3]| t.map(|i| positions[i as usize]);
+        let boxes: Vec<Aabb> = indices
+            .iter()
+            .map(|t| corners_of(t).into_iter().fold(Aabb::EMPTY, Aabb::grow))
+            .collect();
+        let bounds = boxes.iter().copied().fold(Aabb::EMPTY, Aabb::union);
+        let bvh = Bvh::build(&boxes, MAX_LEAF);
+        let indices: Vec<[u32; 3]> = bvh.order().iter().map(|&i| indices[i as usize]).collect();
+        let corners = indices.iter().map(corners_of).collect();
+        Ok(Mesh {
+            data: Arc::new(MeshData {
+                positions,
+                normals,
+                indices,
+                corners,
+                bvh,
+                bounds,
+                closed: OnceLock::new(),
+                areas: OnceLock::new(),
+            }),
+        })
+    }
+
+    /// World-space vertex positions.
+    pub fn positions(&self) -> &[Vec3] {
+        &self.data.positions
+    }
+
+    /// World-space unit vertex normals (zero where the input had none usable), if given.
+    pub fn normals(&self) -> Option<&[Vec3]> {
+        self.data.normals.as_deref()
+    }
+
+    /// Vertex indices of each triangle, in the order of the mesh's tree, wound
+    /// counter-clockwise seen from the side the geometric normal points to.
+    pub fn indices(&self) -> &[[u32; 3]] {
+        &self.data.indices
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.data.indices.len()
+    }
+
+    /// Nodes of the mesh's tree (a measure of its memory and build effort).
+    pub fn bvh_node_count(&self) -> usize {
+        self.data.bvh.node_count()
+    }
+
+    /// World-space bounds of the triangles.
+    pub fn bounds(&self) -> Aabb {
+        self.data.bounds
+    }
+
+    /// Whether the surface encloses a volume: every edge is shared by exactly two triangles
+    /// that traverse it in opposite directions (closed, manifold, consistently oriented).
+    /// Vertices are matched by position, so seams where a file repeats a vertex with another
+    /// normal do not open the surface. Computed once, on the first call.
+    pub fn is_closed(&self) -> bool {
+        *self.data.closed.get_or_init(|| is_closed(self))
+    }
+
+    /// Nearest hit in `(0, t_max)`.
+    ///
+    /// Where a ray crosses an edge, the crossings of the two triangles are a few ulps apart
+    /// or equal, and their order is rounding noise; but one of them may face the ray (the ray
+    /// enters there) and the other not (it leaves), and the renderer tells the two apart by the
+    /// normal. So among hits within [`TIE`] of each other the one facing the ray wins, as the
+    /// face that sets the entry does for the analytic box: a ray grazing an edge, or entering a
+    /// face next to one, is reported entering.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let d = &*self.data;
+        let sheared = ShearedRay::new(ray);
+        let faces_ray = |i: usize| {
+            let [p0, p1, p2] = d.corners[i];
+            (p1 - p0).cross(p2 - p0).dot(ray.dir) < 0.0
+        };
+        let mut best: Option<(usize, TriangleHit, bool)> = None;
+        d.bvh.traverse(ray, t_max, |range, mut limit| {
+            for i in range {
+                let Some(h) = sheared.intersect(&d.corners[i], limit) else {
+                    continue;
+                };
+                let front = faces_ray(i);
+                let better = match best {
+                    None => true,
+                    // A nearer hit, unless it is a tie that turns an entry into an exit.
+                    Some((_, b, b_front)) if h.t < b.t => {
+                        !(b_front && !front && h.t >= b.t * (1.0 - TIE))
+                    }
+                    // A tie (the limit keeps it within the band) that turns an exit into an entry.
+                    Some((_, _, b_front)) => front && !b_front,
+                };
+                if better {
+                    best = Some((i, h, front));
+                    limit = if front {
+                        h.t
+                    } else {
+                        // Leave room for an entry tied with this exit.
+                        t_max.min(h.t * (1.0 + TIE))
+                    };
+                }
+            }
+            limit
+        });
+        let (i, h, _) = best?;
+        Some(self.hit(i, &h, ray))
+    }
+
+    /// Whether any triangle lies along `ray` in `(0, t_max)`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        let d = &*self.data;
+        let sheared = ShearedRay::new(ray);
+        d.bvh.any(ray, t_max, |range| {
+            range
+                .into_iter()
+                .any(|i| sheared.intersect(&d.corners[i], t_max).is_some())
+        })
+    }
+
+    /// The full hit record for triangle `i` (tree order) at barycentrics `h`.
+    fn hit(&self, i: usize, h: &TriangleHit, ray: &Ray) -> Hit {
+        let d = &*self.data;
+        let [p0, p1, p2] = d.corners[i];
+        let [b0, b1, b2] = h.barycentric;
+        // On the triangle by construction, whatever the rounding of t along the ray.
+        let point = p0 * b0 + p1 * b1 + p2 * b2;
+        // A triangle with collinear corners can pass the test through rounding but has no
+        // normal; facing the ray is the only sensible answer.
+        let normal = (p1 - p0).cross(p2 - p0).normalize_or(-ray.dir);
+        let shading_normal = match &d.normals {
+            Some(n) => {
+                let [i0, i1, i2] = d.indices[i].map(|k| k as usize);
+                let s = n[i0] * b0 + n[i1] * b1 + n[i2] * b2;
+                let s = s.normalize_or(normal);
+                if s.dot(normal) < 0.0 { -s } else { s }
+            }
+            None => normal,
+        };
+        Hit {
+            t: h.t,
+            point,
+            normal,
+            shading_normal,
+        }
+    }
+
+    /// Total surface area.
+    pub fn area(&self) -> f32 {
+        self.area_table().total
+    }
+
+    /// A point uniform by area with its geometric normal, from two uniform numbers in [0, 1):
+    /// `u` picks a triangle in proportion to its area and, rescaled, serves again inside it.
+    pub fn sample(&self, u: f32, v: f32) -> (Vec3, Vec3) {
+        let table = self.area_table();
+        let n = table.cdf.len();
+        let i = table.cdf.partition_point(|&c| c <= u).min(n - 1);
+        let lo = if i == 0 { 0.0 } else { table.cdf[i - 1] };
+        let hi = table.cdf[i];
+        let u = if hi > lo {
+            ((u - lo) / (hi - lo)).clamp(0.0, 1.0 - f32::EPSILON / 2.0)
+        } else {
+            0.5
+        };
+        let [p0, p1, p2] = self.data.corners[i];
+        // Uniform in the triangle (the square-root warp, Shirley and Chiu).
+        let su = u.sqrt();
+        let (b1, b2) = (1.0 - su, v * su);
+        let point = p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2;
+        let normal = (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z);
+        (point, normal)
+    }
+
+    fn area_table(&self) -> &AreaTable {
+        self.data.areas.get_or_init(|| {
+            let mut sum = 0.0f64;
+            let mut cdf: Vec<f32> = Vec::with_capacity(self.data.corners.len());
+            let mut cumulative = Vec::with_capacity(self.data.corners.len());
+            for [p0, p1, p2] in &self.data.corners {
+                sum += 0.5 * f64::from((*p1 - *p0).cross(*p2 - *p0).length());
+                cumulative.push(sum);
+            }
+            cdf.extend(cumulative.iter().map(|&c| (c / sum) as f32));
+            if let Some(last) = cdf.last_mut() {
+                *last = 1.0;
+            }
+            AreaTable {
+                cdf,
+                total: sum as f32,
+            }
+        })
+    }
+}
+
+impl PartialEq for Mesh {
+    /// Equal when the geometry is: the tree and tables follow from it.
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.data, &other.data)
+            || (self.data.positions == other.data.positions
+                && self.data.normals == other.data.normals
+                && self.data.indices == other.data.indices)
+    }
+}
+
+impl fmt::Debug for Mesh {
+    /// A summary: a mesh may have millions of triangles.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Mesh")
+            .field("triangles", &self.triangle_count())
+            .field("vertices", &self.data.positions.len())
+            .field("normals", &self.data.normals.is_some())
+            .field("bounds", &self.data.bounds)
+            .finish()
+    }
+}
+
+/// Whether every directed edge of `mesh` (vertices matched by position) has exactly one twin
+/// running the other way and no duplicate.
+fn is_closed(mesh: &Mesh) -> bool {
+    let d = &*mesh.data;
+    let mut ids = std::collections::HashMap::with_capacity(d.positions.len());
+    let weld: Vec<u32> = d
+        .positions
+        .iter()
+        .map(|p| {
+            let key = p.to_array().map(f32::to_bits);
+            let next = ids.len() as u32;
+            *ids.entry(key).or_insert(next)
+        })
+        .collect();
+    let mut edges: Vec<u64> = Vec::with_capacity(3 * d.indices.len());
+    for tri in &d.indices {
+        let [a, b, c] = tri.map(|i| weld[i as usize]);
+        if a == b || b == c || c == a {
+            // A triangle with a repeated vertex has no area and bounds nothing.
+            continue;
+        }
+        for (x, y) in [(a, b), (b, c), (c, a)] {
+            edges.push(u64::from(x) << 32 | u64::from(y));
+        }
+    }
+    if edges.is_empty() {
+        return false;
+    }
+    edges.sort_unstable();
+    if edges.windows(2).any(|w| w[0] == w[1]) {
+        return false;
+    }
+    edges
+        .iter()
+        .all(|&e| edges.binary_search(&(e << 32 | e >> 32)).is_ok())
+}
+
+/// Where a ray meets a triangle.
+#[derive(Clone, Copy, Debug)]
+struct TriangleHit {
+    t: f32,
+    /// Weights of the three corners.
+    barycentric: [f32; 3],
+}
+
+/// A ray prepared for the watertight test: its origin and the map into the frame where it runs
+/// along +z with unit speed.
+struct ShearedRay {
+    origin: Vec3,
+    /// Rows: `e_kx - S_x e_kz`, `e_ky - S_y e_kz`, `S_z e_kz`, for the permutation that makes
+    /// `kz` the direction's dominant axis.
+    shear: Mat3A,
+}
+
+impl ShearedRay {
+    fn new(ray: &Ray) -> Self {
+        let d = ray.dir;
+        let a = d.abs();
+        let kz = if a.x > a.y {
+            if a.x > a.z { 0 } else { 2 }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        // Keep the winding of the permuted frame, so that edge functions keep their sign.
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
+        let unit = |k: usize| {
+            let mut e = Vec3::ZERO;
+            e[k] = 1.0;
+            e
+        };
+        let rows = [
+            unit(kx) - unit(kz) * sx,
+            unit(ky) - unit(kz) * sy,
+            unit(kz) * sz,
+        ];
+        // Products with the exact 0 and 1 entries are exact, so each sheared coordinate is
+        // rounded once, as in the paper's scalar form.
+        Self {
+            origin: ray.origin,
+            shear: Mat3A::from_cols(rows[0], rows[1], rows[2]).transpose(),
+        }
+    }
+
+    /// The hit with the triangle in `(0, t_max)`, if any; both sides count.
+    #[inline(always)]
+    fn intersect(&self, corners: &[Vec3; 3], t_max: f32) -> Option<TriangleHit> {
+        let a = self.shear * (corners[0] - self.origin);
+        let b = self.shear * (corners[1] - self.origin);
+        let c = self.shear * (corners[2] - self.origin);
+        let mut u = c.x * b.y - c.y * b.x;
+        let mut v = a.x * c.y - a.y * c.x;
+        let mut w = b.x * a.y - b.y * a.x;
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            // On an edge to f32 precision: decide in f64, where the products are exact.
+            let cross = |p: Vec3, q: Vec3| {
+                (f64::from(p.x) * f64::from(q.y) - f64::from(p.y) * f64::from(q.x)) as f32
+            };
+            u = cross(c, b);
+            v = cross(a, c);
+            w = cross(b, a);
+        }
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
+        if det == 0.0 {
+            return None;
+        }
+        // t = t_scaled / det must lie in (0, t_max); test before dividing.
+        let t_scaled = u * a.z + v * b.z + w * c.z;
+        if det < 0.0 {
+            if t_scaled >= 0.0 || t_scaled <= t_max * det {
+                return None;
+            }
+        } else if t_scaled <= 0.0 || t_scaled >= t_max * det {
+            return None;
+        }
+        let inv = det.recip();
+        let t = t_scaled * inv;
+        (t > 0.0 && t < t_max).then_some(TriangleHit {
+            t,
+            barycentric: [u * inv, v * inv, w * inv],
+        })
+    }
+}
+
+/// Test meshes, shared by the shape suite and the tests of the scene's tree.
+#[cfg(test)]
+pub(crate) mod fixtures {
+    use super::*;
+
+    /// The unit cube `[-0.5, 0.5]^3` as 12 triangles wound outwards.
+    pub fn cube(transform: &Transform) -> Mesh {
+        let positions: Vec<Vec3> = (0..8)
+            .map(|i| {
+                Vec3::new(
+                    if i & 1 == 0 { -0.5 } else { 0.5 },
+                    if i & 2 == 0 { -0.5 } else { 0.5 },
+                    if i & 4 == 0 { -0.5 } else { 0.5 },
+                )
+            })
+            .collect();
+        // Each face as a quad (counter-clockwise seen from outside), split into two triangles.
+        let quads = [
+            [0, 4, 6, 2], // -x
+            [1, 3, 7, 5], // +x
+            [0, 1, 5, 4], // -y
+            [2, 6, 7, 3], // +y
+            [0, 2, 3, 1], // -z
+            [4, 5, 7, 6], // +z
+        ];
+        let indices = quads
+            .iter()
+            .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
+            .collect();
+        Mesh::new(positions, None, indices, transform).unwrap()
+    }
+
+    /// An icosphere: the icosahedron with each face split `level` times into four, its
+    /// vertices pushed onto the unit sphere (so that each position is also its smooth normal).
+    /// Returns positions and triangles, wound outwards.
+    pub fn icosphere(level: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let t = (1.0 + 5f32.sqrt()) / 2.0;
+        let mut positions: Vec<Vec3> = [
+            [-1.0, t, 0.0],
+            [1.0, t, 0.0],
+            [-1.0, -t, 0.0],
+            [1.0, -t, 0.0],
+            [0.0, -1.0, t],
+            [0.0, 1.0, t],
+            [0.0, -1.0, -t],
+            [0.0, 1.0, -t],
+            [t, 0.0, -1.0],
+            [t, 0.0, 1.0],
+            [-t, 0.0, -1.0],
+            [-t, 0.0, 1.0],
+        ]
+        .iter()
+        .map(|&p| Vec3::from(p).normalize())
+        .collect();
+        let mut faces: Vec<[u32; 3]> = vec![
+            [0, 11, 5],
+            [0, 5, 1],
+            [0, 1, 7],
+            [0, 7, 10],
+            [0, 10, 11],
+            [1, 5, 9],
+            [5, 11, 4],
+            [11, 10, 2],
+            [10, 7, 6],
+            [7, 1, 8],
+            [3, 9, 4],
+            [3, 4, 2],
+            [3, 2, 6],
+            [3, 6, 8],
+            [3, 8, 9],
+            [4, 9, 5],
+            [2, 4, 11],
+            [6, 2, 10],
+            [8, 6, 7],
+            [9, 8, 1],
+        ];
+        for _ in 0..level {
+            let mut midpoints = std::collections::HashMap::new();
+            let mut mid = |a: u32, b: u32, positions: &mut Vec<Vec3>| {
+                *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                    let p = (positions[a as usize] + positions[b as usize]).normalize();
+                    positions.push(p);
+                    positions.len() as u32 - 1
+                })
+            };
+            faces = faces
+                .iter()
+                .flat_map(|&[a, b, c]| {
+                    let ab = mid(a, b, &mut positions);
+                    let bc = mid(b, c, &mut positions);
+                    let ca = mid(c, a, &mut positions);
+                    [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+                })
+                .collect();
+        }
+        (positions, faces)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixtures::{cube, icosphere};
+    use super::*;
+
+    fn ray(o: [f32; 3], d: [f32; 3]) -> Ray {
+        Ray::new(Vec3::from(o), Vec3::from(d).normalize())
+    }
+
+    #[test]
+    fn the_cube_is_hit_like_the_analytic_box() {
+        let m = cube(&Transform::IDENTITY);
+        let h = m.intersect(&ray([0.1, 0.2, 5.0], [0.0, 0.0, -1.0]), f32::INFINITY);
+        let h = h.expect("hit");
+        assert!((h.t - 4.5).abs() < 1e-6);
+        assert_eq!(h.normal, Vec3::Z);
+        assert_eq!(h.shading_normal, Vec3::Z);
+        // From inside, out through +x.
+        let h = m.intersect(&ray([0.0, 0.1, 0.0], [1.0, 0.0, 0.0]), f32::INFINITY);
+        assert_eq!(h.expect("hit").normal, Vec3::X);
+        assert!(
+            m.intersect(&ray([0.0, 0.6, 5.0], [0.0, 0.0, -1.0]), 10.0)
+                .is_none()
+        );
+        assert!(m.occluded(&ray([0.1, 0.2, 5.0], [0.0, 0.0, -1.0]), 10.0));
+        assert!(!m.occluded(&ray([0.1, 0.2, 5.0], [0.0, 0.0, -1.0]), 4.0));
+    }
+
+    #[test]
+    fn rays_through_shared_edges_and_vertices_never_slip_through() {
+        // A flat grid of 2 x 2 quads at z = 0, each split into two triangles: rays straight
+        // down through its vertices and the midpoints of its edges, including the diagonals.
+        let mut positions = Vec::new();
+        for y in 0..3 {
+            for x in 0..3 {
+                positions.push(Vec3::new(x as f32 * 0.7, y as f32 * 0.3, 0.0));
+            }
+        }
+        let mut indices = Vec::new();
+        for y in 0..2u32 {
+            for x in 0..2u32 {
+                let i = y * 3 + x;
+                indices.push([i, i + 1, i + 4]);
+                indices.push([i, i + 4, i + 3]);
+            }
+        }
+        let m = Mesh::new(positions.clone(), None, indices, &Transform::IDENTITY).unwrap();
+        let mut targets = positions.clone();
+        for a in &positions {
+            for b in &positions {
+                targets.push((*a + *b) * 0.5);
+            }
+        }
+        for p in targets {
+            // Inside the grid's outline (the outer boundary may rightly go either way).
+            if p.x <= 0.0 || p.x >= 1.4 || p.y <= 0.0 || p.y >= 0.6 {
+                continue;
+            }
+            for d in [[0.0, 0.0, -1.0], [0.3, -0.2, -1.0], [-0.01, 0.02, 1.0]] {
+                let d = Vec3::from(d).normalize();
+                let r = Ray::new(p - d * 3.0, d);
+                assert!(m.intersect(&r, f32::INFINITY).is_some(), "{r:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn mirrored_meshes_keep_outward_normals() {
+        let t = Transform::from_srt(Vec3::new(-1.0, 1.0, 1.0), Vec3::ZERO, Vec3::ZERO).unwrap();
+        let m = cube(&t);
+        let h = m.intersect(&ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]), f32::INFINITY);
+        assert_eq!(h.unwrap().normal, Vec3::Z);
+        let h = m.intersect(&ray([5.0, 0.0, 0.0], [-1.0, 0.0, 0.0]), f32::INFINITY);
+        assert_eq!(h.unwrap().normal, Vec3::X);
+        assert!(m.is_closed());
+    }
+
+    #[test]
+    fn vertex_normals_are_interpolated_and_face_the_geometric_side() {
+        let (positions, faces) = icosphere(2);
+        let normals = positions.clone();
+        let t = Transform::from_srt(Vec3::new(2.0, 1.0, 1.0), Vec3::ZERO, Vec3::ZERO).unwrap();
+        let m = Mesh::new(positions, Some(normals), faces, &t).unwrap();
+        for i in 0..200 {
+            let mut rng = crate::sampling::Rng::for_item(1, 0, i);
+            let d = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32());
+            let h = m
+                .intersect(&Ray::new(Vec3::ZERO, d), f32::INFINITY)
+                .unwrap();
+            assert!((h.shading_normal.length() - 1.0).abs() < 1e-5);
+            assert!(h.shading_normal.dot(h.normal) > 0.0);
+            // The ellipsoid x²/4 + y² + z² = 1 has its normal along (x/4, y, z).
+            let p = h.point;
+            let exact = Vec3::new(p.x / 4.0, p.y, p.z).normalize();
+            assert!(h.shading_normal.dot(exact) > 0.99, "{h:?}");
+        }
+        // Normals given the wrong way round are turned to the geometric side.
+        let (positions, faces) = icosphere(1);
+        let inward: Vec<Vec3> = positions.iter().map(|p| -*p).collect();
+        let m = Mesh::new(positions, Some(inward), faces, &Transform::IDENTITY).unwrap();
+        let h = m.intersect(&ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]), f32::INFINITY);
+        let h = h.unwrap();
+        assert!(h.normal.z > 0.9 && h.shading_normal.z > 0.9, "{h:?}");
+    }
+
+    #[test]
+    fn closedness_is_detected() {
+        assert!(cube(&Transform::IDENTITY).is_closed());
+        let (p, f) = icosphere(2);
+        assert!(
+            Mesh::new(p.clone(), None, f.clone(), &Transform::IDENTITY)
+                .unwrap()
+                .is_closed()
+        );
+        // One triangle missing: open.
+        let open = Mesh::new(p.clone(), None, f[1..].to_vec(), &Transform::IDENTITY).unwrap();
+        assert!(!open.is_closed());
+        // One triangle flipped: inconsistent.
+        let mut flipped = f.clone();
+        flipped[0].swap(1, 2);
+        assert!(
+            !Mesh::new(p.clone(), None, flipped, &Transform::IDENTITY)
+                .unwrap()
+                .is_closed()
+        );
+        // Seams: every triangle with its own copy of its vertices is still closed.
+        let positions: Vec<Vec3> = f.iter().flat_map(|t| t.map(|i| p[i as usize])).collect();
+        let indices = (0..f.len() as u32)
+            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+            .collect();
+        assert!(
+            Mesh::new(positions, None, indices, &Transform::IDENTITY)
+                .unwrap()
+                .is_closed()
+        );
+    }
+
+    #[test]
+    fn bad_input_is_rejected() {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+        let id = &Transform::IDENTITY;
+        assert!(matches!(
+            Mesh::new(p.clone(), None, vec![], id),
+            Err(MeshError::Empty)
+        ));
+        assert!(matches!(
+            Mesh::new(p.clone(), None, vec![[0, 1, 3]], id),
+            Err(MeshError::IndexOutOfRange {
+                triangle: 0,
+                index: 3,
+                vertices: 3
+            })
+        ));
+        assert!(matches!(
+            Mesh::new(p.clone(), Some(vec![Vec3::Z]), vec![[0, 1, 2]], id),
+            Err(MeshError::NormalCount { .. })
+        ));
+        let nan = vec![Vec3::ZERO, Vec3::X, Vec3::new(f32::NAN, 0.0, 0.0)];
+        assert!(matches!(
+            Mesh::new(nan, None, vec![[0, 1, 2]], id),
+            Err(MeshError::NonFinite { index: 2, .. })
+        ));
+        let e = Mesh::new(p, None, vec![[0, 1, 7]], id).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "triangle 0 refers to vertex 7, but there are only 3 vertices"
+        );
+    }
+
+    #[test]
+    fn clones_share_and_compare_equal() {
+        let m = cube(&Transform::IDENTITY);
+        let c = m.clone();
+        assert!(Arc::ptr_eq(&m.data, &c.data));
+        assert_eq!(m, c);
+        assert_eq!(m, cube(&Transform::IDENTITY));
+        let moved = Transform::from_srt(Vec3::ONE, Vec3::ZERO, Vec3::X).unwrap();
+        assert_ne!(m, cube(&moved));
+        assert!(format!("{m:?}").contains("triangles: 12"));
+    }
+}

@@ -1,0 +1,1450 @@
+//! Mitsuba 3 scene files: each supported construct becomes the expected scene values, and each
+//! kind of error is reported at the right line and column with the element's XML path.
+
+use caustic::color::Rgb;
+use caustic::geometry::shape::Shape;
+use caustic::geometry::{Ray, Vec3};
+use caustic::io::SceneError;
+use caustic::io::mitsuba::parse;
+use caustic::light::Light;
+use caustic::material::{Conductor, Dielectric, Diffuse, Material};
+use caustic::scene::{Integrator, Scene};
+use std::path::{Path, PathBuf};
+
+/// A scene whose body is `body`, with a default sensor unless the body has one.
+fn scene_xml(body: &str) -> String {
+    let sensor = if body.contains("<sensor") {
+        ""
+    } else {
+        r#"<sensor type="perspective"><float name="fov" value="45"/></sensor>"#
+    };
+    format!("<scene version=\"3.0.0\">\n{sensor}\n{body}\n</scene>\n")
+}
+
+#[track_caller]
+fn load(text: &str) -> Scene {
+    match parse(text, Path::new("test.xml")) {
+        Ok(scene) => scene,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[track_caller]
+fn load_body(body: &str) -> Scene {
+    load(&scene_xml(body))
+}
+
+#[track_caller]
+fn fail(text: &str) -> SceneError {
+    match parse(text, Path::new("test.xml")) {
+        Ok(_) => panic!("the scene loaded:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+/// The 1-based line and column of the first occurrence of `needle` in `text`, plus `skip`
+/// characters (to point inside it).
+fn position_of(text: &str, needle: &str, skip: usize) -> (usize, usize) {
+    let at = text.find(needle).expect("needle in text") + skip;
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before[before.rfind('\n').map_or(0, |i| i + 1)..]
+        .chars()
+        .count()
+        + 1;
+    (line, column)
+}
+
+/// Asserts that `e` is at `needle` (plus `skip`) in `text`, about `field`, with a message
+/// containing every one of `words`.
+#[track_caller]
+fn assert_error(
+    e: &SceneError,
+    text: &str,
+    needle: &str,
+    skip: usize,
+    field: &str,
+    words: &[&str],
+) {
+    let (line, column) = position_of(text, needle, skip);
+    assert_eq!((e.line, e.column), (line, column), "position of: {e}");
+    assert_eq!(e.field, field, "field of: {e}");
+    for w in words {
+        assert!(e.message.contains(w), "`{w}` not in: {e}");
+    }
+}
+
+#[track_caller]
+fn close(a: f32, b: f32, what: &str) {
+    assert!(
+        (a - b).abs() <= 1e-4 * b.abs().max(1.0),
+        "{what}: {a} vs {b}"
+    );
+}
+
+#[track_caller]
+fn close_v(a: Vec3, b: Vec3, what: &str) {
+    assert!((a - b).abs().max_element() <= 1e-4, "{what}: {a} vs {b}");
+}
+
+fn sphere(scene: &Scene, i: usize) -> (Vec3, f32) {
+    match &scene.objects[i].shape {
+        Shape::Sphere(s) => (s.center, s.radius),
+        other => panic!("not a sphere: {other:?}"),
+    }
+}
+
+/// The normal of the first hit of a ray from `origin` along `dir`.
+fn normal_seen(shape: &Shape, origin: Vec3, dir: Vec3) -> Vec3 {
+    shape
+        .intersect(&Ray::new(origin, dir.normalize()), f32::INFINITY)
+        .expect("the ray hits")
+        .normal
+}
+
+/// A fresh directory for files a test writes.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("mitsuba_xml-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+// ---------------------------------------------------------------------------------------------
+// Camera
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn a_bare_sensor_takes_mitsubas_defaults() {
+    let scene = load(r#"<scene version="3.0.0"><sensor type="perspective"/></scene>"#);
+    let c = &scene.camera;
+    assert_eq!((c.width, c.height), (768, 576));
+    close_v(c.position, Vec3::ZERO, "position");
+    close_v(c.look_at, Vec3::Z, "looks along +z");
+    close_v(c.up, Vec3::Y, "up");
+    // focal_length 50mm on a 36 × 24 mm film: a diagonal fov of 46.793°, which on a 4:3 film
+    // is 2·atan(0.6·tan(23.3965°)) = 29.1055° vertically.
+    close(c.fov_y_degrees, 29.105_46, "vertical fov");
+    assert_eq!(scene.settings.samples_per_pixel, 4);
+    assert_eq!(scene.settings.integrator, Integrator::PhotonMapping);
+    assert_eq!(scene.background, Rgb::ZERO);
+}
+
+fn camera_with(fov: &str, axis: Option<&str>, width: u32, height: u32) -> Scene {
+    let axis = axis.map_or(String::new(), |a| {
+        format!(r#"<string name="fov_axis" value="{a}"/>"#)
+    });
+    load_body(&format!(
+        r#"<sensor type="perspective">
+            <float name="fov" value="{fov}"/>{axis}
+            <film type="hdrfilm">
+                <integer name="width" value="{width}"/>
+                <integer name="height" value="{height}"/>
+                <rfilter type="box"/>
+            </film>
+        </sensor>"#
+    ))
+}
+
+#[test]
+fn fov_axes_convert_to_the_vertical_fov() {
+    // x (the default): tan(fy/2) = tan(45°) / (4/3) = 0.75, fy = 2·36.8699°.
+    close(
+        camera_with("90", None, 640, 480).camera.fov_y_degrees,
+        73.739_8,
+        "x default",
+    );
+    close(
+        camera_with("90", Some("x"), 640, 480).camera.fov_y_degrees,
+        73.739_8,
+        "x",
+    );
+    close(
+        camera_with("50", Some("y"), 640, 480).camera.fov_y_degrees,
+        50.0,
+        "y",
+    );
+    // diagonal: half-diagonal tan(45°) = 1, half-height 1·3/5, fy = 2·atan(0.6).
+    close(
+        camera_with("90", Some("diagonal"), 640, 480)
+            .camera
+            .fov_y_degrees,
+        61.927_5,
+        "diagonal",
+    );
+    // smaller / larger: on a landscape film the smaller axis is y, the larger x.
+    close(
+        camera_with("50", Some("smaller"), 640, 480)
+            .camera
+            .fov_y_degrees,
+        50.0,
+        "smaller",
+    );
+    close(
+        camera_with("90", Some("larger"), 640, 480)
+            .camera
+            .fov_y_degrees,
+        73.739_8,
+        "larger",
+    );
+    // On a portrait film 480 × 640 the smaller axis is x: fy = 2·atan(tan(30°)·4/3).
+    close(
+        camera_with("60", Some("smaller"), 480, 640)
+            .camera
+            .fov_y_degrees,
+        75.178_2,
+        "portrait",
+    );
+    close(
+        camera_with("60", Some("larger"), 480, 640)
+            .camera
+            .fov_y_degrees,
+        60.0,
+        "portrait larger",
+    );
+}
+
+#[test]
+fn a_lookat_gives_the_camera_frame_with_x_to_the_left() {
+    let scene = load_body(
+        r#"<sensor type="perspective">
+            <float name="fov" value="40"/>
+            <transform name="to_world">
+                <lookat origin="1, 2, 3" target="1, 2, 0" up="0, 1, 0"/>
+            </transform>
+        </sensor>"#,
+    );
+    let c = &scene.camera;
+    close_v(c.position, Vec3::new(1.0, 2.0, 3.0), "position");
+    close_v((c.look_at - c.position).normalize(), -Vec3::Z, "forward");
+    close_v(c.up, Vec3::Y, "up");
+    // Mitsuba's +x is up × dir = y × (−z) = −x: the left of the image. Our camera's right edge
+    // must therefore look towards +x.
+    let rays = c.rays();
+    let right = rays.ray(c.width as f32, c.height as f32 * 0.5).dir;
+    assert!(right.x > 0.0, "{right}");
+}
+
+#[test]
+fn a_camera_matrix_is_read_for_its_frame() {
+    // Rotating Mitsuba's camera (looking along +z) by 180° about y makes it look along −z;
+    // then it is lifted to y = 1. A uniform scale changes nothing.
+    let scene = load_body(
+        r#"<sensor type="perspective">
+            <transform name="to_world">
+                <scale value="3"/>
+                <rotate y="1" angle="180"/>
+                <translate x="0" y="1" z="5"/>
+            </transform>
+        </sensor>"#,
+    );
+    let c = &scene.camera;
+    close_v(c.position, Vec3::new(0.0, 1.0, 5.0), "position");
+    close_v((c.look_at - c.position).normalize(), -Vec3::Z, "forward");
+    close_v(c.up, Vec3::Y, "up");
+
+    // The same frame as a row-major matrix.
+    let scene = load_body(
+        r#"<sensor type="perspective">
+            <transform name="to_world">
+                <matrix value="-1 0 0 0  0 1 0 1  0 0 -1 5  0 0 0 1"/>
+            </transform>
+        </sensor>"#,
+    );
+    close_v(
+        scene.camera.position,
+        Vec3::new(0.0, 1.0, 5.0),
+        "matrix position",
+    );
+    close_v(
+        (scene.camera.look_at - scene.camera.position).normalize(),
+        -Vec3::Z,
+        "matrix forward",
+    );
+}
+
+#[test]
+fn cameras_that_cannot_be_represented_are_rejected() {
+    let text = scene_xml(
+        r#"<sensor type="perspective">
+            <transform name="to_world"><scale x="-1"/></transform>
+        </sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<transform",
+        0,
+        "scene/sensor/transform[@name='to_world']",
+        &["mirrors"],
+    );
+
+    let text = scene_xml(
+        r#"<sensor type="perspective">
+            <transform name="to_world"><scale x="2"/></transform>
+        </sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<transform",
+        0,
+        "scene/sensor/transform[@name='to_world']",
+        &["distort"],
+    );
+
+    let text = scene_xml(r#"<sensor type="thinlens"/>"#);
+    let e = fail(&text);
+    assert_error(&e, &text, "thinlens", 0, "scene/sensor", &["pinhole"]);
+
+    let text = scene_xml(
+        r#"<sensor type="perspective">
+            <float name="fov" value="40"/>
+            <string name="fov_axis" value="diag"/>
+        </sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"diag\"",
+        1,
+        "scene/sensor/string[@name='fov_axis']",
+        &["fov_axis", "diagonal"],
+    );
+}
+
+#[test]
+fn clipping_planes_are_checked_and_ignored() {
+    let scene = load_body(
+        r#"<sensor type="perspective">
+            <float name="near_clip" value="0.1"/>
+            <float name="far_clip" value="100"/>
+        </sensor>"#,
+    );
+    assert_eq!(scene.camera.width, 768);
+    let text = scene_xml(
+        r#"<sensor type="perspective">
+            <float name="near_clip" value="10"/>
+            <float name="far_clip" value="1"/>
+        </sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"1\"",
+        1,
+        "scene/sensor/float[@name='far_clip']",
+        &["near_clip"],
+    );
+}
+
+#[test]
+fn films_filters_and_samplers() {
+    // No filter: Mitsuba's default is gaussian; caustic accepts it and uses its box average.
+    let scene = load_body(
+        r#"<sensor type="perspective">
+            <film type="hdrfilm">
+                <integer name="width" value="32"/>
+                <integer name="height" value="24"/>
+                <string name="pixel_format" value="rgba"/>
+                <string name="component_format" value="float32"/>
+            </film>
+            <sampler type="independent">
+                <integer name="sample_count" value="10"/>
+                <integer name="seed" value="7"/>
+            </sampler>
+        </sensor>"#,
+    );
+    assert_eq!((scene.camera.width, scene.camera.height), (32, 24));
+    assert_eq!(scene.settings.samples_per_pixel, 10);
+    assert_eq!(scene.settings.seed, 7);
+
+    // Samplers that stratify round the count up as Mitsuba does.
+    for (kind, asked, got) in [
+        ("stratified", 10, 16),
+        ("ldsampler", 10, 16),
+        ("ldsampler", 17, 64),
+        ("orthogonal", 10, 25),
+        ("multijitter", 10, 12),
+        ("multijitter", 64, 64),
+    ] {
+        let scene = load_body(&format!(
+            r#"<sensor type="perspective">
+                <sampler type="{kind}"><integer name="sample_count" value="{asked}"/></sampler>
+            </sensor>"#
+        ));
+        assert_eq!(scene.settings.samples_per_pixel, got, "{kind} {asked}");
+    }
+
+    let text = scene_xml(
+        r#"<sensor type="perspective">
+            <film type="hdrfilm"><rfilter type="gaussian"/></film>
+        </sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "gaussian",
+        0,
+        "scene/sensor/film/rfilter",
+        &["box"],
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Transforms and shapes
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn transform_operations_compose_in_document_order() {
+    let scene = load_body(
+        r#"<shape type="sphere">
+            <transform name="to_world"><scale value="2"/><translate x="1"/></transform>
+        </shape>
+        <shape type="sphere">
+            <transform name="to_world"><translate x="1"/><scale value="2"/></transform>
+        </shape>
+        <shape type="sphere">
+            <transform name="to_world"><translate value="1, 0, 0"/><rotate z="1" angle="90"/></transform>
+        </shape>
+        <shape type="sphere">
+            <point name="center" x="1" y="0" z="0"/>
+            <float name="radius" value="0.5"/>
+            <transform name="to_world"><rotate value="0, 0, 1" angle="90"/><scale value="4"/></transform>
+        </shape>"#,
+    );
+    // scale then translate: the unit sphere grows to radius 2, then moves to x = 1.
+    let (c, r) = sphere(&scene, 0);
+    close_v(c, Vec3::X, "scale, translate");
+    close(r, 2.0, "radius");
+    // translate then scale: the offset is scaled too.
+    let (c, r) = sphere(&scene, 1);
+    close_v(c, Vec3::new(2.0, 0.0, 0.0), "translate, scale");
+    close(r, 2.0, "radius");
+    // translate then rotate 90° about +z (right-handed): x goes to y.
+    let (c, _) = sphere(&scene, 2);
+    close_v(c, Vec3::Y, "translate, rotate");
+    // centre and radius come before to_world: (1,0,0) → rotated to (0,1,0) → scaled to (0,4,0).
+    let (c, r) = sphere(&scene, 3);
+    close_v(c, Vec3::new(0.0, 4.0, 0.0), "center, rotate, scale");
+    close(r, 2.0, "radius 0.5 · 4");
+}
+
+#[test]
+fn matrices_and_lookats_place_shapes() {
+    let scene = load_body(
+        r#"<shape type="sphere">
+            <transform name="to_world">
+                <matrix value="2 0 0 1  0 2 0 2  0 0 2 3  0 0 0 1"/>
+            </transform>
+        </shape>
+        <shape type="sphere">
+            <transform name="to_world">
+                <matrix value="1 0 0  0 1 0  0 0 1"/>
+                <lookat origin="0, 0, 5" target="0, 0, 0"/>
+            </transform>
+        </shape>"#,
+    );
+    let (c, r) = sphere(&scene, 0);
+    close_v(c, Vec3::new(1.0, 2.0, 3.0), "matrix translation");
+    close(r, 2.0, "matrix scale");
+    let (c, r) = sphere(&scene, 1);
+    close_v(c, Vec3::new(0.0, 0.0, 5.0), "lookat origin");
+    close(r, 1.0, "lookat keeps the size");
+}
+
+#[test]
+fn rectangles_and_disks_face_their_transformed_z_and_can_be_flipped() {
+    let scene = load_body(
+        r#"<shape type="rectangle">
+            <transform name="to_world"><scale value="20"/><rotate x="1" angle="-90"/></transform>
+        </shape>
+        <shape type="rectangle">
+            <boolean name="flip_normals" value="true"/>
+            <transform name="to_world"><rotate x="1" angle="-90"/></transform>
+        </shape>
+        <shape type="disk">
+            <transform name="to_world"><scale value="0.5"/><translate z="2"/></transform>
+        </shape>"#,
+    );
+    let down = -Vec3::Y;
+    let above = Vec3::new(15.0, 1.0, 0.0);
+    // The floor (rotated −90° about x: +z → +y) is 40 × 40: a point at x = 15 is on it.
+    close_v(
+        normal_seen(&scene.objects[0].shape, above, down),
+        Vec3::Y,
+        "floor normal",
+    );
+    let above = Vec3::new(0.5, 1.0, 0.0);
+    close_v(
+        normal_seen(&scene.objects[1].shape, above, down),
+        -Vec3::Y,
+        "flipped normal",
+    );
+    let disk = &scene.objects[2].shape;
+    close_v(
+        normal_seen(disk, Vec3::new(0.4, 0.0, 5.0), -Vec3::Z),
+        Vec3::Z,
+        "disk normal",
+    );
+    assert!(
+        disk.intersect(&Ray::new(Vec3::new(0.6, 0.0, 5.0), -Vec3::Z), f32::INFINITY)
+            .is_none(),
+        "the disk has radius 0.5"
+    );
+    // Area 4 · 20² for the floor, π · 0.5² for the disk.
+    close(scene.objects[0].shape.area().unwrap(), 1600.0, "floor area");
+    close(
+        scene.objects[2].shape.area().unwrap(),
+        std::f32::consts::PI * 0.25,
+        "disk area",
+    );
+}
+
+#[test]
+fn cubes_are_mitsubas_two_unit_cube() {
+    let scene = load_body(
+        r#"<shape type="cube"><transform name="to_world"><translate x="1"/></transform></shape>"#,
+    );
+    let b = scene.objects[0].shape.bounds().unwrap();
+    close_v(b.min, Vec3::new(0.0, -1.0, -1.0), "min");
+    close_v(b.max, Vec3::new(2.0, 1.0, 1.0), "max");
+}
+
+#[test]
+fn cylinders_run_from_p0_to_p1_and_are_open() {
+    let scene = load_body(
+        r#"<shape type="cylinder">
+            <point name="p0" x="1" y="0" z="0"/>
+            <point name="p1" x="3" y="0" z="0"/>
+            <float name="radius" value="0.5"/>
+        </shape>
+        <shape type="cylinder"/>"#,
+    );
+    let s = &scene.objects[0].shape;
+    assert!(!s.is_closed(), "Mitsuba's cylinder has no caps");
+    let b = s.bounds().unwrap();
+    close_v(b.min, Vec3::new(1.0, -0.5, -0.5), "min");
+    close_v(b.max, Vec3::new(3.0, 0.5, 0.5), "max");
+    // From above, the side is met at y = 0.5 with an upward normal.
+    let hit = s
+        .intersect(&Ray::new(Vec3::new(2.0, 5.0, 0.0), -Vec3::Y), f32::INFINITY)
+        .unwrap();
+    close(hit.point.y, 0.5, "side");
+    close_v(hit.normal, Vec3::Y, "side normal");
+    // Along its axis a ray passes through the open ends.
+    assert!(
+        s.intersect(&Ray::new(Vec3::new(-5.0, 0.0, 0.0), Vec3::X), f32::INFINITY)
+            .is_none()
+    );
+    // The default: radius 1 along +z from 0 to 1.
+    let b = scene.objects[1].shape.bounds().unwrap();
+    close_v(b.min, Vec3::new(-1.0, -1.0, 0.0), "default min");
+    close_v(b.max, Vec3::new(1.0, 1.0, 1.0), "default max");
+}
+
+#[test]
+fn meshes_are_read_relative_to_the_scene_and_placed() {
+    let dir = scratch("meshes");
+    std::fs::write(
+        dir.join("tri.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n",
+    )
+    .unwrap();
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::write(
+        dir.join("sub/quad.ply"),
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+         0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
+    )
+    .unwrap();
+    let text = scene_xml(
+        r#"<shape type="obj">
+            <string name="filename" value="tri.obj"/>
+            <boolean name="face_normals" value="true"/>
+            <transform name="to_world"><translate z="2"/></transform>
+        </shape>
+        <shape type="ply">
+            <string name="filename" value="sub/quad.ply"/>
+            <boolean name="flip_normals" value="true"/>
+        </shape>"#,
+    );
+    let scene = parse(&text, &dir.join("scene.xml")).unwrap_or_else(|e| panic!("{e}"));
+    let Shape::Mesh(tri) = &scene.objects[0].shape else {
+        panic!("not a mesh");
+    };
+    assert_eq!(tri.triangle_count(), 1);
+    assert!(
+        tri.normals().is_none(),
+        "face_normals drops the vertex normals"
+    );
+    let b = tri.bounds();
+    close_v(b.min, Vec3::new(0.0, 0.0, 2.0), "placed");
+    let quad = &scene.objects[1].shape;
+    let Shape::Mesh(m) = quad else {
+        panic!("not a mesh");
+    };
+    assert_eq!(m.triangle_count(), 2);
+    // Wound counter-clockwise about +z, flipped to face −z.
+    close_v(
+        normal_seen(quad, Vec3::new(0.3, 0.6, 1.0), -Vec3::Z),
+        -Vec3::Z,
+        "flipped mesh",
+    );
+
+    let text =
+        scene_xml(r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#);
+    let e = parse(&text, &dir.join("scene.xml"))
+        .err()
+        .expect("no such file");
+    assert_error(
+        &e,
+        &text,
+        "missing.obj",
+        0,
+        "scene/shape/string[@name='filename']",
+        &["missing.obj"],
+    );
+}
+
+#[test]
+fn shapes_default_to_a_one_sided_grey_diffuse() {
+    let scene = load_body(r#"<shape type="sphere"/><shape type="cube"/>"#);
+    assert_eq!(scene.materials.len(), 1, "one shared default");
+    assert_eq!(scene.objects[0].material, scene.objects[1].material);
+    assert_eq!(
+        scene.materials[0],
+        Material::Diffuse(Diffuse {
+            reflectance: Rgb::splat(0.5),
+            two_sided: false
+        })
+    );
+    let (c, r) = sphere(&scene, 0);
+    assert_eq!((c, r), (Vec3::ZERO, 1.0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Materials
+// ---------------------------------------------------------------------------------------------
+
+fn material_of(scene: &Scene, object: usize) -> &Material {
+    &scene.materials[scene.objects[object].material]
+}
+
+#[test]
+fn bsdfs_and_their_defaults() {
+    let scene = load_body(
+        r#"<shape type="sphere"><bsdf type="diffuse"/></shape>
+        <shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="0.1, 0.2, 0.3"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="diffuse"><float name="reflectance" value="0.25"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="diffuse"><spectrum name="reflectance" value="0.75"/></bsdf></shape>
+        <shape type="sphere"><bsdf type="dielectric"/></shape>
+        <shape type="sphere"><bsdf type="conductor"/></shape>
+        <shape type="sphere"><bsdf type="conductor">
+            <string name="material" value="none"/>
+            <rgb name="specular_reflectance" value="0.9, 0.8, 0.7"/>
+        </bsdf></shape>
+        <shape type="sphere"><bsdf type="dielectric">
+            <rgb name="specular_reflectance" value="1"/>
+            <rgb name="specular_transmittance" value="1, 1, 1"/>
+        </bsdf></shape>"#,
+    );
+    let diffuse = |r: Rgb| {
+        Material::Diffuse(Diffuse {
+            reflectance: r,
+            two_sided: false,
+        })
+    };
+    assert_eq!(*material_of(&scene, 0), diffuse(Rgb::splat(0.5)));
+    assert_eq!(*material_of(&scene, 1), diffuse(Rgb::new(0.1, 0.2, 0.3)));
+    assert_eq!(*material_of(&scene, 2), diffuse(Rgb::splat(0.25)));
+    assert_eq!(*material_of(&scene, 3), diffuse(Rgb::splat(0.75)));
+    // Mitsuba's defaults: bk7 inside, air outside.
+    assert_eq!(
+        *material_of(&scene, 4),
+        Material::Dielectric(Dielectric {
+            int_ior: 1.5046,
+            ext_ior: 1.000277,
+            absorption: Rgb::ZERO
+        })
+    );
+    assert_eq!(
+        *material_of(&scene, 5),
+        Material::Conductor(Conductor {
+            reflectance: Rgb::ONE,
+            two_sided: false
+        })
+    );
+    assert_eq!(
+        *material_of(&scene, 6),
+        Material::Conductor(Conductor {
+            reflectance: Rgb::new(0.9, 0.8, 0.7),
+            two_sided: false
+        })
+    );
+    assert!(matches!(material_of(&scene, 7), Material::Dielectric(_)));
+}
+
+#[test]
+fn named_indices_of_refraction_are_mitsubas() {
+    for (name, value) in [
+        ("vacuum", 1.0),
+        ("air", 1.000277),
+        ("water", 1.333),
+        ("bk7", 1.5046),
+        ("BK7", 1.5046),
+        ("acrylic glass", 1.49),
+        ("polypropylene", 1.49),
+        ("fused quartz", 1.458),
+        ("diamond", 2.419),
+    ] {
+        let scene = load_body(&format!(
+            r#"<shape type="sphere"><bsdf type="dielectric">
+                <string name="int_ior" value="{name}"/>
+                <float name="ext_ior" value="1.25"/>
+            </bsdf></shape>"#
+        ));
+        let Material::Dielectric(d) = material_of(&scene, 0) else {
+            panic!("not a dielectric");
+        };
+        assert_eq!((d.int_ior, d.ext_ior), (value, 1.25), "{name}");
+    }
+    let text = scene_xml(
+        r#"<shape type="sphere"><bsdf type="dielectric"><string name="int_ior" value="acrylic"/></bsdf></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"acrylic\"",
+        1,
+        "scene/shape/bsdf/string[@name='int_ior']",
+        &["unknown material", "acrylic glass"],
+    );
+}
+
+#[test]
+fn twosided_wraps_a_diffuse_or_a_conductor() {
+    let scene = load_body(
+        r#"<bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.8"/></bsdf>
+        <shape type="rectangle"><bsdf type="twosided"><ref id="white"/></bsdf></shape>
+        <shape type="rectangle"><bsdf type="twosided"><bsdf type="conductor"/></bsdf></shape>
+        <shape type="rectangle"><ref id="white"/></shape>"#,
+    );
+    assert_eq!(
+        *material_of(&scene, 0),
+        Material::Diffuse(Diffuse {
+            reflectance: Rgb::splat(0.8),
+            two_sided: true
+        })
+    );
+    assert_eq!(
+        *material_of(&scene, 1),
+        Material::Conductor(Conductor {
+            reflectance: Rgb::ONE,
+            two_sided: true
+        })
+    );
+    assert_eq!(
+        *material_of(&scene, 2),
+        Material::Diffuse(Diffuse {
+            reflectance: Rgb::splat(0.8),
+            two_sided: false
+        })
+    );
+    let text = scene_xml(
+        r#"<shape type="sphere"><bsdf type="twosided"><bsdf type="dielectric"/></bsdf></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<bsdf type=\"dielectric\"",
+        0,
+        "scene/shape/bsdf/bsdf",
+        &["dielectric"],
+    );
+}
+
+#[test]
+fn references_share_materials_wherever_they_are_defined() {
+    let scene = load_body(
+        r#"<shape type="sphere"><ref id="later"/></shape>
+        <shape type="sphere"><bsdf type="diffuse" id="inner"><rgb name="reflectance" value="0.2"/></bsdf></shape>
+        <shape type="sphere"><ref name="bsdf" id="inner"/></shape>
+        <bsdf type="conductor" id="later"/>
+        <shape type="sphere"><ref id="later"/></shape>"#,
+    );
+    // A reference may come before the definition, and an id may be on a nested BSDF.
+    assert_eq!(scene.objects[0].material, scene.objects[3].material);
+    assert_eq!(scene.objects[1].material, scene.objects[2].material);
+    assert_eq!(scene.materials.len(), 2);
+    assert!(matches!(material_of(&scene, 0), Material::Conductor(_)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lights
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn point_spot_and_area_emitters() {
+    let scene = load_body(
+        r#"<emitter type="point"/>
+        <emitter type="point">
+            <point name="position" value="3, 8, 0"/>
+            <rgb name="intensity" value="100, 50, 25"/>
+        </emitter>
+        <emitter type="point">
+            <transform name="to_world"><translate x="1" y="2" z="3"/></transform>
+            <float name="intensity" value="5"/>
+        </emitter>
+        <emitter type="spot">
+            <transform name="to_world"><lookat origin="0, 5, 3" target="0, 0, 0"/></transform>
+        </emitter>
+        <emitter type="spot">
+            <float name="cutoff_angle" value="32"/>
+            <float name="beam_width" value="26"/>
+            <spectrum name="intensity" value="60"/>
+        </emitter>
+        <shape type="rectangle">
+            <emitter type="area"><rgb name="radiance" value="12, 12, 12"/></emitter>
+        </shape>
+        <shape type="sphere"><emitter type="area"/></shape>"#,
+    );
+    assert_eq!(scene.lights.len(), 7);
+    let Light::Point(p) = &scene.lights[0] else {
+        panic!()
+    };
+    assert_eq!((p.position, p.intensity), (Vec3::ZERO, Rgb::ONE));
+    let Light::Point(p) = &scene.lights[1] else {
+        panic!()
+    };
+    assert_eq!(
+        (p.position, p.intensity),
+        (Vec3::new(3.0, 8.0, 0.0), Rgb::new(100.0, 50.0, 25.0))
+    );
+    let Light::Point(p) = &scene.lights[2] else {
+        panic!()
+    };
+    assert_eq!(
+        (p.position, p.intensity),
+        (Vec3::new(1.0, 2.0, 3.0), Rgb::splat(5.0))
+    );
+    let Light::Spot(s) = &scene.lights[3] else {
+        panic!()
+    };
+    close_v(s.position, Vec3::new(0.0, 5.0, 3.0), "spot position");
+    close_v(
+        s.frame.n,
+        Vec3::new(0.0, -5.0, -3.0).normalize(),
+        "spot points along its +z",
+    );
+    // Defaults: cutoff 20°, beam width 3/4 of it, intensity 1.
+    close(s.cutoff, 20f32.to_radians(), "cutoff");
+    close(s.beam_width, 15f32.to_radians(), "beam");
+    assert_eq!(s.intensity, Rgb::ONE);
+    let Light::Spot(s) = &scene.lights[4] else {
+        panic!()
+    };
+    close_v(s.frame.n, Vec3::Z, "default spot direction");
+    close(s.cutoff, 32f32.to_radians(), "cutoff");
+    close(s.beam_width, 26f32.to_radians(), "beam");
+    assert_eq!(s.intensity, Rgb::splat(60.0));
+    let Light::Area(a) = &scene.lights[5] else {
+        panic!()
+    };
+    assert_eq!((a.object, a.radiance), (0, Rgb::splat(12.0)));
+    assert_eq!(scene.objects[0].emission, Some(Rgb::splat(12.0)));
+    let Light::Area(a) = &scene.lights[6] else {
+        panic!()
+    };
+    assert_eq!((a.object, a.radiance), (1, Rgb::ONE));
+    assert_eq!(scene.objects[1].emission, Some(Rgb::ONE));
+}
+
+#[test]
+fn emitters_outside_the_subset_are_rejected() {
+    let text =
+        scene_xml(r#"<emitter type="envmap"><string name="filename" value="sky.exr"/></emitter>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "envmap",
+        0,
+        "scene/emitter",
+        &["not supported", "environment"],
+    );
+    let text = scene_xml(r#"<emitter type="constant"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "constant",
+        0,
+        "scene/emitter",
+        &["not supported"],
+    );
+    let text = scene_xml(r#"<emitter type="area"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "area",
+        0,
+        "scene/emitter",
+        &["inside the <shape>"],
+    );
+    let text = scene_xml(
+        r#"<emitter type="spot">
+            <float name="cutoff_angle" value="10"/>
+            <float name="beam_width" value="15"/>
+        </emitter>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"15\"",
+        1,
+        "scene/emitter/float[@name='beam_width']",
+        &["cutoff_angle"],
+    );
+    let text = scene_xml(
+        r#"<emitter type="point">
+            <point name="position" value="0, 1, 0"/>
+            <transform name="to_world"><translate y="1"/></transform>
+        </emitter>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<transform",
+        0,
+        "scene/emitter/transform[@name='to_world']",
+        &["not both"],
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integrator, defaults and parameters
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn max_depth_maps_to_both_limits() {
+    let with = |d: &str| {
+        load_body(&format!(
+            r#"<integrator type="ptracer"><integer name="max_depth" value="{d}"/></integrator>"#
+        ))
+        .settings
+    };
+    let s = with("8");
+    assert_eq!((s.max_depth, s.max_photon_bounces), (7, 7));
+    let s = with("2");
+    assert_eq!((s.max_depth, s.max_photon_bounces), (1, 1));
+    let s = with("-1");
+    assert_eq!((s.max_depth, s.max_photon_bounces), (64, 64));
+    // Without an integrator Mitsuba's path tracers are unbounded.
+    let s = load_body("").settings;
+    assert_eq!((s.max_depth, s.max_photon_bounces), (64, 64));
+    let s = load_body(r#"<integrator type="path"/>"#).settings;
+    assert_eq!((s.max_depth, s.max_photon_bounces), (64, 64));
+
+    let text =
+        scene_xml(r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"1\"",
+        1,
+        "scene/integrator/integer[@name='max_depth']",
+        &["direct light"],
+    );
+}
+
+#[test]
+fn defaults_are_substituted_into_later_attributes() {
+    let text = r#"<scene version="3.0.0">
+    <default name="spp" value="16"/>
+    <default name="s" value="0.5"/>
+    <default name="spp" value="99"/>
+    <sensor type="perspective">
+        <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
+    </sensor>
+    <shape type="sphere">
+        <float name="radius" value="$s"/>
+        <point name="center" value="$s, 1$s, -$s"/>
+        <bsdf type="$name"/>
+    </shape>
+    <default name="name" value="dielectric"/>
+</scene>"#;
+    // `$name` is used before its <default>: an error at its `$`.
+    let e = fail(text);
+    assert_error(
+        &e,
+        text,
+        "$name",
+        0,
+        "scene/shape/bsdf",
+        &["undefined parameter `$name`"],
+    );
+
+    let text = text.replace("$name", "diffuse");
+    let scene = load(&text);
+    // The first definition wins; `$s` does not eat the start of `$spp`.
+    assert_eq!(scene.settings.samples_per_pixel, 16);
+    let (c, r) = sphere(&scene, 0);
+    assert_eq!(r, 0.5);
+    close_v(c, Vec3::new(0.5, 10.5, -0.5), "substituted centre");
+}
+
+#[test]
+fn the_shipped_reference_scenes_load() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference");
+    for name in [
+        "glass_sphere.xml",
+        "cornell_caustic.xml",
+        "mirror_and_glass.xml",
+    ] {
+        let path = dir.join(name);
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        let scene = caustic::io::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+        // Every shape and every emitter of the file is in the scene.
+        assert_eq!(
+            scene.objects.len(),
+            text.matches("<shape ").count(),
+            "{name}"
+        );
+        assert_eq!(
+            scene.lights.len(),
+            text.matches("<emitter ").count(),
+            "{name}"
+        );
+        assert_eq!(
+            scene.settings.integrator,
+            Integrator::PhotonMapping,
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn the_command_line_renders_an_xml_scene() {
+    let dir = scratch("cli");
+    let scene = dir.join("tiny.xml");
+    std::fs::write(
+        &scene,
+        scene_xml(
+            r#"<sensor type="perspective">
+                <float name="fov" value="40"/>
+                <transform name="to_world"><lookat origin="0, 3, 6" target="0, 0, 0"/></transform>
+                <film type="hdrfilm">
+                    <integer name="width" value="16"/><integer name="height" value="12"/>
+                </film>
+                <sampler type="independent"><integer name="sample_count" value="1"/></sampler>
+            </sensor>
+            <integrator type="ptracer"><integer name="max_depth" value="6"/></integrator>
+            <emitter type="point"><point name="position" value="0, 5, 0"/><float name="intensity" value="20"/></emitter>
+            <shape type="rectangle"><transform name="to_world"><scale value="5"/><rotate x="1" angle="-90"/></transform></shape>
+            <shape type="sphere"><point name="center" value="0, 1, 0"/><bsdf type="dielectric"/></shape>"#,
+        ),
+    )
+    .unwrap();
+    let output = dir.join("out.png");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(&scene)
+        .arg("-o")
+        .arg(&output)
+        .args(["--photons", "2000", "--threads", "1"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(output.exists());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn unknown_elements_are_errors_at_their_position() {
+    let text = scene_xml(
+        r#"<shape type="sphere"/>
+<shpe type="sphere"/>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<shpe",
+        0,
+        "scene/shpe",
+        &["unknown element <shpe>", "`shape`"],
+    );
+    assert_eq!(e.file, PathBuf::from("test.xml"));
+
+    let text = scene_xml(r#"<shape type="sphere"><bdsf type="diffuse"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<bdsf",
+        0,
+        "scene/shape/bdsf",
+        &["unknown element <bdsf>", "`bsdf`"],
+    );
+
+    let text = scene_xml(r#"<shape type="sphere"><texture type="bitmap"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<texture",
+        0,
+        "scene/shape/texture",
+        &["textures are not supported"],
+    );
+}
+
+#[test]
+fn unknown_plugin_types_are_errors_at_the_type() {
+    let text = scene_xml(r#"<shape type="sphere"><bsdf type="plastic"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "plastic",
+        0,
+        "scene/shape/bsdf",
+        &["\"plastic\" is not supported"],
+    );
+
+    let text = scene_xml(r#"<shape type="sphere"><bsdf type="thindielectric"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "thindielectric",
+        0,
+        "scene/shape/bsdf",
+        &["thin"],
+    );
+
+    let text = scene_xml(r#"<shape type="spere"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "spere",
+        0,
+        "scene/shape",
+        &["unknown shape type", "`sphere`"],
+    );
+
+    let text = scene_xml(r#"<integrator type="direct"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "direct\"",
+        0,
+        "scene/integrator",
+        &["not supported"],
+    );
+}
+
+#[test]
+fn unknown_parameters_are_errors_at_their_element() {
+    let text = scene_xml(
+        r#"<shape type="sphere"/>
+<shape type="sphere">
+    <bsdf type="dielectric">
+        <float name="int_iro" value="1.5"/>
+    </bsdf>
+</shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<float name=\"int_iro\"",
+        0,
+        "scene/shape[2]/bsdf/float[@name='int_iro']",
+        &["unknown parameter `int_iro`", "did you mean `int_ior`"],
+    );
+}
+
+#[test]
+fn bad_values_are_errors_at_the_value() {
+    let text = scene_xml(
+        r#"<shape type="sphere"/>
+<shape type="sphere">
+    <bsdf type="dielectric">
+        <float name="int_ior" value="1.5x"/>
+    </bsdf>
+</shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "1.5x",
+        0,
+        "scene/shape[2]/bsdf/float[@name='int_ior']",
+        &["finite number", "\"1.5x\""],
+    );
+
+    let text = scene_xml(
+        r#"<shape type="sphere"><bsdf type="diffuse"><rgb name="reflectance" value="0.5, 1.5, 0"/></bsdf></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "0.5, 1.5",
+        0,
+        "scene/shape/bsdf/rgb[@name='reflectance']",
+        &["[0, 1]"],
+    );
+
+    let text = scene_xml(r#"<shape type="sphere"><float name="radius" value="-1"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "-1",
+        0,
+        "scene/shape/float[@name='radius']",
+        &["greater than 0"],
+    );
+
+    let text = scene_xml(r#"<shape type="sphere"><rgb name="radius" value="1"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<rgb",
+        0,
+        "scene/shape/rgb[@name='radius']",
+        &["must be a <float>"],
+    );
+
+    let text =
+        scene_xml(r#"<shape type="sphere"><boolean name="flip_normals" value="yes"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "yes",
+        0,
+        "scene/shape/boolean[@name='flip_normals']",
+        &["\"true\" or \"false\""],
+    );
+
+    let text = scene_xml(r#"<shape type="sphere"><point name="center" x="1" y="2"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<point",
+        0,
+        "scene/shape/point[@name='center']",
+        &["`z` is missing"],
+    );
+}
+
+#[test]
+fn structural_errors_name_the_element() {
+    // A property given twice.
+    let text = scene_xml(
+        r#"<shape type="sphere"><float name="radius" value="1"/>
+<float name="radius" value="2"/></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<float name=\"radius\" value=\"2\"",
+        0,
+        "scene/shape/float[@name='radius']",
+        &["given twice", "line 3"],
+    );
+
+    // An attribute an element does not take.
+    let text = scene_xml(r#"<shape type="sphere" colour="red"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "colour",
+        0,
+        "scene/shape",
+        &["unexpected attribute `colour`"],
+    );
+
+    // Mitsuba 0.6's rotate axis spelling.
+    let text = scene_xml(
+        r#"<shape type="cube"><transform name="to_world"><rotate axis="0 1 0" angle="4"/></transform></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "axis",
+        0,
+        "scene/shape/transform[@name='to_world']/rotate",
+        &["no `axis` attribute"],
+    );
+
+    // Text where Mitsuba takes attributes.
+    let text = scene_xml(r#"<shape type="sphere">  radius 2 </shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "radius 2",
+        0,
+        "scene/shape",
+        &["unexpected text"],
+    );
+
+    // A second BSDF.
+    let text =
+        scene_xml(r#"<shape type="sphere"><bsdf type="diffuse"/><bsdf type="conductor"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<bsdf type=\"conductor\"",
+        0,
+        "scene/shape/bsdf[2]",
+        &["more than one <bsdf>"],
+    );
+
+    // flip_normals on a closed shape.
+    let text =
+        scene_xml(r#"<shape type="sphere"><boolean name="flip_normals" value="true"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "true",
+        0,
+        "scene/shape/boolean[@name='flip_normals']",
+        &["flip_normals"],
+    );
+
+    // A stretched sphere.
+    let text = scene_xml(
+        r#"<shape type="sphere"><transform name="to_world"><scale x="2"/></transform></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<transform",
+        0,
+        "scene/shape/transform[@name='to_world']",
+        &["ellipsoids"],
+    );
+
+    // A tinted dielectric.
+    let text = scene_xml(
+        r#"<shape type="sphere"><bsdf type="dielectric"><rgb name="specular_transmittance" value="0.2, 1, 0.2"/></bsdf></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "0.2, 1",
+        0,
+        "scene/shape/bsdf/rgb[@name='specular_transmittance']",
+        &["specular_transmittance"],
+    );
+
+    // No camera.
+    let text = "<scene version=\"3.0.0\">\n  <shape type=\"sphere\"/>\n</scene>";
+    let e = fail(text);
+    assert_error(&e, text, "<scene", 0, "scene", &["no <sensor"]);
+
+    // Not a Mitsuba 3 scene.
+    let text = "<scene version=\"0.6.0\"><sensor type=\"perspective\"/></scene>";
+    let e = fail(text);
+    assert_error(&e, text, "0.6.0", 0, "scene", &["Mitsuba 3"]);
+}
+
+#[test]
+fn reference_errors() {
+    let text = scene_xml(
+        r#"<bsdf type="diffuse" id="white"/>
+<shape type="sphere"><ref id="whit"/></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "whit\"",
+        0,
+        "scene/shape/ref",
+        &["no object has the id \"whit\"", "did you mean `white`"],
+    );
+
+    let text = scene_xml(
+        r#"<bsdf type="diffuse" id="a"/>
+<bsdf type="conductor" id="a"/>"#,
+    );
+    let e = fail(&text);
+    let second = "<bsdf type=\"conductor\" id=\"";
+    assert_error(
+        &e,
+        &text,
+        second,
+        second.len(),
+        "scene/bsdf[@id='a']",
+        &["duplicate id \"a\"", "line 3, column 1"],
+    );
+
+    let text = scene_xml(r#"<bsdf type="twosided" id="loop"><ref id="loop"/></bsdf>"#);
+    let e = fail(&text);
+    assert!(e.message.contains("refers to itself"), "{e}");
+}
+
+#[test]
+fn malformed_xml_is_an_error_at_its_position() {
+    let text = "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n</scene>\n";
+    let e = fail(text);
+    assert_eq!((e.line, e.field.as_str()), (3, "-"), "{e}");
+    assert!(e.message.contains("not well-formed XML"), "{e}");
+}
+
+#[test]
+fn load_scene_dispatches_on_the_extension() {
+    let dir = scratch("dispatch");
+    let path = dir.join("scene.XML");
+    std::fs::write(&path, scene_xml(r#"<shape type="sphere"/>"#)).unwrap();
+    let scene = caustic::io::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.objects.len(), 1);
+    let path = dir.join("bad.xml");
+    std::fs::write(&path, scene_xml(r#"<shape type="spere"/>"#)).unwrap();
+    let e = caustic::io::load_scene(&path).err().unwrap();
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{}:3:14:", path.display())),
+        "{e}"
+    );
+}
