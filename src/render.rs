@@ -74,7 +74,13 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     let start = Instant::now();
     let settings = &scene.settings;
 
-    let bar = progress.phase("photons", settings.photons);
+    let global_photons = if settings.integrator == Integrator::PhotonMapping && settings.global_map
+    {
+        settings.global_photons
+    } else {
+        0
+    };
+    let bar = progress.phase("photons", settings.photons + global_photons);
     let pass = trace_photons(scene, settings.photons, &|n| bar.inc(n));
     bar.finish();
     let photon_tracing_ms = millis(start);

@@ -53,8 +53,14 @@ pub enum Integrator {
 pub struct RenderSettings {
     /// Samples per pixel (stratified).
     pub samples_per_pixel: u32,
-    /// Photons emitted by all lights together, shared in proportion to their energy.
+    /// Caustic photons emitted by all lights together, shared in proportion to their flux.
     pub photons: u64,
+    /// Whether point and spot lights aim caustic photons at the specular objects (projection
+    /// maps) instead of emitting them over the whole sphere.
+    pub photon_aiming: bool,
+    /// Physically based mode with the global map: photons emitted over all directions for the
+    /// global map.
+    pub global_photons: u64,
     /// Longest photon path, in surface interactions.
     pub max_photon_bounces: u32,
     /// Deepest recursion of reflected and refracted camera rays.
@@ -87,6 +93,8 @@ impl Default for RenderSettings {
         Self {
             samples_per_pixel: 1,
             photons: 1_000_000,
+            photon_aiming: true,
+            global_photons: 250_000,
             max_photon_bounces: 16,
             max_depth: 8,
             gather_count: 50,
@@ -139,7 +147,10 @@ impl Scene {
     /// object listed first. Builds the acceleration structure on the first call.
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SceneHit<'_>> {
-        let (hit, object_index) = self.accel.get(&self.objects).intersect(&self.objects, ray, t_max)?;
+        let (hit, object_index) =
+            self.accel
+                .get(&self.objects)
+                .intersect(&self.objects, ray, t_max)?;
         Some(SceneHit {
             hit,
             object_index,
@@ -150,7 +161,9 @@ impl Scene {
     /// Whether anything lies along `ray` closer than `t_max` (for shadow rays).
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
-        self.accel.get(&self.objects).occluded(&self.objects, ray, t_max)
+        self.accel
+            .get(&self.objects)
+            .occluded(&self.objects, ray, t_max)
     }
 
     /// The material of an object.

@@ -600,9 +600,7 @@ fn meshes_are_read_relative_to_the_scene_and_placed() {
 
     let text =
         scene_xml(r#"<shape type="obj"><string name="filename" value="missing.obj"/></shape>"#);
-    let e = parse(&text, &dir.join("scene.xml"))
-        .err()
-        .expect("no such file");
+    let e = parse(&text, &dir.join("scene.xml")).expect_err("no such file");
     assert_error(
         &e,
         &text,

@@ -11,8 +11,16 @@ use caustic::sampling::{Rng, hammersley};
 use common::ball_over_floor;
 use std::path::Path;
 
+/// The summed power, accumulated in f64: a million f32 additions would lose a percent.
 fn total_power(photons: &[Photon]) -> Rgb {
-    photons.iter().fold(Rgb::ZERO, |s, p| s + p.power)
+    let sum = photons.iter().fold([0f64; 3], |s, p| {
+        [
+            s[0] + p.power.x as f64,
+            s[1] + p.power.y as f64,
+            s[2] + p.power.z as f64,
+        ]
+    });
+    Rgb::new(sum[0] as f32, sum[1] as f32, sum[2] as f32)
 }
 
 #[test]
@@ -44,9 +52,17 @@ fn stored_energy_never_exceeds_emitted_energy_in_the_seed_scene() {
 #[test]
 fn a_lossless_glass_ball_delivers_all_the_light_it_intercepts_to_the_floor() {
     let (radius, distance) = (1.0f32, 3.0f32);
-    let scene = ball_over_floor(radius, 1.5, -2.0, Vec3::new(0.0, distance, 0.0), 0);
+    let mut scene = ball_over_floor(radius, 1.5, -2.0, Vec3::new(0.0, distance, 0.0), 0);
+    // Both emission modes must deliver the same energy: isotropic, and aimed at the ball.
+    for aiming in [false, true] {
+        scene.settings.photon_aiming = aiming;
+        check_lossless_ball(&scene, radius, distance);
+    }
+}
+
+fn check_lossless_ball(scene: &caustic::scene::Scene, radius: f32, distance: f32) {
     let n = 1_000_000;
-    let pass = trace_photons(&scene, n, &|_| {});
+    let pass = trace_photons(scene, n, &|_| {});
     let stored = total_power(&pass.photons).x as f64;
     let sin_a = (radius / distance) as f64;
     let fraction = (1.0 - (1.0 - sin_a * sin_a).sqrt()) / 2.0;

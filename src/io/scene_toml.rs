@@ -156,6 +156,8 @@ const RENDER: Schema = Schema {
         "caustic_lookup",
         "seed",
         "integrator",
+        "photon_aiming",
+        "global_photons",
         "global_map",
         "global_gather_count",
         "final_gather_rays",
@@ -1062,12 +1064,14 @@ fn read_light(value: &Value, path: String) -> Read<Light> {
                     .problem("must differ from `position`: the spot would point nowhere"));
             };
             let intensity = t.color("intensity", [1.0; 3])?;
-            let cutoff = t
-                .number("cutoff_angle", Some(20.0))?
-                .check(|a| a > 0.0 && a <= 180.0, "between 0 (excluded) and 180 degrees")?;
-            let beam_width = t
-                .number("beam_width", Some(cutoff * 0.75))?
-                .check(|a| a > 0.0 && a <= cutoff, "greater than 0 and at most cutoff_angle")?;
+            let cutoff = t.number("cutoff_angle", Some(20.0))?.check(
+                |a| a > 0.0 && a <= 180.0,
+                "between 0 (excluded) and 180 degrees",
+            )?;
+            let beam_width = t.number("beam_width", Some(cutoff * 0.75))?.check(
+                |a| a > 0.0 && a <= cutoff,
+                "greater than 0 and at most cutoff_angle",
+            )?;
             Ok(Light::Spot(SpotLight {
                 position,
                 frame: Frame::from_normal(axis),
@@ -1239,6 +1243,8 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
             })?,
     };
     let global_map = t.boolean("global_map", defaults.global_map)?;
+    let photon_aiming = t.boolean("photon_aiming", defaults.photon_aiming)?;
+    let global_photons = t.integer("global_photons", defaults.global_photons, 0..=MAX_PHOTONS)?;
     let global_gather_count = t.integer(
         "global_gather_count",
         defaults.global_gather_count as u32,
@@ -1280,6 +1286,8 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         caustic_lookup,
         seed,
         integrator,
+        photon_aiming,
+        global_photons,
         global_map,
         global_gather_count,
         final_gather_rays,

@@ -127,7 +127,7 @@ impl PhotonMap {
     /// neighbours, so reuse one `out` per thread.
     pub fn k_nearest(&self, point: Vec3, k: usize, max_radius: f32, out: &mut Vec<Neighbor>) {
         out.clear();
-        if k == 0 || self.photons.is_empty() || !(max_radius >= 0.0) {
+        if k == 0 || self.photons.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
             return;
         }
         let max_r2 = max_radius * max_radius;

@@ -1,6 +1,7 @@
 //! The photon pass and what it leaves behind: stored photons, the kd-tree over them, the
 //! illumination maps of planes, and the density estimates the camera pass reads.
 
+pub mod aim;
 pub mod estimate;
 pub mod illumination;
 pub mod map;

@@ -10,6 +10,7 @@
 //!   it has bounced before) and carries the rest on along the mirror direction.
 
 use super::Photon;
+use super::aim::ProjectionMap;
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Frame, Ray};
 use crate::light::Light;
@@ -85,60 +86,134 @@ pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
         .collect()
 }
 
-/// The ray and power of photon `i` of the `count` a light emits; `(u, v)` is the photon's
+/// How a light sends out one pass's photons.
+enum Emission {
+    /// Over all its directions.
+    Everywhere,
+    /// Only toward the specular objects (point and spot lights).
+    Aimed(ProjectionMap),
+}
+
+/// The ray and power of one of the `count` photons a light emits; `(u, v)` is the photon's
 /// stratified sample, `rng` supplies any further dimensions. `None` if the light emits
 /// nothing in that direction.
 fn emit(
     scene: &Scene,
     light: &Light,
+    emission: &Emission,
     count: u64,
-    u: f32,
-    v: f32,
+    (u, v): (f32, f32),
     rng: &mut Rng,
 ) -> Option<(Ray, Rgb)> {
-    match light {
-        Light::Point(l) => {
-            let power = l.intensity * (4.0 * PI / count as f32);
+    let n = count as f32;
+    match (light, emission) {
+        (Light::Point(l), Emission::Everywhere) => {
+            let power = l.intensity * (4.0 * PI / n);
             Some((Ray::new(l.position, uniform_sphere(u, v)), power))
         }
-        Light::Spot(l) => {
+        (Light::Point(l), Emission::Aimed(map)) => {
+            let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
+            Some((Ray::new(l.position, dir), l.intensity * (solid_angle / n)))
+        }
+        (Light::Spot(l), Emission::Everywhere) => {
             let cos_cutoff = l.cutoff.cos();
             let local = uniform_cone(u, v, cos_cutoff);
             let solid_angle = 2.0 * PI * (1.0 - cos_cutoff);
-            let power = l.intensity * (l.falloff(local.z) * solid_angle / count as f32);
-            if power.max_element() <= 0.0 {
-                return None;
-            }
-            Some((Ray::new(l.position, l.frame.to_world(local)), power))
+            let power = l.intensity * (l.falloff(local.z) * solid_angle / n);
+            (power.max_element() > 0.0)
+                .then(|| (Ray::new(l.position, l.frame.to_world(local)), power))
         }
-        Light::Area(l) => {
+        (Light::Spot(l), Emission::Aimed(map)) => {
+            let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
+            let power = l.intensity * (l.falloff(dir.dot(l.frame.n)) * solid_angle / n);
+            (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
+        }
+        (Light::Area(l), _) => {
             let shape = &scene.objects[l.object].shape;
             let area = shape.area()?;
             let (point, normal) = shape.sample(rng.next_f32(), rng.next_f32())?;
             let frame = Frame::from_normal(normal);
             let dir = frame.to_world(cosine_hemisphere(u, v));
-            let power = l.radiance * (PI * area / count as f32);
+            let power = l.radiance * (PI * area / n);
             Some((Ray::spawn(point, normal, dir), power))
         }
     }
 }
 
-/// Traces `total` photons from the scene's lights. `on_chunk` is called with the number of
-/// photons finished, for progress reporting.
-pub fn trace_photons(scene: &Scene, total: u64, on_chunk: &(dyn Fn(u64) + Sync)) -> PhotonPass {
+/// Which map a pass fills.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum PassKind {
+    /// Caustic photons, aimed at specular objects when the scene allows it.
+    Caustic,
+    /// Global photons (physically based mode), over all directions.
+    Global,
+}
+
+/// Traces the photon passes the scene asks for: `caustic_photons` for the caustic map (aimed at
+/// the specular objects when `photon_aiming` is on), and, in physically based mode with the
+/// global map on, `global_photons` from its settings over all directions for the global map.
+/// `on_chunk` is called with the number of photons finished, for progress reporting.
+pub fn trace_photons(
+    scene: &Scene,
+    caustic_photons: u64,
+    on_chunk: &(dyn Fn(u64) + Sync),
+) -> PhotonPass {
+    let mut pass = PhotonPass::default();
+    run_pass(
+        scene,
+        PassKind::Caustic,
+        caustic_photons,
+        on_chunk,
+        &mut pass,
+    );
+    let settings = &scene.settings;
+    if settings.integrator == Integrator::PhotonMapping && settings.global_map {
+        run_pass(
+            scene,
+            PassKind::Global,
+            settings.global_photons,
+            on_chunk,
+            &mut pass,
+        );
+    }
+    pass.emitted_energy = light_fluxes(scene).into_iter().sum();
+    pass
+}
+
+/// One pass of `total` photons shared among the lights, appended to `pass`.
+fn run_pass(
+    scene: &Scene,
+    kind: PassKind,
+    total: u64,
+    on_chunk: &(dyn Fn(u64) + Sync),
+    pass: &mut PhotonPass,
+) {
     let counts = photons_per_light(scene, total);
-    let fluxes = light_fluxes(scene);
     let seed = scene.settings.seed;
     let physical = scene.settings.integrator == Integrator::PhotonMapping;
-    let keep_global = physical && scene.settings.global_map;
-    let mut pass = PhotonPass::default();
+    let domain = match kind {
+        PassKind::Caustic => DOMAIN,
+        PassKind::Global => DOMAIN + 100,
+    };
     let mut first_index = 0u64;
     for (light_index, (light, &count)) in scene.lights.iter().zip(&counts).enumerate() {
         if count == 0 {
             continue;
         }
+        let position = match light {
+            Light::Point(l) => Some(l.position),
+            Light::Spot(l) => Some(l.position),
+            Light::Area(_) => None,
+        };
+        let emission = match (kind, position) {
+            (PassKind::Caustic, Some(p)) if scene.settings.photon_aiming => {
+                ProjectionMap::toward_specular_objects(scene, p)
+                    .map_or(Emission::Everywhere, Emission::Aimed)
+            }
+            _ => Emission::Everywhere,
+        };
         // A random rotation of the stratified pattern per light and seed.
-        let mut pattern_rng = Rng::for_item(seed, DOMAIN, mix64(light_index as u64) ^ u64::MAX);
+        let mut pattern_rng = Rng::for_item(seed, domain, mix64(light_index as u64) ^ u64::MAX);
         let offset = (pattern_rng.next_f32(), pattern_rng.next_f32());
         let chunks = count.div_ceil(CHUNK);
         let results: Vec<PhotonPass> = (0..chunks)
@@ -148,19 +223,19 @@ pub fn trace_photons(scene: &Scene, total: u64, on_chunk: &(dyn Fn(u64) + Sync))
                 let end = (start + CHUNK).min(count);
                 let mut out = PhotonPass::default();
                 for i in start..end {
-                    let mut rng = Rng::for_item(seed, DOMAIN, first_index + i);
-                    let (u, v) = hammersley(i as u32, count as u32, offset);
-                    let Some((ray, power)) = emit(scene, light, count, u, v, &mut rng) else {
+                    let mut rng = Rng::for_item(seed, domain, first_index + i);
+                    let sample = hammersley(i as u32, count as u32, offset);
+                    let Some((ray, power)) = emit(scene, light, &emission, count, sample, &mut rng)
+                    else {
                         continue;
                     };
-                    let mut store = |photon: Photon, object: u32, deposit: Deposit| {
-                        if deposit == Deposit::Caustic {
+                    let mut store = |photon: Photon, object: u32, deposit: Deposit| match kind {
+                        PassKind::Caustic if deposit == Deposit::Caustic => {
                             out.photons.push(photon);
                             out.objects.push(object);
                         }
-                        if keep_global {
-                            out.global.push(photon);
-                        }
+                        PassKind::Caustic => {}
+                        PassKind::Global => out.global.push(photon),
                     };
                     if physical {
                         trace_physical(scene, ray, power, &mut rng, &mut store);
@@ -180,10 +255,8 @@ pub fn trace_photons(scene: &Scene, total: u64, on_chunk: &(dyn Fn(u64) + Sync))
             pass.global.extend(part.global);
         }
         pass.emitted += count;
-        pass.emitted_energy += fluxes[light_index];
         first_index += count;
     }
-    pass
 }
 
 /// Follows one photon of the seed's classic model through the scene, calling `store` for

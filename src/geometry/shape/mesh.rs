@@ -318,8 +318,7 @@ impl Mesh {
         let d = &*self.data;
         let [p0, p1, p2] = d.corners[i];
         let [b0, b1, b2] = h.barycentric;
-        // On the triangle by construction, whatever the rounding of t along the ray.
-        let point = p0 * b0 + p1 * b1 + p2 * b2;
+        let point = h.point;
         // A triangle with collinear corners can pass the test through rounding but has no
         // normal; facing the ray is the only sensible answer.
         let normal = (p1 - p0).cross(p2 - p0).normalize_or(-ray.dir);
@@ -451,6 +450,8 @@ fn is_closed(mesh: &Mesh) -> bool {
 #[derive(Clone, Copy, Debug)]
 struct TriangleHit {
     t: f32,
+    /// The point, on the triangle.
+    point: Vec3,
     /// Weights of the three corners.
     barycentric: [f32; 3],
 }
@@ -459,6 +460,9 @@ struct TriangleHit {
 /// along +z with unit speed.
 struct ShearedRay {
     origin: Vec3,
+    dir: Vec3,
+    /// `1 / |dir|²`, to project points onto the ray.
+    inv_dir_len2: f32,
     /// Rows: `e_kx - S_x e_kz`, `e_ky - S_y e_kz`, `S_z e_kz`, for the permutation that makes
     /// `kz` the direction's dominant axis.
     shear: Mat3A,
@@ -495,6 +499,8 @@ impl ShearedRay {
         // rounded once, as in the paper's scalar form.
         Self {
             origin: ray.origin,
+            dir: ray.dir,
+            inv_dir_len2: ray.dir.length_squared().recip(),
             shear: Mat3A::from_cols(rows[0], rows[1], rows[2]).transpose(),
         }
     }
@@ -534,10 +540,17 @@ impl ShearedRay {
             return None;
         }
         let inv = det.recip();
-        let t = t_scaled * inv;
+        let barycentric = [u * inv, v * inv, w * inv];
+        // The point from the barycentrics lies on the triangle; its distance along the ray is
+        // the reported `t`, so that `ray.at(t)` stays on the point even for a grazing ray,
+        // whose `t_scaled / det` is ill-conditioned along the ray.
+        let point =
+            corners[0] * barycentric[0] + corners[1] * barycentric[1] + corners[2] * barycentric[2];
+        let t = (point - self.origin).dot(self.dir) * self.inv_dir_len2;
         (t > 0.0 && t < t_max).then_some(TriangleHit {
             t,
-            barycentric: [u * inv, v * inv, w * inv],
+            point,
+            barycentric,
         })
     }
 }

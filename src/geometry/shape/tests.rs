@@ -17,7 +17,7 @@ use crate::sampling::{Rng, uniform_sphere};
 use glam::{Affine3A, Quat};
 
 /// Rays per randomized check, as in pbrt-v4.
-const RAYS: u64 = 1000;
+const RAYS: u64 = 20000;
 /// Spawned directions tried from each hit point in the reintersection checks.
 const DIRS_PER_HIT: u64 = 4;
 
@@ -672,7 +672,12 @@ fn random_rays_hit_the_surface(case: &Case) {
                 "hit {hit:?} not at its target"
             );
         } else if a.must_hit {
-            assert!(hit.t <= reach * (1.0 + 1e-5), "hit {hit:?} past its target");
+            assert!(
+                hit.t <= reach * (1.0 + 1e-5),
+                "hit {hit:?} past its target {} of {:?}",
+                a.target,
+                a.ray
+            );
         }
     }
     assert!(hits as u64 >= RAYS / 2, "only {hits} of {RAYS} hit");

@@ -1103,7 +1103,7 @@ impl Reader {
                 };
                 let axis = p1 - p0;
                 let length = axis.length();
-                if !(length > 0.0) {
+                if length <= 0.0 || !length.is_finite() {
                     return Err(p1_loc.problem("the cylinder's `p1` must differ from its `p0`"));
                 }
                 Shape::Cylinder(Cylinder::open(placed(
@@ -1128,9 +1128,8 @@ impl Reader {
                 } else {
                     crate::io::mesh::load_ply(&path, &t)
                 };
-                let mut mesh = loaded.map_err(|e| {
-                    loc.problem(format!("cannot load the mesh {}: {e}", path.display()))
-                })?;
+                let mut mesh =
+                    loaded.map_err(|e| loc.problem(format!("cannot load the mesh: {e}")))?;
                 if face_normals || flip.is_some() {
                     mesh = remade(&mesh, face_normals, flip.is_some())
                         .map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;

@@ -135,12 +135,7 @@ pub(super) fn read_transform(el: El) -> Read<Affine3A> {
 pub(super) fn look_at(origin: Vec3, dir: Vec3, up: Vec3) -> Option<Affine3A> {
     let left = up.cross(dir).try_normalize()?;
     let new_up = dir.cross(left);
-    Some(Affine3A::from_cols(
-        left.into(),
-        new_up.into(),
-        dir.into(),
-        origin.into(),
-    ))
+    Some(Affine3A::from_cols(left, new_up, dir, origin))
 }
 
 /// The scale `s` of a linear map that is `s` times a rotation (or a reflection), if it is one;

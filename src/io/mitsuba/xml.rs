@@ -306,7 +306,7 @@ impl<'i> FirstPass<'_, 'i> {
     /// does); an error at the first `$` left over.
     fn substitute(&self, raw: &str, value_at: usize, path: &str) -> Read<String> {
         let mut params: Vec<&(String, String)> = self.params.iter().collect();
-        params.sort_by(|a, b| b.0.len().cmp(&a.0.len()));
+        params.sort_by_key(|p| std::cmp::Reverse(p.0.len()));
         // Find the first `$` that no parameter name follows, in the text as written.
         let mut i = 0;
         while let Some(d) = raw[i..].find('$') {
@@ -523,8 +523,8 @@ fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=b.len() {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=a.len() {
         for j in 1..=b.len() {

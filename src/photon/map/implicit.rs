@@ -225,7 +225,7 @@ impl ImplicitKdTree {
                 };
                 let mut far_offsets = offsets;
                 far_offsets[axis] = diff * diff;
-                if !(cell_distance(far_offsets) >= heap.bound) {
+                if may_hold(cell_distance(far_offsets), heap.bound) {
                     stack[top] = Pending {
                         node: far,
                         pos: 2 * pos + u32::from(!right_near),
@@ -246,7 +246,7 @@ impl ImplicitKdTree {
                     return;
                 }
                 top -= 1;
-                if !(cell_distance(stack[top].offsets) >= heap.bound) {
+                if may_hold(cell_distance(stack[top].offsets), heap.bound) {
                     next = stack[top];
                     break;
                 }
@@ -294,6 +294,13 @@ fn cell_distance(offsets: [f32; 3]) -> f32 {
     offsets[0] + offsets[1] + offsets[2]
 }
 
+/// Whether a cell at squared distance `cell` may hold a photon nearer than `bound`. A NaN
+/// distance (from non-finite positions) is visited rather than pruned.
+#[inline]
+fn may_hold(cell: f32, bound: f32) -> bool {
+    cell < bound || cell.is_nan()
+}
+
 /// A subtree deferred by the query: where it is, and the query's squared distance to its cell
 /// along each axis.
 #[derive(Clone, Copy, Debug, Default)]
@@ -322,7 +329,7 @@ impl Heap<'_> {
     /// Keeps `item` if it is nearer than the bound.
     #[inline]
     fn offer(&mut self, item: Neighbor) {
-        if !(item.distance_squared < self.bound) {
+        if item.distance_squared >= self.bound || item.distance_squared.is_nan() {
             return;
         }
         let k = self.items.len();
