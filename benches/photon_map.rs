@@ -101,10 +101,11 @@ fn report_memory() {
         let photons = workload.photons(n, 1);
         let queries = workload.queries(QUERIES, 2);
         for (backend, name) in BACKENDS {
+            let input = photons.clone();
             let before = LIVE_BYTES.load(Relaxed);
-            let map = PhotonMap::build_with(photons.clone(), backend);
-            // The photons were allocated by the clone before `before`; what the build keeps on
-            // top of them is the index (the implicit tree's reordered photons replace them).
+            let map = PhotonMap::build_with(input, backend);
+            // What the build keeps on top of the photons it was given is the index (the
+            // implicit tree's reordered photons replace the input's).
             let index = LIVE_BYTES.load(Relaxed) - before;
             let mut out = Vec::with_capacity(200);
             let allocations = ALLOCATIONS.load(Relaxed);

@@ -17,6 +17,7 @@
 pub mod accel;
 pub mod bench;
 pub mod camera;
+pub mod compare;
 pub mod color;
 pub mod film;
 pub mod geometry;

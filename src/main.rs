@@ -28,6 +28,27 @@ enum Command {
     Scenes,
     /// Render scenes repeatedly and print the median time of each phase.
     Bench(BenchArgs),
+    /// Compare a rendered OpenEXR image with a reference one.
+    Compare(CompareArgs),
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// The image to judge (.exr).
+    image: PathBuf,
+    /// The reference (.exr), of the same size.
+    reference: PathBuf,
+    /// Leave out the pixels that see glass or mirrors directly in this scene (as a particle
+    /// tracer's reference cannot show them).
+    #[arg(long)]
+    scene: Option<String>,
+    /// Reference luminance below which a pixel is left out of the per-pixel relative error
+    /// (default: 1 % of the reference's 99th percentile).
+    #[arg(long)]
+    threshold: Option<f32>,
+    /// Print the figures as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(clap::Args)]
@@ -65,6 +86,16 @@ struct Overrides {
     /// Seed of every random choice (overrides the scene).
     #[arg(long)]
     seed: Option<u64>,
+    /// Physically based mode: use the global photon map for indirect light (overrides the
+    /// scene).
+    #[arg(long)]
+    global_map: Option<bool>,
+    /// Physically based mode: photons for the global map (overrides the scene).
+    #[arg(long)]
+    global_photons: Option<u64>,
+    /// Physically based mode: final-gather rays per camera sample (overrides the scene).
+    #[arg(long)]
+    final_gather_rays: Option<u32>,
 }
 
 #[derive(clap::Args)]
@@ -107,6 +138,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::Bench(args) => bench(args),
+        Command::Compare(args) => compare(args),
         Command::Scenes => {
             for s in caustic::scenes::BUILTIN {
                 println!("{:<16} {}", s.name, s.summary);
@@ -220,6 +252,21 @@ impl Overrides {
         if let Some(s) = self.seed {
             scene.settings.seed = s;
         }
+        if let Some(g) = self.global_map {
+            scene.settings.global_map = g;
+        }
+        if let Some(p) = self.global_photons {
+            if p > scene_toml::MAX_PHOTONS {
+                return Err(Failure::Input(anyhow::anyhow!(
+                    "--global-photons must be at most {}, found {p}",
+                    scene_toml::MAX_PHOTONS
+                )));
+            }
+            scene.settings.global_photons = p;
+        }
+        if let Some(r) = in_range("final-gather-rays", self.final_gather_rays, 4096)? {
+            scene.settings.final_gather_rays = r;
+        }
         Ok(())
     }
 }
@@ -269,6 +316,60 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
         );
     } else {
         print!("{}", caustic::bench::format_table(&rows));
+    }
+    Ok(())
+}
+
+fn compare(args: CompareArgs) -> Result<(), Failure> {
+    let input = |e: anyhow::Error| Failure::Input(e);
+    let image = caustic::io::image::read_exr(&args.image).map_err(|e| input(e.into()))?;
+    let reference = caustic::io::image::read_exr(&args.reference).map_err(|e| input(e.into()))?;
+    if (image.width, image.height) != (reference.width, reference.height) {
+        return Err(input(anyhow::anyhow!(
+            "{} is {}x{} but {} is {}x{}",
+            args.image.display(),
+            image.width,
+            image.height,
+            args.reference.display(),
+            reference.width,
+            reference.height
+        )));
+    }
+    let mask = match &args.scene {
+        Some(name) => {
+            let mut scene = load(name).map_err(|e| input(e.into()))?;
+            scene.camera.width = image.width;
+            scene.camera.height = image.height;
+            Some(caustic::compare::specular_mask(&scene, 4))
+        }
+        None => None,
+    };
+    let threshold = args.threshold.unwrap_or_else(|| {
+        let mut lum: Vec<f32> = reference
+            .pixels
+            .iter()
+            .map(|p| caustic::color::luminance(*p))
+            .filter(|l| *l > 0.0)
+            .collect();
+        lum.sort_by(f32::total_cmp);
+        0.01 * lum.get(lum.len() * 99 / 100).copied().unwrap_or(0.0)
+    });
+    let c = caustic::compare::compare(&image, &reference, mask.as_deref(), threshold);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&c).map_err(|e| Failure::Internal(e.into()))?
+        );
+    } else {
+        println!(
+            "{} pixels compared: mean ratio {:.4}, relative RMSE {:.4} per pixel ({:.4} robust), {:.4} energy-weighted, {:.4} over 4x4 blocks",
+            c.pixels,
+            c.mean_ratio,
+            c.rel_rmse,
+            c.rel_rmse_robust,
+            c.energy_rel_rmse,
+            c.block_rel_rmse
+        );
     }
     Ok(())
 }

@@ -65,6 +65,11 @@ pub struct Dielectric {
     /// Absorption coefficient inside, per world unit and channel (Beer–Lambert): light that
     /// travels a distance d inside keeps `exp(−absorption · d)`.
     pub absorption: Rgb,
+    /// Factor on the reflected part (Mitsuba's `specular_reflectance`; 1 is physical).
+    pub specular_reflectance: Rgb,
+    /// Factor on the transmitted part (Mitsuba's `specular_transmittance`; 1 is physical, less
+    /// tints the glass at its surface, whatever its thickness).
+    pub specular_transmittance: Rgb,
 }
 
 /// Smooth conductor (Mitsuba's `conductor` with `material = "none"`): a mirror that reflects
@@ -215,8 +220,8 @@ impl Material {
                 let f = fresnel_dielectric(cos_i, n1, n2);
                 Lobes {
                     diffuse: Rgb::ZERO,
-                    mirror: Rgb::splat(f),
-                    transmit: Rgb::splat(1.0 - f),
+                    mirror: d.specular_reflectance * f,
+                    transmit: d.specular_transmittance * (1.0 - f),
                     eta: n1 / n2,
                 }
             }
@@ -265,6 +270,8 @@ mod tests {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
+            specular_reflectance: Rgb::ONE,
+            specular_transmittance: Rgb::ONE,
         });
         for cos in [1.0f32, 0.7, 0.2, 0.01] {
             for front in [true, false] {
@@ -302,7 +309,10 @@ mod tests {
             };
             for cos in [0.0f32, 0.3, 0.9, 1.0] {
                 let want = cos.powf(e);
-                assert!((m.phong(cos) - want).abs() <= 1e-6 * want.max(1.0), "{cos}^{e}");
+                assert!(
+                    (m.phong(cos) - want).abs() <= 1e-6 * want.max(1.0),
+                    "{cos}^{e}"
+                );
             }
             assert_eq!(m.phong(-0.5), if e == 0.0 { 1.0 } else { 0.0 });
         }

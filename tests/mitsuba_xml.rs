@@ -650,7 +650,7 @@ fn bsdfs_and_their_defaults() {
         </bsdf></shape>
         <shape type="sphere"><bsdf type="dielectric">
             <rgb name="specular_reflectance" value="1"/>
-            <rgb name="specular_transmittance" value="1, 1, 1"/>
+            <rgb name="specular_transmittance" value="0.2, 1, 0.2"/>
         </bsdf></shape>"#,
     );
     let diffuse = |r: Rgb| {
@@ -669,7 +669,9 @@ fn bsdfs_and_their_defaults() {
         Material::Dielectric(Dielectric {
             int_ior: 1.5046,
             ext_ior: 1.000277,
-            absorption: Rgb::ZERO
+            absorption: Rgb::ZERO,
+            specular_reflectance: Rgb::ONE,
+            specular_transmittance: Rgb::ONE,
         })
     );
     assert_eq!(
@@ -686,7 +688,11 @@ fn bsdfs_and_their_defaults() {
             two_sided: false
         })
     );
-    assert!(matches!(material_of(&scene, 7), Material::Dielectric(_)));
+    let Material::Dielectric(tinted) = material_of(&scene, 7) else {
+        panic!("shape 7 is a dielectric");
+    };
+    assert_eq!(tinted.specular_reflectance, Rgb::ONE);
+    assert_eq!(tinted.specular_transmittance, Rgb::new(0.2, 1.0, 0.2));
 }
 
 #[test]
@@ -1361,18 +1367,18 @@ fn structural_errors_name_the_element() {
         &["ellipsoids"],
     );
 
-    // A tinted dielectric.
+    // A dielectric tint that would create light.
     let text = scene_xml(
-        r#"<shape type="sphere"><bsdf type="dielectric"><rgb name="specular_transmittance" value="0.2, 1, 0.2"/></bsdf></shape>"#,
+        r#"<shape type="sphere"><bsdf type="dielectric"><rgb name="specular_transmittance" value="1.5, 1, 0.2"/></bsdf></shape>"#,
     );
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "0.2, 1",
+        "1.5, 1",
         0,
         "scene/shape/bsdf/rgb[@name='specular_transmittance']",
-        &["specular_transmittance"],
+        &["specular_transmittance", "[0, 1]"],
     );
 
     // No camera.

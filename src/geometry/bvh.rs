@@ -8,6 +8,7 @@
 //! scenes alike.
 
 use super::{Aabb, Ray, Vec3};
+use glam::Vec4;
 use std::ops::Range;
 
 /// Bins per axis of the SAH sweep: past 16 the trees hardly improve (Wald 2007).
@@ -29,7 +30,7 @@ const PARALLEL_THRESHOLD: usize = 16 * 1024;
 /// is never culled by the tree.
 const BOX_PAD: f32 = 1e-6;
 
-/// One node of the flattened tree.
+/// One node of the binary tree the build makes (and [`collapse`] turns four-wide).
 ///
 /// Depth-first layout: an inner node's first child is the next node, its second child is at
 /// `offset`; a leaf's primitives are `order[offset..offset + count]`.
@@ -39,17 +40,13 @@ struct Node {
     min: [f32; 3],
     offset: u32,
     max: [f32; 3],
-    /// `count << 2 | axis`: primitive count (0 for an inner node) and split axis.
+    /// `count << 2`: the primitive count, 0 for an inner node.
     meta: u32,
 }
 
 impl Node {
     fn count(&self) -> u32 {
         self.meta >> 2
-    }
-
-    fn axis(&self) -> usize {
-        (self.meta & 3) as usize
     }
 
     fn bounds(&self) -> Aabb {
@@ -60,12 +57,33 @@ impl Node {
     }
 }
 
-/// A ray prepared for box tests: reciprocal direction with no NaN-producing infinities.
+/// A node of the traversed tree: up to four children's boxes side by side (one SIMD lane
+/// each, 128 bytes, two cache lines), so that one ray meets all four in one go.
+///
+/// Unused slots hold a box at +infinity, which no ray enters.
+#[derive(Clone, Debug, PartialEq)]
+#[repr(C, align(64))]
+struct Node4 {
+    /// Per axis, the four children's smallest coordinate.
+    min: [Vec4; 3],
+    /// Per axis, the four children's largest coordinate.
+    max: [Vec4; 3],
+    /// Per child: the node index of an inner child, the first position in [`Bvh::order`] of
+    /// a leaf.
+    child: [u32; 4],
+    /// Per child: 0 for an inner child, the primitive count of a leaf.
+    count: [u32; 4],
+}
+
+/// A child slot no ray enters.
+const UNUSED: f32 = f32::INFINITY;
+
+/// A ray prepared for box tests: origin and reciprocal direction splatted per axis, without
+/// NaN-producing infinities.
 #[derive(Clone, Copy, Debug)]
 struct BoxRay {
-    origin: Vec3,
-    inv_dir: Vec3,
-    negative: [bool; 3],
+    origin: [Vec4; 3],
+    inv_dir: [Vec4; 3],
 }
 
 impl BoxRay {
@@ -82,34 +100,42 @@ impl BoxRay {
             }
         };
         Self {
-            origin: ray.origin,
-            inv_dir: Vec3::new(inv(ray.dir.x), inv(ray.dir.y), inv(ray.dir.z)),
-            negative: [ray.dir.x < 0.0, ray.dir.y < 0.0, ray.dir.z < 0.0],
+            origin: [0, 1, 2].map(|a| Vec4::splat(ray.origin[a])),
+            inv_dir: [0, 1, 2].map(|a| Vec4::splat(inv(ray.dir[a]))),
         }
     }
 
-    /// The entry distance into the node's box if the ray meets it within `[0, t_max)`.
+    /// The entry distances into the node's four boxes and the mask of those the ray meets
+    /// within `[0, t_max)`.
     ///
     /// The exit is widened by pbrt-v4's `1 + 2 gamma(3)` so that rounding of the slab distances
     /// cannot make a ray through an edge or corner of a box miss it.
     #[inline(always)]
-    fn enter(&self, node: &Node, t_max: f32) -> Option<f32> {
-        let t0 = (Vec3::from(node.min) - self.origin) * self.inv_dir;
-        let t1 = (Vec3::from(node.max) - self.origin) * self.inv_dir;
-        let near = t0.min(t1).max_element().max(0.0);
-        let far = t0.max(t1).min_element() * (1.0 + 6.0 * f32::EPSILON);
-        (near <= far && near < t_max).then_some(near)
+    fn enter(&self, node: &Node4, t_max: f32) -> (Vec4, u32) {
+        let mut near = Vec4::ZERO;
+        let mut far = Vec4::splat(t_max);
+        for a in 0..3 {
+            let t0 = (node.min[a] - self.origin[a]) * self.inv_dir[a];
+            let t1 = (node.max[a] - self.origin[a]) * self.inv_dir[a];
+            near = near.max(t0.min(t1));
+            far = far.min(t0.max(t1));
+        }
+        let far = far * (1.0 + 6.0 * f32::EPSILON);
+        let hit = near.cmple(far) & near.cmplt(Vec4::splat(t_max));
+        (near, hit.bitmask())
     }
 }
 
 /// A bounding volume hierarchy over a list of boxes.
 ///
 /// The tree refers to primitives by their position in [`Bvh::order`], a permutation of the
-/// indices of the boxes it was built from, so that each leaf covers a contiguous range.
+/// indices of the boxes it was built from, so that each leaf covers a contiguous range. It is
+/// built as a binary tree and then collapsed into one of four children per node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bvh {
-    nodes: Vec<Node>,
+    nodes: Vec<Node4>,
     order: Vec<u32>,
+    bounds: Aabb,
 }
 
 /// A primitive during the build: its box and the centre the split sorts by.
@@ -119,6 +145,9 @@ struct Item {
     centroid: Vec3,
     index: u32,
 }
+
+/// Entries of a traversal stack: at most three children are left behind per level.
+const STACK: usize = 3 * MAX_DEPTH + 4;
 
 impl Bvh {
     /// Builds a tree over `bounds`; leaves hold at most `max_leaf` primitives unless they are
@@ -141,13 +170,18 @@ impl Bvh {
                 }
             })
             .collect();
-        let mut nodes = Vec::with_capacity(2 * items.len() / max_leaf.max(2) + 1);
+        let mut binary = Vec::with_capacity(2 * items.len() / max_leaf.max(2) + 1);
         if !items.is_empty() {
-            build_into(&mut items, 0, max_leaf, 0, &mut nodes);
+            build_into(&mut items, 0, max_leaf, 0, &mut binary);
+        }
+        let mut nodes = Vec::with_capacity(binary.len() / 3 + 1);
+        if !binary.is_empty() {
+            collapse(&binary, 0, &mut nodes);
         }
         Self {
             nodes,
             order: items.iter().map(|item| item.index).collect(),
+            bounds: binary.first().map_or(Aabb::EMPTY, Node::bounds),
         }
     }
 
@@ -156,7 +190,7 @@ impl Bvh {
         &self.order
     }
 
-    /// Number of nodes (inner and leaves).
+    /// Number of (four-wide) nodes.
     pub fn node_count(&self) -> usize {
         self.nodes.len()
     }
@@ -164,10 +198,10 @@ impl Bvh {
     /// Bounds of everything in the tree (padded by the rounding margin); empty for an empty
     /// tree.
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, Node::bounds)
+        self.bounds
     }
 
-    /// Visits the leaves `ray` may hit before `t_max`, nearer subtrees first, calling
+    /// Visits the leaves `ray` may hit before `t_max`, nearer ones first, calling
     /// `leaf(range, t_max)` with a range of positions in [`Bvh::order`] and the current limit;
     /// `leaf` returns the new limit (the distance of the nearest hit so far, or the old limit).
     /// Returns the final limit.
@@ -178,119 +212,128 @@ impl Bvh {
         mut t_max: f32,
         mut leaf: impl FnMut(Range<usize>, f32) -> f32,
     ) -> f32 {
-        let Some(root) = self.nodes.first() else {
+        if self.nodes.is_empty() {
             return t_max;
-        };
+        }
         let r = BoxRay::new(ray);
-        if r.enter(root, t_max).is_none() {
-            return t_max;
-        }
-        let mut stack = [(0u32, 0f32); MAX_DEPTH];
-        let mut top = 0;
-        let mut current = 0usize;
-        loop {
-            let node = &self.nodes[current];
-            let count = node.count();
+        // (child, count, entry distance), as in a node's slots.
+        let mut stack = [(0u32, 0u32, 0f32); STACK];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (child, count, t_enter) = stack[top];
+            if t_enter >= t_max {
+                continue;
+            }
             if count > 0 {
-                let first = node.offset as usize;
+                let first = child as usize;
                 t_max = leaf(first..first + count as usize, t_max);
-            } else {
-                let (mut near, mut far) = (current + 1, node.offset as usize);
-                if r.negative[node.axis()] {
-                    std::mem::swap(&mut near, &mut far);
-                }
-                let t_near = r.enter(&self.nodes[near], t_max);
-                let t_far = r.enter(&self.nodes[far], t_max);
-                match (t_near, t_far) {
-                    (Some(a), Some(b)) => {
-                        // Nearer entry first; the split axis only breaks ties.
-                        let ((first, _), second) = if b < a {
-                            ((far, b), (near, a))
-                        } else {
-                            ((near, a), (far, b))
-                        };
-                        stack[top] = (second.0 as u32, second.1);
-                        top += 1;
-                        current = first;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        current = near;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        current = far;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
+                continue;
             }
-            // Pop the next subtree still nearer than the nearest hit.
-            loop {
-                if top == 0 {
-                    return t_max;
+            let node = &self.nodes[child as usize];
+            let (near, mut mask) = r.enter(node, t_max);
+            // Push the children met, farthest first, so that the nearest is popped next.
+            let base = top;
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let entry = (node.child[i], node.count[i], near[i]);
+                // Insertion into the run above `base`, kept in decreasing distance.
+                let mut j = top;
+                while j > base && stack[j - 1].2 < entry.2 {
+                    stack[j] = stack[j - 1];
+                    j -= 1;
                 }
-                top -= 1;
-                let (node, t_enter) = stack[top];
-                if t_enter < t_max {
-                    current = node as usize;
-                    break;
-                }
+                stack[j] = entry;
+                top += 1;
             }
         }
+        t_max
     }
 
     /// Whether `leaf(range)` returns true for any leaf `ray` may hit before `t_max` (for
     /// shadow rays: stops at the first).
     #[inline]
     pub fn any(&self, ray: &Ray, t_max: f32, mut leaf: impl FnMut(Range<usize>) -> bool) -> bool {
-        let Some(root) = self.nodes.first() else {
-            return false;
-        };
-        let r = BoxRay::new(ray);
-        if r.enter(root, t_max).is_none() {
+        if self.nodes.is_empty() {
             return false;
         }
-        let mut stack = [0u32; MAX_DEPTH];
-        let mut top = 0;
-        let mut current = 0usize;
-        loop {
-            let node = &self.nodes[current];
-            let count = node.count();
+        let r = BoxRay::new(ray);
+        let mut stack = [(0u32, 0u32); STACK];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let (child, count) = stack[top];
             if count > 0 {
-                let first = node.offset as usize;
+                let first = child as usize;
                 if leaf(first..first + count as usize) {
                     return true;
                 }
-            } else {
-                let (near, far) = (current + 1, node.offset as usize);
-                let hit_near = r.enter(&self.nodes[near], t_max).is_some();
-                let hit_far = r.enter(&self.nodes[far], t_max).is_some();
-                match (hit_near, hit_far) {
-                    (true, true) => {
-                        stack[top] = far as u32;
-                        top += 1;
-                        current = near;
-                        continue;
-                    }
-                    (true, false) => {
-                        current = near;
-                        continue;
-                    }
-                    (false, true) => {
-                        current = far;
-                        continue;
-                    }
-                    (false, false) => {}
-                }
+                continue;
             }
-            if top == 0 {
-                return false;
+            let node = &self.nodes[child as usize];
+            let (_, mut mask) = r.enter(node, t_max);
+            while mask != 0 {
+                let i = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                stack[top] = (node.child[i], node.count[i]);
+                top += 1;
             }
-            top -= 1;
-            current = stack[top] as usize;
         }
+        false
     }
+}
+
+/// Collapses the binary subtree at `at` into four-wide nodes appended to `out`, depth-first;
+/// returns the index of its root. A binary leaf at the root becomes a node with one leaf
+/// child.
+fn collapse(binary: &[Node], at: usize, out: &mut Vec<Node4>) -> u32 {
+    let children = |i: usize| [i + 1, binary[i].offset as usize];
+    let mut kids: Vec<usize> = if binary[at].count() > 0 {
+        vec![at]
+    } else {
+        children(at).to_vec()
+    };
+    // Open the largest inner child until there are four: the largest boxes are the ones rays
+    // most often enter, so their children are the ones most worth testing together.
+    while kids.len() < 4 {
+        let widest = kids
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| binary[**k].count() == 0)
+            .max_by(|(_, a), (_, b)| {
+                let area = |k: usize| binary[k].bounds().surface_area();
+                area(**a).total_cmp(&area(**b))
+            })
+            .map(|(slot, _)| slot);
+        let Some(slot) = widest else { break };
+        let [first, second] = children(kids[slot]);
+        kids[slot] = first;
+        kids.push(second);
+    }
+    let index = out.len();
+    out.push(Node4 {
+        min: [Vec4::splat(UNUSED); 3],
+        max: [Vec4::splat(UNUSED); 3],
+        child: [0; 4],
+        count: [0; 4],
+    });
+    for (slot, &k) in kids.iter().enumerate() {
+        let node = &binary[k];
+        let (child, count) = if node.count() > 0 {
+            (node.offset, node.count())
+        } else {
+            (collapse(binary, k, out), 0)
+        };
+        let n = &mut out[index];
+        for a in 0..3 {
+            n.min[a][slot] = node.min[a];
+            n.max[a][slot] = node.max[a];
+        }
+        n.child[slot] = child;
+        n.count[slot] = count;
+    }
+    index as u32
 }
 
 /// `b` widened by [`BOX_PAD`] of its magnitude.
@@ -424,7 +467,6 @@ fn build_into(
         None if n > max_leaf => n / 2,
         None => return,
     };
-    let axis = split.map_or(0, |s| s.axis);
     let (left, right) = items.split_at_mut(mid);
     if n >= PARALLEL_THRESHOLD {
         let (mut left_nodes, mut right_nodes) = (Vec::new(), Vec::new());
@@ -441,7 +483,7 @@ fn build_into(
         nodes[this].offset = nodes.len() as u32;
         build_into(right, first + mid, max_leaf, depth + 1, nodes);
     }
-    nodes[this].meta = axis as u32;
+    nodes[this].meta = 0;
 }
 
 /// Appends a subtree built on its own (node indices from 0), relocating its inner nodes'
@@ -508,6 +550,43 @@ mod tests {
         lo <= hi
     }
 
+    /// The used slots of a node: (box, child, count).
+    fn slots(node: &Node4) -> impl Iterator<Item = (Aabb, u32, u32)> + '_ {
+        (0..4).filter(|&i| node.min[0][i] != UNUSED).map(|i| {
+            let b = Aabb {
+                min: Vec3::new(node.min[0][i], node.min[1][i], node.min[2][i]),
+                max: Vec3::new(node.max[0][i], node.max[1][i], node.max[2][i]),
+            };
+            (b, node.child[i], node.count[i])
+        })
+    }
+
+    /// Checks that every leaf's box holds its primitives and every inner slot's box its
+    /// child's boxes, that links are in range, and that the leaves tile the order; returns
+    /// the largest leaf.
+    fn check_structure(bvh: &Bvh, boxes: &[Aabb]) -> u32 {
+        let (mut covered, mut largest) = (0, 0);
+        for node in &bvh.nodes {
+            for (b, child, count) in slots(node) {
+                if count > 0 {
+                    covered += count as usize;
+                    largest = largest.max(count);
+                    for &i in &bvh.order()[child as usize..(child + count) as usize] {
+                        let p = boxes[i as usize];
+                        assert!(b.contains(p.min) && b.contains(p.max));
+                    }
+                } else {
+                    assert!((child as usize) < bvh.nodes.len());
+                    for (c, _, _) in slots(&bvh.nodes[child as usize]) {
+                        assert!(b.contains(c.min) && b.contains(c.max));
+                    }
+                }
+            }
+        }
+        assert_eq!(covered, boxes.len());
+        largest
+    }
+
     #[test]
     fn every_primitive_is_in_exactly_one_leaf() {
         for n in [0, 1, 2, 7, 100, 5000] {
@@ -518,21 +597,10 @@ mod tests {
                 seen[i as usize] += 1;
             }
             assert!(seen.iter().all(|&c| c == 1), "n = {n}");
-            // Every leaf's box holds its primitives; every inner node's box its children's.
-            for (k, node) in bvh.nodes.iter().enumerate() {
-                let b = node.bounds();
-                if node.count() > 0 {
-                    let range = node.offset as usize..(node.offset + node.count()) as usize;
-                    for &i in &bvh.order()[range] {
-                        let p = boxes[i as usize];
-                        assert!(b.contains(p.min) && b.contains(p.max));
-                    }
-                } else {
-                    for child in [k + 1, node.offset as usize] {
-                        let c = bvh.nodes[child].bounds();
-                        assert!(b.contains(c.min) && b.contains(c.max));
-                    }
-                }
+            check_structure(&bvh, &boxes);
+            // Collapsing fills the nodes: far fewer than a binary tree's 2n / 4 + ...
+            if n >= 100 {
+                assert!(bvh.node_count() < n as usize / 2, "{}", bvh.node_count());
             }
         }
     }
@@ -585,8 +653,7 @@ mod tests {
             100
         ];
         let bvh = Bvh::build(&boxes, 4);
-        assert!(bvh.nodes.iter().all(|n| n.count() <= 4));
-        assert_eq!(bvh.order().len(), 100);
+        assert!(check_structure(&bvh, &boxes) <= 4);
     }
 
     #[test]
@@ -598,15 +665,6 @@ mod tests {
             assert!(!seen[i as usize]);
             seen[i as usize] = true;
         }
-        // Links stay in range and leaves' ranges tile the order.
-        let mut covered = 0;
-        for node in &bvh.nodes {
-            if node.count() == 0 {
-                assert!((node.offset as usize) < bvh.nodes.len());
-            } else {
-                covered += node.count() as usize;
-            }
-        }
-        assert_eq!(covered, boxes.len());
+        check_structure(&bvh, &boxes);
     }
 }

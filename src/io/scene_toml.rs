@@ -183,7 +183,14 @@ const DIFFUSE: Schema = Schema {
 };
 const DIELECTRIC: Schema = Schema {
     name: "a dielectric material",
-    fields: &["type", "int_ior", "ext_ior", "absorption"],
+    fields: &[
+        "type",
+        "int_ior",
+        "ext_ior",
+        "absorption",
+        "specular_reflectance",
+        "specular_transmittance",
+    ],
 };
 const CONDUCTOR: Schema = Schema {
     name: "a conductor material",
@@ -961,6 +968,8 @@ fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a 
                     int_ior: ior("int_ior", 1.5)?,
                     ext_ior: ior("ext_ior", 1.0)?,
                     absorption: t.color("absorption", [0.0; 3])?,
+                    specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
+                    specular_transmittance: albedo(&t, "specular_transmittance", [1.0; 3])?,
                 })
             }
         };

@@ -41,8 +41,10 @@ impl Neighbor {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Backend {
     /// Our implicit balanced kd-tree: median splits on the widest axis of each cell, leaves of at
-    /// most 32 photons, photons stored in tree order, no allocation per query. Several times
-    /// faster than [`Backend::Kiddo`] on photons on surfaces (see `benches/photon_map.rs`).
+    /// most 32 photons, photons stored in tree order, 12.3 bytes a photon besides the photons,
+    /// no allocation per query. Measured (`benches/photon_map.rs`) 4 to 14 times faster than
+    /// [`Backend::Kiddo`] at k = 50 and 200 on photons on a plane, 1.2 to 2.2 times on a
+    /// sphere, and 2 to 5 times faster to build.
     #[default]
     Implicit,
     /// `kiddo`'s immutable kd-tree (axes split in turn, 32 photons per leaf), the baseline.

@@ -16,8 +16,8 @@ use std::sync::{Arc, OnceLock};
 /// Most triangles in one leaf of a mesh's tree.
 const MAX_LEAF: usize = 4;
 
-/// Relative distance within which two triangle hits count as one crossing of an edge (8 ulps:
-/// the rounding of the two triangles' `t`, which are computed from different planes).
+/// Relative error, in units of the coordinates' magnitude, of a triangle crossing met
+/// head-on: a few roundings of the vertices, the origin and the sheared products (8 ulps).
 const TIE: f32 = 8.0 * f32::EPSILON;
 
 /// Why a mesh could not be built or loaded.
@@ -255,50 +255,34 @@ impl Mesh {
 
     /// Nearest hit in `(0, t_max)`.
     ///
-    /// Where a ray crosses an edge, the crossings of the two triangles are a few ulps apart
-    /// or equal, and their order is rounding noise; but one of them may face the ray (the ray
-    /// enters there) and the other not (it leaves), and the renderer tells the two apart by the
-    /// normal. So among hits within [`TIE`] of each other the one facing the ray wins, as the
-    /// face that sets the entry does for the analytic box: a ray grazing an edge, or entering a
-    /// face next to one, is reported entering.
+    /// Where a ray crosses an edge, the two triangles' crossings are equal up to their
+    /// rounding, and their order is noise. Yet one may face the ray (the ray enters there) and
+    /// the other not (it leaves), and the renderer tells the two apart by the normal; and one
+    /// may be met at a grazing angle, where its distance is ill-conditioned. So among crossings
+    /// equal within their error bounds ([`Candidate::ties`]) the one facing the ray wins, and
+    /// then the one met more squarely: a ray grazing an edge, or entering a face next to one,
+    /// is reported entering, with a well-placed point, as by the analytic box's slab test.
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         let d = &*self.data;
         let sheared = ShearedRay::new(ray);
-        let faces_ray = |i: usize| {
-            let [p0, p1, p2] = d.corners[i];
-            (p1 - p0).cross(p2 - p0).dot(ray.dir) < 0.0
-        };
-        let mut best: Option<(usize, TriangleHit, bool)> = None;
+        let scale = ray.origin.abs().max_element();
+        let mut best: Option<Candidate> = None;
         d.bvh.traverse(ray, t_max, |range, mut limit| {
             for i in range {
                 let Some(h) = sheared.intersect(&d.corners[i], limit) else {
                     continue;
                 };
-                let front = faces_ray(i);
-                let better = match best {
-                    None => true,
-                    // A nearer hit, unless it is a tie that turns an entry into an exit.
-                    Some((_, b, b_front)) if h.t < b.t => {
-                        !(b_front && !front && h.t >= b.t * (1.0 - TIE))
-                    }
-                    // A tie (the limit keeps it within the band) that turns an exit into an entry.
-                    Some((_, _, b_front)) => front && !b_front,
-                };
-                if better {
-                    best = Some((i, h, front));
-                    limit = if front {
-                        h.t
-                    } else {
-                        // Leave room for an entry tied with this exit.
-                        t_max.min(h.t * (1.0 + TIE))
-                    };
+                let c = Candidate::new(i, h, &d.corners[i], ray, scale);
+                if best.as_ref().is_none_or(|b| c.beats(b)) {
+                    // Leave room for a crossing tied with this one.
+                    limit = t_max.min(c.hit.t + c.error);
+                    best = Some(c);
                 }
             }
             limit
         });
-        let (i, h, _) = best?;
-        Some(self.hit(i, &h, ray))
+        best.map(|c| self.hit(&c, ray))
     }
 
     /// Whether any triangle lies along `ray` in `(0, t_max)`.
@@ -313,15 +297,17 @@ impl Mesh {
         })
     }
 
-    /// The full hit record for triangle `i` (tree order) at barycentrics `h`.
-    fn hit(&self, i: usize, h: &TriangleHit, ray: &Ray) -> Hit {
+    /// The full hit record of a chosen crossing.
+    fn hit(&self, c: &Candidate, ray: &Ray) -> Hit {
         let d = &*self.data;
-        let [p0, p1, p2] = d.corners[i];
+        let (i, h, normal) = (c.triangle, &c.hit, c.normal);
         let [b0, b1, b2] = h.barycentric;
-        let point = h.point;
-        // A triangle with collinear corners can pass the test through rounding but has no
-        // normal; facing the ray is the only sensible answer.
-        let normal = (p1 - p0).cross(p2 - p0).normalize_or(-ray.dir);
+        // The point on the ray, moved onto the triangle's plane. Both it and the barycentric
+        // combination of the corners are ill-conditioned for a grazing ray, but this one
+        // errs along the plane and stays on the ray (to the small distance moved), while the
+        // barycentric one errs across the ray.
+        let q = ray.at(h.t);
+        let point = q - normal * normal.dot(q - d.corners[i][0]);
         let shading_normal = match &d.normals {
             Some(n) => {
                 let [i0, i1, i2] = d.indices[i].map(|k| k as usize);
@@ -443,15 +429,68 @@ fn is_closed(mesh: &Mesh) -> bool {
     }
     edges
         .iter()
-        .all(|&e| edges.binary_search(&(e << 32 | e >> 32)).is_ok())
+        .all(|&e| edges.binary_search(&e.rotate_left(32)).is_ok())
+}
+
+/// A triangle crossing competing to be the reported hit.
+struct Candidate {
+    /// The triangle, in tree order.
+    triangle: usize,
+    hit: TriangleHit,
+    /// Unit geometric normal.
+    normal: Vec3,
+    /// Whether the normal faces the ray (it enters there).
+    front: bool,
+    /// `|cos|` of the angle between the ray and the normal.
+    cos: f32,
+    /// Bound on the error of `hit.t`: rounding of the coordinates, relative to their
+    /// magnitude, over the cosine (a grazing ray's crossing slides along the plane).
+    error: f32,
+}
+
+impl Candidate {
+    fn new(triangle: usize, hit: TriangleHit, corners: &[Vec3; 3], ray: &Ray, scale: f32) -> Self {
+        let [p0, p1, p2] = *corners;
+        // A triangle with collinear corners can pass the test through rounding but has no
+        // normal; facing the ray is the only sensible answer.
+        let normal = (p1 - p0).cross(p2 - p0).normalize_or(-ray.dir);
+        let cos_signed = normal.dot(ray.dir);
+        let cos = cos_signed.abs().max(1e-6);
+        Self {
+            triangle,
+            hit,
+            normal,
+            front: cos_signed < 0.0,
+            cos,
+            error: TIE * (scale + hit.t) / cos,
+        }
+    }
+
+    /// Whether the two crossings are equal within their error bounds.
+    fn ties(&self, other: &Self) -> bool {
+        (self.hit.t - other.hit.t).abs() <= self.error + other.error
+    }
+
+    /// Whether `self` is to be reported rather than `other`: nearer, or tied and facing the
+    /// ray where `other` does not, or tied, facing alike and met more squarely.
+    fn beats(&self, other: &Self) -> bool {
+        if !self.ties(other) {
+            return self.hit.t < other.hit.t;
+        }
+        if self.front != other.front {
+            return self.front;
+        }
+        if self.cos != other.cos {
+            return self.cos > other.cos;
+        }
+        self.hit.t < other.hit.t
+    }
 }
 
 /// Where a ray meets a triangle.
 #[derive(Clone, Copy, Debug)]
 struct TriangleHit {
     t: f32,
-    /// The point, on the triangle.
-    point: Vec3,
     /// Weights of the three corners.
     barycentric: [f32; 3],
 }
@@ -460,9 +499,6 @@ struct TriangleHit {
 /// along +z with unit speed.
 struct ShearedRay {
     origin: Vec3,
-    dir: Vec3,
-    /// `1 / |dir|²`, to project points onto the ray.
-    inv_dir_len2: f32,
     /// Rows: `e_kx - S_x e_kz`, `e_ky - S_y e_kz`, `S_z e_kz`, for the permutation that makes
     /// `kz` the direction's dominant axis.
     shear: Mat3A,
@@ -499,8 +535,6 @@ impl ShearedRay {
         // rounded once, as in the paper's scalar form.
         Self {
             origin: ray.origin,
-            dir: ray.dir,
-            inv_dir_len2: ray.dir.length_squared().recip(),
             shear: Mat3A::from_cols(rows[0], rows[1], rows[2]).transpose(),
         }
     }
@@ -540,17 +574,10 @@ impl ShearedRay {
             return None;
         }
         let inv = det.recip();
-        let barycentric = [u * inv, v * inv, w * inv];
-        // The point from the barycentrics lies on the triangle; its distance along the ray is
-        // the reported `t`, so that `ray.at(t)` stays on the point even for a grazing ray,
-        // whose `t_scaled / det` is ill-conditioned along the ray.
-        let point =
-            corners[0] * barycentric[0] + corners[1] * barycentric[1] + corners[2] * barycentric[2];
-        let t = (point - self.origin).dot(self.dir) * self.inv_dir_len2;
+        let t = t_scaled * inv;
         (t > 0.0 && t < t_max).then_some(TriangleHit {
             t,
-            point,
-            barycentric,
+            barycentric: [u * inv, v * inv, w * inv],
         })
     }
 }

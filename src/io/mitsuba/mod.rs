@@ -900,21 +900,12 @@ impl Reader {
             "dielectric" => {
                 let int_ior = ior(&props, "int_ior", "bk7")?;
                 let ext_ior = ior(&props, "ext_ior", "air")?;
-                for name in ["specular_reflectance", "specular_transmittance"] {
-                    if let Some((c, loc)) = props.color(name)? {
-                        if c != Rgb::ONE {
-                            return Err(loc.problem(format!(
-                                "`{name}` other than 1 is not supported: caustic's dielectric is \
-                                 physically exact (Fresnel-weighted, untinted), found ({}, {}, {})",
-                                c.x, c.y, c.z
-                            )));
-                        }
-                    }
-                }
                 Material::Dielectric(Dielectric {
                     int_ior,
                     ext_ior,
                     absorption: Rgb::ZERO,
+                    specular_reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
+                    specular_transmittance: reflectance(&props, "specular_transmittance", 1.0)?,
                 })
             }
             "conductor" => {
