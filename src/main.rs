@@ -86,6 +86,12 @@ struct Overrides {
     /// Seed of every random choice (overrides the scene).
     #[arg(long)]
     seed: Option<u64>,
+    /// Photons per caustic estimate, the k of the k-nearest search (overrides the scene).
+    #[arg(long)]
+    gather_count: Option<u32>,
+    /// Largest caustic gather radius, world units (overrides the scene).
+    #[arg(long)]
+    gather_radius: Option<f32>,
     /// Physically based mode: use the global photon map for indirect light (overrides the
     /// scene).
     #[arg(long)]
@@ -251,6 +257,21 @@ impl Overrides {
         }
         if let Some(s) = self.seed {
             scene.settings.seed = s;
+        }
+        if let Some(k) = in_range(
+            "gather-count",
+            self.gather_count,
+            scene_toml::MAX_GATHER_COUNT,
+        )? {
+            scene.settings.gather_count = k as usize;
+        }
+        if let Some(r) = self.gather_radius {
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(Failure::Input(anyhow::anyhow!(
+                    "--gather-radius must be a positive number, found {r}"
+                )));
+            }
+            scene.settings.gather_radius = r;
         }
         if let Some(g) = self.global_map {
             scene.settings.global_map = g;

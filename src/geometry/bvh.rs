@@ -9,6 +9,7 @@
 
 use super::{Aabb, Ray, Vec3};
 use glam::Vec4;
+use std::mem::MaybeUninit;
 use std::ops::Range;
 
 /// Bins per axis of the SAH sweep: past 16 the trees hardly improve (Wald 2007).
@@ -216,12 +217,15 @@ impl Bvh {
             return t_max;
         }
         let r = BoxRay::new(ray);
-        // (child, count, entry distance), as in a node's slots.
-        let mut stack = [(0u32, 0u32, 0f32); STACK];
+        // (child, count, entry distance), as in a node's slots. Left uninitialised: zeroing
+        // it cost a tenth of a traversal; only entries below `top` are read.
+        let mut stack = [MaybeUninit::<(u32, u32, f32)>::uninit(); STACK];
+        stack[0].write((0, 0, 0.0));
         let mut top = 1;
         while top > 0 {
             top -= 1;
-            let (child, count, t_enter) = stack[top];
+            // SAFETY: entries below `top` have all been written.
+            let (child, count, t_enter) = unsafe { stack[top].assume_init() };
             if t_enter >= t_max {
                 continue;
             }
@@ -240,11 +244,12 @@ impl Bvh {
                 let entry = (node.child[i], node.count[i], near[i]);
                 // Insertion into the run above `base`, kept in decreasing distance.
                 let mut j = top;
-                while j > base && stack[j - 1].2 < entry.2 {
+                // SAFETY: `base <= j - 1 < top`, written.
+                while j > base && unsafe { stack[j - 1].assume_init() }.2 < entry.2 {
                     stack[j] = stack[j - 1];
                     j -= 1;
                 }
-                stack[j] = entry;
+                stack[j].write(entry);
                 top += 1;
             }
         }
@@ -259,11 +264,13 @@ impl Bvh {
             return false;
         }
         let r = BoxRay::new(ray);
-        let mut stack = [(0u32, 0u32); STACK];
+        let mut stack = [MaybeUninit::<(u32, u32)>::uninit(); STACK];
+        stack[0].write((0, 0));
         let mut top = 1;
         while top > 0 {
             top -= 1;
-            let (child, count) = stack[top];
+            // SAFETY: entries below `top` have all been written.
+            let (child, count) = unsafe { stack[top].assume_init() };
             if count > 0 {
                 let first = child as usize;
                 if leaf(first..first + count as usize) {
@@ -276,7 +283,7 @@ impl Bvh {
             while mask != 0 {
                 let i = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
-                stack[top] = (node.child[i], node.count[i]);
+                stack[top].write((node.child[i], node.count[i]));
                 top += 1;
             }
         }

@@ -499,15 +499,15 @@ struct TriangleHit {
 /// along +z with unit speed.
 struct ShearedRay {
     origin: Vec3,
-    /// Rows: `e_kx - S_x e_kz`, `e_ky - S_y e_kz`, `S_z e_kz`, for the permutation that makes
-    /// `kz` the direction's dominant axis.
+    /// The map with rows `e_kx - S_x e_kz`, `e_ky - S_y e_kz`, `S_z e_kz`, for the permutation
+    /// that makes `kz` the direction's dominant axis.
     shear: Mat3A,
 }
 
 impl ShearedRay {
     fn new(ray: &Ray) -> Self {
-        let d = ray.dir;
-        let a = d.abs();
+        let d = ray.dir.to_array();
+        let a = ray.dir.abs();
         let kz = if a.x > a.y {
             if a.x > a.z { 0 } else { 2 }
         } else if a.y > a.z {
@@ -520,22 +520,18 @@ impl ShearedRay {
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
-        let unit = |k: usize| {
-            let mut e = Vec3::ZERO;
-            e[k] = 1.0;
-            e
-        };
-        let rows = [
-            unit(kx) - unit(kz) * sx,
-            unit(ky) - unit(kz) * sy,
-            unit(kz) * sz,
-        ];
-        // Products with the exact 0 and 1 entries are exact, so each sheared coordinate is
-        // rounded once, as in the paper's scalar form.
+        let sz = 1.0 / d[kz];
+        let (sx, sy) = (d[kx] * sz, d[ky] * sz);
+        // Columns of the map: world axis k goes to column k. Products with its exact 0 and 1
+        // entries are exact, so each sheared coordinate is rounded once, as in the paper's
+        // scalar form.
+        let mut cols = [[0.0f32; 3]; 3];
+        cols[kx][0] = 1.0;
+        cols[ky][1] = 1.0;
+        cols[kz] = [-sx, -sy, sz];
         Self {
             origin: ray.origin,
-            shear: Mat3A::from_cols(rows[0], rows[1], rows[2]).transpose(),
+            shear: Mat3A::from_cols_array_2d(&cols),
         }
     }
 
