@@ -17,8 +17,9 @@
 use super::SceneError;
 use crate::camera::Camera;
 use crate::color::Rgb;
-use crate::geometry::shape::{Cone, Cuboid, Cylinder, Plane, Shape, Sphere};
+use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
+use crate::io::mesh::{load_obj, load_ply};
 use crate::light::{AreaLight, Light, PointLight, SpotLight};
 use crate::material::{ClassicMaterial, Conductor, Dielectric, Diffuse, Material};
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
@@ -58,7 +59,8 @@ pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
             format!("not valid TOML: {}", e.message()),
         )
     })?;
-    read_scene(doc.get_ref())
+    let base = file.parent().unwrap_or(Path::new(""));
+    read_scene(doc.get_ref(), base)
         .map_err(|p| SceneError::at_offset(file, text, p.span.start, p.field, p.message))
 }
 
@@ -240,6 +242,18 @@ const CONE: Schema = Schema {
     name: "a cone",
     fields: &["type", "material", "radius", "height", "transform"],
 };
+const RECTANGLE: Schema = Schema {
+    name: "a rectangle",
+    fields: &["type", "material", "size", "transform", "emission"],
+};
+const DISK: Schema = Schema {
+    name: "a disk",
+    fields: &["type", "material", "radius", "transform", "emission"],
+};
+const MESH: Schema = Schema {
+    name: "a mesh",
+    fields: &["type", "material", "file", "transform", "emission"],
+};
 const TRANSFORM: Schema = Schema {
     name: "a transform",
     fields: &["translate", "rotate", "scale"],
@@ -284,9 +298,15 @@ enum ShapeKind {
     Box,
     Cylinder,
     Cone,
+    Rectangle,
+    Disk,
+    Mesh,
 }
 
 const SHAPE_KINDS: &[(&str, ShapeKind)] = &[
+    ("rectangle", ShapeKind::Rectangle),
+    ("disk", ShapeKind::Disk),
+    ("mesh", ShapeKind::Mesh),
     ("sphere", ShapeKind::Sphere),
     ("plane", ShapeKind::Plane),
     ("box", ShapeKind::Box),
@@ -302,6 +322,9 @@ impl ShapeKind {
             ShapeKind::Box => &BOX,
             ShapeKind::Cylinder => &CYLINDER,
             ShapeKind::Cone => &CONE,
+            ShapeKind::Rectangle => &RECTANGLE,
+            ShapeKind::Disk => &DISK,
+            ShapeKind::Mesh => &MESH,
         }
     }
 }
@@ -814,7 +837,7 @@ fn tag<K: Copy>(value: &Value, path: &str, family: &str, kinds: &[(&str, K)]) ->
 }
 
 /// Reads and validates the whole scene.
-fn read_scene(doc: &DeTable) -> Read<Scene> {
+fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let root = Table::from_entries(doc, String::new(), 0..0, &SCENE)?;
     let camera = root.table("camera", &CAMERA)?.ok_or_else(|| {
         root.missing(
@@ -835,7 +858,7 @@ fn read_scene(doc: &DeTable) -> Read<Scene> {
     let objects = root
         .tables("shapes")?
         .into_iter()
-        .map(|(path, value)| read_shape(value, path, &material_index))
+        .map(|(path, value)| read_shape(value, path, &material_index, base))
         .collect::<Read<Vec<_>>>()?;
     // Every emitting shape is an area light.
     let mut lights = lights;
@@ -1093,7 +1116,12 @@ fn read_light(value: &Value, path: String) -> Read<Light> {
 }
 
 /// One `[[shapes]]` entry; `materials` maps names to indices.
-fn read_shape(value: &Value, path: String, materials: &HashMap<&str, usize>) -> Read<Object> {
+fn read_shape(
+    value: &Value,
+    path: String,
+    materials: &HashMap<&str, usize>,
+    base: &Path,
+) -> Read<Object> {
     let kind = tag(value, &path, "shape", SHAPE_KINDS)?;
     let t = Table::new(value, path, kind.schema())?;
     let name = t
@@ -1147,6 +1175,42 @@ fn read_shape(value: &Value, path: String, materials: &HashMap<&str, usize>) -> 
                 .vector("size", Some([1.0; 3]))?
                 .check_each(|v| v > 0.0, "greater than 0")?;
             Shape::Cuboid(Cuboid::new(read_transform(&t, size)?))
+        }
+        ShapeKind::Rectangle => {
+            // Canonical: [-1, 1]² in z = 0, so `size` (the edge lengths) halves into the scale.
+            let size = t
+                .vector("size", Some([2.0, 2.0, 1.0]))?
+                .check_each(|v| v > 0.0, "greater than 0")?;
+            Shape::Rectangle(Rectangle::new(read_transform(
+                &t,
+                Vec3::new(size.x * 0.5, size.y * 0.5, 1.0),
+            )?))
+        }
+        ShapeKind::Disk => {
+            let r = positive("radius", Some(1.0))?;
+            Shape::Disk(Disk::new(read_transform(&t, Vec3::new(r, r, 1.0))?))
+        }
+        ShapeKind::Mesh => {
+            let file = t
+                .text("file")?
+                .ok_or_else(|| t.missing("file", "the path of an .obj or .ply file"))?;
+            let transform = read_transform(&t, Vec3::ONE)?;
+            let full = base.join(file.value);
+            let ext = full
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(|e| e.to_ascii_lowercase());
+            let mesh = match ext.as_deref() {
+                Some("obj") => load_obj(&full, &transform),
+                Some("ply") => load_ply(&full, &transform),
+                _ => {
+                    return Err(file
+                        .at
+                        .problem(format!("{:?} is not an .obj or .ply file", file.value)));
+                }
+            }
+            .map_err(|e| file.at.problem(format!("cannot load the mesh: {e}")))?;
+            Shape::Mesh(mesh)
         }
         ShapeKind::Cylinder | ShapeKind::Cone => {
             let r = positive("radius", Some(1.0))?;

@@ -858,3 +858,49 @@ mod tests {
         assert!(format!("{m:?}").contains("triangles: 12"));
     }
 }
+#[cfg(test)]
+mod stats_tmp {
+    use super::*;
+    #[test]
+    fn print_traversal_stats() {
+        let (p, f) = super::fixtures::icosphere(3);
+        let m = Mesh::new(p, None, f, &Transform::IDENTITY).unwrap();
+        let d = &*m.data;
+        let n = 4096;
+        let rays: Vec<Ray> = (0..n).map(|i| {
+            let mut rng = crate::sampling::Rng::for_item(1, 0, i);
+            let o = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32()) * 3.0;
+            let t = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32()) * 0.7;
+            Ray::new(o, (t - o).normalize())
+        }).collect();
+        let (mut leaves, mut prims) = (0, 0);
+        for r in &rays {
+            let sheared = ShearedRay::new(r);
+            d.bvh.traverse(r, f32::INFINITY, |range, mut lim| {
+                leaves += 1; prims += range.len();
+                for i in range { if let Some(h) = sheared.intersect(&d.corners[i], lim) { lim = h.t; } }
+                lim
+            });
+        }
+        println!("nodes {} leaves/ray {} prims/ray {}", d.bvh.node_count(), leaves as f32 / n as f32, prims as f32 / n as f32);
+        for _ in 0..2 {
+        let start = std::time::Instant::now();
+        let mut c = 0;
+        for _ in 0..100 { for r in &rays { c += m.intersect(r, f32::INFINITY).is_some() as u32; } }
+        println!("intersect {:?} per ray ({c})", start.elapsed() / (100 * n as u32));
+        let start = std::time::Instant::now();
+        let mut c = 0.0;
+        for _ in 0..100 { for r in &rays {
+            let sheared = ShearedRay::new(r);
+            c += d.bvh.traverse(r, f32::INFINITY, |range, mut lim| {
+                for i in range { if let Some(h) = sheared.intersect(&d.corners[i], lim) { lim = h.t; } }
+                lim
+            }); } }
+        println!("traverse+tri {:?} per ray ({c})", start.elapsed() / (100 * n as u32));
+        let start = std::time::Instant::now();
+        let mut c = 0.0;
+        for _ in 0..100 { for r in &rays { c += d.bvh.traverse(r, 1e30, |_, t| t); } }
+        println!("traverse only {:?} per ray ({c})", start.elapsed() / (100 * n as u32));
+        }
+    }
+}
