@@ -129,7 +129,16 @@ impl ClassicMaterial {
         let cos = cos.max(0.0);
         let e = self.specular_exponent;
         if e.fract() == 0.0 && e <= 1024.0 {
-            cos.powi(e as i32)
+            // Square-and-multiply inline: `powi` with a run-time exponent is a library call.
+            let (mut base, mut n, mut result) = (cos, e as u32, 1.0f32);
+            while n > 0 {
+                if n & 1 == 1 {
+                    result *= base;
+                }
+                base *= base;
+                n >>= 1;
+            }
+            result
         } else {
             cos.powf(e)
         }

@@ -85,7 +85,7 @@ fn gather(
     max_radius: f32,
     scratch: &mut Vec<Neighbor>,
 ) -> Option<f32> {
-    map.k_nearest(position, k, max_radius, scratch);
+    map.k_nearest_unordered(position, k, max_radius, scratch);
     if scratch.is_empty() {
         return None;
     }

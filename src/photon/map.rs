@@ -120,6 +120,26 @@ impl PhotonMap {
         self.photons.is_empty()
     }
 
+    /// The same photons as [`Self::k_nearest`] in no particular order, which is all a density
+    /// estimate needs and saves the sort.
+    pub fn k_nearest_unordered(
+        &self,
+        point: Vec3,
+        k: usize,
+        max_radius: f32,
+        out: &mut Vec<Neighbor>,
+    ) {
+        out.clear();
+        if k == 0 || self.photons.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
+            return;
+        }
+        let max_r2 = max_radius * max_radius;
+        match &self.index {
+            Index::Implicit(tree) => tree.k_nearest_unordered(point, k, max_r2, out),
+            Index::Kiddo(tree) => tree.k_nearest(point, k, self.photons.len(), max_r2, out),
+        }
+    }
+
     /// The (at most) `k` photons nearest to `point` within `max_radius` (inclusive), nearest
     /// first, written into `out` (cleared first). Among photons at the same distance as the
     /// farthest one returned, which are returned is unspecified. A negative or NaN radius finds

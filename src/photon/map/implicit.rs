@@ -175,6 +175,19 @@ impl ImplicitKdTree {
     /// first, into `out` (which the caller cleared). Distances are `dx·dx + dy·dy + dz·dz` in
     /// `f32`, summed in that order.
     pub(super) fn k_nearest(&self, point: Vec3, k: usize, max_r2: f32, out: &mut Vec<Neighbor>) {
+        self.k_nearest_unordered(point, k, max_r2, out);
+        out.sort_unstable_by_key(Neighbor::key);
+    }
+
+    /// As [`Self::k_nearest`], in no particular order: density estimates need only the set
+    /// and its farthest member, and the sort costs a tenth of a lookup.
+    pub(super) fn k_nearest_unordered(
+        &self,
+        point: Vec3,
+        k: usize,
+        max_r2: f32,
+        out: &mut Vec<Neighbor>,
+    ) {
         let k = k.min(self.len);
         if k == 0 || max_r2.is_nan() || max_r2 < 0.0 {
             return;
@@ -195,7 +208,6 @@ impl ImplicitKdTree {
         self.search(point.to_array(), &mut heap);
         let found = heap.len;
         out.truncate(found);
-        out.sort_unstable_by_key(Neighbor::key);
     }
 
     /// The depth-first search proper, nearer child first.

@@ -348,3 +348,25 @@ fn implicit_tree_with_empty_leaves() {
         }
     }
 }
+
+#[test]
+fn unordered_lookup_finds_the_same_photons_as_the_sorted_one() {
+    let mut rng = crate::sampling::Rng::for_item(3, 4, 5);
+    let photons: Vec<Photon> = (0..5000)
+        .map(|_| Photon {
+            position: Vec3::new(rng.next_f32(), 0.0, rng.next_f32()),
+            direction: -Vec3::Y,
+            power: crate::color::Rgb::ONE,
+        })
+        .collect();
+    let map = PhotonMap::build(photons);
+    let (mut sorted, mut unordered) = (Vec::new(), Vec::new());
+    for _ in 0..200 {
+        let q = Vec3::new(rng.next_f32(), 0.0, rng.next_f32());
+        map.k_nearest(q, 50, 0.2, &mut sorted);
+        map.k_nearest_unordered(q, 50, 0.2, &mut unordered);
+        unordered.sort_by(|a, b| a.distance_squared.total_cmp(&b.distance_squared));
+        let d = |v: &[Neighbor]| v.iter().map(|n| n.distance_squared).collect::<Vec<_>>();
+        assert_eq!(d(&sorted), d(&unordered));
+    }
+}
