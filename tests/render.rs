@@ -85,3 +85,17 @@ fn same_seed_gives_a_bit_identical_image_on_one_and_two_threads() {
     let other = render_with_threads(&scene, 2);
     assert!(other != two);
 }
+
+#[test]
+fn physically_based_renders_are_bit_identical_on_one_and_two_threads() {
+    let mut scene = load_scene(Path::new("scenes/seed-spheres-pbr.toml")).unwrap();
+    scene.camera.width = 64;
+    scene.camera.height = 48;
+    scene.settings.photons = 50_000;
+    scene.settings.global_photons = 20_000;
+    scene.settings.samples_per_pixel = 2;
+    let one = render_with_threads(&scene, 1);
+    let two = render_with_threads(&scene, 2);
+    assert!(one == two, "images differ between 1 and 2 threads");
+    assert!(one.pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0));
+}
