@@ -67,6 +67,8 @@ impl<'a> PhotonMapping<'a> {
         let cos = ray.dir.dot(hit.normal);
         let front = cos < 0.0;
         let facing = if front { hit.normal } else { -hit.normal };
+        // Interpolated mesh normals shade; the geometric one decides sides and offsets.
+        let shading = orient(hit.shading_normal, facing);
         let lobes = material.lobes(cos.abs(), front);
 
         let mut color = Rgb::ZERO;
@@ -74,17 +76,17 @@ impl<'a> PhotonMapping<'a> {
             color += emitted;
         }
         if lobes.diffuse.max_element() > 0.0 {
-            color += self.diffuse(hit.point, facing, lobes.diffuse, rng, scratch);
+            color += self.diffuse(hit.point, facing, shading, lobes.diffuse, rng, scratch);
         }
         if depth + 1 < scene.settings.max_depth {
             let mirror = lobes.mirror.max_element() > 0.0;
             let transmit = lobes.transmit.max_element() > 0.0;
             let reflected = |rng: &mut Rng, scratch: &mut Vec<Neighbor>| {
-                let r = Ray::spawn(hit.point, hit.normal, reflect(ray.dir, facing));
+                let r = Ray::spawn(hit.point, hit.normal, reflect(ray.dir, shading));
                 self.trace(&r, depth + 1, rng, scratch)
             };
             let refracted = |rng: &mut Rng, scratch: &mut Vec<Neighbor>| {
-                match refract(ray.dir, hit.normal, 1.0, 1.0 / lobes.eta) {
+                match refract(ray.dir, shading, 1.0, 1.0 / lobes.eta) {
                     Some(dir) => {
                         let r = Ray::spawn(hit.point, hit.normal, dir);
                         self.trace(&r, depth + 1, rng, scratch) * (lobes.eta * lobes.eta)
@@ -119,17 +121,19 @@ impl<'a> PhotonMapping<'a> {
         color
     }
 
-    /// Light reflected by the diffuse part (albedo `albedo`) of the surface at `point`.
+    /// Light reflected by the diffuse part (albedo `albedo`) of the surface at `point`, whose
+    /// geometric normal `normal` and shading normal `shading` face the viewer.
     fn diffuse(
         &self,
         point: Vec3,
         normal: Vec3,
+        shading: Vec3,
         albedo: Rgb,
         rng: &mut Rng,
         scratch: &mut Vec<Neighbor>,
     ) -> Rgb {
         let settings = &self.scene.settings;
-        let mut color = self.direct(point, normal, albedo, rng);
+        let mut color = self.direct(point, normal, shading, albedo, rng);
         color += radiance(
             self.maps.caustic,
             point,
@@ -141,10 +145,14 @@ impl<'a> PhotonMapping<'a> {
         );
         if let Some(global) = self.maps.global {
             let rays = settings.final_gather_rays.max(1);
-            let frame = Frame::from_normal(normal);
+            let frame = Frame::from_normal(shading);
             let mut sum = Rgb::ZERO;
             for _ in 0..rays {
                 let dir = frame.to_world(cosine_hemisphere(rng.next_f32(), rng.next_f32()));
+                if dir.dot(normal) <= 0.0 {
+                    // Below the true surface: a shading-normal artefact, not light.
+                    continue;
+                }
                 let ray = Ray::spawn(point, normal, dir);
                 sum += self.gather(global, ray, rng, scratch);
             }
@@ -220,7 +228,7 @@ impl<'a> PhotonMapping<'a> {
     }
 
     /// Direct light at a diffuse point, with shadow rays.
-    fn direct(&self, point: Vec3, normal: Vec3, albedo: Rgb, rng: &mut Rng) -> Rgb {
+    fn direct(&self, point: Vec3, normal: Vec3, shading: Vec3, albedo: Rgb, rng: &mut Rng) -> Rgb {
         let scene = self.scene;
         let brdf = albedo * (1.0 / PI);
         let mut color = Rgb::ZERO;
@@ -257,18 +265,23 @@ impl<'a> PhotonMapping<'a> {
                 }
             };
             let to_light = target - point;
-            let cos = normal.dot(to_light);
-            if cos <= 0.0 {
+            if normal.dot(to_light) <= 0.0 || shading.dot(to_light) <= 0.0 {
                 continue;
             }
             let (shadow, dist) = Ray::spawn_to(point, normal, target);
             if scene.occluded(&shadow, dist) {
                 continue;
             }
-            color += brdf * intensity_over_d2 * normal.dot(shadow.dir);
+            color += brdf * intensity_over_d2 * shading.dot(shadow.dir);
         }
         color
     }
+}
+
+/// `n` turned to the side of `side`.
+#[inline]
+fn orient(n: Vec3, side: Vec3) -> Vec3 {
+    if n.dot(side) < 0.0 { -n } else { n }
 }
 
 #[inline]
