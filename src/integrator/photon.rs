@@ -7,8 +7,9 @@
 //!   Simpson's kernel;
 //! - **indirect** diffuse light (paths with a diffuse bounce before x) by a final gather: a few
 //!   cosine-distributed rays from `x`, followed through specular surfaces to the first diffuse
-//!   point `y`, where the global photon map estimates the radiance `y` sends back (it holds
-//!   every photon landing, so that estimate covers all the light at `y`). Switchable off.
+//!   point `y`, where the global photon map (every photon landing but those of caustic paths)
+//!   plus the caustic map estimate the radiance `y` sends back: all the light at `y`, the
+//!   focused part from the map that holds it densely. Switchable off.
 //!
 //! Specular surfaces are followed from the camera: dielectrics split into a Fresnel-weighted
 //! reflected and refracted ray (near the camera; deeper, one of the two is chosen by Russian
@@ -192,17 +193,28 @@ impl<'a> PhotonMapping<'a> {
             let lobes = material.lobes(cos.abs(), front);
             if lobes.diffuse.max_element() > 0.0 {
                 // (A classic material with a mirror part as well ends the gather here too: the
-                // global map already holds the light its diffuse part reflects.)
-                return throughput
-                    * radiance(
-                        global,
-                        hit.point,
-                        facing,
-                        lobes.diffuse,
-                        scene.settings.global_gather_count,
-                        scene.settings.gather_radius,
-                        scratch,
-                    );
+                // maps already hold the light its diffuse part reflects.) The global map holds
+                // no caustic paths; the caustic map adds them, at its own density.
+                let settings = &scene.settings;
+                let indirect = radiance(
+                    global,
+                    hit.point,
+                    facing,
+                    lobes.diffuse,
+                    settings.global_gather_count,
+                    settings.gather_radius,
+                    scratch,
+                );
+                let caustic = radiance(
+                    self.maps.caustic,
+                    hit.point,
+                    facing,
+                    lobes.diffuse,
+                    settings.gather_count,
+                    settings.gather_radius,
+                    scratch,
+                );
+                return throughput * (indirect + caustic);
             }
             let p_mirror = mean(lobes.mirror);
             let p_transmit = mean(lobes.transmit);

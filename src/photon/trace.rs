@@ -37,7 +37,8 @@ pub struct PhotonPass {
     /// For each caustic photon, the index of the object it landed on.
     pub objects: Vec<u32>,
     /// The global map's photons (physically based mode with the global map on): every landing
-    /// on a diffuse surface, direct ones included.
+    /// on a diffuse surface, direct ones included, except those of caustic paths (light →
+    /// specular⁺ → diffuse), which the caustic map holds.
     pub global: Vec<Photon>,
     /// Photons emitted by all lights.
     pub emitted: u64,
@@ -235,7 +236,10 @@ fn run_pass(
                             out.objects.push(object);
                         }
                         PassKind::Caustic => {}
-                        PassKind::Global => out.global.push(photon),
+                        // Caustic paths are the caustic map's, which holds them far more densely;
+                        // the camera pass adds that map wherever it reads the global one.
+                        PassKind::Global if deposit == Deposit::Global => out.global.push(photon),
+                        PassKind::Global => {}
                     };
                     if physical {
                         trace_physical(scene, ray, power, &mut rng, &mut store);
