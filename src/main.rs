@@ -46,6 +46,10 @@ struct CompareArgs {
     /// (default: 1 % of the reference's 99th percentile).
     #[arg(long)]
     threshold: Option<f32>,
+    /// Also compare the means over this pixel rectangle, `x0,y0,x1,y1` (x1 and y1 excluded),
+    /// leaving out masked pixels: e.g. the region of a caustic.
+    #[arg(long, value_delimiter = ',', value_name = "X0,Y0,X1,Y1")]
+    region: Option<Vec<u32>>,
     /// Print the figures as JSON.
     #[arg(long)]
     json: bool,
@@ -376,12 +380,30 @@ fn compare(args: CompareArgs) -> Result<(), Failure> {
         0.01 * lum.get(lum.len() * 99 / 100).copied().unwrap_or(0.0)
     });
     let c = caustic::compare::compare(&image, &reference, mask.as_deref(), threshold);
+    let region_ratio = match args.region.as_deref() {
+        Some(&[x0, y0, x1, y1]) if x0 < x1 && y0 < y1 => {
+            let r = (x0, y0, x1, y1);
+            let ours = caustic::compare::region_mean(&image, mask.as_deref(), r);
+            let theirs = caustic::compare::region_mean(&reference, mask.as_deref(), r);
+            Some(ours / theirs)
+        }
+        Some(_) => {
+            return Err(input(anyhow::anyhow!(
+                "--region takes x0,y0,x1,y1 with x0 < x1 and y0 < y1"
+            )));
+        }
+        None => None,
+    };
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string(&c).map_err(|e| Failure::Internal(e.into()))?
-        );
+        let mut json = serde_json::to_value(&c).map_err(|e| Failure::Internal(e.into()))?;
+        if let Some(r) = region_ratio {
+            json["region_mean_ratio"] = serde_json::json!(r);
+        }
+        println!("{json}");
     } else {
+        if let Some(r) = region_ratio {
+            println!("region mean ratio {r:.4}");
+        }
         println!(
             "{} pixels compared: mean ratio {:.4}, relative RMSE {:.4} per pixel ({:.4} robust), {:.4} energy-weighted, {:.4} over 4x4 blocks",
             c.pixels,
