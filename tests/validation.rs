@@ -32,7 +32,8 @@ const CASES: &[Case] = &[
     Case {
         name: "glass_sphere",
         caustic: (100, 110, 180, 160),
-        spp: 8,
+        // The focused spot is smaller than a pixel: it needs more samples per pixel.
+        spp: 16,
     },
     // The mirror's reflected spot on the back wall.
     Case {
