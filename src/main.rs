@@ -186,8 +186,19 @@ fn load(name: &str) -> Result<Scene, LoadError> {
 
 fn render(args: RenderArgs) -> Result<(), Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
-    // Check the output format before spending time on the render.
+    // Check the output format and folder before spending time on the render.
     caustic::io::image::ImageFormat::from_path(&args.output).map_err(|e| input(e.into()))?;
+    let folder = match args.output.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !folder.is_dir() {
+        return Err(input(anyhow::anyhow!(
+            "{}: the output folder {} does not exist",
+            args.output.display(),
+            folder.display()
+        )));
+    }
     let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
     args.overrides.apply(&mut scene)?;
     let threads = match args.threads {

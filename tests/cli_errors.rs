@@ -118,6 +118,16 @@ fn an_unknown_output_format_is_an_error_before_rendering() {
 }
 
 #[test]
+fn a_missing_output_folder_is_an_error_before_rendering() {
+    let dir = scratch("output-folder");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let output = dir.join("no-such-folder").join("out.png");
+    let out = render(&scene, &output, &[]);
+    assert_rejected(&out, &output, &["no-such-folder", "does not exist"]);
+}
+
+#[test]
 fn a_tiny_render_succeeds_and_leaves_only_the_image() {
     let dir = scratch("tiny-render");
     let scene = dir.join("tiny.toml");
