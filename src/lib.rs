@@ -17,8 +17,8 @@
 pub mod accel;
 pub mod bench;
 pub mod camera;
-pub mod compare;
 pub mod color;
+pub mod compare;
 pub mod film;
 pub mod geometry;
 pub mod integrator;

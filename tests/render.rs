@@ -97,5 +97,9 @@ fn physically_based_renders_are_bit_identical_on_one_and_two_threads() {
     let one = render_with_threads(&scene, 1);
     let two = render_with_threads(&scene, 2);
     assert!(one == two, "images differ between 1 and 2 threads");
-    assert!(one.pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0));
+    assert!(
+        one.pixels
+            .iter()
+            .all(|p| p.is_finite() && p.min_element() >= 0.0)
+    );
 }

@@ -224,6 +224,9 @@ mod tests {
     #[test]
     fn unknown_extensions_are_refused() {
         assert!(ImageFormat::from_path(Path::new("a.bmp")).is_err());
-        assert_eq!(ImageFormat::from_path(Path::new("a.EXR")).unwrap(), ImageFormat::Exr);
+        assert_eq!(
+            ImageFormat::from_path(Path::new("a.EXR")).unwrap(),
+            ImageFormat::Exr
+        );
     }
 }
