@@ -1263,6 +1263,33 @@ fn read_transform(t: &Table, base: Vec3) -> Read<Transform> {
     })
 }
 
+/// Field `name` of `t`, a string naming one of `options` (`what` names them in messages);
+/// `default` if it is left out.
+fn choice<T: Copy>(
+    t: &Table,
+    name: &str,
+    what: &str,
+    options: &[(&str, T)],
+    default: T,
+) -> Read<T> {
+    let Some(text) = t.text(name)? else {
+        return Ok(default);
+    };
+    options
+        .iter()
+        .find(|(option, _)| *option == text.value)
+        .map(|&(_, value)| value)
+        .ok_or_else(|| {
+            let names = options.iter().map(|(option, _)| *option);
+            text.at.problem(format!(
+                "unknown {what} {:?}{}; expected one of {}",
+                text.value,
+                did_you_mean(text.value, names.clone(), "\""),
+                list(names, "\"")
+            ))
+        })
+}
+
 /// The [render] settings; the gather radius defaults to a fraction of the size of `objects`.
 fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
     let defaults = RenderSettings::default();
@@ -1282,39 +1309,15 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
     let caustic_scale = t
         .number("caustic_scale", Some(defaults.caustic_scale))?
         .check(|s| s >= 0.0, "at least 0")?;
-    let caustic_lookup = match t.text("caustic_lookup")? {
-        None => defaults.caustic_lookup,
-        Some(text) => CAUSTIC_LOOKUPS
-            .iter()
-            .find(|(name, _)| *name == text.value)
-            .map(|&(_, lookup)| lookup)
-            .ok_or_else(|| {
-                let names = CAUSTIC_LOOKUPS.iter().map(|(name, _)| *name);
-                text.at.problem(format!(
-                    "unknown caustic lookup {:?}{}; expected one of {}",
-                    text.value,
-                    did_you_mean(text.value, names.clone(), "\""),
-                    list(names, "\"")
-                ))
-            })?,
-    };
+    let caustic_lookup = choice(
+        t,
+        "caustic_lookup",
+        "caustic lookup",
+        CAUSTIC_LOOKUPS,
+        defaults.caustic_lookup,
+    )?;
     let seed = t.integer("seed", defaults.seed, 0..=u64::MAX)?;
-    let integrator = match t.text("integrator")? {
-        None => defaults.integrator,
-        Some(text) => INTEGRATORS
-            .iter()
-            .find(|(name, _)| *name == text.value)
-            .map(|&(_, i)| i)
-            .ok_or_else(|| {
-                let names = INTEGRATORS.iter().map(|(name, _)| *name);
-                text.at.problem(format!(
-                    "unknown integrator {:?}{}; expected one of {}",
-                    text.value,
-                    did_you_mean(text.value, names.clone(), "\""),
-                    list(names, "\"")
-                ))
-            })?,
-    };
+    let integrator = choice(t, "integrator", "integrator", INTEGRATORS, defaults.integrator)?;
     let global_map = t.boolean("global_map", defaults.global_map)?;
     let photon_aiming = t.boolean("photon_aiming", defaults.photon_aiming)?;
     let global_photons = t.integer("global_photons", defaults.global_photons, 0..=MAX_PHOTONS)?;
