@@ -1317,7 +1317,13 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         defaults.caustic_lookup,
     )?;
     let seed = t.integer("seed", defaults.seed, 0..=u64::MAX)?;
-    let integrator = choice(t, "integrator", "integrator", INTEGRATORS, defaults.integrator)?;
+    let integrator = choice(
+        t,
+        "integrator",
+        "integrator",
+        INTEGRATORS,
+        defaults.integrator,
+    )?;
     let global_map = t.boolean("global_map", defaults.global_map)?;
     let photon_aiming = t.boolean("photon_aiming", defaults.photon_aiming)?;
     let global_photons = t.integer("global_photons", defaults.global_photons, 0..=MAX_PHOTONS)?;
