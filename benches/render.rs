@@ -18,7 +18,9 @@ fn seed_scene() -> Scene {
 fn photon_pass(c: &mut Criterion) {
     let scene = seed_scene();
     let mut group = c.benchmark_group("photon_pass");
-    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5));
     for (name, aiming) in [("aimed", true), ("isotropic", false)] {
         let mut scene = scene.clone();
         scene.settings.photon_aiming = aiming;
@@ -37,7 +39,9 @@ fn whole_render(c: &mut Criterion) {
     scene.camera.height = 120;
     scene.settings.photons = 200_000;
     let mut group = c.benchmark_group("render");
-    group.sample_size(10).measurement_time(Duration::from_secs(5));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5));
     group.throughput(Throughput::Elements(160 * 120));
     group.bench_function("seed_spheres_160x120_200k", |b| {
         b.iter(|| render(&scene, &Progress::hidden()))
