@@ -37,15 +37,4 @@ impl Image {
             .map(|v| (linear_to_srgb(v * scale) * 255.0 + 0.5) as u8)
             .collect()
     }
-
-    /// Mean over a rectangle of pixels `[x0, x1) × [y0, y1)`.
-    pub fn mean(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> Rgb {
-        let mut sum = Rgb::ZERO;
-        for y in y0..y1 {
-            for x in x0..x1 {
-                sum += self.get(x, y);
-            }
-        }
-        sum / ((x1 - x0) * (y1 - y0)).max(1) as f32
-    }
 }

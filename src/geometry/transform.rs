@@ -54,13 +54,6 @@ impl Transform {
         ))
     }
 
-    /// `self` followed by `outer`: maps object space through `self`, then through `outer`.
-    pub fn then(&self, outer: &Transform) -> Transform {
-        // Composition of invertible maps is invertible; the unwrap cannot fail in exact
-        // arithmetic, and a degenerate product falls back to the outer map.
-        Transform::from_affine(outer.world_from_object * self.world_from_object).unwrap_or(*outer)
-    }
-
     /// The world-from-object matrix.
     pub fn matrix(&self) -> Affine3A {
         self.world_from_object

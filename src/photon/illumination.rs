@@ -102,11 +102,6 @@ impl IlluminationMap {
         self.texel_size * self.texel_size
     }
 
-    /// Texel grid size (width, height).
-    pub fn resolution(&self) -> (usize, usize) {
-        (self.width, self.height)
-    }
-
     /// Continuous texel coordinates of a world point on the plane.
     fn texel_coords(&self, p: Vec3) -> (f32, f32) {
         let d = p - self.origin;
@@ -164,12 +159,5 @@ impl IlluminationMap {
             }
         }
         sum / self.texel_area()
-    }
-
-    /// Total energy held by the map.
-    pub fn total_energy(&self) -> Vec3 {
-        self.energy
-            .iter()
-            .fold(Vec3::ZERO, |acc, e| acc + Vec3::from_array(*e))
     }
 }
