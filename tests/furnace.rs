@@ -2,8 +2,8 @@
 //! reflectance ρ = 0.5 and radius 1 with a point light of intensity π at its centre.
 //!
 //! Every wall point receives irradiance E = I / R² = π straight from the light, so the direct
-//! light alone gives radiance ρE/π = 0.5 everywhere. The walls also light each other: the full
-//! series is ρ/(1 − ρ) · E/π... summed, L = 0.5 + 0.25 + … = ρ/(1 − ρ) = 1. So:
+//! light alone gives radiance ρE/π = 0.5 everywhere. The walls also light each other, each
+//! bounce adding ρ times the last: L = (E/π)(ρ + ρ² + …) = ρ/(1 − ρ) = 1. So:
 //! - global map off: only the first term, L = 0.5;
 //! - global map on (final gather): the whole series, L = 1.
 //!
