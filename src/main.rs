@@ -84,7 +84,7 @@ struct Overrides {
     /// Samples per pixel (overrides the scene).
     #[arg(long)]
     spp: Option<u32>,
-    /// Photons emitted by all lights together (overrides the scene).
+    /// Caustic photons emitted by all lights together (overrides the scene).
     #[arg(long)]
     photons: Option<u64>,
     /// Seed of every random choice (overrides the scene).
@@ -110,9 +110,11 @@ struct Overrides {
 
 #[derive(clap::Args)]
 struct RenderArgs {
-    /// A scene file (.toml), or the name of a built-in scene (see `caustic scenes`).
+    /// A scene file (caustic's .toml or Mitsuba 3 .xml), or the name of a built-in scene (see
+    /// `caustic scenes`).
     scene: String,
-    /// Output image; the extension picks the format (.png).
+    /// Output image; the extension picks the format: .png (sRGB, 8-bit), .exr or .pfm (linear,
+    /// 32-bit float).
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
     #[command(flatten)]

@@ -38,6 +38,11 @@ pub const BUILTIN: &[BuiltinScene] = &[
         summary: "all four transparent shapes in a row, each with its caustic",
         source: include_str!("../scenes/seed-all.toml"),
     },
+    BuiltinScene {
+        name: "seed-spheres-pbr",
+        summary: "the seed scene, physically based: linear radiance, caustic and global maps",
+        source: include_str!("../scenes/seed-spheres-pbr.toml"),
+    },
 ];
 
 /// The built-in scene called `name`.

@@ -71,6 +71,12 @@ fn every_shipped_scene_is_valid() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+            // And each is built into the binary, under its file name.
+            let name = path.file_stem().unwrap().to_str().unwrap();
+            assert!(
+                caustic::scenes::find(name).is_some(),
+                "{name} is not a built-in scene"
+            );
             count += 1;
         }
     }
