@@ -232,7 +232,7 @@ const PLANE: Schema = Schema {
 };
 const BOX: Schema = Schema {
     name: "a box",
-    fields: &["type", "material", "size", "transform"],
+    fields: &["type", "material", "size", "transform", "emission"],
 };
 const CYLINDER: Schema = Schema {
     name: "a cylinder",

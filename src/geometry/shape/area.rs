@@ -18,6 +18,7 @@ impl Shape {
             Shape::Rectangle(r) => Some(4.0 * area_scale(&r.transform)),
             Shape::Disk(d) => Some(PI * area_scale(&d.transform)),
             Shape::Mesh(m) => Some(m.area()),
+            Shape::Cuboid(c) => Some(2.0 * cube_face_areas(&c.transform).iter().sum::<f32>()),
             _ => None,
         }
     }
@@ -39,9 +40,51 @@ impl Shape {
                 Some(flat_sample(&d.transform, Vec3::new(x, y, 0.0)))
             }
             Shape::Mesh(m) => Some(m.sample(u, v)),
+            Shape::Cuboid(c) => Some(cube_sample(&c.transform, u, v)),
             _ => None,
         }
     }
+}
+
+/// World areas of the canonical cube's faces normal to x, y and z (each pair of opposite faces
+/// is equal: an affine map scales parallel areas alike).
+fn cube_face_areas(transform: &Transform) -> [f32; 3] {
+    let m = transform.matrix().matrix3;
+    [
+        m.y_axis.cross(m.z_axis).length(),
+        m.z_axis.cross(m.x_axis).length(),
+        m.x_axis.cross(m.y_axis).length(),
+    ]
+}
+
+/// A uniform point on a placed cube: a face chosen in proportion to its area (`u` picks it and
+/// is then reused, rescaled, inside it), then a uniform point on that face.
+fn cube_sample(transform: &Transform, u: f32, v: f32) -> (Vec3, Vec3) {
+    let areas = cube_face_areas(transform);
+    let total = 2.0 * (areas[0] + areas[1] + areas[2]);
+    let mut target = u * total;
+    let mut face = 5;
+    for (i, a) in [areas[0], areas[0], areas[1], areas[1], areas[2], areas[2]]
+        .into_iter()
+        .enumerate()
+    {
+        if target < a || i == 5 {
+            face = i;
+            break;
+        }
+        target -= a;
+    }
+    let (axis, sign) = (face / 2, if face % 2 == 0 { 1.0 } else { -1.0 });
+    let area = areas[axis].max(f32::MIN_POSITIVE);
+    let s = (target / area).clamp(0.0, 1.0 - f32::EPSILON);
+    let (b, c) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut p = Vec3::ZERO;
+    p[axis] = 0.5 * sign;
+    p[b] = s - 0.5;
+    p[c] = v - 0.5;
+    let mut n = Vec3::ZERO;
+    n[axis] = sign;
+    (transform.point_to_world(p), transform.normal_to_world(n))
 }
 
 /// How much `transform` scales areas in the object-space plane z = 0.
@@ -148,6 +191,29 @@ mod tests {
             let (x, y) = concentric_disk(rng.next_f32(), rng.next_f32());
             assert!(x * x + y * y <= 1.0 + 1e-6);
         }
+    }
+
+    #[test]
+    fn cube_area_and_samples() {
+        // A 2 × 3 × 4 box, turned: area 2(2·3 + 3·4 + 2·4) = 52.
+        let t = placed([2.0, 3.0, 4.0], [20.0, 35.0, -10.0], [1.0, -2.0, 0.5]);
+        let cube = Shape::Cuboid(crate::geometry::shape::Cuboid::new(t));
+        assert!((cube.area().unwrap() - 52.0).abs() < 1e-3);
+        samples_lie_on_the_surface(&cube);
+        samples_are_uniform(&cube, t.point_to_world(Vec3::ZERO));
+        // Faces are hit in proportion to their area: the two 3 × 4 faces hold 24/52 of it.
+        let n = 20_000;
+        let x_axis = t.normal_to_world(Vec3::X);
+        let on_x = (0..n)
+            .filter(|i| {
+                let (u, v) = crate::sampling::hammersley(*i, n, (0.0, 0.0));
+                cube.sample(u, v).unwrap().1.dot(x_axis).abs() > 0.99
+            })
+            .count();
+        assert!(
+            (on_x as f32 / n as f32 - 24.0 / 52.0).abs() < 0.01,
+            "{on_x}"
+        );
     }
 
     #[test]
