@@ -91,6 +91,15 @@ impl SpotLight {
 }
 
 impl Light {
+    /// The emitting point of a point or spot light; `None` for area lights.
+    pub fn position(&self) -> Option<Vec3> {
+        match self {
+            Light::Point(l) => Some(l.position),
+            Light::Spot(l) => Some(l.position),
+            Light::Area(_) => None,
+        }
+    }
+
     /// Emitted flux (W, RGB), given the area of the emitting shape for area lights.
     pub fn flux(&self, emitter_area: impl Fn(usize) -> f32) -> Rgb {
         match self {

@@ -260,6 +260,18 @@ impl Material {
         })
     }
 
+    /// The fraction of light that survives `distance` inside the material (Beer–Lambert;
+    /// one for all but absorbing glass).
+    #[inline]
+    pub fn transmittance(&self, distance: f32) -> Rgb {
+        let sigma = self.absorption();
+        if sigma.max_element() > 0.0 {
+            (-sigma * distance).exp()
+        } else {
+            Rgb::ONE
+        }
+    }
+
     /// Absorption inside the material, per world unit (zero for all but absorbing glass).
     pub fn absorption(&self) -> Rgb {
         match self {

@@ -2,8 +2,8 @@
 
 use crate::color::sanitize;
 use crate::film::Image;
-use crate::geometry::Vec3;
 use crate::geometry::shape::Shape;
+use crate::geometry::{Aabb, Vec3};
 use crate::integrator::photon::{Maps, PhotonMapping};
 use crate::integrator::whitted::{Caustics, Whitted};
 use crate::light::Light;
@@ -156,11 +156,11 @@ pub fn build_illumination_maps(
     let (focus, limit) = if bounds.is_empty() {
         (scene.camera.look_at, 1e3)
     } else {
-        let lights = scene.lights.iter().fold(bounds, |b, l| match l {
-            Light::Point(p) => b.grow(p.position),
-            Light::Spot(p) => b.grow(p.position),
-            Light::Area(_) => b,
-        });
+        let lights = scene
+            .lights
+            .iter()
+            .filter_map(Light::position)
+            .fold(bounds, Aabb::grow);
         (bounds.center(), 2.0 * (lights.max - lights.min).length())
     };
     let mut maps: Vec<Option<IlluminationMap>> = scene

@@ -114,10 +114,7 @@ impl<'a> PhotonMapping<'a> {
         }
         if !front {
             // The ray travelled inside this object: Beer–Lambert absorption.
-            let sigma = material.absorption();
-            if sigma.max_element() > 0.0 {
-                color *= (-sigma * hit.t).exp();
-            }
+            color *= material.transmittance(hit.t);
         }
         color
     }
@@ -185,10 +182,7 @@ impl<'a> PhotonMapping<'a> {
             let front = cos < 0.0;
             let facing = if front { hit.normal } else { -hit.normal };
             if !front {
-                let sigma = material.absorption();
-                if sigma.max_element() > 0.0 {
-                    throughput *= (-sigma * hit.t).exp();
-                }
+                throughput *= material.transmittance(hit.t);
             }
             let lobes = material.lobes(cos.abs(), front);
             if lobes.diffuse.max_element() > 0.0 {

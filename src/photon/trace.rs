@@ -201,12 +201,7 @@ fn run_pass(
         if count == 0 {
             continue;
         }
-        let position = match light {
-            Light::Point(l) => Some(l.position),
-            Light::Spot(l) => Some(l.position),
-            Light::Area(_) => None,
-        };
-        let emission = match (kind, position) {
+        let emission = match (kind, light.position()) {
             (PassKind::Caustic, Some(p)) if scene.settings.photon_aiming => {
                 ProjectionMap::toward_specular_objects(scene, p)
                     .map_or(Emission::Everywhere, Emission::Aimed)
@@ -351,10 +346,7 @@ pub fn trace_physical(
         let front = cos < 0.0;
         if !front {
             // The photon crossed the inside of this object: Beer–Lambert absorption.
-            let sigma = material.absorption();
-            if sigma.max_element() > 0.0 {
-                power *= (-sigma * hit.t).exp();
-            }
+            power *= material.transmittance(hit.t);
         }
         let lobes = material.lobes(cos.abs(), front);
         if lobes.diffuse.max_element() > 0.0 {

@@ -359,19 +359,9 @@ impl Heap<'_> {
     /// Adds `item` in the first free slot and lets it rise.
     #[inline]
     fn push(&mut self, item: Neighbor) {
-        let heap = &mut *self.items;
-        let key = item.key();
-        let mut hole = self.len;
+        let hole = self.len;
         self.len += 1;
-        while hole > 0 {
-            let parent = (hole - 1) / 2;
-            if heap[parent].key() >= key {
-                break;
-            }
-            heap[hole] = heap[parent];
-            hole = parent;
-        }
-        heap[hole] = item;
+        sift_up(self.items, hole, item);
     }
 
     /// Replaces the farthest (the full heap's top) by the nearer `item`.
@@ -385,7 +375,6 @@ impl Heap<'_> {
     fn replace_top(&mut self, item: Neighbor) {
         let heap = &mut *self.items;
         let len = heap.len();
-        let key = item.key();
         let mut hole = 0;
         loop {
             let left = 2 * hole + 1;
@@ -400,16 +389,23 @@ impl Heap<'_> {
             heap[hole] = heap[child];
             hole = child;
         }
-        while hole > 0 {
-            let parent = (hole - 1) / 2;
-            if heap[parent].key() >= key {
-                break;
-            }
-            heap[hole] = heap[parent];
-            hole = parent;
-        }
-        heap[hole] = item;
+        sift_up(heap, hole, item);
     }
+}
+
+/// Puts `item` in the heap's `hole` and lets it rise past smaller parents.
+#[inline]
+fn sift_up(heap: &mut [Neighbor], mut hole: usize, item: Neighbor) {
+    let key = item.key();
+    while hole > 0 {
+        let parent = (hole - 1) / 2;
+        if heap[parent].key() >= key {
+            break;
+        }
+        heap[hole] = heap[parent];
+        hole = parent;
+    }
+    heap[hole] = item;
 }
 
 /// What the build needs to place subtrees: the photon count and the leaf depth.
