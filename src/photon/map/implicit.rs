@@ -33,15 +33,20 @@
 //!
 //! # Query
 //!
-//! The k nearest are kept in a bounded max-heap (in the caller's `Vec`, reused, so a lookup does
-//! not allocate once it has grown to `k`): its top is the farthest photon kept, so a nearer
-//! candidate replaces it in `O(log k)`, and once the heap is full the search radius shrinks to
-//! that top. The traversal is depth first, nearer child first, with an explicit fixed-size stack
-//! of the farther children; each deferred child carries the squared distance from the query to
-//! its cell along each axis (Arya and Mount's incremental distance), so it is skipped when
-//! popped if the radius has meanwhile shrunk below it. The cell distance is summed in the same
-//! order as photon distances, and rounding is monotonic, so it never exceeds the distance of a
-//! photon in the cell: pruning is exact, not approximate.
+//! Candidates are appended to the caller's `Vec` (reused, so a lookup stops allocating once
+//! it has grown to the most one query collects), and the bound shrinks lazily: once `k` are
+//! held, and again each time `k` more have come, a bucket select by distance drops those that
+//! cannot be among the `k` nearest and the search radius shrinks to the farthest kept. A
+//! bounded max-heap, which this replaced, pays `O(log k)` data-dependent branches per
+//! candidate; a bucket select pays a few branch-free passes (measured 1.3 times faster at
+//! k = 50, `quick_comparison` in the tests). The traversal is depth first, nearer child first,
+//! with an explicit fixed-size stack of the farther children; each deferred child carries the
+//! squared distance from the query to its cell along each axis (Arya and Mount's incremental
+//! distance), so it is skipped when popped if the radius has meanwhile shrunk below it. The
+//! cell distance is summed in the same order as photon distances, and rounding is monotonic, so
+//! it never exceeds the distance of a photon in the cell: pruning is exact, not approximate.
+//! The result is exactly the `k` smallest `(distance, index)` pairs, found in the same order
+//! every time for a given tree and query.
 
 use super::Neighbor;
 use crate::geometry::Vec3;
@@ -50,10 +55,11 @@ use rayon::prelude::*;
 
 /// Default photons per leaf (at most): leaves hold between half and all of it.
 ///
-/// Lookup speed barely depends on it (8 to 64 measured within a few percent at k = 50 and 200:
-/// the heap, not the leaf scan, dominates); larger buckets make a shallower tree, which builds
-/// faster and takes less memory (about 0.3 bytes of nodes a photon here).
-pub(super) const DEFAULT_BUCKET: usize = 32;
+/// Measured at k = 50 and 200 (`quick_comparison`): 64 is 3 to 9 % faster than 32 and 10 to
+/// 20 % faster than 16, since leaf scans are cheap branch-free loops while every visited cell
+/// costs a descent; it also makes the shallowest tree, the quickest to build and the smallest
+/// (about 0.15 bytes of nodes a photon).
+pub(super) const DEFAULT_BUCKET: usize = 64;
 
 /// Largest bucket the leaf scan's buffers hold.
 pub(super) const MAX_BUCKET: usize = 64;
@@ -181,6 +187,8 @@ impl ImplicitKdTree {
 
     /// As [`Self::k_nearest`], in no particular order: density estimates need only the set
     /// and its farthest member, and the sort costs a tenth of a lookup.
+    ///
+    /// See the module documentation (# Query) for how.
     pub(super) fn k_nearest_unordered(
         &self,
         point: Vec3,
@@ -192,30 +200,17 @@ impl ImplicitKdTree {
         if k == 0 || max_r2.is_nan() || max_r2 < 0.0 {
             return;
         }
-        // The heap lives in `out`'s buffer, grown once to `k` and reused by later queries.
-        out.resize(k, Neighbor::default());
-        let mut heap = Heap {
-            items: &mut out[..],
-            len: 0,
-            // A candidate is taken when `d2 < bound`: first the (inclusive) radius, then, once
-            // `k` are held, the farthest held (a tie with it gains nothing).
-            bound: if max_r2.is_finite() {
-                next_up(max_r2)
-            } else {
-                f32::INFINITY
-            },
-        };
-        self.search(point.to_array(), &mut heap);
-        let found = heap.len;
-        out.truncate(found);
-    }
-
-    /// The depth-first search proper, nearer child first.
-    fn search(&self, query: [f32; 3], heap: &mut Heap<'_>) {
+        let query = point.to_array();
+        let mut limit = inclusive_limit(max_r2);
         let mut stack = [Pending::default(); MAX_DEPTH + 1];
-        let mut top = 0;
-        let mut next = Pending::default();
-        loop {
+        let mut top = 1;
+        let mut shrink_at = k;
+        while top > 0 {
+            top -= 1;
+            let next = stack[top];
+            if !may_hold(cell_distance(next.offsets), limit) {
+                continue;
+            }
             let Pending {
                 mut node,
                 mut pos,
@@ -237,7 +232,7 @@ impl ImplicitKdTree {
                 };
                 let mut far_offsets = offsets;
                 far_offsets[axis] = diff * diff;
-                if may_hold(cell_distance(far_offsets), heap.bound) {
+                if may_hold(cell_distance(far_offsets), limit) {
                     stack[top] = Pending {
                         node: far,
                         pos: 2 * pos + u32::from(!right_near),
@@ -250,25 +245,19 @@ impl ImplicitKdTree {
                 pos = 2 * pos + u32::from(right_near);
                 level += 1;
             }
-            self.scan_leaf(&query, pos, heap);
-
-            // The next deferred child still closer than the (shrunk) radius.
-            loop {
-                if top == 0 {
-                    return;
-                }
-                top -= 1;
-                if may_hold(cell_distance(stack[top].offsets), heap.bound) {
-                    next = stack[top];
-                    break;
-                }
+            self.scan_leaf(&query, pos, limit, out);
+            if out.len() >= shrink_at {
+                let (_, farthest_kept) = keep_nearest_bins(out, k);
+                limit = limit.min(next_up(farthest_kept));
+                shrink_at = out.len() + k;
             }
         }
+        select_nearest(out, k);
     }
 
-    /// Offers the photons of leaf `pos` to `heap`.
+    /// Appends the photons of leaf `pos` nearer than `limit` to `out`.
     #[inline]
-    fn scan_leaf(&self, query: &[f32; 3], pos: u32, heap: &mut Heap<'_>) {
+    fn scan_leaf(&self, query: &[f32; 3], pos: u32, limit: f32, out: &mut Vec<Neighbor>) {
         let lo = range_start(self.len, self.depth, pos);
         let hi = range_start(self.len, self.depth, pos + 1);
         let block = &self.coords[3 * lo..3 * hi];
@@ -282,20 +271,113 @@ impl ImplicitKdTree {
             *d = dx * dx + dy * dy + dz * dz;
         }
         // Then the candidates, compacted without a branch on each (which would mispredict half
-        // the time), and offered.
+        // the time). NaN distances compare false and are dropped.
         let mut hits = [0u8; MAX_BUCKET];
         let mut count = 0;
-        let limit = heap.bound;
         for (i, &d) in d2.iter().enumerate() {
             hits[count] = i as u8;
             count += usize::from(d < limit);
         }
-        for &i in &hits[..count] {
-            heap.offer(Neighbor {
-                index: (lo + usize::from(i)) as u32,
-                distance_squared: d2[usize::from(i)],
-            });
+        out.extend(hits[..count].iter().map(|&i| Neighbor {
+            index: (lo + usize::from(i)) as u32,
+            distance_squared: d2[usize::from(i)],
+        }));
+    }
+}
+
+/// The strict bound `d2 < limit` equivalent to `d2 <= max_r2`.
+#[inline]
+fn inclusive_limit(max_r2: f32) -> f32 {
+    if max_r2.is_finite() {
+        next_up(max_r2)
+    } else {
+        f32::INFINITY
+    }
+}
+
+/// Bins [`keep_nearest_bins`] sorts candidates into by distance.
+const BINS: usize = 64;
+
+/// Drops candidates that cannot be among the `k` nearest (`k <= found.len()`), keeping at
+/// least `k` and usually a few more, and returns how many of those kept are certainly among
+/// the `k` nearest (they come first) and the farthest distance kept.
+///
+/// A bucket select: each candidate's bin is `(BINS − 1) · d² / d²_max` rounded, which never
+/// decreases with `d²` (a product and a rounding, both monotonic), so every candidate in a bin below
+/// the one where the count reaches `k` is nearer than every candidate in or above it. Those
+/// are kept with the boundary bin's, which are then swapped behind them; the rest are
+/// dropped. In the squared distance, photons on a surface spread evenly over the
+/// bins, so the boundary bin holds about `1/BINS` of them. Counting and compaction passes
+/// only, without the data-dependent branches of a quickselect.
+#[inline]
+fn keep_nearest_bins(found: &mut Vec<Neighbor>, k: usize) -> (usize, f32) {
+    let farthest = farthest_of(found);
+    if found.len() <= k || farthest <= 0.0 || !farthest.is_finite() {
+        return (0, farthest);
+    }
+    let scale = (BINS - 1) as f32 / farthest;
+    // `d² · scale` lies in [0, BINS − 1]; adding 2²³ leaves it rounded to an integer in the
+    // low mantissa bits (rounding, like truncation, never decreases), far cheaper than a
+    // saturating float-to-integer conversion.
+    let bin = |d2: f32| ((d2 * scale + 8_388_608.0).to_bits() & 0xff).min(BINS as u32 - 1);
+    let mut counts = [0u32; BINS];
+    for n in found.iter() {
+        counts[bin(n.distance_squared) as usize] += 1;
+    }
+    let mut boundary = 0;
+    let mut below = 0usize;
+    while below + (counts[boundary] as usize) < k {
+        below += counts[boundary] as usize;
+        boundary += 1;
+    }
+    // Those in or below the boundary bin are compacted to the front, in their order.
+    let boundary = boundary as u32;
+    let mut kept = 0;
+    for i in 0..found.len() {
+        let n = found[i];
+        found[kept] = n;
+        kept += usize::from(bin(n.distance_squared) <= boundary);
+    }
+    found.truncate(kept);
+    let kept_farthest = farthest_of(found);
+    // Then the boundary bin's few are swapped to the back.
+    let (mut front, mut back) = (0, kept);
+    while front < back {
+        if bin(found[front].distance_squared) < boundary {
+            front += 1;
+        } else {
+            back -= 1;
+            found.swap(front, back);
         }
+    }
+    (front, kept_farthest)
+}
+
+/// The largest squared distance in `found` (0 if empty). Distances are non-negative, and the
+/// bits of non-negative floats order as the numbers do: an integer maximum, which vectorises.
+#[inline]
+fn farthest_of(found: &[Neighbor]) -> f32 {
+    f32::from_bits(
+        found
+            .iter()
+            .map(|n| n.distance_squared.to_bits())
+            .max()
+            .unwrap_or(0),
+    )
+}
+
+/// Keeps exactly the `k` smallest of `found` by [`Neighbor::key`] (if there are more): the
+/// bucket select of [`keep_nearest_bins`], then a selection among the few candidates of the
+/// boundary bin.
+#[inline]
+fn select_nearest(found: &mut Vec<Neighbor>, k: usize) {
+    if found.len() <= k {
+        return;
+    }
+    let (certain, _) = keep_nearest_bins(found, k);
+    if found.len() > k {
+        found[certain..].select_nth_unstable_by_key(k - certain - 1, Neighbor::key);
+        found.truncate(k);
     }
 }
 
@@ -324,88 +406,6 @@ struct Pending {
     /// Level of its root.
     level: u32,
     offsets: [f32; 3],
-}
-
-/// The `k` nearest so far: a max-heap by [`Neighbor::key`] over a buffer of `k` slots, the
-/// first `len` of them used. Its top is the farthest kept, so a nearer candidate replaces it in
-/// `O(log k)`.
-struct Heap<'a> {
-    items: &'a mut [Neighbor],
-    len: usize,
-    /// Candidates must be nearer than this: past the radius until the heap is full, then its
-    /// top.
-    bound: f32,
-}
-
-impl Heap<'_> {
-    /// Keeps `item` if it is nearer than the bound.
-    #[inline]
-    fn offer(&mut self, item: Neighbor) {
-        if item.distance_squared >= self.bound || item.distance_squared.is_nan() {
-            return;
-        }
-        let k = self.items.len();
-        if self.len < k {
-            self.push(item);
-            if self.len == k {
-                self.bound = self.items[0].distance_squared;
-            }
-        } else {
-            self.replace_top(item);
-            self.bound = self.items[0].distance_squared;
-        }
-    }
-
-    /// Adds `item` in the first free slot and lets it rise.
-    #[inline]
-    fn push(&mut self, item: Neighbor) {
-        let hole = self.len;
-        self.len += 1;
-        sift_up(self.items, hole, item);
-    }
-
-    /// Replaces the farthest (the full heap's top) by the nearer `item`.
-    ///
-    /// Floyd's bottom-up variant: the hole left by the top walks down the path of larger
-    /// children to the bottom without comparing against `item` (one comparison per level,
-    /// compiled to a conditional move), then `item` rises from there. A candidate nearer than
-    /// the farthest usually belongs near the bottom and rises a level or two: fewer comparisons
-    /// and far fewer mispredicted branches than the textbook sift-down.
-    #[inline]
-    fn replace_top(&mut self, item: Neighbor) {
-        let heap = &mut *self.items;
-        let len = heap.len();
-        let mut hole = 0;
-        loop {
-            let left = 2 * hole + 1;
-            if left + 1 >= len {
-                if left < len {
-                    heap[hole] = heap[left];
-                    hole = left;
-                }
-                break;
-            }
-            let child = left + usize::from(heap[left + 1].key() > heap[left].key());
-            heap[hole] = heap[child];
-            hole = child;
-        }
-        sift_up(heap, hole, item);
-    }
-}
-
-/// Puts `item` in the heap's `hole` and lets it rise past smaller parents.
-#[inline]
-fn sift_up(heap: &mut [Neighbor], mut hole: usize, item: Neighbor) {
-    let key = item.key();
-    while hole > 0 {
-        let parent = (hole - 1) / 2;
-        if heap[parent].key() >= key {
-            break;
-        }
-        heap[hole] = heap[parent];
-        hole = parent;
-    }
-    heap[hole] = item;
 }
 
 /// What the build needs to place subtrees: the photon count and the leaf depth.

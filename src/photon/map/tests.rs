@@ -281,22 +281,29 @@ fn implicit_build_is_deterministic_across_threads() {
     assert_eq!(one.photons(), four.photons());
 }
 
-/// Once `out` has room for `k`, lookups reuse it: no allocation per query.
+/// Lookups reuse `out`: it grows (by doubling) to the most photons one query collects, and
+/// is never allocated again, so a thousand queries reallocate it only a handful of times.
 #[test]
 fn implicit_lookup_reuses_the_output_buffer() {
     let map = PhotonMap::build(Workload::PlaneCaustic.photons(50_000, 8));
     let mut out = Vec::with_capacity(50);
-    let buffer = out.as_ptr();
+    let mut buffer = out.as_ptr();
+    let mut reallocations = 0;
     for q in Workload::PlaneCaustic.queries(1_000, 9) {
         map.k_nearest(q, 50, f32::INFINITY, &mut out);
         assert_eq!(out.len(), 50);
-        assert_eq!(out.as_ptr(), buffer);
+        if out.as_ptr() != buffer {
+            reallocations += 1;
+            buffer = out.as_ptr();
+        }
     }
+    assert!(reallocations <= 4, "{reallocations} reallocations");
 }
 
-/// Quick comparison of the backends, printing queries per second:
-/// `cargo test --release --lib quick_comparison -- --ignored --nocapture`
-/// (`CAUSTIC_QPS_PHOTONS` sets the photon count, 10^6 by default).
+/// Quick comparison of the backends' unordered lookups (the renderer's), printing queries
+/// per second: `cargo test --release --lib quick_comparison -- --ignored --nocapture`
+/// (`CAUSTIC_QPS_PHOTONS` sets the photon count, 10^6 by default; `CAUSTIC_QPS_BACKEND`
+/// = `Implicit` or `Kiddo` runs one, e.g. under `perf stat -e cycles:u`).
 #[test]
 #[ignore = "timing, not a test: run by hand"]
 fn quick_comparison() {
@@ -306,27 +313,39 @@ fn quick_comparison() {
         .unwrap_or(1_000_000);
     for workload in [Workload::PlaneCaustic, Workload::Sphere] {
         let photons = workload.photons(n, 1);
-        let queries = workload.queries(20_000, 2);
+        let orders = [
+            ("random", workload.queries(20_000, 2)),
+            ("coherent", workload.coherent_queries(20_000, 2)),
+        ];
+        let only = std::env::var("CAUSTIC_QPS_BACKEND").ok();
         for backend in BACKENDS {
+            if only.as_ref().is_some_and(|b| *b != format!("{backend:?}")) {
+                continue;
+            }
             let start = Instant::now();
             let map = PhotonMap::build_with(photons.clone(), backend);
             let build = start.elapsed();
             for k in [50, 200] {
-                let mut out = Vec::new();
-                let mut checksum = 0.0f64;
-                let start = Instant::now();
-                for &q in &queries {
-                    map.k_nearest(q, k, f32::INFINITY, &mut out);
-                    checksum += f64::from(out.last().map_or(0.0, |n| n.distance_squared));
+                for (order, queries) in &orders {
+                    let mut out = Vec::new();
+                    let mut checksum = 0.0f64;
+                    let start = Instant::now();
+                    for &q in queries {
+                        map.k_nearest_unordered(q, k, f32::INFINITY, &mut out);
+                        checksum += out
+                            .iter()
+                            .map(|n| f64::from(n.distance_squared))
+                            .sum::<f64>();
+                    }
+                    let qps = queries.len() as f64 / start.elapsed().as_secs_f64();
+                    println!(
+                        "{:>6} n={n} {backend:?}: build {:.1} ms, k={k}, {order} queries: \
+                         {:.3} M queries/s (checksum {checksum:.6})",
+                        workload.name(),
+                        build.as_secs_f64() * 1e3,
+                        qps / 1e6,
+                    );
                 }
-                let qps = queries.len() as f64 / start.elapsed().as_secs_f64();
-                println!(
-                    "{:>6} n={n} {backend:?}: build {:.1} ms, k={k}: {:.3} M queries/s \
-                     (checksum {checksum:.6})",
-                    workload.name(),
-                    build.as_secs_f64() * 1e3,
-                    qps / 1e6,
-                );
             }
         }
     }

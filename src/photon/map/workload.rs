@@ -70,4 +70,28 @@ impl Workload {
             .map(|i| self.point(seed ^ 0x5155_4552_5953, i))
             .collect()
     }
+
+    /// The points of [`Self::queries`] in the order a renderer asks for them: sorted along a
+    /// Z-order (Morton) curve, so that consecutive queries are near each other, as those of
+    /// neighbouring pixels in a tile are. Random order measures a cold cache on every query;
+    /// this one measures the lookups of a camera pass.
+    pub fn coherent_queries(self, n: usize, seed: u64) -> Vec<Vec3> {
+        let mut points = self.queries(n, seed);
+        points.sort_by_cached_key(|p| morton3(*p));
+        points
+    }
+}
+
+/// The Z-order index of a point of [-1, 1]³, 10 bits per axis.
+fn morton3(p: Vec3) -> u32 {
+    let quantise = |x: f32| (((x.clamp(-1.0, 1.0) + 1.0) * 511.5) as u32).min(1023);
+    // Spreads the 10 bits of `v` to every third bit.
+    let spread = |v: u32| {
+        let mut v = v & 0x3ff;
+        v = (v | (v << 16)) & 0x0300_00ff;
+        v = (v | (v << 8)) & 0x0300_f00f;
+        v = (v | (v << 4)) & 0x030c_30c3;
+        (v | (v << 2)) & 0x0924_9249
+    };
+    spread(quantise(p.x)) | (spread(quantise(p.y)) << 1) | (spread(quantise(p.z)) << 2)
 }
