@@ -36,11 +36,9 @@ pub fn seed_caustic(
     let Some(r2) = gather(map, at.position, k, max_radius, scratch) else {
         return Rgb::ZERO;
     };
-    let photons = map.photons();
     let mut sum = Rgb::ZERO;
     for neighbor in scratch.iter() {
-        let photon = &photons[neighbor.index as usize];
-        let l = -photon.direction;
+        let l = -map.direction(neighbor.index);
         let cos = at.normal.dot(l);
         if cos <= 0.0 {
             continue;
@@ -49,7 +47,7 @@ pub fn seed_caustic(
         let spec = material.phong(at.normal.dot(h));
         let weight =
             material.color * (material.diffuse * cos) + Rgb::splat(material.specular * spec);
-        sum += weight * photon.power;
+        sum += weight * map.power(neighbor.index);
     }
     sum / (PI * r2)
 }
@@ -67,10 +65,8 @@ pub fn irradiance(
     let Some(r2) = gather(map, position, k, max_radius, scratch) else {
         return Rgb::ZERO;
     };
-    let photons = map.photons();
     let sum = scratch.iter().fold(Rgb::ZERO, |acc, n| {
-        let p = &photons[n.index as usize];
-        acc + p.power * normal.dot(-p.direction).max(0.0)
+        acc + map.power(n.index) * normal.dot(-map.direction(n.index)).max(0.0)
     });
     sum / (PI * r2)
 }
@@ -129,14 +125,12 @@ pub fn radiance(
     let Some(r2) = gather(map, position, k, max_radius, scratch) else {
         return Rgb::ZERO;
     };
-    let photons = map.photons();
     let mut sum = Rgb::ZERO;
     for n in scratch.iter() {
-        let p = &photons[n.index as usize];
-        if p.direction.dot(normal) >= 0.0 {
+        if map.direction(n.index).dot(normal) >= 0.0 {
             continue;
         }
-        sum += p.power * simpson_kernel(n.distance_squared, r2);
+        sum += map.power(n.index) * simpson_kernel(n.distance_squared, r2);
     }
     sum * albedo * (1.0 / PI)
 }

@@ -12,9 +12,12 @@ mod tests;
 pub mod workload;
 
 use super::Photon;
+use super::record::{PhotonRecord, PowerUnit};
+use crate::color::Rgb;
 use crate::geometry::Vec3;
 use implicit::ImplicitKdTree;
 use kiddo_tree::KiddoTree;
+use rayon::prelude::*;
 
 /// One photon found by a query.
 // `repr(C)` with the index first: `key` packs the same 8 bytes, which the compiler turns into a
@@ -22,7 +25,7 @@ use kiddo_tree::KiddoTree;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(8))]
 pub struct Neighbor {
-    /// Index into [`PhotonMap::photons`].
+    /// Which photon of the map (see [`PhotonMap::photon`]).
     pub index: u32,
     /// Squared distance from the query point.
     pub distance_squared: f32,
@@ -58,14 +61,20 @@ enum Index {
 }
 
 /// Stored photons and the kd-tree over their positions, built once.
+///
+/// Photons are kept compact: the tree holds the positions (12 bytes a photon) and each photon's
+/// power and direction are a [`PhotonRecord`] of 8 bytes, so a photon costs 20 bytes (see
+/// [`PhotonMap::bytes_per_photon`]). Read them back with [`PhotonMap::power`],
+/// [`PhotonMap::direction`], [`PhotonMap::position`] or [`PhotonMap::photon`].
 pub struct PhotonMap {
-    photons: Vec<Photon>,
+    records: Vec<PhotonRecord>,
+    unit: PowerUnit,
     index: Index,
 }
 
 impl PhotonMap {
     /// Builds the tree over `photons` with the default (fastest) backend. The photons may be
-    /// reordered: [`PhotonMap::photons`] gives the order [`Neighbor::index`] refers to.
+    /// reordered: [`Neighbor::index`] refers to the map's order.
     pub fn build(photons: Vec<Photon>) -> Self {
         Self::build_with(photons, Backend::default())
     }
@@ -80,12 +89,33 @@ impl PhotonMap {
     }
 
     /// [`PhotonMap::build_with`], with `bucket` photons per leaf at most for the implicit tree.
-    fn build_implicit_or(mut photons: Vec<Photon>, backend: Backend, bucket: usize) -> Self {
-        let index = match backend {
-            Backend::Implicit => Index::Implicit(ImplicitKdTree::build(&mut photons, bucket)),
-            Backend::Kiddo => Index::Kiddo(KiddoTree::build(&photons)),
+    fn build_implicit_or(photons: Vec<Photon>, backend: Backend, bucket: usize) -> Self {
+        let largest = photons
+            .par_iter()
+            .map(|p| p.power.max_element())
+            .filter(|c| c.is_finite())
+            .reduce(|| 0.0, f32::max);
+        let unit = PowerUnit::for_largest(largest);
+        let encode = |p: &Photon| PhotonRecord::encode(p.power, p.direction, unit);
+        let (index, records) = match backend {
+            Backend::Implicit => {
+                let (tree, order) = ImplicitKdTree::build(&photons, bucket);
+                let records = order
+                    .par_iter()
+                    .map(|&i| encode(&photons[i as usize]))
+                    .collect();
+                (Index::Implicit(tree), records)
+            }
+            Backend::Kiddo => (
+                Index::Kiddo(KiddoTree::build(&photons)),
+                photons.par_iter().map(encode).collect(),
+            ),
         };
-        Self { photons, index }
+        Self {
+            records,
+            unit,
+            index,
+        }
     }
 
     /// The backend this map was built with.
@@ -96,8 +126,8 @@ impl PhotonMap {
         }
     }
 
-    /// Bytes the search structure holds besides the photons, when the backend can tell (our
-    /// implicit tree can; `kiddo` keeps its storage private).
+    /// Bytes the search structure holds besides the photon records (positions and nodes),
+    /// when the backend can tell (our implicit tree can; `kiddo` keeps its storage private).
     pub fn index_bytes(&self) -> Option<usize> {
         match &self.index {
             Index::Implicit(tree) => Some(tree.heap_bytes()),
@@ -105,19 +135,51 @@ impl PhotonMap {
         }
     }
 
-    /// The stored photons, in the order the indices of [`Neighbor`] refer to.
-    pub fn photons(&self) -> &[Photon] {
-        &self.photons
+    /// Bytes a stored photon costs in all (records, positions and tree nodes), when the
+    /// backend can tell; `None` for an empty map too.
+    pub fn bytes_per_photon(&self) -> Option<f64> {
+        let index = self.index_bytes()?;
+        let records = self.records.capacity() * size_of::<PhotonRecord>();
+        (!self.is_empty()).then(|| (index + records) as f64 / self.len() as f64)
+    }
+
+    /// The power of photon `index` (as stored: within 2⁻¹¹ of what was given).
+    #[inline]
+    pub fn power(&self, index: u32) -> Rgb {
+        self.records[index as usize].power(self.unit)
+    }
+
+    /// The direction photon `index` travelled in (as stored: within a degree).
+    #[inline]
+    pub fn direction(&self, index: u32) -> Vec3 {
+        self.records[index as usize].direction()
+    }
+
+    /// Where photon `index` landed (exact).
+    pub fn position(&self, index: u32) -> Vec3 {
+        match &self.index {
+            Index::Implicit(tree) => tree.position(index as usize),
+            Index::Kiddo(tree) => tree.position(index as usize),
+        }
+    }
+
+    /// Photon `index` as stored.
+    pub fn photon(&self, index: u32) -> Photon {
+        Photon {
+            position: self.position(index),
+            direction: self.direction(index),
+            power: self.power(index),
+        }
     }
 
     /// Number of stored photons.
     pub fn len(&self) -> usize {
-        self.photons.len()
+        self.records.len()
     }
 
     /// Whether no photon was stored.
     pub fn is_empty(&self) -> bool {
-        self.photons.is_empty()
+        self.records.is_empty()
     }
 
     /// The same photons as [`Self::k_nearest`] in no particular order, which is all a density
@@ -130,13 +192,13 @@ impl PhotonMap {
         out: &mut Vec<Neighbor>,
     ) {
         out.clear();
-        if k == 0 || self.photons.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
+        if k == 0 || self.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
             return;
         }
         let max_r2 = max_radius * max_radius;
         match &self.index {
             Index::Implicit(tree) => tree.k_nearest_unordered(point, k, max_r2, out),
-            Index::Kiddo(tree) => tree.k_nearest(point, k, self.photons.len(), max_r2, out),
+            Index::Kiddo(tree) => tree.k_nearest(point, k, self.len(), max_r2, out),
         }
     }
 
@@ -149,13 +211,13 @@ impl PhotonMap {
     /// neighbours, so reuse one `out` per thread.
     pub fn k_nearest(&self, point: Vec3, k: usize, max_radius: f32, out: &mut Vec<Neighbor>) {
         out.clear();
-        if k == 0 || self.photons.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
+        if k == 0 || self.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
             return;
         }
         let max_r2 = max_radius * max_radius;
         match &self.index {
             Index::Implicit(tree) => tree.k_nearest(point, k, max_r2, out),
-            Index::Kiddo(tree) => tree.k_nearest(point, k, self.photons.len(), max_r2, out),
+            Index::Kiddo(tree) => tree.k_nearest(point, k, self.len(), max_r2, out),
         }
     }
 }

@@ -5,6 +5,7 @@ pub mod aim;
 pub mod estimate;
 pub mod illumination;
 pub mod map;
+pub mod record;
 pub mod trace;
 
 use crate::color::Rgb;

@@ -126,14 +126,15 @@ fn next_up(x: f32) -> f32 {
 }
 
 impl ImplicitKdTree {
-    /// Builds the tree over `photons` with leaves of at most `bucket` photons, and permutes
-    /// `photons` into tree order (the order [`Neighbor::index`] refers to).
+    /// Builds the tree over `photons` with leaves of at most `bucket` photons, and returns it
+    /// with the tree order: element `j` is the index in `photons` of the photon that
+    /// [`Neighbor::index`] `j` refers to.
     ///
     /// The result depends on the photons alone, not on how many threads build it.
     ///
     /// # Panics
     /// If `bucket` is 0 or above [`MAX_BUCKET`], or there are more than `u32::MAX` photons.
-    pub(super) fn build(photons: &mut Vec<Photon>, bucket: usize) -> Self {
+    pub(super) fn build(photons: &[Photon], bucket: usize) -> (Self, Vec<u32>) {
         assert!(
             (1..=MAX_BUCKET).contains(&bucket),
             "bucket size {bucket} outside 1..={MAX_BUCKET}"
@@ -159,17 +160,28 @@ impl ImplicitKdTree {
         let shape = Shape { n, depth };
         shape.build(&mut records, &mut nodes, &mut coords, 0, 0);
 
-        let ordered: Vec<Photon> = records
-            .par_iter()
-            .map(|r| photons[r.index as usize])
-            .collect();
-        *photons = ordered;
-        Self {
+        let order = records.par_iter().map(|r| r.index).collect();
+        let tree = Self {
             coords,
             nodes,
             len: n,
             depth,
-        }
+        };
+        (tree, order)
+    }
+
+    /// The position of photon `index` (in tree order), read from its leaf's block.
+    pub(super) fn position(&self, index: usize) -> Vec3 {
+        debug_assert!(index < self.len);
+        // The last leaf starting at or before `index`; empty leaves share their start with
+        // the next, so it is the one holding `index`.
+        let leaves = 1u64 << self.depth;
+        let leaf = (((index as u64 + 1) * leaves - 1) / self.len as u64) as u32;
+        let lo = range_start(self.len, self.depth, leaf);
+        let hi = range_start(self.len, self.depth, leaf + 1);
+        let (block, at) = (&self.coords[3 * lo..3 * hi], index - lo);
+        let len = hi - lo;
+        Vec3::new(block[at], block[len + at], block[2 * len + at])
     }
 
     /// Bytes held by the tree (positions and nodes), not counting the photons.

@@ -17,15 +17,23 @@ const BUCKET: usize = 32;
 /// `kiddo`'s tree over the photon positions; items are indices into the photons as given.
 pub(super) struct KiddoTree {
     tree: ImmutableKdTree<f32, u32, 3, BUCKET>,
+    /// The photon positions, in the photons' order (`kiddo` does not hand its copy out).
+    positions: Vec<[f32; 3]>,
 }
 
 impl KiddoTree {
     /// Builds the tree over the positions of `photons` (whose order it keeps).
     pub(super) fn build(photons: &[Photon]) -> Self {
-        let points: Vec<[f32; 3]> = photons.iter().map(|p| p.position.to_array()).collect();
+        let positions: Vec<[f32; 3]> = photons.iter().map(|p| p.position.to_array()).collect();
         Self {
-            tree: ImmutableKdTree::new_from_slice(&points),
+            tree: ImmutableKdTree::new_from_slice(&positions),
+            positions,
         }
+    }
+
+    /// The position of photon `index`.
+    pub(super) fn position(&self, index: usize) -> Vec3 {
+        Vec3::from_array(self.positions[index])
     }
 
     /// The at most `k` of the `n` photons nearest to `point` with squared distance `<= max_r2`,

@@ -36,7 +36,7 @@ fn check_query(
     out: &mut Vec<Neighbor>,
 ) -> Result<(), TestCaseError> {
     map.k_nearest(point, k, max_radius, out);
-    let photons = map.photons();
+    let photons = stored_photons(map);
     let r2 = max_radius * max_radius;
     let mut all: Vec<f32> = if max_radius >= 0.0 {
         photons
@@ -70,6 +70,11 @@ fn check_query(
         }
     }
     Ok(())
+}
+
+/// The map's photons, as stored, in its order.
+fn stored_photons(map: &PhotonMap) -> Vec<Photon> {
+    (0..map.len() as u32).map(|i| map.photon(i)).collect()
 }
 
 /// How generated coordinates in [-1, 1]³ are turned into photon positions.
@@ -196,7 +201,7 @@ fn implicit_build_permutes_the_photons() {
     let map = PhotonMap::build(photons.clone());
     let key = |p: &Photon| p.position.to_array().map(f32::to_bits);
     let mut before: Vec<_> = photons.iter().map(key).collect();
-    let mut after: Vec<_> = map.photons().iter().map(key).collect();
+    let mut after: Vec<_> = stored_photons(&map).iter().map(key).collect();
     before.sort_unstable();
     after.sort_unstable();
     assert_eq!(before, after);
@@ -278,7 +283,7 @@ fn implicit_build_is_deterministic_across_threads() {
             .install(|| PhotonMap::build(photons.clone()))
     };
     let (one, four) = (build(1), build(4));
-    assert_eq!(one.photons(), four.photons());
+    assert_eq!(stored_photons(&one), stored_photons(&four));
 }
 
 /// Lookups reuse `out`: it grows (by doubling) to the most photons one query collects, and
@@ -388,4 +393,17 @@ fn unordered_lookup_finds_the_same_photons_as_the_sorted_one() {
         let d = |v: &[Neighbor]| v.iter().map(|n| n.distance_squared).collect::<Vec<_>>();
         assert_eq!(d(&sorted), d(&unordered));
     }
+}
+
+/// 12 bytes of position, 8 of power and direction, and the tree's nodes: Jensen's 20 bytes,
+/// plus a fifth of a byte.
+#[test]
+fn a_stored_photon_costs_twenty_bytes() {
+    let map = PhotonMap::build(Workload::PlaneCaustic.photons(100_000, 4));
+    let bytes = map.bytes_per_photon().unwrap();
+    assert!((20.0..=20.25).contains(&bytes), "{bytes} bytes a photon");
+    assert_eq!(
+        PhotonMap::build_with(Vec::new(), Backend::Implicit).bytes_per_photon(),
+        None
+    );
 }
