@@ -19,6 +19,7 @@ pub mod bench;
 pub mod camera;
 pub mod color;
 pub mod compare;
+pub mod counters;
 pub mod film;
 pub mod geometry;
 pub mod integrator;

@@ -120,6 +120,9 @@ impl Default for ClassicMaterial {
     }
 }
 
+/// Values [`ClassicMaterial::phong_in_place`] raises together.
+const PHONG_CHUNK: usize = 64;
+
 impl ClassicMaterial {
     /// The Phong lobe `cos^specular_exponent` for `cos = max(R·V, 0)`. Integral exponents (the
     /// usual case) take repeated multiplication instead of `powf`, which profiles showed as a
@@ -141,6 +144,39 @@ impl ClassicMaterial {
             result
         } else {
             cos.powf(e)
+        }
+    }
+
+    /// [`Self::phong`] of every value of `cosines`, in place, with the same operations in the
+    /// same order for each (so the same bits): the exponent's bits outside, the values inside,
+    /// a loop the compiler vectorises where the scalar one waits on each multiplication.
+    pub fn phong_in_place(&self, cosines: &mut [f32]) {
+        let e = self.specular_exponent;
+        if e.fract() == 0.0 && e <= 1024.0 {
+            let mut base = [0.0f32; PHONG_CHUNK];
+            for chunk in cosines.chunks_mut(PHONG_CHUNK) {
+                let base = &mut base[..chunk.len()];
+                for (b, c) in base.iter_mut().zip(chunk.iter_mut()) {
+                    *b = c.max(0.0);
+                    *c = 1.0;
+                }
+                let mut n = e as u32;
+                while n > 0 {
+                    if n & 1 == 1 {
+                        for (c, b) in chunk.iter_mut().zip(base.iter()) {
+                            *c *= *b;
+                        }
+                    }
+                    for b in base.iter_mut() {
+                        *b *= *b;
+                    }
+                    n >>= 1;
+                }
+            }
+        } else {
+            for c in cosines.iter_mut() {
+                *c = c.max(0.0).powf(e);
+            }
         }
     }
 
@@ -319,6 +355,21 @@ mod tests {
             two_sided: true,
         });
         assert_eq!(two.lobes(1.0, false).diffuse, Rgb::splat(0.5));
+    }
+
+    #[test]
+    fn phong_in_place_gives_the_same_bits_as_one_at_a_time() {
+        for e in [0.0f32, 1.0, 7.0, 32.0, 1000.0, 2.5] {
+            let m = ClassicMaterial {
+                specular_exponent: e,
+                ..ClassicMaterial::default()
+            };
+            let mut values: Vec<f32> = (0..150).map(|i| (i as f32 / 75.0) - 0.5).collect();
+            let want: Vec<u32> = values.iter().map(|&c| m.phong(c).to_bits()).collect();
+            m.phong_in_place(&mut values);
+            let got: Vec<u32> = values.iter().map(|v| v.to_bits()).collect();
+            assert_eq!(got, want, "exponent {e}");
+        }
     }
 
     #[test]

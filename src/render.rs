@@ -53,6 +53,10 @@ pub struct RenderStats {
     pub samples_per_pixel: u32,
     /// Threads used.
     pub threads: usize,
+    /// Rays the camera pass traced: primary, shadow, reflected, refracted and gather rays.
+    pub camera_rays: u64,
+    /// Bytes a caustic-map photon costs (record, position and tree), if any were stored.
+    pub bytes_per_photon: Option<f64>,
     /// Phase timings.
     pub times: PhaseTimes,
 }
@@ -97,7 +101,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     let tree_build_ms = millis(build_start);
 
     let camera_start = Instant::now();
-    let image = match settings.integrator {
+    let (image, camera_rays) = match settings.integrator {
         Integrator::Whitted => {
             let whitted = Whitted::new(
                 scene,
@@ -124,6 +128,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
         }
     };
     let camera_pass_ms = millis(camera_start);
+    let bytes_per_photon = map.bytes_per_photon();
 
     Rendered {
         image,
@@ -135,6 +140,8 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
             height: scene.camera.height,
             samples_per_pixel: settings.samples_per_pixel,
             threads: rayon::current_num_threads(),
+            camera_rays,
+            bytes_per_photon,
             times: PhaseTimes {
                 photon_tracing_ms,
                 tree_build_ms,
@@ -186,10 +193,10 @@ pub fn build_illumination_maps(
     maps
 }
 
-/// Runs `radiance` for every sample of every pixel, tile by tile in parallel. Each pixel's
-/// samples come from a generator seeded by the pixel's coordinates, so the image does not
-/// depend on how tiles are spread over threads.
-pub fn camera_pass<F>(scene: &Scene, progress: &Progress, radiance: F) -> Image
+/// Runs `radiance` for every sample of every pixel, tile by tile in parallel, and returns the
+/// image with the number of rays traced. Each pixel's samples come from a generator seeded by
+/// the pixel's coordinates, so the image does not depend on how tiles are spread over threads.
+pub fn camera_pass<F>(scene: &Scene, progress: &Progress, radiance: F) -> (Image, u64)
 where
     F: Fn(&crate::geometry::Ray, &mut Rng, &mut Vec<crate::photon::map::Neighbor>) -> Vec3 + Sync,
 {
@@ -200,7 +207,7 @@ where
     let tiles_x = width.div_ceil(TILE);
     let tiles_y = height.div_ceil(TILE);
     let bar = progress.phase("camera", (tiles_x * tiles_y) as u64);
-    let tiles: Vec<(u32, u32, Vec<Vec3>)> = (0..tiles_x * tiles_y)
+    let tiles: Vec<(u32, u32, Vec<Vec3>, u64)> = (0..tiles_x * tiles_y)
         .into_par_iter()
         .map_init(Vec::new, |scratch, tile| {
             let x0 = (tile % tiles_x) * TILE;
@@ -208,6 +215,7 @@ where
             let x1 = (x0 + TILE).min(width);
             let y1 = (y0 + TILE).min(height);
             let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+            let rays_before = crate::counters::rays_traced();
             for y in y0..y1 {
                 for x in x0..x1 {
                     let pixel = y as u64 * width as u64 + x as u64;
@@ -227,12 +235,14 @@ where
                 }
             }
             bar.inc(1);
-            (x0, y0, out)
+            (x0, y0, out, crate::counters::rays_traced() - rays_before)
         })
         .collect();
     bar.finish();
     let mut image = Image::new(width, height);
-    for (x0, y0, pixels) in tiles {
+    let mut rays_traced = 0;
+    for (x0, y0, pixels, tile_rays) in tiles {
+        rays_traced += tile_rays;
         let tile_width = (x0 + TILE).min(width) - x0;
         for (i, p) in pixels.into_iter().enumerate() {
             let x = x0 + i as u32 % tile_width;
@@ -240,5 +250,5 @@ where
             image.pixels[(y * width + x) as usize] = p;
         }
     }
-    image
+    (image, rays_traced)
 }

@@ -147,6 +147,7 @@ impl Scene {
     /// object listed first. Builds the acceleration structure on the first call.
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SceneHit<'_>> {
+        crate::counters::count_ray();
         let (hit, object_index) =
             self.accel
                 .get(&self.objects)
@@ -161,6 +162,7 @@ impl Scene {
     /// Whether anything lies along `ray` closer than `t_max` (for shadow rays).
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        crate::counters::count_ray();
         self.accel
             .get(&self.objects)
             .occluded(&self.objects, ray, t_max)

@@ -6,6 +6,9 @@ use crate::geometry::Vec3;
 use crate::material::ClassicMaterial;
 use std::f32::consts::PI;
 
+/// Photons [`seed_caustic`] shades together.
+const CHUNK: usize = 64;
+
 /// The surface and view a caustic estimate is made for.
 #[derive(Clone, Copy, Debug)]
 pub struct ShadingPoint {
@@ -36,18 +39,28 @@ pub fn seed_caustic(
     let Some(r2) = gather(map, at.position, k, max_radius, scratch) else {
         return Rgb::ZERO;
     };
+    // In chunks: the cosines first, then every Phong lobe at once (a loop that vectorises),
+    // then the sum, in the photons' order.
     let mut sum = Rgb::ZERO;
-    for neighbor in scratch.iter() {
-        let l = -map.direction(neighbor.index);
-        let cos = at.normal.dot(l);
-        if cos <= 0.0 {
-            continue;
+    let mut cos_light = [0.0f32; CHUNK];
+    let mut cos_half = [0.0f32; CHUNK];
+    for chunk in scratch.chunks(CHUNK) {
+        for (i, neighbor) in chunk.iter().enumerate() {
+            let l = -map.direction(neighbor.index);
+            let h = (l + at.to_viewer).normalize_or_zero();
+            cos_light[i] = at.normal.dot(l);
+            cos_half[i] = at.normal.dot(h);
         }
-        let h = (l + at.to_viewer).normalize_or_zero();
-        let spec = material.phong(at.normal.dot(h));
-        let weight =
-            material.color * (material.diffuse * cos) + Rgb::splat(material.specular * spec);
-        sum += weight * map.power(neighbor.index);
+        let spec = &mut cos_half[..chunk.len()];
+        material.phong_in_place(spec);
+        for ((neighbor, &cos), &spec) in chunk.iter().zip(&cos_light).zip(spec.iter()) {
+            if cos <= 0.0 {
+                continue;
+            }
+            let weight =
+                material.color * (material.diffuse * cos) + Rgb::splat(material.specular * spec);
+            sum += weight * map.power(neighbor.index);
+        }
     }
     sum / (PI * r2)
 }

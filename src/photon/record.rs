@@ -56,12 +56,11 @@ impl PhotonRecord {
     /// The power, in the map's units.
     #[inline]
     pub fn power(&self, unit: PowerUnit) -> Rgb {
-        let channel = |bits: u16| f32::from(f16::from_bits(bits)) * unit.0;
         Rgb::new(
-            channel(self.power[0]),
-            channel(self.power[1]),
-            channel(self.power[2]),
-        )
+            half_to_f32(self.power[0]),
+            half_to_f32(self.power[1]),
+            half_to_f32(self.power[2]),
+        ) * unit.0
     }
 
     /// The direction the photon travelled in (unit length).
@@ -69,6 +68,17 @@ impl PhotonRecord {
     pub fn direction(&self) -> Vec3 {
         decode_octahedral(self.direction)
     }
+}
+
+/// A stored (non-negative, finite) half float as an `f32`, exactly: its exponent and
+/// significand bits moved into an `f32`'s place, then scaled by 2¹¹² to move the exponent bias
+/// from 127 to 15, which also turns subnormal halves into the right (normal) floats. A shift
+/// and a multiply, which the compiler vectorises over the three channels, where the `half`
+/// crate's conversion checks the processor's features on every call.
+#[inline]
+fn half_to_f32(bits: u16) -> f32 {
+    const REBIAS: f32 = 5.192_297e33; // 2^112
+    f32::from_bits(u32::from(bits & 0x7fff) << 13) * REBIAS
 }
 
 /// Folds the sphere onto the square [-1, 1]²: the upper half-space by projecting onto the
@@ -110,6 +120,19 @@ mod tests {
     #[test]
     fn record_is_eight_bytes() {
         assert_eq!(size_of::<PhotonRecord>(), 8);
+    }
+
+    #[test]
+    fn half_decoding_matches_the_half_crate_for_every_stored_value() {
+        assert_eq!(5.192_297e33f32, 2.0f32.powi(112));
+        // Every finite non-negative half float, subnormals and zero included.
+        for bits in 0..0x7c00u16 {
+            assert_eq!(
+                half_to_f32(bits).to_bits(),
+                f32::from(f16::from_bits(bits)).to_bits(),
+                "{bits:#06x}"
+            );
+        }
     }
 
     #[test]

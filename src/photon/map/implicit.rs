@@ -259,7 +259,7 @@ impl ImplicitKdTree {
             }
             self.scan_leaf(&query, pos, limit, out);
             if out.len() >= shrink_at {
-                let (_, farthest_kept) = keep_nearest_bins(out, k);
+                let (_, farthest_kept) = keep_nearest_bins(out, k, false);
                 limit = limit.min(next_up(farthest_kept));
                 shrink_at = out.len() + k;
             }
@@ -311,8 +311,9 @@ fn inclusive_limit(max_r2: f32) -> f32 {
 const BINS: usize = 64;
 
 /// Drops candidates that cannot be among the `k` nearest (`k <= found.len()`), keeping at
-/// least `k` and usually a few more, and returns how many of those kept are certainly among
-/// the `k` nearest (they come first) and the farthest distance kept.
+/// least `k` and usually a few more, and returns the farthest distance kept and, if `split`,
+/// how many of those kept are certainly among the `k` nearest (they are put first; without
+/// `split`, 0).
 ///
 /// A bucket select: each candidate's bin is `(BINS − 1) · d² / d²_max` rounded, which never
 /// decreases with `d²` (a product and a rounding, both monotonic), so every candidate in a bin below
@@ -322,7 +323,7 @@ const BINS: usize = 64;
 /// bins, so the boundary bin holds about `1/BINS` of them. Counting and compaction passes
 /// only, without the data-dependent branches of a quickselect.
 #[inline]
-fn keep_nearest_bins(found: &mut Vec<Neighbor>, k: usize) -> (usize, f32) {
+fn keep_nearest_bins(found: &mut Vec<Neighbor>, k: usize, split: bool) -> (usize, f32) {
     let farthest = farthest_of(found);
     if found.len() <= k || farthest <= 0.0 || !farthest.is_finite() {
         return (0, farthest);
@@ -352,6 +353,9 @@ fn keep_nearest_bins(found: &mut Vec<Neighbor>, k: usize) -> (usize, f32) {
     }
     found.truncate(kept);
     let kept_farthest = farthest_of(found);
+    if !split {
+        return (0, kept_farthest);
+    }
     // Then the boundary bin's few are swapped to the back.
     let (mut front, mut back) = (0, kept);
     while front < back {
@@ -386,7 +390,7 @@ fn select_nearest(found: &mut Vec<Neighbor>, k: usize) {
     if found.len() <= k {
         return;
     }
-    let (certain, _) = keep_nearest_bins(found, k);
+    let (certain, _) = keep_nearest_bins(found, k, true);
     if found.len() > k {
         found[certain..].select_nth_unstable_by_key(k - certain - 1, Neighbor::key);
         found.truncate(k);
