@@ -22,6 +22,11 @@ use std::sync::OnceLock;
 /// boxes, so leaves are kept small.
 const MAX_LEAF: usize = 2;
 
+/// Up to this many bounded objects, queries test each in turn instead of walking the tree:
+/// its boxes cost more than the objects themselves (measured on the seed scene, two spheres:
+/// the photon pass 13 % faster).
+const LINEAR_MAX: usize = 4;
+
 /// The lazily built tree over a scene's objects.
 ///
 /// Derived state: it is built from [`Scene::objects`](crate::scene::Scene::objects) on first
@@ -139,6 +144,12 @@ impl ObjectBvh {
         for &i in &self.unbounded {
             consider(i as usize, &mut limit);
         }
+        if self.bounded.len() <= LINEAR_MAX {
+            for &i in &self.bounded {
+                consider(i as usize, &mut limit);
+            }
+            return best;
+        }
         self.bvh.traverse(ray, limit, |range, mut limit| {
             for &i in &self.bounded[range] {
                 consider(i as usize, &mut limit);
@@ -151,9 +162,11 @@ impl ObjectBvh {
     /// Whether any object lies along `ray` closer than `t_max`.
     #[inline]
     pub fn occluded(&self, objects: &[Object], ray: &Ray, t_max: f32) -> bool {
-        self.unbounded
-            .iter()
-            .any(|&i| objects[i as usize].shape.occluded(ray, t_max))
+        let test = |&i: &u32| objects[i as usize].shape.occluded(ray, t_max);
+        if self.bounded.len() <= LINEAR_MAX {
+            return self.unbounded.iter().chain(&self.bounded).any(test);
+        }
+        self.unbounded.iter().any(test)
             || self.bvh.any(ray, t_max, |range| {
                 self.bounded[range]
                     .iter()
