@@ -79,7 +79,8 @@ fn size_name(n: usize) -> String {
     format!("1e{}", n.ilog10())
 }
 
-/// Runs every query once; returns a checksum so the work is not optimised away.
+/// Runs every query once, unordered (the lookup density estimates make; `kiddo` sorts
+/// anyway); returns a checksum so the work is not optimised away.
 fn run_queries(
     map: &PhotonMap,
     queries: &[caustic::geometry::Vec3],
@@ -88,8 +89,8 @@ fn run_queries(
 ) -> f32 {
     let mut sum = 0.0;
     for &q in queries {
-        map.k_nearest(q, k, f32::INFINITY, out);
-        sum += out.last().map_or(0.0, |n| n.distance_squared);
+        map.k_nearest_unordered(q, k, f32::INFINITY, out);
+        sum += out.len() as f32;
     }
     sum
 }
@@ -102,21 +103,20 @@ fn report_memory() {
         let queries = workload.queries(QUERIES, 2);
         for (backend, name) in BACKENDS {
             let input = photons.clone();
+            let input_bytes = (input.capacity() * size_of::<caustic::photon::Photon>()) as isize;
             let before = LIVE_BYTES.load(Relaxed);
             let map = PhotonMap::build_with(input, backend);
-            // What the build keeps on top of the photons it was given is the index (the
-            // implicit tree's reordered photons replace the input's).
-            let index = LIVE_BYTES.load(Relaxed) - before;
+            // The build consumes (frees) its input: what is live beyond the rest is the map.
+            let map_bytes = LIVE_BYTES.load(Relaxed) + input_bytes - before;
             let mut out = Vec::with_capacity(200);
             let allocations = ALLOCATIONS.load(Relaxed);
             black_box(run_queries(&map, &queries, 50, &mut out));
             let per_lookup = (ALLOCATIONS.load(Relaxed) - allocations) as f64 / QUERIES as f64;
             println!(
-                "memory {} 1e6 {name}: index {:.2} bytes/photon (+ {} bytes/photon of Photon), \
-                 {per_lookup:.2} allocations/lookup",
+                "memory {} 1e6 {name}: map {:.2} bytes/photon in all (records, positions, \
+                 tree), {per_lookup:.2} allocations/lookup",
                 workload.name(),
-                index as f64 / n as f64,
-                size_of::<caustic::photon::Photon>(),
+                map_bytes as f64 / n as f64,
             );
         }
     }
@@ -150,7 +150,8 @@ fn bench_build(c: &mut Criterion) {
 
 fn bench_k_nearest(c: &mut Criterion) {
     for workload in WORKLOADS {
-        let queries = workload.queries(QUERIES, 2);
+        // In a camera pass neighbouring pixels ask for neighbouring points: the coherent order.
+        let queries = workload.coherent_queries(QUERIES, 2);
         for n in sizes() {
             let photons = workload.photons(n, 1);
             let maps: Vec<_> = BACKENDS
