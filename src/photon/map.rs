@@ -100,10 +100,12 @@ impl PhotonMap {
         let (index, records) = match backend {
             Backend::Implicit => {
                 let (tree, order) = ImplicitKdTree::build(&photons, bucket);
-                let records = order
-                    .par_iter()
-                    .map(|&i| encode(&photons[i as usize]))
-                    .collect();
+                // Encoded in input order (a sequential pass), then gathered into tree order:
+                // the random reads touch 8-byte records, not 48-byte photons, and the photons
+                // are freed first.
+                let encoded: Vec<PhotonRecord> = photons.par_iter().map(encode).collect();
+                drop(photons);
+                let records = order.par_iter().map(|&i| encoded[i as usize]).collect();
                 (Index::Implicit(tree), records)
             }
             Backend::Kiddo => (

@@ -13,7 +13,6 @@
 
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use half::f16;
 
 /// A stored photon's power and direction; its position lives in the kd-tree.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -46,7 +45,7 @@ impl PhotonRecord {
     /// Encodes `power` (in units of `unit`) and the unit `direction`.
     pub fn encode(power: Rgb, direction: Vec3, unit: PowerUnit) -> Self {
         let scale = 1.0 / unit.0;
-        let channel = |c: f32| f16::from_f32((c * scale).clamp(0.0, f32::from(f16::MAX))).to_bits();
+        let channel = |c: f32| f32_to_half((c * scale).clamp(0.0, HALF_MAX));
         Self {
             power: [channel(power.x), channel(power.y), channel(power.z)],
             direction: encode_octahedral(direction),
@@ -67,6 +66,27 @@ impl PhotonRecord {
     #[inline]
     pub fn direction(&self) -> Vec3 {
         decode_octahedral(self.direction)
+    }
+}
+
+/// The largest finite half float.
+const HALF_MAX: f32 = 65_504.0;
+
+/// The half float nearest to `value` (ties to even), for finite `value` in [0, 65504]:
+/// branch-light integer arithmetic (after F. Giesen's `float_to_half_fast3_rtne`), where the
+/// `half` crate checks the processor's features on every call. Below the smallest normal half
+/// (2⁻¹⁴), adding 0.5 leaves the value's multiples of 2⁻²⁴ (the subnormal quantum) in the
+/// significand, rounded by the addition itself; above, the exponent is rebiased and the 13
+/// dropped bits rounded to nearest even by adding 0xfff plus the lowest kept bit.
+#[inline]
+fn f32_to_half(value: f32) -> u16 {
+    let bits = value.to_bits();
+    if bits < 113 << 23 {
+        const HALF: f32 = 0.5;
+        ((value + HALF).to_bits() - HALF.to_bits()) as u16
+    } else {
+        let odd = (bits >> 13) & 1;
+        ((bits - ((127 - 15) << 23) + 0xfff + odd) >> 13) as u16
     }
 }
 
@@ -123,7 +143,42 @@ mod tests {
     }
 
     #[test]
+    fn half_encoding_matches_the_half_crate_at_every_rounding_boundary() {
+        use half::f16;
+        let check = |x: f32| {
+            assert_eq!(
+                f32_to_half(x),
+                f16::from_f32(x).to_bits(),
+                "{x:e} ({:#010x})",
+                x.to_bits()
+            );
+        };
+        // Every half, the midpoints between neighbours (ties go to even), and the floats just
+        // either side of each midpoint: all the places where rounding can go wrong.
+        for bits in 0..0x7bffu16 {
+            let (lo, hi) = (half_to_f32(bits), half_to_f32(bits + 1));
+            let mid = 0.5 * (lo + hi);
+            for x in [
+                lo,
+                mid,
+                f32::from_bits(mid.to_bits() - 1),
+                f32::from_bits(mid.to_bits() + 1),
+            ] {
+                check(x);
+            }
+        }
+        check(HALF_MAX);
+        check(0.0);
+        let mut rng = Rng::for_item(7, 8, 9);
+        for _ in 0..100_000 {
+            check(rng.next_f32() * HALF_MAX);
+            check(rng.next_f32() * 1e-4);
+        }
+    }
+
+    #[test]
     fn half_decoding_matches_the_half_crate_for_every_stored_value() {
+        use half::f16;
         assert_eq!(5.192_297e33f32, 2.0f32.powi(112));
         // Every finite non-negative half float, subnormals and zero included.
         for bits in 0..0x7c00u16 {
