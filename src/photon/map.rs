@@ -44,10 +44,11 @@ impl Neighbor {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Backend {
     /// Our implicit balanced kd-tree: median splits on the widest axis of each cell, leaves of at
-    /// most 32 photons, photons stored in tree order, 12.3 bytes a photon besides the photons,
-    /// no allocation per query. Measured (`benches/photon_map.rs`) 4 to 14 times faster than
-    /// [`Backend::Kiddo`] at k = 50 and 200 on photons on a plane, 1.2 to 2.2 times on a
-    /// sphere, and 2 to 5 times faster to build.
+    /// most 64 photons, photons stored in tree order, positions in the tree (12 bytes a photon)
+    /// and 0.13 bytes a photon of nodes, no allocation per query once the caller's buffer has
+    /// grown. Measured (`benches/photon_map.rs`) 8 to 12 times faster than [`Backend::Kiddo`]
+    /// at k = 50 and 200 on photons on a plane, 3 to 4 times on a sphere, and 3 to 6 times
+    /// faster to build.
     #[default]
     Implicit,
     /// `kiddo`'s immutable kd-tree (axes split in turn, 32 photons per leaf), the baseline.
