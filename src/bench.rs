@@ -256,7 +256,38 @@ pub fn format_table(rows: &[SceneBench]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::median;
+    use super::*;
+
+    /// A small seed scene: every figure of a bench row is there and plausible.
+    #[test]
+    fn a_bench_row_reports_every_figure() {
+        let source = crate::scenes::find("seed-spheres").unwrap().source;
+        let mut scene =
+            crate::io::scene_toml::parse(source, std::path::Path::new("seed-spheres.toml"))
+                .unwrap();
+        scene.camera.width = 64;
+        scene.camera.height = 48;
+        scene.settings.photons = 20_000;
+        let row = bench_scene("seed-spheres", &scene, 1);
+        assert_eq!((row.width, row.height, row.runs), (64, 48, 1));
+        assert!(row.photons_stored > 0 && row.photons_stored <= row.photons_emitted);
+        // Every pixel casts a primary ray, most hit something and cast a shadow ray.
+        assert!(row.all_rays_per_second > row.camera_rays_per_second);
+        assert!(row.primary_and_shadow_rays_per_second > 0.0);
+        assert!(row.photons_stored_per_second > 0.0);
+        assert!(row.lookups_per_second.unwrap() > 0.0);
+        let bytes = row.bytes_per_photon.unwrap();
+        assert!((20.0..21.0).contains(&bytes), "{bytes}");
+        if cfg!(target_os = "linux") {
+            assert!(row.peak_memory_bytes.unwrap() > 1 << 20);
+        }
+        let table = format_table(&[row]);
+        assert_eq!(table.lines().count(), 3);
+        assert!(
+            table.lines().all(|l| l.matches('|').count() == 18),
+            "{table}"
+        );
+    }
 
     #[test]
     fn median_of_odd_and_even_counts() {
