@@ -169,12 +169,7 @@ fn bench_shapes(c: &mut Criterion) {
 }
 
 fn object(shape: Shape) -> Object {
-    Object {
-        shape,
-        material: 0,
-        map_scale: None,
-        emission: None,
-    }
+    Object::new(shape, 0)
 }
 
 fn bench_scene(c: &mut Criterion) {

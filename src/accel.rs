@@ -195,12 +195,7 @@ mod tests {
     use crate::sampling::{Rng, uniform_sphere};
 
     fn object(shape: Shape) -> Object {
-        Object {
-            shape,
-            material: 0,
-            map_scale: None,
-            emission: None,
-        }
+        Object::new(shape, 0)
     }
 
     fn random_vec(rng: &mut Rng) -> Vec3 {

@@ -263,13 +263,14 @@ impl Overrides {
         if let Some(spp) = in_range("spp", self.spp, scene_toml::MAX_SAMPLES_PER_PIXEL)? {
             scene.settings.samples_per_pixel = spp;
         }
-        if let Some(p) = self.photons {
-            if p > scene_toml::MAX_PHOTONS {
-                return Err(Failure::Input(anyhow::anyhow!(
-                    "--photons must be at most {}, found {p}",
-                    scene_toml::MAX_PHOTONS
-                )));
-            }
+        let photon_count = |name: &str, v: Option<u64>| match v {
+            Some(p) if p > scene_toml::MAX_PHOTONS => Err(Failure::Input(anyhow::anyhow!(
+                "--{name} must be at most {}, found {p}",
+                scene_toml::MAX_PHOTONS
+            ))),
+            other => Ok(other),
+        };
+        if let Some(p) = photon_count("photons", self.photons)? {
             scene.settings.photons = p;
         }
         if let Some(s) = self.seed {
@@ -293,16 +294,14 @@ impl Overrides {
         if let Some(g) = self.global_map {
             scene.settings.global_map = g;
         }
-        if let Some(p) = self.global_photons {
-            if p > scene_toml::MAX_PHOTONS {
-                return Err(Failure::Input(anyhow::anyhow!(
-                    "--global-photons must be at most {}, found {p}",
-                    scene_toml::MAX_PHOTONS
-                )));
-            }
+        if let Some(p) = photon_count("global-photons", self.global_photons)? {
             scene.settings.global_photons = p;
         }
-        if let Some(r) = in_range("final-gather-rays", self.final_gather_rays, 4096)? {
+        if let Some(r) = in_range(
+            "final-gather-rays",
+            self.final_gather_rays,
+            scene_toml::MAX_FINAL_GATHER_RAYS,
+        )? {
             scene.settings.final_gather_rays = r;
         }
         Ok(())

@@ -26,6 +26,18 @@ pub struct Object {
     pub emission: Option<Rgb>,
 }
 
+impl Object {
+    /// An object of `shape` and material `material`, without illumination map or emission.
+    pub fn new(shape: Shape, material: usize) -> Self {
+        Self {
+            shape,
+            material,
+            map_scale: None,
+            emission: None,
+        }
+    }
+}
+
 /// Where the camera pass reads the caustic on surfaces that have an illumination map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CausticLookup {

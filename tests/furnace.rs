@@ -44,12 +44,7 @@ fn furnace(global_map: bool) -> Scene {
             reflectance: Rgb::splat(0.5),
             two_sided: true,
         })],
-        objects: vec![Object {
-            shape: Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
-            material: 0,
-            map_scale: None,
-            emission: None,
-        }],
+        objects: vec![Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0)],
         settings: RenderSettings {
             integrator: Integrator::PhotonMapping,
             global_map,

@@ -44,8 +44,10 @@ pub const MAX_PHOTONS: u64 = u32::MAX as u64;
 pub const MAX_DEPTH: u32 = 64;
 /// Most surface interactions of one photon.
 pub const MAX_PHOTON_BOUNCES: u32 = 1024;
-/// Most photons gathered for one estimate; every estimate sorts that many neighbours.
+/// Most photons gathered for one estimate; every estimate collects and weighs that many.
 pub const MAX_GATHER_COUNT: u32 = 10_000;
+/// Most final-gather rays per diffuse hit.
+pub const MAX_FINAL_GATHER_RAYS: u32 = 4096;
 
 /// Parses and validates a TOML scene; `file` names the file in errors.
 pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
@@ -1332,7 +1334,11 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         defaults.global_gather_count as u32,
         1..=MAX_GATHER_COUNT,
     )? as usize;
-    let final_gather_rays = t.integer("final_gather_rays", defaults.final_gather_rays, 1..=4096)?;
+    let final_gather_rays = t.integer(
+        "final_gather_rays",
+        defaults.final_gather_rays,
+        1..=MAX_FINAL_GATHER_RAYS,
+    )?;
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.

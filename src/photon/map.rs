@@ -210,17 +210,10 @@ impl PhotonMap {
     /// farthest one returned, which are returned is unspecified. A negative or NaN radius finds
     /// nothing.
     ///
-    /// With the default backend this does not allocate once `out` has room for `k`
-    /// neighbours, so reuse one `out` per thread.
+    /// With the default backend this does not allocate once `out` has grown to the most
+    /// candidates one query collects, so reuse one `out` per thread.
     pub fn k_nearest(&self, point: Vec3, k: usize, max_radius: f32, out: &mut Vec<Neighbor>) {
-        out.clear();
-        if k == 0 || self.is_empty() || max_radius.is_nan() || max_radius < 0.0 {
-            return;
-        }
-        let max_r2 = max_radius * max_radius;
-        match &self.index {
-            Index::Implicit(tree) => tree.k_nearest(point, k, max_r2, out),
-            Index::Kiddo(tree) => tree.k_nearest(point, k, self.len(), max_r2, out),
-        }
+        self.k_nearest_unordered(point, k, max_radius, out);
+        out.sort_unstable_by_key(Neighbor::key);
     }
 }

@@ -64,18 +64,11 @@ pub fn ball_over_floor(radius: f32, n: f32, floor_y: f32, light: Vec3, photons: 
         lights: vec![point_light(light, 1.0)],
         materials: vec![lossless_glass(n), matte()],
         objects: vec![
-            Object {
-                shape: Shape::Sphere(Sphere::new(Vec3::ZERO, radius)),
-                material: 0,
-                map_scale: None,
-                emission: None,
-            },
-            Object {
-                shape: Shape::Plane(Plane::new(Vec3::new(0.0, floor_y, 0.0), Vec3::Y)),
-                material: 1,
-                map_scale: None,
-                emission: None,
-            },
+            Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, radius)), 0),
+            Object::new(
+                Shape::Plane(Plane::new(Vec3::new(0.0, floor_y, 0.0), Vec3::Y)),
+                1,
+            ),
         ],
         settings: RenderSettings {
             photons,

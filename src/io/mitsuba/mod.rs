@@ -1133,12 +1133,7 @@ impl Reader {
             Some(n) => self.bsdf(n.obj)?,
             None => self.default_material(),
         };
-        let mut object = Object {
-            shape,
-            material,
-            map_scale: None,
-            emission: None,
-        };
+        let mut object = Object::new(shape, material);
         if let Some(e) = emitter {
             if e.site.tag() == "ref" {
                 return Err(e.site.problem(

@@ -189,18 +189,10 @@ impl ImplicitKdTree {
         self.coords.capacity() * size_of::<f32>() + self.nodes.capacity() * size_of::<Node>()
     }
 
-    /// The at most `k` photons nearest to `point` with squared distance `<= max_r2`, nearest
-    /// first, into `out` (which the caller cleared). Distances are `dx·dx + dy·dy + dz·dz` in
-    /// `f32`, summed in that order.
-    pub(super) fn k_nearest(&self, point: Vec3, k: usize, max_r2: f32, out: &mut Vec<Neighbor>) {
-        self.k_nearest_unordered(point, k, max_r2, out);
-        out.sort_unstable_by_key(Neighbor::key);
-    }
-
-    /// As [`Self::k_nearest`], in no particular order: density estimates need only the set
-    /// and its farthest member, and the sort costs a tenth of a lookup.
-    ///
-    /// See the module documentation (# Query) for how.
+    /// The at most `k` photons nearest to `point` with squared distance `<= max_r2`, in no
+    /// particular order, into `out` (which the caller cleared). Distances are
+    /// `dx·dx + dy·dy + dz·dz` in `f32`, summed in that order. See the module documentation
+    /// (# Query) for how.
     pub(super) fn k_nearest_unordered(
         &self,
         point: Vec3,
@@ -259,8 +251,10 @@ impl ImplicitKdTree {
             }
             self.scan_leaf(&query, pos, limit, out);
             if out.len() >= shrink_at {
-                let (_, farthest_kept) = keep_nearest_bins(out, k, false);
-                limit = limit.min(next_up(farthest_kept));
+                if out.len() > k {
+                    cut_to_boundary_bin(out, k);
+                }
+                limit = limit.min(next_up(farthest_of(out)));
                 shrink_at = out.len() + k;
             }
         }
@@ -307,35 +301,49 @@ fn inclusive_limit(max_r2: f32) -> f32 {
     }
 }
 
-/// Bins [`keep_nearest_bins`] sorts candidates into by distance.
+/// Bins a bucket select sorts candidates into by distance.
 const BINS: usize = 64;
 
-/// Drops candidates that cannot be among the `k` nearest (`k <= found.len()`), keeping at
-/// least `k` and usually a few more, and returns the farthest distance kept and, if `split`,
-/// how many of those kept are certainly among the `k` nearest (they are put first; without
-/// `split`, 0).
-///
-/// A bucket select: each candidate's bin is `(BINS − 1) · d² / d²_max` rounded, which never
-/// decreases with `d²` (a product and a rounding, both monotonic), so every candidate in a bin below
-/// the one where the count reaches `k` is nearer than every candidate in or above it. Those
-/// are kept with the boundary bin's, which are then swapped behind them; the rest are
-/// dropped. In the squared distance, photons on a surface spread evenly over the
-/// bins, so the boundary bin holds about `1/BINS` of them. Counting and compaction passes
-/// only, without the data-dependent branches of a quickselect.
-#[inline]
-fn keep_nearest_bins(found: &mut Vec<Neighbor>, k: usize, split: bool) -> (usize, f32) {
-    let farthest = farthest_of(found);
-    if found.len() <= k || farthest <= 0.0 || !farthest.is_finite() {
-        return (0, farthest);
+/// Candidates sorted into [`BINS`] bins by squared distance: bin `(BINS − 1) · d² / d²_max`,
+/// rounded, which never decreases with `d²` (a product and a rounding, both monotonic), so every
+/// candidate in a lower bin is nearer than every candidate in a higher one. In the squared
+/// distance, photons on a surface spread evenly over the bins.
+#[derive(Clone, Copy)]
+struct DistanceBins {
+    scale: f32,
+}
+
+impl DistanceBins {
+    /// Bins spanning `[0, farthest]` (`None` unless `farthest` is positive and finite).
+    fn up_to(farthest: f32) -> Option<Self> {
+        (farthest > 0.0 && farthest.is_finite()).then(|| Self {
+            scale: (BINS - 1) as f32 / farthest,
+        })
     }
-    let scale = (BINS - 1) as f32 / farthest;
-    // `d² · scale` lies in [0, BINS − 1]; adding 2²³ leaves it rounded to an integer in the
-    // low mantissa bits (rounding, like truncation, never decreases), far cheaper than a
-    // saturating float-to-integer conversion.
-    let bin = |d2: f32| ((d2 * scale + 8_388_608.0).to_bits() & 0xff).min(BINS as u32 - 1);
+
+    /// The bin of squared distance `d2` (`0 <= d2 <= farthest`). Adding 2²³ leaves the scaled
+    /// value rounded to an integer in the low mantissa bits (rounding, like truncation, never
+    /// decreases), far cheaper than a saturating float-to-integer conversion.
+    #[inline]
+    fn of(self, d2: f32) -> u32 {
+        ((d2 * self.scale + 8_388_608.0).to_bits() & 0xff).min(BINS as u32 - 1)
+    }
+}
+
+/// Drops candidates that cannot be among the `k` nearest (`k < found.len()`), keeping at least
+/// `k` and usually a few more, in their order: a bucket select. Returns the bins and the
+/// boundary bin, where the count of nearer candidates reaches `k`: everything kept is in it or
+/// below, and whatever is below is certainly among the `k` nearest. `None` when the distances
+/// give no bins (all zero), and nothing is dropped. Counting and compaction passes only,
+/// without the data-dependent branches of a quickselect; the boundary bin holds about
+/// `1/BINS` of the candidates.
+#[inline]
+fn cut_to_boundary_bin(found: &mut Vec<Neighbor>, k: usize) -> Option<(DistanceBins, u32)> {
+    debug_assert!(k < found.len());
+    let bins = DistanceBins::up_to(farthest_of(found))?;
     let mut counts = [0u32; BINS];
     for n in found.iter() {
-        counts[bin(n.distance_squared) as usize] += 1;
+        counts[bins.of(n.distance_squared) as usize] += 1;
     }
     let mut boundary = 0;
     let mut below = 0usize;
@@ -343,30 +351,15 @@ fn keep_nearest_bins(found: &mut Vec<Neighbor>, k: usize, split: bool) -> (usize
         below += counts[boundary] as usize;
         boundary += 1;
     }
-    // Those in or below the boundary bin are compacted to the front, in their order.
     let boundary = boundary as u32;
     let mut kept = 0;
     for i in 0..found.len() {
         let n = found[i];
         found[kept] = n;
-        kept += usize::from(bin(n.distance_squared) <= boundary);
+        kept += usize::from(bins.of(n.distance_squared) <= boundary);
     }
     found.truncate(kept);
-    let kept_farthest = farthest_of(found);
-    if !split {
-        return (0, kept_farthest);
-    }
-    // Then the boundary bin's few are swapped to the back.
-    let (mut front, mut back) = (0, kept);
-    while front < back {
-        if bin(found[front].distance_squared) < boundary {
-            front += 1;
-        } else {
-            back -= 1;
-            found.swap(front, back);
-        }
-    }
-    (front, kept_farthest)
+    Some((bins, boundary))
 }
 
 /// The largest squared distance in `found` (0 if empty). Distances are non-negative, and the
@@ -383,14 +376,25 @@ fn farthest_of(found: &[Neighbor]) -> f32 {
 }
 
 /// Keeps exactly the `k` smallest of `found` by [`Neighbor::key`] (if there are more): the
-/// bucket select of [`keep_nearest_bins`], then a selection among the few candidates of the
-/// boundary bin.
+/// bucket select of [`cut_to_boundary_bin`], the boundary bin's few swapped behind those
+/// certainly kept, then a selection among those few.
 #[inline]
 fn select_nearest(found: &mut Vec<Neighbor>, k: usize) {
     if found.len() <= k {
         return;
     }
-    let (certain, _) = keep_nearest_bins(found, k, true);
+    let mut certain = 0;
+    if let Some((bins, boundary)) = cut_to_boundary_bin(found, k) {
+        let mut back = found.len();
+        while certain < back {
+            if bins.of(found[certain].distance_squared) < boundary {
+                certain += 1;
+            } else {
+                back -= 1;
+                found.swap(certain, back);
+            }
+        }
+    }
     if found.len() > k {
         found[certain..].select_nth_unstable_by_key(k - certain - 1, Neighbor::key);
         found.truncate(k);
