@@ -42,10 +42,20 @@ impl PowerUnit {
 }
 
 impl PhotonRecord {
-    /// Encodes `power` (in units of `unit`) and the unit `direction`.
+    /// Encodes `power` (in units of `unit`) and the unit `direction`. A channel that is
+    /// negative or NaN is stored as 0 and one past the half-float range as its largest value,
+    /// so that no photon carries a non-finite power into an estimate.
     pub fn encode(power: Rgb, direction: Vec3, unit: PowerUnit) -> Self {
         let scale = 1.0 / unit.0;
-        let channel = |c: f32| f32_to_half((c * scale).clamp(0.0, HALF_MAX));
+        // `clamp` passes a NaN through, and its bits would decode as a large power.
+        let channel = |c: f32| {
+            let x = c * scale;
+            f32_to_half(if x.is_nan() {
+                0.0
+            } else {
+                x.clamp(0.0, HALF_MAX)
+            })
+        };
         Self {
             power: [channel(power.x), channel(power.y), channel(power.z)],
             direction: encode_octahedral(direction),
@@ -227,6 +237,20 @@ mod tests {
                 assert!((a - b).abs() <= a * (1.0 / 2048.0) + 1e-30, "{a} -> {b}");
             }
         }
+    }
+
+    #[test]
+    fn non_finite_and_negative_powers_are_stored_as_zero_or_the_largest() {
+        let unit = PowerUnit::for_largest(1.0);
+        let stored = |c: f32| {
+            PhotonRecord::encode(Rgb::splat(c), Vec3::Y, unit)
+                .power(unit)
+                .x
+        };
+        assert_eq!(stored(f32::NAN), 0.0);
+        assert_eq!(stored(-1.0), 0.0);
+        assert_eq!(stored(f32::INFINITY), HALF_MAX * unit.0);
+        assert!(stored(1e30).is_finite());
     }
 
     #[test]
