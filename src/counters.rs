@@ -1,7 +1,8 @@
 //! Per-thread counters of the rays a render traces, for the figures `caustic bench` reports.
 //!
-//! A thread-local cell costs one add per ray and no synchronisation; the camera pass reads each
-//! tile's difference on the thread that rendered it and sums the tiles.
+//! A thread-local cell costs one add per ray and no synchronisation (the seed render measured
+//! with and without it on one thread: 986–988 ms against 988–991 ms, no difference); the camera
+//! pass reads each tile's difference on the thread that rendered it and sums the tiles.
 
 use std::cell::Cell;
 

@@ -286,23 +286,23 @@ fn implicit_build_is_deterministic_across_threads() {
     assert_eq!(stored_photons(&one), stored_photons(&four));
 }
 
-/// Lookups reuse `out`: it grows (by doubling) to the most photons one query collects, and
-/// is never allocated again, so a thousand queries reallocate it only a handful of times.
+/// Lookups reuse `out`: once it has grown to the most candidates any of a set of queries
+/// collects, asking them all again never reallocates it (a lookup is deterministic, so each
+/// collects what it did the first time).
 #[test]
 fn implicit_lookup_reuses_the_output_buffer() {
     let map = PhotonMap::build(Workload::PlaneCaustic.photons(50_000, 8));
-    let mut out = Vec::with_capacity(50);
-    let mut buffer = out.as_ptr();
-    let mut reallocations = 0;
-    for q in Workload::PlaneCaustic.queries(1_000, 9) {
+    let queries = Workload::PlaneCaustic.queries(1_000, 9);
+    let mut out = Vec::new();
+    for &q in &queries {
+        map.k_nearest(q, 50, f32::INFINITY, &mut out);
+    }
+    let buffer = out.as_ptr();
+    for &q in &queries {
         map.k_nearest(q, 50, f32::INFINITY, &mut out);
         assert_eq!(out.len(), 50);
-        if out.as_ptr() != buffer {
-            reallocations += 1;
-            buffer = out.as_ptr();
-        }
+        assert_eq!(out.as_ptr(), buffer);
     }
-    assert!(reallocations <= 4, "{reallocations} reallocations");
 }
 
 /// Quick comparison of the backends' unordered lookups (the renderer's), printing queries
