@@ -1,14 +1,19 @@
-//! Surface materials: the seed's classic model and the physically based ones.
+//! Surface materials: the closed set of BSDFs a scene can use, and the one place that dispatches
+//! the BSDF interface ([`crate::bsdf`]) over them.
 //!
-//! The classic model is Whitted/Phong: colour plus ambient, diffuse and specular coefficients, a
-//! specular exponent, and the weights of the reflected and refracted rays. The physically based
-//! materials follow Mitsuba 3's plugins of the same names, so scenes agree with it.
-//!
-//! Both camera passes and the photon pass see every material through [`Material::lobes`]: how
-//! much of the light arriving at a point is scattered diffusely, mirrored and transmitted.
+//! The physically based materials follow Mitsuba 3's plugins of the same names, so scenes agree
+//! with it; the seed's classic model is kept as it is for the Whitted pass and seen by the
+//! physically based passes as a diffuse + mirror + refraction mixture. Each kind lives in its own
+//! file under `src/bsdf/`.
 
-use crate::color::Rgb;
-use crate::optics::fresnel_dielectric;
+pub use crate::bsdf::classic::ClassicMaterial;
+pub use crate::bsdf::conductor::Conductor;
+pub use crate::bsdf::dielectric::{DeltaBranch, Dielectric};
+pub use crate::bsdf::diffuse::Diffuse;
+
+use crate::bsdf::{BsdfContext, BsdfSample, Lobes};
+use crate::color::{Rgb, luminance};
+use crate::geometry::Vec3;
 
 /// How a surface responds to light.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,280 +24,156 @@ pub enum Material {
     Diffuse(Diffuse),
     /// A smooth dielectric interface (glass, water), with exact Fresnel reflectance.
     Dielectric(Dielectric),
-    /// A smooth conductor: a perfect mirror, optionally tinted.
+    /// A smooth conductor: a mirror, Fresnel-weighted by a complex index or perfect.
     Conductor(Conductor),
 }
 
-/// The seed's material parameters. Reflectivity and transparency are the weights of the
-/// mirror and refracted rays; a surface with transparency > 0 lets photons through.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ClassicMaterial {
-    /// Surface colour (multiplies ambient and diffuse light).
-    pub color: Rgb,
-    /// Ambient coefficient.
-    pub ambient: f32,
-    /// Diffuse (Lambert) coefficient.
-    pub diffuse: f32,
-    /// Specular (Phong) coefficient.
-    pub specular: f32,
-    /// Phong exponent.
-    pub specular_exponent: f32,
-    /// Weight of the mirror ray, in [0, 1].
-    pub reflectivity: f32,
-    /// Weight of the refracted ray, in [0, 1].
-    pub transparency: f32,
-    /// Index of refraction of the inside, at least 1.
-    pub refractive_index: f32,
-}
-
-/// Lambertian reflector (Mitsuba's `diffuse`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Diffuse {
-    /// Reflectance ρ in [0, 1] per channel.
-    pub reflectance: Rgb,
-    /// Whether the back side reflects too (Mitsuba's `twosided`); one-sided surfaces are black
-    /// from behind.
-    pub two_sided: bool,
-}
-
-/// Smooth dielectric interface (Mitsuba's `dielectric`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Dielectric {
-    /// Index of refraction inside (on the side the normal points away from).
-    pub int_ior: f32,
-    /// Index of refraction outside.
-    pub ext_ior: f32,
-    /// Absorption coefficient inside, per world unit and channel (Beer–Lambert): light that
-    /// travels a distance d inside keeps `exp(−absorption · d)`.
-    pub absorption: Rgb,
-    /// Factor on the reflected part (Mitsuba's `specular_reflectance`; 1 is physical).
-    pub specular_reflectance: Rgb,
-    /// Factor on the transmitted part (Mitsuba's `specular_transmittance`; 1 is physical, less
-    /// tints the glass at its surface, whatever its thickness).
-    pub specular_transmittance: Rgb,
-}
-
-/// Smooth conductor (Mitsuba's `conductor` with `material = "none"`): a mirror that reflects
-/// `reflectance` of the light.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Conductor {
-    /// Specular reflectance per channel, in [0, 1].
-    pub reflectance: Rgb,
-    /// Whether the back side mirrors too.
-    pub two_sided: bool,
-}
-
-/// How a material splits the light arriving at one point, seen from one side.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Lobes {
-    /// Diffuse albedo: the Lambertian part of the BRDF is `diffuse / π`.
-    pub diffuse: Rgb,
-    /// Weight of the mirror direction.
-    pub mirror: Rgb,
-    /// Weight of the refracted direction (replaced by the mirror one under total internal
-    /// reflection).
-    pub transmit: Rgb,
-    /// Ratio of indices across the surface, `n_incident / n_transmitted`, for the refraction.
-    pub eta: f32,
-}
-
-impl Lobes {
-    const BLACK: Self = Self {
-        diffuse: Rgb::ZERO,
-        mirror: Rgb::ZERO,
-        transmit: Rgb::ZERO,
-        eta: 1.0,
-    };
-}
-
-impl Default for ClassicMaterial {
-    fn default() -> Self {
-        Self {
-            color: Rgb::ONE,
-            ambient: 0.1,
-            diffuse: 0.8,
-            specular: 0.0,
-            specular_exponent: 32.0,
-            reflectivity: 0.0,
-            transparency: 0.0,
-            refractive_index: 1.0,
-        }
-    }
-}
-
-/// Values [`ClassicMaterial::phong_in_place`] raises together.
-const PHONG_CHUNK: usize = 64;
-
-impl ClassicMaterial {
-    /// The Phong lobe `cos^specular_exponent` for `cos = max(R·V, 0)`. Integral exponents (the
-    /// usual case) take repeated multiplication instead of `powf`, which profiles showed as a
-    /// sixth of the camera pass.
-    #[inline]
-    pub fn phong(&self, cos: f32) -> f32 {
-        let cos = cos.max(0.0);
-        let e = self.specular_exponent;
-        if e.fract() == 0.0 && e <= 1024.0 {
-            // Square-and-multiply inline: `powi` with a run-time exponent is a library call.
-            let (mut base, mut n, mut result) = (cos, e as u32, 1.0f32);
-            while n > 0 {
-                if n & 1 == 1 {
-                    result *= base;
-                }
-                base *= base;
-                n >>= 1;
-            }
-            result
-        } else {
-            cos.powf(e)
-        }
-    }
-
-    /// [`Self::phong`] of every value of `cosines`, in place, with the same operations in the
-    /// same order for each (so the same bits): the exponent's bits outside, the values inside,
-    /// a loop the compiler vectorises where the scalar one waits on each multiplication.
-    pub fn phong_in_place(&self, cosines: &mut [f32]) {
-        let e = self.specular_exponent;
-        if e.fract() == 0.0 && e <= 1024.0 {
-            let mut base = [0.0f32; PHONG_CHUNK];
-            for chunk in cosines.chunks_mut(PHONG_CHUNK) {
-                let base = &mut base[..chunk.len()];
-                for (b, c) in base.iter_mut().zip(chunk.iter_mut()) {
-                    *b = c.max(0.0);
-                    *c = 1.0;
-                }
-                let mut n = e as u32;
-                while n > 0 {
-                    if n & 1 == 1 {
-                        for (c, b) in chunk.iter_mut().zip(base.iter()) {
-                            *c *= *b;
-                        }
-                    }
-                    for b in base.iter_mut() {
-                        *b *= *b;
-                    }
-                    n >>= 1;
-                }
-            }
-        } else {
-            for c in cosines.iter_mut() {
-                *c = c.max(0.0).powf(e);
-            }
-        }
-    }
-
-    /// Whether photons and camera rays pass through it.
-    pub fn is_transparent(&self) -> bool {
-        self.transparency > 0.0
-    }
-
-    /// Whether it mirrors photons and camera rays.
-    pub fn is_reflective(&self) -> bool {
-        self.reflectivity > 0.0
-    }
-}
-
 impl Material {
-    /// Whether light passes through the surface (photons are not stored on it).
-    pub fn is_transmissive(&self) -> bool {
+    /// The kinds of lobes the material has.
+    pub fn lobes(&self) -> Lobes {
         match self {
-            Material::Classic(m) => m.is_transparent(),
-            Material::Dielectric(_) => true,
-            Material::Diffuse(_) | Material::Conductor(_) => false,
+            Material::Classic(m) => m.lobes(),
+            Material::Diffuse(d) => d.lobes(),
+            Material::Dielectric(d) => d.lobes(),
+            Material::Conductor(c) => c.lobes(),
         }
     }
 
-    /// Whether the surface has a diffuse part, where photons are stored and radiance is
-    /// estimated.
-    pub fn is_diffuse(&self) -> bool {
+    /// Whether the material is seen from the viewer's side whichever side that is (see
+    /// [`crate::bsdf::SurfaceFrame::at`]); otherwise its back side is what lies inside, or
+    /// black.
+    pub fn two_sided(&self) -> bool {
         match self {
             Material::Classic(m) => !m.is_transparent(),
-            Material::Diffuse(_) => true,
-            Material::Dielectric(_) | Material::Conductor(_) => false,
+            Material::Diffuse(d) => d.two_sided,
+            Material::Conductor(c) => c.two_sided,
+            Material::Dielectric(_) => false,
         }
     }
 
-    /// How the light arriving at `cos_i = |cos θ|` from the front (`front = true`: the side the
-    /// outward normal points to) or the back is split.
-    ///
-    /// For the classic model the weights are its own coefficients: the diffuse albedo is
-    /// `diffuse · colour`, scaled by what reflection and transparency leave, so that the sum
-    /// never exceeds one.
-    pub fn lobes(&self, cos_i: f32, front: bool) -> Lobes {
+    /// `f(wo, wi)` in the local frame, without the cosine; zero for delta lobes.
+    #[inline]
+    pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
         match self {
-            Material::Classic(m) => {
-                let rest = (1.0 - m.reflectivity - m.transparency).max(0.0);
-                Lobes {
-                    diffuse: if m.is_transparent() {
-                        Rgb::ZERO
-                    } else {
-                        m.color * (m.diffuse * rest)
-                    },
-                    mirror: Rgb::splat(m.reflectivity),
-                    transmit: Rgb::splat(m.transparency),
-                    eta: if front {
-                        1.0 / m.refractive_index
-                    } else {
-                        m.refractive_index
-                    },
-                }
-            }
-            Material::Diffuse(d) => {
-                if front || d.two_sided {
-                    Lobes {
-                        diffuse: d.reflectance,
-                        ..Lobes::BLACK
-                    }
-                } else {
-                    Lobes::BLACK
-                }
-            }
-            Material::Conductor(c) => {
-                if front || c.two_sided {
-                    Lobes {
-                        mirror: c.reflectance,
-                        ..Lobes::BLACK
-                    }
-                } else {
-                    Lobes::BLACK
-                }
-            }
-            Material::Dielectric(d) => {
-                let (n1, n2) = if front {
-                    (d.ext_ior, d.int_ior)
-                } else {
-                    (d.int_ior, d.ext_ior)
-                };
-                let f = fresnel_dielectric(cos_i, n1, n2);
-                Lobes {
-                    diffuse: Rgb::ZERO,
-                    mirror: d.specular_reflectance * f,
-                    transmit: d.specular_transmittance * (1.0 - f),
-                    eta: n1 / n2,
-                }
-            }
+            Material::Classic(m) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => m.eval(wo, wi),
+            Material::Diffuse(d) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => d.eval(wo, wi),
+            _ => Rgb::ZERO,
         }
     }
 
-    /// The material as the classic model sees it at one hit: itself when it is classic, else
-    /// its lobes as reflectivity and transparency (Fresnel-weighted for a dielectric) and its
-    /// diffuse albedo as colour, with no ambient or Phong terms. Lets the seed's photon pass
-    /// and Whitted shading run over any scene.
+    /// The density, in solid angle, with which [`Self::sample`] returns `wi` (zero for delta
+    /// lobes).
+    #[inline]
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+        match self {
+            Material::Classic(m) => m.pdf(wo, wi, ctx.mask),
+            Material::Diffuse(d) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => d.pdf(wo, wi),
+            _ => 0.0,
+        }
+    }
+
+    /// A direction drawn in proportion (as nearly as the material can) to `f · |cos θi|`:
+    /// `u_lobe` chooses among lobes, `u` places the direction in the chosen one.
+    #[inline]
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        ctx: BsdfContext,
+    ) -> Option<BsdfSample> {
+        match self {
+            Material::Classic(m) => m.sample(wo, u_lobe, u, ctx.mask, ctx.mode),
+            Material::Diffuse(d) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => d.sample(wo, u),
+            Material::Dielectric(d) => d.sample(wo, u_lobe, ctx.mask, ctx.mode),
+            Material::Conductor(c) if ctx.mask.contains(Lobes::DELTA_REFLECTION) => c.sample(wo),
+            _ => None,
+        }
+    }
+
+    /// Every delta direction with its full weight, for integrators that follow them all at
+    /// once (Whitted-style splitting near the camera).
+    pub fn delta_branches(&self, wo: Vec3, ctx: BsdfContext) -> [Option<DeltaBranch>; 2] {
+        match self {
+            Material::Classic(m) => m.branches(wo, ctx.mode),
+            Material::Dielectric(d) => d.branches(wo, ctx.mode),
+            Material::Conductor(c) => c.branches(wo),
+            Material::Diffuse(_) => [None, None],
+        }
+    }
+
+    /// Whether light arriving here is estimated from photons stored here (and photons are
+    /// stored here): the surfaces where a path's "diffuse" vertex can be. Delta-only materials
+    /// pass photons on instead. Photons and camera paths must agree on this one test, since it
+    /// is what splits the paths between the caustic map and the path tracer.
+    pub fn stores_photons(&self) -> bool {
+        self.lobes().has_density()
+    }
+
+    /// Whether light passes through the surface.
+    pub fn is_transmissive(&self) -> bool {
+        self.lobes().contains(Lobes::TRANSMISSION)
+    }
+
+    /// Whether some lobe can carry a caustic onward: a delta or glossy one (what projection
+    /// maps aim photons at).
+    pub fn is_specular(&self) -> bool {
+        self.lobes().intersects(Lobes::DELTA | Lobes::GLOSSY)
+    }
+
+    /// The fraction of light scattered diffusely at normal incidence, for the classic view and
+    /// for aiming: the Lambertian albedo (seen from the front).
+    pub fn diffuse_albedo(&self) -> Rgb {
+        match self {
+            Material::Classic(m) => m.albedo(),
+            Material::Diffuse(d) => d.reflectance,
+            Material::Dielectric(_) | Material::Conductor(_) => Rgb::ZERO,
+        }
+    }
+
+    /// The material as the classic model sees it at one hit, where the light arrives at
+    /// `cos_i = |cos θ|` from the front (`front = true`: the side the outward normal points to)
+    /// or the back: itself when it is classic, else its diffuse albedo as colour and its delta
+    /// lobes' weights as reflectivity and transparency (Fresnel-weighted for a dielectric), with
+    /// no ambient or Phong terms. Lets the seed's photon pass and Whitted shading run over any
+    /// scene.
     pub fn as_classic(&self, cos_i: f32, front: bool) -> std::borrow::Cow<'_, ClassicMaterial> {
         if let Material::Classic(m) = self {
             return std::borrow::Cow::Borrowed(m);
         }
-        let lobes = self.lobes(cos_i, front);
-        let luminance = crate::color::luminance;
+        let seen = front || self.two_sided();
+        let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
+        let wo = Vec3::new(sin_i, 0.0, if seen { cos_i } else { -cos_i });
+        let (mut mirror, mut transmit) = (0.0, 0.0);
+        for branch in self
+            .delta_branches(wo, BsdfContext::IMPORTANCE)
+            .iter()
+            .flatten()
+        {
+            let w = luminance(branch.weight).clamp(0.0, 1.0);
+            if branch.lobe.contains(Lobes::TRANSMISSION) {
+                transmit += w;
+            } else {
+                mirror += w;
+            }
+        }
+        let eta = match self {
+            Material::Dielectric(d) => d.eta(),
+            _ => 1.0,
+        };
         std::borrow::Cow::Owned(ClassicMaterial {
-            color: lobes.diffuse,
+            color: if seen {
+                self.diffuse_albedo()
+            } else {
+                Rgb::ZERO
+            },
             ambient: 0.0,
             diffuse: 1.0,
             specular: 0.0,
             specular_exponent: 1.0,
-            reflectivity: luminance(lobes.mirror).clamp(0.0, 1.0),
-            transparency: luminance(lobes.transmit).clamp(0.0, 1.0),
-            // The classic model stores the inside's index; lobes give the ratio across the side.
-            refractive_index: (if front { 1.0 / lobes.eta } else { lobes.eta }).max(1.0),
+            reflectivity: mirror.clamp(0.0, 1.0),
+            transparency: transmit.clamp(0.0, 1.0),
+            refractive_index: eta.max(1.0),
         })
     }
 
@@ -321,25 +202,24 @@ impl Material {
 mod tests {
     use super::*;
 
-    #[test]
-    fn dielectric_lobes_conserve_energy_and_follow_fresnel() {
-        let glass = Material::Dielectric(Dielectric {
+    fn glass() -> Material {
+        Material::Dielectric(Dielectric {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
             specular_reflectance: Rgb::ONE,
             specular_transmittance: Rgb::ONE,
-        });
-        for cos in [1.0f32, 0.7, 0.2, 0.01] {
-            for front in [true, false] {
-                let l = glass.lobes(cos, front);
-                assert!(((l.mirror + l.transmit) - Rgb::ONE).abs().max_element() < 1e-6);
-            }
-        }
-        let normal = glass.lobes(1.0, true);
-        assert!((normal.mirror.x - 0.04).abs() < 1e-6);
-        assert!((normal.eta - 1.0 / 1.5).abs() < 1e-6);
-        assert!((glass.lobes(1.0, false).eta - 1.5).abs() < 1e-6);
+        })
+    }
+
+    #[test]
+    fn classic_view_of_glass_follows_fresnel() {
+        let glass = glass();
+        let c = glass.as_classic(1.0, true);
+        assert!((c.reflectivity - 0.04).abs() < 1e-5);
+        assert!((c.transparency - 0.96).abs() < 1e-5);
+        assert!((c.refractive_index - 1.5).abs() < 1e-6);
+        assert_eq!(c.color, Rgb::ZERO);
     }
 
     #[test]
@@ -348,57 +228,40 @@ mod tests {
             reflectance: Rgb::splat(0.5),
             two_sided: false,
         });
-        assert_eq!(d.lobes(1.0, false).diffuse, Rgb::ZERO);
-        assert_eq!(d.lobes(1.0, true).diffuse, Rgb::splat(0.5));
+        assert_eq!(d.as_classic(1.0, false).color, Rgb::ZERO);
+        assert_eq!(d.as_classic(1.0, true).color, Rgb::splat(0.5));
+        // In the local frame the back is z < 0: nothing reflects there.
+        let below = Vec3::new(0.0, 0.6, -0.8);
+        assert_eq!(d.eval(below, Vec3::Z, BsdfContext::RADIANCE), Rgb::ZERO);
+        assert!(
+            d.sample(below, 0.5, (0.5, 0.5), BsdfContext::RADIANCE)
+                .is_none()
+        );
         let two = Material::Diffuse(Diffuse {
             reflectance: Rgb::splat(0.5),
             two_sided: true,
         });
-        assert_eq!(two.lobes(1.0, false).diffuse, Rgb::splat(0.5));
+        assert!(two.two_sided());
+        assert_eq!(two.as_classic(1.0, false).color, Rgb::splat(0.5));
     }
 
     #[test]
-    fn phong_in_place_gives_the_same_bits_as_one_at_a_time() {
-        for e in [0.0f32, 1.0, 7.0, 32.0, 1000.0, 2.5] {
-            let m = ClassicMaterial {
-                specular_exponent: e,
-                ..ClassicMaterial::default()
-            };
-            let mut values: Vec<f32> = (0..150).map(|i| (i as f32 / 75.0) - 0.5).collect();
-            let want: Vec<u32> = values.iter().map(|&c| m.phong(c).to_bits()).collect();
-            m.phong_in_place(&mut values);
-            let got: Vec<u32> = values.iter().map(|v| v.to_bits()).collect();
-            assert_eq!(got, want, "exponent {e}");
-        }
-    }
-
-    #[test]
-    fn phong_lobe_matches_powf_for_integral_and_fractional_exponents() {
-        for e in [0.0f32, 1.0, 3.0, 32.0, 2.5, 60.25] {
-            let m = ClassicMaterial {
-                specular_exponent: e,
-                ..ClassicMaterial::default()
-            };
-            for cos in [0.0f32, 0.3, 0.9, 1.0] {
-                let want = cos.powf(e);
-                assert!(
-                    (m.phong(cos) - want).abs() <= 1e-6 * want.max(1.0),
-                    "{cos}^{e}"
-                );
-            }
-            assert_eq!(m.phong(-0.5), if e == 0.0 { 1.0 } else { 0.0 });
-        }
-    }
-
-    #[test]
-    fn classic_lobes_never_exceed_one() {
-        let m = Material::Classic(ClassicMaterial {
-            color: Rgb::ONE,
-            diffuse: 1.0,
-            reflectivity: 0.3,
+    fn photons_are_stored_on_surfaces_with_a_density_only() {
+        assert!(!glass().stores_photons());
+        assert!(!Material::Conductor(Conductor::mirror(Rgb::ONE)).stores_photons());
+        assert!(
+            Material::Diffuse(Diffuse {
+                reflectance: Rgb::splat(0.5),
+                two_sided: false
+            })
+            .stores_photons()
+        );
+        let transparent = Material::Classic(ClassicMaterial {
+            transparency: 0.7,
+            reflectivity: 0.2,
             ..ClassicMaterial::default()
         });
-        let l = m.lobes(1.0, true);
-        assert!((l.diffuse + l.mirror + l.transmit).max_element() <= 1.0 + 1e-6);
+        assert!(!transparent.stores_photons());
+        assert!(transparent.is_specular());
     }
 }

@@ -1,5 +1,6 @@
 //! Reflection and refraction directions and Fresnel equations.
 
+use crate::color::Rgb;
 use crate::geometry::Vec3;
 
 /// Mirror reflection of the incident direction `d` (pointing at the surface) about the unit
@@ -42,6 +43,32 @@ pub fn fresnel_dielectric(cos_i: f32, n1: f32, n2: f32) -> f32 {
     let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
     let rp = (n2 * cos_i - n1 * cos_t) / (n2 * cos_i + n1 * cos_t);
     0.5 * (rs * rs + rp * rp)
+}
+
+/// Unpolarised Fresnel reflectance of a conductor of complex relative index `η + ik` (per
+/// channel) at `cos_i = cos θ_i` (Mitsuba 3's `fresnel_conductor`, exact).
+pub fn fresnel_conductor(cos_i: f32, eta: Rgb, k: Rgb) -> Rgb {
+    let cos_i = cos_i.clamp(0.0, 1.0);
+    let channel = |eta: f32, k: f32| {
+        let cos2 = cos_i * cos_i;
+        let sin2 = 1.0 - cos2;
+        let sin4 = sin2 * sin2;
+        let temp = eta * eta - k * k - sin2;
+        let a2_plus_b2 = (temp * temp + 4.0 * k * k * eta * eta).max(0.0).sqrt();
+        let a = (0.5 * (a2_plus_b2 + temp)).max(0.0).sqrt();
+        let term1 = a2_plus_b2 + cos2;
+        let term2 = 2.0 * cos_i * a;
+        let rs = (term1 - term2) / (term1 + term2);
+        let term3 = a2_plus_b2 * cos2 + sin4;
+        let term4 = term2 * sin2;
+        let rp = rs * (term3 - term4) / (term3 + term4);
+        0.5 * (rs + rp)
+    };
+    Rgb::new(
+        channel(eta.x, k.x),
+        channel(eta.y, k.y),
+        channel(eta.z, k.z),
+    )
 }
 
 #[cfg(test)]
@@ -124,5 +151,30 @@ mod tests {
         assert!((fresnel_dielectric(1.0, 1.5, 1.0) - 0.04).abs() < 1e-6);
         // Grazing incidence reflects everything.
         assert!((fresnel_dielectric(0.0, 1.0, 1.5) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn conductor_fresnel_reduces_to_the_closed_forms() {
+        // Normal incidence: ((η − 1)² + k²) / ((η + 1)² + k²).
+        let (eta, k) = (Rgb::new(0.2, 1.1, 2.5), Rgb::new(3.0, 2.0, 0.5));
+        let r = fresnel_conductor(1.0, eta, k);
+        for c in 0..3 {
+            let (n, kk) = (eta[c], k[c]);
+            let want = ((n - 1.0).powi(2) + kk * kk) / ((n + 1.0).powi(2) + kk * kk);
+            assert!((r[c] - want).abs() < 1e-5, "{c}: {} vs {want}", r[c]);
+        }
+        // Without absorption it is the dielectric's, at every angle.
+        for cos in [1.0f32, 0.8, 0.5, 0.2, 0.05] {
+            let r = fresnel_conductor(cos, Rgb::splat(1.5), Rgb::ZERO);
+            let d = fresnel_dielectric(cos, 1.0, 1.5);
+            assert!((r.x - d).abs() < 1e-5, "cos {cos}: {} vs {d}", r.x);
+        }
+        // Grazing incidence reflects everything.
+        assert!(
+            (fresnel_conductor(0.0, eta, k) - Rgb::ONE)
+                .abs()
+                .max_element()
+                < 1e-5
+        );
     }
 }

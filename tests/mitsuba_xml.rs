@@ -678,6 +678,7 @@ fn bsdfs_and_their_defaults() {
         *material_of(&scene, 5),
         Material::Conductor(Conductor {
             reflectance: Rgb::ONE,
+            complex_ior: None,
             two_sided: false
         })
     );
@@ -685,6 +686,7 @@ fn bsdfs_and_their_defaults() {
         *material_of(&scene, 6),
         Material::Conductor(Conductor {
             reflectance: Rgb::new(0.9, 0.8, 0.7),
+            complex_ior: None,
             two_sided: false
         })
     );
@@ -752,6 +754,7 @@ fn twosided_wraps_a_diffuse_or_a_conductor() {
         *material_of(&scene, 1),
         Material::Conductor(Conductor {
             reflectance: Rgb::ONE,
+            complex_ior: None,
             two_sided: true
         })
     );

@@ -17,21 +17,27 @@
 //! power, is compressed crossing into a denser medium), conductors mirror. Shadow rays are
 //! blocked by glass: light through glass is what the caustic map carries.
 
+use super::lighting::sample_light;
+use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame};
 use crate::color::Rgb;
-use crate::geometry::{Frame, Ray, Vec3};
-use crate::light::Light;
-use crate::optics::{reflect, refract};
-use crate::photon::estimate::radiance;
+use crate::geometry::{Hit, Ray, Vec3};
+use crate::material::Material;
+use crate::photon::estimate::reflected_radiance;
 use crate::photon::map::{Neighbor, PhotonMap};
-use crate::sampling::{Rng, cosine_hemisphere};
+use crate::sampling::Rng;
 use crate::scene::Scene;
-use std::f32::consts::PI;
 
 /// Depth up to which a dielectric hit traces both the reflected and the refracted ray.
 const SPLIT_DEPTH: u32 = 3;
 
 /// Specular bounces a final-gather ray follows before giving up.
 const GATHER_SPECULAR_BOUNCES: u32 = 8;
+
+/// The BSDF's diffuse and glossy lobes only: the delta ones are followed as rays.
+const DENSITY: BsdfContext = BsdfContext {
+    mode: crate::bsdf::TransportMode::Radiance,
+    mask: Lobes::NON_DELTA,
+};
 
 /// The photon maps the camera pass reads.
 pub struct Maps<'a> {
@@ -45,6 +51,37 @@ pub struct Maps<'a> {
 pub struct PhotonMapping<'a> {
     scene: &'a Scene,
     maps: Maps<'a>,
+}
+
+/// A hit's material in its local frame, seen from the direction the ray came from.
+struct Surface<'s> {
+    material: &'s Material,
+    frame: SurfaceFrame,
+    /// Towards the viewer, local frame.
+    wo: Vec3,
+}
+
+impl<'s> Surface<'s> {
+    fn at(material: &'s Material, hit: &Hit, ray_dir: Vec3) -> Self {
+        let frame = SurfaceFrame::at(hit, -ray_dir, material.two_sided());
+        let wo = frame.to_local(-ray_dir);
+        Self {
+            material,
+            frame,
+            wo,
+        }
+    }
+
+    /// `f(wo, wi)` of the density lobes for light from the world direction `wi`, zero where
+    /// the shading and geometric normals disagree about its side.
+    #[inline]
+    fn f(&self, wi_world: Vec3) -> Rgb {
+        let wi = self.frame.to_local(wi_world);
+        if !self.frame.consistent(wi_world, wi) {
+            return Rgb::ZERO;
+        }
+        self.material.eval(self.wo, wi, DENSITY)
+    }
 }
 
 impl<'a> PhotonMapping<'a> {
@@ -65,50 +102,49 @@ impl<'a> PhotonMapping<'a> {
         };
         let hit = found.hit;
         let material = scene.material_of(found.object);
-        let cos = ray.dir.dot(hit.normal);
-        let front = cos < 0.0;
-        let facing = if front { hit.normal } else { -hit.normal };
-        // Interpolated mesh normals shade; the geometric one decides sides and offsets.
-        let shading = orient(hit.shading_normal, facing);
-        let lobes = material.lobes(cos.abs(), front);
+        let front = ray.dir.dot(hit.normal) < 0.0;
+        let surface = Surface::at(material, &hit, ray.dir);
 
         let mut color = Rgb::ZERO;
         if front && let Some(emitted) = found.object.emission {
             color += emitted;
         }
-        if lobes.diffuse.max_element() > 0.0 {
-            color += self.diffuse(hit.point, facing, shading, lobes.diffuse, rng, scratch);
+        if material.stores_photons() {
+            color += self.diffuse(&hit, &surface, rng, scratch);
         }
         if depth + 1 < scene.settings.max_depth {
-            let mirror = lobes.mirror.max_element() > 0.0;
-            let transmit = lobes.transmit.max_element() > 0.0;
-            let reflected = |rng: &mut Rng, scratch: &mut Vec<Neighbor>| {
-                let r = Ray::spawn(hit.point, hit.normal, reflect(ray.dir, shading));
+            let branches = material.delta_branches(surface.wo, BsdfContext::RADIANCE);
+            let live = branches
+                .iter()
+                .flatten()
+                .filter(|b| b.weight.max_element() > 0.0)
+                .count();
+            let follow = |branch: &crate::material::DeltaBranch,
+                          rng: &mut Rng,
+                          scratch: &mut Vec<Neighbor>| {
+                let wi = surface.frame.to_world(branch.wi);
+                if !surface.frame.consistent(wi, branch.wi) {
+                    return Rgb::ZERO;
+                }
+                let r = Ray::spawn(hit.point, hit.normal, wi);
                 self.trace(&r, depth + 1, rng, scratch)
             };
-            let refracted = |rng: &mut Rng, scratch: &mut Vec<Neighbor>| {
-                match refract(ray.dir, shading, 1.0, 1.0 / lobes.eta) {
-                    Some(dir) => {
-                        let r = Ray::spawn(hit.point, hit.normal, dir);
-                        self.trace(&r, depth + 1, rng, scratch) * (lobes.eta * lobes.eta)
-                    }
-                    // Total internal reflection: the transmitted share is reflected too.
-                    None => reflected(rng, scratch),
-                }
-            };
-            if mirror && transmit && depth >= SPLIT_DEPTH {
-                let p_mirror = mean(lobes.mirror) / (mean(lobes.mirror) + mean(lobes.transmit));
-                if rng.next_f32() < p_mirror {
-                    color += lobes.mirror / p_mirror * reflected(rng, scratch);
+            if live == 2 && depth >= SPLIT_DEPTH {
+                // Deep in the tree: one branch, chosen by its weight (Russian roulette).
+                let [Some(a), Some(b)] = branches else {
+                    unreachable!("two live branches")
+                };
+                let p_a = mean(a.weight) / (mean(a.weight) + mean(b.weight));
+                if rng.next_f32() < p_a {
+                    color += a.weight / p_a * follow(&a, rng, scratch);
                 } else {
-                    color += lobes.transmit / (1.0 - p_mirror) * refracted(rng, scratch);
+                    color += b.weight / (1.0 - p_a) * follow(&b, rng, scratch);
                 }
             } else {
-                if mirror {
-                    color += lobes.mirror * reflected(rng, scratch);
-                }
-                if transmit {
-                    color += lobes.transmit * refracted(rng, scratch);
+                for branch in branches.iter().flatten() {
+                    if branch.weight.max_element() > 0.0 {
+                        color += branch.weight * follow(branch, rng, scratch);
+                    }
                 }
             }
         }
@@ -119,49 +155,50 @@ impl<'a> PhotonMapping<'a> {
         color
     }
 
-    /// Light reflected by the diffuse part (albedo `albedo`) of the surface at `point`, whose
-    /// geometric normal `normal` and shading normal `shading` face the viewer.
+    /// Light reflected by the density lobes (diffuse and glossy) of the surface at `hit`.
     fn diffuse(
         &self,
-        point: Vec3,
-        normal: Vec3,
-        shading: Vec3,
-        albedo: Rgb,
+        hit: &Hit,
+        surface: &Surface,
         rng: &mut Rng,
         scratch: &mut Vec<Neighbor>,
     ) -> Rgb {
         let settings = &self.scene.settings;
-        let mut color = self.direct(point, normal, shading, albedo, rng);
-        color += radiance(
+        let facing = surface.frame.geometric;
+        let mut color = self.direct(hit, surface, rng);
+        color += reflected_radiance(
             self.maps.caustic,
-            point,
-            normal,
-            albedo,
+            hit.point,
+            facing,
             settings.gather_count,
             settings.gather_radius,
             scratch,
+            |wi| surface.f(wi),
         );
         if let Some(global) = self.maps.global {
             let rays = settings.final_gather_rays.max(1);
-            let frame = Frame::from_normal(shading);
             let mut sum = Rgb::ZERO;
             for _ in 0..rays {
-                let dir = frame.to_world(cosine_hemisphere(rng.next_f32(), rng.next_f32()));
-                if dir.dot(normal) <= 0.0 {
+                let u_lobe = rng.next_f32();
+                let u = (rng.next_f32(), rng.next_f32());
+                let Some(s) = surface.material.sample(surface.wo, u_lobe, u, DENSITY) else {
+                    continue;
+                };
+                let dir = surface.frame.to_world(s.wi);
+                if !surface.frame.consistent(dir, s.wi) {
                     // Below the true surface: a shading-normal artefact, not light.
                     continue;
                 }
-                let ray = Ray::spawn(point, normal, dir);
-                sum += self.gather(global, ray, rng, scratch);
+                let ray = Ray::spawn(hit.point, hit.normal, dir);
+                sum += s.weight * self.gather(global, ray, rng, scratch);
             }
-            // Cosine-weighted directions: (ρ/π) L cos θ / (cos θ / π) = ρ L per ray.
-            color += albedo * sum / rays as f32;
+            color += sum / rays as f32;
         }
         color
     }
 
     /// Radiance arriving along a final-gather ray: followed through specular surfaces (one
-    /// lobe chosen by its weight) to the first diffuse surface, where the global map answers.
+    /// lobe sampled) to the first surface that stores photons, where the global map answers.
     /// Emitters seen this way add nothing: direct light already counts them.
     fn gather(
         &self,
@@ -178,116 +215,73 @@ impl<'a> PhotonMapping<'a> {
             };
             let hit = found.hit;
             let material = scene.material_of(found.object);
-            let cos = ray.dir.dot(hit.normal);
-            let front = cos < 0.0;
-            let facing = if front { hit.normal } else { -hit.normal };
-            if !front {
+            if ray.dir.dot(hit.normal) > 0.0 {
                 throughput *= material.transmittance(hit.t);
             }
-            let lobes = material.lobes(cos.abs(), front);
-            if lobes.diffuse.max_element() > 0.0 {
-                // (A classic material with a mirror part as well ends the gather here too: the
-                // maps already hold the light its diffuse part reflects.) The global map holds
-                // no caustic paths; the caustic map adds them, at its own density.
+            let surface = Surface::at(material, &hit, ray.dir);
+            if material.stores_photons() {
+                // (A material with delta lobes as well ends the gather here too: the maps
+                // already hold the light its density lobes reflect.) The global map holds no
+                // caustic paths; the caustic map adds them, at its own density.
                 let settings = &scene.settings;
-                let indirect = radiance(
+                let facing = surface.frame.geometric;
+                let indirect = reflected_radiance(
                     global,
                     hit.point,
                     facing,
-                    lobes.diffuse,
                     settings.global_gather_count,
                     settings.gather_radius,
                     scratch,
+                    |wi| surface.f(wi),
                 );
-                let caustic = radiance(
+                let caustic = reflected_radiance(
                     self.maps.caustic,
                     hit.point,
                     facing,
-                    lobes.diffuse,
                     settings.gather_count,
                     settings.gather_radius,
                     scratch,
+                    |wi| surface.f(wi),
                 );
                 return throughput * (indirect + caustic);
             }
-            let p_mirror = mean(lobes.mirror);
-            let p_transmit = mean(lobes.transmit);
-            let xi = rng.next_f32();
-            let dir = if xi < p_mirror {
-                throughput *= lobes.mirror / p_mirror;
-                reflect(ray.dir, facing)
-            } else if xi < p_mirror + p_transmit {
-                throughput *= lobes.transmit / p_transmit;
-                match refract(ray.dir, hit.normal, 1.0, 1.0 / lobes.eta) {
-                    Some(d) => {
-                        throughput *= lobes.eta * lobes.eta;
-                        d
-                    }
-                    None => reflect(ray.dir, facing),
-                }
-            } else {
+            let u_lobe = rng.next_f32();
+            let Some(s) = material.sample(surface.wo, u_lobe, (0.5, 0.5), BsdfContext::RADIANCE)
+            else {
                 return Rgb::ZERO;
             };
+            let dir = surface.frame.to_world(s.wi);
+            if !surface.frame.consistent(dir, s.wi) {
+                return Rgb::ZERO;
+            }
+            throughput *= s.weight;
             ray = Ray::spawn(hit.point, hit.normal, dir);
         }
         Rgb::ZERO
     }
 
-    /// Direct light at a diffuse point, with shadow rays.
-    fn direct(&self, point: Vec3, normal: Vec3, shading: Vec3, albedo: Rgb, rng: &mut Rng) -> Rgb {
+    /// Direct light at a point, with shadow rays, through the density lobes.
+    fn direct(&self, hit: &Hit, surface: &Surface, rng: &mut Rng) -> Rgb {
         let scene = self.scene;
-        let brdf = albedo * (1.0 / PI);
         let mut color = Rgb::ZERO;
         for light in &scene.lights {
-            let (target, intensity_over_d2) = match light {
-                Light::Point(l) => {
-                    let d2 = (l.position - point).length_squared();
-                    (l.position, l.intensity / d2)
-                }
-                Light::Spot(l) => {
-                    let to_point = point - l.position;
-                    let d2 = to_point.length_squared();
-                    let falloff = l.falloff(to_point.dot(l.frame.n) / d2.sqrt());
-                    if falloff <= 0.0 {
-                        continue;
-                    }
-                    (l.position, l.intensity * (falloff / d2))
-                }
-                Light::Area(l) => {
-                    let shape = &scene.objects[l.object].shape;
-                    let (Some(area), Some((y, n_y))) =
-                        (shape.area(), shape.sample(rng.next_f32(), rng.next_f32()))
-                    else {
-                        continue;
-                    };
-                    let to_light = y - point;
-                    let d2 = to_light.length_squared();
-                    let cos_light = -to_light.dot(n_y) / d2.sqrt();
-                    if cos_light <= 0.0 {
-                        continue;
-                    }
-                    // Sampling by area: pdf 1/A, solid-angle Jacobian cos_light / d².
-                    (y, l.radiance * (area * cos_light / d2))
-                }
+            let u = (rng.next_f32(), rng.next_f32());
+            let Some(ls) = sample_light(scene, light, hit.point, u) else {
+                continue;
             };
-            let to_light = target - point;
-            if normal.dot(to_light) <= 0.0 || shading.dot(to_light) <= 0.0 {
+            let f = surface.f(ls.wi);
+            if f.max_element() <= 0.0 {
                 continue;
             }
-            let (shadow, dist) = Ray::spawn_to(point, normal, target);
+            let cos = surface.frame.frame.n.dot(ls.wi).abs();
+            let (shadow, dist) = Ray::spawn_to(hit.point, hit.normal, ls.point);
             if scene.occluded(&shadow, dist) {
                 continue;
             }
-            color += brdf * intensity_over_d2 * shading.dot(shadow.dir);
+            color += f * ls.contribution * cos;
         }
         color
     }
-}
-
-/// `n` turned to the side of `side`.
-#[inline]
-fn orient(n: Vec3, side: Vec3) -> Vec3 {
-    if n.dot(side) < 0.0 { -n } else { n }
 }
 
 #[inline]

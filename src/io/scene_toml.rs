@@ -980,6 +980,7 @@ fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a 
                 let t = Table::new(value, path, &CONDUCTOR)?;
                 Material::Conductor(Conductor {
                     reflectance: albedo(&t, "reflectance", [1.0; 3])?,
+                    complex_ior: None,
                     two_sided: t.boolean("two_sided", false)?,
                 })
             }

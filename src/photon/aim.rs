@@ -41,11 +41,7 @@ impl ProjectionMap {
         let mut cones = Vec::new();
         for object in &scene.objects {
             let material = scene.material_of(object);
-            let lobes_front = material.lobes(1.0, true);
-            let lobes_back = material.lobes(1.0, false);
-            let specular =
-                (lobes_front.mirror + lobes_front.transmit + lobes_back.mirror).max_element() > 0.0;
-            if !specular {
+            if !material.is_specular() {
                 continue;
             }
             let bounds = object.shape.bounds()?;

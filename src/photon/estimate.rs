@@ -122,10 +122,7 @@ pub fn simpson_kernel(distance_squared: f32, radius_squared: f32) -> f32 {
 }
 
 /// The reflected radiance a Lambertian surface of albedo `albedo` sends towards the viewer,
-/// estimated from the photons near `position`: `L = Σ (ρ/π) Φ_p K(d_p)` over the `k` nearest
-/// within `max_radius`, with Simpson's kernel and the gather radius `r` of [`gather`].
-/// Photons that arrived from behind the surface (`direction · normal ≥ 0`, with `normal`
-/// facing the viewer) are rejected: they lit the other side, or another surface.
+/// estimated from the photons near `position` (see [`reflected_radiance`]).
 pub fn radiance(
     map: &PhotonMap,
     position: Vec3,
@@ -135,17 +132,37 @@ pub fn radiance(
     max_radius: f32,
     scratch: &mut Vec<Neighbor>,
 ) -> Rgb {
+    let brdf = albedo * (1.0 / PI);
+    reflected_radiance(map, position, normal, k, max_radius, scratch, |_| brdf)
+}
+
+/// The radiance a surface with BSDF `f(wi)` (towards the viewer, for light arriving from the
+/// world direction `wi`) reflects, estimated from the photons near `position`:
+/// `L = Σ f(wi_p) Φ_p K(d_p)` over the `k` nearest within `max_radius`, with Simpson's kernel
+/// and the gather radius `r` of [`gather`]. Photons that arrived from behind the surface
+/// (`direction · normal ≥ 0`, with `normal` facing the viewer) are rejected: they lit the other
+/// side, or another surface.
+pub fn reflected_radiance(
+    map: &PhotonMap,
+    position: Vec3,
+    normal: Vec3,
+    k: usize,
+    max_radius: f32,
+    scratch: &mut Vec<Neighbor>,
+    f: impl Fn(Vec3) -> Rgb,
+) -> Rgb {
     let Some(r2) = gather(map, position, k, max_radius, scratch) else {
         return Rgb::ZERO;
     };
     let mut sum = Rgb::ZERO;
     for n in scratch.iter() {
-        if map.direction(n.index).dot(normal) >= 0.0 {
+        let direction = map.direction(n.index);
+        if direction.dot(normal) >= 0.0 {
             continue;
         }
-        sum += map.power(n.index) * simpson_kernel(n.distance_squared, r2);
+        sum += f(-direction) * map.power(n.index) * simpson_kernel(n.distance_squared, r2);
     }
-    sum * albedo * (1.0 / PI)
+    sum
 }
 
 #[cfg(test)]

@@ -11,8 +11,9 @@
 
 use super::Photon;
 use super::aim::ProjectionMap;
+use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, luminance};
-use crate::geometry::{Frame, Ray};
+use crate::geometry::{Frame, Ray, Vec3};
 use crate::light::Light;
 use crate::optics::{reflect, refract};
 use crate::sampling::{Rng, cosine_hemisphere, hammersley, mix64, uniform_cone, uniform_sphere};
@@ -320,14 +321,15 @@ pub fn trace_one(
     }
 }
 
-/// Follows one photon with physically based scattering: at every surface it continues along
-/// one lobe chosen with probability equal to the lobe's mean weight (Russian roulette), its
-/// power multiplied by weight / probability, so that the expected power is exact and a
-/// surviving photon keeps roughly its power. Power through a dielectric is *not* scaled by
-/// η²: photons carry importance-transported flux, not radiance.
+/// Follows one photon with physically based scattering: at every surface it samples the
+/// material's BSDF ([`crate::bsdf`], importance transport: photon power through a dielectric
+/// is *not* scaled by η²) and survives with probability equal to the mean of the sample's
+/// weight (Russian roulette), its power multiplied by weight / probability, so that the
+/// expected power is exact and a surviving photon keeps roughly its power.
 ///
-/// Deposits: on every diffuse surface into the global map; into the caustic map as well when
-/// every bounce so far was specular and there was at least one.
+/// Deposits: on every surface that stores photons ([`crate::material::Material::stores_photons`])
+/// into the global map; into the caustic map as well when every earlier surface passed the
+/// photon on (delta lobes only) and there was at least one.
 pub fn trace_physical(
     scene: &Scene,
     mut ray: Ray,
@@ -342,14 +344,11 @@ pub fn trace_physical(
         };
         let hit = found.hit;
         let material = scene.material_of(found.object);
-        let cos = ray.dir.dot(hit.normal);
-        let front = cos < 0.0;
-        if !front {
+        if ray.dir.dot(hit.normal) > 0.0 {
             // The photon crossed the inside of this object: Beer–Lambert absorption.
             power *= material.transmittance(hit.t);
         }
-        let lobes = material.lobes(cos.abs(), front);
-        if lobes.diffuse.max_element() > 0.0 {
+        if material.stores_photons() {
             let photon = Photon {
                 position: hit.point,
                 direction: ray.dir,
@@ -361,32 +360,46 @@ pub fn trace_physical(
                 Deposit::Global
             };
             store(photon, found.object_index as u32, deposit);
-        }
-        let facing = if front { hit.normal } else { -hit.normal };
-        let p_diffuse = mean(lobes.diffuse);
-        let p_mirror = mean(lobes.mirror);
-        let p_transmit = mean(lobes.transmit);
-        let xi = rng.next_f32();
-        let dir = if xi < p_diffuse {
             specular_only = false;
-            power *= lobes.diffuse / p_diffuse;
-            let (u, v) = (rng.next_f32(), rng.next_f32());
-            Frame::from_normal(facing).to_world(cosine_hemisphere(u, v))
-        } else if xi < p_diffuse + p_mirror {
-            power *= lobes.mirror / p_mirror;
-            reflect(ray.dir, facing)
-        } else if xi < p_diffuse + p_mirror + p_transmit {
-            power *= lobes.transmit / p_transmit;
-            refract(ray.dir, hit.normal, 1.0, 1.0 / lobes.eta)
-                .unwrap_or_else(|| reflect(ray.dir, facing))
-        } else {
+        }
+        let wo_world = -ray.dir;
+        let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+        let wo = frame.to_local(wo_world);
+        let u_lobe = rng.next_f32();
+        let u = (rng.next_f32(), rng.next_f32());
+        let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::IMPORTANCE) else {
             return;
         };
+        let dir = frame.to_world(sample.wi);
+        if !frame.consistent(dir, sample.wi) || !frame.consistent(wo_world, wo) {
+            return;
+        }
+        let weight = sample.weight * shading_correction(&hit, wo_world, dir);
+        let survival = mean(weight).min(1.0);
+        if survival <= 0.0 || rng.next_f32() >= survival {
+            return;
+        }
+        power *= weight / survival;
         if power.max_element() < MIN_POWER {
             return;
         }
         ray = Ray::spawn(hit.point, hit.normal, dir);
     }
+}
+
+/// The factor that makes importance transport with shading normals the adjoint of radiance
+/// transport (Veach 1997, §5.3): `|wo·ns| |wi·ng| / (|wo·ng| |wi·ns|)`; 1 where the shading
+/// normal is the geometric one.
+#[inline]
+fn shading_correction(hit: &crate::geometry::Hit, wo: Vec3, wi: Vec3) -> f32 {
+    if hit.shading_normal == hit.normal {
+        return 1.0;
+    }
+    let denominator = wo.dot(hit.normal).abs() * wi.dot(hit.shading_normal).abs();
+    if denominator <= 0.0 {
+        return 0.0;
+    }
+    wo.dot(hit.shading_normal).abs() * wi.dot(hit.normal).abs() / denominator
 }
 
 #[inline]

@@ -927,6 +927,7 @@ impl Reader {
                 }
                 Material::Conductor(Conductor {
                     reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
+                    complex_ior: None,
                     two_sided: false,
                 })
             }

@@ -1,0 +1,224 @@
+//! A smooth dielectric interface (Mitsuba's `dielectric`): glass, water. Exact Fresnel
+//! reflectance, Snell refraction, total internal reflection; both lobes are deltas.
+
+use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
+use crate::color::Rgb;
+use crate::geometry::Vec3;
+use crate::optics::fresnel_dielectric;
+
+/// Smooth dielectric interface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dielectric {
+    /// Index of refraction inside (on the side the normal points away from).
+    pub int_ior: f32,
+    /// Index of refraction outside.
+    pub ext_ior: f32,
+    /// Absorption coefficient inside, per world unit and channel (Beer–Lambert): light that
+    /// travels a distance d inside keeps `exp(−absorption · d)`.
+    pub absorption: Rgb,
+    /// Factor on the reflected part (Mitsuba's `specular_reflectance`; 1 is physical).
+    pub specular_reflectance: Rgb,
+    /// Factor on the transmitted part (Mitsuba's `specular_transmittance`; 1 is physical, less
+    /// tints the glass at its surface, whatever its thickness).
+    pub specular_transmittance: Rgb,
+}
+
+/// One of a delta BSDF's directions with its full weight (not divided by a choice
+/// probability), for integrators that follow every delta lobe at once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeltaBranch {
+    /// Direction, local frame.
+    pub wi: Vec3,
+    /// `f · |cos θi|` integrated over the delta: the fraction of light carried.
+    pub weight: Rgb,
+    /// The lobe.
+    pub lobe: Lobes,
+}
+
+impl Dielectric {
+    /// The relative index of the inside over the outside.
+    #[inline]
+    pub fn eta(&self) -> f32 {
+        self.int_ior / self.ext_ior
+    }
+
+    /// The lobes it has.
+    pub fn lobes(&self) -> Lobes {
+        Lobes::DELTA_REFLECTION | Lobes::DELTA_TRANSMISSION
+    }
+
+    /// Fresnel reflectance for light leaving along `wo` (either side).
+    #[inline]
+    pub fn fresnel(&self, wo: Vec3) -> f32 {
+        let (n1, n2) = if wo.z > 0.0 {
+            (self.ext_ior, self.int_ior)
+        } else {
+            (self.int_ior, self.ext_ior)
+        };
+        fresnel_dielectric(wo.z.abs(), n1, n2)
+    }
+
+    /// The transmitted weight for a refraction into the side whose relative index is `etap`
+    /// (`η on wi's side / η on wo's side`): radiance is scaled by `1/etap²`, importance not.
+    #[inline]
+    fn transmission_scale(etap: f32, mode: TransportMode) -> f32 {
+        match mode {
+            TransportMode::Radiance => 1.0 / (etap * etap),
+            TransportMode::Importance => 1.0,
+        }
+    }
+
+    /// Reflection with probability F, refraction otherwise (reflection under total internal
+    /// reflection), so that a surviving path keeps its weight. With only one of the two lobes
+    /// in `mask`, that one, with probability 1 and its Fresnel weight.
+    #[inline]
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        mask: Lobes,
+        mode: TransportMode,
+    ) -> Option<BsdfSample> {
+        if wo.z == 0.0 {
+            return None;
+        }
+        let f = self.fresnel(wo);
+        let reflect = mask.contains(Lobes::DELTA_REFLECTION);
+        let transmit = mask.contains(Lobes::DELTA_TRANSMISSION);
+        let reflected = |weight: f32, pdf: f32| BsdfSample {
+            wi: reflect_local(wo),
+            weight: self.specular_reflectance * weight,
+            pdf,
+            lobe: Lobes::DELTA_REFLECTION,
+            eta: 1.0,
+        };
+        let refracted = |weight: f32, pdf: f32| {
+            let (wi, etap) = refract_local(wo, self.eta())?;
+            Some(BsdfSample {
+                wi,
+                weight: self.specular_transmittance
+                    * (weight * Self::transmission_scale(etap, mode)),
+                pdf,
+                lobe: Lobes::DELTA_TRANSMISSION,
+                eta: etap,
+            })
+        };
+        match (reflect, transmit) {
+            (true, true) if u_lobe < f => Some(reflected(1.0, f)),
+            (true, true) => refracted(1.0, 1.0 - f),
+            (true, false) => Some(reflected(f, 1.0)),
+            (false, true) => refracted(1.0 - f, 1.0),
+            (false, false) => None,
+        }
+    }
+
+    /// Both directions with their Fresnel weights (one under total internal reflection).
+    pub fn branches(&self, wo: Vec3, mode: TransportMode) -> [Option<DeltaBranch>; 2] {
+        if wo.z == 0.0 {
+            return [None, None];
+        }
+        let f = self.fresnel(wo);
+        let reflected = DeltaBranch {
+            wi: reflect_local(wo),
+            weight: self.specular_reflectance * f,
+            lobe: Lobes::DELTA_REFLECTION,
+        };
+        let refracted = refract_local(wo, self.eta()).map(|(wi, etap)| DeltaBranch {
+            wi,
+            weight: self.specular_transmittance
+                * ((1.0 - f) * Self::transmission_scale(etap, mode)),
+            lobe: Lobes::DELTA_TRANSMISSION,
+        });
+        [Some(reflected), refracted]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn glass() -> Dielectric {
+        Dielectric {
+            int_ior: 1.5,
+            ext_ior: 1.0,
+            absorption: Rgb::ZERO,
+            specular_reflectance: Rgb::ONE,
+            specular_transmittance: Rgb::ONE,
+        }
+    }
+
+    #[test]
+    fn importance_through_a_lossless_interface_is_conserved() {
+        // White furnace for photons: reflected + transmitted expected weight is 1 from either
+        // side, at every angle (total internal reflection included).
+        let g = glass();
+        for theta in [0.0f32, 30.0, 60.0, 85.0] {
+            for side in [1.0f32, -1.0] {
+                let t = theta.to_radians();
+                let wo = Vec3::new(t.sin(), 0.0, side * t.cos());
+                let total: Rgb = g
+                    .branches(wo, TransportMode::Importance)
+                    .iter()
+                    .flatten()
+                    .map(|b| b.weight)
+                    .sum();
+                assert!(
+                    (total - Rgb::ONE).abs().max_element() < 1e-5,
+                    "{theta} {side}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn radiance_into_glass_is_scaled_by_the_inverse_squared_index() {
+        let g = glass();
+        // The camera outside looks in: the radiance it sees through the surface is the inside
+        // radiance divided by 1.5².
+        let s = g
+            .sample(Vec3::Z, 0.5, Lobes::ALL, TransportMode::Radiance)
+            .unwrap();
+        assert_eq!(s.lobe, Lobes::DELTA_TRANSMISSION);
+        assert!((s.weight.x - 1.0 / 2.25).abs() < 1e-6);
+        assert!((s.eta - 1.5).abs() < 1e-6);
+        assert!((s.pdf - 0.96).abs() < 1e-6);
+        let r = g
+            .sample(Vec3::Z, 0.01, Lobes::ALL, TransportMode::Radiance)
+            .unwrap();
+        assert_eq!(r.lobe, Lobes::DELTA_REFLECTION);
+        assert!((r.pdf - 0.04).abs() < 1e-6);
+        // Mitsuba's oracle: transmission weight 0.6/1.5² for radiance, 0.6 for importance
+        // when specular_transmittance is 0.6.
+        let tinted = Dielectric {
+            specular_transmittance: Rgb::splat(0.6),
+            ..glass()
+        };
+        let rad = tinted
+            .sample(Vec3::Z, 0.5, Lobes::ALL, TransportMode::Radiance)
+            .unwrap();
+        let imp = tinted
+            .sample(Vec3::Z, 0.5, Lobes::ALL, TransportMode::Importance)
+            .unwrap();
+        assert!((rad.weight.x - 0.6 / 2.25).abs() < 1e-6);
+        assert!((imp.weight.x - 0.6).abs() < 1e-6);
+    }
+
+    #[test]
+    fn sampling_chooses_reflection_with_the_fresnel_probability() {
+        let g = glass();
+        let t = 70f32.to_radians();
+        let wo = Vec3::new(t.sin(), 0.0, t.cos());
+        let f = g.fresnel(wo);
+        let n = 10_000;
+        let reflected = (0..n)
+            .filter(|i| {
+                let u = (*i as f32 + 0.5) / n as f32;
+                g.sample(wo, u, Lobes::ALL, TransportMode::Radiance)
+                    .unwrap()
+                    .lobe
+                    == Lobes::DELTA_REFLECTION
+            })
+            .count();
+        assert!((reflected as f32 / n as f32 - f).abs() < 2e-4);
+    }
+}

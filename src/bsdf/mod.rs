@@ -1,0 +1,319 @@
+//! The BSDF interface: how a material scatters light, as the photon pass and every physically
+//! based camera pass ask it — sample a direction, evaluate the BSDF for a pair of directions,
+//! give the density of a sampled direction — after pbrt-v4's `BxDF` and Mitsuba 3's `BSDF`.
+//!
+//! Everything here works in the **local shading frame**: `z` is the shading normal, turned to
+//! the outside of the surface (the side the geometric normal points to), and both directions,
+//! `wo` (towards the viewer, or where a photon came from) and `wi` (towards the light, or where
+//! a photon goes), point away from the surface. A direction with `z < 0` is on the inside: for
+//! a dielectric that is the denser medium, for a one-sided reflector the black back side.
+//! [`SurfaceFrame`] turns world directions into this frame at a hit, flipping it for two-sided
+//! materials seen from behind.
+//!
+//! Values follow pbrt's convention: [`eval`](crate::material::Material::eval) returns the BSDF
+//! `f(wo, wi)` without the cosine, [`BsdfSample::weight`] is `f · |cos θi| / pdf`, and delta
+//! lobes (perfect mirrors and refractions), which no [`eval`](crate::material::Material::eval)
+//! can hit, come only from `sample`, their `pdf` being the probability of choosing the lobe.
+//!
+//! Light and importance are not transported alike through a refracting interface: radiance is
+//! compressed by `η²` when it enters a denser medium, photon power (importance-weighted flux) is
+//! not. Every method therefore takes the [`TransportMode`].
+
+pub mod classic;
+pub mod conductor;
+pub mod dielectric;
+pub mod diffuse;
+
+use crate::color::Rgb;
+use crate::geometry::{Frame, Hit, Vec3};
+
+/// What is being carried along a path.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TransportMode {
+    /// Radiance, traced from the camera (`wo` towards the camera).
+    #[default]
+    Radiance,
+    /// Importance, i.e. photon power traced from the lights (`wo` towards the light).
+    Importance,
+}
+
+/// The kinds of lobes a BSDF has or a sample came from (a small bit set).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Lobes(u8);
+
+impl Lobes {
+    /// No lobe at all (a black surface).
+    pub const NONE: Self = Self(0);
+    /// Scatters back to the side light came from.
+    pub const REFLECTION: Self = Self(1);
+    /// Scatters through the surface.
+    pub const TRANSMISSION: Self = Self(2);
+    /// A lobe spread over the whole hemisphere (Lambertian and its like).
+    pub const DIFFUSE: Self = Self(4);
+    /// A lobe of finite width around a preferred direction (rough microfacets).
+    pub const GLOSSY: Self = Self(8);
+    /// A delta lobe: a single direction (smooth mirror or refraction).
+    pub const DELTA: Self = Self(16);
+    /// Straight through, unchanged (a mask's transparent part): not a scattering event at all.
+    pub const NULL: Self = Self(32);
+    /// Every lobe (the mask that allows all).
+    pub const ALL: Self = Self(63);
+    /// The mask of every lobe with a density (diffuse and glossy, both directions).
+    pub const NON_DELTA: Self = Self(1 | 2 | 4 | 8);
+    /// The mask of every delta and null lobe.
+    pub const DELTA_OR_NULL: Self = Self(1 | 2 | 16 | 32);
+
+    /// Diffuse reflection.
+    pub const DIFFUSE_REFLECTION: Self = Self(1 | 4);
+    /// Glossy reflection.
+    pub const GLOSSY_REFLECTION: Self = Self(1 | 8);
+    /// Glossy transmission.
+    pub const GLOSSY_TRANSMISSION: Self = Self(2 | 8);
+    /// Perfect mirror reflection.
+    pub const DELTA_REFLECTION: Self = Self(1 | 16);
+    /// Perfect refraction.
+    pub const DELTA_TRANSMISSION: Self = Self(2 | 16);
+    /// Straight through.
+    pub const PASS_THROUGH: Self = Self(2 | 32);
+
+    /// Whether every bit of `other` is set in `self`.
+    #[inline]
+    pub fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Whether any bit of `other` is set in `self`.
+    #[inline]
+    pub fn intersects(self, other: Self) -> bool {
+        self.0 & other.0 != 0
+    }
+
+    /// Whether the set is a single kind of delta (or null) lobe only: nothing an `eval` or a
+    /// light sample can reach.
+    #[inline]
+    pub fn is_delta_only(self) -> bool {
+        self.0 != 0 && self.0 & (Self::DIFFUSE.0 | Self::GLOSSY.0) == 0
+    }
+
+    /// Whether some lobe has a density (diffuse or glossy), so that light sampling and
+    /// multiple importance sampling apply.
+    #[inline]
+    pub fn has_density(self) -> bool {
+        self.intersects(Self(Self::DIFFUSE.0 | Self::GLOSSY.0))
+    }
+}
+
+impl std::ops::BitOr for Lobes {
+    type Output = Self;
+    #[inline]
+    fn bitor(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+}
+
+impl std::ops::BitOrAssign for Lobes {
+    #[inline]
+    fn bitor_assign(&mut self, other: Self) {
+        self.0 |= other.0;
+    }
+}
+
+/// A direction drawn from a BSDF.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    /// The sampled direction, in the local frame, pointing away from the surface.
+    pub wi: Vec3,
+    /// `f(wo, wi) · |cos θi| / pdf`: what a path's throughput is multiplied by.
+    pub weight: Rgb,
+    /// The density of `wi` in solid angle, or for a delta lobe the probability of choosing it.
+    pub pdf: f32,
+    /// The lobe the direction came from (one of the `Lobes` constants).
+    pub lobe: Lobes,
+    /// For a transmission, the relative index of refraction `η_t / η_i` across the surface in
+    /// the direction of travel of `wi` (1 for a reflection): a path's radiance scale.
+    pub eta: f32,
+}
+
+impl BsdfSample {
+    /// Whether the sample came from a delta or null lobe (no density to weigh by MIS).
+    #[inline]
+    pub fn is_delta(&self) -> bool {
+        self.lobe.intersects(Lobes(Lobes::DELTA.0 | Lobes::NULL.0))
+    }
+}
+
+/// What a BSDF is asked besides the two directions: what is transported, and which of its
+/// lobes may answer (Mitsuba's `BSDFContext`; an integrator that handles the delta lobes by
+/// itself samples the others alone, with the density of that choice).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfContext {
+    /// Radiance or importance.
+    pub mode: TransportMode,
+    /// The lobes that may be sampled and evaluated.
+    pub mask: Lobes,
+}
+
+impl Default for BsdfContext {
+    fn default() -> Self {
+        Self::RADIANCE
+    }
+}
+
+impl BsdfContext {
+    /// For camera paths, every lobe.
+    pub const RADIANCE: Self = Self {
+        mode: TransportMode::Radiance,
+        mask: Lobes::ALL,
+    };
+    /// For photon paths, every lobe.
+    pub const IMPORTANCE: Self = Self {
+        mode: TransportMode::Importance,
+        mask: Lobes::ALL,
+    };
+
+    /// The same, with only the lobes in `mask`.
+    pub fn only(self, mask: Lobes) -> Self {
+        Self { mask, ..self }
+    }
+}
+
+/// The cosine of a local direction with the shading normal.
+#[inline]
+pub fn cos_theta(w: Vec3) -> f32 {
+    w.z
+}
+
+/// Whether two local directions lie on the same side of the surface.
+#[inline]
+pub fn same_hemisphere(a: Vec3, b: Vec3) -> bool {
+    a.z * b.z > 0.0
+}
+
+/// Mirror reflection in the local frame.
+#[inline]
+pub fn reflect_local(w: Vec3) -> Vec3 {
+    Vec3::new(-w.x, -w.y, w.z)
+}
+
+/// Refraction of the local direction `w` (pointing away from the surface, on either side)
+/// through the smooth interface whose inside has relative index `eta = η_inside / η_outside`;
+/// returns the refracted direction (on the other side) and the relative index `η_t / η_i` it
+/// crossed, or `None` under total internal reflection.
+#[inline]
+pub fn refract_local(w: Vec3, eta: f32) -> Option<(Vec3, f32)> {
+    let cos_i = w.z;
+    // η_t / η_i: entering the inside when `w` is outside.
+    let etap = if cos_i > 0.0 { eta } else { 1.0 / eta };
+    let sin2_i = (1.0 - cos_i * cos_i).max(0.0);
+    let sin2_t = sin2_i / (etap * etap);
+    if sin2_t >= 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let wt = Vec3::new(
+        -w.x / etap,
+        -w.y / etap,
+        if cos_i > 0.0 { -cos_t } else { cos_t },
+    );
+    Some((wt, etap))
+}
+
+/// The local frame a material is evaluated in at a hit, seen from one side.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceFrame {
+    /// Shading frame; `frame.n` is the shading normal on the outside (or, flipped, the side the
+    /// viewer is on for a two-sided material).
+    pub frame: Frame,
+    /// The geometric normal on the same side as `frame.n`.
+    pub geometric: Vec3,
+}
+
+impl SurfaceFrame {
+    /// The frame at `hit` for light leaving towards `wo_world`; `two_sided` materials are seen
+    /// from the viewer's side whichever side that is, others always from the outside.
+    #[inline]
+    pub fn at(hit: &Hit, wo_world: Vec3, two_sided: bool) -> Self {
+        let mut ng = hit.normal;
+        let mut ns = if hit.shading_normal.dot(ng) < 0.0 {
+            -hit.shading_normal
+        } else {
+            hit.shading_normal
+        };
+        if two_sided && wo_world.dot(ng) < 0.0 {
+            ng = -ng;
+            ns = -ns;
+        }
+        Self {
+            frame: Frame::from_normal(ns),
+            geometric: ng,
+        }
+    }
+
+    /// A world direction in the local frame.
+    #[inline]
+    pub fn to_local(&self, w: Vec3) -> Vec3 {
+        self.frame.to_local(w)
+    }
+
+    /// A local direction in world space.
+    #[inline]
+    pub fn to_world(&self, w: Vec3) -> Vec3 {
+        self.frame.to_world(w)
+    }
+
+    /// Whether the world direction `w` lies on the same side of the geometric surface as its
+    /// local form says it does of the shading one. Where the two normals disagree (interpolated
+    /// mesh normals), a direction can be above one and below the other; such directions are
+    /// given no light, so that light never leaks through a surface.
+    #[inline]
+    pub fn consistent(&self, w_world: Vec3, w_local: Vec3) -> bool {
+        (w_world.dot(self.geometric) > 0.0) == (w_local.z > 0.0)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod testing;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn local_refraction_obeys_snell_and_reverses() {
+        let eta = 1.5;
+        for theta in [0.0f32, 20.0, 45.0, 80.0] {
+            let t = theta.to_radians();
+            let w = Vec3::new(t.sin(), 0.0, t.cos());
+            let (wt, etap) = refract_local(w, eta).unwrap();
+            assert!((etap - 1.5).abs() < 1e-6);
+            assert!(wt.z < 0.0);
+            let sin_t = (wt.x * wt.x + wt.y * wt.y).sqrt();
+            assert!((t.sin() - 1.5 * sin_t).abs() < 1e-5, "{theta}");
+            assert!((wt.length() - 1.0).abs() < 1e-5);
+            // Back out again: the way it came, reversed.
+            let (back, etap_back) = refract_local(wt, eta).unwrap();
+            assert!((etap_back - 1.0 / 1.5).abs() < 1e-6);
+            assert!((back - w).length() < 1e-5, "{back} vs {w}");
+        }
+        // Mitsuba's oracle: 80° incidence onto η = 1.5 refracts to 41.0364°.
+        let t = 80f32.to_radians();
+        let (wt, _) = refract_local(Vec3::new(t.sin(), 0.0, t.cos()), 1.5).unwrap();
+        let angle = (-wt.z).acos().to_degrees();
+        assert!((angle - 41.036_41).abs() < 1e-3, "{angle}");
+        // Total internal reflection from inside past the critical angle (41.8°).
+        let t = 45f32.to_radians();
+        assert!(refract_local(Vec3::new(t.sin(), 0.0, -t.cos()), 1.5).is_none());
+    }
+
+    #[test]
+    fn lobe_sets_answer_as_sets() {
+        let l = Lobes::DIFFUSE_REFLECTION | Lobes::DELTA_TRANSMISSION;
+        assert!(l.contains(Lobes::DIFFUSE));
+        assert!(l.has_density());
+        assert!(!l.is_delta_only());
+        assert!(Lobes::DELTA_REFLECTION.is_delta_only());
+        assert!((Lobes::DELTA_REFLECTION | Lobes::DELTA_TRANSMISSION).is_delta_only());
+        assert!(!Lobes::NONE.is_delta_only());
+        assert!(!Lobes::NONE.has_density());
+    }
+}
