@@ -60,6 +60,9 @@ pub struct Comparison {
     pub pixels: usize,
     /// Mean of the image over the compared pixels, divided by the reference's.
     pub mean_ratio: f64,
+    /// The headline figure: the relative RMSE `sqrt(mean((a − b)²)) / mean(b)` over every
+    /// channel of every compared pixel, unclamped and unweighted.
+    pub relative_rmse: f64,
     /// Per-pixel relative RMSE, `sqrt(mean(((a − b) / b)²))`, over compared pixels whose
     /// reference is above `threshold`.
     pub rel_rmse: f64,
@@ -89,9 +92,18 @@ pub fn compare(
     let n = image.pixels.len();
     let (mut sum_a, mut sum_b, mut err2, mut ref2, mut count) = (0.0, 0.0, 0.0, 0.0, 0usize);
     let mut rel = Vec::new();
+    let (mut channel_err2, mut channel_sum) = (0.0f64, 0.0f64);
     for i in 0..n {
         if masked(i) {
             continue;
+        }
+        for c in 0..3 {
+            let (a, b) = (
+                f64::from(image.pixels[i][c]),
+                f64::from(reference.pixels[i][c]),
+            );
+            channel_err2 += (a - b) * (a - b);
+            channel_sum += b;
         }
         let (a, b) = (lum(image, i), lum(reference, i));
         sum_a += a;
@@ -129,6 +141,11 @@ pub fn compare(
     Comparison {
         pixels: count,
         mean_ratio: if sum_b > 0.0 { sum_a / sum_b } else { f64::NAN },
+        relative_rmse: if channel_sum > 0.0 {
+            (channel_err2 / (3 * count) as f64).sqrt() / (channel_sum / (3 * count) as f64)
+        } else {
+            f64::NAN
+        },
         rel_rmse: rms(&rel),
         rel_rmse_robust: median / 0.6745,
         energy_rel_rmse: if ref2 > 0.0 {
@@ -183,6 +200,8 @@ mod tests {
         let scaled = image(&[1.1, 2.2, 3.3, 4.4]);
         let c = compare(&scaled, &r, None, 0.0);
         assert!((c.rel_rmse - 0.1).abs() < 1e-6);
+        // sqrt(mean((0.1 b)²)) / mean(b) = 0.1 · sqrt(7.5) / 2.5.
+        assert!((c.relative_rmse - 0.1 * 7.5f64.sqrt() / 2.5).abs() < 1e-6);
         assert!((c.energy_rel_rmse - 0.1).abs() < 1e-6);
         assert!((c.mean_ratio - 1.1).abs() < 1e-6);
     }

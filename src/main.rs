@@ -106,6 +106,19 @@ struct Overrides {
     /// Physically based mode: final-gather rays per camera sample (overrides the scene).
     #[arg(long)]
     final_gather_rays: Option<u32>,
+    /// The camera pass: `progressive`, `photon-mapping` or `whitted` (overrides the scene).
+    #[arg(long, value_parser = ["progressive", "photon-mapping", "whitted"])]
+    integrator: Option<String>,
+    /// Progressive mode: caustic photons emitted per pass (overrides the scene).
+    #[arg(long)]
+    photons_per_pass: Option<u64>,
+    /// Progressive mode: the first pass's caustic radius in world units (overrides the
+    /// scene's, or the automatic choice).
+    #[arg(long)]
+    initial_radius: Option<f32>,
+    /// Progressive mode: passes to render (overrides the scene).
+    #[arg(long)]
+    passes: Option<u32>,
 }
 
 #[derive(clap::Args)]
@@ -297,6 +310,27 @@ impl Overrides {
         if let Some(p) = photon_count("global-photons", self.global_photons)? {
             scene.settings.global_photons = p;
         }
+        if let Some(name) = &self.integrator {
+            scene.settings.integrator = match name.as_str() {
+                "progressive" => caustic::scene::Integrator::Progressive,
+                "photon-mapping" => caustic::scene::Integrator::PhotonMapping,
+                _ => caustic::scene::Integrator::Whitted,
+            };
+        }
+        if let Some(p) = photon_count("photons-per-pass", self.photons_per_pass)? {
+            scene.settings.photons_per_pass = Some(p);
+        }
+        if let Some(r) = self.initial_radius {
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(Failure::Input(anyhow::anyhow!(
+                    "--initial-radius must be a positive number, found {r}"
+                )));
+            }
+            scene.settings.initial_radius = Some(r);
+        }
+        if let Some(p) = in_range("passes", self.passes, scene_toml::MAX_PASSES)? {
+            scene.settings.passes = Some(p);
+        }
         if let Some(r) = in_range(
             "final-gather-rays",
             self.final_gather_rays,
@@ -417,9 +451,10 @@ fn compare(args: CompareArgs) -> Result<(), Failure> {
             println!("region mean ratio {r:.4}");
         }
         println!(
-            "{} pixels compared: mean ratio {:.4}, relative RMSE {:.4} per pixel ({:.4} robust), {:.4} energy-weighted, {:.4} over 4x4 blocks",
+            "{} pixels compared: mean ratio {:.4}, relative RMSE {:.4} (sqrt(mean((a-b)^2))/mean(b)); per pixel {:.4} ({:.4} robust), {:.4} energy-weighted, {:.4} over 4x4 blocks",
             c.pixels,
             c.mean_ratio,
+            c.relative_rmse,
             c.rel_rmse,
             c.rel_rmse_robust,
             c.energy_rel_rmse,

@@ -115,10 +115,11 @@ impl Material {
         self.lobes().contains(Lobes::TRANSMISSION)
     }
 
-    /// Whether some lobe can carry a caustic onward: a delta or glossy one (what projection
-    /// maps aim photons at).
+    /// Whether some lobe passes photons on along a single direction, a delta (or null) one:
+    /// what can carry a caustic onward, and so what projection maps aim photons at. (Glossy
+    /// surfaces store photons: see [`Self::stores_photons`].)
     pub fn is_specular(&self) -> bool {
-        self.lobes().intersects(Lobes::DELTA | Lobes::GLOSSY)
+        self.lobes().intersects(Lobes::DELTA | Lobes::NULL)
     }
 
     /// The fraction of light scattered diffusely at normal incidence, for the classic view and

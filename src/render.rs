@@ -77,6 +77,30 @@ fn millis(since: Instant) -> f64 {
 pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     let start = Instant::now();
     let settings = &scene.settings;
+    if settings.integrator == Integrator::Progressive {
+        let passes = settings.passes.unwrap_or(settings.samples_per_pixel).max(1);
+        let rays_before = crate::counters::rays_traced();
+        let (image, totals) = crate::integrator::progressive::render_all(scene, passes, progress);
+        let total_ms = millis(start);
+        return Rendered {
+            image,
+            stats: RenderStats {
+                photons_emitted: totals.photons_emitted,
+                photons_stored: totals.photons_stored,
+                width: scene.camera.width,
+                height: scene.camera.height,
+                samples_per_pixel: passes,
+                threads: rayon::current_num_threads(),
+                camera_rays: crate::counters::rays_traced() - rays_before,
+                times: PhaseTimes {
+                    camera_pass_ms: total_ms,
+                    total_ms,
+                    ..PhaseTimes::default()
+                },
+                ..RenderStats::default()
+            },
+        };
+    }
 
     let global_photons = if settings.integrator == Integrator::PhotonMapping && settings.global_map
     {
@@ -114,6 +138,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                 whitted.radiance(ray, scratch)
             })
         }
+        Integrator::Progressive => unreachable!("rendered above"),
         Integrator::PhotonMapping => {
             let pm = PhotonMapping::new(
                 scene,

@@ -58,6 +58,10 @@ pub enum Integrator {
     /// Physically based: direct light, Fresnel-weighted specular paths, the caustic map and
     /// (optionally) the global photon map through a final gather; linear radiance out.
     PhotonMapping,
+    /// Physically based and consistent: path tracing with next-event estimation and multiple
+    /// importance sampling, plus a progressive caustic photon map whose radius shrinks pass
+    /// after pass (see [`crate::integrator::progressive`]); independent passes.
+    Progressive,
 }
 
 /// Settings of the two passes.
@@ -98,6 +102,18 @@ pub struct RenderSettings {
     pub global_gather_count: usize,
     /// Physically based mode: final-gather rays per camera sample at the first diffuse hit.
     pub final_gather_rays: u32,
+    /// Progressive mode: passes to render; `None` for one per sample of
+    /// `samples_per_pixel` (each pass takes one sample per pixel).
+    pub passes: Option<u32>,
+    /// Progressive mode: caustic photons emitted per pass; `None` for one per pixel.
+    pub photons_per_pass: Option<u64>,
+    /// Progressive mode: the first pass's gather radius in world units; `None` to choose it
+    /// from the scene (see [`crate::integrator::progressive`]).
+    pub initial_radius: Option<f32>,
+    /// Progressive mode: α of the radius schedule `r_i² = r_1² · i^(α−1)`, in (0, 1).
+    pub radius_alpha: f32,
+    /// Path depth from which Russian roulette may end camera paths (Mitsuba's `rr_depth`).
+    pub rr_depth: u32,
 }
 
 impl Default for RenderSettings {
@@ -118,6 +134,11 @@ impl Default for RenderSettings {
             global_map: true,
             global_gather_count: 100,
             final_gather_rays: 4,
+            passes: None,
+            photons_per_pass: None,
+            initial_radius: None,
+            radius_alpha: 2.0 / 3.0,
+            rr_depth: 5,
         }
     }
 }

@@ -2,4 +2,5 @@
 
 pub mod lighting;
 pub mod photon;
+pub mod progressive;
 pub mod whitted;

@@ -48,6 +48,8 @@ pub const MAX_PHOTON_BOUNCES: u32 = 1024;
 pub const MAX_GATHER_COUNT: u32 = 10_000;
 /// Most final-gather rays per diffuse hit.
 pub const MAX_FINAL_GATHER_RAYS: u32 = 4096;
+/// Most passes of a progressive render.
+pub const MAX_PASSES: u32 = 1 << 24;
 
 /// Parses and validates a TOML scene; `file` names the file in errors.
 pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
@@ -165,6 +167,11 @@ const RENDER: Schema = Schema {
         "global_map",
         "global_gather_count",
         "final_gather_rays",
+        "passes",
+        "photons_per_pass",
+        "initial_radius",
+        "radius_alpha",
+        "rr_depth",
     ],
 };
 const MATERIAL: Schema = Schema {
@@ -290,6 +297,7 @@ const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
 const INTEGRATORS: &[(&str, Integrator)] = &[
     ("whitted", Integrator::Whitted),
     ("photon-mapping", Integrator::PhotonMapping),
+    ("progressive", Integrator::Progressive),
 ];
 
 /// The kinds of shape, by their `type`.
@@ -594,6 +602,11 @@ impl<'a, 'i> Table<'a, 'i> {
             (None, Some(value)) => Ok(Num { value, at }),
             (None, None) => Err(self.missing(name, "a number")),
         }
+    }
+
+    /// Whether field `name` is given.
+    fn has(&self, name: &str) -> bool {
+        self.get(name).is_some()
     }
 
     /// Field `name`, if given, as a finite number.
@@ -1340,6 +1353,22 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         defaults.final_gather_rays,
         1..=MAX_FINAL_GATHER_RAYS,
     )?;
+    let passes = t
+        .has("passes")
+        .then(|| t.integer("passes", 1, 1..=MAX_PASSES))
+        .transpose()?;
+    let photons_per_pass = t
+        .has("photons_per_pass")
+        .then(|| t.integer("photons_per_pass", 1, 0..=MAX_PHOTONS))
+        .transpose()?;
+    let initial_radius = t
+        .optional_number("initial_radius")?
+        .map(|r| r.check(|v| v > 0.0 && v.is_finite(), "greater than 0"))
+        .transpose()?;
+    let radius_alpha = t
+        .number("radius_alpha", Some(defaults.radius_alpha))?
+        .check(|a| a > 0.0 && a < 1.0, "between 0 and 1 (exclusive)")?;
+    let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1380,6 +1409,11 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         global_map,
         global_gather_count,
         final_gather_rays,
+        passes,
+        photons_per_pass,
+        initial_radius,
+        radius_alpha,
+        rr_depth,
     })
 }
 

@@ -2,7 +2,9 @@
 //! illumination maps of planes, and the density estimates the camera pass reads.
 
 pub mod aim;
+pub mod caustic;
 pub mod estimate;
+pub mod grid;
 pub mod illumination;
 pub mod map;
 pub mod record;

@@ -28,7 +28,7 @@ const DOMAIN: u64 = 1;
 const CHUNK: u64 = 4096;
 
 /// Energy below which a photon carrying on is not worth following.
-const MIN_POWER: f32 = 1e-12;
+pub(crate) const MIN_POWER: f32 = 1e-12;
 
 /// What the photon pass produced.
 #[derive(Clone, Debug, Default)]
@@ -89,7 +89,7 @@ pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
 }
 
 /// How a light sends out one pass's photons.
-enum Emission {
+pub enum Emission {
     /// Over all its directions.
     Everywhere,
     /// Only toward the specular objects (point and spot lights).
@@ -99,7 +99,7 @@ enum Emission {
 /// The ray and power of one of the `count` photons a light emits; `(u, v)` is the photon's
 /// stratified sample, `rng` supplies any further dimensions. `None` if the light emits
 /// nothing in that direction.
-fn emit(
+pub(crate) fn emit(
     scene: &Scene,
     light: &Light,
     emission: &Emission,

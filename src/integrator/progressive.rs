@@ -1,0 +1,626 @@
+//! The consistent physically based camera pass: path tracing plus a progressive caustic photon
+//! map, in passes that are independent of each other.
+//!
+//! # How the light is split
+//!
+//! Every light path is counted exactly once. Surfaces are of two kinds, by
+//! [`Material::stores_photons`]: those with a density (diffuse, glossy) **store** photons, those
+//! with delta lobes only (smooth glass and mirrors, masks' transparent parts) **pass** them on.
+//! Read from the light, a path `L → pass⁺ → X → …` whose first storing surface `X` comes after
+//! at least one passing one is a *caustic path at X*; it comes from the caustic map at `X`. All
+//! others come from the path tracer:
+//! - at every storing vertex, next-event estimation towards each light (shadow rays; multiple
+//!   importance sampling with the BSDF's sampling for area lights, power heuristic);
+//! - emitters hit by BSDF sampling count fully while the camera path has met no storing
+//!   vertex (the camera sees the light directly or through glass), weighted against
+//!   next-event estimation when the previous vertex stores, and **not at all** when a passing
+//!   vertex lies between the last storing vertex and the emitter — those are caustic paths,
+//!   which the caustic map at that storing vertex already holds.
+//!
+//! So caustics seen in a mirror or through glass (light → specular → diffuse → specular →
+//! camera) are rendered: the camera path passes the mirror, reaches the diffuse point and reads
+//! the caustic map there.
+//!
+//! # Progressive caustic map
+//!
+//! Pass `i` (0-based; `n = i + 1`) traces a fresh batch of caustic photons (aimed at the
+//! specular objects by projection maps, [`crate::photon::caustic`]) and estimates with the
+//! radius `r_n² = r_1² · n^(α−1)` (Knaus and Zwicker 2011, "Progressive photon mapping: a
+//! probabilistic approach"): each pass is an independent estimate whose bias shrinks as `r_n²`
+//! and whose variance grows as `1/r_n²`, and the mean of `N` passes converges to the exact
+//! image as both vanish, for `0 < α < 1` (2/3 by default). The estimate at a storing point `x`
+//! seen from `wo` is `Σ f(wo, wi_p) Φ_p K(|x − x_p|)` over the pass's photons within `r_n`,
+//! with Simpson's kernel `K = 3/(π r²)(1 − d²/r²)²` and photons arriving from behind the
+//! surface rejected.
+//!
+//! The first radius `r_1`, unless the scene sets `initial_radius`, is chosen from the scene:
+//! a pilot batch of caustic photons (as many as a pass traces, from its own random stream) is
+//! traced, and `r_1` is the median over those photons of the distance to their
+//! [`PILOT_NEIGHBOURS`]th nearest neighbour — so a caustic's typical point gathers about that
+//! many photons in the first pass. It depends only on the scene and its settings, never on the
+//! pass, so passes stay independent. Without caustic photons it falls back to a thousandth of
+//! the scene's size (the caustic map is empty then anyway).
+//!
+//! # Passes
+//!
+//! A pass's random numbers depend only on `(seed, pass, pixel or photon index)`: its camera
+//! samples come from a generator seeded by the pass and pixel, placed in the pixel by the
+//! pass's point of a Halton sequence (bases 2 and 3) rotated per pixel, so any number of passes
+//! stratifies each pixel. The image after `N` passes is the mean of the `N` pass images.
+
+use super::lighting::{area_light_pdf, sample_light};
+use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::color::{Rgb, sanitize};
+use crate::film::Image;
+use crate::geometry::{Ray, Vec3};
+use crate::material::Material;
+use crate::photon::caustic::{emissions, trace_caustic_pass};
+use crate::photon::estimate::simpson_kernel;
+use crate::photon::grid::PhotonGrid;
+use crate::photon::map::PhotonMap;
+use crate::photon::trace::Emission;
+use crate::progress::Progress;
+use crate::render::TILE;
+use crate::sampling::{Rng, radical_inverse_2};
+use crate::scene::Scene;
+use rayon::prelude::*;
+
+/// Random-stream domain of the camera samples.
+const DOMAIN_PIXELS: u64 = 12;
+
+/// The pass index the pilot photons of the automatic first radius are traced with: outside
+/// the range of real passes, so their random numbers are their own.
+const PILOT_PASS: u32 = u32::MAX;
+
+/// Neighbours the first pass's radius should gather around a typical caustic photon.
+pub const PILOT_NEIGHBOURS: usize = 32;
+
+/// Pilot photons whose neighbour distance is measured (at most).
+const PILOT_QUERIES: usize = 4096;
+
+/// What one camera sample sees, split into the components a compositor wants (they sum to the
+/// beauty image), plus the first surface's attributes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PathSample {
+    /// Emitters (and the background) seen directly or through delta surfaces only.
+    pub emission: Rgb,
+    /// Light from the lights at the first storing surface, when the camera sees it directly.
+    pub direct: Rgb,
+    /// Everything the caustic map contributes, at any vertex.
+    pub caustic: Rgb,
+    /// Light arriving after the first storing surface (its indirect light), caustic map aside.
+    pub indirect: Rgb,
+    /// Light at the first storing surface when the camera sees it through delta surfaces
+    /// (mirrored or refracted), caustic map aside.
+    pub specular: Rgb,
+    /// The diffuse albedo of the first storing surface (seen through delta surfaces).
+    pub albedo: Rgb,
+    /// Shading normal at the first hit (zero if the ray escapes).
+    pub normal: Vec3,
+    /// Distance to the first hit (zero if the ray escapes).
+    pub depth: f32,
+    /// The first hit point (zero if the ray escapes).
+    pub position: Vec3,
+}
+
+impl PathSample {
+    /// The beauty value: the sum of the light components.
+    #[inline]
+    pub fn beauty(&self) -> Rgb {
+        self.emission + self.direct + self.caustic + self.indirect + self.specular
+    }
+}
+
+/// Which component a contribution goes to, by what the camera path has met so far.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    /// Only delta surfaces so far (or none).
+    Specular { through: bool },
+    /// At or past the first storing surface; `seen_through` says whether the camera saw it
+    /// through delta surfaces.
+    Stored { first: bool, seen_through: bool },
+}
+
+impl PathSample {
+    /// Adds light found by next-event estimation or an emitter hit at a storing vertex.
+    #[inline]
+    fn add_surface(&mut self, stage: Stage, value: Rgb) {
+        match stage {
+            Stage::Stored {
+                first: true,
+                seen_through: false,
+            } => self.direct += value,
+            Stage::Stored {
+                first: true,
+                seen_through: true,
+            } => self.specular += value,
+            _ => self.indirect += value,
+        }
+    }
+}
+
+/// The progressive integrator for one scene: what stays the same from pass to pass.
+pub struct Progressive<'a> {
+    scene: &'a Scene,
+    emissions: Vec<Emission>,
+    initial_radius: f32,
+    alpha: f32,
+    photons_per_pass: u64,
+    max_segments: u32,
+}
+
+/// Renders every pass of `scene` one after the other and returns the mean image with the
+/// totals (the pass loop of the command line, with its stopping rules and merges, is
+/// [`crate::render`]'s).
+pub fn render_all(scene: &Scene, passes: u32, progress: &Progress) -> (Image, RenderTotals) {
+    let progressive = Progressive::new(scene);
+    let mut image = Image::new(scene.camera.width, scene.camera.height);
+    let mut sum = vec![Vec3::ZERO; image.pixels.len()];
+    let mut totals = RenderTotals {
+        initial_radius: progressive.initial_radius(),
+        ..RenderTotals::default()
+    };
+    let bar = progress.phase("passes", u64::from(passes));
+    for pass in 0..passes {
+        let out = progressive.render_pass(pass, 1, &Progress::hidden());
+        for (s, p) in sum.iter_mut().zip(&out.image.pixels) {
+            *s += *p;
+        }
+        totals.passes += 1;
+        totals.photons_emitted += out.photons_emitted;
+        totals.photons_stored += out.photons_stored;
+        totals.final_radius = out.radius;
+        bar.inc(1);
+    }
+    bar.finish();
+    let n = passes.max(1) as f32;
+    for (p, s) in image.pixels.iter_mut().zip(sum) {
+        *p = s / n;
+    }
+    (image, totals)
+}
+
+/// Totals of a progressive render.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RenderTotals {
+    /// Passes rendered.
+    pub passes: u32,
+    /// Caustic photons emitted over all passes.
+    pub photons_emitted: u64,
+    /// Caustic photons stored over all passes.
+    pub photons_stored: u64,
+    /// The first pass's radius.
+    pub initial_radius: f32,
+    /// The last pass's radius.
+    pub final_radius: f32,
+}
+
+/// One pass's image and figures.
+pub struct PassOutput {
+    /// The pass's image (the mean of its samples per pixel).
+    pub image: Image,
+    /// The pass's components, per pixel, in the order of [`PathSample`]'s light fields:
+    /// emission, direct, caustic, indirect, specular; then albedo.
+    pub layers: Vec<Vec<Rgb>>,
+    /// The caustic radius of the pass.
+    pub radius: f32,
+    /// Caustic photons emitted.
+    pub photons_emitted: u64,
+    /// Caustic photons stored.
+    pub photons_stored: u64,
+}
+
+impl<'a> Progressive<'a> {
+    /// Prepares the passes: the lights' emission and the first radius.
+    pub fn new(scene: &'a Scene) -> Self {
+        let settings = &scene.settings;
+        let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
+        let photons_per_pass = settings.photons_per_pass.unwrap_or(pixels);
+        let emissions = emissions(scene);
+        let max_segments = if settings.max_depth >= crate::io::scene_toml::MAX_DEPTH {
+            u32::MAX
+        } else {
+            settings.max_depth
+        };
+        let mut progressive = Self {
+            scene,
+            emissions,
+            initial_radius: 1.0,
+            alpha: settings.radius_alpha,
+            photons_per_pass,
+            max_segments,
+        };
+        progressive.initial_radius = settings
+            .initial_radius
+            .unwrap_or_else(|| progressive.automatic_radius());
+        progressive
+    }
+
+    /// The first pass's radius from a pilot batch of photons (see the module documentation).
+    fn automatic_radius(&self) -> f32 {
+        let scene = self.scene;
+        let bounds = scene.bounds();
+        let fallback = if bounds.is_empty() {
+            1e-3
+        } else {
+            1e-3 * bounds.extent().length().max(1e-6)
+        };
+        let pilot = trace_caustic_pass(scene, &self.emissions, PILOT_PASS, self.photons_per_pass);
+        if pilot.photons.len() <= PILOT_NEIGHBOURS {
+            return fallback;
+        }
+        let queries: Vec<Vec3> = {
+            let step = (pilot.photons.len() / PILOT_QUERIES).max(1);
+            pilot
+                .photons
+                .iter()
+                .step_by(step)
+                .map(|p| p.position)
+                .collect()
+        };
+        let map = PhotonMap::build(pilot.photons);
+        let mut distances: Vec<f32> = queries
+            .par_iter()
+            .map_init(Vec::new, |scratch, &q| {
+                // The query photon itself is its own nearest neighbour.
+                map.k_nearest_unordered(q, PILOT_NEIGHBOURS + 1, f32::INFINITY, scratch);
+                scratch
+                    .iter()
+                    .fold(0.0f32, |m, n| m.max(n.distance_squared))
+                    .sqrt()
+            })
+            .filter(|d| d.is_finite() && *d > 0.0)
+            .collect();
+        if distances.is_empty() {
+            return fallback;
+        }
+        distances.sort_by(f32::total_cmp);
+        distances[distances.len() / 2]
+    }
+
+    /// The caustic radius of pass `pass` (0-based).
+    pub fn radius(&self, pass: u32) -> f32 {
+        let n = f64::from(pass) + 1.0;
+        (f64::from(self.initial_radius) * n.powf((f64::from(self.alpha) - 1.0) / 2.0)) as f32
+    }
+
+    /// The first pass's radius.
+    pub fn initial_radius(&self) -> f32 {
+        self.initial_radius
+    }
+
+    /// Caustic photons emitted per pass.
+    pub fn photons_per_pass(&self) -> u64 {
+        self.photons_per_pass
+    }
+
+    /// Renders pass `pass`: its caustic photons, then one camera sample per pixel (as many as
+    /// `samples_per_pass`).
+    pub fn render_pass(&self, pass: u32, samples_per_pass: u32, progress: &Progress) -> PassOutput {
+        let scene = self.scene;
+        let radius = self.radius(pass);
+        let photons = trace_caustic_pass(scene, &self.emissions, pass, self.photons_per_pass);
+        let grid = PhotonGrid::build(&photons.photons, &photons.segments, radius);
+        let (width, height) = (scene.camera.width, scene.camera.height);
+        let rays = scene.camera.rays();
+        let tiles_x = width.div_ceil(TILE);
+        let tiles_y = height.div_ceil(TILE);
+        let spp = samples_per_pass.max(1);
+        let seed = scene.settings.seed;
+        let bar = progress.phase("camera", u64::from(tiles_x * tiles_y));
+        let tiles: Vec<(u32, u32, Vec<PathSample>)> = (0..tiles_x * tiles_y)
+            .into_par_iter()
+            .map(|tile| {
+                let x0 = (tile % tiles_x) * TILE;
+                let y0 = (tile / tiles_x) * TILE;
+                let x1 = (x0 + TILE).min(width);
+                let y1 = (y0 + TILE).min(height);
+                let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+                for y in y0..y1 {
+                    for x in x0..x1 {
+                        let pixel = u64::from(y) * u64::from(width) + u64::from(x);
+                        let mut rotation = Rng::for_item(seed, DOMAIN_PIXELS, pixel);
+                        let rotate = (rotation.next_f32(), rotation.next_f32());
+                        let mut rng =
+                            Rng::for_item(seed, DOMAIN_PIXELS, (u64::from(pass) + 1) << 40 ^ pixel);
+                        let mut sum = PathSample::default();
+                        for s in 0..spp {
+                            let index = pass.wrapping_mul(spp).wrapping_add(s);
+                            let u = fract(radical_inverse_2(index) + rotate.0);
+                            let v = fract(radical_inverse_3(index) + rotate.1);
+                            let ray = rays.ray(x as f32 + u, y as f32 + v);
+                            let sample = self.trace(&ray, &grid, &mut rng);
+                            accumulate(&mut sum, &sample);
+                        }
+                        scale(&mut sum, 1.0 / spp as f32);
+                        out.push(sum);
+                    }
+                }
+                bar.inc(1);
+                (x0, y0, out)
+            })
+            .collect();
+        bar.finish();
+        let mut image = Image::new(width, height);
+        let n = image.pixels.len();
+        let mut layers = vec![vec![Rgb::ZERO; n]; 6];
+        for (x0, y0, samples) in tiles {
+            let tile_width = (x0 + TILE).min(width) - x0;
+            for (i, s) in samples.into_iter().enumerate() {
+                let x = x0 + i as u32 % tile_width;
+                let y = y0 + i as u32 / tile_width;
+                let p = (y * width + x) as usize;
+                image.pixels[p] = s.beauty();
+                for (layer, value) in layers.iter_mut().zip([
+                    s.emission, s.direct, s.caustic, s.indirect, s.specular, s.albedo,
+                ]) {
+                    layer[p] = value;
+                }
+            }
+        }
+        PassOutput {
+            image,
+            layers,
+            radius,
+            photons_emitted: photons.emitted,
+            photons_stored: photons.photons.len() as u64,
+        }
+    }
+
+    /// One camera path.
+    pub fn trace(&self, ray: &Ray, grid: &PhotonGrid, rng: &mut Rng) -> PathSample {
+        let scene = self.scene;
+        let settings = &scene.settings;
+        let max_depth = settings.max_depth;
+        let mut out = PathSample::default();
+        let mut ray = *ray;
+        let mut beta = Rgb::ONE;
+        // Radiance scale from refraction so far, so that Russian roulette sees the path's
+        // true weight (pbrt's `etaScale`).
+        let mut eta_scale = 1.0f32;
+        let mut stage = Stage::Specular { through: false };
+        // Delta vertices met since the last storing vertex (`None`: no storing vertex yet).
+        let mut since_store: Option<u32> = None;
+        // The BSDF density of the last sampled direction (0 for a delta one) and where it left.
+        let mut last_pdf = 0.0f32;
+        let mut last_point = ray.origin;
+        // Segments of the camera path so far (the next hit ends segment `depth + 1`).
+        let mut depth = 0u32;
+        loop {
+            let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+                if since_store.is_none() {
+                    out.emission += beta * scene.background;
+                }
+                break;
+            };
+            let hit = found.hit;
+            let material = scene.material_of(found.object);
+            let front = ray.dir.dot(hit.normal) < 0.0;
+            if depth == 0 {
+                out.normal = hit.shading_normal;
+                out.depth = hit.t;
+                out.position = hit.point;
+            }
+            if !front {
+                // The ray travelled inside this object: Beer–Lambert absorption.
+                beta *= material.transmittance(hit.t);
+            }
+            if front && let Some(emitted) = found.object.emission {
+                match since_store {
+                    None => out.emission += beta * emitted,
+                    Some(0) => {
+                        let weight = if last_pdf > 0.0 {
+                            let light_pdf = area_light_pdf(
+                                scene,
+                                found.object_index,
+                                last_point,
+                                hit.point,
+                                hit.normal,
+                            );
+                            power_heuristic(last_pdf, light_pdf)
+                        } else {
+                            1.0
+                        };
+                        out.add_surface(stage, beta * emitted * weight);
+                    }
+                    // A delta surface lies between the last storing vertex and the emitter:
+                    // a caustic path, the caustic map's.
+                    Some(_) => {}
+                }
+            }
+            depth += 1;
+            if depth >= max_depth {
+                break;
+            }
+            let wo_world = -ray.dir;
+            let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+            let wo = frame.to_local(wo_world);
+            let stores = material.stores_photons();
+            if stores {
+                stage = match stage {
+                    Stage::Specular { through } => Stage::Stored {
+                        first: true,
+                        seen_through: through,
+                    },
+                    Stage::Stored { seen_through, .. } => Stage::Stored {
+                        first: false,
+                        seen_through,
+                    },
+                };
+                if since_store.is_none() {
+                    out.albedo = material.diffuse_albedo();
+                }
+                since_store = Some(0);
+                // Light from the lights, next-event estimated (its segment makes the path
+                // `depth + 1` long, within `max_depth` since `depth < max_depth` here).
+                let direct = self.next_event(&hit, &frame, wo, material, rng);
+                out.add_surface(stage, beta * direct);
+                // Caustic paths ending here.
+                let caustic = self.caustic(grid, &hit, &frame, wo, material, depth);
+                out.caustic += beta * caustic;
+            } else if let Some(k) = since_store.as_mut() {
+                *k += 1;
+            }
+
+            let u_lobe = rng.next_f32();
+            let u = (rng.next_f32(), rng.next_f32());
+            let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::RADIANCE) else {
+                break;
+            };
+            let dir = frame.to_world(sample.wi);
+            if !frame.consistent(dir, sample.wi) {
+                break;
+            }
+            beta *= sample.weight;
+            if sample.lobe.contains(crate::bsdf::Lobes::TRANSMISSION) {
+                eta_scale *= sample.eta * sample.eta;
+            }
+            last_pdf = if sample.is_delta() { 0.0 } else { sample.pdf };
+            last_point = hit.point;
+            if !stores && let Stage::Specular { .. } = stage {
+                stage = Stage::Specular { through: true };
+            }
+            if beta.max_element() <= 0.0 || !beta.is_finite() {
+                break;
+            }
+            // Russian roulette, as Mitsuba's path tracer: from `rr_depth` on, continue with
+            // probability min(max(β·η²), 0.95).
+            if depth >= settings.rr_depth {
+                let q = (beta * eta_scale).max_element().min(0.95);
+                if rng.next_f32() >= q {
+                    break;
+                }
+                beta /= q;
+            }
+            ray = Ray::spawn(hit.point, hit.normal, dir);
+        }
+        sanitize_sample(&mut out);
+        out
+    }
+
+    /// Next-event estimation at a storing vertex: one sample per light, weighed against BSDF
+    /// sampling for area lights.
+    fn next_event(
+        &self,
+        hit: &crate::geometry::Hit,
+        frame: &SurfaceFrame,
+        wo: Vec3,
+        material: &Material,
+        rng: &mut Rng,
+    ) -> Rgb {
+        let scene = self.scene;
+        let mut sum = Rgb::ZERO;
+        for light in &scene.lights {
+            let u = (rng.next_f32(), rng.next_f32());
+            let Some(ls) = sample_light(scene, light, hit.point, u) else {
+                continue;
+            };
+            let wi = frame.to_local(ls.wi);
+            if !frame.consistent(ls.wi, wi) {
+                continue;
+            }
+            let f = material.eval(wo, wi, BsdfContext::RADIANCE);
+            if f.max_element() <= 0.0 {
+                continue;
+            }
+            let (shadow, dist) = Ray::spawn_to(hit.point, hit.normal, ls.point);
+            if scene.occluded(&shadow, dist) {
+                continue;
+            }
+            let weight = if ls.pdf > 0.0 {
+                power_heuristic(ls.pdf, material.pdf(wo, wi, BsdfContext::RADIANCE))
+            } else {
+                1.0
+            };
+            sum += f * ls.contribution * (wi.z.abs() * weight);
+        }
+        sum
+    }
+
+    /// The caustic map's estimate at a storing vertex reached after `camera_segments` segments.
+    fn caustic(
+        &self,
+        grid: &PhotonGrid,
+        hit: &crate::geometry::Hit,
+        frame: &SurfaceFrame,
+        wo: Vec3,
+        material: &Material,
+        camera_segments: u32,
+    ) -> Rgb {
+        let r2 = grid.radius() * grid.radius();
+        let facing = frame.geometric;
+        let max_segments = self.max_segments.saturating_sub(camera_segments);
+        let mut sum = Rgb::ZERO;
+        grid.for_each_within(hit.point, max_segments, |direction, power, d2| {
+            if direction.dot(facing) >= 0.0 {
+                return;
+            }
+            let wi_world = -direction;
+            let wi = frame.to_local(wi_world);
+            if !frame.consistent(wi_world, wi) {
+                return;
+            }
+            let f = material.eval(wo, wi, BsdfContext::RADIANCE);
+            sum += f * power * simpson_kernel(d2, r2);
+        });
+        sum
+    }
+}
+
+/// Veach's power heuristic (β = 2) for the strategy of density `a` against one of density `b`.
+#[inline]
+fn power_heuristic(a: f32, b: f32) -> f32 {
+    let (a2, b2) = (a * a, b * b);
+    if a2 + b2 <= 0.0 { 0.0 } else { a2 / (a2 + b2) }
+}
+
+#[inline]
+fn fract(x: f32) -> f32 {
+    x - x.floor()
+}
+
+/// The base-3 radical inverse of `i`, in [0, 1).
+#[inline]
+fn radical_inverse_3(mut i: u32) -> f32 {
+    let mut result = 0.0f64;
+    let mut scale = 1.0 / 3.0;
+    while i > 0 {
+        result += f64::from(i % 3) * scale;
+        i /= 3;
+        scale /= 3.0;
+    }
+    (result as f32).min(1.0 - f32::EPSILON)
+}
+
+fn accumulate(sum: &mut PathSample, s: &PathSample) {
+    sum.emission += s.emission;
+    sum.direct += s.direct;
+    sum.caustic += s.caustic;
+    sum.indirect += s.indirect;
+    sum.specular += s.specular;
+    sum.albedo += s.albedo;
+    sum.normal += s.normal;
+    sum.depth += s.depth;
+    sum.position += s.position;
+}
+
+fn scale(sum: &mut PathSample, k: f32) {
+    sum.emission *= k;
+    sum.direct *= k;
+    sum.caustic *= k;
+    sum.indirect *= k;
+    sum.specular *= k;
+    sum.albedo *= k;
+    sum.normal *= k;
+    sum.depth *= k;
+    sum.position *= k;
+}
+
+/// No NaN or infinity leaves a camera path.
+fn sanitize_sample(s: &mut PathSample) {
+    s.emission = sanitize(s.emission);
+    s.direct = sanitize(s.direct);
+    s.caustic = sanitize(s.caustic);
+    s.indirect = sanitize(s.indirect);
+    s.specular = sanitize(s.specular);
+}

@@ -1,0 +1,166 @@
+//! One pass's caustic photons for progressive photon mapping: photons that reach a surface
+//! storing photons through delta surfaces only (light → specular⁺ → diffuse or glossy), traced
+//! afresh every pass with random numbers that depend only on (seed, pass, photon).
+//!
+//! A photon is followed only as long as it may still become a caustic photon: it is stored at
+//! the first surface that stores photons if it was reflected or refracted before, and dropped
+//! there either way (what it would light next is indirect light, which the camera pass's path
+//! tracer finds). So a pass costs about what its caustic paths cost.
+
+use super::Photon;
+use super::aim::ProjectionMap;
+use super::trace::{Emission, MIN_POWER, emit, photons_per_light};
+use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::color::Rgb;
+use crate::geometry::Ray;
+use crate::sampling::{Rng, hammersley, mix64};
+use crate::scene::Scene;
+use rayon::prelude::*;
+
+/// Random-stream domain of the progressive caustic photons.
+const DOMAIN: u64 = 11;
+
+/// Photons traced per parallel work item; fixed, so results do not depend on the thread count.
+const CHUNK: u64 = 4096;
+
+/// What one caustic pass produced.
+#[derive(Clone, Debug, Default)]
+pub struct CausticPass {
+    /// The stored caustic photons, in a fixed order.
+    pub photons: Vec<Photon>,
+    /// For each photon, the segments of its path from the light to where it is stored (2 for
+    /// light → mirror → floor), so that a camera path can keep to the scene's `max_depth`.
+    pub segments: Vec<u8>,
+    /// Photons emitted by all lights.
+    pub emitted: u64,
+}
+
+/// The emission of every light for caustic photons: aimed at the specular objects where the
+/// light is a point (projection maps), over all its directions otherwise.
+pub fn emissions(scene: &Scene) -> Vec<Emission> {
+    scene
+        .lights
+        .iter()
+        .map(|light| match light.position() {
+            Some(p) if scene.settings.photon_aiming => {
+                ProjectionMap::toward_specular_objects(scene, p)
+                    .map_or(Emission::Everywhere, Emission::Aimed)
+            }
+            _ => Emission::Everywhere,
+        })
+        .collect()
+}
+
+/// Traces pass `pass`'s `count` caustic photons (shared among the lights in proportion to
+/// their flux), given the lights' [`emissions`].
+pub fn trace_caustic_pass(
+    scene: &Scene,
+    emissions: &[Emission],
+    pass: u32,
+    count: u64,
+) -> CausticPass {
+    let counts = photons_per_light(scene, count);
+    let seed = scene.settings.seed;
+    let mut out = CausticPass::default();
+    let mut first_index = 0u64;
+    for (light_index, ((light, &count), emission)) in
+        scene.lights.iter().zip(&counts).zip(emissions).enumerate()
+    {
+        if count == 0 {
+            continue;
+        }
+        let stream = |i: u64| (u64::from(pass) << 40) ^ (first_index + i);
+        // A fresh rotation of the stratified pattern per light and pass.
+        let mut pattern_rng = Rng::for_item(
+            seed,
+            DOMAIN,
+            mix64(light_index as u64 ^ u64::from(pass) << 20) ^ u64::MAX,
+        );
+        let offset = (pattern_rng.next_f32(), pattern_rng.next_f32());
+        let chunks = count.div_ceil(CHUNK);
+        let parts: Vec<(Vec<Photon>, Vec<u8>)> = (0..chunks)
+            .into_par_iter()
+            .map(|chunk| {
+                let start = chunk * CHUNK;
+                let end = (start + CHUNK).min(count);
+                let mut photons = Vec::new();
+                let mut segments = Vec::new();
+                for i in start..end {
+                    let mut rng = Rng::for_item(seed, DOMAIN, stream(i));
+                    let sample = hammersley(i as u32, count as u32, offset);
+                    let Some((ray, power)) = emit(scene, light, emission, count, sample, &mut rng)
+                    else {
+                        continue;
+                    };
+                    trace_caustic_photon(scene, ray, power, &mut rng, &mut |p, n| {
+                        photons.push(p);
+                        segments.push(n);
+                    });
+                }
+                (photons, segments)
+            })
+            .collect();
+        for (photons, segments) in parts {
+            out.photons.extend(photons);
+            out.segments.extend(segments);
+        }
+        out.emitted += count;
+        first_index += count;
+    }
+    out
+}
+
+/// Follows one photon through delta surfaces (importance transport, Russian roulette on the
+/// sample weight) and stores it, with the number of segments of its path, where it first meets
+/// a surface that stores photons, if it has bounced before.
+pub fn trace_caustic_photon(
+    scene: &Scene,
+    mut ray: Ray,
+    mut power: Rgb,
+    rng: &mut Rng,
+    store: &mut dyn FnMut(Photon, u8),
+) {
+    for bounce in 0..scene.settings.max_photon_bounces {
+        let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+            return;
+        };
+        let hit = found.hit;
+        let material = scene.material_of(found.object);
+        if ray.dir.dot(hit.normal) > 0.0 {
+            power *= material.transmittance(hit.t);
+        }
+        if material.stores_photons() {
+            if bounce > 0 {
+                let photon = Photon {
+                    position: hit.point,
+                    direction: ray.dir,
+                    power,
+                };
+                store(photon, (bounce + 1).min(255) as u8);
+            }
+            return;
+        }
+        let wo_world = -ray.dir;
+        let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+        let wo = frame.to_local(wo_world);
+        let u_lobe = rng.next_f32();
+        let u = (rng.next_f32(), rng.next_f32());
+        let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::IMPORTANCE) else {
+            return;
+        };
+        let dir = frame.to_world(sample.wi);
+        if !frame.consistent(dir, sample.wi) {
+            return;
+        }
+        let weight = sample.weight;
+        let survival = ((weight.x + weight.y + weight.z) / 3.0).min(1.0);
+        if survival <= 0.0 || rng.next_f32() >= survival {
+            return;
+        }
+        power *= weight / survival;
+        if power.max_element() < MIN_POWER {
+            return;
+        }
+        ray = Ray::spawn(hit.point, hit.normal, dir);
+    }
+}
