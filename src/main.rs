@@ -119,6 +119,10 @@ struct Overrides {
     /// Progressive mode: passes to render (overrides the scene).
     #[arg(long)]
     passes: Option<u32>,
+    /// Progressive mode: take caustic paths from the caustic photon map (`false`: path tracing
+    /// alone; overrides the scene).
+    #[arg(long)]
+    caustic_map: Option<bool>,
 }
 
 #[derive(clap::Args)]
@@ -327,6 +331,9 @@ impl Overrides {
                 )));
             }
             scene.settings.initial_radius = Some(r);
+        }
+        if let Some(c) = self.caustic_map {
+            scene.settings.caustic_map = c;
         }
         if let Some(p) = in_range("passes", self.passes, scene_toml::MAX_PASSES)? {
             scene.settings.passes = Some(p);

@@ -114,6 +114,10 @@ pub struct RenderSettings {
     pub radius_alpha: f32,
     /// Path depth from which Russian roulette may end camera paths (Mitsuba's `rr_depth`).
     pub rr_depth: u32,
+    /// Progressive mode: whether caustic paths come from the caustic photon map (otherwise the
+    /// path tracer alone renders everything, as Mitsuba's `path` does: no caustics from point
+    /// lights, noisy ones from area lights — for validation).
+    pub caustic_map: bool,
 }
 
 impl Default for RenderSettings {
@@ -139,6 +143,7 @@ impl Default for RenderSettings {
             initial_radius: None,
             radius_alpha: 2.0 / 3.0,
             rr_depth: 5,
+            caustic_map: true,
         }
     }
 }

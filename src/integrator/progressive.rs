@@ -3,19 +3,22 @@
 //!
 //! # How the light is split
 //!
-//! Every light path is counted exactly once. Surfaces are of two kinds, by
-//! [`Material::stores_photons`]: those with a density (diffuse, glossy) **store** photons, those
-//! with delta lobes only (smooth glass and mirrors, masks' transparent parts) **pass** them on.
-//! Read from the light, a path `L → pass⁺ → X → …` whose first storing surface `X` comes after
-//! at least one passing one is a *caustic path at X*; it comes from the caustic map at `X`. All
-//! others come from the path tracer:
-//! - at every storing vertex, next-event estimation towards each light (shadow rays; multiple
-//!   importance sampling with the BSDF's sampling for area lights, power heuristic);
-//! - emitters hit by BSDF sampling count fully while the camera path has met no storing
-//!   vertex (the camera sees the light directly or through glass), weighted against
-//!   next-event estimation when the previous vertex stores, and **not at all** when a passing
-//!   vertex lies between the last storing vertex and the emitter — those are caustic paths,
-//!   which the caustic map at that storing vertex already holds.
+//! Every light path is counted exactly once. A BSDF's lobes are of two kinds: delta lobes
+//! (smooth glass and mirrors, a mask's transparent part) scatter into a single direction, the
+//! others (diffuse, glossy) have a density; surfaces with a density part **store** photons
+//! ([`Material::stores_photons`]). Expand each path's contribution over the lobes its
+//! scatterings use. Read from the light, a path `L → δ⁺ → X → …` whose first density-lobe
+//! scattering is at `X`, after at least one delta one, is a *caustic path at X*: it comes from
+//! the caustic map at `X` (photons are stored wherever they meet a storing surface while all
+//! their scatterings were delta ones). All others come from the path tracer:
+//! - at every storing vertex, next-event estimation towards each light through its density
+//!   lobes (shadow rays; multiple importance sampling with the BSDF's sampling for area lights,
+//!   power heuristic);
+//! - emitters hit by BSDF sampling count fully while the camera path has made no density-lobe
+//!   scattering (the camera sees the light directly or through glass), weighted against
+//!   next-event estimation when the last scattering was a density one, and **not at all** when
+//!   a delta scattering lies between the last density one and the emitter — those are caustic
+//!   paths, which the caustic map at that density vertex already holds.
 //!
 //! So caustics seen in a mirror or through glass (light → specular → diffuse → specular →
 //! camera) are rendered: the camera path passes the mirror, reaches the diffuse point and reads
@@ -146,7 +149,9 @@ pub struct Progressive<'a> {
     initial_radius: f32,
     alpha: f32,
     photons_per_pass: u64,
+    /// The longest path, in segments from the camera to the light.
     max_segments: u32,
+    caustic_map: bool,
 }
 
 /// Renders every pass of `scene` one after the other and returns the mean image with the
@@ -217,18 +222,25 @@ impl<'a> Progressive<'a> {
         let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
         let photons_per_pass = settings.photons_per_pass.unwrap_or(pixels);
         let emissions = emissions(scene);
+        // `max_depth` counts scatterings, so a path has at most one segment more (Mitsuba's
+        // `max_depth`, which counts segments, is read as one less).
         let max_segments = if settings.max_depth >= crate::io::scene_toml::MAX_DEPTH {
             u32::MAX
         } else {
-            settings.max_depth
+            settings.max_depth + 1
         };
         let mut progressive = Self {
             scene,
             emissions,
             initial_radius: 1.0,
             alpha: settings.radius_alpha,
-            photons_per_pass,
+            photons_per_pass: if settings.caustic_map {
+                photons_per_pass
+            } else {
+                0
+            },
             max_segments,
+            caustic_map: settings.caustic_map,
         };
         progressive.initial_radius = settings
             .initial_radius
@@ -371,7 +383,7 @@ impl<'a> Progressive<'a> {
     pub fn trace(&self, ray: &Ray, grid: &PhotonGrid, rng: &mut Rng) -> PathSample {
         let scene = self.scene;
         let settings = &scene.settings;
-        let max_depth = settings.max_depth;
+        let max_depth = self.max_segments;
         let mut out = PathSample::default();
         let mut ray = *ray;
         let mut beta = Rgb::ONE;
@@ -379,7 +391,7 @@ impl<'a> Progressive<'a> {
         // true weight (pbrt's `etaScale`).
         let mut eta_scale = 1.0f32;
         let mut stage = Stage::Specular { through: false };
-        // Delta vertices met since the last storing vertex (`None`: no storing vertex yet).
+        // Delta scatterings since the last density-lobe one (`None`: none of those yet).
         let mut since_store: Option<u32> = None;
         // The BSDF density of the last sampled direction (0 for a delta one) and where it left.
         let mut last_pdf = 0.0f32;
@@ -425,7 +437,8 @@ impl<'a> Progressive<'a> {
                     }
                     // A delta surface lies between the last storing vertex and the emitter:
                     // a caustic path, the caustic map's.
-                    Some(_) => {}
+                    Some(_) if self.caustic_map => {}
+                    Some(_) => out.add_surface(stage, beta * emitted),
                 }
             }
             depth += 1;
@@ -450,7 +463,6 @@ impl<'a> Progressive<'a> {
                 if since_store.is_none() {
                     out.albedo = material.diffuse_albedo();
                 }
-                since_store = Some(0);
                 // Light from the lights, next-event estimated (its segment makes the path
                 // `depth + 1` long, within `max_depth` since `depth < max_depth` here).
                 let direct = self.next_event(&hit, &frame, wo, material, rng);
@@ -458,8 +470,6 @@ impl<'a> Progressive<'a> {
                 // Caustic paths ending here.
                 let caustic = self.caustic(grid, &hit, &frame, wo, material, depth);
                 out.caustic += beta * caustic;
-            } else if let Some(k) = since_store.as_mut() {
-                *k += 1;
             }
 
             let u_lobe = rng.next_f32();
@@ -475,7 +485,15 @@ impl<'a> Progressive<'a> {
             if sample.lobe.contains(crate::bsdf::Lobes::TRANSMISSION) {
                 eta_scale *= sample.eta * sample.eta;
             }
-            last_pdf = if sample.is_delta() { 0.0 } else { sample.pdf };
+            if sample.is_delta() {
+                last_pdf = 0.0;
+                if let Some(k) = since_store.as_mut() {
+                    *k += 1;
+                }
+            } else {
+                last_pdf = sample.pdf;
+                since_store = Some(0);
+            }
             last_point = hit.point;
             if !stores && let Stage::Specular { .. } = stage {
                 stage = Stage::Specular { through: true };

@@ -172,6 +172,7 @@ const RENDER: Schema = Schema {
         "initial_radius",
         "radius_alpha",
         "rr_depth",
+        "caustic_map",
     ],
 };
 const MATERIAL: Schema = Schema {
@@ -1369,6 +1370,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         .number("radius_alpha", Some(defaults.radius_alpha))?
         .check(|a| a > 0.0 && a < 1.0, "between 0 and 1 (exclusive)")?;
     let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
+    let caustic_map = t.boolean("caustic_map", defaults.caustic_map)?;
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1414,6 +1416,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         initial_radius,
         radius_alpha,
         rr_depth,
+        caustic_map,
     })
 }
 

@@ -111,3 +111,92 @@ impl ProjectionMap {
         Some((dir, self.total_solid_angle / covering as f32))
     }
 }
+
+/// Most specular objects an area light aims at from each of its points: beyond this, working
+/// out the cones for every photon costs more than the photons it saves.
+pub const MAX_AREA_TARGETS: usize = 32;
+
+/// The bounding spheres of the specular objects, for aiming from a different point for every
+/// photon (area lights: Jensen's projection maps, evaluated per emission point).
+#[derive(Clone, Debug)]
+pub struct Targets {
+    spheres: Vec<(Vec3, f32)>,
+}
+
+impl Targets {
+    /// The specular objects' bounding spheres; `None` when there are too many, or one is
+    /// unbounded (a mirror plane), so that aiming cannot help.
+    pub fn of(scene: &Scene) -> Option<Self> {
+        let mut spheres = Vec::new();
+        for object in &scene.objects {
+            if !scene.material_of(object).is_specular() {
+                continue;
+            }
+            let bounds = object.shape.bounds()?;
+            let radius = 0.5 * (bounds.max - bounds.min).length() * 1.001;
+            spheres.push((bounds.center(), radius));
+        }
+        (spheres.len() <= MAX_AREA_TARGETS).then_some(Self { spheres })
+    }
+
+    /// A direction from `position` towards the targets, from three uniform numbers, with the
+    /// factor `ΣΩ / m(ω)` (as [`ProjectionMap::sample`]); `Err(())` when aiming cannot help
+    /// from there (`position` inside a bounding sphere, or the cones covering a hemisphere),
+    /// `Ok(None)` when there is nothing to aim at.
+    #[allow(clippy::result_unit_err)]
+    pub fn sample_from(
+        &self,
+        position: Vec3,
+        u: f32,
+        v: f32,
+        pick: f32,
+    ) -> Result<Option<(Vec3, f32)>, ()> {
+        let mut cones = [Cone {
+            frame: Frame::from_normal(Vec3::Z),
+            cos_max: 1.0,
+            solid_angle: 0.0,
+        }; MAX_AREA_TARGETS];
+        let mut total = 0.0;
+        for (cone, &(center, radius)) in cones.iter_mut().zip(&self.spheres) {
+            let to_center = center - position;
+            let distance = to_center.length();
+            if distance <= radius {
+                return Err(());
+            }
+            let sin_max = radius / distance;
+            let cos_max = (1.0 - sin_max * sin_max).max(0.0).sqrt();
+            let solid_angle = 2.0 * PI * (1.0 - cos_max);
+            *cone = Cone {
+                frame: Frame::from_normal(to_center / distance),
+                cos_max,
+                solid_angle,
+            };
+            total += solid_angle;
+        }
+        let cones = &cones[..self.spheres.len()];
+        if cones.is_empty() {
+            return Ok(None);
+        }
+        if total >= 2.0 * PI {
+            return Err(());
+        }
+        let target = pick * total;
+        let mut cumulative = 0.0;
+        let mut chosen = cones.len() - 1;
+        for (j, c) in cones.iter().enumerate() {
+            cumulative += c.solid_angle;
+            if target < cumulative {
+                chosen = j;
+                break;
+            }
+        }
+        let cone = &cones[chosen];
+        let dir = cone.frame.to_world(uniform_cone(u, v, cone.cos_max));
+        let covering = cones
+            .iter()
+            .filter(|c| c.frame.n.dot(dir) >= c.cos_max)
+            .count()
+            .max(1);
+        Ok(Some((dir, total / covering as f32)))
+    }
+}

@@ -2,13 +2,16 @@
 //! storing photons through delta surfaces only (light → specular⁺ → diffuse or glossy), traced
 //! afresh every pass with random numbers that depend only on (seed, pass, photon).
 //!
-//! A photon is followed only as long as it may still become a caustic photon: it is stored at
-//! the first surface that stores photons if it was reflected or refracted before, and dropped
-//! there either way (what it would light next is indirect light, which the camera pass's path
-//! tracer finds). So a pass costs about what its caustic paths cost.
+//! A photon is followed only as long as it may still become a caustic photon, i.e. while every
+//! scattering so far was by a delta lobe: it is stored on every surface that stores photons it
+//! meets after the first such scattering, and dropped as soon as a surface scatters it by a
+//! diffuse or glossy lobe (what it lights next is indirect light, which the camera pass's path
+//! tracer finds). So a pass costs about what its caustic paths cost. A surface with both kinds
+//! of lobe (a plastic's coating over its diffuse base) both stores the photon and may pass it
+//! on: the split is by the lobe each scattering used, as in the camera pass.
 
 use super::Photon;
-use super::aim::ProjectionMap;
+use super::aim::{ProjectionMap, Targets};
 use super::trace::{Emission, MIN_POWER, emit, photons_per_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
@@ -35,18 +38,21 @@ pub struct CausticPass {
     pub emitted: u64,
 }
 
-/// The emission of every light for caustic photons: aimed at the specular objects where the
-/// light is a point (projection maps), over all its directions otherwise.
+/// The emission of every light for caustic photons: aimed at the specular objects by
+/// projection maps (one per point light; for area lights, worked out afresh from each emission
+/// point), over all directions where aiming cannot help or `photon_aiming` is off.
 pub fn emissions(scene: &Scene) -> Vec<Emission> {
+    let targets = Targets::of(scene);
     scene
         .lights
         .iter()
         .map(|light| match light.position() {
-            Some(p) if scene.settings.photon_aiming => {
-                ProjectionMap::toward_specular_objects(scene, p)
-                    .map_or(Emission::Everywhere, Emission::Aimed)
-            }
-            _ => Emission::Everywhere,
+            _ if !scene.settings.photon_aiming => Emission::Everywhere,
+            Some(p) => ProjectionMap::toward_specular_objects(scene, p)
+                .map_or(Emission::Everywhere, Emission::Aimed),
+            None => targets
+                .clone()
+                .map_or(Emission::Everywhere, Emission::AimedFromSurface),
         })
         .collect()
 }
@@ -129,16 +135,14 @@ pub fn trace_caustic_photon(
         if ray.dir.dot(hit.normal) > 0.0 {
             power *= material.transmittance(hit.t);
         }
-        if material.stores_photons() {
-            if bounce > 0 {
-                let photon = Photon {
-                    position: hit.point,
-                    direction: ray.dir,
-                    power,
-                };
-                store(photon, (bounce + 1).min(255) as u8);
-            }
-            return;
+        // Every earlier scattering was by a delta lobe: a caustic photon if there was one.
+        if material.stores_photons() && bounce > 0 {
+            let photon = Photon {
+                position: hit.point,
+                direction: ray.dir,
+                power,
+            };
+            store(photon, (bounce + 1).min(255) as u8);
         }
         let wo_world = -ray.dir;
         let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
@@ -148,6 +152,10 @@ pub fn trace_caustic_photon(
         let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::IMPORTANCE) else {
             return;
         };
+        if !sample.is_delta() {
+            // Scattered by a density lobe: whatever it lights next is not a caustic.
+            return;
+        }
         let dir = frame.to_world(sample.wi);
         if !frame.consistent(dir, sample.wi) {
             return;

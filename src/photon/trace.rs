@@ -10,7 +10,7 @@
 //!   it has bounced before) and carries the rest on along the mirror direction.
 
 use super::Photon;
-use super::aim::ProjectionMap;
+use super::aim::{ProjectionMap, Targets};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Frame, Ray, Vec3};
@@ -94,6 +94,8 @@ pub enum Emission {
     Everywhere,
     /// Only toward the specular objects (point and spot lights).
     Aimed(ProjectionMap),
+    /// Only toward the specular objects, aimed afresh from each emission point (area lights).
+    AimedFromSurface(Targets),
 }
 
 /// The ray and power of one of the `count` photons a light emits; `(u, v)` is the photon's
@@ -109,7 +111,7 @@ pub(crate) fn emit(
 ) -> Option<(Ray, Rgb)> {
     let n = count as f32;
     match (light, emission) {
-        (Light::Point(l), Emission::Everywhere) => {
+        (Light::Point(l), Emission::Everywhere | Emission::AimedFromSurface(_)) => {
             let power = l.intensity * (4.0 * PI / n);
             Some((Ray::new(l.position, uniform_sphere(u, v)), power))
         }
@@ -117,7 +119,7 @@ pub(crate) fn emit(
             let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
             Some((Ray::new(l.position, dir), l.intensity * (solid_angle / n)))
         }
-        (Light::Spot(l), Emission::Everywhere) => {
+        (Light::Spot(l), Emission::Everywhere | Emission::AimedFromSurface(_)) => {
             let cos_cutoff = l.cutoff.cos();
             let local = uniform_cone(u, v, cos_cutoff);
             let solid_angle = 2.0 * PI * (1.0 - cos_cutoff);
@@ -129,6 +131,27 @@ pub(crate) fn emit(
             let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
             let power = l.intensity * (l.falloff(dir.dot(l.frame.n)) * solid_angle / n);
             (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
+        }
+        (Light::Area(l), Emission::AimedFromSurface(targets)) => {
+            let shape = &scene.objects[l.object].shape;
+            let area = shape.area()?;
+            let (point, normal) = shape.sample(rng.next_f32(), rng.next_f32())?;
+            match targets.sample_from(point, u, v, rng.next_f32()) {
+                Ok(Some((dir, solid_angle))) => {
+                    let cos = dir.dot(normal);
+                    (cos > 0.0).then(|| {
+                        let power = l.radiance * (cos * area * solid_angle / n);
+                        (Ray::spawn(point, normal, dir), power)
+                    })
+                }
+                Ok(None) => None,
+                Err(()) => {
+                    let frame = Frame::from_normal(normal);
+                    let dir = frame.to_world(cosine_hemisphere(u, v));
+                    let power = l.radiance * (PI * area / n);
+                    Some((Ray::spawn(point, normal, dir), power))
+                }
+            }
         }
         (Light::Area(l), _) => {
             let shape = &scene.objects[l.object].shape;
@@ -328,8 +351,8 @@ pub fn trace_one(
 /// expected power is exact and a surviving photon keeps roughly its power.
 ///
 /// Deposits: on every surface that stores photons ([`crate::material::Material::stores_photons`])
-/// into the global map; into the caustic map as well when every earlier surface passed the
-/// photon on (delta lobes only) and there was at least one.
+/// into the global map; into the caustic map instead when every earlier scattering was by a
+/// delta lobe and there was at least one.
 pub fn trace_physical(
     scene: &Scene,
     mut ray: Ray,
@@ -360,7 +383,6 @@ pub fn trace_physical(
                 Deposit::Global
             };
             store(photon, found.object_index as u32, deposit);
-            specular_only = false;
         }
         let wo_world = -ray.dir;
         let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
@@ -373,6 +395,9 @@ pub fn trace_physical(
         let dir = frame.to_world(sample.wi);
         if !frame.consistent(dir, sample.wi) || !frame.consistent(wo_world, wo) {
             return;
+        }
+        if !sample.is_delta() {
+            specular_only = false;
         }
         let weight = sample.weight * shading_correction(&hit, wo_world, dir);
         let survival = mean(weight).min(1.0);
