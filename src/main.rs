@@ -254,10 +254,19 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
             stats.photons_stored,
             stats.threads
         );
-        println!(
-            "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
-            t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
-        );
+        if let (Some(passes), Some(r1), Some(r)) =
+            (stats.passes, stats.initial_radius, stats.radius)
+        {
+            println!(
+                "{passes} passes in {:.1} ms, caustic radius {r1:.4} to {r:.4}",
+                t.total_ms
+            );
+        } else {
+            println!(
+                "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
+                t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
+            );
+        }
     }
     Ok(())
 }

@@ -57,6 +57,12 @@ pub struct RenderStats {
     pub camera_rays: u64,
     /// Bytes a caustic-map photon costs (record, position and tree), if any were stored.
     pub bytes_per_photon: Option<f64>,
+    /// Progressive mode: passes rendered.
+    pub passes: Option<u32>,
+    /// Progressive mode: the first pass's caustic radius (world units).
+    pub initial_radius: Option<f32>,
+    /// Progressive mode: the last pass's caustic radius (world units).
+    pub radius: Option<f32>,
     /// Phase timings.
     pub times: PhaseTimes,
 }
@@ -92,6 +98,9 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                 samples_per_pixel: passes,
                 threads: rayon::current_num_threads(),
                 camera_rays: crate::counters::rays_traced() - rays_before,
+                passes: Some(totals.passes),
+                initial_radius: Some(totals.initial_radius),
+                radius: Some(totals.final_radius),
                 times: PhaseTimes {
                     camera_pass_ms: total_ms,
                     total_ms,
@@ -167,6 +176,9 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
             threads: rayon::current_num_threads(),
             camera_rays,
             bytes_per_photon,
+            passes: None,
+            initial_radius: None,
+            radius: None,
             times: PhaseTimes {
                 photon_tracing_ms,
                 tree_build_ms,

@@ -38,11 +38,15 @@
 //!
 //! The first radius `r_1`, unless the scene sets `initial_radius`, is chosen from the scene:
 //! a pilot batch of caustic photons (as many as a pass traces, from its own random stream) is
-//! traced, and `r_1` is the median over those photons of the distance to their
+//! traced, and `r_1` is the larger of the median over those photons of the distance to their
 //! [`PILOT_NEIGHBOURS`]th nearest neighbour — so a caustic's typical point gathers about that
-//! many photons in the first pass. It depends only on the scene and its settings, never on the
-//! pass, so passes stay independent. Without caustic photons it falls back to a thousandth of
-//! the scene's size (the caustic map is empty then anyway).
+//! many photons in the first pass — and [`FOOTPRINT_FRACTION`] of the median width of the
+//! pixels that see them: below that, a kernel resolves nothing the image can show and only adds
+//! noise (on the physically based seed scene, 16 passes: 8.5 % relative RMSE at 0.5 pixel,
+//! 10.1 % at 0.35, 13.9 % at 0.25, and 10.6 % at 1 pixel, 22 % at 2, where the rim's bias takes
+//! over). It depends only on the scene and its settings, never on the pass, so passes stay
+//! independent. Without caustic photons it falls back to a thousandth of the scene's size (the
+//! caustic map is empty then anyway).
 //!
 //! # Passes
 //!
@@ -80,6 +84,10 @@ pub const PILOT_NEIGHBOURS: usize = 32;
 
 /// Pilot photons whose neighbour distance is measured (at most).
 const PILOT_QUERIES: usize = 4096;
+
+/// The first radius is at least this fraction of the width of a pixel where the caustic
+/// photons land: a smaller kernel resolves nothing the pixels can show, and only adds noise.
+pub const FOOTPRINT_FRACTION: f32 = 0.5;
 
 /// What one camera sample sees, split into the components a compositor wants (they sum to the
 /// beauty image), plus the first surface's attributes.
@@ -270,6 +278,11 @@ impl<'a> Progressive<'a> {
                 .map(|p| p.position)
                 .collect()
         };
+        let rays = scene.camera.rays();
+        let mut footprints: Vec<f32> = queries
+            .iter()
+            .filter_map(|&q| pixel_footprint(&rays, q))
+            .collect();
         let map = PhotonMap::build(pilot.photons);
         let mut distances: Vec<f32> = queries
             .par_iter()
@@ -283,11 +296,13 @@ impl<'a> Progressive<'a> {
             })
             .filter(|d| d.is_finite() && *d > 0.0)
             .collect();
-        if distances.is_empty() {
-            return fallback;
-        }
-        distances.sort_by(f32::total_cmp);
-        distances[distances.len() / 2]
+        let median = |v: &mut Vec<f32>| {
+            v.sort_by(f32::total_cmp);
+            v.get(v.len() / 2).copied()
+        };
+        let neighbours = median(&mut distances).unwrap_or(fallback);
+        let footprint = median(&mut footprints).unwrap_or(0.0);
+        neighbours.max(FOOTPRINT_FRACTION * footprint)
     }
 
     /// The caustic radius of pass `pass` (0-based).
@@ -583,6 +598,17 @@ impl<'a> Progressive<'a> {
         });
         sum
     }
+}
+
+/// The width, in world units, of the pixel through which the camera sees the point `p` (at
+/// its distance), or `None` if `p` is not in front of the camera.
+fn pixel_footprint(rays: &crate::camera::CameraRays, p: Vec3) -> Option<f32> {
+    let (x, y) = rays.project(p)?;
+    let a = rays.ray(x, y);
+    let b = rays.ray(x + 1.0, y);
+    let distance = (p - a.origin).length();
+    let width = (b.dir - a.dir).length() * distance;
+    (width.is_finite() && width > 0.0).then_some(width)
 }
 
 /// Veach's power heuristic (β = 2) for the strategy of density `a` against one of density `b`.

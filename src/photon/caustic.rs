@@ -3,7 +3,8 @@
 //! afresh every pass with random numbers that depend only on (seed, pass, photon).
 //!
 //! A photon is followed only as long as it may still become a caustic photon, i.e. while every
-//! scattering so far was by a delta lobe: it is stored on every surface that stores photons it
+//! scattering so far was by a delta lobe (Russian roulette on the largest channel of each
+//! scattering's weight keeps it from running on forever): it is stored on every surface that stores photons it
 //! meets after the first such scattering, and dropped as soon as a surface scatters it by a
 //! diffuse or glossy lobe (what it lights next is indirect light, which the camera pass's path
 //! tracer finds). So a pass costs about what its caustic paths cost. A surface with both kinds
@@ -160,8 +161,10 @@ pub fn trace_caustic_photon(
         if !frame.consistent(dir, sample.wi) {
             return;
         }
+        // Russian roulette on the largest channel (as Mitsuba's): a tinted glass keeps its
+        // photons, carrying less of the colours it absorbs, rather than losing most of them.
         let weight = sample.weight;
-        let survival = ((weight.x + weight.y + weight.z) / 3.0).min(1.0);
+        let survival = weight.max_element().min(1.0);
         if survival <= 0.0 || rng.next_f32() >= survival {
             return;
         }
