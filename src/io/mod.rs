@@ -50,8 +50,76 @@ impl SceneError {
     }
 }
 
+/// A setting a reader could not honour exactly and approximated (a sampler type, a film's
+/// pixel format): located like a [`SceneError`], reported on standard error, never an error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: {field}: {message}")]
+pub struct Warning {
+    /// The scene file.
+    pub file: PathBuf,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+    /// Path of the element the setting is on.
+    pub field: String,
+    /// What is approximated, and how.
+    pub message: String,
+}
+
+impl From<SceneError> for Warning {
+    fn from(e: SceneError) -> Self {
+        Self {
+            file: e.file,
+            line: e.line,
+            column: e.column,
+            field: e.field,
+            message: e.message,
+        }
+    }
+}
+
+/// How to load a scene: what the scene file leaves to the command line.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Mitsuba scenes: the `$name` parameters given as `-D name=value` (as `mitsuba -D`), in
+    /// order. They override the scene's `<default>`s.
+    pub defines: Vec<(String, String)>,
+}
+
+impl LoadOptions {
+    /// Adds the parameter of a `-D` argument, `name=value`; an error for a malformed one or a
+    /// name given twice.
+    pub fn define(&mut self, argument: &str) -> Result<(), String> {
+        let Some((name, value)) = argument.split_once('=') else {
+            return Err(format!(
+                "-D takes name=value, found {argument:?} (as in `-D spp=16`)"
+            ));
+        };
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(format!(
+                "-D {argument}: a parameter name is letters, digits and `_`, found {name:?}"
+            ));
+        }
+        if self.defines.iter().any(|(n, _)| n == name) {
+            return Err(format!("-D {name}=... is given twice"));
+        }
+        self.defines.push((name.to_string(), value.to_string()));
+        Ok(())
+    }
+}
+
+/// A loaded scene with what the reader approximated.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The scene.
+    pub scene: crate::scene::Scene,
+    /// Settings approximated, each located in the scene file (to print before rendering).
+    pub warnings: Vec<Warning>,
+}
+
 /// The 1-based line and character column of byte `offset` in `text`.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let mut offset = offset.min(text.len());
     // Spans always fall on character boundaries; stepping back keeps a stray one safe.
     while !text.is_char_boundary(offset) {
@@ -84,11 +152,22 @@ pub enum LoadError {
 }
 
 /// Loads a scene from a path, choosing the reader by extension: `.xml` is a Mitsuba 3 scene
-/// ([`mitsuba`]), anything else the TOML format ([`scene_toml`]).
+/// ([`mitsuba`]), anything else the TOML format ([`scene_toml`]). Warnings are printed to
+/// standard error; [`load_scene_with`] returns them instead.
 ///
 /// A file that is not text (not UTF-8) is reported as a [`SceneError`] at the first byte that
 /// is not, like any other file that is not a scene, rather than as an I/O failure.
 pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
+    let loaded = load_scene_with(path, &LoadOptions::default())?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(loaded.scene)
+}
+
+/// [`load_scene`] with options (the `-D` parameters of a Mitsuba scene), returning the
+/// warnings with the scene.
+pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let xml = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
@@ -117,9 +196,24 @@ pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
         }
     };
     if xml {
-        Ok(mitsuba::parse(&text, path)?)
+        Ok(mitsuba::parse_with(text, path, options)?)
     } else {
-        Ok(scene_toml::parse(&text, path)?)
+        if let Some((name, _)) = options.defines.first() {
+            return Err(SceneError::at_offset(
+                path,
+                &text,
+                0,
+                "-",
+                format!(
+                    "-D {name}=... gives a parameter of Mitsuba scenes (.xml); this TOML scene has none"
+                ),
+            )
+            .into());
+        }
+        Ok(Loaded {
+            scene: scene_toml::parse(&text, path)?,
+            warnings: Vec::new(),
+        })
     }
 }
 

@@ -1,87 +1,18 @@
-//! The XML layer of the Mitsuba reader: the parsed document with `$name` substituted into its
-//! attributes, a readable path for every element, and the properties (`<float name=".."/>`,
-//! `<rgb>`, `<transform>`, nested objects and `<ref>`s) of one object element.
+//! The element layer of the Mitsuba reader: one element of the scene tree ([`El`]), and the
+//! properties (`<float name=".."/>`, `<rgb>`, `<transform>`, nested objects and `<ref>`s) of
+//! one object element ([`Props`]).
 //!
-//! Every problem carries the byte offset it is about, so that it can be reported at a line and
-//! column: an element's `<`, an attribute's name, or the first character of an attribute's
-//! value.
+//! Every problem carries the file and byte offset it is about, so that it can be reported at a
+//! line and column: an element's `<`, an attribute's name, or the first character of an
+//! attribute's value.
 
-use super::transform::read_transform;
+pub(super) use super::document::{Attr, Loc, Problem, Read};
+use super::document::{Doc, Node, NodeId};
+use super::transform::{look_at, matrix_from_rows};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Frame, Vec3};
 use glam::Affine3A;
-use roxmltree::{Document, Node, NodeId};
 use std::cell::{Cell, RefCell};
-use std::collections::HashMap;
-
-/// A problem found while reading, before its offset is turned into a line and column.
-#[derive(Debug)]
-pub(super) struct Problem {
-    /// Byte offset in the file.
-    pub offset: usize,
-    /// XML path of the element (`scene/shape[2]/bsdf/float[@name='int_ior']`).
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-/// The result of reading part of the document.
-pub(super) type Read<T> = Result<T, Problem>;
-
-/// Where a value came from: the element path and the byte it starts at.
-#[derive(Clone, Debug)]
-pub(super) struct Loc {
-    pub offset: usize,
-    pub field: String,
-}
-
-impl Loc {
-    /// A problem at this place.
-    pub fn problem(&self, message: impl Into<String>) -> Problem {
-        Problem {
-            offset: self.offset,
-            field: self.field.clone(),
-            message: message.into(),
-        }
-    }
-}
-
-/// One attribute of an element, after `$name` substitution.
-#[derive(Debug)]
-pub(super) struct Attr {
-    pub name: String,
-    /// The value with parameters substituted.
-    pub value: String,
-    /// Offset of the attribute's name.
-    pub name_at: usize,
-    /// Offset of the first character of the value (after the quote).
-    pub value_at: usize,
-    /// The value as written, when substitution changed it.
-    pub written: Option<String>,
-}
-
-impl Attr {
-    /// `"value"`, followed by what it was substituted from, for messages.
-    pub fn shown(&self) -> String {
-        match &self.written {
-            Some(w) => format!("{:?} (from {w:?})", self.value),
-            None => format!("{:?}", self.value),
-        }
-    }
-}
-
-/// What the first pass learned about one element.
-struct Info {
-    path: String,
-    attrs: Vec<Attr>,
-}
-
-/// The parsed document, its substituted attributes, element paths and `id`s.
-pub(super) struct Doc<'i> {
-    xml: Document<'i>,
-    info: HashMap<NodeId, Info>,
-    ids: HashMap<String, NodeId>,
-}
 
 /// The element names of Mitsuba's scene format that are objects (plugins).
 pub(super) const OBJECT_TAGS: &[&str] = &[
@@ -113,60 +44,19 @@ const PROPERTY_TAGS: &[&str] = &[
     "transform",
 ];
 
-/// Mitsuba's other elements, which this reader does not support.
-const UNSUPPORTED_TAGS: &[&str] = &["include", "alias", "path", "default", "ref"];
-
-impl<'i> Doc<'i> {
-    /// Parses `text` and runs the first pass: substitutes the `<default>` parameters into the
-    /// attributes of every element that follows them, names each element by its path, and
-    /// indexes the `id`s.
-    pub fn parse(text: &'i str) -> Read<Self> {
-        let options = roxmltree::ParsingOptions {
-            allow_dtd: true,
-            ..Default::default()
-        };
-        let xml = Document::parse_with_options(text, options).map_err(|e| {
-            let pos = e.pos();
-            let message = e.to_string().replace(&format!(" at {pos}"), "");
-            Problem {
-                offset: offset_of(text, pos.row as usize, pos.col as usize),
-                field: "-".to_string(),
-                message: format!("not well-formed XML: {message}"),
-            }
-        })?;
-        let mut doc = Self {
-            xml,
-            info: HashMap::new(),
-            ids: HashMap::new(),
-        };
-        let root = doc.xml.root_element();
-        let mut first = FirstPass {
-            params: Vec::new(),
-            info: HashMap::new(),
-            ids: HashMap::new(),
-            xml: &doc.xml,
-        };
-        first.visit(root, root.tag_name().name().to_string())?;
-        doc.info = first.info;
-        doc.ids = first.ids.into_iter().map(|(k, (id, _))| (k, id)).collect();
-        Ok(doc)
-    }
-
+impl Doc {
     /// The root element.
-    pub fn root(&self) -> El<'_, 'i> {
+    pub fn root_el(&self) -> El<'_> {
         El {
             doc: self,
-            node: self.xml.root_element(),
+            id: self.root,
         }
     }
 
-    /// The element with `id="name"`, if any.
-    pub fn by_id(&self, name: &str) -> Option<El<'_, 'i>> {
+    /// The element with `id="name"` (or the alias `name`), if any.
+    pub fn by_id(&self, name: &str) -> Option<El<'_>> {
         let id = *self.ids.get(name)?;
-        Some(El {
-            doc: self,
-            node: self.xml.get_node(id)?,
-        })
+        Some(El { doc: self, id })
     }
 
     /// All ids, sorted, for messages.
@@ -175,206 +65,44 @@ impl<'i> Doc<'i> {
         names.sort_unstable();
         names
     }
-
-    /// `line L, column C` of byte `offset`, for messages that point at a second place.
-    pub fn line_col(&self, offset: usize) -> String {
-        let pos = self.xml.text_pos_at(offset);
-        format!("line {}, column {}", pos.row, pos.col)
-    }
 }
 
-/// The byte offset of 1-based `row` and character column `col` of `text`.
-fn offset_of(text: &str, row: usize, col: usize) -> usize {
-    let mut line_start = 0;
-    for _ in 1..row {
-        match text[line_start..].find('\n') {
-            Some(nl) => line_start += nl + 1,
-            None => return text.len(),
-        }
-    }
-    let line = &text[line_start..];
-    line.char_indices()
-        .nth(col.saturating_sub(1))
-        .map_or(text.len(), |(i, _)| line_start + i)
-}
-
-/// State of the first pass over the document.
-struct FirstPass<'a, 'i> {
-    /// `<default>` parameters seen so far, in order.
-    params: Vec<(String, String)>,
-    info: HashMap<NodeId, Info>,
-    /// Each id, its element, and the offset of its value (for "already used" messages).
-    ids: HashMap<String, (NodeId, usize)>,
-    xml: &'a Document<'i>,
-}
-
-impl<'i> FirstPass<'_, 'i> {
-    /// Substitutes, names and indexes `node` and then, in document order, its descendants
-    /// (Mitsuba substitutes an element's attributes when it reaches it, so a parameter applies
-    /// only after its `<default>`).
-    fn visit(&mut self, node: Node<'_, 'i>, path: String) -> Read<()> {
-        let mut attrs = Vec::new();
-        for a in node.attributes() {
-            let raw = a.value();
-            let value_at = a.range_value().start;
-            let (value, written) = if raw.contains('$') {
-                let value = self.substitute(raw, value_at, &path)?;
-                (value, Some(raw.to_string()))
-            } else {
-                (raw.to_string(), None)
-            };
-            attrs.push(Attr {
-                name: a.name().to_string(),
-                value,
-                name_at: a.range().start,
-                value_at,
-                written,
-            });
-        }
-        let tag = node.tag_name().name();
-        let is_top = node.parent_element() == Some(self.xml.root_element());
-        if tag == "default" && is_top {
-            let get = |n: &str| attrs.iter().find(|a| a.name == n);
-            if let (Some(name), Some(value)) = (get("name"), get("value")) {
-                if name.value.is_empty() {
-                    return Err(Problem {
-                        offset: name.value_at,
-                        field: path,
-                        message: "a <default> needs a non-empty name".to_string(),
-                    });
-                }
-                // As in Mitsuba, the first definition of a parameter wins.
-                if !self.params.iter().any(|(n, _)| *n == name.value) {
-                    self.params.push((name.value.clone(), value.value.clone()));
-                }
-            }
-        }
-        if tag != "ref" && tag != "default" {
-            if let Some(id) = attrs.iter().find(|a| a.name == "id") {
-                if let Some(&(_, first)) = self.ids.get(&id.value) {
-                    let pos = self.xml.text_pos_at(first);
-                    return Err(Problem {
-                        offset: id.value_at,
-                        field: path,
-                        message: format!(
-                            "duplicate id {:?}: it is already the id of the element at line {}, column {}",
-                            id.value, pos.row, pos.col
-                        ),
-                    });
-                }
-                self.ids
-                    .insert(id.value.clone(), (node.id(), node.range().start));
-            }
-        }
-        // Children are named by tag, then by their `name` or `id`, else by their 1-based index
-        // among siblings of the same tag when there are several.
-        let children: Vec<Node> = node.children().filter(|c| c.is_element()).collect();
-        let mut counts: HashMap<&str, usize> = HashMap::new();
-        for c in &children {
-            *counts.entry(c.tag_name().name()).or_default() += 1;
-        }
-        let mut seen: HashMap<&str, usize> = HashMap::new();
-        self.info.insert(
-            node.id(),
-            Info {
-                path: path.clone(),
-                attrs,
-            },
-        );
-        for c in children {
-            let ctag = c.tag_name().name();
-            let index = seen.entry(ctag).or_default();
-            *index += 1;
-            // The child's own name and id, substituted as the parent's were.
-            let name = c.attribute("name").filter(|v| !v.contains('$'));
-            let id = c.attribute("id").filter(|v| !v.contains('$'));
-            let segment = if let Some(name) = name {
-                format!("{ctag}[@name='{name}']")
-            } else if let (Some(id), false) = (id, ctag == "ref") {
-                format!("{ctag}[@id='{id}']")
-            } else if counts[ctag] > 1 {
-                format!("{ctag}[{index}]")
-            } else {
-                ctag.to_string()
-            };
-            self.visit(c, format!("{path}/{segment}"))?;
-        }
-        Ok(())
-    }
-
-    /// `raw` with every `$name` replaced by its parameter, longest names first (as Mitsuba
-    /// does); an error at the first `$` left over.
-    fn substitute(&self, raw: &str, value_at: usize, path: &str) -> Read<String> {
-        let mut params: Vec<&(String, String)> = self.params.iter().collect();
-        params.sort_by_key(|p| std::cmp::Reverse(p.0.len()));
-        // Find the first `$` that no parameter name follows, in the text as written.
-        let mut i = 0;
-        while let Some(d) = raw[i..].find('$') {
-            let at = i + d;
-            let rest = &raw[at + 1..];
-            match params.iter().find(|(n, _)| rest.starts_with(n.as_str())) {
-                Some((n, _)) => i = at + 1 + n.len(),
-                None => {
-                    let name: String = rest
-                        .chars()
-                        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                        .collect();
-                    let known = if self.params.is_empty() {
-                        "no <default> precedes it".to_string()
-                    } else {
-                        let names: Vec<String> =
-                            self.params.iter().map(|(n, _)| format!("${n}")).collect();
-                        format!("the parameters defined before it are {}", names.join(", "))
-                    };
-                    return Err(Problem {
-                        offset: value_at + at,
-                        field: path.to_string(),
-                        message: format!(
-                            "undefined parameter `${name}`: declare it with <default name=\"{name}\" value=\"...\"/> \
-                             before its first use ({known}; command-line -D parameters are not supported)"
-                        ),
-                    });
-                }
-            }
-        }
-        let mut value = raw.to_string();
-        for (name, v) in params {
-            value = value.replace(&format!("${name}"), v);
-        }
-        Ok(value)
-    }
-}
-
-/// An element of the document, with what the first pass learned about it.
+/// An element of the scene tree.
 #[derive(Clone, Copy)]
-pub(super) struct El<'a, 'i> {
-    pub doc: &'a Doc<'i>,
-    pub node: Node<'a, 'i>,
+pub(super) struct El<'a> {
+    pub doc: &'a Doc,
+    id: NodeId,
 }
 
-impl<'a, 'i> El<'a, 'i> {
-    fn info(&self) -> &'a Info {
-        &self.doc.info[&self.node.id()]
+impl<'a> El<'a> {
+    fn node(&self) -> &'a Node {
+        &self.doc.nodes[self.id as usize]
     }
 
     /// The element's name (`shape`).
     pub fn tag(&self) -> &'a str {
-        self.node.tag_name().name()
+        &self.node().tag
     }
 
-    /// Its XML path.
+    /// Its XML path within its file.
     pub fn path(&self) -> &'a str {
-        &self.info().path
+        &self.node().path
+    }
+
+    /// The file it is written in.
+    pub fn file(&self) -> u32 {
+        self.node().file
     }
 
     /// Offset of its `<`.
     pub fn at(&self) -> usize {
-        self.node.range().start
+        self.node().at
     }
 
     /// Where it is, for problems about the element as a whole.
     pub fn loc(&self) -> Loc {
         Loc {
+            file: self.file(),
             offset: self.at(),
             field: self.path().to_string(),
         }
@@ -382,7 +110,7 @@ impl<'a, 'i> El<'a, 'i> {
 
     /// The identity of the element, to memoise what was read from it.
     pub fn id(&self) -> NodeId {
-        self.node.id()
+        self.id
     }
 
     /// A problem about the element as a whole, at its `<`.
@@ -390,15 +118,32 @@ impl<'a, 'i> El<'a, 'i> {
         self.loc().problem(message)
     }
 
+    /// Where `other` is, as seen from this element's file: `line L, column C`, with the
+    /// file's name when it is another file.
+    pub fn place_of(&self, other: &El) -> String {
+        self.doc.place(other.file(), other.at(), self.file())
+    }
+
     /// The attribute `name`, substituted.
     pub fn attr(&self, name: &str) -> Option<&'a Attr> {
-        self.info().attrs.iter().find(|a| a.name == name)
+        self.node().attrs.iter().find(|a| a.name == name)
     }
 
     /// A problem about the value of `attr`, at its first character.
     pub fn attr_problem(&self, attr: &Attr, message: impl Into<String>) -> Problem {
         Problem {
+            file: self.file(),
             offset: attr.value_at,
+            field: self.path().to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// A problem about the name of `attr`.
+    pub fn attr_name_problem(&self, attr: &Attr, message: impl Into<String>) -> Problem {
+        Problem {
+            file: self.file(),
+            offset: attr.name_at,
             field: self.path().to_string(),
             message: message.into(),
         }
@@ -412,26 +157,30 @@ impl<'a, 'i> El<'a, 'i> {
         }
     }
 
+    /// Mitsuba's file resolver applied to `name` as written in this element's file.
+    pub fn resolve(&self, name: &str) -> Result<std::path::PathBuf, String> {
+        self.doc.resolve(name, self.file())
+    }
+
     /// Checks that the element has no attribute outside `allowed` and every one in `required`.
     pub fn check_attrs(&self, allowed: &[&str], required: &[&str]) -> Read<()> {
-        for a in &self.info().attrs {
+        for a in &self.node().attrs {
             if !allowed.contains(&a.name.as_str()) {
                 let takes = if allowed.is_empty() {
                     "takes no attributes".to_string()
                 } else {
                     format!("takes {}", quoted(allowed.iter().copied()))
                 };
-                return Err(Problem {
-                    offset: a.name_at,
-                    field: self.path().to_string(),
-                    message: format!(
+                return Err(self.attr_name_problem(
+                    a,
+                    format!(
                         "unexpected attribute `{}` on <{}>{}; <{}> {takes}",
                         a.name,
                         self.tag(),
                         did_you_mean(&a.name, allowed.iter().copied()),
                         self.tag()
                     ),
-                });
+                ));
             }
         }
         for r in required {
@@ -454,31 +203,26 @@ impl<'a, 'i> El<'a, 'i> {
         })
     }
 
-    /// The element children, in order; text other than white space is an error (comments and
-    /// processing instructions are skipped).
-    pub fn children(&self) -> Read<Vec<El<'a, 'i>>> {
-        let mut out = Vec::new();
-        for c in self.node.children() {
-            if c.is_element() {
-                out.push(El {
-                    doc: self.doc,
-                    node: c,
-                });
-            } else if c.is_text() && !c.text().unwrap_or("").trim().is_empty() {
-                let text = c.text().unwrap_or("");
-                let lead = text.len() - text.trim_start().len();
-                return Err(Problem {
-                    offset: c.range().start + lead,
-                    field: self.path().to_string(),
-                    message: format!(
-                        "unexpected text {:?} inside <{}>: Mitsuba scenes give values in attributes",
-                        shorten(text.trim()),
-                        self.tag()
-                    ),
-                });
-            }
+    /// The element children, in order; text other than white space is an error.
+    pub fn children(&self) -> Read<Vec<El<'a>>> {
+        if let Some((offset, text)) = &self.node().text {
+            return Err(Problem {
+                file: self.file(),
+                offset: *offset,
+                field: self.path().to_string(),
+                message: format!(
+                    "unexpected text {:?} inside <{}>: Mitsuba scenes give values in attributes",
+                    shorten(text),
+                    self.tag()
+                ),
+            });
         }
-        Ok(out)
+        Ok(self
+            .node()
+            .children
+            .iter()
+            .map(|&id| El { doc: self.doc, id })
+            .collect())
     }
 }
 
@@ -602,20 +346,21 @@ impl Val {
 }
 
 /// One named property of an object.
-pub(super) struct Prop<'a, 'i> {
+pub(super) struct Prop<'a> {
     pub name: &'a str,
     pub val: Val,
     /// The element that gives it.
-    pub el: El<'a, 'i>,
+    pub el: El<'a>,
     /// Offset of its value (the `value` attribute, or the element).
     pub value_at: usize,
     used: Cell<bool>,
 }
 
-impl Prop<'_, '_> {
+impl Prop<'_> {
     /// Where its value is.
     pub fn loc(&self) -> Loc {
         Loc {
+            file: self.el.file(),
             offset: self.value_at,
             field: self.el.path().to_string(),
         }
@@ -624,27 +369,27 @@ impl Prop<'_, '_> {
 
 /// An object nested in another: the object element itself, or the one a `<ref>` names.
 #[derive(Clone, Copy)]
-pub(super) struct Nested<'a, 'i> {
+pub(super) struct Nested<'a> {
     /// The object element (the target of a reference).
-    pub obj: El<'a, 'i>,
+    pub obj: El<'a>,
     /// Where it appears: the element itself or the `<ref>`.
-    pub site: El<'a, 'i>,
+    pub site: El<'a>,
 }
 
 /// The properties and nested objects of one object element.
-pub(super) struct Props<'a, 'i> {
-    pub owner: El<'a, 'i>,
-    props: Vec<Prop<'a, 'i>>,
-    pub nested: Vec<Nested<'a, 'i>>,
+pub(super) struct Props<'a> {
+    pub owner: El<'a>,
+    props: Vec<Prop<'a>>,
+    pub nested: Vec<Nested<'a>>,
     /// The names the reader asked for, to list in messages about unknown ones.
     asked: RefCell<Vec<&'static str>>,
 }
 
-impl<'a, 'i> Props<'a, 'i> {
+impl<'a> Props<'a> {
     /// Reads the children of `owner`: properties, and nested objects of the kinds in `nested`
     /// (by element name). Anything else is an error at that child.
-    pub fn read(owner: El<'a, 'i>, nested: &[&str]) -> Read<Self> {
-        let mut props: Vec<Prop<'a, 'i>> = Vec::new();
+    pub fn read(owner: El<'a>, nested: &[&str]) -> Read<Self> {
+        let mut props: Vec<Prop<'a>> = Vec::new();
         let mut objects = Vec::new();
         for c in owner.children()? {
             let tag = c.tag();
@@ -655,7 +400,7 @@ impl<'a, 'i> Props<'a, 'i> {
                         "`{}` is given twice in {} (first at {})",
                         prop.name,
                         owner.describe(),
-                        owner.doc.line_col(first.el.at())
+                        c.place_of(&first.el)
                     )));
                 }
                 props.push(prop);
@@ -685,7 +430,7 @@ impl<'a, 'i> Props<'a, 'i> {
                             "the id {:?} names a <{}> (at {}), which cannot be used inside {}{}",
                             id.value,
                             target.tag(),
-                            owner.doc.line_col(target.at()),
+                            c.place_of(&target),
                             owner.describe(),
                             expected_objects(nested)
                         ),
@@ -713,14 +458,6 @@ impl<'a, 'i> Props<'a, 'i> {
                     )));
                 }
                 objects.push(Nested { obj: c, site: c });
-            } else if UNSUPPORTED_TAGS.contains(&tag) {
-                let why = match tag {
-                    "default" => "a <default> must be a child of <scene>",
-                    "include" => "<include> is not supported: put the scene in one file",
-                    "alias" => "<alias> is not supported: use the original id",
-                    _ => "<path> is not supported: give file names relative to the scene file",
-                };
-                return Err(c.problem(why.to_string()));
             } else {
                 let known = PROPERTY_TAGS
                     .iter()
@@ -743,7 +480,7 @@ impl<'a, 'i> Props<'a, 'i> {
     }
 
     /// The property `name`, marked as used.
-    fn get(&self, name: &'static str) -> Option<&Prop<'a, 'i>> {
+    fn get(&self, name: &'static str) -> Option<&Prop<'a>> {
         self.asked.borrow_mut().push(name);
         let p = self.props.iter().find(|p| p.name == name)?;
         p.used.set(true);
@@ -753,6 +490,7 @@ impl<'a, 'i> Props<'a, 'i> {
     /// Where a property that was left out would be: at the owner, named as its element would be.
     pub fn missing(&self, tag: &str, name: &str) -> Loc {
         Loc {
+            file: self.owner.file(),
             offset: self.owner.at(),
             field: format!("{}/{tag}[@name='{name}']", self.owner.path()),
         }
@@ -769,7 +507,7 @@ impl<'a, 'i> Props<'a, 'i> {
     }
 
     /// The property `name` as it is, whatever its type (marks it used).
-    pub fn value(&self, name: &'static str) -> Option<&Prop<'a, 'i>> {
+    pub fn value(&self, name: &'static str) -> Option<&Prop<'a>> {
         self.get(name)
     }
 
@@ -887,7 +625,7 @@ fn expected_objects(nested: &[&str]) -> String {
 }
 
 /// A property element: `<float name="fov" value="45"/>` and its kin.
-fn read_property<'a, 'i>(el: El<'a, 'i>) -> Read<Prop<'a, 'i>> {
+fn read_property<'a>(el: El<'a>) -> Read<Prop<'a>> {
     let tag = el.tag();
     let (val, value_at) = match tag {
         "transform" => {
@@ -1020,14 +758,13 @@ pub(super) fn no_children(el: &El) -> Read<()> {
 pub(super) fn xyz(el: &El, default: Option<f32>) -> Read<Vec3> {
     if let Some(value) = el.attr("value") {
         if let Some(a) = ["x", "y", "z"].iter().find_map(|n| el.attr(n)) {
-            return Err(Problem {
-                offset: a.name_at,
-                field: el.path().to_string(),
-                message: format!(
+            return Err(el.attr_name_problem(
+                a,
+                format!(
                     "<{}> takes either `value` or `x`/`y`/`z`, not both",
                     el.tag()
                 ),
-            });
+            ));
         }
         let n = numbers(el, value)?;
         return match n.as_slice() {
@@ -1057,4 +794,96 @@ pub(super) fn xyz(el: &El, default: Option<f32>) -> Read<Vec3> {
         };
     }
     Ok(Vec3::from_array(v))
+}
+
+/// The matrix of a `<transform>` element.
+fn read_transform(el: El) -> Read<Affine3A> {
+    let mut m = Affine3A::IDENTITY;
+    for op in el.children()? {
+        let step = match op.tag() {
+            "translate" => {
+                op.check_attrs(&["x", "y", "z", "value"], &[])?;
+                Affine3A::from_translation(xyz(&op, Some(0.0))?.into())
+            }
+            "scale" => {
+                op.check_attrs(&["x", "y", "z", "value"], &[])?;
+                Affine3A::from_scale(xyz(&op, Some(1.0))?.into())
+            }
+            "rotate" => {
+                if let Some(a) = op.attr("axis") {
+                    return Err(op.attr_name_problem(
+                        a,
+                        "Mitsuba 3's <rotate> has no `axis` attribute: give the axis as \
+                         `x`/`y`/`z` attributes or as `value=\"x, y, z\"`",
+                    ));
+                }
+                op.check_attrs(&["x", "y", "z", "value", "angle"], &["angle"])?;
+                let axis = xyz(&op, Some(0.0))?;
+                let angle = op.required("angle")?;
+                let degrees = parse_f32(&op, angle, &angle.value)?;
+                let Some(axis) = axis.try_normalize() else {
+                    return Err(op.problem("<rotate> needs a non-zero axis (set `x`, `y` or `z`)"));
+                };
+                Affine3A::from_axis_angle(axis.into(), degrees.to_radians())
+            }
+            "matrix" => {
+                op.check_attrs(&["value"], &["value"])?;
+                let value = op.required("value")?;
+                let n = numbers(&op, value)?;
+                matrix_from_rows(&n).map_err(|m| op.attr_problem(value, m))?
+            }
+            "lookat" => {
+                op.check_attrs(&["origin", "target", "up"], &["origin", "target"])?;
+                let vector = |name: &str| -> Read<Option<Vec3>> {
+                    let Some(a) = op.attr(name) else {
+                        return Ok(None);
+                    };
+                    let n = numbers(&op, a)?;
+                    match n.as_slice() {
+                        [x, y, z] => Ok(Some(Vec3::new(*x, *y, *z))),
+                        _ => Err(op.attr_problem(
+                            a,
+                            format!(
+                                "`{name}` must have three numbers, found {} in {}",
+                                n.len(),
+                                a.shown()
+                            ),
+                        )),
+                    }
+                };
+                let origin = vector("origin")?.unwrap_or_default();
+                let target = vector("target")?.unwrap_or_default();
+                let up = vector("up")?;
+                let target_attr = op.required("target")?;
+                let Some(dir) = (target - origin).try_normalize() else {
+                    return Err(op.attr_problem(
+                        target_attr,
+                        "the lookat `target` must differ from its `origin`",
+                    ));
+                };
+                // Without `up` (or with a zero one) Mitsuba takes any perpendicular direction.
+                let up = match up {
+                    Some(u) if u != Vec3::ZERO => u,
+                    _ => Frame::from_normal(dir).s,
+                };
+                look_at(origin, dir, up).ok_or_else(|| {
+                    op.attr_problem(
+                        op.attr("up").unwrap_or(target_attr),
+                        "the lookat `up` is parallel to the view direction from `origin` to `target`",
+                    )
+                })?
+            }
+            other => {
+                return Err(op.problem(format!(
+                    "<{other}> cannot appear in a <transform>, which takes <translate>, <rotate>, \
+                     <scale>, <matrix> and <lookat>"
+                )));
+            }
+        };
+        m = step * m;
+    }
+    if !m.is_finite() {
+        return Err(el.problem("the transform is not finite"));
+    }
+    Ok(m)
 }

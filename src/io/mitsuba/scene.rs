@@ -1,0 +1,174 @@
+//! The walk over `<scene>`: its children in order, and the [`Scene`] they make.
+
+use super::sensor::SensorSettings;
+use super::xml::{El, Read, did_you_mean};
+use super::{Reader, depths};
+use crate::color::Rgb;
+use crate::geometry::Aabb;
+use crate::geometry::shape::Shape;
+use crate::scene::{Integrator, Object, RenderSettings, Scene};
+
+impl Reader {
+    /// The root `<scene>` and everything in it.
+    pub(super) fn scene(&mut self, root: El) -> Read<Scene> {
+        if root.tag() != "scene" {
+            return Err(root.problem(format!(
+                "the root element must be <scene version=\"3.0.0\">, found <{}>",
+                root.tag()
+            )));
+        }
+        root.check_attrs(&["version"], &["version"])?;
+        let version = root.required("version")?;
+        let parts: Vec<Option<u32>> = version
+            .value
+            .split('.')
+            .map(|p| p.trim().parse().ok())
+            .collect();
+        match parts.as_slice() {
+            [Some(major), Some(_), Some(_)] if *major >= 2 => {}
+            [Some(_), Some(_), Some(_)] => {
+                return Err(root.attr_problem(
+                    version,
+                    format!(
+                        "scenes of Mitsuba {} use the old parameter names; caustic reads Mitsuba 3 \
+                         scenes (version 2.0.0 or later, such as \"3.0.0\")",
+                        version.value
+                    ),
+                ));
+            }
+            _ => {
+                return Err(root.attr_problem(
+                    version,
+                    format!(
+                        "`version` must be three numbers such as \"3.0.0\", found {}",
+                        version.shown()
+                    ),
+                ));
+            }
+        }
+
+        let mut sensor: Option<(SensorSettings, El)> = None;
+        let mut integrator: Option<(Option<i64>, El)> = None;
+        for child in root.children()? {
+            match child.tag() {
+                "bsdf" => {
+                    self.bsdf(child)?;
+                }
+                "shape" => self.shape(child)?,
+                "emitter" => {
+                    let light = self.emitter(child)?;
+                    self.lights.push(light);
+                }
+                "sensor" => {
+                    if let Some((_, first)) = &sensor {
+                        return Err(child.problem(format!(
+                            "the scene has a second <sensor> (the first is at {}): caustic renders one view",
+                            child.place_of(first)
+                        )));
+                    }
+                    sensor = Some((self.sensor(child)?, child));
+                }
+                "integrator" => {
+                    if let Some((_, first)) = &integrator {
+                        return Err(child.problem(format!(
+                            "the scene has a second <integrator> (the first is at {})",
+                            child.place_of(first)
+                        )));
+                    }
+                    integrator = Some((self.integrator(child)?, child));
+                }
+                "texture" => {
+                    return Err(child.problem(
+                        "textures are not supported: give constant <rgb> or <float> values",
+                    ));
+                }
+                "medium" | "phase" | "volume" => {
+                    return Err(child.problem(format!(
+                        "a <{}> is not supported: caustic has no participating media",
+                        child.tag()
+                    )));
+                }
+                "ref" => {
+                    return Err(child.problem(
+                        "a <ref> directly in <scene> is not supported: refer to objects from inside \
+                         the shapes that use them",
+                    ));
+                }
+                other => {
+                    let known = [
+                        "default",
+                        "include",
+                        "path",
+                        "alias",
+                        "bsdf",
+                        "shape",
+                        "emitter",
+                        "sensor",
+                        "integrator",
+                    ];
+                    return Err(child.problem(format!(
+                        "unknown element <{other}>{} in <scene>, which takes {}",
+                        did_you_mean(other, known),
+                        known.map(|k| format!("<{k}>")).join(", ")
+                    )));
+                }
+            }
+        }
+        let Some((sensor, _)) = sensor else {
+            return Err(root.problem(
+                "the scene has no <sensor type=\"perspective\">: caustic needs a camera",
+            ));
+        };
+
+        let mut settings = RenderSettings {
+            integrator: Integrator::PhotonMapping,
+            samples_per_pixel: sensor.samples_per_pixel,
+            ..RenderSettings::default()
+        };
+        if let Some(seed) = sensor.seed {
+            settings.seed = seed;
+        }
+        // Mitsuba's path tracers default to max_depth = -1 (unbounded).
+        let max_depth = integrator.as_ref().and_then(|(d, _)| *d).unwrap_or(-1);
+        let (camera_depth, photon_bounces) = depths(max_depth);
+        settings.max_depth = camera_depth;
+        settings.max_photon_bounces = photon_bounces;
+        settings.gather_radius = default_gather_radius(&self.objects);
+
+        Ok(Scene {
+            camera: sensor.camera,
+            background: Rgb::ZERO,
+            lights: std::mem::take(&mut self.lights),
+            materials: std::mem::take(&mut self.materials),
+            objects: std::mem::take(&mut self.objects),
+            settings,
+            accel: Default::default(),
+        })
+    }
+}
+
+/// The gather radius: 5% of the diagonal of the scene's solid objects (flat rectangles and
+/// disks are left out when there are others, as unbounded planes are in TOML scenes: a Mitsuba
+/// floor is a large rectangle that would otherwise set the radius).
+fn default_gather_radius(objects: &[Object]) -> f32 {
+    let flat = |o: &&Object| matches!(o.shape, Shape::Rectangle(_) | Shape::Disk(_));
+    let solid = objects
+        .iter()
+        .filter(|o| !flat(o))
+        .filter_map(|o| o.shape.bounds())
+        .fold(Aabb::EMPTY, Aabb::union);
+    let bounds = if solid.is_empty() {
+        objects
+            .iter()
+            .filter_map(|o| o.shape.bounds())
+            .fold(Aabb::EMPTY, Aabb::union)
+    } else {
+        solid
+    };
+    let r = if bounds.is_empty() {
+        0.05
+    } else {
+        0.05 * (bounds.max - bounds.min).length()
+    };
+    if r > 0.0 && r.is_finite() { r } else { 0.05 }
+}
