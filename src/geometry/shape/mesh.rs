@@ -395,6 +395,41 @@ impl fmt::Debug for Mesh {
     }
 }
 
+/// Smooth vertex normals for a mesh that has none, as Mitsuba computes them
+/// (`Mesh::recompute_vertex_normals`, after Thürmer and Wüthrich, "Computing vertex normals
+/// from polygonal facets", JGT 1998): each triangle adds its unit normal, weighted by its angle
+/// at the vertex, to each of its three vertices. The weights make the result independent of
+/// how a surface is cut into triangles (a fan of thin slivers weighs what one wide triangle
+/// does). Triangles without area add nothing; a vertex only they touch gets a zero normal
+/// (which shading replaces by the triangle's own).
+pub fn angle_weighted_normals(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Vec3> {
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for tri in indices {
+        let v = tri.map(|i| positions[i as usize]);
+        let Some(n) = (v[1] - v[0]).cross(v[2] - v[0]).try_normalize() else {
+            continue;
+        };
+        for k in 0..3 {
+            let a = (v[(k + 1) % 3] - v[k]).normalize_or_zero();
+            let b = (v[(k + 2) % 3] - v[k]).normalize_or_zero();
+            normals[tri[k] as usize] += n * unit_angle(a, b);
+        }
+    }
+    for n in &mut normals {
+        *n = n.normalize_or_zero();
+    }
+    normals
+}
+
+/// The angle between unit vectors, accurate near 0 and π (Mitsuba's `unit_angle`).
+fn unit_angle(a: Vec3, b: Vec3) -> f32 {
+    if a.dot(b) < 0.0 {
+        std::f32::consts::PI - 2.0 * ((a + b).length() * 0.5).min(1.0).asin()
+    } else {
+        2.0 * ((a - b).length() * 0.5).min(1.0).asin()
+    }
+}
+
 /// Whether every directed edge of `mesh` (vertices matched by position) has exactly one twin
 /// running the other way and no duplicate.
 fn is_closed(mesh: &Mesh) -> bool {
@@ -780,6 +815,40 @@ mod tests {
         let h = m.intersect(&ray([0.0, 0.0, 5.0], [0.0, 0.0, -1.0]), f32::INFINITY);
         let h = h.unwrap();
         assert!(h.normal.z > 0.9 && h.shading_normal.z > 0.9, "{h:?}");
+    }
+
+    #[test]
+    fn computed_normals_weigh_triangles_by_their_angle() {
+        // The corner of a cube cut into one triangle per face: each face meets the corner
+        // vertex at a right angle, so its normal is the diagonal whatever the triangles'
+        // sizes.
+        let positions = vec![
+            Vec3::ZERO,
+            Vec3::new(5.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.2),
+        ];
+        let indices = vec![[0, 2, 1], [0, 3, 2], [0, 1, 3]];
+        let n = angle_weighted_normals(&positions, &indices);
+        let diagonal = -Vec3::ONE.normalize();
+        assert!((n[0] - diagonal).length() < 1e-6, "{:?}", n[0]);
+        // A fan of two slivers and a wide triangle around a vertex weigh what their angles do:
+        // splitting a triangle at the vertex changes nothing.
+        let fan = vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(1.0, 1.0, 0.0).normalize(),
+            Vec3::Y,
+            Vec3::new(0.0, 0.0, 1.0),
+        ];
+        let whole = angle_weighted_normals(&fan, &[[0, 1, 3], [0, 4, 1]]);
+        let split = angle_weighted_normals(&fan, &[[0, 1, 2], [0, 2, 3], [0, 4, 1]]);
+        assert!((whole[0] - split[0]).length() < 1e-6);
+        // Each face at a right angle: (0, 0, 1) and (0, 1, 0) weigh π/2 each.
+        assert!((whole[0] - Vec3::new(0.0, 1.0, 1.0).normalize()).length() < 1e-6);
+        // A degenerate triangle adds nothing, and a vertex only it touches gets no normal.
+        let n = angle_weighted_normals(&[Vec3::ZERO, Vec3::X, Vec3::X * 2.0], &[[0, 1, 2]]);
+        assert_eq!(n, vec![Vec3::ZERO; 3]);
     }
 
     #[test]

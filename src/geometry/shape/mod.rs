@@ -9,6 +9,7 @@ mod cone;
 mod cuboid;
 mod cylinder;
 mod disk;
+mod instance;
 pub(crate) mod mesh;
 mod plane;
 mod rectangle;
@@ -20,7 +21,8 @@ pub use cone::Cone;
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
-pub use mesh::{Mesh, MeshError};
+pub use instance::Instance;
+pub use mesh::{Mesh, MeshError, angle_weighted_normals};
 pub use plane::Plane;
 pub use rectangle::Rectangle;
 pub use sphere::Sphere;
@@ -47,6 +49,8 @@ pub enum Shape {
     Disk(Disk),
     /// A triangle mesh in world space.
     Mesh(Mesh),
+    /// A shared shape placed by a transform (instancing).
+    Instance(Instance),
 }
 
 impl Shape {
@@ -62,6 +66,7 @@ impl Shape {
             Shape::Rectangle(s) => s.intersect(ray, t_max),
             Shape::Disk(s) => s.intersect(ray, t_max),
             Shape::Mesh(s) => s.intersect(ray, t_max),
+            Shape::Instance(s) => s.intersect(ray, t_max),
         }
     }
 
@@ -71,6 +76,7 @@ impl Shape {
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
         match self {
             Shape::Mesh(s) => s.occluded(ray, t_max),
+            Shape::Instance(s) => s.occluded(ray, t_max),
             _ => self.intersect(ray, t_max).is_some(),
         }
     }
@@ -86,6 +92,7 @@ impl Shape {
             Shape::Rectangle(s) => Some(s.bounds()),
             Shape::Disk(s) => Some(s.bounds()),
             Shape::Mesh(s) => Some(s.bounds()),
+            Shape::Instance(s) => Some(s.bounds()),
         }
     }
 
@@ -97,6 +104,7 @@ impl Shape {
             Shape::Plane(_) | Shape::Rectangle(_) | Shape::Disk(_) => false,
             Shape::Cylinder(c) => c.closed,
             Shape::Mesh(m) => m.is_closed(),
+            Shape::Instance(i) => i.shape.is_closed(),
             Shape::Sphere(_) | Shape::Cuboid(_) | Shape::Cone(_) => true,
         }
     }
@@ -113,6 +121,7 @@ impl Shape {
             Shape::Rectangle(_) => "rectangle",
             Shape::Disk(_) => "disk",
             Shape::Mesh(_) => "mesh",
+            Shape::Instance(_) => "instance",
         }
     }
 }

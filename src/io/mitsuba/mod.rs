@@ -56,6 +56,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         objects: Vec::new(),
         lights: Vec::new(),
         warnings: Vec::new(),
+        groups: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -93,6 +94,8 @@ struct Reader {
     lights: Vec<Light>,
     /// What was approximated, and where.
     warnings: Vec<(Loc, String)>,
+    /// The shapes of each shapegroup read so far.
+    groups: HashMap<NodeId, shape::Group>,
 }
 
 impl Reader {

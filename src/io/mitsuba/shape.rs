@@ -3,38 +3,145 @@
 use super::transform::uniform_scale;
 use super::xml::{El, Loc, Props, Read};
 use super::{Reader, at_most_one, check, plugin_type, resolve_file};
-use crate::geometry::shape::{Cuboid, Cylinder, Disk, Mesh, MeshError, Rectangle, Shape, Sphere};
+use crate::geometry::shape::mesh::angle_weighted_normals;
+use crate::geometry::shape::{
+    Cuboid, Cylinder, Disk, Instance, Mesh, MeshError, Rectangle, Shape, Sphere,
+};
 use crate::geometry::{Transform, Vec3};
+use crate::io::serialized::load_serialized;
 use crate::light::{AreaLight, Light};
 use crate::scene::Object;
 use glam::{Affine3A, Quat};
+use std::sync::Arc;
+
+/// Mitsuba's shape types that caustic reads.
+const SHAPES: &[&str] = &[
+    "sphere",
+    "rectangle",
+    "disk",
+    "cube",
+    "cylinder",
+    "obj",
+    "ply",
+    "serialized",
+    "shapegroup",
+    "instance",
+];
+
+/// Mitsuba's other shape types, and why they are refused.
+const UNSUPPORTED: &[(&str, &str)] = &[
+    ("bsplinecurve", "caustic has no curves"),
+    ("linearcurve", "caustic has no curves"),
+    ("sdfgrid", "caustic has no implicit surfaces"),
+    ("ellipsoids", "caustic has no ellipsoids"),
+    ("ellipsoidsmesh", "caustic has no ellipsoids"),
+    ("merge", "give the shapes one by one"),
+];
+
+/// The shapes of a `shapegroup`, in its own space: each shared shape with its material.
+pub(super) type Group = Arc<Vec<(Arc<Shape>, usize)>>;
 
 impl Reader {
-    /// A `<shape>`, with its BSDF and, when it has one, its area emitter.
+    /// A `<shape>` of the scene: its object (with its BSDF and, when it has one, its area
+    /// emitter), a `shapegroup`'s definition, or an `instance`'s objects.
     pub(super) fn shape(&mut self, el: El) -> Read<()> {
-        let kind = plugin_type(
-            &el,
-            "shape",
-            &[
-                "sphere",
-                "rectangle",
-                "disk",
-                "cube",
-                "cylinder",
-                "obj",
-                "ply",
-            ],
-            &[
-                ("serialized", "convert the mesh to .obj or .ply"),
-                ("shapegroup", "caustic has no instancing"),
-                ("instance", "caustic has no instancing"),
-                ("bsplinecurve", "caustic has no curves"),
-                ("linearcurve", "caustic has no curves"),
-                ("sdfgrid", "caustic has no implicit surfaces"),
-                ("ellipsoids", "caustic has no ellipsoids"),
-                ("ellipsoidsmesh", "caustic has no ellipsoids"),
-            ],
-        )?;
+        let kind = plugin_type(&el, "shape", SHAPES, UNSUPPORTED)?;
+        match kind {
+            "shapegroup" => {
+                self.shapegroup(el)?;
+            }
+            "instance" => self.instance(el)?,
+            _ => {
+                let object = self.shape_object(el, kind, false)?;
+                if let Some(radiance) = object.emission {
+                    self.lights.push(Light::Area(AreaLight {
+                        object: self.objects.len(),
+                        radiance,
+                    }));
+                }
+                self.objects.push(object);
+            }
+        }
+        Ok(())
+    }
+
+    /// The shapes of a `<shape type="shapegroup">`, read once however many instances use it.
+    /// As in Mitsuba, a group holds plain shapes: no emitters, groups or instances.
+    fn shapegroup(&mut self, el: El) -> Read<Group> {
+        if let Some(group) = self.groups.get(&el.id()) {
+            return Ok(Arc::clone(group));
+        }
+        let props = Props::read(el, &["shape"])?;
+        props.finish()?;
+        let mut members = Vec::new();
+        for n in &props.nested {
+            if n.site.tag() == "ref" {
+                return Err(n
+                    .site
+                    .problem("a shapegroup holds its shapes themselves: nest each <shape> in it"));
+            }
+            let kind = plugin_type(&n.obj, "shape", SHAPES, UNSUPPORTED)?;
+            if kind == "shapegroup" || kind == "instance" {
+                return Err(n.obj.problem(format!(
+                    "a shapegroup cannot hold a \"{kind}\" (Mitsuba has no nested instancing)"
+                )));
+            }
+            let object = self.shape_object(n.obj, kind, true)?;
+            members.push((Arc::new(object.shape), object.material));
+        }
+        if members.is_empty() {
+            return Err(el.problem("the shapegroup holds no shapes"));
+        }
+        let group: Group = Arc::new(members);
+        self.groups.insert(el.id(), Arc::clone(&group));
+        Ok(group)
+    }
+
+    /// `<shape type="instance">`: the shapes of the shapegroup it refers to, placed by its
+    /// `to_world`, sharing the group's geometry.
+    fn instance(&mut self, el: El) -> Read<()> {
+        let props = Props::read(el, &["shape"])?;
+        let (to_world, loc) = match props.transform("to_world")? {
+            Some((m, loc)) => (m, loc),
+            None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
+        };
+        let group = match props.nested.as_slice() {
+            [one] => {
+                let kind = plugin_type(&one.obj, "shape", SHAPES, UNSUPPORTED)?;
+                if kind != "shapegroup" {
+                    return Err(one.site.problem(format!(
+                        "an instance places a shapegroup, not a \"{kind}\" shape"
+                    )));
+                }
+                self.shapegroup(one.obj)?
+            }
+            [] => {
+                return Err(el.problem(
+                    "an instance needs the shapegroup it places: <ref id=\"...\"/> to a \
+                     <shape type=\"shapegroup\" id=\"...\">",
+                ));
+            }
+            [_, second, ..] => {
+                return Err(second.site.problem("an instance places one shapegroup"));
+            }
+        };
+        props.finish()?;
+        let transform = Transform::from_affine(to_world).ok_or_else(|| {
+            loc.problem("makes the instance degenerate: the transform is not invertible")
+        })?;
+        for (shape, material) in group.iter() {
+            let Some(instance) = Instance::new(Arc::clone(shape), transform) else {
+                return Err(el.problem("an instance of an unbounded shape"));
+            };
+            self.objects
+                .push(Object::new(Shape::Instance(instance), *material));
+        }
+        Ok(())
+    }
+
+    /// The object of a shape of type `kind` (not a group or an instance), with its material
+    /// and area emission; `in_group` for a member of a shapegroup, which may not emit.
+    fn shape_object(&mut self, el: El, kind: &str, in_group: bool) -> Read<Object> {
         let props = Props::read(el, &["bsdf", "emitter"])?;
         let bsdf = at_most_one(&props, "bsdf", "a shape has one BSDF")?;
         let emitter = at_most_one(&props, "emitter", "a shape has one area emitter")?;
@@ -134,19 +241,26 @@ impl Reader {
                     // Texture coordinates are not used.
                     props.boolean("flip_tex_coords")?;
                 }
+                let shape_index = if kind == "serialized" {
+                    match props.integer("shape_index")? {
+                        None => 0,
+                        Some((i, iloc)) => u32::try_from(i).map_err(|_| {
+                            iloc.problem(format!("`shape_index` must be at least 0, found {i}"))
+                        })?,
+                    }
+                } else {
+                    0
+                };
                 let path = resolve_file(&el, name, &loc)?;
                 let t = placed(to_world)?;
-                let loaded = if kind == "obj" {
-                    crate::io::mesh::load_obj(&path, &t)
-                } else {
-                    crate::io::mesh::load_ply(&path, &t)
+                let loaded = match kind {
+                    "obj" => crate::io::mesh::load_obj(&path, &t),
+                    "ply" => crate::io::mesh::load_ply(&path, &t),
+                    _ => load_serialized(&path, shape_index, &t),
                 };
-                let mut mesh =
-                    loaded.map_err(|e| loc.problem(format!("cannot load the mesh: {e}")))?;
-                if face_normals || flip.is_some() {
-                    mesh = remade(&mesh, face_normals, flip.is_some())
-                        .map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;
-                }
+                let mesh = loaded.map_err(|e| loc.problem(format!("cannot load the mesh: {e}")))?;
+                let mesh = remade(&mesh, face_normals, flip.is_some())
+                    .map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;
                 Shape::Mesh(mesh)
             }
         };
@@ -156,6 +270,11 @@ impl Reader {
             None => self.default_material(),
         };
         let mut object = Object::new(shape, material);
+        if let (Some(e), true) = (emitter, in_group) {
+            return Err(e.site.problem(
+                "a shape in a shapegroup cannot emit: Mitsuba does not instance emitters",
+            ));
+        }
         if let Some(e) = emitter {
             if e.site.tag() == "ref" {
                 return Err(e.site.problem(
@@ -170,26 +289,26 @@ impl Reader {
                     .problem(format!("caustic cannot sample a {kind} as an area light")));
             }
             object.emission = Some(radiance);
-            self.lights.push(Light::Area(AreaLight {
-                object: self.objects.len(),
-                radiance,
-            }));
         }
         props.finish()?;
-        self.objects.push(object);
-        Ok(())
+        Ok(object)
     }
 }
 
-/// `mesh` again, without its vertex normals (`face_normals`: flat shading by the triangles'
-/// own normals) and/or turned inside out (`flip`: the winding reversed and the normals negated,
-/// Mitsuba's `flip_normals`). Its points are already in world space.
+/// `mesh` with its normals as Mitsuba shades it: without vertex normals for `face_normals`
+/// (flat shading by the triangles' own normals), else the file's, or, where the file has none,
+/// smooth ones computed as Mitsuba computes them ([`angle_weighted_normals`], in the space the
+/// mesh is placed in); turned inside out for `flip` (the winding reversed and the normals
+/// negated, Mitsuba's `flip_normals`). Its points are already placed.
 fn remade(mesh: &Mesh, face_normals: bool, flip: bool) -> Result<Mesh, MeshError> {
     let normals = if face_normals {
         None
     } else {
-        mesh.normals()
-            .map(|n| n.iter().map(|&v| if flip { -v } else { v }).collect())
+        let n = match mesh.normals() {
+            Some(n) => n.to_vec(),
+            None => angle_weighted_normals(mesh.positions(), mesh.indices()),
+        };
+        Some(n.into_iter().map(|v| if flip { -v } else { v }).collect())
     };
     let indices = mesh
         .indices()

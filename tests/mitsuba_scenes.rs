@@ -1,0 +1,165 @@
+//! The suite of Mitsuba 3 scenes in `tests/mitsuba_scenes/`, written the way Mitsuba's own
+//! documentation and test scenes are (search paths, includes, fragments, `-D` parameters,
+//! meshes beside them, serialized files): each must load and render at a tiny budget to finite
+//! pixels through the command line, exit 0.
+//!
+//! The serialized meshes in `tests/mitsuba_scenes/meshes/` are written by [`assets`] through
+//! caustic's own writer of the documented format; `serialized_assets_are_up_to_date` checks
+//! that the committed files are exactly that, and `tests/mitsuba_scenes/check_serialized.py`
+//! checks with the Mitsuba 3 Python package that Mitsuba reads them alike (vertex and
+//! triangle counts, bounds). To rewrite them:
+//! `cargo test --test mitsuba_scenes -- --ignored write_serialized_assets`.
+
+use caustic::geometry::Vec3;
+use caustic::io::serialized::{SerializedMesh, parse_serialized, write_serialized};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn suite() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba_scenes")
+}
+
+/// An octahedron split `level` times into four, pushed onto the unit sphere; no normals, so
+/// that the reader computes them.
+fn octasphere(level: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let mut p = vec![Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 2, 4],
+        [2, 1, 4],
+        [1, 3, 4],
+        [3, 0, 4],
+        [2, 0, 5],
+        [1, 2, 5],
+        [3, 1, 5],
+        [0, 3, 5],
+    ];
+    for _ in 0..level {
+        let mut mids = std::collections::HashMap::new();
+        let mut mid = |a: u32, b: u32, p: &mut Vec<Vec3>| {
+            *mids.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                p.push((p[a as usize] + p[b as usize]).normalize());
+                p.len() as u32 - 1
+            })
+        };
+        f = f
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let (ab, bc, ca) = (mid(a, b, &mut p), mid(b, c, &mut p), mid(c, a, &mut p));
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    (p, f)
+}
+
+/// The serialized files of the suite: name, meshes, double precision.
+fn assets() -> Vec<(&'static str, Vec<SerializedMesh>, bool)> {
+    let (positions, indices) = octasphere(3);
+    let ball = SerializedMesh {
+        name: "ball".to_string(),
+        positions,
+        indices,
+        ..Default::default()
+    };
+    // A floor tile with normals, texture coordinates and colours.
+    let tile = SerializedMesh {
+        name: "tile".to_string(),
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
+        normals: Some(vec![Vec3::Z; 4]),
+        texcoords: Some(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]),
+        colors: Some(vec![Vec3::new(0.8, 0.6, 0.4); 4]),
+        face_normals: false,
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+    };
+    let mut faceted = ball.clone();
+    faceted.name = "faceted ball".to_string();
+    faceted.face_normals = true;
+    vec![
+        ("ball_and_tile.serialized", vec![ball, tile], false),
+        ("faceted_double.serialized", vec![faceted], true),
+    ]
+}
+
+#[test]
+#[ignore = "rewrites tests/mitsuba_scenes/meshes/*.serialized"]
+fn write_serialized_assets() {
+    for (name, meshes, double) in assets() {
+        std::fs::write(
+            suite().join("meshes").join(name),
+            write_serialized(&meshes, double),
+        )
+        .unwrap();
+    }
+}
+
+#[test]
+fn serialized_assets_are_up_to_date() {
+    for (name, meshes, double) in assets() {
+        let _ = double;
+        let committed = std::fs::read(suite().join("meshes").join(name)).unwrap();
+        for (i, m) in meshes.iter().enumerate() {
+            assert!(
+                parse_serialized(&committed, i as u32).unwrap() == *m,
+                "mesh {i} of {name} differs from the suite's: rerun write_serialized_assets"
+            );
+        }
+    }
+}
+
+#[test]
+fn serialized_meshes_read_as_mitsuba_reads_them() {
+    // Mitsuba 3.9.1 (check_serialized.py) reads 258 vertices and 512 triangles in the ball,
+    // 4 and 2 in the tile, bounds [-1, 1]³ and [-1, 1]² × {0}.
+    let file = suite().join("meshes/ball_and_tile.serialized");
+    let t = caustic::geometry::Transform::IDENTITY;
+    let ball = caustic::io::serialized::load_serialized(&file, 0, &t).unwrap();
+    assert_eq!((ball.positions().len(), ball.triangle_count()), (258, 512));
+    let b = ball.bounds();
+    assert!((b.min + Vec3::ONE).abs().max_element() < 1e-6);
+    assert!((b.max - Vec3::ONE).abs().max_element() < 1e-6);
+    let tile = caustic::io::serialized::load_serialized(&file, 1, &t).unwrap();
+    assert_eq!((tile.positions().len(), tile.triangle_count()), (4, 2));
+    assert_eq!(tile.normals().unwrap(), &[Vec3::Z; 4]);
+    let faceted = suite().join("meshes/faceted_double.serialized");
+    let f = caustic::io::serialized::load_serialized(&faceted, 0, &t).unwrap();
+    assert!(
+        f.normals().is_none(),
+        "the face-normals flag drops the normals"
+    );
+}
+
+#[test]
+fn computed_vertex_normals_are_mitsubas() {
+    // The ball stretched to an ellipsoid: the normals Mitsuba 3.9.1 computes for it (printed by
+    // mi.traverse(shape)["vertex_normals"] for the same file and to_world), at four vertices.
+    let xml = format!(
+        r#"<scene version="3.0.0">
+            <sensor type="perspective"/>
+            <shape type="serialized">
+                <string name="filename" value="{}"/>
+                <transform name="to_world"><scale x="2"/></transform>
+            </shape>
+        </scene>"#,
+        suite().join("meshes/ball_and_tile.serialized").display()
+    );
+    let scene = caustic::io::mitsuba::parse(&xml, Path::new("ellipsoid.xml")).unwrap();
+    let caustic::geometry::shape::Shape::Mesh(mesh) = &scene.objects[0].shape else {
+        panic!("a mesh")
+    };
+    let normals = mesh.normals().expect("computed normals");
+    let mitsuba = [
+        (6, [0.45222, 0.891907, 0.0]),
+        (20, [0.783, 0.0, 0.622021]),
+        (100, [-0.318654, 0.947871, 0.0]),
+        (257, [0.39205, -0.517025, -0.760909]),
+    ];
+    for (i, n) in mitsuba {
+        let d = (normals[i] - Vec3::from(n)).abs().max_element();
+        assert!(d < 2e-6, "vertex {i}: {} vs Mitsuba's {n:?}", normals[i]);
+    }
+}
