@@ -67,7 +67,7 @@ pub fn ray_rate(scene: &Scene) -> f64 {
     let rays = scene.camera.rays();
     let lights: Vec<_> = scene.lights.iter().filter_map(|l| l.position()).collect();
     let (width, height) = (scene.camera.width, scene.camera.height);
-    scene.intersect(&rays.ray(0.5, 0.5), f32::INFINITY); // builds the BVH
+    scene.intersect(&rays.ray(0.5, 0.5, (0.5, 0.5)), f32::INFINITY); // builds the BVH
     let rates = (0..3)
         .map(|_| {
             let start = Instant::now();
@@ -77,7 +77,7 @@ pub fn ray_rate(scene: &Scene) -> f64 {
                     let mut traced = 0u64;
                     for x in 0..width {
                         traced += 1;
-                        let ray = rays.ray(x as f32 + 0.5, y as f32 + 0.5);
+                        let ray = rays.ray(x as f32 + 0.5, y as f32 + 0.5, (0.5, 0.5));
                         let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
                             continue;
                         };

@@ -23,7 +23,7 @@ pub fn specular_mask(scene: &Scene, n: u32) -> Vec<bool> {
                 let u = x as f32 + ((s % n) as f32 + 0.5) / n as f32;
                 let v = y as f32 + ((s / n) as f32 + 0.5) / n as f32;
                 scene
-                    .intersect(&rays.ray(u, v), f32::INFINITY)
+                    .intersect(&rays.ray(u, v, (0.5, 0.5)), f32::INFINITY)
                     .is_some_and(|found| !scene.material_of(found.object).is_diffuse())
             });
         }

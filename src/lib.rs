@@ -21,6 +21,7 @@ pub mod color;
 pub mod compare;
 pub mod counters;
 pub mod film;
+pub mod filter;
 pub mod geometry;
 pub mod integrator;
 pub mod io;

@@ -228,7 +228,14 @@ where
                         } else {
                             hammersley(s, spp, offset)
                         };
-                        let ray = rays.ray(x as f32 + u, y as f32 + v);
+                        // A lens sample only for cameras that use one, so that the others'
+                        // random sequences stay as they were.
+                        let lens = if rays.uses_lens_sample() {
+                            (rng.next_f32(), rng.next_f32())
+                        } else {
+                            (0.5, 0.5)
+                        };
+                        let ray = rays.ray(x as f32 + u, y as f32 + v, lens);
                         sum += sanitize(radiance(&ray, &mut rng, scratch));
                     }
                     out.push(sum / spp as f32);

@@ -6,6 +6,7 @@
 use crate::accel::Accel;
 use crate::camera::Camera;
 use crate::color::Rgb;
+use crate::filter::Filter;
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::light::Light;
@@ -98,6 +99,24 @@ pub struct RenderSettings {
     pub global_gather_count: usize,
     /// Physically based mode: final-gather rays per camera sample at the first diffuse hit.
     pub final_gather_rays: u32,
+    /// The pixel reconstruction filter the film weighs samples by.
+    pub filter: Filter,
+    /// Path depth (in surface interactions) from which Russian roulette may end paths
+    /// (Mitsuba's `rr_depth`, default 5).
+    pub rr_depth: u32,
+    /// Whether the camera sees emitters directly as black (Mitsuba's `hide_emitters`); they
+    /// still light the scene.
+    pub hide_emitters: bool,
+    /// Only light that reaches the camera after one bounce: emitters seen directly and direct
+    /// light on surfaces, seen directly or through specular surfaces (Mitsuba's `direct`
+    /// integrator); no caustics, no indirect light.
+    pub direct_only: bool,
+    /// Whether the scene asked for the second moment of the pixel values as well (Mitsuba's
+    /// `moment` integrator), for an extra output layer.
+    pub second_moment: bool,
+    /// The integrator a foreign scene file asked for (Mitsuba's `type`, such as `path`), when
+    /// caustic renders it with its own.
+    pub requested_integrator: Option<String>,
 }
 
 impl Default for RenderSettings {
@@ -118,6 +137,12 @@ impl Default for RenderSettings {
             global_map: true,
             global_gather_count: 100,
             final_gather_rays: 4,
+            filter: Filter::Box,
+            rr_depth: 5,
+            hide_emitters: false,
+            direct_only: false,
+            second_moment: false,
+            requested_integrator: None,
         }
     }
 }

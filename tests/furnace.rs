@@ -24,14 +24,14 @@ use std::f32::consts::PI;
 
 fn furnace(global_map: bool) -> Scene {
     Scene {
-        camera: Camera {
-            position: Vec3::new(0.1, -0.2, 0.4),
-            look_at: Vec3::new(0.0, 0.0, -1.0),
-            up: Vec3::Y,
-            fov_y_degrees: 70.0,
-            width: 40,
-            height: 30,
-        },
+        camera: Camera::pinhole(
+            Vec3::new(0.1, -0.2, 0.4),
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::Y,
+            70.0,
+            40,
+            30,
+        ),
         background: Rgb::ZERO,
         lights: vec![Light::Point(PointLight {
             position: Vec3::ZERO,

@@ -124,7 +124,7 @@ fn a_bare_sensor_takes_mitsubas_defaults() {
     close_v(c.up, Vec3::Y, "up");
     // focal_length 50mm on a 36 × 24 mm film: a diagonal fov of 46.793°, which on a 4:3 film
     // is 2·atan(0.6·tan(23.3965°)) = 29.1055° vertically.
-    close(c.fov_y_degrees, 29.105_46, "vertical fov");
+    close(c.fov_y_degrees().unwrap(), 29.105_46, "vertical fov");
     assert_eq!(scene.settings.samples_per_pixel, 4);
     assert_eq!(scene.settings.integrator, Integrator::PhotonMapping);
     assert_eq!(scene.background, Rgb::ZERO);
@@ -150,17 +150,26 @@ fn camera_with(fov: &str, axis: Option<&str>, width: u32, height: u32) -> Scene 
 fn fov_axes_convert_to_the_vertical_fov() {
     // x (the default): tan(fy/2) = tan(45°) / (4/3) = 0.75, fy = 2·36.8699°.
     close(
-        camera_with("90", None, 640, 480).camera.fov_y_degrees,
+        camera_with("90", None, 640, 480)
+            .camera
+            .fov_y_degrees()
+            .unwrap(),
         73.739_8,
         "x default",
     );
     close(
-        camera_with("90", Some("x"), 640, 480).camera.fov_y_degrees,
+        camera_with("90", Some("x"), 640, 480)
+            .camera
+            .fov_y_degrees()
+            .unwrap(),
         73.739_8,
         "x",
     );
     close(
-        camera_with("50", Some("y"), 640, 480).camera.fov_y_degrees,
+        camera_with("50", Some("y"), 640, 480)
+            .camera
+            .fov_y_degrees()
+            .unwrap(),
         50.0,
         "y",
     );
@@ -168,7 +177,8 @@ fn fov_axes_convert_to_the_vertical_fov() {
     close(
         camera_with("90", Some("diagonal"), 640, 480)
             .camera
-            .fov_y_degrees,
+            .fov_y_degrees()
+            .unwrap(),
         61.927_5,
         "diagonal",
     );
@@ -176,14 +186,16 @@ fn fov_axes_convert_to_the_vertical_fov() {
     close(
         camera_with("50", Some("smaller"), 640, 480)
             .camera
-            .fov_y_degrees,
+            .fov_y_degrees()
+            .unwrap(),
         50.0,
         "smaller",
     );
     close(
         camera_with("90", Some("larger"), 640, 480)
             .camera
-            .fov_y_degrees,
+            .fov_y_degrees()
+            .unwrap(),
         73.739_8,
         "larger",
     );
@@ -191,14 +203,16 @@ fn fov_axes_convert_to_the_vertical_fov() {
     close(
         camera_with("60", Some("smaller"), 480, 640)
             .camera
-            .fov_y_degrees,
+            .fov_y_degrees()
+            .unwrap(),
         75.178_2,
         "portrait",
     );
     close(
         camera_with("60", Some("larger"), 480, 640)
             .camera
-            .fov_y_degrees,
+            .fov_y_degrees()
+            .unwrap(),
         60.0,
         "portrait larger",
     );
@@ -221,7 +235,9 @@ fn a_lookat_gives_the_camera_frame_with_x_to_the_left() {
     // Mitsuba's +x is up × dir = y × (−z) = −x: the left of the image. Our camera's right edge
     // must therefore look towards +x.
     let rays = c.rays();
-    let right = rays.ray(c.width as f32, c.height as f32 * 0.5).dir;
+    let right = rays
+        .ray(c.width as f32, c.height as f32 * 0.5, (0.5, 0.5))
+        .dir;
     assert!(right.x > 0.0, "{right}");
 }
 
@@ -297,7 +313,14 @@ fn cameras_that_cannot_be_represented_are_rejected() {
 
     let text = scene_xml(r#"<sensor type="thinlens"/>"#);
     let e = fail(&text);
-    assert_error(&e, &text, "thinlens", 0, "scene/sensor", &["pinhole"]);
+    assert_error(
+        &e,
+        &text,
+        "<sensor",
+        0,
+        "scene/sensor/float[@name='aperture_radius']",
+        &["needs its `aperture_radius`"],
+    );
 
     let text = scene_xml(
         r#"<sensor type="perspective">
@@ -382,17 +405,17 @@ fn films_filters_and_samplers() {
 
     let text = scene_xml(
         r#"<sensor type="perspective">
-            <film type="hdrfilm"><rfilter type="gaussian"/></film>
+            <film type="hdrfilm"><rfilter type="bilinear"/></film>
         </sensor>"#,
     );
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "gaussian",
+        "bilinear",
         0,
         "scene/sensor/film/rfilter",
-        &["box"],
+        &["unknown reconstruction filter type", "`gaussian`"],
     );
 }
 
@@ -1160,15 +1183,15 @@ fn unknown_plugin_types_are_errors_at_the_type() {
         &["unknown shape type", "`sphere`"],
     );
 
-    let text = scene_xml(r#"<integrator type="direct"/>"#);
+    let text = scene_xml(r#"<integrator type="aov"/>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "direct\"",
+        "aov\"",
         0,
         "scene/integrator",
-        &["not supported"],
+        &["\"aov\" is not supported", "radiance only"],
     );
 }
 

@@ -932,14 +932,7 @@ fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
             show_vector(forward)
         )));
     }
-    let camera = Camera {
-        position: position.value,
-        look_at: look_at.value,
-        up: up.value,
-        fov_y_degrees: fov,
-        width,
-        height,
-    };
+    let camera = Camera::pinhole(position.value, look_at.value, up.value, fov, width, height);
     Ok((camera, background, samples_per_pixel))
 }
 
@@ -1379,6 +1372,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         global_map,
         global_gather_count,
         final_gather_rays,
+        ..RenderSettings::default()
     })
 }
 

@@ -78,7 +78,7 @@ impl IlluminationMap {
             for i in 0..=STEPS {
                 let x = image.0 as f32 * i as f32 / STEPS as f32;
                 let y = image.1 as f32 * j as f32 / STEPS as f32;
-                let ray = camera.ray(x, y);
+                let ray = camera.ray(x, y, (0.5, 0.5));
                 if let Some(hit) = plane.intersect(&ray, f32::INFINITY) {
                     let (u, v) = to_uv(hit.point);
                     let u = u.clamp(fu - limit, fu + limit);

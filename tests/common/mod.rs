@@ -52,14 +52,14 @@ pub fn matte() -> Material {
 /// `floor_y`, lit by a point light at `light`.
 pub fn ball_over_floor(radius: f32, n: f32, floor_y: f32, light: Vec3, photons: u64) -> Scene {
     Scene {
-        camera: Camera {
-            position: Vec3::new(0.0, 2.0, 10.0),
-            look_at: Vec3::new(0.0, floor_y, 0.0),
-            up: Vec3::Y,
-            fov_y_degrees: 40.0,
-            width: 64,
-            height: 48,
-        },
+        camera: Camera::pinhole(
+            Vec3::new(0.0, 2.0, 10.0),
+            Vec3::new(0.0, floor_y, 0.0),
+            Vec3::Y,
+            40.0,
+            64,
+            48,
+        ),
         background: Rgb::ZERO,
         lights: vec![point_light(light, 1.0)],
         materials: vec![lossless_glass(n), matte()],

@@ -1,11 +1,12 @@
 //! The walk over `<scene>`: its children in order, and the [`Scene`] they make.
 
+use super::integrator::IntegratorSettings;
 use super::sensor::SensorSettings;
 use super::xml::{El, Read, did_you_mean};
 use super::{Reader, depths};
 use crate::color::Rgb;
-use crate::geometry::Aabb;
 use crate::geometry::shape::Shape;
+use crate::geometry::{Aabb, Vec3};
 use crate::scene::{Integrator, Object, RenderSettings, Scene};
 
 impl Reader {
@@ -48,7 +49,7 @@ impl Reader {
         }
 
         let mut sensor: Option<(SensorSettings, El)> = None;
-        let mut integrator: Option<(Option<i64>, El)> = None;
+        let mut integrator: Option<(IntegratorSettings, El)> = None;
         for child in root.children()? {
             match child.tag() {
                 "bsdf" => {
@@ -120,20 +121,55 @@ impl Reader {
             ));
         };
 
+        let mitsuba = integrator.map(|(s, _)| s).unwrap_or_default();
         let mut settings = RenderSettings {
+            // Until caustic's progressive integrator lands, photon mapping renders what every
+            // Mitsuba light transport integrator renders.
             integrator: Integrator::PhotonMapping,
             samples_per_pixel: sensor.samples_per_pixel,
+            filter: sensor.filter,
+            rr_depth: mitsuba.rr_depth,
+            hide_emitters: mitsuba.hide_emitters,
+            direct_only: mitsuba.direct_only,
+            second_moment: mitsuba.second_moment,
+            requested_integrator: Some(mitsuba.kind.clone()),
             ..RenderSettings::default()
         };
         if let Some(seed) = sensor.seed {
             settings.seed = seed;
         }
-        // Mitsuba's path tracers default to max_depth = -1 (unbounded).
-        let max_depth = integrator.as_ref().and_then(|(d, _)| *d).unwrap_or(-1);
-        let (camera_depth, photon_bounces) = depths(max_depth);
+        let (camera_depth, photon_bounces) = depths(mitsuba.max_depth);
         settings.max_depth = camera_depth;
         settings.max_photon_bounces = photon_bounces;
         settings.gather_radius = default_gather_radius(&self.objects);
+
+        // The far clipping plane: exact when nothing lies beyond it.
+        let (far, far_loc) = &sensor.far_clip;
+        let eye = sensor.camera.position;
+        let farthest = self
+            .objects
+            .iter()
+            .filter_map(|o| o.shape.bounds())
+            .flat_map(|b| {
+                (0..8).map(move |i| {
+                    Vec3::new(
+                        if i & 1 == 0 { b.min.x } else { b.max.x },
+                        if i & 2 == 0 { b.min.y } else { b.max.y },
+                        if i & 4 == 0 { b.min.z } else { b.max.z },
+                    )
+                })
+            })
+            .map(|c| (c - eye).length())
+            .fold(0.0f32, f32::max);
+        if farthest > *far {
+            self.warn(
+                far_loc,
+                format!(
+                    "`far_clip` ({far}) is approximated: the scene reaches {farthest:.4} from the \
+                     camera, and caustic does not clip what lies beyond"
+                ),
+            );
+        }
 
         Ok(Scene {
             camera: sensor.camera,

@@ -3,7 +3,8 @@
 use super::transform::uniform_scale;
 use super::xml::{El, Loc, Nested, Props, Read, quoted};
 use super::{Reader, at_most_one, check, plugin_type};
-use crate::camera::Camera;
+use crate::camera::{Camera, Crop, Projection};
+use crate::filter::Filter;
 use crate::geometry::Vec3;
 use crate::io::scene_toml::{MAX_IMAGE_SIZE, MAX_SAMPLES_PER_PIXEL};
 use glam::Affine3A;
@@ -12,11 +13,23 @@ use glam::Affine3A;
 const DEFAULT_WIDTH: u32 = 768;
 const DEFAULT_HEIGHT: u32 = 576;
 
+/// What a `<film>` gives: the film's size, its crop window (`x`, `y`, width, height in
+/// pixels) when it has one, and its filter.
+struct Film {
+    width: u32,
+    height: u32,
+    crop: Option<(u32, u32, u32, u32)>,
+    filter: Filter,
+}
+
 /// What the sensor element gives.
 pub(super) struct SensorSettings {
     pub camera: Camera,
     pub samples_per_pixel: u32,
     pub seed: Option<u64>,
+    pub filter: Filter,
+    /// The far clipping distance, and where it was set (or the sensor, for the default).
+    pub far_clip: (f32, Loc),
 }
 
 /// Mitsuba's `parse_fov`: the horizontal field of view in degrees from `fov` measured along
@@ -92,14 +105,15 @@ pub fn rounded_sample_count(sampler: &str, n: u32) -> u32 {
 impl Reader {
     /// `<sensor type="perspective">` with its film and sampler.
     pub(super) fn sensor(&mut self, el: El) -> Read<SensorSettings> {
-        plugin_type(
+        let kind = plugin_type(
             &el,
             "sensor",
-            &["perspective"],
+            &["perspective", "thinlens", "orthographic"],
             &[
-                ("thinlens", "caustic's camera is a pinhole"),
-                ("orthographic", "caustic's camera is a perspective pinhole"),
-                ("telecentric", "caustic's camera is a perspective pinhole"),
+                (
+                    "telecentric",
+                    "caustic's orthographic camera has no lens to focus",
+                ),
                 ("radiancemeter", "caustic renders images"),
                 ("irradiancemeter", "caustic renders images"),
                 ("distant", "caustic renders images"),
@@ -109,20 +123,41 @@ impl Reader {
         let props = Props::read(el, &["film", "sampler"])?;
         let film = at_most_one(&props, "film", "a sensor has one film")?;
         let sampler = at_most_one(&props, "sampler", "a sensor has one sampler")?;
-        let (width, height) = match film {
+        let film = match film {
             Some(f) => self.film(f)?,
-            None => (DEFAULT_WIDTH, DEFAULT_HEIGHT),
+            None => Film {
+                width: DEFAULT_WIDTH,
+                height: DEFAULT_HEIGHT,
+                crop: None,
+                // Mitsuba's default reconstruction filter.
+                filter: Filter::Gaussian { stddev: 0.5 },
+            },
         };
+        let (width, height) = (film.width, film.height);
         let (samples_per_pixel, seed) = match sampler {
             Some(s) => self.sampler(s)?,
-            // Mitsuba's default sampler: independent, 4 samples per pixel.
-            None => (4, None),
+            None => {
+                self.warn(
+                    &el.loc(),
+                    "Mitsuba's default sampler (\"independent\", 4 samples per pixel) is \
+                     approximated by caustic's stratified pattern: the same expected image, \
+                     different noise",
+                );
+                (4, None)
+            }
         };
         let aspect = width as f64 / height as f64;
 
-        let fov = props.float("fov")?;
-        let focal = props.string("focal_length")?;
-        let axis = props.string("fov_axis")?;
+        let perspective = kind != "orthographic";
+        let (fov, focal, axis) = if perspective {
+            (
+                props.float("fov")?,
+                props.string("focal_length")?,
+                props.string("fov_axis")?,
+            )
+        } else {
+            (None, None, None)
+        };
         let x_fov = match (&fov, &focal) {
             (Some(_), Some((_, loc))) => {
                 return Err(loc.problem("give either `fov` or `focal_length`, not both"));
@@ -174,7 +209,7 @@ impl Reader {
             }
         };
         let fov_y = vertical_fov(x_fov, aspect) as f32;
-        if !(fov_y > 0.0 && fov_y < 180.0) {
+        if perspective && !(fov_y > 0.0 && fov_y < 180.0) {
             let loc = fov.map_or_else(|| el.loc(), |(_, l)| l);
             return Err(loc.problem(format!(
                 "gives a vertical field of view of {fov_y} degrees on a {width}×{height} film, \
@@ -182,40 +217,89 @@ impl Reader {
             )));
         }
 
-        // The clipping planes are checked as Mitsuba checks them, then ignored.
+        // The clipping planes, checked as Mitsuba checks them: rays start on the near plane;
+        // the far one is compared with the scene's extent once all shapes are read.
         let near = props.float("near_clip")?;
         let far = props.float("far_clip")?;
         let near_value = match &near {
             Some((v, loc)) => check(*v, loc, |v| v > 0.0, "greater than 0")?,
             None => 1e-2,
         };
-        if let Some((v, loc)) = &far {
-            check(
-                *v,
-                loc,
-                |v| v > near_value,
-                &format!("greater than `near_clip` ({near_value})"),
-            )?;
-        } else if near_value >= 1e4 {
-            let (_, loc) = near.unwrap();
-            return Err(loc.problem("must be smaller than `far_clip` (10000 by default)"));
-        }
+        let far_clip = match &far {
+            Some((v, loc)) => (
+                check(
+                    *v,
+                    loc,
+                    |v| v > near_value,
+                    &format!("greater than `near_clip` ({near_value})"),
+                )?,
+                loc.clone(),
+            ),
+            None => {
+                if let Some((_, loc)) = &near {
+                    if near_value >= 1e4 {
+                        return Err(
+                            loc.problem("must be smaller than `far_clip` (10000 by default)")
+                        );
+                    }
+                }
+                (1e4, el.loc())
+            }
+        };
 
         let (m, loc) = match props.transform("to_world")? {
             Some((m, loc)) => (m, loc),
             None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
         };
-        let camera = camera_from_matrix(&m, &loc, fov_y, width, height)?;
+        let projection = match kind {
+            "perspective" => Projection::Perspective {
+                fov_y_degrees: fov_y,
+            },
+            "thinlens" => {
+                let (aperture_radius, aperture_loc) =
+                    props.float("aperture_radius")?.ok_or_else(|| {
+                        props
+                            .missing("float", "aperture_radius")
+                            .problem("a \"thinlens\" sensor needs its `aperture_radius`")
+                    })?;
+                check(aperture_radius, &aperture_loc, |r| r >= 0.0, "at least 0")?;
+                let focus_distance = match props.float("focus_distance")? {
+                    // Mitsuba's projective cameras focus at the far plane by default.
+                    None => far_clip.0,
+                    Some((d, loc)) => check(d, &loc, |d| d > 0.0, "greater than 0")?,
+                };
+                Projection::ThinLens {
+                    fov_y_degrees: fov_y,
+                    // As Mitsuba does, a zero aperture is the smallest one.
+                    aperture_radius: aperture_radius.max(f32::EPSILON),
+                    focus_distance,
+                }
+            }
+            _ => orthographic(&m, &loc, aspect as f32)?,
+        };
+        let mut camera = camera_from_matrix(&m, &loc, projection, width, height)?;
+        camera.near_clip = near_value;
+        if let Some((x, y, w, h)) = film.crop {
+            camera.width = w;
+            camera.height = h;
+            camera.crop = Some(Crop {
+                film_aspect: aspect as f32,
+                x: (x as f32 / width as f32, (x + w) as f32 / width as f32),
+                y: (y as f32 / height as f32, (y + h) as f32 / height as f32),
+            });
+        }
         props.finish()?;
         Ok(SensorSettings {
             camera,
             samples_per_pixel,
             seed,
+            filter: film.filter,
+            far_clip,
         })
     }
 
-    /// `<film type="hdrfilm">`: its size.
-    fn film(&mut self, nested: Nested) -> Read<(u32, u32)> {
+    /// `<film type="hdrfilm">`: its size, crop window and reconstruction filter.
+    fn film(&mut self, nested: Nested) -> Read<Film> {
         let el = nested.obj;
         plugin_type(
             &el,
@@ -224,73 +308,144 @@ impl Reader {
             &[("specfilm", "caustic renders RGB")],
         )?;
         let props = Props::read(el, &["rfilter"])?;
-        let size = |name: &'static str, default: u32| -> Read<u32> {
+        let size = |name: &'static str, default: u32, min: i64| -> Read<(u32, Option<Loc>)> {
             match props.integer(name)? {
-                None => Ok(default),
+                None => Ok((default, None)),
                 Some((v, loc)) => {
-                    if v < 1 || v > MAX_IMAGE_SIZE as i64 {
+                    if v < min || v > MAX_IMAGE_SIZE as i64 {
                         return Err(loc.problem(format!(
-                            "`{name}` must be between 1 and {MAX_IMAGE_SIZE} pixels, found {v}"
+                            "`{name}` must be between {min} and {MAX_IMAGE_SIZE} pixels, found {v}"
                         )));
                     }
-                    Ok(v as u32)
+                    Ok((v as u32, Some(loc)))
                 }
             }
         };
-        let width = size("width", DEFAULT_WIDTH)?;
-        let height = size("height", DEFAULT_HEIGHT)?;
-        // The output format is chosen by caustic's command line; these are checked and ignored.
-        let one_of = |name: &'static str, values: &[&str]| -> Read<()> {
+        let (width, _) = size("width", DEFAULT_WIDTH, 1)?;
+        let (height, _) = size("height", DEFAULT_HEIGHT, 1)?;
+        let (x, _) = size("crop_offset_x", 0, 0)?;
+        let (y, _) = size("crop_offset_y", 0, 0)?;
+        let (w, w_loc) = size("crop_width", width.saturating_sub(x).max(1), 1)?;
+        let (h, h_loc) = size("crop_height", height.saturating_sub(y).max(1), 1)?;
+        for (offset, extent, full, axis, loc) in [
+            (x, w, width, "width", w_loc),
+            (y, h, height, "height", h_loc),
+        ] {
+            if u64::from(offset) + u64::from(extent) > u64::from(full) {
+                let loc = loc.unwrap_or_else(|| el.loc());
+                return Err(loc.problem(format!(
+                    "the crop window ({offset} + {extent} pixels) runs past the film's {axis} of \
+                     {full}"
+                )));
+            }
+        }
+        let crop = (x, y, w, h) != (0, 0, width, height);
+        // The image format is chosen by caustic's `-o`: what it cannot write is approximated.
+        let mut one_of = |name: &'static str, values: &[&str], exact: &[&str], how: &str| {
             if let Some((v, loc)) = props.string(name)? {
-                if !values.contains(&v.to_ascii_lowercase().as_str()) {
+                let lower = v.to_ascii_lowercase();
+                if !values.contains(&lower.as_str()) {
                     return Err(loc.problem(format!(
                         "`{name}` must be one of {}, found {v:?}",
                         quoted(values.iter().copied())
                     )));
                 }
+                if !exact.contains(&lower.as_str()) {
+                    self.warn(&loc, format!("`{name}` = {v:?} is approximated: {how}"));
+                }
             }
             Ok(())
         };
-        one_of("file_format", &["openexr", "exr", "rgbe", "hdr", "pfm"])?;
+        one_of(
+            "file_format",
+            &["openexr", "exr", "rgbe", "hdr", "pfm"],
+            &["openexr", "exr", "pfm"],
+            "caustic writes the format `-o` names (.exr, .pfm or .png)",
+        )?;
         one_of(
             "pixel_format",
             &["luminance", "luminance_alpha", "rgb", "rgba", "xyz", "xyza"],
+            &["rgb"],
+            "caustic writes linear RGB without alpha",
         )?;
-        one_of("component_format", &["float16", "float32", "uint32"])?;
-        if let Some(rfilter) =
-            at_most_one(&props, "rfilter", "a film has one reconstruction filter")?
-        {
-            plugin_type(
-                &rfilter.obj,
-                "reconstruction filter",
-                &["box"],
-                &[
-                    (
-                        "gaussian",
-                        "caustic averages the samples of each pixel (a box filter)",
-                    ),
-                    (
-                        "tent",
-                        "caustic averages the samples of each pixel (a box filter)",
-                    ),
-                    (
-                        "mitchell",
-                        "caustic averages the samples of each pixel (a box filter)",
-                    ),
-                    (
-                        "catmullrom",
-                        "caustic averages the samples of each pixel (a box filter)",
-                    ),
-                    (
-                        "lanczos",
-                        "caustic averages the samples of each pixel (a box filter)",
-                    ),
-                ],
-            )?;
-            Props::read(rfilter.obj, &[])?.finish()?;
+        one_of(
+            "component_format",
+            &["float16", "float32", "uint32"],
+            &["float32"],
+            "caustic writes 32-bit floats",
+        )?;
+        if let Some((true, loc)) = props.boolean("sample_border")? {
+            self.warn(
+                &loc,
+                "`sample_border` is approximated: samples outside the image (or crop window) \
+                 are not drawn",
+            );
+        }
+        // Kahan summation changes nothing but rounding.
+        props.boolean("compensate")?;
+        let filter = match at_most_one(&props, "rfilter", "a film has one reconstruction filter")? {
+            Some(r) => self.rfilter(r)?,
+            // Mitsuba's default: a Gaussian of standard deviation 0.5.
+            None => Filter::Gaussian { stddev: 0.5 },
+        };
+        props.finish()?;
+        Ok(Film {
+            width,
+            height,
+            crop: crop.then_some((x, y, w, h)),
+            filter,
+        })
+    }
+
+    /// `<rfilter>`: one of Mitsuba's reconstruction filters with its parameters.
+    fn rfilter(&mut self, nested: Nested) -> Read<Filter> {
+        let el = nested.obj;
+        let kind = plugin_type(
+            &el,
+            "reconstruction filter",
+            &[
+                "box",
+                "tent",
+                "gaussian",
+                "mitchell",
+                "catmullrom",
+                "lanczos",
+            ],
+            &[],
+        )?;
+        let props = Props::read(el, &[])?;
+        let mut filter = Filter::mitsuba_default(kind).expect("a filter Mitsuba has");
+        match &mut filter {
+            Filter::Tent { radius } => {
+                if let Some((r, loc)) = props.float("radius")? {
+                    *radius = check(r, &loc, |r| r > 0.0 && r <= 16.0, "in (0, 16] pixels")?;
+                }
+            }
+            Filter::Gaussian { stddev } => {
+                if let Some((s, loc)) = props.float("stddev")? {
+                    *stddev = check(s, &loc, |s| s > 0.0 && s <= 4.0, "in (0, 4] pixels")?;
+                }
+            }
+            Filter::Mitchell { b, c } if kind == "mitchell" => {
+                if let Some((v, loc)) = props.float("B")? {
+                    *b = check(v, &loc, f32::is_finite, "finite")?;
+                }
+                if let Some((v, loc)) = props.float("C")? {
+                    *c = check(v, &loc, f32::is_finite, "finite")?;
+                }
+            }
+            Filter::Lanczos { lobes } => {
+                if let Some((n, loc)) = props.integer("lobes")? {
+                    if !(1..=16).contains(&n) {
+                        return Err(loc.problem(format!("must be between 1 and 16, found {n}")));
+                    }
+                    *lobes = n as u32;
+                }
+            }
+            _ => {}
         }
         props.finish()?;
-        Ok((width, height))
+        Ok(filter)
     }
 
     /// `<sampler>`: the samples per pixel (as Mitsuba rounds them) and the seed.
@@ -337,21 +492,40 @@ impl Reader {
         }
         props.finish()?;
         let count = rounded_sample_count(kind, count).min(MAX_SAMPLES_PER_PIXEL);
+        self.warn(
+            &el.loc(),
+            format!(
+                "the \"{kind}\" sampler is approximated by caustic's stratified pattern with \
+                 Mitsuba's sample count ({count}): the same expected image, different noise{}",
+                if seed.is_some() {
+                    "; `seed` selects caustic's own random sequence"
+                } else {
+                    ""
+                }
+            ),
+        );
         Ok((count, seed))
     }
 }
 
-/// The camera of a Mitsuba perspective sensor placed by `m`: Mitsuba's camera looks along its
-/// local +z with +y up and +x to the left of the image.
+/// The camera of a Mitsuba sensor placed by `m`: Mitsuba's camera looks along its local +z
+/// with +y up and +x to the left of the image.
 fn camera_from_matrix(
     m: &Affine3A,
     loc: &Loc,
-    fov_y: f32,
+    projection: Projection,
     width: u32,
     height: u32,
 ) -> Read<Camera> {
     let linear = m.matrix3;
-    let Some(scale) = uniform_scale(&linear) else {
+    let orthographic = matches!(projection, Projection::Orthographic { .. });
+    // An orthographic camera's scale sets its extent (see `orthographic`).
+    let scale = if orthographic {
+        Some(linear.z_axis.length())
+    } else {
+        uniform_scale(&linear)
+    };
+    let Some(scale) = scale.filter(|s| *s > 0.0) else {
         return Err(loc.problem(
             "the sensor's `to_world` must be a rotation and translation (with at most a uniform \
              scale): a shear or an unequal scale would distort the image",
@@ -365,13 +539,29 @@ fn camera_from_matrix(
     }
     let position = Vec3::from(m.translation);
     let forward = Vec3::from(linear.z_axis) / scale;
-    let up = Vec3::from(linear.y_axis) / scale;
-    Ok(Camera {
-        position,
-        look_at: position + forward,
-        up,
-        fov_y_degrees: fov_y,
-        width,
-        height,
+    let up = Vec3::from(linear.y_axis).normalize();
+    let mut camera = Camera::pinhole(position, position + forward, up, 1.0, width, height);
+    camera.projection = projection;
+    Ok(camera)
+}
+
+/// Mitsuba's orthographic projection through `m`: the camera sees the rectangle x ∈ [−1, 1],
+/// y ∈ [−1/a, 1/a] of its local plane (a = the film's width over height), stretched by the
+/// lengths of `m`'s x and y columns, which must be orthogonal to each other and to z.
+fn orthographic(m: &Affine3A, loc: &Loc, aspect: f32) -> Read<Projection> {
+    let (x, y, z) = (m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis);
+    let (lx, ly, lz) = (x.length(), y.length(), z.length());
+    let tolerance = 1e-4 * lx.max(ly).max(lz);
+    let orthogonal = x.dot(y).abs() <= tolerance * lx.max(ly)
+        && x.dot(z).abs() <= tolerance * lz.max(lx)
+        && y.dot(z).abs() <= tolerance * lz.max(ly);
+    if !(orthogonal && lx > 0.0 && ly > 0.0 && lz > 0.0) {
+        return Err(loc.problem(
+            "an orthographic sensor's `to_world` must scale its axes without shearing them",
+        ));
+    }
+    Ok(Projection::Orthographic {
+        half_width: lx,
+        half_height: ly / aspect,
     })
 }
