@@ -25,11 +25,10 @@ pub enum Projection {
         /// Distance along the view axis of the plane in focus, world units (> 0).
         focus_distance: f32,
     },
-    /// Parallel rays along the view direction from a rectangle centred on the camera.
+    /// Parallel rays along the view direction from a rectangle centred on the camera, its
+    /// width following from the image's aspect ratio.
     Orthographic {
-        /// Half the width of the visible rectangle, world units.
-        half_width: f32,
-        /// Half its height, world units.
+        /// Half the height of the visible rectangle, world units.
         half_height: f32,
     },
 }
@@ -113,10 +112,7 @@ impl Camera {
                 let tan_half = (fov_y_degrees.to_radians() * 0.5).tan();
                 (tan_half * aspect, tan_half)
             }
-            Projection::Orthographic {
-                half_width,
-                half_height,
-            } => (half_width, half_height),
+            Projection::Orthographic { half_height } => (half_height * aspect, half_height),
         };
         let model = match self.projection {
             Projection::Perspective { .. } => Model::Pinhole,
@@ -287,10 +283,7 @@ mod tests {
     fn projection_inverts_ray_generation() {
         let mut cameras = vec![camera()];
         let mut ortho = camera();
-        ortho.projection = Projection::Orthographic {
-            half_width: 3.0,
-            half_height: 1.5,
-        };
+        ortho.projection = Projection::Orthographic { half_height: 1.5 };
         cameras.push(ortho);
         let mut cropped = camera();
         cropped.crop = Some(Crop {
@@ -329,10 +322,7 @@ mod tests {
     #[test]
     fn orthographic_rays_are_parallel_and_span_the_rectangle() {
         let mut c = camera();
-        c.projection = Projection::Orthographic {
-            half_width: 2.0,
-            half_height: 1.0,
-        };
+        c.projection = Projection::Orthographic { half_height: 1.0 };
         let rays = c.rays();
         let corner = rays.ray(200.0, 0.0, CENTRE);
         assert_eq!(corner.dir, Vec3::new(0.0, 0.0, -1.0));

@@ -15,7 +15,7 @@
 //! check again.
 
 use super::SceneError;
-use crate::camera::Camera;
+use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
@@ -146,6 +146,10 @@ const CAMERA: Schema = Schema {
         "height",
         "samples_per_pixel",
         "background",
+        "model",
+        "aperture_radius",
+        "focus_distance",
+        "view_height",
     ],
 };
 const RENDER: Schema = Schema {
@@ -330,6 +334,21 @@ impl ShapeKind {
         }
     }
 }
+
+/// The camera models of `[camera] model`.
+#[derive(Clone, Copy)]
+enum CameraModel {
+    Pinhole,
+    ThinLens,
+    Orthographic,
+}
+
+/// The values of `model`.
+const CAMERA_MODELS: &[(&str, CameraModel)] = &[
+    ("pinhole", CameraModel::Pinhole),
+    ("thin_lens", CameraModel::ThinLens),
+    ("orthographic", CameraModel::Orthographic),
+];
 
 /// The values of `caustic_lookup`.
 const CAUSTIC_LOOKUPS: &[(&str, CausticLookup)] = &[
@@ -932,7 +951,54 @@ fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
             show_vector(forward)
         )));
     }
-    let camera = Camera::pinhole(position.value, look_at.value, up.value, fov, width, height);
+    let mut camera = Camera::pinhole(position.value, look_at.value, up.value, fov, width, height);
+    let model = choice(
+        t,
+        "model",
+        "camera model",
+        CAMERA_MODELS,
+        CameraModel::Pinhole,
+    )?;
+    let only_for = |name: &str, model: &str| -> Read<()> {
+        match t.get(name) {
+            Some(_) => Err(t
+                .at(name)
+                .problem(format!("applies to `model = \"{model}\"` cameras only"))),
+            None => Ok(()),
+        }
+    };
+    match model {
+        CameraModel::Pinhole => {
+            only_for("aperture_radius", "thin_lens")?;
+            only_for("focus_distance", "thin_lens")?;
+            only_for("view_height", "orthographic")?;
+        }
+        CameraModel::ThinLens => {
+            only_for("view_height", "orthographic")?;
+            let aperture_radius = t
+                .number("aperture_radius", None)?
+                .check(|r| r > 0.0, "greater than 0")?;
+            // In focus by default: the plane through `look_at`.
+            let focus_distance = t
+                .number("focus_distance", Some(view.length()))?
+                .check(|d| d > 0.0, "greater than 0")?;
+            camera.projection = Projection::ThinLens {
+                fov_y_degrees: fov,
+                aperture_radius,
+                focus_distance,
+            };
+        }
+        CameraModel::Orthographic => {
+            only_for("aperture_radius", "thin_lens")?;
+            only_for("focus_distance", "thin_lens")?;
+            let h = t
+                .number("view_height", None)?
+                .check(|h| h > 0.0, "greater than 0")?;
+            camera.projection = Projection::Orthographic {
+                half_height: 0.5 * h,
+            };
+        }
+    }
     Ok((camera, background, samples_per_pixel))
 }
 

@@ -546,8 +546,9 @@ fn camera_from_matrix(
 }
 
 /// Mitsuba's orthographic projection through `m`: the camera sees the rectangle x ∈ [−1, 1],
-/// y ∈ [−1/a, 1/a] of its local plane (a = the film's width over height), stretched by the
-/// lengths of `m`'s x and y columns, which must be orthogonal to each other and to z.
+/// y ∈ [−1/a, 1/a] of its local plane (a = the film's width over height), scaled by `m`, whose
+/// x and y columns must be orthogonal to each other and to z and of equal length (an unequal
+/// scale would stretch the image).
 fn orthographic(m: &Affine3A, loc: &Loc, aspect: f32) -> Read<Projection> {
     let (x, y, z) = (m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis);
     let (lx, ly, lz) = (x.length(), y.length(), z.length());
@@ -555,13 +556,13 @@ fn orthographic(m: &Affine3A, loc: &Loc, aspect: f32) -> Read<Projection> {
     let orthogonal = x.dot(y).abs() <= tolerance * lx.max(ly)
         && x.dot(z).abs() <= tolerance * lz.max(lx)
         && y.dot(z).abs() <= tolerance * lz.max(ly);
-    if !(orthogonal && lx > 0.0 && ly > 0.0 && lz > 0.0) {
+    if !(orthogonal && lx > 0.0 && lz > 0.0 && (lx - ly).abs() <= tolerance) {
         return Err(loc.problem(
-            "an orthographic sensor's `to_world` must scale its axes without shearing them",
+            "an orthographic sensor's `to_world` must scale x and y alike, without shearing: \
+             an unequal scale would stretch the image",
         ));
     }
     Ok(Projection::Orthographic {
-        half_width: lx,
         half_height: ly / aspect,
     })
 }
