@@ -1475,3 +1475,918 @@ fn load_scene_dispatches_on_the_extension() {
         "{e}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Scenes over several files: includes, search paths, aliases, parameters
+// ---------------------------------------------------------------------------------------------
+
+/// Writes `files` (relative path, contents) into a fresh scratch folder and returns it.
+fn files(name: &str, files: &[(&str, &str)]) -> PathBuf {
+    let dir = scratch(name);
+    for (path, text) in files {
+        let path = dir.join(path);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+    dir
+}
+
+const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="45"/></sensor>"#;
+
+#[track_caller]
+fn load_file(path: &Path, defines: &[&str]) -> Result<caustic::io::Loaded, caustic::io::LoadError> {
+    let mut options = caustic::io::LoadOptions::default();
+    for d in defines {
+        options.define(d).unwrap();
+    }
+    caustic::io::load_scene_with(path, &options)
+}
+
+#[track_caller]
+fn scene_error(path: &Path, defines: &[&str]) -> SceneError {
+    match load_file(path, defines) {
+        Err(caustic::io::LoadError::Scene(e)) => e,
+        Err(other) => panic!("not a scene error: {other}"),
+        Ok(_) => panic!("{} loaded", path.display()),
+    }
+}
+
+#[test]
+fn includes_splice_scenes_and_objects_in_place() {
+    let dir = files(
+        "include",
+        &[
+            (
+                "main.xml",
+                &format!(
+                    r#"<scene version="3.0.0">
+    {SENSOR}
+    <include filename="parts/lights.xml"/>
+    <shape type="sphere">
+        <include filename="parts/glass.xml"/>
+    </shape>
+    <shape type="sphere"><ref id="white"/></shape>
+</scene>"#
+                ),
+            ),
+            // Relative names in an included file start at its own folder.
+            (
+                "parts/lights.xml",
+                r#"<scene version="3.0.0">
+    <emitter type="point"><point name="position" value="0, 4, 0"/></emitter>
+    <include filename="more/white.xml"/>
+</scene>"#,
+            ),
+            (
+                "parts/more/white.xml",
+                r#"<scene version="3.0.0"><bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.9"/></bsdf></scene>"#,
+            ),
+            // A file whose root is one object stands for that object.
+            (
+                "parts/glass.xml",
+                r#"<bsdf version="3.0.0" type="dielectric"><float name="int_ior" value="1.33"/></bsdf>"#,
+            ),
+        ],
+    );
+    let loaded = load_file(&dir.join("main.xml"), &[]).unwrap_or_else(|e| panic!("{e}"));
+    let scene = loaded.scene;
+    assert_eq!(scene.lights.len(), 1);
+    assert_eq!(scene.objects.len(), 2);
+    match material_of(&scene, 0) {
+        Material::Dielectric(d) => close(d.int_ior, 1.33, "included bsdf"),
+        other => panic!("{other:?}"),
+    }
+    match material_of(&scene, 1) {
+        Material::Diffuse(d) => assert_eq!(d.reflectance, Rgb::splat(0.9)),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn errors_in_included_files_name_that_file_and_where_it_was_included() {
+    let dir = files(
+        "include-errors",
+        &[
+            (
+                "main.xml",
+                &format!(
+                    "<scene version=\"3.0.0\">\n{SENSOR}\n  <include filename=\"bad.xml\"/>\n</scene>"
+                ),
+            ),
+            (
+                "bad.xml",
+                "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <float name=\"radius\" value=\"-1\"/>\n  </shape>\n</scene>",
+            ),
+        ],
+    );
+    let e = scene_error(&dir.join("main.xml"), &[]);
+    assert_eq!(e.file, dir.join("bad.xml"));
+    assert_eq!((e.line, e.column), (3, 33), "{e}");
+    assert_eq!(e.field, "scene/shape/float[@name='radius']");
+    assert!(e.message.contains("greater than 0"), "{e}");
+    assert!(
+        e.message.contains(&format!(
+            "included at {}:3:3",
+            dir.join("main.xml").display()
+        )),
+        "{e}"
+    );
+
+    // A missing file: at the include's file name.
+    let dir = files(
+        "include-missing",
+        &[(
+            "main.xml",
+            "<scene version=\"3.0.0\">\n<include filename=\"nowhere.xml\"/>\n</scene>",
+        )],
+    );
+    let e = scene_error(&dir.join("main.xml"), &[]);
+    assert_eq!((e.line, e.column), (2, 20), "{e}");
+    assert!(e.message.contains("nowhere.xml: no such file"), "{e}");
+}
+
+#[test]
+fn includes_that_loop_or_nest_too_deep_are_refused() {
+    let dir = files(
+        "include-loop",
+        &[
+            (
+                "a.xml",
+                "<scene version=\"3.0.0\">\n<include filename=\"b.xml\"/>\n</scene>",
+            ),
+            (
+                "b.xml",
+                "<scene version=\"3.0.0\">\n\n<include filename=\"a.xml\"/>\n</scene>",
+            ),
+        ],
+    );
+    let e = scene_error(&dir.join("a.xml"), &[]);
+    assert_eq!(e.file, dir.join("b.xml"));
+    assert_eq!((e.line, e.column), (3, 20), "{e}");
+    assert!(
+        e.message
+            .contains("includes itself (a.xml → b.xml → a.xml)"),
+        "{e}"
+    );
+
+    // A chain of 20 files, each including the next.
+    let chain: Vec<(String, String)> = (0..20)
+        .map(|i| {
+            (
+                format!("f{i}.xml"),
+                format!(
+                    "<scene version=\"3.0.0\"><include filename=\"f{}.xml\"/></scene>",
+                    i + 1
+                ),
+            )
+        })
+        .chain(std::iter::once((
+            "f20.xml".to_string(),
+            "<scene version=\"3.0.0\"/>".to_string(),
+        )))
+        .collect();
+    let refs: Vec<(&str, &str)> = chain
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let dir = files("include-deep", &refs);
+    let e = scene_error(&dir.join("f0.xml"), &[]);
+    assert!(e.message.contains("nested more than 15 deep"), "{e}");
+    assert_eq!(e.file, dir.join("f15.xml"), "{e}");
+}
+
+#[test]
+fn search_paths_find_meshes_and_includes() {
+    let dir = files(
+        "paths",
+        &[
+            (
+                "scenes/main.xml",
+                &format!(
+                    r#"<scene version="3.0.0">
+    <path value="../assets"/>
+    <path value="../assets/meshes"/>
+    {SENSOR}
+    <include filename="fragment.xml"/>
+    <shape type="obj"><string name="filename" value="tri.obj"/></shape>
+</scene>"#
+                ),
+            ),
+            (
+                "assets/fragment.xml",
+                r#"<scene version="3.0.0"><shape type="sphere"/></scene>"#,
+            ),
+            (
+                "assets/meshes/tri.obj",
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            ),
+        ],
+    );
+    let scene = load_file(&dir.join("scenes/main.xml"), &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    assert_eq!(scene.objects.len(), 2);
+    assert!(matches!(scene.objects[1].shape, Shape::Mesh(_)));
+
+    // A folder that does not exist, and a <path> out of place.
+    let text = scene_xml(r#"<path value="no/such/folder"/>"#);
+    let e = fail(&text);
+    assert_error(&e, &text, "no/such", 0, "scene/path", &["not a folder"]);
+    let text = scene_xml(r#"<shape type="sphere"><path value="."/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<path",
+        0,
+        "scene/shape/path",
+        &["child of the file's root"],
+    );
+    // A mesh found nowhere says where it was looked for.
+    let text = scene_xml(r#"<shape type="ply"><string name="filename" value="gone.ply"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "gone.ply",
+        0,
+        "scene/shape/string[@name='filename']",
+        &["gone.ply: no such file (looked for"],
+    );
+}
+
+#[test]
+fn aliases_name_an_object_a_second_time() {
+    let scene = load_body(
+        r#"<bsdf type="conductor" id="metal"/>
+        <alias id="metal" as="mirror"/>
+        <shape type="sphere"><ref id="mirror"/></shape>
+        <shape type="sphere"><ref id="metal"/></shape>"#,
+    );
+    assert_eq!(scene.objects[0].material, scene.objects[1].material);
+    assert!(matches!(material_of(&scene, 0), Material::Conductor(_)));
+
+    let text = scene_xml(r#"<alias id="nothing" as="x"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "nothing",
+        0,
+        "scene/alias",
+        &["no object defined before it"],
+    );
+    let text = scene_xml(
+        r#"<bsdf type="diffuse" id="a"/><bsdf type="diffuse" id="b"/><alias id="a" as="b"/>"#,
+    );
+    let e = fail(&text);
+    assert_error(&e, &text, "as=\"b\"", 4, "scene/alias", &["already the id"]);
+    let text = scene_xml(r#"<alias id="a"/>"#);
+    let e = fail(&text);
+    assert_error(&e, &text, "<alias", 0, "scene/alias", &["missing its `as`"]);
+}
+
+#[test]
+fn command_line_parameters_override_defaults() {
+    let dir = files(
+        "defines",
+        &[(
+            "scene.xml",
+            r#"<scene version="3.0.0">
+    <default name="spp" value="4"/>
+    <sensor type="perspective">
+        <float name="fov" value="$fov"/>
+        <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
+    </sensor>
+    <shape type="sphere"><float name="radius" value="$r"/></shape>
+    <shape type="ply"><string name="filename" value="\$r.ply"/></shape>
+</scene>"#,
+        )],
+    );
+    let path = dir.join("scene.xml");
+    // `$fov` and `$r` have no <default>: the error is at the first one and names -D.
+    let e = scene_error(&path, &[]);
+    assert_eq!((e.line, e.column), (4, 34), "{e}");
+    assert!(e.message.contains("`-D fov=...`"), "{e}");
+    // `\$` is a dollar sign itself, not a parameter.
+    let e = scene_error(&path, &["fov=30", "r=2"]);
+    assert!(e.message.contains("$r.ply: no such file"), "{e}");
+
+    let dir = files(
+        "defines-ok",
+        &[(
+            "scene.xml",
+            r#"<scene version="3.0.0">
+    <default name="spp" value="4"/>
+    <default name="spp" value="9"/>
+    <sensor type="perspective">
+        <float name="fov" value="$fov"/>
+        <sampler type="stratified"><integer name="sample_count" value="$spp"/></sampler>
+    </sensor>
+    <shape type="sphere"><float name="radius" value="$r"/></shape>
+</scene>"#,
+        )],
+    );
+    let path = dir.join("scene.xml");
+    let loaded = load_file(&path, &["fov=30", "r=2", "unused=1"]).unwrap();
+    // The first <default> wins; -D overrides it.
+    assert_eq!(loaded.scene.settings.samples_per_pixel, 4);
+    assert_eq!(sphere(&loaded.scene, 0).1, 2.0);
+    assert!(
+        loaded.warnings.iter().any(|w| w
+            .message
+            .contains("-D unused=... is given, but the scene has no $unused")),
+        "{:?}",
+        loaded.warnings
+    );
+    let loaded = load_file(&path, &["fov=30", "r=2", "spp=16"]).unwrap();
+    assert_eq!(loaded.scene.settings.samples_per_pixel, 16);
+    assert_eq!(
+        loaded.scene.camera.fov_y_degrees(),
+        camera_with("30", None, 768, 576).camera.fov_y_degrees()
+    );
+
+    // Malformed -D arguments.
+    let mut o = caustic::io::LoadOptions::default();
+    assert!(o.define("spp").unwrap_err().contains("name=value"));
+    assert!(o.define("s-p=1").unwrap_err().contains("letters, digits"));
+    o.define("a=1").unwrap();
+    assert!(o.define("a=2").unwrap_err().contains("twice"));
+    // A TOML scene has no parameters.
+    let toml = dir.join("scene.toml");
+    std::fs::write(
+        &toml,
+        "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\n",
+    )
+    .unwrap();
+    let e = scene_error(&toml, &["a=1"]);
+    assert!(e.message.contains("Mitsuba scenes"), "{e}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Meshes: serialized, normals, instancing
+// ---------------------------------------------------------------------------------------------
+
+fn suite_mesh(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/mitsuba_scenes/meshes")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn serialized_meshes_take_their_index_and_normal_flags() {
+    let file = suite_mesh("ball_and_tile.serialized");
+    let scene = load_body(&format!(
+        r#"<shape type="serialized"><string name="filename" value="{file}"/></shape>
+        <shape type="serialized">
+            <string name="filename" value="{file}"/>
+            <integer name="shape_index" value="1"/>
+            <boolean name="flip_normals" value="true"/>
+        </shape>
+        <shape type="serialized">
+            <string name="filename" value="{file}"/>
+            <boolean name="face_normals" value="true"/>
+        </shape>"#
+    ));
+    let mesh = |i: usize| match &scene.objects[i].shape {
+        Shape::Mesh(m) => m.clone(),
+        other => panic!("{other:?}"),
+    };
+    // No normals in the file: smooth ones, computed.
+    assert_eq!(mesh(0).triangle_count(), 512);
+    let n = mesh(0).normals().unwrap().to_vec();
+    for (p, n) in mesh(0).positions().iter().zip(&n) {
+        assert!(p.dot(*n) > 0.999, "{p} {n}");
+    }
+    // The tile, flipped: its file normals are negated and it faces -z.
+    assert_eq!(mesh(1).triangle_count(), 2);
+    assert_eq!(mesh(1).normals().unwrap(), &[-Vec3::Z; 4]);
+    close_v(
+        normal_seen(&scene.objects[1].shape, Vec3::new(0.2, 0.1, 3.0), -Vec3::Z),
+        -Vec3::Z,
+        "flipped tile",
+    );
+    assert!(mesh(2).normals().is_none());
+
+    let text = scene_xml(&format!(
+        r#"<shape type="serialized"><string name="filename" value="{file}"/><integer name="shape_index" value="2"/></shape>"#
+    ));
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "value=\"/",
+        7,
+        "scene/shape/string[@name='filename']",
+        &["out of range: the file has 2 meshes"],
+    );
+}
+
+#[test]
+fn obj_meshes_without_normals_get_mitsubas_smooth_ones() {
+    let dir = files(
+        "smooth",
+        &[(
+            "pyramid.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+        )],
+    );
+    let text =
+        scene_xml(r#"<shape type="obj"><string name="filename" value="pyramid.obj"/></shape>"#);
+    let scene = parse(&text, &dir.join("s.xml")).unwrap();
+    let Shape::Mesh(m) = &scene.objects[0].shape else {
+        panic!()
+    };
+    let n = m.normals().unwrap();
+    // The corner at the origin: three right angles of faces with normals -x, -y, -z.
+    close_v(n[0], -Vec3::ONE.normalize(), "corner normal");
+    let expected = caustic::geometry::shape::angle_weighted_normals(m.positions(), m.indices());
+    for (a, b) in n.iter().zip(&expected) {
+        close_v(*a, *b, "computed normal");
+    }
+}
+
+#[test]
+fn instances_share_their_shapegroup() {
+    let scene = load_body(
+        r#"<shape type="shapegroup" id="pair">
+            <shape type="sphere"><float name="radius" value="0.5"/></shape>
+            <shape type="cube">
+                <transform name="to_world"><scale value="0.25"/><translate x="2"/></transform>
+                <bsdf type="conductor"/>
+            </shape>
+        </shape>
+        <shape type="instance">
+            <ref id="pair"/>
+            <transform name="to_world"><translate y="10"/></transform>
+        </shape>
+        <shape type="instance">
+            <ref id="pair"/>
+            <transform name="to_world"><scale x="2"/><translate y="-10"/></transform>
+        </shape>"#,
+    );
+    // Two instances of two shapes; the group itself renders nothing.
+    assert_eq!(scene.objects.len(), 4);
+    let inst = |i: usize| match &scene.objects[i].shape {
+        Shape::Instance(x) => x.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(std::sync::Arc::ptr_eq(&inst(0).shape, &inst(2).shape));
+    assert!(matches!(material_of(&scene, 1), Material::Conductor(_)));
+    // The sphere of the first instance is at y = 10, radius 0.5.
+    let h = scene.objects[0]
+        .shape
+        .intersect(
+            &Ray::new(Vec3::new(0.0, 10.0, 5.0), -Vec3::Z),
+            f32::INFINITY,
+        )
+        .unwrap();
+    close(h.t, 4.5, "instance hit");
+    close_v(h.normal, Vec3::Z, "instance normal");
+    // The second is stretched along x into an ellipsoid: hit at x = 1 with normal +x.
+    let h = scene.objects[2]
+        .shape
+        .intersect(
+            &Ray::new(Vec3::new(5.0, -10.0, 0.0), -Vec3::X),
+            f32::INFINITY,
+        )
+        .unwrap();
+    close(h.t, 4.0, "stretched hit");
+    close_v(h.normal, Vec3::X, "stretched normal");
+    assert!(scene.objects[2].shape.is_closed());
+
+    let text = scene_xml(r#"<shape type="instance"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<shape",
+        0,
+        "scene/shape",
+        &["needs the shapegroup"],
+    );
+    let text =
+        scene_xml(r#"<shape type="sphere" id="s"/><shape type="instance"><ref id="s"/></shape>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<ref",
+        0,
+        "scene/shape[2]/ref",
+        &["not a \"sphere\""],
+    );
+    let text = scene_xml(
+        r#"<shape type="shapegroup"><shape type="sphere"><emitter type="area"/></shape></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<emitter",
+        0,
+        "scene/shape/shape/emitter",
+        &["cannot emit"],
+    );
+    let text = scene_xml(
+        r#"<shape type="shapegroup"><shape type="shapegroup"><shape type="sphere"/></shape></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<shape type=\"shapegroup\"><shape",
+        25,
+        "scene/shape/shape",
+        &["nested instancing"],
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sensors, films, filters, integrators, warnings
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn orthographic_and_thin_lens_sensors() {
+    use caustic::camera::Projection;
+    let scene = load_body(
+        r#"<sensor type="orthographic">
+            <transform name="to_world"><scale value="3"/><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+            <film type="hdrfilm"><integer name="width" value="40"/><integer name="height" value="20"/></film>
+        </sensor>"#,
+    );
+    // x spans [-1, 1] and y [-1/a, 1/a] of the camera's plane, times the scale: 6 × 3.
+    assert_eq!(
+        scene.camera.projection,
+        Projection::Orthographic { half_height: 1.5 }
+    );
+    let rays = scene.camera.rays();
+    let corner = rays.ray(0.0, 0.0, (0.5, 0.5));
+    close_v(corner.dir, -Vec3::Z, "parallel");
+    close(corner.origin.x.abs(), 3.0, "half width");
+    close(corner.origin.y, 1.5, "half height");
+
+    let scene = load_body(
+        r#"<sensor type="thinlens">
+            <float name="fov" value="40"/>
+            <float name="aperture_radius" value="0.2"/>
+            <float name="focus_distance" value="3.5"/>
+        </sensor>"#,
+    );
+    match scene.camera.projection {
+        Projection::ThinLens {
+            aperture_radius,
+            focus_distance,
+            ..
+        } => assert_eq!((aperture_radius, focus_distance), (0.2, 3.5)),
+        other => panic!("{other:?}"),
+    }
+    // Without focus_distance Mitsuba focuses at the far clipping plane.
+    let scene = load_body(
+        r#"<sensor type="thinlens"><float name="aperture_radius" value="0"/><float name="far_clip" value="50"/></sensor>"#,
+    );
+    match scene.camera.projection {
+        Projection::ThinLens {
+            aperture_radius,
+            focus_distance,
+            ..
+        } => {
+            assert!(aperture_radius > 0.0);
+            assert_eq!(focus_distance, 50.0);
+        }
+        other => panic!("{other:?}"),
+    }
+    // An orthographic sensor has no field of view.
+    let text = scene_xml(r#"<sensor type="orthographic"><float name="fov" value="30"/></sensor>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<float",
+        0,
+        "scene/sensor/float[@name='fov']",
+        &["unknown parameter `fov`"],
+    );
+}
+
+#[test]
+fn crop_windows_and_the_near_plane() {
+    let scene = load_body(
+        r#"<sensor type="perspective">
+            <float name="fov" value="60"/>
+            <float name="near_clip" value="0.5"/>
+            <film type="hdrfilm">
+                <integer name="width" value="100"/><integer name="height" value="50"/>
+                <integer name="crop_offset_x" value="50"/><integer name="crop_offset_y" value="10"/>
+                <integer name="crop_width" value="25"/><integer name="crop_height" value="20"/>
+            </film>
+        </sensor>"#,
+    );
+    let c = &scene.camera;
+    assert_eq!((c.width, c.height), (25, 20));
+    let crop = c.crop.expect("a crop");
+    assert_eq!(
+        (crop.film_aspect, crop.x, crop.y),
+        (2.0, (0.5, 0.75), (0.2, 0.6))
+    );
+    assert_eq!(c.near_clip, 0.5);
+    // The crop's top-left pixel corner is the film's pixel (50, 10).
+    let mut full = c.clone();
+    full.crop = None;
+    full.width = 100;
+    full.height = 50;
+    let a = c.rays().ray(0.0, 0.0, (0.5, 0.5));
+    let b = full.rays().ray(50.0, 10.0, (0.5, 0.5));
+    close_v(a.dir, b.dir, "same ray");
+    // Rays start on the near plane.
+    close(a.origin.dot(Vec3::Z), 0.5, "near plane");
+
+    let text = scene_xml(
+        r#"<sensor type="perspective"><film type="hdrfilm">
+            <integer name="width" value="10"/><integer name="crop_offset_x" value="8"/>
+            <integer name="crop_width" value="4"/>
+        </film></sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"4\"",
+        1,
+        "scene/sensor/film/integer[@name='crop_width']",
+        &["runs past the film's width of 10"],
+    );
+}
+
+#[test]
+fn reconstruction_filters_and_their_parameters() {
+    use caustic::filter::Filter;
+    let filter = |body: &str| {
+        load_body(&format!(
+            r#"<sensor type="perspective"><film type="hdrfilm">{body}</film></sensor>"#
+        ))
+        .settings
+        .filter
+    };
+    // Mitsuba's default, without an rfilter (and without a film).
+    assert_eq!(filter(""), Filter::Gaussian { stddev: 0.5 });
+    assert_eq!(
+        load_body("").settings.filter,
+        Filter::Gaussian { stddev: 0.5 }
+    );
+    assert_eq!(filter(r#"<rfilter type="box"/>"#), Filter::Box);
+    assert_eq!(
+        filter(r#"<rfilter type="tent"><float name="radius" value="1.5"/></rfilter>"#),
+        Filter::Tent { radius: 1.5 }
+    );
+    assert_eq!(
+        filter(r#"<rfilter type="gaussian"><float name="stddev" value="0.25"/></rfilter>"#),
+        Filter::Gaussian { stddev: 0.25 }
+    );
+    assert_eq!(
+        filter(
+            r#"<rfilter type="mitchell"><float name="B" value="0.5"/><float name="C" value="0.25"/></rfilter>"#
+        ),
+        Filter::Mitchell { b: 0.5, c: 0.25 }
+    );
+    assert_eq!(
+        filter(r#"<rfilter type="catmullrom"/>"#),
+        Filter::Mitchell { b: 0.0, c: 0.5 }
+    );
+    assert_eq!(
+        filter(r#"<rfilter type="lanczos"><integer name="lobes" value="2"/></rfilter>"#),
+        Filter::Lanczos { lobes: 2 }
+    );
+    let text = scene_xml(
+        r#"<sensor type="perspective"><film type="hdrfilm"><rfilter type="gaussian"><float name="stddev" value="-1"/></rfilter></film></sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"-1\"",
+        1,
+        "scene/sensor/film/rfilter/float[@name='stddev']",
+        &["in (0, 4]"],
+    );
+    let text = scene_xml(
+        r#"<sensor type="perspective"><film type="hdrfilm"><rfilter type="box"><float name="radius" value="1"/></rfilter></film></sensor>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<float",
+        0,
+        "scene/sensor/film/rfilter/float[@name='radius']",
+        &["unknown parameter `radius`"],
+    );
+}
+
+#[test]
+fn integrators_set_the_settings_they_ask_for() {
+    let settings = |body: &str| load_body(body).settings;
+    let s = settings("");
+    assert_eq!(s.requested_integrator.as_deref(), Some("path"));
+    assert_eq!(
+        (s.rr_depth, s.hide_emitters, s.direct_only, s.second_moment),
+        (5, false, false, false)
+    );
+    let s = settings(
+        r#"<integrator type="volpath">
+            <integer name="max_depth" value="8"/>
+            <integer name="rr_depth" value="3"/>
+            <boolean name="hide_emitters" value="true"/>
+        </integrator>"#,
+    );
+    assert_eq!(s.requested_integrator.as_deref(), Some("volpath"));
+    assert_eq!((s.max_depth, s.rr_depth, s.hide_emitters), (7, 3, true));
+    assert_eq!(s.integrator, Integrator::PhotonMapping);
+    // direct: one bounce of light, as path with max_depth 2.
+    let s = settings(
+        r#"<integrator type="direct"><boolean name="hide_emitters" value="true"/></integrator>"#,
+    );
+    assert!(s.direct_only && s.hide_emitters);
+    assert_eq!(s.max_depth, 1);
+    // moment: the nested integrator, and the second moment asked for.
+    let s = settings(
+        r#"<integrator type="moment">
+            <integrator type="path"><integer name="max_depth" value="4"/></integrator>
+        </integrator>"#,
+    );
+    assert!(s.second_moment);
+    assert_eq!(
+        (s.requested_integrator.as_deref(), s.max_depth),
+        (Some("path"), 3)
+    );
+
+    let text = scene_xml(r#"<integrator type="moment"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<integrator",
+        0,
+        "scene/integrator",
+        &["needs the <integrator>"],
+    );
+    let text =
+        scene_xml(r#"<integrator type="path"><integer name="rr_depth" value="0"/></integrator>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "\"0\"",
+        1,
+        "scene/integrator/integer[@name='rr_depth']",
+        &["at least 1"],
+    );
+}
+
+#[test]
+fn approximated_settings_are_warnings_at_their_element() {
+    let text = scene_xml(
+        r#"<sensor type="perspective">
+            <film type="hdrfilm">
+                <string name="pixel_format" value="rgba"/>
+                <string name="component_format" value="float32"/>
+                <string name="file_format" value="rgbe"/>
+            </film>
+            <sampler type="multijitter"><integer name="seed" value="3"/></sampler>
+        </sensor>
+        <shape type="sphere"><transform name="to_world"><translate z="-20000"/></transform></shape>"#,
+    );
+    let loaded = caustic::io::mitsuba::parse_with(
+        text.clone(),
+        Path::new("w.xml"),
+        &caustic::io::LoadOptions::default(),
+    )
+    .unwrap();
+    let find = |needle: &str| {
+        loaded
+            .warnings
+            .iter()
+            .find(|w| w.message.contains(needle))
+            .unwrap_or_else(|| panic!("no warning with {needle:?}: {:?}", loaded.warnings))
+    };
+    let w = find("`pixel_format` = \"rgba\"");
+    assert_eq!(
+        (w.line, w.field.as_str()),
+        (
+            position_of(&text, "\"rgba\"", 0).0,
+            "scene/sensor/film/string[@name='pixel_format']"
+        )
+    );
+    find("`file_format` = \"rgbe\"");
+    let w = find("\"multijitter\" sampler");
+    assert!(w.message.contains("`seed`"));
+    assert_eq!(w.field, "scene/sensor/sampler");
+    let w = find("`far_clip` (10000)");
+    assert_eq!(w.field, "scene/sensor");
+    assert!(
+        !loaded
+            .warnings
+            .iter()
+            .any(|w| w.message.contains("component_format"))
+    );
+    // Each warning prints as one located line.
+    for w in &loaded.warnings {
+        assert!(!w.to_string().contains('\n'), "{w}");
+        assert!(w.to_string().starts_with("w.xml:"), "{w}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Limits
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn deep_nesting_is_refused_without_exhausting_the_stack() {
+    // Issue 10's file: 200 000 nested shapes (5.8 MB). Run in a thread with a small stack to
+    // show no recursion depends on the input's depth.
+    let n = 200_000;
+    let text = format!(
+        "<scene version=\"3.0.0\">{}{}</scene>",
+        "<shape type=\"sphere\">".repeat(n),
+        "</shape>".repeat(n)
+    );
+    let e = std::thread::Builder::new()
+        .stack_size(256 << 10)
+        .spawn(move || parse(&text, Path::new("deep.xml")).unwrap_err())
+        .unwrap()
+        .join()
+        .unwrap();
+    assert!(
+        e.message.contains("nested more than 64 deep, the limit"),
+        "{e}"
+    );
+    assert_eq!(e.line, 1);
+
+    // References that chain two-sided BSDFs deeper than the limit.
+    // Defined last first, so that reading the first follows the whole chain.
+    let mut body = String::new();
+    for i in (1..=80).rev() {
+        body.push_str(&format!(
+            r#"<bsdf type="twosided" id="b{i}"><ref id="b{}"/></bsdf>"#,
+            i - 1
+        ));
+    }
+    body.push_str(r#"<bsdf type="diffuse" id="b0"/>"#);
+    let text = scene_xml(&body);
+    let e = fail(&text);
+    assert!(
+        e.message.contains("nest more than 64 deep through <ref>s"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_command_line_refuses_the_nested_file_with_exit_2() {
+    let dir = scratch("deep-cli");
+    let n = 200_000;
+    let path = dir.join("deep.xml");
+    std::fs::write(
+        &path,
+        format!(
+            "<scene version=\"3.0.0\">{}{}</scene>",
+            "<shape type=\"sphere\">".repeat(n),
+            "</shape>".repeat(n)
+        ),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", path.to_str().unwrap(), "-o"])
+        .arg(dir.join("out.png"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("deep.xml:1:") && stderr.contains("the limit for a scene"),
+        "{stderr}"
+    );
+    assert!(!dir.join("out.png").exists());
+}
+
+#[test]
+#[ignore = "builds a million elements (a few hundred MB): cargo test --test mitsuba_xml -- --ignored element_count"]
+fn element_count_limit() {
+    let shapes = "<shape type=\"sphere\"/>".repeat(1000);
+    let dir = files(
+        "elements",
+        &[(
+            "part.xml",
+            &format!("<scene version=\"3.0.0\">{shapes}</scene>"),
+        )],
+    );
+    let includes = "<include filename=\"part.xml\"/>".repeat(1001);
+    std::fs::write(
+        dir.join("main.xml"),
+        format!("<scene version=\"3.0.0\">{includes}</scene>"),
+    )
+    .unwrap();
+    let e = scene_error(&dir.join("main.xml"), &[]);
+    assert!(e.message.contains("more than 1000000 elements"), "{e}");
+}

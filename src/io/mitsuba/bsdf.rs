@@ -1,5 +1,6 @@
 //! `<bsdf>`: Mitsuba's materials as caustic's, and the named indices of refraction.
 
+use super::document::MAX_NESTING;
 use super::xml::{El, Props, Read, Val, did_you_mean, quoted};
 use super::{Reader, check, plugin_type};
 use crate::color::Rgb;
@@ -96,6 +97,12 @@ impl Reader {
     fn bsdf_material(&mut self, el: El) -> Read<Material> {
         if !self.reading.insert(el.id()) {
             return Err(el.problem("this <bsdf> refers to itself through <ref>s"));
+        }
+        if self.reading.len() > MAX_NESTING {
+            self.reading.remove(&el.id());
+            return Err(el.problem(format!(
+                "<bsdf>s nest more than {MAX_NESTING} deep through <ref>s, the limit for a scene"
+            )));
         }
         let result = self.bsdf_material_inner(el);
         self.reading.remove(&el.id());
