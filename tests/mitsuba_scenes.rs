@@ -163,3 +163,111 @@ fn computed_vertex_normals_are_mitsubas() {
         assert!(d < 2e-6, "vertex {i}: {} vs Mitsuba's {n:?}", normals[i]);
     }
 }
+
+/// Renders `scene` of the suite with `args` at a tiny budget, and checks exit 0, the image's
+/// size and that every pixel is finite; returns the standard error (the warnings).
+fn render(scene: &str, args: &[&str], size: (u32, u32)) -> String {
+    let out_dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mitsuba_scenes");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let out = out_dir.join(format!("{scene}.exr"));
+    let _ = std::fs::remove_file(&out);
+    let run = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(suite().join(scene))
+        .args([
+            "--photons",
+            "3000",
+            "--global-photons",
+            "2000",
+            "--final-gather-rays",
+            "1",
+        ])
+        .args(["--threads", "2", "-o"])
+        .arg(&out)
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr).into_owned();
+    assert_eq!(run.status.code(), Some(0), "{scene}: {stderr}");
+    let image = caustic::io::image::read_exr(&out).unwrap();
+    assert_eq!((image.width, image.height), size, "{scene}");
+    assert!(
+        image.pixels.iter().all(|p| p.is_finite()),
+        "{scene}: a pixel is not finite"
+    );
+    assert!(
+        image.pixels.iter().any(|p| p.max_element() > 0.0),
+        "{scene}: the image is black"
+    );
+    stderr
+}
+
+#[test]
+fn the_box_renders_with_its_fragments_and_defaults() {
+    let stderr = render("box.xml", &["-D", "res=20", "-D", "spp=1"], (20, 20));
+    // The sampler's pattern is caustic's own: said once, at the sampler.
+    assert!(
+        stderr.contains("fragments/sensor.xml:") && stderr.contains("sampler"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_instances_render() {
+    render(
+        "instances.xml",
+        &["-D", "spp=1", "--width", "24", "--height", "18"],
+        (24, 18),
+    );
+}
+
+#[test]
+fn the_thin_lens_crop_renders() {
+    // The crop window (60 × 50 of 80 × 60) is the image.
+    render("thinlens.xml", &["--spp", "1"], (60, 50));
+}
+
+#[test]
+fn the_parameters_scene_needs_its_parameters() {
+    render(
+        "parameters.xml",
+        &[
+            "-D", "spp=1", "-D", "ior=1.5", "-D", "light=20", "--width", "24", "--height", "16",
+        ],
+        (24, 16),
+    );
+    let run = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(suite().join("parameters.xml"))
+        .args(["-o", "/nonexistent-folder/out.png"])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let run = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(suite().join("parameters.xml"))
+        .arg("-o")
+        .arg(Path::new(env!("CARGO_TARGET_TMPDIR")).join("unused.png"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("undefined parameter `$spp`") && stderr.contains("-D spp="),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn every_scene_of_the_suite_is_rendered_by_a_test() {
+    let mut scenes: Vec<String> = std::fs::read_dir(suite())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".xml"))
+        .collect();
+    scenes.sort();
+    assert_eq!(
+        scenes,
+        ["box.xml", "instances.xml", "parameters.xml", "thinlens.xml"]
+    );
+}
