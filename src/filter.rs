@@ -9,10 +9,11 @@
 use std::f32::consts::PI;
 
 /// A reconstruction filter.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Filter {
     /// Equal weight within half a pixel (Mitsuba's `box`, radius 0.5): each sample counts for
     /// the pixel it falls in. Caustic's default.
+    #[default]
     Box,
     /// A triangle, `1 − |x|/radius` (Mitsuba's `tent`, radius 1).
     Tent {
@@ -39,12 +40,6 @@ pub enum Filter {
         /// Lobes on each side; also the radius in pixels.
         lobes: u32,
     },
-}
-
-impl Default for Filter {
-    fn default() -> Self {
-        Filter::Box
-    }
 }
 
 impl Filter {

@@ -50,13 +50,16 @@ impl Instance {
         let (local, scale) = self.local(ray);
         let h = self.shape.intersect(&local, t_max * scale)?;
         let t = h.t / scale;
-        (t > 0.0 && t < t_max).then(|| Hit {
-            t,
-            point: self.transform.point_to_world(h.point),
-            normal: self.transform.normal_to_world(h.normal),
-            shading_normal: self.transform.normal_to_world(h.shading_normal),
-            ..h
-        })
+        if !(t > 0.0 && t < t_max) {
+            return None;
+        }
+        // Whatever else the hit records (surface coordinates) carries over unchanged.
+        let mut hit = h;
+        hit.t = t;
+        hit.point = self.transform.point_to_world(h.point);
+        hit.normal = self.transform.normal_to_world(h.normal);
+        hit.shading_normal = self.transform.normal_to_world(h.shading_normal);
+        Some(hit)
     }
 
     /// Whether the shape lies along `ray` in `(0, t_max)`.
