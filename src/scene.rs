@@ -59,6 +59,10 @@ pub enum Integrator {
     /// Physically based: direct light, Fresnel-weighted specular paths, the caustic map and
     /// (optionally) the global photon map through a final gather; linear radiance out.
     PhotonMapping,
+    /// Physically based and consistent: path tracing with next-event estimation and multiple
+    /// importance sampling, plus a progressive caustic photon map whose radius shrinks pass
+    /// after pass (see [`crate::integrator::progressive`]); independent passes.
+    Progressive,
 }
 
 /// Settings of the two passes.
@@ -101,9 +105,6 @@ pub struct RenderSettings {
     pub final_gather_rays: u32,
     /// The pixel reconstruction filter the film weighs samples by.
     pub filter: Filter,
-    /// Path depth (in surface interactions) from which Russian roulette may end paths
-    /// (Mitsuba's `rr_depth`, default 5).
-    pub rr_depth: u32,
     /// Whether the camera sees emitters directly as black (Mitsuba's `hide_emitters`); they
     /// still light the scene.
     pub hide_emitters: bool,
@@ -117,6 +118,22 @@ pub struct RenderSettings {
     /// The integrator a foreign scene file asked for (Mitsuba's `type`, such as `path`), when
     /// caustic renders it with its own.
     pub requested_integrator: Option<String>,
+    /// Progressive mode: passes to render; `None` for one per sample of
+    /// `samples_per_pixel` (each pass takes one sample per pixel).
+    pub passes: Option<u32>,
+    /// Progressive mode: caustic photons emitted per pass; `None` for one per pixel.
+    pub photons_per_pass: Option<u64>,
+    /// Progressive mode: the first pass's gather radius in world units; `None` to choose it
+    /// from the scene (see [`crate::integrator::progressive`]).
+    pub initial_radius: Option<f32>,
+    /// Progressive mode: α of the radius schedule `r_i² = r_1² · i^(α−1)`, in (0, 1).
+    pub radius_alpha: f32,
+    /// Path depth from which Russian roulette may end camera paths (Mitsuba's `rr_depth`).
+    pub rr_depth: u32,
+    /// Progressive mode: whether caustic paths come from the caustic photon map (otherwise the
+    /// path tracer alone renders everything, as Mitsuba's `path` does: no caustics from point
+    /// lights, noisy ones from area lights — for validation).
+    pub caustic_map: bool,
 }
 
 impl Default for RenderSettings {
@@ -138,11 +155,16 @@ impl Default for RenderSettings {
             global_gather_count: 100,
             final_gather_rays: 4,
             filter: Filter::Box,
-            rr_depth: 5,
             hide_emitters: false,
             direct_only: false,
             second_moment: false,
             requested_integrator: None,
+            passes: None,
+            photons_per_pass: None,
+            initial_radius: None,
+            radius_alpha: 2.0 / 3.0,
+            rr_depth: 5,
+            caustic_map: true,
         }
     }
 }
