@@ -214,13 +214,7 @@ impl Doc {
 
     /// `line L, column C` of `offset` in `file`, naming the file when it is not `from`'s.
     pub fn place(&self, file: u32, offset: usize, from: u32) -> String {
-        let source = &self.files[file as usize];
-        let (line, column) = crate::io::line_column(&source.text, offset);
-        if file == from {
-            format!("line {line}, column {column}")
-        } else {
-            format!("{}:{line}:{column}", source.path.display())
-        }
+        place(&self.files, file, offset, from)
     }
 
     /// Mitsuba's file resolver: `name` as written in `file` (absolute, or relative to one of
@@ -809,13 +803,18 @@ impl Builder {
     }
 
     fn place(&self, file: u32, offset: usize, from: u32) -> String {
-        let source = &self.files[file as usize];
-        let (line, column) = crate::io::line_column(&source.text, offset);
-        if file == from {
-            format!("line {line}, column {column}")
-        } else {
-            format!("{}:{line}:{column}", source.path.display())
-        }
+        place(&self.files, file, offset, from)
+    }
+}
+
+/// [`Doc::place`] over the files read so far.
+fn place(files: &[Source], file: u32, offset: usize, from: u32) -> String {
+    let source = &files[file as usize];
+    let (line, column) = crate::io::line_column(&source.text, offset);
+    if file == from {
+        format!("line {line}, column {column}")
+    } else {
+        format!("{}:{line}:{column}", source.path.display())
     }
 }
 
