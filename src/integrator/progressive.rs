@@ -355,7 +355,13 @@ impl<'a> Progressive<'a> {
                             let index = pass.wrapping_mul(spp).wrapping_add(s);
                             let u = fract(radical_inverse_2(index) + rotate.0);
                             let v = fract(radical_inverse_3(index) + rotate.1);
-                            let ray = rays.ray(x as f32 + u, y as f32 + v);
+                            // A lens sample only for cameras that use one.
+                            let lens = if rays.uses_lens_sample() {
+                                (rng.next_f32(), rng.next_f32())
+                            } else {
+                                (0.5, 0.5)
+                            };
+                            let ray = rays.ray(x as f32 + u, y as f32 + v, lens);
                             let sample = self.trace(&ray, &grid, &mut rng);
                             accumulate(&mut sum, &sample);
                         }
