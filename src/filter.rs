@@ -118,6 +118,99 @@ impl Filter {
     }
 }
 
+/// Bins of the table a [`FilterSampler`] draws offsets from, over the filter's diameter.
+const SAMPLER_BINS: usize = 256;
+
+/// Filter importance sampling (pbrt-v4's): a camera sample's offset from its pixel's centre is
+/// drawn with density proportional to `|f|` along each axis, and the sample carries the weight
+/// `f / (pdf · ∫f)` per axis — exactly 1 where `f` is positive and the table is exact, ±(∫|f| /
+/// ∫f) through negative lobes. The mean of `weight · L` over a pixel's samples then estimates
+/// `∫ f L / ∫ f`, what a film that splats every sample with the filter converges to, without
+/// splatting: each pixel stays its own samples' business, so passes and threads never share a
+/// pixel, and a pass of one sample per pixel is already an unbiased filtered estimate.
+#[derive(Clone, Debug)]
+pub struct FilterSampler {
+    filter: Filter,
+    radius: f32,
+    /// Cumulative `|f|` over the bins, normalised to end at 1.
+    cdf: Vec<f32>,
+    /// `∫f` along one axis.
+    integral: f32,
+}
+
+impl FilterSampler {
+    /// Tabulates `filter`.
+    pub fn new(filter: Filter) -> Self {
+        let radius = filter.radius();
+        let width = 2.0 * radius / SAMPLER_BINS as f32;
+        // Each bin's |f| by a fine midpoint rule, so the table's mass is the filter's.
+        let mut mass = vec![0.0f64; SAMPLER_BINS];
+        let mut integral = 0.0f64;
+        const SUB: usize = 16;
+        for (i, m) in mass.iter_mut().enumerate() {
+            for j in 0..SUB {
+                let x = -radius + width * (i as f32 + (j as f32 + 0.5) / SUB as f32);
+                let f = f64::from(filter.eval_1d(x)) * f64::from(width) / SUB as f64;
+                *m += f.abs();
+                integral += f;
+            }
+        }
+        let total: f64 = mass.iter().sum();
+        let mut running = 0.0;
+        let cdf = mass
+            .iter()
+            .map(|m| {
+                running += m;
+                (running / total) as f32
+            })
+            .collect();
+        Self {
+            filter,
+            radius,
+            cdf,
+            integral: integral as f32,
+        }
+    }
+
+    /// Whether offsets are uniform over the pixel with weight 1 (the box filter).
+    pub fn is_box(&self) -> bool {
+        self.filter == Filter::Box
+    }
+
+    /// An offset along one axis from a uniform number, with its weight.
+    #[inline]
+    fn sample_1d(&self, u: f32) -> (f32, f32) {
+        let bin = self.cdf.partition_point(|&c| c <= u).min(SAMPLER_BINS - 1);
+        let start = if bin == 0 { 0.0 } else { self.cdf[bin - 1] };
+        let mass = self.cdf[bin] - start;
+        let within = if mass > 0.0 {
+            ((u - start) / mass).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let width = 2.0 * self.radius / SAMPLER_BINS as f32;
+        let x = -self.radius + width * (bin as f32 + within);
+        // The table's density at x: the bin's share of the mass over its width.
+        let pdf = mass / width;
+        let f = self.filter.eval_1d(x);
+        if pdf <= 0.0 || self.integral == 0.0 {
+            return (x, 0.0);
+        }
+        (x, f / (pdf * self.integral))
+    }
+
+    /// An offset `(dx, dy)` in pixels from two uniform numbers, with the sample's weight.
+    #[inline]
+    pub fn sample(&self, u: f32, v: f32) -> (f32, f32, f32) {
+        if self.is_box() {
+            return (u - 0.5, v - 0.5, 1.0);
+        }
+        let (dx, wx) = self.sample_1d(u);
+        let (dy, wy) = self.sample_1d(v);
+        (dx, dy, wx * wy)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,5 +297,41 @@ mod tests {
         // Catmull–Rom interpolates: 1 at the centre, 0 at the neighbours.
         let cr = Filter::mitsuba_default("catmullrom").unwrap();
         assert!((cr.eval_1d(0.0) - 1.0).abs() < 1e-6 && cr.eval_1d(1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn importance_sampling_integrates_against_the_filter() {
+        // E[w · g(x)] = ∫ f g / ∫ f for a test function g, for every filter.
+        for name in ALL {
+            let f = Filter::mitsuba_default(name).unwrap();
+            let sampler = FilterSampler::new(f);
+            let g = |x: f32| 1.0 + 0.5 * x + 0.3 * x * x;
+            let n = 200_000;
+            let mut estimate = 0.0f64;
+            for i in 0..n {
+                let u = (i as f32 + 0.5) / n as f32;
+                let (x, w) = sampler.sample_1d(u);
+                assert!(x.abs() <= f.radius() + 1e-4, "{name}: {x}");
+                estimate += f64::from(w * g(x));
+            }
+            estimate /= n as f64;
+            let r = f.radius() as f64;
+            let steps = 100_000;
+            let h = 2.0 * r / steps as f64;
+            let (mut num, mut den) = (0.0, 0.0);
+            for i in 0..steps {
+                let x = (-r + (i as f64 + 0.5) * h) as f32;
+                num += f64::from(f.eval_1d(x) * g(x)) * h;
+                den += f64::from(f.eval_1d(x)) * h;
+            }
+            let want = num / den;
+            assert!(
+                (estimate - want).abs() < 2e-3 * want,
+                "{name}: {estimate} vs {want}"
+            );
+        }
+        // The box filter keeps the plain uniform offsets.
+        let b = FilterSampler::new(Filter::Box);
+        assert_eq!(b.sample(0.25, 0.75), (-0.25, 0.25, 1.0));
     }
 }

@@ -126,7 +126,7 @@ fn a_bare_sensor_takes_mitsubas_defaults() {
     // is 2·atan(0.6·tan(23.3965°)) = 29.1055° vertically.
     close(c.fov_y_degrees().unwrap(), 29.105_46, "vertical fov");
     assert_eq!(scene.settings.samples_per_pixel, 4);
-    assert_eq!(scene.settings.integrator, Integrator::PhotonMapping);
+    assert_eq!(scene.settings.integrator, Integrator::Progressive);
     assert_eq!(scene.background, Rgb::ZERO);
 }
 
@@ -1060,11 +1060,7 @@ fn the_shipped_reference_scenes_load() {
             text.matches("<emitter ").count(),
             "{name}"
         );
-        assert_eq!(
-            scene.settings.integrator,
-            Integrator::PhotonMapping,
-            "{name}"
-        );
+        assert_eq!(scene.settings.integrator, Integrator::Progressive, "{name}");
     }
 }
 
@@ -2206,7 +2202,7 @@ fn integrators_set_the_settings_they_ask_for() {
     );
     assert_eq!(s.requested_integrator.as_deref(), Some("volpath"));
     assert_eq!((s.max_depth, s.rr_depth, s.hide_emitters), (7, 3, true));
-    assert_eq!(s.integrator, Integrator::PhotonMapping);
+    assert_eq!(s.integrator, Integrator::Progressive);
     // direct: one bounce of light, as path with max_depth 2.
     let s = settings(
         r#"<integrator type="direct"><boolean name="hide_emitters" value="true"/></integrator>"#,

@@ -66,6 +66,7 @@ fn reference_noise(name: &str) -> f64 {
 fn render_case(case: &Case, seed: u64) -> (Image, Vec<bool>) {
     let path = format!("tests/reference/{}.xml", case.name);
     let mut scene = load_scene(Path::new(&path)).unwrap();
+    scene.settings.integrator = caustic::scene::Integrator::PhotonMapping;
     scene.settings.samples_per_pixel = case.spp;
     scene.settings.seed = seed;
     // k-nearest density estimation overestimates next to the sharp rims of caustics, by an

@@ -53,12 +53,15 @@
 //! A pass's random numbers depend only on `(seed, pass, pixel or photon index)`: its camera
 //! samples come from a generator seeded by the pass and pixel, placed in the pixel by the
 //! pass's point of a Halton sequence (bases 2 and 3) rotated per pixel, so any number of passes
-//! stratifies each pixel. The image after `N` passes is the mean of the `N` pass images.
+//! stratifies each pixel, and spread around it by the scene's reconstruction filter through
+//! filter importance sampling ([`FilterSampler`]), so that each pass is already a filtered
+//! estimate of its pixels. The image after `N` passes is the mean of the `N` pass images.
 
 use super::lighting::{area_light_pdf, sample_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
 use crate::film::Image;
+use crate::filter::FilterSampler;
 use crate::geometry::{Ray, Vec3};
 use crate::material::Material;
 use crate::photon::caustic::{emissions, trace_caustic_pass};
@@ -160,6 +163,10 @@ pub struct Progressive<'a> {
     /// The longest path, in segments from the camera to the light.
     max_segments: u32,
     caustic_map: bool,
+    /// Where in and around its pixel a camera sample goes, and its weight.
+    filter: FilterSampler,
+    /// Whether emitters (and the background) seen directly are left out.
+    hide_emitters: bool,
 }
 
 /// Renders every pass of `scene` one after the other and returns the mean image with the
@@ -249,6 +256,8 @@ impl<'a> Progressive<'a> {
             },
             max_segments,
             caustic_map: settings.caustic_map,
+            filter: FilterSampler::new(settings.filter),
+            hide_emitters: settings.hide_emitters,
         };
         progressive.initial_radius = settings
             .initial_radius
@@ -355,15 +364,16 @@ impl<'a> Progressive<'a> {
                             let index = pass.wrapping_mul(spp).wrapping_add(s);
                             let u = fract(radical_inverse_2(index) + rotate.0);
                             let v = fract(radical_inverse_3(index) + rotate.1);
+                            let (dx, dy, weight) = self.filter.sample(u, v);
                             // A lens sample only for cameras that use one.
                             let lens = if rays.uses_lens_sample() {
                                 (rng.next_f32(), rng.next_f32())
                             } else {
                                 (0.5, 0.5)
                             };
-                            let ray = rays.ray(x as f32 + u, y as f32 + v, lens);
+                            let ray = rays.ray(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy, lens);
                             let sample = self.trace(&ray, &grid, &mut rng);
-                            accumulate(&mut sum, &sample);
+                            accumulate(&mut sum, &sample, weight);
                         }
                         scale(&mut sum, 1.0 / spp as f32);
                         out.push(sum);
@@ -421,7 +431,7 @@ impl<'a> Progressive<'a> {
         let mut depth = 0u32;
         loop {
             let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
-                if since_store.is_none() {
+                if since_store.is_none() && !(depth == 0 && self.hide_emitters) {
                     out.emission += beta * scene.background;
                 }
                 break;
@@ -440,6 +450,7 @@ impl<'a> Progressive<'a> {
             }
             if front && let Some(emitted) = found.object.emission {
                 match since_store {
+                    None if depth == 0 && self.hide_emitters => {}
                     None => out.emission += beta * emitted,
                     Some(0) => {
                         let weight = if last_pdf > 0.0 {
@@ -610,8 +621,8 @@ impl<'a> Progressive<'a> {
 /// its distance), or `None` if `p` is not in front of the camera.
 fn pixel_footprint(rays: &crate::camera::CameraRays, p: Vec3) -> Option<f32> {
     let (x, y) = rays.project(p)?;
-    let a = rays.ray(x, y);
-    let b = rays.ray(x + 1.0, y);
+    let a = rays.ray(x, y, (0.5, 0.5));
+    let b = rays.ray(x + 1.0, y, (0.5, 0.5));
     let distance = (p - a.origin).length();
     let width = (b.dir - a.dir).length() * distance;
     (width.is_finite() && width > 0.0).then_some(width)
@@ -642,12 +653,13 @@ fn radical_inverse_3(mut i: u32) -> f32 {
     (result as f32).min(1.0 - f32::EPSILON)
 }
 
-fn accumulate(sum: &mut PathSample, s: &PathSample) {
-    sum.emission += s.emission;
-    sum.direct += s.direct;
-    sum.caustic += s.caustic;
-    sum.indirect += s.indirect;
-    sum.specular += s.specular;
+/// Adds a sample's light, weighted by its filter weight, and its attributes.
+fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
+    sum.emission += s.emission * weight;
+    sum.direct += s.direct * weight;
+    sum.caustic += s.caustic * weight;
+    sum.indirect += s.indirect * weight;
+    sum.specular += s.specular * weight;
     sum.albedo += s.albedo;
     sum.normal += s.normal;
     sum.depth += s.depth;

@@ -68,6 +68,36 @@ def noise_stats(half_a, half_b, rel_threshold, block=1):
     }
 
 
+def specular_mask(mi, scene, n=4):
+    """Pixels whose camera rays (n x n per pixel) first meet a delta (glass, mirror) surface,
+    grown by one pixel: what a particle tracer cannot show, and `caustic compare --scene`
+    leaves out."""
+    sensor = scene.sensors()[0]
+    width, height = [int(v) for v in sensor.film().size()]
+    ys, xs, sy, sx = np.meshgrid(np.arange(height), np.arange(width), np.arange(n), np.arange(n), indexing="ij")
+    px = ((xs + (sx + 0.5) / n).ravel() / width).astype(np.float32)
+    py = ((ys + (sy + 0.5) / n).ravel() / height).astype(np.float32)
+    rays, _ = sensor.sample_ray(0.0, 0.5, mi.Point2f(px, py), mi.Point2f(0.5, 0.5))
+    si = scene.ray_intersect(rays)
+    delta = mi.has_flag(si.bsdf(rays).flags(), mi.BSDFFlags.Delta) & si.is_valid()
+    seen = np.array(delta, dtype=bool).reshape(height, width, n * n).any(-1)
+    grown = seen.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            grown |= np.roll(np.roll(seen, dy, 0), dx, 1)
+    return grown
+
+
+def headline_noise(half_a, half_b, mask):
+    """The reference's own noise in the headline metric, sqrt(mean((a - b)^2)) / mean(b) over
+    every channel of the pixels it can see: the full image averages the halves, so its noise is
+    rmse(A - B) / 2."""
+    keep = ~mask
+    d2 = ((half_a - half_b) ** 2)[keep].mean()
+    mean = (0.5 * (half_a + half_b))[keep].mean()
+    return float(np.sqrt(d2) / 2.0 / mean) if mean > 0 else float("nan")
+
+
 def render_scene(mi, xml, args):
     scene = mi.load_file(str(xml), spp=args.pass_spp, max_depth=args.max_depth) \
         if args.max_depth is not None else mi.load_file(str(xml), spp=args.pass_spp)
@@ -101,7 +131,10 @@ def render_scene(mi, xml, args):
     half_passes = passes // 2
     half_a, half_b = sum_a / half_passes, sum_b / half_passes
     full = (sum_a + sum_b) / passes
+    mask = specular_mask(mi, scene)
     return full, half_a, half_b, {
+        "relative_rmse_noise": headline_noise(half_a, half_b, mask),
+        "pixels_compared": int((~mask).sum()),
         "passes": passes, "pass_spp": args.pass_spp, "spp": passes * args.pass_spp,
         "seconds": round(seconds, 1), "first_pass_seconds": round(pass_times[0], 2),
         "median_pass_seconds": round(float(np.median(pass_times)), 3),
@@ -174,6 +207,11 @@ def main():
             "image_mean_luminance": float(lum.mean()),
             "image_max_luminance": float(lum.max()),
             "pixels_zero": int((lum == 0).sum()),
+            "relative_rmse_noise": info["relative_rmse_noise"],
+            "relative_rmse_noise_note": "sqrt(mean((a - b)^2)) / mean(b) over every channel of the "
+                                        "pixels whose camera rays do not first meet glass or a mirror "
+                                        "(grown by one pixel), from the two halves",
+            "pixels_compared": info["pixels_compared"],
             "noise": stats,
             "noise_4x4_blocks": {k: v for k, v in stats_4x4.items()
                                  if k in ("block", "threshold", "pixels_above_threshold", "halves_rel_rmse",
@@ -193,6 +231,7 @@ def main():
         os.replace(tmp_js, js)
         os.replace(tmp_exr, exr)  # last, so that a complete EXR is always newer than its XML and JSON
         print(f"  wrote {exr.name}: {info['spp']} spp in {info['seconds']} s, "
+              f"relative RMSE noise {100 * info['relative_rmse_noise']:.2f} %, "
               f"estimated per-pixel noise {100 * stats['estimated_full_rel_noise']:.2f} % "
               f"(energy-weighted {100 * stats['estimated_full_energy_weighted_rel_noise']:.2f} %, "
               f"4x4 blocks {100 * stats_4x4['estimated_full_rel_noise']:.2f} %)",

@@ -123,9 +123,9 @@ impl Reader {
 
         let mitsuba = integrator.map(|(s, _)| s).unwrap_or_default();
         let mut settings = RenderSettings {
-            // Until caustic's progressive integrator lands, photon mapping renders what every
-            // Mitsuba light transport integrator renders.
-            integrator: Integrator::PhotonMapping,
+            // Caustic's progressive integrator renders what every Mitsuba light transport
+            // integrator renders.
+            integrator: Integrator::Progressive,
             samples_per_pixel: sensor.samples_per_pixel,
             filter: sensor.filter,
             rr_depth: mitsuba.rr_depth,
