@@ -38,3 +38,60 @@ impl Image {
             .collect()
     }
 }
+
+/// The pixels of a render layer (an AOV): three channels or one.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LayerPixels {
+    /// Written as `NAME.R`, `NAME.G`, `NAME.B`.
+    Rgb(Vec<Rgb>),
+    /// Written as `NAME.Y` (depth, for example).
+    Y(Vec<f32>),
+}
+
+impl LayerPixels {
+    /// How many pixels the layer holds.
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Rgb(p) => p.len(),
+            Self::Y(p) => p.len(),
+        }
+    }
+
+    /// Whether the layer holds no pixels.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Channels per pixel: 3 or 1.
+    pub fn channels(&self) -> usize {
+        match self {
+            Self::Rgb(_) => 3,
+            Self::Y(_) => 1,
+        }
+    }
+
+    /// The suffixes of the layer's channel names, in the order [`Self::channels`] counts them.
+    pub fn channel_suffixes(&self) -> &'static [&'static str] {
+        match self {
+            Self::Rgb(_) => &["R", "G", "B"],
+            Self::Y(_) => &["Y"],
+        }
+    }
+}
+
+/// A named render layer beside the beauty image, the same size as it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// The name: ASCII letters, digits and `_` (the file's channels are `NAME.R` ...).
+    pub name: String,
+    /// Row-major pixels, like [`Image::pixels`].
+    pub pixels: LayerPixels,
+}
+
+impl Layer {
+    /// Whether `name` can name a layer: non-empty ASCII letters, digits and `_`, so that
+    /// `NAME.R` is unambiguous in a file and in a compositor.
+    pub fn valid_name(name: &str) -> bool {
+        !name.is_empty() && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_')
+    }
+}

@@ -1,13 +1,26 @@
 //! The `caustic` command line.
 
 use anyhow::Context;
+use caustic::integrator::passes::{Accumulator, StopReason};
+use caustic::io::image::ImageFormat;
+use caustic::io::part::PartHeader;
 use caustic::io::{LoadError, load_scene, scene_toml};
 use caustic::progress::Progress;
+use caustic::render::RenderOptions;
 use caustic::scene::Scene;
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Exit code of a render stopped by SIGINT or SIGTERM that wrote the image of the passes it
+/// had finished (a second signal exits at once with 128 + the signal's number, writing
+/// nothing).
+const EXIT_INTERRUPTED: u8 = 3;
 
 #[derive(Parser)]
 #[command(
@@ -30,6 +43,27 @@ enum Command {
     Bench(BenchArgs),
     /// Compare a rendered OpenEXR image with a reference one.
     Compare(CompareArgs),
+    /// Combine the parts of a render (`render --pass-range`) into the image of all passes.
+    Merge(MergeArgs),
+}
+
+#[derive(clap::Args)]
+struct MergeArgs {
+    /// The parts (.exr files written by `caustic render --pass-range`), in any order.
+    #[arg(required = true)]
+    parts: Vec<PathBuf>,
+    /// The merged image: .exr (itself a part of passes 0..N, with every layer), .pfm or .png.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Also write the per-pixel standard error of the merged image (.exr or .pfm).
+    #[arg(long, value_name = "FILE")]
+    error_image: Option<PathBuf>,
+    /// Exposure in stops applied before writing a PNG.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    exposure: f32,
+    /// Print the summary as one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(clap::Args)]
@@ -128,6 +162,74 @@ struct RenderArgs {
     /// Print the statistics as one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Passes of the whole run (default: the scene's `passes`, else 1). With --time or
+    /// --until: the most passes to run.
+    #[arg(long)]
+    passes: Option<u32>,
+    /// Render as many whole passes as fit into SECONDS (at least one).
+    #[arg(long, value_name = "SECONDS")]
+    time: Option<f64>,
+    /// Render until the estimated relative error of the image is at most E (e.g. 0.02),
+    /// trusting the estimate from 8 passes on.
+    #[arg(long, value_name = "E")]
+    until: Option<f64>,
+    /// Render exactly passes A to B-1 of the run of --passes, as a part for `caustic merge`
+    /// (the output must be .exr).
+    #[arg(long, value_name = "A..B", value_parser = parse_pass_range)]
+    pass_range: Option<Range<u32>>,
+    /// Also write the per-pixel standard error of the image (.exr or .pfm; needs 2 passes).
+    #[arg(long, value_name = "FILE")]
+    error_image: Option<PathBuf>,
+    /// Rewrite the output (atomically) every SECONDS while rendering, between passes, and at
+    /// the end.
+    #[arg(long, value_name = "SECONDS")]
+    checkpoint: Option<f64>,
+}
+
+/// `A..B` with `A < B`.
+fn parse_pass_range(text: &str) -> Result<Range<u32>, String> {
+    let (a, b) = text
+        .split_once("..")
+        .ok_or_else(|| format!("expected A..B (for example 0..16), found {text:?}"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("expected A..B with whole numbers A and B, found {text:?}"))
+    };
+    let (a, b) = (parse(a)?, parse(b)?);
+    if a >= b {
+        return Err(format!(
+            "the range {a}..{b} holds no pass: A must be less than B"
+        ));
+    }
+    Ok(a..b)
+}
+
+/// Seconds given on the command line as a duration (`zero_ok`: 0 allowed).
+fn seconds(name: &str, value: f64, zero_ok: bool) -> Result<Duration, Failure> {
+    let valid = value.is_finite() && (value > 0.0 || (zero_ok && value == 0.0));
+    match valid
+        .then(|| Duration::try_from_secs_f64(value).ok())
+        .flatten()
+    {
+        Some(d) => Ok(d),
+        None => Err(Failure::Input(anyhow::anyhow!(
+            "--{name} must be a number of seconds {}, found {value}",
+            if zero_ok {
+                "of at least 0"
+            } else {
+                "greater than 0"
+            }
+        ))),
+    }
+}
+
+/// What a successful command tells the shell.
+enum Outcome {
+    /// Exit code 0.
+    Done,
+    /// Stopped by a signal with the image of the passes done written: [`EXIT_INTERRUPTED`].
+    Interrupted,
 }
 
 /// A failure and the exit code it maps to.
@@ -147,19 +249,22 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    let done = |r: Result<(), Failure>| r.map(|()| Outcome::Done);
     let result = match cli.command {
         Command::Render(args) => render(args),
-        Command::Bench(args) => bench(args),
-        Command::Compare(args) => compare(args),
+        Command::Merge(args) => done(merge(args)),
+        Command::Bench(args) => done(bench(args)),
+        Command::Compare(args) => done(compare(args)),
         Command::Scenes => {
             for s in caustic::scenes::BUILTIN {
                 println!("{:<16} {}", s.name, s.summary);
             }
-            Ok(())
+            Ok(Outcome::Done)
         }
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(Outcome::Done) => ExitCode::SUCCESS,
+        Ok(Outcome::Interrupted) => ExitCode::from(EXIT_INTERRUPTED),
         Err(Failure::Input(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
@@ -186,65 +291,374 @@ fn load(name: &str) -> Result<Scene, LoadError> {
     Err(LoadError::NotFound(name.to_string()))
 }
 
-fn render(args: RenderArgs) -> Result<(), Failure> {
+/// Checks that `path` names a writable image of an accepted format in an existing folder.
+fn check_output_path(
+    path: &Path,
+    what: &str,
+    formats: &[ImageFormat],
+) -> Result<ImageFormat, Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
-    // Check the output format and folder before spending time on the render.
-    caustic::io::image::ImageFormat::from_path(&args.output).map_err(|e| input(e.into()))?;
-    let folder = match args.output.parent() {
+    let format = ImageFormat::from_path(path).map_err(|e| input(e.into()))?;
+    if !formats.contains(&format) {
+        let names: Vec<&str> = formats
+            .iter()
+            .map(|f| match f {
+                ImageFormat::Png => ".png",
+                ImageFormat::Exr => ".exr",
+                ImageFormat::Pfm => ".pfm",
+            })
+            .collect();
+        return Err(input(anyhow::anyhow!(
+            "{}: {what} must be {}",
+            path.display(),
+            names.join(" or ")
+        )));
+    }
+    let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
     if !folder.is_dir() {
         return Err(input(anyhow::anyhow!(
             "{}: the output folder {} does not exist",
-            args.output.display(),
+            path.display(),
             folder.display()
         )));
     }
+    Ok(format)
+}
+
+/// Where a render's images go, and what their headers record.
+struct Outputs {
+    output: PathBuf,
+    error_image: Option<PathBuf>,
+    exposure: f32,
+    /// Write the pass statistics too (a part for `caustic merge`).
+    part: bool,
+    /// The header of the render, whose range and estimate each write updates.
+    header: PartHeader,
+}
+
+impl Outputs {
+    /// Writes the image of the passes accumulated so far (`range` of a run of `planned`).
+    fn write(&self, acc: &Accumulator, range: Range<u32>, planned: u32) -> Result<(), Failure> {
+        let internal = |e: caustic::io::image::ImageError| Failure::Internal(e.into());
+        let header = PartHeader {
+            range,
+            planned,
+            error_estimate: acc.relative_error(None),
+            ..self.header.clone()
+        };
+        if self.part {
+            caustic::io::part::write_part(&self.output, &header, &acc.statistics())
+                .map_err(internal)?;
+        } else {
+            caustic::io::image::write_layers(
+                &acc.image(),
+                &acc.layers(),
+                &header.attributes(),
+                &self.output,
+                self.exposure,
+            )
+            .map_err(internal)?;
+        }
+        if let (Some(path), Some(se)) = (&self.error_image, acc.standard_error()) {
+            caustic::io::image::write_image(&se, path, 0.0).map_err(internal)?;
+        }
+        Ok(())
+    }
+}
+
+/// On SIGINT or SIGTERM: the first sets `cancel` (the render finishes or drops the pass in
+/// flight and the passes done are written); a second removes any half-written temporary file
+/// among `temporaries` and exits at once with 128 + the signal's number.
+#[cfg(unix)]
+fn on_signals(cancel: Arc<AtomicBool>, temporaries: Vec<PathBuf>) -> Result<(), Failure> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])
+        .context("installing the signal handlers")
+        .map_err(Failure::Internal)?;
+    std::thread::Builder::new()
+        .name("signals".into())
+        .spawn(move || {
+            for (seen, signal) in signals.forever().enumerate() {
+                let name = if signal == SIGINT { "SIGINT" } else { "SIGTERM" };
+                if seen == 0 {
+                    cancel.store(true, Ordering::SeqCst);
+                    eprintln!(
+                        "caustic: {name}: stopping after the pass in flight, then writing the passes done (again to stop at once, writing nothing)"
+                    );
+                } else {
+                    for t in &temporaries {
+                        let _ = std::fs::remove_file(t);
+                    }
+                    eprintln!("caustic: {name} again: stopped at once; nothing written");
+                    std::process::exit(128 + signal);
+                }
+            }
+        })
+        .context("starting the signal thread")
+        .map_err(Failure::Internal)?;
+    Ok(())
+}
+
+#[cfg(not(unix))]
+fn on_signals(_cancel: Arc<AtomicBool>, _temporaries: Vec<PathBuf>) -> Result<(), Failure> {
+    Ok(())
+}
+
+fn render(args: RenderArgs) -> Result<Outcome, Failure> {
+    let input = |e: anyhow::Error| Failure::Input(e);
+    use ImageFormat::{Exr, Pfm, Png};
+    // Check the options and the output before spending time on loading and rendering.
+    let part = args.pass_range.is_some();
+    if part {
+        check_output_path(&args.output, "the output of --pass-range (a part)", &[Exr])?;
+    } else {
+        check_output_path(&args.output, "the output", &[Png, Exr, Pfm])?;
+    }
+    if let Some(path) = &args.error_image {
+        check_output_path(path, "--error-image", &[Exr, Pfm])?;
+        if path == &args.output {
+            return Err(input(anyhow::anyhow!(
+                "{}: --error-image and the output are the same file",
+                path.display()
+            )));
+        }
+    }
+    let checkpoint = args
+        .checkpoint
+        .map(|s| seconds("checkpoint", s, true))
+        .transpose()?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    let mut options = RenderOptions {
+        passes: args.passes,
+        pass_range: args.pass_range.clone(),
+        time: args.time.map(|s| seconds("time", s, false)).transpose()?,
+        until: args.until,
+        cancel: Some(cancel.clone()),
+        ..RenderOptions::default()
+    };
+    let option_error = |e: caustic::render::OptionsError| {
+        // The library names options without dashes; the command line with.
+        input(anyhow::anyhow!("--{e}"))
+    };
+    options.validate().map_err(option_error)?;
+    if args.passes == Some(1) && args.error_image.is_some() {
+        return Err(input(anyhow::anyhow!(
+            "--error-image needs at least 2 passes: the error comes from their spread"
+        )));
+    }
+
+    let temporaries = std::iter::once(&args.output)
+        .chain(&args.error_image)
+        .filter_map(|p| caustic::io::image::temporary_path(p))
+        .collect();
+    on_signals(cancel.clone(), temporaries)?;
+
     let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
     args.overrides.apply(&mut scene)?;
-    let threads = match args.threads {
+    options.threads = Some(match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
         Some(t) => t,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    });
+    let (_, planned) = options.schedule(&scene).map_err(option_error)?;
+    let outputs = Outputs {
+        output: args.output.clone(),
+        error_image: args.error_image.clone(),
+        exposure: args.exposure,
+        part,
+        header: PartHeader::new(&args.scene, &scene, 0..1, planned.unwrap_or(1), None),
     };
-    let pool = thread_pool(threads)?;
-    let progress = if std::io::stderr().is_terminal() && !args.json {
+    options.progress = if std::io::stderr().is_terminal() && !args.json {
         Progress::terminal()
     } else {
         Progress::hidden()
     };
-    let rendered = pool.install(|| caustic::render::render(&scene, &progress));
-    caustic::io::image::write_image(&rendered.image, &args.output, args.exposure)
-        .map_err(|e| Failure::Internal(e.into()))?;
-    let stats = &rendered.stats;
+
+    // Checkpoints between passes; a failed one is reported and the render goes on (the final
+    // write reports the same problem as an error).
+    let mut last_write = Instant::now();
+    let mut checkpoint_error: Option<String> = None;
+    let rendered = options
+        .render_with(&scene, |update| {
+            let Some(every) = checkpoint else { return };
+            if last_write.elapsed() < every {
+                return;
+            }
+            let planned = update.range.end.max(outputs.header.planned);
+            if let Err(Failure::Internal(e) | Failure::Input(e)) =
+                outputs.write(update.accumulator, update.range.clone(), planned)
+                && checkpoint_error.is_none()
+            {
+                eprintln!("warning: checkpoint not written: {e:#}");
+                checkpoint_error = Some(e.to_string());
+            }
+            last_write = Instant::now();
+        })
+        .map_err(|e| match e {
+            caustic::render::RenderError::Options(o) => option_error(o),
+            other => Failure::Internal(other.into()),
+        })?;
+    let outcome = &rendered.outcome;
+    let interrupted = outcome.stop == StopReason::Interrupted;
+    outputs.write(
+        &outcome.accumulator,
+        outcome.range.clone(),
+        rendered.planned,
+    )?;
+    if args.error_image.is_some() && outcome.accumulator.passes() < 2 {
+        eprintln!(
+            "warning: {}: not written: the error image needs at least 2 passes, the render has 1",
+            args.error_image
+                .as_ref()
+                .map_or(String::new(), |p| p.display().to_string())
+        );
+    }
+    print_render_summary(&args, &rendered)?;
+    if interrupted {
+        eprintln!(
+            "caustic: interrupted: wrote {} with the {} passes done ({}..{} of {})",
+            args.output.display(),
+            outcome.range.len(),
+            outcome.range.start,
+            outcome.range.end,
+            rendered.planned
+        );
+        return Ok(Outcome::Interrupted);
+    }
+    Ok(Outcome::Done)
+}
+
+fn print_render_summary(
+    args: &RenderArgs,
+    rendered: &caustic::render::PassRender,
+) -> Result<(), Failure> {
+    let outcome = &rendered.outcome;
+    let stats = &outcome.stats;
+    let passes = outcome.pass_ms.len();
+    let mean_pass_ms = outcome.pass_ms.iter().sum::<f64>() / passes.max(1) as f64;
     if args.json {
         let json = serde_json::json!({
             "scene": args.scene,
             "output": args.output,
+            "error_image": args.error_image,
+            "passes": passes,
+            "pass_range": [outcome.range.start, outcome.range.end],
+            "passes_planned": rendered.planned,
+            "stopped": outcome.stop,
+            "error_estimate": rendered.error_estimate(),
+            "radius": outcome.radius,
+            "times": {
+                "total_ms": outcome.total_ms,
+                "pass_mean_ms": mean_pass_ms,
+                "pass_last_ms": outcome.pass_ms.last(),
+                "photon_tracing_ms": stats.times.photon_tracing_ms,
+                "tree_build_ms": stats.times.tree_build_ms,
+                "camera_pass_ms": stats.times.camera_pass_ms,
+            },
             "stats": stats,
         });
         println!("{json}");
+        return Ok(());
+    }
+    let t = &stats.times;
+    println!(
+        "{}: {}x{} at {} spp, {} photons emitted, {} stored, {} threads",
+        args.output.display(),
+        stats.width,
+        stats.height,
+        stats.samples_per_pixel,
+        stats.photons_emitted,
+        stats.photons_stored,
+        stats.threads
+    );
+    println!(
+        "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
+        t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
+    );
+    let estimate = match rendered.error_estimate() {
+        Some(e) => format!("error estimate {:.2} %", 100.0 * e),
+        None => "no error estimate (one pass)".to_string(),
+    };
+    let stopped = match outcome.stop {
+        StopReason::Completed => "all passes done",
+        StopReason::Time => "time budget reached",
+        StopReason::ErrorTarget => "error target reached",
+        StopReason::Interrupted => "interrupted",
+    };
+    println!(
+        "{passes} passes ({}..{} of {}), {mean_pass_ms:.1} ms each, {estimate}; {stopped}",
+        outcome.range.start, outcome.range.end, rendered.planned
+    );
+    Ok(())
+}
+
+fn merge(args: MergeArgs) -> Result<(), Failure> {
+    use ImageFormat::{Exr, Pfm, Png};
+    let input = |e: anyhow::Error| Failure::Input(e);
+    let start = Instant::now();
+    let format = check_output_path(&args.output, "the merged image", &[Png, Exr, Pfm])?;
+    caustic::merge::check_output(&args.parts, &args.output).map_err(|e| input(e.into()))?;
+    if let Some(path) = &args.error_image {
+        check_output_path(path, "--error-image", &[Exr, Pfm])?;
+        caustic::merge::check_output(&args.parts, path).map_err(|e| input(e.into()))?;
+        if path == &args.output {
+            return Err(input(anyhow::anyhow!(
+                "{}: --error-image and the output are the same file",
+                path.display()
+            )));
+        }
+    }
+    let merged = caustic::merge::merge(&args.parts).map_err(|e| input(e.into()))?;
+    let acc = &merged.accumulator;
+    let internal = |e: caustic::io::image::ImageError| Failure::Internal(e.into());
+    if format == Exr {
+        caustic::io::part::write_part(&args.output, &merged.header, &acc.statistics())
+            .map_err(internal)?;
     } else {
-        let t = &stats.times;
+        caustic::io::image::write_image(&acc.image(), &args.output, args.exposure)
+            .map_err(internal)?;
+    }
+    if let Some(path) = &args.error_image {
+        match acc.standard_error() {
+            Some(se) => caustic::io::image::write_image(&se, path, 0.0).map_err(internal)?,
+            None => eprintln!(
+                "warning: {}: not written: the error image needs at least 2 passes, the parts hold 1",
+                path.display()
+            ),
+        }
+    }
+    let range = &merged.header.range;
+    let total_ms = start.elapsed().as_secs_f64() * 1e3;
+    if args.json {
+        let json = serde_json::json!({
+            "output": args.output,
+            "parts": args.parts.len(),
+            "passes": range.len(),
+            "pass_range": [range.start, range.end],
+            "scene": merged.header.scene,
+            "error_estimate": merged.header.error_estimate,
+            "times": { "total_ms": total_ms },
+        });
+        println!("{json}");
+    } else {
+        let estimate = match merged.header.error_estimate {
+            Some(e) => format!("error estimate {:.2} %", 100.0 * e),
+            None => "no error estimate (one pass)".to_string(),
+        };
         println!(
-            "{}: {}x{} at {} spp, {} photons emitted, {} stored, {} threads",
+            "{}: {} parts, passes {}..{} of {}, {estimate}, {total_ms:.0} ms",
             args.output.display(),
-            stats.width,
-            stats.height,
-            stats.samples_per_pixel,
-            stats.photons_emitted,
-            stats.photons_stored,
-            stats.threads
-        );
-        println!(
-            "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
-            t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
+            args.parts.len(),
+            range.start,
+            range.end,
+            merged.header.scene
         );
     }
     Ok(())
 }
-
 impl Overrides {
     /// Applies the overrides given on the command line to `scene`.
     fn apply(&self, scene: &mut Scene) -> Result<(), Failure> {

@@ -1,9 +1,28 @@
-//! One render, end to end: photon pass, photon map, camera pass, with phase timings.
+//! Rendering, end to end: one pass (photon pass, photon map, camera pass, with phase
+//! timings), and a whole render of many passes as [`RenderOptions`] schedule it.
+//!
+//! ```no_run
+//! use caustic::render::RenderOptions;
+//! let scene = caustic::io::load_scene(std::path::Path::new("scenes/seed-spheres-pbr.toml"))?;
+//! let done = RenderOptions::new()
+//!     .passes(16)
+//!     .threads(2)
+//!     .render_with(&scene, |update| {
+//!         eprintln!("{} passes, error {:?}", update.accumulator.passes(), update.error_estimate)
+//!     })?;
+//! caustic::io::image::write_image(&done.image(), std::path::Path::new("out.exr"), 0.0)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use crate::color::sanitize;
 use crate::film::Image;
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Vec3};
+use crate::integrator::passes::{
+    self, PassContext, PassImage, PassRenderer, PassUpdate, RunOutcome, Schedule, StopReason,
+    default_passes, pass_seed,
+};
+pub use crate::integrator::passes::{PhaseTimes, RenderStats};
 use crate::integrator::photon::{Maps, PhotonMapping};
 use crate::integrator::whitted::{Caustics, Whitted};
 use crate::light::Light;
@@ -14,52 +33,16 @@ use crate::progress::Progress;
 use crate::sampling::{Rng, hammersley};
 use crate::scene::{Integrator, Scene};
 use rayon::prelude::*;
-use serde::Serialize;
-use std::time::Instant;
+use std::ops::Range;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
 
 /// Side of the square image tiles the camera pass hands out to threads.
 pub const TILE: u32 = 16;
 
 /// Random-stream domain of the camera pass.
 const DOMAIN_PIXELS: u64 = 2;
-
-/// Wall-clock time of each phase, in milliseconds.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct PhaseTimes {
-    /// Tracing photons from the lights.
-    pub photon_tracing_ms: f64,
-    /// Building the kd-tree and illumination maps.
-    pub tree_build_ms: f64,
-    /// Tracing camera rays.
-    pub camera_pass_ms: f64,
-    /// Everything, from the first photon to the last pixel.
-    pub total_ms: f64,
-}
-
-/// What a render reports besides its image.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct RenderStats {
-    /// Photons emitted by all lights.
-    pub photons_emitted: u64,
-    /// Photons stored in the caustic map.
-    pub photons_stored: u64,
-    /// Photons stored in the global map (physically based mode with the global map on).
-    pub global_photons_stored: u64,
-    /// Image width in pixels.
-    pub width: u32,
-    /// Image height in pixels.
-    pub height: u32,
-    /// Samples per pixel.
-    pub samples_per_pixel: u32,
-    /// Threads used.
-    pub threads: usize,
-    /// Rays the camera pass traced: primary, shadow, reflected, refracted and gather rays.
-    pub camera_rays: u64,
-    /// Bytes a caustic-map photon costs (record, position and tree), if any were stored.
-    pub bytes_per_photon: Option<f64>,
-    /// Phase timings.
-    pub times: PhaseTimes,
-}
 
 /// A finished render.
 pub struct Rendered {
@@ -73,8 +56,16 @@ fn millis(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }
 
-/// Renders `scene` on the current rayon thread pool.
+/// Renders `scene` once (pass 0 of a render: the scene's own seed) on the current rayon
+/// thread pool.
 pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
+    render_once(scene, &PassContext::new(progress)).expect("a pass that may not stop completes")
+}
+
+/// Renders `scene` once with the scene's seed; `None` if `context` said to stop during the
+/// camera pass.
+fn render_once(scene: &Scene, context: &PassContext<'_>) -> Option<Rendered> {
+    let progress = context.progress;
     let start = Instant::now();
     let settings = &scene.settings;
 
@@ -86,7 +77,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     };
     let bar = progress.phase("photons", settings.photons + global_photons);
     let pass = trace_photons(scene, settings.photons, &|n| bar.inc(n));
-    bar.finish();
+    bar.finish_and_clear();
     let photon_tracing_ms = millis(start);
 
     let build_start = Instant::now();
@@ -110,9 +101,9 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                     illumination: &illumination,
                 },
             );
-            camera_pass(scene, progress, |ray, _rng, scratch| {
+            camera_pass(scene, context, |ray, _rng, scratch| {
                 whitted.radiance(ray, scratch)
-            })
+            })?
         }
         Integrator::PhotonMapping => {
             let pm = PhotonMapping::new(
@@ -122,15 +113,15 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                     global: global.as_ref(),
                 },
             );
-            camera_pass(scene, progress, |ray, rng, scratch| {
+            camera_pass(scene, context, |ray, rng, scratch| {
                 pm.radiance(ray, rng, scratch)
-            })
+            })?
         }
     };
     let camera_pass_ms = millis(camera_start);
     let bytes_per_photon = map.bytes_per_photon();
 
-    Rendered {
+    Some(Rendered {
         image,
         stats: RenderStats {
             photons_emitted: pass.emitted,
@@ -149,7 +140,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                 total_ms: millis(start),
             },
         },
-    }
+    })
 }
 
 /// The illumination map of every plane that asks for one (indexed like the scene's objects).
@@ -196,7 +187,8 @@ pub fn build_illumination_maps(
 /// Runs `radiance` for every sample of every pixel, tile by tile in parallel, and returns the
 /// image with the number of rays traced. Each pixel's samples come from a generator seeded by
 /// the pixel's coordinates, so the image does not depend on how tiles are spread over threads.
-pub fn camera_pass<F>(scene: &Scene, progress: &Progress, radiance: F) -> (Image, u64)
+/// `None` if `context` said to stop (asked once per tile).
+pub fn camera_pass<F>(scene: &Scene, context: &PassContext<'_>, radiance: F) -> Option<(Image, u64)>
 where
     F: Fn(&crate::geometry::Ray, &mut Rng, &mut Vec<crate::photon::map::Neighbor>) -> Vec3 + Sync,
 {
@@ -206,10 +198,13 @@ where
     let rays = scene.camera.rays();
     let tiles_x = width.div_ceil(TILE);
     let tiles_y = height.div_ceil(TILE);
-    let bar = progress.phase("camera", (tiles_x * tiles_y) as u64);
-    let tiles: Vec<(u32, u32, Vec<Vec3>, u64)> = (0..tiles_x * tiles_y)
+    let bar = context.progress.phase("camera", (tiles_x * tiles_y) as u64);
+    let tiles: Option<Vec<(u32, u32, Vec<Vec3>, u64)>> = (0..tiles_x * tiles_y)
         .into_par_iter()
         .map_init(Vec::new, |scratch, tile| {
+            if context.should_stop() {
+                return None;
+            }
             let x0 = (tile % tiles_x) * TILE;
             let y0 = (tile / tiles_x) * TILE;
             let x1 = (x0 + TILE).min(width);
@@ -235,10 +230,11 @@ where
                 }
             }
             bar.inc(1);
-            (x0, y0, out, crate::counters::rays_traced() - rays_before)
+            Some((x0, y0, out, crate::counters::rays_traced() - rays_before))
         })
         .collect();
-    bar.finish();
+    bar.finish_and_clear();
+    let tiles = tiles?;
     let mut image = Image::new(width, height);
     let mut rays_traced = 0;
     for (x0, y0, pixels, tile_rays) in tiles {
@@ -250,5 +246,382 @@ where
             image.pixels[(y * width + x) as usize] = p;
         }
     }
-    (image, rays_traced)
+    Some((image, rays_traced))
+}
+
+/// The passes of the existing integrators (`"whitted"`, `"photon-mapping"`): pass `i` is one
+/// whole render of the scene — its samples per pixel, its photon counts — with photon and
+/// pixel streams seeded by [`pass_seed`]`(seed, i)`. The mean of `N` passes is the mean of `N`
+/// independent renders: the noise falls as `1/√N`, the bias of the fixed-radius k-nearest
+/// estimate stays.
+pub struct RepeatedRender {
+    /// A copy of the scene whose seed is set for each pass (its objects, and so its
+    /// acceleration structure, stay as they are).
+    scene: Scene,
+    seed: u64,
+}
+
+impl RepeatedRender {
+    /// Passes of `scene`.
+    pub fn new(scene: &Scene) -> Self {
+        Self {
+            scene: scene.clone(),
+            seed: scene.settings.seed,
+        }
+    }
+}
+
+impl PassRenderer for RepeatedRender {
+    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+        self.scene.settings.seed = pass_seed(self.seed, index);
+        let rendered = render_once(&self.scene, context)?;
+        Some(PassImage {
+            image: rendered.image,
+            layers: Vec::new(),
+            radius: Some(self.scene.settings.gather_radius),
+            stats: rendered.stats,
+        })
+    }
+}
+
+/// The pass renderer for a scene's integrator: the one place that picks it.
+pub fn pass_renderer(scene: &Scene) -> Box<dyn PassRenderer + '_> {
+    match scene.settings.integrator {
+        Integrator::Whitted | Integrator::PhotonMapping => Box::new(RepeatedRender::new(scene)),
+    }
+}
+
+/// How to run a render: how many passes, within what time or to what error, on how many
+/// threads, with what progress display, and how to cancel it. A builder:
+/// `RenderOptions::new().passes(64).threads(4).render(&scene)`.
+///
+/// Which passes run:
+/// - [`Self::pass_range`] `a..b`: exactly passes `a` to `b − 1` of a run of
+///   [`Self::passes`] (a part of a render split over machines; neither time nor error target);
+/// - otherwise passes `0..N` with `N` from [`Self::passes`], else the scene's `passes`, else
+///   the integrator's default ([`passes::default_passes`]);
+/// - with [`Self::time`] or [`Self::until`] the run goes on until the budget or the target,
+///   bounded by [`Self::passes`] only if that was set (the scene's count and the default are
+///   no bound then).
+#[derive(Clone, Debug, Default)]
+pub struct RenderOptions {
+    /// Passes of the whole run.
+    pub passes: Option<u32>,
+    /// Exactly these passes of the run.
+    pub pass_range: Option<Range<u32>>,
+    /// Time budget.
+    pub time: Option<Duration>,
+    /// Error target (relative, e.g. 0.02).
+    pub until: Option<f64>,
+    /// Passes before the error target is trusted (default
+    /// [`passes::MIN_PASSES_FOR_ESTIMATE`]).
+    pub min_passes: Option<u32>,
+    /// Worker threads (default: rayon's pool as it is, one per core).
+    pub threads: Option<usize>,
+    /// Set it (from any thread) to stop: the pass in flight is finished if it is the first,
+    /// dropped otherwise, and the passes done are returned.
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// Where progress is shown (default: nowhere).
+    pub progress: Progress,
+}
+
+/// Options that cannot work together, or values out of range: bad input.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum OptionsError {
+    /// A count, time or target out of range.
+    #[error("{name} must be {rule}, found {found}")]
+    Range {
+        /// The option.
+        name: &'static str,
+        /// Its valid range.
+        rule: String,
+        /// What it was.
+        found: String,
+    },
+    /// A pass range that is empty or ends after the run's passes.
+    #[error("the pass range {start}..{end} {problem}")]
+    PassRange {
+        /// First pass.
+        start: u32,
+        /// One past the last.
+        end: u32,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// Two options that exclude each other.
+    #[error("{0} and {1} cannot be used together")]
+    Conflict(&'static str, &'static str),
+}
+
+/// A finished render of passes.
+#[derive(Clone, Debug)]
+pub struct PassRender {
+    /// The passes, their mean and spread, why they stopped, and their figures.
+    pub outcome: RunOutcome,
+    /// Passes the run planned: the range's end for a bounded run, the passes done otherwise.
+    pub planned: u32,
+}
+
+impl PassRender {
+    /// The image: the mean of the passes.
+    pub fn image(&self) -> Image {
+        self.outcome.accumulator.image()
+    }
+
+    /// Passes rendered.
+    pub fn passes(&self) -> u32 {
+        self.outcome.range.len() as u32
+    }
+
+    /// The relative error estimate (from two passes on).
+    pub fn error_estimate(&self) -> Option<f64> {
+        self.outcome.error_estimate()
+    }
+
+    /// Why the run ended.
+    pub fn stop(&self) -> StopReason {
+        self.outcome.stop
+    }
+}
+
+impl RenderOptions {
+    /// The defaults: the scene's passes, no time budget or error target, rayon's threads, no
+    /// progress display.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Passes of the whole run (1 to [`passes::MAX_PASSES`]).
+    pub fn passes(mut self, passes: u32) -> Self {
+        self.passes = Some(passes);
+        self
+    }
+
+    /// Exactly the passes `range` of the run.
+    pub fn pass_range(mut self, range: Range<u32>) -> Self {
+        self.pass_range = Some(range);
+        self
+    }
+
+    /// As many whole passes as fit into `time`.
+    pub fn time(mut self, time: Duration) -> Self {
+        self.time = Some(time);
+        self
+    }
+
+    /// Until the relative error estimate is at most `target`.
+    pub fn until(mut self, target: f64) -> Self {
+        self.until = Some(target);
+        self
+    }
+
+    /// Passes before `until` trusts the estimate.
+    pub fn min_passes(mut self, passes: u32) -> Self {
+        self.min_passes = Some(passes);
+        self
+    }
+
+    /// Worker threads.
+    pub fn threads(mut self, threads: usize) -> Self {
+        self.threads = Some(threads);
+        self
+    }
+
+    /// A flag that stops the render when set.
+    pub fn cancel(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+
+    /// Where progress is shown.
+    pub fn progress(mut self, progress: Progress) -> Self {
+        self.progress = progress;
+        self
+    }
+
+    /// Checks the options on their own (before a scene is loaded).
+    pub fn validate(&self) -> Result<(), OptionsError> {
+        let range = |name, rule: &str, found: String| OptionsError::Range {
+            name,
+            rule: rule.into(),
+            found,
+        };
+        let max = passes::MAX_PASSES;
+        if let Some(n) = self.passes
+            && !(1..=max).contains(&n)
+        {
+            return Err(range(
+                "passes",
+                &format!("between 1 and {max}"),
+                n.to_string(),
+            ));
+        }
+        if let Some(t) = self.time
+            && t.is_zero()
+        {
+            return Err(range("time", "greater than 0", format!("{t:?}")));
+        }
+        if let Some(e) = self.until
+            && !(e > 0.0 && e.is_finite())
+        {
+            return Err(range("until", "a number greater than 0", e.to_string()));
+        }
+        if self.threads == Some(0) {
+            return Err(range("threads", "at least 1", "0".into()));
+        }
+        if let Some(r) = &self.pass_range {
+            if self.time.is_some() {
+                return Err(OptionsError::Conflict("pass-range", "time"));
+            }
+            if self.until.is_some() {
+                return Err(OptionsError::Conflict("pass-range", "until"));
+            }
+            if r.start >= r.end || r.end > max {
+                return Err(OptionsError::PassRange {
+                    start: r.start,
+                    end: r.end,
+                    problem: format!("must be A..B with A < B <= {max}"),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The schedule for `scene`, and the passes the run plans.
+    pub fn schedule(&self, scene: &Scene) -> Result<(Schedule, Option<u32>), OptionsError> {
+        self.validate()?;
+        let scene_passes = scene
+            .settings
+            .passes
+            .unwrap_or_else(|| default_passes(scene.settings.integrator));
+        let run_passes = self.passes.unwrap_or(scene_passes);
+        let (start, end) = match &self.pass_range {
+            Some(r) => {
+                if r.end > run_passes {
+                    return Err(OptionsError::PassRange {
+                        start: r.start,
+                        end: r.end,
+                        problem: format!(
+                            "ends after the run's {run_passes} passes (give the run's pass count with passes)"
+                        ),
+                    });
+                }
+                (r.start, Some(r.end))
+            }
+            None if self.time.is_some() || self.until.is_some() => (0, self.passes),
+            None => (0, Some(run_passes)),
+        };
+        let planned = if self.pass_range.is_some() {
+            Some(run_passes)
+        } else {
+            end
+        };
+        Ok((
+            Schedule {
+                start,
+                end,
+                time: self.time,
+                until: self.until,
+                min_passes: self.min_passes.unwrap_or(passes::MIN_PASSES_FOR_ESTIMATE),
+                cancel: self.cancel.clone(),
+            },
+            planned,
+        ))
+    }
+
+    /// Renders `scene`.
+    pub fn render(&self, scene: &Scene) -> Result<PassRender, RenderError> {
+        self.render_with(scene, |_| {})
+    }
+
+    /// Renders `scene`, calling `on_pass` after every pass (for checkpoints, live views,
+    /// callbacks) on the thread that runs the render.
+    pub fn render_with<F>(&self, scene: &Scene, mut on_pass: F) -> Result<PassRender, RenderError>
+    where
+        F: FnMut(&PassUpdate<'_>) + Send,
+    {
+        let (schedule, planned) = self.schedule(scene)?;
+        let progress = &self.progress;
+        let mut run = move || {
+            let mut renderer = pass_renderer(scene);
+            passes::run(renderer.as_mut(), &schedule, progress, &mut on_pass)
+        };
+        let outcome = match self.threads {
+            Some(threads) => rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| RenderError::Threads(e.to_string()))?
+                .install(run),
+            None => run(),
+        }?;
+        let planned = planned.unwrap_or(outcome.range.end);
+        Ok(PassRender { outcome, planned })
+    }
+}
+
+/// Why a render did not run.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// Bad options.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// The worker threads could not start.
+    #[error("starting the worker threads: {0}")]
+    Threads(String),
+    /// The integrator broke the pass contract.
+    #[error(transparent)]
+    Run(#[from] passes::RunError),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Scene {
+        let source = crate::scenes::find("seed-spheres-pbr").unwrap().source;
+        let mut scene =
+            crate::io::scene_toml::parse(source, std::path::Path::new("seed-spheres-pbr.toml"))
+                .unwrap();
+        scene.camera.width = 24;
+        scene.camera.height = 18;
+        scene.settings.samples_per_pixel = 1;
+        scene.settings.photons = 2000;
+        scene.settings.global_photons = 1000;
+        scene
+    }
+
+    #[test]
+    fn pass_zero_is_the_plain_render_and_later_passes_differ() {
+        let scene = scene();
+        let plain = render(&scene, &Progress::hidden()).image;
+        let out = RenderOptions::new().passes(1).render(&scene).unwrap();
+        assert_eq!(out.image(), plain);
+        let two = RenderOptions::new()
+            .pass_range(1..2)
+            .passes(2)
+            .render(&scene)
+            .unwrap();
+        assert_ne!(two.image(), plain);
+    }
+
+    #[test]
+    fn options_are_checked() {
+        let scene = scene();
+        let bad = |o: RenderOptions| o.schedule(&scene).unwrap_err().to_string();
+        assert!(bad(RenderOptions::new().passes(0)).contains("passes must be between 1"));
+        assert!(bad(RenderOptions::new().until(0.0)).contains("until must be"));
+        assert!(bad(RenderOptions::new().pass_range(3..3).passes(8)).contains("3..3"));
+        assert!(
+            bad(RenderOptions::new().pass_range(0..4)).contains("ends after the run's 1 passes")
+        );
+        assert!(bad(RenderOptions::new().pass_range(0..4).passes(4).until(0.1)).contains("cannot"));
+        let (s, planned) = RenderOptions::new().until(0.1).schedule(&scene).unwrap();
+        assert_eq!((s.end, planned), (None, None));
+        let (s, planned) = RenderOptions::new()
+            .pass_range(2..4)
+            .passes(8)
+            .schedule(&scene)
+            .unwrap();
+        assert_eq!((s.start, s.end, planned), (2, Some(4), Some(8)));
+    }
 }

@@ -98,6 +98,9 @@ pub struct RenderSettings {
     pub global_gather_count: usize,
     /// Physically based mode: final-gather rays per camera sample at the first diffuse hit.
     pub final_gather_rays: u32,
+    /// Passes a render runs unless told otherwise (`None`: the integrator's default, see
+    /// [`crate::integrator::passes::default_passes`]). Pass `i` does not depend on it.
+    pub passes: Option<u32>,
 }
 
 impl Default for RenderSettings {
@@ -118,6 +121,7 @@ impl Default for RenderSettings {
             global_map: true,
             global_gather_count: 100,
             final_gather_rays: 4,
+            passes: None,
         }
     }
 }

@@ -1,9 +1,18 @@
-//! Writing images, with the format chosen by the file extension.
+//! Writing and reading images, with the format chosen by the file extension.
 //!
 //! Files are written to a temporary name beside the target and renamed into place, so a
-//! failed or interrupted write never leaves a half-written image under the requested name.
+//! failed or interrupted write never leaves a half-written image under the requested name, and
+//! a viewer watching the file (a checkpointed render) always finds a whole image.
+//!
+//! OpenEXR output is one part holding several **layers**: the beauty image as the root
+//! channels `R`, `G`, `B`, each render layer `NAME` as `NAME.R`, `NAME.G`, `NAME.B` (or `NAME.Y`
+//! for a single channel), all 32-bit float — the naming compositors (Nuke, Blender), viewers
+//! (tev) and scripts (OpenImageIO) read as layers. Custom header attributes ride along (a
+//! part of a split render records there what `caustic merge` needs). PNG and PFM get the
+//! beauty image only.
 
-use crate::film::Image;
+use crate::color::Rgb;
+use crate::film::{Image, Layer, LayerPixels};
 use std::path::{Path, PathBuf};
 
 /// Output formats.
@@ -58,33 +67,127 @@ impl ImageFormat {
     }
 }
 
+/// The value of a custom header attribute of an OpenEXR file.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Attribute {
+    /// Text (Latin-1; other characters are written as `?`).
+    Text(String),
+    /// A 32-bit signed integer.
+    Int(i32),
+    /// A 64-bit float.
+    Float(f64),
+}
+
+/// Custom header attributes, by name (at most 31 bytes each, as OpenEXR 1.x readers expect).
+pub type Attributes = Vec<(String, Attribute)>;
+
 /// Writes `image` to `path` in the format its extension names. `exposure` (in stops) applies
 /// to PNG only: the linear formats keep the rendered values.
 pub fn write_image(image: &Image, path: &Path, exposure: f32) -> Result<(), ImageError> {
+    write_layers(image, &[], &[], path, exposure)
+}
+
+/// Writes `image` with its render `layers` and header `attributes` to `path`: all of them to
+/// OpenEXR, the beauty image alone to PNG (after `exposure`) and PFM.
+pub fn write_layers(
+    image: &Image,
+    layers: &[Layer],
+    attributes: &[(String, Attribute)],
+    path: &Path,
+    exposure: f32,
+) -> Result<(), ImageError> {
     let format = ImageFormat::from_path(path)?;
     let bytes = match format {
         ImageFormat::Png => encode_png(image, exposure, path)?,
-        ImageFormat::Exr => encode_exr(image, path)?,
+        ImageFormat::Exr => encode_exr(image, layers, attributes, path)?,
         ImageFormat::Pfm => encode_pfm(image),
     };
     write_atomically(path, &bytes)
 }
 
-fn encode_exr(image: &Image, path: &Path) -> Result<Vec<u8>, ImageError> {
+fn encode_exr(
+    image: &Image,
+    layers: &[Layer],
+    attributes: &[(String, Attribute)],
+    path: &Path,
+) -> Result<Vec<u8>, ImageError> {
     use exr::prelude::*;
-    let width = image.width as usize;
-    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
-        let p = image.pixels[y * width + x];
-        (p.x, p.y, p.z)
-    });
+    let encode = |message: String| ImageError::Encode {
+        path: path.to_path_buf(),
+        message,
+    };
+    let size = (image.width as usize, image.height as usize);
+    let pixels = size.0 * size.1;
+    let rgb = |pixels: &[Rgb], c: usize| -> FlatSamples {
+        FlatSamples::F32(pixels.iter().map(|p| p[c]).collect())
+    };
+    let mut channels: Vec<AnyChannel<FlatSamples>> = ["R", "G", "B"]
+        .iter()
+        .enumerate()
+        .map(|(c, name)| AnyChannel::new(*name, rgb(&image.pixels, c)))
+        .collect();
+    for layer in layers {
+        if !crate::film::Layer::valid_name(&layer.name)
+            || layers.iter().filter(|l| l.name == layer.name).count() > 1
+        {
+            return Err(encode(format!(
+                "bad or repeated layer name {:?}",
+                layer.name
+            )));
+        }
+        if layer.pixels.len() != pixels {
+            return Err(encode(format!(
+                "layer {} has {} pixels, the image {pixels}",
+                layer.name,
+                layer.pixels.len()
+            )));
+        }
+        match &layer.pixels {
+            LayerPixels::Rgb(p) => {
+                for (c, suffix) in ["R", "G", "B"].iter().enumerate() {
+                    let name = format!("{}.{suffix}", layer.name);
+                    channels.push(AnyChannel::new(name.as_str(), rgb(p, c)));
+                }
+            }
+            LayerPixels::Y(v) => {
+                let name = format!("{}.Y", layer.name);
+                channels.push(AnyChannel::new(name.as_str(), FlatSamples::F32(v.clone())));
+            }
+        }
+    }
+    let mut header = LayerAttributes::default();
+    for (name, value) in attributes {
+        if name.is_empty() || name.len() > 31 {
+            return Err(encode(format!(
+                "attribute name {name:?} is not 1 to 31 bytes"
+            )));
+        }
+        let text = |s: &str| {
+            Text::new_or_none(
+                s.chars()
+                    .map(|c| if (c as u32) < 256 { c } else { '?' })
+                    .collect::<String>(),
+            )
+            .unwrap_or_default()
+        };
+        let value = match value {
+            Attribute::Text(s) => AttributeValue::Text(text(s)),
+            Attribute::Int(i) => AttributeValue::I32(*i),
+            Attribute::Float(f) => AttributeValue::F64(*f),
+        };
+        header.other.insert(text(name), value);
+    }
+    let layer = exr::image::Layer::new(
+        size,
+        header,
+        Encoding::FAST_LOSSLESS,
+        AnyChannels::sort(channels.into()),
+    );
     let mut out = std::io::Cursor::new(Vec::new());
-    Image::from_channels((width, image.height as usize), channels)
+    exr::image::Image::from_layer(layer)
         .write()
         .to_buffered(&mut out)
-        .map_err(|e| ImageError::Encode {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        .map_err(|e| encode(e.to_string()))?;
     Ok(out.into_inner())
 }
 
@@ -140,6 +243,157 @@ pub fn read_exr(path: &Path) -> Result<Image, ReadError> {
     })
 }
 
+/// An OpenEXR file's beauty image, render layers and custom attributes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayeredImage {
+    /// The root `R`, `G`, `B` channels.
+    pub image: Image,
+    /// Every `NAME.R/.G/.B` or `NAME.Y` layer, sorted by name.
+    pub layers: Vec<Layer>,
+    /// Custom header attributes (those OpenEXR does not define), sorted by name.
+    pub attributes: Attributes,
+}
+
+/// What an OpenEXR file's header says, without its pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExrHeader {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Every channel's name, sorted.
+    pub channels: Vec<String>,
+    /// Custom header attributes, sorted by name.
+    pub attributes: Attributes,
+}
+
+fn read_error(path: &Path, message: impl std::fmt::Display) -> ReadError {
+    ReadError {
+        path: path.to_path_buf(),
+        message: message.to_string(),
+    }
+}
+
+fn custom_attributes(
+    other: &std::collections::HashMap<
+        exr::meta::attribute::Text,
+        exr::meta::attribute::AttributeValue,
+    >,
+) -> Attributes {
+    use exr::meta::attribute::AttributeValue;
+    let mut out: Attributes = other
+        .iter()
+        .filter_map(|(name, value)| {
+            let value = match value {
+                AttributeValue::Text(t) => Attribute::Text(t.to_string()),
+                AttributeValue::I32(i) => Attribute::Int(*i),
+                AttributeValue::F64(f) => Attribute::Float(*f),
+                AttributeValue::F32(f) => Attribute::Float(f64::from(*f)),
+                _ => return None,
+            };
+            Some((name.to_string(), value))
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+/// Reads the header of an OpenEXR file only (fast: no pixels are decoded).
+pub fn read_exr_header(path: &Path) -> Result<ExrHeader, ReadError> {
+    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(|e| read_error(path, e))?;
+    let header = meta
+        .headers
+        .first()
+        .ok_or_else(|| read_error(path, "no image in the file"))?;
+    let mut channels: Vec<String> = header
+        .channels
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    channels.sort();
+    Ok(ExrHeader {
+        width: header.layer_size.0 as u32,
+        height: header.layer_size.1 as u32,
+        channels,
+        attributes: custom_attributes(&header.own_attributes.other),
+    })
+}
+
+/// Reads an OpenEXR file of the layout [`write_layers`] writes: root `R`, `G`, `B` and layers
+/// `NAME.R/.G/.B` or `NAME.Y` (samples of any type, as 32-bit floats). Other channels are
+/// ignored; a file without root `R`, `G`, `B` is refused.
+pub fn read_exr_layers(path: &Path) -> Result<LayeredImage, ReadError> {
+    use exr::prelude::*;
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .map_err(|e| read_error(path, e))?;
+    let layer = image.layer_data;
+    let (width, height) = (layer.size.0, layer.size.1);
+    let mut by_name: std::collections::BTreeMap<String, Vec<f32>> = layer
+        .channel_data
+        .list
+        .into_iter()
+        .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
+        .collect();
+    fn take_rgb(
+        by_name: &mut std::collections::BTreeMap<String, Vec<f32>>,
+        prefix: &str,
+    ) -> Option<Vec<Rgb>> {
+        let name = |c: &str| format!("{prefix}{c}");
+        if !["R", "G", "B"]
+            .iter()
+            .all(|c| by_name.contains_key(&name(c)))
+        {
+            return None;
+        }
+        let r = by_name.remove(&name("R"))?;
+        let g = by_name.remove(&name("G"))?;
+        let b = by_name.remove(&name("B"))?;
+        Some(
+            r.into_iter()
+                .zip(g)
+                .zip(b)
+                .map(|((r, g), b)| Rgb::new(r, g, b))
+                .collect(),
+        )
+    }
+    let pixels =
+        take_rgb(&mut by_name, "").ok_or_else(|| read_error(path, "no R, G, B channels"))?;
+    let names: std::collections::BTreeSet<String> = by_name
+        .keys()
+        .filter_map(|k| k.rsplit_once('.').map(|(layer, _)| layer.to_string()))
+        .collect();
+    let mut layers = Vec::new();
+    for name in names {
+        if let Some(rgb) = take_rgb(&mut by_name, &format!("{name}.")) {
+            layers.push(crate::film::Layer {
+                name,
+                pixels: LayerPixels::Rgb(rgb),
+            });
+        } else if let Some(y) = by_name.remove(&format!("{name}.Y")) {
+            layers.push(crate::film::Layer {
+                name,
+                pixels: LayerPixels::Y(y),
+            });
+        }
+    }
+    Ok(LayeredImage {
+        image: crate::film::Image {
+            width: width as u32,
+            height: height as u32,
+            pixels,
+        },
+        layers,
+        attributes: custom_attributes(&layer.attributes.other),
+    })
+}
+
 fn encode_png(image: &Image, exposure: f32, path: &Path) -> Result<Vec<u8>, ImageError> {
     let mut out = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut out);
@@ -157,22 +411,28 @@ fn encode_png(image: &Image, exposure: f32, path: &Path) -> Result<Vec<u8>, Imag
     Ok(out)
 }
 
+/// The temporary sibling a write to `path` goes through before it is renamed into place
+/// (`.NAME.PID.tmp` beside it): what an interrupted process removes.
+pub fn temporary_path(path: &Path) -> Option<PathBuf> {
+    let file_name = path.file_name()?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(file_name);
+    tmp_name.push(format!(".{}.tmp", std::process::id()));
+    Some(path.with_file_name(tmp_name))
+}
+
 /// Writes to a temporary sibling file, then renames it over `path`.
 fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
     let err = |source| ImageError::Write {
         path: path.to_path_buf(),
         source,
     };
-    let file_name = path.file_name().ok_or_else(|| {
+    let tmp = temporary_path(path).ok_or_else(|| {
         err(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
             "not a file name",
         ))
     })?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(file_name);
-    tmp_name.push(format!(".{}.tmp", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
     if let Err(e) = std::fs::write(&tmp, bytes) {
         let _ = std::fs::remove_file(&tmp);
         return Err(err(e));
@@ -205,6 +465,56 @@ mod tests {
         write_image(&image, &path, 3.0).unwrap();
         let back = read_exr(&path).unwrap();
         assert_eq!(back, image);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn layers_and_attributes_round_trip_under_their_channel_names() {
+        let dir = std::env::temp_dir().join(format!("caustic-exr-layers-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("layers.exr");
+        let image = sample_image();
+        let albedo: Vec<Rgb> = image.pixels.iter().map(|p| *p * 0.5 + Rgb::X).collect();
+        let depth: Vec<f32> = (0..15).map(|i| i as f32 * 1.5).collect();
+        let layers = vec![
+            Layer {
+                name: "albedo".into(),
+                pixels: LayerPixels::Rgb(albedo),
+            },
+            Layer {
+                name: "depth".into(),
+                pixels: LayerPixels::Y(depth),
+            },
+        ];
+        let attributes = vec![
+            ("caustic.count".to_string(), Attribute::Int(-7)),
+            ("caustic.name".to_string(), Attribute::Text("scène".into())),
+            ("caustic.x".to_string(), Attribute::Float(0.1)),
+        ];
+        write_layers(&image, &layers, &attributes, &path, 0.0).unwrap();
+        let header = read_exr_header(&path).unwrap();
+        assert_eq!((header.width, header.height), (5, 3));
+        assert_eq!(
+            header.channels,
+            ["B", "G", "R", "albedo.B", "albedo.G", "albedo.R", "depth.Y"]
+        );
+        assert_eq!(header.attributes, attributes);
+        let back = read_exr_layers(&path).unwrap();
+        assert_eq!(back.image, image);
+        assert_eq!(back.layers, layers);
+        assert_eq!(back.attributes, attributes);
+        // The beauty reader used by `compare` sees the root channels.
+        assert_eq!(read_exr(&path).unwrap(), image);
+        // PNG gets the beauty only; bad layer names are refused.
+        let png = dir.join("beauty.png");
+        write_layers(&image, &layers, &attributes, &png, 0.0).unwrap();
+        assert!(png.exists());
+        let bad = vec![Layer {
+            name: "a.b".into(),
+            pixels: LayerPixels::Y(vec![0.0; 15]),
+        }];
+        assert!(write_layers(&image, &bad, &[], &dir.join("bad.exr"), 0.0).is_err());
+        assert!(!dir.join("bad.exr").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

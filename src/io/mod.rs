@@ -3,6 +3,7 @@
 pub mod image;
 pub mod mesh;
 pub mod mitsuba;
+pub mod part;
 pub mod scene_toml;
 
 use std::path::{Path, PathBuf};

@@ -165,6 +165,7 @@ const RENDER: Schema = Schema {
         "global_map",
         "global_gather_count",
         "final_gather_rays",
+        "passes",
     ],
 };
 const MATERIAL: Schema = Schema {
@@ -1339,6 +1340,10 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         defaults.final_gather_rays,
         1..=MAX_FINAL_GATHER_RAYS,
     )?;
+    let passes = match t.get("passes") {
+        Some(_) => Some(t.integer("passes", 1, 1..=crate::integrator::passes::MAX_PASSES)?),
+        None => None,
+    };
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1379,6 +1384,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         global_map,
         global_gather_count,
         final_gather_rays,
+        passes,
     })
 }
 
