@@ -209,10 +209,6 @@ mod tests {
     /// and must come with a new part-format version).
     #[test]
     fn the_algorithm_does_not_drift() {
-        assert_eq!(
-            digest_of(b"caustic"),
-            digest_of(&[b'c', b'a', b'u', b's', b't', b'i', b'c'])
-        );
         assert_eq!(digest_of(b"caustic"), GOLDEN_CAUSTIC);
     }
 

@@ -184,6 +184,9 @@ pub fn build_illumination_maps(
     maps
 }
 
+/// A rendered tile: its corner, its pixels row by row, and the rays it traced.
+type Tile = (u32, u32, Vec<Vec3>, u64);
+
 /// Runs `radiance` for every sample of every pixel, tile by tile in parallel, and returns the
 /// image with the number of rays traced. Each pixel's samples come from a generator seeded by
 /// the pixel's coordinates, so the image does not depend on how tiles are spread over threads.
@@ -199,7 +202,7 @@ where
     let tiles_x = width.div_ceil(TILE);
     let tiles_y = height.div_ceil(TILE);
     let bar = context.progress.phase("camera", (tiles_x * tiles_y) as u64);
-    let tiles: Option<Vec<(u32, u32, Vec<Vec3>, u64)>> = (0..tiles_x * tiles_y)
+    let tiles: Option<Vec<Tile>> = (0..tiles_x * tiles_y)
         .into_par_iter()
         .map_init(Vec::new, |scratch, tile| {
             if context.should_stop() {

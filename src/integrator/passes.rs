@@ -41,7 +41,7 @@
 //! so a run always has an image; later passes may be dropped mid-way, as an integrator that
 //! polls [`PassContext::should_stop`] returns `None`.
 
-use crate::color::{Rgb, luminance, sanitize};
+use crate::color::{Rgb, sanitize};
 use crate::film::{Image, Layer, LayerPixels};
 use crate::progress::Progress;
 use crate::sampling::mix64;
@@ -240,6 +240,11 @@ pub struct PassStatistics {
     pub passes: u64,
     /// Mean of the pass images.
     pub mean: Image,
+    /// What the mean's single precision leaves out: `mean + mean_residual`, summed in `f64`,
+    /// is the mean to about 1e-14 of its value. Without it, the deviations between part
+    /// means that a merge adds to the squared deviations would carry the means' rounding
+    /// (1e-7 of the value): a large error in the spread of a pixel whose passes nearly agree.
+    pub mean_residual: Vec<Rgb>,
     /// Per pixel, the sum of squared deviations of the pass images' R, G and B from their
     /// mean.
     pub sqdev: Vec<Rgb>,
@@ -376,7 +381,8 @@ impl Accumulator {
             .zip(pass.image.pixels.par_iter())
             .for_each(|((mean, m2), &p)| {
                 let p = sanitize(p);
-                let x = [p.x as f64, p.y as f64, p.z as f64, luminance(p) as f64];
+                let rgb = [p.x as f64, p.y as f64, p.z as f64];
+                let x = [rgb[0], rgb[1], rgb[2], luminance64(rgb)];
                 for c in 0..4 {
                     let delta = x[c] - mean[c];
                     mean[c] += delta / n;
@@ -407,6 +413,7 @@ impl Accumulator {
         )?;
         let pixels = self.mean.len();
         for len in [
+            other.mean_residual.len(),
             other.sqdev.len(),
             other.sqdev_luminance.len(),
             other.mean.pixels.len(),
@@ -427,10 +434,21 @@ impl Accumulator {
         self.mean
             .par_iter_mut()
             .zip(self.m2.par_iter_mut())
-            .zip(other.mean.pixels.par_iter())
+            .zip(
+                other
+                    .mean
+                    .pixels
+                    .par_iter()
+                    .zip(other.mean_residual.par_iter()),
+            )
             .zip(other.sqdev.par_iter().zip(other.sqdev_luminance.par_iter()))
-            .for_each(|(((mean, m2), &pm), (&ps, &psy))| {
-                let xm = [pm.x as f64, pm.y as f64, pm.z as f64, luminance(pm) as f64];
+            .for_each(|(((mean, m2), (&pm, &pr)), (&ps, &psy))| {
+                let rgb = [
+                    pm.x as f64 + pr.x as f64,
+                    pm.y as f64 + pr.y as f64,
+                    pm.z as f64 + pr.z as f64,
+                ];
+                let xm = [rgb[0], rgb[1], rgb[2], luminance64(rgb)];
                 let xs = [ps.x as f64, ps.y as f64, ps.z as f64, psy as f64];
                 for c in 0..4 {
                     let delta = xm[c] - mean[c];
@@ -540,6 +558,14 @@ impl Accumulator {
         PassStatistics {
             passes: self.passes,
             mean: self.image(),
+            mean_residual: self
+                .mean
+                .iter()
+                .map(|m| {
+                    let lo = |v: f64| (v - v as f32 as f64) as f32;
+                    Rgb::new(lo(m[0]), lo(m[1]), lo(m[2]))
+                })
+                .collect(),
             sqdev: self
                 .m2
                 .iter()
@@ -549,6 +575,13 @@ impl Accumulator {
             layers: self.layers(),
         }
     }
+}
+
+/// Rec. 709 luminance in double precision, with the weights of [`luminance`]: the mean of
+/// the luminances is the luminance of the means, so a merge can derive it.
+#[inline]
+fn luminance64(rgb: [f64; 3]) -> f64 {
+    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
 }
 
 /// The layer named `name` (which [`Accumulator::check`] has made sure is there).
@@ -785,6 +818,7 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::color::luminance;
 
     /// Pass images of a known distribution: pixel `p`'s value in pass `i` is
     /// `truth[p] + sigma · g(i, p)` with `g` standard normal, from its own stream per pass.

@@ -20,7 +20,9 @@
 //!
 //! Layers beside the beauty image (the mean of the part's passes) and any render layers (their
 //! means): `sqdev.R/.G/.B` and `sqdev_luminance.Y`, per pixel the sum of squared deviations of
-//! the passes' values from their mean (see [`crate::integrator::passes`]). Any EXR a render
+//! the passes' values from their mean (see [`crate::integrator::passes`]), and
+//! `mean_residual.R/.G/.B`, the rest of the mean that single precision leaves out (the mean
+//! is `R + mean_residual.R` in double precision), so that merges lose nothing to rounding. Any EXR a render
 //! writes carries the header; only parts carry the `sqdev` layers.
 
 use super::image::{Attribute, Attributes, ExrHeader, ImageError, ReadError};
@@ -37,6 +39,9 @@ pub const SQDEV: &str = "sqdev";
 
 /// Layer of the luminance's sum of squared deviations.
 pub const SQDEV_LUMINANCE: &str = "sqdev_luminance";
+
+/// Layer of what the single-precision mean leaves out (the low part of a double).
+pub const MEAN_RESIDUAL: &str = "mean_residual";
 
 /// What a part's header records.
 #[derive(Clone, Debug, PartialEq)]
@@ -198,6 +203,10 @@ pub fn write_part(
 ) -> Result<(), ImageError> {
     let mut layers = statistics.layers.clone();
     layers.push(Layer {
+        name: MEAN_RESIDUAL.into(),
+        pixels: LayerPixels::Rgb(statistics.mean_residual.clone()),
+    });
+    layers.push(Layer {
         name: SQDEV.into(),
         pixels: LayerPixels::Rgb(statistics.sqdev.clone()),
     });
@@ -216,7 +225,15 @@ pub fn read_part_header(path: &Path) -> Result<(PartHeader, ExrHeader), PartErro
         why,
     };
     let header = PartHeader::from_attributes(&exr.attributes).map_err(not_a_part)?;
-    for channel in ["sqdev.R", "sqdev.G", "sqdev.B", "sqdev_luminance.Y"] {
+    for channel in [
+        "mean_residual.R",
+        "mean_residual.G",
+        "mean_residual.B",
+        "sqdev.R",
+        "sqdev.G",
+        "sqdev.B",
+        "sqdev_luminance.Y",
+    ] {
         if !exr.channels.iter().any(|c| c == channel) {
             return Err(not_a_part(format!(
                 "no channel {channel} (a render writes its pass statistics only with --pass-range)"
@@ -234,11 +251,13 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
         why,
     };
     let header = PartHeader::from_attributes(&file.attributes).map_err(not_a_part)?;
+    let mut mean_residual = None;
     let mut sqdev = None;
     let mut sqdev_luminance = None;
     let mut layers = Vec::new();
     for layer in file.layers {
         match (layer.name.as_str(), layer.pixels) {
+            (MEAN_RESIDUAL, LayerPixels::Rgb(p)) => mean_residual = Some(p),
             (SQDEV, LayerPixels::Rgb(p)) => sqdev = Some(p),
             (SQDEV_LUMINANCE, LayerPixels::Y(p)) => sqdev_luminance = Some(p),
             (_, pixels) => layers.push(Layer {
@@ -247,14 +266,19 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
             }),
         }
     }
-    let (Some(sqdev), Some(sqdev_luminance)) = (sqdev, sqdev_luminance) else {
-        return Err(not_a_part("no sqdev and sqdev_luminance layers".into()));
+    let (Some(mean_residual), Some(sqdev), Some(sqdev_luminance)) =
+        (mean_residual, sqdev, sqdev_luminance)
+    else {
+        return Err(not_a_part(
+            "no mean_residual, sqdev and sqdev_luminance layers".into(),
+        ));
     };
     Ok((
         header.clone(),
         PassStatistics {
             passes: u64::from(header.range.end - header.range.start),
             mean: file.image,
+            mean_residual,
             sqdev,
             sqdev_luminance,
             layers,
