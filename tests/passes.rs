@@ -588,11 +588,40 @@ fn bad_pass_options_are_refused_before_rendering() {
 }
 
 #[test]
+fn the_scene_sets_the_default_pass_count() {
+    let dir = scratch("scene-passes");
+    let source = caustic::scenes::find("seed-spheres-pbr").unwrap().source;
+    let scene = dir.join("three.toml");
+    let with_passes = source.replace("[render]\n", "[render]\npasses = 3\n");
+    assert_ne!(with_passes, source);
+    std::fs::write(&scene, with_passes).unwrap();
+    let out = dir.join("out.exr");
+    let mut args = vec![
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ];
+    args.extend_from_slice(SMALL);
+    let o = caustic(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(json(&o)["passes"], 3);
+    args.extend_from_slice(&["--passes", "2"]);
+    assert_eq!(json(&caustic(&args))["passes"], 2);
+}
+
+#[test]
 fn scene_digests_are_stable_and_see_every_change() {
     use caustic::digest::scene_digest;
     let a = small_scene();
     let b = small_scene();
     assert_eq!(scene_digest(&a), scene_digest(&b));
+    // The shipped file and its built-in twin are one scene.
+    let mut file = caustic::io::load_scene(Path::new("scenes/seed-spheres-pbr.toml")).unwrap();
+    file.camera.width = 32;
+    file.camera.height = 24;
+    assert_eq!(scene_digest(&file), scene_digest(&a));
     // Rendering builds the acceleration structure: the digest does not see it.
     let _ = caustic::render::render(&a, &caustic::progress::Progress::hidden());
     assert_eq!(scene_digest(&a), scene_digest(&b));
@@ -615,4 +644,95 @@ fn scene_digests_are_stable_and_see_every_change() {
     assert_eq!(before, with(positions.clone()));
     positions[3].y += 1e-4;
     assert_ne!(before, with(positions));
+}
+
+/// Runs `caustic ARGS` and returns its wall time and peak resident memory (wait4's rusage:
+/// the child is reaped there, not by `Child::wait`).
+#[allow(clippy::zombie_processes)]
+fn measured(args: &[&str]) -> (Duration, u64) {
+    let start = Instant::now();
+    let child = Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(args)
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut status = 0;
+    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as i32);
+    assert!(libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0);
+    (start.elapsed(), usage.ru_maxrss as u64 * 1024)
+}
+
+/// The merge is streamed: its peak memory does not grow with the number of parts. Parts of
+/// 1920×1080 (83 MB each on disk), 4 and then 16 of them. Heavy (1.7 GB of files):
+/// `cargo test --release --test passes -- --ignored merge_memory`.
+#[test]
+#[ignore]
+fn merge_memory_does_not_grow_with_the_number_of_parts() {
+    use caustic::film::Image;
+    use caustic::integrator::passes::{Accumulator, PassImage, RenderStats};
+    let dir = scratch("merge-memory");
+    let (w, h) = (1920u32, 1080u32);
+    let write = |count: u32| -> Vec<PathBuf> {
+        (0..count)
+            .map(|k| {
+                let mut acc = Accumulator::new(w, h, &[]);
+                for pass in 0..2 {
+                    let mut image = Image::new(w, h);
+                    for (i, p) in image.pixels.iter_mut().enumerate() {
+                        let v = ((i as u32).wrapping_mul(2_654_435_761) ^ (k * 2 + pass)) as f32
+                            / u32::MAX as f32;
+                        *p = caustic::color::Rgb::new(v, 0.5 * v, 1.0 - v);
+                    }
+                    acc.add(&PassImage {
+                        image,
+                        layers: vec![],
+                        radius: None,
+                        stats: RenderStats::default(),
+                    })
+                    .unwrap();
+                }
+                let header = PartHeader {
+                    format: caustic::io::part::FORMAT,
+                    version: env!("CARGO_PKG_VERSION").into(),
+                    scene: "synthetic".into(),
+                    scene_digest: "0".into(),
+                    settings_digest: "0".into(),
+                    seed: 0,
+                    range: 2 * k..2 * k + 2,
+                    planned: 2 * count,
+                    error_estimate: None,
+                };
+                let path = dir.join(format!("n{count}-part{k}.exr"));
+                caustic::io::part::write_part(&path, &header, &acc.statistics()).unwrap();
+                path
+            })
+            .collect()
+    };
+    let mut peaks = Vec::new();
+    for count in [4, 16] {
+        let parts = write(count);
+        let out = dir.join(format!("merged{count}.exr"));
+        let mut args = vec!["merge", "-o", out.to_str().unwrap()];
+        args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+        let (time, peak) = measured(&args);
+        eprintln!(
+            "{count} parts of {w}x{h}: {:.2} s ({:.0} ms a part), peak {:.0} MB",
+            time.as_secs_f64(),
+            time.as_secs_f64() * 1e3 / count as f64,
+            peak as f64 / 1e6
+        );
+        peaks.push(peak);
+        for p in parts {
+            std::fs::remove_file(p).unwrap();
+        }
+    }
+    assert!(
+        peaks[1] as f64 <= 1.1 * peaks[0] as f64,
+        "peak memory grew from {} to {} bytes",
+        peaks[0],
+        peaks[1]
+    );
 }

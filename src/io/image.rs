@@ -99,9 +99,36 @@ pub fn write_layers(
     let format = ImageFormat::from_path(path)?;
     let bytes = match format {
         ImageFormat::Png => encode_png(image, exposure, path)?,
-        ImageFormat::Exr => encode_exr(image, layers, attributes, path)?,
+        ImageFormat::Exr => encode_exr(image, layers, attributes, path, ExrCompression::Rle)?,
         ImageFormat::Pfm => encode_pfm(image),
     };
+    write_atomically(path, &bytes)
+}
+
+/// How the pixels of an OpenEXR file are stored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExrCompression {
+    /// Run-length encoded 64×64 tiles: smaller where an image has flat regions (a black
+    /// background); what renders write.
+    Rle,
+    /// Uncompressed scan lines: the fastest to read back. Noisy float data hardly compress
+    /// anyway, and a merge of many parts is bound by decoding them (measured on 1920×1080
+    /// parts: 0.44 s a part uncompressed, 0.93 s run-length encoded).
+    None,
+}
+
+/// [`write_layers`] for OpenEXR with a chosen compression (the extension must be `.exr`).
+pub fn write_exr(
+    image: &Image,
+    layers: &[Layer],
+    attributes: &[(String, Attribute)],
+    path: &Path,
+    compression: ExrCompression,
+) -> Result<(), ImageError> {
+    if ImageFormat::from_path(path)? != ImageFormat::Exr {
+        return Err(ImageError::UnknownFormat(path.to_path_buf()));
+    }
+    let bytes = encode_exr(image, layers, attributes, path, compression)?;
     write_atomically(path, &bytes)
 }
 
@@ -110,6 +137,7 @@ fn encode_exr(
     layers: &[Layer],
     attributes: &[(String, Attribute)],
     path: &Path,
+    compression: ExrCompression,
 ) -> Result<Vec<u8>, ImageError> {
     use exr::prelude::*;
     let encode = |message: String| ImageError::Encode {
@@ -180,7 +208,10 @@ fn encode_exr(
     let layer = exr::image::Layer::new(
         size,
         header,
-        Encoding::FAST_LOSSLESS,
+        match compression {
+            ExrCompression::Rle => Encoding::FAST_LOSSLESS,
+            ExrCompression::None => Encoding::UNCOMPRESSED,
+        },
         AnyChannels::sort(channels.into()),
     );
     let mut out = std::io::Cursor::new(Vec::new());

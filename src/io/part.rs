@@ -195,7 +195,8 @@ pub enum PartError {
     },
 }
 
-/// Writes passes' statistics as a part, with `header`, to `path` (an `.exr`).
+/// Writes passes' statistics as a part, with `header`, to `path` (an `.exr`), uncompressed:
+/// a merge reads parts fastest so.
 pub fn write_part(
     path: &Path,
     header: &PartHeader,
@@ -214,7 +215,13 @@ pub fn write_part(
         name: SQDEV_LUMINANCE.into(),
         pixels: LayerPixels::Y(statistics.sqdev_luminance.clone()),
     });
-    super::image::write_layers(&statistics.mean, &layers, &header.attributes(), path, 0.0)
+    super::image::write_exr(
+        &statistics.mean,
+        &layers,
+        &header.attributes(),
+        path,
+        super::image::ExrCompression::None,
+    )
 }
 
 /// Reads a part's header (no pixels) and checks that it holds the statistics layers.
