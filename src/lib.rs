@@ -3,7 +3,10 @@
 //!
 //! Data flows one way: scene file → [`scene::Scene`] (validated once) → photon pass
 //! ([`photon::trace`]) → photon map ([`photon::map`]) → camera pass ([`integrator`]) →
-//! [`film::Image`] → image file ([`io::image`]). [`render::render`] runs the passes.
+//! [`film::Image`] → image file ([`io::image`]). [`render::render`] runs one pass;
+//! [`render::RenderOptions`] runs a whole render of many passes (a pass count, a time budget,
+//! an error target, a range of passes for another machine, cancellation), whose image is the
+//! mean of the passes ([`integrator::passes`]); [`merge`] combines parts of a split render.
 //!
 //! ```no_run
 //! let scene = caustic::io::load_scene(std::path::Path::new("scenes/seed-spheres.toml"))?;
