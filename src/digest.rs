@@ -11,7 +11,8 @@
 //!   are hashed as bytes instead;
 //! - for the settings: every [`RenderSettings`] field but the seed and the pass count (a part
 //!   records the seed by itself, and pass `i`'s image does not depend on how many passes the
-//!   run plans), plus the crate's version.
+//!   run plans) — and, for the progressive integrator, the samples per pixel, which only set
+//!   its default pass count — plus the crate's version.
 //!
 //! The hash is 128 bits of a simple multiply–rotate mix, not a cryptographic hash: it guards
 //! against mistakes (a part of yesterday's scene), not against someone forging a part.
@@ -167,6 +168,11 @@ pub fn settings_digest(settings: &RenderSettings) -> String {
     let mut s = settings.clone();
     s.seed = 0;
     s.passes = None;
+    if s.integrator == crate::scene::Integrator::Progressive {
+        // A progressive pass takes one sample per pixel whatever this says: it only sets the
+        // default pass count.
+        s.samples_per_pixel = 0;
+    }
     let mut d = Digest::new();
     let _ = write!(d, "caustic {} settings\n{s:?}", env!("CARGO_PKG_VERSION"));
     d.hex()

@@ -56,14 +56,45 @@ fn millis(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }
 
-/// Renders `scene` once (pass 0 of a render: the scene's own seed) on the current rayon
-/// thread pool.
+/// Renders `scene` on the current rayon thread pool: for `"progressive"` all of the scene's
+/// passes (their mean); for the others one pass — pass 0, with the scene's own seed — which is
+/// a whole render. [`RenderOptions`] renders any number of passes of any integrator.
 pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
+    let start = Instant::now();
+    let settings = &scene.settings;
+    if settings.integrator == Integrator::Progressive {
+        let passes = settings
+            .passes
+            .unwrap_or_else(|| default_passes(settings))
+            .max(1);
+        let rays_before = crate::counters::rays_traced();
+        let (image, totals) = crate::integrator::progressive::render_all(scene, passes, progress);
+        let total_ms = millis(start);
+        return Rendered {
+            image,
+            stats: RenderStats {
+                photons_emitted: totals.photons_emitted,
+                photons_stored: totals.photons_stored,
+                width: scene.camera.width,
+                height: scene.camera.height,
+                samples_per_pixel: passes,
+                threads: rayon::current_num_threads(),
+                camera_rays: crate::counters::rays_traced() - rays_before,
+                times: PhaseTimes {
+                    camera_pass_ms: total_ms,
+                    total_ms,
+                    ..PhaseTimes::default()
+                },
+                ..RenderStats::default()
+            },
+        };
+    }
+
     render_once(scene, &PassContext::new(progress)).expect("a pass that may not stop completes")
 }
 
-/// Renders `scene` once with the scene's seed; `None` if `context` said to stop during the
-/// camera pass.
+/// Renders `scene` once with the scene's seed (`"whitted"` or `"photon-mapping"`); `None` if
+/// `context` said to stop during the camera pass.
 fn render_once(scene: &Scene, context: &PassContext<'_>) -> Option<Rendered> {
     let progress = context.progress;
     let start = Instant::now();
@@ -105,6 +136,9 @@ fn render_once(scene: &Scene, context: &PassContext<'_>) -> Option<Rendered> {
                 whitted.radiance(ray, scratch)
             })?
         }
+        // `render` and `ProgressivePasses` render progressive scenes; `RepeatedRender`, the only
+        // other caller, is made for the two integrators above.
+        Integrator::Progressive => unreachable!("progressive passes are not rendered here"),
         Integrator::PhotonMapping => {
             let pm = PhotonMapping::new(
                 scene,
@@ -287,10 +321,58 @@ impl PassRenderer for RepeatedRender {
     }
 }
 
+/// The passes of the progressive integrator: pass `i` is its pass `i` at one sample per pixel
+/// (a fresh batch of caustic photons at the radius `r_i`, then one path-traced sample per
+/// pixel). It does not poll for a stop: a pass in flight is finished.
+pub struct ProgressivePasses<'a> {
+    progressive: crate::integrator::progressive::Progressive<'a>,
+    scene: &'a Scene,
+}
+
+impl<'a> ProgressivePasses<'a> {
+    /// Passes of `scene` (which prepares the lights' emission and the first radius once).
+    pub fn new(scene: &'a Scene) -> Self {
+        Self {
+            progressive: crate::integrator::progressive::Progressive::new(scene),
+            scene,
+        }
+    }
+}
+
+impl PassRenderer for ProgressivePasses<'_> {
+    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+        let start = Instant::now();
+        let rays_before = crate::counters::rays_traced();
+        let out = self.progressive.render_pass(index, 1, context.progress);
+        let total_ms = millis(start);
+        Some(PassImage {
+            image: out.image,
+            layers: Vec::new(),
+            radius: Some(out.radius),
+            stats: RenderStats {
+                photons_emitted: out.photons_emitted,
+                photons_stored: out.photons_stored,
+                width: self.scene.camera.width,
+                height: self.scene.camera.height,
+                samples_per_pixel: 1,
+                threads: rayon::current_num_threads(),
+                camera_rays: crate::counters::rays_traced() - rays_before,
+                times: PhaseTimes {
+                    camera_pass_ms: total_ms,
+                    total_ms,
+                    ..PhaseTimes::default()
+                },
+                ..RenderStats::default()
+            },
+        })
+    }
+}
+
 /// The pass renderer for a scene's integrator: the one place that picks it.
 pub fn pass_renderer(scene: &Scene) -> Box<dyn PassRenderer + '_> {
     match scene.settings.integrator {
         Integrator::Whitted | Integrator::PhotonMapping => Box::new(RepeatedRender::new(scene)),
+        Integrator::Progressive => Box::new(ProgressivePasses::new(scene)),
     }
 }
 
@@ -496,7 +578,7 @@ impl RenderOptions {
         let scene_passes = scene
             .settings
             .passes
-            .unwrap_or_else(|| default_passes(scene.settings.integrator));
+            .unwrap_or_else(|| default_passes(&scene.settings));
         let run_passes = self.passes.unwrap_or(scene_passes);
         let (start, end) = match &self.pass_range {
             Some(r) => {

@@ -736,3 +736,51 @@ fn merge_memory_does_not_grow_with_the_number_of_parts() {
         peaks[1]
     );
 }
+
+/// The progressive integrator renders through the same passes: its parts merge into its single
+/// run, and the JSON reports its shrinking radius.
+#[test]
+fn progressive_parts_merge_into_the_single_run() {
+    let dir = scratch("progressive");
+    let progressive = [
+        "--integrator",
+        "progressive",
+        "--photons-per-pass",
+        "2000",
+        "--passes",
+        "8",
+    ];
+    let whole = dir.join("whole.exr");
+    let o = render(
+        &whole,
+        &[&progressive[..], &["--pass-range", "0..8", "--json"]].concat(),
+    );
+    let radius_8 = json(&o)["radius"].as_f64().unwrap();
+    let first = dir.join("first.exr");
+    let o = render(
+        &first,
+        &[&progressive[..], &["--pass-range", "0..1", "--json"]].concat(),
+    );
+    let radius_1 = json(&o)["radius"].as_f64().unwrap();
+    // r_8 = r_1 · 8^((α − 1)/2) with α = 2/3.
+    let expected = radius_1 * 8f64.powf((2.0 / 3.0 - 1.0) / 2.0);
+    assert!(
+        (radius_8 / expected - 1.0).abs() < 1e-5,
+        "{radius_8} against {expected}"
+    );
+    let rest = dir.join("rest.exr");
+    render(
+        &rest,
+        &[&progressive[..], &["--pass-range", "1..8"]].concat(),
+    );
+    let merged = dir.join("merged.exr");
+    let o = merge(&merged, &[rest, first]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (_, a) = read_part(&merged).unwrap();
+    let (_, b) = read_part(&whole).unwrap();
+    for (i, (x, y)) in a.mean.pixels.iter().zip(&b.mean.pixels).enumerate() {
+        for c in 0..3 {
+            assert_close(x[c], y[c], &format!("pixel {i}"));
+        }
+    }
+}

@@ -45,7 +45,7 @@ use crate::color::{Rgb, sanitize};
 use crate::film::{Image, Layer, LayerPixels};
 use crate::progress::Progress;
 use crate::sampling::mix64;
-use crate::scene::Integrator;
+use crate::scene::{Integrator, RenderSettings};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::Arc;
@@ -53,11 +53,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// Most passes a render may plan (so that a pass index and a count fit every file field).
-pub const MAX_PASSES: u32 = 1 << 24;
+pub use crate::io::scene_toml::MAX_PASSES;
 
-/// Passes the existing integrators run when neither the command line nor the scene says: one,
-/// since one of their passes is a whole render at the scene's samples per pixel and photon
-/// counts (more passes average independent whole renders).
+/// Passes `"whitted"` and `"photon-mapping"` run when neither the command line nor the scene
+/// says: one, since one of their passes is a whole render at the scene's samples per pixel and
+/// photon counts (more passes average independent whole renders).
 pub const DEFAULT_PASSES: u32 = 1;
 
 /// Passes `--until` waits for before it trusts the error estimate. With fewer, the sample
@@ -66,9 +66,12 @@ pub const DEFAULT_PASSES: u32 = 1;
 /// `sqrt(2 / (N − 1))`: 53 % at 8 passes, against 100 % at 3.
 pub const MIN_PASSES_FOR_ESTIMATE: u32 = 8;
 
-/// The passes a render runs when neither the command line nor the scene says.
-pub fn default_passes(integrator: Integrator) -> u32 {
-    match integrator {
+/// The passes a render runs when neither the command line nor the scene says: for
+/// `"progressive"`, whose pass takes one sample per pixel, the scene's samples per pixel; for
+/// the others [`DEFAULT_PASSES`].
+pub fn default_passes(settings: &RenderSettings) -> u32 {
+    match settings.integrator {
+        Integrator::Progressive => settings.samples_per_pixel.max(1),
         Integrator::Whitted | Integrator::PhotonMapping => DEFAULT_PASSES,
     }
 }
