@@ -340,10 +340,12 @@ impl<'a> ProgressivePasses<'a> {
 }
 
 impl PassRenderer for ProgressivePasses<'_> {
-    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+    fn render_pass(&mut self, index: u32, _context: &PassContext<'_>) -> Option<PassImage> {
         let start = Instant::now();
         let rays_before = crate::counters::rays_traced();
-        let out = self.progressive.render_pass(index, 1, context.progress);
+        // A pass of one sample per pixel is short: the passes bar is progress enough (and the
+        // camera bars of hundreds of passes would pile up).
+        let out = self.progressive.render_pass(index, 1, &Progress::hidden());
         let total_ms = millis(start);
         Some(PassImage {
             image: out.image,
