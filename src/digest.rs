@@ -8,7 +8,7 @@
 //!   loaded (after the command line's overrides), through their `Debug` text — which prints
 //!   every `f32` exactly, in the shortest form that reads back to the same bits — except
 //!   meshes, whose `Debug` is only a summary: their vertex positions, normals and triangles
-//!   are hashed as bytes instead;
+//!   are hashed as bytes instead (instances: their transform and the shape they place);
 //! - for the settings: every [`RenderSettings`] field but the seed and the pass count (a part
 //!   records the seed by itself, and pass `i`'s image does not depend on how many passes the
 //!   run plans) — and, for the progressive integrator, the samples per pixel, which only set
@@ -123,35 +123,7 @@ pub fn scene_digest(scene: &Scene) -> String {
         "caustic scene\n{camera:?}\n{background:?}\n{lights:?}\n{materials:?}\n"
     );
     for object in objects {
-        match &object.shape {
-            Shape::Mesh(mesh) => {
-                d.update(b"mesh");
-                for p in mesh.positions() {
-                    for v in p.to_array() {
-                        d.update(&v.to_le_bytes());
-                    }
-                }
-                match mesh.normals() {
-                    Some(normals) => {
-                        d.update(b"normals");
-                        for n in normals {
-                            for v in n.to_array() {
-                                d.update(&v.to_le_bytes());
-                            }
-                        }
-                    }
-                    None => d.update(b"no normals"),
-                }
-                for t in mesh.indices() {
-                    for i in t {
-                        d.update(&i.to_le_bytes());
-                    }
-                }
-            }
-            shape => {
-                let _ = write!(d, "{shape:?}");
-            }
-        }
+        shape_digest(&mut d, &object.shape);
         let _ = writeln!(
             d,
             " material {} map {:?} emission {:?}",
@@ -159,6 +131,44 @@ pub fn scene_digest(scene: &Scene) -> String {
         );
     }
     d.hex()
+}
+
+/// Adds a shape: its `Debug` text, except meshes (by their data) and instances (their
+/// transform, then the shape they place).
+fn shape_digest(d: &mut Digest, shape: &Shape) {
+    match shape {
+        Shape::Mesh(mesh) => {
+            d.update(b"mesh");
+            for p in mesh.positions() {
+                for v in p.to_array() {
+                    d.update(&v.to_le_bytes());
+                }
+            }
+            match mesh.normals() {
+                Some(normals) => {
+                    d.update(b"normals");
+                    for n in normals {
+                        for v in n.to_array() {
+                            d.update(&v.to_le_bytes());
+                        }
+                    }
+                }
+                None => d.update(b"no normals"),
+            }
+            for t in mesh.indices() {
+                for i in t {
+                    d.update(&i.to_le_bytes());
+                }
+            }
+        }
+        Shape::Instance(instance) => {
+            let _ = write!(d, "instance {:?} of ", instance.transform);
+            shape_digest(d, &instance.shape);
+        }
+        shape => {
+            let _ = write!(d, "{shape:?}");
+        }
+    }
 }
 
 /// The digest of the settings that decide what pass `i` renders: every field but the seed and

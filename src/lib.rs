@@ -26,6 +26,7 @@ pub mod compare;
 pub mod counters;
 pub mod digest;
 pub mod film;
+pub mod filter;
 pub mod geometry;
 pub mod integrator;
 pub mod io;

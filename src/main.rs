@@ -4,7 +4,7 @@ use anyhow::Context;
 use caustic::integrator::passes::{Accumulator, StopReason};
 use caustic::io::image::ImageFormat;
 use caustic::io::part::PartHeader;
-use caustic::io::{LoadError, load_scene, scene_toml};
+use caustic::io::{LoadError, LoadOptions, load_scene_with, scene_toml};
 use caustic::progress::Progress;
 use caustic::render::RenderOptions;
 use caustic::scene::Scene;
@@ -170,6 +170,10 @@ struct RenderArgs {
     /// 32-bit float).
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
+    /// A parameter of a Mitsuba scene, `-D name=value` (as `mitsuba -D`): substituted for
+    /// `$name`, overriding the scene's `<default>`. Repeatable.
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    define: Vec<String>,
     #[command(flatten)]
     overrides: Overrides,
     /// Worker threads (default: one per core).
@@ -291,7 +295,15 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(name: &str) -> Result<Scene, LoadError> {
+/// Loads a scene file or a built-in scene, printing the reader's warnings.
+fn load(name: &str, options: &LoadOptions) -> Result<Scene, LoadError> {
+    let load_scene = |path: &Path| {
+        let loaded = load_scene_with(path, options)?;
+        for w in &loaded.warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok(loaded.scene)
+    };
     let path = Path::new(name);
     if path.exists() {
         return load_scene(path);
@@ -471,7 +483,13 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         .collect();
     on_signals(cancel.clone(), temporaries)?;
 
-    let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
+    let mut load_options = LoadOptions::default();
+    for d in &args.define {
+        load_options
+            .define(d)
+            .map_err(|e| input(anyhow::anyhow!(e)))?;
+    }
+    let mut scene = load(&args.scene, &load_options).map_err(|e| input(e.into()))?;
     args.overrides.apply(&mut scene)?;
     options.threads = Some(match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
@@ -785,7 +803,8 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
     }
     let mut rows = Vec::new();
     for name in &names {
-        let mut scene = load(name).map_err(|e| Failure::Input(e.into()))?;
+        let mut scene =
+            load(name, &LoadOptions::default()).map_err(|e| Failure::Input(e.into()))?;
         args.overrides.apply(&mut scene)?;
         for &threads in &args.threads {
             let pool = thread_pool(threads)?;
@@ -827,7 +846,7 @@ fn compare(args: CompareArgs) -> Result<(), Failure> {
     }
     let mask = match &args.scene {
         Some(name) => {
-            let mut scene = load(name).map_err(|e| input(e.into()))?;
+            let mut scene = load(name, &LoadOptions::default()).map_err(|e| input(e.into()))?;
             scene.camera.width = image.width;
             scene.camera.height = image.height;
             Some(caustic::compare::specular_mask(&scene, 4))

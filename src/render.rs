@@ -80,6 +80,9 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                 samples_per_pixel: passes,
                 threads: rayon::current_num_threads(),
                 camera_rays: crate::counters::rays_traced() - rays_before,
+                passes: Some(totals.passes),
+                initial_radius: Some(totals.initial_radius),
+                radius: Some(totals.final_radius),
                 times: PhaseTimes {
                     camera_pass_ms: total_ms,
                     total_ms,
@@ -167,6 +170,9 @@ fn render_once(scene: &Scene, context: &PassContext<'_>) -> Option<Rendered> {
             threads: rayon::current_num_threads(),
             camera_rays,
             bytes_per_photon,
+            passes: None,
+            initial_radius: None,
+            radius: None,
             times: PhaseTimes {
                 photon_tracing_ms,
                 tree_build_ms,
@@ -260,7 +266,14 @@ where
                         } else {
                             hammersley(s, spp, offset)
                         };
-                        let ray = rays.ray(x as f32 + u, y as f32 + v);
+                        // A lens sample only for cameras that use one, so that the others'
+                        // random sequences stay as they were.
+                        let lens = if rays.uses_lens_sample() {
+                            (rng.next_f32(), rng.next_f32())
+                        } else {
+                            (0.5, 0.5)
+                        };
+                        let ray = rays.ray(x as f32 + u, y as f32 + v, lens);
                         sum += sanitize(radiance(&ray, &mut rng, scratch));
                     }
                     out.push(sum / spp as f32);
@@ -359,6 +372,9 @@ impl PassRenderer for ProgressivePasses<'_> {
                 samples_per_pixel: 1,
                 threads: rayon::current_num_threads(),
                 camera_rays: crate::counters::rays_traced() - rays_before,
+                passes: Some(1),
+                initial_radius: Some(self.progressive.initial_radius()),
+                radius: Some(out.radius),
                 times: PhaseTimes {
                     camera_pass_ms: total_ms,
                     total_ms,

@@ -633,17 +633,30 @@ fn scene_digests_are_stable_and_see_every_change() {
     use caustic::geometry::{Transform, Vec3};
     let mut positions = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z];
     let indices = vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
-    let with = |positions: Vec<Vec3>| {
+    let with = |positions: Vec<Vec3>, instance: bool| {
         let mut s = b.clone();
         let mesh = Mesh::new(positions, None, indices.clone(), &Transform::default()).unwrap();
-        s.objects
-            .push(caustic::scene::Object::new(Shape::Mesh(mesh), 0));
+        let shape = if instance {
+            let placed = caustic::geometry::shape::Instance::new(
+                std::sync::Arc::new(Shape::Mesh(mesh)),
+                Transform::default(),
+            )
+            .unwrap();
+            Shape::Instance(placed)
+        } else {
+            Shape::Mesh(mesh)
+        };
+        s.objects.push(caustic::scene::Object::new(shape, 0));
         scene_digest(&s)
     };
-    let before = with(positions.clone());
-    assert_eq!(before, with(positions.clone()));
+    let before = with(positions.clone(), false);
+    assert_eq!(before, with(positions.clone(), false));
+    let instanced = with(positions.clone(), true);
+    assert_ne!(before, instanced);
     positions[3].y += 1e-4;
-    assert_ne!(before, with(positions));
+    assert_ne!(before, with(positions.clone(), false));
+    // A mesh placed by an instance is hashed by its data too.
+    assert_ne!(instanced, with(positions, true));
 }
 
 /// Runs `caustic ARGS` and returns its wall time and peak resident memory (wait4's rusage:

@@ -129,6 +129,12 @@ pub struct RenderStats {
     pub camera_rays: u64,
     /// Bytes a caustic-map photon costs (record, position and tree), if any were stored.
     pub bytes_per_photon: Option<f64>,
+    /// Progressive mode: passes rendered.
+    pub passes: Option<u32>,
+    /// Progressive mode: the first pass's caustic radius (world units).
+    pub initial_radius: Option<f32>,
+    /// Progressive mode: the last pass's caustic radius (world units).
+    pub radius: Option<f32>,
     /// Phase timings.
     pub times: PhaseTimes,
 }
@@ -145,6 +151,11 @@ impl RenderStats {
         self.samples_per_pixel = pass.samples_per_pixel;
         self.threads = pass.threads;
         self.bytes_per_photon = pass.bytes_per_photon.or(self.bytes_per_photon);
+        if let Some(n) = pass.passes {
+            self.passes = Some(self.passes.unwrap_or(0) + n);
+        }
+        self.initial_radius = self.initial_radius.or(pass.initial_radius);
+        self.radius = pass.radius.or(self.radius);
         self.times.add(&pass.times);
     }
 }
