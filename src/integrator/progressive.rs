@@ -621,6 +621,7 @@ impl<'a> Progressive<'a> {
 /// its distance), or `None` if `p` is not in front of the camera.
 fn pixel_footprint(rays: &crate::camera::CameraRays, p: Vec3) -> Option<f32> {
     let (x, y) = rays.project(p)?;
+    // Through the lens centre: the footprint is the pinhole's.
     let a = rays.ray(x, y, (0.5, 0.5));
     let b = rays.ray(x + 1.0, y, (0.5, 0.5));
     let distance = (p - a.origin).length();
