@@ -154,6 +154,14 @@ pub struct SceneHit<'a> {
     pub object: &'a Object,
 }
 
+impl SceneHit<'_> {
+    /// Texture coordinates and tangents at the hit ([`Shape::surface`]).
+    #[inline]
+    pub fn surface(&self) -> crate::geometry::SurfaceCoords {
+        self.object.shape.surface(&self.hit)
+    }
+}
+
 impl Scene {
     /// The nearest hit along `ray` closer than `t_max`; among hits at the same distance, the
     /// object listed first. Builds the acceleration structure on the first call.

@@ -13,6 +13,9 @@ pub use transform::Transform;
 /// A point or direction in world or object space.
 pub type Vec3 = glam::Vec3A;
 
+/// A pair of texture coordinates.
+pub type Vec2 = glam::Vec2;
+
 /// Relative size of the offset that moves a spawned ray off the surface it leaves.
 ///
 /// The offset is `SPAWN_EPSILON * max(1, |p|_inf)`: f32 hit points carry an error of a few ulps of
@@ -77,6 +80,23 @@ pub struct Hit {
     /// geometric one says which side of the surface a ray is on (and so where spawned rays must
     /// start), the shading one only bends the BSDF's frame.
     pub shading_normal: Vec3,
+    /// Where on a mesh the hit lies, for [`Shape::surface`](shape::Shape::surface) to find
+    /// the texture coordinates from; unused (zero) for the analytic shapes, which find them
+    /// from the point.
+    ///
+    /// The texture coordinates and tangents themselves are not stored: most hits (shadow-ray
+    /// tests aside, every photon bounce off glass) never need them, and these 12 bytes fill
+    /// what was the struct's padding, so a hit stays 64 bytes.
+    pub prim: Prim,
+}
+
+/// A hit's place on a triangle: the triangle and the weights of its second and third corners.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Prim {
+    /// The triangle, in the order of the mesh's tree.
+    pub index: u32,
+    /// Barycentric weights of the triangle's corners 1 and 2 (corner 0 has `1 - b1 - b2`).
+    pub b: [f32; 2],
 }
 
 impl Hit {
@@ -88,7 +108,41 @@ impl Hit {
             point,
             normal,
             shading_normal: normal,
+            prim: Prim::default(),
         }
+    }
+}
+
+/// The surface parameterisation at a point: texture coordinates and the partial derivatives
+/// of the surface point with respect to them, in world space (Mitsuba 3's `uv`, `dp_du` and
+/// `dp_dv`, with its conventions for every shape: see [`Shape::surface`](shape::Shape::surface)).
+///
+/// `dpdu` and `dpdv` are neither unit length nor orthogonal: their lengths are how fast the
+/// surface point moves per unit of texture coordinate (what a bump map needs), their
+/// directions give the tangent frame of anisotropic BSDFs ([`SurfaceCoords::shading_frame`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceCoords {
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// ∂p/∂u, world space.
+    pub dpdu: Vec3,
+    /// ∂p/∂v, world space.
+    pub dpdv: Vec3,
+}
+
+impl SurfaceCoords {
+    /// The shading frame about the unit normal `n` whose first axis follows `dpdu`, as Mitsuba
+    /// builds it (`s` = `dpdu` made orthogonal to `n`, `t = n × s`), so that an anisotropic
+    /// BSDF's roughness along `u` runs along the texture's `u`. Where `dpdu` vanishes or is
+    /// parallel to `n` the frame is [`Frame::from_normal`]'s.
+    pub fn shading_frame(&self, n: Vec3) -> Frame {
+        let s = self.dpdu - n * n.dot(self.dpdu);
+        let len2 = s.length_squared();
+        if !(len2 > 1e-12 * self.dpdu.length_squared()) || !len2.is_finite() {
+            return Frame::from_normal(n);
+        }
+        let s = s / len2.sqrt();
+        Frame { s, t: n.cross(s), n }
     }
 }
 
@@ -209,6 +263,31 @@ mod tests {
             assert!(f.t.dot(n).abs() < 1e-5);
             let v = Vec3::new(0.2, 0.5, -0.7);
             assert!((f.to_local(f.to_world(v)) - v).length() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn a_hit_stays_one_cache_line() {
+        assert_eq!(std::mem::size_of::<Hit>(), 64);
+    }
+
+    #[test]
+    fn shading_frame_follows_dpdu() {
+        let n = Vec3::new(0.0, 0.6, 0.8);
+        let c = SurfaceCoords {
+            uv: Vec2::ZERO,
+            dpdu: Vec3::new(2.0, 1.0, 0.0),
+            dpdv: Vec3::ZERO,
+        };
+        let f = c.shading_frame(n);
+        assert!(f.s.dot(n).abs() < 1e-6 && (f.s.length() - 1.0).abs() < 1e-6);
+        assert!((f.t - n.cross(f.s)).length() < 1e-6);
+        // s lies in the plane of n and dpdu, on dpdu's side.
+        assert!(f.s.dot(c.dpdu) > 0.0 && f.s.dot(n.cross(c.dpdu)).abs() < 1e-6);
+        // A dpdu along n (or none) falls back to a frame about n.
+        for dpdu in [n * 3.0, Vec3::ZERO] {
+            let f = SurfaceCoords { dpdu, ..c }.shading_frame(n);
+            assert_eq!(f, Frame::from_normal(n));
         }
     }
 

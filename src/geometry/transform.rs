@@ -79,6 +79,12 @@ impl Transform {
         (self.normal_matrix * n).normalize()
     }
 
+    /// A world-space normal as an object-space one, not normalised (the transpose of the
+    /// linear part, the inverse of [`Transform::normal_to_world`] up to length).
+    pub fn normal_to_object(&self, n: Vec3) -> Vec3 {
+        self.world_from_object.matrix3.transpose() * n
+    }
+
     /// A world ray in object space. The direction is not renormalised, so ray parameters `t`
     /// are the same in both spaces.
     pub fn ray_to_object(&self, ray: &Ray) -> Ray {

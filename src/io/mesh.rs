@@ -5,15 +5,41 @@
 //! file and what is wrong with it, with the line where the format is text and the line is known.
 
 use crate::geometry::shape::{Mesh, MeshError};
-use crate::geometry::{Transform, Vec3};
+use crate::geometry::{Transform, Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Encoding, Header, Property, PropertyAccess, PropertyType, ScalarType};
 use std::path::Path;
 
-/// Reads a Wavefront OBJ file: every object and group in it becomes part of one mesh, polygons
-/// are split into triangles, and vertex normals (`vn`) are used if every face has them (a mesh
-/// has normals everywhere or nowhere). Materials and texture coordinates are ignored.
+/// How to read an OBJ file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObjOptions {
+    /// Whether to turn texture coordinates upside down, `v ↦ 1 - v` (Mitsuba's
+    /// `flip_tex_coords`, default true): OBJ files put `v = 0` at the bottom of the image, the
+    /// bitmap textures at the top.
+    pub flip_tex_coords: bool,
+}
+
+impl Default for ObjOptions {
+    fn default() -> Self {
+        Self {
+            flip_tex_coords: true,
+        }
+    }
+}
+
+/// Reads a Wavefront OBJ file with the default [`ObjOptions`] (Mitsuba's).
 pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
+    load_obj_with(path, transform, &ObjOptions::default())
+}
+
+/// Reads a Wavefront OBJ file: every object and group in it becomes part of one mesh, polygons
+/// are split into triangles, and vertex normals (`vn`) and texture coordinates (`vt`) are each
+/// used if every face has them (a mesh has them everywhere or nowhere). Materials are ignored.
+pub fn load_obj_with(
+    path: &Path,
+    transform: &Transform,
+    obj: &ObjOptions,
+) -> Result<Mesh, MeshError> {
     let text = read(path)?;
     let options = tobj::LoadOptions {
         triangulate: true,
@@ -34,8 +60,12 @@ pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
     let with_normals = models
         .iter()
         .all(|m| m.mesh.indices.is_empty() || !m.mesh.normals.is_empty());
+    let with_uvs = models.iter().all(|m| {
+        m.mesh.indices.is_empty() || m.mesh.texcoords.len() / 2 == m.mesh.positions.len() / 3
+    });
     let mut positions = Vec::new();
     let mut normals = Vec::new();
+    let mut uvs = Vec::new();
     let mut indices = Vec::new();
     for model in &models {
         let m = &model.mesh;
@@ -52,6 +82,16 @@ pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
                     .map(|n| Vec3::new(n[0], n[1], n[2])),
             );
         }
+        if with_uvs {
+            uvs.extend(m.texcoords.chunks_exact(2).map(|t| {
+                let v = if obj.flip_tex_coords {
+                    1.0 - t[1]
+                } else {
+                    t[1]
+                };
+                Vec2::new(t[0], v)
+            }));
+        }
         indices.extend(
             m.indices
                 .chunks_exact(3)
@@ -59,11 +99,13 @@ pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
         );
     }
     let normals = (with_normals && !normals.is_empty()).then_some(normals);
-    Mesh::new(positions, normals, indices, transform).map_err(|e| in_file(path, e))
+    let uvs = (with_uvs && !uvs.is_empty()).then_some(uvs);
+    Mesh::with_uvs(positions, normals, uvs, indices, transform).map_err(|e| in_file(path, e))
 }
 
 /// Reads a PLY file, ASCII or binary (little- or big-endian): the `vertex` element's `x y z`
-/// (any numeric type) and, if all three are present, `nx ny nz`; the `face` element's
+/// (any numeric type), if all three are present `nx ny nz`, and texture coordinates under
+/// any of the names Mitsuba reads (`u v`, `s t`, `texture_u texture_v`); the `face` element's
 /// `vertex_indices` (or `vertex_index`) lists of any integer type, polygons split into
 /// triangle fans. Other elements and properties are skipped.
 pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
@@ -155,7 +197,8 @@ pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
     let normals = layout
         .normals
         .then(|| vertices.iter().map(|v| v.normal).collect());
-    Mesh::new(positions, normals, indices, transform).map_err(|e| in_file(path, e))
+    let uvs = layout.uvs.then(|| vertices.iter().map(|v| v.uv).collect());
+    Mesh::with_uvs(positions, normals, uvs, indices, transform).map_err(|e| in_file(path, e))
 }
 
 /// The whole file, or an error naming it.
@@ -196,7 +239,11 @@ fn split_line(message: &str) -> (Option<usize>, String) {
 /// What a PLY header provides, checked before any data are read.
 struct Layout {
     normals: bool,
+    uvs: bool,
 }
+
+/// The pairs of vertex properties that hold texture coordinates, as Mitsuba names them.
+const UV_NAMES: [(&str, &str); 3] = [("u", "v"), ("s", "t"), ("texture_u", "texture_v")];
 
 impl Layout {
     fn of(header: &Header) -> Result<Self, String> {
@@ -220,6 +267,10 @@ impl Layout {
             .iter()
             .map(|n| scalar(n))
             .collect::<Result<Vec<bool>, String>>()?;
+        let mut uvs = false;
+        for (u, v) in UV_NAMES {
+            uvs |= scalar(u)? && scalar(v)?;
+        }
         let face = header
             .elements
             .get("face")
@@ -235,6 +286,7 @@ impl Layout {
             )),
             PropertyType::List(..) => Ok(Self {
                 normals: normal.iter().all(|&n| n),
+                uvs,
             }),
             PropertyType::Scalar(_) => Err(format!(
                 "face property `{}` is a single number; it must be a list of vertex indices",
@@ -279,6 +331,7 @@ fn integers(p: Property) -> Option<Vec<i64>> {
 struct Vertex {
     position: Vec3,
     normal: Vec3,
+    uv: Vec2,
 }
 
 impl PropertyAccess for Vertex {
@@ -286,10 +339,21 @@ impl PropertyAccess for Vertex {
         Self {
             position: Vec3::ZERO,
             normal: Vec3::ZERO,
+            uv: Vec2::ZERO,
         }
     }
 
     fn set_property(&mut self, name: &str, property: Property) {
+        if let Some(axis) = UV_NAMES
+            .iter()
+            .find_map(|&(u, v)| (name == u).then_some(0).or((name == v).then_some(1)))
+        {
+            // The header check made these scalars where they count.
+            if let Some(value) = number(&property) {
+                self.uv[axis] = value as f32;
+            }
+            return;
+        }
         let (target, axis) = match name {
             "x" => (&mut self.position, 0),
             "y" => (&mut self.position, 1),

@@ -3,7 +3,7 @@
 use super::{
     ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
 };
-use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec3};
 use glam::DVec3;
 
 /// Base disc of radius 1 in the plane y = 0, apex at (0, 1, 0); a scale of `(r, h, r)` gives
@@ -24,6 +24,20 @@ impl Cone {
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         intersect_transformed(&self.transform, ray, t_max, canonical)
+    }
+
+    /// The parameterisation at the surface point `p` with outward normal `n` (Mitsuba has no
+    /// cone; this one is the cylinder's): on the side `u = φ / 2π` with φ = atan2(-z, x) in
+    /// [0, 2π), and `v = y`, so ∂p/∂u is the image of 2π (z, 0, -x) and ∂p/∂v that of
+    /// (-cos φ, 1, sin φ) (at the apex, where φ is undefined, with φ = 0); the base disc as
+    /// Mitsuba's `disk`, `u = r`, `v = φ / 2π`.
+    pub fn surface(&self, p: Vec3, n: Vec3) -> SurfaceCoords {
+        let l = self.transform.point_to_object(p);
+        let m = self.transform.normal_to_object(n);
+        let base = m.y < 0.0 && m.y * m.y > 0.5 * m.length_squared();
+        super::around_y(&self.transform, l, base, |polar| {
+            Vec3::new(-polar.cos, 1.0, polar.sin)
+        })
     }
 
     /// World-space bounds.

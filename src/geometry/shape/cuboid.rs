@@ -1,7 +1,7 @@
 //! The box: a unit cube placed by a transform.
 
 use super::{ObjectHit, intersect_transformed};
-use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 
 /// The cube `[-0.5, 0.5]^3` in object space, so that a scale gives the edge lengths.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,6 +30,48 @@ impl Cuboid {
             min: Vec3::splat(-HALF),
             max: Vec3::splat(HALF),
         })
+    }
+}
+
+/// How each face of the cube is parameterised, by face (+x, -x, +y, -y, +z, -z): the axis and
+/// sign along which `u` grows, then the same for `v`. These are the texture coordinates of
+/// Mitsuba 3's `cube` mesh, whose faces are unit squares in uv (so `u = 0.5 + s p[axis]` on
+/// our half-size cube).
+const FACE_UV: [((usize, f32), (usize, f32)); 6] = [
+    ((1, 1.0), (2, -1.0)),
+    ((1, 1.0), (2, 1.0)),
+    ((0, -1.0), (2, -1.0)),
+    ((2, 1.0), (0, 1.0)),
+    ((1, 1.0), (0, 1.0)),
+    ((1, -1.0), (0, 1.0)),
+];
+
+impl Cuboid {
+    /// Mitsuba's parameterisation at the surface point `p` with outward normal `n`: each face
+    /// is the unit square in uv, laid out as in Mitsuba's `cube` mesh ([`FACE_UV`]). The face
+    /// is the one the normal points out of, which is exact where the point is ambiguous (at an
+    /// edge, to rounding).
+    pub fn surface(&self, p: Vec3, n: Vec3) -> SurfaceCoords {
+        let l = self.transform.point_to_object(p);
+        let m = self.transform.normal_to_object(n);
+        let a = m.abs();
+        let axis = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        let face = 2 * axis + usize::from(m[axis] < 0.0);
+        let ((ua, us), (va, vs)) = FACE_UV[face];
+        let (mut du, mut dv) = (Vec3::ZERO, Vec3::ZERO);
+        du[ua] = us;
+        dv[va] = vs;
+        SurfaceCoords {
+            uv: Vec2::new(HALF + us * l[ua], HALF + vs * l[va]),
+            dpdu: self.transform.vector_to_world(du),
+            dpdv: self.transform.vector_to_world(dv),
+        }
     }
 }
 

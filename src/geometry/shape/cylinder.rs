@@ -5,7 +5,7 @@ use super::{
     ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
     solve_quadratic,
 };
-use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec3};
 
 /// Radius 1 about the +y axis, from y = 0 to y = 1, closed by discs at both ends or open; a
 /// scale of `(r, h, r)` gives radius `r` and height `h`.
@@ -43,6 +43,21 @@ impl Cylinder {
         } else {
             intersect_transformed(&self.transform, ray, t_max, canonical_open)
         }
+    }
+
+    /// The parameterisation at the surface point `p` with outward normal `n`.
+    ///
+    /// The side follows Mitsuba's `cylinder`, whose axis is its local +z: caustic's canonical
+    /// +y axis is Mitsuba's +z and its +x Mitsuba's +x (Mitsuba's +y is our -z, the quarter
+    /// turn the Mitsuba reader puts in front), so `u = φ / 2π` with φ = atan2(-z, x) in
+    /// [0, 2π), and `v = y`; ∂p/∂u is the image of 2π (z, 0, -x) and ∂p/∂v that of (0, 1, 0).
+    /// The caps (Mitsuba's cylinder has none) are parameterised as Mitsuba's `disk`:
+    /// `u = r`, `v = φ / 2π`, with the same φ.
+    pub fn surface(&self, p: Vec3, n: Vec3) -> SurfaceCoords {
+        let l = self.transform.point_to_object(p);
+        let m = self.transform.normal_to_object(n);
+        let cap = self.closed && m.y * m.y > 0.5 * m.length_squared();
+        super::around_y(&self.transform, l, cap, |_| Vec3::Y)
     }
 
     /// World-space bounds.

@@ -2,7 +2,7 @@
 
 use super::intersect_transformed;
 use super::rectangle::{FLAT_SQUARE, canonical};
-use crate::geometry::{Aabb, Hit, Ray, Transform};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec3};
 
 /// The unit disc about the origin at z = 0 in object space, normal +z (Mitsuba 3's
 /// convention: a scale of `(r, r, 1)` gives radius `r`). Hits report the normal's image
@@ -30,5 +30,22 @@ impl Disk {
     /// World-space bounds (of the disc's square: tight enough for the tree).
     pub fn bounds(&self) -> Aabb {
         self.transform.bounds_to_world(FLAT_SQUARE)
+    }
+
+    /// Mitsuba's polar parameterisation at the surface point `p`: `u = r` (the distance from
+    /// the centre in object space) and `v = φ / 2π` (φ from +x towards +y, in [0, 2π)), so
+    /// ∂p/∂u is the image of the radial unit vector and ∂p/∂v that of 2π (-y, x, 0).
+    pub fn surface(&self, p: Vec3) -> SurfaceCoords {
+        let l = self.transform.point_to_object(p);
+        let polar = super::polar(l.x, l.y);
+        SurfaceCoords {
+            uv: glam::Vec2::new(polar.r, polar.turns),
+            dpdu: self
+                .transform
+                .vector_to_world(Vec3::new(polar.cos, polar.sin, 0.0)),
+            dpdv: self
+                .transform
+                .vector_to_world(Vec3::new(-l.y, l.x, 0.0) * std::f32::consts::TAU),
+        }
     }
 }

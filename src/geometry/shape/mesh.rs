@@ -7,7 +7,7 @@
 //! on which side of it a ray passes, and no ray slips between them.
 
 use crate::geometry::bvh::Bvh;
-use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use crate::geometry::{Aabb, Hit, Prim, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 use glam::Mat3A;
 use std::fmt;
 use std::path::PathBuf;
@@ -70,12 +70,20 @@ pub enum MeshError {
         /// How many vertices there are.
         vertices: usize,
     },
-    /// A vertex position or normal is infinite or NaN.
+    /// The texture coordinates do not match the vertices one to one.
+    #[error("{uvs} texture coordinates for {vertices} vertices: there must be one per vertex")]
+    UvCount {
+        /// How many texture coordinates were given.
+        uvs: usize,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// A vertex position, normal or texture coordinate is infinite or NaN.
     #[error("vertex {index} has a non-finite {what}")]
     NonFinite {
         /// The vertex, counted from 0.
         index: usize,
-        /// `position` or `normal`.
+        /// `position`, `normal` or `texture coordinate`.
         what: &'static str,
     },
     /// More vertices than 32-bit indices can address.
@@ -99,6 +107,12 @@ struct MeshData {
     positions: Vec<Vec3>,
     /// Unit (or zero, where the input had no usable normal) world-space vertex normals.
     normals: Option<Vec<Vec3>>,
+    /// Per-vertex texture coordinates, if the input had them.
+    uvs: Option<Vec<Vec2>>,
+    /// Whether the transform mirrored the mesh, so that [`Mesh::new`] swapped each triangle's
+    /// corners 1 and 2: the fallback parameterisation of a mesh without texture coordinates
+    /// is in the input's corner order.
+    mirrored: bool,
     /// Vertex indices of each triangle, in tree order, wound counter-clockwise seen from the
     /// side the geometric normal points to.
     indices: Vec<[u32; 3]>,
@@ -132,6 +146,17 @@ impl Mesh {
         indices: Vec<[u32; 3]>,
         transform: &Transform,
     ) -> Result<Mesh, MeshError> {
+        Self::with_uvs(positions, normals, None, indices, transform)
+    }
+
+    /// [`Mesh::new`] with per-vertex texture coordinates (one per position), if any.
+    pub fn with_uvs(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        indices: Vec<[u32; 3]>,
+        transform: &Transform,
+    ) -> Result<Mesh, MeshError> {
         let vertices = positions.len();
         if u32::try_from(vertices).is_err() {
             return Err(MeshError::TooLarge { vertices });
@@ -156,6 +181,20 @@ impl Mesh {
                 return Err(MeshError::NonFinite {
                     index,
                     what: "normal",
+                });
+            }
+        }
+        if let Some(uv) = &uvs {
+            if uv.len() != vertices {
+                return Err(MeshError::UvCount {
+                    uvs: uv.len(),
+                    vertices,
+                });
+            }
+            if let Some(index) = uv.iter().position(|uv| !uv.is_finite()) {
+                return Err(MeshError::NonFinite {
+                    index,
+                    what: "texture coordinate",
                 });
             }
         }
@@ -204,6 +243,8 @@ impl Mesh {
             data: Arc::new(MeshData {
                 positions,
                 normals,
+                uvs,
+                mirrored,
                 indices,
                 corners,
                 bvh,
@@ -222,6 +263,11 @@ impl Mesh {
     /// World-space unit vertex normals (zero where the input had none usable), if given.
     pub fn normals(&self) -> Option<&[Vec3]> {
         self.data.normals.as_deref()
+    }
+
+    /// Per-vertex texture coordinates, if given.
+    pub fn uvs(&self) -> Option<&[Vec2]> {
+        self.data.uvs.as_deref()
     }
 
     /// Vertex indices of each triangle, in the order of the mesh's tree, wound
@@ -322,6 +368,57 @@ impl Mesh {
             point,
             normal,
             shading_normal,
+            prim: Prim {
+                index: i as u32,
+                b: [b1, b2],
+            },
+        }
+    }
+
+    /// Mitsuba's parameterisation at a hit on triangle `prim.index`: with texture
+    /// coordinates, their barycentric interpolation, and ∂p/∂u, ∂p/∂v the solution of
+    /// `p1 - p0 = Δu1 ∂p/∂u + Δv1 ∂p/∂v`, `p2 - p0 = Δu2 ∂p/∂u + Δv2 ∂p/∂v`. Without them (or
+    /// where the triangle's uv are degenerate) Mitsuba 3.9's fallback: `uv` = the weights of
+    /// the input's corners 1 and 2, ∂p/∂u = p1 - p0 and ∂p/∂v = p2 - p0, in the corner order
+    /// the input gave.
+    pub fn surface(&self, prim: &Prim) -> SurfaceCoords {
+        let d = &*self.data;
+        let i = prim.index as usize;
+        let [b1, b2] = prim.b;
+        let b0 = 1.0 - b1 - b2;
+        let [p0, p1, p2] = d.corners[i];
+        let (dp0, dp1) = (p1 - p0, p2 - p0);
+        let fallback = || {
+            if d.mirrored {
+                // The input's corners 1 and 2 are stored swapped.
+                SurfaceCoords {
+                    uv: Vec2::new(b2, b1),
+                    dpdu: dp1,
+                    dpdv: dp0,
+                }
+            } else {
+                SurfaceCoords {
+                    uv: Vec2::new(b1, b2),
+                    dpdu: dp0,
+                    dpdv: dp1,
+                }
+            }
+        };
+        let Some(uvs) = &d.uvs else {
+            return fallback();
+        };
+        let [t0, t1, t2] = d.indices[i].map(|k| uvs[k as usize]);
+        let uv = t0 * b0 + t1 * b1 + t2 * b2;
+        let (duv0, duv1) = (t1 - t0, t2 - t0);
+        let det = duv0.x * duv1.y - duv0.y * duv1.x;
+        if det == 0.0 {
+            return SurfaceCoords { uv, ..fallback() };
+        }
+        let inv = det.recip();
+        SurfaceCoords {
+            uv,
+            dpdu: (dp0 * duv1.y - dp1 * duv0.y) * inv,
+            dpdv: (dp1 * duv0.x - dp0 * duv1.x) * inv,
         }
     }
 
@@ -379,6 +476,7 @@ impl PartialEq for Mesh {
         Arc::ptr_eq(&self.data, &other.data)
             || (self.data.positions == other.data.positions
                 && self.data.normals == other.data.normals
+                && self.data.uvs == other.data.uvs
                 && self.data.indices == other.data.indices)
     }
 }
@@ -390,6 +488,7 @@ impl fmt::Debug for Mesh {
             .field("triangles", &self.triangle_count())
             .field("vertices", &self.data.positions.len())
             .field("normals", &self.data.normals.is_some())
+            .field("uvs", &self.data.uvs.is_some())
             .field("bounds", &self.data.bounds)
             .finish()
     }

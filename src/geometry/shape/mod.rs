@@ -25,7 +25,8 @@ pub use plane::Plane;
 pub use rectangle::Rectangle;
 pub use sphere::Sphere;
 
-use super::{Aabb, Hit, Ray, Transform};
+use super::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
+use std::f32::consts::TAU;
 
 /// A surface a ray can hit.
 #[derive(Clone, Debug, PartialEq)]
@@ -98,6 +99,27 @@ impl Shape {
             Shape::Cylinder(c) => c.closed,
             Shape::Mesh(m) => m.is_closed(),
             Shape::Sphere(_) | Shape::Cuboid(_) | Shape::Cone(_) => true,
+        }
+    }
+
+    /// The surface parameterisation at `hit`, a hit on this shape: texture coordinates and
+    /// ∂p/∂u, ∂p/∂v in world space, with Mitsuba 3's conventions for the shapes it has
+    /// (sphere, rectangle, disk, cube, cylinder, meshes) and the nearest analogue for the
+    /// others (each shape's `surface` method says which).
+    ///
+    /// Computed from the hit rather than at intersection time: the point, the normal and, for
+    /// meshes, [`Hit::prim`] determine it, and most hits never need it.
+    #[inline]
+    pub fn surface(&self, hit: &Hit) -> SurfaceCoords {
+        match self {
+            Shape::Sphere(s) => s.surface(hit.point),
+            Shape::Plane(s) => s.surface(hit.point),
+            Shape::Cuboid(s) => s.surface(hit.point, hit.normal),
+            Shape::Cylinder(s) => s.surface(hit.point, hit.normal),
+            Shape::Cone(s) => s.surface(hit.point, hit.normal),
+            Shape::Rectangle(s) => s.surface(hit.point),
+            Shape::Disk(s) => s.surface(hit.point),
+            Shape::Mesh(s) => s.surface(&hit.prim),
         }
     }
 
@@ -263,6 +285,60 @@ pub(crate) fn onto_unit_disc(p: glam::DVec3, y: f32) -> glam::Vec3A {
     let r2 = p.x * p.x + p.z * p.z;
     let s = if r2 > 1.0 { r2.sqrt().recip() } else { 1.0 };
     glam::Vec3A::new((p.x * s) as f32, y, (p.z * s) as f32)
+}
+
+/// Polar coordinates of `(a, b)`: the radius, the cosine and sine of the angle (1 and 0 at the
+/// origin, where the angle is undefined) and the angle in turns, in [0, 1).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Polar {
+    pub r: f32,
+    pub cos: f32,
+    pub sin: f32,
+    pub turns: f32,
+}
+
+/// The [`Polar`] coordinates of `(a, b)`, the angle measured from +a towards +b.
+pub(crate) fn polar(a: f32, b: f32) -> Polar {
+    let r = (a * a + b * b).sqrt();
+    let mut phi = b.atan2(a);
+    if phi < 0.0 {
+        phi += TAU;
+    }
+    let (cos, sin) = if r > 0.0 { (a / r, b / r) } else { (1.0, 0.0) };
+    Polar {
+        r,
+        cos,
+        sin,
+        turns: phi / TAU,
+    }
+}
+
+/// The parameterisation of a surface of revolution about our canonical +y axis at the
+/// object-space point `l`, placed by `transform`: the azimuth is Mitsuba's cylinder's (from
+/// +x towards -z). On a flat end (`disc`) it is Mitsuba's disk (`u = r`, `v = φ / 2π`); on
+/// the side `u = φ / 2π`, `v = y`, with ∂p/∂v in object space given by `side_dpdv`.
+pub(crate) fn around_y(
+    transform: &Transform,
+    l: Vec3,
+    disc: bool,
+    side_dpdv: impl Fn(&Polar) -> Vec3,
+) -> SurfaceCoords {
+    let polar = polar(l.x, -l.z);
+    let around = Vec3::new(l.z, 0.0, -l.x) * TAU;
+    let (uv, dpdu, dpdv) = if disc {
+        (
+            Vec2::new(polar.r, polar.turns),
+            Vec3::new(polar.cos, 0.0, -polar.sin),
+            around,
+        )
+    } else {
+        (Vec2::new(polar.turns, l.y), around, side_dpdv(&polar))
+    };
+    SurfaceCoords {
+        uv,
+        dpdu: transform.vector_to_world(dpdu),
+        dpdv: transform.vector_to_world(dpdv),
+    }
 }
 
 /// A hit found in object space, before it is carried to world space.

@@ -1,6 +1,6 @@
 //! The infinite plane.
 
-use crate::geometry::{Hit, Ray, Vec3};
+use crate::geometry::{Frame, Hit, Ray, SurfaceCoords, Vec2, Vec3};
 
 /// The plane through `point` with unit `normal`; hits report `normal` whichever side the ray
 /// came from.
@@ -36,5 +36,18 @@ impl Plane {
         // Remove the error along the normal: the point lies on the plane to rounding.
         let point = hit - self.normal * (hit - self.point).dot(self.normal);
         Some(Hit::flat(t, point, self.normal))
+    }
+
+    /// Texture coordinates in world units along the plane: `u` and `v` are the distances from
+    /// [`Plane::point`] along the tangents of [`Frame::from_normal`] (Mitsuba has no infinite
+    /// plane to follow), so ∂p/∂u and ∂p/∂v are those unit tangents.
+    pub fn surface(&self, p: Vec3) -> SurfaceCoords {
+        let f = Frame::from_normal(self.normal);
+        let d = p - self.point;
+        SurfaceCoords {
+            uv: Vec2::new(d.dot(f.s), d.dot(f.t)),
+            dpdu: f.s,
+            dpdv: f.t,
+        }
     }
 }

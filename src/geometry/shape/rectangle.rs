@@ -1,7 +1,7 @@
 //! Mitsuba's `rectangle`: the square `[-1, 1]²` in the plane z = 0, placed by a transform.
 
 use super::{ObjectHit, intersect_transformed};
-use crate::geometry::{Aabb, Hit, Ray, Transform, Vec3};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 
 /// The square `[-1, 1]²` at z = 0 in object space, normal +z (Mitsuba 3's convention, so a
 /// scale of `(w/2, h/2, 1)` gives a `w × h` rectangle). Hits report the normal's image
@@ -29,6 +29,18 @@ impl Rectangle {
     /// World-space bounds.
     pub fn bounds(&self) -> Aabb {
         self.transform.bounds_to_world(FLAT_SQUARE)
+    }
+
+    /// Mitsuba's parameterisation at the surface point `p`: the square `[-1, 1]²` onto
+    /// `[0, 1]²`, `u = (x + 1) / 2`, `v = (y + 1) / 2`, so ∂p/∂u and ∂p/∂v are the images of
+    /// (2, 0, 0) and (0, 2, 0).
+    pub fn surface(&self, p: Vec3) -> SurfaceCoords {
+        let l = self.transform.point_to_object(p);
+        SurfaceCoords {
+            uv: Vec2::new(0.5 * (l.x + 1.0), 0.5 * (l.y + 1.0)),
+            dpdu: self.transform.vector_to_world(Vec3::new(2.0, 0.0, 0.0)),
+            dpdv: self.transform.vector_to_world(Vec3::new(0.0, 2.0, 0.0)),
+        }
     }
 }
 
