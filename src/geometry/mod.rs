@@ -142,7 +142,11 @@ impl SurfaceCoords {
             return Frame::from_normal(n);
         }
         let s = s / len2.sqrt();
-        Frame { s, t: n.cross(s), n }
+        Frame {
+            s,
+            t: n.cross(s),
+            n,
+        }
     }
 }
 

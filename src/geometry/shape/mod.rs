@@ -14,6 +14,8 @@ mod plane;
 mod rectangle;
 mod sphere;
 #[cfg(test)]
+mod surface_tests;
+#[cfg(test)]
 mod tests;
 
 pub use cone::Cone;

@@ -1,4 +1,7 @@
-//! Random numbers and sample patterns.
+//! Random numbers, sample patterns and sampling distributions.
+//!
+//! [`Distribution1D`] and [`Distribution2D`] draw from piecewise-constant densities (choosing
+//! a light by power, importance-sampling an environment map by luminance × sin θ).
 //!
 //! Every random decision is drawn from a generator seeded by *what* is being computed (the
 //! photon's index, the pixel's coordinates) and the user's seed, never by which thread does it,
@@ -6,6 +9,12 @@
 
 use crate::geometry::Vec3;
 use std::f32::consts::PI;
+
+#[cfg(test)]
+pub(crate) mod chi2;
+mod distribution;
+
+pub use distribution::{Distribution1D, Distribution2D, DistributionError};
 
 /// SplitMix64's finaliser: a strong 64-bit mix, used to derive independent seeds.
 #[inline]

@@ -1,0 +1,260 @@
+//! Textures: values that vary over a surface, looked up by a hit's texture coordinates.
+//!
+//! The kinds follow Mitsuba 3's texture plugins, with their parameters and semantics:
+//! [`Bitmap`] (`bitmap`: an image file, bilinear or nearest, repeat/mirror/clamp, sRGB decoded
+//! unless `raw`) and [`Checkerboard`] (`checkerboard`). A material does not hold a texture
+//! directly but a [`Textured`] value, a constant or a texture, for a colour ([`ColorValue`])
+//! or a scalar parameter ([`ScalarValue`]), so an untextured material pays one branch.
+//!
+//! Texture coordinates come from [`Shape::surface`](crate::geometry::shape::Shape::surface)
+//! (Mitsuba's per-shape conventions); `v = 0` is the top row of an image, as in Mitsuba.
+
+mod bitmap;
+mod checkerboard;
+
+pub use bitmap::{Bitmap, BitmapOptions, FilterType, MAX_TEXELS, TextureError, WrapMode};
+pub use checkerboard::Checkerboard;
+
+use crate::color::{Rgb, luminance};
+use crate::geometry::Vec2;
+use std::sync::Arc;
+
+/// An affine map of texture coordinates, applied before a lookup (Mitsuba's `to_uv`):
+/// `uv' = A uv + b`, stored as the two rows `[a00, a01, b0]`, `[a10, a11, b1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvTransform {
+    /// The rows of the 2×3 affine matrix.
+    pub rows: [[f32; 3]; 2],
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl UvTransform {
+    /// The identity.
+    pub const IDENTITY: Self = Self {
+        rows: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    };
+
+    /// From a 3×3 matrix acting on `(u, v, 1)` (rows): its first two rows; the third, which
+    /// an affine map has as `(0, 0, 1)`, is ignored, as Mitsuba's `transform_affine` does.
+    pub fn from_matrix3(m: [[f32; 3]; 3]) -> Self {
+        Self { rows: [m[0], m[1]] }
+    }
+
+    /// From a 4×4 matrix (rows), as Mitsuba 3 reduces a `<transform name="to_uv">` written
+    /// with 3D operations: the row and column of z are dropped, leaving the x–y block and the
+    /// translation. So `<scale x=".." y=".."/>`, `<rotate z="1" ..>` and
+    /// `<translate x=".." y=".."/>` act on uv as they read.
+    pub fn from_matrix4(m: [[f32; 4]; 4]) -> Self {
+        Self {
+            rows: [[m[0][0], m[0][1], m[0][3]], [m[1][0], m[1][1], m[1][3]]],
+        }
+    }
+
+    /// `uv` mapped.
+    #[inline]
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let [a, b] = self.rows;
+        Vec2::new(
+            a[0] * uv.x + a[1] * uv.y + a[2],
+            b[0] * uv.x + b[1] * uv.y + b[2],
+        )
+    }
+
+    /// Whether this is the identity (so the lookup can skip it).
+    pub fn is_identity(&self) -> bool {
+        *self == Self::IDENTITY
+    }
+}
+
+/// A texture: the closed set of kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Texture {
+    /// An image file.
+    Bitmap(Bitmap),
+    /// Two alternating values on the unit squares of uv.
+    Checkerboard(Checkerboard),
+}
+
+impl Texture {
+    /// The colour at `uv` (a one-channel texture gives grey), as Mitsuba's `eval` in its RGB
+    /// modes.
+    #[inline]
+    pub fn eval_rgb(&self, uv: Vec2) -> Rgb {
+        match self {
+            Texture::Bitmap(b) => b.eval_rgb(uv),
+            Texture::Checkerboard(c) => c.eval_rgb(uv),
+        }
+    }
+
+    /// The scalar at `uv`, as Mitsuba's `eval_1`: a one-channel texture's value, a colour
+    /// texture's luminance.
+    #[inline]
+    pub fn eval_scalar(&self, uv: Vec2) -> f32 {
+        match self {
+            Texture::Bitmap(b) => b.eval_scalar(uv),
+            Texture::Checkerboard(c) => c.eval_scalar(uv),
+        }
+    }
+
+    /// The mean colour over the unit square of uv (for a bitmap, of its texels; Mitsuba's
+    /// `mean` is its luminance), for estimates such as an emitter's power.
+    pub fn mean(&self) -> Rgb {
+        match self {
+            Texture::Bitmap(b) => b.mean(),
+            Texture::Checkerboard(c) => c.mean(),
+        }
+    }
+
+    /// The largest value any channel takes anywhere (for bounds such as a BSDF's albedo).
+    pub fn max_value(&self) -> f32 {
+        match self {
+            Texture::Bitmap(b) => b.max_value(),
+            Texture::Checkerboard(c) => c.max_value(),
+        }
+    }
+}
+
+/// A material parameter: a constant or a texture. The texture is shared (`Arc`): a material
+/// is cloned with the scene, the texels are not.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Textured<T> {
+    /// The same value everywhere.
+    Constant(T),
+    /// Looked up at the hit's texture coordinates.
+    Texture(Arc<Texture>),
+}
+
+/// A colour parameter (reflectance, emission...).
+pub type ColorValue = Textured<Rgb>;
+
+/// A scalar parameter (roughness, a blend weight...).
+pub type ScalarValue = Textured<f32>;
+
+impl<T> From<T> for Textured<T> {
+    fn from(value: T) -> Self {
+        Textured::Constant(value)
+    }
+}
+
+impl<T> Textured<T> {
+    /// A texture parameter.
+    pub fn texture(texture: Texture) -> Self {
+        Textured::Texture(Arc::new(texture))
+    }
+
+    /// Whether the value varies over the surface (so the caller needs texture coordinates).
+    pub fn is_textured(&self) -> bool {
+        matches!(self, Textured::Texture(_))
+    }
+}
+
+impl Textured<Rgb> {
+    /// The colour at `uv`.
+    #[inline]
+    pub fn eval(&self, uv: Vec2) -> Rgb {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => t.eval_rgb(uv),
+        }
+    }
+
+    /// The colour at `uv`, which `uv` computes only if the value is a texture.
+    #[inline]
+    pub fn eval_with(&self, uv: impl FnOnce() -> Vec2) -> Rgb {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => t.eval_rgb(uv()),
+        }
+    }
+
+    /// The mean colour.
+    pub fn mean(&self) -> Rgb {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => t.mean(),
+        }
+    }
+
+    /// As a scalar parameter, as Mitsuba's `eval_1`: a constant colour gives the mean of its
+    /// channels (Mitsuba's `rgb` value does), a texture its [`Texture::eval_scalar`].
+    pub fn eval_scalar(&self, uv: Vec2) -> f32 {
+        match self {
+            Textured::Constant(c) => (c.x + c.y + c.z) / 3.0,
+            Textured::Texture(t) => t.eval_scalar(uv),
+        }
+    }
+}
+
+impl Textured<f32> {
+    /// The scalar at `uv`.
+    #[inline]
+    pub fn eval(&self, uv: Vec2) -> f32 {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => t.eval_scalar(uv),
+        }
+    }
+
+    /// The scalar at `uv`, which `uv` computes only if the value is a texture.
+    #[inline]
+    pub fn eval_with(&self, uv: impl FnOnce() -> Vec2) -> f32 {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => t.eval_scalar(uv()),
+        }
+    }
+
+    /// The mean value.
+    pub fn mean(&self) -> f32 {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => luminance(t.mean()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uv_transforms_map_as_written() {
+        let t = UvTransform::from_matrix3([[2.0, 0.0, 0.5], [0.0, 3.0, -1.0], [0.0, 0.0, 1.0]]);
+        assert_eq!(t.apply(Vec2::new(1.0, 1.0)), Vec2::new(2.5, 2.0));
+        assert!(UvTransform::default().is_identity());
+        // A 4×4 loses its z row and column (as Mitsuba 3.9 prints it back: [[2, 0, 9],
+        // [0, 1, 9], [0, 0, 1]] for this one).
+        let m = [
+            [2.0, 0.0, 0.25, 9.0],
+            [0.0, 1.0, 0.5, 9.0],
+            [0.0, 0.0, 1.0, 9.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
+        let t = UvTransform::from_matrix4(m);
+        assert_eq!(t.rows, [[2.0, 0.0, 9.0], [0.0, 1.0, 9.0]]);
+    }
+
+    #[test]
+    fn constants_and_textures_evaluate() {
+        let c: ColorValue = Rgb::new(0.1, 0.2, 0.3).into();
+        assert_eq!(c.eval(Vec2::ZERO), Rgb::new(0.1, 0.2, 0.3));
+        assert!(!c.is_textured());
+        let checker = Checkerboard::new(
+            Textured::Constant(Rgb::ONE),
+            Textured::Constant(Rgb::ZERO),
+            UvTransform::IDENTITY,
+        );
+        let t: ColorValue = Textured::texture(Texture::Checkerboard(checker));
+        assert!(t.is_textured());
+        assert_eq!(t.eval(Vec2::new(0.25, 0.25)), Rgb::ONE);
+        assert_eq!(t.eval_with(|| Vec2::new(0.75, 0.25)), Rgb::ZERO);
+        assert_eq!(t.mean(), Rgb::splat(0.5));
+        let s: ScalarValue = 0.3.into();
+        assert_eq!(s.eval_with(|| unreachable!()), 0.3);
+    }
+}
