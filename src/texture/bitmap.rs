@@ -11,8 +11,8 @@
 //! lookups take the texel containing the point, bilinear ones weigh the four texels whose
 //! centres surround it, and texel indices outside the image wrap by `wrap_mode`.
 
-use super::UvTransform;
-use crate::color::{Rgb, luminance};
+use super::{UvTransform, luminance};
+use crate::color::Rgb;
 use crate::geometry::Vec2;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -468,12 +468,21 @@ fn read_image(path: &Path, raw: bool) -> Result<(usize, usize, Channels, Vec<f32
             message: format!("not a valid image: {e}"),
         },
     };
+    let bytes = std::fs::read(path).map_err(|source| TextureError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    // Radiance HDR files begin `#?RADIANCE`, but some writers (Mitsuba's among them) put
+    // `#?RGBE`, which the decoder refuses: read those as the first.
+    let bytes = match bytes.strip_prefix(b"#?") {
+        Some(rest) if !rest.starts_with(b"RADIANCE") => {
+            let line_end = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
+            [b"#?RADIANCE".as_slice(), &rest[line_end..]].concat()
+        }
+        _ => bytes,
+    };
     let open = || {
-        image::ImageReader::open(path)
-            .map_err(|source| TextureError::Io {
-                path: path.to_path_buf(),
-                source,
-            })?
+        image::ImageReader::new(std::io::Cursor::new(bytes.as_slice()))
             .with_guessed_format()
             .map_err(|source| TextureError::Io {
                 path: path.to_path_buf(),

@@ -12,12 +12,23 @@
 mod bitmap;
 mod checkerboard;
 
-pub use bitmap::{Bitmap, BitmapOptions, FilterType, MAX_TEXELS, TextureError, WrapMode};
+pub use bitmap::{
+    Bitmap, BitmapOptions, Channels, FilterType, MAX_TEXELS, TextureError, UnknownName, WrapMode,
+    srgb_to_linear,
+};
 pub use checkerboard::Checkerboard;
 
-use crate::color::{Rgb, luminance};
+use crate::color::Rgb;
 use crate::geometry::Vec2;
 use std::sync::Arc;
+
+/// The luminance of a linear colour with Mitsuba's coefficients (its `luminance()`, sRGB
+/// primaries: 0.212671, 0.715160, 0.072169), which its textures' scalar lookups use; they
+/// differ from [`crate::color::luminance`]'s rounded ones in the fourth digit.
+#[inline]
+pub fn luminance(c: Rgb) -> f32 {
+    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
+}
 
 /// An affine map of texture coordinates, applied before a lookup (Mitsuba's `to_uv`):
 /// `uv' = A uv + b`, stored as the two rows `[a00, a01, b0]`, `[a10, a11, b1]`.
