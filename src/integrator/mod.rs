@@ -1,4 +1,6 @@
 //! Camera passes: turn a scene plus the photon pass's results into pixel values.
 
+pub mod lighting;
 pub mod photon;
+pub mod progressive;
 pub mod whitted;
