@@ -9,6 +9,7 @@ use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
 use crate::sampling::Rng;
+use crate::sampling::chi2::gamma_q;
 use std::f64::consts::PI;
 
 /// Bins in θ and φ of the chi-square test (as Mitsuba's `SphericalDomain` test).
@@ -57,70 +58,6 @@ fn bin_of(w: Vec3) -> usize {
     let t = ((theta / PI * THETA_BINS as f64) as usize).min(THETA_BINS - 1);
     let p = ((phi / (2.0 * PI) * PHI_BINS as f64) as usize).min(PHI_BINS - 1);
     t * PHI_BINS + p
-}
-
-/// Regularised upper incomplete gamma Q(a, x), for the chi-square p-value (series and
-/// continued fraction, Numerical Recipes §6.2).
-fn gamma_q(a: f64, x: f64) -> f64 {
-    let ln_gamma_a = ln_gamma(a);
-    if x < a + 1.0 {
-        let (mut sum, mut term, mut n) = (1.0 / a, 1.0 / a, a);
-        for _ in 0..1000 {
-            n += 1.0;
-            term *= x / n;
-            sum += term;
-            if term.abs() < sum.abs() * 1e-15 {
-                break;
-            }
-        }
-        1.0 - sum * (-x + a * x.ln() - ln_gamma_a).exp()
-    } else {
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..1000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let delta = d * c;
-            h *= delta;
-            if (delta - 1.0).abs() < 1e-15 {
-                break;
-            }
-        }
-        (-x + a * x.ln() - ln_gamma_a).exp() * h
-    }
-}
-
-/// ln Γ(x), Lanczos approximation.
-fn ln_gamma(x: f64) -> f64 {
-    const G: [f64; 6] = [
-        76.180_091_729_471_46,
-        -86.505_320_329_416_77,
-        24.014_098_240_830_91,
-        -1.231_739_572_450_155,
-        0.120_865_097_386_617_9e-2,
-        -0.539_523_938_495_3e-5,
-    ];
-    let mut y = x;
-    let tmp = x + 5.5;
-    let tmp = tmp - (x + 0.5) * tmp.ln();
-    let mut ser = 1.000_000_000_190_015;
-    for g in G {
-        y += 1.0;
-        ser += g / y;
-    }
-    -tmp + (2.506_628_274_631_000_5 * ser / x).ln()
 }
 
 /// The outcome of a chi-square test (the statistic and degrees of freedom are shown when a

@@ -138,7 +138,7 @@ impl SurfaceCoords {
     pub fn shading_frame(&self, n: Vec3) -> Frame {
         let s = self.dpdu - n * n.dot(self.dpdu);
         let len2 = s.length_squared();
-        if !(len2 > 1e-12 * self.dpdu.length_squared()) || !len2.is_finite() {
+        if len2 <= 1e-12 * self.dpdu.length_squared() || !len2.is_finite() {
             return Frame::from_normal(n);
         }
         let s = s / len2.sqrt();

@@ -379,7 +379,7 @@ fn mesh_uv_is_interpolated_and_tangents_solve_the_edge_equations() {
         // Without uv, Mitsuba's fallback in the input's corner order, mirror or not.
         let (p, f) = fixtures::icosphere(1);
         let plain = Mesh::new(p, None, f.clone(), &t).unwrap();
-        check_mesh(&plain, None, &plain.positions().to_vec(), &f);
+        check_mesh(&plain, None, plain.positions(), &f);
     }
 }
 
