@@ -57,6 +57,12 @@ pub struct RenderStats {
     pub camera_rays: u64,
     /// Bytes a caustic-map photon costs (record, position and tree), if any were stored.
     pub bytes_per_photon: Option<f64>,
+    /// Progressive mode: passes rendered.
+    pub passes: Option<u32>,
+    /// Progressive mode: the first pass's caustic radius (world units).
+    pub initial_radius: Option<f32>,
+    /// Progressive mode: the last pass's caustic radius (world units).
+    pub radius: Option<f32>,
     /// Phase timings.
     pub times: PhaseTimes,
 }
@@ -92,6 +98,9 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
                 samples_per_pixel: passes,
                 threads: rayon::current_num_threads(),
                 camera_rays: crate::counters::rays_traced() - rays_before,
+                passes: Some(totals.passes),
+                initial_radius: Some(totals.initial_radius),
+                radius: Some(totals.final_radius),
                 times: PhaseTimes {
                     camera_pass_ms: total_ms,
                     total_ms,
@@ -167,6 +176,9 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
             threads: rayon::current_num_threads(),
             camera_rays,
             bytes_per_photon,
+            passes: None,
+            initial_radius: None,
+            radius: None,
             times: PhaseTimes {
                 photon_tracing_ms,
                 tree_build_ms,
@@ -253,7 +265,14 @@ where
                         } else {
                             hammersley(s, spp, offset)
                         };
-                        let ray = rays.ray(x as f32 + u, y as f32 + v);
+                        // A lens sample only for cameras that use one, so that the others'
+                        // random sequences stay as they were.
+                        let lens = if rays.uses_lens_sample() {
+                            (rng.next_f32(), rng.next_f32())
+                        } else {
+                            (0.5, 0.5)
+                        };
+                        let ray = rays.ray(x as f32 + u, y as f32 + v, lens);
                         sum += sanitize(radiance(&ray, &mut rng, scratch));
                     }
                     out.push(sum / spp as f32);
