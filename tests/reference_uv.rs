@@ -6,15 +6,12 @@
 //! reader's placement of each shape is checked too), the same rays are traced, and
 //! [`SceneHit::surface`] must agree: texture coordinates within 2e-5 (1e-4 on meshes, whose
 //! points are interpolated differently), tangents within 1e-4 of their length.
-//!
-//! Two cases build their shape directly, because the reader does not pass the setting on
-//! yet: a sphere turned by its `to_world` ([`Sphere::with_rotation`]) and an OBJ read with
-//! `flip_tex_coords = false` ([`load_obj_with`]).
+//! The cases include a sphere turned by its `to_world`, an OBJ with `flip_tex_coords = false`
+//! and a shape group placed by an instance.
 
-use caustic::geometry::shape::{Shape, Sphere};
-use caustic::geometry::{Ray, Transform, Vec2, Vec3};
-use caustic::io::mesh::{ObjOptions, load_obj_with};
-use caustic::scene::{Object, Scene};
+use caustic::geometry::shape::Shape;
+use caustic::geometry::{Ray, Vec2, Vec3};
+use caustic::scene::Scene;
 use serde_json::Value;
 use std::path::Path;
 
@@ -34,39 +31,8 @@ fn vec3(v: &Value) -> Vec3 {
 fn scene_of(case: &Value) -> Scene {
     let name = case["name"].as_str().unwrap();
     let xml = case["xml"].as_str().unwrap();
-    let mut scene = caustic::io::mitsuba::parse(xml, &dir().join(format!("{name}.xml")))
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let shape = match name {
-        "sphere_rotated" => {
-            let r: Vec<Vec3> = case["rotation"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(vec3)
-                .collect();
-            // Rows of the rotation.
-            let m = glam::Mat3A::from_cols(r[0], r[1], r[2]).transpose();
-            let s = Sphere::new(
-                vec3(&case["center"]),
-                case["radius"].as_f64().unwrap() as f32,
-            );
-            Some(Shape::Sphere(s.with_rotation(m)))
-        }
-        "obj_unflipped" => {
-            let options = ObjOptions {
-                flip_tex_coords: false,
-            };
-            let mesh = load_obj_with(&dir().join("quad.obj"), &Transform::IDENTITY, &options);
-            Some(Shape::Mesh(mesh.unwrap()))
-        }
-        _ => None,
-    };
-    if let Some(shape) = shape {
-        let material = scene.objects[0].material;
-        scene.objects = vec![Object::new(shape, material)];
-        scene.accel = Default::default();
-    }
-    scene
+    caustic::io::mitsuba::parse(xml, &dir().join(format!("{name}.xml")))
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// The difference of two texture coordinates, periodic ones taken modulo 1 (a hit on a seam
@@ -82,11 +48,11 @@ fn shapes_are_parameterised_as_mitsuba_does() {
     let text = std::fs::read_to_string(dir().join("expected.json")).unwrap();
     let expected: Value = serde_json::from_str(&text).unwrap();
     let cases = expected["cases"].as_array().unwrap();
-    assert!(cases.len() >= 13);
+    assert!(cases.len() >= 14);
     for case in cases {
         let name = case["name"].as_str().unwrap();
         let scene = scene_of(case);
-        let mesh = matches!(scene.objects[0].shape, Shape::Mesh(_));
+        let mesh = matches!(scene.objects[0].shape, Shape::Mesh(_) | Shape::Instance(_));
         let uv_tolerance = if mesh { 1e-4 } else { 2e-5 };
         let hits = case["hits"].as_array().unwrap();
         assert!(hits.len() >= 50, "{name}");

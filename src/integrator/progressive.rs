@@ -610,8 +610,9 @@ impl<'a> Progressive<'a> {
 /// its distance), or `None` if `p` is not in front of the camera.
 fn pixel_footprint(rays: &crate::camera::CameraRays, p: Vec3) -> Option<f32> {
     let (x, y) = rays.project(p)?;
-    let a = rays.ray(x, y);
-    let b = rays.ray(x + 1.0, y);
+    // Through the lens centre (a thin lens's chief ray).
+    let a = rays.ray(x, y, (0.5, 0.5));
+    let b = rays.ray(x + 1.0, y, (0.5, 0.5));
     let distance = (p - a.origin).length();
     let width = (b.dir - a.dir).length() * distance;
     (width.is_finite() && width > 0.0).then_some(width)

@@ -77,9 +77,17 @@ cases = {
     "ply": '<shape type="ply"><string name="filename" value="quad.ply"/>' + PLACE.format(sx=1, sy=1.3, sz=1, ax=-20, ay=0, az=70) + "</shape>",
 }
 
-# A sphere turned by its to_world: caustic's Mitsuba reader does not pass the turn on yet, so
-# the Rust test builds this one itself from `rotation` (Sphere::with_rotation).
-rotation = mi.ScalarTransform4f().rotate([1, 0, 0], 40).rotate([0, 1, 0], -25).rotate([0, 0, 1], 70)
+# A shape group placed by an instance: a cube and a mesh with texture coordinates.
+cases["instance"] = (
+    '<shape type="shapegroup" id="group"><shape type="cube">'
+    + PLACE.format(sx=0.4, sy=0.4, sz=0.4, ax=10, ay=0, az=0)
+    + '</shape><shape type="obj"><string name="filename" value="quad.obj"/></shape></shape>'
+    '<shape type="instance"><ref id="group"/>'
+    + PLACE.format(sx=1.2, sy=0.8, sz=1.1, ax=25, ay=-15, az=40)
+    + "</shape>"
+)
+
+# A sphere turned by its to_world (the turn places its texture coordinates).
 cases["sphere_rotated"] = (
     '<shape type="sphere"><transform name="to_world">'
     '<rotate z="1" angle="70"/><rotate y="1" angle="-25"/><rotate x="1" angle="40"/>'
@@ -111,13 +119,7 @@ for name, shape in cases.items():
         })
         if len(hits) == 60:
             break
-    entry = {"name": name, "xml": xml, "hits": hits}
-    if name == "sphere_rotated":
-        m = np.array(rotation.matrix)[:3, :3]
-        entry["rotation"] = [[f32(x) for x in row] for row in m]
-        entry["center"] = [0.1, 0.2, -0.3]
-        entry["radius"] = 1.1
-    result.append(entry)
+    result.append({"name": name, "xml": xml, "hits": hits})
     print(f"{name}: {len(hits)} hits")
 
 (out / "expected.json").write_text(json.dumps({"mitsuba": mi.__version__, "cases": result}) + "\n")

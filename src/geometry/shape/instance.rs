@@ -5,7 +5,7 @@
 //! and the hit is carried back: the memory of a thousand instances is a thousand transforms.
 
 use super::Shape;
-use crate::geometry::{Aabb, Hit, Ray, Transform};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform};
 use std::sync::Arc;
 
 /// A shared shape placed by a transform.
@@ -60,6 +60,25 @@ impl Instance {
         hit.normal = self.transform.normal_to_world(h.normal);
         hit.shading_normal = self.transform.normal_to_world(h.shading_normal);
         Some(hit)
+    }
+
+    /// The parameterisation at a hit on this instance: the shared shape's at the hit carried
+    /// into its space (texture coordinates unchanged, tangents carried back out).
+    pub fn surface(&self, hit: &Hit) -> SurfaceCoords {
+        let local = Hit {
+            point: self.transform.point_to_object(hit.point),
+            normal: self
+                .transform
+                .normal_to_object(hit.normal)
+                .normalize_or_zero(),
+            ..*hit
+        };
+        let s = self.shape.surface(&local);
+        SurfaceCoords {
+            uv: s.uv,
+            dpdu: self.transform.vector_to_world(s.dpdu),
+            dpdv: self.transform.vector_to_world(s.dpdv),
+        }
     }
 
     /// Whether the shape lies along `ray` in `(0, t_max)`.

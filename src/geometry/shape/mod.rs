@@ -130,6 +130,7 @@ impl Shape {
             Shape::Rectangle(s) => s.surface(hit.point),
             Shape::Disk(s) => s.surface(hit.point),
             Shape::Mesh(s) => s.surface(&hit.prim),
+            Shape::Instance(s) => s.surface(hit),
         }
     }
 

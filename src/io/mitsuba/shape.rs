@@ -187,7 +187,9 @@ impl Reader {
                          caustic's spheres cannot be stretched into ellipsoids",
                     ));
                 };
-                Shape::Sphere(Sphere::new(Vec3::from(m.translation), scale))
+                // The turn (and mirror) places the sphere's texture coordinates.
+                let sphere = Sphere::new(Vec3::from(m.translation), scale);
+                Shape::Sphere(sphere.with_rotation(m.matrix3 * scale.recip()))
             }
             "rectangle" | "disk" => {
                 // Flipping the normal of a flat shape is a mirror through its plane.
@@ -237,9 +239,11 @@ impl Reader {
                         .problem(format!("a \"{kind}\" shape needs a `filename`"))
                 })?;
                 let face_normals = props.boolean("face_normals")?.is_some_and(|(b, _)| b);
+                let mut obj = crate::io::mesh::ObjOptions::default();
                 if kind == "obj" {
-                    // Texture coordinates are not used.
-                    props.boolean("flip_tex_coords")?;
+                    if let Some((flip, _)) = props.boolean("flip_tex_coords")? {
+                        obj.flip_tex_coords = flip;
+                    }
                 }
                 let shape_index = if kind == "serialized" {
                     match props.integer("shape_index")? {
@@ -254,7 +258,7 @@ impl Reader {
                 let path = resolve_file(&el, name, &loc)?;
                 let t = placed(to_world)?;
                 let loaded = match kind {
-                    "obj" => crate::io::mesh::load_obj(&path, &t),
+                    "obj" => crate::io::mesh::load_obj_with(&path, &t, &obj),
                     "ply" => crate::io::mesh::load_ply(&path, &t),
                     _ => load_serialized(&path, shape_index, &t),
                 };
@@ -315,9 +319,10 @@ fn remade(mesh: &Mesh, face_normals: bool, flip: bool) -> Result<Mesh, MeshError
         .iter()
         .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
         .collect();
-    Mesh::new(
+    Mesh::with_uvs(
         mesh.positions().to_vec(),
         normals,
+        mesh.uvs().map(<[_]>::to_vec),
         indices,
         &Transform::IDENTITY,
     )
