@@ -1040,10 +1040,18 @@ mod tests {
         inner: Gaussian,
         pass: Duration,
         dropped: u32,
+        /// Raise this flag when the pass of this index starts (a signal arriving while it is
+        /// in flight, at a known moment).
+        cancel_during: Option<(u32, Arc<AtomicBool>)>,
     }
 
     impl PassRenderer for Slow {
         fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+            if let Some((at, flag)) = &self.cancel_during
+                && *at == index
+            {
+                flag.store(true, Ordering::Relaxed);
+            }
             let start = Instant::now();
             while start.elapsed() < self.pass {
                 if context.should_stop() {
@@ -1062,6 +1070,7 @@ mod tests {
             inner: Gaussian::new(2, 2, 0.1),
             pass: Duration::from_millis(40),
             dropped: 0,
+            cancel_during: None,
         };
         let schedule = Schedule {
             end: None,
@@ -1085,6 +1094,7 @@ mod tests {
             inner: Gaussian::new(2, 2, 0.1),
             pass: Duration::from_millis(20),
             dropped: 0,
+            cancel_during: None,
         };
         let schedule = Schedule {
             cancel: Some(cancel.clone()),
@@ -1097,19 +1107,8 @@ mod tests {
 
         // Cancelled while the third pass is in flight: it is dropped, two remain.
         cancel.store(false, Ordering::Relaxed);
-        let flag = cancel.clone();
-        let mut count = 0;
-        let out = run(&mut slow, &schedule, &Progress::hidden(), &mut |_| {
-            count += 1;
-            if count == 2 {
-                let flag = flag.clone();
-                std::thread::spawn(move || {
-                    std::thread::sleep(Duration::from_millis(5));
-                    flag.store(true, Ordering::Relaxed);
-                });
-            }
-        })
-        .unwrap();
+        slow.cancel_during = Some((2, cancel.clone()));
+        let out = run(&mut slow, &schedule, &Progress::hidden(), &mut |_| {}).unwrap();
         assert_eq!(out.stop, StopReason::Interrupted);
         assert_eq!(out.accumulator.passes(), 2);
         assert_eq!(slow.dropped, 1);
