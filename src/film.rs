@@ -79,6 +79,83 @@ impl LayerPixels {
     }
 }
 
+/// The render layers caustic writes beside the beauty image (`--layers`), by their names in
+/// the file. The light layers (direct, caustic, indirect, specular, emission) add up to the
+/// beauty image; see docs/layers.md.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum LayerKind {
+    /// Light from the lights at the first diffuse or glossy surface the camera sees directly.
+    Direct,
+    /// Everything the caustic photon map contributes.
+    Caustic,
+    /// Light that arrived after the first diffuse or glossy surface.
+    Indirect,
+    /// Light at the first diffuse or glossy surface when the camera sees it in a mirror or
+    /// through glass (caustic map aside).
+    Specular,
+    /// Emitters and the background seen directly or through mirrors and glass.
+    Emission,
+    /// The diffuse albedo of the first diffuse or glossy surface seen.
+    Albedo,
+    /// The shading normal at the first hit, world space.
+    Normal,
+    /// The distance to the first hit (one channel, `depth.Y`).
+    Depth,
+    /// The first hit point, world space.
+    Position,
+    /// The variance of each pixel's mean over the passes (from their spread).
+    Variance,
+}
+
+impl LayerKind {
+    /// Every layer, in the order they are written.
+    pub const ALL: [LayerKind; 10] = [
+        LayerKind::Direct,
+        LayerKind::Caustic,
+        LayerKind::Indirect,
+        LayerKind::Specular,
+        LayerKind::Emission,
+        LayerKind::Albedo,
+        LayerKind::Normal,
+        LayerKind::Depth,
+        LayerKind::Position,
+        LayerKind::Variance,
+    ];
+
+    /// The name in the file (channels `NAME.R`, `.G`, `.B`, or `NAME.Y`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LayerKind::Direct => "direct",
+            LayerKind::Caustic => "caustic",
+            LayerKind::Indirect => "indirect",
+            LayerKind::Specular => "specular",
+            LayerKind::Emission => "emission",
+            LayerKind::Albedo => "albedo",
+            LayerKind::Normal => "normal",
+            LayerKind::Depth => "depth",
+            LayerKind::Position => "position",
+            LayerKind::Variance => "variance",
+        }
+    }
+
+    /// The layer of a name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// Whether the layer is a share of the beauty image's light (the five sum to it).
+    pub fn is_light(self) -> bool {
+        matches!(
+            self,
+            LayerKind::Direct
+                | LayerKind::Caustic
+                | LayerKind::Indirect
+                | LayerKind::Specular
+                | LayerKind::Emission
+        )
+    }
+}
+
 /// A named render layer beside the beauty image, the same size as it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layer {

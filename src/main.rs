@@ -1,6 +1,7 @@
 //! The `caustic` command line.
 
 use anyhow::Context;
+use caustic::film::{Layer, LayerKind, LayerPixels};
 use caustic::integrator::passes::{Accumulator, StopReason};
 use caustic::io::image::ImageFormat;
 use caustic::io::part::PartHeader;
@@ -196,6 +197,11 @@ struct RenderArgs {
     /// (the output must be .exr).
     #[arg(long, value_name = "A..B", value_parser = parse_pass_range)]
     pass_range: Option<Range<u32>>,
+    /// Render layers to write into the output EXR beside the image: a comma-separated list
+    /// of direct, caustic, indirect, specular, emission, albedo, normal, depth, position,
+    /// variance, or `all` (progressive integrator; see docs/layers.md).
+    #[arg(long, value_delimiter = ',', value_name = "LAYERS")]
+    layers: Option<Vec<String>>,
     /// Also write the per-pixel standard error of the image (.exr or .pfm; needs 2 passes).
     #[arg(long, value_name = "FILE")]
     error_image: Option<PathBuf>,
@@ -355,6 +361,49 @@ fn check_output_path(
     Ok(format)
 }
 
+/// The layers `--layers` names (`all` for every one), checked against the output and the
+/// integrator.
+fn layer_kinds(
+    names: &[String],
+    output: &Path,
+    integrator: caustic::scene::Integrator,
+) -> Result<Vec<LayerKind>, Failure> {
+    let input = |message: String| Failure::Input(anyhow::anyhow!(message));
+    let mut kinds = Vec::new();
+    for name in names {
+        if name == "all" {
+            kinds.extend(LayerKind::ALL);
+            continue;
+        }
+        let Some(kind) = LayerKind::from_name(name) else {
+            let known: Vec<&str> = LayerKind::ALL.iter().map(|k| k.name()).collect();
+            return Err(input(format!(
+                "--layers: unknown layer `{name}`; expected `all` or some of {}",
+                known.join(", ")
+            )));
+        };
+        kinds.push(kind);
+    }
+    kinds.sort();
+    kinds.dedup();
+    if !output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
+    {
+        return Err(input(format!(
+            "{}: --layers needs an .exr output (a PNG or PFM holds the image only)",
+            output.display()
+        )));
+    }
+    if integrator != caustic::scene::Integrator::Progressive {
+        return Err(input(
+            "--layers: only the progressive integrator renders layers (use --integrator progressive)"
+                .to_string(),
+        ));
+    }
+    Ok(kinds)
+}
+
 /// Where a render's images go, and what their headers record.
 struct Outputs {
     output: PathBuf,
@@ -364,6 +413,21 @@ struct Outputs {
     part: bool,
     /// The header of the render, whose range and estimate each write updates.
     header: PartHeader,
+    /// Whether to add the variance layer.
+    variance: bool,
+}
+
+/// The `variance` layer: each pixel's variance of the mean over the passes (the standard
+/// error squared); zero with a single pass, which has no spread.
+fn variance_layer(acc: &Accumulator) -> Layer {
+    let pixels = match acc.standard_error() {
+        Some(se) => se.pixels.iter().map(|e| *e * *e).collect(),
+        None => vec![caustic::color::Rgb::ZERO; acc.image().pixels.len()],
+    };
+    Layer {
+        name: LayerKind::Variance.name().to_string(),
+        pixels: LayerPixels::Rgb(pixels),
+    }
 }
 
 impl Outputs {
@@ -380,9 +444,13 @@ impl Outputs {
             caustic::io::part::write_part(&self.output, &header, &acc.statistics())
                 .map_err(internal)?;
         } else {
+            let mut layers = acc.layers();
+            if self.variance {
+                layers.push(variance_layer(acc));
+            }
             caustic::io::image::write_layers(
                 &acc.image(),
-                &acc.layers(),
+                &layers,
                 &header.attributes(),
                 &self.output,
                 self.exposure,
@@ -491,6 +559,9 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
     }
     let mut scene = load(&args.scene, &load_options).map_err(|e| input(e.into()))?;
     args.overrides.apply(&mut scene)?;
+    if let Some(names) = &args.layers {
+        scene.settings.layers = layer_kinds(names, &args.output, scene.settings.integrator)?;
+    }
     options.threads = Some(match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
         Some(t) => t,
@@ -503,6 +574,7 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         exposure: args.exposure,
         part,
         header: PartHeader::new(&args.scene, &scene, 0..1, planned.unwrap_or(1), None),
+        variance: scene.settings.layers.contains(&LayerKind::Variance),
     };
     options.progress = if std::io::stderr().is_terminal() && !args.json {
         Progress::terminal()

@@ -336,7 +336,8 @@ impl PassRenderer for RepeatedRender {
 
 /// The passes of the progressive integrator: pass `i` is its pass `i` at one sample per pixel
 /// (a fresh batch of caustic photons at the radius `r_i`, then one path-traced sample per
-/// pixel). It does not poll for a stop: a pass in flight is finished.
+/// pixel). It asks whether to stop once per image tile, so a signal or a time budget drops a
+/// pass in flight.
 pub struct ProgressivePasses<'a> {
     progressive: crate::integrator::progressive::Progressive<'a>,
     scene: &'a Scene,
@@ -353,16 +354,18 @@ impl<'a> ProgressivePasses<'a> {
 }
 
 impl PassRenderer for ProgressivePasses<'_> {
-    fn render_pass(&mut self, index: u32, _context: &PassContext<'_>) -> Option<PassImage> {
+    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
         let start = Instant::now();
         let rays_before = crate::counters::rays_traced();
         // A pass of one sample per pixel is short: the passes bar is progress enough (and the
         // camera bars of hundreds of passes would pile up).
-        let out = self.progressive.render_pass(index, 1, &Progress::hidden());
+        let out = self
+            .progressive
+            .render_pass(index, 1, &Progress::hidden(), &|| context.should_stop())?;
         let total_ms = millis(start);
         Some(PassImage {
             image: out.image,
-            layers: Vec::new(),
+            layers: out.layers,
             radius: Some(out.radius),
             stats: RenderStats {
                 photons_emitted: out.photons_emitted,

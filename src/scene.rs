@@ -132,6 +132,8 @@ pub struct RenderSettings {
     pub radius_alpha: f32,
     /// Path depth from which Russian roulette may end camera paths (Mitsuba's `rr_depth`).
     pub rr_depth: u32,
+    /// Render layers to produce beside the image (progressive mode only; `--layers`).
+    pub layers: Vec<crate::film::LayerKind>,
     /// Progressive mode: whether caustic paths come from the caustic photon map (otherwise the
     /// path tracer alone renders everything, as Mitsuba's `path` does: no caustics from point
     /// lights, noisy ones from area lights — for validation).
@@ -167,6 +169,7 @@ impl Default for RenderSettings {
             radius_alpha: 2.0 / 3.0,
             rr_depth: 5,
             caustic_map: true,
+            layers: Vec::new(),
         }
     }
 }

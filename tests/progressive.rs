@@ -300,13 +300,16 @@ fn radius_shrinks_as_the_schedule_says_and_passes_are_independent() {
     // r_n² = r_1² n^(α − 1), α = 2/3: r_8 = r_1 · 8^(−1/6).
     assert!((p.radius(7) - 0.1 * 8f32.powf(-1.0 / 6.0)).abs() < 1e-7);
     // A pass is the same whether or not others were rendered before it.
-    let a = p.render_pass(5, 1, &Progress::hidden());
-    let _ = p.render_pass(2, 1, &Progress::hidden());
-    let b = Progressive::new(&s).render_pass(5, 1, &Progress::hidden());
+    let pass = |p: &Progressive, i| p.render_pass(i, 1, &Progress::hidden(), &|| false).unwrap();
+    let a = pass(&p, 5);
+    let _ = pass(&p, 2);
+    let b = pass(&Progressive::new(&s), 5);
     assert_eq!(a.image, b.image);
     assert_eq!(a.photons_stored, b.photons_stored);
-    let c = p.render_pass(6, 1, &Progress::hidden());
+    let c = pass(&p, 6);
     assert_ne!(a.image, c.image, "passes differ");
+    // A pass told to stop gives up.
+    assert!(p.render_pass(7, 1, &Progress::hidden(), &|| true).is_none());
 }
 
 #[test]
@@ -325,4 +328,102 @@ fn images_are_bit_identical_on_one_and_two_threads() {
     let two = on(2);
     assert!(one.pixels.iter().all(|p: &Rgb| p.is_finite()));
     assert_eq!(one, two);
+}
+
+#[test]
+fn light_layers_add_up_to_the_image_and_the_caustic_layer_is_the_caustic_map() {
+    use caustic::film::{LayerKind, LayerPixels};
+    let mut s = scene(ROOM);
+    s.settings.layers = LayerKind::ALL.to_vec();
+    let p = Progressive::new(&s);
+    let out = p.render_pass(3, 1, &Progress::hidden(), &|| false).unwrap();
+    let names: Vec<&str> = out.layers.iter().map(|l| l.name.as_str()).collect();
+    // Variance is the accumulator's: a single pass has none.
+    assert_eq!(
+        names,
+        [
+            "direct", "caustic", "indirect", "specular", "emission", "albedo", "normal", "depth",
+            "position"
+        ]
+    );
+    let rgb = |name: &str| match &out.layers.iter().find(|l| l.name == name).unwrap().pixels {
+        LayerPixels::Rgb(v) => v.clone(),
+        LayerPixels::Y(_) => panic!("{name} is RGB"),
+    };
+    let light = ["direct", "caustic", "indirect", "specular", "emission"].map(rgb);
+    let mut caustic_total = 0.0;
+    for (i, pixel) in out.image.pixels.iter().enumerate() {
+        let sum: Rgb = light.iter().map(|l| l[i]).sum();
+        assert!(
+            (sum - *pixel).abs().max_element() <= 1e-5 * pixel.max_element().max(1.0),
+            "pixel {i}: layers {sum} vs image {pixel}"
+        );
+        caustic_total += f64::from(luminance(light[1][i]));
+    }
+    assert!(
+        caustic_total > 0.0,
+        "the ball's caustic is in the caustic layer"
+    );
+    // Without the caustic map the caustic layer is empty, and the light moves to the others.
+    s.settings.caustic_map = false;
+    let out = Progressive::new(&s)
+        .render_pass(3, 1, &Progress::hidden(), &|| false)
+        .unwrap();
+    let caustic = out.layers.iter().find(|l| l.name == "caustic").unwrap();
+    match &caustic.pixels {
+        LayerPixels::Rgb(v) => assert!(v.iter().all(|p| *p == Rgb::ZERO)),
+        LayerPixels::Y(_) => unreachable!(),
+    }
+}
+
+#[test]
+fn layers_are_written_with_the_agreed_channel_names() {
+    let dir = std::env::temp_dir().join(format!("caustic-layers-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene_file = dir.join("room.toml");
+    std::fs::write(&scene_file, ROOM).unwrap();
+    let out = dir.join("room.exr");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", scene_file.to_str().unwrap(), "-o"])
+        .arg(&out)
+        .args(["--passes", "3", "--layers", "all"])
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let read = caustic::io::image::read_exr_layers(&out).unwrap();
+    let mut names: Vec<String> = read.layers.iter().map(|l| l.name.clone()).collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "albedo", "caustic", "depth", "direct", "emission", "indirect", "normal", "position",
+            "specular", "variance"
+        ]
+    );
+    let depth = read.layers.iter().find(|l| l.name == "depth").unwrap();
+    assert_eq!(depth.pixels.channel_suffixes(), ["Y"]);
+    // PNG holds the image only: asking for layers with it is bad input, and nothing is written.
+    let png = dir.join("room.png");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", scene_file.to_str().unwrap(), "-o"])
+        .arg(&png)
+        .args(["--passes", "2", "--layers", "caustic"])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--layers needs an .exr"));
+    assert!(!png.exists());
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(["render", scene_file.to_str().unwrap(), "-o"])
+        .arg(&out)
+        .args(["--passes", "2", "--layers", "caustics"])
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("unknown layer `caustics`"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -60,7 +60,7 @@
 use super::lighting::{area_light_pdf, sample_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
-use crate::film::Image;
+use crate::film::{Image, Layer, LayerKind, LayerPixels};
 use crate::filter::FilterSampler;
 use crate::geometry::{Ray, Vec3};
 use crate::material::Material;
@@ -123,6 +123,22 @@ impl PathSample {
     pub fn beauty(&self) -> Rgb {
         self.emission + self.direct + self.caustic + self.indirect + self.specular
     }
+
+    /// The value of an RGB layer (zero for depth and variance, which are not colours of a
+    /// sample).
+    pub fn layer(&self, kind: LayerKind) -> Rgb {
+        match kind {
+            LayerKind::Direct => self.direct,
+            LayerKind::Caustic => self.caustic,
+            LayerKind::Indirect => self.indirect,
+            LayerKind::Specular => self.specular,
+            LayerKind::Emission => self.emission,
+            LayerKind::Albedo => self.albedo,
+            LayerKind::Normal => self.normal,
+            LayerKind::Position => self.position,
+            LayerKind::Depth | LayerKind::Variance => Rgb::ZERO,
+        }
+    }
 }
 
 /// Which component a contribution goes to, by what the camera path has met so far.
@@ -167,6 +183,8 @@ pub struct Progressive<'a> {
     filter: FilterSampler,
     /// Whether emitters (and the background) seen directly are left out.
     hide_emitters: bool,
+    /// The render layers to produce besides the image.
+    layers: Vec<LayerKind>,
 }
 
 /// Renders every pass of `scene` one after the other and returns the mean image with the
@@ -182,7 +200,9 @@ pub fn render_all(scene: &Scene, passes: u32, progress: &Progress) -> (Image, Re
     };
     let bar = progress.phase("passes", u64::from(passes));
     for pass in 0..passes {
-        let out = progressive.render_pass(pass, 1, &Progress::hidden());
+        let Some(out) = progressive.render_pass(pass, 1, &Progress::hidden(), &|| false) else {
+            unreachable!("a pass that is never asked to stop completes");
+        };
         for (s, p) in sum.iter_mut().zip(&out.image.pixels) {
             *s += *p;
         }
@@ -219,9 +239,9 @@ pub struct RenderTotals {
 pub struct PassOutput {
     /// The pass's image (the mean of its samples per pixel).
     pub image: Image,
-    /// The pass's components, per pixel, in the order of [`PathSample`]'s light fields:
-    /// emission, direct, caustic, indirect, specular; then albedo.
-    pub layers: Vec<Vec<Rgb>>,
+    /// The render layers the scene asks for (`settings.layers`), in that order; the variance
+    /// layer is the pass spread's, not a pass's, and is left to the accumulator.
+    pub layers: Vec<Layer>,
     /// The caustic radius of the pass.
     pub radius: f32,
     /// Caustic photons emitted.
@@ -258,6 +278,7 @@ impl<'a> Progressive<'a> {
             caustic_map: settings.caustic_map,
             filter: FilterSampler::new(settings.filter),
             hide_emitters: settings.hide_emitters,
+            layers: settings.layers.clone(),
         };
         progressive.initial_radius = settings
             .initial_radius
@@ -331,8 +352,15 @@ impl<'a> Progressive<'a> {
     }
 
     /// Renders pass `pass`: its caustic photons, then one camera sample per pixel (as many as
-    /// `samples_per_pass`).
-    pub fn render_pass(&self, pass: u32, samples_per_pass: u32, progress: &Progress) -> PassOutput {
+    /// `samples_per_pass`). `should_stop` is asked once per image tile; once it says yes the
+    /// pass is given up (`None`).
+    pub fn render_pass(
+        &self,
+        pass: u32,
+        samples_per_pass: u32,
+        progress: &Progress,
+        should_stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<PassOutput> {
         let scene = self.scene;
         let radius = self.radius(pass);
         let photons = trace_caustic_pass(scene, &self.emissions, pass, self.photons_per_pass);
@@ -344,9 +372,12 @@ impl<'a> Progressive<'a> {
         let spp = samples_per_pass.max(1);
         let seed = scene.settings.seed;
         let bar = progress.phase("camera", u64::from(tiles_x * tiles_y));
-        let tiles: Vec<(u32, u32, Vec<PathSample>)> = (0..tiles_x * tiles_y)
+        let tiles: Option<Vec<(u32, u32, Vec<PathSample>)>> = (0..tiles_x * tiles_y)
             .into_par_iter()
             .map(|tile| {
+                if should_stop() {
+                    return None;
+                }
                 let x0 = (tile % tiles_x) * TILE;
                 let y0 = (tile / tiles_x) * TILE;
                 let x1 = (x0 + TILE).min(width);
@@ -380,13 +411,30 @@ impl<'a> Progressive<'a> {
                     }
                 }
                 bar.inc(1);
-                (x0, y0, out)
+                Some((x0, y0, out))
             })
             .collect();
         bar.finish();
+        let tiles = tiles?;
         let mut image = Image::new(width, height);
         let n = image.pixels.len();
-        let mut layers = vec![vec![Rgb::ZERO; n]; 6];
+        let kinds: Vec<LayerKind> = self
+            .layers
+            .iter()
+            .copied()
+            .filter(|k| *k != LayerKind::Variance)
+            .collect();
+        let mut layers: Vec<Layer> = kinds
+            .iter()
+            .map(|k| Layer {
+                name: k.name().to_string(),
+                pixels: if *k == LayerKind::Depth {
+                    LayerPixels::Y(vec![0.0; n])
+                } else {
+                    LayerPixels::Rgb(vec![Rgb::ZERO; n])
+                },
+            })
+            .collect();
         for (x0, y0, samples) in tiles {
             let tile_width = (x0 + TILE).min(width) - x0;
             for (i, s) in samples.into_iter().enumerate() {
@@ -394,20 +442,21 @@ impl<'a> Progressive<'a> {
                 let y = y0 + i as u32 / tile_width;
                 let p = (y * width + x) as usize;
                 image.pixels[p] = s.beauty();
-                for (layer, value) in layers.iter_mut().zip([
-                    s.emission, s.direct, s.caustic, s.indirect, s.specular, s.albedo,
-                ]) {
-                    layer[p] = value;
+                for (layer, kind) in layers.iter_mut().zip(&kinds) {
+                    match &mut layer.pixels {
+                        LayerPixels::Y(values) => values[p] = s.depth,
+                        LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
+                    }
                 }
             }
         }
-        PassOutput {
+        Some(PassOutput {
             image,
             layers,
             radius,
             photons_emitted: photons.emitted,
             photons_stored: photons.photons.len() as u64,
-        }
+        })
     }
 
     /// One camera path.
