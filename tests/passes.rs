@@ -492,7 +492,21 @@ fn a_second_signal_stops_at_once_and_writes_nothing() {
     let dir = scratch("second-signal");
     let out = dir.join("out.exr");
     // One long pass: the first signal lets it finish, the second stops at once.
-    let child = spawn(&out, &["--spp", "4096", "--width", "64", "--height", "48"]);
+    let child = spawn(
+        &out,
+        &[
+            "--integrator",
+            "photon-mapping",
+            "--passes",
+            "1",
+            "--spp",
+            "4096",
+            "--width",
+            "64",
+            "--height",
+            "48",
+        ],
+    );
     wait_for_handler(child.id());
     signal(&child, libc::SIGINT);
     std::thread::sleep(Duration::from_millis(50));
@@ -581,10 +595,10 @@ fn bad_pass_options_are_refused_before_rendering() {
     }
     let part = dir.join("part.exr");
     let mut args = vec!["render", "seed-spheres-pbr", "-o", part.to_str().unwrap()];
-    args.extend_from_slice(&["--pass-range", "0..4"]);
+    args.extend_from_slice(&["--pass-range", "0..20"]);
     let o = caustic(&args);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("ends after the run's 1 passes"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("ends after the run's 16 passes"));
 }
 
 #[test]
@@ -592,7 +606,7 @@ fn the_scene_sets_the_default_pass_count() {
     let dir = scratch("scene-passes");
     let source = caustic::scenes::find("seed-spheres-pbr").unwrap().source;
     let scene = dir.join("three.toml");
-    let with_passes = source.replace("[render]\n", "[render]\npasses = 3\n");
+    let with_passes = source.replace("passes = 16\n", "passes = 3\n");
     assert_ne!(with_passes, source);
     std::fs::write(&scene, with_passes).unwrap();
     let out = dir.join("out.exr");
