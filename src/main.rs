@@ -128,6 +128,12 @@ struct RenderArgs {
     /// Print the statistics as one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Show the render live in the tev viewer listening at HOST:PORT (default
+    /// 127.0.0.1:14158); if tev is not there, a warning and the render goes on.
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1,
+          default_missing_value = caustic::io::tev::DEFAULT_ADDRESS,
+          value_parser = caustic::io::tev::parse_address)]
+    tev: Option<String>,
 }
 
 /// A failure and the exit code it maps to.
@@ -214,7 +220,20 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
     } else {
         Progress::hidden()
     };
+    let mut live = args.tev.as_deref().map(|address| {
+        let name = args
+            .output
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy();
+        let (width, height) = (scene.camera.width, scene.camera.height);
+        caustic::io::tev::LiveView::connect(address, &name, width, height)
+    });
     let rendered = pool.install(|| caustic::render::render(&scene, &progress));
+    // The render is one pass for now: the view gets the image when it is done.
+    if let Some(view) = live.as_mut() {
+        view.show(&rendered.image);
+    }
     caustic::io::image::write_image(&rendered.image, &args.output, args.exposure)
         .map_err(|e| Failure::Internal(e.into()))?;
     let stats = &rendered.stats;

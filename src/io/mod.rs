@@ -4,6 +4,7 @@ pub mod image;
 pub mod mesh;
 pub mod mitsuba;
 pub mod scene_toml;
+pub mod tev;
 
 use std::path::{Path, PathBuf};
 
