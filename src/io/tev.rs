@@ -559,7 +559,7 @@ mod tests {
         .encode()
         .unwrap();
         let expected: Vec<u8> = [
-            &22u32.to_le_bytes()[..],
+            &24u32.to_le_bytes()[..],
             &[4, 1, b'x', 0],
             &3i32.to_le_bytes(),
             &2i32.to_le_bytes(),
