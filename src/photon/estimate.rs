@@ -123,7 +123,7 @@ pub fn simpson_kernel(distance_squared: f32, radius_squared: f32) -> f32 {
 
 /// The reflected radiance a Lambertian surface of albedo `albedo` sends towards the viewer,
 /// estimated from the photons near `position`: `L = Σ (ρ/π) Φ_p K(d_p)` over the `k` nearest
-/// within `max_radius`, with Simpson's kernel and the gather radius `r` of [`gather`].
+/// within `max_radius`, with Simpson's kernel and the gather radius `r` of `gather`.
 /// Photons that arrived from behind the surface (`direction · normal ≥ 0`, with `normal`
 /// facing the viewer) are rejected: they lit the other side, or another surface.
 pub fn radiance(

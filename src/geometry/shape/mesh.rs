@@ -259,7 +259,7 @@ impl Mesh {
     /// rounding, and their order is noise. Yet one may face the ray (the ray enters there) and
     /// the other not (it leaves), and the renderer tells the two apart by the normal; and one
     /// may be met at a grazing angle, where its distance is ill-conditioned. So among crossings
-    /// equal within their error bounds ([`Candidate::ties`]) the one facing the ray wins, and
+    /// equal within their error bounds (`Candidate::ties`) the one facing the ray wins, and
     /// then the one met more squarely: a ray grazing an edge, or entering a face next to one,
     /// is reported entering, with a well-placed point, as by the analytic box's slab test.
     #[inline]
