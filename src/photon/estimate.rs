@@ -139,7 +139,7 @@ pub fn radiance(
 /// The radiance a surface with BSDF `f(wi)` (towards the viewer, for light arriving from the
 /// world direction `wi`) reflects, estimated from the photons near `position`:
 /// `L = Σ f(wi_p) Φ_p K(d_p)` over the `k` nearest within `max_radius`, with Simpson's kernel
-/// and the gather radius `r` of [`gather`]. Photons that arrived from behind the surface
+/// and the gather radius `r` of `gather`. Photons that arrived from behind the surface
 /// (`direction · normal ≥ 0`, with `normal` facing the viewer) are rejected: they lit the other
 /// side, or another surface.
 pub fn reflected_radiance(
