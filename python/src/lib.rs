@@ -68,12 +68,13 @@ impl Scene {
         &self.source
     }
 
-    /// `"whitted"` or `"photon-mapping"`.
+    /// `"whitted"`, `"photon-mapping"` or `"progressive"`.
     #[getter]
     fn integrator(&self) -> &'static str {
         match self.scene.settings.integrator {
             caustic::scene::Integrator::Whitted => "whitted",
             caustic::scene::Integrator::PhotonMapping => "photon-mapping",
+            caustic::scene::Integrator::Progressive => "progressive",
         }
     }
 
@@ -242,8 +243,12 @@ fn render(
             let _ = send.send(rendered);
         })
         .map_err(|e| PyRuntimeError::new_err(format!("starting the render thread: {e}")))?;
+    let mut receive = receive;
     let rendered = loop {
-        match py.detach(|| receive.recv_timeout(SIGNAL_POLL)) {
+        // The receiver moves to the detached closure and back: it is `Send`, not `Sync`.
+        let (got, back) = py.detach(move || (receive.recv_timeout(SIGNAL_POLL), receive));
+        receive = back;
+        match got {
             Ok(rendered) => break rendered,
             Err(mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
             Err(mpsc::RecvTimeoutError::Disconnected) => {
