@@ -189,8 +189,12 @@ def test_a_bad_scene_file_raises_scene_error_with_its_location(tmp_path):
         position = [0.0, 2.0, 8.0]
         look_at = [0.0, 0.0, 0.0]
 
+        [materials.m]
+        diffuse = 0.8
+
         [[shapes]]
         type = "sphere"
+        material = "m"
         center = [0.0, 0.0, 0.0]
         radius = -4.0
         """))
@@ -199,7 +203,7 @@ def test_a_bad_scene_file_raises_scene_error_with_its_location(tmp_path):
     err = e.value
     assert isinstance(err, ValueError)
     assert pathlib.Path(err.file) == bad
-    assert (err.line, err.field) == (8, "shapes[0].radius")
+    assert (err.line, err.field) == (12, "shapes[0].radius")
     assert err.column >= 1
     assert "must be greater than 0" in err.message
 
