@@ -6,6 +6,7 @@
 use crate::accel::Accel;
 use crate::camera::Camera;
 use crate::color::Rgb;
+use crate::filter::Filter;
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::light::Light;
@@ -102,8 +103,25 @@ pub struct RenderSettings {
     pub global_gather_count: usize,
     /// Physically based mode: final-gather rays per camera sample at the first diffuse hit.
     pub final_gather_rays: u32,
-    /// Progressive mode: passes to render; `None` for one per sample of
-    /// `samples_per_pixel` (each pass takes one sample per pixel).
+    /// The pixel reconstruction filter the film weighs samples by.
+    pub filter: Filter,
+    /// Whether the camera sees emitters directly as black (Mitsuba's `hide_emitters`); they
+    /// still light the scene.
+    pub hide_emitters: bool,
+    /// Only light that reaches the camera after one bounce: emitters seen directly and direct
+    /// light on surfaces, seen directly or through specular surfaces (Mitsuba's `direct`
+    /// integrator); no caustics, no indirect light.
+    pub direct_only: bool,
+    /// Whether the scene asked for the second moment of the pixel values as well (Mitsuba's
+    /// `moment` integrator), for an extra output layer.
+    pub second_moment: bool,
+    /// The integrator a foreign scene file asked for (Mitsuba's `type`, such as `path`), when
+    /// caustic renders it with its own.
+    pub requested_integrator: Option<String>,
+    /// Passes a render runs unless told otherwise; `None` for the integrator's default
+    /// ([`crate::integrator::passes::default_passes`]: one per sample of `samples_per_pixel` for
+    /// the progressive integrator, whose pass takes one sample per pixel; one for the others,
+    /// whose pass is a whole render). Pass `i` does not depend on it.
     pub passes: Option<u32>,
     /// Progressive mode: caustic photons emitted per pass; `None` for one per pixel.
     pub photons_per_pass: Option<u64>,
@@ -138,6 +156,11 @@ impl Default for RenderSettings {
             global_map: true,
             global_gather_count: 100,
             final_gather_rays: 4,
+            filter: Filter::Box,
+            hide_emitters: false,
+            direct_only: false,
+            second_moment: false,
+            requested_integrator: None,
             passes: None,
             photons_per_pass: None,
             initial_radius: None,
@@ -178,6 +201,14 @@ pub struct SceneHit<'a> {
     pub object_index: usize,
     /// The object.
     pub object: &'a Object,
+}
+
+impl SceneHit<'_> {
+    /// Texture coordinates and tangents at the hit ([`Shape::surface`]).
+    #[inline]
+    pub fn surface(&self) -> crate::geometry::SurfaceCoords {
+        self.object.shape.surface(&self.hit)
+    }
 }
 
 impl Scene {

@@ -302,7 +302,7 @@ fn a_shown_image_arrives_whole_tile_by_tile() {
     let (address, server) = serve();
     // 300 x 130 is three by two tiles of 128, the last ones partial.
     let image = gradient(300, 130);
-    let mut view = LiveView::connect(&address, "gradient", 300, 130);
+    let mut view = LiveView::connect(&address, "gradient");
     assert!(view.is_connected());
     view.show(&image);
     view.show(&image);

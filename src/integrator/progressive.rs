@@ -38,23 +38,30 @@
 //!
 //! The first radius `r_1`, unless the scene sets `initial_radius`, is chosen from the scene:
 //! a pilot batch of caustic photons (as many as a pass traces, from its own random stream) is
-//! traced, and `r_1` is the median over those photons of the distance to their
+//! traced, and `r_1` is the larger of the median over those photons of the distance to their
 //! [`PILOT_NEIGHBOURS`]th nearest neighbour — so a caustic's typical point gathers about that
-//! many photons in the first pass. It depends only on the scene and its settings, never on the
-//! pass, so passes stay independent. Without caustic photons it falls back to a thousandth of
-//! the scene's size (the caustic map is empty then anyway).
+//! many photons in the first pass — and [`FOOTPRINT_FRACTION`] of the median width of the
+//! pixels that see them: below that, a kernel resolves nothing the image can show and only adds
+//! noise (on the physically based seed scene, 16 passes: 8.5 % relative RMSE at 0.5 pixel,
+//! 10.1 % at 0.35, 13.9 % at 0.25, and 10.6 % at 1 pixel, 22 % at 2, where the rim's bias takes
+//! over). It depends only on the scene and its settings, never on the pass, so passes stay
+//! independent. Without caustic photons it falls back to a thousandth of the scene's size (the
+//! caustic map is empty then anyway).
 //!
 //! # Passes
 //!
 //! A pass's random numbers depend only on `(seed, pass, pixel or photon index)`: its camera
 //! samples come from a generator seeded by the pass and pixel, placed in the pixel by the
 //! pass's point of a Halton sequence (bases 2 and 3) rotated per pixel, so any number of passes
-//! stratifies each pixel. The image after `N` passes is the mean of the `N` pass images.
+//! stratifies each pixel, and spread around it by the scene's reconstruction filter through
+//! filter importance sampling ([`FilterSampler`]), so that each pass is already a filtered
+//! estimate of its pixels. The image after `N` passes is the mean of the `N` pass images.
 
 use super::lighting::{area_light_pdf, sample_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
 use crate::film::Image;
+use crate::filter::FilterSampler;
 use crate::geometry::{Ray, Vec3};
 use crate::material::Material;
 use crate::photon::caustic::{emissions, trace_caustic_pass};
@@ -80,6 +87,10 @@ pub const PILOT_NEIGHBOURS: usize = 32;
 
 /// Pilot photons whose neighbour distance is measured (at most).
 const PILOT_QUERIES: usize = 4096;
+
+/// The first radius is at least this fraction of the width of a pixel where the caustic
+/// photons land: a smaller kernel resolves nothing the pixels can show, and only adds noise.
+pub const FOOTPRINT_FRACTION: f32 = 0.5;
 
 /// What one camera sample sees, split into the components a compositor wants (they sum to the
 /// beauty image), plus the first surface's attributes.
@@ -152,6 +163,10 @@ pub struct Progressive<'a> {
     /// The longest path, in segments from the camera to the light.
     max_segments: u32,
     caustic_map: bool,
+    /// Where in and around its pixel a camera sample goes, and its weight.
+    filter: FilterSampler,
+    /// Whether emitters (and the background) seen directly are left out.
+    hide_emitters: bool,
 }
 
 /// Renders every pass of `scene` one after the other and returns the mean image with the
@@ -241,6 +256,8 @@ impl<'a> Progressive<'a> {
             },
             max_segments,
             caustic_map: settings.caustic_map,
+            filter: FilterSampler::new(settings.filter),
+            hide_emitters: settings.hide_emitters,
         };
         progressive.initial_radius = settings
             .initial_radius
@@ -270,6 +287,11 @@ impl<'a> Progressive<'a> {
                 .map(|p| p.position)
                 .collect()
         };
+        let rays = scene.camera.rays();
+        let mut footprints: Vec<f32> = queries
+            .iter()
+            .filter_map(|&q| pixel_footprint(&rays, q))
+            .collect();
         let map = PhotonMap::build(pilot.photons);
         let mut distances: Vec<f32> = queries
             .par_iter()
@@ -283,11 +305,13 @@ impl<'a> Progressive<'a> {
             })
             .filter(|d| d.is_finite() && *d > 0.0)
             .collect();
-        if distances.is_empty() {
-            return fallback;
-        }
-        distances.sort_by(f32::total_cmp);
-        distances[distances.len() / 2]
+        let median = |v: &mut Vec<f32>| {
+            v.sort_by(f32::total_cmp);
+            v.get(v.len() / 2).copied()
+        };
+        let neighbours = median(&mut distances).unwrap_or(fallback);
+        let footprint = median(&mut footprints).unwrap_or(0.0);
+        neighbours.max(FOOTPRINT_FRACTION * footprint)
     }
 
     /// The caustic radius of pass `pass` (0-based).
@@ -340,9 +364,16 @@ impl<'a> Progressive<'a> {
                             let index = pass.wrapping_mul(spp).wrapping_add(s);
                             let u = fract(radical_inverse_2(index) + rotate.0);
                             let v = fract(radical_inverse_3(index) + rotate.1);
-                            let ray = rays.ray(x as f32 + u, y as f32 + v);
+                            let (dx, dy, weight) = self.filter.sample(u, v);
+                            // A lens sample only for cameras that use one.
+                            let lens = if rays.uses_lens_sample() {
+                                (rng.next_f32(), rng.next_f32())
+                            } else {
+                                (0.5, 0.5)
+                            };
+                            let ray = rays.ray(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy, lens);
                             let sample = self.trace(&ray, &grid, &mut rng);
-                            accumulate(&mut sum, &sample);
+                            accumulate(&mut sum, &sample, weight);
                         }
                         scale(&mut sum, 1.0 / spp as f32);
                         out.push(sum);
@@ -400,7 +431,7 @@ impl<'a> Progressive<'a> {
         let mut depth = 0u32;
         loop {
             let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
-                if since_store.is_none() {
+                if since_store.is_none() && !(depth == 0 && self.hide_emitters) {
                     out.emission += beta * scene.background;
                 }
                 break;
@@ -419,6 +450,7 @@ impl<'a> Progressive<'a> {
             }
             if front && let Some(emitted) = found.object.emission {
                 match since_store {
+                    None if depth == 0 && self.hide_emitters => {}
                     None => out.emission += beta * emitted,
                     Some(0) => {
                         let weight = if last_pdf > 0.0 {
@@ -585,6 +617,18 @@ impl<'a> Progressive<'a> {
     }
 }
 
+/// The width, in world units, of the pixel through which the camera sees the point `p` (at
+/// its distance), or `None` if `p` is not in front of the camera.
+fn pixel_footprint(rays: &crate::camera::CameraRays, p: Vec3) -> Option<f32> {
+    let (x, y) = rays.project(p)?;
+    // Through the lens centre: the footprint is the pinhole's.
+    let a = rays.ray(x, y, (0.5, 0.5));
+    let b = rays.ray(x + 1.0, y, (0.5, 0.5));
+    let distance = (p - a.origin).length();
+    let width = (b.dir - a.dir).length() * distance;
+    (width.is_finite() && width > 0.0).then_some(width)
+}
+
 /// Veach's power heuristic (β = 2) for the strategy of density `a` against one of density `b`.
 #[inline]
 fn power_heuristic(a: f32, b: f32) -> f32 {
@@ -610,12 +654,13 @@ fn radical_inverse_3(mut i: u32) -> f32 {
     (result as f32).min(1.0 - f32::EPSILON)
 }
 
-fn accumulate(sum: &mut PathSample, s: &PathSample) {
-    sum.emission += s.emission;
-    sum.direct += s.direct;
-    sum.caustic += s.caustic;
-    sum.indirect += s.indirect;
-    sum.specular += s.specular;
+/// Adds a sample's light, weighted by its filter weight, and its attributes.
+fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
+    sum.emission += s.emission * weight;
+    sum.direct += s.direct * weight;
+    sum.caustic += s.caustic * weight;
+    sum.indirect += s.indirect * weight;
+    sum.specular += s.specular * weight;
     sum.albedo += s.albedo;
     sum.normal += s.normal;
     sum.depth += s.depth;

@@ -450,15 +450,16 @@ pub fn rgb_planes(image: &Image) -> [Vec<f32>; 3] {
     planes
 }
 
-/// A render's view in tev: the image is created when the render starts and sent again each
-/// time a pass finishes. If tev cannot be reached, or goes away, it warns once on standard
-/// error and does nothing more: a live view never stops a render.
+/// A render's view in tev: connected when the render starts, the image created (or replaced)
+/// with the [`CHANNELS`] at the first [`LiveView::show`] and sent again at each, tile by tile.
+/// If tev cannot be reached, or goes away, it warns once on standard error and does nothing
+/// more: a live view never stops a render.
 pub struct LiveView {
     client: Option<TevClient>,
     name: String,
     address: String,
-    width: u32,
-    height: u32,
+    /// The size the image was created with in tev, once it has been.
+    created: Option<(u32, u32)>,
 }
 
 impl fmt::Debug for LiveView {
@@ -475,21 +476,17 @@ impl fmt::Debug for LiveView {
 pub const CHANNELS: [&str; 3] = ["R", "G", "B"];
 
 impl LiveView {
-    /// Connects to tev at `address` and creates image `name` of `width × height` pixels. On
-    /// failure the view is disconnected and one warning has been printed.
-    pub fn connect(address: &str, name: &str, width: u32, height: u32) -> Self {
+    /// Connects to tev at `address` for an image called `name`. On failure the view is
+    /// disconnected and one warning has been printed.
+    pub fn connect(address: &str, name: &str) -> Self {
         let mut view = Self {
             client: None,
             name: name.to_string(),
             address: address.to_string(),
-            width,
-            height,
+            created: None,
         };
         match TevClient::connect(address) {
-            Ok(client) => {
-                view.client = Some(client);
-                view.try_send(|c, name| c.create_image(name, width, height, &CHANNELS));
-            }
+            Ok(client) => view.client = Some(client),
             Err(e) => view.warn(&e),
         }
         view
@@ -500,23 +497,18 @@ impl LiveView {
         self.client.is_some()
     }
 
-    /// Sends the whole of `image` (of the size given at [`LiveView::connect`]).
+    /// Sends the whole of `image`, creating the image in tev first if it is not there in this
+    /// size yet.
     pub fn show(&mut self, image: &Image) {
-        if self.client.is_none() {
-            return;
-        }
-        if (image.width, image.height) != (self.width, self.height) {
-            let message = format!(
-                "image is {}x{}, the view {}x{}",
-                image.width, image.height, self.width, self.height
-            );
-            self.warn(&io::Error::new(io::ErrorKind::InvalidInput, message));
-            self.client = None;
-            return;
+        let size = (image.width, image.height);
+        if self.created != Some(size) {
+            self.try_send(|c, name| c.create_image(name, size.0, size.1, &CHANNELS));
+            self.created = Some(size);
         }
         let [r, g, b] = rgb_planes(image);
-        let (w, h) = (self.width, self.height);
-        self.try_send(|c, name| c.update_image(name, w, h, &[("R", &r), ("G", &g), ("B", &b)]));
+        self.try_send(|c, name| {
+            c.update_image(name, size.0, size.1, &[("R", &r), ("G", &g), ("B", &b)])
+        });
     }
 
     fn try_send(&mut self, f: impl FnOnce(&mut TevClient, &str) -> Result<(), TevError>) {

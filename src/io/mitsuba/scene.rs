@@ -1,0 +1,210 @@
+//! The walk over `<scene>`: its children in order, and the [`Scene`] they make.
+
+use super::integrator::IntegratorSettings;
+use super::sensor::SensorSettings;
+use super::xml::{El, Read, did_you_mean};
+use super::{Reader, depths};
+use crate::color::Rgb;
+use crate::geometry::shape::Shape;
+use crate::geometry::{Aabb, Vec3};
+use crate::scene::{Integrator, Object, RenderSettings, Scene};
+
+impl Reader {
+    /// The root `<scene>` and everything in it.
+    pub(super) fn scene(&mut self, root: El) -> Read<Scene> {
+        if root.tag() != "scene" {
+            return Err(root.problem(format!(
+                "the root element must be <scene version=\"3.0.0\">, found <{}>",
+                root.tag()
+            )));
+        }
+        root.check_attrs(&["version"], &["version"])?;
+        let version = root.required("version")?;
+        let parts: Vec<Option<u32>> = version
+            .value
+            .split('.')
+            .map(|p| p.trim().parse().ok())
+            .collect();
+        match parts.as_slice() {
+            [Some(major), Some(_), Some(_)] if *major >= 2 => {}
+            [Some(_), Some(_), Some(_)] => {
+                return Err(root.attr_problem(
+                    version,
+                    format!(
+                        "scenes of Mitsuba {} use the old parameter names; caustic reads Mitsuba 3 \
+                         scenes (version 2.0.0 or later, such as \"3.0.0\")",
+                        version.value
+                    ),
+                ));
+            }
+            _ => {
+                return Err(root.attr_problem(
+                    version,
+                    format!(
+                        "`version` must be three numbers such as \"3.0.0\", found {}",
+                        version.shown()
+                    ),
+                ));
+            }
+        }
+
+        let mut sensor: Option<(SensorSettings, El)> = None;
+        let mut integrator: Option<(IntegratorSettings, El)> = None;
+        for child in root.children()? {
+            match child.tag() {
+                "bsdf" => {
+                    self.bsdf(child)?;
+                }
+                "shape" => self.shape(child)?,
+                "emitter" => {
+                    let light = self.emitter(child)?;
+                    self.lights.push(light);
+                }
+                "sensor" => {
+                    if let Some((_, first)) = &sensor {
+                        return Err(child.problem(format!(
+                            "the scene has a second <sensor> (the first is at {}): caustic renders one view",
+                            child.place_of(first)
+                        )));
+                    }
+                    sensor = Some((self.sensor(child)?, child));
+                }
+                "integrator" => {
+                    if let Some((_, first)) = &integrator {
+                        return Err(child.problem(format!(
+                            "the scene has a second <integrator> (the first is at {})",
+                            child.place_of(first)
+                        )));
+                    }
+                    integrator = Some((self.integrator(child)?, child));
+                }
+                "texture" => {
+                    return Err(child.problem(
+                        "textures are not supported: give constant <rgb> or <float> values",
+                    ));
+                }
+                "medium" | "phase" | "volume" => {
+                    return Err(child.problem(format!(
+                        "a <{}> is not supported: caustic has no participating media",
+                        child.tag()
+                    )));
+                }
+                "ref" => {
+                    return Err(child.problem(
+                        "a <ref> directly in <scene> is not supported: refer to objects from inside \
+                         the shapes that use them",
+                    ));
+                }
+                other => {
+                    let known = [
+                        "default",
+                        "include",
+                        "path",
+                        "alias",
+                        "bsdf",
+                        "shape",
+                        "emitter",
+                        "sensor",
+                        "integrator",
+                    ];
+                    return Err(child.problem(format!(
+                        "unknown element <{other}>{} in <scene>, which takes {}",
+                        did_you_mean(other, known),
+                        known.map(|k| format!("<{k}>")).join(", ")
+                    )));
+                }
+            }
+        }
+        let Some((sensor, _)) = sensor else {
+            return Err(root.problem(
+                "the scene has no <sensor type=\"perspective\">: caustic needs a camera",
+            ));
+        };
+
+        let mitsuba = integrator.map(|(s, _)| s).unwrap_or_default();
+        let mut settings = RenderSettings {
+            // Caustic's progressive integrator renders what every Mitsuba light transport
+            // integrator renders.
+            integrator: Integrator::Progressive,
+            samples_per_pixel: sensor.samples_per_pixel,
+            filter: sensor.filter,
+            rr_depth: mitsuba.rr_depth,
+            hide_emitters: mitsuba.hide_emitters,
+            direct_only: mitsuba.direct_only,
+            second_moment: mitsuba.second_moment,
+            requested_integrator: Some(mitsuba.kind.clone()),
+            ..RenderSettings::default()
+        };
+        if let Some(seed) = sensor.seed {
+            settings.seed = seed;
+        }
+        let (camera_depth, photon_bounces) = depths(mitsuba.max_depth);
+        settings.max_depth = camera_depth;
+        settings.max_photon_bounces = photon_bounces;
+        settings.gather_radius = default_gather_radius(&self.objects);
+
+        // The far clipping plane: exact when nothing lies beyond it.
+        let (far, far_loc) = &sensor.far_clip;
+        let eye = sensor.camera.position;
+        let farthest = self
+            .objects
+            .iter()
+            .filter_map(|o| o.shape.bounds())
+            .flat_map(|b| {
+                (0..8).map(move |i| {
+                    Vec3::new(
+                        if i & 1 == 0 { b.min.x } else { b.max.x },
+                        if i & 2 == 0 { b.min.y } else { b.max.y },
+                        if i & 4 == 0 { b.min.z } else { b.max.z },
+                    )
+                })
+            })
+            .map(|c| (c - eye).length())
+            .fold(0.0f32, f32::max);
+        if farthest > *far {
+            self.warn(
+                far_loc,
+                format!(
+                    "`far_clip` ({far}) is approximated: the scene reaches {farthest:.4} from the \
+                     camera, and caustic does not clip what lies beyond"
+                ),
+            );
+        }
+
+        Ok(Scene {
+            camera: sensor.camera,
+            background: Rgb::ZERO,
+            lights: std::mem::take(&mut self.lights),
+            materials: std::mem::take(&mut self.materials),
+            objects: std::mem::take(&mut self.objects),
+            settings,
+            accel: Default::default(),
+        })
+    }
+}
+
+/// The gather radius: 5% of the diagonal of the scene's solid objects (flat rectangles and
+/// disks are left out when there are others, as unbounded planes are in TOML scenes: a Mitsuba
+/// floor is a large rectangle that would otherwise set the radius).
+fn default_gather_radius(objects: &[Object]) -> f32 {
+    let flat = |o: &&Object| matches!(o.shape, Shape::Rectangle(_) | Shape::Disk(_));
+    let solid = objects
+        .iter()
+        .filter(|o| !flat(o))
+        .filter_map(|o| o.shape.bounds())
+        .fold(Aabb::EMPTY, Aabb::union);
+    let bounds = if solid.is_empty() {
+        objects
+            .iter()
+            .filter_map(|o| o.shape.bounds())
+            .fold(Aabb::EMPTY, Aabb::union)
+    } else {
+        solid
+    };
+    let r = if bounds.is_empty() {
+        0.05
+    } else {
+        0.05 * (bounds.max - bounds.min).length()
+    };
+    if r > 0.0 && r.is_finite() { r } else { 0.05 }
+}
