@@ -15,6 +15,9 @@ use caustic::material::{Dielectric, Diffuse, Material};
 use caustic::progress::Progress;
 use caustic::scene::{Integrator, Object, RenderSettings, Scene};
 
+/// The camera's vertical field of view.
+const FOV_Y_DEGREES: f32 = 40.0;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args()
         .nth(1)
@@ -34,14 +37,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }),
     ];
     let scene = Scene {
-        camera: Camera {
-            position: Vec3::new(0.0, 4.0, 6.0),
-            look_at: Vec3::new(0.0, 0.0, 0.0),
-            up: Vec3::Y,
-            fov_y_degrees: 40.0,
-            width: 160,
-            height: 120,
-        },
+        camera: Camera::pinhole(
+            Vec3::new(0.0, 4.0, 6.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            FOV_Y_DEGREES,
+            160,
+            120,
+        ),
         background: Rgb::ZERO,
         lights: vec![Light::Point(PointLight {
             position: Vec3::new(0.0, 6.0, 0.0),
@@ -90,13 +93,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// The pixel a world point projects to (the pinhole camera's projection, inverted).
+/// The pixel a world point projects to through the pinhole camera.
 fn pixel_of(camera: &Camera, p: Vec3) -> (u32, u32) {
     let forward = (camera.look_at - camera.position).normalize();
     let right = forward.cross(camera.up).normalize();
     let up = right.cross(forward);
     let d = p - camera.position;
-    let tan_half = (camera.fov_y_degrees.to_radians() * 0.5).tan();
+    let tan_half = (FOV_Y_DEGREES.to_radians() * 0.5).tan();
     let aspect = camera.width as f32 / camera.height as f32;
     let sx = d.dot(right) / d.dot(forward) / (tan_half * aspect);
     let sy = d.dot(up) / d.dot(forward) / tan_half;

@@ -98,6 +98,9 @@ def render(
     scene: Union[Scene, str, os.PathLike, Mapping[str, Any]],
     *,
     spp: Optional[int] = None,
+    passes: Optional[int] = None,
+    time: Optional[float] = None,
+    until: Optional[float] = None,
     seed: Optional[int] = None,
     threads: Optional[int] = None,
     width: Optional[int] = None,
@@ -106,20 +109,25 @@ def render(
 ) -> Tuple[np.ndarray, dict]:
     """Renders ``scene`` and returns ``(image, stats)``.
 
-    ``image`` is the linear RGB image, a ``float32`` NumPy array of shape (height, width, 3);
-    ``stats`` the counts and phase timings ``caustic render --json`` prints (photons emitted
-    and stored, rays traced, ``times`` in milliseconds). ``spp``, ``seed``, ``width``,
-    ``height`` and ``photons`` override the scene's values; ``threads`` is the worker count
-    (default: one per core).
+    ``image`` is the linear RGB image (the mean of the passes), a ``float32`` NumPy array of
+    shape (height, width, 3); ``stats`` the counts and timings ``caustic render --json`` prints
+    (photons emitted and stored, rays traced, ``times`` in milliseconds) with ``passes``,
+    ``stopped``, ``error_estimate`` and ``radius``. ``spp``, ``seed``, ``width``, ``height``
+    and ``photons`` override the scene's values; ``passes``, ``time`` (seconds) and ``until``
+    (a relative error) are ``caustic render``'s ``--passes``, ``--time`` and ``--until``;
+    ``threads`` is the worker count (default: one per core).
 
     The GIL is released while rendering, so other Python threads run; Ctrl-C raises
-    ``KeyboardInterrupt`` at once (the abandoned render finishes in the background and is
-    dropped).
+    ``KeyboardInterrupt`` at once and cancels the render, which stops at the end of the pass
+    in flight.
     """
     loaded = _scene(scene)
     pixels, h, w, c, stats = _native.render(
         loaded,
         spp=spp,
+        passes=passes,
+        time=time,
+        until=until,
         seed=seed,
         threads=threads,
         width=width,

@@ -7,12 +7,14 @@
 //! line, column and field as attributes.
 
 use caustic::io::{LoadError, SceneError as RustSceneError, scene_toml};
-use caustic::progress::Progress;
+use caustic::render::{RenderError, RenderOptions};
 use caustic::scene::Scene as RustScene;
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyByteArray;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -184,18 +186,23 @@ fn in_range<T: PartialOrd + Copy + std::fmt::Display + From<u8>>(
 }
 
 /// Renders `scene` and returns `(pixels, height, width, channels, stats_json)`: `pixels` the
-/// linear image as native-endian `float32`, row-major from the top-left, RGB interleaved.
+/// linear image (the mean of the passes) as native-endian `float32`, row-major from the
+/// top-left, RGB interleaved.
 ///
 /// The render runs on its own thread with the GIL released; the calling thread wakes every
-/// 50 ms to let Python handle signals, so Ctrl-C raises `KeyboardInterrupt` at once. The
-/// render itself cannot be stopped midway yet: it finishes on its thread and is dropped.
+/// 50 ms to let Python handle signals. On Ctrl-C it raises `KeyboardInterrupt` at once and sets
+/// the render's cancellation flag: the render stops at the end of the pass in flight (the
+/// first pass always runs to its end) and its image is dropped.
 #[pyfunction]
-#[pyo3(signature = (scene, *, spp=None, seed=None, threads=None, width=None, height=None, photons=None))]
+#[pyo3(signature = (scene, *, spp=None, passes=None, time=None, until=None, seed=None, threads=None, width=None, height=None, photons=None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn render(
     py: Python<'_>,
     scene: &Scene,
     spp: Option<u32>,
+    passes: Option<u32>,
+    time: Option<f64>,
+    until: Option<f64>,
     seed: Option<u64>,
     threads: Option<usize>,
     width: Option<u32>,
@@ -224,23 +231,38 @@ fn render(
     if let Some(seed) = seed {
         s.settings.seed = seed;
     }
-    let threads = match threads {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let mut options = RenderOptions::new().cancel(Arc::clone(&cancel));
+    if let Some(p) = passes {
+        options = options.passes(p);
+    }
+    if let Some(t) = time {
+        let budget = Duration::try_from_secs_f64(t)
+            .ok()
+            .filter(|d| !d.is_zero())
+            .ok_or_else(|| {
+                PyValueError::new_err(format!("time must be a number of seconds > 0, found {t}"))
+            })?;
+        options = options.time(budget);
+    }
+    if let Some(e) = until {
+        options = options.until(e);
+    }
+    match threads {
         Some(0) => return Err(PyValueError::new_err("threads must be at least 1")),
-        Some(t) => t,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| PyRuntimeError::new_err(format!("starting the worker threads: {e}")))?;
+        Some(t) => options = options.threads(t),
+        None => {}
+    }
+    options
+        .validate()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
 
     let (send, receive) = mpsc::channel();
     std::thread::Builder::new()
         .name("caustic-render".into())
         .spawn(move || {
-            let rendered = pool.install(|| caustic::render::render(&s, &Progress::hidden()));
             // The receiver is gone if Python was interrupted: nothing to hand the image to.
-            let _ = send.send(rendered);
+            let _ = send.send(options.render(&s));
         })
         .map_err(|e| PyRuntimeError::new_err(format!("starting the render thread: {e}")))?;
     let mut receive = receive;
@@ -250,7 +272,12 @@ fn render(
         receive = back;
         match got {
             Ok(rendered) => break rendered,
-            Err(mpsc::RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(interrupt) = py.check_signals() {
+                    cancel.store(true, Ordering::Relaxed);
+                    return Err(interrupt);
+                }
+            }
             Err(mpsc::RecvTimeoutError::Disconnected) => {
                 return Err(PyRuntimeError::new_err(
                     "the render thread stopped without an image (a bug: please report it)",
@@ -258,17 +285,26 @@ fn render(
             }
         }
     };
+    let rendered = rendered.map_err(|e| match e {
+        RenderError::Options(o) => PyValueError::new_err(o.to_string()),
+        other => PyRuntimeError::new_err(other.to_string()),
+    })?;
 
-    let image = &rendered.image;
-    let bytes = rgb_bytes(image);
-    let stats = serde_json::to_string(&rendered.stats)
+    let image = rendered.image();
+    let bytes = rgb_bytes(&image);
+    let outcome = &rendered.outcome;
+    let mut stats = serde_json::to_value(&outcome.stats)
         .map_err(|e| PyRuntimeError::new_err(format!("encoding the statistics: {e}")))?;
+    stats["passes"] = serde_json::json!(rendered.passes());
+    stats["stopped"] = serde_json::json!(outcome.stop);
+    stats["error_estimate"] = serde_json::json!(rendered.error_estimate());
+    stats["radius"] = serde_json::json!(outcome.radius);
     Ok((
         PyByteArray::new(py, &bytes).unbind(),
         image.height,
         image.width,
         3,
-        stats,
+        stats.to_string(),
     ))
 }
 

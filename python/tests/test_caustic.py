@@ -73,6 +73,23 @@ def test_the_package_renders_and_writes_what_the_command_line_does(tmp_path):
     assert np.array_equal(caustic.read_exr(ours), image)
 
 
+def test_passes_time_and_until_run_the_pass_loop():
+    one, s1 = caustic.render("seed-spheres", passes=1, **small())
+    three, s3 = caustic.render("seed-spheres", passes=3, **small())
+    assert (s1["passes"], s3["passes"]) == (1, 3)
+    assert s3["stopped"] == "completed"
+    assert s1["error_estimate"] is None and s3["error_estimate"] > 0.0
+    # Pass 0 is the plain render; the mean of three passes is another image.
+    plain, _ = caustic.render("seed-spheres", **small())
+    assert np.array_equal(one, plain) and not np.array_equal(three, plain)
+    _, st = caustic.render("seed-spheres", time=0.001, **small())
+    assert st["stopped"] == "time" and st["passes"] >= 1
+    with pytest.raises(ValueError):
+        caustic.render("seed-spheres", time=-1.0)
+    with pytest.raises(ValueError):
+        caustic.render("seed-spheres", passes=0)
+
+
 def test_save_image_picks_the_format_by_extension(tmp_path):
     image = np.zeros((4, 5, 3), dtype=np.float32)
     image[..., 1] = 0.5
