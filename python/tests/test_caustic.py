@@ -135,8 +135,8 @@ def glass_sphere_dict():
 def test_a_dict_means_what_the_same_scene_as_xml_means():
     d = caustic.load_dict(glass_sphere_dict())
     x = caustic.load_file(REFERENCE / "glass_sphere.xml")
-    assert (d.width, d.height, d.spp, d.integrator) == (320, 240, 64, "photon-mapping")
-    assert (d.width, d.height, d.spp) == (x.width, x.height, x.spp)
+    assert (d.width, d.height, d.spp) == (320, 240, 64)
+    assert (d.width, d.height, d.spp, d.integrator) == (x.width, x.height, x.spp, x.integrator)
     opts = dict(width=80, height=60, spp=4, photons=50_000, seed=1)
     a, sa = caustic.render(d, **opts)
     b, sb = caustic.render(x, **opts)
