@@ -209,6 +209,12 @@ struct RenderArgs {
     /// the end.
     #[arg(long, value_name = "SECONDS")]
     checkpoint: Option<f64>,
+    /// Show the render live in the tev viewer listening at HOST:PORT (default
+    /// 127.0.0.1:14158); if tev is not there, a warning and the render goes on.
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1,
+          default_missing_value = caustic::io::tev::DEFAULT_ADDRESS,
+          value_parser = caustic::io::tev::parse_address)]
+    tev: Option<String>,
 }
 
 /// `A..B` with `A < B`.
@@ -582,12 +588,25 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         Progress::hidden()
     };
 
+    // The live view: connected now (a refused connection warns before the render starts),
+    // sent the image of the passes so far after every pass.
+    let mut live = args.tev.as_deref().map(|address| {
+        let name = args
+            .output
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy();
+        caustic::io::tev::LiveView::connect(address, &name)
+    });
     // Checkpoints between passes; a failed one is reported and the render goes on (the final
     // write reports the same problem as an error).
     let mut last_write = Instant::now();
     let mut checkpoint_error: Option<String> = None;
     let rendered = options
         .render_with(&scene, |update| {
+            if let Some(view) = live.as_mut() {
+                view.show(&update.accumulator.image());
+            }
             let Some(every) = checkpoint else { return };
             if last_write.elapsed() < every {
                 return;
