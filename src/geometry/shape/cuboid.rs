@@ -48,7 +48,7 @@ const FACE_UV: [((usize, f32), (usize, f32)); 6] = [
 
 impl Cuboid {
     /// Mitsuba's parameterisation at the surface point `p` with outward normal `n`: each face
-    /// is the unit square in uv, laid out as in Mitsuba's `cube` mesh ([`FACE_UV`]). The face
+    /// is the unit square in uv, laid out as in Mitsuba's `cube` mesh (`FACE_UV`). The face
     /// is the one the normal points out of, which is exact where the point is ambiguous (at an
     /// edge, to rounding).
     pub fn surface(&self, p: Vec3, n: Vec3) -> SurfaceCoords {
