@@ -693,6 +693,8 @@ mod tests {
         scene.settings.samples_per_pixel = 1;
         scene.settings.photons = 2000;
         scene.settings.global_photons = 1000;
+        // A single pass unless a test asks for more (the shipped scene asks for 16).
+        scene.settings.passes = None;
         scene
     }
 
