@@ -5,7 +5,7 @@
 
 use crate::geometry::Ray;
 use crate::photon::map::PhotonMap;
-use crate::photon::trace::trace_photons;
+use crate::photon::trace::trace_stored;
 use crate::progress::Progress;
 use crate::render::{PhaseTimes, render};
 use crate::scene::Scene;
@@ -103,8 +103,8 @@ const LOOKUP_QUERIES: usize = 200_000;
 /// Caustic-map lookups per second on the calling thread, as [`SceneBench::lookups_per_second`]
 /// describes (median of three passes); `None` when the scene stores no caustic photons.
 pub fn lookup_rate(scene: &Scene) -> Option<f64> {
-    let pass = trace_photons(scene, scene.settings.photons, &|_| {});
-    let map = PhotonMap::build(pass.photons);
+    let pass = trace_stored(scene, scene.settings.photons, &|_| {});
+    let map = PhotonMap::from_stored(pass.caustic);
     if map.is_empty() {
         return None;
     }

@@ -9,7 +9,7 @@ use crate::integrator::whitted::{Caustics, Whitted};
 use crate::light::Light;
 use crate::photon::illumination::IlluminationMap;
 use crate::photon::map::PhotonMap;
-use crate::photon::trace::trace_photons;
+use crate::photon::trace::trace_stored;
 use crate::progress::Progress;
 use crate::sampling::{Rng, hammersley};
 use crate::scene::{Integrator, Scene};
@@ -85,18 +85,20 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
         0
     };
     let bar = progress.phase("photons", settings.photons + global_photons);
-    let pass = trace_photons(scene, settings.photons, &|n| bar.inc(n));
+    let pass = trace_stored(scene, settings.photons, &|n| bar.inc(n));
     bar.finish();
     let photon_tracing_ms = millis(start);
 
     let build_start = Instant::now();
-    let illumination = build_illumination_maps(scene, &pass.photons, &pass.objects);
-    let photons_stored = pass.photons.len() as u64;
+    let caustic = &pass.caustic;
+    let illumination =
+        build_illumination_maps(scene, caustic.iter().zip(caustic.objects().iter().copied()));
+    let photons_stored = pass.caustic.len() as u64;
     let global_photons_stored = pass.global.len() as u64;
     let physical = settings.integrator == Integrator::PhotonMapping;
     let (map, global) = rayon::join(
-        || PhotonMap::build(pass.photons),
-        || (physical && settings.global_map).then(|| PhotonMap::build(pass.global)),
+        || PhotonMap::from_stored(pass.caustic),
+        || (physical && settings.global_map).then(|| PhotonMap::from_stored(pass.global)),
     );
     let tree_build_ms = millis(build_start);
 
@@ -152,11 +154,11 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     }
 }
 
-/// The illumination map of every plane that asks for one (indexed like the scene's objects).
+/// The illumination map of every plane that asks for one (indexed like the scene's objects),
+/// from the caustic photons and the object each landed on.
 pub fn build_illumination_maps(
     scene: &Scene,
-    photons: &[crate::photon::Photon],
-    objects: &[u32],
+    photons: impl IntoIterator<Item = (crate::photon::Photon, u32)>,
 ) -> Vec<Option<IlluminationMap>> {
     let rays = scene.camera.rays();
     let bounds = scene.bounds();
@@ -185,9 +187,9 @@ pub fn build_illumination_maps(
             _ => None,
         })
         .collect();
-    for (photon, &object) in photons.iter().zip(objects) {
+    for (photon, object) in photons {
         if let Some(Some(map)) = maps.get_mut(object as usize) {
-            map.splat(photon);
+            map.splat(&photon);
         }
     }
     maps

@@ -28,7 +28,13 @@ fn kd_tree_and_illumination_map_give_the_same_caustic_energy_over_a_region() {
         .position(|o| matches!(o.shape, Shape::Plane(_)) && o.map_scale.is_some())
         .expect("the seed scene's floor has an illumination map");
     let pass = trace_photons(&scene, scene.settings.photons, &|_| {});
-    let maps = build_illumination_maps(&scene, &pass.photons, &pass.objects);
+    let maps = build_illumination_maps(
+        &scene,
+        pass.photons
+            .iter()
+            .copied()
+            .zip(pass.objects.iter().copied()),
+    );
     let map = maps[floor].as_ref().unwrap();
 
     // The square (x, z) in [-6, 10] × [-9, 7] on the floor y = -5 holds the caustic and its

@@ -110,34 +110,222 @@ pub struct ReadError {
     pub message: String,
 }
 
+/// Largest width or height of an image read (EXR or PFM input to `caustic compare`, later
+/// textures): the largest image caustic renders.
+pub const MAX_INPUT_IMAGE_SIZE: u32 = crate::io::scene_toml::MAX_IMAGE_SIZE;
+/// Most pixels in an image read: 2²⁶ (8192 × 8192), 768 MiB as linear RGB in memory.
+pub const MAX_INPUT_IMAGE_PIXELS: u64 = 1 << 26;
+/// Largest image file read, in bytes: 2 GiB (an uncompressed 2²⁶-pixel RGBA float EXR is 1 GiB).
+pub const MAX_INPUT_IMAGE_FILE_BYTES: u64 = 2 << 30;
+
+/// Reads an image by its extension: `.exr` ([`read_exr`]) or `.pfm` ([`read_pfm`]).
+pub fn read_image(path: &Path) -> Result<Image, ReadError> {
+    match ImageFormat::from_path(path) {
+        Ok(ImageFormat::Exr) => read_exr(path),
+        Ok(ImageFormat::Pfm) => read_pfm(path),
+        _ => Err(ReadError {
+            path: path.to_path_buf(),
+            message: "cannot read this format: images are read from .exr or .pfm files".into(),
+        }),
+    }
+}
+
 /// Reads the first RGB(A) layer of an OpenEXR file as a linear image (alpha dropped).
 pub fn read_exr(path: &Path) -> Result<Image, ReadError> {
-    use exr::prelude::*;
-    let image = read_first_rgba_layer_from_file(
-        path,
-        |resolution, _| {
-            (
-                resolution.width(),
-                vec![crate::color::Rgb::ZERO; resolution.width() * resolution.height()],
-            )
-        },
-        |(width, pixels): &mut (usize, Vec<crate::color::Rgb>),
-         position,
-         (r, g, b, _a): (f32, f32, f32, f32)| {
-            pixels[position.y() * *width + position.x()] = crate::color::Rgb::new(r, g, b);
-        },
-    )
-    .map_err(|e| ReadError {
+    decode_exr(&read_input(path)?, path)
+}
+
+/// Reads a portable float map (`PF` colour or `Pf` grey, either byte order) as a linear image.
+pub fn read_pfm(path: &Path) -> Result<Image, ReadError> {
+    decode_pfm(&read_input(path)?, path)
+}
+
+/// The bytes of an input image, refused unread above [`MAX_INPUT_IMAGE_FILE_BYTES`].
+fn read_input(path: &Path) -> Result<Vec<u8>, ReadError> {
+    crate::io::read_limited(path, MAX_INPUT_IMAGE_FILE_BYTES).map_err(|e| ReadError {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
+    })
+}
+
+/// Checks an input image's size against the limits before its pixels are allocated.
+fn check_size(width: u64, height: u64, path: &Path) -> Result<(), ReadError> {
+    let limit = u64::from(MAX_INPUT_IMAGE_SIZE);
+    let problem = if width == 0 || height == 0 {
+        Some("an image must have at least one pixel".to_string())
+    } else if width > limit || height > limit {
+        Some(format!(
+            "an image may be at most {limit} pixels wide and high"
+        ))
+    } else if width * height > MAX_INPUT_IMAGE_PIXELS {
+        Some(format!(
+            "an image may have at most {MAX_INPUT_IMAGE_PIXELS} pixels"
+        ))
+    } else {
+        None
+    };
+    match problem {
+        Some(p) => Err(ReadError {
+            path: path.to_path_buf(),
+            message: format!("the image is {width}x{height}: {p} (the limit of the format)"),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Refuses an image with an infinite or NaN value, naming the first such pixel.
+fn check_finite(image: Image, path: &Path) -> Result<Image, ReadError> {
+    match image.pixels.iter().position(|p| !p.is_finite()) {
+        Some(i) => Err(ReadError {
+            path: path.to_path_buf(),
+            message: format!(
+                "pixel ({}, {}) is not finite ({:?}): input images must hold finite values",
+                i % image.width as usize,
+                i / image.width as usize,
+                image.pixels[i].to_array()
+            ),
+        }),
+        None => Ok(image),
+    }
+}
+
+/// [`read_exr`] of the bytes of a file; `path` names it in errors. The header is read and its
+/// every layer's size checked against the limits before any pixel is allocated.
+pub fn decode_exr(bytes: &[u8], path: &Path) -> Result<Image, ReadError> {
+    use exr::prelude::*;
+    let error = |e: exr::error::Error| ReadError {
+        path: path.to_path_buf(),
+        message: format!("not a valid OpenEXR file: {e}"),
+    };
+    let meta = exr::meta::MetaData::read_from_buffered(bytes, false).map_err(error)?;
+    for header in &meta.headers {
+        let size = header.layer_size;
+        check_size(size.width() as u64, size.height() as u64, path)?;
+    }
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |resolution, _| {
+                (
+                    resolution.width(),
+                    vec![crate::color::Rgb::ZERO; resolution.width() * resolution.height()],
+                )
+            },
+            |(width, pixels): &mut (usize, Vec<crate::color::Rgb>),
+             position,
+             (r, g, b, _a): (f32, f32, f32, f32)| {
+                pixels[position.y() * *width + position.x()] = crate::color::Rgb::new(r, g, b);
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(std::io::Cursor::new(bytes))
+        .map_err(error)?;
     let size = image.layer_data.size;
     let (_, pixels) = image.layer_data.channel_data.pixels;
-    Ok(crate::film::Image {
-        width: size.width() as u32,
-        height: size.height() as u32,
-        pixels,
-    })
+    check_finite(
+        crate::film::Image {
+            width: size.width() as u32,
+            height: size.height() as u32,
+            pixels,
+        },
+        path,
+    )
+}
+
+/// [`read_pfm`] of the bytes of a file; `path` names it in errors (with the header line at
+/// fault).
+pub fn decode_pfm(bytes: &[u8], path: &Path) -> Result<Image, ReadError> {
+    let error = |line: usize, message: String| ReadError {
+        path: path.to_path_buf(),
+        message: format!("line {line}: not a valid PFM file: {message}"),
+    };
+    // The header: three whitespace-separated tokens after the magic, each ended by one
+    // whitespace byte (usually a newline); the data follow the last one's.
+    let mut at = 0;
+    let mut line = 1;
+    let mut token = |what: &str| -> Result<(&str, usize), ReadError> {
+        while at < bytes.len() && bytes[at].is_ascii_whitespace() {
+            line += usize::from(bytes[at] == b'\n');
+            at += 1;
+        }
+        let start = at;
+        while at < bytes.len() && !bytes[at].is_ascii_whitespace() && at - start < 32 {
+            at += 1;
+        }
+        let word = std::str::from_utf8(&bytes[start..at]).unwrap_or("");
+        if word.is_empty() || at >= bytes.len() || !bytes[at].is_ascii_whitespace() {
+            return Err(error(line, format!("expected {what}")));
+        }
+        let here = line;
+        line += usize::from(bytes[at] == b'\n');
+        at += 1;
+        Ok((word, here))
+    };
+    let (magic, l) = token("`PF` or `Pf`")?;
+    let channels = match magic {
+        "PF" => 3,
+        "Pf" => 1,
+        _ => return Err(error(l, format!("expected `PF` or `Pf`, found {magic:?}"))),
+    };
+    let dimension = |(word, l): (&str, usize)| {
+        word.parse::<u64>()
+            .map_err(|_| error(l, format!("expected a width and height, found {word:?}")))
+    };
+    let width = dimension(token("the width")?)?;
+    let height = dimension(token("the height")?)?;
+    let (scale_word, l) = token("the scale")?;
+    let scale: f32 = scale_word
+        .parse()
+        .ok()
+        .filter(|s: &f32| s.is_finite() && *s != 0.0)
+        .ok_or_else(|| {
+            error(
+                l,
+                format!(
+                    "expected a non-zero scale (negative: little-endian), found {scale_word:?}"
+                ),
+            )
+        })?;
+    check_size(width, height, path)?;
+    let data = &bytes[at..];
+    let expected = width * height * channels * 4;
+    if data.len() as u64 != expected {
+        return Err(ReadError {
+            path: path.to_path_buf(),
+            message: format!(
+                "not a valid PFM file: a {width}x{height} {} map holds {expected} bytes of \
+                 data, found {}",
+                if channels == 3 { "colour" } else { "grey" },
+                data.len()
+            ),
+        });
+    }
+    let value = |c: &[u8]| {
+        let b = [c[0], c[1], c[2], c[3]];
+        if scale < 0.0 {
+            f32::from_le_bytes(b)
+        } else {
+            f32::from_be_bytes(b)
+        }
+    };
+    let (width, height) = (width as u32, height as u32);
+    let mut image = Image::new(width, height);
+    let row_bytes = width as usize * channels as usize * 4;
+    // Bottom row first.
+    for (row, chunk) in data.chunks_exact(row_bytes).enumerate() {
+        let y = height - 1 - row as u32;
+        for (x, px) in chunk.chunks_exact(channels as usize * 4).enumerate() {
+            let p = if channels == 3 {
+                crate::color::Rgb::new(value(&px[0..4]), value(&px[4..8]), value(&px[8..12]))
+            } else {
+                crate::color::Rgb::splat(value(px))
+            };
+            image.pixels[(y * width) as usize + x] = p;
+        }
+    }
+    check_finite(image, path)
 }
 
 fn encode_png(image: &Image, exposure: f32, path: &Path) -> Result<Vec<u8>, ImageError> {

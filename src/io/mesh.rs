@@ -4,29 +4,42 @@
 //! Both readers return a [`Mesh`] placed by the transform they are given. Every error names the
 //! file and what is wrong with it, with the line where the format is text and the line is known.
 
+use super::scene_toml::grouped;
 use crate::geometry::shape::{Mesh, MeshError};
 use crate::geometry::{Transform, Vec3};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Encoding, Header, Property, PropertyAccess, PropertyType, ScalarType};
 use std::path::Path;
 
+/// Largest mesh file, in bytes: 4 GiB, about 150 million triangles of binary PLY.
+pub const MAX_MESH_FILE_BYTES: u64 = 4 << 30;
+/// Most vertices in one mesh file. Each costs 12 bytes (24 with normals) in memory.
+pub const MAX_MESH_VERTICES: usize = 100_000_000;
+/// Most triangles in one mesh file (after polygons are split into triangles). Each costs about
+/// 80 bytes with its share of the mesh's BVH.
+pub const MAX_MESH_TRIANGLES: usize = 100_000_000;
+
 /// Reads a Wavefront OBJ file: every object and group in it becomes part of one mesh, polygons
 /// are split into triangles, and vertex normals (`vn`) are used if every face has them (a mesh
 /// has normals everywhere or nowhere). Materials and texture coordinates are ignored.
 pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
-    let text = read(path)?;
+    parse_obj(&read(path)?, path, transform)
+}
+
+/// [`load_obj`] of the bytes of a file; `path` names it in errors.
+pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ..Default::default()
     };
     // Materials are not ours to read: `mtllib` lines are skipped.
-    let (models, _) = tobj::load_obj_buf(&mut text.as_slice(), &options, |_| {
+    let (models, _) = tobj::load_obj_buf(&mut &text[..], &options, |_| {
         Err(tobj::LoadError::OpenFileFailed)
     })
     .map_err(|e| MeshError::Parse {
         path: path.to_path_buf(),
-        line: std::str::from_utf8(&text)
+        line: std::str::from_utf8(text)
             .ok()
             .and_then(|t| locate_obj_error(t, &e)),
         message: format!("not a valid OBJ file: {e}"),
@@ -58,8 +71,37 @@ pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
                 .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
         );
     }
+    let limit = |what: &str, count: usize, max: usize, keyword: &str| {
+        (count > max).then(|| MeshError::Parse {
+            path: path.to_path_buf(),
+            line: nth_statement_line(text, keyword, max + 1),
+            message: format!(
+                "{count} {what}: a mesh may have at most {} (the limit of the format)",
+                grouped(max)
+            ),
+        })
+    };
+    if let Some(e) = limit("vertices", positions.len(), MAX_MESH_VERTICES, "v")
+        .or_else(|| limit("triangles", indices.len(), MAX_MESH_TRIANGLES, "f"))
+    {
+        return Err(e);
+    }
     let normals = (with_normals && !normals.is_empty()).then_some(normals);
     Mesh::new(positions, normals, indices, transform).map_err(|e| in_file(path, e))
+}
+
+/// The 1-based line of the `n`-th (1-based) OBJ statement starting with `keyword`, where a
+/// count limit is crossed (for triangles, the polygon that crosses it is near enough).
+fn nth_statement_line(text: &[u8], keyword: &str, n: usize) -> Option<usize> {
+    text.split(|&b| b == b'\n')
+        .enumerate()
+        .filter(|(_, line)| {
+            let line = line.trim_ascii_start();
+            line.starts_with(keyword.as_bytes())
+                && line.get(keyword.len()).is_some_and(u8::is_ascii_whitespace)
+        })
+        .nth(n.saturating_sub(1))
+        .map(|(i, _)| i + 1)
 }
 
 /// Reads a PLY file, ASCII or binary (little- or big-endian): the `vertex` element's `x y z`
@@ -67,13 +109,17 @@ pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
 /// `vertex_indices` (or `vertex_index`) lists of any integer type, polygons split into
 /// triangle fans. Other elements and properties are skipped.
 pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
-    let bytes = read(path)?;
+    parse_ply(&read(path)?, path, transform)
+}
+
+/// [`load_ply`] of the bytes of a file; `path` names it in errors.
+pub fn parse_ply(bytes: &[u8], path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
     let parse_error = |line: Option<usize>, message: String| MeshError::Parse {
         path: path.to_path_buf(),
         line,
         message,
     };
-    let mut reader = std::io::Cursor::new(bytes.as_slice());
+    let mut reader = std::io::Cursor::new(bytes);
     let header = Parser::<Vertex>::new()
         .read_header(&mut reader)
         .map_err(|e| {
@@ -82,10 +128,10 @@ pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
         })?;
     let layout = Layout::of(&header).map_err(|m| parse_error(None, m))?;
     let ascii = header.encoding == Encoding::Ascii;
-    let header_lines = bytes[..reader.position() as usize]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count();
+    let header_end = reader.position() as usize;
+    let header_lines = bytes[..header_end].iter().filter(|&&b| b == b'\n').count();
+    check_element_counts(&header, &bytes[..header_end], bytes.len() - header_end)
+        .map_err(|(line, message)| parse_error(line, message))?;
 
     // Elements follow one another in header order, one line each in ASCII.
     let mut first_line = header_lines + 1;
@@ -150,6 +196,16 @@ pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
         for pair in face.0[1..].windows(2) {
             indices.push([first, corner(pair[0])?, corner(pair[1])?]);
         }
+        if indices.len() > MAX_MESH_TRIANGLES {
+            return Err(parse_error(
+                line_of_face(k),
+                format!(
+                    "more than {} triangles: a mesh may have at most that many (the limit of \
+                     the format)",
+                    grouped(MAX_MESH_TRIANGLES)
+                ),
+            ));
+        }
     }
     let positions = vertices.iter().map(|v| v.position).collect();
     let normals = layout
@@ -158,12 +214,91 @@ pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
     Mesh::new(positions, normals, indices, transform).map_err(|e| in_file(path, e))
 }
 
-/// The whole file, or an error naming it.
+/// The whole file, or an error naming it; files over [`MAX_MESH_FILE_BYTES`] are refused unread.
 fn read(path: &Path) -> Result<Vec<u8>, MeshError> {
-    std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
+    super::read_limited(path, MAX_MESH_FILE_BYTES).map_err(|e| match e {
+        super::ReadLimitedError::Io(source) => MeshError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        too_large => MeshError::Parse {
+            path: path.to_path_buf(),
+            line: None,
+            message: too_large.to_string(),
+        },
     })
+}
+
+/// Checks the header's element counts before any payload is read: the vertex count against
+/// [`MAX_MESH_VERTICES`], the face count against [`MAX_MESH_TRIANGLES`], and every count
+/// against the bytes left in the file (each element takes at least a byte a property, two in
+/// ASCII), so that a header claiming billions of entries is refused at once rather than read
+/// until the file ends. Errors carry the header line of the element.
+fn check_element_counts(
+    header: &Header,
+    header_bytes: &[u8],
+    payload_bytes: usize,
+) -> Result<(), (Option<usize>, String)> {
+    let line_of = |name: &str| {
+        String::from_utf8_lossy(header_bytes)
+            .lines()
+            .position(|l| {
+                let mut words = l.split_whitespace();
+                words.next() == Some("element") && words.next() == Some(name)
+            })
+            .map(|i| i + 1)
+    };
+    let ascii = header.encoding == Encoding::Ascii;
+    for element in header.elements.values() {
+        let limit = match element.name.as_str() {
+            "vertex" => Some((MAX_MESH_VERTICES, "vertices")),
+            "face" => Some((MAX_MESH_TRIANGLES, "faces")),
+            _ => None,
+        };
+        if let Some((max, what)) = limit
+            && element.count > max
+        {
+            return Err((
+                line_of(&element.name),
+                format!(
+                    "{} {what}: a mesh may have at most {} (the limit of the format)",
+                    element.count,
+                    grouped(max)
+                ),
+            ));
+        }
+        let least: usize = element
+            .properties
+            .values()
+            .map(|p| match (&p.data_type, ascii) {
+                (_, true) => 2,
+                (PropertyType::Scalar(s), false) => scalar_bytes(s),
+                (PropertyType::List(count, _), false) => scalar_bytes(count),
+            })
+            .sum::<usize>()
+            .max(1);
+        if element.count.saturating_mul(least) > payload_bytes {
+            return Err((
+                line_of(&element.name),
+                format!(
+                    "element `{}` has {} entries of at least {least} bytes each, but only \
+                     {payload_bytes} bytes follow the header",
+                    element.name, element.count
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Bytes of one binary scalar.
+fn scalar_bytes(s: &ScalarType) -> usize {
+    match s {
+        ScalarType::Char | ScalarType::UChar => 1,
+        ScalarType::Short | ScalarType::UShort => 2,
+        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
+        ScalarType::Double => 8,
+    }
 }
 
 /// A data error of a mesh read from `path`.

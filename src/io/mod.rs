@@ -5,7 +5,63 @@ pub mod mesh;
 pub mod mitsuba;
 pub mod scene_toml;
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
+
+/// Largest scene file (TOML or Mitsuba XML), in bytes: 64 MiB. The largest shipped scene is a
+/// few kilobytes; geometry belongs in mesh files. A limit part of the format: a stray `/dev/zero`
+/// or a multi-gigabyte file is refused before it is read, not parsed until memory runs out.
+pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;
+
+/// Why [`read_limited`] returned no bytes.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadLimitedError {
+    /// The file could not be read.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+    /// The file holds more than the limit.
+    #[error("the file is larger than {} ({limit} bytes), the most this format allows", human_bytes(*limit))]
+    TooLarge {
+        /// The limit, in bytes.
+        limit: u64,
+    },
+}
+
+/// The contents of `path`, if it holds at most `limit` bytes. Reads at most `limit + 1` bytes
+/// whatever the file claims to be, so that special files (`/dev/zero`) and files that grow
+/// while being read are refused too.
+pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, ReadLimitedError> {
+    let file = std::fs::File::open(path)?;
+    let claimed = file.metadata().map(|m| m.len()).unwrap_or(0);
+    if claimed > limit {
+        return Err(ReadLimitedError::TooLarge { limit });
+    }
+    let mut bytes = Vec::with_capacity(claimed as usize);
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(ReadLimitedError::TooLarge { limit });
+    }
+    Ok(bytes)
+}
+
+/// A byte count as a person reads it: `64 MiB`, `1.5 GiB`, `512 bytes`.
+pub fn human_bytes(bytes: u64) -> String {
+    const UNITS: [&str; 4] = ["KiB", "MiB", "GiB", "TiB"];
+    if bytes < 1024 {
+        return format!("{bytes} bytes");
+    }
+    let mut value = bytes as f64 / 1024.0;
+    let mut unit = 0;
+    while value >= 1024.0 && unit + 1 < UNITS.len() {
+        value /= 1024.0;
+        unit += 1;
+    }
+    if value.fract() == 0.0 {
+        format!("{value:.0} {}", UNITS[unit])
+    } else {
+        format!("{value:.1} {}", UNITS[unit])
+    }
+}
 
 /// An error in a scene file, located precisely enough for a user to fix it.
 ///
@@ -86,16 +142,32 @@ pub enum LoadError {
 /// Loads a scene from a path, choosing the reader by extension: `.xml` is a Mitsuba 3 scene
 /// ([`mitsuba`]), anything else the TOML format ([`scene_toml`]).
 ///
-/// A file that is not text (not UTF-8) is reported as a [`SceneError`] at the first byte that
+/// A file larger than [`MAX_SCENE_FILE_BYTES`] is refused unread. A file that is not text (not
+/// UTF-8) is reported as a [`SceneError`] at the first byte that
 /// is not, like any other file that is not a scene, rather than as an I/O failure.
 pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
+    let bytes = match read_limited(path, MAX_SCENE_FILE_BYTES) {
+        Ok(bytes) => bytes,
+        Err(ReadLimitedError::Io(source)) => {
+            return Err(LoadError::Io {
+                path: path.to_path_buf(),
+                source,
+            });
+        }
+        Err(e @ ReadLimitedError::TooLarge { .. }) => {
+            return Err(SceneError::at_offset(path, "", 0, "-", e.to_string()).into());
+        }
+    };
+    parse_scene_bytes(bytes, path)
+}
+
+/// Parses the bytes of a scene file as [`load_scene`] does after reading it: by `path`'s
+/// extension, with mesh files looked for beside `path`. The entry point of the fuzz targets
+/// and of the corpus test, which feed bytes that were never a file.
+pub fn parse_scene_bytes(bytes: Vec<u8>, path: &Path) -> Result<crate::scene::Scene, LoadError> {
     let xml = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
     let text = match String::from_utf8(bytes) {
         Ok(text) => text,
         Err(e) => {

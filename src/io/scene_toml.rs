@@ -48,6 +48,16 @@ pub const MAX_PHOTON_BOUNCES: u32 = 1024;
 pub const MAX_GATHER_COUNT: u32 = 10_000;
 /// Most final-gather rays per diffuse hit.
 pub const MAX_FINAL_GATHER_RAYS: u32 = 4096;
+/// Most `[[shapes]]` in a scene: more than a 64 MiB file of the shortest shapes could hold.
+pub const MAX_SHAPES: usize = 1_000_000;
+/// Most lights in a scene, `[[lights]]` and emitting shapes together: every camera hit sends a
+/// shadow ray to each, so ten thousand already make a render of hours.
+pub const MAX_LIGHTS: usize = 10_000;
+/// Most `[materials.NAME]` in a scene.
+pub const MAX_MATERIALS: usize = 100_000;
+/// Most triangles in all of a scene's meshes together (each mesh file also has its own limit,
+/// [`crate::io::mesh::MAX_MESH_TRIANGLES`]): about 16 GiB with their trees.
+pub const MAX_SCENE_TRIANGLES: usize = 200_000_000;
 
 /// Parses and validates a TOML scene; `file` names the file in errors.
 pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
@@ -369,7 +379,7 @@ fn show_vector(v: Vec3) -> String {
 
 /// An integer with `_` between groups of three digits, as TOML allows, so that limits such as
 /// 100_000_000 can be read at a glance.
-fn grouped(n: impl Display) -> String {
+pub(crate) fn grouped(n: impl Display) -> String {
     let text = n.to_string();
     let (sign, digits) = text.split_at(usize::from(text.starts_with('-')));
     if digits.len() <= 4 {
@@ -738,8 +748,8 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 
     /// Field `name` as an array of tables (`[[name]]` sections), each with its path; empty if
-    /// it is left out.
-    fn tables(&self, name: &str) -> Read<Vec<(String, &'a Value<'i>)>> {
+    /// it is left out. More than `max` entries is an error at the first one too many.
+    fn tables(&self, name: &str, max: usize) -> Read<Vec<(String, &'a Value<'i>)>> {
         let Some(value) = self.get(name) else {
             return Ok(Vec::new());
         };
@@ -755,6 +765,16 @@ impl<'a, 'i> Table<'a, 'i> {
                 describe(value.get_ref())
             )));
         };
+        if let Some(extra) = items.get(max) {
+            return Err(Problem {
+                span: extra.span(),
+                field: element(&path, max),
+                message: format!(
+                    "more than {} [[{name}]], the most a scene may have (the limit of the format)",
+                    grouped(max)
+                ),
+            });
+        }
         Ok(items
             .iter()
             .enumerate()
@@ -852,20 +872,46 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let (materials, material_index) = read_materials(&root)?;
 
     let lights = root
-        .tables("lights")?
+        .tables("lights", MAX_LIGHTS)?
         .into_iter()
         .map(|(path, value)| read_light(value, path))
         .collect::<Read<Vec<_>>>()?;
 
-    let objects = root
-        .tables("shapes")?
-        .into_iter()
-        .map(|(path, value)| read_shape(value, path, &material_index, base))
-        .collect::<Read<Vec<_>>>()?;
+    let mut objects = Vec::new();
+    let mut triangles = 0;
+    for (path, value) in root.tables("shapes", MAX_SHAPES)? {
+        let object = read_shape(value, path.clone(), &material_index, base)?;
+        if let Shape::Mesh(mesh) = &object.shape {
+            triangles += mesh.triangle_count();
+            if triangles > MAX_SCENE_TRIANGLES {
+                return Err(Problem {
+                    span: value.span(),
+                    field: path,
+                    message: format!(
+                        "the scene's meshes have more than {} triangles together, the most a \
+                         scene may have (the limit of the format)",
+                        grouped(MAX_SCENE_TRIANGLES)
+                    ),
+                });
+            }
+        }
+        objects.push(object);
+    }
     // Every emitting shape is an area light.
     let mut lights = lights;
     for (object, o) in objects.iter().enumerate() {
         if let Some(radiance) = o.emission {
+            if lights.len() == MAX_LIGHTS {
+                return Err(Problem {
+                    span: root.get("shapes").map_or(0..0, |v| v.span()),
+                    field: format!("shapes[{object}].emission"),
+                    message: format!(
+                        "more than {} lights ([[lights]] and emitting shapes together), the \
+                         most a scene may have (the limit of the format)",
+                        grouped(MAX_LIGHTS)
+                    ),
+                });
+            }
             lights.push(Light::Area(AreaLight { object, radiance }));
         }
     }
@@ -958,6 +1004,16 @@ fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a 
     };
     let mut entries: Vec<_> = entries.iter().collect();
     entries.sort_by_key(|(key, _)| key.span().start);
+    if let Some((key, _)) = entries.get(MAX_MATERIALS) {
+        return Err(Problem {
+            span: key.span(),
+            field: child("materials", key.get_ref()),
+            message: format!(
+                "more than {} materials, the most a scene may have (the limit of the format)",
+                grouped(MAX_MATERIALS)
+            ),
+        });
+    }
     for (key, value) in entries {
         let name: &'a str = key.get_ref();
         let path = child("materials", name);

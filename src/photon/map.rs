@@ -13,9 +13,11 @@ pub mod workload;
 
 use super::Photon;
 use super::record::{PhotonRecord, PowerUnit};
+use super::store::{StoredPhotons, record_of};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use implicit::ImplicitKdTree;
+pub(crate) use implicit::Slot;
 use kiddo_tree::KiddoTree;
 use rayon::prelude::*;
 
@@ -89,35 +91,50 @@ impl PhotonMap {
         Self::build_implicit_or(photons, backend, implicit::DEFAULT_BUCKET)
     }
 
-    /// [`PhotonMap::build_with`], with `bucket` photons per leaf at most for the implicit tree.
-    fn build_implicit_or(photons: Vec<Photon>, backend: Backend, bucket: usize) -> Self {
-        let largest = photons
-            .par_iter()
-            .map(|p| p.power.max_element())
-            .filter(|c| c.is_finite())
-            .reduce(|| 0.0, f32::max);
-        let unit = PowerUnit::for_largest(largest);
-        let encode = |p: &Photon| PhotonRecord::encode(p.power, p.direction, unit);
-        let (index, records) = match backend {
-            Backend::Implicit => {
-                let (tree, order) = ImplicitKdTree::build(&photons, bucket);
-                // Encoded in input order (a sequential pass), then gathered into tree order:
-                // the random reads touch 8-byte records, not 48-byte photons, and the photons
-                // are freed first.
-                let encoded: Vec<PhotonRecord> = photons.par_iter().map(encode).collect();
-                drop(photons);
-                let records = order.par_iter().map(|&i| encoded[i as usize]).collect();
-                (Index::Implicit(tree), records)
-            }
-            Backend::Kiddo => (
-                Index::Kiddo(KiddoTree::build(&photons)),
-                photons.par_iter().map(encode).collect(),
-            ),
-        };
+    /// Builds the default tree over photons as a photon pass stored them, in their memory:
+    /// the build's peak is 28 bytes a photon, 1.4 times the finished map (see `implicit`'s
+    /// # Build in place).
+    ///
+    /// # Panics
+    /// If there are more than `u32::MAX` photons.
+    pub fn from_stored(stored: StoredPhotons) -> Self {
+        Self::from_stored_with_bucket(stored, implicit::DEFAULT_BUCKET)
+    }
+
+    fn from_stored_with_bucket(stored: StoredPhotons, bucket: usize) -> Self {
+        let unit = stored.unit;
+        let (tree, records) = ImplicitKdTree::build_in_place(stored.slots, bucket, record_of);
         Self {
             records,
             unit,
-            index,
+            index: Index::Implicit(tree),
+        }
+    }
+
+    /// [`PhotonMap::build_with`], with `bucket` photons per leaf at most for the implicit tree.
+    fn build_implicit_or(photons: Vec<Photon>, backend: Backend, bucket: usize) -> Self {
+        match backend {
+            Backend::Implicit => {
+                let stored = StoredPhotons::from_photons(&photons);
+                drop(photons);
+                Self::from_stored_with_bucket(stored, bucket)
+            }
+            Backend::Kiddo => {
+                let largest = photons
+                    .par_iter()
+                    .map(|p| p.power.max_element())
+                    .filter(|c| c.is_finite())
+                    .reduce(|| 0.0, f32::max);
+                let unit = PowerUnit::for_largest(largest);
+                Self {
+                    index: Index::Kiddo(KiddoTree::build(&photons)),
+                    records: photons
+                        .par_iter()
+                        .map(|p| PhotonRecord::encode(p.power, p.direction, unit))
+                        .collect(),
+                    unit,
+                }
+            }
         }
     }
 

@@ -6,6 +6,7 @@ pub mod estimate;
 pub mod illumination;
 pub mod map;
 pub mod record;
+pub mod store;
 pub mod trace;
 
 use crate::color::Rgb;

@@ -5,8 +5,10 @@
 //!   its own: relative error at most 2⁻¹¹ ≈ 0.05 %, and no systematic bias for a channel much
 //!   dimmer than the others, as a shared-exponent format such as RGBE has). Photon powers are
 //!   tiny in absolute terms (a light's flux over millions of photons), so they are stored
-//!   relative to a per-map unit that puts the largest at 2¹⁵, which leaves normal half floats
-//!   down to 2⁻²⁹ of it.
+//!   relative to a per-map unit, a power of two that puts the largest in (2¹⁴, 2¹⁵], which
+//!   leaves normal half floats down to 2⁻²⁹ of it. A power of two, so that records encoded
+//!   against one unit move to a larger one exactly ([`PhotonRecord::in_unit`]): the photon
+//!   pass encodes each chunk of photons as it finishes, before the map's largest is known.
 //! - **Direction**: an octahedral map of the unit sphere onto a square, 8 bits a coordinate
 //!   (error under a degree). The direction only decides which side of a surface a photon lit
 //!   and, in the classic model, its Phong term.
@@ -25,19 +27,36 @@ pub struct PhotonRecord {
 /// The stored value of the largest power component.
 const LARGEST: f32 = 32_768.0;
 
-/// What a stored power of one stands for in a map: chosen from the largest power component.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PowerUnit(f32);
+/// What a stored power of one stands for in a map: a power of two chosen from the largest
+/// power component.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct PowerUnit(pub(crate) f32);
 
 impl PowerUnit {
-    /// The unit for photons whose largest power component is `largest` (non-finite and
-    /// non-positive values give the unit 1).
+    /// The unit for photons whose largest power component is `largest`: the power of two that
+    /// puts it in (2¹⁴, 2¹⁵] (non-finite and non-positive values give the unit 1).
     pub fn for_largest(largest: f32) -> Self {
-        if largest.is_finite() && largest > 0.0 {
-            Self(largest / LARGEST)
-        } else {
-            Self(1.0)
+        if !(largest.is_finite() && largest > 0.0) {
+            return Self(1.0);
         }
+        // 2^e >= largest / 2^15 for the smallest such e; f64 holds every f32 ratio exactly.
+        let ratio = f64::from(largest) / f64::from(LARGEST);
+        let mut e = ratio.log2().ceil() as i32;
+        while 2f64.powi(e) < ratio {
+            e += 1;
+        }
+        while e > -1074 && 2f64.powi(e - 1) >= ratio {
+            e -= 1;
+        }
+        // Units below the smallest normal f32 would make `1 / unit` infinite.
+        Self(2f64.powi(e).max(f64::from(f32::MIN_POSITIVE)) as f32)
+    }
+}
+
+impl Default for PowerUnit {
+    /// The unit 1, as for a map without photons.
+    fn default() -> Self {
+        Self(1.0)
     }
 }
 
@@ -76,6 +95,42 @@ impl PhotonRecord {
     #[inline]
     pub fn direction(&self) -> Vec3 {
         decode_octahedral(self.direction)
+    }
+
+    /// The record encoded against `from` re-encoded against `to`, a unit at least as large:
+    /// exact while the value stays a normal half float (both units are powers of two, so the
+    /// significand is unchanged), rounded to nearest below that, 2⁻²⁹ of the largest.
+    pub fn in_unit(self, from: PowerUnit, to: PowerUnit) -> Self {
+        if from == to {
+            return self;
+        }
+        let ratio = from.0 / to.0;
+        let channel = |bits: u16| f32_to_half(half_to_f32(bits) * ratio);
+        Self {
+            power: self.power.map(channel),
+            direction: self.direction,
+        }
+    }
+
+    /// The record's eight bytes as two words, for storage beside a position
+    /// ([`crate::photon::store`]).
+    #[inline]
+    pub fn to_bits(self) -> [u32; 2] {
+        let [r, g, b] = self.power;
+        let [u, v] = self.direction;
+        [
+            u32::from(r) | u32::from(g) << 16,
+            u32::from(b) | u32::from(u) << 16 | u32::from(v) << 24,
+        ]
+    }
+
+    /// The inverse of [`Self::to_bits`].
+    #[inline]
+    pub fn from_bits([a, b]: [u32; 2]) -> Self {
+        Self {
+            power: [a as u16, (a >> 16) as u16, b as u16],
+            direction: [(b >> 16) as u8, (b >> 24) as u8],
+        }
     }
 }
 
@@ -251,6 +306,57 @@ mod tests {
         assert_eq!(stored(-1.0), 0.0);
         assert_eq!(stored(f32::INFINITY), HALF_MAX * unit.0);
         assert!(stored(1e30).is_finite());
+    }
+
+    #[test]
+    fn units_are_powers_of_two_that_hold_the_largest() {
+        for largest in [
+            1e-30f32,
+            3.0e-6,
+            0.7,
+            1.0,
+            32_768.0,
+            32_769.0,
+            1e30,
+            f32::MAX,
+        ] {
+            let unit = PowerUnit::for_largest(largest);
+            assert_eq!(unit.0.to_bits() & 0x007f_ffff, 0, "{largest}: {unit:?}");
+            let stored = largest / unit.0;
+            assert!(
+                stored > 16_384.0 && stored <= LARGEST,
+                "{largest}: {stored}"
+            );
+        }
+    }
+
+    #[test]
+    fn records_move_to_a_larger_unit_exactly_and_back_by_bits() {
+        let small = PowerUnit::for_largest(1.0);
+        let large = PowerUnit::for_largest(1000.0);
+        let mut rng = Rng::for_item(9, 9, 9);
+        for _ in 0..10_000 {
+            let p = Rgb::new(rng.next_f32(), rng.next_f32() * 0.01, rng.next_f32() * 1e-6);
+            let d = uniform_sphere(rng.next_f32(), rng.next_f32());
+            let record = PhotonRecord::encode(p, d, small);
+            assert_eq!(PhotonRecord::from_bits(record.to_bits()), record);
+            let moved = record.in_unit(small, large);
+            assert_eq!(moved.direction, record.direction);
+            // Exactly the value encoded against the small unit, unless it fell below the large
+            // unit's normal range.
+            for (a, b) in moved
+                .power(large)
+                .to_array()
+                .iter()
+                .zip(record.power(small).to_array())
+            {
+                if b >= 2f32.powi(-14) * large.0 {
+                    assert_eq!(*a, b);
+                } else {
+                    assert!((a - b).abs() <= 2f32.powi(-25) * large.0, "{a} {b}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@
 
 use super::Photon;
 use super::aim::ProjectionMap;
+use super::store::{EncodedChunk, PhotonStore, StoredPhotons};
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Frame, Ray};
 use crate::light::Light;
@@ -25,6 +26,10 @@ const DOMAIN: u64 = 1;
 
 /// Photons traced per parallel work item; fixed, so results do not depend on the thread count.
 const CHUNK: u64 = 4096;
+
+/// Chunks traced in parallel before their photons are appended, in order, to the pass's
+/// output: what bounds the photons held at full size (48 bytes) at once, whatever the count.
+pub const CHUNKS_IN_FLIGHT: u64 = 64;
 
 /// Energy below which a photon carrying on is not worth following.
 const MIN_POWER: f32 = 1e-12;
@@ -154,41 +159,118 @@ enum PassKind {
 /// the specular objects when `photon_aiming` is on), and, in physically based mode with the
 /// global map on, `global_photons` from its settings over all directions for the global map.
 /// `on_chunk` is called with the number of photons finished, for progress reporting.
+///
+/// The photons come back at full precision, for tests of their energy; a render takes them
+/// compactly from [`trace_stored`].
 pub fn trace_photons(
     scene: &Scene,
     caustic_photons: u64,
     on_chunk: &(dyn Fn(u64) + Sync),
 ) -> PhotonPass {
     let mut pass = PhotonPass::default();
-    run_pass(
+    let emitted = trace_passes(
         scene,
-        PassKind::Caustic,
         caustic_photons,
         on_chunk,
-        &mut pass,
+        |part| part,
+        |part: PhotonPass| {
+            pass.photons.extend(part.photons);
+            pass.objects.extend(part.objects);
+            pass.global.extend(part.global);
+        },
     );
-    let settings = &scene.settings;
-    if settings.integrator == Integrator::PhotonMapping && settings.global_map {
-        run_pass(
-            scene,
-            PassKind::Global,
-            settings.global_photons,
-            on_chunk,
-            &mut pass,
-        );
-    }
+    pass.emitted = emitted;
     pass.emitted_energy = light_fluxes(scene).into_iter().sum();
     pass
 }
 
-/// One pass of `total` photons shared among the lights, appended to `pass`.
-fn run_pass(
+/// What the photon pass of a render produced: the maps' photons in their compact form.
+#[derive(Clone, Debug, Default)]
+pub struct StoredPass {
+    /// The caustic map's photons, with the object each landed on if the scene has an
+    /// illumination map (see [`PhotonPass::photons`]).
+    pub caustic: StoredPhotons,
+    /// The global map's photons (see [`PhotonPass::global`]).
+    pub global: StoredPhotons,
+    /// Photons emitted by all lights.
+    pub emitted: u64,
+}
+
+/// [`trace_photons`], storing the photons as each batch of chunks finishes in the maps' final
+/// 20 bytes a photon ([`crate::photon::store`]): a pass of `n` stored photons peaks at 20·n
+/// bytes plus the [`CHUNKS_IN_FLIGHT`] chunks being traced, where collecting them at full
+/// size first took 48·n and more. The same photons as [`trace_photons`], in the same order.
+pub fn trace_stored(
+    scene: &Scene,
+    caustic_photons: u64,
+    on_chunk: &(dyn Fn(u64) + Sync),
+) -> StoredPass {
+    let objects = scene.objects.iter().any(|o| o.map_scale.is_some());
+    let (mut caustic, mut global) = (PhotonStore::new(), PhotonStore::new());
+    let emitted = trace_passes(
+        scene,
+        caustic_photons,
+        on_chunk,
+        |part| {
+            (
+                EncodedChunk::encode(&part.photons, objects.then_some(&part.objects[..])),
+                EncodedChunk::encode(&part.global, None),
+            )
+        },
+        |(c, g)| {
+            caustic.append(c);
+            global.append(g);
+        },
+    );
+    StoredPass {
+        caustic: caustic.finish(),
+        global: global.finish(),
+        emitted,
+    }
+}
+
+/// Runs the caustic pass and, if the scene asks for it, the global one; each chunk's photons
+/// go through `convert` on the thread that traced them, then to `append` in chunk order.
+/// Returns the photons emitted.
+fn trace_passes<C: Send>(
+    scene: &Scene,
+    caustic_photons: u64,
+    on_chunk: &(dyn Fn(u64) + Sync),
+    convert: impl Fn(PhotonPass) -> C + Sync,
+    mut append: impl FnMut(C),
+) -> u64 {
+    let mut emitted = run_pass(
+        scene,
+        PassKind::Caustic,
+        caustic_photons,
+        on_chunk,
+        &convert,
+        &mut append,
+    );
+    let settings = &scene.settings;
+    if settings.integrator == Integrator::PhotonMapping && settings.global_map {
+        emitted += run_pass(
+            scene,
+            PassKind::Global,
+            settings.global_photons,
+            on_chunk,
+            &convert,
+            &mut append,
+        );
+    }
+    emitted
+}
+
+/// One pass of `total` photons shared among the lights, each chunk's photons converted and
+/// appended in order; returns the photons emitted.
+fn run_pass<C: Send>(
     scene: &Scene,
     kind: PassKind,
     total: u64,
     on_chunk: &(dyn Fn(u64) + Sync),
-    pass: &mut PhotonPass,
-) {
+    convert: &(impl Fn(PhotonPass) -> C + Sync),
+    append: &mut impl FnMut(C),
+) -> u64 {
     let counts = photons_per_light(scene, total);
     let seed = scene.settings.seed;
     let physical = scene.settings.integrator == Integrator::PhotonMapping;
@@ -212,50 +294,50 @@ fn run_pass(
         let mut pattern_rng = Rng::for_item(seed, domain, mix64(light_index as u64) ^ u64::MAX);
         let offset = (pattern_rng.next_f32(), pattern_rng.next_f32());
         let chunks = count.div_ceil(CHUNK);
-        let results: Vec<PhotonPass> = (0..chunks)
-            .into_par_iter()
-            .map(|chunk| {
-                let start = chunk * CHUNK;
-                let end = (start + CHUNK).min(count);
-                let mut out = PhotonPass::default();
-                for i in start..end {
-                    let mut rng = Rng::for_item(seed, domain, first_index + i);
-                    let sample = hammersley(i as u32, count as u32, offset);
-                    let Some((ray, power)) = emit(scene, light, &emission, count, sample, &mut rng)
-                    else {
-                        continue;
-                    };
-                    let mut store = |photon: Photon, object: u32, deposit: Deposit| match kind {
-                        PassKind::Caustic if deposit == Deposit::Caustic => {
-                            out.photons.push(photon);
-                            out.objects.push(object);
-                        }
-                        PassKind::Caustic => {}
-                        // Caustic paths are the caustic map's, which holds them far more densely;
-                        // the camera pass adds that map wherever it reads the global one.
-                        PassKind::Global if deposit == Deposit::Global => out.global.push(photon),
-                        PassKind::Global => {}
-                    };
-                    if physical {
-                        trace_physical(scene, ray, power, &mut rng, &mut store);
-                    } else {
-                        trace_one(scene, ray, power, &mut rng, &mut |p, o| {
-                            store(p, o, Deposit::Caustic)
-                        });
+        let trace_chunk = |chunk: u64| {
+            let start = chunk * CHUNK;
+            let end = (start + CHUNK).min(count);
+            let mut out = PhotonPass::default();
+            for i in start..end {
+                let mut rng = Rng::for_item(seed, domain, first_index + i);
+                let sample = hammersley(i as u32, count as u32, offset);
+                let Some((ray, power)) = emit(scene, light, &emission, count, sample, &mut rng)
+                else {
+                    continue;
+                };
+                let mut store = |photon: Photon, object: u32, deposit: Deposit| match kind {
+                    PassKind::Caustic if deposit == Deposit::Caustic => {
+                        out.photons.push(photon);
+                        out.objects.push(object);
                     }
+                    PassKind::Caustic => {}
+                    // Caustic paths are the caustic map's, which holds them far more densely;
+                    // the camera pass adds that map wherever it reads the global one.
+                    PassKind::Global if deposit == Deposit::Global => out.global.push(photon),
+                    PassKind::Global => {}
+                };
+                if physical {
+                    trace_physical(scene, ray, power, &mut rng, &mut store);
+                } else {
+                    trace_one(scene, ray, power, &mut rng, &mut |p, o| {
+                        store(p, o, Deposit::Caustic)
+                    });
                 }
-                on_chunk(end - start);
-                out
-            })
-            .collect();
-        for part in results {
-            pass.photons.extend(part.photons);
-            pass.objects.extend(part.objects);
-            pass.global.extend(part.global);
+            }
+            on_chunk(end - start);
+            convert(out)
+        };
+        for batch in (0..chunks).step_by(CHUNKS_IN_FLIGHT as usize) {
+            let batch_end = (batch + CHUNKS_IN_FLIGHT).min(chunks);
+            let results: Vec<C> = (batch..batch_end)
+                .into_par_iter()
+                .map(trace_chunk)
+                .collect();
+            results.into_iter().for_each(&mut *append);
         }
-        pass.emitted += count;
         first_index += count;
     }
+    first_index
 }
 
 /// Follows one photon of the seed's classic model through the scene, calling `store` for

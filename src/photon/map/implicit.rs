@@ -17,9 +17,18 @@
 //! two threads. `d` is the smallest depth whose leaves hold at most the bucket size, so leaves
 //! hold between half and all of it.
 //!
-//! Positions are copied out of the photons leaf by leaf (12 bytes a photon): each leaf's block
-//! holds its x coordinates, then its y, then its z, so a leaf scan reads one contiguous block
-//! and its distance loop vectorises.
+//! Positions are kept leaf by leaf (12 bytes a photon): each leaf's block holds its x
+//! coordinates, then its y, then its z, so a leaf scan reads one contiguous block and its
+//! distance loop vectorises.
+//!
+//! # Build in place
+//!
+//! The build takes the photons as the photon pass stored them, 20-byte [`Slot`]s (position and
+//! the compact record's bits), and permutes them into tree order where they lie; then the
+//! records are copied out (8 bytes a photon) and the positions rewritten, leaf by leaf, into the
+//! leaf blocks in the front of the same memory, whose tail is then given back. The peak is 28
+//! bytes a photon, 1.4 times the finished map's 20, where copying the photons out into a tree
+//! of their own would need twice it.
 //!
 //! # Split rule
 //!
@@ -50,7 +59,6 @@
 
 use super::Neighbor;
 use crate::geometry::Vec3;
-use crate::photon::Photon;
 use rayon::prelude::*;
 
 /// Default photons per leaf (at most): leaves hold between half and all of it.
@@ -82,13 +90,11 @@ struct Node {
     axis: u32,
 }
 
-/// A photon position with its index in the input, as moved around by the build.
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(16))]
-struct Record {
-    position: [f32; 3],
-    index: u32,
-}
+/// A photon as the build moves it: its position in the first three values, and two values
+/// the tree carries along unread (the bits of the photon's record, see
+/// [`crate::photon::store`]). Plain `f32`s, so that the slots turn into the leaf blocks' `f32`s
+/// in place ([`Vec::into_flattened`]); moving a float never changes its bits.
+pub(crate) type Slot = [f32; 5];
 
 /// An implicit balanced kd-tree over photon positions with bucketed leaves.
 #[derive(Clone, Debug)]
@@ -126,20 +132,24 @@ fn next_up(x: f32) -> f32 {
 }
 
 impl ImplicitKdTree {
-    /// Builds the tree over `photons` with leaves of at most `bucket` photons, and returns it
-    /// with the tree order: element `j` is the index in `photons` of the photon that
-    /// [`Neighbor::index`] `j` refers to.
+    /// Builds the tree over `slots` with leaves of at most `bucket` photons, in place (see
+    /// # Build in place), and returns it with `extract` of every slot in tree order: what
+    /// [`Neighbor::index`] `j` refers to is element `j`.
     ///
-    /// The result depends on the photons alone, not on how many threads build it.
+    /// The result depends on the slots alone, not on how many threads build it.
     ///
     /// # Panics
     /// If `bucket` is 0 or above [`MAX_BUCKET`], or there are more than `u32::MAX` photons.
-    pub(super) fn build(photons: &[Photon], bucket: usize) -> (Self, Vec<u32>) {
+    pub(super) fn build_in_place<R: Send>(
+        mut slots: Vec<Slot>,
+        bucket: usize,
+        extract: impl Fn(&Slot) -> R + Sync + Send,
+    ) -> (Self, Vec<R>) {
         assert!(
             (1..=MAX_BUCKET).contains(&bucket),
             "bucket size {bucket} outside 1..={MAX_BUCKET}"
         );
-        let n = photons.len();
+        let n = slots.len();
         assert!(
             u32::try_from(n).is_ok(),
             "{n} photons do not fit u32 indices"
@@ -147,27 +157,18 @@ impl ImplicitKdTree {
         let depth = depth_for(n, bucket);
         assert!(depth as usize <= MAX_DEPTH);
 
-        let mut records: Vec<Record> = photons
-            .par_iter()
-            .enumerate()
-            .map(|(i, p)| Record {
-                position: p.position.to_array(),
-                index: i as u32,
-            })
-            .collect();
         let mut nodes = vec![Node::default(); (1usize << depth) - 1];
-        let mut coords = vec![0.0; 3 * n];
         let shape = Shape { n, depth };
-        shape.build(&mut records, &mut nodes, &mut coords, 0, 0);
-
-        let order = records.par_iter().map(|r| r.index).collect();
+        shape.build(&mut slots, &mut nodes, 0, 0);
+        let extracted = slots.par_iter().map(extract).collect();
+        let coords = leaf_blocks_in_place(slots, n, depth);
         let tree = Self {
             coords,
             nodes,
             len: n,
             depth,
         };
-        (tree, order)
+        (tree, extracted)
     }
 
     /// The position of photon `index` (in tree order), read from its leaf's block.
@@ -436,34 +437,22 @@ struct Shape {
 }
 
 impl Shape {
-    /// Builds the subtree of node `pos` at `level`, whose photons are `records`, whose preorder
-    /// nodes are `nodes` and whose leaf blocks are `coords`.
-    fn build(
-        self,
-        records: &mut [Record],
-        nodes: &mut [Node],
-        coords: &mut [f32],
-        level: u32,
-        pos: u32,
-    ) {
-        let len = records.len();
+    /// Builds the subtree of node `pos` at `level`, whose photons are `slots` and whose
+    /// preorder nodes are `nodes`, leaving the slots in tree order.
+    fn build(self, slots: &mut [Slot], nodes: &mut [Node], level: u32, pos: u32) {
+        let len = slots.len();
         if level == self.depth {
-            for (i, r) in records.iter().enumerate() {
-                coords[i] = r.position[0];
-                coords[len + i] = r.position[1];
-                coords[2 * len + i] = r.position[2];
-            }
             return;
         }
-        let axis = widest_axis(records);
+        let axis = widest_axis(slots);
         let start = range_start(self.n, level, pos);
         let mid = range_start(self.n, level + 1, 2 * pos + 1) - start;
         // With fewer photons than leaves (tiny maps, small buckets) the right side may be
         // empty: a split at +∞ sends every query left and prunes the right.
         let split = if mid < len {
-            let (_, median, _) = records
-                .select_nth_unstable_by(mid, |a, b| a.position[axis].total_cmp(&b.position[axis]));
-            median.position[axis]
+            let (_, median, _) =
+                slots.select_nth_unstable_by(mid, |a, b| a[axis].total_cmp(&b[axis]));
+            median[axis]
         } else {
             f32::INFINITY
         };
@@ -473,34 +462,58 @@ impl Shape {
         };
         let half = (nodes.len() - 1) / 2;
         let (left_nodes, right_nodes) = nodes[1..].split_at_mut(half);
-        let (left, right) = records.split_at_mut(mid);
-        let (left_coords, right_coords) = coords.split_at_mut(3 * mid);
+        let (left, right) = slots.split_at_mut(mid);
         let (level, pos) = (level + 1, 2 * pos);
         if len >= PARALLEL_MIN {
             rayon::join(
-                || self.build(left, left_nodes, left_coords, level, pos),
-                || self.build(right, right_nodes, right_coords, level, pos + 1),
+                || self.build(left, left_nodes, level, pos),
+                || self.build(right, right_nodes, level, pos + 1),
             );
         } else {
-            self.build(left, left_nodes, left_coords, level, pos);
-            self.build(right, right_nodes, right_coords, level, pos + 1);
+            self.build(left, left_nodes, level, pos);
+            self.build(right, right_nodes, level, pos + 1);
         }
     }
 }
 
-/// The axis along which the bounding box of `records` is widest (x on ties).
+/// Rewrites the positions of `slots` (in tree order) as the leaf blocks of a tree of `depth`
+/// over `n` photons, in the same memory, and gives back the rest of it. Leaf by leaf, front to
+/// back: a leaf's positions are read into a buffer before its block is written, and the block
+/// (`3·lo..3·hi` in floats) ends before the next leaf's slots begin (`5·hi`), so nothing is
+/// overwritten before it is read.
+fn leaf_blocks_in_place(slots: Vec<Slot>, n: usize, depth: u32) -> Vec<f32> {
+    let mut flat = slots.into_flattened();
+    let mut leaf = [0.0f32; 3 * MAX_BUCKET];
+    for j in 0..1u32 << depth {
+        let lo = range_start(n, depth, j);
+        let hi = range_start(n, depth, j + 1);
+        let len = hi - lo;
+        for i in 0..len {
+            let slot = 5 * (lo + i);
+            leaf[i] = flat[slot];
+            leaf[len + i] = flat[slot + 1];
+            leaf[2 * len + i] = flat[slot + 2];
+        }
+        flat[3 * lo..3 * hi].copy_from_slice(&leaf[..3 * len]);
+    }
+    flat.truncate(3 * n);
+    flat.shrink_to_fit();
+    flat
+}
+
+/// The axis along which the bounding box of `slots` is widest (x on ties).
 ///
-/// Large ranges are sampled (about [`EXTENT_SAMPLES`] records, evenly spaced): the axis is a
+/// Large ranges are sampled (about [`EXTENT_SAMPLES`] slots, evenly spaced): the axis is a
 /// heuristic that any choice keeps correct, and a full pass per node would cost as much as the
 /// median selection itself.
-fn widest_axis(records: &[Record]) -> usize {
+fn widest_axis(slots: &[Slot]) -> usize {
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
-    let step = (records.len() / EXTENT_SAMPLES).max(1);
-    for r in records.iter().step_by(step) {
+    let step = (slots.len() / EXTENT_SAMPLES).max(1);
+    for r in slots.iter().step_by(step) {
         for a in 0..3 {
-            lo[a] = lo[a].min(r.position[a]);
-            hi[a] = hi[a].max(r.position[a]);
+            lo[a] = lo[a].min(r[a]);
+            hi[a] = hi[a].max(r[a]);
         }
     }
     let extent = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
@@ -550,12 +563,9 @@ mod tests {
 
     #[test]
     fn widest_axis_ignores_the_flat_one() {
-        let records: Vec<Record> = (0..10_000)
-            .map(|i| Record {
-                position: [(i % 100) as f32, 0.5, (i / 100) as f32 * 1.5],
-                index: i,
-            })
+        let slots: Vec<Slot> = (0..10_000)
+            .map(|i| [(i % 100) as f32, 0.5, (i / 100) as f32 * 1.5, 0.0, i as f32])
             .collect();
-        assert_eq!(widest_axis(&records), 2);
+        assert_eq!(widest_axis(&slots), 2);
     }
 }

@@ -1,0 +1,309 @@
+//! The fuzz corpus as a normal test: every file of `fuzz/corpus/*/` and `fuzz/regressions/*/`
+//! is fed to every reader (TOML scene, Mitsuba XML, OBJ, PLY, EXR, PFM), whichever target found
+//! it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
+//! runs found (docs/reliability.md), so that CI keeps it without a fuzzer or a nightly compiler.
+//!
+//! `cargo test --test fuzz_corpus -- --ignored write_seeds` rewrites `fuzz/seeds/`, the inputs
+//! the fuzzing started from (shipped and test scenes, generated meshes and images).
+
+use caustic::geometry::Transform;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// One reader of bytes, by the name of its fuzz target.
+type Reader = fn(&[u8]) -> bool;
+
+fn toml_scene(data: &[u8]) -> bool {
+    let path = Path::new("/nonexistent-caustic-fuzz/scene.toml");
+    caustic::io::parse_scene_bytes(data.to_vec(), path).is_ok()
+}
+
+fn mitsuba_xml(data: &[u8]) -> bool {
+    let path = Path::new("/nonexistent-caustic-fuzz/scene.xml");
+    caustic::io::parse_scene_bytes(data.to_vec(), path).is_ok()
+}
+
+fn obj(data: &[u8]) -> bool {
+    caustic::io::mesh::parse_obj(data, Path::new("fuzz.obj"), &Transform::IDENTITY).is_ok()
+}
+
+fn ply(data: &[u8]) -> bool {
+    caustic::io::mesh::parse_ply(data, Path::new("fuzz.ply"), &Transform::IDENTITY).is_ok()
+}
+
+fn exr(data: &[u8]) -> bool {
+    caustic::io::image::decode_exr(data, Path::new("fuzz.exr")).is_ok()
+}
+
+fn pfm(data: &[u8]) -> bool {
+    caustic::io::image::decode_pfm(data, Path::new("fuzz.pfm")).is_ok()
+}
+
+const READERS: &[(&str, Reader)] = &[
+    ("toml_scene", toml_scene),
+    ("mitsuba_xml", mitsuba_xml),
+    ("obj", obj),
+    ("ply", ply),
+    ("exr", exr),
+    ("pfm", pfm),
+];
+
+fn fuzz_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz")
+}
+
+/// Every file under `fuzz/<kind>/<target>/`, with its target's name.
+fn files(kind: &str) -> Vec<(String, PathBuf)> {
+    let mut out = Vec::new();
+    let Ok(targets) = std::fs::read_dir(fuzz_dir().join(kind)) else {
+        return out;
+    };
+    for target in targets.flatten() {
+        let name = target.file_name().to_string_lossy().into_owned();
+        for file in std::fs::read_dir(target.path())
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
+            if file.path().is_file() {
+                out.push((name.clone(), file.path()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Feeds every file to every reader; returns how many a target's own reader accepted.
+fn feed(files: &[(String, PathBuf)]) -> usize {
+    let mut accepted = 0;
+    for (target, path) in files {
+        let data = std::fs::read(path).unwrap();
+        for (name, reader) in READERS {
+            let start = Instant::now();
+            let ok = reader(&data);
+            let took = start.elapsed();
+            // The fuzzing ran with a 1 s timeout on an optimised build; a debug-assertion test
+            // build on a loaded machine gets ten times that.
+            assert!(
+                took < Duration::from_secs(10),
+                "{name} took {took:?} on {}",
+                path.display()
+            );
+            if ok && name == target {
+                accepted += 1;
+            }
+        }
+    }
+    accepted
+}
+
+#[test]
+fn every_corpus_file_through_every_reader_without_a_panic() {
+    let corpus = files("corpus");
+    for (target, _) in READERS {
+        assert!(
+            corpus.iter().any(|(t, _)| t == target),
+            "no corpus for the {target} target"
+        );
+    }
+    let accepted = feed(&corpus);
+    // The corpus holds valid inputs of every format too (the seeds), so the readers' success
+    // paths are exercised, not only their errors.
+    assert!(accepted >= READERS.len(), "only {accepted} inputs accepted");
+}
+
+#[test]
+fn every_regression_input_through_every_reader_without_a_panic() {
+    feed(&files("regressions"));
+}
+
+/// Writes the seeds the fuzzing started from into `fuzz/seeds/<target>/`.
+#[test]
+#[ignore = "rewrites fuzz/seeds/; run by hand before a fuzzing campaign"]
+fn write_seeds() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let seeds = fuzz_dir().join("seeds");
+    let put = |target: &str, name: &str, bytes: &[u8]| {
+        let dir = seeds.join(target);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(name), bytes).unwrap();
+    };
+    let copy_all = |target: &str, dir: &Path, ext: &str| {
+        for entry in std::fs::read_dir(dir).unwrap().flatten() {
+            let path = entry.path();
+            if path.extension().is_some_and(|e| e == ext) {
+                let name = path.file_name().unwrap().to_string_lossy().into_owned();
+                put(target, &name, &std::fs::read(&path).unwrap());
+            }
+        }
+    };
+    copy_all("toml_scene", &root.join("scenes"), "toml");
+    copy_all("mitsuba_xml", &root.join("tests/reference"), "xml");
+    put(
+        "mitsuba_xml",
+        "substitutions.xml",
+        br#"<scene version="3.0.0">
+  <default name="spp" value="4"/>
+  <default name="r" value="0.5"/>
+  <integrator type="path"><integer name="max_depth" value="-1"/></integrator>
+  <sensor type="perspective">
+    <float name="fov" value="40"/>
+    <transform name="to_world"><lookat origin="0, 1, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <sampler type="independent"><integer name="sample_count" value="$spp"/></sampler>
+    <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/>
+      <rfilter type="box"/></film>
+  </sensor>
+  <bsdf type="dielectric" id="glass"><string name="int_ior" value="bk7"/></bsdf>
+  <bsdf type="twosided" id="floor"><bsdf type="diffuse"><rgb name="reflectance" value="0.5, 0.4, 0.3"/></bsdf></bsdf>
+  <emitter type="point"><point name="position" x="0" y="3" z="0"/><rgb name="intensity" value="10"/></emitter>
+  <emitter type="spot"><transform name="to_world"><lookat origin="1, 3, 0" target="0, 0, 0"/></transform>
+    <float name="cutoff_angle" value="30"/></emitter>
+  <shape type="sphere"><float name="radius" value="$r"/><ref id="glass"/></shape>
+  <shape type="rectangle"><transform name="to_world"><rotate x="1" angle="-90"/><scale value="4"/></transform><ref id="floor"/></shape>
+  <shape type="cube"><transform name="to_world"><translate x="1.5"/><scale x="0.3" y="0.3" z="0.3"/></transform>
+    <bsdf type="conductor"/></shape>
+  <shape type="cylinder"><float name="radius" value="0.2"/><ref id="glass"/></shape>
+  <shape type="disk"><emitter type="area"><rgb name="radiance" value="2"/></emitter>
+    <transform name="to_world"><translate y="2.5"/><rotate x="1" angle="90"/></transform></shape>
+</scene>
+"#,
+    );
+
+    let cube_obj = "o cube\nv -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv -0.5 0.5 -0.5\nv 0.5 0.5 -0.5\n\
+                    v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv -0.5 0.5 0.5\nv 0.5 0.5 0.5\n\
+                    f 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\nf 1 3 4 2\nf 5 6 8 7\n";
+    put("obj", "cube.obj", cube_obj.as_bytes());
+    put(
+        "obj",
+        "normals.obj",
+        b"mtllib none.mtl\ng tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n\
+          vn 0 0 1\nvn 0 0.6 0.8\nvn 0.6 0 0.8\nusemtl x\nf 1/1/1 2/2/2 3/3/3\nf -3//1 -2//2 -1//3\n",
+    );
+
+    let ply_header = |format: &str, normals: bool| {
+        let mut s = format!("ply\nformat {format} 1.0\ncomment seed\nelement vertex 4\n");
+        s += "property float x\nproperty float y\nproperty double z\n";
+        if normals {
+            s += "property float nx\nproperty float ny\nproperty float nz\n";
+        }
+        s += "element face 2\nproperty list uchar int vertex_indices\n";
+        s += "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+        s
+    };
+    let corners = [
+        [0.0f32, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
+    let mut ascii = ply_header("ascii", true);
+    for c in corners {
+        ascii += &format!("{} {} {} 0 0 1\n", c[0], c[1], c[2]);
+    }
+    ascii += "3 0 1 2\n4 0 1 2 3\n0 1\n";
+    put("ply", "ascii.ply", ascii.as_bytes());
+    for (format, big) in [("binary_little_endian", false), ("binary_big_endian", true)] {
+        let mut bytes = ply_header(format, false).into_bytes();
+        let f = |v: f32| {
+            if big {
+                v.to_be_bytes()
+            } else {
+                v.to_le_bytes()
+            }
+        };
+        let d = |v: f64| {
+            if big {
+                v.to_be_bytes()
+            } else {
+                v.to_le_bytes()
+            }
+        };
+        let i = |v: i32| {
+            if big {
+                v.to_be_bytes()
+            } else {
+                v.to_le_bytes()
+            }
+        };
+        for c in corners {
+            bytes.extend(f(c[0]));
+            bytes.extend(f(c[1]));
+            bytes.extend(d(f64::from(c[2])));
+        }
+        bytes.push(3);
+        for v in [0, 1, 2] {
+            bytes.extend(i(v));
+        }
+        bytes.push(4);
+        for v in [0, 1, 2, 3] {
+            bytes.extend(i(v));
+        }
+        bytes.extend(i(0));
+        bytes.extend(i(1));
+        put("ply", &format!("{format}.ply"), &bytes);
+    }
+
+    // Small EXRs of each compression the `exr` crate writes, scan lines and tiles, f32 and f16.
+    {
+        use exr::prelude::*;
+        let dir = std::env::temp_dir().join(format!("caustic-seeds-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let compressions = [
+            ("uncompressed", Compression::Uncompressed),
+            ("rle", Compression::RLE),
+            ("zips", Compression::ZIP1),
+            ("zip", Compression::ZIP16),
+            ("piz", Compression::PIZ),
+            ("pxr24", Compression::PXR24),
+            ("b44", Compression::B44),
+        ];
+        for (name, compression) in compressions {
+            for tiled in [false, true] {
+                let blocks = if tiled {
+                    Blocks::Tiles(Vec2(4, 4))
+                } else {
+                    Blocks::ScanLines
+                };
+                let encoding = Encoding {
+                    compression,
+                    blocks,
+                    line_order: LineOrder::Increasing,
+                };
+                let file = dir.join("seed.exr");
+                let layer = Layer::new(
+                    (7, 5),
+                    LayerAttributes::named("seed"),
+                    encoding,
+                    SpecificChannels::rgba(|Vec2(x, y): Vec2<usize>| {
+                        (
+                            f16::from_f32(x as f32 * 0.25),
+                            y as f32,
+                            0.5f32,
+                            f16::from_f32(1.0),
+                        )
+                    }),
+                );
+                Image::from_layer(layer).write().to_file(&file).unwrap();
+                let tag = if tiled { "tiled" } else { "lines" };
+                put(
+                    "exr",
+                    &format!("{name}-{tag}.exr"),
+                    &std::fs::read(&file).unwrap(),
+                );
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    let mut colour = b"PF\n3 2\n-1.0\n".to_vec();
+    let mut grey = b"Pf\n3 2\n1.0\n".to_vec();
+    for k in 0..6 {
+        for c in 0..3 {
+            colour.extend((k as f32 + c as f32 * 0.5).to_le_bytes());
+        }
+        grey.extend((k as f32).to_be_bytes());
+    }
+    put("pfm", "colour-le.pfm", &colour);
+    put("pfm", "grey-be.pfm", &grey);
+}
