@@ -26,6 +26,7 @@ pub mod integrator;
 pub mod io;
 pub mod light;
 pub mod material;
+pub mod memory;
 pub mod optics;
 pub mod photon;
 pub mod progress;

@@ -34,9 +34,9 @@ enum Command {
 
 #[derive(clap::Args)]
 struct CompareArgs {
-    /// The image to judge (.exr).
+    /// The image to judge (.exr or .pfm).
     image: PathBuf,
-    /// The reference (.exr), of the same size.
+    /// The reference (.exr or .pfm), of the same size.
     reference: PathBuf,
     /// Leave out the pixels that see glass or mirrors directly in this scene (as a particle
     /// tracer's reference cannot show them).
@@ -128,6 +128,9 @@ struct RenderArgs {
     /// Print the statistics as one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Render even if the estimated peak memory exceeds what the process may use.
+    #[arg(long)]
+    force: bool,
 }
 
 /// A failure and the exit code it maps to.
@@ -188,7 +191,11 @@ fn load(name: &str) -> Result<Scene, LoadError> {
 
 fn render(args: RenderArgs) -> Result<(), Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
-    // Check the output format and folder before spending time on the render.
+    // Check the output path, format and folder before spending time on the render.
+    let check_output = |inputs: &[PathBuf]| {
+        caustic::io::output::check_output(&args.output, inputs).map_err(|e| input(e.into()))
+    };
+    check_output(&[])?;
     caustic::io::image::ImageFormat::from_path(&args.output).map_err(|e| input(e.into()))?;
     let folder = match args.output.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -202,6 +209,10 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         )));
     }
     let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
+    let scene_file = Path::new(&args.scene)
+        .is_file()
+        .then(|| Path::new(&args.scene));
+    check_output(&caustic::io::output::input_files(&scene, scene_file))?;
     args.overrides.apply(&mut scene)?;
     let threads = match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
@@ -209,6 +220,11 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let pool = thread_pool(threads)?;
+    // Before the first photon: refuse a render that cannot fit (docs/reliability.md).
+    let limit = caustic::memory::MemoryLimit::current();
+    let memory = pool
+        .install(|| caustic::memory::check(&scene, limit.filter(|_| !args.force)))
+        .map_err(|e| input(anyhow::anyhow!("{}: {e}", args.scene)))?;
     let progress = if std::io::stderr().is_terminal() && !args.json {
         Progress::terminal()
     } else {
@@ -223,6 +239,7 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
             "scene": args.scene,
             "output": args.output,
             "stats": stats,
+            "memory": {"estimate": memory, "limit": limit},
         });
         println!("{json}");
     } else {
@@ -359,8 +376,8 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
 
 fn compare(args: CompareArgs) -> Result<(), Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
-    let image = caustic::io::image::read_exr(&args.image).map_err(|e| input(e.into()))?;
-    let reference = caustic::io::image::read_exr(&args.reference).map_err(|e| input(e.into()))?;
+    let image = caustic::io::image::read_image(&args.image).map_err(|e| input(e.into()))?;
+    let reference = caustic::io::image::read_image(&args.reference).map_err(|e| input(e.into()))?;
     if (image.width, image.height) != (reference.width, reference.height) {
         return Err(input(anyhow::anyhow!(
             "{} is {}x{} but {} is {}x{}",

@@ -87,7 +87,9 @@ pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh
         return Err(e);
     }
     let normals = (with_normals && !normals.is_empty()).then_some(normals);
-    Mesh::new(positions, normals, indices, transform).map_err(|e| in_file(path, e))
+    Mesh::new(positions, normals, indices, transform)
+        .map(|m| m.with_source(path))
+        .map_err(|e| in_file(path, e))
 }
 
 /// The 1-based line of the `n`-th (1-based) OBJ statement starting with `keyword`, where a
@@ -211,7 +213,9 @@ pub fn parse_ply(bytes: &[u8], path: &Path, transform: &Transform) -> Result<Mes
     let normals = layout
         .normals
         .then(|| vertices.iter().map(|v| v.normal).collect());
-    Mesh::new(positions, normals, indices, transform).map_err(|e| in_file(path, e))
+    Mesh::new(positions, normals, indices, transform)
+        .map(|m| m.with_source(path))
+        .map_err(|e| in_file(path, e))
 }
 
 /// The whole file, or an error naming it; files over [`MAX_MESH_FILE_BYTES`] are refused unread.

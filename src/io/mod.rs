@@ -3,6 +3,7 @@
 pub mod image;
 pub mod mesh;
 pub mod mitsuba;
+pub mod output;
 pub mod scene_toml;
 
 use std::io::Read;

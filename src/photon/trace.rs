@@ -170,7 +170,7 @@ pub fn trace_photons(
     let mut pass = PhotonPass::default();
     let emitted = trace_passes(
         scene,
-        caustic_photons,
+        (caustic_photons, scene.settings.global_photons),
         on_chunk,
         |part| part,
         |part: PhotonPass| {
@@ -209,7 +209,7 @@ pub fn trace_stored(
     let (mut caustic, mut global) = (PhotonStore::new(), PhotonStore::new());
     let emitted = trace_passes(
         scene,
-        caustic_photons,
+        (caustic_photons, scene.settings.global_photons),
         on_chunk,
         |part| {
             (
@@ -229,12 +229,61 @@ pub fn trace_stored(
     }
 }
 
+/// Photons stored per photon emitted, in the caustic map and in the global map, measured by
+/// tracing at most `pilot` photons of each pass the scene asks for (the same photons a render
+/// of that many would trace): what the memory estimate ([`crate::memory`]) scales up.
+pub fn stored_per_emitted(scene: &Scene, pilot: u64) -> StoredRatios {
+    let settings = &scene.settings;
+    let global = settings.integrator == Integrator::PhotonMapping && settings.global_map;
+    let caustic_emitted = settings.photons.min(pilot);
+    let global_emitted = if global {
+        settings.global_photons.min(pilot)
+    } else {
+        0
+    };
+    let (mut caustic, mut global_stored) = (0u64, 0u64);
+    trace_passes(
+        scene,
+        (caustic_emitted, global_emitted),
+        &|_| {},
+        |part| (part.photons.len() as u64, part.global.len() as u64),
+        |(c, g)| {
+            caustic += c;
+            global_stored += g;
+        },
+    );
+    let ratio = |stored: u64, emitted: u64| {
+        if emitted == 0 {
+            0.0
+        } else {
+            stored as f64 / emitted as f64
+        }
+    };
+    StoredRatios {
+        caustic: ratio(caustic, caustic_emitted),
+        global: ratio(global_stored, global_emitted),
+        exact: caustic_emitted == settings.photons
+            && (!global || global_emitted == settings.global_photons),
+    }
+}
+
+/// What [`stored_per_emitted`] measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StoredRatios {
+    /// Caustic-map photons stored per caustic photon emitted.
+    pub caustic: f64,
+    /// Global-map photons stored per global photon emitted (0 without a global map).
+    pub global: f64,
+    /// Whether the pilot traced every photon the render will (so the ratios are exact).
+    pub exact: bool,
+}
+
 /// Runs the caustic pass and, if the scene asks for it, the global one; each chunk's photons
 /// go through `convert` on the thread that traced them, then to `append` in chunk order.
 /// Returns the photons emitted.
 fn trace_passes<C: Send>(
     scene: &Scene,
-    caustic_photons: u64,
+    (caustic_photons, global_photons): (u64, u64),
     on_chunk: &(dyn Fn(u64) + Sync),
     convert: impl Fn(PhotonPass) -> C + Sync,
     mut append: impl FnMut(C),
@@ -252,7 +301,7 @@ fn trace_passes<C: Send>(
         emitted += run_pass(
             scene,
             PassKind::Global,
-            settings.global_photons,
+            global_photons,
             on_chunk,
             &convert,
             &mut append,

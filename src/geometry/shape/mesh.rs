@@ -110,6 +110,8 @@ struct MeshData {
     closed: OnceLock<bool>,
     /// Cumulative areas for sampling; built on first request (only emitters need it).
     areas: OnceLock<AreaTable>,
+    /// The file the mesh was read from, if any: an input a render must not write over.
+    source: Option<std::path::PathBuf>,
 }
 
 /// Triangle areas, summed: for picking a triangle in proportion to its area.
@@ -210,8 +212,23 @@ impl Mesh {
                 bounds,
                 closed: OnceLock::new(),
                 areas: OnceLock::new(),
+                source: None,
             }),
         })
+    }
+
+    /// The mesh, recorded as read from `path` (see [`Mesh::source`]). For a mesh fresh from
+    /// [`Mesh::new`]; one already shared by clones (whose data never change) is left as it is.
+    pub fn with_source(mut self, path: &std::path::Path) -> Self {
+        if let Some(data) = Arc::get_mut(&mut self.data) {
+            data.source = Some(path.to_path_buf());
+        }
+        self
+    }
+
+    /// The file the mesh was read from, if it was read from one.
+    pub fn source(&self) -> Option<&std::path::Path> {
+        self.data.source.as_deref()
     }
 
     /// World-space vertex positions.

@@ -1,0 +1,354 @@
+//! Bad input of every reader class, the limits of the formats, the memory check and the output
+//! protections, through the command line as a user meets them: exit code 2, a message that
+//! names the file (and the line, where there is one) and the limit, and no file left behind.
+//! See docs/reliability.md.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Instant;
+
+/// A fresh, empty directory for one test, under cargo's scratch directory for tests.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("reliability-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn caustic(args: &[&std::ffi::OsStr], env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_caustic"));
+    command.args(args);
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().expect("the binary runs")
+}
+
+/// `caustic render SCENE -o OUTPUT EXTRA...`.
+fn render(scene: &Path, output: &Path, extra: &[&str]) -> Output {
+    let mut args: Vec<&std::ffi::OsStr> = vec![
+        "render".as_ref(),
+        scene.as_os_str(),
+        "-o".as_ref(),
+        output.as_os_str(),
+    ];
+    args.extend(extra.iter().map(std::ffi::OsStr::new));
+    caustic(&args, &[])
+}
+
+/// Checks that `out` failed on bad input with every one of `words` in its message, and that
+/// the directory holds only `expected` files afterwards (nothing written, no temporary left).
+#[track_caller]
+fn assert_refused(out: &Output, dir: &Path, expected: usize, words: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    for w in words {
+        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
+    }
+    let files: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().collect();
+    assert_eq!(files.len(), expected, "files left: {files:?}");
+}
+
+/// A small valid scene whose floor is the mesh `file` if given.
+fn scene_with_mesh(file: Option<&str>) -> String {
+    let mut s = String::from(
+        "[camera]\nposition = [0.0, 2.0, 8.0]\nlook_at = [0.0, 0.0, 0.0]\nwidth = 16\nheight = 12\n\n\
+         [render]\nphotons = 1000\n\n\
+         [[lights]]\ntype = \"point\"\nposition = [0.0, 6.0, 0.0]\nenergy = 10.0\n\n\
+         [materials.floor]\ndiffuse = 0.8\n\n\
+         [materials.glass]\ntransparency = 0.9\nrefractive_index = 1.5\n\n\
+         [[shapes]]\ntype = \"sphere\"\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"glass\"\n",
+    );
+    if let Some(file) = file {
+        s += &format!("\n[[shapes]]\ntype = \"mesh\"\nfile = \"{file}\"\nmaterial = \"floor\"\n");
+    }
+    s
+}
+
+#[test]
+fn a_bad_toml_scene_is_refused_at_its_line() {
+    let dir = scratch("toml");
+    let scene = dir.join("bad.toml");
+    std::fs::write(
+        &scene,
+        scene_with_mesh(None).replace("radius = 1.0", "radius = -1.0"),
+    )
+    .unwrap();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(&out, &dir, 1, &["bad.toml:21:", "shapes[0].radius"]);
+}
+
+#[test]
+fn a_bad_mitsuba_scene_is_refused_at_its_line() {
+    let dir = scratch("xml");
+    let scene = dir.join("bad.xml");
+    std::fs::write(
+        &scene,
+        "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <float name=\"radius\" value=\"-2\"/>\n  </shape>\n</scene>\n",
+    )
+    .unwrap();
+    let out = render(&scene, &dir.join("out.exr"), &[]);
+    assert_refused(&out, &dir, 1, &["bad.xml:3:", "radius"]);
+}
+
+#[test]
+fn a_bad_obj_mesh_is_refused_at_its_line() {
+    let dir = scratch("obj");
+    std::fs::write(
+        dir.join("floor.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n",
+    )
+    .unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, scene_with_mesh(Some("floor.obj"))).unwrap();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(
+        &out,
+        &dir,
+        2,
+        &["scene.toml:", "shapes[1].file", "floor.obj:3:"],
+    );
+}
+
+#[test]
+fn a_bad_ply_mesh_is_refused_at_its_line() {
+    let dir = scratch("ply");
+    let ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+               property float z\nelement face 1\nproperty list uchar int vertex_indices\n\
+               end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+    std::fs::write(dir.join("floor.ply"), ply).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, scene_with_mesh(Some("floor.ply"))).unwrap();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(&out, &dir, 2, &["floor.ply:13:", "vertex 7"]);
+}
+
+#[test]
+fn a_ply_header_over_the_vertex_limit_is_refused_at_its_line() {
+    let dir = scratch("ply-limit");
+    let ply = "ply\nformat binary_little_endian 1.0\ncomment huge\nelement vertex 4000000000\n\
+               property float x\nproperty float y\nproperty float z\nelement face 1\n\
+               property list uchar int vertex_indices\nend_header\n";
+    std::fs::write(dir.join("huge.ply"), ply).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, scene_with_mesh(Some("huge.ply"))).unwrap();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(
+        &out,
+        &dir,
+        2,
+        &["huge.ply:4:", "4000000000 vertices", "at most 100_000_000"],
+    );
+}
+
+#[test]
+fn a_ply_header_claiming_more_than_the_file_holds_is_refused() {
+    let dir = scratch("ply-short");
+    let ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n\
+               property float y\nproperty float z\nelement face 90000000\n\
+               property list uchar int vertex_indices\nend_header\n";
+    let mut bytes = ply.as_bytes().to_vec();
+    bytes.extend([0u8; 36]);
+    std::fs::write(dir.join("short.ply"), bytes).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, scene_with_mesh(Some("short.ply"))).unwrap();
+    let start = Instant::now();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(&out, &dir, 2, &["short.ply:7:", "90000000 entries"]);
+    assert!(start.elapsed().as_secs() < 10);
+}
+
+#[test]
+fn too_many_lights_are_refused_at_the_first_one_too_many() {
+    let dir = scratch("lights");
+    let mut text = scene_with_mesh(None);
+    let lights_before = text.matches('\n').count();
+    for _ in 0..10_001 {
+        text += "\n[[lights]]\ntype = \"point\"\nposition = [0.0, 6.0, 0.0]\nenergy = 1.0\n";
+    }
+    let scene = dir.join("many.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    // One light in the base scene, so the 10 000th added is lights[10000]: each takes 5 lines.
+    let line = lights_before + 1 + 9_999 * 5 + 2;
+    assert_refused(
+        &out,
+        &dir,
+        1,
+        &[&format!("many.toml:{line}:"), "lights[10000]", "10_000"],
+    );
+}
+
+#[test]
+fn a_scene_file_over_the_size_limit_is_refused_unread() {
+    let dir = scratch("size");
+    let scene = dir.join("big.toml");
+    // Sparse: 65 MiB that take no disk space and are never read.
+    std::fs::File::create(&scene)
+        .unwrap()
+        .set_len(65 << 20)
+        .unwrap();
+    let start = Instant::now();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(&out, &dir, 1, &["big.toml:1:1:", "larger than 64 MiB"]);
+    assert!(start.elapsed().as_secs() < 10);
+}
+
+/// A bad EXR and a bad PFM given to `caustic compare`: exit 2, the file named.
+#[test]
+fn bad_input_images_are_refused_with_the_file_named() {
+    let dir = scratch("images");
+    let good = dir.join("good.pfm");
+    let mut pfm = b"PF\n2 1\n-1.0\n".to_vec();
+    pfm.extend([0u8; 24]);
+    std::fs::write(&good, &pfm).unwrap();
+    let cases: [(&str, Vec<u8>, &str); 4] = [
+        (
+            "bad.exr",
+            b"v/1\x01 not an exr".to_vec(),
+            "not a valid OpenEXR file",
+        ),
+        (
+            "short.pfm",
+            b"PF\n2 1\n-1.0\n\0\0".to_vec(),
+            "holds 24 bytes of data, found 2",
+        ),
+        (
+            "huge.pfm",
+            b"PF\n100000 100000\n-1.0\n".to_vec(),
+            "at most 16384 pixels wide",
+        ),
+        (
+            "nan.pfm",
+            {
+                let mut p = b"PF\n1 1\n-1.0\n".to_vec();
+                p.extend(f32::NAN.to_le_bytes());
+                p.extend([0u8; 8]);
+                p
+            },
+            "pixel (0, 0) is not finite",
+        ),
+    ];
+    for (name, bytes, message) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let out = caustic(
+            &["compare".as_ref(), path.as_os_str(), good.as_os_str()],
+            &[],
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(
+            stderr.contains(name) && stderr.contains(message),
+            "{name}: {stderr}"
+        );
+    }
+    let out = caustic(
+        &["compare".as_ref(), good.as_os_str(), good.as_os_str()],
+        &[],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds() {
+    let dir = scratch("memory");
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, scene_with_mesh(None)).unwrap();
+    let output = dir.join("out.png");
+    let args: Vec<&std::ffi::OsStr> = vec![
+        "render".as_ref(),
+        scene.as_os_str(),
+        "-o".as_ref(),
+        output.as_os_str(),
+        "--photons".as_ref(),
+        "4000000000".as_ref(),
+    ];
+    let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", "200M")]);
+    assert_refused(
+        &out,
+        &dir,
+        1,
+        &[
+            "scene.toml",
+            "needs about",
+            "200 MiB",
+            "CAUSTIC_MEMORY_LIMIT",
+            "at most --photons",
+            "--force",
+        ],
+    );
+    // The largest count it names does fit.
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let fits = stderr
+        .split("at most --photons ")
+        .nth(1)
+        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|n| n.parse::<u64>().ok())
+        .expect("a photon count");
+    let mut s = caustic::io::load_scene(&scene).unwrap();
+    s.settings.photons = fits;
+    let limit = caustic::memory::MemoryLimit {
+        bytes: 200 << 20,
+        source: caustic::memory::LimitSource::Environment,
+    };
+    assert!(caustic::memory::check(&s, Some(limit)).is_ok());
+    s.settings.photons = fits + fits / 50 + 1;
+    assert!(caustic::memory::check(&s, Some(limit)).is_err());
+
+    // The check itself, before any photon of the render: well under 100 ms.
+    s.settings.photons = 4_000_000_000;
+    let start = Instant::now();
+    let refused = caustic::memory::check(&s, Some(limit)).unwrap_err();
+    let took = start.elapsed();
+    assert!(took.as_millis() < 100, "the check took {took:?}");
+    assert!(refused.estimate.peak_bytes > 200 << 20);
+}
+
+#[test]
+fn the_output_may_not_be_an_input_or_a_directory() {
+    let dir = scratch("outputs");
+    let obj = "v -5 -1 -5\nv 5 -1 -5\nv 0 -1 5\nf 1 3 2\n";
+    std::fs::write(dir.join("floor.obj"), obj).unwrap();
+    // A scene file whose name is an image's: any name but .xml is read as TOML.
+    let scene = dir.join("scene.exr");
+    let text = scene_with_mesh(Some("floor.obj"));
+    std::fs::write(&scene, &text).unwrap();
+    let sub = dir.join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    std::fs::hard_link(&scene, dir.join("link.pfm")).unwrap();
+    for (output, words) in [
+        (
+            sub.join("../scene.exr"),
+            vec!["would overwrite the input file", "scene.exr"],
+        ),
+        (
+            dir.join("link.pfm"),
+            vec!["would overwrite the input file", "scene.exr"],
+        ),
+        (sub.clone(), vec!["is a directory"]),
+    ] {
+        let out = render(&scene, &output, &["--photons", "100"]);
+        assert_refused(&out, &dir, 4, &words);
+        assert!(std::fs::read_dir(&sub).unwrap().next().is_none());
+    }
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), text);
+    // The mesh is an input too.
+    let loaded = caustic::io::load_scene(&scene).unwrap();
+    let inputs = caustic::io::output::input_files(&loaded, Some(&scene));
+    assert_eq!(inputs, vec![scene.clone(), dir.join("floor.obj")]);
+    assert!(caustic::io::output::check_output(&dir.join("floor.obj"), &inputs).is_err());
+    // And a render beside them works.
+    let out = render(&scene, &dir.join("out.pfm"), &["--photons", "100"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
