@@ -7,7 +7,7 @@
 //!   the chunks in flight at full size;
 //! - **map build**: both maps built at once, 28 bytes a stored photon (the build's peak, 1.4
 //!   times the finished map);
-//! - **camera pass**: the finished maps, the tiles and the image (12 bytes a pixel each) and the
+//! - **camera pass**: the finished maps, the tiles and the image (16 bytes a pixel each) and the
 //!   encoded output;
 //!
 //! each on top of what the process holds before the render: a fixed base (the program, its
@@ -172,11 +172,12 @@ pub fn scene_bytes(scene: &Scene) -> u64 {
     (meshes + objects) as u64
 }
 
-/// Bytes the image costs at the end of the camera pass: the tiles and the image (12 bytes a
-/// pixel each), then the encoded output (at most 16 bytes a pixel, an uncompressed EXR).
+/// Bytes the image costs at the end of the camera pass: the tiles and the image (16 bytes a
+/// pixel each, SIMD-aligned RGB), then the encoded output (at most 16 bytes a pixel, an
+/// uncompressed EXR).
 pub fn image_bytes(width: u32, height: u32) -> u64 {
     let pixels = u64::from(width) * u64::from(height);
-    pixels * (12 + 12 + 16)
+    pixels * (16 + 16 + 16)
 }
 
 /// Where a memory limit came from.

@@ -113,9 +113,11 @@ pub struct ReadError {
 /// Largest width or height of an image read (EXR or PFM input to `caustic compare`, later
 /// textures): the largest image caustic renders.
 pub const MAX_INPUT_IMAGE_SIZE: u32 = crate::io::scene_toml::MAX_IMAGE_SIZE;
-/// Most pixels in an image read: 2²⁶ (8192 × 8192), 768 MiB as linear RGB in memory.
-pub const MAX_INPUT_IMAGE_PIXELS: u64 = 1 << 26;
-/// Largest image file read, in bytes: 2 GiB (an uncompressed 2²⁶-pixel RGBA float EXR is 1 GiB).
+/// Most pixels in an image read: 2²⁵ (8192 × 4096), 512 MiB as linear RGB in memory (16
+/// bytes a pixel) and 384 MiB more while an EXR is decoded.
+pub const MAX_INPUT_IMAGE_PIXELS: u64 = 1 << 25;
+/// Largest image file read, in bytes: 2 GiB (an uncompressed 2²⁵-pixel RGBA float EXR is
+/// 512 MiB).
 pub const MAX_INPUT_IMAGE_FILE_BYTES: u64 = 2 << 30;
 
 /// Reads an image by its extension: `.exr` ([`read_exr`]) or `.pfm` ([`read_pfm`]).
@@ -206,16 +208,20 @@ pub fn decode_exr(bytes: &[u8], path: &Path) -> Result<Image, ReadError> {
         .no_deep_data()
         .largest_resolution_level()
         .rgba_channels(
+            // Zeroed floats, not a filled `Vec<Rgb>`: the allocator hands out untouched zero
+            // pages, so a header that claims a large image over a few bytes of data fails
+            // without first writing hundreds of megabytes.
             |resolution, _| {
                 (
                     resolution.width(),
-                    vec![crate::color::Rgb::ZERO; resolution.width() * resolution.height()],
+                    vec![0.0f32; 3 * resolution.width() * resolution.height()],
                 )
             },
-            |(width, pixels): &mut (usize, Vec<crate::color::Rgb>),
+            |(width, values): &mut (usize, Vec<f32>),
              position,
              (r, g, b, _a): (f32, f32, f32, f32)| {
-                pixels[position.y() * *width + position.x()] = crate::color::Rgb::new(r, g, b);
+                let i = 3 * (position.y() * *width + position.x());
+                values[i..i + 3].copy_from_slice(&[r, g, b]);
             },
         )
         .first_valid_layer()
@@ -223,7 +229,11 @@ pub fn decode_exr(bytes: &[u8], path: &Path) -> Result<Image, ReadError> {
         .from_buffered(std::io::Cursor::new(bytes))
         .map_err(error)?;
     let size = image.layer_data.size;
-    let (_, pixels) = image.layer_data.channel_data.pixels;
+    let (_, values) = image.layer_data.channel_data.pixels;
+    let pixels = values
+        .chunks_exact(3)
+        .map(|c| crate::color::Rgb::new(c[0], c[1], c[2]))
+        .collect();
     check_finite(
         crate::film::Image {
             width: size.width() as u32,

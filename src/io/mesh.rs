@@ -33,6 +33,20 @@ pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh
         single_index: true,
         ..Default::default()
     };
+    // Face indices are checked first, by a scan of our own: `tobj` computes offsets from
+    // them without overflow checks (found by fuzzing, `fuzz/regressions/obj/`).
+    if let Some(line) = std::str::from_utf8(text)
+        .ok()
+        .and_then(|t| locate_obj_error(t, &tobj::LoadError::FaceVertexOutOfBounds))
+    {
+        return Err(MeshError::Parse {
+            path: path.to_path_buf(),
+            line: Some(line),
+            message: "not a valid OBJ file: a face has fewer than 3 corners or refers to a \
+                      vertex, texture coordinate or normal that does not exist"
+                .into(),
+        });
+    }
     // Materials are not ours to read: `mtllib` lines are skipped.
     let (models, _) = tobj::load_obj_buf(&mut &text[..], &options, |_| {
         Err(tobj::LoadError::OpenFileFailed)
