@@ -3,8 +3,9 @@
 //!
 //! The estimate follows the render's phases and takes the largest:
 //!
-//! - **photon pass**: the photons stored so far, 20 bytes each ([`crate::photon::store`]), plus
-//!   the chunks in flight at full size;
+//! - **photon pass**: the photons stored so far, 20 bytes each ([`crate::photon::store`]), 4
+//!   more for the object each landed on in scenes with illumination maps, plus the chunks in
+//!   flight at full size;
 //! - **map build**: both maps built at once, 28 bytes a stored photon (the build's peak, 1.4
 //!   times the finished map);
 //! - **camera pass**: the finished maps, the tiles and the image (16 bytes a pixel each) and the
@@ -74,7 +75,10 @@ struct Model {
     fixed: u64,
     image: u64,
     caustic_ratio: f64,
+    global_ratio: f64,
     global_stored: f64,
+    /// Whether the pass keeps each caustic photon's object (for illumination maps).
+    objects: bool,
     exact: bool,
 }
 
@@ -92,7 +96,9 @@ impl Model {
             fixed: BASE_BYTES + scene_bytes(scene),
             image: image_bytes(scene.camera.width, scene.camera.height),
             caustic_ratio: ratios.caustic,
+            global_ratio: if global { ratios.global } else { 0.0 },
             global_stored,
+            objects: scene.objects.iter().any(|o| o.map_scale.is_some()),
             exact: ratios.exact,
         }
     }
@@ -103,12 +109,13 @@ impl Model {
         let global = self.global_stored.round() as u64;
         let stored = caustic + global;
         let in_flight = {
-            let emitted = CHUNKS_IN_FLIGHT * CHUNK_PHOTONS;
-            let per = self.caustic_ratio.max(self.global_stored / emitted as f64);
-            (per * emitted as f64) as u64 * IN_FLIGHT_BYTES_PER_PHOTON
+            let emitted = (CHUNKS_IN_FLIGHT * CHUNK_PHOTONS) as f64;
+            let per = self.caustic_ratio.max(self.global_ratio);
+            (per * emitted) as u64 * IN_FLIGHT_BYTES_PER_PHOTON
         };
         let final_maps = stored * BYTES_PER_STORED_PHOTON as u64;
-        let photon_pass = final_maps + in_flight;
+        let objects = if self.objects { caustic * 4 } else { 0 };
+        let photon_pass = final_maps + objects + in_flight;
         let build = stored * BUILD_BYTES_PER_PHOTON;
         let camera = final_maps + self.image;
         let peak = self.fixed + photon_pass.max(build).max(camera);
@@ -172,12 +179,12 @@ pub fn scene_bytes(scene: &Scene) -> u64 {
     (meshes + objects) as u64
 }
 
-/// Bytes the image costs at the end of the camera pass: the tiles and the image (16 bytes a
-/// pixel each, SIMD-aligned RGB), then the encoded output (at most 16 bytes a pixel, an
-/// uncompressed EXR).
+/// Bytes the image costs at the end of the camera pass: the tiles and the image, 16 bytes a
+/// pixel each (SIMD-aligned RGB), both held while the tiles are copied in; the encoded output
+/// (at most 12 bytes a pixel, float RGB) comes after the tiles are freed.
 pub fn image_bytes(width: u32, height: u32) -> u64 {
     let pixels = u64::from(width) * u64::from(height);
-    pixels * (16 + 16 + 16)
+    pixels * (16 + 16)
 }
 
 /// Where a memory limit came from.

@@ -90,9 +90,11 @@ pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
     let photon_tracing_ms = millis(start);
 
     let build_start = Instant::now();
+    let mut pass = pass;
     let caustic = &pass.caustic;
     let illumination =
         build_illumination_maps(scene, caustic.iter().zip(caustic.objects().iter().copied()));
+    pass.caustic.drop_objects();
     let photons_stored = pass.caustic.len() as u64;
     let global_photons_stored = pass.global.len() as u64;
     let physical = settings.integrator == Integrator::PhotonMapping;

@@ -307,3 +307,32 @@ fn write_seeds() {
     put("pfm", "colour-le.pfm", &colour);
     put("pfm", "grey-be.pfm", &grey);
 }
+
+fn regression(path: &str) -> Vec<u8> {
+    std::fs::read(fuzz_dir().join("regressions").join(path)).unwrap()
+}
+
+/// Found by the `obj` target: a texture-coordinate index counted back past the first one made
+/// `tobj` multiply a wrapped index (an overflow panic with debug assertions, a wrong read
+/// without). Faces are now checked before `tobj` sees them.
+#[test]
+fn an_obj_face_index_before_the_first_element_is_an_error_at_its_line() {
+    let data = regression("obj/tobj-index-overflow.obj");
+    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("fuzz.obj:10: "), "{e}");
+    assert!(e.contains("does not exist"), "{e}");
+}
+
+/// Found by the `exr` target: a 569-byte file whose header claims a large image took seconds
+/// filling the pixel buffer before the decoder noticed the data were missing. The buffer is now
+/// zeroed memory the allocator hands out untouched, and the pixel limit is 2^25.
+#[test]
+fn an_exr_header_claiming_a_large_image_over_a_few_bytes_fails_fast() {
+    let data = regression("exr/large-header-few-bytes.exr");
+    let start = Instant::now();
+    assert!(caustic::io::image::decode_exr(&data, Path::new("fuzz.exr")).is_err());
+    let took = start.elapsed();
+    assert!(took < Duration::from_secs(1), "{took:?}");
+}

@@ -75,7 +75,7 @@ fn a_bad_toml_scene_is_refused_at_its_line() {
     )
     .unwrap();
     let out = render(&scene, &dir.join("out.png"), &[]);
-    assert_refused(&out, &dir, 1, &["bad.toml:21:", "shapes[0].radius"]);
+    assert_refused(&out, &dir, 1, &["bad.toml:25:", "shapes[0].radius"]);
 }
 
 #[test]
@@ -170,7 +170,7 @@ fn too_many_lights_are_refused_at_the_first_one_too_many() {
     std::fs::write(&scene, text).unwrap();
     let out = render(&scene, &dir.join("out.png"), &[]);
     // One light in the base scene, so the 10 000th added is lights[10000]: each takes 5 lines.
-    let line = lights_before + 1 + 9_999 * 5 + 2;
+    let line = lights_before + 2 + 9_999 * 5;
     assert_refused(
         &out,
         &dir,

@@ -179,6 +179,12 @@ impl StoredPhotons {
         &self.objects
     }
 
+    /// Frees the objects (once the illumination maps, their only reader, are built), so that
+    /// the map build does not hold them beside its own peak.
+    pub fn drop_objects(&mut self) {
+        self.objects = Vec::new();
+    }
+
     /// Bytes held (the slots' capacity and the objects).
     pub fn heap_bytes(&self) -> usize {
         self.slots.capacity() * size_of::<Slot>() + self.objects.capacity() * size_of::<u32>()
