@@ -6,7 +6,7 @@
 
 use super::scene_toml::grouped;
 use crate::geometry::shape::{Mesh, MeshError};
-use crate::geometry::{Transform, Vec3};
+use crate::geometry::{Transform, Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Encoding, Header, Property, PropertyAccess, PropertyType, ScalarType};
 use std::path::Path;
@@ -19,15 +19,51 @@ pub const MAX_MESH_VERTICES: usize = 100_000_000;
 /// 80 bytes with its share of the mesh's BVH.
 pub const MAX_MESH_TRIANGLES: usize = 100_000_000;
 
-/// Reads a Wavefront OBJ file: every object and group in it becomes part of one mesh, polygons
-/// are split into triangles, and vertex normals (`vn`) are used if every face has them (a mesh
-/// has normals everywhere or nowhere). Materials and texture coordinates are ignored.
+/// How to read an OBJ file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ObjOptions {
+    /// Whether to turn texture coordinates upside down, `v ↦ 1 - v` (Mitsuba's
+    /// `flip_tex_coords`, default true): OBJ files put `v = 0` at the bottom of the image, the
+    /// bitmap textures at the top.
+    pub flip_tex_coords: bool,
+}
+
+impl Default for ObjOptions {
+    fn default() -> Self {
+        Self {
+            flip_tex_coords: true,
+        }
+    }
+}
+
+/// Reads a Wavefront OBJ file with the default [`ObjOptions`] (Mitsuba's).
 pub fn load_obj(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
-    parse_obj(&read(path)?, path, transform)
+    load_obj_with(path, transform, &ObjOptions::default())
+}
+
+/// Reads a Wavefront OBJ file: every object and group in it becomes part of one mesh, polygons
+/// are split into triangles, and vertex normals (`vn`) and texture coordinates (`vt`) are each
+/// used if every face has them (a mesh has them everywhere or nowhere). Materials are ignored.
+pub fn load_obj_with(
+    path: &Path,
+    transform: &Transform,
+    obj: &ObjOptions,
+) -> Result<Mesh, MeshError> {
+    parse_obj_with(&read(path)?, path, transform, obj)
 }
 
 /// [`load_obj`] of the bytes of a file; `path` names it in errors.
 pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
+    parse_obj_with(text, path, transform, &ObjOptions::default())
+}
+
+/// [`load_obj_with`] of the bytes of a file; `path` names it in errors.
+pub fn parse_obj_with(
+    text: &[u8],
+    path: &Path,
+    transform: &Transform,
+    obj: &ObjOptions,
+) -> Result<Mesh, MeshError> {
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
@@ -61,8 +97,12 @@ pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh
     let with_normals = models
         .iter()
         .all(|m| m.mesh.indices.is_empty() || !m.mesh.normals.is_empty());
+    let with_uvs = models.iter().all(|m| {
+        m.mesh.indices.is_empty() || m.mesh.texcoords.len() / 2 == m.mesh.positions.len() / 3
+    });
     let mut positions = Vec::new();
     let mut normals = Vec::new();
+    let mut uvs = Vec::new();
     let mut indices = Vec::new();
     for model in &models {
         let m = &model.mesh;
@@ -78,6 +118,16 @@ pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh
                     .chunks_exact(3)
                     .map(|n| Vec3::new(n[0], n[1], n[2])),
             );
+        }
+        if with_uvs {
+            uvs.extend(m.texcoords.chunks_exact(2).map(|t| {
+                let v = if obj.flip_tex_coords {
+                    1.0 - t[1]
+                } else {
+                    t[1]
+                };
+                Vec2::new(t[0], v)
+            }));
         }
         indices.extend(
             m.indices
@@ -101,7 +151,8 @@ pub fn parse_obj(text: &[u8], path: &Path, transform: &Transform) -> Result<Mesh
         return Err(e);
     }
     let normals = (with_normals && !normals.is_empty()).then_some(normals);
-    Mesh::new(positions, normals, indices, transform)
+    let uvs = (with_uvs && !uvs.is_empty()).then_some(uvs);
+    Mesh::with_uvs(positions, normals, uvs, indices, transform)
         .map(|m| m.with_source(path))
         .map_err(|e| in_file(path, e))
 }
@@ -121,7 +172,8 @@ fn nth_statement_line(text: &[u8], keyword: &str, n: usize) -> Option<usize> {
 }
 
 /// Reads a PLY file, ASCII or binary (little- or big-endian): the `vertex` element's `x y z`
-/// (any numeric type) and, if all three are present, `nx ny nz`; the `face` element's
+/// (any numeric type), if all three are present `nx ny nz`, and texture coordinates under
+/// any of the names Mitsuba reads (`u v`, `s t`, `texture_u texture_v`); the `face` element's
 /// `vertex_indices` (or `vertex_index`) lists of any integer type, polygons split into
 /// triangle fans. Other elements and properties are skipped.
 pub fn load_ply(path: &Path, transform: &Transform) -> Result<Mesh, MeshError> {
@@ -227,7 +279,8 @@ pub fn parse_ply(bytes: &[u8], path: &Path, transform: &Transform) -> Result<Mes
     let normals = layout
         .normals
         .then(|| vertices.iter().map(|v| v.normal).collect());
-    Mesh::new(positions, normals, indices, transform)
+    let uvs = layout.uvs.then(|| vertices.iter().map(|v| v.uv).collect());
+    Mesh::with_uvs(positions, normals, uvs, indices, transform)
         .map(|m| m.with_source(path))
         .map_err(|e| in_file(path, e))
 }
@@ -349,7 +402,11 @@ fn split_line(message: &str) -> (Option<usize>, String) {
 /// What a PLY header provides, checked before any data are read.
 struct Layout {
     normals: bool,
+    uvs: bool,
 }
+
+/// The pairs of vertex properties that hold texture coordinates, as Mitsuba names them.
+const UV_NAMES: [(&str, &str); 3] = [("u", "v"), ("s", "t"), ("texture_u", "texture_v")];
 
 impl Layout {
     fn of(header: &Header) -> Result<Self, String> {
@@ -373,6 +430,10 @@ impl Layout {
             .iter()
             .map(|n| scalar(n))
             .collect::<Result<Vec<bool>, String>>()?;
+        let mut uvs = false;
+        for (u, v) in UV_NAMES {
+            uvs |= scalar(u)? && scalar(v)?;
+        }
         let face = header
             .elements
             .get("face")
@@ -388,6 +449,7 @@ impl Layout {
             )),
             PropertyType::List(..) => Ok(Self {
                 normals: normal.iter().all(|&n| n),
+                uvs,
             }),
             PropertyType::Scalar(_) => Err(format!(
                 "face property `{}` is a single number; it must be a list of vertex indices",
@@ -432,6 +494,7 @@ fn integers(p: Property) -> Option<Vec<i64>> {
 struct Vertex {
     position: Vec3,
     normal: Vec3,
+    uv: Vec2,
 }
 
 impl PropertyAccess for Vertex {
@@ -439,10 +502,21 @@ impl PropertyAccess for Vertex {
         Self {
             position: Vec3::ZERO,
             normal: Vec3::ZERO,
+            uv: Vec2::ZERO,
         }
     }
 
     fn set_property(&mut self, name: &str, property: Property) {
+        if let Some(axis) = UV_NAMES
+            .iter()
+            .find_map(|&(u, v)| (name == u).then_some(0).or((name == v).then_some(1)))
+        {
+            // The header check made these scalars where they count.
+            if let Some(value) = number(&property) {
+                self.uv[axis] = value as f32;
+            }
+            return;
+        }
         let (target, axis) = match name {
             "x" => (&mut self.position, 0),
             "y" => (&mut self.position, 1),

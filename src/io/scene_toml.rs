@@ -15,7 +15,7 @@
 //! check again.
 
 use super::SceneError;
-use crate::camera::Camera;
+use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
@@ -58,6 +58,8 @@ pub const MAX_MATERIALS: usize = 100_000;
 /// Most triangles in all of a scene's meshes together (each mesh file also has its own limit,
 /// [`crate::io::mesh::MAX_MESH_TRIANGLES`]): about 16 GiB with their trees.
 pub const MAX_SCENE_TRIANGLES: usize = 200_000_000;
+/// Most passes of a progressive render.
+pub const MAX_PASSES: u32 = 1 << 24;
 
 /// Parses and validates a TOML scene; `file` names the file in errors.
 pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
@@ -156,6 +158,10 @@ const CAMERA: Schema = Schema {
         "height",
         "samples_per_pixel",
         "background",
+        "model",
+        "aperture_radius",
+        "focus_distance",
+        "view_height",
     ],
 };
 const RENDER: Schema = Schema {
@@ -175,6 +181,12 @@ const RENDER: Schema = Schema {
         "global_map",
         "global_gather_count",
         "final_gather_rays",
+        "passes",
+        "photons_per_pass",
+        "initial_radius",
+        "radius_alpha",
+        "rr_depth",
+        "caustic_map",
     ],
 };
 const MATERIAL: Schema = Schema {
@@ -300,6 +312,7 @@ const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
 const INTEGRATORS: &[(&str, Integrator)] = &[
     ("whitted", Integrator::Whitted),
     ("photon-mapping", Integrator::PhotonMapping),
+    ("progressive", Integrator::Progressive),
 ];
 
 /// The kinds of shape, by their `type`.
@@ -340,6 +353,21 @@ impl ShapeKind {
         }
     }
 }
+
+/// The camera models of `[camera] model`.
+#[derive(Clone, Copy)]
+enum CameraModel {
+    Pinhole,
+    ThinLens,
+    Orthographic,
+}
+
+/// The values of `model`.
+const CAMERA_MODELS: &[(&str, CameraModel)] = &[
+    ("pinhole", CameraModel::Pinhole),
+    ("thin_lens", CameraModel::ThinLens),
+    ("orthographic", CameraModel::Orthographic),
+];
 
 /// The values of `caustic_lookup`.
 const CAUSTIC_LOOKUPS: &[(&str, CausticLookup)] = &[
@@ -604,6 +632,11 @@ impl<'a, 'i> Table<'a, 'i> {
             (None, Some(value)) => Ok(Num { value, at }),
             (None, None) => Err(self.missing(name, "a number")),
         }
+    }
+
+    /// Whether field `name` is given.
+    fn has(&self, name: &str) -> bool {
+        self.get(name).is_some()
     }
 
     /// Field `name`, if given, as a finite number.
@@ -978,14 +1011,54 @@ fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
             show_vector(forward)
         )));
     }
-    let camera = Camera {
-        position: position.value,
-        look_at: look_at.value,
-        up: up.value,
-        fov_y_degrees: fov,
-        width,
-        height,
+    let mut camera = Camera::pinhole(position.value, look_at.value, up.value, fov, width, height);
+    let model = choice(
+        t,
+        "model",
+        "camera model",
+        CAMERA_MODELS,
+        CameraModel::Pinhole,
+    )?;
+    let only_for = |name: &str, model: &str| -> Read<()> {
+        match t.get(name) {
+            Some(_) => Err(t
+                .at(name)
+                .problem(format!("applies to `model = \"{model}\"` cameras only"))),
+            None => Ok(()),
+        }
     };
+    match model {
+        CameraModel::Pinhole => {
+            only_for("aperture_radius", "thin_lens")?;
+            only_for("focus_distance", "thin_lens")?;
+            only_for("view_height", "orthographic")?;
+        }
+        CameraModel::ThinLens => {
+            only_for("view_height", "orthographic")?;
+            let aperture_radius = t
+                .number("aperture_radius", None)?
+                .check(|r| r > 0.0, "greater than 0")?;
+            // In focus by default: the plane through `look_at`.
+            let focus_distance = t
+                .number("focus_distance", Some(view.length()))?
+                .check(|d| d > 0.0, "greater than 0")?;
+            camera.projection = Projection::ThinLens {
+                fov_y_degrees: fov,
+                aperture_radius,
+                focus_distance,
+            };
+        }
+        CameraModel::Orthographic => {
+            only_for("aperture_radius", "thin_lens")?;
+            only_for("focus_distance", "thin_lens")?;
+            let h = t
+                .number("view_height", None)?
+                .check(|h| h > 0.0, "greater than 0")?;
+            camera.projection = Projection::Orthographic {
+                half_height: 0.5 * h,
+            };
+        }
+    }
     Ok((camera, background, samples_per_pixel))
 }
 
@@ -1036,6 +1109,7 @@ fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a 
                 let t = Table::new(value, path, &CONDUCTOR)?;
                 Material::Conductor(Conductor {
                     reflectance: albedo(&t, "reflectance", [1.0; 3])?,
+                    complex_ior: None,
                     two_sided: t.boolean("two_sided", false)?,
                 })
             }
@@ -1395,6 +1469,23 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         defaults.final_gather_rays,
         1..=MAX_FINAL_GATHER_RAYS,
     )?;
+    let passes = t
+        .has("passes")
+        .then(|| t.integer("passes", 1, 1..=MAX_PASSES))
+        .transpose()?;
+    let photons_per_pass = t
+        .has("photons_per_pass")
+        .then(|| t.integer("photons_per_pass", 1, 0..=MAX_PHOTONS))
+        .transpose()?;
+    let initial_radius = t
+        .optional_number("initial_radius")?
+        .map(|r| r.check(|v| v > 0.0 && v.is_finite(), "greater than 0"))
+        .transpose()?;
+    let radius_alpha = t
+        .number("radius_alpha", Some(defaults.radius_alpha))?
+        .check(|a| a > 0.0 && a < 1.0, "between 0 and 1 (exclusive)")?;
+    let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
+    let caustic_map = t.boolean("caustic_map", defaults.caustic_map)?;
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1435,6 +1526,13 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         global_map,
         global_gather_count,
         final_gather_rays,
+        passes,
+        photons_per_pass,
+        initial_radius,
+        radius_alpha,
+        rr_depth,
+        caustic_map,
+        ..RenderSettings::default()
     })
 }
 

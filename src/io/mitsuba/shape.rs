@@ -1,0 +1,342 @@
+//! `<shape>`: Mitsuba's shapes placed as caustic's, with their BSDF and area emitter.
+
+use super::transform::uniform_scale;
+use super::xml::{El, Loc, Props, Read};
+use super::{Reader, at_most_one, check, plugin_type, resolve_file};
+use crate::geometry::shape::mesh::angle_weighted_normals;
+use crate::geometry::shape::{
+    Cuboid, Cylinder, Disk, Instance, Mesh, MeshError, Rectangle, Shape, Sphere,
+};
+use crate::geometry::{Transform, Vec3};
+use crate::io::serialized::load_serialized;
+use crate::light::{AreaLight, Light};
+use crate::scene::Object;
+use glam::{Affine3A, Quat};
+use std::sync::Arc;
+
+/// Mitsuba's shape types that caustic reads.
+const SHAPES: &[&str] = &[
+    "sphere",
+    "rectangle",
+    "disk",
+    "cube",
+    "cylinder",
+    "obj",
+    "ply",
+    "serialized",
+    "shapegroup",
+    "instance",
+];
+
+/// Mitsuba's other shape types, and why they are refused.
+const UNSUPPORTED: &[(&str, &str)] = &[
+    ("bsplinecurve", "caustic has no curves"),
+    ("linearcurve", "caustic has no curves"),
+    ("sdfgrid", "caustic has no implicit surfaces"),
+    ("ellipsoids", "caustic has no ellipsoids"),
+    ("ellipsoidsmesh", "caustic has no ellipsoids"),
+    ("merge", "give the shapes one by one"),
+];
+
+/// The shapes of a `shapegroup`, in its own space: each shared shape with its material.
+pub(super) type Group = Arc<Vec<(Arc<Shape>, usize)>>;
+
+impl Reader {
+    /// A `<shape>` of the scene: its object (with its BSDF and, when it has one, its area
+    /// emitter), a `shapegroup`'s definition, or an `instance`'s objects.
+    pub(super) fn shape(&mut self, el: El) -> Read<()> {
+        let kind = plugin_type(&el, "shape", SHAPES, UNSUPPORTED)?;
+        match kind {
+            "shapegroup" => {
+                self.shapegroup(el)?;
+            }
+            "instance" => self.instance(el)?,
+            _ => {
+                let object = self.shape_object(el, kind, false)?;
+                if let Some(radiance) = object.emission {
+                    self.lights.push(Light::Area(AreaLight {
+                        object: self.objects.len(),
+                        radiance,
+                    }));
+                }
+                self.objects.push(object);
+            }
+        }
+        Ok(())
+    }
+
+    /// The shapes of a `<shape type="shapegroup">`, read once however many instances use it.
+    /// As in Mitsuba, a group holds plain shapes: no emitters, groups or instances.
+    fn shapegroup(&mut self, el: El) -> Read<Group> {
+        if let Some(group) = self.groups.get(&el.id()) {
+            return Ok(Arc::clone(group));
+        }
+        let props = Props::read(el, &["shape"])?;
+        props.finish()?;
+        let mut members = Vec::new();
+        for n in &props.nested {
+            if n.site.tag() == "ref" {
+                return Err(n
+                    .site
+                    .problem("a shapegroup holds its shapes themselves: nest each <shape> in it"));
+            }
+            let kind = plugin_type(&n.obj, "shape", SHAPES, UNSUPPORTED)?;
+            if kind == "shapegroup" || kind == "instance" {
+                return Err(n.obj.problem(format!(
+                    "a shapegroup cannot hold a \"{kind}\" (Mitsuba has no nested instancing)"
+                )));
+            }
+            let object = self.shape_object(n.obj, kind, true)?;
+            members.push((Arc::new(object.shape), object.material));
+        }
+        if members.is_empty() {
+            return Err(el.problem("the shapegroup holds no shapes"));
+        }
+        let group: Group = Arc::new(members);
+        self.groups.insert(el.id(), Arc::clone(&group));
+        Ok(group)
+    }
+
+    /// `<shape type="instance">`: the shapes of the shapegroup it refers to, placed by its
+    /// `to_world`, sharing the group's geometry.
+    fn instance(&mut self, el: El) -> Read<()> {
+        let props = Props::read(el, &["shape"])?;
+        let (to_world, loc) = match props.transform("to_world")? {
+            Some((m, loc)) => (m, loc),
+            None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
+        };
+        let group = match props.nested.as_slice() {
+            [one] => {
+                let kind = plugin_type(&one.obj, "shape", SHAPES, UNSUPPORTED)?;
+                if kind != "shapegroup" {
+                    return Err(one.site.problem(format!(
+                        "an instance places a shapegroup, not a \"{kind}\" shape"
+                    )));
+                }
+                self.shapegroup(one.obj)?
+            }
+            [] => {
+                return Err(el.problem(
+                    "an instance needs the shapegroup it places: <ref id=\"...\"/> to a \
+                     <shape type=\"shapegroup\" id=\"...\">",
+                ));
+            }
+            [_, second, ..] => {
+                return Err(second.site.problem("an instance places one shapegroup"));
+            }
+        };
+        props.finish()?;
+        let transform = Transform::from_affine(to_world).ok_or_else(|| {
+            loc.problem("makes the instance degenerate: the transform is not invertible")
+        })?;
+        for (shape, material) in group.iter() {
+            let Some(instance) = Instance::new(Arc::clone(shape), transform) else {
+                return Err(el.problem("an instance of an unbounded shape"));
+            };
+            self.objects
+                .push(Object::new(Shape::Instance(instance), *material));
+        }
+        Ok(())
+    }
+
+    /// The object of a shape of type `kind` (not a group or an instance), with its material
+    /// and area emission; `in_group` for a member of a shapegroup, which may not emit.
+    fn shape_object(&mut self, el: El, kind: &str, in_group: bool) -> Read<Object> {
+        let props = Props::read(el, &["bsdf", "emitter"])?;
+        let bsdf = at_most_one(&props, "bsdf", "a shape has one BSDF")?;
+        let emitter = at_most_one(&props, "emitter", "a shape has one area emitter")?;
+
+        let (to_world, to_world_loc) = match props.transform("to_world")? {
+            Some((m, loc)) => (m, loc),
+            None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
+        };
+        let flip = match props.boolean("flip_normals")? {
+            Some((true, loc)) => Some(loc),
+            _ => None,
+        };
+        let closed_flip = |flip: &Option<Loc>, what: &str| -> Read<()> {
+            match flip {
+                Some(loc) => Err(loc.problem(format!(
+                    "`flip_normals` is not supported on a {what}: caustic's closed shapes have \
+                     outward normals (it is supported on rectangles, disks and meshes)"
+                ))),
+                None => Ok(()),
+            }
+        };
+        let placed = |m: Affine3A| -> Read<Transform> {
+            Transform::from_affine(m).ok_or_else(|| {
+                to_world_loc.problem("makes the shape degenerate: the transform is not invertible")
+            })
+        };
+
+        let shape = match kind {
+            "sphere" => {
+                closed_flip(&flip, "sphere")?;
+                let center = props.point("center")?.map_or(Vec3::ZERO, |(c, _)| c);
+                let radius = match props.float("radius")? {
+                    None => 1.0,
+                    Some((r, loc)) => check(r, &loc, |r| r > 0.0, "greater than 0")?,
+                };
+                // Mitsuba's sphere: to_world · translate(center) · scale(radius).
+                let m = to_world
+                    * Affine3A::from_translation(center.into())
+                    * Affine3A::from_scale(glam::Vec3::splat(radius));
+                let Some(scale) = uniform_scale(&m.matrix3) else {
+                    return Err(to_world_loc.problem(
+                        "a sphere's `to_world` must be a rotation, translation and uniform scale: \
+                         caustic's spheres cannot be stretched into ellipsoids",
+                    ));
+                };
+                // The turn (and mirror) places the sphere's texture coordinates.
+                let sphere = Sphere::new(Vec3::from(m.translation), scale);
+                Shape::Sphere(sphere.with_rotation(m.matrix3 * scale.recip()))
+            }
+            "rectangle" | "disk" => {
+                // Flipping the normal of a flat shape is a mirror through its plane.
+                let m = if flip.is_some() {
+                    to_world * Affine3A::from_scale(glam::Vec3::new(1.0, 1.0, -1.0))
+                } else {
+                    to_world
+                };
+                let t = placed(m)?;
+                if kind == "rectangle" {
+                    Shape::Rectangle(Rectangle::new(t))
+                } else {
+                    Shape::Disk(Disk::new(t))
+                }
+            }
+            "cube" => {
+                closed_flip(&flip, "cube")?;
+                // Mitsuba's cube is [-1, 1]³, ours [-0.5, 0.5]³.
+                Shape::Cuboid(Cuboid::new(placed(
+                    to_world * Affine3A::from_scale(glam::Vec3::splat(2.0)),
+                )?))
+            }
+            "cylinder" => {
+                closed_flip(&flip, "cylinder")?;
+                let p0 = props.point("p0")?.map_or(Vec3::ZERO, |(p, _)| p);
+                let (p1, p1_loc) = match props.point("p1")? {
+                    Some((p, loc)) => (p, loc),
+                    None => (Vec3::Z, props.missing("point", "p1")),
+                };
+                let radius = match props.float("radius")? {
+                    None => 1.0,
+                    Some((r, loc)) => check(r, &loc, |r| r > 0.0, "greater than 0")?,
+                };
+                let axis = p1 - p0;
+                let length = axis.length();
+                if length <= 0.0 || !length.is_finite() {
+                    return Err(p1_loc.problem("the cylinder's `p1` must differ from its `p0`"));
+                }
+                Shape::Cylinder(Cylinder::open(placed(
+                    to_world * cylinder_frame(p0, axis / length, radius, length),
+                )?))
+            }
+            _ => {
+                let (name, loc) = props.string("filename")?.ok_or_else(|| {
+                    props
+                        .missing("string", "filename")
+                        .problem(format!("a \"{kind}\" shape needs a `filename`"))
+                })?;
+                let face_normals = props.boolean("face_normals")?.is_some_and(|(b, _)| b);
+                let mut obj = crate::io::mesh::ObjOptions::default();
+                if kind == "obj" {
+                    if let Some((flip, _)) = props.boolean("flip_tex_coords")? {
+                        obj.flip_tex_coords = flip;
+                    }
+                }
+                let shape_index = if kind == "serialized" {
+                    match props.integer("shape_index")? {
+                        None => 0,
+                        Some((i, iloc)) => u32::try_from(i).map_err(|_| {
+                            iloc.problem(format!("`shape_index` must be at least 0, found {i}"))
+                        })?,
+                    }
+                } else {
+                    0
+                };
+                let path = resolve_file(&el, name, &loc)?;
+                let t = placed(to_world)?;
+                let loaded = match kind {
+                    "obj" => crate::io::mesh::load_obj_with(&path, &t, &obj),
+                    "ply" => crate::io::mesh::load_ply(&path, &t),
+                    _ => load_serialized(&path, shape_index, &t),
+                };
+                let mesh = loaded.map_err(|e| loc.problem(format!("cannot load the mesh: {e}")))?;
+                let mesh = remade(&mesh, face_normals, flip.is_some())
+                    .map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;
+                Shape::Mesh(mesh)
+            }
+        };
+
+        let material = match bsdf {
+            Some(n) => self.bsdf(n.obj)?,
+            None => self.default_material(),
+        };
+        let mut object = Object::new(shape, material);
+        if let (Some(e), true) = (emitter, in_group) {
+            return Err(e.site.problem(
+                "a shape in a shapegroup cannot emit: Mitsuba does not instance emitters",
+            ));
+        }
+        if let Some(e) = emitter {
+            if e.site.tag() == "ref" {
+                return Err(e.site.problem(
+                    "an area emitter cannot be shared through a <ref>: nest one <emitter \
+                     type=\"area\"> in each shape that emits",
+                ));
+            }
+            let radiance = self.area_emitter(e.obj)?;
+            if object.shape.area().is_none() {
+                return Err(e
+                    .obj
+                    .problem(format!("caustic cannot sample a {kind} as an area light")));
+            }
+            object.emission = Some(radiance);
+        }
+        props.finish()?;
+        Ok(object)
+    }
+}
+
+/// `mesh` with its normals as Mitsuba shades it: without vertex normals for `face_normals`
+/// (flat shading by the triangles' own normals), else the file's, or, where the file has none,
+/// smooth ones computed as Mitsuba computes them ([`angle_weighted_normals`], in the space the
+/// mesh is placed in); turned inside out for `flip` (the winding reversed and the normals
+/// negated, Mitsuba's `flip_normals`). Its points are already placed.
+fn remade(mesh: &Mesh, face_normals: bool, flip: bool) -> Result<Mesh, MeshError> {
+    let normals = if face_normals {
+        None
+    } else {
+        let n = match mesh.normals() {
+            Some(n) => n.to_vec(),
+            None => angle_weighted_normals(mesh.positions(), mesh.indices()),
+        };
+        Some(n.into_iter().map(|v| if flip { -v } else { v }).collect())
+    };
+    let indices = mesh
+        .indices()
+        .iter()
+        .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
+        .collect();
+    Mesh::with_uvs(
+        mesh.positions().to_vec(),
+        normals,
+        mesh.uvs().map(<[_]>::to_vec),
+        indices,
+        &Transform::IDENTITY,
+    )
+}
+
+/// The map from caustic's canonical open cylinder (radius 1 about +y, y in [0, 1]) onto
+/// Mitsuba's cylinder from `p0` along the unit `axis` for `length`, of `radius`:
+/// Mitsuba's `translate(p0) · to_frame(axis) · scale(radius, radius, length)` applied after a
+/// quarter turn about x that takes our +y axis onto Mitsuba's +z one.
+fn cylinder_frame(p0: Vec3, axis: Vec3, radius: f32, length: f32) -> Affine3A {
+    let onto_z = Affine3A::from_rotation_x(std::f32::consts::FRAC_PI_2);
+    let to_axis = Affine3A::from_quat(Quat::from_rotation_arc(glam::Vec3::Z, axis.into()));
+    Affine3A::from_translation(p0.into())
+        * to_axis
+        * Affine3A::from_scale(glam::Vec3::new(radius, radius, length))
+        * onto_z
+}
