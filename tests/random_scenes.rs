@@ -4,7 +4,7 @@
 //! (sphere, plane, box, cylinder, cone, rectangle, disk, mesh), every material kind (classic,
 //! diffuse, dielectric, conductor), every light kind (point, spot, emitting shapes), with
 //! cameras inside glass and inside closed shapes, grazing views along planes, degenerate sizes
-//! (1e-4 to 1e4), indices of refraction from 1 to 3, lights inside objects, and empty scenes.
+//! (2e-3 to 1e3), indices of refraction from 1 to 3, lights inside objects, and empty scenes.
 //!
 //! `cargo test --test random_scenes` runs 24 cases; `CAUSTIC_RANDOM_SCENES=1000 cargo test
 //! --release --test random_scenes -- --nocapture` is the recorded run (docs/reliability.md).
@@ -19,9 +19,11 @@ use std::time::{Duration, Instant};
 fn size() -> impl Strategy<Value = f64> {
     prop_oneof![
         6 => 0.2f64..3.0,
-        1 => Just(1e-4),
-        1 => Just(1e4),
-        1 => 1e-3f64..1e-2,
+        // The extremes the format accepts for transformed shapes: scales whose determinant is
+        // too small or too large to invert are refused by the reader.
+        1 => Just(2e-3),
+        1 => Just(1e3),
+        1 => 2e-3f64..1e-2,
     ]
 }
 
@@ -82,13 +84,15 @@ enum Camera {
     Grazing,
 }
 
+/// A shape: kind (index into [`KINDS`]), centre, size, material index, rotation, emits.
+type ShapeSpec = (usize, [f64; 3], f64, usize, [f64; 3], bool);
+
 #[derive(Clone, Debug)]
 struct Case {
     camera: Camera,
     eye: [f64; 3],
     materials: Vec<String>,
-    /// (kind, centre, size, material index, rotation, emits)
-    shapes: Vec<(usize, [f64; 3], f64, usize, [f64; 3], bool)>,
+    shapes: Vec<ShapeSpec>,
     /// (spot?, position, intensity)
     lights: Vec<(bool, [f64; 3], f64)>,
     integrator: usize,

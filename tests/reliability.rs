@@ -259,7 +259,9 @@ fn bad_input_images_are_refused_with_the_file_named() {
 fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds() {
     let dir = scratch("memory");
     let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(None)).unwrap();
+    // A floor under the glass ball, for the caustic photons to land on.
+    let floor = "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
+    std::fs::write(&scene, scene_with_mesh(None) + floor).unwrap();
     let output = dir.join("out.png");
     let args: Vec<&std::ffi::OsStr> = vec![
         "render".as_ref(),

@@ -232,9 +232,9 @@ mod tests {
         let at_once = StoredPhotons::from_photons(&all);
         assert_eq!(stored.len(), all.len());
         assert_eq!(stored.unit, at_once.unit);
-        for i in 0..all.len() {
+        for (i, original) in all.iter().enumerate() {
             let (a, b) = (stored.photon(i), at_once.photon(i));
-            assert_eq!(a.position, all[i].position);
+            assert_eq!(a.position, original.position);
             assert_eq!(a.direction, b.direction);
             // Exact unless below the largest unit's normal range, then within its quantum.
             let quantum = 2f32.powi(-24) * stored.unit.0;
