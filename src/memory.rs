@@ -8,8 +8,8 @@
 //!   flight at full size;
 //! - **map build**: both maps built at once, 28 bytes a stored photon (the build's peak, 1.4
 //!   times the finished map);
-//! - **camera pass**: the finished maps, the tiles and the image (16 bytes a pixel each) and the
-//!   encoded output;
+//! - **camera pass**: the finished maps, the passes' accumulator (64 bytes a pixel), the tiles,
+//!   the image and the image written (16 bytes a pixel each);
 //!
 //! each on top of what the process holds before the render: a fixed base (the program, its
 //! threads) and the scene (meshes with their trees, objects). How many photons are stored per
@@ -179,12 +179,13 @@ pub fn scene_bytes(scene: &Scene) -> u64 {
     (meshes + objects) as u64
 }
 
-/// Bytes the image costs at the end of the camera pass: the tiles and the image, 16 bytes a
-/// pixel each (SIMD-aligned RGB), both held while the tiles are copied in; the encoded output
-/// (at most 12 bytes a pixel, float RGB) comes after the tiles are freed.
+/// Bytes the image costs, 112 a pixel: the accumulator of the passes (a running mean and the
+/// squared deviations of R, G, B and luminance in `f64`, 64 bytes), and at the end of a pass
+/// its tiles and its image (16 bytes each, SIMD-aligned RGB) and the image being written (16).
+/// Measured: 114 bytes a pixel at 1920 × 1080 (docs/reliability.md).
 pub fn image_bytes(width: u32, height: u32) -> u64 {
     let pixels = u64::from(width) * u64::from(height);
-    pixels * (16 + 16)
+    pixels * (64 + 16 + 16 + 16)
 }
 
 /// Where a memory limit came from.
