@@ -7,6 +7,7 @@ pub mod output;
 pub mod part;
 pub mod scene_toml;
 pub mod serialized;
+pub mod tev;
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
