@@ -186,6 +186,9 @@ struct RenderArgs {
     /// Print the statistics as one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Render even if the estimated peak memory exceeds what the process may use.
+    #[arg(long)]
+    force: bool,
     /// Render as many whole passes as fit into SECONDS (at least one).
     #[arg(long, value_name = "SECONDS")]
     time: Option<f64>,
@@ -337,6 +340,7 @@ fn check_output_path(
     formats: &[ImageFormat],
 ) -> Result<ImageFormat, Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
+    caustic::io::output::check_output(path, &[]).map_err(|e| input(e.into()))?;
     let format = ImageFormat::from_path(path).map_err(|e| input(e.into()))?;
     if !formats.contains(&format) {
         let names: Vec<&str> = formats
@@ -564,6 +568,13 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
             .map_err(|e| input(anyhow::anyhow!(e)))?;
     }
     let mut scene = load(&args.scene, &load_options).map_err(|e| input(e.into()))?;
+    let scene_file = Path::new(&args.scene)
+        .is_file()
+        .then(|| Path::new(&args.scene));
+    let inputs = caustic::io::output::input_files(&scene, scene_file);
+    for path in std::iter::once(&args.output).chain(&args.error_image) {
+        caustic::io::output::check_output(path, &inputs).map_err(|e| input(e.into()))?;
+    }
     args.overrides.apply(&mut scene)?;
     if let Some(names) = &args.layers {
         scene.settings.layers = layer_kinds(names, &args.output, scene.settings.integrator)?;
@@ -574,6 +585,11 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     });
     let (_, planned) = options.schedule(&scene).map_err(option_error)?;
+    // Before the first photon: refuse a render that cannot fit (docs/reliability.md).
+    let limit = caustic::memory::MemoryLimit::current();
+    let memory = caustic::memory::check(&scene, limit.filter(|_| !args.force))
+        .map_err(|e| input(anyhow::anyhow!("{}: {e}", args.scene)))?;
+    let memory = serde_json::json!({ "estimate": memory, "limit": limit });
     let outputs = Outputs {
         output: args.output.clone(),
         error_image: args.error_image.clone(),
@@ -640,7 +656,7 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
                 .map_or(String::new(), |p| p.display().to_string())
         );
     }
-    print_render_summary(&args, &rendered)?;
+    print_render_summary(&args, &rendered, memory)?;
     if interrupted {
         eprintln!(
             "caustic: interrupted: wrote {} with the {} passes done ({}..{} of {})",
@@ -658,6 +674,7 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
 fn print_render_summary(
     args: &RenderArgs,
     rendered: &caustic::render::PassRender,
+    memory: serde_json::Value,
 ) -> Result<(), Failure> {
     let outcome = &rendered.outcome;
     let stats = &outcome.stats;
@@ -683,6 +700,7 @@ fn print_render_summary(
                 "camera_pass_ms": stats.times.camera_pass_ms,
             },
             "stats": stats,
+            "memory": memory,
         });
         println!("{json}");
         return Ok(());
@@ -922,8 +940,8 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
 
 fn compare(args: CompareArgs) -> Result<(), Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
-    let image = caustic::io::image::read_exr(&args.image).map_err(|e| input(e.into()))?;
-    let reference = caustic::io::image::read_exr(&args.reference).map_err(|e| input(e.into()))?;
+    let image = caustic::io::image::read_image(&args.image).map_err(|e| input(e.into()))?;
+    let reference = caustic::io::image::read_image(&args.reference).map_err(|e| input(e.into()))?;
     if (image.width, image.height) != (reference.width, reference.height) {
         return Err(input(anyhow::anyhow!(
             "{} is {}x{} but {} is {}x{}",
