@@ -6,14 +6,27 @@
 //! physically based passes as a diffuse + mirror + refraction mixture. Each kind lives in its own
 //! file under `src/bsdf/`.
 
+pub use crate::bsdf::blend::Blend;
 pub use crate::bsdf::classic::ClassicMaterial;
 pub use crate::bsdf::conductor::Conductor;
-pub use crate::bsdf::dielectric::{DeltaBranch, Dielectric};
+pub use crate::bsdf::dielectric::Dielectric;
 pub use crate::bsdf::diffuse::Diffuse;
+pub use crate::bsdf::mask::Mask;
+pub use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
+pub use crate::bsdf::plastic::Plastic;
+pub use crate::bsdf::principled::{Principled, PrincipledParts};
+pub use crate::bsdf::rough_conductor::RoughConductor;
+pub use crate::bsdf::rough_dielectric::RoughDielectric;
+pub use crate::bsdf::rough_plastic::RoughPlastic;
+pub use crate::bsdf::thin_dielectric::ThinDielectric;
+pub use crate::bsdf::two_sided::TwoSided;
+pub use crate::bsdf::{DeltaBranch, DeltaBranches};
 
-use crate::bsdf::{BsdfContext, BsdfSample, Lobes};
+use crate::bsdf::fresnel::fresnel;
+use crate::bsdf::{BsdfContext, BsdfSample, Lobes, flip_side};
 use crate::color::{Rgb, luminance};
 use crate::geometry::Vec3;
+use crate::optics::fresnel_conductor;
 
 /// How a surface responds to light.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,6 +39,34 @@ pub enum Material {
     Dielectric(Dielectric),
     /// A smooth conductor: a mirror, Fresnel-weighted by a complex index or perfect.
     Conductor(Conductor),
+    /// A rough conductor (microfacet metal).
+    RoughConductor(RoughConductor),
+    /// A rough dielectric interface (frosted glass).
+    RoughDielectric(RoughDielectric),
+    /// A diffuse base under a smooth dielectric coating.
+    Plastic(Plastic),
+    /// A diffuse base under a rough dielectric coating.
+    RoughPlastic(Box<RoughPlastic>),
+    /// A thin dielectric sheet (window pane): reflection and straight-through transmission.
+    ThinDielectric(ThinDielectric),
+    /// Mitsuba's principled (Disney) BSDF.
+    Principled(Box<Principled>),
+    /// A weighted blend of two materials.
+    Blend(Box<Blend>),
+    /// An opacity mask over a material.
+    Mask(Box<Mask>),
+    /// Different materials on the front and the back.
+    TwoSided(Box<TwoSided>),
+}
+
+/// How the classic (Whitted) model sees a material at one hit: a diffuse colour, a mirror and a
+/// refraction weight, and the index of refraction of the refraction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ClassicParts {
+    color: Rgb,
+    mirror: f32,
+    transmit: f32,
+    eta: f32,
 }
 
 impl Material {
@@ -36,27 +77,72 @@ impl Material {
             Material::Diffuse(d) => d.lobes(),
             Material::Dielectric(d) => d.lobes(),
             Material::Conductor(c) => c.lobes(),
+            Material::RoughConductor(c) => c.lobes(),
+            Material::RoughDielectric(d) => d.lobes(),
+            Material::Plastic(p) => p.lobes(),
+            Material::RoughPlastic(p) => p.lobes(),
+            Material::ThinDielectric(t) => t.lobes(),
+            Material::Principled(p) => p.lobes(),
+            Material::Blend(b) => b.first.lobes() | b.second.lobes(),
+            Material::Mask(m) => m.material.lobes() | Lobes::PASS_THROUGH,
+            Material::TwoSided(t) => t.front.lobes() | t.back.lobes(),
         }
     }
 
     /// Whether the material is seen from the viewer's side whichever side that is (see
     /// [`crate::bsdf::SurfaceFrame::at`]); otherwise its back side is what lies inside, or
-    /// black.
+    /// black. A blend or mask is two-sided when a material in it is; the one-sided ones in it
+    /// then see the back as their back ([`BsdfContext::back_side`]).
     pub fn two_sided(&self) -> bool {
         match self {
             Material::Classic(m) => !m.is_transparent(),
             Material::Diffuse(d) => d.two_sided,
             Material::Conductor(c) => c.two_sided,
-            Material::Dielectric(_) => false,
+            Material::TwoSided(_) => true,
+            Material::Blend(b) => b.first.two_sided() || b.second.two_sided(),
+            Material::Mask(m) => m.material.two_sided(),
+            Material::Dielectric(_)
+            | Material::RoughConductor(_)
+            | Material::RoughDielectric(_)
+            | Material::Plastic(_)
+            | Material::RoughPlastic(_)
+            | Material::ThinDielectric(_)
+            | Material::Principled(_) => false,
         }
+    }
+
+    /// Whether a one-sided material is asked from the back of a two-sided frame, in which case
+    /// its directions are turned back to its own frame first.
+    #[inline]
+    fn seen_from_back(&self, ctx: BsdfContext) -> bool {
+        ctx.back_side && !self.two_sided()
     }
 
     /// `f(wo, wi)` in the local frame, without the cosine; zero for delta lobes.
     #[inline]
     pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
+        if self.seen_from_back(ctx) {
+            return self.eval(flip_side(wo), flip_side(wi), ctx.front());
+        }
+        let mask = ctx.mask;
         match self {
-            Material::Classic(m) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => m.eval(wo, wi),
-            Material::Diffuse(d) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => d.eval(wo, wi),
+            Material::Classic(m) if mask.contains(Lobes::DIFFUSE_REFLECTION) => m.eval(wo, wi),
+            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.eval(wo, wi),
+            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
+                c.eval(wo, wi)
+            }
+            Material::RoughDielectric(d) => d.eval(wo, wi, mask, ctx.mode),
+            Material::Plastic(p) if mask.contains(Lobes::DIFFUSE_REFLECTION) => p.eval(wo, wi),
+            Material::RoughPlastic(p) => p.eval(wo, wi, mask),
+            Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
+                p.eval(wo, wi, ctx.mode)
+            }
+            Material::Blend(b) => b.eval(wo, wi, ctx),
+            Material::Mask(m) => m.eval(wo, wi, ctx),
+            Material::TwoSided(t) => {
+                let (side, ctx) = t.side(ctx);
+                side.eval(wo, wi, ctx)
+            }
             _ => Rgb::ZERO,
         }
     }
@@ -65,9 +151,26 @@ impl Material {
     /// lobes).
     #[inline]
     pub fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+        if self.seen_from_back(ctx) {
+            return self.pdf(flip_side(wo), flip_side(wi), ctx.front());
+        }
+        let mask = ctx.mask;
         match self {
-            Material::Classic(m) => m.pdf(wo, wi, ctx.mask),
-            Material::Diffuse(d) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => d.pdf(wo, wi),
+            Material::Classic(m) => m.pdf(wo, wi, mask),
+            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.pdf(wo, wi),
+            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => c.pdf(wo, wi),
+            Material::RoughDielectric(d) => d.pdf(wo, wi, mask),
+            Material::Plastic(p) => p.pdf(wo, wi, mask),
+            Material::RoughPlastic(p) => p.pdf(wo, wi, mask),
+            Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
+                p.pdf(wo, wi)
+            }
+            Material::Blend(b) => b.pdf(wo, wi, ctx),
+            Material::Mask(m) => m.pdf(wo, wi, ctx),
+            Material::TwoSided(t) => {
+                let (side, ctx) = t.side(ctx);
+                side.pdf(wo, wi, ctx)
+            }
             _ => 0.0,
         }
     }
@@ -82,24 +185,69 @@ impl Material {
         u: (f32, f32),
         ctx: BsdfContext,
     ) -> Option<BsdfSample> {
+        if self.seen_from_back(ctx) {
+            let mut s = self.sample(flip_side(wo), u_lobe, u, ctx.front())?;
+            s.wi = flip_side(s.wi);
+            return Some(s);
+        }
+        let mask = ctx.mask;
         match self {
-            Material::Classic(m) => m.sample(wo, u_lobe, u, ctx.mask, ctx.mode),
-            Material::Diffuse(d) if ctx.mask.contains(Lobes::DIFFUSE_REFLECTION) => d.sample(wo, u),
-            Material::Dielectric(d) => d.sample(wo, u_lobe, ctx.mask, ctx.mode),
-            Material::Conductor(c) if ctx.mask.contains(Lobes::DELTA_REFLECTION) => c.sample(wo),
+            Material::Classic(m) => m.sample(wo, u_lobe, u, mask, ctx.mode),
+            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.sample(wo, u),
+            Material::Dielectric(d) => d.sample(wo, u_lobe, mask, ctx.mode),
+            Material::Conductor(c) if mask.contains(Lobes::DELTA_REFLECTION) => c.sample(wo),
+            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
+                c.sample(wo, u)
+            }
+            Material::RoughDielectric(d) => d.sample(wo, u_lobe, u, mask, ctx.mode),
+            Material::Plastic(p) => p.sample(wo, u_lobe, u, mask),
+            Material::RoughPlastic(p) => p.sample(wo, u_lobe, u, mask),
+            Material::ThinDielectric(t) => t.sample(wo, u_lobe, mask),
+            Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
+                p.sample(wo, u_lobe, u, ctx.mode)
+            }
+            Material::Blend(b) => b.sample(wo, u_lobe, u, ctx),
+            Material::Mask(m) => m.sample(wo, u_lobe, u, ctx),
+            Material::TwoSided(t) => {
+                let (side, ctx) = t.side(ctx);
+                side.sample(wo, u_lobe, u, ctx)
+            }
             _ => None,
         }
     }
 
     /// Every delta direction with its full weight, for integrators that follow them all at
-    /// once (Whitted-style splitting near the camera).
-    pub fn delta_branches(&self, wo: Vec3, ctx: BsdfContext) -> [Option<DeltaBranch>; 2] {
-        match self {
+    /// once (Whitted-style splitting near the camera). The mask of `ctx` is not consulted:
+    /// these are the delta lobes.
+    pub fn delta_branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
+        if self.seen_from_back(ctx) {
+            let mut out = DeltaBranches::new();
+            out.extend_scaled(
+                &self.delta_branches(flip_side(wo), ctx.front()),
+                1.0,
+                flip_side,
+            );
+            return out;
+        }
+        let pair = match self {
             Material::Classic(m) => m.branches(wo, ctx.mode),
             Material::Dielectric(d) => d.branches(wo, ctx.mode),
             Material::Conductor(c) => c.branches(wo),
-            Material::Diffuse(_) => [None, None],
-        }
+            Material::ThinDielectric(t) => t.branches(wo),
+            Material::Plastic(p) => [p.branch(wo), None],
+            Material::Blend(b) => return b.branches(wo, ctx),
+            Material::Mask(m) => return m.branches(wo, ctx),
+            Material::TwoSided(t) => {
+                let (side, ctx) = t.side(ctx);
+                return side.delta_branches(wo, ctx);
+            }
+            Material::Diffuse(_)
+            | Material::RoughConductor(_)
+            | Material::RoughDielectric(_)
+            | Material::RoughPlastic(_)
+            | Material::Principled(_) => [None, None],
+        };
+        pair.into_iter().flatten().collect()
     }
 
     /// Whether light arriving here is estimated from photons stored here (and photons are
@@ -116,7 +264,8 @@ impl Material {
     }
 
     /// Whether some lobe can carry a caustic onward: a delta or glossy one (what projection
-    /// maps aim photons at).
+    /// maps aim photons at). A mask's null lobe carries nothing onward that was not already
+    /// on its way, so it does not count.
     pub fn is_specular(&self) -> bool {
         self.lobes().intersects(Lobes::DELTA | Lobes::GLOSSY)
     }
@@ -124,56 +273,150 @@ impl Material {
     /// The fraction of light scattered diffusely at normal incidence, for the classic view and
     /// for aiming: the Lambertian albedo (seen from the front).
     pub fn diffuse_albedo(&self) -> Rgb {
+        self.classic_parts(1.0, true).color
+    }
+
+    /// How the classic model sees the material where light arrives at `cos_i` from the front
+    /// or the back: the smooth limit of a rough lobe, the diffuse part's albedo as colour.
+    fn classic_parts(&self, cos_i: f32, front: bool) -> ClassicParts {
+        let seen = front || self.two_sided();
+        let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
+        let wo = Vec3::new(sin_i, 0.0, if seen { cos_i } else { -cos_i });
+        let none = ClassicParts {
+            color: Rgb::ZERO,
+            mirror: 0.0,
+            transmit: 0.0,
+            eta: 1.0,
+        };
+        let from_branches = |color: Rgb, eta: f32| {
+            let (mut mirror, mut transmit) = (0.0, 0.0);
+            for branch in self.delta_branches(wo, BsdfContext::IMPORTANCE).iter() {
+                let w = luminance(branch.weight).clamp(0.0, 1.0);
+                if branch.lobe.contains(Lobes::TRANSMISSION) {
+                    transmit += w;
+                } else {
+                    mirror += w;
+                }
+            }
+            ClassicParts {
+                color: if seen { color } else { Rgb::ZERO },
+                mirror,
+                transmit,
+                eta,
+            }
+        };
         match self {
-            Material::Classic(m) => m.albedo(),
-            Material::Diffuse(d) => d.reflectance,
-            Material::Dielectric(_) | Material::Conductor(_) => Rgb::ZERO,
+            Material::Classic(m) => ClassicParts {
+                color: m.albedo(),
+                mirror: m.reflectivity,
+                transmit: m.transparency,
+                eta: m.refractive_index,
+            },
+            Material::Diffuse(d) => from_branches(d.reflectance, 1.0),
+            Material::Conductor(_) => from_branches(Rgb::ZERO, 1.0),
+            Material::Dielectric(d) => from_branches(Rgb::ZERO, d.eta()),
+            Material::ThinDielectric(_) => from_branches(Rgb::ZERO, 1.0),
+            Material::Plastic(p) => from_branches(p.diffuse_reflectance, 1.0),
+            Material::RoughConductor(c) if front => ClassicParts {
+                mirror: luminance(fresnel_conductor(cos_i, c.eta, c.k) * c.specular_reflectance)
+                    .clamp(0.0, 1.0),
+                ..none
+            },
+            Material::RoughConductor(_) => none,
+            Material::RoughDielectric(d) => {
+                let f = fresnel(wo.z, d.eta).reflectance;
+                ClassicParts {
+                    mirror: f * luminance(d.specular_reflectance),
+                    transmit: (1.0 - f) * luminance(d.specular_transmittance),
+                    eta: d.eta,
+                    ..none
+                }
+            }
+            Material::RoughPlastic(p) if front => ClassicParts {
+                color: p.diffuse_reflectance,
+                mirror: fresnel(cos_i, p.eta).reflectance * luminance(p.specular_reflectance),
+                ..none
+            },
+            Material::RoughPlastic(_) => none,
+            Material::Principled(p) => {
+                let f = fresnel(wo.z, p.eta).reflectance;
+                let metallic = if p.has.metallic { p.metallic } else { 0.0 };
+                let spec_trans = if p.has.spec_trans { p.spec_trans } else { 0.0 };
+                let dielectric = 1.0 - metallic;
+                ClassicParts {
+                    color: if front {
+                        p.base_color * (dielectric * (1.0 - spec_trans))
+                    } else {
+                        Rgb::ZERO
+                    },
+                    mirror: (metallic * luminance(p.base_color) + dielectric * f).clamp(0.0, 1.0),
+                    transmit: dielectric * spec_trans * (1.0 - f),
+                    eta: p.eta,
+                }
+            }
+            Material::Blend(b) => {
+                let w = b.weight.clamp(0.0, 1.0);
+                let (a, c) = (
+                    b.first.classic_parts(cos_i, front),
+                    b.second.classic_parts(cos_i, front),
+                );
+                ClassicParts {
+                    color: a.color * (1.0 - w) + c.color * w,
+                    mirror: a.mirror * (1.0 - w) + c.mirror * w,
+                    transmit: a.transmit * (1.0 - w) + c.transmit * w,
+                    eta: if a.transmit * (1.0 - w) >= c.transmit * w {
+                        a.eta
+                    } else {
+                        c.eta
+                    },
+                }
+            }
+            Material::Mask(m) => {
+                let o = m.opacity.clamp(0.0, 1.0);
+                let inner = m.material.classic_parts(cos_i, front);
+                ClassicParts {
+                    color: inner.color * o,
+                    mirror: inner.mirror * o,
+                    transmit: inner.transmit * o + (1.0 - o),
+                    eta: if inner.transmit * o > 1.0 - o {
+                        inner.eta
+                    } else {
+                        1.0
+                    },
+                }
+            }
+            Material::TwoSided(t) => {
+                if front {
+                    t.front.classic_parts(cos_i, true)
+                } else {
+                    t.back.classic_parts(cos_i, true)
+                }
+            }
         }
     }
 
     /// The material as the classic model sees it at one hit, where the light arrives at
     /// `cos_i = |cos θ|` from the front (`front = true`: the side the outward normal points to)
     /// or the back: itself when it is classic, else its diffuse albedo as colour and its delta
-    /// lobes' weights as reflectivity and transparency (Fresnel-weighted for a dielectric), with
-    /// no ambient or Phong terms. Lets the seed's photon pass and Whitted shading run over any
-    /// scene.
+    /// lobes' weights as reflectivity and transparency (Fresnel-weighted for a dielectric), the
+    /// glossy lobes taken at their smooth limit, with no ambient or Phong terms. Lets the seed's
+    /// photon pass and Whitted shading run over any scene.
     pub fn as_classic(&self, cos_i: f32, front: bool) -> std::borrow::Cow<'_, ClassicMaterial> {
         if let Material::Classic(m) = self {
             return std::borrow::Cow::Borrowed(m);
         }
-        let seen = front || self.two_sided();
-        let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
-        let wo = Vec3::new(sin_i, 0.0, if seen { cos_i } else { -cos_i });
-        let (mut mirror, mut transmit) = (0.0, 0.0);
-        for branch in self
-            .delta_branches(wo, BsdfContext::IMPORTANCE)
-            .iter()
-            .flatten()
-        {
-            let w = luminance(branch.weight).clamp(0.0, 1.0);
-            if branch.lobe.contains(Lobes::TRANSMISSION) {
-                transmit += w;
-            } else {
-                mirror += w;
-            }
-        }
-        let eta = match self {
-            Material::Dielectric(d) => d.eta(),
-            _ => 1.0,
-        };
+        let parts = self.classic_parts(cos_i, front);
+        let mirror = parts.mirror.clamp(0.0, 1.0);
+        let transmit = parts.transmit.clamp(0.0, 1.0 - mirror);
         std::borrow::Cow::Owned(ClassicMaterial {
-            color: if seen {
-                self.diffuse_albedo()
-            } else {
-                Rgb::ZERO
-            },
+            color: parts.color,
             ambient: 0.0,
             diffuse: 1.0,
             specular: 0.0,
             specular_exponent: 1.0,
-            reflectivity: mirror.clamp(0.0, 1.0),
-            transparency: transmit.clamp(0.0, 1.0),
-            refractive_index: eta.max(1.0),
+            reflectivity: mirror,
+            transparency: transmit,
+            refractive_index: parts.eta.max(1.0),
         })
     }
 
@@ -193,6 +436,9 @@ impl Material {
     pub fn absorption(&self) -> Rgb {
         match self {
             Material::Dielectric(d) => d.absorption,
+            Material::RoughDielectric(d) => d.absorption,
+            Material::Blend(b) => b.first.absorption().max(b.second.absorption()),
+            Material::Mask(m) => m.material.absorption(),
             _ => Rgb::ZERO,
         }
     }

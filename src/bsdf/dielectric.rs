@@ -1,6 +1,7 @@
 //! A smooth dielectric interface (Mitsuba's `dielectric`): glass, water. Exact Fresnel
 //! reflectance, Snell refraction, total internal reflection; both lobes are deltas.
 
+pub use super::DeltaBranch;
 use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
@@ -21,18 +22,6 @@ pub struct Dielectric {
     /// Factor on the transmitted part (Mitsuba's `specular_transmittance`; 1 is physical, less
     /// tints the glass at its surface, whatever its thickness).
     pub specular_transmittance: Rgb,
-}
-
-/// One of a delta BSDF's directions with its full weight (not divided by a choice
-/// probability), for integrators that follow every delta lobe at once.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DeltaBranch {
-    /// Direction, local frame.
-    pub wi: Vec3,
-    /// `f · |cos θi|` integrated over the delta: the fraction of light carried.
-    pub weight: Rgb,
-    /// The lobe.
-    pub lobe: Lobes,
 }
 
 impl Dielectric {

@@ -19,10 +19,21 @@
 //! compressed by `η²` when it enters a denser medium, photon power (importance-weighted flux) is
 //! not. Every method therefore takes the [`TransportMode`].
 
+pub mod blend;
 pub mod classic;
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
+pub mod fresnel;
+pub mod mask;
+pub mod microfacet;
+pub mod plastic;
+pub mod principled;
+pub mod rough_conductor;
+pub mod rough_dielectric;
+pub mod rough_plastic;
+pub mod thin_dielectric;
+pub mod two_sided;
 
 use crate::color::Rgb;
 use crate::geometry::{Frame, Hit, Vec3};
@@ -75,6 +86,18 @@ impl Lobes {
     pub const DELTA_TRANSMISSION: Self = Self(2 | 16);
     /// Straight through.
     pub const PASS_THROUGH: Self = Self(2 | 32);
+
+    /// Every bit of either.
+    #[inline]
+    pub const fn union(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+
+    /// The bits set in both.
+    #[inline]
+    pub const fn intersection(self, other: Self) -> Self {
+        Self(self.0 & other.0)
+    }
 
     /// Whether every bit of `other` is set in `self`.
     #[inline]
@@ -142,15 +165,21 @@ impl BsdfSample {
     }
 }
 
-/// What a BSDF is asked besides the two directions: what is transported, and which of its
-/// lobes may answer (Mitsuba's `BSDFContext`; an integrator that handles the delta lobes by
-/// itself samples the others alone, with the density of that choice).
+/// What a BSDF is asked besides the two directions: what is transported, which of its lobes
+/// may answer (Mitsuba's `BSDFContext`; an integrator that handles the delta lobes by itself
+/// samples the others alone, with the density of that choice), and where on the surface the
+/// hit is: which side of a two-sided material it is seen from. Integrators get the last from
+/// the hit's frame, [`SurfaceFrame::context`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfContext {
     /// Radiance or importance.
     pub mode: TransportMode,
     /// The lobes that may be sampled and evaluated.
     pub mask: Lobes,
+    /// Whether the local frame was turned to the back of a two-sided material
+    /// ([`SurfaceFrame::back_side`]): a two-sided material with different front and back
+    /// BSDFs answers with its back one, a one-sided BSDF nested in a two-sided one is black.
+    pub back_side: bool,
 }
 
 impl Default for BsdfContext {
@@ -164,17 +193,146 @@ impl BsdfContext {
     pub const RADIANCE: Self = Self {
         mode: TransportMode::Radiance,
         mask: Lobes::ALL,
+        back_side: false,
     };
     /// For photon paths, every lobe.
     pub const IMPORTANCE: Self = Self {
         mode: TransportMode::Importance,
         mask: Lobes::ALL,
+        back_side: false,
     };
 
     /// The same, with only the lobes in `mask`.
     pub fn only(self, mask: Lobes) -> Self {
         Self { mask, ..self }
     }
+
+    /// The same, seen from the front (for a nested material once its parent has dealt with
+    /// the side).
+    #[inline]
+    pub fn front(self) -> Self {
+        Self {
+            back_side: false,
+            ..self
+        }
+    }
+}
+
+/// One of a delta BSDF's directions with its full weight (not divided by a choice
+/// probability), for integrators that follow every delta lobe at once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeltaBranch {
+    /// Direction, local frame.
+    pub wi: Vec3,
+    /// `f · |cos θi|` integrated over the delta: the fraction of light carried.
+    pub weight: Rgb,
+    /// The lobe.
+    pub lobe: Lobes,
+}
+
+/// The delta directions of a material (a mirror has one, glass two, a blend or mask of such
+/// more): a small set without allocation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeltaBranches {
+    items: [DeltaBranch; Self::CAPACITY],
+    len: usize,
+}
+
+impl Default for DeltaBranches {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl DeltaBranches {
+    /// The most branches kept; beyond it (nested blends of blends), a branch joins the kept
+    /// one closest in direction, so that no light is lost.
+    pub const CAPACITY: usize = 6;
+
+    /// No branch.
+    pub const fn new() -> Self {
+        Self {
+            items: [DeltaBranch {
+                wi: Vec3::ZERO,
+                weight: Rgb::ZERO,
+                lobe: Lobes::NONE,
+            }; Self::CAPACITY],
+            len: 0,
+        }
+    }
+
+    /// Adds a branch: one of the same direction and lobe is merged into (a blend of two
+    /// mirrors mirrors once); a branch that carries nothing is left out.
+    pub fn push(&mut self, branch: DeltaBranch) {
+        if branch.weight.max_element() <= 0.0 || !branch.weight.is_finite() {
+            return;
+        }
+        let same = self.items[..self.len]
+            .iter()
+            .position(|b| b.lobe == branch.lobe && (b.wi - branch.wi).length_squared() < 1e-12);
+        if let Some(i) = same {
+            self.items[i].weight += branch.weight;
+        } else if self.len < Self::CAPACITY {
+            self.items[self.len] = branch;
+            self.len += 1;
+        } else {
+            let closest = (0..self.len)
+                .max_by(|&a, &b| {
+                    self.items[a]
+                        .wi
+                        .dot(branch.wi)
+                        .total_cmp(&self.items[b].wi.dot(branch.wi))
+                })
+                .unwrap_or(0);
+            self.items[closest].weight += branch.weight;
+        }
+    }
+
+    /// Every branch of `other`, its weight scaled by `scale` and its direction mapped by `map`.
+    pub fn extend_scaled(&mut self, other: &Self, scale: f32, map: impl Fn(Vec3) -> Vec3) {
+        for b in other.iter() {
+            self.push(DeltaBranch {
+                wi: map(b.wi),
+                weight: b.weight * scale,
+                lobe: b.lobe,
+            });
+        }
+    }
+
+    /// The branches.
+    #[inline]
+    pub fn iter(&self) -> std::slice::Iter<'_, DeltaBranch> {
+        self.items[..self.len].iter()
+    }
+
+    /// How many there are.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there is none.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+impl FromIterator<DeltaBranch> for DeltaBranches {
+    fn from_iter<I: IntoIterator<Item = DeltaBranch>>(iter: I) -> Self {
+        let mut out = Self::new();
+        for b in iter {
+            out.push(b);
+        }
+        out
+    }
+}
+
+/// The local direction seen from the other side of the surface (the z axis reversed): how a
+/// two-sided material's back side, or a one-sided material nested in it, sees a direction.
+#[inline]
+pub fn flip_side(w: Vec3) -> Vec3 {
+    Vec3::new(w.x, w.y, -w.z)
 }
 
 /// The cosine of a local direction with the shading normal.
@@ -226,6 +384,10 @@ pub struct SurfaceFrame {
     pub frame: Frame,
     /// The geometric normal on the same side as `frame.n`.
     pub geometric: Vec3,
+    /// Whether the frame was turned to the back of a two-sided material. The tangents are kept
+    /// and only the normal reversed, so that a local direction on the back is the front one
+    /// with `z` negated ([`flip_side`]), as Mitsuba's `twosided` sees it.
+    pub back_side: bool,
 }
 
 impl SurfaceFrame {
@@ -233,19 +395,31 @@ impl SurfaceFrame {
     /// from the viewer's side whichever side that is, others always from the outside.
     #[inline]
     pub fn at(hit: &Hit, wo_world: Vec3, two_sided: bool) -> Self {
-        let mut ng = hit.normal;
-        let mut ns = if hit.shading_normal.dot(ng) < 0.0 {
+        let ng = hit.normal;
+        let ns = if hit.shading_normal.dot(ng) < 0.0 {
             -hit.shading_normal
         } else {
             hit.shading_normal
         };
-        if two_sided && wo_world.dot(ng) < 0.0 {
-            ng = -ng;
-            ns = -ns;
+        let mut frame = Frame::from_normal(ns);
+        let back_side = two_sided && wo_world.dot(ng) < 0.0;
+        if back_side {
+            frame.n = -frame.n;
         }
         Self {
-            frame: Frame::from_normal(ns),
-            geometric: ng,
+            frame,
+            geometric: if back_side { -ng } else { ng },
+            back_side,
+        }
+    }
+
+    /// The context for a material evaluated in this frame: `base` (the mode and lobes an
+    /// integrator asks for) with the side it is seen from.
+    #[inline]
+    pub fn context(&self, base: BsdfContext) -> BsdfContext {
+        BsdfContext {
+            back_side: self.back_side,
+            ..base
         }
     }
 

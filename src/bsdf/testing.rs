@@ -4,7 +4,7 @@
 //! - each non-delta sample's weight is `eval · |cos| / pdf`, its pdf what `pdf` says;
 //! - a white furnace: the expected sample weight (the albedo) is at most 1.
 
-use super::{BsdfContext, Lobes};
+use super::{BsdfContext, BsdfSample, Lobes};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
@@ -27,23 +27,65 @@ pub fn wo_at(theta_degrees: f32) -> Vec3 {
     direction(f64::from(theta_degrees).to_radians(), 0.3)
 }
 
-/// The expected counts per (θ, φ) bin for `samples` draws: the pdf integrated over each bin
-/// by a midpoint rule on a finer grid.
-fn expected_counts(pdf_of: &dyn Fn(Vec3) -> f32, samples: usize) -> Vec<f64> {
-    const SUB: usize = 6;
-    let mut expected = vec![0.0; THETA_BINS * PHI_BINS];
-    let dt = PI / (THETA_BINS * SUB) as f64;
-    let dp = 2.0 * PI / (PHI_BINS * SUB) as f64;
-    for ti in 0..THETA_BINS * SUB {
-        let theta = (ti as f64 + 0.5) * dt;
-        let area = theta.sin() * dt * dp;
-        for pi in 0..PHI_BINS * SUB {
-            let phi = (pi as f64 + 0.5) * dp;
-            let pdf = f64::from(pdf_of(direction(theta, phi)));
-            expected[(ti / SUB) * PHI_BINS + pi / SUB] += pdf * area * samples as f64;
+/// `∫∫ pdf sin θ dθ dφ` over `[t0, t1] × [p0, p1]`, adaptively: a 4×4 and an 8×8 midpoint
+/// rule are compared and the rectangle split in four where they disagree by more than `tol`.
+/// Narrow lobes at grazing angles, squeezed against the horizon, need the refinement: a fixed
+/// grid misses most of their mass.
+fn integrate_rect(
+    pdf_of: &dyn Fn(Vec3) -> f32,
+    (t0, t1): (f64, f64),
+    (p0, p1): (f64, f64),
+    tol: f64,
+    depth: u32,
+) -> f64 {
+    let midpoint = |n: usize| {
+        let (dt, dp) = ((t1 - t0) / n as f64, (p1 - p0) / n as f64);
+        let mut sum = 0.0;
+        for i in 0..n {
+            let theta = t0 + (i as f64 + 0.5) * dt;
+            let w = theta.sin() * dt * dp;
+            for j in 0..n {
+                let phi = p0 + (j as f64 + 0.5) * dp;
+                sum += f64::from(pdf_of(direction(theta, phi))) * w;
+            }
+        }
+        sum
+    };
+    let coarse = midpoint(4);
+    let fine = midpoint(8);
+    if (fine - coarse).abs() <= tol || depth >= 9 {
+        // Richardson: the midpoint rule's error falls as h², so this cancels its first term.
+        return (4.0 * fine - coarse) / 3.0;
+    }
+    let (tm, pm) = (0.5 * (t0 + t1), 0.5 * (p0 + p1));
+    let tol = tol * 0.5;
+    integrate_rect(pdf_of, (t0, tm), (p0, pm), tol, depth + 1)
+        + integrate_rect(pdf_of, (t0, tm), (pm, p1), tol, depth + 1)
+        + integrate_rect(pdf_of, (tm, t1), (p0, pm), tol, depth + 1)
+        + integrate_rect(pdf_of, (tm, t1), (pm, p1), tol, depth + 1)
+}
+
+/// The pdf's mass in each (θ, φ) bin.
+fn bin_masses(pdf_of: &dyn Fn(Vec3) -> f32) -> Vec<f64> {
+    let dt = PI / THETA_BINS as f64;
+    let dp = 2.0 * PI / PHI_BINS as f64;
+    let mut masses = Vec::with_capacity(THETA_BINS * PHI_BINS);
+    for ti in 0..THETA_BINS {
+        for pi in 0..PHI_BINS {
+            let t = (ti as f64 * dt, (ti + 1) as f64 * dt);
+            let p = (pi as f64 * dp, (pi + 1) as f64 * dp);
+            masses.push(integrate_rect(pdf_of, t, p, 2e-6, 0));
         }
     }
-    expected
+    masses
+}
+
+/// The expected counts per (θ, φ) bin for `samples` draws.
+fn expected_counts(pdf_of: &dyn Fn(Vec3) -> f32, samples: usize) -> Vec<f64> {
+    bin_masses(pdf_of)
+        .into_iter()
+        .map(|m| m * samples as f64)
+        .collect()
 }
 
 /// The bin of a direction.
@@ -136,12 +178,45 @@ pub struct ChiSquare {
     pub p_value: f64,
 }
 
-/// Samples the non-delta lobes of `material` `samples` times from `wo` and tests the histogram
-/// of directions against the pdf (bins with an expected count below 5 are pooled, as pbrt and
-/// Mitsuba do). Delta samples are left out (they are not in `pdf`); the test fails if the
-/// non-delta samples' share differs from the pdf's integral.
-pub fn chi_square(material: &Material, wo: Vec3, samples: usize, seed: u64) -> ChiSquare {
-    let ctx = BsdfContext::RADIANCE.only(Lobes::NON_DELTA);
+/// What the harness needs of a BSDF: [`Material`] itself, or a deliberately broken stand-in
+/// with which the tests below show that each check catches the defect it is for.
+pub trait UnderTest: std::fmt::Debug {
+    /// `f(wo, wi)`.
+    fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb;
+    /// The density of `sample`.
+    fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32;
+    /// A sampled direction.
+    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample>;
+    /// The kinds of lobe it has.
+    fn lobes(&self) -> Lobes;
+}
+
+impl UnderTest for Material {
+    fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
+        Material::eval(self, wo, wi, ctx)
+    }
+    fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+        Material::pdf(self, wo, wi, ctx)
+    }
+    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample> {
+        Material::sample(self, wo, u_lobe, u, ctx)
+    }
+    fn lobes(&self) -> Lobes {
+        Material::lobes(self)
+    }
+}
+
+/// Samples `material` `samples` times from `wo` in `ctx` and tests the histogram of the
+/// directions with a density against `pdf` (bins with an expected count below 5 are pooled, as
+/// pbrt and Mitsuba do). Delta samples are counted as giving no direction: `pdf` leaves them
+/// out, so its integral falls short by their share, which the test checks too.
+pub fn chi_square_in(
+    material: &dyn UnderTest,
+    wo: Vec3,
+    ctx: BsdfContext,
+    samples: usize,
+    seed: u64,
+) -> ChiSquare {
     let mut rng = Rng::for_item(seed, 77, 0);
     let sample = move || {
         let u_lobe = rng.next_f32();
@@ -154,13 +229,54 @@ pub fn chi_square(material: &Material, wo: Vec3, samples: usize, seed: u64) -> C
     chi_square_of(&|wi| material.pdf(wo, wi, ctx), sample, samples)
 }
 
+/// [`chi_square_in`] with the pdf's bin masses given (to share them with the pdf integral).
+fn chi_square_with(
+    material: &dyn UnderTest,
+    wo: Vec3,
+    ctx: BsdfContext,
+    masses: &[f64],
+    samples: usize,
+    seed: u64,
+) -> ChiSquare {
+    let mut rng = Rng::for_item(seed, 77, 0);
+    let sample = move || {
+        let u_lobe = rng.next_f32();
+        let u = (rng.next_f32(), rng.next_f32());
+        material
+            .sample(wo, u_lobe, u, ctx)
+            .filter(|s| !s.is_delta() && s.pdf > 0.0)
+            .map(|s| s.wi)
+    };
+    let expected: Vec<f64> = masses.iter().map(|m| m * samples as f64).collect();
+    chi_square_counts(expected, sample, samples)
+}
+
+/// [`chi_square_in`] for the density lobes alone (radiance, delta lobes masked out).
+pub fn chi_square(material: &dyn UnderTest, wo: Vec3, samples: usize, seed: u64) -> ChiSquare {
+    chi_square_in(
+        material,
+        wo,
+        BsdfContext::RADIANCE.only(Lobes::NON_DELTA),
+        samples,
+        seed,
+    )
+}
+
 /// The chi-square test of any sampler (`None`: no direction) against any density.
 pub fn chi_square_of(
     pdf_of: &dyn Fn(Vec3) -> f32,
+    sample: impl FnMut() -> Option<Vec3>,
+    samples: usize,
+) -> ChiSquare {
+    chi_square_counts(expected_counts(pdf_of, samples), sample, samples)
+}
+
+/// The chi-square test of a sampler against expected counts per bin.
+fn chi_square_counts(
+    expected: Vec<f64>,
     mut sample: impl FnMut() -> Option<Vec3>,
     samples: usize,
 ) -> ChiSquare {
-    let expected = expected_counts(pdf_of, samples);
     let mut observed = vec![0.0f64; expected.len()];
     for _ in 0..samples {
         if let Some(wi) = sample() {
@@ -206,40 +322,54 @@ pub fn chi_square_of(
     }
 }
 
-/// The integral of the (non-delta) pdf over the sphere.
-pub fn pdf_integral(material: &Material, wo: Vec3) -> f64 {
-    let ctx = BsdfContext::RADIANCE;
-    let (nt, np) = (400, 400);
-    let dt = PI / nt as f64;
-    let dp = 2.0 * PI / np as f64;
-    let mut sum = 0.0;
-    for ti in 0..nt {
-        let theta = (ti as f64 + 0.5) * dt;
-        for pi in 0..np {
-            let phi = (pi as f64 + 0.5) * dp;
-            sum += f64::from(material.pdf(wo, direction(theta, phi), ctx)) * theta.sin() * dt * dp;
-        }
-    }
-    sum
+/// The integral of the (non-delta) pdf over the sphere, in `ctx`.
+pub fn pdf_integral_in(material: &dyn UnderTest, wo: Vec3, ctx: BsdfContext) -> f64 {
+    bin_masses(&|wi| material.pdf(wo, wi, ctx)).iter().sum()
 }
 
-/// The mean sample weight from `wo`: the directional albedo, with delta lobes included.
-pub fn albedo(material: &Material, wo: Vec3, samples: usize, ctx: BsdfContext) -> Rgb {
+/// The integral of the (non-delta) pdf over the sphere, every lobe allowed.
+pub fn pdf_integral(material: &dyn UnderTest, wo: Vec3) -> f64 {
+    pdf_integral_in(material, wo, BsdfContext::RADIANCE)
+}
+
+/// The mean sample weight from `wo` and its standard error: the directional albedo, with delta
+/// lobes included.
+pub fn albedo_with_error(
+    material: &dyn UnderTest,
+    wo: Vec3,
+    samples: usize,
+    ctx: BsdfContext,
+) -> (Rgb, Rgb) {
     let mut rng = Rng::for_item(5, 78, 0);
     let mut sum = Rgb::ZERO;
+    let mut sum2 = Rgb::ZERO;
     for _ in 0..samples {
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());
         if let Some(s) = material.sample(wo, u_lobe, u, ctx) {
             sum += s.weight;
+            sum2 += s.weight * s.weight;
         }
     }
-    sum / samples as f32
+    let n = samples as f32;
+    let mean = sum / n;
+    let variance = (sum2 / n - mean * mean).max(Rgb::ZERO);
+    (mean, (variance / n).powf(0.5))
 }
 
-/// Checks that every non-delta sample's weight and pdf agree with `eval` and `pdf`.
-pub fn check_sample_consistency(material: &Material, wo: Vec3, samples: usize) {
-    let ctx = BsdfContext::RADIANCE;
+/// The mean sample weight from `wo`: the directional albedo, with delta lobes included.
+pub fn albedo(material: &dyn UnderTest, wo: Vec3, samples: usize, ctx: BsdfContext) -> Rgb {
+    albedo_with_error(material, wo, samples, ctx).0
+}
+
+/// Whether every non-delta sample's weight and pdf agree with `eval` and `pdf` (and every
+/// weight is finite and non-negative): the first disagreement, if any.
+pub fn sample_consistency(
+    material: &dyn UnderTest,
+    wo: Vec3,
+    samples: usize,
+    ctx: BsdfContext,
+) -> Result<(), String> {
     let mut rng = Rng::for_item(9, 79, 0);
     for _ in 0..samples {
         let u_lobe = rng.next_f32();
@@ -247,53 +377,195 @@ pub fn check_sample_consistency(material: &Material, wo: Vec3, samples: usize) {
         let Some(s) = material.sample(wo, u_lobe, u, ctx) else {
             continue;
         };
-        assert!(
-            s.weight.is_finite() && s.weight.min_element() >= 0.0,
-            "{s:?}"
-        );
+        if !(s.weight.is_finite() && s.weight.min_element() >= 0.0 && s.pdf > 0.0) {
+            return Err(format!("bad sample {s:?}"));
+        }
         if s.is_delta() {
             continue;
         }
         let pdf = material.pdf(wo, s.wi, ctx);
-        assert!(
-            (pdf - s.pdf).abs() <= 1e-3 * pdf.max(1e-3),
-            "pdf {pdf} vs sampled {}",
-            s.pdf
-        );
+        if (pdf - s.pdf).abs() > 1e-3 * pdf.max(1e-3) {
+            return Err(format!("pdf {pdf} vs sampled {} at {}", s.pdf, s.wi));
+        }
         let want = material.eval(wo, s.wi, ctx) * s.wi.z.abs() / s.pdf;
-        assert!(
-            (want - s.weight).abs().max_element() <= 1e-3 * want.max_element().max(1e-3),
-            "weight {} vs eval·cos/pdf {want}",
-            s.weight
-        );
+        if (want - s.weight).abs().max_element() > 1e-3 * want.max_element().max(1e-3) {
+            return Err(format!(
+                "weight {} vs eval·cos/pdf {want} at {}",
+                s.weight, s.wi
+            ));
+        }
     }
+    Ok(())
 }
 
-/// Runs every test on `material` from a range of incident angles (front side, and the back
-/// side when `back` is set).
-pub fn check_material(material: &Material, back: bool) {
+/// The adjoint relation every physical BSDF obeys: what importance transport sees from `wo` to
+/// `wi` is what radiance transport sees from `wi` to `wo`, `f*(wo, wi) = f(wi, wo)` (Veach
+/// 1997, §5.3); for reflection it is plain reciprocity, `f(wo, wi) = f(wi, wo)` in either
+/// mode, and through a refracting interface it holds only with radiance's `1/η²`. Tried on
+/// directions spread over the sphere and on sampled ones (which land in narrow lobes): the
+/// first pair that breaks it, if any.
+pub fn reciprocity(material: &dyn UnderTest, back_side: bool) -> Result<(), String> {
+    let radiance = BsdfContext {
+        back_side,
+        ..BsdfContext::RADIANCE
+    };
+    let importance = BsdfContext {
+        back_side,
+        ..BsdfContext::IMPORTANCE
+    };
+    let mut rng = Rng::for_item(11, 83, 0);
+    let mut pairs = Vec::new();
+    for _ in 0..3000 {
+        let a = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32());
+        let b = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32());
+        pairs.push((a, b));
+        let u = (rng.next_f32(), rng.next_f32());
+        if let Some(s) = material.sample(a, rng.next_f32(), u, radiance) {
+            if !s.is_delta() {
+                pairs.push((a, s.wi));
+            }
+        }
+    }
+    for (wo, wi) in pairs {
+        if wo.z.abs() < 1e-3 || wi.z.abs() < 1e-3 {
+            continue;
+        }
+        let forward = material.eval(wo, wi, radiance);
+        let adjoint = material.eval(wi, wo, importance);
+        let scale = forward.max_element().max(adjoint.max_element());
+        if (forward - adjoint).abs().max_element() > 1e-3 * scale + 1e-6 {
+            return Err(format!(
+                "f({wo}, {wi}) = {forward} in radiance, but f*({wi}, {wo}) = {adjoint}"
+            ));
+        }
+        if wo.z * wi.z > 0.0 {
+            let reversed = material.eval(wi, wo, radiance);
+            if (forward - reversed).abs().max_element() > 1e-3 * scale + 1e-6 {
+                return Err(format!(
+                    "reflection f({wo}, {wi}) = {forward} but f({wi}, {wo}) = {reversed}"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The directional albedo in importance mode from each of `angles` (degrees; past 90° the back
+/// side), with its Monte Carlo error: for furnace tests.
+pub fn albedos(material: &Material, angles: &[f32], ctx: BsdfContext) -> Vec<(f32, Rgb, Rgb)> {
+    angles
+        .iter()
+        .map(|&theta| {
+            let (a, e) = albedo_with_error(material, wo_at(theta), 40_000, ctx);
+            (theta, a, e)
+        })
+        .collect()
+}
+
+/// The incident angles every material is tested from: the front, and with `back` the back
+/// (one-sided surfaces must be black there, dielectrics scatter from inside).
+pub fn test_angles(back: bool) -> Vec<f32> {
     let mut angles = vec![0.0f32, 30.0, 60.0, 85.0];
     if back {
         angles.extend([100.0, 150.0, 180.0]);
     }
-    for (i, &theta) in angles.iter().enumerate() {
-        let wo = wo_at(theta);
-        let chi = chi_square(material, wo, 200_000, i as u64);
-        assert!(
-            chi.p_value > 1e-4,
-            "chi-square at θo = {theta}°: {chi:?} for {material:?}"
-        );
-        let integral = pdf_integral(material, wo);
-        assert!(
-            integral <= 1.0 + 1e-2,
-            "pdf integrates to {integral} at {theta}°"
-        );
-        check_sample_consistency(material, wo, 10_000);
-        // Energy: importance (unlike radiance, which refraction compresses by η²) is never
-        // created.
-        let a = albedo(material, wo, 50_000, BsdfContext::IMPORTANCE);
-        assert!(a.max_element() <= 1.0 + 1e-2, "albedo {a} at {theta}°");
+    angles
+}
+
+/// Every check of one material from one direction, in `ctx`: the failures.
+pub fn failures_at(material: &dyn UnderTest, wo: Vec3, ctx: BsdfContext, seed: u64) -> Vec<String> {
+    let mut failures = Vec::new();
+    let density = BsdfContext {
+        mask: Lobes::NON_DELTA,
+        ..ctx
+    };
+    // With delta lobes, the density lobes are tested both among all lobes (delta samples
+    // then give no direction) and alone; without, the two are the same test.
+    let contexts: &[BsdfContext] = if material.lobes().intersects(Lobes::DELTA | Lobes::NULL) {
+        &[ctx, density]
+    } else {
+        &[ctx]
+    };
+    for (i, &c) in contexts.iter().enumerate() {
+        let masses = bin_masses(&|wi| material.pdf(wo, wi, c));
+        if i == 0 {
+            let integral: f64 = masses.iter().sum();
+            if integral > 1.0 + 1e-2 {
+                failures.push(format!("pdf integrates to {integral}"));
+            }
+        }
+        let chi = chi_square_with(material, wo, c, &masses, 200_000, seed);
+        if chi.p_value <= 1e-4 {
+            failures.push(format!("chi-square with mask {:?}: {chi:?}", c.mask));
+        }
     }
+    for mode in [BsdfContext::RADIANCE, BsdfContext::IMPORTANCE] {
+        let c = BsdfContext {
+            mode: mode.mode,
+            ..ctx
+        };
+        if let Err(e) = sample_consistency(material, wo, 10_000, c) {
+            failures.push(e);
+        }
+    }
+    // Energy: importance (unlike radiance, which refraction compresses by η²) is never
+    // created; the albedo may exceed one only by its Monte Carlo error.
+    let (a, error) = albedo_with_error(
+        material,
+        wo,
+        50_000,
+        BsdfContext {
+            mode: crate::bsdf::TransportMode::Importance,
+            ..ctx
+        },
+    );
+    if (a - 3.0 * error).max_element() > 1.0 + 1e-3 {
+        failures.push(format!("albedo {a} ± {error}"));
+    }
+    failures
+}
+
+/// Runs every test on `material` from a range of incident angles (front side, and the back
+/// side when `back` is set) and its reciprocity; panics with every failure.
+pub fn check_material(material: &Material, back: bool) {
+    let mut failures = Vec::new();
+    for (i, &theta) in test_angles(back).iter().enumerate() {
+        let wo = wo_at(theta);
+        for f in failures_at(material, wo, BsdfContext::RADIANCE, i as u64) {
+            failures.push(format!("at θo = {theta}°: {f}"));
+        }
+    }
+    if let Err(e) = reciprocity(material, false) {
+        failures.push(e);
+    }
+    assert!(
+        failures.is_empty(),
+        "{material:?}:\n{}",
+        failures.join("\n")
+    );
+}
+
+/// [`check_material`] for a two-sided material seen from its back: the frame turned to the
+/// viewer, the context saying so.
+pub fn check_back_side(material: &Material) {
+    let ctx = BsdfContext {
+        back_side: true,
+        ..BsdfContext::RADIANCE
+    };
+    let mut failures = Vec::new();
+    for (i, &theta) in test_angles(false).iter().enumerate() {
+        for f in failures_at(material, wo_at(theta), ctx, 100 + i as u64) {
+            failures.push(format!("back side at θo = {theta}°: {f}"));
+        }
+    }
+    if let Err(e) = reciprocity(material, true) {
+        failures.push(format!("back side: {e}"));
+    }
+    assert!(
+        failures.is_empty(),
+        "{material:?}:\n{}",
+        failures.join("\n")
+    );
 }
 
 #[cfg(test)]
@@ -337,6 +609,193 @@ mod tests {
         };
         let lost = chi_square_of(&cosine_pdf, &mut lossy, 100_000);
         assert!(lost.p_value < 1e-6, "{lost:?}");
+    }
+
+    /// A material with one deliberate defect, to show that the check meant for it fails.
+    #[derive(Debug)]
+    enum Defect {
+        /// Directions drawn from another material, with this one's pdf and weights: only the
+        /// distribution is wrong.
+        SamplerFrom(Material),
+        /// `pdf` (and the sampled pdf) too large by a factor.
+        PdfScaled(f32),
+        /// Sampled weights off by a factor, `eval` and `pdf` right.
+        WeightScaled(f32),
+        /// `eval` and sampled weights too large: light created.
+        EnergyGain(f32),
+        /// Importance transported as if it were radiance (the η² of a refraction applied to
+        /// photons): the classic error that makes caustics too dark.
+        ImportanceAsRadiance,
+        /// A reflection that depends on which direction is which.
+        Asymmetric,
+    }
+
+    #[derive(Debug)]
+    struct Broken {
+        material: Material,
+        defect: Defect,
+    }
+
+    impl Broken {
+        fn ctx(&self, ctx: BsdfContext) -> BsdfContext {
+            match self.defect {
+                Defect::ImportanceAsRadiance => BsdfContext {
+                    mode: crate::bsdf::TransportMode::Radiance,
+                    ..ctx
+                },
+                _ => ctx,
+            }
+        }
+    }
+
+    impl UnderTest for Broken {
+        fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
+            let f = self.material.eval(wo, wi, self.ctx(ctx));
+            match self.defect {
+                Defect::EnergyGain(k) => f * k,
+                Defect::Asymmetric => f * (1.0 + 0.5 * wo.z.abs()),
+                _ => f,
+            }
+        }
+        fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+            let p = self.material.pdf(wo, wi, ctx);
+            match self.defect {
+                Defect::PdfScaled(k) => p * k,
+                _ => p,
+            }
+        }
+        fn sample(
+            &self,
+            wo: Vec3,
+            u_lobe: f32,
+            u: (f32, f32),
+            ctx: BsdfContext,
+        ) -> Option<BsdfSample> {
+            let mut s = match &self.defect {
+                Defect::SamplerFrom(other) => {
+                    let mut s = other.sample(wo, u_lobe, u, ctx)?;
+                    s.pdf = self.pdf(wo, s.wi, ctx);
+                    if s.pdf <= 0.0 {
+                        return None;
+                    }
+                    s.weight = self.eval(wo, s.wi, ctx) * (s.wi.z.abs() / s.pdf);
+                    return Some(s);
+                }
+                _ => self.material.sample(wo, u_lobe, u, self.ctx(ctx))?,
+            };
+            match self.defect {
+                Defect::PdfScaled(k) => s.pdf *= k,
+                Defect::WeightScaled(k) | Defect::EnergyGain(k) => s.weight *= k,
+                Defect::Asymmetric => s.weight *= 1.0 + 0.5 * wo.z.abs(),
+                _ => {}
+            }
+            Some(s)
+        }
+        fn lobes(&self) -> Lobes {
+            self.material.lobes()
+        }
+    }
+
+    fn rough_metal(alpha: f32) -> Material {
+        use crate::material::{Microfacet, MicrofacetKind, RoughConductor};
+        Material::RoughConductor(RoughConductor {
+            distribution: Microfacet::new(MicrofacetKind::Ggx, alpha, alpha),
+            eta: Rgb::ZERO,
+            k: Rgb::ONE,
+            specular_reflectance: Rgb::ONE,
+        })
+    }
+
+    fn rough_glass(alpha: f32) -> Material {
+        use crate::material::{Microfacet, MicrofacetKind, RoughDielectric};
+        Material::RoughDielectric(RoughDielectric {
+            distribution: Microfacet::new(MicrofacetKind::Beckmann, alpha, alpha),
+            eta: 1.5,
+            specular_reflectance: Rgb::ONE,
+            specular_transmittance: Rgb::ONE,
+            absorption: Rgb::ZERO,
+        })
+    }
+
+    #[test]
+    fn each_check_catches_the_defect_it_is_for() {
+        let wo = wo_at(40.0);
+        let ctx = BsdfContext::RADIANCE;
+        // The sound material passes all of them.
+        let sound = Broken {
+            material: rough_metal(0.3),
+            defect: Defect::WeightScaled(1.0),
+        };
+        assert!(failures_at(&sound, wo, ctx, 1).is_empty());
+        assert!(reciprocity(&sound, false).is_ok());
+
+        // A sampler drawing from roughness 0.36 while its pdf says 0.3.
+        let skewed = Broken {
+            material: rough_metal(0.3),
+            defect: Defect::SamplerFrom(rough_metal(0.36)),
+        };
+        let chi = chi_square(&skewed, wo, 200_000, 1);
+        assert!(chi.p_value < 1e-6, "{chi:?}");
+        assert!(sample_consistency(&skewed, wo, 10_000, ctx).is_ok());
+
+        // A pdf 20 % too large integrates to more than one.
+        let heavy = Broken {
+            material: rough_metal(0.3),
+            defect: Defect::PdfScaled(1.2),
+        };
+        assert!(pdf_integral(&sound, wo) <= 1.0);
+        assert!(
+            failures_at(&heavy, wo, ctx, 1)
+                .iter()
+                .any(|f| f.starts_with("pdf integrates")),
+        );
+
+        // Weights 5 % off eval · cos / pdf.
+        let off = Broken {
+            material: rough_metal(0.3),
+            defect: Defect::WeightScaled(1.05),
+        };
+        assert!(sample_consistency(&off, wo, 10_000, ctx).is_err());
+
+        // A white metal that creates 5 % light fails the furnace.
+        let gain = Broken {
+            material: rough_metal(0.01),
+            defect: Defect::EnergyGain(1.05),
+        };
+        assert!(
+            failures_at(&gain, wo, ctx, 2)
+                .iter()
+                .any(|f| f.starts_with("albedo")),
+        );
+
+        // Photons through glass scaled by 1/η² lose energy a lossless interface keeps, and
+        // break the adjoint relation.
+        let dark = Broken {
+            material: rough_glass(0.001),
+            defect: Defect::ImportanceAsRadiance,
+        };
+        let (a, _) = albedo_with_error(&dark, wo_at(0.0), 20_000, BsdfContext::IMPORTANCE);
+        assert!((a.x - 1.0).abs() > 0.3, "{a}");
+        let (a, _) = albedo_with_error(
+            &rough_glass(0.001),
+            wo_at(0.0),
+            20_000,
+            BsdfContext::IMPORTANCE,
+        );
+        assert!((a.x - 1.0).abs() < 2e-3, "{a}");
+        let dark = Broken {
+            material: rough_glass(0.3),
+            defect: Defect::ImportanceAsRadiance,
+        };
+        assert!(reciprocity(&dark, false).is_err());
+        assert!(reciprocity(&rough_glass(0.3), false).is_ok());
+
+        // A reflection that is not symmetric in its directions.
+        let lopsided = Broken {
+            material: rough_metal(0.3),
+            defect: Defect::Asymmetric,
+        };
+        assert!(reciprocity(&lopsided, false).is_err());
     }
 
     #[test]

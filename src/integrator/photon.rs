@@ -37,6 +37,7 @@ const GATHER_SPECULAR_BOUNCES: u32 = 8;
 const DENSITY: BsdfContext = BsdfContext {
     mode: crate::bsdf::TransportMode::Radiance,
     mask: Lobes::NON_DELTA,
+    back_side: false,
 };
 
 /// The photon maps the camera pass reads.
@@ -80,7 +81,7 @@ impl<'s> Surface<'s> {
         if !self.frame.consistent(wi_world, wi) {
             return Rgb::ZERO;
         }
-        self.material.eval(self.wo, wi, DENSITY)
+        self.material.eval(self.wo, wi, self.frame.context(DENSITY))
     }
 }
 
@@ -113,12 +114,9 @@ impl<'a> PhotonMapping<'a> {
             color += self.diffuse(&hit, &surface, rng, scratch);
         }
         if depth + 1 < scene.settings.max_depth {
-            let branches = material.delta_branches(surface.wo, BsdfContext::RADIANCE);
-            let live = branches
-                .iter()
-                .flatten()
-                .filter(|b| b.weight.max_element() > 0.0)
-                .count();
+            let branches =
+                material.delta_branches(surface.wo, surface.frame.context(BsdfContext::RADIANCE));
+            let live = branches.len();
             let follow = |branch: &crate::material::DeltaBranch,
                           rng: &mut Rng,
                           scratch: &mut Vec<Neighbor>| {
@@ -129,22 +127,24 @@ impl<'a> PhotonMapping<'a> {
                 let r = Ray::spawn(hit.point, hit.normal, wi);
                 self.trace(&r, depth + 1, rng, scratch)
             };
-            if live == 2 && depth >= SPLIT_DEPTH {
+            if live >= 2 && depth >= SPLIT_DEPTH {
                 // Deep in the tree: one branch, chosen by its weight (Russian roulette).
-                let [Some(a), Some(b)] = branches else {
-                    unreachable!("two live branches")
-                };
-                let p_a = mean(a.weight) / (mean(a.weight) + mean(b.weight));
-                if rng.next_f32() < p_a {
-                    color += a.weight / p_a * follow(&a, rng, scratch);
-                } else {
-                    color += b.weight / (1.0 - p_a) * follow(&b, rng, scratch);
+                let total: f32 = branches.iter().map(|b| mean(b.weight)).sum();
+                let mut xi = rng.next_f32() * total;
+                let chosen = branches
+                    .iter()
+                    .find(|b| {
+                        xi -= mean(b.weight);
+                        xi < 0.0
+                    })
+                    .or(branches.iter().last());
+                if let Some(b) = chosen {
+                    let p = mean(b.weight) / total;
+                    color += b.weight / p * follow(b, rng, scratch);
                 }
             } else {
-                for branch in branches.iter().flatten() {
-                    if branch.weight.max_element() > 0.0 {
-                        color += branch.weight * follow(branch, rng, scratch);
-                    }
+                for branch in branches.iter() {
+                    color += branch.weight * follow(branch, rng, scratch);
                 }
             }
         }
@@ -181,7 +181,8 @@ impl<'a> PhotonMapping<'a> {
             for _ in 0..rays {
                 let u_lobe = rng.next_f32();
                 let u = (rng.next_f32(), rng.next_f32());
-                let Some(s) = surface.material.sample(surface.wo, u_lobe, u, DENSITY) else {
+                let ctx = surface.frame.context(DENSITY);
+                let Some(s) = surface.material.sample(surface.wo, u_lobe, u, ctx) else {
                     continue;
                 };
                 let dir = surface.frame.to_world(s.wi);
@@ -246,8 +247,8 @@ impl<'a> PhotonMapping<'a> {
                 return throughput * (indirect + caustic);
             }
             let u_lobe = rng.next_f32();
-            let Some(s) = material.sample(surface.wo, u_lobe, (0.5, 0.5), BsdfContext::RADIANCE)
-            else {
+            let ctx = surface.frame.context(BsdfContext::RADIANCE);
+            let Some(s) = material.sample(surface.wo, u_lobe, (0.5, 0.5), ctx) else {
                 return Rgb::ZERO;
             };
             let dir = surface.frame.to_world(s.wi);

@@ -367,7 +367,8 @@ pub fn trace_physical(
         let wo = frame.to_local(wo_world);
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());
-        let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::IMPORTANCE) else {
+        let ctx = frame.context(BsdfContext::IMPORTANCE);
+        let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
             return;
         };
         let dir = frame.to_world(sample.wi);

@@ -970,6 +970,7 @@ impl Reader {
                     Material::Classic(_) => {
                         unreachable!("Mitsuba scenes have no classic materials")
                     }
+                    other => Material::TwoSided(Box::new(crate::material::TwoSided::both(other))),
                 }
             }
         };

@@ -1,0 +1,101 @@
+//! A blend of two materials (Mitsuba's `blendbsdf`): `f = (1 − w) f₀ + w f₁` with the blend
+//! weight `w` in [0, 1] (0: all the first, 1: all the second). Sampling picks one of the two by
+//! the weight and samples it; a density lobe's weight and pdf are then those of the whole blend,
+//! so that multiple importance sampling sees one BSDF.
+//!
+//! | Mitsuba parameter | here |
+//! | --- | --- |
+//! | `weight` | [`Blend::weight`] |
+//! | two nested `<bsdf>` | [`Blend::first`], [`Blend::second`] |
+
+use super::{BsdfContext, BsdfSample, DeltaBranches};
+use crate::color::Rgb;
+use crate::geometry::Vec3;
+use crate::material::Material;
+
+/// A blend of two materials.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Blend {
+    /// The share of [`Self::second`], in [0, 1].
+    pub weight: f32,
+    /// The material at weight 0.
+    pub first: Material,
+    /// The material at weight 1.
+    pub second: Material,
+}
+
+impl Blend {
+    /// The weight, clamped to [0, 1] as Mitsuba does.
+    #[inline]
+    fn w(&self) -> f32 {
+        self.weight.clamp(0.0, 1.0)
+    }
+
+    /// `f(wo, wi)`.
+    pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
+        let w = self.w();
+        let mut f = Rgb::ZERO;
+        if w < 1.0 {
+            f += self.first.eval(wo, wi, ctx) * (1.0 - w);
+        }
+        if w > 0.0 {
+            f += self.second.eval(wo, wi, ctx) * w;
+        }
+        f
+    }
+
+    /// The density of [`Self::sample`].
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+        let w = self.w();
+        let mut p = 0.0;
+        if w < 1.0 {
+            p += self.first.pdf(wo, wi, ctx) * (1.0 - w);
+        }
+        if w > 0.0 {
+            p += self.second.pdf(wo, wi, ctx) * w;
+        }
+        p
+    }
+
+    /// One of the two, chosen by the weight (`u_lobe ≤ w`: the second, as in Mitsuba).
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        ctx: BsdfContext,
+    ) -> Option<BsdfSample> {
+        let w = self.w();
+        let (chosen, u_lobe, p) = if u_lobe <= w && w > 0.0 {
+            (&self.second, u_lobe / w, w)
+        } else {
+            (
+                &self.first,
+                ((u_lobe - w) / (1.0 - w)).clamp(0.0, 1.0),
+                1.0 - w,
+            )
+        };
+        let mut s = chosen.sample(wo, u_lobe.min(1.0 - f32::EPSILON), u, ctx)?;
+        if s.is_delta() {
+            // Chosen with probability p, carrying p of the light: the weight stands.
+            s.pdf *= p;
+        } else {
+            let pdf = self.pdf(wo, s.wi, ctx);
+            if pdf <= 0.0 {
+                return None;
+            }
+            s.weight = self.eval(wo, s.wi, ctx) * (s.wi.z.abs() / pdf);
+            s.pdf = pdf;
+        }
+        Some(s)
+    }
+
+    /// The delta directions of both, weighted.
+    pub fn branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
+        let w = self.w();
+        let mut out = DeltaBranches::new();
+        out.extend_scaled(&self.first.delta_branches(wo, ctx), 1.0 - w, |d| d);
+        out.extend_scaled(&self.second.delta_branches(wo, ctx), w, |d| d);
+        out
+    }
+}

@@ -1,0 +1,107 @@
+//! An opacity mask (Mitsuba's `mask`): where the surface is opaque (opacity 1) it is its nested
+//! material, where transparent (0) light goes straight through it as if nothing were there, and
+//! in between a mix: `f = opacity · f_nested` plus a null lobe of weight `1 − opacity` in the
+//! direction `−wo`. The null lobe is no scattering event (leaves, fences, cut-outs): it has no
+//! density, changes no direction and no medium.
+//!
+//! | Mitsuba parameter | here |
+//! | --- | --- |
+//! | `opacity` | [`Mask::opacity`] (default 0.5) |
+//! | nested `<bsdf>` | [`Mask::material`] |
+
+use super::{BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
+use crate::color::Rgb;
+use crate::geometry::Vec3;
+use crate::material::Material;
+
+/// An opacity mask over a material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mask {
+    /// How opaque the surface is, in [0, 1].
+    pub opacity: f32,
+    /// The material where it is opaque.
+    pub material: Material,
+}
+
+/// The kinds of lobe of a nested material (anything but the null one).
+const SCATTERING: Lobes = Lobes::NON_DELTA.union(Lobes::DELTA);
+
+impl Mask {
+    /// The opacity, clamped to [0, 1] as Mitsuba does.
+    #[inline]
+    fn opacity(&self) -> f32 {
+        self.opacity.clamp(0.0, 1.0)
+    }
+
+    /// The probability of sampling the nested material rather than passing through.
+    #[inline]
+    fn nested_probability(&self, mask: Lobes) -> f32 {
+        let through = mask.contains(Lobes::PASS_THROUGH);
+        let nested = mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY | Lobes::DELTA);
+        match (nested, through) {
+            (true, true) => self.opacity(),
+            (true, false) => 1.0,
+            (false, _) => 0.0,
+        }
+    }
+
+    /// `opacity · f_nested`.
+    pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
+        self.material.eval(wo, wi, ctx) * self.opacity()
+    }
+
+    /// The density of the nested lobes as [`Self::sample`] draws them.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+        let p = self.nested_probability(ctx.mask);
+        if p <= 0.0 {
+            return 0.0;
+        }
+        self.material.pdf(wo, wi, ctx) * p
+    }
+
+    /// The nested material with probability `opacity`, straight through otherwise.
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        ctx: BsdfContext,
+    ) -> Option<BsdfSample> {
+        let p = self.nested_probability(ctx.mask);
+        let opacity = self.opacity();
+        if u_lobe < p {
+            let mut s = self.material.sample(
+                wo,
+                u_lobe / p,
+                u,
+                ctx.only(ctx.mask.intersection(SCATTERING)),
+            )?;
+            s.weight *= opacity / p;
+            s.pdf *= p;
+            return Some(s);
+        }
+        if !ctx.mask.contains(Lobes::PASS_THROUGH) || p >= 1.0 {
+            return None;
+        }
+        Some(BsdfSample {
+            wi: -wo,
+            weight: Rgb::splat((1.0 - opacity) / (1.0 - p)),
+            pdf: 1.0 - p,
+            lobe: Lobes::PASS_THROUGH,
+            eta: 1.0,
+        })
+    }
+
+    /// The nested material's delta directions, weighted by the opacity, and straight through.
+    pub fn branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
+        let opacity = self.opacity();
+        let mut out = DeltaBranches::new();
+        out.extend_scaled(&self.material.delta_branches(wo, ctx), opacity, |d| d);
+        out.push(DeltaBranch {
+            wi: -wo,
+            weight: Rgb::splat(1.0 - opacity),
+            lobe: Lobes::PASS_THROUGH,
+        });
+        out
+    }
+}

@@ -1,0 +1,550 @@
+//! Mitsuba 3's `principled` BSDF: Burley's Disney BSDF (2012, 2015) as Mitsuba writes it, lobe
+//! for lobe, so that scenes made for Mitsuba look the same here:
+//!
+//! - a **diffuse** lobe with Burley's retro-reflection (and, with `flatness`, the
+//!   Hanrahan–Krueger fake subsurface), weight `(1 − metallic)(1 − spec_trans)`, plus a
+//!   **sheen** lobe at grazing angles;
+//! - a **main specular** GGX lobe (anisotropic through `anisotropic`), reflecting with a Fresnel
+//!   term that blends the true dielectric one with Schlick's for the `metallic` and `spec_tint`
+//!   parts, and, with `spec_trans`, **transmitting** through the same microfacets (Walter et al.
+//!   2007, the radiance/importance asymmetry as in `roughdielectric`), tinted by
+//!   `√base_color`; from inside only the dielectric reflection and transmission remain;
+//! - a **clearcoat** lobe (GTR1 distribution, Schlick Fresnel of index 1.5, fixed roughness
+//!   0.25 for its shadowing) of weight `clearcoat / 4`.
+//!
+//! The lobes are Mitsuba's expressions exactly, including its choices (the clearcoat and sheen
+//! terms carry no `1 / (4 cos θo cos θi)` or `1/π`), so the model is not energy conserving in
+//! every corner of its parameters (see the tests); only the index `eta` (or `specular`, from
+//! which Mitsuba derives it) is physical.
+//!
+//! | Mitsuba parameter | default | | Mitsuba parameter | default |
+//! | --- | --- | --- | --- | --- |
+//! | `base_color` | 0.5 | | `sheen`, `sheen_tint` | 0, 0 |
+//! | `roughness` | 0.5 | | `clearcoat`, `clearcoat_gloss` | 0, 0 |
+//! | `anisotropic` | 0 | | `spec_trans` | 0 |
+//! | `metallic` | 0 | | `flatness` | 0 |
+//! | `specular` or `eta` | 0.5 (η ≈ 1.5) | | `spec_tint` | 0 |
+//! | `main_specular_sampling_rate` | 1 | | `clearcoat_sampling_rate` | 1 |
+//! | `diffuse_reflectance_sampling_rate` | 1 | | | |
+
+use super::fresnel::{fresnel, reflect_about, refract_about};
+use super::microfacet::{Microfacet, MicrofacetKind};
+use super::{BsdfSample, Lobes, TransportMode};
+use crate::color::Rgb;
+use crate::geometry::Vec3;
+use crate::sampling::cosine_hemisphere;
+use std::f32::consts::{FRAC_1_PI, PI};
+
+/// The principled BSDF's parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Principled {
+    /// The colour of the diffuse, metallic and transmitted parts.
+    pub base_color: Rgb,
+    /// Roughness of the main specular lobes, in [0, 1] (α = roughness²).
+    pub roughness: f32,
+    /// Anisotropy of the main specular lobes, in [0, 1].
+    pub anisotropic: f32,
+    /// Metallic share, in [0, 1].
+    pub metallic: f32,
+    /// Share of the non-metallic part that is transmission, in [0, 1].
+    pub spec_trans: f32,
+    /// Relative index of refraction, inside over outside (from `eta`, or from `specular` by
+    /// `η = 2 / (1 − √(0.08 specular)) − 1`).
+    pub eta: f32,
+    /// Share of the dielectric reflection tinted by the base colour.
+    pub spec_tint: f32,
+    /// Weight of the sheen lobe.
+    pub sheen: f32,
+    /// Share of the sheen tinted by the base colour.
+    pub sheen_tint: f32,
+    /// Blend of the diffuse lobe towards the fake subsurface one.
+    pub flatness: f32,
+    /// Weight of the clearcoat lobe.
+    pub clearcoat: f32,
+    /// Glossiness of the clearcoat (its GTR1 roughness runs from 0.1 down to 0.001).
+    pub clearcoat_gloss: f32,
+    /// Relative sampling rate of the diffuse lobe.
+    pub diffuse_sampling_rate: f32,
+    /// Relative sampling rate of the main specular lobes.
+    pub specular_sampling_rate: f32,
+    /// Relative sampling rate of the clearcoat lobe.
+    pub clearcoat_sampling_rate: f32,
+    /// Which of the optional parts are on. Mitsuba switches a part on when its parameter is
+    /// given and not the number 0 (a texture always switches it on); an off part is skipped
+    /// whatever its value.
+    pub has: PrincipledParts,
+}
+
+/// The optional parts of [`Principled`] that are switched on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PrincipledParts {
+    /// `anisotropic`.
+    pub anisotropic: bool,
+    /// `spec_trans`.
+    pub spec_trans: bool,
+    /// `sheen`.
+    pub sheen: bool,
+    /// `sheen_tint`.
+    pub sheen_tint: bool,
+    /// `flatness`.
+    pub flatness: bool,
+    /// `spec_tint`.
+    pub spec_tint: bool,
+    /// `metallic`.
+    pub metallic: bool,
+    /// `clearcoat`.
+    pub clearcoat: bool,
+}
+
+impl Default for Principled {
+    fn default() -> Self {
+        Self {
+            base_color: Rgb::splat(0.5),
+            roughness: 0.5,
+            anisotropic: 0.0,
+            metallic: 0.0,
+            spec_trans: 0.0,
+            eta: eta_from_specular(0.5),
+            spec_tint: 0.0,
+            sheen: 0.0,
+            sheen_tint: 0.0,
+            flatness: 0.0,
+            clearcoat: 0.0,
+            clearcoat_gloss: 0.0,
+            diffuse_sampling_rate: 1.0,
+            specular_sampling_rate: 1.0,
+            clearcoat_sampling_rate: 1.0,
+            has: PrincipledParts::default(),
+        }
+    }
+}
+
+/// Mitsuba's `specular` → `eta` (`specular = 0.5` is η ≈ 1.5, an R0 of 4 %).
+pub fn eta_from_specular(specular: f32) -> f32 {
+    2.0 / (1.0 - (0.08 * specular).sqrt()) - 1.0
+}
+
+/// The Rec. 709 luminance Mitsuba's RGB mode uses to normalise tints.
+#[inline]
+fn luminance(c: Rgb) -> f32 {
+    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
+}
+
+/// `(1 − cos)⁵`, clamped.
+#[inline]
+fn schlick_weight(cos: f32) -> f32 {
+    let m = (1.0 - cos).clamp(0.0, 1.0);
+    m * m * m * m * m
+}
+
+/// Schlick's Fresnel from `r0` at `cos_theta_i` (signed: its sign says the side), using the
+/// refracted angle when leaving the denser medium.
+#[inline]
+fn calc_schlick(r0: Rgb, cos_theta_i: f32, eta: f32) -> Rgb {
+    let (eta_it, eta_ti) = if cos_theta_i >= 0.0 {
+        (eta, 1.0 / eta)
+    } else {
+        (1.0 / eta, eta)
+    };
+    let w = if eta_it > 1.0 {
+        schlick_weight(cos_theta_i.abs())
+    } else {
+        let cos_t_sqr = 1.0 - (1.0 - cos_theta_i * cos_theta_i) * eta_ti * eta_ti;
+        schlick_weight(cos_t_sqr.max(0.0).sqrt())
+    };
+    r0 + (Rgb::ONE - r0) * w
+}
+
+/// `((η − 1) / (η + 1))²`.
+#[inline]
+fn schlick_r0_eta(eta: f32) -> f32 {
+    ((eta - 1.0) / (eta + 1.0)).powi(2)
+}
+
+/// Whether the facet `m` faces `wi` and `wo` as a reflection (or a refraction) through it needs.
+#[inline]
+fn compatible(m: Vec3, wi: Vec3, wo: Vec3, cos_theta_i: f32, reflection: bool) -> bool {
+    let m_i = if cos_theta_i < 0.0 { -m } else { m };
+    if reflection {
+        wi.dot(m_i) > 0.0 && wo.dot(m_i) > 0.0
+    } else {
+        wi.dot(m_i) > 0.0 && wo.dot(-m_i) > 0.0
+    }
+}
+
+/// Smith's GGX G1 of roughness `alpha` (the clearcoat's).
+#[inline]
+fn smith_ggx1(v: Vec3, wh: Vec3, alpha: f32) -> f32 {
+    if v.dot(wh) * v.z <= 0.0 {
+        return 0.0;
+    }
+    if v.z == 1.0 {
+        return 1.0;
+    }
+    let cos2 = v.z * v.z;
+    let tan2 = (1.0 - cos2) / cos2;
+    2.0 / (1.0 + (1.0 + alpha * alpha * tan2).sqrt())
+}
+
+/// The GTR1 distribution of the clearcoat (Burley 2012), isotropic.
+#[derive(Clone, Copy, Debug)]
+struct Gtr1 {
+    alpha: f32,
+}
+
+impl Gtr1 {
+    fn eval(&self, m: Vec3) -> f32 {
+        let a2 = self.alpha * self.alpha;
+        let result = (a2 - 1.0) / (PI * a2.ln() * (1.0 + (a2 - 1.0) * m.z * m.z));
+        if result * m.z > 1e-20 { result } else { 0.0 }
+    }
+
+    fn pdf(&self, m: Vec3) -> f32 {
+        if m.z < 0.0 { 0.0 } else { m.z * self.eval(m) }
+    }
+
+    fn sample(&self, u: (f32, f32)) -> Vec3 {
+        let (sin_phi, cos_phi) = (2.0 * PI * u.0).sin_cos();
+        let a2 = self.alpha * self.alpha;
+        let cos2 = (1.0 - a2.powf(1.0 - u.1)) / (1.0 - a2);
+        let sin_theta = (1.0 - cos2).max(0.0).sqrt();
+        let cos_theta = cos2.max(0.0).sqrt();
+        Vec3::new(cos_phi * sin_theta, sin_phi * sin_theta, cos_theta)
+    }
+}
+
+/// The lobe weights and selection probabilities at one incidence.
+struct Lobe {
+    bsdf: f32,
+    p_reflect: f32,
+    p_transmit: f32,
+    p_clearcoat: f32,
+    p_diffuse: f32,
+}
+
+impl Principled {
+    /// The lobes it has.
+    pub fn lobes(&self) -> Lobes {
+        let mut l = Lobes::DIFFUSE_REFLECTION | Lobes::GLOSSY_REFLECTION;
+        if self.has.spec_trans {
+            l |= Lobes::GLOSSY_TRANSMISSION;
+        }
+        l
+    }
+
+    #[inline]
+    fn metallic(&self) -> f32 {
+        if self.has.metallic {
+            self.metallic
+        } else {
+            0.0
+        }
+    }
+
+    #[inline]
+    fn spec_trans(&self) -> f32 {
+        if self.has.spec_trans {
+            self.spec_trans
+        } else {
+            0.0
+        }
+    }
+
+    /// The main specular distribution (Mitsuba's `calc_dist_params`).
+    fn distribution(&self) -> Microfacet {
+        let r2 = self.roughness * self.roughness;
+        let (ax, ay) = if self.has.anisotropic {
+            let aspect = (1.0 - 0.9 * self.anisotropic).sqrt();
+            ((r2 / aspect).max(0.001), (r2 * aspect).max(0.001))
+        } else {
+            (r2.max(0.001), r2.max(0.001))
+        };
+        Microfacet::new(MicrofacetKind::Ggx, ax, ay)
+    }
+
+    fn clearcoat_distribution(&self) -> Gtr1 {
+        Gtr1 {
+            alpha: 0.1 + (0.001 - 0.1) * self.clearcoat_gloss,
+        }
+    }
+
+    /// Lobe weights and (normalised) selection probabilities for `wo`, with `f` the dielectric
+    /// Fresnel reflectance at the relevant facet.
+    fn lobe(&self, front: bool, f: f32) -> Lobe {
+        let metallic = self.metallic();
+        let spec_trans = self.spec_trans();
+        let brdf = (1.0 - metallic) * (1.0 - spec_trans);
+        let bsdf = (1.0 - metallic) * spec_trans;
+        let (mut pr, mut pt, mut pc, mut pd) = if front {
+            (
+                self.specular_sampling_rate * (1.0 - bsdf * (1.0 - f)),
+                if self.has.spec_trans {
+                    self.specular_sampling_rate * bsdf * (1.0 - f)
+                } else {
+                    0.0
+                },
+                if self.has.clearcoat {
+                    0.25 * self.clearcoat * self.clearcoat_sampling_rate
+                } else {
+                    0.0
+                },
+                brdf * self.diffuse_sampling_rate,
+            )
+        } else {
+            (f, if self.has.spec_trans { 1.0 - f } else { 0.0 }, 0.0, 0.0)
+        };
+        let total = pr + pt + pc + pd;
+        if total > 0.0 {
+            pr /= total;
+            pt /= total;
+            pc /= total;
+            pd /= total;
+        }
+        Lobe {
+            bsdf,
+            p_reflect: pr,
+            p_transmit: pt,
+            p_clearcoat: pc,
+            p_diffuse: pd,
+        }
+    }
+
+    /// The principled Fresnel term of the main reflection at the facet seen at `cos_i`.
+    fn principled_fresnel(&self, f_dielectric: f32, cos_i: f32, front: bool, bsdf: f32) -> Rgb {
+        if !front {
+            return Rgb::splat(bsdf * f_dielectric);
+        }
+        let metallic = self.metallic();
+        let spec_tint = if self.has.spec_tint {
+            self.spec_tint
+        } else {
+            0.0
+        };
+        let mut schlick = Rgb::ZERO;
+        if self.has.metallic {
+            schlick += calc_schlick(self.base_color, cos_i, self.eta) * metallic;
+        }
+        if self.has.spec_tint {
+            let lum = luminance(self.base_color);
+            let tint = if lum > 0.0 {
+                self.base_color / lum
+            } else {
+                Rgb::ONE
+            };
+            let eta_it = if cos_i >= 0.0 {
+                self.eta
+            } else {
+                1.0 / self.eta
+            };
+            let r0 = tint * schlick_r0_eta(eta_it);
+            schlick += calc_schlick(r0, cos_i, self.eta) * ((1.0 - metallic) * spec_tint);
+        }
+        Rgb::splat((1.0 - metallic) * (1.0 - spec_tint) * f_dielectric) + schlick
+    }
+
+    /// `f(wo, wi)` of every lobe (Mitsuba's principled has no per-lobe masking).
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+        let cos_o = wo.z;
+        let cos_i = wi.z;
+        if cos_o == 0.0 || cos_i == 0.0 || !wo.is_finite() {
+            return Rgb::ZERO;
+        }
+        let metallic = self.metallic();
+        let spec_trans = self.spec_trans();
+        let brdf = (1.0 - metallic) * (1.0 - spec_trans);
+        let bsdf = (1.0 - metallic) * spec_trans;
+        let reflect = cos_o * cos_i > 0.0;
+        let front = cos_o > 0.0;
+        let eta_path = if front { self.eta } else { 1.0 / self.eta };
+        let inv_eta_path = 1.0 / eta_path;
+        let distribution = self.distribution();
+        let wh = (wo + wi * if reflect { 1.0 } else { eta_path }).normalize();
+        let wh = if wh.z < 0.0 { -wh } else { wh };
+        let f_dielectric = fresnel(wo.dot(wh), self.eta).reflectance;
+        let reflection_ok = compatible(wh, wo, wi, cos_o, true);
+        let refraction_ok = compatible(wh, wo, wi, cos_o, false);
+        let d = distribution.eval(wh);
+        let g = distribution.g(wo, wi, wh);
+        let mut value = Rgb::ZERO;
+
+        if reflect && reflection_ok && f_dielectric > 0.0 {
+            let fp = self.principled_fresnel(f_dielectric, wo.dot(wh), front, bsdf);
+            value += fp * (d * g / (4.0 * cos_o.abs()));
+        }
+        if self.has.spec_trans && bsdf > 0.0 && !reflect && refraction_ok && f_dielectric < 1.0 {
+            let scale = match mode {
+                TransportMode::Radiance => inv_eta_path * inv_eta_path,
+                TransportMode::Importance => 1.0,
+            };
+            let (dot_o, dot_i) = (wo.dot(wh), wi.dot(wh));
+            let denom = dot_o + eta_path * dot_i;
+            let t = (scale * (1.0 - f_dielectric) * d * g * eta_path * eta_path * dot_o * dot_i
+                / (cos_o * denom * denom))
+                .abs();
+            value += sqrt_rgb(self.base_color) * (bsdf * t);
+        }
+        if self.has.clearcoat && self.clearcoat > 0.0 && reflect && reflection_ok && front {
+            let fcc = calc_schlick(Rgb::splat(0.04), wo.dot(wh), self.eta).x;
+            let dcc = self.clearcoat_distribution().eval(wh);
+            let gcc = smith_ggx1(wo, wh, 0.25) * smith_ggx1(wi, wh, 0.25);
+            value += Rgb::splat(self.clearcoat * 0.25 * fcc * dcc * gcc * cos_i.abs());
+        }
+        if brdf > 0.0 && reflect && front {
+            let fo = schlick_weight(cos_i.abs());
+            let fi = schlick_weight(cos_o.abs());
+            let f_diff = (1.0 - 0.5 * fi) * (1.0 - 0.5 * fo);
+            let cos_d = wh.dot(wi);
+            let rr = 2.0 * self.roughness * cos_d * cos_d;
+            let f_retro = rr * (fo + fi + fo * fi * (rr - 1.0));
+            let lobe = if self.has.flatness {
+                let fss90 = rr / 2.0;
+                let fss = (1.0 + (fss90 - 1.0) * fo) * (1.0 + (fss90 - 1.0) * fi);
+                let f_ss = 1.25 * (fss * (1.0 / (cos_i.abs() + cos_o.abs()) - 0.5) + 0.5);
+                let base = f_diff + f_retro;
+                base + (f_ss - base) * self.flatness
+            } else {
+                f_diff + f_retro
+            };
+            value += self.base_color * (brdf * cos_i.abs() * FRAC_1_PI * lobe);
+            if self.has.sheen && self.sheen > 0.0 && 1.0 - metallic > 0.0 {
+                let fd = schlick_weight(cos_d.abs());
+                let tint = if self.has.sheen_tint {
+                    let lum = luminance(self.base_color);
+                    let c_tint = if lum > 0.0 {
+                        self.base_color / lum
+                    } else {
+                        Rgb::ONE
+                    };
+                    Rgb::ONE + (c_tint - Rgb::ONE) * self.sheen_tint
+                } else {
+                    Rgb::ONE
+                };
+                value += tint * (self.sheen * (1.0 - metallic) * fd * cos_i.abs());
+            }
+        }
+        // Mitsuba's value carries |cos θi|; the BSDF is without it.
+        value / cos_i.abs()
+    }
+
+    /// The density of [`Self::sample`].
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        let cos_o = wo.z;
+        let cos_i = wi.z;
+        if cos_o == 0.0 || !wo.is_finite() {
+            return 0.0;
+        }
+        let front = cos_o > 0.0;
+        let eta_path = if front { self.eta } else { 1.0 / self.eta };
+        let reflect = cos_o * cos_i > 0.0;
+        let refract = cos_o * cos_i < 0.0;
+        let wh = (wo + wi * if reflect { 1.0 } else { eta_path }).normalize();
+        let wh = if wh.z < 0.0 { -wh } else { wh };
+        let distribution = self.distribution();
+        let f = fresnel(wo.dot(wh), self.eta).reflectance;
+        let lobe = self.lobe(front, f);
+        let (dot_o, dot_i) = (wo.dot(wh), wi.dot(wh));
+        let jacobian = if self.has.spec_trans && !reflect {
+            let denom = dot_o + eta_path * dot_i;
+            (eta_path * eta_path * dot_i / (denom * denom)).abs()
+        } else {
+            (1.0 / (4.0 * dot_i)).abs()
+        };
+        let wo_up = if cos_o < 0.0 { -wo } else { wo };
+        let mut pdf = 0.0;
+        let reflect_ok = compatible(wh, wo, wi, cos_o, true) && reflect;
+        if reflect_ok {
+            pdf += lobe.p_reflect * distribution.pdf(wo_up, wh) * jacobian;
+        }
+        if reflect {
+            pdf += lobe.p_diffuse * cos_i * FRAC_1_PI;
+        }
+        if self.has.spec_trans && compatible(wh, wo, wi, cos_o, false) && refract {
+            pdf += lobe.p_transmit * distribution.pdf(wo_up, wh) * jacobian;
+        }
+        if self.has.clearcoat && reflect_ok {
+            pdf += lobe.p_clearcoat * self.clearcoat_distribution().pdf(wh) * jacobian;
+        }
+        if pdf.is_finite() { pdf.max(0.0) } else { 0.0 }
+    }
+
+    /// A direction from one lobe, chosen by the sampling rates and the Fresnel reflectance at
+    /// a sampled main-lobe facet; the weight is `f · |cos θi| / pdf` of the whole BSDF.
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        mode: TransportMode,
+    ) -> Option<BsdfSample> {
+        let cos_o = wo.z;
+        if cos_o == 0.0 || !wo.is_finite() {
+            return None;
+        }
+        let front = cos_o > 0.0;
+        let lobe0 = self.lobe(front, 0.0);
+        if !front && lobe0.bsdf <= 0.0 {
+            return None;
+        }
+        let distribution = self.distribution();
+        let wo_up = if cos_o < 0.0 { -wo } else { wo };
+        let (m, _) = distribution.sample(wo_up, u);
+        let fr = fresnel(wo.dot(m), self.eta);
+        let lobe = self.lobe(front, fr.reflectance);
+        let (wi, kind) = if u_lobe < lobe.p_diffuse {
+            (cosine_hemisphere(u.0, u.1), Lobes::DIFFUSE_REFLECTION)
+        } else if self.has.clearcoat && u_lobe < lobe.p_diffuse + lobe.p_clearcoat {
+            let m_cc = self.clearcoat_distribution().sample(u);
+            let wi = reflect_about(wo, m_cc);
+            if !compatible(m_cc, wo, wi, cos_o, true) {
+                return None;
+            }
+            (wi, Lobes::GLOSSY_REFLECTION)
+        } else if self.has.spec_trans
+            && u_lobe < lobe.p_diffuse + lobe.p_clearcoat + lobe.p_transmit
+        {
+            let wi = refract_about(wo, m, fr.cos_theta_t, fr.eta_ti);
+            if !compatible(m, wo, wi, cos_o, false) || cos_o * wi.z >= 0.0 {
+                return None;
+            }
+            (wi, Lobes::GLOSSY_TRANSMISSION)
+        } else {
+            let wi = reflect_about(wo, m);
+            if !compatible(m, wo, wi, cos_o, true) {
+                return None;
+            }
+            (wi, Lobes::GLOSSY_REFLECTION)
+        };
+        if cos_o * wi.z == 0.0 || kind == Lobes::DIFFUSE_REFLECTION && cos_o * wi.z < 0.0 {
+            return None;
+        }
+        if kind != Lobes::GLOSSY_TRANSMISSION && cos_o * wi.z < 0.0 {
+            return None;
+        }
+        let pdf = self.pdf(wo, wi);
+        if pdf <= 0.0 {
+            return None;
+        }
+        let weight = self.eval(wo, wi, mode) * (wi.z.abs() / pdf);
+        weight.is_finite().then_some(BsdfSample {
+            wi,
+            weight,
+            pdf,
+            lobe: kind,
+            eta: if kind == Lobes::GLOSSY_TRANSMISSION {
+                fr.eta_it
+            } else {
+                1.0
+            },
+        })
+    }
+}
+
+/// Per-channel square root (of a colour in [0, 1]).
+#[inline]
+fn sqrt_rgb(c: Rgb) -> Rgb {
+    Rgb::new(
+        c.x.max(0.0).sqrt(),
+        c.y.max(0.0).sqrt(),
+        c.z.max(0.0).sqrt(),
+    )
+}

@@ -1,0 +1,185 @@
+//! A rough conductor (Mitsuba's `roughconductor`): metal whose surface is a microfacet
+//! distribution of perfect mirrors, each reflecting by the conductor Fresnel equations of a
+//! complex index `η + ik` (Walter et al. 2007):
+//! `f(wo, wi) = F(wo·h) D(h) G(wo, wi, h) / (4 cos θo cos θi)` with `h` the half vector, times
+//! `specular_reflectance`. One-sided: black from behind.
+//!
+//! | Mitsuba parameter | here | default |
+//! | --- | --- | --- |
+//! | `material` / `eta`, `k` | [`RoughConductor::eta`], [`RoughConductor::k`] | `none`: η = 0, k = 1, a perfect mirror at every angle |
+//! | `distribution` | [`Microfacet::kind`] | `beckmann` |
+//! | `alpha`, `alpha_u`, `alpha_v` | [`Microfacet::alpha_u`], [`Microfacet::alpha_v`] | 0.1 |
+//! | `sample_visible` | [`Microfacet::sample_visible`] | true |
+//! | `specular_reflectance` | [`RoughConductor::specular_reflectance`] | 1 |
+
+use super::fresnel::reflect_about;
+use super::microfacet::Microfacet;
+use super::{BsdfSample, Lobes};
+use crate::color::Rgb;
+use crate::geometry::Vec3;
+use crate::optics::fresnel_conductor;
+
+/// Rough conductor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoughConductor {
+    /// The distribution of microfacet normals.
+    pub distribution: Microfacet,
+    /// Real part of the complex index of refraction, per channel.
+    pub eta: Rgb,
+    /// Imaginary part (extinction coefficient), per channel.
+    pub k: Rgb,
+    /// Factor on the reflected light (1 is physical).
+    pub specular_reflectance: Rgb,
+}
+
+impl RoughConductor {
+    /// The lobes it has.
+    pub fn lobes(&self) -> Lobes {
+        Lobes::GLOSSY_REFLECTION
+    }
+
+    /// The Fresnel reflectance of a facet seen at `cos` (to its own normal), tinted.
+    #[inline]
+    fn fresnel(&self, cos: f32) -> Rgb {
+        fresnel_conductor(cos, self.eta, self.k) * self.specular_reflectance
+    }
+
+    /// `f(wo, wi)`.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        if wo.z <= 0.0 || wi.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let h = (wo + wi).normalize();
+        let d = self.distribution.eval(h);
+        if d == 0.0 {
+            return Rgb::ZERO;
+        }
+        let g = self.distribution.g(wo, wi, h);
+        self.fresnel(wo.dot(h)) * (d * g / (4.0 * wo.z * wi.z))
+    }
+
+    /// The density of [`Self::sample`].
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if wo.z <= 0.0 || wi.z <= 0.0 {
+            return 0.0;
+        }
+        let h = (wo + wi).normalize();
+        if wo.dot(h) <= 0.0 || wi.dot(h) <= 0.0 {
+            return 0.0;
+        }
+        reflection_pdf(&self.distribution, wo, wi, h)
+    }
+
+    /// A direction mirrored about a sampled microfacet normal.
+    pub fn sample(&self, wo: Vec3, u: (f32, f32)) -> Option<BsdfSample> {
+        if wo.z <= 0.0 {
+            return None;
+        }
+        let (m, pdf_m) = self.distribution.sample(wo, u);
+        let wi = reflect_about(wo, m);
+        if pdf_m <= 0.0 || wi.z <= 0.0 {
+            return None;
+        }
+        let shadowing = if self.distribution.sample_visible {
+            self.distribution.smith_g1(wi, m)
+        } else {
+            self.distribution.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
+        };
+        let pdf = pdf_m / (4.0 * wi.dot(m));
+        let weight = self.fresnel(wo.dot(m)) * shadowing;
+        (pdf > 0.0 && weight.is_finite()).then_some(BsdfSample {
+            wi,
+            weight,
+            pdf,
+            lobe: Lobes::GLOSSY_REFLECTION,
+            eta: 1.0,
+        })
+    }
+}
+
+/// The solid-angle density of `wi` when a microfacet normal `h` is sampled from `wo` and `wo`
+/// mirrored about it: the normal's density times the Jacobian `1 / (4 wi·h)` of the reflection.
+#[inline]
+pub(crate) fn reflection_pdf(distribution: &Microfacet, wo: Vec3, wi: Vec3, h: Vec3) -> f32 {
+    if distribution.sample_visible {
+        distribution.eval(h) * distribution.smith_g1(wo, h) / (4.0 * wo.z)
+    } else {
+        distribution.pdf(wo, h) / (4.0 * wi.dot(h))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::BsdfContext;
+    use crate::bsdf::microfacet::MicrofacetKind;
+    use crate::bsdf::testing::{albedos, check_material};
+    use crate::material::Material;
+
+    fn metal(kind: MicrofacetKind, au: f32, av: f32, visible: bool) -> Material {
+        Material::RoughConductor(RoughConductor {
+            distribution: Microfacet {
+                sample_visible: visible,
+                ..Microfacet::new(kind, au, av)
+            },
+            // Gold's RGB index (Mitsuba's `Au` in RGB mode), tinted.
+            eta: Rgb::new(0.143, 0.375, 1.442),
+            k: Rgb::new(3.983, 2.386, 1.603),
+            specular_reflectance: Rgb::new(1.0, 0.9, 0.8),
+        })
+    }
+
+    #[test]
+    fn beckmann_conductors_pass_every_test() {
+        for (au, av) in [(0.05, 0.05), (0.3, 0.3), (0.1, 0.5)] {
+            for visible in [true, false] {
+                check_material(&metal(MicrofacetKind::Beckmann, au, av, visible), true);
+            }
+        }
+    }
+
+    #[test]
+    fn ggx_conductors_pass_every_test() {
+        for (au, av) in [(0.05, 0.05), (0.3, 0.3), (0.6, 0.15)] {
+            for visible in [true, false] {
+                check_material(&metal(MicrofacetKind::Ggx, au, av, visible), true);
+            }
+        }
+    }
+
+    #[test]
+    fn a_white_rough_mirror_keeps_all_light_as_roughness_vanishes() {
+        // Mitsuba's `material = "none"` (η = 0, k = 1): Fresnel reflectance 1 at every angle.
+        // Single-scattering microfacets lose the light that would bounce between facets, more
+        // the rougher and the more grazing; as α → 0 nothing is lost.
+        let angles = [0.0f32, 30.0, 60.0, 80.0];
+        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
+            let mut previous = vec![0.0f32; angles.len()];
+            for alpha in [0.8f32, 0.4, 0.1, 0.01, 0.001] {
+                let m = Material::RoughConductor(RoughConductor {
+                    distribution: Microfacet::new(kind, alpha, alpha),
+                    eta: Rgb::ZERO,
+                    k: Rgb::ONE,
+                    specular_reflectance: Rgb::ONE,
+                });
+                for (i, (theta, a, e)) in albedos(&m, &angles, BsdfContext::IMPORTANCE)
+                    .into_iter()
+                    .enumerate()
+                {
+                    assert!(
+                        a.x <= 1.0 + 3.0 * e.x + 1e-6,
+                        "{kind:?} α {alpha} {theta}°: {a}"
+                    );
+                    assert!(
+                        a.x >= previous[i] - 3.0 * e.x - 1e-4,
+                        "{kind:?} α {alpha} {theta}°: {a} lost more than at a larger α"
+                    );
+                    previous[i] = a.x;
+                    if alpha <= 0.001 {
+                        assert!((a.x - 1.0).abs() < 1e-3, "{kind:?} {theta}°: {a}");
+                    }
+                }
+            }
+        }
+    }
+}

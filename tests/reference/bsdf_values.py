@@ -1,0 +1,209 @@
+#!/usr/bin/env python3
+"""Write tests/reference/bsdf_values.json: Mitsuba 3's own BSDF values, which tests/bsdf_mitsuba.rs
+compares caustic's BSDFs against.
+
+For every case (a Mitsuba plugin with parameters) it records, at a set of direction pairs in the
+local shading frame (the identity frame, so directions are given as they are): `bsdf.eval` in
+radiance and importance mode and `bsdf.pdf`; and, for delta lobes, `bsdf.sample` at given random
+numbers. It also records the RGB values Mitsuba's RGB mode gives every named conductor's η and k,
+and some wavelength:value spectra converted as its XML reader converts them.
+
+Conventions: Mitsuba's `si.wi` is caustic's `wo`, Mitsuba's `wo` caustic's `wi`; Mitsuba's eval
+includes the cosine |cos θ| of its `wo`, which the JSON keeps (the test divides it out).
+
+Run with the reference virtual environment (no LLVM needed, scalar_rgb):
+    ~/.cache/caustic-mitsuba-venv/bin/python tests/reference/bsdf_values.py
+"""
+import json
+import math
+import pathlib
+import random
+
+import mitsuba as mi
+
+mi.set_variant("scalar_rgb")
+
+HERE = pathlib.Path(__file__).resolve().parent
+OUT = HERE / "bsdf_values.json"
+DATA = pathlib.Path(mi.__file__).parent / "data" / "ior"
+
+CASES = [
+    ("roughconductor_default", {"type": "roughconductor"}),
+    ("roughconductor_ggx_au", {"type": "roughconductor", "distribution": "ggx", "alpha": 0.3, "material": "Au"}),
+    ("roughconductor_beckmann_aniso_al", {"type": "roughconductor", "alpha_u": 0.05, "alpha_v": 0.3, "material": "Al"}),
+    ("roughconductor_ggx_aniso_cu_tinted", {"type": "roughconductor", "distribution": "ggx", "alpha_u": 0.6, "alpha_v": 0.2,
+                                            "material": "Cu", "specular_reflectance": {"type": "rgb", "value": [0.8, 0.9, 0.7]}}),
+    ("roughconductor_all_normals", {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "Ag",
+                                    "sample_visible": False}),
+    ("roughconductor_eta_k", {"type": "roughconductor", "distribution": "beckmann", "alpha": 0.4,
+                              "eta": {"type": "rgb", "value": [0.2, 0.9, 1.1]}, "k": {"type": "rgb", "value": [3.9, 2.4, 2.2]}}),
+    ("roughdielectric_default", {"type": "roughdielectric"}),
+    ("roughdielectric_ggx_water", {"type": "roughdielectric", "distribution": "ggx", "alpha": 0.3, "int_ior": "water", "ext_ior": 1.0}),
+    ("roughdielectric_ggx_aniso", {"type": "roughdielectric", "distribution": "ggx", "alpha_u": 0.1, "alpha_v": 0.4, "int_ior": 1.5, "ext_ior": 1.0}),
+    ("roughdielectric_tinted", {"type": "roughdielectric", "distribution": "beckmann", "alpha": 0.2, "int_ior": 1.7, "ext_ior": 1.2,
+                                "specular_reflectance": {"type": "rgb", "value": [0.9, 0.8, 0.7]},
+                                "specular_transmittance": {"type": "rgb", "value": [0.7, 0.8, 0.9]}}),
+    ("roughdielectric_all_normals", {"type": "roughdielectric", "distribution": "beckmann", "alpha": 0.25, "sample_visible": False}),
+    ("plastic_default", {"type": "plastic"}),
+    ("plastic_nonlinear", {"type": "plastic", "nonlinear": True, "int_ior": 1.6,
+                           "diffuse_reflectance": {"type": "rgb", "value": [0.8, 0.2, 0.1]},
+                           "specular_reflectance": {"type": "rgb", "value": [0.5, 0.5, 0.5]}}),
+    ("roughplastic_default", {"type": "roughplastic"}),
+    ("roughplastic_ggx_nonlinear", {"type": "roughplastic", "distribution": "ggx", "alpha": 0.4, "nonlinear": True, "int_ior": 1.9,
+                                    "diffuse_reflectance": {"type": "rgb", "value": [0.1, 0.5, 0.9]}}),
+    ("roughplastic_beckmann_smooth", {"type": "roughplastic", "distribution": "beckmann", "alpha": 0.02}),
+    ("thindielectric_default", {"type": "thindielectric"}),
+    ("thindielectric_tinted", {"type": "thindielectric", "int_ior": 1.33,
+                               "specular_transmittance": {"type": "rgb", "value": [0.5, 0.7, 0.9]}}),
+    ("conductor_au", {"type": "conductor", "material": "Au"}),
+    ("principled_default", {"type": "principled"}),
+    ("principled_everything", {"type": "principled", "base_color": {"type": "rgb", "value": [1.0, 1.0, 1.0]},
+                               "metallic": 0.7, "specular": 0.6, "roughness": 0.2, "spec_tint": 0.4, "anisotropic": 0.5,
+                               "sheen": 0.3, "sheen_tint": 0.2, "clearcoat": 0.6, "clearcoat_gloss": 0.3, "spec_trans": 0.4}),
+    ("principled_glass", {"type": "principled", "base_color": {"type": "rgb", "value": [0.9, 0.95, 1.0]},
+                          "spec_trans": 1.0, "roughness": 0.3, "eta": 1.45}),
+    ("principled_flat_coloured", {"type": "principled", "base_color": {"type": "rgb", "value": [0.8, 0.3, 0.1]},
+                                  "roughness": 0.8, "flatness": 0.5, "sheen": 0.5, "spec_tint": 0.5}),
+    ("principled_metal", {"type": "principled", "base_color": {"type": "rgb", "value": [0.9, 0.6, 0.2]},
+                          "metallic": 1.0, "roughness": 0.4, "anisotropic": 0.8}),
+    ("blendbsdf", {"type": "blendbsdf", "weight": 0.3,
+                   "a": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.2, 0.6, 0.4]}},
+                   "b": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "Cu"}}),
+    ("mask", {"type": "mask", "opacity": 0.3,
+              "bsdf": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.3}}),
+    ("twosided_two", {"type": "twosided",
+                      "a": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.7, 0.1, 0.1]}},
+                      "b": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.3, "material": "Au"}}),
+    ("twosided_one", {"type": "twosided", "bsdf": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.2}}),
+]
+
+
+def local_frame_si(wi):
+    si = mi.SurfaceInteraction3f()
+    si.p = mi.Point3f(0, 0, 0)
+    si.n = mi.Normal3f(0, 0, 1)
+    si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
+    si.wi = mi.Vector3f(*wi)
+    si.uv = mi.Point2f(0.5, 0.5)
+    return si
+
+
+def sph(theta_deg, phi_deg):
+    t, p = math.radians(theta_deg), math.radians(phi_deg)
+    return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
+
+
+def num(x):
+    """A float kept to 8 significant digits (the JSON stays small; f32 has 7)."""
+    return float(f"{float(x):.8g}")
+
+
+def rgb(c):
+    return [num(c[0]), num(c[1]), num(c[2])]
+
+
+def vec(v):
+    return [num(v[0]), num(v[1]), num(v[2])]
+
+
+def pairs_for(bsdf, rng):
+    """Direction pairs: fixed angles, random ones on the sphere, and the BSDF's own samples."""
+    ctx = mi.BSDFContext()
+    out = []
+    for theta_o in [0.0, 30.0, 60.0, 85.0, 130.0]:
+        wo = sph(theta_o, 20.0)
+        for theta_i, phi_i in [(0.0, 0.0), (30.0, 200.0), (60.0, 260.0), (80.0, 10.0),
+                               (120.0, 300.0), (165.0, 45.0)]:
+            out.append((wo, sph(theta_i, phi_i)))
+        for _ in range(5):
+            s, _ = bsdf.sample(ctx, local_frame_si(wo), rng.random(), mi.Point2f(rng.random(), rng.random()))
+            w = [float(s.wo[0]), float(s.wo[1]), float(s.wo[2])]
+            if abs(w[2]) > 1e-3 and not mi.has_flag(s.sampled_type, mi.BSDFFlags.Delta):
+                out.append((wo, w))
+    return out
+
+
+def case_record(name, spec, rng):
+    bsdf = mi.load_dict(spec)
+    rad = mi.BSDFContext(mi.TransportMode.Radiance)
+    imp = mi.BSDFContext(mi.TransportMode.Importance)
+    evals = []
+    for wo, wi in pairs_for(bsdf, rng):
+        si = local_frame_si(wo)
+        v = mi.Vector3f(*wi)
+        evals.append({
+            "wo": vec(wo), "wi": vec(wi),
+            "radiance": rgb(bsdf.eval(rad, si, v)),
+            "importance": rgb(bsdf.eval(imp, si, v)),
+            "pdf": num(bsdf.pdf(rad, si, v)),
+        })
+    samples = []
+    for theta_o in [0.0, 40.0, 75.0, 130.0]:
+        wo = sph(theta_o, 35.0)
+        for u_lobe in [0.01, 0.05, 0.3, 0.6, 0.95]:
+            u = [rng.random(), rng.random()]
+            for mode, ctx in [("radiance", rad), ("importance", imp)]:
+                s, w = bsdf.sample(ctx, local_frame_si(wo), u_lobe, mi.Point2f(*u))
+                if not mi.has_flag(s.sampled_type, mi.BSDFFlags.Delta) or float(s.pdf) == 0.0:
+                    continue
+                samples.append({
+                    "wo": vec(wo), "u_lobe": u_lobe, "mode": mode,
+                    "wi": vec(s.wo),
+                    "weight": rgb(w), "pdf": num(s.pdf),
+                    "null": bool(mi.has_flag(s.sampled_type, mi.BSDFFlags.Null)),
+                })
+    return {"name": name, "spec": spec, "evals": evals, "samples": samples}
+
+
+def named_conductors():
+    names = sorted({p.name.split(".")[0] for p in DATA.glob("*.eta.spd")})
+    out = {}
+    for n in names:
+        if not (DATA / f"{n}.k.spd").exists():
+            continue
+        params = mi.traverse(mi.load_dict({"type": "conductor", "material": n}))
+        out[n] = {"eta": rgb(params["eta.value"]), "k": rgb(params["k.value"])}
+    return out
+
+
+def spectra():
+    lists = [
+        [(400.0, 0.5), (500.0, 0.8), (600.0, 0.2), (700.0, 0.1)],
+        [(380.0, 0.05), (450.0, 0.9), (520.0, 0.3), (610.0, 0.6), (780.0, 0.4)],
+        [(300.0, 1.5), (550.0, 2.8), (830.0, 0.2)],
+    ]
+    out = []
+    for pairs in lists:
+        w = [p[0] for p in pairs]
+        v = [p[1] for p in pairs]
+        text = ", ".join(f"{a:g}:{b:g}" for a, b in pairs)
+        refl = mi.load_string(f'<bsdf version="3.0.0" type="diffuse"><spectrum name="reflectance" value="{text}"/></bsdf>')
+        eta = mi.load_string(f'<bsdf version="3.0.0" type="roughconductor"><spectrum name="eta" value="{text}"/></bsdf>')
+        emit = mi.load_string(f'<emitter version="3.0.0" type="point"><spectrum name="intensity" value="{text}"/></emitter>')
+        out.append({
+            "value": text,
+            "wavelengths": w, "values": v,
+            "reflectance": rgb(mi.traverse(refl)["reflectance.value"]),
+            "unbounded": rgb(mi.traverse(eta)["eta.value"]),
+            "emission": rgb(mi.traverse(emit)["intensity.value"]),
+        })
+    uniform = mi.load_string('<emitter version="3.0.0" type="point"><spectrum name="intensity" value="3"/></emitter>')
+    return {"lists": out, "uniform_emission_3": rgb(mi.traverse(uniform)["intensity.value"])}
+
+
+def main():
+    rng = random.Random(20261216)
+    data = {
+        "about": __doc__.strip().splitlines()[0],
+        "mitsuba": mi.__version__,
+        "variant": mi.variant(),
+        "cases": [case_record(name, spec, rng) for name, spec in CASES],
+        "named_conductors": named_conductors(),
+        "spectra": spectra(),
+    }
+    OUT.write_text(json.dumps(data, separators=(",", ":")) + "\n")
+    print(f"wrote {OUT}: {len(data['cases'])} cases, {len(data['named_conductors'])} named conductors")
+
+
+if __name__ == "__main__":
+    main()
