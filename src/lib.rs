@@ -34,3 +34,4 @@ pub mod render;
 pub mod sampling;
 pub mod scene;
 pub mod scenes;
+pub mod spectrum;
