@@ -1,7 +1,7 @@
 //! The `caustic` command line.
 
 use anyhow::Context;
-use caustic::io::{LoadError, load_scene, scene_toml};
+use caustic::io::{LoadError, LoadOptions, load_scene_with, scene_toml};
 use caustic::progress::Progress;
 use caustic::scene::Scene;
 use clap::{Parser, Subcommand};
@@ -106,6 +106,23 @@ struct Overrides {
     /// Physically based mode: final-gather rays per camera sample (overrides the scene).
     #[arg(long)]
     final_gather_rays: Option<u32>,
+    /// The camera pass: `progressive`, `photon-mapping` or `whitted` (overrides the scene).
+    #[arg(long, value_parser = ["progressive", "photon-mapping", "whitted"])]
+    integrator: Option<String>,
+    /// Progressive mode: caustic photons emitted per pass (overrides the scene).
+    #[arg(long)]
+    photons_per_pass: Option<u64>,
+    /// Progressive mode: the first pass's caustic radius in world units (overrides the
+    /// scene's, or the automatic choice).
+    #[arg(long)]
+    initial_radius: Option<f32>,
+    /// Progressive mode: passes to render (overrides the scene).
+    #[arg(long)]
+    passes: Option<u32>,
+    /// Progressive mode: take caustic paths from the caustic photon map (`false`: path tracing
+    /// alone; overrides the scene).
+    #[arg(long)]
+    caustic_map: Option<bool>,
 }
 
 #[derive(clap::Args)]
@@ -117,6 +134,10 @@ struct RenderArgs {
     /// 32-bit float).
     #[arg(short, long, default_value = "out.png")]
     output: PathBuf,
+    /// A parameter of a Mitsuba scene, `-D name=value` (as `mitsuba -D`): substituted for
+    /// `$name`, overriding the scene's `<default>`. Repeatable.
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    define: Vec<String>,
     #[command(flatten)]
     overrides: Overrides,
     /// Worker threads (default: one per core).
@@ -171,7 +192,15 @@ fn main() -> ExitCode {
     }
 }
 
-fn load(name: &str) -> Result<Scene, LoadError> {
+/// Loads a scene file or a built-in scene, printing the reader's warnings.
+fn load(name: &str, options: &LoadOptions) -> Result<Scene, LoadError> {
+    let load_scene = |path: &Path| {
+        let loaded = load_scene_with(path, options)?;
+        for w in &loaded.warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok(loaded.scene)
+    };
     let path = Path::new(name);
     if path.exists() {
         return load_scene(path);
@@ -201,7 +230,11 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
             folder.display()
         )));
     }
-    let mut scene = load(&args.scene).map_err(|e| input(e.into()))?;
+    let mut options = LoadOptions::default();
+    for d in &args.define {
+        options.define(d).map_err(|e| input(anyhow::anyhow!(e)))?;
+    }
+    let mut scene = load(&args.scene, &options).map_err(|e| input(e.into()))?;
     args.overrides.apply(&mut scene)?;
     let threads = match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
@@ -237,10 +270,19 @@ fn render(args: RenderArgs) -> Result<(), Failure> {
             stats.photons_stored,
             stats.threads
         );
-        println!(
-            "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
-            t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
-        );
+        if let (Some(passes), Some(r1), Some(r)) =
+            (stats.passes, stats.initial_radius, stats.radius)
+        {
+            println!(
+                "{passes} passes in {:.1} ms, caustic radius {r1:.4} to {r:.4}",
+                t.total_ms
+            );
+        } else {
+            println!(
+                "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
+                t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
+            );
+        }
     }
     Ok(())
 }
@@ -297,6 +339,30 @@ impl Overrides {
         if let Some(p) = photon_count("global-photons", self.global_photons)? {
             scene.settings.global_photons = p;
         }
+        if let Some(name) = &self.integrator {
+            scene.settings.integrator = match name.as_str() {
+                "progressive" => caustic::scene::Integrator::Progressive,
+                "photon-mapping" => caustic::scene::Integrator::PhotonMapping,
+                _ => caustic::scene::Integrator::Whitted,
+            };
+        }
+        if let Some(p) = photon_count("photons-per-pass", self.photons_per_pass)? {
+            scene.settings.photons_per_pass = Some(p);
+        }
+        if let Some(r) = self.initial_radius {
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(Failure::Input(anyhow::anyhow!(
+                    "--initial-radius must be a positive number, found {r}"
+                )));
+            }
+            scene.settings.initial_radius = Some(r);
+        }
+        if let Some(c) = self.caustic_map {
+            scene.settings.caustic_map = c;
+        }
+        if let Some(p) = in_range("passes", self.passes, scene_toml::MAX_PASSES)? {
+            scene.settings.passes = Some(p);
+        }
         if let Some(r) = in_range(
             "final-gather-rays",
             self.final_gather_rays,
@@ -332,7 +398,8 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
     }
     let mut rows = Vec::new();
     for name in &names {
-        let mut scene = load(name).map_err(|e| Failure::Input(e.into()))?;
+        let mut scene =
+            load(name, &LoadOptions::default()).map_err(|e| Failure::Input(e.into()))?;
         args.overrides.apply(&mut scene)?;
         for &threads in &args.threads {
             let pool = thread_pool(threads)?;
@@ -374,7 +441,7 @@ fn compare(args: CompareArgs) -> Result<(), Failure> {
     }
     let mask = match &args.scene {
         Some(name) => {
-            let mut scene = load(name).map_err(|e| input(e.into()))?;
+            let mut scene = load(name, &LoadOptions::default()).map_err(|e| input(e.into()))?;
             scene.camera.width = image.width;
             scene.camera.height = image.height;
             Some(caustic::compare::specular_mask(&scene, 4))
@@ -417,9 +484,10 @@ fn compare(args: CompareArgs) -> Result<(), Failure> {
             println!("region mean ratio {r:.4}");
         }
         println!(
-            "{} pixels compared: mean ratio {:.4}, relative RMSE {:.4} per pixel ({:.4} robust), {:.4} energy-weighted, {:.4} over 4x4 blocks",
+            "{} pixels compared: mean ratio {:.4}, relative RMSE {:.4} (sqrt(mean((a-b)^2))/mean(b)); per pixel {:.4} ({:.4} robust), {:.4} energy-weighted, {:.4} over 4x4 blocks",
             c.pixels,
             c.mean_ratio,
+            c.relative_rmse,
             c.rel_rmse,
             c.rel_rmse_robust,
             c.energy_rel_rmse,
