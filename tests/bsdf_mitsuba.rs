@@ -2,7 +2,8 @@
 //! `bsdf.pdf` at direction pairs in the local frame, the weights and densities of delta samples,
 //! the RGB η and k of every named conductor, and wavelength:value spectra converted to RGB.
 //! The expected values are in tests/reference/bsdf_values.json, written by
-//! tests/reference/bsdf_values.py with Mitsuba 3.9.1 (`scalar_rgb`).
+//! tests/reference/bsdf_values.py with Mitsuba 3.9.1 (`scalar_rgb`); the materials are read by
+//! caustic's Mitsuba reader from the same parameters, so the reader is checked with them.
 //!
 //! Tolerances: 2·10⁻⁵ relative (f32 rounding through exp, sqrt and the Fresnel terms; measured
 //! at most 2·10⁻⁶), except for the Beckmann distribution, whose exact Smith shadowing caustic
@@ -12,7 +13,7 @@
 use caustic::bsdf::{BsdfContext, Lobes, TransportMode, flip_side};
 use caustic::color::Rgb;
 use caustic::geometry::Vec3;
-use caustic::material::*;
+use caustic::material::Material;
 use caustic::spectrum::{NamedConductor, Spectrum, SpectrumUse};
 use serde_json::Value;
 
@@ -38,176 +39,54 @@ fn rgb(v: &Value) -> Rgb {
     Rgb::new(v.x, v.y, v.z)
 }
 
-/// A parameter of the case: a number, or an `{"type": "rgb", "value": [...]}`.
-fn colour(spec: &Value, name: &str, default: f32) -> Rgb {
-    match spec.get(name) {
-        None => Rgb::splat(default),
-        Some(Value::Number(n)) => Rgb::splat(n.as_f64().unwrap() as f32),
-        Some(v) => rgb(&v["value"]),
+/// The `<bsdf>` element a case's parameters describe, written as a Mitsuba scene writes it.
+fn xml(spec: &Value, name: &str) -> String {
+    let obj = spec.as_object().unwrap();
+    let mut out = format!(
+        "<bsdf type=\"{}\"{}>",
+        obj["type"].as_str().unwrap(),
+        if name.is_empty() {
+            String::new()
+        } else {
+            format!(" name=\"{name}\"")
+        }
+    );
+    for (key, value) in obj {
+        match value {
+            Value::String(v) if key == "type" => {
+                let _ = v;
+            }
+            Value::String(v) => out += &format!("<string name=\"{key}\" value=\"{v}\"/>"),
+            Value::Bool(b) => out += &format!("<boolean name=\"{key}\" value=\"{b}\"/>"),
+            Value::Number(n) => out += &format!("<float name=\"{key}\" value=\"{n}\"/>"),
+            Value::Object(o) if o["type"] == "rgb" => {
+                let v: Vec<String> = o["value"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.to_string())
+                    .collect();
+                out += &format!("<rgb name=\"{key}\" value=\"{}\"/>", v.join(", "));
+            }
+            Value::Object(_) => out += &xml(value, key),
+            other => panic!("no XML for {other}"),
+        }
     }
+    out + "</bsdf>"
 }
 
-fn float(spec: &Value, name: &str, default: f32) -> f32 {
-    spec.get(name)
-        .map_or(default, |v| v.as_f64().unwrap() as f32)
-}
-
-fn ior(spec: &Value, name: &str, default: f32) -> f32 {
-    match spec.get(name) {
-        None => default,
-        Some(Value::String(s)) => match s.as_str() {
-            "water" => 1.3330,
-            "bk7" => 1.5046,
-            "air" => 1.000277,
-            other => panic!("no IOR {other} in this test"),
-        },
-        Some(v) => v.as_f64().unwrap() as f32,
-    }
-}
-
-fn distribution(spec: &Value) -> Microfacet {
-    let kind = spec
-        .get("distribution")
-        .map_or(MicrofacetKind::Beckmann, |d| {
-            MicrofacetKind::from_name(d.as_str().unwrap()).unwrap()
-        });
-    let (au, av) = if spec.get("alpha_u").is_some() {
-        (float(spec, "alpha_u", 0.1), float(spec, "alpha_v", 0.1))
-    } else {
-        let a = float(spec, "alpha", 0.1);
-        (a, a)
-    };
-    Microfacet {
-        sample_visible: spec
-            .get("sample_visible")
-            .is_none_or(|v| v.as_bool().unwrap()),
-        ..Microfacet::new(kind, au, av)
-    }
-}
-
-fn complex_ior(spec: &Value) -> (Rgb, Rgb) {
-    match spec.get("material").and_then(Value::as_str) {
-        Some(name) if name != "none" => NamedConductor::find(name).unwrap().rgb(),
-        _ => (colour(spec, "eta", 0.0), colour(spec, "k", 1.0)),
-    }
-}
-
-/// The nested BSDFs of a case, in the order given.
-fn children(spec: &Value) -> Vec<Material> {
-    spec.as_object()
-        .unwrap()
-        .iter()
-        .filter(|(_, v)| v.get("type").is_some() && v["type"] != "rgb")
-        .map(|(_, v)| build(v))
-        .collect()
-}
-
-/// The material a case describes, built as the Mitsuba reader builds it.
+/// The material a case describes, read by caustic's Mitsuba reader from a scene that puts it
+/// on a sphere.
 fn build(spec: &Value) -> Material {
-    let has = |name: &str| spec.get(name).is_some_and(|v| v.as_f64() != Some(0.0));
-    match spec["type"].as_str().unwrap() {
-        "diffuse" => Material::Diffuse(Diffuse {
-            reflectance: colour(spec, "reflectance", 0.5),
-            two_sided: false,
-        }),
-        "conductor" => {
-            let (eta, k) = complex_ior(spec);
-            Material::Conductor(Conductor {
-                reflectance: colour(spec, "specular_reflectance", 1.0),
-                complex_ior: Some((eta, k)),
-                two_sided: false,
-            })
-        }
-        "roughconductor" => {
-            let (eta, k) = complex_ior(spec);
-            Material::RoughConductor(RoughConductor {
-                distribution: distribution(spec),
-                eta,
-                k,
-                specular_reflectance: colour(spec, "specular_reflectance", 1.0),
-            })
-        }
-        "roughdielectric" => Material::RoughDielectric(RoughDielectric {
-            distribution: distribution(spec),
-            eta: ior(spec, "int_ior", 1.5046) / ior(spec, "ext_ior", 1.000277),
-            specular_reflectance: colour(spec, "specular_reflectance", 1.0),
-            specular_transmittance: colour(spec, "specular_transmittance", 1.0),
-            absorption: Rgb::ZERO,
-        }),
-        "thindielectric" => Material::ThinDielectric(ThinDielectric {
-            eta: ior(spec, "int_ior", 1.5046) / ior(spec, "ext_ior", 1.000277),
-            specular_reflectance: colour(spec, "specular_reflectance", 1.0),
-            specular_transmittance: colour(spec, "specular_transmittance", 1.0),
-        }),
-        "plastic" => Material::Plastic(Plastic::new(
-            colour(spec, "diffuse_reflectance", 0.5),
-            colour(spec, "specular_reflectance", 1.0),
-            ior(spec, "int_ior", 1.49) / ior(spec, "ext_ior", 1.000277),
-            spec.get("nonlinear").is_some_and(|v| v.as_bool().unwrap()),
-        )),
-        "roughplastic" => Material::RoughPlastic(Box::new(RoughPlastic::new(
-            distribution(spec),
-            colour(spec, "diffuse_reflectance", 0.5),
-            colour(spec, "specular_reflectance", 1.0),
-            ior(spec, "int_ior", 1.49) / ior(spec, "ext_ior", 1.000277),
-            spec.get("nonlinear").is_some_and(|v| v.as_bool().unwrap()),
-        ))),
-        "principled" => Material::Principled(Box::new(Principled {
-            base_color: colour(spec, "base_color", 0.5),
-            roughness: float(spec, "roughness", 0.5),
-            anisotropic: float(spec, "anisotropic", 0.0),
-            metallic: float(spec, "metallic", 0.0),
-            spec_trans: float(spec, "spec_trans", 0.0),
-            eta: if spec.get("eta").is_some() {
-                float(spec, "eta", 1.5)
-            } else {
-                caustic::bsdf::principled::eta_from_specular(float(spec, "specular", 0.5))
-            },
-            spec_tint: float(spec, "spec_tint", 0.0),
-            sheen: float(spec, "sheen", 0.0),
-            sheen_tint: float(spec, "sheen_tint", 0.0),
-            flatness: float(spec, "flatness", 0.0),
-            clearcoat: float(spec, "clearcoat", 0.0),
-            clearcoat_gloss: float(spec, "clearcoat_gloss", 0.0),
-            has: PrincipledParts {
-                anisotropic: has("anisotropic"),
-                spec_trans: has("spec_trans"),
-                sheen: has("sheen"),
-                sheen_tint: has("sheen_tint"),
-                flatness: has("flatness"),
-                spec_tint: has("spec_tint"),
-                metallic: has("metallic"),
-                clearcoat: has("clearcoat"),
-            },
-            ..Principled::default()
-        })),
-        "blendbsdf" => {
-            let [first, second]: [Material; 2] = children(spec).try_into().unwrap();
-            Material::Blend(Box::new(Blend {
-                weight: float(spec, "weight", 0.5),
-                first,
-                second,
-            }))
-        }
-        "mask" => {
-            let [material]: [Material; 1] = children(spec).try_into().unwrap();
-            Material::Mask(Box::new(Mask {
-                opacity: float(spec, "opacity", 0.5),
-                material,
-            }))
-        }
-        "twosided" => {
-            let mut c = children(spec);
-            let front = c.remove(0);
-            let back = if c.is_empty() {
-                front.clone()
-            } else {
-                c.remove(0)
-            };
-            Material::TwoSided(Box::new(TwoSided { front, back }))
-        }
-        other => panic!("no builder for {other}"),
-    }
+    let scene = format!(
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"sphere\">{}</shape></scene>",
+        xml(spec, "")
+    );
+    let dir = std::env::temp_dir();
+    let scene = caustic::io::mitsuba::parse(&scene, &dir.join("bsdf_case.xml"))
+        .unwrap_or_else(|e| panic!("{e}\n{scene}"));
+    let object = &scene.objects[0];
+    scene.material_of(object).clone()
 }
 
 /// Whether the case is built on the Beckmann distribution (whose exact shadowing caustic uses

@@ -885,7 +885,13 @@ fn point_spot_and_area_emitters() {
     close_v(s.frame.n, Vec3::Z, "default spot direction");
     close(s.cutoff, 32f32.to_radians(), "cutoff");
     close(s.beam_width, 26f32.to_radians(), "beam");
-    assert_eq!(s.intensity, Rgb::splat(60.0));
+    // A uniform <spectrum> on an emitter is Mitsuba's equal-energy white in RGB (X = Y = Z):
+    // Mitsuba 3.9.1 gives (3.61438, 2.84487, 2.72675) for a value of 3.
+    close_v(
+        s.intensity,
+        Vec3::new(3.614_38, 2.844_87, 2.726_75) * 20.0,
+        "spectrum intensity",
+    );
     let Light::Area(a) = &scene.lights[5] else {
         panic!()
     };
@@ -1153,26 +1159,26 @@ fn unknown_elements_are_errors_at_their_position() {
 
 #[test]
 fn unknown_plugin_types_are_errors_at_the_type() {
-    let text = scene_xml(r#"<shape type="sphere"><bsdf type="plastic"/></shape>"#);
+    let text = scene_xml(r#"<shape type="sphere"><bsdf type="hair"/></shape>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "plastic",
+        "hair",
         0,
         "scene/shape/bsdf",
-        &["\"plastic\" is not supported"],
+        &["\"hair\" is not supported"],
     );
 
-    let text = scene_xml(r#"<shape type="sphere"><bsdf type="thindielectric"/></shape>"#);
+    let text = scene_xml(r#"<shape type="sphere"><bsdf type="principledthin"/></shape>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "thindielectric",
+        "principledthin",
         0,
         "scene/shape/bsdf",
-        &["thin"],
+        &["thin principled"],
     );
 
     let text = scene_xml(r#"<shape type="spere"/>"#);

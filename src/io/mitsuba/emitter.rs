@@ -8,9 +8,10 @@ use crate::geometry::{Frame, Vec3};
 use crate::light::{Light, PointLight, SpotLight};
 use glam::Affine3A;
 
-/// An emitted colour (radiance or intensity), which must be non-negative.
+/// An emitted colour (radiance or intensity), which must be non-negative; a `<spectrum>` is
+/// converted as Mitsuba converts emitted light.
 fn emission(props: &Props, name: &'static str) -> Read<Rgb> {
-    match props.color(name)? {
+    match props.color_as(name, crate::spectrum::SpectrumUse::Emission)? {
         // Mitsuba's default for `radiance` and `intensity`.
         None => Ok(Rgb::ONE),
         Some((c, loc)) => {

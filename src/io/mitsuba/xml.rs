@@ -11,6 +11,7 @@ use super::document::{Doc, Node, NodeId};
 use super::transform::{look_at, matrix_from_rows};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
+use crate::spectrum::{Spectrum, SpectrumUse};
 use glam::Affine3A;
 use std::cell::{Cell, RefCell};
 
@@ -323,8 +324,9 @@ pub(super) enum Val {
     Point(Vec3),
     Vector(Vec3),
     Rgb(Rgb),
-    /// A constant spectrum, read as grey.
-    Spectrum(f32),
+    /// A spectrum: one number or wavelength:value pairs (turned into RGB where the property is
+    /// used, since how depends on what it describes: [`crate::spectrum::SpectrumUse`]).
+    Spectrum(Spectrum),
     Transform(Affine3A),
 }
 
@@ -567,15 +569,23 @@ impl<'a> Props<'a> {
         }
     }
 
-    /// A colour: `<rgb>`, `<float>` (grey) or a constant `<spectrum>` (grey).
+    /// A reflectance-like colour: `<rgb>`, `<float>` (grey) or a `<spectrum>` (as Mitsuba
+    /// converts a reflectance).
     pub fn color(&self, name: &'static str) -> Read<Option<(Rgb, Loc)>> {
+        self.color_as(name, SpectrumUse::Reflectance)
+    }
+
+    /// A colour: `<rgb>`, `<float>` (grey) or a `<spectrum>`, converted as Mitsuba's RGB
+    /// variants convert a spectrum describing `usage`.
+    pub fn color_as(&self, name: &'static str, usage: SpectrumUse) -> Read<Option<(Rgb, Loc)>> {
         let Some(p) = self.get(name) else {
             return Ok(None);
         };
-        match p.val {
-            Val::Rgb(c) => Ok(Some((c, p.loc()))),
-            Val::Float(v) | Val::Spectrum(v) => Ok(Some((Rgb::splat(v), p.loc()))),
-            _ => Err(self.wrong(p, "an <rgb>, a <float> or a constant <spectrum>")),
+        match &p.val {
+            Val::Rgb(c) => Ok(Some((*c, p.loc()))),
+            Val::Float(v) => Ok(Some((Rgb::splat(*v), p.loc()))),
+            Val::Spectrum(s) => Ok(Some((s.to_rgb(usage), p.loc()))),
+            _ => Err(self.wrong(p, "an <rgb>, a <float> or a <spectrum>")),
         }
     }
 
@@ -652,31 +662,31 @@ fn read_property<'a>(el: El<'a>) -> Read<Prop<'a>> {
         "spectrum" => {
             el.check_attrs(&["name", "value", "filename"], &["name"])?;
             no_children(&el)?;
-            if el.attr("filename").is_some() {
-                return Err(el.problem(
-                    "a <spectrum> read from a file is not supported: give a constant value or an <rgb>",
-                ));
+            match (el.attr("value"), el.attr("filename")) {
+                (Some(value), None) => {
+                    let spectrum = Spectrum::parse(&value.value).map_err(|m| {
+                        el.attr_problem(value, format!("{m}, in {}", value.shown()))
+                    })?;
+                    (Val::Spectrum(spectrum), value.value_at)
+                }
+                (None, Some(file)) => {
+                    let path = el
+                        .resolve(&file.value)
+                        .map_err(|m| el.attr_problem(file, format!("cannot find the file: {m}")))?;
+                    let text = std::fs::read_to_string(&path).map_err(|e| {
+                        el.attr_problem(file, format!("cannot read {}: {e}", path.display()))
+                    })?;
+                    let spectrum = Spectrum::parse_spd(&text)
+                        .map_err(|m| el.attr_problem(file, format!("{}: {m}", path.display())))?;
+                    (Val::Spectrum(spectrum), file.value_at)
+                }
+                _ => {
+                    return Err(el.problem(
+                        "a <spectrum> takes either `value` (a number or wavelength:value pairs) \
+                         or `filename` (an .spd file), not both or neither",
+                    ));
+                }
             }
-            let value = el.required("value")?;
-            let nums = value
-                .value
-                .split(|c: char| c == ',' || c.is_whitespace())
-                .filter(|t| !t.is_empty())
-                .collect::<Vec<_>>();
-            if nums.len() != 1 || nums[0].contains(':') {
-                return Err(el.attr_problem(
-                    value,
-                    format!(
-                        "only a constant <spectrum> (one number, read as grey) is supported, found {}; \
-                         give an <rgb> instead of wavelength:value pairs",
-                        value.shown()
-                    ),
-                ));
-            }
-            (
-                Val::Spectrum(parse_f32(&el, value, nums[0])?),
-                value.value_at,
-            )
         }
         _ => {
             el.check_attrs(&["name", "value"], &["name", "value"])?;

@@ -1,0 +1,317 @@
+//! Reading Mitsuba 3's BSDFs: every plugin with its parameters and defaults as Mitsuba has them,
+//! and bad input as an error at its element (file, line, column, XML path). The values these
+//! materials produce are compared with Mitsuba's own in tests/bsdf_mitsuba.rs.
+
+use caustic::color::Rgb;
+use caustic::io::SceneError;
+use caustic::io::mitsuba::parse;
+use caustic::material::*;
+use std::path::Path;
+
+fn scene_with(bsdf: &str) -> String {
+    format!(
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
+    )
+}
+
+fn material(bsdf: &str) -> Material {
+    let text = scene_with(bsdf);
+    let scene = parse(&text, Path::new("test.xml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    scene.material_of(&scene.objects[0]).clone()
+}
+
+fn fail(bsdf: &str) -> (SceneError, String) {
+    let text = scene_with(bsdf);
+    match parse(&text, Path::new("test.xml")) {
+        Ok(_) => panic!("the scene loaded:\n{text}"),
+        Err(e) => (e, text),
+    }
+}
+
+/// The error is at the first `needle` in the text, names `field` and says `words`.
+fn assert_error(bsdf: &str, needle: &str, field: &str, words: &[&str]) {
+    let (e, text) = fail(bsdf);
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle} not in {text}"));
+    let line = text[..at].matches('\n').count() + 1;
+    let column = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
+    assert_eq!((e.line, e.column), (line, column), "position of: {e}");
+    assert_eq!(e.field, field, "field of: {e}");
+    for w in words {
+        assert!(e.message.contains(w), "`{w}` not in: {e}");
+    }
+}
+
+#[test]
+fn every_bsdf_reads_with_mitsubas_defaults() {
+    let Material::RoughConductor(c) = material(r#"<bsdf type="roughconductor"/>"#) else {
+        panic!()
+    };
+    assert_eq!(c.distribution.kind, MicrofacetKind::Beckmann);
+    assert_eq!((c.distribution.alpha_u, c.distribution.alpha_v), (0.1, 0.1));
+    assert!(c.distribution.sample_visible);
+    assert_eq!(
+        (c.eta, c.k),
+        (Rgb::ZERO, Rgb::ONE),
+        "material none: a perfect mirror"
+    );
+
+    let Material::RoughDielectric(d) = material(r#"<bsdf type="roughdielectric"/>"#) else {
+        panic!()
+    };
+    assert!((d.eta - 1.5046 / 1.000277).abs() < 1e-6, "bk7 in air");
+
+    let Material::Plastic(p) = material(r#"<bsdf type="plastic"/>"#) else {
+        panic!()
+    };
+    assert_eq!(p.diffuse_reflectance, Rgb::splat(0.5));
+    assert!(
+        (p.eta - 1.49 / 1.000277).abs() < 1e-6,
+        "polypropylene in air"
+    );
+    assert!(!p.nonlinear);
+
+    let Material::RoughPlastic(p) = material(r#"<bsdf type="roughplastic"/>"#) else {
+        panic!()
+    };
+    assert_eq!(p.distribution.kind, MicrofacetKind::Beckmann);
+    assert_eq!(p.distribution.alpha_u, 0.1);
+
+    let Material::ThinDielectric(t) = material(r#"<bsdf type="thindielectric"/>"#) else {
+        panic!()
+    };
+    assert!((t.eta - 1.5046 / 1.000277).abs() < 1e-6);
+
+    let Material::Principled(p) = material(r#"<bsdf type="principled"/>"#) else {
+        panic!()
+    };
+    assert_eq!(p.base_color, Rgb::splat(0.5));
+    assert_eq!(p.roughness, 0.5);
+    assert!(
+        (p.eta - 1.5).abs() < 2e-3,
+        "specular 0.5 is η ≈ 1.5: {}",
+        p.eta
+    );
+    assert_eq!(p.has, PrincipledParts::default());
+
+    let Material::Mask(m) = material(r#"<bsdf type="mask"><bsdf type="diffuse"/></bsdf>"#) else {
+        panic!()
+    };
+    assert_eq!(m.opacity, 0.5);
+}
+
+#[test]
+fn parameters_read_as_mitsuba_names_them() {
+    let Material::RoughConductor(c) = material(
+        r#"<bsdf type="roughconductor">
+            <string name="material" value="Au"/>
+            <string name="distribution" value="GGX"/>
+            <float name="alpha_u" value="0.05"/>
+            <float name="alpha_v" value="0.3"/>
+            <boolean name="sample_visible" value="false"/>
+            <rgb name="specular_reflectance" value="0.9, 0.8, 0.7"/>
+        </bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert_eq!(c.distribution.kind, MicrofacetKind::Ggx);
+    assert_eq!(
+        (c.distribution.alpha_u, c.distribution.alpha_v),
+        (0.05, 0.3)
+    );
+    assert!(!c.distribution.sample_visible);
+    // Mitsuba 3.9.1's Au in RGB: η (0.143036, 0.375307, 1.44205), k (3.983, 2.38556, 1.60336).
+    assert!(
+        (c.eta - Rgb::new(0.143_036, 0.375_307, 1.442_05))
+            .abs()
+            .max_element()
+            < 1e-5
+    );
+    assert!(
+        (c.k - Rgb::new(3.983, 2.385_56, 1.603_36))
+            .abs()
+            .max_element()
+            < 1e-4
+    );
+    assert_eq!(c.specular_reflectance, Rgb::new(0.9, 0.8, 0.7));
+
+    let Material::Conductor(c) = material(
+        r#"<bsdf type="conductor"><spectrum name="eta" value="400:0.2, 700:0.3"/>
+           <rgb name="k" value="3, 2.5, 2"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    let (eta, k) = c.complex_ior.unwrap();
+    assert_eq!(k, Rgb::new(3.0, 2.5, 2.0));
+    assert!(eta.min_element() > 0.0, "{eta}");
+
+    let Material::RoughDielectric(d) = material(
+        r#"<bsdf type="roughdielectric"><string name="int_ior" value="water"/>
+           <float name="ext_ior" value="1.1"/><float name="alpha" value="0.3"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!((d.eta - 1.333 / 1.1).abs() < 1e-6);
+
+    let Material::Principled(p) = material(
+        r#"<bsdf type="principled"><float name="metallic" value="0.7"/>
+           <float name="spec_trans" value="0.4"/><float name="clearcoat" value="0"/>
+           <float name="eta" value="1.33"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(p.has.metallic && p.has.spec_trans && !p.has.clearcoat);
+    assert_eq!(p.eta, 1.33);
+
+    // A wavelength:value reflectance, as Mitsuba's RGB variants convert it (under D65).
+    let Material::Diffuse(d) = material(
+        r#"<bsdf type="diffuse"><spectrum name="reflectance" value="400:0.5, 500:0.8, 600:0.2, 700:0.1"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(
+        (d.reflectance - Rgb::new(0.025_279, 0.568_817, 0.683_069))
+            .abs()
+            .max_element()
+            < 1e-5,
+        "{}",
+        d.reflectance
+    );
+}
+
+#[test]
+fn nested_bsdfs_blend_mask_and_take_sides() {
+    let Material::Blend(b) = material(
+        r#"<bsdf type="blendbsdf"><float name="weight" value="0.25"/>
+           <bsdf type="diffuse"/><bsdf type="roughconductor"/></bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert_eq!(b.weight, 0.25);
+    assert!(matches!(b.first, Material::Diffuse(_)));
+    assert!(matches!(b.second, Material::RoughConductor(_)));
+
+    let Material::TwoSided(t) =
+        material(r#"<bsdf type="twosided"><bsdf type="diffuse"/><bsdf type="plastic"/></bsdf>"#)
+    else {
+        panic!()
+    };
+    assert!(matches!(t.front, Material::Diffuse(_)));
+    assert!(matches!(t.back, Material::Plastic(_)));
+
+    // One material on both sides: a rough conductor, or a diffuse one flagged two-sided.
+    let Material::TwoSided(t) =
+        material(r#"<bsdf type="twosided"><bsdf type="roughconductor"/></bsdf>"#)
+    else {
+        panic!()
+    };
+    assert_eq!(t.front, t.back);
+    assert!(matches!(
+        material(r#"<bsdf type="twosided"><bsdf type="diffuse"/></bsdf>"#),
+        Material::Diffuse(Diffuse {
+            two_sided: true,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn bad_bsdfs_are_errors_at_their_element() {
+    assert_error(
+        r#"<bsdf type="roughconductor"><string name="material" value="Aux"/></bsdf>"#,
+        "Aux\"",
+        "scene/shape/bsdf/string[@name='material']",
+        &["unknown conductor \"Aux\"", "did you mean `Au`"],
+    );
+    assert_error(
+        r#"<bsdf type="conductor"><string name="material" value="Cu"/><float name="eta" value="1"/></bsdf>"#,
+        "1\"/></bsdf>",
+        "scene/shape/bsdf/float[@name='eta']",
+        &["either `material`", "not both"],
+    );
+    assert_error(
+        r#"<bsdf type="roughconductor"><float name="alpha" value="0.1"/><float name="alpha_u" value="0.2"/></bsdf>"#,
+        "<float name=\"alpha\"",
+        "scene/shape/bsdf/float[@name='alpha']",
+        &["either `alpha`"],
+    );
+    assert_error(
+        r#"<bsdf type="roughdielectric"><float name="alpha_u" value="0.2"/></bsdf>"#,
+        "<float name=\"alpha_u\"",
+        "scene/shape/bsdf/float[@name='alpha_u']",
+        &["needs `alpha_v`"],
+    );
+    assert_error(
+        r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.3"/></bsdf>"#,
+        "<float name=\"alpha_u\"",
+        "scene/shape/bsdf/float[@name='alpha_u']",
+        &["anisotropic"],
+    );
+    assert_error(
+        r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#,
+        "phong\"",
+        "scene/shape/bsdf/string[@name='distribution']",
+        &["unknown distribution \"phong\"", "\"ggx\""],
+    );
+    assert_error(
+        r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>"#,
+        "1.2\"/><float name=\"ext_ior\"",
+        "scene/shape/bsdf/float[@name='int_ior']",
+        &["must differ"],
+    );
+    assert_error(
+        r#"<bsdf type="blendbsdf"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
+        "<bsdf type=\"blendbsdf\"",
+        "scene/shape/bsdf/float[@name='weight']",
+        &["needs its `weight`"],
+    );
+    assert_error(
+        r#"<bsdf type="blendbsdf"><float name="weight" value="1.5"/><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
+        "1.5\"",
+        "scene/shape/bsdf/float[@name='weight']",
+        &["in [0, 1]"],
+    );
+    assert_error(
+        r#"<bsdf type="mask"><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
+        "<bsdf type=\"diffuse\"/></bsdf>",
+        "scene/shape/bsdf/bsdf[2]",
+        &["a second"],
+    );
+    assert_error(
+        r#"<bsdf type="twosided"><bsdf type="roughdielectric"/></bsdf>"#,
+        "<bsdf type=\"roughdielectric\"",
+        "scene/shape/bsdf/bsdf",
+        &["transmits"],
+    );
+    assert_error(
+        r#"<bsdf type="principled"><float name="eta" value="1.4"/><float name="specular" value="0.3"/></bsdf>"#,
+        "0.3\"",
+        "scene/shape/bsdf/float[@name='specular']",
+        &["either `eta` or `specular`"],
+    );
+    assert_error(
+        r#"<bsdf type="principled"><float name="metallic" value="1.5"/></bsdf>"#,
+        "1.5\"",
+        "scene/shape/bsdf/float[@name='metallic']",
+        &["in [0, 1]"],
+    );
+    assert_error(
+        r#"<bsdf type="diffuse"><spectrum name="reflectance" value="500:0.5, 400:0.8"/></bsdf>"#,
+        "500:0.5",
+        "scene/shape/bsdf/spectrum[@name='reflectance']",
+        &["increasing order"],
+    );
+    assert_error(
+        r#"<bsdf type="diffuse"><spectrum name="reflectance" filename="missing.spd"/></bsdf>"#,
+        "missing.spd",
+        "scene/shape/bsdf/spectrum[@name='reflectance']",
+        &["cannot find the file", "missing.spd"],
+    );
+    assert_error(
+        r#"<bsdf type="plastic"><float name="alpha" value="0.1"/></bsdf>"#,
+        "<float name=\"alpha\"",
+        "scene/shape/bsdf/float[@name='alpha']",
+        &["unknown parameter `alpha`"],
+    );
+}
