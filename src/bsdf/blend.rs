@@ -99,3 +99,46 @@ impl Blend {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
+    use crate::bsdf::testing::check_material;
+    use crate::material::{Dielectric, Diffuse, RoughConductor};
+
+    #[test]
+    fn blends_pass_every_test() {
+        let diffuse = Material::Diffuse(Diffuse {
+            reflectance: Rgb::new(0.2, 0.6, 0.4),
+            two_sided: false,
+        });
+        let metal = Material::RoughConductor(RoughConductor {
+            distribution: Microfacet::new(MicrofacetKind::Ggx, 0.2, 0.2),
+            eta: Rgb::new(0.27, 0.68, 1.32),
+            k: Rgb::new(3.6, 2.6, 2.3),
+            specular_reflectance: Rgb::ONE,
+        });
+        let glass = Material::Dielectric(Dielectric {
+            int_ior: 1.5,
+            ext_ior: 1.0,
+            absorption: Rgb::ZERO,
+            specular_reflectance: Rgb::ONE,
+            specular_transmittance: Rgb::ONE,
+        });
+        for (weight, first, second) in [
+            (0.3, diffuse.clone(), metal.clone()),
+            (0.6, metal, glass.clone()),
+            (0.5, glass, diffuse),
+        ] {
+            check_material(
+                &Material::Blend(Box::new(Blend {
+                    weight,
+                    first,
+                    second,
+                })),
+                true,
+            );
+        }
+    }
+}

@@ -105,3 +105,54 @@ impl Mask {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
+    use crate::bsdf::testing::{albedos, check_back_side, check_material};
+    use crate::material::{Diffuse, RoughPlastic, TwoSided};
+
+    #[test]
+    fn masks_pass_every_test_and_let_the_rest_through() {
+        let plastic = Material::RoughPlastic(Box::new(RoughPlastic::new(
+            Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.3),
+            Rgb::splat(0.5),
+            Rgb::ONE,
+            1.49,
+            false,
+        )));
+        let leaf = Material::TwoSided(Box::new(TwoSided::both(Material::Diffuse(Diffuse {
+            reflectance: Rgb::new(0.2, 0.7, 0.1),
+            two_sided: false,
+        }))));
+        for (opacity, inner) in [(0.3, plastic), (0.8, leaf.clone())] {
+            let m = Material::Mask(Box::new(Mask {
+                opacity,
+                material: inner,
+            }));
+            check_material(&m, true);
+            if m.two_sided() {
+                check_back_side(&m);
+            }
+        }
+        // A fully transparent mask passes everything straight on, unchanged.
+        let clear = Material::Mask(Box::new(Mask {
+            opacity: 0.0,
+            material: leaf,
+        }));
+        for (theta, a, _) in albedos(&clear, &[0.0, 60.0], BsdfContext::IMPORTANCE) {
+            assert_eq!(a, Rgb::ONE, "{theta}°");
+        }
+        let s = clear
+            .sample(
+                Vec3::new(0.6, 0.0, 0.8),
+                0.5,
+                (0.5, 0.5),
+                BsdfContext::RADIANCE,
+            )
+            .unwrap();
+        assert_eq!(s.wi, Vec3::new(-0.6, 0.0, -0.8));
+        assert!(s.is_delta() && s.lobe.contains(Lobes::NULL));
+    }
+}

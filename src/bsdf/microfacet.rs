@@ -286,9 +286,8 @@ fn square_to_disk_concentric(u: (f32, f32)) -> (f32, f32) {
 
 /// The error function, to about 1.2·10⁻⁷ (from [`erfc64`]).
 pub(crate) fn erf(x: f32) -> f32 {
-    let erfc = erfc64(f64::from(x).abs());
-    let r = 1.0 - erfc;
-    (if x >= 0.0 { r } else { -r }) as f32
+    let x = f64::from(x);
+    (1.0 - erfc64(x.abs())).copysign(x) as f32
 }
 
 /// The complementary error function for `z ≥ 0`, with a relative error below 1.2·10⁻⁷ at every
@@ -309,12 +308,11 @@ fn erfc64(z: f64) -> f64 {
 /// The inverse error function on (−1, 1) (Giles 2010, single precision, polished by two Newton
 /// steps in double precision).
 pub(crate) fn erfinv(x: f32) -> f32 {
-    let x = x.clamp(-1.0 + 1e-7, 1.0 - 1e-7);
+    let x = f64::from(x.clamp(-1.0 + 1e-7, 1.0 - 1e-7));
     let w = -((1.0 - x) * (1.0 + x)).ln();
     let p = if w < 5.0 {
         let w = w - 2.5;
-        let mut p = 2.810_226_36e-08f32;
-        for c in [
+        [
             3.432_739_39e-07,
             -3.523_387_7e-06,
             -4.391_506_54e-06,
@@ -323,14 +321,12 @@ pub(crate) fn erfinv(x: f32) -> f32 {
             -0.004_177_681_64,
             0.246_640_727,
             1.501_409_41,
-        ] {
-            p = c + p * w;
-        }
-        p
+        ]
+        .iter()
+        .fold(2.810_226_36e-08, |p, c| c + p * w)
     } else {
         let w = w.sqrt() - 3.0;
-        let mut p = -0.000_200_214_257f32;
-        for c in [
+        [
             0.000_100_950_558,
             0.001_349_343_22,
             -0.003_673_428_44,
@@ -339,16 +335,14 @@ pub(crate) fn erfinv(x: f32) -> f32 {
             0.009_438_870_47,
             1.001_674_06,
             2.832_976_82,
-        ] {
-            p = c + p * w;
-        }
-        p
+        ]
+        .iter()
+        .fold(-0.000_200_214_257, |p, c| c + p * w)
     };
-    let mut y = f64::from(p * x);
-    let target = f64::from(x);
+    let mut y = p * x;
     for _ in 0..2 {
-        let err = f64::from(erf(y as f32)) - target;
-        y -= err / (2.0 / std::f64::consts::PI.sqrt() * (-y * y).exp());
+        let erf = (1.0 - erfc64(y.abs())).copysign(y);
+        y -= (erf - x) / (2.0 / std::f64::consts::PI.sqrt() * (-y * y).exp());
     }
     y as f32
 }

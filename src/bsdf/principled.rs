@@ -434,6 +434,12 @@ impl Principled {
             return 0.0;
         }
         let front = cos_o > 0.0;
+        if !front && self.lobe(false, 0.0).bsdf <= 0.0 {
+            // An opaque principled is black from inside and its sampler gives nothing there.
+            // (Mitsuba's pdf still answers for the main reflection there, a density its
+            // sampler never draws and its eval weights by zero.)
+            return 0.0;
+        }
         let eta_path = if front { self.eta } else { 1.0 / self.eta };
         let reflect = cos_o * cos_i > 0.0;
         let refract = cos_o * cos_i < 0.0;
@@ -547,4 +553,136 @@ fn sqrt_rgb(c: Rgb) -> Rgb {
         c.y.max(0.0).sqrt(),
         c.z.max(0.0).sqrt(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::BsdfContext;
+    use crate::bsdf::testing::{albedos, check_material, check_material_but_energy};
+    use crate::material::Material;
+
+    fn all_parts() -> PrincipledParts {
+        PrincipledParts {
+            anisotropic: true,
+            spec_trans: true,
+            sheen: true,
+            sheen_tint: true,
+            flatness: true,
+            spec_tint: true,
+            metallic: true,
+            clearcoat: true,
+        }
+    }
+
+    #[test]
+    fn principled_materials_pass_every_test() {
+        let configs = [
+            Principled::default(),
+            // Mitsuba's documentation example: every lobe at once.
+            Principled {
+                base_color: Rgb::ONE,
+                metallic: 0.7,
+                eta: eta_from_specular(0.6),
+                roughness: 0.2,
+                spec_tint: 0.4,
+                anisotropic: 0.5,
+                sheen: 0.3,
+                sheen_tint: 0.2,
+                clearcoat: 0.6,
+                clearcoat_gloss: 0.3,
+                spec_trans: 0.4,
+                has: all_parts(),
+                ..Principled::default()
+            },
+            // Rough glass.
+            Principled {
+                base_color: Rgb::new(0.9, 0.95, 1.0),
+                spec_trans: 1.0,
+                roughness: 0.3,
+                eta: 1.45,
+                has: PrincipledParts {
+                    spec_trans: true,
+                    ..PrincipledParts::default()
+                },
+                ..Principled::default()
+            },
+        ];
+        for (i, p) in configs.into_iter().enumerate() {
+            let m = Material::Principled(Box::new(p));
+            if i == 1 {
+                // Clearcoat and sheen on top of a white metallic blend: 2 % more light than
+                // arrives (see the test below).
+                check_material_but_energy(&m, true);
+            } else {
+                check_material(&m, true);
+            }
+        }
+    }
+
+    #[test]
+    fn principled_metal_and_glass_conserve_energy_as_roughness_vanishes() {
+        // White metal: Schlick's Fresnel of a white base colour is 1, so the main lobe is a
+        // perfect rough mirror (α = roughness², at least 0.001).
+        let metal = Material::Principled(Box::new(Principled {
+            base_color: Rgb::ONE,
+            metallic: 1.0,
+            roughness: 0.01,
+            has: PrincipledParts {
+                metallic: true,
+                ..PrincipledParts::default()
+            },
+            ..Principled::default()
+        }));
+        // Clear glass: the dielectric lobes of a rough dielectric, tinted by √1.
+        let glass = Material::Principled(Box::new(Principled {
+            base_color: Rgb::ONE,
+            spec_trans: 1.0,
+            roughness: 0.01,
+            eta: 1.5,
+            has: PrincipledParts {
+                spec_trans: true,
+                ..PrincipledParts::default()
+            },
+            ..Principled::default()
+        }));
+        for m in [metal, glass] {
+            for (theta, a, e) in albedos(&m, &[0.0, 40.0, 70.0, 130.0], BsdfContext::IMPORTANCE) {
+                if theta > 90.0 && matches!(&m, Material::Principled(p) if !p.has.spec_trans) {
+                    continue;
+                }
+                assert!((a.x - 1.0).abs() < 3e-3 + 3.0 * e.x, "{theta}°: {a} ± {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_principled_model_is_not_energy_conserving_and_says_so() {
+        // Burley's retro-reflection lets a rough white surface reflect more than it receives
+        // at grazing incidence, and the clearcoat and sheen lobes are added on top of the
+        // others without taking their share (Mitsuba's lobes as written, no normalisation).
+        // The harness's furnace bound is for physical models; these two exceed it.
+        let rough_white = Material::Principled(Box::new(Principled {
+            base_color: Rgb::ONE,
+            roughness: 1.0,
+            ..Principled::default()
+        }));
+        let (_, a, e) = albedos(&rough_white, &[85.0], BsdfContext::IMPORTANCE)[0];
+        assert!(a.x > 1.0 + 3.0 * e.x, "{a}");
+        let coated = Material::Principled(Box::new(Principled {
+            base_color: Rgb::ONE,
+            metallic: 1.0,
+            roughness: 0.05,
+            clearcoat: 1.0,
+            clearcoat_gloss: 1.0,
+            has: PrincipledParts {
+                metallic: true,
+                clearcoat: true,
+                ..PrincipledParts::default()
+            },
+            ..Principled::default()
+        }));
+        let (_, a, e) = albedos(&coated, &[0.0], BsdfContext::IMPORTANCE)[0];
+        assert!(a.x > 1.0 + 3.0 * e.x, "{a}");
+    }
 }

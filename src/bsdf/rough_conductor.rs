@@ -130,19 +130,35 @@ mod tests {
     }
 
     #[test]
-    fn beckmann_conductors_pass_every_test() {
-        for (au, av) in [(0.05, 0.05), (0.3, 0.3), (0.1, 0.5)] {
-            for visible in [true, false] {
-                check_material(&metal(MicrofacetKind::Beckmann, au, av, visible), true);
-            }
+    fn rough_conductors_pass_every_test() {
+        // Both distributions, isotropic and anisotropic, visible and all normals sampled.
+        for (kind, au, av, visible) in [
+            (MicrofacetKind::Beckmann, 0.05, 0.05, true),
+            (MicrofacetKind::Beckmann, 0.1, 0.5, false),
+            (MicrofacetKind::Ggx, 0.3, 0.3, true),
+            (MicrofacetKind::Ggx, 0.6, 0.15, false),
+        ] {
+            check_material(&metal(kind, au, av, visible), true);
         }
     }
 
+    /// Every distribution at roughnesses from 0.02 to 0.9, both sampling schemes (a minute):
+    /// `cargo test --release --lib -- --ignored bsdf::`.
     #[test]
-    fn ggx_conductors_pass_every_test() {
-        for (au, av) in [(0.05, 0.05), (0.3, 0.3), (0.6, 0.15)] {
-            for visible in [true, false] {
-                check_material(&metal(MicrofacetKind::Ggx, au, av, visible), true);
+    #[ignore]
+    fn rough_conductors_pass_every_test_at_every_roughness() {
+        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
+            for (au, av) in [
+                (0.02, 0.02),
+                (0.05, 0.05),
+                (0.3, 0.3),
+                (0.9, 0.9),
+                (0.1, 0.5),
+                (0.6, 0.15),
+            ] {
+                for visible in [true, false] {
+                    check_material(&metal(kind, au, av, visible), true);
+                }
             }
         }
     }

@@ -250,19 +250,37 @@ mod tests {
     }
 
     #[test]
-    fn beckmann_dielectrics_pass_every_test() {
-        for (au, av, eta) in [(0.05, 0.05, 1.5), (0.3, 0.3, 1.33), (0.1, 0.4, 1.0 / 1.33)] {
-            for visible in [true, false] {
-                check_material(&glass(MicrofacetKind::Beckmann, au, av, eta, visible), true);
-            }
+    fn rough_dielectrics_pass_every_test() {
+        // Both distributions, isotropic and anisotropic, visible and all normals sampled,
+        // glass in air and air in water (η < 1), from both sides.
+        for (kind, au, av, eta, visible) in [
+            (MicrofacetKind::Beckmann, 0.05, 0.05, 1.5, true),
+            (MicrofacetKind::Beckmann, 0.1, 0.4, 1.0 / 1.33, false),
+            (MicrofacetKind::Ggx, 0.3, 0.3, 2.4, true),
+            (MicrofacetKind::Ggx, 0.5, 0.15, 1.5, false),
+        ] {
+            check_material(&glass(kind, au, av, eta, visible), true);
         }
     }
 
+    /// Every distribution at roughnesses from 0.02 to 0.9 and three indices, both sampling
+    /// schemes (minutes): `cargo test --release --lib -- --ignored bsdf::`.
     #[test]
-    fn ggx_dielectrics_pass_every_test() {
-        for (au, av, eta) in [(0.05, 0.05, 1.5), (0.3, 0.3, 2.4), (0.5, 0.15, 1.5)] {
-            for visible in [true, false] {
-                check_material(&glass(MicrofacetKind::Ggx, au, av, eta, visible), true);
+    #[ignore]
+    fn rough_dielectrics_pass_every_test_at_every_roughness() {
+        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
+            for (au, av) in [
+                (0.02, 0.02),
+                (0.05, 0.05),
+                (0.3, 0.3),
+                (0.9, 0.9),
+                (0.1, 0.4),
+            ] {
+                for eta in [1.5, 1.0 / 1.33, 2.4] {
+                    for visible in [true, false] {
+                        check_material(&glass(kind, au, av, eta, visible), true);
+                    }
+                }
             }
         }
     }
@@ -302,11 +320,9 @@ mod tests {
         // Nearly smooth glass at normal incidence from outside: 4 % reflected, 96 % refracted,
         // carrying 0.96 of the photons but 0.96 / 1.5² of the radiance.
         let m = glass(MicrofacetKind::Ggx, 1e-3, 1e-3, 1.5, true);
-        let wo = Vec3::Z;
         let rad = albedos(&m, &[0.0], BsdfContext::RADIANCE)[0].1;
         let imp = albedos(&m, &[0.0], BsdfContext::IMPORTANCE)[0].1;
         assert!((imp.x - 1.0).abs() < 2e-3, "{imp}");
         assert!((rad.x - (0.04 + 0.96 / 2.25)).abs() < 3e-3, "{rad}");
-        let _ = wo;
     }
 }

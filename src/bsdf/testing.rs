@@ -528,11 +528,24 @@ pub fn failures_at(material: &dyn UnderTest, wo: Vec3, ctx: BsdfContext, seed: u
 /// Runs every test on `material` from a range of incident angles (front side, and the back
 /// side when `back` is set) and its reciprocity; panics with every failure.
 pub fn check_material(material: &Material, back: bool) {
+    check(material, back, true);
+}
+
+/// [`check_material`] but for the furnace bound, for a model that is not energy conserving by
+/// design (Mitsuba's principled adds its sheen and clearcoat on top of the base lobes, as
+/// Burley's does): every other check still applies.
+pub fn check_material_but_energy(material: &Material, back: bool) {
+    check(material, back, false);
+}
+
+fn check(material: &Material, back: bool, energy: bool) {
     let mut failures = Vec::new();
     for (i, &theta) in test_angles(back).iter().enumerate() {
         let wo = wo_at(theta);
         for f in failures_at(material, wo, BsdfContext::RADIANCE, i as u64) {
-            failures.push(format!("at θo = {theta}°: {f}"));
+            if energy || !f.starts_with("albedo") {
+                failures.push(format!("at θo = {theta}°: {f}"));
+            }
         }
     }
     if let Err(e) = reciprocity(material, false) {

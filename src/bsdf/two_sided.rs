@@ -41,3 +41,70 @@ impl TwoSided {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
+    use crate::bsdf::testing::{check_back_side, check_material};
+    use crate::bsdf::{BsdfContext, SurfaceFrame};
+    use crate::color::Rgb;
+    use crate::geometry::{Hit, Vec3};
+    use crate::material::{Diffuse, RoughConductor};
+
+    fn red_and_gold() -> Material {
+        Material::TwoSided(Box::new(TwoSided {
+            front: Material::Diffuse(Diffuse {
+                reflectance: Rgb::new(0.7, 0.1, 0.1),
+                two_sided: false,
+            }),
+            back: Material::RoughConductor(RoughConductor {
+                distribution: Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.1),
+                eta: Rgb::new(0.143, 0.375, 1.442),
+                k: Rgb::new(3.983, 2.386, 1.603),
+                specular_reflectance: Rgb::ONE,
+            }),
+        }))
+    }
+
+    #[test]
+    fn each_side_passes_every_test() {
+        let m = red_and_gold();
+        check_material(&m, false);
+        check_back_side(&m);
+    }
+
+    #[test]
+    fn the_back_is_what_the_back_bsdf_makes_of_the_mirrored_directions() {
+        let m = red_and_gold();
+        let Material::TwoSided(t) = &m else {
+            unreachable!()
+        };
+        // A hit on a plane facing +z, seen from below: the frame turns to the viewer and the
+        // context says it is the back.
+        let hit = Hit::flat(1.0, Vec3::ZERO, Vec3::Z);
+        let wo_world = Vec3::new(0.3, 0.2, -0.9).normalize();
+        let frame = SurfaceFrame::at(&hit, wo_world, m.two_sided());
+        assert!(frame.back_side);
+        let wo = frame.to_local(wo_world);
+        assert!(wo.z > 0.0);
+        let wi_world = Vec3::new(-0.5, 0.1, -0.8).normalize();
+        let wi = frame.to_local(wi_world);
+        let ctx = frame.context(BsdfContext::RADIANCE);
+        let f = m.eval(wo, wi, ctx);
+        assert_eq!(f, t.back.eval(wo, wi, BsdfContext::RADIANCE));
+        assert!(f.max_element() > 0.0);
+        // The tangents are kept: the back frame is the front one with z reversed.
+        let front = SurfaceFrame::at(&hit, -wo_world, false);
+        let mirrored = front.to_local(wo_world);
+        assert!((crate::bsdf::flip_side(mirrored) - wo).length() < 1e-6);
+        // Seen from the front, the front BSDF answers.
+        let front_ctx = front.context(BsdfContext::RADIANCE);
+        assert!(!front_ctx.back_side);
+        let (wo_f, wi_f) = (Vec3::new(0.3, 0.2, 0.9).normalize(), Vec3::Z);
+        assert_eq!(
+            m.eval(wo_f, wi_f, front_ctx),
+            Rgb::new(0.7, 0.1, 0.1) * std::f32::consts::FRAC_1_PI
+        );
+    }
+}
