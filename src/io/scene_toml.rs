@@ -14,6 +14,8 @@
 //! Every value is validated here, once: the render phases trust the [`Scene`] they get and never
 //! check again.
 
+mod materials;
+
 use super::SceneError;
 use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
@@ -21,8 +23,8 @@ use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Sha
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
 use crate::io::mesh::{load_obj, load_ply};
 use crate::light::{AreaLight, Light, PointLight, SpotLight};
-use crate::material::{ClassicMaterial, Conductor, Dielectric, Diffuse, Material};
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
+use materials::read_materials;
 use std::collections::HashMap;
 use std::fmt::Display;
 use std::ops::{Range, RangeInclusive};
@@ -179,39 +181,6 @@ const RENDER: Schema = Schema {
         "caustic_map",
     ],
 };
-const MATERIAL: Schema = Schema {
-    name: "a classic material",
-    fields: &[
-        "type",
-        "color",
-        "ambient",
-        "diffuse",
-        "specular",
-        "specular_exponent",
-        "reflectivity",
-        "transparency",
-        "refractive_index",
-    ],
-};
-const DIFFUSE: Schema = Schema {
-    name: "a diffuse material",
-    fields: &["type", "reflectance", "two_sided"],
-};
-const DIELECTRIC: Schema = Schema {
-    name: "a dielectric material",
-    fields: &[
-        "type",
-        "int_ior",
-        "ext_ior",
-        "absorption",
-        "specular_reflectance",
-        "specular_transmittance",
-    ],
-};
-const CONDUCTOR: Schema = Schema {
-    name: "a conductor material",
-    fields: &["type", "reflectance", "two_sided"],
-};
 const POINT_LIGHT: Schema = Schema {
     name: "a point light",
     fields: &[
@@ -281,22 +250,6 @@ enum LightKind {
 }
 
 const LIGHT_KINDS: &[(&str, LightKind)] = &[("point", LightKind::Point), ("spot", LightKind::Spot)];
-
-/// The kinds of material, by their `type` (`classic` when it is left out).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum MaterialKind {
-    Classic,
-    Diffuse,
-    Dielectric,
-    Conductor,
-}
-
-const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
-    ("classic", MaterialKind::Classic),
-    ("diffuse", MaterialKind::Diffuse),
-    ("dielectric", MaterialKind::Dielectric),
-    ("conductor", MaterialKind::Conductor),
-];
 
 /// The values of `integrator`.
 const INTEGRATORS: &[(&str, Integrator)] = &[
@@ -1014,112 +967,6 @@ fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
         }
     }
     Ok((camera, background, samples_per_pixel))
-}
-
-/// The materials, and the index of each by name.
-fn read_materials<'a>(root: &Table<'a, '_>) -> Read<(Vec<Material>, HashMap<&'a str, usize>)> {
-    let mut materials = Vec::new();
-    let mut index = HashMap::new();
-    let Some(value) = root.get("materials") else {
-        return Ok((materials, index));
-    };
-    let DeValue::Table(entries) = value.get_ref() else {
-        return Err(root.at("materials").problem(format!(
-            "expected a table of named materials ([materials.NAME] sections), found {}",
-            describe(value.get_ref())
-        )));
-    };
-    let mut entries: Vec<_> = entries.iter().collect();
-    entries.sort_by_key(|(key, _)| key.span().start);
-    for (key, value) in entries {
-        let name: &'a str = key.get_ref();
-        let path = child("materials", name);
-        let kind = match value.get_ref() {
-            DeValue::Table(entries) if entries.get("type").is_some() => {
-                tag(value, &path, "material", MATERIAL_KINDS)?
-            }
-            _ => MaterialKind::Classic,
-        };
-        let material = match kind {
-            MaterialKind::Classic => read_classic_material(&Table::new(value, path, &MATERIAL)?)?,
-            MaterialKind::Diffuse => {
-                let t = Table::new(value, path, &DIFFUSE)?;
-                Material::Diffuse(Diffuse {
-                    reflectance: albedo(&t, "reflectance", [0.5; 3])?,
-                    two_sided: t.boolean("two_sided", false)?,
-                })
-            }
-            MaterialKind::Conductor => {
-                let t = Table::new(value, path, &CONDUCTOR)?;
-                Material::Conductor(Conductor {
-                    reflectance: albedo(&t, "reflectance", [1.0; 3])?,
-                    complex_ior: None,
-                    two_sided: t.boolean("two_sided", false)?,
-                })
-            }
-            MaterialKind::Dielectric => {
-                let t = Table::new(value, path, &DIELECTRIC)?;
-                let ior = |field: &str, default: f32| {
-                    t.number(field, Some(default))?
-                        .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")
-                };
-                Material::Dielectric(Dielectric {
-                    int_ior: ior("int_ior", 1.5)?,
-                    ext_ior: ior("ext_ior", 1.0)?,
-                    absorption: t.color("absorption", [0.0; 3])?,
-                    specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
-                    specular_transmittance: albedo(&t, "specular_transmittance", [1.0; 3])?,
-                })
-            }
-        };
-        index.insert(name, materials.len());
-        materials.push(material);
-    }
-    Ok((materials, index))
-}
-
-/// The fields of a classic (seed) material.
-fn read_classic_material(t: &Table) -> Read<Material> {
-    let fraction = |field: &str| {
-        t.number(field, Some(0.0))?
-            .check(|v| (0.0..=1.0).contains(&v), "between 0 and 1")
-    };
-    let color = t.color("color", [1.0; 3])?;
-    let ambient = fraction("ambient")?;
-    let diffuse = fraction("diffuse")?;
-    let specular = fraction("specular")?;
-    let specular_exponent = t
-        .number("specular_exponent", Some(32.0))?
-        .check(|e| e >= 0.0, "at least 0")?;
-    let reflectivity = fraction("reflectivity")?;
-    let transparency = fraction("transparency")?;
-    if reflectivity + transparency > 1.0 {
-        return Err(t.at("transparency").problem(format!(
-            "reflectivity + transparency must be at most 1 (they share the light leaving \
-             the surface), found {reflectivity} + {transparency}"
-        )));
-    }
-    let refractive_index = t
-        .number("refractive_index", Some(1.0))?
-        .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")?;
-    Ok(Material::Classic(ClassicMaterial {
-        color,
-        ambient,
-        diffuse,
-        specular,
-        specular_exponent,
-        reflectivity,
-        transparency,
-        refractive_index,
-    }))
-}
-
-/// A reflectance: a colour with every channel in [0, 1] (more would create energy).
-fn albedo(t: &Table, name: &str, default: [f32; 3]) -> Read<Rgb> {
-    t.vector(name, Some(default))?.check_each(
-        |c| (0.0..=1.0).contains(&c),
-        "between 0 and 1 (a surface cannot reflect more light than it receives)",
-    )
 }
 
 /// One `[[lights]]` entry.

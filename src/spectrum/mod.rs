@@ -244,7 +244,7 @@ impl NamedConductor {
     }
 
     /// Every name there is, for error messages.
-    pub fn names() -> impl Iterator<Item = &'static str> {
+    pub fn names() -> impl Iterator<Item = &'static str> + Clone {
         conductors::CONDUCTORS.iter().map(|c| c.name)
     }
 

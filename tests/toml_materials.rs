@@ -1,0 +1,215 @@
+//! The physically based materials in TOML scenes: every kind with Mitsuba's parameter names,
+//! materials made of others (by name, in any order), and bad input at its line and field.
+
+use caustic::color::Rgb;
+use caustic::io::SceneError;
+use caustic::io::scene_toml::parse;
+use caustic::material::*;
+use std::path::Path;
+
+const CAMERA: &str = "[camera]\nposition = [0.0, 0.0, 10.0]\nlook_at = [0.0, 0.0, 0.0]\n";
+
+fn materials(text: &str) -> Vec<Material> {
+    let full = format!("{CAMERA}{text}");
+    parse(&full, Path::new("m.toml"))
+        .unwrap_or_else(|e| panic!("{e}\n{full}"))
+        .materials
+}
+
+fn error(text: &str) -> SceneError {
+    let full = format!("{CAMERA}{text}");
+    match parse(&full, Path::new("m.toml")) {
+        Ok(_) => panic!("the scene loaded:\n{full}"),
+        Err(e) => e,
+    }
+}
+
+#[track_caller]
+fn assert_error(text: &str, line: usize, field: &str, words: &str) {
+    let e = error(text);
+    // The camera takes three lines.
+    assert_eq!((e.line, e.field.as_str()), (line + 3, field), "{e}");
+    assert!(e.message.contains(words), "`{words}` not in: {e}");
+}
+
+#[test]
+fn every_kind_reads_with_mitsubas_names_and_defaults() {
+    let m = materials(
+        r#"
+[materials.gold]
+type = "roughconductor"
+material = "Au"
+distribution = "ggx"
+alpha_u = 0.05
+alpha_v = 0.3
+
+[materials.frosted]
+type = "roughdielectric"
+int_ior = "bk7"
+alpha = 0.2
+
+[materials.pane]
+type = "thindielectric"
+
+[materials.red_plastic]
+type = "plastic"
+diffuse_reflectance = [0.8, 0.1, 0.1]
+nonlinear = true
+
+[materials.matte_plastic]
+type = "roughplastic"
+distribution = "ggx"
+alpha = 0.3
+
+[materials.car_paint]
+type = "principled"
+base_color = [0.1, 0.2, 0.8]
+metallic = 0.3
+clearcoat = 1.0
+roughness = 0.4
+
+[materials.copper]
+type = "conductor"
+material = "Cu"
+"#,
+    );
+    let Material::RoughConductor(gold) = &m[0] else {
+        panic!("{:?}", m[0])
+    };
+    assert_eq!(gold.distribution.kind, MicrofacetKind::Ggx);
+    assert_eq!((gold.distribution.alpha_u, gold.distribution.alpha_v), (0.05, 0.3));
+    assert!((gold.eta.x - 0.143_036).abs() < 1e-5);
+    let Material::RoughDielectric(frosted) = &m[1] else {
+        panic!()
+    };
+    assert!((frosted.eta - 1.5046).abs() < 1e-6);
+    assert_eq!(frosted.distribution.kind, MicrofacetKind::Beckmann);
+    let Material::ThinDielectric(pane) = &m[2] else {
+        panic!()
+    };
+    assert_eq!(pane.eta, 1.5);
+    let Material::Plastic(p) = &m[3] else { panic!() };
+    assert!(p.nonlinear && p.diffuse_reflectance == Rgb::new(0.8, 0.1, 0.1));
+    let Material::RoughPlastic(p) = &m[4] else {
+        panic!()
+    };
+    assert_eq!(p.distribution.alpha_u, 0.3);
+    let Material::Principled(p) = &m[5] else {
+        panic!()
+    };
+    assert!(p.has.metallic && p.has.clearcoat && !p.has.sheen);
+    let Material::Conductor(c) = &m[6] else {
+        panic!()
+    };
+    assert!(c.complex_ior.is_some());
+}
+
+#[test]
+fn materials_made_of_others_name_them_in_any_order() {
+    let m = materials(
+        r#"
+[materials.leaf]
+type = "mask"
+opacity = 0.7
+bsdf = "green"
+
+[materials.sheet]
+type = "twosided"
+bsdfs = ["green", "gold"]
+
+[materials.mix]
+type = "blendbsdf"
+weight = 0.25
+bsdfs = ["green", "gold"]
+
+[materials.green]
+type = "diffuse"
+reflectance = [0.1, 0.6, 0.1]
+
+[materials.gold]
+type = "roughconductor"
+material = "Au"
+"#,
+    );
+    let Material::Mask(leaf) = &m[0] else { panic!() };
+    assert_eq!(leaf.opacity, 0.7);
+    assert!(matches!(leaf.material, Material::Diffuse(_)));
+    let Material::TwoSided(sheet) = &m[1] else {
+        panic!()
+    };
+    assert!(matches!(sheet.front, Material::Diffuse(_)));
+    assert!(matches!(sheet.back, Material::RoughConductor(_)));
+    let Material::Blend(mix) = &m[2] else { panic!() };
+    assert_eq!(mix.weight, 0.25);
+    assert_eq!(m.len(), 5);
+}
+
+#[test]
+fn bad_materials_are_errors_at_their_field() {
+    assert_error(
+        "[materials.m]\ntype = \"roughconductor\"\nmaterial = \"Aux\"\n",
+        3,
+        "materials.m.material",
+        "unknown conductor \"Aux\"",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"roughconductor\"\ndistribution = \"phong\"\n",
+        3,
+        "materials.m.distribution",
+        "unknown distribution",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"roughdielectric\"\nalpha = 0.1\nalpha_u = 0.2\nalpha_v = 0.2\n",
+        3,
+        "materials.m.alpha",
+        "either `alpha`",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"roughplastic\"\nalpha_u = 0.2\n",
+        3,
+        "materials.m.alpha_u",
+        "unknown field `alpha_u`",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"roughdielectric\"\nint_ior = 1.3\next_ior = 1.3\n",
+        3,
+        "materials.m.int_ior",
+        "must differ",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"mask\"\nbsdf = \"nothing\"\n",
+        3,
+        "materials.m.bsdf",
+        "no material named \"nothing\"",
+    );
+    assert_error(
+        "[materials.a]\ntype = \"mask\"\nbsdf = \"b\"\n[materials.b]\ntype = \"mask\"\nbsdf = \"a\"\n",
+        6,
+        "materials.b.bsdf",
+        "contains itself",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"blendbsdf\"\nweight = 0.5\nbsdfs = [\"m\"]\n",
+        4,
+        "materials.m.bsdfs",
+        "array of 2 material names",
+    );
+    assert_error(
+        "[materials.g]\ntype = \"dielectric\"\n[materials.m]\ntype = \"twosided\"\nbsdf = \"g\"\n",
+        5,
+        "materials.m.bsdf",
+        "transmits light",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"principled\"\neta = 1.4\nspecular = 0.2\n",
+        4,
+        "materials.m.specular",
+        "either `eta` or `specular`",
+    );
+    assert_error(
+        "[materials.m]\ntype = \"plastic\"\nint_ior = \"unobtainium\"\n",
+        3,
+        "materials.m.int_ior",
+        "unknown material \"unobtainium\"",
+    );
+}
