@@ -118,8 +118,10 @@ pub struct RenderSettings {
     /// The integrator a foreign scene file asked for (Mitsuba's `type`, such as `path`), when
     /// caustic renders it with its own.
     pub requested_integrator: Option<String>,
-    /// Progressive mode: passes to render; `None` for one per sample of
-    /// `samples_per_pixel` (each pass takes one sample per pixel).
+    /// Passes a render runs unless told otherwise; `None` for the integrator's default
+    /// ([`crate::integrator::passes::default_passes`]: one per sample of `samples_per_pixel` for
+    /// the progressive integrator, whose pass takes one sample per pixel; one for the others,
+    /// whose pass is a whole render). Pass `i` does not depend on it.
     pub passes: Option<u32>,
     /// Progressive mode: caustic photons emitted per pass; `None` for one per pixel.
     pub photons_per_pass: Option<u64>,
@@ -199,6 +201,14 @@ pub struct SceneHit<'a> {
     pub object_index: usize,
     /// The object.
     pub object: &'a Object,
+}
+
+impl SceneHit<'_> {
+    /// Texture coordinates and tangents at the hit ([`Shape::surface`]).
+    #[inline]
+    pub fn surface(&self) -> crate::geometry::SurfaceCoords {
+        self.object.shape.surface(&self.hit)
+    }
 }
 
 impl Scene {
