@@ -25,7 +25,7 @@ pub use crate::bsdf::{DeltaBranch, DeltaBranches};
 use crate::bsdf::fresnel::fresnel;
 use crate::bsdf::{BsdfContext, BsdfSample, Lobes, flip_side};
 use crate::color::{Rgb, luminance};
-use crate::geometry::Vec3;
+use crate::geometry::{Frame, SurfaceCoords, Vec3};
 use crate::optics::fresnel_conductor;
 
 /// How a surface responds to light.
@@ -111,6 +111,60 @@ impl Material {
         }
     }
 
+    /// Whether the material needs the hit's texture coordinates and tangents to be evaluated:
+    /// a textured parameter, or an anisotropic roughness (which runs along the tangents). The
+    /// frame then follows `dpdu` as Mitsuba's does ([`crate::bsdf::SurfaceFrame::for_material`]).
+    pub fn needs_surface(&self) -> bool {
+        match self {
+            Material::Classic(_) => false,
+            Material::Diffuse(d) => d.reflectance.is_textured(),
+            Material::Dielectric(d) => {
+                d.specular_reflectance.is_textured() || d.specular_transmittance.is_textured()
+            }
+            Material::Conductor(c) => {
+                c.reflectance.is_textured()
+                    || c.complex_ior
+                        .as_ref()
+                        .is_some_and(|(e, k)| e.is_textured() || k.is_textured())
+            }
+            Material::RoughConductor(c) => {
+                c.distribution.is_textured()
+                    || c.distribution.is_anisotropic()
+                    || c.eta.is_textured()
+                    || c.k.is_textured()
+                    || c.specular_reflectance.is_textured()
+            }
+            Material::RoughDielectric(d) => {
+                d.distribution.is_textured()
+                    || d.distribution.is_anisotropic()
+                    || d.specular_reflectance.is_textured()
+                    || d.specular_transmittance.is_textured()
+            }
+            Material::Plastic(p) => {
+                p.diffuse_reflectance.is_textured() || p.specular_reflectance.is_textured()
+            }
+            Material::RoughPlastic(p) => {
+                p.diffuse_reflectance.is_textured() || p.specular_reflectance.is_textured()
+            }
+            Material::ThinDielectric(t) => {
+                t.specular_reflectance.is_textured() || t.specular_transmittance.is_textured()
+            }
+            Material::Principled(p) => p.is_textured() || p.has.anisotropic,
+            Material::Blend(b) => {
+                b.weight.is_textured() || b.first.needs_surface() || b.second.needs_surface()
+            }
+            Material::Mask(m) => m.opacity.is_textured() || m.material.needs_surface(),
+            Material::TwoSided(t) => t.front.needs_surface() || t.back.needs_surface(),
+        }
+    }
+
+    /// The shading frame the material is evaluated in at a hit whose surface is `coords`, given
+    /// the frame that follows its tangents: that frame, for every material that does not bend
+    /// its normal.
+    pub fn shading_frame(&self, _coords: &SurfaceCoords, frame: Frame) -> Frame {
+        frame
+    }
+
     /// Whether a one-sided material is asked from the back of a two-sided frame, in which case
     /// its directions are turned back to its own frame first.
     #[inline]
@@ -127,15 +181,19 @@ impl Material {
         let mask = ctx.mask;
         match self {
             Material::Classic(m) if mask.contains(Lobes::DIFFUSE_REFLECTION) => m.eval(wo, wi),
-            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.eval(wo, wi),
-            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
-                c.eval(wo, wi)
+            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
+                d.eval(wo, wi, ctx.uv)
             }
-            Material::RoughDielectric(d) => d.eval(wo, wi, mask, ctx.mode),
-            Material::Plastic(p) if mask.contains(Lobes::DIFFUSE_REFLECTION) => p.eval(wo, wi),
-            Material::RoughPlastic(p) => p.eval(wo, wi, mask),
+            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
+                c.eval(wo, wi, ctx.uv)
+            }
+            Material::RoughDielectric(d) => d.eval(wo, wi, mask, ctx.mode, ctx.uv),
+            Material::Plastic(p) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
+                p.eval(wo, wi, ctx.uv)
+            }
+            Material::RoughPlastic(p) => p.eval(wo, wi, mask, ctx.uv),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.eval(wo, wi, ctx.mode)
+                p.eval(wo, wi, ctx.mode, ctx.uv)
             }
             Material::Blend(b) => b.eval(wo, wi, ctx),
             Material::Mask(m) => m.eval(wo, wi, ctx),
@@ -158,12 +216,14 @@ impl Material {
         match self {
             Material::Classic(m) => m.pdf(wo, wi, mask),
             Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.pdf(wo, wi),
-            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => c.pdf(wo, wi),
-            Material::RoughDielectric(d) => d.pdf(wo, wi, mask),
+            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
+                c.pdf(wo, wi, ctx.uv)
+            }
+            Material::RoughDielectric(d) => d.pdf(wo, wi, mask, ctx.uv),
             Material::Plastic(p) => p.pdf(wo, wi, mask),
             Material::RoughPlastic(p) => p.pdf(wo, wi, mask),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.pdf(wo, wi)
+                p.pdf(wo, wi, ctx.uv)
             }
             Material::Blend(b) => b.pdf(wo, wi, ctx),
             Material::Mask(m) => m.pdf(wo, wi, ctx),
@@ -193,18 +253,22 @@ impl Material {
         let mask = ctx.mask;
         match self {
             Material::Classic(m) => m.sample(wo, u_lobe, u, mask, ctx.mode),
-            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.sample(wo, u),
-            Material::Dielectric(d) => d.sample(wo, u_lobe, mask, ctx.mode),
-            Material::Conductor(c) if mask.contains(Lobes::DELTA_REFLECTION) => c.sample(wo),
-            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
-                c.sample(wo, u)
+            Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
+                d.sample(wo, u, ctx.uv)
             }
-            Material::RoughDielectric(d) => d.sample(wo, u_lobe, u, mask, ctx.mode),
-            Material::Plastic(p) => p.sample(wo, u_lobe, u, mask),
-            Material::RoughPlastic(p) => p.sample(wo, u_lobe, u, mask),
-            Material::ThinDielectric(t) => t.sample(wo, u_lobe, mask),
+            Material::Dielectric(d) => d.sample(wo, u_lobe, mask, ctx.mode, ctx.uv),
+            Material::Conductor(c) if mask.contains(Lobes::DELTA_REFLECTION) => {
+                c.sample(wo, ctx.uv)
+            }
+            Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
+                c.sample(wo, u, ctx.uv)
+            }
+            Material::RoughDielectric(d) => d.sample(wo, u_lobe, u, mask, ctx.mode, ctx.uv),
+            Material::Plastic(p) => p.sample(wo, u_lobe, u, mask, ctx.uv),
+            Material::RoughPlastic(p) => p.sample(wo, u_lobe, u, mask, ctx.uv),
+            Material::ThinDielectric(t) => t.sample(wo, u_lobe, mask, ctx.uv),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.sample(wo, u_lobe, u, ctx.mode)
+                p.sample(wo, u_lobe, u, ctx.mode, ctx.uv)
             }
             Material::Blend(b) => b.sample(wo, u_lobe, u, ctx),
             Material::Mask(m) => m.sample(wo, u_lobe, u, ctx),
@@ -231,10 +295,10 @@ impl Material {
         }
         let pair = match self {
             Material::Classic(m) => m.branches(wo, ctx.mode),
-            Material::Dielectric(d) => d.branches(wo, ctx.mode),
-            Material::Conductor(c) => c.branches(wo),
-            Material::ThinDielectric(t) => t.branches(wo),
-            Material::Plastic(p) => [p.branch(wo), None],
+            Material::Dielectric(d) => d.branches(wo, ctx.mode, ctx.uv),
+            Material::Conductor(c) => c.branches(wo, ctx.uv),
+            Material::ThinDielectric(t) => t.branches(wo, ctx.uv),
+            Material::Plastic(p) => [p.branch(wo, ctx.uv), None],
             Material::Blend(b) => return b.branches(wo, ctx),
             Material::Mask(m) => return m.branches(wo, ctx),
             Material::TwoSided(t) => {
@@ -312,50 +376,63 @@ impl Material {
                 transmit: m.transparency,
                 eta: m.refractive_index,
             },
-            Material::Diffuse(d) => from_branches(d.reflectance, 1.0),
+            Material::Diffuse(d) => from_branches(d.reflectance.mean(), 1.0),
             Material::Conductor(_) => from_branches(Rgb::ZERO, 1.0),
             Material::Dielectric(d) => from_branches(Rgb::ZERO, d.eta()),
             Material::ThinDielectric(_) => from_branches(Rgb::ZERO, 1.0),
-            Material::Plastic(p) => from_branches(p.diffuse_reflectance, 1.0),
+            Material::Plastic(p) => from_branches(p.diffuse_reflectance.mean(), 1.0),
             Material::RoughConductor(c) if front => ClassicParts {
-                mirror: luminance(fresnel_conductor(cos_i, c.eta, c.k) * c.specular_reflectance)
-                    .clamp(0.0, 1.0),
+                mirror: luminance(
+                    fresnel_conductor(cos_i, c.eta.mean(), c.k.mean())
+                        * c.specular_reflectance.mean(),
+                )
+                .clamp(0.0, 1.0),
                 ..none
             },
             Material::RoughConductor(_) => none,
             Material::RoughDielectric(d) => {
                 let f = fresnel(wo.z, d.eta).reflectance;
                 ClassicParts {
-                    mirror: f * luminance(d.specular_reflectance),
-                    transmit: (1.0 - f) * luminance(d.specular_transmittance),
+                    mirror: f * luminance(d.specular_reflectance.mean()),
+                    transmit: (1.0 - f) * luminance(d.specular_transmittance.mean()),
                     eta: d.eta,
                     ..none
                 }
             }
             Material::RoughPlastic(p) if front => ClassicParts {
-                color: p.diffuse_reflectance,
-                mirror: fresnel(cos_i, p.eta).reflectance * luminance(p.specular_reflectance),
+                color: p.diffuse_reflectance.mean(),
+                mirror: fresnel(cos_i, p.eta).reflectance
+                    * luminance(p.specular_reflectance.mean()),
                 ..none
             },
             Material::RoughPlastic(_) => none,
             Material::Principled(p) => {
                 let f = fresnel(wo.z, p.eta).reflectance;
-                let metallic = if p.has.metallic { p.metallic } else { 0.0 };
-                let spec_trans = if p.has.spec_trans { p.spec_trans } else { 0.0 };
+                let metallic = if p.has.metallic {
+                    p.metallic.mean()
+                } else {
+                    0.0
+                };
+                let spec_trans = if p.has.spec_trans {
+                    p.spec_trans.mean()
+                } else {
+                    0.0
+                };
                 let dielectric = 1.0 - metallic;
+                let base_color = p.base_color.mean();
                 ClassicParts {
                     color: if front {
-                        p.base_color * (dielectric * (1.0 - spec_trans))
+                        base_color * (dielectric * (1.0 - spec_trans))
                     } else {
                         Rgb::ZERO
                     },
-                    mirror: (metallic * luminance(p.base_color) + dielectric * f).clamp(0.0, 1.0),
+                    mirror: (metallic * luminance(base_color) + dielectric * f).clamp(0.0, 1.0),
                     transmit: dielectric * spec_trans * (1.0 - f),
                     eta: p.eta,
                 }
             }
             Material::Blend(b) => {
-                let w = b.weight.clamp(0.0, 1.0);
+                let w = b.weight.mean().clamp(0.0, 1.0);
                 let (a, c) = (
                     b.first.classic_parts(cos_i, front),
                     b.second.classic_parts(cos_i, front),
@@ -372,7 +449,7 @@ impl Material {
                 }
             }
             Material::Mask(m) => {
-                let o = m.opacity.clamp(0.0, 1.0);
+                let o = m.opacity.mean().clamp(0.0, 1.0);
                 let inner = m.material.classic_parts(cos_i, front);
                 ClassicParts {
                     color: inner.color * o,
@@ -453,8 +530,8 @@ mod tests {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         })
     }
 
@@ -471,7 +548,7 @@ mod tests {
     #[test]
     fn one_sided_surfaces_are_black_from_behind() {
         let d = Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5),
+            reflectance: Rgb::splat(0.5).into(),
             two_sided: false,
         });
         assert_eq!(d.as_classic(1.0, false).color, Rgb::ZERO);
@@ -484,7 +561,7 @@ mod tests {
                 .is_none()
         );
         let two = Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5),
+            reflectance: Rgb::splat(0.5).into(),
             two_sided: true,
         });
         assert!(two.two_sided());
@@ -497,7 +574,7 @@ mod tests {
         assert!(!Material::Conductor(Conductor::mirror(Rgb::ONE)).stores_photons());
         assert!(
             Material::Diffuse(Diffuse {
-                reflectance: Rgb::splat(0.5),
+                reflectance: Rgb::splat(0.5).into(),
                 two_sided: false
             })
             .stores_photons()

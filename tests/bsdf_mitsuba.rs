@@ -12,7 +12,7 @@
 
 use caustic::bsdf::{BsdfContext, Lobes, TransportMode, flip_side};
 use caustic::color::Rgb;
-use caustic::geometry::Vec3;
+use caustic::geometry::{Vec2, Vec3};
 use caustic::material::Material;
 use caustic::spectrum::{NamedConductor, Spectrum, SpectrumUse};
 use serde_json::Value;
@@ -112,6 +112,16 @@ fn view(material: &Material, wo: Vec3, wi: Vec3) -> (Vec3, Vec3, bool) {
     }
 }
 
+/// The texture coordinates a value was taken at (Mitsuba's `si.uv`).
+fn uv_of(e: &Value) -> Vec2 {
+    e.get("uv").map_or(Vec2::new(0.5, 0.5), |uv| {
+        Vec2::new(
+            uv[0].as_f64().unwrap() as f32,
+            uv[1].as_f64().unwrap() as f32,
+        )
+    })
+}
+
 fn close(a: f32, b: f32, rel: f32) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()) + 1e-6
 }
@@ -145,6 +155,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                     mode,
                     mask: Lobes::ALL,
                     back_side,
+                    uv: uv_of(e),
                 };
                 let ours = material.eval(wo, wi, ctx) * cos;
                 let theirs = rgb(&e[key]);
@@ -161,6 +172,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             }
             let ctx = BsdfContext {
                 back_side,
+                uv: uv_of(e),
                 ..BsdfContext::RADIANCE
             };
             let pdf = material.pdf(wo, wi, ctx);
@@ -188,6 +200,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                 mode,
                 mask: Lobes::ALL,
                 back_side,
+                uv: uv_of(s),
             };
             let u_lobe = s["u_lobe"].as_f64().unwrap() as f32;
             let got = material

@@ -41,7 +41,7 @@ fn furnace(global_map: bool) -> Scene {
             specular: Rgb::ONE,
         })],
         materials: vec![Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5),
+            reflectance: Rgb::splat(0.5).into(),
             two_sided: true,
         })],
         objects: vec![Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0)],

@@ -3,6 +3,20 @@
 //! materials produce are compared with Mitsuba's own in tests/bsdf_mitsuba.rs.
 
 use caustic::color::Rgb;
+use caustic::geometry::Vec2;
+use caustic::texture::{ColorValue, ScalarValue};
+
+/// A constant parameter's value.
+fn rgb_of(v: &ColorValue) -> Rgb {
+    assert!(!v.is_textured());
+    v.eval(Vec2::ZERO)
+}
+
+/// A constant scalar parameter's value.
+fn num_of(v: &ScalarValue) -> f32 {
+    assert!(!v.is_textured());
+    v.eval(Vec2::ZERO)
+}
 use caustic::io::SceneError;
 use caustic::io::mitsuba::parse;
 use caustic::material::*;
@@ -49,10 +63,16 @@ fn every_bsdf_reads_with_mitsubas_defaults() {
         panic!()
     };
     assert_eq!(c.distribution.kind, MicrofacetKind::Beckmann);
-    assert_eq!((c.distribution.alpha_u, c.distribution.alpha_v), (0.1, 0.1));
+    assert_eq!(
+        (
+            num_of(&c.distribution.alpha_u),
+            num_of(&c.distribution.alpha_v)
+        ),
+        (0.1, 0.1)
+    );
     assert!(c.distribution.sample_visible);
     assert_eq!(
-        (c.eta, c.k),
+        (rgb_of(&c.eta), rgb_of(&c.k)),
         (Rgb::ZERO, Rgb::ONE),
         "material none: a perfect mirror"
     );
@@ -65,7 +85,7 @@ fn every_bsdf_reads_with_mitsubas_defaults() {
     let Material::Plastic(p) = material(r#"<bsdf type="plastic"/>"#) else {
         panic!()
     };
-    assert_eq!(p.diffuse_reflectance, Rgb::splat(0.5));
+    assert_eq!(rgb_of(&p.diffuse_reflectance), Rgb::splat(0.5));
     assert!(
         (p.eta - 1.49 / 1.000277).abs() < 1e-6,
         "polypropylene in air"
@@ -86,8 +106,8 @@ fn every_bsdf_reads_with_mitsubas_defaults() {
     let Material::Principled(p) = material(r#"<bsdf type="principled"/>"#) else {
         panic!()
     };
-    assert_eq!(p.base_color, Rgb::splat(0.5));
-    assert_eq!(p.roughness, 0.5);
+    assert_eq!(rgb_of(&p.base_color), Rgb::splat(0.5));
+    assert_eq!(num_of(&p.roughness), 0.5);
     assert!(
         (p.eta - 1.5).abs() < 2e-3,
         "specular 0.5 is η ≈ 1.5: {}",
@@ -98,7 +118,7 @@ fn every_bsdf_reads_with_mitsubas_defaults() {
     let Material::Mask(m) = material(r#"<bsdf type="mask"><bsdf type="diffuse"/></bsdf>"#) else {
         panic!()
     };
-    assert_eq!(m.opacity, 0.5);
+    assert_eq!(num_of(&m.opacity), 0.5);
 }
 
 #[test]
@@ -117,24 +137,27 @@ fn parameters_read_as_mitsuba_names_them() {
     };
     assert_eq!(c.distribution.kind, MicrofacetKind::Ggx);
     assert_eq!(
-        (c.distribution.alpha_u, c.distribution.alpha_v),
+        (
+            num_of(&c.distribution.alpha_u),
+            num_of(&c.distribution.alpha_v)
+        ),
         (0.05, 0.3)
     );
     assert!(!c.distribution.sample_visible);
     // Mitsuba 3.9.1's Au in RGB: η (0.143036, 0.375307, 1.44205), k (3.983, 2.38556, 1.60336).
     assert!(
-        (c.eta - Rgb::new(0.143_036, 0.375_307, 1.442_05))
+        (rgb_of(&c.eta) - Rgb::new(0.143_036, 0.375_307, 1.442_05))
             .abs()
             .max_element()
             < 1e-5
     );
     assert!(
-        (c.k - Rgb::new(3.983, 2.385_56, 1.603_36))
+        (rgb_of(&c.k) - Rgb::new(3.983, 2.385_56, 1.603_36))
             .abs()
             .max_element()
             < 1e-4
     );
-    assert_eq!(c.specular_reflectance, Rgb::new(0.9, 0.8, 0.7));
+    assert_eq!(rgb_of(&c.specular_reflectance), Rgb::new(0.9, 0.8, 0.7));
 
     let Material::Conductor(c) = material(
         r#"<bsdf type="conductor"><spectrum name="eta" value="400:0.2, 700:0.3"/>
@@ -143,6 +166,7 @@ fn parameters_read_as_mitsuba_names_them() {
         panic!()
     };
     let (eta, k) = c.complex_ior.unwrap();
+    let (eta, k) = (rgb_of(&eta), rgb_of(&k));
     assert_eq!(k, Rgb::new(3.0, 2.5, 2.0));
     assert!(eta.min_element() > 0.0, "{eta}");
 
@@ -171,11 +195,11 @@ fn parameters_read_as_mitsuba_names_them() {
         panic!()
     };
     assert!(
-        (d.reflectance - Rgb::new(0.025_279, 0.568_817, 0.683_069))
+        (rgb_of(&d.reflectance) - Rgb::new(0.025_279, 0.568_817, 0.683_069))
             .abs()
             .max_element()
             < 1e-5,
-        "{}",
+        "{:?}",
         d.reflectance
     );
 }
@@ -188,7 +212,7 @@ fn nested_bsdfs_blend_mask_and_take_sides() {
     ) else {
         panic!()
     };
-    assert_eq!(b.weight, 0.25);
+    assert_eq!(num_of(&b.weight), 0.25);
     assert!(matches!(b.first, Material::Diffuse(_)));
     assert!(matches!(b.second, Material::RoughConductor(_)));
 

@@ -642,7 +642,7 @@ fn shapes_default_to_a_one_sided_grey_diffuse() {
     assert_eq!(
         scene.materials[0],
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5),
+            reflectance: Rgb::splat(0.5).into(),
             two_sided: false
         })
     );
@@ -678,7 +678,7 @@ fn bsdfs_and_their_defaults() {
     );
     let diffuse = |r: Rgb| {
         Material::Diffuse(Diffuse {
-            reflectance: r,
+            reflectance: r.into(),
             two_sided: false,
         })
     };
@@ -693,14 +693,14 @@ fn bsdfs_and_their_defaults() {
             int_ior: 1.5046,
             ext_ior: 1.000277,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         })
     );
     assert_eq!(
         *material_of(&scene, 5),
         Material::Conductor(Conductor {
-            reflectance: Rgb::ONE,
+            reflectance: Rgb::ONE.into(),
             complex_ior: None,
             two_sided: false
         })
@@ -708,7 +708,7 @@ fn bsdfs_and_their_defaults() {
     assert_eq!(
         *material_of(&scene, 6),
         Material::Conductor(Conductor {
-            reflectance: Rgb::new(0.9, 0.8, 0.7),
+            reflectance: Rgb::new(0.9, 0.8, 0.7).into(),
             complex_ior: None,
             two_sided: false
         })
@@ -716,8 +716,11 @@ fn bsdfs_and_their_defaults() {
     let Material::Dielectric(tinted) = material_of(&scene, 7) else {
         panic!("shape 7 is a dielectric");
     };
-    assert_eq!(tinted.specular_reflectance, Rgb::ONE);
-    assert_eq!(tinted.specular_transmittance, Rgb::new(0.2, 1.0, 0.2));
+    assert_eq!(tinted.specular_reflectance, Rgb::ONE.into());
+    assert_eq!(
+        tinted.specular_transmittance,
+        Rgb::new(0.2, 1.0, 0.2).into()
+    );
 }
 
 #[test]
@@ -769,14 +772,14 @@ fn twosided_wraps_a_diffuse_or_a_conductor() {
     assert_eq!(
         *material_of(&scene, 0),
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.8),
+            reflectance: Rgb::splat(0.8).into(),
             two_sided: true
         })
     );
     assert_eq!(
         *material_of(&scene, 1),
         Material::Conductor(Conductor {
-            reflectance: Rgb::ONE,
+            reflectance: Rgb::ONE.into(),
             complex_ior: None,
             two_sided: true
         })
@@ -784,7 +787,7 @@ fn twosided_wraps_a_diffuse_or_a_conductor() {
     assert_eq!(
         *material_of(&scene, 2),
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.8),
+            reflectance: Rgb::splat(0.8).into(),
             two_sided: false
         })
     );
@@ -1149,7 +1152,7 @@ fn unknown_elements_are_errors_at_their_position() {
         "<texture",
         0,
         "scene/shape/texture",
-        &["textures are not supported"],
+        &["a <texture> cannot appear inside", "needs a `name`"],
     );
 }
 
@@ -1562,7 +1565,7 @@ fn includes_splice_scenes_and_objects_in_place() {
         other => panic!("{other:?}"),
     }
     match material_of(&scene, 1) {
-        Material::Diffuse(d) => assert_eq!(d.reflectance, Rgb::splat(0.9)),
+        Material::Diffuse(d) => assert_eq!(d.reflectance, Rgb::splat(0.9).into()),
         other => panic!("{other:?}"),
     }
 }

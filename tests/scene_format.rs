@@ -113,7 +113,7 @@ fn physically_based_scene_reads_every_part() {
 
     match &scene.materials[scene.objects[0].material] {
         Material::Diffuse(d) => {
-            assert_eq!(d.reflectance, Rgb::new(0.8, 0.7, 0.6));
+            assert_eq!(d.reflectance, Rgb::new(0.8, 0.7, 0.6).into());
             assert!(d.two_sided);
         }
         other => panic!("{other:?}"),
@@ -126,7 +126,7 @@ fn physically_based_scene_reads_every_part() {
         other => panic!("{other:?}"),
     }
     match &scene.materials[scene.objects[1].material] {
-        Material::Conductor(c) => assert_eq!(c.reflectance, Rgb::new(0.9, 0.9, 0.5)),
+        Material::Conductor(c) => assert_eq!(c.reflectance, Rgb::new(0.9, 0.9, 0.5).into()),
         other => panic!("{other:?}"),
     }
 }

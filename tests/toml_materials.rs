@@ -77,8 +77,14 @@ material = "Cu"
         panic!("{:?}", m[0])
     };
     assert_eq!(gold.distribution.kind, MicrofacetKind::Ggx);
-    assert_eq!((gold.distribution.alpha_u, gold.distribution.alpha_v), (0.05, 0.3));
-    assert!((gold.eta.x - 0.143_036).abs() < 1e-5);
+    assert_eq!(
+        (
+            gold.distribution.alpha_u.clone(),
+            gold.distribution.alpha_v.clone()
+        ),
+        (0.05.into(), 0.3.into())
+    );
+    assert!((gold.eta.mean().x - 0.143_036).abs() < 1e-5);
     let Material::RoughDielectric(frosted) = &m[1] else {
         panic!()
     };
@@ -88,8 +94,10 @@ material = "Cu"
         panic!()
     };
     assert_eq!(pane.eta, 1.5);
-    let Material::Plastic(p) = &m[3] else { panic!() };
-    assert!(p.nonlinear && p.diffuse_reflectance == Rgb::new(0.8, 0.1, 0.1));
+    let Material::Plastic(p) = &m[3] else {
+        panic!()
+    };
+    assert!(p.nonlinear && p.diffuse_reflectance == Rgb::new(0.8, 0.1, 0.1).into());
     let Material::RoughPlastic(p) = &m[4] else {
         panic!()
     };
@@ -131,16 +139,20 @@ type = "roughconductor"
 material = "Au"
 "#,
     );
-    let Material::Mask(leaf) = &m[0] else { panic!() };
-    assert_eq!(leaf.opacity, 0.7);
+    let Material::Mask(leaf) = &m[0] else {
+        panic!()
+    };
+    assert_eq!(leaf.opacity, 0.7.into());
     assert!(matches!(leaf.material, Material::Diffuse(_)));
     let Material::TwoSided(sheet) = &m[1] else {
         panic!()
     };
     assert!(matches!(sheet.front, Material::Diffuse(_)));
     assert!(matches!(sheet.back, Material::RoughConductor(_)));
-    let Material::Blend(mix) = &m[2] else { panic!() };
-    assert_eq!(mix.weight, 0.25);
+    let Material::Blend(mix) = &m[2] else {
+        panic!()
+    };
+    assert_eq!(mix.weight, 0.25.into());
     assert_eq!(m.len(), 5);
 }
 

@@ -12,12 +12,13 @@ use super::{BsdfContext, BsdfSample, DeltaBranches};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
+use crate::texture::ScalarValue;
 
 /// A blend of two materials.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Blend {
-    /// The share of [`Self::second`], in [0, 1].
-    pub weight: f32,
+    /// The share of [`Self::second`], in [0, 1] (a texture in Mitsuba).
+    pub weight: ScalarValue,
     /// The material at weight 0.
     pub first: Material,
     /// The material at weight 1.
@@ -25,15 +26,15 @@ pub struct Blend {
 }
 
 impl Blend {
-    /// The weight, clamped to [0, 1] as Mitsuba does.
+    /// The weight at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
-    fn w(&self) -> f32 {
-        self.weight.clamp(0.0, 1.0)
+    fn w(&self, ctx: BsdfContext) -> f32 {
+        self.weight.eval(ctx.uv).clamp(0.0, 1.0)
     }
 
     /// `f(wo, wi)`.
     pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
-        let w = self.w();
+        let w = self.w(ctx);
         let mut f = Rgb::ZERO;
         if w < 1.0 {
             f += self.first.eval(wo, wi, ctx) * (1.0 - w);
@@ -46,7 +47,7 @@ impl Blend {
 
     /// The density of [`Self::sample`].
     pub fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
-        let w = self.w();
+        let w = self.w(ctx);
         let mut p = 0.0;
         if w < 1.0 {
             p += self.first.pdf(wo, wi, ctx) * (1.0 - w);
@@ -65,7 +66,7 @@ impl Blend {
         u: (f32, f32),
         ctx: BsdfContext,
     ) -> Option<BsdfSample> {
-        let w = self.w();
+        let w = self.w(ctx);
         let (chosen, u_lobe, p) = if u_lobe <= w && w > 0.0 {
             (&self.second, u_lobe / w, w)
         } else {
@@ -92,7 +93,7 @@ impl Blend {
 
     /// The delta directions of both, weighted.
     pub fn branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
-        let w = self.w();
+        let w = self.w(ctx);
         let mut out = DeltaBranches::new();
         out.extend_scaled(&self.first.delta_branches(wo, ctx), 1.0 - w, |d| d);
         out.extend_scaled(&self.second.delta_branches(wo, ctx), w, |d| d);
@@ -110,21 +111,21 @@ mod tests {
     #[test]
     fn blends_pass_every_test() {
         let diffuse = Material::Diffuse(Diffuse {
-            reflectance: Rgb::new(0.2, 0.6, 0.4),
+            reflectance: Rgb::new(0.2, 0.6, 0.4).into(),
             two_sided: false,
         });
         let metal = Material::RoughConductor(RoughConductor {
-            distribution: Microfacet::new(MicrofacetKind::Ggx, 0.2, 0.2),
-            eta: Rgb::new(0.27, 0.68, 1.32),
-            k: Rgb::new(3.6, 2.6, 2.3),
-            specular_reflectance: Rgb::ONE,
+            distribution: Microfacet::new(MicrofacetKind::Ggx, 0.2, 0.2).into(),
+            eta: Rgb::new(0.27, 0.68, 1.32).into(),
+            k: Rgb::new(3.6, 2.6, 2.3).into(),
+            specular_reflectance: Rgb::ONE.into(),
         });
         let glass = Material::Dielectric(Dielectric {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         });
         for (weight, first, second) in [
             (0.3, diffuse.clone(), metal.clone()),
@@ -133,7 +134,7 @@ mod tests {
         ] {
             check_material(
                 &Material::Blend(Box::new(Blend {
-                    weight,
+                    weight: weight.into(),
                     first,
                     second,
                 })),

@@ -5,18 +5,19 @@
 use super::dielectric::DeltaBranch;
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::optics::fresnel_conductor;
+use crate::texture::ColorValue;
 
 /// Smooth conductor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Conductor {
     /// Factor on the reflected light per channel, in [0, 1] (Mitsuba's
-    /// `specular_reflectance`).
-    pub reflectance: Rgb,
+    /// `specular_reflectance`; Mitsuba takes a texture, as for η and k).
+    pub reflectance: ColorValue,
     /// The complex index of refraction `(η, k)` per channel relative to the outside, or `None`
     /// for a perfect mirror (Fresnel reflectance 1 at every angle).
-    pub complex_ior: Option<(Rgb, Rgb)>,
+    pub complex_ior: Option<(ColorValue, ColorValue)>,
     /// Whether the back side mirrors too.
     pub two_sided: bool,
 }
@@ -25,7 +26,7 @@ impl Conductor {
     /// A perfect mirror reflecting `reflectance`, one-sided.
     pub fn mirror(reflectance: Rgb) -> Self {
         Self {
-            reflectance,
+            reflectance: reflectance.into(),
             complex_ior: None,
             two_sided: false,
         }
@@ -38,22 +39,23 @@ impl Conductor {
 
     /// The reflectance at `cos θ`.
     #[inline]
-    pub fn reflectance_at(&self, cos: f32) -> Rgb {
-        match self.complex_ior {
-            None => self.reflectance,
-            Some((eta, k)) => self.reflectance * fresnel_conductor(cos, eta, k),
+    pub fn reflectance_at(&self, cos: f32, uv: Vec2) -> Rgb {
+        let tint = self.reflectance.eval(uv);
+        match &self.complex_ior {
+            None => tint,
+            Some((eta, k)) => tint * fresnel_conductor(cos, eta.eval(uv), k.eval(uv)),
         }
     }
 
     /// The mirror direction.
     #[inline]
-    pub fn sample(&self, wo: Vec3) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, uv: Vec2) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
         Some(BsdfSample {
             wi: reflect_local(wo),
-            weight: self.reflectance_at(wo.z),
+            weight: self.reflectance_at(wo.z, uv),
             pdf: 1.0,
             lobe: Lobes::DELTA_REFLECTION,
             eta: 1.0,
@@ -61,8 +63,8 @@ impl Conductor {
     }
 
     /// The mirror direction with its weight.
-    pub fn branches(&self, wo: Vec3) -> [Option<DeltaBranch>; 2] {
-        let mirrored = self.sample(wo).map(|s| DeltaBranch {
+    pub fn branches(&self, wo: Vec3, uv: Vec2) -> [Option<DeltaBranch>; 2] {
+        let mirrored = self.sample(wo, uv).map(|s| DeltaBranch {
             wi: s.wi,
             weight: s.weight,
             lobe: s.lobe,

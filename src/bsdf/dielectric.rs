@@ -4,8 +4,9 @@
 pub use super::DeltaBranch;
 use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::optics::fresnel_dielectric;
+use crate::texture::ColorValue;
 
 /// Smooth dielectric interface.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,10 +19,10 @@ pub struct Dielectric {
     /// travels a distance d inside keeps `exp(−absorption · d)`.
     pub absorption: Rgb,
     /// Factor on the reflected part (Mitsuba's `specular_reflectance`; 1 is physical).
-    pub specular_reflectance: Rgb,
+    pub specular_reflectance: ColorValue,
     /// Factor on the transmitted part (Mitsuba's `specular_transmittance`; 1 is physical, less
     /// tints the glass at its surface, whatever its thickness).
-    pub specular_transmittance: Rgb,
+    pub specular_transmittance: ColorValue,
 }
 
 impl Dielectric {
@@ -67,6 +68,7 @@ impl Dielectric {
         u_lobe: f32,
         mask: Lobes,
         mode: TransportMode,
+        uv: Vec2,
     ) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
@@ -76,7 +78,7 @@ impl Dielectric {
         let transmit = mask.contains(Lobes::DELTA_TRANSMISSION);
         let reflected = |weight: f32, pdf: f32| BsdfSample {
             wi: reflect_local(wo),
-            weight: self.specular_reflectance * weight,
+            weight: self.specular_reflectance.eval(uv) * weight,
             pdf,
             lobe: Lobes::DELTA_REFLECTION,
             eta: 1.0,
@@ -85,7 +87,7 @@ impl Dielectric {
             let (wi, etap) = refract_local(wo, self.eta())?;
             Some(BsdfSample {
                 wi,
-                weight: self.specular_transmittance
+                weight: self.specular_transmittance.eval(uv)
                     * (weight * Self::transmission_scale(etap, mode)),
                 pdf,
                 lobe: Lobes::DELTA_TRANSMISSION,
@@ -102,19 +104,19 @@ impl Dielectric {
     }
 
     /// Both directions with their Fresnel weights (one under total internal reflection).
-    pub fn branches(&self, wo: Vec3, mode: TransportMode) -> [Option<DeltaBranch>; 2] {
+    pub fn branches(&self, wo: Vec3, mode: TransportMode, uv: Vec2) -> [Option<DeltaBranch>; 2] {
         if wo.z == 0.0 {
             return [None, None];
         }
         let f = self.fresnel(wo);
         let reflected = DeltaBranch {
             wi: reflect_local(wo),
-            weight: self.specular_reflectance * f,
+            weight: self.specular_reflectance.eval(uv) * f,
             lobe: Lobes::DELTA_REFLECTION,
         };
         let refracted = refract_local(wo, self.eta()).map(|(wi, etap)| DeltaBranch {
             wi,
-            weight: self.specular_transmittance
+            weight: self.specular_transmittance.eval(uv)
                 * ((1.0 - f) * Self::transmission_scale(etap, mode)),
             lobe: Lobes::DELTA_TRANSMISSION,
         });
@@ -131,8 +133,8 @@ mod tests {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         }
     }
 
@@ -146,7 +148,7 @@ mod tests {
                 let t = theta.to_radians();
                 let wo = Vec3::new(t.sin(), 0.0, side * t.cos());
                 let total: Rgb = g
-                    .branches(wo, TransportMode::Importance)
+                    .branches(wo, TransportMode::Importance, Vec2::ZERO)
                     .iter()
                     .flatten()
                     .map(|b| b.weight)
@@ -165,28 +167,52 @@ mod tests {
         // The camera outside looks in: the radiance it sees through the surface is the inside
         // radiance divided by 1.5².
         let s = g
-            .sample(Vec3::Z, 0.5, Lobes::ALL, TransportMode::Radiance)
+            .sample(
+                Vec3::Z,
+                0.5,
+                Lobes::ALL,
+                TransportMode::Radiance,
+                Vec2::ZERO,
+            )
             .unwrap();
         assert_eq!(s.lobe, Lobes::DELTA_TRANSMISSION);
         assert!((s.weight.x - 1.0 / 2.25).abs() < 1e-6);
         assert!((s.eta - 1.5).abs() < 1e-6);
         assert!((s.pdf - 0.96).abs() < 1e-6);
         let r = g
-            .sample(Vec3::Z, 0.01, Lobes::ALL, TransportMode::Radiance)
+            .sample(
+                Vec3::Z,
+                0.01,
+                Lobes::ALL,
+                TransportMode::Radiance,
+                Vec2::ZERO,
+            )
             .unwrap();
         assert_eq!(r.lobe, Lobes::DELTA_REFLECTION);
         assert!((r.pdf - 0.04).abs() < 1e-6);
         // Mitsuba's oracle: transmission weight 0.6/1.5² for radiance, 0.6 for importance
         // when specular_transmittance is 0.6.
         let tinted = Dielectric {
-            specular_transmittance: Rgb::splat(0.6),
+            specular_transmittance: Rgb::splat(0.6).into(),
             ..glass()
         };
         let rad = tinted
-            .sample(Vec3::Z, 0.5, Lobes::ALL, TransportMode::Radiance)
+            .sample(
+                Vec3::Z,
+                0.5,
+                Lobes::ALL,
+                TransportMode::Radiance,
+                Vec2::ZERO,
+            )
             .unwrap();
         let imp = tinted
-            .sample(Vec3::Z, 0.5, Lobes::ALL, TransportMode::Importance)
+            .sample(
+                Vec3::Z,
+                0.5,
+                Lobes::ALL,
+                TransportMode::Importance,
+                Vec2::ZERO,
+            )
             .unwrap();
         assert!((rad.weight.x - 0.6 / 2.25).abs() < 1e-6);
         assert!((imp.weight.x - 0.6).abs() < 1e-6);
@@ -202,7 +228,7 @@ mod tests {
         let reflected = (0..n)
             .filter(|i| {
                 let u = (*i as f32 + 0.5) / n as f32;
-                g.sample(wo, u, Lobes::ALL, TransportMode::Radiance)
+                g.sample(wo, u, Lobes::ALL, TransportMode::Radiance, Vec2::ZERO)
                     .unwrap()
                     .lobe
                     == Lobes::DELTA_REFLECTION

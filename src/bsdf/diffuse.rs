@@ -3,15 +3,16 @@
 
 use super::{BsdfSample, Lobes, cos_theta};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::sampling::cosine_hemisphere;
+use crate::texture::ColorValue;
 use std::f32::consts::FRAC_1_PI;
 
 /// Lambertian reflector.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diffuse {
-    /// Reflectance ρ in [0, 1] per channel.
-    pub reflectance: Rgb,
+    /// Reflectance ρ in [0, 1] per channel (Mitsuba takes a texture).
+    pub reflectance: ColorValue,
     /// Whether the back side reflects too (Mitsuba's `twosided`); one-sided surfaces are black
     /// from behind.
     pub two_sided: bool,
@@ -25,11 +26,11 @@ impl Diffuse {
 
     /// `f(wo, wi)`.
     #[inline]
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> Rgb {
         if cos_theta(wo) <= 0.0 || cos_theta(wi) <= 0.0 {
             return Rgb::ZERO;
         }
-        self.reflectance * FRAC_1_PI
+        self.reflectance.eval(uv) * FRAC_1_PI
     }
 
     /// Density of [`Self::sample`] (cosine-weighted).
@@ -43,7 +44,7 @@ impl Diffuse {
 
     /// A cosine-distributed direction: the weight is ρ exactly.
     #[inline]
-    pub fn sample(&self, wo: Vec3, u: (f32, f32)) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: (f32, f32), uv: Vec2) -> Option<BsdfSample> {
         if cos_theta(wo) <= 0.0 {
             return None;
         }
@@ -53,7 +54,7 @@ impl Diffuse {
         }
         Some(BsdfSample {
             wi,
-            weight: self.reflectance,
+            weight: self.reflectance.eval(uv),
             pdf: cos_theta(wi) * FRAC_1_PI,
             lobe: Lobes::DIFFUSE_REFLECTION,
             eta: 1.0,

@@ -13,12 +13,13 @@ use super::{BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
+use crate::texture::ScalarValue;
 
 /// An opacity mask over a material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mask {
-    /// How opaque the surface is, in [0, 1].
-    pub opacity: f32,
+    /// How opaque the surface is, in [0, 1] (a texture in Mitsuba: a leaf's cut-out).
+    pub opacity: ScalarValue,
     /// The material where it is opaque.
     pub material: Material,
 }
@@ -27,19 +28,20 @@ pub struct Mask {
 const SCATTERING: Lobes = Lobes::NON_DELTA.union(Lobes::DELTA);
 
 impl Mask {
-    /// The opacity, clamped to [0, 1] as Mitsuba does.
+    /// The opacity at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
-    fn opacity(&self) -> f32 {
-        self.opacity.clamp(0.0, 1.0)
+    fn opacity(&self, ctx: BsdfContext) -> f32 {
+        self.opacity.eval(ctx.uv).clamp(0.0, 1.0)
     }
 
     /// The probability of sampling the nested material rather than passing through.
     #[inline]
-    fn nested_probability(&self, mask: Lobes) -> f32 {
+    fn nested_probability(&self, ctx: BsdfContext) -> f32 {
+        let mask = ctx.mask;
         let through = mask.contains(Lobes::PASS_THROUGH);
         let nested = mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY | Lobes::DELTA);
         match (nested, through) {
-            (true, true) => self.opacity(),
+            (true, true) => self.opacity(ctx),
             (true, false) => 1.0,
             (false, _) => 0.0,
         }
@@ -47,12 +49,12 @@ impl Mask {
 
     /// `opacity · f_nested`.
     pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
-        self.material.eval(wo, wi, ctx) * self.opacity()
+        self.material.eval(wo, wi, ctx) * self.opacity(ctx)
     }
 
     /// The density of the nested lobes as [`Self::sample`] draws them.
     pub fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
-        let p = self.nested_probability(ctx.mask);
+        let p = self.nested_probability(ctx);
         if p <= 0.0 {
             return 0.0;
         }
@@ -67,8 +69,8 @@ impl Mask {
         u: (f32, f32),
         ctx: BsdfContext,
     ) -> Option<BsdfSample> {
-        let p = self.nested_probability(ctx.mask);
-        let opacity = self.opacity();
+        let p = self.nested_probability(ctx);
+        let opacity = self.opacity(ctx);
         if u_lobe < p {
             let mut s = self.material.sample(
                 wo,
@@ -94,7 +96,7 @@ impl Mask {
 
     /// The nested material's delta directions, weighted by the opacity, and straight through.
     pub fn branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
-        let opacity = self.opacity();
+        let opacity = self.opacity(ctx);
         let mut out = DeltaBranches::new();
         out.extend_scaled(&self.material.delta_branches(wo, ctx), opacity, |d| d);
         out.push(DeltaBranch {
@@ -123,12 +125,12 @@ mod tests {
             false,
         )));
         let leaf = Material::TwoSided(Box::new(TwoSided::both(Material::Diffuse(Diffuse {
-            reflectance: Rgb::new(0.2, 0.7, 0.1),
+            reflectance: Rgb::new(0.2, 0.7, 0.1).into(),
             two_sided: false,
         }))));
         for (opacity, inner) in [(0.3, plastic), (0.8, leaf.clone())] {
             let m = Material::Mask(Box::new(Mask {
-                opacity,
+                opacity: opacity.into(),
                 material: inner,
             }));
             check_material(&m, true);
@@ -138,7 +140,7 @@ mod tests {
         }
         // A fully transparent mask passes everything straight on, unchanged.
         let clear = Material::Mask(Box::new(Mask {
-            opacity: 0.0,
+            opacity: 0.0.into(),
             material: leaf,
         }));
         for (theta, a, _) in albedos(&clear, &[0.0, 60.0], BsdfContext::IMPORTANCE) {

@@ -9,7 +9,8 @@
 //! All directions are local (z the macro-surface normal); `wi` is the direction the normal is
 //! seen from and must lie above the surface (`z > 0`): callers flip it first.
 
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
+use crate::texture::ScalarValue;
 use std::f32::consts::PI;
 
 /// `1 / √π`.
@@ -55,6 +56,53 @@ pub struct Microfacet {
     /// Whether [`Self::sample`] draws visible normals only (Mitsuba's `sample_visible`,
     /// default true) or all of them.
     pub sample_visible: bool,
+}
+
+/// A microfacet distribution whose roughness may be textured (Mitsuba's rough BSDFs take a
+/// texture for `alpha`, `alpha_u` and `alpha_v`): the distribution at a point is
+/// [`Roughness::at`] its texture coordinates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Roughness {
+    /// Beckmann or GGX.
+    pub kind: MicrofacetKind,
+    /// Roughness along the first tangent.
+    pub alpha_u: ScalarValue,
+    /// Roughness along the second tangent.
+    pub alpha_v: ScalarValue,
+    /// Whether visible normals are sampled.
+    pub sample_visible: bool,
+}
+
+impl Roughness {
+    /// The distribution at `uv`.
+    #[inline]
+    pub fn at(&self, uv: Vec2) -> Microfacet {
+        Microfacet {
+            sample_visible: self.sample_visible,
+            ..Microfacet::new(self.kind, self.alpha_u.eval(uv), self.alpha_v.eval(uv))
+        }
+    }
+
+    /// Whether the roughness varies over the surface.
+    pub fn is_textured(&self) -> bool {
+        self.alpha_u.is_textured() || self.alpha_v.is_textured()
+    }
+
+    /// Whether the two roughnesses may differ (so the tangents matter).
+    pub fn is_anisotropic(&self) -> bool {
+        self.alpha_u != self.alpha_v
+    }
+}
+
+impl From<Microfacet> for Roughness {
+    fn from(d: Microfacet) -> Self {
+        Self {
+            kind: d.kind,
+            alpha_u: d.alpha_u.into(),
+            alpha_v: d.alpha_v.into(),
+            sample_visible: d.sample_visible,
+        }
+    }
 }
 
 /// The smallest roughness Mitsuba allows (it clamps smaller ones to this).

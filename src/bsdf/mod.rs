@@ -36,7 +36,8 @@ pub mod thin_dielectric;
 pub mod two_sided;
 
 use crate::color::Rgb;
-use crate::geometry::{Frame, Hit, Vec3};
+use crate::geometry::{Frame, Hit, SurfaceCoords, Vec2, Vec3};
+use crate::material::Material;
 
 /// What is being carried along a path.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -168,8 +169,9 @@ impl BsdfSample {
 /// What a BSDF is asked besides the two directions: what is transported, which of its lobes
 /// may answer (Mitsuba's `BSDFContext`; an integrator that handles the delta lobes by itself
 /// samples the others alone, with the density of that choice), and where on the surface the
-/// hit is: which side of a two-sided material it is seen from. Integrators get the last from
-/// the hit's frame, [`SurfaceFrame::context`].
+/// hit is: its texture coordinates (for textured parameters) and which side of a two-sided
+/// material it is seen from. Integrators get the last two from the hit's frame,
+/// [`SurfaceFrame::context`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfContext {
     /// Radiance or importance.
@@ -180,6 +182,9 @@ pub struct BsdfContext {
     /// ([`SurfaceFrame::back_side`]): a two-sided material with different front and back
     /// BSDFs answers with its back one, a one-sided BSDF nested in a two-sided one is black.
     pub back_side: bool,
+    /// The hit's texture coordinates, at which textured parameters are looked up (zero where
+    /// the material has none: [`Material::needs_surface`]).
+    pub uv: Vec2,
 }
 
 impl Default for BsdfContext {
@@ -194,12 +199,14 @@ impl BsdfContext {
         mode: TransportMode::Radiance,
         mask: Lobes::ALL,
         back_side: false,
+        uv: Vec2::ZERO,
     };
     /// For photon paths, every lobe.
     pub const IMPORTANCE: Self = Self {
         mode: TransportMode::Importance,
         mask: Lobes::ALL,
         back_side: false,
+        uv: Vec2::ZERO,
     };
 
     /// The same, with only the lobes in `mask`.
@@ -388,6 +395,8 @@ pub struct SurfaceFrame {
     /// and only the normal reversed, so that a local direction on the back is the front one
     /// with `z` negated ([`flip_side`]), as Mitsuba's `twosided` sees it.
     pub back_side: bool,
+    /// The hit's texture coordinates (zero unless the frame was made from them).
+    pub uv: Vec2,
 }
 
 impl SurfaceFrame {
@@ -395,13 +404,46 @@ impl SurfaceFrame {
     /// from the viewer's side whichever side that is, others always from the outside.
     #[inline]
     pub fn at(hit: &Hit, wo_world: Vec3, two_sided: bool) -> Self {
-        let ng = hit.normal;
-        let ns = if hit.shading_normal.dot(ng) < 0.0 {
+        let ns = Self::shading_normal(hit);
+        Self::oriented(hit, Frame::from_normal(ns), Vec2::ZERO, wo_world, two_sided)
+    }
+
+    /// The frame at `hit` for `material`, seen towards `wo_world`: where the material has
+    /// textured parameters, an anisotropic roughness or a perturbed normal, built from the
+    /// hit's texture coordinates and tangents (`surface`, asked for only then), as Mitsuba's
+    /// shading frame follows `dpdu`; otherwise as [`Self::at`]. This is the frame integrators
+    /// should use: it puts the uv into [`Self::context`].
+    #[inline]
+    pub fn for_material(
+        hit: &Hit,
+        surface: impl FnOnce() -> SurfaceCoords,
+        wo_world: Vec3,
+        material: &Material,
+    ) -> Self {
+        if !material.needs_surface() {
+            return Self::at(hit, wo_world, material.two_sided());
+        }
+        let coords = surface();
+        let ns = Self::shading_normal(hit);
+        let frame = material.shading_frame(&coords, coords.shading_frame(ns));
+        Self::oriented(hit, frame, coords.uv, wo_world, material.two_sided())
+    }
+
+    /// The shading normal turned to the side of the geometric one.
+    #[inline]
+    fn shading_normal(hit: &Hit) -> Vec3 {
+        if hit.shading_normal.dot(hit.normal) < 0.0 {
             -hit.shading_normal
         } else {
             hit.shading_normal
-        };
-        let mut frame = Frame::from_normal(ns);
+        }
+    }
+
+    /// `frame` (about the outward shading normal) turned to the viewer for a two-sided
+    /// material seen from behind.
+    #[inline]
+    fn oriented(hit: &Hit, mut frame: Frame, uv: Vec2, wo_world: Vec3, two_sided: bool) -> Self {
+        let ng = hit.normal;
         let back_side = two_sided && wo_world.dot(ng) < 0.0;
         if back_side {
             frame.n = -frame.n;
@@ -410,6 +452,7 @@ impl SurfaceFrame {
             frame,
             geometric: if back_side { -ng } else { ng },
             back_side,
+            uv,
         }
     }
 
@@ -419,6 +462,7 @@ impl SurfaceFrame {
     pub fn context(&self, base: BsdfContext) -> BsdfContext {
         BsdfContext {
             back_side: self.back_side,
+            uv: self.uv,
             ..base
         }
     }

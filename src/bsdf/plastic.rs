@@ -21,17 +21,18 @@ use super::dielectric::DeltaBranch;
 use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::sampling::cosine_hemisphere;
+use crate::texture::{ColorValue, Textured, luminance};
 use std::f32::consts::FRAC_1_PI;
 
 /// Smooth plastic.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plastic {
-    /// Albedo of the diffuse base.
-    pub diffuse_reflectance: Rgb,
-    /// Factor on the coating's mirror reflection (1 is physical).
-    pub specular_reflectance: Rgb,
+    /// Albedo of the diffuse base (Mitsuba takes a texture).
+    pub diffuse_reflectance: ColorValue,
+    /// Factor on the coating's mirror reflection (1 is physical; a texture too).
+    pub specular_reflectance: ColorValue,
     /// Relative index of the coating, inside over outside.
     pub eta: f32,
     /// Whether internal scattering shifts the colour (`ρ / (1 − ρ Fdr)`).
@@ -46,13 +47,15 @@ pub struct Plastic {
 impl Plastic {
     /// Plastic of the given base, tint and coating index, with Mitsuba's precomputed terms.
     pub fn new(
-        diffuse_reflectance: Rgb,
-        specular_reflectance: Rgb,
+        diffuse_reflectance: impl Into<ColorValue>,
+        specular_reflectance: impl Into<ColorValue>,
         eta: f32,
         nonlinear: bool,
     ) -> Self {
-        let d_mean = mean(diffuse_reflectance);
-        let s_mean = mean(specular_reflectance);
+        let (diffuse_reflectance, specular_reflectance) =
+            (diffuse_reflectance.into(), specular_reflectance.into());
+        let d_mean = mean(&diffuse_reflectance);
+        let s_mean = mean(&specular_reflectance);
         Self {
             diffuse_reflectance,
             specular_reflectance,
@@ -80,14 +83,17 @@ impl Plastic {
     }
 
     /// `f(wo, wi)` of the diffuse part (the mirror is a delta).
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> Rgb {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return Rgb::ZERO;
         }
         let f_o = fresnel(wo.z, self.eta).reflectance;
         let f_i = fresnel(wi.z, self.eta).reflectance;
-        Self::internal(self.diffuse_reflectance, self.fdr_int, self.nonlinear)
-            * ((1.0 - f_o) * (1.0 - f_i) * FRAC_1_PI / (self.eta * self.eta))
+        Self::internal(
+            self.diffuse_reflectance.eval(uv),
+            self.fdr_int,
+            self.nonlinear,
+        ) * ((1.0 - f_o) * (1.0 - f_i) * FRAC_1_PI / (self.eta * self.eta))
     }
 
     /// The probability of choosing the mirror lobe from `wo` (both lobes allowed).
@@ -114,7 +120,14 @@ impl Plastic {
 
     /// The mirror with a probability steered by the Fresnel reflectance and the mean
     /// reflectances, else a cosine-distributed direction.
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), mask: Lobes) -> Option<BsdfSample> {
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        mask: Lobes,
+        uv: Vec2,
+    ) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
@@ -130,7 +143,7 @@ impl Plastic {
         if u_lobe < p_specular {
             return Some(BsdfSample {
                 wi: reflect_local(wo),
-                weight: self.specular_reflectance * (f_o / p_specular),
+                weight: self.specular_reflectance.eval(uv) * (f_o / p_specular),
                 pdf: p_specular,
                 lobe: Lobes::DELTA_REFLECTION,
                 eta: 1.0,
@@ -142,8 +155,11 @@ impl Plastic {
         }
         let p_diffuse = 1.0 - p_specular;
         let f_i = fresnel(wi.z, self.eta).reflectance;
-        let weight = Self::internal(self.diffuse_reflectance, self.fdr_int, self.nonlinear)
-            * ((1.0 - f_o) * (1.0 - f_i) / (self.eta * self.eta * p_diffuse));
+        let weight = Self::internal(
+            self.diffuse_reflectance.eval(uv),
+            self.fdr_int,
+            self.nonlinear,
+        ) * ((1.0 - f_o) * (1.0 - f_i) / (self.eta * self.eta * p_diffuse));
         Some(BsdfSample {
             wi,
             weight,
@@ -154,19 +170,23 @@ impl Plastic {
     }
 
     /// The coating's mirror reflection with its full weight.
-    pub fn branch(&self, wo: Vec3) -> Option<DeltaBranch> {
+    pub fn branch(&self, wo: Vec3, uv: Vec2) -> Option<DeltaBranch> {
         (wo.z > 0.0).then(|| DeltaBranch {
             wi: reflect_local(wo),
-            weight: self.specular_reflectance * fresnel(wo.z, self.eta).reflectance,
+            weight: self.specular_reflectance.eval(uv) * fresnel(wo.z, self.eta).reflectance,
             lobe: Lobes::DELTA_REFLECTION,
         })
     }
 }
 
-/// The mean of the three channels (Mitsuba's `Texture::mean` of a colour).
+/// Mitsuba's `Texture::mean` of a colour parameter: the mean of the three channels of a
+/// constant, the luminance of a bitmap's mean texel.
 #[inline]
-pub(crate) fn mean(c: Rgb) -> f32 {
-    (c.x + c.y + c.z) / 3.0
+pub(crate) fn mean(c: &ColorValue) -> f32 {
+    match c {
+        Textured::Constant(c) => (c.x + c.y + c.z) / 3.0,
+        Textured::Texture(t) => luminance(t.mean()),
+    }
 }
 
 /// Mitsuba's `specular_sampling_weight`: the mirror's share by mean reflectance.

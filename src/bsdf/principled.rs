@@ -31,38 +31,40 @@ use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, MicrofacetKind};
 use super::{BsdfSample, Lobes, TransportMode};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::sampling::cosine_hemisphere;
+use crate::texture::{ColorValue, ScalarValue};
 use std::f32::consts::{FRAC_1_PI, PI};
 
-/// The principled BSDF's parameters.
+/// The principled BSDF's parameters: every one Mitsuba takes a texture for is a
+/// constant-or-texture value, looked up at the hit's texture coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Principled {
     /// The colour of the diffuse, metallic and transmitted parts.
-    pub base_color: Rgb,
+    pub base_color: ColorValue,
     /// Roughness of the main specular lobes, in [0, 1] (α = roughness²).
-    pub roughness: f32,
+    pub roughness: ScalarValue,
     /// Anisotropy of the main specular lobes, in [0, 1].
-    pub anisotropic: f32,
+    pub anisotropic: ScalarValue,
     /// Metallic share, in [0, 1].
-    pub metallic: f32,
+    pub metallic: ScalarValue,
     /// Share of the non-metallic part that is transmission, in [0, 1].
-    pub spec_trans: f32,
+    pub spec_trans: ScalarValue,
     /// Relative index of refraction, inside over outside (from `eta`, or from `specular` by
     /// `η = 2 / (1 − √(0.08 specular)) − 1`).
     pub eta: f32,
     /// Share of the dielectric reflection tinted by the base colour.
-    pub spec_tint: f32,
+    pub spec_tint: ScalarValue,
     /// Weight of the sheen lobe.
-    pub sheen: f32,
+    pub sheen: ScalarValue,
     /// Share of the sheen tinted by the base colour.
-    pub sheen_tint: f32,
+    pub sheen_tint: ScalarValue,
     /// Blend of the diffuse lobe towards the fake subsurface one.
-    pub flatness: f32,
+    pub flatness: ScalarValue,
     /// Weight of the clearcoat lobe.
-    pub clearcoat: f32,
+    pub clearcoat: ScalarValue,
     /// Glossiness of the clearcoat (its GTR1 roughness runs from 0.1 down to 0.001).
-    pub clearcoat_gloss: f32,
+    pub clearcoat_gloss: ScalarValue,
     /// Relative sampling rate of the diffuse lobe.
     pub diffuse_sampling_rate: f32,
     /// Relative sampling rate of the main specular lobes.
@@ -73,6 +75,46 @@ pub struct Principled {
     /// given and not the number 0 (a texture always switches it on); an off part is skipped
     /// whatever its value.
     pub has: PrincipledParts,
+}
+
+/// The principled BSDF's parameters at one point (its textures looked up).
+#[derive(Clone, Debug, PartialEq)]
+struct Params {
+    /// The colour of the diffuse, metallic and transmitted parts.
+    base_color: Rgb,
+    /// Roughness of the main specular lobes, in [0, 1] (α = roughness²).
+    roughness: f32,
+    /// Anisotropy of the main specular lobes, in [0, 1].
+    anisotropic: f32,
+    /// Metallic share, in [0, 1].
+    metallic: f32,
+    /// Share of the non-metallic part that is transmission, in [0, 1].
+    spec_trans: f32,
+    /// Relative index of refraction, inside over outside (from `eta`, or from `specular` by
+    /// `η = 2 / (1 − √(0.08 specular)) − 1`).
+    eta: f32,
+    /// Share of the dielectric reflection tinted by the base colour.
+    spec_tint: f32,
+    /// Weight of the sheen lobe.
+    sheen: f32,
+    /// Share of the sheen tinted by the base colour.
+    sheen_tint: f32,
+    /// Blend of the diffuse lobe towards the fake subsurface one.
+    flatness: f32,
+    /// Weight of the clearcoat lobe.
+    clearcoat: f32,
+    /// Glossiness of the clearcoat (its GTR1 roughness runs from 0.1 down to 0.001).
+    clearcoat_gloss: f32,
+    /// Relative sampling rate of the diffuse lobe.
+    diffuse_sampling_rate: f32,
+    /// Relative sampling rate of the main specular lobes.
+    specular_sampling_rate: f32,
+    /// Relative sampling rate of the clearcoat lobe.
+    clearcoat_sampling_rate: f32,
+    /// Which of the optional parts are on. Mitsuba switches a part on when its parameter is
+    /// given and not the number 0 (a texture always switches it on); an off part is skipped
+    /// whatever its value.
+    has: PrincipledParts,
 }
 
 /// The optional parts of [`Principled`] that are switched on.
@@ -99,23 +141,99 @@ pub struct PrincipledParts {
 impl Default for Principled {
     fn default() -> Self {
         Self {
-            base_color: Rgb::splat(0.5),
-            roughness: 0.5,
-            anisotropic: 0.0,
-            metallic: 0.0,
-            spec_trans: 0.0,
+            base_color: Rgb::splat(0.5).into(),
+            roughness: 0.5.into(),
+            anisotropic: 0.0.into(),
+            metallic: 0.0.into(),
+            spec_trans: 0.0.into(),
             eta: eta_from_specular(0.5),
-            spec_tint: 0.0,
-            sheen: 0.0,
-            sheen_tint: 0.0,
-            flatness: 0.0,
-            clearcoat: 0.0,
-            clearcoat_gloss: 0.0,
+            spec_tint: 0.0.into(),
+            sheen: 0.0.into(),
+            sheen_tint: 0.0.into(),
+            flatness: 0.0.into(),
+            clearcoat: 0.0.into(),
+            clearcoat_gloss: 0.0.into(),
             diffuse_sampling_rate: 1.0,
             specular_sampling_rate: 1.0,
             clearcoat_sampling_rate: 1.0,
             has: PrincipledParts::default(),
         }
+    }
+}
+
+impl Principled {
+    /// The lobes it has.
+    pub fn lobes(&self) -> Lobes {
+        let mut l = Lobes::DIFFUSE_REFLECTION | Lobes::GLOSSY_REFLECTION;
+        if self.has.spec_trans {
+            l |= Lobes::GLOSSY_TRANSMISSION;
+        }
+        l
+    }
+
+    /// Whether a parameter varies over the surface.
+    pub fn is_textured(&self) -> bool {
+        self.base_color.is_textured()
+            || [
+                &self.roughness,
+                &self.anisotropic,
+                &self.metallic,
+                &self.spec_trans,
+                &self.spec_tint,
+                &self.sheen,
+                &self.sheen_tint,
+                &self.flatness,
+                &self.clearcoat,
+                &self.clearcoat_gloss,
+            ]
+            .iter()
+            .any(|v| v.is_textured())
+    }
+
+    /// The parameters at `uv`.
+    #[inline]
+    fn at(&self, uv: Vec2) -> Params {
+        Params {
+            base_color: self.base_color.eval(uv),
+            roughness: self.roughness.eval(uv),
+            anisotropic: self.anisotropic.eval(uv),
+            metallic: self.metallic.eval(uv),
+            spec_trans: self.spec_trans.eval(uv),
+            eta: self.eta,
+            spec_tint: self.spec_tint.eval(uv),
+            sheen: self.sheen.eval(uv),
+            sheen_tint: self.sheen_tint.eval(uv),
+            flatness: self.flatness.eval(uv),
+            clearcoat: self.clearcoat.eval(uv),
+            clearcoat_gloss: self.clearcoat_gloss.eval(uv),
+            diffuse_sampling_rate: self.diffuse_sampling_rate,
+            specular_sampling_rate: self.specular_sampling_rate,
+            clearcoat_sampling_rate: self.clearcoat_sampling_rate,
+            has: self.has,
+        }
+    }
+
+    /// `f(wo, wi)` of every lobe (Mitsuba's principled has no per-lobe masking).
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode, uv: Vec2) -> Rgb {
+        self.at(uv).eval(wo, wi, mode)
+    }
+
+    /// The density of [`Self::sample`].
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> f32 {
+        self.at(uv).pdf(wo, wi)
+    }
+
+    /// A direction from one lobe, chosen by the sampling rates and the Fresnel reflectance at
+    /// a sampled main-lobe facet; the weight is `f · |cos θi| / pdf` of the whole BSDF.
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        mode: TransportMode,
+        uv: Vec2,
+    ) -> Option<BsdfSample> {
+        self.at(uv).sample(wo, u_lobe, u, mode)
     }
 }
 
@@ -222,16 +340,7 @@ struct Lobe {
     p_diffuse: f32,
 }
 
-impl Principled {
-    /// The lobes it has.
-    pub fn lobes(&self) -> Lobes {
-        let mut l = Lobes::DIFFUSE_REFLECTION | Lobes::GLOSSY_REFLECTION;
-        if self.has.spec_trans {
-            l |= Lobes::GLOSSY_TRANSMISSION;
-        }
-        l
-    }
-
+impl Params {
     #[inline]
     fn metallic(&self) -> f32 {
         if self.has.metallic {
@@ -343,7 +452,7 @@ impl Principled {
     }
 
     /// `f(wo, wi)` of every lobe (Mitsuba's principled has no per-lobe masking).
-    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
+    fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode) -> Rgb {
         let cos_o = wo.z;
         let cos_i = wi.z;
         if cos_o == 0.0 || cos_i == 0.0 || !wo.is_finite() {
@@ -427,7 +536,7 @@ impl Principled {
     }
 
     /// The density of [`Self::sample`].
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         let cos_o = wo.z;
         let cos_i = wi.z;
         if cos_o == 0.0 || !wo.is_finite() {
@@ -475,7 +584,7 @@ impl Principled {
 
     /// A direction from one lobe, chosen by the sampling rates and the Fresnel reflectance at
     /// a sampled main-lobe facet; the weight is `f · |cos θi| / pdf` of the whole BSDF.
-    pub fn sample(
+    fn sample(
         &self,
         wo: Vec3,
         u_lobe: f32,
@@ -581,25 +690,25 @@ mod tests {
             Principled::default(),
             // Mitsuba's documentation example: every lobe at once.
             Principled {
-                base_color: Rgb::ONE,
-                metallic: 0.7,
+                base_color: Rgb::ONE.into(),
+                metallic: 0.7.into(),
                 eta: eta_from_specular(0.6),
-                roughness: 0.2,
-                spec_tint: 0.4,
-                anisotropic: 0.5,
-                sheen: 0.3,
-                sheen_tint: 0.2,
-                clearcoat: 0.6,
-                clearcoat_gloss: 0.3,
-                spec_trans: 0.4,
+                roughness: 0.2.into(),
+                spec_tint: 0.4.into(),
+                anisotropic: 0.5.into(),
+                sheen: 0.3.into(),
+                sheen_tint: 0.2.into(),
+                clearcoat: 0.6.into(),
+                clearcoat_gloss: 0.3.into(),
+                spec_trans: 0.4.into(),
                 has: all_parts(),
                 ..Principled::default()
             },
             // Rough glass.
             Principled {
-                base_color: Rgb::new(0.9, 0.95, 1.0),
-                spec_trans: 1.0,
-                roughness: 0.3,
+                base_color: Rgb::new(0.9, 0.95, 1.0).into(),
+                spec_trans: 1.0.into(),
+                roughness: 0.3.into(),
                 eta: 1.45,
                 has: PrincipledParts {
                     spec_trans: true,
@@ -625,9 +734,9 @@ mod tests {
         // White metal: Schlick's Fresnel of a white base colour is 1, so the main lobe is a
         // perfect rough mirror (α = roughness², at least 0.001).
         let metal = Material::Principled(Box::new(Principled {
-            base_color: Rgb::ONE,
-            metallic: 1.0,
-            roughness: 0.01,
+            base_color: Rgb::ONE.into(),
+            metallic: 1.0.into(),
+            roughness: 0.01.into(),
             has: PrincipledParts {
                 metallic: true,
                 ..PrincipledParts::default()
@@ -636,9 +745,9 @@ mod tests {
         }));
         // Clear glass: the dielectric lobes of a rough dielectric, tinted by √1.
         let glass = Material::Principled(Box::new(Principled {
-            base_color: Rgb::ONE,
-            spec_trans: 1.0,
-            roughness: 0.01,
+            base_color: Rgb::ONE.into(),
+            spec_trans: 1.0.into(),
+            roughness: 0.01.into(),
             eta: 1.5,
             has: PrincipledParts {
                 spec_trans: true,
@@ -663,18 +772,18 @@ mod tests {
         // others without taking their share (Mitsuba's lobes as written, no normalisation).
         // The harness's furnace bound is for physical models; these two exceed it.
         let rough_white = Material::Principled(Box::new(Principled {
-            base_color: Rgb::ONE,
-            roughness: 1.0,
+            base_color: Rgb::ONE.into(),
+            roughness: 1.0.into(),
             ..Principled::default()
         }));
         let (_, a, e) = albedos(&rough_white, &[85.0], BsdfContext::IMPORTANCE)[0];
         assert!(a.x > 1.0 + 3.0 * e.x, "{a}");
         let coated = Material::Principled(Box::new(Principled {
-            base_color: Rgb::ONE,
-            metallic: 1.0,
-            roughness: 0.05,
-            clearcoat: 1.0,
-            clearcoat_gloss: 1.0,
+            base_color: Rgb::ONE.into(),
+            metallic: 1.0.into(),
+            roughness: 0.05.into(),
+            clearcoat: 1.0.into(),
+            clearcoat_gloss: 1.0.into(),
             has: PrincipledParts {
                 metallic: true,
                 clearcoat: true,

@@ -13,23 +13,24 @@
 //! | `specular_reflectance` | [`RoughConductor::specular_reflectance`] | 1 |
 
 use super::fresnel::reflect_about;
-use super::microfacet::Microfacet;
+use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, Lobes};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::optics::fresnel_conductor;
+use crate::texture::ColorValue;
 
 /// Rough conductor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoughConductor {
-    /// The distribution of microfacet normals.
-    pub distribution: Microfacet,
-    /// Real part of the complex index of refraction, per channel.
-    pub eta: Rgb,
+    /// The distribution of microfacet normals (its roughness may be textured).
+    pub distribution: Roughness,
+    /// Real part of the complex index of refraction, per channel (a texture in Mitsuba).
+    pub eta: ColorValue,
     /// Imaginary part (extinction coefficient), per channel.
-    pub k: Rgb,
+    pub k: ColorValue,
     /// Factor on the reflected light (1 is physical).
-    pub specular_reflectance: Rgb,
+    pub specular_reflectance: ColorValue,
 }
 
 impl RoughConductor {
@@ -40,26 +41,28 @@ impl RoughConductor {
 
     /// The Fresnel reflectance of a facet seen at `cos` (to its own normal), tinted.
     #[inline]
-    fn fresnel(&self, cos: f32) -> Rgb {
-        fresnel_conductor(cos, self.eta, self.k) * self.specular_reflectance
+    fn fresnel(&self, cos: f32, uv: Vec2) -> Rgb {
+        fresnel_conductor(cos, self.eta.eval(uv), self.k.eval(uv))
+            * self.specular_reflectance.eval(uv)
     }
 
     /// `f(wo, wi)`.
-    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> Rgb {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return Rgb::ZERO;
         }
+        let distribution = self.distribution.at(uv);
         let h = (wo + wi).normalize();
-        let d = self.distribution.eval(h);
+        let d = distribution.eval(h);
         if d == 0.0 {
             return Rgb::ZERO;
         }
-        let g = self.distribution.g(wo, wi, h);
-        self.fresnel(wo.dot(h)) * (d * g / (4.0 * wo.z * wi.z))
+        let g = distribution.g(wo, wi, h);
+        self.fresnel(wo.dot(h), uv) * (d * g / (4.0 * wo.z * wi.z))
     }
 
     /// The density of [`Self::sample`].
-    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> f32 {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return 0.0;
         }
@@ -67,26 +70,27 @@ impl RoughConductor {
         if wo.dot(h) <= 0.0 || wi.dot(h) <= 0.0 {
             return 0.0;
         }
-        reflection_pdf(&self.distribution, wo, wi, h)
+        reflection_pdf(&self.distribution.at(uv), wo, wi, h)
     }
 
     /// A direction mirrored about a sampled microfacet normal.
-    pub fn sample(&self, wo: Vec3, u: (f32, f32)) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: (f32, f32), uv: Vec2) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
-        let (m, pdf_m) = self.distribution.sample(wo, u);
+        let distribution = self.distribution.at(uv);
+        let (m, pdf_m) = distribution.sample(wo, u);
         let wi = reflect_about(wo, m);
         if pdf_m <= 0.0 || wi.z <= 0.0 {
             return None;
         }
-        let shadowing = if self.distribution.sample_visible {
-            self.distribution.smith_g1(wi, m)
+        let shadowing = if distribution.sample_visible {
+            distribution.smith_g1(wi, m)
         } else {
-            self.distribution.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
+            distribution.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
         };
         let pdf = pdf_m / (4.0 * wi.dot(m));
-        let weight = self.fresnel(wo.dot(m)) * shadowing;
+        let weight = self.fresnel(wo.dot(m), uv) * shadowing;
         (pdf > 0.0 && weight.is_finite()).then_some(BsdfSample {
             wi,
             weight,
@@ -121,11 +125,12 @@ mod tests {
             distribution: Microfacet {
                 sample_visible: visible,
                 ..Microfacet::new(kind, au, av)
-            },
+            }
+            .into(),
             // Gold's RGB index (Mitsuba's `Au` in RGB mode), tinted.
-            eta: Rgb::new(0.143, 0.375, 1.442),
-            k: Rgb::new(3.983, 2.386, 1.603),
-            specular_reflectance: Rgb::new(1.0, 0.9, 0.8),
+            eta: Rgb::new(0.143, 0.375, 1.442).into(),
+            k: Rgb::new(3.983, 2.386, 1.603).into(),
+            specular_reflectance: Rgb::new(1.0, 0.9, 0.8).into(),
         })
     }
 
@@ -173,10 +178,10 @@ mod tests {
             let mut previous = vec![0.0f32; angles.len()];
             for alpha in [0.8f32, 0.4, 0.1, 0.01, 0.001] {
                 let m = Material::RoughConductor(RoughConductor {
-                    distribution: Microfacet::new(kind, alpha, alpha),
-                    eta: Rgb::ZERO,
-                    k: Rgb::ONE,
-                    specular_reflectance: Rgb::ONE,
+                    distribution: Microfacet::new(kind, alpha, alpha).into(),
+                    eta: Rgb::ZERO.into(),
+                    k: Rgb::ONE.into(),
+                    specular_reflectance: Rgb::ONE.into(),
                 });
                 for (i, (theta, a, e)) in albedos(&m, &angles, BsdfContext::IMPORTANCE)
                     .into_iter()

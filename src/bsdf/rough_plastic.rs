@@ -23,8 +23,9 @@ use super::plastic::{Plastic, mean, sampling_weight};
 use super::rough_conductor::reflection_pdf;
 use super::{BsdfSample, Lobes};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
 use crate::sampling::cosine_hemisphere;
+use crate::texture::ColorValue;
 use std::f32::consts::FRAC_1_PI;
 
 /// Cosines at which the coating's transmittance is tabulated (Mitsuba's
@@ -36,10 +37,10 @@ pub const TRANSMITTANCE_RES: usize = 64;
 pub struct RoughPlastic {
     /// The coating's distribution of microfacet normals (isotropic).
     pub distribution: Microfacet,
-    /// Albedo of the diffuse base.
-    pub diffuse_reflectance: Rgb,
-    /// Factor on the coating's reflection.
-    pub specular_reflectance: Rgb,
+    /// Albedo of the diffuse base (a texture in Mitsuba).
+    pub diffuse_reflectance: ColorValue,
+    /// Factor on the coating's reflection (a texture in Mitsuba).
+    pub specular_reflectance: ColorValue,
     /// Relative index of the coating, inside over outside.
     pub eta: f32,
     /// Whether internal scattering shifts the colour.
@@ -56,11 +57,15 @@ impl RoughPlastic {
     /// Rough plastic with Mitsuba's precomputed tables.
     pub fn new(
         distribution: Microfacet,
-        diffuse_reflectance: Rgb,
-        specular_reflectance: Rgb,
+        diffuse_reflectance: impl Into<ColorValue>,
+        specular_reflectance: impl Into<ColorValue>,
         eta: f32,
         nonlinear: bool,
     ) -> Self {
+        let (diffuse_reflectance, specular_reflectance) =
+            (diffuse_reflectance.into(), specular_reflectance.into());
+        let specular_sampling_weight =
+            sampling_weight(mean(&diffuse_reflectance), mean(&specular_reflectance));
         // The tables are computed with visible-normal quadrature whatever `sample_visible` is.
         let quadrature = Microfacet {
             sample_visible: true,
@@ -80,10 +85,7 @@ impl RoughPlastic {
             specular_reflectance,
             eta,
             nonlinear,
-            specular_sampling_weight: sampling_weight(
-                mean(diffuse_reflectance),
-                mean(specular_reflectance),
-            ),
+            specular_sampling_weight,
             external_transmittance,
             internal_reflectance: 2.0 * internal_sum / TRANSMITTANCE_RES as f32,
         }
@@ -107,7 +109,7 @@ impl RoughPlastic {
     }
 
     /// `f(wo, wi)` of the lobes in `mask`.
-    pub fn eval(&self, wo: Vec3, wi: Vec3, mask: Lobes) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mask: Lobes, uv: Vec2) -> Rgb {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return Rgb::ZERO;
         }
@@ -117,12 +119,12 @@ impl RoughPlastic {
             let d = self.distribution.eval(h);
             let f = fresnel(wo.dot(h), self.eta).reflectance;
             let g = self.distribution.g(wo, wi, h);
-            value += self.specular_reflectance * (f * d * g / (4.0 * wo.z * wi.z));
+            value += self.specular_reflectance.eval(uv) * (f * d * g / (4.0 * wo.z * wi.z));
         }
         if mask.contains(Lobes::DIFFUSE_REFLECTION) {
             let t = self.transmittance(wo.z) * self.transmittance(wi.z);
             value += Plastic::internal(
-                self.diffuse_reflectance,
+                self.diffuse_reflectance.eval(uv),
                 self.internal_reflectance,
                 self.nonlinear,
             ) * (FRAC_1_PI * t / (self.eta * self.eta));
@@ -160,7 +162,14 @@ impl RoughPlastic {
     }
 
     /// The coating's reflection about a sampled normal, or a cosine-distributed direction.
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), mask: Lobes) -> Option<BsdfSample> {
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        u_lobe: f32,
+        u: (f32, f32),
+        mask: Lobes,
+        uv: Vec2,
+    ) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
@@ -183,7 +192,7 @@ impl RoughPlastic {
         if pdf <= 0.0 {
             return None;
         }
-        let weight = self.eval(wo, wi, mask) * (wi.z / pdf);
+        let weight = self.eval(wo, wi, mask, uv) * (wi.z / pdf);
         weight.is_finite().then_some(BsdfSample {
             wi,
             weight,

@@ -649,20 +649,20 @@ mod tests {
     fn rough_metal(alpha: f32) -> Material {
         use crate::material::{Microfacet, MicrofacetKind, RoughConductor};
         Material::RoughConductor(RoughConductor {
-            distribution: Microfacet::new(MicrofacetKind::Ggx, alpha, alpha),
-            eta: Rgb::ZERO,
-            k: Rgb::ONE,
-            specular_reflectance: Rgb::ONE,
+            distribution: Microfacet::new(MicrofacetKind::Ggx, alpha, alpha).into(),
+            eta: Rgb::ZERO.into(),
+            k: Rgb::ONE.into(),
+            specular_reflectance: Rgb::ONE.into(),
         })
     }
 
     fn rough_glass(alpha: f32) -> Material {
         use crate::material::{Microfacet, MicrofacetKind, RoughDielectric};
         Material::RoughDielectric(RoughDielectric {
-            distribution: Microfacet::new(MicrofacetKind::Beckmann, alpha, alpha),
+            distribution: Microfacet::new(MicrofacetKind::Beckmann, alpha, alpha).into(),
             eta: 1.5,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
             absorption: Rgb::ZERO,
         })
     }
@@ -753,7 +753,7 @@ mod tests {
         use crate::material::{Conductor, Dielectric};
         let materials = [
             Material::Diffuse(Diffuse {
-                reflectance: Rgb::new(0.9, 0.5, 0.1),
+                reflectance: Rgb::new(0.9, 0.5, 0.1).into(),
                 two_sided: false,
             }),
             Material::Classic(ClassicMaterial {
@@ -765,12 +765,15 @@ mod tests {
                 int_ior: 1.5,
                 ext_ior: 1.0,
                 absorption: Rgb::ZERO,
-                specular_reflectance: Rgb::ONE,
-                specular_transmittance: Rgb::ONE,
+                specular_reflectance: Rgb::ONE.into(),
+                specular_transmittance: Rgb::ONE.into(),
             }),
             Material::Conductor(Conductor {
-                reflectance: Rgb::ONE,
-                complex_ior: Some((Rgb::new(0.2, 0.9, 1.1), Rgb::new(3.9, 2.4, 2.2))),
+                reflectance: Rgb::ONE.into(),
+                complex_ior: Some((
+                    Rgb::new(0.2, 0.9, 1.1).into(),
+                    Rgb::new(3.9, 2.4, 2.2).into(),
+                )),
                 two_sided: false,
             }),
         ];
@@ -786,8 +789,8 @@ mod tests {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         });
         for theta in [0.0f32, 45.0, 80.0, 120.0, 170.0] {
             let a = albedo(&glass, wo_at(theta), 20_000, BsdfContext::IMPORTANCE);

@@ -13,8 +13,8 @@
 use super::dielectric::DeltaBranch;
 use super::fresnel::fresnel;
 use super::{BsdfSample, Lobes, reflect_local};
-use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Vec2, Vec3};
+use crate::texture::ColorValue;
 
 /// Thin dielectric sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,9 +22,9 @@ pub struct ThinDielectric {
     /// Relative index of the sheet, inside over outside.
     pub eta: f32,
     /// Factor on the reflected part.
-    pub specular_reflectance: Rgb,
+    pub specular_reflectance: ColorValue,
     /// Factor on the transmitted part.
-    pub specular_transmittance: Rgb,
+    pub specular_transmittance: ColorValue,
 }
 
 impl ThinDielectric {
@@ -41,7 +41,7 @@ impl ThinDielectric {
     }
 
     /// Reflection with probability `R'`, straight through otherwise.
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, mask: Lobes) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, mask: Lobes, uv: Vec2) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
         }
@@ -64,7 +64,7 @@ impl ThinDielectric {
         Some(if reflect {
             BsdfSample {
                 wi: reflect_local(wo),
-                weight: self.specular_reflectance * weight,
+                weight: self.specular_reflectance.eval(uv) * weight,
                 pdf,
                 lobe: Lobes::DELTA_REFLECTION,
                 eta: 1.0,
@@ -72,7 +72,7 @@ impl ThinDielectric {
         } else {
             BsdfSample {
                 wi: -wo,
-                weight: self.specular_transmittance * weight,
+                weight: self.specular_transmittance.eval(uv) * weight,
                 pdf,
                 lobe: Lobes::PASS_THROUGH,
                 eta: 1.0,
@@ -81,7 +81,7 @@ impl ThinDielectric {
     }
 
     /// Both directions with their full weights.
-    pub fn branches(&self, wo: Vec3) -> [Option<DeltaBranch>; 2] {
+    pub fn branches(&self, wo: Vec3, uv: Vec2) -> [Option<DeltaBranch>; 2] {
         if wo.z == 0.0 {
             return [None, None];
         }
@@ -89,12 +89,12 @@ impl ThinDielectric {
         [
             Some(DeltaBranch {
                 wi: reflect_local(wo),
-                weight: self.specular_reflectance * r,
+                weight: self.specular_reflectance.eval(uv) * r,
                 lobe: Lobes::DELTA_REFLECTION,
             }),
             Some(DeltaBranch {
                 wi: -wo,
-                weight: self.specular_transmittance * (1.0 - r),
+                weight: self.specular_transmittance.eval(uv) * (1.0 - r),
                 lobe: Lobes::PASS_THROUGH,
             }),
         ]
@@ -104,13 +104,14 @@ impl ThinDielectric {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::color::Rgb;
 
     #[test]
     fn the_series_of_inter_reflections_sums_to_its_closed_form() {
         let sheet = ThinDielectric {
             eta: 1.5,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         };
         for cos in [1.0f32, 0.6, 0.2] {
             let r = fresnel(cos, 1.5).reflectance;
@@ -135,14 +136,15 @@ mod harness {
     use super::*;
     use crate::bsdf::BsdfContext;
     use crate::bsdf::testing::{albedos, check_material};
+    use crate::color::Rgb;
     use crate::material::Material;
 
     #[test]
     fn a_lossless_sheet_passes_every_photon_on() {
         let m = Material::ThinDielectric(ThinDielectric {
             eta: 1.5,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         });
         check_material(&m, true);
         for ctx in [BsdfContext::IMPORTANCE, BsdfContext::RADIANCE] {

@@ -55,14 +55,14 @@ mod tests {
     fn red_and_gold() -> Material {
         Material::TwoSided(Box::new(TwoSided {
             front: Material::Diffuse(Diffuse {
-                reflectance: Rgb::new(0.7, 0.1, 0.1),
+                reflectance: Rgb::new(0.7, 0.1, 0.1).into(),
                 two_sided: false,
             }),
             back: Material::RoughConductor(RoughConductor {
-                distribution: Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.1),
-                eta: Rgb::new(0.143, 0.375, 1.442),
-                k: Rgb::new(3.983, 2.386, 1.603),
-                specular_reflectance: Rgb::ONE,
+                distribution: Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.1).into(),
+                eta: Rgb::new(0.143, 0.375, 1.442).into(),
+                k: Rgb::new(3.983, 2.386, 1.603).into(),
+                specular_reflectance: Rgb::ONE.into(),
             }),
         }))
     }

@@ -38,6 +38,7 @@ const DENSITY: BsdfContext = BsdfContext {
     mode: crate::bsdf::TransportMode::Radiance,
     mask: Lobes::NON_DELTA,
     back_side: false,
+    uv: crate::geometry::Vec2::ZERO,
 };
 
 /// The photon maps the camera pass reads.
@@ -63,8 +64,8 @@ struct Surface<'s> {
 }
 
 impl<'s> Surface<'s> {
-    fn at(material: &'s Material, hit: &Hit, ray_dir: Vec3) -> Self {
-        let frame = SurfaceFrame::at(hit, -ray_dir, material.two_sided());
+    fn at(material: &'s Material, found: &crate::scene::SceneHit, ray_dir: Vec3) -> Self {
+        let frame = SurfaceFrame::for_material(&found.hit, || found.surface(), -ray_dir, material);
         let wo = frame.to_local(-ray_dir);
         Self {
             material,
@@ -104,7 +105,7 @@ impl<'a> PhotonMapping<'a> {
         let hit = found.hit;
         let material = scene.material_of(found.object);
         let front = ray.dir.dot(hit.normal) < 0.0;
-        let surface = Surface::at(material, &hit, ray.dir);
+        let surface = Surface::at(material, &found, ray.dir);
 
         let mut color = Rgb::ZERO;
         if front && let Some(emitted) = found.object.emission {
@@ -219,7 +220,7 @@ impl<'a> PhotonMapping<'a> {
             if ray.dir.dot(hit.normal) > 0.0 {
                 throughput *= material.transmittance(hit.t);
             }
-            let surface = Surface::at(material, &hit, ray.dir);
+            let surface = Surface::at(material, &found, ray.dir);
             if material.stores_photons() {
                 // (A material with delta lobes as well ends the gather here too: the maps
                 // already hold the light its density lobes reflect.) The global map holds no

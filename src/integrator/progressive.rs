@@ -478,7 +478,7 @@ impl<'a> Progressive<'a> {
                 break;
             }
             let wo_world = -ray.dir;
-            let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+            let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
             let wo = frame.to_local(wo_world);
             let stores = material.stores_photons();
             if stores {

@@ -146,7 +146,7 @@ pub fn trace_caustic_photon(
             store(photon, (bounce + 1).min(255) as u8);
         }
         let wo_world = -ray.dir;
-        let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+        let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
         let wo = frame.to_local(wo_world);
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());

@@ -385,7 +385,7 @@ pub fn trace_physical(
             store(photon, found.object_index as u32, deposit);
         }
         let wo_world = -ray.dir;
-        let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+        let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
         let wo = frame.to_local(wo_world);
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());

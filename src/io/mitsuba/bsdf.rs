@@ -4,6 +4,7 @@
 use super::document::MAX_NESTING;
 use super::xml::{El, Loc, Nested, Props, Read, Val, did_you_mean, quoted};
 use super::{Reader, check, plugin_type};
+use crate::bsdf::microfacet::Roughness;
 use crate::bsdf::principled::eta_from_specular;
 use crate::color::Rgb;
 use crate::material::{
@@ -12,6 +13,7 @@ use crate::material::{
     TwoSided,
 };
 use crate::spectrum::{NamedConductor, SpectrumUse};
+use crate::texture::{ColorValue, ScalarValue, Textured};
 
 /// Mitsuba's named indices of refraction (`include/mitsuba/render/ior.h`), matched without
 /// regard to case.
@@ -40,23 +42,6 @@ pub const NAMED_IORS: &[(&str, f32)] = &[
     ("pet", 1.5750),
     ("diamond", 2.419),
 ];
-
-/// A colour whose channels must lie in [0, 1] (a reflectance), as Mitsuba requires of
-/// non-emitter RGB values.
-fn reflectance(props: &Props, name: &'static str, default: f32) -> Read<Rgb> {
-    match props.color(name)? {
-        None => Ok(Rgb::splat(default)),
-        Some((c, loc)) => {
-            if c.min_element() < 0.0 || c.max_element() > 1.0 {
-                return Err(loc.problem(format!(
-                    "`{name}` must lie in [0, 1] in every channel, found ({}, {}, {})",
-                    c.x, c.y, c.z
-                )));
-            }
-            Ok(c)
-        }
-    }
-}
 
 /// An index of refraction: a `<float>`, or a `<string>` naming one of Mitsuba's materials.
 fn ior(props: &Props, name: &'static str, default: &str) -> Read<f32> {
@@ -93,50 +78,6 @@ fn ior_given(props: &Props, name: &'static str, default: &str) -> Read<(f32, boo
     Ok((ior(props, name, default)?, given))
 }
 
-/// A conductor's complex index of refraction: Mitsuba's `material` (a named conductor, or
-/// `"none"`, the default, a perfect mirror: `None`) or its `eta` and `k`, never both.
-fn complex_ior(props: &Props) -> Read<Option<(Rgb, Rgb)>> {
-    let material = props.string("material")?;
-    let eta = props.color_as("eta", SpectrumUse::Unbounded)?;
-    let k = props.color_as("k", SpectrumUse::Unbounded)?;
-    for (c, name) in [(&eta, "eta"), (&k, "k")] {
-        if let Some((v, loc)) = c {
-            if v.min_element() < 0.0 || !v.is_finite() {
-                return Err(loc.problem(format!(
-                    "`{name}` must be at least 0 in every channel, found ({}, {}, {})",
-                    v.x, v.y, v.z
-                )));
-            }
-        }
-    }
-    match material {
-        Some((name, loc)) if name != "none" => {
-            if let Some((_, at)) = eta.as_ref().or(k.as_ref()) {
-                return Err(at.problem(format!(
-                    "give either `material` (here {name:?}, at {}) or `eta` and `k`, not both \
-                     (as Mitsuba requires)",
-                    loc.field
-                )));
-            }
-            let named = NamedConductor::find(name).ok_or_else(|| {
-                loc.problem(format!(
-                    "unknown conductor {name:?}{}; Mitsuba names {}, or \"none\" (a perfect \
-                     mirror)",
-                    did_you_mean(name, NamedConductor::names()),
-                    quoted(NamedConductor::names())
-                ))
-            })?;
-            Ok(Some(named.rgb()))
-        }
-        // Mitsuba's defaults η = 0, k = 1: reflectance 1 at every angle.
-        _ if eta.is_none() && k.is_none() => Ok(None),
-        _ => Ok(Some((
-            eta.map_or(Rgb::ZERO, |(v, _)| v),
-            k.map_or(Rgb::ONE, |(v, _)| v),
-        ))),
-    }
-}
-
 /// A roughness: a number of at least 0 (Mitsuba clamps it to 10⁻⁴, with a warning at 0).
 fn roughness(props: &Props, name: &'static str, default: f32) -> Read<(f32, Option<Loc>)> {
     match props.float(name)? {
@@ -146,9 +87,67 @@ fn roughness(props: &Props, name: &'static str, default: f32) -> Read<(f32, Opti
 }
 
 impl Reader {
+    /// A reflectance-like colour parameter (a constant in [0, 1] or a texture).
+    fn reflectance(&mut self, props: &Props, name: &'static str, default: f32) -> Read<ColorValue> {
+        self.color_value(props, name, default, SpectrumUse::Reflectance)
+    }
+
+    /// A conductor's complex index of refraction: Mitsuba's `material` (a named conductor, or
+    /// `"none"`, the default, a perfect mirror: `None`) or its `eta` and `k` (each a constant or
+    /// a texture), never both.
+    fn complex_ior(&mut self, props: &Props) -> Read<Option<(ColorValue, ColorValue)>> {
+        let material = props.string("material")?;
+        let given =
+            |name: &'static str| props.texture(name).is_some() || props.value(name).is_some();
+        let (eta_given, k_given) = (given("eta"), given("k"));
+        match material {
+            Some((name, loc)) if name != "none" => {
+                if eta_given || k_given {
+                    let p = props
+                        .value(if eta_given { "eta" } else { "k" })
+                        .expect("given");
+                    return Err(p.loc().problem(format!(
+                        "give either `material` (here {name:?}, at {}) or `eta` and `k`, not \
+                         both (as Mitsuba requires)",
+                        loc.field
+                    )));
+                }
+                let named = NamedConductor::find(name).ok_or_else(|| {
+                    loc.problem(format!(
+                        "unknown conductor {name:?}{}; Mitsuba names {}, or \"none\" (a \
+                         perfect mirror)",
+                        did_you_mean(name, NamedConductor::names()),
+                        quoted(NamedConductor::names())
+                    ))
+                })?;
+                let (eta, k) = named.rgb();
+                Ok(Some((eta.into(), k.into())))
+            }
+            // Mitsuba's defaults η = 0, k = 1: reflectance 1 at every angle.
+            _ if !eta_given && !k_given => Ok(None),
+            _ => Ok(Some((
+                self.color_value(props, "eta", 0.0, SpectrumUse::Unbounded)?,
+                self.color_value(props, "k", 1.0, SpectrumUse::Unbounded)?,
+            ))),
+        }
+    }
+
+    /// A textured roughness: a `<float>` of at least 0 or a `<texture>`.
+    fn roughness_value(
+        &mut self,
+        props: &Props,
+        name: &'static str,
+    ) -> Read<(ScalarValue, Option<Loc>)> {
+        let (v, loc) = self.scalar_value(props, name, 0.1)?;
+        if let (Textured::Constant(a), Some(loc)) = (&v, &loc) {
+            check(*a, loc, |a| a >= 0.0, "at least 0")?;
+        }
+        Ok((v, loc))
+    }
+
     /// The microfacet distribution of a rough BSDF: `distribution` (default `beckmann`),
     /// `alpha` or both `alpha_u` and `alpha_v` (default 0.1), `sample_visible`.
-    fn distribution(&mut self, props: &Props, isotropic_only: bool) -> Read<Microfacet> {
+    fn distribution(&mut self, props: &Props, isotropic_only: bool) -> Read<Roughness> {
         let kind = match props.string("distribution")? {
             None => MicrofacetKind::Beckmann,
             Some((name, loc)) => MicrofacetKind::from_name(name).ok_or_else(|| {
@@ -158,8 +157,9 @@ impl Reader {
                 ))
             })?,
         };
-        let given_u = props.value("alpha_u").is_some();
-        let given_v = props.value("alpha_v").is_some();
+        let given =
+            |name: &'static str| props.texture(name).is_some() || props.value(name).is_some();
+        let (given_u, given_v) = (given("alpha_u"), given("alpha_v"));
         let (alpha_u, alpha_v, at) = if given_u || given_v {
             if let Some(p) = props.value("alpha") {
                 return Err(p.el.problem(
@@ -178,22 +178,33 @@ impl Reader {
                      distribution)"
                 )));
             }
-            let (u, at_u) = roughness(props, "alpha_u", 0.1)?;
-            let (v, _) = roughness(props, "alpha_v", 0.1)?;
-            (u, v, at_u)
-        } else {
+            if isotropic_only {
+                let (u, _) = roughness(props, "alpha_u", 0.1)?;
+                let (v, _) = roughness(props, "alpha_v", 0.1)?;
+                if u != v {
+                    let p = props.value("alpha_u").expect("anisotropy needs alpha_u");
+                    return Err(p.el.problem(format!(
+                        "{} does not support an anisotropic distribution (alpha_u {u} ≠ alpha_v \
+                         {v}), as in Mitsuba: give one `alpha`",
+                        props.owner.describe()
+                    )));
+                }
+                (u.into(), v.into(), None)
+            } else {
+                let (u, at_u) = self.roughness_value(props, "alpha_u")?;
+                let (v, _) = self.roughness_value(props, "alpha_v")?;
+                (u, v, at_u)
+            }
+        } else if isotropic_only {
+            // Mitsuba's rough plastic takes a number, not a texture, for its roughness.
             let (a, at) = roughness(props, "alpha", 0.1)?;
-            (a, a, at)
+            (a.into(), a.into(), at)
+        } else {
+            let (a, at) = self.roughness_value(props, "alpha")?;
+            (a.clone(), a, at)
         };
-        if isotropic_only && alpha_u != alpha_v {
-            let p = props.value("alpha_u").expect("anisotropy needs alpha_u");
-            return Err(p.el.problem(format!(
-                "{} does not support an anisotropic distribution (alpha_u {alpha_u} ≠ alpha_v \
-                 {alpha_v}), as in Mitsuba: give one `alpha`",
-                props.owner.describe()
-            )));
-        }
-        if (alpha_u == 0.0 || alpha_v == 0.0)
+        let zero = |a: &ScalarValue| matches!(a, Textured::Constant(v) if *v == 0.0);
+        if (zero(&alpha_u) || zero(&alpha_v))
             && let Some(loc) = &at
         {
             self.warn(
@@ -203,9 +214,11 @@ impl Reader {
             );
         }
         let sample_visible = props.boolean("sample_visible")?.is_none_or(|(b, _)| b);
-        Ok(Microfacet {
+        Ok(Roughness {
+            kind,
+            alpha_u,
+            alpha_v,
             sample_visible,
-            ..Microfacet::new(kind, alpha_u, alpha_v)
         })
     }
 
@@ -296,7 +309,7 @@ impl Reader {
         let props = Props::read(el, nested)?;
         let material = match kind {
             "diffuse" => Material::Diffuse(Diffuse {
-                reflectance: reflectance(&props, "reflectance", 0.5)?,
+                reflectance: self.reflectance(&props, "reflectance", 0.5)?,
                 two_sided: false,
             }),
             "dielectric" => {
@@ -306,14 +319,18 @@ impl Reader {
                     int_ior,
                     ext_ior,
                     absorption: Rgb::ZERO,
-                    specular_reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
-                    specular_transmittance: reflectance(&props, "specular_transmittance", 1.0)?,
+                    specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
+                    specular_transmittance: self.reflectance(
+                        &props,
+                        "specular_transmittance",
+                        1.0,
+                    )?,
                 })
             }
             "thindielectric" => Material::ThinDielectric(ThinDielectric {
                 eta: ior(&props, "int_ior", "bk7")? / ior(&props, "ext_ior", "air")?,
-                specular_reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
-                specular_transmittance: reflectance(&props, "specular_transmittance", 1.0)?,
+                specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
+                specular_transmittance: self.reflectance(&props, "specular_transmittance", 1.0)?,
             }),
             "roughdielectric" => {
                 let (int_ior, _) = ior_given(&props, "int_ior", "bk7")?;
@@ -331,30 +348,36 @@ impl Reader {
                 Material::RoughDielectric(RoughDielectric {
                     distribution: self.distribution(&props, false)?,
                     eta: int_ior / ext_ior,
-                    specular_reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
-                    specular_transmittance: reflectance(&props, "specular_transmittance", 1.0)?,
+                    specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
+                    specular_transmittance: self.reflectance(
+                        &props,
+                        "specular_transmittance",
+                        1.0,
+                    )?,
                     absorption: Rgb::ZERO,
                 })
             }
             "conductor" => Material::Conductor(Conductor {
-                complex_ior: complex_ior(&props)?,
-                reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
+                complex_ior: self.complex_ior(&props)?,
+                reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
                 two_sided: false,
             }),
             "roughconductor" => {
-                let (eta, k) = complex_ior(&props)?.unwrap_or((Rgb::ZERO, Rgb::ONE));
+                let (eta, k) = self
+                    .complex_ior(&props)?
+                    .unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
                 Material::RoughConductor(RoughConductor {
                     distribution: self.distribution(&props, false)?,
                     eta,
                     k,
-                    specular_reflectance: reflectance(&props, "specular_reflectance", 1.0)?,
+                    specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
                 })
             }
             "plastic" | "roughplastic" => {
                 let int_ior = ior(&props, "int_ior", "polypropylene")?;
                 let ext_ior = ior(&props, "ext_ior", "air")?;
-                let diffuse = reflectance(&props, "diffuse_reflectance", 0.5)?;
-                let specular = reflectance(&props, "specular_reflectance", 1.0)?;
+                let diffuse = self.reflectance(&props, "diffuse_reflectance", 0.5)?;
+                let specular = self.reflectance(&props, "specular_reflectance", 1.0)?;
                 let nonlinear = props.boolean("nonlinear")?.is_some_and(|(b, _)| b);
                 if kind == "plastic" {
                     Material::Plastic(Plastic::new(
@@ -373,8 +396,17 @@ impl Reader {
                                  (both {int_ior}), as Mitsuba requires"
                             )));
                     }
+                    let d = self.distribution(&props, true)?;
+                    let constant = |a: &ScalarValue| match a {
+                        Textured::Constant(v) => *v,
+                        Textured::Texture(_) => unreachable!("rough plastic roughness is a number"),
+                    };
+                    let distribution = Microfacet {
+                        sample_visible: d.sample_visible,
+                        ..Microfacet::new(d.kind, constant(&d.alpha_u), constant(&d.alpha_v))
+                    };
                     Material::RoughPlastic(Box::new(RoughPlastic::new(
-                        self.distribution(&props, true)?,
+                        distribution,
                         diffuse,
                         specular,
                         int_ior / ext_ior,
@@ -382,11 +414,14 @@ impl Reader {
                     )))
                 }
             }
-            "principled" => Material::Principled(Box::new(principled(&props)?)),
+            "principled" => Material::Principled(Box::new(self.principled(&props)?)),
             "blendbsdf" => {
-                let weight = match props.float("weight")? {
-                    Some((w, loc)) => check(w, &loc, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?,
-                    None => {
+                let weight = match self.scalar_value(&props, "weight", 0.5)? {
+                    (Textured::Constant(w), Some(loc)) => {
+                        check(w, &loc, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?.into()
+                    }
+                    (w @ Textured::Texture(_), _) => w,
+                    (_, None) => {
                         return Err(props.missing("float", "weight").problem(
                             "a \"blendbsdf\" needs its `weight` (the share of the second \
                              <bsdf>, in [0, 1]), as in Mitsuba",
@@ -411,9 +446,11 @@ impl Reader {
                 }))
             }
             "mask" => {
-                let opacity = match props.float("opacity")? {
-                    Some((o, loc)) => check(o, &loc, |o| (0.0..=1.0).contains(&o), "in [0, 1]")?,
-                    None => 0.5,
+                let opacity = match self.scalar_value(&props, "opacity", 0.5)? {
+                    (Textured::Constant(o), Some(loc)) => {
+                        check(o, &loc, |o| (0.0..=1.0).contains(&o), "in [0, 1]")?.into()
+                    }
+                    (o, _) => o,
                 };
                 let inner = match props.nested.as_slice() {
                     [one] => *one,
@@ -484,7 +521,7 @@ impl Reader {
     pub(super) fn default_material(&mut self) -> usize {
         *self.default_material.get_or_insert_with(|| {
             self.materials.push(Material::Diffuse(Diffuse {
-                reflectance: Rgb::splat(0.5),
+                reflectance: Rgb::splat(0.5).into(),
                 two_sided: false,
             }));
             self.materials.len() - 1
@@ -492,90 +529,91 @@ impl Reader {
     }
 }
 
-/// Mitsuba's `principled`: every parameter a number in [0, 1] but `eta` (or `specular`, never
-/// both) and the sampling rates; a part is switched on when its parameter is given and not 0.
-fn principled(props: &Props) -> Read<Principled> {
-    let fraction = |name: &'static str, default: f32| -> Read<(f32, bool)> {
-        match props.float(name)? {
-            None => Ok((default, false)),
-            Some((v, loc)) => Ok((
-                check(v, &loc, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?,
-                v != 0.0,
-            )),
-        }
-    };
-    let rate = |name: &'static str| -> Read<f32> {
-        match props.float(name)? {
-            None => Ok(1.0),
-            Some((v, loc)) => check(v, &loc, |v| v >= 0.0, "at least 0"),
-        }
-    };
-    let base_color = reflectance(props, "base_color", 0.5)?;
-    let (roughness, _) = fraction("roughness", 0.5)?;
-    let (anisotropic, has_anisotropic) = fraction("anisotropic", 0.0)?;
-    let (metallic, has_metallic) = fraction("metallic", 0.0)?;
-    let (spec_trans, has_spec_trans) = fraction("spec_trans", 0.0)?;
-    let (spec_tint, has_spec_tint) = fraction("spec_tint", 0.0)?;
-    let (sheen, has_sheen) = fraction("sheen", 0.0)?;
-    let (sheen_tint, has_sheen_tint) = fraction("sheen_tint", 0.0)?;
-    let (flatness, has_flatness) = fraction("flatness", 0.0)?;
-    let (clearcoat, has_clearcoat) = fraction("clearcoat", 0.0)?;
-    let (clearcoat_gloss, _) = fraction("clearcoat_gloss", 0.0)?;
-    let eta_given = props.float("eta")?;
-    let specular_given = props.float("specular")?;
-    let eta = match (eta_given, specular_given) {
-        (Some(_), Some((_, loc))) => {
-            return Err(loc.problem(
-                "give either `eta` or `specular` (which Mitsuba turns into eta), not both",
-            ));
-        }
-        (Some((eta, loc)), None) => {
-            let eta = check(eta, &loc, |e| e > 0.0, "greater than 0")?;
-            // Mitsuba: η = 1 is implausible for transmission.
-            if has_spec_trans && eta == 1.0 {
-                1.001
-            } else {
-                eta
+impl Reader {
+    /// Mitsuba's `principled`: every parameter a number in [0, 1] or a texture but `eta` (or
+    /// `specular`, never both) and the sampling rates; a part is switched on when its parameter
+    /// is given and not the number 0 (a texture always switches it on).
+    fn principled(&mut self, props: &Props) -> Read<Principled> {
+        let mut fraction = |name: &'static str, default: f32| -> Read<(ScalarValue, bool)> {
+            match self.scalar_value(props, name, default)? {
+                (Textured::Constant(v), Some(loc)) => Ok((
+                    check(v, &loc, |v| (0.0..=1.0).contains(&v), "in [0, 1]")?.into(),
+                    v != 0.0,
+                )),
+                (v @ Textured::Texture(_), _) => Ok((v, true)),
+                (v, None) => Ok((v, false)),
             }
-        }
-        (None, specular) => {
-            let specular = match specular {
-                None => 0.5,
-                Some((s, loc)) => check(s, &loc, |s| (0.0..=1.0).contains(&s), "in [0, 1]")?,
-            };
-            let specular = if has_spec_trans && specular == 0.0 {
-                1e-3
-            } else {
-                specular
-            };
-            eta_from_specular(specular)
-        }
-    };
-    Ok(Principled {
-        base_color,
-        roughness,
-        anisotropic,
-        metallic,
-        spec_trans,
-        eta,
-        spec_tint,
-        sheen,
-        sheen_tint,
-        flatness,
-        clearcoat,
-        clearcoat_gloss,
-        diffuse_sampling_rate: rate("diffuse_reflectance_sampling_rate")?,
-        specular_sampling_rate: rate("main_specular_sampling_rate")?,
-        clearcoat_sampling_rate: rate("clearcoat_sampling_rate")?,
-        has: PrincipledParts {
-            anisotropic: has_anisotropic,
-            spec_trans: has_spec_trans,
-            sheen: has_sheen,
-            sheen_tint: has_sheen_tint,
-            flatness: has_flatness,
-            spec_tint: has_spec_tint,
-            metallic: has_metallic,
-            clearcoat: has_clearcoat,
-        },
-    })
+        };
+        let (roughness, _) = fraction("roughness", 0.5)?;
+        let (anisotropic, has_anisotropic) = fraction("anisotropic", 0.0)?;
+        let (metallic, has_metallic) = fraction("metallic", 0.0)?;
+        let (spec_trans, has_spec_trans) = fraction("spec_trans", 0.0)?;
+        let (spec_tint, has_spec_tint) = fraction("spec_tint", 0.0)?;
+        let (sheen, has_sheen) = fraction("sheen", 0.0)?;
+        let (sheen_tint, has_sheen_tint) = fraction("sheen_tint", 0.0)?;
+        let (flatness, has_flatness) = fraction("flatness", 0.0)?;
+        let (clearcoat, has_clearcoat) = fraction("clearcoat", 0.0)?;
+        let (clearcoat_gloss, _) = fraction("clearcoat_gloss", 0.0)?;
+        let rate = |name: &'static str| -> Read<f32> {
+            match props.float(name)? {
+                None => Ok(1.0),
+                Some((v, loc)) => check(v, &loc, |v| v >= 0.0, "at least 0"),
+            }
+        };
+        let eta = match (props.float("eta")?, props.float("specular")?) {
+            (Some(_), Some((_, loc))) => {
+                return Err(loc.problem(
+                    "give either `eta` or `specular` (which Mitsuba turns into eta), not both",
+                ));
+            }
+            (Some((eta, loc)), None) => {
+                let eta = check(eta, &loc, |e| e > 0.0, "greater than 0")?;
+                // Mitsuba: η = 1 is implausible for transmission.
+                if has_spec_trans && eta == 1.0 {
+                    1.001
+                } else {
+                    eta
+                }
+            }
+            (None, specular) => {
+                let specular = match specular {
+                    None => 0.5,
+                    Some((s, loc)) => check(s, &loc, |s| (0.0..=1.0).contains(&s), "in [0, 1]")?,
+                };
+                let specular = if has_spec_trans && specular == 0.0 {
+                    1e-3
+                } else {
+                    specular
+                };
+                eta_from_specular(specular)
+            }
+        };
+        Ok(Principled {
+            base_color: self.reflectance(props, "base_color", 0.5)?,
+            roughness,
+            anisotropic,
+            metallic,
+            spec_trans,
+            eta,
+            spec_tint,
+            sheen,
+            sheen_tint,
+            flatness,
+            clearcoat,
+            clearcoat_gloss,
+            diffuse_sampling_rate: rate("diffuse_reflectance_sampling_rate")?,
+            specular_sampling_rate: rate("main_specular_sampling_rate")?,
+            clearcoat_sampling_rate: rate("clearcoat_sampling_rate")?,
+            has: PrincipledParts {
+                anisotropic: has_anisotropic,
+                spec_trans: has_spec_trans,
+                sheen: has_sheen,
+                sheen_tint: has_sheen_tint,
+                flatness: has_flatness,
+                spec_tint: has_spec_tint,
+                metallic: has_metallic,
+                clearcoat: has_clearcoat,
+            },
+        })
+    }
 }

@@ -17,6 +17,7 @@ mod integrator;
 mod scene;
 mod sensor;
 mod shape;
+mod texture;
 mod transform;
 mod xml;
 
@@ -57,6 +58,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         lights: Vec::new(),
         warnings: Vec::new(),
         groups: HashMap::new(),
+        textures: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -96,6 +98,8 @@ struct Reader {
     warnings: Vec<(Loc, String)>,
     /// The shapes of each shapegroup read so far.
     groups: HashMap<NodeId, shape::Group>,
+    /// The texture read from each `<texture>` element, so that references share it.
+    textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
 }
 
 impl Reader {

@@ -79,9 +79,8 @@ impl Reader {
                     integrator = Some((self.integrator(child)?, child));
                 }
                 "texture" => {
-                    return Err(child.problem(
-                        "textures are not supported: give constant <rgb> or <float> values",
-                    ));
+                    // Read (and checked) here; used where a <ref> names it.
+                    self.texture(child)?;
                 }
                 "medium" | "phase" | "volume" => {
                     return Err(child.problem(format!(

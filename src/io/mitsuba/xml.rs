@@ -328,6 +328,9 @@ pub(super) enum Val {
     /// used, since how depends on what it describes: [`crate::spectrum::SpectrumUse`]).
     Spectrum(Spectrum),
     Transform(Affine3A),
+    /// A `<texture>` (nested with a `name`, or a named `<ref>` to one): the element is the
+    /// property's [`Prop::texture`], read by whoever asks for it.
+    Texture,
 }
 
 impl Val {
@@ -343,6 +346,7 @@ impl Val {
             Val::Rgb(_) => "<rgb>",
             Val::Spectrum(_) => "<spectrum>",
             Val::Transform(_) => "<transform>",
+            Val::Texture => "<texture>",
         }
     }
 }
@@ -355,6 +359,8 @@ pub(super) struct Prop<'a> {
     pub el: El<'a>,
     /// Offset of its value (the `value` attribute, or the element).
     pub value_at: usize,
+    /// For a texture, the `<texture>` element (the target of a `<ref>`).
+    pub texture: Option<El<'a>>,
     used: Cell<bool>,
 }
 
@@ -425,6 +431,19 @@ impl<'a> Props<'a> {
                         ),
                     )
                 })?;
+                if target.tag() == "texture" && c.attr("name").is_some() {
+                    let prop = texture_property(c, target)?;
+                    if let Some(first) = props.iter().find(|p| p.name == prop.name) {
+                        return Err(c.problem(format!(
+                            "`{}` is given twice in {} (first at {})",
+                            prop.name,
+                            owner.describe(),
+                            c.place_of(&first.el)
+                        )));
+                    }
+                    props.push(prop);
+                    continue;
+                }
                 if !nested.contains(&target.tag()) {
                     return Err(c.attr_problem(
                         id,
@@ -442,12 +461,22 @@ impl<'a> Props<'a> {
                     obj: target,
                     site: c,
                 });
+            } else if tag == "texture" && c.attr("name").is_some() {
+                let prop = texture_property(c, c)?;
+                if let Some(first) = props.iter().find(|p| p.name == prop.name) {
+                    return Err(c.problem(format!(
+                        "`{}` is given twice in {} (first at {})",
+                        prop.name,
+                        owner.describe(),
+                        c.place_of(&first.el)
+                    )));
+                }
+                props.push(prop);
             } else if OBJECT_TAGS.contains(&tag) {
                 if !nested.contains(&tag) {
                     let why = match tag {
                         "texture" => {
-                            " (textures are not supported: give a constant <rgb> or <float>)"
-                                .to_string()
+                            " (a <texture> gives a parameter: it needs a `name`)".to_string()
                         }
                         "medium" | "phase" | "volume" => {
                             " (participating media are not supported)".to_string()
@@ -569,12 +598,6 @@ impl<'a> Props<'a> {
         }
     }
 
-    /// A reflectance-like colour: `<rgb>`, `<float>` (grey) or a `<spectrum>` (as Mitsuba
-    /// converts a reflectance).
-    pub fn color(&self, name: &'static str) -> Read<Option<(Rgb, Loc)>> {
-        self.color_as(name, SpectrumUse::Reflectance)
-    }
-
     /// A colour: `<rgb>`, `<float>` (grey) or a `<spectrum>`, converted as Mitsuba's RGB
     /// variants convert a spectrum describing `usage`.
     pub fn color_as(&self, name: &'static str, usage: SpectrumUse) -> Read<Option<(Rgb, Loc)>> {
@@ -587,6 +610,15 @@ impl<'a> Props<'a> {
             Val::Spectrum(s) => Ok(Some((s.to_rgb(usage), p.loc()))),
             _ => Err(self.wrong(p, "an <rgb>, a <float> or a <spectrum>")),
         }
+    }
+
+    /// The `<texture>` element given for `name`, if a texture is what it is (marks it used).
+    pub fn texture(&self, name: &'static str) -> Option<(El<'a>, Loc)> {
+        self.asked.borrow_mut().push(name);
+        let p = self.props.iter().find(|p| p.name == name)?;
+        let texture = p.texture?;
+        p.used.set(true);
+        Some((texture, p.loc()))
     }
 
     /// A `<transform>`.
@@ -746,6 +778,24 @@ fn read_property<'a>(el: El<'a>) -> Read<Prop<'a>> {
         val,
         el,
         value_at,
+        texture: None,
+        used: Cell::new(false),
+    })
+}
+
+/// A texture property: the `<texture name="..">` itself (`site` = `texture`), or a `<ref
+/// name=".." id=".."/>` (`site`) to a `<texture>` (`texture`).
+fn texture_property<'a>(site: El<'a>, texture: El<'a>) -> Read<Prop<'a>> {
+    let name = site.required("name")?;
+    if name.value.is_empty() {
+        return Err(site.attr_problem(name, "a property needs a non-empty name"));
+    }
+    Ok(Prop {
+        name: name.value.as_str(),
+        val: Val::Texture,
+        el: site,
+        value_at: site.at(),
+        texture: Some(texture),
         used: Cell::new(false),
     })
 }

@@ -13,6 +13,7 @@ use crate::material::{
     RoughPlastic, ThinDielectric, TwoSided,
 };
 use crate::spectrum::NamedConductor;
+use crate::texture::ColorValue;
 use std::collections::HashMap;
 
 const MATERIAL: Schema = Schema {
@@ -287,9 +288,9 @@ impl<'a, 'i> Materials<'a, 'i> {
             }
             MaterialKind::RoughConductor => {
                 let t = Table::new(value, path, &ROUGH_CONDUCTOR)?;
-                let (eta, k) = complex_ior(&t)?.unwrap_or((Rgb::ZERO, Rgb::ONE));
+                let (eta, k) = complex_ior(&t)?.unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
                 Material::RoughConductor(RoughConductor {
-                    distribution: distribution(&t, false)?,
+                    distribution: distribution(&t, false)?.into(),
                     eta,
                     k,
                     specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
@@ -317,7 +318,7 @@ impl<'a, 'i> Materials<'a, 'i> {
                 let t = Table::new(value, path, &ROUGH_DIELECTRIC)?;
                 let eta = relative_ior(&t, 1.5)?;
                 Material::RoughDielectric(RoughDielectric {
-                    distribution: distribution(&t, false)?,
+                    distribution: distribution(&t, false)?.into(),
                     eta,
                     specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
                     specular_transmittance: albedo(&t, "specular_transmittance", [1.0; 3])?,
@@ -355,7 +356,7 @@ impl<'a, 'i> Materials<'a, 'i> {
                     .check(|w| (0.0..=1.0).contains(&w), "between 0 and 1")?;
                 let names = self.names(&t, "bsdfs", 2..=2)?;
                 Material::Blend(Box::new(Blend {
-                    weight,
+                    weight: weight.into(),
                     first: self.named(names[0].0, &names[0].1)?,
                     second: self.named(names[1].0, &names[1].1)?,
                 }))
@@ -369,7 +370,7 @@ impl<'a, 'i> Materials<'a, 'i> {
                     return Err(t.missing("bsdf", "the name of the material it masks"));
                 };
                 Material::Mask(Box::new(Mask {
-                    opacity,
+                    opacity: opacity.into(),
                     material: self.named(name.value, &name.at)?,
                 }))
             }
@@ -506,7 +507,7 @@ fn relative_ior(t: &Table, default_int: f32) -> Read<f32> {
 
 /// A conductor's complex index: `material` (one of Mitsuba's named conductors, or `"none"`,
 /// a perfect mirror) or `eta` and `k`, not both; `None` for a perfect mirror.
-fn complex_ior(t: &Table) -> Read<Option<(Rgb, Rgb)>> {
+fn complex_ior(t: &Table) -> Read<Option<(ColorValue, ColorValue)>> {
     let material = t.text("material")?;
     let given = t.has("eta") || t.has("k");
     match material {
@@ -519,7 +520,10 @@ fn complex_ior(t: &Table) -> Read<Option<(Rgb, Rgb)>> {
                 )));
             }
             NamedConductor::find(m.value)
-                .map(|c| Some(c.rgb()))
+                .map(|c| {
+                    let (eta, k) = c.rgb();
+                    Some((eta.into(), k.into()))
+                })
                 .ok_or_else(|| {
                     m.at.problem(format!(
                         "unknown conductor {:?}{}; the named conductors are {}, or \"none\"",
@@ -530,7 +534,10 @@ fn complex_ior(t: &Table) -> Read<Option<(Rgb, Rgb)>> {
                 })
         }
         _ if !given => Ok(None),
-        _ => Ok(Some((t.color("eta", [0.0; 3])?, t.color("k", [1.0; 3])?))),
+        _ => Ok(Some((
+            t.color("eta", [0.0; 3])?.into(),
+            t.color("k", [1.0; 3])?.into(),
+        ))),
     }
 }
 
@@ -624,17 +631,17 @@ fn principled(t: &Table) -> Read<Principled> {
     };
     Ok(Principled {
         base_color: albedo(t, "base_color", [0.5; 3])?,
-        roughness,
-        anisotropic,
-        metallic,
-        spec_trans,
+        roughness: roughness.into(),
+        anisotropic: anisotropic.into(),
+        metallic: metallic.into(),
+        spec_trans: spec_trans.into(),
         eta,
-        spec_tint,
-        sheen,
-        sheen_tint,
-        flatness,
-        clearcoat,
-        clearcoat_gloss,
+        spec_tint: spec_tint.into(),
+        sheen: sheen.into(),
+        sheen_tint: sheen_tint.into(),
+        flatness: flatness.into(),
+        clearcoat: clearcoat.into(),
+        clearcoat_gloss: clearcoat_gloss.into(),
         diffuse_sampling_rate: rate("diffuse_reflectance_sampling_rate")?,
         specular_sampling_rate: rate("main_specular_sampling_rate")?,
         clearcoat_sampling_rate: rate("clearcoat_sampling_rate")?,
@@ -688,9 +695,11 @@ fn read_classic_material(t: &Table) -> Read<Material> {
 }
 
 /// A reflectance: a colour with every channel in [0, 1] (more would create energy).
-fn albedo(t: &Table, name: &str, default: [f32; 3]) -> Read<Rgb> {
-    t.vector(name, Some(default))?.check_each(
-        |c| (0.0..=1.0).contains(&c),
-        "between 0 and 1 (a surface cannot reflect more light than it receives)",
-    )
+fn albedo(t: &Table, name: &str, default: [f32; 3]) -> Read<ColorValue> {
+    Ok(t.vector(name, Some(default))?
+        .check_each(
+            |c| (0.0..=1.0).contains(&c),
+            "between 0 and 1 (a surface cannot reflect more light than it receives)",
+        )?
+        .into())
 }
