@@ -8,7 +8,8 @@
 //! Tolerances: 2·10⁻⁵ relative (f32 rounding through exp, sqrt and the Fresnel terms; measured
 //! at most 2·10⁻⁶), except for the Beckmann distribution, whose exact Smith shadowing caustic
 //! evaluates where Mitsuba evaluates a rational fit of it (0.35 % at most per G1 term, so
-//! 0.7 % on f and 0.35 % on the pdf; measured at most 0.58 %).
+//! 0.7 % on f and 0.35 % on the pdf; measured at most 0.58 %), and for textures read from 8-
+//! and 16-bit images, which Mitsuba decodes from sRGB approximately (5·10⁻⁴ more).
 
 use caustic::bsdf::{BsdfContext, Lobes, TransportMode, flip_side};
 use caustic::color::Rgb;
@@ -16,6 +17,7 @@ use caustic::geometry::{Vec2, Vec3};
 use caustic::material::Material;
 use caustic::spectrum::{NamedConductor, Spectrum, SpectrumUse};
 use serde_json::Value;
+use std::path::Path;
 
 fn data() -> Value {
     let path = concat!(
@@ -42,9 +44,14 @@ fn rgb(v: &Value) -> Rgb {
 /// The `<bsdf>` element a case's parameters describe, written as a Mitsuba scene writes it.
 fn xml(spec: &Value, name: &str) -> String {
     let obj = spec.as_object().unwrap();
+    let kind = obj["type"].as_str().unwrap();
+    let tag = if ["bitmap", "checkerboard"].contains(&kind) {
+        "texture"
+    } else {
+        "bsdf"
+    };
     let mut out = format!(
-        "<bsdf type=\"{}\"{}>",
-        obj["type"].as_str().unwrap(),
+        "<{tag} type=\"{kind}\"{}>",
         if name.is_empty() {
             String::new()
         } else {
@@ -72,7 +79,7 @@ fn xml(spec: &Value, name: &str) -> String {
             other => panic!("no XML for {other}"),
         }
     }
-    out + "</bsdf>"
+    out + &format!("</{tag}>")
 }
 
 /// The material a case describes, read by caustic's Mitsuba reader from a scene that puts it
@@ -82,7 +89,8 @@ fn build(spec: &Value) -> Material {
         "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"sphere\">{}</shape></scene>",
         xml(spec, "")
     );
-    let dir = std::env::temp_dir();
+    // As if the file were in tests/reference/, where the texture files of the cases are.
+    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference"));
     let scene = caustic::io::mitsuba::parse(&scene, &dir.join("bsdf_case.xml"))
         .unwrap_or_else(|e| panic!("{e}\n{scene}"));
     let object = &scene.objects[0];
@@ -100,6 +108,16 @@ fn beckmann(spec: &Value) -> bool {
             .unwrap()
             .values()
             .any(|v| v.get("type").is_some() && v["type"] != "rgb" && beckmann(v))
+}
+
+/// Whether the case looks up an 8- or 16-bit image, whose texels Mitsuba decodes from sRGB
+/// with an approximation of the curve and keeps as half floats: up to 5·10⁻⁴ relative from
+/// caustic's exact decoding (measured in tests/reference_textures.rs).
+fn srgb_image(spec: &Value) -> bool {
+    spec.as_object().unwrap().iter().any(|(k, v)| {
+        (k == "filename" && v.as_str().is_some_and(|f| !f.ends_with(".exr")))
+            || (v.is_object() && srgb_image(v))
+    })
 }
 
 /// caustic's view of Mitsuba's local directions for `material`: a two-sided material's back
@@ -138,11 +156,15 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
         let material = build(spec);
         // Beckmann: G = G1·G1 is off Mitsuba's by up to 2 × 0.35 %, its pdf (one G1) by 0.35 %;
         // the rough plastic's tables integrate G1 and inherit the bound.
-        let (f_tol, p_tol) = if beckmann(spec) {
+        let (mut f_tol, mut p_tol) = if beckmann(spec) {
             (7.5e-3, 4e-3)
         } else {
             (2e-5, 2e-5)
         };
+        if srgb_image(spec) {
+            f_tol += 5e-4;
+            p_tol += 5e-4;
+        }
         let mut case_worst = 0.0f32;
         for e in case["evals"].as_array().unwrap() {
             let (wo, wi, back_side) = view(&material, vec3(&e["wo"]), vec3(&e["wi"]));

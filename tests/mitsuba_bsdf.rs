@@ -339,3 +339,77 @@ fn bad_bsdfs_are_errors_at_their_element() {
         &["unknown parameter `alpha`"],
     );
 }
+
+#[test]
+fn textures_on_bsdf_parameters() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference");
+    let scene = |bsdf: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n<path value=\"{dir}\"/>\n<sensor type=\"perspective\"/>\n\
+             <texture type=\"checkerboard\" id=\"checks\"><float name=\"color0\" value=\"0.1\"/></texture>\n\
+             <shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
+        )
+    };
+    let read = |bsdf: &str| {
+        let text = scene(bsdf);
+        let s = parse(&text, Path::new("test.xml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        s.material_of(&s.objects[0]).clone()
+    };
+    // A nested bitmap, found through the <path>, and a referenced checkerboard.
+    let Material::RoughConductor(c) = read(
+        r#"<bsdf type="roughconductor">
+            <texture type="bitmap" name="specular_reflectance"><string name="filename" value="textures/rgb8.png"/></texture>
+            <ref name="alpha" id="checks"/>
+        </bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(c.specular_reflectance.is_textured() && c.distribution.alpha_u.is_textured());
+    let m = read(r#"<bsdf type="diffuse"><ref name="reflectance" id="checks"/></bsdf>"#);
+    assert!(m.needs_surface());
+
+    // Bad input, each an error at its element.
+    let fail = |bsdf: &str| {
+        let text = scene(bsdf);
+        match parse(&text, Path::new("test.xml")) {
+            Ok(_) => panic!("loaded:\n{text}"),
+            Err(e) => e,
+        }
+    };
+    let e = fail(
+        r#"<bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="nowhere.png"/></texture></bsdf>"#,
+    );
+    assert_eq!(
+        e.field, "scene/shape/bsdf/texture[@name='reflectance']/string[@name='filename']",
+        "{e}"
+    );
+    assert!(
+        e.message.contains("cannot find the file") && e.message.contains("nowhere.png"),
+        "{e}"
+    );
+    assert_eq!(e.line, 6, "{e}");
+    // Parameters Mitsuba takes a number for refuse a texture.
+    for (bsdf, field) in [
+        (
+            r#"<bsdf type="roughplastic"><ref name="alpha" id="checks"/></bsdf>"#,
+            "scene/shape/bsdf/ref[@name='alpha']",
+        ),
+        (
+            r#"<bsdf type="dielectric"><ref name="int_ior" id="checks"/></bsdf>"#,
+            "scene/shape/bsdf/ref[@name='int_ior']",
+        ),
+        (
+            r#"<bsdf type="principled"><texture type="checkerboard" name="eta"/></bsdf>"#,
+            "scene/shape/bsdf/texture[@name='eta']",
+        ),
+    ] {
+        let e = fail(bsdf);
+        assert_eq!(e.field, field, "{e}");
+        assert!(e.message.contains("found <texture>"), "{e}");
+    }
+    // A texture without a name is no parameter.
+    let e = fail(r#"<bsdf type="diffuse"><texture type="checkerboard"/></bsdf>"#);
+    assert!(e.message.contains("needs a `name`"), "{e}");
+    let e = fail(r#"<bsdf type="diffuse"><texture type="noise" name="reflectance"/></bsdf>"#);
+    assert!(e.message.contains("unknown texture type \"noise\""), "{e}");
+}

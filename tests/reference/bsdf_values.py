@@ -75,16 +75,40 @@ CASES = [
                       "a": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.7, 0.1, 0.1]}},
                       "b": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.3, "material": "Au"}}),
     ("twosided_one", {"type": "twosided", "bsdf": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.2}}),
+    # Textured parameters, evaluated at the pair's uv (the file names are relative to this
+    # folder; the Rust test reads the scene from here too).
+    ("diffuse_bitmap", {"type": "diffuse", "reflectance": {"type": "bitmap", "filename": "textures/rgb8.png"}}),
+    ("plastic_bitmap", {"type": "plastic", "diffuse_reflectance": {"type": "bitmap", "filename": "textures/rgb16.png"}}),
+    ("roughplastic_bitmap", {"type": "roughplastic", "distribution": "ggx", "alpha": 0.3,
+                             "diffuse_reflectance": {"type": "bitmap", "filename": "textures/rgb8.png",
+                                                     "filter_type": "nearest"}}),
+    ("roughconductor_textured_alpha", {"type": "roughconductor", "distribution": "ggx", "material": "Au",
+                                       "alpha_u": {"type": "checkerboard", "color0": 0.05, "color1": 0.4},
+                                       "alpha_v": {"type": "bitmap", "filename": "textures/grey.exr"}}),
+    ("roughdielectric_textured", {"type": "roughdielectric", "distribution": "ggx",
+                                  "alpha": {"type": "checkerboard", "color0": 0.1, "color1": 0.3},
+                                  "specular_transmittance": {"type": "bitmap", "filename": "textures/rgb.exr"}}),
+    ("principled_textured", {"type": "principled",
+                             "base_color": {"type": "bitmap", "filename": "textures/rgb8.png"},
+                             "roughness": {"type": "checkerboard", "color0": 0.2, "color1": 0.7},
+                             "metallic": {"type": "bitmap", "filename": "textures/grey8.png"},
+                             "clearcoat": 0.5}),
+    ("blendbsdf_textured", {"type": "blendbsdf",
+                            "weight": {"type": "checkerboard", "color0": 0.2, "color1": 0.9},
+                            "a": {"type": "diffuse"},
+                            "b": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2}}),
+    ("mask_textured", {"type": "mask", "opacity": {"type": "bitmap", "filename": "textures/grey8.png"},
+                       "bsdf": {"type": "diffuse", "reflectance": {"type": "checkerboard"}}}),
 ]
 
 
-def local_frame_si(wi):
+def local_frame_si(wi, uv=(0.5, 0.5)):
     si = mi.SurfaceInteraction3f()
     si.p = mi.Point3f(0, 0, 0)
     si.n = mi.Normal3f(0, 0, 1)
     si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
     si.wi = mi.Vector3f(*wi)
-    si.uv = mi.Point2f(0.5, 0.5)
+    si.uv = mi.Point2f(*uv)
     return si
 
 
@@ -123,16 +147,36 @@ def pairs_for(bsdf, rng):
     return out
 
 
+def absolute(spec):
+    """The spec with its texture file names made absolute (for Mitsuba, run from anywhere)."""
+    out = {}
+    for k, v in spec.items():
+        if isinstance(v, dict):
+            out[k] = absolute(v)
+        elif k == "filename":
+            out[k] = str(HERE / v)
+        else:
+            out[k] = v
+    return out
+
+
+def textured(spec):
+    return any(isinstance(v, dict) and (v.get("type") in ("bitmap", "checkerboard") or textured(v))
+               for v in spec.values())
+
+
 def case_record(name, spec, rng):
-    bsdf = mi.load_dict(spec)
+    bsdf = mi.load_dict(absolute(spec))
+    vary_uv = textured(spec)
     rad = mi.BSDFContext(mi.TransportMode.Radiance)
     imp = mi.BSDFContext(mi.TransportMode.Importance)
     evals = []
     for wo, wi in pairs_for(bsdf, rng):
-        si = local_frame_si(wo)
+        uv = (rng.random(), rng.random()) if vary_uv else (0.5, 0.5)
+        si = local_frame_si(wo, uv)
         v = mi.Vector3f(*wi)
         evals.append({
-            "wo": vec(wo), "wi": vec(wi),
+            "wo": vec(wo), "wi": vec(wi), "uv": [num(uv[0]), num(uv[1])],
             "radiance": rgb(bsdf.eval(rad, si, v)),
             "importance": rgb(bsdf.eval(imp, si, v)),
             "pdf": num(bsdf.pdf(rad, si, v)),
