@@ -7,12 +7,15 @@
 //! file under `src/bsdf/`.
 
 pub use crate::bsdf::blend::Blend;
+pub use crate::bsdf::bump_map::BumpMap;
 pub use crate::bsdf::classic::ClassicMaterial;
 pub use crate::bsdf::conductor::Conductor;
 pub use crate::bsdf::dielectric::Dielectric;
 pub use crate::bsdf::diffuse::Diffuse;
 pub use crate::bsdf::mask::Mask;
 pub use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
+pub use crate::bsdf::normal_map::NormalMap;
+pub use crate::bsdf::perturbed::PerturbOptions;
 pub use crate::bsdf::plastic::Plastic;
 pub use crate::bsdf::principled::{Principled, PrincipledParts};
 pub use crate::bsdf::rough_conductor::RoughConductor;
@@ -25,7 +28,7 @@ pub use crate::bsdf::{DeltaBranch, DeltaBranches};
 use crate::bsdf::fresnel::fresnel;
 use crate::bsdf::{BsdfContext, BsdfSample, Lobes, flip_side};
 use crate::color::{Rgb, luminance};
-use crate::geometry::{Frame, SurfaceCoords, Vec3};
+use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
 
 /// How a surface responds to light.
@@ -57,6 +60,10 @@ pub enum Material {
     Mask(Box<Mask>),
     /// Different materials on the front and the back.
     TwoSided(Box<TwoSided>),
+    /// A material whose shading normal a normal map bends.
+    NormalMap(Box<NormalMap>),
+    /// A material whose shading normal a bump map (a height field) bends.
+    BumpMap(Box<BumpMap>),
 }
 
 /// How the classic (Whitted) model sees a material at one hit: a diffuse colour, a mirror and a
@@ -86,6 +93,8 @@ impl Material {
             Material::Blend(b) => b.first.lobes() | b.second.lobes(),
             Material::Mask(m) => m.material.lobes() | Lobes::PASS_THROUGH,
             Material::TwoSided(t) => t.front.lobes() | t.back.lobes(),
+            Material::NormalMap(m) => m.material.lobes(),
+            Material::BumpMap(m) => m.material.lobes(),
         }
     }
 
@@ -101,6 +110,8 @@ impl Material {
             Material::TwoSided(_) => true,
             Material::Blend(b) => b.first.two_sided() || b.second.two_sided(),
             Material::Mask(m) => m.material.two_sided(),
+            Material::NormalMap(m) => m.material.two_sided(),
+            Material::BumpMap(m) => m.material.two_sided(),
             Material::Dielectric(_)
             | Material::RoughConductor(_)
             | Material::RoughDielectric(_)
@@ -112,7 +123,8 @@ impl Material {
     }
 
     /// Whether the material needs the hit's texture coordinates and tangents to be evaluated:
-    /// a textured parameter, or an anisotropic roughness (which runs along the tangents). The
+    /// a textured parameter, an anisotropic roughness (which runs along the tangents) or a
+    /// normal or bump map (given in the tangents' frame). The
     /// frame then follows `dpdu` as Mitsuba's does ([`crate::bsdf::SurfaceFrame::for_material`]).
     pub fn needs_surface(&self) -> bool {
         match self {
@@ -155,14 +167,8 @@ impl Material {
             }
             Material::Mask(m) => m.opacity.is_textured() || m.material.needs_surface(),
             Material::TwoSided(t) => t.front.needs_surface() || t.back.needs_surface(),
+            Material::NormalMap(_) | Material::BumpMap(_) => true,
         }
-    }
-
-    /// The shading frame the material is evaluated in at a hit whose surface is `coords`, given
-    /// the frame that follows its tangents: that frame, for every material that does not bend
-    /// its normal.
-    pub fn shading_frame(&self, _coords: &SurfaceCoords, frame: Frame) -> Frame {
-        frame
     }
 
     /// Whether a one-sided material is asked from the back of a two-sided frame, in which case
@@ -201,6 +207,8 @@ impl Material {
                 let (side, ctx) = t.side(ctx);
                 side.eval(wo, wi, ctx)
             }
+            Material::NormalMap(m) => m.perturbed(wo, ctx).eval(wo, wi, ctx),
+            Material::BumpMap(m) => m.perturbed(wo, ctx).eval(wo, wi, ctx),
             _ => Rgb::ZERO,
         }
     }
@@ -231,6 +239,8 @@ impl Material {
                 let (side, ctx) = t.side(ctx);
                 side.pdf(wo, wi, ctx)
             }
+            Material::NormalMap(m) => m.perturbed(wo, ctx).pdf(wo, wi, ctx),
+            Material::BumpMap(m) => m.perturbed(wo, ctx).pdf(wo, wi, ctx),
             _ => 0.0,
         }
     }
@@ -276,6 +286,8 @@ impl Material {
                 let (side, ctx) = t.side(ctx);
                 side.sample(wo, u_lobe, u, ctx)
             }
+            Material::NormalMap(m) => m.perturbed(wo, ctx).sample(wo, u_lobe, u, ctx),
+            Material::BumpMap(m) => m.perturbed(wo, ctx).sample(wo, u_lobe, u, ctx),
             _ => None,
         }
     }
@@ -305,6 +317,8 @@ impl Material {
                 let (side, ctx) = t.side(ctx);
                 return side.delta_branches(wo, ctx);
             }
+            Material::NormalMap(m) => return m.perturbed(wo, ctx).delta_branches(wo, ctx),
+            Material::BumpMap(m) => return m.perturbed(wo, ctx).delta_branches(wo, ctx),
             Material::Diffuse(_)
             | Material::RoughConductor(_)
             | Material::RoughDielectric(_)
@@ -469,6 +483,9 @@ impl Material {
                     t.back.classic_parts(cos_i, true)
                 }
             }
+            // The classic view has no shading normal to bend: the material under the map.
+            Material::NormalMap(m) => m.material.classic_parts(cos_i, front),
+            Material::BumpMap(m) => m.material.classic_parts(cos_i, front),
         }
     }
 
@@ -516,6 +533,8 @@ impl Material {
             Material::RoughDielectric(d) => d.absorption,
             Material::Blend(b) => b.first.absorption().max(b.second.absorption()),
             Material::Mask(m) => m.material.absorption(),
+            Material::NormalMap(m) => m.material.absorption(),
+            Material::BumpMap(m) => m.material.absorption(),
             _ => Rgb::ZERO,
         }
     }

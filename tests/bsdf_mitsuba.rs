@@ -11,7 +11,7 @@
 //! 0.7 % on f and 0.35 % on the pdf; measured at most 0.58 %), and for textures read from 8-
 //! and 16-bit images, which Mitsuba decodes from sRGB approximately (5·10⁻⁴ more).
 
-use caustic::bsdf::{BsdfContext, Lobes, TransportMode, flip_side};
+use caustic::bsdf::{BsdfContext, Lobes, LocalSurface, TransportMode, flip_side};
 use caustic::color::Rgb;
 use caustic::geometry::{Vec2, Vec3};
 use caustic::material::Material;
@@ -140,6 +140,16 @@ fn uv_of(e: &Value) -> Vec2 {
     })
 }
 
+/// The surface derivatives every case was evaluated with (Mitsuba's `si.dp_du`, `si.dp_dv`,
+/// in its identity shading frame, whose normal is the geometric one).
+fn surface_of(data: &Value) -> LocalSurface {
+    LocalSurface {
+        dpdu: vec3(&data["surface"]["dp_du"]),
+        dpdv: vec3(&data["surface"]["dp_dv"]),
+        ng: Vec3::Z,
+    }
+}
+
 fn close(a: f32, b: f32, rel: f32) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()) + 1e-6
 }
@@ -148,6 +158,7 @@ fn close(a: f32, b: f32, rel: f32) -> bool {
 fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
     let data = data();
     assert_eq!(data["mitsuba"], "3.9.1");
+    let surface = surface_of(&data);
     let mut checked = 0;
     let mut worst = Vec::new();
     for case in data["cases"].as_array().unwrap() {
@@ -178,6 +189,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                     mask: Lobes::ALL,
                     back_side,
                     uv: uv_of(e),
+                    surface,
                 };
                 let ours = material.eval(wo, wi, ctx) * cos;
                 let theirs = rgb(&e[key]);
@@ -195,6 +207,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             let ctx = BsdfContext {
                 back_side,
                 uv: uv_of(e),
+                surface,
                 ..BsdfContext::RADIANCE
             };
             let pdf = material.pdf(wo, wi, ctx);
@@ -223,18 +236,28 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                 mask: Lobes::ALL,
                 back_side,
                 uv: uv_of(s),
+                surface,
             };
             let u_lobe = s["u_lobe"].as_f64().unwrap() as f32;
-            let got = material
-                .sample(wo, u_lobe, (0.5, 0.5), ctx)
-                .unwrap_or_else(|| panic!("{name}: no sample from {wo} at {u_lobe}"));
+            let sampled = material.sample(wo, u_lobe, (0.5, 0.5), ctx);
+            let weight = rgb(&s["weight"]);
+            // Mitsuba masks a sample a bump map bends below the surface by a zero weight;
+            // caustic draws none.
+            if weight.max_element() == 0.0 {
+                assert!(
+                    sampled.is_none_or(|g| g.weight.max_element() == 0.0),
+                    "{name}: {sampled:?}, Mitsuba none"
+                );
+                checked += 1;
+                continue;
+            }
+            let got = sampled.unwrap_or_else(|| panic!("{name}: no sample from {wo} at {u_lobe}"));
             assert!(got.is_delta(), "{name}: {got:?}");
             assert_eq!(got.lobe.contains(Lobes::NULL), s["null"].as_bool().unwrap());
             assert!(
                 (got.wi - want_wi).length() < 1e-5,
                 "{name}: {got:?} vs {want_wi}"
             );
-            let weight = rgb(&s["weight"]);
             assert!(
                 (got.weight - weight).abs().max_element() <= 2e-4 * weight.max_element() + 1e-6,
                 "{name} {mode:?}: weight {} vs Mitsuba {weight}",

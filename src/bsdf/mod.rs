@@ -20,6 +20,7 @@
 //! not. Every method therefore takes the [`TransportMode`].
 
 pub mod blend;
+pub mod bump_map;
 pub mod classic;
 pub mod conductor;
 pub mod dielectric;
@@ -27,6 +28,8 @@ pub mod diffuse;
 pub mod fresnel;
 pub mod mask;
 pub mod microfacet;
+pub mod normal_map;
+pub mod perturbed;
 pub mod plastic;
 pub mod principled;
 pub mod rough_conductor;
@@ -169,9 +172,9 @@ impl BsdfSample {
 /// What a BSDF is asked besides the two directions: what is transported, which of its lobes
 /// may answer (Mitsuba's `BSDFContext`; an integrator that handles the delta lobes by itself
 /// samples the others alone, with the density of that choice), and where on the surface the
-/// hit is: its texture coordinates (for textured parameters) and which side of a two-sided
-/// material it is seen from. Integrators get the last two from the hit's frame,
-/// [`SurfaceFrame::context`].
+/// hit is: its texture coordinates (for textured parameters), its surface derivatives (for bump
+/// maps) and which side of a two-sided material it is seen from. Integrators get the last
+/// three from the hit's frame, [`SurfaceFrame::context`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfContext {
     /// Radiance or importance.
@@ -185,6 +188,42 @@ pub struct BsdfContext {
     /// The hit's texture coordinates, at which textured parameters are looked up (zero where
     /// the material has none: [`Material::needs_surface`]).
     pub uv: Vec2,
+    /// The hit's surface derivatives in the local frame (a flat `u`, `v` frame where the
+    /// material needs none).
+    pub surface: LocalSurface,
+}
+
+/// The surface at a hit seen from its local shading frame (the front one, the outward shading
+/// normal as `z`, whichever side the material is seen from): `∂p/∂u`, `∂p/∂v` and the
+/// geometric normal. A bump map bends the shading normal with them, as Mitsuba's `bumpmap`
+/// does with `si.dp_du`, `si.dp_dv` and `si.n`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalSurface {
+    /// ∂p/∂u, local.
+    pub dpdu: Vec3,
+    /// ∂p/∂v, local.
+    pub dpdv: Vec3,
+    /// The geometric normal on the outside, local.
+    pub ng: Vec3,
+}
+
+impl LocalSurface {
+    /// A plane with unit derivatives along the frame's tangents and no shading normal of its
+    /// own (the context's default).
+    pub const FLAT: Self = Self {
+        dpdu: Vec3::X,
+        dpdv: Vec3::Y,
+        ng: Vec3::Z,
+    };
+
+    /// The derivatives of `coords` and the geometric normal `ng` (world space) in `frame`.
+    pub fn new(coords: &SurfaceCoords, ng: Vec3, frame: &Frame) -> Self {
+        Self {
+            dpdu: frame.to_local(coords.dpdu),
+            dpdv: frame.to_local(coords.dpdv),
+            ng: frame.to_local(ng),
+        }
+    }
 }
 
 impl Default for BsdfContext {
@@ -200,6 +239,7 @@ impl BsdfContext {
         mask: Lobes::ALL,
         back_side: false,
         uv: Vec2::ZERO,
+        surface: LocalSurface::FLAT,
     };
     /// For photon paths, every lobe.
     pub const IMPORTANCE: Self = Self {
@@ -207,10 +247,11 @@ impl BsdfContext {
         mask: Lobes::ALL,
         back_side: false,
         uv: Vec2::ZERO,
+        surface: LocalSurface::FLAT,
     };
 
     /// The same, with only the lobes in `mask`.
-    pub fn only(self, mask: Lobes) -> Self {
+    pub const fn only(self, mask: Lobes) -> Self {
         Self { mask, ..self }
     }
 
@@ -397,6 +438,9 @@ pub struct SurfaceFrame {
     pub back_side: bool,
     /// The hit's texture coordinates (zero unless the frame was made from them).
     pub uv: Vec2,
+    /// The hit's surface derivatives in the front local frame ([`LocalSurface::FLAT`] unless
+    /// the frame was made from them).
+    pub surface: LocalSurface,
 }
 
 impl SurfaceFrame {
@@ -405,14 +449,24 @@ impl SurfaceFrame {
     #[inline]
     pub fn at(hit: &Hit, wo_world: Vec3, two_sided: bool) -> Self {
         let ns = Self::shading_normal(hit);
-        Self::oriented(hit, Frame::from_normal(ns), Vec2::ZERO, wo_world, two_sided)
+        Self::oriented(
+            hit,
+            Frame::from_normal(ns),
+            Vec2::ZERO,
+            LocalSurface::FLAT,
+            wo_world,
+            two_sided,
+        )
     }
 
     /// The frame at `hit` for `material`, seen towards `wo_world`: where the material has
     /// textured parameters, an anisotropic roughness or a perturbed normal, built from the
     /// hit's texture coordinates and tangents (`surface`, asked for only then), as Mitsuba's
     /// shading frame follows `dpdu`; otherwise as [`Self::at`]. This is the frame integrators
-    /// should use: it puts the uv into [`Self::context`].
+    /// should use: it puts the uv and the surface derivatives into [`Self::context`]. A
+    /// perturbed normal (normal and bump maps) is not this frame's: the material turns its
+    /// directions into the perturbed frame itself, as Mitsuba's adapters do, so that it
+    /// composes with blends and masks and keeps Mitsuba's side tests.
     #[inline]
     pub fn for_material(
         hit: &Hit,
@@ -425,8 +479,9 @@ impl SurfaceFrame {
         }
         let coords = surface();
         let ns = Self::shading_normal(hit);
-        let frame = material.shading_frame(&coords, coords.shading_frame(ns));
-        Self::oriented(hit, frame, coords.uv, wo_world, material.two_sided())
+        let frame = coords.shading_frame(ns);
+        let local = LocalSurface::new(&coords, hit.normal, &frame);
+        Self::oriented(hit, frame, coords.uv, local, wo_world, material.two_sided())
     }
 
     /// The shading normal turned to the side of the geometric one.
@@ -442,7 +497,14 @@ impl SurfaceFrame {
     /// `frame` (about the outward shading normal) turned to the viewer for a two-sided
     /// material seen from behind.
     #[inline]
-    fn oriented(hit: &Hit, mut frame: Frame, uv: Vec2, wo_world: Vec3, two_sided: bool) -> Self {
+    fn oriented(
+        hit: &Hit,
+        mut frame: Frame,
+        uv: Vec2,
+        surface: LocalSurface,
+        wo_world: Vec3,
+        two_sided: bool,
+    ) -> Self {
         let ng = hit.normal;
         let back_side = two_sided && wo_world.dot(ng) < 0.0;
         if back_side {
@@ -453,6 +515,7 @@ impl SurfaceFrame {
             geometric: if back_side { -ng } else { ng },
             back_side,
             uv,
+            surface,
         }
     }
 
@@ -463,6 +526,7 @@ impl SurfaceFrame {
         BsdfContext {
             back_side: self.back_side,
             uv: self.uv,
+            surface: self.surface,
             ..base
         }
     }

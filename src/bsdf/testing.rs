@@ -342,13 +342,24 @@ pub fn sample_consistency(
 /// directions spread over the sphere and on sampled ones (which land in narrow lobes): the
 /// first pair that breaks it, if any.
 pub fn reciprocity(material: &dyn UnderTest, back_side: bool) -> Result<(), String> {
+    reciprocity_in(
+        material,
+        BsdfContext {
+            back_side,
+            ..BsdfContext::RADIANCE
+        },
+    )
+}
+
+/// [`reciprocity`] at the hit `base` describes (its side, uv and surface).
+pub fn reciprocity_in(material: &dyn UnderTest, base: BsdfContext) -> Result<(), String> {
     let radiance = BsdfContext {
-        back_side,
-        ..BsdfContext::RADIANCE
+        mode: crate::bsdf::TransportMode::Radiance,
+        ..base
     };
     let importance = BsdfContext {
-        back_side,
-        ..BsdfContext::IMPORTANCE
+        mode: crate::bsdf::TransportMode::Importance,
+        ..base
     };
     let mut rng = Rng::for_item(11, 83, 0);
     let mut pairs = Vec::new();
@@ -465,27 +476,35 @@ pub fn failures_at(material: &dyn UnderTest, wo: Vec3, ctx: BsdfContext, seed: u
 /// Runs every test on `material` from a range of incident angles (front side, and the back
 /// side when `back` is set) and its reciprocity; panics with every failure.
 pub fn check_material(material: &Material, back: bool) {
-    check(material, back, true);
+    check(material, back, BsdfContext::RADIANCE, true, true);
 }
 
 /// [`check_material`] but for the furnace bound, for a model that is not energy conserving by
 /// design (Mitsuba's principled adds its sheen and clearcoat on top of the base lobes, as
 /// Burley's does): every other check still applies.
 pub fn check_material_but_energy(material: &Material, back: bool) {
-    check(material, back, false);
+    check(material, back, BsdfContext::RADIANCE, false, true);
 }
 
-fn check(material: &Material, back: bool, energy: bool) {
+/// [`check_material`] at the hit `ctx` describes (its uv and surface derivatives, for
+/// textured materials and normal and bump maps), with the reciprocity test only where the
+/// model is `reciprocal` (Mitsuba's normal and bump maps are not: their side test and
+/// shadowing look at one direction only).
+pub fn check_material_in(material: &Material, back: bool, ctx: BsdfContext, reciprocal: bool) {
+    check(material, back, ctx, true, reciprocal);
+}
+
+fn check(material: &Material, back: bool, ctx: BsdfContext, energy: bool, reciprocal: bool) {
     let mut failures = Vec::new();
     for (i, &theta) in test_angles(back).iter().enumerate() {
         let wo = wo_at(theta);
-        for f in failures_at(material, wo, BsdfContext::RADIANCE, i as u64) {
+        for f in failures_at(material, wo, ctx, i as u64) {
             if energy || !f.starts_with("albedo") {
                 failures.push(format!("at θo = {theta}°: {f}"));
             }
         }
     }
-    if let Err(e) = reciprocity(material, false) {
+    if reciprocal && let Err(e) = reciprocity_in(material, ctx) {
         failures.push(e);
     }
     assert!(

@@ -34,12 +34,7 @@ const SPLIT_DEPTH: u32 = 3;
 const GATHER_SPECULAR_BOUNCES: u32 = 8;
 
 /// The BSDF's diffuse and glossy lobes only: the delta ones are followed as rays.
-const DENSITY: BsdfContext = BsdfContext {
-    mode: crate::bsdf::TransportMode::Radiance,
-    mask: Lobes::NON_DELTA,
-    back_side: false,
-    uv: crate::geometry::Vec2::ZERO,
-};
+const DENSITY: BsdfContext = BsdfContext::RADIANCE.only(Lobes::NON_DELTA);
 
 /// The photon maps the camera pass reads.
 pub struct Maps<'a> {

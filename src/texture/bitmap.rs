@@ -406,6 +406,45 @@ impl Bitmap {
         }
     }
 
+    /// The gradient of [`Self::eval_scalar`] with respect to `u` and `v`, as Mitsuba's
+    /// `eval_1_grad` computes it for a bump map: the derivative of the bilinear interpolation
+    /// of the four texels around `uv` (zero with nearest filtering, which is piecewise
+    /// constant). Like Mitsuba, a `to_uv` map enters through its transpose before the
+    /// per-axis scale by the resolution, which is the exact chain rule when the map is
+    /// diagonal or the image square.
+    pub fn eval_scalar_grad(&self, uv: Vec2) -> Vec2 {
+        if self.options.filter_type == FilterType::Nearest {
+            return Vec2::ZERO;
+        }
+        let t = if self.options.to_uv.is_identity() {
+            uv
+        } else {
+            self.options.to_uv.apply(uv)
+        };
+        let (w, h) = (self.width as i64, self.height as i64);
+        let mode = self.options.wrap_mode;
+        let (px, py) = (t.x * w as f32 - 0.5, t.y * h as f32 - 0.5);
+        let (w1x, w1y) = (px - px.floor(), py - py.floor());
+        if !(w1x.is_finite() && w1y.is_finite()) {
+            return Vec2::ZERO;
+        }
+        let (ix, iy) = (floor_index(px), floor_index(py));
+        let (x0, x1) = (wrap(ix, w, mode), wrap(ix.saturating_add(1), w, mode));
+        let (y0, y1) = (wrap(iy, h, mode), wrap(iy.saturating_add(1), h, mode));
+        let f00 = self.texel_scalar(x0, y0);
+        let f10 = self.texel_scalar(x1, y0);
+        let f01 = self.texel_scalar(x0, y1);
+        let f11 = self.texel_scalar(x1, y1);
+        // Partial derivatives with respect to the texel coordinates.
+        let dx = (1.0 - w1y) * (f10 - f00) + w1y * (f11 - f01);
+        let dy = (1.0 - w1x) * (f01 - f00) + w1x * (f11 - f10);
+        let [a, b] = self.options.to_uv.rows;
+        Vec2::new(
+            (a[0] * dx + b[0] * dy) * w as f32,
+            (a[1] * dx + b[1] * dy) * h as f32,
+        )
+    }
+
     /// The mean texel colour.
     pub fn mean(&self) -> Rgb {
         let mut sum = glam::DVec3::ZERO;
@@ -654,6 +693,37 @@ mod tests {
         });
         assert_eq!(n.eval_scalar(centre(1.49, 0.49)), 1.0);
         assert_eq!(n.eval_scalar(centre(1.51, 0.49)), 2.0);
+    }
+
+    #[test]
+    fn scalar_gradients_are_the_bilinear_slopes() {
+        // The ramp rises by 1 a texel in x (4 texels over u) and 10 in y (3 over v).
+        let b = ramp(BitmapOptions::default());
+        let g = b.eval_scalar_grad(centre(1.3, 0.6));
+        assert!((g - Vec2::new(4.0, 30.0)).length() < 1e-4, "{g}");
+        // Against a central difference of the lookup itself, inside a texel cell.
+        let at = centre(2.2, 1.7);
+        let e = 1e-3;
+        let fd = Vec2::new(
+            (b.eval_scalar(at + Vec2::new(e, 0.0)) - b.eval_scalar(at - Vec2::new(e, 0.0)))
+                / (2.0 * e),
+            (b.eval_scalar(at + Vec2::new(0.0, e)) - b.eval_scalar(at - Vec2::new(0.0, e)))
+                / (2.0 * e),
+        );
+        assert!((b.eval_scalar_grad(at) - fd).length() < 1e-2, "{fd}");
+        // A diagonal to_uv scales the slopes by its factors.
+        let scaled = ramp(BitmapOptions {
+            to_uv: UvTransform::from_matrix3([[2.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 1.0]]),
+            ..Default::default()
+        });
+        let g = scaled.eval_scalar_grad(Vec2::new(0.3, 0.2));
+        assert!((g - Vec2::new(8.0, 90.0)).length() < 1e-3, "{g}");
+        let nearest = ramp(BitmapOptions {
+            filter_type: FilterType::Nearest,
+            ..Default::default()
+        });
+        assert_eq!(nearest.eval_scalar_grad(centre(1.3, 0.6)), Vec2::ZERO);
+        assert_eq!(b.eval_scalar_grad(Vec2::new(f32::NAN, 0.5)), Vec2::ZERO);
     }
 
     #[test]

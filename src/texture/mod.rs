@@ -112,6 +112,18 @@ impl Texture {
         }
     }
 
+    /// The gradient of [`Self::eval_scalar`] in uv, as Mitsuba's `eval_1_grad` (a bump map's
+    /// slopes): a bitmap's bilinear slopes; a checkerboard is flat almost everywhere (Mitsuba
+    /// has no gradient for it, and caustic's reader refuses it under a bump map as Mitsuba
+    /// does).
+    #[inline]
+    pub fn eval_scalar_grad(&self, uv: Vec2) -> Vec2 {
+        match self {
+            Texture::Bitmap(b) => b.eval_scalar_grad(uv),
+            Texture::Checkerboard(_) => Vec2::ZERO,
+        }
+    }
+
     /// The mean colour over the unit square of uv (for a bitmap, of its texels; Mitsuba's
     /// `mean` is its luminance), for estimates such as an emitter's power.
     pub fn mean(&self) -> Rgb {

@@ -99,7 +99,51 @@ CASES = [
                             "b": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2}}),
     ("mask_textured", {"type": "mask", "opacity": {"type": "bitmap", "filename": "textures/grey8.png"},
                        "bsdf": {"type": "diffuse", "reflectance": {"type": "checkerboard"}}}),
+    # Normal and bump maps (their images are written by this script, below), over smooth,
+    # rough, two-sided and transmitting BSDFs, with and without Mitsuba's two switches.
+    ("normalmap_diffuse", {"type": "normalmap",
+                           "normalmap": {"type": "bitmap", "filename": "textures/normals8.png", "raw": True, "format": "variant"},
+                           "bsdf": {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.8, 0.5, 0.2]}}}),
+    ("normalmap_roughconductor_switches_off", {"type": "normalmap", "flip_invalid_normals": False, "use_shadowing_function": False,
+                                               "normalmap": {"type": "bitmap", "filename": "textures/normals8.png", "raw": True,
+                                                             "format": "variant"},
+                                               "bsdf": {"type": "roughconductor", "distribution": "ggx", "alpha": 0.25, "material": "Au"}}),
+    ("normalmap_dielectric", {"type": "normalmap",
+                              "normalmap": {"type": "bitmap", "filename": "textures/normals8.png", "raw": True, "format": "variant"},
+                              "bsdf": {"type": "dielectric", "int_ior": 1.5, "ext_ior": 1.0}}),
+    ("normalmap_twosided_plastic", {"type": "normalmap",
+                                    "normalmap": {"type": "bitmap", "filename": "textures/normals8.png", "raw": True, "format": "variant"},
+                                    "bsdf": {"type": "twosided", "bsdf": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.3}}}),
+    ("bumpmap_roughplastic", {"type": "bumpmap", "scale": 0.3,
+                              "bumpmap": {"type": "bitmap", "filename": "textures/heights8.png", "raw": True, "format": "variant"},
+                              "bsdf": {"type": "roughplastic", "distribution": "ggx", "alpha": 0.2,
+                                       "diffuse_reflectance": {"type": "rgb", "value": [0.2, 0.4, 0.7]}}}),
+    ("bumpmap_conductor_no_shadowing", {"type": "bumpmap", "scale": 0.08, "use_shadowing_function": False,
+                                        "bumpmap": {"type": "bitmap", "filename": "textures/heights8.png", "raw": True, "format": "variant"},
+                                        "bsdf": {"type": "conductor", "material": "Cu"}}),
+    ("twosided_bumpmap_diffuse", {"type": "twosided",
+                                  "bsdf": {"type": "bumpmap", "scale": 0.3,
+                                           "bumpmap": {"type": "bitmap", "filename": "textures/grey.exr"},
+                                           "bsdf": {"type": "diffuse"}}}),
 ]
+
+# The tangents every case is evaluated with: unequal and not orthogonal, so that a bump map's
+# use of them is seen (the other BSDFs ignore them).
+DP_DU = [0.8, 0.3, 0.0]
+DP_DV = [-0.2, 1.1, 0.0]
+
+
+def write_maps():
+    """The normal and height maps of the cases: gentle bumps, as real maps are."""
+    import numpy as np
+    out = HERE / "textures"
+    y, x = np.mgrid[0:8, 0:8] / 8.0
+    n = np.stack([0.35 * np.sin(2 * np.pi * x), 0.3 * np.cos(2 * np.pi * (x + y)), np.ones_like(x)], axis=-1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    mi.Bitmap(np.round((n + 1) / 2 * 255).astype(np.uint8)).write(str(out / "normals8.png"))
+    y, x = np.mgrid[0:16, 0:16] / 16.0
+    h = 0.5 + 0.25 * np.sin(2 * np.pi * x) * np.cos(4 * np.pi * y) + 0.2 * np.sin(2 * np.pi * (x + 2 * y))
+    mi.Bitmap(np.round(h * 255).astype(np.uint8)[..., None]).write(str(out / "heights8.png"))
 
 
 def local_frame_si(wi, uv=(0.5, 0.5)):
@@ -107,6 +151,8 @@ def local_frame_si(wi, uv=(0.5, 0.5)):
     si.p = mi.Point3f(0, 0, 0)
     si.n = mi.Normal3f(0, 0, 1)
     si.sh_frame = mi.Frame3f(mi.Vector3f(1, 0, 0), mi.Vector3f(0, 1, 0), mi.Vector3f(0, 0, 1))
+    si.dp_du = mi.Vector3f(*DP_DU)
+    si.dp_dv = mi.Vector3f(*DP_DV)
     si.wi = mi.Vector3f(*wi)
     si.uv = mi.Point2f(*uv)
     return si
@@ -186,12 +232,14 @@ def case_record(name, spec, rng):
         wo = sph(theta_o, 35.0)
         for u_lobe in [0.01, 0.05, 0.3, 0.6, 0.95]:
             u = [rng.random(), rng.random()]
+            # Textured cases (normal maps over delta BSDFs) are sampled at a varying uv too.
+            uv = (rng.random(), rng.random()) if vary_uv and name.startswith(("normalmap", "bumpmap")) else (0.5, 0.5)
             for mode, ctx in [("radiance", rad), ("importance", imp)]:
-                s, w = bsdf.sample(ctx, local_frame_si(wo), u_lobe, mi.Point2f(*u))
+                s, w = bsdf.sample(ctx, local_frame_si(wo, uv), u_lobe, mi.Point2f(*u))
                 if not mi.has_flag(s.sampled_type, mi.BSDFFlags.Delta) or float(s.pdf) == 0.0:
                     continue
                 samples.append({
-                    "wo": vec(wo), "u_lobe": u_lobe, "mode": mode,
+                    "wo": vec(wo), "u_lobe": u_lobe, "mode": mode, "uv": [num(uv[0]), num(uv[1])],
                     "wi": vec(s.wo),
                     "weight": rgb(w), "pdf": num(s.pdf),
                     "null": bool(mi.has_flag(s.sampled_type, mi.BSDFFlags.Null)),
@@ -236,11 +284,13 @@ def spectra():
 
 
 def main():
+    write_maps()
     rng = random.Random(20261216)
     data = {
         "about": __doc__.strip().splitlines()[0],
         "mitsuba": mi.__version__,
         "variant": mi.variant(),
+        "surface": {"dp_du": DP_DU, "dp_dv": DP_DV},
         "cases": [case_record(name, spec, rng) for name, spec in CASES],
         "named_conductors": named_conductors(),
         "spectra": spectra(),

@@ -8,12 +8,12 @@ use crate::bsdf::microfacet::Roughness;
 use crate::bsdf::principled::eta_from_specular;
 use crate::color::Rgb;
 use crate::material::{
-    Blend, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet, MicrofacetKind, Plastic,
-    Principled, PrincipledParts, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric,
-    TwoSided,
+    Blend, BumpMap, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet, MicrofacetKind,
+    NormalMap, PerturbOptions, Plastic, Principled, PrincipledParts, RoughConductor,
+    RoughDielectric, RoughPlastic, ThinDielectric, TwoSided,
 };
 use crate::spectrum::{NamedConductor, SpectrumUse};
-use crate::texture::{ColorValue, ScalarValue, Textured};
+use crate::texture::{Channels, ColorValue, ScalarValue, Texture, Textured};
 
 /// Mitsuba's named indices of refraction (`include/mitsuba/render/ior.h`), matched without
 /// regard to case.
@@ -277,20 +277,14 @@ impl Reader {
                 "blendbsdf",
                 "mask",
                 "twosided",
+                "normalmap",
+                "bumpmap",
             ],
             &[
                 (
                     "principledthin",
                     "caustic has no thin principled BSDF (\"principled\" and \"thindielectric\" \
                      are supported)",
-                ),
-                (
-                    "bumpmap",
-                    "caustic has no bump maps yet (they need textures)",
-                ),
-                (
-                    "normalmap",
-                    "caustic has no normal maps yet (they need textures)",
                 ),
                 ("null", "caustic has no invisible surfaces"),
                 ("measured", "caustic has no measured materials"),
@@ -301,10 +295,11 @@ impl Reader {
                 ("circular", "caustic does not trace polarisation"),
             ],
         )?;
-        let nested: &[&str] = if ["twosided", "blendbsdf", "mask"].contains(&kind) {
-            &["bsdf"]
-        } else {
-            &[]
+        let nested: &[&str] = match kind {
+            "twosided" | "blendbsdf" | "mask" | "normalmap" => &["bsdf"],
+            // Mitsuba's bump map takes its height field as a nested texture of any name.
+            "bumpmap" => &["bsdf", "texture"],
+            _ => &[],
         };
         let props = Props::read(el, nested)?;
         let material = match kind {
@@ -466,10 +461,100 @@ impl Reader {
                     material: self.nested_material(inner)?,
                 }))
             }
+            "normalmap" | "bumpmap" => self.perturbed(kind, &el, &props)?,
             _ => self.two_sided(&el, &props)?,
         };
         props.finish()?;
         Ok(material)
+    }
+
+    /// Mitsuba's `normalmap` (an RGB texture named `normalmap`) and `bumpmap` (one nested
+    /// texture of any name, a bitmap, and its `scale`), each over one nested BSDF, with the
+    /// switches they share.
+    fn perturbed(&mut self, kind: &str, el: &El, props: &Props) -> Read<Material> {
+        let (bsdfs, textures): (Vec<Nested>, Vec<Nested>) =
+            props.nested.iter().partition(|n| n.obj.tag() == "bsdf");
+        let inner = match bsdfs.as_slice() {
+            [one] => *one,
+            [_, second, ..] => {
+                return Err(second
+                    .site
+                    .problem(format!("a {kind:?} holds one <bsdf>; this is a second")));
+            }
+            [] => {
+                return Err(el.problem(format!(
+                    "a {kind:?} needs the <bsdf> whose shading normal it bends"
+                )));
+            }
+        };
+        let options = PerturbOptions {
+            flip_invalid_normals: props
+                .boolean("flip_invalid_normals")?
+                .is_none_or(|(b, _)| b),
+            shadowing: props
+                .boolean("use_shadowing_function")?
+                .is_none_or(|(b, _)| b),
+        };
+        if kind == "normalmap" {
+            let Some((texture_el, loc)) = props.texture("normalmap") else {
+                if let Some(p) = props.value("normalmap") {
+                    return Err(p.el.problem(format!(
+                        "`normalmap` must be a <texture> (an RGB \"bitmap\" of normals), found {}",
+                        p.val.kind()
+                    )));
+                }
+                return Err(props.missing("texture", "normalmap").problem(
+                    "a \"normalmap\" needs its `normalmap` <texture> (an RGB \"bitmap\" whose \
+                     colours encode the normals)",
+                ));
+            };
+            let normals = self.texture(texture_el)?;
+            let rgb = matches!(&*normals, Texture::Bitmap(b) if b.channels() == Channels::Rgb);
+            if !rgb {
+                return Err(loc.problem(
+                    "the `normalmap` texture must be an RGB \"bitmap\" (Mitsuba reads the normal \
+                     from its three channels; a one-channel image or a \"checkerboard\" has \
+                     none)",
+                ));
+            }
+            return Ok(Material::NormalMap(Box::new(NormalMap {
+                normals,
+                material: self.nested_material(inner)?,
+                options,
+            })));
+        }
+        let mut given: Vec<(El, Loc)> = props.textures_of_any_name();
+        given.extend(textures.iter().map(|n| (n.obj, n.site.loc())));
+        let (texture_el, loc) = match given.as_slice() {
+            [one] => one.clone(),
+            [_, (_, second), ..] => {
+                return Err(second.problem(
+                    "a \"bumpmap\" takes one <texture> (its height field); this is a second",
+                ));
+            }
+            [] => {
+                return Err(
+                    el.problem("a \"bumpmap\" needs a nested <texture> (a \"bitmap\" of heights)")
+                );
+            }
+        };
+        let heights = self.texture(texture_el)?;
+        if !matches!(&*heights, Texture::Bitmap(_)) {
+            return Err(loc.problem(
+                "a \"bumpmap\" needs the slopes of its height field, which only a \"bitmap\" \
+                 has (Mitsuba gives no gradient for a \"checkerboard\")",
+            ));
+        }
+        let scale = match props.float("scale")? {
+            None => 1.0,
+            Some((v, loc)) => check(v, &loc, f32::is_finite, "a finite number")?,
+        };
+        Ok(Material::BumpMap(Box::new(BumpMap {
+            heights,
+            scale,
+            material: self.nested_material(inner)?,
+            options,
+        })))
     }
 
     /// Mitsuba's `twosided`: one nested BSDF for both sides, or a front and a back one; none

@@ -621,6 +621,19 @@ impl<'a> Props<'a> {
         Some((texture, p.loc()))
     }
 
+    /// Every `<texture>` given as a named property, whatever its name (Mitsuba's `bumpmap`
+    /// takes its height field by kind, not by name), each marked used.
+    pub fn textures_of_any_name(&self) -> Vec<(El<'a>, Loc)> {
+        self.props
+            .iter()
+            .filter_map(|p| {
+                let texture = p.texture?;
+                p.used.set(true);
+                Some((texture, p.loc()))
+            })
+            .collect()
+    }
+
     /// A `<transform>`.
     pub fn transform(&self, name: &'static str) -> Read<Option<(Affine3A, Loc)>> {
         let Some(p) = self.get(name) else {

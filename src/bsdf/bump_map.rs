@@ -1,0 +1,166 @@
+//! A bump map (Mitsuba's `bumpmap`): a nested material whose shading normal is bent by the
+//! slopes of a height field, a scalar texture. As in Mitsuba the surface's own derivatives
+//! `∂p/∂u`, `∂p/∂v` keep their tangential parts and get the height's slopes (times `scale`)
+//! as their normal parts; the bent normal is their cross product, turned to the geometric
+//! normal's side. The derivative of the base normal is left out, as Mitsuba leaves it out, so a
+//! constant offset of the heights changes nothing. The shared work (frame, side tests,
+//! shadowing) is [`super::perturbed`]'s.
+//!
+//! | Mitsuba parameter | here |
+//! | --- | --- |
+//! | nested `<texture>` (a `bitmap`; its slopes are [`Texture::eval_scalar_grad`]) | [`BumpMap::heights`] |
+//! | `scale` (1) | [`BumpMap::scale`] |
+//! | nested `<bsdf>` | [`BumpMap::material`] |
+//! | `flip_invalid_normals` (true) | [`PerturbOptions::flip_invalid_normals`] |
+//! | `use_shadowing_function` (true) | [`PerturbOptions::shadowing`] |
+
+use super::BsdfContext;
+use super::perturbed::{PerturbOptions, Perturbed};
+use crate::geometry::Vec3;
+use crate::material::Material;
+use crate::texture::Texture;
+use std::sync::Arc;
+
+/// A material under a bump map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BumpMap {
+    /// The height field.
+    pub heights: Arc<Texture>,
+    /// What the slopes are multiplied by.
+    pub scale: f32,
+    /// The material whose frame the map bends.
+    pub material: Material,
+    /// Mitsuba's switches.
+    pub options: PerturbOptions,
+}
+
+impl BumpMap {
+    /// The bent normal at the hit, in the local frame (not normalised).
+    #[inline]
+    pub fn perturbation(&self, ctx: BsdfContext) -> Vec3 {
+        let slope = self.heights.eval_scalar_grad(ctx.uv) * self.scale;
+        let s = ctx.surface;
+        let dpdu = Vec3::new(s.dpdu.x, s.dpdu.y, slope.x);
+        let dpdv = Vec3::new(s.dpdv.x, s.dpdv.y, slope.y);
+        let n = dpdu.cross(dpdv);
+        if s.ng.dot(n) < 0.0 { -n } else { n }
+    }
+
+    /// The nested material in the perturbed frame, for light leaving towards `wo`.
+    #[inline]
+    pub fn perturbed(&self, wo: Vec3, ctx: BsdfContext) -> Perturbed<'_> {
+        Perturbed::new(
+            &self.material,
+            self.perturbation(ctx),
+            wo,
+            ctx,
+            self.options,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::LocalSurface;
+    use crate::bsdf::testing::check_material_in;
+    use crate::color::Rgb;
+    use crate::geometry::Vec2;
+    use crate::material::{Diffuse, Microfacet, MicrofacetKind, RoughPlastic};
+    use crate::texture::{Bitmap, BitmapOptions, Channels};
+
+    /// A 4 × 4 height field, a bump in the middle.
+    fn heights() -> Arc<Texture> {
+        let texels = (0..16)
+            .map(|i| {
+                let (x, y) = ((i % 4) as f32 - 1.5, (i / 4) as f32 - 1.5);
+                0.05 * (-(x * x + y * y) / 2.0).exp()
+            })
+            .collect();
+        Arc::new(Texture::Bitmap(
+            Bitmap::from_texels(4, 4, Channels::Grey, texels, &BitmapOptions::default()).unwrap(),
+        ))
+    }
+
+    fn bumped(material: Material, scale: f32) -> BumpMap {
+        BumpMap {
+            heights: heights(),
+            scale,
+            material,
+            options: PerturbOptions::default(),
+        }
+    }
+
+    #[test]
+    fn the_bent_normal_follows_the_slopes() {
+        let b = bumped(
+            Material::Diffuse(Diffuse {
+                reflectance: Rgb::splat(0.5).into(),
+                two_sided: false,
+            }),
+            2.0,
+        );
+        let uv = Vec2::new(0.3, 0.55);
+        let ctx = BsdfContext {
+            uv,
+            ..BsdfContext::RADIANCE
+        };
+        let g = b.heights.eval_scalar_grad(uv) * 2.0;
+        assert!(g.length() > 0.01, "{g}");
+        // On a flat unit frame: the height field's normal (−∂h/∂u, −∂h/∂v, 1).
+        let n = b.perturbation(ctx);
+        assert!((n - Vec3::new(-g.x, -g.y, 1.0)).length() < 1e-6, "{n}");
+        // Stretching the surface along u (∂p/∂u twice as long) halves the tilt along u.
+        let stretched = BsdfContext {
+            surface: LocalSurface {
+                dpdu: Vec3::X * 2.0,
+                ..LocalSurface::FLAT
+            },
+            ..ctx
+        };
+        let n2 = b.perturbation(stretched).normalize();
+        assert!((n2 - Vec3::new(-g.x / 2.0, -g.y, 1.0).normalize()).length() < 1e-6);
+        // Seen against the geometric normal the cross product turns to its side.
+        let flipped = BsdfContext {
+            surface: LocalSurface {
+                dpdv: -Vec3::Y,
+                ..LocalSurface::FLAT
+            },
+            ..ctx
+        };
+        assert!(b.perturbation(flipped).z > 0.0);
+    }
+
+    #[test]
+    fn bump_mapped_materials_pass_every_test() {
+        let plastic = Material::RoughPlastic(Box::new(RoughPlastic::new(
+            Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.3),
+            Rgb::new(0.2, 0.5, 0.8),
+            Rgb::ONE,
+            1.5,
+            false,
+        )));
+        let diffuse = Material::Diffuse(Diffuse {
+            reflectance: Rgb::splat(0.8).into(),
+            two_sided: true,
+        });
+        for (material, uv) in [
+            (plastic, Vec2::new(0.3, 0.55)),
+            (diffuse, Vec2::new(0.7, 0.2)),
+        ] {
+            let m = Material::BumpMap(Box::new(bumped(material, 4.0)));
+            let ctx = BsdfContext {
+                uv,
+                ..BsdfContext::RADIANCE
+            };
+            assert!(
+                Vec3::Z.dot(match &m {
+                    Material::BumpMap(b) => b.perturbation(ctx).normalize(),
+                    _ => unreachable!(),
+                }) < 0.99,
+                "the test normal is bent"
+            );
+            check_material_in(&m, true, ctx, false);
+        }
+    }
+}
