@@ -1,8 +1,9 @@
 //! The BSDFs rendered against Mitsuba 3: the scenes `tests/reference/bsdf_*.xml` (every BSDF of
-//! Mitsuba's that caustic has, seen directly and lit by area lights) rendered by caustic's
-//! progressive integrator and compared with Mitsuba's renders of the same files (`path` for
-//! surfaces seen through their glossy and delta lobes, `ptracer` for the rough glass's caustic;
-//! made by `tests/reference/make_references.sh`, noise in their JSON).
+//! Mitsuba's that caustic has, normal and bump maps among them, seen directly and lit by area
+//! lights) rendered by caustic's progressive integrator and compared with Mitsuba's renders of
+//! the same files (`path` for surfaces seen through their glossy and delta lobes, `ptracer` for
+//! the rough glass's caustic; made by `tests/reference/make_references.sh`, noise in their
+//! JSON).
 //!
 //! As in `tests/validation.rs`: two renders with different seeds, their mean compared over the
 //! pixels the reference can see (a `ptracer` reference is black where the camera sees a
@@ -119,5 +120,17 @@ fn rough_glass_and_a_pane_match_mitsuba() {
         name: "bsdf_glass",
         passes: 64,
         light_traced: true,
+    });
+}
+
+/// Normal-mapped rough plastic and gold, bump-mapped diffuse and plastic spheres, and a
+/// two-sided bump-mapped tile.
+#[test]
+#[ignore]
+fn normal_and_bump_maps_match_mitsuba() {
+    check(&Case {
+        name: "bsdf_bumps",
+        passes: 64,
+        light_traced: false,
     });
 }

@@ -413,3 +413,124 @@ fn textures_on_bsdf_parameters() {
     let e = fail(r#"<bsdf type="diffuse"><texture type="noise" name="reflectance"/></bsdf>"#);
     assert!(e.message.contains("unknown texture type \"noise\""), "{e}");
 }
+
+#[test]
+fn normal_and_bump_maps_read_as_mitsuba_writes_them() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference");
+    let scene = |bsdf: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n<path value=\"{dir}\"/>\n<sensor type=\"perspective\"/>\n\
+             <texture type=\"bitmap\" id=\"heights\"><string name=\"filename\" value=\"textures/heights8.png\"/></texture>\n\
+             <shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
+        )
+    };
+    let read = |bsdf: &str| {
+        let text = scene(bsdf);
+        let s = parse(&text, Path::new("test.xml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        s.material_of(&s.objects[0]).clone()
+    };
+    // Mitsuba's documentation's forms: the normal map by name, the height field nested with
+    // any name, or none, or referenced; Mitsuba's defaults.
+    let Material::NormalMap(n) = read(
+        r#"<bsdf type="normalmap">
+            <texture name="normalmap" type="bitmap"><boolean name="raw" value="true"/><string name="filename" value="textures/normals8.png"/></texture>
+            <bsdf type="roughplastic"/>
+        </bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(matches!(n.material, Material::RoughPlastic(_)));
+    assert_eq!(n.options, PerturbOptions::default());
+    assert!(n.options.flip_invalid_normals && n.options.shadowing);
+    for texture in [
+        r#"<texture name="arbitrary" type="bitmap"><string name="filename" value="textures/heights8.png"/></texture>"#,
+        r#"<texture type="bitmap"><string name="filename" value="textures/heights8.png"/></texture>"#,
+        r#"<ref id="heights"/>"#,
+        r#"<ref name="bumpmap" id="heights"/>"#,
+    ] {
+        let Material::BumpMap(b) = read(&format!(
+            r#"<bsdf type="bumpmap">{texture}<float name="scale" value="0.25"/><boolean name="use_shadowing_function" value="false"/><bsdf type="diffuse"/></bsdf>"#
+        )) else {
+            panic!("{texture}")
+        };
+        assert_eq!(b.scale, 0.25);
+        assert!(!b.options.shadowing && b.options.flip_invalid_normals);
+        assert!(matches!(b.material, Material::Diffuse(_)));
+    }
+    let m = read(
+        r#"<bsdf type="twosided"><bsdf type="bumpmap"><ref id="heights"/><bsdf type="diffuse"/></bsdf></bsdf>"#,
+    );
+    assert!(m.two_sided() && m.needs_surface(), "{m:?}");
+
+    // Bad input, each an error at its element.
+    let fail = |bsdf: &str| {
+        let text = scene(bsdf);
+        match parse(&text, Path::new("test.xml")) {
+            Ok(_) => panic!("loaded:\n{text}"),
+            Err(e) => e,
+        }
+    };
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            r#"<bsdf type="normalmap"><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/texture[@name='normalmap']",
+            "needs its `normalmap`",
+        ),
+        (
+            r#"<bsdf type="normalmap"><rgb name="normalmap" value="0.5, 0.5, 1"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/rgb[@name='normalmap']",
+            "must be a <texture>",
+        ),
+        (
+            r#"<bsdf type="normalmap"><ref name="normalmap" id="heights"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/ref[@name='normalmap']",
+            "must be an RGB",
+        ),
+        (
+            r#"<bsdf type="normalmap"><texture name="normalmap" type="checkerboard"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/texture[@name='normalmap']",
+            "must be an RGB",
+        ),
+        (
+            r#"<bsdf type="normalmap"><texture name="normalmap" type="bitmap"><string name="filename" value="textures/normals8.png"/></texture></bsdf>"#,
+            "scene/shape/bsdf",
+            "needs the <bsdf>",
+        ),
+        (
+            r#"<bsdf type="normalmap"><texture name="normalmap" type="bitmap"><string name="filename" value="textures/no_such_map.png"/></texture><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/texture[@name='normalmap']/string[@name='filename']",
+            "no_such_map.png",
+        ),
+        (
+            r#"<bsdf type="bumpmap"><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf",
+            "needs a nested <texture>",
+        ),
+        (
+            r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/texture",
+            "only a \"bitmap\" has",
+        ),
+        (
+            r#"<bsdf type="bumpmap"><ref id="heights"/><ref id="heights"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/ref[2]",
+            "this is a second",
+        ),
+        (
+            r#"<bsdf type="bumpmap"><ref id="heights"/><bsdf type="diffuse"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/bsdf[2]",
+            "this is a second",
+        ),
+        (
+            r#"<bsdf type="bumpmap"><ref id="heights"/><float name="strength" value="2"/><bsdf type="diffuse"/></bsdf>"#,
+            "scene/shape/bsdf/float[@name='strength']",
+            "unknown parameter `strength`",
+        ),
+    ];
+    for (bsdf, field, words) in cases {
+        let e = fail(bsdf);
+        assert_eq!(&e.field, field, "{e}");
+        assert!(e.message.contains(words), "`{words}` not in: {e}");
+        assert_eq!(e.line, 6, "{e}");
+    }
+}

@@ -259,6 +259,17 @@ fn the_parameters_scene_needs_its_parameters() {
 }
 
 #[test]
+fn every_bsdf_renders() {
+    // Every BSDF, textures on their parameters, normal and bump maps, from an included library
+    // whose images the scene's <path> finds; `$bump` set on the command line.
+    render(
+        "materials.xml",
+        &["-D", "spp=1", "-D", "bump=0.2"],
+        (40, 24),
+    );
+}
+
+#[test]
 fn every_scene_of_the_suite_is_rendered_by_a_test() {
     let mut scenes: Vec<String> = std::fs::read_dir(suite())
         .unwrap()
@@ -268,6 +279,12 @@ fn every_scene_of_the_suite_is_rendered_by_a_test() {
     scenes.sort();
     assert_eq!(
         scenes,
-        ["box.xml", "instances.xml", "parameters.xml", "thinlens.xml"]
+        [
+            "box.xml",
+            "instances.xml",
+            "materials.xml",
+            "parameters.xml",
+            "thinlens.xml"
+        ]
     );
 }
