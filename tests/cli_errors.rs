@@ -154,3 +154,54 @@ fn a_tiny_render_succeeds_and_leaves_only_the_image() {
     names.sort();
     assert_eq!(names, ["out.png", "tiny.toml"]);
 }
+
+/// The BSDF side of a Mitsuba scene on bad input (issue 9): a missing texture file, an unknown
+/// named material, a texture on a parameter that takes none; each exit 2 naming the file,
+/// line and element, no image written.
+#[test]
+fn bad_mitsuba_materials_name_file_line_and_element() {
+    let dir = scratch("mitsuba-materials");
+    let cases = [
+        (
+            r#"<bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="missing.png"/></texture></bsdf>"#,
+            vec![
+                "scene.xml:4:",
+                "texture[@name='reflectance']",
+                "missing.png",
+            ],
+        ),
+        (
+            r#"<bsdf type="roughconductor"><string name="material" value="Gold"/></bsdf>"#,
+            vec![
+                "scene.xml:4:",
+                "string[@name='material']",
+                "unknown conductor \"Gold\"",
+            ],
+        ),
+        (
+            r#"<bsdf type="dielectric"><texture type="checkerboard" name="int_ior"/></bsdf>"#,
+            vec![
+                "scene.xml:4:",
+                "texture[@name='int_ior']",
+                "found <texture>",
+            ],
+        ),
+        (
+            r#"<bsdf type="bumpmap"><texture type="checkerboard"/><bsdf type="diffuse"/></bsdf>"#,
+            vec!["scene.xml:4:", "bsdf/texture", "checkerboard"],
+        ),
+    ];
+    for (bsdf, words) in cases {
+        let scene = dir.join("scene.xml");
+        std::fs::write(
+            &scene,
+            format!(
+                "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
+            ),
+        )
+        .unwrap();
+        let output = dir.join("out.exr");
+        let out = render(&scene, &output, &[]);
+        assert_rejected(&out, &output, &words);
+    }
+}
