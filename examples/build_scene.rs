@@ -25,15 +25,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let materials = vec![
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.6),
+            reflectance: Rgb::splat(0.6).into(),
             two_sided: false,
         }),
         Material::Dielectric(Dielectric {
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         }),
     ];
     let scene = Scene {

@@ -30,7 +30,7 @@ const SCATTERING: Lobes = Lobes::NON_DELTA.union(Lobes::DELTA);
 impl Mask {
     /// The opacity at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
-    fn opacity(&self, ctx: BsdfContext) -> f32 {
+    fn opacity_at(&self, ctx: BsdfContext) -> f32 {
         self.opacity.eval(ctx.uv).clamp(0.0, 1.0)
     }
 
@@ -41,7 +41,7 @@ impl Mask {
         let through = mask.contains(Lobes::PASS_THROUGH);
         let nested = mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY | Lobes::DELTA);
         match (nested, through) {
-            (true, true) => self.opacity(ctx),
+            (true, true) => self.opacity_at(ctx),
             (true, false) => 1.0,
             (false, _) => 0.0,
         }
@@ -49,7 +49,7 @@ impl Mask {
 
     /// `opacity · f_nested`.
     pub fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
-        self.material.eval(wo, wi, ctx) * self.opacity(ctx)
+        self.material.eval(wo, wi, ctx) * self.opacity_at(ctx)
     }
 
     /// The density of the nested lobes as [`Self::sample`] draws them.
@@ -70,7 +70,7 @@ impl Mask {
         ctx: BsdfContext,
     ) -> Option<BsdfSample> {
         let p = self.nested_probability(ctx);
-        let opacity = self.opacity(ctx);
+        let opacity = self.opacity_at(ctx);
         if u_lobe < p {
             let mut s = self.material.sample(
                 wo,
@@ -96,7 +96,7 @@ impl Mask {
 
     /// The nested material's delta directions, weighted by the opacity, and straight through.
     pub fn branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
-        let opacity = self.opacity(ctx);
+        let opacity = self.opacity_at(ctx);
         let mut out = DeltaBranches::new();
         out.extend_scaled(&self.material.delta_branches(wo, ctx), opacity, |d| d);
         out.push(DeltaBranch {
