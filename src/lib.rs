@@ -41,4 +41,5 @@ pub mod render;
 pub mod sampling;
 pub mod scene;
 pub mod scenes;
+pub mod spectrum;
 pub mod texture;

@@ -642,7 +642,7 @@ fn shapes_default_to_a_one_sided_grey_diffuse() {
     assert_eq!(
         scene.materials[0],
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5),
+            reflectance: Rgb::splat(0.5).into(),
             two_sided: false
         })
     );
@@ -678,7 +678,7 @@ fn bsdfs_and_their_defaults() {
     );
     let diffuse = |r: Rgb| {
         Material::Diffuse(Diffuse {
-            reflectance: r,
+            reflectance: r.into(),
             two_sided: false,
         })
     };
@@ -693,14 +693,14 @@ fn bsdfs_and_their_defaults() {
             int_ior: 1.5046,
             ext_ior: 1.000277,
             absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE,
-            specular_transmittance: Rgb::ONE,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
         })
     );
     assert_eq!(
         *material_of(&scene, 5),
         Material::Conductor(Conductor {
-            reflectance: Rgb::ONE,
+            reflectance: Rgb::ONE.into(),
             complex_ior: None,
             two_sided: false
         })
@@ -708,7 +708,7 @@ fn bsdfs_and_their_defaults() {
     assert_eq!(
         *material_of(&scene, 6),
         Material::Conductor(Conductor {
-            reflectance: Rgb::new(0.9, 0.8, 0.7),
+            reflectance: Rgb::new(0.9, 0.8, 0.7).into(),
             complex_ior: None,
             two_sided: false
         })
@@ -716,8 +716,11 @@ fn bsdfs_and_their_defaults() {
     let Material::Dielectric(tinted) = material_of(&scene, 7) else {
         panic!("shape 7 is a dielectric");
     };
-    assert_eq!(tinted.specular_reflectance, Rgb::ONE);
-    assert_eq!(tinted.specular_transmittance, Rgb::new(0.2, 1.0, 0.2));
+    assert_eq!(tinted.specular_reflectance, Rgb::ONE.into());
+    assert_eq!(
+        tinted.specular_transmittance,
+        Rgb::new(0.2, 1.0, 0.2).into()
+    );
 }
 
 #[test]
@@ -769,14 +772,14 @@ fn twosided_wraps_a_diffuse_or_a_conductor() {
     assert_eq!(
         *material_of(&scene, 0),
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.8),
+            reflectance: Rgb::splat(0.8).into(),
             two_sided: true
         })
     );
     assert_eq!(
         *material_of(&scene, 1),
         Material::Conductor(Conductor {
-            reflectance: Rgb::ONE,
+            reflectance: Rgb::ONE.into(),
             complex_ior: None,
             two_sided: true
         })
@@ -784,7 +787,7 @@ fn twosided_wraps_a_diffuse_or_a_conductor() {
     assert_eq!(
         *material_of(&scene, 2),
         Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.8),
+            reflectance: Rgb::splat(0.8).into(),
             two_sided: false
         })
     );
@@ -885,7 +888,13 @@ fn point_spot_and_area_emitters() {
     close_v(s.frame.n, Vec3::Z, "default spot direction");
     close(s.cutoff, 32f32.to_radians(), "cutoff");
     close(s.beam_width, 26f32.to_radians(), "beam");
-    assert_eq!(s.intensity, Rgb::splat(60.0));
+    // A uniform <spectrum> on an emitter is Mitsuba's equal-energy white in RGB (X = Y = Z):
+    // Mitsuba 3.9.1 gives (3.61438, 2.84487, 2.72675) for a value of 3.
+    close_v(
+        s.intensity,
+        Vec3::new(3.614_38, 2.844_87, 2.726_75) * 20.0,
+        "spectrum intensity",
+    );
     let Light::Area(a) = &scene.lights[5] else {
         panic!()
     };
@@ -1143,32 +1152,32 @@ fn unknown_elements_are_errors_at_their_position() {
         "<texture",
         0,
         "scene/shape/texture",
-        &["textures are not supported"],
+        &["a <texture> cannot appear inside", "needs a `name`"],
     );
 }
 
 #[test]
 fn unknown_plugin_types_are_errors_at_the_type() {
-    let text = scene_xml(r#"<shape type="sphere"><bsdf type="plastic"/></shape>"#);
+    let text = scene_xml(r#"<shape type="sphere"><bsdf type="hair"/></shape>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "plastic",
+        "hair",
         0,
         "scene/shape/bsdf",
-        &["\"plastic\" is not supported"],
+        &["\"hair\" is not supported"],
     );
 
-    let text = scene_xml(r#"<shape type="sphere"><bsdf type="thindielectric"/></shape>"#);
+    let text = scene_xml(r#"<shape type="sphere"><bsdf type="principledthin"/></shape>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "thindielectric",
+        "principledthin",
         0,
         "scene/shape/bsdf",
-        &["thin"],
+        &["thin principled"],
     );
 
     let text = scene_xml(r#"<shape type="spere"/>"#);
@@ -1556,7 +1565,7 @@ fn includes_splice_scenes_and_objects_in_place() {
         other => panic!("{other:?}"),
     }
     match material_of(&scene, 1) {
-        Material::Diffuse(d) => assert_eq!(d.reflectance, Rgb::splat(0.9)),
+        Material::Diffuse(d) => assert_eq!(d.reflectance, Rgb::splat(0.9).into()),
         other => panic!("{other:?}"),
     }
 }

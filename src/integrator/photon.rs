@@ -34,10 +34,7 @@ const SPLIT_DEPTH: u32 = 3;
 const GATHER_SPECULAR_BOUNCES: u32 = 8;
 
 /// The BSDF's diffuse and glossy lobes only: the delta ones are followed as rays.
-const DENSITY: BsdfContext = BsdfContext {
-    mode: crate::bsdf::TransportMode::Radiance,
-    mask: Lobes::NON_DELTA,
-};
+const DENSITY: BsdfContext = BsdfContext::RADIANCE.only(Lobes::NON_DELTA);
 
 /// The photon maps the camera pass reads.
 pub struct Maps<'a> {
@@ -62,8 +59,8 @@ struct Surface<'s> {
 }
 
 impl<'s> Surface<'s> {
-    fn at(material: &'s Material, hit: &Hit, ray_dir: Vec3) -> Self {
-        let frame = SurfaceFrame::at(hit, -ray_dir, material.two_sided());
+    fn at(material: &'s Material, found: &crate::scene::SceneHit, ray_dir: Vec3) -> Self {
+        let frame = SurfaceFrame::for_material(&found.hit, || found.surface(), -ray_dir, material);
         let wo = frame.to_local(-ray_dir);
         Self {
             material,
@@ -80,7 +77,7 @@ impl<'s> Surface<'s> {
         if !self.frame.consistent(wi_world, wi) {
             return Rgb::ZERO;
         }
-        self.material.eval(self.wo, wi, DENSITY)
+        self.material.eval(self.wo, wi, self.frame.context(DENSITY))
     }
 }
 
@@ -103,7 +100,7 @@ impl<'a> PhotonMapping<'a> {
         let hit = found.hit;
         let material = scene.material_of(found.object);
         let front = ray.dir.dot(hit.normal) < 0.0;
-        let surface = Surface::at(material, &hit, ray.dir);
+        let surface = Surface::at(material, &found, ray.dir);
 
         let mut color = Rgb::ZERO;
         if front && let Some(emitted) = found.object.emission {
@@ -113,12 +110,9 @@ impl<'a> PhotonMapping<'a> {
             color += self.diffuse(&hit, &surface, rng, scratch);
         }
         if depth + 1 < scene.settings.max_depth {
-            let branches = material.delta_branches(surface.wo, BsdfContext::RADIANCE);
-            let live = branches
-                .iter()
-                .flatten()
-                .filter(|b| b.weight.max_element() > 0.0)
-                .count();
+            let branches =
+                material.delta_branches(surface.wo, surface.frame.context(BsdfContext::RADIANCE));
+            let live = branches.len();
             let follow = |branch: &crate::material::DeltaBranch,
                           rng: &mut Rng,
                           scratch: &mut Vec<Neighbor>| {
@@ -129,22 +123,24 @@ impl<'a> PhotonMapping<'a> {
                 let r = Ray::spawn(hit.point, hit.normal, wi);
                 self.trace(&r, depth + 1, rng, scratch)
             };
-            if live == 2 && depth >= SPLIT_DEPTH {
+            if live >= 2 && depth >= SPLIT_DEPTH {
                 // Deep in the tree: one branch, chosen by its weight (Russian roulette).
-                let [Some(a), Some(b)] = branches else {
-                    unreachable!("two live branches")
-                };
-                let p_a = mean(a.weight) / (mean(a.weight) + mean(b.weight));
-                if rng.next_f32() < p_a {
-                    color += a.weight / p_a * follow(&a, rng, scratch);
-                } else {
-                    color += b.weight / (1.0 - p_a) * follow(&b, rng, scratch);
+                let total: f32 = branches.iter().map(|b| mean(b.weight)).sum();
+                let mut xi = rng.next_f32() * total;
+                let chosen = branches
+                    .iter()
+                    .find(|b| {
+                        xi -= mean(b.weight);
+                        xi < 0.0
+                    })
+                    .or(branches.iter().last());
+                if let Some(b) = chosen {
+                    let p = mean(b.weight) / total;
+                    color += b.weight / p * follow(b, rng, scratch);
                 }
             } else {
-                for branch in branches.iter().flatten() {
-                    if branch.weight.max_element() > 0.0 {
-                        color += branch.weight * follow(branch, rng, scratch);
-                    }
+                for branch in branches.iter() {
+                    color += branch.weight * follow(branch, rng, scratch);
                 }
             }
         }
@@ -181,7 +177,8 @@ impl<'a> PhotonMapping<'a> {
             for _ in 0..rays {
                 let u_lobe = rng.next_f32();
                 let u = (rng.next_f32(), rng.next_f32());
-                let Some(s) = surface.material.sample(surface.wo, u_lobe, u, DENSITY) else {
+                let ctx = surface.frame.context(DENSITY);
+                let Some(s) = surface.material.sample(surface.wo, u_lobe, u, ctx) else {
                     continue;
                 };
                 let dir = surface.frame.to_world(s.wi);
@@ -218,7 +215,7 @@ impl<'a> PhotonMapping<'a> {
             if ray.dir.dot(hit.normal) > 0.0 {
                 throughput *= material.transmittance(hit.t);
             }
-            let surface = Surface::at(material, &hit, ray.dir);
+            let surface = Surface::at(material, &found, ray.dir);
             if material.stores_photons() {
                 // (A material with delta lobes as well ends the gather here too: the maps
                 // already hold the light its density lobes reflect.) The global map holds no
@@ -246,8 +243,8 @@ impl<'a> PhotonMapping<'a> {
                 return throughput * (indirect + caustic);
             }
             let u_lobe = rng.next_f32();
-            let Some(s) = material.sample(surface.wo, u_lobe, (0.5, 0.5), BsdfContext::RADIANCE)
-            else {
+            let ctx = surface.frame.context(BsdfContext::RADIANCE);
+            let Some(s) = material.sample(surface.wo, u_lobe, (0.5, 0.5), ctx) else {
                 return Rgb::ZERO;
             };
             let dir = surface.frame.to_world(s.wi);

@@ -527,7 +527,7 @@ impl<'a> Progressive<'a> {
                 break;
             }
             let wo_world = -ray.dir;
-            let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+            let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
             let wo = frame.to_local(wo_world);
             let stores = material.stores_photons();
             if stores {
@@ -555,7 +555,8 @@ impl<'a> Progressive<'a> {
 
             let u_lobe = rng.next_f32();
             let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::RADIANCE) else {
+            let Some(sample) = material.sample(wo, u_lobe, u, frame.context(BsdfContext::RADIANCE))
+            else {
                 break;
             };
             let dir = frame.to_world(sample.wi);
@@ -618,7 +619,7 @@ impl<'a> Progressive<'a> {
             if !frame.consistent(ls.wi, wi) {
                 continue;
             }
-            let f = material.eval(wo, wi, BsdfContext::RADIANCE);
+            let f = material.eval(wo, wi, frame.context(BsdfContext::RADIANCE));
             if f.max_element() <= 0.0 {
                 continue;
             }
@@ -627,7 +628,10 @@ impl<'a> Progressive<'a> {
                 continue;
             }
             let weight = if ls.pdf > 0.0 {
-                power_heuristic(ls.pdf, material.pdf(wo, wi, BsdfContext::RADIANCE))
+                power_heuristic(
+                    ls.pdf,
+                    material.pdf(wo, wi, frame.context(BsdfContext::RADIANCE)),
+                )
             } else {
                 1.0
             };
@@ -659,7 +663,7 @@ impl<'a> Progressive<'a> {
             if !frame.consistent(wi_world, wi) {
                 return;
             }
-            let f = material.eval(wo, wi, BsdfContext::RADIANCE);
+            let f = material.eval(wo, wi, frame.context(BsdfContext::RADIANCE));
             sum += f * power * simpson_kernel(d2, r2);
         });
         sum

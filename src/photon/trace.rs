@@ -516,11 +516,12 @@ pub fn trace_physical(
             store(photon, found.object_index as u32, deposit);
         }
         let wo_world = -ray.dir;
-        let frame = SurfaceFrame::at(&hit, wo_world, material.two_sided());
+        let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
         let wo = frame.to_local(wo_world);
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());
-        let Some(sample) = material.sample(wo, u_lobe, u, BsdfContext::IMPORTANCE) else {
+        let ctx = frame.context(BsdfContext::IMPORTANCE);
+        let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
             return;
         };
         let dir = frame.to_world(sample.wi);

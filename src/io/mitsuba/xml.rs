@@ -11,6 +11,7 @@ use super::document::{Doc, Node, NodeId};
 use super::transform::{look_at, matrix_from_rows};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
+use crate::spectrum::{Spectrum, SpectrumUse};
 use glam::Affine3A;
 use std::cell::{Cell, RefCell};
 
@@ -323,9 +324,13 @@ pub(super) enum Val {
     Point(Vec3),
     Vector(Vec3),
     Rgb(Rgb),
-    /// A constant spectrum, read as grey.
-    Spectrum(f32),
+    /// A spectrum: one number or wavelength:value pairs (turned into RGB where the property is
+    /// used, since how depends on what it describes: [`crate::spectrum::SpectrumUse`]).
+    Spectrum(Spectrum),
     Transform(Affine3A),
+    /// A `<texture>` (nested with a `name`, or a named `<ref>` to one): the element is the
+    /// property's [`Prop::texture`], read by whoever asks for it.
+    Texture,
 }
 
 impl Val {
@@ -341,6 +346,7 @@ impl Val {
             Val::Rgb(_) => "<rgb>",
             Val::Spectrum(_) => "<spectrum>",
             Val::Transform(_) => "<transform>",
+            Val::Texture => "<texture>",
         }
     }
 }
@@ -353,6 +359,8 @@ pub(super) struct Prop<'a> {
     pub el: El<'a>,
     /// Offset of its value (the `value` attribute, or the element).
     pub value_at: usize,
+    /// For a texture, the `<texture>` element (the target of a `<ref>`).
+    pub texture: Option<El<'a>>,
     used: Cell<bool>,
 }
 
@@ -423,6 +431,19 @@ impl<'a> Props<'a> {
                         ),
                     )
                 })?;
+                if target.tag() == "texture" && c.attr("name").is_some() {
+                    let prop = texture_property(c, target)?;
+                    if let Some(first) = props.iter().find(|p| p.name == prop.name) {
+                        return Err(c.problem(format!(
+                            "`{}` is given twice in {} (first at {})",
+                            prop.name,
+                            owner.describe(),
+                            c.place_of(&first.el)
+                        )));
+                    }
+                    props.push(prop);
+                    continue;
+                }
                 if !nested.contains(&target.tag()) {
                     return Err(c.attr_problem(
                         id,
@@ -440,12 +461,22 @@ impl<'a> Props<'a> {
                     obj: target,
                     site: c,
                 });
+            } else if tag == "texture" && c.attr("name").is_some() {
+                let prop = texture_property(c, c)?;
+                if let Some(first) = props.iter().find(|p| p.name == prop.name) {
+                    return Err(c.problem(format!(
+                        "`{}` is given twice in {} (first at {})",
+                        prop.name,
+                        owner.describe(),
+                        c.place_of(&first.el)
+                    )));
+                }
+                props.push(prop);
             } else if OBJECT_TAGS.contains(&tag) {
                 if !nested.contains(&tag) {
                     let why = match tag {
                         "texture" => {
-                            " (textures are not supported: give a constant <rgb> or <float>)"
-                                .to_string()
+                            " (a <texture> gives a parameter: it needs a `name`)".to_string()
                         }
                         "medium" | "phase" | "volume" => {
                             " (participating media are not supported)".to_string()
@@ -567,16 +598,40 @@ impl<'a> Props<'a> {
         }
     }
 
-    /// A colour: `<rgb>`, `<float>` (grey) or a constant `<spectrum>` (grey).
-    pub fn color(&self, name: &'static str) -> Read<Option<(Rgb, Loc)>> {
+    /// A colour: `<rgb>`, `<float>` (grey) or a `<spectrum>`, converted as Mitsuba's RGB
+    /// variants convert a spectrum describing `usage`.
+    pub fn color_as(&self, name: &'static str, usage: SpectrumUse) -> Read<Option<(Rgb, Loc)>> {
         let Some(p) = self.get(name) else {
             return Ok(None);
         };
-        match p.val {
-            Val::Rgb(c) => Ok(Some((c, p.loc()))),
-            Val::Float(v) | Val::Spectrum(v) => Ok(Some((Rgb::splat(v), p.loc()))),
-            _ => Err(self.wrong(p, "an <rgb>, a <float> or a constant <spectrum>")),
+        match &p.val {
+            Val::Rgb(c) => Ok(Some((*c, p.loc()))),
+            Val::Float(v) => Ok(Some((Rgb::splat(*v), p.loc()))),
+            Val::Spectrum(s) => Ok(Some((s.to_rgb(usage), p.loc()))),
+            _ => Err(self.wrong(p, "an <rgb>, a <float> or a <spectrum>")),
         }
+    }
+
+    /// The `<texture>` element given for `name`, if a texture is what it is (marks it used).
+    pub fn texture(&self, name: &'static str) -> Option<(El<'a>, Loc)> {
+        self.asked.borrow_mut().push(name);
+        let p = self.props.iter().find(|p| p.name == name)?;
+        let texture = p.texture?;
+        p.used.set(true);
+        Some((texture, p.loc()))
+    }
+
+    /// Every `<texture>` given as a named property, whatever its name (Mitsuba's `bumpmap`
+    /// takes its height field by kind, not by name), each marked used.
+    pub fn textures_of_any_name(&self) -> Vec<(El<'a>, Loc)> {
+        self.props
+            .iter()
+            .filter_map(|p| {
+                let texture = p.texture?;
+                p.used.set(true);
+                Some((texture, p.loc()))
+            })
+            .collect()
     }
 
     /// A `<transform>`.
@@ -652,31 +707,31 @@ fn read_property<'a>(el: El<'a>) -> Read<Prop<'a>> {
         "spectrum" => {
             el.check_attrs(&["name", "value", "filename"], &["name"])?;
             no_children(&el)?;
-            if el.attr("filename").is_some() {
-                return Err(el.problem(
-                    "a <spectrum> read from a file is not supported: give a constant value or an <rgb>",
-                ));
+            match (el.attr("value"), el.attr("filename")) {
+                (Some(value), None) => {
+                    let spectrum = Spectrum::parse(&value.value).map_err(|m| {
+                        el.attr_problem(value, format!("{m}, in {}", value.shown()))
+                    })?;
+                    (Val::Spectrum(spectrum), value.value_at)
+                }
+                (None, Some(file)) => {
+                    let path = el
+                        .resolve(&file.value)
+                        .map_err(|m| el.attr_problem(file, format!("cannot find the file: {m}")))?;
+                    let text = std::fs::read_to_string(&path).map_err(|e| {
+                        el.attr_problem(file, format!("cannot read {}: {e}", path.display()))
+                    })?;
+                    let spectrum = Spectrum::parse_spd(&text)
+                        .map_err(|m| el.attr_problem(file, format!("{}: {m}", path.display())))?;
+                    (Val::Spectrum(spectrum), file.value_at)
+                }
+                _ => {
+                    return Err(el.problem(
+                        "a <spectrum> takes either `value` (a number or wavelength:value pairs) \
+                         or `filename` (an .spd file), not both or neither",
+                    ));
+                }
             }
-            let value = el.required("value")?;
-            let nums = value
-                .value
-                .split(|c: char| c == ',' || c.is_whitespace())
-                .filter(|t| !t.is_empty())
-                .collect::<Vec<_>>();
-            if nums.len() != 1 || nums[0].contains(':') {
-                return Err(el.attr_problem(
-                    value,
-                    format!(
-                        "only a constant <spectrum> (one number, read as grey) is supported, found {}; \
-                         give an <rgb> instead of wavelength:value pairs",
-                        value.shown()
-                    ),
-                ));
-            }
-            (
-                Val::Spectrum(parse_f32(&el, value, nums[0])?),
-                value.value_at,
-            )
         }
         _ => {
             el.check_attrs(&["name", "value"], &["name", "value"])?;
@@ -736,6 +791,24 @@ fn read_property<'a>(el: El<'a>) -> Read<Prop<'a>> {
         val,
         el,
         value_at,
+        texture: None,
+        used: Cell::new(false),
+    })
+}
+
+/// A texture property: the `<texture name="..">` itself (`site` = `texture`), or a `<ref
+/// name=".." id=".."/>` (`site`) to a `<texture>` (`texture`).
+fn texture_property<'a>(site: El<'a>, texture: El<'a>) -> Read<Prop<'a>> {
+    let name = site.required("name")?;
+    if name.value.is_empty() {
+        return Err(site.attr_problem(name, "a property needs a non-empty name"));
+    }
+    Ok(Prop {
+        name: name.value.as_str(),
+        val: Val::Texture,
+        el: site,
+        value_at: site.at(),
+        texture: Some(texture),
         used: Cell::new(false),
     })
 }
