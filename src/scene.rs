@@ -11,6 +11,7 @@ use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::light::Light;
 use crate::material::Material;
+use crate::texture::ColorValue;
 
 /// A shape with its material.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,8 +24,8 @@ pub struct Object {
     /// for no map.
     pub map_scale: Option<f32>,
     /// Radiance emitted from the front side, for area lights (the light that samples it is in
-    /// [`Scene::lights`]).
-    pub emission: Option<Rgb>,
+    /// [`Scene::lights`]): a constant or a texture on the shape's uv.
+    pub emission: Option<ColorValue>,
 }
 
 impl Object {

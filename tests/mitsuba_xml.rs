@@ -889,13 +889,13 @@ fn point_spot_and_area_emitters() {
     let Light::Area(a) = &scene.lights[5] else {
         panic!()
     };
-    assert_eq!((a.object, a.radiance), (0, Rgb::splat(12.0)));
-    assert_eq!(scene.objects[0].emission, Some(Rgb::splat(12.0)));
+    assert_eq!((a.object, &a.radiance), (0, &Rgb::splat(12.0).into()));
+    assert_eq!(scene.objects[0].emission, Some(Rgb::splat(12.0).into()));
     let Light::Area(a) = &scene.lights[6] else {
         panic!()
     };
-    assert_eq!((a.object, a.radiance), (1, Rgb::ONE));
-    assert_eq!(scene.objects[1].emission, Some(Rgb::ONE));
+    assert_eq!((a.object, &a.radiance), (1, &Rgb::ONE.into()));
+    assert_eq!(scene.objects[1].emission, Some(Rgb::ONE.into()));
 }
 
 #[test]

@@ -98,7 +98,7 @@ fn physically_based_scene_reads_every_part() {
         panic!("an area light")
     };
     assert_eq!(area.object, 0);
-    assert_eq!(area.radiance, Rgb::splat(2.0));
+    assert_eq!(area.radiance, Rgb::splat(2.0).into());
 
     // The rectangle: 4 × 2, turned to face down from y = 3.
     let rect = &scene.objects[0].shape;

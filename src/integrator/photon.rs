@@ -106,8 +106,8 @@ impl<'a> PhotonMapping<'a> {
         let surface = Surface::at(material, &hit, ray.dir);
 
         let mut color = Rgb::ZERO;
-        if front && let Some(emitted) = found.object.emission {
-            color += emitted;
+        if front && let Some(emitted) = &found.object.emission {
+            color += emitted.eval_with(|| found.surface().uv);
         }
         if material.stores_photons() {
             color += self.diffuse(&hit, &surface, rng, scratch);
@@ -274,7 +274,7 @@ impl<'a> PhotonMapping<'a> {
                 continue;
             }
             let cos = surface.frame.frame.n.dot(ls.wi).abs();
-            let (shadow, dist) = Ray::spawn_to(hit.point, hit.normal, ls.point);
+            let (shadow, dist) = ls.shadow_ray(hit.point, hit.normal);
             if scene.occluded(&shadow, dist) {
                 continue;
             }

@@ -14,11 +14,15 @@
 //! - at every storing vertex, next-event estimation towards each light through its density
 //!   lobes (shadow rays; multiple importance sampling with the BSDF's sampling for area lights,
 //!   power heuristic);
-//! - emitters hit by BSDF sampling count fully while the camera path has made no density-lobe
-//!   scattering (the camera sees the light directly or through glass), weighted against
-//!   next-event estimation when the last scattering was a density one, and **not at all** when
-//!   a delta scattering lies between the last density one and the emitter — those are caustic
-//!   paths, which the caustic map at that density vertex already holds.
+//! - emitters hit by BSDF sampling — area lights, and the lights at infinity (environment,
+//!   constant) that a ray leaving the scene sees — count fully while the camera path has made
+//!   no density-lobe scattering (the camera sees the light directly or through glass),
+//!   weighted against next-event estimation when the last scattering was a density one, and
+//!   **not at all** when a delta scattering lies between the last density one and the emitter
+//!   — those are caustic paths, which the caustic map at that density vertex already holds
+//!   (the photons of lights at infinity enter through a disc covering the scene, aimed at its
+//!   specular objects: [`crate::photon::aim::EntryDisc`]). Directional, point, spot and
+//!   projector lights are delta lights: next-event estimation alone finds them.
 //!
 //! So caustics seen in a mirror or through glass (light → specular → diffuse → specular →
 //! camera) are rendered: the camera path passes the mirror, reaches the diffuse point and reads
@@ -57,7 +61,7 @@
 //! filter importance sampling ([`FilterSampler`]), so that each pass is already a filtered
 //! estimate of its pixels. The image after `N` passes is the mean of the `N` pass images.
 
-use super::lighting::{area_light_pdf, sample_light};
+use super::lighting::{area_light_pdf, infinite_light_pdf, sample_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
 use crate::film::Image;
@@ -153,10 +157,23 @@ impl PathSample {
     }
 }
 
+/// Where on its way a camera path reached an emitter: what [`Progressive::add_emitted`] needs
+/// to tell whose the light is.
+#[derive(Clone, Copy, Debug)]
+struct Reached {
+    /// Segments before the one that reached it.
+    depth: u32,
+    /// Delta scatterings since the last density-lobe one (`None`: none of those yet).
+    since_store: Option<u32>,
+    stage: Stage,
+    /// The BSDF density of the segment's direction (0 for a delta one).
+    last_pdf: f32,
+}
+
 /// The progressive integrator for one scene: what stays the same from pass to pass.
 pub struct Progressive<'a> {
     scene: &'a Scene,
-    emissions: Vec<Emission>,
+    emissions: Vec<Option<Emission>>,
     initial_radius: f32,
     alpha: f32,
     photons_per_pass: u64,
@@ -167,6 +184,8 @@ pub struct Progressive<'a> {
     filter: FilterSampler,
     /// Whether emitters (and the background) seen directly are left out.
     hide_emitters: bool,
+    /// The lights a ray that leaves the scene sees (environment, constant).
+    seen_at_infinity: Vec<usize>,
 }
 
 /// Renders every pass of `scene` one after the other and returns the mean image with the
@@ -258,6 +277,10 @@ impl<'a> Progressive<'a> {
             caustic_map: settings.caustic_map,
             filter: FilterSampler::new(settings.filter),
             hide_emitters: settings.hide_emitters,
+            seen_at_infinity: (scene.lights.iter().enumerate())
+                .filter(|(_, l)| l.is_seen_at_infinity())
+                .map(|(k, _)| k)
+                .collect(),
         };
         progressive.initial_radius = settings
             .initial_radius
@@ -434,6 +457,23 @@ impl<'a> Progressive<'a> {
                 if since_store.is_none() && !(depth == 0 && self.hide_emitters) {
                     out.emission += beta * scene.background;
                 }
+                // The lights at infinity the ray leaves toward, each weighed against its own
+                // next-event estimation as an area light is.
+                for &k in &self.seen_at_infinity {
+                    let light = &scene.lights[k];
+                    let radiance = light.radiance_at_infinity(ray.dir);
+                    if radiance.max_element() > 0.0 {
+                        let at = Reached {
+                            depth,
+                            since_store,
+                            stage,
+                            last_pdf,
+                        };
+                        self.add_emitted(&mut out, at, beta * radiance, || {
+                            infinite_light_pdf(light, ray.dir)
+                        });
+                    }
+                }
                 break;
             };
             let hit = found.hit;
@@ -448,30 +488,17 @@ impl<'a> Progressive<'a> {
                 // The ray travelled inside this object: Beer–Lambert absorption.
                 beta *= material.transmittance(hit.t);
             }
-            if front && let Some(emitted) = found.object.emission {
-                match since_store {
-                    None if depth == 0 && self.hide_emitters => {}
-                    None => out.emission += beta * emitted,
-                    Some(0) => {
-                        let weight = if last_pdf > 0.0 {
-                            let light_pdf = area_light_pdf(
-                                scene,
-                                found.object_index,
-                                last_point,
-                                hit.point,
-                                hit.normal,
-                            );
-                            power_heuristic(last_pdf, light_pdf)
-                        } else {
-                            1.0
-                        };
-                        out.add_surface(stage, beta * emitted * weight);
-                    }
-                    // A delta surface lies between the last storing vertex and the emitter:
-                    // a caustic path, the caustic map's.
-                    Some(_) if self.caustic_map => {}
-                    Some(_) => out.add_surface(stage, beta * emitted),
-                }
+            if front && let Some(emitted) = &found.object.emission {
+                let emitted = emitted.eval_with(|| found.surface().uv);
+                let at = Reached {
+                    depth,
+                    since_store,
+                    stage,
+                    last_pdf,
+                };
+                self.add_emitted(&mut out, at, beta * emitted, || {
+                    area_light_pdf(scene, found.object_index, last_point, hit.point, hit.normal)
+                });
             }
             depth += 1;
             if depth >= max_depth {
@@ -548,8 +575,41 @@ impl<'a> Progressive<'a> {
         out
     }
 
+    /// Light from an emitter the camera path has reached (an area light it hit, or a light
+    /// at infinity a ray left toward), `value` the emitted radiance times the path's weight:
+    /// counted fully while the path has made no density-lobe scattering (unless the camera
+    /// sees the emitter directly and emitters are hidden), weighed against next-event
+    /// estimation (whose density `light_pdf` gives) after a density-lobe one, and not at all
+    /// after a delta scattering that follows a density one — a caustic path, the caustic
+    /// map's.
+    #[inline]
+    fn add_emitted(
+        &self,
+        out: &mut PathSample,
+        at: Reached,
+        value: Rgb,
+        light_pdf: impl FnOnce() -> f32,
+    ) {
+        match at.since_store {
+            None if at.depth == 0 && self.hide_emitters => {}
+            None => out.emission += value,
+            Some(0) => {
+                let weight = if at.last_pdf > 0.0 {
+                    power_heuristic(at.last_pdf, light_pdf())
+                } else {
+                    1.0
+                };
+                out.add_surface(at.stage, value * weight);
+            }
+            // A delta surface lies between the last storing vertex and the emitter:
+            // a caustic path, the caustic map's.
+            Some(_) if self.caustic_map => {}
+            Some(_) => out.add_surface(at.stage, value),
+        }
+    }
+
     /// Next-event estimation at a storing vertex: one sample per light, weighed against BSDF
-    /// sampling for area lights.
+    /// sampling for lights with a density (area lights, the environment).
     fn next_event(
         &self,
         hit: &crate::geometry::Hit,
@@ -573,7 +633,7 @@ impl<'a> Progressive<'a> {
             if f.max_element() <= 0.0 {
                 continue;
             }
-            let (shadow, dist) = Ray::spawn_to(hit.point, hit.normal, ls.point);
+            let (shadow, dist) = ls.shadow_ray(hit.point, hit.normal);
             if scene.occluded(&shadow, dist) {
                 continue;
             }

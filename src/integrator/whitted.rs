@@ -99,8 +99,8 @@ impl<'a> Whitted<'a> {
     fn local(&self, point: Vec3, normal: Vec3, to_viewer: Vec3, m: &ClassicMaterial) -> Rgb {
         let mut color = Rgb::ZERO;
         for light in &self.scene.lights {
-            // Spot lights shade like white point lights dimmed by their falloff; area lights
-            // reach the classic model only through their photons.
+            // Spot lights shade like white point lights dimmed by their falloff; the other
+            // kinds reach the classic model only through their photons.
             let light = match light {
                 Light::Point(l) => std::borrow::Cow::Borrowed(l),
                 Light::Spot(s) => {
@@ -114,7 +114,11 @@ impl<'a> Whitted<'a> {
                         specular: f,
                     })
                 }
-                Light::Area(_) => continue,
+                Light::Area(_)
+                | Light::Environment(_)
+                | Light::Constant(_)
+                | Light::Directional(_)
+                | Light::Projector(_) => continue,
             };
             color += light.ambient * m.color * m.ambient;
             let to_light = light.position - point;

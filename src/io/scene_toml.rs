@@ -898,8 +898,11 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     // Every emitting shape is an area light.
     let mut lights = lights;
     for (object, o) in objects.iter().enumerate() {
-        if let Some(radiance) = o.emission {
-            lights.push(Light::Area(AreaLight { object, radiance }));
+        if let Some(radiance) = &o.emission {
+            lights.push(Light::Area(AreaLight {
+                object,
+                radiance: radiance.clone(),
+            }));
         }
     }
 
@@ -1301,7 +1304,7 @@ fn read_shape(
     };
     // Only shapes that can be sampled by area have `emission` in their schema.
     let emission = if t.schema.fields.contains(&"emission") && t.get("emission").is_some() {
-        Some(t.color("emission", [0.0; 3])?)
+        Some(t.color("emission", [0.0; 3])?.into())
     } else {
         None
     };

@@ -9,9 +9,15 @@
 //! without bias. Directions outside every cone meet no specular object first, so they carry no
 //! caustic: leaving them out changes the expected caustic not at all and its noise a great
 //! deal (in the seed scene only 1.3 % of isotropic photons reach the glass ball).
+//!
+//! Lights at infinity have no position to aim from: their photons enter the scene through a
+//! disc perpendicular to their direction that covers the scene's bounding sphere (pbrt-v4's
+//! and Mitsuba's approach), and for caustic photons only through the parts of it that the
+//! specular objects' bounding spheres cover ([`EntryDisc`]), by the same argument.
 
-use crate::geometry::{Frame, Vec3};
-use crate::sampling::uniform_cone;
+use crate::geometry::{Frame, Ray, Vec3};
+use crate::light::SceneSphere;
+use crate::sampling::{uniform_cone, uniform_disk};
 use crate::scene::Scene;
 use std::f32::consts::PI;
 
@@ -198,5 +204,105 @@ impl Targets {
             .count()
             .max(1);
         Ok(Some((dir, total / covering as f32)))
+    }
+}
+
+/// Where the photons of a light at infinity enter the scene: points on a disc of the scene
+/// sphere's radius, perpendicular to the photons' direction, one radius behind the sphere's
+/// centre (so outside every bounded object), from which the photons travel on through the
+/// sphere. Each stands for its share of the disc's area, and carries the light's radiance
+/// (or irradiance) times that area.
+///
+/// Aimed (caustic photons), the points are drawn only from the discs that the specular
+/// objects' bounding spheres cast on it: disc j, of radius `r_j`, with probability
+/// `r_j² / Σr²`, uniformly inside it, so the density over the plane is `m(x) / (π Σr²)`, `m`
+/// the number of discs covering `x`; a line outside every one of them meets no specular
+/// object, so carries no caustic.
+#[derive(Clone, Debug)]
+pub struct EntryDisc {
+    sphere: SceneSphere,
+    /// The specular objects' bounding spheres (`None`: the whole disc).
+    targets: Option<Vec<(Vec3, f32)>>,
+    /// Whether the scene has unbounded objects (planes), which can stand between infinity and
+    /// an entry point.
+    unbounded: bool,
+}
+
+impl EntryDisc {
+    /// The entry disc of `scene`, aimed at its specular objects if `aim` and that helps (their
+    /// discs together smaller than the scene's, none unbounded, not too many); `None` when
+    /// the scene has nothing bounded, so no light from infinity can be followed into it.
+    pub fn new(scene: &Scene, aim: bool) -> Option<Self> {
+        let sphere = SceneSphere::of(scene)?;
+        let r2 = sphere.radius * sphere.radius;
+        let targets = aim
+            .then(|| Targets::of(scene))
+            .flatten()
+            .map(|t| t.spheres)
+            .filter(|t| t.iter().map(|(_, r)| r * r).sum::<f32>() < r2);
+        Some(Self {
+            sphere,
+            targets,
+            unbounded: scene.objects.iter().any(|o| o.shape.bounds().is_none()),
+        })
+    }
+
+    /// The sphere it covers.
+    pub fn sphere(&self) -> SceneSphere {
+        self.sphere
+    }
+
+    /// Whether it is aimed at the specular objects.
+    pub fn is_aimed(&self) -> bool {
+        self.targets.is_some()
+    }
+
+    /// An entry point for a photon travelling along the unit direction `d`, from two uniform
+    /// numbers and a third that picks a target, with the area the photon stands for (before
+    /// dividing by the photon count); `None` when there is nothing to aim at.
+    #[inline]
+    pub fn sample(&self, d: Vec3, u: f32, v: f32, pick: f32) -> Option<(Vec3, f32)> {
+        let SceneSphere { center, radius } = self.sphere;
+        let frame = Frame::from_normal(d);
+        let (a, b) = uniform_disk(u, v);
+        let across = frame.s * a + frame.t * b;
+        let Some(targets) = &self.targets else {
+            let x = center + across * radius;
+            return Some((x - d * radius, self.sphere.disc_area()));
+        };
+        let total: f32 = targets.iter().map(|(_, r)| r * r).sum();
+        if targets.is_empty() || !(total > 0.0) {
+            return None;
+        }
+        let goal = pick * total;
+        let mut cumulative = 0.0;
+        let mut chosen = targets.len() - 1;
+        for (j, (_, r)) in targets.iter().enumerate() {
+            cumulative += r * r;
+            if goal < cumulative {
+                chosen = j;
+                break;
+            }
+        }
+        let onto_plane = |p: Vec3| p - d * (p - center).dot(d);
+        let (c, r) = targets[chosen];
+        let x = onto_plane(c) + across * r;
+        let covering = targets
+            .iter()
+            .filter(|&&(c, r)| (onto_plane(c) - x).length_squared() <= r * r)
+            .count()
+            .max(1);
+        Some((
+            x - d * radius,
+            std::f32::consts::PI * total / covering as f32,
+        ))
+    }
+
+    /// Whether something unbounded lies between infinity and the entry point `origin` of a
+    /// photon travelling along `d` (which would then never have reached it): the photon is
+    /// dropped. Bounded objects cannot: they lie inside the sphere, ahead of every entry point.
+    #[inline]
+    pub fn blocked(&self, scene: &Scene, origin: Vec3, d: Vec3) -> bool {
+        self.unbounded && scene.occluded(&Ray::new(origin, -d), f32::INFINITY)
     }
 }

@@ -12,8 +12,8 @@
 //! on: the split is by the lobe each scattering used, as in the camera pass.
 
 use super::Photon;
-use super::aim::{ProjectionMap, Targets};
-use super::trace::{Emission, MIN_POWER, emit, photons_per_light};
+use super::aim::Targets;
+use super::trace::{Emission, MIN_POWER, emission_for, emit, photons_per_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::Ray;
@@ -40,21 +40,17 @@ pub struct CausticPass {
 }
 
 /// The emission of every light for caustic photons: aimed at the specular objects by
-/// projection maps (one per point light; for area lights, worked out afresh from each emission
-/// point), over all directions where aiming cannot help or `photon_aiming` is off.
-pub fn emissions(scene: &Scene) -> Vec<Emission> {
+/// projection maps (one per point, spot or projector light; for area lights, worked out
+/// afresh from each emission point; for lights at infinity, the parts of the scene's entry
+/// disc in front of them), over all directions where aiming cannot help or `photon_aiming` is
+/// off. `None` for a light at infinity in a scene with nothing bounded (it sends no photons).
+pub fn emissions(scene: &Scene) -> Vec<Option<Emission>> {
     let targets = Targets::of(scene);
+    let aim = scene.settings.photon_aiming;
     scene
         .lights
         .iter()
-        .map(|light| match light.position() {
-            _ if !scene.settings.photon_aiming => Emission::Everywhere,
-            Some(p) => ProjectionMap::toward_specular_objects(scene, p)
-                .map_or(Emission::Everywhere, Emission::Aimed),
-            None => targets
-                .clone()
-                .map_or(Emission::Everywhere, Emission::AimedFromSurface),
-        })
+        .map(|light| emission_for(scene, light, aim, targets.as_ref()))
         .collect()
 }
 
@@ -62,7 +58,7 @@ pub fn emissions(scene: &Scene) -> Vec<Emission> {
 /// their flux), given the lights' [`emissions`].
 pub fn trace_caustic_pass(
     scene: &Scene,
-    emissions: &[Emission],
+    emissions: &[Option<Emission>],
     pass: u32,
     count: u64,
 ) -> CausticPass {
@@ -73,6 +69,9 @@ pub fn trace_caustic_pass(
     for (light_index, ((light, &count), emission)) in
         scene.lights.iter().zip(&counts).zip(emissions).enumerate()
     {
+        let Some(emission) = emission else {
+            continue;
+        };
         if count == 0 {
             continue;
         }

@@ -10,11 +10,11 @@
 //!   it has bounced before) and carries the rest on along the mirror direction.
 
 use super::Photon;
-use super::aim::{ProjectionMap, Targets};
+use super::aim::{EntryDisc, ProjectionMap, Targets};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Frame, Ray, Vec3};
-use crate::light::Light;
+use crate::light::{ConstantLight, Light};
 use crate::optics::{reflect, refract};
 use crate::sampling::{Rng, cosine_hemisphere, hammersley, mix64, uniform_cone, uniform_sphere};
 use crate::scene::{Integrator, Scene};
@@ -56,13 +56,10 @@ pub enum Deposit {
     Global,
 }
 
-/// The flux of every light, given the scene (area lights need their shape's area).
+/// The flux of every light, given the scene (area lights need their shape, lights at
+/// infinity the scene's bounding sphere).
 pub fn light_fluxes(scene: &Scene) -> Vec<Rgb> {
-    scene
-        .lights
-        .iter()
-        .map(|l| l.flux(|object| scene.objects[object].shape.area().unwrap_or(0.0)))
-        .collect()
+    scene.lights.iter().map(|l| l.flux(scene)).collect()
 }
 
 /// How many of `total` photons each light emits: in proportion to its flux, at least one
@@ -92,10 +89,36 @@ pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
 pub enum Emission {
     /// Over all its directions.
     Everywhere,
-    /// Only toward the specular objects (point and spot lights).
+    /// Only toward the specular objects (point, spot and projector lights).
     Aimed(ProjectionMap),
     /// Only toward the specular objects, aimed afresh from each emission point (area lights).
     AimedFromSurface(Targets),
+    /// Through a disc covering the scene, perhaps only the parts of it in front of the
+    /// specular objects (lights at infinity).
+    FromInfinity(EntryDisc),
+}
+
+/// How `light` emits: aimed at the specular objects when `aim` (with `targets` for area
+/// lights), over all its directions otherwise. A light at infinity always enters through the
+/// scene's disc ([`Emission::FromInfinity`]); `None` when the scene has nothing bounded for
+/// it to light.
+pub fn emission_for(
+    scene: &Scene,
+    light: &Light,
+    aim: bool,
+    targets: Option<&Targets>,
+) -> Option<Emission> {
+    if light.is_infinite() {
+        return EntryDisc::new(scene, aim).map(Emission::FromInfinity);
+    }
+    Some(match light.position() {
+        _ if !aim => Emission::Everywhere,
+        Some(p) => ProjectionMap::toward_specular_objects(scene, p)
+            .map_or(Emission::Everywhere, Emission::Aimed),
+        None => targets.map_or(Emission::Everywhere, |t| {
+            Emission::AimedFromSurface(t.clone())
+        }),
+    })
 }
 
 /// The ray and power of one of the `count` photons a light emits; `(u, v)` is the photon's
@@ -111,7 +134,51 @@ pub(crate) fn emit(
 ) -> Option<(Ray, Rgb)> {
     let n = count as f32;
     match (light, emission) {
-        (Light::Point(l), Emission::Everywhere | Emission::AimedFromSurface(_)) => {
+        (Light::Environment(l), Emission::FromInfinity(disc)) => {
+            // The radiance from `w` travels along `-w`.
+            let (w, radiance, pdf) = l.sample((u, v))?;
+            let d = -w;
+            let (origin, area) = disc.sample(d, rng.next_f32(), rng.next_f32(), rng.next_f32())?;
+            if disc.blocked(scene, origin, d) {
+                return None;
+            }
+            Some((Ray::new(origin, d), radiance * (area / (pdf * n))))
+        }
+        (Light::Constant(l), Emission::FromInfinity(disc)) => {
+            let d = -l.sample((u, v));
+            let (origin, area) = disc.sample(d, rng.next_f32(), rng.next_f32(), rng.next_f32())?;
+            if disc.blocked(scene, origin, d) {
+                return None;
+            }
+            let power = l.radiance * (area / (ConstantLight::PDF * n));
+            Some((Ray::new(origin, d), power))
+        }
+        (Light::Directional(l), Emission::FromInfinity(disc)) => {
+            let d = l.direction;
+            let (origin, area) = disc.sample(d, u, v, rng.next_f32())?;
+            if disc.blocked(scene, origin, d) {
+                return None;
+            }
+            Some((Ray::new(origin, d), l.irradiance * (area / n)))
+        }
+        (Light::Environment(_) | Light::Constant(_) | Light::Directional(_), _) => {
+            // Lights at infinity always enter through the scene's disc.
+            let disc = Emission::FromInfinity(EntryDisc::new(scene, false)?);
+            emit(scene, light, &disc, count, (u, v), rng)
+        }
+        (Light::Projector(l), Emission::Aimed(map)) => {
+            let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
+            let power = l.intensity(dir) * (solid_angle / n);
+            (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
+        }
+        (Light::Projector(l), _) => {
+            let (dir, power) = l.sample_emission((u, v))?;
+            Some((Ray::new(l.position, dir), power / n))
+        }
+        (
+            Light::Point(l),
+            Emission::Everywhere | Emission::AimedFromSurface(_) | Emission::FromInfinity(_),
+        ) => {
             let power = l.intensity * (4.0 * PI / n);
             Some((Ray::new(l.position, uniform_sphere(u, v)), power))
         }
@@ -119,7 +186,10 @@ pub(crate) fn emit(
             let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
             Some((Ray::new(l.position, dir), l.intensity * (solid_angle / n)))
         }
-        (Light::Spot(l), Emission::Everywhere | Emission::AimedFromSurface(_)) => {
+        (
+            Light::Spot(l),
+            Emission::Everywhere | Emission::AimedFromSurface(_) | Emission::FromInfinity(_),
+        ) => {
             let cos_cutoff = l.cutoff.cos();
             let local = uniform_cone(u, v, cos_cutoff);
             let solid_angle = 2.0 * PI * (1.0 - cos_cutoff);
@@ -135,12 +205,14 @@ pub(crate) fn emit(
         (Light::Area(l), Emission::AimedFromSurface(targets)) => {
             let shape = &scene.objects[l.object].shape;
             let area = shape.area()?;
-            let (point, normal) = shape.sample(rng.next_f32(), rng.next_f32())?;
+            let hit = shape.sample_hit(rng.next_f32(), rng.next_f32())?;
+            let (point, normal) = (hit.point, hit.normal);
+            let radiance = || l.radiance.eval_with(|| shape.surface(&hit).uv);
             match targets.sample_from(point, u, v, rng.next_f32()) {
                 Ok(Some((dir, solid_angle))) => {
                     let cos = dir.dot(normal);
                     (cos > 0.0).then(|| {
-                        let power = l.radiance * (cos * area * solid_angle / n);
+                        let power = radiance() * (cos * area * solid_angle / n);
                         (Ray::spawn(point, normal, dir), power)
                     })
                 }
@@ -148,7 +220,7 @@ pub(crate) fn emit(
                 Err(()) => {
                     let frame = Frame::from_normal(normal);
                     let dir = frame.to_world(cosine_hemisphere(u, v));
-                    let power = l.radiance * (PI * area / n);
+                    let power = radiance() * (PI * area / n);
                     Some((Ray::spawn(point, normal, dir), power))
                 }
             }
@@ -156,10 +228,12 @@ pub(crate) fn emit(
         (Light::Area(l), _) => {
             let shape = &scene.objects[l.object].shape;
             let area = shape.area()?;
-            let (point, normal) = shape.sample(rng.next_f32(), rng.next_f32())?;
+            let hit = shape.sample_hit(rng.next_f32(), rng.next_f32())?;
+            let (point, normal) = (hit.point, hit.normal);
             let frame = Frame::from_normal(normal);
             let dir = frame.to_world(cosine_hemisphere(u, v));
-            let power = l.radiance * (PI * area / n);
+            let radiance = l.radiance.eval_with(|| shape.surface(&hit).uv);
+            let power = radiance * (PI * area / n);
             Some((Ray::spawn(point, normal, dir), power))
         }
     }
@@ -225,12 +299,16 @@ fn run_pass(
         if count == 0 {
             continue;
         }
-        let emission = match (kind, light.position()) {
-            (PassKind::Caustic, Some(p)) if scene.settings.photon_aiming => {
-                ProjectionMap::toward_specular_objects(scene, p)
-                    .map_or(Emission::Everywhere, Emission::Aimed)
-            }
-            _ => Emission::Everywhere,
+        // Caustic photons of point, spot and projector lights and of lights at infinity are
+        // aimed at the specular objects; those of area lights, and global photons, are not.
+        let aim = kind == PassKind::Caustic && scene.settings.photon_aiming;
+        let emission = if light.is_infinite() || light.position().is_some() {
+            emission_for(scene, light, aim, None)
+        } else {
+            Some(Emission::Everywhere)
+        };
+        let Some(emission) = emission else {
+            continue;
         };
         // A random rotation of the stratified pattern per light and seed.
         let mut pattern_rng = Rng::for_item(seed, domain, mix64(light_index as u64) ^ u64::MAX);

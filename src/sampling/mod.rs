@@ -100,6 +100,14 @@ pub fn uniform_cone(u: f32, v: f32, cos_max: f32) -> Vec3 {
     Vec3::new(r * phi.cos(), r * phi.sin(), z)
 }
 
+/// Maps the unit square onto the unit disc uniformly by area (polar: `r = √u`, `φ = 2πv`).
+#[inline]
+pub fn uniform_disk(u: f32, v: f32) -> (f32, f32) {
+    let r = u.sqrt();
+    let (sin, cos) = (2.0 * PI * v).sin_cos();
+    (r * cos, r * sin)
+}
+
 /// Cosine-weighted directions on the hemisphere around +z (Malley's method).
 #[inline]
 pub fn cosine_hemisphere(u: f32, v: f32) -> Vec3 {

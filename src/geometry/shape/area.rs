@@ -6,7 +6,7 @@
 //! and the area is the canonical one times that factor, whatever the (non-uniform) scale.
 
 use super::Shape;
-use crate::geometry::{Transform, Vec3};
+use crate::geometry::{Hit, Transform, Vec3};
 use crate::sampling::uniform_sphere;
 use std::f32::consts::{FRAC_PI_4, PI};
 
@@ -26,6 +26,21 @@ impl Shape {
     /// A point distributed uniformly by area over the surface, with its outward normal, from
     /// two uniform numbers in [0, 1); `None` for shapes that cannot emit.
     pub fn sample(&self, u: f32, v: f32) -> Option<(Vec3, Vec3)> {
+        self.sample_hit(u, v).map(|hit| (hit.point, hit.normal))
+    }
+
+    /// The point [`Shape::sample`] picks, as a hit on the surface (`t` = 0), so that
+    /// [`Shape::surface`] gives its texture coordinates (a textured area light's radiance).
+    pub fn sample_hit(&self, u: f32, v: f32) -> Option<Hit> {
+        let (point, normal) = match self {
+            Shape::Mesh(m) => return Some(m.sample_hit(u, v)),
+            _ => self.sample_flat(u, v)?,
+        };
+        Some(Hit::flat(0.0, point, normal))
+    }
+
+    /// [`Shape::sample`] for the shapes other than meshes.
+    fn sample_flat(&self, u: f32, v: f32) -> Option<(Vec3, Vec3)> {
         match self {
             Shape::Sphere(s) => {
                 let n = uniform_sphere(u, v);
@@ -39,7 +54,6 @@ impl Shape {
                 let (x, y) = concentric_disk(u, v);
                 Some(flat_sample(&d.transform, Vec3::new(x, y, 0.0)))
             }
-            Shape::Mesh(m) => Some(m.sample(u, v)),
             Shape::Cuboid(c) => Some(cube_sample(&c.transform, u, v)),
             _ => None,
         }

@@ -430,6 +430,13 @@ impl Mesh {
     /// A point uniform by area with its geometric normal, from two uniform numbers in [0, 1):
     /// `u` picks a triangle in proportion to its area and, rescaled, serves again inside it.
     pub fn sample(&self, u: f32, v: f32) -> (Vec3, Vec3) {
+        let hit = self.sample_hit(u, v);
+        (hit.point, hit.normal)
+    }
+
+    /// The point [`Mesh::sample`] picks as a hit (`t` = 0) on its triangle, so that
+    /// [`Mesh::surface`] finds its texture coordinates.
+    pub fn sample_hit(&self, u: f32, v: f32) -> Hit {
         let table = self.area_table();
         let n = table.cdf.len();
         let i = table.cdf.partition_point(|&c| c <= u).min(n - 1);
@@ -446,7 +453,13 @@ impl Mesh {
         let (b1, b2) = (1.0 - su, v * su);
         let point = p0 * (1.0 - b1 - b2) + p1 * b1 + p2 * b2;
         let normal = (p1 - p0).cross(p2 - p0).normalize_or(Vec3::Z);
-        (point, normal)
+        Hit {
+            prim: Prim {
+                index: i as u32,
+                b: [b1, b2],
+            },
+            ..Hit::flat(0.0, point, normal)
+        }
     }
 
     fn area_table(&self) -> &AreaTable {

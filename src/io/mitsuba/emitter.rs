@@ -1,62 +1,153 @@
-//! `<emitter>`: point and spot lights, and the area emitters nested in shapes.
+//! `<emitter>`: Mitsuba's point, spot, projector, directional, constant and environment map
+//! emitters, and the area emitters nested in shapes (with a constant or textured radiance),
+//! each with Mitsuba's parameters and defaults.
 
+use super::sensor::x_fov;
+use super::texture::check_textures;
 use super::transform::uniform_scale;
-use super::xml::{El, Props, Read};
-use super::{Reader, check, plugin_type};
+use super::xml::{El, Loc, Props, Read};
+use super::{Reader, check, plugin_type, resolve_file};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
-use crate::light::{Light, PointLight, SpotLight};
+use crate::light::{
+    ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight, ProjectorLight,
+    SpotLight, projector_resolution,
+};
+use crate::texture::{Bitmap, BitmapOptions, ColorValue, Textured};
 use glam::Affine3A;
 
-/// An emitted colour (radiance or intensity), which must be non-negative.
+/// Mitsuba's emitter types that caustic reads outside shapes.
+const EMITTERS: &[&str] = &[
+    "point",
+    "spot",
+    "projector",
+    "directional",
+    "constant",
+    "envmap",
+];
+
+/// Mitsuba's other emitter types, and why they are refused.
+const UNSUPPORTED: &[(&str, &str)] = &[
+    (
+        "area",
+        "an area emitter must be nested inside the <shape> that emits",
+    ),
+    (
+        "sunsky",
+        "caustic has no sky model (Hosek–Wilkie sky, Preetham-style sun); render the sky into \
+         an equirectangular image and light the scene with an \"envmap\", plus a \
+         \"directional\" emitter for the sun",
+    ),
+    (
+        "avg_sunsky",
+        "caustic has no sky model; light the scene with an \"envmap\" of the sky",
+    ),
+    (
+        "timed_sunsky",
+        "caustic has no sky model; light the scene with an \"envmap\" of the sky",
+    ),
+    (
+        "directionalarea",
+        "caustic's area lights emit in every direction of their front side; light leaving a \
+         shape only along its normal is not supported",
+    ),
+];
+
+/// An emitted colour (radiance, intensity or irradiance), which must be non-negative;
+/// Mitsuba's default is 1.
 fn emission(props: &Props, name: &'static str) -> Read<Rgb> {
     match props.color(name)? {
-        // Mitsuba's default for `radiance` and `intensity`.
         None => Ok(Rgb::ONE),
-        Some((c, loc)) => {
-            if c.min_element() < 0.0 {
+        Some((c, loc)) => non_negative(c, name, &loc),
+    }
+}
+
+fn non_negative(c: Rgb, name: &str, loc: &Loc) -> Read<Rgb> {
+    if c.min_element() < 0.0 {
+        return Err(loc.problem(format!(
+            "`{name}` must be at least 0 in every channel, found ({}, {}, {})",
+            c.x, c.y, c.z
+        )));
+    }
+    Ok(c)
+}
+
+/// A textured emission parameter: a non-negative constant (default 1) or a texture, whose
+/// texels must be non-negative too.
+fn emission_value(reader: &mut Reader, props: &Props, name: &'static str) -> Read<ColorValue> {
+    match reader.color_value(props, name)? {
+        None => Ok(Textured::Constant(Rgb::ONE)),
+        Some((Textured::Constant(c), loc)) => Ok(Textured::Constant(non_negative(c, name, &loc)?)),
+        Some((Textured::Texture(t), loc)) => {
+            if texture_min(&t) < 0.0 {
                 return Err(loc.problem(format!(
-                    "`{name}` must be at least 0 in every channel, found ({}, {}, {})",
-                    c.x, c.y, c.z
+                    "`{name}` must be at least 0 everywhere, and the texture has negative values"
                 )));
             }
-            Ok(c)
+            Ok(Textured::Texture(t))
         }
     }
 }
 
+/// The smallest value a texture takes in any channel.
+fn texture_min(t: &crate::texture::Texture) -> f32 {
+    use crate::texture::Texture;
+    match t {
+        Texture::Bitmap(b) => bitmap_min(b),
+        Texture::Checkerboard(c) => {
+            let min = |v: &ColorValue| match v {
+                Textured::Constant(c) => c.min_element(),
+                Textured::Texture(t) => texture_min(t),
+            };
+            min(&c.color0).min(min(&c.color1))
+        }
+    }
+}
+
+/// The smallest value of any texel's channels.
+fn bitmap_min(b: &Bitmap) -> f32 {
+    (0..b.height())
+        .flat_map(|y| (0..b.width()).map(move |x| (x, y)))
+        .map(|(x, y)| b.texel(x, y).min_element())
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// A non-negative finite `scale` (default 1).
+fn scale(props: &Props) -> Read<f32> {
+    match props.float("scale")? {
+        None => Ok(1.0),
+        Some((s, loc)) => check(s, &loc, |s| s >= 0.0, "at least 0"),
+    }
+}
+
+/// `to_world` (identity if absent) with where it is given.
+fn to_world(props: &Props) -> Read<(Affine3A, Loc)> {
+    Ok(match props.transform("to_world")? {
+        Some((m, loc)) => (m, loc),
+        None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
+    })
+}
+
+/// A `to_world` whose linear part must be a rotation (a light's frame: a scale or shear would
+/// distort its directions).
+fn rotation_of(m: &Affine3A, loc: &Loc, what: &str) -> Read<glam::Mat3A> {
+    match uniform_scale(&m.matrix3) {
+        Some(s) if (s - 1.0).abs() <= 1e-4 => Ok(m.matrix3),
+        _ => Err(loc.problem(format!(
+            "the {what}'s `to_world` must be a rotation and a translation: a scale or shear \
+             would distort its directions"
+        ))),
+    }
+}
+
 impl Reader {
-    /// `<emitter>` outside shapes: a point or spot light.
+    /// `<emitter>` outside shapes.
     pub(super) fn emitter(&mut self, el: El) -> Read<Light> {
-        let kind = plugin_type(
-            &el,
-            "emitter",
-            &["point", "spot"],
-            &[
-                (
-                    "area",
-                    "an area emitter must be nested inside the <shape> that emits",
-                ),
-                (
-                    "constant",
-                    "caustic has no environment light (the background is black)",
-                ),
-                (
-                    "envmap",
-                    "caustic has no environment light (the background is black)",
-                ),
-                (
-                    "directional",
-                    "caustic has no light at infinity; use a distant point or spot light",
-                ),
-                ("sunsky", "caustic has no environment light"),
-                ("projector", "caustic's spot light has no texture"),
-            ],
-        )?;
-        let props = Props::read(el, &[])?;
-        let intensity = emission(&props, "intensity")?;
+        let kind = plugin_type(&el, "emitter", EMITTERS, UNSUPPORTED)?;
         let light = match kind {
             "point" => {
+                let props = Props::read(el, &[])?;
+                let intensity = emission(&props, "intensity")?;
                 let position = match (props.point("position")?, props.transform("to_world")?) {
                     (Some(_), Some((_, loc))) => {
                         return Err(loc.problem(
@@ -67,6 +158,7 @@ impl Reader {
                     (None, Some((m, _))) => Vec3::from(m.translation),
                     (None, None) => Vec3::ZERO,
                 };
+                props.finish()?;
                 Light::Point(PointLight {
                     position,
                     intensity,
@@ -75,7 +167,9 @@ impl Reader {
                     specular: Rgb::ONE,
                 })
             }
-            _ => {
+            "spot" => {
+                let props = Props::read(el, &[])?;
+                let intensity = emission(&props, "intensity")?;
                 let cutoff = match props.float("cutoff_angle")? {
                     None => 20.0,
                     Some((c, loc)) => check(
@@ -94,16 +188,14 @@ impl Reader {
                         &format!("between 0 and `cutoff_angle` ({cutoff} degrees)"),
                     )?,
                 };
-                let (m, loc) = match props.transform("to_world")? {
-                    Some((m, loc)) => (m, loc),
-                    None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
-                };
+                let (m, loc) = to_world(&props)?;
                 if uniform_scale(&m.matrix3).is_none() {
                     return Err(loc.problem(
                         "the spot light's `to_world` must be a rotation, translation and uniform \
                          scale (a shear or unequal scale would distort its cone)",
                     ));
                 }
+                props.finish()?;
                 let dir = Vec3::from(m.matrix3.z_axis).normalize();
                 Light::Spot(SpotLight {
                     position: Vec3::from(m.translation),
@@ -113,13 +205,112 @@ impl Reader {
                     beam_width: beam.to_radians(),
                 })
             }
+            "projector" => self.projector(el)?,
+            "directional" => {
+                let props = Props::read(el, &[])?;
+                let irradiance = emission(&props, "irradiance")?;
+                let direction = match (props.point("direction")?, props.transform("to_world")?) {
+                    (Some(_), Some((_, loc))) => {
+                        return Err(loc.problem(
+                            "give the directional light's `direction` or its `to_world`, not both",
+                        ));
+                    }
+                    (Some((d, loc)), None) => d
+                        .try_normalize()
+                        .ok_or_else(|| loc.problem("`direction` must not be the zero vector"))?,
+                    (None, Some((m, loc))) => Vec3::from(m.matrix3.z_axis)
+                        .try_normalize()
+                        .ok_or_else(|| loc.problem("`to_world` maps +z to nothing"))?,
+                    // Mitsuba's default: along +z.
+                    (None, None) => Vec3::Z,
+                };
+                props.finish()?;
+                Light::Directional(DirectionalLight {
+                    direction,
+                    irradiance,
+                })
+            }
+            "constant" => {
+                let props = Props::read(el, &[])?;
+                let radiance = emission(&props, "radiance")?;
+                props.finish()?;
+                Light::Constant(ConstantLight { radiance })
+            }
+            _ => self.envmap(el)?,
         };
-        props.finish()?;
         Ok(light)
     }
 
-    /// `<emitter type="area">` inside a shape: its radiance.
-    pub(super) fn area_emitter(&mut self, el: El) -> Read<Rgb> {
+    /// `<emitter type="envmap">`: `filename` (found as every file of the scene is), `scale`,
+    /// `to_world` (a rotation), `mis_compensation`.
+    fn envmap(&mut self, el: El) -> Read<Light> {
+        let props = Props::read(el, &[])?;
+        for runtime in ["bitmap", "data"] {
+            if let Some(p) = props.value(runtime) {
+                return Err(p.el.problem(format!(
+                    "`{runtime}` gives an environment map its texels from Python or C++ at run \
+                     time; in a scene file give `filename`"
+                )));
+            }
+        }
+        let Some((filename, file_loc)) = props.string("filename")? else {
+            return Err(el.problem(
+                "an \"envmap\" needs its image: <string name=\"filename\" value=\"...\"/> (an \
+                 equirectangular map, e.g. an .exr or .hdr file)",
+            ));
+        };
+        let path = resolve_file(&el, filename, &file_loc)?;
+        let scale = scale(&props)?;
+        let (m, loc) = to_world(&props)?;
+        let rotation = rotation_of(&m, &loc, "environment map")?;
+        let mis_compensation = props.boolean("mis_compensation")?.is_some_and(|(b, _)| b);
+        props.finish()?;
+        // Decoded as Mitsuba decodes it: sRGB images to linear, EXR and HDR as they are.
+        let bitmap = Bitmap::from_file(&path, &BitmapOptions::default())
+            .map_err(|e| file_loc.problem(format!("cannot read the environment map: {e}")))?;
+        let min = bitmap_min(&bitmap);
+        if min < 0.0 {
+            return Err(file_loc.problem(format!(
+                "the environment map {} holds negative radiance ({min})",
+                path.display()
+            )));
+        }
+        let light = EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
+            .map_err(|e| file_loc.problem(format!("{}: {e}", path.display())))?;
+        Ok(Light::Environment(light))
+    }
+
+    /// `<emitter type="projector">`: `irradiance` (a colour or a texture), `scale`,
+    /// `to_world`, and the field of view as a perspective sensor's (`fov` and `fov_axis`, or
+    /// `focal_length`), measured on the texture's aspect ratio.
+    fn projector(&mut self, el: El) -> Read<Light> {
+        let props = Props::read(el, &["texture"])?;
+        check_textures(&props, &["irradiance"])?;
+        let irradiance = emission_value(self, &props, "irradiance")?;
+        let scale = scale(&props)?;
+        let (m, loc) = to_world(&props)?;
+        let frame = rotation_of(&m, &loc, "projector")?;
+        let (w, h) = projector_resolution(&irradiance);
+        let fov = x_fov(
+            &el,
+            &props.float("fov")?,
+            &props.string("focal_length")?,
+            &props.string("fov_axis")?,
+            w as f64 / h as f64,
+        )?;
+        props.finish()?;
+        Ok(Light::Projector(ProjectorLight::new(
+            Vec3::from(m.translation),
+            frame,
+            irradiance,
+            scale,
+            fov as f32,
+        )))
+    }
+
+    /// `<emitter type="area">` inside a shape: its radiance, a constant or a texture on the
+    /// shape's uv.
+    pub(super) fn area_emitter(&mut self, el: El) -> Read<ColorValue> {
         let inside = "inside a <shape> only an \"area\" emitter is allowed";
         plugin_type(
             &el,
@@ -128,13 +319,21 @@ impl Reader {
             &[
                 ("point", inside),
                 ("spot", inside),
+                ("projector", inside),
                 ("constant", inside),
                 ("envmap", inside),
                 ("directional", inside),
+                ("sunsky", inside),
             ],
         )?;
-        let props = Props::read(el, &[])?;
-        let radiance = emission(&props, "radiance")?;
+        let props = Props::read(el, &["texture"])?;
+        if let Some(p) = props.value("to_world") {
+            return Err(p.el.problem(
+                "an area emitter takes no `to_world`: it is placed by the shape it is nested in",
+            ));
+        }
+        check_textures(&props, &["radiance"])?;
+        let radiance = emission_value(self, &props, "radiance")?;
         props.finish()?;
         Ok(radiance)
     }

@@ -17,6 +17,7 @@ mod integrator;
 mod scene;
 mod sensor;
 mod shape;
+mod texture;
 mod transform;
 mod xml;
 
@@ -57,6 +58,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         lights: Vec::new(),
         warnings: Vec::new(),
         groups: HashMap::new(),
+        textures: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -86,7 +88,7 @@ struct Reader {
     materials: Vec<Material>,
     /// The material read from each `<bsdf>` element, so that references share it.
     material_of: HashMap<NodeId, usize>,
-    /// The `<bsdf>` elements being read, to catch references that loop.
+    /// The `<bsdf>` and `<texture>` elements being read, to catch references that loop.
     reading: HashSet<NodeId>,
     /// Mitsuba's default for shapes without a BSDF (diffuse, reflectance 0.5), once needed.
     default_material: Option<usize>,
@@ -96,6 +98,8 @@ struct Reader {
     warnings: Vec<(Loc, String)>,
     /// The shapes of each shapegroup read so far.
     groups: HashMap<NodeId, shape::Group>,
+    /// The texture read from each `<texture>` element, so that references share it.
+    textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
 }
 
 impl Reader {

@@ -78,10 +78,9 @@ impl Reader {
                     }
                     integrator = Some((self.integrator(child)?, child));
                 }
+                // Read (and its file checked) here; used where a <ref> names it.
                 "texture" => {
-                    return Err(child.problem(
-                        "textures are not supported: give constant <rgb> or <float> values",
-                    ));
+                    self.texture(child)?;
                 }
                 "medium" | "phase" | "volume" => {
                     return Err(child.problem(format!(
@@ -104,6 +103,7 @@ impl Reader {
                         "bsdf",
                         "shape",
                         "emitter",
+                        "texture",
                         "sensor",
                         "integrator",
                     ];

@@ -53,10 +53,10 @@ impl Reader {
             "instance" => self.instance(el)?,
             _ => {
                 let object = self.shape_object(el, kind, false)?;
-                if let Some(radiance) = object.emission {
+                if let Some(radiance) = &object.emission {
                     self.lights.push(Light::Area(AreaLight {
                         object: self.objects.len(),
-                        radiance,
+                        radiance: radiance.clone(),
                     }));
                 }
                 self.objects.push(object);

@@ -444,8 +444,7 @@ impl<'a> Props<'a> {
                 if !nested.contains(&tag) {
                     let why = match tag {
                         "texture" => {
-                            " (textures are not supported: give a constant <rgb> or <float>)"
-                                .to_string()
+                            " (it takes no textures: give a constant <rgb> or <float>)".to_string()
                         }
                         "medium" | "phase" | "volume" => {
                             " (participating media are not supported)".to_string()

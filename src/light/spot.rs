@@ -1,28 +1,7 @@
-//! Light sources, in physical units: a point light's radiant intensity is in W/sr, an area
-//! light's radiance in W/(m²·sr); flux follows (4πI for a point light, πLA for a one-sided
-//! Lambertian area light).
-//!
-//! The seed's classic point light is the same point light with three extra colours (ambient,
-//! diffuse, specular) that only the classic Whitted shading reads; its "energy" is its flux.
+//! The spot light (Mitsuba's `spot`): a cone of light from a point.
 
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
-use std::f32::consts::PI;
-
-/// An isotropic point emitter.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PointLight {
-    /// Position in world space.
-    pub position: Vec3,
-    /// Radiant intensity in W/sr (RGB); the flux is `4π · intensity`.
-    pub intensity: Rgb,
-    /// Classic shading: ambient light colour.
-    pub ambient: Rgb,
-    /// Classic shading: diffuse light colour.
-    pub diffuse: Rgb,
-    /// Classic shading: specular light colour.
-    pub specular: Rgb,
-}
 
 /// A spot light with Mitsuba's `spot` convention: full intensity inside `beam_width`, a linear
 /// falloff in angle out to `cutoff`, nothing beyond.
@@ -38,27 +17,6 @@ pub struct SpotLight {
     pub cutoff: f32,
     /// Half-angle within which the intensity is full, radians (at most `cutoff`).
     pub beam_width: f32,
-}
-
-/// A shape of the scene that emits radiance uniformly from its front side (the side its
-/// outward normal points to).
-#[derive(Clone, Debug, PartialEq)]
-pub struct AreaLight {
-    /// Index of the emitting object in the scene.
-    pub object: usize,
-    /// Emitted radiance, W/(m²·sr).
-    pub radiance: Rgb,
-}
-
-/// Any light source.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Light {
-    /// An isotropic point emitter.
-    Point(PointLight),
-    /// A cone of light from a point.
-    Spot(SpotLight),
-    /// An emitting shape.
-    Area(AreaLight),
 }
 
 impl SpotLight {
@@ -90,29 +48,10 @@ impl SpotLight {
     }
 }
 
-impl Light {
-    /// The emitting point of a point or spot light; `None` for area lights.
-    pub fn position(&self) -> Option<Vec3> {
-        match self {
-            Light::Point(l) => Some(l.position),
-            Light::Spot(l) => Some(l.position),
-            Light::Area(_) => None,
-        }
-    }
-
-    /// Emitted flux (W, RGB), given the area of the emitting shape for area lights.
-    pub fn flux(&self, emitter_area: impl Fn(usize) -> f32) -> Rgb {
-        match self {
-            Light::Point(l) => l.intensity * (4.0 * PI),
-            Light::Spot(l) => l.flux(),
-            Light::Area(l) => l.radiance * (PI * emitter_area(l.object)),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f32::consts::PI;
 
     #[test]
     fn spot_falloff_is_full_inside_the_beam_and_zero_past_the_cutoff() {
