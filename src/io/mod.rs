@@ -6,6 +6,7 @@ pub mod mitsuba;
 pub mod part;
 pub mod scene_toml;
 pub mod serialized;
+pub mod tev;
 
 use std::path::{Path, PathBuf};
 
