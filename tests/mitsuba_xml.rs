@@ -900,23 +900,22 @@ fn point_spot_and_area_emitters() {
 
 #[test]
 fn emitters_outside_the_subset_are_rejected() {
-    let text =
-        scene_xml(r#"<emitter type="envmap"><string name="filename" value="sky.exr"/></emitter>"#);
+    let text = scene_xml(r#"<emitter type="sunsky"/>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "envmap",
+        "sunsky",
         0,
         "scene/emitter",
-        &["not supported", "environment"],
+        &["not supported", "envmap"],
     );
-    let text = scene_xml(r#"<emitter type="constant"/>"#);
+    let text = scene_xml(r#"<emitter type="directionalarea"/>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "constant",
+        "directionalarea",
         0,
         "scene/emitter",
         &["not supported"],
@@ -1143,7 +1142,7 @@ fn unknown_elements_are_errors_at_their_position() {
         "<texture",
         0,
         "scene/shape/texture",
-        &["textures are not supported"],
+        &["takes no textures"],
     );
 }
 
