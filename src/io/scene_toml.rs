@@ -20,7 +20,11 @@ use crate::color::Rgb;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
 use crate::io::mesh::{load_obj, load_ply};
-use crate::light::{AreaLight, Light, PointLight, SpotLight};
+use crate::light::{
+    AreaLight, ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight,
+    ProjectorLight, SpotLight,
+};
+use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
 use crate::material::{ClassicMaterial, Conductor, Dielectric, Diffuse, Material};
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
 use std::collections::HashMap;
@@ -236,6 +240,31 @@ const SPOT_LIGHT: Schema = Schema {
         "beam_width",
     ],
 };
+const DIRECTIONAL_LIGHT: Schema = Schema {
+    name: "a directional light",
+    fields: &["type", "direction", "irradiance"],
+};
+const CONSTANT_LIGHT: Schema = Schema {
+    name: "a constant light",
+    fields: &["type", "radiance"],
+};
+const ENVMAP_LIGHT: Schema = Schema {
+    name: "an environment map",
+    fields: &["type", "file", "scale", "rotate", "mis_compensation"],
+};
+const PROJECTOR_LIGHT: Schema = Schema {
+    name: "a projector",
+    fields: &[
+        "type",
+        "position",
+        "look_at",
+        "up",
+        "fov",
+        "irradiance",
+        "file",
+        "scale",
+    ],
+};
 const SPHERE: Schema = Schema {
     name: "a sphere",
     fields: &["type", "material", "center", "radius", "emission"],
@@ -278,9 +307,20 @@ const TRANSFORM: Schema = Schema {
 enum LightKind {
     Point,
     Spot,
+    Directional,
+    Constant,
+    Envmap,
+    Projector,
 }
 
-const LIGHT_KINDS: &[(&str, LightKind)] = &[("point", LightKind::Point), ("spot", LightKind::Spot)];
+const LIGHT_KINDS: &[(&str, LightKind)] = &[
+    ("point", LightKind::Point),
+    ("spot", LightKind::Spot),
+    ("directional", LightKind::Directional),
+    ("constant", LightKind::Constant),
+    ("envmap", LightKind::Envmap),
+    ("projector", LightKind::Projector),
+];
 
 /// The kinds of material, by their `type` (`classic` when it is left out).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -887,7 +927,7 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let lights = root
         .tables("lights")?
         .into_iter()
-        .map(|(path, value)| read_light(value, path))
+        .map(|(path, value)| read_light(value, path, base))
         .collect::<Read<Vec<_>>>()?;
 
     let objects = root
@@ -1125,8 +1165,49 @@ fn albedo(t: &Table, name: &str, default: [f32; 3]) -> Read<Rgb> {
     )
 }
 
-/// One `[[lights]]` entry.
-fn read_light(value: &Value, path: String) -> Read<Light> {
+/// An image file named by field `name` of `t` (relative to the scene's folder `base`), decoded
+/// as Mitsuba decodes a `bitmap` (8- and 16-bit images from sRGB to linear, EXR and HDR as
+/// they are), with no negative values.
+fn read_image(t: &Table, name: &str, base: &Path, what: &str) -> Read<Bitmap> {
+    let file = t
+        .text(name)?
+        .ok_or_else(|| t.missing(name, "the path of an image file (.exr, .hdr, .png, .jpg)"))?;
+    let path = base.join(file.value);
+    let bitmap = Bitmap::from_file(&path, &BitmapOptions::default())
+        .map_err(|e| file.at.problem(format!("cannot read the {what}: {e}")))?;
+    let min = (0..bitmap.height())
+        .flat_map(|y| (0..bitmap.width()).map(move |x| (x, y)))
+        .map(|(x, y)| bitmap.texel(x, y).min_element())
+        .fold(f32::INFINITY, f32::min);
+    if !(min >= 0.0) {
+        return Err(file.at.problem(format!(
+            "the {what} {} holds negative values ({min}); light is not negative",
+            path.display()
+        )));
+    }
+    Ok(bitmap)
+}
+
+/// A frame looking from `position` toward field `look_at` with field `up` (default +y):
+/// columns x (to the left, as Mitsuba's `lookat`), y (up) and z (forward).
+fn look_frame(t: &Table, position: Vec3) -> Read<glam::Mat3A> {
+    let target = t.vector("look_at", None)?;
+    let Some(forward) = (target.value - position).try_normalize() else {
+        return Err(target
+            .at
+            .problem("must differ from `position`: the light would point nowhere"));
+    };
+    let up = t.vector("up", Some([0.0, 1.0, 0.0]))?;
+    let Some(left) = up.value.cross(forward).try_normalize() else {
+        return Err(up
+            .at
+            .problem("must not be parallel to the direction from `position` to `look_at`"));
+    };
+    Ok(glam::Mat3A::from_cols(left, forward.cross(left), forward))
+}
+
+/// One `[[lights]]` entry; `base` is the scene file's folder, where image files are found.
+fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
     match tag(value, &path, "light", LIGHT_KINDS)? {
         LightKind::Point => {
             let t = Table::new(value, path, &POINT_LIGHT)?;
@@ -1190,6 +1271,66 @@ fn read_light(value: &Value, path: String) -> Read<Light> {
                 cutoff: cutoff.to_radians(),
                 beam_width: beam_width.to_radians(),
             }))
+        }
+        LightKind::Directional => {
+            let t = Table::new(value, path, &DIRECTIONAL_LIGHT)?;
+            let direction = t.vector("direction", None)?;
+            let Some(d) = direction.value.try_normalize() else {
+                return Err(direction
+                    .at
+                    .problem("must be a non-zero direction (the way the light travels)"));
+            };
+            let irradiance = t.color("irradiance", [1.0; 3])?;
+            Ok(Light::Directional(DirectionalLight {
+                direction: d,
+                irradiance,
+            }))
+        }
+        LightKind::Constant => {
+            let t = Table::new(value, path, &CONSTANT_LIGHT)?;
+            let radiance = t.color("radiance", [1.0; 3])?;
+            Ok(Light::Constant(ConstantLight { radiance }))
+        }
+        LightKind::Envmap => {
+            let t = Table::new(value, path, &ENVMAP_LIGHT)?;
+            let bitmap = read_image(&t, "file", base, "environment map")?;
+            let scale = t.number("scale", Some(1.0))?.check(|s| s >= 0.0, "at least 0")?;
+            let rotate = t.vector("rotate", Some([0.0; 3]))?;
+            let r = rotate.value * (std::f32::consts::PI / 180.0);
+            let rotation =
+                glam::Mat3A::from_quat(glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x));
+            let mis_compensation = t.boolean("mis_compensation", false)?;
+            EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
+                .map(Light::Environment)
+                .map_err(|e| t.at("file").problem(e.to_string()))
+        }
+        LightKind::Projector => {
+            let t = Table::new(value, path, &PROJECTOR_LIGHT)?;
+            let position = t.vector("position", None)?.value;
+            let frame = look_frame(&t, position)?;
+            let fov = t.number("fov", None)?.check(
+                |f| f > 0.0 && f < 180.0,
+                "strictly between 0 and 180 degrees",
+            )?;
+            let irradiance: ColorValue = match (t.has("file"), t.has("irradiance")) {
+                (true, true) => {
+                    return Err(t.at("irradiance").problem(
+                        "give either `file` (an image to project) or `irradiance` (a colour), \
+                         not both",
+                    ));
+                }
+                (true, false) => Textured::texture(Texture::Bitmap(read_image(
+                    &t,
+                    "file",
+                    base,
+                    "projector's image",
+                )?)),
+                (false, _) => t.color("irradiance", [1.0; 3])?.into(),
+            };
+            let scale = t.number("scale", Some(1.0))?.check(|s| s >= 0.0, "at least 0")?;
+            Ok(Light::Projector(ProjectorLight::new(
+                position, frame, irradiance, scale, fov,
+            )))
         }
     }
 }
@@ -1303,8 +1444,14 @@ fn read_shape(
         }
     };
     // Only shapes that can be sampled by area have `emission` in their schema.
+    // A string is an image file, the radiance as a texture on the shape's uv.
     let emission = if t.schema.fields.contains(&"emission") && t.get("emission").is_some() {
-        Some(t.color("emission", [0.0; 3])?.into())
+        if t.text("emission").is_ok() {
+            let image = read_image(&t, "emission", base, "emission image")?;
+            Some(Textured::texture(Texture::Bitmap(image)))
+        } else {
+            Some(t.color("emission", [0.0; 3])?.into())
+        }
     } else {
         None
     };
