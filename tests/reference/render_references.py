@@ -102,7 +102,9 @@ def render_scene(mi, xml, args):
     scene = mi.load_file(str(xml), spp=args.pass_spp, max_depth=args.max_depth) \
         if args.max_depth is not None else mi.load_file(str(xml), spp=args.pass_spp)
     integ = scene.integrator()
-    assert "Particle" in str(integ) or "ptracer" in str(integ).lower(), str(integ)
+    # ptracer for every scene; the path tracer only for scenes of directly seen emitters
+    # (tests/reference/lights/envmap_view.xml), which a particle tracer cannot show.
+    assert any(k in str(integ) for k in ("Particle", "ptracer", "PathIntegrator")), str(integ)
     film = scene.sensors()[0].film()
     width, height = [int(v) for v in film.size()]
 
@@ -139,6 +141,7 @@ def render_scene(mi, xml, args):
         "seconds": round(seconds, 1), "first_pass_seconds": round(pass_times[0], 2),
         "median_pass_seconds": round(float(np.median(pass_times)), 3),
         "width": width, "height": height,
+        "integrator": "ptracer" if "Particle" in str(integ) or "ptracer" in str(integ) else "path",
     }
 
 
@@ -191,7 +194,7 @@ def main():
             "drjit_version": dr.__version__,
             "variant": variant,
             "libllvm": os.environ.get("DRJIT_LIBLLVM_PATH") if variant.startswith("llvm") else None,
-            "integrator": "ptracer",
+            "integrator": info["integrator"],
             "max_depth_override": args.max_depth,
             "spp": info["spp"],
             "passes": info["passes"],
