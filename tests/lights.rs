@@ -134,7 +134,12 @@ fn the_photon_mapping_integrator_renders_the_constant_sky_furnace() {
     scene.settings.integrator = caustic::scene::Integrator::PhotonMapping;
     scene.settings.samples_per_pixel = 1024;
     let image = render_image(&scene);
-    assert_furnace(&image, 0.005, 0.03, "photon mapping, constant sky, white ball");
+    assert_furnace(
+        &image,
+        0.005,
+        0.03,
+        "photon mapping, constant sky, white ball",
+    );
 }
 
 /// The same with an environment map of constant texels (its importance sampling is then
@@ -171,7 +176,12 @@ fn a_glass_ball_on_a_white_floor_under_a_constant_sky_is_one() {
     let scene = furnace(lights, GLASS_ON_FLOOR, 128);
     let image = render_image(&scene);
     // Noise and the photon map's blur: the mean within 1.5 %, blocks within 4 %.
-    assert_furnace(&image, 0.015, 0.04, "constant sky, glass ball on a white floor");
+    assert_furnace(
+        &image,
+        0.015,
+        0.04,
+        "constant sky, glass ball on a white floor",
+    );
     // The floor next to the ball, where the caustic map brings much of the light: the
     // region below the ball's centre in the image.
     let (w, h) = (image.width as usize, image.height as usize);
@@ -324,9 +334,8 @@ use caustic::light::Light;
 /// A Mitsuba scene of `body`, as if it were a file in tests/reference/lights/ (so that
 /// `sky.exr`, `slide.png` and `glow.png` are found).
 fn mitsuba(body: &str) -> Result<Scene, SceneError> {
-    let text = format!(
-        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n{body}\n</scene>\n"
-    );
+    let text =
+        format!("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n{body}\n</scene>\n");
     caustic::io::mitsuba::parse(&text, Path::new("tests/reference/lights/test.xml"))
 }
 
@@ -345,7 +354,9 @@ fn mitsuba_error(body: &str, needle: &str, field: &str, words: &[&str]) {
         Ok(_) => panic!("loaded: {body}"),
         Err(e) => e,
     };
-    let line = 3 + body[..body.find(needle).expect("needle")].matches('\n').count();
+    let line = 3 + body[..body.find(needle).expect("needle")]
+        .matches('\n')
+        .count();
     assert_eq!(e.line, line, "line of: {e}");
     assert_eq!(e.field, field, "field of: {e}");
     for w in words {
@@ -407,11 +418,18 @@ fn mitsuba_lights_at_infinity_take_mitsubas_parameters_and_defaults() {
     };
     assert_eq!((plain.scale(), turned.scale()), (1.0, 1.5));
     let turn = glam::Mat3A::from_rotation_y(30f32.to_radians());
-    for d in [Vec3::new(0.3, 0.5, -0.8), Vec3::new(-0.9, 0.1, 0.2), Vec3::Y] {
+    for d in [
+        Vec3::new(0.3, 0.5, -0.8),
+        Vec3::new(-0.9, 0.1, 0.2),
+        Vec3::Y,
+    ] {
         let d = d.normalize();
         let want = plain.radiance(d) * 1.5;
         let got = turned.radiance(turn * d);
-        assert!((got - want).abs().max_element() < 1e-3 * want.max_element(), "{d}");
+        assert!(
+            (got - want).abs().max_element() < 1e-3 * want.max_element(),
+            "{d}"
+        );
     }
     assert!(plain.radiance_integral().min_element() > 0.0);
 }
@@ -431,7 +449,10 @@ fn mitsuba_projectors_and_textured_area_lights_are_read() {
     close_v(p.position, Vec3::new(0.0, 1.0, 2.0));
     close_v(p.axis(), -Vec3::Z);
     // Outside the 30° field of view (horizontal) nothing is projected.
-    assert_eq!(p.intensity(Vec3::new(0.5, 0.0, -1.0).normalize()), Rgb::ZERO);
+    assert_eq!(
+        p.intensity(Vec3::new(0.5, 0.0, -1.0).normalize()),
+        Rgb::ZERO
+    );
     assert!(p.intensity(-Vec3::Z).max_element() > 0.0);
     let scene = mitsuba(
         r#"<shape type="rectangle"><emitter type="area">
@@ -550,7 +571,10 @@ scale = 4.0
         Light::Area(a),
     ] = &scene.lights[..]
     else {
-        panic!("{:?}", scene.lights.iter().map(Light::kind).collect::<Vec<_>>())
+        panic!(
+            "{:?}",
+            scene.lights.iter().map(Light::kind).collect::<Vec<_>>()
+        )
     };
     close_v(d.direction, -Vec3::Y);
     assert_eq!(d.irradiance, Rgb::splat(2.0));

@@ -24,9 +24,9 @@ use crate::light::{
     AreaLight, ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight,
     ProjectorLight, SpotLight,
 };
-use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
 use crate::material::{ClassicMaterial, Conductor, Dielectric, Diffuse, Material};
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
+use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
 use std::collections::HashMap;
 use std::fmt::Display;
 use std::ops::{Range, RangeInclusive};
@@ -1179,7 +1179,7 @@ fn read_image(t: &Table, name: &str, base: &Path, what: &str) -> Read<Bitmap> {
         .flat_map(|y| (0..bitmap.width()).map(move |x| (x, y)))
         .map(|(x, y)| bitmap.texel(x, y).min_element())
         .fold(f32::INFINITY, f32::min);
-    if !(min >= 0.0) {
+    if min.is_nan() || min < 0.0 {
         return Err(file.at.problem(format!(
             "the {what} {} holds negative values ({min}); light is not negative",
             path.display()
@@ -1294,7 +1294,9 @@ fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
         LightKind::Envmap => {
             let t = Table::new(value, path, &ENVMAP_LIGHT)?;
             let bitmap = read_image(&t, "file", base, "environment map")?;
-            let scale = t.number("scale", Some(1.0))?.check(|s| s >= 0.0, "at least 0")?;
+            let scale = t
+                .number("scale", Some(1.0))?
+                .check(|s| s >= 0.0, "at least 0")?;
             let rotate = t.vector("rotate", Some([0.0; 3]))?;
             let r = rotate.value * (std::f32::consts::PI / 180.0);
             let rotation =
@@ -1327,7 +1329,9 @@ fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
                 )?)),
                 (false, _) => t.color("irradiance", [1.0; 3])?.into(),
             };
-            let scale = t.number("scale", Some(1.0))?.check(|s| s >= 0.0, "at least 0")?;
+            let scale = t
+                .number("scale", Some(1.0))?
+                .check(|s| s >= 0.0, "at least 0")?;
             Ok(Light::Projector(ProjectorLight::new(
                 position, frame, irradiance, scale, fov,
             )))

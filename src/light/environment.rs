@@ -213,7 +213,7 @@ impl EnvironmentLight {
         let uv = direction_to_uv(local);
         let s = wrap01(uv.x - self.half_texel());
         let sin_theta = (local.x * local.x + local.z * local.z).sqrt();
-        if !(sin_theta > 0.0) {
+        if sin_theta.is_nan() || sin_theta <= 0.0 {
             return 0.0;
         }
         // A direction a hair from a pole may round to `v` = 1, outside the density's square.

@@ -118,7 +118,7 @@ impl ProjectorLight {
             None => (Vec2::new(u.0, u.1), 1.0),
         };
         let e = self.irradiance.eval(uv);
-        if !(pdf > 0.0) || e.max_element() <= 0.0 {
+        if pdf.is_nan() || pdf <= 0.0 || e.max_element() <= 0.0 {
             return None;
         }
         let dir = self.to_world * self.direction_of(uv);

@@ -271,7 +271,7 @@ impl EntryDisc {
             return Some((x - d * radius, self.sphere.disc_area()));
         };
         let total: f32 = targets.iter().map(|(_, r)| r * r).sum();
-        if targets.is_empty() || !(total > 0.0) {
+        if targets.is_empty() || total.is_nan() || total <= 0.0 {
             return None;
         }
         let goal = pick * total;
