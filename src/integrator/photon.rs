@@ -98,8 +98,12 @@ impl<'a> PhotonMapping<'a> {
     fn trace(&self, ray: &Ray, depth: u32, rng: &mut Rng, scratch: &mut Vec<Neighbor>) -> Rgb {
         let scene = self.scene;
         let Some(found) = scene.intersect(ray, f32::INFINITY) else {
-            // The camera, directly or through mirrors and glass, sees the lights at infinity
-            // (their light on diffuse surfaces is next-event estimated there instead).
+            // The camera, directly (unless emitters are hidden) or through mirrors and glass,
+            // sees the lights at infinity (their light on diffuse surfaces is next-event
+            // estimated there instead).
+            if depth == 0 && scene.settings.hide_emitters {
+                return scene.background;
+            }
             let sky: Rgb = (scene.lights.iter())
                 .map(|l| l.radiance_at_infinity(ray.dir))
                 .sum();
