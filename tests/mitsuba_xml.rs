@@ -898,34 +898,33 @@ fn point_spot_and_area_emitters() {
     let Light::Area(a) = &scene.lights[5] else {
         panic!()
     };
-    assert_eq!((a.object, a.radiance), (0, Rgb::splat(12.0)));
-    assert_eq!(scene.objects[0].emission, Some(Rgb::splat(12.0)));
+    assert_eq!((a.object, &a.radiance), (0, &Rgb::splat(12.0).into()));
+    assert_eq!(scene.objects[0].emission, Some(Rgb::splat(12.0).into()));
     let Light::Area(a) = &scene.lights[6] else {
         panic!()
     };
-    assert_eq!((a.object, a.radiance), (1, Rgb::ONE));
-    assert_eq!(scene.objects[1].emission, Some(Rgb::ONE));
+    assert_eq!((a.object, &a.radiance), (1, &Rgb::ONE.into()));
+    assert_eq!(scene.objects[1].emission, Some(Rgb::ONE.into()));
 }
 
 #[test]
 fn emitters_outside_the_subset_are_rejected() {
-    let text =
-        scene_xml(r#"<emitter type="envmap"><string name="filename" value="sky.exr"/></emitter>"#);
+    let text = scene_xml(r#"<emitter type="sunsky"/>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "envmap",
+        "sunsky",
         0,
         "scene/emitter",
-        &["not supported", "environment"],
+        &["not supported", "envmap"],
     );
-    let text = scene_xml(r#"<emitter type="constant"/>"#);
+    let text = scene_xml(r#"<emitter type="directionalarea"/>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "constant",
+        "directionalarea",
         0,
         "scene/emitter",
         &["not supported"],

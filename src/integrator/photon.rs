@@ -95,7 +95,16 @@ impl<'a> PhotonMapping<'a> {
     fn trace(&self, ray: &Ray, depth: u32, rng: &mut Rng, scratch: &mut Vec<Neighbor>) -> Rgb {
         let scene = self.scene;
         let Some(found) = scene.intersect(ray, f32::INFINITY) else {
-            return scene.background;
+            // The camera, directly (unless emitters are hidden) or through mirrors and glass,
+            // sees the lights at infinity (their light on diffuse surfaces is next-event
+            // estimated there instead).
+            if depth == 0 && scene.settings.hide_emitters {
+                return scene.background;
+            }
+            let sky: Rgb = (scene.lights.iter())
+                .map(|l| l.radiance_at_infinity(ray.dir))
+                .sum();
+            return scene.background + sky;
         };
         let hit = found.hit;
         let material = scene.material_of(found.object);
@@ -103,8 +112,8 @@ impl<'a> PhotonMapping<'a> {
         let surface = Surface::at(material, &found, ray.dir);
 
         let mut color = Rgb::ZERO;
-        if front && let Some(emitted) = found.object.emission {
-            color += emitted;
+        if front && let Some(emitted) = &found.object.emission {
+            color += emitted.eval_with(|| found.surface().uv);
         }
         if material.stores_photons() {
             color += self.diffuse(&hit, &surface, rng, scratch);
@@ -271,7 +280,7 @@ impl<'a> PhotonMapping<'a> {
                 continue;
             }
             let cos = surface.frame.frame.n.dot(ls.wi).abs();
-            let (shadow, dist) = Ray::spawn_to(hit.point, hit.normal, ls.point);
+            let (shadow, dist) = ls.shadow_ray(hit.point, hit.normal);
             if scene.occluded(&shadow, dist) {
                 continue;
             }

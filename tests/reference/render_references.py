@@ -103,7 +103,8 @@ def render_scene(mi, xml, args):
         if args.max_depth is not None else mi.load_file(str(xml), spp=args.pass_spp)
     integ = scene.integrator()
     # Light tracing (ptracer) for caustic scenes; path tracing for surfaces seen directly
-    # through their glossy and delta lobes, which a light tracer cannot connect to the camera.
+    # through their glossy and delta lobes and for directly seen emitters
+    # (tests/reference/lights/envmap_view.xml), which a light tracer cannot connect to the camera.
     assert any(k in str(integ) for k in ("Particle", "ptracer", "PathIntegrator", "Path")), str(integ)
     film = scene.sensors()[0].film()
     width, height = [int(v) for v in film.size()]
@@ -141,7 +142,7 @@ def render_scene(mi, xml, args):
         "seconds": round(seconds, 1), "first_pass_seconds": round(pass_times[0], 2),
         "median_pass_seconds": round(float(np.median(pass_times)), 3),
         "width": width, "height": height,
-        "integrator": str(integ).split("[")[0].strip(),
+        "integrator": "ptracer" if "Particle" in str(integ) or "ptracer" in str(integ) else "path",
     }
 
 

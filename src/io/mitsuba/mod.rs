@@ -88,7 +88,7 @@ struct Reader {
     materials: Vec<Material>,
     /// The material read from each `<bsdf>` element, so that references share it.
     material_of: HashMap<NodeId, usize>,
-    /// The `<bsdf>` elements being read, to catch references that loop.
+    /// The `<bsdf>` and `<texture>` elements being read, to catch references that loop.
     reading: HashSet<NodeId>,
     /// Mitsuba's default for shapes without a BSDF (diffuse, reflectance 0.5), once needed.
     default_material: Option<usize>,

@@ -78,8 +78,8 @@ impl Reader {
                     }
                     integrator = Some((self.integrator(child)?, child));
                 }
+                // Read (and its file checked) here; used where a <ref> names it.
                 "texture" => {
-                    // Read (and checked) here; used where a <ref> names it.
                     self.texture(child)?;
                 }
                 "medium" | "phase" | "volume" => {
@@ -103,6 +103,7 @@ impl Reader {
                         "bsdf",
                         "shape",
                         "emitter",
+                        "texture",
                         "sensor",
                         "integrator",
                     ];
