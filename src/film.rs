@@ -143,6 +143,26 @@ impl LayerKind {
         Self::ALL.into_iter().find(|k| k.name() == name)
     }
 
+    /// The layers a list of names asks for (`--layers`, `[render] layers`, Python's
+    /// `layers=`): each a layer's name or `all` for every layer; sorted into the order of
+    /// [`Self::ALL`], each once. The one place that reads such lists, so that they mean the
+    /// same everywhere.
+    pub fn from_names<'a>(
+        names: impl IntoIterator<Item = &'a str>,
+    ) -> Result<Vec<Self>, UnknownLayer> {
+        let mut kinds = Vec::new();
+        for name in names {
+            if name == "all" {
+                kinds.extend(Self::ALL);
+            } else {
+                kinds.push(Self::from_name(name).ok_or_else(|| UnknownLayer(name.to_string()))?);
+            }
+        }
+        kinds.sort();
+        kinds.dedup();
+        Ok(kinds)
+    }
+
     /// Whether the layer is a share of the beauty image's light (the five sum to it).
     pub fn is_light(self) -> bool {
         matches!(
@@ -154,6 +174,16 @@ impl LayerKind {
                 | LayerKind::Emission
         )
     }
+}
+
+/// A name in a list of layers that is neither a layer's nor `all`.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown layer `{0}`; expected `all` or some of {names}", names = layer_names())]
+pub struct UnknownLayer(pub String);
+
+/// The layers' names, comma-separated, for messages.
+fn layer_names() -> String {
+    LayerKind::ALL.map(LayerKind::name).join(", ")
 }
 
 /// A named render layer beside the beauty image, the same size as it.
@@ -170,5 +200,30 @@ impl Layer {
     /// `NAME.R` is unambiguous in a file and in a compositor.
     pub fn valid_name(name: &str) -> bool {
         !name.is_empty() && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_')
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layer_lists_name_layers_or_all_and_come_out_sorted_once_each() {
+        assert_eq!(
+            LayerKind::from_names(["depth", "caustic", "depth"]),
+            Ok(vec![LayerKind::Caustic, LayerKind::Depth])
+        );
+        assert_eq!(
+            LayerKind::from_names(["albedo", "all"]),
+            Ok(LayerKind::ALL.to_vec())
+        );
+        assert_eq!(LayerKind::from_names([]), Ok(vec![]));
+        let e = LayerKind::from_names(["caustic", "caustics"]).unwrap_err();
+        assert_eq!(e, UnknownLayer("caustics".into()));
+        assert!(
+            e.to_string().starts_with(
+                "unknown layer `caustics`; expected `all` or some of direct, caustic,"
+            )
+        );
     }
 }

@@ -1,7 +1,7 @@
 //! The `caustic` command line.
 
 use anyhow::Context;
-use caustic::film::{Layer, LayerKind, LayerPixels};
+use caustic::film::LayerKind;
 use caustic::integrator::passes::{Accumulator, StopReason};
 use caustic::io::image::ImageFormat;
 use caustic::io::part::PartHeader;
@@ -199,7 +199,8 @@ struct RenderArgs {
     pass_range: Option<Range<u32>>,
     /// Render layers to write into the output EXR beside the image: a comma-separated list
     /// of direct, caustic, indirect, specular, emission, albedo, normal, depth, position,
-    /// variance, or `all` (progressive integrator; see docs/layers.md).
+    /// variance, or `all` (progressive integrator; see docs/layers.md). Overrides the scene's
+    /// `[render] layers`; `none` writes none.
     #[arg(long, value_delimiter = ',', value_name = "LAYERS")]
     layers: Option<Vec<String>>,
     /// Also write the per-pixel standard error of the image (.exr or .pfm; needs 2 passes).
@@ -367,47 +368,38 @@ fn check_output_path(
     Ok(format)
 }
 
-/// The layers `--layers` names (`all` for every one), checked against the output and the
-/// integrator.
-fn layer_kinds(
-    names: &[String],
+/// Checks the layers a render will write against the output and the integrator: from
+/// `--layers` (`from_flag`) or the scene's `[render] layers`.
+fn check_layers(
+    scene: &Scene,
+    scene_path: &str,
     output: &Path,
-    integrator: caustic::scene::Integrator,
-) -> Result<Vec<LayerKind>, Failure> {
-    let input = |message: String| Failure::Input(anyhow::anyhow!(message));
-    let mut kinds = Vec::new();
-    for name in names {
-        if name == "all" {
-            kinds.extend(LayerKind::ALL);
-            continue;
-        }
-        let Some(kind) = LayerKind::from_name(name) else {
-            let known: Vec<&str> = LayerKind::ALL.iter().map(|k| k.name()).collect();
-            return Err(input(format!(
-                "--layers: unknown layer `{name}`; expected `all` or some of {}",
-                known.join(", ")
-            )));
-        };
-        kinds.push(kind);
+    from_flag: bool,
+) -> Result<(), Failure> {
+    if scene.settings.layers.is_empty() {
+        return Ok(());
     }
-    kinds.sort();
-    kinds.dedup();
+    let asked = if from_flag {
+        "--layers".to_string()
+    } else {
+        format!("{scene_path}: render.layers (--layers none leaves them out)")
+    };
+    let input = |message: String| Failure::Input(anyhow::anyhow!(message));
     if !output
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
     {
         return Err(input(format!(
-            "{}: --layers needs an .exr output (a PNG or PFM holds the image only)",
+            "{}: {asked} needs an .exr output (a PNG or PFM holds the image only)",
             output.display()
         )));
     }
-    if integrator != caustic::scene::Integrator::Progressive {
-        return Err(input(
-            "--layers: only the progressive integrator renders layers (use --integrator progressive)"
-                .to_string(),
-        ));
+    if scene.settings.integrator != caustic::scene::Integrator::Progressive {
+        return Err(input(format!(
+            "{asked}: only the progressive integrator renders layers (use --integrator progressive)"
+        )));
     }
-    Ok(kinds)
+    Ok(())
 }
 
 /// Where a render's images go, and what their headers record.
@@ -421,19 +413,6 @@ struct Outputs {
     header: PartHeader,
     /// Whether to add the variance layer.
     variance: bool,
-}
-
-/// The `variance` layer: each pixel's variance of the mean over the passes (the standard
-/// error squared); zero with a single pass, which has no spread.
-fn variance_layer(acc: &Accumulator) -> Layer {
-    let pixels = match acc.standard_error() {
-        Some(se) => se.pixels.iter().map(|e| *e * *e).collect(),
-        None => vec![caustic::color::Rgb::ZERO; acc.image().pixels.len()],
-    };
-    Layer {
-        name: LayerKind::Variance.name().to_string(),
-        pixels: LayerPixels::Rgb(pixels),
-    }
 }
 
 impl Outputs {
@@ -452,7 +431,7 @@ impl Outputs {
         } else {
             let mut layers = acc.layers();
             if self.variance {
-                layers.push(variance_layer(acc));
+                layers.push(acc.variance_layer());
             }
             caustic::io::image::write_layers(
                 &acc.image(),
@@ -566,8 +545,14 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
     let mut scene = load(&args.scene, &load_options).map_err(|e| input(e.into()))?;
     args.overrides.apply(&mut scene)?;
     if let Some(names) = &args.layers {
-        scene.settings.layers = layer_kinds(names, &args.output, scene.settings.integrator)?;
+        scene.settings.layers = if names == &["none"] {
+            Vec::new()
+        } else {
+            LayerKind::from_names(names.iter().map(String::as_str))
+                .map_err(|e| input(anyhow::anyhow!("--layers: {e}")))?
+        };
     }
+    check_layers(&scene, &args.scene, &args.output, args.layers.is_some())?;
     options.threads = Some(match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
         Some(t) => t,

@@ -15,7 +15,7 @@
 //! ```
 
 use crate::color::sanitize;
-use crate::film::Image;
+use crate::film::{Image, Layer, LayerKind};
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Vec3};
 use crate::integrator::passes::{
@@ -466,12 +466,26 @@ pub struct PassRender {
     pub outcome: RunOutcome,
     /// Passes the run planned: the range's end for a bounded run, the passes done otherwise.
     pub planned: u32,
+    /// Whether the scene asked for the variance layer, which comes from the passes' spread
+    /// rather than from a pass.
+    variance: bool,
 }
 
 impl PassRender {
     /// The image: the mean of the passes.
     pub fn image(&self) -> Image {
         self.outcome.accumulator.image()
+    }
+
+    /// The render layers the scene asked for (`settings.layers`; the progressive integrator
+    /// renders them), in the order of [`LayerKind::ALL`]: the mean of the passes, and
+    /// `variance` from their spread. Empty if the scene asked for none.
+    pub fn layers(&self) -> Vec<Layer> {
+        let mut layers = self.outcome.accumulator.layers();
+        if self.variance {
+            layers.push(self.outcome.accumulator.variance_layer());
+        }
+        layers
     }
 
     /// Passes rendered.
@@ -661,7 +675,11 @@ impl RenderOptions {
             None => run(),
         }?;
         let planned = planned.unwrap_or(outcome.range.end);
-        Ok(PassRender { outcome, planned })
+        Ok(PassRender {
+            outcome,
+            planned,
+            variance: scene.settings.layers.contains(&LayerKind::Variance),
+        })
     }
 }
 

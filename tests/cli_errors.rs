@@ -154,3 +154,74 @@ fn a_tiny_render_succeeds_and_leaves_only_the_image() {
     names.sort();
     assert_eq!(names, ["out.png", "tiny.toml"]);
 }
+
+#[test]
+fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
+    let dir = scratch("scene-layers");
+    let scene = dir.join("layers.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "{TINY}\n[render]\nintegrator = \"progressive\"\nlayers = [\"caustic\", \"depth\"]\n"
+        ),
+    )
+    .unwrap();
+    let small = ["--width", "16", "--height", "12", "--passes", "2"];
+    let png = dir.join("out.png");
+    let out = render(&scene, &png, &small);
+    assert_rejected(
+        &out,
+        &png,
+        &["render.layers", "needs an .exr output", "--layers none"],
+    );
+    let out = render(&scene, &png, &[&small[..], &["--layers", "none"]].concat());
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(png.exists());
+    let whitted = render(
+        &scene,
+        &dir.join("w.exr"),
+        &[&small[..], &["--integrator", "whitted"]].concat(),
+    );
+    assert_rejected(
+        &whitted,
+        &dir.join("w.exr"),
+        &["render.layers", "only the progressive integrator"],
+    );
+
+    let names = |exr: &Path| {
+        let mut names: Vec<String> = caustic::io::image::read_exr_layers(exr)
+            .unwrap()
+            .layers
+            .into_iter()
+            .map(|l| l.name)
+            .collect();
+        names.sort();
+        names
+    };
+    let exr = dir.join("out.exr");
+    let out = render(&scene, &exr, &small);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(names(&exr), ["caustic", "depth"]);
+    let out = render(
+        &scene,
+        &exr,
+        &[&small[..], &["--layers", "albedo,variance"]].concat(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(names(&exr), ["albedo", "variance"]);
+}

@@ -552,3 +552,65 @@ fn a_transform_may_be_a_sub_table_of_its_shape() {
         "non-zero",
     );
 }
+
+#[test]
+fn render_layers_are_read_by_name_and_refused_at_the_element_or_field() {
+    use caustic::film::LayerKind;
+    let layers = |rest: &str| {
+        parse(&scene(rest), Path::new(FILE))
+            .unwrap_or_else(|e| panic!("{e}"))
+            .settings
+            .layers
+    };
+    let progressive = "[render]\nintegrator = \"progressive\"\n";
+    assert_eq!(
+        layers(&format!("{progressive}layers = [\"depth\", \"caustic\"]\n")),
+        [LayerKind::Caustic, LayerKind::Depth]
+    );
+    assert_eq!(
+        layers(&format!("{progressive}layers = \"all\"\n")),
+        LayerKind::ALL
+    );
+    assert_eq!(
+        layers(&format!("{progressive}layers = [\"albedo\", \"all\"]\n")),
+        LayerKind::ALL
+    );
+    assert!(layers(progressive).is_empty());
+    assert!(layers(&format!("{progressive}layers = []\n")).is_empty());
+
+    // Lines 4 and 5 are `[render]` and the integrator; `layers` is on line 6.
+    let e = error(&scene(&format!(
+        "{progressive}layers = [\"caustic\", \"caustics\"]\n"
+    )));
+    assert_error(
+        &e,
+        6,
+        22,
+        "render.layers[1]",
+        "unknown layer \"caustics\" (did you mean \"caustic\"?)",
+    );
+    let e = error(&scene(&format!("{progressive}layers = [\"albedo\", 3]\n")));
+    assert_error(
+        &e,
+        6,
+        21,
+        "render.layers[1]",
+        "expected a layer's name, found the integer 3",
+    );
+    let e = error(&scene(&format!("{progressive}layers = true\n")));
+    assert_error(
+        &e,
+        6,
+        10,
+        "render.layers",
+        "expected an array of layer names",
+    );
+    let e = error(&scene("[render]\nlayers = [\"albedo\"]\n"));
+    assert_error(
+        &e,
+        5,
+        10,
+        "render.layers",
+        "only the progressive integrator renders layers",
+    );
+}

@@ -513,6 +513,19 @@ impl Accumulator {
             .collect()
     }
 
+    /// The `variance` render layer: each pixel's variance of the mean over the passes (the
+    /// standard error squared); zero with a single pass, which has no spread.
+    pub fn variance_layer(&self) -> Layer {
+        let pixels = match self.standard_error() {
+            Some(se) => se.pixels.iter().map(|e| *e * *e).collect(),
+            None => vec![Rgb::ZERO; self.mean.len()],
+        };
+        Layer {
+            name: crate::film::LayerKind::Variance.name().to_string(),
+            pixels: LayerPixels::Rgb(pixels),
+        }
+    }
+
     /// Per pixel and channel, the standard error of the mean, `sqrt(M2 / (N (N − 1)))`; `None`
     /// with fewer than two passes.
     pub fn standard_error(&self) -> Option<Image> {

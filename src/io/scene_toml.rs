@@ -17,6 +17,7 @@
 use super::SceneError;
 use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
+use crate::film::LayerKind;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
 use crate::io::mesh::{load_obj, load_ply};
@@ -177,6 +178,7 @@ const RENDER: Schema = Schema {
         "radius_alpha",
         "rr_depth",
         "caustic_map",
+        "layers",
     ],
 };
 const MATERIAL: Schema = Schema {
@@ -1430,6 +1432,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         .check(|a| a > 0.0 && a < 1.0, "between 0 and 1 (exclusive)")?;
     let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
     let caustic_map = t.boolean("caustic_map", defaults.caustic_map)?;
+    let layers = read_layers(t, integrator)?;
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1476,8 +1479,66 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         radius_alpha,
         rr_depth,
         caustic_map,
+        layers,
         ..RenderSettings::default()
     })
+}
+
+/// `layers`: the render layers to write beside the image (the command line's `--layers`), an
+/// array of layer names or `"all"`; only the progressive integrator renders them.
+fn read_layers(t: &Table, integrator: Integrator) -> Read<Vec<LayerKind>> {
+    let Some(value) = t.get("layers") else {
+        return Ok(Vec::new());
+    };
+    let at = t.at("layers");
+    let items = match value.get_ref() {
+        DeValue::Array(items) => items.iter().collect::<Vec<_>>(),
+        DeValue::String(_) => vec![value],
+        other => {
+            return Err(at.problem(format!(
+                "expected an array of layer names such as [\"caustic\", \"albedo\"], or \"all\", found {}",
+                describe(other)
+            )));
+        }
+    };
+    let names = || {
+        LayerKind::ALL
+            .into_iter()
+            .map(LayerKind::name)
+            .chain(["all"])
+    };
+    let mut kinds = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let item_at = match value.get_ref() {
+            DeValue::Array(_) => At {
+                field: element(&at.field, i),
+                span: item.span(),
+            },
+            _ => at.clone(),
+        };
+        let DeValue::String(name) = item.get_ref() else {
+            return Err(item_at.problem(format!(
+                "expected a layer's name, found {}",
+                describe(item.get_ref())
+            )));
+        };
+        let named = LayerKind::from_names([name.as_ref()]).map_err(|_| {
+            item_at.problem(format!(
+                "unknown layer {name:?}{}; expected \"all\" or some of {}",
+                did_you_mean(name, names(), "\""),
+                list(LayerKind::ALL.into_iter().map(LayerKind::name), "\"")
+            ))
+        })?;
+        kinds.extend(named);
+    }
+    kinds.sort();
+    kinds.dedup();
+    if !kinds.is_empty() && integrator != Integrator::Progressive {
+        return Err(at.problem(
+            "only the progressive integrator renders layers; set integrator = \"progressive\" or remove `layers`",
+        ));
+    }
+    Ok(kinds)
 }
 
 #[cfg(test)]
