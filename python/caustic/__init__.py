@@ -7,14 +7,15 @@
 
 ``render`` takes a scene file (caustic TOML, or Mitsuba 3 XML by its ``.xml`` extension), the
 name of a built-in scene (``builtin_scenes()``), a Mitsuba-style dict (``load_dict``), or a
-``Scene`` loaded before. The image is linear RGB, ``float32``, height x width x 3.
+``Scene`` loaded before. The image is linear RGB, ``float32``, height x width x 3. With
+``layers=`` it also returns the render layers (docs/layers.md) as a dict of arrays.
 """
 
 from __future__ import annotations
 
 import json
 import os
-from typing import Any, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -31,12 +32,18 @@ __all__ = [
     "load_dict",
     "load_file",
     "load_string",
+    "LAYERS",
     "read_exr",
     "render",
     "save_image",
 ]
 
 DICT_SOURCE = "<dict>"
+
+#: The render layers, by the names ``layers=`` and ``caustic render --layers`` take (and
+#: ``"all"`` for every one), in the order they are rendered. The first five are the light
+#: layers: they sum to the image.
+LAYERS = tuple(_native.layer_names())
 
 
 def load_file(path: Union[str, os.PathLike]) -> Scene:
@@ -106,8 +113,10 @@ def render(
     width: Optional[int] = None,
     height: Optional[int] = None,
     photons: Optional[int] = None,
-) -> Tuple[np.ndarray, dict]:
-    """Renders ``scene`` and returns ``(image, stats)``.
+    layers: Optional[Union[str, Iterable[str]]] = None,
+) -> Union[Tuple[np.ndarray, dict], Tuple[np.ndarray, dict, Dict[str, np.ndarray]]]:
+    """Renders ``scene`` and returns ``(image, stats)``, or ``(image, stats, layers)`` when
+    ``layers`` is given.
 
     ``image`` is the linear RGB image (the mean of the passes), a ``float32`` NumPy array of
     shape (height, width, 3); ``stats`` the counts and timings ``caustic render --json`` prints
@@ -117,12 +126,27 @@ def render(
     (a relative error) are ``caustic render``'s ``--passes``, ``--time`` and ``--until``;
     ``threads`` is the worker count (default: one per core).
 
+    ``layers`` names render layers (``LAYERS``, or ``"all"``), as ``caustic render --layers``
+    does; the progressive integrator renders them. They come back as a dict from name to a
+    ``float32`` array of shape (height, width, 3), (height, width, 1) for ``depth``, each the
+    mean of the passes like the image (``variance`` the variance of the image's mean, from the
+    passes' spread). The five light layers (direct, caustic, indirect, specular, emission)
+    sum to the image. An unknown name, or layers with another integrator, is a
+    ``ValueError`` naming it. Without ``layers`` no layers are rendered, whatever the scene
+    file's ``[render] layers`` says (that is for the command line's output file).
+
     The GIL is released while rendering, so other Python threads run; Ctrl-C raises
     ``KeyboardInterrupt`` at once and cancels the render, which stops at the end of the pass
     in flight.
     """
     loaded = _scene(scene)
-    pixels, h, w, c, stats = _native.render(
+    if isinstance(layers, str):
+        layers = [layers]
+    elif layers is not None:
+        layers = list(layers)
+        if not all(isinstance(name, str) for name in layers):
+            raise TypeError(f"layers must be names (strings), found {layers!r}")
+    pixels, h, w, c, stats, layer_bytes = _native.render(
         loaded,
         spp=spp,
         passes=passes,
@@ -133,30 +157,73 @@ def render(
         width=width,
         height=height,
         photons=photons,
+        layers=layers,
     )
     image = np.frombuffer(pixels, dtype=np.float32).reshape(h, w, c)
     stats = json.loads(stats)
     stats["scene"] = loaded.source
-    return image, stats
+    if layer_bytes is None:
+        return image, stats
+    return image, stats, _layer_arrays(layer_bytes, h, w)
+
+
+def _layer_arrays(layer_bytes, height: int, width: int) -> Dict[str, np.ndarray]:
+    """The native layers ``(name, float32 bytes, channels)`` as a dict of H x W x C arrays."""
+    return {
+        name: np.frombuffer(data, dtype=np.float32).reshape(height, width, channels)
+        for name, data, channels in layer_bytes
+    }
 
 
 def save_image(
-    image: np.ndarray, path: Union[str, os.PathLike], exposure: float = 0.0
+    image: np.ndarray,
+    path: Union[str, os.PathLike],
+    exposure: float = 0.0,
+    layers: Optional[Mapping[str, np.ndarray]] = None,
 ) -> None:
     """Writes an H x W x 3 linear image as ``caustic render`` writes its output.
 
     The extension picks the format: ``.exr`` (OpenEXR) and ``.pfm`` keep the 32-bit float
     values; ``.png`` is 8-bit sRGB after multiplying by ``2**exposure`` and clamping. The file
     is written to a temporary name and renamed into place when complete.
+
+    ``layers`` (a dict as ``render(..., layers=...)`` returns, or any name → H x W x 3,
+    H x W x 1 or H x W array) go into the same OpenEXR file beside the image, as the
+    channels ``NAME.R``, ``NAME.G``, ``NAME.B`` (``NAME.Y`` for one channel) that
+    ``caustic render --layers`` writes; names are ASCII letters, digits and ``_``. Layers
+    need an ``.exr`` path.
     """
     array = np.ascontiguousarray(image, dtype=np.float32)
     if array.ndim != 3 or array.shape[2] != 3:
         raise ValueError(f"expected an H x W x 3 image, found shape {array.shape}")
     height, width, _ = array.shape
-    _native.save_image(array.tobytes(), height, width, os.fspath(path), float(exposure))
+    native_layers = []
+    for name, layer in (layers or {}).items():
+        data = np.ascontiguousarray(layer, dtype=np.float32)
+        if data.ndim == 2:
+            data = data[:, :, np.newaxis]
+        if data.ndim != 3 or data.shape[:2] != (height, width) or data.shape[2] not in (1, 3):
+            raise ValueError(
+                f"layer {name!r}: expected {height} x {width} x 3 or x 1 like the image, "
+                f"found shape {data.shape}"
+            )
+        native_layers.append((str(name), data.tobytes(), data.shape[2]))
+    _native.save_image(
+        array.tobytes(), height, width, os.fspath(path), float(exposure), native_layers
+    )
 
 
-def read_exr(path: Union[str, os.PathLike]) -> np.ndarray:
-    """Reads an OpenEXR image's R, G and B channels as an H x W x 3 ``float32`` array."""
-    pixels, height, width = _native.read_exr(os.fspath(path))
-    return np.frombuffer(pixels, dtype=np.float32).reshape(height, width, 3)
+def read_exr(
+    path: Union[str, os.PathLike], layers: bool = False
+) -> Union[np.ndarray, Tuple[np.ndarray, Dict[str, np.ndarray]]]:
+    """Reads an OpenEXR image's R, G and B channels as an H x W x 3 ``float32`` array.
+
+    With ``layers=True`` returns ``(image, layers)``, ``layers`` the file's render layers (its
+    ``NAME.R/.G/.B`` and ``NAME.Y`` channels) as ``render`` returns them.
+    """
+    if not layers:
+        pixels, height, width = _native.read_exr(os.fspath(path))
+        return np.frombuffer(pixels, dtype=np.float32).reshape(height, width, 3)
+    pixels, height, width, layer_bytes = _native.read_exr_layers(os.fspath(path))
+    image = np.frombuffer(pixels, dtype=np.float32).reshape(height, width, 3)
+    return image, _layer_arrays(layer_bytes, height, width)

@@ -6,9 +6,10 @@
 //! needs no NumPy headers. Errors in scene files become `caustic.SceneError` with the file,
 //! line, column and field as attributes.
 
+use caustic::film::{Layer, LayerKind, LayerPixels};
 use caustic::io::{LoadError, SceneError as RustSceneError, scene_toml};
 use caustic::render::{RenderError, RenderOptions};
-use caustic::scene::Scene as RustScene;
+use caustic::scene::{Integrator, Scene as RustScene};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyByteArray;
@@ -74,9 +75,9 @@ impl Scene {
     #[getter]
     fn integrator(&self) -> &'static str {
         match self.scene.settings.integrator {
-            caustic::scene::Integrator::Whitted => "whitted",
-            caustic::scene::Integrator::PhotonMapping => "photon-mapping",
-            caustic::scene::Integrator::Progressive => "progressive",
+            Integrator::Whitted => "whitted",
+            Integrator::PhotonMapping => "photon-mapping",
+            Integrator::Progressive => "progressive",
         }
     }
 
@@ -171,6 +172,12 @@ fn builtin_scenes() -> Vec<(&'static str, &'static str)> {
         .collect()
 }
 
+/// The render layers' names, in the order they are rendered (`caustic.LAYERS`).
+#[pyfunction]
+fn layer_names() -> Vec<&'static str> {
+    LayerKind::ALL.iter().map(|k| k.name()).collect()
+}
+
 /// Checks an override against the same bounds the command line and scene files use.
 fn in_range<T: PartialOrd + Copy + std::fmt::Display + From<u8>>(
     name: &str,
@@ -185,16 +192,17 @@ fn in_range<T: PartialOrd + Copy + std::fmt::Display + From<u8>>(
     }
 }
 
-/// Renders `scene` and returns `(pixels, height, width, channels, stats_json)`: `pixels` the
-/// linear image (the mean of the passes) as native-endian `float32`, row-major from the
-/// top-left, RGB interleaved.
+/// Renders `scene` and returns `(pixels, height, width, channels, stats_json, layers)`:
+/// `pixels` the linear image (the mean of the passes) as native-endian `float32`, row-major
+/// from the top-left, RGB interleaved; `layers` the render layers `layers` names (a layer's
+/// name or `all` each; progressive integrator only), `None` without `layers`.
 ///
 /// The render runs on its own thread with the GIL released; the calling thread wakes every
 /// 50 ms to let Python handle signals. On Ctrl-C it raises `KeyboardInterrupt` at once and sets
 /// the render's cancellation flag: the render stops at the end of the pass in flight (the
 /// first pass always runs to its end) and its image is dropped.
 #[pyfunction]
-#[pyo3(signature = (scene, *, spp=None, passes=None, time=None, until=None, seed=None, threads=None, width=None, height=None, photons=None))]
+#[pyo3(signature = (scene, *, spp=None, passes=None, time=None, until=None, seed=None, threads=None, width=None, height=None, photons=None, layers=None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn render(
     py: Python<'_>,
@@ -208,8 +216,27 @@ fn render(
     width: Option<u32>,
     height: Option<u32>,
     photons: Option<u64>,
-) -> PyResult<(Py<PyByteArray>, u32, u32, u32, String)> {
+    layers: Option<Vec<String>>,
+) -> PyResult<(Py<PyByteArray>, u32, u32, u32, String, Option<Vec<LayerBytes>>)> {
     let mut s = scene.scene.clone();
+    // Layers only when asked for here: a scene file's `[render] layers` is for the command
+    // line's output file, and the return value must not change with the scene.
+    s.settings.layers = match &layers {
+        None => Vec::new(),
+        Some(names) => {
+            let kinds = LayerKind::from_names(names.iter().map(String::as_str))
+                .map_err(|e| PyValueError::new_err(format!("layers: {e}")))?;
+            if !kinds.is_empty() && s.settings.integrator != Integrator::Progressive {
+                return Err(PyValueError::new_err(format!(
+                    "layers: only the progressive integrator renders layers, and {} uses {:?} \
+                     (set integrator = \"progressive\" in its [render] table)",
+                    scene.source,
+                    scene.integrator()
+                )));
+            }
+            kinds
+        }
+    };
     if let Some(w) = in_range("width", width, scene_toml::MAX_IMAGE_SIZE)? {
         s.camera.width = w;
     }
@@ -292,6 +319,16 @@ fn render(
 
     let image = rendered.image();
     let bytes = rgb_bytes(&image);
+    let layers = layers.map(|_| {
+        rendered
+            .layers()
+            .iter()
+            .map(|l| {
+                let bytes = PyByteArray::new(py, &layer_bytes(&l.pixels)).unbind();
+                (l.name.clone(), bytes, l.pixels.channels() as u32)
+            })
+            .collect()
+    });
     let outcome = &rendered.outcome;
     let mut stats = serde_json::to_value(&outcome.stats)
         .map_err(|e| PyRuntimeError::new_err(format!("encoding the statistics: {e}")))?;
@@ -305,32 +342,80 @@ fn render(
         image.width,
         3,
         stats.to_string(),
+        layers,
     ))
 }
 
+/// A render layer as Python receives it: its name, its pixels as native-endian `float32`
+/// (channels interleaved, row-major from the top-left) and its channel count (3, or 1 for
+/// `depth`).
+type LayerBytes = (String, Py<PyByteArray>, u32);
+
 /// Writes `pixels` (native-endian `float32`, `height x width x 3`) to `path` in the format its
-/// extension names, as `caustic render` writes its output.
+/// extension names, as `caustic render` writes its output; `layers` (name, `float32` bytes,
+/// channels 3 or 1) go into an OpenEXR file as `NAME.R`/`.G`/`.B` or `NAME.Y`.
 #[pyfunction]
+#[pyo3(signature = (pixels, height, width, path, exposure, layers=Vec::new()))]
 fn save_image(
     pixels: &[u8],
     height: u32,
     width: u32,
     path: PathBuf,
     exposure: f32,
+    layers: Vec<(String, Vec<u8>, u32)>,
 ) -> PyResult<()> {
     let count = width as usize * height as usize;
-    if pixels.len() != count * 12 {
+    let floats = |bytes: &[u8], channels: usize, what: &str| -> PyResult<Vec<f32>> {
+        if bytes.len() != count * channels * 4 {
+            return Err(PyValueError::new_err(format!(
+                "{what}: {} bytes for a {width}x{height} float image of {channels} channels",
+                bytes.len()
+            )));
+        }
+        Ok(bytes
+            .chunks_exact(4)
+            .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+            .collect())
+    };
+    let rgb = |values: Vec<f32>| -> Vec<caustic::color::Rgb> {
+        values
+            .chunks_exact(3)
+            .map(|c| caustic::color::Rgb::new(c[0], c[1], c[2]))
+            .collect()
+    };
+    let image = caustic::film::Image {
+        width,
+        height,
+        pixels: rgb(floats(pixels, 3, "image")?),
+    };
+    let mut written = Vec::with_capacity(layers.len());
+    for (name, bytes, channels) in layers {
+        if !Layer::valid_name(&name) || written.iter().any(|l: &Layer| l.name == name) {
+            return Err(PyValueError::new_err(format!(
+                "layers: {name:?} is repeated or not a layer name (ASCII letters, digits and _)"
+            )));
+        }
+        let pixels = match channels {
+            3 => LayerPixels::Rgb(rgb(floats(&bytes, 3, &name)?)),
+            1 => LayerPixels::Y(floats(&bytes, 1, &name)?),
+            n => {
+                return Err(PyValueError::new_err(format!(
+                    "layers: {name} has {n} channels; a layer has 3 or 1"
+                )));
+            }
+        };
+        written.push(Layer { name, pixels });
+    }
+    if !written.is_empty()
+        && caustic::io::image::ImageFormat::from_path(&path).ok()
+            != Some(caustic::io::image::ImageFormat::Exr)
+    {
         return Err(PyValueError::new_err(format!(
-            "{} bytes for a {width}x{height} RGB float image",
-            pixels.len()
+            "{}: layers need an .exr path (a PNG or PFM holds the image only)",
+            path.display()
         )));
     }
-    let mut image = caustic::film::Image::new(width, height);
-    for (p, rgb) in image.pixels.iter_mut().zip(pixels.chunks_exact(12)) {
-        let v = |i: usize| f32::from_ne_bytes(rgb[4 * i..4 * i + 4].try_into().unwrap());
-        *p = caustic::color::Rgb::new(v(0), v(1), v(2));
-    }
-    caustic::io::image::write_image(&image, &path, exposure)
+    caustic::io::image::write_layers(&image, &written, &[], &path, exposure)
         .map_err(|e| PyOSError::new_err(format!("{}: {e}", path.display())))
 }
 
@@ -347,15 +432,46 @@ fn read_exr(py: Python<'_>, path: PathBuf) -> PyResult<(Py<PyByteArray>, u32, u3
     ))
 }
 
+/// Reads an OpenEXR image with its render layers (the `NAME.R/.G/.B` and `NAME.Y` channels):
+/// `(pixels, height, width, layers)` as [`read_exr`] and [`render`] give them.
+#[pyfunction]
+fn read_exr_layers(
+    py: Python<'_>,
+    path: PathBuf,
+) -> PyResult<(Py<PyByteArray>, u32, u32, Vec<LayerBytes>)> {
+    let read = caustic::io::image::read_exr_layers(&path)
+        .map_err(|e| PyOSError::new_err(format!("{}: {e}", path.display())))?;
+    let layers = read
+        .layers
+        .iter()
+        .map(|l| {
+            let bytes = PyByteArray::new(py, &layer_bytes(&l.pixels)).unbind();
+            (l.name.clone(), bytes, l.pixels.channels() as u32)
+        })
+        .collect();
+    Ok((
+        PyByteArray::new(py, &rgb_bytes(&read.image)).unbind(),
+        read.image.height,
+        read.image.width,
+        layers,
+    ))
+}
+
 /// The pixels of `image` as native-endian `float32` bytes, RGB interleaved.
 fn rgb_bytes(image: &caustic::film::Image) -> Vec<u8> {
-    let mut bytes = Vec::with_capacity(image.pixels.len() * 12);
-    for p in &image.pixels {
-        for v in p.to_array() {
-            bytes.extend_from_slice(&v.to_ne_bytes());
-        }
+    float_bytes(image.pixels.iter().flat_map(|p| p.to_array()))
+}
+
+/// A layer's pixels as native-endian `float32` bytes, channels interleaved.
+fn layer_bytes(pixels: &LayerPixels) -> Vec<u8> {
+    match pixels {
+        LayerPixels::Rgb(p) => float_bytes(p.iter().flat_map(|p| p.to_array())),
+        LayerPixels::Y(v) => float_bytes(v.iter().copied()),
     }
-    bytes
+}
+
+fn float_bytes(values: impl Iterator<Item = f32>) -> Vec<u8> {
+    values.flat_map(f32::to_ne_bytes).collect()
 }
 
 /// The module `caustic._native`.
@@ -366,8 +482,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_file, m)?)?;
     m.add_function(wrap_pyfunction!(load_string, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_scenes, m)?)?;
+    m.add_function(wrap_pyfunction!(layer_names, m)?)?;
     m.add_function(wrap_pyfunction!(render, m)?)?;
     m.add_function(wrap_pyfunction!(save_image, m)?)?;
     m.add_function(wrap_pyfunction!(read_exr, m)?)?;
+    m.add_function(wrap_pyfunction!(read_exr_layers, m)?)?;
     Ok(())
 }
