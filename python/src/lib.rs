@@ -203,7 +203,7 @@ fn in_range<T: PartialOrd + Copy + std::fmt::Display + From<u8>>(
 /// first pass always runs to its end) and its image is dropped.
 #[pyfunction]
 #[pyo3(signature = (scene, *, spp=None, passes=None, time=None, until=None, seed=None, threads=None, width=None, height=None, photons=None, layers=None))]
-#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+#[allow(clippy::too_many_arguments)]
 fn render(
     py: Python<'_>,
     scene: &Scene,
@@ -217,7 +217,7 @@ fn render(
     height: Option<u32>,
     photons: Option<u64>,
     layers: Option<Vec<String>>,
-) -> PyResult<(Py<PyByteArray>, u32, u32, u32, String, Option<Vec<LayerBytes>>)> {
+) -> PyResult<Rendered> {
     let mut s = scene.scene.clone();
     // Layers only when asked for here: a scene file's `[render] layers` is for the command
     // line's output file, and the return value must not change with the scene.
@@ -229,7 +229,7 @@ fn render(
             if !kinds.is_empty() && s.settings.integrator != Integrator::Progressive {
                 return Err(PyValueError::new_err(format!(
                     "layers: only the progressive integrator renders layers, and {} uses {:?} \
-                     (set integrator = \"progressive\" in its [render] table)",
+                     (a TOML scene asks for it with integrator = \"progressive\" in [render])",
                     scene.source,
                     scene.integrator()
                 )));
@@ -350,6 +350,16 @@ fn render(
 /// (channels interleaved, row-major from the top-left) and its channel count (3, or 1 for
 /// `depth`).
 type LayerBytes = (String, Py<PyByteArray>, u32);
+
+/// What [`render`] returns: pixels, height, width, channels, the statistics as JSON, layers.
+type Rendered = (
+    Py<PyByteArray>,
+    u32,
+    u32,
+    u32,
+    String,
+    Option<Vec<LayerBytes>>,
+);
 
 /// Writes `pixels` (native-endian `float32`, `height x width x 3`) to `path` in the format its
 /// extension names, as `caustic render` writes its output; `layers` (name, `float32` bytes,
