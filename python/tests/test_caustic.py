@@ -48,18 +48,8 @@ def test_a_path_a_scene_and_a_thread_count_render_the_same_image():
     assert not np.array_equal(a, c)
 
 
-def caustic_binary():
-    """The command-line renderer built beside this package, if any."""
-    exe = os.environ.get("CAUSTIC_BIN") or str(ROOT / "target" / "release" / "caustic")
-    if not os.path.exists(exe):
-        if os.environ.get("CI"):
-            pytest.fail(f"no caustic binary at {exe} (CI builds it before these tests)")
-        pytest.skip(f"no caustic binary at {exe}: build it with cargo build --release")
-    return exe
-
-
-def test_the_package_renders_and_writes_what_the_command_line_does(tmp_path):
-    exe = caustic_binary()
+def test_the_package_renders_and_writes_what_the_command_line_does(tmp_path, caustic_binary):
+    exe = caustic_binary
     cli = tmp_path / "cli.exr"
     subprocess.run(
         [exe, "render", "seed-spheres", "--width", "64", "--height", "48",

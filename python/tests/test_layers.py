@@ -1,15 +1,11 @@
 """Render layers from Python: ``render(..., layers=)``, and layers in and out of EXR files."""
 
-import os
-import pathlib
 import subprocess
 
 import numpy as np
 import pytest
 
 import caustic
-
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 #: The physically based seed scene, rendered by the progressive integrator.
 SCENE = "seed-spheres-pbr"
@@ -96,23 +92,13 @@ def test_bad_layer_names_and_integrators_are_refused():
         caustic.render(SCENE, layers=[3], **small())
 
 
-def caustic_binary():
-    """The command-line renderer built beside this package, if any."""
-    exe = os.environ.get("CAUSTIC_BIN") or str(ROOT / "target" / "release" / "caustic")
-    if not os.path.exists(exe):
-        if os.environ.get("CI"):
-            pytest.fail(f"no caustic binary at {exe} (CI builds it before these tests)")
-        pytest.skip(f"no caustic binary at {exe}: build it with cargo build --release")
-    return exe
-
-
 def test_the_layers_are_the_command_lines_and_save_image_writes_them_as_it_does(
-    tmp_path, all_layers
+    tmp_path, all_layers, caustic_binary
 ):
     image, _, layers = all_layers
     cli = tmp_path / "cli.exr"
     subprocess.run(
-        [caustic_binary(), "render", SCENE, "--width", "48", "--height", "36",
+        [caustic_binary, "render", SCENE, "--width", "48", "--height", "36",
          "--passes", "3", "--seed", "2", "--layers", "all", "-o", str(cli)],
         check=True, capture_output=True,
     )
