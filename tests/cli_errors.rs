@@ -167,6 +167,7 @@ fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
     )
     .unwrap();
     let small = ["--width", "16", "--height", "12", "--passes", "2"];
+    let with = |more: &[&'static str]| [&small[..], more].concat();
     let png = dir.join("out.png");
     let out = render(&scene, &png, &small);
     assert_rejected(
@@ -174,18 +175,12 @@ fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
         &png,
         &["render.layers", "needs an .exr output", "--layers none"],
     );
-    let out = render(&scene, &png, &[&small[..], &["--layers", "none"]].concat());
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_succeeded(&render(&scene, &png, &with(&["--layers", "none"])));
     assert!(png.exists());
     let whitted = render(
         &scene,
         &dir.join("w.exr"),
-        &[&small[..], &["--integrator", "whitted"]].concat(),
+        &with(&["--integrator", "whitted"]),
     );
     assert_rejected(
         &whitted,
@@ -204,24 +199,19 @@ fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
         names
     };
     let exr = dir.join("out.exr");
-    let out = render(&scene, &exr, &small);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_succeeded(&render(&scene, &exr, &small));
     assert_eq!(names(&exr), ["caustic", "depth"]);
-    let out = render(
+    assert_succeeded(&render(
         &scene,
         &exr,
-        &[&small[..], &["--layers", "albedo,variance"]].concat(),
-    );
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        &with(&["--layers", "albedo,variance"]),
+    ));
     assert_eq!(names(&exr), ["albedo", "variance"]);
+}
+
+/// Checks that `out` is a success, showing its stderr if not.
+#[track_caller]
+fn assert_succeeded(out: &Output) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "stderr: {stderr}");
 }
