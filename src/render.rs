@@ -706,6 +706,10 @@ mod tests {
         let mut scene =
             crate::io::scene_toml::parse(source, std::path::Path::new("seed-spheres-pbr.toml"))
                 .unwrap();
+        // The scene renders progressively; these tests are about the passes of the others,
+        // which repeat a whole render (photon mapping with a global map, as the scene once was).
+        scene.settings.integrator = Integrator::PhotonMapping;
+        scene.settings.passes = None;
         scene.camera.width = 24;
         scene.camera.height = 18;
         scene.settings.samples_per_pixel = 1;
