@@ -205,3 +205,64 @@ fn bad_mitsuba_materials_name_file_line_and_element() {
         assert_rejected(&out, &output, &words);
     }
 }
+
+#[test]
+fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
+    let dir = scratch("scene-layers");
+    let scene = dir.join("layers.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "{TINY}\n[render]\nintegrator = \"progressive\"\nlayers = [\"caustic\", \"depth\"]\n"
+        ),
+    )
+    .unwrap();
+    let small = ["--width", "16", "--height", "12", "--passes", "2"];
+    let with = |more: &[&'static str]| [&small[..], more].concat();
+    let png = dir.join("out.png");
+    let out = render(&scene, &png, &small);
+    assert_rejected(
+        &out,
+        &png,
+        &["render.layers", "needs an .exr output", "--layers none"],
+    );
+    assert_succeeded(&render(&scene, &png, &with(&["--layers", "none"])));
+    assert!(png.exists());
+    let whitted = render(
+        &scene,
+        &dir.join("w.exr"),
+        &with(&["--integrator", "whitted"]),
+    );
+    assert_rejected(
+        &whitted,
+        &dir.join("w.exr"),
+        &["render.layers", "only the progressive integrator"],
+    );
+
+    let names = |exr: &Path| {
+        let mut names: Vec<String> = caustic::io::image::read_exr_layers(exr)
+            .unwrap()
+            .layers
+            .into_iter()
+            .map(|l| l.name)
+            .collect();
+        names.sort();
+        names
+    };
+    let exr = dir.join("out.exr");
+    assert_succeeded(&render(&scene, &exr, &small));
+    assert_eq!(names(&exr), ["caustic", "depth"]);
+    assert_succeeded(&render(
+        &scene,
+        &exr,
+        &with(&["--layers", "albedo,variance"]),
+    ));
+    assert_eq!(names(&exr), ["albedo", "variance"]);
+}
+
+/// Checks that `out` is a success, showing its stderr if not.
+#[track_caller]
+fn assert_succeeded(out: &Output) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "stderr: {stderr}");
+}
