@@ -1,146 +1,165 @@
-//! caustic's physically based mode against Mitsuba 3's `ptracer` references in
-//! `tests/reference/` (made by `tests/reference/make_references.sh`; see its README).
+//! caustic's progressive integrator (what every Mitsuba scene renders with) against Mitsuba 3's
+//! `ptracer` references in `tests/reference/` (made by `tests/reference/make_references.sh`;
+//! see its README).
 //!
-//! For each scene the test renders caustic's image twice with different seeds, masks the pixels
-//! that see glass or mirrors directly (black in a particle tracer's image), and checks:
-//! - the mean over the compared pixels, and over a caustic region, within 2 % of the
-//!   reference's;
-//! - the energy-weighted relative RMSE `sqrt(Σ(a − b)² / Σ b²)` against the reference within
-//!   `sqrt(σ_ref² + σ_ours²) + 5 %`, where `σ_ref` is the reference's own noise (measured by its
-//!   script from two independent half renders) and `σ_ours` is ours, measured the same way from
-//!   the two renders here: an image that differs from the reference only by both images' noise
-//!   stays under the first term, and the 5 % is what we allow for the photon map's bias (the
-//!   blur of caustic edges and peaks by density estimation).
+//! Each scene is held to a **fixed** allowance: the relative RMSE
+//! `sqrt(mean((a − b)²)) / mean(b)` over the pixels the reference can see
+//! (`caustic::compare`), unclamped, at most the reference's own noise in that metric + 3 %; the
+//! image mean and the mean over a rectangle holding the scene's caustic within 1 % of the
+//! reference's. The allowance does not depend on caustic's own noise: a noisier or more biased
+//! render fails.
+//!
+//! At the CI budget (tens of seconds a scene on a loaded 2-core machine) the progressive image
+//! is still too noisy per pixel for that allowance on two of the scenes (the glass ball's
+//! focused spot: 26 % at 64 passes against 5.9 % + 3 %; the Cornell box's path-traced
+//! indirect light: 11 % against 1.5 % + 3 %), so the default tests compare 4 × 4 block means —
+//! with the references' box pixel filter exactly the images of a camera of a quarter the
+//! resolution — against the reference's noise over the same blocks + 3 %. The per-pixel
+//! comparison at full resolution runs with many more passes behind `#[ignore]`:
+//!
+//! ```text
+//! cargo test --release --test validation -- --ignored
+//! ```
 
-use caustic::compare::{compare, region_mean, specular_mask};
-use caustic::film::Image;
-use caustic::io::image::read_exr;
-use caustic::io::load_scene;
-use caustic::progress::Progress;
-use caustic::render::render;
-use std::path::Path;
+mod support;
 
-/// A reference scene and the pixel rectangle `[x0, x1) × [y0, y1)` that holds its caustic.
+use caustic::compare::{compare, region_mean};
+use caustic::render::RenderOptions;
+use support::{Reference, block_mask, blocks};
+
+/// A reference scene, the pixel rectangle `[x0, x1) × [y0, y1)` that holds its caustic, and
+/// the passes of its CI-budget and its full-resolution comparisons.
 struct Case {
     name: &'static str,
     caustic: (u32, u32, u32, u32),
-    spp: u32,
+    passes: u32,
+    full_passes: u32,
 }
 
-const CASES: &[Case] = &[
-    // The focused spot of the glass ball and its glow.
-    Case {
-        name: "glass_sphere",
-        caustic: (100, 110, 180, 160),
-        // The focused spot is smaller than a pixel: it needs more samples per pixel.
-        spp: 16,
-    },
+const GLASS_SPHERE: Case = Case {
+    // The focused spot of the glass ball and its glow: smaller than a pixel, the slowest to
+    // converge.
+    name: "glass_sphere",
+    caustic: (100, 110, 180, 160),
+    passes: 128,
+    full_passes: 2048,
+};
+const MIRROR_AND_GLASS: Case = Case {
     // The mirror's reflected spot on the back wall.
-    Case {
-        name: "mirror_and_glass",
-        caustic: (80, 40, 140, 82),
-        spp: 8,
-    },
+    name: "mirror_and_glass",
+    caustic: (80, 40, 140, 82),
+    passes: 16,
+    full_passes: 64,
+};
+const CORNELL_CAUSTIC: Case = Case {
     // The glass ball's caustic on the floor, lit by the area light.
-    Case {
-        name: "cornell_caustic",
-        caustic: (225, 190, 260, 212),
-        spp: 4,
-    },
+    name: "cornell_caustic",
+    caustic: (225, 190, 260, 212),
+    passes: 64,
+    full_passes: 512,
+};
+const SEED_SPHERES_PBR: Case = Case {
     // The green caustic under the seed's glass ball.
-    Case {
-        name: "seed_spheres_pbr",
-        caustic: (214, 128, 250, 157),
-        spp: 8,
-    },
-];
+    name: "seed_spheres_pbr",
+    caustic: (214, 128, 250, 157),
+    passes: 16,
+    full_passes: 128,
+};
 
-fn reference_noise(name: &str) -> f64 {
-    let text = std::fs::read_to_string(format!("tests/reference/{name}.json")).unwrap();
-    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    json["noise"]["estimated_full_energy_weighted_rel_noise"]
-        .as_f64()
-        .unwrap()
-}
-
-fn render_case(case: &Case, seed: u64) -> (Image, Vec<bool>) {
-    let path = format!("tests/reference/{}.xml", case.name);
-    let mut scene = load_scene(Path::new(&path)).unwrap();
-    scene.settings.integrator = caustic::scene::Integrator::PhotonMapping;
-    scene.settings.samples_per_pixel = case.spp;
-    scene.settings.seed = seed;
-    // k-nearest density estimation overestimates next to the sharp rims of caustics, by an
-    // amount that shrinks with the gather radius, as 1/sqrt(photons): about 4 % in the seed
-    // scene's caustic at 10^6 photons, 2 % at 4·10^6. Aimed photons are cheap, so use many.
-    scene.settings.photons = 8_000_000;
-    let mask = specular_mask(&scene, 4);
-    (render(&scene, &Progress::hidden()).image, mask)
-}
-
-fn check(case: &Case) {
-    let reference = read_exr(Path::new(&format!("tests/reference/{}.exr", case.name))).unwrap();
-    let (a, mask) = render_case(case, 1);
-    let (b, _) = render_case(case, 2);
-    // Our own noise, from the two renders as the reference's from its two halves: the mean
-    // image has σ ≈ rms(a − b) / 2 relative.
-    let sigma_ours = compare(&a, &b, Some(&mask), 0.0).energy_rel_rmse / 2.0;
-    let mean = Image {
-        width: a.width,
-        height: a.height,
-        pixels: a
-            .pixels
-            .iter()
-            .zip(&b.pixels)
-            .map(|(x, y)| (*x + *y) * 0.5)
-            .collect(),
+/// Renders `case` with `passes` passes and checks it against its reference, per pixel or over
+/// 4 × 4 blocks.
+fn check(case: &Case, passes: u32, per_block: bool) {
+    let reference = Reference::load(case.name);
+    let rendered = RenderOptions::new()
+        .passes(passes)
+        .render(&reference.scene)
+        .unwrap();
+    let image = rendered.image();
+    let mask = &reference.mask;
+    let whole = compare(&image, &reference.image, Some(mask), 0.0);
+    let (error, noise) = if per_block {
+        let c = compare(
+            &blocks(&image),
+            &blocks(&reference.image),
+            Some(&block_mask(mask, image.width)),
+            0.0,
+        );
+        (c.relative_rmse, reference.block_noise)
+    } else {
+        (whole.relative_rmse, reference.noise)
     };
-    let c = compare(&mean, &reference, Some(&mask), 0.0);
-    let sigma_ref = reference_noise(case.name);
-    let allowed = (sigma_ref * sigma_ref + sigma_ours * sigma_ours).sqrt() + 0.05;
-    let ours_caustic = region_mean(&mean, Some(&mask), case.caustic);
-    let ref_caustic = region_mean(&reference, Some(&mask), case.caustic);
-    let caustic_ratio = ours_caustic / ref_caustic;
+    let allowed = noise + 0.03;
+    let caustic_ratio = region_mean(&image, Some(mask), case.caustic)
+        / region_mean(&reference.image, Some(mask), case.caustic);
     eprintln!(
-        "{}: mean ratio {:.4}, caustic ratio {caustic_ratio:.4}, energy rel RMSE {:.4} \
-         (allowed {allowed:.4}: σ_ref {sigma_ref:.4}, σ_ours {sigma_ours:.4}), \
-         per-pixel {:.4} (robust {:.4}), 4x4 {:.4}",
-        case.name, c.mean_ratio, c.energy_rel_rmse, c.rel_rmse, c.rel_rmse_robust, c.block_rel_rmse
+        "{} ({passes} passes, {}): relative RMSE {error:.4} (allowed {allowed:.4}: \
+         reference noise {noise:.4}), per pixel {:.4}, mean ratio {:.4}, caustic ratio \
+         {caustic_ratio:.4}, error estimate {:?}, {:.1} s",
+        case.name,
+        if per_block { "4x4 blocks" } else { "pixels" },
+        whole.relative_rmse,
+        whole.mean_ratio,
+        rendered.error_estimate(),
+        rendered.outcome.total_ms / 1000.0,
     );
     assert!(
-        (c.mean_ratio - 1.0).abs() < 0.02,
+        (whole.mean_ratio - 1.0).abs() <= 0.01,
         "{}: mean ratio {}",
         case.name,
-        c.mean_ratio
+        whole.mean_ratio
     );
     assert!(
-        (caustic_ratio - 1.0).abs() < 0.02,
+        (caustic_ratio - 1.0).abs() <= 0.01,
         "{}: caustic region mean ratio {caustic_ratio}",
         case.name
     );
     assert!(
-        c.energy_rel_rmse < allowed,
-        "{}: relative RMSE {} over {allowed}",
-        case.name,
-        c.energy_rel_rmse
+        error <= allowed,
+        "{}: relative RMSE {error} over {allowed}",
+        case.name
     );
 }
 
 #[test]
 fn glass_sphere_matches_mitsuba() {
-    check(&CASES[0]);
+    check(&GLASS_SPHERE, GLASS_SPHERE.passes, true);
 }
 
 #[test]
 fn mirror_and_glass_matches_mitsuba() {
-    check(&CASES[1]);
+    check(&MIRROR_AND_GLASS, MIRROR_AND_GLASS.passes, true);
 }
 
 #[test]
 fn cornell_caustic_matches_mitsuba() {
-    check(&CASES[2]);
+    check(&CORNELL_CAUSTIC, CORNELL_CAUSTIC.passes, true);
 }
 
 #[test]
 fn seed_spheres_pbr_matches_mitsuba() {
-    check(&CASES[3]);
+    check(&SEED_SPHERES_PBR, SEED_SPHERES_PBR.passes, true);
+}
+
+#[test]
+#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+fn every_pixel_of_glass_sphere_matches_mitsuba() {
+    check(&GLASS_SPHERE, GLASS_SPHERE.full_passes, false);
+}
+
+#[test]
+#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+fn every_pixel_of_mirror_and_glass_matches_mitsuba() {
+    check(&MIRROR_AND_GLASS, MIRROR_AND_GLASS.full_passes, false);
+}
+
+#[test]
+#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+fn every_pixel_of_cornell_caustic_matches_mitsuba() {
+    check(&CORNELL_CAUSTIC, CORNELL_CAUSTIC.full_passes, false);
+}
+
+#[test]
+#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+fn every_pixel_of_seed_spheres_pbr_matches_mitsuba() {
+    check(&SEED_SPHERES_PBR, SEED_SPHERES_PBR.full_passes, false);
 }

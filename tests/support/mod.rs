@@ -1,0 +1,120 @@
+//! The Mitsuba 3 references of `tests/reference/` and the comparisons the validation,
+//! convergence and `--until` tests make with them.
+#![allow(dead_code)]
+
+use caustic::color::{Rgb, luminance};
+use caustic::compare::specular_mask;
+use caustic::film::Image;
+use caustic::io::image::read_exr;
+use caustic::io::load_scene;
+use caustic::scene::Scene;
+use std::path::Path;
+
+/// Side of the pixel blocks the CI-budget comparisons average over.
+pub const BLOCK: u32 = 4;
+
+/// A reference scene, its Mitsuba image and what its JSON records of that image's noise.
+pub struct Reference {
+    /// The scene, as caustic loads it (Mitsuba scenes map to the progressive integrator).
+    pub scene: Scene,
+    /// Mitsuba's image.
+    pub image: Image,
+    /// Pixels the reference cannot see (camera rays meeting glass or a mirror first).
+    pub mask: Vec<bool>,
+    /// The reference's own noise in the headline metric, `relative_rmse_noise`.
+    pub noise: f64,
+    /// The same over `BLOCK × BLOCK` block means: `noise` times the ratio of the block to the
+    /// pixel noise the script measured between the same two halves (`noise_4x4_blocks` and
+    /// `noise`, about 1/4 in all four references, as for independent pixels).
+    pub block_noise: f64,
+}
+
+impl Reference {
+    /// Loads `tests/reference/NAME.{xml,exr,json}`.
+    pub fn load(name: &str) -> Self {
+        let scene = load_scene(Path::new(&format!("tests/reference/{name}.xml"))).unwrap();
+        let image = read_exr(Path::new(&format!("tests/reference/{name}.exr"))).unwrap();
+        let text = std::fs::read_to_string(format!("tests/reference/{name}.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let noise = json["relative_rmse_noise"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{name}.json records no relative_rmse_noise"));
+        let ratio = json["noise_4x4_blocks"]["halves_rel_rmse"]
+            .as_f64()
+            .unwrap()
+            / json["noise"]["halves_rel_rmse"].as_f64().unwrap();
+        assert!(BLOCK == 4 && ratio > 0.0 && ratio < 1.0, "{name}: {ratio}");
+        let mask = specular_mask(&scene, 4);
+        Self {
+            scene,
+            image,
+            mask,
+            noise,
+            block_noise: noise * ratio,
+        }
+    }
+}
+
+/// The image of `BLOCK × BLOCK` block means: with the references' box pixel filter, exactly
+/// the image a camera of `1/BLOCK` the resolution sees.
+pub fn blocks(image: &Image) -> Image {
+    let (w, h) = (image.width / BLOCK, image.height / BLOCK);
+    let mut pixels = Vec::with_capacity((w * h) as usize);
+    for by in 0..h {
+        for bx in 0..w {
+            let mut sum = Rgb::ZERO;
+            for y in by * BLOCK..(by + 1) * BLOCK {
+                for x in bx * BLOCK..(bx + 1) * BLOCK {
+                    sum += image.pixels[(y * image.width + x) as usize];
+                }
+            }
+            pixels.push(sum / (BLOCK * BLOCK) as f32);
+        }
+    }
+    Image {
+        width: w,
+        height: h,
+        pixels,
+    }
+}
+
+/// The blocks that hold any masked pixel.
+pub fn block_mask(mask: &[bool], width: u32) -> Vec<bool> {
+    let height = mask.len() as u32 / width;
+    let mut out = Vec::new();
+    for by in 0..height / BLOCK {
+        for bx in 0..width / BLOCK {
+            out.push(
+                (by * BLOCK..(by + 1) * BLOCK).any(|y| {
+                    (bx * BLOCK..(bx + 1) * BLOCK).any(|x| mask[(y * width + x) as usize])
+                }),
+            );
+        }
+    }
+    out
+}
+
+/// `sqrt(mean((a − b)²)) / mean(b)` on luminance over the pixels `mask` leaves in: what the
+/// render's error estimate estimates.
+pub fn luminance_relative_rmse(a: &Image, b: &Image, mask: &[bool]) -> f64 {
+    let (mut err2, mut sum, mut n) = (0.0f64, 0.0f64, 0usize);
+    for ((x, y), masked) in a.pixels.iter().zip(&b.pixels).zip(mask) {
+        if *masked {
+            continue;
+        }
+        let (x, y) = (f64::from(luminance(*x)), f64::from(luminance(*y)));
+        err2 += (x - y) * (x - y);
+        sum += y;
+        n += 1;
+    }
+    (err2 / n as f64).sqrt() / (sum / n as f64)
+}
+
+/// Least-squares slope of `ys` against `xs`.
+pub fn slope(xs: &[f64], ys: &[f64]) -> f64 {
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
