@@ -163,10 +163,17 @@ def parse_args(argv):
                     help="write each scene's error-against-time plot (PNG) into DIR")
     ap.add_argument("--keep-images", type=pathlib.Path, help="keep every ladder image in this directory")
     ap.add_argument("--json", type=pathlib.Path, dest="json_out", help="also write all results to this JSON file")
+    ap.add_argument("--extend", type=pathlib.Path, metavar="FILE",
+                    help="add points to the ladders of a saved --json run instead of starting one: for each of "
+                         "--scenes, the --caustic-passes and --mitsuba-spp given (only those given), against "
+                         "the run's references, each with the seed the ladder's next index has; the points "
+                         "are marked `appended` with the time and load; the result is written back to FILE "
+                         "(or --json)")
     ap.add_argument("--from-json", type=pathlib.Path,
                     help="render nothing: recompute the times to target, print the tables and draw the plots "
                          "of a saved --json run")
     args = ap.parse_args(argv)
+    args.given = {k for k in ("mitsuba_spp", "caustic_passes") if getattr(args, k) is not None}
     preset = QUICK if args.quick else FULL
     for k, v in preset.items():
         if getattr(args, k) is None:
@@ -536,7 +543,7 @@ def stop_after(p, args):
     return p["relative_rmse_corrected"] < args.stop_fraction * min(TARGETS)
 
 
-def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma):
+def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma, first_index=0):
     xml = REPO / spec["xml"]
     scene = load_scene(mi, spec, spec["mitsuba_integrator"])
     mask_scene = xml if spec["mask"] == "specular" else None
@@ -557,7 +564,7 @@ def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma):
         if guess > args.max_point_seconds:
             stopped = f"{spp} spp predicted {guess:.0f} s > --max-point-seconds {args.max_point_seconds:g}"
             break
-        seed = MITSUBA_LADDER_SEED + i
+        seed = MITSUBA_LADDER_SEED + first_index + i
         exr = work / f"mitsuba-{spp}spp.exr"
 
         def run(r):
@@ -578,7 +585,7 @@ def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma):
     return {"integrator": spec["mitsuba_integrator"], "warmup_seconds": warmup, "points": points, "stopped": stopped}
 
 
-def caustic_ladder(args, spec, ref, work, sigma):
+def caustic_ladder(args, spec, ref, work, sigma, first_index=0):
     xml = REPO / spec["xml"]
     mask_scene = xml if spec["mask"] == "specular" else None
     # Warm-up: page in the binary and the scene's files, so the first timed process does not pay.
@@ -591,7 +598,7 @@ def caustic_ladder(args, spec, ref, work, sigma):
         if guess > args.max_point_seconds:
             stopped = f"{passes} passes predicted {guess:.0f} s > --max-point-seconds {args.max_point_seconds:g}"
             break
-        seed = CAUSTIC_LADDER_SEED + i
+        seed = CAUSTIC_LADDER_SEED + first_index + i
         exr = work / f"caustic-{passes}passes.exr"
 
         def run(r):
@@ -905,8 +912,38 @@ def finish(res, args):
         log(f"wrote {args.json_out}")
 
 
+def extend(mi, dr, np, args):
+    """`--extend FILE`: more points on a saved run's ladders (the ladder's own code and seeds)."""
+    res = json.loads(args.extend.read_text())
+    with tempfile.TemporaryDirectory(prefix="caustic-peer-") as tmp:
+        for name in args.scenes:
+            s, spec = res["scenes"][name], SCENES[name]
+            work = (args.keep_images / name) if args.keep_images else pathlib.Path(tmp) / name
+            work.mkdir(parents=True, exist_ok=True)
+            ref = s["reference"]
+            for which in ("mitsuba", "caustic"):
+                if ("mitsuba_spp" if which == "mitsuba" else "caustic_passes") not in args.given:
+                    continue
+                first, load = len(s[which]["points"]), loadavg()
+                if which == "mitsuba":
+                    more = mitsuba_ladder(mi, dr, np, args, spec, ref["path"], work, ref["noise"], first)
+                else:
+                    more = caustic_ladder(args, spec, ref["path"], work, ref["noise"], first)
+                when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+                for p in more["points"]:
+                    p["appended"] = {"date_utc": when, "loadavg_start": load, "loadavg_end": loadavg(),
+                                     "command": "bench/peer/run.sh " + " ".join(args.argv)}
+                s[which]["points"] += more["points"]
+                s[which]["stopped"] = f"{s[which]['stopped']}; then extended: {more['stopped'] or 'all given points'}"
+    res.setdefault("extended", []).append("bench/peer/run.sh " + " ".join(args.argv))
+    args.json_out = args.json_out or args.extend
+    finish(res, args)
+    return 0
+
+
 def main(argv):
     args = parse_args(argv)
+    args.argv = argv
     if args.from_json:
         res = json.loads(args.from_json.read_text())
         finish(res, args)
@@ -931,6 +968,8 @@ def main(argv):
     if not variant.startswith("llvm"):
         log(f"warning: variant {variant}: Mitsuba's times are not representative of its llvm integrators")
 
+    if args.extend:
+        return extend(mi, dr, np, args)
     started = time.time()
     res = {"command": "bench/peer/run.sh " + " ".join(argv), "machine": machine(), "repeats": args.repeats,
            "repeat_under": args.repeat_under, "quiet_below": args.quiet_below, "git": git_describe(),
