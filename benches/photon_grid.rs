@@ -239,8 +239,7 @@ fn bench(c: &mut Criterion) {
             for (&pass, &radius) in PASSES.iter().zip(&w.radii) {
                 let grid = PhotonGrid::build(&w.photons, &w.segments, radius);
                 for (set, queries) in [("visible", &w.visible), ("caustic", &w.caustic)] {
-                    let mut group =
-                        c.benchmark_group(format!("query_{}_pass{pass}_{set}", w.name));
+                    let mut group = c.benchmark_group(format!("query_{}_pass{pass}_{set}", w.name));
                     group
                         .sample_size(10)
                         .warm_up_time(Duration::from_millis(500))
