@@ -219,7 +219,52 @@ fn encode_exr(
         .write()
         .to_buffered(&mut out)
         .map_err(|e| encode(e.to_string()))?;
-    Ok(out.into_inner())
+    let mut bytes = out.into_inner();
+    sort_header_attributes(&mut bytes).map_err(encode)?;
+    Ok(bytes)
+}
+
+/// Puts the header attributes of a single-part OpenEXR file in name order, in place.
+///
+/// The exr crate writes custom attributes in the iteration order of a `HashMap`, which differs
+/// from process to process; sorted, the same image is the same bytes on every run — a part of
+/// a split render that is rendered again is the same file, as `cmp` and checksums see. An
+/// OpenEXR header is an unordered set of attributes, and sorting keeps its length, so the
+/// chunk offsets after it stay right.
+fn sort_header_attributes(bytes: &mut [u8]) -> Result<(), String> {
+    const MULTIPART: u32 = 0x1000;
+    let bad = || "malformed OpenEXR header".to_string();
+    let version = u32::from_le_bytes(bytes.get(4..8).ok_or_else(bad)?.try_into().unwrap());
+    if version & MULTIPART != 0 {
+        return Ok(()); // several headers: never written here
+    }
+    let nul = |from: usize| -> Result<usize, String> {
+        let rest = bytes.get(from..).ok_or_else(bad)?;
+        Ok(from + rest.iter().position(|&b| b == 0).ok_or_else(bad)?)
+    };
+    let start = 8;
+    let mut attributes = Vec::new();
+    let mut at = start;
+    while *bytes.get(at).ok_or_else(bad)? != 0 {
+        let name_end = nul(at)?;
+        let type_end = nul(name_end + 1)?;
+        let size = bytes.get(type_end + 1..type_end + 5).ok_or_else(bad)?;
+        let size =
+            usize::try_from(i32::from_le_bytes(size.try_into().unwrap())).map_err(|_| bad())?;
+        let end = type_end + 5 + size;
+        if end > bytes.len() {
+            return Err(bad());
+        }
+        attributes.push((at, name_end, end));
+        at = end;
+    }
+    attributes.sort_by(|a, b| bytes[a.0..a.1].cmp(&bytes[b.0..b.1]));
+    let sorted: Vec<u8> = attributes
+        .iter()
+        .flat_map(|&(from, _, to)| bytes[from..to].iter().copied())
+        .collect();
+    bytes[start..at].copy_from_slice(&sorted);
+    Ok(())
 }
 
 fn encode_pfm(image: &Image) -> Vec<u8> {
@@ -547,6 +592,32 @@ mod tests {
         assert!(write_layers(&image, &bad, &[], &dir.join("bad.exr"), 0.0).is_err());
         assert!(!dir.join("bad.exr").exists());
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The same image is the same bytes, whatever order the exr crate's `HashMap` gives the
+    /// custom attributes (each encode has a map of its own, with its own random order).
+    #[test]
+    fn exr_bytes_do_not_depend_on_the_attribute_map_order() {
+        let image = sample_image();
+        let attributes: Vec<(String, Attribute)> = (0..12)
+            .map(|i| (format!("caustic.a{i}"), Attribute::Int(i)))
+            .collect();
+        for compression in [ExrCompression::None, ExrCompression::Rle] {
+            let encode =
+                || encode_exr(&image, &[], &attributes, Path::new("x.exr"), compression).unwrap();
+            let first = encode();
+            for _ in 0..8 {
+                assert_eq!(encode(), first, "{compression:?}");
+            }
+            let dir =
+                std::env::temp_dir().join(format!("caustic-exr-order-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            let path = dir.join("sorted.exr");
+            std::fs::write(&path, &first).unwrap();
+            assert_eq!(read_exr(&path).unwrap(), image);
+            assert_eq!(read_exr_header(&path).unwrap().attributes.len(), 12);
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
     }
 
     #[test]
