@@ -1,0 +1,150 @@
+//! How `caustic merge` scales with the number of parts: its wall time grows by a fixed cost a
+//! part, its peak memory not at all (the merge is streamed). The measurement behind
+//! docs/distributed.md; heavy (gigabytes of parts), so ignored:
+//!
+//! ```text
+//! cargo build --release
+//! CAUSTIC=target/release/caustic cargo test --test merge_scaling -- --ignored --nocapture
+//! ```
+//!
+//! `MERGE_SCALING` picks the sizes and part counts, `WxH:N,N,...` separated by `;` (default
+//! `1920x1080:8,32,128;480x270:10,100,1000`); `MERGE_SCALING_DIR` the folder (default under
+//! `target/`). The parts of one count are written, merged and removed before the next.
+
+use caustic::film::Image;
+use caustic::integrator::passes::{Accumulator, PassImage, RenderStats};
+use caustic::io::part::PartHeader;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Runs `caustic ARGS` and returns its wall time and peak resident memory (wait4's rusage:
+/// the child is reaped there, not by `Child::wait`).
+#[allow(clippy::zombie_processes)]
+fn measured(binary: &str, args: &[&str]) -> (Duration, u64) {
+    let start = Instant::now();
+    let child = Command::new(binary)
+        .args(args)
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut status = 0;
+    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as i32);
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "{binary} {args:?} failed"
+    );
+    (start.elapsed(), usage.ru_maxrss as u64 * 1024)
+}
+
+/// Writes `count` parts of two passes each, `w × h`, of one synthetic render.
+fn write_parts(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf> {
+    (0..count)
+        .map(|k| {
+            let mut acc = Accumulator::new(w, h, &[]);
+            for pass in 0..2 {
+                let mut image = Image::new(w, h);
+                for (i, p) in image.pixels.iter_mut().enumerate() {
+                    let v = ((i as u32).wrapping_mul(2_654_435_761) ^ (k * 2 + pass)) as f32
+                        / u32::MAX as f32;
+                    *p = caustic::color::Rgb::new(v, 0.5 * v, 1.0 - v);
+                }
+                acc.add(&PassImage {
+                    image,
+                    layers: vec![],
+                    radius: None,
+                    stats: RenderStats::default(),
+                })
+                .unwrap();
+            }
+            let header = PartHeader {
+                format: caustic::io::part::FORMAT,
+                version: env!("CARGO_PKG_VERSION").into(),
+                scene: "synthetic".into(),
+                scene_digest: "0".into(),
+                settings_digest: "0".into(),
+                seed: 0,
+                range: 2 * k..2 * k + 2,
+                planned: 2 * count,
+                error_estimate: None,
+            };
+            let path = dir.join(format!("part-{k:06}.exr"));
+            caustic::io::part::write_part(&path, &header, &acc.statistics()).unwrap();
+            path
+        })
+        .collect()
+}
+
+/// Least-squares line through `(x, y)`: (intercept, slope).
+fn fit(points: &[(f64, f64)]) -> (f64, f64) {
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let sxy: f64 = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = points.iter().map(|(x, _)| (x - mx) * (x - mx)).sum();
+    let slope = sxy / sxx;
+    (my - slope * mx, slope)
+}
+
+#[test]
+#[ignore]
+fn merge_time_grows_by_a_fixed_cost_a_part_and_memory_not_at_all() {
+    let binary = std::env::var("CAUSTIC").unwrap_or_else(|_| env!("CARGO_BIN_EXE_caustic").into());
+    let plan = std::env::var("MERGE_SCALING")
+        .unwrap_or_else(|_| "1920x1080:8,32,128;480x270:10,100,1000".into());
+    let root = std::env::var("MERGE_SCALING_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| Path::new(env!("CARGO_TARGET_TMPDIR")).join("merge-scaling"));
+    for size in plan.split(';') {
+        let (dims, counts) = size.split_once(':').expect("WxH:N,N,...");
+        let (w, h) = dims.split_once('x').expect("WxH");
+        let (w, h): (u32, u32) = (w.parse().unwrap(), h.parse().unwrap());
+        let counts: Vec<u32> = counts.split(',').map(|c| c.parse().unwrap()).collect();
+        let mut points = Vec::new();
+        let mut peaks = Vec::new();
+        for &count in &counts {
+            let dir = root.join(format!("{w}x{h}-{count}"));
+            let _ = std::fs::remove_dir_all(&dir);
+            std::fs::create_dir_all(&dir).unwrap();
+            let parts = write_parts(&dir, w, h, count);
+            let bytes: u64 = parts
+                .iter()
+                .map(|p| std::fs::metadata(p).unwrap().len())
+                .sum();
+            let out = dir.join("merged.exr");
+            let mut args = vec!["merge", "-o", out.to_str().unwrap()];
+            args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+            let (time, peak) = measured(&binary, &args);
+            eprintln!(
+                "{w}x{h}: {count:>5} parts ({:.2} GB): {:>7.2} s, {:>6.1} ms a part, peak {:.0} MB",
+                bytes as f64 / 1e9,
+                time.as_secs_f64(),
+                time.as_secs_f64() * 1e3 / count as f64,
+                peak as f64 / 1e6
+            );
+            points.push((count as f64, time.as_secs_f64()));
+            peaks.push(peak);
+            std::fs::remove_dir_all(&dir).unwrap();
+        }
+        let (fixed, per_part) = fit(&points);
+        eprintln!(
+            "{w}x{h}: time = {fixed:.2} s + {:.1} ms x parts ({:.1} ns a pixel a part); \
+             1000 parts: {:.0} s",
+            per_part * 1e3,
+            per_part * 1e9 / (w as f64 * h as f64),
+            fixed + 1000.0 * per_part
+        );
+        let (low, high) = (peaks[0], *peaks.last().unwrap());
+        assert!(
+            high as f64 <= 1.1 * low as f64,
+            "{w}x{h}: peak memory grew from {low} bytes ({} parts) to {high} ({} parts)",
+            counts[0],
+            counts.last().unwrap()
+        );
+    }
+}
