@@ -3,13 +3,14 @@
 //! docs/distributed.md; heavy (gigabytes of parts), so ignored:
 //!
 //! ```text
-//! cargo build --release
-//! CAUSTIC=target/release/caustic cargo test --test merge_scaling -- --ignored --nocapture
+//! cargo test --release --test merge_scaling merge_time -- --ignored --nocapture
 //! ```
 //!
 //! `MERGE_SCALING` picks the sizes and part counts, `WxH:N,N,...` separated by `;` (default
-//! `1920x1080:8,32,128;480x270:10,100,1000`); `MERGE_SCALING_DIR` the folder (default under
-//! `target/`). The parts of one count are written, merged and removed before the next.
+//! `1920x1080:4,16,64;480x270:10,100,1000`: at most 5.3 GB of parts at once);
+//! `MERGE_SCALING_DIR` the folder (default under `target/`); `CAUSTIC` the binary (default: the
+//! one cargo built with the test). The parts of one count are written, merged and removed before
+//! the next.
 
 use caustic::film::Image;
 use caustic::integrator::passes::{Accumulator, PassImage, RenderStats};
@@ -20,6 +21,10 @@ use std::time::{Duration, Instant};
 
 /// Runs `caustic ARGS` and returns its wall time and peak resident memory (wait4's rusage:
 /// the child is reaped there, not by `Child::wait`).
+///
+/// Linux counts in a child's peak the peak of the memory it was forked (or vforked, as
+/// `Command` does) from, at its `exec`: this process's own peak. So this process never holds a
+/// part; the parts are written by another (see [`write_parts_elsewhere`]).
 #[allow(clippy::zombie_processes)]
 fn measured(binary: &str, args: &[&str]) -> (Duration, u64) {
     let start = Instant::now();
@@ -78,6 +83,45 @@ fn write_parts(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf> {
         .collect()
 }
 
+/// Has this test binary write the parts in a process of its own (the ignored test
+/// [`helper_writes_the_parts_of_merge_scaling`]), so that this process stays small.
+fn write_parts_elsewhere(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf> {
+    let status = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--ignored",
+            "--exact",
+            "helper_writes_the_parts_of_merge_scaling",
+        ])
+        .env(HELPER, format!("{w} {h} {count} {}", dir.display()))
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success(), "writing the parts failed");
+    let mut parts: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .collect();
+    parts.sort();
+    assert_eq!(parts.len(), count as usize);
+    parts
+}
+
+/// What [`write_parts_elsewhere`] asks for: `W H COUNT DIR`.
+const HELPER: &str = "MERGE_SCALING_WRITE_PARTS";
+
+/// Not a test: the process [`write_parts_elsewhere`] starts, writing the parts it names in
+/// [`HELPER`]; without that variable (run on its own) it says so and fails.
+#[test]
+#[ignore]
+fn helper_writes_the_parts_of_merge_scaling() {
+    let job = std::env::var(HELPER).expect("run by merge_time_grows_..., which sets the job");
+    let mut words = job.splitn(4, ' ');
+    let mut number = || words.next().unwrap().parse::<u32>().unwrap();
+    let (w, h, count) = (number(), number(), number());
+    let dir = PathBuf::from(words.next().unwrap());
+    write_parts(&dir, w, h, count);
+}
+
 /// Least-squares line through `(x, y)`: (intercept, slope).
 fn fit(points: &[(f64, f64)]) -> (f64, f64) {
     let n = points.len() as f64;
@@ -96,7 +140,7 @@ fn fit(points: &[(f64, f64)]) -> (f64, f64) {
 fn merge_time_grows_by_a_fixed_cost_a_part_and_memory_not_at_all() {
     let binary = std::env::var("CAUSTIC").unwrap_or_else(|_| env!("CARGO_BIN_EXE_caustic").into());
     let plan = std::env::var("MERGE_SCALING")
-        .unwrap_or_else(|_| "1920x1080:8,32,128;480x270:10,100,1000".into());
+        .unwrap_or_else(|_| "1920x1080:4,16,64;480x270:10,100,1000".into());
     let root = std::env::var("MERGE_SCALING_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|_| Path::new(env!("CARGO_TARGET_TMPDIR")).join("merge-scaling"));
@@ -111,7 +155,7 @@ fn merge_time_grows_by_a_fixed_cost_a_part_and_memory_not_at_all() {
             let dir = root.join(format!("{w}x{h}-{count}"));
             let _ = std::fs::remove_dir_all(&dir);
             std::fs::create_dir_all(&dir).unwrap();
-            let parts = write_parts(&dir, w, h, count);
+            let parts = write_parts_elsewhere(&dir, w, h, count);
             let bytes: u64 = parts
                 .iter()
                 .map(|p| std::fs::metadata(p).unwrap().len())
