@@ -30,6 +30,8 @@
 # Environment: CAUSTIC (the binary; default: cargo build --release and target/release/caustic),
 # TIMEOUT (seconds to wait for each submission, default 300), KEEP=1 keeps the work folder.
 set -euo pipefail
+# The daemons are in /usr/sbin, which a user's PATH (kept through sudo below) may lack.
+export PATH=$PATH:/usr/sbin:/sbin
 
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 timeout=${TIMEOUT:-300}
@@ -68,9 +70,20 @@ done
 if [ "${#need[@]}" -gt 0 ]; then
   say "installing ${need[*]} from Debian's packages"
   export DEBIAN_FRONTEND=noninteractive
-  timeout 600 apt-get update -qq || fail "apt-get update failed"
-  timeout 600 apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null ||
-    fail "apt-get install ${need[*]} failed"
+  # The packages must not start their daemons with the system's configuration (there is none,
+  # and a failed start fails the install where no init system runs): what Debian's container
+  # images do, for the install only, if this machine has no policy of its own.
+  policy=/usr/sbin/policy-rc.d added_policy=
+  if [ ! -e "$policy" ]; then
+    printf '#!/bin/sh\nexit 101\n' >"$policy" && chmod 755 "$policy" && added_policy=1
+  fi
+  installed=1
+  timeout 600 apt-get update -qq || installed=0
+  [ "$installed" = 0 ] ||
+    timeout 600 apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null ||
+    installed=0
+  [ -z "$added_policy" ] || rm -f "$policy"
+  [ "$installed" = 1 ] || fail "apt-get could not install ${need[*]}"
 fi
 say "$(slurmctld -V), munge $(munged -V 2>&1 | awk '{print $1; exit}')"
 
