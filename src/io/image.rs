@@ -111,10 +111,15 @@ pub enum ExrCompression {
     /// Run-length encoded 64×64 tiles: smaller where an image has flat regions (a black
     /// background); what renders write.
     Rle,
-    /// Uncompressed scan lines: the fastest to read back. Noisy float data hardly compress
-    /// anyway, and a merge of many parts is bound by decoding them (measured on 1920×1080
-    /// parts: 0.44 s a part uncompressed, 0.93 s run-length encoded).
+    /// Uncompressed scan lines: the fastest to write and read back, at 4 bytes a sample.
     None,
+    /// Deflate (zlib) over blocks of 16 scan lines (OpenEXR's `ZIP_COMPRESSION`), lossless:
+    /// what parts are written with. Of the lossless codings the exr crate writes, the smallest
+    /// for a render's float samples (a 1920×1080 part of 8 passes: 18 bytes a pixel, against
+    /// 34 run-length encoded, 30 PIZ and 40 uncompressed), and slower to write than to read.
+    Zip,
+    /// Wavelet and Huffman coding over 256×256 tiles (OpenEXR's `PIZ_COMPRESSION`), lossless.
+    Piz,
 }
 
 /// [`write_layers`] for OpenEXR with a chosen compression (the extension must be `.exr`).
@@ -211,6 +216,8 @@ fn encode_exr(
         match compression {
             ExrCompression::Rle => Encoding::FAST_LOSSLESS,
             ExrCompression::None => Encoding::UNCOMPRESSED,
+            ExrCompression::Zip => Encoding::SMALL_LOSSLESS,
+            ExrCompression::Piz => Encoding::SMALL_FAST_LOSSLESS,
         },
         AnyChannels::sort(channels.into()),
     );
@@ -812,7 +819,12 @@ mod tests {
         let attributes: Vec<(String, Attribute)> = (0..12)
             .map(|i| (format!("caustic.a{i}"), Attribute::Int(i)))
             .collect();
-        for compression in [ExrCompression::None, ExrCompression::Rle] {
+        for compression in [
+            ExrCompression::None,
+            ExrCompression::Rle,
+            ExrCompression::Zip,
+            ExrCompression::Piz,
+        ] {
             let encode =
                 || encode_exr(&image, &[], &attributes, Path::new("x.exr"), compression).unwrap();
             let first = encode();

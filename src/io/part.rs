@@ -195,8 +195,12 @@ pub enum PartError {
     },
 }
 
-/// Writes passes' statistics as a part, with `header`, to `path` (an `.exr`), uncompressed:
-/// a merge reads parts fastest so.
+/// Writes passes' statistics as a part, with `header`, to `path` (an `.exr`), compressed
+/// losslessly with ZIP ([`ExrCompression::Zip`](super::image::ExrCompression::Zip)): a part of
+/// several passes takes about half the bytes of an uncompressed one (18 against 40 bytes a
+/// pixel, measured on `seed-spheres-pbr` at 1920×1080), one pass about an eighth (its squared
+/// deviations and residuals are zeros), on the shared folder of a split render as on the disk
+/// of a merge; docs/distributed.md has the costs.
 pub fn write_part(
     path: &Path,
     header: &PartHeader,
@@ -220,7 +224,7 @@ pub fn write_part(
         &layers,
         &header.attributes(),
         path,
-        super::image::ExrCompression::None,
+        super::image::ExrCompression::Zip,
     )
 }
 
