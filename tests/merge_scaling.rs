@@ -192,3 +192,85 @@ fn merge_time_grows_by_a_fixed_cost_a_part_and_memory_not_at_all() {
         );
     }
 }
+
+/// What [`merged_image_is_the_mean_of_its_parts`] checks: `DIR` holds `part-*.exr` and their
+/// merge, `image.exr`.
+const CHECK: &str = "MERGE_CHECK_DIR";
+
+/// Checks a merge of real parts (docs/distributed.md's 1000 parts of 1920×1080) against its
+/// parts, independently of the merge's own arithmetic: the merged mean is the passes' sum over
+/// their count (summed naively in double precision, a part counting for its passes), the merged
+/// squared deviations are the sum of squares less the count times the mean squared, and the
+/// header holds the parts' whole range. Heavy (it reads every part again), so ignored:
+///
+/// ```text
+/// MERGE_CHECK_DIR=PARTS cargo test --release --test merge_scaling merged_image -- --ignored --nocapture
+/// ```
+#[test]
+#[ignore]
+fn merged_image_is_the_mean_of_its_parts() {
+    let dir = PathBuf::from(std::env::var(CHECK).expect("MERGE_CHECK_DIR: parts and image.exr"));
+    let mut parts: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| {
+            let name = p.file_name().unwrap().to_string_lossy();
+            name.starts_with("part-") && name.ends_with(".exr")
+        })
+        .collect();
+    parts.sort();
+    assert!(!parts.is_empty(), "no part-*.exr in {}", dir.display());
+    let (merged_header, merged) = caustic::io::part::read_part(&dir.join("image.exr")).unwrap();
+    let pixels = merged.mean.pixels.len();
+    // Per pixel and channel: the sum of the passes' values and of their squares.
+    let mut sum = vec![0f64; 3 * pixels];
+    let mut squares = vec![0f64; 3 * pixels];
+    let mut passes = 0u64;
+    let mut end = 0;
+    for part in &parts {
+        let (header, s) = caustic::io::part::read_part(part).unwrap();
+        let n = s.passes as f64;
+        for i in 0..pixels {
+            for c in 0..3 {
+                let mean = s.mean.pixels[i][c] as f64 + s.mean_residual[i][c] as f64;
+                sum[3 * i + c] += n * mean;
+                squares[3 * i + c] += s.sqdev[i][c] as f64 + n * mean * mean;
+            }
+        }
+        passes += s.passes;
+        end = end.max(header.range.end);
+    }
+    assert_eq!(merged.passes, passes);
+    assert_eq!(merged_header.range, 0..end);
+    let n = passes as f64;
+    let (mut worst_mean, mut worst_sqdev) = (0f64, 0f64);
+    for i in 0..pixels {
+        for c in 0..3 {
+            let mean = sum[3 * i + c] / n;
+            let got = merged.mean.pixels[i][c] as f64 + merged.mean_residual[i][c] as f64;
+            // Single precision's rounding of the sums' terms: 1e-7 of the largest.
+            let scale = (squares[3 * i + c] / n).sqrt();
+            let error = (got - mean).abs() / scale.max(f64::MIN_POSITIVE);
+            assert!(
+                error <= 1e-6,
+                "pixel {i}, channel {c}: mean {got} against {mean}"
+            );
+            worst_mean = worst_mean.max(error);
+            let sqdev = (squares[3 * i + c] - n * mean * mean).max(0.0);
+            let got = merged.sqdev[i][c] as f64;
+            // The sum of squares cancels: its error is about 1e-7 of the squares themselves.
+            let error = (got - sqdev).abs() / squares[3 * i + c].max(f64::MIN_POSITIVE);
+            assert!(
+                error <= 1e-6,
+                "pixel {i}, channel {c}: sqdev {got} against {sqdev}"
+            );
+            worst_sqdev = worst_sqdev.max(error);
+        }
+    }
+    eprintln!(
+        "{} parts, {passes} passes, {pixels} pixels: merged mean within {worst_mean:.1e} of the \
+         passes' mean (of their RMS), squared deviations within {worst_sqdev:.1e} (of the sum \
+         of squares)",
+        parts.len()
+    );
+}
