@@ -7,7 +7,7 @@
 //! ```
 //!
 //! `MERGE_SCALING` picks the sizes and part counts, `WxH:N,N,...` separated by `;` (default
-//! `1920x1080:4,16,64;480x270:10,100,1000`: at most 5.3 GB of parts at once);
+//! `1920x1080:4,16,64;480x270:10,100,1000`: at most 5.3 GB of parts at once, uncompressed);
 //! `MERGE_SCALING_DIR` the folder (default under `target/`); `CAUSTIC` the binary (default: the
 //! one cargo built with the test). The parts of one count are written, merged and removed before
 //! the next.

@@ -693,7 +693,7 @@ fn measured(args: &[&str]) -> (Duration, u64) {
 }
 
 /// The merge is streamed: its peak memory does not grow with the number of parts. Parts of
-/// 1920×1080 (83 MB each on disk), 4 and then 16 of them. Heavy (1.7 GB of files):
+/// 1920×1080 (83 MB each uncompressed; parts are ZIP-compressed), 4 and then 16 of them. Heavy:
 /// `cargo test --release --test passes -- --ignored merge_memory`.
 #[test]
 #[ignore]
