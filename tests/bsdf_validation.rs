@@ -10,7 +10,7 @@
 //! delta-only surface directly): the image mean within 2 % of the reference's, and the
 //! energy-weighted relative RMSE within `sqrt(σ_ref² + σ_ours²) + 5 %`, `σ` each image's own
 //! noise. A few minutes in all, so behind `#[ignore]`:
-//! `cargo test --release --test bsdf_validation -- --ignored`.
+//! `cargo test --release --test integration bsdf_validation:: -- --ignored`.
 
 use caustic::compare::{compare, specular_mask};
 use caustic::film::Image;

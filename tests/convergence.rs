@@ -19,7 +19,7 @@
 //! the bias matters against the noise within 64 passes: at the automatic radius the noise
 //! dominates that long, and a fixed radius would not be seen.
 
-mod support;
+use crate::support;
 
 use caustic::compare::compare;
 use caustic::render::RenderOptions;
@@ -71,7 +71,7 @@ fn error_keeps_falling_as_passes_double() {
 }
 
 /// The checks above fail for a biased estimator: with a fixed radius the squared error levels
-/// off. `cargo test --release --test convergence -- --ignored`
+/// off. `cargo test --release --test integration convergence:: -- --ignored`
 #[test]
 #[ignore = "shows the convergence test failing for a fixed radius; half a minute"]
 fn a_fixed_radius_levels_off() {

@@ -9,8 +9,6 @@
 //!
 //! Each is checked within 2 % over the image.
 
-mod common;
-
 use caustic::camera::Camera;
 use caustic::color::Rgb;
 use caustic::geometry::Vec3;

@@ -3,7 +3,7 @@
 //! it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
 //! runs found (docs/reliability.md), so that CI keeps it without a fuzzer or a nightly compiler.
 //!
-//! `cargo test --test fuzz_corpus -- --ignored write_seeds` rewrites `fuzz/seeds/`, the inputs
+//! `cargo test --test integration fuzz_corpus::write_seeds -- --ignored` rewrites `fuzz/seeds/`, the inputs
 //! the fuzzing started from (shipped and test scenes, generated meshes and images).
 
 use caustic::geometry::Transform;

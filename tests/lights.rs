@@ -14,7 +14,7 @@
 //!   caustic within 5 % (3 % in the long run), where the photon map's blur and both noises
 //!   meet.
 //!
-//! The quick checks run in `cargo test`; `cargo test --release --test lights -- --ignored`
+//! The quick checks run in `cargo test`; `cargo test --release --test integration lights:: -- --ignored`
 //! runs the same comparisons with many more passes (minutes).
 
 use caustic::color::luminance;
@@ -313,9 +313,9 @@ fn a_projector_and_a_textured_area_light_match_mitsuba() {
     check(&PROJECTOR_GLOW, PROJECTOR_GLOW.passes, 0.0);
 }
 
-/// All four with 16 times the passes: `cargo test --release --test lights -- --ignored`.
+/// All four with 16 times the passes: `cargo test --release --test integration lights:: -- --ignored`.
 #[test]
-#[ignore = "minutes; cargo test --release --test lights -- --ignored"]
+#[ignore = "minutes; cargo test --release --test integration lights:: -- --ignored"]
 fn the_light_references_match_closely() {
     for case in [&ENVMAP_VIEW, &SKY_CAUSTIC, &SUN_CAUSTIC, &PROJECTOR_GLOW] {
         check(case, case.passes * 16, 0.03);

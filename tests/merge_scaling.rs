@@ -3,7 +3,7 @@
 //! docs/distributed.md; heavy (gigabytes of parts), so ignored:
 //!
 //! ```text
-//! cargo test --release --test merge_scaling merge_time -- --ignored --nocapture
+//! cargo test --release --test integration merge_scaling::merge_time -- --ignored --nocapture
 //! ```
 //!
 //! `MERGE_SCALING` picks the sizes and part counts, `WxH:N,N,...` separated by `;` (default

@@ -8,7 +8,7 @@
 //! that the committed files are exactly that, and `tests/mitsuba_scenes/check_serialized.py`
 //! checks with the Mitsuba 3 Python package that Mitsuba reads them alike (vertex and
 //! triangle counts, bounds). To rewrite them:
-//! `cargo test --test mitsuba_scenes -- --ignored write_serialized_assets`.
+//! `cargo test --test integration mitsuba_scenes::write_serialized_assets -- --ignored`.
 
 use caustic::geometry::Vec3;
 use caustic::io::serialized::{SerializedMesh, parse_serialized, write_serialized};

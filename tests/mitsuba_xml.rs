@@ -2378,7 +2378,7 @@ fn the_command_line_refuses_the_nested_file_with_exit_2() {
 }
 
 #[test]
-#[ignore = "builds a million elements (a few hundred MB): cargo test --test mitsuba_xml -- --ignored element_count"]
+#[ignore = "builds a million elements (a few hundred MB): cargo test --test integration mitsuba_xml::element_count -- --ignored"]
 fn element_count_limit() {
     let shapes = "<shape type=\"sphere\"/>".repeat(1000);
     let dir = files(

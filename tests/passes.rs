@@ -694,7 +694,7 @@ fn measured(args: &[&str]) -> (Duration, u64) {
 
 /// The merge is streamed: its peak memory does not grow with the number of parts. Parts of
 /// 1920×1080 (83 MB each on disk), 4 and then 16 of them. Heavy (1.7 GB of files):
-/// `cargo test --release --test passes -- --ignored merge_memory`.
+/// `cargo test --release --test integration passes::merge_memory -- --ignored`.
 #[test]
 #[ignore]
 fn merge_memory_does_not_grow_with_the_number_of_parts() {

@@ -1,6 +1,6 @@
 //! The photon pass against physics: energy bookkeeping and geometric optics.
 
-mod common;
+use crate::common;
 
 use caustic::color::Rgb;
 use caustic::geometry::{Ray, Vec3};

@@ -6,8 +6,8 @@
 //! cameras inside glass and inside closed shapes, grazing views along planes, degenerate sizes
 //! (2e-3 to 1e3), indices of refraction from 1 to 3, lights inside objects, and empty scenes.
 //!
-//! `cargo test --test random_scenes` runs 24 cases; `CAUSTIC_RANDOM_SCENES=1000 cargo test
-//! --release --test random_scenes -- --nocapture` is the recorded run (docs/reliability.md).
+//! `cargo test --test integration random_scenes::` runs 24 cases; `CAUSTIC_RANDOM_SCENES=1000 cargo test
+//! --release --test integration random_scenes:: -- --nocapture` is the recorded run (docs/reliability.md).
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};

@@ -13,7 +13,7 @@
 //! (0.86×). On the two point-light scenes the estimate is **too high by about 2×**: the seed
 //! scene stops after 10 passes at 24.4 % with a true error of 11.9 % (0.49×), the glass ball
 //! after 20 passes at 97.8 % with 42.9 % (0.44×). Those two tests fail and are ignored until
-//! the estimator is fixed (`cargo test --release --test until -- --ignored`). The cause: the
+//! the estimator is fixed (`cargo test --release --test integration until:: -- --ignored`). The cause: the
 //! passes of one run are not independent. Eight runs of 16 passes of the seed scene with
 //! different seeds spread around their mean with a variance of 22 % of the mean `se²` each
 //! run estimates (0.47× in standard deviation), and 94 % of the estimate comes from the 200
@@ -24,7 +24,7 @@
 //! variation over the pixel's area, which the stratified mean has all but integrated away. The
 //! estimate is conservative (`--until` renders longer than it needs), not optimistic.
 
-mod support;
+use crate::support;
 
 use caustic::integrator::passes::StopReason;
 use caustic::render::RenderOptions;

@@ -18,10 +18,10 @@
 //! comparison at full resolution runs with many more passes behind `#[ignore]`:
 //!
 //! ```text
-//! cargo test --release --test validation -- --ignored
+//! cargo test --release --test integration validation:: -- --ignored
 //! ```
 
-mod support;
+use crate::support;
 
 use caustic::compare::{compare, region_mean};
 use caustic::render::RenderOptions;
@@ -141,25 +141,25 @@ fn seed_spheres_pbr_matches_mitsuba() {
 }
 
 #[test]
-#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+#[ignore = "minutes: cargo test --release --test integration validation:: -- --ignored"]
 fn every_pixel_of_glass_sphere_matches_mitsuba() {
     check(&GLASS_SPHERE, GLASS_SPHERE.full_passes, false);
 }
 
 #[test]
-#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+#[ignore = "minutes: cargo test --release --test integration validation:: -- --ignored"]
 fn every_pixel_of_mirror_and_glass_matches_mitsuba() {
     check(&MIRROR_AND_GLASS, MIRROR_AND_GLASS.full_passes, false);
 }
 
 #[test]
-#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+#[ignore = "minutes: cargo test --release --test integration validation:: -- --ignored"]
 fn every_pixel_of_cornell_caustic_matches_mitsuba() {
     check(&CORNELL_CAUSTIC, CORNELL_CAUSTIC.full_passes, false);
 }
 
 #[test]
-#[ignore = "minutes: cargo test --release --test validation -- --ignored"]
+#[ignore = "minutes: cargo test --release --test integration validation:: -- --ignored"]
 fn every_pixel_of_seed_spheres_pbr_matches_mitsuba() {
     check(&SEED_SPHERES_PBR, SEED_SPHERES_PBR.full_passes, false);
 }

@@ -1,6 +1,6 @@
 """Checks with the Mitsuba 3 Python package that Mitsuba reads the suite's serialized meshes as
 caustic does: vertex and triangle counts and bounds of every mesh (the numbers caustic's
-reader gives are printed by `cargo test --test mitsuba_scenes -- --nocapture serialized`).
+reader gives are printed by `cargo test --test integration mitsuba_scenes::serialized -- --nocapture`).
 
     source ~/.cache/caustic-mitsuba-venv/bin/activate
     python tests/mitsuba_scenes/check_serialized.py
