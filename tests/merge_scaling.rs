@@ -3,7 +3,7 @@
 //! docs/distributed.md; heavy (gigabytes of parts), so ignored:
 //!
 //! ```text
-//! cargo test --release --test merge_scaling merge_time -- --ignored --nocapture
+//! cargo test --release --test integration merge_scaling::merge_time -- --ignored --nocapture
 //! ```
 //!
 //! `MERGE_SCALING` picks the sizes and part counts, `WxH:N,N,...` separated by `;` (default
@@ -204,7 +204,7 @@ const CHECK: &str = "MERGE_CHECK_DIR";
 /// header holds the parts' whole range. Heavy (it reads every part again), so ignored:
 ///
 /// ```text
-/// MERGE_CHECK_DIR=PARTS cargo test --release --test merge_scaling merged_image -- --ignored --nocapture
+/// MERGE_CHECK_DIR=PARTS cargo test --release --test integration merge_scaling::merged_image -- --ignored --nocapture
 /// ```
 #[test]
 #[ignore]
