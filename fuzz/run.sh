@@ -12,9 +12,12 @@ SECONDS_LIMIT=${SECONDS:-0}
 PARALLEL=${PARALLEL:-0}
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(toml_scene mitsuba_xml obj ply exr pfm)
+  targets=(toml_scene mitsuba_xml obj ply exr pfm merge_part)
 fi
 export RUSTC_BOOTSTRAP=1 # cargo-fuzz passes -Z flags; the stable toolchain takes them so
+# A panic aborts at once: with RUST_BACKTRACE=1 its backtrace takes seconds to symbolise under
+# ASan, and the crash is reported as a 1 s timeout (ASan prints the stack either way).
+export RUST_BACKTRACE=0
 mkdir -p logs
 cargo +stable fuzz build -a
 # The built targets are run directly, so that editing the sources meanwhile rebuilds nothing.

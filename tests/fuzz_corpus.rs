@@ -1,6 +1,6 @@
 //! The fuzz corpus as a normal test: every file of `fuzz/corpus/*/` and `fuzz/regressions/*/`
-//! is fed to every reader (TOML scene, Mitsuba XML, OBJ, PLY, EXR, PFM), whichever target found
-//! it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
+//! is fed to every reader (TOML scene, Mitsuba XML, OBJ, PLY, EXR, PFM, and `caustic merge`'s
+//! parts), whichever target found it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
 //! runs found (docs/reliability.md), so that CI keeps it without a fuzzer or a nightly compiler.
 //!
 //! `cargo test --test fuzz_corpus -- --ignored write_seeds` rewrites `fuzz/seeds/`, the inputs
@@ -39,6 +39,28 @@ fn pfm(data: &[u8]) -> bool {
     caustic::io::image::decode_pfm(data, Path::new("fuzz.pfm")).is_ok()
 }
 
+/// What the `merge_part` target does: the bytes as a part file (the part readers take paths),
+/// the whole part, and its merge (which reads both headers first) after the valid part of
+/// passes 0..1 of the seeds.
+/// Accepted if the whole part reads.
+fn merge_part(data: &[u8]) -> bool {
+    use caustic::io::part::read_part;
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    let dir = DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("caustic-fuzz-corpus-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    });
+    // Tests run on several threads: a file of each thread's own.
+    let fuzzed = dir.join(format!("{:?}.exr", std::thread::current().id()));
+    std::fs::write(&fuzzed, data).unwrap();
+    let valid = fuzz_dir().join("seeds/merge_part/part-0-1.exr");
+    let ok = read_part(&fuzzed).is_ok();
+    let _ = caustic::merge::merge(&[valid, fuzzed.clone()]);
+    let _ = std::fs::remove_file(&fuzzed);
+    ok
+}
+
 const READERS: &[(&str, Reader)] = &[
     ("toml_scene", toml_scene),
     ("mitsuba_xml", mitsuba_xml),
@@ -46,6 +68,7 @@ const READERS: &[(&str, Reader)] = &[
     ("ply", ply),
     ("exr", exr),
     ("pfm", pfm),
+    ("merge_part", merge_part),
 ];
 
 fn fuzz_dir() -> PathBuf {
@@ -306,6 +329,50 @@ fn write_seeds() {
     }
     put("pfm", "colour-le.pfm", &colour);
     put("pfm", "grey-be.pfm", &grey);
+
+    // Parts of one tiny render, as `caustic merge` reads them: passes 0..1 and 1..2 of 2 (the
+    // `merge_part` target merges a fuzzed part after `part-0-1.exr`), and a part with render
+    // layers (one RGB, one grey) of the progressive integrator.
+    let dir = std::env::temp_dir().join(format!("caustic-part-seeds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tiny = [
+        "--width",
+        "4",
+        "--height",
+        "3",
+        "--spp",
+        "1",
+        "--photons",
+        "200",
+        "--global-photons",
+        "100",
+        "--final-gather-rays",
+        "1",
+        "--passes",
+        "2",
+    ];
+    let parts: [(&str, &str, &[&str]); 3] = [
+        ("part-0-1.exr", "0..1", &[]),
+        ("part-1-2.exr", "1..2", &[]),
+        (
+            "part-layers-0-1.exr",
+            "0..1",
+            &["--integrator", "progressive", "--layers", "albedo,depth"],
+        ),
+    ];
+    for (name, range, extra) in parts {
+        let file = dir.join(name);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+            .args(["render", "seed-spheres-pbr", "-o", file.to_str().unwrap()])
+            .args(tiny)
+            .args(["--pass-range", range])
+            .args(extra)
+            .status()
+            .unwrap();
+        assert!(status.success(), "rendering {name}");
+        put("merge_part", name, &std::fs::read(&file).unwrap());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn regression(path: &str) -> Vec<u8> {
@@ -335,4 +402,30 @@ fn an_exr_header_claiming_a_large_image_over_a_few_bytes_fails_fast() {
     assert!(caustic::io::image::decode_exr(&data, Path::new("fuzz.exr")).is_err());
     let took = start.elapsed();
     assert!(took < Duration::from_secs(1), "{took:?}");
+}
+
+/// Found by the `obj` target on its rerun: a file that is not UTF-8 skipped our face check
+/// (which scans text), and `tobj`, which fails only on reaching the bad line, first exported
+/// the group before it, multiplying a wrapped texture index. Such a file is now refused at the
+/// line of its first bad byte.
+#[test]
+fn an_obj_file_that_is_not_utf8_is_an_error_at_its_first_bad_line() {
+    let data = regression("obj/non-utf8-after-a-group.obj");
+    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("fuzz.obj:5: "), "{e}");
+    assert!(e.contains("not UTF-8"), "{e}");
+}
+
+/// Seen while fixing the one above: `tobj` reads `l` statements as faces (degenerate
+/// triangles) with the same unchecked indices, so they are checked as faces are.
+#[test]
+fn an_obj_line_statement_index_before_the_first_element_is_an_error_at_its_line() {
+    let data = regression("obj/line-statement-index-overflow.obj");
+    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("fuzz.obj:3: "), "{e}");
+    assert!(e.contains("does not exist"), "{e}");
 }

@@ -70,11 +70,21 @@ pub fn parse_obj_with(
         ..Default::default()
     };
     // Face indices are checked first, by a scan of our own: `tobj` computes offsets from
-    // them without overflow checks (found by fuzzing, `fuzz/regressions/obj/`).
-    if let Some(line) = std::str::from_utf8(text)
-        .ok()
-        .and_then(|t| locate_obj_error(t, &tobj::LoadError::FaceVertexOutOfBounds))
-    {
+    // them without overflow checks (found by fuzzing, `fuzz/regressions/obj/`). The scan needs
+    // the text, so a file that is not UTF-8 is refused here, at the line of its first bad byte:
+    // `tobj` would refuse it too, but only on reaching that line, after exporting the groups
+    // before it with their faces unchecked (found by fuzzing too).
+    let utf8 = std::str::from_utf8(text).map_err(|e| MeshError::Parse {
+        path: path.to_path_buf(),
+        line: Some(
+            1 + text[..e.valid_up_to()]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count(),
+        ),
+        message: "not a valid OBJ file: not UTF-8 text".into(),
+    })?;
+    if let Some(line) = locate_obj_error(utf8, &tobj::LoadError::FaceVertexOutOfBounds) {
         return Err(MeshError::Parse {
             path: path.to_path_buf(),
             line: Some(line),
@@ -89,9 +99,7 @@ pub fn parse_obj_with(
     })
     .map_err(|e| MeshError::Parse {
         path: path.to_path_buf(),
-        line: std::str::from_utf8(text)
-            .ok()
-            .and_then(|t| locate_obj_error(t, &e)),
+        line: locate_obj_error(utf8, &e),
         message: format!("not a valid OBJ file: {e}"),
     })?;
     let with_normals = models
@@ -601,7 +609,8 @@ fn locate_obj_error(text: &str, error: &tobj::LoadError) -> Option<usize> {
                 vn += 1;
                 matches!(error, E::NormalParseError) && !floats_ok(rest, 3)
             }
-            "f" => {
+            // `tobj` reads `l` (line) statements as faces too, with the same indices.
+            "f" | "l" => {
                 matches!(
                     error,
                     E::FaceParseError
@@ -609,7 +618,7 @@ fn locate_obj_error(text: &str, error: &tobj::LoadError) -> Option<usize> {
                         | E::FaceVertexOutOfBounds
                         | E::FaceTexCoordOutOfBounds
                         | E::FaceNormalOutOfBounds
-                ) && (rest.len() < 3
+                ) && ((keyword == "f" && rest.len() < 3)
                     || rest.iter().any(|corner| {
                         let mut parts = corner.split('/');
                         let pos = parts.next().unwrap_or("");
