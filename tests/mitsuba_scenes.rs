@@ -270,6 +270,26 @@ fn every_bsdf_renders() {
 }
 
 #[test]
+fn the_studio_renders_as_mitsubas_documentation_scenes_are_written() {
+    // A pinhole camera's `focus_distance`, the film's `banner`, a top-level area emitter that
+    // the luminaire refers to, a spot light's projected texture, a BMP image: Mitsuba's
+    // documentation and test scenes use them.
+    let stderr = render("studio.xml", &["-D", "spp=1", "-D", "res=24"], (24, 24));
+    assert!(!stderr.contains("focus_distance"), "{stderr}");
+}
+
+#[test]
+fn a_mitsuba_0_5_scene_renders_with_its_names_upgraded() {
+    // camelCase names (`maxDepth`, `toWorld`, `intIOR`, …) read as Mitsuba 3 reads them, with
+    // one warning at the version.
+    let stderr = render("legacy.xml", &["--spp", "1"], (32, 24));
+    assert!(
+        stderr.contains("legacy.xml:5:17") && stderr.contains("Mitsuba 0.5.0 scene"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn every_scene_of_the_suite_is_rendered_by_a_test() {
     let mut scenes: Vec<String> = std::fs::read_dir(suite())
         .unwrap()
@@ -282,8 +302,10 @@ fn every_scene_of_the_suite_is_rendered_by_a_test() {
         [
             "box.xml",
             "instances.xml",
+            "legacy.xml",
             "materials.xml",
             "parameters.xml",
+            "studio.xml",
             "thinlens.xml"
         ]
     );

@@ -934,10 +934,10 @@ fn emitters_outside_the_subset_are_rejected() {
     assert_error(
         &e,
         &text,
-        "area",
+        "<emitter",
         0,
         "scene/emitter",
-        &["inside the <shape>"],
+        &["outside a <shape> needs an `id`", "<ref>"],
     );
     let text = scene_xml(
         r#"<emitter type="spot">
@@ -1416,10 +1416,140 @@ fn structural_errors_name_the_element() {
     let e = fail(text);
     assert_error(&e, text, "<scene", 0, "scene", &["no <sensor"]);
 
-    // Not a Mitsuba 3 scene.
-    let text = "<scene version=\"0.6.0\"><sensor type=\"perspective\"/></scene>";
+    // Not a version.
+    let text = "<scene version=\"3.0\"><sensor type=\"perspective\"/></scene>";
     let e = fail(text);
-    assert_error(&e, text, "0.6.0", 0, "scene", &["Mitsuba 3"]);
+    assert_error(&e, text, "3.0\"", 0, "scene", &["three numbers"]);
+}
+
+#[test]
+fn an_area_emitter_defined_at_the_top_lights_the_one_shape_that_refers_to_it() {
+    // As Mitsuba's Cornell boxes write their light.
+    let scene = load_body(
+        r#"<emitter type="area" id="lamp"><rgb name="radiance" value="5, 4, 3"/></emitter>
+        <shape type="rectangle"><ref id="lamp"/></shape>
+        <shape type="sphere"/>"#,
+    );
+    assert_eq!(scene.lights.len(), 1);
+    let Light::Area(a) = &scene.lights[0] else {
+        panic!()
+    };
+    assert_eq!(a.object, 0);
+    assert_eq!(
+        scene.objects[0].emission,
+        Some(Rgb::new(5.0, 4.0, 3.0).into())
+    );
+    assert_eq!(scene.objects[1].emission, None);
+
+    // Two shapes cannot share one: Mitsuba attaches an area emitter to one shape.
+    let text = scene_xml(
+        r#"<emitter type="area" id="lamp"/>
+        <shape type="rectangle"><ref id="lamp"/></shape>
+        <shape type="disk"><ref id="lamp"/></shape>"#,
+    );
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<shape type=\"disk\"><ref",
+        19,
+        "scene/shape[2]/ref",
+        &["already belongs to the shape", "line 4"],
+    );
+
+    // One that no shape names lights nothing: an error, not silence.
+    let text = scene_xml(r#"<emitter type="area" id="lamp"/><shape type="sphere"/>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "<emitter",
+        0,
+        "scene/emitter[@id='lamp']",
+        &["lights no shape"],
+    );
+}
+
+#[test]
+fn a_spot_light_projects_its_texture_across_its_beam() {
+    // Mitsuba's `texture`: u along the spot's local x, v along its y, the image spanning the
+    // square the cutoff cone is inscribed in; it multiplies the intensity.
+    let scene = load_body(
+        r#"<emitter type="spot">
+            <rgb name="intensity" value="10"/>
+            <float name="cutoff_angle" value="30"/>
+            <float name="beam_width" value="30"/>
+            <texture name="texture" type="checkerboard">
+                <rgb name="color0" value="0.25"/>
+                <rgb name="color1" value="1"/>
+                <transform name="to_uv"><scale x="2" y="1"/></transform>
+            </texture>
+        </emitter>"#,
+    );
+    let Light::Spot(spot) = &scene.lights[0] else {
+        panic!("{:?}", scene.lights)
+    };
+    let toward = |x: f32| Vec3::new(x, 0.05, 1.0).normalize();
+    // Local +x (u > ½) is the second square of the scaled checkerboard.
+    assert_eq!(spot.emitted(toward(0.2)), Rgb::splat(10.0));
+    assert_eq!(spot.emitted(toward(-0.2)), Rgb::splat(2.5));
+
+    // A constant is not a projected texture (Mitsuba requires one that varies).
+    let text = scene_xml(r#"<emitter type="spot"><rgb name="texture" value="0.5"/></emitter>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "0.5",
+        0,
+        "scene/emitter/rgb[@name='texture']",
+        &["must be a <texture>"],
+    );
+}
+
+#[test]
+fn a_mitsuba_0_x_scene_has_its_camel_case_names_upgraded() {
+    // Mitsuba 3's parser reads files older than 2.0.0 with every `name` in snake_case, except
+    // the parameters of <default>.
+    let text = r#"<scene version="0.6.0">
+    <default name="maxBounces" value="6"/>
+    <integrator type="path"><integer name="maxDepth" value="$maxBounces"/></integrator>
+    <sensor type="perspective">
+        <float name="fov" value="30"/><string name="fovAxis" value="y"/>
+        <transform name="toWorld"><translate z="-5"/></transform>
+    </sensor>
+    <shape type="sphere"><bsdf type="dielectric"><float name="intIOR" value="1.33"/></bsdf></shape>
+</scene>"#;
+    let loaded = caustic::io::mitsuba::parse_with(
+        text.to_string(),
+        Path::new("old.xml"),
+        &caustic::io::LoadOptions::default(),
+    )
+    .unwrap();
+    let scene = &loaded.scene;
+    assert_eq!(scene.settings.max_depth, 5);
+    let Material::Dielectric(d) = material_of(scene, 0) else {
+        panic!("{:?}", material_of(scene, 0))
+    };
+    assert_eq!(d.int_ior, 1.33);
+    let w = &loaded.warnings[0];
+    assert_eq!(w.line, 1);
+    assert!(w.message.contains("Mitsuba 0.6.0 scene"), "{}", w.message);
+
+    // A name Mitsuba 3 no longer has is still an error, under its upgraded name.
+    let text = r#"<scene version="0.5.0">
+    <sensor type="perspective"><float name="fov" value="30"/></sensor>
+    <shape type="sphere"><bsdf type="diffuse"><rgb name="diffuseReflectance" value="0.5"/></bsdf></shape>
+</scene>"#;
+    let e = fail(text);
+    assert_error(
+        &e,
+        text,
+        "<rgb",
+        0,
+        "scene/shape/bsdf/rgb[@name='diffuseReflectance']",
+        &["`diffuse_reflectance`"],
+    );
 }
 
 #[test]

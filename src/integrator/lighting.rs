@@ -69,12 +69,12 @@ pub fn sample_light(scene: &Scene, light: &Light, at: Vec3, u: (f32, f32)) -> Op
             let to = l.position - at;
             let d2 = to.length_squared();
             let distance = d2.sqrt();
-            let falloff = l.falloff(-to.dot(l.frame.n) / distance);
-            (falloff > 0.0).then(|| LightSample {
+            let intensity = l.emitted(-to / distance);
+            (intensity.max_element() > 0.0).then(|| LightSample {
                 point: l.position,
                 wi: to / distance,
                 distance,
-                contribution: l.intensity * (falloff / d2),
+                contribution: intensity / d2,
                 pdf: 0.0,
             })
         }

@@ -99,13 +99,14 @@ impl<'a> Whitted<'a> {
     fn local(&self, point: Vec3, normal: Vec3, to_viewer: Vec3, m: &ClassicMaterial) -> Rgb {
         let mut color = Rgb::ZERO;
         for light in &self.scene.lights {
-            // Spot lights shade like white point lights dimmed by their falloff; the other
+            // Spot lights shade like point lights dimmed by their profile (the falloff times a
+            // projected texture); the other
             // kinds reach the classic model only through their photons.
             let light = match light {
                 Light::Point(l) => std::borrow::Cow::Borrowed(l),
                 Light::Spot(s) => {
                     let dir = (point - s.position).normalize_or_zero();
-                    let f = Rgb::splat(s.falloff(dir.dot(s.frame.n)));
+                    let f = s.profile(dir);
                     std::borrow::Cow::Owned(PointLight {
                         position: s.position,
                         intensity: s.intensity,

@@ -1165,6 +1165,7 @@ fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
                 intensity,
                 cutoff: cutoff.to_radians(),
                 beam_width: beam_width.to_radians(),
+                texture: None,
             }))
         }
         LightKind::Directional => {

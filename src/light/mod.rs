@@ -30,7 +30,7 @@ pub use directional::DirectionalLight;
 pub use environment::{EnvironmentError, EnvironmentLight};
 pub use point::PointLight;
 pub use projector::{ProjectorLight, resolution as projector_resolution};
-pub use spot::SpotLight;
+pub use spot::{SpotLight, SpotTexture};
 
 use crate::color::Rgb;
 use crate::geometry::Vec3;

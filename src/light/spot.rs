@@ -1,7 +1,11 @@
-//! The spot light (Mitsuba's `spot`): a cone of light from a point.
+//! The spot light (Mitsuba's `spot`): a cone of light from a point, optionally through a
+//! projected texture.
 
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
+use crate::texture::Texture;
+use glam::Vec2;
+use std::sync::Arc;
 
 /// A spot light with Mitsuba's `spot` convention: full intensity inside `beam_width`, a linear
 /// falloff in angle out to `cutoff`, nothing beyond.
@@ -17,9 +21,51 @@ pub struct SpotLight {
     pub cutoff: f32,
     /// Half-angle within which the intensity is full, radians (at most `cutoff`).
     pub beam_width: f32,
+    /// Mitsuba's `texture`: an image the spot projects, multiplying its intensity.
+    pub texture: Option<SpotTexture>,
+}
+
+/// The texture a spot light projects, in the spot's own frame (Mitsuba's `to_world`: local x
+/// and y across the beam, z along it). A direction of local coordinates `d` looks the texture
+/// up at `u = ½ + ½ d.x / (d.z tan cutoff)`, `v = ½ + ½ d.y / (d.z tan cutoff)`, so that the
+/// image spans the square the cutoff cone is inscribed in, as in Mitsuba.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpotTexture {
+    /// The projected colours (shared, as every texture is).
+    pub texture: Arc<Texture>,
+    /// World direction of the spot's local x axis (unit, perpendicular to its axis): u grows
+    /// along it.
+    pub x: Vec3,
+    /// World direction of its local y axis: v grows along it.
+    pub y: Vec3,
 }
 
 impl SpotLight {
+    /// What the spot emits toward the unit world direction `dir`, relative to its axis
+    /// intensity: the falloff times the projected texture's colour there (white without one).
+    #[inline]
+    pub fn profile(&self, dir: Vec3) -> Rgb {
+        let cos_theta = dir.dot(self.frame.n);
+        let falloff = self.falloff(cos_theta);
+        if falloff <= 0.0 {
+            return Rgb::ZERO;
+        }
+        match &self.texture {
+            None => Rgb::splat(falloff),
+            Some(t) => {
+                let k = 0.5 / (cos_theta * self.cutoff.tan());
+                let uv = Vec2::new(0.5 + dir.dot(t.x) * k, 0.5 + dir.dot(t.y) * k);
+                t.texture.eval_rgb(uv) * falloff
+            }
+        }
+    }
+
+    /// The radiant intensity toward the unit world direction `dir`, W/sr.
+    #[inline]
+    pub fn emitted(&self, dir: Vec3) -> Rgb {
+        self.intensity * self.profile(dir)
+    }
+
     /// The fraction of the axis intensity emitted at `cos_theta` from the axis.
     #[inline]
     pub fn falloff(&self, cos_theta: f32) -> f32 {
@@ -34,17 +80,35 @@ impl SpotLight {
         ((self.cutoff - angle) / (self.cutoff - self.beam_width).max(1e-9)).clamp(0.0, 1.0)
     }
 
-    /// Emitted flux: `I ∫ falloff dω` over the cone, which for the linear falloff in angle is
-    /// integrated numerically once here.
+    /// Emitted flux: `∫ I(ω) dω` over the cone, integrated numerically once here (over the
+    /// angle from the axis for the linear falloff alone; over angle and azimuth with a
+    /// texture).
     pub fn flux(&self) -> Rgb {
         const STEPS: usize = 256;
-        let mut integral = 0.0f64;
         let step = self.cutoff as f64 / STEPS as f64;
+        if self.texture.is_none() {
+            let mut integral = 0.0f64;
+            for i in 0..STEPS {
+                let theta = (i as f64 + 0.5) * step;
+                integral += self.falloff(theta.cos() as f32) as f64 * theta.sin() * step;
+            }
+            return self.intensity * (2.0 * std::f64::consts::PI * integral) as f32;
+        }
+        const AZIMUTHS: usize = 256;
+        let (u, v) = (self.frame.s, self.frame.t);
+        let d_phi = 2.0 * std::f64::consts::PI / AZIMUTHS as f64;
+        let mut sum = glam::DVec3::ZERO;
         for i in 0..STEPS {
             let theta = (i as f64 + 0.5) * step;
-            integral += self.falloff(theta.cos() as f32) as f64 * theta.sin() * step;
+            let (sin, cos) = theta.sin_cos();
+            for j in 0..AZIMUTHS {
+                let phi = (j as f64 + 0.5) * d_phi;
+                let dir = (u * (sin * phi.cos()) as f32 + v * (sin * phi.sin()) as f32)
+                    + self.frame.n * cos as f32;
+                sum += self.profile(dir).as_dvec3() * (sin * step * d_phi);
+            }
         }
-        self.intensity * (2.0 * std::f64::consts::PI * integral) as f32
+        self.intensity * sum.as_vec3a()
     }
 }
 
@@ -61,11 +125,51 @@ mod tests {
             intensity: Rgb::ONE,
             cutoff: 20f32.to_radians(),
             beam_width: 15f32.to_radians(),
+            texture: None,
         };
         assert_eq!(spot.falloff(10f32.to_radians().cos()), 1.0);
         assert_eq!(spot.falloff(25f32.to_radians().cos()), 0.0);
         let mid = spot.falloff(17.5f32.to_radians().cos());
         assert!((mid - 0.5).abs() < 1e-3, "{mid}");
+    }
+
+    #[test]
+    fn a_projected_texture_is_looked_up_across_the_cutoff_square_and_scales_the_flux() {
+        use crate::texture::{Checkerboard, UvTransform};
+        // A checkerboard of squares 1 uv wide in uv [0, 1]² is one colour over the whole
+        // square the cone is inscribed in... except that its squares split at u = 0.5 when
+        // scaled by 2: the +x half of the beam (u > ½) has the second colour.
+        let board = Checkerboard::new(
+            Rgb::splat(0.2).into(),
+            Rgb::splat(0.6).into(),
+            UvTransform::from_matrix4(&glam::Mat4::from_scale(glam::Vec3::new(2.0, 1.0, 1.0))),
+        );
+        let cutoff = 30f32.to_radians();
+        let frame = Frame::from_normal(Vec3::Z);
+        let mut spot = SpotLight {
+            position: Vec3::ZERO,
+            frame,
+            intensity: Rgb::ONE,
+            cutoff,
+            beam_width: cutoff,
+            texture: None,
+        };
+        let plain = spot.flux();
+        spot.texture = Some(SpotTexture {
+            texture: Arc::new(Texture::Checkerboard(board)),
+            x: Vec3::X,
+            y: Vec3::Y,
+        });
+        let toward = |x: f32| Vec3::new(x, 0.1, 1.0).normalize();
+        assert_eq!(spot.profile(toward(0.3)), Rgb::splat(0.6));
+        assert_eq!(spot.profile(toward(-0.3)), Rgb::splat(0.2));
+        assert_eq!(spot.emitted(toward(5.0)), Rgb::ZERO, "past the cutoff");
+        // Half the cone each: the mean of the two colours.
+        let textured = spot.flux();
+        assert!(
+            (textured.x / plain.x - 0.4).abs() < 1e-3,
+            "{textured} vs {plain}"
+        );
     }
 
     #[test]
@@ -78,6 +182,7 @@ mod tests {
             intensity: Rgb::ONE,
             cutoff,
             beam_width: cutoff,
+            texture: None,
         };
         let exact = 2.0 * PI * (1.0 - cutoff.cos());
         assert!((spot.flux().x - exact).abs() / exact < 1e-2);

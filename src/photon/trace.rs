@@ -198,13 +198,13 @@ pub(crate) fn emit(
             let cos_cutoff = l.cutoff.cos();
             let local = uniform_cone(u, v, cos_cutoff);
             let solid_angle = 2.0 * PI * (1.0 - cos_cutoff);
-            let power = l.intensity * (l.falloff(local.z) * solid_angle / n);
-            (power.max_element() > 0.0)
-                .then(|| (Ray::new(l.position, l.frame.to_world(local)), power))
+            let dir = l.frame.to_world(local);
+            let power = l.emitted(dir) * (solid_angle / n);
+            (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
         }
         (Light::Spot(l), Emission::Aimed(map)) => {
             let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
-            let power = l.intensity * (l.falloff(dir.dot(l.frame.n)) * solid_angle / n);
+            let power = l.emitted(dir) * (solid_angle / n);
             (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
         }
         (Light::Area(l), Emission::AimedFromSurface(targets)) => {

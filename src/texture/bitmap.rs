@@ -488,7 +488,8 @@ fn wrap(i: i64, n: i64, mode: WrapMode) -> usize {
     }) as usize
 }
 
-/// Decodes a PNG, JPEG or Radiance HDR file through the `image` crate.
+/// Decodes a PNG, JPEG, BMP or Radiance HDR file through the `image` crate (BMP: Mitsuba reads
+/// it, and its test scenes light shapes with one).
 fn read_image(path: &Path, raw: bool) -> Result<(usize, usize, Channels, Vec<f32>), TextureError> {
     use image::DynamicImage as D;
     let decode = |e: image::ImageError| match e {
@@ -499,7 +500,7 @@ fn read_image(path: &Path, raw: bool) -> Result<(usize, usize, Channels, Vec<f32
         image::ImageError::Unsupported(_) => TextureError::Decode {
             path: path.to_path_buf(),
             message: format!(
-                "not an image format caustic reads (PNG, JPEG, OpenEXR, Radiance HDR): {e}"
+                "not an image format caustic reads (PNG, JPEG, BMP, OpenEXR, Radiance HDR): {e}"
             ),
         },
         e => TextureError::Decode {

@@ -126,6 +126,9 @@ pub(super) struct Source {
     pub search: Vec<PathBuf>,
     /// Where it was included: the file and the offset of the `<include>`.
     pub included_at: Option<(u32, usize)>,
+    /// A file of Mitsuba 0.x (`version` below 2.0.0): its parameter names are camelCase,
+    /// read as Mitsuba 3's parser upgrades them (see [`legacy_version`]).
+    pub legacy: bool,
 }
 
 /// The scene tree over all its files, with the ids of its objects.
@@ -317,6 +320,7 @@ impl Builder {
             text: Rc::clone(&text),
             search,
             included_at,
+            legacy: false,
         });
         self.stack
             .push(std::fs::canonicalize(&path).unwrap_or(path));
@@ -362,6 +366,7 @@ impl Builder {
         })?;
         let root = xml.root_element();
         let tag = root.tag_name().name().to_string();
+        self.files[file as usize].legacy = root.attribute("version").is_some_and(legacy_version);
         let included = self.files[file as usize].included_at.is_some();
         if included && tag == "scene" {
             // An included scene: its children take the place of the <include>.
@@ -427,8 +432,11 @@ impl Builder {
                 ),
             });
         }
-        let attrs = self.attributes(file, node, &path)?;
+        let mut attrs = self.attributes(file, node, &path)?;
         let tag = node.tag_name().name().to_string();
+        if self.files[file as usize].legacy {
+            upgrade_legacy(&tag, &mut attrs);
+        }
         let id = self.nodes.len() as NodeId;
         // The ids: objects may be named by `<ref>` before or after their definition.
         if !matches!(
@@ -862,6 +870,43 @@ fn only_attributes(
         });
     }
     Ok(())
+}
+
+/// Whether `version` (three numbers) is a Mitsuba 0.x file's, below 2.0.0: Mitsuba 3 still
+/// reads those, upgrading their names (Mitsuba 3's own documentation has such scenes).
+pub(super) fn legacy_version(version: &str) -> bool {
+    let parts: Vec<Option<u32>> = version.split('.').map(|p| p.trim().parse().ok()).collect();
+    matches!(parts.as_slice(), [Some(major), Some(_), Some(_)] if *major < 2)
+}
+
+/// What Mitsuba 3's parser does to an element of a file older than 2.0.0 before reading it:
+/// every `name` (except a `<default>`'s, which names a parameter) from camelCase to
+/// snake_case (`maxDepth` → `max_depth`, `intIOR` → `int_ior`). Element names stay (Mitsuba
+/// 3.9 refuses a 0.x `<lookAt>`, and so does caustic).
+fn upgrade_legacy(tag: &str, attrs: &mut [Attr]) {
+    if tag == "default" {
+        return;
+    }
+    for a in attrs.iter_mut().filter(|a| a.name == "name") {
+        a.value = snake_case(&a.value);
+    }
+}
+
+/// `camelCase` → `camel_case`: an underscore before each capital that follows a lower-case
+/// letter or a digit, and everything in lower case (a run of capitals, `IOR`, stays one word).
+pub(super) fn snake_case(name: &str) -> String {
+    let mut out = String::with_capacity(name.len() + 4);
+    let mut previous: Option<char> = None;
+    for c in name.chars() {
+        if c.is_ascii_uppercase()
+            && previous.is_some_and(|p| p.is_ascii_lowercase() || p.is_ascii_digit())
+        {
+            out.push('_');
+        }
+        out.push(c.to_ascii_lowercase());
+        previous = Some(c);
+    }
+    out
 }
 
 /// An included file's root needs a `version`, as Mitsuba requires of every file.

@@ -10,7 +10,7 @@ use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::light::{
     ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight, ProjectorLight,
-    SpotLight, projector_resolution,
+    SpotLight, SpotTexture, projector_resolution,
 };
 use crate::spectrum::SpectrumUse;
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Textured};
@@ -168,8 +168,32 @@ impl Reader {
                 })
             }
             "spot" => {
-                let props = Props::read(el, &[])?;
+                let props = Props::read(el, &["texture"])?;
                 let intensity = emission(&props, "intensity")?;
+                // Mitsuba's projected texture: an image (it must vary, as Mitsuba requires;
+                // a constant colour belongs in `intensity`).
+                let texture = match props.texture("texture") {
+                    Some((t, loc)) => {
+                        let t = self.texture(t)?;
+                        if texture_min(&t) < 0.0 {
+                            return Err(loc.problem(
+                                "a spot light's `texture` must be at least 0 everywhere, and \
+                                 this one has negative values",
+                            ));
+                        }
+                        Some(t)
+                    }
+                    None => {
+                        if let Some(p) = props.value("texture") {
+                            return Err(p.loc().problem(
+                                "a spot light's `texture` must be a <texture> (an image); a \
+                                 constant colour belongs in `intensity`",
+                            ));
+                        }
+                        None
+                    }
+                };
+
                 let cutoff = match props.float("cutoff_angle")? {
                     None => 20.0,
                     Some((c, loc)) => check(
@@ -203,6 +227,12 @@ impl Reader {
                     intensity,
                     cutoff: cutoff.to_radians(),
                     beam_width: beam.to_radians(),
+                    // The texture is laid across the beam by the spot's own local x and y.
+                    texture: texture.map(|texture| SpotTexture {
+                        texture,
+                        x: Vec3::from(m.matrix3.x_axis).normalize(),
+                        y: Vec3::from(m.matrix3.y_axis).normalize(),
+                    }),
                 })
             }
             "projector" => self.projector(el)?,

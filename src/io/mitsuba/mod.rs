@@ -59,6 +59,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         warnings: Vec::new(),
         groups: HashMap::new(),
         textures: HashMap::new(),
+        area_users: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -100,6 +101,9 @@ struct Reader {
     groups: HashMap<NodeId, shape::Group>,
     /// The texture read from each `<texture>` element, so that references share it.
     textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
+    /// Each area `<emitter>` defined outside a shape (with an `id`) and the `<ref>` of the
+    /// one shape that emits by it.
+    area_users: HashMap<NodeId, Loc>,
 }
 
 impl Reader {

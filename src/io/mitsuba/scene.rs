@@ -1,5 +1,6 @@
 //! The walk over `<scene>`: its children in order, and the [`Scene`] they make.
 
+use super::document::Loc;
 use super::integrator::IntegratorSettings;
 use super::sensor::SensorSettings;
 use super::xml::{El, Read, did_you_mean};
@@ -28,14 +29,21 @@ impl Reader {
         match parts.as_slice() {
             [Some(major), Some(_), Some(_)] if *major >= 2 => {}
             [Some(_), Some(_), Some(_)] => {
-                return Err(root.attr_problem(
-                    version,
+                // Mitsuba 3 reads these too, upgrading their names as the tree is built
+                // (`document::upgrade_legacy`); plugins or parameters that no longer exist
+                // are errors at their element, as in Mitsuba 3.
+                let loc = Loc {
+                    offset: version.value_at,
+                    ..root.loc()
+                };
+                self.warn(
+                    &loc,
                     format!(
-                        "scenes of Mitsuba {} use the old parameter names; caustic reads Mitsuba 3 \
-                         scenes (version 2.0.0 or later, such as \"3.0.0\")",
+                        "a Mitsuba {} scene: its camelCase names are read as Mitsuba 3 reads \
+                         them (`maxDepth` as `max_depth`)",
                         version.value
                     ),
-                ));
+                );
             }
             _ => {
                 return Err(root.attr_problem(
@@ -50,12 +58,25 @@ impl Reader {
 
         let mut sensor: Option<(SensorSettings, El)> = None;
         let mut integrator: Option<(IntegratorSettings, El)> = None;
+        let mut shared_area: Vec<El> = Vec::new();
         for child in root.children()? {
             match child.tag() {
                 "bsdf" => {
                     self.bsdf(child)?;
                 }
                 "shape" => self.shape(child)?,
+                // An area emitter with an `id` is defined here for the one shape whose
+                // <ref> names it (read there); checked below that one does.
+                "emitter" if child.attr("type").is_some_and(|t| t.value == "area") => {
+                    if child.attr("id").is_none() {
+                        return Err(child.problem(
+                            "an area emitter outside a <shape> needs an `id`, and a shape whose \
+                             <ref> names it: nest it in the <shape> that emits, or refer to it \
+                             from there",
+                        ));
+                    }
+                    shared_area.push(child);
+                }
                 "emitter" => {
                     let light = self.emitter(child)?;
                     self.lights.push(light);
@@ -114,6 +135,15 @@ impl Reader {
                     )));
                 }
             }
+        }
+        if let Some(unused) = shared_area
+            .iter()
+            .find(|e| !self.area_users.contains_key(&e.id()))
+        {
+            return Err(unused.problem(
+                "this area emitter lights no shape: an area emitter outside a <shape> must be \
+                 named by a <ref> in the shape that emits",
+            ));
         }
         let Some((sensor, _)) = sensor else {
             return Err(root.problem(

@@ -202,6 +202,10 @@ impl Reader {
             Some((m, loc)) => (m, loc),
             None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
         };
+        // Every projective camera of Mitsuba's reads `focus_distance` (its base class does),
+        // so that its documentation scenes give it to a pinhole `perspective` camera too,
+        // where it changes nothing: only the thin lens focuses.
+        let focus_distance = props.float("focus_distance")?;
         let projection = match kind {
             "perspective" => Projection::Perspective {
                 fov_y_degrees: fov_y,
@@ -214,7 +218,7 @@ impl Reader {
                             .problem("a \"thinlens\" sensor needs its `aperture_radius`")
                     })?;
                 check(aperture_radius, &aperture_loc, |r| r >= 0.0, "at least 0")?;
-                let focus_distance = match props.float("focus_distance")? {
+                let focus_distance = match focus_distance {
                     // Mitsuba's projective cameras focus at the far plane by default.
                     None => far_clip.0,
                     Some((d, loc)) => check(d, &loc, |d| d > 0.0, "greater than 0")?,
@@ -334,6 +338,9 @@ impl Reader {
         }
         // Kahan summation changes nothing but rounding.
         props.boolean("compensate")?;
+        // Mitsuba 0.6's text banner in the image: Mitsuba 3 takes the parameter and draws
+        // nothing, and neither does caustic.
+        props.boolean("banner")?;
         let filter = match at_most_one(&props, "rfilter", "a film has one reconstruction filter")? {
             Some(r) => self.rfilter(r)?,
             // Mitsuba's default: a Gaussian of standard deviation 0.5.

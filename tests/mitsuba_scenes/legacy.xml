@@ -1,0 +1,52 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- A scene in Mitsuba 0.5's dialect, as Mitsuba 3's own documentation still has some:
+     camelCase parameter names (`maxDepth`, `fovAxis`, `toWorld`, `intIOR`, `sampleCount`), which
+     Mitsuba 3 (and caustic) read as their snake_case names. -->
+<scene version="0.5.0">
+    <integrator type="path">
+        <integer name="maxDepth" value="5"/>
+        <integer name="rrDepth" value="4"/>
+    </integrator>
+
+    <sensor type="perspective">
+        <string name="fovAxis" value="x"/>
+        <float name="fov" value="40"/>
+        <float name="nearClip" value="0.05"/>
+        <transform name="toWorld">
+            <lookat origin="0, 2, 4" target="0, 0.5, 0" up="0, 1, 0"/>
+        </transform>
+        <sampler type="independent">
+            <integer name="sampleCount" value="4"/>
+        </sampler>
+        <film type="hdrfilm">
+            <integer name="width" value="32"/>
+            <integer name="height" value="24"/>
+            <rfilter type="box"/>
+        </film>
+    </sensor>
+
+    <shape type="sphere">
+        <point name="center" x="0" y="0.5" z="0"/>
+        <float name="radius" value="0.5"/>
+        <bsdf type="dielectric">
+            <float name="intIOR" value="1.5"/>
+            <string name="extIOR" value="air"/>
+        </bsdf>
+    </shape>
+
+    <shape type="rectangle">
+        <transform name="toWorld">
+            <scale value="3"/>
+            <rotate x="1" angle="-90"/>
+        </transform>
+        <bsdf type="roughplastic">
+            <rgb name="diffuseReflectance" value="0.4, 0.45, 0.5"/>
+            <float name="alpha" value="0.2"/>
+        </bsdf>
+    </shape>
+
+    <emitter type="point">
+        <point name="position" x="1" y="3" z="1"/>
+        <spectrum name="intensity" value="15"/>
+    </emitter>
+</scene>
