@@ -101,8 +101,8 @@ struct Reader {
     groups: HashMap<NodeId, shape::Group>,
     /// The texture read from each `<texture>` element, so that references share it.
     textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
-    /// Each area `<emitter>` defined outside a shape (with an `id`) and the `<ref>` of the
-    /// one shape that emits by it.
+    /// Each area `<emitter>` a shape emits by (nested in it or named by its `<ref>`), and
+    /// where: an area emitter belongs to one shape.
     area_users: HashMap<NodeId, Loc>,
 }
 

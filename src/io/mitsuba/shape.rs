@@ -280,20 +280,19 @@ impl Reader {
             ));
         }
         if let Some(e) = emitter {
-            if e.site.tag() == "ref" {
-                // Mitsuba's Cornell boxes define the light's emitter at the top level and
-                // refer to it from the luminaire; an area emitter belongs to one shape, so a
-                // second shape referring to it is an error, as in Mitsuba.
-                if let Some(first) = self.area_users.get(&e.obj.id()) {
-                    return Err(e.site.problem(format!(
-                        "this area emitter already belongs to the shape whose <ref> is at {}: \
-                         an area emitter lights one shape, so nest one <emitter \
-                         type=\"area\"> in each shape that emits",
-                        e.site.doc.place(first.file, first.offset, e.site.file())
-                    )));
-                }
-                self.area_users.insert(e.obj.id(), e.site.loc());
+            // Mitsuba's Cornell boxes define the light's emitter at the top level and refer to
+            // it from the luminaire; an area emitter belongs to one shape, so a second shape
+            // naming it (nested in one, referred to by another, or referred to twice) is an
+            // error, as in Mitsuba.
+            if let Some(first) = self.area_users.get(&e.obj.id()) {
+                return Err(e.site.problem(format!(
+                    "this area emitter already belongs to the shape at {}: an area emitter \
+                     lights one shape, so nest one <emitter type=\"area\"> in each shape that \
+                     emits",
+                    e.site.doc.place(first.file, first.offset, e.site.file())
+                )));
             }
+            self.area_users.insert(e.obj.id(), e.site.loc());
             let radiance = self.area_emitter(e.obj)?;
             if object.shape.area().is_none() {
                 return Err(e
