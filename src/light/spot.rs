@@ -142,7 +142,12 @@ mod tests {
         let board = Checkerboard::new(
             Rgb::splat(0.2).into(),
             Rgb::splat(0.6).into(),
-            UvTransform::from_matrix4(&glam::Mat4::from_scale(glam::Vec3::new(2.0, 1.0, 1.0))),
+            UvTransform::from_matrix4([
+                [2.0, 0.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0, 0.0],
+                [0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+            ]),
         );
         let cutoff = 30f32.to_radians();
         let frame = Frame::from_normal(Vec3::Z);
