@@ -136,9 +136,10 @@ mod tests {
     #[test]
     fn a_projected_texture_is_looked_up_across_the_cutoff_square_and_scales_the_flux() {
         use crate::texture::{Checkerboard, UvTransform};
-        // A checkerboard of squares 1 uv wide in uv [0, 1]² is one colour over the whole
-        // square the cone is inscribed in... except that its squares split at u = 0.5 when
-        // scaled by 2: the +x half of the beam (u > ½) has the second colour.
+        // Mitsuba's checkerboard has colour 0 where the fractional parts of u and v are on
+        // the same side of ½. Scaled by 2 in u: toward local (0.3, 0.1, 1) (u ≈ 0.76, v ≈ 0.59)
+        // colour 0, toward (−0.3, 0.1, 1) (u ≈ 0.24) colour 1; mirroring v swaps the colours,
+        // so over the whole cone the mean of the two.
         let board = Checkerboard::new(
             Rgb::splat(0.2).into(),
             Rgb::splat(0.6).into(),
@@ -166,10 +167,10 @@ mod tests {
             y: Vec3::Y,
         });
         let toward = |x: f32| Vec3::new(x, 0.1, 1.0).normalize();
-        assert_eq!(spot.profile(toward(0.3)), Rgb::splat(0.6));
-        assert_eq!(spot.profile(toward(-0.3)), Rgb::splat(0.2));
+        assert_eq!(spot.profile(toward(0.3)), Rgb::splat(0.2));
+        assert_eq!(spot.profile(toward(-0.3)), Rgb::splat(0.6));
         assert_eq!(spot.emitted(toward(5.0)), Rgb::ZERO, "past the cutoff");
-        // Half the cone each: the mean of the two colours.
+        // The mean of the two colours, 0.4.
         let textured = spot.flux();
         assert!(
             (textured.x / plain.x - 0.4).abs() < 1e-3,
