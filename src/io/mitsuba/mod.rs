@@ -59,6 +59,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         warnings: Vec::new(),
         groups: HashMap::new(),
         textures: HashMap::new(),
+        area_users: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -100,6 +101,9 @@ struct Reader {
     groups: HashMap<NodeId, shape::Group>,
     /// The texture read from each `<texture>` element, so that references share it.
     textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
+    /// Each area `<emitter>` a shape emits by (nested in it or named by its `<ref>`), and
+    /// where: an area emitter belongs to one shape.
+    area_users: HashMap<NodeId, Loc>,
 }
 
 impl Reader {
