@@ -57,12 +57,15 @@ fn write_parts(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf> {
                         / u32::MAX as f32;
                     *p = caustic::color::Rgb::new(v, 0.5 * v, 1.0 - v);
                 }
-                acc.add(&PassImage {
-                    image,
-                    layers: vec![],
-                    radius: None,
-                    stats: RenderStats::default(),
-                })
+                acc.add(
+                    k * 2 + pass,
+                    &PassImage {
+                        image,
+                        layers: vec![],
+                        radius: None,
+                        stats: RenderStats::default(),
+                    },
+                )
                 .unwrap();
             }
             let header = PartHeader {

@@ -713,12 +713,15 @@ fn merge_memory_does_not_grow_with_the_number_of_parts() {
                             / u32::MAX as f32;
                         *p = caustic::color::Rgb::new(v, 0.5 * v, 1.0 - v);
                     }
-                    acc.add(&PassImage {
-                        image,
-                        layers: vec![],
-                        radius: None,
-                        stats: RenderStats::default(),
-                    })
+                    acc.add(
+                        k * 2 + pass,
+                        &PassImage {
+                            image,
+                            layers: vec![],
+                            radius: None,
+                            stats: RenderStats::default(),
+                        },
+                    )
                     .unwrap();
                 }
                 let header = PartHeader {

@@ -8,22 +8,14 @@
 //! `relative_rmse_noise`) taken out in quadrature: `sqrt(E² − σ_ref²)`. The targets are chosen
 //! well above `σ_ref`, so that this correction is small.
 //!
-//! Measured (the runs of these tests): the Cornell box stops after 9 passes at an estimate of
-//! 24.7 %, true error 23.1 % (0.94×); mirror_and_glass after 8 passes at 10.9 %, true 9.4 %
-//! (0.86×). On the two point-light scenes the estimate is **too high by about 2×**: the seed
-//! scene stops after 10 passes at 24.4 % with a true error of 11.9 % (0.49×), the glass ball
-//! after 20 passes at 97.8 % with 42.9 % (0.44×). Those two tests fail and are ignored until
-//! the estimator is fixed (`cargo test --release --test until -- --ignored`). The cause: the
-//! passes of one run are not independent. Eight runs of 16 passes of the seed scene with
-//! different seeds spread around their mean with a variance of 22 % of the mean `se²` each
-//! run estimates (0.47× in standard deviation), and 94 % of the estimate comes from the 200
-//! pixels of the bright caustic, whose pass-to-pass spread is ±100 % while their 16-pass mean
-//! is within a few % of the reference. The likely cause, the one structure the passes of a run
-//! share: a pixel's camera samples are the rotated Halton points
-//! of its passes — stratified over the passes — so the spread of the pass images counts the
-//! variation over the pixel's area, which the stratified mean has all but integrated away. The
-//! estimate is conservative (`--until` renders longer than it needs), not optimistic.
-
+//! Measured (the runs of these tests, 2026-12-22): the Cornell box stops after 9 passes at
+//! an estimate of 24.0 %, true error 23.1 % (0.96×); mirror_and_glass after 8 passes at
+//! 10.7 %, true 9.4 % (0.88×); the seed scene after 8 passes at 19.7 %, true 16.3 % (0.83×);
+//! the glass ball after 28 passes at 47.3 %, true 46.2 % (0.98×). Before the estimate came from
+//! independent replicates (`caustic::integrator::passes`, "Replicates"), it came from the
+//! spread of the pass images, which the stratification of a pixel's camera samples over the
+//! passes makes about twice the true error on the two point-light scenes (0.49× and 0.44×).
+//!
 mod support;
 
 use caustic::integrator::passes::StopReason;
@@ -79,13 +71,11 @@ fn until_stops_at_the_true_error_on_mirror_and_glass() {
 }
 
 #[test]
-#[ignore = "fails: the estimate is 2× the true error here (see the module documentation)"]
 fn until_stops_at_the_true_error_on_the_seed_scene() {
-    check("seed_spheres_pbr", 0.25);
+    check("seed_spheres_pbr", 0.2);
 }
 
 #[test]
-#[ignore = "fails: the estimate is 2.3× the true error here (see the module documentation)"]
 fn until_stops_at_the_true_error_on_the_glass_ball() {
-    check("glass_sphere", 1.0);
+    check("glass_sphere", 0.5);
 }

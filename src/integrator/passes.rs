@@ -18,14 +18,32 @@
 //!   expected distance between the `N`-pass image and the image of infinitely many passes
 //!   (`--error-image` writes it per pixel and channel);
 //! - the image's **relative error estimate** is `sqrt(mean(se²)) / mean(m)` over the pixels,
-//!   on luminance (whose own `M2` is kept beside the channels', since channels correlate). It
-//!   estimates the relative RMSE `sqrt(mean((a − b)²)) / mean(b)` of the image `a` against
+//!   on luminance, with `se²` the variance of the mean estimated from independent
+//!   *replicates* (below). It estimates the relative RMSE `sqrt(mean((a − b)²)) / mean(b)` of the image `a` against
 //!   `b`, the expectation of the estimator — *not* against the true image. For an unbiased
 //!   estimator the two agree; for a consistent but biased one (photon maps: the density
 //!   estimate blurs by its radius) it sees the noise, not the bias. A progressive photon map
 //!   whose radius shrinks pass after pass has a bias that falls too, but which this estimate
 //!   does not measure; with a fixed-radius k-nearest map (`"photon-mapping"`, where one pass is
 //!   a whole render) the bias never falls at all, however small the estimate gets.
+//!
+//! ## Replicates
+//!
+//! The passes of one run are not independent samples of one distribution: the progressive
+//! integrator stratifies each pixel's camera samples over the passes (quasi-random points), so
+//! the mean of `N` passes integrates the variation over a pixel's area far better than `N`
+//! independent passes would, and `se` from the spread of the pass images overstates its error
+//! (about 2× on the point-light caustic scenes of `tests/until.rs`, where the caustic varies
+//! within a pixel). So the passes are dealt into [`REPLICATES`] independent replicates — pass
+//! `i` into replicate 0, 1, 1, 0, 0, 1, 1, 0, … ([`replicate_of`]), each with its own randomisation of
+//! the stratification ([`index_in_replicate`] is its point) — and the accumulator keeps each
+//! replicate's mean luminance `R_r` over its `n_r` passes. The variance of the image's mean is
+//! then estimated as for batch means, `Σ_r n_r (R_r − m)² / ((K − 1) N)` over the `K`
+//! replicates that have passes, which is unbiased whatever the correlation inside a replicate
+//! (and equals `M2 / (N (N − 1))` while every replicate holds at most one pass). With two
+//! replicates a pixel's figure has one degree of freedom, but the image's estimate averages it
+//! over every pixel. The per-pixel standard error (`--error-image`, the `variance` layer) keeps
+//! the spread of the passes, which is smooth per pixel and errs on the safe side.
 //!
 //! The estimate needs `N ≥ 2`. With few passes it is itself noisy and, for the heavy-tailed
 //! distributions of caustic paths (a rare path carries a lot of energy), biased low: most runs
@@ -74,6 +92,44 @@ pub fn default_passes(settings: &RenderSettings) -> u32 {
         Integrator::Progressive => settings.samples_per_pixel.max(1),
         Integrator::Whitted | Integrator::PhotonMapping => DEFAULT_PASSES,
     }
+}
+
+/// Independent replicates the passes of a run are dealt into (see the module documentation):
+/// two, the fewest that estimate a variance, because every replicate more costs the image
+/// some of its stratification.
+pub const REPLICATES: usize = 2;
+
+/// The replicate pass `index` belongs to: 0, 1, 1, 0, 0, 1, 1, 0, … (the low bit of its Gray
+/// code). Each pair of passes `2j, 2j + 1` gives one to each replicate, and in every block of
+/// four the two replicates' pass indices have the same sum, so a trend over the passes — the
+/// progressive photon map's radius, hence its blur, shrinks pass after pass — falls on both
+/// replicates alike instead of showing up as a difference between them.
+pub fn replicate_of(index: u32) -> usize {
+    ((index ^ (index >> 1)) & 1) as usize
+}
+
+/// Where pass `index` stands within its replicate: the index of its point in the
+/// replicate's stratified sequence.
+pub fn index_in_replicate(index: u32) -> u32 {
+    index / REPLICATES as u32
+}
+
+/// Passes of `range` in each replicate.
+pub fn replicate_passes(range: std::ops::Range<u32>) -> [u64; REPLICATES] {
+    // Passes below `end` in each replicate: two of each in every whole block of four, then
+    // the pattern 0, 1, 1 of a block's start.
+    let below = |end: u32| -> [u64; REPLICATES] {
+        let blocks = u64::from(end / 4) * 2;
+        let (a, b) = match end % 4 {
+            0 => (0, 0),
+            1 => (1, 0),
+            2 => (1, 1),
+            _ => (1, 2),
+        };
+        [blocks + a, blocks + b]
+    };
+    let (hi, lo) = (below(range.end), below(range.start.min(range.end)));
+    [hi[0] - lo[0], hi[1] - lo[1]]
 }
 
 /// The seed of pass `index` of a render seeded by `seed`: `seed` itself for pass 0 (so that a
@@ -235,6 +291,10 @@ pub struct Accumulator {
     mean: Vec<[f64; 4]>,
     /// Sums of squared deviations from the mean of R, G, B and luminance.
     m2: Vec<[f64; 4]>,
+    /// Passes in each replicate.
+    replicate_passes: [u64; REPLICATES],
+    /// Per pixel, each replicate's running mean of luminance.
+    replicate_mean: Vec<[f64; REPLICATES]>,
     layers: Vec<LayerMean>,
 }
 
@@ -264,6 +324,12 @@ pub struct PassStatistics {
     pub sqdev: Vec<Rgb>,
     /// The same for luminance.
     pub sqdev_luminance: Vec<f32>,
+    /// Passes in each replicate ([`replicate_passes`] of the pass range).
+    pub replicate_passes: [u64; REPLICATES],
+    /// Per pixel, each replicate's mean luminance less the mean luminance of all the passes
+    /// (0 for a replicate without passes): small numbers, which single precision keeps to
+    /// about 1e-7 of the spread rather than of the value.
+    pub replicate_deviation: Vec<[f32; REPLICATES]>,
     /// Mean of each render layer.
     pub layers: Vec<Layer>,
 }
@@ -304,6 +370,8 @@ impl Accumulator {
             passes: 0,
             mean: vec![[0.0; 4]; n],
             m2: vec![[0.0; 4]; n],
+            replicate_passes: [0; REPLICATES],
+            replicate_mean: vec![[0.0; REPLICATES]; n],
             layers: layers
                 .iter()
                 .map(|(name, channels)| LayerMean {
@@ -375,9 +443,9 @@ impl Accumulator {
         Ok(())
     }
 
-    /// Adds one pass image (Welford's update, per pixel, in `f64`). Non-finite values, which a
-    /// pass must not produce, count as 0.
-    pub fn add(&mut self, pass: &PassImage) -> Result<(), AccumulateError> {
+    /// Adds the image of pass `index` (Welford's update, per pixel, in `f64`). Non-finite
+    /// values, which a pass must not produce, count as 0.
+    pub fn add(&mut self, index: u32, pass: &PassImage) -> Result<(), AccumulateError> {
         self.check(
             pass.image.width,
             pass.image.height,
@@ -389,11 +457,15 @@ impl Accumulator {
         }
         self.passes += 1;
         let n = self.passes as f64;
+        let r = replicate_of(index);
+        self.replicate_passes[r] += 1;
+        let nr = self.replicate_passes[r] as f64;
         self.mean
             .par_iter_mut()
             .zip(self.m2.par_iter_mut())
+            .zip(self.replicate_mean.par_iter_mut())
             .zip(pass.image.pixels.par_iter())
-            .for_each(|((mean, m2), &p)| {
+            .for_each(|(((mean, m2), replicate), &p)| {
                 let p = sanitize(p);
                 let rgb = [p.x as f64, p.y as f64, p.z as f64];
                 let x = [rgb[0], rgb[1], rgb[2], luminance64(rgb)];
@@ -402,6 +474,7 @@ impl Accumulator {
                     mean[c] += delta / n;
                     m2[c] += delta * (x[c] - mean[c]);
                 }
+                replicate[r] += (x[3] - replicate[r]) / nr;
             });
         for sum in &mut self.layers {
             let layer = named(&pass.layers, &sum.name);
@@ -430,6 +503,7 @@ impl Accumulator {
             other.mean_residual.len(),
             other.sqdev.len(),
             other.sqdev_luminance.len(),
+            other.replicate_deviation.len(),
             other.mean.pixels.len(),
         ]
         .into_iter()
@@ -468,6 +542,38 @@ impl Accumulator {
                     let delta = xm[c] - mean[c];
                     mean[c] += delta * (nb / n);
                     m2[c] += xs[c] + delta * delta * (na * nb / n);
+                }
+            });
+        let weights: [f64; REPLICATES] = std::array::from_fn(|r| {
+            let total = self.replicate_passes[r] + other.replicate_passes[r];
+            if total == 0 {
+                0.0
+            } else {
+                other.replicate_passes[r] as f64 / total as f64
+            }
+        });
+        for (ours, theirs) in self.replicate_passes.iter_mut().zip(other.replicate_passes) {
+            *ours += theirs;
+        }
+        self.replicate_mean
+            .par_iter_mut()
+            .zip(other.replicate_deviation.par_iter())
+            .zip(
+                other
+                    .mean
+                    .pixels
+                    .par_iter()
+                    .zip(other.mean_residual.par_iter()),
+            )
+            .for_each(|((ours, deviation), (&pm, &pr))| {
+                let mean = luminance64([
+                    pm.x as f64 + pr.x as f64,
+                    pm.y as f64 + pr.y as f64,
+                    pm.z as f64 + pr.z as f64,
+                ]);
+                for r in 0..REPLICATES {
+                    let theirs = mean + deviation[r] as f64;
+                    ours[r] += (theirs - ours[r]) * weights[r];
                 }
             });
         for sum in &mut self.layers {
@@ -557,12 +663,24 @@ impl Accumulator {
             return None;
         }
         let n = self.passes as f64;
+        let replicates = self.replicate_passes.iter().filter(|&&c| c > 0).count();
         let (mut var, mut mean, mut count) = (0.0f64, 0.0f64, 0usize);
         for (i, (m, m2)) in self.mean.iter().zip(&self.m2).enumerate() {
             if mask.is_some_and(|mask| mask.get(i).copied().unwrap_or(false)) {
                 continue;
             }
-            var += m2[3].max(0.0) / (n * (n - 1.0));
+            var += if replicates >= 2 {
+                // Batch means over the replicates (module documentation).
+                let r = &self.replicate_mean[i];
+                let spread: f64 = (0..REPLICATES)
+                    .map(|k| self.replicate_passes[k] as f64 * (r[k] - m[3]).powi(2))
+                    .sum();
+                spread / ((replicates as f64 - 1.0) * n)
+            } else {
+                // Every pass in one replicate (a part of one pass in every other): the
+                // spread of the passes, as for independent passes.
+                m2[3].max(0.0) / (n * (n - 1.0))
+            };
             mean += m[3];
             count += 1;
         }
@@ -599,6 +717,21 @@ impl Accumulator {
                 .map(|m| Rgb::new(m[0] as f32, m[1] as f32, m[2] as f32))
                 .collect(),
             sqdev_luminance: self.m2.iter().map(|m| m[3] as f32).collect(),
+            replicate_passes: self.replicate_passes,
+            replicate_deviation: self
+                .replicate_mean
+                .iter()
+                .zip(&self.mean)
+                .map(|(r, m)| {
+                    std::array::from_fn(|k| {
+                        if self.replicate_passes[k] > 0 {
+                            (r[k] - m[3]) as f32
+                        } else {
+                            0.0
+                        }
+                    })
+                })
+                .collect(),
             layers: self.layers(),
         }
     }
@@ -801,7 +934,7 @@ pub fn run(
         };
         let ms = pass_start.elapsed().as_secs_f64() * 1e3;
         let acc = accumulator.get_or_insert_with(|| Accumulator::like(&pass));
-        acc.add(&pass)
+        acc.add(index, &pass)
             .map_err(|source| RunError::Pass { index, source })?;
         pass_ms.push(ms);
         stats.add(&pass.stats);
@@ -1009,7 +1142,7 @@ mod tests {
                 / 1024.0)
                 .sqrt()
                 / mean_truth;
-            // 1024 pixels: the estimate's own spread is about sqrt(2 / (1024 (N − 1))).
+            // 1024 pixels, two replicates: the estimate's own spread is about sqrt(2 / 1024).
             assert!(
                 (estimate / expected - 1.0).abs() < 0.2,
                 "N {n}: {estimate} vs {expected}"
@@ -1018,6 +1151,102 @@ mod tests {
                 (true_error / expected - 1.0).abs() < 0.15,
                 "N {n}: {true_error} vs {expected}"
             );
+        }
+    }
+
+    /// Passes stratified over a pixel as the progressive integrator's camera samples are:
+    /// pass `i` looks at point `index_in_replicate(i)` of a base-2 radical inverse rotated per
+    /// pixel and replicate, through a pixel half dark and half bright (an edge). The mean of
+    /// such passes converges far faster than their spread says.
+    struct Stratified {
+        width: u32,
+        height: u32,
+    }
+
+    impl Stratified {
+        fn value(&self, pixel: u32, index: u32) -> f32 {
+            let replicate = replicate_of(index) as u64;
+            let mut rotation =
+                crate::sampling::Rng::for_item(11, 3, u64::from(pixel) ^ (replicate << 48));
+            let u = crate::sampling::radical_inverse_2(index_in_replicate(index));
+            let u = (u + rotation.next_f32()).fract();
+            // The edge sits at a different place in every pixel; the truth is 2 (1 − e).
+            let edge = 0.2 + 0.6 * (pixel % 13) as f32 / 12.0;
+            if u < edge { 0.0 } else { 2.0 }
+        }
+    }
+
+    impl PassRenderer for Stratified {
+        fn render_pass(&mut self, index: u32, _: &PassContext<'_>) -> Option<PassImage> {
+            let pixels = (0..self.width * self.height)
+                .map(|p| Rgb::splat(self.value(p, index)))
+                .collect();
+            Some(PassImage {
+                image: Image {
+                    width: self.width,
+                    height: self.height,
+                    pixels,
+                },
+                layers: vec![],
+                radius: None,
+                stats: RenderStats::default(),
+            })
+        }
+    }
+
+    /// On stratified passes the estimate from the replicates tracks the true error of the
+    /// mean (here 3 to 10 times below what the spread of the passes would say).
+    #[test]
+    fn the_estimate_tracks_the_error_of_stratified_passes() {
+        let mut s = Stratified {
+            width: 32,
+            height: 32,
+        };
+        let truth: Vec<f64> = (0..1024)
+            .map(|p| {
+                let edge = 0.2 + 0.6 * (p % 13) as f64 / 12.0;
+                2.0 * (1.0 - edge)
+            })
+            .collect();
+        let mean_truth = truth.iter().sum::<f64>() / 1024.0;
+        for n in [8u32, 32, 128] {
+            let out = run_range(&mut s, 0..n);
+            let acc = &out.accumulator;
+            let estimate = acc.relative_error(None).unwrap();
+            let image = acc.image();
+            let true_error = (image
+                .pixels
+                .iter()
+                .zip(&truth)
+                .map(|(a, &t)| (a.x as f64 - t).powi(2))
+                .sum::<f64>()
+                / 1024.0)
+                .sqrt()
+                / mean_truth;
+            // What the spread of the passes says, as if they were independent.
+            let spread = {
+                let se = acc.standard_error().unwrap();
+                (se.pixels.iter().map(|e| (e.x as f64).powi(2)).sum::<f64>() / 1024.0).sqrt()
+                    / mean_truth
+            };
+            assert!(spread > 2.0 * true_error, "N {n}: {spread} vs {true_error}");
+            assert!(
+                (0.75..=1.33).contains(&(estimate / true_error)),
+                "N {n}: estimate {estimate}, true error {true_error}"
+            );
+        }
+    }
+
+    #[test]
+    fn replicate_passes_count_each_replicates_indices() {
+        for start in 0..7u32 {
+            for end in start..12 {
+                let counts = replicate_passes(start..end);
+                for (r, &c) in counts.iter().enumerate() {
+                    let expected = (start..end).filter(|&i| replicate_of(i) == r).count();
+                    assert_eq!(c, expected as u64, "{start}..{end} replicate {r}");
+                }
+            }
         }
     }
 
@@ -1144,15 +1373,15 @@ mod tests {
             radius: None,
             stats: RenderStats::default(),
         };
-        acc.add(&black).unwrap();
+        acc.add(0, &black).unwrap();
         assert_eq!(acc.relative_error(None), None);
-        acc.add(&black).unwrap();
+        acc.add(1, &black).unwrap();
         assert_eq!(acc.relative_error(None), Some(0.0));
         let wrong = PassImage {
             image: Image::new(3, 1),
             ..black.clone()
         };
-        assert_eq!(acc.add(&wrong), Err(AccumulateError::Size(2, 1, 3, 1)));
+        assert_eq!(acc.add(2, &wrong), Err(AccumulateError::Size(2, 1, 3, 1)));
         let layered = PassImage {
             layers: vec![Layer {
                 name: "albedo".into(),
@@ -1161,7 +1390,7 @@ mod tests {
             ..black
         };
         assert!(matches!(
-            acc.add(&layered),
+            acc.add(2, &layered),
             Err(AccumulateError::Layers(..))
         ));
     }

@@ -56,12 +56,15 @@
 //!
 //! A pass's random numbers depend only on `(seed, pass, pixel or photon index)`: its camera
 //! samples come from a generator seeded by the pass and pixel, placed in the pixel by the
-//! pass's point of a Halton sequence (bases 2 and 3) rotated per pixel, so any number of passes
-//! stratifies each pixel, and spread around it by the scene's reconstruction filter through
+//! pass's point of a Halton sequence (bases 2 and 3) rotated per pixel and per replicate (pass
+//! `i` is point `i / 2` of replicate 0 or 1: two independently randomised stratifications,
+//! so that the spread between them estimates the error honestly, [`super::passes`]), so any
+//! number of passes stratifies each pixel, and spread around it by the scene's reconstruction filter through
 //! filter importance sampling ([`FilterSampler`]), so that each pass is already a filtered
 //! estimate of its pixels. The image after `N` passes is the mean of the `N` pass images.
 
 use super::lighting::{area_light_pdf, infinite_light_pdf, sample_light};
+use super::passes::{index_in_replicate, replicate_of};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
@@ -409,13 +412,18 @@ impl<'a> Progressive<'a> {
                 for y in y0..y1 {
                     for x in x0..x1 {
                         let pixel = u64::from(y) * u64::from(width) + u64::from(x);
-                        let mut rotation = Rng::for_item(seed, DOMAIN_PIXELS, pixel);
+                        // Each replicate of the passes randomises the pixel's stratification
+                        // on its own, so that replicates are independent (passes.rs).
+                        let replicate = replicate_of(pass) as u64;
+                        let mut rotation =
+                            Rng::for_item(seed, DOMAIN_PIXELS, pixel ^ (replicate << 48));
                         let rotate = (rotation.next_f32(), rotation.next_f32());
+                        let point = index_in_replicate(pass);
                         let mut rng =
                             Rng::for_item(seed, DOMAIN_PIXELS, (u64::from(pass) + 1) << 40 ^ pixel);
                         let mut sum = PathSample::default();
                         for s in 0..spp {
-                            let index = pass.wrapping_mul(spp).wrapping_add(s);
+                            let index = point.wrapping_mul(spp).wrapping_add(s);
                             let u = fract(radical_inverse_2(index) + rotate.0);
                             let v = fract(radical_inverse_3(index) + rotate.1);
                             let (dx, dy, weight) = self.filter.sample(u, v);

@@ -22,17 +22,20 @@
 //! means): `sqdev.R/.G/.B` and `sqdev_luminance.Y`, per pixel the sum of squared deviations of
 //! the passes' values from their mean (see [`crate::integrator::passes`]), and
 //! `mean_residual.R/.G/.B`, the rest of the mean that single precision leaves out (the mean
-//! is `R + mean_residual.R` in double precision), so that merges lose nothing to rounding. Any EXR a render
+//! is `R + mean_residual.R` in double precision), so that merges lose nothing to rounding, and
+//! `replicate0.Y`, `replicate1.Y`, … per replicate the mean luminance of the part's passes in
+//! it less that of all its passes (the counts follow from the pass range), from which the
+//! error estimate comes. Any EXR a render
 //! writes carries the header; only parts carry the `sqdev` layers.
 
 use super::image::{Attribute, Attributes, ExrHeader, ImageError, ReadError};
 use crate::film::{Layer, LayerPixels};
-use crate::integrator::passes::PassStatistics;
+use crate::integrator::passes::{PassStatistics, REPLICATES, replicate_passes};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// Version of the part layout; parts of another version are refused.
-pub const FORMAT: i32 = 1;
+pub const FORMAT: i32 = 2;
 
 /// Layer of the per-channel sums of squared deviations.
 pub const SQDEV: &str = "sqdev";
@@ -42,6 +45,9 @@ pub const SQDEV_LUMINANCE: &str = "sqdev_luminance";
 
 /// Layer of what the single-precision mean leaves out (the low part of a double).
 pub const MEAN_RESIDUAL: &str = "mean_residual";
+
+/// Prefix of the layers of the replicates' mean luminance less the part's (`replicate0`, `replicate1`, …).
+pub const REPLICATE: &str = "replicate";
 
 /// What a part's header records.
 #[derive(Clone, Debug, PartialEq)]
@@ -215,6 +221,18 @@ pub fn write_part(
         name: SQDEV_LUMINANCE.into(),
         pixels: LayerPixels::Y(statistics.sqdev_luminance.clone()),
     });
+    for r in 0..REPLICATES {
+        layers.push(Layer {
+            name: format!("{REPLICATE}{r}"),
+            pixels: LayerPixels::Y(
+                statistics
+                    .replicate_deviation
+                    .iter()
+                    .map(|v| v[r])
+                    .collect(),
+            ),
+        });
+    }
     super::image::write_exr(
         &statistics.mean,
         &layers,
@@ -240,8 +258,12 @@ pub fn read_part_header(path: &Path) -> Result<(PartHeader, ExrHeader), PartErro
         "sqdev.G",
         "sqdev.B",
         "sqdev_luminance.Y",
-    ] {
-        if !exr.channels.iter().any(|c| c == channel) {
+    ]
+    .into_iter()
+    .map(String::from)
+    .chain((0..REPLICATES).map(|r| format!("{REPLICATE}{r}.Y")))
+    {
+        if !exr.channels.contains(&channel) {
             return Err(not_a_part(format!(
                 "no channel {channel} (a render writes its pass statistics only with --pass-range)"
             )));
@@ -261,8 +283,18 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
     let mut mean_residual = None;
     let mut sqdev = None;
     let mut sqdev_luminance = None;
+    let mut replicates: [Option<Vec<f32>>; REPLICATES] = Default::default();
+    let replicate_index = |name: &str| {
+        name.strip_prefix(REPLICATE)
+            .and_then(|r| r.parse::<usize>().ok())
+            .filter(|&r| r < REPLICATES)
+    };
     let mut layers = Vec::new();
     for layer in file.layers {
+        if let (Some(r), LayerPixels::Y(p)) = (replicate_index(&layer.name), &layer.pixels) {
+            replicates[r] = Some(p.clone());
+            continue;
+        }
         match (layer.name.as_str(), layer.pixels) {
             (MEAN_RESIDUAL, LayerPixels::Rgb(p)) => mean_residual = Some(p),
             (SQDEV, LayerPixels::Rgb(p)) => sqdev = Some(p),
@@ -280,6 +312,22 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
             "no mean_residual, sqdev and sqdev_luminance layers".into(),
         ));
     };
+    let mut replicate_deviation = vec![[0.0f32; REPLICATES]; sqdev_luminance.len()];
+    for (r, values) in replicates.into_iter().enumerate() {
+        let Some(values) = values else {
+            return Err(not_a_part(format!("no {REPLICATE}{r} layer")));
+        };
+        if values.len() != replicate_deviation.len() {
+            return Err(not_a_part(format!(
+                "the {REPLICATE}{r} layer has {} values, not {}",
+                values.len(),
+                replicate_deviation.len()
+            )));
+        }
+        for (out, v) in replicate_deviation.iter_mut().zip(values) {
+            out[r] = v;
+        }
+    }
     Ok((
         header.clone(),
         PassStatistics {
@@ -288,6 +336,8 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
             mean_residual,
             sqdev,
             sqdev_luminance,
+            replicate_passes: replicate_passes(header.range.clone()),
+            replicate_deviation,
             layers,
         },
     ))
