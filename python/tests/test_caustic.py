@@ -182,11 +182,11 @@ def test_an_unknown_plugin_in_a_dict_is_a_scene_error():
         caustic.load_dict(d)
     assert e.value.field == "ball.type"
     d = glass_sphere_dict()
-    d["light"] = {"type": "envmap", "filename": "sky.exr"}
+    d["light"] = {"type": "sunsky"}
     with pytest.raises(caustic.SceneError) as e:
         caustic.load_dict(d)
     assert e.value.field.startswith("light")
-    assert "envmap" in e.value.message
+    assert "sunsky" in e.value.message
 
 
 def test_a_bad_scene_file_raises_scene_error_with_its_location(tmp_path):
