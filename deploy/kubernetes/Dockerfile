@@ -16,14 +16,16 @@ ARG DEBIAN_RELEASE=bookworm
 FROM rust:${RUST_VERSION}-${DEBIAN_RELEASE} AS build
 WORKDIR /src
 # Only what the binary is built from: the manifest, the lock file, the sources, the scenes that
-# src/scenes.rs includes, benches/ (Cargo.toml declares its [[bench]] targets, which cargo
-# looks for even when it builds the binary alone) and the manifest and sources of the
+# src/scenes.rs includes, benches/ and tests/integration.rs (Cargo.toml declares its [[bench]]
+# and [[test]] targets, which cargo looks for even when it builds the binary alone; the test's
+# modules are not needed) and the manifest and sources of the
 # workspace's other member, python/ (cargo loads every member; it builds only caustic).
 # deploy/kubernetes/test-manifests.sh checks this list against Cargo.toml.
 COPY Cargo.toml Cargo.lock ./
 COPY src src
 COPY scenes scenes
 COPY benches benches
+COPY tests/integration.rs tests/integration.rs
 COPY python/Cargo.toml python/Cargo.toml
 COPY python/src python/src
 # The registry and target folders are build caches (BuildKit), not layers: the binary is
