@@ -8,7 +8,7 @@
 //!   flight at full size;
 //! - **map build**: both maps built at once, 28 bytes a stored photon (the build's peak, 1.4
 //!   times the finished map);
-//! - **camera pass**: the finished maps, the passes' accumulator (64 bytes a pixel), the tiles,
+//! - **camera pass**: the finished maps, the passes' accumulator (80 bytes a pixel), the tiles,
 //!   the image and the image written (16 bytes a pixel each);
 //!
 //! each on top of what the process holds before the render: a fixed base (the program, its
@@ -179,13 +179,14 @@ pub fn scene_bytes(scene: &Scene) -> u64 {
     (meshes + objects) as u64
 }
 
-/// Bytes the image costs, 112 a pixel: the accumulator of the passes (a running mean and the
-/// squared deviations of R, G, B and luminance in `f64`, 64 bytes), and at the end of a pass
-/// its tiles and its image (16 bytes each, SIMD-aligned RGB) and the image being written (16).
-/// Measured: 114 bytes a pixel at 1920 × 1080 (docs/reliability.md).
+/// Bytes the image costs, 128 a pixel: the accumulator of the passes (a running mean and the
+/// squared deviations of R, G, B and luminance in `f64`, 64 bytes, and the two replicates'
+/// mean luminance, 16), and at the end of a pass its tiles and its image (16 bytes each,
+/// SIMD-aligned RGB) and the image being written (16). Measured: 114 bytes a pixel at
+/// 1920 × 1080 before the replicates (docs/reliability.md).
 pub fn image_bytes(width: u32, height: u32) -> u64 {
     let pixels = u64::from(width) * u64::from(height);
-    pixels * (64 + 16 + 16 + 16)
+    pixels * (64 + 16 + 16 + 16 + 16)
 }
 
 /// Where a memory limit came from.
