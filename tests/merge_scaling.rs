@@ -45,8 +45,9 @@ fn measured(binary: &str, args: &[&str]) -> (Duration, u64) {
     (start.elapsed(), usage.ru_maxrss as u64 * 1024)
 }
 
-/// Writes `count` parts of two passes each, `w × h`, of one synthetic render.
-fn write_parts(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf> {
+/// Writes `count` parts of two passes each, `w × h`, of one synthetic render (also used by
+/// `passes::merge_memory_does_not_grow_with_the_number_of_parts`).
+pub(crate) fn write_parts(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf> {
     (0..count)
         .map(|k| {
             let mut acc = Accumulator::new(w, h, &[]);

@@ -698,49 +698,9 @@ fn measured(args: &[&str]) -> (Duration, u64) {
 #[test]
 #[ignore]
 fn merge_memory_does_not_grow_with_the_number_of_parts() {
-    use caustic::film::Image;
-    use caustic::integrator::passes::{Accumulator, PassImage, RenderStats};
     let dir = scratch("merge-memory");
     let (w, h) = (1920u32, 1080u32);
-    let write = |count: u32| -> Vec<PathBuf> {
-        (0..count)
-            .map(|k| {
-                let mut acc = Accumulator::new(w, h, &[]);
-                for pass in 0..2 {
-                    let mut image = Image::new(w, h);
-                    for (i, p) in image.pixels.iter_mut().enumerate() {
-                        let v = ((i as u32).wrapping_mul(2_654_435_761) ^ (k * 2 + pass)) as f32
-                            / u32::MAX as f32;
-                        *p = caustic::color::Rgb::new(v, 0.5 * v, 1.0 - v);
-                    }
-                    acc.add(
-                        k * 2 + pass,
-                        &PassImage {
-                            image,
-                            layers: vec![],
-                            radius: None,
-                            stats: RenderStats::default(),
-                        },
-                    )
-                    .unwrap();
-                }
-                let header = PartHeader {
-                    format: caustic::io::part::FORMAT,
-                    version: env!("CARGO_PKG_VERSION").into(),
-                    scene: "synthetic".into(),
-                    scene_digest: "0".into(),
-                    settings_digest: "0".into(),
-                    seed: 0,
-                    range: 2 * k..2 * k + 2,
-                    planned: 2 * count,
-                    error_estimate: None,
-                };
-                let path = dir.join(format!("n{count}-part{k}.exr"));
-                caustic::io::part::write_part(&path, &header, &acc.statistics()).unwrap();
-                path
-            })
-            .collect()
-    };
+    let write = |count: u32| crate::merge_scaling::write_parts(&dir, w, h, count);
     let mut peaks = Vec::new();
     for count in [4, 16] {
         let parts = write(count);

@@ -519,31 +519,7 @@ impl Accumulator {
         let (na, nb) = (self.passes as f64, other.passes as f64);
         let n = na + nb;
         self.passes += other.passes;
-        self.mean
-            .par_iter_mut()
-            .zip(self.m2.par_iter_mut())
-            .zip(
-                other
-                    .mean
-                    .pixels
-                    .par_iter()
-                    .zip(other.mean_residual.par_iter()),
-            )
-            .zip(other.sqdev.par_iter().zip(other.sqdev_luminance.par_iter()))
-            .for_each(|(((mean, m2), (&pm, &pr)), (&ps, &psy))| {
-                let rgb = [
-                    pm.x as f64 + pr.x as f64,
-                    pm.y as f64 + pr.y as f64,
-                    pm.z as f64 + pr.z as f64,
-                ];
-                let xm = [rgb[0], rgb[1], rgb[2], luminance64(rgb)];
-                let xs = [ps.x as f64, ps.y as f64, ps.z as f64, psy as f64];
-                for c in 0..4 {
-                    let delta = xm[c] - mean[c];
-                    mean[c] += delta * (nb / n);
-                    m2[c] += xs[c] + delta * delta * (na * nb / n);
-                }
-            });
+        // Each replicate's share of its combined passes that `other` brings.
         let weights: [f64; REPLICATES] = std::array::from_fn(|r| {
             let total = self.replicate_passes[r] + other.replicate_passes[r];
             if total == 0 {
@@ -555,9 +531,10 @@ impl Accumulator {
         for (ours, theirs) in self.replicate_passes.iter_mut().zip(other.replicate_passes) {
             *ours += theirs;
         }
-        self.replicate_mean
+        self.mean
             .par_iter_mut()
-            .zip(other.replicate_deviation.par_iter())
+            .zip(self.m2.par_iter_mut())
+            .zip(self.replicate_mean.par_iter_mut())
             .zip(
                 other
                     .mean
@@ -565,17 +542,33 @@ impl Accumulator {
                     .par_iter()
                     .zip(other.mean_residual.par_iter()),
             )
-            .for_each(|((ours, deviation), (&pm, &pr))| {
-                let mean = luminance64([
-                    pm.x as f64 + pr.x as f64,
-                    pm.y as f64 + pr.y as f64,
-                    pm.z as f64 + pr.z as f64,
-                ]);
-                for r in 0..REPLICATES {
-                    let theirs = mean + deviation[r] as f64;
-                    ours[r] += (theirs - ours[r]) * weights[r];
-                }
-            });
+            .zip(
+                other
+                    .sqdev
+                    .par_iter()
+                    .zip(other.sqdev_luminance.par_iter())
+                    .zip(other.replicate_deviation.par_iter()),
+            )
+            .for_each(
+                |((((mean, m2), replicate), (&pm, &pr)), ((&ps, &psy), deviation))| {
+                    let rgb = [
+                        pm.x as f64 + pr.x as f64,
+                        pm.y as f64 + pr.y as f64,
+                        pm.z as f64 + pr.z as f64,
+                    ];
+                    let xm = [rgb[0], rgb[1], rgb[2], luminance64(rgb)];
+                    let xs = [ps.x as f64, ps.y as f64, ps.z as f64, psy as f64];
+                    for c in 0..4 {
+                        let delta = xm[c] - mean[c];
+                        mean[c] += delta * (nb / n);
+                        m2[c] += xs[c] + delta * delta * (na * nb / n);
+                    }
+                    for r in 0..REPLICATES {
+                        let theirs = xm[3] + deviation[r] as f64;
+                        replicate[r] += (theirs - replicate[r]) * weights[r];
+                    }
+                },
+            );
         for sum in &mut self.layers {
             let layer = named(&other.layers, &sum.name);
             let values = layer_values(&layer.pixels);
