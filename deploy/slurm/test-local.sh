@@ -298,10 +298,13 @@ say "the re-run part is byte-identical to the first submission's"
 same_image "$run2/image.exr" "$work/single.exr" || fail "the image after the re-run is not the single run"
 
 # --- 3. A task stopped by SIGTERM (a time limit, a preemption), then re-run ----------------
-# 2 tasks of 20 passes of 320x240 (a quarter of a second a pass or more): task 1 gets SIGTERM
-# a second after it starts rendering, as Slurm sends at a time limit or a preemption.
+# 2 tasks of 200 passes of 320x240 (36 ms a pass on 2 threads here, 7 s a task; a CI machine
+# ran 20 such passes in under the second the test waits, so the task is made long enough for
+# a machine several times faster): task 1 gets SIGTERM a second after it starts rendering, as
+# Slurm sends at a time limit or a preemption.
 run3=$work/run3
-passes3=40
+passes3=400
+half3=$((passes3 / 2))
 options3=(--integrator progressive --width 320 --height 240 --photons-per-pass 4000)
 "$submit" "$scene" "$run3" "$passes3" 2 "${options3[@]}" >&2
 array=$(jobs_of "$run3" render) merge=$(jobs_of "$run3" merge)
@@ -320,17 +323,17 @@ say "run 3: task 1 after SIGTERM: $(grep -o 'JobState=[A-Z_]*' <<<"$task1"), $co
 [ "$code" = ExitCode=3:0 ] ||
   fail "task 1 ended $code, not 3 (interrupted, the passes done written): signalled too late?"
 [ "$s" = CANCELLED ] || fail "the merge after a stopped task ended '$s', not CANCELLED"
-# Its part holds the passes it finished, 20..K, under the name of its whole range.
-part=$run3/part-00000020-00000040.exr
+# Its part holds the passes it finished, half3..K, under the name of its whole range.
+part=$(printf '%s/part-%08d-%08d.exr' "$run3" "$half3" "$passes3")
 [ -f "$part" ] || fail "the stopped task left no part $part"
 if "$CAUSTIC" merge "$run3"/part-*.exr -o "$run3/image.exr" 2>"$run3/logs/merge-stopped.err"; then
   fail "the merge of a stopped task's part succeeded"
 else
   code=$?
 fi
-missing=$(grep -o 'passes [0-9]*\.\.40 are missing' "$run3/logs/merge-stopped.err" || true)
+missing=$(grep -o "passes [0-9]*\\.\\.$passes3 are missing" "$run3/logs/merge-stopped.err" || true)
 say "merge with the stopped part: exit $code: $(head -1 "$run3/logs/merge-stopped.err")"
-if [ "$code" -ne 2 ] || [ -z "$missing" ] || [ "$missing" = "passes 20..40 are missing" ]; then
+if [ "$code" -ne 2 ] || [ -z "$missing" ] || [ "$missing" = "passes $half3..$passes3 are missing" ]; then
   fail "the merge did not refuse with exit 2 naming the passes the stopped task lacks"
 fi
 [ ! -e "$run3/image.exr" ] || fail "the refused merge wrote an image"
@@ -339,9 +342,9 @@ array=$(jobs_of "$run3" render) merge=$(jobs_of "$run3" merge)
 s=$(wait_job "$merge")
 say "re-run of task 1: render $array: $(job_state "$array"); merge $merge: $s"
 [ "$s" = COMPLETED ] || { cat "$run3"/logs/* >&2; fail "merge after the re-run ended $s"; }
-grep -q '"pass_range":\[0,40\]' "$run3"/logs/merge-"$merge".out ||
-  fail "the merge after the re-run does not hold passes 0..40"
+grep -q "\"pass_range\":\\[0,$passes3\\]" "$run3"/logs/merge-"$merge".out ||
+  fail "the merge after the re-run does not hold passes 0..$passes3"
 
 say "passed: 4-task array + afterok merge = single-process render; failed task -> merge" \
   "cancelled, merge by hand exit 2 naming 4..6, re-run part byte-identical; SIGTERM'd task" \
-  "-> exit 3, its part refused (${missing}), re-run merged 0..40; $SECONDS s in all"
+  "-> exit 3, its part refused (${missing}), re-run merged 0..$passes3; $SECONDS s in all"
