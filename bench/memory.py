@@ -21,12 +21,21 @@ CASES = [
     ("seed-spheres 10^7 photons", "seed-spheres", ["--photons", "10000000"]),
     ("seed-spheres 10^8 photons", "seed-spheres", ["--photons", "100000000"]),
     ("seed-all 3·10^7 photons", "seed-all", ["--photons", "30000000"]),
-    ("seed-spheres-pbr 10^7 + 4·10^6 global", "seed-spheres-pbr",
-     ["--photons", "10000000", "--global-photons", "4000000", "--spp", "1"]),
+    ("seed-spheres-pbr photon-mapping, 10^7 + 4·10^6 global", "seed-spheres-pbr",
+     ["--integrator", "photon-mapping", "--photons", "10000000", "--global-photons", "4000000",
+      "--spp", "1"]),
     ("seed-cone 1920×1080, 10^6 photons", "seed-cone",
      ["--width", "1920", "--height", "1080", "--photons", "1000000"]),
-    ("cornell_caustic.xml 10^7 photons", "tests/reference/cornell_caustic.xml",
-     ["--photons", "10000000", "--spp", "1", "--final-gather-rays", "1"]),
+    # The progressive integrator (Mitsuba scenes' own): a pass's photons, grid and samples on
+    # top of the accumulator of all the passes.
+    ("cornell_caustic.xml progressive, 4·10^6 photons a pass", "tests/reference/cornell_caustic.xml",
+     ["--photons-per-pass", "4000000", "--passes", "2"]),
+    ("seed-spheres-pbr progressive 1920×1080, 2·10^6 photons a pass", "seed-spheres-pbr",
+     ["--integrator", "progressive", "--width", "1920", "--height", "1080",
+      "--photons-per-pass", "2000000", "--passes", "2"]),
+    ("the same with --layers all", "seed-spheres-pbr",
+     ["--integrator", "progressive", "--width", "1920", "--height", "1080",
+      "--photons-per-pass", "2000000", "--passes", "2", "--layers", "all"]),
 ]
 
 
@@ -49,15 +58,19 @@ def main():
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        out = os.path.join(tmp, "out.pfm")
         for label, scene, extra in CASES:
+            # Layers need an EXR; otherwise the cheapest file to write.
+            out = os.path.join(tmp, "out.exr" if "--layers" in extra else "out.pfm")
             report, peak = measure(args.binary, scene, extra, out)
             estimate = report["memory"]["estimate"]
             stats = report["stats"]
             stored = stats["photons_stored"] + stats["global_photons_stored"]
+            if "--passes" in extra:
+                # Progressive: the photons of one pass are what a pass holds.
+                stored //= int(extra[extra.index("--passes") + 1])
             # The same scene without photons: what the photons add to the peak.
             no_photons = [a for a in extra]
-            for flag in ("--photons", "--global-photons"):
+            for flag in ("--photons", "--global-photons", "--photons-per-pass"):
                 if flag in no_photons:
                     i = no_photons.index(flag)
                     no_photons[i + 1] = "0"

@@ -569,10 +569,11 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         Some(t) => t,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     });
-    let (_, planned) = options.schedule(&scene).map_err(option_error)?;
+    let (schedule, planned) = options.schedule(&scene).map_err(option_error)?;
     // Before the first photon: refuse a render that cannot fit (docs/reliability.md).
     let limit = caustic::memory::MemoryLimit::current();
-    let memory = caustic::memory::check(&scene, limit.filter(|_| !args.force))
+    let passes = schedule.end.map(|end| end.saturating_sub(schedule.start));
+    let memory = caustic::memory::check_run(&scene, passes, limit.filter(|_| !args.force))
         .map_err(|e| input(anyhow::anyhow!("{}: {e}", args.scene)))?;
     let memory = serde_json::json!({ "estimate": memory, "limit": limit });
     let outputs = Outputs {

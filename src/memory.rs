@@ -8,8 +8,22 @@
 //!   flight at full size;
 //! - **map build**: both maps built at once, 28 bytes a stored photon (the build's peak, 1.4
 //!   times the finished map);
-//! - **camera pass**: the finished maps, the passes' accumulator (80 bytes a pixel), the tiles,
-//!   the image and the image written (16 bytes a pixel each);
+//! - **camera pass**: the finished maps, the pass's tiles and image (16 bytes a pixel each);
+//! - **end of a pass**: the passes' accumulator (80 bytes a pixel: means and squared
+//!   deviations in `f64`, the replicates' means), the pass's tiles and image being added to it
+//!   and the image being written (16 bytes a pixel each);
+//!
+//! the accumulator made by the first pass's end is held through every later pass, so it is
+//! added to each phase of a run of more than one pass;
+//! and for the progressive integrator, whose passes each trace and drop their own caustic
+//! photons, one pass at its peak on top of the accumulator of all of them:
+//!
+//! - **a progressive pass**: its stored photons ([`Photon`] records and their path lengths),
+//!   the hashed grid built over them (a copy of each photon in slot order, the slot table and
+//!   the build's index arrays), and the pass's samples, one [`PathSample`] a pixel, all held
+//!   until the pass is added up;
+//! - **the accumulator**: the image's (above) and, for each render layer asked for, a running
+//!   mean in `f64` a channel, the pass's layer and the layer written ([`layer_bytes`]).
 //!
 //! each on top of what the process holds before the render: a fixed base (the program, its
 //! threads) and the scene (meshes with their trees, objects). How many photons are stored per
@@ -22,7 +36,13 @@
 //! cgroup and its ancestors, or else the system's `MemAvailable`, plus what the process
 //! already holds; `CAUSTIC_MEMORY_LIMIT` (bytes, or with a `K`/`M`/`G` suffix) caps it further.
 
+use crate::color::Rgb;
+use crate::film::LayerKind;
+use crate::geometry::Vec3;
 use crate::geometry::shape::Shape;
+use crate::integrator::progressive::PathSample;
+use crate::photon::Photon;
+use crate::photon::caustic::{emissions, trace_caustic_pass};
 use crate::photon::store::BYTES_PER_STORED_PHOTON;
 use crate::photon::trace::{CHUNKS_IN_FLIGHT, stored_per_emitted};
 use crate::scene::{Integrator, Scene};
@@ -73,61 +93,151 @@ pub struct MemoryEstimate {
 #[derive(Clone, Copy, Debug)]
 struct Model {
     fixed: u64,
-    image: u64,
+    image: ImageBytes,
     caustic_ratio: f64,
     global_ratio: f64,
     global_stored: f64,
     /// Whether the pass keeps each caustic photon's object (for illumination maps).
     objects: bool,
     exact: bool,
+    /// Whether the photon count is a progressive pass's, whose photons, grid and samples each
+    /// pass holds on its own (rather than a photon-mapping pass's maps).
+    progressive: bool,
+    /// Whether the process renders more than one pass, so that the accumulator of the passes
+    /// so far is held through each pass after the first.
+    multi_pass: bool,
+}
+
+/// The bytes the image costs, by what holds them when.
+#[derive(Clone, Copy, Debug)]
+struct ImageBytes {
+    /// The accumulator of the passes: made when the first pass is added, then held.
+    accumulator: u64,
+    /// A pass's own image: tiles and image, or the progressive samples, image and layers.
+    pass: u64,
+    /// At a pass's end: the pass's image (and tiles, and layers) being added and the image
+    /// (and layers) being written.
+    written: u64,
 }
 
 impl Model {
-    fn of(scene: &Scene) -> Self {
-        let ratios = stored_per_emitted(scene, PILOT_PHOTONS);
+    fn of(scene: &Scene, passes: Option<u32>) -> Self {
         let settings = &scene.settings;
+        let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
+        let multi_pass = passes.is_none_or(|n| n > 1);
+        if settings.integrator == Integrator::Progressive {
+            return Self::progressive(scene, pixels, multi_pass);
+        }
+        let ratios = stored_per_emitted(scene, PILOT_PHOTONS);
         let global = settings.integrator == Integrator::PhotonMapping && settings.global_map;
         let global_stored = if global {
             ratios.global * settings.global_photons as f64
         } else {
             0.0
         };
+        let rgb = size_of::<Rgb>() as u64;
         Self {
             fixed: BASE_BYTES + scene_bytes(scene),
-            image: image_bytes(scene.camera.width, scene.camera.height),
+            image: ImageBytes {
+                accumulator: pixels * ACCUMULATOR_BYTES,
+                pass: pixels * 2 * rgb,
+                written: pixels * 3 * rgb,
+            },
             caustic_ratio: ratios.caustic,
             global_ratio: if global { ratios.global } else { 0.0 },
             global_stored,
             objects: scene.objects.iter().any(|o| o.map_scale.is_some()),
             exact: ratios.exact,
+            progressive: false,
+            multi_pass,
         }
     }
 
-    /// The estimate with `photons` caustic photons emitted.
+    /// The model of a progressive render: the caustic photons stored per photon emitted
+    /// measured on the first photons of pass 0 (as the render will trace them), the image's
+    /// accumulator with its layers.
+    fn progressive(scene: &Scene, pixels: u64, multi_pass: bool) -> Self {
+        let settings = &scene.settings;
+        let per_pass = progressive_photons_per_pass(scene);
+        let pilot = per_pass.min(PILOT_PHOTONS);
+        let caustic_ratio = if pilot == 0 {
+            0.0
+        } else {
+            let pass = trace_caustic_pass(scene, &emissions(scene), 0, pilot);
+            pass.photons.len() as f64 / pass.emitted.max(1) as f64
+        };
+        let per_pixel = |bytes: fn(LayerKind) -> u64, base: u64| {
+            let layers: u64 = settings.layers.iter().map(|&k| bytes(k)).sum();
+            pixels * (base + layers)
+        };
+        let rgb = size_of::<Rgb>() as u64;
+        Self {
+            fixed: BASE_BYTES + scene_bytes(scene),
+            image: ImageBytes {
+                accumulator: per_pixel(|k| layer_bytes(k).accumulator, ACCUMULATOR_BYTES),
+                pass: per_pixel(
+                    |k| layer_bytes(k).pass,
+                    size_of::<PathSample>() as u64 + rgb,
+                ),
+                // (The samples' tiles are freed by then, but as small blocks the allocator may
+                // keep rather than give back: a render with every layer at 1920×1080 peaked
+                // up to 13 % above this, docs/reliability.md.)
+                written: per_pixel(|k| layer_bytes(k).pass + layer_bytes(k).written, 2 * rgb),
+            },
+            caustic_ratio,
+            global_ratio: 0.0,
+            global_stored: 0.0,
+            objects: false,
+            exact: pilot == per_pass,
+            progressive: true,
+            multi_pass,
+        }
+    }
+
+    /// The estimate with `photons` caustic photons emitted (a pass's, if progressive).
     fn estimate(&self, photons: u64) -> MemoryEstimate {
         let caustic = (self.caustic_ratio * photons as f64).round() as u64;
-        let global = self.global_stored.round() as u64;
-        let stored = caustic + global;
-        let in_flight = {
-            let emitted = (CHUNKS_IN_FLIGHT * CHUNK_PHOTONS) as f64;
-            let per = self.caustic_ratio.max(self.global_ratio);
-            (per * emitted) as u64 * IN_FLIGHT_BYTES_PER_PHOTON
+        let global = if self.progressive {
+            0
+        } else {
+            self.global_stored.round() as u64
         };
-        let final_maps = stored * BYTES_PER_STORED_PHOTON as u64;
-        let objects = if self.objects { caustic * 4 } else { 0 };
-        let photon_pass = final_maps + objects + in_flight;
-        let build = stored * BUILD_BYTES_PER_PHOTON;
-        let camera = final_maps + self.image;
-        let peak = self.fixed + photon_pass.max(build).max(camera);
+        let image = self.image;
+        // What a pass holds of photons and its image, at its peak.
+        let (maps_bytes, during_pass) = if self.progressive {
+            let photons = progressive_photon_bytes(caustic);
+            (
+                photons.held + photons.build,
+                photons.held + photons.build.max(image.pass),
+            )
+        } else {
+            let stored = caustic + global;
+            let in_flight = {
+                let emitted = (CHUNKS_IN_FLIGHT * CHUNK_PHOTONS) as f64;
+                let per = self.caustic_ratio.max(self.global_ratio);
+                (per * emitted) as u64 * IN_FLIGHT_BYTES_PER_PHOTON
+            };
+            let final_maps = stored * BYTES_PER_STORED_PHOTON as u64;
+            let objects = if self.objects { caustic * 4 } else { 0 };
+            let photon_pass = final_maps + objects + in_flight;
+            let build = stored * BUILD_BYTES_PER_PHOTON;
+            (build, photon_pass.max(build).max(final_maps + image.pass))
+        };
+        let held = if self.multi_pass {
+            image.accumulator
+        } else {
+            0
+        };
+        let end_of_pass = image.accumulator + image.written;
         MemoryEstimate {
             base_bytes: BASE_BYTES,
             scene_bytes: self.fixed - BASE_BYTES,
             caustic_photons_stored: caustic,
             global_photons_stored: global,
-            maps_bytes: build,
-            image_bytes: self.image,
+            maps_bytes,
+            image_bytes: image.accumulator + image.pass.max(image.written),
             textures_bytes: 0,
-            peak_bytes: peak,
+            peak_bytes: self.fixed + (held + during_pass).max(end_of_pass),
             exact_photon_counts: self.exact,
         }
     }
@@ -153,9 +263,83 @@ impl Model {
     }
 }
 
-/// The estimated peak of rendering `scene` as it stands (its `photons` and other settings).
+/// Bytes a pixel of the progressive passes' accumulator holds before any layer: the running
+/// mean and squared deviations of R, G, B and luminance (`f64`) and the replicates' means.
+const ACCUMULATOR_BYTES: u64 = 64 + 16;
+
+/// Bytes a pixel of a render layer costs, by phase.
+#[derive(Clone, Copy, Debug)]
+struct LayerBytes {
+    /// Its running mean in the accumulator (`f64` a channel).
+    accumulator: u64,
+    /// The pass's layer (an [`Rgb`], or an `f32` for depth).
+    pass: u64,
+    /// The layer being written (`f32` a channel).
+    written: u64,
+}
+
+/// What a render layer costs a pixel. The variance layer is not accumulated but made from
+/// the squared deviations when written.
+fn layer_bytes(kind: LayerKind) -> LayerBytes {
+    let rgb = size_of::<Rgb>() as u64;
+    let (accumulator, pass, written) = match kind {
+        LayerKind::Depth => (8, 4, 4),
+        LayerKind::Variance => (0, 0, rgb + 3 * 4),
+        _ => (3 * 8, rgb, 3 * 4),
+    };
+    LayerBytes {
+        accumulator,
+        pass,
+        written,
+    }
+}
+
+/// The estimated peak of rendering `scene` as it stands (its `photons` and other settings;
+/// for the progressive integrator, its photons per pass).
 pub fn estimate(scene: &Scene) -> MemoryEstimate {
-    Model::of(scene).estimate(scene.settings.photons)
+    Model::of(scene, None).estimate(photon_count(scene))
+}
+
+/// The photon count the estimate scales with: `photons`, or a progressive pass's.
+fn photon_count(scene: &Scene) -> u64 {
+    if scene.settings.integrator == Integrator::Progressive {
+        progressive_photons_per_pass(scene)
+    } else {
+        scene.settings.photons
+    }
+}
+
+/// Caustic photons a progressive pass emits: the scene's `photons_per_pass`, else one a
+/// pixel; none without a caustic map (as [`crate::integrator::progressive`] has it).
+fn progressive_photons_per_pass(scene: &Scene) -> u64 {
+    let settings = &scene.settings;
+    if !settings.caustic_map {
+        return 0;
+    }
+    let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
+    settings.photons_per_pass.unwrap_or(pixels)
+}
+
+/// Bytes a progressive pass's `stored` caustic photons cost.
+struct PhotonBytes {
+    /// Held through the pass's camera samples: the hashed grid (position, direction and power
+    /// in slot order, path length, the slot table).
+    held: u64,
+    /// Held besides while the photons are traced and the grid built, before the camera
+    /// samples: the pass's photon records and path lengths (the chunks they are traced in,
+    /// then one vector of exactly their size), each photon's slot and place, the slot table's
+    /// counts and cursors.
+    build: u64,
+}
+
+fn progressive_photon_bytes(stored: u64) -> PhotonBytes {
+    let slots = (2 * stored).next_power_of_two().max(16);
+    let photons = stored * (size_of::<Photon>() as u64 + 1);
+    let grid = stored * (3 * size_of::<Vec3>() as u64 + 1) + 4 * (slots + 1);
+    PhotonBytes {
+        held: grid,
+        build: photons + stored * (4 + 4) + 2 * 4 * (slots + 1),
+    }
 }
 
 /// Bytes the scene holds: each mesh's vertices, normals, triangles (indices and corners) and
@@ -177,16 +361,6 @@ pub fn scene_bytes(scene: &Scene) -> u64 {
         .sum();
     let objects = scene.objects.len() * (size_of::<crate::scene::Object>() + 64);
     (meshes + objects) as u64
-}
-
-/// Bytes the image costs, 128 a pixel: the accumulator of the passes (a running mean and the
-/// squared deviations of R, G, B and luminance in `f64`, 64 bytes, and the two replicates'
-/// mean luminance, 16), and at the end of a pass its tiles and its image (16 bytes each,
-/// SIMD-aligned RGB) and the image being written (16). Measured: 114 bytes a pixel at
-/// 1920 × 1080 before the replicates (docs/reliability.md).
-pub fn image_bytes(width: u32, height: u32) -> u64 {
-    let pixels = u64::from(width) * u64::from(height);
-    pixels * (64 + 16 + 16 + 16 + 16)
 }
 
 /// Where a memory limit came from.
@@ -266,7 +440,7 @@ impl MemoryLimit {
     crate::io::human_bytes(limit.bytes),
     limit.source,
     match largest_photons {
-        Some(n) => format!("at most --photons {n} fits"),
+        Some(n) => format!("at most {photons_flag} {n} fits"),
         None => "no photon count fits (the image and scene alone are too large)".to_string(),
     }
 )]
@@ -275,24 +449,38 @@ pub struct TooLarge {
     pub estimate: MemoryEstimate,
     /// The limit it exceeds.
     pub limit: MemoryLimit,
-    /// The most caustic photons that fit, if any do.
+    /// The most caustic photons that fit, if any do (a pass's, if progressive).
     pub largest_photons: Option<u64>,
+    /// The option that sets that count: `--photons`, or `--photons-per-pass` for a
+    /// progressive render.
+    pub photons_flag: &'static str,
 }
 
 /// Checks the render of `scene` against `limit`: the estimate if it fits, else why not with
 /// the largest photon count that does.
 pub fn check(scene: &Scene, limit: Option<MemoryLimit>) -> Result<MemoryEstimate, TooLarge> {
-    let model = Model::of(scene);
-    let estimate = model.estimate(scene.settings.photons);
+    check_run(scene, None, limit)
+}
+
+/// [`check`] for a run of `passes` passes in this process (`None`: not known beforehand, as
+/// with `--time` or `--until`): a single pass never holds the accumulator and a pass at once.
+pub fn check_run(
+    scene: &Scene,
+    passes: Option<u32>,
+    limit: Option<MemoryLimit>,
+) -> Result<MemoryEstimate, TooLarge> {
+    let model = Model::of(scene, passes);
+    let photons = photon_count(scene);
+    let estimate = model.estimate(photons);
     match limit {
         Some(limit) if estimate.peak_bytes > limit.bytes => Err(TooLarge {
-            largest_photons: model.largest_fitting(
-                limit.bytes,
-                scene
-                    .settings
-                    .photons
-                    .min(crate::io::scene_toml::MAX_PHOTONS),
-            ),
+            largest_photons: model
+                .largest_fitting(limit.bytes, photons.min(crate::io::scene_toml::MAX_PHOTONS)),
+            photons_flag: if model.progressive {
+                "--photons-per-pass"
+            } else {
+                "--photons"
+            },
             estimate,
             limit,
         }),

@@ -270,6 +270,8 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds()
         output.as_os_str(),
         "--photons".as_ref(),
         "4000000000".as_ref(),
+        "--passes".as_ref(),
+        "2".as_ref(),
     ];
     let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", "200M")]);
     assert_refused(
@@ -299,17 +301,74 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds()
         bytes: 200 << 20,
         source: caustic::memory::LimitSource::Environment,
     };
-    assert!(caustic::memory::check(&s, Some(limit)).is_ok());
+    assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_ok());
     s.settings.photons = fits + fits / 50 + 1;
-    assert!(caustic::memory::check(&s, Some(limit)).is_err());
+    assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_err());
 
     // The check itself, before any photon of the render: well under 100 ms.
     s.settings.photons = 4_000_000_000;
     let start = Instant::now();
-    let refused = caustic::memory::check(&s, Some(limit)).unwrap_err();
+    let refused = caustic::memory::check_run(&s, Some(2), Some(limit)).unwrap_err();
     let took = start.elapsed();
     assert!(took.as_millis() < 100, "the check took {took:?}");
     assert!(refused.estimate.peak_bytes > 200 << 20);
+}
+
+/// A progressive render holds one pass's photons at a time: the check is of a pass, and
+/// names the per-pass count that fits.
+#[test]
+fn a_progressive_pass_that_cannot_fit_is_refused_naming_photons_per_pass() {
+    let dir = scratch("memory-progressive");
+    let scene = dir.join("scene.toml");
+    let floor = "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
+    let text = scene_with_mesh(None).replace(
+        "[render]\nphotons = 1000\n",
+        "[render]\nintegrator = \"progressive\"\n",
+    ) + floor;
+    std::fs::write(&scene, text).unwrap();
+    let output = dir.join("out.exr");
+    let args: Vec<&std::ffi::OsStr> = vec![
+        "render".as_ref(),
+        scene.as_os_str(),
+        "-o".as_ref(),
+        output.as_os_str(),
+        "--photons-per-pass".as_ref(),
+        "4000000000".as_ref(),
+        "--passes".as_ref(),
+        "2".as_ref(),
+    ];
+    let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", "200M")]);
+    assert_refused(
+        &out,
+        &dir,
+        1,
+        &[
+            "scene.toml",
+            "needs about",
+            "at most --photons-per-pass",
+            "--force",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let fits = stderr
+        .split("at most --photons-per-pass ")
+        .nth(1)
+        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|n| n.parse::<u64>().ok())
+        .expect("a photon count");
+    let mut s = caustic::io::load_scene(&scene).unwrap();
+    let limit = caustic::memory::MemoryLimit {
+        bytes: 200 << 20,
+        source: caustic::memory::LimitSource::Environment,
+    };
+    s.settings.photons_per_pass = Some(fits);
+    assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_ok());
+    s.settings.photons_per_pass = Some(fits + fits / 50 + 1);
+    assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_err());
+    // The progressive pass's photons, not `photons`, are what the estimate scales with.
+    s.settings.photons = 4_000_000_000;
+    s.settings.photons_per_pass = Some(1000);
+    assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_ok());
 }
 
 #[test]

@@ -391,6 +391,10 @@ impl<'a> Progressive<'a> {
         let radius = self.radius(pass);
         let photons = trace_caustic_pass(scene, &self.emissions, pass, self.photons_per_pass);
         let grid = PhotonGrid::build(&photons.photons, &photons.segments, radius);
+        // The grid holds its own copy of every photon: the pass's records go before the
+        // camera samples are made (memory::progressive_photon_bytes counts on it).
+        let (photons_emitted, photons_stored) = (photons.emitted, photons.photons.len() as u64);
+        drop(photons);
         let (width, height) = (scene.camera.width, scene.camera.height);
         let rays = scene.camera.rays();
         let tiles_x = width.div_ceil(TILE);
@@ -485,8 +489,8 @@ impl<'a> Progressive<'a> {
             image,
             layers,
             radius,
-            photons_emitted: photons.emitted,
-            photons_stored: photons.photons.len() as u64,
+            photons_emitted,
+            photons_stored,
         })
     }
 

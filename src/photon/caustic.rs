@@ -65,6 +65,9 @@ pub fn trace_caustic_pass(
     let counts = photons_per_light(scene, count);
     let seed = scene.settings.seed;
     let mut out = CausticPass::default();
+    // Every light's chunks, concatenated once at the end into vectors of exactly their size:
+    // grown push by push, the pass's vectors would hold up to twice the photons' bytes.
+    let mut chunks_of_lights: Vec<Vec<(Vec<Photon>, Vec<u8>)>> = Vec::new();
     let mut first_index = 0u64;
     for (light_index, ((light, &count), emission)) in
         scene.lights.iter().zip(&counts).zip(emissions).enumerate()
@@ -106,12 +109,20 @@ pub fn trace_caustic_pass(
                 (photons, segments)
             })
             .collect();
-        for (photons, segments) in parts {
-            out.photons.extend(photons);
-            out.segments.extend(segments);
-        }
+        chunks_of_lights.push(parts);
         out.emitted += count;
         first_index += count;
+    }
+    let stored = chunks_of_lights
+        .iter()
+        .flatten()
+        .map(|(p, _)| p.len())
+        .sum();
+    out.photons.reserve_exact(stored);
+    out.segments.reserve_exact(stored);
+    for (photons, segments) in chunks_of_lights.into_iter().flatten() {
+        out.photons.extend(photons);
+        out.segments.extend(segments);
     }
     out
 }
