@@ -5,7 +5,7 @@
 //! file and what is wrong with it, with the line where the format is text and the line is known.
 
 use super::scene_toml::grouped;
-use crate::geometry::shape::{Mesh, MeshError};
+use crate::geometry::shape::{Attribute, AttributeKind, Mesh, MeshError};
 use crate::geometry::{Transform, Vec2, Vec3};
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Encoding, Header, Property, PropertyAccess, PropertyType, ScalarType};
@@ -18,6 +18,9 @@ pub const MAX_MESH_VERTICES: usize = 100_000_000;
 /// Most triangles in one mesh file (after polygons are split into triangles). Each costs about
 /// 80 bytes with its share of the mesh's BVH.
 pub const MAX_MESH_TRIANGLES: usize = 100_000_000;
+/// Most named attributes (vertex and face ones together) one PLY file may give; each costs 4
+/// or 12 bytes a vertex or face.
+pub const MAX_MESH_ATTRIBUTES: usize = 16;
 
 /// How to read an OBJ file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -245,12 +248,12 @@ pub fn parse_ply(bytes: &[u8], path: &Path, transform: &Transform) -> Result<Mes
     let line_of_face = |k: usize| ascii.then_some(face_line + k);
     let mut indices = Vec::with_capacity(faces.len());
     for (k, face) in faces.iter().enumerate() {
-        if face.0.len() < 3 {
+        if face.indices.len() < 3 {
             return Err(parse_error(
                 line_of_face(k),
                 format!(
                     "face {k} has {} vertices; a face needs at least 3",
-                    face.0.len()
+                    face.indices.len()
                 ),
             ));
         }
@@ -268,8 +271,8 @@ pub fn parse_ply(bytes: &[u8], path: &Path, transform: &Transform) -> Result<Mes
                     )
                 })
         };
-        let first = corner(face.0[0])?;
-        for pair in face.0[1..].windows(2) {
+        let first = corner(face.indices[0])?;
+        for pair in face.indices[1..].windows(2) {
             indices.push([first, corner(pair[0])?, corner(pair[1])?]);
         }
         if indices.len() > MAX_MESH_TRIANGLES {
@@ -283,12 +286,23 @@ pub fn parse_ply(bytes: &[u8], path: &Path, transform: &Transform) -> Result<Mes
             ));
         }
     }
+    let mut attributes = Vec::new();
+    for spec in &layout.vertex_attributes {
+        attributes.push(spec.gather(AttributeKind::Vertex, vertices.iter().map(|v| &v.extra)));
+    }
+    for spec in &layout.face_attributes {
+        // Each triangle of a polygon's fan carries the polygon's value.
+        let per_triangle = faces
+            .iter()
+            .flat_map(|f| std::iter::repeat_n(&f.extra, f.indices.len().saturating_sub(2)));
+        attributes.push(spec.gather(AttributeKind::Face, per_triangle));
+    }
     let positions = vertices.iter().map(|v| v.position).collect();
     let normals = layout
         .normals
         .then(|| vertices.iter().map(|v| v.normal).collect());
     let uvs = layout.uvs.then(|| vertices.iter().map(|v| v.uv).collect());
-    Mesh::with_uvs(positions, normals, uvs, indices, transform)
+    Mesh::with_attributes(positions, normals, uvs, indices, attributes, transform)
         .map(|m| m.with_source(path))
         .map_err(|e| in_file(path, e))
 }
@@ -411,6 +425,199 @@ fn split_line(message: &str) -> (Option<usize>, String) {
 struct Layout {
     normals: bool,
     uvs: bool,
+    /// The vertex element's attributes.
+    vertex_attributes: Vec<AttributeSpec>,
+    /// The face element's attributes.
+    face_attributes: Vec<AttributeSpec>,
+}
+
+/// A mesh attribute read from PLY properties: its name and, for each channel, the position of
+/// its property among the element's [`extra`](Vertex::extra) values and the property's type.
+#[derive(Debug, PartialEq)]
+struct AttributeSpec {
+    name: String,
+    fields: Vec<(usize, ScalarType)>,
+}
+
+impl AttributeSpec {
+    /// The attribute's values from each element's extra values. Integer properties are
+    /// normalised to [0, 1] (by the type's largest value) and decoded from sRGB, as Mitsuba's
+    /// PLY reader declares them (`Normalized | Gamma`); floating-point ones are taken as they
+    /// are (linear).
+    fn gather<'a>(
+        &self,
+        kind: AttributeKind,
+        extras: impl Iterator<Item = &'a Vec<f32>>,
+    ) -> Attribute {
+        let values = extras
+            .flat_map(|extra| {
+                self.fields
+                    .iter()
+                    .map(move |(i, ty)| decode(extra.get(*i).copied().unwrap_or(0.0), ty))
+            })
+            .collect();
+        Attribute::new(self.name.clone(), kind, self.fields.len(), values)
+    }
+}
+
+/// A PLY attribute value as Mitsuba reads it: an integer type's value normalised by the
+/// type's largest value and decoded from sRGB, a float as it is.
+fn decode(v: f32, ty: &ScalarType) -> f32 {
+    let max = match ty {
+        ScalarType::Float | ScalarType::Double => return v,
+        ScalarType::Char => i8::MAX as f32,
+        ScalarType::UChar => u8::MAX as f32,
+        ScalarType::Short => i16::MAX as f32,
+        ScalarType::UShort => u16::MAX as f32,
+        ScalarType::Int => i32::MAX as f32,
+        ScalarType::UInt => u32::MAX as f32,
+    };
+    let n = (v / max).max(-1.0);
+    crate::texture::srgb_to_linear(n.abs()).copysign(n)
+}
+
+/// Vertex properties the mesh itself uses (the rest may be attributes).
+fn reserved_vertex_property(name: &str) -> bool {
+    matches!(name, "x" | "y" | "z" | "nx" | "ny" | "nz")
+        || UV_NAMES.iter().any(|&(u, v)| name == u || name == v)
+}
+
+/// Face properties the mesh itself uses.
+fn reserved_face_property(name: &str) -> bool {
+    matches!(name, "vertex_indices" | "vertex_index")
+}
+
+/// The last `_x` of a property name: its stem and its one-letter postfix.
+fn split_postfix(name: &str) -> Option<(&str, char)> {
+    let (stem, post) = name.rsplit_once('_')?;
+    let mut chars = post.chars();
+    let c = chars.next()?;
+    chars.next().is_none().then_some((stem, c))
+}
+
+/// The postfix sequences of multi-channel attributes (Mitsuba's): `x y z w`, `r g b a`,
+/// `0 1 2 3`, `1 2 3 4`, one column each.
+const POSTFIXES: [[char; 4]; 4] = [
+    ['x', 'r', '0', '1'],
+    ['y', 'g', '1', '2'],
+    ['z', 'b', '2', '3'],
+    ['w', 'a', '3', '4'],
+];
+
+/// The attributes of one element (`kind`) from its non-reserved scalar properties, `props`
+/// (name and type, in header order: the order of the element's extra values), named as
+/// Mitsuba 3's PLY reader names them:
+///
+/// - `r g b` (or `red green blue`) are `{vertex|face}_color`; an alpha channel (`a`, `alpha`)
+///   is not read (Mitsuba makes a four-channel attribute of it, which none of its lookups can
+///   evaluate);
+/// - consecutive `{stem}_x {stem}_y {stem}_z` (or `_0 _1 _2`, `_1 _2 _3`) are `{prefix}{stem}`,
+///   and `{stem}_r {stem}_g {stem}_b` are `{prefix}{stem}_color`; a lone `{stem}_x` (`_r`,
+///   `_0`, `_1`) is a one-channel `{prefix}{stem}`; other runs (2 or 4 channels) are skipped,
+///   as are properties without a one-letter postfix;
+/// - a property already named with the element's prefix (`vertex_color_r`, `face_weight`, as
+///   Mitsuba's own `write_ply` names attributes) keeps its name: `vertex_color_r _g _b` is
+///   `vertex_color`, `face_weight` a one-channel `face_weight`. Mitsuba 3.9.1 prefixes these
+///   once more (`vertex_vertex_color_color`) or skips them (`face_weight`), so that its own
+///   files do not read back; caustic reads them back.
+fn attribute_specs(kind: AttributeKind, props: &[(&str, ScalarType)]) -> Vec<AttributeSpec> {
+    let prefix = kind.prefix();
+    let mut specs: Vec<AttributeSpec> = Vec::new();
+    let position = |n: &str| props.iter().position(|p| p.0 == n);
+    let mut colour_names: &[&str] = &["r", "g", "b", "a"];
+    let rgb = ["r", "g", "b"].map(position);
+    let rgb = if rgb.iter().all(Option::is_some) {
+        Some(rgb)
+    } else {
+        let long = ["red", "green", "blue"].map(position);
+        long.iter().all(Option::is_some).then(|| {
+            colour_names = &["r", "g", "b", "a", "red", "green", "blue", "alpha"];
+            long
+        })
+    };
+    if let Some(rgb) = rgb {
+        specs.push(AttributeSpec {
+            name: format!("{prefix}color"),
+            fields: rgb
+                .map(|i| {
+                    let i = i.unwrap_or_default();
+                    (i, props[i].1.clone())
+                })
+                .to_vec(),
+        });
+    }
+    let mut stems: Vec<&str> = Vec::new();
+    let push = |specs: &mut Vec<AttributeSpec>, name: String, fields: Vec<(usize, ScalarType)>| {
+        if !specs.iter().any(|s| s.name == name) {
+            specs.push(AttributeSpec { name, fields });
+        }
+    };
+    // The run of `stem_<postfix>` properties from `i` in category `cat`: its length (≤ 4).
+    let run = |i: usize, stem: &str, cat: usize| {
+        let mut n = 1;
+        while n < 4
+            && i + n < props.len()
+            && split_postfix(props[i + n].0) == Some((stem, POSTFIXES[n][cat]))
+        {
+            n += 1;
+        }
+        n
+    };
+    let mut i = 0;
+    while i < props.len() {
+        let (name, _) = props[i];
+        if colour_names.contains(&name) {
+            i += 1;
+            continue;
+        }
+        let split = split_postfix(name);
+        let cat = split.and_then(|(_, c)| POSTFIXES[0].iter().position(|&p| p == c));
+        let field = |k: usize| (i + k, props[i + k].1.clone());
+        if name.starts_with(prefix) {
+            match (split, cat) {
+                (Some((stem, _)), Some(cat)) if run(i, stem, cat) == 3 => {
+                    push(&mut specs, stem.to_string(), (0..3).map(field).collect());
+                    i += 3;
+                }
+                _ => {
+                    push(&mut specs, name.to_string(), vec![field(0)]);
+                    i += 1;
+                }
+            }
+            continue;
+        }
+        let (Some((stem, _)), Some(cat)) = (split, cat) else {
+            i += 1;
+            continue;
+        };
+        let n = run(i, stem, cat);
+        if (n == 1 || n == 3) && !stems.contains(&stem) {
+            let colour = if cat == 1 { "_color" } else { "" };
+            push(
+                &mut specs,
+                format!("{prefix}{stem}{colour}"),
+                (0..n).map(field).collect(),
+            );
+        }
+        stems.push(stem);
+        i += n;
+    }
+    specs
+}
+
+/// The non-reserved scalar properties of `element` (name and type, in header order).
+fn extra_properties(
+    element: &ply_rs_bw::ply::ElementDef,
+    reserved: fn(&str) -> bool,
+) -> Vec<(&str, ScalarType)> {
+    element
+        .properties
+        .values()
+        .filter_map(|p| match &p.data_type {
+            PropertyType::Scalar(s) if !reserved(&p.name) => Some((p.name.as_str(), s.clone())),
+            _ => None,
+        })
+        .collect()
 }
 
 /// The pairs of vertex properties that hold texture coordinates, as Mitsuba names them.
@@ -455,10 +662,29 @@ impl Layout {
                 "face property `{}` holds floating-point numbers; vertex indices must be integers",
                 list.name
             )),
-            PropertyType::List(..) => Ok(Self {
-                normals: normal.iter().all(|&n| n),
-                uvs,
-            }),
+            PropertyType::List(..) => {
+                let vertex_attributes = attribute_specs(
+                    AttributeKind::Vertex,
+                    &extra_properties(vertex, reserved_vertex_property),
+                );
+                let face_attributes = attribute_specs(
+                    AttributeKind::Face,
+                    &extra_properties(face, reserved_face_property),
+                );
+                let count = vertex_attributes.len() + face_attributes.len();
+                if count > MAX_MESH_ATTRIBUTES {
+                    return Err(format!(
+                        "{count} vertex and face attributes: a mesh may have at most \
+                         {MAX_MESH_ATTRIBUTES}"
+                    ));
+                }
+                Ok(Self {
+                    normals: normal.iter().all(|&n| n),
+                    uvs,
+                    vertex_attributes,
+                    face_attributes,
+                })
+            }
             PropertyType::Scalar(_) => Err(format!(
                 "face property `{}` is a single number; it must be a list of vertex indices",
                 list.name
@@ -503,6 +729,9 @@ struct Vertex {
     position: Vec3,
     normal: Vec3,
     uv: Vec2,
+    /// The values of the other scalar properties, in header order (attributes' channels;
+    /// empty, unallocated, for a file without such properties).
+    extra: Vec<f32>,
 }
 
 impl PropertyAccess for Vertex {
@@ -511,10 +740,17 @@ impl PropertyAccess for Vertex {
             position: Vec3::ZERO,
             normal: Vec3::ZERO,
             uv: Vec2::ZERO,
+            extra: Vec::new(),
         }
     }
 
     fn set_property(&mut self, name: &str, property: Property) {
+        if !reserved_vertex_property(name) {
+            if let Some(v) = number(&property) {
+                self.extra.push(v as f32);
+            }
+            return;
+        }
         if let Some(axis) = UV_NAMES
             .iter()
             .find_map(|&(u, v)| (name == u).then_some(0).or((name == v).then_some(1)))
@@ -541,20 +777,29 @@ impl PropertyAccess for Vertex {
     }
 }
 
-/// A PLY face: its vertex indices.
-struct Face(Vec<i64>);
+/// A PLY face: its vertex indices and the values of its other scalar properties (in header
+/// order).
+struct Face {
+    indices: Vec<i64>,
+    extra: Vec<f32>,
+}
 
 impl PropertyAccess for Face {
     fn new() -> Self {
-        Self(Vec::new())
+        Self {
+            indices: Vec::new(),
+            extra: Vec::new(),
+        }
     }
 
     fn set_property(&mut self, name: &str, property: Property) {
-        if matches!(name, "vertex_indices" | "vertex_index") {
+        if reserved_face_property(name) {
             // The header check made this an integer list.
             if let Some(v) = integers(property) {
-                self.0 = v;
+                self.indices = v;
             }
+        } else if let Some(v) = number(&property) {
+            self.extra.push(v as f32);
         }
     }
 }
@@ -963,5 +1208,220 @@ f 5 6 8 7
             .unwrap_err()
             .to_string();
         assert!(e.starts_with(&format!("{}:1: ", path.display())), "{e}");
+    }
+
+    /// A square of two triangles (a quad face split in two) and a third triangle, with vertex
+    /// colours in uchar, a float face weight, a three-channel `foo`, a two-channel `bar` (not
+    /// an attribute) and a property without postfix (skipped). `binary` writes the same data
+    /// little-endian.
+    fn attribute_ply(binary: bool) -> Vec<u8> {
+        let positions = [
+            [0.0f32, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 0.0, 0.0],
+        ];
+        let colours: [[u8; 3]; 5] = [
+            [255, 0, 0],
+            [0, 255, 0],
+            [0, 0, 255],
+            [128, 128, 128],
+            [0, 0, 0],
+        ];
+        let faces: [(&[u32], f32); 2] = [(&[0, 1, 2, 3], 0.25), (&[1, 4, 2], 0.75)];
+        let format = if binary {
+            "binary_little_endian"
+        } else {
+            "ascii"
+        };
+        let mut out = format!(
+            "ply\nformat {format} 1.0\nelement vertex 5\nproperty float x\nproperty float y\n\
+             property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+             property float foo_x\nproperty float foo_y\nproperty float foo_z\n\
+             property float bar_x\nproperty float bar_y\nproperty float confidence\n\
+             element face 2\nproperty list uchar int vertex_indices\nproperty float face_weight\n\
+             end_header\n"
+        )
+        .into_bytes();
+        for (k, (p, c)) in positions.iter().zip(colours).enumerate() {
+            let foo = [k as f32, 10.0 * k as f32, -1.0];
+            if binary {
+                p.iter()
+                    .chain(&foo)
+                    .take(3)
+                    .for_each(|v| out.extend(v.to_le_bytes()));
+                out.extend(c);
+                foo.iter()
+                    .chain(&[7.0, 8.0, 9.0])
+                    .for_each(|v| out.extend(v.to_le_bytes()));
+            } else {
+                let line = format!(
+                    "{} {} {} {} {} {} {} {} {} 7 8 9\n",
+                    p[0], p[1], p[2], c[0], c[1], c[2], foo[0], foo[1], foo[2]
+                );
+                out.extend(line.into_bytes());
+            }
+        }
+        for (f, w) in faces {
+            if binary {
+                out.push(f.len() as u8);
+                f.iter().for_each(|&i| out.extend((i as i32).to_le_bytes()));
+                out.extend(w.to_le_bytes());
+            } else {
+                let idx: Vec<String> = f.iter().map(|i| i.to_string()).collect();
+                out.extend(format!("{} {} {w}\n", f.len(), idx.join(" ")).into_bytes());
+            }
+        }
+        out
+    }
+
+    /// The attribute called `name` of the mesh's triangle hit by a ray down the z axis at
+    /// `(x, y)`.
+    fn attribute_at(mesh: &Mesh, name: &str, x: f32, y: f32) -> [f32; 3] {
+        let ray = Ray::new(Vec3::new(x, y, 1.0), -Vec3::Z);
+        let hit = mesh
+            .intersect(&ray, f32::INFINITY)
+            .expect("the ray meets the mesh");
+        let index = mesh.attribute_index(name).expect("the attribute exists");
+        mesh.eval_attribute(index, &hit.prim)
+    }
+
+    #[test]
+    fn ply_vertex_and_face_attributes_in_ascii_and_binary() {
+        let dir = TempDir::new("ply-attributes");
+        let grey = crate::texture::srgb_to_linear(128.0 / 255.0);
+        assert!((grey - 0.215_861).abs() < 1e-5);
+        for binary in [false, true] {
+            let path = dir.write("attributes.ply", &attribute_ply(binary));
+            let mesh = load_ply(&path, &Transform::IDENTITY).unwrap();
+            assert_eq!(mesh.triangle_count(), 3);
+            let names: Vec<(&str, AttributeKind, usize)> = mesh
+                .attributes()
+                .iter()
+                .map(|a| (a.name.as_str(), a.kind, a.channels))
+                .collect();
+            assert_eq!(
+                names,
+                [
+                    ("vertex_color", AttributeKind::Vertex, 3),
+                    ("vertex_foo", AttributeKind::Vertex, 3),
+                    ("face_weight", AttributeKind::Face, 1),
+                ],
+                "binary: {binary}"
+            );
+            let colour = &mesh.attributes()[0];
+            assert_eq!(colour.get(0), [1.0, 0.0, 0.0]);
+            assert_eq!(colour.get(2), [0.0, 0.0, 1.0]);
+            assert_eq!(colour.get(3), [grey; 3]);
+            assert_eq!(mesh.attributes()[1].get(4), [4.0, 40.0, -1.0]);
+
+            // Interpolation at a known point of the triangle (1,0,0), (2,0,0), (1,1,0): the
+            // barycentric weights of (1.25, 0.5) are 0.25 (vertex 1), 0.25 (vertex 4) and 0.5
+            // (vertex 2).
+            let c = attribute_at(&mesh, "vertex_color", 1.25, 0.5);
+            let expected = [0.0, 0.25, 0.5];
+            for (got, want) in c.iter().zip(expected) {
+                assert!((got - want).abs() < 1e-5, "{c:?}");
+            }
+            let foo = attribute_at(&mesh, "vertex_foo", 1.25, 0.5);
+            let want = [
+                0.25 * 1.0 + 0.25 * 4.0 + 0.5 * 2.0,
+                10.0 * (0.25 + 1.0 + 1.0),
+                -1.0,
+            ];
+            for (got, want) in foo.iter().zip(want) {
+                assert!((got - want).abs() < 1e-4, "{foo:?}");
+            }
+            // A face's value on each triangle of it, whatever the tree's order.
+            assert_eq!(attribute_at(&mesh, "face_weight", 0.7, 0.2), [0.25; 3]);
+            assert_eq!(attribute_at(&mesh, "face_weight", 0.2, 0.7), [0.25; 3]);
+            assert_eq!(attribute_at(&mesh, "face_weight", 1.2, 0.3), [0.75; 3]);
+            assert_eq!(mesh.attribute_index("vertex_bar"), None);
+            assert_eq!(mesh.attribute_index("vertex_confidence"), None);
+        }
+    }
+
+    #[test]
+    fn ply_attribute_names_follow_mitsuba() {
+        let f = ScalarType::Float;
+        let specs = |kind, names: &[&str]| -> Vec<(String, usize)> {
+            let props: Vec<(&str, ScalarType)> = names.iter().map(|n| (*n, f.clone())).collect();
+            attribute_specs(kind, &props)
+                .into_iter()
+                .map(|s| (s.name, s.fields.len()))
+                .collect()
+        };
+        let v = AttributeKind::Vertex;
+        let owned = |x: &[(&str, usize)]| -> Vec<(String, usize)> {
+            x.iter().map(|(n, c)| (n.to_string(), *c)).collect()
+        };
+        assert_eq!(
+            specs(v, &["r", "g", "b", "a"]),
+            owned(&[("vertex_color", 3)])
+        );
+        assert_eq!(
+            specs(v, &["red", "green", "blue"]),
+            owned(&[("vertex_color", 3)])
+        );
+        assert_eq!(
+            specs(
+                AttributeKind::Face,
+                &["w_r", "w_g", "w_b", "q_1", "t_0", "t_1", "t_2"]
+            ),
+            owned(&[("face_w_color", 3), ("face_q", 1), ("face_t", 3)])
+        );
+        // Two or four channels, no postfix, a long postfix, a repeated stem: skipped.
+        assert_eq!(
+            specs(
+                v,
+                &[
+                    "p_x", "p_y", "s_x", "s_y", "s_z", "s_w", "plain", "n_xx", "p_x"
+                ]
+            ),
+            owned(&[])
+        );
+        // Mitsuba's own write_ply names.
+        assert_eq!(
+            specs(
+                v,
+                &[
+                    "vertex_color_r",
+                    "vertex_color_g",
+                    "vertex_color_b",
+                    "vertex_w"
+                ]
+            ),
+            owned(&[("vertex_color", 3), ("vertex_w", 1)])
+        );
+    }
+
+    #[test]
+    fn ply_integer_attributes_are_normalised_and_decoded_from_srgb() {
+        assert_eq!(decode(255.0, &ScalarType::UChar), 1.0);
+        assert_eq!(decode(0.0, &ScalarType::UChar), 0.0);
+        // Mitsuba 3.9.1 reads a ushort 32768 as 0.2140 (sRGB 0.5).
+        assert!((decode(32768.0, &ScalarType::UShort) - 0.214_048).abs() < 1e-5);
+        assert_eq!(decode(3.5, &ScalarType::Float), 3.5);
+        assert_eq!(decode(-127.0, &ScalarType::Char), -1.0);
+    }
+
+    #[test]
+    fn ply_attribute_errors_name_the_file() {
+        let dir = TempDir::new("ply-attribute-errors");
+        let many: String = (0..=MAX_MESH_ATTRIBUTES)
+            .map(|k| format!("property float a{k}_x\n"))
+            .collect();
+        let header = format!(
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+             property float z\n{many}element face 1\nproperty list uchar uint vertex_index\nend_header\n"
+        );
+        let zeros = vec!["0"; MAX_MESH_ATTRIBUTES + 1].join(" ");
+        let body = format!("0 0 0 {zeros}\n1 0 0 {zeros}\n0 1 0 {zeros}\n3 0 1 2\n");
+        let path = dir.write("many.ply", format!("{header}{body}").as_bytes());
+        let e = load_ply(&path, &Transform::IDENTITY)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a mesh may have at most 16"), "{e}");
     }
 }

@@ -21,7 +21,7 @@
 //! [`MAX_VERTICES`] and [`MAX_TRIANGLES`] before anything is allocated, and the arrays are
 //! read as far as the stream really goes, so a header that lies costs nothing.
 
-use crate::geometry::shape::{Mesh, MeshError};
+use crate::geometry::shape::{Attribute, AttributeKind, Mesh, MeshError};
 use crate::geometry::{Transform, Vec3};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -80,8 +80,8 @@ pub fn read_serialized(path: &Path, shape_index: u32) -> Result<SerializedMesh, 
 }
 
 /// Mesh `shape_index` of the serialized file `path`, placed by `transform`, as a [`Mesh`] (its
-/// normals kept unless the file asks for face normals; texture coordinates and colours are
-/// not used yet).
+/// normals kept unless the file asks for face normals; vertex colours as the attribute
+/// `vertex_color`, as Mitsuba's `serialized` makes them; texture coordinates not used yet).
 pub fn load_serialized(
     path: &Path,
     shape_index: u32,
@@ -89,10 +89,24 @@ pub fn load_serialized(
 ) -> Result<Mesh, MeshError> {
     let m = read_serialized(path, shape_index)?;
     let normals = if m.face_normals { None } else { m.normals };
-    Mesh::new(m.positions, normals, m.indices, transform).map_err(|e| MeshError::InFile {
-        path: PathBuf::from(path),
-        source: Box::new(e),
-    })
+    let attributes = m
+        .colors
+        .map(|c| {
+            let values = c.iter().flat_map(|c| c.to_array()).collect();
+            vec![Attribute::new(
+                "vertex_color",
+                AttributeKind::Vertex,
+                3,
+                values,
+            )]
+        })
+        .unwrap_or_default();
+    Mesh::with_attributes(m.positions, normals, None, m.indices, attributes, transform).map_err(
+        |e| MeshError::InFile {
+            path: PathBuf::from(path),
+            source: Box::new(e),
+        },
+    )
 }
 
 /// [`read_serialized`] over the file's bytes; the error says what is wrong.

@@ -6,6 +6,7 @@
 //! depends only on the edge's two (transformed) vertices, so two triangles sharing an edge agree
 //! on which side of it a ray passes, and no ray slips between them.
 
+use super::attributes::{Attribute, AttributeKind};
 use crate::geometry::bvh::Bvh;
 use crate::geometry::{Aabb, Hit, Prim, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 use glam::Mat3A;
@@ -86,6 +87,14 @@ pub enum MeshError {
         /// `position`, `normal` or `texture coordinate`.
         what: &'static str,
     },
+    /// A mesh attribute is malformed (see the message).
+    #[error("attribute `{name}`: {message}")]
+    Attribute {
+        /// The attribute's name.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
     /// More vertices than 32-bit indices can address.
     #[error("{vertices} vertices: at most 2^32 - 1 are supported")]
     TooLarge {
@@ -109,6 +118,8 @@ struct MeshData {
     normals: Option<Vec<Vec3>>,
     /// Per-vertex texture coordinates, if the input had them.
     uvs: Option<Vec<Vec2>>,
+    /// Named per-vertex and per-face values (face ones in tree order).
+    attributes: Vec<Attribute>,
     /// Whether the transform mirrored the mesh, so that [`Mesh::new`] swapped each triangle's
     /// corners 1 and 2: the fallback parameterisation of a mesh without texture coordinates
     /// is in the input's corner order.
@@ -159,6 +170,20 @@ impl Mesh {
         indices: Vec<[u32; 3]>,
         transform: &Transform,
     ) -> Result<Mesh, MeshError> {
+        Self::with_attributes(positions, normals, uvs, indices, Vec::new(), transform)
+    }
+
+    /// [`Mesh::with_uvs`] with named attributes: a vertex attribute has one value per
+    /// position, a face attribute one per triangle of `indices`; each has 1 or 3 channels, a
+    /// name that begins with `vertex_` or `face_` as its kind, and finite values.
+    pub fn with_attributes(
+        positions: Vec<Vec3>,
+        normals: Option<Vec<Vec3>>,
+        uvs: Option<Vec<Vec2>>,
+        indices: Vec<[u32; 3]>,
+        attributes: Vec<Attribute>,
+        transform: &Transform,
+    ) -> Result<Mesh, MeshError> {
         let vertices = positions.len();
         if u32::try_from(vertices).is_err() {
             return Err(MeshError::TooLarge { vertices });
@@ -200,6 +225,7 @@ impl Mesh {
                 });
             }
         }
+        check_attributes(&attributes, vertices, indices.len())?;
         for (triangle, tri) in indices.iter().enumerate() {
             if let Some(&index) = tri.iter().find(|&&i| i as usize >= vertices) {
                 return Err(MeshError::IndexOutOfRange {
@@ -241,11 +267,29 @@ impl Mesh {
         let bvh = Bvh::build(&boxes, MAX_LEAF);
         let indices: Vec<[u32; 3]> = bvh.order().iter().map(|&i| indices[i as usize]).collect();
         let corners = indices.iter().map(corners_of).collect();
+        let attributes = attributes
+            .into_iter()
+            .map(|a| match a.kind {
+                AttributeKind::Vertex => a,
+                AttributeKind::Face => {
+                    let values = bvh
+                        .order()
+                        .iter()
+                        .flat_map(|&i| {
+                            let i = i as usize * a.channels;
+                            a.values[i..i + a.channels].iter().copied()
+                        })
+                        .collect();
+                    Attribute { values, ..a }
+                }
+            })
+            .collect();
         Ok(Mesh {
             data: Arc::new(MeshData {
                 positions,
                 normals,
                 uvs,
+                attributes,
                 mirrored,
                 indices,
                 corners,
@@ -285,6 +329,25 @@ impl Mesh {
     /// Per-vertex texture coordinates, if given.
     pub fn uvs(&self) -> Option<&[Vec2]> {
         self.data.uvs.as_deref()
+    }
+
+    /// The named attributes (a face attribute's values in the order of the mesh's tree).
+    pub fn attributes(&self) -> &[Attribute] {
+        &self.data.attributes
+    }
+
+    /// The index in [`Mesh::attributes`] of the attribute called `name`, if there is one.
+    pub fn attribute_index(&self, name: &str) -> Option<usize> {
+        self.data.attributes.iter().position(|a| a.name == name)
+    }
+
+    /// Attribute `index` at a hit `prim` on this mesh, as three channels (a one-channel
+    /// attribute repeated): a vertex attribute interpolated with the hit's barycentric
+    /// weights, a face attribute the value of the triangle hit (Mitsuba's `eval_attribute`).
+    #[inline]
+    pub fn eval_attribute(&self, index: usize, prim: &Prim) -> [f32; 3] {
+        let d = &*self.data;
+        d.attributes[index].eval(d.indices[prim.index as usize], prim)
     }
 
     /// Vertex indices of each triangle, in the order of the mesh's tree, wound
@@ -507,6 +570,7 @@ impl PartialEq for Mesh {
             || (self.data.positions == other.data.positions
                 && self.data.normals == other.data.normals
                 && self.data.uvs == other.data.uvs
+                && self.data.attributes == other.data.attributes
                 && self.data.indices == other.data.indices)
     }
 }
@@ -519,9 +583,67 @@ impl fmt::Debug for Mesh {
             .field("vertices", &self.data.positions.len())
             .field("normals", &self.data.normals.is_some())
             .field("uvs", &self.data.uvs.is_some())
+            .field(
+                "attributes",
+                &self
+                    .data
+                    .attributes
+                    .iter()
+                    .map(|a| &a.name)
+                    .collect::<Vec<_>>(),
+            )
             .field("bounds", &self.data.bounds)
             .finish()
     }
+}
+
+/// Checks attributes against a mesh of `vertices` vertices and `triangles` triangles.
+fn check_attributes(
+    attributes: &[Attribute],
+    vertices: usize,
+    triangles: usize,
+) -> Result<(), MeshError> {
+    for (k, a) in attributes.iter().enumerate() {
+        let fail = |message: String| MeshError::Attribute {
+            name: a.name.clone(),
+            message,
+        };
+        if !a.name.starts_with(a.kind.prefix()) {
+            return Err(fail(format!(
+                "a {} attribute's name must begin with `{}`",
+                a.kind.noun(),
+                a.kind.prefix()
+            )));
+        }
+        if attributes[..k].iter().any(|b| b.name == a.name) {
+            return Err(fail("given twice".into()));
+        }
+        if a.channels != 1 && a.channels != 3 {
+            return Err(fail(format!(
+                "{} channels: an attribute has 1 or 3",
+                a.channels
+            )));
+        }
+        let (count, what) = match a.kind {
+            AttributeKind::Vertex => (vertices, "vertices"),
+            AttributeKind::Face => (triangles, "triangles"),
+        };
+        if a.values.len() != count * a.channels {
+            return Err(fail(format!(
+                "{} values for {count} {what} of {} channel(s)",
+                a.values.len(),
+                a.channels
+            )));
+        }
+        if let Some(i) = a.values.iter().position(|v| !v.is_finite()) {
+            return Err(fail(format!(
+                "{} {} has a non-finite value",
+                a.kind.noun(),
+                i / a.channels
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Smooth vertex normals for a mesh that has none, as Mitsuba computes them
@@ -1042,6 +1164,90 @@ mod tests {
             e.to_string(),
             "triangle 0 refers to vertex 7, but there are only 3 vertices"
         );
+    }
+
+    #[test]
+    fn attributes_are_checked() {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+        let id = &Transform::IDENTITY;
+        let with = |a: Attribute| {
+            Mesh::with_attributes(p.clone(), None, None, vec![[0, 1, 2]], vec![a], id)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        };
+        let v = AttributeKind::Vertex;
+        assert_eq!(with(Attribute::new("vertex_w", v, 1, vec![1.0; 3])), Ok(()));
+        let errors = [
+            (
+                Attribute::new("w", v, 1, vec![1.0; 3]),
+                "must begin with `vertex_`",
+            ),
+            (
+                Attribute::new("face_w", v, 1, vec![1.0; 3]),
+                "must begin with `vertex_`",
+            ),
+            (Attribute::new("vertex_w", v, 2, vec![1.0; 6]), "2 channels"),
+            (
+                Attribute::new("vertex_w", v, 3, vec![1.0; 3]),
+                "3 values for 3 vertices",
+            ),
+            (
+                Attribute::new("face_w", AttributeKind::Face, 1, vec![1.0; 3]),
+                "3 values for 1 triangles",
+            ),
+            (
+                Attribute::new("vertex_w", v, 1, vec![1.0, f32::NAN, 0.0]),
+                "vertex 1 has a non-finite value",
+            ),
+        ];
+        for (a, want) in errors {
+            let e = with(a).unwrap_err();
+            assert!(e.contains(want), "expected `{want}` in {e}");
+        }
+        let twice = vec![Attribute::new("vertex_w", v, 1, vec![1.0; 3]); 2];
+        let e = Mesh::with_attributes(p, None, None, vec![[0, 1, 2]], twice, id).unwrap_err();
+        assert_eq!(e.to_string(), "attribute `vertex_w`: given twice");
+    }
+
+    #[test]
+    fn attributes_follow_triangles_through_the_tree_and_mirroring() {
+        // A row of triangles, each with its face index as its face value and its vertices'
+        // x as a vertex value, under a mirroring transform (which swaps corners 1 and 2).
+        let n = 40;
+        let mut positions = Vec::new();
+        let mut indices = Vec::new();
+        for k in 0..n {
+            let x = 2.0 * k as f32;
+            let base = positions.len() as u32;
+            positions.extend([
+                Vec3::new(x, 0.0, 0.0),
+                Vec3::new(x + 1.0, 0.0, 0.0),
+                Vec3::new(x, 1.0, 0.0),
+            ]);
+            indices.push([base, base + 1, base + 2]);
+        }
+        let xs: Vec<f32> = positions.iter().map(|p| p.x).collect();
+        let faces: Vec<f32> = (0..n).map(|k| k as f32).collect();
+        let attributes = vec![
+            Attribute::new("vertex_x", AttributeKind::Vertex, 1, xs),
+            Attribute::new("face_k", AttributeKind::Face, 1, faces),
+        ];
+        let mirror =
+            Transform::from_srt(Vec3::new(-1.0, 1.0, 1.0), Vec3::ZERO, Vec3::ZERO).unwrap();
+        let m = Mesh::with_attributes(positions, None, None, indices, attributes, &mirror).unwrap();
+        let (vx, fk) = (
+            m.attribute_index("vertex_x").unwrap(),
+            m.attribute_index("face_k").unwrap(),
+        );
+        for k in 0..n {
+            // The input point (x, 0.5) of triangle k, mirrored to (-x, 0.5).
+            let x = 2.0 * k as f32 + 0.25;
+            let ray = Ray::new(Vec3::new(-x, 0.5, 1.0), -Vec3::Z);
+            let hit = m.intersect(&ray, f32::INFINITY).unwrap();
+            assert_eq!(m.eval_attribute(fk, &hit.prim), [k as f32; 3]);
+            let got = m.eval_attribute(vx, &hit.prim)[0];
+            assert!((got - x).abs() < 1e-4, "triangle {k}: {got} for {x}");
+        }
     }
 
     #[test]

@@ -5,6 +5,7 @@
 //! cylinder, cone, rectangle and disk are canonical shapes placed by a [`Transform`].
 
 mod area;
+mod attributes;
 mod cone;
 mod cuboid;
 mod cylinder;
@@ -19,6 +20,7 @@ mod surface_tests;
 #[cfg(test)]
 mod tests;
 
+pub use attributes::{Attribute, AttributeKind};
 pub use cone::Cone;
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
