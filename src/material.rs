@@ -188,18 +188,18 @@ impl Material {
         match self {
             Material::Classic(m) if mask.contains(Lobes::DIFFUSE_REFLECTION) => m.eval(wo, wi),
             Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
-                d.eval(wo, wi, ctx.uv)
+                d.eval(wo, wi, ctx.at)
             }
             Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
-                c.eval(wo, wi, ctx.uv)
+                c.eval(wo, wi, ctx.at)
             }
-            Material::RoughDielectric(d) => d.eval(wo, wi, mask, ctx.mode, ctx.uv),
+            Material::RoughDielectric(d) => d.eval(wo, wi, mask, ctx.mode, ctx.at),
             Material::Plastic(p) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
-                p.eval(wo, wi, ctx.uv)
+                p.eval(wo, wi, ctx.at)
             }
-            Material::RoughPlastic(p) => p.eval(wo, wi, mask, ctx.uv),
+            Material::RoughPlastic(p) => p.eval(wo, wi, mask, ctx.at),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.eval(wo, wi, ctx.mode, ctx.uv)
+                p.eval(wo, wi, ctx.mode, ctx.at)
             }
             Material::Blend(b) => b.eval(wo, wi, ctx),
             Material::Mask(m) => m.eval(wo, wi, ctx),
@@ -225,13 +225,13 @@ impl Material {
             Material::Classic(m) => m.pdf(wo, wi, mask),
             Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => d.pdf(wo, wi),
             Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
-                c.pdf(wo, wi, ctx.uv)
+                c.pdf(wo, wi, ctx.at)
             }
-            Material::RoughDielectric(d) => d.pdf(wo, wi, mask, ctx.uv),
+            Material::RoughDielectric(d) => d.pdf(wo, wi, mask, ctx.at),
             Material::Plastic(p) => p.pdf(wo, wi, mask),
             Material::RoughPlastic(p) => p.pdf(wo, wi, mask),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.pdf(wo, wi, ctx.uv)
+                p.pdf(wo, wi, ctx.at)
             }
             Material::Blend(b) => b.pdf(wo, wi, ctx),
             Material::Mask(m) => m.pdf(wo, wi, ctx),
@@ -264,21 +264,21 @@ impl Material {
         match self {
             Material::Classic(m) => m.sample(wo, u_lobe, u, mask, ctx.mode),
             Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
-                d.sample(wo, u, ctx.uv)
+                d.sample(wo, u, ctx.at)
             }
-            Material::Dielectric(d) => d.sample(wo, u_lobe, mask, ctx.mode, ctx.uv),
+            Material::Dielectric(d) => d.sample(wo, u_lobe, mask, ctx.mode, ctx.at),
             Material::Conductor(c) if mask.contains(Lobes::DELTA_REFLECTION) => {
-                c.sample(wo, ctx.uv)
+                c.sample(wo, ctx.at)
             }
             Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
-                c.sample(wo, u, ctx.uv)
+                c.sample(wo, u, ctx.at)
             }
-            Material::RoughDielectric(d) => d.sample(wo, u_lobe, u, mask, ctx.mode, ctx.uv),
-            Material::Plastic(p) => p.sample(wo, u_lobe, u, mask, ctx.uv),
-            Material::RoughPlastic(p) => p.sample(wo, u_lobe, u, mask, ctx.uv),
-            Material::ThinDielectric(t) => t.sample(wo, u_lobe, mask, ctx.uv),
+            Material::RoughDielectric(d) => d.sample(wo, u_lobe, u, mask, ctx.mode, ctx.at),
+            Material::Plastic(p) => p.sample(wo, u_lobe, u, mask, ctx.at),
+            Material::RoughPlastic(p) => p.sample(wo, u_lobe, u, mask, ctx.at),
+            Material::ThinDielectric(t) => t.sample(wo, u_lobe, mask, ctx.at),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.sample(wo, u_lobe, u, ctx.mode, ctx.uv)
+                p.sample(wo, u_lobe, u, ctx.mode, ctx.at)
             }
             Material::Blend(b) => b.sample(wo, u_lobe, u, ctx),
             Material::Mask(m) => m.sample(wo, u_lobe, u, ctx),
@@ -307,10 +307,10 @@ impl Material {
         }
         let pair = match self {
             Material::Classic(m) => m.branches(wo, ctx.mode),
-            Material::Dielectric(d) => d.branches(wo, ctx.mode, ctx.uv),
-            Material::Conductor(c) => c.branches(wo, ctx.uv),
-            Material::ThinDielectric(t) => t.branches(wo, ctx.uv),
-            Material::Plastic(p) => [p.branch(wo, ctx.uv), None],
+            Material::Dielectric(d) => d.branches(wo, ctx.mode, ctx.at),
+            Material::Conductor(c) => c.branches(wo, ctx.at),
+            Material::ThinDielectric(t) => t.branches(wo, ctx.at),
+            Material::Plastic(p) => [p.branch(wo, ctx.at), None],
             Material::Blend(b) => return b.branches(wo, ctx),
             Material::Mask(m) => return m.branches(wo, ctx),
             Material::TwoSided(t) => {

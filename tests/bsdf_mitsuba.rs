@@ -188,7 +188,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                     mode,
                     mask: Lobes::ALL,
                     back_side,
-                    uv: uv_of(e),
+                    at: uv_of(e).into(),
                     surface,
                 };
                 let ours = material.eval(wo, wi, ctx) * cos;
@@ -206,7 +206,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             }
             let ctx = BsdfContext {
                 back_side,
-                uv: uv_of(e),
+                at: uv_of(e).into(),
                 surface,
                 ..BsdfContext::RADIANCE
             };
@@ -235,7 +235,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                 mode,
                 mask: Lobes::ALL,
                 back_side,
-                uv: uv_of(s),
+                at: uv_of(s).into(),
                 surface,
             };
             let u_lobe = s["u_lobe"].as_f64().unwrap() as f32;

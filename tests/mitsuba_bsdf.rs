@@ -9,13 +9,13 @@ use caustic::texture::{ColorValue, ScalarValue};
 /// A constant parameter's value.
 fn rgb_of(v: &ColorValue) -> Rgb {
     assert!(!v.is_textured());
-    v.eval(Vec2::ZERO)
+    v.eval(Vec2::ZERO.into())
 }
 
 /// A constant scalar parameter's value.
 fn num_of(v: &ScalarValue) -> f32 {
     assert!(!v.is_textured());
-    v.eval(Vec2::ZERO)
+    v.eval(Vec2::ZERO.into())
 }
 use caustic::io::SceneError;
 use caustic::io::mitsuba::parse;

@@ -110,14 +110,14 @@ fn textures_agree_with_mitsuba() {
             let uv = floats(uv);
             let uv = Vec2::new(uv[0], uv[1]);
             let theirs = rgb(colour);
-            let ours = texture.eval_rgb(uv);
+            let ours = texture.eval_rgb(uv.into());
             for c in 0..3 {
                 assert!(
                     (ours[c] - theirs[c]).abs() <= bound(tolerance, theirs[c]),
                     "{what} at {uv}: caustic {ours}, Mitsuba {theirs}"
                 );
             }
-            let ours = texture.eval_scalar(uv);
+            let ours = texture.eval_scalar(uv.into());
             assert!(
                 (ours - scalar).abs() <= bound(tolerance, scalar),
                 "{what} at {uv}: scalar caustic {ours}, Mitsuba {scalar}"

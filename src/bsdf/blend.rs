@@ -29,7 +29,7 @@ impl Blend {
     /// The weight at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
     fn w(&self, ctx: BsdfContext) -> f32 {
-        self.weight.eval(ctx.uv).clamp(0.0, 1.0)
+        self.weight.eval(ctx.at).clamp(0.0, 1.0)
     }
 
     /// `f(wo, wi)`.

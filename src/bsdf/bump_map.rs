@@ -38,7 +38,7 @@ impl BumpMap {
     /// The bent normal at the hit, in the local frame (not normalised).
     #[inline]
     pub fn perturbation(&self, ctx: BsdfContext) -> Vec3 {
-        let slope = self.heights.eval_scalar_grad(ctx.uv) * self.scale;
+        let slope = self.heights.eval_scalar_grad(ctx.at) * self.scale;
         let s = ctx.surface;
         let dpdu = Vec3::new(s.dpdu.x, s.dpdu.y, slope.x);
         let dpdv = Vec3::new(s.dpdv.x, s.dpdv.y, slope.y);
@@ -100,12 +100,12 @@ mod tests {
             }),
             2.0,
         );
-        let uv = Vec2::new(0.3, 0.55);
+        let at = crate::texture::TexPoint::from(Vec2::new(0.3, 0.55));
         let ctx = BsdfContext {
-            uv,
+            at,
             ..BsdfContext::RADIANCE
         };
-        let g = b.heights.eval_scalar_grad(uv) * 2.0;
+        let g = b.heights.eval_scalar_grad(at) * 2.0;
         assert!(g.length() > 0.01, "{g}");
         // On a flat unit frame: the height field's normal (−∂h/∂u, −∂h/∂v, 1).
         let n = b.perturbation(ctx);
@@ -144,13 +144,13 @@ mod tests {
             reflectance: Rgb::splat(0.8).into(),
             two_sided: true,
         });
-        for (material, uv) in [
+        for (material, at) in [
             (plastic, Vec2::new(0.3, 0.55)),
             (diffuse, Vec2::new(0.7, 0.2)),
         ] {
             let m = Material::BumpMap(Box::new(bumped(material, 4.0)));
             let ctx = BsdfContext {
-                uv,
+                at: at.into(),
                 ..BsdfContext::RADIANCE
             };
             assert!(

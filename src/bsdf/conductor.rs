@@ -5,9 +5,9 @@
 use super::dielectric::DeltaBranch;
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
-use crate::texture::ColorValue;
+use crate::texture::{ColorValue, TexPoint};
 
 /// Smooth conductor.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,23 +39,23 @@ impl Conductor {
 
     /// The reflectance at `cos θ`.
     #[inline]
-    pub fn reflectance_at(&self, cos: f32, uv: Vec2) -> Rgb {
-        let tint = self.reflectance.eval(uv);
+    pub fn reflectance_at(&self, cos: f32, at: TexPoint) -> Rgb {
+        let tint = self.reflectance.eval(at);
         match &self.complex_ior {
             None => tint,
-            Some((eta, k)) => tint * fresnel_conductor(cos, eta.eval(uv), k.eval(uv)),
+            Some((eta, k)) => tint * fresnel_conductor(cos, eta.eval(at), k.eval(at)),
         }
     }
 
     /// The mirror direction.
     #[inline]
-    pub fn sample(&self, wo: Vec3, uv: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, at: TexPoint) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
         Some(BsdfSample {
             wi: reflect_local(wo),
-            weight: self.reflectance_at(wo.z, uv),
+            weight: self.reflectance_at(wo.z, at),
             pdf: 1.0,
             lobe: Lobes::DELTA_REFLECTION,
             eta: 1.0,
@@ -63,8 +63,8 @@ impl Conductor {
     }
 
     /// The mirror direction with its weight.
-    pub fn branches(&self, wo: Vec3, uv: Vec2) -> [Option<DeltaBranch>; 2] {
-        let mirrored = self.sample(wo, uv).map(|s| DeltaBranch {
+    pub fn branches(&self, wo: Vec3, at: TexPoint) -> [Option<DeltaBranch>; 2] {
+        let mirrored = self.sample(wo, at).map(|s| DeltaBranch {
             wi: s.wi,
             weight: s.weight,
             lobe: s.lobe,

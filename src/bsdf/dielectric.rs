@@ -4,9 +4,9 @@
 pub use super::DeltaBranch;
 use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::optics::fresnel_dielectric;
-use crate::texture::ColorValue;
+use crate::texture::{ColorValue, TexPoint};
 
 /// Smooth dielectric interface.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,7 +68,7 @@ impl Dielectric {
         u_lobe: f32,
         mask: Lobes,
         mode: TransportMode,
-        uv: Vec2,
+        at: TexPoint,
     ) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
@@ -78,7 +78,7 @@ impl Dielectric {
         let transmit = mask.contains(Lobes::DELTA_TRANSMISSION);
         let reflected = |weight: f32, pdf: f32| BsdfSample {
             wi: reflect_local(wo),
-            weight: self.specular_reflectance.eval(uv) * weight,
+            weight: self.specular_reflectance.eval(at) * weight,
             pdf,
             lobe: Lobes::DELTA_REFLECTION,
             eta: 1.0,
@@ -87,7 +87,7 @@ impl Dielectric {
             let (wi, etap) = refract_local(wo, self.eta())?;
             Some(BsdfSample {
                 wi,
-                weight: self.specular_transmittance.eval(uv)
+                weight: self.specular_transmittance.eval(at)
                     * (weight * Self::transmission_scale(etap, mode)),
                 pdf,
                 lobe: Lobes::DELTA_TRANSMISSION,
@@ -104,19 +104,24 @@ impl Dielectric {
     }
 
     /// Both directions with their Fresnel weights (one under total internal reflection).
-    pub fn branches(&self, wo: Vec3, mode: TransportMode, uv: Vec2) -> [Option<DeltaBranch>; 2] {
+    pub fn branches(
+        &self,
+        wo: Vec3,
+        mode: TransportMode,
+        at: TexPoint,
+    ) -> [Option<DeltaBranch>; 2] {
         if wo.z == 0.0 {
             return [None, None];
         }
         let f = self.fresnel(wo);
         let reflected = DeltaBranch {
             wi: reflect_local(wo),
-            weight: self.specular_reflectance.eval(uv) * f,
+            weight: self.specular_reflectance.eval(at) * f,
             lobe: Lobes::DELTA_REFLECTION,
         };
         let refracted = refract_local(wo, self.eta()).map(|(wi, etap)| DeltaBranch {
             wi,
-            weight: self.specular_transmittance.eval(uv)
+            weight: self.specular_transmittance.eval(at)
                 * ((1.0 - f) * Self::transmission_scale(etap, mode)),
             lobe: Lobes::DELTA_TRANSMISSION,
         });
@@ -148,7 +153,7 @@ mod tests {
                 let t = theta.to_radians();
                 let wo = Vec3::new(t.sin(), 0.0, side * t.cos());
                 let total: Rgb = g
-                    .branches(wo, TransportMode::Importance, Vec2::ZERO)
+                    .branches(wo, TransportMode::Importance, TexPoint::ZERO)
                     .iter()
                     .flatten()
                     .map(|b| b.weight)
@@ -172,7 +177,7 @@ mod tests {
                 0.5,
                 Lobes::ALL,
                 TransportMode::Radiance,
-                Vec2::ZERO,
+                TexPoint::ZERO,
             )
             .unwrap();
         assert_eq!(s.lobe, Lobes::DELTA_TRANSMISSION);
@@ -185,7 +190,7 @@ mod tests {
                 0.01,
                 Lobes::ALL,
                 TransportMode::Radiance,
-                Vec2::ZERO,
+                TexPoint::ZERO,
             )
             .unwrap();
         assert_eq!(r.lobe, Lobes::DELTA_REFLECTION);
@@ -202,7 +207,7 @@ mod tests {
                 0.5,
                 Lobes::ALL,
                 TransportMode::Radiance,
-                Vec2::ZERO,
+                TexPoint::ZERO,
             )
             .unwrap();
         let imp = tinted
@@ -211,7 +216,7 @@ mod tests {
                 0.5,
                 Lobes::ALL,
                 TransportMode::Importance,
-                Vec2::ZERO,
+                TexPoint::ZERO,
             )
             .unwrap();
         assert!((rad.weight.x - 0.6 / 2.25).abs() < 1e-6);
@@ -228,7 +233,7 @@ mod tests {
         let reflected = (0..n)
             .filter(|i| {
                 let u = (*i as f32 + 0.5) / n as f32;
-                g.sample(wo, u, Lobes::ALL, TransportMode::Radiance, Vec2::ZERO)
+                g.sample(wo, u, Lobes::ALL, TransportMode::Radiance, TexPoint::ZERO)
                     .unwrap()
                     .lobe
                     == Lobes::DELTA_REFLECTION

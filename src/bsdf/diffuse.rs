@@ -3,9 +3,9 @@
 
 use super::{BsdfSample, Lobes, cos_theta};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
-use crate::texture::ColorValue;
+use crate::texture::{ColorValue, TexPoint};
 use std::f32::consts::FRAC_1_PI;
 
 /// Lambertian reflector.
@@ -26,11 +26,11 @@ impl Diffuse {
 
     /// `f(wo, wi)`.
     #[inline]
-    pub fn eval(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, at: TexPoint) -> Rgb {
         if cos_theta(wo) <= 0.0 || cos_theta(wi) <= 0.0 {
             return Rgb::ZERO;
         }
-        self.reflectance.eval(uv) * FRAC_1_PI
+        self.reflectance.eval(at) * FRAC_1_PI
     }
 
     /// Density of [`Self::sample`] (cosine-weighted).
@@ -44,7 +44,7 @@ impl Diffuse {
 
     /// A cosine-distributed direction: the weight is ρ exactly.
     #[inline]
-    pub fn sample(&self, wo: Vec3, u: (f32, f32), uv: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: (f32, f32), at: TexPoint) -> Option<BsdfSample> {
         if cos_theta(wo) <= 0.0 {
             return None;
         }
@@ -54,7 +54,7 @@ impl Diffuse {
         }
         Some(BsdfSample {
             wi,
-            weight: self.reflectance.eval(uv),
+            weight: self.reflectance.eval(at),
             pdf: cos_theta(wi) * FRAC_1_PI,
             lobe: Lobes::DIFFUSE_REFLECTION,
             eta: 1.0,

@@ -31,7 +31,7 @@ impl Mask {
     /// The opacity at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
     fn opacity_at(&self, ctx: BsdfContext) -> f32 {
-        self.opacity.eval(ctx.uv).clamp(0.0, 1.0)
+        self.opacity.eval(ctx.at).clamp(0.0, 1.0)
     }
 
     /// The probability of sampling the nested material rather than passing through.

@@ -9,8 +9,8 @@
 //! All directions are local (z the macro-surface normal); `wi` is the direction the normal is
 //! seen from and must lie above the surface (`z > 0`): callers flip it first.
 
-use crate::geometry::{Vec2, Vec3};
-use crate::texture::ScalarValue;
+use crate::geometry::Vec3;
+use crate::texture::{ScalarValue, TexPoint};
 use std::f32::consts::PI;
 
 /// `1 / √π`.
@@ -76,10 +76,10 @@ pub struct Roughness {
 impl Roughness {
     /// The distribution at `uv`.
     #[inline]
-    pub fn at(&self, uv: Vec2) -> Microfacet {
+    pub fn at(&self, at: TexPoint) -> Microfacet {
         Microfacet {
             sample_visible: self.sample_visible,
-            ..Microfacet::new(self.kind, self.alpha_u.eval(uv), self.alpha_v.eval(uv))
+            ..Microfacet::new(self.kind, self.alpha_u.eval(at), self.alpha_v.eval(at))
         }
     }
 

@@ -39,8 +39,9 @@ pub mod thin_dielectric;
 pub mod two_sided;
 
 use crate::color::Rgb;
-use crate::geometry::{Frame, Hit, SurfaceCoords, Vec2, Vec3};
+use crate::geometry::{Frame, Hit, SurfaceCoords, Vec3};
 use crate::material::Material;
+use crate::texture::TexPoint;
 
 /// What is being carried along a path.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -187,7 +188,7 @@ pub struct BsdfContext {
     pub back_side: bool,
     /// The hit's texture coordinates, at which textured parameters are looked up (zero where
     /// the material has none: [`Material::needs_surface`]).
-    pub uv: Vec2,
+    pub at: TexPoint,
     /// The hit's surface derivatives in the local frame (a flat `u`, `v` frame where the
     /// material needs none).
     pub surface: LocalSurface,
@@ -238,7 +239,7 @@ impl BsdfContext {
         mode: TransportMode::Radiance,
         mask: Lobes::ALL,
         back_side: false,
-        uv: Vec2::ZERO,
+        at: TexPoint::ZERO,
         surface: LocalSurface::FLAT,
     };
     /// For photon paths, every lobe.
@@ -246,7 +247,7 @@ impl BsdfContext {
         mode: TransportMode::Importance,
         mask: Lobes::ALL,
         back_side: false,
-        uv: Vec2::ZERO,
+        at: TexPoint::ZERO,
         surface: LocalSurface::FLAT,
     };
 
@@ -437,7 +438,7 @@ pub struct SurfaceFrame {
     /// with `z` negated ([`flip_side`]), as Mitsuba's `twosided` sees it.
     pub back_side: bool,
     /// The hit's texture coordinates (zero unless the frame was made from them).
-    pub uv: Vec2,
+    pub at: TexPoint,
     /// The hit's surface derivatives in the front local frame ([`LocalSurface::FLAT`] unless
     /// the frame was made from them).
     pub surface: LocalSurface,
@@ -452,7 +453,7 @@ impl SurfaceFrame {
         Self::oriented(
             hit,
             Frame::from_normal(ns),
-            Vec2::ZERO,
+            TexPoint::ZERO,
             LocalSurface::FLAT,
             wo_world,
             two_sided,
@@ -481,7 +482,8 @@ impl SurfaceFrame {
         let ns = Self::shading_normal(hit);
         let frame = coords.shading_frame(ns);
         let local = LocalSurface::new(&coords, hit.normal, &frame);
-        Self::oriented(hit, frame, coords.uv, local, wo_world, material.two_sided())
+        let at = TexPoint::new(coords.uv, hit.prim);
+        Self::oriented(hit, frame, at, local, wo_world, material.two_sided())
     }
 
     /// The shading normal turned to the side of the geometric one.
@@ -500,7 +502,7 @@ impl SurfaceFrame {
     fn oriented(
         hit: &Hit,
         mut frame: Frame,
-        uv: Vec2,
+        at: TexPoint,
         surface: LocalSurface,
         wo_world: Vec3,
         two_sided: bool,
@@ -514,7 +516,7 @@ impl SurfaceFrame {
             frame,
             geometric: if back_side { -ng } else { ng },
             back_side,
-            uv,
+            at,
             surface,
         }
     }
@@ -525,7 +527,7 @@ impl SurfaceFrame {
     pub fn context(&self, base: BsdfContext) -> BsdfContext {
         BsdfContext {
             back_side: self.back_side,
-            uv: self.uv,
+            at: self.at,
             surface: self.surface,
             ..base
         }

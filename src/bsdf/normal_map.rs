@@ -34,7 +34,7 @@ impl NormalMap {
     /// `2 · eval_3(si) − 1`.
     #[inline]
     pub fn perturbation(&self, ctx: BsdfContext) -> Vec3 {
-        self.normals.eval_rgb(ctx.uv) * 2.0 - Vec3::ONE
+        self.normals.eval_rgb(ctx.at) * 2.0 - Vec3::ONE
     }
 
     /// The nested material in the perturbed frame, for light leaving towards `wo`.
@@ -136,9 +136,9 @@ mod tests {
             k: Rgb::ONE.into(),
             specular_reflectance: Rgb::ONE.into(),
         });
-        for (material, uv) in [(diffuse, UVS[0]), (metal, UVS[1])] {
+        for (material, at) in [(diffuse, UVS[0]), (metal, UVS[1])] {
             let ctx = BsdfContext {
-                uv,
+                at: at.into(),
                 ..BsdfContext::RADIANCE
             };
             check_material_in(&mapped(material), true, ctx, false);
@@ -149,7 +149,7 @@ mod tests {
     fn a_normal_mapped_mirror_reflects_about_the_mapped_normal() {
         let m = mapped(Material::Conductor(Conductor::mirror(Rgb::ONE)));
         let ctx = BsdfContext {
-            uv: UVS[0],
+            at: UVS[0].into(),
             ..BsdfContext::RADIANCE
         };
         let n = Vec3::new(0.4, 0.1, 0.9).normalize();

@@ -21,9 +21,9 @@ use super::dielectric::DeltaBranch;
 use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
-use crate::texture::{ColorValue, Textured, luminance};
+use crate::texture::{ColorValue, TexPoint, Textured, luminance};
 use std::f32::consts::FRAC_1_PI;
 
 /// Smooth plastic.
@@ -83,14 +83,14 @@ impl Plastic {
     }
 
     /// `f(wo, wi)` of the diffuse part (the mirror is a delta).
-    pub fn eval(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, at: TexPoint) -> Rgb {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return Rgb::ZERO;
         }
         let f_o = fresnel(wo.z, self.eta).reflectance;
         let f_i = fresnel(wi.z, self.eta).reflectance;
         Self::internal(
-            self.diffuse_reflectance.eval(uv),
+            self.diffuse_reflectance.eval(at),
             self.fdr_int,
             self.nonlinear,
         ) * ((1.0 - f_o) * (1.0 - f_i) * FRAC_1_PI / (self.eta * self.eta))
@@ -126,7 +126,7 @@ impl Plastic {
         u_lobe: f32,
         u: (f32, f32),
         mask: Lobes,
-        uv: Vec2,
+        at: TexPoint,
     ) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
@@ -143,7 +143,7 @@ impl Plastic {
         if u_lobe < p_specular {
             return Some(BsdfSample {
                 wi: reflect_local(wo),
-                weight: self.specular_reflectance.eval(uv) * (f_o / p_specular),
+                weight: self.specular_reflectance.eval(at) * (f_o / p_specular),
                 pdf: p_specular,
                 lobe: Lobes::DELTA_REFLECTION,
                 eta: 1.0,
@@ -156,7 +156,7 @@ impl Plastic {
         let p_diffuse = 1.0 - p_specular;
         let f_i = fresnel(wi.z, self.eta).reflectance;
         let weight = Self::internal(
-            self.diffuse_reflectance.eval(uv),
+            self.diffuse_reflectance.eval(at),
             self.fdr_int,
             self.nonlinear,
         ) * ((1.0 - f_o) * (1.0 - f_i) / (self.eta * self.eta * p_diffuse));
@@ -170,10 +170,10 @@ impl Plastic {
     }
 
     /// The coating's mirror reflection with its full weight.
-    pub fn branch(&self, wo: Vec3, uv: Vec2) -> Option<DeltaBranch> {
+    pub fn branch(&self, wo: Vec3, at: TexPoint) -> Option<DeltaBranch> {
         (wo.z > 0.0).then(|| DeltaBranch {
             wi: reflect_local(wo),
-            weight: self.specular_reflectance.eval(uv) * fresnel(wo.z, self.eta).reflectance,
+            weight: self.specular_reflectance.eval(at) * fresnel(wo.z, self.eta).reflectance,
             lobe: Lobes::DELTA_REFLECTION,
         })
     }

@@ -31,9 +31,9 @@ use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, MicrofacetKind};
 use super::{BsdfSample, Lobes, TransportMode};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
-use crate::texture::{ColorValue, ScalarValue};
+use crate::texture::{ColorValue, ScalarValue, TexPoint};
 use std::f32::consts::{FRAC_1_PI, PI};
 
 /// The principled BSDF's parameters: every one Mitsuba takes a texture for is a
@@ -192,20 +192,20 @@ impl Principled {
 
     /// The parameters at `uv`.
     #[inline]
-    fn at(&self, uv: Vec2) -> Params {
+    fn at(&self, at: TexPoint) -> Params {
         Params {
-            base_color: self.base_color.eval(uv),
-            roughness: self.roughness.eval(uv),
-            anisotropic: self.anisotropic.eval(uv),
-            metallic: self.metallic.eval(uv),
-            spec_trans: self.spec_trans.eval(uv),
+            base_color: self.base_color.eval(at),
+            roughness: self.roughness.eval(at),
+            anisotropic: self.anisotropic.eval(at),
+            metallic: self.metallic.eval(at),
+            spec_trans: self.spec_trans.eval(at),
             eta: self.eta,
-            spec_tint: self.spec_tint.eval(uv),
-            sheen: self.sheen.eval(uv),
-            sheen_tint: self.sheen_tint.eval(uv),
-            flatness: self.flatness.eval(uv),
-            clearcoat: self.clearcoat.eval(uv),
-            clearcoat_gloss: self.clearcoat_gloss.eval(uv),
+            spec_tint: self.spec_tint.eval(at),
+            sheen: self.sheen.eval(at),
+            sheen_tint: self.sheen_tint.eval(at),
+            flatness: self.flatness.eval(at),
+            clearcoat: self.clearcoat.eval(at),
+            clearcoat_gloss: self.clearcoat_gloss.eval(at),
             diffuse_sampling_rate: self.diffuse_sampling_rate,
             specular_sampling_rate: self.specular_sampling_rate,
             clearcoat_sampling_rate: self.clearcoat_sampling_rate,
@@ -214,13 +214,13 @@ impl Principled {
     }
 
     /// `f(wo, wi)` of every lobe (Mitsuba's principled has no per-lobe masking).
-    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode, uv: Vec2) -> Rgb {
-        self.at(uv).eval(wo, wi, mode)
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mode: TransportMode, at: TexPoint) -> Rgb {
+        self.at(at).eval(wo, wi, mode)
     }
 
     /// The density of [`Self::sample`].
-    pub fn pdf(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> f32 {
-        self.at(uv).pdf(wo, wi)
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, at: TexPoint) -> f32 {
+        self.at(at).pdf(wo, wi)
     }
 
     /// A direction from one lobe, chosen by the sampling rates and the Fresnel reflectance at
@@ -231,9 +231,9 @@ impl Principled {
         u_lobe: f32,
         u: (f32, f32),
         mode: TransportMode,
-        uv: Vec2,
+        at: TexPoint,
     ) -> Option<BsdfSample> {
-        self.at(uv).sample(wo, u_lobe, u, mode)
+        self.at(at).sample(wo, u_lobe, u, mode)
     }
 }
 

@@ -16,9 +16,9 @@ use super::fresnel::reflect_about;
 use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, Lobes};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
-use crate::texture::ColorValue;
+use crate::texture::{ColorValue, TexPoint};
 
 /// Rough conductor.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,28 +41,28 @@ impl RoughConductor {
 
     /// The Fresnel reflectance of a facet seen at `cos` (to its own normal), tinted.
     #[inline]
-    fn fresnel(&self, cos: f32, uv: Vec2) -> Rgb {
-        fresnel_conductor(cos, self.eta.eval(uv), self.k.eval(uv))
-            * self.specular_reflectance.eval(uv)
+    fn fresnel(&self, cos: f32, at: TexPoint) -> Rgb {
+        fresnel_conductor(cos, self.eta.eval(at), self.k.eval(at))
+            * self.specular_reflectance.eval(at)
     }
 
     /// `f(wo, wi)`.
-    pub fn eval(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, at: TexPoint) -> Rgb {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return Rgb::ZERO;
         }
-        let distribution = self.distribution.at(uv);
+        let distribution = self.distribution.at(at);
         let h = (wo + wi).normalize();
         let d = distribution.eval(h);
         if d == 0.0 {
             return Rgb::ZERO;
         }
         let g = distribution.g(wo, wi, h);
-        self.fresnel(wo.dot(h), uv) * (d * g / (4.0 * wo.z * wi.z))
+        self.fresnel(wo.dot(h), at) * (d * g / (4.0 * wo.z * wi.z))
     }
 
     /// The density of [`Self::sample`].
-    pub fn pdf(&self, wo: Vec3, wi: Vec3, uv: Vec2) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, at: TexPoint) -> f32 {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return 0.0;
         }
@@ -70,15 +70,15 @@ impl RoughConductor {
         if wo.dot(h) <= 0.0 || wi.dot(h) <= 0.0 {
             return 0.0;
         }
-        reflection_pdf(&self.distribution.at(uv), wo, wi, h)
+        reflection_pdf(&self.distribution.at(at), wo, wi, h)
     }
 
     /// A direction mirrored about a sampled microfacet normal.
-    pub fn sample(&self, wo: Vec3, u: (f32, f32), uv: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: (f32, f32), at: TexPoint) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
-        let distribution = self.distribution.at(uv);
+        let distribution = self.distribution.at(at);
         let (m, pdf_m) = distribution.sample(wo, u);
         let wi = reflect_about(wo, m);
         if pdf_m <= 0.0 || wi.z <= 0.0 {
@@ -90,7 +90,7 @@ impl RoughConductor {
             distribution.g(wo, wi, m) * wo.dot(m) / (wo.z * m.z)
         };
         let pdf = pdf_m / (4.0 * wi.dot(m));
-        let weight = self.fresnel(wo.dot(m), uv) * shadowing;
+        let weight = self.fresnel(wo.dot(m), at) * shadowing;
         (pdf > 0.0 && weight.is_finite()).then_some(BsdfSample {
             wi,
             weight,

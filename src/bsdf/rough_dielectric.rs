@@ -21,8 +21,8 @@ use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, Lobes, TransportMode};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
-use crate::texture::ColorValue;
+use crate::geometry::Vec3;
+use crate::texture::{ColorValue, TexPoint};
 
 /// Rough dielectric interface.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,7 +62,7 @@ impl RoughDielectric {
     }
 
     /// `f(wo, wi)` of the lobes in `mask`.
-    pub fn eval(&self, wo: Vec3, wi: Vec3, mask: Lobes, mode: TransportMode, uv: Vec2) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mask: Lobes, mode: TransportMode, at: TexPoint) -> Rgb {
         if wo.z == 0.0 || wi.z == 0.0 || !wo.is_finite() {
             return Rgb::ZERO;
         }
@@ -72,7 +72,7 @@ impl RoughDielectric {
         {
             return Rgb::ZERO;
         }
-        let distribution = self.distribution.at(uv);
+        let distribution = self.distribution.at(at);
         let d = distribution.eval(h);
         let g = distribution.g(wo, wi, h);
         if d == 0.0 || g == 0.0 {
@@ -80,7 +80,7 @@ impl RoughDielectric {
         }
         let f = fresnel(wo.dot(h), self.eta).reflectance;
         if reflect {
-            self.specular_reflectance.eval(uv) * (f * d * g / (4.0 * (wo.z * wi.z).abs()))
+            self.specular_reflectance.eval(at) * (f * d * g / (4.0 * (wo.z * wi.z).abs()))
         } else {
             let scale = match mode {
                 TransportMode::Radiance => 1.0 / (eta * eta),
@@ -91,12 +91,12 @@ impl RoughDielectric {
             let value = (scale * (1.0 - f) * d * g * eta * eta * dot_o * dot_i
                 / (wo.z * wi.z * denom * denom))
                 .abs();
-            self.specular_transmittance.eval(uv) * value
+            self.specular_transmittance.eval(at) * value
         }
     }
 
     /// The density of [`Self::sample`] with the lobes in `mask`.
-    pub fn pdf(&self, wo: Vec3, wi: Vec3, mask: Lobes, uv: Vec2) -> f32 {
+    pub fn pdf(&self, wo: Vec3, wi: Vec3, mask: Lobes, at: TexPoint) -> f32 {
         if wo.z == 0.0 || wi.z == 0.0 || !wo.is_finite() {
             return 0.0;
         }
@@ -117,7 +117,7 @@ impl RoughDielectric {
             let denom = dot_o + eta * dot_i;
             eta * eta * dot_i / (denom * denom)
         };
-        let distribution = self.sampling_distribution(wo, uv);
+        let distribution = self.sampling_distribution(wo, at);
         let mut prob = distribution.pdf(flip_up(wo), h);
         if has_r && has_t {
             let f = fresnel(dot_o, self.eta).reflectance;
@@ -136,7 +136,7 @@ impl RoughDielectric {
         u: (f32, f32),
         mask: Lobes,
         mode: TransportMode,
-        uv: Vec2,
+        at: TexPoint,
     ) -> Option<BsdfSample> {
         if wo.z == 0.0 || !wo.is_finite() {
             return None;
@@ -146,7 +146,7 @@ impl RoughDielectric {
         if !has_r && !has_t {
             return None;
         }
-        let distribution = self.sampling_distribution(wo, uv);
+        let distribution = self.sampling_distribution(wo, at);
         let (m, mut pdf) = distribution.sample(flip_up(wo), u);
         // A facet turned away from wo (possible when all normals are sampled) scatters nothing.
         if pdf <= 0.0 || wo.dot(m) * wo.z <= 0.0 {
@@ -165,7 +165,7 @@ impl RoughDielectric {
         };
         let (wi, jacobian, lobe, eta) = if reflect {
             let wi = reflect_about(wo, m);
-            weight *= self.specular_reflectance.eval(uv);
+            weight *= self.specular_reflectance.eval(at);
             (wi, 1.0 / (4.0 * wi.dot(m)), Lobes::GLOSSY_REFLECTION, 1.0)
         } else {
             if f >= 1.0 {
@@ -177,7 +177,7 @@ impl RoughDielectric {
                 TransportMode::Radiance => fr.eta_ti * fr.eta_ti,
                 TransportMode::Importance => 1.0,
             };
-            weight *= self.specular_transmittance.eval(uv) * scale;
+            weight *= self.specular_transmittance.eval(at) * scale;
             let denom = wo.dot(m) + fr.eta_it * wi.dot(m);
             (
                 wi,
@@ -192,7 +192,7 @@ impl RoughDielectric {
         }
         pdf *= jacobian.abs();
         if self.distribution.sample_visible {
-            let shadowing = self.distribution.at(uv).smith_g1(wi, m);
+            let shadowing = self.distribution.at(at).smith_g1(wi, m);
             if shadowing <= 0.0 {
                 return None;
             }
@@ -201,7 +201,7 @@ impl RoughDielectric {
             // Normals were drawn from the widened distribution: the weight is the BSDF over
             // that density. (Mitsuba writes the unwidened ratio `G |wo·m| / (|cos θo| cos θm)`
             // here, which is off by the widening's D / D' and disagrees with its own pdf.)
-            let f = self.eval(wo, wi, mask, mode, uv);
+            let f = self.eval(wo, wi, mask, mode, at);
             weight = f * (wi.z.abs() / pdf);
         }
         (pdf > 0.0 && weight.is_finite() && weight.max_element() > 0.0).then_some(BsdfSample {
@@ -216,8 +216,8 @@ impl RoughDielectric {
     /// The distribution normals are drawn from: itself for visible-normal sampling, else
     /// widened by Walter's factor `1.2 − 0.2 √|cos θo|`, which keeps the weights bounded.
     #[inline]
-    fn sampling_distribution(&self, wo: Vec3, uv: Vec2) -> Microfacet {
-        let distribution = self.distribution.at(uv);
+    fn sampling_distribution(&self, wo: Vec3, at: TexPoint) -> Microfacet {
+        let distribution = self.distribution.at(at);
         if distribution.sample_visible {
             distribution
         } else {

@@ -23,9 +23,9 @@ use super::plastic::{Plastic, mean, sampling_weight};
 use super::rough_conductor::reflection_pdf;
 use super::{BsdfSample, Lobes};
 use crate::color::Rgb;
-use crate::geometry::{Vec2, Vec3};
+use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
-use crate::texture::ColorValue;
+use crate::texture::{ColorValue, TexPoint};
 use std::f32::consts::FRAC_1_PI;
 
 /// Cosines at which the coating's transmittance is tabulated (Mitsuba's
@@ -109,7 +109,7 @@ impl RoughPlastic {
     }
 
     /// `f(wo, wi)` of the lobes in `mask`.
-    pub fn eval(&self, wo: Vec3, wi: Vec3, mask: Lobes, uv: Vec2) -> Rgb {
+    pub fn eval(&self, wo: Vec3, wi: Vec3, mask: Lobes, at: TexPoint) -> Rgb {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return Rgb::ZERO;
         }
@@ -119,12 +119,12 @@ impl RoughPlastic {
             let d = self.distribution.eval(h);
             let f = fresnel(wo.dot(h), self.eta).reflectance;
             let g = self.distribution.g(wo, wi, h);
-            value += self.specular_reflectance.eval(uv) * (f * d * g / (4.0 * wo.z * wi.z));
+            value += self.specular_reflectance.eval(at) * (f * d * g / (4.0 * wo.z * wi.z));
         }
         if mask.contains(Lobes::DIFFUSE_REFLECTION) {
             let t = self.transmittance(wo.z) * self.transmittance(wi.z);
             value += Plastic::internal(
-                self.diffuse_reflectance.eval(uv),
+                self.diffuse_reflectance.eval(at),
                 self.internal_reflectance,
                 self.nonlinear,
             ) * (FRAC_1_PI * t / (self.eta * self.eta));
@@ -168,7 +168,7 @@ impl RoughPlastic {
         u_lobe: f32,
         u: (f32, f32),
         mask: Lobes,
-        uv: Vec2,
+        at: TexPoint,
     ) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
@@ -192,7 +192,7 @@ impl RoughPlastic {
         if pdf <= 0.0 {
             return None;
         }
-        let weight = self.eval(wo, wi, mask, uv) * (wi.z / pdf);
+        let weight = self.eval(wo, wi, mask, at) * (wi.z / pdf);
         weight.is_finite().then_some(BsdfSample {
             wi,
             weight,

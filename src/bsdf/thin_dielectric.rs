@@ -13,8 +13,8 @@
 use super::dielectric::DeltaBranch;
 use super::fresnel::fresnel;
 use super::{BsdfSample, Lobes, reflect_local};
-use crate::geometry::{Vec2, Vec3};
-use crate::texture::ColorValue;
+use crate::geometry::Vec3;
+use crate::texture::{ColorValue, TexPoint};
 
 /// Thin dielectric sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,7 +41,7 @@ impl ThinDielectric {
     }
 
     /// Reflection with probability `R'`, straight through otherwise.
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, mask: Lobes, uv: Vec2) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u_lobe: f32, mask: Lobes, at: TexPoint) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
         }
@@ -64,7 +64,7 @@ impl ThinDielectric {
         Some(if reflect {
             BsdfSample {
                 wi: reflect_local(wo),
-                weight: self.specular_reflectance.eval(uv) * weight,
+                weight: self.specular_reflectance.eval(at) * weight,
                 pdf,
                 lobe: Lobes::DELTA_REFLECTION,
                 eta: 1.0,
@@ -72,7 +72,7 @@ impl ThinDielectric {
         } else {
             BsdfSample {
                 wi: -wo,
-                weight: self.specular_transmittance.eval(uv) * weight,
+                weight: self.specular_transmittance.eval(at) * weight,
                 pdf,
                 lobe: Lobes::PASS_THROUGH,
                 eta: 1.0,
@@ -81,7 +81,7 @@ impl ThinDielectric {
     }
 
     /// Both directions with their full weights.
-    pub fn branches(&self, wo: Vec3, uv: Vec2) -> [Option<DeltaBranch>; 2] {
+    pub fn branches(&self, wo: Vec3, at: TexPoint) -> [Option<DeltaBranch>; 2] {
         if wo.z == 0.0 {
             return [None, None];
         }
@@ -89,12 +89,12 @@ impl ThinDielectric {
         [
             Some(DeltaBranch {
                 wi: reflect_local(wo),
-                weight: self.specular_reflectance.eval(uv) * r,
+                weight: self.specular_reflectance.eval(at) * r,
                 lobe: Lobes::DELTA_REFLECTION,
             }),
             Some(DeltaBranch {
                 wi: -wo,
-                weight: self.specular_transmittance.eval(uv) * (1.0 - r),
+                weight: self.specular_transmittance.eval(at) * (1.0 - r),
                 lobe: Lobes::PASS_THROUGH,
             }),
         ]

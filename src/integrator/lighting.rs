@@ -13,6 +13,7 @@ use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
 use crate::light::{ConstantLight, Light};
 use crate::scene::Scene;
+use crate::texture::TexPoint;
 
 /// One sampled point on a light, seen from a shading point.
 #[derive(Clone, Copy, Debug)]
@@ -107,7 +108,9 @@ pub fn sample_light(scene: &Scene, light: &Light, at: Vec3, u: (f32, f32)) -> Op
             }
             // Sampling by area: pdf 1/A, i.e. d² / (A cos) per solid angle.
             let pdf = d2 / (area * cos_light);
-            let radiance = l.radiance.eval_with(|| shape.surface(&hit).uv);
+            let radiance = l
+                .radiance
+                .eval_with(|| TexPoint::new(shape.surface(&hit).uv, hit.prim));
             Some(LightSample {
                 point: y,
                 wi,

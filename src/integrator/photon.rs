@@ -26,6 +26,7 @@ use crate::photon::estimate::reflected_radiance;
 use crate::photon::map::{Neighbor, PhotonMap};
 use crate::sampling::Rng;
 use crate::scene::Scene;
+use crate::texture::TexPoint;
 
 /// Depth up to which a dielectric hit traces both the reflected and the refracted ray.
 const SPLIT_DEPTH: u32 = 3;
@@ -113,7 +114,7 @@ impl<'a> PhotonMapping<'a> {
 
         let mut color = Rgb::ZERO;
         if front && let Some(emitted) = &found.object.emission {
-            color += emitted.eval_with(|| found.surface().uv);
+            color += emitted.eval_with(|| TexPoint::new(found.surface().uv, found.hit.prim));
         }
         if material.stores_photons() {
             color += self.diffuse(&hit, &surface, rng, scratch);

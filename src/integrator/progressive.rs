@@ -80,6 +80,7 @@ use crate::progress::Progress;
 use crate::render::TILE;
 use crate::sampling::{Rng, radical_inverse_2};
 use crate::scene::Scene;
+use crate::texture::TexPoint;
 use rayon::prelude::*;
 
 /// Random-stream domain of the camera samples.
@@ -546,7 +547,8 @@ impl<'a> Progressive<'a> {
                 beta *= material.transmittance(hit.t);
             }
             if front && let Some(emitted) = &found.object.emission {
-                let emitted = emitted.eval_with(|| found.surface().uv);
+                let emitted =
+                    emitted.eval_with(|| TexPoint::new(found.surface().uv, found.hit.prim));
                 let at = Reached {
                     depth,
                     since_store,

@@ -38,7 +38,12 @@ impl AreaLight {
                 for i in 0..FLUX_SAMPLES {
                     let (u, v) = hammersley(i, FLUX_SAMPLES, (0.5 / FLUX_SAMPLES as f32, 0.0));
                     if let Some(hit) = shape.sample_hit(u, v) {
-                        sum += t.eval_rgb(shape.surface(&hit).uv).as_dvec3();
+                        sum += t
+                            .eval_rgb(crate::texture::TexPoint::new(
+                                shape.surface(&hit).uv,
+                                hit.prim,
+                            ))
+                            .as_dvec3();
                     }
                 }
                 (sum / f64::from(FLUX_SAMPLES)).as_vec3a() * (PI * area)

@@ -107,7 +107,7 @@ impl ProjectorLight {
             return Rgb::ZERO;
         };
         let cos = local.z;
-        self.irradiance.eval(uv) * (PI * self.scale / (cos * cos * cos))
+        self.irradiance.eval(uv.into()) * (PI * self.scale / (cos * cos * cos))
     }
 
     /// A photon's direction (world, unit) from two uniform numbers, with the flux it carries
@@ -117,7 +117,7 @@ impl ProjectorLight {
             Some(d) => d.sample(Vec2::new(u.0, u.1)),
             None => (Vec2::new(u.0, u.1), 1.0),
         };
-        let e = self.irradiance.eval(uv);
+        let e = self.irradiance.eval(uv.into());
         if pdf.is_nan() || pdf <= 0.0 || e.max_element() <= 0.0 {
             return None;
         }
@@ -174,7 +174,7 @@ pub fn resolution(irradiance: &ColorValue) -> (usize, usize) {
     match irradiance {
         Textured::Texture(t) => match t.as_ref() {
             Texture::Bitmap(b) => (b.width(), b.height()),
-            Texture::Checkerboard(_) => (1, 1),
+            _ => (1, 1),
         },
         Textured::Constant(_) => (1, 1),
     }

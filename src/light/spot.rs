@@ -55,7 +55,7 @@ impl SpotLight {
             Some(t) => {
                 let k = 0.5 / (cos_theta * self.cutoff.tan());
                 let uv = Vec2::new(0.5 + dir.dot(t.x) * k, 0.5 + dir.dot(t.y) * k);
-                t.texture.eval_rgb(uv) * falloff
+                t.texture.eval_rgb(uv.into()) * falloff
             }
         }
     }

@@ -19,6 +19,7 @@ use crate::light::{ConstantLight, Light};
 use crate::optics::{reflect, refract};
 use crate::sampling::{Rng, cosine_hemisphere, hammersley, mix64, uniform_cone, uniform_sphere};
 use crate::scene::{Integrator, Scene};
+use crate::texture::TexPoint;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 
@@ -212,7 +213,10 @@ pub(crate) fn emit(
             let area = shape.area()?;
             let hit = shape.sample_hit(rng.next_f32(), rng.next_f32())?;
             let (point, normal) = (hit.point, hit.normal);
-            let radiance = || l.radiance.eval_with(|| shape.surface(&hit).uv);
+            let radiance = || {
+                l.radiance
+                    .eval_with(|| TexPoint::new(shape.surface(&hit).uv, hit.prim))
+            };
             match targets.sample_from(point, u, v, rng.next_f32()) {
                 Ok(Some((dir, solid_angle))) => {
                     let cos = dir.dot(normal);
@@ -237,7 +241,9 @@ pub(crate) fn emit(
             let (point, normal) = (hit.point, hit.normal);
             let frame = Frame::from_normal(normal);
             let dir = frame.to_world(cosine_hemisphere(u, v));
-            let radiance = l.radiance.eval_with(|| shape.surface(&hit).uv);
+            let radiance = l
+                .radiance
+                .eval_with(|| TexPoint::new(shape.surface(&hit).uv, hit.prim));
             let power = radiance * (PI * area / n);
             Some((Ray::spawn(point, normal, dir), power))
         }

@@ -1,6 +1,6 @@
 //! Mitsuba's `checkerboard`: two values alternating on the half-unit squares of uv.
 
-use super::{ColorValue, Textured, UvTransform};
+use super::{ColorValue, TexPoint, Textured, UvTransform};
 use crate::color::Rgb;
 use crate::geometry::Vec2;
 
@@ -47,13 +47,13 @@ impl Checkerboard {
         above(t.x) == above(t.y)
     }
 
-    /// The colour at `uv`.
+    /// The colour at `at` (the nested values are looked up at `at` too).
     #[inline]
-    pub fn eval_rgb(&self, uv: Vec2) -> Rgb {
-        if self.on_color0(uv) {
-            self.color0.eval(uv)
+    pub fn eval_rgb(&self, at: TexPoint) -> Rgb {
+        if self.on_color0(at.uv) {
+            self.color0.eval(at)
         } else {
-            self.color1.eval(uv)
+            self.color1.eval(at)
         }
     }
 
@@ -62,11 +62,11 @@ impl Checkerboard {
     /// kept so that a checkerboard on a scalar parameter (a roughness, a blend weight) gives
     /// what Mitsuba renders.
     #[inline]
-    pub fn eval_scalar(&self, uv: Vec2) -> f32 {
-        if self.on_color0(uv) {
-            self.color1.eval_scalar(uv)
+    pub fn eval_scalar(&self, at: TexPoint) -> f32 {
+        if self.on_color0(at.uv) {
+            self.color1.eval_scalar(at)
         } else {
-            self.color0.eval_scalar(uv)
+            self.color0.eval_scalar(at)
         }
     }
 
@@ -110,20 +110,20 @@ mod tests {
                 (0.75, 0.75, c0),
             ] {
                 let uv = Vec2::new(i as f32 + du, j as f32 + dv);
-                assert_eq!(b.eval_rgb(uv), want, "at {uv}");
+                assert_eq!(b.eval_rgb(uv.into()), want, "at {uv}");
             }
         }
         // A boundary at 1/2 belongs to the lower check (the test is `> 1/2`).
-        assert_eq!(b.eval_rgb(Vec2::new(0.5, 0.5)), c0);
-        assert_eq!(b.eval_rgb(Vec2::new(0.5, 0.51)), c1);
+        assert_eq!(b.eval_rgb(Vec2::new(0.5, 0.5).into()), c0);
+        assert_eq!(b.eval_rgb(Vec2::new(0.5, 0.51).into()), c1);
     }
 
     #[test]
     fn scalar_lookups_pick_the_checks_as_mitsuba_does() {
         let b = board();
         // Mitsuba 3.9: eval_1 at (0.25, 0.25) is color1's channel mean, 0.2.
-        assert!((b.eval_scalar(Vec2::new(0.25, 0.25)) - 0.2).abs() < 1e-6);
-        assert!((b.eval_scalar(Vec2::new(0.75, 0.25)) - 0.5).abs() < 1e-6);
+        assert!((b.eval_scalar(Vec2::new(0.25, 0.25).into()) - 0.2).abs() < 1e-6);
+        assert!((b.eval_scalar(Vec2::new(0.75, 0.25).into()) - 0.5).abs() < 1e-6);
     }
 
     #[test]
@@ -132,11 +132,11 @@ mod tests {
         b.to_uv = UvTransform::from_matrix3([[4.0, 0.0, 0.0], [0.0, 4.0, 0.0], [0.0, 0.0, 1.0]]);
         // Checks of side 1/8 now.
         assert_eq!(
-            b.eval_rgb(Vec2::new(0.0625, 0.0625)),
+            b.eval_rgb(Vec2::new(0.0625, 0.0625).into()),
             Rgb::new(0.9, 0.5, 0.1)
         );
         assert_eq!(
-            b.eval_rgb(Vec2::new(0.1875, 0.0625)),
+            b.eval_rgb(Vec2::new(0.1875, 0.0625).into()),
             Rgb::new(0.1, 0.2, 0.3)
         );
         assert_eq!(Checkerboard::default().mean(), Rgb::splat(0.3));

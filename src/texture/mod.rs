@@ -1,8 +1,10 @@
-//! Textures: values that vary over a surface, looked up by a hit's texture coordinates.
+//! Textures: values that vary over a surface, looked up at a hit's [`TexPoint`]: its texture
+//! coordinates and, on a mesh, its triangle and barycentric weights.
 //!
 //! The kinds follow Mitsuba 3's texture plugins, with their parameters and semantics:
 //! [`Bitmap`] (`bitmap`: an image file, bilinear or nearest, repeat/mirror/clamp, sRGB decoded
-//! unless `raw`) and [`Checkerboard`] (`checkerboard`). A material does not hold a texture
+//! unless `raw`), [`Checkerboard`] (`checkerboard`), [`MeshAttribute`] (`mesh_attribute`: a
+//! mesh's vertex or face attribute at the hit) and [`RawConstant`] (`rawconstant`). A material does not hold a texture
 //! directly but a [`Textured`] value, a constant or a texture, for a colour ([`ColorValue`])
 //! or a scalar parameter ([`ScalarValue`]), so an untextured material pays one branch.
 //!
@@ -11,16 +13,59 @@
 
 mod bitmap;
 mod checkerboard;
+mod mesh_attribute;
+mod raw_constant;
 
 pub use bitmap::{
     Bitmap, BitmapOptions, Channels, FilterType, MAX_TEXELS, TextureError, UnknownName, WrapMode,
     srgb_to_linear,
 };
 pub use checkerboard::Checkerboard;
+pub use mesh_attribute::{AttributeUse, MeshAttribute};
+pub use raw_constant::RawConstant;
 
 use crate::color::Rgb;
-use crate::geometry::Vec2;
+use crate::geometry::{Prim, Vec2};
 use std::sync::Arc;
+
+/// Where on a surface a texture is looked up: the hit's texture coordinates and, for a hit on
+/// a mesh, its triangle and barycentric weights (which a [`MeshAttribute`] reads; every other
+/// texture reads `uv` alone).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TexPoint {
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// The triangle hit and the weights of its corners (zero off a mesh).
+    pub prim: Prim,
+}
+
+impl TexPoint {
+    /// The origin of uv, off any mesh (where a material has no textures).
+    pub const ZERO: Self = Self {
+        uv: Vec2::ZERO,
+        prim: Prim {
+            index: 0,
+            b: [0.0; 2],
+        },
+    };
+
+    /// At `uv` on `prim`.
+    #[inline]
+    pub fn new(uv: Vec2, prim: Prim) -> Self {
+        Self { uv, prim }
+    }
+}
+
+impl From<Vec2> for TexPoint {
+    /// At `uv`, off any mesh.
+    #[inline]
+    fn from(uv: Vec2) -> Self {
+        Self {
+            uv,
+            prim: Prim::default(),
+        }
+    }
+}
 
 /// The luminance of a linear colour with Mitsuba's coefficients (its `luminance()`, sRGB
 /// primaries: 0.212671, 0.715160, 0.072169), which its textures' scalar lookups use; they
@@ -89,38 +134,47 @@ pub enum Texture {
     Bitmap(Bitmap),
     /// Two alternating values on the unit squares of uv.
     Checkerboard(Checkerboard),
+    /// A mesh's vertex or face attribute at the hit.
+    MeshAttribute(MeshAttribute),
+    /// A constant used as given (no colour conversion).
+    RawConstant(RawConstant),
 }
 
 impl Texture {
-    /// The colour at `uv` (a one-channel texture gives grey), as Mitsuba's `eval` in its RGB
+    /// The colour at `at` (a one-channel texture gives grey), as Mitsuba's `eval` in its RGB
     /// modes.
     #[inline]
-    pub fn eval_rgb(&self, uv: Vec2) -> Rgb {
+    pub fn eval_rgb(&self, at: TexPoint) -> Rgb {
         match self {
-            Texture::Bitmap(b) => b.eval_rgb(uv),
-            Texture::Checkerboard(c) => c.eval_rgb(uv),
+            Texture::Bitmap(b) => b.eval_rgb(at.uv),
+            Texture::Checkerboard(c) => c.eval_rgb(at),
+            Texture::MeshAttribute(m) => m.eval_rgb(&at.prim),
+            Texture::RawConstant(r) => r.eval_rgb(),
         }
     }
 
     /// The scalar at `uv`, as Mitsuba's `eval_1`: a one-channel texture's value, a colour
     /// texture's luminance.
     #[inline]
-    pub fn eval_scalar(&self, uv: Vec2) -> f32 {
+    pub fn eval_scalar(&self, at: TexPoint) -> f32 {
         match self {
-            Texture::Bitmap(b) => b.eval_scalar(uv),
-            Texture::Checkerboard(c) => c.eval_scalar(uv),
+            Texture::Bitmap(b) => b.eval_scalar(at.uv),
+            Texture::Checkerboard(c) => c.eval_scalar(at),
+            Texture::MeshAttribute(m) => m.eval_scalar(&at.prim),
+            Texture::RawConstant(r) => r.eval_scalar(),
         }
     }
 
     /// The gradient of [`Self::eval_scalar`] in uv, as Mitsuba's `eval_1_grad` (a bump map's
-    /// slopes): a bitmap's bilinear slopes; a checkerboard is flat almost everywhere (Mitsuba
-    /// has no gradient for it, and caustic's reader refuses it under a bump map as Mitsuba
-    /// does).
+    /// slopes): a bitmap's bilinear slopes; the other kinds are flat in uv (Mitsuba has no
+    /// gradient for them, and caustic's reader refuses them under a bump map as Mitsuba does).
     #[inline]
-    pub fn eval_scalar_grad(&self, uv: Vec2) -> Vec2 {
+    pub fn eval_scalar_grad(&self, at: TexPoint) -> Vec2 {
         match self {
-            Texture::Bitmap(b) => b.eval_scalar_grad(uv),
-            Texture::Checkerboard(_) => Vec2::ZERO,
+            Texture::Bitmap(b) => b.eval_scalar_grad(at.uv),
+            Texture::Checkerboard(_) | Texture::MeshAttribute(_) | Texture::RawConstant(_) => {
+                Vec2::ZERO
+            }
         }
     }
 
@@ -130,6 +184,8 @@ impl Texture {
         match self {
             Texture::Bitmap(b) => b.mean(),
             Texture::Checkerboard(c) => c.mean(),
+            Texture::MeshAttribute(m) => m.mean(),
+            Texture::RawConstant(r) => r.eval_rgb(),
         }
     }
 
@@ -138,6 +194,8 @@ impl Texture {
         match self {
             Texture::Bitmap(b) => b.max_value(),
             Texture::Checkerboard(c) => c.max_value(),
+            Texture::MeshAttribute(m) => m.max_value(),
+            Texture::RawConstant(r) => r.eval_rgb().max_element(),
         }
     }
 }
@@ -177,21 +235,21 @@ impl<T> Textured<T> {
 }
 
 impl Textured<Rgb> {
-    /// The colour at `uv`.
+    /// The colour at `at`.
     #[inline]
-    pub fn eval(&self, uv: Vec2) -> Rgb {
+    pub fn eval(&self, at: TexPoint) -> Rgb {
         match self {
             Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_rgb(uv),
+            Textured::Texture(t) => t.eval_rgb(at),
         }
     }
 
-    /// The colour at `uv`, which `uv` computes only if the value is a texture.
+    /// The colour at `at`, which `at` computes only if the value is a texture.
     #[inline]
-    pub fn eval_with(&self, uv: impl FnOnce() -> Vec2) -> Rgb {
+    pub fn eval_with(&self, at: impl FnOnce() -> TexPoint) -> Rgb {
         match self {
             Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_rgb(uv()),
+            Textured::Texture(t) => t.eval_rgb(at()),
         }
     }
 
@@ -205,30 +263,30 @@ impl Textured<Rgb> {
 
     /// As a scalar parameter, as Mitsuba's `eval_1`: a constant colour gives the mean of its
     /// channels (Mitsuba's `rgb` value does), a texture its [`Texture::eval_scalar`].
-    pub fn eval_scalar(&self, uv: Vec2) -> f32 {
+    pub fn eval_scalar(&self, at: TexPoint) -> f32 {
         match self {
             Textured::Constant(c) => (c.x + c.y + c.z) / 3.0,
-            Textured::Texture(t) => t.eval_scalar(uv),
+            Textured::Texture(t) => t.eval_scalar(at),
         }
     }
 }
 
 impl Textured<f32> {
-    /// The scalar at `uv`.
+    /// The scalar at `at`.
     #[inline]
-    pub fn eval(&self, uv: Vec2) -> f32 {
+    pub fn eval(&self, at: TexPoint) -> f32 {
         match self {
             Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_scalar(uv),
+            Textured::Texture(t) => t.eval_scalar(at),
         }
     }
 
-    /// The scalar at `uv`, which `uv` computes only if the value is a texture.
+    /// The scalar at `at`, which `at` computes only if the value is a texture.
     #[inline]
-    pub fn eval_with(&self, uv: impl FnOnce() -> Vec2) -> f32 {
+    pub fn eval_with(&self, at: impl FnOnce() -> TexPoint) -> f32 {
         match self {
             Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_scalar(uv()),
+            Textured::Texture(t) => t.eval_scalar(at()),
         }
     }
 
@@ -265,7 +323,7 @@ mod tests {
     #[test]
     fn constants_and_textures_evaluate() {
         let c: ColorValue = Rgb::new(0.1, 0.2, 0.3).into();
-        assert_eq!(c.eval(Vec2::ZERO), Rgb::new(0.1, 0.2, 0.3));
+        assert_eq!(c.eval(TexPoint::ZERO), Rgb::new(0.1, 0.2, 0.3));
         assert!(!c.is_textured());
         let checker = Checkerboard::new(
             Textured::Constant(Rgb::ONE),
@@ -274,8 +332,8 @@ mod tests {
         );
         let t: ColorValue = Textured::texture(Texture::Checkerboard(checker));
         assert!(t.is_textured());
-        assert_eq!(t.eval(Vec2::new(0.25, 0.25)), Rgb::ONE);
-        assert_eq!(t.eval_with(|| Vec2::new(0.75, 0.25)), Rgb::ZERO);
+        assert_eq!(t.eval(Vec2::new(0.25, 0.25).into()), Rgb::ONE);
+        assert_eq!(t.eval_with(|| Vec2::new(0.75, 0.25).into()), Rgb::ZERO);
         assert_eq!(t.mean(), Rgb::splat(0.5));
         let s: ScalarValue = 0.3.into();
         assert_eq!(s.eval_with(|| unreachable!()), 0.3);

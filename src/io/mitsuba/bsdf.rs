@@ -235,12 +235,21 @@ impl Reader {
     /// The material index of a `<bsdf>` element, read once however often it is referenced.
     pub(super) fn bsdf(&mut self, el: El) -> Read<usize> {
         if let Some(&index) = self.material_of.get(&el.id()) {
+            // A material nested by reference brings its mesh attributes to its parent.
+            if let Some(uses) = self.material_attributes.get(&index) {
+                self.attribute_uses.extend(uses.iter().cloned());
+            }
             return Ok(index);
         }
+        let start = self.attribute_uses.len();
         let material = self.bsdf_material(el)?;
         let index = self.materials.len();
         self.materials.push(material);
         self.material_of.insert(el.id(), index);
+        if self.attribute_uses.len() > start {
+            let uses = self.attribute_uses[start..].to_vec();
+            self.material_attributes.insert(index, uses);
+        }
         Ok(index)
     }
 
@@ -509,12 +518,16 @@ impl Reader {
                 ));
             };
             let normals = self.texture(texture_el)?;
-            let rgb = matches!(&*normals, Texture::Bitmap(b) if b.channels() == Channels::Rgb);
+            let rgb = match &*normals {
+                Texture::Bitmap(b) => b.channels() == Channels::Rgb,
+                Texture::RawConstant(r) => r.channels == 3,
+                _ => false,
+            };
             if !rgb {
                 return Err(loc.problem(
-                    "the `normalmap` texture must be an RGB \"bitmap\" (Mitsuba reads the normal \
-                     from its three channels; a one-channel image or a \"checkerboard\" has \
-                     none)",
+                    "the `normalmap` texture must be an RGB \"bitmap\" or a three-channel \
+                     \"rawconstant\" (Mitsuba reads the normal from three channels; a \
+                     one-channel one, a \"checkerboard\" or a mesh attribute has none here)",
                 ));
             }
             return Ok(Material::NormalMap(Box::new(NormalMap {

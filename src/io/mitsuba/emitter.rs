@@ -79,6 +79,12 @@ fn emission_value(reader: &mut Reader, props: &Props, name: &'static str) -> Rea
         None => Ok(Textured::Constant(Rgb::ONE)),
         Some((Textured::Constant(c), loc)) => Ok(Textured::Constant(non_negative(c, name, &loc)?)),
         Some((Textured::Texture(t), loc)) => {
+            if matches!(&*t, crate::texture::Texture::MeshAttribute(_)) {
+                return Err(loc.problem(format!(
+                    "`{name}` is a \"mesh_attribute\": caustic reads mesh attributes on BSDF \
+                     parameters only"
+                )));
+            }
             if texture_min(&t) < 0.0 {
                 return Err(loc.problem(format!(
                     "`{name}` must be at least 0 everywhere, and the texture has negative values"
@@ -101,6 +107,8 @@ fn texture_min(t: &crate::texture::Texture) -> f32 {
             };
             min(&c.color0).min(min(&c.color1))
         }
+        Texture::MeshAttribute(m) => m.mean().min_element().min(0.0),
+        Texture::RawConstant(r) => r.value.min_element(),
     }
 }
 

@@ -60,6 +60,8 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         groups: HashMap::new(),
         textures: HashMap::new(),
         area_users: HashMap::new(),
+        attribute_uses: Vec::new(),
+        material_attributes: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -101,6 +103,11 @@ struct Reader {
     groups: HashMap<NodeId, shape::Group>,
     /// The texture read from each `<texture>` element, so that references share it.
     textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
+    /// The `mesh_attribute` textures read on BSDF parameters, in reading order, with how each
+    /// is read and where it is given: those read while a `<bsdf>` is read are its material's.
+    attribute_uses: Vec<texture::AttributeUseAt>,
+    /// The `mesh_attribute` textures of each material (by index), which its shapes bind.
+    material_attributes: HashMap<usize, Vec<texture::AttributeUseAt>>,
     /// Each area `<emitter>` a shape emits by (nested in it or named by its `<ref>`), and
     /// where: an area emitter belongs to one shape.
     area_users: HashMap<NodeId, Loc>,

@@ -273,6 +273,7 @@ impl Reader {
             Some(n) => self.bsdf(n.obj)?,
             None => self.default_material(),
         };
+        self.bind_attributes(material, &shape, kind)?;
         let mut object = Object::new(shape, material);
         if let (Some(e), true) = (emitter, in_group) {
             return Err(e.site.problem(
@@ -326,11 +327,13 @@ fn remade(mesh: &Mesh, face_normals: bool, flip: bool) -> Result<Mesh, MeshError
         .iter()
         .map(|&[a, b, c]| if flip { [a, c, b] } else { [a, b, c] })
         .collect();
-    Mesh::with_uvs(
+    // The face attributes are in the order of `mesh.indices()`, which the new mesh is given.
+    Mesh::with_attributes(
         mesh.positions().to_vec(),
         normals,
         mesh.uvs().map(<[_]>::to_vec),
         indices,
+        mesh.attributes().to_vec(),
         &Transform::IDENTITY,
     )
 }

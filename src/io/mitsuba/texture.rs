@@ -1,5 +1,11 @@
-//! `<texture>`: Mitsuba's `bitmap` and `checkerboard` as caustic's textures, with every
-//! parameter of both, for the parameters of other plugins that take one.
+//! `<texture>`: Mitsuba's `bitmap`, `checkerboard`, `mesh_attribute` and `rawconstant` as
+//! caustic's textures, with every parameter of each, for the parameters of other plugins that
+//! take one.
+//!
+//! A `mesh_attribute` names an attribute of the mesh its material is on: each use of one on a
+//! BSDF parameter is recorded ([`AttributeUseAt`]) with its material, and the shapes that
+//! material is on bind it ([`Reader::bind_attributes`]); a shape that is not a mesh, or lacks
+//! the attribute, is an error at the texture.
 //!
 //! A texture is given inline (`<texture type="bitmap" name="reflectance">` inside the object
 //! that uses it) or defined in `<scene>` with an `id` and referred to (`<ref
@@ -11,22 +17,28 @@ use super::document::MAX_NESTING;
 use super::xml::{El, Loc, Props, Read};
 use super::{Reader, plugin_type, resolve_file};
 use crate::color::Rgb;
+use crate::geometry::shape::Shape;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{
-    Bitmap, BitmapOptions, Checkerboard, ColorValue, FilterType, ScalarValue, Texture, Textured,
-    UvTransform, WrapMode,
+    AttributeUse, Bitmap, BitmapOptions, Checkerboard, ColorValue, FilterType, MeshAttribute,
+    RawConstant, ScalarValue, Texture, Textured, UvTransform, WrapMode,
 };
 use std::sync::Arc;
 
 /// Mitsuba's texture plugins that caustic reads.
-const TEXTURES: &[&str] = &["bitmap", "checkerboard"];
+const TEXTURES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
+
+/// A `mesh_attribute` texture read on a BSDF parameter: the texture, how the parameter reads
+/// it, and where it is given (the `<texture>` or `<ref>`).
+#[derive(Clone)]
+pub(super) struct AttributeUseAt {
+    texture: Arc<Texture>,
+    usage: AttributeUse,
+    loc: Loc,
+}
 
 /// Mitsuba's other texture types, and why they are refused.
 const UNSUPPORTED: &[(&str, &str)] = &[
-    (
-        "mesh_attribute",
-        "caustic's meshes carry no attributes besides positions, normals and uv",
-    ),
     ("volume", "caustic has no volumes"),
     ("srgb", "give the colour as an <rgb>"),
     ("d65", "caustic renders in RGB: give the colour as an <rgb>"),
@@ -127,6 +139,39 @@ impl Reader {
                     .map_err(|e| loc.problem(format!("cannot read the texture: {e}")))?;
                 Texture::Bitmap(bitmap)
             }
+            "mesh_attribute" => {
+                let Some((name, loc)) = props.string("name")? else {
+                    return Err(props.missing("string", "name").problem(
+                        "a \"mesh_attribute\" texture needs the attribute's `name` \
+                         (\"vertex_...\" or \"face_...\")",
+                    ));
+                };
+                let scale = props.float("scale")?.map_or(1.0, |(s, _)| s);
+                Texture::MeshAttribute(MeshAttribute::new(name, scale).map_err(|e| loc.problem(e))?)
+            }
+            "rawconstant" => {
+                let Some(p) = props.value("value") else {
+                    return Err(props.missing("float", "value").problem(
+                        "a \"rawconstant\" texture needs its `value` (a <float>, or an <rgb> or \
+                         <vector> of three)",
+                    ));
+                };
+                use super::xml::Val;
+                // Used raw: an <rgb> is not checked or converted as a colour would be.
+                let raw = match &p.val {
+                    Val::Float(v) => RawConstant::scalar(*v),
+                    Val::Integer(i) => RawConstant::scalar(*i as f32),
+                    Val::Rgb(c) => RawConstant::rgb(*c),
+                    Val::Point(v) | Val::Vector(v) => RawConstant::rgb(*v),
+                    other => {
+                        return Err(p.el.problem(format!(
+                            "`value` must be a <float>, an <rgb> or a <vector>, found {}",
+                            other.kind()
+                        )));
+                    }
+                };
+                Texture::RawConstant(raw)
+            }
             _ => {
                 let color0 = self.color_value(&props, "color0", 0.4, SpectrumUse::Reflectance)?;
                 let color1 = self.color_value(&props, "color1", 0.2, SpectrumUse::Reflectance)?;
@@ -161,7 +206,9 @@ impl Reader {
         usage: SpectrumUse,
     ) -> Read<Option<(ColorValue, Loc)>> {
         if let Some((el, loc)) = props.texture(name) {
-            return Ok(Some((Textured::Texture(self.texture(el)?), loc)));
+            let texture = self.texture(el)?;
+            self.note_attribute(&texture, AttributeUse::Color, &loc);
+            return Ok(Some((Textured::Texture(texture), loc)));
         }
         match props.color_as(name, usage)? {
             None => Ok(None),
@@ -181,12 +228,59 @@ impl Reader {
         default: f32,
     ) -> Read<(ScalarValue, Option<Loc>)> {
         if let Some((el, loc)) = props.texture(name) {
-            return Ok((Textured::Texture(self.texture(el)?), Some(loc)));
+            let texture = self.texture(el)?;
+            if let Texture::RawConstant(r) = &*texture
+                && r.channels != 1
+            {
+                return Err(loc.problem(format!(
+                    "`{name}` is a scalar, and this \"rawconstant\" has three values: Mitsuba's \
+                     eval_1 is not defined for a three-valued one; give a <float>"
+                )));
+            }
+            self.note_attribute(&texture, AttributeUse::Scalar, &loc);
+            return Ok((Textured::Texture(texture), Some(loc)));
         }
         Ok(match props.float(name)? {
             None => (default.into(), None),
             Some((v, loc)) => (v.into(), Some(loc)),
         })
+    }
+}
+
+impl Reader {
+    /// Records a `mesh_attribute` texture read at `loc` as `usage`, for the shapes of the
+    /// material being read to bind.
+    fn note_attribute(&mut self, texture: &Arc<Texture>, usage: AttributeUse, loc: &Loc) {
+        if matches!(&**texture, Texture::MeshAttribute(_)) {
+            self.attribute_uses.push(AttributeUseAt {
+                texture: Arc::clone(texture),
+                usage,
+                loc: loc.clone(),
+            });
+        }
+    }
+
+    /// Binds the `mesh_attribute` textures of material `material` to `shape` (a `kind`
+    /// shape), which must be a mesh with the attributes, of channels that suit their uses.
+    pub(super) fn bind_attributes(&self, material: usize, shape: &Shape, kind: &str) -> Read<()> {
+        let Some(uses) = self.material_attributes.get(&material) else {
+            return Ok(());
+        };
+        for u in uses {
+            let Texture::MeshAttribute(m) = &*u.texture else {
+                continue;
+            };
+            let Shape::Mesh(mesh) = shape else {
+                return Err(u.loc.problem(format!(
+                    "mesh_attribute \"{}\" is on a \"{kind}\" shape: only meshes (ply, obj, \
+                     serialized) have attributes, as in Mitsuba",
+                    m.name
+                )));
+            };
+            m.bind(mesh, u.usage)
+                .map_err(|e| u.loc.problem(format!("mesh_attribute \"{}\": {e}", m.name)))?;
+        }
+        Ok(())
     }
 }
 
