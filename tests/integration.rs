@@ -18,6 +18,7 @@ mod fuzz_corpus;
 mod illumination_map;
 mod lights;
 mod merge_scaling;
+mod mesh_attributes;
 mod mitsuba_bsdf;
 mod mitsuba_scenes;
 mod mitsuba_xml;

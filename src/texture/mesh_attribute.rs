@@ -105,6 +105,11 @@ impl MeshAttribute {
         Ok(())
     }
 
+    /// Whether the texture is bound to `mesh` (the same geometry and attributes).
+    pub fn is_bound_to(&self, mesh: &Mesh) -> bool {
+        self.binding.get().is_some_and(|b| b.mesh == *mesh)
+    }
+
     /// Whether the texture has been bound to a mesh.
     pub fn is_bound(&self) -> bool {
         self.binding.get().is_some()

@@ -79,10 +79,10 @@ fn emission_value(reader: &mut Reader, props: &Props, name: &'static str) -> Rea
         None => Ok(Textured::Constant(Rgb::ONE)),
         Some((Textured::Constant(c), loc)) => Ok(Textured::Constant(non_negative(c, name, &loc)?)),
         Some((Textured::Texture(t), loc)) => {
-            if matches!(&*t, crate::texture::Texture::MeshAttribute(_)) {
+            if super::texture::has_mesh_attribute(&t) {
                 return Err(loc.problem(format!(
-                    "`{name}` is a \"mesh_attribute\": caustic reads mesh attributes on BSDF \
-                     parameters only"
+                    "`{name}` is or holds a \"mesh_attribute\": caustic reads mesh attributes on \
+                     BSDF parameters only"
                 )));
             }
             if texture_min(&t) < 0.0 {
@@ -183,6 +183,13 @@ impl Reader {
                 let texture = match props.texture("texture") {
                     Some((t, loc)) => {
                         let t = self.texture(t)?;
+                        if super::texture::has_mesh_attribute(&t) {
+                            return Err(loc.problem(
+                                "a spot light's `texture` is or holds a \"mesh_attribute\": a \
+                                 spot light projects an image, and caustic reads mesh attributes \
+                                 on BSDF parameters only",
+                            ));
+                        }
                         if texture_min(&t) < 0.0 {
                             return Err(loc.problem(
                                 "a spot light's `texture` must be at least 0 everywhere, and \

@@ -62,6 +62,8 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         area_users: HashMap::new(),
         attribute_uses: Vec::new(),
         material_attributes: HashMap::new(),
+        attribute_sites: HashMap::new(),
+        attribute_shapes: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     let mut warnings: Vec<Warning> = doc
@@ -108,6 +110,10 @@ struct Reader {
     attribute_uses: Vec<texture::AttributeUseAt>,
     /// The `mesh_attribute` textures of each material (by index), which its shapes bind.
     material_attributes: HashMap<usize, Vec<texture::AttributeUseAt>>,
+    /// Where each `mesh_attribute` texture (by its address) is written.
+    attribute_sites: HashMap<usize, Loc>,
+    /// The shape each bound `mesh_attribute` texture (by its address) was bound to first.
+    attribute_shapes: HashMap<usize, Loc>,
     /// Each area `<emitter>` a shape emits by (nested in it or named by its `<ref>`), and
     /// where: an area emitter belongs to one shape.
     area_users: HashMap<NodeId, Loc>,

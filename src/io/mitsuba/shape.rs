@@ -273,7 +273,7 @@ impl Reader {
             Some(n) => self.bsdf(n.obj)?,
             None => self.default_material(),
         };
-        self.bind_attributes(material, &shape, kind)?;
+        self.bind_attributes(material, &shape, kind, &el)?;
         let mut object = Object::new(shape, material);
         if let (Some(e), true) = (emitter, in_group) {
             return Err(e.site.problem(

@@ -29,12 +29,14 @@ use std::sync::Arc;
 const TEXTURES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
 
 /// A `mesh_attribute` texture read on a BSDF parameter: the texture, how the parameter reads
-/// it, and where it is given (the `<texture>` or `<ref>`).
+/// it, where the parameter is given (the `<texture>` or `<ref>` on the BSDF), and, for one
+/// nested in another texture (a checkerboard's `color0`), where the `mesh_attribute` itself is.
 #[derive(Clone)]
 pub(super) struct AttributeUseAt {
     texture: Arc<Texture>,
     usage: AttributeUse,
     loc: Loc,
+    nested_at: Option<Loc>,
 }
 
 /// Mitsuba's other texture types, and why they are refused.
@@ -73,9 +75,17 @@ impl Reader {
                 "objects nest more than {MAX_NESTING} deep through <ref>s, the limit for a scene"
             )));
         }
+        // The mesh attributes nested in this texture are found again by walking it wherever it
+        // is used (`note_attribute`), so that every use binds them, the first and the rest.
+        let uses = self.attribute_uses.len();
         let result = self.texture_inner(el);
+        self.attribute_uses.truncate(uses);
         self.reading.remove(&el.id());
         let texture = Arc::new(result?);
+        if matches!(&*texture, Texture::MeshAttribute(_)) {
+            self.attribute_sites
+                .insert(Arc::as_ptr(&texture) as usize, el.loc());
+        }
         self.textures.insert(el.id(), Arc::clone(&texture));
         Ok(texture)
     }
@@ -248,39 +258,114 @@ impl Reader {
 }
 
 impl Reader {
-    /// Records a `mesh_attribute` texture read at `loc` as `usage`, for the shapes of the
-    /// material being read to bind.
+    /// Records the `mesh_attribute` textures in `texture` (itself, or nested in a
+    /// checkerboard at any depth) read at `loc` as `usage`, for the shapes of the material
+    /// being read to bind. A nested one is read as its parent is: a checkerboard's colour
+    /// lookup looks its checks up as colours, its scalar lookup as scalars.
     fn note_attribute(&mut self, texture: &Arc<Texture>, usage: AttributeUse, loc: &Loc) {
-        if matches!(&**texture, Texture::MeshAttribute(_)) {
-            self.attribute_uses.push(AttributeUseAt {
-                texture: Arc::clone(texture),
-                usage,
-                loc: loc.clone(),
-            });
+        self.note_nested(texture, usage, loc, false);
+    }
+
+    fn note_nested(
+        &mut self,
+        texture: &Arc<Texture>,
+        usage: AttributeUse,
+        loc: &Loc,
+        nested: bool,
+    ) {
+        match &**texture {
+            Texture::MeshAttribute(_) => {
+                let nested_at = if nested {
+                    self.attribute_sites
+                        .get(&(Arc::as_ptr(texture) as usize))
+                        .cloned()
+                } else {
+                    None
+                };
+                self.attribute_uses.push(AttributeUseAt {
+                    texture: Arc::clone(texture),
+                    usage,
+                    loc: loc.clone(),
+                    nested_at,
+                });
+            }
+            Texture::Checkerboard(c) => {
+                for value in [&c.color0, &c.color1] {
+                    if let Textured::Texture(t) = value {
+                        self.note_nested(t, usage, loc, true);
+                    }
+                }
+            }
+            Texture::Bitmap(_) | Texture::RawConstant(_) => {}
         }
     }
 
     /// Binds the `mesh_attribute` textures of material `material` to `shape` (a `kind`
-    /// shape), which must be a mesh with the attributes, of channels that suit their uses.
-    pub(super) fn bind_attributes(&self, material: usize, shape: &Shape, kind: &str) -> Read<()> {
-        let Some(uses) = self.material_attributes.get(&material) else {
+    /// shape, the element `el`), which must be a mesh with the attributes, of channels that
+    /// suit their uses. A texture is bound to one mesh: a second mesh is an error naming the
+    /// first shape.
+    pub(super) fn bind_attributes(
+        &mut self,
+        material: usize,
+        shape: &Shape,
+        kind: &str,
+        el: &El,
+    ) -> Read<()> {
+        let Some(uses) = self.material_attributes.get(&material).cloned() else {
             return Ok(());
         };
-        for u in uses {
+        for u in &uses {
             let Texture::MeshAttribute(m) = &*u.texture else {
                 continue;
             };
+            let what = match &u.nested_at {
+                None => format!("mesh_attribute \"{}\"", m.name),
+                Some(at) => format!(
+                    "mesh_attribute \"{}\" (at {}, inside this texture)",
+                    m.name,
+                    el.doc.place(at.file, at.offset, u.loc.file)
+                ),
+            };
             let Shape::Mesh(mesh) = shape else {
                 return Err(u.loc.problem(format!(
-                    "mesh_attribute \"{}\" is on a \"{kind}\" shape: only meshes (ply, obj, \
-                     serialized) have attributes, as in Mitsuba",
-                    m.name
+                    "{what} is on a \"{kind}\" shape: only meshes (ply, obj, serialized) have \
+                     attributes, as in Mitsuba"
                 )));
             };
+            let key = Arc::as_ptr(&u.texture) as usize;
+            if m.is_bound() && !m.is_bound_to(mesh) {
+                let first = self
+                    .attribute_shapes
+                    .get(&key)
+                    .map_or_else(String::new, |f| {
+                        format!(
+                            " (the shape at {})",
+                            el.doc.place(f.file, f.offset, u.loc.file)
+                        )
+                    });
+                return Err(u.loc.problem(format!(
+                    "{what} is already bound to another mesh{first}, and this shape at {} is a \
+                     second one: caustic binds a mesh_attribute to one mesh, so give each shape \
+                     its own <bsdf> and <texture>",
+                    el.doc.place(el.file(), el.at(), u.loc.file)
+                )));
+            }
             m.bind(mesh, u.usage)
-                .map_err(|e| u.loc.problem(format!("mesh_attribute \"{}\": {e}", m.name)))?;
+                .map_err(|e| u.loc.problem(format!("{what}: {e}")))?;
+            self.attribute_shapes.entry(key).or_insert_with(|| el.loc());
         }
         Ok(())
+    }
+}
+
+/// Whether `texture` is or holds a `mesh_attribute`, which only a BSDF parameter binds.
+pub(super) fn has_mesh_attribute(texture: &Texture) -> bool {
+    match texture {
+        Texture::MeshAttribute(_) => true,
+        Texture::Checkerboard(c) => [&c.color0, &c.color1]
+            .into_iter()
+            .any(|v| matches!(v, Textured::Texture(t) if has_mesh_attribute(t))),
+        Texture::Bitmap(_) | Texture::RawConstant(_) => false,
     }
 }
 
