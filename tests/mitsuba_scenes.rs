@@ -290,6 +290,70 @@ fn a_mitsuba_0_5_scene_renders_with_its_names_upgraded() {
 }
 
 #[test]
+fn mesh_attributes_render_as_the_reflectances_they_hold() {
+    // Under a white directional light of irradiance π along the camera's axis, each diffuse
+    // surface's radiance is its reflectance (`direct`, box filter): the left square's vertices
+    // are all pure red, so it renders (1, 0, 0) with G and B exactly 0; each triangle of the
+    // face-coloured square its face's colour, constant over the face; the rawconstant rectangle
+    // its value. Checked on the pixels whose footprint lies a pixel inside each region.
+    render("attributes.xml", &["--spp", "4"], (64, 48));
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mitsuba_scenes/attributes.xml.exr");
+    let image = caustic::io::image::read_exr(&out).unwrap();
+    // Pixels per unit in the plane z = 0: 32 half-widths over 5 tan 20°.
+    let s = 32.0 / (5.0 * 20f32.to_radians().tan());
+    let margin = 1.0 / s;
+    // Whether (x, y) is in a region, `m` inside its edges.
+    type Inside = fn(f32, f32, f32) -> bool;
+    let regions: [(&str, Inside, [f32; 3]); 4] = [
+        (
+            "all-red vertices",
+            |x, y, m| x > -1.7 + m && x < -1.2 - m && y.abs() < 0.5 - m,
+            [1.0, 0.0, 0.0],
+        ),
+        (
+            "face 0",
+            |x, y, m| x < 0.5 - m && y > -0.5 + m && y < x - 1.5 * m,
+            [0.6, 0.3, 0.15],
+        ),
+        (
+            "face 1",
+            |x, y, m| x > -0.5 + m && y < 0.5 - m && y > x + 1.5 * m,
+            [0.1, 0.4, 0.8],
+        ),
+        (
+            "rawconstant",
+            |x, y, m| (x - 1.2).abs() < 0.5 - m && y.abs() < 0.5 - m,
+            [0.25, 0.5, 0.75],
+        ),
+    ];
+    for (name, inside, want) in regions {
+        let mut n = 0;
+        for j in 0..image.height {
+            for i in 0..image.width {
+                let x = (i as f32 + 0.5 - 32.0) / s;
+                let y = (24.0 - (j as f32 + 0.5)) / s;
+                if !inside(x, y, margin) {
+                    continue;
+                }
+                let p = image.pixels[(j * image.width + i) as usize];
+                for c in 0..3 {
+                    let tolerance = if want[c] == 0.0 { 0.0 } else { 1e-4 };
+                    assert!(
+                        (p[c] - want[c]).abs() <= tolerance,
+                        "{name}: pixel ({i}, {j}) is {p}, want {want:?}"
+                    );
+                }
+                n += 1;
+            }
+        }
+        assert!(n >= 20, "{name}: {n} pixels checked");
+    }
+    // Between the red and the green edge of the vertex-coloured mesh: both, and no blue.
+    let mid = image.pixels[(24 * image.width + 12) as usize];
+    assert!(mid.x > 0.5 && mid.y > 0.05 && mid.z == 0.0, "{mid}");
+}
+
+#[test]
 fn every_scene_of_the_suite_is_rendered_by_a_test() {
     let mut scenes: Vec<String> = std::fs::read_dir(suite())
         .unwrap()
@@ -300,6 +364,7 @@ fn every_scene_of_the_suite_is_rendered_by_a_test() {
     assert_eq!(
         scenes,
         [
+            "attributes.xml",
             "box.xml",
             "instances.xml",
             "legacy.xml",
