@@ -3,13 +3,13 @@
 //! lights) rendered by caustic's progressive integrator and compared with Mitsuba's renders of
 //! the same files (`path` for surfaces seen through their glossy and delta lobes, `ptracer` for
 //! the rough glass's caustic; made by `tests/reference/make_references.sh`, noise in their
-//! JSON).
+//! JSON); and `mesh_attributes.xml`, the `mesh_attribute` and `rawconstant` textures.
 //!
 //! As in `tests/validation.rs`: two renders with different seeds, their mean compared over the
 //! pixels the reference can see (a `ptracer` reference is black where the camera sees a
 //! delta-only surface directly): the image mean within 2 % of the reference's, and the
 //! energy-weighted relative RMSE within `sqrt(σ_ref² + σ_ours²) + 5 %`, `σ` each image's own
-//! noise. A few minutes in all, so behind `#[ignore]`:
+//! noise. A few minutes in all, so behind `#[ignore]` (but for the tiny `mesh_attributes`):
 //! `cargo test --release --test integration bsdf_validation:: -- --ignored`.
 
 use caustic::compare::{compare, specular_mask};
@@ -131,6 +131,17 @@ fn normal_and_bump_maps_match_mitsuba() {
     check(&Case {
         name: "bsdf_bumps",
         passes: 64,
+        light_traced: false,
+    });
+}
+
+/// A PLY's vertex colours, a PLY's face colours and a rawconstant as diffuse reflectances
+/// (`mesh_attributes.xml`, 64 × 48, direct light): cheap, so not ignored.
+#[test]
+fn mesh_attributes_match_mitsuba() {
+    check(&Case {
+        name: "mesh_attributes",
+        passes: 16,
         light_traced: false,
     });
 }
