@@ -141,6 +141,30 @@ fn every_regression_input_through_every_reader_without_a_panic() {
     feed(&files("regressions"));
 }
 
+/// The PLY seeds with attributes read them (so that fuzzing starts from inside the attribute
+/// reader, not from an early refusal).
+#[test]
+fn the_ply_attribute_seeds_read_their_attributes() {
+    let names = |file: &str| -> Vec<String> {
+        let bytes = std::fs::read(fuzz_dir().join("seeds/ply").join(file)).unwrap();
+        let mesh = caustic::io::mesh::parse_ply(&bytes, Path::new(file), &Transform::IDENTITY)
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        mesh.attributes().iter().map(|a| a.name.clone()).collect()
+    };
+    assert_eq!(names("vertex_colors.ply"), ["vertex_color"]);
+    assert_eq!(names("face_colors.ply"), ["face_color"]);
+    assert_eq!(
+        names("attributes.ply"),
+        [
+            "vertex_color",
+            "vertex_tangent",
+            "vertex_albedo",
+            "face_color",
+            "face_weight"
+        ]
+    );
+}
+
 /// Writes the seeds the fuzzing started from into `fuzz/seeds/<target>/`.
 #[test]
 #[ignore = "rewrites fuzz/seeds/; run by hand before a fuzzing campaign"]
@@ -266,6 +290,22 @@ fn write_seeds() {
         bytes.extend(i(1));
         put("ply", &format!("{format}.ply"), &bytes);
     }
+
+    // Attributes: the suite's meshes (float r g b on vertices and faces), and 8-bit colours
+    // with alpha, a `stem_x _y _z` run, Mitsuba's own `vertex_color_r` names and a face weight.
+    copy_all("ply", &root.join("tests/mitsuba_scenes/meshes"), "ply");
+    put(
+        "ply",
+        "attributes.ply",
+        b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+          property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
+          property uchar alpha\nproperty float tangent_x\nproperty float tangent_y\n\
+          property float tangent_z\nproperty float vertex_albedo_r\nproperty float vertex_albedo_g\n\
+          property float vertex_albedo_b\nelement face 1\nproperty list uchar int vertex_indices\n\
+          property float face_weight\nproperty uchar r\nproperty uchar g\nproperty uchar b\n\
+          end_header\n0 0 0 255 0 0 255 1 0 0 0.5 0.5 0.5\n1 0 0 0 255 0 128 1 0 0 0.2 0.4 0.6\n\
+          0 1 0 0 0 255 0 1 0 0 1 1 1\n3 0 1 2 0.75 10 20 30\n",
+    );
 
     // Small EXRs of each compression the `exr` crate writes, scan lines and tiles, f32 and f16.
     {
