@@ -79,6 +79,12 @@ fn emission_value(reader: &mut Reader, props: &Props, name: &'static str) -> Rea
         None => Ok(Textured::Constant(Rgb::ONE)),
         Some((Textured::Constant(c), loc)) => Ok(Textured::Constant(non_negative(c, name, &loc)?)),
         Some((Textured::Texture(t), loc)) => {
+            if super::texture::has_mesh_attribute(&t) {
+                return Err(loc.problem(format!(
+                    "`{name}` is or holds a \"mesh_attribute\": caustic reads mesh attributes on \
+                     BSDF parameters only"
+                )));
+            }
             if texture_min(&t) < 0.0 {
                 return Err(loc.problem(format!(
                     "`{name}` must be at least 0 everywhere, and the texture has negative values"
@@ -101,6 +107,8 @@ fn texture_min(t: &crate::texture::Texture) -> f32 {
             };
             min(&c.color0).min(min(&c.color1))
         }
+        Texture::MeshAttribute(m) => m.mean().min_element().min(0.0),
+        Texture::RawConstant(r) => r.value.min_element(),
     }
 }
 
@@ -175,6 +183,13 @@ impl Reader {
                 let texture = match props.texture("texture") {
                     Some((t, loc)) => {
                         let t = self.texture(t)?;
+                        if super::texture::has_mesh_attribute(&t) {
+                            return Err(loc.problem(
+                                "a spot light's `texture` is or holds a \"mesh_attribute\": a \
+                                 spot light projects an image, and caustic reads mesh attributes \
+                                 on BSDF parameters only",
+                            ));
+                        }
                         if texture_min(&t) < 0.0 {
                             return Err(loc.problem(
                                 "a spot light's `texture` must be at least 0 everywhere, and \

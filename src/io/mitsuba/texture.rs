@@ -1,5 +1,11 @@
-//! `<texture>`: Mitsuba's `bitmap` and `checkerboard` as caustic's textures, with every
-//! parameter of both, for the parameters of other plugins that take one.
+//! `<texture>`: Mitsuba's `bitmap`, `checkerboard`, `mesh_attribute` and `rawconstant` as
+//! caustic's textures, with every parameter of each, for the parameters of other plugins that
+//! take one.
+//!
+//! A `mesh_attribute` names an attribute of the mesh its material is on: each use of one on a
+//! BSDF parameter is recorded ([`AttributeUseAt`]) with its material, and the shapes that
+//! material is on bind it ([`Reader::bind_attributes`]); a shape that is not a mesh, or lacks
+//! the attribute, is an error at the texture.
 //!
 //! A texture is given inline (`<texture type="bitmap" name="reflectance">` inside the object
 //! that uses it) or defined in `<scene>` with an `id` and referred to (`<ref
@@ -11,22 +17,30 @@ use super::document::MAX_NESTING;
 use super::xml::{El, Loc, Props, Read};
 use super::{Reader, plugin_type, resolve_file};
 use crate::color::Rgb;
+use crate::geometry::shape::Shape;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{
-    Bitmap, BitmapOptions, Checkerboard, ColorValue, FilterType, ScalarValue, Texture, Textured,
-    UvTransform, WrapMode,
+    AttributeUse, Bitmap, BitmapOptions, Checkerboard, ColorValue, FilterType, MeshAttribute,
+    RawConstant, ScalarValue, Texture, Textured, UvTransform, WrapMode,
 };
 use std::sync::Arc;
 
 /// Mitsuba's texture plugins that caustic reads.
-const TEXTURES: &[&str] = &["bitmap", "checkerboard"];
+const TEXTURES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
+
+/// A `mesh_attribute` texture read on a BSDF parameter: the texture, how the parameter reads
+/// it, where the parameter is given (the `<texture>` or `<ref>` on the BSDF), and, for one
+/// nested in another texture (a checkerboard's `color0`), where the `mesh_attribute` itself is.
+#[derive(Clone)]
+pub(super) struct AttributeUseAt {
+    texture: Arc<Texture>,
+    usage: AttributeUse,
+    loc: Loc,
+    nested_at: Option<Loc>,
+}
 
 /// Mitsuba's other texture types, and why they are refused.
 const UNSUPPORTED: &[(&str, &str)] = &[
-    (
-        "mesh_attribute",
-        "caustic's meshes carry no attributes besides positions, normals and uv",
-    ),
     ("volume", "caustic has no volumes"),
     ("srgb", "give the colour as an <rgb>"),
     ("d65", "caustic renders in RGB: give the colour as an <rgb>"),
@@ -61,9 +75,17 @@ impl Reader {
                 "objects nest more than {MAX_NESTING} deep through <ref>s, the limit for a scene"
             )));
         }
+        // The mesh attributes nested in this texture are found again by walking it wherever it
+        // is used (`note_attribute`), so that every use binds them, the first and the rest.
+        let uses = self.attribute_uses.len();
         let result = self.texture_inner(el);
+        self.attribute_uses.truncate(uses);
         self.reading.remove(&el.id());
         let texture = Arc::new(result?);
+        if matches!(&*texture, Texture::MeshAttribute(_)) {
+            self.attribute_sites
+                .insert(Arc::as_ptr(&texture) as usize, el.loc());
+        }
         self.textures.insert(el.id(), Arc::clone(&texture));
         Ok(texture)
     }
@@ -127,6 +149,39 @@ impl Reader {
                     .map_err(|e| loc.problem(format!("cannot read the texture: {e}")))?;
                 Texture::Bitmap(bitmap)
             }
+            "mesh_attribute" => {
+                let Some((name, loc)) = props.string("name")? else {
+                    return Err(props.missing("string", "name").problem(
+                        "a \"mesh_attribute\" texture needs the attribute's `name` \
+                         (\"vertex_...\" or \"face_...\")",
+                    ));
+                };
+                let scale = props.float("scale")?.map_or(1.0, |(s, _)| s);
+                Texture::MeshAttribute(MeshAttribute::new(name, scale).map_err(|e| loc.problem(e))?)
+            }
+            "rawconstant" => {
+                let Some(p) = props.value("value") else {
+                    return Err(props.missing("float", "value").problem(
+                        "a \"rawconstant\" texture needs its `value` (a <float>, or an <rgb> or \
+                         <vector> of three)",
+                    ));
+                };
+                use super::xml::Val;
+                // Used raw: an <rgb> is not checked or converted as a colour would be.
+                let raw = match &p.val {
+                    Val::Float(v) => RawConstant::scalar(*v),
+                    Val::Integer(i) => RawConstant::scalar(*i as f32),
+                    Val::Rgb(c) => RawConstant::rgb(*c),
+                    Val::Point(v) | Val::Vector(v) => RawConstant::rgb(*v),
+                    other => {
+                        return Err(p.el.problem(format!(
+                            "`value` must be a <float>, an <rgb> or a <vector>, found {}",
+                            other.kind()
+                        )));
+                    }
+                };
+                Texture::RawConstant(raw)
+            }
             _ => {
                 let color0 = self.color_value(&props, "color0", 0.4, SpectrumUse::Reflectance)?;
                 let color1 = self.color_value(&props, "color1", 0.2, SpectrumUse::Reflectance)?;
@@ -161,7 +216,9 @@ impl Reader {
         usage: SpectrumUse,
     ) -> Read<Option<(ColorValue, Loc)>> {
         if let Some((el, loc)) = props.texture(name) {
-            return Ok(Some((Textured::Texture(self.texture(el)?), loc)));
+            let texture = self.texture(el)?;
+            self.note_attribute(&texture, AttributeUse::Color, &loc);
+            return Ok(Some((Textured::Texture(texture), loc)));
         }
         match props.color_as(name, usage)? {
             None => Ok(None),
@@ -181,12 +238,134 @@ impl Reader {
         default: f32,
     ) -> Read<(ScalarValue, Option<Loc>)> {
         if let Some((el, loc)) = props.texture(name) {
-            return Ok((Textured::Texture(self.texture(el)?), Some(loc)));
+            let texture = self.texture(el)?;
+            if let Texture::RawConstant(r) = &*texture
+                && r.channels != 1
+            {
+                return Err(loc.problem(format!(
+                    "`{name}` is a scalar, and this \"rawconstant\" has three values: Mitsuba's \
+                     eval_1 is not defined for a three-valued one; give a <float>"
+                )));
+            }
+            self.note_attribute(&texture, AttributeUse::Scalar, &loc);
+            return Ok((Textured::Texture(texture), Some(loc)));
         }
         Ok(match props.float(name)? {
             None => (default.into(), None),
             Some((v, loc)) => (v.into(), Some(loc)),
         })
+    }
+}
+
+impl Reader {
+    /// Records the `mesh_attribute` textures in `texture` (itself, or nested in a
+    /// checkerboard at any depth) read at `loc` as `usage`, for the shapes of the material
+    /// being read to bind. A nested one is read as its parent is: a checkerboard's colour
+    /// lookup looks its checks up as colours, its scalar lookup as scalars.
+    fn note_attribute(&mut self, texture: &Arc<Texture>, usage: AttributeUse, loc: &Loc) {
+        self.note_nested(texture, usage, loc, false);
+    }
+
+    fn note_nested(
+        &mut self,
+        texture: &Arc<Texture>,
+        usage: AttributeUse,
+        loc: &Loc,
+        nested: bool,
+    ) {
+        match &**texture {
+            Texture::MeshAttribute(_) => {
+                let nested_at = if nested {
+                    self.attribute_sites
+                        .get(&(Arc::as_ptr(texture) as usize))
+                        .cloned()
+                } else {
+                    None
+                };
+                self.attribute_uses.push(AttributeUseAt {
+                    texture: Arc::clone(texture),
+                    usage,
+                    loc: loc.clone(),
+                    nested_at,
+                });
+            }
+            Texture::Checkerboard(c) => {
+                for value in [&c.color0, &c.color1] {
+                    if let Textured::Texture(t) = value {
+                        self.note_nested(t, usage, loc, true);
+                    }
+                }
+            }
+            Texture::Bitmap(_) | Texture::RawConstant(_) => {}
+        }
+    }
+
+    /// Binds the `mesh_attribute` textures of material `material` to `shape` (a `kind`
+    /// shape, the element `el`), which must be a mesh with the attributes, of channels that
+    /// suit their uses. A texture is bound to one mesh: a second mesh is an error naming the
+    /// first shape.
+    pub(super) fn bind_attributes(
+        &mut self,
+        material: usize,
+        shape: &Shape,
+        kind: &str,
+        el: &El,
+    ) -> Read<()> {
+        let Some(uses) = self.material_attributes.get(&material).cloned() else {
+            return Ok(());
+        };
+        for u in &uses {
+            let Texture::MeshAttribute(m) = &*u.texture else {
+                continue;
+            };
+            let what = match &u.nested_at {
+                None => format!("mesh_attribute \"{}\"", m.name),
+                Some(at) => format!(
+                    "mesh_attribute \"{}\" (at {}, inside this texture)",
+                    m.name,
+                    el.doc.place(at.file, at.offset, u.loc.file)
+                ),
+            };
+            let Shape::Mesh(mesh) = shape else {
+                return Err(u.loc.problem(format!(
+                    "{what} is on a \"{kind}\" shape: only meshes (ply, obj, serialized) have \
+                     attributes, as in Mitsuba"
+                )));
+            };
+            let key = Arc::as_ptr(&u.texture) as usize;
+            if m.is_bound() && !m.is_bound_to(mesh) {
+                let first = self
+                    .attribute_shapes
+                    .get(&key)
+                    .map_or_else(String::new, |f| {
+                        format!(
+                            " (the shape at {})",
+                            el.doc.place(f.file, f.offset, u.loc.file)
+                        )
+                    });
+                return Err(u.loc.problem(format!(
+                    "{what} is already bound to another mesh{first}, and this shape at {} is a \
+                     second one: caustic binds a mesh_attribute to one mesh, so give each shape \
+                     its own <bsdf> and <texture>",
+                    el.doc.place(el.file(), el.at(), u.loc.file)
+                )));
+            }
+            m.bind(mesh, u.usage)
+                .map_err(|e| u.loc.problem(format!("{what}: {e}")))?;
+            self.attribute_shapes.entry(key).or_insert_with(|| el.loc());
+        }
+        Ok(())
+    }
+}
+
+/// Whether `texture` is or holds a `mesh_attribute`, which only a BSDF parameter binds.
+pub(super) fn has_mesh_attribute(texture: &Texture) -> bool {
+    match texture {
+        Texture::MeshAttribute(_) => true,
+        Texture::Checkerboard(c) => [&c.color0, &c.color1]
+            .into_iter()
+            .any(|v| matches!(v, Textured::Texture(t) if has_mesh_attribute(t))),
+        Texture::Bitmap(_) | Texture::RawConstant(_) => false,
     }
 }
 
