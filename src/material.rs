@@ -18,6 +18,7 @@ pub use crate::bsdf::normal_map::NormalMap;
 pub use crate::bsdf::perturbed::PerturbOptions;
 pub use crate::bsdf::plastic::Plastic;
 pub use crate::bsdf::principled::{Principled, PrincipledParts};
+pub use crate::bsdf::principled_thin::{PrincipledThin, ThinParts, ThinSamplingRates};
 pub use crate::bsdf::rough_conductor::RoughConductor;
 pub use crate::bsdf::rough_dielectric::RoughDielectric;
 pub use crate::bsdf::rough_plastic::RoughPlastic;
@@ -54,6 +55,9 @@ pub enum Material {
     ThinDielectric(ThinDielectric),
     /// Mitsuba's principled (Disney) BSDF.
     Principled(Box<Principled>),
+    /// Mitsuba's thin principled BSDF: a sheet of no thickness that reflects and transmits
+    /// diffusely and glossily.
+    PrincipledThin(Box<PrincipledThin>),
     /// A weighted blend of two materials.
     Blend(Box<Blend>),
     /// An opacity mask over a material.
@@ -90,6 +94,7 @@ impl Material {
             Material::RoughPlastic(p) => p.lobes(),
             Material::ThinDielectric(t) => t.lobes(),
             Material::Principled(p) => p.lobes(),
+            Material::PrincipledThin(p) => p.lobes(),
             Material::Blend(b) => b.first.lobes() | b.second.lobes(),
             Material::Mask(m) => m.material.lobes() | Lobes::PASS_THROUGH,
             Material::TwoSided(t) => t.front.lobes() | t.back.lobes(),
@@ -118,7 +123,8 @@ impl Material {
             | Material::Plastic(_)
             | Material::RoughPlastic(_)
             | Material::ThinDielectric(_)
-            | Material::Principled(_) => false,
+            | Material::Principled(_)
+            | Material::PrincipledThin(_) => false,
         }
     }
 
@@ -162,6 +168,7 @@ impl Material {
                 t.specular_reflectance.is_textured() || t.specular_transmittance.is_textured()
             }
             Material::Principled(p) => p.is_textured() || p.has.anisotropic,
+            Material::PrincipledThin(p) => p.is_textured() || p.has.anisotropic,
             Material::Blend(b) => {
                 b.weight.is_textured() || b.first.needs_surface() || b.second.needs_surface()
             }
@@ -201,6 +208,9 @@ impl Material {
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
                 p.eval(wo, wi, ctx.mode, ctx.uv)
             }
+            Material::PrincipledThin(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
+                p.eval(wo, wi, ctx.uv)
+            }
             Material::Blend(b) => b.eval(wo, wi, ctx),
             Material::Mask(m) => m.eval(wo, wi, ctx),
             Material::TwoSided(t) => {
@@ -231,6 +241,9 @@ impl Material {
             Material::Plastic(p) => p.pdf(wo, wi, mask),
             Material::RoughPlastic(p) => p.pdf(wo, wi, mask),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
+                p.pdf(wo, wi, ctx.uv)
+            }
+            Material::PrincipledThin(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
                 p.pdf(wo, wi, ctx.uv)
             }
             Material::Blend(b) => b.pdf(wo, wi, ctx),
@@ -280,6 +293,9 @@ impl Material {
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
                 p.sample(wo, u_lobe, u, ctx.mode, ctx.uv)
             }
+            Material::PrincipledThin(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
+                p.sample(wo, u_lobe, u, ctx.uv)
+            }
             Material::Blend(b) => b.sample(wo, u_lobe, u, ctx),
             Material::Mask(m) => m.sample(wo, u_lobe, u, ctx),
             Material::TwoSided(t) => {
@@ -323,7 +339,8 @@ impl Material {
             | Material::RoughConductor(_)
             | Material::RoughDielectric(_)
             | Material::RoughPlastic(_)
-            | Material::Principled(_) => [None, None],
+            | Material::Principled(_)
+            | Material::PrincipledThin(_) => [None, None],
         };
         pair.into_iter().flatten().collect()
     }
@@ -443,6 +460,28 @@ impl Material {
                     mirror: (metallic * luminance(base_color) + dielectric * f).clamp(0.0, 1.0),
                     transmit: dielectric * spec_trans * (1.0 - f),
                     eta: p.eta,
+                }
+            }
+            Material::PrincipledThin(p) => {
+                // Its smooth limit: the specular part a mirror and a pane (straight through,
+                // index 1), the diffuse reflection the colour, on both sides alike.
+                let f = fresnel(cos_i, p.eta.mean()).reflectance;
+                let spec_trans = if p.has.spec_trans {
+                    p.spec_trans.mean()
+                } else {
+                    0.0
+                };
+                let diff_trans = if p.has.diff_trans {
+                    p.diff_trans.mean() / 2.0
+                } else {
+                    0.0
+                };
+                let base_color = p.base_color.mean();
+                ClassicParts {
+                    color: base_color * ((1.0 - spec_trans) * (1.0 - diff_trans)),
+                    mirror: (spec_trans * f).clamp(0.0, 1.0),
+                    transmit: spec_trans * (1.0 - f) * luminance(base_color).clamp(0.0, 1.0),
+                    eta: 1.0,
                 }
             }
             Material::Blend(b) => {

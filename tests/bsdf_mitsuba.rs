@@ -150,6 +150,20 @@ fn surface_of(data: &Value) -> LocalSurface {
     }
 }
 
+/// Whether a pair lies on the edge of the thin principled's specular transmission, where its
+/// facet side test (`wi · wh < 0`, `wh` the half vector of `wo` and `wi` mirrored up) is 0
+/// analytically and its outcome, and whether the lobe counts, is decided by the rounding of
+/// the directions (the JSON's are rounded to 8 digits from Mitsuba's): the grid's pair from
+/// normal incidence to 120° is one (`cos 30° = 2 cos 60° cos 30°`).
+fn thin_transmission_on_edge(wo: Vec3, wi: Vec3) -> bool {
+    let (o, i) = if wo.z < 0.0 { (-wo, -wi) } else { (wo, wi) };
+    if i.z >= 0.0 {
+        return false;
+    }
+    let wh = (o + Vec3::new(i.x, i.y, -i.z)).normalize();
+    i.dot(wh).abs() < 1e-5
+}
+
 fn close(a: f32, b: f32, rel: f32) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()) + 1e-6
 }
@@ -177,8 +191,13 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             p_tol += 5e-4;
         }
         let mut case_worst = 0.0f32;
+        let mut on_edge = 0;
         for e in case["evals"].as_array().unwrap() {
             let (wo, wi, back_side) = view(&material, vec3(&e["wo"]), vec3(&e["wi"]));
+            if spec["type"] == "principledthin" && thin_transmission_on_edge(wo, wi) {
+                on_edge += 1;
+                continue;
+            }
             let cos = wi.z.abs();
             for (mode, key) in [
                 (TransportMode::Radiance, "radiance"),
@@ -271,6 +290,8 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             );
             checked += 1;
         }
+        // The grid's pair from normal incidence to 120° is the one on the edge.
+        assert!(on_edge <= 1, "{name}: {on_edge} pairs on the edge");
         worst.push(format!("{name}: {case_worst:.1e}"));
     }
     eprintln!(

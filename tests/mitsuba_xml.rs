@@ -1168,17 +1168,6 @@ fn unknown_plugin_types_are_errors_at_the_type() {
         &["\"hair\" is not supported"],
     );
 
-    let text = scene_xml(r#"<shape type="sphere"><bsdf type="principledthin"/></shape>"#);
-    let e = fail(&text);
-    assert_error(
-        &e,
-        &text,
-        "principledthin",
-        0,
-        "scene/shape/bsdf",
-        &["thin principled"],
-    );
-
     let text = scene_xml(r#"<shape type="spere"/>"#);
     let e = fail(&text);
     assert_error(

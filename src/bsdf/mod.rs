@@ -32,6 +32,7 @@ pub mod normal_map;
 pub mod perturbed;
 pub mod plastic;
 pub mod principled;
+pub mod principled_thin;
 pub mod rough_conductor;
 pub mod rough_dielectric;
 pub mod rough_plastic;
@@ -80,6 +81,8 @@ impl Lobes {
 
     /// Diffuse reflection.
     pub const DIFFUSE_REFLECTION: Self = Self(1 | 4);
+    /// Diffuse transmission (Lambertian through a thin sheet).
+    pub const DIFFUSE_TRANSMISSION: Self = Self(2 | 4);
     /// Glossy reflection.
     pub const GLOSSY_REFLECTION: Self = Self(1 | 8);
     /// Glossy transmission.

@@ -244,13 +244,13 @@ pub fn eta_from_specular(specular: f32) -> f32 {
 
 /// The Rec. 709 luminance Mitsuba's RGB mode uses to normalise tints.
 #[inline]
-fn luminance(c: Rgb) -> f32 {
+pub(super) fn luminance(c: Rgb) -> f32 {
     0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
 }
 
 /// `(1 − cos)⁵`, clamped.
 #[inline]
-fn schlick_weight(cos: f32) -> f32 {
+pub(super) fn schlick_weight(cos: f32) -> f32 {
     let m = (1.0 - cos).clamp(0.0, 1.0);
     m * m * m * m * m
 }
@@ -258,7 +258,7 @@ fn schlick_weight(cos: f32) -> f32 {
 /// Schlick's Fresnel from `r0` at `cos_theta_i` (signed: its sign says the side), using the
 /// refracted angle when leaving the denser medium.
 #[inline]
-fn calc_schlick(r0: Rgb, cos_theta_i: f32, eta: f32) -> Rgb {
+pub(super) fn calc_schlick(r0: Rgb, cos_theta_i: f32, eta: f32) -> Rgb {
     let (eta_it, eta_ti) = if cos_theta_i >= 0.0 {
         (eta, 1.0 / eta)
     } else {
@@ -275,19 +275,37 @@ fn calc_schlick(r0: Rgb, cos_theta_i: f32, eta: f32) -> Rgb {
 
 /// `((η − 1) / (η + 1))²`.
 #[inline]
-fn schlick_r0_eta(eta: f32) -> f32 {
+pub(super) fn schlick_r0_eta(eta: f32) -> f32 {
     ((eta - 1.0) / (eta + 1.0)).powi(2)
 }
 
 /// Whether the facet `m` faces `wi` and `wo` as a reflection (or a refraction) through it needs.
 #[inline]
-fn compatible(m: Vec3, wi: Vec3, wo: Vec3, cos_theta_i: f32, reflection: bool) -> bool {
+pub(super) fn compatible(m: Vec3, wi: Vec3, wo: Vec3, cos_theta_i: f32, reflection: bool) -> bool {
     let m_i = if cos_theta_i < 0.0 { -m } else { m };
     if reflection {
         wi.dot(m_i) > 0.0 && wo.dot(m_i) > 0.0
     } else {
         wi.dot(m_i) > 0.0 && wo.dot(-m_i) > 0.0
     }
+}
+
+/// The GGX distribution of a principled specular lobe (Mitsuba's `calc_dist_params`):
+/// α = roughness², stretched along the tangent by `anisotropic` when that part is on, at least
+/// 0.001.
+pub(super) fn ggx_distribution(
+    roughness: f32,
+    anisotropic: f32,
+    has_anisotropic: bool,
+) -> Microfacet {
+    let r2 = roughness * roughness;
+    let (ax, ay) = if has_anisotropic {
+        let aspect = (1.0 - 0.9 * anisotropic).sqrt();
+        ((r2 / aspect).max(0.001), (r2 * aspect).max(0.001))
+    } else {
+        (r2.max(0.001), r2.max(0.001))
+    };
+    Microfacet::new(MicrofacetKind::Ggx, ax, ay)
 }
 
 /// Smith's GGX G1 of roughness `alpha` (the clearcoat's).
@@ -361,14 +379,7 @@ impl Params {
 
     /// The main specular distribution (Mitsuba's `calc_dist_params`).
     fn distribution(&self) -> Microfacet {
-        let r2 = self.roughness * self.roughness;
-        let (ax, ay) = if self.has.anisotropic {
-            let aspect = (1.0 - 0.9 * self.anisotropic).sqrt();
-            ((r2 / aspect).max(0.001), (r2 * aspect).max(0.001))
-        } else {
-            (r2.max(0.001), r2.max(0.001))
-        };
-        Microfacet::new(MicrofacetKind::Ggx, ax, ay)
+        ggx_distribution(self.roughness, self.anisotropic, self.has.anisotropic)
     }
 
     fn clearcoat_distribution(&self) -> Gtr1 {

@@ -125,6 +125,25 @@ CASES = [
                                   "bsdf": {"type": "bumpmap", "scale": 0.3,
                                            "bumpmap": {"type": "bitmap", "filename": "textures/grey.exr"},
                                            "bsdf": {"type": "diffuse"}}}),
+    # The thin principled (appended last, so that the random numbers of the cases above stay
+    # what they were).
+    ("principledthin_default", {"type": "principledthin"}),
+    ("principledthin_documentation", {"type": "principledthin", "base_color": {"type": "rgb", "value": [0.7, 0.1, 0.1]},
+                                      "roughness": 0.15, "spec_tint": 0.1, "anisotropic": 0.5, "spec_trans": 0.8,
+                                      "diff_trans": 0.3, "eta": 1.33}),
+    ("principledthin_everything", {"type": "principledthin", "base_color": {"type": "rgb", "value": [0.8, 0.6, 0.4]},
+                                   "roughness": 0.6, "anisotropic": 0.3, "spec_trans": 0.5, "diff_trans": 1.0,
+                                   "sheen": 0.5, "sheen_tint": 0.5, "flatness": 0.5, "spec_tint": 0.3, "eta": 1.6,
+                                   "specular_reflectance_sampling_rate": 0.5,
+                                   "diffuse_transmittance_sampling_rate": 2.0}),
+    ("principledthin_smooth_pane", {"type": "principledthin", "base_color": {"type": "rgb", "value": [0.9, 0.95, 1.0]},
+                                    "roughness": 0.1, "spec_trans": 1.0, "eta": 1.5}),
+    ("principledthin_textured", {"type": "principledthin",
+                                 "base_color": {"type": "bitmap", "filename": "textures/rgb8.png"},
+                                 "roughness": {"type": "checkerboard", "color0": 0.2, "color1": 0.7},
+                                 "spec_trans": {"type": "bitmap", "filename": "textures/grey8.png"},
+                                 "eta": 1.4,
+                                 "diff_trans": 0.8}),
 ]
 
 # The tangents every case is evaluated with: unequal and not orthogonal, so that a bump map's

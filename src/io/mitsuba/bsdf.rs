@@ -9,8 +9,9 @@ use crate::bsdf::principled::eta_from_specular;
 use crate::color::Rgb;
 use crate::material::{
     Blend, BumpMap, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet, MicrofacetKind,
-    NormalMap, PerturbOptions, Plastic, Principled, PrincipledParts, RoughConductor,
-    RoughDielectric, RoughPlastic, ThinDielectric, TwoSided,
+    NormalMap, PerturbOptions, Plastic, Principled, PrincipledParts, PrincipledThin,
+    RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, ThinParts, ThinSamplingRates,
+    TwoSided,
 };
 use crate::spectrum::{NamedConductor, SpectrumUse};
 use crate::texture::{Channels, ColorValue, ScalarValue, Texture, Textured};
@@ -274,6 +275,7 @@ impl Reader {
                 "plastic",
                 "roughplastic",
                 "principled",
+                "principledthin",
                 "blendbsdf",
                 "mask",
                 "twosided",
@@ -281,11 +283,6 @@ impl Reader {
                 "bumpmap",
             ],
             &[
-                (
-                    "principledthin",
-                    "caustic has no thin principled BSDF (\"principled\" and \"thindielectric\" \
-                     are supported)",
-                ),
                 ("null", "caustic has no invisible surfaces"),
                 ("measured", "caustic has no measured materials"),
                 ("hair", "caustic has no hair"),
@@ -410,6 +407,7 @@ impl Reader {
                 }
             }
             "principled" => Material::Principled(Box::new(self.principled(&props)?)),
+            "principledthin" => Material::PrincipledThin(Box::new(self.principled_thin(&props)?)),
             "blendbsdf" => {
                 let weight = match self.scalar_value(&props, "weight", 0.5)? {
                     (Textured::Constant(w), Some(loc)) => {
@@ -698,6 +696,81 @@ impl Reader {
                 spec_tint: has_spec_tint,
                 metallic: has_metallic,
                 clearcoat: has_clearcoat,
+            },
+        })
+    }
+
+    /// Mitsuba's `principledthin`: every parameter a number or a texture, in [0, 1] but
+    /// `diff_trans` (in [0, 2]), `eta` (greater than 0) and the four sampling rates (at least 0,
+    /// not all 0); a part is switched on when its parameter is given and not the number 0 (a
+    /// texture always switches it on).
+    fn principled_thin(&mut self, props: &Props) -> Read<PrincipledThin> {
+        let mut ranged = |name: &'static str,
+                          default: f32,
+                          ok: fn(f32) -> bool,
+                          rule: &'static str|
+         -> Read<(ScalarValue, bool)> {
+            match self.scalar_value(props, name, default)? {
+                (Textured::Constant(v), Some(loc)) => {
+                    Ok((check(v, &loc, ok, rule)?.into(), v != 0.0))
+                }
+                (v @ Textured::Texture(_), _) => Ok((v, true)),
+                (v, None) => Ok((v, false)),
+            }
+        };
+        let unit = |v: f32| (0.0..=1.0).contains(&v);
+        let (roughness, _) = ranged("roughness", 0.5, unit, "in [0, 1]")?;
+        let (anisotropic, has_anisotropic) = ranged("anisotropic", 0.0, unit, "in [0, 1]")?;
+        let (spec_trans, has_spec_trans) = ranged("spec_trans", 0.0, unit, "in [0, 1]")?;
+        let (spec_tint, has_spec_tint) = ranged("spec_tint", 0.0, unit, "in [0, 1]")?;
+        let (sheen, has_sheen) = ranged("sheen", 0.0, unit, "in [0, 1]")?;
+        let (sheen_tint, has_sheen_tint) = ranged("sheen_tint", 0.0, unit, "in [0, 1]")?;
+        let (flatness, has_flatness) = ranged("flatness", 0.0, unit, "in [0, 1]")?;
+        let (diff_trans, has_diff_trans) =
+            ranged("diff_trans", 0.0, |v| (0.0..=2.0).contains(&v), "in [0, 2]")?;
+        let (eta, _) = ranged("eta", 1.5, |e| e > 0.0, "greater than 0")?;
+        let rate = |name: &'static str| -> Read<f32> {
+            match props.float(name)? {
+                None => Ok(1.0),
+                Some((v, loc)) => check(v, &loc, |v| v >= 0.0, "at least 0"),
+            }
+        };
+        let rates = ThinSamplingRates {
+            spec_reflect: rate("specular_reflectance_sampling_rate")?,
+            spec_trans: rate("specular_transmittance_sampling_rate")?,
+            diff_reflect: rate("diffuse_reflectance_sampling_rate")?,
+            diff_trans: rate("diffuse_transmittance_sampling_rate")?,
+        };
+        if rates.spec_reflect + rates.spec_trans + rates.diff_reflect + rates.diff_trans <= 0.0 {
+            let loc = props
+                .float("diffuse_reflectance_sampling_rate")?
+                .map(|(_, loc)| loc)
+                .expect("a rate of 0 was given");
+            return Err(loc.problem(
+                "the four sampling rates of a \"principledthin\" are all 0: no lobe could \
+                 be sampled",
+            ));
+        }
+        Ok(PrincipledThin {
+            base_color: self.reflectance(props, "base_color", 0.5)?,
+            roughness,
+            anisotropic,
+            spec_trans,
+            eta,
+            spec_tint,
+            sheen,
+            sheen_tint,
+            flatness,
+            diff_trans,
+            rates,
+            has: ThinParts {
+                anisotropic: has_anisotropic,
+                spec_trans: has_spec_trans,
+                sheen: has_sheen,
+                sheen_tint: has_sheen_tint,
+                flatness: has_flatness,
+                spec_tint: has_spec_tint,
+                diff_trans: has_diff_trans,
             },
         })
     }
