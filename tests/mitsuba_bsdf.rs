@@ -534,3 +534,76 @@ fn normal_and_bump_maps_read_as_mitsuba_writes_them() {
         assert_eq!(e.line, 6, "{e}");
     }
 }
+
+#[test]
+fn principledthin_reads_as_mitsuba_names_it() {
+    let Material::PrincipledThin(p) = material(r#"<bsdf type="principledthin"/>"#) else {
+        panic!()
+    };
+    assert_eq!(rgb_of(&p.base_color), Rgb::splat(0.5));
+    assert_eq!(num_of(&p.roughness), 0.5);
+    assert_eq!(num_of(&p.eta), 1.5);
+    assert_eq!(p.has, ThinParts::default());
+    assert_eq!(p.rates, ThinSamplingRates::default());
+
+    // Mitsuba's documentation example; a part given as 0 stays off.
+    let Material::PrincipledThin(p) = material(
+        r#"<bsdf type="principledthin">
+            <rgb name="base_color" value="0.7,0.1,0.1 "/>
+            <float name="roughness" value="0.15"/><float name="spec_tint" value="0.1"/>
+            <float name="anisotropic" value="0.5"/><float name="spec_trans" value="0.8"/>
+            <float name="diff_trans" value="0.3"/><float name="eta" value="1.33"/>
+            <float name="sheen" value="0"/>
+            <float name="diffuse_transmittance_sampling_rate" value="2"/>
+        </bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert_eq!(rgb_of(&p.base_color), Rgb::new(0.7, 0.1, 0.1));
+    assert!(p.has.spec_tint && p.has.anisotropic && p.has.spec_trans && p.has.diff_trans);
+    assert!(!p.has.sheen && !p.has.sheen_tint && !p.has.flatness);
+    assert_eq!((num_of(&p.diff_trans), num_of(&p.eta)), (0.3, 1.33));
+    assert_eq!(p.rates.diff_trans, 2.0);
+    assert_eq!(p.rates.spec_reflect, 1.0);
+
+    // Textures (Mitsuba's test_texturedprincipledthin.xml: a checkerboard `diff_trans` of 0.4
+    // and 1.4) switch their parts on.
+    let Material::PrincipledThin(p) = material(
+        r#"<bsdf type="principledthin">
+            <texture name="diff_trans" type="checkerboard">
+                <float name="color0" value="0.4"/><float name="color1" value="1.4"/>
+            </texture>
+            <texture name="sheen" type="checkerboard"/>
+        </bsdf>"#,
+    ) else {
+        panic!()
+    };
+    assert!(p.has.diff_trans && p.has.sheen && p.diff_trans.is_textured());
+    let values = [0.1, 0.3, 0.6, 0.9].map(|u| p.diff_trans.eval(Vec2::new(u, 0.1)));
+    assert!(values.contains(&0.4) && values.contains(&1.4), "{values:?}");
+
+    assert_error(
+        r#"<bsdf type="principledthin"><float name="diff_trans" value="2.5"/></bsdf>"#,
+        "2.5\"",
+        "scene/shape/bsdf/float[@name='diff_trans']",
+        &["in [0, 2]"],
+    );
+    assert_error(
+        r#"<bsdf type="principledthin"><float name="spec_trans" value="1.2"/></bsdf>"#,
+        "1.2\"",
+        "scene/shape/bsdf/float[@name='spec_trans']",
+        &["in [0, 1]"],
+    );
+    assert_error(
+        r#"<bsdf type="principledthin"><float name="eta" value="0"/></bsdf>"#,
+        "0\"/></bsdf>",
+        "scene/shape/bsdf/float[@name='eta']",
+        &["greater than 0"],
+    );
+    assert_error(
+        r#"<bsdf type="principledthin"><float name="specular_reflectance_sampling_rate" value="0"/><float name="specular_transmittance_sampling_rate" value="0"/><float name="diffuse_reflectance_sampling_rate" value="0"/><float name="diffuse_transmittance_sampling_rate" value="0"/></bsdf>"#,
+        "0\"/><float name=\"diffuse_transmittance",
+        "scene/shape/bsdf/float[@name='diffuse_reflectance_sampling_rate']",
+        &["all 0"],
+    );
+}

@@ -8,7 +8,7 @@
 //! texture is an error at its element, like any other unexpected property.
 
 use super::document::MAX_NESTING;
-use super::xml::{El, Loc, Props, Read};
+use super::xml::{El, Loc, Props, Read, Val};
 use super::{Reader, plugin_type, resolve_file};
 use crate::color::Rgb;
 use crate::spectrum::SpectrumUse;
@@ -128,8 +128,16 @@ impl Reader {
                 Texture::Bitmap(bitmap)
             }
             _ => {
-                let color0 = self.color_value(&props, "color0", 0.4, SpectrumUse::Reflectance)?;
-                let color1 = self.color_value(&props, "color1", 0.2, SpectrumUse::Reflectance)?;
+                // Mitsuba bounds a checkerboard's colours as reflectances, but not its plain
+                // numbers: a checkerboard of `<float>`s (at least 0 here) can drive an index of
+                // refraction or `principledthin`'s `diff_trans`, which runs to 2 (Mitsuba's
+                // test_texturedprincipledthin.xml has one of 0.4 and 1.4).
+                let usage = |name: &'static str| match props.value(name).map(|p| &p.val) {
+                    Some(Val::Float(_) | Val::Integer(_)) => SpectrumUse::Unbounded,
+                    _ => SpectrumUse::Reflectance,
+                };
+                let color0 = self.color_value(&props, "color0", 0.4, usage("color0"))?;
+                let color1 = self.color_value(&props, "color1", 0.2, usage("color1"))?;
                 Texture::Checkerboard(Checkerboard::new(color0, color1, to_uv))
             }
         };
