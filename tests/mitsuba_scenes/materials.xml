@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- Every BSDF of the library in fragments/bsdfs.xml, one a sphere, in a row of seven and a
-     row of six, on a checkerboard floor under an area light. `-D spp=..`, `-D bump=..`. -->
+     row of six, a thin principled sheet, on a checkerboard floor under an area light. `-D spp=..`, `-D bump=..`. -->
 <scene version="3.0.0">
     <path value="textures"/>
     <default name="spp" value="4"/>
@@ -55,5 +55,11 @@
             <scale value="0.5"/><translate x="3.5" y="1.6" z="-1"/>
         </transform>
         <ref id="b_thindielectric"/>
+    </shape>
+    <shape type="rectangle"> <!-- a thin principled sheet, lit from behind -->
+        <transform name="to_world">
+            <scale value="0.5"/><rotate y="1" angle="-20"/><translate x="-4.4" y="1.8" z="-1"/>
+        </transform>
+        <ref id="b_principledthin"/>
     </shape>
 </scene>

@@ -44,6 +44,18 @@
         <float name="sheen" value="0.3"/>
         <float name="spec_trans" value="0.2"/>
     </bsdf>
+    <bsdf type="principledthin" id="b_principledthin">
+        <ref name="base_color" id="colours"/>
+        <float name="roughness" value="0.3"/>
+        <float name="spec_trans" value="0.6"/>
+        <texture name="diff_trans" type="checkerboard">
+            <float name="color0" value="0.4"/>
+            <float name="color1" value="1.4"/>
+        </texture>
+        <float name="sheen" value="0.4"/>
+        <float name="flatness" value="0.5"/>
+        <float name="eta" value="1.33"/>
+    </bsdf>
     <bsdf type="blendbsdf" id="b_blend">
         <ref name="weight" id="checks"/>
         <ref id="b_diffuse"/>
