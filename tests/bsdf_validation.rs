@@ -134,3 +134,15 @@ fn normal_and_bump_maps_match_mitsuba() {
         light_traced: false,
     });
 }
+
+/// The thin principled: a sheet lit through, a glossy thin shell, sheen and flatness, and a
+/// nearly clear pane's tinted shadow.
+#[test]
+#[ignore]
+fn thin_principled_matches_mitsuba() {
+    check(&Case {
+        name: "bsdf_thin",
+        passes: 256,
+        light_traced: false,
+    });
+}
