@@ -23,7 +23,7 @@
 //!   the build's index arrays), and the pass's samples, one [`PathSample`] a pixel, all held
 //!   until the pass is added up;
 //! - **the accumulator**: the image's (above) and, for each render layer asked for, a running
-//!   mean in `f64` a channel, the pass's layer and the layer written ([`layer_bytes`]).
+//!   mean in `f64` a channel, the pass's layer and the layer written.
 //!
 //! each on top of what the process holds before the render: a fixed base (the program, its
 //! threads) and the scene (meshes with their trees, objects). How many photons are stored per

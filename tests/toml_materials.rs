@@ -225,3 +225,60 @@ fn bad_materials_are_errors_at_their_field() {
         "unknown material \"unobtainium\"",
     );
 }
+
+/// A TOML `principledthin` is the material the Mitsuba reader makes of the same parameters:
+/// the same defaults, the same parts switched on.
+#[test]
+fn principledthin_reads_as_mitsuba_reads_it() {
+    let toml = materials(
+        r#"
+[materials.sheet]
+type = "principledthin"
+base_color = [0.7, 0.2, 0.1]
+roughness = 0.3
+spec_trans = 0.6
+eta = 1.33
+sheen = 0.5
+diff_trans = 1.4
+specular_reflectance_sampling_rate = 2.0
+
+[materials.plain]
+type = "principledthin"
+"#,
+    );
+    let xml = r#"<scene version="3.0.0">
+  <sensor type="perspective"/>
+  <bsdf type="principledthin" id="sheet">
+    <rgb name="base_color" value="0.7, 0.2, 0.1"/>
+    <float name="roughness" value="0.3"/>
+    <float name="spec_trans" value="0.6"/>
+    <float name="eta" value="1.33"/>
+    <float name="sheen" value="0.5"/>
+    <float name="diff_trans" value="1.4"/>
+    <float name="specular_reflectance_sampling_rate" value="2"/>
+  </bsdf>
+  <bsdf type="principledthin" id="plain"/>
+  <shape type="sphere"><ref id="sheet"/></shape>
+  <shape type="sphere"><point name="center" x="3" y="0" z="0"/><ref id="plain"/></shape>
+</scene>"#;
+    let scene = caustic::io::mitsuba::parse(xml, Path::new("m.xml")).unwrap();
+    let thin: Vec<&Material> = scene
+        .materials
+        .iter()
+        .filter(|m| matches!(m, Material::PrincipledThin(_)))
+        .collect();
+    assert_eq!(thin.len(), 2, "{:?}", scene.materials);
+    assert_eq!(&toml[0], thin[0]);
+    assert_eq!(&toml[1], thin[1]);
+    let Material::PrincipledThin(sheet) = &toml[0] else {
+        panic!()
+    };
+    assert!(sheet.has.spec_trans && sheet.has.sheen && sheet.has.diff_trans);
+    assert!(!sheet.has.flatness && !sheet.has.anisotropic);
+    assert_error(
+        "[materials.m]\ntype = \"principledthin\"\ndiff_trans = 2.5\n",
+        3,
+        "materials.m.diff_trans",
+        "between 0 and 2",
+    );
+}

@@ -11,8 +11,8 @@ use crate::color::Rgb;
 use crate::io::mitsuba::NAMED_IORS;
 use crate::material::{
     Blend, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet,
-    MicrofacetKind, Plastic, Principled, PrincipledParts, RoughConductor, RoughDielectric,
-    RoughPlastic, ThinDielectric, TwoSided,
+    MicrofacetKind, Plastic, Principled, PrincipledParts, PrincipledThin, RoughConductor,
+    RoughDielectric, RoughPlastic, ThinDielectric, ThinParts, ThinSamplingRates, TwoSided,
 };
 use crate::spectrum::NamedConductor;
 use crate::texture::ColorValue;
@@ -139,6 +139,26 @@ const PRINCIPLED: Schema = Schema {
         "clearcoat_sampling_rate",
     ],
 };
+const PRINCIPLED_THIN: Schema = Schema {
+    name: "a principledthin material",
+    fields: &[
+        "type",
+        "base_color",
+        "roughness",
+        "anisotropic",
+        "spec_trans",
+        "eta",
+        "spec_tint",
+        "sheen",
+        "sheen_tint",
+        "flatness",
+        "diff_trans",
+        "specular_reflectance_sampling_rate",
+        "specular_transmittance_sampling_rate",
+        "diffuse_reflectance_sampling_rate",
+        "diffuse_transmittance_sampling_rate",
+    ],
+};
 const BLEND: Schema = Schema {
     name: "a blendbsdf material",
     fields: &["type", "weight", "bsdfs"],
@@ -164,6 +184,7 @@ enum MaterialKind {
     Plastic,
     RoughPlastic,
     Principled,
+    PrincipledThin,
     Blend,
     Mask,
     TwoSided,
@@ -180,6 +201,7 @@ const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
     ("plastic", MaterialKind::Plastic),
     ("roughplastic", MaterialKind::RoughPlastic),
     ("principled", MaterialKind::Principled),
+    ("principledthin", MaterialKind::PrincipledThin),
     ("blendbsdf", MaterialKind::Blend),
     ("mask", MaterialKind::Mask),
     ("twosided", MaterialKind::TwoSided),
@@ -361,6 +383,9 @@ impl<'a, 'i> Materials<'a, 'i> {
                 path,
                 &PRINCIPLED,
             )?)?)),
+            MaterialKind::PrincipledThin => Material::PrincipledThin(Box::new(principled_thin(
+                &Table::new(value, path, &PRINCIPLED_THIN)?,
+            )?)),
             MaterialKind::Blend => {
                 let t = Table::new(value, path, &BLEND)?;
                 let weight = t
@@ -666,6 +691,66 @@ fn principled(t: &Table) -> Read<Principled> {
             spec_tint: has_spec_tint,
             metallic: has_metallic,
             clearcoat: has_clearcoat,
+        },
+    })
+}
+
+/// Mitsuba's principledthin parameters, with its defaults and ranges (as the Mitsuba reader
+/// has them); a part is on when its field is given and not 0.
+fn principled_thin(t: &Table) -> Read<PrincipledThin> {
+    let ranged = |field: &str, default: f32, high: f32| -> Read<(f32, bool)> {
+        let v = t.number(field, Some(default))?.check(
+            |v| (0.0..=high).contains(&v),
+            &format!("between 0 and {high}"),
+        )?;
+        Ok((v, t.has(field) && v != 0.0))
+    };
+    let rate = |field: &str| {
+        t.number(field, Some(1.0))?
+            .check(|v| v >= 0.0, "at least 0")
+    };
+    let (roughness, _) = ranged("roughness", 0.5, 1.0)?;
+    let (anisotropic, has_anisotropic) = ranged("anisotropic", 0.0, 1.0)?;
+    let (spec_trans, has_spec_trans) = ranged("spec_trans", 0.0, 1.0)?;
+    let (spec_tint, has_spec_tint) = ranged("spec_tint", 0.0, 1.0)?;
+    let (sheen, has_sheen) = ranged("sheen", 0.0, 1.0)?;
+    let (sheen_tint, has_sheen_tint) = ranged("sheen_tint", 0.0, 1.0)?;
+    let (flatness, has_flatness) = ranged("flatness", 0.0, 1.0)?;
+    let (diff_trans, has_diff_trans) = ranged("diff_trans", 0.0, 2.0)?;
+    let eta = t
+        .number("eta", Some(1.5))?
+        .check(|e| e > 0.0, "greater than 0")?;
+    let rates = ThinSamplingRates {
+        spec_reflect: rate("specular_reflectance_sampling_rate")?,
+        spec_trans: rate("specular_transmittance_sampling_rate")?,
+        diff_reflect: rate("diffuse_reflectance_sampling_rate")?,
+        diff_trans: rate("diffuse_transmittance_sampling_rate")?,
+    };
+    if rates.spec_reflect + rates.spec_trans + rates.diff_reflect + rates.diff_trans <= 0.0 {
+        return Err(t
+            .at("diffuse_reflectance_sampling_rate")
+            .problem("the four sampling rates are all 0: no lobe could be sampled"));
+    }
+    Ok(PrincipledThin {
+        base_color: albedo(t, "base_color", [0.5; 3])?,
+        roughness: roughness.into(),
+        anisotropic: anisotropic.into(),
+        spec_trans: spec_trans.into(),
+        eta: eta.into(),
+        spec_tint: spec_tint.into(),
+        sheen: sheen.into(),
+        sheen_tint: sheen_tint.into(),
+        flatness: flatness.into(),
+        diff_trans: diff_trans.into(),
+        rates,
+        has: ThinParts {
+            anisotropic: has_anisotropic,
+            spec_trans: has_spec_trans,
+            sheen: has_sheen,
+            sheen_tint: has_sheen_tint,
+            flatness: has_flatness,
+            spec_tint: has_spec_tint,
+            diff_trans: has_diff_trans,
         },
     })
 }
