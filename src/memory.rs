@@ -26,8 +26,9 @@
 //!   mean in `f64` a channel, the pass's layer and the layer written.
 //!
 //! each on top of what the process holds before the render: a fixed base (the program, its
-//! threads) and the scene (meshes with their trees, objects). How many photons are stored per
-//! photon emitted depends on the scene (on how much of the light meets glass, how often photons
+//! threads), the scene (meshes with their trees, objects) and its textures (the texels of every
+//! bitmap alive, counted as they are decoded: [`crate::texture::live_texel_bytes`]).
+//! How many photons are stored per photon emitted depends on the scene (on how much of the light meets glass, how often photons
 //! bounce), so a pilot traces a few thousand photons of each pass, the render's own first
 //! photons, and scales the counts up: a few milliseconds.
 //!
@@ -81,7 +82,8 @@ pub struct MemoryEstimate {
     pub maps_bytes: u64,
     /// The image (film, tiles, encoded output).
     pub image_bytes: u64,
-    /// Textures (none yet).
+    /// Textures: the texels of every bitmap the process holds (the scene's textures and
+    /// environment maps, decoded to 32-bit floats), each buffer once.
     pub textures_bytes: u64,
     /// The largest of the phases: what the render needs.
     pub peak_bytes: u64,
@@ -92,7 +94,10 @@ pub struct MemoryEstimate {
 /// Counts measured once per scene, from which estimates for any photon count follow.
 #[derive(Clone, Copy, Debug)]
 struct Model {
+    /// The program, the scene and the textures: held throughout.
     fixed: u64,
+    /// The texels of the bitmaps the process holds (part of `fixed`).
+    textures: u64,
     image: ImageBytes,
     caustic_ratio: f64,
     global_ratio: f64,
@@ -122,11 +127,12 @@ struct ImageBytes {
 
 impl Model {
     fn of(scene: &Scene, passes: Option<u32>) -> Self {
+        let textures = crate::texture::live_texel_bytes();
         let settings = &scene.settings;
         let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
         let multi_pass = passes.is_none_or(|n| n > 1);
         if settings.integrator == Integrator::Progressive {
-            return Self::progressive(scene, pixels, multi_pass);
+            return Self::progressive(scene, pixels, multi_pass, textures);
         }
         let ratios = stored_per_emitted(scene, PILOT_PHOTONS);
         let global = settings.integrator == Integrator::PhotonMapping && settings.global_map;
@@ -137,7 +143,7 @@ impl Model {
         };
         let rgb = size_of::<Rgb>() as u64;
         Self {
-            fixed: BASE_BYTES + scene_bytes(scene),
+            fixed: BASE_BYTES + scene_bytes(scene) + textures,
             image: ImageBytes {
                 accumulator: pixels * ACCUMULATOR_BYTES,
                 pass: pixels * 2 * rgb,
@@ -148,6 +154,7 @@ impl Model {
             global_stored,
             objects: scene.objects.iter().any(|o| o.map_scale.is_some()),
             exact: ratios.exact,
+            textures,
             progressive: false,
             multi_pass,
         }
@@ -156,7 +163,7 @@ impl Model {
     /// The model of a progressive render: the caustic photons stored per photon emitted
     /// measured on the first photons of pass 0 (as the render will trace them), the image's
     /// accumulator with its layers.
-    fn progressive(scene: &Scene, pixels: u64, multi_pass: bool) -> Self {
+    fn progressive(scene: &Scene, pixels: u64, multi_pass: bool, textures: u64) -> Self {
         let settings = &scene.settings;
         let per_pass = progressive_photons_per_pass(scene);
         let pilot = per_pass.min(PILOT_PHOTONS);
@@ -172,7 +179,7 @@ impl Model {
         };
         let rgb = size_of::<Rgb>() as u64;
         Self {
-            fixed: BASE_BYTES + scene_bytes(scene),
+            fixed: BASE_BYTES + scene_bytes(scene) + textures,
             image: ImageBytes {
                 accumulator: per_pixel(|k| layer_bytes(k).accumulator, ACCUMULATOR_BYTES),
                 pass: per_pixel(
@@ -189,6 +196,7 @@ impl Model {
             global_stored: 0.0,
             objects: false,
             exact: pilot == per_pass,
+            textures,
             progressive: true,
             multi_pass,
         }
@@ -231,12 +239,12 @@ impl Model {
         let end_of_pass = image.accumulator + image.written;
         MemoryEstimate {
             base_bytes: BASE_BYTES,
-            scene_bytes: self.fixed - BASE_BYTES,
+            scene_bytes: self.fixed - BASE_BYTES - self.textures,
             caustic_photons_stored: caustic,
             global_photons_stored: global,
             maps_bytes,
             image_bytes: image.accumulator + image.pass.max(image.written),
-            textures_bytes: 0,
+            textures_bytes: self.textures,
             peak_bytes: self.fixed + (held + during_pass).max(end_of_pass),
             exact_photon_counts: self.exact,
         }
@@ -431,12 +439,13 @@ impl MemoryLimit {
 /// Why a render was refused before it started.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "the render needs about {} at its peak ({} stored photons: {} of photon maps, image {}, scene {}), more than the {} this process may use ({}); {}, or --force to render anyway",
+    "the render needs about {} at its peak ({} stored photons: {} of photon maps, image {}, scene {}, textures {}), more than the {} this process may use ({}); {}, or --force to render anyway",
     crate::io::human_bytes(estimate.peak_bytes),
     estimate.caustic_photons_stored + estimate.global_photons_stored,
     crate::io::human_bytes(estimate.maps_bytes),
     crate::io::human_bytes(estimate.image_bytes),
     crate::io::human_bytes(estimate.scene_bytes),
+    crate::io::human_bytes(estimate.textures_bytes),
     crate::io::human_bytes(limit.bytes),
     limit.source,
     match largest_photons {

@@ -371,6 +371,48 @@ fn a_progressive_pass_that_cannot_fit_is_refused_naming_photons_per_pass() {
     assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_ok());
 }
 
+/// The estimate counts the texels of the scene's textures, each image once it is decoded
+/// (32-bit floats a channel), in the same process that renders it.
+#[test]
+fn the_estimate_counts_the_scenes_textures() {
+    let dir = scratch("memory-textures");
+    let (w, h) = (64u32, 32u32);
+    image::RgbImage::from_fn(w, h, |x, y| image::Rgb([(x * 4) as u8, (y * 8) as u8, 128]))
+        .save(dir.join("wood.png"))
+        .unwrap();
+    let scene = dir.join("scene.xml");
+    std::fs::write(
+        &scene,
+        r#"<scene version="3.0.0">
+  <sensor type="perspective">
+    <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+    <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="12"/></film>
+  </sensor>
+  <emitter type="point"><point name="position" x="0" y="0" z="3"/></emitter>
+  <shape type="rectangle">
+    <bsdf type="diffuse">
+      <texture type="bitmap" name="reflectance"><string name="filename" value="wood.png"/></texture>
+    </bsdf>
+  </shape>
+</scene>"#,
+    )
+    .unwrap();
+    let out = render(&scene, &dir.join("out.exr"), &["--json", "--passes", "1"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let estimate = &report["memory"]["estimate"];
+    assert_eq!(
+        estimate["textures_bytes"].as_u64(),
+        Some(u64::from(w * h) * 3 * 4),
+        "{estimate}"
+    );
+}
+
 #[test]
 fn the_output_may_not_be_an_input_or_a_directory() {
     let dir = scratch("outputs");

@@ -18,6 +18,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Most texels an image may have (2^27, e.g. 16384 × 8192): the texels are kept as 32-bit
 /// floats, 1.5 GiB at three channels.
@@ -175,6 +176,39 @@ impl Channels {
     }
 }
 
+/// Bytes of texels held by every bitmap alive in the process (each buffer once, however many
+/// clones share it): what the memory estimate counts for textures ([`live_texel_bytes`]).
+static LIVE_TEXEL_BYTES: AtomicU64 = AtomicU64::new(0);
+
+/// Bytes of texels the process holds in bitmaps now: the textures and environment maps of
+/// every scene loaded and not yet dropped.
+pub fn live_texel_bytes() -> u64 {
+    LIVE_TEXEL_BYTES.load(Ordering::Relaxed)
+}
+
+/// A bitmap's texel buffer, counted in [`LIVE_TEXEL_BYTES`] while it lives.
+struct Texels(Box<[f32]>);
+
+impl Texels {
+    fn new(texels: Vec<f32>) -> Arc<Self> {
+        LIVE_TEXEL_BYTES.fetch_add((texels.len() * size_of::<f32>()) as u64, Ordering::Relaxed);
+        Arc::new(Self(texels.into_boxed_slice()))
+    }
+}
+
+impl Drop for Texels {
+    fn drop(&mut self) {
+        LIVE_TEXEL_BYTES.fetch_sub((self.0.len() * size_of::<f32>()) as u64, Ordering::Relaxed);
+    }
+}
+
+impl std::ops::Deref for Texels {
+    type Target = [f32];
+    fn deref(&self) -> &[f32] {
+        &self.0
+    }
+}
+
 /// An image texture: linear texels and how to look them up.
 #[derive(Clone)]
 pub struct Bitmap {
@@ -182,7 +216,7 @@ pub struct Bitmap {
     height: usize,
     channels: Channels,
     /// Row-major from the top row, `channels.count()` values a texel; shared between clones.
-    texels: Arc<[f32]>,
+    texels: Arc<Texels>,
     options: BitmapOptions,
     /// The file the texels came from, for messages (`None` for texels given in memory).
     path: Option<PathBuf>,
@@ -194,7 +228,7 @@ impl PartialEq for Bitmap {
             && self.height == other.height
             && self.channels == other.channels
             && self.options == other.options
-            && (Arc::ptr_eq(&self.texels, &other.texels) || self.texels == other.texels)
+            && (Arc::ptr_eq(&self.texels, &other.texels) || self.texels[..] == other.texels[..])
     }
 }
 
@@ -273,7 +307,7 @@ impl Bitmap {
             width,
             height,
             channels,
-            texels: texels.into(),
+            texels: Texels::new(texels),
             options: *options,
             path: None,
         }
@@ -298,7 +332,7 @@ impl Bitmap {
         Self {
             width: w,
             height: h,
-            texels: texels.into(),
+            texels: Texels::new(texels),
             ..self
         }
     }

@@ -18,7 +18,7 @@ mod raw_constant;
 
 pub use bitmap::{
     Bitmap, BitmapOptions, Channels, FilterType, MAX_TEXELS, TextureError, UnknownName, WrapMode,
-    srgb_to_linear,
+    live_texel_bytes, srgb_to_linear,
 };
 pub use checkerboard::Checkerboard;
 pub use mesh_attribute::{AttributeUse, MeshAttribute};
