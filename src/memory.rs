@@ -41,7 +41,7 @@ use crate::color::Rgb;
 use crate::film::LayerKind;
 use crate::geometry::Vec3;
 use crate::geometry::shape::Shape;
-use crate::integrator::progressive::PathSample;
+use crate::integrator::progressive::{PathSample, photons_per_pass};
 use crate::photon::Photon;
 use crate::photon::caustic::{emissions, trace_caustic_pass};
 use crate::photon::store::BYTES_PER_STORED_PHOTON;
@@ -165,7 +165,7 @@ impl Model {
     /// accumulator with its layers.
     fn progressive(scene: &Scene, pixels: u64, multi_pass: bool, textures: u64) -> Self {
         let settings = &scene.settings;
-        let per_pass = progressive_photons_per_pass(scene);
+        let per_pass = photons_per_pass(scene);
         let pilot = per_pass.min(PILOT_PHOTONS);
         let caustic_ratio = if pilot == 0 {
             0.0
@@ -311,21 +311,10 @@ pub fn estimate(scene: &Scene) -> MemoryEstimate {
 /// The photon count the estimate scales with: `photons`, or a progressive pass's.
 fn photon_count(scene: &Scene) -> u64 {
     if scene.settings.integrator == Integrator::Progressive {
-        progressive_photons_per_pass(scene)
+        photons_per_pass(scene)
     } else {
         scene.settings.photons
     }
-}
-
-/// Caustic photons a progressive pass emits: the scene's `photons_per_pass`, else one a
-/// pixel; none without a caustic map (as [`crate::integrator::progressive`] has it).
-fn progressive_photons_per_pass(scene: &Scene) -> u64 {
-    let settings = &scene.settings;
-    if !settings.caustic_map {
-        return 0;
-    }
-    let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
-    settings.photons_per_pass.unwrap_or(pixels)
 }
 
 /// Bytes a progressive pass's `stored` caustic photons cost.

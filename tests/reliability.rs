@@ -49,6 +49,18 @@ fn assert_refused(out: &Output, dir: &Path, expected: usize, words: &[&str]) {
     assert_eq!(files.len(), expected, "files left: {files:?}");
 }
 
+/// The photon count a refusal names as the largest that fits: `at most FLAG N`.
+#[track_caller]
+fn count_that_fits(out: &Output, flag: &str) -> u64 {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    stderr
+        .split(&format!("at most {flag} "))
+        .nth(1)
+        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|n| n.parse::<u64>().ok())
+        .unwrap_or_else(|| panic!("no `at most {flag} N` in: {stderr}"))
+}
+
 /// A small valid scene whose floor is the mesh `file` if given.
 fn scene_with_mesh(file: Option<&str>) -> String {
     let mut s = String::from(
@@ -288,13 +300,7 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds()
         ],
     );
     // The largest count it names does fit.
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let fits = stderr
-        .split("at most --photons ")
-        .nth(1)
-        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
-        .and_then(|n| n.parse::<u64>().ok())
-        .expect("a photon count");
+    let fits = count_that_fits(&out, "--photons");
     let mut s = caustic::io::load_scene(&scene).unwrap();
     s.settings.photons = fits;
     let limit = caustic::memory::MemoryLimit {
@@ -349,13 +355,7 @@ fn a_progressive_pass_that_cannot_fit_is_refused_naming_photons_per_pass() {
             "--force",
         ],
     );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let fits = stderr
-        .split("at most --photons-per-pass ")
-        .nth(1)
-        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
-        .and_then(|n| n.parse::<u64>().ok())
-        .expect("a photon count");
+    let fits = count_that_fits(&out, "--photons-per-pass");
     let mut s = caustic::io::load_scene(&scene).unwrap();
     let limit = caustic::memory::MemoryLimit {
         bytes: 200 << 20,

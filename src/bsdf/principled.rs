@@ -33,7 +33,7 @@ use super::{BsdfSample, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
-use crate::texture::{ColorValue, ScalarValue, TexPoint};
+use crate::texture::{ColorValue, ScalarValue, TexPoint, luminance};
 use std::f32::consts::{FRAC_1_PI, PI};
 
 /// The principled BSDF's parameters: every one Mitsuba takes a texture for is a
@@ -242,10 +242,25 @@ pub fn eta_from_specular(specular: f32) -> f32 {
     2.0 / (1.0 - (0.08 * specular).sqrt()) - 1.0
 }
 
-/// The Rec. 709 luminance Mitsuba's RGB mode uses to normalise tints.
+/// The base colour normalised to luminance 1 (Mitsuba's tint colour for `spec_tint` and
+/// `sheen_tint`, with its Rec. 709 luminance), white for a black base.
 #[inline]
-pub(super) fn luminance(c: Rgb) -> f32 {
-    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
+pub(super) fn tint_colour(base_color: Rgb) -> Rgb {
+    let lum = luminance(base_color);
+    if lum > 0.0 {
+        base_color / lum
+    } else {
+        Rgb::ONE
+    }
+}
+
+/// The sheen's colour: white blended by `sheen_tint` towards [`tint_colour`].
+#[inline]
+pub(super) fn sheen_colour(base_color: Rgb, sheen_tint: Option<f32>) -> Rgb {
+    match sheen_tint {
+        Some(t) => Rgb::ONE + (tint_colour(base_color) - Rgb::ONE) * t,
+        None => Rgb::ONE,
+    }
 }
 
 /// `(1 − cos)⁵`, clamped.
@@ -445,12 +460,7 @@ impl Params {
             schlick += calc_schlick(self.base_color, cos_i, self.eta) * metallic;
         }
         if self.has.spec_tint {
-            let lum = luminance(self.base_color);
-            let tint = if lum > 0.0 {
-                self.base_color / lum
-            } else {
-                Rgb::ONE
-            };
+            let tint = tint_colour(self.base_color);
             let eta_it = if cos_i >= 0.0 {
                 self.eta
             } else {
@@ -528,17 +538,10 @@ impl Params {
             value += self.base_color * (brdf * cos_i.abs() * FRAC_1_PI * lobe);
             if self.has.sheen && self.sheen > 0.0 && 1.0 - metallic > 0.0 {
                 let fd = schlick_weight(cos_d.abs());
-                let tint = if self.has.sheen_tint {
-                    let lum = luminance(self.base_color);
-                    let c_tint = if lum > 0.0 {
-                        self.base_color / lum
-                    } else {
-                        Rgb::ONE
-                    };
-                    Rgb::ONE + (c_tint - Rgb::ONE) * self.sheen_tint
-                } else {
-                    Rgb::ONE
-                };
+                let tint = sheen_colour(
+                    self.base_color,
+                    self.has.sheen_tint.then_some(self.sheen_tint),
+                );
                 value += tint * (self.sheen * (1.0 - metallic) * fd * cos_i.abs());
             }
         }

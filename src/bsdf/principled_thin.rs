@@ -33,7 +33,8 @@
 use super::fresnel::{fresnel, reflect_about};
 use super::microfacet::Microfacet;
 use super::principled::{
-    calc_schlick, compatible, ggx_distribution, luminance, schlick_r0_eta, schlick_weight,
+    calc_schlick, compatible, ggx_distribution, schlick_r0_eta, schlick_weight, sheen_colour,
+    tint_colour,
 };
 use super::{BsdfSample, Lobes};
 use crate::color::Rgb;
@@ -87,6 +88,13 @@ pub struct ThinSamplingRates {
     pub diff_reflect: f32,
     /// `diffuse_transmittance_sampling_rate`.
     pub diff_trans: f32,
+}
+
+impl ThinSamplingRates {
+    /// Whether any lobe would be sampled (not every rate 0), as Mitsuba requires.
+    pub fn samples_a_lobe(&self) -> bool {
+        self.spec_reflect + self.spec_trans + self.diff_reflect + self.diff_trans > 0.0
+    }
 }
 
 impl Default for ThinSamplingRates {
@@ -290,13 +298,11 @@ impl Params {
     /// base colour as tint (Mitsuba's `thin_fresnel`).
     fn thin_fresnel(&self, f_dielectric: f32, cos: f32) -> Rgb {
         let schlick = if self.has.spec_tint {
-            let lum = luminance(self.base_color);
-            let tint = if lum > 0.0 {
-                self.base_color / lum
-            } else {
-                Rgb::ONE
-            };
-            calc_schlick(tint * schlick_r0_eta(self.eta), cos, self.eta)
+            calc_schlick(
+                tint_colour(self.base_color) * schlick_r0_eta(self.eta),
+                cos,
+                self.eta,
+            )
         } else {
             Rgb::ZERO
         };
@@ -348,17 +354,10 @@ impl Params {
             let weight = (1.0 - st) * (1.0 - dt) * cos_i;
             value += self.base_color * (weight * FRAC_1_PI * lobe);
             if self.has.sheen && self.sheen > 0.0 {
-                let tint = if self.has.sheen_tint {
-                    let lum = luminance(self.base_color);
-                    let c_tint = if lum > 0.0 {
-                        self.base_color / lum
-                    } else {
-                        Rgb::ONE
-                    };
-                    Rgb::ONE + (c_tint - Rgb::ONE) * self.sheen_tint
-                } else {
-                    Rgb::ONE
-                };
+                let tint = sheen_colour(
+                    self.base_color,
+                    self.has.sheen_tint.then_some(self.sheen_tint),
+                );
                 value += tint * (self.sheen * schlick_weight(cos_d.abs()) * weight);
             }
         }

@@ -273,12 +273,21 @@ pub struct PassOutput {
     pub photons_stored: u64,
 }
 
+/// Caustic photons a pass of `scene` emits: its `photons_per_pass`, else one a pixel; none
+/// without a caustic map.
+pub fn photons_per_pass(scene: &Scene) -> u64 {
+    let settings = &scene.settings;
+    if !settings.caustic_map {
+        return 0;
+    }
+    let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
+    settings.photons_per_pass.unwrap_or(pixels)
+}
+
 impl<'a> Progressive<'a> {
     /// Prepares the passes: the lights' emission and the first radius.
     pub fn new(scene: &'a Scene) -> Self {
         let settings = &scene.settings;
-        let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
-        let photons_per_pass = settings.photons_per_pass.unwrap_or(pixels);
         let emissions = emissions(scene);
         // `max_depth` counts scatterings, so a path has at most one segment more (Mitsuba's
         // `max_depth`, which counts segments, is read as one less).
@@ -292,11 +301,7 @@ impl<'a> Progressive<'a> {
             emissions,
             initial_radius: 1.0,
             alpha: settings.radius_alpha,
-            photons_per_pass: if settings.caustic_map {
-                photons_per_pass
-            } else {
-                0
-            },
+            photons_per_pass: photons_per_pass(scene),
             max_segments,
             caustic_map: settings.caustic_map,
             filter: FilterSampler::new(settings.filter),

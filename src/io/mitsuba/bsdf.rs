@@ -754,7 +754,7 @@ impl Reader {
             diff_reflect: rate("diffuse_reflectance_sampling_rate")?,
             diff_trans: rate("diffuse_transmittance_sampling_rate")?,
         };
-        if rates.spec_reflect + rates.spec_trans + rates.diff_reflect + rates.diff_trans <= 0.0 {
+        if !rates.samples_a_lobe() {
             let loc = props
                 .float("diffuse_reflectance_sampling_rate")?
                 .map(|(_, loc)| loc)

@@ -726,7 +726,7 @@ fn principled_thin(t: &Table) -> Read<PrincipledThin> {
         diff_reflect: rate("diffuse_reflectance_sampling_rate")?,
         diff_trans: rate("diffuse_transmittance_sampling_rate")?,
     };
-    if rates.spec_reflect + rates.spec_trans + rates.diff_reflect + rates.diff_trans <= 0.0 {
+    if !rates.samples_a_lobe() {
         return Err(t
             .at("diffuse_reflectance_sampling_rate")
             .problem("the four sampling rates are all 0: no lobe could be sampled"));
