@@ -14,6 +14,7 @@ mod bsdf_mitsuba;
 mod bsdf_validation;
 mod cli_errors;
 mod convergence;
+mod docs;
 mod furnace;
 mod fuzz_corpus;
 mod illumination_map;
