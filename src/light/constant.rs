@@ -1,5 +1,7 @@
 //! Mitsuba's `constant` emitter: the same radiance from every direction at infinity.
 
+use super::aim::EntryDisc;
+use super::sample::{EmissionPdf, EmissionSample, LightSample};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::sampling::uniform_sphere;
@@ -25,9 +27,46 @@ impl ConstantLight {
     }
 
     /// `∫ L dω` over the sphere, `4π L`: the flux that enters the scene through a disc of
-    /// radius `r` (photons of lights at infinity, [`crate::photon::aim::EntryDisc`]) is
+    /// radius `r` (photons of lights at infinity, [`EntryDisc`]) is
     /// `π r²` times it.
     pub fn radiance_integral(&self) -> Rgb {
         self.radiance * (4.0 * PI)
+    }
+
+    /// A direction toward the light seen from `at`, uniform over the sphere.
+    #[inline]
+    pub fn sample_li(&self, at: Vec3, u: (f32, f32)) -> LightSample {
+        let wi = self.sample(u);
+        LightSample::at_infinity(at, wi, self.radiance, self.radiance / Self::PDF, Self::PDF)
+    }
+
+    /// A ray entering the scene through `disc`, its direction uniform over the sphere from
+    /// two uniform numbers `u`, its entry point from three more (`u_position`).
+    #[inline]
+    pub fn sample_emission(
+        &self,
+        disc: &EntryDisc,
+        u: (f32, f32),
+        u_position: [f32; 3],
+    ) -> Option<EmissionSample> {
+        let d = -self.sample(u);
+        let [a, b, pick] = u_position;
+        let (origin, area) = disc.sample(d, a, b, pick)?;
+        Some(EmissionSample::from_infinity(
+            origin,
+            d,
+            self.radiance,
+            area,
+            Some(Self::PDF),
+        ))
+    }
+
+    /// The densities of [`ConstantLight::sample_emission`] for a ray along the unit direction
+    /// `d` through the point `point` (any point of its line).
+    pub fn pdf_emission(&self, disc: &EntryDisc, point: Vec3, d: Vec3) -> EmissionPdf {
+        EmissionPdf {
+            position: disc.pdf(point, d),
+            direction: Self::PDF,
+        }
     }
 }

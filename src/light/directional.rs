@@ -1,5 +1,7 @@
 //! Mitsuba's `directional` emitter: parallel light from infinitely far away (a distant sun).
 
+use super::aim::EntryDisc;
+use super::sample::{EmissionPdf, EmissionSample, LightSample};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 
@@ -13,4 +15,44 @@ pub struct DirectionalLight {
     pub direction: Vec3,
     /// Irradiance on a surface normal to the direction, W/m².
     pub irradiance: Rgb,
+}
+
+impl DirectionalLight {
+    /// The light seen from `at`: its one direction, its irradiance.
+    #[inline]
+    pub fn sample_li(&self, at: Vec3) -> LightSample {
+        LightSample {
+            delta: true,
+            ..LightSample::at_infinity(at, -self.direction, self.irradiance, self.irradiance, 0.0)
+        }
+    }
+
+    /// A ray entering the scene through `disc` along the light's direction, its entry point
+    /// from three uniform numbers (the third picking an aimed disc's target).
+    #[inline]
+    pub fn sample_emission(
+        &self,
+        disc: &EntryDisc,
+        [a, b, pick]: [f32; 3],
+    ) -> Option<EmissionSample> {
+        let d = self.direction;
+        let (origin, area) = disc.sample(d, a, b, pick)?;
+        Some(EmissionSample::from_infinity(
+            origin,
+            d,
+            self.irradiance,
+            area,
+            None,
+        ))
+    }
+
+    /// The densities of [`DirectionalLight::sample_emission`] for a ray through the point
+    /// `point` (any point of its line) along the light's direction: the disc's by area, and a
+    /// delta direction.
+    pub fn pdf_emission(&self, disc: &EntryDisc, point: Vec3) -> EmissionPdf {
+        EmissionPdf {
+            position: disc.pdf(point, self.direction),
+            direction: 1.0,
+        }
+    }
 }

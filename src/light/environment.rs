@@ -25,6 +25,8 @@
 //! 2019, as Mitsuba has it) subtracts the mean luminance from every texel before weighting:
 //! the density then leaves the dim parts to BSDF sampling.
 
+use super::aim::EntryDisc;
+use super::sample::{EmissionPdf, EmissionSample, LightSample};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::sampling::{Distribution2D, DistributionError};
@@ -219,6 +221,58 @@ impl EnvironmentLight {
         // A direction a hair from a pole may round to `v` = 1, outside the density's square.
         let t = uv.y.min(1.0 - f32::EPSILON / 2.0);
         sampling.distribution.pdf(Vec2::new(s, t)) / (2.0 * PI * PI * sin_theta)
+    }
+
+    /// A direction toward the environment seen from `at`, from two uniform numbers
+    /// ([`EnvironmentLight::sample`]); `None` for a black map or a sample on a pole.
+    #[inline]
+    pub fn sample_li(&self, at: Vec3, u: (f32, f32)) -> Option<LightSample> {
+        let (wi, radiance, pdf) = self.sample(u)?;
+        Some(LightSample::at_infinity(
+            at,
+            wi,
+            radiance,
+            radiance / pdf,
+            pdf,
+        ))
+    }
+
+    /// The density of [`EnvironmentLight::sample_li`] toward the unit direction `d`.
+    #[inline]
+    pub fn pdf_li(&self, d: Vec3) -> f32 {
+        self.pdf(d)
+    }
+
+    /// A ray entering the scene through `disc`: its direction the opposite of one toward the
+    /// environment from two uniform numbers `u` (the radiance from `w` travels along `−w`), its
+    /// entry point from three more (`u_position`, the third picking an aimed disc's target).
+    #[inline]
+    pub fn sample_emission(
+        &self,
+        disc: &EntryDisc,
+        u: (f32, f32),
+        u_position: [f32; 3],
+    ) -> Option<EmissionSample> {
+        let (w, radiance, pdf) = self.sample(u)?;
+        let d = -w;
+        let [a, b, pick] = u_position;
+        let (origin, area) = disc.sample(d, a, b, pick)?;
+        Some(EmissionSample::from_infinity(
+            origin,
+            d,
+            radiance,
+            area,
+            Some(pdf),
+        ))
+    }
+
+    /// The densities of [`EnvironmentLight::sample_emission`] for a ray along the unit
+    /// direction `d` through the point `point` (any point of its line).
+    pub fn pdf_emission(&self, disc: &EntryDisc, point: Vec3, d: Vec3) -> EmissionPdf {
+        EmissionPdf {
+            position: disc.pdf(point, d),
+            direction: self.pdf(-d),
+        }
     }
 
     /// `∫ L dω` over the sphere of directions, per channel: the flux that enters the scene

@@ -13,15 +13,27 @@
 //! Lights *at infinity* (environment, constant, directional) have no place in the scene: their
 //! flux is what crosses the scene's bounding sphere ([`SceneSphere`], Mitsuba's: `π r²` times
 //! `∫ L dω`, or times the irradiance), and their photons enter through a disc of its radius
-//! ([`crate::photon::aim::EntryDisc`]). The environment and constant lights are also what a
-//! ray that leaves the scene sees ([`Light::radiance_at_infinity`]).
+//! ([`aim::EntryDisc`]). The environment and constant lights are also what a ray that leaves
+//! the scene sees ([`Light::radiance_at_infinity`]).
+//!
+//! Every kind samples itself, in both directions light is followed, as pbrt-v4's and
+//! Mitsuba 3's lights do: toward the light from a point ([`Light::sample_li`],
+//! [`Light::pdf_li`]; [`LightSample`]) and out of it ([`Light::sample_emission`],
+//! [`Light::pdf_emission`]; [`EmissionSample`], with its position and direction densities and
+//! delta flags). Aiming photons at the specular objects ([`aim`]) is a strategy of the latter
+//! ([`aim::Emission`]): a sampler of directions (or entry points) with its own density,
+//! composed with what the light emits.
 
+pub mod aim;
 mod area;
 mod constant;
 mod directional;
+mod emission;
 mod environment;
+mod li;
 mod point;
 mod projector;
+mod sample;
 mod spot;
 
 pub use area::AreaLight;
@@ -30,6 +42,7 @@ pub use directional::DirectionalLight;
 pub use environment::{EnvironmentError, EnvironmentLight};
 pub use point::PointLight;
 pub use projector::{ProjectorLight, resolution as projector_resolution};
+pub use sample::{EmissionPdf, EmissionSample, LightPoint, LightSample};
 pub use spot::{SpotLight, SpotTexture};
 
 use crate::color::Rgb;

@@ -16,8 +16,9 @@
 //! to the texture (a density over its texels, positive wherever the bilinear lookup can be) or
 //! are aimed at the specular objects like a point light's.
 
+use super::sample::{EmissionPdf, EmissionSample, LightSample, Share};
 use crate::color::Rgb;
-use crate::geometry::Vec3;
+use crate::geometry::{Ray, Vec3};
 use crate::sampling::Distribution2D;
 use crate::texture::{ColorValue, Texture, Textured, UvTransform};
 use glam::{Mat3A, Vec2};
@@ -110,9 +111,24 @@ impl ProjectorLight {
         self.irradiance.eval(uv.into()) * (PI * self.scale / (cos * cos * cos))
     }
 
-    /// A photon's direction (world, unit) from two uniform numbers, with the flux it carries
-    /// as the only photon (divide by the photon count); `None` where the image is black.
-    pub fn sample_emission(&self, u: (f32, f32)) -> Option<(Vec3, Rgb)> {
+    /// The light seen from `at`: its one direction, intensity / distance²; `None` outside
+    /// the image (or where it is black).
+    #[inline]
+    pub fn sample_li(&self, at: Vec3) -> Option<LightSample> {
+        let to = self.position - at;
+        let d2 = to.length_squared();
+        let distance = d2.sqrt();
+        let wi = to / distance;
+        let intensity = self.intensity(-wi);
+        (intensity.max_element() > 0.0)
+            .then(|| LightSample::delta(self.position, wi, distance, intensity / d2))
+    }
+
+    /// A ray leaving the projector from two uniform numbers, its direction drawn in
+    /// proportion to the texture (uniform over the image without a density); `None` where
+    /// the image is black. The density over directions is the image point's density over the
+    /// unit square divided by `A cos³ θ` (the plane's area per solid angle, `A` its lit area).
+    pub fn sample_emission(&self, u: (f32, f32)) -> Option<EmissionSample> {
         let (uv, pdf) = match &self.sampling {
             Some(d) => d.sample(Vec2::new(u.0, u.1)),
             None => (Vec2::new(u.0, u.1), 1.0),
@@ -121,11 +137,47 @@ impl ProjectorLight {
         if pdf.is_nan() || pdf <= 0.0 || e.max_element() <= 0.0 {
             return None;
         }
-        let dir = self.to_world * self.direction_of(uv);
-        Some((
-            dir.normalize(),
-            e * (PI * self.scale * self.image_area() / pdf),
-        ))
+        let local = self.direction_of(uv);
+        let dir = (self.to_world * local).normalize();
+        let cos3 = local.z * local.z * local.z;
+        Some(EmissionSample {
+            ray: Ray::new(self.position, dir),
+            point: self.position,
+            normal: dir,
+            radiance: e * (PI * self.scale / cos3),
+            cos: 1.0,
+            pdf_position: 1.0,
+            pdf_direction: pdf / (self.image_area() * cos3),
+            delta_position: true,
+            delta_direction: false,
+            share: Share::Whole(e * (PI * self.scale * self.image_area() / pdf)),
+            drops_dark: false,
+        })
+    }
+
+    /// A ray leaving the projector along `dir`, drawn by another sampler with the density
+    /// `1 / solid_angle` (a projection map's).
+    #[inline]
+    pub fn emission_toward(&self, dir: Vec3, solid_angle: f32) -> EmissionSample {
+        EmissionSample::from_point(self.position, dir, self.intensity(dir), solid_angle, true)
+    }
+
+    /// The densities of [`ProjectorLight::sample_emission`] along the unit world direction
+    /// `dir`: a delta position; 0 outside the image.
+    pub fn pdf_emission(&self, dir: Vec3) -> EmissionPdf {
+        let local = self.to_local * dir;
+        let direction = self.uv_of(local).map_or(0.0, |uv| {
+            let pdf = match &self.sampling {
+                Some(d) => d.pdf(uv),
+                None => 1.0,
+            };
+            let cos = local.z / local.length();
+            pdf / (self.image_area() * cos * cos * cos)
+        });
+        EmissionPdf {
+            position: 1.0,
+            direction,
+        }
     }
 
     /// Emitted flux: `π · scale · A · mean(E)`.
@@ -248,10 +300,11 @@ mod tests {
             let mut sum = glam::DVec3::ZERO;
             for i in 0..n {
                 let (u, v) = crate::sampling::hammersley(i, n, (0.3, 0.1));
-                if let Some((dir, power)) = p.sample_emission((u, v)) {
+                if let Some(sample) = p.sample_emission((u, v)) {
+                    let dir = sample.ray.dir;
                     assert!((dir.length() - 1.0).abs() < 1e-5);
                     assert!(p.intensity(dir).max_element() > 0.0);
-                    sum += power.as_dvec3();
+                    sum += sample.flux().as_dvec3();
                 }
             }
             let mean = sum / f64::from(n);

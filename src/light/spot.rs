@@ -1,8 +1,10 @@
 //! The spot light (Mitsuba's `spot`): a cone of light from a point, optionally through a
 //! projected texture.
 
+use super::sample::{EmissionPdf, EmissionSample, LightSample};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
+use crate::sampling::uniform_cone;
 use crate::texture::Texture;
 use glam::Vec2;
 use std::sync::Arc;
@@ -78,6 +80,55 @@ impl SpotLight {
         }
         let angle = cos_theta.clamp(-1.0, 1.0).acos();
         ((self.cutoff - angle) / (self.cutoff - self.beam_width).max(1e-9)).clamp(0.0, 1.0)
+    }
+
+    /// The light seen from `at`: its one direction, intensity / distance²; `None` outside
+    /// the cone (or where the texture is black).
+    #[inline]
+    pub fn sample_li(&self, at: Vec3) -> Option<LightSample> {
+        let to = self.position - at;
+        let d2 = to.length_squared();
+        let distance = d2.sqrt();
+        let intensity = self.emitted(-to / distance);
+        (intensity.max_element() > 0.0)
+            .then(|| LightSample::delta(self.position, to / distance, distance, intensity / d2))
+    }
+
+    /// The solid angle of the cutoff cone, `2π (1 − cos cutoff)`, over which
+    /// [`SpotLight::sample_emission`] draws uniformly.
+    fn cone_solid_angle(&self) -> f32 {
+        2.0 * std::f32::consts::PI * (1.0 - self.cutoff.cos())
+    }
+
+    /// A ray leaving the light, uniform over the cutoff cone, from two uniform numbers.
+    #[inline]
+    pub fn sample_emission(&self, (u, v): (f32, f32)) -> EmissionSample {
+        let cos_cutoff = self.cutoff.cos();
+        let local = uniform_cone(u, v, cos_cutoff);
+        let solid_angle = 2.0 * std::f32::consts::PI * (1.0 - cos_cutoff);
+        let dir = self.frame.to_world(local);
+        self.emission_toward(dir, solid_angle)
+    }
+
+    /// A ray leaving the light along `dir`, drawn by another sampler with the density
+    /// `1 / solid_angle` (a projection map's).
+    #[inline]
+    pub fn emission_toward(&self, dir: Vec3, solid_angle: f32) -> EmissionSample {
+        EmissionSample::from_point(self.position, dir, self.emitted(dir), solid_angle, true)
+    }
+
+    /// The densities of [`SpotLight::sample_emission`] along the unit direction `dir`: a
+    /// delta position, uniform over the cone (0 outside it).
+    pub fn pdf_emission(&self, dir: Vec3) -> EmissionPdf {
+        let inside = dir.dot(self.frame.n) >= self.cutoff.cos();
+        EmissionPdf {
+            position: 1.0,
+            direction: if inside {
+                1.0 / self.cone_solid_angle()
+            } else {
+                0.0
+            },
+        }
     }
 
     /// Emitted flux: `∫ I(ω) dω` over the cone, integrated numerically once here (over the

@@ -10,18 +10,16 @@
 //!   it has bounced before) and carries the rest on along the mirror direction.
 
 use super::Photon;
-use super::aim::{EntryDisc, ProjectionMap, Targets};
 use super::store::{EncodedChunk, PhotonStore, StoredPhotons};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, luminance};
-use crate::geometry::{Frame, Ray, Vec3};
-use crate::light::{ConstantLight, Light};
+use crate::geometry::{Ray, Vec3};
+use crate::light::Light;
+pub use crate::light::aim::{Emission, emission_for};
 use crate::optics::{reflect, refract};
-use crate::sampling::{Rng, cosine_hemisphere, hammersley, mix64, uniform_cone, uniform_sphere};
+use crate::sampling::{Rng, hammersley, mix64};
 use crate::scene::{Integrator, Scene};
-use crate::texture::TexPoint;
 use rayon::prelude::*;
-use std::f32::consts::PI;
 
 /// Random-stream domain of the photon pass.
 const DOMAIN: u64 = 1;
@@ -91,163 +89,21 @@ pub fn photons_per_light(scene: &Scene, total: u64) -> Vec<u64> {
         .collect()
 }
 
-/// How a light sends out one pass's photons.
-pub enum Emission {
-    /// Over all its directions.
-    Everywhere,
-    /// Only toward the specular objects (point, spot and projector lights).
-    Aimed(ProjectionMap),
-    /// Only toward the specular objects, aimed afresh from each emission point (area lights).
-    AimedFromSurface(Targets),
-    /// Through a disc covering the scene, perhaps only the parts of it in front of the
-    /// specular objects (lights at infinity).
-    FromInfinity(EntryDisc),
-}
-
-/// How `light` emits: aimed at the specular objects when `aim` (with `targets` for area
-/// lights), over all its directions otherwise. A light at infinity always enters through the
-/// scene's disc ([`Emission::FromInfinity`]); `None` when the scene has nothing bounded for
-/// it to light.
-pub fn emission_for(
-    scene: &Scene,
-    light: &Light,
-    aim: bool,
-    targets: Option<&Targets>,
-) -> Option<Emission> {
-    if light.is_infinite() {
-        return EntryDisc::new(scene, aim).map(Emission::FromInfinity);
-    }
-    Some(match light.position() {
-        _ if !aim => Emission::Everywhere,
-        Some(p) => ProjectionMap::toward_specular_objects(scene, p)
-            .map_or(Emission::Everywhere, Emission::Aimed),
-        None => targets.map_or(Emission::Everywhere, |t| {
-            Emission::AimedFromSurface(t.clone())
-        }),
-    })
-}
-
 /// The ray and power of one of the `count` photons a light emits; `(u, v)` is the photon's
 /// stratified sample, `rng` supplies any further dimensions. `None` if the light emits
-/// nothing in that direction.
+/// nothing in that direction. The light samples the ray ([`Light::sample_emission`], under
+/// the strategy `emission`); the photon carries its share of the light's flux.
+#[inline]
 pub(crate) fn emit(
     scene: &Scene,
     light: &Light,
     emission: &Emission,
     count: u64,
-    (u, v): (f32, f32),
+    u: (f32, f32),
     rng: &mut Rng,
 ) -> Option<(Ray, Rgb)> {
-    let n = count as f32;
-    match (light, emission) {
-        (Light::Environment(l), Emission::FromInfinity(disc)) => {
-            // The radiance from `w` travels along `-w`.
-            let (w, radiance, pdf) = l.sample((u, v))?;
-            let d = -w;
-            let (origin, area) = disc.sample(d, rng.next_f32(), rng.next_f32(), rng.next_f32())?;
-            if disc.blocked(scene, origin, d) {
-                return None;
-            }
-            Some((Ray::new(origin, d), radiance * (area / (pdf * n))))
-        }
-        (Light::Constant(l), Emission::FromInfinity(disc)) => {
-            let d = -l.sample((u, v));
-            let (origin, area) = disc.sample(d, rng.next_f32(), rng.next_f32(), rng.next_f32())?;
-            if disc.blocked(scene, origin, d) {
-                return None;
-            }
-            let power = l.radiance * (area / (ConstantLight::PDF * n));
-            Some((Ray::new(origin, d), power))
-        }
-        (Light::Directional(l), Emission::FromInfinity(disc)) => {
-            let d = l.direction;
-            let (origin, area) = disc.sample(d, u, v, rng.next_f32())?;
-            if disc.blocked(scene, origin, d) {
-                return None;
-            }
-            Some((Ray::new(origin, d), l.irradiance * (area / n)))
-        }
-        (Light::Environment(_) | Light::Constant(_) | Light::Directional(_), _) => {
-            // Lights at infinity always enter through the scene's disc.
-            let disc = Emission::FromInfinity(EntryDisc::new(scene, false)?);
-            emit(scene, light, &disc, count, (u, v), rng)
-        }
-        (Light::Projector(l), Emission::Aimed(map)) => {
-            let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
-            let power = l.intensity(dir) * (solid_angle / n);
-            (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
-        }
-        (Light::Projector(l), _) => {
-            let (dir, power) = l.sample_emission((u, v))?;
-            Some((Ray::new(l.position, dir), power / n))
-        }
-        (
-            Light::Point(l),
-            Emission::Everywhere | Emission::AimedFromSurface(_) | Emission::FromInfinity(_),
-        ) => {
-            let power = l.intensity * (4.0 * PI / n);
-            Some((Ray::new(l.position, uniform_sphere(u, v)), power))
-        }
-        (Light::Point(l), Emission::Aimed(map)) => {
-            let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
-            Some((Ray::new(l.position, dir), l.intensity * (solid_angle / n)))
-        }
-        (
-            Light::Spot(l),
-            Emission::Everywhere | Emission::AimedFromSurface(_) | Emission::FromInfinity(_),
-        ) => {
-            let cos_cutoff = l.cutoff.cos();
-            let local = uniform_cone(u, v, cos_cutoff);
-            let solid_angle = 2.0 * PI * (1.0 - cos_cutoff);
-            let dir = l.frame.to_world(local);
-            let power = l.emitted(dir) * (solid_angle / n);
-            (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
-        }
-        (Light::Spot(l), Emission::Aimed(map)) => {
-            let (dir, solid_angle) = map.sample(u, v, rng.next_f32())?;
-            let power = l.emitted(dir) * (solid_angle / n);
-            (power.max_element() > 0.0).then(|| (Ray::new(l.position, dir), power))
-        }
-        (Light::Area(l), Emission::AimedFromSurface(targets)) => {
-            let shape = &scene.objects[l.object].shape;
-            let area = shape.area()?;
-            let hit = shape.sample_hit(rng.next_f32(), rng.next_f32())?;
-            let (point, normal) = (hit.point, hit.normal);
-            let radiance = || {
-                l.radiance
-                    .eval_with(|| TexPoint::new(shape.surface(&hit).uv, hit.prim))
-            };
-            match targets.sample_from(point, u, v, rng.next_f32()) {
-                Ok(Some((dir, solid_angle))) => {
-                    let cos = dir.dot(normal);
-                    (cos > 0.0).then(|| {
-                        let power = radiance() * (cos * area * solid_angle / n);
-                        (Ray::spawn(point, normal, dir), power)
-                    })
-                }
-                Ok(None) => None,
-                Err(()) => {
-                    let frame = Frame::from_normal(normal);
-                    let dir = frame.to_world(cosine_hemisphere(u, v));
-                    let power = radiance() * (PI * area / n);
-                    Some((Ray::spawn(point, normal, dir), power))
-                }
-            }
-        }
-        (Light::Area(l), _) => {
-            let shape = &scene.objects[l.object].shape;
-            let area = shape.area()?;
-            let hit = shape.sample_hit(rng.next_f32(), rng.next_f32())?;
-            let (point, normal) = (hit.point, hit.normal);
-            let frame = Frame::from_normal(normal);
-            let dir = frame.to_world(cosine_hemisphere(u, v));
-            let radiance = l
-                .radiance
-                .eval_with(|| TexPoint::new(shape.surface(&hit).uv, hit.prim));
-            let power = radiance * (PI * area / n);
-            Some((Ray::spawn(point, normal, dir), power))
-        }
-    }
+    let sample = light.sample_emission(scene, emission, u, rng)?;
+    Some((sample.ray, sample.power(count)?))
 }
 
 /// Which map a pass fills.
