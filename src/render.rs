@@ -23,7 +23,7 @@ use crate::integrator::passes::{
     default_passes, pass_seed,
 };
 pub use crate::integrator::passes::{PhaseTimes, RenderStats};
-use crate::integrator::photon::{Maps, PhotonMapping};
+use crate::integrator::photon_mapping::{Maps, PhotonMapping};
 use crate::integrator::whitted::{Caustics, Whitted};
 use crate::light::Light;
 use crate::photon::illumination::IlluminationMap;

@@ -2,6 +2,6 @@
 
 pub mod lighting;
 pub mod passes;
-pub mod photon;
+pub mod photon_mapping;
 pub mod progressive;
 pub mod whitted;
