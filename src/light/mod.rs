@@ -153,6 +153,21 @@ impl Light {
         }
     }
 
+    /// The classic point light that shades `point` under the seed's Phong model (Whitted): a
+    /// point light itself, a spot as a point light dimmed by its profile; `None` for the
+    /// other kinds, which reach the classic model only through their photons.
+    pub fn classic_at(&self, point: Vec3) -> Option<std::borrow::Cow<'_, PointLight>> {
+        match self {
+            Light::Point(l) => Some(std::borrow::Cow::Borrowed(l)),
+            Light::Spot(s) => Some(std::borrow::Cow::Owned(s.classic_at(point))),
+            Light::Area(_)
+            | Light::Environment(_)
+            | Light::Constant(_)
+            | Light::Directional(_)
+            | Light::Projector(_) => None,
+        }
+    }
+
     /// Mitsuba's name of the kind (`point`, `envmap`, ...), for messages.
     pub fn kind(&self) -> &'static str {
         match self {

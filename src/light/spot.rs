@@ -131,6 +131,21 @@ impl SpotLight {
         }
     }
 
+    /// The seed's classic point light this spot shades `point` as (Whitted's Phong model):
+    /// the spot's position and intensity, dimmed in its diffuse and specular colours by its
+    /// profile toward `point`, no ambient light.
+    pub fn classic_at(&self, point: Vec3) -> super::PointLight {
+        let dir = (point - self.position).normalize_or_zero();
+        let f = self.profile(dir);
+        super::PointLight {
+            position: self.position,
+            intensity: self.intensity,
+            ambient: Rgb::ZERO,
+            diffuse: f,
+            specular: f,
+        }
+    }
+
     /// Emitted flux: `∫ I(ω) dω` over the cone, integrated numerically once here (over the
     /// angle from the axis for the linear falloff alone; over angle and azimuth with a
     /// texture).

@@ -12,7 +12,6 @@
 
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
-use crate::light::{Light, PointLight};
 use crate::material::ClassicMaterial;
 use crate::optics::{reflect, refract};
 use crate::photon::estimate::{ShadingPoint, seed_caustic};
@@ -99,27 +98,10 @@ impl<'a> Whitted<'a> {
     fn local(&self, point: Vec3, normal: Vec3, to_viewer: Vec3, m: &ClassicMaterial) -> Rgb {
         let mut color = Rgb::ZERO;
         for light in &self.scene.lights {
-            // Spot lights shade like point lights dimmed by their profile (the falloff times a
-            // projected texture); the other
-            // kinds reach the classic model only through their photons.
-            let light = match light {
-                Light::Point(l) => std::borrow::Cow::Borrowed(l),
-                Light::Spot(s) => {
-                    let dir = (point - s.position).normalize_or_zero();
-                    let f = s.profile(dir);
-                    std::borrow::Cow::Owned(PointLight {
-                        position: s.position,
-                        intensity: s.intensity,
-                        ambient: Rgb::ZERO,
-                        diffuse: f,
-                        specular: f,
-                    })
-                }
-                Light::Area(_)
-                | Light::Environment(_)
-                | Light::Constant(_)
-                | Light::Directional(_)
-                | Light::Projector(_) => continue,
+            // Spot lights shade like point lights dimmed by their profile; the other kinds
+            // reach the classic model only through their photons.
+            let Some(light) = light.classic_at(point) else {
+                continue;
             };
             color += light.ambient * m.color * m.ambient;
             let to_light = light.position - point;
