@@ -26,13 +26,13 @@
 //! figures.
 
 use caustic::geometry::Vec3;
+use caustic::integrator::camera_pass::TILE;
 use caustic::integrator::progressive::Progressive;
 use caustic::photon::Photon;
 use caustic::photon::caustic::{emissions, trace_caustic_pass};
 use caustic::photon::estimate::simpson_kernel;
 use caustic::photon::grid::PhotonGrid;
 use caustic::photon::map::{Neighbor, PhotonMap};
-use caustic::render::TILE;
 use caustic::scene::Scene;
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;

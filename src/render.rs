@@ -1,5 +1,6 @@
-//! Rendering, end to end: one pass (photon pass, photon map, camera pass, with phase
-//! timings), and a whole render of many passes as [`RenderOptions`] schedule it.
+//! Rendering, end to end: a whole render of a scene by its integrator ([`render`]), and a
+//! render of many passes as [`RenderOptions`] schedule them. The integrators, and the pass
+//! machinery they share, are [`crate::integrator`]'s; this module only chooses and drives.
 //!
 //! ```no_run
 //! use caustic::render::RenderOptions;
@@ -14,35 +15,16 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use crate::color::sanitize;
 use crate::film::{Image, Layer, LayerKind};
-use crate::geometry::shape::Shape;
-use crate::geometry::{Aabb, Vec3};
-use crate::integrator::passes::{
-    self, PassContext, PassImage, PassRenderer, PassUpdate, RunOutcome, Schedule, StopReason,
-    default_passes, pass_seed,
-};
+use crate::integrator::passes::{self, PassUpdate, RunOutcome, Schedule, StopReason};
 pub use crate::integrator::passes::{PhaseTimes, RenderStats};
-use crate::integrator::photon_mapping::{Maps, PhotonMapping};
-use crate::integrator::whitted::{Caustics, Whitted};
-use crate::light::Light;
-use crate::photon::illumination::IlluminationMap;
-use crate::photon::map::PhotonMap;
-use crate::photon::trace::trace_stored;
+use crate::integrator::{Prepared, default_passes};
 use crate::progress::Progress;
-use crate::sampling::{Rng, hammersley};
-use crate::scene::{Integrator, Scene};
-use rayon::prelude::*;
+use crate::scene::Scene;
 use std::ops::Range;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-use std::time::{Duration, Instant};
-
-/// Side of the square image tiles the camera pass hands out to threads.
-pub const TILE: u32 = 16;
-
-/// Random-stream domain of the camera pass.
-const DOMAIN_PIXELS: u64 = 2;
+use std::time::Duration;
 
 /// A finished render.
 pub struct Rendered {
@@ -52,352 +34,15 @@ pub struct Rendered {
     pub stats: RenderStats,
 }
 
-fn millis(since: Instant) -> f64 {
-    since.elapsed().as_secs_f64() * 1e3
-}
-
 /// Renders `scene` on the current rayon thread pool: for `"progressive"` all of the scene's
 /// passes (their mean); for the others one pass — pass 0, with the scene's own seed — which is
-/// a whole render. [`RenderOptions`] renders any number of passes of any integrator.
+/// a whole render ([`crate::integrator::render`]). [`RenderOptions`] renders any number of
+/// passes of any integrator.
 pub fn render(scene: &Scene, progress: &Progress) -> Rendered {
-    let start = Instant::now();
-    let settings = &scene.settings;
-    if settings.integrator == Integrator::Progressive {
-        let passes = settings
-            .passes
-            .unwrap_or_else(|| default_passes(settings))
-            .max(1);
-        let rays_before = crate::counters::rays_traced();
-        let (image, totals) = crate::integrator::progressive::render_all(scene, passes, progress);
-        let total_ms = millis(start);
-        return Rendered {
-            image,
-            stats: RenderStats {
-                photons_emitted: totals.photons_emitted,
-                photons_stored: totals.photons_stored,
-                width: scene.camera.width,
-                height: scene.camera.height,
-                samples_per_pixel: passes,
-                threads: rayon::current_num_threads(),
-                camera_rays: crate::counters::rays_traced() - rays_before,
-                passes: Some(totals.passes),
-                initial_radius: Some(totals.initial_radius),
-                radius: Some(totals.final_radius),
-                times: PhaseTimes {
-                    camera_pass_ms: total_ms,
-                    total_ms,
-                    ..PhaseTimes::default()
-                },
-                ..RenderStats::default()
-            },
-        };
-    }
-
-    render_once(scene, &PassContext::new(progress)).expect("a pass that may not stop completes")
-}
-
-/// Renders `scene` once with the scene's seed (`"whitted"` or `"photon-mapping"`); `None` if
-/// `context` said to stop during the camera pass.
-fn render_once(scene: &Scene, context: &PassContext<'_>) -> Option<Rendered> {
-    let progress = context.progress;
-    let start = Instant::now();
-    let settings = &scene.settings;
-
-    let global_photons = if settings.integrator == Integrator::PhotonMapping && settings.global_map
-    {
-        settings.global_photons
-    } else {
-        0
-    };
-    let bar = progress.phase("photons", settings.photons + global_photons);
-    let pass = trace_stored(scene, settings.photons, &|n| bar.inc(n));
-    bar.finish_and_clear();
-    let photon_tracing_ms = millis(start);
-
-    let build_start = Instant::now();
-    let mut pass = pass;
-    let caustic = &pass.caustic;
-    let illumination =
-        build_illumination_maps(scene, caustic.iter().zip(caustic.objects().iter().copied()));
-    pass.caustic.drop_objects();
-    let photons_stored = pass.caustic.len() as u64;
-    let global_photons_stored = pass.global.len() as u64;
-    let physical = settings.integrator == Integrator::PhotonMapping;
-    let (map, global) = rayon::join(
-        || PhotonMap::from_stored(pass.caustic),
-        || (physical && settings.global_map).then(|| PhotonMap::from_stored(pass.global)),
-    );
-    let tree_build_ms = millis(build_start);
-
-    let camera_start = Instant::now();
-    let (image, camera_rays) = match settings.integrator {
-        Integrator::Whitted => {
-            let whitted = Whitted::new(
-                scene,
-                Caustics {
-                    map: &map,
-                    illumination: &illumination,
-                },
-            );
-            camera_pass(scene, context, |ray, _rng, scratch| {
-                whitted.radiance(ray, scratch)
-            })?
-        }
-        // `render` and `ProgressivePasses` render progressive scenes; `RepeatedRender`, the only
-        // other caller, is made for the two integrators above.
-        Integrator::Progressive => unreachable!("progressive passes are not rendered here"),
-        Integrator::PhotonMapping => {
-            let pm = PhotonMapping::new(
-                scene,
-                Maps {
-                    caustic: &map,
-                    global: global.as_ref(),
-                },
-            );
-            camera_pass(scene, context, |ray, rng, scratch| {
-                pm.radiance(ray, rng, scratch)
-            })?
-        }
-    };
-    let camera_pass_ms = millis(camera_start);
-    let bytes_per_photon = map.bytes_per_photon();
-
-    Some(Rendered {
-        image,
-        stats: RenderStats {
-            photons_emitted: pass.emitted,
-            photons_stored,
-            global_photons_stored,
-            width: scene.camera.width,
-            height: scene.camera.height,
-            samples_per_pixel: settings.samples_per_pixel,
-            threads: rayon::current_num_threads(),
-            camera_rays,
-            bytes_per_photon,
-            passes: None,
-            initial_radius: None,
-            radius: None,
-            times: PhaseTimes {
-                photon_tracing_ms,
-                tree_build_ms,
-                camera_pass_ms,
-                total_ms: millis(start),
-            },
-        },
-    })
-}
-
-/// The illumination map of every plane that asks for one (indexed like the scene's objects),
-/// from the caustic photons and the object each landed on.
-pub fn build_illumination_maps(
-    scene: &Scene,
-    photons: impl IntoIterator<Item = (crate::photon::Photon, u32)>,
-) -> Vec<Option<IlluminationMap>> {
-    let rays = scene.camera.rays();
-    let bounds = scene.bounds();
-    let (focus, limit) = if bounds.is_empty() {
-        (scene.camera.look_at, 1e3)
-    } else {
-        let lights = scene
-            .lights
-            .iter()
-            .filter_map(Light::position)
-            .fold(bounds, Aabb::grow);
-        (bounds.center(), 2.0 * (lights.max - lights.min).length())
-    };
-    let mut maps: Vec<Option<IlluminationMap>> = scene
-        .objects
-        .iter()
-        .map(|o| match (&o.shape, o.map_scale) {
-            (Shape::Plane(plane), Some(scale)) => Some(IlluminationMap::over_visible_extent(
-                plane,
-                scale,
-                &rays,
-                (scene.camera.width, scene.camera.height),
-                focus,
-                limit,
-            )),
-            _ => None,
-        })
-        .collect();
-    for (photon, object) in photons {
-        if let Some(Some(map)) = maps.get_mut(object as usize) {
-            map.splat(&photon);
-        }
-    }
-    maps
-}
-
-/// A rendered tile: its corner, its pixels row by row, and the rays it traced.
-type Tile = (u32, u32, Vec<Vec3>, u64);
-
-/// Runs `radiance` for every sample of every pixel, tile by tile in parallel, and returns the
-/// image with the number of rays traced. Each pixel's samples come from a generator seeded by
-/// the pixel's coordinates, so the image does not depend on how tiles are spread over threads.
-/// `None` if `context` said to stop (asked once per tile).
-pub fn camera_pass<F>(scene: &Scene, context: &PassContext<'_>, radiance: F) -> Option<(Image, u64)>
-where
-    F: Fn(&crate::geometry::Ray, &mut Rng, &mut Vec<crate::photon::map::Neighbor>) -> Vec3 + Sync,
-{
-    let (width, height) = (scene.camera.width, scene.camera.height);
-    let spp = scene.settings.samples_per_pixel.max(1);
-    let seed = scene.settings.seed;
-    let rays = scene.camera.rays();
-    let tiles_x = width.div_ceil(TILE);
-    let tiles_y = height.div_ceil(TILE);
-    let bar = context.progress.phase("camera", (tiles_x * tiles_y) as u64);
-    let tiles: Option<Vec<Tile>> = (0..tiles_x * tiles_y)
-        .into_par_iter()
-        .map_init(Vec::new, |scratch, tile| {
-            if context.should_stop() {
-                return None;
-            }
-            let x0 = (tile % tiles_x) * TILE;
-            let y0 = (tile / tiles_x) * TILE;
-            let x1 = (x0 + TILE).min(width);
-            let y1 = (y0 + TILE).min(height);
-            let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-            let rays_before = crate::counters::rays_traced();
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    let pixel = y as u64 * width as u64 + x as u64;
-                    let mut rng = Rng::for_item(seed, DOMAIN_PIXELS, pixel);
-                    let offset = (rng.next_f32(), rng.next_f32());
-                    let mut sum = Vec3::ZERO;
-                    for s in 0..spp {
-                        let (u, v) = if spp == 1 {
-                            (0.5, 0.5)
-                        } else {
-                            hammersley(s, spp, offset)
-                        };
-                        // A lens sample only for cameras that use one, so that the others'
-                        // random sequences stay as they were.
-                        let lens = if rays.uses_lens_sample() {
-                            (rng.next_f32(), rng.next_f32())
-                        } else {
-                            (0.5, 0.5)
-                        };
-                        let ray = rays.ray(x as f32 + u, y as f32 + v, lens);
-                        sum += sanitize(radiance(&ray, &mut rng, scratch));
-                    }
-                    out.push(sum / spp as f32);
-                }
-            }
-            bar.inc(1);
-            Some((x0, y0, out, crate::counters::rays_traced() - rays_before))
-        })
-        .collect();
-    bar.finish_and_clear();
-    let tiles = tiles?;
-    let mut image = Image::new(width, height);
-    let mut rays_traced = 0;
-    for (x0, y0, pixels, tile_rays) in tiles {
-        rays_traced += tile_rays;
-        let tile_width = (x0 + TILE).min(width) - x0;
-        for (i, p) in pixels.into_iter().enumerate() {
-            let x = x0 + i as u32 % tile_width;
-            let y = y0 + i as u32 / tile_width;
-            image.pixels[(y * width + x) as usize] = p;
-        }
-    }
-    Some((image, rays_traced))
-}
-
-/// The passes of the existing integrators (`"whitted"`, `"photon-mapping"`): pass `i` is one
-/// whole render of the scene — its samples per pixel, its photon counts — with photon and
-/// pixel streams seeded by [`pass_seed`]`(seed, i)`. The mean of `N` passes is the mean of `N`
-/// independent renders: the noise falls as `1/√N`, the bias of the fixed-radius k-nearest
-/// estimate stays.
-pub struct RepeatedRender {
-    /// A copy of the scene whose seed is set for each pass (its objects, and so its
-    /// acceleration structure, stay as they are).
-    scene: Scene,
-    seed: u64,
-}
-
-impl RepeatedRender {
-    /// Passes of `scene`.
-    pub fn new(scene: &Scene) -> Self {
-        Self {
-            scene: scene.clone(),
-            seed: scene.settings.seed,
-        }
-    }
-}
-
-impl PassRenderer for RepeatedRender {
-    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        self.scene.settings.seed = pass_seed(self.seed, index);
-        let rendered = render_once(&self.scene, context)?;
-        Some(PassImage {
-            image: rendered.image,
-            layers: Vec::new(),
-            radius: Some(self.scene.settings.gather_radius),
-            stats: rendered.stats,
-        })
-    }
-}
-
-/// The passes of the progressive integrator: pass `i` is its pass `i` at one sample per pixel
-/// (a fresh batch of caustic photons at the radius `r_i`, then one path-traced sample per
-/// pixel). It asks whether to stop once per image tile, so a signal or a time budget drops a
-/// pass in flight.
-pub struct ProgressivePasses<'a> {
-    progressive: crate::integrator::progressive::Progressive<'a>,
-    scene: &'a Scene,
-}
-
-impl<'a> ProgressivePasses<'a> {
-    /// Passes of `scene` (which prepares the lights' emission and the first radius once).
-    pub fn new(scene: &'a Scene) -> Self {
-        Self {
-            progressive: crate::integrator::progressive::Progressive::new(scene),
-            scene,
-        }
-    }
-}
-
-impl PassRenderer for ProgressivePasses<'_> {
-    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        let start = Instant::now();
-        let rays_before = crate::counters::rays_traced();
-        // A pass of one sample per pixel is short: the passes bar is progress enough (and the
-        // camera bars of hundreds of passes would pile up).
-        let out = self
-            .progressive
-            .render_pass(index, 1, &Progress::hidden(), &|| context.should_stop())?;
-        let total_ms = millis(start);
-        Some(PassImage {
-            image: out.image,
-            layers: out.layers,
-            radius: Some(out.radius),
-            stats: RenderStats {
-                photons_emitted: out.photons_emitted,
-                photons_stored: out.photons_stored,
-                width: self.scene.camera.width,
-                height: self.scene.camera.height,
-                samples_per_pixel: 1,
-                threads: rayon::current_num_threads(),
-                camera_rays: crate::counters::rays_traced() - rays_before,
-                passes: Some(1),
-                initial_radius: Some(self.progressive.initial_radius()),
-                radius: Some(out.radius),
-                times: PhaseTimes {
-                    camera_pass_ms: total_ms,
-                    total_ms,
-                    ..PhaseTimes::default()
-                },
-                ..RenderStats::default()
-            },
-        })
-    }
-}
-
-/// The pass renderer for a scene's integrator: the one place that picks it.
-pub fn pass_renderer(scene: &Scene) -> Box<dyn PassRenderer + '_> {
-    match scene.settings.integrator {
-        Integrator::Whitted | Integrator::PhotonMapping => Box::new(RepeatedRender::new(scene)),
-        Integrator::Progressive => Box::new(ProgressivePasses::new(scene)),
+    let pass = crate::integrator::render(scene, progress);
+    Rendered {
+        image: pass.image,
+        stats: pass.stats,
     }
 }
 
@@ -409,7 +54,7 @@ pub fn pass_renderer(scene: &Scene) -> Box<dyn PassRenderer + '_> {
 /// - [`Self::pass_range`] `a..b`: exactly passes `a` to `b − 1` of a run of
 ///   [`Self::passes`] (a part of a render split over machines; neither time nor error target);
 /// - otherwise passes `0..N` with `N` from [`Self::passes`], else the scene's `passes`, else
-///   the integrator's default ([`passes::default_passes`]);
+///   the integrator's default ([`crate::integrator::default_passes`]);
 /// - with [`Self::time`] or [`Self::until`] the run goes on until the budget or the target,
 ///   bounded by [`Self::passes`] only if that was set (the scene's count and the default are
 ///   no bound then).
@@ -667,8 +312,8 @@ impl RenderOptions {
         let (schedule, planned) = self.schedule(scene)?;
         let progress = &self.progress;
         let mut run = move || {
-            let mut renderer = pass_renderer(scene);
-            passes::run(renderer.as_mut(), &schedule, progress, &mut on_pass)
+            let mut integrator = Prepared::new(scene);
+            passes::run(&mut integrator, &schedule, progress, &mut on_pass)
         };
         let outcome = match self.threads {
             Some(threads) => rayon::ThreadPoolBuilder::new()
@@ -704,6 +349,7 @@ pub enum RenderError {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::Integrator;
 
     fn scene() -> Scene {
         let source = crate::scenes::find("seed-spheres-pbr").unwrap().source;

@@ -120,7 +120,7 @@ pub struct RenderSettings {
     /// caustic renders it with its own.
     pub requested_integrator: Option<String>,
     /// Passes a render runs unless told otherwise; `None` for the integrator's default
-    /// ([`crate::integrator::passes::default_passes`]: one per sample of `samples_per_pixel` for
+    /// ([`crate::integrator::default_passes`]: one per sample of `samples_per_pixel` for
     /// the progressive integrator, whose pass takes one sample per pixel; one for the others,
     /// whose pass is a whole render). Pass `i` does not depend on it.
     pub passes: Option<u32>,

@@ -2,11 +2,11 @@
 
 use caustic::geometry::Vec3;
 use caustic::geometry::shape::Shape;
+use caustic::integrator::photon_maps::build_illumination_maps;
 use caustic::io::load_scene;
 use caustic::photon::estimate::irradiance;
 use caustic::photon::map::PhotonMap;
 use caustic::photon::trace::trace_photons;
-use caustic::render::build_illumination_maps;
 use std::path::Path;
 
 /// Integrates the caustic irradiance over a square of the floor around the glass sphere's

@@ -1,7 +1,123 @@
-//! Camera passes: turn a scene plus the photon pass's results into pixel values.
+//! The integrators: how a scene becomes pixel values, pass by pass.
+//!
+//! # The interface
+//!
+//! The integrators are a **closed set**, chosen by the scene's
+//! [`Integrator`](crate::scene::Integrator) setting and prepared for one scene as a
+//! [`Prepared`]: an `enum` with one variant per integrator, each holding that integrator's
+//! pass renderer, and a `match` per operation. An enum rather than a `dyn` trait because the
+//! set is closed (every integrator lives in this crate and is named in the scene formats),
+//! because the compiler then lists every place a new integrator must be handled (a missing
+//! arm does not compile, where a trait object would fall back silently), and because the
+//! dispatch is static — once per pass here, but the same rule (pbrt-v4's tagged handles) holds
+//! in the hot loops of the BSDFs and lights. What the variants share is one small trait, the
+//! pass contract [`passes::PassRenderer`]: render pass `i`, or give up when asked to stop.
+//!
+//! An integrator provides, in a folder of its own:
+//! - a **pass renderer** (`WhittedPasses`, `PhotonMappingPasses`, `ProgressivePasses`)
+//!   implementing [`passes::PassRenderer`]: pass `i` depends on the scene, its seed and `i`
+//!   only (see the contract there), so the shared machinery can run any subset of passes,
+//!   stop them on time, error or cancellation, and merge parts;
+//! - a **whole render** (`render`): what [`crate::render::render`] returns for it — for
+//!   `whitted` and `photon_mapping` their pass 0, for `progressive` the mean of all of the
+//!   scene's passes;
+//! - its **default pass count** ([`default_passes`]).
+//!
+//! The pass machinery — the schedule (`--passes`, `--time`, `--until`, `--pass-range`), the
+//! accumulator with its replicates and error estimate, cancellation — is [`passes`], shared by
+//! all and knowing none of them. [`camera_pass`] is the tiled camera pass and the tile size
+//! every integrator hands out work in; [`photon_maps`] the photon phase of the integrators whose
+//! pass is a whole render; [`lighting`] the next-event sampling of lights.
+//!
+//! # Adding an integrator
+//!
+//! The combined integrator of issue 17 (vertex connection and merging) would be added so:
+//! 1. a folder `src/integrator/vcm/` with its radiance code and a `passes.rs` holding
+//!    `VcmPasses: PassRenderer` (pass `i`: its light subpaths, their merging structure at the
+//!    radius `r_i`, then the camera subpaths; random streams from `(seed, i)` as
+//!    `progressive` does, dealt into replicates by [`passes::replicate_of`]);
+//! 2. a variant `Vcm` in [`crate::scene::Integrator`] and in [`Prepared`]; the compiler then
+//!    points at every `match` to complete: [`Prepared::new`], the pass dispatch, [`render`],
+//!    [`default_passes`], and the scene readers that name integrators;
+//! 3. nothing in [`passes`] or [`crate::render`]: the schedule, the error estimate and parts
+//!    work for it as they are.
 
+pub mod camera_pass;
 pub mod lighting;
 pub mod passes;
 pub mod photon_mapping;
+pub mod photon_maps;
 pub mod progressive;
 pub mod whitted;
+
+use crate::progress::Progress;
+use crate::scene::{Integrator, RenderSettings, Scene};
+use passes::{PassContext, PassImage, PassRenderer};
+use photon_mapping::PhotonMappingPasses;
+use progressive::ProgressivePasses;
+use whitted::WhittedPasses;
+
+/// Deepest recursion of camera rays (`max_depth`). Camera rays recurse on the stack, and
+/// contributions past a few dozen bounces are invisible; the progressive integrator reads a
+/// depth of this much as unbounded.
+pub const MAX_DEPTH: u32 = 64;
+
+/// Passes `"whitted"` and `"photon-mapping"` run when neither the command line nor the scene
+/// says: one, since one of their passes is a whole render at the scene's samples per pixel and
+/// photon counts (more passes average independent whole renders).
+pub const DEFAULT_PASSES: u32 = 1;
+
+/// The passes a render runs when neither the command line nor the scene says: for
+/// `"progressive"`, whose pass takes one sample per pixel, the scene's samples per pixel; for
+/// the others [`DEFAULT_PASSES`].
+pub fn default_passes(settings: &RenderSettings) -> u32 {
+    match settings.integrator {
+        Integrator::Progressive => settings.samples_per_pixel.max(1),
+        Integrator::Whitted | Integrator::PhotonMapping => DEFAULT_PASSES,
+    }
+}
+
+/// The scene's integrator, prepared for its passes: the closed set of integrators (see the
+/// module documentation).
+pub enum Prepared<'a> {
+    /// The seed's Whitted ray tracer; a pass is a whole render.
+    Whitted(WhittedPasses),
+    /// Photon mapping with a final gather; a pass is a whole render.
+    PhotonMapping(PhotonMappingPasses),
+    /// Path tracing with a progressive caustic map; a pass is one sample per pixel.
+    Progressive(ProgressivePasses<'a>),
+}
+
+impl<'a> Prepared<'a> {
+    /// The integrator `scene` asks for, prepared for its passes.
+    pub fn new(scene: &'a Scene) -> Self {
+        match scene.settings.integrator {
+            Integrator::Whitted => Self::Whitted(WhittedPasses::new(scene)),
+            Integrator::PhotonMapping => Self::PhotonMapping(PhotonMappingPasses::new(scene)),
+            Integrator::Progressive => Self::Progressive(ProgressivePasses::new(scene)),
+        }
+    }
+}
+
+impl PassRenderer for Prepared<'_> {
+    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+        match self {
+            Self::Whitted(passes) => passes.render_pass(index, context),
+            Self::PhotonMapping(passes) => passes.render_pass(index, context),
+            Self::Progressive(passes) => passes.render_pass(index, context),
+        }
+    }
+}
+
+/// A whole render of `scene` by its integrator, on the current rayon thread pool: for
+/// `"progressive"` the mean of all of the scene's passes; for the others one pass — pass 0,
+/// with the scene's own seed — which is a whole render.
+pub fn render(scene: &Scene, progress: &Progress) -> PassImage {
+    let context = PassContext::new(progress);
+    let never = "a pass that is never asked to stop completes";
+    match scene.settings.integrator {
+        Integrator::Whitted => whitted::render(scene, &context).expect(never),
+        Integrator::PhotonMapping => photon_mapping::render(scene, &context).expect(never),
+        Integrator::Progressive => progressive::render(scene, progress),
+    }
+}

@@ -46,9 +46,7 @@ pub const MAX_SAMPLES_PER_PIXEL: u32 = 65_536;
 /// Most photons a scene may emit: each light's photons are indexed by 32 bits (their stratified
 /// pattern), and only a fraction of emitted photons is stored.
 pub const MAX_PHOTONS: u64 = u32::MAX as u64;
-/// Deepest recursion of camera rays. Camera rays recurse on the stack, and contributions past a
-/// few dozen bounces are invisible.
-pub const MAX_DEPTH: u32 = 64;
+pub use crate::integrator::MAX_DEPTH;
 /// Most surface interactions of one photon.
 pub const MAX_PHOTON_BOUNCES: u32 = 1024;
 /// Most photons gathered for one estimate; every estimate collects and weighs that many.
@@ -65,8 +63,7 @@ pub const MAX_MATERIALS: usize = 100_000;
 /// Most triangles in all of a scene's meshes together (each mesh file also has its own limit,
 /// [`crate::io::mesh::MAX_MESH_TRIANGLES`]): about 16 GiB with their trees.
 pub const MAX_SCENE_TRIANGLES: usize = 200_000_000;
-/// Most passes of a progressive render.
-pub const MAX_PASSES: u32 = 1 << 24;
+pub use crate::integrator::passes::MAX_PASSES;
 
 /// Parses and validates a TOML scene; `file` names the file in errors.
 pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {

@@ -28,6 +28,9 @@ use crate::sampling::Rng;
 use crate::scene::Scene;
 use crate::texture::TexPoint;
 
+mod passes;
+pub use passes::{PhotonMappingPasses, render};
+
 /// Depth up to which a dielectric hit traces both the reflected and the refracted ray.
 const SPLIT_DEPTH: u32 = 3;
 

@@ -64,10 +64,9 @@
 //! estimate of its pixels. The image after `N` passes is the mean of the `N` pass images.
 
 use super::lighting::{area_light_pdf, infinite_light_pdf, sample_light};
-use super::passes::{index_in_replicate, replicate_of};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
-use crate::film::{Image, Layer, LayerKind, LayerPixels};
+use crate::film::LayerKind;
 use crate::filter::FilterSampler;
 use crate::geometry::{Ray, Vec3};
 use crate::material::Material;
@@ -76,12 +75,13 @@ use crate::photon::estimate::simpson_kernel;
 use crate::photon::grid::PhotonGrid;
 use crate::photon::map::PhotonMap;
 use crate::photon::trace::Emission;
-use crate::progress::Progress;
-use crate::render::TILE;
-use crate::sampling::{Rng, radical_inverse_2};
+use crate::sampling::Rng;
 use crate::scene::Scene;
 use crate::texture::TexPoint;
 use rayon::prelude::*;
+
+mod passes;
+pub use passes::{PassOutput, ProgressivePasses, RenderTotals, render, render_all};
 
 /// Random-stream domain of the camera samples.
 const DOMAIN_PIXELS: u64 = 12;
@@ -159,6 +159,22 @@ enum Stage {
     Stored { first: bool, seen_through: bool },
 }
 
+impl Stage {
+    /// The stage after a storing vertex: the first one, or one past it.
+    fn stored(self) -> Self {
+        match self {
+            Stage::Specular { through } => Stage::Stored {
+                first: true,
+                seen_through: through,
+            },
+            Stage::Stored { seen_through, .. } => Stage::Stored {
+                first: false,
+                seen_through,
+            },
+        }
+    }
+}
+
 impl PathSample {
     /// Adds light found by next-event estimation or an emitter hit at a storing vertex.
     #[inline]
@@ -210,69 +226,6 @@ pub struct Progressive<'a> {
     layers: Vec<LayerKind>,
 }
 
-/// Renders every pass of `scene` one after the other and returns the mean image with the
-/// totals (the pass loop of the command line, with its stopping rules and merges, is
-/// [`crate::render`]'s).
-pub fn render_all(scene: &Scene, passes: u32, progress: &Progress) -> (Image, RenderTotals) {
-    let progressive = Progressive::new(scene);
-    let mut image = Image::new(scene.camera.width, scene.camera.height);
-    let mut sum = vec![Vec3::ZERO; image.pixels.len()];
-    let mut totals = RenderTotals {
-        initial_radius: progressive.initial_radius(),
-        ..RenderTotals::default()
-    };
-    let bar = progress.phase("passes", u64::from(passes));
-    for pass in 0..passes {
-        let Some(out) = progressive.render_pass(pass, 1, &Progress::hidden(), &|| false) else {
-            unreachable!("a pass that is never asked to stop completes");
-        };
-        for (s, p) in sum.iter_mut().zip(&out.image.pixels) {
-            *s += *p;
-        }
-        totals.passes += 1;
-        totals.photons_emitted += out.photons_emitted;
-        totals.photons_stored += out.photons_stored;
-        totals.final_radius = out.radius;
-        bar.inc(1);
-    }
-    bar.finish();
-    let n = passes.max(1) as f32;
-    for (p, s) in image.pixels.iter_mut().zip(sum) {
-        *p = s / n;
-    }
-    (image, totals)
-}
-
-/// Totals of a progressive render.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RenderTotals {
-    /// Passes rendered.
-    pub passes: u32,
-    /// Caustic photons emitted over all passes.
-    pub photons_emitted: u64,
-    /// Caustic photons stored over all passes.
-    pub photons_stored: u64,
-    /// The first pass's radius.
-    pub initial_radius: f32,
-    /// The last pass's radius.
-    pub final_radius: f32,
-}
-
-/// One pass's image and figures.
-pub struct PassOutput {
-    /// The pass's image (the mean of its samples per pixel).
-    pub image: Image,
-    /// The render layers the scene asks for (`settings.layers`), in that order; the variance
-    /// layer is the pass spread's, not a pass's, and is left to the accumulator.
-    pub layers: Vec<Layer>,
-    /// The caustic radius of the pass.
-    pub radius: f32,
-    /// Caustic photons emitted.
-    pub photons_emitted: u64,
-    /// Caustic photons stored.
-    pub photons_stored: u64,
-}
-
 /// Caustic photons a pass of `scene` emits: its `photons_per_pass`, else one a pixel; none
 /// without a caustic map.
 pub fn photons_per_pass(scene: &Scene) -> u64 {
@@ -291,7 +244,7 @@ impl<'a> Progressive<'a> {
         let emissions = emissions(scene);
         // `max_depth` counts scatterings, so a path has at most one segment more (Mitsuba's
         // `max_depth`, which counts segments, is read as one less).
-        let max_segments = if settings.max_depth >= crate::io::scene_toml::MAX_DEPTH {
+        let max_segments = if settings.max_depth >= super::MAX_DEPTH {
             u32::MAX
         } else {
             settings.max_depth + 1
@@ -383,123 +336,6 @@ impl<'a> Progressive<'a> {
         self.photons_per_pass
     }
 
-    /// Renders pass `pass`: its caustic photons, then one camera sample per pixel (as many as
-    /// `samples_per_pass`). `should_stop` is asked once per image tile; once it says yes the
-    /// pass is given up (`None`).
-    pub fn render_pass(
-        &self,
-        pass: u32,
-        samples_per_pass: u32,
-        progress: &Progress,
-        should_stop: &(dyn Fn() -> bool + Sync),
-    ) -> Option<PassOutput> {
-        let scene = self.scene;
-        let radius = self.radius(pass);
-        let photons = trace_caustic_pass(scene, &self.emissions, pass, self.photons_per_pass);
-        let grid = PhotonGrid::build(&photons.photons, &photons.segments, radius);
-        // The grid holds its own copy of every photon: the pass's records go before the
-        // camera samples are made (memory::progressive_photon_bytes counts on it).
-        let (photons_emitted, photons_stored) = (photons.emitted, photons.photons.len() as u64);
-        drop(photons);
-        let (width, height) = (scene.camera.width, scene.camera.height);
-        let rays = scene.camera.rays();
-        let tiles_x = width.div_ceil(TILE);
-        let tiles_y = height.div_ceil(TILE);
-        let spp = samples_per_pass.max(1);
-        let seed = scene.settings.seed;
-        let bar = progress.phase("camera", u64::from(tiles_x * tiles_y));
-        let tiles: Option<Vec<(u32, u32, Vec<PathSample>)>> = (0..tiles_x * tiles_y)
-            .into_par_iter()
-            .map(|tile| {
-                if should_stop() {
-                    return None;
-                }
-                let x0 = (tile % tiles_x) * TILE;
-                let y0 = (tile / tiles_x) * TILE;
-                let x1 = (x0 + TILE).min(width);
-                let y1 = (y0 + TILE).min(height);
-                let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-                for y in y0..y1 {
-                    for x in x0..x1 {
-                        let pixel = u64::from(y) * u64::from(width) + u64::from(x);
-                        // Each replicate of the passes randomises the pixel's stratification
-                        // on its own, so that replicates are independent (passes.rs).
-                        let replicate = replicate_of(pass) as u64;
-                        let mut rotation =
-                            Rng::for_item(seed, DOMAIN_PIXELS, pixel ^ (replicate << 48));
-                        let rotate = (rotation.next_f32(), rotation.next_f32());
-                        let point = index_in_replicate(pass);
-                        let mut rng =
-                            Rng::for_item(seed, DOMAIN_PIXELS, (u64::from(pass) + 1) << 40 ^ pixel);
-                        let mut sum = PathSample::default();
-                        for s in 0..spp {
-                            let index = point.wrapping_mul(spp).wrapping_add(s);
-                            let u = fract(radical_inverse_2(index) + rotate.0);
-                            let v = fract(radical_inverse_3(index) + rotate.1);
-                            let (dx, dy, weight) = self.filter.sample(u, v);
-                            // A lens sample only for cameras that use one.
-                            let lens = if rays.uses_lens_sample() {
-                                (rng.next_f32(), rng.next_f32())
-                            } else {
-                                (0.5, 0.5)
-                            };
-                            let ray = rays.ray(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy, lens);
-                            let sample = self.trace(&ray, &grid, &mut rng);
-                            accumulate(&mut sum, &sample, weight);
-                        }
-                        scale(&mut sum, 1.0 / spp as f32);
-                        out.push(sum);
-                    }
-                }
-                bar.inc(1);
-                Some((x0, y0, out))
-            })
-            .collect();
-        bar.finish();
-        let tiles = tiles?;
-        let mut image = Image::new(width, height);
-        let n = image.pixels.len();
-        let kinds: Vec<LayerKind> = self
-            .layers
-            .iter()
-            .copied()
-            .filter(|k| *k != LayerKind::Variance)
-            .collect();
-        let mut layers: Vec<Layer> = kinds
-            .iter()
-            .map(|k| Layer {
-                name: k.name().to_string(),
-                pixels: if *k == LayerKind::Depth {
-                    LayerPixels::Y(vec![0.0; n])
-                } else {
-                    LayerPixels::Rgb(vec![Rgb::ZERO; n])
-                },
-            })
-            .collect();
-        for (x0, y0, samples) in tiles {
-            let tile_width = (x0 + TILE).min(width) - x0;
-            for (i, s) in samples.into_iter().enumerate() {
-                let x = x0 + i as u32 % tile_width;
-                let y = y0 + i as u32 / tile_width;
-                let p = (y * width + x) as usize;
-                image.pixels[p] = s.beauty();
-                for (layer, kind) in layers.iter_mut().zip(&kinds) {
-                    match &mut layer.pixels {
-                        LayerPixels::Y(values) => values[p] = s.depth,
-                        LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
-                    }
-                }
-            }
-        }
-        Some(PassOutput {
-            image,
-            layers,
-            radius,
-            photons_emitted,
-            photons_stored,
-        })
-    }
-
     /// One camera path.
     pub fn trace(&self, ray: &Ray, grid: &PhotonGrid, rng: &mut Rng) -> PathSample {
         let scene = self.scene;
@@ -521,26 +357,13 @@ impl<'a> Progressive<'a> {
         let mut depth = 0u32;
         loop {
             let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
-                if since_store.is_none() && !(depth == 0 && self.hide_emitters) {
-                    out.emission += beta * scene.background;
-                }
-                // The lights at infinity the ray leaves toward, each weighed against its own
-                // next-event estimation as an area light is.
-                for &k in &self.seen_at_infinity {
-                    let light = &scene.lights[k];
-                    let radiance = light.radiance_at_infinity(ray.dir);
-                    if radiance.max_element() > 0.0 {
-                        let at = Reached {
-                            depth,
-                            since_store,
-                            stage,
-                            last_pdf,
-                        };
-                        self.add_emitted(&mut out, at, beta * radiance, || {
-                            infinite_light_pdf(light, ray.dir)
-                        });
-                    }
-                }
+                let at = Reached {
+                    depth,
+                    since_store,
+                    stage,
+                    last_pdf,
+                };
+                self.add_escaped(&mut out, &ray, at, beta);
                 break;
             };
             let hit = found.hit;
@@ -577,16 +400,7 @@ impl<'a> Progressive<'a> {
             let wo = frame.to_local(wo_world);
             let stores = material.stores_photons();
             if stores {
-                stage = match stage {
-                    Stage::Specular { through } => Stage::Stored {
-                        first: true,
-                        seen_through: through,
-                    },
-                    Stage::Stored { seen_through, .. } => Stage::Stored {
-                        first: false,
-                        seen_through,
-                    },
-                };
+                stage = stage.stored();
                 if since_store.is_none() {
                     out.albedo = material.diffuse_albedo();
                 }
@@ -642,6 +456,26 @@ impl<'a> Progressive<'a> {
         }
         sanitize_sample(&mut out);
         out
+    }
+
+    /// Light a camera path that leaves the scene sees, `beta` its weight: the background
+    /// (only while the path has made no density-lobe scattering, and not seen directly when
+    /// emitters are hidden), and each light at infinity the ray leaves toward, weighed against
+    /// its own next-event estimation as an area light is.
+    fn add_escaped(&self, out: &mut PathSample, ray: &Ray, at: Reached, beta: Rgb) {
+        let scene = self.scene;
+        if at.since_store.is_none() && !(at.depth == 0 && self.hide_emitters) {
+            out.emission += beta * scene.background;
+        }
+        for &k in &self.seen_at_infinity {
+            let light = &scene.lights[k];
+            let radiance = light.radiance_at_infinity(ray.dir);
+            if radiance.max_element() > 0.0 {
+                self.add_emitted(out, at, beta * radiance, || {
+                    infinite_light_pdf(light, ray.dir)
+                });
+            }
+        }
     }
 
     /// Light from an emitter the camera path has reached (an area light it hit, or a light

@@ -20,6 +20,9 @@ use crate::photon::illumination::IlluminationMap;
 use crate::photon::map::{Neighbor, PhotonMap};
 use crate::scene::{CausticLookup, Scene};
 
+mod passes;
+pub use passes::{WhittedPasses, render};
+
 /// Contributions below this weight are not traced further.
 const MIN_WEIGHT: f32 = 1e-3;
 

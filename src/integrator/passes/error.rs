@@ -1,0 +1,74 @@
+//! The error estimate of accumulated passes: the per-pixel standard error and the image's
+//! relative error (see "The error estimate" in [`super`]).
+
+use super::{Accumulator, REPLICATES};
+use crate::color::Rgb;
+use crate::film::Image;
+
+impl Accumulator {
+    /// Per pixel and channel, the standard error of the mean, `sqrt(M2 / (N (N − 1)))`; `None`
+    /// with fewer than two passes.
+    pub fn standard_error(&self) -> Option<Image> {
+        if self.passes < 2 {
+            return None;
+        }
+        let n = self.passes as f64;
+        let scale = 1.0 / (n * (n - 1.0));
+        Some(Image {
+            width: self.width,
+            height: self.height,
+            pixels: self
+                .m2
+                .iter()
+                .map(|m| {
+                    let se = |v: f64| (v.max(0.0) * scale).sqrt() as f32;
+                    Rgb::new(se(m[0]), se(m[1]), se(m[2]))
+                })
+                .collect(),
+        })
+    }
+
+    /// The image's estimated relative error, `sqrt(mean(se²)) / mean(m)` on luminance over the
+    /// pixels `mask` leaves in (`true` leaves a pixel out; `None`: every pixel). `None` with
+    /// fewer than two passes, or when the image is black but not noiseless. See the module
+    /// documentation for what it estimates.
+    pub fn relative_error(&self, mask: Option<&[bool]>) -> Option<f64> {
+        if self.passes < 2 {
+            return None;
+        }
+        let n = self.passes as f64;
+        let replicates = self.replicate_passes.iter().filter(|&&c| c > 0).count();
+        let (mut var, mut mean, mut count) = (0.0f64, 0.0f64, 0usize);
+        for (i, (m, m2)) in self.mean.iter().zip(&self.m2).enumerate() {
+            if mask.is_some_and(|mask| mask.get(i).copied().unwrap_or(false)) {
+                continue;
+            }
+            var += if replicates >= 2 {
+                // Batch means over the replicates (module documentation).
+                let r = &self.replicate_mean[i];
+                let spread: f64 = (0..REPLICATES)
+                    .map(|k| self.replicate_passes[k] as f64 * (r[k] - m[3]).powi(2))
+                    .sum();
+                spread / ((replicates as f64 - 1.0) * n)
+            } else {
+                // Every pass in one replicate (a part of one pass in every other): the
+                // spread of the passes, as for independent passes.
+                m2[3].max(0.0) / (n * (n - 1.0))
+            };
+            mean += m[3];
+            count += 1;
+        }
+        if count == 0 {
+            return None;
+        }
+        let rmse = (var / count as f64).sqrt();
+        let mean = mean / count as f64;
+        if mean > 0.0 {
+            Some(rmse / mean)
+        } else if rmse == 0.0 {
+            Some(0.0)
+        } else {
+            None
+        }
+    }
+}
