@@ -57,7 +57,7 @@ struct Workload {
 
 fn load(path: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    caustic::io::load_scene_with(&path, &caustic::io::LoadOptions::default())
+    caustic::io::scene::load_scene_with(&path, &caustic::io::scene::LoadOptions::default())
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .scene
 }

@@ -1,7 +1,7 @@
 //! Whole-pipeline benchmarks on the shipped seed scene: the photon pass alone, and one whole
 //! render (photon pass, tree build, camera pass), kept small so the suite stays quick.
 
-use caustic::io::scene_toml::parse;
+use caustic::io::scene::toml::parse;
 use caustic::photon::trace::trace_photons;
 use caustic::progress::Progress;
 use caustic::render::render;

@@ -12,7 +12,7 @@
 //! Prints one line a pass, then why the render stopped.
 
 use caustic::integrator::passes::StopReason;
-use caustic::io::scene_toml;
+use caustic::io::scene::toml as scene_toml;
 use caustic::render::RenderOptions;
 use std::path::{Path, PathBuf};
 

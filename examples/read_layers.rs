@@ -11,7 +11,7 @@
 
 use caustic::film::{LayerKind, LayerPixels};
 use caustic::io::image::{read_exr_layers, write_layers};
-use caustic::io::scene_toml;
+use caustic::io::scene::toml as scene_toml;
 use caustic::render::RenderOptions;
 use std::path::{Path, PathBuf};
 

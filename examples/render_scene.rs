@@ -8,7 +8,7 @@
 //! (default `seed-spheres`); `OUT` the image, its format picked by its extension (default
 //! `render_scene.png`).
 
-use caustic::io::{load_scene, scene_toml};
+use caustic::io::scene::{load_scene, toml as scene_toml};
 use caustic::progress::Progress;
 use std::path::{Path, PathBuf};
 

@@ -263,7 +263,7 @@ mod tests {
     fn a_bench_row_reports_every_figure() {
         let source = crate::scenes::find("seed-spheres").unwrap().source;
         let mut scene =
-            crate::io::scene_toml::parse(source, std::path::Path::new("seed-spheres.toml"))
+            crate::io::scene::toml::parse(source, std::path::Path::new("seed-spheres.toml"))
                 .unwrap();
         scene.camera.width = 64;
         scene.camera.height = 48;

@@ -9,7 +9,7 @@
 //! mean of the passes ([`integrator::passes`]); [`merge`] combines parts of a split render.
 //!
 //! ```no_run
-//! let scene = caustic::io::load_scene(std::path::Path::new("scenes/seed-spheres.toml"))?;
+//! let scene = caustic::io::scene::load_scene(std::path::Path::new("scenes/seed-spheres.toml"))?;
 //! let out = caustic::render::render(&scene, &caustic::progress::Progress::hidden());
 //! caustic::io::image::write_image(&out.image, std::path::Path::new("out.png"), 0.0)?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())

@@ -5,7 +5,7 @@ use caustic::film::LayerKind;
 use caustic::integrator::passes::{Accumulator, StopReason};
 use caustic::io::image::ImageFormat;
 use caustic::io::part::PartHeader;
-use caustic::io::{LoadError, LoadOptions, load_scene_with, scene_toml};
+use caustic::io::scene::{LoadError, LoadOptions, load_scene_with, toml as scene_toml};
 use caustic::progress::Progress;
 use caustic::render::RenderOptions;
 use caustic::scene::Scene;

@@ -472,8 +472,10 @@ pub fn check_run(
     let estimate = model.estimate(photons);
     match limit {
         Some(limit) if estimate.peak_bytes > limit.bytes => Err(TooLarge {
-            largest_photons: model
-                .largest_fitting(limit.bytes, photons.min(crate::io::scene_toml::MAX_PHOTONS)),
+            largest_photons: model.largest_fitting(
+                limit.bytes,
+                photons.min(crate::io::scene::toml::MAX_PHOTONS),
+            ),
             photons_flag: if model.progressive {
                 "--photons-per-pass"
             } else {

@@ -3,7 +3,7 @@
 //!
 //! ```no_run
 //! use caustic::render::RenderOptions;
-//! let scene = caustic::io::load_scene(std::path::Path::new("scenes/seed-spheres-pbr.toml"))?;
+//! let scene = caustic::io::scene::load_scene(std::path::Path::new("scenes/seed-spheres-pbr.toml"))?;
 //! let done = RenderOptions::new()
 //!     .passes(16)
 //!     .threads(2)
@@ -708,7 +708,7 @@ mod tests {
     fn scene() -> Scene {
         let source = crate::scenes::find("seed-spheres-pbr").unwrap().source;
         let mut scene =
-            crate::io::scene_toml::parse(source, std::path::Path::new("seed-spheres-pbr.toml"))
+            crate::io::scene::toml::parse(source, std::path::Path::new("seed-spheres-pbr.toml"))
                 .unwrap();
         // The scene renders progressively; these tests are about the passes of the others,
         // which repeat a whole render (photon mapping with a global map, as the scene once was).

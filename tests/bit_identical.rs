@@ -13,7 +13,7 @@
 
 use caustic::digest::Digest;
 use caustic::film::{LayerKind, LayerPixels};
-use caustic::io::{LoadOptions, load_scene_with};
+use caustic::io::scene::{LoadOptions, load_scene_with};
 use caustic::render::RenderOptions;
 use caustic::scene::Integrator;
 use std::fmt::Write as _;

@@ -91,7 +91,7 @@ fn build(spec: &Value) -> Material {
     );
     // As if the file were in tests/reference/, where the texture files of the cases are.
     let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference"));
-    let scene = caustic::io::mitsuba::parse(&scene, &dir.join("bsdf_case.xml"))
+    let scene = caustic::io::scene::mitsuba::parse(&scene, &dir.join("bsdf_case.xml"))
         .unwrap_or_else(|e| panic!("{e}\n{scene}"));
     let object = &scene.objects[0];
     scene.material_of(object).clone()

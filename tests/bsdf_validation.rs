@@ -15,7 +15,7 @@
 use caustic::compare::{compare, specular_mask};
 use caustic::film::Image;
 use caustic::io::image::read_exr;
-use caustic::io::load_scene;
+use caustic::io::scene::load_scene;
 use caustic::progress::Progress;
 use caustic::render::render;
 use caustic::scene::Integrator;

@@ -15,12 +15,12 @@ type Reader = fn(&[u8]) -> bool;
 
 fn toml_scene(data: &[u8]) -> bool {
     let path = Path::new("/nonexistent-caustic-fuzz/scene.toml");
-    caustic::io::parse_scene_bytes(data.to_vec(), path).is_ok()
+    caustic::io::scene::parse_scene_bytes(data.to_vec(), path).is_ok()
 }
 
 fn mitsuba_xml(data: &[u8]) -> bool {
     let path = Path::new("/nonexistent-caustic-fuzz/scene.xml");
-    caustic::io::parse_scene_bytes(data.to_vec(), path).is_ok()
+    caustic::io::scene::parse_scene_bytes(data.to_vec(), path).is_ok()
 }
 
 fn obj(data: &[u8]) -> bool {

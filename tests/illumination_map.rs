@@ -2,7 +2,7 @@
 
 use caustic::geometry::Vec3;
 use caustic::geometry::shape::Shape;
-use caustic::io::load_scene;
+use caustic::io::scene::load_scene;
 use caustic::photon::estimate::irradiance;
 use caustic::photon::map::PhotonMap;
 use caustic::photon::trace::trace_photons;

@@ -21,7 +21,7 @@ use caustic::color::luminance;
 use caustic::compare::{compare, region_mean, specular_mask};
 use caustic::film::Image;
 use caustic::io::image::{ExrCompression, read_exr, write_exr};
-use caustic::io::{load_scene, scene_toml};
+use caustic::io::scene::{load_scene, toml as scene_toml};
 use caustic::progress::Progress;
 use caustic::render::render;
 use caustic::scene::Scene;
@@ -328,7 +328,7 @@ fn the_light_references_match_closely() {
 
 use caustic::color::Rgb;
 use caustic::geometry::Vec3;
-use caustic::io::SceneError;
+use caustic::io::scene::SceneError;
 use caustic::light::Light;
 
 /// A Mitsuba scene of `body`, as if it were a file in tests/reference/lights/ (so that
@@ -336,7 +336,7 @@ use caustic::light::Light;
 fn mitsuba(body: &str) -> Result<Scene, SceneError> {
     let text =
         format!("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n{body}\n</scene>\n");
-    caustic::io::mitsuba::parse(&text, Path::new("tests/reference/lights/test.xml"))
+    caustic::io::scene::mitsuba::parse(&text, Path::new("tests/reference/lights/test.xml"))
 }
 
 #[track_caller]

@@ -5,7 +5,7 @@
 
 use caustic::geometry::shape::Shape;
 use caustic::geometry::{Ray, Vec3};
-use caustic::io::mitsuba::parse;
+use caustic::io::scene::mitsuba::parse;
 use caustic::material::Material;
 use caustic::scene::Scene;
 use caustic::texture::{TexPoint, Texture, Textured};

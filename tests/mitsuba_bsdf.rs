@@ -17,8 +17,8 @@ fn num_of(v: &ScalarValue) -> f32 {
     assert!(!v.is_textured());
     v.eval(Vec2::ZERO.into())
 }
-use caustic::io::SceneError;
-use caustic::io::mitsuba::parse;
+use caustic::io::scene::SceneError;
+use caustic::io::scene::mitsuba::parse;
 use caustic::material::*;
 use std::path::Path;
 

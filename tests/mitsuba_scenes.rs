@@ -11,7 +11,7 @@
 //! `cargo test --test integration mitsuba_scenes::write_serialized_assets -- --ignored`.
 
 use caustic::geometry::Vec3;
-use caustic::io::serialized::{SerializedMesh, parse_serialized, write_serialized};
+use caustic::io::mesh::serialized::{SerializedMesh, parse_serialized, write_serialized};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -117,16 +117,16 @@ fn serialized_meshes_read_as_mitsuba_reads_them() {
     // 4 and 2 in the tile, bounds [-1, 1]³ and [-1, 1]² × {0}.
     let file = suite().join("meshes/ball_and_tile.serialized");
     let t = caustic::geometry::Transform::IDENTITY;
-    let ball = caustic::io::serialized::load_serialized(&file, 0, &t).unwrap();
+    let ball = caustic::io::mesh::serialized::load_serialized(&file, 0, &t).unwrap();
     assert_eq!((ball.positions().len(), ball.triangle_count()), (258, 512));
     let b = ball.bounds();
     assert!((b.min + Vec3::ONE).abs().max_element() < 1e-6);
     assert!((b.max - Vec3::ONE).abs().max_element() < 1e-6);
-    let tile = caustic::io::serialized::load_serialized(&file, 1, &t).unwrap();
+    let tile = caustic::io::mesh::serialized::load_serialized(&file, 1, &t).unwrap();
     assert_eq!((tile.positions().len(), tile.triangle_count()), (4, 2));
     assert_eq!(tile.normals().unwrap(), &[Vec3::Z; 4]);
     let faceted = suite().join("meshes/faceted_double.serialized");
-    let f = caustic::io::serialized::load_serialized(&faceted, 0, &t).unwrap();
+    let f = caustic::io::mesh::serialized::load_serialized(&faceted, 0, &t).unwrap();
     assert!(
         f.normals().is_none(),
         "the face-normals flag drops the normals"
@@ -147,7 +147,7 @@ fn computed_vertex_normals_are_mitsubas() {
         </scene>"#,
         suite().join("meshes/ball_and_tile.serialized").display()
     );
-    let scene = caustic::io::mitsuba::parse(&xml, Path::new("ellipsoid.xml")).unwrap();
+    let scene = caustic::io::scene::mitsuba::parse(&xml, Path::new("ellipsoid.xml")).unwrap();
     let caustic::geometry::shape::Shape::Mesh(mesh) = &scene.objects[0].shape else {
         panic!("a mesh")
     };

@@ -4,8 +4,8 @@
 use caustic::color::Rgb;
 use caustic::geometry::shape::Shape;
 use caustic::geometry::{Ray, Vec3};
-use caustic::io::SceneError;
-use caustic::io::mitsuba::parse;
+use caustic::io::scene::SceneError;
+use caustic::io::scene::mitsuba::parse;
 use caustic::light::Light;
 use caustic::material::{Conductor, Dielectric, Diffuse, Material};
 use caustic::scene::{Integrator, Scene};
@@ -1056,7 +1056,7 @@ fn the_shipped_reference_scenes_load() {
         let Ok(text) = std::fs::read_to_string(&path) else {
             continue;
         };
-        let scene = caustic::io::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+        let scene = caustic::io::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
         // Every shape and every emitter of the file is in the scene.
         assert_eq!(
             scene.objects.len(),
@@ -1509,10 +1509,10 @@ fn a_mitsuba_0_x_scene_has_its_camel_case_names_upgraded() {
     </sensor>
     <shape type="sphere"><bsdf type="dielectric"><float name="intIOR" value="1.33"/></bsdf></shape>
 </scene>"#;
-    let loaded = caustic::io::mitsuba::parse_with(
+    let loaded = caustic::io::scene::mitsuba::parse_with(
         text.to_string(),
         Path::new("old.xml"),
-        &caustic::io::LoadOptions::default(),
+        &caustic::io::scene::LoadOptions::default(),
     )
     .unwrap();
     let scene = &loaded.scene;
@@ -1590,11 +1590,11 @@ fn load_scene_dispatches_on_the_extension() {
     let dir = scratch("dispatch");
     let path = dir.join("scene.XML");
     std::fs::write(&path, scene_xml(r#"<shape type="sphere"/>"#)).unwrap();
-    let scene = caustic::io::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    let scene = caustic::io::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.objects.len(), 1);
     let path = dir.join("bad.xml");
     std::fs::write(&path, scene_xml(r#"<shape type="spere"/>"#)).unwrap();
-    let e = caustic::io::load_scene(&path).err().unwrap();
+    let e = caustic::io::scene::load_scene(&path).err().unwrap();
     assert!(
         e.to_string()
             .starts_with(&format!("{}:3:14:", path.display())),
@@ -1620,18 +1620,21 @@ fn files(name: &str, files: &[(&str, &str)]) -> PathBuf {
 const SENSOR: &str = r#"<sensor type="perspective"><float name="fov" value="45"/></sensor>"#;
 
 #[track_caller]
-fn load_file(path: &Path, defines: &[&str]) -> Result<caustic::io::Loaded, caustic::io::LoadError> {
-    let mut options = caustic::io::LoadOptions::default();
+fn load_file(
+    path: &Path,
+    defines: &[&str],
+) -> Result<caustic::io::scene::Loaded, caustic::io::scene::LoadError> {
+    let mut options = caustic::io::scene::LoadOptions::default();
     for d in defines {
         options.define(d).unwrap();
     }
-    caustic::io::load_scene_with(path, &options)
+    caustic::io::scene::load_scene_with(path, &options)
 }
 
 #[track_caller]
 fn scene_error(path: &Path, defines: &[&str]) -> SceneError {
     match load_file(path, defines) {
-        Err(caustic::io::LoadError::Scene(e)) => e,
+        Err(caustic::io::scene::LoadError::Scene(e)) => e,
         Err(other) => panic!("not a scene error: {other}"),
         Ok(_) => panic!("{} loaded", path.display()),
     }
@@ -1933,7 +1936,7 @@ fn command_line_parameters_override_defaults() {
     );
 
     // Malformed -D arguments.
-    let mut o = caustic::io::LoadOptions::default();
+    let mut o = caustic::io::scene::LoadOptions::default();
     assert!(o.define("spp").unwrap_err().contains("name=value"));
     assert!(o.define("s-p=1").unwrap_err().contains("letters, digits"));
     o.define("a=1").unwrap();
@@ -2384,10 +2387,10 @@ fn approximated_settings_are_warnings_at_their_element() {
         </sensor>
         <shape type="sphere"><transform name="to_world"><translate z="-20000"/></transform></shape>"#,
     );
-    let loaded = caustic::io::mitsuba::parse_with(
+    let loaded = caustic::io::scene::mitsuba::parse_with(
         text.clone(),
         Path::new("w.xml"),
-        &caustic::io::LoadOptions::default(),
+        &caustic::io::scene::LoadOptions::default(),
     )
     .unwrap();
     let find = |needle: &str| {

@@ -302,7 +302,7 @@ fn images_are_bit_identical_on_one_and_two_threads() {
 fn small_scene() -> caustic::scene::Scene {
     let source = caustic::scenes::find("seed-spheres-pbr").unwrap().source;
     let mut scene =
-        caustic::io::scene_toml::parse(source, Path::new("seed-spheres-pbr.toml")).unwrap();
+        caustic::io::scene::toml::parse(source, Path::new("seed-spheres-pbr.toml")).unwrap();
     scene.camera.width = 32;
     scene.camera.height = 24;
     scene.settings.samples_per_pixel = 1;
@@ -632,7 +632,8 @@ fn scene_digests_are_stable_and_see_every_change() {
     let b = small_scene();
     assert_eq!(scene_digest(&a), scene_digest(&b));
     // The shipped file and its built-in twin are one scene.
-    let mut file = caustic::io::load_scene(Path::new("scenes/seed-spheres-pbr.toml")).unwrap();
+    let mut file =
+        caustic::io::scene::load_scene(Path::new("scenes/seed-spheres-pbr.toml")).unwrap();
     file.camera.width = 32;
     file.camera.height = 24;
     assert_eq!(scene_digest(&file), scene_digest(&a));

@@ -4,7 +4,7 @@ use crate::common;
 
 use caustic::color::Rgb;
 use caustic::geometry::{Ray, Vec3};
-use caustic::io::load_scene;
+use caustic::io::scene::load_scene;
 use caustic::photon::Photon;
 use caustic::photon::trace::{trace_one, trace_photons};
 use caustic::sampling::{Rng, hammersley};

@@ -5,7 +5,7 @@ use caustic::color::{Rgb, luminance};
 use caustic::film::Image;
 use caustic::geometry::Vec3;
 use caustic::integrator::progressive::Progressive;
-use caustic::io::scene_toml;
+use caustic::io::scene::toml as scene_toml;
 use caustic::progress::Progress;
 use caustic::render::render;
 use caustic::scene::{Integrator, Scene};

@@ -343,7 +343,7 @@ fn random_scenes_render_finite_images_in_bounded_time() {
     let counts = std::cell::RefCell::new([0usize; 3]);
     let result = runner.run(&case(), |case| {
         let text = scene_text(&case, &mesh);
-        let scene = match caustic::io::scene_toml::parse(&text, Path::new("random.toml")) {
+        let scene = match caustic::io::scene::toml::parse(&text, Path::new("random.toml")) {
             Ok(scene) => scene,
             // Generated values stay within the format's ranges; a refusal is a bug of the
             // generator or the reader, shown with the file.

@@ -31,7 +31,7 @@ fn vec3(v: &Value) -> Vec3 {
 fn scene_of(case: &Value) -> Scene {
     let name = case["name"].as_str().unwrap();
     let xml = case["xml"].as_str().unwrap();
-    caustic::io::mitsuba::parse(xml, &dir().join(format!("{name}.xml")))
+    caustic::io::scene::mitsuba::parse(xml, &dir().join(format!("{name}.xml")))
         .unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 

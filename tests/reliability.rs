@@ -301,7 +301,7 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds()
     );
     // The largest count it names does fit.
     let fits = count_that_fits(&out, "--photons");
-    let mut s = caustic::io::load_scene(&scene).unwrap();
+    let mut s = caustic::io::scene::load_scene(&scene).unwrap();
     s.settings.photons = fits;
     let limit = caustic::memory::MemoryLimit {
         bytes: 200 << 20,
@@ -356,7 +356,7 @@ fn a_progressive_pass_that_cannot_fit_is_refused_naming_photons_per_pass() {
         ],
     );
     let fits = count_that_fits(&out, "--photons-per-pass");
-    let mut s = caustic::io::load_scene(&scene).unwrap();
+    let mut s = caustic::io::scene::load_scene(&scene).unwrap();
     let limit = caustic::memory::MemoryLimit {
         bytes: 200 << 20,
         source: caustic::memory::LimitSource::Environment,
@@ -442,7 +442,7 @@ fn the_output_may_not_be_an_input_or_a_directory() {
     }
     assert_eq!(std::fs::read_to_string(&scene).unwrap(), text);
     // The mesh is an input too.
-    let loaded = caustic::io::load_scene(&scene).unwrap();
+    let loaded = caustic::io::scene::load_scene(&scene).unwrap();
     let inputs = caustic::io::output::input_files(&loaded, Some(&scene));
     assert_eq!(inputs, vec![scene.clone(), dir.join("floor.obj")]);
     assert!(caustic::io::output::check_output(&dir.join("floor.obj"), &inputs).is_err());

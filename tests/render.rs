@@ -2,7 +2,7 @@
 
 use caustic::film::Image;
 use caustic::geometry::Vec3;
-use caustic::io::load_scene;
+use caustic::io::scene::load_scene;
 use caustic::progress::Progress;
 use caustic::render::render;
 use caustic::scene::Scene;

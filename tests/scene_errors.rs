@@ -4,8 +4,8 @@
 //! The scenes are written out in full, one field a line, so that the expected positions can be
 //! read off the text.
 
-use caustic::io::scene_toml::parse;
-use caustic::io::{LoadError, SceneError, load_scene};
+use caustic::io::scene::toml::parse;
+use caustic::io::scene::{LoadError, SceneError, load_scene};
 use std::path::{Path, PathBuf};
 
 const FILE: &str = "scenes/bad.toml";

@@ -3,7 +3,7 @@
 use caustic::color::Rgb;
 use caustic::geometry::Vec3;
 use caustic::geometry::shape::Shape;
-use caustic::io::scene_toml::parse;
+use caustic::io::scene::toml::parse;
 use caustic::light::Light;
 use caustic::material::Material;
 use caustic::scene::Integrator;

@@ -2,8 +2,8 @@
 //! materials made of others (by name, in any order), and bad input at its line and field.
 
 use caustic::color::Rgb;
-use caustic::io::SceneError;
-use caustic::io::scene_toml::parse;
+use caustic::io::scene::SceneError;
+use caustic::io::scene::toml::parse;
 use caustic::material::*;
 use std::path::Path;
 
@@ -261,7 +261,7 @@ type = "principledthin"
   <shape type="sphere"><ref id="sheet"/></shape>
   <shape type="sphere"><point name="center" x="3" y="0" z="0"/><ref id="plain"/></shape>
 </scene>"#;
-    let scene = caustic::io::mitsuba::parse(xml, Path::new("m.xml")).unwrap();
+    let scene = caustic::io::scene::mitsuba::parse(xml, Path::new("m.xml")).unwrap();
     let thin: Vec<&Material> = scene
         .materials
         .iter()

@@ -6,5 +6,5 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let path = std::path::Path::new("/nonexistent-caustic-fuzz/scene.xml");
-    let _ = caustic::io::parse_scene_bytes(data.to_vec(), path);
+    let _ = caustic::io::scene::parse_scene_bytes(data.to_vec(), path);
 });

@@ -7,7 +7,7 @@
 //! line, column and field as attributes.
 
 use caustic::film::{Layer, LayerKind, LayerPixels};
-use caustic::io::{LoadError, SceneError as RustSceneError, scene_toml};
+use caustic::io::scene::{LoadError, SceneError as RustSceneError, toml as scene_toml};
 use caustic::render::{RenderError, RenderOptions};
 use caustic::scene::{Integrator, Scene as RustScene};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
@@ -131,12 +131,12 @@ fn load_error(py: Python<'_>, e: LoadError) -> PyErr {
 fn load_file(py: Python<'_>, path: PathBuf) -> PyResult<Scene> {
     let source = path.display().to_string();
     let loaded = if path.exists() {
-        caustic::io::load_scene(&path)
+        caustic::io::scene::load_scene(&path)
     } else if let Some(builtin) = caustic::scenes::find(&source) {
         let file = PathBuf::from(format!("<built-in {}>", builtin.name));
         scene_toml::parse(builtin.source, &file).map_err(LoadError::from)
     } else {
-        caustic::io::load_scene(&path)
+        caustic::io::scene::load_scene(&path)
     };
     let scene = loaded.map_err(|e| load_error(py, e))?;
     Ok(Scene { scene, source })
@@ -148,7 +148,7 @@ fn load_file(py: Python<'_>, path: PathBuf) -> PyResult<Scene> {
 fn load_string(py: Python<'_>, text: &str, format: &str, name: &str) -> PyResult<Scene> {
     let file = Path::new(name);
     let parsed = match format {
-        "xml" => caustic::io::mitsuba::parse(text, file),
+        "xml" => caustic::io::scene::mitsuba::parse(text, file),
         "toml" => scene_toml::parse(text, file),
         other => {
             return Err(PyValueError::new_err(format!(

@@ -71,7 +71,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// Most passes a render may plan (so that a pass index and a count fit every file field).
-pub use crate::io::scene_toml::MAX_PASSES;
+pub use crate::io::scene::toml::MAX_PASSES;
 
 /// Passes `"whitted"` and `"photon-mapping"` run when neither the command line nor the scene
 /// says: one, since one of their passes is a whole render at the scene's samples per pixel and

@@ -291,7 +291,7 @@ impl<'a> Progressive<'a> {
         let emissions = emissions(scene);
         // `max_depth` counts scatterings, so a path has at most one segment more (Mitsuba's
         // `max_depth`, which counts segments, is read as one less).
-        let max_segments = if settings.max_depth >= crate::io::scene_toml::MAX_DEPTH {
+        let max_segments = if settings.max_depth >= crate::io::scene::toml::MAX_DEPTH {
             u32::MAX
         } else {
             settings.max_depth + 1

@@ -1,21 +1,29 @@
-//! Reading scenes and writing images.
+//! Files in and out: one room per kind of file, so that a reader is found by what it reads.
+//!
+//! - [`scene`]: scene formats (Mitsuba 3 XML, caustic's TOML; room for pbrt), the located
+//!   [`scene::SceneError`] and [`scene::load_scene`], which picks a reader by extension.
+//! - [`mesh`]: mesh formats (Wavefront OBJ, PLY, Mitsuba's serialized), read by both scene
+//!   readers.
+//! - [`image`]: image formats (PNG, PFM, OpenEXR with layers), written by renders and read as
+//!   textures.
+//! - [`part`]: a render part, the EXR file one machine's passes leave for `caustic merge`.
+//! - [`output`]: protecting a render's inputs from its outputs.
+//! - [`tev`]: the network client of the tev image viewer.
+//!
+//! The rooms stay under `io/` rather than at the library root: the root is already many flat
+//! modules, and what they share is small and here (reading a file up to a size limit). This
+//! module imports none of its children, and they may import it, so the tree of rooms has no
+//! circle (`tests/architecture.rs` checks every file of the crate).
 
 pub mod image;
 pub mod mesh;
-pub mod mitsuba;
 pub mod output;
 pub mod part;
-pub mod scene_toml;
-pub mod serialized;
+pub mod scene;
 pub mod tev;
 
 use std::io::Read;
-use std::path::{Path, PathBuf};
-
-/// Largest scene file (TOML or Mitsuba XML), in bytes: 64 MiB. The largest shipped scene is a
-/// few kilobytes; geometry belongs in mesh files. A limit part of the format: a stray `/dev/zero`
-/// or a multi-gigabyte file is refused before it is read, not parsed until memory runs out.
-pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;
+use std::path::Path;
 
 /// Why [`read_limited`] returned no bytes.
 #[derive(Debug, thiserror::Error)]
@@ -64,255 +72,5 @@ pub fn human_bytes(bytes: u64) -> String {
         format!("{value:.0} {}", UNITS[unit])
     } else {
         format!("{value:.1} {}", UNITS[unit])
-    }
-}
-
-/// An error in a scene file, located precisely enough for a user to fix it.
-///
-/// It displays as `file:line:column: field: message`, the form editors and terminals turn into
-/// a link to the spot.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {field}: {message}")]
-pub struct SceneError {
-    /// The scene file.
-    pub file: PathBuf,
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column, counted in characters (not bytes), as editors count them.
-    pub column: usize,
-    /// Dotted path of the offending field (`shapes[2].radius`), or `-` for the whole file (a
-    /// file that is not TOML at all).
-    pub field: String,
-    /// What is wrong, and what was expected.
-    pub message: String,
-}
-
-impl SceneError {
-    /// An error about the byte `offset` of `text`, the contents of `file`.
-    ///
-    /// The offset is turned into a line and a column here, so that readers only ever deal in
-    /// the byte spans their parsers report.
-    pub fn at_offset(
-        file: &Path,
-        text: &str,
-        offset: usize,
-        field: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Self {
-        let (line, column) = line_column(text, offset);
-        Self {
-            file: file.to_path_buf(),
-            line,
-            column,
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-}
-
-/// A setting a reader could not honour exactly and approximated (a sampler type, a film's
-/// pixel format): located like a [`SceneError`], reported on standard error, never an error.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {field}: {message}")]
-pub struct Warning {
-    /// The scene file.
-    pub file: PathBuf,
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column, in characters.
-    pub column: usize,
-    /// Path of the element the setting is on.
-    pub field: String,
-    /// What is approximated, and how.
-    pub message: String,
-}
-
-impl From<SceneError> for Warning {
-    fn from(e: SceneError) -> Self {
-        Self {
-            file: e.file,
-            line: e.line,
-            column: e.column,
-            field: e.field,
-            message: e.message,
-        }
-    }
-}
-
-/// How to load a scene: what the scene file leaves to the command line.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct LoadOptions {
-    /// Mitsuba scenes: the `$name` parameters given as `-D name=value` (as `mitsuba -D`), in
-    /// order. They override the scene's `<default>`s.
-    pub defines: Vec<(String, String)>,
-}
-
-impl LoadOptions {
-    /// Adds the parameter of a `-D` argument, `name=value`; an error for a malformed one or a
-    /// name given twice.
-    pub fn define(&mut self, argument: &str) -> Result<(), String> {
-        let Some((name, value)) = argument.split_once('=') else {
-            return Err(format!(
-                "-D takes name=value, found {argument:?} (as in `-D spp=16`)"
-            ));
-        };
-        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-            return Err(format!(
-                "-D {argument}: a parameter name is letters, digits and `_`, found {name:?}"
-            ));
-        }
-        if self.defines.iter().any(|(n, _)| n == name) {
-            return Err(format!("-D {name}=... is given twice"));
-        }
-        self.defines.push((name.to_string(), value.to_string()));
-        Ok(())
-    }
-}
-
-/// A loaded scene with what the reader approximated.
-#[derive(Clone, Debug)]
-pub struct Loaded {
-    /// The scene.
-    pub scene: crate::scene::Scene,
-    /// Settings approximated, each located in the scene file (to print before rendering).
-    pub warnings: Vec<Warning>,
-}
-
-/// The 1-based line and character column of byte `offset` in `text`.
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let mut offset = offset.min(text.len());
-    // Spans always fall on character boundaries; stepping back keeps a stray one safe.
-    while !text.is_char_boundary(offset) {
-        offset -= 1;
-    }
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |nl| nl + 1);
-    let column = before[line_start..].chars().count() + 1;
-    (line, column)
-}
-
-/// Why a scene could not be loaded.
-#[derive(Debug, thiserror::Error)]
-pub enum LoadError {
-    /// The file could not be read.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// The file was read but is not a valid scene.
-    #[error(transparent)]
-    Scene(#[from] SceneError),
-    /// Neither a file nor a built-in scene has that name.
-    #[error("no scene file or built-in scene named `{0}` (try `caustic scenes`)")]
-    NotFound(String),
-}
-
-/// Loads a scene from a path, choosing the reader by extension: `.xml` is a Mitsuba 3 scene
-/// ([`mitsuba`]), anything else the TOML format ([`scene_toml`]). Warnings are printed to
-/// standard error; [`load_scene_with`] returns them instead.
-///
-/// A file larger than [`MAX_SCENE_FILE_BYTES`] is refused unread. A file that is not text (not
-/// UTF-8) is reported as a [`SceneError`] at the first byte that
-/// is not, like any other file that is not a scene, rather than as an I/O failure.
-pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
-    let loaded = load_scene_with(path, &LoadOptions::default())?;
-    for w in &loaded.warnings {
-        eprintln!("warning: {w}");
-    }
-    Ok(loaded.scene)
-}
-
-/// [`load_scene`] with options (the `-D` parameters of a Mitsuba scene), returning the
-/// warnings with the scene.
-pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
-    let bytes = match read_limited(path, MAX_SCENE_FILE_BYTES) {
-        Ok(bytes) => bytes,
-        Err(ReadLimitedError::Io(source)) => {
-            return Err(LoadError::Io {
-                path: path.to_path_buf(),
-                source,
-            });
-        }
-        Err(e @ ReadLimitedError::TooLarge { .. }) => {
-            return Err(SceneError::at_offset(path, "", 0, "-", e.to_string()).into());
-        }
-    };
-    parse_scene_bytes_with(bytes, path, options)
-}
-
-/// Parses the bytes of a scene file as [`load_scene`] does after reading it: by `path`'s
-/// extension, with mesh files looked for beside `path`. The entry point of the fuzz targets
-/// and of the corpus test, which feed bytes that were never a file.
-pub fn parse_scene_bytes(bytes: Vec<u8>, path: &Path) -> Result<crate::scene::Scene, LoadError> {
-    parse_scene_bytes_with(bytes, path, &LoadOptions::default()).map(|l| l.scene)
-}
-
-/// [`parse_scene_bytes`] with options, returning the warnings with the scene.
-fn parse_scene_bytes_with(
-    bytes: Vec<u8>,
-    path: &Path,
-    options: &LoadOptions,
-) -> Result<Loaded, LoadError> {
-    let xml = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
-    let text = match String::from_utf8(bytes) {
-        Ok(text) => text,
-        Err(e) => {
-            let valid = e.utf8_error().valid_up_to();
-            let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]);
-            let kind = if xml {
-                "a Mitsuba scene is an XML text file"
-            } else {
-                "a scene is a TOML text file"
-            };
-            return Err(SceneError::at_offset(
-                path,
-                &prefix,
-                valid,
-                "-",
-                format!("not a text file: byte {valid} is not valid UTF-8 ({kind})"),
-            )
-            .into());
-        }
-    };
-    if xml {
-        Ok(mitsuba::parse_with(text, path, options)?)
-    } else {
-        if let Some((name, _)) = options.defines.first() {
-            return Err(SceneError::at_offset(
-                path,
-                &text,
-                0,
-                "-",
-                format!(
-                    "-D {name}=... gives a parameter of Mitsuba scenes (.xml); this TOML scene has none"
-                ),
-            )
-            .into());
-        }
-        Ok(Loaded {
-            scene: scene_toml::parse(&text, path)?,
-            warnings: Vec::new(),
-        })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::line_column;
-
-    #[test]
-    fn lines_and_columns_are_one_based_and_count_characters() {
-        let text = "ab\nçd = 1\n";
-        assert_eq!(line_column(text, 0), (1, 1));
-        assert_eq!(line_column(text, 3), (2, 1));
-        // `d` is the fifth byte of line 2 but its second character.
-        assert_eq!(line_column(text, 5), (2, 2));
-        assert_eq!(line_column(text, text.len()), (3, 1));
     }
 }

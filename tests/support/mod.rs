@@ -6,7 +6,7 @@ use caustic::color::{Rgb, luminance};
 use caustic::compare::specular_mask;
 use caustic::film::Image;
 use caustic::io::image::read_exr;
-use caustic::io::load_scene;
+use caustic::io::scene::load_scene;
 use caustic::scene::Scene;
 use std::path::Path;
 

@@ -4,9 +4,11 @@
 //! Both readers return a [`Mesh`] placed by the transform they are given. Every error names the
 //! file and what is wrong with it, with the line where the format is text and the line is known.
 
-use super::scene_toml::grouped;
+pub mod serialized;
+
 use crate::geometry::shape::{Attribute, AttributeKind, Mesh, MeshError};
 use crate::geometry::{Transform, Vec2, Vec3};
+use crate::io::scene::toml::grouped;
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Encoding, Header, Property, PropertyAccess, PropertyType, ScalarType};
 use std::path::Path;

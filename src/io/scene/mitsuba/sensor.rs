@@ -6,7 +6,7 @@ use super::{Reader, at_most_one, check, plugin_type};
 use crate::camera::{Camera, Crop, Projection};
 use crate::filter::Filter;
 use crate::geometry::Vec3;
-use crate::io::scene_toml::{MAX_IMAGE_SIZE, MAX_SAMPLES_PER_PIXEL};
+use crate::io::scene::toml::{MAX_IMAGE_SIZE, MAX_SAMPLES_PER_PIXEL};
 use glam::Affine3A;
 
 /// Mitsuba's default film size.

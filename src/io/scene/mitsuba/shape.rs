@@ -8,7 +8,7 @@ use crate::geometry::shape::{
     Cuboid, Cylinder, Disk, Instance, Mesh, MeshError, Rectangle, Shape, Sphere,
 };
 use crate::geometry::{Transform, Vec3};
-use crate::io::serialized::load_serialized;
+use crate::io::mesh::serialized::load_serialized;
 use crate::light::{AreaLight, Light};
 use crate::scene::Object;
 use glam::{Affine3A, Quat};

@@ -298,7 +298,7 @@ pub struct ReadError {
 
 /// Largest width or height of an image read (EXR or PFM input to `caustic compare`, later
 /// textures): the largest image caustic renders.
-pub const MAX_INPUT_IMAGE_SIZE: u32 = crate::io::scene_toml::MAX_IMAGE_SIZE;
+pub const MAX_INPUT_IMAGE_SIZE: u32 = crate::io::scene::toml::MAX_IMAGE_SIZE;
 /// Most pixels in an image read: 2²⁵ (8192 × 4096), 512 MiB as linear RGB in memory (16
 /// bytes a pixel) and 384 MiB more while an EXR is decoded.
 pub const MAX_INPUT_IMAGE_PIXELS: u64 = 1 << 25;

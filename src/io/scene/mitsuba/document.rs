@@ -12,7 +12,7 @@
 //! [`MAX_ELEMENTS`], [`MAX_INCLUDE_DEPTH`]) so that no input, however large or deep, exhausts
 //! the stack or the memory: each is refused with the file, line and limit.
 
-use crate::io::SceneError;
+use crate::io::scene::SceneError;
 use roxmltree::Node as XmlNode;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -205,7 +205,7 @@ impl Doc {
         let mut at = source.included_at;
         while let Some((file, offset)) = at {
             let including = &self.files[file as usize];
-            let (line, column) = crate::io::line_column(&including.text, offset);
+            let (line, column) = crate::io::scene::line_column(&including.text, offset);
             message.push_str(&format!(
                 " (in the file included at {}:{line}:{column})",
                 including.path.display()
@@ -818,7 +818,7 @@ impl Builder {
 /// [`Doc::place`] over the files read so far.
 fn place(files: &[Source], file: u32, offset: usize, from: u32) -> String {
     let source = &files[file as usize];
-    let (line, column) = crate::io::line_column(&source.text, offset);
+    let (line, column) = crate::io::scene::line_column(&source.text, offset);
     if file == from {
         format!("line {line}, column {column}")
     } else {

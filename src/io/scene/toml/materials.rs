@@ -8,7 +8,7 @@ use super::{
 };
 use crate::bsdf::principled::eta_from_specular;
 use crate::color::Rgb;
-use crate::io::mitsuba::NAMED_IORS;
+use crate::io::scene::mitsuba::NAMED_IORS;
 use crate::material::{
     Blend, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet,
     MicrofacetKind, Plastic, Principled, PrincipledParts, PrincipledThin, RoughConductor,

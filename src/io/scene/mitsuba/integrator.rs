@@ -2,7 +2,7 @@
 
 use super::xml::{El, Props, Read};
 use super::{Reader, check, plugin_type};
-use crate::io::scene_toml::{MAX_DEPTH, MAX_PHOTON_BOUNCES};
+use crate::io::scene::toml::{MAX_DEPTH, MAX_PHOTON_BOUNCES};
 
 /// The depth that stands for Mitsuba's `max_depth = -1` (unbounded): camera rays and photons
 /// are followed through this many surface interactions at most.
