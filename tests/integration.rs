@@ -9,6 +9,7 @@
 mod common;
 mod support;
 
+mod architecture;
 mod bit_identical;
 mod bsdf_mitsuba;
 mod bsdf_validation;
