@@ -3,6 +3,7 @@
 //! the [`LoadOptions`] a command line adds, and [`load_scene`], which picks the reader.
 
 pub mod mitsuba;
+pub mod suggest;
 pub mod toml;
 
 use crate::io::{ReadLimitedError, read_limited};

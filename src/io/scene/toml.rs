@@ -17,6 +17,7 @@
 mod materials;
 
 use super::SceneError;
+use super::suggest::did_you_mean;
 use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
 use crate::film::LayerKind;
@@ -416,67 +417,6 @@ pub(crate) fn grouped(n: impl Display) -> String {
         out.push(c);
     }
     out
-}
-
-/// The candidate that `word` is most likely a misspelling or a synonym of, if any is close.
-fn suggestion<'k>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'k str> + Clone,
-) -> Option<&'k str> {
-    /// Names other renderers use for fields this format spells differently.
-    const SYNONYMS: &[(&str, &str)] = &[
-        ("ior", "refractive_index"),
-        ("index_of_refraction", "refractive_index"),
-        ("colour", "color"),
-        ("centre", "center"),
-        ("intensity", "energy"),
-        ("power", "energy"),
-        ("target", "look_at"),
-        ("eye", "position"),
-        ("translation", "translate"),
-        ("rotation", "rotate"),
-    ];
-    let word_lower = word.to_ascii_lowercase();
-    if let Some(&(_, to)) = SYNONYMS.iter().find(|(from, _)| *from == word_lower) {
-        if let Some(c) = candidates.clone().into_iter().find(|c| *c == to) {
-            return Some(c);
-        }
-    }
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(&word_lower, c), c))
-        .filter(|&(d, c)| d <= (c.chars().count() / 3).max(1))
-        .min_by_key(|&(d, _)| d)
-        .map(|(_, c)| c)
-}
-
-/// Levenshtein distance between `a` and `b`, in characters.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != *cb));
-            diagonal = above;
-        }
-    }
-    row[b.len()]
-}
-
-/// ` (did you mean `x`?)` when `word` is close to one of `candidates`, else nothing.
-fn did_you_mean<'k>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'k str> + Clone,
-    quote: &str,
-) -> String {
-    suggestion(word, candidates).map_or(String::new(), |s| {
-        format!(" (did you mean {quote}{s}{quote}?)")
-    })
 }
 
 /// A number read from the file, with where it came from so that checks can point at it.
@@ -1592,19 +1532,6 @@ fn read_layers(t: &Table, integrator: Integrator) -> Read<Vec<LayerKind>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn suggestions_catch_typos_and_synonyms_but_not_unrelated_words() {
-        let fields = ["radius", "center", "material"];
-        assert_eq!(suggestion("radus", fields), Some("radius"));
-        assert_eq!(suggestion("Centre", fields), Some("center"));
-        assert_eq!(suggestion("colour", ["color", "ambient"]), Some("color"));
-        assert_eq!(
-            suggestion("ior", ["refractive_index"]),
-            Some("refractive_index")
-        );
-        assert_eq!(suggestion("banana", fields), None);
-    }
 
     #[test]
     fn field_paths_quote_names_that_are_not_bare_keys() {

@@ -2,11 +2,12 @@
 //! Mitsuba name and parameters), and the named indices of refraction.
 
 use super::document::MAX_NESTING;
-use super::xml::{El, Loc, Nested, Props, Read, Val, did_you_mean, quoted};
+use super::xml::{El, Loc, Nested, Props, Read, Val, quoted};
 use super::{Reader, check, plugin_type};
 use crate::bsdf::microfacet::Roughness;
 use crate::bsdf::principled::eta_from_specular;
 use crate::color::Rgb;
+use crate::io::scene::suggest::did_you_mean;
 use crate::material::{
     Blend, BumpMap, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet, MicrofacetKind,
     NormalMap, PerturbOptions, Plastic, Principled, PrincipledParts, PrincipledThin,
@@ -61,7 +62,7 @@ fn ior(props: &Props, name: &'static str, default: &str) -> Read<f32> {
                     let names = NAMED_IORS.iter().map(|(n, _)| *n);
                     p.loc().problem(format!(
                         "unknown material {value:?} for `{name}`{}; Mitsuba names {}, or give a <float>",
-                        did_you_mean(&lower, names.clone()),
+                        did_you_mean(&lower, names.clone(), "`"),
                         quoted(names)
                     ))
                 })
@@ -117,7 +118,7 @@ impl Reader {
                     loc.problem(format!(
                         "unknown conductor {name:?}{}; Mitsuba names {}, or \"none\" (a \
                          perfect mirror)",
-                        did_you_mean(name, NamedConductor::names()),
+                        did_you_mean(name, NamedConductor::names(), "`"),
                         quoted(NamedConductor::names())
                     ))
                 })?;
@@ -154,7 +155,7 @@ impl Reader {
             Some((name, loc)) => MicrofacetKind::from_name(name).ok_or_else(|| {
                 loc.problem(format!(
                     "unknown distribution {name:?}{}; Mitsuba has \"beckmann\" and \"ggx\"",
-                    did_you_mean(&name.to_ascii_lowercase(), ["beckmann", "ggx"])
+                    did_you_mean(&name.to_ascii_lowercase(), ["beckmann", "ggx"], "`")
                 ))
             })?,
         };

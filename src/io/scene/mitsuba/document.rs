@@ -13,6 +13,7 @@
 //! the stack or the memory: each is refused with the file, line and limit.
 
 use crate::io::scene::SceneError;
+use crate::io::scene::suggest::did_you_mean;
 use roxmltree::Node as XmlNode;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -693,7 +694,7 @@ impl Builder {
                 format!(
                     "<alias> names the id {:?}, which no object defined before it has{}",
                     from.value,
-                    super::xml::did_you_mean(&from.value, names)
+                    did_you_mean(&from.value, names, "`")
                 ),
             ));
         };
@@ -864,7 +865,7 @@ fn only_attributes(
             message: format!(
                 "unexpected attribute `{}` on <{tag}>{}; <{tag}> takes {}",
                 a.name,
-                super::xml::did_you_mean(&a.name, allowed.iter().copied()),
+                did_you_mean(&a.name, allowed.iter().copied(), "`"),
                 super::xml::quoted(allowed.iter().copied())
             ),
         });

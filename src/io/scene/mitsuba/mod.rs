@@ -26,13 +26,14 @@ pub use integrator::{UNBOUNDED_DEPTH, depths};
 pub use sensor::{horizontal_fov, rounded_sample_count, vertical_fov};
 
 use super::{LoadOptions, Loaded, SceneError, Warning};
+use crate::io::scene::suggest::did_you_mean;
 use crate::light::Light;
 use crate::material::Material;
 use crate::scene::{Object, Scene};
 use document::{Doc, NodeId};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
-use xml::{El, Loc, Nested, Props, Read, did_you_mean, quoted};
+use xml::{El, Loc, Nested, Props, Read, quoted};
 
 /// Parses a Mitsuba 3 scene whose text is `text`; `file` names the file in errors, and the
 /// files it names are found relative to its folder. Warnings (settings approximated) are
@@ -165,7 +166,7 @@ fn plugin_type<'a>(
         }
         None => format!(
             "unknown {family} type \"{name}\"{}; caustic supports {list}",
-            did_you_mean(name, supported.iter().copied())
+            did_you_mean(name, supported.iter().copied(), "`")
         ),
     };
     Err(el.attr_problem(attr, message))

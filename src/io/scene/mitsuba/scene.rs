@@ -3,11 +3,12 @@
 use super::document::Loc;
 use super::integrator::IntegratorSettings;
 use super::sensor::SensorSettings;
-use super::xml::{El, Read, did_you_mean};
+use super::xml::{El, Read};
 use super::{Reader, depths};
 use crate::color::Rgb;
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Vec3};
+use crate::io::scene::suggest::did_you_mean;
 use crate::scene::{Integrator, Object, RenderSettings, Scene};
 
 impl Reader {
@@ -130,7 +131,7 @@ impl Reader {
                     ];
                     return Err(child.problem(format!(
                         "unknown element <{other}>{} in <scene>, which takes {}",
-                        did_you_mean(other, known),
+                        did_you_mean(other, known, "`"),
                         known.map(|k| format!("<{k}>")).join(", ")
                     )));
                 }

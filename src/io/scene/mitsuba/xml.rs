@@ -11,6 +11,7 @@ use super::document::{Doc, Node, NodeId};
 use super::transform::{look_at, matrix_from_rows};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
+use crate::io::scene::suggest::did_you_mean;
 use crate::spectrum::{Spectrum, SpectrumUse};
 use glam::Affine3A;
 use std::cell::{Cell, RefCell};
@@ -178,7 +179,7 @@ impl<'a> El<'a> {
                         "unexpected attribute `{}` on <{}>{}; <{}> {takes}",
                         a.name,
                         self.tag(),
-                        did_you_mean(&a.name, allowed.iter().copied()),
+                        did_you_mean(&a.name, allowed.iter().copied(), "`"),
                         self.tag()
                     ),
                 ));
@@ -243,47 +244,6 @@ pub(super) fn quoted<'k>(items: impl IntoIterator<Item = &'k str>) -> String {
         .map(|i| format!("`{i}`"))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-/// ` (did you mean `x`?)` when `word` is close to one of `candidates`, else nothing.
-pub(super) fn did_you_mean<'k>(
-    word: &str,
-    candidates: impl IntoIterator<Item = &'k str>,
-) -> String {
-    let lower = word.to_ascii_lowercase();
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(&lower, &c.to_ascii_lowercase()), c))
-        .filter(|&(d, c)| d <= (c.chars().count() / 3).max(1))
-        .min_by_key(|&(d, _)| d)
-        .map_or(String::new(), |(_, c)| format!(" (did you mean `{c}`?)"))
-}
-
-/// Edit distance in characters, counting a swap of two neighbours as one edit (`bdsf` is one
-/// edit from `bsdf`).
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = best;
-        }
-    }
-    d[a.len()][b.len()]
 }
 
 /// The numbers of a list attribute (`"1, 2, 3"` or `"1 2 3"`).
@@ -427,7 +387,7 @@ impl<'a> Props<'a> {
                         format!(
                             "no object has the id {}{}; {defined}",
                             id.shown(),
-                            did_you_mean(&id.value, names.iter().copied())
+                            did_you_mean(&id.value, names.iter().copied(), "`")
                         ),
                     )
                 })?;
@@ -497,7 +457,7 @@ impl<'a> Props<'a> {
                     .copied();
                 return Err(c.problem(format!(
                     "unknown element <{tag}>{} inside {}",
-                    did_you_mean(tag, known),
+                    did_you_mean(tag, known, "`"),
                     owner.describe()
                 )));
             }
@@ -661,7 +621,7 @@ impl<'a> Props<'a> {
             return Err(p.el.problem(format!(
                 "unknown parameter `{}`{} of {}; caustic's subset of it {takes}",
                 p.name,
-                did_you_mean(p.name, names.iter().copied()),
+                did_you_mean(p.name, names.iter().copied(), "`"),
                 self.owner.describe()
             )));
         }

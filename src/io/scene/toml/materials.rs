@@ -3,12 +3,11 @@
 //! (`blendbsdf`, `mask`, `twosided`) name them: `bsdfs = ["a", "b"]`, `bsdf = "a"`, in any order
 //! in the file; a material that contains itself is an error.
 
-use super::{
-    At, DeValue, Problem, Read, Schema, Table, Value, child, describe, did_you_mean, list, tag,
-};
+use super::{At, DeValue, Problem, Read, Schema, Table, Value, child, describe, list, tag};
 use crate::bsdf::principled::eta_from_specular;
 use crate::color::Rgb;
 use crate::io::scene::mitsuba::NAMED_IORS;
+use crate::io::scene::suggest::did_you_mean;
 use crate::material::{
     Blend, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet,
     MicrofacetKind, Plastic, Principled, PrincipledParts, PrincipledThin, RoughConductor,
