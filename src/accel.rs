@@ -14,7 +14,7 @@
 
 use crate::geometry::bvh::Bvh;
 use crate::geometry::{Aabb, Hit, Ray};
-use crate::scene::Object;
+use crate::object::Object;
 use std::fmt;
 use std::sync::OnceLock;
 

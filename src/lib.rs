@@ -34,6 +34,7 @@ pub mod light;
 pub mod material;
 pub mod memory;
 pub mod merge;
+pub mod object;
 pub mod optics;
 pub mod photon;
 pub mod progress;

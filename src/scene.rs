@@ -7,38 +7,11 @@ use crate::accel::Accel;
 use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::filter::Filter;
-use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::light::Light;
 use crate::material::Material;
-use crate::texture::ColorValue;
 
-/// A shape with its material.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Object {
-    /// The geometry.
-    pub shape: Shape,
-    /// Index into [`Scene::materials`].
-    pub material: usize,
-    /// For planes: the world area one texel of the plane's illumination map stands for; `None`
-    /// for no map.
-    pub map_scale: Option<f32>,
-    /// Radiance emitted from the front side, for area lights (the light that samples it is in
-    /// [`Scene::lights`]): a constant or a texture on the shape's uv.
-    pub emission: Option<ColorValue>,
-}
-
-impl Object {
-    /// An object of `shape` and material `material`, without illumination map or emission.
-    pub fn new(shape: Shape, material: usize) -> Self {
-        Self {
-            shape,
-            material,
-            map_scale: None,
-            emission: None,
-        }
-    }
-}
+pub use crate::object::Object;
 
 /// Where the camera pass reads the caustic on surfaces that have an illumination map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

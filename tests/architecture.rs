@@ -9,9 +9,10 @@
 //! wherever the path appears (a `use`, an expression, a type, a macro). Comments and string
 //! literals are skipped, so intra-doc links are not dependencies, and so are `#[cfg(test)]`
 //! modules (tests may reach anywhere). Declaring a child (`mod b;`) and re-exporting from it
-//! (`pub use b::C;`) are not dependencies: they make the folder's face, and a child may use
-//! what its folder's `mod.rs` defines. Any other use of a child by its parent is, so a
-//! `mod.rs` whose own code calls into a child must not be imported by it.
+//! (`pub use b::C;`, when the file's own code does not name `C` again) are not dependencies:
+//! they make the folder's face, and a child may use what its folder's `mod.rs` defines. Any
+//! other use of a child by its parent is, so a `mod.rs` whose own code uses a child must not
+//! be imported by it.
 //!
 //! Each circle found is listed with the line of every import on it, e.g.
 //! `src/a.rs:3 → src/b.rs:7 → src/a.rs`.
@@ -434,6 +435,33 @@ fn resolve(
     Some(base)
 }
 
+/// The names a file's code uses outside its `use` statements and `mod` declarations.
+fn names_in_code(tokens: &[(Token, usize)]) -> BTreeSet<&str> {
+    let mut names = BTreeSet::new();
+    let mut i = 0;
+    while i < tokens.len() {
+        let after_sep = i > 0 && tokens[i - 1].0 == Token::PathSep;
+        match &tokens[i].0 {
+            Token::Ident(word) if word == "use" && !after_sep => {
+                while !matches!(tokens.get(i).map(|t| &t.0), Some(Token::Semi) | None) {
+                    i += 1;
+                }
+            }
+            Token::Ident(word)
+                if word == "mod" && tokens.get(i + 2).map(|t| &t.0) == Some(&Token::Semi) =>
+            {
+                i += 2;
+            }
+            Token::Ident(word) => {
+                names.insert(word.as_str());
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    names
+}
+
 /// Each module's dependencies, with the line of the first path naming each.
 fn graph(
     modules: &BTreeMap<Vec<String>, PathBuf>,
@@ -441,7 +469,18 @@ fn graph(
     let mut graph = BTreeMap::new();
     for (module, file) in modules {
         let source = std::fs::read_to_string(file).unwrap();
-        let paths = written_paths(&tokens(&source));
+        let tokens = tokens(&source);
+        let paths = written_paths(&tokens);
+        // How often each name occurs in the file's code: a re-exported name that occurs again
+        // is used by the file itself.
+        let occurrences = names_in_code(&tokens);
+        let only_reexported = |w: &Written| {
+            w.reexport
+                && w.alias
+                    .as_deref()
+                    .or(w.segments.last().map(String::as_str))
+                    .is_none_or(|name| !occurrences.contains(name))
+        };
         // A `use` of a module makes its last segment (or alias) a name for it in this file.
         let mut aliases = BTreeMap::new();
         for written in &paths {
@@ -457,7 +496,7 @@ fn graph(
         for written in &paths {
             if let Some(target) = resolve(module, &written.segments, &aliases, modules)
                 && &target != module
-                && !(written.reexport && target.starts_with(module))
+                && !(only_reexported(written) && target.starts_with(module))
             {
                 edges.entry(target).or_insert(written.line);
             }
@@ -557,11 +596,92 @@ fn circles(graph: &BTreeMap<Vec<String>, BTreeMap<Vec<String>, usize>>) -> Vec<V
     out
 }
 
+/// The imports still on a circle, each `(from, to, why)`: the test removes them from the graph
+/// and requires no other circle, and it fails when one of them is gone (no longer an import
+/// or no longer on a circle) so that the list only shrinks. Every one is work left (issue 16).
+const KNOWN_CIRCLES: &[(&str, &str, &str)] = &[
+    (
+        "material.rs",
+        "bsdf/blend.rs",
+        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
+    ),
+    (
+        "material.rs",
+        "bsdf/bump_map.rs",
+        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
+    ),
+    (
+        "material.rs",
+        "bsdf/mask.rs",
+        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
+    ),
+    (
+        "material.rs",
+        "bsdf/normal_map.rs",
+        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
+    ),
+    (
+        "material.rs",
+        "bsdf/perturbed.rs",
+        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
+    ),
+    (
+        "material.rs",
+        "bsdf/two_sided.rs",
+        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
+    ),
+    (
+        "geometry/shape/instance.rs",
+        "geometry/shape/mod.rs",
+        "an instance holds shapes: `Shape` and `Instance` are one recursive type",
+    ),
+    (
+        "scene.rs",
+        "light/mod.rs",
+        "the scene holds the lights and the lights sample themselves in the scene (to break: sampling takes the objects it reads, not the scene)",
+    ),
+    (
+        "light/aim.rs",
+        "light/mod.rs",
+        "aiming photons reads the scene's specular objects (same cause as scene.rs → light/mod.rs)",
+    ),
+    (
+        "texture/bitmap.rs",
+        "texture/mod.rs",
+        "the kinds use the vocabulary `texture/mod.rs` defines beside the `Texture` set that dispatches to them (to break: the vocabulary in a file of its own)",
+    ),
+    (
+        "texture/checkerboard.rs",
+        "texture/mod.rs",
+        "as texture/bitmap.rs → texture/mod.rs",
+    ),
+    (
+        "io/scene/mitsuba/shape.rs",
+        "io/scene/mitsuba/mod.rs",
+        "the plugin readers extend the `Reader` of `mitsuba/mod.rs`, which calls them (to break: the reader's state in a file of its own)",
+    ),
+    (
+        "io/scene/mitsuba/texture.rs",
+        "io/scene/mitsuba/mod.rs",
+        "as io/scene/mitsuba/shape.rs → io/scene/mitsuba/mod.rs",
+    ),
+    (
+        "io/scene/mitsuba/xml.rs",
+        "io/scene/mitsuba/document.rs",
+        "the element accessors and the document (includes, defaults, references) read each other",
+    ),
+    (
+        "io/scene/toml/materials.rs",
+        "io/scene/toml.rs",
+        "the materials table reads with the TOML reader's field helpers, and the reader calls it (to break: the helpers in a file of their own)",
+    ),
+];
+
 #[test]
 fn the_library_has_no_import_circle() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let modules = modules(&src);
-    let graph = graph(&modules);
+    let mut graph = graph(&modules);
     let file = |m: &Vec<String>| {
         modules[m]
             .strip_prefix(env!("CARGO_MANIFEST_DIR"))
@@ -569,6 +689,31 @@ fn the_library_has_no_import_circle() {
             .display()
             .to_string()
     };
+    let module_of = |f: &str| {
+        modules
+            .iter()
+            .find(|(_, path)| path.strip_prefix(&src).is_ok_and(|p| p == Path::new(f)))
+            .map(|(m, _)| m.clone())
+            .unwrap_or_else(|| panic!("KNOWN_CIRCLES names `{f}`, which is not a file of src/"))
+    };
+    let mut stale = Vec::new();
+    for &(from, to, _) in KNOWN_CIRCLES {
+        let (from_m, to_m) = (module_of(from), module_of(to));
+        if !graph[&from_m].contains_key(&to_m) || !reaches(&graph, &to_m, &from_m) {
+            stale.push(format!("{from} → {to}"));
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "known circles that are gone (remove them from KNOWN_CIRCLES): {}",
+        stale.join(", ")
+    );
+    for &(from, to, _) in KNOWN_CIRCLES {
+        graph
+            .get_mut(&module_of(from))
+            .unwrap()
+            .remove(&module_of(to));
+    }
     let report: Vec<String> = circles(&graph)
         .iter()
         .map(|cycle| {
@@ -581,10 +726,29 @@ fn the_library_has_no_import_circle() {
         .collect();
     assert!(
         report.is_empty(),
-        "{} import circle(s) among the library's files (file:line of each import):\n{}",
+        "{} new import circle(s) among the library's files (file:line of each import):\n{}",
         report.len(),
         report.join("\n")
     );
+}
+
+/// Whether `to` is reachable from `from` along the graph's imports.
+fn reaches(
+    graph: &BTreeMap<Vec<String>, BTreeMap<Vec<String>, usize>>,
+    from: &Vec<String>,
+    to: &Vec<String>,
+) -> bool {
+    let mut seen = BTreeSet::new();
+    let mut stack = vec![from.clone()];
+    while let Some(m) = stack.pop() {
+        if &m == to {
+            return true;
+        }
+        if seen.insert(m.clone()) {
+            stack.extend(graph[&m].keys().cloned());
+        }
+    }
+    false
 }
 
 /// The check finds what it is meant to: paths in `use` trees, expressions and aliases, those

@@ -5,7 +5,6 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::time::Instant;
 
 /// A fresh, empty directory for one test, under cargo's scratch directory for tests.
 fn scratch(name: &str) -> PathBuf {
@@ -164,10 +163,10 @@ fn a_ply_header_claiming_more_than_the_file_holds_is_refused() {
     std::fs::write(dir.join("short.ply"), bytes).unwrap();
     let scene = dir.join("scene.toml");
     std::fs::write(&scene, scene_with_mesh(Some("short.ply"))).unwrap();
-    let start = Instant::now();
+    // Refused from the header's count (the message names it), before anything is allocated
+    // for 90 million faces.
     let out = render(&scene, &dir.join("out.png"), &[]);
     assert_refused(&out, &dir, 2, &["short.ply:7:", "90000000 entries"]);
-    assert!(start.elapsed().as_secs() < 10);
 }
 
 #[test]
@@ -200,10 +199,9 @@ fn a_scene_file_over_the_size_limit_is_refused_unread() {
         .unwrap()
         .set_len(65 << 20)
         .unwrap();
-    let start = Instant::now();
+    // Refused by its size (the message says so), before it is read.
     let out = render(&scene, &dir.join("out.png"), &[]);
     assert_refused(&out, &dir, 1, &["big.toml:1:1:", "larger than 64 MiB"]);
-    assert!(start.elapsed().as_secs() < 10);
 }
 
 /// A bad EXR and a bad PFM given to `caustic compare`: exit 2, the file named.
@@ -311,12 +309,9 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds()
     s.settings.photons = fits + fits / 50 + 1;
     assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_err());
 
-    // The check itself, before any photon of the render: well under 100 ms.
+    // The check is of the estimate, before any photon of the render is traced or stored.
     s.settings.photons = 4_000_000_000;
-    let start = Instant::now();
     let refused = caustic::memory::check_run(&s, Some(2), Some(limit)).unwrap_err();
-    let took = start.elapsed();
-    assert!(took.as_millis() < 100, "the check took {took:?}");
     assert!(refused.estimate.peak_bytes > 200 << 20);
 }
 

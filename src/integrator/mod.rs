@@ -47,15 +47,13 @@ pub mod lighting;
 pub mod passes;
 pub mod photon_mapping;
 pub mod photon_maps;
+mod prepared;
 pub mod progressive;
 pub mod whitted;
 
-use crate::progress::Progress;
-use crate::scene::{Integrator, RenderSettings, Scene};
-use passes::{PassContext, PassImage, PassRenderer};
-use photon_mapping::PhotonMappingPasses;
-use progressive::ProgressivePasses;
-use whitted::WhittedPasses;
+pub use prepared::{Prepared, render};
+
+use crate::scene::{Integrator, RenderSettings};
 
 /// Deepest recursion of camera rays (`max_depth`). Camera rays recurse on the stack, and
 /// contributions past a few dozen bounces are invisible; the progressive integrator reads a
@@ -74,50 +72,5 @@ pub fn default_passes(settings: &RenderSettings) -> u32 {
     match settings.integrator {
         Integrator::Progressive => settings.samples_per_pixel.max(1),
         Integrator::Whitted | Integrator::PhotonMapping => DEFAULT_PASSES,
-    }
-}
-
-/// The scene's integrator, prepared for its passes: the closed set of integrators (see the
-/// module documentation).
-pub enum Prepared<'a> {
-    /// The seed's Whitted ray tracer; a pass is a whole render.
-    Whitted(WhittedPasses),
-    /// Photon mapping with a final gather; a pass is a whole render.
-    PhotonMapping(PhotonMappingPasses),
-    /// Path tracing with a progressive caustic map; a pass is one sample per pixel.
-    Progressive(ProgressivePasses<'a>),
-}
-
-impl<'a> Prepared<'a> {
-    /// The integrator `scene` asks for, prepared for its passes.
-    pub fn new(scene: &'a Scene) -> Self {
-        match scene.settings.integrator {
-            Integrator::Whitted => Self::Whitted(WhittedPasses::new(scene)),
-            Integrator::PhotonMapping => Self::PhotonMapping(PhotonMappingPasses::new(scene)),
-            Integrator::Progressive => Self::Progressive(ProgressivePasses::new(scene)),
-        }
-    }
-}
-
-impl PassRenderer for Prepared<'_> {
-    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        match self {
-            Self::Whitted(passes) => passes.render_pass(index, context),
-            Self::PhotonMapping(passes) => passes.render_pass(index, context),
-            Self::Progressive(passes) => passes.render_pass(index, context),
-        }
-    }
-}
-
-/// A whole render of `scene` by its integrator, on the current rayon thread pool: for
-/// `"progressive"` the mean of all of the scene's passes; for the others one pass — pass 0,
-/// with the scene's own seed — which is a whole render.
-pub fn render(scene: &Scene, progress: &Progress) -> PassImage {
-    let context = PassContext::new(progress);
-    let never = "a pass that is never asked to stop completes";
-    match scene.settings.integrator {
-        Integrator::Whitted => whitted::render(scene, &context).expect(never),
-        Integrator::PhotonMapping => photon_mapping::render(scene, &context).expect(never),
-        Integrator::Progressive => progressive::render(scene, progress),
     }
 }

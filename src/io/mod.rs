@@ -74,3 +74,21 @@ pub fn human_bytes(bytes: u64) -> String {
         format!("{value:.1} {}", UNITS[unit])
     }
 }
+
+/// An integer with `_` between groups of three digits, as TOML and Rust allow, so that limits
+/// such as 100_000_000 can be read at a glance in the readers' messages.
+pub fn grouped(n: impl std::fmt::Display) -> String {
+    let text = n.to_string();
+    let (sign, digits) = text.split_at(usize::from(text.starts_with('-')));
+    if digits.len() <= 4 {
+        return text;
+    }
+    let mut out = sign.to_string();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push('_');
+        }
+        out.push(c);
+    }
+    out
+}

@@ -134,10 +134,10 @@ impl SpotLight {
     /// The seed's classic point light this spot shades `point` as (Whitted's Phong model):
     /// the spot's position and intensity, dimmed in its diffuse and specular colours by its
     /// profile toward `point`, no ambient light.
-    pub fn classic_at(&self, point: Vec3) -> super::PointLight {
+    pub fn classic_at(&self, point: Vec3) -> super::point::PointLight {
         let dir = (point - self.position).normalize_or_zero();
         let f = self.profile(dir);
-        super::PointLight {
+        super::point::PointLight {
             position: self.position,
             intensity: self.intensity,
             ambient: Rgb::ZERO,

@@ -7,6 +7,7 @@
 
 mod implicit;
 mod kiddo_tree;
+mod neighbor;
 #[cfg(test)]
 mod tests;
 pub mod workload;
@@ -17,30 +18,9 @@ use super::store::{StoredPhotons, record_of};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use implicit::ImplicitKdTree;
-pub(crate) use implicit::Slot;
 use kiddo_tree::KiddoTree;
+pub use neighbor::Neighbor;
 use rayon::prelude::*;
-
-/// One photon found by a query.
-// `repr(C)` with the index first: `key` packs the same 8 bytes, which the compiler turns into a
-// single load, so heap and sort comparisons are one integer comparison.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(8))]
-pub struct Neighbor {
-    /// Which photon of the map (see [`PhotonMap::photon`]).
-    pub index: u32,
-    /// Squared distance from the query point.
-    pub distance_squared: f32,
-}
-
-impl Neighbor {
-    /// Orders by distance, then index: the bits of a non-negative `f32` order as the number
-    /// does, so the distance's bits above the index give one `u64` that compares like the pair.
-    #[inline]
-    fn key(&self) -> u64 {
-        (u64::from(self.distance_squared.to_bits()) << 32) | u64::from(self.index)
-    }
-}
 
 /// Which search structure a [`PhotonMap`] is built on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

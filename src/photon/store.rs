@@ -10,10 +10,16 @@
 //! rounded again).
 
 use super::Photon;
-use super::map::Slot;
 use super::record::{PhotonRecord, PowerUnit};
 use crate::geometry::Vec3;
 use rayon::prelude::*;
+
+/// A photon as the kd-tree's build moves it: its position in the first three values, and two
+/// values the tree carries along unread (the bits of the photon's record). Plain `f32`s, so
+/// that the slots turn into the leaf blocks' `f32`s in place ([`Vec::into_flattened`]); moving
+/// a float never changes its bits. Defined here, where photons are stored in it, so that the
+/// map reads the store and not the other way round.
+pub(crate) type Slot = [f32; 5];
 
 /// Bytes a photon takes in a store: what the finished map keeps of it too.
 pub const BYTES_PER_STORED_PHOTON: usize = size_of::<Slot>();

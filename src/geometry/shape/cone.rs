@@ -1,6 +1,6 @@
 //! The closed cone: a canonical cone with its base disc, placed by a transform.
 
-use super::{
+use super::intersect::{
     ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
 };
 use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec3};
@@ -35,7 +35,7 @@ impl Cone {
         let l = self.transform.point_to_object(p);
         let m = self.transform.normal_to_object(n);
         let base = m.y < 0.0 && m.y * m.y > 0.5 * m.length_squared();
-        super::around_y(&self.transform, l, base, |polar| {
+        super::intersect::around_y(&self.transform, l, base, |polar| {
             Vec3::new(-polar.cos, 1.0, polar.sin)
         })
     }

@@ -1,6 +1,6 @@
 //! The box: a unit cube placed by a transform.
 
-use super::{ObjectHit, intersect_transformed};
+use super::intersect::{ObjectHit, intersect_transformed};
 use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 
 /// The cube `[-0.5, 0.5]^3` in object space, so that a scale gives the edge lengths.

@@ -1,7 +1,7 @@
 //! The cylinder: a canonical cylinder, closed by both caps or open (Mitsuba's), placed by a
 //! transform.
 
-use super::{
+use super::intersect::{
     ObjectHit, Piece, Span, clip_to_slab, intersect_transformed, onto_unit_disc, quadric_span,
     solve_quadratic,
 };
@@ -57,7 +57,7 @@ impl Cylinder {
         let l = self.transform.point_to_object(p);
         let m = self.transform.normal_to_object(n);
         let cap = self.closed && m.y * m.y > 0.5 * m.length_squared();
-        super::around_y(&self.transform, l, cap, |_| Vec3::Y)
+        super::intersect::around_y(&self.transform, l, cap, |_| Vec3::Y)
     }
 
     /// World-space bounds.

@@ -1,6 +1,6 @@
 //! Mitsuba's `disk`: the unit disc in the plane z = 0, placed by a transform.
 
-use super::intersect_transformed;
+use super::intersect::intersect_transformed;
 use super::rectangle::{FLAT_SQUARE, canonical};
 use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec3};
 
@@ -37,7 +37,7 @@ impl Disk {
     /// ∂p/∂u is the image of the radial unit vector and ∂p/∂v that of 2π (-y, x, 0).
     pub fn surface(&self, p: Vec3) -> SurfaceCoords {
         let l = self.transform.point_to_object(p);
-        let polar = super::polar(l.x, l.y);
+        let polar = super::intersect::polar(l.x, l.y);
         SurfaceCoords {
             uv: glam::Vec2::new(polar.r, polar.turns),
             dpdu: self

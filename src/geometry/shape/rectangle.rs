@@ -1,6 +1,6 @@
 //! Mitsuba's `rectangle`: the square `[-1, 1]²` in the plane z = 0, placed by a transform.
 
-use super::{ObjectHit, intersect_transformed};
+use super::intersect::{ObjectHit, intersect_transformed};
 use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 
 /// The square `[-1, 1]²` at z = 0 in object space, normal +z (Mitsuba 3's convention, so a

@@ -8,7 +8,7 @@ pub mod serialized;
 
 use crate::geometry::shape::{Attribute, AttributeKind, Mesh, MeshError};
 use crate::geometry::{Transform, Vec2, Vec3};
-use crate::io::scene::toml::grouped;
+use crate::io::grouped;
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{Encoding, Header, Property, PropertyAccess, PropertyType, ScalarType};
 use std::path::Path;

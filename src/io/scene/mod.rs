@@ -2,11 +2,13 @@
 //! `pbrt/` reader would sit beside them), and what they share — the located [`SceneError`],
 //! the [`LoadOptions`] a command line adds, and [`load_scene`], which picks the reader.
 
+mod load;
 pub mod mitsuba;
 pub mod suggest;
 pub mod toml;
 
-use crate::io::{ReadLimitedError, read_limited};
+pub use load::{load_scene, load_scene_with, parse_scene_bytes};
+
 use std::path::{Path, PathBuf};
 
 /// Largest scene file (TOML or Mitsuba XML), in bytes: 64 MiB. The largest shipped scene is a
@@ -156,97 +158,6 @@ pub enum LoadError {
     /// Neither a file nor a built-in scene has that name.
     #[error("no scene file or built-in scene named `{0}` (try `caustic scenes`)")]
     NotFound(String),
-}
-
-/// Loads a scene from a path, choosing the reader by extension: `.xml` is a Mitsuba 3 scene
-/// ([`mitsuba`]), anything else the TOML format ([`toml`](self::toml)). Warnings are printed to
-/// standard error; [`load_scene_with`] returns them instead.
-///
-/// A file larger than [`MAX_SCENE_FILE_BYTES`] is refused unread. A file that is not text (not
-/// UTF-8) is reported as a [`SceneError`] at the first byte that
-/// is not, like any other file that is not a scene, rather than as an I/O failure.
-pub fn load_scene(path: &Path) -> Result<crate::scene::Scene, LoadError> {
-    let loaded = load_scene_with(path, &LoadOptions::default())?;
-    for w in &loaded.warnings {
-        eprintln!("warning: {w}");
-    }
-    Ok(loaded.scene)
-}
-
-/// [`load_scene`] with options (the `-D` parameters of a Mitsuba scene), returning the
-/// warnings with the scene.
-pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Loaded, LoadError> {
-    let bytes = match read_limited(path, MAX_SCENE_FILE_BYTES) {
-        Ok(bytes) => bytes,
-        Err(ReadLimitedError::Io(source)) => {
-            return Err(LoadError::Io {
-                path: path.to_path_buf(),
-                source,
-            });
-        }
-        Err(e @ ReadLimitedError::TooLarge { .. }) => {
-            return Err(SceneError::at_offset(path, "", 0, "-", e.to_string()).into());
-        }
-    };
-    parse_scene_bytes_with(bytes, path, options)
-}
-
-/// Parses the bytes of a scene file as [`load_scene`] does after reading it: by `path`'s
-/// extension, with mesh files looked for beside `path`. The entry point of the fuzz targets
-/// and of the corpus test, which feed bytes that were never a file.
-pub fn parse_scene_bytes(bytes: Vec<u8>, path: &Path) -> Result<crate::scene::Scene, LoadError> {
-    parse_scene_bytes_with(bytes, path, &LoadOptions::default()).map(|l| l.scene)
-}
-
-/// [`parse_scene_bytes`] with options, returning the warnings with the scene.
-fn parse_scene_bytes_with(
-    bytes: Vec<u8>,
-    path: &Path,
-    options: &LoadOptions,
-) -> Result<Loaded, LoadError> {
-    let xml = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
-    let text = match String::from_utf8(bytes) {
-        Ok(text) => text,
-        Err(e) => {
-            let valid = e.utf8_error().valid_up_to();
-            let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]);
-            let kind = if xml {
-                "a Mitsuba scene is an XML text file"
-            } else {
-                "a scene is a TOML text file"
-            };
-            return Err(SceneError::at_offset(
-                path,
-                &prefix,
-                valid,
-                "-",
-                format!("not a text file: byte {valid} is not valid UTF-8 ({kind})"),
-            )
-            .into());
-        }
-    };
-    if xml {
-        Ok(mitsuba::parse_with(text, path, options)?)
-    } else {
-        if let Some((name, _)) = options.defines.first() {
-            return Err(SceneError::at_offset(
-                path,
-                &text,
-                0,
-                "-",
-                format!(
-                    "-D {name}=... gives a parameter of Mitsuba scenes (.xml); this TOML scene has none"
-                ),
-            )
-            .into());
-        }
-        Ok(Loaded {
-            scene: self::toml::parse(&text, path)?,
-            warnings: Vec::new(),
-        })
-    }
 }
 
 #[cfg(test)]

@@ -23,6 +23,7 @@ use crate::color::Rgb;
 use crate::film::LayerKind;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
 use crate::geometry::{Aabb, Frame, Transform, Vec3};
+use crate::io::grouped;
 use crate::io::mesh::{load_obj, load_ply};
 use crate::light::{
     AreaLight, ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight,
@@ -396,24 +397,6 @@ fn list<'k>(items: impl IntoIterator<Item = &'k str>, quote: &str) -> String {
 /// A vector as a message shows it, in TOML's notation.
 fn show_vector(v: Vec3) -> String {
     format!("[{}, {}, {}]", v.x, v.y, v.z)
-}
-
-/// An integer with `_` between groups of three digits, as TOML allows, so that limits such as
-/// 100_000_000 can be read at a glance.
-pub(crate) fn grouped(n: impl Display) -> String {
-    let text = n.to_string();
-    let (sign, digits) = text.split_at(usize::from(text.starts_with('-')));
-    if digits.len() <= 4 {
-        return text;
-    }
-    let mut out = sign.to_string();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push('_');
-        }
-        out.push(c);
-    }
-    out
 }
 
 /// A number read from the file, with where it came from so that checks can point at it.

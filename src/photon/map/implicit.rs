@@ -57,8 +57,9 @@
 //! The result is exactly the `k` smallest `(distance, index)` pairs, found in the same order
 //! every time for a given tree and query.
 
-use super::Neighbor;
+use super::neighbor::Neighbor;
 use crate::geometry::Vec3;
+use crate::photon::store::Slot;
 use rayon::prelude::*;
 
 /// Default photons per leaf (at most): leaves hold between half and all of it.
@@ -89,12 +90,6 @@ struct Node {
     split: f32,
     axis: u32,
 }
-
-/// A photon as the build moves it: its position in the first three values, and two values
-/// the tree carries along unread (the bits of the photon's record, see
-/// [`crate::photon::store`]). Plain `f32`s, so that the slots turn into the leaf blocks' `f32`s
-/// in place ([`Vec::into_flattened`]); moving a float never changes its bits.
-pub(crate) type Slot = [f32; 5];
 
 /// An implicit balanced kd-tree over photon positions with bucketed leaves.
 #[derive(Clone, Debug)]

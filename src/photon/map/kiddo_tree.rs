@@ -4,7 +4,7 @@
 //! splits the axes in turn (x, y, z, x...), which wastes a level in three on photons lying on a
 //! plane, and allocates its result on every query.
 
-use super::Neighbor;
+use super::neighbor::Neighbor;
 use crate::geometry::Vec3;
 use crate::photon::Photon;
 use kiddo::SquaredEuclidean;
