@@ -8,7 +8,7 @@ use caustic::io::part::PartHeader;
 use caustic::io::{LoadError, LoadOptions, load_scene_with, scene_toml};
 use caustic::progress::Progress;
 use caustic::render::RenderOptions;
-use caustic::scene::Scene;
+use caustic::scene::{Integrator, Scene};
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::ops::Range;
@@ -107,7 +107,8 @@ struct BenchArgs {
     json: bool,
 }
 
-/// Settings that override a scene's own.
+/// Settings that override a scene's own. Some apply to one or two integrators only:
+/// [`INTEGRATOR_FLAGS`] says which, and a flag given to another is one warning.
 #[derive(clap::Args)]
 struct Overrides {
     /// Image width in pixels (overrides the scene).
@@ -119,36 +120,40 @@ struct Overrides {
     /// Samples per pixel (overrides the scene).
     #[arg(long)]
     spp: Option<u32>,
-    /// Caustic photons emitted by all lights together (overrides the scene).
+    /// Caustic photons emitted by all lights together (overrides the scene; whitted and
+    /// photon-mapping: the progressive integrator takes --photons-per-pass).
     #[arg(long)]
     photons: Option<u64>,
     /// Seed of every random choice (overrides the scene).
     #[arg(long)]
     seed: Option<u64>,
-    /// Photons per caustic estimate, the k of the k-nearest search (overrides the scene).
+    /// Photons per caustic estimate, the k of the k-nearest search (overrides the scene;
+    /// whitted and photon-mapping).
     #[arg(long)]
     gather_count: Option<u32>,
-    /// Largest caustic gather radius, world units (overrides the scene).
+    /// Largest caustic gather radius, world units (overrides the scene; whitted and
+    /// photon-mapping).
     #[arg(long)]
     gather_radius: Option<f32>,
-    /// Physically based mode: use the global photon map for indirect light (overrides the
-    /// scene).
+    /// Photon-mapping integrator: use the global photon map for indirect light (overrides
+    /// the scene).
     #[arg(long)]
     global_map: Option<bool>,
-    /// Physically based mode: photons for the global map (overrides the scene).
+    /// Photon-mapping integrator: photons for the global map (overrides the scene).
     #[arg(long)]
     global_photons: Option<u64>,
-    /// Physically based mode: final-gather rays per camera sample (overrides the scene).
+    /// Photon-mapping integrator: final-gather rays per camera sample (overrides the
+    /// scene).
     #[arg(long)]
     final_gather_rays: Option<u32>,
     /// The camera pass: `progressive`, `photon-mapping` or `whitted` (overrides the scene).
     #[arg(long, value_parser = ["progressive", "photon-mapping", "whitted"])]
     integrator: Option<String>,
-    /// Progressive mode: caustic photons emitted per pass (overrides the scene).
+    /// Progressive integrator: caustic photons emitted per pass (overrides the scene).
     #[arg(long)]
     photons_per_pass: Option<u64>,
-    /// Progressive mode: the first pass's caustic radius in world units (overrides the
-    /// scene's, or the automatic choice).
+    /// Progressive integrator: the first pass's caustic radius in world units (overrides
+    /// the scene's, or the automatic choice).
     #[arg(long)]
     initial_radius: Option<f32>,
     /// Passes of the whole run (overrides the scene's `passes`; default: one per sample per
@@ -156,8 +161,8 @@ struct Overrides {
     /// or --until: the most passes to run.
     #[arg(long)]
     passes: Option<u32>,
-    /// Progressive mode: take caustic paths from the caustic photon map (`false`: path tracing
-    /// alone; overrides the scene).
+    /// Progressive integrator: take caustic paths from the caustic photon map (`false`: path
+    /// tracing alone; overrides the scene).
     #[arg(long)]
     caustic_map: Option<bool>,
 }
@@ -398,7 +403,7 @@ fn check_layers(
             output.display()
         )));
     }
-    if scene.settings.integrator != caustic::scene::Integrator::Progressive {
+    if scene.settings.integrator != Integrator::Progressive {
         return Err(input(format!(
             "{asked}: only the progressive integrator renders layers (use --integrator progressive)"
         )));
@@ -564,6 +569,9 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         };
     }
     check_layers(&scene, &args.scene, &args.output, args.layers.is_some())?;
+    for w in args.overrides.inapplicable(&scene, &[]) {
+        eprintln!("warning: {w}");
+    }
     options.threads = Some(match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
         Some(t) => t,
@@ -841,9 +849,9 @@ impl Overrides {
         }
         if let Some(name) = &self.integrator {
             scene.settings.integrator = match name.as_str() {
-                "progressive" => caustic::scene::Integrator::Progressive,
-                "photon-mapping" => caustic::scene::Integrator::PhotonMapping,
-                _ => caustic::scene::Integrator::Whitted,
+                "progressive" => Integrator::Progressive,
+                "photon-mapping" => Integrator::PhotonMapping,
+                _ => Integrator::Whitted,
             };
         }
         if let Some(p) = photon_count("photons-per-pass", self.photons_per_pass)? {
@@ -874,6 +882,189 @@ impl Overrides {
     }
 }
 
+/// A flag that only some integrators read: which, and what it sets there (for the warning).
+struct SpecificFlag {
+    /// The long name, without its dashes.
+    name: &'static str,
+    /// The integrators that read it.
+    readers: &'static [Integrator],
+    /// What it would affect, as the warning says it.
+    affects: &'static str,
+}
+
+/// The flags of `render` (and `bench`) that only some integrators read; every other flag
+/// applies to all three (the image size; samples per pixel, the progressive integrator's
+/// default number of passes; the seed; the pass machinery of --passes, --time, --until and
+/// --pass-range; the outputs). Read from the code:
+/// - whitted and photon-mapping trace one caustic map of `photons` a pass (`render::render_once`)
+///   and estimate from it with the `gather_count` nearest photons within `gather_radius`
+///   (`integrator::whitted`, `integrator::photon`); the progressive integrator traces
+///   `photons_per_pass` photons each pass and gathers within its own shrinking radius, from
+///   `initial_radius`, only with `caustic_map` (`integrator::progressive`);
+/// - only photon-mapping builds a global map (`global_map`, `global_photons`) and gathers from
+///   it with `final_gather_rays` (`integrator::photon`);
+/// - `--layers` is not here: layers under another integrator than progressive are an error
+///   (`check_layers`), and `--layers none` asks for what every integrator does.
+const INTEGRATOR_FLAGS: &[SpecificFlag] = {
+    use Integrator::{PhotonMapping, Progressive, Whitted};
+    const ONE_MAP: &[Integrator] = &[Whitted, PhotonMapping];
+    &[
+        SpecificFlag {
+            name: "photons",
+            readers: ONE_MAP,
+            affects: "the caustic photons of the one photon map of whitted and photon-mapping; \
+                      a progressive pass takes --photons-per-pass",
+        },
+        SpecificFlag {
+            name: "gather-count",
+            readers: ONE_MAP,
+            affects: "the nearest photons of a caustic estimate of whitted and photon-mapping; \
+                      the progressive integrator gathers all photons within its radius",
+        },
+        SpecificFlag {
+            name: "gather-radius",
+            readers: ONE_MAP,
+            affects: "the largest caustic gather radius of whitted and photon-mapping; \
+                      the progressive radius starts at --initial-radius",
+        },
+        SpecificFlag {
+            name: "global-map",
+            readers: &[PhotonMapping],
+            affects: "photon-mapping's global photon map for indirect light",
+        },
+        SpecificFlag {
+            name: "global-photons",
+            readers: &[PhotonMapping],
+            affects: "the photons of photon-mapping's global map",
+        },
+        SpecificFlag {
+            name: "final-gather-rays",
+            readers: &[PhotonMapping],
+            affects: "photon-mapping's final gather from its global map",
+        },
+        SpecificFlag {
+            name: "photons-per-pass",
+            readers: &[Progressive],
+            affects: "the caustic photons of a progressive pass; whitted and photon-mapping \
+                      take --photons",
+        },
+        SpecificFlag {
+            name: "initial-radius",
+            readers: &[Progressive],
+            affects: "the first pass's caustic radius of the progressive integrator; whitted \
+                      and photon-mapping take --gather-radius",
+        },
+        SpecificFlag {
+            name: "caustic-map",
+            readers: &[Progressive],
+            affects: "whether the progressive integrator takes caustic paths from a photon map",
+        },
+    ]
+};
+
+/// The flags that a render of the right integrator still ignores when a map it feeds is off:
+/// photon-mapping without its global map, the progressive integrator without its caustic map
+/// (no photons a pass, `integrator::progressive::photons_per_pass`).
+const MAP_FLAGS: &[(&str, Integrator)] = &[
+    ("global-photons", Integrator::PhotonMapping),
+    ("final-gather-rays", Integrator::PhotonMapping),
+    ("photons-per-pass", Integrator::Progressive),
+];
+
+/// The name `--integrator` gives `integrator`.
+fn integrator_name(integrator: Integrator) -> &'static str {
+    match integrator {
+        Integrator::Whitted => "whitted",
+        Integrator::PhotonMapping => "photon-mapping",
+        Integrator::Progressive => "progressive",
+    }
+}
+
+impl Overrides {
+    /// The flags of [`INTEGRATOR_FLAGS`] given on the command line (without their dashes).
+    fn integrator_specific(&self) -> Vec<&'static str> {
+        let given = [
+            ("photons", self.photons.is_some()),
+            ("gather-count", self.gather_count.is_some()),
+            ("gather-radius", self.gather_radius.is_some()),
+            ("global-map", self.global_map.is_some()),
+            ("global-photons", self.global_photons.is_some()),
+            ("final-gather-rays", self.final_gather_rays.is_some()),
+            ("photons-per-pass", self.photons_per_pass.is_some()),
+            ("initial-radius", self.initial_radius.is_some()),
+            ("caustic-map", self.caustic_map.is_some()),
+        ];
+        given.into_iter().filter(|g| g.1).map(|g| g.0).collect()
+    }
+
+    /// One warning (without its `warning: `) for each flag given that the render of `scene`
+    /// (with the overrides applied) does not read. `ignore` names flags read anyway (by
+    /// `bench`'s lookup measure).
+    fn inapplicable(&self, scene: &Scene, ignore: &[&str]) -> Vec<String> {
+        let given: Vec<&str> = (self.integrator_specific().into_iter())
+            .filter(|f| !ignore.contains(f))
+            .collect();
+        let chosen = if self.integrator.is_some() {
+            "chosen by --integrator"
+        } else {
+            "chosen by the scene"
+        };
+        inapplicable_flags(
+            &given,
+            &scene.settings,
+            chosen,
+            self.global_map.is_some(),
+            self.caustic_map.is_some(),
+        )
+    }
+}
+
+/// One warning for each flag among `given` (names without dashes) that a render with
+/// `settings` does not read: one of another integrator (`chosen` says where the integrator
+/// came from), or one that feeds a map that is off (`global_map_flag`, `caustic_map_flag`:
+/// whether the flag turned it off, rather than the scene).
+fn inapplicable_flags(
+    given: &[&str],
+    settings: &caustic::scene::RenderSettings,
+    chosen: &str,
+    global_map_flag: bool,
+    caustic_map_flag: bool,
+) -> Vec<String> {
+    let integrator = settings.integrator;
+    let name = integrator_name(integrator);
+    let mut warnings = Vec::new();
+    for flag in INTEGRATOR_FLAGS {
+        if !given.contains(&flag.name) {
+            continue;
+        }
+        if !flag.readers.contains(&integrator) {
+            warnings.push(format!(
+                "--{} does not apply to the {name} integrator ({chosen}): it sets {}; ignored",
+                flag.name, flag.affects
+            ));
+            continue;
+        }
+        let off = match MAP_FLAGS.iter().find(|m| m.0 == flag.name) {
+            Some((_, Integrator::PhotonMapping)) if !settings.global_map => {
+                Some(("global", "--global-map false", global_map_flag))
+            }
+            Some((_, Integrator::Progressive)) if !settings.caustic_map => {
+                Some(("caustic", "--caustic-map false", caustic_map_flag))
+            }
+            _ => None,
+        };
+        if let Some((map, turned_off, by_flag)) = off {
+            let by = if by_flag { turned_off } else { "the scene" };
+            warnings.push(format!(
+                "--{} does not apply without the {map} map, which {by} turns off: it sets {}; \
+                 ignored",
+                flag.name, flag.affects
+            ));
+        }
+    }
+    warnings
+}
+
 fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -901,6 +1092,11 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
         let mut scene =
             load(name, &LoadOptions::default()).map_err(|e| Failure::Input(e.into()))?;
         args.overrides.apply(&mut scene)?;
+        // The lookup measure (`bench::lookup_rate`) reads these under every integrator.
+        let lookups = ["photons", "gather-count", "gather-radius"];
+        for w in args.overrides.inapplicable(&scene, &lookups) {
+            eprintln!("warning: {name}: {w}");
+        }
         for &threads in &args.threads {
             let pool = thread_pool(threads)?;
             let row = pool.install(|| caustic::bench::bench_scene(name, &scene, args.runs));
@@ -995,4 +1191,90 @@ fn compare(args: CompareArgs) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use caustic::scene::RenderSettings;
+    use clap::CommandFactory;
+
+    #[test]
+    fn every_integrator_specific_flag_is_a_flag_of_render_and_bench() {
+        let cli = Cli::command();
+        for command in ["render", "bench"] {
+            let command = cli.find_subcommand(command).unwrap();
+            for flag in INTEGRATOR_FLAGS {
+                assert!(
+                    command
+                        .get_arguments()
+                        .any(|a| a.get_long() == Some(flag.name)),
+                    "--{}",
+                    flag.name
+                );
+                assert!(!flag.readers.is_empty() && flag.readers.len() < 3);
+            }
+        }
+        for (flag, reader) in MAP_FLAGS {
+            let entry = INTEGRATOR_FLAGS.iter().find(|f| f.name == *flag).unwrap();
+            assert_eq!(entry.readers, [*reader]);
+        }
+    }
+
+    fn settings(integrator: Integrator) -> RenderSettings {
+        RenderSettings {
+            integrator,
+            ..RenderSettings::default()
+        }
+    }
+
+    #[test]
+    fn a_flag_warns_under_an_integrator_that_does_not_read_it_only() {
+        let given = ["global-photons", "photons"];
+        let progressive = settings(Integrator::Progressive);
+        let warnings =
+            inapplicable_flags(&given, &progressive, "chosen by the scene", false, false);
+        assert_eq!(
+            warnings,
+            [
+                "--photons does not apply to the progressive integrator (chosen by the scene): it sets \
+                 the caustic photons of the one photon map of whitted and photon-mapping; a \
+                 progressive pass takes --photons-per-pass; ignored",
+                "--global-photons does not apply to the progressive integrator (chosen by the scene): it \
+                 sets the photons of photon-mapping's global map; ignored",
+            ]
+        );
+        let photon_mapping = settings(Integrator::PhotonMapping);
+        assert!(inapplicable_flags(&given, &photon_mapping, "", false, false).is_empty());
+        let warnings =
+            inapplicable_flags(&given, &settings(Integrator::Whitted), "x", false, false);
+        assert_eq!(warnings.len(), 1);
+        assert!(warnings[0].starts_with("--global-photons does not apply to the whitted"));
+    }
+
+    #[test]
+    fn a_flag_of_a_map_that_is_off_warns() {
+        let given = ["global-photons", "final-gather-rays", "photons-per-pass"];
+        let mut pm = settings(Integrator::PhotonMapping);
+        pm.global_map = false;
+        let warnings = inapplicable_flags(&given, &pm, "", true, false);
+        assert_eq!(warnings.len(), 3, "{warnings:?}");
+        assert!(warnings[0].starts_with(
+            "--global-photons does not apply without the global map, which --global-map false \
+             turns off"
+        ));
+        assert!(warnings[1].starts_with("--final-gather-rays does not apply without the global"));
+        assert!(warnings[2].starts_with("--photons-per-pass does not apply to the photon-mapping"));
+        let mut progressive = settings(Integrator::Progressive);
+        progressive.caustic_map = false;
+        let warnings = inapplicable_flags(&["photons-per-pass"], &progressive, "", false, false);
+        assert_eq!(
+            warnings,
+            [
+                "--photons-per-pass does not apply without the caustic map, which the scene turns \
+              off: it sets the caustic photons of a progressive pass; whitted and photon-mapping \
+              take --photons; ignored"
+            ]
+        );
+    }
 }

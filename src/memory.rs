@@ -99,6 +99,8 @@ struct Model {
     /// The texels of the bitmaps the process holds (part of `fixed`).
     textures: u64,
     image: ImageBytes,
+    /// The render layers' share of `image`.
+    layers: ImageBytes,
     caustic_ratio: f64,
     global_ratio: f64,
     global_stored: f64,
@@ -114,7 +116,7 @@ struct Model {
 }
 
 /// The bytes the image costs, by what holds them when.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct ImageBytes {
     /// The accumulator of the passes: made when the first pass is added, then held.
     accumulator: u64,
@@ -135,7 +137,7 @@ impl Model {
             return Self::progressive(scene, pixels, multi_pass, textures);
         }
         let ratios = stored_per_emitted(scene, PILOT_PHOTONS);
-        let global = settings.integrator == Integrator::PhotonMapping && settings.global_map;
+        let global = has_global_map(scene);
         let global_stored = if global {
             ratios.global * settings.global_photons as f64
         } else {
@@ -149,6 +151,7 @@ impl Model {
                 pass: pixels * 2 * rgb,
                 written: pixels * 3 * rgb,
             },
+            layers: ImageBytes::default(),
             caustic_ratio: ratios.caustic,
             global_ratio: if global { ratios.global } else { 0.0 },
             global_stored,
@@ -190,6 +193,11 @@ impl Model {
                 // keep rather than give back: a render with every layer at 1920×1080 peaked
                 // up to 13 % above this, docs/reliability.md.)
                 written: per_pixel(|k| layer_bytes(k).pass + layer_bytes(k).written, 2 * rgb),
+            },
+            layers: ImageBytes {
+                accumulator: per_pixel(|k| layer_bytes(k).accumulator, 0),
+                pass: per_pixel(|k| layer_bytes(k).pass, 0),
+                written: per_pixel(|k| layer_bytes(k).pass + layer_bytes(k).written, 0),
             },
             caustic_ratio,
             global_ratio: 0.0,
@@ -250,6 +258,42 @@ impl Model {
         }
     }
 
+    /// The peak of `photons` caustic photons split into what each part adds to it: the fixed
+    /// parts as they are, then the image alone (no layers, no photons), what the layers add to
+    /// that, what the global map adds to both, and what the caustic photons add to all.
+    fn parts(&self, photons: u64) -> PeakParts {
+        let no_global = Self {
+            global_ratio: 0.0,
+            global_stored: 0.0,
+            ..*self
+        };
+        let bare = Self {
+            image: ImageBytes {
+                accumulator: self.image.accumulator - self.layers.accumulator,
+                pass: self.image.pass - self.layers.pass,
+                written: self.image.written - self.layers.written,
+            },
+            layers: ImageBytes::default(),
+            ..no_global
+        };
+        let bare_peak = bare.estimate(0).peak_bytes;
+        let layers_peak = no_global.estimate(0).peak_bytes;
+        let no_photons_peak = self.estimate(0).peak_bytes;
+        let scene = self.fixed - BASE_BYTES - self.textures;
+        PeakParts {
+            program: BASE_BYTES,
+            scene,
+            textures: self.textures,
+            image: bare_peak.saturating_sub(self.fixed),
+            layers: layers_peak.saturating_sub(bare_peak),
+            global_map: no_photons_peak.saturating_sub(layers_peak),
+            photons: self
+                .estimate(photons)
+                .peak_bytes
+                .saturating_sub(no_photons_peak),
+        }
+    }
+
     /// The most caustic photons whose estimate stays within `limit` bytes (up to `most`).
     fn largest_fitting(&self, limit: u64, most: u64) -> Option<u64> {
         if self.estimate(0).peak_bytes > limit {
@@ -269,6 +313,11 @@ impl Model {
         }
         Some(lo)
     }
+}
+
+/// Whether the render of `scene` traces a global photon map.
+fn has_global_map(scene: &Scene) -> bool {
+    scene.settings.integrator == Integrator::PhotonMapping && scene.settings.global_map
 }
 
 /// Bytes a pixel of the progressive passes' accumulator holds before any layer: the running
@@ -425,33 +474,170 @@ impl MemoryLimit {
     }
 }
 
-/// Why a render was refused before it started.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "the render needs about {} at its peak ({} stored photons: {} of photon maps, image {}, scene {}, textures {}), more than the {} this process may use ({}); {}, or --force to render anyway",
-    crate::io::human_bytes(estimate.peak_bytes),
-    estimate.caustic_photons_stored + estimate.global_photons_stored,
-    crate::io::human_bytes(estimate.maps_bytes),
-    crate::io::human_bytes(estimate.image_bytes),
-    crate::io::human_bytes(estimate.scene_bytes),
-    crate::io::human_bytes(estimate.textures_bytes),
-    crate::io::human_bytes(limit.bytes),
-    limit.source,
-    match largest_photons {
-        Some(n) => format!("at most {photons_flag} {n} fits"),
-        None => "no photon count fits (the image and scene alone are too large)".to_string(),
+/// A render's estimated peak split into what each part adds to it, in bytes; the parts sum
+/// to the peak. The phases of a render hold different things at once (the photon maps are
+/// built before the camera pass's image is made), so a part is what the peak grows by with
+/// it, taken in this order: the fixed parts, the image, its layers, the global map, the
+/// caustic photons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct PeakParts {
+    /// The program before the scene ([`BASE_BYTES`]).
+    pub program: u64,
+    /// The scene: meshes and objects.
+    pub scene: u64,
+    /// The texels of the bitmaps.
+    pub textures: u64,
+    /// The image without layers: film, tiles, the passes' accumulator, the output written.
+    pub image: u64,
+    /// What the render layers add (progressive only).
+    pub layers: u64,
+    /// What the global photon map adds (photon-mapping with its global map only).
+    pub global_map: u64,
+    /// What the caustic photons add (a pass's, if progressive).
+    pub photons: u64,
+}
+
+impl PeakParts {
+    /// The sum: the estimated peak.
+    pub fn total(&self) -> u64 {
+        self.program
+            + self.scene
+            + self.textures
+            + self.image
+            + self.layers
+            + self.global_map
+            + self.photons
     }
-)]
+}
+
+/// Why a render was refused before it started: the estimate and its parts, the limit, and
+/// what to change. The message names each part with its size, so that the one at fault shows:
+/// the photons asked for, with the most that fit; or, when not even a render without caustic
+/// photons fits, the largest of what stays and the limit.
+#[derive(Debug, Clone, PartialEq)]
 pub struct TooLarge {
     /// The estimate.
     pub estimate: MemoryEstimate,
+    /// The estimate's peak split into its parts.
+    pub parts: PeakParts,
     /// The limit it exceeds.
     pub limit: MemoryLimit,
+    /// The caustic photons asked for (a pass's, if progressive).
+    pub photons: u64,
+    /// The global map's photons asked for (0 without a global map).
+    pub global_photons: u64,
+    /// The image's width and height in pixels.
+    pub image_size: (u32, u32),
     /// The most caustic photons that fit, if any do (a pass's, if progressive).
     pub largest_photons: Option<u64>,
     /// The option that sets that count: `--photons`, or `--photons-per-pass` for a
     /// progressive render.
     pub photons_flag: &'static str,
+}
+
+impl TooLarge {
+    /// The parts besides the caustic photons that the render has: each with its size, its name
+    /// in the message and what makes it smaller.
+    fn other_parts(&self) -> Vec<(u64, String, &'static str)> {
+        let p = &self.parts;
+        let (w, h) = self.image_size;
+        let mut parts = vec![(
+            p.image,
+            format!("the image ({w}x{h} pixels)"),
+            "a smaller --width and --height",
+        )];
+        // The layers, the global map and the textures only when the render has them.
+        if p.layers > 0 {
+            parts.push((
+                p.layers,
+                "the render layers (--layers)".into(),
+                "fewer --layers",
+            ));
+        }
+        if p.global_map > 0 {
+            let name = format!(
+                "the global map of {} photons (--global-photons)",
+                self.global_photons
+            );
+            parts.push((
+                p.global_map,
+                name,
+                "fewer --global-photons (or --global-map false)",
+            ));
+        }
+        parts.push((p.scene, "the scene".into(), "a smaller scene"));
+        if p.textures > 0 {
+            parts.push((p.textures, "the textures".into(), "smaller textures"));
+        }
+        parts.push((p.program, "the program".into(), ""));
+        parts
+    }
+
+    /// How to make the limit larger, by what set it.
+    fn larger_limit(&self) -> &'static str {
+        match self.limit.source {
+            LimitSource::Environment => "a larger CAUSTIC_MEMORY_LIMIT",
+            LimitSource::MemAvailable => "more free memory",
+            LimitSource::CgroupV2 | LimitSource::CgroupV1 => "a larger cgroup memory limit",
+        }
+    }
+}
+
+impl std::fmt::Display for TooLarge {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let flag = self.photons_flag;
+        let limit = human_bytes(self.limit.bytes);
+        write!(
+            f,
+            "the render needs about {} at its peak, more than the {limit} this process may use \
+             ({}): {} caustic photons ({flag}) take {}",
+            human_bytes(self.estimate.peak_bytes),
+            self.limit.source,
+            self.photons,
+            human_bytes(self.parts.photons),
+        )?;
+        let others = self.other_parts();
+        for (bytes, name, _) in &others {
+            write!(f, ", {name} {}", human_bytes(*bytes))?;
+        }
+        match self.largest_photons {
+            Some(n) => write!(f, "; at most {flag} {n} fits, or --force to render anyway"),
+            None => {
+                let (bytes, name, smaller) = others
+                    .iter()
+                    .max_by_key(|p| p.0)
+                    .expect("the image and the scene are always there");
+                let stays = human_bytes(self.parts.total() - self.parts.photons);
+                write!(
+                    f,
+                    "; no photon count fits: without caustic photons the render still needs \
+                     {stays}, more than the {limit}"
+                )?;
+                if smaller.is_empty() || self.parts.program >= self.limit.bytes {
+                    write!(
+                        f,
+                        ", and the program alone needs {}: use {}",
+                        human_bytes(self.parts.program),
+                        self.larger_limit()
+                    )?;
+                } else {
+                    write!(
+                        f,
+                        ", and its largest part is {name} at {}: use {smaller} or {}",
+                        human_bytes(*bytes),
+                        self.larger_limit()
+                    )?;
+                }
+                write!(f, ", or --force to render anyway")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TooLarge {}
+
+fn human_bytes(bytes: u64) -> String {
+    crate::io::human_bytes(bytes)
 }
 
 /// Checks the render of `scene` against `limit`: the estimate if it fits, else why not with
@@ -479,6 +665,14 @@ pub fn check_run(
             } else {
                 "--photons"
             },
+            parts: model.parts(photons),
+            photons,
+            global_photons: if has_global_map(scene) {
+                scene.settings.global_photons
+            } else {
+                0
+            },
+            image_size: (scene.camera.width, scene.camera.height),
             estimate,
             limit,
         }),
@@ -602,6 +796,158 @@ mod tests {
         let lines = "12:cpu,cpuacct:/a\n11:memory:/caustic-test-none\n0::/\n";
         assert_eq!(cgroup_v1_headroom(lines), None);
         assert_eq!(cgroup_v1_headroom("0::/\n"), None);
+    }
+
+    /// A photon-mapping model of a 640x480 image, 1 KiB of scene, a global map of 100 000
+    /// stored photons and a caustic photon stored per ten emitted.
+    fn photon_mapping_model() -> Model {
+        let pixels = 640 * 480;
+        let rgb = size_of::<Rgb>() as u64;
+        Model {
+            fixed: BASE_BYTES + 1024,
+            textures: 0,
+            image: ImageBytes {
+                accumulator: pixels * ACCUMULATOR_BYTES,
+                pass: pixels * 2 * rgb,
+                written: pixels * 3 * rgb,
+            },
+            layers: ImageBytes::default(),
+            caustic_ratio: 0.1,
+            global_ratio: 0.5,
+            global_stored: 100_000.0,
+            objects: false,
+            exact: false,
+            progressive: false,
+            multi_pass: true,
+        }
+    }
+
+    fn too_large(model: &Model, photons: u64, limit: u64) -> TooLarge {
+        let limit = MemoryLimit {
+            bytes: limit,
+            source: LimitSource::Environment,
+        };
+        TooLarge {
+            estimate: model.estimate(photons),
+            parts: model.parts(photons),
+            limit,
+            photons,
+            global_photons: 200_000,
+            image_size: (640, 480),
+            largest_photons: model.largest_fitting(limit.bytes, photons),
+            photons_flag: "--photons",
+        }
+    }
+
+    #[test]
+    fn the_parts_of_the_peak_sum_to_it_and_name_what_each_adds() {
+        let model = photon_mapping_model();
+        for photons in [0, 1000, 4_000_000_000] {
+            let parts = model.parts(photons);
+            assert_eq!(
+                parts.total(),
+                model.estimate(photons).peak_bytes,
+                "{photons}"
+            );
+            assert_eq!(
+                (parts.program, parts.scene, parts.textures),
+                (BASE_BYTES, 1024, 0)
+            );
+            assert_eq!(parts.layers, 0);
+        }
+        let none = model.parts(0);
+        assert_eq!(none.photons, 0);
+        // The global map's 100 000 stored photons add at most their build (and their chunks
+        // in flight) to the peak, less where the end of the pass, which does not hold them,
+        // is the peak.
+        let most = 100_000 * BUILD_BYTES_PER_PHOTON
+            + (CHUNKS_IN_FLIGHT * CHUNK_PHOTONS) as u64 / 2 * IN_FLIGHT_BYTES_PER_PHOTON;
+        assert!(none.global_map > 0 && none.global_map <= most, "{none:?}");
+        // 4·10⁹ photons emitted, 4·10⁸ stored, at the build's 28 bytes: the peak is then the
+        // build's, which holds less of the rest than the render without them does at its
+        // peak, so the photons add their build less some of that rest.
+        let many = model.parts(4_000_000_000);
+        let build = 400_000_000 * BUILD_BYTES_PER_PHOTON;
+        assert!(many.photons <= build, "{many:?}");
+        assert!(
+            many.photons + none.image + none.global_map >= build,
+            "{many:?}"
+        );
+        // The image: at its peak, the end of the pass, the accumulator and the image being
+        // added and written (39.3 MiB of a 640x480 film).
+        assert_eq!(none.image, model.image.accumulator + model.image.written);
+        // Layers of a progressive model are their own part.
+        let mut layered = model;
+        layered.global_stored = 0.0;
+        layered.global_ratio = 0.0;
+        layered.layers = ImageBytes {
+            accumulator: 1000,
+            pass: 100,
+            written: 200,
+        };
+        layered.image.accumulator += 1000;
+        layered.image.written += 200;
+        layered.image.pass += 100;
+        let parts = layered.parts(0);
+        assert_eq!((parts.image, parts.layers), (none.image, 1200));
+        assert_eq!(parts.total(), layered.estimate(0).peak_bytes);
+    }
+
+    #[test]
+    fn a_refusal_names_every_part_and_the_count_that_fits() {
+        let model = photon_mapping_model();
+        let refused = too_large(&model, 4_000_000_000, 200 << 20).to_string();
+        let parts = model.parts(4_000_000_000);
+        for part in [
+            "the render needs about 10.5 GiB at its peak, more than the 200 MiB this process \
+             may use (CAUSTIC_MEMORY_LIMIT): 4000000000 caustic photons (--photons) take 10.4 GiB"
+                .to_string(),
+            format!("the image (640x480 pixels) {}", human_bytes(parts.image)),
+            format!(
+                "the global map of 200000 photons (--global-photons) {}",
+                human_bytes(parts.global_map)
+            ),
+            "the scene 1 KiB, the program 10 MiB; at most --photons ".to_string(),
+            " fits, or --force to render anyway".to_string(),
+        ] {
+            assert!(refused.contains(&part), "`{part}` not in: {refused}");
+        }
+        assert!(
+            !refused.contains("textures") && !refused.contains("layers"),
+            "{refused}"
+        );
+    }
+
+    #[test]
+    fn a_refusal_with_no_count_that_fits_names_the_largest_part_or_the_limit() {
+        let model = photon_mapping_model();
+        let stays = human_bytes(model.estimate(0).peak_bytes);
+        let refused = too_large(&model, 4_000_000_000, 40 << 20).to_string();
+        let expected = format!(
+            "; no photon count fits: without caustic photons the render still needs {stays}, \
+             more than the 40 MiB, and its largest part is the image (640x480 pixels) at 37.5 \
+             MiB: use a smaller --width and --height or a larger CAUSTIC_MEMORY_LIMIT, or \
+             --force to render anyway"
+        );
+        assert!(refused.ends_with(&expected), "{refused}");
+        // A global map larger than the image is named instead.
+        let mut global = model;
+        global.global_stored = 10_000_000.0;
+        let refused = too_large(&global, 1000, 100 << 20).to_string();
+        assert!(
+            refused.contains(
+                "its largest part is the global map of 200000 photons (--global-photons) at"
+            ) && refused.contains("use fewer --global-photons (or --global-map false) or"),
+            "{refused}"
+        );
+        // A limit under the program itself is the limit's fault.
+        let refused = too_large(&model, 1000, 8 << 20).to_string();
+        assert!(
+            refused.contains(
+                "and the program alone needs 10 MiB: use a larger CAUSTIC_MEMORY_LIMIT, or --force"
+            ),
+            "{refused}"
+        );
     }
 
     #[test]
