@@ -266,3 +266,119 @@ fn assert_succeeded(out: &Output) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "stderr: {stderr}");
 }
+
+/// The `warning: ` lines of `out`'s stderr.
+fn warnings(out: &Output) -> Vec<String> {
+    String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .filter(|l| l.starts_with("warning: "))
+        .map(str::to_string)
+        .collect()
+}
+
+/// A flag the chosen integrator does not read is one warning line, and the render goes on
+/// (issue 16); the integrator chosen by the scene or by --integrator.
+#[test]
+fn a_flag_that_does_not_apply_to_the_integrator_is_one_warning() {
+    let dir = scratch("inapplicable-flags");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY).unwrap();
+    let progressive_scene = dir.join("progressive.toml");
+    let text = TINY.replace(
+        "[[lights]]",
+        "[render]\nintegrator = \"progressive\"\n\n[[lights]]",
+    );
+    std::fs::write(&progressive_scene, text).unwrap();
+    let output = dir.join("out.png");
+    let small = ["--width", "24", "--height", "16", "--spp", "1"];
+    let run = |scene: &Path, extra: &[&str]| {
+        let args: Vec<&str> = small.iter().chain(extra).copied().collect();
+        let out = render(scene, &output, &args);
+        assert_succeeded(&out);
+        assert!(output.exists(), "{} was not written", output.display());
+        std::fs::remove_file(&output).unwrap();
+        warnings(&out)
+    };
+
+    // --global-photons under the progressive integrator, chosen by --integrator…
+    let w = run(
+        &scene,
+        &["--integrator", "progressive", "--global-photons", "1000"],
+    );
+    assert_eq!(
+        w,
+        [
+            "warning: --global-photons does not apply to the progressive integrator (chosen by \
+          --integrator): it sets the photons of photon-mapping's global map; ignored"
+        ]
+    );
+    // …or by the scene.
+    let w = run(&progressive_scene, &["--global-photons", "1000"]);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with(
+            "warning: --global-photons does not apply to the progressive integrator (chosen by \
+             the scene)"
+        ),
+        "{w:?}"
+    );
+    // Each flag that does not apply is its own line; those that do give none.
+    let w = run(
+        &progressive_scene,
+        &[
+            "--photons",
+            "500",
+            "--gather-count",
+            "20",
+            "--photons-per-pass",
+            "500",
+            "--initial-radius",
+            "0.2",
+            "--caustic-map",
+            "true",
+        ],
+    );
+    let flags: Vec<&str> = w.iter().map(|l| l.split(' ').nth(1).unwrap()).collect();
+    assert_eq!(flags, ["--photons", "--gather-count"], "{w:?}");
+    // The scene's whitted integrator reads the caustic map's flags, not the progressive ones.
+    let w = run(
+        &scene,
+        &[
+            "--photons",
+            "500",
+            "--gather-radius",
+            "0.5",
+            "--photons-per-pass",
+            "500",
+        ],
+    );
+    assert_eq!(
+        w,
+        [
+            "warning: --photons-per-pass does not apply to the whitted integrator (chosen by the \
+          scene): it sets the caustic photons of a progressive pass; whitted and photon-mapping \
+          take --photons; ignored"
+        ]
+    );
+    // Photon mapping reads all of its own; without its global map, not the global map's.
+    let pm = [
+        "--integrator",
+        "photon-mapping",
+        "--photons",
+        "500",
+        "--global-photons",
+        "500",
+        "--final-gather-rays",
+        "1",
+    ];
+    assert_eq!(run(&scene, &pm), Vec::<String>::new());
+    let w = run(&scene, &[&pm[..], &["--global-map", "false"]].concat());
+    let flags: Vec<&str> = w.iter().map(|l| l.split(' ').nth(1).unwrap()).collect();
+    assert_eq!(flags, ["--global-photons", "--final-gather-rays"], "{w:?}");
+    assert!(
+        w[0].contains("without the global map, which --global-map false turns off"),
+        "{w:?}"
+    );
+    // No integrator-specific flag: no warning.
+    assert_eq!(run(&progressive_scene, &[]), Vec::<String>::new());
+}

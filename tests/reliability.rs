@@ -320,6 +320,67 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds()
     assert!(refused.estimate.peak_bytes > 200 << 20);
 }
 
+/// The refusal names what is too large (issue 16): each part of the peak with its size, and
+/// when not even a render without caustic photons fits, its largest part or the limit itself.
+#[test]
+fn a_refusal_names_the_size_of_every_part_and_what_does_not_fit() {
+    let dir = scratch("memory-parts");
+    let scene = dir.join("scene.toml");
+    let floor = "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
+    std::fs::write(&scene, scene_with_mesh(None) + floor).unwrap();
+    let output = dir.join("out.png");
+    let refuse = |limit: &str, extra: &[&str]| {
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "render".as_ref(),
+            scene.as_os_str(),
+            "-o".as_ref(),
+            output.as_os_str(),
+            "--integrator".as_ref(),
+            "photon-mapping".as_ref(),
+            "--photons".as_ref(),
+            "4000000000".as_ref(),
+        ];
+        args.extend(extra.iter().map(std::ffi::OsStr::new));
+        let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", limit)]);
+        assert_refused(&out, &dir, 1, &["scene.toml", "--force to render anyway"]);
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    // The photons are too many: their bytes beside the limit, and each other part.
+    let stderr = refuse("200M", &[]);
+    for w in [
+        "more than the 200 MiB this process may use (CAUSTIC_MEMORY_LIMIT): 4000000000 caustic \
+         photons (--photons) take ",
+        "GiB, the image (16x12 pixels) ",
+        "the global map of 250000 photons (--global-photons) ",
+        ", the scene ",
+        "the program 10 MiB; at most --photons ",
+    ] {
+        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
+    }
+    // A global map too large for the limit on its own is named, with what to change.
+    let stderr = refuse("100M", &["--global-photons", "40000000"]);
+    assert!(
+        stderr.contains("no photon count fits: without caustic photons the render still needs")
+            && stderr.contains(
+                "its largest part is the global map of 40000000 photons (--global-photons) at"
+            )
+            && stderr.contains(
+                "use fewer --global-photons (or --global-map false) or a larger \
+                                CAUSTIC_MEMORY_LIMIT"
+            ),
+        "{stderr}"
+    );
+    // A limit under the program itself is what is wrong.
+    let stderr = refuse("8M", &[]);
+    assert!(
+        stderr.contains(
+            "more than the 8 MiB, and the program alone needs 10 MiB: use a larger \
+                         CAUSTIC_MEMORY_LIMIT, or --force to render anyway"
+        ),
+        "{stderr}"
+    );
+}
+
 /// A progressive render holds one pass's photons at a time: the check is of a pass, and
 /// names the per-pass count that fits.
 #[test]
