@@ -498,23 +498,9 @@ fn on_signals(_cancel: Arc<AtomicBool>, _temporaries: Vec<PathBuf>) -> Result<()
 
 fn render(args: RenderArgs) -> Result<Outcome, Failure> {
     let input = |e: anyhow::Error| Failure::Input(e);
-    use ImageFormat::{Exr, Pfm, Png};
     // Check the options and the output before spending time on loading and rendering.
     let part = args.pass_range.is_some();
-    if part {
-        check_output_path(&args.output, "the output of --pass-range (a part)", &[Exr])?;
-    } else {
-        check_output_path(&args.output, "the output", &[Png, Exr, Pfm])?;
-    }
-    if let Some(path) = &args.error_image {
-        check_output_path(path, "--error-image", &[Exr, Pfm])?;
-        if path == &args.output {
-            return Err(input(anyhow::anyhow!(
-                "{}: --error-image and the output are the same file",
-                path.display()
-            )));
-        }
-    }
+    check_render_outputs(&args, part)?;
     let checkpoint = args
         .checkpoint
         .map(|s| seconds("checkpoint", s, true))
@@ -545,33 +531,7 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
         .collect();
     on_signals(cancel.clone(), temporaries)?;
 
-    let mut load_options = LoadOptions::default();
-    for d in &args.define {
-        load_options
-            .define(d)
-            .map_err(|e| input(anyhow::anyhow!(e)))?;
-    }
-    let mut scene = load(&args.scene, &load_options).map_err(|e| input(e.into()))?;
-    let scene_file = Path::new(&args.scene)
-        .is_file()
-        .then(|| Path::new(&args.scene));
-    let inputs = caustic::io::output::input_files(&scene, scene_file);
-    for path in std::iter::once(&args.output).chain(&args.error_image) {
-        caustic::io::output::check_output(path, &inputs).map_err(|e| input(e.into()))?;
-    }
-    args.overrides.apply(&mut scene)?;
-    if let Some(names) = &args.layers {
-        scene.settings.layers = if names == &["none"] {
-            Vec::new()
-        } else {
-            LayerKind::from_names(names.iter().map(String::as_str))
-                .map_err(|e| input(anyhow::anyhow!("--layers: {e}")))?
-        };
-    }
-    check_layers(&scene, &args.scene, &args.output, args.layers.is_some())?;
-    for w in args.overrides.inapplicable(&scene, &[]) {
-        eprintln!("warning: {w}");
-    }
+    let scene = load_render_scene(&args)?;
     options.threads = Some(match args.threads {
         Some(0) => return Err(input(anyhow::anyhow!("--threads must be at least 1"))),
         Some(t) => t,
@@ -636,12 +596,79 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
             other => Failure::Internal(other.into()),
         })?;
     let outcome = &rendered.outcome;
-    let interrupted = outcome.stop == StopReason::Interrupted;
     outputs.write(
         &outcome.accumulator,
         outcome.range.clone(),
         rendered.planned,
     )?;
+    render_end(&args, &rendered, memory)
+}
+
+/// Checks `render`'s output paths before anything is loaded: their formats (a part, with
+/// --pass-range, is an EXR), and that the error image is another file.
+fn check_render_outputs(args: &RenderArgs, part: bool) -> Result<(), Failure> {
+    let input = |e: anyhow::Error| Failure::Input(e);
+    use ImageFormat::{Exr, Pfm, Png};
+    if part {
+        check_output_path(&args.output, "the output of --pass-range (a part)", &[Exr])?;
+    } else {
+        check_output_path(&args.output, "the output", &[Png, Exr, Pfm])?;
+    }
+    if let Some(path) = &args.error_image {
+        check_output_path(path, "--error-image", &[Exr, Pfm])?;
+        if path == &args.output {
+            return Err(input(anyhow::anyhow!(
+                "{}: --error-image and the output are the same file",
+                path.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Loads `render`'s scene with its parameters and the command line's overrides and layers,
+/// checks that no output overwrites an input, and warns of each flag the render ignores.
+fn load_render_scene(args: &RenderArgs) -> Result<Scene, Failure> {
+    let input = |e: anyhow::Error| Failure::Input(e);
+    let mut load_options = LoadOptions::default();
+    for d in &args.define {
+        load_options
+            .define(d)
+            .map_err(|e| input(anyhow::anyhow!(e)))?;
+    }
+    let mut scene = load(&args.scene, &load_options).map_err(|e| input(e.into()))?;
+    let scene_file = Path::new(&args.scene)
+        .is_file()
+        .then(|| Path::new(&args.scene));
+    let inputs = caustic::io::output::input_files(&scene, scene_file);
+    for path in std::iter::once(&args.output).chain(&args.error_image) {
+        caustic::io::output::check_output(path, &inputs).map_err(|e| input(e.into()))?;
+    }
+    args.overrides.apply(&mut scene)?;
+    if let Some(names) = &args.layers {
+        scene.settings.layers = if names == &["none"] {
+            Vec::new()
+        } else {
+            LayerKind::from_names(names.iter().map(String::as_str))
+                .map_err(|e| input(anyhow::anyhow!("--layers: {e}")))?
+        };
+    }
+    check_layers(&scene, &args.scene, &args.output, args.layers.is_some())?;
+    for w in args.overrides.inapplicable(&scene, &[]) {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
+}
+
+/// The end of a render once its image is written: the warning of an error image not written,
+/// the summary, and the interruption's report.
+fn render_end(
+    args: &RenderArgs,
+    rendered: &caustic::render::PassRender,
+    memory: serde_json::Value,
+) -> Result<Outcome, Failure> {
+    let outcome = &rendered.outcome;
+    let interrupted = outcome.stop == StopReason::Interrupted;
     if args.error_image.is_some() && outcome.accumulator.passes() < 2 {
         eprintln!(
             "warning: {}: not written: the error image needs at least 2 passes, the render has 1",
@@ -650,7 +677,7 @@ fn render(args: RenderArgs) -> Result<Outcome, Failure> {
                 .map_or(String::new(), |p| p.display().to_string())
         );
     }
-    print_render_summary(&args, &rendered, memory)?;
+    print_render_summary(args, rendered, memory)?;
     if interrupted {
         eprintln!(
             "caustic: interrupted: wrote {} with the {} passes done ({}..{} of {})",

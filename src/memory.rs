@@ -642,7 +642,7 @@ fn human_bytes(bytes: u64) -> String {
 
 /// Checks the render of `scene` against `limit`: the estimate if it fits, else why not with
 /// the largest photon count that does.
-pub fn check(scene: &Scene, limit: Option<MemoryLimit>) -> Result<MemoryEstimate, TooLarge> {
+pub fn check(scene: &Scene, limit: Option<MemoryLimit>) -> Result<MemoryEstimate, Box<TooLarge>> {
     check_run(scene, None, limit)
 }
 
@@ -652,12 +652,12 @@ pub fn check_run(
     scene: &Scene,
     passes: Option<u32>,
     limit: Option<MemoryLimit>,
-) -> Result<MemoryEstimate, TooLarge> {
+) -> Result<MemoryEstimate, Box<TooLarge>> {
     let model = Model::of(scene, passes);
     let photons = photon_count(scene);
     let estimate = model.estimate(photons);
     match limit {
-        Some(limit) if estimate.peak_bytes > limit.bytes => Err(TooLarge {
+        Some(limit) if estimate.peak_bytes > limit.bytes => Err(Box::new(TooLarge {
             largest_photons: model
                 .largest_fitting(limit.bytes, photons.min(crate::io::scene_toml::MAX_PHOTONS)),
             photons_flag: if model.progressive {
@@ -675,7 +675,7 @@ pub fn check_run(
             image_size: (scene.camera.width, scene.camera.height),
             estimate,
             limit,
-        }),
+        })),
         _ => Ok(estimate),
     }
 }
@@ -861,7 +861,7 @@ mod tests {
         // in flight) to the peak, less where the end of the pass, which does not hold them,
         // is the peak.
         let most = 100_000 * BUILD_BYTES_PER_PHOTON
-            + (CHUNKS_IN_FLIGHT * CHUNK_PHOTONS) as u64 / 2 * IN_FLIGHT_BYTES_PER_PHOTON;
+            + CHUNKS_IN_FLIGHT * CHUNK_PHOTONS / 2 * IN_FLIGHT_BYTES_PER_PHOTON;
         assert!(none.global_map > 0 && none.global_map <= most, "{none:?}");
         // 4·10⁹ photons emitted, 4·10⁸ stored, at the build's 28 bytes: the peak is then the
         // build's, which holds less of the rest than the render without them does at its
