@@ -266,7 +266,7 @@ fn bad_input_images_are_refused_with_the_file_named() {
 }
 
 #[test]
-fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate_in_milliseconds() {
+fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
     let dir = scratch("memory");
     let scene = dir.join("scene.toml");
     // A floor under the glass ball, for the caustic photons to land on.
