@@ -11,14 +11,14 @@
 //! lookups take the texel containing the point, bilinear ones weigh the four texels whose
 //! centres surround it, and texel indices outside the image wrap by `wrap_mode`.
 
-use super::{UvTransform, luminance};
+use super::UvTransform;
+use super::texels::Texels;
 use crate::color::Rgb;
 use crate::geometry::Vec2;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Most texels an image may have (2^27, e.g. 16384 × 8192): the texels are kept as 32-bit
 /// floats, 1.5 GiB at three channels.
@@ -176,46 +176,10 @@ impl Channels {
     }
 }
 
-/// Bytes of texels held by every bitmap alive in the process (each buffer once, however many
-/// clones share it): what the memory estimate counts for textures ([`live_texel_bytes`]).
-static LIVE_TEXEL_BYTES: AtomicU64 = AtomicU64::new(0);
-
-/// Bytes of texels the process holds in bitmaps now: the textures and environment maps of
-/// every scene loaded and not yet dropped.
-pub fn live_texel_bytes() -> u64 {
-    LIVE_TEXEL_BYTES.load(Ordering::Relaxed)
-}
-
-/// A bitmap's texel buffer, counted in [`LIVE_TEXEL_BYTES`] while it lives.
-struct Texels(Box<[f32]>);
-
-impl Texels {
-    fn new(texels: Vec<f32>) -> Arc<Self> {
-        LIVE_TEXEL_BYTES.fetch_add((texels.len() * size_of::<f32>()) as u64, Ordering::Relaxed);
-        Arc::new(Self(texels.into_boxed_slice()))
-    }
-}
-
-impl Drop for Texels {
-    fn drop(&mut self) {
-        LIVE_TEXEL_BYTES.fetch_sub((self.0.len() * size_of::<f32>()) as u64, Ordering::Relaxed);
-    }
-}
-
-impl std::ops::Deref for Texels {
-    type Target = [f32];
-    fn deref(&self) -> &[f32] {
-        &self.0
-    }
-}
-
-/// An image texture: linear texels and how to look them up.
+/// An image texture: linear texels and how to look them up. Clones, and bitmaps read from the
+/// same file with the same decoding, share one texel buffer.
 #[derive(Clone)]
 pub struct Bitmap {
-    width: usize,
-    height: usize,
-    channels: Channels,
-    /// Row-major from the top row, `channels.count()` values a texel; shared between clones.
     texels: Arc<Texels>,
     options: BitmapOptions,
     /// The file the texels came from, for messages (`None` for texels given in memory).
@@ -224,11 +188,12 @@ pub struct Bitmap {
 
 impl PartialEq for Bitmap {
     fn eq(&self, other: &Self) -> bool {
-        self.width == other.width
-            && self.height == other.height
-            && self.channels == other.channels
+        let (a, b) = (&self.texels, &other.texels);
+        a.width() == b.width()
+            && a.height() == b.height()
+            && a.channels() == b.channels()
             && self.options == other.options
-            && (Arc::ptr_eq(&self.texels, &other.texels) || self.texels[..] == other.texels[..])
+            && (Arc::ptr_eq(a, b) || a.values() == b.values())
     }
 }
 
@@ -237,54 +202,29 @@ impl fmt::Debug for Bitmap {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Bitmap")
             .field("path", &self.path)
-            .field("width", &self.width)
-            .field("height", &self.height)
-            .field("channels", &self.channels)
+            .field("width", &self.width())
+            .field("height", &self.height())
+            .field("channels", &self.channels())
             .field("options", &self.options)
             .finish()
-    }
-}
-
-/// The sRGB transfer curve decoded: an encoded value in [0, 1] to linear (IEC 61966-2-1).
-pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
     }
 }
 
 impl Bitmap {
     /// Reads an image file: PNG, JPEG, OpenEXR (`.exr`) or Radiance HDR (`.hdr`, RGBE); the
     /// format is told by the file's first bytes, and its extension where they do not tell.
+    /// A file already decoded the same way (`raw` alike) by a bitmap still alive is not read
+    /// again: the two share its texels.
     pub fn from_file(path: &Path, options: &BitmapOptions) -> Result<Self, TextureError> {
-        let is_exr = std::fs::File::open(path)
-            .and_then(|mut f| {
-                let mut magic = [0u8; 4];
-                use std::io::Read;
-                Ok(f.read(&mut magic)? == 4 && magic == [0x76, 0x2f, 0x31, 0x01])
-            })
-            .map_err(|source| TextureError::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
-        let (width, height, channels, texels) = if is_exr {
-            read_exr(path)?
-        } else {
-            read_image(path, options.raw)?
-        };
-        let mut bitmap = Self::from_texels(width, height, channels, texels, options)
-            .expect("the readers return one value per texel and channel");
-        bitmap.path = Some(path.to_path_buf());
-        if let Some(i) = bitmap.texels.iter().position(|v| !v.is_finite()) {
-            let texel = i / channels.count();
-            return Err(TextureError::NonFinite {
-                path: path.to_path_buf(),
-                x: texel % width,
-                y: texel / width,
-            });
-        }
-        Ok(bitmap.at_least_two_texels())
+        let texels = super::cache::shared(path, options.raw, || {
+            let (width, height, channels, values) = super::decode::decode_file(path, options.raw)?;
+            Ok(at_least_two_texels(width, height, channels, values))
+        })?;
+        Ok(Self {
+            texels,
+            options: *options,
+            path: Some(path.to_path_buf()),
+        })
     }
 
     /// A bitmap of linear texels given in memory, row-major from the top row.
@@ -304,52 +244,25 @@ impl Bitmap {
             });
         }
         Ok(Self {
-            width,
-            height,
-            channels,
-            texels: Texels::new(texels),
+            texels: Arc::new(at_least_two_texels(width, height, channels, texels)),
             options: *options,
             path: None,
-        }
-        .at_least_two_texels())
-    }
-
-    /// Mitsuba upsamples an image under 2 texels wide or high to 2 (with a tent filter, which
-    /// for a single row or column repeats it); so does this.
-    fn at_least_two_texels(self) -> Self {
-        if self.width >= 2 && self.height >= 2 {
-            return self;
-        }
-        let (w, h) = (self.width.max(2), self.height.max(2));
-        let c = self.channels.count();
-        let mut texels = Vec::with_capacity(w * h * c);
-        for y in 0..h {
-            for x in 0..w {
-                let i = (y.min(self.height - 1) * self.width + x.min(self.width - 1)) * c;
-                texels.extend_from_slice(&self.texels[i..i + c]);
-            }
-        }
-        Self {
-            width: w,
-            height: h,
-            texels: Texels::new(texels),
-            ..self
-        }
+        })
     }
 
     /// Width in texels.
     pub fn width(&self) -> usize {
-        self.width
+        self.texels.width()
     }
 
     /// Height in texels.
     pub fn height(&self) -> usize {
-        self.height
+        self.texels.height()
     }
 
     /// One or three channels.
     pub fn channels(&self) -> Channels {
-        self.channels
+        self.texels.channels()
     }
 
     /// The lookup parameters.
@@ -365,20 +278,13 @@ impl Bitmap {
     /// The texel in column `x`, row `y` (from the top), as a colour (grey for one channel).
     #[inline]
     pub fn texel(&self, x: usize, y: usize) -> Rgb {
-        let i = y * self.width + x;
-        match self.channels {
-            Channels::Grey => Rgb::splat(self.texels[i]),
-            Channels::Rgb => Rgb::from_slice(&self.texels[3 * i..3 * i + 3]),
-        }
+        self.texels.texel(x, y)
     }
 
     /// The texel's scalar: its value, or its colour's luminance.
     #[inline]
     fn texel_scalar(&self, x: usize, y: usize) -> f32 {
-        match self.channels {
-            Channels::Grey => self.texels[y * self.width + x],
-            Channels::Rgb => luminance(self.texel(x, y)),
-        }
+        self.texels.scalar(x, y)
     }
 
     /// The colour at `uv`.
@@ -411,7 +317,7 @@ impl Bitmap {
         } else {
             self.options.to_uv.apply(uv)
         };
-        let (w, h) = (self.width as i64, self.height as i64);
+        let (w, h) = (self.width() as i64, self.height() as i64);
         let mode = self.options.wrap_mode;
         match self.options.filter_type {
             FilterType::Nearest => {
@@ -455,7 +361,7 @@ impl Bitmap {
         } else {
             self.options.to_uv.apply(uv)
         };
-        let (w, h) = (self.width as i64, self.height as i64);
+        let (w, h) = (self.width() as i64, self.height() as i64);
         let mode = self.options.wrap_mode;
         let (px, py) = (t.x * w as f32 - 0.5, t.y * h as f32 - 0.5);
         let (w1x, w1y) = (px - px.floor(), py - py.floor());
@@ -479,24 +385,40 @@ impl Bitmap {
         )
     }
 
-    /// The mean texel colour.
+    /// The mean texel colour (taken once, when the texels were made).
+    #[inline]
     pub fn mean(&self) -> Rgb {
-        let mut sum = glam::DVec3::ZERO;
-        for y in 0..self.height {
-            for x in 0..self.width {
-                sum += self.texel(x, y).as_dvec3();
-            }
-        }
-        (sum / (self.width * self.height) as f64).as_vec3a()
+        self.texels.mean()
     }
 
-    /// The largest channel value of any texel.
+    /// The largest channel value of any texel (taken once, when the texels were made).
+    #[inline]
     pub fn max_value(&self) -> f32 {
-        self.texels
-            .iter()
-            .copied()
-            .fold(f32::NEG_INFINITY, f32::max)
+        self.texels.max()
     }
+}
+
+/// The buffer of an image, widened as Mitsuba upsamples an image under 2 texels wide or high
+/// to 2 (with a tent filter, which for a single row or column repeats it).
+fn at_least_two_texels(
+    width: usize,
+    height: usize,
+    channels: Channels,
+    values: Vec<f32>,
+) -> Texels {
+    if width >= 2 && height >= 2 {
+        return Texels::new(width, height, channels, values);
+    }
+    let (w, h) = (width.max(2), height.max(2));
+    let c = channels.count();
+    let mut widened = Vec::with_capacity(w * h * c);
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y.min(height - 1) * width + x.min(width - 1)) * c;
+            widened.extend_from_slice(&values[i..i + c]);
+        }
+    }
+    Texels::new(w, h, channels, widened)
 }
 
 /// `floor(x)` as an index, saturating (and 0 for NaN: such a lookup is garbage either way, and
@@ -522,170 +444,10 @@ fn wrap(i: i64, n: i64, mode: WrapMode) -> usize {
     }) as usize
 }
 
-/// Decodes a PNG, JPEG, BMP or Radiance HDR file through the `image` crate (BMP: Mitsuba reads
-/// it, and its test scenes light shapes with one).
-fn read_image(path: &Path, raw: bool) -> Result<(usize, usize, Channels, Vec<f32>), TextureError> {
-    use image::DynamicImage as D;
-    let decode = |e: image::ImageError| match e {
-        image::ImageError::IoError(source) => TextureError::Io {
-            path: path.to_path_buf(),
-            source,
-        },
-        image::ImageError::Unsupported(_) => TextureError::Decode {
-            path: path.to_path_buf(),
-            message: format!(
-                "not an image format caustic reads (PNG, JPEG, BMP, OpenEXR, Radiance HDR): {e}"
-            ),
-        },
-        e => TextureError::Decode {
-            path: path.to_path_buf(),
-            message: format!("not a valid image: {e}"),
-        },
-    };
-    let bytes = std::fs::read(path).map_err(|source| TextureError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    // Radiance HDR files begin `#?RADIANCE`, but some writers (Mitsuba's among them) put
-    // `#?RGBE`, which the decoder refuses: read those as the first.
-    let bytes = match bytes.strip_prefix(b"#?") {
-        Some(rest) if !rest.starts_with(b"RADIANCE") => {
-            let line_end = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
-            [b"#?RADIANCE".as_slice(), &rest[line_end..]].concat()
-        }
-        _ => bytes,
-    };
-    let open = || {
-        image::ImageReader::new(std::io::Cursor::new(bytes.as_slice()))
-            .with_guessed_format()
-            .map_err(|source| TextureError::Io {
-                path: path.to_path_buf(),
-                source,
-            })
-    };
-    let (width, height) = open()?.into_dimensions().map_err(decode)?;
-    if u64::from(width) * u64::from(height) > MAX_TEXELS {
-        return Err(TextureError::TooLarge {
-            path: path.to_path_buf(),
-            width: width.into(),
-            height: height.into(),
-        });
-    }
-    let mut reader = open()?;
-    let mut limits = image::Limits::default();
-    limits.max_alloc = Some(MAX_TEXELS * 16);
-    reader.limits(limits);
-    let image = reader.decode().map_err(decode)?;
-    let (w, h) = (image.width() as usize, image.height() as usize);
-    // 8 and 16 bits: sRGB-encoded unless raw. Floats: linear.
-    let to_linear = |v: f32| if raw { v } else { srgb_to_linear(v) };
-    let eight = |v: u8| to_linear(f32::from(v) / 255.0);
-    let sixteen = |v: u16| to_linear(f32::from(v) / 65535.0);
-    let (channels, texels): (Channels, Vec<f32>) = match image {
-        D::ImageLuma8(b) => (Channels::Grey, b.pixels().map(|p| eight(p.0[0])).collect()),
-        D::ImageLumaA8(b) => (Channels::Grey, b.pixels().map(|p| eight(p.0[0])).collect()),
-        D::ImageLuma16(b) => (
-            Channels::Grey,
-            b.pixels().map(|p| sixteen(p.0[0])).collect(),
-        ),
-        D::ImageLumaA16(b) => (
-            Channels::Grey,
-            b.pixels().map(|p| sixteen(p.0[0])).collect(),
-        ),
-        D::ImageRgb8(b) => (
-            Channels::Rgb,
-            b.pixels().flat_map(|p| p.0.map(eight)).collect(),
-        ),
-        D::ImageRgba8(b) => (
-            Channels::Rgb,
-            b.pixels()
-                .flat_map(|p| [p.0[0], p.0[1], p.0[2]].map(eight))
-                .collect(),
-        ),
-        D::ImageRgb16(b) => (
-            Channels::Rgb,
-            b.pixels().flat_map(|p| p.0.map(sixteen)).collect(),
-        ),
-        D::ImageRgba16(b) => (
-            Channels::Rgb,
-            b.pixels()
-                .flat_map(|p| [p.0[0], p.0[1], p.0[2]].map(sixteen))
-                .collect(),
-        ),
-        D::ImageRgb32F(b) => (Channels::Rgb, b.into_raw()),
-        D::ImageRgba32F(b) => (
-            Channels::Rgb,
-            b.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2]]).collect(),
-        ),
-        other => (Channels::Rgb, other.into_rgb32f().into_raw()),
-    };
-    Ok((w, h, channels, texels))
-}
-
-/// Reads the first layer of an OpenEXR file: its `R`, `G`, `B` channels, or a `Y` channel
-/// alone (greyscale); `A` and other channels are ignored. Values are linear.
-fn read_exr(path: &Path) -> Result<(usize, usize, Channels, Vec<f32>), TextureError> {
-    use exr::prelude::*;
-    let fail = |message: String| TextureError::Decode {
-        path: path.to_path_buf(),
-        message,
-    };
-    let meta = exr::meta::MetaData::read_from_file(path, false)
-        .map_err(|e| fail(format!("not a valid OpenEXR file: {e}")))?;
-    let header = meta
-        .headers
-        .first()
-        .ok_or_else(|| fail("the OpenEXR file has no layer".into()))?;
-    let size = header.layer_size;
-    if size.area() as u64 > MAX_TEXELS {
-        return Err(TextureError::TooLarge {
-            path: path.to_path_buf(),
-            width: size.width() as u64,
-            height: size.height() as u64,
-        });
-    }
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
-        .map_err(|e| fail(format!("not a valid OpenEXR file: {e}")))?;
-    let layer = image.layer_data;
-    let (w, h) = (layer.size.width(), layer.size.height());
-    let channel = |name: &str| {
-        layer
-            .channel_data
-            .list
-            .iter()
-            .find(|c| c.name.eq(name))
-            .map(|c| c.sample_data.values_as_f32().collect::<Vec<f32>>())
-    };
-    match (channel("R"), channel("G"), channel("B"), channel("Y")) {
-        (Some(r), Some(g), Some(b), _) => {
-            let texels = (0..w * h).flat_map(|i| [r[i], g[i], b[i]]).collect();
-            Ok((w, h, Channels::Rgb, texels))
-        }
-        (_, _, _, Some(y)) => Ok((w, h, Channels::Grey, y)),
-        _ => {
-            let names: Vec<String> = layer
-                .channel_data
-                .list
-                .iter()
-                .map(|c| c.name.to_string())
-                .collect();
-            Err(fail(format!(
-                "the first layer has channels {}; a texture needs R, G and B, or Y",
-                names.join(", ")
-            )))
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::texture::srgb_to_linear;
 
     /// A 4 × 3 greyscale bitmap whose texel (x, y) is 10 y + x.
     fn ramp(options: BitmapOptions) -> Bitmap {
@@ -790,6 +552,12 @@ mod tests {
             ..Default::default()
         });
         assert_eq!(m.eval_scalar(Vec2::new(0.0, centre(0.0, 0.0).y)), 0.0);
+        // At u = 1 the last texel meets its wrapped neighbour: texel 0 (repeat), itself
+        // (mirror and clamp).
+        let right = Vec2::new(1.0, centre(0.0, 0.0).y);
+        assert!((b.eval_scalar(right) - 1.5).abs() < 1e-6);
+        assert_eq!(c.eval_scalar(right), 3.0);
+        assert_eq!(m.eval_scalar(right), 3.0);
         // Mirror index sequence against Dr.Jit's formula.
         for i in -13i64..13 {
             let n = 4;
@@ -809,6 +577,153 @@ mod tests {
     }
 
     #[test]
+    fn bilinear_colour_is_the_hand_computed_blend() {
+        let (a, b, c, d) = (
+            [0.1, 0.2, 0.3],
+            [0.9, 0.5, 0.0],
+            [0.4, 0.8, 0.6],
+            [0.0, 0.3, 1.0],
+        );
+        let texels = [a, b, c, d].concat();
+        let bitmap = Bitmap::from_texels(2, 2, Channels::Rgb, texels, &Default::default()).unwrap();
+        // u = 0.4, v = 0.6 are 0.3 and 0.7 of the way from the first texel centres (0.25) to
+        // the second (0.75).
+        let (wx, wy) = (0.3, 0.7);
+        let rgb = |t: [f32; 3]| Rgb::from_slice(&t);
+        let want = (rgb(a) * (1.0 - wx) + rgb(b) * wx) * (1.0 - wy)
+            + (rgb(c) * (1.0 - wx) + rgb(d) * wx) * wy;
+        let got = bitmap.eval_rgb(Vec2::new(0.4, 0.6));
+        assert!(
+            (got - want).abs().max_element() < 1e-6,
+            "{got} against {want}"
+        );
+        // The scalar lookup of a colour image is the luminance of the blend.
+        let lum = bitmap.eval_scalar(Vec2::new(0.4, 0.6));
+        assert!((lum - super::super::luminance(want)).abs() < 1e-6);
+    }
+
+    /// Issue 18: a lookup reads the texels its filter weighs (4 bilinear, 1 nearest) and the
+    /// mean and largest value read none, at every size; counted, not timed.
+    #[test]
+    fn lookups_read_the_same_texels_whatever_the_size() {
+        use std::sync::atomic::Ordering::Relaxed;
+        for size in [2usize, 64, 1024] {
+            let texels = (0..size * size * 3)
+                .map(|i| (i % 251) as f32 / 251.0)
+                .collect();
+            for (filter_type, per_lookup) in [(FilterType::Bilinear, 4), (FilterType::Nearest, 1)] {
+                let options = BitmapOptions {
+                    filter_type,
+                    ..Default::default()
+                };
+                let b =
+                    Bitmap::from_texels(size, size, Channels::Rgb, Vec::clone(&texels), &options)
+                        .unwrap();
+                let reads = || b.texels.reads.load(Relaxed);
+                let before = reads();
+                for k in 0..50 {
+                    let uv = Vec2::new(k as f32 * 0.37 - 3.0, 1.0 - k as f32 * 0.11);
+                    std::hint::black_box(b.eval_rgb(uv));
+                    std::hint::black_box(b.eval_scalar(uv));
+                }
+                assert_eq!(
+                    reads() - before,
+                    100 * per_lookup,
+                    "{size}² {filter_type:?}"
+                );
+                let before = reads();
+                std::hint::black_box((b.mean(), b.max_value()));
+                assert_eq!(reads(), before, "{size}²: mean and max read no texel");
+            }
+        }
+    }
+
+    #[test]
+    fn mean_and_largest_value_are_of_all_texels() {
+        let b = ramp(BitmapOptions::default());
+        // Rows 0..3 of 10 y + x for x in 0..4: mean 10 · 1 + 1.5.
+        assert!((b.mean() - Rgb::splat(11.5)).abs().max_element() < 1e-6);
+        assert_eq!(b.max_value(), 23.0);
+    }
+
+    /// A scratch folder for one test's files.
+    fn scratch(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("caustic-bitmap-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn eight_bit_files_are_srgb_decoded_unless_raw() {
+        let dir = scratch("srgb");
+        let file = dir.join("levels.png");
+        image::RgbImage::from_fn(2, 2, |x, y| {
+            image::Rgb([0, 64 + 64 * x as u8, 200 + 55 * y as u8])
+        })
+        .save(&file)
+        .unwrap();
+        let srgb = Bitmap::from_file(&file, &Default::default()).unwrap();
+        let raw = Bitmap::from_file(
+            &file,
+            &BitmapOptions {
+                raw: true,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        for (x, y) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+            let stored = [0.0, (64 + 64 * x) as f32, (200 + 55 * y) as f32].map(|v| v / 255.0);
+            assert_eq!(raw.texel(x, y), Rgb::from_slice(&stored), "raw ({x}, {y})");
+            assert_eq!(
+                srgb.texel(x, y),
+                Rgb::from_slice(&stored.map(srgb_to_linear)),
+                "sRGB ({x}, {y})"
+            );
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_file_opened_twice_is_decoded_once() {
+        let dir = scratch("shared");
+        let file = dir.join("tile.png");
+        let write = |size: u32| {
+            image::RgbImage::from_fn(size, size, |x, y| image::Rgb([x as u8, y as u8, 7]))
+                .save(&file)
+                .unwrap()
+        };
+        write(4);
+        let plain = BitmapOptions::default();
+        let first = Bitmap::from_file(&file, &plain).unwrap();
+        // The same file by another spelling of its path, looked up another way.
+        let other_spelling = dir.join(".").join("tile.png");
+        let mirrored = BitmapOptions {
+            wrap_mode: WrapMode::Mirror,
+            filter_type: FilterType::Nearest,
+            ..plain
+        };
+        let second = Bitmap::from_file(&other_spelling, &mirrored).unwrap();
+        assert!(Arc::ptr_eq(&first.texels, &second.texels));
+        assert_eq!(second.options().wrap_mode, WrapMode::Mirror);
+        // Raw decoding gives other texels: its own buffer.
+        let raw = Bitmap::from_file(&file, &BitmapOptions { raw: true, ..plain }).unwrap();
+        assert!(!Arc::ptr_eq(&first.texels, &raw.texels));
+        // Once no bitmap holds it, the buffer is freed, and the file is read afresh.
+        let weak = Arc::downgrade(&first.texels);
+        drop((first, second));
+        assert!(weak.upgrade().is_none());
+        let again = Bitmap::from_file(&file, &plain).unwrap();
+        assert_eq!(again.width(), 4);
+        // A file rewritten in place is decoded again.
+        write(8);
+        let rewritten = Bitmap::from_file(&file, &plain).unwrap();
+        assert_eq!(rewritten.width(), 8);
+        assert!(!Arc::ptr_eq(&again.texels, &rewritten.texels));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn bad_coordinates_give_finite_values() {
         let b = ramp(BitmapOptions::default());
         for uv in [
@@ -817,21 +732,6 @@ mod tests {
             Vec2::splat(1e30),
         ] {
             assert!(b.eval_scalar(uv).is_finite(), "{uv}");
-        }
-    }
-
-    #[test]
-    fn srgb_decoding_follows_the_formula() {
-        assert_eq!(srgb_to_linear(0.0), 0.0);
-        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
-        // The linear segment and the power segment meet at 0.04045.
-        assert!((srgb_to_linear(0.04045) - 0.04045 / 12.92).abs() < 1e-7);
-        let v: f32 = 128.0 / 255.0;
-        assert!((srgb_to_linear(v) - ((v + 0.055) / 1.055).powf(2.4)).abs() < 1e-7);
-        // Round trip with the encoder the PNG writer uses.
-        for i in 0..=255 {
-            let v = i as f32 / 255.0;
-            assert!((crate::color::linear_to_srgb(srgb_to_linear(v)) - v).abs() < 1e-5);
         }
     }
 
@@ -865,8 +765,7 @@ mod tests {
 
     #[test]
     fn missing_and_broken_files_are_named() {
-        let dir = std::env::temp_dir().join(format!("caustic-bitmap-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("bad");
         let missing = dir.join("missing.png");
         let e = Bitmap::from_file(&missing, &Default::default()).unwrap_err();
         assert!(matches!(e, TextureError::Io { .. }));

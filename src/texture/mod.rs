@@ -12,17 +12,21 @@
 //! (Mitsuba's per-shape conventions); `v = 0` is the top row of an image, as in Mitsuba.
 
 mod bitmap;
+mod cache;
 mod checkerboard;
+mod decode;
 mod mesh_attribute;
 mod raw_constant;
+mod texels;
 
 pub use bitmap::{
     Bitmap, BitmapOptions, Channels, FilterType, MAX_TEXELS, TextureError, UnknownName, WrapMode,
-    live_texel_bytes, srgb_to_linear,
 };
 pub use checkerboard::Checkerboard;
+pub use decode::srgb_to_linear;
 pub use mesh_attribute::{AttributeUse, MeshAttribute};
 pub use raw_constant::RawConstant;
+pub use texels::live_texel_bytes;
 
 use crate::color::Rgb;
 use crate::geometry::{Prim, Vec2};
