@@ -155,12 +155,18 @@ fn a_tiny_render_succeeds_and_leaves_only_the_image() {
     assert_eq!(names, ["out.png", "tiny.toml"]);
 }
 
-/// The BSDF side of a Mitsuba scene on bad input (issue 9): a missing texture file, an unknown
-/// named material, a texture on a parameter that takes none; each exit 2 naming the file,
-/// line and element, no image written.
+/// The BSDF side of a Mitsuba scene on bad input (issue 9): a missing or corrupt texture file,
+/// an unknown named material, a texture on a parameter that takes none; each exit 2 naming the
+/// file, line and element, no image written.
 #[test]
 fn bad_mitsuba_materials_name_file_line_and_element() {
     let dir = scratch("mitsuba-materials");
+    // A JPEG's start-of-image marker and then nothing a decoder can read.
+    std::fs::write(
+        dir.join("broken.jpg"),
+        b"\xff\xd8\xff\xe0 not really a JPEG",
+    )
+    .unwrap();
     let cases = [
         (
             r#"<bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="missing.png"/></texture></bsdf>"#,
@@ -168,6 +174,15 @@ fn bad_mitsuba_materials_name_file_line_and_element() {
                 "scene.xml:4:",
                 "texture[@name='reflectance']",
                 "missing.png",
+            ],
+        ),
+        (
+            r#"<bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="broken.jpg"/></texture></bsdf>"#,
+            vec![
+                "scene.xml:4:",
+                "texture[@name='reflectance']",
+                "broken.jpg",
+                "not a valid image",
             ],
         ),
         (
