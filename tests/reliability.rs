@@ -406,9 +406,10 @@ fn the_estimate_counts_the_scenes_textures() {
     );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let estimate = &report["memory"]["estimate"];
+    // An 8-bit image is held as its codes: a byte a channel.
     assert_eq!(
         estimate["textures_bytes"].as_u64(),
-        Some(u64::from(w * h) * 3 * 4),
+        Some(u64::from(w * h) * 3),
         "{estimate}"
     );
 }

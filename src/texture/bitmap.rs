@@ -12,7 +12,7 @@
 //! centres surround it, and texel indices outside the image wrap by `wrap_mode`.
 
 use super::UvTransform;
-use super::texels::Texels;
+use super::texels::{Texels, Values};
 use crate::color::Rgb;
 use crate::geometry::Vec2;
 use std::fmt;
@@ -193,7 +193,7 @@ impl PartialEq for Bitmap {
             && a.height() == b.height()
             && a.channels() == b.channels()
             && self.options == other.options
-            && (Arc::ptr_eq(a, b) || a.values() == b.values())
+            && (Arc::ptr_eq(a, b) || a.same_values(b))
     }
 }
 
@@ -244,7 +244,12 @@ impl Bitmap {
             });
         }
         Ok(Self {
-            texels: Arc::new(at_least_two_texels(width, height, channels, texels)),
+            texels: Arc::new(at_least_two_texels(
+                width,
+                height,
+                channels,
+                Values::Linear(texels),
+            )),
             options: *options,
             path: None,
         })
@@ -321,14 +326,13 @@ impl Bitmap {
         let mode = self.options.wrap_mode;
         match self.options.filter_type {
             FilterType::Nearest => {
-                let x = wrap(floor_index(uv.x * w as f32), w, mode);
-                let y = wrap(floor_index(uv.y * h as f32), h, mode);
+                let x = wrap(floor(uv.x * w as f32).0, w, mode);
+                let y = wrap(floor(uv.y * h as f32).0, h, mode);
                 fetch(self, x, y)
             }
             FilterType::Bilinear => {
                 let (px, py) = (uv.x * w as f32 - 0.5, uv.y * h as f32 - 0.5);
-                let (fx, fy) = (px.floor(), py.floor());
-                let (ix, iy) = (floor_index(px), floor_index(py));
+                let ((ix, fx), (iy, fy)) = (floor(px), floor(py));
                 // NaN coordinates weigh texel (0, 0) by NaN: made 0 below.
                 let (w1x, w1y) = (px - fx, py - fy);
                 let (w1x, w1y) = if w1x.is_finite() && w1y.is_finite() {
@@ -364,11 +368,11 @@ impl Bitmap {
         let (w, h) = (self.width() as i64, self.height() as i64);
         let mode = self.options.wrap_mode;
         let (px, py) = (t.x * w as f32 - 0.5, t.y * h as f32 - 0.5);
-        let (w1x, w1y) = (px - px.floor(), py - py.floor());
+        let ((ix, fx), (iy, fy)) = (floor(px), floor(py));
+        let (w1x, w1y) = (px - fx, py - fy);
         if !(w1x.is_finite() && w1y.is_finite()) {
             return Vec2::ZERO;
         }
-        let (ix, iy) = (floor_index(px), floor_index(py));
         let (x0, x1) = (wrap(ix, w, mode), wrap(ix.saturating_add(1), w, mode));
         let (y0, y1) = (wrap(iy, h, mode), wrap(iy.saturating_add(1), h, mode));
         let f00 = self.texel_scalar(x0, y0);
@@ -400,32 +404,38 @@ impl Bitmap {
 
 /// The buffer of an image, widened as Mitsuba upsamples an image under 2 texels wide or high
 /// to 2 (with a tent filter, which for a single row or column repeats it).
-fn at_least_two_texels(
-    width: usize,
-    height: usize,
-    channels: Channels,
-    values: Vec<f32>,
-) -> Texels {
+fn at_least_two_texels(width: usize, height: usize, channels: Channels, values: Values) -> Texels {
     if width >= 2 && height >= 2 {
         return Texels::new(width, height, channels, values);
     }
     let (w, h) = (width.max(2), height.max(2));
     let c = channels.count();
-    let mut widened = Vec::with_capacity(w * h * c);
-    for y in 0..h {
-        for x in 0..w {
+    let indices = (0..h).flat_map(|y| {
+        (0..w).flat_map(move |x| {
             let i = (y.min(height - 1) * width + x.min(width - 1)) * c;
-            widened.extend_from_slice(&values[i..i + c]);
-        }
-    }
-    Texels::new(w, h, channels, widened)
+            i..i + c
+        })
+    });
+    Texels::new(w, h, channels, values.gather(indices))
 }
 
-/// `floor(x)` as an index, saturating (and 0 for NaN: such a lookup is garbage either way, and
-/// must not fail).
+/// `floor(x)` as an index (saturating, and 0 for NaN: such a lookup is garbage either way, and
+/// must not fail) and as a float, exactly `x.floor()`. Below 2⁶² in magnitude it is the
+/// truncation stepped down for negative fractions, computed inline: without SSE4.1, which the
+/// release build does not assume, `f32::floor` is a call into libm, and a bilinear lookup
+/// needs two.
 #[inline]
-fn floor_index(x: f32) -> i64 {
-    x.floor() as i64
+fn floor(x: f32) -> (i64, f32) {
+    if x.abs() < 4.611_686e18 {
+        let t = x as i64;
+        // `t` is exact, and so is `i` as a float: an integer this small that is the floor of
+        // a float is itself a float.
+        let i = t - i64::from(t as f32 > x);
+        (i, i as f32)
+    } else {
+        let f = x.floor();
+        (f as i64, f)
+    }
 }
 
 /// A texel index wrapped into `0..n` as Dr.Jit's `Texture::wrap` does: repeat is the positive
@@ -433,6 +443,11 @@ fn floor_index(x: f32) -> i64 {
 /// n - 1); clamp holds the edge.
 #[inline]
 fn wrap(i: i64, n: i64, mode: WrapMode) -> usize {
+    // Inside the image every mode keeps the index; the integer division below is for the
+    // lookups beyond its edges.
+    if (0..n).contains(&i) {
+        return i as usize;
+    }
     (match mode {
         WrapMode::Clamp => i.clamp(0, n - 1),
         WrapMode::Repeat => i.rem_euclid(n),
@@ -681,6 +696,20 @@ mod tests {
                 "sRGB ({x}, {y})"
             );
         }
+        // Held as their codes, a byte a channel, and the mean is of the decoded values.
+        assert_eq!((srgb.texels.bytes(), raw.texels.bytes()), (12, 12));
+        assert!((raw.mean().y - (64.0 + 32.0) / 255.0).abs() < 1e-6);
+        // 16 bits a channel: decoded to floats by the same curve.
+        let deep = dir.join("deep.png");
+        image::ImageBuffer::<image::Rgb<u16>, _>::from_fn(2, 2, |x, _| {
+            image::Rgb([0, 30_000 + 1000 * x as u16, 65_535])
+        })
+        .save(&deep)
+        .unwrap();
+        let deep = Bitmap::from_file(&deep, &Default::default()).unwrap();
+        let want = [0.0, 31_000.0 / 65_535.0, 1.0].map(srgb_to_linear);
+        assert_eq!(deep.texel(1, 0), Rgb::from_slice(&want));
+        assert_eq!(deep.texels.bytes(), 2 * 2 * 3 * 4);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -7,10 +7,12 @@
 //! [`Bitmap::from_file`]: super::Bitmap::from_file
 
 use super::bitmap::{Channels, MAX_TEXELS, TextureError};
+use super::texels::Values;
 use std::path::Path;
+use std::sync::LazyLock;
 
 /// An image decoded: width, height, channels and the texels, row-major from the top row.
-pub(super) type Decoded = (usize, usize, Channels, Vec<f32>);
+pub(super) type Decoded = (usize, usize, Channels, Values);
 
 /// The sRGB transfer curve decoded: an encoded value in [0, 1] to linear (IEC 61966-2-1).
 pub fn srgb_to_linear(v: f32) -> f32 {
@@ -19,6 +21,16 @@ pub fn srgb_to_linear(v: f32) -> f32 {
     } else {
         ((v + 0.055) / 1.055).powf(2.4)
     }
+}
+
+/// The linear value of each 8-bit code: `srgb_to_linear(v / 255)`, or `v / 255` when `raw`.
+/// 8-bit texels are kept as their codes and read through this table, the very floats decoding
+/// them one by one would give.
+pub(super) fn byte_table(raw: bool) -> &'static [f32; 256] {
+    static SRGB: LazyLock<[f32; 256]> =
+        LazyLock::new(|| std::array::from_fn(|v| srgb_to_linear(v as f32 / 255.0)));
+    static RAW: LazyLock<[f32; 256]> = LazyLock::new(|| std::array::from_fn(|v| v as f32 / 255.0));
+    if raw { &RAW } else { &SRGB }
 }
 
 /// Reads an image file: PNG, JPEG, BMP, OpenEXR or Radiance HDR; the format is told by the
@@ -40,7 +52,11 @@ pub(super) fn decode_file(path: &Path, raw: bool) -> Result<Decoded, TextureErro
     } else {
         read_image(path, raw)?
     };
-    if let Some(i) = texels.iter().position(|v| !v.is_finite()) {
+    let non_finite = match &texels {
+        Values::Linear(values) => values.iter().position(|v| !v.is_finite()),
+        Values::Bytes(..) => None,
+    };
+    if let Some(i) = non_finite {
         let texel = i / channels.count();
         return Err(TextureError::NonFinite {
             path: path.to_path_buf(),
@@ -106,47 +122,46 @@ fn read_image(path: &Path, raw: bool) -> Result<Decoded, TextureError> {
     reader.limits(limits);
     let image = reader.decode().map_err(decode)?;
     let (w, h) = (image.width() as usize, image.height() as usize);
-    // 8 and 16 bits: sRGB-encoded unless raw. Floats: linear.
+    // 8 and 16 bits: sRGB-encoded unless raw (8 bits kept as codes, read through
+    // `byte_table`). Floats: linear.
     let to_linear = |v: f32| if raw { v } else { srgb_to_linear(v) };
-    let eight = |v: u8| to_linear(f32::from(v) / 255.0);
     let sixteen = |v: u16| to_linear(f32::from(v) / 65535.0);
-    let (channels, texels): (Channels, Vec<f32>) = match image {
-        D::ImageLuma8(b) => (Channels::Grey, b.pixels().map(|p| eight(p.0[0])).collect()),
-        D::ImageLumaA8(b) => (Channels::Grey, b.pixels().map(|p| eight(p.0[0])).collect()),
+    let codes = |codes: Vec<u8>| Values::Bytes(codes, byte_table(raw));
+    let linear = Values::Linear;
+    let (channels, texels): (Channels, Values) = match image {
+        D::ImageLuma8(b) => (Channels::Grey, codes(b.into_raw())),
+        D::ImageLumaA8(b) => (Channels::Grey, codes(b.pixels().map(|p| p.0[0]).collect())),
+        D::ImageRgb8(b) => (Channels::Rgb, codes(b.into_raw())),
+        D::ImageRgba8(b) => (
+            Channels::Rgb,
+            codes(b.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2]]).collect()),
+        ),
         D::ImageLuma16(b) => (
             Channels::Grey,
-            b.pixels().map(|p| sixteen(p.0[0])).collect(),
+            linear(b.pixels().map(|p| sixteen(p.0[0])).collect()),
         ),
         D::ImageLumaA16(b) => (
             Channels::Grey,
-            b.pixels().map(|p| sixteen(p.0[0])).collect(),
-        ),
-        D::ImageRgb8(b) => (
-            Channels::Rgb,
-            b.pixels().flat_map(|p| p.0.map(eight)).collect(),
-        ),
-        D::ImageRgba8(b) => (
-            Channels::Rgb,
-            b.pixels()
-                .flat_map(|p| [p.0[0], p.0[1], p.0[2]].map(eight))
-                .collect(),
+            linear(b.pixels().map(|p| sixteen(p.0[0])).collect()),
         ),
         D::ImageRgb16(b) => (
             Channels::Rgb,
-            b.pixels().flat_map(|p| p.0.map(sixteen)).collect(),
+            linear(b.pixels().flat_map(|p| p.0.map(sixteen)).collect()),
         ),
         D::ImageRgba16(b) => (
             Channels::Rgb,
-            b.pixels()
-                .flat_map(|p| [p.0[0], p.0[1], p.0[2]].map(sixteen))
-                .collect(),
+            linear(
+                b.pixels()
+                    .flat_map(|p| [p.0[0], p.0[1], p.0[2]].map(sixteen))
+                    .collect(),
+            ),
         ),
-        D::ImageRgb32F(b) => (Channels::Rgb, b.into_raw()),
+        D::ImageRgb32F(b) => (Channels::Rgb, linear(b.into_raw())),
         D::ImageRgba32F(b) => (
             Channels::Rgb,
-            b.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2]]).collect(),
+            linear(b.pixels().flat_map(|p| [p.0[0], p.0[1], p.0[2]]).collect()),
         ),
-        other => (Channels::Rgb, other.into_rgb32f().into_raw()),
+        other => (Channels::Rgb, linear(other.into_rgb32f().into_raw())),
     };
     Ok((w, h, channels, texels))
 }
@@ -194,9 +209,9 @@ fn read_exr(path: &Path) -> Result<Decoded, TextureError> {
     match (channel("R"), channel("G"), channel("B"), channel("Y")) {
         (Some(r), Some(g), Some(b), _) => {
             let texels = (0..w * h).flat_map(|i| [r[i], g[i], b[i]]).collect();
-            Ok((w, h, Channels::Rgb, texels))
+            Ok((w, h, Channels::Rgb, Values::Linear(texels)))
         }
-        (_, _, _, Some(y)) => Ok((w, h, Channels::Grey, y)),
+        (_, _, _, Some(y)) => Ok((w, h, Channels::Grey, Values::Linear(y))),
         _ => {
             let names: Vec<String> = layer
                 .channel_data

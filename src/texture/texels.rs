@@ -3,10 +3,16 @@
 //! A render asks a texture for its mean (the albedo of a textured diffuse surface in the
 //! classic view and the albedo layer, a plastic's lobe weights, an emitter's power) at every
 //! hit that needs it; summing the texels there made a render cost grow with the texture's
-//! size (a 512² texture made a 160 × 120 render 350 times slower, a 2k² one 5700 times). The
-//! buffer is immutable, so its mean and largest value are taken when it is made, and every
-//! later question is a field read: a lookup reads the few texels its filter weighs, and
-//! nothing else, whatever the size.
+//! size (a 512² texture made a 160 × 120 render 330 times slower). The buffer is immutable,
+//! so its mean and largest value are taken when it is made, and every later question is a
+//! field read: a lookup reads the few texels its filter weighs, and nothing else, whatever
+//! the size.
+//!
+//! 8-bit images keep their codes, one byte a channel, read through a 256-entry table of their
+//! linear values: the same floats as decoding each code to a float, in a quarter of the
+//! memory. A lookup into a large texture misses the caches whatever it reads; reading a
+//! quarter of the bytes spreads it over fewer lines and pages, and an 8k² RGB texture holds
+//! 200 MB rather than 800.
 
 use super::bitmap::Channels;
 use crate::color::Rgb;
@@ -22,13 +28,46 @@ pub fn live_texel_bytes() -> u64 {
     LIVE_TEXEL_BYTES.load(Ordering::Relaxed)
 }
 
+/// Texel values, `channels.count()` a texel, row-major from the top row.
+pub(super) enum Values {
+    /// Linear values (16-bit and floating-point images, texels given in memory).
+    Linear(Vec<f32>),
+    /// 8-bit codes as the file stores them, with the table of their linear values (sRGB
+    /// decoded or raw).
+    Bytes(Vec<u8>, &'static [f32; 256]),
+}
+
+impl Values {
+    /// How many values (texels times channels).
+    pub(super) fn len(&self) -> usize {
+        match self {
+            Values::Linear(v) => v.len(),
+            Values::Bytes(v, _) => v.len(),
+        }
+    }
+
+    /// The values at `indices`, in that order, kept in the same form.
+    pub(super) fn gather(&self, indices: impl Iterator<Item = usize>) -> Values {
+        match self {
+            Values::Linear(v) => Values::Linear(indices.map(|i| v[i]).collect()),
+            Values::Bytes(v, table) => Values::Bytes(indices.map(|i| v[i]).collect(), table),
+        }
+    }
+}
+
+/// The values as held: boxed, as they never grow.
+enum Store {
+    Linear(Box<[f32]>),
+    Bytes(Box<[u8]>, &'static [f32; 256]),
+}
+
 /// Linear texels, row-major from the top row, `channels.count()` values a texel, counted in
 /// [`live_texel_bytes`] while they live.
 pub(super) struct Texels {
     width: usize,
     height: usize,
     channels: Channels,
-    values: Box<[f32]>,
+    store: Store,
     /// The mean texel colour (a grey texel counts as its value in all three channels).
     mean: Rgb,
     /// The largest value of any channel of any texel.
@@ -41,27 +80,55 @@ pub(super) struct Texels {
 
 impl Texels {
     /// The buffer of `values`, which must hold `width * height * channels.count()` values.
-    pub(super) fn new(width: usize, height: usize, channels: Channels, values: Vec<f32>) -> Self {
+    pub(super) fn new(width: usize, height: usize, channels: Channels, values: Values) -> Self {
         debug_assert_eq!(values.len(), width * height * channels.count());
-        LIVE_TEXEL_BYTES.fetch_add((values.len() * size_of::<f32>()) as u64, Ordering::Relaxed);
-        let c = channels.count();
-        let texel = |i: usize| match channels {
-            Channels::Grey => Rgb::splat(values[i]),
-            Channels::Rgb => Rgb::from_slice(&values[c * i..c * i + c]),
+        let store = match values {
+            Values::Linear(v) => Store::Linear(v.into_boxed_slice()),
+            Values::Bytes(v, table) => Store::Bytes(v.into_boxed_slice(), table),
         };
-        // In f64, in row order: the sum of millions of texels keeps its digits.
-        let sum = (0..width * height).fold(glam::DVec3::ZERO, |s, i| s + texel(i).as_dvec3());
-        let mean = (sum / (width * height) as f64).as_vec3a();
-        let max = values.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-        Self {
+        let mut texels = Self {
             width,
             height,
             channels,
-            values: values.into_boxed_slice(),
-            mean,
-            max,
+            store,
+            mean: Rgb::ZERO,
+            max: f32::NEG_INFINITY,
             #[cfg(test)]
             reads: AtomicU64::new(0),
+        };
+        LIVE_TEXEL_BYTES.fetch_add(texels.bytes(), Ordering::Relaxed);
+        // In f64, in row order: the sum of millions of texels keeps its digits.
+        let sum =
+            (0..width * height).fold(glam::DVec3::ZERO, |s, i| s + texels.texel_at(i).as_dvec3());
+        texels.mean = (sum / (width * height) as f64).as_vec3a();
+        texels.max = (0..texels.len())
+            .map(|i| texels.value(i))
+            .fold(f32::NEG_INFINITY, f32::max);
+        texels
+    }
+
+    /// Bytes the values take.
+    pub(super) fn bytes(&self) -> u64 {
+        (match &self.store {
+            Store::Linear(v) => v.len() * size_of::<f32>(),
+            Store::Bytes(v, _) => v.len(),
+        }) as u64
+    }
+
+    /// How many values (texels times channels).
+    fn len(&self) -> usize {
+        match &self.store {
+            Store::Linear(v) => v.len(),
+            Store::Bytes(v, _) => v.len(),
+        }
+    }
+
+    /// Value `i` of the row-major buffer, linear.
+    #[inline]
+    fn value(&self, i: usize) -> f32 {
+        match &self.store {
+            Store::Linear(v) => v[i],
+            Store::Bytes(v, table) => table[usize::from(v[i])],
         }
     }
 
@@ -95,10 +162,9 @@ impl Texels {
         self.max
     }
 
-    /// All values, row-major (for comparisons and the widening of tiny images, never for a
-    /// lookup).
-    pub(super) fn values(&self) -> &[f32] {
-        &self.values
+    /// Whether the two hold the same linear values (however each holds them).
+    pub(super) fn same_values(&self, other: &Self) -> bool {
+        self.len() == other.len() && (0..self.len()).all(|i| self.value(i) == other.value(i))
     }
 
     /// Counts a lookup's fetch of one texel (tests only).
@@ -108,15 +174,29 @@ impl Texels {
         self.reads.fetch_add(1, Ordering::Relaxed);
     }
 
+    /// Texel `i` of the row-major buffer as a colour (grey for one channel).
+    #[inline]
+    fn texel_at(&self, i: usize) -> Rgb {
+        match (&self.store, self.channels) {
+            (Store::Linear(v), Channels::Grey) => Rgb::splat(v[i]),
+            (Store::Linear(v), Channels::Rgb) => Rgb::from_slice(&v[3 * i..3 * i + 3]),
+            (Store::Bytes(v, table), Channels::Grey) => Rgb::splat(table[usize::from(v[i])]),
+            (Store::Bytes(v, table), Channels::Rgb) => {
+                let c = &v[3 * i..3 * i + 3];
+                Rgb::new(
+                    table[usize::from(c[0])],
+                    table[usize::from(c[1])],
+                    table[usize::from(c[2])],
+                )
+            }
+        }
+    }
+
     /// The texel in column `x`, row `y`, as a colour (grey for one channel).
     #[inline]
     pub(super) fn texel(&self, x: usize, y: usize) -> Rgb {
         self.count_read();
-        let i = y * self.width + x;
-        match self.channels {
-            Channels::Grey => Rgb::splat(self.values[i]),
-            Channels::Rgb => Rgb::from_slice(&self.values[3 * i..3 * i + 3]),
-        }
+        self.texel_at(y * self.width + x)
     }
 
     /// The texel's scalar: its value, or its colour's luminance.
@@ -125,7 +205,7 @@ impl Texels {
         match self.channels {
             Channels::Grey => {
                 self.count_read();
-                self.values[y * self.width + x]
+                self.value(y * self.width + x)
             }
             Channels::Rgb => super::luminance(self.texel(x, y)),
         }
@@ -134,9 +214,6 @@ impl Texels {
 
 impl Drop for Texels {
     fn drop(&mut self) {
-        LIVE_TEXEL_BYTES.fetch_sub(
-            (self.values.len() * size_of::<f32>()) as u64,
-            Ordering::Relaxed,
-        );
+        LIVE_TEXEL_BYTES.fetch_sub(self.bytes(), Ordering::Relaxed);
     }
 }
