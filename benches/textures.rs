@@ -13,7 +13,7 @@
 //! clock, the load (decoding) reported apart. The target of issue 18: the textured render within
 //! 1.5× of the untextured one at every size.
 
-use caustic::io::{LoadOptions, load_scene_with};
+use caustic::io::scene::{LoadOptions, load_scene_with};
 use caustic::progress::Progress;
 use caustic::render::render;
 use caustic::scene::Scene;

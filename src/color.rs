@@ -9,6 +9,14 @@ pub fn luminance(c: Rgb) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
 }
 
+/// The luminance of a linear colour with Mitsuba's coefficients (its `luminance()`, sRGB
+/// primaries: 0.212671, 0.715160, 0.072169), which its textures' scalar lookups use; they
+/// differ from [`luminance`]'s rounded ones in the fourth digit.
+#[inline]
+pub fn mitsuba_luminance(c: Rgb) -> f32 {
+    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
+}
+
 /// Encodes a linear value in [0, 1] with the sRGB transfer curve.
 pub fn linear_to_srgb(v: f32) -> f32 {
     let v = v.clamp(0.0, 1.0);

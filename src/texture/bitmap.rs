@@ -20,9 +20,7 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Arc;
 
-/// Most texels an image may have (2^27, e.g. 16384 × 8192): the texels are kept as 32-bit
-/// floats, 1.5 GiB at three channels.
-pub const MAX_TEXELS: u64 = 1 << 27;
+pub use super::texels::{Channels, MAX_TEXELS, TextureError};
 
 /// How texels are interpolated (Mitsuba's `filter_type`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -101,79 +99,6 @@ pub struct BitmapOptions {
     /// `raw`: keep 8- and 16-bit values as stored (no sRGB decoding), for normal maps and
     /// other data that are not colours.
     pub raw: bool,
-}
-
-/// Why a texture could not be made. Every variant names the file, so a scene reader only adds
-/// the element and line that asked for it.
-#[derive(Debug, thiserror::Error)]
-pub enum TextureError {
-    /// The file could not be opened or read.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// The file is not an image caustic can read, or is damaged.
-    #[error("{}: {message}", path.display())]
-    Decode {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-    /// The image is larger than [`MAX_TEXELS`].
-    #[error("{}: {width} × {height} texels is more than the {MAX_TEXELS} a texture may have", path.display())]
-    TooLarge {
-        /// The file.
-        path: PathBuf,
-        /// Width in texels.
-        width: u64,
-        /// Height in texels.
-        height: u64,
-    },
-    /// A texel holds an infinite or NaN value (floating-point formats only).
-    #[error("{}: texel ({x}, {y}) (column, row from the top) is not a finite number", path.display())]
-    NonFinite {
-        /// The file.
-        path: PathBuf,
-        /// Column.
-        x: usize,
-        /// Row, from the top.
-        y: usize,
-    },
-    /// Texels given in memory do not fit the stated size.
-    #[error("{found} values for {width} × {height} texels of {channels} channel(s)")]
-    TexelCount {
-        /// How many values were given.
-        found: usize,
-        /// Width.
-        width: usize,
-        /// Height.
-        height: usize,
-        /// Channels a texel.
-        channels: usize,
-    },
-}
-
-/// Channels a texel holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Channels {
-    /// Greyscale: one value.
-    Grey,
-    /// Linear RGB.
-    Rgb,
-}
-
-impl Channels {
-    /// Values a texel.
-    pub fn count(self) -> usize {
-        match self {
-            Channels::Grey => 1,
-            Channels::Rgb => 3,
-        }
-    }
 }
 
 /// An image texture: linear texels and how to look them up. Clones, and bitmaps read from the

@@ -11,8 +11,8 @@
 //! A file is the same when its canonical path, size and modification time are: a file
 //! rewritten in place is read again.
 
-use super::bitmap::TextureError;
 use super::texels::Texels;
+use super::texels::TextureError;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, LazyLock, Mutex, PoisonError, Weak};

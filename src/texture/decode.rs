@@ -6,8 +6,8 @@
 //!
 //! [`Bitmap::from_file`]: super::Bitmap::from_file
 
-use super::bitmap::{Channels, MAX_TEXELS, TextureError};
 use super::texels::Values;
+use super::texels::{Channels, MAX_TEXELS, TextureError};
 use std::path::Path;
 use std::sync::LazyLock;
 

@@ -71,13 +71,9 @@ impl From<Vec2> for TexPoint {
     }
 }
 
-/// The luminance of a linear colour with Mitsuba's coefficients (its `luminance()`, sRGB
-/// primaries: 0.212671, 0.715160, 0.072169), which its textures' scalar lookups use; they
-/// differ from [`crate::color::luminance`]'s rounded ones in the fourth digit.
-#[inline]
-pub fn luminance(c: Rgb) -> f32 {
-    0.212_671 * c.x + 0.715_160 * c.y + 0.072_169 * c.z
-}
+/// The luminance textures' scalar lookups use: Mitsuba's coefficients
+/// ([`crate::color::mitsuba_luminance`]).
+pub use crate::color::mitsuba_luminance as luminance;
 
 /// An affine map of texture coordinates, applied before a lookup (Mitsuba's `to_uv`):
 /// `uv' = A uv + b`, stored as the two rows `[a00, a01, b0]`, `[a10, a11, b1]`.

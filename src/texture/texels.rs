@@ -14,9 +14,86 @@
 //! quarter of the bytes spreads it over fewer lines and pages, and an 8k² RGB texture holds
 //! 200 MB rather than 800.
 
-use super::bitmap::Channels;
 use crate::color::Rgb;
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Most texels an image may have (2^27, e.g. 16384 × 8192): the texels are kept as 32-bit
+/// floats, 1.5 GiB at three channels.
+pub const MAX_TEXELS: u64 = 1 << 27;
+
+/// Why a texture could not be made. Every variant names the file, so a scene reader only adds
+/// the element and line that asked for it.
+#[derive(Debug, thiserror::Error)]
+pub enum TextureError {
+    /// The file could not be opened or read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The file is not an image caustic can read, or is damaged.
+    #[error("{}: {message}", path.display())]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The image is larger than [`MAX_TEXELS`].
+    #[error("{}: {width} × {height} texels is more than the {MAX_TEXELS} a texture may have", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Width in texels.
+        width: u64,
+        /// Height in texels.
+        height: u64,
+    },
+    /// A texel holds an infinite or NaN value (floating-point formats only).
+    #[error("{}: texel ({x}, {y}) (column, row from the top) is not a finite number", path.display())]
+    NonFinite {
+        /// The file.
+        path: PathBuf,
+        /// Column.
+        x: usize,
+        /// Row, from the top.
+        y: usize,
+    },
+    /// Texels given in memory do not fit the stated size.
+    #[error("{found} values for {width} × {height} texels of {channels} channel(s)")]
+    TexelCount {
+        /// How many values were given.
+        found: usize,
+        /// Width.
+        width: usize,
+        /// Height.
+        height: usize,
+        /// Channels a texel.
+        channels: usize,
+    },
+}
+
+/// Channels a texel holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Channels {
+    /// Greyscale: one value.
+    Grey,
+    /// Linear RGB.
+    Rgb,
+}
+
+impl Channels {
+    /// Values a texel.
+    pub fn count(self) -> usize {
+        match self {
+            Channels::Grey => 1,
+            Channels::Rgb => 3,
+        }
+    }
+}
 
 /// Bytes of texels held by every buffer alive in the process (each once, however many
 /// bitmaps share it): what the memory estimate counts for textures ([`live_texel_bytes`]).
@@ -207,7 +284,7 @@ impl Texels {
                 self.count_read();
                 self.value(y * self.width + x)
             }
-            Channels::Rgb => super::luminance(self.texel(x, y)),
+            Channels::Rgb => crate::color::mitsuba_luminance(self.texel(x, y)),
         }
     }
 }
