@@ -88,6 +88,54 @@ fn roughness(props: &Props, name: &'static str, default: f32) -> Read<(f32, Opti
     }
 }
 
+/// The BSDF plugins of Mitsuba that caustic reads, in the order its messages list them.
+const BSDF_TYPES: &[&str] = &[
+    "diffuse",
+    "dielectric",
+    "thindielectric",
+    "roughdielectric",
+    "conductor",
+    "roughconductor",
+    "plastic",
+    "roughplastic",
+    "principled",
+    "principledthin",
+    "blendbsdf",
+    "mask",
+    "twosided",
+    "normalmap",
+    "bumpmap",
+];
+
+/// The BSDF plugins of Mitsuba that caustic does not read, each with the reason its message
+/// gives (rather than a mere "unknown type").
+const UNSUPPORTED_BSDFS: &[(&str, &str)] = &[
+    ("null", "caustic has no invisible surfaces"),
+    ("measured", "caustic has no measured materials"),
+    ("hair", "caustic has no hair"),
+    ("polarizer", "caustic does not trace polarisation"),
+    ("retarder", "caustic does not trace polarisation"),
+    ("pplastic", "caustic does not trace polarisation"),
+    ("circular", "caustic does not trace polarisation"),
+];
+
+/// Mitsuba refuses a rough dielectric or rough plastic whose interior and exterior indices of
+/// refraction are equal; the error points at the first of the parameters `at` that is given
+/// (or where `int_ior` is missing).
+fn check_iors_differ(props: &Props, int_ior: f32, ext_ior: f32, at: &[&'static str]) -> Read<()> {
+    if int_ior != ext_ior {
+        return Ok(());
+    }
+    let loc = at
+        .iter()
+        .find_map(|name| props.value(name))
+        .map_or_else(|| props.missing("float", "int_ior"), |p| p.loc());
+    Err(loc.problem(format!(
+        "the interior and exterior indices of refraction must differ (both {int_ior}), as \
+         Mitsuba requires"
+    )))
+}
+
 impl Reader {
     /// A reflectance-like colour parameter (a constant in [0, 1] or a texture).
     fn reflectance(&mut self, props: &Props, name: &'static str, default: f32) -> Read<ColorValue> {
@@ -271,37 +319,11 @@ impl Reader {
         result
     }
 
+    /// The material a `<bsdf>` element describes, once [`Self::bsdf_material`] has guarded
+    /// against `<ref>` cycles: its plugin type picks the reader of its parameters, and every
+    /// parameter left unread is an error.
     fn bsdf_material_inner(&mut self, el: El) -> Read<Material> {
-        let kind = plugin_type(
-            &el,
-            "bsdf",
-            &[
-                "diffuse",
-                "dielectric",
-                "thindielectric",
-                "roughdielectric",
-                "conductor",
-                "roughconductor",
-                "plastic",
-                "roughplastic",
-                "principled",
-                "principledthin",
-                "blendbsdf",
-                "mask",
-                "twosided",
-                "normalmap",
-                "bumpmap",
-            ],
-            &[
-                ("null", "caustic has no invisible surfaces"),
-                ("measured", "caustic has no measured materials"),
-                ("hair", "caustic has no hair"),
-                ("polarizer", "caustic does not trace polarisation"),
-                ("retarder", "caustic does not trace polarisation"),
-                ("pplastic", "caustic does not trace polarisation"),
-                ("circular", "caustic does not trace polarisation"),
-            ],
-        )?;
+        let kind = plugin_type(&el, "bsdf", BSDF_TYPES, UNSUPPORTED_BSDFS)?;
         let nested: &[&str] = match kind {
             "twosided" | "blendbsdf" | "mask" | "normalmap" => &["bsdf"],
             // Mitsuba's bump map takes its height field as a nested texture of any name.
@@ -314,166 +336,162 @@ impl Reader {
                 reflectance: self.reflectance(&props, "reflectance", 0.5)?,
                 two_sided: false,
             }),
-            "dielectric" => {
-                let int_ior = ior(&props, "int_ior", "bk7")?;
-                let ext_ior = ior(&props, "ext_ior", "air")?;
-                Material::Dielectric(Dielectric {
-                    int_ior,
-                    ext_ior,
-                    absorption: Rgb::ZERO,
-                    specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
-                    specular_transmittance: self.reflectance(
-                        &props,
-                        "specular_transmittance",
-                        1.0,
-                    )?,
-                })
-            }
+            "dielectric" => self.dielectric(&props)?,
             "thindielectric" => Material::ThinDielectric(ThinDielectric {
                 eta: ior(&props, "int_ior", "bk7")? / ior(&props, "ext_ior", "air")?,
                 specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
                 specular_transmittance: self.reflectance(&props, "specular_transmittance", 1.0)?,
             }),
-            "roughdielectric" => {
-                let (int_ior, _) = ior_given(&props, "int_ior", "bk7")?;
-                let (ext_ior, _) = ior_given(&props, "ext_ior", "air")?;
-                if int_ior == ext_ior {
-                    let loc = props
-                        .value("int_ior")
-                        .or(props.value("ext_ior"))
-                        .map_or_else(|| props.missing("float", "int_ior"), |p| p.loc());
-                    return Err(loc.problem(format!(
-                        "the interior and exterior indices of refraction must differ (both \
-                         {int_ior}), as Mitsuba requires"
-                    )));
-                }
-                Material::RoughDielectric(RoughDielectric {
-                    distribution: self.distribution(&props, false)?,
-                    eta: int_ior / ext_ior,
-                    specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
-                    specular_transmittance: self.reflectance(
-                        &props,
-                        "specular_transmittance",
-                        1.0,
-                    )?,
-                    absorption: Rgb::ZERO,
-                })
-            }
+            "roughdielectric" => self.rough_dielectric(&props)?,
             "conductor" => Material::Conductor(Conductor {
                 complex_ior: self.complex_ior(&props)?,
                 reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
                 two_sided: false,
             }),
-            "roughconductor" => {
-                let (eta, k) = self
-                    .complex_ior(&props)?
-                    .unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
-                Material::RoughConductor(RoughConductor {
-                    distribution: self.distribution(&props, false)?,
-                    eta,
-                    k,
-                    specular_reflectance: self.reflectance(&props, "specular_reflectance", 1.0)?,
-                })
-            }
-            "plastic" | "roughplastic" => {
-                let int_ior = ior(&props, "int_ior", "polypropylene")?;
-                let ext_ior = ior(&props, "ext_ior", "air")?;
-                let diffuse = self.reflectance(&props, "diffuse_reflectance", 0.5)?;
-                let specular = self.reflectance(&props, "specular_reflectance", 1.0)?;
-                let nonlinear = props.boolean("nonlinear")?.is_some_and(|(b, _)| b);
-                if kind == "plastic" {
-                    Material::Plastic(Plastic::new(
-                        diffuse,
-                        specular,
-                        int_ior / ext_ior,
-                        nonlinear,
-                    ))
-                } else {
-                    if int_ior == ext_ior {
-                        return Err(props
-                            .value("int_ior")
-                            .map_or_else(|| props.missing("float", "int_ior"), |p| p.loc())
-                            .problem(format!(
-                                "the interior and exterior indices of refraction must differ \
-                                 (both {int_ior}), as Mitsuba requires"
-                            )));
-                    }
-                    let d = self.distribution(&props, true)?;
-                    let constant = |a: &ScalarValue| match a {
-                        Textured::Constant(v) => *v,
-                        Textured::Texture(_) => unreachable!("rough plastic roughness is a number"),
-                    };
-                    let distribution = Microfacet {
-                        sample_visible: d.sample_visible,
-                        ..Microfacet::new(d.kind, constant(&d.alpha_u), constant(&d.alpha_v))
-                    };
-                    Material::RoughPlastic(Box::new(RoughPlastic::new(
-                        distribution,
-                        diffuse,
-                        specular,
-                        int_ior / ext_ior,
-                        nonlinear,
-                    )))
-                }
-            }
+            "roughconductor" => self.rough_conductor(&props)?,
+            "plastic" | "roughplastic" => self.plastic(kind == "roughplastic", &props)?,
             "principled" => Material::Principled(Box::new(self.principled(&props)?)),
             "principledthin" => Material::PrincipledThin(Box::new(self.principled_thin(&props)?)),
-            "blendbsdf" => {
-                let weight = match self.scalar_value(&props, "weight", 0.5)? {
-                    (Textured::Constant(w), Some(loc)) => {
-                        check(w, &loc, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?.into()
-                    }
-                    (w @ Textured::Texture(_), _) => w,
-                    (_, None) => {
-                        return Err(props.missing("float", "weight").problem(
-                            "a \"blendbsdf\" needs its `weight` (the share of the second \
-                             <bsdf>, in [0, 1]), as in Mitsuba",
-                        ));
-                    }
-                };
-                let [first, second] = match props.nested.as_slice() {
-                    [a, b] => [*a, *b],
-                    [_, _, third, ..] => {
-                        return Err(third
-                            .site
-                            .problem("a \"blendbsdf\" blends two <bsdf>s; this is a third"));
-                    }
-                    _ => {
-                        return Err(el.problem("a \"blendbsdf\" needs the two <bsdf>s it blends"));
-                    }
-                };
-                Material::Blend(Box::new(Blend {
-                    weight,
-                    first: self.nested_material(first)?,
-                    second: self.nested_material(second)?,
-                }))
-            }
-            "mask" => {
-                let opacity = match self.scalar_value(&props, "opacity", 0.5)? {
-                    (Textured::Constant(o), Some(loc)) => {
-                        check(o, &loc, |o| (0.0..=1.0).contains(&o), "in [0, 1]")?.into()
-                    }
-                    (o, _) => o,
-                };
-                let inner = match props.nested.as_slice() {
-                    [one] => *one,
-                    [_, second, ..] => {
-                        return Err(second
-                            .site
-                            .problem("a \"mask\" holds one <bsdf>; this is a second"));
-                    }
-                    [] => return Err(el.problem("a \"mask\" needs the <bsdf> it masks")),
-                };
-                Material::Mask(Box::new(Mask {
-                    opacity,
-                    material: self.nested_material(inner)?,
-                }))
-            }
+            "blendbsdf" => self.blend(&el, &props)?,
+            "mask" => self.mask(&el, &props)?,
             "normalmap" | "bumpmap" => self.perturbed(kind, &el, &props)?,
             _ => self.two_sided(&el, &props)?,
         };
         props.finish()?;
         Ok(material)
+    }
+
+    /// Mitsuba's smooth `dielectric`; caustic's absorption inside it is Mitsuba's none.
+    fn dielectric(&mut self, props: &Props) -> Read<Material> {
+        let int_ior = ior(props, "int_ior", "bk7")?;
+        let ext_ior = ior(props, "ext_ior", "air")?;
+        Ok(Material::Dielectric(Dielectric {
+            int_ior,
+            ext_ior,
+            absorption: Rgb::ZERO,
+            specular_reflectance: self.reflectance(props, "specular_reflectance", 1.0)?,
+            specular_transmittance: self.reflectance(props, "specular_transmittance", 1.0)?,
+        }))
+    }
+
+    /// Mitsuba's `roughdielectric`, whose two indices of refraction must differ.
+    fn rough_dielectric(&mut self, props: &Props) -> Read<Material> {
+        let (int_ior, _) = ior_given(props, "int_ior", "bk7")?;
+        let (ext_ior, _) = ior_given(props, "ext_ior", "air")?;
+        check_iors_differ(props, int_ior, ext_ior, &["int_ior", "ext_ior"])?;
+        Ok(Material::RoughDielectric(RoughDielectric {
+            distribution: self.distribution(props, false)?,
+            eta: int_ior / ext_ior,
+            specular_reflectance: self.reflectance(props, "specular_reflectance", 1.0)?,
+            specular_transmittance: self.reflectance(props, "specular_transmittance", 1.0)?,
+            absorption: Rgb::ZERO,
+        }))
+    }
+
+    /// Mitsuba's `roughconductor`; with no `material`, `eta` or `k` it takes Mitsuba's
+    /// defaults η = 0, k = 1 (reflectance 1 at every angle), as the smooth one does.
+    fn rough_conductor(&mut self, props: &Props) -> Read<Material> {
+        let (eta, k) = self
+            .complex_ior(props)?
+            .unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
+        Ok(Material::RoughConductor(RoughConductor {
+            distribution: self.distribution(props, false)?,
+            eta,
+            k,
+            specular_reflectance: self.reflectance(props, "specular_reflectance", 1.0)?,
+        }))
+    }
+
+    /// Mitsuba's `plastic` and (`rough`) `roughplastic`, which share their parameters; the
+    /// rough one adds an isotropic distribution whose roughness is a number, not a texture,
+    /// and needs two different indices of refraction.
+    fn plastic(&mut self, rough: bool, props: &Props) -> Read<Material> {
+        let int_ior = ior(props, "int_ior", "polypropylene")?;
+        let ext_ior = ior(props, "ext_ior", "air")?;
+        let diffuse = self.reflectance(props, "diffuse_reflectance", 0.5)?;
+        let specular = self.reflectance(props, "specular_reflectance", 1.0)?;
+        let nonlinear = props.boolean("nonlinear")?.is_some_and(|(b, _)| b);
+        if !rough {
+            return Ok(Material::Plastic(Plastic::new(
+                diffuse,
+                specular,
+                int_ior / ext_ior,
+                nonlinear,
+            )));
+        }
+        check_iors_differ(props, int_ior, ext_ior, &["int_ior"])?;
+        let d = self.distribution(props, true)?;
+        let constant = |a: &ScalarValue| match a {
+            Textured::Constant(v) => *v,
+            Textured::Texture(_) => unreachable!("rough plastic roughness is a number"),
+        };
+        let distribution = Microfacet {
+            sample_visible: d.sample_visible,
+            ..Microfacet::new(d.kind, constant(&d.alpha_u), constant(&d.alpha_v))
+        };
+        Ok(Material::RoughPlastic(Box::new(RoughPlastic::new(
+            distribution,
+            diffuse,
+            specular,
+            int_ior / ext_ior,
+            nonlinear,
+        ))))
+    }
+
+    /// Mitsuba's `blendbsdf`: exactly two nested `<bsdf>`s and the `weight` of the second,
+    /// which (unlike Mitsuba's other parameters) has no default.
+    fn blend(&mut self, el: &El, props: &Props) -> Read<Material> {
+        let weight = match self.scalar_value(props, "weight", 0.5)? {
+            (Textured::Constant(w), Some(loc)) => {
+                check(w, &loc, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?.into()
+            }
+            (w @ Textured::Texture(_), _) => w,
+            (_, None) => {
+                return Err(props.missing("float", "weight").problem(
+                    "a \"blendbsdf\" needs its `weight` (the share of the second \
+                     <bsdf>, in [0, 1]), as in Mitsuba",
+                ));
+            }
+        };
+        let [first, second] = match props.nested.as_slice() {
+            [a, b] => [*a, *b],
+            [_, _, third, ..] => {
+                return Err(third
+                    .site
+                    .problem("a \"blendbsdf\" blends two <bsdf>s; this is a third"));
+            }
+            _ => {
+                return Err(el.problem("a \"blendbsdf\" needs the two <bsdf>s it blends"));
+            }
+        };
+        Ok(Material::Blend(Box::new(Blend {
+            weight,
+            first: self.nested_material(first)?,
+            second: self.nested_material(second)?,
+        })))
+    }
+
+    /// Mitsuba's `mask`: one nested `<bsdf>` and its `opacity` (default 0.5).
+    fn mask(&mut self, el: &El, props: &Props) -> Read<Material> {
+        let opacity = match self.scalar_value(props, "opacity", 0.5)? {
+            (Textured::Constant(o), Some(loc)) => {
+                check(o, &loc, |o| (0.0..=1.0).contains(&o), "in [0, 1]")?.into()
+            }
+            (o, _) => o,
+        };
+        let inner = match props.nested.as_slice() {
+            [one] => *one,
+            [_, second, ..] => {
+                return Err(second
+                    .site
+                    .problem("a \"mask\" holds one <bsdf>; this is a second"));
+            }
+            [] => return Err(el.problem("a \"mask\" needs the <bsdf> it masks")),
+        };
+        Ok(Material::Mask(Box::new(Mask {
+            opacity,
+            material: self.nested_material(inner)?,
+        })))
     }
 
     /// Mitsuba's `normalmap` (an RGB texture named `normalmap`) and `bumpmap` (one nested
