@@ -1,7 +1,7 @@
 //! `<shape>`: Mitsuba's shapes placed as caustic's, with their BSDF and area emitter.
 
 use super::transform::uniform_scale;
-use super::xml::{El, Loc, Props, Read};
+use super::xml::{El, Loc, Nested, Props, Read};
 use super::{Reader, at_most_one, check, plugin_type, resolve_file};
 use crate::geometry::shape::mesh::angle_weighted_normals;
 use crate::geometry::shape::{
@@ -145,60 +145,17 @@ impl Reader {
         let props = Props::read(el, &["bsdf", "emitter"])?;
         let bsdf = at_most_one(&props, "bsdf", "a shape has one BSDF")?;
         let emitter = at_most_one(&props, "emitter", "a shape has one area emitter")?;
-
-        let (to_world, to_world_loc) = match props.transform("to_world")? {
-            Some((m, loc)) => (m, loc),
-            None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
-        };
-        let flip = match props.boolean("flip_normals")? {
-            Some((true, loc)) => Some(loc),
-            _ => None,
-        };
-        let closed_flip = |flip: &Option<Loc>, what: &str| -> Read<()> {
-            match flip {
-                Some(loc) => Err(loc.problem(format!(
-                    "`flip_normals` is not supported on a {what}: caustic's closed shapes have \
-                     outward normals (it is supported on rectangles, disks and meshes)"
-                ))),
-                None => Ok(()),
-            }
-        };
-        let placed = |m: Affine3A| -> Read<Transform> {
-            Transform::from_affine(m).ok_or_else(|| {
-                to_world_loc.problem("makes the shape degenerate: the transform is not invertible")
-            })
-        };
-
+        let place = Placement::read(&props)?;
         let shape = match kind {
-            "sphere" => {
-                closed_flip(&flip, "sphere")?;
-                let center = props.point("center")?.map_or(Vec3::ZERO, |(c, _)| c);
-                let radius = match props.float("radius")? {
-                    None => 1.0,
-                    Some((r, loc)) => check(r, &loc, |r| r > 0.0, "greater than 0")?,
-                };
-                // Mitsuba's sphere: to_world · translate(center) · scale(radius).
-                let m = to_world
-                    * Affine3A::from_translation(center.into())
-                    * Affine3A::from_scale(glam::Vec3::splat(radius));
-                let Some(scale) = uniform_scale(&m.matrix3) else {
-                    return Err(to_world_loc.problem(
-                        "a sphere's `to_world` must be a rotation, translation and uniform scale: \
-                         caustic's spheres cannot be stretched into ellipsoids",
-                    ));
-                };
-                // The turn (and mirror) places the sphere's texture coordinates.
-                let sphere = Sphere::new(Vec3::from(m.translation), scale);
-                Shape::Sphere(sphere.with_rotation(m.matrix3 * scale.recip()))
-            }
+            "sphere" => sphere(&props, &place)?,
             "rectangle" | "disk" => {
                 // Flipping the normal of a flat shape is a mirror through its plane.
-                let m = if flip.is_some() {
-                    to_world * Affine3A::from_scale(glam::Vec3::new(1.0, 1.0, -1.0))
+                let m = if place.flip.is_some() {
+                    place.to_world * Affine3A::from_scale(glam::Vec3::new(1.0, 1.0, -1.0))
                 } else {
-                    to_world
+                    place.to_world
                 };
-                let t = placed(m)?;
+                let t = place.placed(m)?;
                 if kind == "rectangle" {
                     Shape::Rectangle(Rectangle::new(t))
                 } else {
@@ -206,69 +163,15 @@ impl Reader {
                 }
             }
             "cube" => {
-                closed_flip(&flip, "cube")?;
+                place.closed("cube")?;
                 // Mitsuba's cube is [-1, 1]³, ours [-0.5, 0.5]³.
-                Shape::Cuboid(Cuboid::new(placed(
-                    to_world * Affine3A::from_scale(glam::Vec3::splat(2.0)),
+                Shape::Cuboid(Cuboid::new(place.placed(
+                    place.to_world * Affine3A::from_scale(glam::Vec3::splat(2.0)),
                 )?))
             }
-            "cylinder" => {
-                closed_flip(&flip, "cylinder")?;
-                let p0 = props.point("p0")?.map_or(Vec3::ZERO, |(p, _)| p);
-                let (p1, p1_loc) = match props.point("p1")? {
-                    Some((p, loc)) => (p, loc),
-                    None => (Vec3::Z, props.missing("point", "p1")),
-                };
-                let radius = match props.float("radius")? {
-                    None => 1.0,
-                    Some((r, loc)) => check(r, &loc, |r| r > 0.0, "greater than 0")?,
-                };
-                let axis = p1 - p0;
-                let length = axis.length();
-                if length <= 0.0 || !length.is_finite() {
-                    return Err(p1_loc.problem("the cylinder's `p1` must differ from its `p0`"));
-                }
-                Shape::Cylinder(Cylinder::open(placed(
-                    to_world * cylinder_frame(p0, axis / length, radius, length),
-                )?))
-            }
-            _ => {
-                let (name, loc) = props.string("filename")?.ok_or_else(|| {
-                    props
-                        .missing("string", "filename")
-                        .problem(format!("a \"{kind}\" shape needs a `filename`"))
-                })?;
-                let face_normals = props.boolean("face_normals")?.is_some_and(|(b, _)| b);
-                let mut obj = crate::io::mesh::ObjOptions::default();
-                if kind == "obj" {
-                    if let Some((flip, _)) = props.boolean("flip_tex_coords")? {
-                        obj.flip_tex_coords = flip;
-                    }
-                }
-                let shape_index = if kind == "serialized" {
-                    match props.integer("shape_index")? {
-                        None => 0,
-                        Some((i, iloc)) => u32::try_from(i).map_err(|_| {
-                            iloc.problem(format!("`shape_index` must be at least 0, found {i}"))
-                        })?,
-                    }
-                } else {
-                    0
-                };
-                let path = resolve_file(&el, name, &loc)?;
-                let t = placed(to_world)?;
-                let loaded = match kind {
-                    "obj" => crate::io::mesh::load_obj_with(&path, &t, &obj),
-                    "ply" => crate::io::mesh::load_ply(&path, &t),
-                    _ => load_serialized(&path, shape_index, &t),
-                };
-                let mesh = loaded.map_err(|e| loc.problem(format!("cannot load the mesh: {e}")))?;
-                let mesh = remade(&mesh, face_normals, flip.is_some())
-                    .map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;
-                Shape::Mesh(mesh)
-            }
+            "cylinder" => cylinder(&props, &place)?,
+            _ => mesh_shape(&el, kind, &props, &place)?,
         };
-
         let material = match bsdf {
             Some(n) => self.bsdf(n.obj)?,
             None => self.default_material(),
@@ -281,30 +184,170 @@ impl Reader {
             ));
         }
         if let Some(e) = emitter {
-            // Mitsuba's Cornell boxes define the light's emitter at the top level and refer to
-            // it from the luminaire; an area emitter belongs to one shape, so a second shape
-            // naming it (nested in one, referred to by another, or referred to twice) is an
-            // error, as in Mitsuba.
-            if let Some(first) = self.area_users.get(&e.obj.id()) {
-                return Err(e.site.problem(format!(
-                    "this area emitter already belongs to the shape at {}: an area emitter \
-                     lights one shape, so nest one <emitter type=\"area\"> in each shape that \
-                     emits",
-                    e.site.doc.place(first.file, first.offset, e.site.file())
-                )));
-            }
-            self.area_users.insert(e.obj.id(), e.site.loc());
-            let radiance = self.area_emitter(e.obj)?;
-            if object.shape.area().is_none() {
-                return Err(e
-                    .obj
-                    .problem(format!("caustic cannot sample a {kind} as an area light")));
-            }
-            object.emission = Some(radiance);
+            self.attach_emitter(&mut object, e, kind)?;
         }
         props.finish()?;
         Ok(object)
     }
+
+    /// Gives `object` (a shape of type `kind`) the radiance of its area emitter `e`.
+    /// Mitsuba's Cornell boxes define the light's emitter at the top level and refer to it from
+    /// the luminaire; an area emitter belongs to one shape, so a second shape naming it (nested
+    /// in one, referred to by another, or referred to twice) is an error, as in Mitsuba.
+    fn attach_emitter(&mut self, object: &mut Object, e: Nested, kind: &str) -> Read<()> {
+        if let Some(first) = self.area_users.get(&e.obj.id()) {
+            return Err(e.site.problem(format!(
+                "this area emitter already belongs to the shape at {}: an area emitter \
+                 lights one shape, so nest one <emitter type=\"area\"> in each shape that \
+                 emits",
+                e.site.doc.place(first.file, first.offset, e.site.file())
+            )));
+        }
+        self.area_users.insert(e.obj.id(), e.site.loc());
+        let radiance = self.area_emitter(e.obj)?;
+        if object.shape.area().is_none() {
+            return Err(e
+                .obj
+                .problem(format!("caustic cannot sample a {kind} as an area light")));
+        }
+        object.emission = Some(radiance);
+        Ok(())
+    }
+}
+
+/// Where a shape is placed: its `to_world` (and where it is given, or would be, for the
+/// messages), and where `flip_normals` is set, which each kind of shape takes in its own way.
+struct Placement {
+    to_world: Affine3A,
+    loc: Loc,
+    flip: Option<Loc>,
+}
+
+impl Placement {
+    /// The placement of the shape whose properties are `props`.
+    fn read(props: &Props) -> Read<Self> {
+        let (to_world, loc) = match props.transform("to_world")? {
+            Some((m, loc)) => (m, loc),
+            None => (Affine3A::IDENTITY, props.missing("transform", "to_world")),
+        };
+        let flip = match props.boolean("flip_normals")? {
+            Some((true, loc)) => Some(loc),
+            _ => None,
+        };
+        Ok(Self {
+            to_world,
+            loc,
+            flip,
+        })
+    }
+
+    /// `m` (the `to_world` composed with the shape's own frame) as a transform: a degenerate
+    /// one is an error at the `to_world`, since the shape's own frame cannot be.
+    fn placed(&self, m: Affine3A) -> Read<Transform> {
+        Transform::from_affine(m).ok_or_else(|| {
+            self.loc
+                .problem("makes the shape degenerate: the transform is not invertible")
+        })
+    }
+
+    /// Refuses `flip_normals` on a closed shape (a `what`), whose normals caustic keeps
+    /// pointing outward.
+    fn closed(&self, what: &str) -> Read<()> {
+        match &self.flip {
+            Some(loc) => Err(loc.problem(format!(
+                "`flip_normals` is not supported on a {what}: caustic's closed shapes have \
+                 outward normals (it is supported on rectangles, disks and meshes)"
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A shape's `radius`: 1 unless given, and then greater than 0.
+fn radius(props: &Props) -> Read<f32> {
+    match props.float("radius")? {
+        None => Ok(1.0),
+        Some((r, loc)) => check(r, &loc, |r| r > 0.0, "greater than 0"),
+    }
+}
+
+/// Mitsuba's `sphere`, of `center` and `radius` under a `to_world` that may not stretch it.
+fn sphere(props: &Props, place: &Placement) -> Read<Shape> {
+    place.closed("sphere")?;
+    let center = props.point("center")?.map_or(Vec3::ZERO, |(c, _)| c);
+    let radius = radius(props)?;
+    // Mitsuba's sphere: to_world · translate(center) · scale(radius).
+    let m = place.to_world
+        * Affine3A::from_translation(center.into())
+        * Affine3A::from_scale(glam::Vec3::splat(radius));
+    let Some(scale) = uniform_scale(&m.matrix3) else {
+        return Err(place.loc.problem(
+            "a sphere's `to_world` must be a rotation, translation and uniform scale: \
+             caustic's spheres cannot be stretched into ellipsoids",
+        ));
+    };
+    // The turn (and mirror) places the sphere's texture coordinates.
+    let sphere = Sphere::new(Vec3::from(m.translation), scale);
+    Ok(Shape::Sphere(
+        sphere.with_rotation(m.matrix3 * scale.recip()),
+    ))
+}
+
+/// Mitsuba's open `cylinder` from `p0` to `p1` of `radius`.
+fn cylinder(props: &Props, place: &Placement) -> Read<Shape> {
+    place.closed("cylinder")?;
+    let p0 = props.point("p0")?.map_or(Vec3::ZERO, |(p, _)| p);
+    let (p1, p1_loc) = match props.point("p1")? {
+        Some((p, loc)) => (p, loc),
+        None => (Vec3::Z, props.missing("point", "p1")),
+    };
+    let radius = radius(props)?;
+    let axis = p1 - p0;
+    let length = axis.length();
+    if length <= 0.0 || !length.is_finite() {
+        return Err(p1_loc.problem("the cylinder's `p1` must differ from its `p0`"));
+    }
+    Ok(Shape::Cylinder(Cylinder::open(place.placed(
+        place.to_world * cylinder_frame(p0, axis / length, radius, length),
+    )?)))
+}
+
+/// A mesh of type `kind` (`obj`, `ply` or `serialized`) loaded from its `filename`, placed,
+/// with its normals as Mitsuba shades them ([`remade`]).
+fn mesh_shape(el: &El, kind: &str, props: &Props, place: &Placement) -> Read<Shape> {
+    let (name, loc) = props.string("filename")?.ok_or_else(|| {
+        props
+            .missing("string", "filename")
+            .problem(format!("a \"{kind}\" shape needs a `filename`"))
+    })?;
+    let face_normals = props.boolean("face_normals")?.is_some_and(|(b, _)| b);
+    let mut obj = crate::io::mesh::ObjOptions::default();
+    if kind == "obj" {
+        if let Some((flip, _)) = props.boolean("flip_tex_coords")? {
+            obj.flip_tex_coords = flip;
+        }
+    }
+    let shape_index = if kind == "serialized" {
+        match props.integer("shape_index")? {
+            None => 0,
+            Some((i, iloc)) => u32::try_from(i).map_err(|_| {
+                iloc.problem(format!("`shape_index` must be at least 0, found {i}"))
+            })?,
+        }
+    } else {
+        0
+    };
+    let path = resolve_file(el, name, &loc)?;
+    let t = place.placed(place.to_world)?;
+    let loaded = match kind {
+        "obj" => crate::io::mesh::load_obj_with(&path, &t, &obj),
+        "ply" => crate::io::mesh::load_ply(&path, &t),
+        _ => load_serialized(&path, shape_index, &t),
+    };
+    let mesh = loaded.map_err(|e| loc.problem(format!("cannot load the mesh: {e}")))?;
+    let mesh = remade(&mesh, face_normals, place.flip.is_some())
+        .map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;
+    Ok(Shape::Mesh(mesh))
 }
 
 /// `mesh` with its normals as Mitsuba shades it: without vertex normals for `face_normals`
