@@ -206,6 +206,94 @@ const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
     ("twosided", MaterialKind::TwoSided),
 ];
 
+impl MaterialKind {
+    /// The fields a material of this kind may have.
+    fn schema(self) -> &'static Schema {
+        match self {
+            MaterialKind::Classic => &MATERIAL,
+            MaterialKind::Diffuse => &DIFFUSE,
+            MaterialKind::Dielectric => &DIELECTRIC,
+            MaterialKind::ThinDielectric => &THIN_DIELECTRIC,
+            MaterialKind::RoughDielectric => &ROUGH_DIELECTRIC,
+            MaterialKind::Conductor => &CONDUCTOR,
+            MaterialKind::RoughConductor => &ROUGH_CONDUCTOR,
+            MaterialKind::Plastic => &PLASTIC,
+            MaterialKind::RoughPlastic => &ROUGH_PLASTIC,
+            MaterialKind::Principled => &PRINCIPLED,
+            MaterialKind::PrincipledThin => &PRINCIPLED_THIN,
+            MaterialKind::Blend => &BLEND,
+            MaterialKind::Mask => &MASK,
+            MaterialKind::TwoSided => &TWO_SIDED,
+        }
+    }
+}
+
+/// A material of a `kind` that names no other material (all but blend, mask and twosided),
+/// read from its table `t`; it needs none of the others, so it is read on its own.
+fn plain_material(kind: MaterialKind, t: &Table) -> Read<Material> {
+    Ok(match kind {
+        MaterialKind::Classic => read_classic_material(t)?,
+        MaterialKind::Diffuse => Material::Diffuse(Diffuse {
+            reflectance: albedo(t, "reflectance", [0.5; 3])?,
+            two_sided: t.boolean("two_sided", false)?,
+        }),
+        MaterialKind::Conductor => Material::Conductor(Conductor {
+            reflectance: albedo(t, "reflectance", [1.0; 3])?,
+            complex_ior: complex_ior(t)?,
+            two_sided: t.boolean("two_sided", false)?,
+        }),
+        MaterialKind::RoughConductor => {
+            let (eta, k) = complex_ior(t)?.unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
+            Material::RoughConductor(RoughConductor {
+                distribution: distribution(t, false)?.into(),
+                eta,
+                k,
+                specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
+            })
+        }
+        MaterialKind::Dielectric => Material::Dielectric(Dielectric {
+            int_ior: ior(t, "int_ior", 1.5)?,
+            ext_ior: ior(t, "ext_ior", 1.0)?,
+            absorption: t.color("absorption", [0.0; 3])?,
+            specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
+            specular_transmittance: albedo(t, "specular_transmittance", [1.0; 3])?,
+        }),
+        MaterialKind::ThinDielectric => Material::ThinDielectric(ThinDielectric {
+            eta: ior(t, "int_ior", 1.5)? / ior(t, "ext_ior", 1.0)?,
+            specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
+            specular_transmittance: albedo(t, "specular_transmittance", [1.0; 3])?,
+        }),
+        MaterialKind::RoughDielectric => {
+            let eta = relative_ior(t, 1.5)?;
+            Material::RoughDielectric(RoughDielectric {
+                distribution: distribution(t, false)?.into(),
+                eta,
+                specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
+                specular_transmittance: albedo(t, "specular_transmittance", [1.0; 3])?,
+                absorption: t.color("absorption", [0.0; 3])?,
+            })
+        }
+        MaterialKind::Plastic => Material::Plastic(Plastic::new(
+            albedo(t, "diffuse_reflectance", [0.5; 3])?,
+            albedo(t, "specular_reflectance", [1.0; 3])?,
+            ior(t, "int_ior", 1.49)? / ior(t, "ext_ior", 1.0)?,
+            t.boolean("nonlinear", false)?,
+        )),
+        MaterialKind::RoughPlastic => Material::RoughPlastic(Box::new(RoughPlastic::new(
+            distribution(t, true)?,
+            albedo(t, "diffuse_reflectance", [0.5; 3])?,
+            albedo(t, "specular_reflectance", [1.0; 3])?,
+            relative_ior(t, 1.49)?,
+            t.boolean("nonlinear", false)?,
+        ))),
+        MaterialKind::Principled => Material::Principled(Box::new(principled(t)?)),
+        MaterialKind::PrincipledThin => Material::PrincipledThin(Box::new(principled_thin(t)?)),
+        MaterialKind::Blend | MaterialKind::Mask | MaterialKind::TwoSided => {
+            unreachable!("{kind:?} names other materials: Materials::read reads it")
+        }
+    })
+}
+
 /// The materials, and the index of each by name.
 pub(super) fn read_materials<'a>(
     root: &Table<'a, '_>,
@@ -295,6 +383,8 @@ impl<'a, 'i> Materials<'a, 'i> {
         self.material(key)
     }
 
+    /// The material of the `[materials]` entry `value` at `path`: a classic one unless it
+    /// names a `type`, read as that type's schema.
     fn read(&mut self, value: &'a Value<'i>, path: String) -> Read<Material> {
         let kind = match value.get_ref() {
             DeValue::Table(entries) if entries.get("type").is_some() => {
@@ -302,150 +392,77 @@ impl<'a, 'i> Materials<'a, 'i> {
             }
             _ => MaterialKind::Classic,
         };
-        Ok(match kind {
-            MaterialKind::Classic => read_classic_material(&Table::new(value, path, &MATERIAL)?)?,
-            MaterialKind::Diffuse => {
-                let t = Table::new(value, path, &DIFFUSE)?;
-                Material::Diffuse(Diffuse {
-                    reflectance: albedo(&t, "reflectance", [0.5; 3])?,
-                    two_sided: t.boolean("two_sided", false)?,
-                })
+        let t = Table::new(value, path, kind.schema())?;
+        match kind {
+            MaterialKind::Blend => self.blend(&t),
+            MaterialKind::Mask => self.mask(&t),
+            MaterialKind::TwoSided => self.two_sided(&t),
+            _ => plain_material(kind, &t),
+        }
+    }
+
+    /// A `blendbsdf`: the `weight` of the second of the two materials it names in `bsdfs`.
+    fn blend(&mut self, t: &Table<'a, 'i>) -> Read<Material> {
+        let weight = t
+            .number("weight", None)?
+            .check(|w| (0.0..=1.0).contains(&w), "between 0 and 1")?;
+        let names = self.names(t, "bsdfs", 2..=2)?;
+        Ok(Material::Blend(Box::new(Blend {
+            weight: weight.into(),
+            first: self.named(names[0].0, &names[0].1)?,
+            second: self.named(names[1].0, &names[1].1)?,
+        })))
+    }
+
+    /// A `mask`: the material named by `bsdf` under an `opacity` (default 0.5).
+    fn mask(&mut self, t: &Table<'a, 'i>) -> Read<Material> {
+        let opacity = t
+            .number("opacity", Some(0.5))?
+            .check(|o| (0.0..=1.0).contains(&o), "between 0 and 1")?;
+        let Some(name) = t.text("bsdf")? else {
+            return Err(t.missing("bsdf", "the name of the material it masks"));
+        };
+        Ok(Material::Mask(Box::new(Mask {
+            opacity: opacity.into(),
+            material: self.named(name.value, &name.at)?,
+        })))
+    }
+
+    /// A `twosided`: one material (`bsdf`) on both sides or two (`bsdfs`, front and back),
+    /// each reflecting only, since a transmitting one already has two sides.
+    fn two_sided(&mut self, t: &Table<'a, 'i>) -> Read<Material> {
+        let names = match (t.text("bsdf")?, t.has("bsdfs")) {
+            (Some(one), false) => vec![(one.value, one.at)],
+            (None, true) => self.names(t, "bsdfs", 1..=2)?,
+            (Some(_), true) => {
+                return Err(t.at("bsdfs").problem(
+                    "give either `bsdf` (one material for both sides) or `bsdfs` \
+                     (front and back), not both",
+                ));
             }
-            MaterialKind::Conductor => {
-                let t = Table::new(value, path, &CONDUCTOR)?;
-                Material::Conductor(Conductor {
-                    reflectance: albedo(&t, "reflectance", [1.0; 3])?,
-                    complex_ior: complex_ior(&t)?,
-                    two_sided: t.boolean("two_sided", false)?,
-                })
+            (None, false) => {
+                return Err(t.missing(
+                    "bsdf",
+                    "the name of the material for both sides (or `bsdfs`, front and back)",
+                ));
             }
-            MaterialKind::RoughConductor => {
-                let t = Table::new(value, path, &ROUGH_CONDUCTOR)?;
-                let (eta, k) = complex_ior(&t)?.unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
-                Material::RoughConductor(RoughConductor {
-                    distribution: distribution(&t, false)?.into(),
-                    eta,
-                    k,
-                    specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
-                })
+        };
+        let mut sides = Vec::new();
+        for (name, at) in &names {
+            let m = self.named(name, at)?;
+            if m.is_transmissive() {
+                return Err(at.problem(format!(
+                    "material {name:?} transmits light, so it already has two sides: \
+                     a twosided material holds only reflecting ones"
+                )));
             }
-            MaterialKind::Dielectric => {
-                let t = Table::new(value, path, &DIELECTRIC)?;
-                Material::Dielectric(Dielectric {
-                    int_ior: ior(&t, "int_ior", 1.5)?,
-                    ext_ior: ior(&t, "ext_ior", 1.0)?,
-                    absorption: t.color("absorption", [0.0; 3])?,
-                    specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
-                    specular_transmittance: albedo(&t, "specular_transmittance", [1.0; 3])?,
-                })
-            }
-            MaterialKind::ThinDielectric => {
-                let t = Table::new(value, path, &THIN_DIELECTRIC)?;
-                Material::ThinDielectric(ThinDielectric {
-                    eta: ior(&t, "int_ior", 1.5)? / ior(&t, "ext_ior", 1.0)?,
-                    specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
-                    specular_transmittance: albedo(&t, "specular_transmittance", [1.0; 3])?,
-                })
-            }
-            MaterialKind::RoughDielectric => {
-                let t = Table::new(value, path, &ROUGH_DIELECTRIC)?;
-                let eta = relative_ior(&t, 1.5)?;
-                Material::RoughDielectric(RoughDielectric {
-                    distribution: distribution(&t, false)?.into(),
-                    eta,
-                    specular_reflectance: albedo(&t, "specular_reflectance", [1.0; 3])?,
-                    specular_transmittance: albedo(&t, "specular_transmittance", [1.0; 3])?,
-                    absorption: t.color("absorption", [0.0; 3])?,
-                })
-            }
-            MaterialKind::Plastic => {
-                let t = Table::new(value, path, &PLASTIC)?;
-                Material::Plastic(Plastic::new(
-                    albedo(&t, "diffuse_reflectance", [0.5; 3])?,
-                    albedo(&t, "specular_reflectance", [1.0; 3])?,
-                    ior(&t, "int_ior", 1.49)? / ior(&t, "ext_ior", 1.0)?,
-                    t.boolean("nonlinear", false)?,
-                ))
-            }
-            MaterialKind::RoughPlastic => {
-                let t = Table::new(value, path, &ROUGH_PLASTIC)?;
-                Material::RoughPlastic(Box::new(RoughPlastic::new(
-                    distribution(&t, true)?,
-                    albedo(&t, "diffuse_reflectance", [0.5; 3])?,
-                    albedo(&t, "specular_reflectance", [1.0; 3])?,
-                    relative_ior(&t, 1.49)?,
-                    t.boolean("nonlinear", false)?,
-                )))
-            }
-            MaterialKind::Principled => Material::Principled(Box::new(principled(&Table::new(
-                value,
-                path,
-                &PRINCIPLED,
-            )?)?)),
-            MaterialKind::PrincipledThin => Material::PrincipledThin(Box::new(principled_thin(
-                &Table::new(value, path, &PRINCIPLED_THIN)?,
-            )?)),
-            MaterialKind::Blend => {
-                let t = Table::new(value, path, &BLEND)?;
-                let weight = t
-                    .number("weight", None)?
-                    .check(|w| (0.0..=1.0).contains(&w), "between 0 and 1")?;
-                let names = self.names(&t, "bsdfs", 2..=2)?;
-                Material::Blend(Box::new(Blend {
-                    weight: weight.into(),
-                    first: self.named(names[0].0, &names[0].1)?,
-                    second: self.named(names[1].0, &names[1].1)?,
-                }))
-            }
-            MaterialKind::Mask => {
-                let t = Table::new(value, path, &MASK)?;
-                let opacity = t
-                    .number("opacity", Some(0.5))?
-                    .check(|o| (0.0..=1.0).contains(&o), "between 0 and 1")?;
-                let Some(name) = t.text("bsdf")? else {
-                    return Err(t.missing("bsdf", "the name of the material it masks"));
-                };
-                Material::Mask(Box::new(Mask {
-                    opacity: opacity.into(),
-                    material: self.named(name.value, &name.at)?,
-                }))
-            }
-            MaterialKind::TwoSided => {
-                let t = Table::new(value, path, &TWO_SIDED)?;
-                let names = match (t.text("bsdf")?, t.has("bsdfs")) {
-                    (Some(one), false) => vec![(one.value, one.at)],
-                    (None, true) => self.names(&t, "bsdfs", 1..=2)?,
-                    (Some(_), true) => {
-                        return Err(t.at("bsdfs").problem(
-                            "give either `bsdf` (one material for both sides) or `bsdfs` \
-                             (front and back), not both",
-                        ));
-                    }
-                    (None, false) => {
-                        return Err(t.missing(
-                            "bsdf",
-                            "the name of the material for both sides (or `bsdfs`, front and back)",
-                        ));
-                    }
-                };
-                let mut sides = Vec::new();
-                for (name, at) in &names {
-                    let m = self.named(name, at)?;
-                    if m.is_transmissive() {
-                        return Err(at.problem(format!(
-                            "material {name:?} transmits light, so it already has two sides: \
-                             a twosided material holds only reflecting ones"
-                        )));
-                    }
-                    sides.push(m);
-                }
-                let back = (sides.len() == 2).then(|| sides.pop()).flatten();
-                let front = sides.pop().expect("one name at least");
-                match back {
-                    Some(back) => Material::TwoSided(Box::new(TwoSided { front, back })),
-                    None => Material::TwoSided(Box::new(TwoSided::both(front))),
-                }
-            }
+            sides.push(m);
+        }
+        let back = (sides.len() == 2).then(|| sides.pop()).flatten();
+        let front = sides.pop().expect("one name at least");
+        Ok(match back {
+            Some(back) => Material::TwoSided(Box::new(TwoSided { front, back })),
+            None => Material::TwoSided(Box::new(TwoSided::both(front))),
         })
     }
 
