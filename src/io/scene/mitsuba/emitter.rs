@@ -148,133 +148,67 @@ fn rotation_of(m: &Affine3A, loc: &Loc, what: &str) -> Read<glam::Mat3A> {
     }
 }
 
+/// `<emitter type="point">`: `intensity` at its `position` or its `to_world`'s origin (not
+/// both; default the origin).
+fn point_emitter(el: El) -> Read<Light> {
+    let props = Props::read(el, &[])?;
+    let intensity = emission(&props, "intensity")?;
+    let position = match (props.point("position")?, props.transform("to_world")?) {
+        (Some(_), Some((_, loc))) => {
+            return Err(
+                loc.problem("give the point light's `position` or its `to_world`, not both")
+            );
+        }
+        (Some((p, _)), None) => p,
+        (None, Some((m, _))) => Vec3::from(m.translation),
+        (None, None) => Vec3::ZERO,
+    };
+    props.finish()?;
+    Ok(Light::Point(PointLight {
+        position,
+        intensity,
+        ambient: Rgb::ZERO,
+        diffuse: Rgb::ONE,
+        specular: Rgb::ONE,
+    }))
+}
+
+/// `<emitter type="directional">`: `irradiance` travelling along its `direction` or its
+/// `to_world`'s +z (not both; Mitsuba's default +z).
+fn directional_emitter(el: El) -> Read<Light> {
+    let props = Props::read(el, &[])?;
+    let irradiance = emission(&props, "irradiance")?;
+    let direction = match (props.point("direction")?, props.transform("to_world")?) {
+        (Some(_), Some((_, loc))) => {
+            return Err(
+                loc.problem("give the directional light's `direction` or its `to_world`, not both")
+            );
+        }
+        (Some((d, loc)), None) => d
+            .try_normalize()
+            .ok_or_else(|| loc.problem("`direction` must not be the zero vector"))?,
+        (None, Some((m, loc))) => Vec3::from(m.matrix3.z_axis)
+            .try_normalize()
+            .ok_or_else(|| loc.problem("`to_world` maps +z to nothing"))?,
+        // Mitsuba's default: along +z.
+        (None, None) => Vec3::Z,
+    };
+    props.finish()?;
+    Ok(Light::Directional(DirectionalLight {
+        direction,
+        irradiance,
+    }))
+}
+
 impl Reader {
     /// `<emitter>` outside shapes.
     pub(super) fn emitter(&mut self, el: El) -> Read<Light> {
         let kind = plugin_type(&el, "emitter", EMITTERS, UNSUPPORTED)?;
         let light = match kind {
-            "point" => {
-                let props = Props::read(el, &[])?;
-                let intensity = emission(&props, "intensity")?;
-                let position = match (props.point("position")?, props.transform("to_world")?) {
-                    (Some(_), Some((_, loc))) => {
-                        return Err(loc.problem(
-                            "give the point light's `position` or its `to_world`, not both",
-                        ));
-                    }
-                    (Some((p, _)), None) => p,
-                    (None, Some((m, _))) => Vec3::from(m.translation),
-                    (None, None) => Vec3::ZERO,
-                };
-                props.finish()?;
-                Light::Point(PointLight {
-                    position,
-                    intensity,
-                    ambient: Rgb::ZERO,
-                    diffuse: Rgb::ONE,
-                    specular: Rgb::ONE,
-                })
-            }
-            "spot" => {
-                let props = Props::read(el, &["texture"])?;
-                let intensity = emission(&props, "intensity")?;
-                // Mitsuba's projected texture: an image (it must vary, as Mitsuba requires;
-                // a constant colour belongs in `intensity`).
-                let texture = match props.texture("texture") {
-                    Some((t, loc)) => {
-                        let t = self.texture(t)?;
-                        if super::texture::has_mesh_attribute(&t) {
-                            return Err(loc.problem(
-                                "a spot light's `texture` is or holds a \"mesh_attribute\": a \
-                                 spot light projects an image, and caustic reads mesh attributes \
-                                 on BSDF parameters only",
-                            ));
-                        }
-                        if texture_min(&t) < 0.0 {
-                            return Err(loc.problem(
-                                "a spot light's `texture` must be at least 0 everywhere, and \
-                                 this one has negative values",
-                            ));
-                        }
-                        Some(t)
-                    }
-                    None => {
-                        if let Some(p) = props.value("texture") {
-                            return Err(p.loc().problem(
-                                "a spot light's `texture` must be a <texture> (an image); a \
-                                 constant colour belongs in `intensity`",
-                            ));
-                        }
-                        None
-                    }
-                };
-
-                let cutoff = match props.float("cutoff_angle")? {
-                    None => 20.0,
-                    Some((c, loc)) => check(
-                        c,
-                        &loc,
-                        |c| c > 0.0 && c < 180.0,
-                        "strictly between 0 and 180 degrees",
-                    )?,
-                };
-                let beam = match props.float("beam_width")? {
-                    None => cutoff * 0.75,
-                    Some((b, loc)) => check(
-                        b,
-                        &loc,
-                        |b| (0.0..=cutoff).contains(&b),
-                        &format!("between 0 and `cutoff_angle` ({cutoff} degrees)"),
-                    )?,
-                };
-                let (m, loc) = to_world(&props)?;
-                if uniform_scale(&m.matrix3).is_none() {
-                    return Err(loc.problem(
-                        "the spot light's `to_world` must be a rotation, translation and uniform \
-                         scale (a shear or unequal scale would distort its cone)",
-                    ));
-                }
-                props.finish()?;
-                let dir = Vec3::from(m.matrix3.z_axis).normalize();
-                Light::Spot(SpotLight {
-                    position: Vec3::from(m.translation),
-                    frame: Frame::from_normal(dir),
-                    intensity,
-                    cutoff: cutoff.to_radians(),
-                    beam_width: beam.to_radians(),
-                    // The texture is laid across the beam by the spot's own local x and y.
-                    texture: texture.map(|texture| SpotTexture {
-                        texture,
-                        x: Vec3::from(m.matrix3.x_axis).normalize(),
-                        y: Vec3::from(m.matrix3.y_axis).normalize(),
-                    }),
-                })
-            }
+            "point" => point_emitter(el)?,
+            "spot" => self.spot(el)?,
             "projector" => self.projector(el)?,
-            "directional" => {
-                let props = Props::read(el, &[])?;
-                let irradiance = emission(&props, "irradiance")?;
-                let direction = match (props.point("direction")?, props.transform("to_world")?) {
-                    (Some(_), Some((_, loc))) => {
-                        return Err(loc.problem(
-                            "give the directional light's `direction` or its `to_world`, not both",
-                        ));
-                    }
-                    (Some((d, loc)), None) => d
-                        .try_normalize()
-                        .ok_or_else(|| loc.problem("`direction` must not be the zero vector"))?,
-                    (None, Some((m, loc))) => Vec3::from(m.matrix3.z_axis)
-                        .try_normalize()
-                        .ok_or_else(|| loc.problem("`to_world` maps +z to nothing"))?,
-                    // Mitsuba's default: along +z.
-                    (None, None) => Vec3::Z,
-                };
-                props.finish()?;
-                Light::Directional(DirectionalLight {
-                    direction,
-                    irradiance,
-                })
-            }
+            "directional" => directional_emitter(el)?,
             "constant" => {
                 let props = Props::read(el, &[])?;
                 let radiance = emission(&props, "radiance")?;
@@ -284,6 +218,87 @@ impl Reader {
             _ => self.envmap(el)?,
         };
         Ok(light)
+    }
+
+    /// `<emitter type="spot">`: `intensity`, an optional projected `texture`, `cutoff_angle`
+    /// and `beam_width` (degrees), aimed along its `to_world`'s +z.
+    fn spot(&mut self, el: El) -> Read<Light> {
+        let props = Props::read(el, &["texture"])?;
+        let intensity = emission(&props, "intensity")?;
+        let texture = self.spot_texture(&props)?;
+        let cutoff = match props.float("cutoff_angle")? {
+            None => 20.0,
+            Some((c, loc)) => check(
+                c,
+                &loc,
+                |c| c > 0.0 && c < 180.0,
+                "strictly between 0 and 180 degrees",
+            )?,
+        };
+        let beam = match props.float("beam_width")? {
+            None => cutoff * 0.75,
+            Some((b, loc)) => check(
+                b,
+                &loc,
+                |b| (0.0..=cutoff).contains(&b),
+                &format!("between 0 and `cutoff_angle` ({cutoff} degrees)"),
+            )?,
+        };
+        let (m, loc) = to_world(&props)?;
+        if uniform_scale(&m.matrix3).is_none() {
+            return Err(loc.problem(
+                "the spot light's `to_world` must be a rotation, translation and uniform \
+                 scale (a shear or unequal scale would distort its cone)",
+            ));
+        }
+        props.finish()?;
+        let dir = Vec3::from(m.matrix3.z_axis).normalize();
+        Ok(Light::Spot(SpotLight {
+            position: Vec3::from(m.translation),
+            frame: Frame::from_normal(dir),
+            intensity,
+            cutoff: cutoff.to_radians(),
+            beam_width: beam.to_radians(),
+            // The texture is laid across the beam by the spot's own local x and y.
+            texture: texture.map(|texture| SpotTexture {
+                texture,
+                x: Vec3::from(m.matrix3.x_axis).normalize(),
+                y: Vec3::from(m.matrix3.y_axis).normalize(),
+            }),
+        }))
+    }
+
+    /// A spot light's projected `texture`, if it has one: Mitsuba's projected texture is an
+    /// image (it must vary, as Mitsuba requires; a constant colour belongs in `intensity`),
+    /// nowhere negative, and not a mesh attribute (there is no mesh to read it on).
+    fn spot_texture(
+        &mut self,
+        props: &Props,
+    ) -> Read<Option<std::sync::Arc<crate::texture::Texture>>> {
+        let Some((t, loc)) = props.texture("texture") else {
+            if let Some(p) = props.value("texture") {
+                return Err(p.loc().problem(
+                    "a spot light's `texture` must be a <texture> (an image); a \
+                     constant colour belongs in `intensity`",
+                ));
+            }
+            return Ok(None);
+        };
+        let t = self.texture(t)?;
+        if super::texture::has_mesh_attribute(&t) {
+            return Err(loc.problem(
+                "a spot light's `texture` is or holds a \"mesh_attribute\": a \
+                 spot light projects an image, and caustic reads mesh attributes \
+                 on BSDF parameters only",
+            ));
+        }
+        if texture_min(&t) < 0.0 {
+            return Err(loc.problem(
+                "a spot light's `texture` must be at least 0 everywhere, and \
+                 this one has negative values",
+            ));
+        }
+        Ok(Some(t))
     }
 
     /// `<emitter type="envmap">`: `filename` (found as every file of the scene is), `scale`,
