@@ -1024,70 +1024,8 @@ fn look_frame(t: &Table, position: Vec3) -> Read<glam::Mat3A> {
 /// One `[[lights]]` entry; `base` is the scene file's folder, where image files are found.
 fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
     match tag(value, &path, "light", LIGHT_KINDS)? {
-        LightKind::Point => {
-            let t = Table::new(value, path, &POINT_LIGHT)?;
-            let position = t.vector("position", None)?.value;
-            let color = t.color("color", [1.0; 3])?;
-            // A classic light gives its flux as `energy` (intensity = energy · colour / 4π);
-            // a physical one its radiant intensity in W/sr. Exactly one of the two.
-            let intensity = match (t.get("energy"), t.get("intensity")) {
-                (Some(_), Some(_)) => {
-                    return Err(t.at("intensity").problem(
-                        "give either `energy` (the seed's flux) or `intensity` (W/sr), not both",
-                    ));
-                }
-                (None, Some(_)) => t.color("intensity", [0.0; 3])? * color,
-                (_, None) => {
-                    let energy = t
-                        .number("energy", None)
-                        .map_err(|_| {
-                            t.missing(
-                                "energy",
-                                "a number (the seed's flux), or `intensity` in W/sr",
-                            )
-                        })?
-                        .check(|e| e >= 0.0, "at least 0")?;
-                    color * (energy / (4.0 * std::f32::consts::PI))
-                }
-            };
-            let ambient = t.color("ambient", [0.0; 3])?;
-            let diffuse = t.color("diffuse", [1.0; 3])?;
-            let specular = t.color("specular", [1.0; 3])?;
-            Ok(Light::Point(PointLight {
-                position,
-                intensity,
-                ambient,
-                diffuse,
-                specular,
-            }))
-        }
-        LightKind::Spot => {
-            let t = Table::new(value, path, &SPOT_LIGHT)?;
-            let position = t.vector("position", None)?.value;
-            let target = t.vector("look_at", None)?;
-            let Some(axis) = (target.value - position).try_normalize() else {
-                return Err(target
-                    .at
-                    .problem("must differ from `position`: the spot would point nowhere"));
-            };
-            let intensity = t.color("intensity", [1.0; 3])?;
-            let cutoff = t.number("cutoff_angle", Some(20.0))?.check(
-                |a| a > 0.0 && a <= 180.0,
-                "between 0 (excluded) and 180 degrees",
-            )?;
-            let beam_width = t.number("beam_width", Some(cutoff * 0.75))?.check(
-                |a| a > 0.0 && a <= cutoff,
-                "greater than 0 and at most cutoff_angle",
-            )?;
-            Ok(Light::Spot(SpotLight {
-                position,
-                frame: Frame::from_normal(axis),
-                intensity,
-                cutoff: cutoff.to_radians(),
-                beam_width: beam_width.to_radians(),
-                texture: None,
-            }))
-        }
+        LightKind::Point => point_light(&Table::new(value, path, &POINT_LIGHT)?),
+        LightKind::Spot => spot_light(&Table::new(value, path, &SPOT_LIGHT)?),
         LightKind::Directional => {
             let t = Table::new(value, path, &DIRECTIONAL_LIGHT)?;
             let direction = t.vector("direction", None)?;
@@ -1107,52 +1045,125 @@ fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
             let radiance = t.color("radiance", [1.0; 3])?;
             Ok(Light::Constant(ConstantLight { radiance }))
         }
-        LightKind::Envmap => {
-            let t = Table::new(value, path, &ENVMAP_LIGHT)?;
-            let bitmap = read_image(&t, "file", base, "environment map")?;
-            let scale = t
-                .number("scale", Some(1.0))?
-                .check(|s| s >= 0.0, "at least 0")?;
-            let rotate = t.vector("rotate", Some([0.0; 3]))?;
-            let r = rotate.value * (std::f32::consts::PI / 180.0);
-            let rotation =
-                glam::Mat3A::from_quat(glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x));
-            let mis_compensation = t.boolean("mis_compensation", false)?;
-            EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
-                .map(Light::Environment)
-                .map_err(|e| t.at("file").problem(e.to_string()))
-        }
-        LightKind::Projector => {
-            let t = Table::new(value, path, &PROJECTOR_LIGHT)?;
-            let position = t.vector("position", None)?.value;
-            let frame = look_frame(&t, position)?;
-            let fov = t.number("fov", None)?.check(
-                |f| f > 0.0 && f < 180.0,
-                "strictly between 0 and 180 degrees",
-            )?;
-            let irradiance: ColorValue = match (t.has("file"), t.has("irradiance")) {
-                (true, true) => {
-                    return Err(t.at("irradiance").problem(
-                        "give either `file` (an image to project) or `irradiance` (a colour), \
-                         not both",
-                    ));
-                }
-                (true, false) => Textured::texture(Texture::Bitmap(read_image(
-                    &t,
-                    "file",
-                    base,
-                    "projector's image",
-                )?)),
-                (false, _) => t.color("irradiance", [1.0; 3])?.into(),
-            };
-            let scale = t
-                .number("scale", Some(1.0))?
-                .check(|s| s >= 0.0, "at least 0")?;
-            Ok(Light::Projector(ProjectorLight::new(
-                position, frame, irradiance, scale, fov,
-            )))
-        }
+        LightKind::Envmap => envmap_light(&Table::new(value, path, &ENVMAP_LIGHT)?, base),
+        LightKind::Projector => projector_light(&Table::new(value, path, &PROJECTOR_LIGHT)?, base),
     }
+}
+
+/// A point light: the seed's (its flux as `energy`, intensity = energy · colour / 4π) or a
+/// physical one (its radiant intensity in W/sr), exactly one of the two, with the classic
+/// model's ambient, diffuse and specular colours.
+fn point_light(t: &Table) -> Read<Light> {
+    let position = t.vector("position", None)?.value;
+    let color = t.color("color", [1.0; 3])?;
+    let intensity = match (t.get("energy"), t.get("intensity")) {
+        (Some(_), Some(_)) => {
+            return Err(t.at("intensity").problem(
+                "give either `energy` (the seed's flux) or `intensity` (W/sr), not both",
+            ));
+        }
+        (None, Some(_)) => t.color("intensity", [0.0; 3])? * color,
+        (_, None) => {
+            let energy = t
+                .number("energy", None)
+                .map_err(|_| {
+                    t.missing(
+                        "energy",
+                        "a number (the seed's flux), or `intensity` in W/sr",
+                    )
+                })?
+                .check(|e| e >= 0.0, "at least 0")?;
+            color * (energy / (4.0 * std::f32::consts::PI))
+        }
+    };
+    let ambient = t.color("ambient", [0.0; 3])?;
+    let diffuse = t.color("diffuse", [1.0; 3])?;
+    let specular = t.color("specular", [1.0; 3])?;
+    Ok(Light::Point(PointLight {
+        position,
+        intensity,
+        ambient,
+        diffuse,
+        specular,
+    }))
+}
+
+/// A spot light at `position` aimed at `look_at`, its cone of `cutoff_angle` with a full
+/// beam of `beam_width` (degrees; default three quarters of the cutoff).
+fn spot_light(t: &Table) -> Read<Light> {
+    let position = t.vector("position", None)?.value;
+    let target = t.vector("look_at", None)?;
+    let Some(axis) = (target.value - position).try_normalize() else {
+        return Err(target
+            .at
+            .problem("must differ from `position`: the spot would point nowhere"));
+    };
+    let intensity = t.color("intensity", [1.0; 3])?;
+    let cutoff = t.number("cutoff_angle", Some(20.0))?.check(
+        |a| a > 0.0 && a <= 180.0,
+        "between 0 (excluded) and 180 degrees",
+    )?;
+    let beam_width = t.number("beam_width", Some(cutoff * 0.75))?.check(
+        |a| a > 0.0 && a <= cutoff,
+        "greater than 0 and at most cutoff_angle",
+    )?;
+    Ok(Light::Spot(SpotLight {
+        position,
+        frame: Frame::from_normal(axis),
+        intensity,
+        cutoff: cutoff.to_radians(),
+        beam_width: beam_width.to_radians(),
+        texture: None,
+    }))
+}
+
+/// An environment map: the image `file` (found in `base`), scaled and turned by `rotate`
+/// (Euler angles in degrees, applied z, y, x).
+fn envmap_light(t: &Table, base: &Path) -> Read<Light> {
+    let bitmap = read_image(t, "file", base, "environment map")?;
+    let scale = t
+        .number("scale", Some(1.0))?
+        .check(|s| s >= 0.0, "at least 0")?;
+    let rotate = t.vector("rotate", Some([0.0; 3]))?;
+    let r = rotate.value * (std::f32::consts::PI / 180.0);
+    let rotation =
+        glam::Mat3A::from_quat(glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x));
+    let mis_compensation = t.boolean("mis_compensation", false)?;
+    EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
+        .map(Light::Environment)
+        .map_err(|e| t.at("file").problem(e.to_string()))
+}
+
+/// A projector at `position` looking at `look_at` over a `fov`, projecting an image `file`
+/// (found in `base`) or a constant `irradiance`, never both.
+fn projector_light(t: &Table, base: &Path) -> Read<Light> {
+    let position = t.vector("position", None)?.value;
+    let frame = look_frame(t, position)?;
+    let fov = t.number("fov", None)?.check(
+        |f| f > 0.0 && f < 180.0,
+        "strictly between 0 and 180 degrees",
+    )?;
+    let irradiance: ColorValue = match (t.has("file"), t.has("irradiance")) {
+        (true, true) => {
+            return Err(t.at("irradiance").problem(
+                "give either `file` (an image to project) or `irradiance` (a colour), \
+                 not both",
+            ));
+        }
+        (true, false) => Textured::texture(Texture::Bitmap(read_image(
+            t,
+            "file",
+            base,
+            "projector's image",
+        )?)),
+        (false, _) => t.color("irradiance", [1.0; 3])?.into(),
+    };
+    let scale = t
+        .number("scale", Some(1.0))?
+        .check(|s| s >= 0.0, "at least 0")?;
+    Ok(Light::Projector(ProjectorLight::new(
+        position, frame, irradiance, scale, fov,
+    )))
 }
 
 /// One `[[shapes]]` entry; `materials` maps names to indices.
