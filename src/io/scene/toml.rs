@@ -1175,27 +1175,7 @@ fn read_shape(
 ) -> Read<Object> {
     let kind = tag(value, &path, "shape", SHAPE_KINDS)?;
     let t = Table::new(value, path, kind.schema())?;
-    let name = t
-        .text("material")?
-        .ok_or_else(|| t.missing("material", "the name of a [materials] entry"))?;
-    let material = *materials.get(name.value).ok_or_else(|| {
-        let message = if materials.is_empty() {
-            format!(
-                "no material named {:?}: the scene has no [materials]",
-                name.value
-            )
-        } else {
-            let mut names: Vec<&str> = materials.keys().copied().collect();
-            names.sort_unstable();
-            format!(
-                "no material named {:?}{}; [materials] defines {}",
-                name.value,
-                did_you_mean(name.value, names.iter().copied(), "\""),
-                list(names.iter().copied(), "\"")
-            )
-        };
-        name.at.problem(message)
-    })?;
+    let material = shape_material(&t, materials)?;
     let positive = |field: &str, default: Option<f32>| {
         t.number(field, default)?
             .check(|v| v > 0.0, "greater than 0")
@@ -1241,28 +1221,7 @@ fn read_shape(
             let r = positive("radius", Some(1.0))?;
             Shape::Disk(Disk::new(read_transform(&t, Vec3::new(r, r, 1.0))?))
         }
-        ShapeKind::Mesh => {
-            let file = t
-                .text("file")?
-                .ok_or_else(|| t.missing("file", "the path of an .obj or .ply file"))?;
-            let transform = read_transform(&t, Vec3::ONE)?;
-            let full = base.join(file.value);
-            let ext = full
-                .extension()
-                .and_then(|e| e.to_str())
-                .map(|e| e.to_ascii_lowercase());
-            let mesh = match ext.as_deref() {
-                Some("obj") => load_obj(&full, &transform),
-                Some("ply") => load_ply(&full, &transform),
-                _ => {
-                    return Err(file
-                        .at
-                        .problem(format!("{:?} is not an .obj or .ply file", file.value)));
-                }
-            }
-            .map_err(|e| file.at.problem(format!("cannot load the mesh: {e}")))?;
-            Shape::Mesh(mesh)
-        }
+        ShapeKind::Mesh => mesh_shape(&t, base)?,
         ShapeKind::Cylinder | ShapeKind::Cone => {
             let r = positive("radius", Some(1.0))?;
             let h = positive("height", Some(1.0))?;
@@ -1274,24 +1233,80 @@ fn read_shape(
             }
         }
     };
-    // Only shapes that can be sampled by area have `emission` in their schema.
-    // A string is an image file, the radiance as a texture on the shape's uv.
-    let emission = if t.schema.fields.contains(&"emission") && t.get("emission").is_some() {
-        if t.text("emission").is_ok() {
-            let image = read_image(&t, "emission", base, "emission image")?;
-            Some(Textured::texture(Texture::Bitmap(image)))
-        } else {
-            Some(t.color("emission", [0.0; 3])?.into())
-        }
-    } else {
-        None
-    };
+    let emission = shape_emission(&t, base)?;
     Ok(Object {
         shape,
         material,
         map_scale,
         emission,
     })
+}
+
+/// The index of the material a shape's `material` names (in `materials`, by name).
+fn shape_material(t: &Table, materials: &HashMap<&str, usize>) -> Read<usize> {
+    let name = t
+        .text("material")?
+        .ok_or_else(|| t.missing("material", "the name of a [materials] entry"))?;
+    materials.get(name.value).copied().ok_or_else(|| {
+        let message = if materials.is_empty() {
+            format!(
+                "no material named {:?}: the scene has no [materials]",
+                name.value
+            )
+        } else {
+            let mut names: Vec<&str> = materials.keys().copied().collect();
+            names.sort_unstable();
+            format!(
+                "no material named {:?}{}; [materials] defines {}",
+                name.value,
+                did_you_mean(name.value, names.iter().copied(), "\""),
+                list(names.iter().copied(), "\"")
+            )
+        };
+        name.at.problem(message)
+    })
+}
+
+/// A `mesh` shape: the .obj or .ply `file` (found in `base`, told apart by its extension),
+/// placed by the shape's `transform`.
+fn mesh_shape(t: &Table, base: &Path) -> Read<Shape> {
+    let file = t
+        .text("file")?
+        .ok_or_else(|| t.missing("file", "the path of an .obj or .ply file"))?;
+    let transform = read_transform(t, Vec3::ONE)?;
+    let full = base.join(file.value);
+    let ext = full
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    let mesh = match ext.as_deref() {
+        Some("obj") => load_obj(&full, &transform),
+        Some("ply") => load_ply(&full, &transform),
+        _ => {
+            return Err(file
+                .at
+                .problem(format!("{:?} is not an .obj or .ply file", file.value)));
+        }
+    }
+    .map_err(|e| file.at.problem(format!("cannot load the mesh: {e}")))?;
+    Ok(Shape::Mesh(mesh))
+}
+
+/// A shape's `emission`: only shapes that can be sampled by area have it in their schema. A
+/// string is an image file (found in `base`), the radiance as a texture on the shape's uv.
+fn shape_emission(t: &Table, base: &Path) -> Read<Option<ColorValue>> {
+    Ok(
+        if t.schema.fields.contains(&"emission") && t.get("emission").is_some() {
+            if t.text("emission").is_ok() {
+                let image = read_image(t, "emission", base, "emission image")?;
+                Some(Textured::texture(Texture::Bitmap(image)))
+            } else {
+                Some(t.color("emission", [0.0; 3])?.into())
+            }
+        } else {
+            None
+        },
+    )
 }
 
 /// The `transform` of shape `t`, applied to its canonical form already scaled by `base` (the
