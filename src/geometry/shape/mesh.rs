@@ -184,58 +184,13 @@ impl Mesh {
         attributes: Vec<Attribute>,
         transform: &Transform,
     ) -> Result<Mesh, MeshError> {
-        let vertices = positions.len();
-        if u32::try_from(vertices).is_err() {
-            return Err(MeshError::TooLarge { vertices });
-        }
-        if indices.is_empty() {
-            return Err(MeshError::Empty);
-        }
-        if let Some(index) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(MeshError::NonFinite {
-                index,
-                what: "position",
-            });
-        }
-        if let Some(n) = &normals {
-            if n.len() != vertices {
-                return Err(MeshError::NormalCount {
-                    normals: n.len(),
-                    vertices,
-                });
-            }
-            if let Some(index) = n.iter().position(|n| !n.is_finite()) {
-                return Err(MeshError::NonFinite {
-                    index,
-                    what: "normal",
-                });
-            }
-        }
-        if let Some(uv) = &uvs {
-            if uv.len() != vertices {
-                return Err(MeshError::UvCount {
-                    uvs: uv.len(),
-                    vertices,
-                });
-            }
-            if let Some(index) = uv.iter().position(|uv| !uv.is_finite()) {
-                return Err(MeshError::NonFinite {
-                    index,
-                    what: "texture coordinate",
-                });
-            }
-        }
-        check_attributes(&attributes, vertices, indices.len())?;
-        for (triangle, tri) in indices.iter().enumerate() {
-            if let Some(&index) = tri.iter().find(|&&i| i as usize >= vertices) {
-                return Err(MeshError::IndexOutOfRange {
-                    triangle,
-                    index,
-                    vertices,
-                });
-            }
-        }
-
+        check_mesh(
+            &positions,
+            normals.as_deref(),
+            uvs.as_deref(),
+            &indices,
+            &attributes,
+        )?;
         let positions: Vec<Vec3> = positions
             .into_iter()
             .map(|p| transform.point_to_world(p))
@@ -267,23 +222,7 @@ impl Mesh {
         let bvh = Bvh::build(&boxes, MAX_LEAF);
         let indices: Vec<[u32; 3]> = bvh.order().iter().map(|&i| indices[i as usize]).collect();
         let corners = indices.iter().map(corners_of).collect();
-        let attributes = attributes
-            .into_iter()
-            .map(|a| match a.kind {
-                AttributeKind::Vertex => a,
-                AttributeKind::Face => {
-                    let values = bvh
-                        .order()
-                        .iter()
-                        .flat_map(|&i| {
-                            let i = i as usize * a.channels;
-                            a.values[i..i + a.channels].iter().copied()
-                        })
-                        .collect();
-                    Attribute { values, ..a }
-                }
-            })
-            .collect();
+        let attributes = in_bvh_order(attributes, bvh.order());
         Ok(Mesh {
             data: Arc::new(MeshData {
                 positions,
@@ -595,6 +534,97 @@ impl fmt::Debug for Mesh {
             .field("bounds", &self.data.bounds)
             .finish()
     }
+}
+
+/// Checks what [`Mesh::with_attributes`] is given before it builds anything, so that a bad
+/// file is a [`MeshError`] rather than a panic or a NaN in the render: a vertex count that fits
+/// the `u32` indices, at least one triangle, finite positions, normals and texture coordinates
+/// (one of each per position), valid attributes, and indices in range.
+fn check_mesh(
+    positions: &[Vec3],
+    normals: Option<&[Vec3]>,
+    uvs: Option<&[Vec2]>,
+    indices: &[[u32; 3]],
+    attributes: &[Attribute],
+) -> Result<(), MeshError> {
+    let vertices = positions.len();
+    if u32::try_from(vertices).is_err() {
+        return Err(MeshError::TooLarge { vertices });
+    }
+    if indices.is_empty() {
+        return Err(MeshError::Empty);
+    }
+    if let Some(index) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(MeshError::NonFinite {
+            index,
+            what: "position",
+        });
+    }
+    check_per_vertex(normals, vertices, Vec3::is_finite, "normal", |normals| {
+        MeshError::NormalCount { normals, vertices }
+    })?;
+    check_per_vertex(
+        uvs,
+        vertices,
+        Vec2::is_finite,
+        "texture coordinate",
+        |uvs| MeshError::UvCount { uvs, vertices },
+    )?;
+    check_attributes(attributes, vertices, indices.len())?;
+    for (triangle, tri) in indices.iter().enumerate() {
+        if let Some(&index) = tri.iter().find(|&&i| i as usize >= vertices) {
+            return Err(MeshError::IndexOutOfRange {
+                triangle,
+                index,
+                vertices,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks optional per-vertex `values` (normals or texture coordinates, `what` in the error):
+/// one per position of the `vertices`, else the error `count` makes of their number, and each
+/// `finite`.
+fn check_per_vertex<T: Copy>(
+    values: Option<&[T]>,
+    vertices: usize,
+    finite: fn(T) -> bool,
+    what: &'static str,
+    count: impl FnOnce(usize) -> MeshError,
+) -> Result<(), MeshError> {
+    let Some(values) = values else {
+        return Ok(());
+    };
+    if values.len() != vertices {
+        return Err(count(values.len()));
+    }
+    match values.iter().position(|&v| !finite(v)) {
+        Some(index) => Err(MeshError::NonFinite { index, what }),
+        None => Ok(()),
+    }
+}
+
+/// The attributes with each face attribute's values put in the triangles' new `order` (the
+/// BVH's, which the mesh stores its triangles in); a vertex attribute follows the positions,
+/// which do not move.
+fn in_bvh_order(attributes: Vec<Attribute>, order: &[u32]) -> Vec<Attribute> {
+    attributes
+        .into_iter()
+        .map(|a| match a.kind {
+            AttributeKind::Vertex => a,
+            AttributeKind::Face => {
+                let values = order
+                    .iter()
+                    .flat_map(|&i| {
+                        let i = i as usize * a.channels;
+                        a.values[i..i + a.channels].iter().copied()
+                    })
+                    .collect();
+                Attribute { values, ..a }
+            }
+        })
+        .collect()
 }
 
 /// Checks attributes against a mesh of `vertices` vertices and `triangles` triangles.
