@@ -26,11 +26,9 @@ pub use crate::bsdf::thin_dielectric::ThinDielectric;
 pub use crate::bsdf::two_sided::TwoSided;
 pub use crate::bsdf::{DeltaBranch, DeltaBranches};
 
-use crate::bsdf::fresnel::fresnel;
-use crate::bsdf::{BsdfContext, BsdfSample, Lobes, flip_side};
+use crate::bsdf::{BsdfContext, BsdfSample, ClassicParts, Lobes, flip_side};
 use crate::color::{Rgb, luminance};
 use crate::geometry::Vec3;
-use crate::optics::fresnel_conductor;
 
 /// How a surface responds to light.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,16 +66,6 @@ pub enum Material {
     NormalMap(Box<NormalMap>),
     /// A material whose shading normal a bump map (a height field) bends.
     BumpMap(Box<BumpMap>),
-}
-
-/// How the classic (Whitted) model sees a material at one hit: a diffuse colour, a mirror and a
-/// refraction weight, and the index of refraction of the refraction.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct ClassicParts {
-    color: Rgb,
-    mirror: f32,
-    transmit: f32,
-    eta: f32,
 }
 
 impl Material {
@@ -377,29 +365,7 @@ impl Material {
         let seen = front || self.two_sided();
         let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
         let wo = Vec3::new(sin_i, 0.0, if seen { cos_i } else { -cos_i });
-        let none = ClassicParts {
-            color: Rgb::ZERO,
-            mirror: 0.0,
-            transmit: 0.0,
-            eta: 1.0,
-        };
-        let from_branches = |color: Rgb, eta: f32| {
-            let (mut mirror, mut transmit) = (0.0, 0.0);
-            for branch in self.delta_branches(wo, BsdfContext::IMPORTANCE).iter() {
-                let w = luminance(branch.weight).clamp(0.0, 1.0);
-                if branch.lobe.contains(Lobes::TRANSMISSION) {
-                    transmit += w;
-                } else {
-                    mirror += w;
-                }
-            }
-            ClassicParts {
-                color: if seen { color } else { Rgb::ZERO },
-                mirror,
-                transmit,
-                eta,
-            }
-        };
+        let from_branches = |color: Rgb, eta: f32| self.delta_parts(wo, seen, color, eta);
         match self {
             Material::Classic(m) => ClassicParts {
                 color: m.albedo(),
@@ -412,109 +378,22 @@ impl Material {
             Material::Dielectric(d) => from_branches(Rgb::ZERO, d.eta()),
             Material::ThinDielectric(_) => from_branches(Rgb::ZERO, 1.0),
             Material::Plastic(p) => from_branches(p.diffuse_reflectance.mean(), 1.0),
-            Material::RoughConductor(c) if front => ClassicParts {
-                mirror: luminance(
-                    fresnel_conductor(cos_i, c.eta.mean(), c.k.mean())
-                        * c.specular_reflectance.mean(),
-                )
-                .clamp(0.0, 1.0),
-                ..none
-            },
-            Material::RoughConductor(_) => none,
-            Material::RoughDielectric(d) => {
-                let f = fresnel(wo.z, d.eta).reflectance;
-                ClassicParts {
-                    mirror: f * luminance(d.specular_reflectance.mean()),
-                    transmit: (1.0 - f) * luminance(d.specular_transmittance.mean()),
-                    eta: d.eta,
-                    ..none
-                }
-            }
-            Material::RoughPlastic(p) if front => ClassicParts {
-                color: p.diffuse_reflectance.mean(),
-                mirror: fresnel(cos_i, p.eta).reflectance
-                    * luminance(p.specular_reflectance.mean()),
-                ..none
-            },
-            Material::RoughPlastic(_) => none,
-            Material::Principled(p) => {
-                let f = fresnel(wo.z, p.eta).reflectance;
-                let metallic = if p.has.metallic {
-                    p.metallic.mean()
-                } else {
-                    0.0
-                };
-                let spec_trans = if p.has.spec_trans {
-                    p.spec_trans.mean()
-                } else {
-                    0.0
-                };
-                let dielectric = 1.0 - metallic;
-                let base_color = p.base_color.mean();
-                ClassicParts {
-                    color: if front {
-                        base_color * (dielectric * (1.0 - spec_trans))
-                    } else {
-                        Rgb::ZERO
-                    },
-                    mirror: (metallic * luminance(base_color) + dielectric * f).clamp(0.0, 1.0),
-                    transmit: dielectric * spec_trans * (1.0 - f),
-                    eta: p.eta,
-                }
-            }
-            Material::PrincipledThin(p) => {
-                // Its smooth limit: the specular part a mirror and a pane (straight through,
-                // index 1), the diffuse reflection the colour, on both sides alike.
-                let f = fresnel(cos_i, p.eta.mean()).reflectance;
-                let spec_trans = if p.has.spec_trans {
-                    p.spec_trans.mean()
-                } else {
-                    0.0
-                };
-                let diff_trans = if p.has.diff_trans {
-                    p.diff_trans.mean() / 2.0
-                } else {
-                    0.0
-                };
-                let base_color = p.base_color.mean();
-                ClassicParts {
-                    color: base_color * ((1.0 - spec_trans) * (1.0 - diff_trans)),
-                    mirror: (spec_trans * f).clamp(0.0, 1.0),
-                    transmit: spec_trans * (1.0 - f) * luminance(base_color).clamp(0.0, 1.0),
-                    eta: 1.0,
-                }
-            }
-            Material::Blend(b) => {
-                let w = b.weight.mean().clamp(0.0, 1.0);
-                let (a, c) = (
-                    b.first.classic_parts(cos_i, front),
-                    b.second.classic_parts(cos_i, front),
-                );
-                ClassicParts {
-                    color: a.color * (1.0 - w) + c.color * w,
-                    mirror: a.mirror * (1.0 - w) + c.mirror * w,
-                    transmit: a.transmit * (1.0 - w) + c.transmit * w,
-                    eta: if a.transmit * (1.0 - w) >= c.transmit * w {
-                        a.eta
-                    } else {
-                        c.eta
-                    },
-                }
-            }
-            Material::Mask(m) => {
-                let o = m.opacity.mean().clamp(0.0, 1.0);
-                let inner = m.material.classic_parts(cos_i, front);
-                ClassicParts {
-                    color: inner.color * o,
-                    mirror: inner.mirror * o,
-                    transmit: inner.transmit * o + (1.0 - o),
-                    eta: if inner.transmit * o > 1.0 - o {
-                        inner.eta
-                    } else {
-                        1.0
-                    },
-                }
-            }
+            Material::RoughConductor(c) if front => c.classic_parts(cos_i),
+            Material::RoughConductor(_) => ClassicParts::NONE,
+            Material::RoughDielectric(d) => d.classic_parts(wo.z),
+            Material::RoughPlastic(p) if front => p.classic_parts(cos_i),
+            Material::RoughPlastic(_) => ClassicParts::NONE,
+            Material::Principled(p) => p.classic_parts(wo.z, front),
+            Material::PrincipledThin(p) => p.classic_parts(cos_i),
+            Material::Blend(b) => ClassicParts::blend(
+                b.first.classic_parts(cos_i, front),
+                b.second.classic_parts(cos_i, front),
+                b.weight.mean().clamp(0.0, 1.0),
+            ),
+            Material::Mask(m) => m
+                .material
+                .classic_parts(cos_i, front)
+                .masked(m.opacity.mean().clamp(0.0, 1.0)),
             Material::TwoSided(t) => {
                 if front {
                     t.front.classic_parts(cos_i, true)
@@ -525,6 +404,27 @@ impl Material {
             // The classic view has no shading normal to bend: the material under the map.
             Material::NormalMap(m) => m.material.classic_parts(cos_i, front),
             Material::BumpMap(m) => m.material.classic_parts(cos_i, front),
+        }
+    }
+
+    /// The classic view of a material whose smooth limit is its delta branches leaving at `wo`:
+    /// their weights summed into a mirror and a refraction, with the diffuse `color` where the
+    /// surface is `seen` (black from a one-sided material's back) and the index `eta`.
+    fn delta_parts(&self, wo: Vec3, seen: bool, color: Rgb, eta: f32) -> ClassicParts {
+        let (mut mirror, mut transmit) = (0.0, 0.0);
+        for branch in self.delta_branches(wo, BsdfContext::IMPORTANCE).iter() {
+            let w = luminance(branch.weight).clamp(0.0, 1.0);
+            if branch.lobe.contains(Lobes::TRANSMISSION) {
+                transmit += w;
+            } else {
+                mirror += w;
+            }
+        }
+        ClassicParts {
+            color: if seen { color } else { Rgb::ZERO },
+            mirror,
+            transmit,
+            eta,
         }
     }
 

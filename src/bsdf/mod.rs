@@ -56,6 +56,58 @@ pub enum TransportMode {
     Importance,
 }
 
+/// How the classic (Whitted) model sees a material at one hit: a diffuse colour, a mirror and a
+/// refraction weight, and the index of refraction of the refraction
+/// ([`crate::material::Material::as_classic`]). The BSDFs whose smooth limit is not just their
+/// delta branches give their own, in their own files.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ClassicParts {
+    pub(crate) color: Rgb,
+    pub(crate) mirror: f32,
+    pub(crate) transmit: f32,
+    pub(crate) eta: f32,
+}
+
+impl ClassicParts {
+    /// A black surface: no colour, mirror or refraction.
+    pub(crate) const NONE: Self = Self {
+        color: Rgb::ZERO,
+        mirror: 0.0,
+        transmit: 0.0,
+        eta: 1.0,
+    };
+
+    /// The parts of `a` and `b` blended with weight `w` on `b`: each part mixed, and the index
+    /// of refraction of the one whose share of the refraction is the larger (`a`'s on a tie).
+    pub(crate) fn blend(a: Self, b: Self, w: f32) -> Self {
+        Self {
+            color: a.color * (1.0 - w) + b.color * w,
+            mirror: a.mirror * (1.0 - w) + b.mirror * w,
+            transmit: a.transmit * (1.0 - w) + b.transmit * w,
+            eta: if a.transmit * (1.0 - w) >= b.transmit * w {
+                a.eta
+            } else {
+                b.eta
+            },
+        }
+    }
+
+    /// These parts under an opacity `o`: the rest, `1 − o`, passes straight through (index 1),
+    /// and the index of refraction stays this one's while its refraction outweighs that.
+    pub(crate) fn masked(self, o: f32) -> Self {
+        Self {
+            color: self.color * o,
+            mirror: self.mirror * o,
+            transmit: self.transmit * o + (1.0 - o),
+            eta: if self.transmit * o > 1.0 - o {
+                self.eta
+            } else {
+                1.0
+            },
+        }
+    }
+}
+
 /// The kinds of lobes a BSDF has or a sample came from (a small bit set).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Lobes(u8);

@@ -29,7 +29,7 @@
 
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, MicrofacetKind};
-use super::{BsdfSample, Lobes, TransportMode};
+use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
@@ -162,6 +162,38 @@ impl Default for Principled {
 }
 
 impl Principled {
+    /// How the classic model sees it where the light leaves at `cos_o` (signed: negative from
+    /// the inside), `front` when it arrives at the front: its smooth limit, the dielectric part's
+    /// diffuse colour (seen from the front only), a mirror of the metal and of the Fresnel
+    /// reflection, and the Fresnel-weighted specular transmission. The weights use the
+    /// classic model's luminance ([`crate::color::luminance`]), not Mitsuba's.
+    pub(crate) fn classic_parts(&self, cos_o: f32, front: bool) -> ClassicParts {
+        let f = fresnel(cos_o, self.eta).reflectance;
+        let metallic = if self.has.metallic {
+            self.metallic.mean()
+        } else {
+            0.0
+        };
+        let spec_trans = if self.has.spec_trans {
+            self.spec_trans.mean()
+        } else {
+            0.0
+        };
+        let dielectric = 1.0 - metallic;
+        let base_color = self.base_color.mean();
+        ClassicParts {
+            color: if front {
+                base_color * (dielectric * (1.0 - spec_trans))
+            } else {
+                Rgb::ZERO
+            },
+            mirror: (metallic * crate::color::luminance(base_color) + dielectric * f)
+                .clamp(0.0, 1.0),
+            transmit: dielectric * spec_trans * (1.0 - f),
+            eta: self.eta,
+        }
+    }
+
     /// The lobes it has.
     pub fn lobes(&self) -> Lobes {
         let mut l = Lobes::DIFFUSE_REFLECTION | Lobes::GLOSSY_REFLECTION;

@@ -36,8 +36,9 @@ use super::principled::{
     calc_schlick, compatible, ggx_distribution, schlick_r0_eta, schlick_weight, sheen_colour,
     tint_colour,
 };
-use super::{BsdfSample, Lobes};
+use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
+use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
 use crate::texture::{ColorValue, ScalarValue, TexPoint};
@@ -174,6 +175,30 @@ struct Choice {
 }
 
 impl PrincipledThin {
+    /// How the classic model sees it lit at `cos_i`: its smooth limit, the specular part a
+    /// mirror and a pane (straight through, index 1), the diffuse reflection the colour, on
+    /// both sides alike.
+    pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {
+        let f = fresnel(cos_i, self.eta.mean()).reflectance;
+        let spec_trans = if self.has.spec_trans {
+            self.spec_trans.mean()
+        } else {
+            0.0
+        };
+        let diff_trans = if self.has.diff_trans {
+            self.diff_trans.mean() / 2.0
+        } else {
+            0.0
+        };
+        let base_color = self.base_color.mean();
+        ClassicParts {
+            color: base_color * ((1.0 - spec_trans) * (1.0 - diff_trans)),
+            mirror: (spec_trans * f).clamp(0.0, 1.0),
+            transmit: spec_trans * (1.0 - f) * luminance(base_color).clamp(0.0, 1.0),
+            eta: 1.0,
+        }
+    }
+
     /// The lobes it has.
     pub fn lobes(&self) -> Lobes {
         let mut l = Lobes::DIFFUSE_REFLECTION;

@@ -14,8 +14,9 @@
 
 use super::fresnel::reflect_about;
 use super::microfacet::{Microfacet, Roughness};
-use super::{BsdfSample, Lobes};
+use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
+use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
 use crate::texture::{ColorValue, TexPoint};
@@ -34,6 +35,19 @@ pub struct RoughConductor {
 }
 
 impl RoughConductor {
+    /// How the classic model sees it lit at `cos_i` from the front: its smooth limit, a mirror
+    /// of the Fresnel reflectance of its mean complex index (the back of a conductor is black).
+    pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {
+        ClassicParts {
+            mirror: luminance(
+                fresnel_conductor(cos_i, self.eta.mean(), self.k.mean())
+                    * self.specular_reflectance.mean(),
+            )
+            .clamp(0.0, 1.0),
+            ..ClassicParts::NONE
+        }
+    }
+
     /// The lobes it has.
     pub fn lobes(&self) -> Lobes {
         Lobes::GLOSSY_REFLECTION

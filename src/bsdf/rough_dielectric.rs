@@ -19,8 +19,9 @@
 
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
-use super::{BsdfSample, Lobes, TransportMode};
+use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
+use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::texture::{ColorValue, TexPoint};
 
@@ -56,6 +57,18 @@ pub(crate) fn half_vector(wo: Vec3, wi: Vec3, eta_inside: f32) -> (Vec3, bool, f
 }
 
 impl RoughDielectric {
+    /// How the classic model sees it where the light leaves at `cos_o` (signed: negative from
+    /// the inside): its smooth limit, the Fresnel-weighted mirror and refraction.
+    pub(crate) fn classic_parts(&self, cos_o: f32) -> ClassicParts {
+        let f = fresnel(cos_o, self.eta).reflectance;
+        ClassicParts {
+            mirror: f * luminance(self.specular_reflectance.mean()),
+            transmit: (1.0 - f) * luminance(self.specular_transmittance.mean()),
+            eta: self.eta,
+            ..ClassicParts::NONE
+        }
+    }
+
     /// The lobes it has.
     pub fn lobes(&self) -> Lobes {
         Lobes::GLOSSY_REFLECTION | Lobes::GLOSSY_TRANSMISSION

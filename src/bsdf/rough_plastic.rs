@@ -21,8 +21,9 @@ use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::Microfacet;
 use super::plastic::{Plastic, mean, sampling_weight};
 use super::rough_conductor::reflection_pdf;
-use super::{BsdfSample, Lobes};
+use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
+use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::sampling::cosine_hemisphere;
 use crate::texture::{ColorValue, TexPoint};
@@ -54,6 +55,17 @@ pub struct RoughPlastic {
 }
 
 impl RoughPlastic {
+    /// How the classic model sees it lit at `cos_i` from the front: its smooth limit, the
+    /// diffuse colour under a Fresnel-weighted mirror (its back is black).
+    pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {
+        ClassicParts {
+            color: self.diffuse_reflectance.mean(),
+            mirror: fresnel(cos_i, self.eta).reflectance
+                * luminance(self.specular_reflectance.mean()),
+            ..ClassicParts::NONE
+        }
+    }
+
     /// Rough plastic with Mitsuba's precomputed tables.
     pub fn new(
         distribution: Microfacet,
