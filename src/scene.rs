@@ -181,7 +181,7 @@ pub struct SceneHit<'a> {
 }
 
 impl SceneHit<'_> {
-    /// Texture coordinates and tangents at the hit ([`Shape::surface`]).
+    /// Texture coordinates and tangents at the hit ([`Shape::surface`](crate::geometry::shape::Shape::surface)).
     #[inline]
     pub fn surface(&self) -> crate::geometry::SurfaceCoords {
         self.object.shape.surface(&self.hit)

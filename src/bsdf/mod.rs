@@ -244,7 +244,7 @@ pub struct BsdfContext {
     /// BSDFs answers with its back one, a one-sided BSDF nested in a two-sided one is black.
     pub back_side: bool,
     /// The hit's texture coordinates, at which textured parameters are looked up (zero where
-    /// the material has none: [`Material::needs_surface`]).
+    /// the material has none: [`Material::needs_surface`](crate::material::Material::needs_surface)).
     pub at: TexPoint,
     /// The hit's surface derivatives in the local frame (a flat `u`, `v` frame where the
     /// material needs none).

@@ -3,7 +3,7 @@
 //! # The interface
 //!
 //! The integrators are a **closed set**, chosen by the scene's
-//! [`Integrator`](crate::scene::Integrator) setting and prepared for one scene as a
+//! [`Integrator`] setting and prepared for one scene as a
 //! [`Prepared`]: an `enum` with one variant per integrator, each holding that integrator's
 //! pass renderer, and a `match` per operation. An enum rather than a `dyn` trait because the
 //! set is closed (every integrator lives in this crate and is named in the scene formats),

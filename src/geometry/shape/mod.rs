@@ -2,7 +2,7 @@
 //!
 //! Each shape answers two questions: where does a ray first meet it ([`Shape::intersect`]) and
 //! what box holds it ([`Shape::bounds`]). Sphere, plane and mesh are stored in world space; box,
-//! cylinder, cone, rectangle and disk are canonical shapes placed by a [`Transform`].
+//! cylinder, cone, rectangle and disk are canonical shapes placed by a [`Transform`](crate::geometry::Transform).
 
 mod area;
 mod attributes;

@@ -50,7 +50,7 @@ pub struct PassStatistics {
     pub sqdev: Vec<Rgb>,
     /// The same for luminance.
     pub sqdev_luminance: Vec<f32>,
-    /// Passes in each replicate ([`replicate_passes`] of the pass range).
+    /// Passes in each replicate ([`replicate_passes`](super::replicate_passes) of the pass range).
     pub replicate_passes: [u64; REPLICATES],
     /// Per pixel, each replicate's mean luminance less the mean luminance of all the passes
     /// (0 for a replicate without passes): small numbers, which single precision keeps to

@@ -56,7 +56,7 @@ impl<'a> PassContext<'a> {
 ///
 /// Contract:
 /// - `render_pass(i, ..)` depends on the scene and settings the renderer was made from, the
-///   seed, and `i` only (use [`pass_seed`] or the seed and `i` directly for every random
+///   seed, and `i` only (use [`pass_seed`](super::pass_seed) or the seed and `i` directly for every random
 ///   stream); it must not depend on the thread count, on earlier calls, or on how many passes
 ///   the run plans. Passes may be asked for in any order and any subset (`--pass-range`).
 /// - It returns `None` only after [`PassContext::should_stop`] said so (the pass is dropped);
