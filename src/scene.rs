@@ -89,6 +89,11 @@ pub struct RenderSettings {
     /// Whether the scene asked for the second moment of the pixel values as well (Mitsuba's
     /// `moment` integrator), for an extra output layer.
     pub second_moment: bool,
+    /// Whether no light reaches the camera (Mitsuba's `max_depth = 0`, paths of no segment, and
+    /// its `aov` integrator without a nested one): the image is black while the layers that
+    /// describe the first hit are still written. `max_depth` cannot say it, since it counts the
+    /// scatterings after the first segment.
+    pub no_radiance: bool,
     /// The integrator a foreign scene file asked for (Mitsuba's `type`, such as `path`), when
     /// caustic renders it with its own.
     pub requested_integrator: Option<String>,
@@ -136,6 +141,7 @@ impl Default for RenderSettings {
             hide_emitters: false,
             direct_only: false,
             second_moment: false,
+            no_radiance: false,
             requested_integrator: None,
             passes: None,
             photons_per_pass: None,

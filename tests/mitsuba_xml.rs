@@ -995,17 +995,18 @@ fn max_depth_maps_to_both_limits() {
     let s = load_body(r#"<integrator type="path"/>"#).settings;
     assert_eq!((s.max_depth, s.max_photon_bounces), (64, 64));
 
-    let text =
-        scene_xml(r#"<integrator type="path"><integer name="max_depth" value="1"/></integrator>"#);
-    let e = fail(&text);
-    assert_error(
-        &e,
-        &text,
-        "\"1\"",
-        1,
-        "scene/integrator/integer[@name='max_depth']",
-        &["direct light"],
+    // 1: only the emitters seen directly (no scattering); 0: nothing at all.
+    let s = with("1");
+    assert_eq!(
+        (s.max_depth, s.max_photon_bounces, s.no_radiance),
+        (0, 0, false)
     );
+    let s = with("0");
+    assert_eq!(
+        (s.max_depth, s.max_photon_bounces, s.no_radiance),
+        (0, 0, true)
+    );
+    assert!(!with("2").no_radiance);
 }
 
 #[test]
@@ -1179,15 +1180,15 @@ fn unknown_plugin_types_are_errors_at_the_type() {
         &["unknown shape type", "`sphere`"],
     );
 
-    let text = scene_xml(r#"<integrator type="aov"/>"#);
+    let text = scene_xml(r#"<integrator type="depth"/>"#);
     let e = fail(&text);
     assert_error(
         &e,
         &text,
-        "aov\"",
+        "depth\"",
         0,
         "scene/integrator",
-        &["\"aov\" is not supported", "radiance only"],
+        &["\"depth\" is not supported", "\"aov\" integrator"],
     );
 }
 
@@ -2518,4 +2519,253 @@ fn element_count_limit() {
     .unwrap();
     let e = scene_error(&dir.join("main.xml"), &[]);
     assert!(e.message.contains("more than 1000000 elements"), "{e}");
+}
+
+// Top-level samplers, films and filters; max_depth 0 and 1; the aov integrator (issue 18)
+
+/// Loads `text` with its warnings.
+#[track_caller]
+fn load_with_warnings(text: &str) -> caustic::io::scene::Loaded {
+    caustic::io::scene::mitsuba::parse_with(
+        text.to_string(),
+        Path::new("test.xml"),
+        &caustic::io::scene::LoadOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_top_level_sampler_film_and_filter_are_the_sensors_by_reference() {
+    // As six of Mitsuba's documentation scenes write it.
+    let text = r#"<scene version="3.0.0">
+    <sampler type="stratified" id="s"><integer name="sample_count" value="10"/></sampler>
+    <rfilter type="tent" id="f"/>
+    <film type="hdrfilm" id="film">
+        <integer name="width" value="40"/><integer name="height" value="30"/>
+        <ref id="f"/>
+    </film>
+    <sensor type="perspective">
+        <float name="fov" value="45"/>
+        <ref id="s"/>
+        <ref id="film"/>
+    </sensor>
+</scene>
+"#;
+    let scene = load(text);
+    // Stratified rounds 10 up to a square, as Mitsuba does.
+    assert_eq!(scene.settings.samples_per_pixel, 16);
+    assert_eq!((scene.camera.width, scene.camera.height), (40, 30));
+    assert_eq!(
+        scene.settings.filter,
+        caustic::filter::Filter::Tent { radius: 1.0 }
+    );
+
+    // One the sensor does not name is an error (it would be dropped), as is one without an id.
+    let text = r#"<scene version="3.0.0">
+    <sampler type="independent" id="unused"/>
+    <sensor type="perspective"><float name="fov" value="45"/></sensor>
+</scene>
+"#;
+    let e = fail(text);
+    assert_error(
+        &e,
+        text,
+        "<sampler",
+        0,
+        "scene/sampler[@id='unused']",
+        &["used by no <sensor>", "<ref>"],
+    );
+    let text = r#"<scene version="3.0.0">
+    <rfilter type="box"/>
+    <sensor type="perspective"><float name="fov" value="45"/></sensor>
+</scene>
+"#;
+    let e = fail(text);
+    assert_error(
+        &e,
+        text,
+        "<rfilter",
+        0,
+        "scene/rfilter",
+        &["needs an `id`", "<film>"],
+    );
+    // A sensor cannot take a filter: that is the film's.
+    let text = r#"<scene version="3.0.0">
+    <rfilter type="box" id="f"/>
+    <sensor type="perspective"><ref id="f"/></sensor>
+</scene>
+"#;
+    let e = fail(text);
+    assert!(e.message.contains("cannot be used inside"), "{e}");
+}
+
+/// A camera looking down -z at a diffuse floor (z = 0, lit by a point light) and, in front of
+/// it, a square area light of radiance (3, 2, 1) facing the camera, through `integrator`.
+fn lit_floor(integrator: &str) -> String {
+    format!(
+        r#"<scene version="3.0.0">
+    {integrator}
+    <sensor type="perspective">
+        <float name="fov" value="40"/>
+        <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+        <film type="hdrfilm"><integer name="width" value="32"/><integer name="height" value="32"/><rfilter type="box"/></film>
+        <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+    </sensor>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="10"/></transform>
+        <bsdf type="diffuse"/>
+    </shape>
+    <shape type="rectangle">
+        <transform name="to_world"><scale value="0.5"/><translate z="1"/></transform>
+        <emitter type="area"><rgb name="radiance" value="3, 2, 1"/></emitter>
+    </shape>
+    <emitter type="point">
+        <point name="position" x="1.5" y="1.5" z="0.5"/>
+        <rgb name="intensity" value="5"/>
+    </emitter>
+</scene>
+"#
+    )
+}
+
+/// One pass of the progressive integrator: the image and the layers.
+fn one_pass(scene: &Scene) -> caustic::integrator::progressive::PassOutput {
+    let p = caustic::integrator::progressive::Progressive::new(scene);
+    p.render_pass(0, 4, &caustic::progress::Progress::hidden(), &|| false)
+        .unwrap()
+}
+
+#[test]
+fn max_depth_1_renders_only_the_emitters_seen_directly_and_0_nothing() {
+    // The light spans |x|, |y| < 0.5 at distance 4: atan(0.125) of the 20° half field of
+    // view, so pixels 12..20 see it (11 and 20 are its edges); the corners see the floor.
+    let light = Rgb::new(3.0, 2.0, 1.0);
+    let floor_pixels = [(0, 0), (31, 0), (0, 31), (31, 31), (4, 16), (16, 28)];
+    for integrator in ["path", "volpath", "ptracer"] {
+        let depth = |d: &str| {
+            load(&lit_floor(&format!(
+                r#"<integrator type="{integrator}"><integer name="max_depth" value="{d}"/></integrator>"#
+            )))
+        };
+        let image = one_pass(&depth("1")).image;
+        for y in 13..19 {
+            for x in 13..19 {
+                let c = image.get(x, y);
+                for (got, want) in [(c.x, light.x), (c.y, light.y), (c.z, light.z)] {
+                    assert!(
+                        (got - want).abs() <= 1e-5 * want,
+                        "{integrator}: pixel ({x}, {y}) is {c:?}, not the light's radiance"
+                    );
+                }
+            }
+        }
+        for &(x, y) in &floor_pixels {
+            assert_eq!(
+                image.get(x, y),
+                Rgb::ZERO,
+                "{integrator}: floor pixel ({x}, {y})"
+            );
+        }
+        // At depth 2 the floor is lit (the test would pass vacuously otherwise).
+        let lit = one_pass(&depth("2")).image;
+        assert!(floor_pixels.iter().all(|&(x, y)| lit.get(x, y).y > 0.0));
+        // Depth 0: black everywhere, as Mitsuba's path tracers return.
+        let black = one_pass(&depth("0")).image;
+        assert!(black.pixels.iter().all(|&c| c == Rgb::ZERO));
+    }
+}
+
+#[test]
+fn the_aov_integrator_renders_its_nested_integrator_with_caustics_layers() {
+    use caustic::film::{LayerKind, LayerPixels};
+    let text = lit_floor(
+        r#"<integrator type="aov">
+        <string name="aovs" value="dd.y:depth, nn:sh_normal,pos:position,uv:uv,pi:prim_index"/>
+        <integrator type="path" name="my_image"><integer name="max_depth" value="1"/></integrator>
+    </integrator>"#,
+    );
+    let loaded = load_with_warnings(&text);
+    let scene = &loaded.scene;
+    assert_eq!(
+        scene.settings.layers,
+        [LayerKind::Normal, LayerKind::Depth, LayerKind::Position]
+    );
+    // The nested integrator's settings: its max_depth.
+    assert_eq!(scene.settings.max_depth, 0);
+    // One warning at the `aovs` value: how the layers are named, and what is left out.
+    let aov: Vec<_> = loaded
+        .warnings
+        .iter()
+        .filter(|w| w.field.contains("aovs"))
+        .collect();
+    assert_eq!(aov.len(), 1, "{:?}", loaded.warnings);
+    let w = aov[0];
+    assert_eq!(w.line, position_of(&text, "dd.y", 0).0);
+    assert_eq!(w.field, "scene/integrator/string[@name='aovs']");
+    for words in [
+        "`dd.y:depth` as `depth.Y`",
+        "`nn:sh_normal` as `normal.R/G/B`",
+        "`uv:uv`, `pi:prim_index` are left out",
+    ] {
+        assert!(w.message.contains(words), "`{words}` not in: {}", w.message);
+    }
+
+    // The beauty is the nested integrator's (depth 1: the light only); the layers describe
+    // the first hit.
+    let out = one_pass(scene);
+    assert_eq!(out.image.get(0, 0), Rgb::ZERO);
+    assert!((out.image.get(16, 16).x - 3.0).abs() < 1e-5);
+    let layer = |name: &str| &out.layers.iter().find(|l| l.name == name).unwrap().pixels;
+    let LayerPixels::Y(depth) = layer("depth") else {
+        panic!("depth is one channel")
+    };
+    // The light is 4 in front of the camera, whose rays start on the near plane (0.01).
+    let centre = 16 * 32 + 16;
+    assert!((depth[centre] - 4.0).abs() < 0.02, "{}", depth[centre]);
+    let LayerPixels::Rgb(normal) = layer("normal") else {
+        panic!("normal is RGB")
+    };
+    assert!((normal[centre].z - 1.0).abs() < 1e-5);
+    assert!((normal[0].z - 1.0).abs() < 1e-5);
+
+    // Without a nested integrator Mitsuba's aov returns no radiance: black, layers kept.
+    let text =
+        lit_floor(r#"<integrator type="aov"><string name="aovs" value="a:albedo"/></integrator>"#);
+    let scene = load(&text);
+    assert!(scene.settings.no_radiance);
+    assert_eq!(scene.settings.layers, [LayerKind::Albedo]);
+    let out = one_pass(&scene);
+    assert!(out.image.pixels.iter().all(|&c| c == Rgb::ZERO));
+    let LayerPixels::Rgb(albedo) = layer_of(&out, "albedo") else {
+        panic!("albedo is RGB")
+    };
+    // Mitsuba's default diffuse reflectance, 0.5, on the floor.
+    assert!((albedo[0].y - 0.5).abs() < 1e-5, "{:?}", albedo[0]);
+
+    // Errors: no `aovs`, an unknown type, a malformed pair.
+    let text = lit_floor(r#"<integrator type="aov"><integrator type="path"/></integrator>"#);
+    let e = fail(&text);
+    assert!(e.message.contains("needs its `aovs`"), "{e}");
+    let text =
+        lit_floor(r#"<integrator type="aov"><string name="aovs" value="d:dept"/></integrator>"#);
+    let e = fail(&text);
+    assert_error(
+        &e,
+        &text,
+        "d:dept",
+        0,
+        "scene/integrator/string[@name='aovs']",
+        &["unknown AOV type \"dept\"", "`depth`"],
+    );
+    let text =
+        lit_floor(r#"<integrator type="aov"><string name="aovs" value="depth"/></integrator>"#);
+    let e = fail(&text);
+    assert!(e.message.contains("not a <name>:<type> pair"), "{e}");
+}
+
+fn layer_of<'a>(
+    out: &'a caustic::integrator::progressive::PassOutput,
+    name: &str,
+) -> &'a caustic::film::LayerPixels {
+    &out.layers.iter().find(|l| l.name == name).unwrap().pixels
 }

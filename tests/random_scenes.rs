@@ -324,7 +324,6 @@ fn mesh_file() -> PathBuf {
     path
 }
 
-
 #[test]
 fn random_scenes_render_finite_images_in_bounded_time() {
     let cases = std::env::var("CAUSTIC_RANDOM_SCENES")

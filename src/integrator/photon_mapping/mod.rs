@@ -93,6 +93,10 @@ impl<'a> PhotonMapping<'a> {
 
     /// Radiance arriving along a camera ray.
     pub fn radiance(&self, ray: &Ray, rng: &mut Rng, scratch: &mut Vec<Neighbor>) -> Rgb {
+        if self.scene.settings.no_radiance {
+            // Paths of no segment (Mitsuba's `max_depth` 0): nothing reaches the camera.
+            return Rgb::ZERO;
+        }
         self.trace(ray, 0, rng, scratch)
     }
 
@@ -119,7 +123,8 @@ impl<'a> PhotonMapping<'a> {
         if front && let Some(emitted) = &found.object.emission {
             color += emitted.eval_with(|| TexPoint::new(found.surface().uv, found.hit.prim));
         }
-        if material.stores_photons() {
+        // With `max_depth` 0 the path ends at the emitter it sees: no light on surfaces.
+        if material.stores_photons() && depth < scene.settings.max_depth {
             color += self.diffuse(&hit, &surface, rng, scratch);
         }
         if depth + 1 < scene.settings.max_depth {

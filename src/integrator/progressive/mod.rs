@@ -230,7 +230,9 @@ pub struct Progressive<'a> {
 /// without a caustic map.
 pub fn photons_per_pass(scene: &Scene) -> u64 {
     let settings = &scene.settings;
-    if !settings.caustic_map {
+    // No camera path gathers from the map when it ends at its first hit (`max_depth` 0: only
+    // the emitters seen directly) or sees nothing at all.
+    if !settings.caustic_map || settings.max_depth == 0 || settings.no_radiance {
         return 0;
     }
     let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
@@ -244,7 +246,10 @@ impl<'a> Progressive<'a> {
         let emissions = emissions(scene);
         // `max_depth` counts scatterings, so a path has at most one segment more (Mitsuba's
         // `max_depth`, which counts segments, is read as one less).
-        let max_segments = if settings.max_depth >= super::MAX_DEPTH {
+        let max_segments = if settings.no_radiance {
+            // No segment at all: nothing reaches the camera.
+            0
+        } else if settings.max_depth >= super::MAX_DEPTH {
             u32::MAX
         } else {
             settings.max_depth + 1
@@ -378,7 +383,12 @@ impl<'a> Progressive<'a> {
                 // The ray travelled inside this object: Beer–Lambert absorption.
                 beta *= material.transmittance(hit.t);
             }
-            if front && let Some(emitted) = &found.object.emission {
+            // Light from the first hit needs one segment (none with `no_radiance`); later
+            // hits are reached only within `max_depth`.
+            if front
+                && depth < max_depth
+                && let Some(emitted) = &found.object.emission
+            {
                 let emitted =
                     emitted.eval_with(|| TexPoint::new(found.surface().uv, found.hit.prim));
                 let at = Reached {
@@ -390,6 +400,10 @@ impl<'a> Progressive<'a> {
                 self.add_emitted(&mut out, at, beta * emitted, || {
                     area_light_pdf(scene, found.object_index, last_point, hit.point, hit.normal)
                 });
+            }
+            if depth == 0 && material.stores_photons() {
+                // The first hit's albedo, whether or not the path goes on to scatter there.
+                out.albedo = material.diffuse_albedo();
             }
             depth += 1;
             if depth >= max_depth {
@@ -464,6 +478,10 @@ impl<'a> Progressive<'a> {
     /// its own next-event estimation as an area light is.
     fn add_escaped(&self, out: &mut PathSample, ray: &Ray, at: Reached, beta: Rgb) {
         let scene = self.scene;
+        if at.depth >= self.max_segments {
+            // The segment that left the scene is past `max_depth` (only with `no_radiance`).
+            return;
+        }
         if at.since_store.is_none() && !(at.depth == 0 && self.hide_emitters) {
             out.emission += beta * scene.background;
         }

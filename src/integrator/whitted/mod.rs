@@ -47,6 +47,10 @@ impl<'a> Whitted<'a> {
 
     /// Radiance along a camera ray. `scratch` is reused between calls to avoid allocation.
     pub fn radiance(&self, ray: &Ray, scratch: &mut Vec<Neighbor>) -> Rgb {
+        if self.scene.settings.no_radiance {
+            // Paths of no segment (Mitsuba's `max_depth` 0): nothing reaches the camera.
+            return Rgb::ZERO;
+        }
         self.trace(ray, 0, 1.0, scratch)
     }
 

@@ -61,6 +61,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         groups: HashMap::new(),
         textures: HashMap::new(),
         area_users: HashMap::new(),
+        render_parts_used: HashSet::new(),
         attribute_uses: Vec::new(),
         material_attributes: HashMap::new(),
         attribute_sites: HashMap::new(),
@@ -118,6 +119,9 @@ struct Reader {
     /// Each area `<emitter>` a shape emits by (nested in it or named by its `<ref>`), and
     /// where: an area emitter belongs to one shape.
     area_users: HashMap<NodeId, Loc>,
+    /// The `<sampler>`, `<film>` and `<rfilter>` elements the sensor used, so that those
+    /// defined at the top level can be checked to be named by it.
+    render_parts_used: HashSet<NodeId>,
 }
 
 impl Reader {

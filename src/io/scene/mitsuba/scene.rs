@@ -14,6 +14,30 @@ use crate::scene::{Integrator, Object, RenderSettings, Scene};
 impl Reader {
     /// The root `<scene>` and everything in it.
     pub(super) fn scene(&mut self, root: El) -> Read<Scene> {
+        self.version(root)?;
+        let Children { sensor, integrator } = self.children(root)?;
+        let Some((sensor, _)) = sensor else {
+            return Err(root.problem(
+                "the scene has no <sensor type=\"perspective\">: caustic needs a camera",
+            ));
+        };
+
+        let settings = self.settings(&sensor, integrator.map(|(s, _)| s).unwrap_or_default());
+
+        self.check_far_clip(&sensor);
+        Ok(Scene {
+            camera: sensor.camera,
+            background: Rgb::ZERO,
+            lights: std::mem::take(&mut self.lights),
+            materials: std::mem::take(&mut self.materials),
+            objects: std::mem::take(&mut self.objects),
+            settings,
+            accel: Default::default(),
+        })
+    }
+
+    /// The root's `version`: Mitsuba 3's, or an older one read as Mitsuba 3 reads it.
+    fn version(&mut self, root: El) -> Read<()> {
         if root.tag() != "scene" {
             return Err(root.problem(format!(
                 "the root element must be <scene version=\"3.0.0\">, found <{}>",
@@ -57,9 +81,16 @@ impl Reader {
             }
         }
 
+        Ok(())
+    }
+
+    /// The children of `<scene>` in document order: the shapes, lights and materials go into
+    /// the reader; the sensor and the integrator are returned.
+    fn children<'a>(&mut self, root: El<'a>) -> Read<Children<'a>> {
         let mut sensor: Option<(SensorSettings, El)> = None;
         let mut integrator: Option<(IntegratorSettings, El)> = None;
         let mut shared_area: Vec<El> = Vec::new();
+        let mut render_parts: Vec<El> = Vec::new();
         for child in root.children()? {
             match child.tag() {
                 "bsdf" => {
@@ -104,6 +135,23 @@ impl Reader {
                 "texture" => {
                     self.texture(child)?;
                 }
+                // A sampler, film or filter with an `id`, defined here for the sensor (or film)
+                // whose <ref> names it, as Mitsuba reads its documentation's scenes; checked
+                // below that one does.
+                "sampler" | "film" | "rfilter" => {
+                    if child.attr("id").is_none() {
+                        return Err(child.problem(format!(
+                            "a <{}> outside the <sensor> needs an `id`, and a <ref> to it in {}",
+                            child.tag(),
+                            if child.tag() == "rfilter" {
+                                "the <film>"
+                            } else {
+                                "the <sensor>"
+                            }
+                        )));
+                    }
+                    render_parts.push(child);
+                }
                 "medium" | "phase" | "volume" => {
                     return Err(child.problem(format!(
                         "a <{}> is not supported: caustic has no participating media",
@@ -128,6 +176,9 @@ impl Reader {
                         "texture",
                         "sensor",
                         "integrator",
+                        "sampler",
+                        "film",
+                        "rfilter",
                     ];
                     return Err(child.problem(format!(
                         "unknown element <{other}>{} in <scene>, which takes {}",
@@ -146,35 +197,27 @@ impl Reader {
                  named by a <ref> in the shape that emits",
             ));
         }
-        let Some((sensor, _)) = sensor else {
-            return Err(root.problem(
-                "the scene has no <sensor type=\"perspective\">: caustic needs a camera",
-            ));
-        };
-
-        let mitsuba = integrator.map(|(s, _)| s).unwrap_or_default();
-        let mut settings = RenderSettings {
-            // Caustic's progressive integrator renders what every Mitsuba light transport
-            // integrator renders.
-            integrator: Integrator::Progressive,
-            samples_per_pixel: sensor.samples_per_pixel,
-            filter: sensor.filter,
-            rr_depth: mitsuba.rr_depth,
-            hide_emitters: mitsuba.hide_emitters,
-            direct_only: mitsuba.direct_only,
-            second_moment: mitsuba.second_moment,
-            requested_integrator: Some(mitsuba.kind.clone()),
-            ..RenderSettings::default()
-        };
-        if let Some(seed) = sensor.seed {
-            settings.seed = seed;
+        if let Some(unused) = render_parts
+            .iter()
+            .find(|e| !self.render_parts_used.contains(&e.id()))
+        {
+            return Err(unused.problem(format!(
+                "this <{}> is used by no {}: one defined outside it must be named by a <ref> \
+                 there",
+                unused.tag(),
+                if unused.tag() == "rfilter" {
+                    "<film>"
+                } else {
+                    "<sensor>"
+                }
+            )));
         }
-        let (camera_depth, photon_bounces) = depths(mitsuba.max_depth);
-        settings.max_depth = camera_depth;
-        settings.max_photon_bounces = photon_bounces;
-        settings.gather_radius = default_gather_radius(&self.objects);
+        Ok(Children { sensor, integrator })
+    }
 
-        // The far clipping plane: exact when nothing lies beyond it.
+    /// The far clipping plane: exact when nothing lies beyond it, else approximated (caustic
+    /// does not clip), with a warning.
+    fn check_far_clip(&mut self, sensor: &SensorSettings) {
         let (far, far_loc) = &sensor.far_clip;
         let eye = sensor.camera.position;
         let farthest = self
@@ -201,17 +244,41 @@ impl Reader {
                 ),
             );
         }
-
-        Ok(Scene {
-            camera: sensor.camera,
-            background: Rgb::ZERO,
-            lights: std::mem::take(&mut self.lights),
-            materials: std::mem::take(&mut self.materials),
-            objects: std::mem::take(&mut self.objects),
-            settings,
-            accel: Default::default(),
-        })
     }
+
+    /// The render settings a Mitsuba scene's sensor and integrator ask for.
+    fn settings(&self, sensor: &SensorSettings, mitsuba: IntegratorSettings) -> RenderSettings {
+        let mut settings = RenderSettings {
+            // Caustic's progressive integrator renders what every Mitsuba light transport
+            // integrator renders.
+            integrator: Integrator::Progressive,
+            samples_per_pixel: sensor.samples_per_pixel,
+            filter: sensor.filter,
+            rr_depth: mitsuba.rr_depth,
+            hide_emitters: mitsuba.hide_emitters,
+            direct_only: mitsuba.direct_only,
+            second_moment: mitsuba.second_moment,
+            requested_integrator: Some(mitsuba.kind.clone()),
+            no_radiance: mitsuba.no_radiance,
+            layers: mitsuba.layers.clone(),
+            ..RenderSettings::default()
+        };
+        if let Some(seed) = sensor.seed {
+            settings.seed = seed;
+        }
+        let (camera_depth, photon_bounces) = depths(mitsuba.max_depth);
+        settings.max_depth = camera_depth;
+        settings.max_photon_bounces = photon_bounces;
+        settings.gather_radius = default_gather_radius(&self.objects);
+
+        settings
+    }
+}
+
+/// The sensor and the integrator of a scene, each with its element.
+struct Children<'a> {
+    sensor: Option<(SensorSettings, El<'a>)>,
+    integrator: Option<(IntegratorSettings, El<'a>)>,
 }
 
 /// The gather radius: 5% of the diagonal of the scene's solid objects (flat rectangles and

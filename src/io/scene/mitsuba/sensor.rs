@@ -121,31 +121,8 @@ impl Reader {
             ],
         )?;
         let props = Props::read(el, &["film", "sampler"])?;
-        let film = at_most_one(&props, "film", "a sensor has one film")?;
-        let sampler = at_most_one(&props, "sampler", "a sensor has one sampler")?;
-        let film = match film {
-            Some(f) => self.film(f)?,
-            None => Film {
-                width: DEFAULT_WIDTH,
-                height: DEFAULT_HEIGHT,
-                crop: None,
-                // Mitsuba's default reconstruction filter.
-                filter: Filter::Gaussian { stddev: 0.5 },
-            },
-        };
+        let (film, samples_per_pixel, seed) = self.film_and_sampler(&el, &props)?;
         let (width, height) = (film.width, film.height);
-        let (samples_per_pixel, seed) = match sampler {
-            Some(s) => self.sampler(s)?,
-            None => {
-                self.warn(
-                    &el.loc(),
-                    "Mitsuba's default sampler (\"independent\", 4 samples per pixel) is \
-                     approximated by caustic's stratified pattern: the same expected image, \
-                     different noise",
-                );
-                (4, None)
-            }
-        };
         let aspect = width as f64 / height as f64;
 
         let perspective = kind != "orthographic";
@@ -168,35 +145,7 @@ impl Reader {
             )));
         }
 
-        // The clipping planes, checked as Mitsuba checks them: rays start on the near plane;
-        // the far one is compared with the scene's extent once all shapes are read.
-        let near = props.float("near_clip")?;
-        let far = props.float("far_clip")?;
-        let near_value = match &near {
-            Some((v, loc)) => check(*v, loc, |v| v > 0.0, "greater than 0")?,
-            None => 1e-2,
-        };
-        let far_clip = match &far {
-            Some((v, loc)) => (
-                check(
-                    *v,
-                    loc,
-                    |v| v > near_value,
-                    &format!("greater than `near_clip` ({near_value})"),
-                )?,
-                loc.clone(),
-            ),
-            None => {
-                if let Some((_, loc)) = &near {
-                    if near_value >= 1e4 {
-                        return Err(
-                            loc.problem("must be smaller than `far_clip` (10000 by default)")
-                        );
-                    }
-                }
-                (1e4, el.loc())
-            }
-        };
+        let (near_value, far_clip) = clip_planes(&el, &props)?;
 
         let (m, loc) = match props.transform("to_world")? {
             Some((m, loc)) => (m, loc),
@@ -253,9 +202,40 @@ impl Reader {
         })
     }
 
+    /// The sensor's `<film>` and `<sampler>` (each nested or named by a `<ref>`), or Mitsuba's
+    /// defaults: the film, the samples per pixel and the seed.
+    fn film_and_sampler(&mut self, el: &El, props: &Props) -> Read<(Film, u32, Option<u64>)> {
+        let film = at_most_one(props, "film", "a sensor has one film")?;
+        let sampler = at_most_one(props, "sampler", "a sensor has one sampler")?;
+        let film = match film {
+            Some(f) => self.film(f)?,
+            None => Film {
+                width: DEFAULT_WIDTH,
+                height: DEFAULT_HEIGHT,
+                crop: None,
+                // Mitsuba's default reconstruction filter.
+                filter: Filter::Gaussian { stddev: 0.5 },
+            },
+        };
+        let (samples_per_pixel, seed) = match sampler {
+            Some(s) => self.sampler(s)?,
+            None => {
+                self.warn(
+                    &el.loc(),
+                    "Mitsuba's default sampler (\"independent\", 4 samples per pixel) is \
+                     approximated by caustic's stratified pattern: the same expected image, \
+                     different noise",
+                );
+                (4, None)
+            }
+        };
+        Ok((film, samples_per_pixel, seed))
+    }
+
     /// `<film type="hdrfilm">`: its size, crop window and reconstruction filter.
     fn film(&mut self, nested: Nested) -> Read<Film> {
         let el = nested.obj;
+        self.render_parts_used.insert(el.id());
         plugin_type(
             &el,
             "film",
@@ -358,6 +338,7 @@ impl Reader {
     /// `<rfilter>`: one of Mitsuba's reconstruction filters with its parameters.
     fn rfilter(&mut self, nested: Nested) -> Read<Filter> {
         let el = nested.obj;
+        self.render_parts_used.insert(el.id());
         let kind = plugin_type(
             &el,
             "reconstruction filter",
@@ -409,6 +390,7 @@ impl Reader {
     /// `<sampler>`: the samples per pixel (as Mitsuba rounds them) and the seed.
     fn sampler(&mut self, nested: Nested) -> Read<(u32, Option<u64>)> {
         let el = nested.obj;
+        self.render_parts_used.insert(el.id());
         let kind = plugin_type(
             &el,
             "sampler",
@@ -585,4 +567,37 @@ pub(super) fn x_fov(
             horizontal_fov(diagonal, "diagonal", aspect).unwrap()
         }
     })
+}
+
+/// The clipping planes, checked as Mitsuba checks them: rays start on the near plane; the far
+/// one is compared with the scene's extent once all shapes are read. The near distance, and
+/// the far one with where it was set (the sensor for the default).
+fn clip_planes(el: &El, props: &Props) -> Read<(f32, (f32, Loc))> {
+    let near = props.float("near_clip")?;
+    let far = props.float("far_clip")?;
+    let near_value = match &near {
+        Some((v, loc)) => check(*v, loc, |v| v > 0.0, "greater than 0")?,
+        None => 1e-2,
+    };
+    let far_clip = match &far {
+        Some((v, loc)) => (
+            check(
+                *v,
+                loc,
+                |v| v > near_value,
+                &format!("greater than `near_clip` ({near_value})"),
+            )?,
+            loc.clone(),
+        ),
+        None => {
+            if let Some((_, loc)) = &near {
+                if near_value >= 1e4 {
+                    return Err(loc.problem("must be smaller than `far_clip` (10000 by default)"));
+                }
+            }
+            (1e4, el.loc())
+        }
+    };
+
+    Ok((near_value, far_clip))
 }
