@@ -427,3 +427,43 @@ fn layers_are_written_with_the_agreed_channel_names() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("unknown layer `caustics`"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `max_depth = 0`: camera paths end at their first hit, so the image is the emitted radiance
+/// the camera sees (Mitsuba's `max_depth` 1) and nothing else: each pixel is the light's
+/// radiance times the part of it the light covers, the floor and walls black.
+#[test]
+fn max_depth_0_renders_only_the_emitters_seen_directly() {
+    // Looking up at the light, which faces down.
+    let room = ROOM.replace("look_at = [0.0, 0.55, 0.0]", "look_at = [-0.3, 2.0, -0.2]");
+    let s = scene(&room.replace("max_depth = 12", "max_depth = 0"));
+    let image = Progressive::new(&s)
+        .render_pass(0, 4, &Progress::hidden(), &|| false)
+        .unwrap()
+        .image;
+    let (mut black, mut lit) = (0, 0);
+    for c in &image.pixels {
+        // Grey light of radiance 12: equal channels, at most 12.
+        assert!(
+            c.x == c.y && c.y == c.z && c.x <= 12.0 * (1.0 + 1e-6),
+            "{c:?}"
+        );
+        if c.x == 0.0 {
+            black += 1;
+        } else if (c.x - 12.0).abs() <= 12.0 * 1e-6 {
+            lit += 1;
+        }
+    }
+    assert!(black > image.pixels.len() / 2, "{black} black pixels");
+    assert!(lit > 0, "no pixel sees the light fully");
+    // The floor (bottom row) is lit at full depth, black here.
+    let full = render_image(&scene(&room));
+    let y = image.height - 1;
+    assert!((0..image.width).all(|x| image.get(x, y) == Rgb::ZERO));
+    assert!((0..image.width).all(|x| full.get(x, y).max_element() > 0.0));
+    // The classic integrator has no such depth.
+    let text = ROOM
+        .replace("max_depth = 12", "max_depth = 0")
+        .replace("\"progressive\"", "\"whitted\"");
+    let e = scene_toml::parse(&text, Path::new("test.toml")).unwrap_err();
+    assert!(e.to_string().contains("max_depth"), "{e}");
+}

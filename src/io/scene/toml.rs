@@ -1340,7 +1340,7 @@ fn choice<T: Copy>(
 fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
     let defaults = RenderSettings::default();
     let photons = t.integer("photons", defaults.photons, 0..=MAX_PHOTONS)?;
-    let max_depth = t.integer("max_depth", defaults.max_depth, 1..=MAX_DEPTH)?;
+    let max_depth = t.integer("max_depth", defaults.max_depth, 0..=MAX_DEPTH)?;
     let max_photon_bounces = t.integer(
         "max_photon_bounces",
         defaults.max_photon_bounces,
@@ -1370,6 +1370,14 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         INTEGRATORS,
         defaults.integrator,
     )?;
+    // 0 (paths that end at the first hit: only the emitters seen) has a meaning for the
+    // physically based integrators only; the classic one always shades what it hits.
+    if max_depth == 0 && integrator == Integrator::Whitted {
+        return Err(t.at("max_depth").problem(
+            "`max_depth` = 0 (only the emitters the camera sees) needs a physically based \
+             integrator (\"progressive\" or \"photon-mapping\"); the classic one starts at 1",
+        ));
+    }
     let global_map = t.boolean("global_map", defaults.global_map)?;
     let photon_aiming = t.boolean("photon_aiming", defaults.photon_aiming)?;
     let global_photons = t.integer("global_photons", defaults.global_photons, 0..=MAX_PHOTONS)?;
