@@ -264,8 +264,8 @@ fn is_test_only(tokens: &[(Token, usize)], i: usize) -> bool {
     let mut j = i;
     // Step back over `pub`, `pub(crate)` and the like.
     while j > 0
-        && matches!(&tokens[j - 1].0, Token::Ident(w) if w == "pub" || w == "crate" || w == "super")
-        || j > 0 && matches!(tokens[j - 1].0, Token::Other('(') | Token::Other(')'))
+        && (matches!(&tokens[j - 1].0, Token::Ident(w) if w == "pub" || w == "crate" || w == "super")
+            || matches!(tokens[j - 1].0, Token::Other('(') | Token::Other(')')))
     {
         j -= 1;
     }
@@ -735,11 +735,11 @@ fn the_library_has_no_import_circle() {
 /// Whether `to` is reachable from `from` along the graph's imports.
 fn reaches(
     graph: &BTreeMap<Vec<String>, BTreeMap<Vec<String>, usize>>,
-    from: &Vec<String>,
+    from: &[String],
     to: &Vec<String>,
 ) -> bool {
     let mut seen = BTreeSet::new();
-    let mut stack = vec![from.clone()];
+    let mut stack = vec![from.to_vec()];
     while let Some(m) = stack.pop() {
         if &m == to {
             return true;
