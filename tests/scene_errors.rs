@@ -405,11 +405,18 @@ fn ranges_are_checked() {
             "at least 0",
         ),
         (
+            "[render]\nmax_depth = 65\n",
+            5,
+            13,
+            "render.max_depth",
+            "between 0 and 64",
+        ),
+        (
             "[render]\nmax_depth = 0\n",
             5,
             13,
             "render.max_depth",
-            "between 1 and 64",
+            "needs a physically based integrator",
         ),
         (
             "[render]\ncaustic_lookup = \"kdtree\"\n",
