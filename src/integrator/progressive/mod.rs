@@ -126,6 +126,17 @@ pub struct PathSample {
 }
 
 impl PathSample {
+    /// The first hit's attributes, written whatever `max_depth` allows the path to do there:
+    /// its normal, distance and position, and its albedo when it is a storing surface.
+    fn record_first_hit(&mut self, hit: &crate::geometry::Hit, material: &Material) {
+        self.normal = hit.shading_normal;
+        self.depth = hit.t;
+        self.position = hit.point;
+        if material.stores_photons() {
+            self.albedo = material.diffuse_albedo();
+        }
+    }
+
     /// The beauty value: the sum of the light components.
     #[inline]
     pub fn beauty(&self) -> Rgb {
@@ -375,20 +386,13 @@ impl<'a> Progressive<'a> {
             let material = scene.material_of(found.object);
             let front = ray.dir.dot(hit.normal) < 0.0;
             if depth == 0 {
-                out.normal = hit.shading_normal;
-                out.depth = hit.t;
-                out.position = hit.point;
+                out.record_first_hit(&hit, material);
             }
             if !front {
                 // The ray travelled inside this object: Beer–Lambert absorption.
                 beta *= material.transmittance(hit.t);
             }
-            // Light from the first hit needs one segment (none with `no_radiance`); later
-            // hits are reached only within `max_depth`.
-            if front
-                && depth < max_depth
-                && let Some(emitted) = &found.object.emission
-            {
+            if front && let Some(emitted) = &found.object.emission {
                 let emitted =
                     emitted.eval_with(|| TexPoint::new(found.surface().uv, found.hit.prim));
                 let at = Reached {
@@ -400,10 +404,6 @@ impl<'a> Progressive<'a> {
                 self.add_emitted(&mut out, at, beta * emitted, || {
                     area_light_pdf(scene, found.object_index, last_point, hit.point, hit.normal)
                 });
-            }
-            if depth == 0 && material.stores_photons() {
-                // The first hit's albedo, whether or not the path goes on to scatter there.
-                out.albedo = material.diffuse_albedo();
             }
             depth += 1;
             if depth >= max_depth {
@@ -511,6 +511,10 @@ impl<'a> Progressive<'a> {
         value: Rgb,
         light_pdf: impl FnOnce() -> f32,
     ) {
+        if at.depth >= self.max_segments {
+            // The segment that reached it is past `max_depth` (only with `no_radiance`).
+            return;
+        }
         match at.since_store {
             None if at.depth == 0 && self.hide_emitters => {}
             None => out.emission += value,

@@ -1336,6 +1336,18 @@ fn choice<T: Copy>(
         })
 }
 
+/// `max_depth` 0 (paths that end at the first hit: only the emitters seen) has a meaning for
+/// the physically based integrators only; the classic one always shades what it hits.
+fn check_zero_depth(t: &Table, max_depth: u32, integrator: Integrator) -> Read<()> {
+    if max_depth == 0 && integrator == Integrator::Whitted {
+        return Err(t.at("max_depth").problem(
+            "`max_depth` = 0 (only the emitters the camera sees) needs a physically based \
+             integrator (\"progressive\" or \"photon-mapping\"); the classic one starts at 1",
+        ));
+    }
+    Ok(())
+}
+
 /// The [render] settings; the gather radius defaults to a fraction of the size of `objects`.
 fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
     let defaults = RenderSettings::default();
@@ -1370,14 +1382,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         INTEGRATORS,
         defaults.integrator,
     )?;
-    // 0 (paths that end at the first hit: only the emitters seen) has a meaning for the
-    // physically based integrators only; the classic one always shades what it hits.
-    if max_depth == 0 && integrator == Integrator::Whitted {
-        return Err(t.at("max_depth").problem(
-            "`max_depth` = 0 (only the emitters the camera sees) needs a physically based \
-             integrator (\"progressive\" or \"photon-mapping\"); the classic one starts at 1",
-        ));
-    }
+    check_zero_depth(t, max_depth, integrator)?;
     let global_map = t.boolean("global_map", defaults.global_map)?;
     let photon_aiming = t.boolean("photon_aiming", defaults.photon_aiming)?;
     let global_photons = t.integer("global_photons", defaults.global_photons, 0..=MAX_PHOTONS)?;

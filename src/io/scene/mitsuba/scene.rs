@@ -188,6 +188,13 @@ impl Reader {
                 }
             }
         }
+        self.check_named(&shared_area, &render_parts)?;
+        Ok(Children { sensor, integrator })
+    }
+
+    /// That each area emitter, sampler, film and filter defined at the top level is named by
+    /// the shape, sensor or film that uses it: Mitsuba would drop it silently.
+    fn check_named(&self, shared_area: &[El], render_parts: &[El]) -> Read<()> {
         if let Some(unused) = shared_area
             .iter()
             .find(|e| !self.area_users.contains_key(&e.id()))
@@ -212,7 +219,7 @@ impl Reader {
                 }
             )));
         }
-        Ok(Children { sensor, integrator })
+        Ok(())
     }
 
     /// The far clipping plane: exact when nothing lies beyond it, else approximated (caustic
