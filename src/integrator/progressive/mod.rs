@@ -126,6 +126,17 @@ pub struct PathSample {
 }
 
 impl PathSample {
+    /// The first hit's attributes, written whatever `max_depth` allows the path to do there:
+    /// its normal, distance and position, and its albedo when it is a storing surface.
+    fn record_first_hit(&mut self, hit: &crate::geometry::Hit, material: &Material) {
+        self.normal = hit.shading_normal;
+        self.depth = hit.t;
+        self.position = hit.point;
+        if material.stores_photons() {
+            self.albedo = material.diffuse_albedo();
+        }
+    }
+
     /// The beauty value: the sum of the light components.
     #[inline]
     pub fn beauty(&self) -> Rgb {
@@ -230,7 +241,9 @@ pub struct Progressive<'a> {
 /// without a caustic map.
 pub fn photons_per_pass(scene: &Scene) -> u64 {
     let settings = &scene.settings;
-    if !settings.caustic_map {
+    // No camera path gathers from the map when it ends at its first hit (`max_depth` 0: only
+    // the emitters seen directly) or sees nothing at all.
+    if !settings.caustic_map || settings.max_depth == 0 || settings.no_radiance {
         return 0;
     }
     let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
@@ -244,7 +257,10 @@ impl<'a> Progressive<'a> {
         let emissions = emissions(scene);
         // `max_depth` counts scatterings, so a path has at most one segment more (Mitsuba's
         // `max_depth`, which counts segments, is read as one less).
-        let max_segments = if settings.max_depth >= super::MAX_DEPTH {
+        let max_segments = if settings.no_radiance {
+            // No segment at all: nothing reaches the camera.
+            0
+        } else if settings.max_depth >= super::MAX_DEPTH {
             u32::MAX
         } else {
             settings.max_depth + 1
@@ -370,9 +386,7 @@ impl<'a> Progressive<'a> {
             let material = scene.material_of(found.object);
             let front = ray.dir.dot(hit.normal) < 0.0;
             if depth == 0 {
-                out.normal = hit.shading_normal;
-                out.depth = hit.t;
-                out.position = hit.point;
+                out.record_first_hit(&hit, material);
             }
             if !front {
                 // The ray travelled inside this object: Beer–Lambert absorption.
@@ -464,6 +478,10 @@ impl<'a> Progressive<'a> {
     /// its own next-event estimation as an area light is.
     fn add_escaped(&self, out: &mut PathSample, ray: &Ray, at: Reached, beta: Rgb) {
         let scene = self.scene;
+        if at.depth >= self.max_segments {
+            // The segment that left the scene is past `max_depth` (only with `no_radiance`).
+            return;
+        }
         if at.since_store.is_none() && !(at.depth == 0 && self.hide_emitters) {
             out.emission += beta * scene.background;
         }
@@ -493,6 +511,10 @@ impl<'a> Progressive<'a> {
         value: Rgb,
         light_pdf: impl FnOnce() -> f32,
     ) {
+        if at.depth >= self.max_segments {
+            // The segment that reached it is past `max_depth` (only with `no_radiance`).
+            return;
+        }
         match at.since_store {
             None if at.depth == 0 && self.hide_emitters => {}
             None => out.emission += value,
