@@ -286,7 +286,7 @@ const AOV_TYPES: &[&str] = &[
 /// segments from the camera to the light; -1 for unbounded). A path that ends on a diffuse
 /// surface seen by the camera and lit by a light has two segments, so both limits are one less
 /// than Mitsuba's: 1 (the emitters seen directly) is a camera depth of 0, no scattering; 0
-/// too (with [`IntegratorSettings::no_radiance`]).
+/// too (with the integrator settings' `no_radiance`).
 pub fn depths(max_depth: i64) -> (u32, u32) {
     if max_depth < 0 {
         return (UNBOUNDED_DEPTH, UNBOUNDED_DEPTH);
