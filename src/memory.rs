@@ -278,11 +278,11 @@ impl Model {
         };
         let bare_peak = bare.estimate(0).peak_bytes;
         let layers_peak = no_global.estimate(0).peak_bytes;
-        let no_photons_peak = self.estimate(0).peak_bytes;
-        let scene = self.fixed - BASE_BYTES - self.textures;
+        let no_photons = self.estimate(0);
+        let no_photons_peak = no_photons.peak_bytes;
         PeakParts {
             program: BASE_BYTES,
-            scene,
+            scene: no_photons.scene_bytes,
             textures: self.textures,
             image: bare_peak.saturating_sub(self.fixed),
             layers: layers_peak.saturating_sub(bare_peak),

@@ -27,7 +27,8 @@
 //! accumulator with its replicates and error estimate, cancellation — is [`passes`], shared by
 //! all and knowing none of them. [`camera_pass`] is the tiled camera pass and the tile size
 //! every integrator hands out work in; [`photon_maps`] the photon phase of the integrators whose
-//! pass is a whole render; [`lighting`] the next-event sampling of lights.
+//! pass is a whole render. Next-event estimation asks the lights themselves
+//! ([`crate::light::Light::sample_li`], [`crate::light::Light::pdf_li`]).
 //!
 //! # Adding an integrator
 //!
@@ -43,7 +44,6 @@
 //!    work for it as they are.
 
 pub mod camera_pass;
-pub mod lighting;
 pub mod passes;
 pub mod photon_mapping;
 pub mod photon_maps;

@@ -17,7 +17,6 @@
 //! power, is compressed crossing into a denser medium), conductors mirror. Shadow rays are
 //! blocked by glass: light through glass is what the caustic map carries.
 
-use super::lighting::sample_light;
 use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::{Hit, Ray, Vec3};
@@ -281,7 +280,7 @@ impl<'a> PhotonMapping<'a> {
         let mut color = Rgb::ZERO;
         for light in &scene.lights {
             let u = (rng.next_f32(), rng.next_f32());
-            let Some(ls) = sample_light(scene, light, hit.point, u) else {
+            let Some(ls) = light.sample_li(scene, hit.point, u) else {
                 continue;
             };
             let f = surface.f(ls.wi);

@@ -63,12 +63,12 @@
 //! filter importance sampling ([`FilterSampler`]), so that each pass is already a filtered
 //! estimate of its pixels. The image after `N` passes is the mean of the `N` pass images.
 
-use super::lighting::{area_light_pdf, infinite_light_pdf, sample_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, sanitize};
 use crate::film::LayerKind;
 use crate::filter::FilterSampler;
 use crate::geometry::{Ray, Vec3};
+use crate::light::AreaLight;
 use crate::material::Material;
 use crate::photon::caustic::{emissions, trace_caustic_pass};
 use crate::photon::estimate::simpson_kernel;
@@ -402,7 +402,12 @@ impl<'a> Progressive<'a> {
                     last_pdf,
                 };
                 self.add_emitted(&mut out, at, beta * emitted, || {
-                    area_light_pdf(scene, found.object_index, last_point, hit.point, hit.normal)
+                    AreaLight::pdf_li(
+                        &scene.objects[found.object_index].shape,
+                        last_point,
+                        hit.point,
+                        hit.normal,
+                    )
                 });
             }
             depth += 1;
@@ -489,9 +494,7 @@ impl<'a> Progressive<'a> {
             let light = &scene.lights[k];
             let radiance = light.radiance_at_infinity(ray.dir);
             if radiance.max_element() > 0.0 {
-                self.add_emitted(out, at, beta * radiance, || {
-                    infinite_light_pdf(light, ray.dir)
-                });
+                self.add_emitted(out, at, beta * radiance, || light.pdf_li_direction(ray.dir));
             }
         }
     }
@@ -547,7 +550,7 @@ impl<'a> Progressive<'a> {
         let mut sum = Rgb::ZERO;
         for light in &scene.lights {
             let u = (rng.next_f32(), rng.next_f32());
-            let Some(ls) = sample_light(scene, light, hit.point, u) else {
+            let Some(ls) = light.sample_li(scene, hit.point, u) else {
                 continue;
             };
             let wi = frame.to_local(ls.wi);
