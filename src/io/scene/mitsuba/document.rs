@@ -143,6 +143,9 @@ pub(super) struct Doc {
     pub root: NodeId,
     /// `-D` parameters the scene never used, for a warning.
     pub unused_defines: Vec<String>,
+    /// The plugin type each element of a Mitsuba 0.x file was written with, where the upgrade
+    /// (`legacy`) gave it another (`ldrfilm` read as `hdrfilm`), for messages.
+    pub legacy_types: HashMap<NodeId, String>,
 }
 
 impl Doc {
@@ -187,6 +190,7 @@ impl Doc {
                 .filter(|p| p.from_command_line && !p.used)
                 .map(|p| p.name.clone())
                 .collect(),
+            legacy_types: HashMap::new(),
         };
         match result {
             Ok(Some(Spliced::Object(root))) => {

@@ -14,6 +14,7 @@ mod bsdf;
 mod document;
 mod emitter;
 mod integrator;
+mod legacy;
 mod scene;
 mod sensor;
 mod shape;
@@ -49,7 +50,9 @@ pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
 /// Parses a Mitsuba 3 scene with the command line's `-D` parameters of `options`, and returns
 /// it with the warnings about what it approximates.
 pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Loaded, SceneError> {
-    let doc = Doc::load(file, text, &options.defines)?;
+    let mut doc = Doc::load(file, text, &options.defines)?;
+    // A Mitsuba 0.x file is first rewritten into the Mitsuba 3 vocabulary, as 0.6 meant it.
+    let legacy_warnings = legacy::upgrade(&mut doc).map_err(|p| doc.error(p))?;
     let mut reader = Reader {
         materials: Vec::new(),
         material_of: HashMap::new(),
@@ -57,7 +60,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         default_material: None,
         objects: Vec::new(),
         lights: Vec::new(),
-        warnings: Vec::new(),
+        warnings: legacy_warnings,
         groups: HashMap::new(),
         textures: HashMap::new(),
         area_users: HashMap::new(),
@@ -68,6 +71,10 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         attribute_shapes: HashMap::new(),
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
+    if doc.files.iter().any(|f| f.legacy) {
+        // The upgrade's warnings and the readers', in document order.
+        reader.warnings.sort_by_key(|(loc, _)| (loc.file, loc.offset));
+    }
     let mut warnings: Vec<Warning> = doc
         .unused_defines
         .iter()

@@ -54,9 +54,9 @@ impl Reader {
         match parts.as_slice() {
             [Some(major), Some(_), Some(_)] if *major >= 2 => {}
             [Some(_), Some(_), Some(_)] => {
-                // Mitsuba 3 reads these too, upgrading their names as the tree is built
-                // (`document::upgrade_legacy`); plugins or parameters that no longer exist
-                // are errors at their element, as in Mitsuba 3.
+                // Read as Mitsuba 0.6 meant them: names upgraded as the tree is built
+                // (`document::upgrade_legacy`), plugins and parameters by the `legacy` pass;
+                // each approximation is a warning of its own.
                 let loc = Loc {
                     offset: version.value_at,
                     ..root.loc()
@@ -64,8 +64,9 @@ impl Reader {
                 self.warn(
                     &loc,
                     format!(
-                        "a Mitsuba {} scene: its camelCase names are read as Mitsuba 3 reads \
-                         them (`maxDepth` as `max_depth`)",
+                        "a Mitsuba {} scene: read as Mitsuba 0.6 reads it, its names and \
+                         plugins upgraded to Mitsuba 3's (`maxDepth` as `max_depth`, \
+                         `ldrfilm` as `hdrfilm`)",
                         version.value
                     ),
                 );

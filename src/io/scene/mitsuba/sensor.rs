@@ -432,10 +432,12 @@ impl Reader {
         }
         props.finish()?;
         let count = rounded_sample_count(kind, count).min(MAX_SAMPLES_PER_PIXEL);
+        // A Mitsuba 0.6 sampler (`sobol`) is read as the one it was upgraded to.
+        let shown = el.written_type().unwrap_or(kind);
         self.warn(
             &el.loc(),
             format!(
-                "the \"{kind}\" sampler is approximated by caustic's stratified pattern with \
+                "the \"{shown}\" sampler is approximated by caustic's stratified pattern with \
                  Mitsuba's sample count ({count}): the same expected image, different noise{}",
                 if seed.is_some() {
                     "; `seed` selects caustic's own random sequence"

@@ -153,10 +153,16 @@ impl<'a> El<'a> {
 
     /// `<shape type="sphere">`, for messages.
     pub fn describe(&self) -> String {
-        match self.attr("type") {
-            Some(t) => format!("<{} type=\"{}\">", self.tag(), t.value),
-            None => format!("<{}>", self.tag()),
+        match (self.attr("type"), self.written_type()) {
+            (Some(t), Some(w)) => format!("<{} type=\"{w}\"> (read as \"{}\")", self.tag(), t.value),
+            (Some(t), None) => format!("<{} type=\"{}\">", self.tag(), t.value),
+            (None, _) => format!("<{}>", self.tag()),
         }
+    }
+
+    /// The plugin type a Mitsuba 0.x file wrote, where its upgrade gave the element another.
+    pub fn written_type(&self) -> Option<&'a str> {
+        self.doc.legacy_types.get(&self.id).map(String::as_str)
     }
 
     /// Mitsuba's file resolver applied to `name` as written in this element's file.

@@ -1,0 +1,214 @@
+//! Colour values as Mitsuba 0.6's parser reads them, in its default RGB build (three spectral
+//! samples, linear sRGB primaries): each becomes the `<rgb>` of the same three numbers.
+//!
+//! | 0.6 element | becomes |
+//! | --- | --- |
+//! | `<rgb value="r, g, b">`, `<rgb value="g">` | itself (exact) |
+//! | `<rgb value="#rrggbb">` | the bytes over 255, linear (exact, as 0.6 reads it) |
+//! | `<srgb value="…">` (numbers or `#rrggbb`) | decoded with the sRGB curve (exact) |
+//! | `<spectrum value="v">` | `<rgb value="v">`: 0.6's flat spectrum is grey even on an emitter (exact; Mitsuba 3 makes it the equal-energy white) |
+//! | `<spectrum value="r, g, b">` | `<rgb>` (0.6's RGB build reads three numbers as its three samples) |
+//! | `<spectrum value="λ:v, …">`, `<spectrum filename>` | kept; converted as Mitsuba 3 converts it (a warning) |
+//! | `<blackbody temperature="T" scale="s">` | Planck's radiance in W/(m²·sr·nm) times `s`, converted as an emitted spectrum (a warning) |
+//!
+//! The `intent` attribute (`reflectance`, `illuminant`) only matters in a spectral build: it is
+//! removed.
+
+use super::{Outcome, Upgrade, num};
+use crate::io::scene::mitsuba::document::Read;
+use crate::spectrum::list_to_srgb;
+use crate::texture::srgb_to_linear;
+
+impl Upgrade<'_> {
+    /// A 0.6 colour element, as the `<rgb>` (or `<spectrum>`) the readers take.
+    pub(super) fn value(&mut self, id: super::NodeId) -> Read<Outcome> {
+        let tag = self.tag(id).to_string();
+        self.remove_attr(id, "intent");
+        match tag.as_str() {
+            "rgb" | "srgb" => {
+                let value = self.attr(id, "value").unwrap_or("").trim().to_string();
+                let decode = tag == "srgb";
+                let rgb = if let Some(hex) = value.strip_prefix('#') {
+                    let bytes = u32::from_str_radix(hex, 16)
+                        .ok()
+                        .filter(|_| hex.len() == 6)
+                        .ok_or_else(|| {
+                            self.attr_loc(id, "value").problem(format!(
+                                "an HTML colour must be `#` and six hexadecimal digits, found \
+                                 {value:?}"
+                            ))
+                        })?;
+                    [16, 8, 0].map(|shift| ((bytes >> shift) & 0xff) as f32 / 255.0)
+                } else if decode {
+                    let numbers = self.numbers(id, &value)?;
+                    match numbers.as_slice() {
+                        [g] => [*g; 3],
+                        [r, g, b] => [*r, *g, *b],
+                        _ => {
+                            return Err(self.attr_loc(id, "value").problem(format!(
+                                "an <srgb> takes one or three numbers or `#rrggbb`, found {value:?}"
+                            )));
+                        }
+                    }
+                } else {
+                    // A linear <rgb> of numbers is Mitsuba 3's as it is.
+                    return Ok(Outcome::Keep);
+                };
+                let rgb = if decode {
+                    rgb.map(srgb_to_linear)
+                } else {
+                    rgb
+                };
+                self.make_rgb(id, rgb);
+                Ok(Outcome::Keep)
+            }
+            "spectrum" => {
+                if self.attr(id, "filename").is_some() {
+                    self.warn(
+                        id,
+                        "the spectrum is converted to RGB as Mitsuba 3's RGB variants convert it \
+                         (reflectances under D65); Mitsuba 0.6's RGB build integrates it without \
+                         an illuminant, which may shift its colour slightly",
+                    );
+                    return Ok(Outcome::Keep);
+                }
+                let value = self.attr(id, "value").unwrap_or("").trim().to_string();
+                if value.contains(':') {
+                    self.warn(
+                        id,
+                        "the spectrum is converted to RGB as Mitsuba 3's RGB variants convert it \
+                         (reflectances under D65); Mitsuba 0.6's RGB build integrates it without \
+                         an illuminant, which may shift its colour slightly",
+                    );
+                    return Ok(Outcome::Keep);
+                }
+                let numbers = self.numbers(id, &value)?;
+                match numbers.as_slice() {
+                    [v] => self.make_rgb(id, [*v; 3]),
+                    [r, g, b] => self.make_rgb(id, [*r, *g, *b]),
+                    _ => {
+                        return Err(self.attr_loc(id, "value").problem(format!(
+                            "a Mitsuba 0.6 <spectrum> takes one number, three (its RGB build's \
+                             samples) or wavelength:value pairs, found {} numbers in {value:?}",
+                            numbers.len()
+                        )));
+                    }
+                }
+                Ok(Outcome::Keep)
+            }
+            _ => {
+                // <blackbody temperature="5000K" scale="1"/>
+                let Some(t) = self.attr(id, "temperature").map(str::to_string) else {
+                    return Err(self.problem(id, "<blackbody> is missing its `temperature`"));
+                };
+                let kelvin = t
+                    .trim()
+                    .trim_end_matches(['K', 'k'])
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|k| k.is_finite() && *k > 0.0)
+                    .ok_or_else(|| {
+                        self.attr_loc(id, "temperature").problem(format!(
+                            "`temperature` must be a positive number of kelvins (\"5000K\"), \
+                             found {t:?}"
+                        ))
+                    })?;
+                let scale = match self.attr(id, "scale").map(str::to_string) {
+                    None => 1.0,
+                    Some(s) => s.trim().parse::<f64>().ok().filter(|s| s.is_finite()).ok_or_else(
+                        || {
+                            self.attr_loc(id, "scale")
+                                .problem(format!("`scale` must be a number, found {s:?}"))
+                        },
+                    )?,
+                };
+                let rgb = blackbody_rgb(kelvin).map(|c| (c * scale) as f32);
+                self.remove_attr(id, "temperature");
+                self.remove_attr(id, "scale");
+                self.make_rgb(id, rgb);
+                self.warn(
+                    id,
+                    format!(
+                        "the blackbody of {kelvin} K is converted to RGB as Mitsuba 3 converts an \
+                         emitted spectrum, ({}, {}, {}); Mitsuba 0.6's RGB build may differ \
+                         slightly",
+                        num(rgb[0].into()),
+                        num(rgb[1].into()),
+                        num(rgb[2].into())
+                    ),
+                );
+                Ok(Outcome::Keep)
+            }
+        }
+    }
+
+    /// The numbers of a value, separated by commas and/or spaces.
+    fn numbers(&self, id: super::NodeId, value: &str) -> Read<Vec<f32>> {
+        value
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|t| !t.is_empty())
+            .map(|t| {
+                t.parse::<f32>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        self.attr_loc(id, "value")
+                            .problem(format!("{t:?} is not a number, in {value:?}"))
+                    })
+            })
+            .collect()
+    }
+
+    /// Turns `id` into `<rgb name=".." value="r, g, b"/>`.
+    fn make_rgb(&mut self, id: super::NodeId, rgb: [f32; 3]) {
+        let value = format!("{}, {}, {}", rgb[0], rgb[1], rgb[2]);
+        self.doc.nodes[id as usize].tag = "rgb".to_string();
+        self.set_attr(id, "value", &value);
+    }
+}
+
+impl Upgrade<'_> {
+    /// The colour of a parameter holding a constant (an `<rgb>` of numbers, a `<float>`), if it
+    /// is one (after its own upgrade).
+    pub(super) fn constant_color(&self, p: super::NodeId) -> Option<[f32; 3]> {
+        let value = self.attr(p, "value")?;
+        let numbers = self.numbers(p, value).ok()?;
+        match (self.tag(p), numbers.as_slice()) {
+            ("rgb" | "float" | "integer", [g]) => Some([*g; 3]),
+            ("rgb", [r, g, b]) => Some([*r, *g, *b]),
+            _ => None,
+        }
+    }
+}
+
+/// Planck's law: the spectral radiance of a blackbody at `kelvin`, in W/(m²·sr·nm), in linear
+/// sRGB (integrated as an emitted spectrum at every nanometre of 360–830 nm).
+fn blackbody_rgb(kelvin: f64) -> [f64; 3] {
+    const C: f64 = 299_792_458.0;
+    const H: f64 = 6.626_070_15e-34;
+    const K: f64 = 1.380_649e-23;
+    let wavelengths: Vec<f64> = (360..=830).map(f64::from).collect();
+    let values: Vec<f64> = wavelengths
+        .iter()
+        .map(|&nm| {
+            let l = nm * 1e-9;
+            let radiance = 2.0 * H * C * C / (l.powi(5) * ((H * C / (l * K * kelvin)).exp() - 1.0));
+            radiance * 1e-9
+        })
+        .collect();
+    list_to_srgb(&wavelengths, &values, false, false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::blackbody_rgb;
+
+    #[test]
+    fn a_blackbody_near_6500_k_is_nearly_white_and_hotter_is_bluer() {
+        let [r, g, b] = blackbody_rgb(6500.0);
+        assert!((r / g - 1.0).abs() < 0.15 && (b / g - 1.0).abs() < 0.15, "{r} {g} {b}");
+        let [r2, _, b2] = blackbody_rgb(3000.0);
+        assert!(r2 > b2);
+    }
+}
