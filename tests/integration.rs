@@ -23,6 +23,7 @@ mod lights;
 mod merge_scaling;
 mod mesh_attributes;
 mod mitsuba_bsdf;
+mod mitsuba_legacy;
 mod mitsuba_scenes;
 mod mitsuba_xml;
 mod passes;

@@ -1,0 +1,416 @@
+//! Mitsuba 0.5/0.6 scenes (Bitterli's "Rendering Resources" are written in them), read as
+//! Mitsuba 0.6 meant them (`src/io/scene/mitsuba/legacy/`).
+//!
+//! `tests/mitsuba_scenes/legacy/v0.6/` holds scenes in the style of Bitterli's library, each
+//! written twice: in Mitsuba 0.6's syntax there and in Mitsuba 3's under `v3/`. Each pair must
+//! load to the same scene and render the same image — bit for bit where the mapping is exact
+//! (the same numbers in both files), with means within 1 % where a 0.6 value is converted
+//! (`<srgb>` colours, decoded by hand to six digits in the twin). Then the warnings (one per
+//! approximation, at its line) and the errors (exit 2 at the file, line and element of a 0.6
+//! plugin or parameter that has no counterpart).
+
+use caustic::color::Rgb;
+use caustic::film::Image;
+use caustic::io::scene::{LoadError, LoadOptions, Loaded, SceneError, load_scene_with};
+use caustic::progress::Progress;
+use caustic::render::render;
+use std::path::{Path, PathBuf};
+
+fn folder() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba_scenes/legacy")
+}
+
+#[track_caller]
+fn load(path: &Path) -> Loaded {
+    load_scene_with(path, &LoadOptions::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn image(loaded: &Loaded) -> Image {
+    render(&loaded.scene, &Progress::hidden()).image
+}
+
+fn mean(image: &Image) -> Rgb {
+    image.pixels.iter().copied().sum::<Rgb>() / image.pixels.len() as f32
+}
+
+/// The pairs whose mapping is exact: the same scene, the same image to the bit.
+const EXACT: &[&str] = &[
+    "cbox.xml",
+    "coating.xml",
+    "envmap.xml",
+    "glass_sphere.xml",
+    "instances.xml",
+    "ldr_blackbody.xml",
+    "media.xml",
+    "phong.xml",
+    "rough_conductor.xml",
+    "spot_bump.xml",
+    "textured_floor.xml",
+];
+
+/// The pairs whose twin gives a converted value to six digits: the means within 1 %.
+const CLOSE: &[&str] = &["plastic.xml"];
+
+#[test]
+fn every_scene_has_its_mitsuba_3_twin_and_a_test() {
+    let names = |dir: &str| -> Vec<String> {
+        let mut n: Vec<String> = std::fs::read_dir(folder().join(dir))
+            .unwrap()
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|n| n.ends_with(".xml"))
+            .collect();
+        n.sort();
+        n
+    };
+    let mut tested: Vec<String> = EXACT.iter().chain(CLOSE).map(|s| s.to_string()).collect();
+    tested.sort();
+    assert_eq!(names("v0.6"), tested);
+    assert_eq!(names("v3"), tested);
+    assert!(tested.len() >= 10);
+}
+
+#[test]
+fn each_0_6_scene_renders_bit_for_bit_as_its_mitsuba_3_twin() {
+    for name in EXACT {
+        let old = load(&folder().join("v0.6").join(name));
+        let new = load(&folder().join("v3").join(name));
+        assert!(
+            old.scene == new.scene,
+            "{name}: the 0.6 scene and its Mitsuba 3 twin differ"
+        );
+        let (a, b) = (image(&old), image(&new));
+        assert_eq!((a.width, a.height), (32, 24), "{name}");
+        assert!(
+            a.pixels.iter().all(|p| p.is_finite()) && mean(&a).max_element() > 0.0,
+            "{name}: not a finite, lit image"
+        );
+        assert!(a.pixels == b.pixels, "{name}: the images differ");
+    }
+}
+
+#[test]
+fn converted_colours_render_within_one_percent_of_the_twin() {
+    for name in CLOSE {
+        let old = image(&load(&folder().join("v0.6").join(name)));
+        let new = image(&load(&folder().join("v3").join(name)));
+        let (a, b) = (mean(&old), mean(&new));
+        for c in 0..3 {
+            let rel = (a[c] / b[c] - 1.0).abs();
+            assert!(rel < 0.01, "{name}: channel {c}: {} against {}", a[c], b[c]);
+        }
+    }
+}
+
+/// `(line, text)` of each warning of the 0.6 scene `name`, the version's left out.
+fn warnings(name: &str) -> Vec<(usize, String)> {
+    load(&folder().join("v0.6").join(name))
+        .warnings
+        .iter()
+        .filter(|w| !w.message.contains("read as Mitsuba 0.6 reads it"))
+        .map(|w| (w.line, w.message.clone()))
+        .collect()
+}
+
+#[track_caller]
+fn has(warnings: &[(usize, String)], line: usize, text: &str) {
+    assert!(
+        warnings
+            .iter()
+            .any(|(l, m)| *l == line && m.contains(text)),
+        "no warning at line {line} with {text:?} in {warnings:#?}"
+    );
+}
+
+#[test]
+fn each_approximation_is_one_warning_at_its_line() {
+    let w = warnings("cbox.xml");
+    has(&w, 7, "`strictNormals` is approximated");
+    has(&w, 23, "an \"ldrfilm\" (8-bit PNG or JPEG) is read as \"hdrfilm\"");
+    has(&w, 28, "`gamma` 2.2 is approximated");
+    // The sampler's, the film's, its gamma's and strictNormals': nothing else (the
+    // sampling weight of the light and the file format are dropped without changing the image).
+    assert_eq!(w.len(), 4, "{w:#?}");
+
+    let w = warnings("ldr_blackbody.xml");
+    has(&w, 7, "`photonCount`, `initialRadius` of <integrator type=\"ppm\">");
+    has(&w, 22, "`tonemapMethod` \"reinhard\" is not applied");
+    has(&w, 23, "`key`");
+    has(&w, 24, "`burn`");
+    has(&w, 25, "pass `--exposure 1`");
+    has(&w, 53, "the blackbody of 4500 K");
+
+    let w = warnings("textured_floor.xml");
+    has(&w, 16, "the \"ldsampler\" sampler is approximated");
+    has(&w, 16, "sample count (4)");
+    has(&w, 26, "\"ewa\" filtering");
+
+    let w = warnings("phong.xml");
+    has(&w, 29, "a \"phong\" BSDF is approximated by a \"blendbsdf\" (weight 0.5)");
+    has(&w, 44, "a \"roughdiffuse\" (Oren–Nayar) BSDF is approximated");
+
+    let w = warnings("coating.xml");
+    has(&w, 36, "a \"coating\" over a diffuse base is approximated by Mitsuba's \"plastic\"");
+    has(
+        &w,
+        50,
+        "a \"roughcoating\" over a diffuse base is approximated by Mitsuba's \"roughplastic\"",
+    );
+
+    let w = warnings("envmap.xml");
+    has(&w, 20, "the \"hammersley\" sampler");
+    has(&w, 54, "the \"as\" microfacet distribution");
+
+    let w = warnings("instances.xml");
+    has(&w, 8, "`bidirectional`, `luminanceSamples`, `twoStage`, `pLarge`");
+    has(&w, 63, "`maxSmoothAngle` 30 is approximated");
+
+    let w = warnings("spot_bump.xml");
+    has(&w, 7, "the \"adaptive\" integrator");
+
+    // Exact mappings say nothing but the sampler's pattern.
+    for name in ["media.xml", "rough_conductor.xml", "plastic.xml"] {
+        let w = warnings(name);
+        assert_eq!(w.len(), 1, "{name}: {w:#?}");
+        assert!(w[0].1.contains("sampler is approximated"), "{w:#?}");
+    }
+}
+
+/// A 0.6 scene around `body` (one sensor and what `body` adds), written to a file of its own.
+fn scene_file(name: &str, body: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mitsuba_legacy");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let text = format!(
+        "<scene version=\"0.6.0\">\n\
+         \t<sensor type=\"perspective\">\n\
+         \t\t<film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"6\"/></film>\n\
+         \t</sensor>\n\
+         {body}\n</scene>\n"
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[track_caller]
+fn error(name: &str, body: &str) -> SceneError {
+    let path = scene_file(name, body);
+    match load_scene_with(&path, &LoadOptions::default()) {
+        Err(LoadError::Scene(e)) => e,
+        Err(other) => panic!("{name}: not a scene error: {other}"),
+        Ok(_) => panic!("{name} loaded"),
+    }
+}
+
+#[test]
+fn a_0_6_plugin_or_parameter_without_a_counterpart_is_an_error_at_its_line() {
+    // (file, body, line, column, field, text)
+    let cases: &[(&str, &str, usize, usize, &str, &str)] = &[
+        (
+            "sunsky.xml",
+            "\t<emitter type=\"sunsky\">\n\t\t<float name=\"turbidity\" value=\"3\"/>\n\t</emitter>",
+            5,
+            2,
+            "scene/emitter",
+            "the Mitsuba 0.6 \"sunsky\" emitter",
+        ),
+        (
+            "sun.xml",
+            "\t<emitter type=\"sun\"/>",
+            5,
+            2,
+            "scene/emitter",
+            "\"sun\" emitter (Preetham sun, Hosek–Wilkie sky) has no counterpart",
+        ),
+        (
+            "medium.xml",
+            "\t<shape type=\"sphere\">\n\t\t<medium type=\"homogeneous\" name=\"interior\">\n\
+             \t\t\t<rgb name=\"sigmaA\" value=\"0.5\"/>\n\t\t</medium>\n\t</shape>",
+            6,
+            3,
+            "scene/shape/medium[@name='interior']",
+            "a participating medium (<medium type=\"homogeneous\">) has no counterpart",
+        ),
+        (
+            // A medium defined at the top level is refused where it is defined.
+            "medium_top.xml",
+            "\t<medium type=\"homogeneous\" id=\"fog\"><float name=\"density\" value=\"2\"/></medium>\n\
+             \t<shape type=\"sphere\"><ref name=\"exterior\" id=\"fog\"/></shape>",
+            5,
+            2,
+            "scene/medium[@id='fog']",
+            "a participating medium (<medium type=\"homogeneous\">) has no counterpart",
+        ),
+        (
+            "coated_metal.xml",
+            "\t<shape type=\"sphere\">\n\t\t<bsdf type=\"coating\">\n\t\t\t<bsdf type=\"conductor\"/>\n\
+             \t\t</bsdf>\n\t</shape>",
+            7,
+            4,
+            "scene/shape/bsdf/bsdf",
+            "a \"coating\" over <bsdf type=\"conductor\"> has no counterpart",
+        ),
+        (
+            "coating_absorbs.xml",
+            "\t<shape type=\"sphere\">\n\t\t<bsdf type=\"coating\">\n\
+             \t\t\t<rgb name=\"sigmaA\" value=\"0.2\"/>\n\t\t\t<bsdf type=\"diffuse\"/>\n\
+             \t\t</bsdf>\n\t</shape>",
+            7,
+            4,
+            "scene/shape/bsdf/rgb[@name='sigmaA']",
+            "`sigmaA` (absorption inside the coating) has no counterpart",
+        ),
+        (
+            "textured_phong.xml",
+            "\t<shape type=\"sphere\">\n\t\t<bsdf type=\"phong\">\n\
+             \t\t\t<texture type=\"checkerboard\" name=\"diffuseReflectance\"/>\n\
+             \t\t</bsdf>\n\t</shape>",
+            7,
+            4,
+            "scene/shape/bsdf/texture[@name='diffuseReflectance']",
+            "a textured `diffuseReflectance` of a \"phong\" BSDF",
+        ),
+        (
+            "mixture.xml",
+            "\t<bsdf type=\"mixturebsdf\" id=\"m\">\n\
+             \t\t<string name=\"weights\" value=\"0.3, 0.5\"/>\n\
+             \t\t<bsdf type=\"diffuse\"/>\n\t\t<bsdf type=\"plastic\"/>\n\t</bsdf>",
+            6,
+            3,
+            "scene/bsdf[@id='m']/string[@name='weights']",
+            "`weights` summing to 0.8 (not 1)",
+        ),
+        (
+            "ward.xml",
+            "\t<shape type=\"sphere\"><bsdf type=\"ward\"/></shape>",
+            5,
+            23,
+            "scene/shape/bsdf",
+            "the Mitsuba 0.6 \"ward\" BSDF (the anisotropic Ward model) has no counterpart",
+        ),
+        (
+            "wrap_zero.xml",
+            "\t<texture type=\"bitmap\" id=\"t\">\n\
+             \t\t<string name=\"filename\" value=\"x.png\"/>\n\
+             \t\t<string name=\"wrapMode\" value=\"zero\"/>\n\t</texture>",
+            7,
+            3,
+            "scene/texture[@id='t']/string[@name='wrapMode']",
+            "the wrap mode \"zero\"",
+        ),
+        (
+            "wrap_uv.xml",
+            "\t<texture type=\"bitmap\" id=\"t\">\n\
+             \t\t<string name=\"wrapModeU\" value=\"repeat\"/>\n\
+             \t\t<string name=\"wrapModeV\" value=\"clamp\"/>\n\t</texture>",
+            7,
+            3,
+            "scene/texture[@id='t']/string[@name='wrapModeV']",
+            "different wrap modes along u and v",
+        ),
+        (
+            "gamma.xml",
+            "\t<texture type=\"bitmap\" id=\"t\">\n\
+             \t\t<float name=\"gamma\" value=\"3.5\"/>\n\t</texture>",
+            6,
+            3,
+            "scene/texture[@id='t']/float[@name='gamma']",
+            "`gamma` 3.5 has no counterpart",
+        ),
+        (
+            "scale_texture.xml",
+            "\t<shape type=\"sphere\">\n\t\t<bsdf type=\"diffuse\">\n\
+             \t\t\t<texture type=\"scale\" name=\"reflectance\">\n\
+             \t\t\t\t<float name=\"scale\" value=\"0.5\"/>\n\
+             \t\t\t\t<texture type=\"checkerboard\"/>\n\
+             \t\t\t</texture>\n\t\t</bsdf>\n\t</shape>",
+            7,
+            4,
+            "scene/shape/bsdf/texture[@name='reflectance']",
+            "a \"scale\" texture inside <bsdf type=\"diffuse\"> has no counterpart",
+        ),
+        (
+            "ao.xml",
+            "\t<integrator type=\"ao\"/>",
+            5,
+            2,
+            "scene/integrator",
+            "the Mitsuba 0.6 \"ao\" integrator (ambient occlusion)",
+        ),
+        (
+            "hair.xml",
+            "\t<shape type=\"hair\"/>",
+            5,
+            2,
+            "scene/shape",
+            "the Mitsuba 0.6 \"hair\" shape has no counterpart",
+        ),
+        (
+            "subsurface.xml",
+            "\t<subsurface type=\"dipole\"/>",
+            5,
+            2,
+            "scene/subsurface",
+            "a Mitsuba 0.6 <subsurface>",
+        ),
+    ];
+    for (name, body, line, column, field, text) in cases {
+        let e = error(name, body);
+        assert!(
+            (e.line, e.column, e.field.as_str()) == (*line, *column, *field)
+                && e.message.contains(text),
+            "{name}: {}:{}: {}: {}",
+            e.line,
+            e.column,
+            e.field,
+            e.message
+        );
+    }
+}
+
+#[test]
+fn the_command_line_exits_2_naming_the_file_line_and_element() {
+    let path = scene_file("sunsky_cli.xml", "\t<emitter type=\"sunsky\"/>");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(&path)
+        .arg("-o")
+        .arg(path.with_extension("exr"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("sunsky_cli.xml:5:2") && stderr.contains("scene/emitter"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_version_decides_how_a_file_is_read() {
+    // In Mitsuba 0.6's RGB build a flat spectrum is grey on an emitter too; Mitsuba 3 makes it
+    // the equal-energy white.
+    let lights = |name: &str, version: &str, value: &str| {
+        let path = scene_file(
+            name,
+            &format!("\t<emitter type=\"point\"><{value} name=\"intensity\" value=\"2\"/></emitter>"),
+        );
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, text.replace("0.6.0", version)).unwrap();
+        load(&path).scene.lights
+    };
+    let grey = lights("grey_3.xml", "3.0.0", "rgb");
+    assert_eq!(lights("flat_0.6.xml", "0.6.0", "spectrum"), grey);
+    assert_ne!(lights("flat_3.xml", "3.0.0", "spectrum"), grey);
+    // A 0.6 plugin in a Mitsuba 3 file is Mitsuba 3's error.
+    let path = scene_file("ldrfilm_3.xml", "");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text
+        .replace("0.6.0", "3.0.0")
+        .replace("hdrfilm", "ldrfilm");
+    std::fs::write(&path, text).unwrap();
+    match load_scene_with(&path, &LoadOptions::default()) {
+        Err(LoadError::Scene(e)) => assert!(e.message.contains("ldrfilm"), "{e}"),
+        other => panic!("{other:?}"),
+    }
+}
