@@ -115,9 +115,7 @@ fn warnings(name: &str) -> Vec<(usize, String)> {
 #[track_caller]
 fn has(warnings: &[(usize, String)], line: usize, text: &str) {
     assert!(
-        warnings
-            .iter()
-            .any(|(l, m)| *l == line && m.contains(text)),
+        warnings.iter().any(|(l, m)| *l == line && m.contains(text)),
         "no warning at line {line} with {text:?} in {warnings:#?}"
     );
 }
@@ -126,14 +124,22 @@ fn has(warnings: &[(usize, String)], line: usize, text: &str) {
 fn each_approximation_is_one_warning_at_its_line() {
     let w = warnings("cbox.xml");
     has(&w, 7, "`strictNormals` is approximated");
-    has(&w, 23, "an \"ldrfilm\" (8-bit PNG or JPEG) is read as \"hdrfilm\"");
+    has(
+        &w,
+        23,
+        "an \"ldrfilm\" (8-bit PNG or JPEG) is read as \"hdrfilm\"",
+    );
     has(&w, 28, "`gamma` 2.2 is approximated");
     // The sampler's, the film's, its gamma's and strictNormals': nothing else (the
     // sampling weight of the light and the file format are dropped without changing the image).
     assert_eq!(w.len(), 4, "{w:#?}");
 
     let w = warnings("ldr_blackbody.xml");
-    has(&w, 7, "`photonCount`, `initialRadius` of <integrator type=\"ppm\">");
+    has(
+        &w,
+        7,
+        "`photonCount`, `initialRadius` of <integrator type=\"ppm\">",
+    );
     has(&w, 22, "`tonemapMethod` \"reinhard\" is not applied");
     has(&w, 23, "`key`");
     has(&w, 24, "`burn`");
@@ -146,11 +152,23 @@ fn each_approximation_is_one_warning_at_its_line() {
     has(&w, 26, "\"ewa\" filtering");
 
     let w = warnings("phong.xml");
-    has(&w, 29, "a \"phong\" BSDF is approximated by a \"blendbsdf\" (weight 0.5)");
-    has(&w, 44, "a \"roughdiffuse\" (Oren–Nayar) BSDF is approximated");
+    has(
+        &w,
+        29,
+        "a \"phong\" BSDF is approximated by a \"blendbsdf\" (weight 0.5)",
+    );
+    has(
+        &w,
+        44,
+        "a \"roughdiffuse\" (Oren–Nayar) BSDF is approximated",
+    );
 
     let w = warnings("coating.xml");
-    has(&w, 36, "a \"coating\" over a diffuse base is approximated by Mitsuba's \"plastic\"");
+    has(
+        &w,
+        36,
+        "a \"coating\" over a diffuse base is approximated by Mitsuba's \"plastic\"",
+    );
     has(
         &w,
         50,
@@ -162,7 +180,11 @@ fn each_approximation_is_one_warning_at_its_line() {
     has(&w, 54, "the \"as\" microfacet distribution");
 
     let w = warnings("instances.xml");
-    has(&w, 8, "`bidirectional`, `luminanceSamples`, `twoStage`, `pLarge`");
+    has(
+        &w,
+        8,
+        "`bidirectional`, `luminanceSamples`, `twoStage`, `pLarge`",
+    );
     has(&w, 63, "`maxSmoothAngle` 30 is approximated");
 
     let w = warnings("spot_bump.xml");
@@ -393,7 +415,9 @@ fn the_version_decides_how_a_file_is_read() {
     let lights = |name: &str, version: &str, value: &str| {
         let path = scene_file(
             name,
-            &format!("\t<emitter type=\"point\"><{value} name=\"intensity\" value=\"2\"/></emitter>"),
+            &format!(
+                "\t<emitter type=\"point\"><{value} name=\"intensity\" value=\"2\"/></emitter>"
+            ),
         );
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::write(&path, text.replace("0.6.0", version)).unwrap();
@@ -405,9 +429,7 @@ fn the_version_decides_how_a_file_is_read() {
     // A 0.6 plugin in a Mitsuba 3 file is Mitsuba 3's error.
     let path = scene_file("ldrfilm_3.xml", "");
     let text = std::fs::read_to_string(&path).unwrap();
-    let text = text
-        .replace("0.6.0", "3.0.0")
-        .replace("hdrfilm", "ldrfilm");
+    let text = text.replace("0.6.0", "3.0.0").replace("hdrfilm", "ldrfilm");
     std::fs::write(&path, text).unwrap();
     match load_scene_with(&path, &LoadOptions::default()) {
         Err(LoadError::Scene(e)) => assert!(e.message.contains("ldrfilm"), "{e}"),

@@ -73,7 +73,9 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     if doc.files.iter().any(|f| f.legacy) {
         // The upgrade's warnings and the readers', in document order.
-        reader.warnings.sort_by_key(|(loc, _)| (loc.file, loc.offset));
+        reader
+            .warnings
+            .sort_by_key(|(loc, _)| (loc.file, loc.offset));
     }
     let mut warnings: Vec<Warning> = doc
         .unused_defines

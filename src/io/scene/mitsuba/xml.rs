@@ -154,7 +154,9 @@ impl<'a> El<'a> {
     /// `<shape type="sphere">`, for messages.
     pub fn describe(&self) -> String {
         match (self.attr("type"), self.written_type()) {
-            (Some(t), Some(w)) => format!("<{} type=\"{w}\"> (read as \"{}\")", self.tag(), t.value),
+            (Some(t), Some(w)) => {
+                format!("<{} type=\"{w}\"> (read as \"{}\")", self.tag(), t.value)
+            }
             (Some(t), None) => format!("<{} type=\"{}\">", self.tag(), t.value),
             (None, _) => format!("<{}>", self.tag()),
         }

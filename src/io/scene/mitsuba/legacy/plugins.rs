@@ -18,7 +18,10 @@ impl Upgrade<'_> {
     pub(super) fn integrator(&mut self, id: NodeId) -> Read<Outcome> {
         let kind = self.kind(id);
         if let Some(p) = self.take(id, "strict_normals") {
-            if self.attr(p, "value").is_some_and(|v| v.eq_ignore_ascii_case("true")) {
+            if self
+                .attr(p, "value")
+                .is_some_and(|v| v.eq_ignore_ascii_case("true"))
+            {
                 self.warn(
                     p,
                     "`strictNormals` is approximated: caustic does not discard the light paths \
@@ -29,8 +32,12 @@ impl Upgrade<'_> {
         }
         match kind.as_str() {
             "volpath_simple" => self.set_kind(id, "volpath"),
-            "bdpt" => self.drop_sampling_params(id, &["light_image", "sample_direct"], OWN_SAMPLING),
-            "ptracer" => self.drop_sampling_params(id, &["granularity", "brute_force"], OWN_SAMPLING),
+            "bdpt" => {
+                self.drop_sampling_params(id, &["light_image", "sample_direct"], OWN_SAMPLING)
+            }
+            "ptracer" => {
+                self.drop_sampling_params(id, &["granularity", "brute_force"], OWN_SAMPLING)
+            }
             "photonmapper" => self.drop_sampling_params(
                 id,
                 &[
@@ -320,10 +327,13 @@ impl Upgrade<'_> {
             "envmap" => {
                 self.take(id, "cache");
                 if let Some((g, p)) = self.number_param(id, "gamma")? {
-                    let high_dynamic_range = self.string_param(id, "filename").is_some_and(|(f, _)| {
-                        let f = f.to_ascii_lowercase();
-                        [".exr", ".hdr", ".pfm", ".rgbe"].iter().any(|e| f.ends_with(e))
-                    });
+                    let high_dynamic_range =
+                        self.string_param(id, "filename").is_some_and(|(f, _)| {
+                            let f = f.to_ascii_lowercase();
+                            [".exr", ".hdr", ".pfm", ".rgbe"]
+                                .iter()
+                                .any(|e| f.ends_with(e))
+                        });
                     if g == -1.0 || (g == 1.0 && high_dynamic_range) {
                         self.remove_child(id, p);
                     } else {
@@ -421,8 +431,11 @@ impl Upgrade<'_> {
                 "this refers to a participating medium ({} at {}), which caustic cannot render: \
                  it would change the image",
                 self.describe(target),
-                self.doc
-                    .place(self.node(target).file, self.node(target).at, self.node(id).file)
+                self.doc.place(
+                    self.node(target).file,
+                    self.node(target).at,
+                    self.node(id).file
+                )
             ),
         ))
     }
@@ -475,9 +488,8 @@ impl Upgrade<'_> {
                         return Ok(Outcome::Replace(inner));
                     }
                     _ => {
-                        let inside = parent.map_or(String::new(), |p| {
-                            format!(" inside {}", self.describe(p))
-                        });
+                        let inside = parent
+                            .map_or(String::new(), |p| format!(" inside {}", self.describe(p)));
                         return Err(self.problem(
                             id,
                             format!(
@@ -512,7 +524,10 @@ impl Upgrade<'_> {
             Some((f, _)) if f.eq_ignore_ascii_case("nearest") => {}
             _ => {
                 let at = filter.as_ref().map_or(id, |(_, p)| *p);
-                let written = filter.as_ref().map_or("ewa", |(f, _)| f.as_str()).to_string();
+                let written = filter
+                    .as_ref()
+                    .map_or("ewa", |(f, _)| f.as_str())
+                    .to_string();
                 match filter {
                     Some((_, p)) => self.set_attr(p, "value", "bilinear"),
                     None => self.add_param(id, id, "string", "filter_type", "bilinear"),
@@ -624,19 +639,19 @@ impl Upgrade<'_> {
                 "a texture takes `uoffset`/`voffset`/`uscale`/`vscale` or `to_uv`, not both",
             ));
         }
-        let scale = self.new_node(
-            at,
-            "scale",
-            &[("x", &num(us)), ("y", &num(vs))],
-            Vec::new(),
-        );
+        let scale = self.new_node(at, "scale", &[("x", &num(us)), ("y", &num(vs))], Vec::new());
         let translate = self.new_node(
             at,
             "translate",
             &[("x", &num(uo)), ("y", &num(vo))],
             Vec::new(),
         );
-        let transform = self.new_node(at, "transform", &[("name", "to_uv")], vec![scale, translate]);
+        let transform = self.new_node(
+            at,
+            "transform",
+            &[("name", "to_uv")],
+            vec![scale, translate],
+        );
         self.doc.nodes[id as usize].children.push(transform);
         Ok(())
     }
@@ -644,7 +659,10 @@ impl Upgrade<'_> {
     /// `<bsdf>`: 0.6's materials as caustic's nearest Mitsuba 3 ones.
     pub(super) fn bsdf(&mut self, id: NodeId) -> Read<Outcome> {
         if let Some(p) = self.take(id, "ensure_energy_conservation") {
-            if self.attr(p, "value").is_some_and(|v| v.eq_ignore_ascii_case("false")) {
+            if self
+                .attr(p, "value")
+                .is_some_and(|v| v.eq_ignore_ascii_case("false"))
+            {
                 self.warn(
                     p,
                     "`ensureEnergyConservation` false is approximated: caustic's BSDFs always \
@@ -929,7 +947,11 @@ impl Upgrade<'_> {
         }
         let rgb = |c: [f32; 3]| format!("{}, {}, {}", c[0], c[1], c[2]);
         let w = if md + ms > 0.0 { ms / (md + ms) } else { 0.0 };
-        let diffuse_rgb = if w < 1.0 { kd.map(|v| v / (1.0 - w)) } else { kd };
+        let diffuse_rgb = if w < 1.0 {
+            kd.map(|v| v / (1.0 - w))
+        } else {
+            kd
+        };
         let specular_rgb = if w > 0.0 { ks.map(|v| v / w) } else { ks };
         if diffuse_rgb.iter().chain(&specular_rgb).any(|&v| v > 1.0) {
             return Err(self.problem(
@@ -961,7 +983,9 @@ impl Upgrade<'_> {
         let glossy = self.new_node(id, "bsdf", &[("type", "roughconductor")], glossy_params);
         self.set_kind(id, "blendbsdf");
         self.add_param(id, id, "float", "weight", &num(w.into()));
-        self.doc.nodes[id as usize].children.extend([diffuse, glossy]);
+        self.doc.nodes[id as usize]
+            .children
+            .extend([diffuse, glossy]);
         self.warn(
             id,
             format!(
@@ -988,8 +1012,9 @@ impl Upgrade<'_> {
             .map(|t| t.parse::<f64>().ok().filter(|w| w.is_finite() && *w >= 0.0))
             .collect::<Option<Vec<f64>>>()
             .ok_or_else(|| {
-                self.attr_loc(wp, "value")
-                    .problem(format!("`weights` must be numbers of at least 0, found {list:?}"))
+                self.attr_loc(wp, "value").problem(format!(
+                    "`weights` must be numbers of at least 0, found {list:?}"
+                ))
             })?;
         let nested: Vec<NodeId> = self
             .node(id)
@@ -1029,7 +1054,11 @@ impl Upgrade<'_> {
         let mut acc_weight = weights[0];
         for (i, (&b, &w)) in nested.iter().zip(&weights).enumerate().skip(1) {
             acc_weight += w;
-            let weight = if acc_weight > 0.0 { w / acc_weight } else { 0.0 };
+            let weight = if acc_weight > 0.0 {
+                w / acc_weight
+            } else {
+                0.0
+            };
             let weight_param = self.new_node(
                 wp,
                 "float",

@@ -54,11 +54,7 @@ impl Upgrade<'_> {
                     // A linear <rgb> of numbers is Mitsuba 3's as it is.
                     return Ok(Outcome::Keep);
                 };
-                let rgb = if decode {
-                    rgb.map(srgb_to_linear)
-                } else {
-                    rgb
-                };
+                let rgb = if decode { rgb.map(srgb_to_linear) } else { rgb };
                 self.make_rgb(id, rgb);
                 Ok(Outcome::Keep)
             }
@@ -116,12 +112,15 @@ impl Upgrade<'_> {
                     })?;
                 let scale = match self.attr(id, "scale").map(str::to_string) {
                     None => 1.0,
-                    Some(s) => s.trim().parse::<f64>().ok().filter(|s| s.is_finite()).ok_or_else(
-                        || {
+                    Some(s) => s
+                        .trim()
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|s| s.is_finite())
+                        .ok_or_else(|| {
                             self.attr_loc(id, "scale")
                                 .problem(format!("`scale` must be a number, found {s:?}"))
-                        },
-                    )?,
+                        })?,
                 };
                 let rgb = blackbody_rgb(kelvin).map(|c| (c * scale) as f32);
                 self.remove_attr(id, "temperature");
@@ -207,7 +206,10 @@ mod tests {
     #[test]
     fn a_blackbody_near_6500_k_is_nearly_white_and_hotter_is_bluer() {
         let [r, g, b] = blackbody_rgb(6500.0);
-        assert!((r / g - 1.0).abs() < 0.15 && (b / g - 1.0).abs() < 0.15, "{r} {g} {b}");
+        assert!(
+            (r / g - 1.0).abs() < 0.15 && (b / g - 1.0).abs() < 0.15,
+            "{r} {g} {b}"
+        );
         let [r2, _, b2] = blackbody_rgb(3000.0);
         assert!(r2 > b2);
     }
