@@ -436,3 +436,154 @@ fn the_version_decides_how_a_file_is_read() {
         other => panic!("{other:?}"),
     }
 }
+
+/// Mitsuba 0.6's plugin types by element, to put in each other's place.
+const TYPES: &[(&str, &[&str])] = &[
+    (
+        "integrator",
+        &[
+            "path",
+            "volpath",
+            "volpath_simple",
+            "direct",
+            "bdpt",
+            "ptracer",
+            "photonmapper",
+            "ppm",
+            "sppm",
+            "pssmlt",
+            "mlt",
+            "erpt",
+            "vpl",
+            "adaptive",
+            "irrcache",
+            "ao",
+            "field",
+            "multichannel",
+        ],
+    ),
+    (
+        "sampler",
+        &[
+            "independent",
+            "stratified",
+            "ldsampler",
+            "halton",
+            "hammersley",
+            "sobol",
+        ],
+    ),
+    ("film", &["hdrfilm", "tiledhdrfilm", "ldrfilm", "mfilm"]),
+    (
+        "bsdf",
+        &[
+            "diffuse",
+            "roughdiffuse",
+            "dielectric",
+            "roughdielectric",
+            "thindielectric",
+            "conductor",
+            "roughconductor",
+            "plastic",
+            "coating",
+            "phong",
+            "ward",
+            "mixturebsdf",
+            "blendbsdf",
+            "mask",
+            "twosided",
+            "bumpmap",
+            "difftrans",
+        ],
+    ),
+    (
+        "texture",
+        &[
+            "bitmap",
+            "checkerboard",
+            "scale",
+            "vertexcolors",
+            "gridtexture",
+            "wireframe",
+        ],
+    ),
+    (
+        "emitter",
+        &[
+            "point",
+            "area",
+            "spot",
+            "directional",
+            "collimated",
+            "constant",
+            "envmap",
+            "sunsky",
+            "sun",
+            "sky",
+        ],
+    ),
+    (
+        "shape",
+        &[
+            "obj",
+            "ply",
+            "serialized",
+            "sphere",
+            "rectangle",
+            "disk",
+            "cube",
+            "cylinder",
+            "hair",
+            "heightfield",
+            "shapegroup",
+            "instance",
+        ],
+    ),
+    (
+        "sensor",
+        &["perspective", "thinlens", "orthographic", "spherical"],
+    ),
+    ("medium", &["homogeneous", "heterogeneous"]),
+];
+
+#[test]
+fn no_edit_of_a_0_6_scene_makes_the_reader_panic() {
+    // Each scene with one line left out, each plugin replaced by every other of its kind (but
+    // the rough plastics, which precompute tables for a second as they are read) and each
+    // value by odd ones: the upgrade and the readers may refuse them, never panic.
+    let read = |text: &str, path: &Path| {
+        let _ = caustic::io::scene::parse_scene_bytes(text.as_bytes().to_vec(), path);
+    };
+    // Rough plastics precompute their tables as they are read (a second each): left out.
+    for name in EXACT.iter().filter(|n| **n != "coating.xml") {
+        let path = folder().join("v0.6").join(name);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for skip in 0..lines.len() {
+            let edited: Vec<&str> = lines
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != skip)
+                .map(|(_, l)| *l)
+                .collect();
+            read(&edited.join("\n"), &path);
+        }
+        for (tag, types) in TYPES {
+            let open = format!("<{tag} type=\"");
+            for (at, _) in text.match_indices(&open) {
+                let start = at + open.len();
+                let end = start + text[start..].find('"').unwrap();
+                for t in *types {
+                    read(&format!("{}{t}{}", &text[..start], &text[end..]), &path);
+                }
+            }
+        }
+        for (at, _) in text.match_indices("value=\"") {
+            let start = at + "value=\"".len();
+            let end = start + text[start..].find('"').unwrap();
+            for odd in ["", "-1", "0", "1e39", "#zzzzzz", "#ffffff", "0.5, 2", "x"] {
+                read(&format!("{}{odd}{}", &text[..start], &text[end..]), &path);
+            }
+        }
+    }
+}

@@ -285,7 +285,7 @@ impl Upgrade<'_> {
                 self.set_kind(id, "independent");
                 // Mitsuba 0.6 rounds the count up to a power of two.
                 if let Some((n, p)) = self.number_param(id, "sample_count")? {
-                    if n >= 1.0 && n <= f64::from(u32::MAX) {
+                    if (1.0..=f64::from(1u32 << 30)).contains(&n) {
                         let rounded = (n as u32).next_power_of_two();
                         self.set_attr(p, "value", &rounded.to_string());
                     }
@@ -482,7 +482,6 @@ impl Upgrade<'_> {
                     (Some(inner), None) | (Some(inner), Some((1.0, _))) => {
                         // A scale of one: the texture itself, under the scale's name.
                         if let Some(name) = self.attr(id, "name").map(str::to_string) {
-                            let inner = self.resolved(inner);
                             self.set_attr(inner, "name", &name);
                         }
                         return Ok(Outcome::Replace(inner));
