@@ -44,6 +44,7 @@ const EXACT: &[&str] = &[
     "ldr_blackbody.xml",
     "media.xml",
     "phong.xml",
+    "pointcloud.xml",
     "rough_conductor.xml",
     "spot_bump.xml",
     "textured_floor.xml",
@@ -555,7 +556,10 @@ fn no_edit_of_a_0_6_scene_makes_the_reader_panic() {
         let _ = caustic::io::scene::parse_scene_bytes(text.as_bytes().to_vec(), path);
     };
     // Rough plastics precompute their tables as they are read (a second each): left out.
-    for name in EXACT.iter().filter(|n| **n != "coating.xml") {
+    for name in EXACT
+        .iter()
+        .filter(|n| !["coating.xml", "pointcloud.xml"].contains(n))
+    {
         let path = folder().join("v0.6").join(name);
         let text = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();

@@ -115,6 +115,16 @@ impl Upgrade<'_> {
                 "a Mitsuba 0.6 <subsurface> (dipole subsurface scattering) has no counterpart \
                  in caustic, which renders no subsurface transport",
             )),
+            // A rotation by 0° is the identity whatever its axis (0.6 point-cloud templates
+            // write `<rotate x="0" y="0" z="0" angle="0"/>`, which has none).
+            "rotate"
+                if self
+                    .attr(id, "angle")
+                    .and_then(|a| a.trim().parse::<f64>().ok())
+                    == Some(0.0) =>
+            {
+                Ok(Outcome::Remove)
+            }
             "lookAt" => Err(self.problem(
                 id,
                 "<lookAt> with `ox`, `oy`, … is Mitsuba 0.3's: write <lookat origin=\"x, y, z\" \
