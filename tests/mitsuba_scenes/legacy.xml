@@ -1,7 +1,10 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- A scene in Mitsuba 0.5's dialect, as Mitsuba 3's own documentation still has some:
      camelCase parameter names (`maxDepth`, `fovAxis`, `toWorld`, `intIOR`, `sampleCount`), which
-     Mitsuba 3 (and caustic) read as their snake_case names. -->
+     caustic reads as Mitsuba 0.6 meant them (their snake_case names, here). The light's
+     intensity is the RGB that Mitsuba 3 makes of a flat spectrum of 15 (the equal-energy white),
+     as this file had when it was read as Mitsuba 3 reads it: Mitsuba 0.6 reads a flat
+     <spectrum value="15"/> as grey 15. -->
 <scene version="0.5.0">
     <integrator type="path">
         <integer name="maxDepth" value="5"/>
@@ -47,6 +50,6 @@
 
     <emitter type="point">
         <point name="position" x="1" y="3" z="1"/>
-        <spectrum name="intensity" value="15"/>
+        <rgb name="intensity" value="18.07191, 14.224365, 13.63374"/>
     </emitter>
 </scene>
