@@ -145,7 +145,8 @@ fn each_approximation_is_one_warning_at_its_line() {
     has(&w, 23, "`key`");
     has(&w, 24, "`burn`");
     has(&w, 25, "pass `--exposure 1`");
-    has(&w, 53, "the blackbody of 4500 K");
+    // The blackbody is exact: Planck's radiance through the CIE curves, as 0.6 converts it.
+    assert!(!w.iter().any(|(l, _)| *l == 53), "{w:#?}");
 
     let w = warnings("textured_floor.xml");
     has(&w, 16, "the \"ldsampler\" sampler is approximated");
@@ -413,20 +414,26 @@ fn the_command_line_exits_2_naming_the_file_line_and_element() {
 fn the_version_decides_how_a_file_is_read() {
     // In Mitsuba 0.6's RGB build a flat spectrum is grey on an emitter too; Mitsuba 3 makes it
     // the equal-energy white.
-    let lights = |name: &str, version: &str, value: &str| {
+    let lights = |name: &str, version: &str, tag: &str, value: &str| {
         let path = scene_file(
             name,
             &format!(
-                "\t<emitter type=\"point\"><{value} name=\"intensity\" value=\"2\"/></emitter>"
+                "\t<emitter type=\"point\"><{tag} name=\"intensity\" value=\"{value}\"/></emitter>"
             ),
         );
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::write(&path, text.replace("0.6.0", version)).unwrap();
         load(&path).scene.lights
     };
-    let grey = lights("grey_3.xml", "3.0.0", "rgb");
-    assert_eq!(lights("flat_0.6.xml", "0.6.0", "spectrum"), grey);
-    assert_ne!(lights("flat_3.xml", "3.0.0", "spectrum"), grey);
+    let grey = lights("grey_3.xml", "3.0.0", "rgb", "2");
+    assert_eq!(lights("flat_0.6.xml", "0.6.0", "spectrum", "2"), grey);
+    assert_ne!(lights("flat_3.xml", "3.0.0", "spectrum", "2"), grey);
+    // A sampled emission spectrum is integrated alike by both (no illuminant).
+    let sampled = "400:2, 550:1, 700:3";
+    assert_eq!(
+        lights("sampled_0.6.xml", "0.6.0", "spectrum", sampled),
+        lights("sampled_3.xml", "3.0.0", "spectrum", sampled)
+    );
     // A 0.6 plugin in a Mitsuba 3 file is Mitsuba 3's error.
     let path = scene_file("ldrfilm_3.xml", "");
     let text = std::fs::read_to_string(&path).unwrap();

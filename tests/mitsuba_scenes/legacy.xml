@@ -1,10 +1,7 @@
 <?xml version="1.0" encoding="utf-8"?>
-<!-- A scene in Mitsuba 0.5's dialect, as Mitsuba 3's own documentation still has some:
-     camelCase parameter names (`maxDepth`, `fovAxis`, `toWorld`, `intIOR`, `sampleCount`), which
-     caustic reads as Mitsuba 0.6 meant them (their snake_case names, here). The light's
-     intensity is the RGB that Mitsuba 3 makes of a flat spectrum of 15 (the equal-energy white),
-     as this file had when it was read as Mitsuba 3 reads it: Mitsuba 0.6 reads a flat
-     <spectrum value="15"/> as grey 15. -->
+<!-- Mitsuba 0.5's dialect: camelCase names (`maxDepth`, `fovAxis`, `toWorld`, `intIOR`,
+     `sampleCount`) read as their snake_case ones; the light is the RGB Mitsuba 3 made of this
+     file's former flat <spectrum value="15"/> (0.6 reads that as grey), so its image stays. -->
 <scene version="0.5.0">
     <integrator type="path">
         <integer name="maxDepth" value="5"/>

@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- v0.6/ldr_blackbody.xml in Mitsuba 3 syntax: the film an hdrfilm without the tonemapping
-     (caustic writes radiance), the blackbody as the RGB its reader prints for it. -->
+     (caustic writes radiance), the blackbody as its RGB
+     (Planck's radiance through the CIE curves, to the last digit of an f32). -->
 <scene version="3.0.0">
 	<integrator type="sppm">
 		<integer name="max_depth" value="5"/>

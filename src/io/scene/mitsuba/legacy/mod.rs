@@ -99,7 +99,7 @@ impl Upgrade<'_> {
     fn element(&mut self, id: NodeId, parent: Option<NodeId>) -> Read<Outcome> {
         let tag = self.tag(id).to_string();
         match tag.as_str() {
-            "srgb" | "rgb" | "spectrum" | "blackbody" => self.value(id),
+            "srgb" | "rgb" | "spectrum" | "blackbody" => self.value(id, parent),
             "integrator" => self.integrator(id),
             "sensor" => self.sensor(id),
             "film" => self.film(id),

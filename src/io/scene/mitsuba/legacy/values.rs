@@ -8,20 +8,20 @@
 //! | `<srgb value="…">` (numbers or `#rrggbb`) | decoded with the sRGB curve (exact) |
 //! | `<spectrum value="v">` | `<rgb value="v">`: 0.6's flat spectrum is grey even on an emitter (exact; Mitsuba 3 makes it the equal-energy white) |
 //! | `<spectrum value="r, g, b">` | `<rgb>` (0.6's RGB build reads three numbers as its three samples) |
-//! | `<spectrum value="λ:v, …">`, `<spectrum filename>` | kept; converted as Mitsuba 3 converts it (a warning) |
-//! | `<blackbody temperature="T" scale="s">` | Planck's radiance in W/(m²·sr·nm) times `s`, converted as an emitted spectrum (a warning) |
+//! | `<spectrum value="λ:v, …">`, `<spectrum filename>` | integrated against the CIE curves without an illuminant, as 0.6's RGB build does for every spectrum (Mitsuba 3 weighs reflectances by D65); a reflectance then clamped to [0, 1] (a warning when it is) |
+//! | `<blackbody temperature="T" scale="s">` | Planck's radiance in W/(m²·sr·nm) times `s`, integrated alike |
 //!
 //! The `intent` attribute (`reflectance`, `illuminant`) only matters in a spectral build: it is
 //! removed.
 
-use super::{Outcome, Upgrade, num};
+use super::{NodeId, Outcome, Upgrade};
 use crate::io::scene::mitsuba::document::Read;
-use crate::spectrum::list_to_srgb;
+use crate::spectrum::{Spectrum, list_to_srgb};
 use crate::texture::srgb_to_linear;
 
 impl Upgrade<'_> {
     /// A 0.6 colour element, as the `<rgb>` (or `<spectrum>`) the readers take.
-    pub(super) fn value(&mut self, id: super::NodeId) -> Read<Outcome> {
+    pub(super) fn value(&mut self, id: NodeId, parent: Option<NodeId>) -> Read<Outcome> {
         let tag = self.tag(id).to_string();
         self.remove_attr(id, "intent");
         match tag.as_str() {
@@ -59,24 +59,9 @@ impl Upgrade<'_> {
                 Ok(Outcome::Keep)
             }
             "spectrum" => {
-                if self.attr(id, "filename").is_some() {
-                    self.warn(
-                        id,
-                        "the spectrum is converted to RGB as Mitsuba 3's RGB variants convert it \
-                         (reflectances under D65); Mitsuba 0.6's RGB build integrates it without \
-                         an illuminant, which may shift its colour slightly",
-                    );
-                    return Ok(Outcome::Keep);
-                }
                 let value = self.attr(id, "value").unwrap_or("").trim().to_string();
-                if value.contains(':') {
-                    self.warn(
-                        id,
-                        "the spectrum is converted to RGB as Mitsuba 3's RGB variants convert it \
-                         (reflectances under D65); Mitsuba 0.6's RGB build integrates it without \
-                         an illuminant, which may shift its colour slightly",
-                    );
-                    return Ok(Outcome::Keep);
+                if self.attr(id, "filename").is_some() || value.contains(':') {
+                    return self.sampled_spectrum(id, parent);
                 }
                 let numbers = self.numbers(id, &value)?;
                 match numbers.as_slice() {
@@ -126,24 +111,58 @@ impl Upgrade<'_> {
                 self.remove_attr(id, "temperature");
                 self.remove_attr(id, "scale");
                 self.make_rgb(id, rgb);
-                self.warn(
-                    id,
-                    format!(
-                        "the blackbody of {kelvin} K is converted to RGB as Mitsuba 3 converts an \
-                         emitted spectrum, ({}, {}, {}); Mitsuba 0.6's RGB build may differ \
-                         slightly",
-                        num(rgb[0].into()),
-                        num(rgb[1].into()),
-                        num(rgb[2].into())
-                    ),
-                );
                 Ok(Outcome::Keep)
             }
         }
     }
 
+    /// A `<spectrum>` of wavelength:value pairs or an `.spd` file, as Mitsuba 0.6's RGB build
+    /// converts it: integrated against the CIE matching functions without an illuminant,
+    /// whatever it describes (Mitsuba 3 weights reflectances by D65). A reflectance is then
+    /// clamped to [0, 1], with a warning when that changes it; anything else to at least 0.
+    /// A spectrum that does not parse is left for the reader to report.
+    fn sampled_spectrum(&mut self, id: NodeId, parent: Option<NodeId>) -> Read<Outcome> {
+        let spectrum = if let Some(file) = self.attr(id, "filename").map(str::to_string) {
+            let Ok(path) = self.doc.resolve(&file, self.node(id).file) else {
+                return Ok(Outcome::Keep);
+            };
+            let Ok(text) = std::fs::read_to_string(path) else {
+                return Ok(Outcome::Keep);
+            };
+            Spectrum::parse_spd(&text)
+        } else {
+            Spectrum::parse(self.attr(id, "value").unwrap_or(""))
+        };
+        let Ok(Spectrum::Sampled(pairs)) = spectrum else {
+            return Ok(Outcome::Keep);
+        };
+        let (w, v): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+        let rgb = list_to_srgb(&w, &v, false, false).map(|c| c as f32);
+        let name = self.attr(id, "name").unwrap_or("").to_string();
+        let emitted = parent.is_some_and(|p| self.tag(p) == "emitter");
+        let unbounded = emitted || matches!(name.as_str(), "eta" | "k");
+        let rgb = if unbounded {
+            rgb
+        } else {
+            let clamped = rgb.map(|c| c.clamp(0.0, 1.0));
+            if clamped != rgb {
+                self.warn(
+                    id,
+                    format!(
+                        "the spectrum's RGB ({}, {}, {}) is clamped to [0, 1] for a reflectance",
+                        rgb[0], rgb[1], rgb[2]
+                    ),
+                );
+            }
+            clamped
+        };
+        self.remove_attr(id, "filename");
+        self.make_rgb(id, rgb);
+        Ok(Outcome::Keep)
+    }
+
     /// The numbers of a value, separated by commas and/or spaces.
-    fn numbers(&self, id: super::NodeId, value: &str) -> Read<Vec<f32>> {
+    fn numbers(&self, id: NodeId, value: &str) -> Read<Vec<f32>> {
         value
             .split(|c: char| c == ',' || c.is_whitespace())
             .filter(|t| !t.is_empty())
@@ -160,7 +179,7 @@ impl Upgrade<'_> {
     }
 
     /// Turns `id` into `<rgb name=".." value="r, g, b"/>`.
-    fn make_rgb(&mut self, id: super::NodeId, rgb: [f32; 3]) {
+    fn make_rgb(&mut self, id: NodeId, rgb: [f32; 3]) {
         let value = format!("{}, {}, {}", rgb[0], rgb[1], rgb[2]);
         self.doc.nodes[id as usize].tag = "rgb".to_string();
         self.set_attr(id, "value", &value);
@@ -170,7 +189,7 @@ impl Upgrade<'_> {
 impl Upgrade<'_> {
     /// The colour of a parameter holding a constant (an `<rgb>` of numbers, a `<float>`), if it
     /// is one (after its own upgrade).
-    pub(super) fn constant_color(&self, p: super::NodeId) -> Option<[f32; 3]> {
+    pub(super) fn constant_color(&self, p: NodeId) -> Option<[f32; 3]> {
         let value = self.attr(p, "value")?;
         let numbers = self.numbers(p, value).ok()?;
         match (self.tag(p), numbers.as_slice()) {
