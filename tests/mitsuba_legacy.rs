@@ -192,6 +192,19 @@ fn each_approximation_is_one_warning_at_its_line() {
     let w = warnings("spot_bump.xml");
     has(&w, 7, "the \"adaptive\" integrator");
 
+    // An exporter's `gamma` on an hdrfilm, which 0.6 ignores there (with a warning) too.
+    let path = scene_file("hdr_gamma.xml", "");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("</film>", "<float name=\"gamma\" value=\"2.2\"/></film>");
+    std::fs::write(&path, text).unwrap();
+    let w = load(&path).warnings;
+    assert!(
+        w.iter()
+            .any(|w| w.line == 3 && w.message.contains("`gamma` is not read by an hdrfilm")),
+        "{w:#?}"
+    );
+
     // Exact mappings say nothing but the sampler's pattern.
     for name in ["media.xml", "rough_conductor.xml", "plastic.xml"] {
         let w = warnings(name);

@@ -182,7 +182,17 @@ impl Upgrade<'_> {
     pub(super) fn film(&mut self, id: NodeId) -> Read<Outcome> {
         let kind = self.kind(id);
         match kind.as_str() {
-            "hdrfilm" | "tiledhdrfilm" => self.set_kind(id, "hdrfilm"),
+            "hdrfilm" | "tiledhdrfilm" => {
+                self.set_kind(id, "hdrfilm");
+                // Exporters write ldrfilm's `gamma` into hdrfilms too; 0.6 ignores it there.
+                if let Some(p) = self.take(id, "gamma") {
+                    self.warn(
+                        p,
+                        "`gamma` is not read by an hdrfilm (Mitsuba 0.6 ignores it too, with a \
+                         warning): the film holds linear radiance",
+                    );
+                }
+            }
             "ldrfilm" => {
                 self.set_kind(id, "hdrfilm");
                 self.take(id, "file_format");
