@@ -287,11 +287,14 @@ impl Upgrade<'_> {
     pub(super) fn sampler(&mut self, id: NodeId) -> Read<Outcome> {
         let kind = self.kind(id);
         match kind.as_str() {
+            // How many dimensions are stratified (`depth` before 0.5) changes the noise only.
             "stratified" => {
                 self.take(id, "dimension");
+                self.take(id, "depth");
             }
             "ldsampler" => {
                 self.take(id, "dimension");
+                self.take(id, "depth");
                 self.set_kind(id, "independent");
                 // Mitsuba 0.6 rounds the count up to a power of two.
                 if let Some((n, p)) = self.number_param(id, "sample_count")? {
