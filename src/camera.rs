@@ -151,6 +151,21 @@ enum Model {
     Orthographic,
 }
 
+/// A world point seen by a pinhole camera ([`CameraRays::connect`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraConnection {
+    /// Image position, pixels from the top-left corner.
+    pub x: f32,
+    /// Image position, pixels from the top.
+    pub y: f32,
+    /// Unit direction from the point to the eye.
+    pub to_camera: Vec3,
+    /// Distance from the point to the eye.
+    pub distance: f32,
+    /// Solid-angle density of the camera's direction towards the point, per pixel.
+    pub pdf: f32,
+}
+
 /// The camera reduced to what ray generation needs.
 #[derive(Clone, Copy, Debug)]
 pub struct CameraRays {
@@ -223,6 +238,70 @@ impl CameraRays {
             return Ray::new(ray.at(t), ray.dir);
         }
         ray
+    }
+
+    /// Whether paths can be joined to the camera (light tracing): a pinhole, whose position is
+    /// one point and whose image a point projects onto in one place. A thin lens would need
+    /// its lens sampled, an orthographic camera sees along one direction only.
+    pub fn is_pinhole(&self) -> bool {
+        matches!(self.model, Model::Pinhole)
+    }
+
+    /// The area of one pixel on the image plane at unit distance in front of the eye
+    /// (perspective models): the camera samples a pixel's directions with the solid-angle
+    /// density `1 / (area · cos³θ)` at `θ` from the view axis ([`Self::direction_pdf`]).
+    fn pixel_area(&self) -> f32 {
+        let (wx, wy) = match self.window {
+            None => (1.0, 1.0),
+            Some(((x0, x1), (y0, y1))) => (x1 - x0, y1 - y0),
+        };
+        let w = 2.0 * self.right.length() * wx / self.width;
+        let h = 2.0 * self.up.length() * wy / self.height;
+        w * h
+    }
+
+    /// The solid-angle density with which a pinhole camera, taking one sample per pixel,
+    /// sends a ray along the unit direction `dir`, per pixel (0 behind it, and for the models
+    /// that cannot be connected to: [`Self::is_pinhole`]).
+    #[inline]
+    pub fn direction_pdf(&self, dir: Vec3) -> f32 {
+        let cos = dir.dot(self.forward);
+        if !self.is_pinhole() || cos <= 0.0 {
+            return 0.0;
+        }
+        1.0 / (self.pixel_area() * cos * cos * cos)
+    }
+
+    /// Where a pinhole camera sees the world point `p`: the image position, the unit
+    /// direction from `p` to the eye, the distance, and the solid-angle density of the
+    /// camera's direction towards `p` ([`Self::direction_pdf`]). `None` if the camera is not a
+    /// pinhole or `p` lies behind it, nearer than its near clip, or outside the image widened
+    /// by `margin` pixels (a reconstruction filter's reach).
+    pub fn connect(&self, p: Vec3, margin: f32) -> Option<CameraConnection> {
+        if !self.is_pinhole() {
+            return None;
+        }
+        let to_eye = self.origin - p;
+        let distance = to_eye.length();
+        if distance.is_nan() || distance <= 0.0 {
+            return None;
+        }
+        let dir = -to_eye / distance;
+        let z = dir.dot(self.forward) * distance;
+        if z <= self.near_clip.max(0.0) {
+            return None;
+        }
+        let (x, y) = self.project(p)?;
+        if x < -margin || y < -margin || x > self.width + margin || y > self.height + margin {
+            return None;
+        }
+        Some(CameraConnection {
+            x,
+            y,
+            to_camera: -dir,
+            distance,
+            pdf: self.direction_pdf(dir),
+        })
     }
 
     /// The continuous image position `(x, y)` where the world point `p` appears, if it is in

@@ -178,7 +178,10 @@ pub fn settings_digest(settings: &RenderSettings) -> String {
     let mut s = settings.clone();
     s.seed = 0;
     s.passes = None;
-    if s.integrator == crate::scene::Integrator::Progressive {
+    if matches!(
+        s.integrator,
+        crate::scene::Integrator::Progressive | crate::scene::Integrator::Vcm
+    ) {
         // A progressive pass takes one sample per pixel whatever this says: it only sets the
         // default pass count.
         s.samples_per_pixel = 0;

@@ -199,6 +199,29 @@ impl FilterSampler {
         (x, f / (pdf * self.integral))
     }
 
+    /// How far from a pixel's centre, in pixels, the filter reaches.
+    pub fn radius(&self) -> f32 {
+        self.radius
+    }
+
+    /// The weight with which a value at the offset `(dx, dy)` from a pixel's centre counts
+    /// in that pixel when it is splatted rather than sampled (light tracing): the normalised
+    /// filter `f(dx) f(dy) / (∫f)²`, so that splatting estimates what the pixel's samples do.
+    #[inline]
+    pub fn splat_weight(&self, dx: f32, dy: f32) -> f32 {
+        if self.is_box() {
+            return if dx.abs() <= 0.5 && dy.abs() <= 0.5 {
+                1.0
+            } else {
+                0.0
+            };
+        }
+        if self.integral == 0.0 || dx.abs() > self.radius || dy.abs() > self.radius {
+            return 0.0;
+        }
+        self.filter.eval_1d(dx) * self.filter.eval_1d(dy) / (self.integral * self.integral)
+    }
+
     /// An offset `(dx, dy)` in pixels from two uniform numbers, with the sample's weight.
     #[inline]
     pub fn sample(&self, u: f32, v: f32) -> (f32, f32, f32) {

@@ -146,9 +146,15 @@ struct Overrides {
     /// scene).
     #[arg(long)]
     final_gather_rays: Option<u32>,
-    /// The camera pass: `progressive`, `photon-mapping` or `whitted` (overrides the scene).
-    #[arg(long, value_parser = ["progressive", "photon-mapping", "whitted"])]
+    /// The camera pass: `progressive`, `vcm`, `photon-mapping` or `whitted` (overrides the
+    /// scene).
+    #[arg(long, value_parser = ["progressive", "vcm", "photon-mapping", "whitted"])]
     integrator: Option<String>,
+    /// Combined integrator (`vcm`): the techniques to weigh, comma-separated from `pt`
+    /// (camera paths that hit a light), `nee` (next-event estimation), `lt` (light tracing),
+    /// `bpt` (connections), `vm` (merging), or `all` (overrides the scene).
+    #[arg(long)]
+    techniques: Option<String>,
     /// Progressive integrator: caustic photons emitted per pass (overrides the scene).
     #[arg(long)]
     photons_per_pass: Option<u64>,
@@ -403,9 +409,12 @@ fn check_layers(
             output.display()
         )));
     }
-    if scene.settings.integrator != Integrator::Progressive {
+    if !matches!(
+        scene.settings.integrator,
+        Integrator::Progressive | Integrator::Vcm
+    ) {
         return Err(input(format!(
-            "{asked}: only the progressive integrator renders layers (use --integrator progressive)"
+            "{asked}: only the progressive and vcm integrators render layers (use --integrator progressive)"
         )));
     }
     Ok(())
@@ -877,9 +886,14 @@ impl Overrides {
         if let Some(name) = &self.integrator {
             scene.settings.integrator = match name.as_str() {
                 "progressive" => Integrator::Progressive,
+                "vcm" => Integrator::Vcm,
                 "photon-mapping" => Integrator::PhotonMapping,
                 _ => Integrator::Whitted,
             };
+        }
+        if let Some(list) = &self.techniques {
+            scene.settings.techniques = caustic::scene::Techniques::parse(list)
+                .map_err(|e| Failure::Input(anyhow::anyhow!("--techniques: {e}")))?;
         }
         if let Some(p) = photon_count("photons-per-pass", self.photons_per_pass)? {
             scene.settings.photons_per_pass = Some(p);
@@ -933,7 +947,7 @@ struct SpecificFlag {
 /// - `--layers` is not here: layers under another integrator than progressive are an error
 ///   (`check_layers`), and `--layers none` asks for what every integrator does.
 const INTEGRATOR_FLAGS: &[SpecificFlag] = {
-    use Integrator::{PhotonMapping, Progressive, Whitted};
+    use Integrator::{PhotonMapping, Progressive, Vcm, Whitted};
     const ONE_MAP: &[Integrator] = &[Whitted, PhotonMapping];
     &[
         SpecificFlag {
@@ -971,13 +985,13 @@ const INTEGRATOR_FLAGS: &[SpecificFlag] = {
         },
         SpecificFlag {
             name: "photons-per-pass",
-            readers: &[Progressive],
-            affects: "the caustic photons of a progressive pass; whitted and photon-mapping \
-                      take --photons",
+            readers: &[Progressive, Vcm],
+            affects: "the caustic photons of a progressive pass (the light paths of a vcm \
+                      pass); whitted and photon-mapping take --photons",
         },
         SpecificFlag {
             name: "initial-radius",
-            readers: &[Progressive],
+            readers: &[Progressive, Vcm],
             affects: "the first pass's caustic radius of the progressive integrator; whitted \
                       and photon-mapping take --gather-radius",
         },
@@ -985,6 +999,11 @@ const INTEGRATOR_FLAGS: &[SpecificFlag] = {
             name: "caustic-map",
             readers: &[Progressive],
             affects: "whether the progressive integrator takes caustic paths from a photon map",
+        },
+        SpecificFlag {
+            name: "techniques",
+            readers: &[Vcm],
+            affects: "the techniques the vcm integrator weighs",
         },
     ]
 };
@@ -1004,6 +1023,7 @@ fn integrator_name(integrator: Integrator) -> &'static str {
         Integrator::Whitted => "whitted",
         Integrator::PhotonMapping => "photon-mapping",
         Integrator::Progressive => "progressive",
+        Integrator::Vcm => "vcm",
     }
 }
 
@@ -1020,6 +1040,7 @@ impl Overrides {
             ("photons-per-pass", self.photons_per_pass.is_some()),
             ("initial-radius", self.initial_radius.is_some()),
             ("caustic-map", self.caustic_map.is_some()),
+            ("techniques", self.techniques.is_some()),
         ];
         given.into_iter().filter(|g| g.1).map(|g| g.0).collect()
     }

@@ -37,6 +37,122 @@ pub enum Integrator {
     /// importance sampling, plus a progressive caustic photon map whose radius shrinks pass
     /// after pass (see [`crate::integrator::progressive`]); independent passes.
     Progressive,
+    /// Physically based and consistent: vertex connection and merging — path tracing, light
+    /// tracing, bidirectional connections and progressive photon merging, each path weighed
+    /// among the [`Techniques`] by multiple importance sampling (see
+    /// [`crate::integrator::vcm`]); independent passes.
+    Vcm,
+}
+
+/// The sampling techniques of the combined integrator (`"vcm"`): any subset may be switched
+/// on (`--techniques`, `[render] techniques`); each path is weighed among those that can
+/// sample it, so switching one off changes the noise, never the mean, as long as some
+/// technique left on samples every path (light tracing alone, for one, never sees light
+/// arriving through glass at the camera).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Techniques {
+    /// `pt`: camera paths that hit an emitter (BSDF sampling).
+    pub path: bool,
+    /// `nee`: next-event estimation, a camera vertex joined to a point sampled on a light.
+    pub next_event: bool,
+    /// `lt`: light tracing, a light path's vertex joined to the camera (pinhole cameras).
+    pub light: bool,
+    /// `bpt`: bidirectional connections between a camera vertex and a light path's vertex.
+    pub connect: bool,
+    /// `vm`: vertex merging, the progressive photon map's density estimate.
+    pub merge: bool,
+}
+
+impl Default for Techniques {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
+impl Techniques {
+    /// Bit of [`Techniques::path`] in [`Techniques::from_mask`].
+    pub const PATH: u8 = 1;
+    /// Bit of [`Techniques::next_event`].
+    pub const NEXT_EVENT: u8 = 2;
+    /// Bit of [`Techniques::light`].
+    pub const LIGHT: u8 = 4;
+    /// Bit of [`Techniques::connect`].
+    pub const CONNECT: u8 = 8;
+    /// Bit of [`Techniques::merge`].
+    pub const MERGE: u8 = 16;
+    /// Every technique.
+    pub const ALL: Self = Self {
+        path: true,
+        next_event: true,
+        light: true,
+        connect: true,
+        merge: true,
+    };
+    /// The names, as the command line and the scene files spell them, with their bits.
+    pub const NAMES: [(&'static str, u8); 5] = [
+        ("pt", Self::PATH),
+        ("nee", Self::NEXT_EVENT),
+        ("lt", Self::LIGHT),
+        ("bpt", Self::CONNECT),
+        ("vm", Self::MERGE),
+    ];
+
+    /// The techniques whose bits are set in `mask`.
+    pub const fn from_mask(mask: u8) -> Self {
+        Self {
+            path: mask & Self::PATH != 0,
+            next_event: mask & Self::NEXT_EVENT != 0,
+            light: mask & Self::LIGHT != 0,
+            connect: mask & Self::CONNECT != 0,
+            merge: mask & Self::MERGE != 0,
+        }
+    }
+
+    /// The bits of the techniques switched on.
+    pub fn mask(self) -> u8 {
+        let bit = |on: bool, bit: u8| if on { bit } else { 0 };
+        bit(self.path, Self::PATH)
+            | bit(self.next_event, Self::NEXT_EVENT)
+            | bit(self.light, Self::LIGHT)
+            | bit(self.connect, Self::CONNECT)
+            | bit(self.merge, Self::MERGE)
+    }
+
+    /// Parses a comma-separated list of technique names (`pt,nee,lt,bpt,vm`, or `all`);
+    /// the error names what was not understood and the names there are.
+    pub fn parse(list: &str) -> Result<Self, String> {
+        let mut mask = 0u8;
+        for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+            if name == "all" {
+                mask |= Self::ALL.mask();
+                continue;
+            }
+            match Self::NAMES.iter().find(|(n, _)| *n == name) {
+                Some((_, bit)) => mask |= bit,
+                None => {
+                    return Err(format!(
+                        "unknown technique `{name}` (the techniques are pt, nee, lt, bpt, vm, or all)"
+                    ));
+                }
+            }
+        }
+        if mask == 0 {
+            return Err(
+                "no technique named (the techniques are pt, nee, lt, bpt, vm, or all)".into(),
+            );
+        }
+        Ok(Self::from_mask(mask))
+    }
+
+    /// The comma-separated names of the techniques switched on.
+    pub fn names(self) -> String {
+        let mask = self.mask();
+        let names: Vec<&str> = (Self::NAMES.iter())
+            .filter(|(_, bit)| mask & bit != 0)
+            .map(|(n, _)| *n)
+            .collect();
+        names.join(",")
+    }
 }
 
 /// Settings of the two passes.
@@ -113,6 +229,8 @@ pub struct RenderSettings {
     pub rr_depth: u32,
     /// Render layers to produce beside the image (progressive mode only; `--layers`).
     pub layers: Vec<crate::film::LayerKind>,
+    /// The techniques the combined integrator (`"vcm"`) weighs (every one by default).
+    pub techniques: Techniques,
     /// Progressive mode: whether caustic paths come from the caustic photon map (otherwise the
     /// path tracer alone renders everything, as Mitsuba's `path` does: no caustics from point
     /// lights, noisy ones from area lights — for validation).
@@ -150,6 +268,7 @@ impl Default for RenderSettings {
             rr_depth: 5,
             caustic_map: true,
             layers: Vec::new(),
+            techniques: Techniques::ALL,
         }
     }
 }

@@ -65,6 +65,7 @@ fn name_of(integrator: Integrator) -> &'static str {
         Integrator::Whitted => "whitted",
         Integrator::PhotonMapping => "photon-mapping",
         Integrator::Progressive => "progressive",
+        Integrator::Vcm => "vcm",
     }
 }
 

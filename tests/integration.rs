@@ -39,6 +39,7 @@ mod tev;
 mod toml_materials;
 mod until;
 mod validation;
+mod vcm;
 
 /// A file under `tests/` that is not declared here would never run: fail instead.
 #[test]

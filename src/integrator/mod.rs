@@ -49,6 +49,7 @@ pub mod photon_mapping;
 pub mod photon_maps;
 mod prepared;
 pub mod progressive;
+pub mod vcm;
 pub mod whitted;
 
 pub use prepared::{Prepared, render};
@@ -70,7 +71,7 @@ pub const DEFAULT_PASSES: u32 = 1;
 /// the others [`DEFAULT_PASSES`].
 pub fn default_passes(settings: &RenderSettings) -> u32 {
     match settings.integrator {
-        Integrator::Progressive => settings.samples_per_pixel.max(1),
+        Integrator::Progressive | Integrator::Vcm => settings.samples_per_pixel.max(1),
         Integrator::Whitted | Integrator::PhotonMapping => DEFAULT_PASSES,
     }
 }

@@ -6,6 +6,7 @@
 use super::passes::{PassContext, PassImage, PassRenderer};
 use super::photon_mapping::{self, PhotonMappingPasses};
 use super::progressive::{self, ProgressivePasses};
+use super::vcm::{self, VcmPasses};
 use super::whitted::{self, WhittedPasses};
 use crate::progress::Progress;
 use crate::scene::{Integrator, Scene};
@@ -19,6 +20,8 @@ pub enum Prepared<'a> {
     PhotonMapping(PhotonMappingPasses),
     /// Path tracing with a progressive caustic map; a pass is one sample per pixel.
     Progressive(ProgressivePasses<'a>),
+    /// Vertex connection and merging; a pass is one light path and one camera path per pixel.
+    Vcm(VcmPasses<'a>),
 }
 
 impl<'a> Prepared<'a> {
@@ -28,6 +31,7 @@ impl<'a> Prepared<'a> {
             Integrator::Whitted => Self::Whitted(WhittedPasses::new(scene)),
             Integrator::PhotonMapping => Self::PhotonMapping(PhotonMappingPasses::new(scene)),
             Integrator::Progressive => Self::Progressive(ProgressivePasses::new(scene)),
+            Integrator::Vcm => Self::Vcm(VcmPasses::new(scene)),
         }
     }
 }
@@ -38,6 +42,7 @@ impl PassRenderer for Prepared<'_> {
             Self::Whitted(passes) => passes.render_pass(index, context),
             Self::PhotonMapping(passes) => passes.render_pass(index, context),
             Self::Progressive(passes) => passes.render_pass(index, context),
+            Self::Vcm(passes) => passes.render_pass(index, context),
         }
     }
 }
@@ -52,5 +57,6 @@ pub fn render(scene: &Scene, progress: &Progress) -> PassImage {
         Integrator::Whitted => whitted::render(scene, &context).expect(never),
         Integrator::PhotonMapping => photon_mapping::render(scene, &context).expect(never),
         Integrator::Progressive => progressive::render(scene, progress),
+        Integrator::Vcm => vcm::render(scene, progress),
     }
 }

@@ -488,7 +488,7 @@ pub fn trace_physical(
 /// transport (Veach 1997, §5.3): `|wo·ns| |wi·ng| / (|wo·ng| |wi·ns|)`; 1 where the shading
 /// normal is the geometric one.
 #[inline]
-fn shading_correction(hit: &crate::geometry::Hit, wo: Vec3, wi: Vec3) -> f32 {
+pub(crate) fn shading_correction(hit: &crate::geometry::Hit, wo: Vec3, wi: Vec3) -> f32 {
     if hit.shading_normal == hit.normal {
         return 1.0;
     }

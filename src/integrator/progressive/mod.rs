@@ -628,13 +628,13 @@ fn power_heuristic(a: f32, b: f32) -> f32 {
 }
 
 #[inline]
-fn fract(x: f32) -> f32 {
+pub(crate) fn fract(x: f32) -> f32 {
     x - x.floor()
 }
 
 /// The base-3 radical inverse of `i`, in [0, 1).
 #[inline]
-fn radical_inverse_3(mut i: u32) -> f32 {
+pub(crate) fn radical_inverse_3(mut i: u32) -> f32 {
     let mut result = 0.0f64;
     let mut scale = 1.0 / 3.0;
     while i > 0 {
@@ -646,7 +646,7 @@ fn radical_inverse_3(mut i: u32) -> f32 {
 }
 
 /// Adds a sample's light, weighted by its filter weight, and its attributes.
-fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
+pub(crate) fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
     sum.emission += s.emission * weight;
     sum.direct += s.direct * weight;
     sum.caustic += s.caustic * weight;
@@ -658,7 +658,7 @@ fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
     sum.position += s.position;
 }
 
-fn scale(sum: &mut PathSample, k: f32) {
+pub(crate) fn scale(sum: &mut PathSample, k: f32) {
     sum.emission *= k;
     sum.direct *= k;
     sum.caustic *= k;

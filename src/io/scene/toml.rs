@@ -194,6 +194,7 @@ const RENDER: Schema = Schema {
         "rr_depth",
         "caustic_map",
         "layers",
+        "techniques",
     ],
 };
 const POINT_LIGHT: Schema = Schema {
@@ -307,6 +308,7 @@ const INTEGRATORS: &[(&str, Integrator)] = &[
     ("whitted", Integrator::Whitted),
     ("photon-mapping", Integrator::PhotonMapping),
     ("progressive", Integrator::Progressive),
+    ("vcm", Integrator::Vcm),
 ];
 
 /// The kinds of shape, by their `type`.
@@ -1440,6 +1442,12 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
     let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
     let caustic_map = t.boolean("caustic_map", defaults.caustic_map)?;
     let layers = read_layers(t, integrator)?;
+    let techniques = match t.text("techniques")? {
+        Some(text) => {
+            crate::scene::Techniques::parse(text.value).map_err(|e| text.at.problem(e))?
+        }
+        None => defaults.techniques,
+    };
 
     // Without an explicit radius, gather within 5% of the diagonal of the bounded objects: wide
     // enough to find photons, narrow enough not to blur a caustic across the scene.
@@ -1487,6 +1495,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         rr_depth,
         caustic_map,
         layers,
+        techniques,
         ..RenderSettings::default()
     })
 }
@@ -1540,9 +1549,9 @@ fn read_layers(t: &Table, integrator: Integrator) -> Read<Vec<LayerKind>> {
     }
     kinds.sort();
     kinds.dedup();
-    if !kinds.is_empty() && integrator != Integrator::Progressive {
+    if !kinds.is_empty() && !matches!(integrator, Integrator::Progressive | Integrator::Vcm) {
         return Err(at.problem(
-            "only the progressive integrator renders layers; set integrator = \"progressive\" or remove `layers`",
+            "only the progressive and vcm integrators render layers; set integrator = \"progressive\" or remove `layers`",
         ));
     }
     Ok(kinds)

@@ -1,0 +1,544 @@
+//! A camera path of the combined integrator: at every vertex, whatever it hits (an emitter, the
+//! lights at infinity), next-event estimation, connections to the vertices of its light path,
+//! and merging with every light vertex within the pass's radius — each weighed against all the
+//! other techniques that could have made the same path ([`super::mis`]).
+
+use super::grid::VertexGrid;
+use super::light_path::{LightPaths, LightVertex};
+use super::mis::{MAX_VERTICES, Technique, VertexPdf};
+use super::positive;
+use super::{Stage, Vcm, add, shading_correction};
+use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame};
+use crate::color::Rgb;
+use crate::geometry::{Hit, Ray, Vec3};
+use crate::integrator::progressive::PathSample;
+use crate::light::Light;
+use crate::material::Material;
+use crate::sampling::Rng;
+use crate::scene::SceneHit;
+use crate::texture::TexPoint;
+
+/// The camera path so far: its vertices' densities in its own orientation (`fwd` the camera
+/// side's, `rev` the light side's), index 0 the camera.
+struct Chain {
+    pdfs: [VertexPdf; MAX_VERTICES],
+}
+
+impl Chain {
+    /// Writes the camera vertices `0..=last` into `path` from `offset` on, turned to the
+    /// light-to-camera orientation (camera vertex `m` at `offset + last − m`).
+    #[inline]
+    fn write(&self, path: &mut [VertexPdf], offset: usize, last: usize) {
+        for m in 0..=last {
+            let c = self.pdfs[m];
+            path[offset + last - m] = VertexPdf {
+                fwd: c.rev,
+                rev: c.fwd,
+                delta: c.delta,
+            };
+        }
+    }
+}
+
+/// Where the camera path stands at a vertex: what the connections and merges there need.
+struct At<'s> {
+    hit: Hit,
+    frame: SurfaceFrame,
+    wo: Vec3,
+    material: &'s Material,
+    /// The vertex's index on the camera path (1 for the first hit).
+    index: usize,
+    /// `|cos|` at the vertex before it over the squared distance to it.
+    prev_g: f32,
+    beta: Rgb,
+    stage: Stage,
+}
+
+impl Vcm<'_> {
+    /// One camera path through `ray`, with the pass's light paths (`own` the one it connects
+    /// to) and their merging grid.
+    pub(super) fn trace_camera(
+        &self,
+        ray: &Ray,
+        lights: &LightPaths,
+        own: usize,
+        grid: &VertexGrid,
+        rng: &mut Rng,
+    ) -> PathSample {
+        let scene = self.scene;
+        let mut out = PathSample::default();
+        let mut chain = Chain {
+            pdfs: [VertexPdf::default(); MAX_VERTICES],
+        };
+        chain.pdfs[0] = VertexPdf {
+            fwd: 1.0,
+            rev: 0.0,
+            delta: false,
+        };
+        let mut ray = *ray;
+        let mut beta = Rgb::ONE;
+        let mut eta_scale = 1.0f32;
+        let mut stage = Stage::Specular { through: false };
+        let mut since_store: Option<u32> = None;
+        // The density of the direction just taken (None after a delta scattering): the
+        // camera's own for the first segment (any constant where it cannot be connected to:
+        // every technique left then shares it).
+        let camera_pdf = if self.techniques.light {
+            self.rays.direction_pdf(ray.dir)
+        } else {
+            1.0
+        };
+        let mut direction_pdf = Some(camera_pdf);
+        let mut prev_point = ray.origin;
+        let mut prev_cos = 1.0f32;
+        let mut j = 1usize;
+        loop {
+            let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+                self.escaped(
+                    &mut out,
+                    &ray,
+                    &chain,
+                    j,
+                    direction_pdf,
+                    prev_point,
+                    prev_cos,
+                    beta,
+                    stage,
+                    since_store,
+                );
+                break;
+            };
+            let hit = found.hit;
+            let material = scene.material_of(found.object);
+            let front = ray.dir.dot(hit.normal) < 0.0;
+            if j == 1 {
+                out.normal = hit.shading_normal;
+                out.depth = hit.t;
+                out.position = hit.point;
+                if material.stores_photons() {
+                    out.albedo = material.diffuse_albedo();
+                }
+            }
+            if !front {
+                beta *= material.transmittance(hit.t);
+            }
+            let d2 = (hit.point - prev_point)
+                .length_squared()
+                .max(f32::MIN_POSITIVE);
+            let cos_here = ray.dir.dot(hit.normal).abs();
+            chain.pdfs[j] = VertexPdf {
+                fwd: direction_pdf.map_or(1.0, |p| p * cos_here / d2),
+                rev: 0.0,
+                delta: false,
+            };
+            let prev_g = prev_cos / d2;
+            if front && found.object.emission.is_some() {
+                self.hit_emitter(
+                    &mut out,
+                    &found,
+                    &chain,
+                    j,
+                    prev_point,
+                    prev_g,
+                    beta,
+                    stage,
+                    since_store,
+                );
+            }
+            if j as u32 >= self.max_segments {
+                break;
+            }
+            let wo_world = -ray.dir;
+            let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
+            let wo = frame.to_local(wo_world);
+            if material.stores_photons() {
+                stage = stage.stored();
+                if since_store.is_none() {
+                    out.albedo = material.diffuse_albedo();
+                }
+                let at = At {
+                    hit,
+                    frame,
+                    wo,
+                    material,
+                    index: j,
+                    prev_g,
+                    beta,
+                    stage,
+                };
+                if self.techniques.next_event {
+                    self.next_event(&mut out, &at, &chain, rng);
+                }
+                if self.techniques.connect
+                    && let Some(&(a, b)) = lights.ranges.get(own)
+                {
+                    for y in &lights.vertices[a as usize..b as usize] {
+                        self.connect(&mut out, &at, &chain, y, lights);
+                    }
+                }
+                if self.techniques.merge {
+                    self.merge(&mut out, &at, &chain, lights, grid);
+                }
+            }
+            let ctx = frame.context(BsdfContext::RADIANCE);
+            let u_lobe = rng.next_f32();
+            let u = (rng.next_f32(), rng.next_f32());
+            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+                break;
+            };
+            let dir = frame.to_world(sample.wi);
+            if !frame.consistent(dir, sample.wi) {
+                break;
+            }
+            let delta = sample.is_delta();
+            chain.pdfs[j].delta = delta;
+            chain.pdfs[j - 1].rev = if delta {
+                1.0
+            } else {
+                material.pdf(sample.wi, wo, ctx) * prev_g
+            };
+            beta *= sample.weight;
+            if sample.lobe.contains(Lobes::TRANSMISSION) {
+                eta_scale *= sample.eta * sample.eta;
+            }
+            if delta {
+                if let Some(k) = since_store.as_mut() {
+                    *k += 1;
+                }
+            } else {
+                since_store = Some(0);
+            }
+            if !material.stores_photons()
+                && let Stage::Specular { .. } = stage
+            {
+                stage = Stage::Specular { through: true };
+            }
+            if !positive(beta.max_element()) || !beta.is_finite() {
+                break;
+            }
+            if j as u32 >= scene.settings.rr_depth {
+                let q = (beta * eta_scale).max_element().min(0.95);
+                if rng.next_f32() >= q {
+                    break;
+                }
+                beta /= q;
+            }
+            direction_pdf = (!delta).then_some(sample.pdf);
+            prev_point = hit.point;
+            prev_cos = dir.dot(hit.normal).abs();
+            ray = Ray::spawn(hit.point, hit.normal, dir);
+            j += 1;
+        }
+        super::sanitize(&mut out);
+        out
+    }
+
+    /// Which component an emitter the camera path reached belongs to: the camera saw it
+    /// directly or through delta surfaces only (emission), right after a density-lobe vertex
+    /// (that vertex's light), or after delta scatterings that follow one (a caustic path).
+    fn emitter_component(out: &mut PathSample, stage: Stage, since_store: Option<u32>, value: Rgb) {
+        match since_store {
+            None => out.emission += value,
+            Some(0) => add(out, stage, false, false, value),
+            Some(_) => add(out, stage, true, false, value),
+        }
+    }
+
+    /// An emitter the camera path hit at its vertex `j` (coming from `prev_point`).
+    #[allow(clippy::too_many_arguments)]
+    fn hit_emitter(
+        &self,
+        out: &mut PathSample,
+        found: &SceneHit<'_>,
+        chain: &Chain,
+        j: usize,
+        prev_point: Vec3,
+        prev_g: f32,
+        beta: Rgb,
+        stage: Stage,
+        since_store: Option<u32>,
+    ) {
+        let scene = self.scene;
+        let Some(emitted) = &found.object.emission else {
+            return;
+        };
+        let hit = &found.hit;
+        let radiance = emitted.eval_with(|| TexPoint::new(found.surface().uv, hit.prim));
+        let value = beta * radiance;
+        if j == 1 {
+            if !self.hide_emitters {
+                out.emission += value;
+            }
+            return;
+        }
+        if !self.techniques.path {
+            return;
+        }
+        let weight = match self.emitters.light_of_object(found.object_index) {
+            Some(k) => {
+                let end = self
+                    .emitters
+                    .area_end(scene, k, prev_point, hit.point, hit.normal);
+                let mut path = [VertexPdf::default(); MAX_VERTICES];
+                let n = j + 1;
+                chain.write(&mut path, 1, j - 1);
+                path[0] = VertexPdf {
+                    fwd: end.fwd0,
+                    rev: chain.pdfs[j].fwd,
+                    delta: false,
+                };
+                path[1].fwd = end.direction_pdf * prev_g;
+                self.full_path(&path[..n], Some((end.nee, true)))
+                    .weight(Technique::Connect(0), self.techniques)
+            }
+            None => 1.0,
+        };
+        Self::emitter_component(out, stage, since_store, value * weight);
+    }
+
+    /// The background and the lights at infinity a camera path that left the scene sees.
+    #[allow(clippy::too_many_arguments)]
+    fn escaped(
+        &self,
+        out: &mut PathSample,
+        ray: &Ray,
+        chain: &Chain,
+        j: usize,
+        direction_pdf: Option<f32>,
+        prev_point: Vec3,
+        prev_cos: f32,
+        beta: Rgb,
+        stage: Stage,
+        since_store: Option<u32>,
+    ) {
+        let scene = self.scene;
+        if since_store.is_none() && !(j == 1 && self.hide_emitters) {
+            out.emission += beta * scene.background;
+        }
+        for &k in &self.seen_at_infinity {
+            let radiance = scene.lights[k].radiance_at_infinity(ray.dir);
+            if !positive(radiance.max_element()) {
+                continue;
+            }
+            let value = beta * radiance;
+            if j == 1 {
+                if !self.hide_emitters {
+                    out.emission += value;
+                }
+                continue;
+            }
+            if !self.techniques.path {
+                continue;
+            }
+            let end = self.emitters.infinite_end(scene, k, prev_point, ray.dir);
+            let mut path = [VertexPdf::default(); MAX_VERTICES];
+            let n = j + 1;
+            chain.write(&mut path, 1, j - 1);
+            path[0] = VertexPdf {
+                fwd: end.fwd0,
+                rev: direction_pdf.unwrap_or(1.0),
+                delta: false,
+            };
+            path[1].fwd = end.direction_pdf * prev_cos;
+            let weight = self
+                .full_path(&path[..n], Some((end.nee, true)))
+                .weight(Technique::Connect(0), self.techniques);
+            Self::emitter_component(out, stage, since_store, value * weight);
+        }
+    }
+
+    /// Next-event estimation at a camera vertex: one light, chosen by flux, one point on it.
+    fn next_event(&self, out: &mut PathSample, at: &At<'_>, chain: &Chain, rng: &mut Rng) {
+        let scene = self.scene;
+        let (u_light, u) = (rng.next_f32(), (rng.next_f32(), rng.next_f32()));
+        let Some(k) = self.emitters.choose(u_light) else {
+            return;
+        };
+        let light = &scene.lights[k];
+        let Some(ls) = light.sample_li(scene, at.hit.point, u) else {
+            return;
+        };
+        let wi = at.frame.to_local(ls.wi);
+        if !at.frame.consistent(ls.wi, wi) {
+            return;
+        }
+        let ctx = at.frame.context(BsdfContext::RADIANCE);
+        let f = at.material.eval(at.wo, wi, ctx);
+        if !positive(f.max_element()) {
+            return;
+        }
+        let end = self.emitters.sample_end(scene, k, at.hit.point, &ls);
+        let infinite = light.is_infinite();
+        let hittable = matches!(light, Light::Area(_)) || light.is_seen_at_infinity();
+        let to_area_here = if infinite {
+            1.0
+        } else {
+            1.0 / (ls.distance * ls.distance)
+        };
+        let cos_here = ls.wi.dot(at.hit.normal).abs();
+        let to_area_light = if infinite {
+            1.0
+        } else {
+            ls.normal.dot(ls.wi).abs() / (ls.distance * ls.distance)
+        };
+        let j = at.index;
+        let n = j + 2;
+        let mut path = [VertexPdf::default(); MAX_VERTICES];
+        chain.write(&mut path, 1, j);
+        path[0] = VertexPdf {
+            fwd: end.fwd0,
+            rev: if ls.delta {
+                0.0
+            } else {
+                at.material.pdf(at.wo, wi, ctx) * to_area_light
+            },
+            delta: false,
+        };
+        path[1].delta = false;
+        path[1].fwd = end.direction_pdf * cos_here * to_area_here;
+        path[2].fwd = at.material.pdf(wi, at.wo, ctx) * at.prev_g;
+        let weight = self
+            .full_path(&path[..n], Some((end.nee, hittable)))
+            .weight(Technique::Connect(1), self.techniques);
+        let pick = self.emitters.pick(k);
+        let value = at.beta * f * ls.contribution * (wi.z.abs() * weight / pick);
+        if !positive(value.max_element()) || !value.is_finite() {
+            return;
+        }
+        let (shadow, distance) = ls.shadow_ray(at.hit.point, at.hit.normal);
+        if scene.occluded(&shadow, distance) {
+            return;
+        }
+        add(out, at.stage, false, false, value);
+    }
+
+    /// A connection between a camera vertex and the light path's vertex `y`.
+    fn connect(
+        &self,
+        out: &mut PathSample,
+        at: &At<'_>,
+        chain: &Chain,
+        y: &LightVertex,
+        lights: &LightPaths,
+    ) {
+        let scene = self.scene;
+        let i = y.index as usize;
+        let j = at.index;
+        if (i + j + 1) as u32 > self.max_segments {
+            return;
+        }
+        let to_y = y.hit.point - at.hit.point;
+        let d2 = to_y.length_squared();
+        if !positive(d2) {
+            return;
+        }
+        let dir = to_y / d2.sqrt();
+        let wi_c = at.frame.to_local(dir);
+        if !at.frame.consistent(dir, wi_c) {
+            return;
+        }
+        let ctx_c = at.frame.context(BsdfContext::RADIANCE);
+        let f_c = at.material.eval(at.wo, wi_c, ctx_c);
+        if !positive(f_c.max_element()) {
+            return;
+        }
+        let wi_l = y.frame.to_local(-dir);
+        if !y.frame.consistent(-dir, wi_l) {
+            return;
+        }
+        let material_y = scene.material_of(&scene.objects[y.object as usize]);
+        let ctx_l = y.frame.context(BsdfContext::IMPORTANCE);
+        let f_l = material_y.eval(y.wo, wi_l, ctx_l);
+        if !positive(f_l.max_element()) {
+            return;
+        }
+        let n = i + j + 2;
+        let mut path = [VertexPdf::default(); MAX_VERTICES];
+        let start = y.pdfs as usize;
+        path[..=i].copy_from_slice(&lights.pdfs[start..=start + i]);
+        chain.write(&mut path, i + 1, j);
+        path[i].delta = false;
+        path[i + 1].delta = false;
+        path[i].rev = at.material.pdf(at.wo, wi_c, ctx_c) * dir.dot(y.hit.normal).abs() / d2;
+        path[i - 1].rev = material_y.pdf(wi_l, y.wo, ctx_l) * y.prev_g;
+        path[i + 1].fwd = material_y.pdf(y.wo, wi_l, ctx_l) * dir.dot(at.hit.normal).abs() / d2;
+        path[i + 2].fwd = at.material.pdf(wi_c, at.wo, ctx_c) * at.prev_g;
+        let weight = self
+            .full_path(&path[..n], Some(y.light_end))
+            .weight(Technique::Connect(i + 1), self.techniques);
+        let geometry = wi_c.z.abs() * wi_l.z.abs() / d2;
+        let correction = shading_correction(&y.hit, y.wo_world, -dir);
+        let value = at.beta * f_c * f_l * y.throughput * (geometry * correction * weight);
+        if !positive(value.max_element()) || !value.is_finite() {
+            return;
+        }
+        let (shadow, distance) = Ray::spawn_to(at.hit.point, at.hit.normal, y.hit.point);
+        if scene.occluded(&shadow, distance) {
+            return;
+        }
+        add(out, at.stage, y.caustic, true, value);
+    }
+
+    /// Merging at a camera vertex: every light vertex within the pass's radius.
+    fn merge(
+        &self,
+        out: &mut PathSample,
+        at: &At<'_>,
+        chain: &Chain,
+        lights: &LightPaths,
+        grid: &VertexGrid,
+    ) {
+        let j = at.index;
+        let ctx = at.frame.context(BsdfContext::RADIANCE);
+        let mut caustic = Rgb::ZERO;
+        let mut direct = Rgb::ZERO;
+        let mut indirect = Rgb::ZERO;
+        let mut path = [VertexPdf::default(); MAX_VERTICES];
+        grid.for_each_within(&lights.points, at.hit.point, |index, _| {
+            let y = &lights.vertices[lights.mergeable[index] as usize];
+            let i = y.index as usize;
+            if (i + j) as u32 > self.max_segments {
+                return;
+            }
+            // The same side of the same surface: a photon on the far side of a thin wall
+            // lights nothing here.
+            if y.hit.normal.dot(at.hit.normal) <= 0.0 {
+                return;
+            }
+            let wi = at.frame.to_local(y.wo_world);
+            if !at.frame.consistent(y.wo_world, wi) {
+                return;
+            }
+            let f = at.material.eval(at.wo, wi, ctx);
+            if !positive(f.max_element()) {
+                return;
+            }
+            let n = i + j + 1;
+            let start = y.pdfs as usize;
+            path[..i].copy_from_slice(&lights.pdfs[start..start + i]);
+            chain.write(&mut path, i, j);
+            path[i] = VertexPdf {
+                fwd: lights.pdfs[start + i].fwd,
+                rev: chain.pdfs[j].fwd,
+                delta: false,
+            };
+            path[i - 1].rev = at.material.pdf(at.wo, wi, ctx) * y.prev_g;
+            path[i + 1].fwd = at.material.pdf(wi, at.wo, ctx) * at.prev_g;
+            let weight = self
+                .full_path(&path[..n], Some(y.light_end))
+                .weight(Technique::Merge(i), self.techniques);
+            let value = f * y.throughput * weight;
+            if y.caustic {
+                caustic += value;
+            } else if i == 1 {
+                direct += value;
+            } else {
+                indirect += value;
+            }
+        });
+        let scale = at.beta * (1.0 / (self.merge_area as f32 * self.light_paths as f32));
+        add(out, at.stage, true, true, caustic * scale);
+        add(out, at.stage, false, false, direct * scale);
+        add(out, at.stage, false, true, indirect * scale);
+    }
+}

@@ -1,0 +1,342 @@
+//! A pass's light paths: traced from the lights, their vertices kept for connections and
+//! merging, and each joined to the camera on the way (light tracing), its value splatted into
+//! the pixels it lands in.
+
+use super::lights::Emitted;
+use super::mis::{FullPath, Technique, VertexPdf};
+use super::positive;
+use super::{Component, DOMAIN_LIGHT, Vcm, shading_correction};
+use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::color::Rgb;
+use crate::geometry::{Hit, Ray, Vec3};
+use crate::sampling::Rng;
+use rayon::prelude::*;
+
+/// Light paths traced per parallel work item; fixed, so that the pass does not depend on the
+/// thread count.
+const CHUNK: u64 = 1024;
+
+/// A vertex of a light path where connections and merging can start (a surface with a
+/// density lobe).
+#[derive(Clone, Copy, Debug)]
+pub struct LightVertex {
+    /// The hit.
+    pub hit: Hit,
+    /// The material's frame there, seen from the direction the path arrived from.
+    pub frame: SurfaceFrame,
+    /// Towards the vertex before it, local.
+    pub wo: Vec3,
+    /// Towards the vertex before it, world.
+    pub wo_world: Vec3,
+    /// The path's flux weight on arrival (its photon power, times the light path count).
+    pub throughput: Rgb,
+    /// The object hit.
+    pub object: u32,
+    /// Where the path's densities start in [`LightPaths::pdfs`].
+    pub pdfs: u32,
+    /// The vertex's index on its path (1 for the first hit).
+    pub index: u16,
+    /// Whether the path from the light is a caustic one up to here (delta scatterings, then
+    /// this vertex, which is at least the second).
+    pub caustic: bool,
+    /// `|cos|` at the vertex before it over the squared distance, which turns a density of
+    /// directions there into one of area (`|cos|` alone after a light at infinity).
+    pub prev_g: f32,
+    /// The path's light point: its density under next-event estimation, and whether a camera
+    /// path can hit it.
+    pub light_end: (f32, bool),
+}
+
+/// A light-tracing contribution: a value for one render component at an image position.
+#[derive(Clone, Copy, Debug)]
+pub struct Splat {
+    /// Image position, pixels.
+    pub x: f32,
+    /// Image position, pixels.
+    pub y: f32,
+    /// The component it belongs to.
+    pub component: Component,
+    /// Its value (per pixel, the filter not yet applied).
+    pub value: Rgb,
+}
+
+/// Every light path of one pass.
+#[derive(Default)]
+pub struct LightPaths {
+    /// The stored vertices, path by path.
+    pub vertices: Vec<LightVertex>,
+    /// The positions of the vertices merging can use (reached by a delta scattering), for the
+    /// merging grid.
+    pub points: Vec<Vec3>,
+    /// The index in `vertices` of each of `points`.
+    pub mergeable: Vec<u32>,
+    /// Per path, the range of its stored vertices in `vertices`.
+    pub ranges: Vec<(u32, u32)>,
+    /// The densities of every vertex of every path, light first.
+    pub pdfs: Vec<VertexPdf>,
+    /// Light tracing's splats, in path order.
+    pub splats: Vec<Splat>,
+}
+
+/// One chunk's paths.
+#[derive(Default)]
+struct Chunk {
+    vertices: Vec<LightVertex>,
+    ranges: Vec<(u32, u32)>,
+    pdfs: Vec<VertexPdf>,
+    splats: Vec<Splat>,
+}
+
+impl Vcm<'_> {
+    /// Traces pass `pass`'s light paths.
+    pub(super) fn trace_light_paths(&self, pass: u32) -> LightPaths {
+        let count = self.light_paths;
+        let chunks: Vec<Chunk> = (0..count.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut chunk = Chunk::default();
+                for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
+                    self.trace_light_path(pass, k, &mut chunk);
+                }
+                chunk
+            })
+            .collect();
+        let mut out = LightPaths::default();
+        let vertices: usize = chunks.iter().map(|c| c.vertices.len()).sum();
+        out.vertices.reserve_exact(vertices);
+        out.ranges.reserve_exact(count as usize);
+        for chunk in chunks {
+            let (v0, p0) = (out.vertices.len() as u32, out.pdfs.len() as u32);
+            out.vertices.extend(chunk.vertices.into_iter().map(|mut v| {
+                v.pdfs += p0;
+                v
+            }));
+            out.ranges
+                .extend(chunk.ranges.into_iter().map(|(a, b)| (a + v0, b + v0)));
+            out.pdfs.extend(chunk.pdfs);
+            out.splats.extend(chunk.splats);
+        }
+        for (k, v) in out.vertices.iter().enumerate() {
+            if out.pdfs[v.pdfs as usize + v.index as usize - 1].delta {
+                out.points.push(v.hit.point);
+                out.mergeable.push(k as u32);
+            }
+        }
+        out
+    }
+
+    /// Light path `k` of pass `pass`, appended to `chunk` (its range there is empty when the
+    /// light sends nothing).
+    fn trace_light_path(&self, pass: u32, k: u64, chunk: &mut Chunk) {
+        let first = chunk.vertices.len() as u32;
+        let pdf_start = chunk.pdfs.len() as u32;
+        let scene = self.scene;
+        let mut rng = Rng::for_item(
+            scene.settings.seed,
+            DOMAIN_LIGHT,
+            (u64::from(pass) + 1) << 40 ^ k,
+        );
+        let emitted = self.emitters.choose(rng.next_f32()).and_then(|light| {
+            let u = (rng.next_f32(), rng.next_f32());
+            self.emitters.emit(scene, light, u, &mut rng)
+        });
+        if let Some(emitted) = emitted {
+            self.walk(emitted, pdf_start, &mut rng, chunk);
+        }
+        chunk.ranges.push((first, chunk.vertices.len() as u32));
+    }
+
+    /// Follows a light path from its light.
+    fn walk(&self, emitted: Emitted, pdf_start: u32, rng: &mut Rng, chunk: &mut Chunk) {
+        let scene = self.scene;
+        chunk.pdfs.push(VertexPdf {
+            fwd: emitted.fwd0,
+            rev: 0.0,
+            delta: false,
+        });
+        let mut ray = emitted.ray;
+        let mut beta = emitted.throughput;
+        let mut prev_point = emitted.point;
+        let mut prev_cos = emitted.cos;
+        let mut prev_infinite = emitted.infinite;
+        // Density of the direction just taken: per solid angle, or per area across the ray
+        // after a light at infinity; `None` after a delta scattering.
+        let mut direction_pdf = Some(emitted.direction_pdf);
+        let mut first_delta: Option<bool> = None;
+        let mut index = 1usize;
+        while let Some(found) = scene.intersect(&ray, f32::INFINITY) {
+            let hit = found.hit;
+            let material = scene.material_of(found.object);
+            if ray.dir.dot(hit.normal) > 0.0 {
+                beta *= material.transmittance(hit.t);
+            }
+            let d2 = (hit.point - prev_point)
+                .length_squared()
+                .max(f32::MIN_POSITIVE);
+            let cos_here = ray.dir.dot(hit.normal).abs();
+            let prev_g = if prev_infinite { 1.0 } else { 1.0 / d2 };
+            let fwd = match direction_pdf {
+                Some(pdf) => pdf * cos_here * prev_g,
+                None => 1.0,
+            };
+            chunk.pdfs.push(VertexPdf {
+                fwd,
+                rev: 0.0,
+                delta: false,
+            });
+            let wo_world = -ray.dir;
+            let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
+            let wo = frame.to_local(wo_world);
+            if material.stores_photons() {
+                let vertex = LightVertex {
+                    hit,
+                    frame,
+                    wo,
+                    wo_world,
+                    throughput: beta,
+                    object: found.object_index as u32,
+                    pdfs: pdf_start,
+                    index: index as u16,
+                    caustic: index >= 2 && first_delta == Some(true),
+                    prev_g: prev_cos * prev_g,
+                    light_end: (emitted.nee0, emitted.hittable),
+                };
+                // Light tracing: the path so far plus the segment to the camera.
+                if self.techniques.light && (index as u32) < self.max_segments {
+                    let pdfs = &chunk.pdfs[pdf_start as usize..];
+                    if let Some(splat) = self.connect_to_camera(&vertex, material, pdfs) {
+                        chunk.splats.push(splat);
+                    }
+                }
+                chunk.vertices.push(vertex);
+            }
+            // A vertex past this one would make every path through it longer than allowed.
+            if index as u32 + 2 > self.max_segments {
+                break;
+            }
+            let ctx = frame.context(BsdfContext::IMPORTANCE);
+            let u_lobe = rng.next_f32();
+            let u = (rng.next_f32(), rng.next_f32());
+            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+                break;
+            };
+            let dir = frame.to_world(sample.wi);
+            if !frame.consistent(dir, sample.wi) || !frame.consistent(wo_world, wo) {
+                break;
+            }
+            let delta = sample.is_delta();
+            let last = chunk.pdfs.len() - 1;
+            chunk.pdfs[last].delta = delta;
+            // The camera side's density of the vertex before this one, from here.
+            chunk.pdfs[last - 1].rev = if delta {
+                1.0
+            } else {
+                material.pdf(sample.wi, wo, ctx) * prev_cos * prev_g
+            };
+            first_delta.get_or_insert(delta);
+            let mut weight = sample.weight * shading_correction(&hit, wo_world, dir);
+            if index as u32 >= scene.settings.rr_depth {
+                let q = weight.max_element().min(0.95);
+                if !positive(q) || rng.next_f32() >= q {
+                    break;
+                }
+                weight /= q;
+            }
+            beta *= weight;
+            if !positive(beta.max_element()) || !beta.is_finite() {
+                break;
+            }
+            direction_pdf = (!delta).then_some(sample.pdf);
+            prev_point = hit.point;
+            prev_cos = dir.dot(hit.normal).abs();
+            prev_infinite = false;
+            ray = Ray::spawn(hit.point, hit.normal, dir);
+            index += 1;
+        }
+    }
+
+    /// Light tracing from `vertex` (whose path's densities, light first, end with it in
+    /// `pdfs`): its value at the camera, weighted, or `None` where the camera does not see it.
+    fn connect_to_camera(
+        &self,
+        vertex: &LightVertex,
+        material: &crate::material::Material,
+        pdfs: &[VertexPdf],
+    ) -> Option<Splat> {
+        let scene = self.scene;
+        let hit = &vertex.hit;
+        let conn = self.rays.connect(hit.point, self.filter.radius())?;
+        let dir = conn.to_camera;
+        let wi = vertex.frame.to_local(dir);
+        if !vertex.frame.consistent(dir, wi) {
+            return None;
+        }
+        let ctx = vertex.frame.context(BsdfContext::IMPORTANCE);
+        let f = material.eval(vertex.wo, wi, ctx);
+        if !positive(f.max_element()) {
+            return None;
+        }
+        let d2 = conn.distance * conn.distance;
+        let index = vertex.index as usize;
+        let mut path = [VertexPdf::default(); super::mis::MAX_VERTICES];
+        let n = index + 2;
+        path[..=index].copy_from_slice(&pdfs[..=index]);
+        path[index].delta = false;
+        path[index].rev = conn.pdf * dir.dot(hit.normal).abs() / d2;
+        path[index - 1].rev = material.pdf(wi, vertex.wo, ctx) * vertex.prev_g;
+        path[index + 1] = VertexPdf {
+            fwd: 0.0,
+            rev: 1.0,
+            delta: false,
+        };
+        let weight = self
+            .full_path(&path[..n], Some(vertex.light_end))
+            .weight(Technique::Connect(n - 1), self.techniques);
+        if !positive(weight) {
+            return None;
+        }
+        let value = vertex.throughput
+            * f
+            * (wi.z.abs() * shading_correction(hit, vertex.wo_world, dir) * conn.pdf / d2 * weight
+                / self.light_paths as f32);
+        if !positive(value.max_element()) || !value.is_finite() {
+            return None;
+        }
+        let (shadow, distance) =
+            Ray::spawn_to(hit.point, hit.normal, hit.point + dir * conn.distance);
+        if scene.occluded(&shadow, distance) {
+            return None;
+        }
+        let component = if vertex.caustic {
+            Component::Caustic
+        } else if vertex.index == 1 {
+            Component::Direct
+        } else {
+            Component::Indirect
+        };
+        Some(Splat {
+            x: conn.x,
+            y: conn.y,
+            component,
+            value,
+        })
+    }
+
+    /// The weights' view of a path whose densities are `vertices` (light first), `nee` the
+    /// next-event density of its light point where it has one.
+    pub(super) fn full_path<'p>(
+        &self,
+        vertices: &'p [VertexPdf],
+        nee: Option<(f32, bool)>,
+    ) -> FullPath<'p> {
+        let (nee, hittable) = nee.unwrap_or((0.0, false));
+        FullPath {
+            vertices,
+            nee,
+            hittable,
+            camera_connectable: self.techniques.light,
+            light_paths: self.light_paths as f64,
+            merge_area: self.merge_area,
+        }
+    }
+}

@@ -1,0 +1,292 @@
+//! How the combined integrator renders pass `i`: the light paths (with their light-tracing
+//! splats) and their merging grid at the radius `r_i`, then one camera path per pixel; and its
+//! passes behind the shared pass interface ([`VcmPasses`]).
+
+use super::grid::VertexGrid;
+use super::light_path::{LightPaths, Splat};
+use super::{Component, DOMAIN_CAMERA, Vcm};
+use crate::color::Rgb;
+use crate::film::{Image, Layer, LayerKind, LayerPixels};
+use crate::integrator::camera_pass::TILE;
+use crate::integrator::default_passes;
+use crate::integrator::passes::{
+    PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats, index_in_replicate, replicate_of,
+};
+use crate::integrator::progressive::{PathSample, accumulate, fract, radical_inverse_3};
+use crate::progress::Progress;
+use crate::sampling::{Rng, radical_inverse_2};
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// A rendered tile: its corner and its pixels' samples row by row.
+type Tile = (u32, u32, Vec<PathSample>);
+
+/// One pass's image and figures.
+struct PassOutput {
+    image: Image,
+    layers: Vec<Layer>,
+    radius: f32,
+    light_paths: u64,
+    light_vertices: u64,
+}
+
+impl Vcm<'_> {
+    /// Renders pass `pass`; `None` once `should_stop` (asked per image tile) says so.
+    fn render_pass(
+        &mut self,
+        pass: u32,
+        should_stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<PassOutput> {
+        let radius = self.begin_pass(pass);
+        let this = &*self;
+        let lights = this.trace_light_paths(pass);
+        let points: &[crate::geometry::Vec3] = if this.techniques.merge {
+            &lights.points
+        } else {
+            &[]
+        };
+        let grid = VertexGrid::build(points, radius);
+        let (width, height) = (this.scene.camera.width, this.scene.camera.height);
+        let tiles_x = width.div_ceil(TILE);
+        let tiles_y = height.div_ceil(TILE);
+        let tiles: Option<Vec<Tile>> = (0..tiles_x * tiles_y)
+            .into_par_iter()
+            .map(|tile| {
+                if should_stop() {
+                    return None;
+                }
+                let x0 = (tile % tiles_x) * TILE;
+                let y0 = (tile / tiles_x) * TILE;
+                Some((x0, y0, this.render_tile(&lights, &grid, pass, (x0, y0))))
+            })
+            .collect();
+        let (mut image, mut layers) = this.assemble(tiles?);
+        this.apply_splats(&lights.splats, &mut image, &mut layers);
+        Some(PassOutput {
+            image,
+            layers,
+            radius,
+            light_paths: this.light_paths,
+            light_vertices: lights.vertices.len() as u64,
+        })
+    }
+
+    /// The samples of the tile whose corner is `(x0, y0)`, row by row: one camera path a
+    /// pixel, placed as the progressive integrator places its samples.
+    fn render_tile(
+        &self,
+        lights: &LightPaths,
+        grid: &VertexGrid,
+        pass: u32,
+        (x0, y0): (u32, u32),
+    ) -> Vec<PathSample> {
+        let scene = self.scene;
+        let (width, height) = (scene.camera.width, scene.camera.height);
+        let seed = scene.settings.seed;
+        let x1 = (x0 + TILE).min(width);
+        let y1 = (y0 + TILE).min(height);
+        let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let pixel = u64::from(y) * u64::from(width) + u64::from(x);
+                let replicate = replicate_of(pass) as u64;
+                let mut rotation = Rng::for_item(seed, DOMAIN_CAMERA, pixel ^ (replicate << 48));
+                let rotate = (rotation.next_f32(), rotation.next_f32());
+                let index = index_in_replicate(pass);
+                let mut rng =
+                    Rng::for_item(seed, DOMAIN_CAMERA, (u64::from(pass) + 1) << 40 ^ pixel);
+                let u = fract(radical_inverse_2(index) + rotate.0);
+                let v = fract(radical_inverse_3(index) + rotate.1);
+                let (dx, dy, weight) = self.filter.sample(u, v);
+                let lens = if self.rays.uses_lens_sample() {
+                    (rng.next_f32(), rng.next_f32())
+                } else {
+                    (0.5, 0.5)
+                };
+                let ray = self
+                    .rays
+                    .ray(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy, lens);
+                let own = match self.light_paths {
+                    0 => usize::MAX,
+                    n => (pixel % n) as usize,
+                };
+                let sample = self.trace_camera(&ray, lights, own, grid, &mut rng);
+                let mut sum = PathSample::default();
+                accumulate(&mut sum, &sample, weight);
+                out.push(sum);
+            }
+        }
+        out
+    }
+
+    /// The pass's image and render layers from its tiles.
+    fn assemble(&self, tiles: Vec<Tile>) -> (Image, Vec<Layer>) {
+        let settings = &self.scene.settings;
+        let (width, height) = (self.scene.camera.width, self.scene.camera.height);
+        let mut image = Image::new(width, height);
+        let n = image.pixels.len();
+        let mut layers: Vec<Layer> = (settings.layers.iter())
+            .filter(|k| **k != LayerKind::Variance)
+            .map(|k| Layer {
+                name: k.name().to_string(),
+                pixels: if *k == LayerKind::Depth {
+                    LayerPixels::Y(vec![0.0; n])
+                } else {
+                    LayerPixels::Rgb(vec![Rgb::ZERO; n])
+                },
+            })
+            .collect();
+        let kinds: Vec<LayerKind> = (settings.layers.iter().copied())
+            .filter(|k| *k != LayerKind::Variance)
+            .collect();
+        for (x0, y0, samples) in tiles {
+            let tile_width = (x0 + TILE).min(width) - x0;
+            for (i, s) in samples.into_iter().enumerate() {
+                let x = x0 + i as u32 % tile_width;
+                let y = y0 + i as u32 / tile_width;
+                let p = (y * width + x) as usize;
+                image.pixels[p] = s.beauty();
+                for (layer, kind) in layers.iter_mut().zip(&kinds) {
+                    match &mut layer.pixels {
+                        LayerPixels::Y(values) => values[p] = s.depth,
+                        LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
+                    }
+                }
+            }
+        }
+        (image, layers)
+    }
+
+    /// Adds light tracing's splats, in path order, to the image and to the layers of their
+    /// components, each spread over the pixels the reconstruction filter reaches.
+    fn apply_splats(&self, splats: &[Splat], image: &mut Image, layers: &mut [Layer]) {
+        let settings = &self.scene.settings;
+        let (width, height) = (image.width as i64, image.height as i64);
+        let reach = self.filter.radius();
+        let slots: Vec<Option<Component>> = (settings.layers.iter())
+            .filter(|k| **k != LayerKind::Variance)
+            .map(|k| match k {
+                LayerKind::Direct => Some(Component::Direct),
+                LayerKind::Indirect => Some(Component::Indirect),
+                LayerKind::Caustic => Some(Component::Caustic),
+                _ => None,
+            })
+            .collect();
+        for splat in splats {
+            let x_lo = ((splat.x - reach - 0.5).floor() as i64).max(0);
+            let x_hi = ((splat.x + reach - 0.5).ceil() as i64).min(width - 1);
+            let y_lo = ((splat.y - reach - 0.5).floor() as i64).max(0);
+            let y_hi = ((splat.y + reach - 0.5).ceil() as i64).min(height - 1);
+            for py in y_lo..=y_hi {
+                for px in x_lo..=x_hi {
+                    let w = self
+                        .filter
+                        .splat_weight(splat.x - (px as f32 + 0.5), splat.y - (py as f32 + 0.5));
+                    if w == 0.0 {
+                        continue;
+                    }
+                    let p = (py * width + px) as usize;
+                    let value = splat.value * w;
+                    image.pixels[p] += value;
+                    for (layer, slot) in layers.iter_mut().zip(&slots) {
+                        if *slot == Some(splat.component)
+                            && let LayerPixels::Rgb(values) = &mut layer.pixels
+                        {
+                            values[p] += value;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The passes of the combined integrator: pass `i` is its light paths and one camera path per
+/// pixel at the radius `r_i`. It asks whether to stop once per image tile.
+pub struct VcmPasses<'a> {
+    vcm: Vcm<'a>,
+    scene: &'a Scene,
+}
+
+impl<'a> VcmPasses<'a> {
+    /// Passes of `scene` (which prepares its lights and the first radius once).
+    pub fn new(scene: &'a Scene) -> Self {
+        Self {
+            vcm: Vcm::new(scene),
+            scene,
+        }
+    }
+}
+
+impl PassRenderer for VcmPasses<'_> {
+    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+        let start = Instant::now();
+        let rays_before = crate::counters::rays_traced();
+        let out = self.vcm.render_pass(index, &|| context.should_stop())?;
+        let total_ms = start.elapsed().as_secs_f64() * 1e3;
+        Some(PassImage {
+            image: out.image,
+            layers: out.layers,
+            radius: Some(out.radius),
+            stats: RenderStats {
+                photons_emitted: out.light_paths,
+                photons_stored: out.light_vertices,
+                width: self.scene.camera.width,
+                height: self.scene.camera.height,
+                samples_per_pixel: 1,
+                threads: rayon::current_num_threads(),
+                camera_rays: crate::counters::rays_traced() - rays_before,
+                passes: Some(1),
+                initial_radius: Some(self.vcm.initial_radius()),
+                radius: Some(out.radius),
+                times: PhaseTimes {
+                    camera_pass_ms: total_ms,
+                    total_ms,
+                    ..PhaseTimes::default()
+                },
+                ..RenderStats::default()
+            },
+        })
+    }
+}
+
+/// A whole render of `scene`: all of its passes (the scene's `passes`, else its samples per
+/// pixel), their mean, and the render's figures.
+pub fn render(scene: &Scene, progress: &Progress) -> PassImage {
+    let settings = &scene.settings;
+    let passes = settings
+        .passes
+        .unwrap_or_else(|| default_passes(settings))
+        .max(1);
+    let mut renderer = VcmPasses::new(scene);
+    let context = PassContext::new(progress);
+    let bar = progress.phase("passes", u64::from(passes));
+    let mut total: Option<PassImage> = None;
+    for pass in 0..passes {
+        let out = renderer
+            .render_pass(pass, &context)
+            .expect("a pass that is never asked to stop completes");
+        match &mut total {
+            None => total = Some(out),
+            Some(t) => {
+                for (a, b) in t.image.pixels.iter_mut().zip(&out.image.pixels) {
+                    *a += *b;
+                }
+                t.stats.add(&out.stats);
+                t.radius = out.radius;
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish();
+    let mut total = total.expect("at least one pass");
+    let k = 1.0 / passes as f32;
+    for p in &mut total.image.pixels {
+        *p *= k;
+    }
+    // A whole render is the image; layers come from the pass machinery (`--layers`).
+    total.layers = Vec::new();
+    total.stats.samples_per_pixel = passes;
+    total
+}
