@@ -113,6 +113,10 @@ struct Model {
     /// Whether the process renders more than one pass, so that the accumulator of the passes
     /// so far is held through each pass after the first.
     multi_pass: bool,
+    /// For the combined integrator, the bytes one light path of a pass holds (its vertices,
+    /// densities, splats and its share of the merging grid), measured by a pilot; the photon
+    /// count is then the light paths of a pass.
+    light_path_bytes: Option<f64>,
 }
 
 /// The bytes the image costs, by what holds them when.
@@ -135,6 +139,17 @@ impl Model {
         let multi_pass = passes.is_none_or(|n| n > 1);
         if settings.integrator == Integrator::Progressive {
             return Self::progressive(scene, pixels, multi_pass, textures);
+        }
+        if settings.integrator == Integrator::Vcm {
+            // A pass holds its light paths and one sample a pixel, as a progressive pass holds
+            // its photons and samples.
+            let (bytes, exact) = crate::integrator::vcm::light_path_bytes(scene, PILOT_PHOTONS);
+            return Self {
+                caustic_ratio: 1.0,
+                exact,
+                light_path_bytes: Some(bytes),
+                ..Self::progressive(scene, pixels, multi_pass, textures)
+            };
         }
         let ratios = stored_per_emitted(scene, PILOT_PHOTONS);
         let global = has_global_map(scene);
@@ -160,6 +175,7 @@ impl Model {
             textures,
             progressive: false,
             multi_pass,
+            light_path_bytes: None,
         }
     }
 
@@ -207,6 +223,7 @@ impl Model {
             textures,
             progressive: true,
             multi_pass,
+            light_path_bytes: None,
         }
     }
 
@@ -220,7 +237,11 @@ impl Model {
         };
         let image = self.image;
         // What a pass holds of photons and its image, at its peak.
-        let (maps_bytes, during_pass) = if self.progressive {
+        let (maps_bytes, during_pass) = if let Some(per_path) = self.light_path_bytes {
+            // While the chunks' paths are gathered into the pass's arrays both are held.
+            let paths = (per_path * photons as f64).round() as u64;
+            (2 * paths, (2 * paths).max(paths + image.pass))
+        } else if self.progressive {
             let photons = progressive_photon_bytes(caustic);
             (
                 photons.held + photons.build,
@@ -359,10 +380,10 @@ pub fn estimate(scene: &Scene) -> MemoryEstimate {
 
 /// The photon count the estimate scales with: `photons`, or a progressive pass's.
 fn photon_count(scene: &Scene) -> u64 {
-    if scene.settings.integrator == Integrator::Progressive {
-        photons_per_pass(scene)
-    } else {
-        scene.settings.photons
+    match scene.settings.integrator {
+        Integrator::Progressive => photons_per_pass(scene),
+        Integrator::Vcm => crate::integrator::vcm::light_paths_per_pass(scene),
+        _ => scene.settings.photons,
     }
 }
 

@@ -32,6 +32,7 @@ fn cases() -> Vec<(PathBuf, Vec<Integrator>)> {
         Integrator::Whitted,
         Integrator::PhotonMapping,
         Integrator::Progressive,
+        Integrator::Vcm,
     ];
     for dir in ["scenes"] {
         for path in files(&root().join(dir), "toml") {
@@ -98,7 +99,7 @@ fn record() -> String {
             scene.settings.samples_per_pixel = 2;
             scene.settings.photons_per_pass = Some(2_000);
             scene.settings.final_gather_rays = 2;
-            let passes = if integrator == Integrator::Progressive {
+            let passes = if matches!(integrator, Integrator::Progressive | Integrator::Vcm) {
                 scene.settings.layers = LayerKind::ALL.to_vec();
                 3
             } else {

@@ -251,7 +251,7 @@ fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
     assert_rejected(
         &whitted,
         &dir.join("w.exr"),
-        &["render.layers", "only the progressive integrator"],
+        &["render.layers", "only the progressive and vcm integrators"],
     );
 
     let names = |exr: &Path| {

@@ -618,6 +618,6 @@ fn render_layers_are_read_by_name_and_refused_at_the_element_or_field() {
         5,
         10,
         "render.layers",
-        "only the progressive integrator renders layers",
+        "only the progressive and vcm integrators render layers",
     );
 }

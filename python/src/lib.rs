@@ -71,13 +71,14 @@ impl Scene {
         &self.source
     }
 
-    /// `"whitted"`, `"photon-mapping"` or `"progressive"`.
+    /// `"whitted"`, `"photon-mapping"`, `"progressive"` or `"vcm"`.
     #[getter]
     fn integrator(&self) -> &'static str {
         match self.scene.settings.integrator {
             Integrator::Whitted => "whitted",
             Integrator::PhotonMapping => "photon-mapping",
             Integrator::Progressive => "progressive",
+            Integrator::Vcm => "vcm",
         }
     }
 
@@ -195,7 +196,7 @@ fn in_range<T: PartialOrd + Copy + std::fmt::Display + From<u8>>(
 /// Renders `scene` and returns `(pixels, height, width, channels, stats_json, layers)`:
 /// `pixels` the linear image (the mean of the passes) as native-endian `float32`, row-major
 /// from the top-left, RGB interleaved; `layers` the render layers `layers` names (a layer's
-/// name or `all` each; progressive integrator only), `None` without `layers`.
+/// name or `all` each; progressive and vcm integrators only), `None` without `layers`.
 ///
 /// The render runs on its own thread with the GIL released; the calling thread wakes every
 /// 50 ms to let Python handle signals. On Ctrl-C it raises `KeyboardInterrupt` at once and sets
@@ -226,9 +227,14 @@ fn render(
         Some(names) => {
             let kinds = LayerKind::from_names(names.iter().map(String::as_str))
                 .map_err(|e| PyValueError::new_err(format!("layers: {e}")))?;
-            if !kinds.is_empty() && s.settings.integrator != Integrator::Progressive {
+            if !kinds.is_empty()
+                && !matches!(
+                    s.settings.integrator,
+                    Integrator::Progressive | Integrator::Vcm
+                )
+            {
                 return Err(PyValueError::new_err(format!(
-                    "layers: only the progressive integrator renders layers, and {} uses {:?} \
+                    "layers: only the progressive and vcm integrators render layers, and {} uses {:?} \
                      (a TOML scene asks for it with integrator = \"progressive\" in [render])",
                     scene.source,
                     scene.integrator()

@@ -86,7 +86,7 @@ def test_some_layers_and_no_layers():
 def test_bad_layer_names_and_integrators_are_refused():
     with pytest.raises(ValueError, match="unknown layer `caustics`"):
         caustic.render(SCENE, layers=["caustic", "caustics"], **small())
-    with pytest.raises(ValueError, match="only the progressive integrator renders layers"):
+    with pytest.raises(ValueError, match="only the progressive and vcm integrators render layers"):
         caustic.render("seed-spheres", layers=["albedo"], width=8, height=6)
     with pytest.raises(TypeError):
         caustic.render(SCENE, layers=[3], **small())

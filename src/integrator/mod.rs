@@ -32,14 +32,15 @@
 //!
 //! # Adding an integrator
 //!
-//! The combined integrator of issue 17 (vertex connection and merging) would be added so:
-//! 1. a folder `src/integrator/vcm/` with its radiance code and a `passes.rs` holding
-//!    `VcmPasses: PassRenderer` (pass `i`: its light subpaths, their merging structure at the
-//!    radius `r_i`, then the camera subpaths; random streams from `(seed, i)` as
-//!    `progressive` does, dealt into replicates by [`passes::replicate_of`]);
-//! 2. a variant `Vcm` in [`crate::scene::Integrator`] and in [`Prepared`]; the compiler then
-//!    points at every `match` to complete: [`Prepared::new`], the pass dispatch, [`render`],
-//!    [`default_passes`], and the scene readers that name integrators;
+//! The combined integrator ([`vcm`], vertex connection and merging) was added so, and the next
+//! one would be too:
+//! 1. a folder `src/integrator/NAME/` with its radiance code and a `passes.rs` holding its
+//!    pass renderer (for `vcm`, `VcmPasses`: pass `i`'s light paths, their merging grid at the
+//!    radius `r_i`, then the camera paths; random streams from `(seed, i)`, camera samples
+//!    dealt into replicates by [`passes::replicate_of`]);
+//! 2. a variant in [`crate::scene::Integrator`] and in [`Prepared`]; the compiler then points
+//!    at every `match` to complete: [`Prepared::new`], the pass dispatch, [`render`],
+//!    [`default_passes`], the command line's and the scene readers' names, the memory model;
 //! 3. nothing in [`passes`] or [`crate::render`]: the schedule, the error estimate and parts
 //!    work for it as they are.
 

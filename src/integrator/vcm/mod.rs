@@ -52,6 +52,7 @@ pub use passes::{VcmPasses, render};
 use crate::camera::CameraRays;
 use crate::color::{Rgb, sanitize as sanitize_rgb};
 use crate::filter::FilterSampler;
+use crate::geometry::Vec3;
 use crate::integrator::progressive::{PathSample, Progressive};
 use crate::photon::trace::shading_correction;
 use crate::scene::{Scene, Techniques};
@@ -89,22 +90,10 @@ impl<'a> Vcm<'a> {
     pub fn new(scene: &'a Scene) -> Self {
         let settings = &scene.settings;
         let rays = scene.camera.rays();
-        let mut techniques = settings.techniques;
-        techniques.light &= rays.is_pinhole();
-        let max_segments = if settings.no_radiance {
-            0
-        } else {
-            (settings.max_depth.saturating_add(1)).min(mis::MAX_VERTICES as u32 - 2)
-        };
+        let techniques = Self::techniques_of(scene);
+        let max_segments = Self::max_segments_of(scene);
         let emitters = Emitters::new(scene);
-        let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
-        // Light paths only serve light tracing, connections and merging.
-        let uses_light_paths = techniques.light || techniques.connect || techniques.merge;
-        let light_paths = if emitters.any() && max_segments > 0 && uses_light_paths {
-            settings.photons_per_pass.unwrap_or(pixels).max(1)
-        } else {
-            0
-        };
+        let light_paths = Self::light_path_count(scene, &emitters, &techniques);
         // The progressive integrator's first radius, from a pilot batch of caustic photons,
         // unless the scene sets one (or nothing merges).
         let initial_radius = match settings.initial_radius {
@@ -129,6 +118,36 @@ impl<'a> Vcm<'a> {
                 .map(|(k, _)| k)
                 .collect(),
         }
+    }
+
+    /// The techniques a render of `scene` uses: its settings', light tracing left out where
+    /// the camera cannot be connected to.
+    fn techniques_of(scene: &Scene) -> Techniques {
+        let mut techniques = scene.settings.techniques;
+        techniques.light &= scene.camera.rays().is_pinhole();
+        techniques
+    }
+
+    /// The longest path of `scene`, in segments (Mitsuba's `max_depth` counts them; caustic's
+    /// counts scatterings, one less).
+    fn max_segments_of(scene: &Scene) -> u32 {
+        let settings = &scene.settings;
+        if settings.no_radiance {
+            0
+        } else {
+            (settings.max_depth.saturating_add(1)).min(mis::MAX_VERTICES as u32 - 2)
+        }
+    }
+
+    /// Light paths a pass traces (see [`light_paths_per_pass`]).
+    fn light_path_count(scene: &Scene, emitters: &Emitters, techniques: &Techniques) -> u64 {
+        // Light paths only serve light tracing, connections and merging.
+        let uses_light_paths = techniques.light || techniques.connect || techniques.merge;
+        if !emitters.any() || Self::max_segments_of(scene) == 0 || !uses_light_paths {
+            return 0;
+        }
+        let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
+        scene.settings.photons_per_pass.unwrap_or(pixels).max(1)
     }
 
     /// The merging radius of pass `pass` (0-based).
@@ -223,6 +242,37 @@ fn sanitize(s: &mut PathSample) {
     s.caustic = sanitize_rgb(s.caustic);
     s.indirect = sanitize_rgb(s.indirect);
     s.specular = sanitize_rgb(s.specular);
+}
+
+/// Light paths a pass of `scene` traces: its `photons_per_pass`, else one a pixel; none when
+/// no technique uses them or no light emits.
+pub fn light_paths_per_pass(scene: &Scene) -> u64 {
+    Vcm::light_path_count(scene, &Emitters::new(scene), &Vcm::techniques_of(scene))
+}
+
+/// The bytes one light path of a pass of `scene` holds at the pass's peak (its stored
+/// vertices and their merging positions, every vertex's densities, its splats, its range and
+/// its share of the merging grid), from the first `pilot` light paths of pass 0 (the render's
+/// own), and whether the pilot was the whole pass.
+pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
+    let mut vcm = Vcm::new(scene);
+    let all = vcm.light_paths;
+    if all == 0 {
+        return (0.0, true);
+    }
+    vcm.light_paths = all.min(pilot);
+    vcm.begin_pass(0);
+    let paths = vcm.trace_light_paths(0);
+    let bytes = paths.vertices.len() * (size_of::<light_path::LightVertex>() + 4)
+        + paths.points.len() * (size_of::<Vec3>() + 4 + 4)
+        + paths.pdfs.len() * size_of::<mis::VertexPdf>()
+        + paths.splats.len() * size_of::<light_path::Splat>()
+        + paths.ranges.len() * 8
+        + 4 * (paths.points.len().next_power_of_two() + 1);
+    (
+        bytes as f64 / vcm.light_paths as f64,
+        vcm.light_paths == all,
+    )
 }
 
 /// Whether `x` is a positive number (false for zero, negatives and NaN): the test every

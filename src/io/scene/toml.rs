@@ -1501,7 +1501,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
 }
 
 /// `layers`: the render layers to write beside the image (the command line's `--layers`), an
-/// array of layer names or `"all"`; only the progressive integrator renders them.
+/// array of layer names or `"all"`; only the progressive and vcm integrators render them.
 fn read_layers(t: &Table, integrator: Integrator) -> Read<Vec<LayerKind>> {
     let Some(value) = t.get("layers") else {
         return Ok(Vec::new());
