@@ -842,6 +842,7 @@ mod tests {
             exact: false,
             progressive: false,
             multi_pass: true,
+            light_path_bytes: None,
         }
     }
 
