@@ -1096,7 +1096,9 @@ fn inapplicable_flags(
             Some((_, Integrator::PhotonMapping)) if !settings.global_map => {
                 Some(("global", "--global-map false", global_map_flag))
             }
-            Some((_, Integrator::Progressive)) if !settings.caustic_map => {
+            Some((_, Integrator::Progressive))
+                if integrator == Integrator::Progressive && !settings.caustic_map =>
+            {
                 Some(("caustic", "--caustic-map false", caustic_map_flag))
             }
             _ => None,
@@ -1265,7 +1267,7 @@ mod tests {
         }
         for (flag, reader) in MAP_FLAGS {
             let entry = INTEGRATOR_FLAGS.iter().find(|f| f.name == *flag).unwrap();
-            assert_eq!(entry.readers, [*reader]);
+            assert!(entry.readers.contains(reader), "--{flag}");
         }
     }
 
@@ -1316,12 +1318,16 @@ mod tests {
         let mut progressive = settings(Integrator::Progressive);
         progressive.caustic_map = false;
         let warnings = inapplicable_flags(&["photons-per-pass"], &progressive, "", false, false);
+        // The combined integrator has no caustic map to turn off: its light paths stay.
+        let mut vcm = settings(Integrator::Vcm);
+        vcm.caustic_map = false;
+        assert!(inapplicable_flags(&["photons-per-pass"], &vcm, "", false, false).is_empty());
         assert_eq!(
             warnings,
             [
                 "--photons-per-pass does not apply without the caustic map, which the scene turns \
-              off: it sets the caustic photons of a progressive pass; whitted and photon-mapping \
-              take --photons; ignored"
+              off: it sets the caustic photons of a progressive pass (the light paths of a vcm \
+              pass); whitted and photon-mapping take --photons; ignored"
             ]
         );
     }

@@ -371,8 +371,8 @@ fn a_flag_that_does_not_apply_to_the_integrator_is_one_warning() {
         w,
         [
             "warning: --photons-per-pass does not apply to the whitted integrator (chosen by the \
-          scene): it sets the caustic photons of a progressive pass; whitted and photon-mapping \
-          take --photons; ignored"
+          scene): it sets the caustic photons of a progressive pass (the light paths of a vcm \
+          pass); whitted and photon-mapping take --photons; ignored"
         ]
     );
     // Photon mapping reads all of its own; without its global map, not the global map's.

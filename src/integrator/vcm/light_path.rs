@@ -10,6 +10,7 @@ use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::{Hit, Ray, Vec3};
 use crate::sampling::Rng;
+use crate::scene::Scene;
 use rayon::prelude::*;
 
 /// Light paths traced per parallel work item; fixed, so that the pass does not depend on the
@@ -339,4 +340,29 @@ impl Vcm<'_> {
             merge_area: self.merge_area,
         }
     }
+}
+
+/// The bytes one light path of a pass of `scene` holds at the pass's peak (its stored
+/// vertices and their merging positions, every vertex's densities, its splats, its range and
+/// its share of the merging grid), from the first `pilot` light paths of pass 0 (the render's
+/// own), and whether the pilot was the whole pass.
+pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
+    let mut vcm = Vcm::new(scene);
+    let all = vcm.light_paths;
+    if all == 0 {
+        return (0.0, true);
+    }
+    vcm.light_paths = all.min(pilot);
+    vcm.begin_pass(0);
+    let paths = vcm.trace_light_paths(0);
+    let bytes = paths.vertices.len() * (size_of::<LightVertex>() + 4)
+        + paths.points.len() * (size_of::<Vec3>() + 4 + 4)
+        + paths.pdfs.len() * size_of::<VertexPdf>()
+        + paths.splats.len() * size_of::<Splat>()
+        + paths.ranges.len() * 8
+        + 4 * (paths.points.len().next_power_of_two() + 1);
+    (
+        bytes as f64 / vcm.light_paths as f64,
+        vcm.light_paths == all,
+    )
 }

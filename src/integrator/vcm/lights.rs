@@ -9,7 +9,6 @@
 //! density is the mixture of the two, so light tracing and merging see the glass as densely as
 //! the photon map always has, and still every direction the light sends light in.
 
-use super::positive;
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Ray, Vec3};
 use crate::light::aim::{Emission, emission_for};
@@ -176,7 +175,7 @@ impl Emitters {
         let (position, direction) = self.mixture(scene, k, sample.point, sample.normal, dir);
         let pick = self.pick[k];
         let density = pick * position * direction;
-        if !positive(density) || !density.is_finite() {
+        if density.is_nan() || density <= 0.0 || !density.is_finite() {
             return None;
         }
         let throughput = sample.radiance * (sample.cos / density);

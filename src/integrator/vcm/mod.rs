@@ -47,12 +47,12 @@ mod lights;
 pub mod mis;
 mod passes;
 
+pub use light_path::light_path_bytes;
 pub use passes::{VcmPasses, render};
 
 use crate::camera::CameraRays;
 use crate::color::{Rgb, sanitize as sanitize_rgb};
 use crate::filter::FilterSampler;
-use crate::geometry::Vec3;
 use crate::integrator::progressive::{PathSample, Progressive};
 use crate::photon::trace::shading_correction;
 use crate::scene::{Scene, Techniques};
@@ -248,31 +248,6 @@ fn sanitize(s: &mut PathSample) {
 /// no technique uses them or no light emits.
 pub fn light_paths_per_pass(scene: &Scene) -> u64 {
     Vcm::light_path_count(scene, &Emitters::new(scene), &Vcm::techniques_of(scene))
-}
-
-/// The bytes one light path of a pass of `scene` holds at the pass's peak (its stored
-/// vertices and their merging positions, every vertex's densities, its splats, its range and
-/// its share of the merging grid), from the first `pilot` light paths of pass 0 (the render's
-/// own), and whether the pilot was the whole pass.
-pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
-    let mut vcm = Vcm::new(scene);
-    let all = vcm.light_paths;
-    if all == 0 {
-        return (0.0, true);
-    }
-    vcm.light_paths = all.min(pilot);
-    vcm.begin_pass(0);
-    let paths = vcm.trace_light_paths(0);
-    let bytes = paths.vertices.len() * (size_of::<light_path::LightVertex>() + 4)
-        + paths.points.len() * (size_of::<Vec3>() + 4 + 4)
-        + paths.pdfs.len() * size_of::<mis::VertexPdf>()
-        + paths.splats.len() * size_of::<light_path::Splat>()
-        + paths.ranges.len() * 8
-        + 4 * (paths.points.len().next_power_of_two() + 1);
-    (
-        bytes as f64 / vcm.light_paths as f64,
-        vcm.light_paths == all,
-    )
 }
 
 /// Whether `x` is a positive number (false for zero, negatives and NaN): the test every
