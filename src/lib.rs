@@ -37,6 +37,7 @@ pub mod merge;
 pub mod object;
 pub mod optics;
 pub mod photon;
+pub mod plugin;
 pub mod progress;
 pub mod render;
 pub mod sampling;

@@ -12,7 +12,24 @@ use super::{BsdfContext, BsdfSample, DeltaBranches};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
-use crate::texture::ScalarValue;
+use crate::plugin::{ByFormat, Nested, Properties, Read, parameters};
+use crate::texture::{ScalarValue, Textured};
+
+parameters! {
+    /// The parameters of Mitsuba's `blendbsdf`, read by [`Blend::from_properties`], beside
+    /// its two nested materials (TOML names them in `bsdfs`).
+    pub const PARAMETERS = [
+        "weight": "number or texture" = "required" => "The share of the second material, in [0, 1]";
+        "bsdfs": "two names" = "required", Toml => "The two materials blended, by their `[materials]` names";
+    ];
+}
+
+/// How each format names a nested material.
+pub(crate) const NESTED: ByFormat<&str> = ByFormat {
+    mitsuba: "<bsdf>",
+    toml: "material",
+};
+
 
 /// A blend of two materials.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,6 +43,43 @@ pub struct Blend {
 }
 
 impl Blend {
+    /// Mitsuba's `blendbsdf` from its description ([`PARAMETERS`]) and the two materials
+    /// nested in it; `weight`, unlike Mitsuba's other parameters, has no default.
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+        let weight = match p.scalar("weight", 0.5)? {
+            (Textured::Constant(w), Some(at)) => {
+                crate::plugin::check(w, &at, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?.into()
+            }
+            (w @ Textured::Texture(_), _) => w,
+            (_, None) => {
+                return Err(p.missing("float", "weight").problem(format!(
+                    "a \"blendbsdf\" needs its `weight` (the share of the second {}, in \
+                     [0, 1]), as in Mitsuba",
+                    p.by_format(NESTED)
+                )));
+            }
+        };
+        let noun = p.by_format(NESTED);
+        let [first, second]: [Nested<Material>; 2] = match nested.try_into() {
+            Ok(two) => two,
+            Err(nested) if nested.len() > 2 => {
+                return Err(nested[2].site.problem(format!(
+                    "a \"blendbsdf\" blends two {noun}s; this is a third"
+                )));
+            }
+            Err(_) => {
+                return Err(p
+                    .site
+                    .problem(format!("a \"blendbsdf\" needs the two {noun}s it blends")));
+            }
+        };
+        Ok(Self {
+            weight,
+            first: first.value,
+            second: second.value,
+        })
+    }
+
     /// The weight at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
     fn w(&self, ctx: BsdfContext) -> f32 {

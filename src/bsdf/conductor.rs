@@ -6,8 +6,59 @@ use super::dielectric::DeltaBranch;
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
+use crate::io::scene::suggest::did_you_mean;
 use crate::optics::fresnel_conductor;
+use crate::plugin::{Format, Properties, Read, parameters, quoted};
+use crate::spectrum::{NamedConductor, SpectrumUse};
 use crate::texture::{ColorValue, TexPoint};
+
+parameters! {
+    /// The parameters of Mitsuba's `conductor`, read by [`Conductor::from_properties`] (TOML
+    /// spells `specular_reflectance` `reflectance`).
+    pub const PARAMETERS = [
+        "material": "string" = "`\"none\"`" => "`\"none\"` (a perfect mirror) or one of Mitsuba's 71 named conductors (`\"Au\"`, `\"Cu_palik\"`…), not with `eta` and `k`";
+        "eta": "colour or texture" = "0" => "The real part of the complex index of refraction, at least 0";
+        "k": "colour or texture" = "1" => "Its imaginary part, at least 0";
+        "specular_reflectance": "colour or texture" = "1" => "Tint on the reflection, each channel in [0, 1]";
+        "two_sided": "boolean" = "false", Toml => "Mirror on both sides (Mitsuba's `twosided` wrapper)";
+    ];
+}
+
+/// A conductor's complex index of refraction from its description: `material` (a named
+/// conductor, or `"none"`, the default, a perfect mirror: `None`) or `eta` and `k` (each a
+/// constant or a texture), never both.
+pub fn complex_ior(p: &Properties) -> Read<Option<(ColorValue, ColorValue)>> {
+    let material = p.string("material")?;
+    let (eta_given, k_given) = (p.has("eta"), p.has("k"));
+    match material {
+        Some((name, at)) if name != "none" => {
+            if eta_given || k_given {
+                let given = p.get(if eta_given { "eta" } else { "k" }).expect("given");
+                return Err(given.at.problem(format!(
+                    "give either `material` (here {name:?}, at {}) or `eta` and `k`, not both \
+                     (as Mitsuba requires)",
+                    at.field
+                )));
+            }
+            let named = NamedConductor::find(name).ok_or_else(|| {
+                at.problem(format!(
+                    "unknown conductor {name:?}{}; Mitsuba names {}, or \"none\" (a perfect \
+                     mirror)",
+                    did_you_mean(name, NamedConductor::names(), "`"),
+                    quoted(NamedConductor::names())
+                ))
+            })?;
+            let (eta, k) = named.rgb();
+            Ok(Some((eta.into(), k.into())))
+        }
+        // Mitsuba's defaults η = 0, k = 1: reflectance 1 at every angle.
+        _ if !eta_given && !k_given => Ok(None),
+        _ => Ok(Some((
+            p.color("eta", 0.0, SpectrumUse::Unbounded)?,
+            p.color("k", 1.0, SpectrumUse::Unbounded)?,
+        ))),
+    }
+}
 
 /// Smooth conductor.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +74,15 @@ pub struct Conductor {
 }
 
 impl Conductor {
+    /// Mitsuba's `conductor` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        Ok(Self {
+            complex_ior: complex_ior(p)?,
+            reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+            two_sided: p.format == Format::Toml && p.boolean("two_sided", false)?,
+        })
+    }
+
     /// A perfect mirror reflecting `reflectance`, one-sided.
     pub fn mirror(reflectance: Rgb) -> Self {
         Self {

@@ -4,8 +4,18 @@
 use super::{BsdfSample, Lobes, cos_theta};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
+use crate::plugin::{Format, Properties, Read, parameters};
 use crate::sampling::cosine_hemisphere;
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
+
+parameters! {
+    /// The parameters of Mitsuba's `diffuse`, read by [`Diffuse::from_properties`].
+    pub const PARAMETERS = [
+        "reflectance": "colour or texture" = "0.5" => "Albedo, each channel in [0, 1]";
+        "two_sided": "boolean" = "false", Toml => "Reflect on both sides (Mitsuba's `twosided` wrapper)";
+    ];
+}
 use std::f32::consts::FRAC_1_PI;
 
 /// Lambertian reflector.
@@ -19,6 +29,14 @@ pub struct Diffuse {
 }
 
 impl Diffuse {
+    /// Mitsuba's `diffuse` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        Ok(Self {
+            reflectance: p.color("reflectance", 0.5, SpectrumUse::Reflectance)?,
+            two_sided: p.format == Format::Toml && p.boolean("two_sided", false)?,
+        })
+    }
+
     /// The lobes it has.
     pub fn lobes(&self) -> Lobes {
         Lobes::DIFFUSE_REFLECTION

@@ -10,7 +10,9 @@
 //! seen from and must lie above the surface (`z > 0`): callers flip it first.
 
 use crate::geometry::Vec3;
-use crate::texture::{ScalarValue, TexPoint};
+use crate::io::scene::suggest::did_you_mean;
+use crate::plugin::{Properties, Read, Site};
+use crate::texture::{ScalarValue, TexPoint, Textured};
 use std::f32::consts::PI;
 
 /// `1 / √π`.
@@ -92,6 +94,107 @@ impl Roughness {
     pub fn is_anisotropic(&self) -> bool {
         self.alpha_u != self.alpha_v
     }
+}
+
+impl Roughness {
+    /// The distribution a rough BSDF's description gives: `distribution` (default
+    /// `beckmann`), `alpha` or both `alpha_u` and `alpha_v` (default 0.1; each a number of at
+    /// least 0 or a texture), `sample_visible` (default true). `isotropic_only` (Mitsuba's
+    /// rough plastic) takes numbers only, and `alpha_u` equal to `alpha_v`.
+    pub fn from_properties(p: &Properties, isotropic_only: bool) -> Read<Self> {
+        let kind = match p.string("distribution")? {
+            None => MicrofacetKind::Beckmann,
+            Some((name, at)) => MicrofacetKind::from_name(name).ok_or_else(|| {
+                at.problem(format!(
+                    "unknown distribution {name:?}{}; Mitsuba has \"beckmann\" and \"ggx\"",
+                    did_you_mean(&name.to_ascii_lowercase(), ["beckmann", "ggx"], "`")
+                ))
+            })?,
+        };
+        let (given_u, given_v) = (p.has("alpha_u"), p.has("alpha_v"));
+        let number = |name: &str| p.number_in(name, 0.1, |a| a >= 0.0, "at least 0");
+        let (alpha_u, alpha_v, at) = if given_u || given_v {
+            if let Some(a) = p.get("alpha") {
+                return Err(a.element.problem(
+                    "give either `alpha` or `alpha_u` and `alpha_v`, not both (as Mitsuba requires)",
+                ));
+            }
+            if !(given_u && given_v) {
+                let (missing, given) = if given_u {
+                    ("alpha_v", "alpha_u")
+                } else {
+                    ("alpha_u", "alpha_v")
+                };
+                let g = p.get(given).expect("one of the two is given");
+                return Err(g.element.problem(format!(
+                    "`{given}` needs `{missing}` too (Mitsuba requires both for an anisotropic \
+                     distribution)"
+                )));
+            }
+            if isotropic_only {
+                let (u, _) = number("alpha_u")?;
+                let (v, _) = number("alpha_v")?;
+                if u != v {
+                    let a = p.get("alpha_u").expect("anisotropy needs alpha_u");
+                    return Err(a.element.problem(format!(
+                        "{} does not support an anisotropic distribution (alpha_u {u} ≠ alpha_v \
+                         {v}), as in Mitsuba: give one `alpha`",
+                        p.owner
+                    )));
+                }
+                (u.into(), v.into(), None)
+            } else {
+                let (u, at_u) = roughness(p, "alpha_u")?;
+                let (v, _) = roughness(p, "alpha_v")?;
+                (u, v, at_u)
+            }
+        } else if isotropic_only {
+            // Mitsuba's rough plastic takes a number, not a texture, for its roughness.
+            let (a, at) = number("alpha")?;
+            (a.into(), a.into(), at)
+        } else {
+            let (a, at) = roughness(p, "alpha")?;
+            (a.clone(), a, at)
+        };
+        let zero = |a: &ScalarValue| matches!(a, Textured::Constant(v) if *v == 0.0);
+        if (zero(&alpha_u) || zero(&alpha_v))
+            && let Some(at) = &at
+        {
+            p.warn(
+                at,
+                "a microfacet roughness of 0 is taken as 10⁻⁴, as Mitsuba does; the smooth \
+                 BSDF (\"conductor\", \"dielectric\", \"plastic\") is the same and faster",
+            );
+        }
+        Ok(Self {
+            kind,
+            alpha_u,
+            alpha_v,
+            sample_visible: p.boolean("sample_visible", true)?,
+        })
+    }
+
+    /// The same distribution with its roughness a constant (it must be: `isotropic_only`
+    /// descriptions give numbers).
+    pub fn constant(&self) -> Microfacet {
+        let constant = |a: &ScalarValue| match a {
+            Textured::Constant(v) => *v,
+            Textured::Texture(_) => unreachable!("an isotropic-only roughness is a number"),
+        };
+        Microfacet {
+            sample_visible: self.sample_visible,
+            ..Microfacet::new(self.kind, constant(&self.alpha_u), constant(&self.alpha_v))
+        }
+    }
+}
+
+/// A textured roughness: a number of at least 0 or a texture (default 0.1).
+fn roughness(p: &Properties, name: &str) -> Read<(ScalarValue, Option<Site>)> {
+    let (v, at) = p.scalar(name, 0.1)?;
+    if let (Textured::Constant(a), Some(at)) = (&v, &at) {
+        crate::plugin::check(*a, at, |a| a >= 0.0, "at least 0")?;
+    }
+    Ok((v, at))
 }
 
 impl From<Microfacet> for Roughness {

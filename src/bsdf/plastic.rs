@@ -22,9 +22,43 @@ use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
+use super::dielectric::EXT_IOR;
+use crate::plugin::{ByFormat, Properties, Read, parameters};
 use crate::sampling::cosine_hemisphere;
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint, Textured, luminance};
 use std::f32::consts::FRAC_1_PI;
+
+/// The default index of a plastic's coating: Mitsuba's `"polypropylene"`, 1.49 in both.
+pub const INT_IOR: ByFormat<f32> = ByFormat {
+    mitsuba: 1.49,
+    toml: 1.49,
+};
+
+parameters! {
+    /// The parameters of Mitsuba's `plastic`, read by [`Plastic::from_properties`].
+    pub const PARAMETERS = [
+        "diffuse_reflectance": "colour or texture" = "0.5" => "Albedo of the base, each channel in [0, 1]";
+        "specular_reflectance": "colour or texture" = "1" => "Tint of the coating's reflection, each channel in [0, 1]";
+        "int_ior": "number or name" = "`\"polypropylene\"` (1.49)" => "Index of the coating, as a `dielectric`'s";
+        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of its surroundings";
+        "nonlinear": "boolean" = "false" => "Let the internal bounces darken and saturate the colour";
+    ];
+}
+
+/// A plastic's base, tint, indices of refraction and `nonlinear`, which the smooth and the
+/// rough one share.
+pub(crate) fn common(p: &Properties) -> Read<(ColorValue, ColorValue, f32, f32, bool)> {
+    let int_ior = p.ior("int_ior", INT_IOR)?;
+    let ext_ior = p.ior("ext_ior", EXT_IOR)?;
+    Ok((
+        p.color("diffuse_reflectance", 0.5, SpectrumUse::Reflectance)?,
+        p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+        int_ior,
+        ext_ior,
+        p.boolean("nonlinear", false)?,
+    ))
+}
 
 /// Smooth plastic.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +79,12 @@ pub struct Plastic {
 }
 
 impl Plastic {
+    /// Mitsuba's `plastic` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (diffuse, specular, int_ior, ext_ior, nonlinear) = common(p)?;
+        Ok(Self::new(diffuse, specular, int_ior / ext_ior, nonlinear))
+    }
+
     /// Plastic of the given base, tint and coating index, with Mitsuba's precomputed terms.
     pub fn new(
         diffuse_reflectance: impl Into<ColorValue>,

@@ -32,8 +32,35 @@ use super::microfacet::{Microfacet, MicrofacetKind};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read, parameters};
 use crate::sampling::cosine_hemisphere;
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, ScalarValue, TexPoint, luminance};
+
+parameters! {
+    /// The parameters of Mitsuba's `principled`, read by [`Principled::from_properties`]: every
+    /// one a number in [0, 1] or a texture but `eta` (or `specular`, never both) and the
+    /// sampling rates; a part is switched on when its parameter is given and not the number 0
+    /// (a texture always switches it on).
+    pub const PARAMETERS = [
+        "base_color": "colour or texture" = "0.5" => "Colour of the diffuse, metallic and transmitted parts, each channel in [0, 1]";
+        "roughness": "number or texture" = "0.5" => "Roughness of the main specular lobes";
+        "anisotropic": "number or texture" = "0" => "Anisotropy of the specular lobes";
+        "metallic": "number or texture" = "0" => "Metallic share";
+        "spec_trans": "number or texture" = "0" => "Share of the non-metallic part that is transmission";
+        "eta": "number" = "from `specular`" => "Index of refraction, greater than 0; not with `specular`";
+        "specular": "number" = "0.5 (η ≈ 1.5)" => "Mitsuba's specular amount, in [0, 1], from which `eta` follows";
+        "spec_tint": "number or texture" = "0" => "Tint of the specular reflection towards the base colour";
+        "sheen": "number or texture" = "0" => "Sheen at grazing angles";
+        "sheen_tint": "number or texture" = "0" => "Tint of the sheen";
+        "flatness": "number or texture" = "0" => "Blend of the diffuse lobe towards a subsurface approximation";
+        "clearcoat": "number or texture" = "0" => "Weight of the clear coat";
+        "clearcoat_gloss": "number or texture" = "0" => "Glossiness of the clear coat";
+        "diffuse_reflectance_sampling_rate": "number" = "1" => "How often the diffuse lobe is sampled, at least 0";
+        "main_specular_sampling_rate": "number" = "1" => "How often the main specular lobe is sampled, at least 0";
+        "clearcoat_sampling_rate": "number" = "1" => "How often the clear coat is sampled, at least 0";
+    ];
+}
 use std::f32::consts::{FRAC_1_PI, PI};
 
 /// The principled BSDF's parameters: every one Mitsuba takes a texture for is a
@@ -162,6 +189,77 @@ impl Default for Principled {
 }
 
 impl Principled {
+    /// Mitsuba's `principled` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let unit = |v: f32| (0.0..=1.0).contains(&v);
+        let fraction = |name: &str, default: f32| p.scalar_in(name, default, unit, "in [0, 1]");
+        let (roughness, _) = fraction("roughness", 0.5)?;
+        let (anisotropic, has_anisotropic) = fraction("anisotropic", 0.0)?;
+        let (metallic, has_metallic) = fraction("metallic", 0.0)?;
+        let (spec_trans, has_spec_trans) = fraction("spec_trans", 0.0)?;
+        let (spec_tint, has_spec_tint) = fraction("spec_tint", 0.0)?;
+        let (sheen, has_sheen) = fraction("sheen", 0.0)?;
+        let (sheen_tint, has_sheen_tint) = fraction("sheen_tint", 0.0)?;
+        let (flatness, has_flatness) = fraction("flatness", 0.0)?;
+        let (clearcoat, has_clearcoat) = fraction("clearcoat", 0.0)?;
+        let (clearcoat_gloss, _) = fraction("clearcoat_gloss", 0.0)?;
+        let rate = |name: &str| Ok(p.number_in(name, 1.0, |v| v >= 0.0, "at least 0")?.0);
+        let eta = match (p.number("eta")?, p.number("specular")?) {
+            (Some(_), Some((_, at))) => {
+                return Err(at.problem(
+                    "give either `eta` or `specular` (which Mitsuba turns into eta), not both",
+                ));
+            }
+            (Some((eta, at)), None) => {
+                let eta = crate::plugin::check(eta, &at, |e| e > 0.0, "greater than 0")?;
+                // Mitsuba: η = 1 is implausible for transmission.
+                if has_spec_trans && eta == 1.0 {
+                    1.001
+                } else {
+                    eta
+                }
+            }
+            (None, specular) => {
+                let specular = match specular {
+                    None => 0.5,
+                    Some((s, at)) => crate::plugin::check(s, &at, unit, "in [0, 1]")?,
+                };
+                eta_from_specular(if has_spec_trans && specular == 0.0 {
+                    1e-3
+                } else {
+                    specular
+                })
+            }
+        };
+        Ok(Self {
+            base_color: p.color("base_color", 0.5, SpectrumUse::Reflectance)?,
+            roughness,
+            anisotropic,
+            metallic,
+            spec_trans,
+            eta,
+            spec_tint,
+            sheen,
+            sheen_tint,
+            flatness,
+            clearcoat,
+            clearcoat_gloss,
+            diffuse_sampling_rate: rate("diffuse_reflectance_sampling_rate")?,
+            specular_sampling_rate: rate("main_specular_sampling_rate")?,
+            clearcoat_sampling_rate: rate("clearcoat_sampling_rate")?,
+            has: PrincipledParts {
+                anisotropic: has_anisotropic,
+                spec_trans: has_spec_trans,
+                sheen: has_sheen,
+                sheen_tint: has_sheen_tint,
+                flatness: has_flatness,
+                spec_tint: has_spec_tint,
+                metallic: has_metallic,
+                clearcoat: has_clearcoat,
+            },
+        })
+    }
+
     /// How the classic model sees it where the light leaves at `cos_o` (signed: negative from
     /// the inside), `front` when it arrives at the front: its smooth limit, the dielectric part's
     /// diffuse colour (seen from the front only), a mirror of the metal and of the Fresnel

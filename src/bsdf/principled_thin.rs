@@ -40,8 +40,34 @@ use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read, parameters};
 use crate::sampling::cosine_hemisphere;
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, ScalarValue, TexPoint};
+
+parameters! {
+    /// The parameters of Mitsuba's `principledthin`, read by
+    /// [`PrincipledThin::from_properties`]: every one a number or a texture, in [0, 1] but
+    /// `diff_trans` (in [0, 2]), `eta` (greater than 0) and the four sampling rates (at least
+    /// 0, not all 0); a part is switched on when its parameter is given and not the number 0
+    /// (a texture always switches it on).
+    pub const PARAMETERS = [
+        "base_color": "colour or texture" = "0.5" => "Colour of the diffuse and transmitted parts, each channel in [0, 1]";
+        "roughness": "number or texture" = "0.5" => "Roughness of the specular reflection and transmission";
+        "anisotropic": "number or texture" = "0" => "Anisotropy of the specular lobes";
+        "spec_trans": "number or texture" = "0" => "Share that is specular transmission through the sheet";
+        "eta": "number or texture" = "1.5" => "The sheet's index of refraction, greater than 0";
+        "spec_tint": "number or texture" = "0" => "Tint of the specular reflection towards the base colour";
+        "sheen": "number or texture" = "0" => "Sheen at grazing angles";
+        "sheen_tint": "number or texture" = "0" => "Tint of the sheen";
+        "flatness": "number or texture" = "0" => "Blend of the diffuse lobe towards a subsurface approximation";
+        "diff_trans": "number or texture" = "0" => "Diffuse transmission, in [0, 2]";
+        "specular_reflectance_sampling_rate": "number" = "1" => "How often the specular reflection is sampled, at least 0";
+        "specular_transmittance_sampling_rate": "number" = "1" => "How often the specular transmission is sampled";
+        "diffuse_reflectance_sampling_rate": "number" = "1" => "How often the diffuse reflection is sampled";
+        "diffuse_transmittance_sampling_rate": "number" = "1" => "How often the diffuse transmission is sampled (the four not all 0)";
+    ];
+}
 use std::f32::consts::FRAC_1_PI;
 
 /// The thin principled BSDF's parameters: every one Mitsuba takes a texture for is a
@@ -175,6 +201,61 @@ struct Choice {
 }
 
 impl PrincipledThin {
+    /// Mitsuba's `principledthin` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let unit = |v: f32| (0.0..=1.0).contains(&v);
+        let fraction = |name: &str, default: f32| p.scalar_in(name, default, unit, "in [0, 1]");
+        let (roughness, _) = fraction("roughness", 0.5)?;
+        let (anisotropic, has_anisotropic) = fraction("anisotropic", 0.0)?;
+        let (spec_trans, has_spec_trans) = fraction("spec_trans", 0.0)?;
+        let (spec_tint, has_spec_tint) = fraction("spec_tint", 0.0)?;
+        let (sheen, has_sheen) = fraction("sheen", 0.0)?;
+        let (sheen_tint, has_sheen_tint) = fraction("sheen_tint", 0.0)?;
+        let (flatness, has_flatness) = fraction("flatness", 0.0)?;
+        let (diff_trans, has_diff_trans) =
+            p.scalar_in("diff_trans", 0.0, |v| (0.0..=2.0).contains(&v), "in [0, 2]")?;
+        let (eta, _) = p.scalar_in("eta", 1.5, |e| e > 0.0, "greater than 0")?;
+        let rate = |name: &str| Ok(p.number_in(name, 1.0, |v| v >= 0.0, "at least 0")?.0);
+        let rates = ThinSamplingRates {
+            spec_reflect: rate("specular_reflectance_sampling_rate")?,
+            spec_trans: rate("specular_transmittance_sampling_rate")?,
+            diff_reflect: rate("diffuse_reflectance_sampling_rate")?,
+            diff_trans: rate("diffuse_transmittance_sampling_rate")?,
+        };
+        if !rates.samples_a_lobe() {
+            let at = p
+                .get("diffuse_reflectance_sampling_rate")
+                .map(|r| r.at.clone())
+                .expect("a rate of 0 was given");
+            return Err(at.problem(
+                "the four sampling rates of a \"principledthin\" are all 0: no lobe could be \
+                 sampled",
+            ));
+        }
+        Ok(Self {
+            base_color: p.color("base_color", 0.5, SpectrumUse::Reflectance)?,
+            roughness,
+            anisotropic,
+            spec_trans,
+            eta,
+            spec_tint,
+            sheen,
+            sheen_tint,
+            flatness,
+            diff_trans,
+            rates,
+            has: ThinParts {
+                anisotropic: has_anisotropic,
+                spec_trans: has_spec_trans,
+                sheen: has_sheen,
+                sheen_tint: has_sheen_tint,
+                flatness: has_flatness,
+                spec_tint: has_spec_tint,
+                diff_trans: has_diff_trans,
+            },
+        })
+    }
+
     /// How the classic model sees it lit at `cos_i`: its smooth limit, the specular part a
     /// mirror and a pane (straight through, index 1), the diffuse reflection the colour, on
     /// both sides alike.

@@ -19,7 +19,25 @@ use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
+use crate::plugin::{Properties, Read, parameters};
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
+
+parameters! {
+    /// The parameters of Mitsuba's `roughconductor`, read by
+    /// [`RoughConductor::from_properties`].
+    pub const PARAMETERS = [
+        "material": "string" = "`\"none\"`" => "The metal, as a `conductor`'s";
+        "eta": "colour or texture" = "0" => "The real part of the complex index, at least 0";
+        "k": "colour or texture" = "1" => "Its imaginary part, at least 0";
+        "distribution": "string" = "`\"beckmann\"`" => "`\"beckmann\"` or `\"ggx\"`";
+        "alpha": "number or texture" = "0.1" => "Roughness, at least 0";
+        "alpha_u": "number or texture" = "0.1" => "Roughness along the first tangent (with `alpha_v`, not with `alpha`)";
+        "alpha_v": "number or texture" = "0.1" => "Roughness along the second tangent";
+        "sample_visible": "boolean" = "true" => "Sample only the facets the viewer sees";
+        "specular_reflectance": "colour or texture" = "1" => "Tint, each channel in [0, 1]";
+    ];
+}
 
 /// Rough conductor.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +53,20 @@ pub struct RoughConductor {
 }
 
 impl RoughConductor {
+    /// Mitsuba's `roughconductor` from its description ([`PARAMETERS`]); with no `material`,
+    /// `eta` or `k` it takes Mitsuba's defaults η = 0, k = 1 (reflectance 1 at every angle),
+    /// as the smooth one does.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (eta, k) =
+            super::conductor::complex_ior(p)?.unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
+        Ok(Self {
+            distribution: Roughness::from_properties(p, false)?,
+            eta,
+            k,
+            specular_reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+        })
+    }
+
     /// How the classic model sees it lit at `cos_i` from the front: its smooth limit, a mirror
     /// of the Fresnel reflectance of its mean complex index (the back of a conductor is black).
     pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {

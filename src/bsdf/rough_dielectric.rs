@@ -22,8 +22,28 @@ use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::color::luminance;
+use super::dielectric::{EXT_IOR, INT_IOR, absorption};
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read, parameters};
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
+
+parameters! {
+    /// The parameters of Mitsuba's `roughdielectric`, read by
+    /// [`RoughDielectric::from_properties`].
+    pub const PARAMETERS = [
+        "int_ior": "number or name" = "`\"bk7\"` (1.5046); TOML: 1.5" => "Index of refraction inside, as a `dielectric`'s; must differ from `ext_ior`";
+        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of refraction outside";
+        "distribution": "string" = "`\"beckmann\"`" => "`\"beckmann\"` or `\"ggx\"`";
+        "alpha": "number or texture" = "0.1" => "Roughness, at least 0";
+        "alpha_u": "number or texture" = "0.1" => "Roughness along the first tangent (with `alpha_v`, not with `alpha`)";
+        "alpha_v": "number or texture" = "0.1" => "Roughness along the second tangent";
+        "sample_visible": "boolean" = "true" => "Sample only the facets the viewer sees";
+        "specular_reflectance": "colour or texture" = "1" => "Tint of the reflected part, each channel in [0, 1]";
+        "specular_transmittance": "colour or texture" = "1" => "Tint of the transmitted part, each channel in [0, 1]";
+        "absorption": "colour" = "0", Toml => "Beer–Lambert absorption inside, per world unit";
+    ];
+}
 
 /// Rough dielectric interface.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,6 +77,25 @@ pub(crate) fn half_vector(wo: Vec3, wi: Vec3, eta_inside: f32) -> (Vec3, bool, f
 }
 
 impl RoughDielectric {
+    /// Mitsuba's `roughdielectric` from its description ([`PARAMETERS`]); its two indices of
+    /// refraction must differ.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let int_ior = p.ior("int_ior", INT_IOR)?;
+        let ext_ior = p.ior("ext_ior", EXT_IOR)?;
+        p.check_iors_differ(int_ior, ext_ior, &["int_ior", "ext_ior"])?;
+        Ok(Self {
+            distribution: Roughness::from_properties(p, false)?,
+            eta: int_ior / ext_ior,
+            specular_reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+            specular_transmittance: p.color(
+                "specular_transmittance",
+                1.0,
+                SpectrumUse::Reflectance,
+            )?,
+            absorption: absorption(p)?,
+        })
+    }
+
     /// How the classic model sees it where the light leaves at `cos_o` (signed: negative from
     /// the inside): its smooth limit, the Fresnel-weighted mirror and refraction.
     pub(crate) fn classic_parts(&self, cos_o: f32) -> ClassicParts {

@@ -18,13 +18,14 @@
 //! | `nonlinear` | [`RoughPlastic::nonlinear`] | false |
 
 use super::fresnel::{fresnel, reflect_about, refract_about};
-use super::microfacet::Microfacet;
+use super::microfacet::{Microfacet, Roughness};
 use super::plastic::{Plastic, mean, sampling_weight};
 use super::rough_conductor::reflection_pdf;
 use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read, parameters};
 use crate::sampling::cosine_hemisphere;
 use crate::texture::{ColorValue, TexPoint};
 use std::f32::consts::FRAC_1_PI;
@@ -54,7 +55,39 @@ pub struct RoughPlastic {
     pub internal_reflectance: f32,
 }
 
+parameters! {
+    /// The parameters of Mitsuba's `roughplastic`, read by [`RoughPlastic::from_properties`].
+    pub const PARAMETERS = [
+        "diffuse_reflectance": "colour or texture" = "0.5" => "Albedo of the base, each channel in [0, 1]";
+        "specular_reflectance": "colour or texture" = "1" => "Tint of the coating's reflection, each channel in [0, 1]";
+        "int_ior": "number or name" = "`\"polypropylene\"` (1.49)" => "Index of the coating, as a `dielectric`'s; must differ from `ext_ior`";
+        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of its surroundings";
+        "nonlinear": "boolean" = "false" => "Let the internal bounces darken and saturate the colour";
+        "distribution": "string" = "`\"beckmann\"`" => "`\"beckmann\"` or `\"ggx\"`";
+        "alpha": "number" = "0.1" => "Roughness of the coating, at least 0 (a number, not a texture, as in Mitsuba)";
+        "alpha_u": "number" = "0.1" => "With `alpha_v`, equal to it: the distribution is isotropic, as in Mitsuba";
+        "alpha_v": "number" = "0.1" => "As `alpha_u`";
+        "sample_visible": "boolean" = "true" => "Sample only the facets the viewer sees";
+    ];
+}
+
 impl RoughPlastic {
+    /// Mitsuba's `roughplastic` from its description ([`PARAMETERS`]): an isotropic
+    /// distribution whose roughness is a number, not a texture, and two different indices of
+    /// refraction.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (diffuse, specular, int_ior, ext_ior, nonlinear) = super::plastic::common(p)?;
+        p.check_iors_differ(int_ior, ext_ior, &["int_ior"])?;
+        let distribution = Roughness::from_properties(p, true)?.constant();
+        Ok(Self::new(
+            distribution,
+            diffuse,
+            specular,
+            int_ior / ext_ior,
+            nonlinear,
+        ))
+    }
+
     /// How the classic model sees it lit at `cos_i` from the front: its smooth limit, the
     /// diffuse colour under a Fresnel-weighted mirror (its back is black).
     pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {

@@ -11,7 +11,18 @@
 //! | second nested `<bsdf>` (optional) | [`TwoSided::back`] |
 
 use super::BsdfContext;
-use crate::material::Material;
+use super::blend::NESTED;
+use crate::material::{Conductor, Diffuse, Material};
+use crate::plugin::{Format, Nested, Properties, Read, parameters};
+
+parameters! {
+    /// The parameters of Mitsuba's `twosided`: none but the one or two materials nested in it
+    /// (front, back), read by [`TwoSided::material_from_properties`]; TOML names them.
+    pub const PARAMETERS = [
+        "bsdf": "a name" = "required unless `bsdfs`", Toml => "The material on both sides, by its `[materials]` name";
+        "bsdfs": "one or two names" = "required unless `bsdf`", Toml => "The front and back materials";
+    ];
+}
 
 /// Different (or the same) materials on the two sides.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +34,48 @@ pub struct TwoSided {
 }
 
 impl TwoSided {
+    /// Mitsuba's `twosided` from its description and the one (both sides) or two (front,
+    /// back) materials nested in it, none of which may transmit. Read from Mitsuba, one
+    /// diffuse or conductor material on both sides is that material flagged two-sided, as the
+    /// Mitsuba reader has always made it.
+    pub fn material_from_properties(
+        p: &Properties,
+        nested: Vec<Nested<Material>>,
+    ) -> Read<Material> {
+        let noun = p.by_format(NESTED);
+        if nested.is_empty() {
+            return Err(p.site.problem(format!(
+                "a \"twosided\" needs the {noun} it makes two-sided"
+            )));
+        }
+        if let Some(third) = nested.get(2) {
+            return Err(third.site.problem(format!(
+                "a \"twosided\" takes at most two {noun}s (front and back); this is a third"
+            )));
+        }
+        if let Some(n) = nested.iter().find(|n| n.value.is_transmissive()) {
+            return Err(n.site.problem(format!(
+                "{} transmits light (a dielectric, a mask...), so it already has two sides: a \
+                 \"twosided\" holds only reflecting materials, as in Mitsuba",
+                n.label
+            )));
+        }
+        let mut sides = nested.into_iter().map(|n| n.value);
+        let front = sides.next().expect("one at least");
+        Ok(match (front, sides.next(), p.format) {
+            (front, Some(back), _) => Material::TwoSided(Box::new(TwoSided { front, back })),
+            (Material::Diffuse(d), None, Format::Mitsuba) => Material::Diffuse(Diffuse {
+                two_sided: true,
+                ..d
+            }),
+            (Material::Conductor(c), None, Format::Mitsuba) => Material::Conductor(Conductor {
+                two_sided: true,
+                ..c
+            }),
+            (other, None, _) => Material::TwoSided(Box::new(TwoSided::both(other))),
+        })
+    }
+
     /// The same material on both sides.
     pub fn both(material: Material) -> Self {
         Self {

@@ -21,7 +21,7 @@ use crate::geometry::shape::Shape;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{
     AttributeUse, Bitmap, BitmapOptions, Checkerboard, ColorValue, FilterType, MeshAttribute,
-    RawConstant, ScalarValue, Texture, Textured, UvTransform, WrapMode,
+    RawConstant, Texture, Textured, UvTransform, WrapMode,
 };
 use std::sync::Arc;
 
@@ -236,33 +236,6 @@ impl Reader {
             }
         }
     }
-
-    /// A scalar parameter that may be a texture (its lookups are Mitsuba's `eval_1`: a colour
-    /// texture's luminance), or a `<float>`; with whether it was given at all.
-    pub(super) fn scalar_value(
-        &mut self,
-        props: &Props,
-        name: &'static str,
-        default: f32,
-    ) -> Read<(ScalarValue, Option<Loc>)> {
-        if let Some((el, loc)) = props.texture(name) {
-            let texture = self.texture(el)?;
-            if let Texture::RawConstant(r) = &*texture
-                && r.channels != 1
-            {
-                return Err(loc.problem(format!(
-                    "`{name}` is a scalar, and this \"rawconstant\" has three values: Mitsuba's \
-                     eval_1 is not defined for a three-valued one; give a <float>"
-                )));
-            }
-            self.note_attribute(&texture, AttributeUse::Scalar, &loc);
-            return Ok((Textured::Texture(texture), Some(loc)));
-        }
-        Ok(match props.float(name)? {
-            None => (default.into(), None),
-            Some((v, loc)) => (v.into(), Some(loc)),
-        })
-    }
 }
 
 impl Reader {
@@ -270,7 +243,7 @@ impl Reader {
     /// checkerboard at any depth) read at `loc` as `usage`, for the shapes of the material
     /// being read to bind. A nested one is read as its parent is: a checkerboard's colour
     /// lookup looks its checks up as colours, its scalar lookup as scalars.
-    fn note_attribute(&mut self, texture: &Arc<Texture>, usage: AttributeUse, loc: &Loc) {
+    pub(super) fn note_attribute(&mut self, texture: &Arc<Texture>, usage: AttributeUse, loc: &Loc) {
         self.note_nested(texture, usage, loc, false);
     }
 

@@ -605,6 +605,15 @@ impl<'a> Props<'a> {
         }
     }
 
+    /// Every property, in document order, each marked used: for a reader that checks them
+    /// itself (a plugin description's constructor, [`crate::plugin`]).
+    pub fn all(&self) -> &[Prop<'a>] {
+        for p in &self.props {
+            p.used.set(true);
+        }
+        &self.props
+    }
+
     /// Fails at the first property (in document order) the reader did not ask for: a parameter
     /// the plugin does not have, or one outside the supported subset.
     pub fn finish(&self) -> Read<()> {

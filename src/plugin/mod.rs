@@ -1,0 +1,601 @@
+//! Plugin descriptions: what a scene reader makes of one plugin of a scene file (its kind, its
+//! type name and its named, typed values, each with where it was written), and what the
+//! plugins' constructors read.
+//!
+//! The scene formats differ in syntax only: a TOML `[materials.NAME]` table and a Mitsuba
+//! `<bsdf>` element both become a [`Properties`], and one constructor per plugin reads it
+//! (for BSDFs, [`bsdf::material`]). A parameter is declared once, in its plugin's table of
+//! [`Parameter`]s, and read once, so it means the same in both formats and a new one works in
+//! both. The few places where the formats really differ (defaults TOML had before it followed
+//! Mitsuba, TOML's own switches) are the [`Format`] a constructor asks for, and the tables
+//! say which parameters are whose.
+//!
+//! Every value carries its [`Site`] (file, byte offset, field path), so a constructor's error
+//! names the file, line and field; unknown parameters (with "did you mean") are found here,
+//! once, against the plugin's table.
+
+pub mod bsdf;
+
+use crate::color::Rgb;
+use crate::io::scene::suggest::did_you_mean;
+use crate::optics::NAMED_IORS;
+use crate::spectrum::{Spectrum, SpectrumUse};
+use crate::texture::{AttributeUse, ColorValue, ScalarValue, Texture, Textured};
+use std::cell::{Cell, RefCell};
+use std::sync::Arc;
+
+/// The scene format a description was read from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// caustic's TOML scenes.
+    Toml,
+    /// Mitsuba 3 XML scenes.
+    Mitsuba,
+}
+
+/// Where something was written: the file (an index the reader gives meaning to), the byte it
+/// starts at and its field path (`materials.glass.int_ior`,
+/// `scene/shape/bsdf/float[@name='int_ior']`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Site {
+    /// The file, as the reader numbers its files (TOML scenes have one, 0).
+    pub file: u32,
+    /// Byte offset in the file.
+    pub offset: usize,
+    /// The field path, in the format's notation.
+    pub field: String,
+}
+
+impl Site {
+    /// A problem at this place.
+    pub fn problem(&self, message: impl Into<String>) -> Problem {
+        Problem {
+            site: self.clone(),
+            message: message.into(),
+        }
+    }
+}
+
+/// What is wrong with a description, and where.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// Where.
+    pub site: Site,
+    /// What.
+    pub message: String,
+}
+
+/// The result of reading a description.
+pub type Read<T> = Result<T, Problem>;
+
+/// A value as a scene file gave it.
+#[derive(Clone, Debug)]
+pub enum Value {
+    /// A number (TOML's floats and integers, Mitsuba's `<float>` and `<integer>`).
+    Number(f32),
+    /// A colour: TOML's `[r, g, b]` (with where each channel is) or Mitsuba's `<rgb>`.
+    Rgb(Rgb, Option<Box<[Site; 3]>>),
+    /// A spectrum, turned into RGB where it is read (how depends on what it describes).
+    Spectrum(Spectrum),
+    /// A boolean.
+    Bool(bool),
+    /// A string.
+    Str(String),
+    /// A texture, read by the front-end.
+    Texture(Arc<Texture>),
+    /// Anything no plugin parameter takes (a point, a transform, a table...).
+    Other,
+}
+
+/// One named value of a description.
+#[derive(Debug)]
+pub struct Property {
+    /// Its name (the parameter's).
+    pub name: String,
+    /// Its value.
+    pub value: Value,
+    /// How a message names what was given (`<rgb>`, `the string "x"`).
+    pub found: String,
+    /// Where its name is (unknown parameters are reported here).
+    pub key: Site,
+    /// Where the element or entry that gives it is (errors about the parameter as a whole).
+    pub element: Site,
+    /// Where its value is (errors about the value).
+    pub at: Site,
+    used: Cell<bool>,
+}
+
+impl Property {
+    /// A property; `found` says in messages what was given.
+    pub fn new(name: impl Into<String>, value: Value, found: String, sites: [Site; 3]) -> Self {
+        let [key, element, at] = sites;
+        Self {
+            name: name.into(),
+            value,
+            found,
+            key,
+            element,
+            at,
+            used: Cell::new(false),
+        }
+    }
+}
+
+/// Which formats a parameter is read in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formats {
+    /// Both.
+    Both,
+    /// Only the one named: the other refuses it as an unknown parameter.
+    Only(Format),
+}
+
+/// One row of a plugin's parameter table: the documentation and the list unknown parameters
+/// are checked against.
+#[derive(Clone, Copy, Debug)]
+pub struct Parameter {
+    /// The name, as both formats spell it.
+    pub name: &'static str,
+    /// What it takes (`colour or texture`, `number`...).
+    pub kind: &'static str,
+    /// Its default (`required` where there is none).
+    pub default: &'static str,
+    /// Which formats read it.
+    pub formats: Formats,
+    /// What it means, and what values are valid.
+    pub meaning: &'static str,
+}
+
+/// A plugin's parameter table, with the same table in the constant's doc comment.
+///
+/// ```text
+/// parameters! {
+///     /// What the table is of.
+///     pub const NAME = [
+///         "name": "kind" = "default" => "meaning";
+///         "name": "kind" = "default", Toml => "meaning (read in TOML only)";
+///     ];
+/// }
+/// ```
+macro_rules! parameters {
+    ($(#[$meta:meta])* $vis:vis const $table:ident = [$(
+        $name:literal : $kind:literal = $default:literal $(, $only:ident)? => $meaning:literal;
+    )*];) => {
+        $(#[$meta])*
+        ///
+        /// | parameter | takes | default | meaning |
+        /// |---|---|---|---|
+        $(#[doc = concat!(
+            "| `", $name, "` | ", $kind, " | ", $default, " | ", $meaning,
+            $(" (", stringify!($only), " only)",)? " |"
+        )])*
+        $vis const $table: &[$crate::plugin::Parameter] = &[$($crate::plugin::Parameter {
+            name: $name,
+            kind: $kind,
+            default: $default,
+            formats: $crate::plugin::parameters!(@formats $($only)?),
+            meaning: $meaning,
+        }),*];
+    };
+    (@formats) => { $crate::plugin::Formats::Both };
+    (@formats $only:ident) => { $crate::plugin::Formats::Only($crate::plugin::Format::$only) };
+}
+pub(crate) use parameters;
+
+/// A default that TOML scenes have had since before they followed Mitsuba's (an index of
+/// refraction of 1.5 rather than Mitsuba's `"bk7"`): the value for each format.
+#[derive(Clone, Copy, Debug)]
+pub struct ByFormat<T> {
+    /// Mitsuba's.
+    pub mitsuba: T,
+    /// TOML's.
+    pub toml: T,
+}
+
+/// A `mesh_attribute` or other texture read on a parameter, and how: the Mitsuba reader binds
+/// mesh attributes to the shapes of the material that reads them.
+#[derive(Clone, Debug)]
+pub struct TextureUse {
+    /// The texture.
+    pub texture: Arc<Texture>,
+    /// Read as a colour or a scalar.
+    pub usage: AttributeUse,
+    /// Where the parameter is given.
+    pub at: Site,
+}
+
+/// One plugin's description: its kind and type, where it is, and its named values.
+#[derive(Debug)]
+pub struct Properties {
+    /// The format it was read from.
+    pub format: Format,
+    /// The plugin's type name (`roughplastic`).
+    pub type_name: String,
+    /// How messages name the plugin (`<bsdf type="diffuse">`, `a diffuse material`).
+    pub owner: String,
+    /// Where the plugin is (a parameter left out is reported here).
+    pub site: Site,
+    props: Vec<Property>,
+    warnings: RefCell<Vec<(Site, String)>>,
+    textures: RefCell<Vec<TextureUse>>,
+}
+
+impl Properties {
+    /// The description of a `type_name` plugin at `site`, named `owner` in messages.
+    pub fn new(format: Format, type_name: &str, owner: String, site: Site) -> Self {
+        Self {
+            format,
+            type_name: type_name.to_string(),
+            owner,
+            site,
+            props: Vec::new(),
+            warnings: RefCell::new(Vec::new()),
+            textures: RefCell::new(Vec::new()),
+        }
+    }
+
+    /// Adds a property (the front-end has checked that no name is given twice).
+    pub fn push(&mut self, p: Property) {
+        self.props.push(p);
+    }
+
+    /// What the constructor approximated, and where, for the front-end to report.
+    pub fn take_warnings(&self) -> Vec<(Site, String)> {
+        self.warnings.take()
+    }
+
+    /// The textures the constructor read, in reading order.
+    pub fn take_texture_uses(&self) -> Vec<TextureUse> {
+        self.textures.take()
+    }
+
+    /// Records that the setting at `site` is approximated, and how.
+    pub fn warn(&self, site: &Site, message: impl Into<String>) {
+        self.warnings
+            .borrow_mut()
+            .push((site.clone(), message.into()));
+    }
+
+    /// Fails at the first property (in the file's order) that `table` does not have for this
+    /// format: an unknown parameter, with the nearest known name.
+    pub fn check_known(&self, table: &[Parameter]) -> Read<()> {
+        let known: Vec<&str> = table
+            .iter()
+            .filter(|p| p.formats == Formats::Both || p.formats == Formats::Only(self.format))
+            .map(|p| p.name)
+            .collect();
+        let Some(p) = self
+            .props
+            .iter()
+            .filter(|p| !known.contains(&p.name.as_str()))
+            .min_by_key(|p| (p.key.file, p.key.offset))
+        else {
+            return Ok(());
+        };
+        let dym = did_you_mean(&p.name, known.iter().copied(), "`");
+        let list = quoted(known.iter().copied());
+        let takes = if known.is_empty() {
+            "takes no parameters".to_string()
+        } else {
+            format!("takes {list}")
+        };
+        Err(p.key.problem(match self.format {
+            Format::Mitsuba => format!(
+                "unknown parameter `{}`{dym} of {}; caustic's subset of it {takes}",
+                p.name, self.owner
+            ),
+            Format::Toml => format!("unknown field `{}`{dym}; {} {takes}", p.name, self.owner),
+        }))
+    }
+
+    /// Fails at the first property no constructor read (one its table has, but that the
+    /// values of others made meaningless).
+    pub fn finish(&self) -> Read<()> {
+        match self.props.iter().find(|p| !p.used.get()) {
+            None => Ok(()),
+            Some(p) => Err(p.key.problem(format!(
+                "`{}` is not read by {} with the other parameters given",
+                p.name, self.owner
+            ))),
+        }
+    }
+
+    /// The property `name`, marked as read.
+    pub fn get(&self, name: &str) -> Option<&Property> {
+        let p = self.props.iter().find(|p| p.name == name)?;
+        p.used.set(true);
+        Some(p)
+    }
+
+    /// Whether `name` is given (without reading it).
+    pub fn has(&self, name: &str) -> bool {
+        self.props.iter().any(|p| p.name == name)
+    }
+
+    /// Where `name`, left out, would be: at the plugin, under the name the format gives it
+    /// (`tag` is the element Mitsuba would write it as).
+    pub fn missing(&self, tag: &str, name: &str) -> Site {
+        Site {
+            field: match self.format {
+                Format::Mitsuba => format!("{}/{tag}[@name='{name}']", self.site.field),
+                Format::Toml if self.site.field.is_empty() => name.to_string(),
+                Format::Toml => format!("{}.{name}", self.site.field),
+            },
+            ..self.site.clone()
+        }
+    }
+
+    /// The problem of `p` being of the wrong type; `expected` is what it must be, for each
+    /// format.
+    pub fn wrong(&self, p: &Property, expected: ByFormat<&str>) -> Problem {
+        let expected = self.by_format(expected);
+        p.element.problem(format!(
+            "`{}` of {} must be {expected}, found {}",
+            p.name, self.owner, p.found
+        ))
+    }
+
+    /// The value for this description's format.
+    pub fn by_format<T>(&self, v: ByFormat<T>) -> T {
+        match self.format {
+            Format::Mitsuba => v.mitsuba,
+            Format::Toml => v.toml,
+        }
+    }
+
+    /// A number, if given.
+    pub fn number(&self, name: &str) -> Read<Option<(f32, Site)>> {
+        let Some(p) = self.get(name) else {
+            return Ok(None);
+        };
+        match p.value {
+            Value::Number(v) => Ok(Some((v, p.at.clone()))),
+            _ => Err(self.wrong(p, NUMBER)),
+        }
+    }
+
+    /// A number, `default` if left out, which must be `rule` (`ok`); with where it is given.
+    pub fn number_in(
+        &self,
+        name: &str,
+        default: f32,
+        ok: impl FnOnce(f32) -> bool,
+        rule: &str,
+    ) -> Read<(f32, Option<Site>)> {
+        match self.number(name)? {
+            None => Ok((default, None)),
+            Some((v, at)) => Ok((check(v, &at, ok, rule)?, Some(at))),
+        }
+    }
+
+    /// A boolean, `default` if left out.
+    pub fn boolean(&self, name: &str, default: bool) -> Read<bool> {
+        let Some(p) = self.get(name) else {
+            return Ok(default);
+        };
+        match p.value {
+            Value::Bool(b) => Ok(b),
+            _ => Err(self.wrong(
+                p,
+                ByFormat {
+                    mitsuba: "a <boolean>",
+                    toml: "true or false",
+                },
+            )),
+        }
+    }
+
+    /// A string, if given.
+    pub fn string(&self, name: &str) -> Read<Option<(&str, Site)>> {
+        let Some(p) = self.get(name) else {
+            return Ok(None);
+        };
+        match &p.value {
+            Value::Str(s) => Ok(Some((s.as_str(), p.at.clone()))),
+            _ => Err(self.wrong(
+                p,
+                ByFormat {
+                    mitsuba: "a <string>",
+                    toml: "a string",
+                },
+            )),
+        }
+    }
+
+    /// A colour that may be a texture, `default` (grey) if left out: a texture, an RGB colour,
+    /// a number (grey) or a spectrum (turned into RGB as Mitsuba's RGB variants turn one
+    /// describing `usage`). A constant reflectance lies in [0, 1], any other colour is at
+    /// least 0.
+    pub fn color(&self, name: &str, default: f32, usage: SpectrumUse) -> Read<ColorValue> {
+        Ok(self
+            .color_given(name, usage)?
+            .map_or_else(|| Rgb::splat(default).into(), |(c, _)| c))
+    }
+
+    /// A colour as [`Self::color`] reads it, with where it is given; `None` if left out.
+    pub fn color_given(&self, name: &str, usage: SpectrumUse) -> Read<Option<(ColorValue, Site)>> {
+        let Some(p) = self.get(name) else {
+            return Ok(None);
+        };
+        let (c, channels) = match &p.value {
+            Value::Texture(t) => {
+                self.textures.borrow_mut().push(TextureUse {
+                    texture: Arc::clone(t),
+                    usage: AttributeUse::Color,
+                    at: p.at.clone(),
+                });
+                return Ok(Some((Textured::Texture(Arc::clone(t)), p.at.clone())));
+            }
+            Value::Rgb(c, channels) => (*c, channels.as_deref()),
+            Value::Number(v) => (Rgb::splat(*v), None),
+            Value::Spectrum(s) => (s.to_rgb(usage), None),
+            _ => {
+                return Err(self.wrong(
+                    p,
+                    ByFormat {
+                        mitsuba: "an <rgb>, a <float> or a <spectrum>",
+                        toml: "a colour [r, g, b] or a number",
+                    },
+                ));
+            }
+        };
+        let reflectance = usage == SpectrumUse::Reflectance;
+        let ok = |v: f32| v.is_finite() && v >= 0.0 && (!reflectance || v <= 1.0);
+        if let Some(bad) = c.to_array().into_iter().position(|v| !ok(v)) {
+            let rule = if reflectance {
+                "lie in [0, 1]"
+            } else {
+                "be at least 0"
+            };
+            let at = channels.map_or(&p.at, |sites| &sites[bad]);
+            return Err(at.problem(format!(
+                "`{name}` must {rule} in every channel, found ({}, {}, {})",
+                c.x, c.y, c.z
+            )));
+        }
+        Ok(Some((c.into(), p.at.clone())))
+    }
+
+    /// A scalar that may be a texture (looked up as Mitsuba's `eval_1`: a colour texture's
+    /// luminance), `default` if left out; with where it is given.
+    pub fn scalar(&self, name: &str, default: f32) -> Read<(ScalarValue, Option<Site>)> {
+        let Some(p) = self.get(name) else {
+            return Ok((default.into(), None));
+        };
+        match &p.value {
+            Value::Texture(t) => {
+                if let Texture::RawConstant(r) = &**t
+                    && r.channels != 1
+                {
+                    return Err(p.at.problem(format!(
+                        "`{name}` is a scalar, and this \"rawconstant\" has three values: \
+                         Mitsuba's eval_1 is not defined for a three-valued one; give a <float>"
+                    )));
+                }
+                self.textures.borrow_mut().push(TextureUse {
+                    texture: Arc::clone(t),
+                    usage: AttributeUse::Scalar,
+                    at: p.at.clone(),
+                });
+                Ok((Textured::Texture(Arc::clone(t)), Some(p.at.clone())))
+            }
+            Value::Number(v) => Ok(((*v).into(), Some(p.at.clone()))),
+            _ => Err(self.wrong(p, NUMBER)),
+        }
+    }
+
+    /// A scalar as [`Self::scalar`] reads it whose constant must be `rule` (`ok`); with
+    /// whether it switches a part on (given, and a texture or not the number 0).
+    pub fn scalar_in(
+        &self,
+        name: &str,
+        default: f32,
+        ok: fn(f32) -> bool,
+        rule: &str,
+    ) -> Read<(ScalarValue, bool)> {
+        match self.scalar(name, default)? {
+            (Textured::Constant(v), Some(at)) => Ok((check(v, &at, ok, rule)?.into(), v != 0.0)),
+            (v @ Textured::Texture(_), _) => Ok((v, true)),
+            (v, None) => Ok((v, false)),
+        }
+    }
+
+    /// A colour as [`Self::color`] reads it that must be a constant (a texture is an error).
+    pub fn rgb(&self, name: &str, default: f32, usage: SpectrumUse) -> Read<Rgb> {
+        match self.color_given(name, usage)? {
+            None => Ok(Rgb::splat(default)),
+            Some((Textured::Constant(c), _)) => Ok(c),
+            Some((Textured::Texture(_), at)) => Err(at.problem(format!(
+                "`{name}` of {} takes a constant colour, not a texture",
+                self.owner
+            ))),
+        }
+    }
+
+    /// Mitsuba refuses a rough interface whose interior and exterior indices of refraction are
+    /// equal; the error points at the first of the parameters `at` that is given (or where
+    /// `int_ior` is missing).
+    pub fn check_iors_differ(&self, int_ior: f32, ext_ior: f32, at: &[&str]) -> Read<()> {
+        if int_ior != ext_ior {
+            return Ok(());
+        }
+        let site = at
+            .iter()
+            .find_map(|name| self.props.iter().find(|p| p.name == *name))
+            .map_or_else(|| self.missing("float", "int_ior"), |p| p.at.clone());
+        Err(site.problem(format!(
+            "the interior and exterior indices of refraction must differ (both {int_ior}), as \
+             Mitsuba requires"
+        )))
+    }
+
+    /// An index of refraction: a number greater than 0, or the name of one of Mitsuba's
+    /// materials ([`NAMED_IORS`], without regard to case); `default` if left out.
+    pub fn ior(&self, name: &str, default: ByFormat<f32>) -> Read<f32> {
+        let Some(p) = self.get(name) else {
+            return Ok(self.by_format(default));
+        };
+        match &p.value {
+            Value::Number(v) => check(*v, &p.at, |v| v > 0.0, "greater than 0"),
+            Value::Str(value) => {
+                let lower = value.to_ascii_lowercase();
+                NAMED_IORS
+                    .iter()
+                    .find(|(n, _)| *n == lower)
+                    .map(|&(_, v)| v)
+                    .ok_or_else(|| {
+                        let names = NAMED_IORS.iter().map(|(n, _)| *n);
+                        p.at.problem(format!(
+                            "unknown material {value:?} for `{name}`{}; Mitsuba names {}, or \
+                             give a number",
+                            did_you_mean(&lower, names.clone(), "`"),
+                            quoted(names)
+                        ))
+                    })
+            }
+            _ => Err(self.wrong(
+                p,
+                ByFormat {
+                    mitsuba: "a <float> or a <string> naming a material",
+                    toml: "a number or the name of a material",
+                },
+            )),
+        }
+    }
+}
+
+/// An object nested in a description (a material in a `blendbsdf`), as the front-end read it:
+/// the object, where it is given, and how messages name it (`material "leaf"`, `this <bsdf>`).
+#[derive(Clone, Debug)]
+pub struct Nested<T> {
+    /// The object.
+    pub value: T,
+    /// Where it is given: the nested element or reference, or the name in a list.
+    pub site: Site,
+    /// How messages name it.
+    pub label: String,
+}
+
+/// What a number is called in each format.
+const NUMBER: ByFormat<&str> = ByFormat {
+    mitsuba: "a <float>",
+    toml: "a number",
+};
+
+/// A number with where it came from, checked against a rule.
+pub fn check(value: f32, at: &Site, ok: impl FnOnce(f32) -> bool, rule: &str) -> Read<f32> {
+    if ok(value) {
+        Ok(value)
+    } else {
+        Err(at.problem(format!("must be {rule}, found {value}")))
+    }
+}
+
+/// Names in backquotes joined by commas, for messages.
+pub fn quoted<'k>(items: impl IntoIterator<Item = &'k str>) -> String {
+    items
+        .into_iter()
+        .map(|i| format!("`{i}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
