@@ -180,7 +180,7 @@ fn bad_materials_are_errors_at_their_field() {
         "[materials.m]\ntype = \"roughplastic\"\nalpha_u = 0.2\n",
         3,
         "materials.m.alpha_u",
-        "unknown field `alpha_u`",
+        "`alpha_u` needs `alpha_v` too",
     );
     assert_error(
         "[materials.m]\ntype = \"roughdielectric\"\nint_ior = 1.3\next_ior = 1.3\n",
@@ -279,6 +279,6 @@ type = "principledthin"
         "[materials.m]\ntype = \"principledthin\"\ndiff_trans = 2.5\n",
         3,
         "materials.m.diff_trans",
-        "between 0 and 2",
+        "in [0, 2]",
     );
 }

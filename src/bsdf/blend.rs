@@ -30,7 +30,6 @@ pub(crate) const NESTED: ByFormat<&str> = ByFormat {
     toml: "material",
 };
 
-
 /// A blend of two materials.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Blend {

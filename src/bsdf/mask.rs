@@ -9,10 +9,10 @@
 //! | `opacity` | [`Mask::opacity`] (default 0.5) |
 //! | nested `<bsdf>` | [`Mask::material`] |
 
+use super::blend::NESTED;
 use super::{BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use super::blend::NESTED;
 use crate::material::Material;
 use crate::plugin::{Nested, Properties, Read, parameters};
 use crate::texture::ScalarValue;
@@ -48,9 +48,9 @@ impl Mask {
         let [inner]: [Nested<Material>; 1] = match nested.try_into() {
             Ok(one) => one,
             Err(nested) if nested.len() > 1 => {
-                return Err(nested[1].site.problem(format!(
-                    "a \"mask\" holds one {noun}; this is a second"
-                )));
+                return Err(nested[1]
+                    .site
+                    .problem(format!("a \"mask\" holds one {noun}; this is a second")));
             }
             Err(_) => {
                 return Err(p

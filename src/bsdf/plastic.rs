@@ -18,11 +18,11 @@
 //! | `nonlinear` | [`Plastic::nonlinear`] | false |
 
 use super::dielectric::DeltaBranch;
+use super::dielectric::EXT_IOR;
 use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use super::dielectric::EXT_IOR;
 use crate::plugin::{ByFormat, Properties, Read, parameters};
 use crate::sampling::cosine_hemisphere;
 use crate::spectrum::SpectrumUse;

@@ -17,12 +17,12 @@
 //! | `distribution`, `alpha`, `alpha_u`, `alpha_v`, `sample_visible` | [`RoughDielectric::distribution`] | beckmann, 0.1, true |
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
+use super::dielectric::{EXT_IOR, INT_IOR, absorption};
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::color::luminance;
-use super::dielectric::{EXT_IOR, INT_IOR, absorption};
 use crate::geometry::Vec3;
 use crate::plugin::{Properties, Read, parameters};
 use crate::spectrum::SpectrumUse;

@@ -11,9 +11,9 @@
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
 use super::dielectric::DeltaBranch;
+use super::dielectric::{EXT_IOR, INT_IOR};
 use super::fresnel::fresnel;
 use super::{BsdfSample, Lobes, reflect_local};
-use super::dielectric::{EXT_IOR, INT_IOR};
 use crate::geometry::Vec3;
 use crate::plugin::{Properties, Read, parameters};
 use crate::spectrum::SpectrumUse;

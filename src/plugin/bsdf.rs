@@ -43,8 +43,8 @@ pub fn parameters(name: &str) -> Option<&'static [Parameter]> {
 /// # Panics
 /// If the description's type is not one of [`TYPES`]: the front-end checks that first.
 pub fn material(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Material> {
-    let table = parameters(&p.type_name)
-        .unwrap_or_else(|| panic!("{:?} is not a BSDF type", p.type_name));
+    let table =
+        parameters(&p.type_name).unwrap_or_else(|| panic!("{:?} is not a BSDF type", p.type_name));
     p.check_known(table)?;
     debug_assert!(nested.is_empty() || COMPOSITES.contains(&p.type_name.as_str()));
     let material = match p.type_name.as_str() {
@@ -57,9 +57,7 @@ pub fn material(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Material>
         "plastic" => Material::Plastic(Plastic::from_properties(p)?),
         "roughplastic" => Material::RoughPlastic(Box::new(RoughPlastic::from_properties(p)?)),
         "principled" => Material::Principled(Box::new(Principled::from_properties(p)?)),
-        "principledthin" => {
-            Material::PrincipledThin(Box::new(PrincipledThin::from_properties(p)?))
-        }
+        "principledthin" => Material::PrincipledThin(Box::new(PrincipledThin::from_properties(p)?)),
         "blendbsdf" => Material::Blend(Box::new(Blend::from_properties(p, nested)?)),
         "mask" => Material::Mask(Box::new(Mask::from_properties(p, nested)?)),
         _ => TwoSided::material_from_properties(p, nested)?,

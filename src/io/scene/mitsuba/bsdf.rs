@@ -276,3 +276,45 @@ impl Reader {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::plugin::bsdf::TYPES;
+    use crate::plugin::{Format, Formats};
+
+    /// The row of `docs/mitsuba.md`'s plugin table for `<bsdf type="kind">`, with the rows it
+    /// refers to (`as `conductor`, plus ...`).
+    fn row(doc: &str, kind: &str) -> String {
+        let line = doc
+            .lines()
+            .find(|l| l.starts_with(&format!("| `<bsdf>` | `{kind}` |")))
+            .unwrap_or_else(|| panic!("no row for {kind}"));
+        let parameters = line.split('|').nth(3).unwrap().to_string();
+        match parameters.split("as `").nth(1) {
+            Some(rest) if !rest.starts_with(kind) => {
+                let other = rest.split('`').next().unwrap();
+                format!("{parameters}{}", row(doc, other))
+            }
+            _ => parameters,
+        }
+    }
+
+    /// `docs/mitsuba.md` names every parameter the constructors read from Mitsuba scenes.
+    #[test]
+    fn the_mitsuba_docs_name_every_bsdf_parameter() {
+        let doc = include_str!("../../../../docs/mitsuba.md");
+        for &(kind, table) in TYPES {
+            let row = row(doc, kind);
+            for p in table
+                .iter()
+                .filter(|p| p.formats != Formats::Only(Format::Toml))
+            {
+                assert!(
+                    row.contains(&format!("`{}`", p.name)),
+                    "docs/mitsuba.md does not name `{}` of {kind}",
+                    p.name
+                );
+            }
+        }
+    }
+}

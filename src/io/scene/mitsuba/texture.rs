@@ -243,7 +243,12 @@ impl Reader {
     /// checkerboard at any depth) read at `loc` as `usage`, for the shapes of the material
     /// being read to bind. A nested one is read as its parent is: a checkerboard's colour
     /// lookup looks its checks up as colours, its scalar lookup as scalars.
-    pub(super) fn note_attribute(&mut self, texture: &Arc<Texture>, usage: AttributeUse, loc: &Loc) {
+    pub(super) fn note_attribute(
+        &mut self,
+        texture: &Arc<Texture>,
+        usage: AttributeUse,
+        loc: &Loc,
+    ) {
         self.note_nested(texture, usage, loc, false);
     }
 

@@ -1,20 +1,17 @@
-//! `[materials.NAME]`: the classic material and every physically based one, with the parameter
-//! names of Mitsuba 3's plugins (`docs/scene-format.md` lists them). Materials made of others
-//! (`blendbsdf`, `mask`, `twosided`) name them: `bsdfs = ["a", "b"]`, `bsdf = "a"`, in any order
-//! in the file; a material that contains itself is an error.
+//! `[materials.NAME]`: the classic material and every physically based one. A physically
+//! based material becomes a plugin description ([`crate::plugin::Properties`]) read by the
+//! BSDF's own constructor ([`crate::plugin::bsdf::material`], the one the Mitsuba reader calls
+//! too), so its parameters are Mitsuba 3's, with Mitsuba's names (`docs/scene-format.md` lists
+//! them). Materials made of others (`blendbsdf`, `mask`, `twosided`) name them: `bsdfs = ["a",
+//! "b"]`, `bsdf = "a"`, in any order in the file; a material that contains itself is an error.
 
-use super::{At, DeValue, Problem, Read, Schema, Table, Value, child, describe, list, tag};
-use crate::bsdf::principled::eta_from_specular;
-use crate::color::Rgb;
-use crate::io::scene::mitsuba::NAMED_IORS;
-use crate::io::scene::suggest::did_you_mean;
-use crate::material::{
-    Blend, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, Microfacet,
-    MicrofacetKind, Plastic, Principled, PrincipledParts, PrincipledThin, RoughConductor,
-    RoughDielectric, RoughPlastic, ThinDielectric, ThinParts, ThinSamplingRates, TwoSided,
+use super::{
+    At, DeValue, Problem, Read, Schema, Table, Value, child, describe, element, list, number, tag,
 };
-use crate::spectrum::NamedConductor;
-use crate::texture::ColorValue;
+use crate::color::Rgb;
+use crate::io::scene::suggest::did_you_mean;
+use crate::material::{ClassicMaterial, Material};
+use crate::plugin::{self, Format, Nested, Properties, Property, Site};
 use std::collections::HashMap;
 
 const MATERIAL: Schema = Schema {
@@ -31,267 +28,27 @@ const MATERIAL: Schema = Schema {
         "refractive_index",
     ],
 };
-const DIFFUSE: Schema = Schema {
-    name: "a diffuse material",
-    fields: &["type", "reflectance", "two_sided"],
-};
-const DIELECTRIC: Schema = Schema {
-    name: "a dielectric material",
-    fields: &[
-        "type",
-        "int_ior",
-        "ext_ior",
-        "absorption",
-        "specular_reflectance",
-        "specular_transmittance",
-    ],
-};
-const THIN_DIELECTRIC: Schema = Schema {
-    name: "a thindielectric material",
-    fields: &[
-        "type",
-        "int_ior",
-        "ext_ior",
-        "specular_reflectance",
-        "specular_transmittance",
-    ],
-};
-const ROUGH_DIELECTRIC: Schema = Schema {
-    name: "a roughdielectric material",
-    fields: &[
-        "type",
-        "int_ior",
-        "ext_ior",
-        "absorption",
-        "specular_reflectance",
-        "specular_transmittance",
-        "distribution",
-        "alpha",
-        "alpha_u",
-        "alpha_v",
-        "sample_visible",
-    ],
-};
-const CONDUCTOR: Schema = Schema {
-    name: "a conductor material",
-    fields: &["type", "reflectance", "material", "eta", "k", "two_sided"],
-};
-const ROUGH_CONDUCTOR: Schema = Schema {
-    name: "a roughconductor material",
-    fields: &[
-        "type",
-        "specular_reflectance",
-        "material",
-        "eta",
-        "k",
-        "distribution",
-        "alpha",
-        "alpha_u",
-        "alpha_v",
-        "sample_visible",
-    ],
-};
-const PLASTIC: Schema = Schema {
-    name: "a plastic material",
-    fields: &[
-        "type",
-        "diffuse_reflectance",
-        "specular_reflectance",
-        "int_ior",
-        "ext_ior",
-        "nonlinear",
-    ],
-};
-const ROUGH_PLASTIC: Schema = Schema {
-    name: "a roughplastic material",
-    fields: &[
-        "type",
-        "diffuse_reflectance",
-        "specular_reflectance",
-        "int_ior",
-        "ext_ior",
-        "nonlinear",
-        "distribution",
-        "alpha",
-        "sample_visible",
-    ],
-};
-const PRINCIPLED: Schema = Schema {
-    name: "a principled material",
-    fields: &[
-        "type",
-        "base_color",
-        "roughness",
-        "anisotropic",
-        "metallic",
-        "spec_trans",
-        "eta",
-        "specular",
-        "spec_tint",
-        "sheen",
-        "sheen_tint",
-        "flatness",
-        "clearcoat",
-        "clearcoat_gloss",
-        "diffuse_reflectance_sampling_rate",
-        "main_specular_sampling_rate",
-        "clearcoat_sampling_rate",
-    ],
-};
-const PRINCIPLED_THIN: Schema = Schema {
-    name: "a principledthin material",
-    fields: &[
-        "type",
-        "base_color",
-        "roughness",
-        "anisotropic",
-        "spec_trans",
-        "eta",
-        "spec_tint",
-        "sheen",
-        "sheen_tint",
-        "flatness",
-        "diff_trans",
-        "specular_reflectance_sampling_rate",
-        "specular_transmittance_sampling_rate",
-        "diffuse_reflectance_sampling_rate",
-        "diffuse_transmittance_sampling_rate",
-    ],
-};
-const BLEND: Schema = Schema {
-    name: "a blendbsdf material",
-    fields: &["type", "weight", "bsdfs"],
-};
-const MASK: Schema = Schema {
-    name: "a mask material",
-    fields: &["type", "opacity", "bsdf"],
-};
-const TWO_SIDED: Schema = Schema {
-    name: "a twosided material",
-    fields: &["type", "bsdf", "bsdfs"],
-};
+/// The names TOML gives parameters that Mitsuba names otherwise: (type, TOML's name,
+/// Mitsuba's). Both are read.
+const ALIASES: &[(&str, &str, &str)] = &[("conductor", "reflectance", "specular_reflectance")];
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum MaterialKind {
-    Classic,
-    Diffuse,
-    Dielectric,
-    ThinDielectric,
-    RoughDielectric,
-    Conductor,
-    RoughConductor,
-    Plastic,
-    RoughPlastic,
-    Principled,
-    PrincipledThin,
-    Blend,
-    Mask,
-    TwoSided,
-}
-
-const MATERIAL_KINDS: &[(&str, MaterialKind)] = &[
-    ("classic", MaterialKind::Classic),
-    ("diffuse", MaterialKind::Diffuse),
-    ("dielectric", MaterialKind::Dielectric),
-    ("thindielectric", MaterialKind::ThinDielectric),
-    ("roughdielectric", MaterialKind::RoughDielectric),
-    ("conductor", MaterialKind::Conductor),
-    ("roughconductor", MaterialKind::RoughConductor),
-    ("plastic", MaterialKind::Plastic),
-    ("roughplastic", MaterialKind::RoughPlastic),
-    ("principled", MaterialKind::Principled),
-    ("principledthin", MaterialKind::PrincipledThin),
-    ("blendbsdf", MaterialKind::Blend),
-    ("mask", MaterialKind::Mask),
-    ("twosided", MaterialKind::TwoSided),
-];
-
-impl MaterialKind {
-    /// The fields a material of this kind may have.
-    fn schema(self) -> &'static Schema {
-        match self {
-            MaterialKind::Classic => &MATERIAL,
-            MaterialKind::Diffuse => &DIFFUSE,
-            MaterialKind::Dielectric => &DIELECTRIC,
-            MaterialKind::ThinDielectric => &THIN_DIELECTRIC,
-            MaterialKind::RoughDielectric => &ROUGH_DIELECTRIC,
-            MaterialKind::Conductor => &CONDUCTOR,
-            MaterialKind::RoughConductor => &ROUGH_CONDUCTOR,
-            MaterialKind::Plastic => &PLASTIC,
-            MaterialKind::RoughPlastic => &ROUGH_PLASTIC,
-            MaterialKind::Principled => &PRINCIPLED,
-            MaterialKind::PrincipledThin => &PRINCIPLED_THIN,
-            MaterialKind::Blend => &BLEND,
-            MaterialKind::Mask => &MASK,
-            MaterialKind::TwoSided => &TWO_SIDED,
+impl From<plugin::Problem> for Problem {
+    fn from(p: plugin::Problem) -> Self {
+        Problem {
+            span: p.site.offset..p.site.offset,
+            field: p.site.field,
+            message: p.message,
         }
     }
 }
 
-/// A material of a `kind` that names no other material (all but blend, mask and twosided),
-/// read from its table `t`; it needs none of the others, so it is read on its own.
-fn plain_material(kind: MaterialKind, t: &Table) -> Read<Material> {
-    Ok(match kind {
-        MaterialKind::Classic => read_classic_material(t)?,
-        MaterialKind::Diffuse => Material::Diffuse(Diffuse {
-            reflectance: albedo(t, "reflectance", [0.5; 3])?,
-            two_sided: t.boolean("two_sided", false)?,
-        }),
-        MaterialKind::Conductor => Material::Conductor(Conductor {
-            reflectance: albedo(t, "reflectance", [1.0; 3])?,
-            complex_ior: complex_ior(t)?,
-            two_sided: t.boolean("two_sided", false)?,
-        }),
-        MaterialKind::RoughConductor => {
-            let (eta, k) = complex_ior(t)?.unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
-            Material::RoughConductor(RoughConductor {
-                distribution: distribution(t, false)?.into(),
-                eta,
-                k,
-                specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
-            })
-        }
-        MaterialKind::Dielectric => Material::Dielectric(Dielectric {
-            int_ior: ior(t, "int_ior", 1.5)?,
-            ext_ior: ior(t, "ext_ior", 1.0)?,
-            absorption: t.color("absorption", [0.0; 3])?,
-            specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
-            specular_transmittance: albedo(t, "specular_transmittance", [1.0; 3])?,
-        }),
-        MaterialKind::ThinDielectric => Material::ThinDielectric(ThinDielectric {
-            eta: ior(t, "int_ior", 1.5)? / ior(t, "ext_ior", 1.0)?,
-            specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
-            specular_transmittance: albedo(t, "specular_transmittance", [1.0; 3])?,
-        }),
-        MaterialKind::RoughDielectric => {
-            let eta = relative_ior(t, 1.5)?;
-            Material::RoughDielectric(RoughDielectric {
-                distribution: distribution(t, false)?.into(),
-                eta,
-                specular_reflectance: albedo(t, "specular_reflectance", [1.0; 3])?,
-                specular_transmittance: albedo(t, "specular_transmittance", [1.0; 3])?,
-                absorption: t.color("absorption", [0.0; 3])?,
-            })
-        }
-        MaterialKind::Plastic => Material::Plastic(Plastic::new(
-            albedo(t, "diffuse_reflectance", [0.5; 3])?,
-            albedo(t, "specular_reflectance", [1.0; 3])?,
-            ior(t, "int_ior", 1.49)? / ior(t, "ext_ior", 1.0)?,
-            t.boolean("nonlinear", false)?,
-        )),
-        MaterialKind::RoughPlastic => Material::RoughPlastic(Box::new(RoughPlastic::new(
-            distribution(t, true)?,
-            albedo(t, "diffuse_reflectance", [0.5; 3])?,
-            albedo(t, "specular_reflectance", [1.0; 3])?,
-            relative_ior(t, 1.49)?,
-            t.boolean("nonlinear", false)?,
-        ))),
-        MaterialKind::Principled => Material::Principled(Box::new(principled(t)?)),
-        MaterialKind::PrincipledThin => Material::PrincipledThin(Box::new(principled_thin(t)?)),
-        MaterialKind::Blend | MaterialKind::Mask | MaterialKind::TwoSided => {
-            unreachable!("{kind:?} names other materials: Materials::read reads it")
-        }
-    })
+/// Where `at` is, as a plugin description says it.
+fn site(at: &At) -> Site {
+    Site {
+        file: 0,
+        offset: at.span.start,
+        field: at.field.clone(),
+    }
 }
 
 /// The materials, and the index of each by name.
@@ -384,93 +141,132 @@ impl<'a, 'i> Materials<'a, 'i> {
     }
 
     /// The material of the `[materials]` entry `value` at `path`: a classic one unless it
-    /// names a `type`, read as that type's schema.
+    /// names another `type`, whose description the BSDF's constructor reads.
     fn read(&mut self, value: &'a Value<'i>, path: String) -> Read<Material> {
+        let kinds: Vec<(&str, Option<&str>)> = std::iter::once(("classic", None))
+            .chain(
+                plugin::bsdf::TYPES
+                    .iter()
+                    .map(|&(name, _)| (name, Some(name))),
+            )
+            .collect();
         let kind = match value.get_ref() {
             DeValue::Table(entries) if entries.get("type").is_some() => {
-                tag(value, &path, "material", MATERIAL_KINDS)?
+                tag(value, &path, "material", &kinds)?
             }
-            _ => MaterialKind::Classic,
+            _ => None,
         };
-        let t = Table::new(value, path, kind.schema())?;
-        match kind {
-            MaterialKind::Blend => self.blend(&t),
-            MaterialKind::Mask => self.mask(&t),
-            MaterialKind::TwoSided => self.two_sided(&t),
-            _ => plain_material(kind, &t),
-        }
-    }
-
-    /// A `blendbsdf`: the `weight` of the second of the two materials it names in `bsdfs`.
-    fn blend(&mut self, t: &Table<'a, 'i>) -> Read<Material> {
-        let weight = t
-            .number("weight", None)?
-            .check(|w| (0.0..=1.0).contains(&w), "between 0 and 1")?;
-        let names = self.names(t, "bsdfs", 2..=2)?;
-        Ok(Material::Blend(Box::new(Blend {
-            weight: weight.into(),
-            first: self.named(names[0].0, &names[0].1)?,
-            second: self.named(names[1].0, &names[1].1)?,
-        })))
-    }
-
-    /// A `mask`: the material named by `bsdf` under an `opacity` (default 0.5).
-    fn mask(&mut self, t: &Table<'a, 'i>) -> Read<Material> {
-        let opacity = t
-            .number("opacity", Some(0.5))?
-            .check(|o| (0.0..=1.0).contains(&o), "between 0 and 1")?;
-        let Some(name) = t.text("bsdf")? else {
-            return Err(t.missing("bsdf", "the name of the material it masks"));
+        let (Some(kind), DeValue::Table(entries)) = (kind, value.get_ref()) else {
+            return read_classic_material(&Table::new(value, path, &MATERIAL)?);
         };
-        Ok(Material::Mask(Box::new(Mask {
-            opacity: opacity.into(),
-            material: self.named(name.value, &name.at)?,
-        })))
-    }
-
-    /// A `twosided`: one material (`bsdf`) on both sides or two (`bsdfs`, front and back),
-    /// each reflecting only, since a transmitting one already has two sides.
-    fn two_sided(&mut self, t: &Table<'a, 'i>) -> Read<Material> {
-        let names = match (t.text("bsdf")?, t.has("bsdfs")) {
-            (Some(one), false) => vec![(one.value, one.at)],
-            (None, true) => self.names(t, "bsdfs", 1..=2)?,
-            (Some(_), true) => {
-                return Err(t.at("bsdfs").problem(
-                    "give either `bsdf` (one material for both sides) or `bsdfs` \
-                     (front and back), not both",
-                ));
+        let composite = plugin::bsdf::COMPOSITES.contains(&kind);
+        let mut d = Properties::new(
+            Format::Toml,
+            kind,
+            format!("a {kind} material"),
+            site(&At {
+                field: path.clone(),
+                span: value.span(),
+            }),
+        );
+        let mut keys: Vec<_> = entries.iter().collect();
+        keys.sort_by_key(|(key, _)| key.span().start);
+        for (key, v) in keys {
+            let written: &str = key.get_ref();
+            if written == "type" || (composite && matches!(written, "bsdf" | "bsdfs")) {
+                continue;
             }
-            (None, false) => {
-                return Err(t.missing(
-                    "bsdf",
-                    "the name of the material for both sides (or `bsdfs`, front and back)",
-                ));
-            }
-        };
-        let mut sides = Vec::new();
-        for (name, at) in &names {
-            let m = self.named(name, at)?;
-            if m.is_transmissive() {
+            let name = ALIASES
+                .iter()
+                .find(|&&(t, toml, _)| t == kind && toml == written)
+                .map_or(written, |&(_, _, mitsuba)| mitsuba);
+            let key_at = At {
+                field: child(&path, written),
+                span: key.span(),
+            };
+            let at = At {
+                field: key_at.field.clone(),
+                span: v.span(),
+            };
+            if d.has(name) {
                 return Err(at.problem(format!(
-                    "material {name:?} transmits light, so it already has two sides: \
-                     a twosided material holds only reflecting ones"
+                    "`{written}` is `{name}` under another name: give one of the two"
                 )));
             }
-            sides.push(m);
+            d.push(Property::new(
+                name,
+                property(v, &at)?,
+                describe(v.get_ref()),
+                [site(&key_at), site(&at), site(&at)],
+            ));
         }
-        let back = (sides.len() == 2).then(|| sides.pop()).flatten();
-        let front = sides.pop().expect("one name at least");
-        Ok(match back {
-            Some(back) => Material::TwoSided(Box::new(TwoSided { front, back })),
-            None => Material::TwoSided(Box::new(TwoSided::both(front))),
-        })
+        let nested = self.nested(kind, entries, &path, value)?;
+        Ok(plugin::bsdf::material(&d, nested)?)
     }
 
-    /// The array of material names `field`, of a length in `count`.
+    /// The materials a `kind` material made of others names (none for the others): a
+    /// `blendbsdf`'s two `bsdfs`, a `mask`'s `bsdf`, a `twosided`'s `bsdf` (both sides) or
+    /// `bsdfs` (front and back).
+    fn nested(
+        &mut self,
+        kind: &str,
+        entries: &'a toml::de::DeTable<'i>,
+        path: &str,
+        table: &Value,
+    ) -> Read<Vec<Nested<Material>>> {
+        let at = |name: &str| At {
+            field: child(path, name),
+            span: entries.get(name).map_or(table.span(), |v| v.span()),
+        };
+        let one = |name: &str, expected: &str| -> Read<(&'a str, At)> {
+            let at = at(name);
+            match entries.get(name).map(|v| v.get_ref()) {
+                Some(DeValue::String(s)) => Ok((s.as_ref(), at)),
+                Some(other) => {
+                    Err(at.problem(format!("expected a string, found {}", describe(other))))
+                }
+                None => Err(at.problem(format!("missing field `{name}`; expected {expected}"))),
+            }
+        };
+        let names = match kind {
+            "blendbsdf" => self.names(entries.get("bsdfs"), at("bsdfs"), 2..=2)?,
+            "mask" => vec![one("bsdf", "the name of the material it masks")?],
+            "twosided" => match (entries.get("bsdf"), entries.get("bsdfs")) {
+                (Some(_), None) => vec![one("bsdf", "")?],
+                (None, Some(v)) => self.names(Some(v), at("bsdfs"), 1..=2)?,
+                (Some(_), Some(_)) => {
+                    return Err(at("bsdfs").problem(
+                        "give either `bsdf` (one material for both sides) or `bsdfs` \
+                         (front and back), not both",
+                    ));
+                }
+                (None, None) => {
+                    return Err(at("bsdf").problem(
+                        "missing field `bsdf`; expected the name of the material for both \
+                         sides (or `bsdfs`, front and back)",
+                    ));
+                }
+            },
+            _ => Vec::new(),
+        };
+        names
+            .into_iter()
+            .map(|(name, at)| {
+                Ok(Nested {
+                    value: self.named(name, &at)?,
+                    site: site(&at),
+                    label: format!("material {name:?}"),
+                })
+            })
+            .collect()
+    }
+
+    /// The array of material names at `at` (`value`, `None` if left out), of a length in
+    /// `count`.
     fn names(
         &self,
-        t: &Table<'a, 'i>,
-        field: &str,
+        value: Option<&'a Value<'i>>,
+        at: At,
         count: std::ops::RangeInclusive<usize>,
     ) -> Read<Vec<(&'a str, At)>> {
         let expected = if count.start() == count.end() {
@@ -482,10 +278,10 @@ impl<'a, 'i> Materials<'a, 'i> {
                 count.end()
             )
         };
-        let Some(value) = t.get(field) else {
-            return Err(t.missing(field, &expected));
+        let Some(value) = value else {
+            let name = at.field.rsplit('.').next().unwrap_or_default().to_string();
+            return Err(at.problem(format!("missing field `{name}`; expected {expected}")));
         };
-        let at = t.at(field);
         let DeValue::Array(items) = value.get_ref() else {
             return Err(at.problem(format!(
                 "expected {expected}, found {}",
@@ -522,252 +318,29 @@ fn sorted<'k>(names: impl Iterator<Item = &'k str>) -> Vec<&'k str> {
     v
 }
 
-/// An index of refraction: a number of at least 1, or one of Mitsuba's named ones
-/// (`"bk7"`, `"water"`...).
-fn ior(t: &Table, field: &str, default: f32) -> Read<f32> {
-    if let Some(text) = t.text(field).ok().flatten() {
-        let lower = text.value.to_ascii_lowercase();
-        return NAMED_IORS
-            .iter()
-            .find(|(n, _)| *n == lower)
-            .map(|&(_, v)| v)
-            .ok_or_else(|| {
-                let names = NAMED_IORS.iter().map(|(n, _)| *n);
-                text.at.problem(format!(
-                    "unknown material {:?}{}; the named indices are {}, or give a number",
-                    text.value,
-                    did_you_mean(&lower, names.clone(), "\""),
-                    list(names, "\"")
-                ))
-            });
-    }
-    t.number(field, Some(default))?
-        .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")
-}
-
-/// `int_ior / ext_ior`, which must differ from 1 (a rough interface between equal media would
-/// divide by zero, and Mitsuba refuses it).
-fn relative_ior(t: &Table, default_int: f32) -> Read<f32> {
-    let int = ior(t, "int_ior", default_int)?;
-    let ext = ior(t, "ext_ior", 1.0)?;
-    if int == ext {
-        return Err(t.at("int_ior").problem(format!(
-            "`int_ior` and `ext_ior` must differ (both are {int})"
-        )));
-    }
-    Ok(int / ext)
-}
-
-/// A conductor's complex index: `material` (one of Mitsuba's named conductors, or `"none"`,
-/// a perfect mirror) or `eta` and `k`, not both; `None` for a perfect mirror.
-fn complex_ior(t: &Table) -> Read<Option<(ColorValue, ColorValue)>> {
-    let material = t.text("material")?;
-    let given = t.has("eta") || t.has("k");
-    match material {
-        Some(m) if m.value != "none" => {
-            if given {
-                let field = if t.has("eta") { "eta" } else { "k" };
-                return Err(t.at(field).problem(format!(
-                    "give either `material` ({:?}) or `eta` and `k`, not both",
-                    m.value
-                )));
+/// A TOML value as a plugin property's: numbers (finite), booleans, strings, and `[r, g, b]`
+/// colours with where each channel is; anything else no parameter takes.
+fn property(v: &Value, at: &At) -> Read<plugin::Value> {
+    Ok(match v.get_ref() {
+        DeValue::Float(_) | DeValue::Integer(_) => plugin::Value::Number(number(v, at)?),
+        DeValue::Boolean(b) => plugin::Value::Bool(*b),
+        DeValue::String(s) => plugin::Value::Str(s.to_string()),
+        DeValue::Array(items) if items.len() == 3 => {
+            let channel = |i: usize| At {
+                field: element(&at.field, i),
+                span: items[i].span(),
+            };
+            let sites = [channel(0), channel(1), channel(2)];
+            let mut rgb = [0.0; 3];
+            for ((c, item), item_at) in rgb.iter_mut().zip(items.iter()).zip(&sites) {
+                *c = number(item, item_at)?;
             }
-            NamedConductor::find(m.value)
-                .map(|c| {
-                    let (eta, k) = c.rgb();
-                    Some((eta.into(), k.into()))
-                })
-                .ok_or_else(|| {
-                    m.at.problem(format!(
-                        "unknown conductor {:?}{}; the named conductors are {}, or \"none\"",
-                        m.value,
-                        did_you_mean(m.value, NamedConductor::names(), "\""),
-                        list(NamedConductor::names(), "\"")
-                    ))
-                })
+            plugin::Value::Rgb(
+                Rgb::from_array(rgb),
+                Some(Box::new(sites.map(|a| site(&a)))),
+            )
         }
-        _ if !given => Ok(None),
-        _ => Ok(Some((
-            t.color("eta", [0.0; 3])?.into(),
-            t.color("k", [1.0; 3])?.into(),
-        ))),
-    }
-}
-
-/// A microfacet distribution: `distribution` ("beckmann" or "ggx"), `alpha` or both `alpha_u`
-/// and `alpha_v`, `sample_visible`.
-fn distribution(t: &Table, isotropic_only: bool) -> Read<Microfacet> {
-    let kind = match t.text("distribution")? {
-        None => MicrofacetKind::Beckmann,
-        Some(d) => MicrofacetKind::from_name(d.value).ok_or_else(|| {
-            d.at.problem(format!(
-                "unknown distribution {:?}{}; expected \"beckmann\" or \"ggx\"",
-                d.value,
-                did_you_mean(d.value, ["beckmann", "ggx"], "\"")
-            ))
-        })?,
-    };
-    let alpha = |field: &str| {
-        t.number(field, Some(0.1))?
-            .check(|a| a >= 0.0, "at least 0 (a roughness)")
-    };
-    let (au, av) = if !isotropic_only && (t.has("alpha_u") || t.has("alpha_v")) {
-        if t.has("alpha") {
-            return Err(t
-                .at("alpha")
-                .problem("give either `alpha` or `alpha_u` and `alpha_v`, not both"));
-        }
-        for (field, other) in [("alpha_u", "alpha_v"), ("alpha_v", "alpha_u")] {
-            if !t.has(field) {
-                return Err(t
-                    .at(other)
-                    .problem(format!("`{other}` needs `{field}` too")));
-            }
-        }
-        (alpha("alpha_u")?, alpha("alpha_v")?)
-    } else {
-        let a = alpha("alpha")?;
-        (a, a)
-    };
-    Ok(Microfacet {
-        sample_visible: t.boolean("sample_visible", true)?,
-        ..Microfacet::new(kind, au, av)
-    })
-}
-
-/// Mitsuba's principled parameters; a part is on when its field is given and not 0.
-fn principled(t: &Table) -> Read<Principled> {
-    let fraction = |field: &str, default: f32| -> Read<(f32, bool)> {
-        let v = t
-            .number(field, Some(default))?
-            .check(|v| (0.0..=1.0).contains(&v), "between 0 and 1")?;
-        Ok((v, t.has(field) && v != 0.0))
-    };
-    let rate = |field: &str| {
-        t.number(field, Some(1.0))?
-            .check(|v| v >= 0.0, "at least 0")
-    };
-    let (roughness, _) = fraction("roughness", 0.5)?;
-    let (anisotropic, has_anisotropic) = fraction("anisotropic", 0.0)?;
-    let (metallic, has_metallic) = fraction("metallic", 0.0)?;
-    let (spec_trans, has_spec_trans) = fraction("spec_trans", 0.0)?;
-    let (spec_tint, has_spec_tint) = fraction("spec_tint", 0.0)?;
-    let (sheen, has_sheen) = fraction("sheen", 0.0)?;
-    let (sheen_tint, has_sheen_tint) = fraction("sheen_tint", 0.0)?;
-    let (flatness, has_flatness) = fraction("flatness", 0.0)?;
-    let (clearcoat, has_clearcoat) = fraction("clearcoat", 0.0)?;
-    let (clearcoat_gloss, _) = fraction("clearcoat_gloss", 0.0)?;
-    let eta = match (t.has("eta"), t.has("specular")) {
-        (true, true) => {
-            return Err(t
-                .at("specular")
-                .problem("give either `eta` or `specular` (which sets eta), not both"));
-        }
-        (true, false) => {
-            let eta = t
-                .number("eta", None)?
-                .check(|e| e > 0.0, "greater than 0")?;
-            if has_spec_trans && eta == 1.0 {
-                1.001
-            } else {
-                eta
-            }
-        }
-        (false, _) => {
-            let (specular, _) = fraction("specular", 0.5)?;
-            eta_from_specular(if has_spec_trans && specular == 0.0 {
-                1e-3
-            } else {
-                specular
-            })
-        }
-    };
-    Ok(Principled {
-        base_color: albedo(t, "base_color", [0.5; 3])?,
-        roughness: roughness.into(),
-        anisotropic: anisotropic.into(),
-        metallic: metallic.into(),
-        spec_trans: spec_trans.into(),
-        eta,
-        spec_tint: spec_tint.into(),
-        sheen: sheen.into(),
-        sheen_tint: sheen_tint.into(),
-        flatness: flatness.into(),
-        clearcoat: clearcoat.into(),
-        clearcoat_gloss: clearcoat_gloss.into(),
-        diffuse_sampling_rate: rate("diffuse_reflectance_sampling_rate")?,
-        specular_sampling_rate: rate("main_specular_sampling_rate")?,
-        clearcoat_sampling_rate: rate("clearcoat_sampling_rate")?,
-        has: PrincipledParts {
-            anisotropic: has_anisotropic,
-            spec_trans: has_spec_trans,
-            sheen: has_sheen,
-            sheen_tint: has_sheen_tint,
-            flatness: has_flatness,
-            spec_tint: has_spec_tint,
-            metallic: has_metallic,
-            clearcoat: has_clearcoat,
-        },
-    })
-}
-
-/// Mitsuba's principledthin parameters, with its defaults and ranges (as the Mitsuba reader
-/// has them); a part is on when its field is given and not 0.
-fn principled_thin(t: &Table) -> Read<PrincipledThin> {
-    let ranged = |field: &str, default: f32, high: f32| -> Read<(f32, bool)> {
-        let v = t.number(field, Some(default))?.check(
-            |v| (0.0..=high).contains(&v),
-            &format!("between 0 and {high}"),
-        )?;
-        Ok((v, t.has(field) && v != 0.0))
-    };
-    let rate = |field: &str| {
-        t.number(field, Some(1.0))?
-            .check(|v| v >= 0.0, "at least 0")
-    };
-    let (roughness, _) = ranged("roughness", 0.5, 1.0)?;
-    let (anisotropic, has_anisotropic) = ranged("anisotropic", 0.0, 1.0)?;
-    let (spec_trans, has_spec_trans) = ranged("spec_trans", 0.0, 1.0)?;
-    let (spec_tint, has_spec_tint) = ranged("spec_tint", 0.0, 1.0)?;
-    let (sheen, has_sheen) = ranged("sheen", 0.0, 1.0)?;
-    let (sheen_tint, has_sheen_tint) = ranged("sheen_tint", 0.0, 1.0)?;
-    let (flatness, has_flatness) = ranged("flatness", 0.0, 1.0)?;
-    let (diff_trans, has_diff_trans) = ranged("diff_trans", 0.0, 2.0)?;
-    let eta = t
-        .number("eta", Some(1.5))?
-        .check(|e| e > 0.0, "greater than 0")?;
-    let rates = ThinSamplingRates {
-        spec_reflect: rate("specular_reflectance_sampling_rate")?,
-        spec_trans: rate("specular_transmittance_sampling_rate")?,
-        diff_reflect: rate("diffuse_reflectance_sampling_rate")?,
-        diff_trans: rate("diffuse_transmittance_sampling_rate")?,
-    };
-    if !rates.samples_a_lobe() {
-        return Err(t
-            .at("diffuse_reflectance_sampling_rate")
-            .problem("the four sampling rates are all 0: no lobe could be sampled"));
-    }
-    Ok(PrincipledThin {
-        base_color: albedo(t, "base_color", [0.5; 3])?,
-        roughness: roughness.into(),
-        anisotropic: anisotropic.into(),
-        spec_trans: spec_trans.into(),
-        eta: eta.into(),
-        spec_tint: spec_tint.into(),
-        sheen: sheen.into(),
-        sheen_tint: sheen_tint.into(),
-        flatness: flatness.into(),
-        diff_trans: diff_trans.into(),
-        rates,
-        has: ThinParts {
-            anisotropic: has_anisotropic,
-            spec_trans: has_spec_trans,
-            sheen: has_sheen,
-            sheen_tint: has_sheen_tint,
-            flatness: has_flatness,
-            spec_tint: has_spec_tint,
-            diff_trans: has_diff_trans,
-        },
+        _ => plugin::Value::Other,
     })
 }
 
@@ -807,12 +380,81 @@ fn read_classic_material(t: &Table) -> Read<Material> {
     }))
 }
 
-/// A reflectance: a colour with every channel in [0, 1] (more would create energy).
-fn albedo(t: &Table, name: &str, default: [f32; 3]) -> Read<ColorValue> {
-    Ok(t.vector(name, Some(default))?
-        .check_each(
-            |c| (0.0..=1.0).contains(&c),
-            "between 0 and 1 (a surface cannot reflect more light than it receives)",
-        )?
-        .into())
+#[cfg(test)]
+mod tests {
+    use super::ALIASES;
+    use crate::plugin::bsdf::{COMPOSITES, TYPES};
+    use crate::plugin::{Format, Formats};
+    use std::collections::BTreeSet;
+
+    /// The names between backquotes in `text`, each cut to its leading identifier
+    /// (`` `bsdfs = ["a", "b"]` `` is `bsdfs`); numbers and quoted values left out.
+    fn names(text: &str) -> BTreeSet<&str> {
+        text.split('`')
+            .skip(1)
+            .step_by(2)
+            .filter_map(|t| {
+                let end = t
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                    .unwrap_or(t.len());
+                let name = &t[..end];
+                name.starts_with(|c: char| c.is_ascii_lowercase())
+                    .then_some(name)
+            })
+            .collect()
+    }
+
+    /// The parameters TOML reads for a material `kind`, under TOML's names.
+    fn toml_parameters(kind: &str) -> BTreeSet<&'static str> {
+        let (_, table) = TYPES.iter().find(|(n, _)| *n == kind).unwrap();
+        table
+            .iter()
+            .filter(|p| p.formats != Formats::Only(Format::Mitsuba))
+            .map(|p| {
+                ALIASES
+                    .iter()
+                    .find(|&&(t, _, mitsuba)| t == kind && mitsuba == p.name)
+                    .map_or(p.name, |&(_, toml, _)| toml)
+            })
+            .collect()
+    }
+
+    /// `docs/scene-format.md` documents each material's parameters, exactly those its
+    /// constructor's table has for TOML: the table of its section (rows marked for another
+    /// type only left out), or its row of the table of materials made of others.
+    #[test]
+    fn the_format_docs_list_every_parameter_of_every_material() {
+        let doc = include_str!("../../../../docs/scene-format.md");
+        let sections: Vec<&str> = doc.split("\n### ").collect();
+        for &(kind, _) in TYPES {
+            let documented: BTreeSet<&str> = if COMPOSITES.contains(&kind) {
+                let row = doc
+                    .lines()
+                    .find(|l| l.starts_with(&format!("| `{kind}` |")))
+                    .unwrap_or_else(|| panic!("no row for {kind}"));
+                names(row.split('|').nth(2).unwrap()).into_iter().collect()
+            } else {
+                let section = sections
+                    .iter()
+                    .find(|s| s.lines().next().unwrap().contains(&format!("\"{kind}\"")))
+                    .unwrap_or_else(|| panic!("no section for {kind}"));
+                let others: Vec<String> = TYPES
+                    .iter()
+                    .filter(|(n, _)| *n != kind)
+                    .map(|(n, _)| format!("`{n}` only"))
+                    .collect();
+                section
+                    .lines()
+                    .filter(|l| l.starts_with("| `"))
+                    .filter(|l| !others.iter().any(|o| l.contains(o.as_str())))
+                    .flat_map(|l| names(l.split('|').nth(1).unwrap()))
+                    .collect()
+            };
+            assert_eq!(
+                documented,
+                toml_parameters(kind),
+                "docs/scene-format.md, {kind}"
+            );
+        }
+    }
 }
