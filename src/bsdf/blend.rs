@@ -12,23 +12,17 @@ use super::{BsdfContext, BsdfSample, DeltaBranches};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
-use crate::plugin::{ByFormat, Nested, Properties, Read, parameters};
+use crate::plugin::{ByFormat, Nested, Properties, Read};
 use crate::texture::{ScalarValue, Textured};
 
-parameters! {
-    /// The parameters of Mitsuba's `blendbsdf`, read by [`Blend::from_properties`], beside
-    /// its two nested materials (TOML names them in `bsdfs`).
-    pub const PARAMETERS = [
-        "weight": "number or texture" = "required" => "The share of the second material, in [0, 1]";
-        "bsdfs": "two names" = "required", Toml => "The two materials blended, by their `[materials]` names";
-    ];
-}
+/// The parameters of Mitsuba's `blendbsdf`, read by [`Blend::from_properties`], beside
+/// its two nested materials (TOML names them in `bsdfs`).
+///
+#[doc = include_str!("blend.md")]
+pub const PARAMETERS: &str = include_str!("blend.md");
 
 /// How each format names a nested material.
-pub(crate) const NESTED: ByFormat<&str> = ByFormat {
-    mitsuba: "<bsdf>",
-    toml: "material",
-};
+pub(crate) const NESTED: ByFormat<&str> = ByFormat::new("<bsdf>", "material");
 
 /// A blend of two materials.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,23 +53,15 @@ impl Blend {
             }
         };
         let noun = p.by_format(NESTED);
-        let [first, second]: [Nested<Material>; 2] = match nested.try_into() {
-            Ok(two) => two,
-            Err(nested) if nested.len() > 2 => {
-                return Err(nested[2].site.problem(format!(
-                    "a \"blendbsdf\" blends two {noun}s; this is a third"
-                )));
-            }
-            Err(_) => {
-                return Err(p
-                    .site
-                    .problem(format!("a \"blendbsdf\" needs the two {noun}s it blends")));
-            }
-        };
+        let [first, second] = p.exactly(
+            nested,
+            &format!("a \"blendbsdf\" blends two {noun}s; this is a third"),
+            &format!("a \"blendbsdf\" needs the two {noun}s it blends"),
+        )?;
         Ok(Self {
             weight,
-            first: first.value,
-            second: second.value,
+            first,
+            second,
         })
     }
 

@@ -8,21 +8,15 @@ use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::io::scene::suggest::did_you_mean;
 use crate::optics::fresnel_conductor;
-use crate::plugin::{Format, Properties, Read, parameters, quoted};
+use crate::plugin::{Format, Properties, Read, quoted};
 use crate::spectrum::{NamedConductor, SpectrumUse};
 use crate::texture::{ColorValue, TexPoint};
 
-parameters! {
-    /// The parameters of Mitsuba's `conductor`, read by [`Conductor::from_properties`] (TOML
-    /// spells `specular_reflectance` `reflectance`).
-    pub const PARAMETERS = [
-        "material": "string" = "`\"none\"`" => "`\"none\"` (a perfect mirror) or one of Mitsuba's 71 named conductors (`\"Au\"`, `\"Cu_palik\"`…), not with `eta` and `k`";
-        "eta": "colour or texture" = "0" => "The real part of the complex index of refraction, at least 0";
-        "k": "colour or texture" = "1" => "Its imaginary part, at least 0";
-        "specular_reflectance": "colour or texture" = "1" => "Tint on the reflection, each channel in [0, 1]";
-        "two_sided": "boolean" = "false", Toml => "Mirror on both sides (Mitsuba's `twosided` wrapper)";
-    ];
-}
+/// The parameters of Mitsuba's `conductor`, read by [`Conductor::from_properties`] (TOML
+/// spells `specular_reflectance` `reflectance`).
+///
+#[doc = include_str!("conductor.md")]
+pub const PARAMETERS: &str = include_str!("conductor.md");
 
 /// A conductor's complex index of refraction from its description: `material` (a named
 /// conductor, or `"none"`, the default, a perfect mirror: `None`) or `eta` and `k` (each a

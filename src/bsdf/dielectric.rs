@@ -6,31 +6,28 @@ use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::optics::fresnel_dielectric;
-use crate::plugin::{ByFormat, Format, Properties, Read, parameters};
+use crate::plugin::{ByFormat, Format, Properties, Read};
 use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
 
 /// The default index inside a dielectric: Mitsuba's `"bk7"`; TOML's 1.5.
-pub const INT_IOR: ByFormat<f32> = ByFormat {
-    mitsuba: 1.5046,
-    toml: 1.5,
-};
+pub const INT_IOR: ByFormat<f32> = ByFormat::new(1.5046, 1.5);
 /// The default index outside a dielectric or a plastic's coating: Mitsuba's `"air"`; TOML's 1.
-pub const EXT_IOR: ByFormat<f32> = ByFormat {
-    mitsuba: 1.000277,
-    toml: 1.0,
-};
+pub const EXT_IOR: ByFormat<f32> = ByFormat::new(1.000277, 1.0);
 
-parameters! {
-    /// The parameters of Mitsuba's `dielectric`, read by [`Dielectric::from_properties`]; the
-    /// `thindielectric` and `roughdielectric` share them.
-    pub const PARAMETERS = [
-        "int_ior": "number or name" = "`\"bk7\"` (1.5046); TOML: 1.5" => "Index of refraction inside, greater than 0, or one of Mitsuba's named ones (`\"water\"`, `\"diamond\"`…)";
-        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of refraction outside, as `int_ior`";
-        "specular_reflectance": "colour or texture" = "1" => "Factor on the reflected part, each channel in [0, 1]";
-        "specular_transmittance": "colour or texture" = "1" => "Factor on the transmitted part, each channel in [0, 1]";
-        "absorption": "colour" = "0", Toml => "Beer–Lambert absorption inside, per world unit";
-    ];
+/// The parameters of Mitsuba's `dielectric`, read by [`Dielectric::from_properties`]; the
+/// `thindielectric` and `roughdielectric` share them.
+///
+#[doc = include_str!("dielectric.md")]
+pub const PARAMETERS: &str = include_str!("dielectric.md");
+
+/// The tints of a dielectric's reflected and transmitted parts, `specular_reflectance` and
+/// `specular_transmittance` (default 1), which every dielectric has.
+pub fn tints(p: &Properties) -> Read<(ColorValue, ColorValue)> {
+    Ok((
+        p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+        p.color("specular_transmittance", 1.0, SpectrumUse::Reflectance)?,
+    ))
 }
 
 /// The absorption inside a dielectric: TOML's `absorption`; Mitsuba has none.
@@ -61,16 +58,13 @@ pub struct Dielectric {
 impl Dielectric {
     /// Mitsuba's `dielectric` from its description ([`PARAMETERS`]).
     pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (specular_reflectance, specular_transmittance) = tints(p)?;
         Ok(Self {
             int_ior: p.ior("int_ior", INT_IOR)?,
             ext_ior: p.ior("ext_ior", EXT_IOR)?,
             absorption: absorption(p)?,
-            specular_reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
-            specular_transmittance: p.color(
-                "specular_transmittance",
-                1.0,
-                SpectrumUse::Reflectance,
-            )?,
+            specular_reflectance,
+            specular_transmittance,
         })
     }
 

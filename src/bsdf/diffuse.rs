@@ -4,18 +4,15 @@
 use super::{BsdfSample, Lobes, cos_theta};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::plugin::{Format, Properties, Read, parameters};
+use crate::plugin::{Format, Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
 
-parameters! {
-    /// The parameters of Mitsuba's `diffuse`, read by [`Diffuse::from_properties`].
-    pub const PARAMETERS = [
-        "reflectance": "colour or texture" = "0.5" => "Albedo, each channel in [0, 1]";
-        "two_sided": "boolean" = "false", Toml => "Reflect on both sides (Mitsuba's `twosided` wrapper)";
-    ];
-}
+/// The parameters of Mitsuba's `diffuse`, read by [`Diffuse::from_properties`].
+///
+#[doc = include_str!("diffuse.md")]
+pub const PARAMETERS: &str = include_str!("diffuse.md");
 use std::f32::consts::FRAC_1_PI;
 
 /// Lambertian reflector.

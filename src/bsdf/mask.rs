@@ -14,17 +14,14 @@ use super::{BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
-use crate::plugin::{Nested, Properties, Read, parameters};
+use crate::plugin::{Nested, Properties, Read};
 use crate::texture::ScalarValue;
 
-parameters! {
-    /// The parameters of Mitsuba's `mask`, read by [`Mask::from_properties`], beside the
-    /// material nested in it (TOML names it in `bsdf`).
-    pub const PARAMETERS = [
-        "opacity": "number or texture" = "0.5" => "How opaque the surface is, in [0, 1]";
-        "bsdf": "a name" = "required", Toml => "The material masked, by its `[materials]` name";
-    ];
-}
+/// The parameters of Mitsuba's `mask`, read by [`Mask::from_properties`], beside the
+/// material nested in it (TOML names it in `bsdf`).
+///
+#[doc = include_str!("mask.md")]
+pub const PARAMETERS: &str = include_str!("mask.md");
 
 /// An opacity mask over a material.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,23 +42,12 @@ impl Mask {
         let unit = |o: f32| (0.0..=1.0).contains(&o);
         let (opacity, _) = p.scalar_in("opacity", 0.5, unit, "in [0, 1]")?;
         let noun = p.by_format(NESTED);
-        let [inner]: [Nested<Material>; 1] = match nested.try_into() {
-            Ok(one) => one,
-            Err(nested) if nested.len() > 1 => {
-                return Err(nested[1]
-                    .site
-                    .problem(format!("a \"mask\" holds one {noun}; this is a second")));
-            }
-            Err(_) => {
-                return Err(p
-                    .site
-                    .problem(format!("a \"mask\" needs the {noun} it masks")));
-            }
-        };
-        Ok(Self {
-            opacity,
-            material: inner.value,
-        })
+        let [material] = p.exactly(
+            nested,
+            &format!("a \"mask\" holds one {noun}; this is a second"),
+            &format!("a \"mask\" needs the {noun} it masks"),
+        )?;
+        Ok(Self { opacity, material })
     }
 
     /// The opacity at the hit, clamped to [0, 1] as Mitsuba does.

@@ -23,28 +23,19 @@ use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::plugin::{ByFormat, Properties, Read, parameters};
+use crate::plugin::{ByFormat, Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint, Textured, luminance};
 use std::f32::consts::FRAC_1_PI;
 
 /// The default index of a plastic's coating: Mitsuba's `"polypropylene"`, 1.49 in both.
-pub const INT_IOR: ByFormat<f32> = ByFormat {
-    mitsuba: 1.49,
-    toml: 1.49,
-};
+pub const INT_IOR: ByFormat<f32> = ByFormat::new(1.49, 1.49);
 
-parameters! {
-    /// The parameters of Mitsuba's `plastic`, read by [`Plastic::from_properties`].
-    pub const PARAMETERS = [
-        "diffuse_reflectance": "colour or texture" = "0.5" => "Albedo of the base, each channel in [0, 1]";
-        "specular_reflectance": "colour or texture" = "1" => "Tint of the coating's reflection, each channel in [0, 1]";
-        "int_ior": "number or name" = "`\"polypropylene\"` (1.49)" => "Index of the coating, as a `dielectric`'s";
-        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of its surroundings";
-        "nonlinear": "boolean" = "false" => "Let the internal bounces darken and saturate the colour";
-    ];
-}
+/// The parameters of Mitsuba's `plastic`, read by [`Plastic::from_properties`].
+///
+#[doc = include_str!("plastic.md")]
+pub const PARAMETERS: &str = include_str!("plastic.md");
 
 /// A plastic's base, tint, indices of refraction and `nonlinear`, which the smooth and the
 /// rough one share.

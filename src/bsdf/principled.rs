@@ -32,35 +32,18 @@ use super::microfacet::{Microfacet, MicrofacetKind};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::plugin::{Properties, Read, parameters};
+use crate::plugin::{Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, ScalarValue, TexPoint, luminance};
 
-parameters! {
-    /// The parameters of Mitsuba's `principled`, read by [`Principled::from_properties`]: every
-    /// one a number in [0, 1] or a texture but `eta` (or `specular`, never both) and the
-    /// sampling rates; a part is switched on when its parameter is given and not the number 0
-    /// (a texture always switches it on).
-    pub const PARAMETERS = [
-        "base_color": "colour or texture" = "0.5" => "Colour of the diffuse, metallic and transmitted parts, each channel in [0, 1]";
-        "roughness": "number or texture" = "0.5" => "Roughness of the main specular lobes";
-        "anisotropic": "number or texture" = "0" => "Anisotropy of the specular lobes";
-        "metallic": "number or texture" = "0" => "Metallic share";
-        "spec_trans": "number or texture" = "0" => "Share of the non-metallic part that is transmission";
-        "eta": "number" = "from `specular`" => "Index of refraction, greater than 0; not with `specular`";
-        "specular": "number" = "0.5 (η ≈ 1.5)" => "Mitsuba's specular amount, in [0, 1], from which `eta` follows";
-        "spec_tint": "number or texture" = "0" => "Tint of the specular reflection towards the base colour";
-        "sheen": "number or texture" = "0" => "Sheen at grazing angles";
-        "sheen_tint": "number or texture" = "0" => "Tint of the sheen";
-        "flatness": "number or texture" = "0" => "Blend of the diffuse lobe towards a subsurface approximation";
-        "clearcoat": "number or texture" = "0" => "Weight of the clear coat";
-        "clearcoat_gloss": "number or texture" = "0" => "Glossiness of the clear coat";
-        "diffuse_reflectance_sampling_rate": "number" = "1" => "How often the diffuse lobe is sampled, at least 0";
-        "main_specular_sampling_rate": "number" = "1" => "How often the main specular lobe is sampled, at least 0";
-        "clearcoat_sampling_rate": "number" = "1" => "How often the clear coat is sampled, at least 0";
-    ];
-}
+/// The parameters of Mitsuba's `principled`, read by [`Principled::from_properties`]: every
+/// one a number in [0, 1] or a texture but `eta` (or `specular`, never both) and the
+/// sampling rates; a part is switched on when its parameter is given and not the number 0
+/// (a texture always switches it on).
+///
+#[doc = include_str!("principled.md")]
+pub const PARAMETERS: &str = include_str!("principled.md");
 use std::f32::consts::{FRAC_1_PI, PI};
 
 /// The principled BSDF's parameters: every one Mitsuba takes a texture for is a

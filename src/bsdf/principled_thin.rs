@@ -40,34 +40,19 @@ use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
-use crate::plugin::{Properties, Read, parameters};
+use crate::plugin::{Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, ScalarValue, TexPoint};
 
-parameters! {
-    /// The parameters of Mitsuba's `principledthin`, read by
-    /// [`PrincipledThin::from_properties`]: every one a number or a texture, in [0, 1] but
-    /// `diff_trans` (in [0, 2]), `eta` (greater than 0) and the four sampling rates (at least
-    /// 0, not all 0); a part is switched on when its parameter is given and not the number 0
-    /// (a texture always switches it on).
-    pub const PARAMETERS = [
-        "base_color": "colour or texture" = "0.5" => "Colour of the diffuse and transmitted parts, each channel in [0, 1]";
-        "roughness": "number or texture" = "0.5" => "Roughness of the specular reflection and transmission";
-        "anisotropic": "number or texture" = "0" => "Anisotropy of the specular lobes";
-        "spec_trans": "number or texture" = "0" => "Share that is specular transmission through the sheet";
-        "eta": "number or texture" = "1.5" => "The sheet's index of refraction, greater than 0";
-        "spec_tint": "number or texture" = "0" => "Tint of the specular reflection towards the base colour";
-        "sheen": "number or texture" = "0" => "Sheen at grazing angles";
-        "sheen_tint": "number or texture" = "0" => "Tint of the sheen";
-        "flatness": "number or texture" = "0" => "Blend of the diffuse lobe towards a subsurface approximation";
-        "diff_trans": "number or texture" = "0" => "Diffuse transmission, in [0, 2]";
-        "specular_reflectance_sampling_rate": "number" = "1" => "How often the specular reflection is sampled, at least 0";
-        "specular_transmittance_sampling_rate": "number" = "1" => "How often the specular transmission is sampled";
-        "diffuse_reflectance_sampling_rate": "number" = "1" => "How often the diffuse reflection is sampled";
-        "diffuse_transmittance_sampling_rate": "number" = "1" => "How often the diffuse transmission is sampled (the four not all 0)";
-    ];
-}
+/// The parameters of Mitsuba's `principledthin`, read by
+/// [`PrincipledThin::from_properties`]: every one a number or a texture, in [0, 1] but
+/// `diff_trans` (in [0, 2]), `eta` (greater than 0) and the four sampling rates (at least
+/// 0, not all 0); a part is switched on when its parameter is given and not the number 0
+/// (a texture always switches it on).
+///
+#[doc = include_str!("principled_thin.md")]
+pub const PARAMETERS: &str = include_str!("principled_thin.md");
 use std::f32::consts::FRAC_1_PI;
 
 /// The thin principled BSDF's parameters: every one Mitsuba takes a texture for is a

@@ -19,25 +19,15 @@ use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
-use crate::plugin::{Properties, Read, parameters};
+use crate::plugin::{Properties, Read};
 use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
 
-parameters! {
-    /// The parameters of Mitsuba's `roughconductor`, read by
-    /// [`RoughConductor::from_properties`].
-    pub const PARAMETERS = [
-        "material": "string" = "`\"none\"`" => "The metal, as a `conductor`'s";
-        "eta": "colour or texture" = "0" => "The real part of the complex index, at least 0";
-        "k": "colour or texture" = "1" => "Its imaginary part, at least 0";
-        "distribution": "string" = "`\"beckmann\"`" => "`\"beckmann\"` or `\"ggx\"`";
-        "alpha": "number or texture" = "0.1" => "Roughness, at least 0";
-        "alpha_u": "number or texture" = "0.1" => "Roughness along the first tangent (with `alpha_v`, not with `alpha`)";
-        "alpha_v": "number or texture" = "0.1" => "Roughness along the second tangent";
-        "sample_visible": "boolean" = "true" => "Sample only the facets the viewer sees";
-        "specular_reflectance": "colour or texture" = "1" => "Tint, each channel in [0, 1]";
-    ];
-}
+/// The parameters of Mitsuba's `roughconductor`, read by
+/// [`RoughConductor::from_properties`].
+///
+#[doc = include_str!("rough_conductor.md")]
+pub const PARAMETERS: &str = include_str!("rough_conductor.md");
 
 /// Rough conductor.
 #[derive(Clone, Debug, PartialEq)]

@@ -17,33 +17,21 @@
 //! | `distribution`, `alpha`, `alpha_u`, `alpha_v`, `sample_visible` | [`RoughDielectric::distribution`] | beckmann, 0.1, true |
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
-use super::dielectric::{EXT_IOR, INT_IOR, absorption};
+use super::dielectric::{EXT_IOR, INT_IOR, absorption, tints};
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
-use crate::plugin::{Properties, Read, parameters};
-use crate::spectrum::SpectrumUse;
+use crate::plugin::{Properties, Read};
 use crate::texture::{ColorValue, TexPoint};
 
-parameters! {
-    /// The parameters of Mitsuba's `roughdielectric`, read by
-    /// [`RoughDielectric::from_properties`].
-    pub const PARAMETERS = [
-        "int_ior": "number or name" = "`\"bk7\"` (1.5046); TOML: 1.5" => "Index of refraction inside, as a `dielectric`'s; must differ from `ext_ior`";
-        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of refraction outside";
-        "distribution": "string" = "`\"beckmann\"`" => "`\"beckmann\"` or `\"ggx\"`";
-        "alpha": "number or texture" = "0.1" => "Roughness, at least 0";
-        "alpha_u": "number or texture" = "0.1" => "Roughness along the first tangent (with `alpha_v`, not with `alpha`)";
-        "alpha_v": "number or texture" = "0.1" => "Roughness along the second tangent";
-        "sample_visible": "boolean" = "true" => "Sample only the facets the viewer sees";
-        "specular_reflectance": "colour or texture" = "1" => "Tint of the reflected part, each channel in [0, 1]";
-        "specular_transmittance": "colour or texture" = "1" => "Tint of the transmitted part, each channel in [0, 1]";
-        "absorption": "colour" = "0", Toml => "Beer–Lambert absorption inside, per world unit";
-    ];
-}
+/// The parameters of Mitsuba's `roughdielectric`, read by
+/// [`RoughDielectric::from_properties`].
+///
+#[doc = include_str!("rough_dielectric.md")]
+pub const PARAMETERS: &str = include_str!("rough_dielectric.md");
 
 /// Rough dielectric interface.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,18 +68,15 @@ impl RoughDielectric {
     /// Mitsuba's `roughdielectric` from its description ([`PARAMETERS`]); its two indices of
     /// refraction must differ.
     pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (specular_reflectance, specular_transmittance) = tints(p)?;
         let int_ior = p.ior("int_ior", INT_IOR)?;
         let ext_ior = p.ior("ext_ior", EXT_IOR)?;
         p.check_iors_differ(int_ior, ext_ior, &["int_ior", "ext_ior"])?;
         Ok(Self {
             distribution: Roughness::from_properties(p, false)?,
             eta: int_ior / ext_ior,
-            specular_reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
-            specular_transmittance: p.color(
-                "specular_transmittance",
-                1.0,
-                SpectrumUse::Reflectance,
-            )?,
+            specular_reflectance,
+            specular_transmittance,
             absorption: absorption(p)?,
         })
     }

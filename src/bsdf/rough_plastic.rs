@@ -25,7 +25,7 @@ use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
-use crate::plugin::{Properties, Read, parameters};
+use crate::plugin::{Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::texture::{ColorValue, TexPoint};
 use std::f32::consts::FRAC_1_PI;
@@ -55,21 +55,10 @@ pub struct RoughPlastic {
     pub internal_reflectance: f32,
 }
 
-parameters! {
-    /// The parameters of Mitsuba's `roughplastic`, read by [`RoughPlastic::from_properties`].
-    pub const PARAMETERS = [
-        "diffuse_reflectance": "colour or texture" = "0.5" => "Albedo of the base, each channel in [0, 1]";
-        "specular_reflectance": "colour or texture" = "1" => "Tint of the coating's reflection, each channel in [0, 1]";
-        "int_ior": "number or name" = "`\"polypropylene\"` (1.49)" => "Index of the coating, as a `dielectric`'s; must differ from `ext_ior`";
-        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of its surroundings";
-        "nonlinear": "boolean" = "false" => "Let the internal bounces darken and saturate the colour";
-        "distribution": "string" = "`\"beckmann\"`" => "`\"beckmann\"` or `\"ggx\"`";
-        "alpha": "number" = "0.1" => "Roughness of the coating, at least 0 (a number, not a texture, as in Mitsuba)";
-        "alpha_u": "number" = "0.1" => "With `alpha_v`, equal to it: the distribution is isotropic, as in Mitsuba";
-        "alpha_v": "number" = "0.1" => "As `alpha_u`";
-        "sample_visible": "boolean" = "true" => "Sample only the facets the viewer sees";
-    ];
-}
+/// The parameters of Mitsuba's `roughplastic`, read by [`RoughPlastic::from_properties`].
+///
+#[doc = include_str!("rough_plastic.md")]
+pub const PARAMETERS: &str = include_str!("rough_plastic.md");
 
 impl RoughPlastic {
     /// Mitsuba's `roughplastic` from its description ([`PARAMETERS`]): an isotropic

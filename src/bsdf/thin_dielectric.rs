@@ -11,24 +11,18 @@
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
 use super::dielectric::DeltaBranch;
-use super::dielectric::{EXT_IOR, INT_IOR};
+use super::dielectric::{EXT_IOR, INT_IOR, tints};
 use super::fresnel::fresnel;
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::geometry::Vec3;
-use crate::plugin::{Properties, Read, parameters};
-use crate::spectrum::SpectrumUse;
+use crate::plugin::{Properties, Read};
 use crate::texture::{ColorValue, TexPoint};
 
-parameters! {
-    /// The parameters of Mitsuba's `thindielectric`, read by
-    /// [`ThinDielectric::from_properties`].
-    pub const PARAMETERS = [
-        "int_ior": "number or name" = "`\"bk7\"` (1.5046); TOML: 1.5" => "Index of refraction of the pane, as a `dielectric`'s";
-        "ext_ior": "number or name" = "`\"air\"` (1.000277); TOML: 1" => "Index of refraction of its surroundings";
-        "specular_reflectance": "colour or texture" = "1" => "Tint of the reflected part, each channel in [0, 1]";
-        "specular_transmittance": "colour or texture" = "1" => "Tint of the transmitted part, each channel in [0, 1]";
-    ];
-}
+/// The parameters of Mitsuba's `thindielectric`, read by
+/// [`ThinDielectric::from_properties`].
+///
+#[doc = include_str!("thin_dielectric.md")]
+pub const PARAMETERS: &str = include_str!("thin_dielectric.md");
 
 /// Thin dielectric sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,14 +38,11 @@ pub struct ThinDielectric {
 impl ThinDielectric {
     /// Mitsuba's `thindielectric` from its description ([`PARAMETERS`]).
     pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (specular_reflectance, specular_transmittance) = tints(p)?;
         Ok(Self {
             eta: p.ior("int_ior", INT_IOR)? / p.ior("ext_ior", EXT_IOR)?,
-            specular_reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
-            specular_transmittance: p.color(
-                "specular_transmittance",
-                1.0,
-                SpectrumUse::Reflectance,
-            )?,
+            specular_reflectance,
+            specular_transmittance,
         })
     }
 

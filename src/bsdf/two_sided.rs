@@ -13,16 +13,13 @@
 use super::BsdfContext;
 use super::blend::NESTED;
 use crate::material::{Conductor, Diffuse, Material};
-use crate::plugin::{Format, Nested, Properties, Read, parameters};
+use crate::plugin::{Format, Nested, Properties, Read};
 
-parameters! {
-    /// The parameters of Mitsuba's `twosided`: none but the one or two materials nested in it
-    /// (front, back), read by [`TwoSided::material_from_properties`]; TOML names them.
-    pub const PARAMETERS = [
-        "bsdf": "a name" = "required unless `bsdfs`", Toml => "The material on both sides, by its `[materials]` name";
-        "bsdfs": "one or two names" = "required unless `bsdf`", Toml => "The front and back materials";
-    ];
-}
+/// The parameters of Mitsuba's `twosided`: none but the one or two materials nested in it
+/// (front, back), read by [`TwoSided::material_from_properties`]; TOML names them.
+///
+#[doc = include_str!("two_sided.md")]
+pub const PARAMETERS: &str = include_str!("two_sided.md");
 
 /// Different (or the same) materials on the two sides.
 #[derive(Clone, Debug, PartialEq)]

@@ -2,7 +2,7 @@
 //! `src/bsdf/`), and the one dispatch from a description to a [`Material`] that both scene
 //! formats call.
 
-use super::{Nested, Parameter, Properties, Read};
+use super::{Nested, Properties, Read};
 use crate::bsdf;
 use crate::material::{
     Blend, Conductor, Dielectric, Diffuse, Mask, Material, Plastic, Principled, PrincipledThin,
@@ -10,9 +10,9 @@ use crate::material::{
 };
 
 /// The BSDF types both formats read, in the order messages list them, each with its
-/// parameter table. (Mitsuba's `normalmap` and `bumpmap`, which take textures of any name,
+/// parameter table ([`super::parameters`]). (Mitsuba's `normalmap` and `bumpmap`, which take textures of any name,
 /// are the Mitsuba reader's own.)
-pub const TYPES: &[(&str, &[Parameter])] = &[
+pub const TYPES: &[(&str, &str)] = &[
     ("diffuse", bsdf::diffuse::PARAMETERS),
     ("dielectric", bsdf::dielectric::PARAMETERS),
     ("thindielectric", bsdf::thin_dielectric::PARAMETERS),
@@ -32,7 +32,7 @@ pub const TYPES: &[(&str, &[Parameter])] = &[
 pub const COMPOSITES: &[&str] = &["blendbsdf", "mask", "twosided"];
 
 /// The parameter table of BSDF type `name`, if it is one of [`TYPES`].
-pub fn parameters(name: &str) -> Option<&'static [Parameter]> {
+pub fn parameters(name: &str) -> Option<&'static str> {
     TYPES.iter().find(|(n, _)| *n == name).map(|&(_, t)| t)
 }
 

@@ -130,9 +130,8 @@ pub enum Formats {
     Only(Format),
 }
 
-/// One row of a plugin's parameter table: the documentation and the list unknown parameters
-/// are checked against.
-#[derive(Clone, Copy, Debug)]
+/// One row of a plugin's parameter table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Parameter {
     /// The name, as both formats spell it.
     pub name: &'static str,
@@ -140,47 +139,51 @@ pub struct Parameter {
     pub kind: &'static str,
     /// Its default (`required` where there is none).
     pub default: &'static str,
-    /// Which formats read it.
+    /// Which formats read it: a meaning that starts `TOML only:` or `Mitsuba only:` says.
     pub formats: Formats,
     /// What it means, and what values are valid.
     pub meaning: &'static str,
 }
 
-/// A plugin's parameter table, with the same table in the constant's doc comment.
+/// The rows of a plugin's parameter table: a Markdown table (`| parameter | takes | default |
+/// meaning |`, each name in backquotes) that is also the doc comment of its constructor's
+/// table, so the documentation and the list unknown parameters are checked against are one.
 ///
-/// ```text
-/// parameters! {
-///     /// What the table is of.
-///     pub const NAME = [
-///         "name": "kind" = "default" => "meaning";
-///         "name": "kind" = "default", Toml => "meaning (read in TOML only)";
-///     ];
-/// }
-/// ```
-macro_rules! parameters {
-    ($(#[$meta:meta])* $vis:vis const $table:ident = [$(
-        $name:literal : $kind:literal = $default:literal $(, $only:ident)? => $meaning:literal;
-    )*];) => {
-        $(#[$meta])*
-        ///
-        /// | parameter | takes | default | meaning |
-        /// |---|---|---|---|
-        $(#[doc = concat!(
-            "| `", $name, "` | ", $kind, " | ", $default, " | ", $meaning,
-            $(" (", stringify!($only), " only)",)? " |"
-        )])*
-        $vis const $table: &[$crate::plugin::Parameter] = &[$($crate::plugin::Parameter {
-            name: $name,
-            kind: $kind,
-            default: $default,
-            formats: $crate::plugin::parameters!(@formats $($only)?),
-            meaning: $meaning,
-        }),*];
-    };
-    (@formats) => { $crate::plugin::Formats::Both };
-    (@formats $only:ident) => { $crate::plugin::Formats::Only($crate::plugin::Format::$only) };
+/// # Panics
+/// On a row that is not four cells with a name in backquotes (a test reads every table).
+pub fn parameters(table: &'static str) -> impl Iterator<Item = Parameter> {
+    table.lines().skip(2).filter(|l| !l.is_empty()).map(|row| {
+        let cells: Vec<&'static str> = row.trim_matches('|').split(" | ").map(str::trim).collect();
+        let [name, kind, default, meaning] = cells[..] else {
+            panic!("a parameter row has four cells: {row}");
+        };
+        let name = name
+            .strip_prefix('`')
+            .and_then(|n| n.strip_suffix('`'))
+            .unwrap_or_else(|| panic!("a parameter's name is in backquotes: {row}"));
+        let formats = if meaning.starts_with("TOML only:") {
+            Formats::Only(Format::Toml)
+        } else if meaning.starts_with("Mitsuba only:") {
+            Formats::Only(Format::Mitsuba)
+        } else {
+            Formats::Both
+        };
+        Parameter {
+            name,
+            kind,
+            default,
+            formats,
+            meaning,
+        }
+    })
 }
-pub(crate) use parameters;
+
+impl<T> ByFormat<T> {
+    /// Mitsuba's value and TOML's.
+    pub const fn new(mitsuba: T, toml: T) -> Self {
+        Self { mitsuba, toml }
+    }
+}
 
 /// A default that TOML scenes have had since before they followed Mitsuba's (an index of
 /// refraction of 1.5 rather than Mitsuba's `"bk7"`): the value for each format.
@@ -256,11 +259,11 @@ impl Properties {
             .push((site.clone(), message.into()));
     }
 
-    /// Fails at the first property (in the file's order) that `table` does not have for this
+    /// Fails at the first property (in the file's order) that `table` ([`parameters`]) does not
+    /// have for this
     /// format: an unknown parameter, with the nearest known name.
-    pub fn check_known(&self, table: &[Parameter]) -> Read<()> {
-        let known: Vec<&str> = table
-            .iter()
+    pub fn check_known(&self, table: &'static str) -> Read<()> {
+        let known: Vec<&str> = parameters(table)
             .filter(|p| p.formats == Formats::Both || p.formats == Formats::Only(self.format))
             .map(|p| p.name)
             .collect();
@@ -343,6 +346,21 @@ impl Properties {
         }
     }
 
+    /// The values of exactly `N` nested objects: the first one too many is the error `extra`
+    /// at it, too few the error `missing` at the plugin.
+    pub fn exactly<T, const N: usize>(
+        &self,
+        nested: Vec<Nested<T>>,
+        extra: &str,
+        missing: &str,
+    ) -> Read<[T; N]> {
+        if let Some(n) = nested.get(N) {
+            return Err(n.site.problem(extra));
+        }
+        let values: Vec<T> = nested.into_iter().map(|n| n.value).collect();
+        values.try_into().map_err(|_| self.site.problem(missing))
+    }
+
     /// A number, if given.
     pub fn number(&self, name: &str) -> Read<Option<(f32, Site)>> {
         let Some(p) = self.get(name) else {
@@ -375,13 +393,7 @@ impl Properties {
         };
         match p.value {
             Value::Bool(b) => Ok(b),
-            _ => Err(self.wrong(
-                p,
-                ByFormat {
-                    mitsuba: "a <boolean>",
-                    toml: "true or false",
-                },
-            )),
+            _ => Err(self.wrong(p, ByFormat::new("a <boolean>", "true or false"))),
         }
     }
 
@@ -392,13 +404,7 @@ impl Properties {
         };
         match &p.value {
             Value::Str(s) => Ok(Some((s.as_str(), p.at.clone()))),
-            _ => Err(self.wrong(
-                p,
-                ByFormat {
-                    mitsuba: "a <string>",
-                    toml: "a string",
-                },
-            )),
+            _ => Err(self.wrong(p, ByFormat::new("a <string>", "a string"))),
         }
     }
 
@@ -432,10 +438,10 @@ impl Properties {
             _ => {
                 return Err(self.wrong(
                     p,
-                    ByFormat {
-                        mitsuba: "an <rgb>, a <float> or a <spectrum>",
-                        toml: "a colour [r, g, b] or a number",
-                    },
+                    ByFormat::new(
+                        "an <rgb>, a <float> or a <spectrum>",
+                        "a colour [r, g, b] or a number",
+                    ),
                 ));
             }
         };
@@ -555,10 +561,10 @@ impl Properties {
             }
             _ => Err(self.wrong(
                 p,
-                ByFormat {
-                    mitsuba: "a <float> or a <string> naming a material",
-                    toml: "a number or the name of a material",
-                },
+                ByFormat::new(
+                    "a <float> or a <string> naming a material",
+                    "a number or the name of a material",
+                ),
             )),
         }
     }
@@ -577,10 +583,7 @@ pub struct Nested<T> {
 }
 
 /// What a number is called in each format.
-const NUMBER: ByFormat<&str> = ByFormat {
-    mitsuba: "a <float>",
-    toml: "a number",
-};
+const NUMBER: ByFormat<&str> = ByFormat::new("a <float>", "a number");
 
 /// A number with where it came from, checked against a rule.
 pub fn check(value: f32, at: &Site, ok: impl FnOnce(f32) -> bool, rule: &str) -> Read<f32> {

@@ -305,8 +305,7 @@ mod tests {
         let doc = include_str!("../../../../docs/mitsuba.md");
         for &(kind, table) in TYPES {
             let row = row(doc, kind);
-            for p in table
-                .iter()
+            for p in crate::plugin::parameters(table)
                 .filter(|p| p.formats != Formats::Only(Format::Toml))
             {
                 assert!(

@@ -407,8 +407,7 @@ mod tests {
     /// The parameters TOML reads for a material `kind`, under TOML's names.
     fn toml_parameters(kind: &str) -> BTreeSet<&'static str> {
         let (_, table) = TYPES.iter().find(|(n, _)| *n == kind).unwrap();
-        table
-            .iter()
+        crate::plugin::parameters(table)
             .filter(|p| p.formats != Formats::Only(Format::Mitsuba))
             .map(|p| {
                 ALIASES
