@@ -282,3 +282,57 @@ type = "principledthin"
         "in [0, 2]",
     );
 }
+
+/// Every parameter the two formats share means the same in both: for each BSDF type, a TOML
+/// material and a Mitsuba `<bsdf>` giving every shared parameter of its table
+/// (`caustic::plugin::bsdf::TYPES`) a value other than its default make the same material. A
+/// parameter added to a table is tested here without a line more.
+#[test]
+fn every_shared_parameter_means_the_same_in_toml_and_mitsuba() {
+    use caustic::plugin::{Formats, bsdf::COMPOSITES, bsdf::TYPES, parameters};
+    // Parameters that exclude others given here (`alpha` against `alpha_u`/`alpha_v`,
+    // `specular` against `eta`, `material` against `eta`/`k`).
+    const EXCLUDED: &[&str] = &["alpha_u", "alpha_v", "specular", "material"];
+    let mut tested = 0;
+    for &(kind, table) in TYPES.iter().filter(|(k, _)| !COMPOSITES.contains(k)) {
+        let (mut toml, mut xml) = (String::new(), String::new());
+        for (i, p) in parameters(table).enumerate() {
+            if p.formats != Formats::Both || EXCLUDED.contains(&p.name) {
+                continue;
+            }
+            let v = 0.1 + 0.05 * i as f32;
+            let name = p.name;
+            if p.kind.starts_with("colour") {
+                let (g, b) = (v + 0.01, v + 0.02);
+                toml += &format!("{name} = [{v}, {g}, {b}]\n");
+                xml += &format!("<rgb name=\"{name}\" value=\"{v}, {g}, {b}\"/>");
+            } else if p.kind.starts_with("number") {
+                toml += &format!("{name} = {v}\n");
+                xml += &format!("<float name=\"{name}\" value=\"{v}\"/>");
+            } else if p.kind == "boolean" {
+                let b = p.default != "true";
+                toml += &format!("{name} = {b}\n");
+                xml += &format!("<boolean name=\"{name}\" value=\"{b}\"/>");
+            } else if name == "distribution" {
+                toml += "distribution = \"ggx\"\n";
+                xml += "<string name=\"distribution\" value=\"ggx\"/>";
+            } else {
+                panic!("no test value for `{name}` of {kind}, a {}", p.kind);
+            }
+            tested += 1;
+        }
+        let from_toml = materials(&format!("[materials.m]\ntype = \"{kind}\"\n{toml}"));
+        let text = format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"sphere\">\
+             <bsdf type=\"{kind}\">{xml}</bsdf></shape></scene>"
+        );
+        let scene = caustic::io::scene::mitsuba::parse(&text, Path::new("m.xml"))
+            .unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(
+            &from_toml[0],
+            scene.material_of(&scene.objects[0]),
+            "{kind}:\n{toml}\n{text}"
+        );
+    }
+    assert!(tested > 60, "{tested} parameters tested");
+}
