@@ -294,7 +294,9 @@ fn every_shared_parameter_means_the_same_in_toml_and_mitsuba() {
     // `specular` against `eta`, `material` against `eta`/`k`).
     const EXCLUDED: &[&str] = &["alpha_u", "alpha_v", "specular", "material"];
     let mut tested = 0;
-    for &(kind, table) in TYPES.iter().filter(|(k, _)| !COMPOSITES.contains(k)) {
+    let shared =
+        |&&(k, _, f): &&(&str, &str, Formats)| f == Formats::Both && !COMPOSITES.contains(&k);
+    for &(kind, table, _) in TYPES.iter().filter(shared) {
         let (mut toml, mut xml) = (String::new(), String::new());
         for (i, p) in parameters(table).enumerate() {
             if p.formats != Formats::Both || EXCLUDED.contains(&p.name) {

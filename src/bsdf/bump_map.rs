@@ -18,8 +18,15 @@ use super::BsdfContext;
 use super::perturbed::{PerturbOptions, Perturbed};
 use crate::geometry::Vec3;
 use crate::material::Material;
+use crate::plugin::{Nested, Properties, Read};
 use crate::texture::Texture;
 use std::sync::Arc;
+
+/// The parameters of Mitsuba's `bumpmap`, read by [`BumpMap::from_properties`] beside the one
+/// material nested in it.
+///
+#[doc = include_str!("bump_map.md")]
+pub const PARAMETERS: &str = include_str!("bump_map.md");
 
 /// A material under a bump map.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +42,35 @@ pub struct BumpMap {
 }
 
 impl BumpMap {
+    /// Mitsuba's `bumpmap` from its description ([`PARAMETERS`]) and the material nested in
+    /// it.
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+        let [material] = p.exactly(
+            nested,
+            "a \"bumpmap\" holds one <bsdf>; this is a second",
+            "a \"bumpmap\" needs the <bsdf> whose shading normal it bends",
+        )?;
+        let options = PerturbOptions::from_properties(p)?;
+        let Some((heights, at)) = p.texture("height")? else {
+            return Err(p
+                .site
+                .problem("a \"bumpmap\" needs a nested <texture> (a \"bitmap\" of heights)"));
+        };
+        if !matches!(&*heights, Texture::Bitmap(_)) {
+            return Err(at.problem(
+                "a \"bumpmap\" needs the slopes of its height field, which only a \"bitmap\" \
+                 has (Mitsuba gives no gradient for a \"checkerboard\")",
+            ));
+        }
+        let (scale, _) = p.number_in("scale", 1.0, f32::is_finite, "a finite number")?;
+        Ok(Self {
+            heights,
+            scale,
+            material,
+            options,
+        })
+    }
+
     /// The bent normal at the hit, in the local frame (not normalised).
     #[inline]
     pub fn perturbation(&self, ctx: BsdfContext) -> Vec3 {

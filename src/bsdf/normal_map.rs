@@ -15,8 +15,15 @@ use super::BsdfContext;
 use super::perturbed::{PerturbOptions, Perturbed};
 use crate::geometry::Vec3;
 use crate::material::Material;
-use crate::texture::Texture;
+use crate::plugin::{Nested, Properties, Read};
+use crate::texture::{Channels, Texture};
 use std::sync::Arc;
+
+/// The parameters of Mitsuba's `normalmap`, read by [`NormalMap::from_properties`] beside the
+/// one material nested in it.
+///
+#[doc = include_str!("normal_map.md")]
+pub const PARAMETERS: &str = include_str!("normal_map.md");
 
 /// A material under a normal map.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +37,40 @@ pub struct NormalMap {
 }
 
 impl NormalMap {
+    /// Mitsuba's `normalmap` from its description ([`PARAMETERS`]) and the material nested in
+    /// it.
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+        let [material] = p.exactly(
+            nested,
+            "a \"normalmap\" holds one <bsdf>; this is a second",
+            "a \"normalmap\" needs the <bsdf> whose shading normal it bends",
+        )?;
+        let options = PerturbOptions::from_properties(p)?;
+        let Some((normals, at)) = p.texture("normalmap")? else {
+            return Err(p.missing("texture", "normalmap").problem(
+                "a \"normalmap\" needs its `normalmap` <texture> (an RGB \"bitmap\" whose \
+                 colours encode the normals)",
+            ));
+        };
+        let rgb = match &*normals {
+            Texture::Bitmap(b) => b.channels() == Channels::Rgb,
+            Texture::RawConstant(r) => r.channels == 3,
+            _ => false,
+        };
+        if !rgb {
+            return Err(at.problem(
+                "the `normalmap` texture must be an RGB \"bitmap\" or a three-channel \
+                 \"rawconstant\" (Mitsuba reads the normal from three channels; a \
+                 one-channel one, a \"checkerboard\" or a mesh attribute has none here)",
+            ));
+        }
+        Ok(Self {
+            normals,
+            material,
+            options,
+        })
+    }
+
     /// The perturbed normal at the hit, in the local frame (not normalised), as Mitsuba's
     /// `2 · eval_3(si) − 1`.
     #[inline]

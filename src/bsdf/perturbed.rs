@@ -19,6 +19,7 @@ use super::{BsdfContext, BsdfSample, DeltaBranches, flip_side};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::material::Material;
+use crate::plugin::{Properties, Read};
 
 /// The switches Mitsuba's normal and bump maps share, with its defaults (both on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +32,16 @@ pub struct PerturbOptions {
     /// darkens light arriving at grazing angles where the normal is bent most (the bump
     /// terminator).
     pub shadowing: bool,
+}
+
+impl PerturbOptions {
+    /// The switches a normal or bump map's description gives, each on by default.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        Ok(Self {
+            flip_invalid_normals: p.boolean("flip_invalid_normals", true)?,
+            shadowing: p.boolean("use_shadowing_function", true)?,
+        })
+    }
 }
 
 impl Default for PerturbOptions {

@@ -2,38 +2,54 @@
 //! `src/bsdf/`), and the one dispatch from a description to a [`Material`] that both scene
 //! formats call.
 
-use super::{Nested, Properties, Read};
+use super::{Format, Formats, Nested, Properties, Read};
 use crate::bsdf;
 use crate::material::{
-    Blend, Conductor, Dielectric, Diffuse, Mask, Material, Plastic, Principled, PrincipledThin,
-    RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, TwoSided,
+    Blend, BumpMap, Conductor, Dielectric, Diffuse, Mask, Material, NormalMap, Plastic, Principled,
+    PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, TwoSided,
 };
 
-/// The BSDF types both formats read, in the order messages list them, each with its
-/// parameter table ([`super::parameters`]). (Mitsuba's `normalmap` and `bumpmap`, which take textures of any name,
-/// are the Mitsuba reader's own.)
-pub const TYPES: &[(&str, &str)] = &[
-    ("diffuse", bsdf::diffuse::PARAMETERS),
-    ("dielectric", bsdf::dielectric::PARAMETERS),
-    ("thindielectric", bsdf::thin_dielectric::PARAMETERS),
-    ("roughdielectric", bsdf::rough_dielectric::PARAMETERS),
-    ("conductor", bsdf::conductor::PARAMETERS),
-    ("roughconductor", bsdf::rough_conductor::PARAMETERS),
-    ("plastic", bsdf::plastic::PARAMETERS),
-    ("roughplastic", bsdf::rough_plastic::PARAMETERS),
-    ("principled", bsdf::principled::PARAMETERS),
-    ("principledthin", bsdf::principled_thin::PARAMETERS),
-    ("blendbsdf", bsdf::blend::PARAMETERS),
-    ("mask", bsdf::mask::PARAMETERS),
-    ("twosided", bsdf::two_sided::PARAMETERS),
+/// The BSDF types, in the order messages list them, each with its parameter table
+/// ([`super::parameters`]) and the formats that read it.
+pub const TYPES: &[(&str, &str, Formats)] = &[
+    ("diffuse", bsdf::diffuse::PARAMETERS, BOTH),
+    ("dielectric", bsdf::dielectric::PARAMETERS, BOTH),
+    ("thindielectric", bsdf::thin_dielectric::PARAMETERS, BOTH),
+    ("roughdielectric", bsdf::rough_dielectric::PARAMETERS, BOTH),
+    ("conductor", bsdf::conductor::PARAMETERS, BOTH),
+    ("roughconductor", bsdf::rough_conductor::PARAMETERS, BOTH),
+    ("plastic", bsdf::plastic::PARAMETERS, BOTH),
+    ("roughplastic", bsdf::rough_plastic::PARAMETERS, BOTH),
+    ("principled", bsdf::principled::PARAMETERS, BOTH),
+    ("principledthin", bsdf::principled_thin::PARAMETERS, BOTH),
+    ("blendbsdf", bsdf::blend::PARAMETERS, BOTH),
+    ("mask", bsdf::mask::PARAMETERS, BOTH),
+    ("twosided", bsdf::two_sided::PARAMETERS, BOTH),
+    // Textures of any name and nested in them: Mitsuba's syntax only.
+    ("normalmap", bsdf::normal_map::PARAMETERS, MITSUBA),
+    ("bumpmap", bsdf::bump_map::PARAMETERS, MITSUBA),
 ];
 
+const BOTH: Formats = Formats::Both;
+const MITSUBA: Formats = Formats::Only(Format::Mitsuba);
+
+/// The names of the types `format` reads, in [`TYPES`]' order.
+pub fn types(format: Format) -> impl Iterator<Item = &'static str> {
+    TYPES
+        .iter()
+        .filter(move |(_, _, f)| *f == Formats::Both || *f == Formats::Only(format))
+        .map(|&(name, _, _)| name)
+}
+
 /// The types of [`TYPES`] made of other materials.
-pub const COMPOSITES: &[&str] = &["blendbsdf", "mask", "twosided"];
+pub const COMPOSITES: &[&str] = &["blendbsdf", "mask", "twosided", "normalmap", "bumpmap"];
 
 /// The parameter table of BSDF type `name`, if it is one of [`TYPES`].
 pub fn parameters(name: &str) -> Option<&'static str> {
-    TYPES.iter().find(|(n, _)| *n == name).map(|&(_, t)| t)
+    TYPES
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .map(|&(_, t, _)| t)
 }
 
 /// The material a BSDF description gives, with the materials nested in it (for the
@@ -60,6 +76,8 @@ pub fn material(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Material>
         "principledthin" => Material::PrincipledThin(Box::new(PrincipledThin::from_properties(p)?)),
         "blendbsdf" => Material::Blend(Box::new(Blend::from_properties(p, nested)?)),
         "mask" => Material::Mask(Box::new(Mask::from_properties(p, nested)?)),
+        "normalmap" => Material::NormalMap(Box::new(NormalMap::from_properties(p, nested)?)),
+        "bumpmap" => Material::BumpMap(Box::new(BumpMap::from_properties(p, nested)?)),
         _ => TwoSided::material_from_properties(p, nested)?,
     };
     p.finish()?;

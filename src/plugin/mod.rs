@@ -361,6 +361,17 @@ impl Properties {
         values.try_into().map_err(|_| self.site.problem(missing))
     }
 
+    /// A texture, if given (anything else given is an error).
+    pub fn texture(&self, name: &str) -> Read<Option<(Arc<Texture>, Site)>> {
+        let Some(p) = self.get(name) else {
+            return Ok(None);
+        };
+        match &p.value {
+            Value::Texture(t) => Ok(Some((Arc::clone(t), p.at.clone()))),
+            _ => Err(self.wrong(p, ByFormat::new("a <texture>", "a texture"))),
+        }
+    }
+
     /// A number, if given.
     pub fn number(&self, name: &str) -> Read<Option<(f32, Site)>> {
         let Some(p) = self.get(name) else {

@@ -1,22 +1,17 @@
 //! `<bsdf>`: Mitsuba's materials as caustic's. Each `<bsdf>` becomes a plugin description
 //! ([`crate::plugin::Properties`]) that the BSDF's own constructor reads
 //! ([`crate::plugin::bsdf::material`], the same one the TOML reader calls); the reader here
-//! only resolves what is Mitsuba's syntax: nested and referenced `<bsdf>`s, `<texture>`s, the
-//! mesh attributes they bind, and the `normalmap` and `bumpmap` adapters.
+//! only resolves what is Mitsuba's syntax: nested and referenced `<bsdf>`s, `<texture>`s (a
+//! `bumpmap`'s of any name) and the mesh attributes they bind.
 
 use super::document::{MAX_NESTING, Problem};
 use super::xml::{El, Loc, Nested, Props, Read, Val};
-use super::{Reader, check, plugin_type};
+use super::{Reader, plugin_type};
 use crate::color::Rgb;
-use crate::material::{BumpMap, Diffuse, Material, NormalMap, PerturbOptions};
+use crate::material::{Diffuse, Material};
 use crate::plugin::{self, Format, Properties, Property, Site, Value};
-use crate::texture::{Channels, Texture};
 
 pub use crate::optics::NAMED_IORS;
-
-/// The adapters that take their textures by kind rather than by name, which this reader
-/// builds itself.
-const PERTURBED: &[&str] = &["normalmap", "bumpmap"];
 
 /// The BSDF plugins of Mitsuba that caustic does not read, each with the reason its message
 /// gives (rather than a mere "unknown type").
@@ -108,11 +103,7 @@ impl Reader {
     /// against `<ref>` cycles: its properties (textures read) and nested materials, handed to
     /// the BSDF's constructor.
     fn bsdf_material_inner(&mut self, el: El) -> Read<Material> {
-        let types: Vec<&str> = plugin::bsdf::TYPES
-            .iter()
-            .map(|(name, _)| *name)
-            .chain(PERTURBED.iter().copied())
-            .collect();
+        let types: Vec<&str> = plugin::bsdf::types(Format::Mitsuba).collect();
         let kind = plugin_type(&el, "bsdf", &types, UNSUPPORTED_BSDFS)?;
         let nested: &[&str] = match kind {
             "twosided" | "blendbsdf" | "mask" | "normalmap" => &["bsdf"],
@@ -121,14 +112,9 @@ impl Reader {
             _ => &[],
         };
         let props = Props::read(el, nested)?;
-        if PERTURBED.contains(&kind) {
-            let material = self.perturbed(kind, &el, &props)?;
-            props.finish()?;
-            return Ok(material);
-        }
         let description = self.description(kind, &props)?;
         let mut materials = Vec::new();
-        for inner in &props.nested {
+        for inner in props.nested.iter().filter(|n| n.obj.tag() == "bsdf") {
             materials.push(plugin::Nested {
                 value: self.nested_material(*inner)?,
                 site: inner.site.loc().into(),
@@ -145,11 +131,35 @@ impl Reader {
         Ok(material)
     }
 
-    /// The plugin description of a `kind` object's properties, its textures read.
+    /// The plugin description of a `kind` object's properties, its textures read. A
+    /// `bumpmap` takes its height field as a `<texture>` of any name or nested in it: that
+    /// texture is its `height`.
     fn description(&mut self, kind: &str, props: &Props) -> Read<Properties> {
         let owner = props.owner;
         let mut d = Properties::new(Format::Mitsuba, kind, owner.describe(), owner.loc().into());
+        if kind == "bumpmap" {
+            let mut heights: Vec<(El, Loc)> = props.textures_of_any_name();
+            let nested = props.nested.iter().filter(|n| n.obj.tag() == "texture");
+            heights.extend(nested.map(|n| (n.obj, n.site.loc())));
+            if let Some((_, second)) = heights.get(1) {
+                return Err(second.problem(
+                    "a \"bumpmap\" takes one <texture> (its height field); this is a second",
+                ));
+            }
+            if let Some((texture, at)) = heights.pop() {
+                let at = Site::from(at);
+                d.push(Property::new(
+                    "height",
+                    Value::Texture(self.texture(texture)?),
+                    "<texture>".to_string(),
+                    [at.clone(), at.clone(), at],
+                ));
+            }
+        }
         for p in props.all() {
+            if kind == "bumpmap" && p.texture.is_some() {
+                continue;
+            }
             let value = match (&p.val, p.texture) {
                 (_, Some(texture)) => Value::Texture(self.texture(texture)?),
                 (Val::Float(v), _) => Value::Number(*v),
@@ -169,99 +179,6 @@ impl Reader {
             ));
         }
         Ok(d)
-    }
-
-    /// Mitsuba's `normalmap` (an RGB texture named `normalmap`) and `bumpmap` (one nested
-    /// texture of any name, a bitmap, and its `scale`), each over one nested BSDF, with the
-    /// switches they share.
-    fn perturbed(&mut self, kind: &str, el: &El, props: &Props) -> Read<Material> {
-        let (bsdfs, textures): (Vec<Nested>, Vec<Nested>) =
-            props.nested.iter().partition(|n| n.obj.tag() == "bsdf");
-        let inner = match bsdfs.as_slice() {
-            [one] => *one,
-            [_, second, ..] => {
-                return Err(second
-                    .site
-                    .problem(format!("a {kind:?} holds one <bsdf>; this is a second")));
-            }
-            [] => {
-                return Err(el.problem(format!(
-                    "a {kind:?} needs the <bsdf> whose shading normal it bends"
-                )));
-            }
-        };
-        let options = PerturbOptions {
-            flip_invalid_normals: props
-                .boolean("flip_invalid_normals")?
-                .is_none_or(|(b, _)| b),
-            shadowing: props
-                .boolean("use_shadowing_function")?
-                .is_none_or(|(b, _)| b),
-        };
-        if kind == "normalmap" {
-            let Some((texture_el, loc)) = props.texture("normalmap") else {
-                if let Some(p) = props.value("normalmap") {
-                    return Err(p.el.problem(format!(
-                        "`normalmap` must be a <texture> (an RGB \"bitmap\" of normals), found {}",
-                        p.val.kind()
-                    )));
-                }
-                return Err(props.missing("texture", "normalmap").problem(
-                    "a \"normalmap\" needs its `normalmap` <texture> (an RGB \"bitmap\" whose \
-                     colours encode the normals)",
-                ));
-            };
-            let normals = self.texture(texture_el)?;
-            let rgb = match &*normals {
-                Texture::Bitmap(b) => b.channels() == Channels::Rgb,
-                Texture::RawConstant(r) => r.channels == 3,
-                _ => false,
-            };
-            if !rgb {
-                return Err(loc.problem(
-                    "the `normalmap` texture must be an RGB \"bitmap\" or a three-channel \
-                     \"rawconstant\" (Mitsuba reads the normal from three channels; a \
-                     one-channel one, a \"checkerboard\" or a mesh attribute has none here)",
-                ));
-            }
-            return Ok(Material::NormalMap(Box::new(NormalMap {
-                normals,
-                material: self.nested_material(inner)?,
-                options,
-            })));
-        }
-        let mut given: Vec<(El, Loc)> = props.textures_of_any_name();
-        given.extend(textures.iter().map(|n| (n.obj, n.site.loc())));
-        let (texture_el, loc) = match given.as_slice() {
-            [one] => one.clone(),
-            [_, (_, second), ..] => {
-                return Err(second.problem(
-                    "a \"bumpmap\" takes one <texture> (its height field); this is a second",
-                ));
-            }
-            [] => {
-                return Err(
-                    el.problem("a \"bumpmap\" needs a nested <texture> (a \"bitmap\" of heights)")
-                );
-            }
-        };
-        let heights = self.texture(texture_el)?;
-        if !matches!(&*heights, Texture::Bitmap(_)) {
-            return Err(loc.problem(
-                "a \"bumpmap\" needs the slopes of its height field, which only a \"bitmap\" \
-                 has (Mitsuba gives no gradient for a \"checkerboard\")",
-            ));
-        }
-        let scale = match props.float("scale")? {
-            None => 1.0,
-            Some((v, loc)) => check(v, &loc, f32::is_finite, "a finite number")?,
-        };
-        Ok(Material::BumpMap(Box::new(BumpMap {
-            heights,
-            scale,
-            material: self.nested_material(inner)?,
-            options,
-        })))
     }
 
     /// Mitsuba's default material, diffuse with reflectance 0.5, shared by every shape that
@@ -303,7 +220,7 @@ mod tests {
     #[test]
     fn the_mitsuba_docs_name_every_bsdf_parameter() {
         let doc = include_str!("../../../../docs/mitsuba.md");
-        for &(kind, table) in TYPES {
+        for &(kind, table, _) in TYPES {
             let row = row(doc, kind);
             for p in crate::plugin::parameters(table)
                 .filter(|p| p.formats != Formats::Only(Format::Toml))

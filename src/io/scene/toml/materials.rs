@@ -144,11 +144,7 @@ impl<'a, 'i> Materials<'a, 'i> {
     /// names another `type`, whose description the BSDF's constructor reads.
     fn read(&mut self, value: &'a Value<'i>, path: String) -> Read<Material> {
         let kinds: Vec<(&str, Option<&str>)> = std::iter::once(("classic", None))
-            .chain(
-                plugin::bsdf::TYPES
-                    .iter()
-                    .map(|&(name, _)| (name, Some(name))),
-            )
+            .chain(plugin::bsdf::types(Format::Toml).map(|name| (name, Some(name))))
             .collect();
         let kind = match value.get_ref() {
             DeValue::Table(entries) if entries.get("type").is_some() => {
@@ -383,7 +379,7 @@ fn read_classic_material(t: &Table) -> Read<Material> {
 #[cfg(test)]
 mod tests {
     use super::ALIASES;
-    use crate::plugin::bsdf::{COMPOSITES, TYPES};
+    use crate::plugin::bsdf::{COMPOSITES, TYPES, types};
     use crate::plugin::{Format, Formats};
     use std::collections::BTreeSet;
 
@@ -406,7 +402,7 @@ mod tests {
 
     /// The parameters TOML reads for a material `kind`, under TOML's names.
     fn toml_parameters(kind: &str) -> BTreeSet<&'static str> {
-        let (_, table) = TYPES.iter().find(|(n, _)| *n == kind).unwrap();
+        let table = crate::plugin::bsdf::parameters(kind).unwrap();
         crate::plugin::parameters(table)
             .filter(|p| p.formats != Formats::Only(Format::Mitsuba))
             .map(|p| {
@@ -425,7 +421,7 @@ mod tests {
     fn the_format_docs_list_every_parameter_of_every_material() {
         let doc = include_str!("../../../../docs/scene-format.md");
         let sections: Vec<&str> = doc.split("\n### ").collect();
-        for &(kind, _) in TYPES {
+        for kind in types(Format::Toml) {
             let documented: BTreeSet<&str> = if COMPOSITES.contains(&kind) {
                 let row = doc
                     .lines()
@@ -439,8 +435,8 @@ mod tests {
                     .unwrap_or_else(|| panic!("no section for {kind}"));
                 let others: Vec<String> = TYPES
                     .iter()
-                    .filter(|(n, _)| *n != kind)
-                    .map(|(n, _)| format!("`{n}` only"))
+                    .filter(|(n, _, _)| *n != kind)
+                    .map(|(n, _, _)| format!("`{n}` only"))
                     .collect();
                 section
                     .lines()
