@@ -8,8 +8,16 @@ use super::dielectric::DeltaBranch;
 use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read};
 use crate::sampling::cosine_hemisphere;
+use crate::spectrum::SpectrumUse;
 use std::f32::consts::FRAC_1_PI;
+
+/// The parameters of the seed's classic material (TOML's only), read by
+/// [`ClassicMaterial::from_properties`].
+///
+#[doc = include_str!("classic.md")]
+pub const PARAMETERS: &str = include_str!("classic.md");
 
 /// The seed's material parameters. Reflectivity and transparency are the weights of the
 /// mirror and refracted rays; a surface with transparency > 0 lets photons through.
@@ -31,6 +39,48 @@ pub struct ClassicMaterial {
     pub transparency: f32,
     /// Index of refraction of the inside, at least 1.
     pub refractive_index: f32,
+}
+
+impl ClassicMaterial {
+    /// The classic material from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let number = |name: &str, default: f32, ok: fn(f32) -> bool, rule: &str| {
+            Ok::<f32, crate::plugin::Problem>(p.number_in(name, default, ok, rule)?.0)
+        };
+        let unit = |v: f32| (0.0..=1.0).contains(&v);
+        let color = p.rgb("color", 1.0, SpectrumUse::Unbounded)?;
+        let ambient = number("ambient", 0.0, unit, "between 0 and 1")?;
+        let diffuse = number("diffuse", 0.0, unit, "between 0 and 1")?;
+        let specular = number("specular", 0.0, unit, "between 0 and 1")?;
+        let specular_exponent = number("specular_exponent", 32.0, |e| e >= 0.0, "at least 0")?;
+        let reflectivity = number("reflectivity", 0.0, unit, "between 0 and 1")?;
+        let transparency = number("transparency", 0.0, unit, "between 0 and 1")?;
+        if reflectivity + transparency > 1.0 {
+            let at = p
+                .get("transparency")
+                .map_or_else(|| p.missing("float", "transparency"), |t| t.at.clone());
+            return Err(at.problem(format!(
+                "reflectivity + transparency must be at most 1 (they share the light leaving \
+                 the surface), found {reflectivity} + {transparency}"
+            )));
+        }
+        let refractive_index = number(
+            "refractive_index",
+            1.0,
+            |n| n >= 1.0,
+            "at least 1 (the index of a vacuum)",
+        )?;
+        Ok(Self {
+            color,
+            ambient,
+            diffuse,
+            specular,
+            specular_exponent,
+            reflectivity,
+            transparency,
+            refractive_index,
+        })
+    }
 }
 
 impl Default for ClassicMaterial {

@@ -5,13 +5,16 @@
 use super::{Format, Formats, Nested, Properties, Read};
 use crate::bsdf;
 use crate::material::{
-    Blend, BumpMap, Conductor, Dielectric, Diffuse, Mask, Material, NormalMap, Plastic, Principled,
-    PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric, TwoSided,
+    Blend, BumpMap, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, NormalMap,
+    Plastic, Principled, PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic,
+    ThinDielectric, TwoSided,
 };
 
 /// The BSDF types, in the order messages list them, each with its parameter table
 /// ([`super::parameters`]) and the formats that read it.
 pub const TYPES: &[(&str, &str, Formats)] = &[
+    // The seed's material, TOML's default.
+    ("classic", bsdf::classic::PARAMETERS, TOML),
     ("diffuse", bsdf::diffuse::PARAMETERS, BOTH),
     ("dielectric", bsdf::dielectric::PARAMETERS, BOTH),
     ("thindielectric", bsdf::thin_dielectric::PARAMETERS, BOTH),
@@ -32,6 +35,7 @@ pub const TYPES: &[(&str, &str, Formats)] = &[
 
 const BOTH: Formats = Formats::Both;
 const MITSUBA: Formats = Formats::Only(Format::Mitsuba);
+const TOML: Formats = Formats::Only(Format::Toml);
 
 /// The names of the types `format` reads, in [`TYPES`]' order.
 pub fn types(format: Format) -> impl Iterator<Item = &'static str> {
@@ -64,6 +68,7 @@ pub fn material(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Material>
     p.check_known(table)?;
     debug_assert!(nested.is_empty() || COMPOSITES.contains(&p.type_name.as_str()));
     let material = match p.type_name.as_str() {
+        "classic" => Material::Classic(ClassicMaterial::from_properties(p)?),
         "diffuse" => Material::Diffuse(Diffuse::from_properties(p)?),
         "dielectric" => Material::Dielectric(Dielectric::from_properties(p)?),
         "thindielectric" => Material::ThinDielectric(ThinDielectric::from_properties(p)?),

@@ -196,7 +196,7 @@ impl Reader {
 
 #[cfg(test)]
 mod tests {
-    use crate::plugin::bsdf::TYPES;
+    use crate::plugin::bsdf::types;
     use crate::plugin::{Format, Formats};
 
     /// The row of `docs/mitsuba.md`'s plugin table for `<bsdf type="kind">`, with the rows it
@@ -220,7 +220,8 @@ mod tests {
     #[test]
     fn the_mitsuba_docs_name_every_bsdf_parameter() {
         let doc = include_str!("../../../../docs/mitsuba.md");
-        for &(kind, table, _) in TYPES {
+        for kind in types(Format::Mitsuba) {
+            let table = crate::plugin::bsdf::parameters(kind).unwrap();
             let row = row(doc, kind);
             for p in crate::plugin::parameters(table)
                 .filter(|p| p.formats != Formats::Only(Format::Toml))

@@ -6,28 +6,14 @@
 //! "b"]`, `bsdf = "a"`, in any order in the file; a material that contains itself is an error.
 
 use super::{
-    At, DeValue, Problem, Read, Schema, Table, Value, child, describe, element, list, number, tag,
+    At, DeValue, Problem, Read, Table, Value, child, describe, element, list, number, tag,
 };
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
-use crate::material::{ClassicMaterial, Material};
+use crate::material::Material;
 use crate::plugin::{self, Format, Nested, Properties, Property, Site};
 use std::collections::HashMap;
 
-const MATERIAL: Schema = Schema {
-    name: "a classic material",
-    fields: &[
-        "type",
-        "color",
-        "ambient",
-        "diffuse",
-        "specular",
-        "specular_exponent",
-        "reflectivity",
-        "transparency",
-        "refractive_index",
-    ],
-};
 /// The names TOML gives parameters that Mitsuba names otherwise: (type, TOML's name,
 /// Mitsuba's). Both are read.
 const ALIASES: &[(&str, &str, &str)] = &[("conductor", "reflectance", "specular_reflectance")];
@@ -140,20 +126,25 @@ impl<'a, 'i> Materials<'a, 'i> {
         self.material(key)
     }
 
-    /// The material of the `[materials]` entry `value` at `path`: a classic one unless it
-    /// names another `type`, whose description the BSDF's constructor reads.
+    /// The material of the `[materials]` entry `value` at `path` (a classic one unless it names
+    /// another `type`), its description read by the BSDF's constructor.
     fn read(&mut self, value: &'a Value<'i>, path: String) -> Read<Material> {
-        let kinds: Vec<(&str, Option<&str>)> = std::iter::once(("classic", None))
-            .chain(plugin::bsdf::types(Format::Toml).map(|name| (name, Some(name))))
+        let kinds: Vec<(&str, &str)> = plugin::bsdf::types(Format::Toml)
+            .map(|name| (name, name))
             .collect();
-        let kind = match value.get_ref() {
-            DeValue::Table(entries) if entries.get("type").is_some() => {
-                tag(value, &path, "material", &kinds)?
-            }
-            _ => None,
+        let DeValue::Table(entries) = value.get_ref() else {
+            return Err(Problem {
+                span: value.span(),
+                field: path,
+                message: format!(
+                    "expected a table (a classic material), found {}",
+                    describe(value.get_ref())
+                ),
+            });
         };
-        let (Some(kind), DeValue::Table(entries)) = (kind, value.get_ref()) else {
-            return read_classic_material(&Table::new(value, path, &MATERIAL)?);
+        let kind = match entries.get("type") {
+            Some(_) => tag(value, &path, "material", &kinds)?,
+            None => "classic",
         };
         let composite = plugin::bsdf::COMPOSITES.contains(&kind);
         let mut d = Properties::new(
@@ -338,42 +329,6 @@ fn property(v: &Value, at: &At) -> Read<plugin::Value> {
         }
         _ => plugin::Value::Other,
     })
-}
-
-/// The fields of a classic (seed) material.
-fn read_classic_material(t: &Table) -> Read<Material> {
-    let fraction = |field: &str| {
-        t.number(field, Some(0.0))?
-            .check(|v| (0.0..=1.0).contains(&v), "between 0 and 1")
-    };
-    let color = t.color("color", [1.0; 3])?;
-    let ambient = fraction("ambient")?;
-    let diffuse = fraction("diffuse")?;
-    let specular = fraction("specular")?;
-    let specular_exponent = t
-        .number("specular_exponent", Some(32.0))?
-        .check(|e| e >= 0.0, "at least 0")?;
-    let reflectivity = fraction("reflectivity")?;
-    let transparency = fraction("transparency")?;
-    if reflectivity + transparency > 1.0 {
-        return Err(t.at("transparency").problem(format!(
-            "reflectivity + transparency must be at most 1 (they share the light leaving \
-             the surface), found {reflectivity} + {transparency}"
-        )));
-    }
-    let refractive_index = t
-        .number("refractive_index", Some(1.0))?
-        .check(|n| n >= 1.0, "at least 1 (the index of a vacuum)")?;
-    Ok(Material::Classic(ClassicMaterial {
-        color,
-        ambient,
-        diffuse,
-        specular,
-        specular_exponent,
-        reflectivity,
-        transparency,
-        refractive_index,
-    }))
 }
 
 #[cfg(test)]
