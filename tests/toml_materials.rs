@@ -338,3 +338,24 @@ fn every_shared_parameter_means_the_same_in_toml_and_mitsuba() {
     }
     assert!(tested > 60, "{tested} parameters tested");
 }
+
+/// TOML's name for a parameter Mitsuba names otherwise (a conductor's `reflectance`) keeps
+/// working beside Mitsuba's (`specular_reflectance`); both at once are an error at the second.
+#[test]
+fn a_toml_alias_and_mitsubas_name_are_one_parameter() {
+    let m = materials(
+        "[materials.a]\ntype = \"conductor\"\nreflectance = [0.5, 0.6, 0.7]\n\
+         [materials.b]\ntype = \"conductor\"\nspecular_reflectance = [0.5, 0.6, 0.7]\n",
+    );
+    assert_eq!(m[0], m[1]);
+    let Material::Conductor(c) = &m[0] else {
+        panic!("{:?}", m[0])
+    };
+    assert_eq!(c.reflectance, Rgb::new(0.5, 0.6, 0.7).into());
+    assert_error(
+        "[materials.m]\ntype = \"conductor\"\nreflectance = [1, 1, 1]\nspecular_reflectance = [1, 1, 1]\n",
+        4,
+        "materials.m.specular_reflectance",
+        "are one parameter, given twice",
+    );
+}

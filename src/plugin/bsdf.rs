@@ -2,7 +2,7 @@
 //! `src/bsdf/`), and the one dispatch from a description to a [`Material`] that both scene
 //! formats call.
 
-use super::{Format, Formats, Nested, Properties, Read};
+use super::{Format, Formats, Kind, Nested, Properties, Read};
 use crate::bsdf;
 use crate::material::{
     Blend, BumpMap, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, NormalMap,
@@ -65,6 +65,7 @@ pub fn parameters(name: &str) -> Option<&'static str> {
 pub fn material(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Material> {
     let table =
         parameters(&p.type_name).unwrap_or_else(|| panic!("{:?} is not a BSDF type", p.type_name));
+    debug_assert_eq!(p.kind, Kind::Bsdf);
     p.check_known(table)?;
     debug_assert!(nested.is_empty() || COMPOSITES.contains(&p.type_name.as_str()));
     let material = match p.type_name.as_str() {

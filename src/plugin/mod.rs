@@ -33,6 +33,14 @@ pub enum Format {
     Mitsuba,
 }
 
+/// What kind of plugin a description is of (its constructors are [`bsdf`]'s for BSDFs; the
+/// other kinds still have their readers' own code).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A material: Mitsuba's `<bsdf>`, TOML's `[materials.NAME]`.
+    Bsdf,
+}
+
 /// Where something was written: the file (an index the reader gives meaning to), the byte it
 /// starts at and its field path (`materials.glass.int_ior`,
 /// `scene/shape/bsdf/float[@name='int_ior']`).
@@ -212,6 +220,8 @@ pub struct TextureUse {
 pub struct Properties {
     /// The format it was read from.
     pub format: Format,
+    /// The kind of plugin.
+    pub kind: Kind,
     /// The plugin's type name (`roughplastic`).
     pub type_name: String,
     /// How messages name the plugin (`<bsdf type="diffuse">`, `a diffuse material`).
@@ -224,10 +234,12 @@ pub struct Properties {
 }
 
 impl Properties {
-    /// The description of a `type_name` plugin at `site`, named `owner` in messages.
-    pub fn new(format: Format, type_name: &str, owner: String, site: Site) -> Self {
+    /// The description of a `kind` plugin of type `type_name` at `site`, named `owner` in
+    /// messages.
+    pub fn new(format: Format, kind: Kind, type_name: &str, owner: String, site: Site) -> Self {
         Self {
             format,
+            kind,
             type_name: type_name.to_string(),
             owner,
             site,

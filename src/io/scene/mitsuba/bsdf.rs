@@ -9,7 +9,7 @@ use super::xml::{El, Loc, Nested, Props, Read, Val};
 use super::{Reader, plugin_type};
 use crate::color::Rgb;
 use crate::material::{Diffuse, Material};
-use crate::plugin::{self, Format, Properties, Property, Site, Value};
+use crate::plugin::{self, Format, Kind, Properties, Property, Site, Value};
 
 pub use crate::optics::NAMED_IORS;
 
@@ -136,7 +136,8 @@ impl Reader {
     /// texture is its `height`.
     fn description(&mut self, kind: &str, props: &Props) -> Read<Properties> {
         let owner = props.owner;
-        let mut d = Properties::new(Format::Mitsuba, kind, owner.describe(), owner.loc().into());
+        let (describe, site) = (owner.describe(), owner.loc().into());
+        let mut d = Properties::new(Format::Mitsuba, Kind::Bsdf, kind, describe, site);
         if kind == "bumpmap" {
             let mut heights: Vec<(El, Loc)> = props.textures_of_any_name();
             let nested = props.nested.iter().filter(|n| n.obj.tag() == "texture");

@@ -11,7 +11,7 @@ use super::{
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
 use crate::material::Material;
-use crate::plugin::{self, Format, Nested, Properties, Property, Site};
+use crate::plugin::{self, Format, Kind, Nested, Properties, Property, Site};
 use std::collections::HashMap;
 
 /// The names TOML gives parameters that Mitsuba names otherwise: (type, TOML's name,
@@ -149,6 +149,7 @@ impl<'a, 'i> Materials<'a, 'i> {
         let composite = plugin::bsdf::COMPOSITES.contains(&kind);
         let mut d = Properties::new(
             Format::Toml,
+            Kind::Bsdf,
             kind,
             format!("a {kind} material"),
             site(&At {
@@ -175,9 +176,12 @@ impl<'a, 'i> Materials<'a, 'i> {
                 field: key_at.field.clone(),
                 span: v.span(),
             };
-            if d.has(name) {
+            if let Some(&(_, toml, mitsuba)) = ALIASES.iter().find(|a| a.0 == kind && a.2 == name)
+                && d.has(name)
+            {
                 return Err(at.problem(format!(
-                    "`{written}` is `{name}` under another name: give one of the two"
+                    "`{toml}` (TOML's name) and `{mitsuba}` (Mitsuba's) are one parameter, \
+                     given twice: give one of the two"
                 )));
             }
             d.push(Property::new(
