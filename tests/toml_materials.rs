@@ -180,7 +180,7 @@ fn bad_materials_are_errors_at_their_field() {
         "[materials.m]\ntype = \"roughplastic\"\nalpha_u = 0.2\n",
         3,
         "materials.m.alpha_u",
-        "unknown field `alpha_u`",
+        "`alpha_u` needs `alpha_v` too",
     );
     assert_error(
         "[materials.m]\ntype = \"roughdielectric\"\nint_ior = 1.3\next_ior = 1.3\n",
@@ -279,6 +279,83 @@ type = "principledthin"
         "[materials.m]\ntype = \"principledthin\"\ndiff_trans = 2.5\n",
         3,
         "materials.m.diff_trans",
-        "between 0 and 2",
+        "in [0, 2]",
+    );
+}
+
+/// Every parameter the two formats share means the same in both: for each BSDF type, a TOML
+/// material and a Mitsuba `<bsdf>` giving every shared parameter of its table
+/// (`caustic::plugin::bsdf::TYPES`) a value other than its default make the same material. A
+/// parameter added to a table is tested here without a line more.
+#[test]
+fn every_shared_parameter_means_the_same_in_toml_and_mitsuba() {
+    use caustic::plugin::{Formats, bsdf::COMPOSITES, bsdf::TYPES, parameters};
+    // Parameters that exclude others given here (`alpha` against `alpha_u`/`alpha_v`,
+    // `specular` against `eta`, `material` against `eta`/`k`).
+    const EXCLUDED: &[&str] = &["alpha_u", "alpha_v", "specular", "material"];
+    let mut tested = 0;
+    let shared =
+        |&&(k, _, f): &&(&str, &str, Formats)| f == Formats::Both && !COMPOSITES.contains(&k);
+    for &(kind, table, _) in TYPES.iter().filter(shared) {
+        let (mut toml, mut xml) = (String::new(), String::new());
+        for (i, p) in parameters(table).enumerate() {
+            if p.formats != Formats::Both || EXCLUDED.contains(&p.name) {
+                continue;
+            }
+            let v = 0.1 + 0.05 * i as f32;
+            let name = p.name;
+            if p.kind.starts_with("colour") {
+                let (g, b) = (v + 0.01, v + 0.02);
+                toml += &format!("{name} = [{v}, {g}, {b}]\n");
+                xml += &format!("<rgb name=\"{name}\" value=\"{v}, {g}, {b}\"/>");
+            } else if p.kind.starts_with("number") {
+                toml += &format!("{name} = {v}\n");
+                xml += &format!("<float name=\"{name}\" value=\"{v}\"/>");
+            } else if p.kind == "boolean" {
+                let b = p.default != "true";
+                toml += &format!("{name} = {b}\n");
+                xml += &format!("<boolean name=\"{name}\" value=\"{b}\"/>");
+            } else if name == "distribution" {
+                toml += "distribution = \"ggx\"\n";
+                xml += "<string name=\"distribution\" value=\"ggx\"/>";
+            } else {
+                panic!("no test value for `{name}` of {kind}, a {}", p.kind);
+            }
+            tested += 1;
+        }
+        let from_toml = materials(&format!("[materials.m]\ntype = \"{kind}\"\n{toml}"));
+        let text = format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"sphere\">\
+             <bsdf type=\"{kind}\">{xml}</bsdf></shape></scene>"
+        );
+        let scene = caustic::io::scene::mitsuba::parse(&text, Path::new("m.xml"))
+            .unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(
+            &from_toml[0],
+            scene.material_of(&scene.objects[0]),
+            "{kind}:\n{toml}\n{text}"
+        );
+    }
+    assert!(tested > 60, "{tested} parameters tested");
+}
+
+/// TOML's name for a parameter Mitsuba names otherwise (a conductor's `reflectance`) keeps
+/// working beside Mitsuba's (`specular_reflectance`); both at once are an error at the second.
+#[test]
+fn a_toml_alias_and_mitsubas_name_are_one_parameter() {
+    let m = materials(
+        "[materials.a]\ntype = \"conductor\"\nreflectance = [0.5, 0.6, 0.7]\n\
+         [materials.b]\ntype = \"conductor\"\nspecular_reflectance = [0.5, 0.6, 0.7]\n",
+    );
+    assert_eq!(m[0], m[1]);
+    let Material::Conductor(c) = &m[0] else {
+        panic!("{:?}", m[0])
+    };
+    assert_eq!(c.reflectance, Rgb::new(0.5, 0.6, 0.7).into());
+    assert_error(
+        "[materials.m]\ntype = \"conductor\"\nreflectance = [1, 1, 1]\nspecular_reflectance = [1, 1, 1]\n",
+        4,
+        "materials.m.specular_reflectance",
+        "are one parameter, given twice",
     );
 }

@@ -12,7 +12,17 @@ use super::{BsdfContext, BsdfSample, DeltaBranches};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
-use crate::texture::ScalarValue;
+use crate::plugin::{ByFormat, Nested, Properties, Read};
+use crate::texture::{ScalarValue, Textured};
+
+/// The parameters of Mitsuba's `blendbsdf`, read by [`Blend::from_properties`], beside
+/// its two nested materials (TOML names them in `bsdfs`).
+///
+#[doc = include_str!("blend.md")]
+pub const PARAMETERS: &str = include_str!("blend.md");
+
+/// How each format names a nested material.
+pub(crate) const NESTED: ByFormat<&str> = ByFormat::new("<bsdf>", "material");
 
 /// A blend of two materials.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,6 +36,35 @@ pub struct Blend {
 }
 
 impl Blend {
+    /// Mitsuba's `blendbsdf` from its description ([`PARAMETERS`]) and the two materials
+    /// nested in it; `weight`, unlike Mitsuba's other parameters, has no default.
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+        let weight = match p.scalar("weight", 0.5)? {
+            (Textured::Constant(w), Some(at)) => {
+                crate::plugin::check(w, &at, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?.into()
+            }
+            (w @ Textured::Texture(_), _) => w,
+            (_, None) => {
+                return Err(p.missing("float", "weight").problem(format!(
+                    "a \"blendbsdf\" needs its `weight` (the share of the second {}, in \
+                     [0, 1]), as in Mitsuba",
+                    p.by_format(NESTED)
+                )));
+            }
+        };
+        let noun = p.by_format(NESTED);
+        let [first, second] = p.exactly(
+            nested,
+            &format!("a \"blendbsdf\" blends two {noun}s; this is a third"),
+            &format!("a \"blendbsdf\" needs the two {noun}s it blends"),
+        )?;
+        Ok(Self {
+            weight,
+            first,
+            second,
+        })
+    }
+
     /// The weight at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
     fn w(&self, ctx: BsdfContext) -> f32 {

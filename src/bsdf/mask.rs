@@ -9,11 +9,19 @@
 //! | `opacity` | [`Mask::opacity`] (default 0.5) |
 //! | nested `<bsdf>` | [`Mask::material`] |
 
+use super::blend::NESTED;
 use super::{BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
+use crate::plugin::{Nested, Properties, Read};
 use crate::texture::ScalarValue;
+
+/// The parameters of Mitsuba's `mask`, read by [`Mask::from_properties`], beside the
+/// material nested in it (TOML names it in `bsdf`).
+///
+#[doc = include_str!("mask.md")]
+pub const PARAMETERS: &str = include_str!("mask.md");
 
 /// An opacity mask over a material.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,6 +36,20 @@ pub struct Mask {
 const SCATTERING: Lobes = Lobes::NON_DELTA.union(Lobes::DELTA);
 
 impl Mask {
+    /// Mitsuba's `mask` from its description ([`PARAMETERS`]) and the one material nested in
+    /// it.
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+        let unit = |o: f32| (0.0..=1.0).contains(&o);
+        let (opacity, _) = p.scalar_in("opacity", 0.5, unit, "in [0, 1]")?;
+        let noun = p.by_format(NESTED);
+        let [material] = p.exactly(
+            nested,
+            &format!("a \"mask\" holds one {noun}; this is a second"),
+            &format!("a \"mask\" needs the {noun} it masks"),
+        )?;
+        Ok(Self { opacity, material })
+    }
+
     /// The opacity at the hit, clamped to [0, 1] as Mitsuba does.
     #[inline]
     fn opacity_at(&self, ctx: BsdfContext) -> f32 {

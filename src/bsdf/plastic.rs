@@ -18,13 +18,38 @@
 //! | `nonlinear` | [`Plastic::nonlinear`] | false |
 
 use super::dielectric::DeltaBranch;
+use super::dielectric::EXT_IOR;
 use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
+use crate::plugin::{ByFormat, Properties, Read};
 use crate::sampling::cosine_hemisphere;
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint, Textured, luminance};
 use std::f32::consts::FRAC_1_PI;
+
+/// The default index of a plastic's coating: Mitsuba's `"polypropylene"`, 1.49 in both.
+pub const INT_IOR: ByFormat<f32> = ByFormat::new(1.49, 1.49);
+
+/// The parameters of Mitsuba's `plastic`, read by [`Plastic::from_properties`].
+///
+#[doc = include_str!("plastic.md")]
+pub const PARAMETERS: &str = include_str!("plastic.md");
+
+/// A plastic's base, tint, indices of refraction and `nonlinear`, which the smooth and the
+/// rough one share.
+pub(crate) fn common(p: &Properties) -> Read<(ColorValue, ColorValue, f32, f32, bool)> {
+    let int_ior = p.ior("int_ior", INT_IOR)?;
+    let ext_ior = p.ior("ext_ior", EXT_IOR)?;
+    Ok((
+        p.color("diffuse_reflectance", 0.5, SpectrumUse::Reflectance)?,
+        p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+        int_ior,
+        ext_ior,
+        p.boolean("nonlinear", false)?,
+    ))
+}
 
 /// Smooth plastic.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,6 +70,12 @@ pub struct Plastic {
 }
 
 impl Plastic {
+    /// Mitsuba's `plastic` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (diffuse, specular, int_ior, ext_ior, nonlinear) = common(p)?;
+        Ok(Self::new(diffuse, specular, int_ior / ext_ior, nonlinear))
+    }
+
     /// Plastic of the given base, tint and coating index, with Mitsuba's precomputed terms.
     pub fn new(
         diffuse_reflectance: impl Into<ColorValue>,

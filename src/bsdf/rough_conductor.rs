@@ -19,7 +19,15 @@ use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
 use crate::optics::fresnel_conductor;
+use crate::plugin::{Properties, Read};
+use crate::spectrum::SpectrumUse;
 use crate::texture::{ColorValue, TexPoint};
+
+/// The parameters of Mitsuba's `roughconductor`, read by
+/// [`RoughConductor::from_properties`].
+///
+#[doc = include_str!("rough_conductor.md")]
+pub const PARAMETERS: &str = include_str!("rough_conductor.md");
 
 /// Rough conductor.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,6 +43,20 @@ pub struct RoughConductor {
 }
 
 impl RoughConductor {
+    /// Mitsuba's `roughconductor` from its description ([`PARAMETERS`]); with no `material`,
+    /// `eta` or `k` it takes Mitsuba's defaults η = 0, k = 1 (reflectance 1 at every angle),
+    /// as the smooth one does.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (eta, k) =
+            super::conductor::complex_ior(p)?.unwrap_or((Rgb::ZERO.into(), Rgb::ONE.into()));
+        Ok(Self {
+            distribution: Roughness::from_properties(p, false)?,
+            eta,
+            k,
+            specular_reflectance: p.color("specular_reflectance", 1.0, SpectrumUse::Reflectance)?,
+        })
+    }
+
     /// How the classic model sees it lit at `cos_i` from the front: its smooth limit, a mirror
     /// of the Fresnel reflectance of its mean complex index (the back of a conductor is black).
     pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {

@@ -17,13 +17,21 @@
 //! | `distribution`, `alpha`, `alpha_u`, `alpha_v`, `sample_visible` | [`RoughDielectric::distribution`] | beckmann, 0.1, true |
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
+use super::dielectric::{EXT_IOR, INT_IOR, absorption, tints};
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read};
 use crate::texture::{ColorValue, TexPoint};
+
+/// The parameters of Mitsuba's `roughdielectric`, read by
+/// [`RoughDielectric::from_properties`].
+///
+#[doc = include_str!("rough_dielectric.md")]
+pub const PARAMETERS: &str = include_str!("rough_dielectric.md");
 
 /// Rough dielectric interface.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,6 +65,22 @@ pub(crate) fn half_vector(wo: Vec3, wi: Vec3, eta_inside: f32) -> (Vec3, bool, f
 }
 
 impl RoughDielectric {
+    /// Mitsuba's `roughdielectric` from its description ([`PARAMETERS`]); its two indices of
+    /// refraction must differ.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (specular_reflectance, specular_transmittance) = tints(p)?;
+        let int_ior = p.ior("int_ior", INT_IOR)?;
+        let ext_ior = p.ior("ext_ior", EXT_IOR)?;
+        p.check_iors_differ(int_ior, ext_ior, &["int_ior", "ext_ior"])?;
+        Ok(Self {
+            distribution: Roughness::from_properties(p, false)?,
+            eta: int_ior / ext_ior,
+            specular_reflectance,
+            specular_transmittance,
+            absorption: absorption(p)?,
+        })
+    }
+
     /// How the classic model sees it where the light leaves at `cos_o` (signed: negative from
     /// the inside): its smooth limit, the Fresnel-weighted mirror and refraction.
     pub(crate) fn classic_parts(&self, cos_o: f32) -> ClassicParts {

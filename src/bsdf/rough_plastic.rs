@@ -18,13 +18,14 @@
 //! | `nonlinear` | [`RoughPlastic::nonlinear`] | false |
 
 use super::fresnel::{fresnel, reflect_about, refract_about};
-use super::microfacet::Microfacet;
+use super::microfacet::{Microfacet, Roughness};
 use super::plastic::{Plastic, mean, sampling_weight};
 use super::rough_conductor::reflection_pdf;
 use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::texture::{ColorValue, TexPoint};
 use std::f32::consts::FRAC_1_PI;
@@ -54,7 +55,28 @@ pub struct RoughPlastic {
     pub internal_reflectance: f32,
 }
 
+/// The parameters of Mitsuba's `roughplastic`, read by [`RoughPlastic::from_properties`].
+///
+#[doc = include_str!("rough_plastic.md")]
+pub const PARAMETERS: &str = include_str!("rough_plastic.md");
+
 impl RoughPlastic {
+    /// Mitsuba's `roughplastic` from its description ([`PARAMETERS`]): an isotropic
+    /// distribution whose roughness is a number, not a texture, and two different indices of
+    /// refraction.
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (diffuse, specular, int_ior, ext_ior, nonlinear) = super::plastic::common(p)?;
+        p.check_iors_differ(int_ior, ext_ior, &["int_ior"])?;
+        let distribution = Roughness::from_properties(p, true)?.constant();
+        Ok(Self::new(
+            distribution,
+            diffuse,
+            specular,
+            int_ior / ext_ior,
+            nonlinear,
+        ))
+    }
+
     /// How the classic model sees it lit at `cos_i` from the front: its smooth limit, the
     /// diffuse colour under a Fresnel-weighted mirror (its back is black).
     pub(crate) fn classic_parts(&self, cos_i: f32) -> ClassicParts {

@@ -11,10 +11,18 @@
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
 use super::dielectric::DeltaBranch;
+use super::dielectric::{EXT_IOR, INT_IOR, tints};
 use super::fresnel::fresnel;
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::geometry::Vec3;
+use crate::plugin::{Properties, Read};
 use crate::texture::{ColorValue, TexPoint};
+
+/// The parameters of Mitsuba's `thindielectric`, read by
+/// [`ThinDielectric::from_properties`].
+///
+#[doc = include_str!("thin_dielectric.md")]
+pub const PARAMETERS: &str = include_str!("thin_dielectric.md");
 
 /// Thin dielectric sheet.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,6 +36,16 @@ pub struct ThinDielectric {
 }
 
 impl ThinDielectric {
+    /// Mitsuba's `thindielectric` from its description ([`PARAMETERS`]).
+    pub fn from_properties(p: &Properties) -> Read<Self> {
+        let (specular_reflectance, specular_transmittance) = tints(p)?;
+        Ok(Self {
+            eta: p.ior("int_ior", INT_IOR)? / p.ior("ext_ior", EXT_IOR)?,
+            specular_reflectance,
+            specular_transmittance,
+        })
+    }
+
     /// The lobes it has.
     pub fn lobes(&self) -> Lobes {
         Lobes::DELTA_REFLECTION | Lobes::PASS_THROUGH
