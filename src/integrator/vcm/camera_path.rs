@@ -4,7 +4,7 @@
 //! other techniques that could have made the same path ([`super::mis`]).
 
 use super::grid::VertexGrid;
-use super::light_path::{LightPaths, LightVertex};
+use super::light_path::{Chunk, LightPaths, LightVertex};
 use super::mis::{MAX_VERTICES, Technique, VertexPdf};
 use super::positive;
 use super::{Stage, Vcm, add, shading_correction};
@@ -170,10 +170,10 @@ impl Vcm<'_> {
                     self.next_event(&mut out, &at, &chain, rng);
                 }
                 if self.techniques.connect
-                    && let Some(&(a, b)) = lights.ranges.get(own)
+                    && let Some((chunk, vertices)) = lights.path(own)
                 {
-                    for y in &lights.vertices[a as usize..b as usize] {
-                        self.connect(&mut out, &at, &chain, y, lights);
+                    for y in vertices {
+                        self.connect(&mut out, &at, &chain, y, chunk);
                     }
                 }
                 if self.techniques.merge {
@@ -419,7 +419,7 @@ impl Vcm<'_> {
         at: &At<'_>,
         chain: &Chain,
         y: &LightVertex,
-        lights: &LightPaths,
+        chunk: &Chunk,
     ) {
         let scene = self.scene;
         let i = y.index as usize;
@@ -455,7 +455,7 @@ impl Vcm<'_> {
         let n = i + j + 2;
         let mut path = [VertexPdf::default(); MAX_VERTICES];
         let start = y.pdfs as usize;
-        path[..=i].copy_from_slice(&lights.pdfs[start..=start + i]);
+        path[..=i].copy_from_slice(&chunk.pdfs[start..=start + i]);
         chain.write(&mut path, i + 1, j);
         path[i].delta = false;
         path[i + 1].delta = false;
@@ -495,7 +495,9 @@ impl Vcm<'_> {
         let mut indirect = Rgb::ZERO;
         let mut path = [VertexPdf::default(); MAX_VERTICES];
         grid.for_each_within(&lights.points, at.hit.point, |index, _| {
-            let y = &lights.vertices[lights.mergeable[index] as usize];
+            let (c, k) = lights.mergeable[index];
+            let chunk = &lights.chunks[c as usize];
+            let y = &chunk.vertices[k as usize];
             let i = y.index as usize;
             if (i + j) as u32 > self.max_segments {
                 return;
@@ -515,10 +517,10 @@ impl Vcm<'_> {
             }
             let n = i + j + 1;
             let start = y.pdfs as usize;
-            path[..i].copy_from_slice(&lights.pdfs[start..start + i]);
+            path[..i].copy_from_slice(&chunk.pdfs[start..start + i]);
             chain.write(&mut path, i, j);
             path[i] = VertexPdf {
-                fwd: lights.pdfs[start + i].fwd,
+                fwd: chunk.pdfs[start + i].fwd,
                 rev: chain.pdfs[j].fwd,
                 delta: false,
             };

@@ -61,16 +61,25 @@ pub struct Splat {
     pub value: Rgb,
 }
 
-/// Every light path of one pass.
+/// Every light path of one pass, kept in the chunks they were traced in (and their buffers
+/// kept from pass to pass: gathering them into one array, and the fresh pages every pass,
+/// were a fifth of a pass's time on the Cornell box).
 #[derive(Default)]
 pub struct LightPaths {
-    /// The stored vertices, path by path.
-    pub vertices: Vec<LightVertex>,
+    /// Chunk `c` holds paths `c · CHUNK ..`.
+    pub chunks: Vec<Chunk>,
     /// The positions of the vertices merging can use (reached by a delta scattering), for the
     /// merging grid.
     pub points: Vec<Vec3>,
-    /// The index in `vertices` of each of `points`.
-    pub mergeable: Vec<u32>,
+    /// The chunk and the index in its `vertices` of each of `points`.
+    pub mergeable: Vec<(u32, u32)>,
+}
+
+/// The paths of one chunk.
+#[derive(Default)]
+pub struct Chunk {
+    /// The stored vertices, path by path.
+    pub vertices: Vec<LightVertex>,
     /// Per path, the range of its stored vertices in `vertices`.
     pub ranges: Vec<(u32, u32)>,
     /// The densities of every vertex of every path, light first.
@@ -79,51 +88,62 @@ pub struct LightPaths {
     pub splats: Vec<Splat>,
 }
 
-/// One chunk's paths.
-#[derive(Default)]
-struct Chunk {
-    vertices: Vec<LightVertex>,
-    ranges: Vec<(u32, u32)>,
-    pdfs: Vec<VertexPdf>,
-    splats: Vec<Splat>,
+impl Chunk {
+    fn clear(&mut self) {
+        self.vertices.clear();
+        self.ranges.clear();
+        self.pdfs.clear();
+        self.splats.clear();
+    }
+}
+
+impl LightPaths {
+    /// The chunk holding light path `k`, and that path's stored vertices.
+    #[inline]
+    pub fn path(&self, k: usize) -> Option<(&Chunk, &[LightVertex])> {
+        let chunk = self.chunks.get(k / CHUNK as usize)?;
+        let &(a, b) = chunk.ranges.get(k % CHUNK as usize)?;
+        Some((chunk, &chunk.vertices[a as usize..b as usize]))
+    }
+
+    /// The stored vertices of every path.
+    pub fn vertex_count(&self) -> usize {
+        self.chunks.iter().map(|c| c.vertices.len()).sum()
+    }
+
+    /// Light tracing's splats, in path order.
+    pub fn splats(&self) -> impl Iterator<Item = &Splat> {
+        self.chunks.iter().flat_map(|c| c.splats.iter())
+    }
 }
 
 impl Vcm<'_> {
-    /// Traces pass `pass`'s light paths.
-    pub(super) fn trace_light_paths(&self, pass: u32) -> LightPaths {
+    /// Traces pass `pass`'s light paths into `out` (whose buffers are reused).
+    pub(super) fn trace_light_paths(&self, pass: u32, out: &mut LightPaths) {
         let count = self.light_paths;
-        let chunks: Vec<Chunk> = (0..count.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut chunk = Chunk::default();
+        let chunks = count.div_ceil(CHUNK) as usize;
+        out.chunks.resize_with(chunks, Chunk::default);
+        out.chunks.truncate(chunks);
+        out.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, chunk)| {
+                chunk.clear();
+                let c = c as u64;
                 for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
-                    self.trace_light_path(pass, k, &mut chunk);
+                    self.trace_light_path(pass, k, chunk);
                 }
-                chunk
-            })
-            .collect();
-        let mut out = LightPaths::default();
-        let vertices: usize = chunks.iter().map(|c| c.vertices.len()).sum();
-        out.vertices.reserve_exact(vertices);
-        out.ranges.reserve_exact(count as usize);
-        for chunk in chunks {
-            let (v0, p0) = (out.vertices.len() as u32, out.pdfs.len() as u32);
-            out.vertices.extend(chunk.vertices.into_iter().map(|mut v| {
-                v.pdfs += p0;
-                v
-            }));
-            out.ranges
-                .extend(chunk.ranges.into_iter().map(|(a, b)| (a + v0, b + v0)));
-            out.pdfs.extend(chunk.pdfs);
-            out.splats.extend(chunk.splats);
-        }
-        for (k, v) in out.vertices.iter().enumerate() {
-            if out.pdfs[v.pdfs as usize + v.index as usize - 1].delta {
-                out.points.push(v.hit.point);
-                out.mergeable.push(k as u32);
+            });
+        out.points.clear();
+        out.mergeable.clear();
+        for (c, chunk) in out.chunks.iter().enumerate() {
+            for (k, v) in chunk.vertices.iter().enumerate() {
+                if chunk.pdfs[v.pdfs as usize + v.index as usize - 1].delta {
+                    out.points.push(v.hit.point);
+                    out.mergeable.push((c as u32, k as u32));
+                }
             }
         }
-        out
     }
 
     /// Light path `k` of pass `pass`, appended to `chunk` (its range there is empty when the
@@ -354,12 +374,14 @@ pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
     }
     vcm.light_paths = all.min(pilot);
     vcm.begin_pass(0);
-    let paths = vcm.trace_light_paths(0);
-    let bytes = paths.vertices.len() * (size_of::<LightVertex>() + 4)
-        + paths.points.len() * (size_of::<Vec3>() + 4 + 4)
-        + paths.pdfs.len() * size_of::<VertexPdf>()
-        + paths.splats.len() * size_of::<Splat>()
-        + paths.ranges.len() * 8
+    let mut paths = LightPaths::default();
+    vcm.trace_light_paths(0, &mut paths);
+    let chunks = &paths.chunks;
+    let bytes = paths.vertex_count() * (size_of::<LightVertex>() + 4)
+        + paths.points.len() * (size_of::<Vec3>() + 8 + 4)
+        + chunks.iter().map(|c| c.pdfs.len()).sum::<usize>() * size_of::<VertexPdf>()
+        + chunks.iter().map(|c| c.splats.len()).sum::<usize>() * size_of::<Splat>()
+        + chunks.iter().map(|c| c.ranges.len()).sum::<usize>() * 8
         + 4 * (paths.points.len().next_power_of_two() + 1);
     (
         bytes as f64 / vcm.light_paths as f64,

@@ -39,8 +39,9 @@ impl Vcm<'_> {
         should_stop: &(dyn Fn() -> bool + Sync),
     ) -> Option<PassOutput> {
         let radius = self.begin_pass(pass);
+        let mut lights = std::mem::take(&mut self.light_buffers);
         let this = &*self;
-        let lights = this.trace_light_paths(pass);
+        this.trace_light_paths(pass, &mut lights);
         let points: &[crate::geometry::Vec3] = if this.techniques.merge {
             &lights.points
         } else {
@@ -61,15 +62,20 @@ impl Vcm<'_> {
                 Some((x0, y0, this.render_tile(&lights, &grid, pass, (x0, y0))))
             })
             .collect();
-        let (mut image, mut layers) = this.assemble(tiles?);
-        this.apply_splats(&lights.splats, &mut image, &mut layers);
-        Some(PassOutput {
-            image,
-            layers,
-            radius,
-            light_paths: this.light_paths,
-            light_vertices: lights.vertices.len() as u64,
-        })
+        let light_vertices = lights.vertex_count() as u64;
+        let output = tiles.map(|tiles| {
+            let (mut image, mut layers) = this.assemble(tiles);
+            this.apply_splats(lights.splats(), &mut image, &mut layers);
+            PassOutput {
+                image,
+                layers,
+                radius,
+                light_paths: this.light_paths,
+                light_vertices,
+            }
+        });
+        self.light_buffers = lights;
+        output
     }
 
     /// The samples of the tile whose corner is `(x0, y0)`, row by row: one camera path a
@@ -160,7 +166,12 @@ impl Vcm<'_> {
 
     /// Adds light tracing's splats, in path order, to the image and to the layers of their
     /// components, each spread over the pixels the reconstruction filter reaches.
-    fn apply_splats(&self, splats: &[Splat], image: &mut Image, layers: &mut [Layer]) {
+    fn apply_splats<'s>(
+        &self,
+        splats: impl Iterator<Item = &'s Splat>,
+        image: &mut Image,
+        layers: &mut [Layer],
+    ) {
         let settings = &self.scene.settings;
         let (width, height) = (image.width as i64, image.height as i64);
         let reach = self.filter.radius();
