@@ -83,8 +83,6 @@ pub struct Vcm<'a> {
     hide_emitters: bool,
     /// The lights a ray that leaves the scene sees (environment, constant).
     seen_at_infinity: Vec<usize>,
-    /// The light paths' buffers, kept from pass to pass (what they hold is each pass's own).
-    light_buffers: light_path::LightPaths,
 }
 
 impl<'a> Vcm<'a> {
@@ -119,7 +117,6 @@ impl<'a> Vcm<'a> {
                 .filter(|(_, l)| l.is_seen_at_infinity())
                 .map(|(k, _)| k)
                 .collect(),
-            light_buffers: light_path::LightPaths::default(),
         }
     }
 

@@ -36,12 +36,12 @@ impl Vcm<'_> {
     fn render_pass(
         &mut self,
         pass: u32,
+        lights: &mut LightPaths,
         should_stop: &(dyn Fn() -> bool + Sync),
     ) -> Option<PassOutput> {
         let radius = self.begin_pass(pass);
-        let mut lights = std::mem::take(&mut self.light_buffers);
         let this = &*self;
-        this.trace_light_paths(pass, &mut lights);
+        this.trace_light_paths(pass, lights);
         let points: &[crate::geometry::Vec3] = if this.techniques.merge {
             &lights.points
         } else {
@@ -59,7 +59,7 @@ impl Vcm<'_> {
                 }
                 let x0 = (tile % tiles_x) * TILE;
                 let y0 = (tile / tiles_x) * TILE;
-                Some((x0, y0, this.render_tile(&lights, &grid, pass, (x0, y0))))
+                Some((x0, y0, this.render_tile(lights, &grid, pass, (x0, y0))))
             })
             .collect();
         let light_vertices = lights.vertex_count() as u64;
@@ -74,7 +74,6 @@ impl Vcm<'_> {
                 light_vertices,
             }
         });
-        self.light_buffers = lights;
         output
     }
 
@@ -218,6 +217,8 @@ impl Vcm<'_> {
 pub struct VcmPasses<'a> {
     vcm: Vcm<'a>,
     scene: &'a Scene,
+    /// The light paths' buffers, kept from pass to pass (what they hold is each pass's own).
+    lights: LightPaths,
 }
 
 impl<'a> VcmPasses<'a> {
@@ -226,6 +227,7 @@ impl<'a> VcmPasses<'a> {
         Self {
             vcm: Vcm::new(scene),
             scene,
+            lights: LightPaths::default(),
         }
     }
 }
@@ -234,7 +236,9 @@ impl PassRenderer for VcmPasses<'_> {
     fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
         let start = Instant::now();
         let rays_before = crate::counters::rays_traced();
-        let out = self.vcm.render_pass(index, &|| context.should_stop())?;
+        let out = self
+            .vcm
+            .render_pass(index, &mut self.lights, &|| context.should_stop())?;
         let total_ms = start.elapsed().as_secs_f64() * 1e3;
         Some(PassImage {
             image: out.image,
