@@ -63,7 +63,7 @@ impl Vcm<'_> {
             })
             .collect();
         let light_vertices = lights.vertex_count() as u64;
-        let output = tiles.map(|tiles| {
+        tiles.map(|tiles| {
             let (mut image, mut layers) = this.assemble(tiles);
             this.apply_splats(lights.splats(), &mut image, &mut layers);
             PassOutput {
@@ -73,8 +73,7 @@ impl Vcm<'_> {
                 light_paths: this.light_paths,
                 light_vertices,
             }
-        });
-        output
+        })
     }
 
     /// The samples of the tile whose corner is `(x0, y0)`, row by row: one camera path a
