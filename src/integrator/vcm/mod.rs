@@ -6,7 +6,7 @@
 //!
 //! Pass `i` traces one **light path** per pixel from the lights (a light chosen by flux; its
 //! own emission or, with equal probability where the scene has one, the caustic photons' aimed
-//! emission, [`lights`]), then one **camera path** per pixel. Every light path with `n`
+//! emission, `vcm/lights.rs`), then one **camera path** per pixel. Every light path with `n`
 //! vertices can be made by several techniques ([`crate::scene::Techniques`]):
 //! - `pt`: the camera path hits an emitter (or leaves the scene towards a light at infinity);
 //! - `nee`: a camera vertex joined to a point sampled on a light (next-event estimation);
