@@ -20,7 +20,7 @@ use caustic::render::render;
 use caustic::scene::{Integrator, Object, RenderSettings, Scene};
 use std::f32::consts::PI;
 
-fn furnace(global_map: bool) -> Scene {
+pub(crate) fn furnace(global_map: bool) -> Scene {
     Scene {
         camera: Camera::pinhole(
             Vec3::new(0.1, -0.2, 0.4),

@@ -4,17 +4,11 @@
 //! tracer, and a pass does not depend on the thread count.
 
 use crate::support::{Reference, block_mask, blocks};
-use caustic::camera::Camera;
-use caustic::color::{Rgb, luminance};
+use caustic::color::luminance;
 use caustic::compare::{compare, region_mean};
 use caustic::film::Image;
-use caustic::geometry::Vec3;
-use caustic::geometry::shape::{Shape, Sphere};
-use caustic::light::{Light, PointLight};
-use caustic::material::{Diffuse, Material};
 use caustic::render::RenderOptions;
-use caustic::scene::{Integrator, Object, RenderSettings, Scene, Techniques};
-use std::f32::consts::PI;
+use caustic::scene::{Integrator, RenderSettings, Scene, Techniques};
 use std::path::Path;
 
 /// An area-lit box room, as `glass` says with a glass ball beside a diffuse one, or with two
@@ -175,36 +169,18 @@ fn a_double_count_shows_in_the_mean() {
 /// of intensity π at its centre: every wall point is lit by E = π directly, and the walls light
 /// each other, so that L = (E/π)(ρ + ρ² + …) = ρ / (1 − ρ) = 1 everywhere.
 fn furnace() -> Scene {
-    Scene {
-        camera: Camera::pinhole(
-            Vec3::new(0.1, -0.2, 0.4),
-            Vec3::new(0.0, 0.0, -1.0),
-            Vec3::Y,
-            70.0,
-            24,
-            18,
-        ),
-        background: Rgb::ZERO,
-        lights: vec![Light::Point(PointLight {
-            position: Vec3::ZERO,
-            intensity: Rgb::splat(PI),
-            ambient: Rgb::ZERO,
-            diffuse: Rgb::ONE,
-            specular: Rgb::ONE,
-        })],
-        materials: vec![Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5).into(),
-            two_sided: true,
-        })],
-        objects: vec![Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0)],
-        settings: RenderSettings {
-            integrator: Integrator::Vcm,
-            max_depth: 64,
-            rr_depth: 64,
-            ..RenderSettings::default()
-        },
-        accel: Default::default(),
-    }
+    // `furnace.rs`'s sphere, its camera at a quarter of the pixels, rendered by vcm to any
+    // depth.
+    let mut scene = crate::furnace::furnace(false);
+    scene.camera.width = 24;
+    scene.camera.height = 18;
+    scene.settings = RenderSettings {
+        integrator: Integrator::Vcm,
+        max_depth: 64,
+        rr_depth: 64,
+        ..RenderSettings::default()
+    };
+    scene
 }
 
 #[test]

@@ -81,6 +81,7 @@ use crate::texture::TexPoint;
 use rayon::prelude::*;
 
 mod passes;
+pub(crate) use passes::assemble;
 pub use passes::{PassOutput, ProgressivePasses, RenderTotals, render, render_all};
 
 /// Random-stream domain of the camera samples.
@@ -128,7 +129,7 @@ pub struct PathSample {
 impl PathSample {
     /// The first hit's attributes, written whatever `max_depth` allows the path to do there:
     /// its normal, distance and position, and its albedo when it is a storing surface.
-    fn record_first_hit(&mut self, hit: &crate::geometry::Hit, material: &Material) {
+    pub(crate) fn record_first_hit(&mut self, hit: &crate::geometry::Hit, material: &Material) {
         self.normal = hit.shading_normal;
         self.depth = hit.t;
         self.position = hit.point;
@@ -162,7 +163,7 @@ impl PathSample {
 
 /// Which component a contribution goes to, by what the camera path has met so far.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Stage {
+pub(crate) enum Stage {
     /// Only delta surfaces so far (or none).
     Specular { through: bool },
     /// At or past the first storing surface; `seen_through` says whether the camera saw it
@@ -172,7 +173,7 @@ enum Stage {
 
 impl Stage {
     /// The stage after a storing vertex: the first one, or one past it.
-    fn stored(self) -> Self {
+    pub(crate) fn stored(self) -> Self {
         match self {
             Stage::Specular { through } => Stage::Stored {
                 first: true,
@@ -671,7 +672,7 @@ pub(crate) fn scale(sum: &mut PathSample, k: f32) {
 }
 
 /// No NaN or infinity leaves a camera path.
-fn sanitize_sample(s: &mut PathSample) {
+pub(crate) fn sanitize_sample(s: &mut PathSample) {
     s.emission = sanitize(s.emission);
     s.direct = sanitize(s.direct);
     s.caustic = sanitize(s.caustic);

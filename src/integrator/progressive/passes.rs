@@ -159,7 +159,12 @@ impl Progressive<'_> {
             })
             .collect();
         bar.finish();
-        let (image, layers) = self.assemble(tiles?);
+        let (image, layers) = assemble(
+            scene.camera.width,
+            scene.camera.height,
+            &self.layers,
+            tiles?,
+        );
         Some(PassOutput {
             image,
             layers,
@@ -218,46 +223,49 @@ impl Progressive<'_> {
         }
         out
     }
+}
 
-    /// The pass's image and render layers from its tiles.
-    fn assemble(&self, tiles: Vec<Tile>) -> (Image, Vec<Layer>) {
-        let (width, height) = (self.scene.camera.width, self.scene.camera.height);
-        let mut image = Image::new(width, height);
-        let n = image.pixels.len();
-        let kinds: Vec<LayerKind> = self
-            .layers
-            .iter()
-            .copied()
-            .filter(|k| *k != LayerKind::Variance)
-            .collect();
-        let mut layers: Vec<Layer> = kinds
-            .iter()
-            .map(|k| Layer {
-                name: k.name().to_string(),
-                pixels: if *k == LayerKind::Depth {
-                    LayerPixels::Y(vec![0.0; n])
-                } else {
-                    LayerPixels::Rgb(vec![Rgb::ZERO; n])
-                },
-            })
-            .collect();
-        for (x0, y0, samples) in tiles {
-            let tile_width = (x0 + TILE).min(width) - x0;
-            for (i, s) in samples.into_iter().enumerate() {
-                let x = x0 + i as u32 % tile_width;
-                let y = y0 + i as u32 / tile_width;
-                let p = (y * width + x) as usize;
-                image.pixels[p] = s.beauty();
-                for (layer, kind) in layers.iter_mut().zip(&kinds) {
-                    match &mut layer.pixels {
-                        LayerPixels::Y(values) => values[p] = s.depth,
-                        LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
-                    }
+/// A pass's image and render layers (`layers`, the variance layer left to the accumulator)
+/// from its tiles of samples, each tile its corner and its pixels row by row: the progressive
+/// and the combined integrators' passes alike.
+pub(crate) fn assemble(
+    width: u32,
+    height: u32,
+    layers: &[LayerKind],
+    tiles: Vec<(u32, u32, Vec<PathSample>)>,
+) -> (Image, Vec<Layer>) {
+    let mut image = Image::new(width, height);
+    let n = image.pixels.len();
+    let kinds: Vec<LayerKind> = (layers.iter().copied())
+        .filter(|k| *k != LayerKind::Variance)
+        .collect();
+    let mut layers: Vec<Layer> = kinds
+        .iter()
+        .map(|k| Layer {
+            name: k.name().to_string(),
+            pixels: if *k == LayerKind::Depth {
+                LayerPixels::Y(vec![0.0; n])
+            } else {
+                LayerPixels::Rgb(vec![Rgb::ZERO; n])
+            },
+        })
+        .collect();
+    for (x0, y0, samples) in tiles {
+        let tile_width = (x0 + TILE).min(width) - x0;
+        for (i, s) in samples.into_iter().enumerate() {
+            let x = x0 + i as u32 % tile_width;
+            let y = y0 + i as u32 / tile_width;
+            let p = (y * width + x) as usize;
+            image.pixels[p] = s.beauty();
+            for (layer, kind) in layers.iter_mut().zip(&kinds) {
+                match &mut layer.pixels {
+                    LayerPixels::Y(values) => values[p] = s.depth,
+                    LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
                 }
             }
         }
-        (image, layers)
     }
+    (image, layers)
 }
 
 /// The passes of the progressive integrator: pass `i` is its pass `i` at one sample per pixel

@@ -7,11 +7,11 @@ use super::grid::VertexGrid;
 use super::light_path::{Chunk, LightPaths, LightVertex};
 use super::mis::{MAX_VERTICES, Technique, VertexPdf};
 use super::positive;
-use super::{Stage, Vcm, add, shading_correction};
+use super::{Vcm, add, shading_correction};
 use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::{Hit, Ray, Vec3};
-use crate::integrator::progressive::PathSample;
+use crate::integrator::progressive::{PathSample, Stage, sanitize_sample};
 use crate::light::Light;
 use crate::material::Material;
 use crate::sampling::Rng;
@@ -112,12 +112,7 @@ impl Vcm<'_> {
             let material = scene.material_of(found.object);
             let front = ray.dir.dot(hit.normal) < 0.0;
             if j == 1 {
-                out.normal = hit.shading_normal;
-                out.depth = hit.t;
-                out.position = hit.point;
-                if material.stores_photons() {
-                    out.albedo = material.diffuse_albedo();
-                }
+                out.record_first_hit(&hit, material);
             }
             if !front {
                 beta *= material.transmittance(hit.t);
@@ -229,7 +224,7 @@ impl Vcm<'_> {
             ray = Ray::spawn(hit.point, hit.normal, dir);
             j += 1;
         }
-        super::sanitize(&mut out);
+        sanitize_sample(&mut out);
         out
     }
 

@@ -51,9 +51,9 @@ pub use light_path::light_path_bytes;
 pub use passes::{VcmPasses, render};
 
 use crate::camera::CameraRays;
-use crate::color::{Rgb, sanitize as sanitize_rgb};
+use crate::color::Rgb;
 use crate::filter::FilterSampler;
-use crate::integrator::progressive::{PathSample, Progressive};
+use crate::integrator::progressive::{PathSample, Progressive, Stage};
 use crate::photon::trace::shading_correction;
 use crate::scene::{Scene, Techniques};
 use lights::Emitters;
@@ -185,32 +185,6 @@ pub enum Component {
     Caustic,
 }
 
-/// What the camera path has met so far, which decides the component of what it finds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Stage {
-    /// Only delta surfaces so far (or none).
-    Specular { through: bool },
-    /// At or past the first surface with a density lobe; `seen_through` says whether the
-    /// camera saw it through delta surfaces.
-    Stored { first: bool, seen_through: bool },
-}
-
-impl Stage {
-    /// The stage at a vertex with a density lobe: the first one, or one past it.
-    fn stored(self) -> Self {
-        match self {
-            Stage::Specular { through } => Stage::Stored {
-                first: true,
-                seen_through: through,
-            },
-            Stage::Stored { seen_through, .. } => Stage::Stored {
-                first: false,
-                seen_through,
-            },
-        }
-    }
-}
-
 /// Adds light found at a camera vertex of stage `stage` to its component: a caustic path's
 /// to `caustic`; light that reached the first density-lobe surface straight from a light
 /// (`!bounced`) to `direct`, or `specular` when the camera sees that surface through delta
@@ -233,15 +207,6 @@ fn add(out: &mut PathSample, stage: Stage, caustic: bool, bounced: bool, value: 
         } if !bounced => out.specular += value,
         _ => out.indirect += value,
     }
-}
-
-/// No NaN or infinity leaves a camera path.
-fn sanitize(s: &mut PathSample) {
-    s.emission = sanitize_rgb(s.emission);
-    s.direct = sanitize_rgb(s.direct);
-    s.caustic = sanitize_rgb(s.caustic);
-    s.indirect = sanitize_rgb(s.indirect);
-    s.specular = sanitize_rgb(s.specular);
 }
 
 /// Light paths a pass of `scene` traces: its `photons_per_pass`, else one a pixel; none when

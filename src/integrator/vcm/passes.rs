@@ -5,14 +5,13 @@
 use super::grid::VertexGrid;
 use super::light_path::{LightPaths, Splat};
 use super::{Component, DOMAIN_CAMERA, Vcm};
-use crate::color::Rgb;
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
 use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
 use crate::integrator::passes::{
     PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats, index_in_replicate, replicate_of,
 };
-use crate::integrator::progressive::{PathSample, accumulate, fract, radical_inverse_3};
+use crate::integrator::progressive::{PathSample, accumulate, assemble, fract, radical_inverse_3};
 use crate::progress::Progress;
 use crate::sampling::{Rng, radical_inverse_2};
 use crate::scene::Scene;
@@ -64,7 +63,9 @@ impl Vcm<'_> {
             .collect();
         let light_vertices = lights.vertex_count() as u64;
         tiles.map(|tiles| {
-            let (mut image, mut layers) = this.assemble(tiles);
+            let (width, height) = (this.scene.camera.width, this.scene.camera.height);
+            let (mut image, mut layers) =
+                assemble(width, height, &this.scene.settings.layers, tiles);
             this.apply_splats(lights.splats(), &mut image, &mut layers);
             PassOutput {
                 image,
@@ -122,44 +123,6 @@ impl Vcm<'_> {
             }
         }
         out
-    }
-
-    /// The pass's image and render layers from its tiles.
-    fn assemble(&self, tiles: Vec<Tile>) -> (Image, Vec<Layer>) {
-        let settings = &self.scene.settings;
-        let (width, height) = (self.scene.camera.width, self.scene.camera.height);
-        let mut image = Image::new(width, height);
-        let n = image.pixels.len();
-        let mut layers: Vec<Layer> = (settings.layers.iter())
-            .filter(|k| **k != LayerKind::Variance)
-            .map(|k| Layer {
-                name: k.name().to_string(),
-                pixels: if *k == LayerKind::Depth {
-                    LayerPixels::Y(vec![0.0; n])
-                } else {
-                    LayerPixels::Rgb(vec![Rgb::ZERO; n])
-                },
-            })
-            .collect();
-        let kinds: Vec<LayerKind> = (settings.layers.iter().copied())
-            .filter(|k| *k != LayerKind::Variance)
-            .collect();
-        for (x0, y0, samples) in tiles {
-            let tile_width = (x0 + TILE).min(width) - x0;
-            for (i, s) in samples.into_iter().enumerate() {
-                let x = x0 + i as u32 % tile_width;
-                let y = y0 + i as u32 / tile_width;
-                let p = (y * width + x) as usize;
-                image.pixels[p] = s.beauty();
-                for (layer, kind) in layers.iter_mut().zip(&kinds) {
-                    match &mut layer.pixels {
-                        LayerPixels::Y(values) => values[p] = s.depth,
-                        LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
-                    }
-                }
-            }
-        }
-        (image, layers)
     }
 
     /// Adds light tracing's splats, in path order, to the image and to the layers of their
