@@ -720,6 +720,7 @@ fn print_render_summary(
             "passes_planned": rendered.planned,
             "stopped": outcome.stop,
             "error_estimate": rendered.error_estimate(),
+            "bias_estimate": rendered.bias_estimate(),
             "radius": outcome.radius,
             "times": {
                 "total_ms": outcome.total_ms,
@@ -750,9 +751,14 @@ fn print_render_summary(
         "photon tracing {:.1} ms, tree build {:.1} ms, camera pass {:.1} ms, total {:.1} ms",
         t.photon_tracing_ms, t.tree_build_ms, t.camera_pass_ms, t.total_ms
     );
-    let estimate = match rendered.error_estimate() {
-        Some(e) => format!("error estimate {:.2} %", 100.0 * e),
-        None => "no error estimate (one pass)".to_string(),
+    let estimate = match (rendered.error_estimate(), rendered.bias_estimate()) {
+        (Some(e), Some(b)) => format!(
+            "error estimate {:.2} % (merging bias {:.2} %)",
+            100.0 * e,
+            100.0 * b
+        ),
+        (Some(e), None) => format!("error estimate {:.2} %", 100.0 * e),
+        (None, _) => "no error estimate (one pass)".to_string(),
     };
     let stopped = match outcome.stop {
         StopReason::Completed => "all passes done",

@@ -147,6 +147,12 @@ impl PassRender {
         self.outcome.error_estimate()
     }
 
+    /// The part of the error estimate that is the merging radius's bias, where the
+    /// integrator measures it (`vcm`).
+    pub fn bias_estimate(&self) -> Option<f64> {
+        self.outcome.accumulator.relative_bias(None)
+    }
+
     /// Why the run ended.
     pub fn stop(&self) -> StopReason {
         self.outcome.stop

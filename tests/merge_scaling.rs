@@ -64,6 +64,7 @@ pub(crate) fn write_parts(dir: &Path, w: u32, h: u32, count: u32) -> Vec<PathBuf
                         image,
                         layers: vec![],
                         radius: None,
+                        radius_contrast: None,
                         stats: RenderStats::default(),
                     },
                 )

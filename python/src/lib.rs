@@ -341,6 +341,7 @@ fn render(
     stats["passes"] = serde_json::json!(rendered.passes());
     stats["stopped"] = serde_json::json!(outcome.stop);
     stats["error_estimate"] = serde_json::json!(rendered.error_estimate());
+    stats["bias_estimate"] = serde_json::json!(rendered.bias_estimate());
     stats["radius"] = serde_json::json!(outcome.radius);
     Ok((
         PyByteArray::new(py, &bytes).unbind(),

@@ -91,6 +91,7 @@ impl PhotonMaps {
             image,
             layers: Vec::new(),
             radius: Some(settings.gather_radius),
+            radius_contrast: None,
             stats: RenderStats {
                 photons_emitted: self.emitted,
                 photons_stored: self.stored,

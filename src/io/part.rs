@@ -46,6 +46,13 @@ pub const SQDEV_LUMINANCE: &str = "sqdev_luminance";
 /// Layer of what the single-precision mean leaves out (the low part of a double).
 pub const MEAN_RESIDUAL: &str = "mean_residual";
 
+/// Layer of the mean of the passes' radius contrast (when the integrator measures it: see
+/// [`crate::integrator::passes::PassImage::radius_contrast`]).
+pub const RADIUS_CONTRAST: &str = "radius_contrast";
+
+/// Layer of the radius contrast's sum of squared deviations.
+pub const SQDEV_RADIUS_CONTRAST: &str = "sqdev_radius_contrast";
+
 /// Prefix of the layers of the replicates' mean luminance less the part's (`replicate0`, `replicate1`, …).
 pub const REPLICATE: &str = "replicate";
 
@@ -225,6 +232,14 @@ pub fn write_part(
         name: SQDEV_LUMINANCE.into(),
         pixels: LayerPixels::Y(statistics.sqdev_luminance.clone()),
     });
+    if let Some(contrast) = &statistics.radius_contrast {
+        for (name, k) in [(RADIUS_CONTRAST, 0), (SQDEV_RADIUS_CONTRAST, 1)] {
+            layers.push(Layer {
+                name: name.into(),
+                pixels: LayerPixels::Y(contrast.iter().map(|c| c[k]).collect()),
+            });
+        }
+    }
     for r in 0..REPLICATES {
         layers.push(Layer {
             name: format!("{REPLICATE}{r}"),
@@ -287,6 +302,7 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
     let mut mean_residual = None;
     let mut sqdev = None;
     let mut sqdev_luminance = None;
+    let (mut contrast, mut sqdev_contrast) = (None, None);
     let mut replicates: [Option<Vec<f32>>; REPLICATES] = Default::default();
     let replicate_index = |name: &str| {
         name.strip_prefix(REPLICATE)
@@ -303,6 +319,8 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
             (MEAN_RESIDUAL, LayerPixels::Rgb(p)) => mean_residual = Some(p),
             (SQDEV, LayerPixels::Rgb(p)) => sqdev = Some(p),
             (SQDEV_LUMINANCE, LayerPixels::Y(p)) => sqdev_luminance = Some(p),
+            (RADIUS_CONTRAST, LayerPixels::Y(p)) => contrast = Some(p),
+            (SQDEV_RADIUS_CONTRAST, LayerPixels::Y(p)) => sqdev_contrast = Some(p),
             (_, pixels) => layers.push(Layer {
                 name: layer.name,
                 pixels,
@@ -315,6 +333,18 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
         return Err(not_a_part(
             "no mean_residual, sqdev and sqdev_luminance layers".into(),
         ));
+    };
+    // The radius contrast is there for integrators that measure it, whole or not at all.
+    let radius_contrast = match (contrast, sqdev_contrast) {
+        (None, None) => None,
+        (Some(mean), Some(sqdev)) if mean.len() == sqdev.len() => {
+            Some(mean.into_iter().zip(sqdev).map(|(m, s)| [m, s]).collect())
+        }
+        _ => {
+            return Err(not_a_part(format!(
+                "the {RADIUS_CONTRAST} and {SQDEV_RADIUS_CONTRAST} layers come together, of one size"
+            )));
+        }
     };
     let mut replicate_deviation = vec![[0.0f32; REPLICATES]; sqdev_luminance.len()];
     for (r, values) in replicates.into_iter().enumerate() {
@@ -341,6 +371,7 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
             sqdev,
             sqdev_luminance,
             replicate_passes: replicate_passes(header.range.clone()),
+            radius_contrast,
             replicate_deviation,
             layers,
         },

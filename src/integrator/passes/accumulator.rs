@@ -21,6 +21,9 @@ pub struct Accumulator {
     pub(super) replicate_passes: [u64; REPLICATES],
     /// Per pixel, each replicate's running mean of luminance.
     pub(super) replicate_mean: Vec<[f64; REPLICATES]>,
+    /// Per pixel, the running mean and sum of squared deviations of the passes' radius
+    /// contrast ([`PassImage::radius_contrast`]); `None` unless every pass carried one.
+    pub(super) contrast: Option<Vec<[f64; 2]>>,
     layers: Vec<LayerMean>,
 }
 
@@ -52,6 +55,9 @@ pub struct PassStatistics {
     pub sqdev_luminance: Vec<f32>,
     /// Passes in each replicate ([`replicate_passes`](super::replicate_passes) of the pass range).
     pub replicate_passes: [u64; REPLICATES],
+    /// Per pixel, the mean of the passes' radius contrast and its sum of squared deviations,
+    /// if every pass carried one ([`PassImage::radius_contrast`]).
+    pub radius_contrast: Option<Vec<[f32; 2]>>,
     /// Per pixel, each replicate's mean luminance less the mean luminance of all the passes
     /// (0 for a replicate without passes): small numbers, which single precision keeps to
     /// about 1e-7 of the spread rather than of the value.
@@ -98,6 +104,7 @@ impl Accumulator {
             m2: vec![[0.0; 4]; n],
             replicate_passes: [0; REPLICATES],
             replicate_mean: vec![[0.0; REPLICATES]; n],
+            contrast: None,
             layers: layers
                 .iter()
                 .map(|(name, channels)| LayerMean {
@@ -202,6 +209,22 @@ impl Accumulator {
                 }
                 replicate[r] += (x[3] - replicate[r]) / nr;
             });
+        if n == 1.0 && pass.radius_contrast.is_some() {
+            self.contrast = Some(vec![[0.0; 2]; pixels]);
+        }
+        match (&mut self.contrast, &pass.radius_contrast) {
+            (Some(sums), Some(values)) if values.len() == pixels => {
+                sums.par_iter_mut()
+                    .zip(values.par_iter())
+                    .for_each(|(sum, &x)| {
+                        let x = if x.is_finite() { x as f64 } else { 0.0 };
+                        let delta = x - sum[0];
+                        sum[0] += delta / n;
+                        sum[1] += delta * (x - sum[0]);
+                    });
+            }
+            _ => self.contrast = None,
+        }
         for sum in &mut self.layers {
             let layer = named(&pass.layers, &sum.name);
             let values = layer_values(&layer.pixels);
@@ -256,6 +279,21 @@ impl Accumulator {
         });
         for (ours, theirs) in self.replicate_passes.iter_mut().zip(other.replicate_passes) {
             *ours += theirs;
+        }
+        if na == 0.0 && other.radius_contrast.is_some() {
+            self.contrast = Some(vec![[0.0; 2]; pixels]);
+        }
+        match (&mut self.contrast, &other.radius_contrast) {
+            (Some(sums), Some(theirs)) if theirs.len() == pixels => {
+                sums.par_iter_mut()
+                    .zip(theirs.par_iter())
+                    .for_each(|(sum, t)| {
+                        let delta = t[0] as f64 - sum[0];
+                        sum[0] += delta * (nb / n);
+                        sum[1] += t[1] as f64 + delta * delta * (na * nb / n);
+                    });
+            }
+            _ => self.contrast = None,
         }
         self.mean
             .par_iter_mut()
@@ -371,6 +409,11 @@ impl Accumulator {
                 .collect(),
             sqdev_luminance: self.m2.iter().map(|m| m[3] as f32).collect(),
             replicate_passes: self.replicate_passes,
+            radius_contrast: self.contrast.as_ref().map(|sums| {
+                sums.iter()
+                    .map(|sum| [sum[0] as f32, sum[1] as f32])
+                    .collect()
+            }),
             replicate_deviation: self
                 .replicate_mean
                 .iter()

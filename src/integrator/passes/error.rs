@@ -28,17 +28,48 @@ impl Accumulator {
         })
     }
 
-    /// The image's estimated relative error, `sqrt(mean(se²)) / mean(m)` on luminance over the
-    /// pixels `mask` leaves in (`true` leaves a pixel out; `None`: every pixel). `None` with
+    /// The image's estimated relative error, `sqrt(mean(se² + b²)) / mean(m)` on luminance
+    /// over the pixels `mask` leaves in (`true` leaves a pixel out; `None`: every pixel), with
+    /// `b` the merging radius's bias where the passes measure it (zero elsewhere). `None` with
     /// fewer than two passes, or when the image is black but not noiseless. See the module
     /// documentation for what it estimates.
     pub fn relative_error(&self, mask: Option<&[bool]>) -> Option<f64> {
+        let (noise, bias2, mean) = self.error_terms(mask)?;
+        let rmse = (noise + bias2).sqrt();
+        if mean > 0.0 {
+            Some(rmse / mean)
+        } else if rmse == 0.0 {
+            Some(0.0)
+        } else {
+            None
+        }
+    }
+
+    /// The part of [`relative_error`](Self::relative_error) that is the merging radius's bias,
+    /// `sqrt(mean(b²)) / mean(m)`: `None` when the passes do not measure it (or with fewer
+    /// than two passes, or a black image).
+    pub fn relative_bias(&self, mask: Option<&[bool]>) -> Option<f64> {
+        self.contrast.as_ref()?;
+        let (_, bias2, mean) = self.error_terms(mask)?;
+        (mean > 0.0).then(|| bias2.sqrt() / mean)
+    }
+
+    /// Over the pixels `mask` leaves in: the mean squared standard error of the mean, the mean
+    /// squared bias of merging (≥ 0), and the mean luminance.
+    ///
+    /// The bias comes from the passes' radius contrast `D` (the merged light at the radius `r`
+    /// less the same photons' estimate at `r/√2`): a kernel estimate's bias grows as `c r²`
+    /// where the light varies smoothly, so `D` has expectation `c r²/2` and `b = 2 D̄`
+    /// estimates the bias of the mean of the passes (each pass's own radius included). Its
+    /// square is biased up by the noise of `D̄`, `4 var(D̄)`, which is taken out, per pixel,
+    /// from the spread of the passes' `D`; the sum over the pixels is kept at zero or more.
+    fn error_terms(&self, mask: Option<&[bool]>) -> Option<(f64, f64, f64)> {
         if self.passes < 2 {
             return None;
         }
         let n = self.passes as f64;
         let replicates = self.replicate_passes.iter().filter(|&&c| c > 0).count();
-        let (mut var, mut mean, mut count) = (0.0f64, 0.0f64, 0usize);
+        let (mut var, mut bias2, mut mean, mut count) = (0.0f64, 0.0f64, 0.0f64, 0usize);
         for (i, (m, m2)) in self.mean.iter().zip(&self.m2).enumerate() {
             if mask.is_some_and(|mask| mask.get(i).copied().unwrap_or(false)) {
                 continue;
@@ -55,20 +86,17 @@ impl Accumulator {
                 // spread of the passes, as for independent passes.
                 m2[3].max(0.0) / (n * (n - 1.0))
             };
+            if let Some(contrast) = &self.contrast {
+                let [d, m2] = contrast[i];
+                bias2 += 4.0 * (d * d - m2.max(0.0) / (n * (n - 1.0)));
+            }
             mean += m[3];
             count += 1;
         }
         if count == 0 {
             return None;
         }
-        let rmse = (var / count as f64).sqrt();
-        let mean = mean / count as f64;
-        if mean > 0.0 {
-            Some(rmse / mean)
-        } else if rmse == 0.0 {
-            Some(0.0)
-        } else {
-            None
-        }
+        let count = count as f64;
+        Some((var / count, bias2.max(0.0) / count, mean / count))
     }
 }

@@ -22,10 +22,29 @@
 //!   *replicates* (below). It estimates the relative RMSE `sqrt(mean((a − b)²)) / mean(b)` of the image `a` against
 //!   `b`, the expectation of the estimator — *not* against the true image. For an unbiased
 //!   estimator the two agree; for a consistent but biased one (photon maps: the density
-//!   estimate blurs by its radius) it sees the noise, not the bias. A progressive photon map
-//!   whose radius shrinks pass after pass has a bias that falls too, but which this estimate
-//!   does not measure; with a fixed-radius k-nearest map (`"photon-mapping"`, where one pass is
-//!   a whole render) the bias never falls at all, however small the estimate gets.
+//!   estimate blurs by its radius) the spread of the passes sees the noise, not the bias.
+//!   So an integrator that merges may measure its bias too (below), and the estimate is then
+//!   `sqrt(mean(se² + b²)) / mean(m)`. The progressive integrator's photon map does not
+//!   measure it: its bias falls as its radius shrinks, unseen by the estimate; with a
+//!   fixed-radius k-nearest map (`"photon-mapping"`, where one pass is a whole render) the
+//!   bias never falls at all, however small the estimate gets.
+//!
+//! ## The merging radius's bias
+//!
+//! A kernel estimate of radius `r` blurs the light it estimates; where the light varies
+//! smoothly its bias is `c r²` (`c` from the light's curvature at the point). A pass of the
+//! combined integrator (`vcm`) also returns, per pixel, its **radius contrast**
+//! ([`PassImage::radius_contrast`]): what its merges added less what the same light vertices,
+//! with the same weights, add at the radius `r/√2` — a kernel twice as tall over half the
+//! area. Its expectation is `c r² − c r²/2 = c r²/2`, so `b = 2 D̄`, twice the mean contrast
+//! over the passes, estimates the bias of the mean image (each pass at its own radius). `b²`
+//! is biased up by the contrast's own noise, `4 var(D̄)`, which is subtracted per pixel (from
+//! the spread of the passes' contrasts) before the sum over the pixels is taken, kept at zero
+//! or more. Where the light is not smooth at the scale of `r` — a focal line narrower than the
+//! kernel — the bias grows more slowly than `r²` and `2 D̄` can undercount it; on the glass
+//! cylinder's focal line of `tests/until.rs` the stopping error stays within the test's 1.5×.
+//! The JSON summary reports the bias part as `bias_estimate`. Parts carry the contrast's
+//! mean and spread (`radius_contrast`, `sqdev_radius_contrast` layers), so a merge keeps it.
 //!
 //! ## Replicates
 //!

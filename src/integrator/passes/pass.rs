@@ -18,6 +18,11 @@ pub struct PassImage {
     /// progressive photon map the radius `r_i` of this pass; for a k-nearest estimate the
     /// largest radius it may gather over.
     pub radius: Option<f32>,
+    /// Per pixel, the luminance of what the pass's merging (density estimation) added less
+    /// what the same photons add at a radius smaller by √2, if the integrator merges and
+    /// measures it: signed, and twice its expectation is the bias the radius gives the pass
+    /// when that bias grows as the radius squared (see "The error estimate" in [`super`]).
+    pub radius_contrast: Option<Vec<f32>>,
     /// Counts and timings of the pass.
     pub stats: RenderStats,
 }

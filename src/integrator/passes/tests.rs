@@ -62,6 +62,7 @@ impl PassRenderer for Gaussian {
                 pixels: LayerPixels::Y(depth),
             }],
             radius: Some(1.0 / (index + 1) as f32),
+            radius_contrast: None,
             stats: RenderStats::default(),
         })
     }
@@ -217,6 +218,7 @@ impl PassRenderer for Stratified {
             },
             layers: vec![],
             radius: None,
+            radius_contrast: None,
             stats: RenderStats::default(),
         })
     }
@@ -397,6 +399,7 @@ fn a_black_noiseless_image_has_zero_error_and_mismatches_are_refused() {
         image: Image::new(2, 1),
         layers: vec![],
         radius: None,
+        radius_contrast: None,
         stats: RenderStats::default(),
     };
     acc.add(0, &black).unwrap();
@@ -419,4 +422,130 @@ fn a_black_noiseless_image_has_zero_error_and_mismatches_are_refused() {
         acc.add(2, &layered),
         Err(AccumulateError::Layers(..))
     ));
+}
+
+/// Passes of a merging estimator with a known bias: pixel `p`'s value in pass `i` is
+/// `truth[p] + c[p] r_i² + noise`, and its radius contrast `c[p] r_i² / 2 + noise` (what a
+/// kernel estimate at `r_i` less one at `r_i/√2` has for a bias growing as `r²`).
+struct Biased {
+    side: u32,
+    truth: Vec<f32>,
+    curvature: Vec<f32>,
+    sigma: f32,
+    /// Whether the passes carry their radius contrast.
+    measured: bool,
+}
+
+impl Biased {
+    fn new(side: u32, curvature: f32, sigma: f32) -> Self {
+        let n = (side * side) as usize;
+        Self {
+            side,
+            measured: true,
+            truth: (0..n).map(|p| 1.0 + (p % 5) as f32 * 0.2).collect(),
+            curvature: (0..n)
+                .map(|p| curvature * if p % 3 == 0 { 1.0 } else { -0.5 })
+                .collect(),
+            sigma,
+        }
+    }
+
+    fn radius2(index: u32) -> f32 {
+        1.0 / ((index + 1) as f32).powf(1.0 / 3.0)
+    }
+
+    /// The relative bias of the mean of passes `0..n`, as the estimate defines it.
+    fn true_relative_bias(&self, n: u32) -> f64 {
+        let mean_r2 = (0..n).map(|i| Self::radius2(i) as f64).sum::<f64>() / n as f64;
+        let count = self.truth.len() as f64;
+        let b2 = self
+            .curvature
+            .iter()
+            .map(|&c| (c as f64 * mean_r2).powi(2))
+            .sum::<f64>()
+            / count;
+        let mean = (self.truth.iter().zip(&self.curvature))
+            .map(|(&t, &c)| t as f64 + c as f64 * mean_r2)
+            .sum::<f64>()
+            / count;
+        b2.sqrt() / mean
+    }
+}
+
+impl PassRenderer for Biased {
+    fn render_pass(&mut self, index: u32, _: &PassContext<'_>) -> Option<PassImage> {
+        let mut rng = crate::sampling::Rng::for_item(pass_seed(5, index), 9, 0);
+        let r2 = Self::radius2(index);
+        let mut contrast = Vec::with_capacity(self.truth.len());
+        let pixels = (self.truth.iter().zip(&self.curvature))
+            .map(|(&t, &c)| {
+                contrast.push(0.5 * c * r2 + self.sigma * normal(&mut rng));
+                Rgb::splat(t + c * r2 + self.sigma * normal(&mut rng))
+            })
+            .collect();
+        Some(PassImage {
+            image: Image {
+                width: self.side,
+                height: self.side,
+                pixels,
+            },
+            layers: Vec::new(),
+            radius: Some(r2.sqrt()),
+            radius_contrast: self.measured.then_some(contrast),
+            stats: RenderStats::default(),
+        })
+    }
+}
+
+#[test]
+fn the_error_estimate_sees_the_bias_the_radius_contrast_measures() {
+    let mut biased = Biased::new(8, 0.3, 0.05);
+    let out = run_range(&mut biased, 0..400);
+    let acc = &out.accumulator;
+    let truth = biased.true_relative_bias(400);
+    let bias = acc.relative_bias(None).unwrap();
+    assert!(
+        (bias / truth - 1.0).abs() < 0.05,
+        "estimated relative bias {bias}, true {truth}"
+    );
+    // The estimate is the noise and the bias in quadrature, so above the bias alone.
+    let error = acc.relative_error(None).unwrap();
+    assert!(
+        error > bias && error < bias * 1.2,
+        "{error} against a bias of {bias}"
+    );
+}
+
+#[test]
+fn a_radius_contrast_that_is_only_noise_adds_almost_no_bias() {
+    // The contrast's own noise, 4 var(D̄) in b², is taken out: what is left is of the order of
+    // that term's spread over the pixels, well below the noise itself (0.05 / √400 here).
+    let mut unbiased = Biased::new(64, 0.0, 0.05);
+    let acc = run_range(&mut unbiased, 0..400).accumulator;
+    let bias = acc.relative_bias(None).unwrap();
+    let noise = acc.relative_error(None).unwrap();
+    assert!(bias < 0.3 * noise, "bias {bias} with noise {noise}");
+    // Without the correction it would be about 2 · 0.05 / √400 over a mean near 1.4.
+    assert!(bias < 0.3 * 2.0 * 0.05 / 20.0 / 1.4, "bias {bias}");
+}
+
+#[test]
+fn merged_parts_keep_the_radius_contrast_of_one_run() {
+    let mut biased = Biased::new(8, 0.3, 0.05);
+    let whole = run_range(&mut biased, 0..24).accumulator;
+    let mut merged = run_range(&mut biased, 0..7).accumulator;
+    merged
+        .combine(&run_range(&mut biased, 7..24).accumulator.statistics())
+        .unwrap();
+    let (a, b) = (
+        whole.relative_bias(None).unwrap(),
+        merged.relative_bias(None).unwrap(),
+    );
+    assert!((a - b).abs() < 1e-6 * a, "{a} against {b}");
+    // A part without the contrast leaves the merge without a bias estimate, never a wrong one.
+    biased.measured = false;
+    merged
+        .combine(&run_range(&mut biased, 24..30).accumulator.statistics())
+        .unwrap();
+    assert_eq!(merged.relative_bias(None), None);
 }

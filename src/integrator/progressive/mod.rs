@@ -124,6 +124,11 @@ pub struct PathSample {
     pub depth: f32,
     /// The first hit point (zero if the ray escapes).
     pub position: Vec3,
+    /// What merging added, less what the same light vertices add at a radius smaller by
+    /// √2 (signed, and not part of the beauty value): twice its expectation is the bias the
+    /// merging radius gives this sample, for a bias growing as the radius squared (see "The
+    /// error estimate" in [`crate::integrator::passes`]).
+    pub radius_contrast: Rgb,
 }
 
 impl PathSample {
@@ -429,8 +434,9 @@ impl<'a> Progressive<'a> {
                 let direct = self.next_event(&hit, &frame, wo, material, rng);
                 out.add_surface(stage, beta * direct);
                 // Caustic paths ending here.
-                let caustic = self.caustic(grid, &hit, &frame, wo, material, depth);
+                let (caustic, contrast) = self.caustic(grid, &hit, &frame, wo, material, depth);
                 out.caustic += beta * caustic;
+                out.radius_contrast += beta * contrast;
             }
 
             let u_lobe = rng.next_f32();
@@ -579,7 +585,9 @@ impl<'a> Progressive<'a> {
         sum
     }
 
-    /// The caustic map's estimate at a storing vertex reached after `camera_segments` segments.
+    /// The caustic map's estimate at a storing vertex reached after `camera_segments` segments,
+    /// and its radius contrast: the estimate less the same photons' at the radius `r/√2`
+    /// ([`PathSample::radius_contrast`]).
     fn caustic(
         &self,
         grid: &PhotonGrid,
@@ -588,11 +596,12 @@ impl<'a> Progressive<'a> {
         wo: Vec3,
         material: &Material,
         camera_segments: u32,
-    ) -> Rgb {
+    ) -> (Rgb, Rgb) {
         let r2 = grid.radius() * grid.radius();
         let facing = frame.geometric;
         let max_segments = self.max_segments.saturating_sub(camera_segments);
         let mut sum = Rgb::ZERO;
+        let mut contrast = Rgb::ZERO;
         grid.for_each_within(hit.point, max_segments, |direction, power, d2| {
             if direction.dot(facing) >= 0.0 {
                 return;
@@ -603,9 +612,12 @@ impl<'a> Progressive<'a> {
                 return;
             }
             let f = material.eval(wo, wi, frame.context(BsdfContext::RADIANCE));
-            sum += f * power * simpson_kernel(d2, r2);
+            let value = f * power;
+            let kernel = simpson_kernel(d2, r2);
+            sum += value * kernel;
+            contrast += value * (kernel - simpson_kernel(d2, 0.5 * r2));
         });
-        sum
+        (sum, contrast)
     }
 }
 
@@ -657,6 +669,7 @@ pub(crate) fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
     sum.normal += s.normal;
     sum.depth += s.depth;
     sum.position += s.position;
+    sum.radius_contrast += s.radius_contrast * weight;
 }
 
 pub(crate) fn scale(sum: &mut PathSample, k: f32) {
@@ -669,6 +682,7 @@ pub(crate) fn scale(sum: &mut PathSample, k: f32) {
     sum.normal *= k;
     sum.depth *= k;
     sum.position *= k;
+    sum.radius_contrast *= k;
 }
 
 /// No NaN or infinity leaves a camera path.
@@ -678,4 +692,5 @@ pub(crate) fn sanitize_sample(s: &mut PathSample) {
     s.caustic = sanitize(s.caustic);
     s.indirect = sanitize(s.indirect);
     s.specular = sanitize(s.specular);
+    s.radius_contrast = sanitize(s.radius_contrast);
 }

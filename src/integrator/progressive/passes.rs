@@ -70,6 +70,7 @@ pub fn render(scene: &Scene, progress: &Progress) -> PassImage {
         image,
         layers: Vec::new(),
         radius: Some(totals.final_radius),
+        radius_contrast: None,
         stats: RenderStats {
             photons_emitted: totals.photons_emitted,
             photons_stored: totals.photons_stored,
@@ -115,6 +116,9 @@ pub struct PassOutput {
     pub layers: Vec<Layer>,
     /// The caustic radius of the pass.
     pub radius: f32,
+    /// Per pixel, the luminance of the caustic map's radius contrast, when the pass uses the
+    /// map ([`PassImage::radius_contrast`]).
+    pub radius_contrast: Option<Vec<f32>>,
     /// Caustic photons emitted.
     pub photons_emitted: u64,
     /// Caustic photons stored.
@@ -159,7 +163,7 @@ impl Progressive<'_> {
             })
             .collect();
         bar.finish();
-        let (image, layers) = assemble(
+        let (image, layers, contrast) = assemble(
             scene.camera.width,
             scene.camera.height,
             &self.layers,
@@ -169,6 +173,7 @@ impl Progressive<'_> {
             image,
             layers,
             radius,
+            radius_contrast: self.caustic_map.then_some(contrast),
             photons_emitted,
             photons_stored,
         })
@@ -226,16 +231,18 @@ impl Progressive<'_> {
 }
 
 /// A pass's image and render layers (`layers`, the variance layer left to the accumulator)
-/// from its tiles of samples, each tile its corner and its pixels row by row: the progressive
-/// and the combined integrators' passes alike.
+/// from its tiles of samples, each tile its corner and its pixels row by row, and the
+/// luminance of each pixel's [`PathSample::radius_contrast`]: the progressive and the
+/// combined integrators' passes alike.
 pub(crate) fn assemble(
     width: u32,
     height: u32,
     layers: &[LayerKind],
     tiles: Vec<(u32, u32, Vec<PathSample>)>,
-) -> (Image, Vec<Layer>) {
+) -> (Image, Vec<Layer>, Vec<f32>) {
     let mut image = Image::new(width, height);
     let n = image.pixels.len();
+    let mut contrast = vec![0.0; n];
     let kinds: Vec<LayerKind> = (layers.iter().copied())
         .filter(|k| *k != LayerKind::Variance)
         .collect();
@@ -257,6 +264,7 @@ pub(crate) fn assemble(
             let y = y0 + i as u32 / tile_width;
             let p = (y * width + x) as usize;
             image.pixels[p] = s.beauty();
+            contrast[p] = crate::color::luminance(s.radius_contrast);
             for (layer, kind) in layers.iter_mut().zip(&kinds) {
                 match &mut layer.pixels {
                     LayerPixels::Y(values) => values[p] = s.depth,
@@ -265,7 +273,7 @@ pub(crate) fn assemble(
             }
         }
     }
-    (image, layers)
+    (image, layers, contrast)
 }
 
 /// The passes of the progressive integrator: pass `i` is its pass `i` at one sample per pixel
@@ -301,6 +309,7 @@ impl PassRenderer for ProgressivePasses<'_> {
             image: out.image,
             layers: out.layers,
             radius: Some(out.radius),
+            radius_contrast: out.radius_contrast,
             stats: RenderStats {
                 photons_emitted: out.photons_emitted,
                 photons_stored: out.photons_stored,

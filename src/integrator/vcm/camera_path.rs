@@ -488,8 +488,10 @@ impl Vcm<'_> {
         let mut caustic = Rgb::ZERO;
         let mut direct = Rgb::ZERO;
         let mut indirect = Rgb::ZERO;
+        let mut contrast = Rgb::ZERO;
+        let inner_radius2 = self.merge_radius2 * 0.5;
         let mut path = [VertexPdf::default(); MAX_VERTICES];
-        grid.for_each_within(&lights.points, at.hit.point, |index, _| {
+        grid.for_each_within(&lights.points, at.hit.point, |index, distance2| {
             let (c, k) = lights.mergeable[index];
             let chunk = &lights.chunks[c as usize];
             let y = &chunk.vertices[k as usize];
@@ -525,6 +527,12 @@ impl Vcm<'_> {
                 .full_path(&path[..n], Some(y.light_end))
                 .weight(Technique::Merge(i), self.techniques);
             let value = f * y.throughput * weight;
+            // The same vertex in the estimate at radius r/√2, whose kernel is twice as tall.
+            contrast += if distance2 <= inner_radius2 {
+                -value
+            } else {
+                value
+            };
             if y.caustic {
                 caustic += value;
             } else if i == 1 {
@@ -537,5 +545,6 @@ impl Vcm<'_> {
         add(out, at.stage, true, true, caustic * scale);
         add(out, at.stage, false, false, direct * scale);
         add(out, at.stage, false, true, indirect * scale);
+        out.radius_contrast += contrast * scale;
     }
 }

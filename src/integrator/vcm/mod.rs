@@ -78,6 +78,8 @@ pub struct Vcm<'a> {
     light_paths: u64,
     /// `π r²` of the pass being rendered (set by [`Vcm::begin_pass`]).
     merge_area: f64,
+    /// `r²` of the pass being rendered.
+    merge_radius2: f32,
     /// The longest path, in segments.
     max_segments: u32,
     hide_emitters: bool,
@@ -111,6 +113,7 @@ impl<'a> Vcm<'a> {
             alpha: settings.radius_alpha,
             light_paths,
             merge_area: 0.0,
+            merge_radius2: 0.0,
             max_segments,
             hide_emitters: settings.hide_emitters,
             seen_at_infinity: (scene.lights.iter().enumerate())
@@ -170,6 +173,7 @@ impl<'a> Vcm<'a> {
     fn begin_pass(&mut self, pass: u32) -> f32 {
         let r = self.radius(pass);
         self.merge_area = std::f64::consts::PI * f64::from(r) * f64::from(r);
+        self.merge_radius2 = r * r;
         r
     }
 }

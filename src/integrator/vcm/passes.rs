@@ -26,6 +26,7 @@ struct PassOutput {
     image: Image,
     layers: Vec<Layer>,
     radius: f32,
+    radius_contrast: Option<Vec<f32>>,
     light_paths: u64,
     light_vertices: u64,
 }
@@ -64,13 +65,14 @@ impl Vcm<'_> {
         let light_vertices = lights.vertex_count() as u64;
         tiles.map(|tiles| {
             let (width, height) = (this.scene.camera.width, this.scene.camera.height);
-            let (mut image, mut layers) =
+            let (mut image, mut layers, contrast) =
                 assemble(width, height, &this.scene.settings.layers, tiles);
             this.apply_splats(lights.splats(), &mut image, &mut layers);
             PassOutput {
                 image,
                 layers,
                 radius,
+                radius_contrast: this.techniques.merge.then_some(contrast),
                 light_paths: this.light_paths,
                 light_vertices,
             }
@@ -206,6 +208,7 @@ impl PassRenderer for VcmPasses<'_> {
             image: out.image,
             layers: out.layers,
             radius: Some(out.radius),
+            radius_contrast: out.radius_contrast,
             stats: RenderStats {
                 photons_emitted: out.light_paths,
                 photons_stored: out.light_vertices,
