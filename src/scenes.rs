@@ -43,6 +43,11 @@ pub const BUILTIN: &[BuiltinScene] = &[
         summary: "the seed scene, physically based: linear radiance, caustic and global maps",
         source: include_str!("../scenes/seed-spheres-pbr.toml"),
     },
+    BuiltinScene {
+        name: "seed-cylinder-pbr",
+        summary: "the cylinder scene, physically based: a glass rod focusing a sharp line",
+        source: include_str!("../scenes/seed-cylinder-pbr.toml"),
+    },
 ];
 
 /// The built-in scene called `name`.

@@ -79,3 +79,84 @@ fn until_stops_at_the_true_error_on_the_seed_scene() {
 fn until_stops_at_the_true_error_on_the_glass_ball() {
     check("glass_sphere", 0.5);
 }
+
+/// The physically based cylinder scene (`scenes/seed-cylinder-pbr.toml`) rendered by
+/// `integrator` until `target`, against its unbiased reference: the true error over the
+/// estimate, and the estimate's bias part.
+///
+/// The reference (`tests/reference/seed_cylinder_pbr.exr`, its `.json` says how it was made)
+/// is caustic's own `vcm` with merging off (`--techniques pt,nee,lt`): path tracing, next-event
+/// estimation and light tracing, unbiased, the last checked against Mitsuba 3's `ptracer` in
+/// `tests/vcm.rs`. The pixels that see the glass are left out, as they are of the Mitsuba
+/// references: only merging samples a caustic seen through glass.
+fn cylinder_true_over_estimate(integrator: caustic::scene::Integrator, target: f64) -> f64 {
+    let mut scene =
+        caustic::io::scene::load_scene(std::path::Path::new("scenes/seed-cylinder-pbr.toml"))
+            .unwrap();
+    scene.settings.integrator = integrator;
+    let reference = caustic::io::image::read_exr(std::path::Path::new(
+        "tests/reference/seed_cylinder_pbr.exr",
+    ))
+    .unwrap();
+    let text = std::fs::read_to_string("tests/reference/seed_cylinder_pbr.json").unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let noise = json["relative_rmse_noise"].as_f64().unwrap();
+    assert!(target > 3.0 * noise, "target too close to the noise");
+    let mask = caustic::compare::specular_mask(&scene, 4);
+    let rendered = RenderOptions::new()
+        .until(target)
+        .passes(4096)
+        .render(&scene)
+        .unwrap();
+    assert_eq!(rendered.stop(), StopReason::ErrorTarget);
+    let estimate = rendered.error_estimate().unwrap();
+    let measured = luminance_relative_rmse(&rendered.image(), &reference, &mask);
+    let truth = (measured * measured - noise * noise).max(0.0).sqrt();
+    let ratio = truth / estimate;
+    eprintln!(
+        "seed-cylinder-pbr, {integrator:?}: --until {target} stopped after {} passes ({:.1} s) at \
+         an estimate of {estimate:.4} (bias part {:?}); against the reference {measured:.4}, \
+         without its noise {truth:.4}: {ratio:.2}× the estimate",
+        rendered.passes(),
+        rendered.outcome.total_ms / 1000.0,
+        rendered.bias_estimate(),
+    );
+    ratio
+}
+
+#[test]
+fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_vcm() {
+    let ratio = cylinder_true_over_estimate(caustic::scene::Integrator::Vcm, 0.03);
+    assert!(
+        (1.0 / 1.5..=1.5).contains(&ratio),
+        "the true error is {ratio:.2}× the estimate"
+    );
+}
+
+#[test]
+fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_progressive() {
+    let ratio = cylinder_true_over_estimate(caustic::scene::Integrator::Progressive, 0.03);
+    assert!(
+        (1.0 / 1.5..=1.5).contains(&ratio),
+        "the true error is {ratio:.2}× the estimate"
+    );
+}
+
+/// At a tighter target the radius's bias is a large part of the error: the estimate must see
+/// it (measured 2026-12-25, load average 8: `progressive` stopped after 702 passes at 1.50 %,
+/// true error 2.10 %, 1.40× — without the bias term the estimate had said 1.5 % at 1.55×;
+/// `vcm` after 340 passes, true 1.15 %, 0.77×). Slow (a minute each): run by hand.
+#[test]
+#[ignore]
+fn until_stops_at_the_true_error_on_a_cylinders_focal_line_at_a_tight_target() {
+    for integrator in [
+        caustic::scene::Integrator::Progressive,
+        caustic::scene::Integrator::Vcm,
+    ] {
+        let ratio = cylinder_true_over_estimate(integrator, 0.015);
+        assert!(
+            (1.0 / 1.5..=1.5).contains(&ratio),
+            "{integrator:?}: the true error is {ratio:.2}× the estimate"
+        );
+    }
+}

@@ -48,6 +48,7 @@ pub mod camera_pass;
 pub mod passes;
 pub mod photon_mapping;
 pub mod photon_maps;
+mod pixel_samples;
 mod prepared;
 pub mod progressive;
 pub mod vcm;

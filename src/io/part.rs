@@ -50,8 +50,9 @@ pub const MEAN_RESIDUAL: &str = "mean_residual";
 /// [`crate::integrator::passes::PassImage::radius_contrast`]).
 pub const RADIUS_CONTRAST: &str = "radius_contrast";
 
-/// Layer of the radius contrast's sum of squared deviations.
-pub const SQDEV_RADIUS_CONTRAST: &str = "sqdev_radius_contrast";
+/// Prefix of the layers of the replicates' mean radius contrast less the part's
+/// (`radius_contrast_replicate0`, …).
+pub const RADIUS_CONTRAST_REPLICATE: &str = "radius_contrast_replicate";
 
 /// Prefix of the layers of the replicates' mean luminance less the part's (`replicate0`, `replicate1`, …).
 pub const REPLICATE: &str = "replicate";
@@ -233,9 +234,12 @@ pub fn write_part(
         pixels: LayerPixels::Y(statistics.sqdev_luminance.clone()),
     });
     if let Some(contrast) = &statistics.radius_contrast {
-        for (name, k) in [(RADIUS_CONTRAST, 0), (SQDEV_RADIUS_CONTRAST, 1)] {
+        for k in 0..=REPLICATES {
             layers.push(Layer {
-                name: name.into(),
+                name: match k {
+                    0 => RADIUS_CONTRAST.into(),
+                    k => format!("{RADIUS_CONTRAST_REPLICATE}{}", k - 1),
+                },
                 pixels: LayerPixels::Y(contrast.iter().map(|c| c[k]).collect()),
             });
         }
@@ -302,15 +306,27 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
     let mut mean_residual = None;
     let mut sqdev = None;
     let mut sqdev_luminance = None;
-    let (mut contrast, mut sqdev_contrast) = (None, None);
+    let mut contrast: [Option<Vec<f32>>; 1 + REPLICATES] = Default::default();
     let mut replicates: [Option<Vec<f32>>; REPLICATES] = Default::default();
     let replicate_index = |name: &str| {
         name.strip_prefix(REPLICATE)
             .and_then(|r| r.parse::<usize>().ok())
             .filter(|&r| r < REPLICATES)
     };
+    let contrast_index = |name: &str| match name {
+        RADIUS_CONTRAST => Some(0),
+        name => name
+            .strip_prefix(RADIUS_CONTRAST_REPLICATE)
+            .and_then(|r| r.parse::<usize>().ok())
+            .filter(|&r| r < REPLICATES)
+            .map(|r| r + 1),
+    };
     let mut layers = Vec::new();
     for layer in file.layers {
+        if let (Some(k), LayerPixels::Y(p)) = (contrast_index(&layer.name), &layer.pixels) {
+            contrast[k] = Some(p.clone());
+            continue;
+        }
         if let (Some(r), LayerPixels::Y(p)) = (replicate_index(&layer.name), &layer.pixels) {
             replicates[r] = Some(p.clone());
             continue;
@@ -319,8 +335,6 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
             (MEAN_RESIDUAL, LayerPixels::Rgb(p)) => mean_residual = Some(p),
             (SQDEV, LayerPixels::Rgb(p)) => sqdev = Some(p),
             (SQDEV_LUMINANCE, LayerPixels::Y(p)) => sqdev_luminance = Some(p),
-            (RADIUS_CONTRAST, LayerPixels::Y(p)) => contrast = Some(p),
-            (SQDEV_RADIUS_CONTRAST, LayerPixels::Y(p)) => sqdev_contrast = Some(p),
             (_, pixels) => layers.push(Layer {
                 name: layer.name,
                 pixels,
@@ -335,16 +349,23 @@ pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError>
         ));
     };
     // The radius contrast is there for integrators that measure it, whole or not at all.
-    let radius_contrast = match (contrast, sqdev_contrast) {
-        (None, None) => None,
-        (Some(mean), Some(sqdev)) if mean.len() == sqdev.len() => {
-            Some(mean.into_iter().zip(sqdev).map(|(m, s)| [m, s]).collect())
-        }
-        _ => {
-            return Err(not_a_part(format!(
-                "the {RADIUS_CONTRAST} and {SQDEV_RADIUS_CONTRAST} layers come together, of one size"
-            )));
-        }
+    let radius_contrast = if contrast.iter().all(Option::is_none) {
+        None
+    } else if let Some(values) = contrast
+        .iter()
+        .map(|c| c.as_ref().filter(|c| c.len() == sqdev_luminance.len()))
+        .collect::<Option<Vec<&Vec<f32>>>>()
+    {
+        Some(
+            (0..sqdev_luminance.len())
+                .map(|p| std::array::from_fn(|k| values[k][p]))
+                .collect(),
+        )
+    } else {
+        return Err(not_a_part(format!(
+            "the {RADIUS_CONTRAST} and {RADIUS_CONTRAST_REPLICATE}N layers come together, of the \
+             image's size"
+        )));
     };
     let mut replicate_deviation = vec![[0.0f32; REPLICATES]; sqdev_luminance.len()];
     for (r, values) in replicates.into_iter().enumerate() {

@@ -21,9 +21,10 @@ pub struct Accumulator {
     pub(super) replicate_passes: [u64; REPLICATES],
     /// Per pixel, each replicate's running mean of luminance.
     pub(super) replicate_mean: Vec<[f64; REPLICATES]>,
-    /// Per pixel, the running mean and sum of squared deviations of the passes' radius
-    /// contrast ([`PassImage::radius_contrast`]); `None` unless every pass carried one.
-    pub(super) contrast: Option<Vec<[f64; 2]>>,
+    /// Per pixel, the running mean of the passes' radius contrast
+    /// ([`PassImage::radius_contrast`]) and each replicate's; `None` unless every pass
+    /// carried one.
+    pub(super) contrast: Option<Vec<[f64; 1 + REPLICATES]>>,
     layers: Vec<LayerMean>,
 }
 
@@ -55,9 +56,10 @@ pub struct PassStatistics {
     pub sqdev_luminance: Vec<f32>,
     /// Passes in each replicate ([`replicate_passes`](super::replicate_passes) of the pass range).
     pub replicate_passes: [u64; REPLICATES],
-    /// Per pixel, the mean of the passes' radius contrast and its sum of squared deviations,
-    /// if every pass carried one ([`PassImage::radius_contrast`]).
-    pub radius_contrast: Option<Vec<[f32; 2]>>,
+    /// Per pixel, the mean of the passes' radius contrast and each replicate's mean of it less
+    /// that mean (0 for a replicate without passes), if every pass carried one
+    /// ([`PassImage::radius_contrast`]).
+    pub radius_contrast: Option<Vec<[f32; 1 + REPLICATES]>>,
     /// Per pixel, each replicate's mean luminance less the mean luminance of all the passes
     /// (0 for a replicate without passes): small numbers, which single precision keeps to
     /// about 1e-7 of the spread rather than of the value.
@@ -210,17 +212,17 @@ impl Accumulator {
                 replicate[r] += (x[3] - replicate[r]) / nr;
             });
         if n == 1.0 && pass.radius_contrast.is_some() {
-            self.contrast = Some(vec![[0.0; 2]; pixels]);
+            self.contrast = Some(vec![[0.0; 1 + REPLICATES]; pixels]);
         }
         match (&mut self.contrast, &pass.radius_contrast) {
-            (Some(sums), Some(values)) if values.len() == pixels => {
-                sums.par_iter_mut()
+            (Some(means), Some(values)) if values.len() == pixels => {
+                means
+                    .par_iter_mut()
                     .zip(values.par_iter())
-                    .for_each(|(sum, &x)| {
+                    .for_each(|(mean, &x)| {
                         let x = if x.is_finite() { x as f64 } else { 0.0 };
-                        let delta = x - sum[0];
-                        sum[0] += delta / n;
-                        sum[1] += delta * (x - sum[0]);
+                        mean[0] += (x - mean[0]) / n;
+                        mean[1 + r] += (x - mean[1 + r]) / nr;
                     });
             }
             _ => self.contrast = None,
@@ -281,16 +283,20 @@ impl Accumulator {
             *ours += theirs;
         }
         if na == 0.0 && other.radius_contrast.is_some() {
-            self.contrast = Some(vec![[0.0; 2]; pixels]);
+            self.contrast = Some(vec![[0.0; 1 + REPLICATES]; pixels]);
         }
         match (&mut self.contrast, &other.radius_contrast) {
-            (Some(sums), Some(theirs)) if theirs.len() == pixels => {
-                sums.par_iter_mut()
+            (Some(means), Some(theirs)) if theirs.len() == pixels => {
+                means
+                    .par_iter_mut()
                     .zip(theirs.par_iter())
-                    .for_each(|(sum, t)| {
-                        let delta = t[0] as f64 - sum[0];
-                        sum[0] += delta * (nb / n);
-                        sum[1] += t[1] as f64 + delta * delta * (na * nb / n);
+                    .for_each(|(mean, t)| {
+                        let m = t[0] as f64;
+                        mean[0] += (m - mean[0]) * (nb / n);
+                        for r in 0..REPLICATES {
+                            let theirs = m + t[1 + r] as f64;
+                            mean[1 + r] += (theirs - mean[1 + r]) * weights[r];
+                        }
                     });
             }
             _ => self.contrast = None,
@@ -409,9 +415,16 @@ impl Accumulator {
                 .collect(),
             sqdev_luminance: self.m2.iter().map(|m| m[3] as f32).collect(),
             replicate_passes: self.replicate_passes,
-            radius_contrast: self.contrast.as_ref().map(|sums| {
-                sums.iter()
-                    .map(|sum| [sum[0] as f32, sum[1] as f32])
+            radius_contrast: self.contrast.as_ref().map(|means| {
+                means
+                    .iter()
+                    .map(|mean| {
+                        std::array::from_fn(|k| match k {
+                            0 => mean[0] as f32,
+                            k if self.replicate_passes[k - 1] > 0 => (mean[k] - mean[0]) as f32,
+                            _ => 0.0,
+                        })
+                    })
                     .collect()
             }),
             replicate_deviation: self

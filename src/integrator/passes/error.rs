@@ -5,6 +5,16 @@ use super::{Accumulator, REPLICATES};
 use crate::color::Rgb;
 use crate::film::Image;
 
+/// The bias of a pass's density estimate per unit of its radius contrast `D` (the estimate at
+/// `r` less that at `r/√2`), for a bias growing as `r^p`: `1 / (1 − 2^(−p/2))`, here with
+/// `p = 1`, which is `3.41`. A focal line or an edge narrower than the kernel has a bias that
+/// grows as `r` (the share of the kernel spilling over it), smooth light one that grows as
+/// `r²` (`p = 2` would give 2), so `p = 1` is right for the sharp caustics where the bias
+/// matters and overstates the bias of smooth light 1.7× (the safe side: `--until` renders a
+/// little longer). Measured on the glass cylinder's focal line (docs/passes.md): `p = 2`
+/// counted a third of the true bias there.
+pub const BIAS_PER_CONTRAST: f64 = 1.0 / (1.0 - std::f64::consts::FRAC_1_SQRT_2);
+
 impl Accumulator {
     /// Per pixel and channel, the standard error of the mean, `sqrt(M2 / (N (N − 1)))`; `None`
     /// with fewer than two passes.
@@ -58,11 +68,12 @@ impl Accumulator {
     /// squared bias of merging (≥ 0), and the mean luminance.
     ///
     /// The bias comes from the passes' radius contrast `D` (the merged light at the radius `r`
-    /// less the same photons' estimate at `r/√2`): a kernel estimate's bias grows as `c r²`
-    /// where the light varies smoothly, so `D` has expectation `c r²/2` and `b = 2 D̄`
-    /// estimates the bias of the mean of the passes (each pass's own radius included). Its
-    /// square is biased up by the noise of `D̄`, `4 var(D̄)`, which is taken out, per pixel,
-    /// from the spread of the passes' `D`; the sum over the pixels is kept at zero or more.
+    /// less the same photons' estimate at `r/√2`): for a bias `c r^p`, `D` has expectation
+    /// `c r^p (1 − 2^(−p/2))`, so `b = k D̄` with `k =` [`BIAS_PER_CONTRAST`] estimates the
+    /// bias of the mean of the passes (each pass's own radius included). Its square is biased
+    /// up by the noise of `D̄`, `k² var(D̄)`, which is taken out, per pixel,
+    /// with `var(D̄)` from the replicates' means of `D` (batch means, as for the image); the
+    /// sum over the pixels is kept at zero or more.
     fn error_terms(&self, mask: Option<&[bool]>) -> Option<(f64, f64, f64)> {
         if self.passes < 2 {
             return None;
@@ -87,8 +98,18 @@ impl Accumulator {
                 m2[3].max(0.0) / (n * (n - 1.0))
             };
             if let Some(contrast) = &self.contrast {
-                let [d, m2] = contrast[i];
-                bias2 += 4.0 * (d * d - m2.max(0.0) / (n * (n - 1.0)));
+                let d = contrast[i][0];
+                // The variance of the mean contrast, from the replicates as for the image
+                // (the spread of the passes would overstate it, and with it the correction).
+                let noise = if replicates >= 2 {
+                    (0..REPLICATES)
+                        .map(|k| self.replicate_passes[k] as f64 * (contrast[i][1 + k] - d).powi(2))
+                        .sum::<f64>()
+                        / ((replicates as f64 - 1.0) * n)
+                } else {
+                    0.0
+                };
+                bias2 += BIAS_PER_CONTRAST * BIAS_PER_CONTRAST * (d * d - noise);
             }
             mean += m[3];
             count += 1;

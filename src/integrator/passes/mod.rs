@@ -39,12 +39,13 @@
 //! area. Its expectation is `c r² − c r²/2 = c r²/2`, so `b = 2 D̄`, twice the mean contrast
 //! over the passes, estimates the bias of the mean image (each pass at its own radius). `b²`
 //! is biased up by the contrast's own noise, `4 var(D̄)`, which is subtracted per pixel (from
-//! the spread of the passes' contrasts) before the sum over the pixels is taken, kept at zero
-//! or more. Where the light is not smooth at the scale of `r` — a focal line narrower than the
-//! kernel — the bias grows more slowly than `r²` and `2 D̄` can undercount it; on the glass
-//! cylinder's focal line of `tests/until.rs` the stopping error stays within the test's 1.5×.
+//! the replicates' means of the contrast, as for the image) before the sum over the pixels is
+//! taken, kept at zero or more. Where the light is not smooth at the scale of `r` — a focal
+//! line narrower than the kernel — the bias grows more slowly than `r²` and `2 D̄` can
+//! undercount it (see docs/passes.md for what was measured on a glass cylinder's focal line).
 //! The JSON summary reports the bias part as `bias_estimate`. Parts carry the contrast's
-//! mean and spread (`radius_contrast`, `sqdev_radius_contrast` layers), so a merge keeps it.
+//! mean and its replicates' (`radius_contrast`, `radius_contrast_replicate0`, `…1` layers), so
+//! a merge keeps it.
 //!
 //! ## Replicates
 //!

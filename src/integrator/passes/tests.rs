@@ -425,8 +425,9 @@ fn a_black_noiseless_image_has_zero_error_and_mismatches_are_refused() {
 }
 
 /// Passes of a merging estimator with a known bias: pixel `p`'s value in pass `i` is
-/// `truth[p] + c[p] r_i² + noise`, and its radius contrast `c[p] r_i² / 2 + noise` (what a
-/// kernel estimate at `r_i` less one at `r_i/√2` has for a bias growing as `r²`).
+/// `truth[p] + c[p] r_i + noise`, and its radius contrast `c[p] r_i (1 − 1/√2) + noise` (what
+/// a kernel estimate at `r_i` less one at `r_i/√2` has for a bias growing as `r`, a line
+/// narrower than the kernel).
 struct Biased {
     side: u32,
     truth: Vec<f32>,
@@ -450,22 +451,22 @@ impl Biased {
         }
     }
 
-    fn radius2(index: u32) -> f32 {
-        1.0 / ((index + 1) as f32).powf(1.0 / 3.0)
+    fn radius(index: u32) -> f32 {
+        1.0 / ((index + 1) as f32).powf(1.0 / 6.0)
     }
 
     /// The relative bias of the mean of passes `0..n`, as the estimate defines it.
     fn true_relative_bias(&self, n: u32) -> f64 {
-        let mean_r2 = (0..n).map(|i| Self::radius2(i) as f64).sum::<f64>() / n as f64;
+        let mean_r = (0..n).map(|i| Self::radius(i) as f64).sum::<f64>() / n as f64;
         let count = self.truth.len() as f64;
         let b2 = self
             .curvature
             .iter()
-            .map(|&c| (c as f64 * mean_r2).powi(2))
+            .map(|&c| (c as f64 * mean_r).powi(2))
             .sum::<f64>()
             / count;
         let mean = (self.truth.iter().zip(&self.curvature))
-            .map(|(&t, &c)| t as f64 + c as f64 * mean_r2)
+            .map(|(&t, &c)| t as f64 + c as f64 * mean_r)
             .sum::<f64>()
             / count;
         b2.sqrt() / mean
@@ -475,12 +476,13 @@ impl Biased {
 impl PassRenderer for Biased {
     fn render_pass(&mut self, index: u32, _: &PassContext<'_>) -> Option<PassImage> {
         let mut rng = crate::sampling::Rng::for_item(pass_seed(5, index), 9, 0);
-        let r2 = Self::radius2(index);
+        let r = Self::radius(index);
+        let share = 1.0 - std::f32::consts::FRAC_1_SQRT_2;
         let mut contrast = Vec::with_capacity(self.truth.len());
         let pixels = (self.truth.iter().zip(&self.curvature))
             .map(|(&t, &c)| {
-                contrast.push(0.5 * c * r2 + self.sigma * normal(&mut rng));
-                Rgb::splat(t + c * r2 + self.sigma * normal(&mut rng))
+                contrast.push(share * c * r + self.sigma * normal(&mut rng));
+                Rgb::splat(t + c * r + self.sigma * normal(&mut rng))
             })
             .collect();
         Some(PassImage {
@@ -490,7 +492,7 @@ impl PassRenderer for Biased {
                 pixels,
             },
             layers: Vec::new(),
-            radius: Some(r2.sqrt()),
+            radius: Some(r),
             radius_contrast: self.measured.then_some(contrast),
             stats: RenderStats::default(),
         })
@@ -518,15 +520,16 @@ fn the_error_estimate_sees_the_bias_the_radius_contrast_measures() {
 
 #[test]
 fn a_radius_contrast_that_is_only_noise_adds_almost_no_bias() {
-    // The contrast's own noise, 4 var(D̄) in b², is taken out: what is left is of the order of
+    // The contrast's own noise, k² var(D̄) in b², is taken out: what is left is of the order of
     // that term's spread over the pixels, well below the noise itself (0.05 / √400 here).
-    let mut unbiased = Biased::new(64, 0.0, 0.05);
+    let mut unbiased = Biased::new(128, 0.0, 0.05);
     let acc = run_range(&mut unbiased, 0..400).accumulator;
     let bias = acc.relative_bias(None).unwrap();
     let noise = acc.relative_error(None).unwrap();
     assert!(bias < 0.3 * noise, "bias {bias} with noise {noise}");
-    // Without the correction it would be about 2 · 0.05 / √400 over a mean near 1.4.
-    assert!(bias < 0.3 * 2.0 * 0.05 / 20.0 / 1.4, "bias {bias}");
+    // Without the correction it would be about k · 0.05 / √400 over a mean near 1.4.
+    let uncorrected = error::BIAS_PER_CONTRAST * 0.05 / 20.0 / 1.4;
+    assert!(bias < 0.3 * uncorrected, "bias {bias}");
 }
 
 #[test]

@@ -640,24 +640,6 @@ fn power_heuristic(a: f32, b: f32) -> f32 {
     if a2 + b2 <= 0.0 { 0.0 } else { a2 / (a2 + b2) }
 }
 
-#[inline]
-pub(crate) fn fract(x: f32) -> f32 {
-    x - x.floor()
-}
-
-/// The base-3 radical inverse of `i`, in [0, 1).
-#[inline]
-pub(crate) fn radical_inverse_3(mut i: u32) -> f32 {
-    let mut result = 0.0f64;
-    let mut scale = 1.0 / 3.0;
-    while i > 0 {
-        result += f64::from(i % 3) * scale;
-        i /= 3;
-        scale /= 3.0;
-    }
-    (result as f32).min(1.0 - f32::EPSILON)
-}
-
 /// Adds a sample's light, weighted by its filter weight, and its attributes.
 pub(crate) fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
     sum.emission += s.emission * weight;

@@ -2,18 +2,16 @@
 //! batch of caustic photons at the radius `r_i`, then camera samples through the path tracer;
 //! and its passes behind the shared pass interface ([`ProgressivePasses`]).
 
-use super::{DOMAIN_PIXELS, PathSample, Progressive, accumulate, fract, radical_inverse_3, scale};
+use super::{DOMAIN_PIXELS, PathSample, Progressive, accumulate, scale};
 use crate::color::Rgb;
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
 use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
-use crate::integrator::passes::{
-    PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats, index_in_replicate, replicate_of,
-};
+use crate::integrator::passes::{PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats};
+use crate::integrator::pixel_samples::PixelSamples;
 use crate::photon::caustic::trace_caustic_pass;
 use crate::photon::grid::PhotonGrid;
 use crate::progress::Progress;
-use crate::sampling::{Rng, radical_inverse_2};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -191,37 +189,23 @@ impl Progressive<'_> {
         let scene = self.scene;
         let (width, height) = (scene.camera.width, scene.camera.height);
         let rays = scene.camera.rays();
-        let seed = scene.settings.seed;
+        let samples = PixelSamples::new(
+            &rays,
+            &self.filter,
+            (scene.settings.seed, DOMAIN_PIXELS),
+            pass,
+            width,
+        );
         let x1 = (x0 + TILE).min(width);
         let y1 = (y0 + TILE).min(height);
         let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
         for y in y0..y1 {
             for x in x0..x1 {
-                let pixel = u64::from(y) * u64::from(width) + u64::from(x);
-                // Each replicate of the passes randomises the pixel's stratification on its
-                // own, so that replicates are independent (integrator::passes).
-                let replicate = replicate_of(pass) as u64;
-                let mut rotation = Rng::for_item(seed, DOMAIN_PIXELS, pixel ^ (replicate << 48));
-                let rotate = (rotation.next_f32(), rotation.next_f32());
-                let point = index_in_replicate(pass);
-                let mut rng =
-                    Rng::for_item(seed, DOMAIN_PIXELS, (u64::from(pass) + 1) << 40 ^ pixel);
                 let mut sum = PathSample::default();
-                for s in 0..spp {
-                    let index = point.wrapping_mul(spp).wrapping_add(s);
-                    let u = fract(radical_inverse_2(index) + rotate.0);
-                    let v = fract(radical_inverse_3(index) + rotate.1);
-                    let (dx, dy, weight) = self.filter.sample(u, v);
-                    // A lens sample only for cameras that use one.
-                    let lens = if rays.uses_lens_sample() {
-                        (rng.next_f32(), rng.next_f32())
-                    } else {
-                        (0.5, 0.5)
-                    };
-                    let ray = rays.ray(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy, lens);
-                    let sample = self.trace(&ray, grid, &mut rng);
+                samples.for_each((x, y), spp, |ray, weight, rng| {
+                    let sample = self.trace(ray, grid, rng);
                     accumulate(&mut sum, &sample, weight);
-                }
+                });
                 scale(&mut sum, 1.0 / spp as f32);
                 out.push(sum);
             }

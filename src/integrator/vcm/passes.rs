@@ -8,12 +8,10 @@ use super::{Component, DOMAIN_CAMERA, Vcm};
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
 use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
-use crate::integrator::passes::{
-    PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats, index_in_replicate, replicate_of,
-};
-use crate::integrator::progressive::{PathSample, accumulate, assemble, fract, radical_inverse_3};
+use crate::integrator::passes::{PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats};
+use crate::integrator::pixel_samples::PixelSamples;
+use crate::integrator::progressive::{PathSample, accumulate, assemble};
 use crate::progress::Progress;
-use crate::sampling::{Rng, radical_inverse_2};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -90,37 +88,28 @@ impl Vcm<'_> {
     ) -> Vec<PathSample> {
         let scene = self.scene;
         let (width, height) = (scene.camera.width, scene.camera.height);
-        let seed = scene.settings.seed;
+        let samples = PixelSamples::new(
+            &self.rays,
+            &self.filter,
+            (scene.settings.seed, DOMAIN_CAMERA),
+            pass,
+            width,
+        );
         let x1 = (x0 + TILE).min(width);
         let y1 = (y0 + TILE).min(height);
         let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
         for y in y0..y1 {
             for x in x0..x1 {
                 let pixel = u64::from(y) * u64::from(width) + u64::from(x);
-                let replicate = replicate_of(pass) as u64;
-                let mut rotation = Rng::for_item(seed, DOMAIN_CAMERA, pixel ^ (replicate << 48));
-                let rotate = (rotation.next_f32(), rotation.next_f32());
-                let index = index_in_replicate(pass);
-                let mut rng =
-                    Rng::for_item(seed, DOMAIN_CAMERA, (u64::from(pass) + 1) << 40 ^ pixel);
-                let u = fract(radical_inverse_2(index) + rotate.0);
-                let v = fract(radical_inverse_3(index) + rotate.1);
-                let (dx, dy, weight) = self.filter.sample(u, v);
-                let lens = if self.rays.uses_lens_sample() {
-                    (rng.next_f32(), rng.next_f32())
-                } else {
-                    (0.5, 0.5)
-                };
-                let ray = self
-                    .rays
-                    .ray(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy, lens);
                 let own = match self.light_paths {
                     0 => usize::MAX,
                     n => (pixel % n) as usize,
                 };
-                let sample = self.trace_camera(&ray, lights, own, grid, &mut rng);
                 let mut sum = PathSample::default();
-                accumulate(&mut sum, &sample, weight);
+                samples.for_each((x, y), 1, |ray, weight, rng| {
+                    let sample = self.trace_camera(ray, lights, own, grid, rng);
+                    accumulate(&mut sum, &sample, weight);
+                });
                 out.push(sum);
             }
         }
