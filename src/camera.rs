@@ -45,6 +45,21 @@ pub struct Crop {
     pub y: (f32, f32),
 }
 
+/// Which way the image's x axis runs relative to the view direction and the up vector.
+///
+/// caustic's and Mitsuba's cameras are right-handed: the image's right is `forward × up`.
+/// pbrt's camera space is left-handed: a `LookAt` puts the image's right along `up × forward`,
+/// so the same eye, target and up give the mirror image of a Mitsuba camera's. A pbrt scene
+/// read with its own camera keeps its handedness, and so is not mirrored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Handedness {
+    /// Image right is `forward × up` (caustic, Mitsuba).
+    #[default]
+    Right,
+    /// Image right is `up × forward` (pbrt's `LookAt`).
+    Left,
+}
+
 /// A camera looking from `position` at `look_at`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
@@ -64,6 +79,8 @@ pub struct Camera {
     pub near_clip: f32,
     /// The window of a larger film the image is, if any.
     pub crop: Option<Crop>,
+    /// Which side of the view the image's right is on.
+    pub handedness: Handedness,
 }
 
 impl Camera {
@@ -85,6 +102,7 @@ impl Camera {
             height,
             near_clip: 0.0,
             crop: None,
+            handedness: Handedness::Right,
         }
     }
 
@@ -102,6 +120,10 @@ impl Camera {
         let forward = (self.look_at - self.position).normalize();
         let right = forward.cross(self.up).normalize();
         let up = right.cross(forward);
+        let right = match self.handedness {
+            Handedness::Right => right,
+            Handedness::Left => -right,
+        };
         let aspect = match self.crop {
             Some(c) => c.film_aspect,
             None => self.width as f32 / self.height as f32,

@@ -1,5 +1,5 @@
 //! The fuzz corpus as a normal test: every file of `fuzz/corpus/*/` and `fuzz/regressions/*/`
-//! is fed to every reader (TOML scene, Mitsuba XML, OBJ, PLY, EXR, PFM, and `caustic merge`'s
+//! is fed to every reader (TOML scene, Mitsuba XML, pbrt, OBJ, PLY, EXR, PFM, and `caustic merge`'s
 //! parts), whichever target found it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
 //! runs found (docs/reliability.md), so that CI keeps it without a fuzzer or a nightly compiler.
 //!
@@ -19,6 +19,11 @@ fn toml_scene(data: &[u8]) -> bool {
 
 fn mitsuba_xml(data: &[u8]) -> bool {
     let path = Path::new("/nonexistent-caustic-fuzz/scene.xml");
+    caustic::io::scene::parse_scene_bytes(data.to_vec(), path).is_ok()
+}
+
+fn pbrt_scene(data: &[u8]) -> bool {
+    let path = Path::new("/nonexistent-caustic-fuzz/scene.pbrt");
     caustic::io::scene::parse_scene_bytes(data.to_vec(), path).is_ok()
 }
 
@@ -63,6 +68,7 @@ fn merge_part(data: &[u8]) -> bool {
 const READERS: &[(&str, Reader)] = &[
     ("toml_scene", toml_scene),
     ("mitsuba_xml", mitsuba_xml),
+    ("pbrt_scene", pbrt_scene),
     ("obj", obj),
     ("ply", ply),
     ("exr", exr),
@@ -179,6 +185,7 @@ fn write_seeds() {
     };
     copy_all("toml_scene", &root.join("scenes"), "toml");
     copy_all("mitsuba_xml", &root.join("tests/reference"), "xml");
+    copy_all("pbrt_scene", &root.join("tests/pbrt_scenes"), "pbrt");
     put(
         "mitsuba_xml",
         "substitutions.xml",

@@ -27,6 +27,7 @@ mod mitsuba_legacy;
 mod mitsuba_scenes;
 mod mitsuba_xml;
 mod passes;
+mod pbrt;
 mod photon_physics;
 mod progressive;
 mod random_scenes;

@@ -2,12 +2,13 @@
 //! extension. Apart from the vocabulary the readers share (`io/scene/mod.rs`: errors, warnings,
 //! options) so that the readers, which use it, are not imported back by it.
 
-use super::{LoadError, LoadOptions, Loaded, MAX_SCENE_FILE_BYTES, SceneError, mitsuba};
+use super::{LoadError, LoadOptions, Loaded, MAX_SCENE_FILE_BYTES, SceneError, mitsuba, pbrt};
 use crate::io::{ReadLimitedError, read_limited};
 use std::path::Path;
 
 /// Loads a scene from a path, choosing the reader by extension: `.xml` is a Mitsuba 3 scene
-/// ([`mitsuba`](super::mitsuba)), anything else the TOML format ([`toml`](super::toml)). Warnings are printed to
+/// ([`mitsuba`](super::mitsuba)), `.pbrt` a pbrt-v4 scene ([`pbrt`](super::pbrt)), anything
+/// else the TOML format ([`toml`](super::toml)). Warnings are printed to
 /// standard error; [`load_scene_with`] returns them instead.
 ///
 /// A file larger than [`MAX_SCENE_FILE_BYTES`] is refused unread. A file that is not text (not
@@ -55,6 +56,9 @@ fn parse_scene_bytes_with(
     let xml = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
+    let pbrt_file = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("pbrt"));
     let text = match String::from_utf8(bytes) {
         Ok(text) => text,
         Err(e) => {
@@ -62,6 +66,8 @@ fn parse_scene_bytes_with(
             let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]);
             let kind = if xml {
                 "a Mitsuba scene is an XML text file"
+            } else if pbrt_file {
+                "a pbrt scene is a text file"
             } else {
                 "a scene is a TOML text file"
             };
@@ -79,16 +85,20 @@ fn parse_scene_bytes_with(
         Ok(mitsuba::parse_with(text, path, options)?)
     } else {
         if let Some((name, _)) = options.defines.first() {
+            let kind = if pbrt_file { "pbrt" } else { "TOML" };
             return Err(SceneError::at_offset(
                 path,
                 &text,
                 0,
                 "-",
                 format!(
-                    "-D {name}=... gives a parameter of Mitsuba scenes (.xml); this TOML scene has none"
+                    "-D {name}=... gives a parameter of Mitsuba scenes (.xml); this {kind} scene has none"
                 ),
             )
             .into());
+        }
+        if pbrt_file {
+            return Ok(pbrt::parse_with(text, path)?);
         }
         Ok(Loaded {
             scene: super::toml::parse(&text, path)?,

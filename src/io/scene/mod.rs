@@ -1,9 +1,10 @@
-//! Reading scenes: the scene formats, each in a folder of its own (`mitsuba/`, `toml/`; a
-//! `pbrt/` reader would sit beside them), and what they share — the located [`SceneError`],
+//! Reading scenes: the scene formats, each in a folder of its own (`mitsuba/`, `pbrt/`,
+//! `toml/`), and what they share — the located [`SceneError`],
 //! the [`LoadOptions`] a command line adds, and [`load_scene`], which picks the reader.
 
 mod load;
 pub mod mitsuba;
+pub mod pbrt;
 pub mod suggest;
 pub mod toml;
 
@@ -11,7 +12,7 @@ pub use load::{load_scene, load_scene_with, parse_scene_bytes};
 
 use std::path::{Path, PathBuf};
 
-/// Largest scene file (TOML or Mitsuba XML), in bytes: 64 MiB. The largest shipped scene is a
+/// Largest scene file (TOML, Mitsuba XML or pbrt), in bytes: 64 MiB. The largest shipped scene is a
 /// few kilobytes; geometry belongs in mesh files. A limit part of the format: a stray `/dev/zero`
 /// or a multi-gigabyte file is refused before it is read, not parsed until memory runs out.
 pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;

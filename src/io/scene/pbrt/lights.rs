@@ -1,0 +1,215 @@
+//! `LightSource` and `AreaLightSource`: pbrt-v4's lights as caustic's, with pbrt's units.
+//!
+//! Every pbrt-v4 light divides its spectrum by the spectrum's luminance and multiplies by
+//! `scale` ([`super::spectra`]: in RGB an `rgb` stays itself); `power` (or `illuminance`) then
+//! rescales so that the light emits that much, computed as pbrt computes it — from the
+//! spectrum's normalised luminance, so an `rgb` colour's own luminance is not divided out:
+//! a point light's intensity is `I · scale · power / 4π`, a spot's `power / (2π (1 − cos θ₁ +
+//! (cos θ₁ − cos θ₀) / 2))`, an area light's radiance `L · scale · power / (π A)`.
+
+use super::directives::Reader;
+use super::params::{ColorParam, Params};
+use super::spectra;
+use super::{apply_point, apply_vector};
+use crate::color::Rgb;
+use crate::geometry::{Frame, Vec3};
+use crate::io::scene::suggest::did_you_mean;
+use crate::light::{ConstantLight, DirectionalLight, Light, PointLight, SpotLight};
+use crate::plugin::{Read, Site};
+use std::f32::consts::PI;
+
+/// pbrt-v4's light types caustic reads.
+const LIGHTS: &[&str] = &["point", "spot", "distant", "infinite"];
+
+/// An `AreaLightSource "diffuse"` in force: the radiance it gives each later shape.
+#[derive(Clone, Debug)]
+pub(super) struct AreaSpec {
+    /// `L · scale` in RGB.
+    radiance: Rgb,
+    /// `power`, if given: the radiance is then rescaled by each shape's area.
+    power: Option<f32>,
+}
+
+impl AreaSpec {
+    /// The radiance on a shape of `area`.
+    pub fn radiance(&self, area: f32) -> Rgb {
+        match self.power {
+            Some(phi) if area > 0.0 => self.radiance * (phi / (PI * area)),
+            _ => self.radiance,
+        }
+    }
+}
+
+impl Reader {
+    /// The emitted colour parameter `name` (default: the colour space's illuminant, white).
+    fn emitted(&self, p: &Params, name: &str) -> Read<Rgb> {
+        let Some((c, at)) = p.color(name)? else {
+            return Ok(Rgb::ONE);
+        };
+        let sources = &self.sources;
+        spectra::illuminant(&c, &at, |f| sources.spectrum_file(f, &at))
+    }
+
+    /// `scale` (default 1), at least 0.
+    fn scale(p: &Params) -> Read<f32> {
+        p.float_in("scale", 1.0, |s| s >= 0.0, "at least 0")
+    }
+
+    /// `power` (or another target named `name`) if given and positive (pbrt ignores the rest).
+    fn target(p: &Params, name: &str) -> Read<Option<f32>> {
+        Ok(p.float(name)?.map(|v| v.0).filter(|&v| v > 0.0))
+    }
+
+    /// `LightSource "type" params`, placed by the current transform.
+    pub(super) fn light(&mut self, ty: &str, p: &Params, at: &Site) -> Read<Light> {
+        let m = self.state.ctm;
+        match ty {
+            "point" => {
+                p.check_known(&["I", "scale", "power", "from"])?;
+                let mut intensity = self.emitted(p, "I")? * Self::scale(p)?;
+                if let Some(phi) = Self::target(p, "power")? {
+                    intensity *= phi / (4.0 * PI);
+                }
+                let from = p.point3("from")?.map_or(Vec3::ZERO, |v| v.0);
+                p.finish()?;
+                Ok(Light::Point(PointLight {
+                    position: apply_point(&m, from),
+                    intensity,
+                    ambient: Rgb::ZERO,
+                    diffuse: Rgb::ONE,
+                    specular: Rgb::ONE,
+                }))
+            }
+            "spot" => {
+                p.check_known(&[
+                    "I",
+                    "scale",
+                    "power",
+                    "from",
+                    "to",
+                    "coneangle",
+                    "conedeltaangle",
+                ])?;
+                let mut intensity = self.emitted(p, "I")? * Self::scale(p)?;
+                let cone = p.float_in(
+                    "coneangle",
+                    30.0,
+                    |a| a > 0.0 && a < 180.0,
+                    "strictly between 0 and 180 degrees",
+                )?;
+                let delta = p.float_in(
+                    "conedeltaangle",
+                    5.0,
+                    |d| (0.0..=cone).contains(&d),
+                    "between 0 and `coneangle`",
+                )?;
+                if let Some(phi) = Self::target(p, "power")? {
+                    let (end, start) = (cone.to_radians().cos(), (cone - delta).to_radians().cos());
+                    intensity *= phi / (2.0 * PI * ((1.0 - start) + (start - end) / 2.0));
+                }
+                let from = p.point3("from")?.map_or(Vec3::ZERO, |v| v.0);
+                let (to, to_at) = p.point3("to")?.unwrap_or((Vec3::Z, p.missing("to")));
+                p.finish()?;
+                let dir = apply_vector(&m, to - from)
+                    .try_normalize()
+                    .ok_or_else(|| to_at.problem("the spot's `from` and `to` coincide"))?;
+                if delta > 0.0 {
+                    self.warn(
+                        at,
+                        "the spot's falloff is caustic's (Mitsuba's, linear in angle from \
+                         `coneangle` − `conedeltaangle` to `coneangle`), not pbrt's smoothstep in \
+                         the cosine: the rim of the beam differs slightly",
+                    );
+                }
+                Ok(Light::Spot(SpotLight {
+                    position: apply_point(&m, from),
+                    frame: Frame::from_normal(dir),
+                    intensity,
+                    cutoff: cone.to_radians(),
+                    beam_width: (cone - delta).to_radians(),
+                    texture: None,
+                }))
+            }
+            "distant" => {
+                p.check_known(&["L", "scale", "from", "to", "illuminance"])?;
+                let mut irradiance = self.emitted(p, "L")? * Self::scale(p)?;
+                if let Some(e) = Self::target(p, "illuminance")? {
+                    irradiance *= e;
+                }
+                let from = p.point3("from")?.map_or(Vec3::ZERO, |v| v.0);
+                let (to, to_at) = p.point3("to")?.unwrap_or((Vec3::Z, p.missing("to")));
+                p.finish()?;
+                // The light travels from `from` towards `to`.
+                let direction = apply_vector(&m, to - from)
+                    .try_normalize()
+                    .ok_or_else(|| to_at.problem("the light's `from` and `to` coincide"))?;
+                Ok(Light::Directional(DirectionalLight {
+                    direction,
+                    irradiance,
+                }))
+            }
+            "infinite" => {
+                p.check_known(&["L", "scale", "filename", "portal", "illuminance"])?;
+                if let Some((_, f_at)) = p.string("filename")? {
+                    return Err(f_at.problem(
+                        "an image-based \"infinite\" light is not read yet: pbrt-v4's are \
+                         equal-area octahedral maps, caustic's environment maps are \
+                         equirectangular (give `L` for a uniform sky)",
+                    ));
+                }
+                if let Some(param) = p.get("portal") {
+                    return Err(param.decl.problem("a `portal` is not supported"));
+                }
+                let mut radiance = match p.color("L")? {
+                    Some((ColorParam::Texture(_), l_at)) => {
+                        return Err(l_at.problem("an infinite light's `L` is a constant colour"));
+                    }
+                    Some(_) => self.emitted(p, "L")?,
+                    None => Rgb::ONE,
+                };
+                radiance *= Self::scale(p)?;
+                if let Some(e) = Self::target(p, "illuminance")? {
+                    // The illuminance of a uniform sky on an upward-facing patch is π L.
+                    radiance *= e / PI;
+                }
+                p.finish()?;
+                Ok(Light::Constant(ConstantLight { radiance }))
+            }
+            "goniometric" | "projection" => Err(at.problem(format!(
+                "the light \"{ty}\" is not supported: caustic's lights are {} (and area lights)",
+                LIGHTS.join(", ")
+            ))),
+            other => Err(at.problem(format!(
+                "unknown light \"{other}\"{}; caustic reads {}",
+                did_you_mean(other, LIGHTS.iter().copied(), "\""),
+                LIGHTS.join(", ")
+            ))),
+        }
+    }
+
+    /// `AreaLightSource "diffuse" params`: the emission of the shapes that follow.
+    pub(super) fn area_light(&mut self, ty: &str, p: &Params, at: &Site) -> Read<AreaSpec> {
+        if ty != "diffuse" {
+            return Err(at.problem(format!(
+                "unknown area light \"{ty}\"{}: pbrt-v4's only area light is \"diffuse\"",
+                did_you_mean(ty, ["diffuse"], "\"")
+            )));
+        }
+        p.check_known(&["L", "scale", "twosided", "power", "filename"])?;
+        if let Some((_, f_at)) = p.string("filename")? {
+            return Err(
+                f_at.problem("an image on an area light (`filename`) is not supported: give `L`")
+            );
+        }
+        if let Some((true, t_at)) = p.boolean("twosided")? {
+            return Err(t_at.problem(
+                "a two-sided area light is not supported: caustic's area lights emit from the \
+                 side their normal points to (use ReverseOrientation to choose it)",
+            ));
+        }
+        let radiance = self.emitted(p, "L")? * Self::scale(p)?;
+        let power = Self::target(p, "power")?;
+        p.finish()?;
+        Ok(AreaSpec { radiance, power })
+    }
+}
