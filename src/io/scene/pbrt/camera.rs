@@ -1,9 +1,9 @@
 //! The rendering options: `Camera`, `Film`, `Sampler`, `PixelFilter`, `Integrator` (and the
 //! accepted no-ops `Accelerator`, `ColorSpace "srgb"`), with pbrt-v4's defaults.
 
-use super::directives::Reader;
 use super::params::Params;
-use super::{apply_point, apply_vector};
+use super::state::{CameraKind, CameraSpec, Film, IntegratorSpec, Reader};
+use super::transform::{apply_point, apply_vector};
 use crate::camera::{Camera, Crop, Handedness, Projection};
 use crate::filter::Filter;
 use crate::geometry::shape::Shape;
@@ -12,52 +12,6 @@ use crate::io::scene::suggest::did_you_mean;
 use crate::plugin::{Read, Site};
 use crate::scene::{Integrator, RenderSettings};
 use glam::Mat4;
-
-/// What the options before `WorldBegin` set.
-#[derive(Debug, Default)]
-pub(super) struct Options {
-    camera: Option<CameraSpec>,
-    /// Film size and crop: width, height, crop window fractions.
-    film: Option<Film>,
-    spp: Option<u32>,
-    seed: Option<u64>,
-    filter: Option<Filter>,
-    integrator: Option<IntegratorSpec>,
-}
-
-#[derive(Debug)]
-struct CameraSpec {
-    world_from_camera: Mat4,
-    projection: CameraKind,
-    at: Site,
-}
-
-#[derive(Debug)]
-enum CameraKind {
-    Perspective {
-        fov: f32,
-        lens_radius: f32,
-        focal_distance: f32,
-    },
-    Orthographic,
-}
-
-#[derive(Debug)]
-struct Film {
-    width: u32,
-    height: u32,
-    /// The crop window (x0, x1, y0, y1) as fractions, if not the whole film.
-    crop: Option<[f32; 4]>,
-}
-
-#[derive(Debug)]
-struct IntegratorSpec {
-    integrator: Integrator,
-    name: String,
-    max_depth: i64,
-    photons_per_pass: Option<u64>,
-    radius: Option<f32>,
-}
 
 /// pbrt-v4's integrators and what caustic renders each with.
 const INTEGRATORS: &[&str] = &[

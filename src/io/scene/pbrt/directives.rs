@@ -3,21 +3,15 @@
 //! things hand their parameters to the files that make them (`camera.rs`, `materials.rs`,
 //! `textures.rs`, `shapes.rs`, `lights.rs`).
 
-use super::camera::Options;
-use super::lights::AreaSpec;
-use super::materials::{Current, Library};
 use super::params::{Params, is_number};
-use super::textures::Textures;
+use super::sources::{MAX_INCLUDE_DEPTH, Source};
+use super::state::{Reader, Saved};
 use super::tokens::{Kind, Token, site, tokenize};
-use super::{MAX_INCLUDE_DEPTH, Source, Sources};
-use crate::geometry::shape::Shape;
+use super::transform::look_at;
 use crate::io::scene::suggest::did_you_mean;
-use crate::light::Light;
 use crate::plugin::{Read, Site};
-use crate::scene::{Object, Scene};
+use crate::scene::Scene;
 use glam::{Mat4, Vec3 as V3, Vec4};
-use std::collections::HashMap;
-use std::path::Path;
 use std::sync::Arc;
 
 /// Every directive pbrt-v4 has, for "did you mean".
@@ -65,94 +59,7 @@ const DIRECTIVES: &[&str] = &[
     "WorldEnd",
 ];
 
-/// pbrt's graphics state: what `AttributeBegin` saves.
-#[derive(Clone, Debug)]
-pub(super) struct State {
-    /// The current transform (object to world after `WorldBegin`).
-    pub ctm: Mat4,
-    /// Its inverse, kept exactly as pbrt keeps it (a `LookAt`'s is its camera-to-world).
-    pub inverse: Mat4,
-    /// `ReverseOrientation` in force.
-    pub reverse: bool,
-    /// The current material (`None`: pbrt's default, a diffuse of reflectance 0.5).
-    pub material: Option<Current>,
-    /// The current area light.
-    pub area: Option<AreaSpec>,
-}
-
-/// What a block start saved, to be restored at its end.
-struct Saved {
-    state: State,
-    /// Where the block starts.
-    site: Site,
-    /// The directive that opened it.
-    opened_by: &'static str,
-}
-
-/// An object definition (`ObjectBegin`): its shapes, each with its material.
-pub(super) type Definition = Vec<(Arc<Shape>, usize)>;
-
-/// The scene being read.
-pub(super) struct Reader {
-    pub sources: Sources,
-    /// What was approximated, and where.
-    pub warnings: Vec<(Site, String)>,
-    pub state: State,
-    stack: Vec<Saved>,
-    /// The named coordinate systems, each a transform and its inverse.
-    named_cs: HashMap<String, (Mat4, Mat4)>,
-    /// Whether `WorldBegin` has been read.
-    world: bool,
-    /// The camera, film, sampler, filter and integrator.
-    pub options: Options,
-    pub materials: Library,
-    pub textures: Textures,
-    pub objects: Vec<Object>,
-    pub lights: Vec<Light>,
-    /// The object definitions, by name, with where each begins.
-    instances: HashMap<String, (Arc<Definition>, Site)>,
-    /// The definition being read, if inside `ObjectBegin`.
-    pub building: Option<(String, Definition, Site)>,
-}
-
 impl Reader {
-    /// A reader of the scene file `file` whose text is `text`.
-    pub fn new(file: &Path, text: String) -> Self {
-        let base = file.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self {
-            sources: Sources {
-                files: vec![Source {
-                    path: file.to_path_buf(),
-                    text,
-                }],
-                base,
-            },
-            warnings: Vec::new(),
-            state: State {
-                ctm: Mat4::IDENTITY,
-                inverse: Mat4::IDENTITY,
-                reverse: false,
-                material: None,
-                area: None,
-            },
-            stack: Vec::new(),
-            named_cs: HashMap::new(),
-            world: false,
-            options: Options::default(),
-            materials: Library::default(),
-            textures: Textures::default(),
-            objects: Vec::new(),
-            lights: Vec::new(),
-            instances: HashMap::new(),
-            building: None,
-        }
-    }
-
-    /// Records that the setting at `site` is approximated, and how.
-    pub fn warn(&mut self, site: &Site, message: impl Into<String>) {
-        self.warnings.push((site.clone(), message.into()));
-    }
-
     /// Reads the whole scene.
     pub fn run(&mut self) -> Read<Scene> {
         self.file(0, 0)?;
@@ -722,39 +629,5 @@ impl Args<'_> {
                     .problem(format!("{} takes a word here", self.at.field)))
             }
         }
-    }
-}
-
-/// pbrt's `LookAt`: the camera-from-world matrix of an eye at `eye` looking at `target` with
-/// `up` up, and its inverse — the camera's +z along the view, +y up and +x along `up × view`:
-/// pbrt's camera space is left-handed.
-pub fn look_at(eye: V3, target: V3, up: V3) -> Option<(Mat4, Mat4)> {
-    let dir = (target - eye).try_normalize()?;
-    let right = up.try_normalize()?.cross(dir).try_normalize()?;
-    let new_up = dir.cross(right);
-    let world_from_camera = Mat4::from_cols(
-        right.extend(0.0),
-        new_up.extend(0.0),
-        dir.extend(0.0),
-        eye.extend(1.0),
-    );
-    Some((world_from_camera.inverse(), world_from_camera))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn look_at_puts_x_along_up_cross_view() {
-        // Looking down -z with +y up, pbrt's camera +x is world -x: the left-handed camera.
-        let (cam_from_world, world_from_camera) =
-            look_at(V3::new(0.0, 0.0, 5.0), V3::ZERO, V3::Y).unwrap();
-        assert!((cam_from_world * world_from_camera).abs_diff_eq(Mat4::IDENTITY, 1e-6));
-        let x = world_from_camera.transform_vector3(V3::X);
-        let z = world_from_camera.transform_vector3(V3::Z);
-        assert!((x - V3::new(-1.0, 0.0, 0.0)).length() < 1e-6, "{x}");
-        assert!((z - V3::new(0.0, 0.0, -1.0)).length() < 1e-6, "{z}");
-        assert!(look_at(V3::ZERO, V3::Y, V3::Y).is_none());
     }
 }

@@ -7,10 +7,10 @@
 //! a point light's intensity is `I · scale · power / 4π`, a spot's `power / (2π (1 − cos θ₁ +
 //! (cos θ₁ − cos θ₀) / 2))`, an area light's radiance `L · scale · power / (π A)`.
 
-use super::directives::Reader;
 use super::params::{ColorParam, Params};
 use super::spectra;
-use super::{apply_point, apply_vector};
+use super::state::{AreaSpec, Reader};
+use super::transform::{apply_point, apply_vector};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::io::scene::suggest::did_you_mean;
@@ -20,15 +20,6 @@ use std::f32::consts::PI;
 
 /// pbrt-v4's light types caustic reads.
 const LIGHTS: &[&str] = &["point", "spot", "distant", "infinite"];
-
-/// An `AreaLightSource "diffuse"` in force: the radiance it gives each later shape.
-#[derive(Clone, Debug)]
-pub(super) struct AreaSpec {
-    /// `L · scale` in RGB.
-    radiance: Rgb,
-    /// `power`, if given: the radiance is then rescaled by each shape's area.
-    power: Option<f32>,
-}
 
 impl AreaSpec {
     /// The radiance on a shape of `area`.

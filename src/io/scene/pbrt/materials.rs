@@ -8,35 +8,13 @@
 //! Trowbridge–Reitz (GGX) α as pbrt remaps it, `α = √roughness`, unless `remaproughness` is
 //! false.
 
-use super::directives::Reader;
 use super::params::{ColorParam, Params};
 use super::spectra;
-use super::textures::TexValue;
+use super::state::{Current, Library, Reader, TexValue};
 use crate::io::scene::suggest::did_you_mean;
 use crate::material::Material;
 use crate::plugin::{Format, Kind, Nested, Properties, Property, Read, Site, Value, bsdf};
 use crate::spectrum::SpectrumUse;
-use std::collections::HashMap;
-
-/// The material of the graphics state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Current {
-    /// A material of the scene, by index.
-    Index(usize),
-    /// pbrt's `interface`: no surface at all, only a boundary between media.
-    Interface,
-}
-
-/// The materials read so far.
-#[derive(Debug, Default)]
-pub(super) struct Library {
-    materials: Vec<Material>,
-    /// Whether each material reads a varying texture.
-    textured: Vec<bool>,
-    named: HashMap<String, (Current, Site)>,
-    /// pbrt's default material, once needed.
-    default: Option<usize>,
-}
 
 /// pbrt-v4's material types caustic reads.
 const TYPES: &[&str] = &[

@@ -7,8 +7,8 @@
 //! light emits from. caustic's meshes keep the winding normal through mirroring transforms, as
 //! pbrt's do, so the triangles are only re-wound where pbrt's normals say so.
 
-use super::directives::Reader;
 use super::params::Params;
+use super::state::Reader;
 use crate::geometry::shape::{Cylinder, Disk, Instance, Mesh, Shape, Sphere};
 use crate::geometry::{Transform, Vec2, Vec3};
 use crate::io::scene::suggest::did_you_mean;

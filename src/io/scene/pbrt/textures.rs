@@ -6,9 +6,9 @@
 //! caustic sphere's own uv (`v` from the north pole) is that convention too, and each texture's
 //! `to_uv` maps it onto the lookup pbrt makes.
 
-use super::directives::Reader;
 use super::params::{ColorParam, Params};
 use super::spectra;
+use super::state::{Reader, TexValue, Textures};
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
 use crate::plugin::{Read, Site, Value};
@@ -17,18 +17,7 @@ use crate::texture::{
     Bitmap, BitmapOptions, Channels, Checkerboard, FilterType, Texture, Textured, UvTransform,
     WrapMode,
 };
-use std::collections::HashMap;
 use std::sync::Arc;
-
-/// A texture's value: a constant (what pbrt's `constant`, and `scale` or `mix` of constants,
-/// are) or one of caustic's textures.
-#[derive(Clone, Debug)]
-pub(super) enum TexValue {
-    /// The same everywhere.
-    Constant(Rgb),
-    /// Varies over the surface.
-    Texture(Arc<Texture>),
-}
 
 impl TexValue {
     /// As a plugin property's value.
@@ -38,13 +27,6 @@ impl TexValue {
             TexValue::Texture(t) => Value::Texture(Arc::clone(t)),
         }
     }
-}
-
-/// The named textures, in pbrt's two name spaces.
-#[derive(Debug, Default)]
-pub(super) struct Textures {
-    spectrum: HashMap<String, TexValue>,
-    float: HashMap<String, TexValue>,
 }
 
 /// pbrt-v4's texture classes caustic reads.
