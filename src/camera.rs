@@ -381,6 +381,25 @@ mod tests {
     }
 
     #[test]
+    fn a_left_handed_camera_sees_the_mirror_image() {
+        let right = camera().rays();
+        let mut c = camera();
+        c.handedness = Handedness::Left;
+        let left = c.rays();
+        for (x, y) in [(0.0, 0.0), (37.0, 81.0), (200.0, 50.0)] {
+            let (a, b) = (right.ray(x, y, CENTRE).dir, left.ray(x, y, CENTRE).dir);
+            // The camera looks down -z: the mirror is x ↦ -x.
+            assert!(
+                (a.x + b.x).abs() < 1e-6 && (a.y - b.y).abs() < 1e-6,
+                "{a} {b}"
+            );
+            let r = left.ray(x, y, CENTRE);
+            let (px, py) = left.project(r.at(3.0)).unwrap();
+            assert!((px - x).abs() < 1e-3 && (py - y).abs() < 1e-3);
+        }
+    }
+
+    #[test]
     fn projection_inverts_ray_generation() {
         let mut cameras = vec![camera()];
         let mut ortho = camera();

@@ -257,6 +257,58 @@ fn light_power_and_blackbodies_are_normalised_as_in_pbrt() {
     }
 }
 
+#[test]
+fn an_equal_area_sky_image_lights_from_where_pbrt_puts_it() {
+    // An equal-area map bright in its inner diamond only, pbrt's +z hemisphere of light space,
+    // turned by `Rotate -90 1 0 0` (as pbrt scenes turn their z-up skies) to light from +y.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
+    std::fs::create_dir_all(&dir).unwrap();
+    let n = 32u32;
+    let pixels = (0..n * n)
+        .map(|i| {
+            let (u, v) = ((i % n) as f32 + 0.5, (i / n) as f32 + 0.5);
+            let (u, v) = (2.0 * u / n as f32 - 1.0, 2.0 * v / n as f32 - 1.0);
+            if u.abs() + v.abs() < 1.0 {
+                Rgb::splat(2.0)
+            } else {
+                Rgb::ZERO
+            }
+        })
+        .collect();
+    let sky = Image {
+        width: n,
+        height: n,
+        pixels,
+    };
+    caustic::io::image::write_image(&sky, &dir.join("sky.exr"), 0.0).unwrap();
+    let loaded = load_text(
+        "sky.pbrt",
+        &format!(
+            "{CAMERA}WorldBegin\nAttributeBegin\nRotate -90 1 0 0\n\
+             LightSource \"infinite\" \"string filename\" \"sky.exr\" \"float scale\" 1.5\n\
+             AttributeEnd\nShape \"sphere\"\n"
+        ),
+    )
+    .unwrap();
+    let sky = &loaded.scene.lights[0];
+    let at = |d: caustic::geometry::Vec3| sky.radiance_at_infinity(d).x;
+    assert!(
+        (at(caustic::geometry::Vec3::Y) - 3.0).abs() < 1e-4,
+        "{}",
+        at(caustic::geometry::Vec3::Y)
+    );
+    // (Exactly at the south pole caustic's map wraps to its top row: a direction off it.)
+    assert_eq!(
+        at(caustic::geometry::Vec3::new(0.01, -1.0, 0.0).normalize()),
+        0.0
+    );
+    assert!(at(caustic::geometry::Vec3::new(0.3, 0.8, -0.5).normalize()) > 2.9);
+    assert_eq!(
+        at(caustic::geometry::Vec3::new(0.3, -0.5, 0.8).normalize()),
+        0.0
+    );
+}
+
 /// Runs `caustic render` on pbrt text; returns the exit code and standard error.
 fn run(name: &str, text: &str) -> (Option<i32>, String, PathBuf) {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt-cli");

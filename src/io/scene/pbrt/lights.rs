@@ -14,8 +14,11 @@ use super::transform::{apply_point, apply_vector};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::io::scene::suggest::did_you_mean;
-use crate::light::{ConstantLight, DirectionalLight, Light, PointLight, SpotLight};
+use crate::light::{
+    ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight, SpotLight,
+};
 use crate::plugin::{Read, Site};
+use crate::texture::{Bitmap, BitmapOptions};
 use std::f32::consts::PI;
 
 /// pbrt-v4's light types caustic reads.
@@ -141,15 +144,12 @@ impl Reader {
             }
             "infinite" => {
                 p.check_known(&["L", "scale", "filename", "portal", "illuminance"])?;
-                if let Some((_, f_at)) = p.string("filename")? {
-                    return Err(f_at.problem(
-                        "an image-based \"infinite\" light is not read yet: pbrt-v4's are \
-                         equal-area octahedral maps, caustic's environment maps are \
-                         equirectangular (give `L` for a uniform sky)",
-                    ));
-                }
                 if let Some(param) = p.get("portal") {
                     return Err(param.decl.problem("a `portal` is not supported"));
+                }
+                if let Some((file, f_at)) = p.string("filename")? {
+                    let file = file.to_string();
+                    return self.image_sky(p, &file, &f_at);
                 }
                 let mut radiance = match p.color("L")? {
                     Some((ColorParam::Texture(_), l_at)) => {
@@ -176,6 +176,52 @@ impl Reader {
                 LIGHTS.join(", ")
             ))),
         }
+    }
+
+    /// An `infinite` light of the equal-area image `file` (given at `at`), resampled to
+    /// caustic's equirectangular map in the light's frame ([`super::envmap`]).
+    fn image_sky(&mut self, p: &Params, file: &str, at: &Site) -> Read<Light> {
+        if let Some((_, l_at)) = p.color("L")? {
+            return Err(l_at.problem("give an infinite light's `L` or its `filename`, not both"));
+        }
+        if let Some((_, e_at)) = p.float("illuminance")? {
+            return Err(e_at.problem("`illuminance` with an image is not supported: use `scale`"));
+        }
+        let scale = Self::scale(p)?;
+        p.finish()?;
+        let m = glam::Mat3A::from_mat4(self.state.ctm);
+        let light_from_world = m.inverse();
+        let orthonormal = (m.transpose() * m - glam::Mat3A::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .all(|v| v.abs() < 1e-4);
+        if !orthonormal {
+            return Err(at.problem(
+                "an image-lit sky is placed by a rotation: a scale or shear would distort it",
+            ));
+        }
+        let path = self.sources.resolve(file, at)?;
+        let map = Bitmap::from_file(&path, &BitmapOptions::default())
+            .map_err(|e| at.problem(format!("cannot read the environment map: {e}")))?;
+        if map.width() != map.height() {
+            return Err(at.problem(format!(
+                "{}: pbrt-v4's environment maps are square equal-area images, this one is {}×{}",
+                path.display(),
+                map.width(),
+                map.height()
+            )));
+        }
+        let env = super::envmap::to_equirectangular(&map, light_from_world)
+            .map_err(|e| at.problem(format!("{}: {e}", path.display())))?;
+        let light = EnvironmentLight::new(env, scale, glam::Mat3A::IDENTITY, false)
+            .map_err(|e| at.problem(format!("{}: {e}", path.display())))?;
+        if (0..map.height())
+            .flat_map(|y| (0..map.width()).map(move |x| (x, y)))
+            .any(|(x, y)| map.texel(x, y).min_element() < 0.0)
+        {
+            return Err(at.problem(format!("{} holds negative radiance", path.display())));
+        }
+        Ok(Light::Environment(light))
     }
 
     /// `AreaLightSource "diffuse" params`: the emission of the shapes that follow.

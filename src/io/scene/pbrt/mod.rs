@@ -14,6 +14,7 @@
 
 mod camera;
 mod directives;
+mod envmap;
 mod lights;
 mod materials;
 mod params;
