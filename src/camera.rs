@@ -45,6 +45,21 @@ pub struct Crop {
     pub y: (f32, f32),
 }
 
+/// Which way the image's x axis runs relative to the view direction and the up vector.
+///
+/// caustic's and Mitsuba's cameras are right-handed: the image's right is `forward × up`.
+/// pbrt's camera space is left-handed: a `LookAt` puts the image's right along `up × forward`,
+/// so the same eye, target and up give the mirror image of a Mitsuba camera's. A pbrt scene
+/// read with its own camera keeps its handedness, and so is not mirrored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Handedness {
+    /// Image right is `forward × up` (caustic, Mitsuba).
+    #[default]
+    Right,
+    /// Image right is `up × forward` (pbrt's `LookAt`).
+    Left,
+}
+
 /// A camera looking from `position` at `look_at`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
@@ -64,6 +79,8 @@ pub struct Camera {
     pub near_clip: f32,
     /// The window of a larger film the image is, if any.
     pub crop: Option<Crop>,
+    /// Which side of the view the image's right is on.
+    pub handedness: Handedness,
 }
 
 impl Camera {
@@ -85,6 +102,7 @@ impl Camera {
             height,
             near_clip: 0.0,
             crop: None,
+            handedness: Handedness::Right,
         }
     }
 
@@ -102,6 +120,10 @@ impl Camera {
         let forward = (self.look_at - self.position).normalize();
         let right = forward.cross(self.up).normalize();
         let up = right.cross(forward);
+        let right = match self.handedness {
+            Handedness::Right => right,
+            Handedness::Left => -right,
+        };
         let aspect = match self.crop {
             Some(c) => c.film_aspect,
             None => self.width as f32 / self.height as f32,
@@ -356,6 +378,25 @@ mod tests {
         // Right of the image is +x when looking down -z with +y up.
         assert!(rays.ray(200.0, 50.0, CENTRE).dir.x > 0.0);
         assert!(!rays.uses_lens_sample());
+    }
+
+    #[test]
+    fn a_left_handed_camera_sees_the_mirror_image() {
+        let right = camera().rays();
+        let mut c = camera();
+        c.handedness = Handedness::Left;
+        let left = c.rays();
+        for (x, y) in [(0.0, 0.0), (37.0, 81.0), (200.0, 50.0)] {
+            let (a, b) = (right.ray(x, y, CENTRE).dir, left.ray(x, y, CENTRE).dir);
+            // The camera looks down -z: the mirror is x ↦ -x.
+            assert!(
+                (a.x + b.x).abs() < 1e-6 && (a.y - b.y).abs() < 1e-6,
+                "{a} {b}"
+            );
+            let r = left.ray(x, y, CENTRE);
+            let (px, py) = left.project(r.at(3.0)).unwrap();
+            assert!((px - x).abs() < 1e-3 && (py - y).abs() < 1e-3);
+        }
     }
 
     #[test]
