@@ -33,16 +33,16 @@
 //!
 //! A kernel estimate of radius `r` blurs the light it estimates; where the light varies
 //! smoothly its bias is `c r²` (`c` from the light's curvature at the point). A pass of the
-//! combined integrator (`vcm`) also returns, per pixel, its **radius contrast**
+//! progressive integrator (its caustic map) or the combined one (`vcm`) also returns, per pixel, its **radius contrast**
 //! ([`PassImage::radius_contrast`]): what its merges added less what the same light vertices,
 //! with the same weights, add at the radius `r/√2` — a kernel twice as tall over half the
-//! area. Its expectation is `c r² − c r²/2 = c r²/2`, so `b = 2 D̄`, twice the mean contrast
-//! over the passes, estimates the bias of the mean image (each pass at its own radius). `b²`
-//! is biased up by the contrast's own noise, `4 var(D̄)`, which is subtracted per pixel (from
-//! the replicates' means of the contrast, as for the image) before the sum over the pixels is
-//! taken, kept at zero or more. Where the light is not smooth at the scale of `r` — a focal
-//! line narrower than the kernel — the bias grows more slowly than `r²` and `2 D̄` can
-//! undercount it (see docs/passes.md for what was measured on a glass cylinder's focal line).
+//! area. For a bias `c r^p` its expectation is `c r^p (1 − 2^(−p/2))`, so `b = k D̄`, with
+//! `k =` [`BIAS_PER_CONTRAST`] `= 1/(1 − 1/√2)` for `p = 1` (a focal line or an edge narrower
+//! than the kernel; smooth light has `p = 2` and is overcounted 1.7×), estimates the bias of
+//! the mean image (each pass at its own radius). `b²` is biased up by the contrast's own
+//! noise, `k² var(D̄)`, which is subtracted per pixel (from the replicates' means of the
+//! contrast, as for the image) before the sum over the pixels is taken, kept at zero or more
+//! (docs/passes.md has what was measured on a glass rod's focal line).
 //! The JSON summary reports the bias part as `bias_estimate`. Parts carry the contrast's
 //! mean and its replicates' (`radius_contrast`, `radius_contrast_replicate0`, `…1` layers), so
 //! a merge keeps it.
@@ -91,6 +91,7 @@ mod stats;
 mod tests;
 
 pub use accumulator::{AccumulateError, Accumulator, PassStatistics};
+pub use error::BIAS_PER_CONTRAST;
 pub use pass::{PassContext, PassImage, PassRenderer};
 pub use repeated::RepeatedScene;
 pub use replicates::{REPLICATES, index_in_replicate, pass_seed, replicate_of, replicate_passes};

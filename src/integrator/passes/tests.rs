@@ -528,7 +528,7 @@ fn a_radius_contrast_that_is_only_noise_adds_almost_no_bias() {
     let noise = acc.relative_error(None).unwrap();
     assert!(bias < 0.3 * noise, "bias {bias} with noise {noise}");
     // Without the correction it would be about k · 0.05 / √400 over a mean near 1.4.
-    let uncorrected = error::BIAS_PER_CONTRAST * 0.05 / 20.0 / 1.4;
+    let uncorrected = BIAS_PER_CONTRAST * 0.05 / 20.0 / 1.4;
     assert!(bias < 0.3 * uncorrected, "bias {bias}");
 }
 
