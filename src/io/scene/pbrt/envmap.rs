@@ -75,7 +75,13 @@ mod tests {
         close(sphere_to_square(Vec3::X), (1.0, 0.5));
         close(sphere_to_square(-Vec3::X), (0.0, 0.5));
         close(sphere_to_square(Vec3::Y), (0.5, 1.0));
-        close(sphere_to_square(-Vec3::Z), (1.0, 1.0));
+        // −z is every corner of the square at once (the octahedron's folded apex): which one
+        // depends on the signs of its zero x and y.
+        let (s, t) = sphere_to_square(-Vec3::Z);
+        assert!(
+            [s, t].iter().all(|v| v.abs() < 1e-6 || (v - 1.0).abs() < 1e-6),
+            "({s}, {t}) is not a corner"
+        );
     }
 
     #[test]
