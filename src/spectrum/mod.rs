@@ -19,6 +19,9 @@
 
 pub mod cie;
 pub mod conductors;
+pub mod ior;
+pub mod sampled;
+pub mod upsample;
 
 use crate::color::Rgb;
 
