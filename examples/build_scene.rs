@@ -29,6 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             two_sided: false,
         }),
         Material::Dielectric(Dielectric {
+            dispersion: None,
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,

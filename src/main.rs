@@ -171,6 +171,11 @@ struct Overrides {
     /// tracing alone; overrides the scene).
     #[arg(long)]
     caustic_map: Option<bool>,
+    /// Spectral rendering: four wavelengths a path and a photon, so that dispersive glass
+    /// splits light into its colours (docs/spectral.md; the whitted integrator only; sets the
+    /// scene's `spectral`).
+    #[arg(long)]
+    spectral: bool,
 }
 
 #[derive(clap::Args)]
@@ -666,6 +671,12 @@ fn load_render_scene(args: &RenderArgs) -> Result<Scene, Failure> {
     for w in args.overrides.inapplicable(&scene, &[]) {
         eprintln!("warning: {w}");
     }
+    scene
+        .check_spectral()
+        .map_err(|e| input(anyhow::anyhow!(e)))?;
+    if let Some(w) = scene.dispersion_warning() {
+        eprintln!("warning: {w}");
+    }
     Ok(scene)
 }
 
@@ -909,6 +920,9 @@ impl Overrides {
         if let Some(c) = self.caustic_map {
             scene.settings.caustic_map = c;
         }
+        if self.spectral {
+            scene.settings.spectral = true;
+        }
         if let Some(p) = in_range("passes", self.passes, scene_toml::MAX_PASSES)? {
             scene.settings.passes = Some(p);
         }
@@ -1142,6 +1156,9 @@ fn bench(args: BenchArgs) -> Result<(), Failure> {
         let mut scene =
             load(name, &LoadOptions::default()).map_err(|e| Failure::Input(e.into()))?;
         args.overrides.apply(&mut scene)?;
+        scene
+            .check_spectral()
+            .map_err(|e| Failure::Input(anyhow::anyhow!("{name}: {e}")))?;
         // The lookup measure (`bench::lookup_rate`) reads these under every integrator.
         let lookups = ["photons", "gather-count", "gather-radius"];
         for w in args.overrides.inapplicable(&scene, &lookups) {

@@ -353,6 +353,30 @@ impl Material {
         self.lobes().intersects(Lobes::DELTA | Lobes::NULL)
     }
 
+    /// How the indices of the material's refraction vary with wavelength, for a spectral render:
+    /// its own for a dielectric (smooth, rough or thin) or a classic material, the first found
+    /// for a material made of others; `None` where the indices are constant.
+    pub fn dispersion(&self) -> Option<&std::sync::Arc<crate::spectrum::ior::Dispersion>> {
+        match self {
+            Material::Classic(m) => m.dispersion.as_ref(),
+            Material::Dielectric(d) => d.dispersion.as_ref(),
+            Material::RoughDielectric(d) => d.dispersion.as_ref(),
+            Material::ThinDielectric(d) => d.dispersion.as_ref(),
+            Material::Blend(b) => b.first.dispersion().or_else(|| b.second.dispersion()),
+            Material::Mask(m) => m.material.dispersion(),
+            Material::TwoSided(t) => t.front.dispersion().or_else(|| t.back.dispersion()),
+            Material::NormalMap(m) => m.material.dispersion(),
+            Material::BumpMap(m) => m.material.dispersion(),
+            Material::Diffuse(_)
+            | Material::Conductor(_)
+            | Material::RoughConductor(_)
+            | Material::Plastic(_)
+            | Material::RoughPlastic(_)
+            | Material::Principled(_)
+            | Material::PrincipledThin(_) => None,
+        }
+    }
+
     /// The fraction of light scattered diffusely at normal incidence, for the classic view and
     /// for aiming: the Lambertian albedo (seen from the front).
     pub fn diffuse_albedo(&self) -> Rgb {
@@ -442,6 +466,7 @@ impl Material {
         let mirror = parts.mirror.clamp(0.0, 1.0);
         let transmit = parts.transmit.clamp(0.0, 1.0 - mirror);
         std::borrow::Cow::Owned(ClassicMaterial {
+            dispersion: None,
             color: parts.color,
             ambient: 0.0,
             diffuse: 1.0,
@@ -485,6 +510,7 @@ mod tests {
 
     fn glass() -> Material {
         Material::Dielectric(Dielectric {
+            dispersion: None,
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
@@ -538,6 +564,7 @@ mod tests {
             .stores_photons()
         );
         let transparent = Material::Classic(ClassicMaterial {
+            dispersion: None,
             transparency: 0.7,
             reflectivity: 0.2,
             ..ClassicMaterial::default()

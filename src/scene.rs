@@ -235,6 +235,10 @@ pub struct RenderSettings {
     /// path tracer alone renders everything, as Mitsuba's `path` does: no caustics from point
     /// lights, noisy ones from area lights — for validation).
     pub caustic_map: bool,
+    /// Spectral rendering (docs/spectral.md): paths and photons carry four wavelengths instead
+    /// of RGB, so dispersive indices split light into its colours. The Whitted integrator
+    /// only, for now; RGB (`false`) is the default.
+    pub spectral: bool,
 }
 
 impl Default for RenderSettings {
@@ -267,6 +271,7 @@ impl Default for RenderSettings {
             radius_alpha: 2.0 / 3.0,
             rr_depth: 5,
             caustic_map: true,
+            spectral: false,
             layers: Vec::new(),
             techniques: Techniques::ALL,
         }
@@ -314,6 +319,37 @@ impl SceneHit<'_> {
 }
 
 impl Scene {
+    /// Whether the settings can be rendered as asked: spectral mode is the Whitted
+    /// integrator's only, for now (the error says so).
+    pub fn check_spectral(&self) -> Result<(), String> {
+        if self.settings.spectral && self.settings.integrator != Integrator::Whitted {
+            return Err(format!(
+                "spectral mode is implemented for the whitted integrator only, not {:?} \
+                 (render with --integrator whitted, or without --spectral)",
+                self.settings.integrator
+            ));
+        }
+        Ok(())
+    }
+
+    /// The one warning of an RGB render of a scene with indices that vary with wavelength
+    /// (other than Mitsuba's named constants): they are taken at 550 nm.
+    pub fn dispersion_warning(&self) -> Option<String> {
+        if self.settings.spectral {
+            return None;
+        }
+        let count = (self.materials.iter())
+            .filter(|m| m.dispersion().is_some_and(|d| d.warns_in_rgb()))
+            .count();
+        (count > 0).then(|| {
+            format!(
+                "{count} material(s) have an index of refraction that varies with wavelength; \
+                 an RGB render takes it at {} nm (render with --spectral to see the dispersion)",
+                crate::spectrum::ior::RGB_WAVELENGTH
+            )
+        })
+    }
+
     /// The nearest hit along `ray` closer than `t_max`; among hits at the same distance, the
     /// object listed first. Builds the acceleration structure on the first call.
     #[inline]

@@ -36,6 +36,7 @@ mod reliability;
 mod render;
 mod scene_errors;
 mod scene_format;
+mod spectral;
 mod tev;
 mod toml_materials;
 mod until;

@@ -690,6 +690,7 @@ fn bsdfs_and_their_defaults() {
     assert_eq!(
         *material_of(&scene, 4),
         Material::Dielectric(Dielectric {
+            dispersion: None,
             int_ior: 1.5046,
             ext_ior: 1.000277,
             absorption: Rgb::ZERO,

@@ -160,6 +160,7 @@ mod tests {
             specular_reflectance: Rgb::ONE.into(),
         });
         let glass = Material::Dielectric(Dielectric {
+            dispersion: None,
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,

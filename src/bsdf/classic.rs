@@ -11,6 +11,7 @@ use crate::geometry::Vec3;
 use crate::plugin::{Properties, Read};
 use crate::sampling::cosine_hemisphere;
 use crate::spectrum::SpectrumUse;
+use crate::spectrum::ior::{Dispersion, Ior};
 use std::f32::consts::FRAC_1_PI;
 
 /// The parameters of the seed's classic material (TOML's only), read by
@@ -39,6 +40,9 @@ pub struct ClassicMaterial {
     pub transparency: f32,
     /// Index of refraction of the inside, at least 1.
     pub refractive_index: f32,
+    /// The inside index's variation with wavelength (the outside a vacuum), which only a
+    /// spectral render sees (`None` for a constant index); an RGB render takes the one above.
+    pub dispersion: Option<std::sync::Arc<crate::spectrum::ior::Dispersion>>,
 }
 
 impl ClassicMaterial {
@@ -64,12 +68,17 @@ impl ClassicMaterial {
                  the surface), found {reflectivity} + {transparency}"
             )));
         }
-        let refractive_index = number(
-            "refractive_index",
-            1.0,
-            |n| n >= 1.0,
-            "at least 1 (the index of a vacuum)",
-        )?;
+        let ior = p.dispersive_ior("refractive_index", crate::plugin::ByFormat::new(1.0, 1.0))?;
+        let refractive_index = ior.rgb_index();
+        if !(refractive_index >= 1.0) {
+            let at = p
+                .get("refractive_index")
+                .map_or_else(|| p.missing("float", "refractive_index"), |t| t.at.clone());
+            return Err(at.problem(format!(
+                "must be at least 1 (the index of a vacuum), found {refractive_index}"
+            )));
+        }
+        let dispersion = Dispersion::of(ior, Ior::Constant(1.0));
         Ok(Self {
             color,
             ambient,
@@ -79,6 +88,7 @@ impl ClassicMaterial {
             reflectivity,
             transparency,
             refractive_index,
+            dispersion,
         })
     }
 }
@@ -94,6 +104,7 @@ impl Default for ClassicMaterial {
             reflectivity: 0.0,
             transparency: 0.0,
             refractive_index: 1.0,
+            dispersion: None,
         }
     }
 }
@@ -345,6 +356,7 @@ mod tests {
     fn phong_in_place_gives_the_same_bits_as_one_at_a_time() {
         for e in [0.0f32, 1.0, 7.0, 32.0, 1000.0, 2.5] {
             let m = ClassicMaterial {
+                dispersion: None,
                 specular_exponent: e,
                 ..ClassicMaterial::default()
             };
@@ -360,6 +372,7 @@ mod tests {
     fn phong_lobe_matches_powf_for_integral_and_fractional_exponents() {
         for e in [0.0f32, 1.0, 3.0, 32.0, 2.5, 60.25] {
             let m = ClassicMaterial {
+                dispersion: None,
                 specular_exponent: e,
                 ..ClassicMaterial::default()
             };
@@ -377,6 +390,7 @@ mod tests {
     #[test]
     fn parts_never_exceed_one_and_sampling_keeps_the_expected_weight() {
         let m = ClassicMaterial {
+            dispersion: None,
             color: Rgb::new(1.0, 0.5, 0.25),
             diffuse: 1.0,
             reflectivity: 0.3,

@@ -8,6 +8,7 @@ use crate::geometry::Vec3;
 use crate::optics::fresnel_dielectric;
 use crate::plugin::{ByFormat, Format, Properties, Read};
 use crate::spectrum::SpectrumUse;
+use crate::spectrum::ior::{Dispersion, Ior};
 use crate::texture::{ColorValue, TexPoint};
 
 /// The default index inside a dielectric: Mitsuba's `"bk7"`; TOML's 1.5.
@@ -30,6 +31,14 @@ pub fn tints(p: &Properties) -> Read<(ColorValue, ColorValue)> {
     ))
 }
 
+/// The indices inside and outside (`int_ior`, `ext_ior`), which may vary with wavelength.
+pub fn indices(p: &Properties) -> Read<(Ior, Ior)> {
+    Ok((
+        p.dispersive_ior("int_ior", INT_IOR)?,
+        p.dispersive_ior("ext_ior", EXT_IOR)?,
+    ))
+}
+
 /// The absorption inside a dielectric: TOML's `absorption`; Mitsuba has none.
 pub fn absorption(p: &Properties) -> Read<Rgb> {
     match p.format {
@@ -45,6 +54,9 @@ pub struct Dielectric {
     pub int_ior: f32,
     /// Index of refraction outside.
     pub ext_ior: f32,
+    /// The indices' variation with wavelength, which only a spectral render sees (`None` for
+    /// constant indices); an RGB render takes the one index above.
+    pub dispersion: Option<std::sync::Arc<crate::spectrum::ior::Dispersion>>,
     /// Absorption coefficient inside, per world unit and channel (Beer–Lambert): light that
     /// travels a distance d inside keeps `exp(−absorption · d)`.
     pub absorption: Rgb,
@@ -59,9 +71,11 @@ impl Dielectric {
     /// Mitsuba's `dielectric` from its description ([`PARAMETERS`]).
     pub fn from_properties(p: &Properties) -> Read<Self> {
         let (specular_reflectance, specular_transmittance) = tints(p)?;
+        let (int, ext) = indices(p)?;
         Ok(Self {
-            int_ior: p.ior("int_ior", INT_IOR)?,
-            ext_ior: p.ior("ext_ior", EXT_IOR)?,
+            int_ior: int.rgb_index(),
+            ext_ior: ext.rgb_index(),
+            dispersion: Dispersion::of(int, ext),
             absorption: absorption(p)?,
             specular_reflectance,
             specular_transmittance,
@@ -177,6 +191,7 @@ mod tests {
 
     fn glass() -> Dielectric {
         Dielectric {
+            dispersion: None,
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,
@@ -240,6 +255,7 @@ mod tests {
         // Mitsuba's oracle: transmission weight 0.6/1.5² for radiance, 0.6 for importance
         // when specular_transmittance is 0.6.
         let tinted = Dielectric {
+            dispersion: None,
             specular_transmittance: Rgb::splat(0.6).into(),
             ..glass()
         };

@@ -17,7 +17,7 @@
 //! | `distribution`, `alpha`, `alpha_u`, `alpha_v`, `sample_visible` | [`RoughDielectric::distribution`] | beckmann, 0.1, true |
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
-use super::dielectric::{EXT_IOR, INT_IOR, absorption, tints};
+use super::dielectric::{absorption, tints};
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
 use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
@@ -40,6 +40,9 @@ pub struct RoughDielectric {
     pub distribution: Roughness,
     /// Relative index of refraction, inside over outside (`int_ior / ext_ior`).
     pub eta: f32,
+    /// The indices' variation with wavelength, which only a spectral render sees (`None` for
+    /// constant indices); an RGB render takes the one index above.
+    pub dispersion: Option<std::sync::Arc<crate::spectrum::ior::Dispersion>>,
     /// Factor on the reflected part (1 is physical; a texture in Mitsuba).
     pub specular_reflectance: ColorValue,
     /// Factor on the transmitted part (1 is physical; a texture in Mitsuba).
@@ -69,12 +72,13 @@ impl RoughDielectric {
     /// refraction must differ.
     pub fn from_properties(p: &Properties) -> Read<Self> {
         let (specular_reflectance, specular_transmittance) = tints(p)?;
-        let int_ior = p.ior("int_ior", INT_IOR)?;
-        let ext_ior = p.ior("ext_ior", EXT_IOR)?;
+        let (int, ext) = super::dielectric::indices(p)?;
+        let (int_ior, ext_ior) = (int.rgb_index(), ext.rgb_index());
         p.check_iors_differ(int_ior, ext_ior, &["int_ior", "ext_ior"])?;
         Ok(Self {
             distribution: Roughness::from_properties(p, false)?,
             eta: int_ior / ext_ior,
+            dispersion: crate::spectrum::ior::Dispersion::of(int, ext),
             specular_reflectance,
             specular_transmittance,
             absorption: absorption(p)?,
@@ -279,6 +283,7 @@ mod tests {
 
     fn glass(kind: MicrofacetKind, au: f32, av: f32, eta: f32, visible: bool) -> Material {
         Material::RoughDielectric(RoughDielectric {
+            dispersion: None,
             distribution: Microfacet {
                 sample_visible: visible,
                 ..Microfacet::new(kind, au, av)

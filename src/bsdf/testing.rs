@@ -678,6 +678,7 @@ mod tests {
     fn rough_glass(alpha: f32) -> Material {
         use crate::material::{Microfacet, MicrofacetKind, RoughDielectric};
         Material::RoughDielectric(RoughDielectric {
+            dispersion: None,
             distribution: Microfacet::new(MicrofacetKind::Beckmann, alpha, alpha).into(),
             eta: 1.5,
             specular_reflectance: Rgb::ONE.into(),
@@ -776,11 +777,13 @@ mod tests {
                 two_sided: false,
             }),
             Material::Classic(ClassicMaterial {
+                dispersion: None,
                 reflectivity: 0.3,
                 color: Rgb::new(0.2, 0.9, 0.4),
                 ..ClassicMaterial::default()
             }),
             Material::Dielectric(Dielectric {
+                dispersion: None,
                 int_ior: 1.5,
                 ext_ior: 1.0,
                 absorption: Rgb::ZERO,
@@ -805,6 +808,7 @@ mod tests {
     fn lossless_smooth_dielectric_and_perfect_mirror_have_albedo_one() {
         use crate::material::{Conductor, Dielectric};
         let glass = Material::Dielectric(Dielectric {
+            dispersion: None,
             int_ior: 1.5,
             ext_ior: 1.0,
             absorption: Rgb::ZERO,

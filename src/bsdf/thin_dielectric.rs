@@ -11,7 +11,7 @@
 //! | `specular_reflectance`, `specular_transmittance` | tints | 1 |
 
 use super::dielectric::DeltaBranch;
-use super::dielectric::{EXT_IOR, INT_IOR, tints};
+use super::dielectric::tints;
 use super::fresnel::fresnel;
 use super::{BsdfSample, Lobes, reflect_local};
 use crate::geometry::Vec3;
@@ -29,6 +29,10 @@ pub const PARAMETERS: &str = include_str!("thin_dielectric.md");
 pub struct ThinDielectric {
     /// Relative index of the sheet, inside over outside.
     pub eta: f32,
+    /// The indices' variation with wavelength (`None` for constant indices). A thin sheet does
+    /// not bend light, so it changes only how much each wavelength reflects, which the
+    /// spectral Whitted mode takes at the RGB index (docs/spectral.md).
+    pub dispersion: Option<std::sync::Arc<crate::spectrum::ior::Dispersion>>,
     /// Factor on the reflected part.
     pub specular_reflectance: ColorValue,
     /// Factor on the transmitted part.
@@ -39,8 +43,10 @@ impl ThinDielectric {
     /// Mitsuba's `thindielectric` from its description ([`PARAMETERS`]).
     pub fn from_properties(p: &Properties) -> Read<Self> {
         let (specular_reflectance, specular_transmittance) = tints(p)?;
+        let (int, ext) = super::dielectric::indices(p)?;
         Ok(Self {
-            eta: p.ior("int_ior", INT_IOR)? / p.ior("ext_ior", EXT_IOR)?,
+            eta: int.rgb_index() / ext.rgb_index(),
+            dispersion: crate::spectrum::ior::Dispersion::of(int, ext),
             specular_reflectance,
             specular_transmittance,
         })
@@ -127,6 +133,7 @@ mod tests {
     #[test]
     fn the_series_of_inter_reflections_sums_to_its_closed_form() {
         let sheet = ThinDielectric {
+            dispersion: None,
             eta: 1.5,
             specular_reflectance: Rgb::ONE.into(),
             specular_transmittance: Rgb::ONE.into(),
@@ -160,6 +167,7 @@ mod harness {
     #[test]
     fn a_lossless_sheet_passes_every_photon_on() {
         let m = Material::ThinDielectric(ThinDielectric {
+            dispersion: None,
             eta: 1.5,
             specular_reflectance: Rgb::ONE.into(),
             specular_transmittance: Rgb::ONE.into(),

@@ -65,6 +65,38 @@ pub fn seed_caustic(
     sum / (PI * r2)
 }
 
+/// The two parts of [`seed_caustic`] before the surface's colour multiplies the first: the
+/// diffuse light `Σ kd · max(n·l, 0) · E_i / (π r²)` and the Phong light
+/// `Σ ks · max(n·h, 0)^a · E_i / (π r²)`, so that a spectral camera pass can multiply the
+/// first by the colour's spectrum rather than by its RGB
+/// (`seed_caustic = colour · diffuse + phong`, up to rounding).
+pub fn seed_caustic_parts(
+    map: &PhotonMap,
+    at: &ShadingPoint,
+    material: &ClassicMaterial,
+    k: usize,
+    max_radius: f32,
+    scratch: &mut Vec<Neighbor>,
+) -> (Rgb, Rgb) {
+    let Some(r2) = gather(map, at.position, k, max_radius, scratch) else {
+        return (Rgb::ZERO, Rgb::ZERO);
+    };
+    let (mut diffuse, mut phong) = (Rgb::ZERO, Rgb::ZERO);
+    for neighbor in scratch.iter() {
+        let l = -map.direction(neighbor.index);
+        let cos = at.normal.dot(l);
+        if cos <= 0.0 {
+            continue;
+        }
+        let h = (l + at.to_viewer).normalize_or_zero();
+        let power = map.power(neighbor.index);
+        diffuse += power * (material.diffuse * cos);
+        phong += power * (material.specular * material.phong(at.normal.dot(h)));
+    }
+    let area = PI * r2;
+    (diffuse / area, phong / area)
+}
+
 /// Photon irradiance at a point from the kd-tree, `Σ E_i max(n·l, 0) / (π r²)`: the quantity
 /// an illumination map holds, for comparing the two.
 pub fn irradiance(

@@ -8,6 +8,7 @@ pub mod grid;
 pub mod illumination;
 pub mod map;
 pub mod record;
+pub mod spectral;
 pub mod store;
 pub mod trace;
 

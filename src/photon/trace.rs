@@ -283,6 +283,7 @@ fn run_pass<C: Send>(
     let counts = photons_per_light(scene, total);
     let seed = scene.settings.seed;
     let physical = scene.settings.integrator == Integrator::PhotonMapping;
+    let spectral = scene.settings.spectral;
     let domain = match kind {
         PassKind::Caustic => DOMAIN,
         PassKind::Global => DOMAIN + 100,
@@ -331,6 +332,14 @@ fn run_pass<C: Send>(
                 };
                 if physical {
                     trace_physical(scene, ray, power, &mut rng, &mut store);
+                } else if spectral {
+                    super::spectral::trace_one_spectral(
+                        scene,
+                        ray,
+                        power,
+                        &mut rng,
+                        &mut |p, o| store(p, o, Deposit::Caustic),
+                    );
                 } else {
                     trace_one(scene, ray, power, &mut rng, &mut |p, o| {
                         store(p, o, Deposit::Caustic)

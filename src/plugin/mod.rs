@@ -19,6 +19,7 @@ pub mod bsdf;
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
 use crate::optics::NAMED_IORS;
+use crate::spectrum::ior::Ior;
 use crate::spectrum::{Spectrum, SpectrumUse};
 use crate::texture::{AttributeUse, ColorValue, ScalarValue, Texture, Textured};
 use std::cell::{Cell, RefCell};
@@ -587,6 +588,62 @@ impl Properties {
                 ByFormat::new(
                     "a <float> or a <string> naming a material",
                     "a number or the name of a material",
+                ),
+            )),
+        }
+    }
+}
+
+impl Properties {
+    /// An index of refraction that may vary with wavelength ([`Ior`], docs/spectral.md): a
+    /// number greater than 0; a string naming a glass ([`crate::spectrum::ior::GLASSES`]) or one
+    /// of Mitsuba's materials ([`NAMED_IORS`], a constant), or giving a formula
+    /// (`"cauchy: A, B"`, `"sellmeier: B1, B2, B3, C1, C2, C3"`) or a table
+    /// (`"400:1.53, 550:1.52, 700:1.51"`); or a Mitsuba `<spectrum>` (nm:index pairs, or one
+    /// value). `default` if left out. An RGB render takes [`Ior::rgb_index`].
+    pub fn dispersive_ior(&self, name: &str, default: ByFormat<f32>) -> Read<Ior> {
+        let Some(p) = self.get(name) else {
+            return Ok(Ior::Constant(self.by_format(default)));
+        };
+        let checked = |ior: Result<Ior, String>| -> Read<Ior> {
+            let ior = ior.map_err(|e| p.at.problem(format!("`{name}`: {e}")))?;
+            let lowest = ior.min_over_visible();
+            if !(lowest > 0.0 && lowest.is_finite()) {
+                return Err(p.at.problem(format!(
+                    "`{name}` must be greater than 0 over 360-830 nm, found {lowest}"
+                )));
+            }
+            Ok(ior)
+        };
+        match &p.value {
+            Value::Number(v) => check(*v, &p.at, |v| v > 0.0, "greater than 0").map(Ior::Constant),
+            Value::Spectrum(s) => checked(Ior::from_spectrum(s)),
+            Value::Str(value) => {
+                if let Some(parsed) = Ior::parse(value) {
+                    return checked(parsed);
+                }
+                let lower = value.to_ascii_lowercase();
+                if let Some(&(_, v)) = NAMED_IORS.iter().find(|(n, _)| *n == lower) {
+                    return Ok(Ior::Constant(v));
+                }
+                let names = NAMED_IORS
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .chain(Ior::glass_names())
+                    .collect::<Vec<_>>();
+                Err(p.at.problem(format!(
+                    "unknown material {value:?} for `{name}`{}; caustic names {}, or give a \
+                     number, `cauchy: A, B`, `sellmeier: B1, B2, B3, C1, C2, C3` or \
+                     `nm:index` pairs",
+                    did_you_mean(&lower, names.iter().copied(), "`"),
+                    quoted(names.iter().copied())
+                )))
+            }
+            _ => Err(self.wrong(
+                p,
+                ByFormat::new(
+                    "a <float>, a <spectrum> or a <string> naming a material",
+                    "a number or a string naming a material or giving a dispersion formula",
                 ),
             )),
         }

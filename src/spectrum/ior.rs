@@ -394,8 +394,8 @@ pub struct Dispersion {
 impl Dispersion {
     /// The interface's indices if either varies with wavelength (`None` otherwise: the
     /// material's one relative index says it all).
-    pub fn of(int: Ior, ext: Ior) -> Option<Self> {
-        (int.is_dispersive() || ext.is_dispersive()).then_some(Self { int, ext })
+    pub fn of(int: Ior, ext: Ior) -> Option<Arc<Self>> {
+        (int.is_dispersive() || ext.is_dispersive()).then(|| Arc::new(Self { int, ext }))
     }
 
     /// The relative index inside over outside at `lambda` nm.

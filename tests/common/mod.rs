@@ -23,6 +23,7 @@ pub fn point_light(position: Vec3, energy: f32) -> Light {
 /// Lossless glass: everything refracts, nothing is reflected or absorbed.
 pub fn lossless_glass(refractive_index: f32) -> Material {
     Material::Classic(ClassicMaterial {
+        dispersion: None,
         color: Rgb::ONE,
         ambient: 0.0,
         diffuse: 0.0,
@@ -37,6 +38,7 @@ pub fn lossless_glass(refractive_index: f32) -> Material {
 /// A matte white surface.
 pub fn matte() -> Material {
     Material::Classic(ClassicMaterial {
+        dispersion: None,
         color: Rgb::ONE,
         ambient: 0.0,
         diffuse: 1.0,

@@ -20,6 +20,7 @@ use crate::photon::map::{Neighbor, PhotonMap};
 use crate::scene::{CausticLookup, Scene};
 
 mod passes;
+mod spectral;
 pub use passes::{WhittedPasses, render};
 
 /// Contributions below this weight are not traced further.

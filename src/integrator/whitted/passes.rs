@@ -22,9 +22,16 @@ pub fn render(scene: &Scene, context: &PassContext<'_>) -> Option<PassImage> {
             illumination: &maps.illumination,
         },
     );
-    let rendered = camera_pass(scene, context, |ray, _rng, scratch| {
-        whitted.radiance(ray, scratch)
-    })?;
+    // Two closures rather than one that asks: the RGB pass stays the code it was.
+    let rendered = if scene.settings.spectral {
+        camera_pass(scene, context, |ray, rng, scratch| {
+            whitted.spectral_radiance(ray, rng, scratch)
+        })?
+    } else {
+        camera_pass(scene, context, |ray, _rng, scratch| {
+            whitted.radiance(ray, scratch)
+        })?
+    };
     Some(maps.pass_image(scene, rendered, millis(camera_start), start))
 }
 

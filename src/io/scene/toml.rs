@@ -195,6 +195,7 @@ const RENDER: Schema = Schema {
         "caustic_map",
         "layers",
         "techniques",
+        "spectral",
     ],
 };
 const POINT_LIGHT: Schema = Schema {
@@ -1441,6 +1442,13 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         .check(|a| a > 0.0 && a < 1.0, "between 0 and 1 (exclusive)")?;
     let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
     let caustic_map = t.boolean("caustic_map", defaults.caustic_map)?;
+    let spectral = t.boolean("spectral", defaults.spectral)?;
+    if spectral && integrator != Integrator::Whitted {
+        return Err(t.at("spectral").problem(
+            "spectral mode is implemented for the whitted integrator only, for now: set \
+             integrator = \"whitted\" or leave spectral out",
+        ));
+    }
     let layers = read_layers(t, integrator)?;
     let techniques = match t.text("techniques")? {
         Some(text) => {
@@ -1496,6 +1504,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         caustic_map,
         layers,
         techniques,
+        spectral,
         ..RenderSettings::default()
     })
 }

@@ -1,0 +1,261 @@
+//! Spectral rendering against physics (docs/spectral.md): a prism bends each wavelength by
+//! Snell's law for its own index, red least; white light through a lossless dispersive slab
+//! stays white; an index that does not vary gives the RGB mode's image within noise.
+
+use crate::common::{matte, point_light};
+use caustic::color::Rgb;
+use caustic::geometry::shape::{Cuboid, Mesh, Plane, Shape};
+use caustic::geometry::{Ray, Transform, Vec3};
+use caustic::material::Material;
+use caustic::photon::spectral::{SpectralPhoton, trace_wavelengths};
+use caustic::progress::Progress;
+use caustic::sampling::Rng;
+use caustic::scene::{Object, Scene};
+use caustic::spectrum::ior::{Dispersion, Ior};
+use caustic::spectrum::sampled::{Sampled, Wavelengths};
+
+/// Lossless classic glass (everything refracts) of index `ior`.
+fn lossless(ior: Ior) -> Material {
+    let Material::Classic(mut m) = crate::common::lossless_glass(ior.rgb_index()) else {
+        unreachable!()
+    };
+    m.dispersion = Dispersion::of(ior, Ior::Constant(1.0));
+    Material::Classic(m)
+}
+
+/// The prism's apex angle and the incidence on its first face.
+const APEX_DEGREES: f32 = 60.0;
+const INCIDENCE_DEGREES: f32 = 70.0;
+/// The screen: the plane x = SCREEN_X, facing the prism.
+const SCREEN_X: f32 = 4.0;
+
+/// A 60° prism of SF11 (cross-section in the x–y plane: base from (−0.5, 0) to (0.5, 0), apex
+/// above, extruded along z) before a matte screen.
+fn prism_scene() -> Scene {
+    let h = 0.5 * (APEX_DEGREES.to_radians() * 0.5).tan().recip();
+    let section = [
+        Vec3::new(-0.5, 0.0, 0.0),
+        Vec3::new(0.5, 0.0, 0.0),
+        Vec3::new(0.0, h, 0.0),
+    ];
+    let mut positions = Vec::new();
+    for z in [-2.0, 2.0] {
+        positions.extend(section.iter().map(|p| *p + Vec3::new(0.0, 0.0, z)));
+    }
+    // 0 1 2 at z = −2, 3 4 5 at z = +2; wound counter-clockwise seen from outside.
+    let indices = vec![
+        [0, 2, 1],
+        [3, 4, 5],
+        [0, 1, 4],
+        [0, 4, 3],
+        [1, 2, 5],
+        [1, 5, 4],
+        [2, 0, 3],
+        [2, 3, 5],
+    ];
+    let mesh = Mesh::new(positions, None, indices, &Transform::IDENTITY).expect("prism mesh");
+    let mut scene = crate::common::ball_over_floor(1.0, 1.5, -1.0, Vec3::new(0.0, 5.0, 0.0), 0);
+    scene.materials = vec![lossless(Ior::glass("sf11").unwrap()), matte()];
+    scene.objects = vec![
+        Object::new(Shape::Mesh(mesh), 0),
+        Object::new(
+            Shape::Plane(Plane::new(Vec3::new(SCREEN_X, 0.0, 0.0), -Vec3::X)),
+            1,
+        ),
+    ];
+    scene.settings.spectral = true;
+    scene
+}
+
+/// 2-D direction of angle `degrees` from +x.
+fn dir2(degrees: f32) -> Vec3 {
+    let a = degrees.to_radians();
+    Vec3::new(a.cos(), a.sin(), 0.0)
+}
+
+/// Where a ray entering the prism's left face at its middle at [`INCIDENCE_DEGREES`] lands on
+/// the screen, by the prism formulas: `sin θ₁ = n sin θ₂`, `θ₃ = A − θ₂`, `sin θ₄ = n sin θ₃`,
+/// the ray inside from the first face to the second, then straight to the screen. Also the
+/// deviation `θ₁ + θ₄ − A`.
+fn snell_landing(n: f32) -> (f32, f32) {
+    let a = APEX_DEGREES;
+    let theta1 = INCIDENCE_DEGREES.to_radians();
+    let theta2 = (theta1.sin() / n).asin();
+    let theta3 = a.to_radians() - theta2;
+    let theta4 = (n * theta3.sin()).asin();
+    // The left face rises at 90° − A/2, so its inward normal points at −A/2; the right face
+    // falls at −(90° − A/2), so its outward normal points at +A/2.
+    let inward = -a / 2.0;
+    let inside = dir2(inward + theta2.to_degrees());
+    let outside = dir2(a / 2.0 - theta4.to_degrees());
+    let h = 0.5 / (a.to_radians() * 0.5).tan();
+    let apex = Vec3::new(0.0, h, 0.0);
+    let entry = (Vec3::new(-0.5, 0.0, 0.0) + apex) * 0.5;
+    let right_normal = dir2(a / 2.0);
+    let s = (apex - entry).dot(right_normal) / inside.dot(right_normal);
+    let exit = entry + inside * s;
+    let y = exit.y + (SCREEN_X - exit.x) * outside.y / outside.x;
+    (y, (theta1 + theta4).to_degrees() - a)
+}
+
+/// The photon of hero wavelength `lambda` sent at the prism's left face as [`snell_landing`]
+/// has it.
+fn traced_landing(scene: &Scene, lambda: f32) -> SpectralPhoton {
+    let h = 0.5 / (APEX_DEGREES.to_radians() * 0.5).tan();
+    let entry = (Vec3::new(-0.5, 0.0, 0.0) + Vec3::new(0.0, h, 0.0)) * 0.5;
+    let dir = dir2(-APEX_DEGREES / 2.0 + INCIDENCE_DEGREES);
+    let ray = Ray::new(entry - dir * 2.0, dir);
+    let wavelengths = Wavelengths::sample((lambda - 360.0) / 470.0);
+    assert!((wavelengths.hero() - lambda).abs() < 1e-3);
+    let mut landed = Vec::new();
+    let mut rng = Rng::for_item(1, 2, 3);
+    trace_wavelengths(
+        scene,
+        ray,
+        wavelengths,
+        Sampled::ONE,
+        &mut rng,
+        &mut |p, _| landed.push(p),
+    );
+    assert_eq!(landed.len(), 1, "one landing at {lambda} nm");
+    landed[0]
+}
+
+#[test]
+fn a_prism_bends_each_wavelength_by_snells_law_and_red_least() {
+    let scene = prism_scene();
+    let sf11 = Ior::glass("sf11").unwrap();
+    // A 512-pixel image of a 4-unit-wide screen has pixels of 1/128.
+    let pixel = 4.0 / 512.0;
+    let mut previous: Option<(f32, f32)> = None;
+    for lambda in [400.0f32, 450.0, 500.0, 550.0, 600.0, 650.0, 700.0, 780.0] {
+        let photon = traced_landing(&scene, lambda);
+        let (y, deviation) = snell_landing(sf11.at(lambda));
+        assert!(
+            (photon.position.y - y).abs() < pixel,
+            "{lambda} nm: landed at y = {}, Snell's law says {y}",
+            photon.position.y
+        );
+        assert!((photon.position.x - SCREEN_X).abs() < 1e-3);
+        // Only the hero went through the dispersive prism, carrying the four's weight.
+        assert!(photon.wavelengths.hero_only);
+        assert_eq!(photon.power, Sampled::new(4.0, 0.0, 0.0, 0.0));
+        // Longer wavelengths deviate less, so they land higher (the prism bends downwards).
+        if let Some((last_y, last_deviation)) = previous {
+            assert!(deviation < last_deviation, "{lambda} nm deviates less");
+            assert!(
+                photon.position.y > last_y + pixel,
+                "{lambda} nm lands above"
+            );
+        }
+        previous = Some((photon.position.y, deviation));
+    }
+    // The spread is a real one: SF11's dispersion over 400–700 nm, 8.7° here (74.9° at 400 nm,
+    // 66.2° at 700 nm), hundreds of pixels on the screen.
+    let (_, d400) = snell_landing(sf11.at(400.0));
+    let (_, d700) = snell_landing(sf11.at(700.0));
+    assert!(d400 - d700 > 8.0, "{d400} {d700}");
+}
+
+/// A point light over a slab of SF11 over a matte floor.
+fn slab_scene(ior: Ior, photons: u64) -> Scene {
+    let mut scene =
+        crate::common::ball_over_floor(1.0, 1.5, -1.0, Vec3::new(0.3, 4.0, 0.2), photons);
+    scene.lights = vec![point_light(Vec3::new(0.3, 4.0, 0.2), 1.0)];
+    scene.materials = vec![lossless(ior), matte()];
+    let slab = Transform::from_srt(
+        Vec3::new(3.0, 0.5, 3.0),
+        Vec3::new(20.0, 0.0, 10.0),
+        Vec3::ZERO,
+    )
+    .unwrap();
+    scene.objects[0] = Object::new(Shape::Cuboid(Cuboid::new(slab)), 0);
+    scene
+}
+
+#[test]
+fn white_light_through_a_lossless_dispersive_slab_stays_white() {
+    let photons = 400_000;
+    let mut scene = slab_scene(Ior::glass("sf11").unwrap(), photons);
+    let rgb = caustic::photon::trace::trace_photons(&scene, photons, &|_| {});
+    scene.settings.spectral = true;
+    let spectral = caustic::photon::trace::trace_photons(&scene, photons, &|_| {});
+    let total = |p: &caustic::photon::trace::PhotonPass| {
+        p.photons.iter().fold(Rgb::ZERO, |s, ph| s + ph.power)
+    };
+    let (a, b) = (total(&rgb), total(&spectral));
+    // The RGB photons are white; the spectral ones, each a single wavelength's colour after
+    // the slab, add up to the same white: each channel within 1 %.
+    assert!(a.x > 0.0 && (a.x - a.y).abs() < 1e-3 * a.y && (a.z - a.y).abs() < 1e-3 * a.y);
+    for c in 0..3 {
+        assert!(
+            (b[c] - a[c]).abs() < 0.01 * a[c],
+            "channel {c}: spectral {b}, RGB {a}"
+        );
+    }
+}
+
+/// Mean of each 8 × 8 block of an image.
+fn blocks(image: &caustic::film::Image) -> Vec<Rgb> {
+    let (w, h) = (image.width, image.height);
+    let mut out = Vec::new();
+    for by in 0..h / 8 {
+        for bx in 0..w / 8 {
+            let mut s = Rgb::ZERO;
+            for y in 0..8 {
+                for x in 0..8 {
+                    s += image.get(bx * 8 + x, by * 8 + y);
+                }
+            }
+            out.push(s / 64.0);
+        }
+    }
+    out
+}
+
+fn rms(a: &[Rgb], b: &[Rgb]) -> f32 {
+    let sum: f32 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (*x - *y).length_squared())
+        .sum();
+    (sum / a.len() as f32).sqrt()
+}
+
+#[test]
+fn a_constant_index_renders_the_rgb_image_within_noise() {
+    // The seed's setting: a glass ball over a floor under a point light, with its caustic; the
+    // ball's index given as a flat table, which is the constant 1.5 exactly.
+    let mut scene =
+        crate::common::ball_over_floor(1.0, 1.5, -1.0, Vec3::new(0.5, 4.0, 0.5), 200_000);
+    let flat = Ior::parse("400:1.5, 700:1.5").unwrap().unwrap();
+    assert_eq!(flat, Ior::Constant(1.5));
+    scene.materials[0] = lossless(flat);
+    scene.settings.caustic_scale = 0.05;
+    scene.settings.gather_radius = 0.3;
+    scene.settings.samples_per_pixel = 16;
+    let render = |scene: &Scene| caustic::render::render(scene, &Progress::hidden()).image;
+    let rgb = blocks(&render(&scene));
+    scene.settings.spectral = true;
+    let spectral_a = blocks(&render(&scene));
+    scene.settings.seed = 7;
+    let spectral_b = blocks(&render(&scene));
+    let mean = |b: &[Rgb]| b.iter().fold(Rgb::ZERO, |s, c| s + *c) / b.len() as f32;
+    let (m_rgb, m_a) = (mean(&rgb), mean(&spectral_a));
+    eprintln!("means: RGB {m_rgb}, spectral {m_a}");
+    assert!(m_rgb.y > 0.0);
+    // Means within 1 %, per channel.
+    assert!(
+        (m_a - m_rgb).abs().max_element() < 0.01 * m_rgb.max_element(),
+        "{m_a} {m_rgb}"
+    );
+    // Blocks differ from RGB's no more than two spectral renders of other seeds differ from
+    // each other, plus 1 % of the mean (the RGB render has its own photon noise too).
+    let noise = rms(&spectral_a, &spectral_b);
+    let diff = rms(&spectral_a, &rgb);
+    eprintln!("block RMS: spectral vs RGB {diff}, spectral seed to seed {noise}");
+    assert!(
+        diff < 1.5 * noise + 0.01 * m_rgb.length(),
+        "{diff} vs noise {noise}"
+    );
+}
