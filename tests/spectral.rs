@@ -259,3 +259,129 @@ fn a_constant_index_renders_the_rgb_image_within_noise() {
         "{diff} vs noise {noise}"
     );
 }
+
+#[test]
+fn a_white_background_seen_through_a_dispersive_slab_stays_white() {
+    // Each camera sample splits at the slab's first face into its four wavelengths, each bent
+    // by its own index; leaving the parallel faces, each goes on parallel to where it came from
+    // and sees the same grey background: the colour comes back grey.
+    let mut scene = crate::common::ball_over_floor(1.0, 1.5, -1.0, Vec3::new(0.0, 5.0, 0.0), 0);
+    let background = Rgb::splat(0.5);
+    scene.background = background;
+    scene.materials = vec![lossless(Ior::glass("sf11").unwrap())];
+    let slab = Transform::from_srt(
+        Vec3::new(2.0, 2.0, 0.4),
+        Vec3::new(25.0, 30.0, 0.0),
+        Vec3::new(0.0, 0.5, 5.0),
+    )
+    .unwrap();
+    scene.objects = vec![Object::new(Shape::Cuboid(Cuboid::new(slab)), 0)];
+    scene.settings.spectral = true;
+    scene.settings.samples_per_pixel = 16;
+    let image = caustic::render::render(&scene, &Progress::hidden()).image;
+    let mean = image.pixels.iter().fold(Rgb::ZERO, |s, c| s + *c) / image.pixels.len() as f32;
+    eprintln!("mean through and beside the slab: {mean}");
+    assert!(
+        (mean - background).abs().max_element() < 0.005,
+        "{mean} vs {background}"
+    );
+}
+
+/// The first material of a Mitsuba scene whose one shape has `bsdf`.
+fn mitsuba_material(bsdf: &str) -> Result<Material, String> {
+    let text = format!(
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
+    );
+    caustic::io::scene::mitsuba::parse(&text, std::path::Path::new("test.xml"))
+        .map(|s| s.materials[0].clone())
+        .map_err(|e| e.to_string())
+}
+
+#[test]
+fn mitsuba_dielectrics_read_dispersive_indices_as_an_extension() {
+    let table = mitsuba_material(
+        r#"<bsdf type="dielectric"><spectrum name="int_ior" value="400:1.53, 550:1.52, 700:1.51"/></bsdf>"#,
+    )
+    .unwrap();
+    let Material::Dielectric(d) = &table else {
+        panic!("{table:?}")
+    };
+    // An RGB render takes 550 nm; the spectral one sees the table.
+    assert_eq!(d.int_ior, 1.52);
+    let dispersion = d.dispersion.as_ref().expect("dispersive");
+    assert!((dispersion.int.at(475.0) - 1.525).abs() < 1e-6);
+    // A named glass by string; Mitsuba's own "bk7" keeps Mitsuba's constant in RGB.
+    for (bsdf, rgb) in [
+        (
+            r#"<bsdf type="roughdielectric"><string name="int_ior" value="SF11"/></bsdf>"#,
+            None,
+        ),
+        (
+            r#"<bsdf type="thindielectric"><string name="int_ior" value="bk7"/></bsdf>"#,
+            Some(1.5046 / 1.000277),
+        ),
+    ] {
+        let m = mitsuba_material(bsdf).unwrap();
+        assert!(m.dispersion().is_some(), "{bsdf}");
+        if let (Material::ThinDielectric(t), Some(eta)) = (&m, rgb) {
+            assert!((t.eta - eta).abs() < 1e-6);
+        }
+    }
+    // A flat spectrum is the constant, and not dispersive.
+    let flat = mitsuba_material(
+        r#"<bsdf type="dielectric"><spectrum name="int_ior" value="1.33"/></bsdf>"#,
+    )
+    .unwrap();
+    assert!(flat.dispersion().is_none());
+    // Errors name the parameter and what is wrong.
+    let e = mitsuba_material(
+        r#"<bsdf type="dielectric"><spectrum name="int_ior" value="500:1.5, 400:1.6"/></bsdf>"#,
+    )
+    .unwrap_err();
+    assert!(e.contains("int_ior") && e.contains("increasing"), "{e}");
+    let e =
+        mitsuba_material(r#"<bsdf type="dielectric"><string name="int_ior" value="sf1"/></bsdf>"#)
+            .unwrap_err();
+    assert!(e.contains("did you mean") && e.contains("sf11"), "{e}");
+}
+
+#[test]
+fn toml_scenes_read_dispersive_indices_and_the_spectral_switch() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/spectral/dispersive-ball.toml");
+    let scene = caustic::io::scene::load_scene(&path).unwrap();
+    assert!(scene.settings.spectral);
+    assert!(scene.dispersion_warning().is_none());
+    let mut rgb = scene.clone();
+    rgb.settings.spectral = false;
+    let warning = rgb.dispersion_warning().expect("one warning in RGB");
+    assert!(warning.contains("550 nm"), "{warning}");
+    let text = |material: &str, render: &str| {
+        format!(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\n[render]\n{render}\n\
+             [materials.glass]\ntype = \"dielectric\"\n{material}\n\
+             [[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"glass\"\n"
+        )
+    };
+    let parse = |t: String| caustic::io::scene::toml::parse(&t, std::path::Path::new("s.toml"));
+    for ior in [
+        "\"cauchy: 1.5046, 0.0042\"",
+        "\"sellmeier: 1.03961212, 0.231792344, 1.01046945, 0.00600069867, 0.0200179144, 103.560653\"",
+        "\"400:1.53, 700:1.51\"",
+        "\"sapphire\"",
+    ] {
+        let s = parse(text(&format!("int_ior = {ior}"), "")).unwrap();
+        assert!(s.materials[0].dispersion().is_some(), "{ior}");
+    }
+    let e = parse(text("int_ior = \"cauchy: 1.5\"", ""))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("s.toml:") && e.contains("int_ior") && e.contains("cauchy"),
+        "{e}"
+    );
+    let e = parse(text("", "spectral = true\nintegrator = \"progressive\""))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("spectral") && e.contains("whitted"), "{e}");
+}

@@ -13,7 +13,8 @@
 //! the whole mean, four times its quarter. (Weighting the secondaries by MIS instead, as
 //! Wilkie et al. do for lobes with densities, gives them zero weight here: the probability that
 //! another wavelength's refraction picks the hero's direction is zero.) pbrt-v4's
-//! `TerminateSecondary` does the same.
+//! `TerminateSecondary` does the same. A path that can branch may instead split there, one
+//! branch a wavelength ([`Wavelengths::only`]), which is what the Whitted camera pass does.
 //!
 //! RGB inputs become spectra by [`super::upsample`]: reflectances as smooth spectra
 //! ([`reflectance`]), emitted RGB as that spectrum times D65 ([`illuminant`]), as Mitsuba 3's
@@ -71,6 +72,21 @@ impl Wavelengths {
         if !self.hero_only {
             self.hero_only = true;
             *value = Sampled::new(value.x * WAVELENGTHS as f32, 0.0, 0.0, 0.0);
+        }
+    }
+
+    /// The path of wavelength `j` alone, where a dispersive delta lobe splits a path that can
+    /// branch (the Whitted camera pass): that wavelength as the hero, the secondaries marked
+    /// dropped. The branch's value counts at its first wavelength only, for wavelength `j` of
+    /// the path it left, with no factor: each wavelength then has its own path and its own
+    /// estimate, as before the split — splitting instead of dropping, at four times the rays
+    /// behind the interface and without the colour noise of one wavelength a sample.
+    pub fn only(&self, j: usize) -> Self {
+        let mut lambda = self.lambda;
+        lambda.rotate_left(j);
+        Self {
+            lambda,
+            hero_only: true,
         }
     }
 

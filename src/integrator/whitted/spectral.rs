@@ -6,10 +6,14 @@
 //! ([`illuminant`], RGB × D65) — and the sample's values go back to linear sRGB through the
 //! CIE 1931 observer ([`to_rgb`]).
 //!
-//! The refracted ray of a dispersive material ([`crate::material::Material::dispersion`]) is
-//! traced for the hero wavelength only, at its own index, its value times four and the other
-//! wavelengths' zero ([`Wavelengths::keep_hero_only`]); the mirrored ray and the local terms
-//! keep all four, since the classic model's reflection does not depend on the wavelength.
+//! The refracted ray of a dispersive material ([`crate::material::Material::dispersion`])
+//! splits: one refracted ray a wavelength, each at its own index, its value counting for its
+//! own wavelength only ([`Wavelengths::only`]). The recursive tracer branches anyway, and
+//! splitting gives every sample all four wavelengths through the glass where keeping the
+//! hero alone ([`Wavelengths::keep_hero_only`], what photons do) gives one, whose colour is
+//! that of a single wavelength — far noisier for the same samples. Both are unbiased. A branch
+//! of one wavelength does not split again. The mirrored ray and the local terms keep all four,
+//! since the classic model's reflection does not depend on the wavelength.
 
 use super::{MIN_WEIGHT, Whitted};
 use crate::color::{Rgb, sanitize};
@@ -20,7 +24,9 @@ use crate::photon::estimate::{ShadingPoint, seed_caustic_parts};
 use crate::photon::map::Neighbor;
 use crate::sampling::Rng;
 use crate::scene::CausticLookup;
-use crate::spectrum::sampled::{Sampled, Wavelengths, illuminant, reflectance, to_rgb};
+use crate::spectrum::sampled::{
+    Sampled, WAVELENGTHS, Wavelengths, illuminant, reflectance, to_rgb,
+};
 
 impl Whitted<'_> {
     /// Radiance along a camera ray at four wavelengths drawn from `rng`, in linear sRGB.
@@ -75,22 +81,29 @@ impl Whitted<'_> {
             value += self.trace_spectral(&r, depth + 1, w, wavelengths, scratch) * m.reflectivity;
         }
         if m.is_transparent() && weight * m.transparency > MIN_WEIGHT {
-            let mut carried = wavelengths;
-            let mut factor = Sampled::ONE;
-            let index = match material.dispersion() {
-                Some(d) => {
-                    carried.keep_hero_only(&mut factor);
-                    d.eta(carried.hero()).max(1.0)
-                }
-                None => m.refractive_index,
-            };
-            let (n1, n2) = if entering { (1.0, index) } else { (index, 1.0) };
-            let dir =
-                refract(ray.dir, hit.normal, n1, n2).unwrap_or_else(|| reflect(ray.dir, normal));
-            let r = Ray::spawn(hit.point, hit.normal, dir);
             let w = weight * m.transparency;
-            value +=
-                self.trace_spectral(&r, depth + 1, w, carried, scratch) * factor * m.transparency;
+            let refracted = |index: f32, carried: Wavelengths, scratch: &mut Vec<Neighbor>| {
+                let (n1, n2) = if entering { (1.0, index) } else { (index, 1.0) };
+                let dir = refract(ray.dir, hit.normal, n1, n2)
+                    .unwrap_or_else(|| reflect(ray.dir, normal));
+                let r = Ray::spawn(hit.point, hit.normal, dir);
+                self.trace_spectral(&r, depth + 1, w, carried, scratch) * m.transparency
+            };
+            match material.dispersion() {
+                Some(d) if !wavelengths.hero_only => {
+                    let mut split = [0.0f32; WAVELENGTHS];
+                    for (j, v) in split.iter_mut().enumerate() {
+                        let alone = wavelengths.only(j);
+                        *v = refracted(d.eta(alone.hero()).max(1.0), alone, scratch).x;
+                    }
+                    value += Sampled::from_array(split);
+                }
+                // A branch of one wavelength: its own index, no further split.
+                Some(d) => {
+                    value += refracted(d.eta(wavelengths.hero()).max(1.0), wavelengths, scratch)
+                }
+                None => value += refracted(m.refractive_index, wavelengths, scratch),
+            }
         }
         value
     }
