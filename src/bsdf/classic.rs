@@ -70,7 +70,7 @@ impl ClassicMaterial {
         }
         let ior = p.dispersive_ior("refractive_index", crate::plugin::ByFormat::new(1.0, 1.0))?;
         let refractive_index = ior.rgb_index();
-        if !(refractive_index >= 1.0) {
+        if refractive_index < 1.0 || refractive_index.is_nan() {
             let at = p
                 .get("refractive_index")
                 .map_or_else(|| p.missing("float", "refractive_index"), |t| t.at.clone());

@@ -305,7 +305,7 @@ impl Ior {
                     b: v[1],
                     c: v.get(2).copied().unwrap_or(0.0),
                 };
-                if !(c.a > 0.0) {
+                if c.a <= 0.0 {
                     return Err(format!("Cauchy's A must be greater than 0, found {}", c.a));
                 }
                 Ok(Self::Cauchy(c))

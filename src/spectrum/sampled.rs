@@ -103,7 +103,7 @@ impl Wavelengths {
 pub fn reflectance(c: Rgb, wavelengths: &Wavelengths) -> Sampled {
     let c = c.max(Rgb::ZERO);
     let m = c.max_element();
-    if !(m > 0.0) || !m.is_finite() {
+    if m <= 0.0 || !m.is_finite() {
         return Sampled::ZERO;
     }
     if c.x == c.y && c.y == c.z {
