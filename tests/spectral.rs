@@ -105,8 +105,7 @@ fn traced_landing(scene: &Scene, lambda: f32) -> SpectralPhoton {
     let entry = (Vec3::new(-0.5, 0.0, 0.0) + Vec3::new(0.0, h, 0.0)) * 0.5;
     let dir = dir2(-APEX_DEGREES / 2.0 + INCIDENCE_DEGREES);
     let ray = Ray::new(entry - dir * 2.0, dir);
-    let wavelengths = Wavelengths::sample((lambda - 360.0) / 470.0);
-    assert!((wavelengths.hero() - lambda).abs() < 1e-3);
+    let wavelengths = Wavelengths::with_hero(lambda);
     let mut landed = Vec::new();
     let mut rng = Rng::for_item(1, 2, 3);
     trace_wavelengths(

@@ -203,6 +203,41 @@ mod tests {
     use crate::photon::Photon;
 
     #[test]
+    fn the_caustic_parts_add_up_to_the_seeds_caustic() {
+        let mut photons = Vec::new();
+        for i in 0..400u32 {
+            let a = i as f32 * 0.37;
+            photons.push(Photon {
+                position: Vec3::new(a.cos() * 0.3, 0.0, a.sin() * 0.3) * (i as f32 / 400.0),
+                direction: Vec3::new(a.sin() * 0.5, -1.0, 0.2).normalize(),
+                power: Rgb::new(1.0, 0.5 + (i % 3) as f32 * 0.2, 0.25),
+            });
+        }
+        let map = PhotonMap::build(photons);
+        let material = ClassicMaterial {
+            color: Rgb::new(0.9, 0.4, 0.2),
+            diffuse: 0.7,
+            specular: 0.3,
+            specular_exponent: 12.0,
+            ..ClassicMaterial::default()
+        };
+        let at = ShadingPoint {
+            position: Vec3::ZERO,
+            normal: Vec3::Y,
+            to_viewer: Vec3::new(0.3, 1.0, 0.1).normalize(),
+        };
+        let mut scratch = Vec::new();
+        let whole = seed_caustic(&map, &at, &material, 50, 1.0, &mut scratch);
+        let (diffuse, phong) = seed_caustic_parts(&map, &at, &material, 50, 1.0, &mut scratch);
+        let sum = material.color * diffuse + phong;
+        assert!(whole.max_element() > 0.0 && phong.max_element() > 0.0);
+        assert!(
+            (sum - whole).abs().max_element() < 1e-5 * whole.max_element(),
+            "{sum} {whole}"
+        );
+    }
+
+    #[test]
     fn simpson_kernel_integrates_to_one_over_its_disc() {
         let r2 = 0.7f32;
         let r = r2.sqrt();

@@ -1,5 +1,5 @@
 //! The photon pass of the spectral Whitted mode ([`crate::spectrum::sampled`]): each photon
-//! carries four wavelengths (a hero drawn uniformly over 360–830 nm and its rotations) and a
+//! carries four wavelengths (a hero and its rotations, [`Wavelengths::sample`]) and a
 //! power per wavelength, the light's RGB flux taken as an illuminant spectrum (RGB × D65). It
 //! follows the seed's classic bookkeeping ([`super::trace::trace_one`]): at a transparent
 //! surface it is reflected, refracted or absorbed by Russian roulette, at a non-transparent one

@@ -1,15 +1,19 @@
 //! Hero-wavelength sampling (Wilkie, Nawaz, Droske, Weidlich, Hanika 2014, "Hero Wavelength
-//! Spectral Sampling"): a camera path or a photon carries [`WAVELENGTHS`] wavelengths, a hero
-//! drawn uniformly over 360–830 nm and the others the hero rotated by a quarter of the range
-//! each (wrapping round), so that together they stratify the range; values along the path are
-//! a [`Sampled`] per wavelength. The four share every direction the path takes, and each is an
-//! unbiased estimate on its own (each is uniformly distributed), so their mean is too.
+//! Spectral Sampling"): a camera path or a photon carries [`WAVELENGTHS`] wavelengths: a uniform
+//! number `u` for the hero and `u + j/4` (wrapping round) for the others, so that the four
+//! stratify the unit interval, each mapped to 360–830 nm by the density of the eye's response
+//! ([`visible_pdf`], pbrt-v4's `SampleVisibleWavelengths`: `p(λ) ∝ 1 / cosh²(0.0072 (λ − 538))`),
+//! which puts the wavelengths where the CIE observer sees them and leaves far less colour noise
+//! than a uniform density would (at one sample a pixel a white wall was a field of coloured
+//! speckles). Values along the path are a [`Sampled`] per wavelength. The four share every
+//! direction the path takes, and each is an unbiased estimate `f(λⱼ) / p(λⱼ)` on its own (each
+//! is distributed by `p`), so their mean is too.
 //!
 //! Where a delta lobe sends the wavelengths different ways (refraction through a dispersive
 //! interface), only the hero can follow: [`Wavelengths::keep_hero_only`] zeroes the others and
 //! multiplies the hero's value by four. Why four: the pixel estimate is the mean over the four
 //! wavelengths of `f(λⱼ) / p(λⱼ)`; after the split the path exists for the hero only, and the
-//! hero alone is an unbiased estimate `f(λ_h) / p(λ_h)` (it is uniform), so its term must carry
+//! hero alone is an unbiased estimate `f(λ_h) / p(λ_h)` (it is drawn by `p`), so its term must carry
 //! the whole mean, four times its quarter. (Weighting the secondaries by MIS instead, as
 //! Wilkie et al. do for lobes with densities, gives them zero weight here: the probability that
 //! another wavelength's refraction picks the hero's direction is zero.) pbrt-v4's
@@ -35,29 +39,65 @@ pub const LAMBDA_MAX: f32 = 830.0;
 /// A value per wavelength of a [`Wavelengths`].
 pub type Sampled = glam::Vec4;
 
+/// The density, per nm, of the wavelengths [`Wavelengths::sample`] draws:
+/// `0.0039398042 / cosh²(0.0072 (λ − 538))` over 360–830 nm (pbrt-v4's
+/// `VisibleWavelengthsPDF`, a fit to the eye's luminous response normalised over the range),
+/// zero outside.
+#[inline]
+pub fn visible_pdf(lambda: f32) -> f32 {
+    if !(LAMBDA_MIN..=LAMBDA_MAX).contains(&lambda) {
+        return 0.0;
+    }
+    let c = (0.0072 * (lambda - 538.0)).cosh();
+    0.003_939_804 / (c * c)
+}
+
+/// The wavelength at which the cumulative distribution of [`visible_pdf`] reaches `u`
+/// (pbrt-v4's `SampleVisibleWavelengths`).
+#[inline]
+pub fn sample_visible(u: f32) -> f32 {
+    (538.0 - 138.888_89 * (0.856_910_6 - 1.827_502 * u).atanh()).clamp(LAMBDA_MIN, LAMBDA_MAX)
+}
+
+/// The inverse of [`sample_visible`]: the `u` at which it gives `lambda`.
+#[inline]
+pub fn visible_cdf(lambda: f32) -> f32 {
+    ((0.856_910_6 + (0.0072 * (lambda - 538.0)).tanh()) / 1.827_502).clamp(0.0, 1.0)
+}
+
 /// The wavelengths a path carries.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Wavelengths {
     /// In nm; the first is the hero.
     pub lambda: [f32; WAVELENGTHS],
+    /// The density each was drawn with ([`visible_pdf`]), per nm.
+    pub pdf: [f32; WAVELENGTHS],
     /// Whether the secondaries were dropped ([`Self::keep_hero_only`]).
     pub hero_only: bool,
 }
 
 impl Wavelengths {
-    /// The wavelengths for a uniform number `u` in [0, 1): the hero at `u` of the range, the
-    /// others a quarter of the range apart, wrapping round.
+    /// The wavelengths for a uniform number `u` in [0, 1): `u` for the hero, the others a
+    /// quarter further each (wrapping round), each mapped by [`sample_visible`].
     pub fn sample(u: f32) -> Self {
-        let range = LAMBDA_MAX - LAMBDA_MIN;
         let mut lambda = [0.0; WAVELENGTHS];
         for (j, l) in lambda.iter_mut().enumerate() {
-            let v = (u + j as f32 / WAVELENGTHS as f32).fract();
-            *l = (LAMBDA_MIN + v * range).clamp(LAMBDA_MIN, LAMBDA_MAX);
+            *l = sample_visible((u + j as f32 / WAVELENGTHS as f32).fract());
         }
         Self {
             lambda,
+            pdf: lambda.map(visible_pdf),
             hero_only: false,
         }
+    }
+
+    /// The wavelengths whose hero is `lambda` (what [`Self::sample`] gives for the `u` that
+    /// maps to it), for tests at chosen wavelengths.
+    pub fn with_hero(lambda: f32) -> Self {
+        let mut w = Self::sample(visible_cdf(lambda));
+        w.lambda[0] = lambda;
+        w.pdf[0] = visible_pdf(lambda);
+        w
     }
 
     /// The hero wavelength.
@@ -82,10 +122,12 @@ impl Wavelengths {
     /// estimate, as before the split — splitting instead of dropping, at four times the rays
     /// behind the interface and without the colour noise of one wavelength a sample.
     pub fn only(&self, j: usize) -> Self {
-        let mut lambda = self.lambda;
+        let (mut lambda, mut pdf) = (self.lambda, self.pdf);
         lambda.rotate_left(j);
+        pdf.rotate_left(j);
         Self {
             lambda,
+            pdf,
             hero_only: true,
         }
     }
@@ -120,9 +162,9 @@ pub fn illuminant(c: Rgb, wavelengths: &Wavelengths) -> Sampled {
     reflectance(c, wavelengths) * wavelengths.map(|l| super::d65(f64::from(l)) as f32)
 }
 
-/// The linear sRGB of a spectral sample: `mean_j value_j · x̄ȳz̄(λⱼ) / p(λⱼ)` with the uniform
-/// density `p = 1 / 470 nm`, scaled like the CIE conversion of spectra ([`super::list_to_srgb`]),
-/// then Mitsuba's XYZ → sRGB.
+/// The linear sRGB of a spectral sample: `mean_j value_j · x̄ȳz̄(λⱼ) / p(λⱼ)` with the density
+/// each wavelength was drawn with, scaled like the CIE conversion of spectra
+/// ([`super::list_to_srgb`]), then Mitsuba's XYZ → sRGB.
 pub fn to_rgb(value: Sampled, wavelengths: &Wavelengths) -> Rgb {
     let mut xyz = [0.0f64; 3];
     let v = value.to_array();
@@ -130,13 +172,16 @@ pub fn to_rgb(value: Sampled, wavelengths: &Wavelengths) -> Rgb {
         if v[j] == 0.0 {
             continue;
         }
+        let pdf = f64::from(wavelengths.pdf[j]);
+        if pdf <= 0.0 {
+            continue;
+        }
         let bar = super::xyz_bar(f64::from(l));
         for c in 0..3 {
-            xyz[c] += bar[c] * f64::from(v[j]);
+            xyz[c] += bar[c] * f64::from(v[j]) / pdf;
         }
     }
-    let scale =
-        f64::from(LAMBDA_MAX - LAMBDA_MIN) / WAVELENGTHS as f64 * super::cie::Y_NORMALIZATION;
+    let scale = super::cie::Y_NORMALIZATION / WAVELENGTHS as f64;
     let rgb = super::xyz_to_srgb(xyz.map(|c| c * scale));
     Rgb::new(rgb[0] as f32, rgb[1] as f32, rgb[2] as f32)
 }
@@ -198,6 +243,49 @@ mod tests {
     }
 
     #[test]
+    fn the_visible_density_integrates_to_one_and_its_sampler_follows_it() {
+        // ∫ p = 1 over 360–830 nm (midpoint rule, 0.1 nm steps).
+        let integral: f64 = (0..4700)
+            .map(|i| f64::from(visible_pdf(360.05 + i as f32 * 0.1)) * 0.1)
+            .sum();
+        assert!((integral - 1.0).abs() < 2e-3, "{integral}");
+        // The sampler inverts the distribution: u → λ → u.
+        for i in 0..=100 {
+            let u = i as f32 / 100.0;
+            let back = visible_cdf(sample_visible(u));
+            assert!((back - u).abs() < 2e-3, "{u} -> {back}");
+        }
+        // Chi-square of 200 000 samples in 20 bins of equal probability
+        // under p (bin edges from p's own integral): 19 degrees of freedom, the 0.1 % critical
+        // value is 43.8.
+        let mut edges = vec![LAMBDA_MIN];
+        let mut acc = 0.0f64;
+        let mut lambda = LAMBDA_MIN;
+        while lambda < LAMBDA_MAX {
+            acc += f64::from(visible_pdf(lambda + 0.005)) * 0.01;
+            lambda += 0.01;
+            if acc >= edges.len() as f64 / 20.0 && edges.len() < 20 {
+                edges.push(lambda);
+            }
+        }
+        edges.push(LAMBDA_MAX + 1.0);
+        let mut rng = Rng::for_item(5, 0, 0);
+        let n = 200_000;
+        let mut counts = [0u32; 20];
+        for _ in 0..n {
+            let l = sample_visible(rng.next_f32());
+            let bin = edges.partition_point(|&e| e <= l).clamp(1, 20) - 1;
+            counts[bin] += 1;
+        }
+        let expected = n as f64 / 20.0;
+        let chi2: f64 = counts
+            .iter()
+            .map(|&c| (f64::from(c) - expected).powi(2) / expected)
+            .sum();
+        assert!(chi2 < 43.8, "chi-square {chi2}: {counts:?}");
+    }
+
+    #[test]
     fn reflectance_spectra_are_bounded_smooth_and_homogeneous() {
         let mut rng = Rng::for_item(3, 0, 0);
         for _ in 0..200 {
@@ -216,11 +304,21 @@ mod tests {
     #[test]
     fn wavelengths_are_stratified_and_keep_hero_weights_the_hero_by_four() {
         let w = Wavelengths::sample(0.9);
-        let mut sorted = w.lambda;
-        sorted.sort_by(f32::total_cmp);
-        for pair in sorted.windows(2) {
-            assert!((pair[1] - pair[0] - 117.5).abs() < 1e-3, "{sorted:?}");
+        // Stratified in the primary sample space: the four cumulative probabilities a quarter
+        // apart.
+        let mut u = w.lambda.map(visible_cdf);
+        u.sort_by(f32::total_cmp);
+        for pair in u.windows(2) {
+            assert!((pair[1] - pair[0] - 0.25).abs() < 1e-3, "{u:?}");
         }
+        assert_eq!(w.pdf, w.lambda.map(visible_pdf));
+        let chosen = Wavelengths::with_hero(612.0);
+        assert!((chosen.hero() - 612.0).abs() < 1e-6 && chosen.pdf[0] == visible_pdf(612.0));
+        // A branch of one wavelength: that wavelength first, the others its rotations.
+        let alone = w.only(2);
+        assert!(alone.hero_only && !w.hero_only);
+        assert_eq!(alone.hero(), w.lambda[2]);
+        assert_eq!(alone.lambda[1], w.lambda[3]);
         let mut w = w;
         let mut v = Sampled::new(1.0, 2.0, 3.0, 4.0);
         w.keep_hero_only(&mut v);
