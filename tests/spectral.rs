@@ -384,3 +384,67 @@ fn toml_scenes_read_dispersive_indices_and_the_spectral_switch() {
         .to_string();
     assert!(e.contains("spectral") && e.contains("whitted"), "{e}");
 }
+
+/// Runs `caustic render SCENE -o OUTPUT` plus `extra` on a tiny image.
+fn render_cli(
+    scene: &std::path::Path,
+    output: &std::path::Path,
+    extra: &[&str],
+) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(scene)
+        .arg("-o")
+        .arg(output)
+        .args([
+            "--width",
+            "16",
+            "--height",
+            "12",
+            "--photons",
+            "2000",
+            "--spp",
+            "1",
+        ])
+        .args(extra)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn the_command_line_warns_once_in_rgb_and_refuses_spectral_where_it_is_not_built() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("spectral-cli");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    // The ball scene without its `spectral = true`: an RGB render, one warning.
+    let text = std::fs::read_to_string(root.join("scenes/spectral/dispersive-ball.toml")).unwrap();
+    let rgb_scene = dir.join("ball-rgb.toml");
+    std::fs::write(&rgb_scene, text.replace("spectral = true\n", "")).unwrap();
+    let out = render_cli(&rgb_scene, &dir.join("rgb.png"), &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert_eq!(
+        stderr.matches("varies with wavelength").count(),
+        1,
+        "{stderr}"
+    );
+    assert!(stderr.contains("550 nm"), "{stderr}");
+    // `--spectral` renders it, without the warning.
+    let out = render_cli(&rgb_scene, &dir.join("spectral.png"), &["--spectral"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("varies with wavelength"), "{stderr}");
+    assert!(dir.join("spectral.png").exists());
+    // Under another integrator: exit 2, saying where it is built, nothing written.
+    let refused = dir.join("refused.png");
+    let out = render_cli(
+        &rgb_scene,
+        &refused,
+        &["--spectral", "--integrator", "progressive"],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("whitted"), "{stderr}");
+    assert!(!refused.exists());
+}
