@@ -37,6 +37,7 @@ mod reliability;
 mod render;
 mod scene_errors;
 mod scene_format;
+mod spectral;
 mod tev;
 mod toml_materials;
 mod until;

@@ -65,6 +65,38 @@ pub fn seed_caustic(
     sum / (PI * r2)
 }
 
+/// The two parts of [`seed_caustic`] before the surface's colour multiplies the first: the
+/// diffuse light `Σ kd · max(n·l, 0) · E_i / (π r²)` and the Phong light
+/// `Σ ks · max(n·h, 0)^a · E_i / (π r²)`, so that a spectral camera pass can multiply the
+/// first by the colour's spectrum rather than by its RGB
+/// (`seed_caustic = colour · diffuse + phong`, up to rounding).
+pub fn seed_caustic_parts(
+    map: &PhotonMap,
+    at: &ShadingPoint,
+    material: &ClassicMaterial,
+    k: usize,
+    max_radius: f32,
+    scratch: &mut Vec<Neighbor>,
+) -> (Rgb, Rgb) {
+    let Some(r2) = gather(map, at.position, k, max_radius, scratch) else {
+        return (Rgb::ZERO, Rgb::ZERO);
+    };
+    let (mut diffuse, mut phong) = (Rgb::ZERO, Rgb::ZERO);
+    for neighbor in scratch.iter() {
+        let l = -map.direction(neighbor.index);
+        let cos = at.normal.dot(l);
+        if cos <= 0.0 {
+            continue;
+        }
+        let h = (l + at.to_viewer).normalize_or_zero();
+        let power = map.power(neighbor.index);
+        diffuse += power * (material.diffuse * cos);
+        phong += power * (material.specular * material.phong(at.normal.dot(h)));
+    }
+    let area = PI * r2;
+    (diffuse / area, phong / area)
+}
+
 /// Photon irradiance at a point from the kd-tree, `Σ E_i max(n·l, 0) / (π r²)`: the quantity
 /// an illumination map holds, for comparing the two.
 pub fn irradiance(
@@ -169,6 +201,41 @@ pub fn reflected_radiance(
 mod tests {
     use super::*;
     use crate::photon::Photon;
+
+    #[test]
+    fn the_caustic_parts_add_up_to_the_seeds_caustic() {
+        let mut photons = Vec::new();
+        for i in 0..400u32 {
+            let a = i as f32 * 0.37;
+            photons.push(Photon {
+                position: Vec3::new(a.cos() * 0.3, 0.0, a.sin() * 0.3) * (i as f32 / 400.0),
+                direction: Vec3::new(a.sin() * 0.5, -1.0, 0.2).normalize(),
+                power: Rgb::new(1.0, 0.5 + (i % 3) as f32 * 0.2, 0.25),
+            });
+        }
+        let map = PhotonMap::build(photons);
+        let material = ClassicMaterial {
+            color: Rgb::new(0.9, 0.4, 0.2),
+            diffuse: 0.7,
+            specular: 0.3,
+            specular_exponent: 12.0,
+            ..ClassicMaterial::default()
+        };
+        let at = ShadingPoint {
+            position: Vec3::ZERO,
+            normal: Vec3::Y,
+            to_viewer: Vec3::new(0.3, 1.0, 0.1).normalize(),
+        };
+        let mut scratch = Vec::new();
+        let whole = seed_caustic(&map, &at, &material, 50, 1.0, &mut scratch);
+        let (diffuse, phong) = seed_caustic_parts(&map, &at, &material, 50, 1.0, &mut scratch);
+        let sum = material.color * diffuse + phong;
+        assert!(whole.max_element() > 0.0 && phong.max_element() > 0.0);
+        assert!(
+            (sum - whole).abs().max_element() < 1e-5 * whole.max_element(),
+            "{sum} {whole}"
+        );
+    }
 
     #[test]
     fn simpson_kernel_integrates_to_one_over_its_disc() {
