@@ -32,6 +32,7 @@ pub mod integrator;
 pub mod io;
 pub mod light;
 pub mod material;
+pub mod medium;
 pub mod memory;
 pub mod merge;
 pub mod object;

@@ -15,6 +15,7 @@ pub use crate::bsdf::diffuse::Diffuse;
 pub use crate::bsdf::mask::Mask;
 pub use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
 pub use crate::bsdf::normal_map::NormalMap;
+pub use crate::bsdf::null::Null;
 pub use crate::bsdf::perturbed::PerturbOptions;
 pub use crate::bsdf::plastic::Plastic;
 pub use crate::bsdf::principled::{Principled, PrincipledParts};
@@ -66,6 +67,8 @@ pub enum Material {
     NormalMap(Box<NormalMap>),
     /// A material whose shading normal a bump map (a height field) bends.
     BumpMap(Box<BumpMap>),
+    /// No scattering at all: light crosses it unchanged (a medium's index-matched boundary).
+    Null(Null),
 }
 
 impl Material {
@@ -85,6 +88,7 @@ impl Material {
             Material::PrincipledThin(p) => p.lobes(),
             Material::Blend(b) => b.first.lobes() | b.second.lobes(),
             Material::Mask(m) => m.material.lobes() | Lobes::PASS_THROUGH,
+            Material::Null(_) => Lobes::PASS_THROUGH,
             Material::TwoSided(t) => t.front.lobes() | t.back.lobes(),
             Material::NormalMap(m) => m.material.lobes(),
             Material::BumpMap(m) => m.material.lobes(),
@@ -100,6 +104,7 @@ impl Material {
             Material::Classic(m) => !m.is_transparent(),
             Material::Diffuse(d) => d.two_sided,
             Material::Conductor(c) => c.two_sided,
+            Material::Null(_) => true,
             Material::TwoSided(_) => true,
             Material::Blend(b) => b.first.two_sided() || b.second.two_sided(),
             Material::Mask(m) => m.material.two_sided(),
@@ -160,6 +165,7 @@ impl Material {
             Material::Blend(b) => {
                 b.weight.is_textured() || b.first.needs_surface() || b.second.needs_surface()
             }
+            Material::Null(_) => false,
             Material::Mask(m) => m.opacity.is_textured() || m.material.needs_surface(),
             Material::TwoSided(t) => t.front.needs_surface() || t.back.needs_surface(),
             Material::NormalMap(_) | Material::BumpMap(_) => true,
@@ -200,6 +206,7 @@ impl Material {
                 p.eval(wo, wi, ctx.at)
             }
             Material::Blend(b) => b.eval(wo, wi, ctx),
+            Material::Null(_) => Rgb::ZERO,
             Material::Mask(m) => m.eval(wo, wi, ctx),
             Material::TwoSided(t) => {
                 let (side, ctx) = t.side(ctx);
@@ -235,6 +242,7 @@ impl Material {
                 p.pdf(wo, wi, ctx.at)
             }
             Material::Blend(b) => b.pdf(wo, wi, ctx),
+            Material::Null(_) => 0.0,
             Material::Mask(m) => m.pdf(wo, wi, ctx),
             Material::TwoSided(t) => {
                 let (side, ctx) = t.side(ctx);
@@ -285,6 +293,7 @@ impl Material {
                 p.sample(wo, u_lobe, u, ctx.at)
             }
             Material::Blend(b) => b.sample(wo, u_lobe, u, ctx),
+            Material::Null(n) => n.sample(wo, ctx),
             Material::Mask(m) => m.sample(wo, u_lobe, u, ctx),
             Material::TwoSided(t) => {
                 let (side, ctx) = t.side(ctx);
@@ -316,6 +325,7 @@ impl Material {
             Material::ThinDielectric(t) => t.branches(wo, ctx.at),
             Material::Plastic(p) => [p.branch(wo, ctx.at), None],
             Material::Blend(b) => return b.branches(wo, ctx),
+            Material::Null(n) => return n.branches(wo),
             Material::Mask(m) => return m.branches(wo, ctx),
             Material::TwoSided(t) => {
                 let (side, ctx) = t.side(ctx);
@@ -390,6 +400,12 @@ impl Material {
                 b.second.classic_parts(cos_i, front),
                 b.weight.mean().clamp(0.0, 1.0),
             ),
+            Material::Null(_) => ClassicParts {
+                color: Rgb::ZERO,
+                mirror: 0.0,
+                transmit: 1.0,
+                eta: 1.0,
+            },
             Material::Mask(m) => m
                 .material
                 .classic_parts(cos_i, front)

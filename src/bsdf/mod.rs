@@ -29,6 +29,7 @@ pub mod fresnel;
 pub mod mask;
 pub mod microfacet;
 pub mod normal_map;
+pub mod null;
 pub mod perturbed;
 pub mod plastic;
 pub mod principled;

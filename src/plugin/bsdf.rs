@@ -6,7 +6,7 @@ use super::{Format, Formats, Kind, Nested, Properties, Read};
 use crate::bsdf;
 use crate::material::{
     Blend, BumpMap, ClassicMaterial, Conductor, Dielectric, Diffuse, Mask, Material, NormalMap,
-    Plastic, Principled, PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic,
+    Null, Plastic, Principled, PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic,
     ThinDielectric, TwoSided,
 };
 
@@ -28,6 +28,7 @@ pub const TYPES: &[(&str, &str, Formats)] = &[
     ("blendbsdf", bsdf::blend::PARAMETERS, BOTH),
     ("mask", bsdf::mask::PARAMETERS, BOTH),
     ("twosided", bsdf::two_sided::PARAMETERS, BOTH),
+    ("null", bsdf::null::PARAMETERS, BOTH),
     // Textures of any name and nested in them: Mitsuba's syntax only.
     ("normalmap", bsdf::normal_map::PARAMETERS, MITSUBA),
     ("bumpmap", bsdf::bump_map::PARAMETERS, MITSUBA),
@@ -84,6 +85,7 @@ pub fn material(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Material>
         "mask" => Material::Mask(Box::new(Mask::from_properties(p, nested)?)),
         "normalmap" => Material::NormalMap(Box::new(NormalMap::from_properties(p, nested)?)),
         "bumpmap" => Material::BumpMap(Box::new(BumpMap::from_properties(p, nested)?)),
+        "null" => Material::Null(Null::from_properties(p)?),
         _ => TwoSided::material_from_properties(p, nested)?,
     };
     p.finish()?;

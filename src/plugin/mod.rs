@@ -15,6 +15,7 @@
 //! once, against the plugin's table.
 
 pub mod bsdf;
+pub mod medium;
 
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
@@ -39,6 +40,10 @@ pub enum Format {
 pub enum Kind {
     /// A material: Mitsuba's `<bsdf>`, TOML's `[materials.NAME]`.
     Bsdf,
+    /// A participating medium: Mitsuba's `<medium>`, TOML's `[media.NAME]`.
+    Medium,
+    /// A medium's phase function: Mitsuba's `<phase>`, TOML's `phase = { type = ... }`.
+    Phase,
 }
 
 /// Where something was written: the file (an index the reader gives meaning to), the byte it
