@@ -66,6 +66,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             gather_radius: 0.2,
             ..RenderSettings::default()
         },
+        media: Vec::new(),
+        camera_medium: None,
         accel: Default::default(),
     };
 

@@ -113,6 +113,8 @@ pub fn scene_digest(scene: &Scene) -> String {
         lights,
         materials,
         objects,
+        media,
+        camera_medium,
         settings: _,
         accel: _,
     } = scene;
@@ -129,6 +131,14 @@ pub fn scene_digest(scene: &Scene) -> String {
             " material {} map {:?} emission {:?}",
             object.material, object.map_scale, object.emission
         );
+        // Written only where there are media, so the digests of scenes without stay as
+        // they were.
+        if object.media.is_transition() {
+            let _ = writeln!(d, " media {:?}", object.media);
+        }
+    }
+    if !media.is_empty() || camera_medium.is_some() {
+        let _ = writeln!(d, "media {media:?} camera in {camera_medium:?}");
     }
     d.hex()
 }

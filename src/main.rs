@@ -420,6 +420,18 @@ fn check_layers(
     Ok(())
 }
 
+/// Refuses a scene with participating media (or null surfaces) under another integrator
+/// than `vcm`, which alone follows light through media (`--integrator` may have chosen one).
+fn check_media(scene: &Scene, scene_path: &str) -> Result<(), Failure> {
+    if scene.has_media() && scene.settings.integrator != Integrator::Vcm {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{scene_path}: the scene has participating media (or null surfaces), which only \
+             the vcm integrator renders (use --integrator vcm)"
+        )));
+    }
+    Ok(())
+}
+
 /// Where a render's images go, and what their headers record.
 struct Outputs {
     output: PathBuf,
@@ -663,6 +675,7 @@ fn load_render_scene(args: &RenderArgs) -> Result<Scene, Failure> {
         };
     }
     check_layers(&scene, &args.scene, &args.output, args.layers.is_some())?;
+    check_media(&scene, &args.scene)?;
     for w in args.overrides.inapplicable(&scene, &[]) {
         eprintln!("warning: {w}");
     }

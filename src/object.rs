@@ -3,6 +3,7 @@
 //! can hold objects without reading the scene.
 
 use crate::geometry::shape::Shape;
+use crate::medium::MediumInterface;
 use crate::texture::ColorValue;
 
 /// A shape with its material.
@@ -18,6 +19,9 @@ pub struct Object {
     /// Radiance emitted from the front side, for area lights (the light that samples it is in
     /// [`Scene::lights`](crate::scene::Scene::lights)): a constant or a texture on the shape's uv.
     pub emission: Option<ColorValue>,
+    /// The participating media inside and outside the shape (none: crossing it changes no
+    /// medium).
+    pub media: MediumInterface,
 }
 
 impl Object {
@@ -28,6 +32,7 @@ impl Object {
             material,
             map_scale: None,
             emission: None,
+            media: MediumInterface::default(),
         }
     }
 }

@@ -10,6 +10,7 @@ use crate::filter::Filter;
 use crate::geometry::{Aabb, Hit, Ray};
 use crate::light::Light;
 use crate::material::Material;
+use crate::medium::Medium;
 
 pub use crate::object::Object;
 
@@ -286,6 +287,11 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// The shapes.
     pub objects: Vec<Object>,
+    /// The participating media, referenced by index from the objects'
+    /// [`Object::media`] and from [`Scene::camera_medium`] (empty: vacuum everywhere).
+    pub media: Vec<Medium>,
+    /// The medium the camera is in (Mitsuba's sensor `<ref name="exterior">`).
+    pub camera_medium: Option<u32>,
     /// Pass settings.
     pub settings: RenderSettings,
     /// The tree over [`Scene::objects`] that [`Scene::intersect`] and [`Scene::occluded`] use,
@@ -337,6 +343,16 @@ impl Scene {
         self.accel
             .get(&self.objects)
             .occluded(&self.objects, ray, t_max)
+    }
+
+    /// Whether light transport must follow media: the scene has a participating medium, or a
+    /// `null` surface (whose shadow rays must cross it).
+    pub fn has_media(&self) -> bool {
+        !self.media.is_empty()
+            || self
+                .materials
+                .iter()
+                .any(|m| matches!(m, Material::Null(_)))
     }
 
     /// The material of an object.

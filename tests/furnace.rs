@@ -54,6 +54,8 @@ pub(crate) fn furnace(global_map: bool) -> Scene {
             max_photon_bounces: 64,
             ..RenderSettings::default()
         },
+        media: Vec::new(),
+        camera_medium: None,
         accel: Default::default(),
     }
 }

@@ -260,23 +260,25 @@ fn a_0_6_plugin_or_parameter_without_a_counterpart_is_an_error_at_its_line() {
             "\"sun\" emitter (Preetham sun, Hosek–Wilkie sky) has no counterpart",
         ),
         (
+            // 0.6's measured media by name have no counterpart.
             "medium.xml",
             "\t<shape type=\"sphere\">\n\t\t<medium type=\"homogeneous\" name=\"interior\">\n\
-             \t\t\t<rgb name=\"sigmaA\" value=\"0.5\"/>\n\t\t</medium>\n\t</shape>",
-            6,
-            3,
-            "scene/shape/medium[@name='interior']",
-            "a participating medium (<medium type=\"homogeneous\">) has no counterpart",
+             \t\t\t<string name=\"material\" value=\"Ketchup\"/>\n\t\t</medium>\n\t</shape>",
+            7,
+            4,
+            "scene/shape/medium[@name='interior']/string[@name='material']",
+            "0.6's measured media by name (`material`) are not in caustic",
         ),
         (
-            // A medium defined at the top level is refused where it is defined.
+            // A medium of 0.6's default material (no coefficients) is refused where it is
+            // defined.
             "medium_top.xml",
             "\t<medium type=\"homogeneous\" id=\"fog\"><float name=\"density\" value=\"2\"/></medium>\n\
              \t<shape type=\"sphere\"><ref name=\"exterior\" id=\"fog\"/></shape>",
             5,
             2,
             "scene/medium[@id='fog']",
-            "a participating medium (<medium type=\"homogeneous\">) has no counterpart",
+            "takes 0.6's default material",
         ),
         (
             "coated_metal.xml",

@@ -74,6 +74,8 @@ pub fn ball_over_floor(radius: f32, n: f32, floor_y: f32, light: Vec3, photons: 
             photons,
             ..RenderSettings::default()
         },
+        media: Vec::new(),
+        camera_medium: None,
         accel: Default::default(),
     }
 }

@@ -15,6 +15,7 @@
 //! check again.
 
 mod materials;
+mod media;
 
 use super::SceneError;
 use super::suggest::did_you_mean;
@@ -32,6 +33,7 @@ use crate::light::{
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
 use materials::read_materials;
+use media::{named_medium, read_media};
 use std::collections::HashMap;
 use std::fmt::Display;
 use std::ops::{Range, RangeInclusive};
@@ -151,7 +153,7 @@ struct Schema {
 
 const SCENE: Schema = Schema {
     name: "the scene",
-    fields: &["camera", "render", "lights", "materials", "shapes"],
+    fields: &["camera", "render", "lights", "materials", "media", "shapes"],
 };
 const CAMERA: Schema = Schema {
     name: "[camera]",
@@ -168,6 +170,7 @@ const CAMERA: Schema = Schema {
         "aperture_radius",
         "focus_distance",
         "view_height",
+        "medium",
     ],
 };
 const RENDER: Schema = Schema {
@@ -248,7 +251,9 @@ const PROJECTOR_LIGHT: Schema = Schema {
 };
 const SPHERE: Schema = Schema {
     name: "a sphere",
-    fields: &["type", "material", "center", "radius", "emission"],
+    fields: &[
+        "type", "material", "center", "radius", "emission", "interior", "exterior",
+    ],
 };
 const PLANE: Schema = Schema {
     name: "a plane",
@@ -256,27 +261,75 @@ const PLANE: Schema = Schema {
 };
 const BOX: Schema = Schema {
     name: "a box",
-    fields: &["type", "material", "size", "transform", "emission"],
+    fields: &[
+        "type",
+        "material",
+        "size",
+        "transform",
+        "emission",
+        "interior",
+        "exterior",
+    ],
 };
 const CYLINDER: Schema = Schema {
     name: "a cylinder",
-    fields: &["type", "material", "radius", "height", "transform"],
+    fields: &[
+        "type",
+        "material",
+        "radius",
+        "height",
+        "transform",
+        "interior",
+        "exterior",
+    ],
 };
 const CONE: Schema = Schema {
     name: "a cone",
-    fields: &["type", "material", "radius", "height", "transform"],
+    fields: &[
+        "type",
+        "material",
+        "radius",
+        "height",
+        "transform",
+        "interior",
+        "exterior",
+    ],
 };
 const RECTANGLE: Schema = Schema {
     name: "a rectangle",
-    fields: &["type", "material", "size", "transform", "emission"],
+    fields: &[
+        "type",
+        "material",
+        "size",
+        "transform",
+        "emission",
+        "interior",
+        "exterior",
+    ],
 };
 const DISK: Schema = Schema {
     name: "a disk",
-    fields: &["type", "material", "radius", "transform", "emission"],
+    fields: &[
+        "type",
+        "material",
+        "radius",
+        "transform",
+        "emission",
+        "interior",
+        "exterior",
+    ],
 };
 const MESH: Schema = Schema {
     name: "a mesh",
-    fields: &["type", "material", "file", "transform", "emission"],
+    fields: &[
+        "type",
+        "material",
+        "file",
+        "transform",
+        "emission",
+        "interior",
+        "exterior",
+    ],
 };
 const TRANSFORM: Schema = Schema {
     name: "a transform",
@@ -811,15 +864,17 @@ fn tag<K: Copy>(value: &Value, path: &str, family: &str, kinds: &[(&str, K)]) ->
 /// Reads and validates the whole scene.
 fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let root = Table::from_entries(doc, String::new(), 0..0, &SCENE)?;
-    let camera = root.table("camera", &CAMERA)?.ok_or_else(|| {
+    let camera_table = root.table("camera", &CAMERA)?.ok_or_else(|| {
         root.missing(
             "camera",
             "a [camera] table with at least `position` and `look_at`",
         )
     })?;
-    let (camera, background, samples_per_pixel) = read_camera(&camera)?;
+    let (camera, background, samples_per_pixel) = read_camera(&camera_table)?;
 
     let (materials, material_index) = read_materials(&root)?;
+    let (media, media_index) = read_media(&root)?;
+    let camera_medium = named_medium(&camera_table, "medium", &media_index)?;
 
     let lights = root
         .tables("lights", MAX_LIGHTS)?
@@ -830,7 +885,7 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let mut objects = Vec::new();
     let mut triangles = 0;
     for (path, value) in root.tables("shapes", MAX_SHAPES)? {
-        let object = read_shape(value, path.clone(), &material_index, base)?;
+        let object = read_shape(value, path.clone(), &material_index, &media_index, base)?;
         if let Shape::Mesh(mesh) = &object.shape {
             triangles += mesh.triangle_count();
             if triangles > MAX_SCENE_TRIANGLES {
@@ -877,6 +932,17 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     };
     let mut settings = read_render(&render, &objects)?;
     settings.samples_per_pixel = samples_per_pixel;
+    let null_surfaces = (materials.iter()).any(|m| matches!(m, crate::material::Material::Null(_)));
+    if !media.is_empty() || null_surfaces {
+        // Media are rendered by the combined integrator's volumetric paths only.
+        if render.get("integrator").is_some() && settings.integrator != Integrator::Vcm {
+            return Err(render.at("integrator").problem(
+                "the scene has participating media (or null surfaces), which only the \"vcm\" \
+                 integrator renders: set integrator = \"vcm\" or leave it out",
+            ));
+        }
+        settings.integrator = Integrator::Vcm;
+    }
 
     Ok(Scene {
         camera,
@@ -885,6 +951,8 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
         materials,
         objects,
         settings,
+        media,
+        camera_medium,
         accel: Default::default(),
     })
 }
@@ -1173,6 +1241,7 @@ fn read_shape(
     value: &Value,
     path: String,
     materials: &HashMap<&str, usize>,
+    media: &HashMap<&str, u32>,
     base: &Path,
 ) -> Read<Object> {
     let kind = tag(value, &path, "shape", SHAPE_KINDS)?;
@@ -1241,6 +1310,14 @@ fn read_shape(
         material,
         map_scale,
         emission,
+        media: if kind == ShapeKind::Plane {
+            Default::default()
+        } else {
+            crate::medium::MediumInterface {
+                interior: named_medium(&t, "interior", media)?,
+                exterior: named_medium(&t, "exterior", media)?,
+            }
+        },
     })
 }
 

@@ -16,7 +16,6 @@ pub use crate::optics::NAMED_IORS;
 /// The BSDF plugins of Mitsuba that caustic does not read, each with the reason its message
 /// gives (rather than a mere "unknown type").
 const UNSUPPORTED_BSDFS: &[(&str, &str)] = &[
-    ("null", "caustic has no invisible surfaces"),
     ("measured", "caustic has no measured materials"),
     ("hair", "caustic has no hair"),
     ("polarizer", "caustic does not trace polarisation"),
@@ -135,9 +134,20 @@ impl Reader {
     /// `bumpmap` takes its height field as a `<texture>` of any name or nested in it: that
     /// texture is its `height`.
     fn description(&mut self, kind: &str, props: &Props) -> Read<Properties> {
+        self.description_as(Kind::Bsdf, kind, props)
+    }
+
+    /// The plugin description of a `kind` object of plugin kind `plugin` (a BSDF, a medium, a
+    /// phase function), as [`Self::description`] reads it.
+    pub(super) fn description_as(
+        &mut self,
+        plugin: Kind,
+        kind: &str,
+        props: &Props,
+    ) -> Read<Properties> {
         let owner = props.owner;
         let (describe, site) = (owner.describe(), owner.loc().into());
-        let mut d = Properties::new(Format::Mitsuba, Kind::Bsdf, kind, describe, site);
+        let mut d = Properties::new(Format::Mitsuba, plugin, kind, describe, site);
         if kind == "bumpmap" {
             let mut heights: Vec<(El, Loc)> = props.textures_of_any_name();
             let nested = props.nested.iter().filter(|n| n.obj.tag() == "texture");

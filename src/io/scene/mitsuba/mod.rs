@@ -15,6 +15,7 @@ mod document;
 mod emitter;
 mod integrator;
 mod legacy;
+mod medium;
 mod scene;
 mod sensor;
 mod shape;
@@ -69,6 +70,9 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
         material_attributes: HashMap::new(),
         attribute_sites: HashMap::new(),
         attribute_shapes: HashMap::new(),
+        media: Vec::new(),
+        medium_of: HashMap::new(),
+        camera_medium: None,
     };
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     if doc.files.iter().any(|f| f.legacy) {
@@ -131,6 +135,12 @@ struct Reader {
     /// The `<sampler>`, `<film>` and `<rfilter>` elements the sensor used, so that those
     /// defined at the top level can be checked to be named by it.
     render_parts_used: HashSet<NodeId>,
+    /// The participating media read so far.
+    media: Vec<crate::medium::Medium>,
+    /// The medium read from each `<medium>` element, so that references share it.
+    medium_of: HashMap<NodeId, u32>,
+    /// The medium the sensor is in (its `exterior`).
+    camera_medium: Option<u32>,
 }
 
 impl Reader {

@@ -9,6 +9,7 @@ use crate::color::Rgb;
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Vec3};
 use crate::io::scene::suggest::did_you_mean;
+use crate::material::Material;
 use crate::scene::{Integrator, Object, RenderSettings, Scene};
 
 impl Reader {
@@ -22,7 +23,13 @@ impl Reader {
             ));
         };
 
-        let settings = self.settings(&sensor, integrator.map(|(s, _)| s).unwrap_or_default());
+        let mut settings = self.settings(&sensor, integrator.map(|(s, _)| s).unwrap_or_default());
+        let null_surfaces = (self.materials.iter()).any(|m| matches!(m, Material::Null(_)));
+        if !self.media.is_empty() || null_surfaces {
+            // Media (and the null surfaces that bound them) are rendered by the combined
+            // integrator's volumetric paths, as Mitsuba's `volpath` renders them.
+            settings.integrator = Integrator::Vcm;
+        }
 
         self.check_far_clip(&sensor);
         Ok(Scene {
@@ -32,6 +39,8 @@ impl Reader {
             materials: std::mem::take(&mut self.materials),
             objects: std::mem::take(&mut self.objects),
             settings,
+            media: std::mem::take(&mut self.media),
+            camera_medium: self.camera_medium,
             accel: Default::default(),
         })
     }
@@ -153,9 +162,13 @@ impl Reader {
                     }
                     render_parts.push(child);
                 }
-                "medium" | "phase" | "volume" => {
+                // Read (and checked) here; used where a shape or the sensor names it.
+                "medium" => {
+                    self.medium(child)?;
+                }
+                "phase" | "volume" => {
                     return Err(child.problem(format!(
-                        "a <{}> is not supported: caustic has no participating media",
+                        "a <{}> belongs in the <medium> that uses it",
                         child.tag()
                     )));
                 }
@@ -180,6 +193,7 @@ impl Reader {
                         "sampler",
                         "film",
                         "rfilter",
+                        "medium",
                     ];
                     return Err(child.problem(format!(
                         "unknown element <{other}>{} in <scene>, which takes {}",

@@ -120,7 +120,10 @@ impl Reader {
                 ("batch", "caustic renders one view"),
             ],
         )?;
-        let props = Props::read(el, &["film", "sampler"])?;
+        let props = Props::read(el, &["film", "sampler", "medium"])?;
+        if let Some((_, index)) = self.media_of(&props, &["exterior"])?.first() {
+            self.camera_medium = Some(*index);
+        }
         let (film, samples_per_pixel, seed) = self.film_and_sampler(&el, &props)?;
         let (width, height) = (film.width, film.height);
         let aspect = width as f64 / height as f64;

@@ -142,8 +142,14 @@ impl Reader {
     /// The object of a shape of type `kind` (not a group or an instance), with its material
     /// and area emission; `in_group` for a member of a shapegroup, which may not emit.
     fn shape_object(&mut self, el: El, kind: &str, in_group: bool) -> Read<Object> {
-        let props = Props::read(el, &["bsdf", "emitter"])?;
+        let props = Props::read(el, &["bsdf", "emitter", "medium"])?;
         let bsdf = at_most_one(&props, "bsdf", "a shape has one BSDF")?;
+        if in_group && let Some(m) = props.nested.iter().find(|n| n.obj.tag() == "medium") {
+            return Err(m
+                .site
+                .problem("a shape in a shapegroup cannot bound a medium: give the shape itself"));
+        }
+        let media = self.media_of(&props, &["interior", "exterior"])?;
         let emitter = at_most_one(&props, "emitter", "a shape has one area emitter")?;
         let place = Placement::read(&props)?;
         let shape = match kind {
@@ -178,6 +184,13 @@ impl Reader {
         };
         self.bind_attributes(material, &shape, kind, &el)?;
         let mut object = Object::new(shape, material);
+        for (side, index) in media {
+            if side == "interior" {
+                object.media.interior = Some(index);
+            } else {
+                object.media.exterior = Some(index);
+            }
+        }
         if let (Some(e), true) = (emitter, in_group) {
             return Err(e.site.problem(
                 "a shape in a shapegroup cannot emit: Mitsuba does not instance emitters",

@@ -446,9 +446,10 @@ impl<'a> Props<'a> {
                         "texture" => {
                             " (a <texture> gives a parameter: it needs a `name`)".to_string()
                         }
-                        "medium" | "phase" | "volume" => {
-                            " (participating media are not supported)".to_string()
+                        "medium" => {
+                            " (a <medium> fills a <shape>'s interior or exterior, or surrounds the <sensor>)".to_string()
                         }
+                        "phase" | "volume" => " (it belongs in a <medium>)".to_string(),
                         _ => expected_objects(nested),
                     };
                     return Err(c.problem(format!(

@@ -29,7 +29,7 @@ impl From<plugin::Problem> for Problem {
 }
 
 /// Where `at` is, as a plugin description says it.
-fn site(at: &At) -> Site {
+pub(super) fn site(at: &At) -> Site {
     Site {
         file: 0,
         offset: at.span.start,
@@ -303,7 +303,7 @@ impl<'a, 'i> Materials<'a, 'i> {
 }
 
 /// Names in order, for messages.
-fn sorted<'k>(names: impl Iterator<Item = &'k str>) -> Vec<&'k str> {
+pub(super) fn sorted<'k>(names: impl Iterator<Item = &'k str>) -> Vec<&'k str> {
     let mut v: Vec<&str> = names.collect();
     v.sort_unstable();
     v
@@ -311,7 +311,7 @@ fn sorted<'k>(names: impl Iterator<Item = &'k str>) -> Vec<&'k str> {
 
 /// A TOML value as a plugin property's: numbers (finite), booleans, strings, and `[r, g, b]`
 /// colours with where each channel is; anything else no parameter takes.
-fn property(v: &Value, at: &At) -> Read<plugin::Value> {
+pub(super) fn property(v: &Value, at: &At) -> Read<plugin::Value> {
     Ok(match v.get_ref() {
         DeValue::Float(_) | DeValue::Integer(_) => plugin::Value::Number(number(v, at)?),
         DeValue::Boolean(b) => plugin::Value::Bool(*b),

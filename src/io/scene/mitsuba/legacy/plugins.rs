@@ -414,22 +414,49 @@ impl Upgrade<'_> {
     }
 
     /// `<medium>`: removed when it is a no-op (a homogeneous medium that neither absorbs nor
-    /// scatters), else an error: caustic renders no participating media.
+    /// scatters); a homogeneous one kept with 0.6's names as Mitsuba 3's (`sigmaS`, `sigmaA`,
+    /// `sigmaT` and `albedo` as they are, `density` as `scale`); 0.6's named measured media
+    /// (`material`) and its other kinds refused.
     pub(super) fn medium(&mut self, id: NodeId) -> Read<Outcome> {
         if self.medium_is_void(id)? {
             return Ok(Outcome::Remove);
         }
-        Err(self.problem(
-            id,
-            format!(
-                "a participating medium ({}) has no counterpart in caustic, which renders no \
-                 media: it would change the image",
-                self.describe(id)
-            ),
-        ))
+        if self.kind(id) != "homogeneous" {
+            return Err(self.problem(
+                id,
+                format!(
+                    "a Mitsuba 0.6 {} has no counterpart in caustic, which reads homogeneous \
+                     media only",
+                    self.describe(id)
+                ),
+            ));
+        }
+        if let Some(p) = self.param(id, "material") {
+            return Err(self.problem(
+                p,
+                "0.6's measured media by name (`material`) are not in caustic: give `sigmaS` \
+                 and `sigmaA` (or `sigmaT` and `albedo`)",
+            ));
+        }
+        let given = ["sigma_s", "sigma_a", "sigma_t", "albedo"]
+            .iter()
+            .any(|n| self.param(id, n).is_some());
+        if !given {
+            return Err(self.problem(
+                id,
+                "a Mitsuba 0.6 homogeneous medium without `sigmaS`/`sigmaA` (or `sigmaT` and \
+                 `albedo`) takes 0.6's default material, which caustic does not have: give the \
+                 coefficients",
+            ));
+        }
+        if let Some(p) = self.param(id, "density") {
+            self.set_attr(p, "name", "scale");
+        }
+        Ok(Outcome::Keep)
     }
 
-    /// A `<ref name="interior">` or `name="exterior"` naming a medium: as the medium.
+    /// A `<ref name="interior">` or `name="exterior"` naming a medium: removed with a medium
+    /// that changes nothing, else kept.
     pub(super) fn medium_ref(&mut self, id: NodeId) -> Read<Outcome> {
         let target = self.resolved(id);
         if target == id || self.tag(target) != "medium" {
@@ -438,19 +465,7 @@ impl Upgrade<'_> {
         if self.medium_is_void(target)? {
             return Ok(Outcome::Remove);
         }
-        Err(self.problem(
-            id,
-            format!(
-                "this refers to a participating medium ({} at {}), which caustic cannot render: \
-                 it would change the image",
-                self.describe(target),
-                self.doc.place(
-                    self.node(target).file,
-                    self.node(target).at,
-                    self.node(id).file
-                )
-            ),
-        ))
+        Ok(Outcome::Keep)
     }
 
     /// Whether a `<medium>` is homogeneous with no extinction (every coefficient given as 0).

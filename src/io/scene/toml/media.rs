@@ -1,0 +1,115 @@
+//! `[media.NAME]`: participating media, each a plugin description
+//! ([`crate::plugin::Properties`]) read by the medium's own constructor
+//! ([`crate::plugin::medium::medium`], the one the Mitsuba reader calls too), so its
+//! parameters are Mitsuba 3's (`sigma_t`, `albedo`, `scale`...), with the phase function
+//! named in `phase` (and its `g`). Shapes name them in `interior` and `exterior`, the camera
+//! in `medium`.
+
+use super::materials::{property, site, sorted};
+use super::{At, DeValue, Problem, Read, Table, child, describe, list, tag};
+use crate::io::scene::suggest::did_you_mean;
+use crate::medium::Medium;
+use crate::plugin::{self, Format, Kind, Properties, Property};
+use std::collections::HashMap;
+
+/// The media, and the index of each by name.
+pub(super) fn read_media<'a>(root: &Table<'a, '_>) -> Read<(Vec<Medium>, HashMap<&'a str, u32>)> {
+    let mut media = Vec::new();
+    let mut index = HashMap::new();
+    let Some(value) = root.get("media") else {
+        return Ok((media, index));
+    };
+    let DeValue::Table(entries) = value.get_ref() else {
+        return Err(root.at("media").problem(format!(
+            "expected a table of named media ([media.NAME] sections), found {}",
+            describe(value.get_ref())
+        )));
+    };
+    let mut entries: Vec<_> = entries.iter().collect();
+    entries.sort_by_key(|(key, _)| key.span().start);
+    if let Some((key, _)) = entries.get(super::MAX_MATERIALS) {
+        return Err(Problem {
+            span: key.span(),
+            field: child("media", key.get_ref()),
+            message: format!(
+                "more than {} media, the most a scene may have (the limit of the format)",
+                super::grouped(super::MAX_MATERIALS)
+            ),
+        });
+    }
+    let kinds: Vec<(&str, &str)> = plugin::medium::types().map(|n| (n, n)).collect();
+    for (key, value) in entries {
+        let name: &'a str = key.get_ref();
+        let path = child("media", name);
+        let DeValue::Table(fields) = value.get_ref() else {
+            return Err(Problem {
+                span: value.span(),
+                field: path,
+                message: format!(
+                    "expected a table (a medium), found {}",
+                    describe(value.get_ref())
+                ),
+            });
+        };
+        let kind = match fields.get("type") {
+            Some(_) => tag(value, &path, "medium", &kinds)?,
+            None => "homogeneous",
+        };
+        let mut d = Properties::new(
+            Format::Toml,
+            Kind::Medium,
+            kind,
+            format!("a {kind} medium"),
+            site(&At {
+                field: path.clone(),
+                span: value.span(),
+            }),
+        );
+        let mut keys: Vec<_> = fields.iter().collect();
+        keys.sort_by_key(|(key, _)| key.span().start);
+        for (key, v) in keys {
+            let written: &str = key.get_ref();
+            if written == "type" {
+                continue;
+            }
+            let key_at = At {
+                field: child(&path, written),
+                span: key.span(),
+            };
+            let at = At {
+                field: key_at.field.clone(),
+                span: v.span(),
+            };
+            d.push(Property::new(
+                written,
+                property(v, &at)?,
+                describe(v.get_ref()),
+                [site(&key_at), site(&at), site(&at)],
+            ));
+        }
+        index.insert(name, media.len() as u32);
+        media.push(plugin::medium::medium(&d, None)?);
+    }
+    Ok((media, index))
+}
+
+/// The medium the field `name` of `t` names (`None` if left out).
+pub(super) fn named_medium(t: &Table, name: &str, media: &HashMap<&str, u32>) -> Read<Option<u32>> {
+    let Some(text) = t.text(name)? else {
+        return Ok(None);
+    };
+    media.get(text.value).copied().map(Some).ok_or_else(|| {
+        let message = if media.is_empty() {
+            format!("no medium named {:?}: the scene has no [media]", text.value)
+        } else {
+            let names = sorted(media.keys().copied());
+            format!(
+                "no medium named {:?}{}; [media] defines {}",
+                text.value,
+                did_you_mean(text.value, names.iter().copied(), "\""),
+                list(names.iter().copied(), "\"")
+            )
+        };
+        text.at.problem(message)
+    })
+}
