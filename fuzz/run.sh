@@ -12,7 +12,7 @@ SECONDS_LIMIT=${SECONDS:-0}
 PARALLEL=${PARALLEL:-0}
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(toml_scene mitsuba_xml obj ply exr pfm merge_part)
+  targets=(toml_scene mitsuba_xml obj ply exr pfm merge_part vol)
 fi
 export RUSTC_BOOTSTRAP=1 # cargo-fuzz passes -Z flags; the stable toolchain takes them so
 # A panic aborts at once: with RUST_BACKTRACE=1 its backtrace takes seconds to symbolise under

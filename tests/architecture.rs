@@ -675,6 +675,11 @@ const KNOWN_CIRCLES: &[(&str, &str, &str)] = &[
         "io/scene/toml.rs",
         "the materials table reads with the TOML reader's field helpers, and the reader calls it (to break: the helpers in a file of their own)",
     ),
+    (
+        "io/scene/toml/media.rs",
+        "io/scene/toml.rs",
+        "the media table reads with the TOML reader's field helpers, and the reader calls it (to break: the helpers in a file of their own, as for the materials)",
+    ),
 ];
 
 #[test]

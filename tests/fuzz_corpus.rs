@@ -1,6 +1,6 @@
 //! The fuzz corpus as a normal test: every file of `fuzz/corpus/*/` and `fuzz/regressions/*/`
-//! is fed to every reader (TOML scene, Mitsuba XML, OBJ, PLY, EXR, PFM, and `caustic merge`'s
-//! parts), whichever target found it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
+//! is fed to every reader (TOML scene, Mitsuba XML, OBJ, PLY, EXR, PFM, `caustic merge`'s
+//! parts, and Mitsuba's `.vol` grid volumes), whichever target found it, and none may panic or take long. A short, deterministic pass over what the coverage-guided
 //! runs found (docs/reliability.md), so that CI keeps it without a fuzzer or a nightly compiler.
 //!
 //! `cargo test --test integration fuzz_corpus::write_seeds -- --ignored` rewrites `fuzz/seeds/`, the inputs
@@ -60,6 +60,10 @@ fn merge_part(data: &[u8]) -> bool {
     ok
 }
 
+fn vol(data: &[u8]) -> bool {
+    caustic::medium::grid::read_vol(data).is_ok()
+}
+
 const READERS: &[(&str, Reader)] = &[
     ("toml_scene", toml_scene),
     ("mitsuba_xml", mitsuba_xml),
@@ -68,6 +72,7 @@ const READERS: &[(&str, Reader)] = &[
     ("exr", exr),
     ("pfm", pfm),
     ("merge_part", merge_part),
+    ("vol", vol),
 ];
 
 fn fuzz_dir() -> PathBuf {

@@ -20,6 +20,7 @@ mod furnace;
 mod fuzz_corpus;
 mod illumination_map;
 mod lights;
+mod media;
 mod merge_scaling;
 mod mesh_attributes;
 mod mitsuba_bsdf;

@@ -5,7 +5,7 @@
 //!
 #![doc = include_str!("henyey_greenstein.md")]
 
-use super::phase::PhaseSample;
+use super::sample::PhaseSample;
 use crate::geometry::{Frame, Vec3};
 
 /// The parameter table of `hg` ([`crate::plugin::medium`]).

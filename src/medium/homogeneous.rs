@@ -7,8 +7,8 @@
 //!
 #![doc = include_str!("homogeneous.md")]
 
-use super::FreeFlight;
 use super::phase::PhaseFunction;
+use super::sample::FreeFlight;
 use crate::color::Rgb;
 
 /// The parameter table of `homogeneous` ([`crate::plugin::medium`]).

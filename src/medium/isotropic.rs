@@ -1,7 +1,7 @@
 //! The isotropic phase function (Mitsuba's `isotropic`): every direction alike, `1/(4π)`. It
 //! takes no parameters.
 
-use super::phase::PhaseSample;
+use super::sample::PhaseSample;
 use crate::sampling::uniform_sphere;
 
 /// Its value, per steradian.

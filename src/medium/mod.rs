@@ -11,52 +11,64 @@
 //! surface), both per channel, so that RGB coefficients are read as Mitsuba's RGB variants read
 //! them.
 
+pub mod grid;
 pub mod henyey_greenstein;
+pub mod heterogeneous;
 pub mod homogeneous;
 pub mod isotropic;
 pub mod phase;
+pub mod sample;
+pub mod volume;
 
 pub use henyey_greenstein::HenyeyGreenstein;
+pub use heterogeneous::Heterogeneous;
 pub use homogeneous::Homogeneous;
-pub use phase::{PhaseFunction, PhaseSample};
+pub use phase::PhaseFunction;
+pub use sample::{FreeFlight, PhaseSample};
+pub use volume::Volume;
 
 use crate::color::Rgb;
+use crate::geometry::Ray;
+use crate::sampling::Rng;
 
 /// A participating medium (the closed set of kinds).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Medium {
     /// Constant coefficients everywhere (Mitsuba's `homogeneous`).
     Homogeneous(Homogeneous),
-}
-
-/// The outcome of free-flight sampling along a ray ([`Medium::sample_distance`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FreeFlight {
-    /// The distance to the scattering, or the segment's length when the ray passed through.
-    pub distance: f32,
-    /// Whether the ray scatters in the medium at `distance` (else it reaches the segment's end).
-    pub scattered: bool,
-    /// The path weight of the outcome: transmittance (times σs at a scattering) over the
-    /// density of having sampled it.
-    pub weight: Rgb,
+    /// Coefficients that vary in space (Mitsuba's `heterogeneous`).
+    Heterogeneous(Box<Heterogeneous>),
 }
 
 impl Medium {
-    /// The fraction of light that crosses `distance` of the medium, per channel (1 in a
-    /// channel that does not attenuate, even over an infinite distance).
+    /// The fraction of light that crosses the first `distance` of `ray` in the medium, per
+    /// channel (1 in a channel that does not attenuate, even over an infinite distance): exact
+    /// for a homogeneous medium, an unbiased estimate (ratio tracking, from `rng`) for a
+    /// heterogeneous one.
     #[inline]
-    pub fn transmittance(&self, distance: f32) -> Rgb {
+    pub fn transmittance(&self, ray: &Ray, distance: f32, rng: &mut Rng) -> Rgb {
         match self {
             Medium::Homogeneous(m) => m.transmittance(distance),
+            Medium::Heterogeneous(m) => m.transmittance(ray, distance, rng),
         }
     }
 
-    /// Free-flight sampling along a segment of length `t_max` (infinite where the ray leaves
-    /// the scene), from a uniform number for the channel and one for the distance.
+    /// Free-flight sampling along the first `t_max` of `ray` (infinite where the ray leaves
+    /// the scene), from `rng`.
     #[inline]
-    pub fn sample_distance(&self, t_max: f32, u_channel: f32, u: f32) -> FreeFlight {
+    pub fn sample_distance(&self, ray: &Ray, t_max: f32, rng: &mut Rng) -> FreeFlight {
         match self {
-            Medium::Homogeneous(m) => m.sample_distance(t_max, u_channel, u),
+            Medium::Homogeneous(m) => m.sample_distance(t_max, rng.next_f32(), rng.next_f32()),
+            Medium::Heterogeneous(m) => m.sample_distance(ray, t_max, rng),
+        }
+    }
+
+    /// Whether scatterings in the medium sample the lights (Mitsuba's `sample_emitters`).
+    #[inline]
+    pub fn samples_emitters(&self) -> bool {
+        match self {
+            Medium::Homogeneous(m) => m.sample_emitters,
+            Medium::Heterogeneous(m) => m.sample_emitters,
         }
     }
 
@@ -65,6 +77,7 @@ impl Medium {
     pub fn phase(&self) -> &PhaseFunction {
         match self {
             Medium::Homogeneous(m) => &m.phase,
+            Medium::Heterogeneous(m) => &m.phase,
         }
     }
 
@@ -73,6 +86,7 @@ impl Medium {
     pub fn is_void(&self) -> bool {
         match self {
             Medium::Homogeneous(m) => m.sigma_t.max_element() <= 0.0,
+            Medium::Heterogeneous(m) => m.majorant() <= 0.0,
         }
     }
 }

@@ -6,6 +6,7 @@
 
 use super::henyey_greenstein::HenyeyGreenstein;
 use super::isotropic;
+use super::sample::PhaseSample;
 use crate::geometry::Vec3;
 
 /// A phase function (the closed set of kinds).
@@ -15,16 +16,6 @@ pub enum PhaseFunction {
     Isotropic,
     /// Henyey–Greenstein with asymmetry `g` (Mitsuba's `hg`).
     HenyeyGreenstein(HenyeyGreenstein),
-}
-
-/// A sampled direction of a phase function.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PhaseSample {
-    /// The new direction of travel (unit).
-    pub d_out: Vec3,
-    /// Its solid-angle density, which is also the phase function's value (both are sampled
-    /// exactly), so the sample's weight is 1.
-    pub pdf: f32,
 }
 
 impl PhaseFunction {

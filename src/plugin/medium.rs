@@ -1,13 +1,18 @@
 //! The medium and phase-function plugins by name: each type's parameter table (in its file of
 //! `src/medium/`) and the constructors both scene formats call.
 
-use super::{Format, Nested, Properties, Read};
+use super::{Format, Nested, Properties, Read, Value};
 use crate::color::Rgb;
-use crate::medium::{HenyeyGreenstein, Homogeneous, Medium, PhaseFunction, henyey_greenstein};
+use crate::medium::{
+    HenyeyGreenstein, Heterogeneous, Homogeneous, Medium, PhaseFunction, Volume, henyey_greenstein,
+};
 use crate::spectrum::SpectrumUse;
 
 /// The medium types, each with its parameter table ([`super::parameters`]).
-pub const TYPES: &[(&str, &str)] = &[("homogeneous", crate::medium::homogeneous::PARAMETERS)];
+pub const TYPES: &[(&str, &str)] = &[
+    ("homogeneous", crate::medium::homogeneous::PARAMETERS),
+    ("heterogeneous", crate::medium::heterogeneous::PARAMETERS),
+];
 
 /// The phase-function types, each with its parameter table.
 pub const PHASE_TYPES: &[(&str, &str)] = &[
@@ -91,7 +96,10 @@ pub fn medium(p: &Properties, nested: Option<Nested<PhaseFunction>>) -> Read<Med
         }
         (Format::Mitsuba, None) => PhaseFunction::Isotropic,
     };
-    let medium = Medium::Homogeneous(homogeneous(p, phase)?);
+    let medium = match p.type_name.as_str() {
+        "heterogeneous" => Medium::Heterogeneous(Box::new(heterogeneous(p, phase)?)),
+        _ => Medium::Homogeneous(homogeneous(p, phase)?),
+    };
     p.finish()?;
     Ok(medium)
 }
@@ -141,6 +149,42 @@ fn homogeneous(p: &Properties, phase: PhaseFunction) -> Read<Homogeneous> {
     let mut m = Homogeneous::new(sigma_t, albedo, phase);
     m.sample_emitters = p.boolean("sample_emitters", true)?;
     Ok(m)
+}
+
+/// `heterogeneous`: `sigma_t` and `albedo`, each a volume or a constant, and `scale`.
+fn heterogeneous(p: &Properties, phase: PhaseFunction) -> Read<Heterogeneous> {
+    let sigma_t = volume_or_colour(p, "sigma_t", 1.0, SpectrumUse::Unbounded)?;
+    let albedo = volume_or_colour(p, "albedo", 0.75, SpectrumUse::Reflectance)?;
+    if let (Volume::Grid(g), Some(at)) = (&albedo, p.get("albedo").map(|q| q.at.clone()))
+        && g.max().max_element() > 1.0
+    {
+        return Err(at.problem(format!(
+            "the albedo grid of {} reaches {}: an albedo lies in [0, 1]",
+            p.owner,
+            g.max().max_element()
+        )));
+    }
+    let (scale, _) = p.number_in("scale", 1.0, |s| s.is_finite() && s >= 0.0, "at least 0")?;
+    let mut m = Heterogeneous::new(sigma_t, albedo, scale, phase);
+    if !m.majorant().is_finite() {
+        return Err(p.site.problem(format!(
+            "the extinction of {} (times `scale`) is not finite",
+            p.owner
+        )));
+    }
+    m.sample_emitters = p.boolean("sample_emitters", true)?;
+    Ok(m)
+}
+
+/// A coefficient given as a volume (a grid or a `constvolume`, read by the front-end) or as a
+/// constant colour read as `usage`, `default` (grey) if left out.
+fn volume_or_colour(p: &Properties, name: &str, default: f32, usage: SpectrumUse) -> Read<Volume> {
+    if let Some(q) = p.get(name)
+        && let Value::Volume(v) = &q.value
+    {
+        return Ok((**v).clone());
+    }
+    Ok(Volume::Constant(p.rgb(name, default, usage)?))
 }
 
 /// The parameter table of type `name` in `types`.

@@ -96,6 +96,9 @@ pub enum Value {
     Str(String),
     /// A texture, read by the front-end.
     Texture(Arc<Texture>),
+    /// A volume (a grid or a constant in space), read by the front-end: a medium's
+    /// coefficient.
+    Volume(Arc<crate::medium::Volume>),
     /// Anything no plugin parameter takes (a point, a transform, a table...).
     Other,
 }

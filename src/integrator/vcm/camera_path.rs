@@ -65,6 +65,9 @@ impl Vcm<'_> {
         grid: &VertexGrid,
         rng: &mut Rng,
     ) -> PathSample {
+        if self.volumetric {
+            return self.trace_camera_in_media(ray, rng);
+        }
         let scene = self.scene;
         let mut out = PathSample::default();
         let mut chain = Chain {

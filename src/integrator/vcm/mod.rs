@@ -44,6 +44,7 @@ mod camera_path;
 mod grid;
 mod light_path;
 mod lights;
+mod medium_walk;
 pub mod mis;
 mod passes;
 
@@ -83,6 +84,9 @@ pub struct Vcm<'a> {
     hide_emitters: bool,
     /// The lights a ray that leaves the scene sees (environment, constant).
     seen_at_infinity: Vec<usize>,
+    /// Whether camera paths follow media (`vcm/medium_walk.rs`): the scene has media or null
+    /// surfaces.
+    volumetric: bool,
 }
 
 impl<'a> Vcm<'a> {
@@ -117,6 +121,7 @@ impl<'a> Vcm<'a> {
                 .filter(|(_, l)| l.is_seen_at_infinity())
                 .map(|(k, _)| k)
                 .collect(),
+            volumetric: scene.has_media(),
         }
     }
 
@@ -125,6 +130,12 @@ impl<'a> Vcm<'a> {
     fn techniques_of(scene: &Scene) -> Techniques {
         let mut techniques = scene.settings.techniques;
         techniques.light &= scene.camera.rays().is_pinhole();
+        if scene.has_media() {
+            // Media are followed by camera paths only (`vcm/medium_walk.rs`): no light paths.
+            techniques.light = false;
+            techniques.connect = false;
+            techniques.merge = false;
+        }
         techniques
     }
 

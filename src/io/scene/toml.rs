@@ -873,7 +873,7 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let (camera, background, samples_per_pixel) = read_camera(&camera_table)?;
 
     let (materials, material_index) = read_materials(&root)?;
-    let (media, media_index) = read_media(&root)?;
+    let (media, media_index) = read_media(&root, base)?;
     let camera_medium = named_medium(&camera_table, "medium", &media_index)?;
 
     let lights = root

@@ -4,14 +4,18 @@
 //! a `<ref name="interior" id="..."/>`), the sensor's `exterior`.
 
 use super::xml::{El, Props, Read};
-use super::{Reader, plugin_type};
+use super::{Reader, plugin_type, resolve_file};
+use crate::color::Rgb;
+use crate::medium::Volume;
+use crate::medium::grid::{GridVolume, read_vol};
 use crate::plugin::{self, Kind};
+use crate::spectrum::SpectrumUse;
 
 /// Mitsuba's other medium types, and why they are refused.
-const UNSUPPORTED_MEDIA: &[(&str, &str)] = &[(
-    "heterogeneous",
-    "caustic has no grid volumes yet (give a homogeneous medium)",
-)];
+const UNSUPPORTED_MEDIA: &[(&str, &str)] = &[];
+
+/// Mitsuba's volume types that caustic reads.
+const VOLUMES: &[&str] = &["gridvolume", "constvolume"];
 
 /// Mitsuba's other phase functions, and why they are refused.
 const UNSUPPORTED_PHASES: &[(&str, &str)] = &[
@@ -31,10 +35,27 @@ impl Reader {
         let types: Vec<&str> = plugin::medium::types().collect();
         let kind = plugin_type(&el, "medium", &types, UNSUPPORTED_MEDIA)?;
         let props = Props::read(el, &["phase", "volume"])?;
-        if let Some(volume) = props.nested.iter().find(|n| n.obj.tag() == "volume") {
-            return Err(volume.site.problem(
-                "a <volume> is not supported: caustic's homogeneous media take constant \
-                 coefficients (no grid or textured volumes yet)",
+        let mut volumes = Vec::new();
+        for n in props.nested.iter().filter(|n| n.obj.tag() == "volume") {
+            let Some(name) = n.site.attr("name") else {
+                return Err(n.site.problem(
+                    "a <volume> in a medium needs a `name`: the parameter it gives (`sigma_t`, \
+                     `albedo`)",
+                ));
+            };
+            if kind == "homogeneous" {
+                return Err(n.site.problem(
+                    "a homogeneous medium takes constant coefficients in caustic (no textured \
+                     albedo yet): use a \"heterogeneous\" medium for a <volume>",
+                ));
+            }
+            let volume = self.volume(n.obj)?;
+            let at: crate::plugin::Site = n.site.loc().into();
+            volumes.push(crate::plugin::Property::new(
+                name.value.clone(),
+                crate::plugin::Value::Volume(std::sync::Arc::new(volume)),
+                "a <volume>".to_string(),
+                [at.clone(), at.clone(), at],
             ));
         }
         let mut phases = props.nested.iter().filter(|n| n.obj.tag() == "phase");
@@ -52,13 +73,80 @@ impl Reader {
             }),
             None => None,
         };
-        let description = self.description_as(Kind::Medium, kind, &props)?;
+        let mut description = self.description_as(Kind::Medium, kind, &props)?;
+        for v in volumes {
+            if let Some(first) = description.get(&v.name) {
+                let message = format!(
+                    "`{}` is given twice in the medium (first as {})",
+                    v.name, first.at.field
+                );
+                return Err(
+                    crate::io::scene::mitsuba::xml::Loc::from(v.at.clone()).problem(message)
+                );
+            }
+            description.push(v);
+        }
         let medium = plugin::medium::medium(&description, phase)?;
         props.finish()?;
         let index = self.media.len() as u32;
         self.media.push(medium);
         self.medium_of.insert(el.id(), index);
         Ok(index)
+    }
+
+    /// The volume of a `<volume>` element: a `gridvolume` (its `.vol` file read and checked)
+    /// or a `constvolume`.
+    fn volume(&mut self, el: El) -> Read<Volume> {
+        let kind = plugin_type(&el, "volume", VOLUMES, &[])?;
+        let props = Props::read(el, &[])?;
+        let volume = if kind == "constvolume" {
+            let value = match props.color_as("value", SpectrumUse::Unbounded)? {
+                None => Rgb::ONE,
+                Some((c, loc)) => {
+                    if !(c.is_finite() && c.min_element() >= 0.0) {
+                        return Err(loc.problem(format!(
+                            "a volume's `value` must be finite and at least 0, found {c}"
+                        )));
+                    }
+                    c
+                }
+            };
+            Volume::Constant(value)
+        } else {
+            let (name, loc) = props.string("filename")?.ok_or_else(|| {
+                props
+                    .missing("string", "filename")
+                    .problem("a \"gridvolume\" needs a `filename` (a Mitsuba .vol file)")
+            })?;
+            let path = resolve_file(&el, name, &loc)?;
+            let bytes = std::fs::read(&path)
+                .map_err(|e| loc.problem(format!("cannot read {}: {e}", path.display())))?;
+            let file =
+                read_vol(&bytes).map_err(|e| loc.problem(format!("{}: {e}", path.display())))?;
+            for (param, allowed) in [("filter_type", "trilinear"), ("wrap_mode", "clamp")] {
+                if let Some((value, at)) = props.string(param)?
+                    && value != allowed
+                {
+                    return Err(at.problem(format!(
+                        "`{param}` \"{value}\" is not supported: caustic's grids are read with \
+                         Mitsuba's default, \"{allowed}\""
+                    )));
+                }
+            }
+            let use_grid_bbox = props.boolean("use_grid_bbox")?.is_some_and(|(b, _)| b);
+            let (to_world, t_loc) = match props.transform("to_world")? {
+                Some((m, l)) => (m, l),
+                None => (
+                    glam::Affine3A::IDENTITY,
+                    props.missing("transform", "to_world"),
+                ),
+            };
+            let grid = GridVolume::new(file, to_world, use_grid_bbox)
+                .ok_or_else(|| t_loc.problem("makes the grid degenerate: not invertible"))?;
+            Volume::Grid(std::sync::Arc::new(grid))
+        };
+        props.finish()?;
+        Ok(volume)
     }
 
     /// The phase function of a `<phase>` element.

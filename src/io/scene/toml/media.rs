@@ -8,12 +8,30 @@
 use super::materials::{property, site, sorted};
 use super::{At, DeValue, Problem, Read, Table, child, describe, list, tag};
 use crate::io::scene::suggest::did_you_mean;
-use crate::medium::Medium;
+use crate::medium::grid::{GridVolume, read_vol};
+use crate::medium::{Medium, Volume};
 use crate::plugin::{self, Format, Kind, Properties, Property};
 use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// The grid volume of the `.vol` file `name` (relative to the scene's folder `base`), given
+/// at `at`, placed on the bounding box the file gives.
+fn grid_volume(base: &Path, name: &str, at: &At) -> Read<Volume> {
+    let path = base.join(name);
+    let bytes = std::fs::read(&path)
+        .map_err(|e| at.problem(format!("cannot read the volume {}: {e}", path.display())))?;
+    let file = read_vol(&bytes).map_err(|e| at.problem(format!("{}: {e}", path.display())))?;
+    let grid = GridVolume::new(file, glam::Affine3A::IDENTITY, true)
+        .ok_or_else(|| at.problem(format!("{}: the grid's box is flat", path.display())))?;
+    Ok(Volume::Grid(Arc::new(grid)))
+}
 
 /// The media, and the index of each by name.
-pub(super) fn read_media<'a>(root: &Table<'a, '_>) -> Read<(Vec<Medium>, HashMap<&'a str, u32>)> {
+pub(super) fn read_media<'a>(
+    root: &Table<'a, '_>,
+    base: &Path,
+) -> Read<(Vec<Medium>, HashMap<&'a str, u32>)> {
     let mut media = Vec::new();
     let mut index = HashMap::new();
     let Some(value) = root.get("media") else {
@@ -80,9 +98,16 @@ pub(super) fn read_media<'a>(root: &Table<'a, '_>) -> Read<(Vec<Medium>, HashMap
                 field: key_at.field.clone(),
                 span: v.span(),
             };
+            let value = match (kind, written, v.get_ref()) {
+                // A grid volume: a Mitsuba .vol file, on the box the file gives.
+                ("heterogeneous", "sigma_t" | "albedo", DeValue::String(file)) => {
+                    plugin::Value::Volume(Arc::new(grid_volume(base, file, &at)?))
+                }
+                _ => property(v, &at)?,
+            };
             d.push(Property::new(
                 written,
-                property(v, &at)?,
+                value,
                 describe(v.get_ref()),
                 [site(&key_at), site(&at), site(&at)],
             ));
