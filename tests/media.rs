@@ -299,17 +299,18 @@ fn block_relative_rmse(a: &Image, b: &Image) -> f64 {
     (num / count as f64).sqrt()
 }
 
-#[test]
-fn fog_and_murky_water_agree_with_mitsuba_volpath() {
+/// Renders `tests/reference/media/NAME.xml` in two independent halves of `passes` passes
+/// and compares it with Mitsuba's image: each channel's mean within 1 %, and the relative RMSE
+/// of 4×4 block means within the two renders' noise + 3 %.
+fn agrees_with_mitsuba(name: &str, passes: u32) {
     let dir = Path::new("tests/reference/media");
-    let scene = load_scene(&dir.join("fog_spheres.xml")).unwrap();
+    let scene = load_scene(&dir.join(format!("{name}.xml"))).unwrap();
     assert_eq!(scene.settings.integrator, caustic::scene::Integrator::Vcm);
-    let reference = read_exr(&dir.join("fog_spheres.exr")).unwrap();
-    let text = std::fs::read_to_string(dir.join("fog_spheres.json")).unwrap();
+    let reference = read_exr(&dir.join(format!("{name}.exr"))).unwrap();
+    let text = std::fs::read_to_string(dir.join(format!("{name}.json"))).unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     let reference_block_noise = json["relative_rmse_noise_4x4_blocks"].as_f64().unwrap();
     // Two independent halves of caustic's render measure its own noise.
-    let passes = 64;
     let mut a_scene = scene.clone();
     a_scene.settings.seed = 1;
     let mut b_scene = scene.clone();
@@ -326,18 +327,36 @@ fn fog_and_murky_water_agree_with_mitsuba_volpath() {
     for c in 0..3 {
         let ratio = mean[c] / ref_mean[c];
         eprintln!(
-            "channel {c}: mean {} against Mitsuba's {}, ratio {ratio:.4}",
+            "{name} channel {c}: mean {} against Mitsuba's {}, ratio {ratio:.4}",
             mean[c], ref_mean[c]
         );
-        assert!((ratio - 1.0).abs() < 0.01, "channel {c}: ratio {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < 0.01,
+            "{name} channel {c}: ratio {ratio}"
+        );
     }
     let error = block_relative_rmse(&image, &reference);
     let allowed = (reference_block_noise.powi(2) + own_noise.powi(2)).sqrt() + 0.03;
     eprintln!(
-        "4x4 blocks: relative RMSE {error:.4} (Mitsuba's noise {reference_block_noise:.4}, \
+        "{name} 4x4 blocks: relative RMSE {error:.4} (Mitsuba's noise {reference_block_noise:.4}, \
          caustic's {own_noise:.4}; allowed {allowed:.4})"
     );
-    assert!(error < allowed, "{error} > {allowed}");
+    assert!(error < allowed, "{name}: {error} > {allowed}");
+}
+
+#[test]
+fn fog_and_murky_water_agree_with_mitsuba_volpath() {
+    agrees_with_mitsuba("fog_spheres", 64);
+}
+
+/// Open: caustic renders this smoke grid 7 % darker than Mitsuba inside the cube (2 % over
+/// the image), though its constant grids render as its homogeneous media and as Mitsuba's
+/// constant grids (within 0.6 %), its grid lookup equals Mitsuba's `eval` at random points,
+/// and no permutation of the grid's axes matches; see docs/media.md.
+#[test]
+#[ignore = "open: a spatially varying grid renders 7 % darker than Mitsuba's (docs/media.md)"]
+fn a_smoke_grid_agrees_with_mitsuba_volpath() {
+    agrees_with_mitsuba("smoke_cube", 64);
 }
 
 #[test]

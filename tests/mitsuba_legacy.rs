@@ -43,6 +43,7 @@ const EXACT: &[&str] = &[
     "instances.xml",
     "ldr_blackbody.xml",
     "media.xml",
+    "murky.xml",
     "phong.xml",
     "pointcloud.xml",
     "rough_conductor.xml",

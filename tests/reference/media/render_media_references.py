@@ -3,7 +3,10 @@
 <name>.xml -> <name>.exr (the mean of all passes) + <name>.json (what was rendered, and the
 reference's own noise from its two halves: even and odd seeds).
 
-    python3 tests/reference/media/render_media_references.py fog_spheres --spp 4096
+    python3 tests/reference/media/render_media_references.py fog_spheres --spp 32768
+    python3 tests/reference/media/render_media_references.py smoke_cube --spp 16384
+
+`--write-smoke` first writes smoke.vol, the 16³ grid smoke_cube.xml reads.
 """
 import argparse
 import json
@@ -32,13 +35,29 @@ def rel_rmse(a, b):
     return float(np.sqrt(np.mean(d * d)))
 
 
+def write_smoke(path):
+    """A soft blob of smoke, denser near its centre and banded along x (16³ voxels, one
+    channel, on the unit cube), as a Mitsuba .vol file."""
+    import struct
+    n = 16
+    x = (np.arange(n) + 0.5) / n
+    X, Y, Z = np.meshgrid(x, x, x, indexing="ij")
+    d = 6.0 * np.exp(-((X - 0.5) ** 2 + (Y - 0.4) ** 2 + (Z - 0.5) ** 2) / 0.08) * (0.6 + 0.4 * np.cos(6 * X))
+    data = np.transpose(np.clip(d, 0, None).astype(np.float32), (2, 1, 0)).ravel()  # x fastest
+    header = b"VOL" + bytes([3]) + struct.pack("<iiiii", 1, n, n, n, 1) + struct.pack("<6f", 0, 0, 0, 1, 1, 1)
+    path.write_bytes(header + data.tobytes())
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("name")
+    parser.add_argument("--write-smoke", action="store_true")
     parser.add_argument("--spp", type=int, default=4096, help="samples per pixel in all")
     parser.add_argument("--pass-spp", type=int, default=256)
     args = parser.parse_args()
     here = pathlib.Path(__file__).parent
+    if args.write_smoke:
+        write_smoke(here / "smoke.vol")
     scene = mi.load_file(str(here / f"{args.name}.xml"))
     passes = max(2, args.spp // args.pass_spp)
     passes += passes % 2

@@ -1,0 +1,66 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- Participating media in Mitsuba 0.6 syntax: a glass ball of murky water (sigmaT, albedo,
+     density, a Henyey-Greenstein phase function) in a thin haze that also surrounds the
+     camera, on a floor under an area light. -->
+<scene version="0.6.0">
+	<integrator type="volpath">
+		<integer name="maxDepth" value="8"/>
+	</integrator>
+
+	<medium type="homogeneous" id="haze">
+		<rgb name="sigmaT" value="0.05"/>
+		<rgb name="albedo" value="0.9"/>
+	</medium>
+
+	<sensor type="perspective">
+		<float name="fov" value="40"/>
+		<transform name="toWorld">
+			<lookat origin="0, 1, 4" target="0, 0.5, 0" up="0, 1, 0"/>
+		</transform>
+		<ref name="exterior" id="haze"/>
+		<sampler type="independent">
+			<integer name="sampleCount" value="4"/>
+		</sampler>
+		<film type="hdrfilm">
+			<integer name="width" value="32"/>
+			<integer name="height" value="24"/>
+			<rfilter type="box"/>
+		</film>
+	</sensor>
+
+	<shape type="sphere">
+		<point name="center" x="0" y="0.5" z="0"/>
+		<float name="radius" value="0.5"/>
+		<bsdf type="dielectric">
+			<string name="intIOR" value="water"/>
+		</bsdf>
+		<medium type="homogeneous" name="interior">
+			<rgb name="sigmaT" value="0.5, 0.75, 1"/>
+			<rgb name="albedo" value="0.8, 0.7, 0.6"/>
+			<float name="density" value="2"/>
+			<phase type="hg">
+				<float name="g" value="0.6"/>
+			</phase>
+		</medium>
+		<ref name="exterior" id="haze"/>
+	</shape>
+
+	<shape type="rectangle">
+		<transform name="toWorld">
+			<rotate x="1" angle="-90"/>
+			<scale value="3"/>
+		</transform>
+		<bsdf type="diffuse"/>
+	</shape>
+
+	<shape type="rectangle">
+		<transform name="toWorld">
+			<scale value="0.5"/>
+			<rotate x="1" angle="90"/>
+			<translate x="0" y="2.5" z="0.5"/>
+		</transform>
+		<emitter type="area">
+			<rgb name="radiance" value="10"/>
+		</emitter>
+	</shape>
+</scene>
