@@ -383,7 +383,8 @@ impl Material {
             | Material::Plastic(_)
             | Material::RoughPlastic(_)
             | Material::Principled(_)
-            | Material::PrincipledThin(_) => None,
+            | Material::PrincipledThin(_)
+            | Material::Null(_) => None,
         }
     }
 

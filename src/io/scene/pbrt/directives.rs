@@ -524,6 +524,8 @@ impl Reader {
             materials: self.materials.take(),
             objects: std::mem::take(&mut self.objects),
             settings,
+            media: Vec::new(),
+            camera_medium: None,
             accel: Default::default(),
         })
     }

@@ -79,7 +79,9 @@ mod tests {
         // depends on the signs of its zero x and y.
         let (s, t) = sphere_to_square(-Vec3::Z);
         assert!(
-            [s, t].iter().all(|v| v.abs() < 1e-6 || (v - 1.0).abs() < 1e-6),
+            [s, t]
+                .iter()
+                .all(|v| v.abs() < 1e-6 || (v - 1.0).abs() < 1e-6),
             "({s}, {t}) is not a corner"
         );
     }
