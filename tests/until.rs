@@ -25,29 +25,47 @@ use support::{Reference, luminance_relative_rmse};
 /// Renders `name` until `target`, and returns the true error over the estimate.
 fn true_over_estimate(name: &str, target: f64) -> f64 {
     let reference = Reference::load(name);
+    stop_against(
+        name,
+        &reference.scene,
+        (&reference.image, &reference.mask, reference.noise),
+        target,
+        1024,
+    )
+}
+
+/// Renders `scene` until `target` (at most `passes` passes) and returns the true error — against
+/// `image` over the pixels `mask` leaves in, its own `noise` taken out — over the estimate the
+/// render stopped on.
+fn stop_against(
+    label: &str,
+    scene: &caustic::scene::Scene,
+    (image, mask, noise): (&caustic::film::Image, &[bool], f64),
+    target: f64,
+    passes: u32,
+) -> f64 {
     assert!(
-        target > 3.0 * reference.noise,
-        "{name}: target too close to the noise"
+        target > 3.0 * noise,
+        "{label}: target too close to the noise"
     );
     let rendered = RenderOptions::new()
         .until(target)
-        .passes(1024)
-        .render(&reference.scene)
+        .passes(passes)
+        .render(scene)
         .unwrap();
-    assert_eq!(rendered.stop(), StopReason::ErrorTarget, "{name}");
+    assert_eq!(rendered.stop(), StopReason::ErrorTarget, "{label}");
     let estimate = rendered.error_estimate().unwrap();
-    assert!(estimate <= target, "{name}: {estimate}");
-    let measured = luminance_relative_rmse(&rendered.image(), &reference.image, &reference.mask);
-    let truth = (measured * measured - reference.noise * reference.noise)
-        .max(0.0)
-        .sqrt();
+    assert!(estimate <= target, "{label}: {estimate}");
+    let measured = luminance_relative_rmse(&rendered.image(), image, mask);
+    let truth = (measured * measured - noise * noise).max(0.0).sqrt();
     let ratio = truth / estimate;
     eprintln!(
-        "{name}: --until {target} stopped after {} passes ({:.1} s) at an estimate of \
-         {estimate:.4}; against the reference {measured:.4}, without its noise {truth:.4}: \
-         {ratio:.2}× the estimate",
+        "{label}: --until {target} stopped after {} passes ({:.1} s) at an estimate of \
+         {estimate:.4} (bias part {:?}); against the reference {measured:.4}, without its noise \
+         {truth:.4}: {ratio:.2}× the estimate",
         rendered.passes(),
-        rendered.outcome.total_ms / 1000.0
+        rendered.outcome.total_ms / 1000.0,
+        rendered.bias_estimate(),
     );
     ratio
 }
@@ -82,7 +100,7 @@ fn until_stops_at_the_true_error_on_the_glass_ball() {
 
 /// The physically based cylinder scene (`scenes/seed-cylinder-pbr.toml`) rendered by
 /// `integrator` until `target`, against its unbiased reference: the true error over the
-/// estimate, and the estimate's bias part.
+/// estimate (the run prints the estimate's bias part).
 ///
 /// The reference (`tests/reference/seed_cylinder_pbr.exr`, its `.json` says how it was made)
 /// is caustic's own `vcm` with merging off (`--techniques pt,nee,lt`): path tracing, next-event
@@ -101,27 +119,9 @@ fn cylinder_true_over_estimate(integrator: caustic::scene::Integrator, target: f
     let text = std::fs::read_to_string("tests/reference/seed_cylinder_pbr.json").unwrap();
     let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     let noise = json["relative_rmse_noise"].as_f64().unwrap();
-    assert!(target > 3.0 * noise, "target too close to the noise");
     let mask = caustic::compare::specular_mask(&scene, 4);
-    let rendered = RenderOptions::new()
-        .until(target)
-        .passes(4096)
-        .render(&scene)
-        .unwrap();
-    assert_eq!(rendered.stop(), StopReason::ErrorTarget);
-    let estimate = rendered.error_estimate().unwrap();
-    let measured = luminance_relative_rmse(&rendered.image(), &reference, &mask);
-    let truth = (measured * measured - noise * noise).max(0.0).sqrt();
-    let ratio = truth / estimate;
-    eprintln!(
-        "seed-cylinder-pbr, {integrator:?}: --until {target} stopped after {} passes ({:.1} s) at \
-         an estimate of {estimate:.4} (bias part {:?}); against the reference {measured:.4}, \
-         without its noise {truth:.4}: {ratio:.2}× the estimate",
-        rendered.passes(),
-        rendered.outcome.total_ms / 1000.0,
-        rendered.bias_estimate(),
-    );
-    ratio
+    let label = format!("seed-cylinder-pbr, {integrator:?}");
+    stop_against(&label, &scene, (&reference, &mask, noise), target, 4096)
 }
 
 #[test]

@@ -87,11 +87,7 @@ impl Accumulator {
             }
             var += if replicates >= 2 {
                 // Batch means over the replicates (module documentation).
-                let r = &self.replicate_mean[i];
-                let spread: f64 = (0..REPLICATES)
-                    .map(|k| self.replicate_passes[k] as f64 * (r[k] - m[3]).powi(2))
-                    .sum();
-                spread / ((replicates as f64 - 1.0) * n)
+                self.batch_variance(replicates, m[3], |k| self.replicate_mean[i][k])
             } else {
                 // Every pass in one replicate (a part of one pass in every other): the
                 // spread of the passes, as for independent passes.
@@ -102,10 +98,7 @@ impl Accumulator {
                 // The variance of the mean contrast, from the replicates as for the image
                 // (the spread of the passes would overstate it, and with it the correction).
                 let noise = if replicates >= 2 {
-                    (0..REPLICATES)
-                        .map(|k| self.replicate_passes[k] as f64 * (contrast[i][1 + k] - d).powi(2))
-                        .sum::<f64>()
-                        / ((replicates as f64 - 1.0) * n)
+                    self.batch_variance(replicates, d, |k| contrast[i][1 + k])
                 } else {
                     0.0
                 };
@@ -119,5 +112,20 @@ impl Accumulator {
         }
         let count = count as f64;
         Some((var / count, bias2.max(0.0) / count, mean / count))
+    }
+
+    /// The variance of a pixel's mean `mean` from its replicates' means (`replicate(k)` for
+    /// replicate `k`), as for batch means: `Σ_k n_k (R_k − m)² / ((K − 1) N)` over the `K ≥ 2`
+    /// `replicates` that have passes.
+    fn batch_variance(
+        &self,
+        replicates: usize,
+        mean: f64,
+        replicate: impl Fn(usize) -> f64,
+    ) -> f64 {
+        let spread: f64 = (0..REPLICATES)
+            .map(|k| self.replicate_passes[k] as f64 * (replicate(k) - mean).powi(2))
+            .sum();
+        spread / ((replicates as f64 - 1.0) * self.passes as f64)
     }
 }

@@ -56,6 +56,37 @@ pub struct RenderStats {
 }
 
 impl RenderStats {
+    /// The figures of one pass of one sample per pixel with a caustic radius (the progressive
+    /// and the combined integrators' passes): its image size, photons (or light paths and
+    /// their vertices) emitted and stored, the first and this pass's radius, the rays it
+    /// traced and its wall-clock time, all of it camera pass.
+    pub fn one_sample_pass(
+        (width, height): (u32, u32),
+        (photons_emitted, photons_stored): (u64, u64),
+        (initial_radius, radius): (f32, f32),
+        camera_rays: u64,
+        total_ms: f64,
+    ) -> Self {
+        RenderStats {
+            photons_emitted,
+            photons_stored,
+            width,
+            height,
+            samples_per_pixel: 1,
+            threads: rayon::current_num_threads(),
+            camera_rays,
+            passes: Some(1),
+            initial_radius: Some(initial_radius),
+            radius: Some(radius),
+            times: PhaseTimes {
+                camera_pass_ms: total_ms,
+                total_ms,
+                ..PhaseTimes::default()
+            },
+            ..RenderStats::default()
+        }
+    }
+
     /// Adds the counts and times of another pass (sizes and thread counts are kept).
     pub fn add(&mut self, pass: &RenderStats) {
         self.photons_emitted += pass.photons_emitted;

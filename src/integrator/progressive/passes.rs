@@ -294,24 +294,13 @@ impl PassRenderer for ProgressivePasses<'_> {
             layers: out.layers,
             radius: Some(out.radius),
             radius_contrast: out.radius_contrast,
-            stats: RenderStats {
-                photons_emitted: out.photons_emitted,
-                photons_stored: out.photons_stored,
-                width: self.scene.camera.width,
-                height: self.scene.camera.height,
-                samples_per_pixel: 1,
-                threads: rayon::current_num_threads(),
-                camera_rays: crate::counters::rays_traced() - rays_before,
-                passes: Some(1),
-                initial_radius: Some(self.progressive.initial_radius()),
-                radius: Some(out.radius),
-                times: PhaseTimes {
-                    camera_pass_ms: total_ms,
-                    total_ms,
-                    ..PhaseTimes::default()
-                },
-                ..RenderStats::default()
-            },
+            stats: RenderStats::one_sample_pass(
+                (self.scene.camera.width, self.scene.camera.height),
+                (out.photons_emitted, out.photons_stored),
+                (self.progressive.initial_radius(), out.radius),
+                crate::counters::rays_traced() - rays_before,
+                total_ms,
+            ),
         })
     }
 }

@@ -8,7 +8,7 @@ use super::{Component, DOMAIN_CAMERA, Vcm};
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
 use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
-use crate::integrator::passes::{PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats};
+use crate::integrator::passes::{PassContext, PassImage, PassRenderer, RenderStats};
 use crate::integrator::pixel_samples::PixelSamples;
 use crate::integrator::progressive::{PathSample, accumulate, assemble};
 use crate::progress::Progress;
@@ -198,24 +198,13 @@ impl PassRenderer for VcmPasses<'_> {
             layers: out.layers,
             radius: Some(out.radius),
             radius_contrast: out.radius_contrast,
-            stats: RenderStats {
-                photons_emitted: out.light_paths,
-                photons_stored: out.light_vertices,
-                width: self.scene.camera.width,
-                height: self.scene.camera.height,
-                samples_per_pixel: 1,
-                threads: rayon::current_num_threads(),
-                camera_rays: crate::counters::rays_traced() - rays_before,
-                passes: Some(1),
-                initial_radius: Some(self.vcm.initial_radius()),
-                radius: Some(out.radius),
-                times: PhaseTimes {
-                    camera_pass_ms: total_ms,
-                    total_ms,
-                    ..PhaseTimes::default()
-                },
-                ..RenderStats::default()
-            },
+            stats: RenderStats::one_sample_pass(
+                (self.scene.camera.width, self.scene.camera.height),
+                (out.light_paths, out.light_vertices),
+                (self.vcm.initial_radius(), out.radius),
+                crate::counters::rays_traced() - rays_before,
+                total_ms,
+            ),
         })
     }
 }

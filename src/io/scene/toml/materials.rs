@@ -43,27 +43,7 @@ pub(super) fn read_materials<'a>(
 ) -> Read<(Vec<Material>, HashMap<&'a str, usize>)> {
     let mut materials = Vec::new();
     let mut index = HashMap::new();
-    let Some(value) = root.get("materials") else {
-        return Ok((materials, index));
-    };
-    let DeValue::Table(entries) = value.get_ref() else {
-        return Err(root.at("materials").problem(format!(
-            "expected a table of named materials ([materials.NAME] sections), found {}",
-            describe(value.get_ref())
-        )));
-    };
-    let mut entries: Vec<_> = entries.iter().collect();
-    entries.sort_by_key(|(key, _)| key.span().start);
-    if let Some((key, _)) = entries.get(super::MAX_MATERIALS) {
-        return Err(Problem {
-            span: key.span(),
-            field: child("materials", key.get_ref()),
-            message: format!(
-                "more than {} materials, the most a scene may have (the limit of the format)",
-                super::grouped(super::MAX_MATERIALS)
-            ),
-        });
-    }
+    let entries = named_sections(root, "materials")?;
     let by_name: HashMap<&'a str, &'a Value<'_>> = entries
         .iter()
         .map(|(key, value)| {
@@ -83,6 +63,41 @@ pub(super) fn read_materials<'a>(
         materials.push(material);
     }
     Ok((materials, index))
+}
+
+/// A `[SECTION.NAME]` table: its name, with where it stands, and its value.
+pub(super) type NamedSection<'a, 'i> =
+    (&'a toml::Spanned<std::borrow::Cow<'i, str>>, &'a Value<'i>);
+
+/// The `[SECTION.NAME]` tables of `root`'s `section` (`materials`, `media`), in the file's
+/// order: none without the section, an error where it is not a table of tables or holds more
+/// than the format's limit of them.
+pub(super) fn named_sections<'a, 'i>(
+    root: &Table<'a, 'i>,
+    section: &str,
+) -> Read<Vec<NamedSection<'a, 'i>>> {
+    let Some(value) = root.get(section) else {
+        return Ok(Vec::new());
+    };
+    let DeValue::Table(entries) = value.get_ref() else {
+        return Err(root.at(section).problem(format!(
+            "expected a table of named {section} ([{section}.NAME] sections), found {}",
+            describe(value.get_ref())
+        )));
+    };
+    let mut entries: Vec<_> = entries.iter().collect();
+    entries.sort_by_key(|(key, _)| key.span().start);
+    if let Some((key, _)) = entries.get(super::MAX_MATERIALS) {
+        return Err(Problem {
+            span: key.span(),
+            field: child(section, key.get_ref()),
+            message: format!(
+                "more than {} {section}, the most a scene may have (the limit of the format)",
+                super::grouped(super::MAX_MATERIALS)
+            ),
+        });
+    }
+    Ok(entries)
 }
 
 /// Materials being read, each once, in whatever order they refer to each other.

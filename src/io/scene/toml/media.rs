@@ -5,7 +5,7 @@
 //! named in `phase` (and its `g`). Shapes name them in `interior` and `exterior`, the camera
 //! in `medium`.
 
-use super::materials::{property, site, sorted};
+use super::materials::{named_sections, property, site, sorted};
 use super::{At, DeValue, Problem, Read, Table, child, describe, list, tag};
 use crate::io::scene::suggest::did_you_mean;
 use crate::medium::grid::{GridVolume, read_vol};
@@ -34,27 +34,7 @@ pub(super) fn read_media<'a>(
 ) -> Read<(Vec<Medium>, HashMap<&'a str, u32>)> {
     let mut media = Vec::new();
     let mut index = HashMap::new();
-    let Some(value) = root.get("media") else {
-        return Ok((media, index));
-    };
-    let DeValue::Table(entries) = value.get_ref() else {
-        return Err(root.at("media").problem(format!(
-            "expected a table of named media ([media.NAME] sections), found {}",
-            describe(value.get_ref())
-        )));
-    };
-    let mut entries: Vec<_> = entries.iter().collect();
-    entries.sort_by_key(|(key, _)| key.span().start);
-    if let Some((key, _)) = entries.get(super::MAX_MATERIALS) {
-        return Err(Problem {
-            span: key.span(),
-            field: child("media", key.get_ref()),
-            message: format!(
-                "more than {} media, the most a scene may have (the limit of the format)",
-                super::grouped(super::MAX_MATERIALS)
-            ),
-        });
-    }
+    let entries = named_sections(root, "media")?;
     let kinds: Vec<(&str, &str)> = plugin::medium::types().map(|n| (n, n)).collect();
     for (key, value) in entries {
         let name: &'a str = key.get_ref();
