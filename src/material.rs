@@ -5,16 +5,19 @@
 //! with it; the seed's classic model is kept as it is for the Whitted pass and seen by the
 //! physically based passes as a diffuse + mirror + refraction mixture. Each kind lives in its own
 //! file under `src/bsdf/`.
+//!
+//! The composites — blend, mask, two-sided, normal and bump map — hold materials of this set
+//! and are in it: one recursive type. They are generic over the interface they ask of what
+//! they hold ([`Bsdf`], beside the BSDF vocabulary in `bsdf/mod.rs`), and this set names them
+//! at itself ([`Blend`] is `bsdf::blend::Blend<Material>`, and so on), so that the imports run
+//! one way: this file imports the composites, they import only the interface (see [`Bsdf`]
+//! for why not one file).
 
-pub use crate::bsdf::blend::Blend;
-pub use crate::bsdf::bump_map::BumpMap;
 pub use crate::bsdf::classic::ClassicMaterial;
 pub use crate::bsdf::conductor::Conductor;
 pub use crate::bsdf::dielectric::Dielectric;
 pub use crate::bsdf::diffuse::Diffuse;
-pub use crate::bsdf::mask::Mask;
 pub use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
-pub use crate::bsdf::normal_map::NormalMap;
 pub use crate::bsdf::null::Null;
 pub use crate::bsdf::perturbed::PerturbOptions;
 pub use crate::bsdf::plastic::Plastic;
@@ -24,12 +27,23 @@ pub use crate::bsdf::rough_conductor::RoughConductor;
 pub use crate::bsdf::rough_dielectric::RoughDielectric;
 pub use crate::bsdf::rough_plastic::RoughPlastic;
 pub use crate::bsdf::thin_dielectric::ThinDielectric;
-pub use crate::bsdf::two_sided::TwoSided;
 pub use crate::bsdf::{DeltaBranch, DeltaBranches};
 
-use crate::bsdf::{BsdfContext, BsdfSample, ClassicParts, Lobes, flip_side};
+use crate::bsdf::{Bsdf, BsdfContext, BsdfSample, ClassicParts, Lobes, flip_side};
 use crate::color::{Rgb, luminance};
 use crate::geometry::Vec3;
+use crate::plugin::{Format, Nested, Properties, Read};
+
+/// A weighted blend of two materials ([`crate::bsdf::blend`]).
+pub type Blend = crate::bsdf::blend::Blend<Material>;
+/// An opacity mask over a material ([`crate::bsdf::mask`]).
+pub type Mask = crate::bsdf::mask::Mask<Material>;
+/// Different materials on the front and the back ([`crate::bsdf::two_sided`]).
+pub type TwoSided = crate::bsdf::two_sided::TwoSided<Material>;
+/// A material under a normal map ([`crate::bsdf::normal_map`]).
+pub type NormalMap = crate::bsdf::normal_map::NormalMap<Material>;
+/// A material under a bump map ([`crate::bsdf::bump_map`]).
+pub type BumpMap = crate::bsdf::bump_map::BumpMap<Material>;
 
 /// How a surface responds to light.
 #[derive(Clone, Debug, PartialEq)]
@@ -518,6 +532,62 @@ impl Material {
             Material::BumpMap(m) => m.material.absorption(),
             _ => Rgb::ZERO,
         }
+    }
+}
+
+impl Bsdf for Material {
+    #[inline]
+    fn lobes(&self) -> Lobes {
+        Material::lobes(self)
+    }
+
+    #[inline]
+    fn two_sided(&self) -> bool {
+        Material::two_sided(self)
+    }
+
+    #[inline]
+    fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb {
+        Material::eval(self, wo, wi, ctx)
+    }
+
+    #[inline]
+    fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
+        Material::pdf(self, wo, wi, ctx)
+    }
+
+    #[inline]
+    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample> {
+        Material::sample(self, wo, u_lobe, u, ctx)
+    }
+
+    #[inline]
+    fn delta_branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches {
+        Material::delta_branches(self, wo, ctx)
+    }
+}
+
+impl TwoSided {
+    /// Mitsuba's `twosided` from its description and the one (both sides) or two (front,
+    /// back) materials nested in it ([`TwoSided::sides_from_properties`]). Read from Mitsuba,
+    /// one diffuse or conductor material on both sides is that material flagged two-sided, as
+    /// the Mitsuba reader has always made it.
+    pub fn material_from_properties(
+        p: &Properties,
+        nested: Vec<Nested<Material>>,
+    ) -> Read<Material> {
+        Ok(match (Self::sides_from_properties(p, nested)?, p.format) {
+            ((front, Some(back)), _) => Material::TwoSided(Box::new(TwoSided { front, back })),
+            ((Material::Diffuse(d), None), Format::Mitsuba) => Material::Diffuse(Diffuse {
+                two_sided: true,
+                ..d
+            }),
+            ((Material::Conductor(c), None), Format::Mitsuba) => Material::Conductor(Conductor {
+                two_sided: true,
+                ..c
+            }),
+            ((other, None), _) => Material::TwoSided(Box::new(TwoSided::both(other))),
+        })
     }
 }
 

@@ -601,41 +601,6 @@ fn circles(graph: &BTreeMap<Vec<String>, BTreeMap<Vec<String>, usize>>) -> Vec<V
 /// or no longer on a circle) so that the list only shrinks. Every one is work left (issue 16).
 const KNOWN_CIRCLES: &[(&str, &str, &str)] = &[
     (
-        "material.rs",
-        "bsdf/blend.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/bump_map.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/mask.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/normal_map.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/perturbed.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/two_sided.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "geometry/shape/instance.rs",
-        "geometry/shape/mod.rs",
-        "an instance holds shapes: `Shape` and `Instance` are one recursive type",
-    ),
-    (
         "scene.rs",
         "light/mod.rs",
         "the scene holds the lights and the lights sample themselves in the scene (to break: sampling takes the objects it reads, not the scene)",

@@ -8,10 +8,9 @@
 //! | `weight` | [`Blend::weight`] |
 //! | two nested `<bsdf>` | [`Blend::first`], [`Blend::second`] |
 
-use super::{BsdfContext, BsdfSample, DeltaBranches};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranches};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::material::Material;
 use crate::plugin::{ByFormat, Nested, Properties, Read};
 use crate::texture::{ScalarValue, Textured};
 
@@ -24,21 +23,22 @@ pub const PARAMETERS: &str = include_str!("blend.md");
 /// How each format names a nested material.
 pub(crate) const NESTED: ByFormat<&str> = ByFormat::new("<bsdf>", "material");
 
-/// A blend of two materials.
+/// A blend of two materials (of the closed set, [`crate::material::Blend`]; generic over the
+/// interface it asks of them, [`Bsdf`], to keep the set and the composites apart).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Blend {
+pub struct Blend<M> {
     /// The share of [`Self::second`], in [0, 1] (a texture in Mitsuba).
     pub weight: ScalarValue,
     /// The material at weight 0.
-    pub first: Material,
+    pub first: M,
     /// The material at weight 1.
-    pub second: Material,
+    pub second: M,
 }
 
-impl Blend {
+impl<M: Bsdf> Blend<M> {
     /// Mitsuba's `blendbsdf` from its description ([`PARAMETERS`]) and the two materials
     /// nested in it; `weight`, unlike Mitsuba's other parameters, has no default.
-    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<Self> {
         let weight = match p.scalar("weight", 0.5)? {
             (Textured::Constant(w), Some(at)) => {
                 crate::plugin::check(w, &at, |w| (0.0..=1.0).contains(&w), "in [0, 1]")?.into()
@@ -145,6 +145,7 @@ mod tests {
     use super::*;
     use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
     use crate::bsdf::testing::check_material;
+    use crate::material::Material;
     use crate::material::{Dielectric, Diffuse, RoughConductor};
 
     #[test]

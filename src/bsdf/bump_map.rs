@@ -14,10 +14,9 @@
 //! | `flip_invalid_normals` (true) | [`PerturbOptions::flip_invalid_normals`] |
 //! | `use_shadowing_function` (true) | [`PerturbOptions::shadowing`] |
 
-use super::BsdfContext;
 use super::perturbed::{PerturbOptions, Perturbed};
+use super::{Bsdf, BsdfContext};
 use crate::geometry::Vec3;
-use crate::material::Material;
 use crate::plugin::{Nested, Properties, Read};
 use crate::texture::Texture;
 use std::sync::Arc;
@@ -28,23 +27,24 @@ use std::sync::Arc;
 #[doc = include_str!("bump_map.md")]
 pub const PARAMETERS: &str = include_str!("bump_map.md");
 
-/// A material under a bump map.
+/// A material under a bump map (of the closed set, [`crate::material::BumpMap`]; generic over
+/// [`Bsdf`] as [`super::blend::Blend`] is).
 #[derive(Clone, Debug, PartialEq)]
-pub struct BumpMap {
+pub struct BumpMap<M> {
     /// The height field.
     pub heights: Arc<Texture>,
     /// What the slopes are multiplied by.
     pub scale: f32,
     /// The material whose frame the map bends.
-    pub material: Material,
+    pub material: M,
     /// Mitsuba's switches.
     pub options: PerturbOptions,
 }
 
-impl BumpMap {
+impl<M: Bsdf> BumpMap<M> {
     /// Mitsuba's `bumpmap` from its description ([`PARAMETERS`]) and the material nested in
     /// it.
-    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<Self> {
         let [material] = p.exactly(
             nested,
             "a \"bumpmap\" holds one <bsdf>; this is a second",
@@ -84,7 +84,7 @@ impl BumpMap {
 
     /// The nested material in the perturbed frame, for light leaving towards `wo`.
     #[inline]
-    pub fn perturbed(&self, wo: Vec3, ctx: BsdfContext) -> Perturbed<'_> {
+    pub fn perturbed(&self, wo: Vec3, ctx: BsdfContext) -> Perturbed<'_, M> {
         Perturbed::new(
             &self.material,
             self.perturbation(ctx),
@@ -102,6 +102,7 @@ mod tests {
     use crate::bsdf::testing::check_material_in;
     use crate::color::Rgb;
     use crate::geometry::Vec2;
+    use crate::material::Material;
     use crate::material::{Diffuse, Microfacet, MicrofacetKind, RoughPlastic};
     use crate::texture::{Bitmap, BitmapOptions, Channels};
 
@@ -118,7 +119,7 @@ mod tests {
         ))
     }
 
-    fn bumped(material: Material, scale: f32) -> BumpMap {
+    fn bumped(material: Material, scale: f32) -> BumpMap<Material> {
         BumpMap {
             heights: heights(),
             scale,

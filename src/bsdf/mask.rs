@@ -10,10 +10,9 @@
 //! | nested `<bsdf>` | [`Mask::material`] |
 
 use super::blend::NESTED;
-use super::{BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::material::Material;
 use crate::plugin::{Nested, Properties, Read};
 use crate::texture::ScalarValue;
 
@@ -23,22 +22,23 @@ use crate::texture::ScalarValue;
 #[doc = include_str!("mask.md")]
 pub const PARAMETERS: &str = include_str!("mask.md");
 
-/// An opacity mask over a material.
+/// An opacity mask over a material (of the closed set, [`crate::material::Mask`]; generic
+/// over [`Bsdf`] as [`super::blend::Blend`] is).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Mask {
+pub struct Mask<M> {
     /// How opaque the surface is, in [0, 1] (a texture in Mitsuba: a leaf's cut-out).
     pub opacity: ScalarValue,
     /// The material where it is opaque.
-    pub material: Material,
+    pub material: M,
 }
 
 /// The kinds of lobe of a nested material (anything but the null one).
 const SCATTERING: Lobes = Lobes::NON_DELTA.union(Lobes::DELTA);
 
-impl Mask {
+impl<M: Bsdf> Mask<M> {
     /// Mitsuba's `mask` from its description ([`PARAMETERS`]) and the one material nested in
     /// it.
-    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<Self> {
         let unit = |o: f32| (0.0..=1.0).contains(&o);
         let (opacity, _) = p.scalar_in("opacity", 0.5, unit, "in [0, 1]")?;
         let noun = p.by_format(NESTED);
@@ -135,6 +135,7 @@ mod tests {
     use super::*;
     use crate::bsdf::microfacet::{Microfacet, MicrofacetKind};
     use crate::bsdf::testing::{albedos, check_back_side, check_material};
+    use crate::material::Material;
     use crate::material::{Diffuse, RoughPlastic, TwoSided};
 
     #[test]

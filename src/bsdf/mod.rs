@@ -435,6 +435,33 @@ impl FromIterator<DeltaBranch> for DeltaBranches {
     }
 }
 
+/// The BSDF interface as a material made of materials asks it of the ones it holds. The
+/// composites — [`blend`], [`mask`], [`two_sided`], [`normal_map`] and [`bump_map`] — are
+/// generic over it, and [`Material`](crate::material::Material), the closed set that holds
+/// them, implements it with its own methods (documented there).
+///
+/// Why a trait: `Material` and its composites are one recursive type (a blend holds
+/// materials and is one). Were the composites to name `Material`, the set and each of them
+/// would import the other, a circle; putting them all in one file would make one file of
+/// the seven. With this interface beside the BSDF vocabulary, each composite imports only
+/// it and the set imports the composites: one way, and each composite is still one small
+/// file that can be tested with any `Material` inside. The set is the only implementor, so
+/// every composite is compiled for it alone, exactly as if it named it.
+pub trait Bsdf {
+    /// The kinds of lobes it has.
+    fn lobes(&self) -> Lobes;
+    /// Whether it is seen from the viewer's side whichever side that is.
+    fn two_sided(&self) -> bool;
+    /// `f(wo, wi)` in the local frame, without the cosine; zero for delta lobes.
+    fn eval(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> Rgb;
+    /// The density, in solid angle, with which [`Self::sample`] returns `wi`.
+    fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32;
+    /// A direction drawn in proportion (as nearly as it can) to `f · |cos θi|`.
+    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample>;
+    /// Every delta direction with its full weight.
+    fn delta_branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches;
+}
+
 /// The local direction seen from the other side of the surface (the z axis reversed): how a
 /// two-sided material's back side, or a one-sided material nested in it, sees a direction.
 #[inline]

@@ -11,10 +11,9 @@
 //! | `flip_invalid_normals` (true) | [`PerturbOptions::flip_invalid_normals`] |
 //! | `use_shadowing_function` (true) | [`PerturbOptions::shadowing`] |
 
-use super::BsdfContext;
 use super::perturbed::{PerturbOptions, Perturbed};
+use super::{Bsdf, BsdfContext};
 use crate::geometry::Vec3;
-use crate::material::Material;
 use crate::plugin::{Nested, Properties, Read};
 use crate::texture::{Channels, Texture};
 use std::sync::Arc;
@@ -25,21 +24,22 @@ use std::sync::Arc;
 #[doc = include_str!("normal_map.md")]
 pub const PARAMETERS: &str = include_str!("normal_map.md");
 
-/// A material under a normal map.
+/// A material under a normal map (of the closed set, [`crate::material::NormalMap`]; generic over
+/// [`Bsdf`] as [`super::blend::Blend`] is).
 #[derive(Clone, Debug, PartialEq)]
-pub struct NormalMap {
+pub struct NormalMap<M> {
     /// The normals, encoded as colours.
     pub normals: Arc<Texture>,
     /// The material whose frame the map bends.
-    pub material: Material,
+    pub material: M,
     /// Mitsuba's switches.
     pub options: PerturbOptions,
 }
 
-impl NormalMap {
+impl<M: Bsdf> NormalMap<M> {
     /// Mitsuba's `normalmap` from its description ([`PARAMETERS`]) and the material nested in
     /// it.
-    pub fn from_properties(p: &Properties, nested: Vec<Nested<Material>>) -> Read<Self> {
+    pub fn from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<Self> {
         let [material] = p.exactly(
             nested,
             "a \"normalmap\" holds one <bsdf>; this is a second",
@@ -80,7 +80,7 @@ impl NormalMap {
 
     /// The nested material in the perturbed frame, for light leaving towards `wo`.
     #[inline]
-    pub fn perturbed(&self, wo: Vec3, ctx: BsdfContext) -> Perturbed<'_> {
+    pub fn perturbed(&self, wo: Vec3, ctx: BsdfContext) -> Perturbed<'_, M> {
         Perturbed::new(
             &self.material,
             self.perturbation(ctx),
@@ -97,6 +97,7 @@ mod tests {
     use crate::bsdf::testing::{check_material_in, wo_at};
     use crate::color::Rgb;
     use crate::geometry::Vec2;
+    use crate::material::Material;
     use crate::material::{Conductor, Diffuse, Microfacet, MicrofacetKind, RoughConductor};
     use crate::texture::{Bitmap, BitmapOptions, Channels};
 

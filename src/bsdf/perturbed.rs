@@ -15,10 +15,9 @@
 //! These adapters are not reciprocal, exactly as Mitsuba's are not: the side test and the
 //! shadowing term look at `wi` only, and the frame's flip at `wo` only.
 
-use super::{BsdfContext, BsdfSample, DeltaBranches, flip_side};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, flip_side};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
-use crate::material::Material;
 use crate::plugin::{Properties, Read};
 
 /// The switches Mitsuba's normal and bump maps share, with its defaults (both on).
@@ -103,21 +102,21 @@ pub fn perturbed_frame(n: Vec3, wo: Vec3, options: PerturbOptions) -> Frame {
 
 /// A nested material evaluated in a perturbed frame: the frame, and whether the directions
 /// came in turned to the back of a two-sided material.
-pub struct Perturbed<'a> {
+pub struct Perturbed<'a, M> {
     /// The perturbed frame, in the front local frame.
     frame: Frame,
     /// The material under the map.
-    nested: &'a Material,
+    nested: &'a M,
     options: PerturbOptions,
     /// Whether the caller's directions are the front ones with `z` reversed.
     back: bool,
 }
 
-impl<'a> Perturbed<'a> {
+impl<'a, M: Bsdf> Perturbed<'a, M> {
     /// The adapter for `nested` under the perturbed normal `n` (front local frame, not
     /// normalised), for light leaving towards `wo` (in the caller's frame, `ctx`).
     pub fn new(
-        nested: &'a Material,
+        nested: &'a M,
         n: Vec3,
         wo: Vec3,
         ctx: BsdfContext,
@@ -240,7 +239,7 @@ impl<'a> Perturbed<'a> {
             let wi_p = turn(b.wi);
             let wi = self.frame.to_world(wi_p);
             if wi_p.z * wi.z > 0.0 {
-                out.push(super::DeltaBranch {
+                out.push(DeltaBranch {
                     wi: self.caller(wi),
                     weight: b.weight * self.shadow(wi),
                     lobe: b.lobe,

@@ -10,35 +10,32 @@
 //! | first nested `<bsdf>` | [`TwoSided::front`] |
 //! | second nested `<bsdf>` (optional) | [`TwoSided::back`] |
 
-use super::BsdfContext;
 use super::blend::NESTED;
-use crate::material::{Conductor, Diffuse, Material};
-use crate::plugin::{Format, Nested, Properties, Read};
+use super::{Bsdf, BsdfContext, Lobes};
+use crate::plugin::{Nested, Properties, Read};
 
 /// The parameters of Mitsuba's `twosided`: none but the one or two materials nested in it
-/// (front, back), read by [`TwoSided::material_from_properties`]; TOML names them.
+/// (front, back), read by [`TwoSided::sides_from_properties`] (and made a material by
+/// [`crate::material::TwoSided::material_from_properties`]); TOML names them.
 ///
 #[doc = include_str!("two_sided.md")]
 pub const PARAMETERS: &str = include_str!("two_sided.md");
 
-/// Different (or the same) materials on the two sides.
+/// Different (or the same) materials on the two sides (of the closed set,
+/// [`crate::material::TwoSided`]; generic over [`Bsdf`] as [`super::blend::Blend`] is).
 #[derive(Clone, Debug, PartialEq)]
-pub struct TwoSided {
+pub struct TwoSided<M> {
     /// The material on the side the outward normal points to.
-    pub front: Material,
+    pub front: M,
     /// The material on the other side.
-    pub back: Material,
+    pub back: M,
 }
 
-impl TwoSided {
-    /// Mitsuba's `twosided` from its description and the one (both sides) or two (front,
-    /// back) materials nested in it, none of which may transmit. Read from Mitsuba, one
-    /// diffuse or conductor material on both sides is that material flagged two-sided, as the
-    /// Mitsuba reader has always made it.
-    pub fn material_from_properties(
-        p: &Properties,
-        nested: Vec<Nested<Material>>,
-    ) -> Read<Material> {
+impl<M: Bsdf> TwoSided<M> {
+    /// The front and, if given, the back material of Mitsuba's `twosided`, from its
+    /// description and the one (both sides) or two (front, back) materials nested in it, none
+    /// of which may transmit.
+    pub fn sides_from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<(M, Option<M>)> {
         let noun = p.by_format(NESTED);
         if nested.is_empty() {
             return Err(p.site.problem(format!(
@@ -50,7 +47,7 @@ impl TwoSided {
                 "a \"twosided\" takes at most two {noun}s (front and back); this is a third"
             )));
         }
-        if let Some(n) = nested.iter().find(|n| n.value.is_transmissive()) {
+        if let Some(n) = (nested.iter()).find(|n| n.value.lobes().contains(Lobes::TRANSMISSION)) {
             return Err(n.site.problem(format!(
                 "{} transmits light (a dielectric, a mask...), so it already has two sides: a \
                  \"twosided\" holds only reflecting materials, as in Mitsuba",
@@ -59,35 +56,26 @@ impl TwoSided {
         }
         let mut sides = nested.into_iter().map(|n| n.value);
         let front = sides.next().expect("one at least");
-        Ok(match (front, sides.next(), p.format) {
-            (front, Some(back), _) => Material::TwoSided(Box::new(TwoSided { front, back })),
-            (Material::Diffuse(d), None, Format::Mitsuba) => Material::Diffuse(Diffuse {
-                two_sided: true,
-                ..d
-            }),
-            (Material::Conductor(c), None, Format::Mitsuba) => Material::Conductor(Conductor {
-                two_sided: true,
-                ..c
-            }),
-            (other, None, _) => Material::TwoSided(Box::new(TwoSided::both(other))),
-        })
-    }
-
-    /// The same material on both sides.
-    pub fn both(material: Material) -> Self {
-        Self {
-            front: material.clone(),
-            back: material,
-        }
+        Ok((front, sides.next()))
     }
 
     /// The material seen in `ctx`, and the context to ask it in (seen from its own front).
     #[inline]
-    pub fn side(&self, ctx: BsdfContext) -> (&Material, BsdfContext) {
+    pub fn side(&self, ctx: BsdfContext) -> (&M, BsdfContext) {
         if ctx.back_side {
             (&self.back, ctx.front())
         } else {
             (&self.front, ctx)
+        }
+    }
+}
+
+impl<M: Clone> TwoSided<M> {
+    /// The same material on both sides.
+    pub fn both(material: M) -> Self {
+        Self {
+            front: material.clone(),
+            back: material,
         }
     }
 }
@@ -100,6 +88,7 @@ mod tests {
     use crate::bsdf::{BsdfContext, SurfaceFrame};
     use crate::color::Rgb;
     use crate::geometry::{Hit, Vec3};
+    use crate::material::Material;
     use crate::material::{Diffuse, RoughConductor};
 
     fn red_and_gold() -> Material {

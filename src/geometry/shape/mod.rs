@@ -2,7 +2,15 @@
 //!
 //! Each shape answers two questions: where does a ray first meet it ([`Shape::intersect`]) and
 //! what box holds it ([`Shape::bounds`]). Sphere, plane and mesh are stored in world space; box,
-//! cylinder, cone, rectangle and disk are canonical shapes placed by a [`Transform`](crate::geometry::Transform).
+//! cylinder, cone, rectangle and disk are canonical shapes placed by a [`Transform`].
+//!
+//! Instances (Mitsuba's `shapegroup` + `instance`) are one shape shared by several placements:
+//! the shared shape keeps its own tree (a mesh's BVH is built once); an [`Instance`] is that
+//! shape and a transform. A ray is carried into the shape's space, where it meets the shared
+//! tree, and the hit is carried back: the memory of a thousand instances is a thousand
+//! transforms. An instance holds a [`Shape`] and is one, so the two are one recursive type;
+//! the instance lives here, beside the set, rather than in a file of its own that the set and
+//! it would both import (a circle): it is the one shape made of shapes, and small.
 
 mod area;
 mod attributes;
@@ -10,7 +18,6 @@ mod cone;
 mod cuboid;
 mod cylinder;
 mod disk;
-mod instance;
 mod intersect;
 pub(crate) mod mesh;
 mod plane;
@@ -26,13 +33,13 @@ pub use cone::Cone;
 pub use cuboid::Cuboid;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
-pub use instance::Instance;
 pub use mesh::{Mesh, MeshError, angle_weighted_normals};
 pub use plane::Plane;
 pub use rectangle::Rectangle;
 pub use sphere::Sphere;
 
-use super::{Aabb, Hit, Ray, SurfaceCoords};
+use super::{Aabb, Hit, Ray, SurfaceCoords, Transform};
+use std::sync::Arc;
 
 /// A surface a ray can hit.
 #[derive(Clone, Debug, PartialEq)]
@@ -150,5 +157,86 @@ impl Shape {
             Shape::Mesh(_) => "mesh",
             Shape::Instance(_) => "instance",
         }
+    }
+}
+
+/// A shared shape placed by a transform.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    /// The shape, in its own space; shared by every instance of it.
+    pub shape: Arc<Shape>,
+    /// Its placement in the world.
+    pub transform: Transform,
+    bounds: Aabb,
+}
+
+impl Instance {
+    /// `shape` placed by `transform`. The shape must be bounded (an instance of an infinite
+    /// plane is a plane: place the plane itself).
+    pub fn new(shape: Arc<Shape>, transform: Transform) -> Option<Self> {
+        let bounds = transform.bounds_to_world(shape.bounds()?);
+        Some(Self {
+            shape,
+            transform,
+            bounds,
+        })
+    }
+
+    /// World-space bounds.
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// The ray in the shape's space with a unit direction, and the factor from its parameter
+    /// to the world ray's (`t_world = t_shape / scale`).
+    #[inline]
+    fn local(&self, ray: &Ray) -> (Ray, f32) {
+        let local = self.transform.ray_to_object(ray);
+        let scale = local.dir.length();
+        (Ray::new(local.origin, local.dir / scale), scale)
+    }
+
+    /// The nearest hit in `(0, t_max)`, in world space.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let (local, scale) = self.local(ray);
+        let h = self.shape.intersect(&local, t_max * scale)?;
+        let t = h.t / scale;
+        if !(t > 0.0 && t < t_max) {
+            return None;
+        }
+        // Whatever else the hit records (surface coordinates) carries over unchanged.
+        let mut hit = h;
+        hit.t = t;
+        hit.point = self.transform.point_to_world(h.point);
+        hit.normal = self.transform.normal_to_world(h.normal);
+        hit.shading_normal = self.transform.normal_to_world(h.shading_normal);
+        Some(hit)
+    }
+
+    /// The parameterisation at a hit on this instance: the shared shape's at the hit carried
+    /// into its space (texture coordinates unchanged, tangents carried back out).
+    pub fn surface(&self, hit: &Hit) -> SurfaceCoords {
+        let local = Hit {
+            point: self.transform.point_to_object(hit.point),
+            normal: self
+                .transform
+                .normal_to_object(hit.normal)
+                .normalize_or_zero(),
+            ..*hit
+        };
+        let s = self.shape.surface(&local);
+        SurfaceCoords {
+            uv: s.uv,
+            dpdu: self.transform.vector_to_world(s.dpdu),
+            dpdv: self.transform.vector_to_world(s.dpdv),
+        }
+    }
+
+    /// Whether the shape lies along `ray` in `(0, t_max)`.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        let (local, scale) = self.local(ray);
+        self.shape.occluded(&local, t_max * scale)
     }
 }
