@@ -2,6 +2,7 @@
 //! scene hold them. Its own module so that the acceleration structure, which the scene owns,
 //! can hold objects without reading the scene.
 
+use crate::geometry::Aabb;
 use crate::geometry::shape::Shape;
 use crate::medium::MediumInterface;
 use crate::texture::ColorValue;
@@ -35,4 +36,13 @@ impl Object {
             media: MediumInterface::default(),
         }
     }
+}
+
+/// The bounds of every bounded object of `objects` (unbounded planes left out): the box the
+/// scene's camera heuristics and the lights at infinity see.
+pub fn bounds_of(objects: &[Object]) -> Aabb {
+    objects
+        .iter()
+        .filter_map(|o| o.shape.bounds())
+        .fold(Aabb::EMPTY, Aabb::union)
 }

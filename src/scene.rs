@@ -8,7 +8,7 @@ use crate::camera::Camera;
 use crate::color::Rgb;
 use crate::filter::Filter;
 use crate::geometry::{Aabb, Hit, Ray};
-use crate::light::Light;
+use crate::light::{Light, SceneView};
 use crate::material::Material;
 use crate::medium::Medium;
 
@@ -399,9 +399,24 @@ impl Scene {
 
     /// Bounds of every bounded object (planes excluded).
     pub fn bounds(&self) -> Aabb {
-        self.objects
-            .iter()
-            .filter_map(|o| o.shape.bounds())
-            .fold(Aabb::EMPTY, Aabb::union)
+        crate::object::bounds_of(&self.objects)
+    }
+}
+
+/// What the lights read of the scene, the scene's own.
+impl SceneView for Scene {
+    #[inline]
+    fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    #[inline]
+    fn material_of(&self, object: &Object) -> &Material {
+        Scene::material_of(self, object)
+    }
+
+    #[inline]
+    fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        Scene::occluded(self, ray, t_max)
     }
 }

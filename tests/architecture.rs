@@ -601,16 +601,6 @@ fn circles(graph: &BTreeMap<Vec<String>, BTreeMap<Vec<String>, usize>>) -> Vec<V
 /// or no longer on a circle) so that the list only shrinks. Every one is work left (issue 16).
 const KNOWN_CIRCLES: &[(&str, &str, &str)] = &[
     (
-        "scene.rs",
-        "light/mod.rs",
-        "the scene holds the lights and the lights sample themselves in the scene (to break: sampling takes the objects it reads, not the scene)",
-    ),
-    (
-        "light/aim.rs",
-        "light/mod.rs",
-        "aiming photons reads the scene's specular objects (same cause as scene.rs → light/mod.rs)",
-    ),
-    (
         "texture/bitmap.rs",
         "texture/mod.rs",
         "the kinds use the vocabulary `texture/mod.rs` defines beside the `Texture` set that dispatches to them (to break: the vocabulary in a file of its own)",

@@ -21,13 +21,13 @@
 //! [`crate::light::Light::pdf_emission`] reports the densities of the strategy, so an
 //! estimator that weighs techniques against each other knows what the aimed photons sampled.
 
+use super::scene_view::{SceneSphere, SceneView};
 use crate::geometry::{Frame, Ray, Vec3};
-use crate::light::{Light, SceneSphere};
 use crate::sampling::{uniform_cone, uniform_disk};
-use crate::scene::Scene;
 use std::f32::consts::PI;
 
-/// How a light sends out one pass's photons: the strategy [`Light::sample_emission`] samples
+/// How a light sends out one pass's photons: the strategy
+/// [`Light::sample_emission`](super::Light::sample_emission) samples
 /// with.
 #[derive(Clone, Debug)]
 pub enum Emission {
@@ -40,29 +40,6 @@ pub enum Emission {
     /// Through a disc covering the scene, perhaps only the parts of it in front of the
     /// specular objects (lights at infinity).
     FromInfinity(EntryDisc),
-}
-
-/// How `light` emits: aimed at the specular objects when `aim` (with `targets` for area
-/// lights), over all its directions otherwise. A light at infinity always enters through the
-/// scene's disc ([`Emission::FromInfinity`]); `None` when the scene has nothing bounded for
-/// it to light.
-pub fn emission_for(
-    scene: &Scene,
-    light: &Light,
-    aim: bool,
-    targets: Option<&Targets>,
-) -> Option<Emission> {
-    if light.is_infinite() {
-        return EntryDisc::new(scene, aim).map(Emission::FromInfinity);
-    }
-    Some(match light.position() {
-        _ if !aim => Emission::Everywhere,
-        Some(p) => ProjectionMap::toward_specular_objects(scene, p)
-            .map_or(Emission::Everywhere, Emission::Aimed),
-        None => targets.map_or(Emission::Everywhere, |t| {
-            Emission::AimedFromSurface(t.clone())
-        }),
-    })
 }
 
 /// One cone of directions from the light.
@@ -87,9 +64,9 @@ impl ProjectionMap {
     /// `position`; `None` when aiming cannot help: an unbounded specular object (a mirror
     /// plane), the light inside an object's bounding sphere, or cones that together cover most
     /// of the sphere of directions anyway.
-    pub fn toward_specular_objects(scene: &Scene, position: Vec3) -> Option<Self> {
+    pub fn toward_specular_objects(scene: &impl SceneView, position: Vec3) -> Option<Self> {
         let mut cones = Vec::new();
-        for object in &scene.objects {
+        for object in scene.objects() {
             let material = scene.material_of(object);
             if !material.is_specular() {
                 continue;
@@ -190,9 +167,9 @@ pub struct Targets {
 impl Targets {
     /// The specular objects' bounding spheres; `None` when there are too many, or one is
     /// unbounded (a mirror plane), so that aiming cannot help.
-    pub fn of(scene: &Scene) -> Option<Self> {
+    pub fn of(scene: &impl SceneView) -> Option<Self> {
         let mut spheres = Vec::new();
-        for object in &scene.objects {
+        for object in scene.objects() {
             if !scene.material_of(object).is_specular() {
                 continue;
             }
@@ -315,7 +292,7 @@ impl EntryDisc {
     /// The entry disc of `scene`, aimed at its specular objects if `aim` and that helps (their
     /// discs together smaller than the scene's, none unbounded, not too many); `None` when
     /// the scene has nothing bounded, so no light from infinity can be followed into it.
-    pub fn new(scene: &Scene, aim: bool) -> Option<Self> {
+    pub fn new(scene: &impl SceneView, aim: bool) -> Option<Self> {
         let sphere = SceneSphere::of(scene)?;
         let r2 = sphere.radius * sphere.radius;
         let targets = aim
@@ -326,7 +303,7 @@ impl EntryDisc {
         Some(Self {
             sphere,
             targets,
-            unbounded: scene.objects.iter().any(|o| o.shape.bounds().is_none()),
+            unbounded: scene.objects().iter().any(|o| o.shape.bounds().is_none()),
         })
     }
 
@@ -413,7 +390,7 @@ impl EntryDisc {
     /// photon travelling along `d` (which would then never have reached it): the photon is
     /// dropped. Bounded objects cannot: they lie inside the sphere, ahead of every entry point.
     #[inline]
-    pub fn blocked(&self, scene: &Scene, origin: Vec3, d: Vec3) -> bool {
+    pub fn blocked(&self, scene: &impl SceneView, origin: Vec3, d: Vec3) -> bool {
         self.unbounded && scene.occluded(&Ray::new(origin, -d), f32::INFINITY)
     }
 }

@@ -9,12 +9,34 @@
 //! projection map's cone (one), an entry disc's point (two, for lights with a sampled
 //! direction) and its target (one).
 
-use super::aim::{Emission, EntryDisc};
+use super::aim::{Emission, EntryDisc, ProjectionMap, Targets};
 use super::sample::{EmissionPdf, EmissionSample};
-use super::{AreaLight, Light};
+use super::{AreaLight, Light, SceneView};
 use crate::geometry::Vec3;
 use crate::sampling::Rng;
-use crate::scene::Scene;
+
+/// How `light` emits: aimed at the specular objects when `aim` (with `targets` for area
+/// lights), over all its directions otherwise. A light at infinity always enters through the
+/// scene's disc ([`Emission::FromInfinity`]); `None` when the scene has nothing bounded for
+/// it to light.
+pub fn emission_for(
+    scene: &impl SceneView,
+    light: &Light,
+    aim: bool,
+    targets: Option<&Targets>,
+) -> Option<Emission> {
+    if light.is_infinite() {
+        return EntryDisc::new(scene, aim).map(Emission::FromInfinity);
+    }
+    Some(match light.position() {
+        _ if !aim => Emission::Everywhere,
+        Some(p) => ProjectionMap::toward_specular_objects(scene, p)
+            .map_or(Emission::Everywhere, Emission::Aimed),
+        None => targets.map_or(Emission::Everywhere, |t| {
+            Emission::AimedFromSurface(t.clone())
+        }),
+    })
+}
 
 impl Light {
     /// A ray leaving the light, drawn by the strategy `emission` from the stratified pair `u`
@@ -27,7 +49,7 @@ impl Light {
     /// through an entry disc (the whole one unless `emission` gives an aimed one).
     pub fn sample_emission(
         &self,
-        scene: &Scene,
+        scene: &impl SceneView,
         emission: &Emission,
         (u, v): (f32, f32),
         rng: &mut Rng,
@@ -66,7 +88,7 @@ impl Light {
             (Light::Spot(l), _) => Some(l.sample_emission((u, v))),
             (Light::Projector(l), _) => l.sample_emission((u, v)),
             (Light::Area(l), Emission::AimedFromSurface(targets)) => {
-                let shape = &scene.objects[l.object].shape;
+                let shape = &scene.objects()[l.object].shape;
                 let (hit, area) = AreaLight::sample_point(shape, draw2(rng))?;
                 match targets.sample_from(hit.point, u, v, rng.next_f32()) {
                     Ok(Some((dir, solid_angle))) => {
@@ -77,7 +99,7 @@ impl Light {
                 }
             }
             (Light::Area(l), _) => {
-                let shape = &scene.objects[l.object].shape;
+                let shape = &scene.objects()[l.object].shape;
                 l.sample_emission(shape, draw2(rng), (u, v))
             }
         }
@@ -92,7 +114,7 @@ impl Light {
     /// point keeps its BSDF's): visibility is the caller's to test.
     pub fn pdf_emission(
         &self,
-        scene: &Scene,
+        scene: &impl SceneView,
         emission: &Emission,
         point: Vec3,
         normal: Vec3,
@@ -130,7 +152,7 @@ impl Light {
             (Light::Spot(l), _) => l.pdf_emission(dir),
             (Light::Projector(l), _) => l.pdf_emission(dir),
             (Light::Area(l), emission) => {
-                let shape = &scene.objects[l.object].shape;
+                let shape = &scene.objects()[l.object].shape;
                 let own = AreaLight::pdf_emission(shape, normal, dir);
                 match emission {
                     Emission::AimedFromSurface(targets) => match targets.pdf_from(point, dir) {

@@ -6,21 +6,25 @@
 //! its luminance-weighted density and the constant environment uniformly over the sphere.
 
 use super::sample::{LightPoint, LightSample};
-use super::{AreaLight, ConstantLight, Light};
+use super::{AreaLight, ConstantLight, Light, SceneView};
 use crate::geometry::Vec3;
-use crate::scene::Scene;
 
 impl Light {
     /// A point on the light as seen from `at`, from two uniform numbers (which delta lights
     /// do not use); `None` when the light sends nothing towards `at` (behind an area light,
     /// outside a spot's cone or a projector's image, a black environment).
     #[inline]
-    pub fn sample_li(&self, scene: &Scene, at: Vec3, u: (f32, f32)) -> Option<LightSample> {
+    pub fn sample_li(
+        &self,
+        scene: &impl SceneView,
+        at: Vec3,
+        u: (f32, f32),
+    ) -> Option<LightSample> {
         match self {
             Light::Point(l) => Some(l.sample_li(at)),
             Light::Spot(l) => l.sample_li(at),
             Light::Projector(l) => l.sample_li(at),
-            Light::Area(l) => l.sample_li(&scene.objects[l.object].shape, at, u),
+            Light::Area(l) => l.sample_li(&scene.objects()[l.object].shape, at, u),
             Light::Environment(l) => l.sample_li(at, u),
             Light::Constant(l) => Some(l.sample_li(at, u)),
             Light::Directional(l) => Some(l.sample_li(at)),
@@ -31,10 +35,10 @@ impl Light {
     /// of this area light's surface, or a direction toward this light at infinity; 0 for
     /// delta lights and for a `seen` of the other kind.
     #[inline]
-    pub fn pdf_li(&self, scene: &Scene, at: Vec3, seen: LightPoint) -> f32 {
+    pub fn pdf_li(&self, scene: &impl SceneView, at: Vec3, seen: LightPoint) -> f32 {
         match (self, seen) {
             (Light::Area(l), LightPoint::Surface { point, normal }) => {
-                AreaLight::pdf_li(&scene.objects[l.object].shape, at, point, normal)
+                AreaLight::pdf_li(&scene.objects()[l.object].shape, at, point, normal)
             }
             (_, LightPoint::Direction(d)) => self.pdf_li_direction(d),
             _ => 0.0,

@@ -23,6 +23,11 @@
 //! delta flags). Aiming photons at the specular objects ([`aim`]) is a strategy of the latter
 //! ([`aim::Emission`]): a sampler of directions (or entry points) with its own density,
 //! composed with what the light emits.
+//!
+//! The lights read the scene that holds them — an area light its shape, the lights at infinity
+//! the scene's bounds and what may hide an entry point, aiming the specular objects — through
+//! [`SceneView`], which names just that and which the scene implements: the scene imports the
+//! lights, and the lights never the scene.
 
 pub mod aim;
 mod area;
@@ -34,21 +39,22 @@ mod li;
 mod point;
 mod projector;
 mod sample;
+mod scene_view;
 mod spot;
 
 pub use area::AreaLight;
 pub use constant::ConstantLight;
 pub use directional::DirectionalLight;
+pub use emission::emission_for;
 pub use environment::{EnvironmentError, EnvironmentLight};
 pub use point::PointLight;
 pub use projector::{ProjectorLight, resolution as projector_resolution};
 pub use sample::{EmissionPdf, EmissionSample, LightPoint, LightSample};
+pub use scene_view::{SceneSphere, SceneView};
 pub use spot::{SpotLight, SpotTexture};
 
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::scene::Scene;
-use std::f32::consts::PI;
 
 /// Any light source.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,37 +73,6 @@ pub enum Light {
     Directional(DirectionalLight),
     /// An image projected from a point.
     Projector(ProjectorLight),
-}
-
-/// The sphere around the scene's bounded objects (unbounded planes left out): Mitsuba's
-/// bounding sphere of the scene's bounding box, a hair larger, through which the lights at
-/// infinity send their light.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SceneSphere {
-    /// Its centre: the centre of the bounding box.
-    pub center: Vec3,
-    /// Its radius: half the box's diagonal, a thousandth larger.
-    pub radius: f32,
-}
-
-impl SceneSphere {
-    /// The sphere of `scene`; `None` when nothing in it is bounded.
-    pub fn of(scene: &Scene) -> Option<Self> {
-        let bounds = scene.bounds();
-        if bounds.is_empty() {
-            return None;
-        }
-        let radius = 0.5 * bounds.extent().length() * (1.0 + 1e-3);
-        (radius.is_finite()).then(|| Self {
-            center: bounds.center(),
-            radius: radius.max(1e-6),
-        })
-    }
-
-    /// The area of a disc of its radius: the cross-section light from infinity crosses.
-    pub fn disc_area(&self) -> f32 {
-        PI * self.radius * self.radius
-    }
 }
 
 impl Light {
@@ -140,12 +115,12 @@ impl Light {
 
     /// Emitted flux (W, RGB). For lights at infinity, the flux that crosses the scene's
     /// bounding sphere ([`SceneSphere`]; zero without bounded objects).
-    pub fn flux(&self, scene: &Scene) -> Rgb {
+    pub fn flux(&self, scene: &impl SceneView) -> Rgb {
         let disc = || SceneSphere::of(scene).map_or(0.0, |s| s.disc_area());
         match self {
             Light::Point(l) => l.flux(),
             Light::Spot(l) => l.flux(),
-            Light::Area(l) => l.flux(&scene.objects[l.object].shape),
+            Light::Area(l) => l.flux(&scene.objects()[l.object].shape),
             Light::Environment(l) => l.radiance_integral() * disc(),
             Light::Constant(l) => l.radiance_integral() * disc(),
             Light::Directional(l) => l.irradiance * disc(),

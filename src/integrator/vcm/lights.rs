@@ -11,7 +11,8 @@
 
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Ray, Vec3};
-use crate::light::aim::{Emission, emission_for};
+use crate::light::aim::Emission;
+use crate::light::emission_for;
 use crate::light::{AreaLight, Light, LightSample};
 use crate::photon::aim::Targets;
 use crate::sampling::Rng;
