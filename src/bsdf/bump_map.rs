@@ -45,12 +45,7 @@ impl<M: Bsdf> BumpMap<M> {
     /// Mitsuba's `bumpmap` from its description ([`PARAMETERS`]) and the material nested in
     /// it.
     pub fn from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<Self> {
-        let [material] = p.exactly(
-            nested,
-            "a \"bumpmap\" holds one <bsdf>; this is a second",
-            "a \"bumpmap\" needs the <bsdf> whose shading normal it bends",
-        )?;
-        let options = PerturbOptions::from_properties(p)?;
+        let (material, options) = PerturbOptions::with_nested(p, nested)?;
         let Some((heights, at)) = p.texture("height")? else {
             return Err(p
                 .site

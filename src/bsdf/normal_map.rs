@@ -40,12 +40,7 @@ impl<M: Bsdf> NormalMap<M> {
     /// Mitsuba's `normalmap` from its description ([`PARAMETERS`]) and the material nested in
     /// it.
     pub fn from_properties(p: &Properties, nested: Vec<Nested<M>>) -> Read<Self> {
-        let [material] = p.exactly(
-            nested,
-            "a \"normalmap\" holds one <bsdf>; this is a second",
-            "a \"normalmap\" needs the <bsdf> whose shading normal it bends",
-        )?;
-        let options = PerturbOptions::from_properties(p)?;
+        let (material, options) = PerturbOptions::with_nested(p, nested)?;
         let Some((normals, at)) = p.texture("normalmap")? else {
             return Err(p.missing("texture", "normalmap").problem(
                 "a \"normalmap\" needs its `normalmap` <texture> (an RGB \"bitmap\" whose \

@@ -18,7 +18,7 @@
 use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, flip_side};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
-use crate::plugin::{Properties, Read};
+use crate::plugin::{Nested, Properties, Read};
 
 /// The switches Mitsuba's normal and bump maps share, with its defaults (both on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,12 +34,20 @@ pub struct PerturbOptions {
 }
 
 impl PerturbOptions {
-    /// The switches a normal or bump map's description gives, each on by default.
-    pub fn from_properties(p: &Properties) -> Read<Self> {
-        Ok(Self {
+    /// The one material nested in a normal or bump map's description, and the switches the
+    /// description gives, each on by default.
+    pub fn with_nested<M>(p: &Properties, nested: Vec<Nested<M>>) -> Read<(M, Self)> {
+        let plugin = &p.type_name;
+        let [material] = p.exactly(
+            nested,
+            &format!("a \"{plugin}\" holds one <bsdf>; this is a second"),
+            &format!("a \"{plugin}\" needs the <bsdf> whose shading normal it bends"),
+        )?;
+        let options = Self {
             flip_invalid_normals: p.boolean("flip_invalid_normals", true)?,
             shadowing: p.boolean("use_shadowing_function", true)?,
-        })
+        };
+        Ok((material, options))
     }
 }
 

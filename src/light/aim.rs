@@ -21,7 +21,9 @@
 //! [`crate::light::Light::pdf_emission`] reports the densities of the strategy, so an
 //! estimator that weighs techniques against each other knows what the aimed photons sampled.
 
+use super::sample::EmissionSample;
 use super::scene_view::{SceneSphere, SceneView};
+use crate::color::Rgb;
 use crate::geometry::{Frame, Ray, Vec3};
 use crate::sampling::{uniform_cone, uniform_disk};
 use std::f32::consts::PI;
@@ -315,6 +317,29 @@ impl EntryDisc {
     /// Whether it is aimed at the specular objects.
     pub fn is_aimed(&self) -> bool {
         self.targets.is_some()
+    }
+
+    /// The ray of a light at infinity entering along the unit direction `d` at a point drawn
+    /// from three uniform numbers (the third picking a target), carrying `radiance` drawn with
+    /// the solid-angle density `pdf_direction` (`None`: a delta direction, `radiance` the
+    /// irradiance); `None` when there is nothing to aim at. What every light at infinity
+    /// emits, given its direction.
+    #[inline]
+    pub fn emission(
+        &self,
+        d: Vec3,
+        radiance: Rgb,
+        pdf_direction: Option<f32>,
+        [a, b, pick]: [f32; 3],
+    ) -> Option<EmissionSample> {
+        let (origin, area) = self.sample(d, a, b, pick)?;
+        Some(EmissionSample::from_infinity(
+            origin,
+            d,
+            radiance,
+            area,
+            pdf_direction,
+        ))
     }
 
     /// An entry point for a photon travelling along the unit direction `d`, from two uniform

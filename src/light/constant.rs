@@ -49,16 +49,7 @@ impl ConstantLight {
         u: (f32, f32),
         u_position: [f32; 3],
     ) -> Option<EmissionSample> {
-        let d = -self.sample(u);
-        let [a, b, pick] = u_position;
-        let (origin, area) = disc.sample(d, a, b, pick)?;
-        Some(EmissionSample::from_infinity(
-            origin,
-            d,
-            self.radiance,
-            area,
-            Some(Self::PDF),
-        ))
+        disc.emission(-self.sample(u), self.radiance, Some(Self::PDF), u_position)
     }
 
     /// The densities of [`ConstantLight::sample_emission`] for a ray along the unit direction

@@ -33,17 +33,9 @@ impl DirectionalLight {
     pub fn sample_emission(
         &self,
         disc: &EntryDisc,
-        [a, b, pick]: [f32; 3],
+        u_position: [f32; 3],
     ) -> Option<EmissionSample> {
-        let d = self.direction;
-        let (origin, area) = disc.sample(d, a, b, pick)?;
-        Some(EmissionSample::from_infinity(
-            origin,
-            d,
-            self.irradiance,
-            area,
-            None,
-        ))
+        disc.emission(self.direction, self.irradiance, None, u_position)
     }
 
     /// The densities of [`DirectionalLight::sample_emission`] for a ray through the point

@@ -254,16 +254,7 @@ impl EnvironmentLight {
         u_position: [f32; 3],
     ) -> Option<EmissionSample> {
         let (w, radiance, pdf) = self.sample(u)?;
-        let d = -w;
-        let [a, b, pick] = u_position;
-        let (origin, area) = disc.sample(d, a, b, pick)?;
-        Some(EmissionSample::from_infinity(
-            origin,
-            d,
-            radiance,
-            area,
-            Some(pdf),
-        ))
+        disc.emission(-w, radiance, Some(pdf), u_position)
     }
 
     /// The densities of [`EnvironmentLight::sample_emission`] for a ray along the unit

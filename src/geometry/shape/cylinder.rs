@@ -62,10 +62,8 @@ impl Cylinder {
 
     /// World-space bounds.
     pub fn bounds(&self) -> Aabb {
-        self.transform.bounds_to_world(Aabb {
-            min: Vec3::new(-1.0, 0.0, -1.0),
-            max: Vec3::new(1.0, 1.0, 1.0),
-        })
+        self.transform
+            .bounds_to_world(super::intersect::AROUND_Y_BOUNDS)
     }
 }
 

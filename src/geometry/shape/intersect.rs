@@ -3,7 +3,7 @@
 //! space carried back to the world. Apart from the [`Shape`](super::Shape) set so that each
 //! shape's file reads it without importing the set that dispatches to them.
 
-use crate::geometry::{Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
+use crate::geometry::{Aabb, Hit, Ray, SurfaceCoords, Transform, Vec2, Vec3};
 use std::f32::consts::TAU;
 
 /// Real roots of `a t² + b t + c = 0`, smaller first, computed without cancellation
@@ -179,6 +179,13 @@ pub(crate) fn polar(a: f32, b: f32) -> Polar {
         turns: phi / TAU,
     }
 }
+
+/// The box of the canonical shapes about the +y axis (the cylinder and the cone): radius 1,
+/// from y = 0 to y = 1.
+pub(crate) const AROUND_Y_BOUNDS: Aabb = Aabb {
+    min: Vec3::new(-1.0, 0.0, -1.0),
+    max: Vec3::new(1.0, 1.0, 1.0),
+};
 
 /// The parameterisation of a surface of revolution about our canonical +y axis at the
 /// object-space point `l`, placed by `transform`: the azimuth is Mitsuba's cylinder's (from
