@@ -7,11 +7,11 @@
 //! file under `src/bsdf/`.
 //!
 //! The composites — blend, mask, two-sided, normal and bump map — hold materials of this set
-//! and are in it: one recursive type. They are generic over the interface they ask of what
-//! they hold ([`Bsdf`], beside the BSDF vocabulary in `bsdf/mod.rs`), and this set names them
-//! at itself ([`Blend`] is `bsdf::blend::Blend<Material>`, and so on), so that the imports run
-//! one way: this file imports the composites, they import only the interface (see [`Bsdf`]
-//! for why not one file).
+//! and are in it: one recursive type. Each is generic over the interface it asks of what it
+//! holds ([`Bsdf`], beside the BSDF vocabulary in `bsdf/mod.rs`), and this file names each at
+//! `Material` ([`Blend`] is `bsdf::blend::Blend<Material>`, and so on), so that the imports
+//! run one way: this file imports the composites, they import only the interface (see
+//! [`Bsdf`] for why not one file of all seven).
 
 pub use crate::bsdf::classic::ClassicMaterial;
 pub use crate::bsdf::conductor::Conductor;
