@@ -261,6 +261,43 @@ impl<'a, M: Bsdf> Perturbed<'a, M> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plugin::{Format, Kind, Site};
+
+    #[test]
+    fn a_map_holds_one_material_and_says_which_when_it_does_not() {
+        let site = |offset| Site {
+            file: 0,
+            offset,
+            field: String::new(),
+        };
+        let nested = |n: usize| -> Vec<Nested<usize>> {
+            (0..n)
+                .map(|i| Nested {
+                    value: i,
+                    site: site(10 + i),
+                    label: format!("material {i}"),
+                })
+                .collect()
+        };
+        for plugin in ["normalmap", "bumpmap"] {
+            let p = Properties::new(Format::Mitsuba, Kind::Bsdf, plugin, String::new(), site(0));
+            let (material, options) = PerturbOptions::with_nested(&p, nested(1)).unwrap();
+            assert_eq!((material, options), (0, PerturbOptions::default()));
+            let none = PerturbOptions::with_nested(&p, nested(0)).unwrap_err();
+            assert_eq!(none.site, site(0));
+            assert_eq!(
+                none.message,
+                format!("a \"{plugin}\" needs the <bsdf> whose shading normal it bends")
+            );
+            // The second material is the one the message points at.
+            let two = PerturbOptions::with_nested(&p, nested(2)).unwrap_err();
+            assert_eq!(two.site, site(11));
+            assert_eq!(
+                two.message,
+                format!("a \"{plugin}\" holds one <bsdf>; this is a second")
+            );
+        }
+    }
 
     #[test]
     fn shadowing_is_one_for_unbent_normals_and_overhead_light() {
