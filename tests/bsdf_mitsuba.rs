@@ -11,6 +11,7 @@
 //! 0.7 % on f and 0.35 % on the pdf; measured at most 0.58 %), and for textures read from 8-
 //! and 16-bit images, which Mitsuba decodes from sRGB approximately (5·10⁻⁴ more).
 
+use crate::support::json_vec3 as vec3;
 use caustic::bsdf::{BsdfContext, Lobes, LocalSurface, TransportMode, flip_side};
 use caustic::color::Rgb;
 use caustic::geometry::{Vec2, Vec3};
@@ -25,15 +26,6 @@ fn data() -> Value {
         "/tests/reference/bsdf_values.json"
     );
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn vec3(v: &Value) -> Vec3 {
-    let a = v.as_array().unwrap();
-    Vec3::new(
-        a[0].as_f64().unwrap() as f32,
-        a[1].as_f64().unwrap() as f32,
-        a[2].as_f64().unwrap() as f32,
-    )
 }
 
 fn rgb(v: &Value) -> Rgb {

@@ -57,19 +57,10 @@ fn check(case: &Case) {
     let (a, mask) = render_case(case, 1);
     let (b, _) = render_case(case, 2);
     let sigma_ours = compare(&a, &b, Some(&mask), 0.0).energy_rel_rmse / 2.0;
-    let mean = Image {
-        width: a.width,
-        height: a.height,
-        pixels: a
-            .pixels
-            .iter()
-            .zip(&b.pixels)
-            .map(|(x, y)| (*x + *y) * 0.5)
-            .collect(),
-    };
+    let mean = crate::support::mean_of(&a, &b);
     let c = compare(&mean, &reference, Some(&mask), 0.0);
     let sigma_ref = reference_noise(case.name);
-    let allowed = (sigma_ref * sigma_ref + sigma_ours * sigma_ours).sqrt() + 0.05;
+    let allowed = crate::support::allowed_error(sigma_ref, sigma_ours);
     eprintln!(
         "{}: mean ratio {:.4}, energy rel RMSE {:.4} (allowed {allowed:.4}: σ_ref {sigma_ref:.4}, \
          σ_ours {sigma_ours:.4}), per-pixel {:.4} (robust {:.4}), 4x4 {:.4}",

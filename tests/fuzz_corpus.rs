@@ -424,17 +424,23 @@ fn regression(path: &str) -> Vec<u8> {
     std::fs::read(fuzz_dir().join("regressions").join(path)).unwrap()
 }
 
+/// The OBJ regression `path` is refused, at `line`, with `says` in its message.
+#[track_caller]
+fn assert_obj_refused(path: &str, line: usize, says: &str) {
+    let data = regression(path);
+    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with(&format!("fuzz.obj:{line}: ")), "{e}");
+    assert!(e.contains(says), "{e}");
+}
+
 /// Found by the `obj` target: a texture-coordinate index counted back past the first one made
 /// `tobj` multiply a wrapped index (an overflow panic with debug assertions, a wrong read
 /// without). Faces are now checked before `tobj` sees them.
 #[test]
 fn an_obj_face_index_before_the_first_element_is_an_error_at_its_line() {
-    let data = regression("obj/tobj-index-overflow.obj");
-    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
-        .unwrap_err()
-        .to_string();
-    assert!(e.starts_with("fuzz.obj:10: "), "{e}");
-    assert!(e.contains("does not exist"), "{e}");
+    assert_obj_refused("obj/tobj-index-overflow.obj", 10, "does not exist");
 }
 
 /// Found by the `exr` target: a 569-byte file whose header claims a large image took seconds
@@ -452,22 +458,12 @@ fn an_exr_header_claiming_a_large_image_over_a_few_bytes_fails_fast() {
 /// line of its first bad byte.
 #[test]
 fn an_obj_file_that_is_not_utf8_is_an_error_at_its_first_bad_line() {
-    let data = regression("obj/non-utf8-after-a-group.obj");
-    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
-        .unwrap_err()
-        .to_string();
-    assert!(e.starts_with("fuzz.obj:5: "), "{e}");
-    assert!(e.contains("not UTF-8"), "{e}");
+    assert_obj_refused("obj/non-utf8-after-a-group.obj", 5, "not UTF-8");
 }
 
 /// Seen while fixing the one above: `tobj` reads `l` statements as faces (degenerate
 /// triangles) with the same unchecked indices, so they are checked as faces are.
 #[test]
 fn an_obj_line_statement_index_before_the_first_element_is_an_error_at_its_line() {
-    let data = regression("obj/line-statement-index-overflow.obj");
-    let e = caustic::io::mesh::parse_obj(&data, Path::new("fuzz.obj"), &Transform::IDENTITY)
-        .unwrap_err()
-        .to_string();
-    assert!(e.starts_with("fuzz.obj:3: "), "{e}");
-    assert!(e.contains("does not exist"), "{e}");
+    assert_obj_refused("obj/line-statement-index-overflow.obj", 3, "does not exist");
 }

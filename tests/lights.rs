@@ -251,19 +251,10 @@ fn check(case: &Case, passes: u32, caustic_tolerance: f64) {
     // Our noise in the headline metric, from two independent renders: the mean of the two
     // has σ ≈ rmse(a − b) / 2.
     let sigma_ours = compare(&a, &b, Some(&mask), 0.0).relative_rmse / 2.0;
-    let mean = Image {
-        width: a.width,
-        height: a.height,
-        pixels: a
-            .pixels
-            .iter()
-            .zip(&b.pixels)
-            .map(|(x, y)| (*x + *y) * 0.5)
-            .collect(),
-    };
+    let mean = crate::support::mean_of(&a, &b);
     let c = compare(&mean, &reference, Some(&mask), 0.0);
     let sigma_ref = reference_noise(case.name);
-    let allowed = (sigma_ref * sigma_ref + sigma_ours * sigma_ours).sqrt() + 0.05;
+    let allowed = crate::support::allowed_error(sigma_ref, sigma_ours);
     eprintln!(
         "{}: {passes} passes × 2, mean ratio {:.4}, relative RMSE {:.4} (allowed {allowed:.4}: \
          σ_ref {sigma_ref:.4}, σ_ours {sigma_ours:.4}), {} pixels compared",
@@ -662,13 +653,7 @@ fn a_missing_environment_map_exits_with_2() {
     )
     .unwrap();
     let out = dir.join("out.exr");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(&scene)
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let run = crate::common::render_command(&scene, &out);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("scene.xml:4:"), "{stderr}");

@@ -17,33 +17,6 @@ use caustic::integrator::passes::{Accumulator, PassImage, RenderStats};
 use caustic::io::part::PartHeader;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
-/// Runs `caustic ARGS` and returns its wall time and peak resident memory (wait4's rusage:
-/// the child is reaped there, not by `Child::wait`).
-///
-/// Linux counts in a child's peak the peak of the memory it was forked (or vforked, as
-/// `Command` does) from, at its `exec`: this process's own peak. So this process never holds a
-/// part; the parts are written by another (see [`write_parts_elsewhere`]).
-#[allow(clippy::zombie_processes)]
-fn measured(binary: &str, args: &[&str]) -> (Duration, u64) {
-    let start = Instant::now();
-    let child = Command::new(binary)
-        .args(args)
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as i32);
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "{binary} {args:?} failed"
-    );
-    (start.elapsed(), usage.ru_maxrss as u64 * 1024)
-}
 
 /// Writes `count` parts of two passes each, `w × h`, of one synthetic render (also used by
 /// `passes::merge_memory_does_not_grow_with_the_number_of_parts`).
@@ -168,7 +141,7 @@ fn merge_time_grows_by_a_fixed_cost_a_part_and_memory_not_at_all() {
             let out = dir.join("merged.exr");
             let mut args = vec!["merge", "-o", out.to_str().unwrap()];
             args.extend(parts.iter().map(|p| p.to_str().unwrap()));
-            let (time, peak) = measured(&binary, &args);
+            let (time, peak) = crate::common::measured(&binary, &args);
             eprintln!(
                 "{w}x{h}: {count:>5} parts ({:.2} GB): {:>7.2} s, {:>6.1} ms a part, peak {:.0} MB",
                 bytes as f64 / 1e9,

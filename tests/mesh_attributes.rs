@@ -10,7 +10,6 @@ use caustic::material::Material;
 use caustic::scene::Scene;
 use caustic::texture::{TexPoint, Texture, Textured};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn meshes() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba_scenes/meshes")
@@ -156,41 +155,46 @@ fn a_material_on_two_different_meshes_is_refused_at_its_texture() {
 
 #[test]
 fn a_nested_mesh_attribute_off_a_mesh_or_on_a_light_is_refused() {
-    let text = scene_xml(
-        r#"<shape type="sphere"><bsdf type="diffuse"><texture type="checkerboard" name="reflectance">
+    const CHECKERBOARD: &str = "<texture type=\"checkerboard\"";
+    let nested = r#"<texture type="checkerboard" name="PARAMETER">
     <texture type="mesh_attribute" name="color1"><string name="name" value="vertex_color"/></texture>
-</texture></bsdf></shape>"#,
-    );
-    let e = fails_at(&text, "<texture type=\"checkerboard\"");
-    assert!(
-        e.contains("mesh_attribute \"vertex_color\" (at line 4, column 5, inside this texture) is on a \"sphere\" shape"),
-        "{e}"
-    );
-    let text = scene_xml(
-        r#"<shape type="ply"><string name="filename" value="$F"/><bsdf type="diffuse"><texture type="checkerboard" name="reflectance">
-    <texture type="mesh_attribute" name="color1"><string name="name" value="vertex_color"/></texture>
-</texture></bsdf></shape>"#,
-    );
-    let e = fails_at(&text, "<texture type=\"checkerboard\"");
-    assert!(
-        e.contains("the mesh has no attribute \"vertex_color\" (it has face_color)"),
-        "{e}"
-    );
-    let text = scene_xml(
-        r#"<shape type="ply"><string name="filename" value="$V"/><emitter type="area"><texture type="checkerboard" name="radiance">
-    <texture type="mesh_attribute" name="color1"><string name="name" value="vertex_color"/></texture>
-</texture></emitter></shape>"#,
-    );
-    let e = fails_at(&text, "<texture type=\"checkerboard\"");
-    assert!(
-        e.contains("`radiance` is or holds a \"mesh_attribute\""),
-        "{e}"
-    );
-    let text = scene_xml(
-        r#"<emitter type="spot"><texture type="mesh_attribute" name="texture"><string name="name" value="vertex_color"/></texture></emitter>"#,
-    );
-    let e = fails_at(&text, "<texture type=\"mesh_attribute\"");
-    assert!(e.contains("spot light's `texture` is or holds"), "{e}");
+</texture>"#;
+    // (shape or light, where the error is, what it says)
+    let cases = [
+        (
+            format!(
+                r#"<shape type="sphere"><bsdf type="diffuse">{}</bsdf></shape>"#,
+                nested.replace("PARAMETER", "reflectance")
+            ),
+            CHECKERBOARD,
+            "mesh_attribute \"vertex_color\" (at line 4, column 5, inside this texture) is on a \"sphere\" shape",
+        ),
+        (
+            format!(
+                r#"<shape type="ply"><string name="filename" value="$F"/><bsdf type="diffuse">{}</bsdf></shape>"#,
+                nested.replace("PARAMETER", "reflectance")
+            ),
+            CHECKERBOARD,
+            "the mesh has no attribute \"vertex_color\" (it has face_color)",
+        ),
+        (
+            format!(
+                r#"<shape type="ply"><string name="filename" value="$V"/><emitter type="area">{}</emitter></shape>"#,
+                nested.replace("PARAMETER", "radiance")
+            ),
+            CHECKERBOARD,
+            "`radiance` is or holds a \"mesh_attribute\"",
+        ),
+        (
+            r#"<emitter type="spot"><texture type="mesh_attribute" name="texture"><string name="name" value="vertex_color"/></texture></emitter>"#.to_string(),
+            "<texture type=\"mesh_attribute\"",
+            "spot light's `texture` is or holds",
+        ),
+    ];
+    for (body, at, says) in cases {
+        let e = fails_at(&scene_xml(&body), at);
+        assert!(e.contains(says), "{e}");
+    }
 }
 
 #[test]
@@ -219,13 +223,7 @@ fn the_command_line_refuses_a_second_mesh_with_exit_2() {
     std::fs::write(&scene, &text).unwrap();
     let out = dir.join("out.exr");
     let _ = std::fs::remove_file(&out);
-    let run = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(&scene)
-        .arg("-o")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let run = crate::common::render_command(&scene, &out);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "{stderr}");
     // Said at the second <ref>, naming both shapes.

@@ -9,25 +9,14 @@
 //! approximation, at its line) and the errors (exit 2 at the file, line and element of a 0.6
 //! plugin or parameter that has no counterpart).
 
+use crate::common::{image, load};
 use caustic::color::Rgb;
 use caustic::film::Image;
-use caustic::io::scene::{LoadError, LoadOptions, Loaded, SceneError, load_scene_with};
-use caustic::progress::Progress;
-use caustic::render::render;
+use caustic::io::scene::{LoadError, LoadOptions, SceneError, load_scene_with};
 use std::path::{Path, PathBuf};
 
 fn folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba_scenes/legacy")
-}
-
-#[track_caller]
-fn load(path: &Path) -> Loaded {
-    load_scene_with(path, &LoadOptions::default())
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn image(loaded: &Loaded) -> Image {
-    render(&loaded.scene, &Progress::hidden()).image
 }
 
 fn mean(image: &Image) -> Rgb {
@@ -81,7 +70,7 @@ fn each_0_6_scene_renders_bit_for_bit_as_its_mitsuba_3_twin() {
             old.scene == new.scene,
             "{name}: the 0.6 scene and its Mitsuba 3 twin differ"
         );
-        let (a, b) = (image(&old), image(&new));
+        let (a, b) = (image(&old.scene), image(&new.scene));
         assert_eq!((a.width, a.height), (32, 24), "{name}");
         assert!(
             a.pixels.iter().all(|p| p.is_finite()) && mean(&a).max_element() > 0.0,
@@ -94,8 +83,8 @@ fn each_0_6_scene_renders_bit_for_bit_as_its_mitsuba_3_twin() {
 #[test]
 fn converted_colours_render_within_one_percent_of_the_twin() {
     for name in CLOSE {
-        let old = image(&load(&folder().join("v0.6").join(name)));
-        let new = image(&load(&folder().join("v3").join(name)));
+        let old = image(&load(&folder().join("v0.6").join(name)).scene);
+        let new = image(&load(&folder().join("v3").join(name)).scene);
         let (a, b) = (mean(&old), mean(&new));
         for c in 0..3 {
             let rel = (a[c] / b[c] - 1.0).abs();

@@ -282,17 +282,7 @@ fn images_are_bit_identical_on_one_and_two_threads() {
     }
     assert_eq!(images[0], images[1]);
     // And through the library.
-    let scene = small_scene();
-    let one = RenderOptions::new()
-        .passes(2)
-        .threads(1)
-        .render(&scene)
-        .unwrap();
-    let two = RenderOptions::new()
-        .passes(2)
-        .threads(2)
-        .render(&scene)
-        .unwrap();
+    let (one, two) = crate::common::two_passes_on_one_and_two_threads(&small_scene());
     assert_eq!(
         one.outcome.accumulator.statistics(),
         two.outcome.accumulator.statistics()
@@ -674,25 +664,6 @@ fn scene_digests_are_stable_and_see_every_change() {
     assert_ne!(instanced, with(positions, true));
 }
 
-/// Runs `caustic ARGS` and returns its wall time and peak resident memory (wait4's rusage:
-/// the child is reaped there, not by `Child::wait`).
-#[allow(clippy::zombie_processes)]
-fn measured(args: &[&str]) -> (Duration, u64) {
-    let start = Instant::now();
-    let child = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .args(args)
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as i32);
-    assert!(libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0);
-    (start.elapsed(), usage.ru_maxrss as u64 * 1024)
-}
-
 /// The merge is streamed: its peak memory does not grow with the number of parts. Parts of
 /// 1920×1080 (83 MB each uncompressed; parts are ZIP-compressed), 4 and then 16 of them. Heavy:
 /// `cargo test --release --test integration passes::merge_memory -- --ignored`.
@@ -708,7 +679,7 @@ fn merge_memory_does_not_grow_with_the_number_of_parts() {
         let out = dir.join(format!("merged{count}.exr"));
         let mut args = vec!["merge", "-o", out.to_str().unwrap()];
         args.extend(parts.iter().map(|p| p.to_str().unwrap()));
-        let (time, peak) = measured(&args);
+        let (time, peak) = crate::common::measured(env!("CARGO_BIN_EXE_caustic"), &args);
         eprintln!(
             "{count} parts of {w}x{h}: {:.2} s ({:.0} ms a part), peak {:.0} MB",
             time.as_secs_f64(),

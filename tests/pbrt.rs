@@ -6,26 +6,14 @@
 //! twin's world mirrored in x because Mitsuba's camera is right-handed and pbrt's is not (so
 //! a twin that rendered the same picture without the mirror would prove the reader wrong).
 
+use crate::common::{image, load};
 use caustic::color::Rgb;
 use caustic::film::Image;
 use caustic::io::scene::{LoadOptions, Loaded, load_scene_with, parse_scene_bytes};
-use caustic::progress::Progress;
-use caustic::render::render;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/pbrt_scenes")
-}
-
-#[track_caller]
-fn load(path: &Path) -> Loaded {
-    load_scene_with(path, &LoadOptions::default())
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn image(loaded: &Loaded) -> Image {
-    render(&loaded.scene, &Progress::hidden()).image
 }
 
 /// The mean colour of the pixel columns `x0..x1`.
@@ -50,7 +38,7 @@ fn mean(image: &Image) -> Rgb {
 fn pair(name: &str) -> (Image, Image) {
     let pbrt = load(&folder().join(format!("{name}.pbrt")));
     let twin = load(&folder().join(format!("twins/{name}.xml")));
-    (image(&pbrt), image(&twin))
+    (image(&pbrt.scene), image(&twin.scene))
 }
 
 #[test]
@@ -83,7 +71,7 @@ fn seeded_means(path: &Path) -> ([f32; 3], [f32; 3]) {
     let runs: Vec<[f32; 3]> = (0..SEEDS)
         .map(|seed| {
             loaded.scene.settings.seed = seed;
-            region_means(&image(&loaded))
+            region_means(&image(&loaded.scene))
         })
         .collect();
     let n = SEEDS as f32;
@@ -139,7 +127,7 @@ fn instanced_meshes_under_a_distant_light_and_a_sky_match_their_twin() {
 fn the_image_is_not_mirrored() {
     // cornell.pbrt's red wall is at world +x, its green one at -x, seen from +z looking down
     // -z with +y up: pbrt's left-handed camera shows +x on the left.
-    let pbrt = image(&load(&folder().join("cornell.pbrt")));
+    let pbrt = image(&load(&folder().join("cornell.pbrt")).scene);
     let w = pbrt.width as usize;
     let (left, right) = (
         mean_columns(&pbrt, 0, w / 4),
@@ -317,13 +305,7 @@ fn run(name: &str, text: &str) -> (Option<i32>, String, PathBuf) {
     std::fs::write(&scene, text).unwrap();
     let output = dir.join(format!("{name}.exr"));
     let _ = std::fs::remove_file(&output);
-    let out = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(&scene)
-        .arg("-o")
-        .arg(&output)
-        .output()
-        .expect("the binary runs");
+    let out = crate::common::render_command(&scene, &output);
     assert!(!output.exists(), "an image was written for bad input");
     (
         out.status.code(),

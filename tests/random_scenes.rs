@@ -113,65 +113,53 @@ const KINDS: [&str; 8] = [
     "mesh",
 ];
 
-fn case() -> impl Strategy<Value = Case> {
-    let camera = prop_oneof![
+fn camera() -> impl Strategy<Value = Camera> {
+    prop_oneof![
         3 => Just(Camera::Outside),
         1 => Just(Camera::InsideFirstShape),
         1 => Just(Camera::Grazing),
-    ];
-    let materials = prop::collection::vec(material(), 1..4);
-    let shapes = prop::collection::vec(
-        (
-            0..KINDS.len(),
-            vector(),
-            size(),
-            0usize..4,
-            [0.0f64..360.0, 0.0f64..360.0, 0.0f64..360.0],
-            prop::bool::weighted(0.15),
-        ),
-        0..6,
-    );
-    let lights = prop::collection::vec((any::<bool>(), vector(), 0.0f64..50.0), 0..3);
+    ]
+}
+
+fn shape() -> impl Strategy<Value = ShapeSpec> {
     (
-        camera,
+        0..KINDS.len(),
         vector(),
-        materials,
-        shapes,
-        lights,
-        0usize..3,
-        0u32..3000,
-        1u32..8,
-        1u32..3,
-        any::<u64>(),
-        prop::bool::weighted(0.2),
+        size(),
+        0usize..4,
+        [0.0f64..360.0, 0.0f64..360.0, 0.0f64..360.0],
+        prop::bool::weighted(0.15),
     )
-        .prop_map(
-            |(
-                camera,
-                eye,
-                materials,
-                shapes,
-                lights,
-                integrator,
-                photons,
-                max_depth,
-                spp,
-                seed,
-                light_inside_first,
-            )| Case {
-                camera,
-                eye,
-                materials,
-                shapes,
-                lights,
-                integrator,
-                photons,
-                max_depth,
-                spp,
-                seed,
-                light_inside_first,
-            },
-        )
+}
+
+prop_compose! {
+    fn case()(
+        camera in camera(),
+        eye in vector(),
+        materials in prop::collection::vec(material(), 1..4),
+        shapes in prop::collection::vec(shape(), 0..6),
+        lights in prop::collection::vec((any::<bool>(), vector(), 0.0f64..50.0), 0..3),
+        integrator in 0usize..3,
+        photons in 0u32..3000,
+        max_depth in 1u32..8,
+        spp in 1u32..3,
+        seed in any::<u64>(),
+        light_inside_first in prop::bool::weighted(0.2),
+    ) -> Case {
+        Case {
+            camera,
+            eye,
+            materials,
+            shapes,
+            lights,
+            integrator,
+            photons,
+            max_depth,
+            spp,
+            seed,
+            light_inside_first,
+        }
+    }
 }
 
 /// The scene file of `case`; meshes refer to `mesh` (a closed tetrahedron).

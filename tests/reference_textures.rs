@@ -86,12 +86,8 @@ fn texture_of(case: &Value) -> Texture {
 
 #[test]
 fn textures_agree_with_mitsuba() {
-    let text = std::fs::read_to_string(dir().join("expected.json")).unwrap();
-    let expected: Value = serde_json::from_str(&text).unwrap();
-    let cases = expected["cases"].as_array().unwrap();
-    assert!(cases.len() >= 30);
     let mut checked = 0;
-    for case in cases {
+    for case in &crate::support::expected_cases(dir(), 30) {
         let texture = texture_of(case);
         let tolerance = case["tolerance"].as_str().unwrap();
         let what = format!(

@@ -9,23 +9,15 @@
 //! The cases include a sphere turned by its `to_world`, an OBJ with `flip_tex_coords = false`
 //! and a shape group placed by an instance.
 
+use crate::support::json_vec3 as vec3;
 use caustic::geometry::shape::Shape;
-use caustic::geometry::{Ray, Vec2, Vec3};
+use caustic::geometry::{Ray, Vec2};
 use caustic::scene::Scene;
 use serde_json::Value;
 use std::path::Path;
 
 fn dir() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/reference/uv"))
-}
-
-fn vec3(v: &Value) -> Vec3 {
-    let a = v.as_array().unwrap();
-    Vec3::new(
-        a[0].as_f64().unwrap() as f32,
-        a[1].as_f64().unwrap() as f32,
-        a[2].as_f64().unwrap() as f32,
-    )
 }
 
 fn scene_of(case: &Value) -> Scene {
@@ -45,11 +37,7 @@ fn uv_gap(a: Vec2, b: Vec2) -> f32 {
 
 #[test]
 fn shapes_are_parameterised_as_mitsuba_does() {
-    let text = std::fs::read_to_string(dir().join("expected.json")).unwrap();
-    let expected: Value = serde_json::from_str(&text).unwrap();
-    let cases = expected["cases"].as_array().unwrap();
-    assert!(cases.len() >= 14);
-    for case in cases {
+    for case in &crate::support::expected_cases(dir(), 14) {
         let name = case["name"].as_str().unwrap();
         let scene = scene_of(case);
         let mesh = matches!(scene.objects[0].shape, Shape::Mesh(_) | Shape::Instance(_));

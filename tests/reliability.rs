@@ -60,6 +60,38 @@ fn count_that_fits(out: &Output, flag: &str) -> u64 {
         .unwrap_or_else(|| panic!("no `at most {flag} N` in: {stderr}"))
 }
 
+/// A floor under the glass ball of [`scene_with_mesh`], for the caustic photons to land on.
+const FLOOR: &str =
+    "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
+
+/// The memory limit the refusal tests set through `CAUSTIC_MEMORY_LIMIT=200M`.
+const LIMIT_200_MIB: caustic::memory::MemoryLimit = caustic::memory::MemoryLimit {
+    bytes: 200 << 20,
+    source: caustic::memory::LimitSource::Environment,
+};
+
+/// `caustic render SCENE -o OUTPUT FLAG 4000000000 --passes 2` under a 200 MiB limit: refused
+/// (nothing written), naming the estimate, the limit, and the largest `FLAG` count that fits.
+#[track_caller]
+fn refused_at_200_mib(dir: &Path, scene: &Path, output: &Path, flag: &str, words: &[&str]) -> u64 {
+    let args: Vec<&std::ffi::OsStr> = vec![
+        "render".as_ref(),
+        scene.as_os_str(),
+        "-o".as_ref(),
+        output.as_os_str(),
+        flag.as_ref(),
+        "4000000000".as_ref(),
+        "--passes".as_ref(),
+        "2".as_ref(),
+    ];
+    let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", "200M")]);
+    let at_most = format!("at most {flag}");
+    let mut all = vec!["scene.toml", "needs about", &at_most, "--force"];
+    all.extend(words);
+    assert_refused(&out, dir, 1, &all);
+    count_that_fits(&out, flag)
+}
+
 /// A small valid scene whose floor is the mesh `file` if given.
 fn scene_with_mesh(file: Option<&str>) -> String {
     let mut s = String::from(
@@ -269,42 +301,14 @@ fn bad_input_images_are_refused_with_the_file_named() {
 fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
     let dir = scratch("memory");
     let scene = dir.join("scene.toml");
-    // A floor under the glass ball, for the caustic photons to land on.
-    let floor = "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
-    std::fs::write(&scene, scene_with_mesh(None) + floor).unwrap();
+    std::fs::write(&scene, scene_with_mesh(None) + FLOOR).unwrap();
     let output = dir.join("out.png");
-    let args: Vec<&std::ffi::OsStr> = vec![
-        "render".as_ref(),
-        scene.as_os_str(),
-        "-o".as_ref(),
-        output.as_os_str(),
-        "--photons".as_ref(),
-        "4000000000".as_ref(),
-        "--passes".as_ref(),
-        "2".as_ref(),
-    ];
-    let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", "200M")]);
-    assert_refused(
-        &out,
-        &dir,
-        1,
-        &[
-            "scene.toml",
-            "needs about",
-            "200 MiB",
-            "CAUSTIC_MEMORY_LIMIT",
-            "at most --photons",
-            "--force",
-        ],
-    );
+    let words = ["200 MiB", "CAUSTIC_MEMORY_LIMIT"];
+    let fits = refused_at_200_mib(&dir, &scene, &output, "--photons", &words);
     // The largest count it names does fit.
-    let fits = count_that_fits(&out, "--photons");
     let mut s = caustic::io::scene::load_scene(&scene).unwrap();
+    let limit = LIMIT_200_MIB;
     s.settings.photons = fits;
-    let limit = caustic::memory::MemoryLimit {
-        bytes: 200 << 20,
-        source: caustic::memory::LimitSource::Environment,
-    };
     assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_ok());
     s.settings.photons = fits + fits / 50 + 1;
     assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_err());
@@ -321,8 +325,7 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
 fn a_refusal_names_the_size_of_every_part_and_what_does_not_fit() {
     let dir = scratch("memory-parts");
     let scene = dir.join("scene.toml");
-    let floor = "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
-    std::fs::write(&scene, scene_with_mesh(None) + floor).unwrap();
+    std::fs::write(&scene, scene_with_mesh(None) + FLOOR).unwrap();
     let output = dir.join("out.png");
     let refuse = |limit: &str, extra: &[&str]| {
         let mut args: Vec<&std::ffi::OsStr> = vec![
@@ -382,41 +385,15 @@ fn a_refusal_names_the_size_of_every_part_and_what_does_not_fit() {
 fn a_progressive_pass_that_cannot_fit_is_refused_naming_photons_per_pass() {
     let dir = scratch("memory-progressive");
     let scene = dir.join("scene.toml");
-    let floor = "\n[[shapes]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\nmaterial = \"floor\"\n";
     let text = scene_with_mesh(None).replace(
         "[render]\nphotons = 1000\n",
         "[render]\nintegrator = \"progressive\"\n",
-    ) + floor;
+    ) + FLOOR;
     std::fs::write(&scene, text).unwrap();
     let output = dir.join("out.exr");
-    let args: Vec<&std::ffi::OsStr> = vec![
-        "render".as_ref(),
-        scene.as_os_str(),
-        "-o".as_ref(),
-        output.as_os_str(),
-        "--photons-per-pass".as_ref(),
-        "4000000000".as_ref(),
-        "--passes".as_ref(),
-        "2".as_ref(),
-    ];
-    let out = caustic(&args, &[("CAUSTIC_MEMORY_LIMIT", "200M")]);
-    assert_refused(
-        &out,
-        &dir,
-        1,
-        &[
-            "scene.toml",
-            "needs about",
-            "at most --photons-per-pass",
-            "--force",
-        ],
-    );
-    let fits = count_that_fits(&out, "--photons-per-pass");
+    let fits = refused_at_200_mib(&dir, &scene, &output, "--photons-per-pass", &[]);
     let mut s = caustic::io::scene::load_scene(&scene).unwrap();
-    let limit = caustic::memory::MemoryLimit {
-        bytes: 200 << 20,
-        source: caustic::memory::LimitSource::Environment,
-    };
+    let limit = LIMIT_200_MIB;
     s.settings.photons_per_pass = Some(fits);
     assert!(caustic::memory::check_run(&s, Some(2), Some(limit)).is_ok());
     s.settings.photons_per_pass = Some(fits + fits / 50 + 1);

@@ -349,25 +349,37 @@ fn caustic(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// `caustic render seed-spheres` at `width × height` with `photons` caustic photons to `out`,
+/// sending the image to tev at `address`.
+fn render_seed_spheres(
+    out: &Path,
+    (width, height): (u32, u32),
+    photons: u32,
+    address: &str,
+) -> std::process::Output {
+    let (width, height, photons) = (width.to_string(), height.to_string(), photons.to_string());
+    caustic(&[
+        "render",
+        "seed-spheres",
+        "--width",
+        &width,
+        "--height",
+        &height,
+        "--photons",
+        &photons,
+        "-o",
+        out.to_str().unwrap(),
+        "--tev",
+        address,
+    ])
+}
+
 #[test]
 fn render_with_tev_sends_the_image_it_writes() {
     let (address, server) = serve();
     let dir = scratch("render");
     let out = dir.join("seed.exr");
-    let run = caustic(&[
-        "render",
-        "seed-spheres",
-        "--width",
-        "160",
-        "--height",
-        "120",
-        "--photons",
-        "20000",
-        "-o",
-        out.to_str().unwrap(),
-        "--tev",
-        &address,
-    ]);
+    let run = render_seed_spheres(&out, (160, 120), 20000, &address);
     assert!(
         run.status.success(),
         "{}",
@@ -387,20 +399,7 @@ fn a_refused_connection_is_one_warning_and_the_render_goes_on() {
     };
     let dir = scratch("refused");
     let out = dir.join("seed.png");
-    let run = caustic(&[
-        "render",
-        "seed-spheres",
-        "--width",
-        "40",
-        "--height",
-        "30",
-        "--photons",
-        "2000",
-        "-o",
-        out.to_str().unwrap(),
-        "--tev",
-        &address,
-    ]);
+    let run = render_seed_spheres(&out, (40, 30), 2000, &address);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     assert!(out.exists());

@@ -205,17 +205,7 @@ fn the_white_furnace_integrates_to_one_by_every_technique() {
 
 #[test]
 fn a_pass_is_the_same_on_one_thread_and_on_two() {
-    let scene = room(true);
-    let one = RenderOptions::new()
-        .passes(2)
-        .threads(1)
-        .render(&scene)
-        .unwrap();
-    let two = RenderOptions::new()
-        .passes(2)
-        .threads(2)
-        .render(&scene)
-        .unwrap();
+    let (one, two) = crate::common::two_passes_on_one_and_two_threads(&room(true));
     assert_eq!(one.image().pixels, two.image().pixels);
 }
 

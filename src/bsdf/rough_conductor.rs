@@ -151,9 +151,8 @@ pub(crate) fn reflection_pdf(distribution: &Microfacet, wo: Vec3, wi: Vec3, h: V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::BsdfContext;
     use crate::bsdf::microfacet::MicrofacetKind;
-    use crate::bsdf::testing::{albedos, check_material};
+    use crate::bsdf::testing::{assert_lossless_as_roughness_vanishes, check_material};
     use crate::material::Material;
 
     fn metal(kind: MicrofacetKind, au: f32, av: f32, visible: bool) -> Material {
@@ -211,32 +210,21 @@ mod tests {
         // the rougher and the more grazing; as α → 0 nothing is lost.
         let angles = [0.0f32, 30.0, 60.0, 80.0];
         for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
-            let mut previous = vec![0.0f32; angles.len()];
-            for alpha in [0.8f32, 0.4, 0.1, 0.01, 0.001] {
-                let m = Material::RoughConductor(RoughConductor {
-                    distribution: Microfacet::new(kind, alpha, alpha).into(),
-                    eta: Rgb::ZERO.into(),
-                    k: Rgb::ONE.into(),
-                    specular_reflectance: Rgb::ONE.into(),
-                });
-                for (i, (theta, a, e)) in albedos(&m, &angles, BsdfContext::IMPORTANCE)
-                    .into_iter()
-                    .enumerate()
-                {
-                    assert!(
-                        a.x <= 1.0 + 3.0 * e.x + 1e-6,
-                        "{kind:?} α {alpha} {theta}°: {a}"
-                    );
-                    assert!(
-                        a.x >= previous[i] - 3.0 * e.x - 1e-4,
-                        "{kind:?} α {alpha} {theta}°: {a} lost more than at a larger α"
-                    );
-                    previous[i] = a.x;
-                    if alpha <= 0.001 {
-                        assert!((a.x - 1.0).abs() < 1e-3, "{kind:?} {theta}°: {a}");
-                    }
-                }
-            }
+            let alphas = [0.8f32, 0.4, 0.1, 0.01, 0.001];
+            assert_lossless_as_roughness_vanishes(
+                &format!("{kind:?}"),
+                &alphas,
+                &angles,
+                1e-3,
+                |alpha| {
+                    Material::RoughConductor(RoughConductor {
+                        distribution: Microfacet::new(kind, alpha, alpha).into(),
+                        eta: Rgb::ZERO.into(),
+                        k: Rgb::ONE.into(),
+                        specular_reflectance: Rgb::ONE.into(),
+                    })
+                },
+            );
         }
     }
 }

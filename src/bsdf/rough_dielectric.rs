@@ -278,7 +278,7 @@ mod tests {
     use super::*;
     use crate::bsdf::BsdfContext;
     use crate::bsdf::microfacet::MicrofacetKind;
-    use crate::bsdf::testing::{albedos, check_material};
+    use crate::bsdf::testing::{albedos, assert_lossless_as_roughness_vanishes, check_material};
     use crate::material::Material;
 
     fn glass(kind: MicrofacetKind, au: f32, av: f32, eta: f32, visible: bool) -> Material {
@@ -338,27 +338,14 @@ mod tests {
         // only what single scattering leaves out, less and less as α → 0, from either side.
         let angles = [0.0f32, 40.0, 75.0, 110.0, 150.0, 180.0];
         for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
-            let mut previous = vec![0.0f32; angles.len()];
-            for alpha in [0.6f32, 0.2, 0.05, 0.01, 0.001] {
-                let m = glass(kind, alpha, alpha, 1.5, true);
-                for (i, (theta, a, e)) in albedos(&m, &angles, BsdfContext::IMPORTANCE)
-                    .into_iter()
-                    .enumerate()
-                {
-                    assert!(
-                        a.x <= 1.0 + 3.0 * e.x + 1e-6,
-                        "{kind:?} α {alpha} {theta}°: {a}"
-                    );
-                    assert!(
-                        a.x >= previous[i] - 3.0 * e.x - 1e-4,
-                        "{kind:?} α {alpha} {theta}°: {a}"
-                    );
-                    previous[i] = a.x;
-                    if alpha <= 0.001 {
-                        assert!((a.x - 1.0).abs() < 2e-3, "{kind:?} {theta}°: {a} ± {e}");
-                    }
-                }
-            }
+            let alphas = [0.6f32, 0.2, 0.05, 0.01, 0.001];
+            assert_lossless_as_roughness_vanishes(
+                &format!("{kind:?}"),
+                &alphas,
+                &angles,
+                2e-3,
+                |alpha| glass(kind, alpha, alpha, 1.5, true),
+            );
         }
     }
 

@@ -154,16 +154,27 @@ pub fn chi_square_in(
     samples: usize,
     seed: u64,
 ) -> ChiSquare {
+    let sample = density_sampler(material, wo, ctx, seed);
+    chi_square_of(&|wi| material.pdf(wo, wi, ctx), sample, samples)
+}
+
+/// The directions `material` samples from `wo` in `ctx` with a density (`None` for a delta
+/// sample or none), from the stream `seed` — the same for the histogram and the pdf's mass.
+fn density_sampler<'a>(
+    material: &'a dyn UnderTest,
+    wo: Vec3,
+    ctx: BsdfContext,
+    seed: u64,
+) -> impl FnMut() -> Option<Vec3> + 'a {
     let mut rng = Rng::for_item(seed, 77, 0);
-    let sample = move || {
+    move || {
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());
         material
             .sample(wo, u_lobe, u, ctx)
             .filter(|s| !s.is_delta() && s.pdf > 0.0)
             .map(|s| s.wi)
-    };
-    chi_square_of(&|wi| material.pdf(wo, wi, ctx), sample, samples)
+    }
 }
 
 /// [`chi_square_in`] with the pdf's bin masses given (to share them with the pdf integral).
@@ -175,15 +186,7 @@ fn chi_square_with(
     samples: usize,
     seed: u64,
 ) -> ChiSquare {
-    let mut rng = Rng::for_item(seed, 77, 0);
-    let sample = move || {
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
-        material
-            .sample(wo, u_lobe, u, ctx)
-            .filter(|s| !s.is_delta() && s.pdf > 0.0)
-            .map(|s| s.wi)
-    };
+    let sample = density_sampler(material, wo, ctx, seed);
     let expected: Vec<f64> = masses.iter().map(|m| m * samples as f64).collect();
     chi_square_counts(expected, sample, samples)
 }
@@ -408,6 +411,44 @@ pub fn albedos(material: &Material, angles: &[f32], ctx: BsdfContext) -> Vec<(f3
             (theta, a, e)
         })
         .collect()
+}
+
+/// The furnace of a lossless microfacet model as its roughness vanishes: `material(α)`, for
+/// each of `alphas` (decreasing), keeps at most all the importance from each of `angles`
+/// (within 3σ), loses no more than at the rougher α before it (the light single scattering
+/// leaves out shrinks with α), and at α ≤ 0.001 keeps all of it within `smooth_tolerance`.
+#[track_caller]
+pub fn assert_lossless_as_roughness_vanishes(
+    what: &str,
+    alphas: &[f32],
+    angles: &[f32],
+    smooth_tolerance: f32,
+    material: impl Fn(f32) -> Material,
+) {
+    let mut previous = vec![0.0f32; angles.len()];
+    for &alpha in alphas {
+        let m = material(alpha);
+        for (i, (theta, a, e)) in albedos(&m, angles, BsdfContext::IMPORTANCE)
+            .into_iter()
+            .enumerate()
+        {
+            assert!(
+                a.x <= 1.0 + 3.0 * e.x + 1e-6,
+                "{what} α {alpha} {theta}°: {a}"
+            );
+            assert!(
+                a.x >= previous[i] - 3.0 * e.x - 1e-4,
+                "{what} α {alpha} {theta}°: {a} lost more than at a larger α"
+            );
+            previous[i] = a.x;
+            if alpha <= 0.001 {
+                assert!(
+                    (a.x - 1.0).abs() < smooth_tolerance,
+                    "{what} {theta}°: {a} ± {e}"
+                );
+            }
+        }
+    }
 }
 
 /// The incident angles every material is tested from: the front, and with `back` the back

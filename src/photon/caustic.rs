@@ -13,7 +13,7 @@
 
 use super::Photon;
 use super::aim::Targets;
-use super::trace::{Emission, MIN_POWER, emission_for, emit, photons_per_light};
+use super::trace::{Emission, MIN_POWER, emission_for, emit, next_surface, photons_per_light};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::Ray;
@@ -138,14 +138,10 @@ pub fn trace_caustic_photon(
     store: &mut dyn FnMut(Photon, u8),
 ) {
     for bounce in 0..scene.settings.max_photon_bounces {
-        let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+        let Some((found, material)) = next_surface(scene, &ray, &mut power) else {
             return;
         };
         let hit = found.hit;
-        let material = scene.material_of(found.object);
-        if ray.dir.dot(hit.normal) > 0.0 {
-            power *= material.transmittance(hit.t);
-        }
         // Every earlier scattering was by a delta lobe: a caustic photon if there was one.
         if material.stores_photons() && bounce > 0 {
             let photon = Photon {

@@ -15,6 +15,7 @@
 //! again (docs/spectral.md says what that approximates).
 
 use super::Photon;
+use super::trace::{ClassicFate, classic_fate};
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
 use crate::optics::{reflect, refract};
@@ -104,27 +105,25 @@ pub fn trace_wavelengths(
             }
             ray = Ray::spawn(hit.point, hit.normal, reflect(ray.dir, hit.normal));
         } else {
-            let sum = m.reflectivity + m.transparency;
-            let scale = if sum > 1.0 { 1.0 / sum } else { 1.0 };
-            let xi = rng.next_f32();
-            let dir = if xi < m.reflectivity * scale {
-                reflect(ray.dir, hit.normal)
-            } else if xi < sum * scale {
-                let index = match material.dispersion() {
-                    Some(d) => {
-                        wavelengths.keep_hero_only(&mut power);
-                        d.eta(wavelengths.hero()).max(1.0)
-                    }
-                    None => m.refractive_index,
-                };
-                let (n1, n2) = if cos < 0.0 {
-                    (1.0, index)
-                } else {
-                    (index, 1.0)
-                };
-                refract(ray.dir, hit.normal, n1, n2).unwrap_or_else(|| reflect(ray.dir, hit.normal))
-            } else {
-                return;
+            let dir = match classic_fate(&m, rng.next_f32()) {
+                ClassicFate::Reflected => reflect(ray.dir, hit.normal),
+                ClassicFate::Refracted => {
+                    let index = match material.dispersion() {
+                        Some(d) => {
+                            wavelengths.keep_hero_only(&mut power);
+                            d.eta(wavelengths.hero()).max(1.0)
+                        }
+                        None => m.refractive_index,
+                    };
+                    let (n1, n2) = if cos < 0.0 {
+                        (1.0, index)
+                    } else {
+                        (index, 1.0)
+                    };
+                    refract(ray.dir, hit.normal, n1, n2)
+                        .unwrap_or_else(|| reflect(ray.dir, hit.normal))
+                }
+                ClassicFate::Absorbed => return,
             };
             ray = Ray::spawn(hit.point, hit.normal, dir);
         }

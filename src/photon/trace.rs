@@ -16,9 +16,10 @@ use crate::color::{Rgb, luminance};
 use crate::geometry::{Ray, Vec3};
 use crate::light::Light;
 pub use crate::light::aim::{Emission, emission_for};
+use crate::material::{ClassicMaterial, Material};
 use crate::optics::{reflect, refract};
 use crate::sampling::{Rng, hammersley, mix64};
-use crate::scene::{Integrator, Scene};
+use crate::scene::{Integrator, Scene, SceneHit};
 use rayon::prelude::*;
 
 /// Random-stream domain of the photon pass.
@@ -403,21 +404,19 @@ pub fn trace_one(
             let dir = reflect(ray.dir, hit.normal);
             ray = Ray::spawn(hit.point, hit.normal, dir);
         } else {
-            let sum = m.reflectivity + m.transparency;
-            let scale = if sum > 1.0 { 1.0 / sum } else { 1.0 };
-            let xi = rng.next_f32();
-            let dir = if xi < m.reflectivity * scale {
-                reflect(ray.dir, hit.normal)
-            } else if xi < sum * scale {
-                let entering = ray.dir.dot(hit.normal) < 0.0;
-                let (n1, n2) = if entering {
-                    (1.0, m.refractive_index)
-                } else {
-                    (m.refractive_index, 1.0)
-                };
-                refract(ray.dir, hit.normal, n1, n2).unwrap_or_else(|| reflect(ray.dir, hit.normal))
-            } else {
-                return;
+            let dir = match classic_fate(&m, rng.next_f32()) {
+                ClassicFate::Reflected => reflect(ray.dir, hit.normal),
+                ClassicFate::Refracted => {
+                    let entering = ray.dir.dot(hit.normal) < 0.0;
+                    let (n1, n2) = if entering {
+                        (1.0, m.refractive_index)
+                    } else {
+                        (m.refractive_index, 1.0)
+                    };
+                    refract(ray.dir, hit.normal, n1, n2)
+                        .unwrap_or_else(|| reflect(ray.dir, hit.normal))
+                }
+                ClassicFate::Absorbed => return,
             };
             ray = Ray::spawn(hit.point, hit.normal, dir);
         }
@@ -442,15 +441,10 @@ pub fn trace_physical(
 ) {
     let mut specular_only = true;
     for bounce in 0..scene.settings.max_photon_bounces {
-        let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+        let Some((found, material)) = next_surface(scene, &ray, &mut power) else {
             return;
         };
         let hit = found.hit;
-        let material = scene.material_of(found.object);
-        if ray.dir.dot(hit.normal) > 0.0 {
-            // The photon crossed the inside of this object: Beer–Lambert absorption.
-            power *= material.transmittance(hit.t);
-        }
         if material.stores_photons() {
             let photon = Photon {
                 position: hit.point,
@@ -491,6 +485,49 @@ pub fn trace_physical(
         }
         ray = Ray::spawn(hit.point, hit.normal, dir);
     }
+}
+
+/// What becomes of a photon at a transparent surface of the seed's classic model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum ClassicFate {
+    /// Along the mirror direction.
+    Reflected,
+    /// Through the surface (or, past the critical angle, reflected after all).
+    Refracted,
+    /// Left there: the photon ends.
+    Absorbed,
+}
+
+/// The Russian roulette, on `xi` uniform in [0, 1), over a transparent classic surface's
+/// `reflectivity` and `transparency` (scaled together to sum to 1 where they sum past it; the
+/// rest of 1 is absorbed). The photon keeps its power whatever it does: the expected power
+/// each way is the surface's fraction.
+pub(super) fn classic_fate(m: &ClassicMaterial, xi: f32) -> ClassicFate {
+    let sum = m.reflectivity + m.transparency;
+    let scale = if sum > 1.0 { 1.0 / sum } else { 1.0 };
+    if xi < m.reflectivity * scale {
+        ClassicFate::Reflected
+    } else if xi < sum * scale {
+        ClassicFate::Refracted
+    } else {
+        ClassicFate::Absorbed
+    }
+}
+
+/// Where a photon on `ray` next meets a surface, and that surface's material (`None`: it left
+/// the scene). A photon that got there through the inside of the object loses to Beer–Lambert
+/// absorption what the material's interior takes over the distance.
+pub(super) fn next_surface<'s>(
+    scene: &'s Scene,
+    ray: &Ray,
+    power: &mut Rgb,
+) -> Option<(SceneHit<'s>, &'s Material)> {
+    let found = scene.intersect(ray, f32::INFINITY)?;
+    let material = scene.material_of(found.object);
+    if ray.dir.dot(found.hit.normal) > 0.0 {
+        *power *= material.transmittance(found.hit.t);
+    }
+    Some((found, material))
 }
 
 /// The factor that makes importance transport with shading normals the adjoint of radiance

@@ -81,3 +81,67 @@ pub fn ball_over_floor(radius: f32, n: f32, floor_y: f32, light: Vec3, photons: 
         accel: Default::default(),
     }
 }
+
+/// Loads the scene at `path` with the default options; a failure names the file.
+#[track_caller]
+pub fn load(path: &std::path::Path) -> caustic::io::scene::Loaded {
+    caustic::io::scene::load_scene_with(path, &caustic::io::scene::LoadOptions::default())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The image of `scene`, rendered as `caustic render` would (without a progress bar).
+pub fn image(scene: &Scene) -> caustic::film::Image {
+    caustic::render::render(scene, &caustic::progress::Progress::hidden()).image
+}
+
+/// Two passes of `scene` through the library, on one thread and on two: a pass must not
+/// depend on how its work is split.
+pub fn two_passes_on_one_and_two_threads(
+    scene: &Scene,
+) -> (caustic::render::PassRender, caustic::render::PassRender) {
+    let on = |threads| {
+        caustic::render::RenderOptions::new()
+            .passes(2)
+            .threads(threads)
+            .render(scene)
+            .unwrap()
+    };
+    (on(1), on(2))
+}
+
+/// `caustic render SCENE -o OUTPUT`, as a user runs it.
+pub fn render_command(scene: &std::path::Path, output: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .arg("render")
+        .arg(scene)
+        .arg("-o")
+        .arg(output)
+        .output()
+        .unwrap()
+}
+
+/// Runs `binary ARGS` and returns its wall time and peak resident memory (wait4's rusage:
+/// the child is reaped there, not by `Child::wait`).
+///
+/// Linux counts in a child's peak the peak of the memory it was forked (or vforked, as
+/// `Command` does) from, at its `exec`: this process's own peak. So a caller measuring a merge
+/// must not hold the parts itself (see `merge_scaling::write_parts_elsewhere`).
+#[allow(clippy::zombie_processes)]
+pub fn measured(binary: &str, args: &[&str]) -> (std::time::Duration, u64) {
+    let start = std::time::Instant::now();
+    let child = std::process::Command::new(binary)
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut status = 0;
+    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as i32);
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "{binary} {args:?} failed"
+    );
+    (start.elapsed(), usage.ru_maxrss as u64 * 1024)
+}

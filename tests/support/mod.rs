@@ -118,3 +118,49 @@ pub fn slope(xs: &[f64], ys: &[f64]) -> f64 {
     let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
     sxy / sxx
 }
+
+/// The pixel-wise mean of two independent renders of one scene: its noise in a relative RMSE
+/// is about that of `a` against `b`, halved.
+pub fn mean_of(a: &Image, b: &Image) -> Image {
+    Image {
+        width: a.width,
+        height: a.height,
+        pixels: a
+            .pixels
+            .iter()
+            .zip(&b.pixels)
+            .map(|(x, y)| (*x + *y) * 0.5)
+            .collect(),
+    }
+}
+
+/// The error a render may show against a reference: the two noises added in quadrature, and
+/// 5 % for what neither covers (the references' own bias, the filters' differences).
+pub fn allowed_error(sigma_ref: f64, sigma_ours: f64) -> f64 {
+    (sigma_ref * sigma_ref + sigma_ours * sigma_ours).sqrt() + 0.05
+}
+
+/// A 3-vector of a JSON reference file (`[x, y, z]`).
+pub fn json_vec3(v: &serde_json::Value) -> caustic::geometry::Vec3 {
+    let a = v.as_array().unwrap();
+    caustic::geometry::Vec3::new(
+        a[0].as_f64().unwrap() as f32,
+        a[1].as_f64().unwrap() as f32,
+        a[2].as_f64().unwrap() as f32,
+    )
+}
+
+/// The `cases` of the reference file `dir/expected.json`, at least `min` of them (a smaller
+/// count means the file lost cases, not that fewer were measured).
+pub fn expected_cases(dir: &Path, min: usize) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(dir.join("expected.json")).unwrap();
+    let expected: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let cases = expected["cases"].as_array().unwrap().clone();
+    assert!(
+        cases.len() >= min,
+        "{}: {} cases",
+        dir.display(),
+        cases.len()
+    );
+    cases
+}

@@ -177,17 +177,8 @@ impl<'a> PhotonMapping<'a> {
         scratch: &mut Vec<Neighbor>,
     ) -> Rgb {
         let settings = &self.scene.settings;
-        let facing = surface.frame.geometric;
         let mut color = self.direct(hit, surface, rng);
-        color += reflected_radiance(
-            self.maps.caustic,
-            hit.point,
-            facing,
-            settings.gather_count,
-            settings.gather_radius,
-            scratch,
-            |wi| surface.f(wi),
-        );
+        color += self.caustic(hit, surface, scratch);
         if let Some(global) = self.maps.global {
             let rays = settings.final_gather_rays.max(1);
             let mut sum = Rgb::ZERO;
@@ -209,6 +200,21 @@ impl<'a> PhotonMapping<'a> {
             color += sum / rays as f32;
         }
         color
+    }
+
+    /// Light the caustic map says the surface at `hit` reflects (its `gather_count` nearest
+    /// photons within `gather_radius`).
+    fn caustic(&self, hit: &Hit, surface: &Surface, scratch: &mut Vec<Neighbor>) -> Rgb {
+        let settings = &self.scene.settings;
+        reflected_radiance(
+            self.maps.caustic,
+            hit.point,
+            surface.frame.geometric,
+            settings.gather_count,
+            settings.gather_radius,
+            scratch,
+            |wi| surface.f(wi),
+        )
     }
 
     /// Radiance arriving along a final-gather ray: followed through specular surfaces (one
@@ -248,15 +254,7 @@ impl<'a> PhotonMapping<'a> {
                     scratch,
                     |wi| surface.f(wi),
                 );
-                let caustic = reflected_radiance(
-                    self.maps.caustic,
-                    hit.point,
-                    facing,
-                    settings.gather_count,
-                    settings.gather_radius,
-                    scratch,
-                    |wi| surface.f(wi),
-                );
+                let caustic = self.caustic(&hit, &surface, scratch);
                 return throughput * (indirect + caustic);
             }
             let u_lobe = rng.next_f32();

@@ -12,12 +12,13 @@
 
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
-use crate::material::ClassicMaterial;
+use crate::material::{ClassicMaterial, Material};
 use crate::optics::{reflect, refract};
 use crate::photon::estimate::{ShadingPoint, seed_caustic};
 use crate::photon::illumination::IlluminationMap;
 use crate::photon::map::{Neighbor, PhotonMap};
-use crate::scene::{CausticLookup, Scene};
+use crate::scene::{CausticLookup, Scene, SceneHit};
+use std::borrow::Cow;
 
 mod passes;
 mod spectral;
@@ -32,6 +33,45 @@ pub struct Caustics<'a> {
     pub map: &'a PhotonMap,
     /// Illumination maps, indexed like [`Scene::objects`] (`None` where the object has none).
     pub illumination: &'a [Option<IlluminationMap>],
+}
+
+/// A camera ray's hit as the classic model shades it, in the RGB and the spectral pass alike.
+struct ClassicHit<'s> {
+    /// The hit and the object it is on.
+    found: SceneHit<'s>,
+    /// The object's material.
+    material: &'s Material,
+    /// That material as the classic model sees it from this ray.
+    classic: Cow<'s, ClassicMaterial>,
+    /// Whether the ray arrives on the side the geometric normal points to.
+    entering: bool,
+    /// The point, its normal turned to face the viewer, and the direction to the viewer.
+    at: ShadingPoint,
+}
+
+impl<'s> ClassicHit<'s> {
+    /// Where `ray` first meets the scene (`None`: nowhere).
+    fn of(scene: &'s Scene, ray: &Ray) -> Option<Self> {
+        let found = scene.intersect(ray, f32::INFINITY)?;
+        let hit = found.hit;
+        let entering = ray.dir.dot(hit.normal) < 0.0;
+        let material = scene.material_of(found.object);
+        let classic = material.as_classic(ray.dir.dot(hit.normal).abs(), entering);
+        // Shading normal faces the viewer.
+        let normal = if entering { hit.normal } else { -hit.normal };
+        let at = ShadingPoint {
+            position: hit.point,
+            normal,
+            to_viewer: -ray.dir,
+        };
+        Some(Self {
+            found,
+            material,
+            classic,
+            entering,
+            at,
+        })
+    }
 }
 
 /// The Whitted camera pass over one scene.
@@ -57,27 +97,17 @@ impl<'a> Whitted<'a> {
 
     fn trace(&self, ray: &Ray, depth: u32, weight: f32, scratch: &mut Vec<Neighbor>) -> Rgb {
         let scene = self.scene;
-        let Some(found) = scene.intersect(ray, f32::INFINITY) else {
+        let Some(shaded) = ClassicHit::of(scene, ray) else {
             return scene.background;
         };
-        let hit = found.hit;
-        let entering = ray.dir.dot(hit.normal) < 0.0;
-        let material = scene.material_of(found.object);
-        let m: &ClassicMaterial = &material.as_classic(ray.dir.dot(hit.normal).abs(), entering);
-        // Shading normal faces the viewer.
-        let normal = if entering { hit.normal } else { -hit.normal };
-        let to_viewer = -ray.dir;
+        let (hit, m, entering) = (shaded.found.hit, &*shaded.classic, shaded.entering);
+        let (normal, to_viewer) = (shaded.at.normal, shaded.at.to_viewer);
 
         let mut color = self.local(hit.point, normal, to_viewer, m);
 
         if !m.is_transparent() {
-            let at = ShadingPoint {
-                position: hit.point,
-                normal,
-                to_viewer,
-            };
-            color +=
-                scene.settings.caustic_scale * self.caustic(found.object_index, &at, m, scratch);
+            let object = shaded.found.object_index;
+            color += scene.settings.caustic_scale * self.caustic(object, &shaded.at, m, scratch);
         }
 
         if depth + 1 >= scene.settings.max_depth {

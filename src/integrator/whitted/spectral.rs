@@ -15,7 +15,7 @@
 //! of one wavelength does not split again. The mirrored ray and the local terms keep all four,
 //! since the classic model's reflection does not depend on the wavelength.
 
-use super::{MIN_WEIGHT, Whitted};
+use super::{ClassicHit, MIN_WEIGHT, Whitted};
 use crate::color::{Rgb, sanitize};
 use crate::geometry::{Ray, Vec3};
 use crate::material::ClassicMaterial;
@@ -48,26 +48,19 @@ impl Whitted<'_> {
         scratch: &mut Vec<Neighbor>,
     ) -> Sampled {
         let scene = self.scene;
-        let Some(found) = scene.intersect(ray, f32::INFINITY) else {
+        let Some(shaded) = ClassicHit::of(scene, ray) else {
             return illuminant(scene.background, &wavelengths);
         };
-        let hit = found.hit;
-        let entering = ray.dir.dot(hit.normal) < 0.0;
-        let material = scene.material_of(found.object);
-        let m: &ClassicMaterial = &material.as_classic(ray.dir.dot(hit.normal).abs(), entering);
-        let normal = if entering { hit.normal } else { -hit.normal };
-        let to_viewer = -ray.dir;
+        let (hit, m, entering) = (shaded.found.hit, &*shaded.classic, shaded.entering);
+        let (normal, to_viewer) = (shaded.at.normal, shaded.at.to_viewer);
+        let material = shaded.material;
         let colour = reflectance(m.color, &wavelengths);
 
         let mut value = self.local_spectral(hit.point, normal, to_viewer, m, colour, &wavelengths);
         if !m.is_transparent() {
-            let at = ShadingPoint {
-                position: hit.point,
-                normal,
-                to_viewer,
-            };
+            let object = shaded.found.object_index;
             let caustic =
-                self.caustic_spectral(found.object_index, &at, m, colour, &wavelengths, scratch);
+                self.caustic_spectral(object, &shaded.at, m, colour, &wavelengths, scratch);
             value += caustic * scene.settings.caustic_scale;
         }
 

@@ -1,7 +1,7 @@
 //! The rendering options: `Camera`, `Film`, `Sampler`, `PixelFilter`, `Integrator` (and the
 //! accepted no-ops `Accelerator`, `ColorSpace "srgb"`), with pbrt-v4's defaults.
 
-use super::params::Params;
+use super::params::{Params, unknown_type};
 use super::state::{CameraKind, CameraSpec, Film, IntegratorSpec, Reader};
 use super::transform::{apply_point, apply_vector};
 use crate::camera::{Camera, Crop, Handedness, Projection};
@@ -310,11 +310,7 @@ impl Reader {
 
     fn sampler(&mut self, ty: &str, at: &Site, p: &Params) -> Read<()> {
         if !SAMPLERS.contains(&ty) {
-            return Err(at.problem(format!(
-                "unknown sampler \"{ty}\"{}; pbrt-v4's are {}",
-                did_you_mean(ty, SAMPLERS.iter().copied(), "\""),
-                SAMPLERS.join(", ")
-            )));
+            return Err(unknown_type("sampler", ty, SAMPLERS, "pbrt-v4's are", at));
         }
         // Every sampler converges to the same image; caustic's own stratified sampler takes
         // their place.
@@ -457,11 +453,13 @@ impl Reader {
 
     fn integrator(&mut self, ty: &str, at: &Site, p: &Params) -> Read<()> {
         if !INTEGRATORS.contains(&ty) {
-            return Err(at.problem(format!(
-                "unknown integrator \"{ty}\"{}; pbrt-v4's are {}",
-                did_you_mean(ty, INTEGRATORS.iter().copied(), "\""),
-                INTEGRATORS.join(", ")
-            )));
+            return Err(unknown_type(
+                "integrator",
+                ty,
+                INTEGRATORS,
+                "pbrt-v4's are",
+                at,
+            ));
         }
         let integrator = match ty {
             "ambientocclusion" | "aov" | "mlt" => {

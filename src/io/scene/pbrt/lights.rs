@@ -7,7 +7,7 @@
 //! a point light's intensity is `I · scale · power / 4π`, a spot's `power / (2π (1 − cos θ₁ +
 //! (cos θ₁ − cos θ₀) / 2))`, an area light's radiance `L · scale · power / (π A)`.
 
-use super::params::{ColorParam, Params};
+use super::params::{ColorParam, Params, unknown_type};
 use super::spectra;
 use super::state::{AreaSpec, Reader};
 use super::transform::{apply_point, apply_vector};
@@ -52,6 +52,20 @@ impl Reader {
     /// `power` (or another target named `name`) if given and positive (pbrt ignores the rest).
     fn target(p: &Params, name: &str) -> Read<Option<f32>> {
         Ok(p.float(name)?.map(|v| v.0).filter(|&v| v > 0.0))
+    }
+
+    /// The aim of a spot or distant light (`what` names it in the error): `from` (default the
+    /// origin) and the unit direction, through `m`, towards `to` (default +z). Read last, after
+    /// every other parameter (it ends the list: an unread one is named before coinciding
+    /// points).
+    fn aim(p: &Params, m: &glam::Mat4, what: &str) -> Read<(Vec3, Vec3)> {
+        let from = p.point3("from")?.map_or(Vec3::ZERO, |v| v.0);
+        let (to, to_at) = p.point3("to")?.unwrap_or((Vec3::Z, p.missing("to")));
+        p.finish()?;
+        let direction = apply_vector(m, to - from)
+            .try_normalize()
+            .ok_or_else(|| to_at.problem(format!("the {what}'s `from` and `to` coincide")))?;
+        Ok((from, direction))
     }
 
     /// `LightSource "type" params`, placed by the current transform.
@@ -101,12 +115,7 @@ impl Reader {
                     let (end, start) = (cone.to_radians().cos(), (cone - delta).to_radians().cos());
                     intensity *= phi / (2.0 * PI * ((1.0 - start) + (start - end) / 2.0));
                 }
-                let from = p.point3("from")?.map_or(Vec3::ZERO, |v| v.0);
-                let (to, to_at) = p.point3("to")?.unwrap_or((Vec3::Z, p.missing("to")));
-                p.finish()?;
-                let dir = apply_vector(&m, to - from)
-                    .try_normalize()
-                    .ok_or_else(|| to_at.problem("the spot's `from` and `to` coincide"))?;
+                let (from, dir) = Self::aim(p, &m, "spot")?;
                 if delta > 0.0 {
                     self.warn(
                         at,
@@ -130,13 +139,8 @@ impl Reader {
                 if let Some(e) = Self::target(p, "illuminance")? {
                     irradiance *= e;
                 }
-                let from = p.point3("from")?.map_or(Vec3::ZERO, |v| v.0);
-                let (to, to_at) = p.point3("to")?.unwrap_or((Vec3::Z, p.missing("to")));
-                p.finish()?;
                 // The light travels from `from` towards `to`.
-                let direction = apply_vector(&m, to - from)
-                    .try_normalize()
-                    .ok_or_else(|| to_at.problem("the light's `from` and `to` coincide"))?;
+                let (_, direction) = Self::aim(p, &m, "light")?;
                 Ok(Light::Directional(DirectionalLight {
                     direction,
                     irradiance,
@@ -170,11 +174,7 @@ impl Reader {
                 "the light \"{ty}\" is not supported: caustic's lights are {} (and area lights)",
                 LIGHTS.join(", ")
             ))),
-            other => Err(at.problem(format!(
-                "unknown light \"{other}\"{}; caustic reads {}",
-                did_you_mean(other, LIGHTS.iter().copied(), "\""),
-                LIGHTS.join(", ")
-            ))),
+            other => Err(unknown_type("light", other, LIGHTS, "caustic reads", at)),
         }
     }
 

@@ -8,7 +8,7 @@
 //! Trowbridge–Reitz (GGX) α as pbrt remaps it, `α = √roughness`, unless `remaproughness` is
 //! false.
 
-use super::params::{ColorParam, Params};
+use super::params::{ColorParam, Params, unknown_type};
 use super::spectra;
 use super::state::{Current, Library, Reader, TexValue};
 use crate::io::scene::suggest::did_you_mean;
@@ -112,11 +112,7 @@ impl Reader {
             return Err(at.problem(format!("the material \"{ty}\" is not supported: {why}")));
         }
         if !TYPES.contains(&ty) {
-            return Err(at.problem(format!(
-                "unknown material \"{ty}\"{}; caustic reads {}",
-                did_you_mean(ty, TYPES.iter().copied(), "\""),
-                TYPES.join(", ")
-            )));
+            return Err(unknown_type("material", ty, TYPES, "caustic reads", at));
         }
         let mut known: Vec<&str> = match ty {
             "diffuse" => vec!["reflectance"],

@@ -456,6 +456,17 @@ impl Params {
 }
 
 /// How many values there are.
+/// The error for a `what` of type `ty` that is none of `known`: the nearest name ("did you
+/// mean"), then the list, after `whose` ("pbrt-v4's are" where caustic reads them all, "caustic
+/// reads" where it reads only these).
+pub fn unknown_type(what: &str, ty: &str, known: &[&str], whose: &str, at: &Site) -> Problem {
+    at.problem(format!(
+        "unknown {what} \"{ty}\"{}; {whose} {}",
+        did_you_mean(ty, known.iter().copied(), "\""),
+        known.join(", ")
+    ))
+}
+
 fn count(v: &Values) -> usize {
     match v {
         Values::Numbers(n) => n.len(),

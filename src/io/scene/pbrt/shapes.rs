@@ -7,11 +7,10 @@
 //! light emits from. caustic's meshes keep the winding normal through mirroring transforms, as
 //! pbrt's do, so the triangles are only re-wound where pbrt's normals say so.
 
-use super::params::Params;
+use super::params::{Params, unknown_type};
 use super::state::Reader;
 use crate::geometry::shape::{Cylinder, Disk, Instance, Mesh, Shape, Sphere};
 use crate::geometry::{Transform, Vec2, Vec3};
-use crate::io::scene::suggest::did_you_mean;
 use crate::light::{AreaLight, Light};
 use crate::plugin::{Read, Site};
 use crate::scene::Object;
@@ -45,11 +44,7 @@ impl Reader {
             return Err(at.problem(format!("the shape \"{ty}\" is not supported: {why}")));
         }
         if !SHAPES.contains(&ty) {
-            return Err(at.problem(format!(
-                "unknown shape \"{ty}\"{}; caustic reads {}",
-                did_you_mean(ty, SHAPES.iter().copied(), "\""),
-                SHAPES.join(", ")
-            )));
+            return Err(unknown_type("shape", ty, SHAPES, "caustic reads", at));
         }
         let m = self.affine(at)?;
         let reverse = self.state.reverse;
@@ -173,26 +168,7 @@ impl Reader {
             "displacement",
             "edgelength",
         ])?;
-        let Some((positions, p_at)) = p.points("P", "point3")? else {
-            return Err(p
-                .missing("P")
-                .problem("a \"trianglemesh\" needs its points \"point3 P\""));
-        };
-        let (indices, i_at) = match p.indices("indices")? {
-            Some(i) => i,
-            None if positions.len() == 3 => (vec![0, 1, 2], p_at.clone()),
-            None => {
-                return Err(p.missing("indices").problem(
-                    "a \"trianglemesh\" of more than three points needs its \"integer indices\"",
-                ));
-            }
-        };
-        if indices.len() % 3 != 0 || indices.is_empty() {
-            return Err(i_at.problem(format!(
-                "`indices` holds three a triangle, found {}",
-                indices.len()
-            )));
-        }
+        let (positions, indices, i_at) = points_and_indices(p, "trianglemesh", 3, "triangle")?;
         let triangles: Vec<[u32; 3]> = indices.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
         let normals = p.points("N", "normal")?;
         let uvs = p.points2("uv")?;
@@ -213,26 +189,7 @@ impl Reader {
             "alpha",
             "displacement",
         ])?;
-        let Some((positions, p_at)) = p.points("P", "point3")? else {
-            return Err(p
-                .missing("P")
-                .problem("a \"bilinearmesh\" needs its points \"point3 P\""));
-        };
-        let (indices, i_at) = match p.indices("indices")? {
-            Some(i) => i,
-            None if positions.len() == 4 => (vec![0, 1, 2, 3], p_at.clone()),
-            None => {
-                return Err(p.missing("indices").problem(
-                    "a \"bilinearmesh\" of more than four points needs its \"integer indices\"",
-                ));
-            }
-        };
-        if indices.len() % 4 != 0 || indices.is_empty() {
-            return Err(i_at.problem(format!(
-                "`indices` holds four a patch, found {}",
-                indices.len()
-            )));
-        }
+        let (positions, indices, i_at) = points_and_indices(p, "bilinearmesh", 4, "patch")?;
         if let Some(&bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
             return Err(i_at.problem(format!(
                 "`indices` holds {bad}, and there are {} points",
@@ -461,4 +418,37 @@ fn uniform_scale(m: &Mat3A) -> Option<f32> {
         && cols[0].dot(cols[2]).abs() <= 1e-4 * s * s
         && cols[1].dot(cols[2]).abs() <= 1e-4 * s * s;
     ok.then_some(s)
+}
+
+/// The points `P` and the `indices` of a pbrt mesh of type `ty` whose faces (`face`) have
+/// `corners` corners each; the indices may be left out when there are exactly `corners` points
+/// (one face), as pbrt allows.
+fn points_and_indices(
+    p: &Params,
+    ty: &str,
+    corners: usize,
+    face: &str,
+) -> Read<(Vec<Vec3>, Vec<u32>, Site)> {
+    let count = if corners == 3 { "three" } else { "four" };
+    let Some((positions, p_at)) = p.points("P", "point3")? else {
+        return Err(p
+            .missing("P")
+            .problem(format!("a \"{ty}\" needs its points \"point3 P\"")));
+    };
+    let (indices, i_at) = match p.indices("indices")? {
+        Some(i) => i,
+        None if positions.len() == corners => ((0..corners as u32).collect(), p_at),
+        None => {
+            return Err(p.missing("indices").problem(format!(
+                "a \"{ty}\" of more than {count} points needs its \"integer indices\""
+            )));
+        }
+    };
+    if indices.len() % corners != 0 || indices.is_empty() {
+        return Err(i_at.problem(format!(
+            "`indices` holds {count} a {face}, found {}",
+            indices.len()
+        )));
+    }
+    Ok((positions, indices, i_at))
 }
