@@ -28,14 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             reflectance: Rgb::splat(0.6).into(),
             two_sided: false,
         }),
-        Material::Dielectric(Dielectric {
-            dispersion: None,
-            int_ior: 1.5,
-            ext_ior: 1.0,
-            absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE.into(),
-            specular_transmittance: Rgb::ONE.into(),
-        }),
+        Material::Dielectric(Dielectric::clear(1.5)),
     ];
     let scene = Scene {
         camera: Camera::pinhole(

@@ -165,6 +165,14 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
     let data = data();
     assert_eq!(data["mitsuba"], "3.9.1");
     let surface = surface_of(&data);
+    // The context of a recorded evaluation or sample `v`, every lobe on.
+    let context = |mode, back_side, v: &Value| BsdfContext {
+        mode,
+        mask: Lobes::ALL,
+        back_side,
+        at: uv_of(v).into(),
+        surface,
+    };
     let mut checked = 0;
     let mut worst = Vec::new();
     for case in data["cases"].as_array().unwrap() {
@@ -195,13 +203,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                 (TransportMode::Radiance, "radiance"),
                 (TransportMode::Importance, "importance"),
             ] {
-                let ctx = BsdfContext {
-                    mode,
-                    mask: Lobes::ALL,
-                    back_side,
-                    at: uv_of(e).into(),
-                    surface,
-                };
+                let ctx = context(mode, back_side, e);
                 let ours = material.eval(wo, wi, ctx) * cos;
                 let theirs = rgb(&e[key]);
                 for c in 0..3 {
@@ -215,12 +217,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
                     );
                 }
             }
-            let ctx = BsdfContext {
-                back_side,
-                at: uv_of(e).into(),
-                surface,
-                ..BsdfContext::RADIANCE
-            };
+            let ctx = context(TransportMode::Radiance, back_side, e);
             let pdf = material.pdf(wo, wi, ctx);
             let mut want = e["pdf"].as_f64().unwrap() as f32;
             // Seen from inside, an opaque principled (no `spec_trans`) is black and Mitsuba's
@@ -242,13 +239,7 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             } else {
                 TransportMode::Importance
             };
-            let ctx = BsdfContext {
-                mode,
-                mask: Lobes::ALL,
-                back_side,
-                at: uv_of(s).into(),
-                surface,
-            };
+            let ctx = context(mode, back_side, s);
             let u_lobe = s["u_lobe"].as_f64().unwrap() as f32;
             let sampled = material.sample(wo, u_lobe, (0.5, 0.5), ctx);
             let weight = rgb(&s["weight"]);

@@ -66,18 +66,7 @@ fn check(case: &Case) {
          σ_ours {sigma_ours:.4}), per-pixel {:.4} (robust {:.4}), 4x4 {:.4}",
         case.name, c.mean_ratio, c.energy_rel_rmse, c.rel_rmse, c.rel_rmse_robust, c.block_rel_rmse
     );
-    assert!(
-        (c.mean_ratio - 1.0).abs() < 0.02,
-        "{}: mean ratio {}",
-        case.name,
-        c.mean_ratio
-    );
-    assert!(
-        c.energy_rel_rmse < allowed,
-        "{}: relative RMSE {} over {allowed}",
-        case.name,
-        c.energy_rel_rmse
-    );
+    crate::support::assert_agrees(case.name, c.mean_ratio, c.energy_rel_rmse, allowed);
 }
 
 /// Rough gold (GGX) and copper (Beckmann), rough and smooth plastic.

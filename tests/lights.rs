@@ -260,18 +260,7 @@ fn check(case: &Case, passes: u32, caustic_tolerance: f64) {
          σ_ref {sigma_ref:.4}, σ_ours {sigma_ours:.4}), {} pixels compared",
         case.name, c.mean_ratio, c.relative_rmse, c.pixels
     );
-    assert!(
-        (c.mean_ratio - 1.0).abs() < 0.02,
-        "{}: mean ratio {}",
-        case.name,
-        c.mean_ratio
-    );
-    assert!(
-        c.relative_rmse < allowed,
-        "{}: relative RMSE {} over {allowed}",
-        case.name,
-        c.relative_rmse
-    );
+    crate::support::assert_agrees(case.name, c.mean_ratio, c.relative_rmse, allowed);
     if let Some(region) = case.caustic {
         let ratio =
             region_mean(&mean, Some(&mask), region) / region_mean(&reference, Some(&mask), region);

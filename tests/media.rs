@@ -31,10 +31,11 @@ fn channel_means(image: &Image) -> Rgb {
     sum / image.pixels.len() as f32
 }
 
-/// A slab `[-2, 2]² × [−d/2, d/2]` of a purely absorbing medium (σt per channel, albedo 0)
-/// behind null boundaries, between an orthographic camera and an emitting wall of radiance 1.
-fn back_lit_slab(sigma_t: [f32; 3], d: f32) -> Scene {
-    toml(&format!(
+/// The TOML of a slab `[-2, 2]² × [−d/2, d/2]` of the medium `ink` (`medium`: the body of
+/// its table) behind null boundaries, between an orthographic camera and an emitting wall of
+/// radiance 1.
+fn back_lit_slab_text(medium: &str, d: f32) -> String {
+    format!(
         r#"
 [camera]
 model = "orthographic"
@@ -58,8 +59,7 @@ type = "diffuse"
 reflectance = [0.0, 0.0, 0.0]
 
 [media.ink]
-sigma_t = [{}, {}, {}]
-albedo = 0.0
+{medium}
 
 [[shapes]]
 type = "box"
@@ -73,8 +73,16 @@ material = "black"
 size = [8.0, 8.0, 1.0]
 transform = {{ translate = [0.0, 0.0, -2.0] }}
 emission = [1.0, 1.0, 1.0]
-"#,
-        sigma_t[0], sigma_t[1], sigma_t[2]
+"#
+    )
+}
+
+/// [`back_lit_slab_text`] of a purely absorbing medium (σt per channel, albedo 0).
+fn back_lit_slab(sigma_t: [f32; 3], d: f32) -> Scene {
+    let [r, g, b] = sigma_t;
+    toml(&back_lit_slab_text(
+        &format!("sigma_t = [{r}, {g}, {b}]\nalbedo = 0.0"),
+        d,
     ))
 }
 
@@ -560,49 +568,12 @@ fn a_grid_medium_is_tracked_to_the_analytic_transmittance() {
     let data: Vec<f32> = (0..4 * 4 * 4).flat_map(|_| sigma).collect();
     let bytes = caustic::medium::grid::write_vol([4, 4, 4], 3, bounds, &data);
     std::fs::write(dir.join("ink.vol"), bytes).unwrap();
-    let scene_text = format!(
-        r#"
-[camera]
-model = "orthographic"
-view_height = 2.0
-position = [0.0, 0.0, 5.0]
-look_at = [0.0, 0.0, 0.0]
-width = 32
-height = 32
-
-[render]
-integrator = "vcm"
-max_depth = 8
-seed = 11
-
-[materials.boundary]
-type = "null"
-
-[materials.black]
-type = "diffuse"
-reflectance = [0.0, 0.0, 0.0]
-
-[media.ink]
-type = "heterogeneous"
-sigma_t = "ink.vol"
-albedo = 0.0
-
-[[shapes]]
-type = "box"
-material = "boundary"
-size = [4.0, 4.0, {d}]
-interior = "ink"
-
-[[shapes]]
-type = "rectangle"
-material = "black"
-size = [8.0, 8.0, 1.0]
-transform = {{ translate = [0.0, 0.0, -2.0] }}
-emission = [1.0, 1.0, 1.0]
-"#
+    let scene_text = back_lit_slab_text(
+        "type = \"heterogeneous\"\nsigma_t = \"ink.vol\"\nalbedo = 0.0",
+        d,
     );
     let path = dir.join("slab.toml");
-    std::fs::write(&path, scene_text).unwrap();
+    std::fs::write(&path, &scene_text).unwrap();
     let scene = load_scene(&path).unwrap();
     assert!(matches!(
         scene.media[0],
@@ -626,8 +597,12 @@ emission = [1.0, 1.0, 1.0]
     std::fs::write(dir.join("ink.vol"), bytes).unwrap();
     let e = load_scene(&path).unwrap_err().to_string();
     eprintln!("{e}");
+    let line = 1 + scene_text
+        .lines()
+        .position(|l| l == "sigma_t = \"ink.vol\"")
+        .unwrap();
     assert!(
-        e.contains("slab.toml:24:")
+        e.contains(&format!("slab.toml:{line}:"))
             && e.contains("media.ink.sigma_t")
             && e.contains("but the file has"),
         "{e}"

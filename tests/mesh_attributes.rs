@@ -116,15 +116,16 @@ fn a_shared_checkerboard_on_a_second_mesh_is_refused_naming_both() {
     let needle = &text[second..];
     let at = second + needle.find("<ref name=\"reflectance\"").unwrap();
     let e = fails_at(&text, &text[at..at + 60]);
-    for w in [
-        "test.xml:",
-        "ref[@name='reflectance']",
-        "mesh_attribute \"face_color\" (at line 4, column 5, inside this texture)",
-        "already bound to another mesh (the shape at line 6, column 1)",
-        "this shape at line 7, column 1",
-    ] {
-        assert!(e.contains(w), "`{w}` not in: {e}");
-    }
+    crate::common::assert_says(
+        &e,
+        &[
+            "test.xml:",
+            "ref[@name='reflectance']",
+            "mesh_attribute \"face_color\" (at line 4, column 5, inside this texture)",
+            "already bound to another mesh (the shape at line 6, column 1)",
+            "this shape at line 7, column 1",
+        ],
+    );
 }
 
 #[test]
@@ -137,14 +138,15 @@ fn a_material_on_two_different_meshes_is_refused_at_its_texture() {
 <shape type="ply"><string name="filename" value="$V"/><transform name="to_world"><scale value="2"/></transform><ref id="coloured"/></shape>"#,
     );
     let e = fails_at(&text, "<texture type=\"mesh_attribute\"");
-    for w in [
-        "scene/bsdf[@id='coloured']/texture[@name='reflectance']",
-        "mesh_attribute \"vertex_color\" is already bound to another mesh (the shape at line 6, column 1)",
-        "this shape at line 7, column 1",
-        "give each shape its own <bsdf>",
-    ] {
-        assert!(e.contains(w), "`{w}` not in: {e}");
-    }
+    crate::common::assert_says(
+        &e,
+        &[
+            "scene/bsdf[@id='coloured']/texture[@name='reflectance']",
+            "mesh_attribute \"vertex_color\" is already bound to another mesh (the shape at line 6, column 1)",
+            "this shape at line 7, column 1",
+            "give each shape its own <bsdf>",
+        ],
+    );
     // The same file twice, unmoved, is the same mesh: allowed.
     let same = text.replace(
         r#"<transform name="to_world"><scale value="2"/></transform>"#,
@@ -227,13 +229,14 @@ fn the_command_line_refuses_a_second_mesh_with_exit_2() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "{stderr}");
     // Said at the second <ref>, naming both shapes.
-    for w in [
-        "scene.xml:5:",
-        "scene/shape[2]/bsdf/ref[@name='reflectance']",
-        "mesh_attribute \"vertex_color\" is already bound to another mesh (the shape at line 4, column 1)",
-        "this shape at line 5, column 1",
-    ] {
-        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
-    }
+    crate::common::assert_says(
+        &stderr,
+        &[
+            "scene.xml:5:",
+            "scene/shape[2]/bsdf/ref[@name='reflectance']",
+            "mesh_attribute \"vertex_color\" is already bound to another mesh (the shape at line 4, column 1)",
+            "this shape at line 5, column 1",
+        ],
+    );
     assert!(!out.exists());
 }

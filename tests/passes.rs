@@ -151,9 +151,7 @@ fn assert_refused(dir: &Path, parts: &[PathBuf], words: &[&str]) {
     let o = merge(&out, parts);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
-    for w in words {
-        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
-    }
+    crate::common::assert_says(&stderr, words);
     assert!(!out.exists(), "a merged image was written");
 }
 
@@ -180,37 +178,30 @@ fn parts_of_different_renders_overlapping_or_missing_are_refused_naming_the_file
         &[&name(&a), &name(&other_scene), "different scenes"],
     );
 
-    let other_settings = part(
-        &dir,
-        "other-settings",
-        "seed-spheres-pbr",
-        "3..6",
-        &["--gather-count", "20"],
-    );
-    assert_refused(
-        &dir,
-        &[a.clone(), other_settings.clone()],
-        &[&name(&a), &name(&other_settings), "different settings"],
-    );
-    let other_seed = part(
-        &dir,
-        "other-seed",
-        "seed-spheres-pbr",
-        "3..6",
-        &["--seed", "1"],
-    );
-    assert_refused(
-        &dir,
-        &[a.clone(), other_seed.clone()],
-        &[&name(&a), &name(&other_seed), "different seeds (0 and 1)"],
-    );
-
-    let overlapping = part(&dir, "overlapping", "seed-spheres-pbr", "2..6", &[]);
-    assert_refused(
-        &dir,
-        &[a.clone(), overlapping.clone()],
-        &[&name(&a), &name(&overlapping), "overlap"],
-    );
+    // Beside `a`, a part of the same scene (file, range, options) and why it does not fit.
+    let others: [(&str, &str, &[&str], &str); 3] = [
+        (
+            "other-settings",
+            "3..6",
+            &["--gather-count", "20"],
+            "different settings",
+        ),
+        (
+            "other-seed",
+            "3..6",
+            &["--seed", "1"],
+            "different seeds (0 and 1)",
+        ),
+        ("overlapping", "2..6", &[], "overlap"),
+    ];
+    for (file, range, extra, why) in others {
+        let other = part(&dir, file, "seed-spheres-pbr", range, extra);
+        assert_refused(
+            &dir,
+            &[a.clone(), other.clone()],
+            &[&name(&a), &name(&other), why],
+        );
+    }
     assert_refused(
         &dir,
         &[a.clone(), a.clone(), b.clone()],

@@ -12,6 +12,14 @@ use caustic::film::Image;
 use caustic::io::scene::{LoadOptions, Loaded, load_scene_with, parse_scene_bytes};
 use std::path::{Path, PathBuf};
 
+/// The folder `name` under cargo's scratch directory for tests, created if need be (the tests
+/// sharing one write files of different names there).
+fn work_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 fn folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/pbrt_scenes")
 }
@@ -139,8 +147,7 @@ fn the_image_is_not_mirrored() {
 
 /// Loads pbrt text written to a file of its own (for the scenes made up here).
 fn load_text(name: &str, text: &str) -> Result<Loaded, String> {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt");
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     load_scene_with(&path, &LoadOptions::default()).map_err(|e| e.to_string())
@@ -249,8 +256,7 @@ fn light_power_and_blackbodies_are_normalised_as_in_pbrt() {
 fn an_equal_area_sky_image_lights_from_where_pbrt_puts_it() {
     // An equal-area map bright in its inner diamond only, pbrt's +z hemisphere of light space,
     // turned by `Rotate -90 1 0 0` (as pbrt scenes turn their z-up skies) to light from +y.
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt");
     let n = 32u32;
     let pixels = (0..n * n)
         .map(|i| {
@@ -299,8 +305,7 @@ fn an_equal_area_sky_image_lights_from_where_pbrt_puts_it() {
 
 /// Runs `caustic render` on pbrt text; returns the exit code and standard error.
 fn run(name: &str, text: &str) -> (Option<i32>, String, PathBuf) {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt-cli");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt-cli");
     let scene = dir.join(name);
     std::fs::write(&scene, text).unwrap();
     let output = dir.join(format!("{name}.exr"));
@@ -320,9 +325,7 @@ fn assert_refused(name: &str, text: &str, line_column: &str, words: &[&str]) {
     assert_eq!(code, Some(2), "{stderr}");
     let place = format!("{}:{line_column}", scene.display());
     assert!(stderr.contains(&place), "`{place}` not in: {stderr}");
-    for w in words {
-        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
-    }
+    crate::common::assert_says(&stderr, words);
 }
 
 const CAMERA: &str = "LookAt 0 0 5 0 0 0 0 1 0\nCamera \"perspective\"\n";
@@ -384,8 +387,7 @@ fn bad_input_is_refused_at_its_file_and_line() {
 
 #[test]
 fn an_error_in_an_included_file_names_that_file() {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt-cli");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt-cli");
     std::fs::write(
         dir.join("geometry.pbrt"),
         "# shapes\nShape \"sphere\" \"float radius\" -1\n",
@@ -403,8 +405,7 @@ fn an_error_in_an_included_file_names_that_file() {
 
 #[test]
 fn includes_and_imports_read_their_files_in_place() {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt");
     std::fs::write(
         dir.join("parts.pbrt"),
         "Material \"dielectric\"\nTranslate 0 1 0\nShape \"sphere\"\n",

@@ -41,9 +41,7 @@ fn render(scene: &Path, output: &Path, extra: &[&str]) -> Output {
 fn assert_refused(out: &Output, dir: &Path, expected: usize, words: &[&str]) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
-    for w in words {
-        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
-    }
+    crate::common::assert_says(&stderr, words);
     let files: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().collect();
     assert_eq!(files.len(), expected, "files left: {files:?}");
 }
@@ -58,6 +56,17 @@ fn count_that_fits(out: &Output, flag: &str) -> u64 {
         .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
         .and_then(|n| n.parse::<u64>().ok())
         .unwrap_or_else(|| panic!("no `at most {flag} N` in: {stderr}"))
+}
+
+/// Writes the mesh `file` (`bytes`) and a scene whose floor it is into `dir`: the render is
+/// refused with every one of `words`, nothing written besides the two.
+#[track_caller]
+fn assert_mesh_refused(dir: &Path, file: &str, bytes: impl AsRef<[u8]>, words: &[&str]) {
+    std::fs::write(dir.join(file), bytes).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, scene_with_mesh(Some(file))).unwrap();
+    let out = render(&scene, &dir.join("out.png"), &[]);
+    assert_refused(&out, dir, 2, words);
 }
 
 /// A floor under the glass ball of [`scene_with_mesh`], for the caustic photons to land on.
@@ -137,18 +146,10 @@ fn a_bad_mitsuba_scene_is_refused_at_its_line() {
 #[test]
 fn a_bad_obj_mesh_is_refused_at_its_line() {
     let dir = scratch("obj");
-    std::fs::write(
-        dir.join("floor.obj"),
-        "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n",
-    )
-    .unwrap();
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(Some("floor.obj"))).unwrap();
-    let out = render(&scene, &dir.join("out.png"), &[]);
-    assert_refused(
-        &out,
+    assert_mesh_refused(
         &dir,
-        2,
+        "floor.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n",
         &["scene.toml:", "shapes[1].file", "floor.obj:3:"],
     );
 }
@@ -159,11 +160,7 @@ fn a_bad_ply_mesh_is_refused_at_its_line() {
     let ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
                property float z\nelement face 1\nproperty list uchar int vertex_indices\n\
                end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
-    std::fs::write(dir.join("floor.ply"), ply).unwrap();
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(Some("floor.ply"))).unwrap();
-    let out = render(&scene, &dir.join("out.png"), &[]);
-    assert_refused(&out, &dir, 2, &["floor.ply:13:", "vertex 7"]);
+    assert_mesh_refused(&dir, "floor.ply", ply, &["floor.ply:13:", "vertex 7"]);
 }
 
 #[test]
@@ -172,14 +169,10 @@ fn a_ply_header_over_the_vertex_limit_is_refused_at_its_line() {
     let ply = "ply\nformat binary_little_endian 1.0\ncomment huge\nelement vertex 4000000000\n\
                property float x\nproperty float y\nproperty float z\nelement face 1\n\
                property list uchar int vertex_indices\nend_header\n";
-    std::fs::write(dir.join("huge.ply"), ply).unwrap();
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(Some("huge.ply"))).unwrap();
-    let out = render(&scene, &dir.join("out.png"), &[]);
-    assert_refused(
-        &out,
+    assert_mesh_refused(
         &dir,
-        2,
+        "huge.ply",
+        ply,
         &["huge.ply:4:", "4000000000 vertices", "at most 100_000_000"],
     );
 }
@@ -192,13 +185,14 @@ fn a_ply_header_claiming_more_than_the_file_holds_is_refused() {
                property list uchar int vertex_indices\nend_header\n";
     let mut bytes = ply.as_bytes().to_vec();
     bytes.extend([0u8; 36]);
-    std::fs::write(dir.join("short.ply"), bytes).unwrap();
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(Some("short.ply"))).unwrap();
     // Refused from the header's count (the message names it), before anything is allocated
     // for 90 million faces.
-    let out = render(&scene, &dir.join("out.png"), &[]);
-    assert_refused(&out, &dir, 2, &["short.ply:7:", "90000000 entries"]);
+    assert_mesh_refused(
+        &dir,
+        "short.ply",
+        bytes,
+        &["short.ply:7:", "90000000 entries"],
+    );
 }
 
 #[test]
@@ -345,16 +339,17 @@ fn a_refusal_names_the_size_of_every_part_and_what_does_not_fit() {
     };
     // The photons are too many: their bytes beside the limit, and each other part.
     let stderr = refuse("200M", &[]);
-    for w in [
-        "more than the 200 MiB this process may use (CAUSTIC_MEMORY_LIMIT): 4000000000 caustic \
+    crate::common::assert_says(
+        &stderr,
+        &[
+            "more than the 200 MiB this process may use (CAUSTIC_MEMORY_LIMIT): 4000000000 caustic \
          photons (--photons) take ",
-        "GiB, the image (16x12 pixels) ",
-        "the global map of 250000 photons (--global-photons) ",
-        ", the scene ",
-        "the program 10 MiB; at most --photons ",
-    ] {
-        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
-    }
+            "GiB, the image (16x12 pixels) ",
+            "the global map of 250000 photons (--global-photons) ",
+            ", the scene ",
+            "the program 10 MiB; at most --photons ",
+        ],
+    );
     // A global map too large for the limit on its own is named, with what to change.
     let stderr = refuse("100M", &["--global-photons", "40000000"]);
     assert!(

@@ -124,22 +124,24 @@ fn cylinder_true_over_estimate(integrator: caustic::scene::Integrator, target: f
     stop_against(&label, &scene, (&reference, &mask, noise), target, 4096)
 }
 
-#[test]
-fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_vcm() {
-    let ratio = cylinder_true_over_estimate(caustic::scene::Integrator::Vcm, 0.03);
+/// [`cylinder_true_over_estimate`] within a factor 1.5 either way.
+#[track_caller]
+fn assert_cylinder_stops_near_the_true_error(integrator: caustic::scene::Integrator, target: f64) {
+    let ratio = cylinder_true_over_estimate(integrator, target);
     assert!(
         (1.0 / 1.5..=1.5).contains(&ratio),
-        "the true error is {ratio:.2}× the estimate"
+        "{integrator:?}: the true error is {ratio:.2}× the estimate"
     );
 }
 
 #[test]
+fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_vcm() {
+    assert_cylinder_stops_near_the_true_error(caustic::scene::Integrator::Vcm, 0.03);
+}
+
+#[test]
 fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_progressive() {
-    let ratio = cylinder_true_over_estimate(caustic::scene::Integrator::Progressive, 0.03);
-    assert!(
-        (1.0 / 1.5..=1.5).contains(&ratio),
-        "the true error is {ratio:.2}× the estimate"
-    );
+    assert_cylinder_stops_near_the_true_error(caustic::scene::Integrator::Progressive, 0.03);
 }
 
 /// At a tighter target the radius's bias is a large part of the error: the estimate must see
@@ -153,10 +155,6 @@ fn until_stops_at_the_true_error_on_a_cylinders_focal_line_at_a_tight_target() {
         caustic::scene::Integrator::Progressive,
         caustic::scene::Integrator::Vcm,
     ] {
-        let ratio = cylinder_true_over_estimate(integrator, 0.015);
-        assert!(
-            (1.0 / 1.5..=1.5).contains(&ratio),
-            "{integrator:?}: the true error is {ratio:.2}× the estimate"
-        );
+        assert_cylinder_stops_near_the_true_error(integrator, 0.015);
     }
 }

@@ -352,14 +352,19 @@ impl ClassicMaterial {
 mod tests {
     use super::*;
 
+    /// The default classic material with the Phong exponent `e`.
+    fn phong_of(e: f32) -> ClassicMaterial {
+        ClassicMaterial {
+            dispersion: None,
+            specular_exponent: e,
+            ..ClassicMaterial::default()
+        }
+    }
+
     #[test]
     fn phong_in_place_gives_the_same_bits_as_one_at_a_time() {
         for e in [0.0f32, 1.0, 7.0, 32.0, 1000.0, 2.5] {
-            let m = ClassicMaterial {
-                dispersion: None,
-                specular_exponent: e,
-                ..ClassicMaterial::default()
-            };
+            let m = phong_of(e);
             let mut values: Vec<f32> = (0..150).map(|i| (i as f32 / 75.0) - 0.5).collect();
             let want: Vec<u32> = values.iter().map(|&c| m.phong(c).to_bits()).collect();
             m.phong_in_place(&mut values);
@@ -371,11 +376,7 @@ mod tests {
     #[test]
     fn phong_lobe_matches_powf_for_integral_and_fractional_exponents() {
         for e in [0.0f32, 1.0, 3.0, 32.0, 2.5, 60.25] {
-            let m = ClassicMaterial {
-                dispersion: None,
-                specular_exponent: e,
-                ..ClassicMaterial::default()
-            };
+            let m = phong_of(e);
             for cos in [0.0f32, 0.3, 0.9, 1.0] {
                 let want = cos.powf(e);
                 assert!(

@@ -68,6 +68,19 @@ pub struct Dielectric {
 }
 
 impl Dielectric {
+    /// Clear glass (or water…) of index `int_ior` in a vacuum: nothing absorbed inside, nothing
+    /// tinted at the surface, one index at every wavelength.
+    pub fn clear(int_ior: f32) -> Self {
+        Self {
+            dispersion: None,
+            int_ior,
+            ext_ior: 1.0,
+            absorption: Rgb::ZERO,
+            specular_reflectance: Rgb::ONE.into(),
+            specular_transmittance: Rgb::ONE.into(),
+        }
+    }
+
     /// Mitsuba's `dielectric` from its description ([`PARAMETERS`]).
     pub fn from_properties(p: &Properties) -> Read<Self> {
         let (specular_reflectance, specular_transmittance) = tints(p)?;
@@ -190,14 +203,13 @@ mod tests {
     use super::*;
 
     fn glass() -> Dielectric {
-        Dielectric {
-            dispersion: None,
-            int_ior: 1.5,
-            ext_ior: 1.0,
-            absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE.into(),
-            specular_transmittance: Rgb::ONE.into(),
-        }
+        Dielectric::clear(1.5)
+    }
+
+    /// `g`'s sample of light arriving along the normal, with the lobe chosen by `u_lobe`.
+    fn sample_at_normal_incidence(g: &Dielectric, u_lobe: f32, mode: TransportMode) -> BsdfSample {
+        g.sample(Vec3::Z, u_lobe, Lobes::ALL, mode, TexPoint::ZERO)
+            .unwrap()
     }
 
     #[test]
@@ -228,28 +240,12 @@ mod tests {
         let g = glass();
         // The camera outside looks in: the radiance it sees through the surface is the inside
         // radiance divided by 1.5².
-        let s = g
-            .sample(
-                Vec3::Z,
-                0.5,
-                Lobes::ALL,
-                TransportMode::Radiance,
-                TexPoint::ZERO,
-            )
-            .unwrap();
+        let s = sample_at_normal_incidence(&g, 0.5, TransportMode::Radiance);
         assert_eq!(s.lobe, Lobes::DELTA_TRANSMISSION);
         assert!((s.weight.x - 1.0 / 2.25).abs() < 1e-6);
         assert!((s.eta - 1.5).abs() < 1e-6);
         assert!((s.pdf - 0.96).abs() < 1e-6);
-        let r = g
-            .sample(
-                Vec3::Z,
-                0.01,
-                Lobes::ALL,
-                TransportMode::Radiance,
-                TexPoint::ZERO,
-            )
-            .unwrap();
+        let r = sample_at_normal_incidence(&g, 0.01, TransportMode::Radiance);
         assert_eq!(r.lobe, Lobes::DELTA_REFLECTION);
         assert!((r.pdf - 0.04).abs() < 1e-6);
         // Mitsuba's oracle: transmission weight 0.6/1.5² for radiance, 0.6 for importance
@@ -259,24 +255,8 @@ mod tests {
             specular_transmittance: Rgb::splat(0.6).into(),
             ..glass()
         };
-        let rad = tinted
-            .sample(
-                Vec3::Z,
-                0.5,
-                Lobes::ALL,
-                TransportMode::Radiance,
-                TexPoint::ZERO,
-            )
-            .unwrap();
-        let imp = tinted
-            .sample(
-                Vec3::Z,
-                0.5,
-                Lobes::ALL,
-                TransportMode::Importance,
-                TexPoint::ZERO,
-            )
-            .unwrap();
+        let rad = sample_at_normal_incidence(&tinted, 0.5, TransportMode::Radiance);
+        let imp = sample_at_normal_incidence(&tinted, 0.5, TransportMode::Importance);
         assert!((rad.weight.x - 0.6 / 2.25).abs() < 1e-6);
         assert!((imp.weight.x - 0.6).abs() < 1e-6);
     }

@@ -383,6 +383,35 @@ pub(super) fn schlick_weight(cos: f32) -> f32 {
     m * m * m * m * m
 }
 
+/// The diffuse lobe of Burley's principled model (2012), without its `base_color / π`: the
+/// Fresnel-shaped diffuse and the retro-reflection, for Schlick weights `fo` and `fi` of the
+/// two directions and `cos_d` the cosine between the half vector and the light, blended by
+/// `flatness` (where given) towards Hanrahan–Krueger's fake subsurface (`cos_sum`: the sum of
+/// the two directions' absolute cosines). Both principled models share it.
+#[inline]
+pub(super) fn diffuse_lobe(
+    fo: f32,
+    fi: f32,
+    cos_d: f32,
+    roughness: f32,
+    cos_sum: f32,
+    flatness: Option<f32>,
+) -> f32 {
+    let f_diff = (1.0 - 0.5 * fi) * (1.0 - 0.5 * fo);
+    let rr = 2.0 * roughness * cos_d * cos_d;
+    let f_retro = rr * (fo + fi + fo * fi * (rr - 1.0));
+    let base = f_diff + f_retro;
+    match flatness {
+        None => base,
+        Some(flatness) => {
+            let fss90 = rr / 2.0;
+            let fss = (1.0 + (fss90 - 1.0) * fo) * (1.0 + (fss90 - 1.0) * fi);
+            let f_ss = 1.25 * (fss * (1.0 / cos_sum - 0.5) + 0.5);
+            base + (f_ss - base) * flatness
+        }
+    }
+}
+
 /// Schlick's Fresnel from `r0` at `cos_theta_i` (signed: its sign says the side), using the
 /// refracted angle when leaving the denser medium.
 #[inline]
@@ -635,19 +664,15 @@ impl Params {
         if brdf > 0.0 && reflect && front {
             let fo = schlick_weight(cos_i.abs());
             let fi = schlick_weight(cos_o.abs());
-            let f_diff = (1.0 - 0.5 * fi) * (1.0 - 0.5 * fo);
             let cos_d = wh.dot(wi);
-            let rr = 2.0 * self.roughness * cos_d * cos_d;
-            let f_retro = rr * (fo + fi + fo * fi * (rr - 1.0));
-            let lobe = if self.has.flatness {
-                let fss90 = rr / 2.0;
-                let fss = (1.0 + (fss90 - 1.0) * fo) * (1.0 + (fss90 - 1.0) * fi);
-                let f_ss = 1.25 * (fss * (1.0 / (cos_i.abs() + cos_o.abs()) - 0.5) + 0.5);
-                let base = f_diff + f_retro;
-                base + (f_ss - base) * self.flatness
-            } else {
-                f_diff + f_retro
-            };
+            let lobe = diffuse_lobe(
+                fo,
+                fi,
+                cos_d,
+                self.roughness,
+                cos_i.abs() + cos_o.abs(),
+                self.has.flatness.then_some(self.flatness),
+            );
             value += self.base_color * (brdf * cos_i.abs() * FRAC_1_PI * lobe);
             if self.has.sheen && self.sheen > 0.0 && 1.0 - metallic > 0.0 {
                 let fd = schlick_weight(cos_d.abs());

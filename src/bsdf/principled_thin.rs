@@ -33,8 +33,8 @@
 use super::fresnel::{fresnel, reflect_about};
 use super::microfacet::Microfacet;
 use super::principled::{
-    calc_schlick, compatible, ggx_distribution, schlick_r0_eta, schlick_weight, sheen_colour,
-    tint_colour,
+    calc_schlick, compatible, diffuse_lobe, ggx_distribution, schlick_r0_eta, schlick_weight,
+    sheen_colour, tint_colour,
 };
 use super::{BsdfSample, ClassicParts, Lobes};
 use crate::color::Rgb;
@@ -431,17 +431,15 @@ impl Params {
         if reflect && st < 1.0 && dt < 1.0 {
             let fo = schlick_weight(cos_o);
             let fi = schlick_weight(cos_i);
-            let f_diff = (1.0 - 0.5 * fi) * (1.0 - 0.5 * fo);
             let cos_d = wh.dot(wi);
-            let rr = 2.0 * self.roughness * cos_d * cos_d;
-            let f_retro = rr * (fo + fi + fo * fi * (rr - 1.0));
-            let mut lobe = f_diff + f_retro;
-            if self.has.flatness {
-                let fss90 = rr / 2.0;
-                let fss = (1.0 + (fss90 - 1.0) * fo) * (1.0 + (fss90 - 1.0) * fi);
-                let f_ss = 1.25 * (fss * (1.0 / (cos_i + cos_o) - 0.5) + 0.5);
-                lobe += (f_ss - lobe) * self.flatness;
-            }
+            let lobe = diffuse_lobe(
+                fo,
+                fi,
+                cos_d,
+                self.roughness,
+                cos_i + cos_o,
+                self.has.flatness.then_some(self.flatness),
+            );
             let weight = (1.0 - st) * (1.0 - dt) * cos_i;
             value += self.base_color * (weight * FRAC_1_PI * lobe);
             if self.has.sheen && self.sheen > 0.0 {

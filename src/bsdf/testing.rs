@@ -732,6 +732,12 @@ mod tests {
     fn each_check_catches_the_defect_it_is_for() {
         let wo = wo_at(40.0);
         let ctx = BsdfContext::RADIANCE;
+        // Whether `material` fails the check whose message starts with `check`, from `wo`.
+        let fails = |material: &Broken, seed: u64, check: &str| {
+            failures_at(material, wo, ctx, seed)
+                .iter()
+                .any(|f| f.starts_with(check))
+        };
         // The sound material passes all of them.
         let sound = Broken {
             material: rough_metal(0.3),
@@ -755,11 +761,7 @@ mod tests {
             defect: Defect::PdfScaled(1.2),
         };
         assert!(pdf_integral(&sound, wo) <= 1.0);
-        assert!(
-            failures_at(&heavy, wo, ctx, 1)
-                .iter()
-                .any(|f| f.starts_with("pdf integrates")),
-        );
+        assert!(fails(&heavy, 1, "pdf integrates"));
 
         // Weights 5 % off eval · cos / pdf.
         let off = Broken {
@@ -773,11 +775,7 @@ mod tests {
             material: rough_metal(0.01),
             defect: Defect::EnergyGain(1.05),
         };
-        assert!(
-            failures_at(&gain, wo, ctx, 2)
-                .iter()
-                .any(|f| f.starts_with("albedo")),
-        );
+        assert!(fails(&gain, 2, "albedo"));
 
         // Photons through glass scaled by 1/η² lose energy a lossless interface keeps, and
         // break the adjoint relation.
@@ -823,14 +821,7 @@ mod tests {
                 color: Rgb::new(0.2, 0.9, 0.4),
                 ..ClassicMaterial::default()
             }),
-            Material::Dielectric(Dielectric {
-                dispersion: None,
-                int_ior: 1.5,
-                ext_ior: 1.0,
-                absorption: Rgb::ZERO,
-                specular_reflectance: Rgb::ONE.into(),
-                specular_transmittance: Rgb::ONE.into(),
-            }),
+            Material::Dielectric(Dielectric::clear(1.5)),
             Material::Conductor(Conductor {
                 reflectance: Rgb::ONE.into(),
                 complex_ior: Some((

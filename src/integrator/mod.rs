@@ -14,8 +14,8 @@
 //! pass contract [`passes::PassRenderer`]: render pass `i`, or give up when asked to stop.
 //!
 //! An integrator provides, in a folder of its own:
-//! - a **pass renderer** (`WhittedPasses`, `PhotonMappingPasses`, `ProgressivePasses`)
-//!   implementing [`passes::PassRenderer`]: pass `i` depends on the scene, its seed and `i`
+//! - a **pass renderer** (`ProgressivePasses`, `VcmPasses`; [`passes::WholeRenders`] of its
+//!   whole render for `whitted` and `photon_mapping`) implementing [`passes::PassRenderer`]: pass `i` depends on the scene, its seed and `i`
 //!   only (see the contract there), so the shared machinery can run any subset of passes,
 //!   stop them on time, error or cancellation, and merge parts;
 //! - a **whole render** (`render`): what [`crate::render::render`] returns for it — for

@@ -3,11 +3,11 @@
 //! them. Apart from the integrators' folders so that they, which read the limits in the
 //! module's root, are not imported back by it.
 
-use super::passes::{PassContext, PassImage, PassRenderer};
-use super::photon_mapping::{self, PhotonMappingPasses};
+use super::passes::{PassContext, PassImage, PassRenderer, WholeRenders};
+use super::photon_mapping;
 use super::progressive::{self, ProgressivePasses};
 use super::vcm::{self, VcmPasses};
-use super::whitted::{self, WhittedPasses};
+use super::whitted;
 use crate::progress::Progress;
 use crate::scene::{Integrator, Scene};
 
@@ -15,9 +15,9 @@ use crate::scene::{Integrator, Scene};
 /// module documentation).
 pub enum Prepared<'a> {
     /// The seed's Whitted ray tracer; a pass is a whole render.
-    Whitted(WhittedPasses),
+    Whitted(WholeRenders),
     /// Photon mapping with a final gather; a pass is a whole render.
-    PhotonMapping(PhotonMappingPasses),
+    PhotonMapping(WholeRenders),
     /// Path tracing with a progressive caustic map; a pass is one sample per pixel.
     Progressive(ProgressivePasses<'a>),
     /// Vertex connection and merging; a pass is one light path and one camera path per pixel.
@@ -28,8 +28,10 @@ impl<'a> Prepared<'a> {
     /// The integrator `scene` asks for, prepared for its passes.
     pub fn new(scene: &'a Scene) -> Self {
         match scene.settings.integrator {
-            Integrator::Whitted => Self::Whitted(WhittedPasses::new(scene)),
-            Integrator::PhotonMapping => Self::PhotonMapping(PhotonMappingPasses::new(scene)),
+            Integrator::Whitted => Self::Whitted(WholeRenders::new(scene, whitted::render)),
+            Integrator::PhotonMapping => {
+                Self::PhotonMapping(WholeRenders::new(scene, photon_mapping::render))
+            }
             Integrator::Progressive => Self::Progressive(ProgressivePasses::new(scene)),
             Integrator::Vcm => Self::Vcm(VcmPasses::new(scene)),
         }

@@ -13,7 +13,7 @@
 
 use super::Photon;
 use super::aim::Targets;
-use super::trace::{Emission, MIN_POWER, emission_for, emit, next_surface, photons_per_light};
+use super::trace::{Emission, emission_for, emit, next_surface, photons_per_light, survives};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::Ray;
@@ -172,11 +172,7 @@ pub fn trace_caustic_photon(
         // photons, carrying less of the colours it absorbs, rather than losing most of them.
         let weight = sample.weight;
         let survival = weight.max_element().min(1.0);
-        if survival <= 0.0 || rng.next_f32() >= survival {
-            return;
-        }
-        power *= weight / survival;
-        if power.max_element() < MIN_POWER {
+        if !survives(&mut power, weight, survival, rng) {
             return;
         }
         ray = Ray::spawn(hit.point, hit.normal, dir);

@@ -4,6 +4,7 @@
 pub mod aim;
 pub mod caustic;
 pub mod estimate;
+mod fate;
 pub mod grid;
 pub mod illumination;
 pub mod map;

@@ -15,7 +15,7 @@
 //! again (docs/spectral.md says what that approximates).
 
 use super::Photon;
-use super::trace::{ClassicFate, classic_fate};
+use super::fate::{ClassicFate, classic_fate};
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
 use crate::optics::{reflect, refract};

@@ -10,13 +10,14 @@
 //!   it has bounced before) and carries the rest on along the mirror direction.
 
 use super::Photon;
+use super::fate::{ClassicFate, classic_fate};
 use super::store::{EncodedChunk, PhotonStore, StoredPhotons};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Ray, Vec3};
 use crate::light::Light;
 pub use crate::light::aim::{Emission, emission_for};
-use crate::material::{ClassicMaterial, Material};
+use crate::material::Material;
 use crate::optics::{reflect, refract};
 use crate::sampling::{Rng, hammersley, mix64};
 use crate::scene::{Integrator, Scene, SceneHit};
@@ -476,42 +477,26 @@ pub fn trace_physical(
         }
         let weight = sample.weight * shading_correction(&hit, wo_world, dir);
         let survival = mean(weight).min(1.0);
-        if survival <= 0.0 || rng.next_f32() >= survival {
-            return;
-        }
-        power *= weight / survival;
-        if power.max_element() < MIN_POWER {
+        if !survives(&mut power, weight, survival, rng) {
             return;
         }
         ray = Ray::spawn(hit.point, hit.normal, dir);
     }
 }
 
-/// What becomes of a photon at a transparent surface of the seed's classic model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum ClassicFate {
-    /// Along the mirror direction.
-    Reflected,
-    /// Through the surface (or, past the critical angle, reflected after all).
-    Refracted,
-    /// Left there: the photon ends.
-    Absorbed,
-}
-
-/// The Russian roulette, on `xi` uniform in [0, 1), over a transparent classic surface's
-/// `reflectivity` and `transparency` (scaled together to sum to 1 where they sum past it; the
-/// rest of 1 is absorbed). The photon keeps its power whatever it does: the expected power
-/// each way is the surface's fraction.
-pub(super) fn classic_fate(m: &ClassicMaterial, xi: f32) -> ClassicFate {
-    let sum = m.reflectivity + m.transparency;
-    let scale = if sum > 1.0 { 1.0 / sum } else { 1.0 };
-    if xi < m.reflectivity * scale {
-        ClassicFate::Reflected
-    } else if xi < sum * scale {
-        ClassicFate::Refracted
-    } else {
-        ClassicFate::Absorbed
+/// Russian roulette after a scattering of `weight`: the photon goes on with probability
+/// `survival` (at most 1), its `power` times `weight / survival` so that its expected power
+/// is exact. False where it ends: by the roulette, or with too little power left to matter
+/// ([`MIN_POWER`]).
+pub(super) fn survives(power: &mut Rgb, weight: Rgb, survival: f32, rng: &mut Rng) -> bool {
+    if survival <= 0.0 || rng.next_f32() >= survival {
+        return false;
     }
+    *power *= weight / survival;
+    if power.max_element() < MIN_POWER {
+        return false;
+    }
+    true
 }
 
 /// Where a photon on `ray` next meets a surface, and that surface's material (`None`: it left

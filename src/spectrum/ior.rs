@@ -266,15 +266,10 @@ impl Ior {
     /// A table of (nm, index) pairs (checked: increasing wavelengths, at least two, indices
     /// greater than 0); one whose indices are all equal is that constant, exactly.
     pub fn tabulated(pairs: &[(f64, f64)]) -> Result<Self, String> {
-        if pairs.len() < 2 {
-            return Err("a tabulated index needs at least two wavelength:index pairs".into());
-        }
-        if let Some(w) = pairs.windows(2).find(|w| w[1].0 <= w[0].0) {
-            return Err(format!(
-                "wavelengths must be given in increasing order ({} nm, then {} nm)",
-                w[0].0, w[1].0
-            ));
-        }
+        super::check_wavelengths(
+            pairs,
+            "a tabulated index needs at least two wavelength:index pairs",
+        )?;
         if let Some(p) = pairs.iter().find(|p| !(p.1 > 0.0 && p.1.is_finite())) {
             return Err(format!(
                 "the index at {} nm must be greater than 0, found {}",

@@ -87,15 +87,7 @@ impl Spectrum {
 
     /// A sampled spectrum, checked: at least two entries, wavelengths strictly increasing.
     pub fn sampled(pairs: Vec<(f64, f64)>) -> Result<Self, String> {
-        if pairs.len() < 2 {
-            return Err("a spectrum must have at least two entries".into());
-        }
-        if let Some(w) = pairs.windows(2).find(|w| w[1].0 <= w[0].0) {
-            return Err(format!(
-                "wavelengths must be given in increasing order ({} nm, then {} nm)",
-                w[0].0, w[1].0
-            ));
-        }
+        check_wavelengths(&pairs, "a spectrum must have at least two entries")?;
         Ok(Self::Sampled(pairs))
     }
 
@@ -264,6 +256,21 @@ impl NamedConductor {
     }
 }
 
+/// The check every table over wavelengths (nm, value) passes: at least two pairs (`too_few`
+/// says otherwise), wavelengths strictly increasing.
+pub(crate) fn check_wavelengths(pairs: &[(f64, f64)], too_few: &str) -> Result<(), String> {
+    if pairs.len() < 2 {
+        return Err(too_few.into());
+    }
+    if let Some(w) = pairs.windows(2).find(|w| w[1].0 <= w[0].0) {
+        return Err(format!(
+            "wavelengths must be given in increasing order ({} nm, then {} nm)",
+            w[0].0, w[1].0
+        ));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -306,27 +313,16 @@ mod tests {
         let a = Spectrum::parse("400:0.5, 500:0.8").unwrap();
         assert_eq!(Spectrum::parse("400:0.5,500:0.8").unwrap(), a);
         assert_eq!(Spectrum::parse(" 400:0.5   500:0.8 ,").unwrap(), a);
-        assert!(
-            Spectrum::parse("500:0.5")
-                .unwrap_err()
-                .contains("at least two")
-        );
-        assert!(
-            Spectrum::parse("500:0.5, 400:0.8")
-                .unwrap_err()
-                .contains("increasing")
-        );
-        assert!(
-            Spectrum::parse("400:0.5, 400:0.8")
-                .unwrap_err()
-                .contains("increasing")
-        );
-        assert!(
-            Spectrum::parse("0.5, 0.6")
-                .unwrap_err()
-                .contains("wavelength:value")
-        );
-        assert!(Spectrum::parse("abc").unwrap_err().contains("abc"));
+        for (text, says) in [
+            ("500:0.5", "at least two"),
+            ("500:0.5, 400:0.8", "increasing"),
+            ("400:0.5, 400:0.8", "increasing"),
+            ("0.5, 0.6", "wavelength:value"),
+            ("abc", "abc"),
+        ] {
+            let e = Spectrum::parse(text).unwrap_err();
+            assert!(e.contains(says), "{text}: {e}");
+        }
         assert!(Spectrum::parse("400:x, 500:1").is_err());
         let spd = Spectrum::parse_spd("# comment\n400 0.5\n\n500 0.8 # tail\n").unwrap();
         assert_eq!(spd, a);

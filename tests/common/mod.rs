@@ -145,3 +145,11 @@ pub fn measured(binary: &str, args: &[&str]) -> (std::time::Duration, u64) {
     );
     (start.elapsed(), usage.ru_maxrss as u64 * 1024)
 }
+
+/// Checks that `text` (an error message, a command's output) says every one of `words`.
+#[track_caller]
+pub fn assert_says(text: &str, words: &[&str]) {
+    for w in words {
+        assert!(text.contains(w), "`{w}` not in: {text}");
+    }
+}

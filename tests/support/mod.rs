@@ -140,6 +140,20 @@ pub fn allowed_error(sigma_ref: f64, sigma_ours: f64) -> f64 {
     (sigma_ref * sigma_ref + sigma_ours * sigma_ours).sqrt() + 0.05
 }
 
+/// A render against its reference: the image means within 2 % (`mean_ratio`, ours over
+/// theirs), and the relative RMSE `error` under `allowed` ([`allowed_error`]).
+#[track_caller]
+pub fn assert_agrees(name: &str, mean_ratio: f64, error: f64, allowed: f64) {
+    assert!(
+        (mean_ratio - 1.0).abs() < 0.02,
+        "{name}: mean ratio {mean_ratio}"
+    );
+    assert!(
+        error < allowed,
+        "{name}: relative RMSE {error} over {allowed}"
+    );
+}
+
 /// A 3-vector of a JSON reference file (`[x, y, z]`).
 pub fn json_vec3(v: &serde_json::Value) -> caustic::geometry::Vec3 {
     let a = v.as_array().unwrap();

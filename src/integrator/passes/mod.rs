@@ -93,7 +93,7 @@ mod tests;
 pub use accumulator::{AccumulateError, Accumulator, PassStatistics};
 pub use error::BIAS_PER_CONTRAST;
 pub use pass::{PassContext, PassImage, PassRenderer};
-pub use repeated::RepeatedScene;
+pub use repeated::{RepeatedScene, WholeRender, WholeRenders};
 pub use replicates::{REPLICATES, index_in_replicate, pass_seed, replicate_of, replicate_passes};
 pub use run::{PassUpdate, RunError, RunOutcome, run};
 pub use schedule::{MAX_PASSES, MIN_PASSES_FOR_ESTIMATE, Schedule, StopReason};

@@ -2,6 +2,7 @@
 //! seed replaced by [`pass_seed`]`(seed, i)`.
 
 use super::pass_seed;
+use super::{PassContext, PassImage, PassRenderer};
 use crate::scene::Scene;
 
 /// A copy of a scene whose seed is set for each pass (its objects, and so its acceleration
@@ -25,5 +26,32 @@ impl RepeatedScene {
     pub fn pass(&mut self, index: u32) -> &Scene {
         self.scene.settings.seed = pass_seed(self.seed, index);
         &self.scene
+    }
+}
+
+/// A whole render of a scene, with the seed the scene holds: an integrator's pass for
+/// [`WholeRenders`].
+pub type WholeRender = fn(&Scene, &PassContext<'_>) -> Option<PassImage>;
+
+/// The passes of an integrator whose pass is a whole render (Whitted, photon mapping): pass
+/// `i` is its `render` of [`RepeatedScene::pass`]`(i)`.
+pub struct WholeRenders {
+    scene: RepeatedScene,
+    render: WholeRender,
+}
+
+impl WholeRenders {
+    /// Passes of `scene`, each rendered by `render`.
+    pub fn new(scene: &Scene, render: WholeRender) -> Self {
+        Self {
+            scene: RepeatedScene::new(scene),
+            render,
+        }
+    }
+}
+
+impl PassRenderer for WholeRenders {
+    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
+        (self.render)(self.scene.pass(index), context)
     }
 }

@@ -317,6 +317,18 @@ struct Slow {
     cancel_during: Option<(u32, Arc<AtomicBool>)>,
 }
 
+impl Slow {
+    /// A 2 × 2 Gaussian-noise renderer whose passes take `pass` each.
+    fn taking(pass: Duration) -> Self {
+        Self {
+            inner: Gaussian::new(2, 2, 0.1),
+            pass,
+            dropped: 0,
+            cancel_during: None,
+        }
+    }
+}
+
 impl PassRenderer for Slow {
     fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
         if let Some((at, flag)) = &self.cancel_during
@@ -338,12 +350,7 @@ impl PassRenderer for Slow {
 
 #[test]
 fn a_time_budget_runs_the_passes_that_fit() {
-    let mut slow = Slow {
-        inner: Gaussian::new(2, 2, 0.1),
-        pass: Duration::from_millis(40),
-        dropped: 0,
-        cancel_during: None,
-    };
+    let mut slow = Slow::taking(Duration::from_millis(40));
     let schedule = Schedule {
         end: None,
         time: Some(Duration::from_millis(300)),
@@ -360,12 +367,7 @@ fn a_time_budget_runs_the_passes_that_fit() {
 #[test]
 fn the_first_pass_always_completes_and_later_ones_are_dropped_on_cancel() {
     let cancel = Arc::new(AtomicBool::new(true));
-    let mut slow = Slow {
-        inner: Gaussian::new(2, 2, 0.1),
-        pass: Duration::from_millis(20),
-        dropped: 0,
-        cancel_during: None,
-    };
+    let mut slow = Slow::taking(Duration::from_millis(20));
     let schedule = Schedule {
         cancel: Some(cancel.clone()),
         ..Schedule::range(0..100)

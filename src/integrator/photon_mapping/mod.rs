@@ -28,7 +28,7 @@ use crate::scene::Scene;
 use crate::texture::TexPoint;
 
 mod passes;
-pub use passes::{PhotonMappingPasses, render};
+pub use passes::render;
 
 /// Depth up to which a dielectric hit traces both the reflected and the refracted ray.
 const SPLIT_DEPTH: u32 = 3;

@@ -5,7 +5,7 @@
 
 use super::{Maps, PhotonMapping};
 use crate::integrator::camera_pass::camera_pass;
-use crate::integrator::passes::{PassContext, PassImage, PassRenderer, RepeatedScene};
+use crate::integrator::passes::{PassContext, PassImage};
 use crate::integrator::photon_maps::{PhotonMaps, millis};
 use crate::scene::Scene;
 use std::time::Instant;
@@ -27,24 +27,4 @@ pub fn render(scene: &Scene, context: &PassContext<'_>) -> Option<PassImage> {
         pm.radiance(ray, rng, scratch)
     })?;
     Some(maps.pass_image(scene, rendered, millis(camera_start), start))
-}
-
-/// The passes of the photon-mapping integrator.
-pub struct PhotonMappingPasses {
-    scene: RepeatedScene,
-}
-
-impl PhotonMappingPasses {
-    /// Passes of `scene`.
-    pub fn new(scene: &Scene) -> Self {
-        Self {
-            scene: RepeatedScene::new(scene),
-        }
-    }
-}
-
-impl PassRenderer for PhotonMappingPasses {
-    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        render(self.scene.pass(index), context)
-    }
 }

@@ -22,7 +22,7 @@ use std::borrow::Cow;
 
 mod passes;
 mod spectral;
-pub use passes::{WhittedPasses, render};
+pub use passes::render;
 
 /// Contributions below this weight are not traced further.
 const MIN_WEIGHT: f32 = 1e-3;

@@ -4,7 +4,7 @@
 
 use super::{Caustics, Whitted};
 use crate::integrator::camera_pass::camera_pass;
-use crate::integrator::passes::{PassContext, PassImage, PassRenderer, RepeatedScene};
+use crate::integrator::passes::{PassContext, PassImage};
 use crate::integrator::photon_maps::{PhotonMaps, millis};
 use crate::scene::Scene;
 use std::time::Instant;
@@ -33,24 +33,4 @@ pub fn render(scene: &Scene, context: &PassContext<'_>) -> Option<PassImage> {
         })?
     };
     Some(maps.pass_image(scene, rendered, millis(camera_start), start))
-}
-
-/// The passes of the Whitted integrator.
-pub struct WhittedPasses {
-    scene: RepeatedScene,
-}
-
-impl WhittedPasses {
-    /// Passes of `scene`.
-    pub fn new(scene: &Scene) -> Self {
-        Self {
-            scene: RepeatedScene::new(scene),
-        }
-    }
-}
-
-impl PassRenderer for WhittedPasses {
-    fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        render(self.scene.pass(index), context)
-    }
 }

@@ -13,6 +13,17 @@ use crate::plugin::{Read, Site};
 use crate::scene::{Integrator, RenderSettings};
 use glam::Mat4;
 
+/// The parameters of pbrt-v4's projective cameras (its `ProjectiveCamera`): the orthographic
+/// camera's, and the perspective one's besides its `fov`.
+const PROJECTIVE: &[&str] = &[
+    "lensradius",
+    "focaldistance",
+    "frameaspectratio",
+    "screenwindow",
+    "shutteropen",
+    "shutterclose",
+];
+
 /// pbrt-v4's integrators and what caustic renders each with.
 const INTEGRATORS: &[&str] = &[
     "path",
@@ -55,21 +66,8 @@ impl Reader {
         }
         let projection = match ty {
             "perspective" => {
-                p.check_known(&[
-                    "fov",
-                    "lensradius",
-                    "focaldistance",
-                    "frameaspectratio",
-                    "screenwindow",
-                    "shutteropen",
-                    "shutterclose",
-                ])?;
-                let fov = p.float_in(
-                    "fov",
-                    90.0,
-                    |f| f > 0.0 && f < 180.0,
-                    "strictly between 0 and 180 degrees",
-                )?;
+                p.check_known(&[&["fov"], PROJECTIVE].concat())?;
+                let fov = p.angle("fov", 90.0)?;
                 let lens_radius = p.float_in("lensradius", 0.0, |r| r >= 0.0, "at least 0")?;
                 let focal_distance =
                     p.float_in("focaldistance", 1e6, |d| d > 0.0, "greater than 0")?;
@@ -80,14 +78,7 @@ impl Reader {
                 }
             }
             "orthographic" => {
-                p.check_known(&[
-                    "lensradius",
-                    "focaldistance",
-                    "frameaspectratio",
-                    "screenwindow",
-                    "shutteropen",
-                    "shutterclose",
-                ])?;
+                p.check_known(PROJECTIVE)?;
                 if let Some((r, at)) = p.float("lensradius")? {
                     if r != 0.0 {
                         return Err(at.problem(

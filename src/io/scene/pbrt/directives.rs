@@ -9,7 +9,7 @@ use super::state::{Reader, Saved};
 use super::tokens::{Kind, Token, site, tokenize};
 use super::transform::look_at;
 use crate::io::scene::suggest::did_you_mean;
-use crate::plugin::{Read, Site};
+use crate::plugin::{Problem, Read, Site};
 use crate::scene::Scene;
 use glam::{Mat4, Vec3 as V3, Vec4};
 use std::sync::Arc;
@@ -540,6 +540,12 @@ struct Args<'a> {
 }
 
 impl Args<'_> {
+    /// `message` at the token `at`, or at the directive where there is none (the file ended).
+    fn problem_at(&self, at: Option<&Token>, message: String) -> Problem {
+        let offset = at.map_or(self.at.offset, |t| t.offset);
+        site(self.file, offset, self.at.field.clone()).problem(message)
+    }
+
     /// `n` numbers, bare or in one bracketed list.
     fn numbers(&self, pos: &mut usize, n: usize) -> Read<Vec<f32>> {
         let bracketed = matches!(
@@ -568,14 +574,10 @@ impl Args<'_> {
                     *pos += 1;
                 }
                 other => {
-                    let offset = other.map_or(self.at.offset, |t| t.offset);
-                    return Err(
-                        site(self.file, offset, self.at.field.clone()).problem(format!(
-                            "{} takes {n} numbers, found {}",
-                            self.at.field,
-                            out.len()
-                        )),
-                    );
+                    return Err(self.problem_at(
+                        other,
+                        format!("{} takes {n} numbers, found {}", self.at.field, out.len()),
+                    ));
                 }
             }
         }
@@ -585,13 +587,13 @@ impl Args<'_> {
                     kind: Kind::Close, ..
                 }) => *pos += 1,
                 other => {
-                    let offset = other.map_or(self.at.offset, |t| t.offset);
-                    return Err(
-                        site(self.file, offset, self.at.field.clone()).problem(format!(
+                    return Err(self.problem_at(
+                        other,
+                        format!(
                             "{} takes {n} numbers: expected `]` after them",
                             self.at.field
-                        )),
-                    );
+                        ),
+                    ));
                 }
             }
         }
@@ -607,11 +609,10 @@ impl Args<'_> {
                 *pos += 1;
                 Ok(s.clone())
             }
-            other => {
-                let offset = other.map_or(self.at.offset, |t| t.offset);
-                Err(site(self.file, offset, self.at.field.clone())
-                    .problem(format!("{} takes {what} in quotes here", self.at.field)))
-            }
+            other => Err(self.problem_at(
+                other,
+                format!("{} takes {what} in quotes here", self.at.field),
+            )),
         }
     }
 
@@ -625,11 +626,7 @@ impl Args<'_> {
                 *pos += 1;
                 Ok(w.clone())
             }
-            other => {
-                let offset = other.map_or(self.at.offset, |t| t.offset);
-                Err(site(self.file, offset, self.at.field.clone())
-                    .problem(format!("{} takes a word here", self.at.field)))
-            }
+            other => Err(self.problem_at(other, format!("{} takes a word here", self.at.field))),
         }
     }
 }

@@ -99,12 +99,7 @@ impl Reader {
                     "conedeltaangle",
                 ])?;
                 let mut intensity = self.emitted(p, "I")? * Self::scale(p)?;
-                let cone = p.float_in(
-                    "coneangle",
-                    30.0,
-                    |a| a > 0.0 && a < 180.0,
-                    "strictly between 0 and 180 degrees",
-                )?;
+                let cone = p.angle("coneangle", 30.0)?;
                 let delta = p.float_in(
                     "conedeltaangle",
                     5.0,

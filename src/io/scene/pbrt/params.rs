@@ -270,6 +270,17 @@ impl Params {
             .map(|(v, at)| (v[0] as f32, at)))
     }
 
+    /// The angle `name` in degrees (`default` if absent), strictly between 0 and 180: a
+    /// field of view, a cone's opening.
+    pub fn angle(&self, name: &str, default: f32) -> Read<f32> {
+        self.float_in(
+            name,
+            default,
+            |a| a > 0.0 && a < 180.0,
+            "strictly between 0 and 180 degrees",
+        )
+    }
+
     /// A `float`, `default` if left out, which must be `rule` (`ok`).
     pub fn float_in(
         &self,
