@@ -70,12 +70,20 @@ fn stop_against(
     ratio
 }
 
-fn check(name: &str, target: f64) {
-    let ratio = true_over_estimate(name, target);
+/// The true error of a render that `--until` stopped (`what`) is its estimate within a factor
+/// 1.5 either way.
+#[track_caller]
+fn assert_estimate_near_true_error(what: &str, true_over_estimate: f64) {
+    let ratio = true_over_estimate;
     assert!(
         (1.0 / 1.5..=1.5).contains(&ratio),
-        "{name}: the true error is {ratio:.2}× the estimate"
+        "{what}: the true error is {ratio:.2}× the estimate"
     );
+}
+
+#[track_caller]
+fn check(name: &str, target: f64) {
+    assert_estimate_near_true_error(name, true_over_estimate(name, target));
 }
 
 #[test]
@@ -128,10 +136,7 @@ fn cylinder_true_over_estimate(integrator: caustic::scene::Integrator, target: f
 #[track_caller]
 fn assert_cylinder_stops_near_the_true_error(integrator: caustic::scene::Integrator, target: f64) {
     let ratio = cylinder_true_over_estimate(integrator, target);
-    assert!(
-        (1.0 / 1.5..=1.5).contains(&ratio),
-        "{integrator:?}: the true error is {ratio:.2}× the estimate"
-    );
+    assert_estimate_near_true_error(&format!("{integrator:?}"), ratio);
 }
 
 #[test]

@@ -33,6 +33,17 @@ impl Gaussian {
     }
 }
 
+/// A pass of `image` alone: no layers, no radius, no statistics.
+fn plain_pass(image: Image) -> PassImage {
+    PassImage {
+        image,
+        layers: Vec::new(),
+        radius: None,
+        radius_contrast: None,
+        stats: RenderStats::default(),
+    }
+}
+
 fn normal(rng: &mut crate::sampling::Rng) -> f32 {
     // Box–Muller.
     let u = 1.0 - rng.next_f32();
@@ -52,18 +63,16 @@ impl PassRenderer for Gaussian {
             .map(|p| p as f32 + index as f32)
             .collect();
         Some(PassImage {
-            image: Image {
-                width: self.width,
-                height: self.height,
-                pixels,
-            },
             layers: vec![Layer {
                 name: "depth".into(),
                 pixels: LayerPixels::Y(depth),
             }],
             radius: Some(1.0 / (index + 1) as f32),
-            radius_contrast: None,
-            stats: RenderStats::default(),
+            ..plain_pass(Image {
+                width: self.width,
+                height: self.height,
+                pixels,
+            })
         })
     }
 }
@@ -210,17 +219,11 @@ impl PassRenderer for Stratified {
         let pixels = (0..self.width * self.height)
             .map(|p| Rgb::splat(self.value(p, index)))
             .collect();
-        Some(PassImage {
-            image: Image {
-                width: self.width,
-                height: self.height,
-                pixels,
-            },
-            layers: vec![],
-            radius: None,
-            radius_contrast: None,
-            stats: RenderStats::default(),
-        })
+        Some(plain_pass(Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        }))
     }
 }
 
@@ -397,13 +400,7 @@ fn pass_seeds_differ_and_pass_zero_keeps_the_seed() {
 #[test]
 fn a_black_noiseless_image_has_zero_error_and_mismatches_are_refused() {
     let mut acc = Accumulator::new(2, 1, &[]);
-    let black = PassImage {
-        image: Image::new(2, 1),
-        layers: vec![],
-        radius: None,
-        radius_contrast: None,
-        stats: RenderStats::default(),
-    };
+    let black = plain_pass(Image::new(2, 1));
     acc.add(0, &black).unwrap();
     assert_eq!(acc.relative_error(None), None);
     acc.add(1, &black).unwrap();
@@ -488,15 +485,13 @@ impl PassRenderer for Biased {
             })
             .collect();
         Some(PassImage {
-            image: Image {
+            radius: Some(r),
+            radius_contrast: self.measured.then_some(contrast),
+            ..plain_pass(Image {
                 width: self.side,
                 height: self.side,
                 pixels,
-            },
-            layers: Vec::new(),
-            radius: Some(r),
-            radius_contrast: self.measured.then_some(contrast),
-            stats: RenderStats::default(),
+            })
         })
     }
 }
