@@ -278,26 +278,19 @@ mod tests {
     #[test]
     fn flat_spectra_are_white_under_d65_and_e_white_without() {
         let flat = Spectrum::parse("360:1, 830:1").unwrap();
-        let r = flat.to_rgb(SpectrumUse::Reflectance);
-        assert!((r - Rgb::ONE).abs().max_element() < 2e-3, "{r}");
+        let near = |got: Rgb, want: Rgb, tolerance: f32| {
+            assert!((got - want).abs().max_element() < tolerance, "{got}");
+        };
+        near(flat.to_rgb(SpectrumUse::Reflectance), Rgb::ONE, 2e-3);
         // The equal-energy white in sRGB, integrated and as Mitsuba takes a uniform emission.
         let e = Spectrum::parse("360:1, 830:1")
             .unwrap()
             .to_rgb(SpectrumUse::Emission);
-        assert!(
-            (e - Rgb::new(1.204_88, 0.948_229, 0.909_267))
-                .abs()
-                .max_element()
-                < 1e-5,
-            "{e}"
-        );
-        let u = uniform(1.0);
-        assert!(
-            (u - Rgb::new(1.204_794, 0.948_291, 0.908_916))
-                .abs()
-                .max_element()
-                < 1e-6,
-            "{u}"
+        near(e, Rgb::new(1.204_88, 0.948_229, 0.909_267), 1e-5);
+        near(
+            uniform(1.0),
+            Rgb::new(1.204_794, 0.948_291, 0.908_916),
+            1e-6,
         );
         // A uniform number on a BSDF is kept as it is.
         assert_eq!(

@@ -590,17 +590,19 @@ fn typed(ty: &'static str, raw: Vec<(Raw, usize)>, at: &Site) -> Read<Values> {
             what(r)
         ))
     };
-    match ty {
-        "string" | "texture" => {
-            let mut v = Vec::new();
-            for (r, o) in raw {
-                match r {
-                    Raw::Str(s) => v.push(s),
-                    r => return Err(problem(&r, o, "strings")),
-                }
+    // Every value a string, else the first that is not, said to take `expected`.
+    let strings = |raw: Vec<(Raw, usize)>, expected: &str| {
+        let mut v = Vec::new();
+        for (r, o) in raw {
+            match r {
+                Raw::Str(s) => v.push(s),
+                r => return Err(problem(&r, o, expected)),
             }
-            Ok(Values::Strings(v))
         }
+        Ok(Values::Strings(v))
+    };
+    match ty {
+        "string" | "texture" => strings(raw, "strings"),
         "bool" => {
             let mut v = Vec::new();
             for (r, o) in raw {
@@ -614,14 +616,7 @@ fn typed(ty: &'static str, raw: Vec<(Raw, usize)>, at: &Site) -> Read<Values> {
             Ok(Values::Bools(v))
         }
         "spectrum" if matches!(raw.first(), Some((Raw::Str(_), _))) => {
-            let mut v = Vec::new();
-            for (r, o) in raw {
-                match r {
-                    Raw::Str(s) => v.push(s),
-                    r => return Err(problem(&r, o, "a name, a file or numbers")),
-                }
-            }
-            Ok(Values::Strings(v))
+            strings(raw, "a name, a file or numbers")
         }
         _ => {
             let mut v = Vec::new();
