@@ -70,12 +70,20 @@ fn stop_against(
     ratio
 }
 
-fn check(name: &str, target: f64) {
-    let ratio = true_over_estimate(name, target);
+/// The true error of a render that `--until` stopped (`what`) is its estimate within a factor
+/// 1.5 either way.
+#[track_caller]
+fn assert_estimate_near_true_error(what: &str, true_over_estimate: f64) {
+    let ratio = true_over_estimate;
     assert!(
         (1.0 / 1.5..=1.5).contains(&ratio),
-        "{name}: the true error is {ratio:.2}× the estimate"
+        "{what}: the true error is {ratio:.2}× the estimate"
     );
+}
+
+#[track_caller]
+fn check(name: &str, target: f64) {
+    assert_estimate_near_true_error(name, true_over_estimate(name, target));
 }
 
 #[test]
@@ -124,22 +132,21 @@ fn cylinder_true_over_estimate(integrator: caustic::scene::Integrator, target: f
     stop_against(&label, &scene, (&reference, &mask, noise), target, 4096)
 }
 
+/// [`cylinder_true_over_estimate`] within a factor 1.5 either way.
+#[track_caller]
+fn assert_cylinder_stops_near_the_true_error(integrator: caustic::scene::Integrator, target: f64) {
+    let ratio = cylinder_true_over_estimate(integrator, target);
+    assert_estimate_near_true_error(&format!("{integrator:?}"), ratio);
+}
+
 #[test]
 fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_vcm() {
-    let ratio = cylinder_true_over_estimate(caustic::scene::Integrator::Vcm, 0.03);
-    assert!(
-        (1.0 / 1.5..=1.5).contains(&ratio),
-        "the true error is {ratio:.2}× the estimate"
-    );
+    assert_cylinder_stops_near_the_true_error(caustic::scene::Integrator::Vcm, 0.03);
 }
 
 #[test]
 fn until_stops_at_the_true_error_on_a_cylinders_focal_line_with_progressive() {
-    let ratio = cylinder_true_over_estimate(caustic::scene::Integrator::Progressive, 0.03);
-    assert!(
-        (1.0 / 1.5..=1.5).contains(&ratio),
-        "the true error is {ratio:.2}× the estimate"
-    );
+    assert_cylinder_stops_near_the_true_error(caustic::scene::Integrator::Progressive, 0.03);
 }
 
 /// At a tighter target the radius's bias is a large part of the error: the estimate must see
@@ -153,10 +160,6 @@ fn until_stops_at_the_true_error_on_a_cylinders_focal_line_at_a_tight_target() {
         caustic::scene::Integrator::Progressive,
         caustic::scene::Integrator::Vcm,
     ] {
-        let ratio = cylinder_true_over_estimate(integrator, 0.015);
-        assert!(
-            (1.0 / 1.5..=1.5).contains(&ratio),
-            "{integrator:?}: the true error is {ratio:.2}× the estimate"
-        );
+        assert_cylinder_stops_near_the_true_error(integrator, 0.015);
     }
 }

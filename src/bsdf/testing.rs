@@ -154,16 +154,27 @@ pub fn chi_square_in(
     samples: usize,
     seed: u64,
 ) -> ChiSquare {
+    let sample = density_sampler(material, wo, ctx, seed);
+    chi_square_of(&|wi| material.pdf(wo, wi, ctx), sample, samples)
+}
+
+/// The directions `material` samples from `wo` in `ctx` with a density (`None` for a delta
+/// sample or none), from the stream `seed` — the same for the histogram and the pdf's mass.
+fn density_sampler<'a>(
+    material: &'a dyn UnderTest,
+    wo: Vec3,
+    ctx: BsdfContext,
+    seed: u64,
+) -> impl FnMut() -> Option<Vec3> + 'a {
     let mut rng = Rng::for_item(seed, 77, 0);
-    let sample = move || {
+    move || {
         let u_lobe = rng.next_f32();
         let u = (rng.next_f32(), rng.next_f32());
         material
             .sample(wo, u_lobe, u, ctx)
             .filter(|s| !s.is_delta() && s.pdf > 0.0)
             .map(|s| s.wi)
-    };
-    chi_square_of(&|wi| material.pdf(wo, wi, ctx), sample, samples)
+    }
 }
 
 /// [`chi_square_in`] with the pdf's bin masses given (to share them with the pdf integral).
@@ -175,15 +186,7 @@ fn chi_square_with(
     samples: usize,
     seed: u64,
 ) -> ChiSquare {
-    let mut rng = Rng::for_item(seed, 77, 0);
-    let sample = move || {
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
-        material
-            .sample(wo, u_lobe, u, ctx)
-            .filter(|s| !s.is_delta() && s.pdf > 0.0)
-            .map(|s| s.wi)
-    };
+    let sample = density_sampler(material, wo, ctx, seed);
     let expected: Vec<f64> = masses.iter().map(|m| m * samples as f64).collect();
     chi_square_counts(expected, sample, samples)
 }
@@ -408,6 +411,44 @@ pub fn albedos(material: &Material, angles: &[f32], ctx: BsdfContext) -> Vec<(f3
             (theta, a, e)
         })
         .collect()
+}
+
+/// The furnace of a lossless microfacet model as its roughness vanishes: `material(α)`, for
+/// each of `alphas` (decreasing), keeps at most all the importance from each of `angles`
+/// (within 3σ), loses no more than at the rougher α before it (the light single scattering
+/// leaves out shrinks with α), and at α ≤ 0.001 keeps all of it within `smooth_tolerance`.
+#[track_caller]
+pub fn assert_lossless_as_roughness_vanishes(
+    what: &str,
+    alphas: &[f32],
+    angles: &[f32],
+    smooth_tolerance: f32,
+    material: impl Fn(f32) -> Material,
+) {
+    let mut previous = vec![0.0f32; angles.len()];
+    for &alpha in alphas {
+        let m = material(alpha);
+        for (i, (theta, a, e)) in albedos(&m, angles, BsdfContext::IMPORTANCE)
+            .into_iter()
+            .enumerate()
+        {
+            assert!(
+                a.x <= 1.0 + 3.0 * e.x + 1e-6,
+                "{what} α {alpha} {theta}°: {a}"
+            );
+            assert!(
+                a.x >= previous[i] - 3.0 * e.x - 1e-4,
+                "{what} α {alpha} {theta}°: {a} lost more than at a larger α"
+            );
+            previous[i] = a.x;
+            if alpha <= 0.001 {
+                assert!(
+                    (a.x - 1.0).abs() < smooth_tolerance,
+                    "{what} {theta}°: {a} ± {e}"
+                );
+            }
+        }
+    }
 }
 
 /// The incident angles every material is tested from: the front, and with `back` the back
@@ -691,6 +732,12 @@ mod tests {
     fn each_check_catches_the_defect_it_is_for() {
         let wo = wo_at(40.0);
         let ctx = BsdfContext::RADIANCE;
+        // Whether `material` fails the check whose message starts with `check`, from `wo`.
+        let fails = |material: &Broken, seed: u64, check: &str| {
+            failures_at(material, wo, ctx, seed)
+                .iter()
+                .any(|f| f.starts_with(check))
+        };
         // The sound material passes all of them.
         let sound = Broken {
             material: rough_metal(0.3),
@@ -714,11 +761,7 @@ mod tests {
             defect: Defect::PdfScaled(1.2),
         };
         assert!(pdf_integral(&sound, wo) <= 1.0);
-        assert!(
-            failures_at(&heavy, wo, ctx, 1)
-                .iter()
-                .any(|f| f.starts_with("pdf integrates")),
-        );
+        assert!(fails(&heavy, 1, "pdf integrates"));
 
         // Weights 5 % off eval · cos / pdf.
         let off = Broken {
@@ -732,11 +775,7 @@ mod tests {
             material: rough_metal(0.01),
             defect: Defect::EnergyGain(1.05),
         };
-        assert!(
-            failures_at(&gain, wo, ctx, 2)
-                .iter()
-                .any(|f| f.starts_with("albedo")),
-        );
+        assert!(fails(&gain, 2, "albedo"));
 
         // Photons through glass scaled by 1/η² lose energy a lossless interface keeps, and
         // break the adjoint relation.
@@ -782,14 +821,7 @@ mod tests {
                 color: Rgb::new(0.2, 0.9, 0.4),
                 ..ClassicMaterial::default()
             }),
-            Material::Dielectric(Dielectric {
-                dispersion: None,
-                int_ior: 1.5,
-                ext_ior: 1.0,
-                absorption: Rgb::ZERO,
-                specular_reflectance: Rgb::ONE.into(),
-                specular_transmittance: Rgb::ONE.into(),
-            }),
+            Material::Dielectric(Dielectric::clear(1.5)),
             Material::Conductor(Conductor {
                 reflectance: Rgb::ONE.into(),
                 complex_ior: Some((

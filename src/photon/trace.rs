@@ -10,6 +10,7 @@
 //!   it has bounced before) and carries the rest on along the mirror direction.
 
 use super::Photon;
+use super::fate::{ClassicFate, classic_fate};
 use super::store::{EncodedChunk, PhotonStore, StoredPhotons};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::{Rgb, luminance};
@@ -17,9 +18,10 @@ use crate::geometry::{Ray, Vec3};
 use crate::light::Light;
 pub use crate::light::aim::Emission;
 pub use crate::light::emission_for;
+use crate::material::Material;
 use crate::optics::{reflect, refract};
 use crate::sampling::{Rng, hammersley, mix64};
-use crate::scene::{Integrator, Scene};
+use crate::scene::{Integrator, Scene, SceneHit};
 use rayon::prelude::*;
 
 /// Random-stream domain of the photon pass.
@@ -404,21 +406,19 @@ pub fn trace_one(
             let dir = reflect(ray.dir, hit.normal);
             ray = Ray::spawn(hit.point, hit.normal, dir);
         } else {
-            let sum = m.reflectivity + m.transparency;
-            let scale = if sum > 1.0 { 1.0 / sum } else { 1.0 };
-            let xi = rng.next_f32();
-            let dir = if xi < m.reflectivity * scale {
-                reflect(ray.dir, hit.normal)
-            } else if xi < sum * scale {
-                let entering = ray.dir.dot(hit.normal) < 0.0;
-                let (n1, n2) = if entering {
-                    (1.0, m.refractive_index)
-                } else {
-                    (m.refractive_index, 1.0)
-                };
-                refract(ray.dir, hit.normal, n1, n2).unwrap_or_else(|| reflect(ray.dir, hit.normal))
-            } else {
-                return;
+            let dir = match classic_fate(&m, rng.next_f32()) {
+                ClassicFate::Reflected => reflect(ray.dir, hit.normal),
+                ClassicFate::Refracted => {
+                    let entering = ray.dir.dot(hit.normal) < 0.0;
+                    let (n1, n2) = if entering {
+                        (1.0, m.refractive_index)
+                    } else {
+                        (m.refractive_index, 1.0)
+                    };
+                    refract(ray.dir, hit.normal, n1, n2)
+                        .unwrap_or_else(|| reflect(ray.dir, hit.normal))
+                }
+                ClassicFate::Absorbed => return,
             };
             ray = Ray::spawn(hit.point, hit.normal, dir);
         }
@@ -443,15 +443,10 @@ pub fn trace_physical(
 ) {
     let mut specular_only = true;
     for bounce in 0..scene.settings.max_photon_bounces {
-        let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
+        let Some((found, material)) = next_surface(scene, &ray, &mut power) else {
             return;
         };
         let hit = found.hit;
-        let material = scene.material_of(found.object);
-        if ray.dir.dot(hit.normal) > 0.0 {
-            // The photon crossed the inside of this object: Beer–Lambert absorption.
-            power *= material.transmittance(hit.t);
-        }
         if material.stores_photons() {
             let photon = Photon {
                 position: hit.point,
@@ -483,15 +478,42 @@ pub fn trace_physical(
         }
         let weight = sample.weight * shading_correction(&hit, wo_world, dir);
         let survival = mean(weight).min(1.0);
-        if survival <= 0.0 || rng.next_f32() >= survival {
-            return;
-        }
-        power *= weight / survival;
-        if power.max_element() < MIN_POWER {
+        if !survives(&mut power, weight, survival, rng) {
             return;
         }
         ray = Ray::spawn(hit.point, hit.normal, dir);
     }
+}
+
+/// Russian roulette after a scattering of `weight`: the photon goes on with probability
+/// `survival` (at most 1), its `power` times `weight / survival` so that its expected power
+/// is exact. False where it ends: by the roulette, or with too little power left to matter
+/// ([`MIN_POWER`]).
+pub(super) fn survives(power: &mut Rgb, weight: Rgb, survival: f32, rng: &mut Rng) -> bool {
+    if survival <= 0.0 || rng.next_f32() >= survival {
+        return false;
+    }
+    *power *= weight / survival;
+    if power.max_element() < MIN_POWER {
+        return false;
+    }
+    true
+}
+
+/// Where a photon on `ray` next meets a surface, and that surface's material (`None`: it left
+/// the scene). A photon that got there through the inside of the object loses to Beer–Lambert
+/// absorption what the material's interior takes over the distance.
+pub(super) fn next_surface<'s>(
+    scene: &'s Scene,
+    ray: &Ray,
+    power: &mut Rgb,
+) -> Option<(SceneHit<'s>, &'s Material)> {
+    let found = scene.intersect(ray, f32::INFINITY)?;
+    let material = scene.material_of(found.object);
+    if ray.dir.dot(found.hit.normal) > 0.0 {
+        *power *= material.transmittance(found.hit.t);
+    }
+    Some((found, material))
 }
 
 /// The factor that makes importance transport with shading normals the adjoint of radiance

@@ -1,7 +1,7 @@
 //! The rendering options: `Camera`, `Film`, `Sampler`, `PixelFilter`, `Integrator` (and the
 //! accepted no-ops `Accelerator`, `ColorSpace "srgb"`), with pbrt-v4's defaults.
 
-use super::params::Params;
+use super::params::{Params, unknown_type};
 use super::state::{CameraKind, CameraSpec, Film, IntegratorSpec, Reader};
 use super::transform::{apply_point, apply_vector};
 use crate::camera::{Camera, Crop, Handedness, Projection};
@@ -12,6 +12,17 @@ use crate::io::scene::suggest::did_you_mean;
 use crate::plugin::{Read, Site};
 use crate::scene::{Integrator, RenderSettings};
 use glam::Mat4;
+
+/// The parameters of pbrt-v4's projective cameras (its `ProjectiveCamera`): the orthographic
+/// camera's, and the perspective one's besides its `fov`.
+const PROJECTIVE: &[&str] = &[
+    "lensradius",
+    "focaldistance",
+    "frameaspectratio",
+    "screenwindow",
+    "shutteropen",
+    "shutterclose",
+];
 
 /// pbrt-v4's integrators and what caustic renders each with.
 const INTEGRATORS: &[&str] = &[
@@ -55,21 +66,8 @@ impl Reader {
         }
         let projection = match ty {
             "perspective" => {
-                p.check_known(&[
-                    "fov",
-                    "lensradius",
-                    "focaldistance",
-                    "frameaspectratio",
-                    "screenwindow",
-                    "shutteropen",
-                    "shutterclose",
-                ])?;
-                let fov = p.float_in(
-                    "fov",
-                    90.0,
-                    |f| f > 0.0 && f < 180.0,
-                    "strictly between 0 and 180 degrees",
-                )?;
+                p.check_known(&[&["fov"], PROJECTIVE].concat())?;
+                let fov = p.angle("fov", 90.0)?;
                 let lens_radius = p.float_in("lensradius", 0.0, |r| r >= 0.0, "at least 0")?;
                 let focal_distance =
                     p.float_in("focaldistance", 1e6, |d| d > 0.0, "greater than 0")?;
@@ -80,14 +78,7 @@ impl Reader {
                 }
             }
             "orthographic" => {
-                p.check_known(&[
-                    "lensradius",
-                    "focaldistance",
-                    "frameaspectratio",
-                    "screenwindow",
-                    "shutteropen",
-                    "shutterclose",
-                ])?;
+                p.check_known(PROJECTIVE)?;
                 if let Some((r, at)) = p.float("lensradius")? {
                     if r != 0.0 {
                         return Err(at.problem(
@@ -310,11 +301,7 @@ impl Reader {
 
     fn sampler(&mut self, ty: &str, at: &Site, p: &Params) -> Read<()> {
         if !SAMPLERS.contains(&ty) {
-            return Err(at.problem(format!(
-                "unknown sampler \"{ty}\"{}; pbrt-v4's are {}",
-                did_you_mean(ty, SAMPLERS.iter().copied(), "\""),
-                SAMPLERS.join(", ")
-            )));
+            return Err(unknown_type("sampler", ty, SAMPLERS, "pbrt-v4's are", at));
         }
         // Every sampler converges to the same image; caustic's own stratified sampler takes
         // their place.
@@ -457,11 +444,13 @@ impl Reader {
 
     fn integrator(&mut self, ty: &str, at: &Site, p: &Params) -> Read<()> {
         if !INTEGRATORS.contains(&ty) {
-            return Err(at.problem(format!(
-                "unknown integrator \"{ty}\"{}; pbrt-v4's are {}",
-                did_you_mean(ty, INTEGRATORS.iter().copied(), "\""),
-                INTEGRATORS.join(", ")
-            )));
+            return Err(unknown_type(
+                "integrator",
+                ty,
+                INTEGRATORS,
+                "pbrt-v4's are",
+                at,
+            ));
         }
         let integrator = match ty {
             "ambientocclusion" | "aov" | "mlt" => {

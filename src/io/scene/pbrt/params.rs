@@ -270,6 +270,17 @@ impl Params {
             .map(|(v, at)| (v[0] as f32, at)))
     }
 
+    /// The angle `name` in degrees (`default` if absent), strictly between 0 and 180: a
+    /// field of view, a cone's opening.
+    pub fn angle(&self, name: &str, default: f32) -> Read<f32> {
+        self.float_in(
+            name,
+            default,
+            |a| a > 0.0 && a < 180.0,
+            "strictly between 0 and 180 degrees",
+        )
+    }
+
     /// A `float`, `default` if left out, which must be `rule` (`ok`).
     pub fn float_in(
         &self,
@@ -456,6 +467,17 @@ impl Params {
 }
 
 /// How many values there are.
+/// The error for a `what` of type `ty` that is none of `known`: the nearest name ("did you
+/// mean"), then the list, after `whose` ("pbrt-v4's are" where caustic reads them all, "caustic
+/// reads" where it reads only these).
+pub fn unknown_type(what: &str, ty: &str, known: &[&str], whose: &str, at: &Site) -> Problem {
+    at.problem(format!(
+        "unknown {what} \"{ty}\"{}; {whose} {}",
+        did_you_mean(ty, known.iter().copied(), "\""),
+        known.join(", ")
+    ))
+}
+
 fn count(v: &Values) -> usize {
     match v {
         Values::Numbers(n) => n.len(),
@@ -568,17 +590,19 @@ fn typed(ty: &'static str, raw: Vec<(Raw, usize)>, at: &Site) -> Read<Values> {
             what(r)
         ))
     };
-    match ty {
-        "string" | "texture" => {
-            let mut v = Vec::new();
-            for (r, o) in raw {
-                match r {
-                    Raw::Str(s) => v.push(s),
-                    r => return Err(problem(&r, o, "strings")),
-                }
+    // Every value a string, else the first that is not, said to take `expected`.
+    let strings = |raw: Vec<(Raw, usize)>, expected: &str| {
+        let mut v = Vec::new();
+        for (r, o) in raw {
+            match r {
+                Raw::Str(s) => v.push(s),
+                r => return Err(problem(&r, o, expected)),
             }
-            Ok(Values::Strings(v))
         }
+        Ok(Values::Strings(v))
+    };
+    match ty {
+        "string" | "texture" => strings(raw, "strings"),
         "bool" => {
             let mut v = Vec::new();
             for (r, o) in raw {
@@ -592,14 +616,7 @@ fn typed(ty: &'static str, raw: Vec<(Raw, usize)>, at: &Site) -> Read<Values> {
             Ok(Values::Bools(v))
         }
         "spectrum" if matches!(raw.first(), Some((Raw::Str(_), _))) => {
-            let mut v = Vec::new();
-            for (r, o) in raw {
-                match r {
-                    Raw::Str(s) => v.push(s),
-                    r => return Err(problem(&r, o, "a name, a file or numbers")),
-                }
-            }
-            Ok(Values::Strings(v))
+            strings(raw, "a name, a file or numbers")
         }
         _ => {
             let mut v = Vec::new();
