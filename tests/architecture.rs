@@ -645,41 +645,6 @@ const KNOWN_CIRCLES: &[(&str, &str, &str)] = &[
         "light/mod.rs",
         "aiming photons reads the scene's specular objects (same cause as scene.rs → light/mod.rs)",
     ),
-    (
-        "texture/bitmap.rs",
-        "texture/mod.rs",
-        "the kinds use the vocabulary `texture/mod.rs` defines beside the `Texture` set that dispatches to them (to break: the vocabulary in a file of its own)",
-    ),
-    (
-        "texture/checkerboard.rs",
-        "texture/mod.rs",
-        "as texture/bitmap.rs → texture/mod.rs",
-    ),
-    (
-        "io/scene/mitsuba/shape.rs",
-        "io/scene/mitsuba/mod.rs",
-        "the plugin readers extend the `Reader` of `mitsuba/mod.rs`, which calls them (to break: the reader's state in a file of its own)",
-    ),
-    (
-        "io/scene/mitsuba/texture.rs",
-        "io/scene/mitsuba/mod.rs",
-        "as io/scene/mitsuba/shape.rs → io/scene/mitsuba/mod.rs",
-    ),
-    (
-        "io/scene/mitsuba/xml.rs",
-        "io/scene/mitsuba/document.rs",
-        "the element accessors and the document (includes, defaults, references) read each other",
-    ),
-    (
-        "io/scene/toml/materials.rs",
-        "io/scene/toml.rs",
-        "the materials table reads with the TOML reader's field helpers, and the reader calls it (to break: the helpers in a file of their own)",
-    ),
-    (
-        "io/scene/toml/media.rs",
-        "io/scene/toml.rs",
-        "the media table reads with the TOML reader's field helpers, and the reader calls it (to break: the helpers in a file of their own, as for the materials)",
-    ),
 ];
 
 #[test]

@@ -11,7 +11,7 @@
 //! lookups take the texel containing the point, bilinear ones weigh the four texels whose
 //! centres surround it, and texel indices outside the image wrap by `wrap_mode`.
 
-use super::UvTransform;
+use super::lookup::UvTransform;
 use super::texels::{Texels, Values};
 use crate::color::Rgb;
 use crate::geometry::Vec2;

@@ -1,6 +1,6 @@
 //! Mitsuba's `checkerboard`: two values alternating on the half-unit squares of uv.
 
-use super::{ColorValue, TexPoint, Textured, UvTransform};
+use super::lookup::{Lookup, TexPoint, UvTransform};
 use crate::color::Rgb;
 use crate::geometry::Vec2;
 
@@ -8,37 +8,43 @@ use crate::geometry::Vec2;
 /// or itself a texture) on uv mapped by `to_uv`: after the map, the square `[0, 1)²` holds
 /// four checks of side 1/2, `color0` where the fractional parts of `u` and `v` are both at
 /// most 1/2 or both above it, `color1` elsewhere.
+///
+/// Generic over the checks' values `C` so that this file need not name the texture set that
+/// holds it (the set's [`Checkerboard`](super::Checkerboard) has `C` =
+/// [`ColorValue`](super::ColorValue)).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Checkerboard {
+pub struct Checkerboard<C> {
     /// The value of the checks at the origin's corner.
-    pub color0: ColorValue,
+    pub color0: C,
     /// The value of the other checks.
-    pub color1: ColorValue,
+    pub color1: C,
     /// Applied to uv before the lookup; the nested textures see the untransformed uv, as in
     /// Mitsuba.
     pub to_uv: UvTransform,
 }
 
-impl Default for Checkerboard {
+impl<C: From<Rgb>> Default for Checkerboard<C> {
     fn default() -> Self {
         Self::new(
-            Textured::Constant(Rgb::splat(0.4)),
-            Textured::Constant(Rgb::splat(0.2)),
+            Rgb::splat(0.4).into(),
+            Rgb::splat(0.2).into(),
             UvTransform::IDENTITY,
         )
     }
 }
 
-impl Checkerboard {
+impl<C> Checkerboard<C> {
     /// A checkerboard of the two values.
-    pub fn new(color0: ColorValue, color1: ColorValue, to_uv: UvTransform) -> Self {
+    pub fn new(color0: C, color1: C, to_uv: UvTransform) -> Self {
         Self {
             color0,
             color1,
             to_uv,
         }
     }
+}
 
+impl<C: Lookup> Checkerboard<C> {
     /// Whether `uv` lies on a `color0` check.
     #[inline]
     fn on_color0(&self, uv: Vec2) -> bool {
@@ -77,17 +83,14 @@ impl Checkerboard {
 
     /// The largest channel value either check takes.
     pub fn max_value(&self) -> f32 {
-        let max = |c: &ColorValue| match c {
-            Textured::Constant(c) => c.max_element(),
-            Textured::Texture(t) => t.max_value(),
-        };
-        max(&self.color0).max(max(&self.color1))
+        self.color0.max_value().max(self.color1.max_value())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::texture::{Checkerboard, Textured};
 
     fn board() -> Checkerboard {
         Checkerboard::new(

@@ -15,6 +15,7 @@ mod bitmap;
 mod cache;
 mod checkerboard;
 mod decode;
+mod lookup;
 mod mesh_attribute;
 mod raw_constant;
 mod texels;
@@ -22,110 +23,22 @@ mod texels;
 pub use bitmap::{
     Bitmap, BitmapOptions, Channels, FilterType, MAX_TEXELS, TextureError, UnknownName, WrapMode,
 };
-pub use checkerboard::Checkerboard;
 pub use decode::srgb_to_linear;
+pub use lookup::{Lookup, TexPoint, UvTransform};
 pub use mesh_attribute::{AttributeUse, MeshAttribute};
 pub use raw_constant::RawConstant;
 pub use texels::live_texel_bytes;
 
 use crate::color::Rgb;
-use crate::geometry::{Prim, Vec2};
+use crate::geometry::Vec2;
 use std::sync::Arc;
-
-/// Where on a surface a texture is looked up: the hit's texture coordinates and, for a hit on
-/// a mesh, its triangle and barycentric weights (which a [`MeshAttribute`] reads; every other
-/// texture reads `uv` alone).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct TexPoint {
-    /// Texture coordinates.
-    pub uv: Vec2,
-    /// The triangle hit and the weights of its corners (zero off a mesh).
-    pub prim: Prim,
-}
-
-impl TexPoint {
-    /// The origin of uv, off any mesh (where a material has no textures).
-    pub const ZERO: Self = Self {
-        uv: Vec2::ZERO,
-        prim: Prim {
-            index: 0,
-            b: [0.0; 2],
-        },
-    };
-
-    /// At `uv` on `prim`.
-    #[inline]
-    pub fn new(uv: Vec2, prim: Prim) -> Self {
-        Self { uv, prim }
-    }
-}
-
-impl From<Vec2> for TexPoint {
-    /// At `uv`, off any mesh.
-    #[inline]
-    fn from(uv: Vec2) -> Self {
-        Self {
-            uv,
-            prim: Prim::default(),
-        }
-    }
-}
 
 /// The luminance textures' scalar lookups use: Mitsuba's coefficients
 /// ([`crate::color::mitsuba_luminance`]).
 pub use crate::color::mitsuba_luminance as luminance;
 
-/// An affine map of texture coordinates, applied before a lookup (Mitsuba's `to_uv`):
-/// `uv' = A uv + b`, stored as the two rows `[a00, a01, b0]`, `[a10, a11, b1]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UvTransform {
-    /// The rows of the 2×3 affine matrix.
-    pub rows: [[f32; 3]; 2],
-}
-
-impl Default for UvTransform {
-    fn default() -> Self {
-        Self::IDENTITY
-    }
-}
-
-impl UvTransform {
-    /// The identity.
-    pub const IDENTITY: Self = Self {
-        rows: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
-    };
-
-    /// From a 3×3 matrix acting on `(u, v, 1)` (rows): its first two rows; the third, which
-    /// an affine map has as `(0, 0, 1)`, is ignored, as Mitsuba's `transform_affine` does.
-    pub fn from_matrix3(m: [[f32; 3]; 3]) -> Self {
-        Self { rows: [m[0], m[1]] }
-    }
-
-    /// From a 4×4 matrix (rows), as Mitsuba 3 reduces a `<transform name="to_uv">` written
-    /// with 3D operations: the row and column of z are dropped, leaving the x–y block and the
-    /// translation. So `<scale x=".." y=".."/>`, `<rotate z="1" ..>` and
-    /// `<translate x=".." y=".."/>` act on uv as they read.
-    pub fn from_matrix4(m: [[f32; 4]; 4]) -> Self {
-        Self {
-            rows: [[m[0][0], m[0][1], m[0][3]], [m[1][0], m[1][1], m[1][3]]],
-        }
-    }
-
-    /// `uv` mapped.
-    #[inline]
-    pub fn apply(&self, uv: Vec2) -> Vec2 {
-        let [a, b] = self.rows;
-        Vec2::new(
-            a[0] * uv.x + a[1] * uv.y + a[2],
-            b[0] * uv.x + b[1] * uv.y + b[2],
-        )
-    }
-
-    /// Whether this is the identity (so the lookup can skip it).
-    pub fn is_identity(&self) -> bool {
-        *self == Self::IDENTITY
-    }
-}
+/// Mitsuba's `checkerboard`, of two colours that are constants or textures themselves.
+pub type Checkerboard = checkerboard::Checkerboard<ColorValue>;
 
 /// A texture: the closed set of kinds.
 #[derive(Clone, Debug, PartialEq)]
@@ -267,6 +180,29 @@ impl Textured<Rgb> {
         match self {
             Textured::Constant(c) => (c.x + c.y + c.z) / 3.0,
             Textured::Texture(t) => t.eval_scalar(at),
+        }
+    }
+}
+
+impl Lookup for Textured<Rgb> {
+    #[inline]
+    fn eval(&self, at: TexPoint) -> Rgb {
+        Textured::<Rgb>::eval(self, at)
+    }
+
+    #[inline]
+    fn eval_scalar(&self, at: TexPoint) -> f32 {
+        Textured::<Rgb>::eval_scalar(self, at)
+    }
+
+    fn mean(&self) -> Rgb {
+        Textured::<Rgb>::mean(self)
+    }
+
+    fn max_value(&self) -> f32 {
+        match self {
+            Textured::Constant(c) => c.max_element(),
+            Textured::Texture(t) => t.max_value(),
         }
     }
 }

@@ -5,8 +5,9 @@
 //! `bumpmap`'s of any name) and the mesh attributes they bind.
 
 use super::document::{MAX_NESTING, Problem};
+use super::plugin_type;
+use super::reader::Reader;
 use super::xml::{El, Loc, Nested, Props, Read, Val};
-use super::{Reader, plugin_type};
 use crate::color::Rgb;
 use crate::material::{Diffuse, Material};
 use crate::plugin::{self, Format, Kind, Properties, Property, Site, Value};

@@ -19,6 +19,23 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
+/// The element names of Mitsuba's scene format that are objects (plugins).
+pub(super) const OBJECT_TAGS: &[&str] = &[
+    "scene",
+    "bsdf",
+    "emitter",
+    "shape",
+    "sensor",
+    "film",
+    "sampler",
+    "rfilter",
+    "integrator",
+    "texture",
+    "medium",
+    "phase",
+    "volume",
+];
+
 /// Largest XML file, in bytes (every Mitsuba scene we know is under a megabyte: the meshes
 /// and textures it names are separate files).
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
@@ -380,7 +397,7 @@ impl Builder {
             self.children(file, root, &tag, depth, true, &mut children)?;
             return Ok(Some(Spliced::Children(children)));
         }
-        if included && !super::xml::OBJECT_TAGS.contains(&tag.as_str()) {
+        if included && !OBJECT_TAGS.contains(&tag.as_str()) {
             return Err(Problem {
                 file,
                 offset: root.range().start,
@@ -870,7 +887,7 @@ fn only_attributes(
                 "unexpected attribute `{}` on <{tag}>{}; <{tag}> takes {}",
                 a.name,
                 did_you_mean(&a.name, allowed.iter().copied(), "`"),
-                super::xml::quoted(allowed.iter().copied())
+                crate::plugin::quoted(allowed.iter().copied())
             ),
         });
     }

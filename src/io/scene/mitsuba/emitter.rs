@@ -2,10 +2,11 @@
 //! emitters, and the area emitters nested in shapes (with a constant or textured radiance),
 //! each with Mitsuba's parameters and defaults.
 
+use super::reader::Reader;
 use super::sensor::x_fov;
 use super::transform::uniform_scale;
 use super::xml::{El, Loc, Props, Read};
-use super::{Reader, check, plugin_type, resolve_file};
+use super::{check, plugin_type, resolve_file};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::light::{

@@ -1,7 +1,8 @@
 //! `<integrator>`: Mitsuba's integrator types and the path depths they ask for.
 
+use super::reader::Reader;
 use super::xml::{El, Loc, Props, Read, quoted};
-use super::{Reader, check, plugin_type};
+use super::{check, plugin_type};
 use crate::film::LayerKind;
 use crate::io::scene::suggest::did_you_mean;
 use crate::io::scene::toml::{MAX_DEPTH, MAX_PHOTON_BOUNCES};

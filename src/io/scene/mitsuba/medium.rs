@@ -3,8 +3,9 @@
 //! where they are: a shape's `interior` and `exterior` (a nested `<medium name="interior">` or
 //! a `<ref name="interior" id="..."/>`), the sensor's `exterior`.
 
+use super::reader::Reader;
 use super::xml::{El, Props, Read};
-use super::{Reader, plugin_type, resolve_file};
+use super::{plugin_type, resolve_file};
 use crate::color::Rgb;
 use crate::medium::Volume;
 use crate::medium::grid::{GridVolume, read_vol};

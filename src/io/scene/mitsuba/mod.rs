@@ -16,6 +16,7 @@ mod emitter;
 mod integrator;
 mod legacy;
 mod medium;
+mod reader;
 mod scene;
 mod sensor;
 mod shape;
@@ -29,11 +30,9 @@ pub use sensor::{horizontal_fov, rounded_sample_count, vertical_fov};
 
 use super::{LoadOptions, Loaded, SceneError, Warning};
 use crate::io::scene::suggest::did_you_mean;
-use crate::light::Light;
-use crate::material::Material;
-use crate::scene::{Object, Scene};
-use document::{Doc, NodeId};
-use std::collections::{HashMap, HashSet};
+use crate::scene::Scene;
+use document::Doc;
+use reader::Reader;
 use std::path::Path;
 use xml::{El, Loc, Nested, Props, Read, quoted};
 
@@ -54,26 +53,7 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
     let mut doc = Doc::load(file, text, &options.defines)?;
     // A Mitsuba 0.x file is first rewritten into the Mitsuba 3 vocabulary, as 0.6 meant it.
     let legacy_warnings = legacy::upgrade(&mut doc).map_err(|p| doc.error(p))?;
-    let mut reader = Reader {
-        materials: Vec::new(),
-        material_of: HashMap::new(),
-        reading: HashSet::new(),
-        default_material: None,
-        objects: Vec::new(),
-        lights: Vec::new(),
-        warnings: legacy_warnings,
-        groups: HashMap::new(),
-        textures: HashMap::new(),
-        area_users: HashMap::new(),
-        render_parts_used: HashSet::new(),
-        attribute_uses: Vec::new(),
-        material_attributes: HashMap::new(),
-        attribute_sites: HashMap::new(),
-        attribute_shapes: HashMap::new(),
-        media: Vec::new(),
-        medium_of: HashMap::new(),
-        camera_medium: None,
-    };
+    let mut reader = Reader::new(legacy_warnings);
     let scene = reader.scene(doc.root_el()).map_err(|p| doc.error(p))?;
     if doc.files.iter().any(|f| f.legacy) {
         // The upgrade's warnings and the readers', in document order.
@@ -101,53 +81,6 @@ pub fn parse_with(text: String, file: &Path, options: &LoadOptions) -> Result<Lo
             .map(|(loc, message)| Warning::from(doc.error(loc.problem(message)))),
     );
     Ok(Loaded { scene, warnings })
-}
-
-/// The scene being built.
-struct Reader {
-    materials: Vec<Material>,
-    /// The material read from each `<bsdf>` element, so that references share it.
-    material_of: HashMap<NodeId, usize>,
-    /// The `<bsdf>` and `<texture>` elements being read, to catch references that loop.
-    reading: HashSet<NodeId>,
-    /// Mitsuba's default for shapes without a BSDF (diffuse, reflectance 0.5), once needed.
-    default_material: Option<usize>,
-    objects: Vec<Object>,
-    lights: Vec<Light>,
-    /// What was approximated, and where.
-    warnings: Vec<(Loc, String)>,
-    /// The shapes of each shapegroup read so far.
-    groups: HashMap<NodeId, shape::Group>,
-    /// The texture read from each `<texture>` element, so that references share it.
-    textures: HashMap<NodeId, std::sync::Arc<crate::texture::Texture>>,
-    /// The `mesh_attribute` textures read on BSDF parameters, in reading order, with how each
-    /// is read and where it is given: those read while a `<bsdf>` is read are its material's.
-    attribute_uses: Vec<texture::AttributeUseAt>,
-    /// The `mesh_attribute` textures of each material (by index), which its shapes bind.
-    material_attributes: HashMap<usize, Vec<texture::AttributeUseAt>>,
-    /// Where each `mesh_attribute` texture (by its address) is written.
-    attribute_sites: HashMap<usize, Loc>,
-    /// The shape each bound `mesh_attribute` texture (by its address) was bound to first.
-    attribute_shapes: HashMap<usize, Loc>,
-    /// Each area `<emitter>` a shape emits by (nested in it or named by its `<ref>`), and
-    /// where: an area emitter belongs to one shape.
-    area_users: HashMap<NodeId, Loc>,
-    /// The `<sampler>`, `<film>` and `<rfilter>` elements the sensor used, so that those
-    /// defined at the top level can be checked to be named by it.
-    render_parts_used: HashSet<NodeId>,
-    /// The participating media read so far.
-    media: Vec<crate::medium::Medium>,
-    /// The medium read from each `<medium>` element, so that references share it.
-    medium_of: HashMap<NodeId, u32>,
-    /// The medium the sensor is in (its `exterior`).
-    camera_medium: Option<u32>,
-}
-
-impl Reader {
-    /// Records that the setting at `loc` is approximated, and how.
-    fn warn(&mut self, loc: &Loc, message: impl Into<String>) {
-        self.warnings.push((loc.clone(), message.into()));
-    }
 }
 
 /// The file `name` (given at `loc`) written in `el`'s file, found as Mitsuba finds it: an

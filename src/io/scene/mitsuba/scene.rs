@@ -1,10 +1,11 @@
 //! The walk over `<scene>`: its children in order, and the [`Scene`] they make.
 
+use super::depths;
 use super::document::Loc;
 use super::integrator::IntegratorSettings;
+use super::reader::Reader;
 use super::sensor::SensorSettings;
 use super::xml::{El, Read};
-use super::{Reader, depths};
 use crate::color::Rgb;
 use crate::geometry::shape::Shape;
 use crate::geometry::{Aabb, Vec3};

@@ -1,8 +1,9 @@
 //! `<sensor>` with its `<film>`, `<rfilter>` and `<sampler>`: the camera and the sampling.
 
+use super::reader::Reader;
 use super::transform::uniform_scale;
 use super::xml::{El, Loc, Nested, Props, Read, quoted};
-use super::{Reader, at_most_one, check, plugin_type};
+use super::{at_most_one, check, plugin_type};
 use crate::camera::{Camera, Crop, Projection};
 use crate::filter::Filter;
 use crate::geometry::Vec3;

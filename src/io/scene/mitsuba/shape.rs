@@ -1,8 +1,9 @@
 //! `<shape>`: Mitsuba's shapes placed as caustic's, with their BSDF and area emitter.
 
+use super::reader::{Group, Reader};
 use super::transform::uniform_scale;
 use super::xml::{El, Loc, Nested, Props, Read};
-use super::{Reader, at_most_one, check, plugin_type, resolve_file};
+use super::{at_most_one, check, plugin_type, resolve_file};
 use crate::geometry::shape::mesh::angle_weighted_normals;
 use crate::geometry::shape::{
     Cuboid, Cylinder, Disk, Instance, Mesh, MeshError, Rectangle, Shape, Sphere,
@@ -37,9 +38,6 @@ const UNSUPPORTED: &[(&str, &str)] = &[
     ("ellipsoidsmesh", "caustic has no ellipsoids"),
     ("merge", "give the shapes one by one"),
 ];
-
-/// The shapes of a `shapegroup`, in its own space: each shared shape with its material.
-pub(super) type Group = Arc<Vec<(Arc<Shape>, usize)>>;
 
 impl Reader {
     /// A `<shape>` of the scene: its object (with its BSDF and, when it has one, its area

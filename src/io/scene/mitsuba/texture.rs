@@ -14,8 +14,9 @@
 //! texture is an error at its element, like any other unexpected property.
 
 use super::document::MAX_NESTING;
+use super::reader::{AttributeUseAt, Reader};
 use super::xml::{El, Loc, Props, Read, Val};
-use super::{Reader, plugin_type, resolve_file};
+use super::{plugin_type, resolve_file};
 use crate::color::Rgb;
 use crate::geometry::shape::Shape;
 use crate::spectrum::SpectrumUse;
@@ -27,17 +28,6 @@ use std::sync::Arc;
 
 /// Mitsuba's texture plugins that caustic reads.
 const TEXTURES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
-
-/// A `mesh_attribute` texture read on a BSDF parameter: the texture, how the parameter reads
-/// it, where the parameter is given (the `<texture>` or `<ref>` on the BSDF), and, for one
-/// nested in another texture (a checkerboard's `color0`), where the `mesh_attribute` itself is.
-#[derive(Clone)]
-pub(super) struct AttributeUseAt {
-    texture: Arc<Texture>,
-    usage: AttributeUse,
-    loc: Loc,
-    nested_at: Option<Loc>,
-}
 
 /// Mitsuba's other texture types, and why they are refused.
 const UNSUPPORTED: &[(&str, &str)] = &[

@@ -6,32 +6,17 @@
 //! line and column: an element's `<`, an attribute's name, or the first character of an
 //! attribute's value.
 
+use super::document::OBJECT_TAGS;
 pub(super) use super::document::{Attr, Loc, Problem, Read};
 use super::document::{Doc, Node, NodeId};
 use super::transform::{look_at, matrix_from_rows};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::io::scene::suggest::did_you_mean;
+pub(super) use crate::plugin::quoted;
 use crate::spectrum::{Spectrum, SpectrumUse};
 use glam::Affine3A;
 use std::cell::{Cell, RefCell};
-
-/// The element names of Mitsuba's scene format that are objects (plugins).
-pub(super) const OBJECT_TAGS: &[&str] = &[
-    "scene",
-    "bsdf",
-    "emitter",
-    "shape",
-    "sensor",
-    "film",
-    "sampler",
-    "rfilter",
-    "integrator",
-    "texture",
-    "medium",
-    "phase",
-    "volume",
-];
 
 /// The element names that give a property a value.
 const PROPERTY_TAGS: &[&str] = &[
@@ -243,15 +228,6 @@ fn shorten(s: &str) -> String {
     } else {
         format!("{}…", s.chars().take(40).collect::<String>())
     }
-}
-
-/// `a`, `b`, `c` in backquotes, joined by commas.
-pub(super) fn quoted<'k>(items: impl IntoIterator<Item = &'k str>) -> String {
-    items
-        .into_iter()
-        .map(|i| format!("`{i}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// The numbers of a list attribute (`"1, 2, 3"` or `"1 2 3"`).

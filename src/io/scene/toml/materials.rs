@@ -5,14 +5,16 @@
 //! them). Materials made of others (`blendbsdf`, `mask`, `twosided`) name them: `bsdfs = ["a",
 //! "b"]`, `bsdf = "a"`, in any order in the file; a material that contains itself is an error.
 
-use super::{
-    At, DeValue, Problem, Read, Table, Value, child, describe, element, list, number, tag,
-};
+use super::fields::{At, Problem, Read, Table, Value, child, describe, element, list, number, tag};
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
 use crate::material::Material;
 use crate::plugin::{self, Format, Kind, Nested, Properties, Property, Site};
 use std::collections::HashMap;
+use toml::de::DeValue;
+
+/// Most `[materials.NAME]` in a scene.
+pub const MAX_MATERIALS: usize = 100_000;
 
 /// The names TOML gives parameters that Mitsuba names otherwise: (type, TOML's name,
 /// Mitsuba's). Both are read.
@@ -87,13 +89,13 @@ pub(super) fn named_sections<'a, 'i>(
     };
     let mut entries: Vec<_> = entries.iter().collect();
     entries.sort_by_key(|(key, _)| key.span().start);
-    if let Some((key, _)) = entries.get(super::MAX_MATERIALS) {
+    if let Some((key, _)) = entries.get(MAX_MATERIALS) {
         return Err(Problem {
             span: key.span(),
             field: child(section, key.get_ref()),
             message: format!(
                 "more than {} {section}, the most a scene may have (the limit of the format)",
-                super::grouped(super::MAX_MATERIALS)
+                crate::io::grouped(MAX_MATERIALS)
             ),
         });
     }

@@ -5,8 +5,8 @@
 //! named in `phase` (and its `g`). Shapes name them in `interior` and `exterior`, the camera
 //! in `medium`.
 
+use super::fields::{At, Problem, Read, Table, child, describe, list, tag};
 use super::materials::{named_sections, property, site, sorted};
-use super::{At, DeValue, Problem, Read, Table, child, describe, list, tag};
 use crate::io::scene::suggest::did_you_mean;
 use crate::medium::grid::{GridVolume, read_vol};
 use crate::medium::{Medium, Volume};
@@ -14,6 +14,7 @@ use crate::plugin::{self, Format, Kind, Properties, Property};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
+use toml::de::DeValue;
 
 /// The grid volume of the `.vol` file `name` (relative to the scene's folder `base`), given
 /// at `at`, placed on the bounding box the file gives.
