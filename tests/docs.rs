@@ -3,6 +3,7 @@
 //! `caustic` command line shown in them is one the command accepts. The README stays a front
 //! page (at most 150 lines) and opens with its two set-up commands.
 
+use caustic::plugin::{Format, Formats};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -214,4 +215,135 @@ fn the_readme_is_a_front_page() {
         ]
     );
     assert!(Path::new(&root().join("scenes/seed-spheres.toml")).exists());
+}
+
+/// The names in backquotes of a Markdown table cell (`` `a`, `b` ``) that are bare
+/// identifiers: parameter names, not values such as `"nearest"` or `<float>`.
+fn names_in(cell: &str) -> BTreeSet<String> {
+    cell.split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'))
+        .map(str::to_string)
+        .collect()
+}
+
+/// The parameters of a plugin table ([`caustic::plugin::parameters`]) that `format` reads.
+fn read_in(table: &'static str, format: Format) -> BTreeSet<String> {
+    caustic::plugin::parameters(table)
+        .filter(|p| p.formats == Formats::Both || p.formats == Formats::Only(format))
+        .map(|p| p.name.to_string())
+        .collect()
+}
+
+/// The `### ` sections of `doc` under its `## {chapter}` heading, each with its heading.
+fn sections<'d>(doc: &'d str, chapter: &str) -> Vec<&'d str> {
+    let start = doc
+        .find(&format!("\n## {chapter}"))
+        .unwrap_or_else(|| panic!("docs/scene-format.md has no chapter {chapter}"));
+    let rest = &doc[start + 1..];
+    let end = rest[3..].find("\n## ").map_or(rest.len(), |e| e + 3);
+    rest[..end].split("\n### ").skip(1).collect()
+}
+
+/// The first-column names of the field rows (`| `name` | ...`) of a section.
+fn field_names(section: &str) -> BTreeSet<String> {
+    section
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .flat_map(|l| names_in(l.split('|').nth(1).unwrap()))
+        .collect()
+}
+
+/// The parameters column of `docs/mitsuba.md`'s row for `<{element}>` of type `kind` (a row
+/// may list several types).
+fn mitsuba_row(doc: &str, element: &str, kind: &str) -> String {
+    doc.lines()
+        .find(|l| {
+            let cells: Vec<&str> = l.split('|').collect();
+            cells.len() > 3
+                && cells[1].trim() == format!("`<{element}>`")
+                && names_in(cells[2]).contains(kind)
+        })
+        .unwrap_or_else(|| panic!("docs/mitsuba.md has no row for <{element} type=\"{kind}\">"))
+        .split('|')
+        .nth(3)
+        .unwrap()
+        .to_string()
+}
+
+/// Every parameter a plugin's table has for Mitsuba is named in its row of `docs/mitsuba.md`
+/// (the rows are prose: they name values too, so the check is one way).
+fn check_mitsuba_rows(element: &str, types: &[(&str, &'static str)]) {
+    let doc = std::fs::read_to_string(root().join("docs/mitsuba.md")).unwrap();
+    for &(kind, table) in types {
+        let named = names_in(&mitsuba_row(&doc, element, kind));
+        for p in read_in(table, Format::Mitsuba) {
+            assert!(
+                named.contains(&p),
+                "docs/mitsuba.md does not name `{p}` of <{element} type=\"{kind}\">"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_docs_list_every_texture_parameter() {
+    use caustic::plugin::texture::{TYPES, parameters, types};
+    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
+    let sections = sections(&doc, "Textures");
+    for kind in types(Format::Toml) {
+        let section = sections
+            .iter()
+            .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
+            .unwrap_or_else(|| panic!("docs/scene-format.md has no texture section {kind}"));
+        assert_eq!(
+            field_names(section),
+            read_in(parameters(kind).unwrap(), Format::Toml),
+            "docs/scene-format.md, texture {kind}"
+        );
+    }
+    let mitsuba: Vec<_> = TYPES.iter().map(|&(n, t, _)| (n, t)).collect();
+    check_mitsuba_rows("texture", &mitsuba);
+}
+
+#[test]
+fn the_docs_list_every_medium_parameter() {
+    use caustic::plugin::medium::{PHASE_TYPES, TYPES};
+    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
+    let sections = sections(&doc, "`[media.NAME]`");
+    let fields = sections
+        .iter()
+        .find(|s| s.starts_with("A medium's fields"))
+        .expect("docs/scene-format.md has the table of a medium's fields");
+    let mut read: BTreeSet<String> = TYPES
+        .iter()
+        .flat_map(|&(_, t)| read_in(t, Format::Toml))
+        .collect();
+    read.insert("type".to_string());
+    assert_eq!(field_names(fields), read, "docs/scene-format.md, [media]");
+    check_mitsuba_rows("medium", TYPES);
+    check_mitsuba_rows("phase", PHASE_TYPES);
+}
+
+#[test]
+fn the_docs_list_every_light_parameter() {
+    use caustic::plugin::light::{TYPES, parameters};
+    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
+    let sections = sections(&doc, "`[[lights]]`");
+    for &(kind, _, _) in TYPES {
+        let section = sections
+            .iter()
+            .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
+            .unwrap_or_else(|| panic!("docs/scene-format.md has no light section {kind}"));
+        let mut read = read_in(parameters(kind).unwrap(), Format::Toml);
+        read.insert("type".to_string());
+        assert_eq!(
+            field_names(section),
+            read,
+            "docs/scene-format.md, light {kind}"
+        );
+    }
+    let mitsuba: Vec<_> = TYPES.iter().map(|&(n, t, _)| (n, t)).collect();
+    check_mitsuba_rows("emitter", &mitsuba);
 }

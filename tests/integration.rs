@@ -30,6 +30,7 @@ mod mitsuba_xml;
 mod passes;
 mod pbrt;
 mod photon_physics;
+mod plugin_properties;
 mod progressive;
 mod random_scenes;
 mod reference_textures;

@@ -15,7 +15,10 @@
 //! once, against the plugin's table.
 
 pub mod bsdf;
+pub mod light;
 pub mod medium;
+pub mod texture;
+pub mod transform;
 
 use crate::color::Rgb;
 use crate::io::scene::suggest::did_you_mean;
@@ -35,8 +38,8 @@ pub enum Format {
     Mitsuba,
 }
 
-/// What kind of plugin a description is of (its constructors are [`bsdf`]'s for BSDFs; the
-/// other kinds still have their readers' own code).
+/// What kind of plugin a description is of (its constructors: [`bsdf`]'s, [`medium`]'s,
+/// [`texture`]'s, [`light`]'s).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     /// A material: Mitsuba's `<bsdf>`, TOML's `[materials.NAME]`.
@@ -45,6 +48,10 @@ pub enum Kind {
     Medium,
     /// A medium's phase function: Mitsuba's `<phase>`, TOML's `phase = { type = ... }`.
     Phase,
+    /// A texture: Mitsuba's `<texture>`, TOML's `{ type = "bitmap", ... }` on a parameter.
+    Texture,
+    /// A light: Mitsuba's `<emitter>`, TOML's `[[lights]]`.
+    Light,
 }
 
 /// Where something was written: the file (an index the reader gives meaning to), the byte it
@@ -100,7 +107,11 @@ pub enum Value {
     /// A volume (a grid or a constant in space), read by the front-end: a medium's
     /// coefficient.
     Volume(Arc<crate::medium::Volume>),
-    /// Anything no plugin parameter takes (a point, a transform, a table...).
+    /// A point or vector (Mitsuba's `<point>` and `<vector>`).
+    Vector(crate::geometry::Vec3),
+    /// An affine transform (Mitsuba's `<transform>`), as it maps points.
+    Transform(glam::Affine3A),
+    /// Anything no plugin parameter takes (a table, an array not of three...).
     Other,
 }
 
@@ -329,6 +340,12 @@ impl Properties {
         let p = self.props.iter().find(|p| p.name == name)?;
         p.used.set(true);
         Some(p)
+    }
+
+    /// The value of `name`, if given, without reading it (for a constructor whose reading of
+    /// it depends on what was given).
+    pub fn peek(&self, name: &str) -> Option<&Value> {
+        self.props.iter().find(|p| p.name == name).map(|p| &p.value)
     }
 
     /// Whether `name` is given (without reading it).

@@ -22,6 +22,11 @@ use std::sync::Arc;
 
 pub use super::texels::{Channels, MAX_TEXELS, TextureError};
 
+/// The parameters of Mitsuba's `bitmap`, read by [`crate::plugin::texture`].
+///
+#[doc = include_str!("bitmap.md")]
+pub const PARAMETERS: &str = include_str!("bitmap.md");
+
 /// How texels are interpolated (Mitsuba's `filter_type`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FilterType {

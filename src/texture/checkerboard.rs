@@ -4,6 +4,11 @@ use super::lookup::{Lookup, TexPoint, UvTransform};
 use crate::color::Rgb;
 use crate::geometry::Vec2;
 
+/// The parameters of Mitsuba's `checkerboard`, read by [`crate::plugin::texture`].
+///
+#[doc = include_str!("checkerboard.md")]
+pub const PARAMETERS: &str = include_str!("checkerboard.md");
+
 /// A checkerboard of `color0` and `color1` (Mitsuba's defaults 0.4 and 0.2, each a constant
 /// or itself a texture) on uv mapped by `to_uv`: after the map, the square `[0, 1)²` holds
 /// four checks of side 1/2, `color0` where the fractional parts of `u` and `v` are both at

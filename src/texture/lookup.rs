@@ -8,7 +8,7 @@ use crate::color::Rgb;
 use crate::geometry::{Prim, Vec2};
 
 /// Where on a surface a texture is looked up: the hit's texture coordinates and, for a hit on
-/// a mesh, its triangle and barycentric weights (which a [`MeshAttribute`] reads; every other
+/// a mesh, its triangle and barycentric weights (which a [`MeshAttribute`](super::MeshAttribute) reads; every other
 /// texture reads `uv` alone).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TexPoint {

@@ -13,6 +13,11 @@ use crate::geometry::Prim;
 use crate::geometry::shape::Mesh;
 use std::sync::OnceLock;
 
+/// The parameters of Mitsuba's `mesh_attribute`, read by [`crate::plugin::texture`].
+///
+#[doc = include_str!("mesh_attribute.md")]
+pub const PARAMETERS: &str = include_str!("mesh_attribute.md");
+
 /// How a texture's value is read: as a colour or as a scalar.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AttributeUse {

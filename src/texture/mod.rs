@@ -11,13 +11,13 @@
 //! Texture coordinates come from [`Shape::surface`](crate::geometry::shape::Shape::surface)
 //! (Mitsuba's per-shape conventions); `v = 0` is the top row of an image, as in Mitsuba.
 
-mod bitmap;
+pub mod bitmap;
 mod cache;
-mod checkerboard;
+pub mod checkerboard;
 mod decode;
 mod lookup;
-mod mesh_attribute;
-mod raw_constant;
+pub mod mesh_attribute;
+pub mod raw_constant;
 mod texels;
 
 pub use bitmap::{

@@ -3,6 +3,11 @@
 
 use crate::color::Rgb;
 
+/// The parameters of Mitsuba's `rawconstant`, read by [`crate::plugin::texture`].
+///
+#[doc = include_str!("raw_constant.md")]
+pub const PARAMETERS: &str = include_str!("raw_constant.md");
+
 /// A constant of one or three channels, used raw.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RawConstant {

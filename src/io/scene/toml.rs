@@ -14,6 +14,7 @@
 //! Every value is validated here, once: the render phases trust the [`Scene`] they get and never
 //! check again.
 
+mod description;
 mod fields;
 mod materials;
 mod media;
@@ -24,15 +25,14 @@ use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
 use crate::film::LayerKind;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
-use crate::geometry::{Aabb, Frame, Transform, Vec3};
+use crate::geometry::{Aabb, Transform, Vec3};
 use crate::io::grouped;
 use crate::io::mesh::{load_obj, load_ply};
-use crate::light::{
-    AreaLight, ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight,
-    ProjectorLight, SpotLight,
-};
+use crate::light::{AreaLight, EnvironmentLight, Light, ProjectorLight};
+use crate::plugin::Kind;
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
+use description::description;
 use fields::{
     At, Problem, Read, Schema, Table, Value, child, choice, describe, element, list, show_vector,
     tag,
@@ -136,38 +136,6 @@ const RENDER: Schema = Schema {
         "techniques",
         "spectral",
     ],
-};
-const POINT_LIGHT: Schema = Schema {
-    name: "a point light",
-    fields: &[
-        "type",
-        "position",
-        "color",
-        "energy",
-        "intensity",
-        "ambient",
-        "diffuse",
-        "specular",
-    ],
-};
-const SPOT_LIGHT: Schema = Schema {
-    name: "a spot light",
-    fields: &[
-        "type",
-        "position",
-        "look_at",
-        "intensity",
-        "cutoff_angle",
-        "beam_width",
-    ],
-};
-const DIRECTIONAL_LIGHT: Schema = Schema {
-    name: "a directional light",
-    fields: &["type", "direction", "irradiance"],
-};
-const CONSTANT_LIGHT: Schema = Schema {
-    name: "a constant light",
-    fields: &["type", "radiance"],
 };
 const ENVMAP_LIGHT: Schema = Schema {
     name: "an environment map",
@@ -276,19 +244,17 @@ const TRANSFORM: Schema = Schema {
 /// The kinds of light, by their `type`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum LightKind {
-    Point,
-    Spot,
-    Directional,
-    Constant,
+    /// One of [`crate::plugin::light::TYPES`], read by its constructor.
+    Plugin(&'static str),
     Envmap,
     Projector,
 }
 
 const LIGHT_KINDS: &[(&str, LightKind)] = &[
-    ("point", LightKind::Point),
-    ("spot", LightKind::Spot),
-    ("directional", LightKind::Directional),
-    ("constant", LightKind::Constant),
+    ("point", LightKind::Plugin("point")),
+    ("spot", LightKind::Plugin("spot")),
+    ("directional", LightKind::Plugin("directional")),
+    ("constant", LightKind::Plugin("constant")),
     ("envmap", LightKind::Envmap),
     ("projector", LightKind::Projector),
 ];
@@ -372,7 +338,7 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     })?;
     let (camera, background, samples_per_pixel) = read_camera(&camera_table)?;
 
-    let (materials, material_index) = read_materials(&root)?;
+    let (materials, material_index) = read_materials(&root, base)?;
     let (media, media_index) = read_media(&root, base)?;
     let camera_medium = named_medium(&camera_table, "medium", &media_index)?;
 
@@ -592,99 +558,22 @@ fn look_frame(t: &Table, position: Vec3) -> Read<glam::Mat3A> {
 }
 
 /// One `[[lights]]` entry; `base` is the scene file's folder, where image files are found.
+/// Its description is read by the light's constructor ([`crate::plugin::light::light`], the
+/// one the Mitsuba reader calls too), but for the environment map and the projector.
 fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
     match tag(value, &path, "light", LIGHT_KINDS)? {
-        LightKind::Point => point_light(&Table::new(value, path, &POINT_LIGHT)?),
-        LightKind::Spot => spot_light(&Table::new(value, path, &SPOT_LIGHT)?),
-        LightKind::Directional => {
-            let t = Table::new(value, path, &DIRECTIONAL_LIGHT)?;
-            let direction = t.vector("direction", None)?;
-            let Some(d) = direction.value.try_normalize() else {
-                return Err(direction
-                    .at
-                    .problem("must be a non-zero direction (the way the light travels)"));
+        LightKind::Plugin(kind) => {
+            let at = At {
+                field: path,
+                span: value.span(),
             };
-            let irradiance = t.color("irradiance", [1.0; 3])?;
-            Ok(Light::Directional(DirectionalLight {
-                direction: d,
-                irradiance,
-            }))
-        }
-        LightKind::Constant => {
-            let t = Table::new(value, path, &CONSTANT_LIGHT)?;
-            let radiance = t.color("radiance", [1.0; 3])?;
-            Ok(Light::Constant(ConstantLight { radiance }))
+            let owner = format!("a {kind} light");
+            let d = description(value, &at, (Kind::Light, kind, owner), &[], base, 0)?;
+            Ok(crate::plugin::light::light(&d, |_, _| Ok(()))?)
         }
         LightKind::Envmap => envmap_light(&Table::new(value, path, &ENVMAP_LIGHT)?, base),
         LightKind::Projector => projector_light(&Table::new(value, path, &PROJECTOR_LIGHT)?, base),
     }
-}
-
-/// A point light: the seed's (its flux as `energy`, intensity = energy · colour / 4π) or a
-/// physical one (its radiant intensity in W/sr), exactly one of the two, with the classic
-/// model's ambient, diffuse and specular colours.
-fn point_light(t: &Table) -> Read<Light> {
-    let position = t.vector("position", None)?.value;
-    let color = t.color("color", [1.0; 3])?;
-    let intensity = match (t.get("energy"), t.get("intensity")) {
-        (Some(_), Some(_)) => {
-            return Err(t.at("intensity").problem(
-                "give either `energy` (the seed's flux) or `intensity` (W/sr), not both",
-            ));
-        }
-        (None, Some(_)) => t.color("intensity", [0.0; 3])? * color,
-        (_, None) => {
-            let energy = t
-                .number("energy", None)
-                .map_err(|_| {
-                    t.missing(
-                        "energy",
-                        "a number (the seed's flux), or `intensity` in W/sr",
-                    )
-                })?
-                .check(|e| e >= 0.0, "at least 0")?;
-            color * (energy / (4.0 * std::f32::consts::PI))
-        }
-    };
-    let ambient = t.color("ambient", [0.0; 3])?;
-    let diffuse = t.color("diffuse", [1.0; 3])?;
-    let specular = t.color("specular", [1.0; 3])?;
-    Ok(Light::Point(PointLight {
-        position,
-        intensity,
-        ambient,
-        diffuse,
-        specular,
-    }))
-}
-
-/// A spot light at `position` aimed at `look_at`, its cone of `cutoff_angle` with a full
-/// beam of `beam_width` (degrees; default three quarters of the cutoff).
-fn spot_light(t: &Table) -> Read<Light> {
-    let position = t.vector("position", None)?.value;
-    let target = t.vector("look_at", None)?;
-    let Some(axis) = (target.value - position).try_normalize() else {
-        return Err(target
-            .at
-            .problem("must differ from `position`: the spot would point nowhere"));
-    };
-    let intensity = t.color("intensity", [1.0; 3])?;
-    let cutoff = t.number("cutoff_angle", Some(20.0))?.check(
-        |a| a > 0.0 && a <= 180.0,
-        "between 0 (excluded) and 180 degrees",
-    )?;
-    let beam_width = t.number("beam_width", Some(cutoff * 0.75))?.check(
-        |a| a > 0.0 && a <= cutoff,
-        "greater than 0 and at most cutoff_angle",
-    )?;
-    Ok(Light::Spot(SpotLight {
-        position,
-        frame: Frame::from_normal(axis),
-        intensity,
-        cutoff: cutoff.to_radians(),
-        beam_width: beam_width.to_radians(),
-        texture: None,
-    }))
 }
 
 /// An environment map: the image `file` (found in `base`), scaled and turned by `rotate`

@@ -180,6 +180,8 @@ impl Reader {
                 (Val::Str(s), _) => Value::Str(s.clone()),
                 (Val::Rgb(c), _) => Value::Rgb(*c, None),
                 (Val::Spectrum(s), _) => Value::Spectrum(s.clone()),
+                (Val::Point(v) | Val::Vector(v), _) => Value::Vector(*v),
+                (Val::Transform(m), _) => Value::Transform(*m),
                 _ => Value::Other,
             };
             let at = |loc: Loc| Site::from(loc);

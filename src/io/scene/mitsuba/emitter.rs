@@ -8,11 +8,9 @@ use super::transform::uniform_scale;
 use super::xml::{El, Loc, Props, Read};
 use super::{check, plugin_type, resolve_file};
 use crate::color::Rgb;
-use crate::geometry::{Frame, Vec3};
-use crate::light::{
-    ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight, ProjectorLight,
-    SpotLight, SpotTexture, projector_resolution,
-};
+use crate::geometry::Vec3;
+use crate::light::{EnvironmentLight, Light, ProjectorLight, projector_resolution};
+use crate::plugin::{self, Kind};
 use crate::spectrum::SpectrumUse;
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Textured};
 use glam::Affine3A;
@@ -54,15 +52,7 @@ const UNSUPPORTED: &[(&str, &str)] = &[
     ),
 ];
 
-/// An emitted colour (radiance, intensity or irradiance), which must be non-negative;
-/// Mitsuba's default is 1.
-fn emission(props: &Props, name: &'static str) -> Read<Rgb> {
-    match props.color_as(name, SpectrumUse::Emission)? {
-        None => Ok(Rgb::ONE),
-        Some((c, loc)) => non_negative(c, name, &loc),
-    }
-}
-
+/// An emitted colour, which must be non-negative.
 fn non_negative(c: Rgb, name: &str, loc: &Loc) -> Read<Rgb> {
     if c.min_element() < 0.0 {
         return Err(loc.problem(format!(
@@ -149,157 +139,42 @@ fn rotation_of(m: &Affine3A, loc: &Loc, what: &str) -> Read<glam::Mat3A> {
     }
 }
 
-/// `<emitter type="point">`: `intensity` at its `position` or its `to_world`'s origin (not
-/// both; default the origin).
-fn point_emitter(el: El) -> Read<Light> {
-    let props = Props::read(el, &[])?;
-    let intensity = emission(&props, "intensity")?;
-    let position = match (props.point("position")?, props.transform("to_world")?) {
-        (Some(_), Some((_, loc))) => {
-            return Err(
-                loc.problem("give the point light's `position` or its `to_world`, not both")
-            );
-        }
-        (Some((p, _)), None) => p,
-        (None, Some((m, _))) => Vec3::from(m.translation),
-        (None, None) => Vec3::ZERO,
-    };
-    props.finish()?;
-    Ok(Light::Point(PointLight {
-        position,
-        intensity,
-        ambient: Rgb::ZERO,
-        diffuse: Rgb::ONE,
-        specular: Rgb::ONE,
-    }))
-}
-
-/// `<emitter type="directional">`: `irradiance` travelling along its `direction` or its
-/// `to_world`'s +z (not both; Mitsuba's default +z).
-fn directional_emitter(el: El) -> Read<Light> {
-    let props = Props::read(el, &[])?;
-    let irradiance = emission(&props, "irradiance")?;
-    let direction = match (props.point("direction")?, props.transform("to_world")?) {
-        (Some(_), Some((_, loc))) => {
-            return Err(
-                loc.problem("give the directional light's `direction` or its `to_world`, not both")
-            );
-        }
-        (Some((d, loc)), None) => d
-            .try_normalize()
-            .ok_or_else(|| loc.problem("`direction` must not be the zero vector"))?,
-        (None, Some((m, loc))) => Vec3::from(m.matrix3.z_axis)
-            .try_normalize()
-            .ok_or_else(|| loc.problem("`to_world` maps +z to nothing"))?,
-        // Mitsuba's default: along +z.
-        (None, None) => Vec3::Z,
-    };
-    props.finish()?;
-    Ok(Light::Directional(DirectionalLight {
-        direction,
-        irradiance,
-    }))
-}
-
 impl Reader {
     /// `<emitter>` outside shapes.
     pub(super) fn emitter(&mut self, el: El) -> Read<Light> {
         let kind = plugin_type(&el, "emitter", EMITTERS, UNSUPPORTED)?;
-        let light = match kind {
-            "point" => point_emitter(el)?,
-            "spot" => self.spot(el)?,
-            "projector" => self.projector(el)?,
-            "directional" => directional_emitter(el)?,
-            "constant" => {
-                let props = Props::read(el, &[])?;
-                let radiance = emission(&props, "radiance")?;
-                props.finish()?;
-                Light::Constant(ConstantLight { radiance })
-            }
-            _ => self.envmap(el)?,
-        };
-        Ok(light)
-    }
-
-    /// `<emitter type="spot">`: `intensity`, an optional projected `texture`, `cutoff_angle`
-    /// and `beam_width` (degrees), aimed along its `to_world`'s +z.
-    fn spot(&mut self, el: El) -> Read<Light> {
-        let props = Props::read(el, &["texture"])?;
-        let intensity = emission(&props, "intensity")?;
-        let texture = self.spot_texture(&props)?;
-        let cutoff = match props.float("cutoff_angle")? {
-            None => 20.0,
-            Some((c, loc)) => check(
-                c,
-                &loc,
-                |c| c > 0.0 && c < 180.0,
-                "strictly between 0 and 180 degrees",
-            )?,
-        };
-        let beam = match props.float("beam_width")? {
-            None => cutoff * 0.75,
-            Some((b, loc)) => check(
-                b,
-                &loc,
-                |b| (0.0..=cutoff).contains(&b),
-                &format!("between 0 and `cutoff_angle` ({cutoff} degrees)"),
-            )?,
-        };
-        let (m, loc) = to_world(&props)?;
-        if uniform_scale(&m.matrix3).is_none() {
-            return Err(loc.problem(
-                "the spot light's `to_world` must be a rotation, translation and uniform \
-                 scale (a shear or unequal scale would distort its cone)",
-            ));
+        match kind {
+            "projector" => self.projector(el),
+            "envmap" => self.envmap(el),
+            _ => self.plugin_light(el, kind),
         }
-        props.finish()?;
-        let dir = Vec3::from(m.matrix3.z_axis).normalize();
-        Ok(Light::Spot(SpotLight {
-            position: Vec3::from(m.translation),
-            frame: Frame::from_normal(dir),
-            intensity,
-            cutoff: cutoff.to_radians(),
-            beam_width: beam.to_radians(),
-            // The texture is laid across the beam by the spot's own local x and y.
-            texture: texture.map(|texture| SpotTexture {
-                texture,
-                x: Vec3::from(m.matrix3.x_axis).normalize(),
-                y: Vec3::from(m.matrix3.y_axis).normalize(),
-            }),
-        }))
     }
 
-    /// A spot light's projected `texture`, if it has one: Mitsuba's projected texture is an
-    /// image (it must vary, as Mitsuba requires; a constant colour belongs in `intensity`),
-    /// nowhere negative, and not a mesh attribute (there is no mesh to read it on).
-    fn spot_texture(
-        &mut self,
-        props: &Props,
-    ) -> Read<Option<std::sync::Arc<crate::texture::Texture>>> {
-        let Some((t, loc)) = props.texture("texture") else {
-            if let Some(p) = props.value("texture") {
-                return Err(p.loc().problem(
-                    "a spot light's `texture` must be a <texture> (an image); a \
-                     constant colour belongs in `intensity`",
+    /// A light of [`plugin::light::TYPES`]: its description (textures read) handed to the
+    /// light's constructor, which the TOML reader calls too. A spot's projected texture must
+    /// be an image that is nowhere negative and no mesh attribute (there is no mesh to read it
+    /// on).
+    fn plugin_light(&mut self, el: El, kind: &str) -> Read<Light> {
+        let nested: &[&str] = if kind == "spot" { &["texture"] } else { &[] };
+        let props = Props::read(el, nested)?;
+        let description = self.description_as(Kind::Light, kind, &props)?;
+        let light = plugin::light::light(&description, |t, at| {
+            if super::texture::has_mesh_attribute(t) {
+                return Err(at.problem(
+                    "a spot light's `texture` is or holds a \"mesh_attribute\": a spot light \
+                     projects an image, and caustic reads mesh attributes on BSDF parameters \
+                     only",
                 ));
             }
-            return Ok(None);
-        };
-        let t = self.texture(t)?;
-        if super::texture::has_mesh_attribute(&t) {
-            return Err(loc.problem(
-                "a spot light's `texture` is or holds a \"mesh_attribute\": a \
-                 spot light projects an image, and caustic reads mesh attributes \
-                 on BSDF parameters only",
-            ));
-        }
-        if texture_min(&t) < 0.0 {
-            return Err(loc.problem(
-                "a spot light's `texture` must be at least 0 everywhere, and \
-                 this one has negative values",
-            ));
-        }
-        Ok(Some(t))
+            if texture_min(t) < 0.0 {
+                return Err(at.problem(
+                    "a spot light's `texture` must be at least 0 everywhere, and this one has \
+                     negative values",
+                ));
+            }
+            Ok(())
+        })?;
+        Ok(light)
     }
 
     /// `<emitter type="envmap">`: `filename` (found as every file of the scene is), `scale`,

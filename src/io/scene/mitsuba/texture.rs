@@ -14,20 +14,15 @@
 //! texture is an error at its element, like any other unexpected property.
 
 use super::document::MAX_NESTING;
+use super::plugin_type;
 use super::reader::{AttributeUseAt, Reader};
-use super::xml::{El, Loc, Props, Read, Val};
-use super::{plugin_type, resolve_file};
+use super::xml::{El, Loc, Props, Read};
 use crate::color::Rgb;
 use crate::geometry::shape::Shape;
+use crate::plugin::{self, Format, Kind};
 use crate::spectrum::SpectrumUse;
-use crate::texture::{
-    AttributeUse, Bitmap, BitmapOptions, Checkerboard, ColorValue, FilterType, MeshAttribute,
-    RawConstant, Texture, Textured, UvTransform, WrapMode,
-};
+use crate::texture::{AttributeUse, ColorValue, Texture, Textured};
 use std::sync::Arc;
-
-/// Mitsuba's texture plugins that caustic reads.
-const TEXTURES: &[&str] = &["bitmap", "checkerboard", "mesh_attribute", "rawconstant"];
 
 /// Mitsuba's other texture types, and why they are refused.
 const UNSUPPORTED: &[(&str, &str)] = &[
@@ -80,133 +75,23 @@ impl Reader {
         Ok(texture)
     }
 
+    /// The texture a `<texture>` element describes, once [`Self::texture`] has guarded
+    /// against `<ref>` cycles: its properties (nested textures read) handed to the texture's
+    /// constructor, which finds files as Mitsuba does ([`El::resolve`]).
     fn texture_inner(&mut self, el: El) -> Read<Texture> {
-        let kind = plugin_type(&el, "texture", TEXTURES, UNSUPPORTED)?;
+        let types: Vec<&str> = plugin::texture::types(Format::Mitsuba).collect();
+        let kind = plugin_type(&el, "texture", &types, UNSUPPORTED)?;
         let props = Props::read(el, &[])?;
-        let to_uv = to_uv(&props)?;
-        let texture = match kind {
-            "bitmap" => {
-                for runtime in ["bitmap", "data"] {
-                    if let Some(p) = props.value(runtime) {
-                        return Err(p.el.problem(format!(
-                            "`{runtime}` gives a bitmap texture its texels from Python or C++ at \
-                             run time; in a scene file give `filename`"
-                        )));
-                    }
-                }
-                let options = BitmapOptions {
-                    filter_type: match props.string("filter_type")? {
-                        None => FilterType::default(),
-                        Some((s, loc)) => s
-                            .parse()
-                            .map_err(|e| loc.problem(format!("`filter_type`: {e}")))?,
-                    },
-                    wrap_mode: match props.string("wrap_mode")? {
-                        None => WrapMode::default(),
-                        Some((s, loc)) => s
-                            .parse()
-                            .map_err(|e| loc.problem(format!("`wrap_mode`: {e}")))?,
-                    },
-                    to_uv,
-                    raw: props.boolean("raw")?.is_some_and(|(b, _)| b),
-                };
-                if let Some((format, loc)) = props.string("format")? {
-                    match format {
-                        "auto" | "variant" => {}
-                        "fp16" => self.warn(
-                            &loc,
-                            "`format` \"fp16\" is approximated: caustic keeps texels as 32-bit \
-                             floats (they differ from half floats by at most 5·10⁻⁴ relative)",
-                        ),
-                        other => {
-                            return Err(loc.problem(format!(
-                                "`format`: \"{other}\" is not a valid value: must be one of \
-                                 \"auto\", \"variant\" or \"fp16\""
-                            )));
-                        }
-                    }
-                }
-                // Hardware texture units (CUDA) only: no effect on the CPU.
-                props.boolean("accel")?;
-                let Some((filename, loc)) = props.string("filename")? else {
-                    return Err(props.missing("string", "filename").problem(
-                        "a \"bitmap\" texture needs its image: <string name=\"filename\" \
-                         value=\"...\"/>",
-                    ));
-                };
-                let path = resolve_file(&el, filename, &loc)?;
-                let bitmap = Bitmap::from_file(&path, &options)
-                    .map_err(|e| loc.problem(format!("cannot read the texture: {e}")))?;
-                Texture::Bitmap(bitmap)
-            }
-            "mesh_attribute" => {
-                let Some((name, loc)) = props.string("name")? else {
-                    return Err(props.missing("string", "name").problem(
-                        "a \"mesh_attribute\" texture needs the attribute's `name` \
-                         (\"vertex_...\" or \"face_...\")",
-                    ));
-                };
-                let scale = props.float("scale")?.map_or(1.0, |(s, _)| s);
-                Texture::MeshAttribute(MeshAttribute::new(name, scale).map_err(|e| loc.problem(e))?)
-            }
-            "rawconstant" => {
-                let Some(p) = props.value("value") else {
-                    return Err(props.missing("float", "value").problem(
-                        "a \"rawconstant\" texture needs its `value` (a <float>, or an <rgb> or \
-                         <vector> of three)",
-                    ));
-                };
-                use super::xml::Val;
-                // Used raw: an <rgb> is not checked or converted as a colour would be.
-                let raw = match &p.val {
-                    Val::Float(v) => RawConstant::scalar(*v),
-                    Val::Integer(i) => RawConstant::scalar(*i as f32),
-                    Val::Rgb(c) => RawConstant::rgb(*c),
-                    Val::Point(v) | Val::Vector(v) => RawConstant::rgb(*v),
-                    other => {
-                        return Err(p.el.problem(format!(
-                            "`value` must be a <float>, an <rgb> or a <vector>, found {}",
-                            other.kind()
-                        )));
-                    }
-                };
-                Texture::RawConstant(raw)
-            }
-            _ => {
-                // Mitsuba bounds a checkerboard's colours as reflectances, but not its plain
-                // numbers: a checkerboard of `<float>`s (at least 0 here) can drive an index of
-                // refraction or `principledthin`'s `diff_trans`, which runs to 2 (Mitsuba's
-                // test_texturedprincipledthin.xml has one of 0.4 and 1.4).
-                let usage = |name: &'static str| match props.value(name).map(|p| &p.val) {
-                    Some(Val::Float(_) | Val::Integer(_)) => SpectrumUse::Unbounded,
-                    _ => SpectrumUse::Reflectance,
-                };
-                let color0 = self.color_value(&props, "color0", 0.4, usage("color0"))?;
-                let color1 = self.color_value(&props, "color1", 0.2, usage("color1"))?;
-                Texture::Checkerboard(Checkerboard::new(color0, color1, to_uv))
-            }
-        };
-        props.finish()?;
+        let description = self.description_as(Kind::Texture, kind, &props)?;
+        let texture = plugin::texture::texture(&description, &|name| el.resolve(name))?;
+        for (site, message) in description.take_warnings() {
+            self.warn(&site.into(), message);
+        }
         Ok(texture)
     }
 
-    /// A colour parameter that may be a texture (Mitsuba's `props.texture(name)`): a
-    /// `<texture>`, or a constant (`<rgb>`, `<float>`, `<spectrum>`, converted for `usage`),
-    /// `default` (grey) when left out. A constant reflectance must lie in [0, 1].
-    pub(super) fn color_value(
-        &mut self,
-        props: &Props,
-        name: &'static str,
-        default: f32,
-        usage: SpectrumUse,
-    ) -> Read<ColorValue> {
-        Ok(self
-            .color_param(props, name, usage)?
-            .map_or_else(|| Rgb::splat(default).into(), |(c, _)| c))
-    }
-
     /// A colour parameter that may be a texture, with where it is given; `None` if absent. A
-    /// constant is checked as [`Reader::color_value`] checks it.
+    /// constant reflectance must lie in [0, 1], any other colour be at least 0.
     pub(super) fn color_param(
         &mut self,
         props: &Props,
@@ -363,26 +248,4 @@ fn check_color(c: Rgb, loc: &Loc, name: &str, usage: SpectrumUse) -> Read<()> {
         )));
     }
     Ok(())
-}
-
-/// A texture's `to_uv`, reduced to a 2D affine map as Mitsuba reduces a 4×4 transform: its
-/// x–y block and translation.
-fn to_uv(props: &Props) -> Read<UvTransform> {
-    Ok(match props.transform("to_uv")? {
-        None => UvTransform::IDENTITY,
-        Some((m, _)) => {
-            let (x, y, z, t) = (
-                m.matrix3.x_axis,
-                m.matrix3.y_axis,
-                m.matrix3.z_axis,
-                m.translation,
-            );
-            UvTransform::from_matrix4([
-                [x.x, y.x, z.x, t.x],
-                [x.y, y.y, z.y, t.y],
-                [x.z, y.z, z.z, t.z],
-                [0.0, 0.0, 0.0, 1.0],
-            ])
-        }
-    })
 }

@@ -14,22 +14,9 @@ pub(super) fn look_at(origin: Vec3, dir: Vec3, up: Vec3) -> Option<Affine3A> {
     Some(Affine3A::from_cols(left, new_up, dir, origin))
 }
 
-/// The scale `s` of a linear map that is `s` times a rotation (or a reflection), if it is one;
-/// `None` for a map that scales directions unequally or shears them.
-pub(super) fn uniform_scale(m: &Mat3A) -> Option<f32> {
-    let cols = [m.x_axis, m.y_axis, m.z_axis];
-    let lengths = cols.map(|c| c.length());
-    let s = lengths[0];
-    if !(s > 0.0 && s.is_finite()) {
-        return None;
-    }
-    let tolerance = 1e-4;
-    let equal = lengths.iter().all(|l| (l - s).abs() <= tolerance * s);
-    let orthogonal = [(0, 1), (0, 2), (1, 2)]
-        .iter()
-        .all(|&(i, j)| cols[i].dot(cols[j]).abs() <= tolerance * s * s);
-    (equal && orthogonal).then_some(s)
-}
+/// The check that a map is a rotation times a uniform scale, which the plugins' constructors
+/// share.
+pub(super) use crate::plugin::transform::uniform_scale;
 
 /// The affine map of a `<matrix>`'s numbers, row-major: 16 (a 4×4 whose last row must be
 /// `0 0 0 1`) or 9 (a 3×3 linear map); an error saying what is wrong otherwise.

@@ -5,12 +5,13 @@
 //! them). Materials made of others (`blendbsdf`, `mask`, `twosided`) name them: `bsdfs = ["a",
 //! "b"]`, `bsdf = "a"`, in any order in the file; a material that contains itself is an error.
 
-use super::fields::{At, Problem, Read, Table, Value, child, describe, element, list, number, tag};
-use crate::color::Rgb;
+use super::description::{property, site};
+use super::fields::{At, Problem, Read, Table, Value, child, describe, list, tag};
 use crate::io::scene::suggest::did_you_mean;
 use crate::material::Material;
-use crate::plugin::{self, Format, Kind, Nested, Properties, Property, Site};
+use crate::plugin::{self, Format, Kind, Nested, Properties, Property};
 use std::collections::HashMap;
+use std::path::Path;
 use toml::de::DeValue;
 
 /// Most `[materials.NAME]` in a scene.
@@ -20,28 +21,10 @@ pub const MAX_MATERIALS: usize = 100_000;
 /// Mitsuba's). Both are read.
 const ALIASES: &[(&str, &str, &str)] = &[("conductor", "reflectance", "specular_reflectance")];
 
-impl From<plugin::Problem> for Problem {
-    fn from(p: plugin::Problem) -> Self {
-        Problem {
-            span: p.site.offset..p.site.offset,
-            field: p.site.field,
-            message: p.message,
-        }
-    }
-}
-
-/// Where `at` is, as a plugin description says it.
-pub(super) fn site(at: &At) -> Site {
-    Site {
-        file: 0,
-        offset: at.span.start,
-        field: at.field.clone(),
-    }
-}
-
 /// The materials, and the index of each by name.
 pub(super) fn read_materials<'a>(
     root: &Table<'a, '_>,
+    base: &'a Path,
 ) -> Read<(Vec<Material>, HashMap<&'a str, usize>)> {
     let mut materials = Vec::new();
     let mut index = HashMap::new();
@@ -54,6 +37,7 @@ pub(super) fn read_materials<'a>(
         })
         .collect();
     let mut reader = Materials {
+        base,
         by_name,
         done: HashMap::new(),
         reading: Vec::new(),
@@ -104,6 +88,8 @@ pub(super) fn named_sections<'a, 'i>(
 
 /// Materials being read, each once, in whatever order they refer to each other.
 struct Materials<'a, 'i> {
+    /// The scene's folder, where textures' files are found.
+    base: &'a Path,
     by_name: HashMap<&'a str, &'a Value<'i>>,
     done: HashMap<&'a str, Material>,
     /// The chain of materials being read, to catch one that contains itself.
@@ -203,7 +189,7 @@ impl<'a, 'i> Materials<'a, 'i> {
             }
             d.push(Property::new(
                 name,
-                property(v, &at)?,
+                property(v, &at, self.base, 0)?,
                 describe(v.get_ref()),
                 [site(&key_at), site(&at), site(&at)],
             ));
@@ -324,32 +310,6 @@ pub(super) fn sorted<'k>(names: impl Iterator<Item = &'k str>) -> Vec<&'k str> {
     let mut v: Vec<&str> = names.collect();
     v.sort_unstable();
     v
-}
-
-/// A TOML value as a plugin property's: numbers (finite), booleans, strings, and `[r, g, b]`
-/// colours with where each channel is; anything else no parameter takes.
-pub(super) fn property(v: &Value, at: &At) -> Read<plugin::Value> {
-    Ok(match v.get_ref() {
-        DeValue::Float(_) | DeValue::Integer(_) => plugin::Value::Number(number(v, at)?),
-        DeValue::Boolean(b) => plugin::Value::Bool(*b),
-        DeValue::String(s) => plugin::Value::Str(s.to_string()),
-        DeValue::Array(items) if items.len() == 3 => {
-            let channel = |i: usize| At {
-                field: element(&at.field, i),
-                span: items[i].span(),
-            };
-            let sites = [channel(0), channel(1), channel(2)];
-            let mut rgb = [0.0; 3];
-            for ((c, item), item_at) in rgb.iter_mut().zip(items.iter()).zip(&sites) {
-                *c = number(item, item_at)?;
-            }
-            plugin::Value::Rgb(
-                Rgb::from_array(rgb),
-                Some(Box::new(sites.map(|a| site(&a)))),
-            )
-        }
-        _ => plugin::Value::Other,
-    })
 }
 
 #[cfg(test)]

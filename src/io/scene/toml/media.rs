@@ -5,8 +5,9 @@
 //! named in `phase` (and its `g`). Shapes name them in `interior` and `exterior`, the camera
 //! in `medium`.
 
+use super::description::{property, site};
 use super::fields::{At, Problem, Read, Table, child, describe, list, tag};
-use super::materials::{named_sections, property, site, sorted};
+use super::materials::{named_sections, sorted};
 use crate::io::scene::suggest::did_you_mean;
 use crate::medium::grid::{GridVolume, read_vol};
 use crate::medium::{Medium, Volume};
@@ -84,7 +85,7 @@ pub(super) fn read_media<'a>(
                 ("heterogeneous", "sigma_t" | "albedo", DeValue::String(file)) => {
                     plugin::Value::Volume(Arc::new(grid_volume(base, file, &at)?))
                 }
-                _ => property(v, &at)?,
+                _ => property(v, &at, base, 0)?,
             };
             d.push(Property::new(
                 written,

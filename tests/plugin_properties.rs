@@ -1,0 +1,293 @@
+//! The plugins other than BSDFs read one description in both scene formats: for every
+//! texture type the two formats share, a TOML texture and a Mitsuba `<texture>` giving every
+//! shared parameter of its table (`caustic::plugin::texture::TYPES`) a value other than its
+//! default make the same texture; TOML textures nest and fail at their field.
+
+use caustic::io::scene::SceneError;
+use caustic::io::scene::{mitsuba, toml};
+use caustic::material::Material;
+use caustic::plugin::{Formats, parameters};
+use std::path::{Path, PathBuf};
+
+/// Where the scenes of these tests say they are: beside the textures they name.
+fn folder() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba_scenes/textures")
+}
+
+const CAMERA: &str = "[camera]\nposition = [0.0, 0.0, 10.0]\nlook_at = [0.0, 0.0, 0.0]\n";
+
+/// The material of a TOML scene's `[materials.m]` (its lines after the header).
+fn toml_material(body: &str) -> Result<Material, SceneError> {
+    let text = format!("{CAMERA}[materials.m]\n{body}");
+    toml::parse(&text, &folder().join("t.toml")).map(|s| s.materials[0].clone())
+}
+
+/// The material of a Mitsuba sphere's `<bsdf>` (its contents).
+fn mitsuba_material(kind: &str, body: &str) -> Material {
+    let text = format!(
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"sphere\">\
+         <bsdf type=\"{kind}\">{body}</bsdf></shape></scene>"
+    );
+    let scene =
+        mitsuba::parse(&text, &folder().join("t.xml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    scene.material_of(&scene.objects[0]).clone()
+}
+
+/// A value other than the default for parameter `name` of a texture, taking `kind`, in TOML
+/// and in Mitsuba's syntax; `v` varies from one parameter to the next.
+fn test_value(name: &str, kind: &str, default: &str, v: f32) -> (String, String) {
+    let (g, b) = (v + 0.01, v + 0.02);
+    match name {
+        "filename" => (
+            "filename = \"rgb8.png\"".into(),
+            "<string name=\"filename\" value=\"rgb8.png\"/>".into(),
+        ),
+        "filter_type" => (
+            "filter_type = \"nearest\"".into(),
+            "<string name=\"filter_type\" value=\"nearest\"/>".into(),
+        ),
+        "wrap_mode" => (
+            "wrap_mode = \"mirror\"".into(),
+            "<string name=\"wrap_mode\" value=\"mirror\"/>".into(),
+        ),
+        _ if kind == "boolean" => {
+            let on = default != "true";
+            (
+                format!("{name} = {on}"),
+                format!("<boolean name=\"{name}\" value=\"{on}\"/>"),
+            )
+        }
+        _ if kind.starts_with("number, colour") => (
+            format!("{name} = [{v}, {g}, {b}]"),
+            format!("<rgb name=\"{name}\" value=\"{v}, {g}, {b}\"/>"),
+        ),
+        _ if kind.starts_with("number") => (
+            format!("{name} = {v}"),
+            format!("<float name=\"{name}\" value=\"{v}\"/>"),
+        ),
+        _ => panic!("no test value for `{name}`, a {kind}"),
+    }
+}
+
+#[test]
+fn every_shared_texture_parameter_means_the_same_in_toml_and_mitsuba() {
+    use caustic::plugin::texture::TYPES;
+    let mut tested = 0;
+    for &(kind, table, formats) in TYPES {
+        if formats != Formats::Both {
+            continue;
+        }
+        let (mut toml, mut xml) = (Vec::new(), String::new());
+        for (i, p) in parameters(table).enumerate() {
+            if p.formats != Formats::Both {
+                continue;
+            }
+            let (t, x) = test_value(p.name, p.kind, p.default, 0.1 + 0.05 * i as f32);
+            toml.push(t);
+            xml += &x;
+            tested += 1;
+        }
+        let from_toml = toml_material(&format!(
+            "type = \"diffuse\"\nreflectance = {{ type = \"{kind}\", {} }}\n",
+            toml.join(", ")
+        ))
+        .unwrap_or_else(|e| panic!("{kind}: {e}"));
+        let from_mitsuba = mitsuba_material(
+            "diffuse",
+            &format!("<texture type=\"{kind}\" name=\"reflectance\">{xml}</texture>"),
+        );
+        assert_eq!(from_toml, from_mitsuba, "{kind}:\n{toml:?}\n{xml}");
+        let Material::Diffuse(d) = &from_toml else {
+            panic!("{kind}: not a diffuse material");
+        };
+        assert!(d.reflectance.is_textured(), "{kind}: the texture is lost");
+    }
+    assert!(tested >= 7, "{tested} parameters tested");
+}
+
+#[test]
+fn toml_textures_nest_and_read_where_a_number_goes() {
+    let nested = toml_material(
+        "type = \"principled\"\n\
+         base_color = { type = \"checkerboard\", color0 = { type = \"bitmap\", \
+         filename = \"rgb8.png\", raw = true }, color1 = [0.1, 0.2, 0.3] }\n\
+         roughness = { type = \"checkerboard\", color0 = 0.05, color1 = 0.4 }\n",
+    )
+    .unwrap();
+    let same = mitsuba_material(
+        "principled",
+        "<texture type=\"checkerboard\" name=\"base_color\">\
+           <texture type=\"bitmap\" name=\"color0\">\
+             <string name=\"filename\" value=\"rgb8.png\"/><boolean name=\"raw\" value=\"true\"/>\
+           </texture>\
+           <rgb name=\"color1\" value=\"0.1, 0.2, 0.3\"/>\
+         </texture>\
+         <texture type=\"checkerboard\" name=\"roughness\">\
+           <float name=\"color0\" value=\"0.05\"/><float name=\"color1\" value=\"0.4\"/>\
+         </texture>",
+    );
+    assert_eq!(nested, same);
+}
+
+#[track_caller]
+fn assert_error(body: &str, line: usize, field: &str, words: &str) {
+    let e = toml_material(body).expect_err("the scene loaded");
+    // The camera takes three lines, the header one.
+    assert_eq!((e.line, e.field.as_str()), (line + 4, field), "{e}");
+    assert!(e.message.contains(words), "`{words}` not in: {e}");
+}
+
+#[test]
+fn bad_toml_textures_fail_at_their_field() {
+    assert_error(
+        "type = \"diffuse\"\nreflectance = { type = \"bitmapp\", filename = \"rgb8.png\" }\n",
+        2,
+        "materials.m.reflectance.type",
+        "unknown texture type \"bitmapp\" (did you mean \"bitmap\"?)",
+    );
+    assert_error(
+        "type = \"diffuse\"\nreflectance = { type = \"bitmap\", filname = \"rgb8.png\" }\n",
+        2,
+        "materials.m.reflectance.filname",
+        "unknown field `filname` (did you mean `filename`?)",
+    );
+    assert_error(
+        "type = \"diffuse\"\nreflectance = { type = \"bitmap\" }\n",
+        2,
+        "materials.m.reflectance.filename",
+        "needs its image: filename = \"...\"",
+    );
+    assert_error(
+        "type = \"diffuse\"\nreflectance = { type = \"bitmap\", filename = \"none.png\" }\n",
+        2,
+        "materials.m.reflectance.filename",
+        "cannot read the texture",
+    );
+    assert_error(
+        "type = \"diffuse\"\nreflectance = { type = \"checkerboard\", color0 = [2.0, 0.0, 0.0] }\n",
+        2,
+        "materials.m.reflectance.color0[0]",
+        "must lie in [0, 1]",
+    );
+    assert_error(
+        "type = \"diffuse\"\nreflectance = { type = \"mesh_attribute\", name = \"vertex_color\" }\n",
+        2,
+        "materials.m.reflectance.type",
+        "expected one of \"bitmap\", \"checkerboard\", \"rawconstant\"",
+    );
+    assert_error(
+        "type = \"dielectric\"\nint_ior = { type = \"checkerboard\" }\n",
+        2,
+        "materials.m.int_ior",
+        "a number or a string naming a material",
+    );
+}
+
+/// A value other than the default for parameter `name` of a light, in TOML and in Mitsuba's
+/// syntax (`v` varies from one parameter to the next).
+fn light_value(name: &str, kind: &str, v: f32) -> (String, String) {
+    let (g, b) = (v + 0.5, v + 1.0);
+    match (name, kind) {
+        ("cutoff_angle", _) => ("cutoff_angle = 35.0".into(), float(name, 35.0)),
+        ("beam_width", _) => ("beam_width = 12.5".into(), float(name, 12.5)),
+        ("position", _) => (
+            format!("position = [{v}, {g}, {b}]"),
+            format!("<point name=\"position\" x=\"{v}\" y=\"{g}\" z=\"{b}\"/>"),
+        ),
+        ("direction", _) => (
+            format!("direction = [{v}, -{g}, {b}]"),
+            format!("<vector name=\"direction\" x=\"{v}\" y=\"-{g}\" z=\"{b}\"/>"),
+        ),
+        (_, "colour") => (
+            format!("{name} = [{v}, {g}, {b}]"),
+            format!("<rgb name=\"{name}\" value=\"{v}, {g}, {b}\"/>"),
+        ),
+        _ => panic!("no test value for `{name}`, a {kind}"),
+    }
+}
+
+fn float(name: &str, v: f32) -> String {
+    format!("<float name=\"{name}\" value=\"{v}\"/>")
+}
+
+/// Every parameter the two formats share means the same in both: for each light type of
+/// `caustic::plugin::light::TYPES`, a TOML `[[lights]]` entry and a Mitsuba `<emitter>` giving
+/// every shared parameter a value other than its default make the same light (the TOML spot
+/// placed where Mitsuba's is without a `to_world`: at the origin, along +z).
+#[test]
+fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
+    use caustic::plugin::light::TYPES;
+    let mut tested = 0;
+    for &(kind, table, _) in TYPES {
+        let mut toml = format!("[[lights]]\ntype = \"{kind}\"\n");
+        let mut xml = String::new();
+        for (i, p) in parameters(table).enumerate() {
+            if p.formats != Formats::Both {
+                continue;
+            }
+            let (t, x) = light_value(p.name, p.kind, 0.25 + 0.5 * i as f32);
+            toml += &format!("{t}\n");
+            xml += &x;
+            tested += 1;
+        }
+        if kind == "spot" {
+            toml += "position = [0.0, 0.0, 0.0]\nlook_at = [0.0, 0.0, 4.0]\n";
+        }
+        let text = format!("{CAMERA}{toml}");
+        let from_toml = toml::parse(&text, &folder().join("t.toml"))
+            .unwrap_or_else(|e| panic!("{kind}: {e}\n{text}"));
+        let scene = format!(
+            "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>\
+             <emitter type=\"{kind}\">{xml}</emitter></scene>"
+        );
+        let from_mitsuba = mitsuba::parse(&scene, &folder().join("t.xml"))
+            .unwrap_or_else(|e| panic!("{kind}: {e}\n{scene}"));
+        assert_eq!(
+            from_toml.lights, from_mitsuba.lights,
+            "{kind}:\n{toml}\n{scene}"
+        );
+    }
+    assert!(tested >= 8, "{tested} parameters tested");
+}
+
+#[test]
+fn bad_lights_fail_at_their_field_in_both_formats() {
+    let toml_error = |lights: &str| {
+        let text = format!("{CAMERA}{lights}");
+        toml::parse(&text, &folder().join("t.toml")).expect_err("the scene loaded")
+    };
+    let e = toml_error(
+        "[[lights]]\ntype = \"spot\"\nposition = [0, 1, 0]\nlook_at = [0, 0, 0]\ncutof_angle = 30\n",
+    );
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (8, "lights[0].cutof_angle"),
+        "{e}"
+    );
+    assert!(e.message.contains("(did you mean `cutoff_angle`?)"), "{e}");
+    let e = toml_error("[[lights]]\ntype = \"constant\"\nradiance = [1, -1, 1]\n");
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (6, "lights[0].radiance[1]"),
+        "{e}"
+    );
+    assert!(e.message.contains("at least 0"), "{e}");
+    let e = toml_error("[[lights]]\ntype = \"directional\"\ndirection = [0, 0, 0]\n");
+    assert_eq!(
+        (e.line, e.field.as_str()),
+        (6, "lights[0].direction"),
+        "{e}"
+    );
+    assert!(e.message.contains("non-zero direction"), "{e}");
+    let e = toml_error("[[lights]]\ntype = \"point\"\nposition = [0, 1, 0]\nto_world = 1\n");
+    assert_eq!(e.field, "lights[0].to_world", "{e}");
+    let scene = "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>\
+                 <emitter type=\"spot\"><float name=\"cutoff_angle\" value=\"180\"/></emitter>\
+                 </scene>";
+    let e = mitsuba::parse(scene, &folder().join("t.xml")).expect_err("the scene loaded");
+    assert!(e.field.ends_with("float[@name='cutoff_angle']"), "{e}");
+    assert!(
+        e.message.contains("strictly between 0 and 180 degrees"),
+        "{e}"
+    );
+}
