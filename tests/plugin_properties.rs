@@ -202,6 +202,11 @@ fn light_value(name: &str, kind: &str, v: f32) -> (String, String) {
             format!("{name} = [{v}, {g}, {b}]"),
             format!("<rgb name=\"{name}\" value=\"{v}, {g}, {b}\"/>"),
         ),
+        (_, "number") => (format!("{name} = {v}"), float(name, v)),
+        (_, "boolean") => (
+            format!("{name} = true"),
+            format!("<boolean name=\"{name}\" value=\"true\"/>"),
+        ),
         _ => panic!("no test value for `{name}`, a {kind}"),
     }
 }
@@ -213,7 +218,8 @@ fn float(name: &str, v: f32) -> String {
 /// Every parameter the two formats share means the same in both: for each light type of
 /// `caustic::plugin::light::TYPES`, a TOML `[[lights]]` entry and a Mitsuba `<emitter>` giving
 /// every shared parameter a value other than its default make the same light (the TOML spot
-/// placed where Mitsuba's is without a `to_world`: at the origin, along +z).
+/// placed where Mitsuba's is without a `to_world`: at the origin, along +z; the environment
+/// map's image named as each format names it).
 #[test]
 fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
     use caustic::plugin::light::TYPES;
@@ -230,8 +236,14 @@ fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
             xml += &x;
             tested += 1;
         }
-        if kind == "spot" {
-            toml += "position = [0.0, 0.0, 0.0]\nlook_at = [0.0, 0.0, 4.0]\n";
+        // What each format requires and names its own way.
+        match kind {
+            "spot" => toml += "position = [0.0, 0.0, 0.0]\nlook_at = [0.0, 0.0, 4.0]\n",
+            "envmap" => {
+                toml += "file = \"rgb8.png\"\n";
+                xml += "<string name=\"filename\" value=\"rgb8.png\"/>";
+            }
+            _ => {}
         }
         let text = format!("{CAMERA}{toml}");
         let from_toml = toml::parse(&text, &folder().join("t.toml"))
@@ -247,7 +259,7 @@ fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
             "{kind}:\n{toml}\n{scene}"
         );
     }
-    assert!(tested >= 8, "{tested} parameters tested");
+    assert!(tested >= 10, "{tested} parameters tested");
 }
 
 #[test]

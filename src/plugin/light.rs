@@ -5,15 +5,18 @@
 //! The formats place a light differently — TOML by `position`, `look_at` and `direction`,
 //! Mitsuba by a `to_world` transform (or `position`/`direction`) — and TOML's point light
 //! keeps the seed's `energy` and classic colours: the tables say which format reads which.
-//! The environment map, the projector and the area emitters nested in Mitsuba shapes are
-//! still read by each reader's own code.
+//! The projector and the area emitters nested in Mitsuba shapes are still read by each
+//! reader's own code.
 
+use super::texture::Files;
 use super::{ByFormat, Format, Formats, Kind, Properties, Read, Site, Value};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
-use crate::light::{ConstantLight, DirectionalLight, Light, PointLight, SpotLight, SpotTexture};
+use crate::light::{
+    ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight, SpotLight, SpotTexture,
+};
 use crate::spectrum::SpectrumUse;
-use crate::texture::Texture;
+use crate::texture::{Bitmap, BitmapOptions, Texture};
 use glam::Affine3A;
 use std::sync::Arc;
 
@@ -29,6 +32,9 @@ pub const DIRECTIONAL: &str = include_str!("../light/directional.md");
 /// The parameters of `constant`.
 #[doc = include_str!("../light/constant.md")]
 pub const CONSTANT: &str = include_str!("../light/constant.md");
+/// The parameters of `envmap`.
+#[doc = include_str!("../light/envmap.md")]
+pub const ENVMAP: &str = include_str!("../light/envmap.md");
 
 /// The light types this constructor builds, in the order messages list them, each with its
 /// parameter table ([`super::parameters`]) and the formats that read it.
@@ -37,6 +43,7 @@ pub const TYPES: &[(&str, &str, Formats)] = &[
     ("spot", SPOT, Formats::Both),
     ("directional", DIRECTIONAL, Formats::Both),
     ("constant", CONSTANT, Formats::Both),
+    ("envmap", ENVMAP, Formats::Both),
 ];
 
 /// The parameter table of light type `name`, if it is one of [`TYPES`].
@@ -49,22 +56,36 @@ pub fn parameters(name: &str) -> Option<&'static str> {
 
 /// The light a description gives: its parameters checked against its type's table, read,
 /// and any left unread an error. A Mitsuba spot's projected texture is the front-end's to
-/// check (an image, nowhere negative, no mesh attribute): `spot_texture` does.
+/// check (an image, nowhere negative, no mesh attribute): `spot_texture` does; files (an
+/// environment map's image) are found by `files`.
 ///
 /// # Panics
 /// If the description's type is not one of [`TYPES`]: the front-end checks that first.
 pub fn light(
     p: &Properties,
     spot_texture: impl FnOnce(&Arc<Texture>, &Site) -> Read<()>,
+    files: Files,
 ) -> Read<Light> {
     let table =
         parameters(&p.type_name).unwrap_or_else(|| panic!("{:?} is not a light", p.type_name));
     debug_assert_eq!(p.kind, Kind::Light);
+    if p.type_name == "envmap" {
+        // Mitsuba's `bitmap` and `data` give texels from Python or C++: no scene file can.
+        for runtime in ["bitmap", "data"] {
+            if let Some(q) = p.get(runtime) {
+                return Err(q.element.problem(format!(
+                    "`{runtime}` gives an environment map its texels from Python or C++ at run \
+                     time; in a scene file give `filename`"
+                )));
+            }
+        }
+    }
     p.check_known(table)?;
     let light = match p.type_name.as_str() {
         "point" => point(p)?,
         "spot" => spot(p, spot_texture)?,
         "directional" => directional(p)?,
+        "envmap" => envmap(p, files)?,
         _ => Light::Constant(ConstantLight {
             radiance: emission(p, "radiance", Rgb::ONE)?,
         }),
@@ -290,4 +311,61 @@ fn spot(
         });
     }
     Ok(Light::Spot(light))
+}
+
+/// `envmap`: an equirectangular image (Mitsuba's `filename`, TOML's `file`, found by
+/// `files`), decoded as Mitsuba decodes a `bitmap` (8- and 16-bit images from sRGB, EXR and
+/// HDR as they are) and nowhere negative, times `scale`, turned by `to_world` (Mitsuba: a
+/// rotation) or `rotate` (TOML: Euler angles in degrees, applied z, y, x).
+fn envmap(p: &Properties, files: Files) -> Read<Light> {
+    let file = p.by_format(ByFormat::new("filename", "file"));
+    let Some((name, at)) = p.string(file)? else {
+        return Err(match p.format {
+            Format::Mitsuba => p.site.problem(
+                "an \"envmap\" needs its image: <string name=\"filename\" value=\"...\"/> (an \
+                 equirectangular map, e.g. an .exr or .hdr file)",
+            ),
+            Format::Toml => p.missing("string", "file").problem(
+                "missing field `file`; expected the path of an image file (.exr, .hdr, .png, .jpg)",
+            ),
+        });
+    };
+    let path = files(name).map_err(|m| at.problem(format!("cannot find the file: {m}")))?;
+    let (scale, _) = p.number_in("scale", 1.0, |s| s >= 0.0, "at least 0")?;
+    let rotation = match p.format {
+        Format::Toml => {
+            let r = vector(p, "rotate")?.map_or(Vec3::ZERO, |(v, _)| v);
+            let r = r * (std::f32::consts::PI / 180.0);
+            glam::Mat3A::from_quat(glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x))
+        }
+        Format::Mitsuba => {
+            let (m, at) = to_world(p)?
+                .unwrap_or_else(|| (Affine3A::IDENTITY, p.missing("transform", "to_world")));
+            match super::transform::uniform_scale(&m.matrix3) {
+                Some(s) if (s - 1.0).abs() <= 1e-4 => m.matrix3,
+                _ => {
+                    return Err(at.problem(
+                        "the environment map's `to_world` must be a rotation and a translation: \
+                         a scale or shear would distort its directions",
+                    ));
+                }
+            }
+        }
+    };
+    let mis_compensation = p.boolean("mis_compensation", false)?;
+    let bitmap = Bitmap::from_file(&path, &BitmapOptions::default())
+        .map_err(|e| at.problem(format!("cannot read the environment map: {e}")))?;
+    let min = (0..bitmap.height())
+        .flat_map(|y| (0..bitmap.width()).map(move |x| (x, y)))
+        .map(|(x, y)| bitmap.texel(x, y).min_element())
+        .fold(f32::INFINITY, f32::min);
+    if min.is_nan() || min < 0.0 {
+        return Err(at.problem(format!(
+            "the environment map {} holds negative radiance ({min}); light is not negative",
+            path.display()
+        )));
+    }
+    EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
+        .map(Light::Environment)
+        .map_err(|e| at.problem(format!("{}: {e}", path.display())))
 }

@@ -28,7 +28,7 @@ use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Sha
 use crate::geometry::{Aabb, Transform, Vec3};
 use crate::io::grouped;
 use crate::io::mesh::{load_obj, load_ply};
-use crate::light::{AreaLight, EnvironmentLight, Light, ProjectorLight};
+use crate::light::{AreaLight, Light, ProjectorLight};
 use crate::plugin::Kind;
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
@@ -137,10 +137,6 @@ const RENDER: Schema = Schema {
         "spectral",
     ],
 };
-const ENVMAP_LIGHT: Schema = Schema {
-    name: "an environment map",
-    fields: &["type", "file", "scale", "rotate", "mis_compensation"],
-};
 const PROJECTOR_LIGHT: Schema = Schema {
     name: "a projector",
     fields: &[
@@ -246,7 +242,6 @@ const TRANSFORM: Schema = Schema {
 enum LightKind {
     /// One of [`crate::plugin::light::TYPES`], read by its constructor.
     Plugin(&'static str),
-    Envmap,
     Projector,
 }
 
@@ -255,7 +250,7 @@ const LIGHT_KINDS: &[(&str, LightKind)] = &[
     ("spot", LightKind::Plugin("spot")),
     ("directional", LightKind::Plugin("directional")),
     ("constant", LightKind::Plugin("constant")),
-    ("envmap", LightKind::Envmap),
+    ("envmap", LightKind::Plugin("envmap")),
     ("projector", LightKind::Projector),
 ];
 
@@ -559,7 +554,7 @@ fn look_frame(t: &Table, position: Vec3) -> Read<glam::Mat3A> {
 
 /// One `[[lights]]` entry; `base` is the scene file's folder, where image files are found.
 /// Its description is read by the light's constructor ([`crate::plugin::light::light`], the
-/// one the Mitsuba reader calls too), but for the environment map and the projector.
+/// one the Mitsuba reader calls too), but for the projector.
 fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
     match tag(value, &path, "light", LIGHT_KINDS)? {
         LightKind::Plugin(kind) => {
@@ -569,28 +564,11 @@ fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
             };
             let owner = format!("a {kind} light");
             let d = description(value, &at, (Kind::Light, kind, owner), &[], base, 0)?;
-            Ok(crate::plugin::light::light(&d, |_, _| Ok(()))?)
+            let files = |name: &str| Ok(base.join(name));
+            Ok(crate::plugin::light::light(&d, |_, _| Ok(()), &files)?)
         }
-        LightKind::Envmap => envmap_light(&Table::new(value, path, &ENVMAP_LIGHT)?, base),
         LightKind::Projector => projector_light(&Table::new(value, path, &PROJECTOR_LIGHT)?, base),
     }
-}
-
-/// An environment map: the image `file` (found in `base`), scaled and turned by `rotate`
-/// (Euler angles in degrees, applied z, y, x).
-fn envmap_light(t: &Table, base: &Path) -> Read<Light> {
-    let bitmap = read_image(t, "file", base, "environment map")?;
-    let scale = t
-        .number("scale", Some(1.0))?
-        .check(|s| s >= 0.0, "at least 0")?;
-    let rotate = t.vector("rotate", Some([0.0; 3]))?;
-    let r = rotate.value * (std::f32::consts::PI / 180.0);
-    let rotation =
-        glam::Mat3A::from_quat(glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x));
-    let mis_compensation = t.boolean("mis_compensation", false)?;
-    EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
-        .map(Light::Environment)
-        .map_err(|e| t.at("file").problem(e.to_string()))
 }
 
 /// A projector at `position` looking at `look_at` over a `fov`, projecting an image `file`

@@ -1,19 +1,22 @@
 //! `<emitter>`: Mitsuba's point, spot, projector, directional, constant and environment map
 //! emitters, and the area emitters nested in shapes (with a constant or textured radiance),
-//! each with Mitsuba's parameters and defaults.
+//! each with Mitsuba's parameters and defaults. All but the projector and the area emitters
+//! become plugin descriptions that the light's own constructor reads
+//! ([`crate::plugin::light::light`], the one the TOML reader calls too).
 
 use super::reader::Reader;
 use super::sensor::x_fov;
 use super::transform::uniform_scale;
 use super::xml::{El, Loc, Props, Read};
-use super::{check, plugin_type, resolve_file};
+use super::{check, plugin_type};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
-use crate::light::{EnvironmentLight, Light, ProjectorLight, projector_resolution};
+use crate::light::{Light, ProjectorLight, projector_resolution};
 use crate::plugin::{self, Kind};
 use crate::spectrum::SpectrumUse;
-use crate::texture::{Bitmap, BitmapOptions, ColorValue, Textured};
+use crate::texture::{Bitmap, ColorValue, Texture, Textured};
 use glam::Affine3A;
+use std::sync::Arc;
 
 /// Mitsuba's emitter types that caustic reads outside shapes.
 const EMITTERS: &[&str] = &[
@@ -87,8 +90,7 @@ fn emission_value(reader: &mut Reader, props: &Props, name: &'static str) -> Rea
 }
 
 /// The smallest value a texture takes in any channel.
-fn texture_min(t: &crate::texture::Texture) -> f32 {
-    use crate::texture::Texture;
+fn texture_min(t: &Texture) -> f32 {
     match t {
         Texture::Bitmap(b) => bitmap_min(b),
         Texture::Checkerboard(c) => {
@@ -145,7 +147,6 @@ impl Reader {
         let kind = plugin_type(&el, "emitter", EMITTERS, UNSUPPORTED)?;
         match kind {
             "projector" => self.projector(el),
-            "envmap" => self.envmap(el),
             _ => self.plugin_light(el, kind),
         }
     }
@@ -158,7 +159,8 @@ impl Reader {
         let nested: &[&str] = if kind == "spot" { &["texture"] } else { &[] };
         let props = Props::read(el, nested)?;
         let description = self.description_as(Kind::Light, kind, &props)?;
-        let light = plugin::light::light(&description, |t, at| {
+        let files = |name: &str| el.resolve(name);
+        let check_spot_texture = |t: &Arc<Texture>, at: &plugin::Site| {
             if super::texture::has_mesh_attribute(t) {
                 return Err(at.problem(
                     "a spot light's `texture` is or holds a \"mesh_attribute\": a spot light \
@@ -173,47 +175,12 @@ impl Reader {
                 ));
             }
             Ok(())
-        })?;
-        Ok(light)
-    }
-
-    /// `<emitter type="envmap">`: `filename` (found as every file of the scene is), `scale`,
-    /// `to_world` (a rotation), `mis_compensation`.
-    fn envmap(&mut self, el: El) -> Read<Light> {
-        let props = Props::read(el, &[])?;
-        for runtime in ["bitmap", "data"] {
-            if let Some(p) = props.value(runtime) {
-                return Err(p.el.problem(format!(
-                    "`{runtime}` gives an environment map its texels from Python or C++ at run \
-                     time; in a scene file give `filename`"
-                )));
-            }
-        }
-        let Some((filename, file_loc)) = props.string("filename")? else {
-            return Err(el.problem(
-                "an \"envmap\" needs its image: <string name=\"filename\" value=\"...\"/> (an \
-                 equirectangular map, e.g. an .exr or .hdr file)",
-            ));
         };
-        let path = resolve_file(&el, filename, &file_loc)?;
-        let scale = scale(&props)?;
-        let (m, loc) = to_world(&props)?;
-        let rotation = rotation_of(&m, &loc, "environment map")?;
-        let mis_compensation = props.boolean("mis_compensation")?.is_some_and(|(b, _)| b);
-        props.finish()?;
-        // Decoded as Mitsuba decodes it: sRGB images to linear, EXR and HDR as they are.
-        let bitmap = Bitmap::from_file(&path, &BitmapOptions::default())
-            .map_err(|e| file_loc.problem(format!("cannot read the environment map: {e}")))?;
-        let min = bitmap_min(&bitmap);
-        if min < 0.0 {
-            return Err(file_loc.problem(format!(
-                "the environment map {} holds negative radiance ({min})",
-                path.display()
-            )));
+        let light = plugin::light::light(&description, check_spot_texture, &files)?;
+        for (site, message) in description.take_warnings() {
+            self.warn(&site.into(), message);
         }
-        let light = EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
-            .map_err(|e| file_loc.problem(format!("{}: {e}", path.display())))?;
-        Ok(Light::Environment(light))
+        Ok(light)
     }
 
     /// `<emitter type="projector">`: `irradiance` (a colour or a texture), `scale`,
