@@ -9,6 +9,8 @@ use super::sample::PhaseSample;
 use crate::geometry::{Frame, Vec3};
 
 /// The parameter table of `hg` ([`crate::plugin::medium`]).
+///
+#[doc = include_str!("henyey_greenstein.md")]
 pub const PARAMETERS: &str = include_str!("henyey_greenstein.md");
 
 /// Henyey–Greenstein scattering of asymmetry `g`.

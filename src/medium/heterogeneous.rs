@@ -16,6 +16,8 @@ use crate::geometry::Ray;
 use crate::sampling::Rng;
 
 /// The parameter table of `heterogeneous` ([`crate::plugin::medium`]).
+///
+#[doc = include_str!("heterogeneous.md")]
 pub const PARAMETERS: &str = include_str!("heterogeneous.md");
 
 /// The most tentative collisions a tracking walk takes along one segment: a guard against a

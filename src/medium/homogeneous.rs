@@ -12,6 +12,8 @@ use super::sample::FreeFlight;
 use crate::color::Rgb;
 
 /// The parameter table of `homogeneous` ([`crate::plugin::medium`]).
+///
+#[doc = include_str!("homogeneous.md")]
 pub const PARAMETERS: &str = include_str!("homogeneous.md");
 
 /// Constant coefficients everywhere.
