@@ -11,7 +11,7 @@
 //! lookups take the texel containing the point, bilinear ones weigh the four texels whose
 //! centres surround it, and texel indices outside the image wrap by `wrap_mode`.
 
-use super::UvTransform;
+use super::lookup::UvTransform;
 use super::texels::{Texels, Values};
 use crate::color::Rgb;
 use crate::geometry::Vec2;
@@ -21,6 +21,11 @@ use std::str::FromStr;
 use std::sync::Arc;
 
 pub use super::texels::{Channels, MAX_TEXELS, TextureError};
+
+/// The parameters of Mitsuba's `bitmap`, read by [`crate::plugin::texture`].
+///
+#[doc = include_str!("bitmap.md")]
+pub const PARAMETERS: &str = include_str!("bitmap.md");
 
 /// How texels are interpolated (Mitsuba's `filter_type`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -14,6 +14,8 @@
 //! Every value is validated here, once: the render phases trust the [`Scene`] they get and never
 //! check again.
 
+mod description;
+mod fields;
 mod materials;
 mod media;
 
@@ -23,22 +25,22 @@ use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
 use crate::film::LayerKind;
 use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
-use crate::geometry::{Aabb, Frame, Transform, Vec3};
+use crate::geometry::{Aabb, Transform, Vec3};
 use crate::io::grouped;
 use crate::io::mesh::{load_obj, load_ply};
-use crate::light::{
-    AreaLight, ConstantLight, DirectionalLight, EnvironmentLight, Light, PointLight,
-    ProjectorLight, SpotLight,
-};
+use crate::light::{AreaLight, Light, ProjectorLight};
+use crate::plugin::Kind;
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
+use description::description;
+use fields::{
+    At, Problem, Read, Schema, Table, Value, child, choice, describe, element, list, show_vector,
+    tag,
+};
 use materials::read_materials;
 use media::{named_medium, read_media};
 use std::collections::HashMap;
-use std::fmt::Display;
-use std::ops::{Range, RangeInclusive};
 use std::path::Path;
-use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 /// Largest image width or height, in pixels. A typo such as `width = 6400000` would otherwise
@@ -62,8 +64,7 @@ pub const MAX_SHAPES: usize = 1_000_000;
 /// Most lights in a scene, `[[lights]]` and emitting shapes together: every camera hit sends a
 /// shadow ray to each, so ten thousand already make a render of hours.
 pub const MAX_LIGHTS: usize = 10_000;
-/// Most `[materials.NAME]` in a scene.
-pub const MAX_MATERIALS: usize = 100_000;
+pub use materials::MAX_MATERIALS;
 /// Most triangles in all of a scene's meshes together (each mesh file also has its own limit,
 /// [`crate::io::mesh::MAX_MESH_TRIANGLES`]): about 16 GiB with their trees.
 pub const MAX_SCENE_TRIANGLES: usize = 200_000_000;
@@ -84,71 +85,6 @@ pub fn parse(text: &str, file: &Path) -> Result<Scene, SceneError> {
     let base = file.parent().unwrap_or(Path::new(""));
     read_scene(doc.get_ref(), base)
         .map_err(|p| SceneError::at_offset(file, text, p.span.start, p.field, p.message))
-}
-
-/// Byte range of a key or value in the file.
-type Span = Range<usize>;
-
-/// A value of the parsed tree, with its span.
-type Value<'i> = Spanned<DeValue<'i>>;
-
-/// A problem found while reading the tree, before its span is turned into a line and column.
-#[derive(Debug)]
-struct Problem {
-    span: Span,
-    field: String,
-    message: String,
-}
-
-/// The result of reading part of the tree.
-type Read<T> = Result<T, Problem>;
-
-/// Where a value is: its dotted field path and the bytes it came from. For a field that was
-/// left out (and took its default) the bytes are those of the table it is missing from.
-#[derive(Clone, Debug)]
-struct At {
-    field: String,
-    span: Span,
-}
-
-impl At {
-    fn problem(&self, message: impl Into<String>) -> Problem {
-        Problem {
-            span: self.span.clone(),
-            field: self.field.clone(),
-            message: message.into(),
-        }
-    }
-}
-
-/// The dotted path of field `name` of the table at `parent` (`""` for the top level). Names
-/// that are not bare TOML keys are quoted, as they would be in the file.
-fn child(parent: &str, name: &str) -> String {
-    let bare = !name.is_empty()
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-    let name = if bare {
-        name.to_string()
-    } else {
-        format!("{name:?}")
-    };
-    if parent.is_empty() {
-        name
-    } else {
-        format!("{parent}.{name}")
-    }
-}
-
-/// The path of element `index` (0-based) of the array at `parent`.
-fn element(parent: &str, index: usize) -> String {
-    format!("{parent}[{index}]")
-}
-
-/// A kind of table: how messages name it and which fields it may have.
-struct Schema {
-    name: &'static str,
-    fields: &'static [&'static str],
 }
 
 const SCENE: Schema = Schema {
@@ -200,42 +136,6 @@ const RENDER: Schema = Schema {
         "techniques",
         "spectral",
     ],
-};
-const POINT_LIGHT: Schema = Schema {
-    name: "a point light",
-    fields: &[
-        "type",
-        "position",
-        "color",
-        "energy",
-        "intensity",
-        "ambient",
-        "diffuse",
-        "specular",
-    ],
-};
-const SPOT_LIGHT: Schema = Schema {
-    name: "a spot light",
-    fields: &[
-        "type",
-        "position",
-        "look_at",
-        "intensity",
-        "cutoff_angle",
-        "beam_width",
-    ],
-};
-const DIRECTIONAL_LIGHT: Schema = Schema {
-    name: "a directional light",
-    fields: &["type", "direction", "irradiance"],
-};
-const CONSTANT_LIGHT: Schema = Schema {
-    name: "a constant light",
-    fields: &["type", "radiance"],
-};
-const ENVMAP_LIGHT: Schema = Schema {
-    name: "an environment map",
-    fields: &["type", "file", "scale", "rotate", "mis_compensation"],
 };
 const PROJECTOR_LIGHT: Schema = Schema {
     name: "a projector",
@@ -340,20 +240,17 @@ const TRANSFORM: Schema = Schema {
 /// The kinds of light, by their `type`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum LightKind {
-    Point,
-    Spot,
-    Directional,
-    Constant,
-    Envmap,
+    /// One of [`crate::plugin::light::TYPES`], read by its constructor.
+    Plugin(&'static str),
     Projector,
 }
 
 const LIGHT_KINDS: &[(&str, LightKind)] = &[
-    ("point", LightKind::Point),
-    ("spot", LightKind::Spot),
-    ("directional", LightKind::Directional),
-    ("constant", LightKind::Constant),
-    ("envmap", LightKind::Envmap),
+    ("point", LightKind::Plugin("point")),
+    ("spot", LightKind::Plugin("spot")),
+    ("directional", LightKind::Plugin("directional")),
+    ("constant", LightKind::Plugin("constant")),
+    ("envmap", LightKind::Plugin("envmap")),
     ("projector", LightKind::Projector),
 ];
 
@@ -425,443 +322,6 @@ const CAUSTIC_LOOKUPS: &[(&str, CausticLookup)] = &[
     ("illumination-map", CausticLookup::IlluminationMap),
 ];
 
-/// How a value reads in a message: its type, and its text when short.
-fn describe(value: &DeValue) -> String {
-    match value {
-        DeValue::String(s) => format!("the string {s:?}"),
-        DeValue::Integer(i) => format!("the integer {i}"),
-        DeValue::Float(f) => format!("the float {f}"),
-        DeValue::Boolean(b) => format!("the boolean {b}"),
-        DeValue::Datetime(d) => format!("the date-time {d}"),
-        DeValue::Array(a) => match a.len() {
-            1 => "an array of 1 element".to_string(),
-            n => format!("an array of {n} elements"),
-        },
-        DeValue::Table(_) => "a table".to_string(),
-    }
-}
-
-/// `a`, `b` and `c` quoted with `quote` and joined by commas, for lists in messages.
-fn list<'k>(items: impl IntoIterator<Item = &'k str>, quote: &str) -> String {
-    items
-        .into_iter()
-        .map(|i| format!("{quote}{i}{quote}"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// A vector as a message shows it, in TOML's notation.
-fn show_vector(v: Vec3) -> String {
-    format!("[{}, {}, {}]", v.x, v.y, v.z)
-}
-
-/// A number read from the file, with where it came from so that checks can point at it.
-struct Num {
-    value: f32,
-    at: At,
-}
-
-impl Num {
-    /// The value if `ok` holds for it; otherwise a problem saying it must be `rule`.
-    fn check(self, ok: impl FnOnce(f32) -> bool, rule: &str) -> Read<f32> {
-        if ok(self.value) {
-            Ok(self.value)
-        } else {
-            Err(self
-                .at
-                .problem(format!("must be {rule}, found {}", self.value)))
-        }
-    }
-}
-
-/// A 3-vector read from the file, with where it and each of its components came from.
-struct Vector {
-    value: Vec3,
-    /// Whether the file gave it (rather than it taking its default).
-    given: bool,
-    at: At,
-    components: [At; 3],
-}
-
-impl Vector {
-    /// The value if `ok` holds for every component; otherwise a problem at the first component
-    /// that fails, saying it must be `rule`.
-    fn check_each(self, ok: impl Fn(f32) -> bool, rule: &str) -> Read<Vec3> {
-        for (value, at) in self.value.to_array().into_iter().zip(&self.components) {
-            if !ok(value) {
-                return Err(at.problem(format!("must be {rule}, found {value}")));
-            }
-        }
-        Ok(self.value)
-    }
-}
-
-/// A string read from the file, with where it came from.
-struct Text<'a> {
-    value: &'a str,
-    at: At,
-}
-
-/// A table of the file being read against its [`Schema`].
-struct Table<'a, 'i> {
-    entries: &'a DeTable<'i>,
-    /// Dotted path of the table (`""` for the top level).
-    path: String,
-    /// Where the table starts: its `[header]`, the `{` of an inline table, or the key of a
-    /// table made by dotted keys. Fields missing from the table are reported here.
-    span: Span,
-    schema: &'static Schema,
-}
-
-impl<'a, 'i> Table<'a, 'i> {
-    /// `entries` read as a `schema`; fails at the first key (in file order) it does not know.
-    fn from_entries(
-        entries: &'a DeTable<'i>,
-        path: String,
-        span: Span,
-        schema: &'static Schema,
-    ) -> Read<Self> {
-        let table = Self {
-            entries,
-            path,
-            span,
-            schema,
-        };
-        let unknown = entries
-            .iter()
-            .map(|(key, _)| key)
-            .filter(|key| !schema.fields.contains(&key.get_ref().as_ref()))
-            .min_by_key(|key| key.span().start);
-        if let Some(key) = unknown {
-            let name: &str = key.get_ref();
-            let mut message = format!(
-                "unknown field `{name}`{}; {} takes {}",
-                did_you_mean(name, schema.fields.iter().copied(), "`"),
-                schema.name,
-                list(schema.fields.iter().copied(), "`"),
-            );
-            if name == "map_scale" {
-                message.push_str(" (`map_scale` sets the texel area of a plane's illumination map, so only planes have it)");
-            }
-            return Err(Problem {
-                span: key.span(),
-                field: child(&table.path, name),
-                message,
-            });
-        }
-        Ok(table)
-    }
-
-    /// `value`, which must be a table, read as a `schema`.
-    fn new(value: &'a Value<'i>, path: String, schema: &'static Schema) -> Read<Self> {
-        match value.get_ref() {
-            DeValue::Table(entries) => Self::from_entries(entries, path, value.span(), schema),
-            other => Err(Problem {
-                span: value.span(),
-                field: path,
-                message: format!(
-                    "expected a table ({}), found {}",
-                    schema.name,
-                    describe(other)
-                ),
-            }),
-        }
-    }
-
-    fn get(&self, name: &str) -> Option<&'a Value<'i>> {
-        debug_assert!(
-            self.schema.fields.contains(&name),
-            "`{name}` is read but not in the schema of {}",
-            self.schema.name
-        );
-        self.entries.get(name)
-    }
-
-    /// Where field `name` is: its value if given, else this table.
-    fn at(&self, name: &str) -> At {
-        At {
-            field: child(&self.path, name),
-            span: self.get(name).map_or(self.span.clone(), |v| v.span()),
-        }
-    }
-
-    /// The problem of field `name` missing; `expected` says what it should be.
-    fn missing(&self, name: &str, expected: &str) -> Problem {
-        self.at(name)
-            .problem(format!("missing field `{name}`; expected {expected}"))
-    }
-
-    /// Field `name` as a finite number; `default` if it is left out, or an error if there is
-    /// no default.
-    fn number(&self, name: &str, default: Option<f32>) -> Read<Num> {
-        let at = self.at(name);
-        match (self.get(name), default) {
-            (Some(v), _) => Ok(Num {
-                value: number(v, &at)?,
-                at,
-            }),
-            (None, Some(value)) => Ok(Num { value, at }),
-            (None, None) => Err(self.missing(name, "a number")),
-        }
-    }
-
-    /// Whether field `name` is given.
-    fn has(&self, name: &str) -> bool {
-        self.get(name).is_some()
-    }
-
-    /// Field `name`, if given, as a finite number.
-    fn optional_number(&self, name: &str) -> Read<Option<Num>> {
-        match self.get(name) {
-            Some(_) => self.number(name, None).map(Some),
-            None => Ok(None),
-        }
-    }
-
-    /// Field `name` as an `[x, y, z]` of finite numbers; `default` if it is left out, or an
-    /// error if there is no default.
-    fn vector(&self, name: &str, default: Option<[f32; 3]>) -> Read<Vector> {
-        let at = self.at(name);
-        let Some(value) = self.get(name) else {
-            let Some(default) = default else {
-                return Err(self.missing(name, "[x, y, z], an array of 3 numbers"));
-            };
-            return Ok(Vector {
-                value: Vec3::from_array(default),
-                given: false,
-                components: [0, 1, 2].map(|i| At {
-                    field: element(&at.field, i),
-                    span: at.span.clone(),
-                }),
-                at,
-            });
-        };
-        let items = match value.get_ref() {
-            DeValue::Array(items) if items.len() == 3 => items,
-            other => {
-                return Err(at.problem(format!(
-                    "expected [x, y, z], an array of 3 numbers, found {}",
-                    describe(other)
-                )));
-            }
-        };
-        let components = [0, 1, 2].map(|i| At {
-            field: element(&at.field, i),
-            span: items[i].span(),
-        });
-        let mut xyz = [0.0; 3];
-        for ((out, item), item_at) in xyz.iter_mut().zip(items.iter()).zip(&components) {
-            *out = number(item, item_at)?;
-        }
-        Ok(Vector {
-            value: Vec3::from_array(xyz),
-            given: true,
-            at,
-            components,
-        })
-    }
-
-    /// Field `name` as a colour: `[r, g, b]`, each component finite and not negative (colours
-    /// above 1 are allowed: they are linear, not display, values).
-    fn color(&self, name: &str, default: [f32; 3]) -> Read<Rgb> {
-        self.vector(name, Some(default))?
-            .check_each(|c| c >= 0.0, "at least 0 (colours are not negative)")
-    }
-
-    /// Field `name` as a whole number in `range`; `default` if it is left out.
-    fn integer<T>(&self, name: &str, default: T, range: RangeInclusive<T>) -> Read<T>
-    where
-        T: Copy + Display + Into<i128> + TryFrom<i128>,
-    {
-        let Some(value) = self.get(name) else {
-            return Ok(default);
-        };
-        let at = self.at(name);
-        let (low, high) = ((*range.start()).into(), (*range.end()).into());
-        // TOML integers stop at i64::MAX, so a larger bound is no bound as far as users see.
-        let rule = if high >= i128::from(i64::MAX) {
-            format!("at least {}", grouped(range.start()))
-        } else {
-            format!(
-                "between {} and {}",
-                grouped(range.start()),
-                grouped(range.end())
-            )
-        };
-        match value.get_ref() {
-            DeValue::Integer(i) => {
-                let n = i128::from_str_radix(i.as_str(), i.radix()).ok();
-                match n.filter(|n| (low..=high).contains(n)).map(T::try_from) {
-                    Some(Ok(n)) => Ok(n),
-                    _ => {
-                        let found = match n {
-                            Some(n) if i.radix() == 10 => grouped(n),
-                            _ => i.to_string(),
-                        };
-                        Err(at.problem(format!("must be {rule}, found {found}")))
-                    }
-                }
-            }
-            DeValue::Float(f) => {
-                let hint = if f.as_str().parse::<f64>().is_ok_and(|x| x.fract() == 0.0) {
-                    " (write it without a decimal point)"
-                } else {
-                    ""
-                };
-                Err(at.problem(format!(
-                    "expected a whole number {rule}, found the float {f}{hint}"
-                )))
-            }
-            other => Err(at.problem(format!(
-                "expected a whole number {rule}, found {}",
-                describe(other)
-            ))),
-        }
-    }
-
-    /// Field `name` as a boolean; `default` if it is left out.
-    fn boolean(&self, name: &str, default: bool) -> Read<bool> {
-        match self.get(name) {
-            None => Ok(default),
-            Some(value) => match value.get_ref() {
-                DeValue::Boolean(b) => Ok(*b),
-                other => Err(self
-                    .at(name)
-                    .problem(format!("expected true or false, found {}", describe(other)))),
-            },
-        }
-    }
-
-    /// Field `name`, if given, as a string.
-    fn text(&self, name: &str) -> Read<Option<Text<'a>>> {
-        let Some(value) = self.get(name) else {
-            return Ok(None);
-        };
-        let at = self.at(name);
-        match value.get_ref() {
-            DeValue::String(s) => Ok(Some(Text { value: s, at })),
-            other => Err(at.problem(format!("expected a string, found {}", describe(other)))),
-        }
-    }
-
-    /// Field `name`, if given, as a `schema` table.
-    fn table(&self, name: &str, schema: &'static Schema) -> Read<Option<Table<'a, 'i>>> {
-        self.get(name)
-            .map(|value| Table::new(value, child(&self.path, name), schema))
-            .transpose()
-    }
-
-    /// Field `name` as an array of tables (`[[name]]` sections), each with its path; empty if
-    /// it is left out. More than `max` entries is an error at the first one too many.
-    fn tables(&self, name: &str, max: usize) -> Read<Vec<(String, &'a Value<'i>)>> {
-        let Some(value) = self.get(name) else {
-            return Ok(Vec::new());
-        };
-        let path = child(&self.path, name);
-        let DeValue::Array(items) = value.get_ref() else {
-            let hint = if value.get_ref().is_table() {
-                format!(" (write each entry as [[{name}]], with double brackets)")
-            } else {
-                String::new()
-            };
-            return Err(self.at(name).problem(format!(
-                "expected an array of tables, found {}{hint}",
-                describe(value.get_ref())
-            )));
-        };
-        if let Some(extra) = items.get(max) {
-            return Err(Problem {
-                span: extra.span(),
-                field: element(&path, max),
-                message: format!(
-                    "more than {} [[{name}]], the most a scene may have (the limit of the format)",
-                    grouped(max)
-                ),
-            });
-        }
-        Ok(items
-            .iter()
-            .enumerate()
-            .map(|(i, item)| (element(&path, i), item))
-            .collect())
-    }
-}
-
-/// `value` as a finite `f32`. TOML integers are numbers too (`fov = 45`).
-fn number(value: &Value, at: &At) -> Read<f32> {
-    // The text as written, for messages: `nan` and `1e400` are clearer than what they parse to.
-    let (x, text) = match value.get_ref() {
-        DeValue::Float(f) => (f.as_str().parse::<f64>().ok(), f.to_string()),
-        DeValue::Integer(i) => (
-            i64::from_str_radix(i.as_str(), i.radix())
-                .ok()
-                .map(|i| i as f64),
-            i.to_string(),
-        ),
-        other => {
-            return Err(at.problem(format!("expected a number, found {}", describe(other))));
-        }
-    };
-    match x {
-        Some(x) if !x.is_finite() => {
-            Err(at.problem(format!("expected a finite number, found {text}")))
-        }
-        Some(x) if (x as f32).is_finite() => Ok(x as f32),
-        _ => Err(at.problem(format!(
-            "{text} is too large; numbers must be within ±{:e}",
-            f32::MAX
-        ))),
-    }
-}
-
-/// The kind named by the `type` of the table `value` at `path`, one of `kinds`; `family`
-/// (`shape`, `light`) names them in messages.
-fn tag<K: Copy>(value: &Value, path: &str, family: &str, kinds: &[(&str, K)]) -> Read<K> {
-    let names = || kinds.iter().map(|(name, _)| *name);
-    let DeValue::Table(entries) = value.get_ref() else {
-        return Err(Problem {
-            span: value.span(),
-            field: path.to_string(),
-            message: format!(
-                "expected a table (a {family}), found {}",
-                describe(value.get_ref())
-            ),
-        });
-    };
-    let Some(tag) = entries.get("type") else {
-        return Err(Problem {
-            span: value.span(),
-            field: child(path, "type"),
-            message: format!(
-                "missing field `type`; expected the kind of {family}, one of {}",
-                list(names(), "\"")
-            ),
-        });
-    };
-    let at = At {
-        field: child(path, "type"),
-        span: tag.span(),
-    };
-    let DeValue::String(name) = tag.get_ref() else {
-        return Err(at.problem(format!(
-            "expected a string, one of {}, found {}",
-            list(names(), "\""),
-            describe(tag.get_ref())
-        )));
-    };
-    kinds
-        .iter()
-        .find(|(n, _)| n == name)
-        .map(|&(_, kind)| kind)
-        .ok_or_else(|| {
-            at.problem(format!(
-                "unknown {family} type {name:?}{}; expected one of {}",
-                did_you_mean(name, names(), "\""),
-                list(names(), "\"")
-            ))
-        })
-}
-
 /// Reads and validates the whole scene.
 fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     let root = Table::from_entries(doc, String::new(), 0..0, &SCENE)?;
@@ -873,7 +333,7 @@ fn read_scene(doc: &DeTable, base: &Path) -> Read<Scene> {
     })?;
     let (camera, background, samples_per_pixel) = read_camera(&camera_table)?;
 
-    let (materials, material_index) = read_materials(&root)?;
+    let (materials, material_index) = read_materials(&root, base)?;
     let (media, media_index) = read_media(&root, base)?;
     let camera_medium = named_medium(&camera_table, "medium", &media_index)?;
 
@@ -1093,116 +553,22 @@ fn look_frame(t: &Table, position: Vec3) -> Read<glam::Mat3A> {
 }
 
 /// One `[[lights]]` entry; `base` is the scene file's folder, where image files are found.
+/// Its description is read by the light's constructor ([`crate::plugin::light::light`], the
+/// one the Mitsuba reader calls too), but for the projector.
 fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
     match tag(value, &path, "light", LIGHT_KINDS)? {
-        LightKind::Point => point_light(&Table::new(value, path, &POINT_LIGHT)?),
-        LightKind::Spot => spot_light(&Table::new(value, path, &SPOT_LIGHT)?),
-        LightKind::Directional => {
-            let t = Table::new(value, path, &DIRECTIONAL_LIGHT)?;
-            let direction = t.vector("direction", None)?;
-            let Some(d) = direction.value.try_normalize() else {
-                return Err(direction
-                    .at
-                    .problem("must be a non-zero direction (the way the light travels)"));
+        LightKind::Plugin(kind) => {
+            let at = At {
+                field: path,
+                span: value.span(),
             };
-            let irradiance = t.color("irradiance", [1.0; 3])?;
-            Ok(Light::Directional(DirectionalLight {
-                direction: d,
-                irradiance,
-            }))
+            let owner = format!("a {kind} light");
+            let d = description(value, &at, (Kind::Light, kind, owner), &[], base, 0)?;
+            let files = |name: &str| Ok(base.join(name));
+            Ok(crate::plugin::light::light(&d, |_, _| Ok(()), &files)?)
         }
-        LightKind::Constant => {
-            let t = Table::new(value, path, &CONSTANT_LIGHT)?;
-            let radiance = t.color("radiance", [1.0; 3])?;
-            Ok(Light::Constant(ConstantLight { radiance }))
-        }
-        LightKind::Envmap => envmap_light(&Table::new(value, path, &ENVMAP_LIGHT)?, base),
         LightKind::Projector => projector_light(&Table::new(value, path, &PROJECTOR_LIGHT)?, base),
     }
-}
-
-/// A point light: the seed's (its flux as `energy`, intensity = energy · colour / 4π) or a
-/// physical one (its radiant intensity in W/sr), exactly one of the two, with the classic
-/// model's ambient, diffuse and specular colours.
-fn point_light(t: &Table) -> Read<Light> {
-    let position = t.vector("position", None)?.value;
-    let color = t.color("color", [1.0; 3])?;
-    let intensity = match (t.get("energy"), t.get("intensity")) {
-        (Some(_), Some(_)) => {
-            return Err(t.at("intensity").problem(
-                "give either `energy` (the seed's flux) or `intensity` (W/sr), not both",
-            ));
-        }
-        (None, Some(_)) => t.color("intensity", [0.0; 3])? * color,
-        (_, None) => {
-            let energy = t
-                .number("energy", None)
-                .map_err(|_| {
-                    t.missing(
-                        "energy",
-                        "a number (the seed's flux), or `intensity` in W/sr",
-                    )
-                })?
-                .check(|e| e >= 0.0, "at least 0")?;
-            color * (energy / (4.0 * std::f32::consts::PI))
-        }
-    };
-    let ambient = t.color("ambient", [0.0; 3])?;
-    let diffuse = t.color("diffuse", [1.0; 3])?;
-    let specular = t.color("specular", [1.0; 3])?;
-    Ok(Light::Point(PointLight {
-        position,
-        intensity,
-        ambient,
-        diffuse,
-        specular,
-    }))
-}
-
-/// A spot light at `position` aimed at `look_at`, its cone of `cutoff_angle` with a full
-/// beam of `beam_width` (degrees; default three quarters of the cutoff).
-fn spot_light(t: &Table) -> Read<Light> {
-    let position = t.vector("position", None)?.value;
-    let target = t.vector("look_at", None)?;
-    let Some(axis) = (target.value - position).try_normalize() else {
-        return Err(target
-            .at
-            .problem("must differ from `position`: the spot would point nowhere"));
-    };
-    let intensity = t.color("intensity", [1.0; 3])?;
-    let cutoff = t.number("cutoff_angle", Some(20.0))?.check(
-        |a| a > 0.0 && a <= 180.0,
-        "between 0 (excluded) and 180 degrees",
-    )?;
-    let beam_width = t.number("beam_width", Some(cutoff * 0.75))?.check(
-        |a| a > 0.0 && a <= cutoff,
-        "greater than 0 and at most cutoff_angle",
-    )?;
-    Ok(Light::Spot(SpotLight {
-        position,
-        frame: Frame::from_normal(axis),
-        intensity,
-        cutoff: cutoff.to_radians(),
-        beam_width: beam_width.to_radians(),
-        texture: None,
-    }))
-}
-
-/// An environment map: the image `file` (found in `base`), scaled and turned by `rotate`
-/// (Euler angles in degrees, applied z, y, x).
-fn envmap_light(t: &Table, base: &Path) -> Read<Light> {
-    let bitmap = read_image(t, "file", base, "environment map")?;
-    let scale = t
-        .number("scale", Some(1.0))?
-        .check(|s| s >= 0.0, "at least 0")?;
-    let rotate = t.vector("rotate", Some([0.0; 3]))?;
-    let r = rotate.value * (std::f32::consts::PI / 180.0);
-    let rotation =
-        glam::Mat3A::from_quat(glam::Quat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x));
-    let mis_compensation = t.boolean("mis_compensation", false)?;
-    EnvironmentLight::new(bitmap, scale, rotation, mis_compensation)
-        .map(Light::Environment)
-        .map_err(|e| t.at("file").problem(e.to_string()))
 }
 
 /// A projector at `position` looking at `look_at` over a `fov`, projecting an image `file`
@@ -1413,33 +779,6 @@ fn read_transform(t: &Table, base: Vec3) -> Read<Transform> {
             show_vector(scale * base)
         ))
     })
-}
-
-/// Field `name` of `t`, a string naming one of `options` (`what` names them in messages);
-/// `default` if it is left out.
-fn choice<T: Copy>(
-    t: &Table,
-    name: &str,
-    what: &str,
-    options: &[(&str, T)],
-    default: T,
-) -> Read<T> {
-    let Some(text) = t.text(name)? else {
-        return Ok(default);
-    };
-    options
-        .iter()
-        .find(|(option, _)| *option == text.value)
-        .map(|&(_, value)| value)
-        .ok_or_else(|| {
-            let names = options.iter().map(|(option, _)| *option);
-            text.at.problem(format!(
-                "unknown {what} {:?}{}; expected one of {}",
-                text.value,
-                did_you_mean(text.value, names.clone(), "\""),
-                list(names, "\"")
-            ))
-        })
 }
 
 /// `max_depth` 0 (paths that end at the first hit: only the emitters seen) has a meaning for
