@@ -85,6 +85,17 @@ impl Heterogeneous {
         (t0 < t1 && self.majorant > 0.0).then_some((t0, t1))
     }
 
+    /// The extinction at `p`.
+    pub fn sigma_t_at(&self, p: crate::geometry::Vec3) -> Rgb {
+        self.sigma_t.eval(p) * self.scale
+    }
+
+    /// The scattering coefficient at `p`: `σt · albedo`, as delta tracking weighs a real
+    /// collision there.
+    pub fn sigma_s_at(&self, p: crate::geometry::Vec3) -> Rgb {
+        self.sigma_t_at(p) * self.albedo.eval(p)
+    }
+
     /// Delta tracking over `[0, t_max]` ([`super::Medium::sample_distance`]).
     pub fn sample_distance(&self, ray: &Ray, t_max: f32, rng: &mut Rng) -> FreeFlight {
         let pass = |weight: Rgb| FreeFlight {

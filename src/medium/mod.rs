@@ -63,6 +63,25 @@ impl Medium {
         }
     }
 
+    /// The extinction `σt` at `p`, per channel.
+    #[inline]
+    pub fn sigma_t_at(&self, p: crate::geometry::Vec3) -> Rgb {
+        match self {
+            Medium::Homogeneous(m) => m.sigma_t,
+            Medium::Heterogeneous(m) => m.sigma_t_at(p),
+        }
+    }
+
+    /// The scattering coefficient `σs` at `p`, per channel (what a volume photon's power is
+    /// divided by, `vcm/medium_photons.rs`).
+    #[inline]
+    pub fn sigma_s_at(&self, p: crate::geometry::Vec3) -> Rgb {
+        match self {
+            Medium::Homogeneous(m) => m.sigma_s(),
+            Medium::Heterogeneous(m) => m.sigma_s_at(p),
+        }
+    }
+
     /// Whether scatterings in the medium sample the lights (Mitsuba's `sample_emitters`).
     #[inline]
     pub fn samples_emitters(&self) -> bool {

@@ -66,7 +66,7 @@ impl Vcm<'_> {
         rng: &mut Rng,
     ) -> PathSample {
         if self.volumetric {
-            return self.trace_camera_in_media(ray, rng);
+            return self.trace_camera_in_media(ray, &lights.media, rng);
         }
         let scene = self.scene;
         let mut out = PathSample::default();

@@ -3,6 +3,7 @@
 //! the pixels it lands in.
 
 use super::lights::Emitted;
+use super::medium_photons::MediumPhotons;
 use super::mis::{FullPath, Technique, VertexPdf};
 use super::positive;
 use super::{Component, DOMAIN_LIGHT, Vcm, shading_correction};
@@ -73,6 +74,8 @@ pub struct LightPaths {
     pub points: Vec<Vec3>,
     /// The chunk and the index in its `vertices` of each of `points`.
     pub mergeable: Vec<(u32, u32)>,
+    /// In a scene with media, the photons instead (`vcm/medium_photons.rs`).
+    pub media: MediumPhotons,
 }
 
 /// The paths of one chunk.
@@ -106,9 +109,9 @@ impl LightPaths {
         Some((chunk, &chunk.vertices[a as usize..b as usize]))
     }
 
-    /// The stored vertices of every path.
+    /// The stored vertices of every path (the photons, in a scene with media).
     pub fn vertex_count(&self) -> usize {
-        self.chunks.iter().map(|c| c.vertices.len()).sum()
+        self.chunks.iter().map(|c| c.vertices.len()).sum::<usize>() + self.media.len()
     }
 
     /// Light tracing's splats, in path order.
@@ -373,8 +376,17 @@ pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
         return (0.0, true);
     }
     vcm.light_paths = all.min(pilot);
-    vcm.begin_pass(0);
+    let radius = vcm.begin_pass(0);
     let mut paths = LightPaths::default();
+    if vcm.volumetric {
+        let radii = (radius, vcm.volume_radius(0));
+        vcm.trace_medium_photons(0, radii, &mut paths.media);
+        let bytes = paths.media.bytes();
+        return (
+            bytes as f64 / vcm.light_paths as f64,
+            vcm.light_paths == all,
+        );
+    }
     vcm.trace_light_paths(0, &mut paths);
     let chunks = &paths.chunks;
     let bytes = paths.vertex_count() * (size_of::<LightVertex>() + 4)

@@ -216,6 +216,9 @@ impl Emitters {
         };
         let own_pdf = light.pdf_emission(scene, own, point, normal, dir);
         let Some(aimed) = self.aimed[k].as_ref() else {
+            if light.is_infinite() {
+                return (1.0, own_pdf.position * own_pdf.direction);
+            }
             return (own_pdf.position, own_pdf.direction);
         };
         let aimed_pdf = light.pdf_emission(scene, aimed, point, normal, dir);

@@ -19,6 +19,7 @@
 //! in such scenes ([`super::Vcm::techniques`]), so caustics of point lights seen through glass
 //! are missing here as they are in Mitsuba's `volpath`.
 
+use super::medium_photons::{MediumPhotons, MergeWeight};
 use super::{Vcm, positive};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
@@ -63,7 +64,12 @@ fn power(a: f32, b: f32) -> f32 {
 
 impl Vcm<'_> {
     /// One volumetric camera path through `ray` (see the module's documentation).
-    pub(super) fn trace_camera_in_media(&self, ray: &Ray, rng: &mut Rng) -> PathSample {
+    pub(super) fn trace_camera_in_media(
+        &self,
+        ray: &Ray,
+        photons: &MediumPhotons,
+        rng: &mut Rng,
+    ) -> PathSample {
         let scene = self.scene;
         let mut out = PathSample::default();
         let mut ray = *ray;
@@ -84,6 +90,9 @@ impl Vcm<'_> {
         let mut last_point = ray.origin;
         let mut recorded = false;
         let mut crossings = 0u32;
+        // Where the last non-delta scattering merged with the pass's photons: light found from
+        // it through delta scatterings is then shared with merging (`vcm/medium_photons.rs`).
+        let mut merged: Option<MergedAt> = None;
         loop {
             if depth >= self.max_segments || crossings > MAX_CROSSINGS {
                 break;
@@ -112,7 +121,15 @@ impl Vcm<'_> {
                         let value = self.next_event_in_media(p, at, medium, rng);
                         add_found(&mut out, stored + 1, seen_through, beta * value);
                     }
+                    if self.techniques.merge {
+                        self.merge_in_volume(&mut out, photons, (p, ray.dir, m), depth, beta);
+                    }
                     let sample = phase.sample(ray.dir, (rng.next_f32(), rng.next_f32()));
+                    merged = self.techniques.merge.then_some(MergedAt {
+                        pdf: sample.pdf,
+                        factor: 0.0,
+                        volume: Some((m, p)),
+                    });
                     last_delta = false;
                     stored += 1;
                     last_pdf = sample.pdf;
@@ -125,8 +142,10 @@ impl Vcm<'_> {
                     continue;
                 }
             }
+            // Light found next through delta scatterings from a vertex that merged: merging's.
+            let shared = merged.filter(|_| last_delta && stored > 0);
             let Some(found) = found else {
-                let path = (depth, stored, seen_through, last_delta);
+                let path = (depth, stored, seen_through, last_delta, shared);
                 self.escaped_in_media(&mut out, &ray, beta, path, last_pdf);
                 break;
             };
@@ -149,7 +168,17 @@ impl Vcm<'_> {
             }
             if front && let Some(emitted) = &found.object.emission {
                 let radiance = emitted.eval_with(|| TexPoint::new(found.surface().uv, hit.prim));
-                let weight = if depth == 0 || last_delta {
+                let weight = if let Some(at) = shared {
+                    let light_density = match self.emitters.light_of_object(found.object_index) {
+                        Some(k) => {
+                            let end = (self.emitters)
+                                .area_end(scene, k, ray.origin, hit.point, hit.normal);
+                            end.fwd0 * end.direction_pdf * ray.dir.dot(hit.normal).abs()
+                        }
+                        None => 0.0,
+                    };
+                    self.path_tracing_weight(at, light_density)
+                } else if depth == 0 || last_delta {
                     // Seen directly or through delta scatterings: no other technique finds it.
                     if depth == 0 && self.hide_emitters {
                         0.0
@@ -197,6 +226,10 @@ impl Vcm<'_> {
                 add_found(&mut out, stored + 1, seen_through, beta * value);
             }
             let ctx = frame.context(BsdfContext::RADIANCE);
+            if self.techniques.merge && material.stores_photons() {
+                let at = (material, &frame, wo, hit.normal);
+                self.merge_on_surface(&mut out, photons, hit.point, at, depth + 1, beta);
+            }
             let u_lobe = rng.next_f32();
             let u = (rng.next_f32(), rng.next_f32());
             let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
@@ -214,11 +247,21 @@ impl Vcm<'_> {
             if sample.is_delta() {
                 seen_through |= stored == 0;
                 last_delta = true;
+                if let Some(at) = &mut merged
+                    && let Some((m, x)) = at.volume.take()
+                {
+                    at.factor = self.volume_merge_factor(m, x, (hit.point - x).length());
+                }
             } else {
                 last_delta = false;
                 stored += 1;
                 last_pdf = sample.pdf;
                 last_point = hit.point;
+                merged = (self.techniques.merge && material.stores_photons()).then(|| MergedAt {
+                    pdf: sample.pdf,
+                    factor: self.surface_merge_factor(dir.dot(hit.normal)),
+                    volume: None,
+                });
             }
             medium = found.object.media.after(medium, dir, hit.normal);
             ray = Ray::spawn(hit.point, hit.normal, dir);
@@ -254,7 +297,7 @@ impl Vcm<'_> {
         out: &mut PathSample,
         ray: &Ray,
         beta: Rgb,
-        (depth, stored, seen_through, last_delta): (u32, u32, bool, bool),
+        (depth, stored, seen_through, last_delta, shared): (u32, u32, bool, bool, Option<MergedAt>),
         last_pdf: f32,
     ) {
         let scene = self.scene;
@@ -267,7 +310,10 @@ impl Vcm<'_> {
             if !positive(radiance.max_element()) {
                 continue;
             }
-            let weight = if last_delta {
+            let weight = if let Some(at) = shared {
+                let end = self.emitters.infinite_end(scene, k, ray.origin, ray.dir);
+                self.path_tracing_weight(at, end.fwd0 * end.direction_pdf)
+            } else if last_delta {
                 if hidden { 0.0 } else { 1.0 }
             } else if !self.techniques.path {
                 0.0
@@ -393,6 +439,27 @@ impl Vcm<'_> {
             (ray, remaining) = leave(found.hit.point, Some(found.hit.normal));
         }
         Rgb::ZERO
+    }
+}
+
+/// The path tracer's side of a merging vertex ([`MergeWeight`]): the density with which it
+/// sampled the direction it left by, and the merging factor `g_x · N · K` there (for a medium
+/// vertex, known once the next vertex is: `volume` holds the medium and the point until then).
+#[derive(Clone, Copy, Debug)]
+struct MergedAt {
+    pdf: f32,
+    factor: f32,
+    volume: Option<(u32, Vec3)>,
+}
+
+impl Vcm<'_> {
+    /// The path tracer's weight for light of density `light_density` it found through delta
+    /// scatterings from the merging vertex `at`.
+    fn path_tracing_weight(&self, at: MergedAt, light_density: f32) -> f32 {
+        if !self.techniques.path {
+            return 0.0;
+        }
+        MergeWeight::new(light_density, at.factor, at.pdf).path_tracing()
     }
 }
 

@@ -44,6 +44,7 @@ mod camera_path;
 mod grid;
 mod light_path;
 mod lights;
+mod medium_photons;
 mod medium_walk;
 pub mod mis;
 mod passes;
@@ -81,6 +82,15 @@ pub struct Vcm<'a> {
     merge_area: f64,
     /// `r²` of the pass being rendered.
     merge_radius2: f32,
+    /// `4/3 π r_v³` of the pass being rendered: the volume photons' ball
+    /// (`vcm/medium_photons.rs`).
+    merge_volume: f64,
+    /// `r_v²` of the pass being rendered.
+    volume_radius2: f32,
+    /// The first pass's volume radius (`vcm/medium_photons.rs`).
+    initial_volume_radius: f32,
+    /// The medium each light sends its light into (scenes with media only).
+    light_media: Vec<Option<u32>>,
     /// The longest path, in segments.
     max_segments: u32,
     hide_emitters: bool,
@@ -99,6 +109,11 @@ impl<'a> Vcm<'a> {
         let techniques = Self::techniques_of(scene);
         let max_segments = Self::max_segments_of(scene);
         let emitters = Emitters::new(scene);
+        let light_media = if scene.has_media() {
+            medium_photons::light_media(scene, &emitters)
+        } else {
+            Vec::new()
+        };
         let light_paths = Self::light_path_count(scene, &emitters, &techniques);
         // The progressive integrator's first radius, from a pilot batch of caustic photons,
         // unless the scene sets one (or nothing merges).
@@ -107,7 +122,7 @@ impl<'a> Vcm<'a> {
             None if techniques.merge && light_paths > 0 => Progressive::new(scene).initial_radius(),
             None => 1.0,
         };
-        Self {
+        let mut vcm = Self {
             scene,
             emitters,
             rays,
@@ -118,6 +133,10 @@ impl<'a> Vcm<'a> {
             light_paths,
             merge_area: 0.0,
             merge_radius2: 0.0,
+            merge_volume: 0.0,
+            volume_radius2: 0.0,
+            initial_volume_radius: initial_radius,
+            light_media,
             max_segments,
             hide_emitters: settings.hide_emitters,
             seen_at_infinity: (scene.lights.iter().enumerate())
@@ -125,7 +144,11 @@ impl<'a> Vcm<'a> {
                 .map(|(k, _)| k)
                 .collect(),
             volumetric: scene.has_media(),
+        };
+        if vcm.volumetric && vcm.techniques.merge && vcm.light_paths > 0 {
+            vcm.initial_volume_radius = vcm.pilot_volume_radius();
         }
+        vcm
     }
 
     /// The techniques a render of `scene` uses: its settings', light tracing left out where
@@ -134,10 +157,10 @@ impl<'a> Vcm<'a> {
         let mut techniques = scene.settings.techniques;
         techniques.light &= scene.camera.rays().is_pinhole();
         if scene.has_media() {
-            // Media are followed by camera paths only (`vcm/medium_walk.rs`): no light paths.
+            // In media, light paths serve merging alone (`vcm/medium_photons.rs`): camera
+            // paths follow media (`vcm/medium_walk.rs`) and merge where they scatter.
             techniques.light = false;
             techniques.connect = false;
-            techniques.merge = false;
         }
         techniques
     }
@@ -185,6 +208,9 @@ impl<'a> Vcm<'a> {
         let r = self.radius(pass);
         self.merge_area = std::f64::consts::PI * f64::from(r) * f64::from(r);
         self.merge_radius2 = r * r;
+        let rv = f64::from(self.volume_radius(pass));
+        self.merge_volume = 4.0 / 3.0 * std::f64::consts::PI * rv * rv * rv;
+        self.volume_radius2 = (rv * rv) as f32;
         r
     }
 }

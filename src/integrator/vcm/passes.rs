@@ -39,8 +39,15 @@ impl Vcm<'_> {
     ) -> Option<PassOutput> {
         let radius = self.begin_pass(pass);
         let this = &*self;
-        this.trace_light_paths(pass, lights);
-        let points: &[crate::geometry::Vec3] = if this.techniques.merge {
+        if this.volumetric {
+            if this.techniques.merge {
+                let radii = (radius, this.volume_radius(pass));
+                this.trace_medium_photons(pass, radii, &mut lights.media);
+            }
+        } else {
+            this.trace_light_paths(pass, lights);
+        }
+        let points: &[crate::geometry::Vec3] = if this.techniques.merge && !this.volumetric {
             &lights.points
         } else {
             &[]
