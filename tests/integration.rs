@@ -44,6 +44,7 @@ mod toml_materials;
 mod until;
 mod validation;
 mod vcm;
+mod volumetric_caustic;
 
 /// A file under `tests/` that is not declared here would never run: fail instead.
 #[test]

@@ -5,13 +5,17 @@
 //! (`vcm/medium_walk.rs`): volume photons within a ball of radius `r_v` around a scattering
 //! in a medium, surface photons within a disc of radius `r` around a surface vertex.
 //!
-//! Only photons that came through at least one delta scattering are kept: those carry the
-//! light the camera paths' next-event estimation cannot reach — a point light focused by
-//! glass into fog (the **volumetric caustic**) or onto a floor — and the camera paths give
-//! those paths to merging alone (the path tracer's hits of an emitter through delta
-//! scatterings from such a vertex count zero), so each path is counted by one technique.
-//! Light that reaches a vertex without a delta scattering stays with next-event estimation
-//! and the path tracer, weighed by the power heuristic as in Mitsuba's `volpath`.
+//! Photons leave the delta lights only (point, spot, projector, directional), and only those
+//! that came through at least one delta scattering are kept: they carry the light that neither
+//! of the camera paths' techniques can sample — next-event estimation cannot pass a delta
+//! scattering, the path tracer cannot hit a delta light — a point light focused by glass into
+//! fog (the **volumetric caustic**) or onto a floor. So merging needs no weight against them,
+//! and a scene without delta lights traces no photons and renders as Mitsuba's `volpath`
+//! does. (Photons of area lights and lights at infinity, weighed against the path tracer by
+//! the power heuristic, were measured and not adopted: at the photon counts of a pass the
+//! ball's radius is large, the weights hand the paths to merging, and its bias near a
+//! medium's boundary darkened a white furnace inside glass by 3 % at 64 passes where the path
+//! tracer alone is exact — docs/media.md.)
 //!
 //! A volume photon's power is the path's flux per unit of scattering coefficient: the
 //! free-flight weight with the medium's `σs` at the point taken out, so that
@@ -35,7 +39,7 @@ use rayon::prelude::*;
 const CHUNK: u64 = 1024;
 
 /// How many volume photons the first pass's volume radius takes in, where they are.
-const NEIGHBOURS: usize = 6;
+const NEIGHBOURS: usize = 32;
 
 /// The most first-pass volume photons the volume radius is chosen from, and the most of them
 /// it measures around.
@@ -59,14 +63,6 @@ pub struct MediumPhoton {
     pub medium: u32,
     /// Segments from the light to the photon.
     pub segments: u32,
-    /// The density of the photon's emission: position times direction times `|cos|` at the
-    /// light (see [`MergeWeight`]).
-    pub light_density: f32,
-    /// Whether a camera path can hit the photon's light (else merging is the only technique
-    /// for its path).
-    pub hittable: bool,
-    /// The distance from the last delta scattering to a volume photon.
-    pub last_segment: f32,
 }
 
 /// One pass's surface and volume photons, with their merging grids.
@@ -246,6 +242,9 @@ impl Vcm<'_> {
             return;
         };
         let u = (rng.next_f32(), rng.next_f32());
+        if !self.photon_lights[light] {
+            return;
+        }
         let Some(emitted) = self.emitters.emit(scene, light, u, &mut rng) else {
             return;
         };
@@ -255,10 +254,8 @@ impl Vcm<'_> {
             // estimation's transmittance over an infinite distance says.
             return;
         }
-        let light_density = emitted.fwd0 * emitted.direction_pdf * emitted.cos;
         let mut ray = emitted.ray;
         let mut beta = emitted.throughput;
-        let mut last_delta_point = emitted.point;
         let mut segments = 1u32;
         let mut through_delta = false;
         let mut crossings = 0u32;
@@ -279,9 +276,6 @@ impl Vcm<'_> {
                                 power,
                                 medium: m,
                                 segments,
-                                light_density,
-                                hittable: emitted.hittable,
-                                last_segment: (p - last_delta_point).length(),
                             };
                             chunk.volume.push((p, photon));
                         }
@@ -316,9 +310,6 @@ impl Vcm<'_> {
                         power: beta,
                         medium: 0,
                         segments,
-                        light_density,
-                        hittable: emitted.hittable,
-                        last_segment: 0.0,
                     };
                     chunk.surface.push((hit.point, photon));
                 }
@@ -355,7 +346,6 @@ impl Vcm<'_> {
                 return;
             }
             through_delta = true;
-            last_delta_point = hit.point;
             segments += 1;
             medium = found.object.media.after(medium, dir, hit.normal);
             ray = Ray::spawn(hit.point, hit.normal, dir);
@@ -410,14 +400,7 @@ impl Vcm<'_> {
             if photon.medium != m || photon.segments + segments > self.max_segments {
                 return;
             }
-            let pdf = phase.pdf(d_in, photon.towards_light);
-            let weight = if self.techniques.path && photon.hittable {
-                let factor = self.volume_merge_factor(m, p, photon.last_segment);
-                MergeWeight::new(photon.light_density, factor, pdf).merging()
-            } else {
-                1.0
-            };
-            let value = photon.power * (phase.eval(d_in, photon.towards_light) * weight);
+            let value = photon.power * phase.eval(d_in, photon.towards_light);
             sum += value;
             // The same photon in the estimate at r_v/√2, whose ball is 2^(3/2) times smaller.
             contrast += if d2 <= inner2 {
@@ -454,14 +437,7 @@ impl Vcm<'_> {
             if !frame.consistent(photon.towards_light, wi) {
                 return;
             }
-            let weight = if self.techniques.path && photon.hittable {
-                let factor = self.surface_merge_factor(photon.towards_light.dot(normal));
-                let pdf = material.pdf(wo, wi, ctx);
-                MergeWeight::new(photon.light_density, factor, pdf).merging()
-            } else {
-                1.0
-            };
-            let value = material.eval(wo, wi, ctx) * photon.power * weight;
+            let value = material.eval(wo, wi, ctx) * photon.power;
             sum += value;
             // The same photon in the estimate at r/√2, whose kernel is twice as tall.
             contrast += if d2 <= inner2 { -value } else { value };
@@ -474,72 +450,3 @@ impl Vcm<'_> {
 
 /// How much taller the ball of radius `r/√2` is than the ball of radius `r`: `2^(3/2)`.
 const INNER_BALL_GAIN: f32 = 2.828_427_1;
-
-/// The power heuristic between merging and the path tracer for a path whose light end is
-/// reached from its merging vertex `x` through delta scatterings only: the two techniques that
-/// can sample it (next-event estimation cannot pass a delta scattering). With `p_L` the
-/// light's emission density (position × direction × `|cos|` there), the merging density of
-/// the path is `p_L · J · g_x · N · K` (`J` the delta chain's Jacobian from the light to `x`,
-/// `g_x` the density of stopping at `x` per unit length — the free-flight density — or its
-/// `|cos|` on a surface, `K` the kernel's volume or area, `N` the photon paths) and the path
-/// tracer's `p_x · J'` (`p_x` the phase function's or BSDF's density at `x`, `J'` the chain's
-/// Jacobian the other way); the chain's étendue makes `J' = J / |cos_L|`, which is folded
-/// into `p_L`, so the ratio needs no walk along the chain: `R = p_L · g_x · N · K / p_x`.
-/// (The indices of refraction the étendue also holds are left out, as SmallVCM leaves them:
-/// the weights still sum to one, both sides computing the same `R`.)
-#[derive(Clone, Copy, Debug)]
-pub struct MergeWeight {
-    ratio: f32,
-}
-
-impl MergeWeight {
-    /// The weights of a path of light density `light_density`, merging factor `factor`
-    /// (`g_x · N · K`) and scattering density `pdf` at the merging vertex.
-    #[inline]
-    pub fn new(light_density: f32, factor: f32, pdf: f32) -> Self {
-        let ratio = if pdf > 0.0 {
-            light_density * factor / pdf
-        } else {
-            f32::INFINITY
-        };
-        Self { ratio }
-    }
-
-    /// Merging's weight.
-    #[inline]
-    pub fn merging(self) -> f32 {
-        if !self.ratio.is_finite() {
-            return 1.0;
-        }
-        let r2 = self.ratio * self.ratio;
-        r2 / (1.0 + r2)
-    }
-
-    /// The path tracer's weight.
-    #[inline]
-    pub fn path_tracing(self) -> f32 {
-        if !self.ratio.is_finite() {
-            return 0.0;
-        }
-        1.0 / (1.0 + self.ratio * self.ratio)
-    }
-}
-
-impl Vcm<'_> {
-    /// `g_x · N · K` of a volume merge at `x` in medium `m`, a distance `segment` past the
-    /// delta scattering before it: the free-flight density of stopping there (the channels'
-    /// mean of `σt e^(−σt s)`, with the extinction at `x`), the photon paths, and the ball's
-    /// volume.
-    pub(super) fn volume_merge_factor(&self, m: u32, x: Vec3, segment: f32) -> f32 {
-        let sigma = self.scene.media[m as usize].sigma_t_at(x);
-        let stop = |s: f32| s * (-s * segment).exp();
-        let g = (stop(sigma.x) + stop(sigma.y) + stop(sigma.z)) / 3.0;
-        (f64::from(g) * self.merge_volume * self.light_paths as f64) as f32
-    }
-
-    /// `g_x · N · K` of a surface merge whose direction to the light makes `cos` with the
-    /// geometric normal: `|cos|`, the photon paths, and the disc's area.
-    pub(super) fn surface_merge_factor(&self, cos: f32) -> f32 {
-        (f64::from(cos.abs()) * self.merge_area * self.light_paths as f64) as f32
-    }
-}

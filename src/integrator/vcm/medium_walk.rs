@@ -15,17 +15,19 @@
 //! the path tracer survived, next-event estimation evaluates as a transmittance instead), so
 //! the weights compare the directional densities alone — the light's and the BSDF's or phase
 //! function's — as in Mitsuba's `volpath`; they sum to one over the two techniques, so the
-//! image's expectation does not depend on them. Light paths (`lt`, `bpt`, `vm`) are not traced
-//! in such scenes ([`super::Vcm::techniques`]), so caustics of point lights seen through glass
-//! are missing here as they are in Mitsuba's `volpath`.
+//! image's expectation does not depend on them. Where a scattering can merge (`vm`), it also
+//! takes the pass's photons (`vcm/medium_photons.rs`): the light of delta lights (point, spot,
+//! projector, directional) that came through delta scatterings — glass, mirrors — which neither
+//! technique above can sample (next-event estimation cannot pass a delta scattering, and the
+//! path tracer cannot hit a delta light), so no weight is needed between them.
 
-use super::medium_photons::{MediumPhotons, MergeWeight};
-use super::{Vcm, positive};
+use super::medium_photons::MediumPhotons;
+use super::{Vcm, is_hittable_light, positive};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
 use crate::integrator::progressive::{PathSample, sanitize_sample};
-use crate::light::{AreaLight, Light, LightSample};
+use crate::light::{AreaLight, LightSample};
 use crate::material::Material;
 use crate::medium::MediumInterface;
 use crate::sampling::Rng;
@@ -90,9 +92,6 @@ impl Vcm<'_> {
         let mut last_point = ray.origin;
         let mut recorded = false;
         let mut crossings = 0u32;
-        // Where the last non-delta scattering merged with the pass's photons: light found from
-        // it through delta scatterings is then shared with merging (`vcm/medium_photons.rs`).
-        let mut merged: Option<MergedAt> = None;
         loop {
             if depth >= self.max_segments || crossings > MAX_CROSSINGS {
                 break;
@@ -125,11 +124,6 @@ impl Vcm<'_> {
                         self.merge_in_volume(&mut out, photons, (p, ray.dir, m), depth, beta);
                     }
                     let sample = phase.sample(ray.dir, (rng.next_f32(), rng.next_f32()));
-                    merged = self.techniques.merge.then_some(MergedAt {
-                        pdf: sample.pdf,
-                        factor: 0.0,
-                        volume: Some((m, p)),
-                    });
                     last_delta = false;
                     stored += 1;
                     last_pdf = sample.pdf;
@@ -142,10 +136,8 @@ impl Vcm<'_> {
                     continue;
                 }
             }
-            // Light found next through delta scatterings from a vertex that merged: merging's.
-            let shared = merged.filter(|_| last_delta && stored > 0);
             let Some(found) = found else {
-                let path = (depth, stored, seen_through, last_delta, shared);
+                let path = (depth, stored, seen_through, last_delta);
                 self.escaped_in_media(&mut out, &ray, beta, path, last_pdf);
                 break;
             };
@@ -168,17 +160,7 @@ impl Vcm<'_> {
             }
             if front && let Some(emitted) = &found.object.emission {
                 let radiance = emitted.eval_with(|| TexPoint::new(found.surface().uv, hit.prim));
-                let weight = if let Some(at) = shared {
-                    let light_density = match self.emitters.light_of_object(found.object_index) {
-                        Some(k) => {
-                            let end = (self.emitters)
-                                .area_end(scene, k, ray.origin, hit.point, hit.normal);
-                            end.fwd0 * end.direction_pdf * ray.dir.dot(hit.normal).abs()
-                        }
-                        None => 0.0,
-                    };
-                    self.path_tracing_weight(at, light_density)
-                } else if depth == 0 || last_delta {
+                let weight = if depth == 0 || last_delta {
                     // Seen directly or through delta scatterings: no other technique finds it.
                     if depth == 0 && self.hide_emitters {
                         0.0
@@ -247,21 +229,11 @@ impl Vcm<'_> {
             if sample.is_delta() {
                 seen_through |= stored == 0;
                 last_delta = true;
-                if let Some(at) = &mut merged
-                    && let Some((m, x)) = at.volume.take()
-                {
-                    at.factor = self.volume_merge_factor(m, x, (hit.point - x).length());
-                }
             } else {
                 last_delta = false;
                 stored += 1;
                 last_pdf = sample.pdf;
                 last_point = hit.point;
-                merged = (self.techniques.merge && material.stores_photons()).then(|| MergedAt {
-                    pdf: sample.pdf,
-                    factor: self.surface_merge_factor(dir.dot(hit.normal)),
-                    volume: None,
-                });
             }
             medium = found.object.media.after(medium, dir, hit.normal);
             ray = Ray::spawn(hit.point, hit.normal, dir);
@@ -297,7 +269,7 @@ impl Vcm<'_> {
         out: &mut PathSample,
         ray: &Ray,
         beta: Rgb,
-        (depth, stored, seen_through, last_delta, shared): (u32, u32, bool, bool, Option<MergedAt>),
+        (depth, stored, seen_through, last_delta): (u32, u32, bool, bool),
         last_pdf: f32,
     ) {
         let scene = self.scene;
@@ -310,10 +282,7 @@ impl Vcm<'_> {
             if !positive(radiance.max_element()) {
                 continue;
             }
-            let weight = if let Some(at) = shared {
-                let end = self.emitters.infinite_end(scene, k, ray.origin, ray.dir);
-                self.path_tracing_weight(at, end.fwd0 * end.direction_pdf)
-            } else if last_delta {
+            let weight = if last_delta {
                 if hidden { 0.0 } else { 1.0 }
             } else if !self.techniques.path {
                 0.0
@@ -376,7 +345,7 @@ impl Vcm<'_> {
             return Rgb::ZERO;
         }
         let pick = self.emitters.pick(k);
-        let weight = if ls.delta || !self.techniques.path || !is_hittable(light) {
+        let weight = if ls.delta || !self.techniques.path || !is_hittable_light(light) {
             1.0
         } else {
             power(pick * ls.pdf, scatter_pdf)
@@ -440,34 +409,6 @@ impl Vcm<'_> {
         }
         Rgb::ZERO
     }
-}
-
-/// The path tracer's side of a merging vertex ([`MergeWeight`]): the density with which it
-/// sampled the direction it left by, and the merging factor `g_x · N · K` there (for a medium
-/// vertex, known once the next vertex is: `volume` holds the medium and the point until then).
-#[derive(Clone, Copy, Debug)]
-struct MergedAt {
-    pdf: f32,
-    factor: f32,
-    volume: Option<(u32, Vec3)>,
-}
-
-impl Vcm<'_> {
-    /// The path tracer's weight for light of density `light_density` it found through delta
-    /// scatterings from the merging vertex `at`.
-    fn path_tracing_weight(&self, at: MergedAt, light_density: f32) -> f32 {
-        if !self.techniques.path {
-            return 0.0;
-        }
-        MergeWeight::new(light_density, at.factor, at.pdf).path_tracing()
-    }
-}
-
-/// Whether a light can be hit by a camera path (area lights, lights seen at infinity): the
-/// others are Diracs that only next-event estimation samples.
-#[inline]
-fn is_hittable(light: &Light) -> bool {
-    matches!(light, Light::Area(_)) || light.is_seen_at_infinity()
 }
 
 /// Adds light a path found with `stored` non-delta scatterings (the one it was found at

@@ -56,6 +56,7 @@ use crate::camera::CameraRays;
 use crate::color::Rgb;
 use crate::filter::FilterSampler;
 use crate::integrator::progressive::{PathSample, Progressive, Stage};
+use crate::light::Light;
 use crate::photon::trace::shading_correction;
 use crate::scene::{Scene, Techniques};
 use lights::Emitters;
@@ -91,6 +92,9 @@ pub struct Vcm<'a> {
     initial_volume_radius: f32,
     /// The medium each light sends its light into (scenes with media only).
     light_media: Vec<Option<u32>>,
+    /// Which lights send photons in a scene with media: the delta ones
+    /// (`vcm/medium_photons.rs`).
+    photon_lights: Vec<bool>,
     /// The longest path, in segments.
     max_segments: u32,
     hide_emitters: bool,
@@ -137,6 +141,7 @@ impl<'a> Vcm<'a> {
             volume_radius2: 0.0,
             initial_volume_radius: initial_radius,
             light_media,
+            photon_lights: scene.lights.iter().map(|l| !is_hittable_light(l)).collect(),
             max_segments,
             hide_emitters: settings.hide_emitters,
             seen_at_infinity: (scene.lights.iter().enumerate())
@@ -181,6 +186,10 @@ impl<'a> Vcm<'a> {
         // Light paths only serve light tracing, connections and merging.
         let uses_light_paths = techniques.light || techniques.connect || techniques.merge;
         if !emitters.any() || Self::max_segments_of(scene) == 0 || !uses_light_paths {
+            return 0;
+        }
+        if scene.has_media() && scene.lights.iter().all(is_hittable_light) {
+            // In media, light paths leave the delta lights only (`vcm/medium_photons.rs`).
             return 0;
         }
         let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
@@ -254,6 +263,13 @@ fn add(out: &mut PathSample, stage: Stage, caustic: bool, bounced: bool, value: 
 /// no technique uses them or no light emits.
 pub fn light_paths_per_pass(scene: &Scene) -> u64 {
     Vcm::light_path_count(scene, &Emitters::new(scene), &Vcm::techniques_of(scene))
+}
+
+/// Whether a light can be hit by a camera path (area lights, lights seen at infinity): the
+/// others are Diracs that only next-event estimation samples.
+#[inline]
+fn is_hittable_light(light: &Light) -> bool {
+    matches!(light, Light::Area(_)) || light.is_seen_at_infinity()
 }
 
 /// Whether `x` is a positive number (false for zero, negatives and NaN): the test every
