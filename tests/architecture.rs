@@ -601,51 +601,6 @@ fn circles(graph: &BTreeMap<Vec<String>, BTreeMap<Vec<String>, usize>>) -> Vec<V
 /// or no longer on a circle) so that the list only shrinks. Every one is work left (issue 16).
 const KNOWN_CIRCLES: &[(&str, &str, &str)] = &[
     (
-        "material.rs",
-        "bsdf/blend.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/bump_map.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/mask.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/normal_map.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/perturbed.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "material.rs",
-        "bsdf/two_sided.rs",
-        "a composite BSDF holds materials: `Material` and its composites are one recursive type (to break: the dispatch beside the composites in `bsdf/`)",
-    ),
-    (
-        "geometry/shape/instance.rs",
-        "geometry/shape/mod.rs",
-        "an instance holds shapes: `Shape` and `Instance` are one recursive type",
-    ),
-    (
-        "scene.rs",
-        "light/mod.rs",
-        "the scene holds the lights and the lights sample themselves in the scene (to break: sampling takes the objects it reads, not the scene)",
-    ),
-    (
-        "light/aim.rs",
-        "light/mod.rs",
-        "aiming photons reads the scene's specular objects (same cause as scene.rs → light/mod.rs)",
-    ),
-    (
         "texture/bitmap.rs",
         "texture/mod.rs",
         "the kinds use the vocabulary `texture/mod.rs` defines beside the `Texture` set that dispatches to them (to break: the vocabulary in a file of its own)",

@@ -6,26 +6,22 @@
 //! twin's world mirrored in x because Mitsuba's camera is right-handed and pbrt's is not (so
 //! a twin that rendered the same picture without the mirror would prove the reader wrong).
 
+use crate::common::{image, load};
 use caustic::color::Rgb;
 use caustic::film::Image;
 use caustic::io::scene::{LoadOptions, Loaded, load_scene_with, parse_scene_bytes};
-use caustic::progress::Progress;
-use caustic::render::render;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+/// The folder `name` under cargo's scratch directory for tests, created if need be (the tests
+/// sharing one write files of different names there).
+fn work_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
 
 fn folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/pbrt_scenes")
-}
-
-#[track_caller]
-fn load(path: &Path) -> Loaded {
-    load_scene_with(path, &LoadOptions::default())
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn image(loaded: &Loaded) -> Image {
-    render(&loaded.scene, &Progress::hidden()).image
 }
 
 /// The mean colour of the pixel columns `x0..x1`.
@@ -50,7 +46,7 @@ fn mean(image: &Image) -> Rgb {
 fn pair(name: &str) -> (Image, Image) {
     let pbrt = load(&folder().join(format!("{name}.pbrt")));
     let twin = load(&folder().join(format!("twins/{name}.xml")));
-    (image(&pbrt), image(&twin))
+    (image(&pbrt.scene), image(&twin.scene))
 }
 
 #[test]
@@ -83,7 +79,7 @@ fn seeded_means(path: &Path) -> ([f32; 3], [f32; 3]) {
     let runs: Vec<[f32; 3]> = (0..SEEDS)
         .map(|seed| {
             loaded.scene.settings.seed = seed;
-            region_means(&image(&loaded))
+            region_means(&image(&loaded.scene))
         })
         .collect();
     let n = SEEDS as f32;
@@ -139,7 +135,7 @@ fn instanced_meshes_under_a_distant_light_and_a_sky_match_their_twin() {
 fn the_image_is_not_mirrored() {
     // cornell.pbrt's red wall is at world +x, its green one at -x, seen from +z looking down
     // -z with +y up: pbrt's left-handed camera shows +x on the left.
-    let pbrt = image(&load(&folder().join("cornell.pbrt")));
+    let pbrt = image(&load(&folder().join("cornell.pbrt")).scene);
     let w = pbrt.width as usize;
     let (left, right) = (
         mean_columns(&pbrt, 0, w / 4),
@@ -151,8 +147,7 @@ fn the_image_is_not_mirrored() {
 
 /// Loads pbrt text written to a file of its own (for the scenes made up here).
 fn load_text(name: &str, text: &str) -> Result<Loaded, String> {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt");
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     load_scene_with(&path, &LoadOptions::default()).map_err(|e| e.to_string())
@@ -261,8 +256,7 @@ fn light_power_and_blackbodies_are_normalised_as_in_pbrt() {
 fn an_equal_area_sky_image_lights_from_where_pbrt_puts_it() {
     // An equal-area map bright in its inner diamond only, pbrt's +z hemisphere of light space,
     // turned by `Rotate -90 1 0 0` (as pbrt scenes turn their z-up skies) to light from +y.
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt");
     let n = 32u32;
     let pixels = (0..n * n)
         .map(|i| {
@@ -311,19 +305,12 @@ fn an_equal_area_sky_image_lights_from_where_pbrt_puts_it() {
 
 /// Runs `caustic render` on pbrt text; returns the exit code and standard error.
 fn run(name: &str, text: &str) -> (Option<i32>, String, PathBuf) {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt-cli");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt-cli");
     let scene = dir.join(name);
     std::fs::write(&scene, text).unwrap();
     let output = dir.join(format!("{name}.exr"));
     let _ = std::fs::remove_file(&output);
-    let out = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(&scene)
-        .arg("-o")
-        .arg(&output)
-        .output()
-        .expect("the binary runs");
+    let out = crate::common::render_command(&scene, &output);
     assert!(!output.exists(), "an image was written for bad input");
     (
         out.status.code(),
@@ -338,9 +325,7 @@ fn assert_refused(name: &str, text: &str, line_column: &str, words: &[&str]) {
     assert_eq!(code, Some(2), "{stderr}");
     let place = format!("{}:{line_column}", scene.display());
     assert!(stderr.contains(&place), "`{place}` not in: {stderr}");
-    for w in words {
-        assert!(stderr.contains(w), "`{w}` not in: {stderr}");
-    }
+    crate::common::assert_says(&stderr, words);
 }
 
 const CAMERA: &str = "LookAt 0 0 5 0 0 0 0 1 0\nCamera \"perspective\"\n";
@@ -402,8 +387,7 @@ fn bad_input_is_refused_at_its_file_and_line() {
 
 #[test]
 fn an_error_in_an_included_file_names_that_file() {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt-cli");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt-cli");
     std::fs::write(
         dir.join("geometry.pbrt"),
         "# shapes\nShape \"sphere\" \"float radius\" -1\n",
@@ -421,8 +405,7 @@ fn an_error_in_an_included_file_names_that_file() {
 
 #[test]
 fn includes_and_imports_read_their_files_in_place() {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("pbrt");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = work_dir("pbrt");
     std::fs::write(
         dir.join("parts.pbrt"),
         "Material \"dielectric\"\nTranslate 0 1 0\nShape \"sphere\"\n",

@@ -15,11 +15,10 @@
 //! These adapters are not reciprocal, exactly as Mitsuba's are not: the side test and the
 //! shadowing term look at `wi` only, and the frame's flip at `wo` only.
 
-use super::{BsdfContext, BsdfSample, DeltaBranches, flip_side};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, flip_side};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
-use crate::material::Material;
-use crate::plugin::{Properties, Read};
+use crate::plugin::{Nested, Properties, Read};
 
 /// The switches Mitsuba's normal and bump maps share, with its defaults (both on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,12 +34,20 @@ pub struct PerturbOptions {
 }
 
 impl PerturbOptions {
-    /// The switches a normal or bump map's description gives, each on by default.
-    pub fn from_properties(p: &Properties) -> Read<Self> {
-        Ok(Self {
+    /// The one material nested in a normal or bump map's description, and the switches the
+    /// description gives, each on by default.
+    pub fn with_nested<M>(p: &Properties, nested: Vec<Nested<M>>) -> Read<(M, Self)> {
+        let plugin = &p.type_name;
+        let [material] = p.exactly(
+            nested,
+            &format!("a \"{plugin}\" holds one <bsdf>; this is a second"),
+            &format!("a \"{plugin}\" needs the <bsdf> whose shading normal it bends"),
+        )?;
+        let options = Self {
             flip_invalid_normals: p.boolean("flip_invalid_normals", true)?,
             shadowing: p.boolean("use_shadowing_function", true)?,
-        })
+        };
+        Ok((material, options))
     }
 }
 
@@ -103,21 +110,21 @@ pub fn perturbed_frame(n: Vec3, wo: Vec3, options: PerturbOptions) -> Frame {
 
 /// A nested material evaluated in a perturbed frame: the frame, and whether the directions
 /// came in turned to the back of a two-sided material.
-pub struct Perturbed<'a> {
+pub struct Perturbed<'a, M> {
     /// The perturbed frame, in the front local frame.
     frame: Frame,
     /// The material under the map.
-    nested: &'a Material,
+    nested: &'a M,
     options: PerturbOptions,
     /// Whether the caller's directions are the front ones with `z` reversed.
     back: bool,
 }
 
-impl<'a> Perturbed<'a> {
+impl<'a, M: Bsdf> Perturbed<'a, M> {
     /// The adapter for `nested` under the perturbed normal `n` (front local frame, not
     /// normalised), for light leaving towards `wo` (in the caller's frame, `ctx`).
     pub fn new(
-        nested: &'a Material,
+        nested: &'a M,
         n: Vec3,
         wo: Vec3,
         ctx: BsdfContext,
@@ -240,7 +247,7 @@ impl<'a> Perturbed<'a> {
             let wi_p = turn(b.wi);
             let wi = self.frame.to_world(wi_p);
             if wi_p.z * wi.z > 0.0 {
-                out.push(super::DeltaBranch {
+                out.push(DeltaBranch {
                     wi: self.caller(wi),
                     weight: b.weight * self.shadow(wi),
                     lobe: b.lobe,
@@ -254,6 +261,43 @@ impl<'a> Perturbed<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plugin::{Format, Kind, Site};
+
+    #[test]
+    fn a_map_holds_one_material_and_says_which_when_it_does_not() {
+        let site = |offset| Site {
+            file: 0,
+            offset,
+            field: String::new(),
+        };
+        let nested = |n: usize| -> Vec<Nested<usize>> {
+            (0..n)
+                .map(|i| Nested {
+                    value: i,
+                    site: site(10 + i),
+                    label: format!("material {i}"),
+                })
+                .collect()
+        };
+        for plugin in ["normalmap", "bumpmap"] {
+            let p = Properties::new(Format::Mitsuba, Kind::Bsdf, plugin, String::new(), site(0));
+            let (material, options) = PerturbOptions::with_nested(&p, nested(1)).unwrap();
+            assert_eq!((material, options), (0, PerturbOptions::default()));
+            let none = PerturbOptions::with_nested(&p, nested(0)).unwrap_err();
+            assert_eq!(none.site, site(0));
+            assert_eq!(
+                none.message,
+                format!("a \"{plugin}\" needs the <bsdf> whose shading normal it bends")
+            );
+            // The second material is the one the message points at.
+            let two = PerturbOptions::with_nested(&p, nested(2)).unwrap_err();
+            assert_eq!(two.site, site(11));
+            assert_eq!(
+                two.message,
+                format!("a \"{plugin}\" holds one <bsdf>; this is a second")
+            );
+        }
+    }
 
     #[test]
     fn shadowing_is_one_for_unbent_normals_and_overhead_light() {

@@ -33,6 +33,17 @@ impl Gaussian {
     }
 }
 
+/// A pass of `image` alone: no layers, no radius, no statistics.
+fn plain_pass(image: Image) -> PassImage {
+    PassImage {
+        image,
+        layers: Vec::new(),
+        radius: None,
+        radius_contrast: None,
+        stats: RenderStats::default(),
+    }
+}
+
 fn normal(rng: &mut crate::sampling::Rng) -> f32 {
     // Box–Muller.
     let u = 1.0 - rng.next_f32();
@@ -52,18 +63,16 @@ impl PassRenderer for Gaussian {
             .map(|p| p as f32 + index as f32)
             .collect();
         Some(PassImage {
-            image: Image {
-                width: self.width,
-                height: self.height,
-                pixels,
-            },
             layers: vec![Layer {
                 name: "depth".into(),
                 pixels: LayerPixels::Y(depth),
             }],
             radius: Some(1.0 / (index + 1) as f32),
-            radius_contrast: None,
-            stats: RenderStats::default(),
+            ..plain_pass(Image {
+                width: self.width,
+                height: self.height,
+                pixels,
+            })
         })
     }
 }
@@ -210,17 +219,11 @@ impl PassRenderer for Stratified {
         let pixels = (0..self.width * self.height)
             .map(|p| Rgb::splat(self.value(p, index)))
             .collect();
-        Some(PassImage {
-            image: Image {
-                width: self.width,
-                height: self.height,
-                pixels,
-            },
-            layers: vec![],
-            radius: None,
-            radius_contrast: None,
-            stats: RenderStats::default(),
-        })
+        Some(plain_pass(Image {
+            width: self.width,
+            height: self.height,
+            pixels,
+        }))
     }
 }
 
@@ -317,6 +320,18 @@ struct Slow {
     cancel_during: Option<(u32, Arc<AtomicBool>)>,
 }
 
+impl Slow {
+    /// A 2 × 2 Gaussian-noise renderer whose passes take `pass` each.
+    fn taking(pass: Duration) -> Self {
+        Self {
+            inner: Gaussian::new(2, 2, 0.1),
+            pass,
+            dropped: 0,
+            cancel_during: None,
+        }
+    }
+}
+
 impl PassRenderer for Slow {
     fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
         if let Some((at, flag)) = &self.cancel_during
@@ -338,12 +353,7 @@ impl PassRenderer for Slow {
 
 #[test]
 fn a_time_budget_runs_the_passes_that_fit() {
-    let mut slow = Slow {
-        inner: Gaussian::new(2, 2, 0.1),
-        pass: Duration::from_millis(40),
-        dropped: 0,
-        cancel_during: None,
-    };
+    let mut slow = Slow::taking(Duration::from_millis(40));
     let schedule = Schedule {
         end: None,
         time: Some(Duration::from_millis(300)),
@@ -360,12 +370,7 @@ fn a_time_budget_runs_the_passes_that_fit() {
 #[test]
 fn the_first_pass_always_completes_and_later_ones_are_dropped_on_cancel() {
     let cancel = Arc::new(AtomicBool::new(true));
-    let mut slow = Slow {
-        inner: Gaussian::new(2, 2, 0.1),
-        pass: Duration::from_millis(20),
-        dropped: 0,
-        cancel_during: None,
-    };
+    let mut slow = Slow::taking(Duration::from_millis(20));
     let schedule = Schedule {
         cancel: Some(cancel.clone()),
         ..Schedule::range(0..100)
@@ -395,13 +400,7 @@ fn pass_seeds_differ_and_pass_zero_keeps_the_seed() {
 #[test]
 fn a_black_noiseless_image_has_zero_error_and_mismatches_are_refused() {
     let mut acc = Accumulator::new(2, 1, &[]);
-    let black = PassImage {
-        image: Image::new(2, 1),
-        layers: vec![],
-        radius: None,
-        radius_contrast: None,
-        stats: RenderStats::default(),
-    };
+    let black = plain_pass(Image::new(2, 1));
     acc.add(0, &black).unwrap();
     assert_eq!(acc.relative_error(None), None);
     acc.add(1, &black).unwrap();
@@ -486,15 +485,13 @@ impl PassRenderer for Biased {
             })
             .collect();
         Some(PassImage {
-            image: Image {
+            radius: Some(r),
+            radius_contrast: self.measured.then_some(contrast),
+            ..plain_pass(Image {
                 width: self.side,
                 height: self.side,
                 pixels,
-            },
-            layers: Vec::new(),
-            radius: Some(r),
-            radius_contrast: self.measured.then_some(contrast),
-            stats: RenderStats::default(),
+            })
         })
     }
 }
