@@ -113,7 +113,7 @@ fn a_mirrored_spot_lights_fog_as_its_mirror_image_does() {
     );
 
     // Merging renders it, converging: the error falls with the passes, the image mean is the
-    // virtual spot's within the kernel's bias (measured 2.7 % at 1024 passes, 3.5 % at 256,
+    // virtual spot's within the kernel's bias (measured 2.8 % at 1024 passes, 3.5 % at 256,
     // from the ball reaching out of the box where the beam enters it), and the render's own
     // error estimate (noise and the radius's bias) covers the true error.
     let (early, _) = render(&mirrored, 256, None);

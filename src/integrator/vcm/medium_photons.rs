@@ -39,7 +39,7 @@ use rayon::prelude::*;
 const CHUNK: u64 = 1024;
 
 /// How many volume photons the first pass's volume radius takes in, where they are.
-const NEIGHBOURS: usize = 32;
+const NEIGHBOURS: usize = 8;
 
 /// The most first-pass volume photons the volume radius is chosen from, and the most of them
 /// it measures around.
@@ -449,4 +449,4 @@ impl Vcm<'_> {
 }
 
 /// How much taller the ball of radius `r/√2` is than the ball of radius `r`: `2^(3/2)`.
-const INNER_BALL_GAIN: f32 = 2.828_427_1;
+const INNER_BALL_GAIN: f32 = std::f32::consts::SQRT_2 * 2.0;
