@@ -15,16 +15,19 @@
 //! the path tracer survived, next-event estimation evaluates as a transmittance instead), so
 //! the weights compare the directional densities alone — the light's and the BSDF's or phase
 //! function's — as in Mitsuba's `volpath`; they sum to one over the two techniques, so the
-//! image's expectation does not depend on them. Light paths (`lt`, `bpt`, `vm`) are not traced
-//! in such scenes ([`super::Vcm::techniques`]), so caustics of point lights seen through glass
-//! are missing here as they are in Mitsuba's `volpath`.
+//! image's expectation does not depend on them. Where a scattering can merge (`vm`), it also
+//! takes the pass's photons (`vcm/medium_photons.rs`): the light of delta lights (point, spot,
+//! projector, directional) that came through delta scatterings — glass, mirrors — which neither
+//! technique above can sample (next-event estimation cannot pass a delta scattering, and the
+//! path tracer cannot hit a delta light), so no weight is needed between them.
 
-use super::{Vcm, positive};
+use super::medium_photons::MediumPhotons;
+use super::{Vcm, is_hittable_light, positive};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
 use crate::integrator::progressive::{PathSample, sanitize_sample};
-use crate::light::{AreaLight, Light, LightSample};
+use crate::light::{AreaLight, LightSample};
 use crate::material::Material;
 use crate::medium::MediumInterface;
 use crate::sampling::Rng;
@@ -63,7 +66,12 @@ fn power(a: f32, b: f32) -> f32 {
 
 impl Vcm<'_> {
     /// One volumetric camera path through `ray` (see the module's documentation).
-    pub(super) fn trace_camera_in_media(&self, ray: &Ray, rng: &mut Rng) -> PathSample {
+    pub(super) fn trace_camera_in_media(
+        &self,
+        ray: &Ray,
+        photons: &MediumPhotons,
+        rng: &mut Rng,
+    ) -> PathSample {
         let scene = self.scene;
         let mut out = PathSample::default();
         let mut ray = *ray;
@@ -111,6 +119,9 @@ impl Vcm<'_> {
                         };
                         let value = self.next_event_in_media(p, at, medium, rng);
                         add_found(&mut out, stored + 1, seen_through, beta * value);
+                    }
+                    if self.techniques.merge {
+                        self.merge_in_volume(&mut out, photons, (p, ray.dir, m), depth, beta);
                     }
                     let sample = phase.sample(ray.dir, (rng.next_f32(), rng.next_f32()));
                     last_delta = false;
@@ -197,6 +208,10 @@ impl Vcm<'_> {
                 add_found(&mut out, stored + 1, seen_through, beta * value);
             }
             let ctx = frame.context(BsdfContext::RADIANCE);
+            if self.techniques.merge && material.stores_photons() {
+                let at = (material, &frame, wo, hit.normal);
+                self.merge_on_surface(&mut out, photons, hit.point, at, depth + 1, beta);
+            }
             let u_lobe = rng.next_f32();
             let u = (rng.next_f32(), rng.next_f32());
             let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
@@ -330,7 +345,7 @@ impl Vcm<'_> {
             return Rgb::ZERO;
         }
         let pick = self.emitters.pick(k);
-        let weight = if ls.delta || !self.techniques.path || !is_hittable(light) {
+        let weight = if ls.delta || !self.techniques.path || !is_hittable_light(light) {
             1.0
         } else {
             power(pick * ls.pdf, scatter_pdf)
@@ -394,13 +409,6 @@ impl Vcm<'_> {
         }
         Rgb::ZERO
     }
-}
-
-/// Whether a light can be hit by a camera path (area lights, lights seen at infinity): the
-/// others are Diracs that only next-event estimation samples.
-#[inline]
-fn is_hittable(light: &Light) -> bool {
-    matches!(light, Light::Area(_)) || light.is_seen_at_infinity()
 }
 
 /// Adds light a path found with `stored` non-delta scatterings (the one it was found at

@@ -44,6 +44,7 @@ mod camera_path;
 mod grid;
 mod light_path;
 mod lights;
+mod medium_photons;
 mod medium_walk;
 pub mod mis;
 mod passes;
@@ -55,6 +56,7 @@ use crate::camera::CameraRays;
 use crate::color::Rgb;
 use crate::filter::FilterSampler;
 use crate::integrator::progressive::{PathSample, Progressive, Stage};
+use crate::light::Light;
 use crate::photon::trace::shading_correction;
 use crate::scene::{Scene, Techniques};
 use lights::Emitters;
@@ -81,6 +83,18 @@ pub struct Vcm<'a> {
     merge_area: f64,
     /// `r²` of the pass being rendered.
     merge_radius2: f32,
+    /// `4/3 π r_v³` of the pass being rendered: the volume photons' ball
+    /// (`vcm/medium_photons.rs`).
+    merge_volume: f64,
+    /// `r_v²` of the pass being rendered.
+    volume_radius2: f32,
+    /// The first pass's volume radius (`vcm/medium_photons.rs`).
+    initial_volume_radius: f32,
+    /// The medium each light sends its light into (scenes with media only).
+    light_media: Vec<Option<u32>>,
+    /// Which lights send photons in a scene with media: the delta ones
+    /// (`vcm/medium_photons.rs`).
+    photon_lights: Vec<bool>,
     /// The longest path, in segments.
     max_segments: u32,
     hide_emitters: bool,
@@ -99,6 +113,11 @@ impl<'a> Vcm<'a> {
         let techniques = Self::techniques_of(scene);
         let max_segments = Self::max_segments_of(scene);
         let emitters = Emitters::new(scene);
+        let light_media = if scene.has_media() {
+            medium_photons::light_media(scene, &emitters)
+        } else {
+            Vec::new()
+        };
         let light_paths = Self::light_path_count(scene, &emitters, &techniques);
         // The progressive integrator's first radius, from a pilot batch of caustic photons,
         // unless the scene sets one (or nothing merges).
@@ -107,7 +126,7 @@ impl<'a> Vcm<'a> {
             None if techniques.merge && light_paths > 0 => Progressive::new(scene).initial_radius(),
             None => 1.0,
         };
-        Self {
+        let mut vcm = Self {
             scene,
             emitters,
             rays,
@@ -118,6 +137,11 @@ impl<'a> Vcm<'a> {
             light_paths,
             merge_area: 0.0,
             merge_radius2: 0.0,
+            merge_volume: 0.0,
+            volume_radius2: 0.0,
+            initial_volume_radius: initial_radius,
+            light_media,
+            photon_lights: scene.lights.iter().map(|l| !is_hittable_light(l)).collect(),
             max_segments,
             hide_emitters: settings.hide_emitters,
             seen_at_infinity: (scene.lights.iter().enumerate())
@@ -125,7 +149,11 @@ impl<'a> Vcm<'a> {
                 .map(|(k, _)| k)
                 .collect(),
             volumetric: scene.has_media(),
+        };
+        if vcm.volumetric && vcm.techniques.merge && vcm.light_paths > 0 {
+            vcm.initial_volume_radius = vcm.pilot_volume_radius();
         }
+        vcm
     }
 
     /// The techniques a render of `scene` uses: its settings', light tracing left out where
@@ -134,10 +162,10 @@ impl<'a> Vcm<'a> {
         let mut techniques = scene.settings.techniques;
         techniques.light &= scene.camera.rays().is_pinhole();
         if scene.has_media() {
-            // Media are followed by camera paths only (`vcm/medium_walk.rs`): no light paths.
+            // In media, light paths serve merging alone (`vcm/medium_photons.rs`): camera
+            // paths follow media (`vcm/medium_walk.rs`) and merge where they scatter.
             techniques.light = false;
             techniques.connect = false;
-            techniques.merge = false;
         }
         techniques
     }
@@ -158,6 +186,10 @@ impl<'a> Vcm<'a> {
         // Light paths only serve light tracing, connections and merging.
         let uses_light_paths = techniques.light || techniques.connect || techniques.merge;
         if !emitters.any() || Self::max_segments_of(scene) == 0 || !uses_light_paths {
+            return 0;
+        }
+        if scene.has_media() && scene.lights.iter().all(is_hittable_light) {
+            // In media, light paths leave the delta lights only (`vcm/medium_photons.rs`).
             return 0;
         }
         let pixels = u64::from(scene.camera.width) * u64::from(scene.camera.height);
@@ -185,6 +217,9 @@ impl<'a> Vcm<'a> {
         let r = self.radius(pass);
         self.merge_area = std::f64::consts::PI * f64::from(r) * f64::from(r);
         self.merge_radius2 = r * r;
+        let rv = f64::from(self.volume_radius(pass));
+        self.merge_volume = 4.0 / 3.0 * std::f64::consts::PI * rv * rv * rv;
+        self.volume_radius2 = (rv * rv) as f32;
         r
     }
 }
@@ -228,6 +263,13 @@ fn add(out: &mut PathSample, stage: Stage, caustic: bool, bounced: bool, value: 
 /// no technique uses them or no light emits.
 pub fn light_paths_per_pass(scene: &Scene) -> u64 {
     Vcm::light_path_count(scene, &Emitters::new(scene), &Vcm::techniques_of(scene))
+}
+
+/// Whether a light can be hit by a camera path (area lights, lights seen at infinity): the
+/// others are Diracs that only next-event estimation samples.
+#[inline]
+fn is_hittable_light(light: &Light) -> bool {
+    matches!(light, Light::Area(_)) || light.is_seen_at_infinity()
 }
 
 /// Whether `x` is a positive number (false for zero, negatives and NaN): the test every
