@@ -364,16 +364,21 @@ fn per_scattering(weight: Rgb, sigma_s: Rgb) -> Rgb {
     )
 }
 
-/// The medium each light of `scene` sends its light into (see [`medium_at_light`]), from
-/// one ray of its own emission.
-pub fn light_media(scene: &Scene, emitters: &super::lights::Emitters) -> Vec<Option<u32>> {
-    let mut rng = Rng::for_item(scene.settings.seed, DOMAIN_LIGHT, u64::MAX);
-    (0..scene.lights.len())
-        .map(|k| match emitters.emit(scene, k, (0.5, 0.5), &mut rng) {
-            Some(e) => medium_at_light(scene, &e.ray, scene.camera_medium),
-            None => scene.camera_medium,
-        })
-        .collect()
+impl Vcm<'_> {
+    /// The medium each light of the scene sends its light into (see [`medium_at_light`]),
+    /// from one ray of its own emission.
+    pub(super) fn media_of_lights(&self) -> Vec<Option<u32>> {
+        let scene = self.scene;
+        let mut rng = Rng::for_item(scene.settings.seed, DOMAIN_LIGHT, u64::MAX);
+        (0..scene.lights.len())
+            .map(
+                |k| match self.emitters.emit(scene, k, (0.5, 0.5), &mut rng) {
+                    Some(e) => medium_at_light(scene, &e.ray, scene.camera_medium),
+                    None => scene.camera_medium,
+                },
+            )
+            .collect()
+    }
 }
 
 /// What a surface vertex of a camera path merges with: its material, shading frame, the

@@ -113,11 +113,6 @@ impl<'a> Vcm<'a> {
         let techniques = Self::techniques_of(scene);
         let max_segments = Self::max_segments_of(scene);
         let emitters = Emitters::new(scene);
-        let light_media = if scene.has_media() {
-            medium_photons::light_media(scene, &emitters)
-        } else {
-            Vec::new()
-        };
         let light_paths = Self::light_path_count(scene, &emitters, &techniques);
         // The progressive integrator's first radius, from a pilot batch of caustic photons,
         // unless the scene sets one (or nothing merges).
@@ -140,7 +135,7 @@ impl<'a> Vcm<'a> {
             merge_volume: 0.0,
             volume_radius2: 0.0,
             initial_volume_radius: initial_radius,
-            light_media,
+            light_media: Vec::new(),
             photon_lights: scene.lights.iter().map(|l| !is_hittable_light(l)).collect(),
             max_segments,
             hide_emitters: settings.hide_emitters,
@@ -150,6 +145,9 @@ impl<'a> Vcm<'a> {
                 .collect(),
             volumetric: scene.has_media(),
         };
+        if vcm.volumetric {
+            vcm.light_media = vcm.media_of_lights();
+        }
         if vcm.volumetric && vcm.techniques.merge && vcm.light_paths > 0 {
             vcm.initial_volume_radius = vcm.pilot_volume_radius();
         }
