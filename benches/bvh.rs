@@ -227,12 +227,12 @@ impl Obvhs {
 }
 
 /// Bytes of our tree (four-wide nodes of 128 bytes and the index permutation) and of the
-/// triangles' corners it traverses.
+/// triangles' corners it traverses (packed: nine floats a triangle).
 fn our_memory(mesh: &Mesh) -> (usize, usize) {
     let n = mesh.triangle_count();
     (
         mesh.bvh_node_count() * 128 + n * 4,
-        n * size_of::<[Vec3; 3]>(),
+        n * size_of::<[[f32; 3]; 3]>(),
     )
 }
 
@@ -277,9 +277,11 @@ fn brute_force(crate_bvh: &Obvhs, ray: &Ray, t_max: f32) -> Option<(f32, usize)>
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
-/// The crossing of `ray` with the triangle `corners` in f64: its distance and its smallest
-/// barycentric weight (negative outside, its magnitude the distance to the nearest edge in
-/// units of the triangle), for judging which of two disagreeing answers is right.
+/// The crossing of `ray` with the triangle `corners`, in f64: its distance, and how far
+/// outside the triangle it lies (negative inside) measured in units of the rounding of an f32
+/// triangle test — the coordinates' magnitude times epsilon, over the cosine of incidence
+/// (a grazing ray's crossing slides along the plane). For judging which of two disagreeing
+/// answers is right.
 fn exact_crossing(corners: [Vec3; 3], ray: &Ray) -> (f64, f64) {
     let v = |p: Vec3| [p.x as f64, p.y as f64, p.z as f64];
     let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -291,6 +293,7 @@ fn exact_crossing(corners: [Vec3; 3], ray: &Ray) -> (f64, f64) {
             a[0] * b[1] - a[1] * b[0],
         ]
     };
+    let len = |a: [f64; 3]| dot(a, a).sqrt();
     let [p0, p1, p2] = corners.map(v);
     let (o, d) = (v(ray.origin), v(ray.dir));
     let (e1, e2) = (sub(p1, p0), sub(p2, p0));
@@ -300,13 +303,29 @@ fn exact_crossing(corners: [Vec3; 3], ray: &Ray) -> (f64, f64) {
     let u = dot(s, p) / det;
     let q = cross(s, e1);
     let w = dot(d, q) / det;
-    (dot(e2, q) / det, u.min(w).min(1.0 - u - w))
+    let t = dot(e2, q) / det;
+    // Each weight times the height over its opposite edge is the distance to that edge.
+    let twice_area = len(cross(e1, e2));
+    let outside = [
+        -(1.0 - u - w) * twice_area / len(sub(p2, p1)),
+        -u * twice_area / len(e2),
+        -w * twice_area / len(e1),
+    ]
+    .into_iter()
+    .fold(f64::NEG_INFINITY, f64::max);
+    let cos = (det / twice_area).abs().max(1e-3);
+    let scale = corners
+        .iter()
+        .chain([&ray.origin])
+        .map(|c| c.abs().max_element() as f64)
+        .fold(t.abs(), f64::max);
+    (t, outside * cos / (scale * f32::EPSILON as f64))
 }
 
-/// How close to an edge, in barycentric weight, a ray must pass for the two triangle tests'
-/// answers to differ by their rounding: f32 corners of ~1 around triangles of ~0.006 leave the
-/// weights uncertain by ~1e-5. A hit or miss that is wrong by more is a real error.
-const EDGE: f64 = 1e-4;
+/// How near an edge, in units of a triangle test's rounding (see [`exact_crossing`]), a ray
+/// must pass for the two tests to answer it differently by their rounding alone. A hit or a
+/// miss wrong by more is a real error.
+const EDGE: f64 = 16.0;
 
 /// What the two trees answered.
 struct Agreement {
@@ -316,15 +335,22 @@ struct Agreement {
     blocked: [usize; 2],
     /// Primary hits of both on the same triangle (the others are ties at a shared edge).
     same_triangle: usize,
-    /// Rays the two answer differently because they pass within [`EDGE`] of the edge of the
-    /// triangle in dispute: primary, shadow.
+    /// Rays the two answer differently because they pass within [`EDGE`] roundings of the edge
+    /// of the triangle in dispute: primary, shadow.
     at_edges: [usize; 2],
+}
+
+/// Two answers to one ray and the triangle they disagree on (the nearer one claimed).
+struct Claims {
+    ours: Option<f32>,
+    theirs: Option<f32>,
+    disputed: [u32; 3],
 }
 
 /// Checks that the two trees answer every ray alike: the same rays hit, at the same distance
 /// (to [`DISTANCE_AGREEMENT`]), and the same shadow rays are blocked. Where they differ, obvhs's
 /// tree must answer what its triangle test gives on every triangle in turn (its tree is not at
-/// fault), and the triangle in dispute must be met within [`EDGE`] of an edge, exactly (f64):
+/// fault), and the triangle in dispute must be met within [`EDGE`] roundings of an edge, in f64:
 /// then one triangle test's rounding let the ray through a shared edge (Möller–Trumbore is not
 /// watertight), and the ray is counted. Any other disagreement stops the benchmark.
 fn check_agreement(
@@ -342,23 +368,23 @@ fn check_agreement(
         same_triangle: 0,
         at_edges: [0; 2],
     };
-    // The disputed triangle, met within EDGE of an edge; and obvhs's tree consistent with its
-    // triangle test.
-    let settle = |k: usize,
-                  what: &str,
-                  ray: &Ray,
-                  t_max: f32,
-                  disputed: [u32; 3],
-                  theirs: Option<f32>| {
-        let (t, inside) = exact_crossing(corners(disputed), ray);
-        assert!(
-            inside.abs() <= EDGE && t > 0.0 && t < t_max as f64,
-            "{what} ray {k}: ours and obvhs disagree on a triangle the ray meets at t = {t}              with barycentric weight {inside} (not at an edge)"
-        );
+    // The disputed triangle, met within EDGE roundings of an edge; and obvhs's tree consistent
+    // with its triangle test.
+    let settle = |k: usize, what: &str, ray: &Ray, t_max: f32, claims: Claims| {
+        let (t, outside) = exact_crossing(corners(claims.disputed), ray);
         let every = brute_force(crate_bvh, ray, t_max).map(|h| h.0);
+        assert!(
+            outside.abs() <= EDGE && t > 0.0 && t < t_max as f64,
+            "{what} ray {k}: ours answers {:?}, obvhs {:?} (its triangle test on every \
+             triangle: {every:?}); the nearer claimed triangle is met at t = {t}, {outside:.1} \
+             roundings outside it (negative: inside), not at an edge",
+            claims.ours,
+            claims.theirs,
+        );
         assert_eq!(
-            every, theirs,
-            "{what} ray {k}: obvhs's tree answers otherwise than its triangle test on every              triangle"
+            every, claims.theirs,
+            "{what} ray {k}: obvhs's tree answers otherwise than its triangle test on every \
+             triangle"
         );
     };
     for (k, ray) in primary.iter().enumerate() {
@@ -386,14 +412,12 @@ fn check_agreement(
         } else {
             their_triangle
         };
-        settle(
-            k,
-            "primary",
-            ray,
-            f32::INFINITY,
-            disputed.unwrap(),
-            theirs.map(|h| h.0),
-        );
+        let claims = Claims {
+            ours: ours.map(|h| h.t),
+            theirs: theirs.map(|h| h.0),
+            disputed: disputed.unwrap(),
+        };
+        settle(k, "primary", ray, f32::INFINITY, claims);
         out.at_edges[0] += 1;
     }
     for (k, (ray, t_max)) in shadow.iter().enumerate() {
@@ -412,7 +436,12 @@ fn check_agreement(
             let i = every.expect("obvhs found a blocker").1;
             indices[crate_bvh.bvh.primitive_indices[i] as usize]
         };
-        settle(k, "shadow", ray, *t_max, disputed, every.map(|h| h.0));
+        let claims = Claims {
+            ours: ours.then_some(0.0),
+            theirs: every.map(|h| h.0),
+            disputed,
+        };
+        settle(k, "shadow", ray, *t_max, claims);
         out.at_edges[1] += 1;
     }
     out
@@ -438,9 +467,18 @@ fn main() {
     let primary = primary_rays(args.width);
     let mut table = Vec::new();
     for &millions in &args.sizes {
-        // 2 × around × across triangles, the quads about square.
-        let across = (500.0 * (millions as f64).sqrt()).round() as u32;
-        let around = millions * 1_000_000 / (2 * across);
+        // 2 × around × across triangles, exactly the millions asked, the quads about square.
+        let quads = millions * 500_000;
+        let ideal = 500.0 * (millions as f64).sqrt();
+        let across = (1..=quads)
+            .filter(|d| quads % d == 0)
+            .min_by(|a, b| {
+                (*a as f64 - ideal)
+                    .abs()
+                    .total_cmp(&(*b as f64 - ideal).abs())
+            })
+            .expect("1 divides everything");
+        let around = quads / across;
         let (positions, indices) = displaced_torus(around, across);
         println!(
             "\n{} triangles ({around} × {across} quads), {} vertices",
