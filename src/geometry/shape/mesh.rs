@@ -127,8 +127,11 @@ struct MeshData {
     /// Vertex indices of each triangle, in tree order, wound counter-clockwise seen from the
     /// side the geometric normal points to.
     indices: Vec<[u32; 3]>,
-    /// The triangles' corners, in tree order, so that traversal reads one contiguous record.
-    corners: Vec<[Vec3; 3]>,
+    /// The triangles' corners, in tree order, so that traversal reads one contiguous record;
+    /// packed, 36 bytes a triangle (the SIMD `Vec3` pads each corner to 16 bytes): on a mesh
+    /// of millions of triangles, traversal is bound by the memory it reads. Read through
+    /// [`MeshData::corners`].
+    corners: Vec<[glam::Vec3; 3]>,
     bvh: Bvh,
     bounds: Aabb,
     /// Whether the surface is closed and consistently oriented; computed on first request.
@@ -137,6 +140,14 @@ struct MeshData {
     areas: OnceLock<AreaTable>,
     /// The file the mesh was read from, if any: an input a render must not write over.
     source: Option<std::path::PathBuf>,
+}
+
+impl MeshData {
+    /// The corners of triangle `i` (in tree order), unpacked for SIMD arithmetic.
+    #[inline(always)]
+    fn corners(&self, i: usize) -> [Vec3; 3] {
+        self.corners[i].map(Vec3::from)
+    }
 }
 
 /// Triangle areas, summed: for picking a triangle in proportion to its area.
@@ -221,7 +232,10 @@ impl Mesh {
         let bounds = boxes.iter().copied().fold(Aabb::EMPTY, Aabb::union);
         let bvh = Bvh::build(&boxes, MAX_LEAF);
         let indices: Vec<[u32; 3]> = bvh.order().iter().map(|&i| indices[i as usize]).collect();
-        let corners = indices.iter().map(corners_of).collect();
+        let corners = indices
+            .iter()
+            .map(|t| corners_of(t).map(glam::Vec3::from))
+            .collect();
         let attributes = in_bvh_order(attributes, bvh.order());
         Ok(Mesh {
             data: Arc::new(MeshData {
@@ -335,10 +349,11 @@ impl Mesh {
         let mut best: Option<Candidate> = None;
         d.bvh.traverse(ray, t_max, |range, mut limit| {
             for i in range {
-                let Some(h) = sheared.intersect(&d.corners[i], limit) else {
+                let corners = d.corners(i);
+                let Some(h) = sheared.intersect(&corners, limit) else {
                     continue;
                 };
-                let c = Candidate::new(i, h, &d.corners[i], ray, scale);
+                let c = Candidate::new(i, h, &corners, ray, scale);
                 if best.as_ref().is_none_or(|b| c.beats(b)) {
                     // Leave room for a crossing tied with this one.
                     limit = t_max.min(c.hit.t + c.error);
@@ -358,7 +373,7 @@ impl Mesh {
         d.bvh.any(ray, t_max, |range| {
             range
                 .into_iter()
-                .any(|i| sheared.intersect(&d.corners[i], t_max).is_some())
+                .any(|i| sheared.intersect(&d.corners(i), t_max).is_some())
         })
     }
 
@@ -372,7 +387,7 @@ impl Mesh {
         // errs along the plane and stays on the ray (to the small distance moved), while the
         // barycentric one errs across the ray.
         let q = ray.at(h.t);
-        let point = q - normal * normal.dot(q - d.corners[i][0]);
+        let point = q - normal * normal.dot(q - d.corners(i)[0]);
         let shading_normal = match &d.normals {
             Some(n) => {
                 let [i0, i1, i2] = d.indices[i].map(|k| k as usize);
@@ -405,7 +420,7 @@ impl Mesh {
         let i = prim.index as usize;
         let [b1, b2] = prim.b;
         let b0 = 1.0 - b1 - b2;
-        let [p0, p1, p2] = d.corners[i];
+        let [p0, p1, p2] = d.corners(i);
         let (dp0, dp1) = (p1 - p0, p2 - p0);
         let fallback = || {
             if d.mirrored {
@@ -466,7 +481,7 @@ impl Mesh {
         } else {
             0.5
         };
-        let [p0, p1, p2] = self.data.corners[i];
+        let [p0, p1, p2] = self.data.corners(i);
         // Uniform in the triangle (the square-root warp, Shirley and Chiu).
         let su = u.sqrt();
         let (b1, b2) = (1.0 - su, v * su);
@@ -486,8 +501,9 @@ impl Mesh {
             let mut sum = 0.0f64;
             let mut cdf: Vec<f32> = Vec::with_capacity(self.data.corners.len());
             let mut cumulative = Vec::with_capacity(self.data.corners.len());
-            for [p0, p1, p2] in &self.data.corners {
-                sum += 0.5 * f64::from((*p1 - *p0).cross(*p2 - *p0).length());
+            for i in 0..self.data.corners.len() {
+                let [p0, p1, p2] = self.data.corners(i);
+                sum += 0.5 * f64::from((p1 - p0).cross(p2 - p0).length());
                 cumulative.push(sum);
             }
             cdf.extend(cumulative.iter().map(|&c| (c / sum) as f32));
