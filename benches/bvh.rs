@@ -9,14 +9,18 @@
 //! tree, triangles stored in tree order), obvhs's by its documented path,
 //! `build_cwbvh_from_tris` with `BvhBuildParams::medium_build()` (PLOC, reinsertion, compressed
 //! eight-wide nodes) followed by the reordering of the triangles its examples do. Builds run on
-//! the rayon pool (two threads here, as in a render) and on a pool of one thread.
+//! the rayon pool (two threads here, as in a render; wall-clock time) and on a pool of one
+//! thread (that thread's time on a CPU).
 //!
 //! Then the same rays go to both, on one thread: a pinhole camera's primary rays (closest hit),
 //! and from each primary hit a shadow ray towards a point light (any hit, up to the light). Each
 //! uses its own triangle test: ours the watertight one (Woop et al. 2013) with its tie rules,
 //! obvhs's its Möller–Trumbore. Before anything is timed the answers are compared, ray by ray:
-//! the same rays hit, at distances equal to 1e-4 relative, and the same shadow rays are blocked —
-//! the benchmark stops on any disagreement.
+//! the same rays hit, at distances equal to 1e-4 relative, and the same shadow rays are blocked.
+//! Möller–Trumbore is not watertight, so a few rays through a shared edge differ; each of those
+//! must pass within rounding of the disputed triangle's edge (in f64), and obvhs's tree must
+//! answer it as its triangle test does on every triangle in turn. Any other disagreement stops
+//! the benchmark.
 //!
 //! Figures are medians over `--runs` rounds, ours and the crate's interleaved within each round
 //! (the order swapped every round) so that both see the same load; the traversal rates are
@@ -500,12 +504,12 @@ fn main() {
         };
         let build_theirs = || Obvhs::build(&positions, &indices);
         for round in 0..args.builds {
-            for (pool, label) in [(0, "2 threads"), (1, "1 thread")] {
+            for (pool, label) in [(0, "2 threads, wall"), (1, "1 thread, on CPU")] {
                 let run = |f: &(dyn Fn() -> f64 + Sync)| {
                     if pool == 0 { f() } else { single.install(f) }
                 };
-                let ours = || drop_timed(build_ours);
-                let theirs = || drop_timed(build_theirs);
+                let ours = || drop_timed(build_ours, pool == 1);
+                let theirs = || drop_timed(build_theirs, pool == 1);
                 let (a, b) = if round % 2 == 0 {
                     let a = run(&ours);
                     (a, run(&theirs))
@@ -546,7 +550,7 @@ fn main() {
              anything"
         );
 
-        let mut rates: [[Vec<(f64, Option<f64>)>; 2]; 2] = Default::default();
+        let mut rates: [[Rates; 2]; 2] = Default::default();
         for round in 0..args.runs {
             let tasks: [(usize, usize, &dyn Fn() -> usize); 4] = [
                 (0, 0, &|| {
@@ -589,7 +593,7 @@ fn main() {
                 rates[kind][who].push((rays / wall / 1e6, cpu.map(|c| rays / c / 1e6)));
             }
         }
-        let rate = |v: &Vec<(f64, Option<f64>)>| {
+        let rate = |v: &Rates| {
             let wall = median(v.iter().map(|r| r.0).collect());
             let cpu = v
                 .iter()
@@ -623,7 +627,7 @@ fn main() {
             .join(" ")
     );
     println!(
-        "| triangles | BVH | build s (2 threads / 1 thread) | M primary rays/s, one thread \
+        "| triangles | BVH | build s (2 threads, wall / 1 thread, on CPU) | M primary rays/s, one thread \
          (wall) | M shadow rays/s, one thread (wall) | MB tree / with triangles |"
     );
     println!("|---|---|---|---|---|---|");
@@ -632,11 +636,19 @@ fn main() {
     }
 }
 
-/// Seconds `build` takes, the result dropped outside the timing.
-fn drop_timed<T>(build: impl FnOnce() -> T) -> f64 {
-    let (out, wall, _) = timed(build);
+/// Millions of rays per second over the rounds: on the wall clock, and on a CPU where known.
+type Rates = Vec<(f64, Option<f64>)>;
+
+/// Seconds `build` takes, the result dropped outside the timing: on the wall clock, or with
+/// `on_cpu` the calling thread's time on a CPU (where it is available), for a build on a pool
+/// of that one thread.
+fn drop_timed<T>(build: impl FnOnce() -> T, on_cpu: bool) -> f64 {
+    let (out, wall, cpu) = timed(build);
     drop(black_box(out));
-    wall
+    match cpu {
+        Some(cpu) if on_cpu => cpu,
+        _ => wall,
+    }
 }
 
 fn show((cpu, wall): (Option<f64>, f64)) -> String {
