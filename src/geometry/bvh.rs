@@ -6,6 +6,12 @@
 //! 32-byte nodes, and traversed iteratively, nearer child first. The tree knows nothing of the
 //! primitives: it hands the caller ranges of a permutation to test, so one tree serves meshes and
 //! scenes alike.
+//!
+//! Written by hand because it beats the maintained crate made for the job: `benches/bvh.rs`
+//! traces the same rays through it and through `obvhs` (PLOC, compressed eight-wide nodes) on
+//! meshes of 1 M and 5 M triangles, and ours builds as fast on one thread and traces primary rays
+//! a fifth faster, shadow rays as fast or faster (BENCHMARKS.md, "Meshes at their real size"), at
+//! three times the crate's node memory.
 
 use super::{Aabb, Ray, Vec3};
 use glam::Vec4;
@@ -173,8 +179,7 @@ impl Bvh {
             .collect();
         let mut binary = Vec::with_capacity(2 * items.len() / max_leaf.max(2) + 1);
         if !items.is_empty() {
-            let root = bounds_of(&items);
-            build_into(&mut items, root, 0, max_leaf, 0, &mut binary);
+            build_into(&mut items, 0, max_leaf, 0, &mut binary);
         }
         let mut nodes = Vec::with_capacity(binary.len() / 3 + 1);
         if !binary.is_empty() {
@@ -365,16 +370,12 @@ fn bounds_of(items: &[Item]) -> (Aabb, Aabb) {
         })
 }
 
-/// Where to split a node: the axis and how many bins go left, with the SAH cost and the
-/// bounds of the two sides' boxes (the unions of their bins', which are exactly those of the
-/// items that fall there: a union is a minimum and a maximum, whatever the order).
+/// Where to split a node: the axis and how many bins go left, with the SAH cost.
 #[derive(Clone, Copy)]
 struct Split {
     axis: usize,
     bins_left: usize,
     cost: f32,
-    left: Aabb,
-    right: Aabb,
 }
 
 /// The bin of a centroid coordinate.
@@ -384,63 +385,48 @@ fn bin_of(c: f32, min: f32, scale: f32) -> usize {
 }
 
 /// The cheapest binned SAH split over all three axes, costed relative to the node's area.
-///
-/// The items are binned on all three axes in one pass over them (a pass per axis read each
-/// item three times, at a third of the build's time).
 fn best_split(items: &[Item], centroids: &Aabb) -> Option<Split> {
     let extent = centroids.extent();
-    let min = centroids.min;
-    // An axis without extent is not split on; its items all land in bin 0.
-    let scale = Vec3::from(std::array::from_fn::<f32, 3, _>(|a| {
-        if extent[a] > 0.0 {
-            BINS as f32 / extent[a]
-        } else {
-            0.0
-        }
-    }));
-    let mut bin_bounds = [[Aabb::EMPTY; BINS]; 3];
-    let mut bin_counts = [[0u32; BINS]; 3];
-    for item in items {
-        for axis in 0..3 {
-            let b = bin_of(item.centroid[axis], min[axis], scale[axis]);
-            bin_bounds[axis][b] = bin_bounds[axis][b].union(item.bounds);
-            bin_counts[axis][b] += 1;
-        }
-    }
     let mut best: Option<Split> = None;
     for axis in 0..3 {
         if extent[axis] <= 0.0 {
             continue;
         }
-        let (bin_bounds, bin_counts) = (&bin_bounds[axis], &bin_counts[axis]);
+        let min = centroids.min[axis];
+        let scale = BINS as f32 / extent[axis];
+        let mut bin_bounds = [Aabb::EMPTY; BINS];
+        let mut bin_counts = [0usize; BINS];
+        for item in items {
+            let b = bin_of(item.centroid[axis], min, scale);
+            bin_bounds[b] = bin_bounds[b].union(item.bounds);
+            bin_counts[b] += 1;
+        }
         // Sweep from the right, then from the left, pricing each of the BINS - 1 planes.
-        let mut right_bounds = [Aabb::EMPTY; BINS];
-        let mut right_count = [0usize; BINS];
+        let mut right_area = [0.0f32; BINS];
         let mut acc = Aabb::EMPTY;
+        let mut right_count = [0usize; BINS];
         let mut n = 0;
         for i in (1..BINS).rev() {
             acc = acc.union(bin_bounds[i]);
-            n += bin_counts[i] as usize;
-            right_bounds[i] = acc;
+            n += bin_counts[i];
+            right_area[i] = acc.surface_area();
             right_count[i] = n;
         }
         let mut acc = Aabb::EMPTY;
         let mut n = 0;
         for i in 0..BINS - 1 {
             acc = acc.union(bin_bounds[i]);
-            n += bin_counts[i] as usize;
-            let (nr, right) = (right_count[i + 1], right_bounds[i + 1]);
+            n += bin_counts[i];
+            let (nr, ar) = (right_count[i + 1], right_area[i + 1]);
             if n == 0 || nr == 0 {
                 continue;
             }
-            let cost = acc.surface_area() * n as f32 + right.surface_area() * nr as f32;
+            let cost = acc.surface_area() * n as f32 + ar * nr as f32;
             if best.as_ref().is_none_or(|b| cost < b.cost) {
                 best = Some(Split {
                     axis,
                     bins_left: i + 1,
                     cost,
-                    left: acc,
-                    right,
                 });
             }
         }
@@ -449,16 +435,15 @@ fn best_split(items: &[Item], centroids: &Aabb) -> Option<Split> {
 }
 
 /// Builds the subtree over `items` (whose primitives start at position `first` of the final
-/// order, `bounds` and `centroids` the bounds of their boxes and centroids) depth-first into
-/// `nodes`, reordering `items` so that each leaf is contiguous.
+/// order) depth-first into `nodes`, reordering `items` so that each leaf is contiguous.
 fn build_into(
     items: &mut [Item],
-    (bounds, centroids): (Aabb, Aabb),
     first: usize,
     max_leaf: usize,
     depth: usize,
     nodes: &mut Vec<Node>,
 ) {
+    let (bounds, centroids) = bounds_of(items);
     let this = nodes.len();
     nodes.push(Node {
         min: bounds.min.into(),
@@ -473,7 +458,7 @@ fn build_into(
     let leaf_cost = n as f32;
     let area = bounds.surface_area();
     let split = best_split(items, &centroids);
-    let (mid, sides) = match split {
+    let mid = match split {
         Some(s) => {
             let split_cost = if area > 0.0 {
                 TRAVERSAL_COST + s.cost / area
@@ -486,37 +471,30 @@ fn build_into(
             }
             let min = centroids.min[s.axis];
             let scale = BINS as f32 / centroids.extent()[s.axis];
-            let (mid, left_centroids, right_centroids) = partition(items, |item| {
+            partition(items, |item| {
                 bin_of(item.centroid[s.axis], min, scale) < s.bins_left
-            });
-            (mid, [(s.left, left_centroids), (s.right, right_centroids)])
+            })
         }
         // All centroids coincide: nothing tells the primitives apart, so halve the list if it
         // is too long for a leaf.
-        None if n > max_leaf => (
-            n / 2,
-            [bounds_of(&items[..n / 2]), bounds_of(&items[n / 2..])],
-        ),
+        None if n > max_leaf => n / 2,
         None => return,
     };
     let (left, right) = items.split_at_mut(mid);
     if n >= PARALLEL_THRESHOLD {
         let (mut left_nodes, mut right_nodes) = (Vec::new(), Vec::new());
         rayon::join(
-            || build_into(left, sides[0], first, max_leaf, depth + 1, &mut left_nodes),
-            || {
-                let at = first + mid;
-                build_into(right, sides[1], at, max_leaf, depth + 1, &mut right_nodes)
-            },
+            || build_into(left, first, max_leaf, depth + 1, &mut left_nodes),
+            || build_into(right, first + mid, max_leaf, depth + 1, &mut right_nodes),
         );
         append_subtree(nodes, left_nodes);
         let second = nodes.len();
         append_subtree(nodes, right_nodes);
         nodes[this].offset = second as u32;
     } else {
-        build_into(left, sides[0], first, max_leaf, depth + 1, nodes);
+        build_into(left, first, max_leaf, depth + 1, nodes);
         nodes[this].offset = nodes.len() as u32;
-        build_into(right, sides[1], first + mid, max_leaf, depth + 1, nodes);
+        build_into(right, first + mid, max_leaf, depth + 1, nodes);
     }
     nodes[this].meta = 0;
 }
@@ -533,22 +511,17 @@ fn append_subtree(nodes: &mut Vec<Node>, subtree: Vec<Node>) {
     }));
 }
 
-/// Moves the items for which `left` holds to the front; returns how many there are, and the
-/// bounds of the centroids of each side (gathered in the same pass). Both halves are non-empty
-/// when the split came from [`best_split`].
-fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> (usize, Aabb, Aabb) {
-    let (mut i, mut left_centroids, mut right_centroids) = (0, Aabb::EMPTY, Aabb::EMPTY);
+/// Moves the items for which `left` holds to the front; returns how many there are. Both
+/// halves are non-empty when the split came from [`best_split`].
+fn partition(items: &mut [Item], left: impl Fn(&Item) -> bool) -> usize {
+    let mut i = 0;
     for j in 0..items.len() {
-        let c = items[j].centroid;
         if left(&items[j]) {
-            left_centroids = left_centroids.grow(c);
             items.swap(i, j);
             i += 1;
-        } else {
-            right_centroids = right_centroids.grow(c);
         }
     }
-    (i, left_centroids, right_centroids)
+    i
 }
 
 #[cfg(test)]
