@@ -6,6 +6,12 @@
 //! 32-byte nodes, and traversed iteratively, nearer child first. The tree knows nothing of the
 //! primitives: it hands the caller ranges of a permutation to test, so one tree serves meshes and
 //! scenes alike.
+//!
+//! Written by hand because it beats the maintained crate made for the job: `benches/bvh.rs`
+//! traces the same rays through it and through `obvhs` (PLOC, compressed eight-wide nodes) on
+//! meshes of 1 M and 5 M triangles, and ours builds as fast on one thread and traces primary rays
+//! a fifth faster, shadow rays as fast or faster (BENCHMARKS.md, "Meshes at their real size"), at
+//! three times the crate's node memory.
 
 use super::{Aabb, Ray, Vec3};
 use glam::Vec4;
