@@ -48,6 +48,11 @@ pub const BUILTIN: &[BuiltinScene] = &[
         summary: "the cylinder scene, physically based: a glass rod focusing a sharp line",
         source: include_str!("../scenes/seed-cylinder-pbr.toml"),
     },
+    BuiltinScene {
+        name: "volumetric-caustic",
+        summary: "a spot light's cone focused by a glass ball into a box of fog",
+        source: include_str!("../scenes/volumetric-caustic.toml"),
+    },
 ];
 
 /// The built-in scene called `name`.
