@@ -117,7 +117,7 @@ impl Heterogeneous {
                 return pass(weight);
             }
             let p = ray.at(t);
-            let sigma_t = self.sigma_t.eval(p) * self.scale;
+            let sigma_t = self.sigma_t_at(p);
             let mean = sigma_t.element_sum() / 3.0;
             let real = (mean / majorant).min(1.0);
             if rng.next_f32() < real {

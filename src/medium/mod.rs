@@ -63,15 +63,6 @@ impl Medium {
         }
     }
 
-    /// The extinction `σt` at `p`, per channel.
-    #[inline]
-    pub fn sigma_t_at(&self, p: crate::geometry::Vec3) -> Rgb {
-        match self {
-            Medium::Homogeneous(m) => m.sigma_t,
-            Medium::Heterogeneous(m) => m.sigma_t_at(p),
-        }
-    }
-
     /// The scattering coefficient `σs` at `p`, per channel (what a volume photon's power is
     /// divided by, `vcm/medium_photons.rs`).
     #[inline]

@@ -22,7 +22,8 @@
 //! `Σ f_p Φ / (4/3 π r_v³)` estimates the in-scattered radiance `∫ f_p L dω` a camera path's
 //! weight (which holds its own `σs`) multiplies. The volume radius shrinks with the passes as
 //! a three-dimensional density estimate's must (Knaus & Zwicker 2011: the kernel's volume, not
-//! its area, falls as `i^(α−1)`), from the first surface radius.
+//! its area, falls as `i^(α−1)`), from a first radius fitted to the first pass's volume photons
+//! ([`Vcm::pilot_volume_radius`]).
 
 use super::grid::VertexGrid;
 use super::{DOMAIN_LIGHT, Vcm, positive, shading_correction};
@@ -142,8 +143,9 @@ pub fn medium_at_light(scene: &Scene, ray: &Ray, outer: Option<u32>) -> Option<u
 }
 
 impl Vcm<'_> {
-    /// The volume merging radius of pass `pass` (0-based): the first surface radius, shrunk
-    /// so that the ball's volume falls as the disc's area does.
+    /// The volume merging radius of pass `pass` (0-based): the first pass's
+    /// (fitted to its volume photons), shrunk so that the ball's volume falls as the disc's
+    /// area does.
     pub fn volume_radius(&self, pass: u32) -> f32 {
         let n = f64::from(pass) + 1.0;
         (f64::from(self.initial_volume_radius) * n.powf((f64::from(self.alpha) - 1.0) / 3.0)) as f32
