@@ -53,13 +53,21 @@ impl Ray {
 
     /// A ray from a surface point towards `target` (for shadow rays): returns the ray (unit
     /// direction) and the distance to stop short of the target.
+    ///
+    /// The direction is aimed from the pushed-off origin, not from `point`: a ray shifted off
+    /// its surface but keeping `point`'s direction runs parallel to the true segment and
+    /// meets the target's surface `offset / cos` early — at a grazing angle, earlier than the
+    /// relative margin it stops short by, so a shadow ray to an area light hit the light
+    /// itself and the far part of a floor lit from the side went dark (a Mitsuba scene's
+    /// floor 9 % too dark, 70 % at its edges).
     pub fn spawn_to(point: Vec3, normal: Vec3, target: Vec3) -> (Self, f32) {
-        let to = target - point;
-        let dist = to.length();
-        let dir = to / dist;
-        let ray = Self::spawn(point, normal, dir);
-        let remaining = (target - ray.origin).length();
-        (ray, remaining * (1.0 - SPAWN_EPSILON))
+        let side = Self::spawn(point, normal, target - point);
+        let to = target - side.origin;
+        let remaining = to.length();
+        (
+            Self::new(side.origin, to / remaining),
+            remaining * (1.0 - SPAWN_EPSILON),
+        )
     }
 }
 

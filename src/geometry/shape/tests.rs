@@ -837,6 +837,41 @@ fn spawned_rays_through_the_plane_do_not_hit_it(case: &Case) {
     }
 }
 
+/// A shadow ray from another surface to a point of a flat shape (an area light seen from a
+/// floor) stops before the shape: [`Ray::spawn_to`] aims from its pushed-off origin, so the
+/// offset does not bring the shape closer than the distance the ray stops at, however
+/// grazing the ray leaves its own surface. (Aimed from the surface point instead, a ray
+/// leaving at a cosine of 0.4, 3 units from a light, hit the light 4·10⁻⁵ before its end.)
+fn shadow_rays_to_it_stop_before_it(case: &Case) {
+    let mut checked = 0;
+    for (i, a) in outside_rays(case, 17).iter().enumerate() {
+        let Some(target) = case.intersect(&a.ray, f32::INFINITY) else {
+            continue;
+        };
+        let mut rng = Rng::for_item(17, 3, i as u64);
+        let dir = random_dir(&mut rng);
+        let origin = target.point + dir * (0.5 + 10.0 * rng.next_f32());
+        // The origin's surface: its normal at a cosine of 0.01 to 1 with the ray toward the
+        // target, grazing as often as not.
+        let toward = (target.point - origin).normalize();
+        let side = random_dir(&mut rng).cross(toward).normalize();
+        let cos = if i % 2 == 0 { 0.01 + 0.1 * rng.next_f32() } else { rng.next_f32().max(0.01) };
+        let normal = toward * cos + side * (1.0 - cos * cos).sqrt();
+        let (shadow, distance) = Ray::spawn_to(origin, normal, target.point);
+        let blocking = case.shape.intersect(&shadow, distance);
+        assert!(
+            blocking.is_none(),
+            "from {origin:?} (normal {normal:?}) to {:?}: {shadow:?} stops at {distance} but \
+             meets the shape at {:?}",
+            target.point,
+            blocking.map(|h| h.t)
+        );
+        assert!(!case.shape.occluded(&shadow, distance));
+        checked += 1;
+    }
+    assert!(checked > RAYS / 4, "only {checked} targets on the shape");
+}
+
 /// A ray spawned from the open cylinder into the tube meets, if anything, the far side of the
 /// wall from inside (its outward normal along the ray), never the spot it left.
 fn inward_spawned_rays_leave_their_start(case: &Case) {
@@ -1073,6 +1108,10 @@ macro_rules! shape_suite {
             #[test]
             fn spawned_rays_through_it_do_not_hit_it() {
                 super::spawned_rays_through_the_plane_do_not_hit_it(&case());
+            }
+            #[test]
+            fn shadow_rays_to_it_stop_before_it() {
+                super::shadow_rays_to_it_stop_before_it(&case());
             }
         }
     };
