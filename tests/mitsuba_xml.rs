@@ -634,6 +634,29 @@ fn meshes_are_read_relative_to_the_scene_and_placed() {
     );
 }
 
+/// Mitsuba 3's `Shape` constructor gives an emitting shape without a BSDF a black diffuse:
+/// an area light reflects nothing unless it names a BSDF (as it did in a Mitsuba 0.6 file,
+/// whose default stays grey). Read as grey, the strip of a textured emitter reflected the lit
+/// floor back into the image, 2–3 % of its brightness, where Mitsuba's is its emission alone.
+#[test]
+fn emitting_shapes_without_a_bsdf_are_black_as_in_mitsuba_3() {
+    let diffuse = |r: f32| {
+        Material::Diffuse(Diffuse {
+            reflectance: Rgb::splat(r).into(),
+            two_sided: false,
+        })
+    };
+    let body = r#"<shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>
+        <shape type="sphere"/>"#;
+    let scene = load_body(body);
+    assert_eq!(scene.materials[scene.objects[0].material], diffuse(0.0));
+    assert_eq!(scene.materials[scene.objects[1].material], diffuse(0.5));
+    let legacy = scene_xml(body).replace("version=\"3.0.0\"", "version=\"0.6.0\"");
+    let scene = load(&legacy);
+    assert_eq!(scene.materials[scene.objects[0].material], diffuse(0.5));
+    assert_eq!(scene.objects[0].material, scene.objects[1].material);
+}
+
 #[test]
 fn shapes_default_to_a_one_sided_grey_diffuse() {
     let scene = load_body(r#"<shape type="sphere"/><shape type="cube"/>"#);

@@ -196,11 +196,26 @@ impl Reader {
     }
 
     /// Mitsuba's default material, diffuse with reflectance 0.5, shared by every shape that
-    /// names none.
+    /// names none and does not emit.
     pub(super) fn default_material(&mut self) -> usize {
-        *self.default_material.get_or_insert_with(|| {
+        let slot = self.default_material;
+        self.default_material = Some(self.diffuse_once(slot, 0.5));
+        self.default_material.unwrap()
+    }
+
+    /// Mitsuba 3's default material of an emitting shape, diffuse with reflectance 0 (its
+    /// `Shape` constructor): an area light without a BSDF reflects nothing.
+    pub(super) fn black_material(&mut self) -> usize {
+        let slot = self.black_material;
+        self.black_material = Some(self.diffuse_once(slot, 0.0));
+        self.black_material.unwrap()
+    }
+
+    /// The material `slot` holds, or a new diffuse one of the given reflectance.
+    fn diffuse_once(&mut self, slot: Option<usize>, reflectance: f32) -> usize {
+        slot.unwrap_or_else(|| {
             self.materials.push(Material::Diffuse(Diffuse {
-                reflectance: Rgb::splat(0.5).into(),
+                reflectance: Rgb::splat(reflectance).into(),
                 two_sided: false,
             }));
             self.materials.len() - 1

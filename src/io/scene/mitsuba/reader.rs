@@ -36,6 +36,9 @@ pub(super) struct Reader {
     pub(super) reading: HashSet<NodeId>,
     /// Mitsuba's default for shapes without a BSDF (diffuse, reflectance 0.5), once needed.
     pub(super) default_material: Option<usize>,
+    /// Mitsuba 3's default for emitting shapes without a BSDF (diffuse, reflectance 0), once
+    /// needed.
+    pub(super) black_material: Option<usize>,
     pub(super) objects: Vec<Object>,
     pub(super) lights: Vec<Light>,
     /// What was approximated, and where.
@@ -75,6 +78,7 @@ impl Reader {
             material_of: HashMap::new(),
             reading: HashSet::new(),
             default_material: None,
+            black_material: None,
             objects: Vec::new(),
             lights: Vec::new(),
             warnings,

@@ -178,6 +178,9 @@ impl Reader {
         };
         let material = match bsdf {
             Some(n) => self.bsdf(n.obj)?,
+            // Mitsuba 3 gives an emitting shape without a BSDF a black one (it emits and does
+            // not reflect); 0.6 gave every shape the grey default.
+            None if emitter.is_some() && !el.is_legacy() => self.black_material(),
             None => self.default_material(),
         };
         self.bind_attributes(material, &shape, kind, &el)?;

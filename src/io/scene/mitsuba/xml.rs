@@ -152,6 +152,11 @@ impl<'a> El<'a> {
         self.doc.legacy_types.get(&self.id).map(String::as_str)
     }
 
+    /// Whether the element was written in a Mitsuba 0.x file (read as Mitsuba 0.6 meant it).
+    pub fn is_legacy(&self) -> bool {
+        self.doc.files[self.file() as usize].legacy
+    }
+
     /// Mitsuba's file resolver applied to `name` as written in this element's file.
     pub fn resolve(&self, name: &str) -> Result<std::path::PathBuf, String> {
         self.doc.resolve(name, self.file())

@@ -44,6 +44,8 @@
 			<rotate x="1" angle="90"/>
 			<translate y="2.5"/>
 		</transform>
+		<!-- 0.6 gave every shape the grey default BSDF; Mitsuba 3 gives an emitting one a black one -->
+		<bsdf type="diffuse"/>
 		<emitter type="area">
 			<rgb name="radiance" value="9.207361, 6.6934385, 4.6216674"/>
 		</emitter>

@@ -57,6 +57,8 @@
 			<rotate x="1" angle="90"/>
 			<translate x="0" y="2.5" z="0.5"/>
 		</transform>
+		<!-- 0.6 gave every shape the grey default BSDF; Mitsuba 3 gives an emitting one a black one -->
+		<bsdf type="diffuse"/>
 		<emitter type="area">
 			<rgb name="radiance" value="10"/>
 		</emitter>

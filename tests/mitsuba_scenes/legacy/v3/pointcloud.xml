@@ -64,6 +64,8 @@
             <scale x="10" y="10" z="1"/>
             <lookat origin="-4,4,20" target="0,0,0" up="0,0,1"/>
         </transform>
+        <!-- 0.6 gave every shape the grey default BSDF; Mitsuba 3 gives an emitting one a black one -->
+        <bsdf type="diffuse"/>
         <emitter type="area">
             <rgb name="radiance" value="6,6,6"/>
         </emitter>

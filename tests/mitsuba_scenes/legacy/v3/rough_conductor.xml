@@ -53,6 +53,8 @@
 	<shape type="sphere">
 		<point name="center" x="1" y="2.5" z="1.5"/>
 		<float name="radius" value="0.3"/>
+		<!-- 0.6 gave every shape the grey default BSDF; Mitsuba 3 gives an emitting one a black one -->
+		<bsdf type="diffuse"/>
 		<emitter type="area">
 			<rgb name="radiance" value="12"/>
 		</emitter>
