@@ -255,17 +255,16 @@ fn field_names(section: &str) -> BTreeSet<String> {
         .collect()
 }
 
-/// The parameters column of `docs/mitsuba.md`'s row for `<{element}>` of type `kind` (a row
-/// may list several types).
+/// The parameters column of `docs/mitsuba.md`'s row whose element cell is `element`
+/// (`` `<bsdf>` ``, `` `<emitter>` in a `<shape>` ``) and whose types name `kind` (a row may
+/// list several types).
 fn mitsuba_row(doc: &str, element: &str, kind: &str) -> String {
     doc.lines()
         .find(|l| {
             let cells: Vec<&str> = l.split('|').collect();
-            cells.len() > 3
-                && cells[1].trim() == format!("`<{element}>`")
-                && names_in(cells[2]).contains(kind)
+            cells.len() > 3 && cells[1].trim() == element && names_in(cells[2]).contains(kind)
         })
-        .unwrap_or_else(|| panic!("docs/mitsuba.md has no row for <{element} type=\"{kind}\">"))
+        .unwrap_or_else(|| panic!("docs/mitsuba.md has no row {element} of type \"{kind}\""))
         .split('|')
         .nth(3)
         .unwrap()
@@ -281,7 +280,7 @@ fn check_mitsuba_rows(element: &str, types: &[(&str, &'static str)]) {
         for p in read_in(table, Format::Mitsuba) {
             assert!(
                 named.contains(&p),
-                "docs/mitsuba.md does not name `{p}` of <{element} type=\"{kind}\">"
+                "docs/mitsuba.md does not name `{p}` of {element} type \"{kind}\""
             );
         }
     }
@@ -304,7 +303,7 @@ fn the_docs_list_every_texture_parameter() {
         );
     }
     let mitsuba: Vec<_> = TYPES.iter().map(|&(n, t, _)| (n, t)).collect();
-    check_mitsuba_rows("texture", &mitsuba);
+    check_mitsuba_rows("`<texture>`", &mitsuba);
 }
 
 #[test]
@@ -322,8 +321,8 @@ fn the_docs_list_every_medium_parameter() {
         .collect();
     read.insert("type".to_string());
     assert_eq!(field_names(fields), read, "docs/scene-format.md, [media]");
-    check_mitsuba_rows("medium", TYPES);
-    check_mitsuba_rows("phase", PHASE_TYPES);
+    check_mitsuba_rows("`<medium>`", TYPES);
+    check_mitsuba_rows("`<phase>`", PHASE_TYPES);
 }
 
 #[test]
@@ -345,5 +344,46 @@ fn the_docs_list_every_light_parameter() {
         );
     }
     let mitsuba: Vec<_> = TYPES.iter().map(|&(n, t, _)| (n, t)).collect();
-    check_mitsuba_rows("emitter", &mitsuba);
+    check_mitsuba_rows("`<emitter>`", &mitsuba);
+}
+
+#[test]
+fn the_docs_list_every_shape_parameter() {
+    use caustic::plugin::shape::{TYPES, parameters, types};
+    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
+    let sections = sections(&doc, "`[[shapes]]`");
+    // What a shape's entry gives its object, not its shape: read by the TOML reader itself.
+    let of_object = ["material", "emission", "interior", "exterior"];
+    for kind in types(Format::Toml) {
+        let section = sections
+            .iter()
+            .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
+            .unwrap_or_else(|| panic!("docs/scene-format.md has no shape section {kind}"));
+        let mut named = field_names(section);
+        assert!(named.remove("material"), "{kind}: `material` is not listed");
+        named.retain(|n| !of_object.contains(&n.as_str()));
+        assert_eq!(
+            named,
+            read_in(parameters(kind).unwrap(), Format::Toml),
+            "docs/scene-format.md, shape {kind}"
+        );
+    }
+    let mitsuba: Vec<_> = TYPES
+        .iter()
+        .filter(|&&(_, _, f)| f != Formats::Only(Format::Toml))
+        .map(|&(n, t, _)| (n, t))
+        .collect();
+    check_mitsuba_rows("`<shape>`", &mitsuba);
+}
+
+/// The area emitter's table: Mitsuba's `radiance` in its row, TOML's `emission` in every
+/// section of a shape that takes it.
+#[test]
+fn the_docs_list_the_area_emitters_parameters() {
+    use caustic::plugin::light::AREA;
+    check_mitsuba_rows("`<emitter>` in a `<shape>`", &[("area", AREA)]);
+    assert_eq!(
+        read_in(AREA, Format::Toml),
+        BTreeSet::from(["emission".to_string()])
+    );
 }

@@ -1,7 +1,8 @@
 //! The plugins other than BSDFs read one description in both scene formats: for every
 //! texture type the two formats share, a TOML texture and a Mitsuba `<texture>` giving every
 //! shared parameter of its table (`caustic::plugin::texture::TYPES`) a value other than its
-//! default make the same texture; TOML textures nest and fail at their field.
+//! default make the same texture; TOML textures nest and fail at their field. The same holds
+//! of lights (the projector included), of the shapes both formats have and of area emitters.
 
 use caustic::io::scene::SceneError;
 use caustic::io::scene::{mitsuba, toml};
@@ -238,7 +239,9 @@ fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
         }
         // What each format requires and names its own way.
         match kind {
-            "spot" => toml += "position = [0.0, 0.0, 0.0]\nlook_at = [0.0, 0.0, 4.0]\n",
+            "spot" | "projector" => {
+                toml += "position = [0.0, 0.0, 0.0]\nlook_at = [0.0, 0.0, 4.0]\n"
+            }
             "envmap" => {
                 toml += "file = \"rgb8.png\"\n";
                 xml += "<string name=\"filename\" value=\"rgb8.png\"/>";
@@ -302,4 +305,144 @@ fn bad_lights_fail_at_their_field_in_both_formats() {
         e.message.contains("strictly between 0 and 180 degrees"),
         "{e}"
     );
+}
+
+/// A TOML scene with one `[[shapes]]` entry (its lines after `type`), and a Mitsuba scene
+/// with one `<shape>` (its contents).
+fn shapes(
+    kind: &str,
+    toml_body: &str,
+    xml_body: &str,
+) -> (caustic::scene::Scene, caustic::scene::Scene) {
+    let text = format!(
+        "{CAMERA}[materials.m]\ntype = \"diffuse\"\n[[shapes]]\ntype = \"{kind}\"\n\
+         material = \"m\"\n{toml_body}"
+    );
+    let from_toml = toml::parse(&text, &folder().join("t.toml"))
+        .unwrap_or_else(|e| panic!("{kind}: {e}\n{text}"));
+    let scene = format!(
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>\
+         <shape type=\"{kind}\">{xml_body}</shape></scene>"
+    );
+    let from_mitsuba = mitsuba::parse(&scene, &folder().join("t.xml"))
+        .unwrap_or_else(|e| panic!("{kind}: {e}\n{scene}"));
+    (from_toml, from_mitsuba)
+}
+
+/// The shapes both formats have, with their shared parameters given (values whose
+/// arithmetic is exact, so that Mitsuba's `to_world · translate · scale` and TOML's centre and
+/// radius make the same sphere to the bit) or with every default, are the same shape, read by
+/// the same constructor (`caustic::plugin::shape`). The cylinders differ by design (TOML's is
+/// closed and stands on +y, Mitsuba's is open along +z): their shared `radius` gives the same
+/// width.
+#[test]
+fn every_shared_shape_parameter_means_the_same_in_toml_and_mitsuba() {
+    use caustic::plugin::shape::TYPES;
+    let both: Vec<&str> = TYPES
+        .iter()
+        .filter(|&&(_, _, f)| f == Formats::Both)
+        .map(|&(n, _, _)| n)
+        .collect();
+    assert_eq!(both, ["rectangle", "disk", "sphere", "cylinder"]);
+    for &(kind, table, formats) in TYPES {
+        if formats != Formats::Both {
+            continue;
+        }
+        let shared: Vec<&str> = parameters(table)
+            .filter(|p| p.formats == Formats::Both)
+            .map(|p| p.name)
+            .collect();
+        let (toml, xml) = match kind {
+            "sphere" => {
+                assert_eq!(shared, ["center", "radius"]);
+                (
+                    "center = [0.25, -0.75, 1.5]\nradius = 2.0\n",
+                    "<point name=\"center\" x=\"0.25\" y=\"-0.75\" z=\"1.5\"/>\
+                     <float name=\"radius\" value=\"2\"/>",
+                )
+            }
+            "cylinder" => {
+                assert_eq!(shared, ["radius"]);
+                ("radius = 0.75\n", "<float name=\"radius\" value=\"0.75\"/>")
+            }
+            _ => {
+                assert!(shared.is_empty(), "{kind}: {shared:?}");
+                ("", "")
+            }
+        };
+        let (from_toml, from_mitsuba) = shapes(kind, toml, xml);
+        let (a, b) = (&from_toml.objects[0].shape, &from_mitsuba.objects[0].shape);
+        if kind == "cylinder" {
+            let (a, b) = (a.bounds().unwrap(), b.bounds().unwrap());
+            assert_eq!((a.max - a.min).x, 1.5, "{a:?}");
+            assert_eq!((a.max - a.min).x, (b.max - b.min).x, "{a:?} {b:?}");
+        } else {
+            assert_eq!(a, b, "{kind}");
+        }
+    }
+    // And the defaults of the sphere: Mitsuba's unit sphere at the origin.
+    let (a, b) = shapes("sphere", "center = [0, 0, 0]\nradius = 1\n", "");
+    assert_eq!(a.objects[0].shape, b.objects[0].shape);
+}
+
+/// An area emitter's radiance is read by one constructor (`caustic::plugin::light::area`):
+/// TOML's `emission` on a shape and Mitsuba's `radiance` of a nested `<emitter type="area">`
+/// make the same emitting object and the same area light, as the image each names does.
+#[test]
+fn area_emitters_mean_the_same_in_toml_and_mitsuba() {
+    let (a, b) = shapes(
+        "rectangle",
+        "emission = [0.5, 2.0, 7.25]\n",
+        "<emitter type=\"area\"><rgb name=\"radiance\" value=\"0.5, 2, 7.25\"/></emitter>",
+    );
+    assert!(a.objects[0].emission.is_some());
+    assert_eq!(a.objects[0].emission, b.objects[0].emission);
+    assert_eq!(a.lights, b.lights);
+    let (a, b) = shapes(
+        "disk",
+        "emission = \"rgb8.png\"\n",
+        "<emitter type=\"area\"><texture type=\"bitmap\" name=\"radiance\">\
+         <string name=\"filename\" value=\"rgb8.png\"/></texture></emitter>",
+    );
+    assert!(a.objects[0].emission.as_ref().unwrap().is_textured());
+    assert_eq!(a.objects[0].emission, b.objects[0].emission);
+}
+
+#[test]
+fn bad_shapes_fail_at_their_field_in_both_formats() {
+    let toml_error = |body: &str| {
+        let text = format!("{CAMERA}[materials.m]\n[[shapes]]\nmaterial = \"m\"\n{body}");
+        toml::parse(&text, &folder().join("t.toml")).expect_err("the scene loaded")
+    };
+    let e = toml_error("type = \"cylinder\"\nemission = [1, 1, 1]\n");
+    assert_eq!((e.line, e.field.as_str()), (8, "shapes[0].emission"), "{e}");
+    assert!(e.message.contains("unknown field `emission`"), "{e}");
+    let e = toml_error("type = \"rectangle\"\nsize = [1, 0, 1]\n");
+    assert_eq!(e.field, "shapes[0].size[1]", "{e}");
+    assert!(e.message.contains("greater than 0"), "{e}");
+    let e = toml_error("type = \"disk\"\nemission = [1, -1, 1]\n");
+    assert_eq!(e.field, "shapes[0].emission[1]", "{e}");
+    assert!(e.message.contains("at least 0"), "{e}");
+    let e = toml_error("type = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nto_world = 1\n");
+    assert_eq!(e.field, "shapes[0].to_world", "{e}");
+    let xml_error = |shape: &str| {
+        let scene =
+            format!("<scene version=\"3.0.0\"><sensor type=\"perspective\"/>{shape}</scene>");
+        mitsuba::parse(&scene, &folder().join("t.xml")).expect_err("the scene loaded")
+    };
+    let e = xml_error("<shape type=\"sphere\"><float name=\"radus\" value=\"2\"/></shape>");
+    assert!(e.field.ends_with("float[@name='radus']"), "{e}");
+    assert!(e.message.contains("(did you mean `radius`?)"), "{e}");
+    let e = xml_error("<shape type=\"cube\"><float name=\"size\" value=\"2\"/></shape>");
+    assert!(e.message.contains("unknown parameter `size`"), "{e}");
+    let e = xml_error(
+        "<shape type=\"serialized\"><string name=\"filename\" value=\"m.serialized\"/>\
+         <float name=\"shape_index\" value=\"1\"/></shape>",
+    );
+    assert!(e.message.contains("must be an <integer>"), "{e}");
+    let e = xml_error(
+        "<shape type=\"rectangle\"><emitter type=\"area\">\
+         <transform name=\"to_world\"><translate x=\"1\"/></transform></emitter></shape>",
+    );
+    assert!(e.message.contains("takes no `to_world`"), "{e}");
 }

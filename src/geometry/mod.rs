@@ -8,7 +8,7 @@ pub mod bvh;
 pub mod shape;
 mod transform;
 
-pub use transform::Transform;
+pub use transform::{Srt, Transform};
 
 /// A point or direction in world or object space.
 pub type Vec3 = glam::Vec3A;

@@ -12,7 +12,7 @@ use crate::material::{
 
 /// The BSDF types, in the order messages list them, each with its parameter table
 /// ([`super::parameters`]) and the formats that read it.
-pub const TYPES: &[(&str, &str, Formats)] = &[
+pub const TYPES: &super::Types = &[
     // The seed's material, TOML's default.
     ("classic", bsdf::classic::PARAMETERS, TOML),
     ("diffuse", bsdf::diffuse::PARAMETERS, BOTH),
@@ -40,10 +40,7 @@ const TOML: Formats = Formats::Only(Format::Toml);
 
 /// The names of the types `format` reads, in [`TYPES`]' order.
 pub fn types(format: Format) -> impl Iterator<Item = &'static str> {
-    TYPES
-        .iter()
-        .filter(move |(_, _, f)| *f == Formats::Both || *f == Formats::Only(format))
-        .map(|&(name, _, _)| name)
+    super::type_names(TYPES, format)
 }
 
 /// The types of [`TYPES`] made of other materials.
@@ -51,10 +48,7 @@ pub const COMPOSITES: &[&str] = &["blendbsdf", "mask", "twosided", "normalmap", 
 
 /// The parameter table of BSDF type `name`, if it is one of [`TYPES`].
 pub fn parameters(name: &str) -> Option<&'static str> {
-    TYPES
-        .iter()
-        .find(|(n, _, _)| *n == name)
-        .map(|&(_, t, _)| t)
+    super::table_of(TYPES, name)
 }
 
 /// The material a BSDF description gives, with the materials nested in it (for the

@@ -14,9 +14,22 @@
 //! names the file, line and field; unknown parameters (with "did you mean") are found here,
 //! once, against the plugin's table.
 
+/// Declares a plugin's parameter table: the Markdown file `$file` (a path from `src/plugin/`)
+/// as the constant `$name`, which is also its documentation, so that the table the docs show
+/// and the one unknown parameters are checked against are one ([`parameters`]).
+macro_rules! parameter_table {
+    ($(#[$doc:meta])* $name:ident = $file:literal) => {
+        $(#[$doc])*
+        #[doc = include_str!($file)]
+        pub const $name: &str = include_str!($file);
+    };
+}
+
 pub mod bsdf;
+pub mod fov;
 pub mod light;
 pub mod medium;
+pub mod shape;
 pub mod texture;
 pub mod transform;
 
@@ -39,7 +52,7 @@ pub enum Format {
 }
 
 /// What kind of plugin a description is of (its constructors: [`bsdf`]'s, [`medium`]'s,
-/// [`texture`]'s, [`light`]'s).
+/// [`texture`]'s, [`light`]'s, [`shape`]'s).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     /// A material: Mitsuba's `<bsdf>`, TOML's `[materials.NAME]`.
@@ -50,8 +63,12 @@ pub enum Kind {
     Phase,
     /// A texture: Mitsuba's `<texture>`, TOML's `{ type = "bitmap", ... }` on a parameter.
     Texture,
-    /// A light: Mitsuba's `<emitter>`, TOML's `[[lights]]`.
+    /// A light: Mitsuba's `<emitter>`, TOML's `[[lights]]` (and the area emitter of a shape:
+    /// Mitsuba's `<emitter type="area">` in a `<shape>`, TOML's `emission` on a shape).
     Light,
+    /// A shape: Mitsuba's `<shape>`, TOML's `[[shapes]]` (its geometry; the material, media
+    /// and emitter it is given are the object's, read by the front-end).
+    Shape,
 }
 
 /// Where something was written: the file (an index the reader gives meaning to), the byte it
@@ -111,6 +128,10 @@ pub enum Value {
     Vector(crate::geometry::Vec3),
     /// An affine transform (Mitsuba's `<transform>`), as it maps points.
     Transform(glam::Affine3A),
+    /// A placement as TOML writes it (a shape's `transform` table): scale, rotation and
+    /// translation, composed by the constructor with the shape's own size; with where its
+    /// `scale` is (a degenerate placement is reported there).
+    Srt(crate::geometry::Srt, Site),
     /// Anything no plugin parameter takes (a table, an array not of three...).
     Other,
 }
@@ -204,6 +225,26 @@ pub fn parameters(table: &'static str) -> impl Iterator<Item = Parameter> {
             meaning,
         }
     })
+}
+
+/// The plugin types of one kind: each name with its parameter table ([`parameters`]) and the
+/// formats that read it.
+pub type Types = [(&'static str, &'static str, Formats)];
+
+/// The names of the types of `types` that `format` reads, in their order.
+pub fn type_names(types: &'static Types, format: Format) -> impl Iterator<Item = &'static str> {
+    types
+        .iter()
+        .filter(move |(_, _, f)| *f == Formats::Both || *f == Formats::Only(format))
+        .map(|&(name, _, _)| name)
+}
+
+/// The parameter table of type `name` of `types`, if it is one of them.
+pub fn table_of(types: &'static Types, name: &str) -> Option<&'static str> {
+    types
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .map(|&(_, t, _)| t)
 }
 
 impl<T> ByFormat<T> {
@@ -370,10 +411,17 @@ impl Properties {
     /// format.
     pub fn wrong(&self, p: &Property, expected: ByFormat<&str>) -> Problem {
         let expected = self.by_format(expected);
-        p.element.problem(format!(
-            "`{}` of {} must be {expected}, found {}",
-            p.name, self.owner, p.found
-        ))
+        p.element.problem(match self.format {
+            Format::Mitsuba => format!(
+                "`{}` of {} must be {expected}, found {}",
+                p.name, self.owner, p.found
+            ),
+            // As TOML's other fields say it (`expected a number, found the string "big"`).
+            Format::Toml => format!(
+                "`{}` of {}: expected {expected}, found {}",
+                p.name, self.owner, p.found
+            ),
+        })
     }
 
     /// The value for this description's format.

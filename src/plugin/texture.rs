@@ -10,15 +10,15 @@
 use super::{Format, Formats, Kind, Properties, Read, Value};
 use crate::spectrum::SpectrumUse;
 use crate::texture::{
-    Bitmap, BitmapOptions, Checkerboard, MeshAttribute, RawConstant, Texture, UvTransform, bitmap,
-    checkerboard, mesh_attribute, raw_constant,
+    Bitmap, BitmapOptions, Checkerboard, ColorValue, MeshAttribute, RawConstant, Texture, Textured,
+    UvTransform, bitmap, checkerboard, mesh_attribute, raw_constant,
 };
 use std::path::PathBuf;
 use std::str::FromStr;
 
 /// The texture types, in the order messages list them, each with its parameter table
 /// ([`super::parameters`]) and the formats that read it.
-pub const TYPES: &[(&str, &str, Formats)] = &[
+pub const TYPES: &super::Types = &[
     ("bitmap", bitmap::PARAMETERS, Formats::Both),
     ("checkerboard", checkerboard::PARAMETERS, Formats::Both),
     // Bound to the mesh of the material that reads it: Mitsuba's shapes do that.
@@ -32,22 +32,21 @@ pub const TYPES: &[(&str, &str, Formats)] = &[
 
 /// The names of the types `format` reads, in [`TYPES`]' order.
 pub fn types(format: Format) -> impl Iterator<Item = &'static str> {
-    TYPES
-        .iter()
-        .filter(move |(_, _, f)| *f == Formats::Both || *f == Formats::Only(format))
-        .map(|&(name, _, _)| name)
+    super::type_names(TYPES, format)
 }
 
 /// The parameter table of texture type `name`, if it is one of [`TYPES`].
 pub fn parameters(name: &str) -> Option<&'static str> {
-    TYPES
-        .iter()
-        .find(|(n, _, _)| *n == name)
-        .map(|&(_, t, _)| t)
+    super::table_of(TYPES, name)
 }
 
 /// How the front-end finds a file a scene names: the path, or why there is none.
 pub type Files<'a> = &'a dyn Fn(&str) -> Result<PathBuf, String>;
+
+/// The file `name`, given at `at`, found by `files`; where there is none, an error at `at`.
+pub fn find(files: Files, name: &str, at: &super::Site) -> Read<PathBuf> {
+    files(name).map_err(|m| at.problem(format!("cannot find the file: {m}")))
+}
 
 /// The texture a description gives: its parameters checked against its type's table, read,
 /// and any left unread an error. Files (a bitmap's image) are found by `files`.
@@ -153,7 +152,7 @@ fn bitmap_from(p: &Properties, files: Files) -> Read<Bitmap> {
             .missing("string", "filename")
             .problem(format!("a \"bitmap\" texture needs its image: {how}")));
     };
-    let path = files(filename).map_err(|m| at.problem(format!("cannot find the file: {m}")))?;
+    let path = find(files, filename, &at)?;
     Bitmap::from_file(&path, &options)
         .map_err(|e| at.problem(format!("cannot read the texture: {e}")))
 }
@@ -211,4 +210,42 @@ fn mesh_attribute_from(p: &Properties) -> Read<MeshAttribute> {
     };
     let scale = p.number("scale")?.map_or(1.0, |(s, _)| s);
     MeshAttribute::new(name, scale).map_err(|e| at.problem(e))
+}
+
+/// Whether `texture` is or holds (in a checkerboard) a `mesh_attribute`, which only a BSDF's
+/// mesh can bind.
+pub fn has_mesh_attribute(texture: &Texture) -> bool {
+    match texture {
+        Texture::MeshAttribute(_) => true,
+        Texture::Checkerboard(c) => [&c.color0, &c.color1]
+            .into_iter()
+            .any(|v| matches!(v, Textured::Texture(t) if has_mesh_attribute(t))),
+        Texture::Bitmap(_) | Texture::RawConstant(_) => false,
+    }
+}
+
+/// The smallest value a texture takes in any channel (light emitted through one must not be
+/// negative).
+pub fn min_value(t: &Texture) -> f32 {
+    match t {
+        Texture::Bitmap(b) => bitmap_min(b),
+        Texture::Checkerboard(c) => {
+            let min = |v: &ColorValue| match v {
+                Textured::Constant(c) => c.min_element(),
+                Textured::Texture(t) => min_value(t),
+            };
+            min(&c.color0).min(min(&c.color1))
+        }
+        Texture::MeshAttribute(m) => m.mean().min_element().min(0.0),
+        Texture::RawConstant(r) => r.value.min_element(),
+    }
+}
+
+/// The smallest value of any texel's channels (NaN if a texel is NaN, so that a check of
+/// `min >= 0` fails on it).
+pub fn bitmap_min(b: &Bitmap) -> f32 {
+    (0..b.height())
+        .flat_map(|y| (0..b.width()).map(move |x| (x, y)))
+        .map(|(x, y)| b.texel(x, y).min_element())
+        .fold(f32::INFINITY, f32::min)
 }

@@ -24,18 +24,16 @@ use super::suggest::did_you_mean;
 use crate::camera::{Camera, Projection};
 use crate::color::Rgb;
 use crate::film::LayerKind;
-use crate::geometry::shape::{Cone, Cuboid, Cylinder, Disk, Plane, Rectangle, Shape, Sphere};
-use crate::geometry::{Aabb, Transform, Vec3};
+use crate::geometry::Srt;
+use crate::geometry::shape::Shape;
+use crate::geometry::{Aabb, Vec3};
 use crate::io::grouped;
-use crate::io::mesh::{load_obj, load_ply};
-use crate::light::{AreaLight, Light, ProjectorLight};
-use crate::plugin::Kind;
+use crate::light::{AreaLight, Light};
+use crate::plugin::{self, Format, Kind};
 use crate::scene::{CausticLookup, Integrator, Object, RenderSettings, Scene};
-use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
 use description::description;
 use fields::{
-    At, Problem, Read, Schema, Table, Value, child, choice, describe, element, list, show_vector,
-    tag,
+    At, Problem, Read, Schema, Table, Value, choice, describe, element, list, show_vector, tag,
 };
 use materials::read_materials;
 use media::{named_medium, read_media};
@@ -137,122 +135,18 @@ const RENDER: Schema = Schema {
         "spectral",
     ],
 };
-const PROJECTOR_LIGHT: Schema = Schema {
-    name: "a projector",
-    fields: &[
-        "type",
-        "position",
-        "look_at",
-        "up",
-        "fov",
-        "irradiance",
-        "file",
-        "scale",
-    ],
+/// What a `[[shapes]]` entry gives its object rather than its shape: the shape's own
+/// parameters are its plugin's ([`crate::plugin::shape`]).
+const OBJECT: Schema = Schema {
+    name: "a shape",
+    fields: &["type", "material", "emission", "interior", "exterior"],
 };
-const SPHERE: Schema = Schema {
-    name: "a sphere",
-    fields: &[
-        "type", "material", "center", "radius", "emission", "interior", "exterior",
-    ],
-};
-const PLANE: Schema = Schema {
-    name: "a plane",
-    fields: &["type", "material", "point", "normal", "map_scale"],
-};
-const BOX: Schema = Schema {
-    name: "a box",
-    fields: &[
-        "type",
-        "material",
-        "size",
-        "transform",
-        "emission",
-        "interior",
-        "exterior",
-    ],
-};
-const CYLINDER: Schema = Schema {
-    name: "a cylinder",
-    fields: &[
-        "type",
-        "material",
-        "radius",
-        "height",
-        "transform",
-        "interior",
-        "exterior",
-    ],
-};
-const CONE: Schema = Schema {
-    name: "a cone",
-    fields: &[
-        "type",
-        "material",
-        "radius",
-        "height",
-        "transform",
-        "interior",
-        "exterior",
-    ],
-};
-const RECTANGLE: Schema = Schema {
-    name: "a rectangle",
-    fields: &[
-        "type",
-        "material",
-        "size",
-        "transform",
-        "emission",
-        "interior",
-        "exterior",
-    ],
-};
-const DISK: Schema = Schema {
-    name: "a disk",
-    fields: &[
-        "type",
-        "material",
-        "radius",
-        "transform",
-        "emission",
-        "interior",
-        "exterior",
-    ],
-};
-const MESH: Schema = Schema {
-    name: "a mesh",
-    fields: &[
-        "type",
-        "material",
-        "file",
-        "transform",
-        "emission",
-        "interior",
-        "exterior",
-    ],
-};
+/// The shapes that may carry `emission` (those caustic samples by area).
+const EMITTING: &[&str] = &["sphere", "box", "rectangle", "disk", "mesh"];
 const TRANSFORM: Schema = Schema {
     name: "a transform",
     fields: &["translate", "rotate", "scale"],
 };
-
-/// The kinds of light, by their `type`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum LightKind {
-    /// One of [`crate::plugin::light::TYPES`], read by its constructor.
-    Plugin(&'static str),
-    Projector,
-}
-
-const LIGHT_KINDS: &[(&str, LightKind)] = &[
-    ("point", LightKind::Plugin("point")),
-    ("spot", LightKind::Plugin("spot")),
-    ("directional", LightKind::Plugin("directional")),
-    ("constant", LightKind::Plugin("constant")),
-    ("envmap", LightKind::Plugin("envmap")),
-    ("projector", LightKind::Projector),
-];
 
 /// The values of `integrator`.
 const INTEGRATORS: &[(&str, Integrator)] = &[
@@ -261,45 +155,6 @@ const INTEGRATORS: &[(&str, Integrator)] = &[
     ("progressive", Integrator::Progressive),
     ("vcm", Integrator::Vcm),
 ];
-
-/// The kinds of shape, by their `type`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum ShapeKind {
-    Sphere,
-    Plane,
-    Box,
-    Cylinder,
-    Cone,
-    Rectangle,
-    Disk,
-    Mesh,
-}
-
-const SHAPE_KINDS: &[(&str, ShapeKind)] = &[
-    ("rectangle", ShapeKind::Rectangle),
-    ("disk", ShapeKind::Disk),
-    ("mesh", ShapeKind::Mesh),
-    ("sphere", ShapeKind::Sphere),
-    ("plane", ShapeKind::Plane),
-    ("box", ShapeKind::Box),
-    ("cylinder", ShapeKind::Cylinder),
-    ("cone", ShapeKind::Cone),
-];
-
-impl ShapeKind {
-    fn schema(self) -> &'static Schema {
-        match self {
-            ShapeKind::Sphere => &SPHERE,
-            ShapeKind::Plane => &PLANE,
-            ShapeKind::Box => &BOX,
-            ShapeKind::Cylinder => &CYLINDER,
-            ShapeKind::Cone => &CONE,
-            ShapeKind::Rectangle => &RECTANGLE,
-            ShapeKind::Disk => &DISK,
-            ShapeKind::Mesh => &MESH,
-        }
-    }
-}
 
 /// The camera models of `[camera] model`.
 #[derive(Clone, Copy)]
@@ -511,99 +366,30 @@ fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
     Ok((camera, background, samples_per_pixel))
 }
 
-/// An image file named by field `name` of `t` (relative to the scene's folder `base`), decoded
-/// as Mitsuba decodes a `bitmap` (8- and 16-bit images from sRGB to linear, EXR and HDR as
-/// they are), with no negative values.
-fn read_image(t: &Table, name: &str, base: &Path, what: &str) -> Read<Bitmap> {
-    let file = t
-        .text(name)?
-        .ok_or_else(|| t.missing(name, "the path of an image file (.exr, .hdr, .png, .jpg)"))?;
-    let path = base.join(file.value);
-    let bitmap = Bitmap::from_file(&path, &BitmapOptions::default())
-        .map_err(|e| file.at.problem(format!("cannot read the {what}: {e}")))?;
-    let min = (0..bitmap.height())
-        .flat_map(|y| (0..bitmap.width()).map(move |x| (x, y)))
-        .map(|(x, y)| bitmap.texel(x, y).min_element())
-        .fold(f32::INFINITY, f32::min);
-    if min.is_nan() || min < 0.0 {
-        return Err(file.at.problem(format!(
-            "the {what} {} holds negative values ({min}); light is not negative",
-            path.display()
-        )));
-    }
-    Ok(bitmap)
-}
-
-/// A frame looking from `position` toward field `look_at` with field `up` (default +y):
-/// columns x (to the left, as Mitsuba's `lookat`), y (up) and z (forward).
-fn look_frame(t: &Table, position: Vec3) -> Read<glam::Mat3A> {
-    let target = t.vector("look_at", None)?;
-    let Some(forward) = (target.value - position).try_normalize() else {
-        return Err(target
-            .at
-            .problem("must differ from `position`: the light would point nowhere"));
-    };
-    let up = t.vector("up", Some([0.0, 1.0, 0.0]))?;
-    let Some(left) = up.value.cross(forward).try_normalize() else {
-        return Err(up
-            .at
-            .problem("must not be parallel to the direction from `position` to `look_at`"));
-    };
-    Ok(glam::Mat3A::from_cols(left, forward.cross(left), forward))
-}
-
 /// One `[[lights]]` entry; `base` is the scene file's folder, where image files are found.
 /// Its description is read by the light's constructor ([`crate::plugin::light::light`], the
-/// one the Mitsuba reader calls too), but for the projector.
+/// one the Mitsuba reader calls too).
 fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
-    match tag(value, &path, "light", LIGHT_KINDS)? {
-        LightKind::Plugin(kind) => {
-            let at = At {
-                field: path,
-                span: value.span(),
-            };
-            let owner = format!("a {kind} light");
-            let d = description(value, &at, (Kind::Light, kind, owner), &[], base, 0)?;
-            let files = |name: &str| Ok(base.join(name));
-            Ok(crate::plugin::light::light(&d, |_, _| Ok(()), &files)?)
-        }
-        LightKind::Projector => projector_light(&Table::new(value, path, &PROJECTOR_LIGHT)?, base),
-    }
-}
-
-/// A projector at `position` looking at `look_at` over a `fov`, projecting an image `file`
-/// (found in `base`) or a constant `irradiance`, never both.
-fn projector_light(t: &Table, base: &Path) -> Read<Light> {
-    let position = t.vector("position", None)?.value;
-    let frame = look_frame(t, position)?;
-    let fov = t.number("fov", None)?.check(
-        |f| f > 0.0 && f < 180.0,
-        "strictly between 0 and 180 degrees",
-    )?;
-    let irradiance: ColorValue = match (t.has("file"), t.has("irradiance")) {
-        (true, true) => {
-            return Err(t.at("irradiance").problem(
-                "give either `file` (an image to project) or `irradiance` (a colour), \
-                 not both",
-            ));
-        }
-        (true, false) => Textured::texture(Texture::Bitmap(read_image(
-            t,
-            "file",
-            base,
-            "projector's image",
-        )?)),
-        (false, _) => t.color("irradiance", [1.0; 3])?.into(),
+    let kinds: Vec<(&str, &str)> = plugin::light::types().map(|n| (n, n)).collect();
+    let kind = tag(value, &path, "light", &kinds)?;
+    let at = At {
+        field: path,
+        span: value.span(),
     };
-    let scale = t
-        .number("scale", Some(1.0))?
-        .check(|s| s >= 0.0, "at least 0")?;
-    Ok(Light::Projector(ProjectorLight::new(
-        position, frame, irradiance, scale, fov,
-    )))
+    let d = description(
+        value,
+        &at,
+        (Kind::Light, kind, format!("a {kind} light")),
+        base,
+        0,
+    )?;
+    Ok(plugin::light::light(&d, &|name| Ok(base.join(name)))?)
 }
 
-/// One `[[shapes]]` entry; `materials` maps names to indices.
+/// One `[[shapes]]` entry; `materials` and `media` map names to indices. Its geometry is
+/// read by the shape's constructor ([`crate::plugin::shape::shape`], the one the Mitsuba
+/// reader calls too), its `emission` by the area emitter's ([`crate::plugin::light::area`]);
+/// its `material`, `interior` and `exterior` name other tables, which only the scene knows.
 fn read_shape(
     value: &Value,
     path: String,
@@ -611,79 +397,56 @@ fn read_shape(
     media: &HashMap<&str, u32>,
     base: &Path,
 ) -> Read<Object> {
-    let kind = tag(value, &path, "shape", SHAPE_KINDS)?;
-    let t = Table::new(value, path, kind.schema())?;
+    let kinds: Vec<(&str, &str)> = plugin::shape::types(Format::Toml).map(|n| (n, n)).collect();
+    let kind = tag(value, &path, "shape", &kinds)?;
+    let DeValue::Table(fields) = value.get_ref() else {
+        unreachable!("`tag` found a table");
+    };
+    let at = At {
+        field: path.clone(),
+        span: value.span(),
+    };
+    let t = Table::unchecked(fields, path, value.span(), &OBJECT);
     let material = shape_material(&t, materials)?;
-    let positive = |field: &str, default: Option<f32>| {
-        t.number(field, default)?
-            .check(|v| v > 0.0, "greater than 0")
+    // The object's own fields, where this kind of shape takes them.
+    let emits = EMITTING.contains(&kind);
+    let bounds_media = kind != "plane";
+    let of_object = |name: &str| match name {
+        "material" => true,
+        "emission" => emits,
+        "interior" | "exterior" => bounds_media,
+        _ => false,
     };
-    let mut map_scale = None;
-    let shape = match kind {
-        ShapeKind::Sphere => {
-            let center = t.vector("center", None)?.value;
-            Shape::Sphere(Sphere::new(center, positive("radius", None)?))
-        }
-        ShapeKind::Plane => {
-            let point = t.vector("point", Some([0.0; 3]))?.value;
-            let normal = t.vector("normal", Some([0.0, 1.0, 0.0]))?;
-            if normal.value.try_normalize().is_none() {
-                return Err(normal.at.problem(format!(
-                    "must be a non-zero direction, found {}",
-                    show_vector(normal.value)
-                )));
+    let takes_transform = plugin::parameters(plugin::shape::parameters(kind).expect("a shape"))
+        .any(|p| p.name == "transform");
+    let owner = format!("a {kind}");
+    let mut d = description::empty((Kind::Shape, kind, owner.clone()), &at);
+    let mut emission = description::empty((Kind::Light, "area", owner), &at);
+    for e in description::entries(value, &at) {
+        match e.name {
+            "emission" if emits => e.push(&mut emission, base, 0)?,
+            name if of_object(name) => {}
+            "transform" if takes_transform => {
+                let (srt, scale_at) = read_transform(e.value, &e.at)?;
+                e.push_as(&mut d, "transform", plugin::Value::Srt(srt, scale_at));
             }
-            map_scale = t
-                .optional_number("map_scale")?
-                .map(|m| m.check(|v| v > 0.0, "greater than 0 (world units² per texel)"))
-                .transpose()?;
-            Shape::Plane(Plane::new(point, normal.value))
+            _ => e.push(&mut d, base, 0)?,
         }
-        ShapeKind::Box => {
-            let size = t
-                .vector("size", Some([1.0; 3]))?
-                .check_each(|v| v > 0.0, "greater than 0")?;
-            Shape::Cuboid(Cuboid::new(read_transform(&t, size)?))
-        }
-        ShapeKind::Rectangle => {
-            // Canonical: [-1, 1]² in z = 0, so `size` (the edge lengths) halves into the scale.
-            let size = t
-                .vector("size", Some([2.0, 2.0, 1.0]))?
-                .check_each(|v| v > 0.0, "greater than 0")?;
-            Shape::Rectangle(Rectangle::new(read_transform(
-                &t,
-                Vec3::new(size.x * 0.5, size.y * 0.5, 1.0),
-            )?))
-        }
-        ShapeKind::Disk => {
-            let r = positive("radius", Some(1.0))?;
-            Shape::Disk(Disk::new(read_transform(&t, Vec3::new(r, r, 1.0))?))
-        }
-        ShapeKind::Mesh => mesh_shape(&t, base)?,
-        ShapeKind::Cylinder | ShapeKind::Cone => {
-            let r = positive("radius", Some(1.0))?;
-            let h = positive("height", Some(1.0))?;
-            let transform = read_transform(&t, Vec3::new(r, h, r))?;
-            if kind == ShapeKind::Cylinder {
-                Shape::Cylinder(Cylinder::new(transform))
-            } else {
-                Shape::Cone(Cone::new(transform))
-            }
-        }
+    }
+    let files = |name: &str| Ok(base.join(name));
+    let geometry = plugin::shape::shape(&d, &files)?;
+    let emission = match emission.has("emission") {
+        true => Some(plugin::light::area(&emission, &files)?),
+        false => None,
     };
-    let emission = shape_emission(&t, base)?;
     Ok(Object {
-        shape,
+        shape: geometry.shape,
         material,
-        map_scale,
+        map_scale: geometry.map_scale,
         emission,
-        media: if kind == ShapeKind::Plane {
-            Default::default()
-        } else {
-            crate::medium::MediumInterface {
-                interior: named_medium(&t, "interior", media)?,
-                exterior: named_medium(&t, "exterior", media)?,
-            }
+        media: crate::medium::MediumInterface {
+            interior: named_medium(&t, "interior", media)?,
+            exterior: named_medium(&t, "exterior", media)?,
         },
     })
 }
@@ -693,92 +456,24 @@ fn shape_material(t: &Table, materials: &HashMap<&str, usize>) -> Read<usize> {
     let name = t
         .text("material")?
         .ok_or_else(|| t.missing("material", "the name of a [materials] entry"))?;
-    materials.get(name.value).copied().ok_or_else(|| {
-        let message = if materials.is_empty() {
-            format!(
-                "no material named {:?}: the scene has no [materials]",
-                name.value
-            )
-        } else {
-            let mut names: Vec<&str> = materials.keys().copied().collect();
-            names.sort_unstable();
-            format!(
-                "no material named {:?}{}; [materials] defines {}",
-                name.value,
-                did_you_mean(name.value, names.iter().copied(), "\""),
-                list(names.iter().copied(), "\"")
-            )
-        };
-        name.at.problem(message)
-    })
+    materials::named(&name, materials, ("material", "[materials]"))
 }
 
-/// A `mesh` shape: the .obj or .ply `file` (found in `base`, told apart by its extension),
-/// placed by the shape's `transform`.
-fn mesh_shape(t: &Table, base: &Path) -> Read<Shape> {
-    let file = t
-        .text("file")?
-        .ok_or_else(|| t.missing("file", "the path of an .obj or .ply file"))?;
-    let transform = read_transform(t, Vec3::ONE)?;
-    let full = base.join(file.value);
-    let ext = full
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    let mesh = match ext.as_deref() {
-        Some("obj") => load_obj(&full, &transform),
-        Some("ply") => load_ply(&full, &transform),
-        _ => {
-            return Err(file
-                .at
-                .problem(format!("{:?} is not an .obj or .ply file", file.value)));
-        }
-    }
-    .map_err(|e| file.at.problem(format!("cannot load the mesh: {e}")))?;
-    Ok(Shape::Mesh(mesh))
-}
-
-/// A shape's `emission`: only shapes that can be sampled by area have it in their schema. A
-/// string is an image file (found in `base`), the radiance as a texture on the shape's uv.
-fn shape_emission(t: &Table, base: &Path) -> Read<Option<ColorValue>> {
-    Ok(
-        if t.schema.fields.contains(&"emission") && t.get("emission").is_some() {
-            if t.text("emission").is_ok() {
-                let image = read_image(t, "emission", base, "emission image")?;
-                Some(Textured::texture(Texture::Bitmap(image)))
-            } else {
-                Some(t.color("emission", [0.0; 3])?.into())
-            }
-        } else {
-            None
-        },
-    )
-}
-
-/// The `transform` of shape `t`, applied to its canonical form already scaled by `base` (the
-/// box's size, or radius-height-radius).
-fn read_transform(t: &Table, base: Vec3) -> Read<Transform> {
-    let no_transform = DeTable::new();
-    let transform = match t.table("transform", &TRANSFORM)? {
-        Some(transform) => transform,
-        None => Table::from_entries(
-            &no_transform,
-            child(&t.path, "transform"),
-            t.span.clone(),
-            &TRANSFORM,
-        )?,
-    };
+/// A shape's `transform` table (the value at `at`): its `translate`, `rotate` (degrees) and
+/// `scale` (each component non-zero), which the shape's constructor composes with its size.
+fn read_transform(value: &Value, at: &At) -> Read<(Srt, plugin::Site)> {
+    let transform = Table::new(value, at.field.clone(), &TRANSFORM)?;
     let translate = transform.vector("translate", Some([0.0; 3]))?.value;
     let rotate = transform.vector("rotate", Some([0.0; 3]))?.value;
     let scale = transform.vector("scale", Some([1.0; 3]))?;
-    let at = scale.at.clone();
+    let scale_at = description::site(&scale.at);
     let scale = scale.check_each(|s| s != 0.0, "non-zero (a zero scale flattens the shape)")?;
-    Transform::from_srt(scale * base, rotate, translate).ok_or_else(|| {
-        at.problem(format!(
-            "makes the shape degenerate: its scaled size {} is too small or too large to invert",
-            show_vector(scale * base)
-        ))
-    })
+    let srt = Srt {
+        scale,
+        rotate_degrees: rotate,
+        translate,
+    };
+    Ok((srt, scale_at))
 }
 
 /// `max_depth` 0 (paths that end at the first hit: only the emitters seen) has a meaning for
@@ -984,6 +679,7 @@ fn read_layers(t: &Table, integrator: Integrator) -> Read<Vec<LayerKind>> {
 
 #[cfg(test)]
 mod tests {
+    use super::fields::child;
     use super::*;
 
     #[test]

@@ -4,13 +4,12 @@
 //! only resolves what is Mitsuba's syntax: nested and referenced `<bsdf>`s, `<texture>`s (a
 //! `bumpmap`'s of any name) and the mesh attributes they bind.
 
-use super::document::{MAX_NESTING, Problem};
 use super::plugin_type;
 use super::reader::Reader;
-use super::xml::{El, Loc, Nested, Props, Read, Val};
+use super::xml::{El, Nested, Props, Read};
 use crate::color::Rgb;
 use crate::material::{Diffuse, Material};
-use crate::plugin::{self, Format, Kind, Properties, Property, Site, Value};
+use crate::plugin::{self, Format, Kind};
 
 pub use crate::optics::NAMED_IORS;
 
@@ -24,32 +23,6 @@ const UNSUPPORTED_BSDFS: &[(&str, &str)] = &[
     ("pplastic", "caustic does not trace polarisation"),
     ("circular", "caustic does not trace polarisation"),
 ];
-
-impl From<Loc> for Site {
-    fn from(loc: Loc) -> Self {
-        Site {
-            file: loc.file,
-            offset: loc.offset,
-            field: loc.field,
-        }
-    }
-}
-
-impl From<Site> for Loc {
-    fn from(site: Site) -> Self {
-        Loc {
-            file: site.file,
-            offset: site.offset,
-            field: site.field,
-        }
-    }
-}
-
-impl From<plugin::Problem> for Problem {
-    fn from(p: plugin::Problem) -> Self {
-        Loc::from(p.site).problem(p.message)
-    }
-}
 
 impl Reader {
     /// A nested `<bsdf>` (or a `<ref>` to one) as a material of its own.
@@ -85,18 +58,7 @@ impl Reader {
 
     /// The material a `<bsdf>` element describes.
     fn bsdf_material(&mut self, el: El) -> Read<Material> {
-        if !self.reading.insert(el.id()) {
-            return Err(el.problem("this <bsdf> refers to itself through <ref>s"));
-        }
-        if self.reading.len() > MAX_NESTING {
-            self.reading.remove(&el.id());
-            return Err(el.problem(format!(
-                "<bsdf>s nest more than {MAX_NESTING} deep through <ref>s, the limit for a scene"
-            )));
-        }
-        let result = self.bsdf_material_inner(el);
-        self.reading.remove(&el.id());
-        result
+        self.guarded(el, "<bsdf>s", |r| r.bsdf_material_inner(el))
     }
 
     /// The material a `<bsdf>` element describes, once [`Self::bsdf_material`] has guarded
@@ -112,7 +74,7 @@ impl Reader {
             _ => &[],
         };
         let props = Props::read(el, nested)?;
-        let description = self.description(kind, &props)?;
+        let description = self.description_as(Kind::Bsdf, kind, &props)?;
         let mut materials = Vec::new();
         for inner in props.nested.iter().filter(|n| n.obj.tag() == "bsdf") {
             materials.push(plugin::Nested {
@@ -122,77 +84,11 @@ impl Reader {
             });
         }
         let material = plugin::bsdf::material(&description, materials)?;
-        for (site, message) in description.take_warnings() {
-            self.warn(&site.into(), message);
-        }
+        self.take_warnings(&description);
         for u in description.take_texture_uses() {
             self.note_attribute(&u.texture, u.usage, &u.at.into());
         }
         Ok(material)
-    }
-
-    /// The plugin description of a `kind` object's properties, its textures read. A
-    /// `bumpmap` takes its height field as a `<texture>` of any name or nested in it: that
-    /// texture is its `height`.
-    fn description(&mut self, kind: &str, props: &Props) -> Read<Properties> {
-        self.description_as(Kind::Bsdf, kind, props)
-    }
-
-    /// The plugin description of a `kind` object of plugin kind `plugin` (a BSDF, a medium, a
-    /// phase function), as [`Self::description`] reads it.
-    pub(super) fn description_as(
-        &mut self,
-        plugin: Kind,
-        kind: &str,
-        props: &Props,
-    ) -> Read<Properties> {
-        let owner = props.owner;
-        let (describe, site) = (owner.describe(), owner.loc().into());
-        let mut d = Properties::new(Format::Mitsuba, plugin, kind, describe, site);
-        if kind == "bumpmap" {
-            let mut heights: Vec<(El, Loc)> = props.textures_of_any_name();
-            let nested = props.nested.iter().filter(|n| n.obj.tag() == "texture");
-            heights.extend(nested.map(|n| (n.obj, n.site.loc())));
-            if let Some((_, second)) = heights.get(1) {
-                return Err(second.problem(
-                    "a \"bumpmap\" takes one <texture> (its height field); this is a second",
-                ));
-            }
-            if let Some((texture, at)) = heights.pop() {
-                let at = Site::from(at);
-                d.push(Property::new(
-                    "height",
-                    Value::Texture(self.texture(texture)?),
-                    "<texture>".to_string(),
-                    [at.clone(), at.clone(), at],
-                ));
-            }
-        }
-        for p in props.all() {
-            if kind == "bumpmap" && p.texture.is_some() {
-                continue;
-            }
-            let value = match (&p.val, p.texture) {
-                (_, Some(texture)) => Value::Texture(self.texture(texture)?),
-                (Val::Float(v), _) => Value::Number(*v),
-                (Val::Integer(i), _) => Value::Number(*i as f32),
-                (Val::Boolean(b), _) => Value::Bool(*b),
-                (Val::Str(s), _) => Value::Str(s.clone()),
-                (Val::Rgb(c), _) => Value::Rgb(*c, None),
-                (Val::Spectrum(s), _) => Value::Spectrum(s.clone()),
-                (Val::Point(v) | Val::Vector(v), _) => Value::Vector(*v),
-                (Val::Transform(m), _) => Value::Transform(*m),
-                _ => Value::Other,
-            };
-            let at = |loc: Loc| Site::from(loc);
-            d.push(Property::new(
-                p.name,
-                value,
-                p.val.kind().to_string(),
-                [at(p.el.loc()), at(p.el.loc()), at(p.loc())],
-            ));
-        }
-        Ok(d)
     }
 
     /// Mitsuba's default material, diffuse with reflectance 0.5, shared by every shape that

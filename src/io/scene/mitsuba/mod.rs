@@ -11,6 +11,7 @@
 //! `<ref>` may name an object defined later in the file.
 
 mod bsdf;
+mod description;
 mod document;
 mod emitter;
 mod integrator;
@@ -24,9 +25,10 @@ mod texture;
 mod transform;
 mod xml;
 
+pub use crate::plugin::fov::{horizontal_fov, vertical_fov};
 pub use bsdf::NAMED_IORS;
 pub use integrator::{UNBOUNDED_DEPTH, depths};
-pub use sensor::{horizontal_fov, rounded_sample_count, vertical_fov};
+pub use sensor::rounded_sample_count;
 
 use super::{LoadOptions, Loaded, SceneError, Warning};
 use crate::io::scene::suggest::did_you_mean;

@@ -4,7 +4,8 @@
 //! [`Reader`] with a method each; `mod.rs` makes one and calls [`Reader::scene`]. Kept in a
 //! file of its own so that the plugin readers and `mod.rs` never import each other.
 
-use super::document::{Loc, NodeId};
+use super::document::{Loc, MAX_NESTING, NodeId};
+use super::xml::{El, Read};
 use crate::geometry::shape::Shape;
 use crate::light::Light;
 use crate::material::Material;
@@ -90,6 +91,31 @@ impl Reader {
             medium_of: HashMap::new(),
             camera_medium: None,
         }
+    }
+
+    /// Reads `el` by `read`, refusing a `<ref>` cycle through it and chains of references
+    /// deeper than [`MAX_NESTING`] (`nesting` names in that message what nests: `<bsdf>s`).
+    pub(super) fn guarded<T>(
+        &mut self,
+        el: El,
+        nesting: &str,
+        read: impl FnOnce(&mut Self) -> Read<T>,
+    ) -> Read<T> {
+        if !self.reading.insert(el.id()) {
+            return Err(el.problem(format!(
+                "this <{}> refers to itself through <ref>s",
+                el.tag()
+            )));
+        }
+        if self.reading.len() > MAX_NESTING {
+            self.reading.remove(&el.id());
+            return Err(el.problem(format!(
+                "{nesting} nest more than {MAX_NESTING} deep through <ref>s, the limit for a scene"
+            )));
+        }
+        let result = read(self);
+        self.reading.remove(&el.id());
+        result
     }
 
     /// Records that the setting at `loc` is approximated, and how.

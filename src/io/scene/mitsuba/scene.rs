@@ -125,21 +125,11 @@ impl Reader {
                     self.lights.push(light);
                 }
                 "sensor" => {
-                    if let Some((_, first)) = &sensor {
-                        return Err(child.problem(format!(
-                            "the scene has a second <sensor> (the first is at {}): caustic renders one view",
-                            child.place_of(first)
-                        )));
-                    }
+                    only_one(&child, sensor.as_ref(), ": caustic renders one view")?;
                     sensor = Some((self.sensor(child)?, child));
                 }
                 "integrator" => {
-                    if let Some((_, first)) = &integrator {
-                        return Err(child.problem(format!(
-                            "the scene has a second <integrator> (the first is at {})",
-                            child.place_of(first)
-                        )));
-                    }
+                    only_one(&child, integrator.as_ref(), "")?;
                     integrator = Some((self.integrator(child)?, child));
                 }
                 // Read (and its file checked) here; used where a <ref> names it.
@@ -295,6 +285,18 @@ impl Reader {
         settings.gather_radius = default_gather_radius(&self.objects);
 
         settings
+    }
+}
+
+/// Refuses `child`, a second `<sensor>` or `<integrator>` after the `first`, saying `why`.
+fn only_one<T>(child: &El, first: Option<&(T, El)>, why: &str) -> Read<()> {
+    match first {
+        None => Ok(()),
+        Some((_, first)) => Err(child.problem(format!(
+            "the scene has a second <{}> (the first is at {}){why}",
+            child.tag(),
+            child.place_of(first)
+        ))),
     }
 }
 

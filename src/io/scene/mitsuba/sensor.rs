@@ -8,6 +8,7 @@ use crate::camera::{Camera, Crop, Projection};
 use crate::filter::Filter;
 use crate::geometry::Vec3;
 use crate::io::scene::toml::{MAX_IMAGE_SIZE, MAX_SAMPLES_PER_PIXEL};
+use crate::plugin::fov::{FovGiven, vertical_fov, x_fov};
 use glam::Affine3A;
 
 /// Mitsuba's default film size.
@@ -31,37 +32,6 @@ pub(super) struct SensorSettings {
     pub filter: Filter,
     /// The far clipping distance, and where it was set (or the sensor, for the default).
     pub far_clip: (f32, Loc),
-}
-
-/// Mitsuba's `parse_fov`: the horizontal field of view in degrees from `fov` measured along
-/// `axis` (`x`, `y`, `diagonal`, `smaller` or `larger`) of a film of aspect `width / height`.
-pub fn horizontal_fov(fov_degrees: f64, axis: &str, aspect: f64) -> Option<f64> {
-    let axis = match axis {
-        "smaller" if aspect > 1.0 => "y",
-        "smaller" => "x",
-        "larger" if aspect > 1.0 => "x",
-        "larger" => "y",
-        other => other,
-    };
-    let half = (0.5 * fov_degrees).to_radians();
-    match axis {
-        "x" => Some(fov_degrees),
-        "y" => Some(2.0 * (half.tan() * aspect).atan().to_degrees()),
-        "diagonal" => {
-            let diagonal = 2.0 * half.tan();
-            let width = diagonal / (1.0 + 1.0 / (aspect * aspect)).sqrt();
-            Some(2.0 * (0.5 * width).atan().to_degrees())
-        }
-        _ => None,
-    }
-}
-
-/// The vertical field of view in degrees of a film of aspect `width / height` whose
-/// horizontal one is `x_fov_degrees`.
-pub fn vertical_fov(x_fov_degrees: f64, aspect: f64) -> f64 {
-    2.0 * ((0.5 * x_fov_degrees).to_radians().tan() / aspect)
-        .atan()
-        .to_degrees()
 }
 
 /// Mitsuba's sample count for a sampler asked for `n` per pixel: some samplers round it up to
@@ -139,7 +109,13 @@ impl Reader {
         } else {
             (None, None, None)
         };
-        let x_fov = x_fov(&el, &fov, &focal, &axis, aspect)?;
+        let given = FovGiven {
+            fov: fov.clone().map(|(f, loc)| (f, loc.into())),
+            focal_length: focal.map(|(f, loc)| (f, loc.into())),
+            axis: axis.map(|(a, loc)| (a, loc.into())),
+            owner: el.loc().into(),
+        };
+        let x_fov = x_fov(&given, aspect)?;
         let fov_y = vertical_fov(x_fov, aspect) as f32;
         if perspective && !(fov_y > 0.0 && fov_y < 180.0) {
             let loc = fov.map_or_else(|| el.loc(), |(_, l)| l);
@@ -510,68 +486,6 @@ fn orthographic(m: &Affine3A, loc: &Loc, aspect: f32) -> Read<Projection> {
     }
     Ok(Projection::Orthographic {
         half_height: ly / aspect,
-    })
-}
-
-/// Mitsuba's `parse_fov` for a perspective sensor or a projector: the horizontal field of view
-/// in degrees from `fov` (measured along `fov_axis`, `x` by default) or from `focal_length`
-/// (35 mm film equivalent, `50mm` by default) for an image of aspect `width / height`.
-pub(super) fn x_fov(
-    el: &El,
-    fov: &Option<(f32, Loc)>,
-    focal: &Option<(&str, Loc)>,
-    axis: &Option<(&str, Loc)>,
-    aspect: f64,
-) -> Read<f64> {
-    Ok(match (fov, focal) {
-        (Some(_), Some((_, loc))) => {
-            return Err(loc.problem("give either `fov` or `focal_length`, not both"));
-        }
-        (Some((fov, loc)), None) => {
-            let fov = check(
-                *fov,
-                loc,
-                |f| f > 0.0 && f < 180.0,
-                "strictly between 0 and 180 degrees",
-            )?;
-            let (axis, axis_loc) = match &axis {
-                Some((a, loc)) => (a.to_ascii_lowercase(), Some(loc)),
-                None => ("x".to_string(), None),
-            };
-            horizontal_fov(fov as f64, &axis, aspect).ok_or_else(|| {
-                axis_loc.unwrap_or(loc).problem(format!(
-                    "`fov_axis` must be one of \"x\", \"y\", \"diagonal\", \"smaller\" or \"larger\", found {axis:?}"
-                ))
-            })?
-        }
-        (None, focal) => {
-            if let Some((_, loc)) = &axis {
-                return Err(loc.problem(
-                    "`fov_axis` applies to `fov`, and none is given (the field of view \
-                     comes from `focal_length`)",
-                ));
-            }
-            let (text, loc) = match focal {
-                Some((t, loc)) => (t.to_string(), Some(loc.clone())),
-                None => ("50mm".to_string(), None),
-            };
-            let number = text.strip_suffix("mm").unwrap_or(&text).trim();
-            let f: f64 = number
-                .parse()
-                .ok()
-                .filter(|f: &f64| *f > 0.0 && f.is_finite())
-                .ok_or_else(|| {
-                    loc.clone().unwrap_or_else(|| el.loc()).problem(format!(
-                        "`focal_length` must be a positive length in millimetres such as \"50mm\", found {text:?}"
-                    ))
-                })?;
-            // A 35 mm film (36 × 24 mm): the focal length gives the diagonal field of view.
-            let diagonal = 2.0
-                * ((36.0f64 * 36.0 + 24.0 * 24.0).sqrt() / (2.0 * f))
-                    .atan()
-                    .to_degrees();
-            horizontal_fov(diagonal, "diagonal", aspect).unwrap()
-        }
     })
 }
 

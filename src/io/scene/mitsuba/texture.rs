@@ -13,15 +13,12 @@
 //! a named property of its owner, so a texture on a parameter the plugin does not read as a
 //! texture is an error at its element, like any other unexpected property.
 
-use super::document::MAX_NESTING;
 use super::plugin_type;
 use super::reader::{AttributeUseAt, Reader};
 use super::xml::{El, Loc, Props, Read};
-use crate::color::Rgb;
 use crate::geometry::shape::Shape;
 use crate::plugin::{self, Format, Kind};
-use crate::spectrum::SpectrumUse;
-use crate::texture::{AttributeUse, ColorValue, Texture, Textured};
+use crate::texture::{AttributeUse, Texture, Textured};
 use std::sync::Arc;
 
 /// Mitsuba's other texture types, and why they are refused.
@@ -51,21 +48,15 @@ impl Reader {
         if let Some(t) = self.textures.get(&el.id()) {
             return Ok(Arc::clone(t));
         }
-        if !self.reading.insert(el.id()) {
-            return Err(el.problem("this <texture> refers to itself through <ref>s"));
-        }
-        if self.reading.len() > MAX_NESTING {
-            self.reading.remove(&el.id());
-            return Err(el.problem(format!(
-                "objects nest more than {MAX_NESTING} deep through <ref>s, the limit for a scene"
-            )));
-        }
-        // The mesh attributes nested in this texture are found again by walking it wherever it
-        // is used (`note_attribute`), so that every use binds them, the first and the rest.
-        let uses = self.attribute_uses.len();
-        let result = self.texture_inner(el);
-        self.attribute_uses.truncate(uses);
-        self.reading.remove(&el.id());
+        let result = self.guarded(el, "objects", |r| {
+            // The mesh attributes nested in this texture are found again by walking it wherever
+            // it is used (`note_attribute`), so that every use binds them, the first and the
+            // rest.
+            let uses = r.attribute_uses.len();
+            let result = r.texture_inner(el);
+            r.attribute_uses.truncate(uses);
+            result
+        });
         let texture = Arc::new(result?);
         if matches!(&*texture, Texture::MeshAttribute(_)) {
             self.attribute_sites
@@ -84,32 +75,8 @@ impl Reader {
         let props = Props::read(el, &[])?;
         let description = self.description_as(Kind::Texture, kind, &props)?;
         let texture = plugin::texture::texture(&description, &|name| el.resolve(name))?;
-        for (site, message) in description.take_warnings() {
-            self.warn(&site.into(), message);
-        }
+        self.take_warnings(&description);
         Ok(texture)
-    }
-
-    /// A colour parameter that may be a texture, with where it is given; `None` if absent. A
-    /// constant reflectance must lie in [0, 1], any other colour be at least 0.
-    pub(super) fn color_param(
-        &mut self,
-        props: &Props,
-        name: &'static str,
-        usage: SpectrumUse,
-    ) -> Read<Option<(ColorValue, Loc)>> {
-        if let Some((el, loc)) = props.texture(name) {
-            let texture = self.texture(el)?;
-            self.note_attribute(&texture, AttributeUse::Color, &loc);
-            return Ok(Some((Textured::Texture(texture), loc)));
-        }
-        match props.color_as(name, usage)? {
-            None => Ok(None),
-            Some((c, loc)) => {
-                check_color(c, &loc, name, usage)?;
-                Ok(Some((c.into(), loc)))
-            }
-        }
     }
 }
 
@@ -217,35 +184,4 @@ impl Reader {
         }
         Ok(())
     }
-}
-
-/// Whether `texture` is or holds a `mesh_attribute`, which only a BSDF parameter binds.
-pub(super) fn has_mesh_attribute(texture: &Texture) -> bool {
-    match texture {
-        Texture::MeshAttribute(_) => true,
-        Texture::Checkerboard(c) => [&c.color0, &c.color1]
-            .into_iter()
-            .any(|v| matches!(v, Textured::Texture(t) if has_mesh_attribute(t))),
-        Texture::Bitmap(_) | Texture::RawConstant(_) => false,
-    }
-}
-
-/// A constant colour's range: reflectances in [0, 1] (as Mitsuba requires of non-emitter RGB
-/// values), other quantities at least 0.
-fn check_color(c: Rgb, loc: &Loc, name: &str, usage: SpectrumUse) -> Read<()> {
-    let ok = match usage {
-        SpectrumUse::Reflectance => c.min_element() >= 0.0 && c.max_element() <= 1.0,
-        _ => c.min_element() >= 0.0,
-    };
-    if !ok || !c.is_finite() {
-        let rule = match usage {
-            SpectrumUse::Reflectance => "lie in [0, 1]",
-            _ => "be at least 0",
-        };
-        return Err(loc.problem(format!(
-            "`{name}` must {rule} in every channel, found ({}, {}, {})",
-            c.x, c.y, c.z
-        )));
-    }
-    Ok(())
 }

@@ -482,88 +482,65 @@ impl<'a> Props<'a> {
         ))
     }
 
-    /// The property `name` as it is, whatever its type (marks it used).
-    pub fn value(&self, name: &'static str) -> Option<&Prop<'a>> {
-        self.get(name)
+    /// The property `name` as `read` takes its value, with where its value is; if `read`
+    /// takes no value of its type, an error saying it must be `expected`.
+    fn typed<'s, T>(
+        &'s self,
+        name: &'static str,
+        expected: &str,
+        read: impl FnOnce(&'s Val) -> Option<T>,
+    ) -> Read<Option<(T, Loc)>> {
+        let Some(p) = self.get(name) else {
+            return Ok(None);
+        };
+        match read(&p.val) {
+            Some(v) => Ok(Some((v, p.loc()))),
+            None => Err(self.wrong(p, expected)),
+        }
     }
 
     /// A number (`<float>`, or an `<integer>`, which Mitsuba converts).
     pub fn float(&self, name: &'static str) -> Read<Option<(f32, Loc)>> {
-        let Some(p) = self.get(name) else {
-            return Ok(None);
-        };
-        match p.val {
-            Val::Float(v) => Ok(Some((v, p.loc()))),
-            Val::Integer(i) => Ok(Some((i as f32, p.loc()))),
-            _ => Err(self.wrong(p, "a <float>")),
-        }
+        self.typed(name, "a <float>", |v| match *v {
+            Val::Float(v) => Some(v),
+            Val::Integer(i) => Some(i as f32),
+            _ => None,
+        })
     }
 
     /// An `<integer>`.
     pub fn integer(&self, name: &'static str) -> Read<Option<(i64, Loc)>> {
-        let Some(p) = self.get(name) else {
-            return Ok(None);
-        };
-        match p.val {
-            Val::Integer(i) => Ok(Some((i, p.loc()))),
-            _ => Err(self.wrong(p, "an <integer>")),
-        }
+        self.typed(name, "an <integer>", |v| match *v {
+            Val::Integer(i) => Some(i),
+            _ => None,
+        })
     }
 
     /// A `<boolean>`.
     pub fn boolean(&self, name: &'static str) -> Read<Option<(bool, Loc)>> {
-        let Some(p) = self.get(name) else {
-            return Ok(None);
-        };
-        match p.val {
-            Val::Boolean(b) => Ok(Some((b, p.loc()))),
-            _ => Err(self.wrong(p, "a <boolean>")),
-        }
+        self.typed(name, "a <boolean>", |v| match *v {
+            Val::Boolean(b) => Some(b),
+            _ => None,
+        })
     }
 
     /// A `<string>`.
     pub fn string(&self, name: &'static str) -> Read<Option<(&str, Loc)>> {
-        let Some(p) = self.get(name) else {
-            return Ok(None);
-        };
-        match &p.val {
-            Val::Str(s) => Ok(Some((s.as_str(), p.loc()))),
-            _ => Err(self.wrong(p, "a <string>")),
-        }
-    }
-
-    /// A `<point>` or `<vector>` (Mitsuba stores both alike).
-    pub fn point(&self, name: &'static str) -> Read<Option<(Vec3, Loc)>> {
-        let Some(p) = self.get(name) else {
-            return Ok(None);
-        };
-        match p.val {
-            Val::Point(v) | Val::Vector(v) => Ok(Some((v, p.loc()))),
-            _ => Err(self.wrong(p, "a <point>")),
-        }
+        self.typed(name, "a <string>", |v| match v {
+            Val::Str(s) => Some(s.as_str()),
+            _ => None,
+        })
     }
 
     /// A colour: `<rgb>`, `<float>` (grey) or a `<spectrum>`, converted as Mitsuba's RGB
     /// variants convert a spectrum describing `usage`.
     pub fn color_as(&self, name: &'static str, usage: SpectrumUse) -> Read<Option<(Rgb, Loc)>> {
-        let Some(p) = self.get(name) else {
-            return Ok(None);
-        };
-        match &p.val {
-            Val::Rgb(c) => Ok(Some((*c, p.loc()))),
-            Val::Float(v) => Ok(Some((Rgb::splat(*v), p.loc()))),
-            Val::Spectrum(s) => Ok(Some((s.to_rgb(usage), p.loc()))),
-            _ => Err(self.wrong(p, "an <rgb>, a <float> or a <spectrum>")),
-        }
-    }
-
-    /// The `<texture>` element given for `name`, if a texture is what it is (marks it used).
-    pub fn texture(&self, name: &'static str) -> Option<(El<'a>, Loc)> {
-        self.asked.borrow_mut().push(name);
-        let p = self.props.iter().find(|p| p.name == name)?;
-        let texture = p.texture?;
-        p.used.set(true);
-        Some((texture, p.loc()))
+        self.typed(name, "an <rgb>, a <float> or a <spectrum>", |v| match v {
+            Val::Rgb(c) => Some(*c),
+            Val::Float(v) => Some(Rgb::splat(*v)),
+            Val::Spectrum(s) => Some(s.to_rgb(usage)),
+            _ => None,
+        })
     }
 
     /// Every `<texture>` given as a named property, whatever its name (Mitsuba's `bumpmap`

@@ -12,10 +12,11 @@ use super::state::Reader;
 use crate::geometry::shape::{Cylinder, Disk, Instance, Mesh, Shape, Sphere};
 use crate::geometry::{Transform, Vec2, Vec3};
 use crate::light::{AreaLight, Light};
+use crate::plugin::transform::uniform_scale;
 use crate::plugin::{Read, Site};
 use crate::scene::Object;
 use crate::texture::Textured;
-use glam::{Affine3A, Mat3A};
+use glam::Affine3A;
 use std::sync::Arc;
 
 /// pbrt-v4's shapes caustic reads.
@@ -404,20 +405,6 @@ fn cylinder(p: &Params, m: Affine3A, at: &Site) -> Read<Shape> {
     let t = Transform::from_affine(m * local)
         .ok_or_else(|| at.problem("the cylinder's transform is not invertible"))?;
     Ok(Shape::Cylinder(Cylinder::open(t)))
-}
-
-/// The common length scale of a linear map whose columns are orthogonal and of equal length
-/// (a rotation, possibly mirrored, times a uniform scale); `None` for any other.
-fn uniform_scale(m: &Mat3A) -> Option<f32> {
-    let cols = [m.x_axis, m.y_axis, m.z_axis];
-    let s = cols[0].length();
-    let ok = s > 0.0
-        && s.is_finite()
-        && cols.iter().all(|c| (c.length() - s).abs() <= 1e-4 * s)
-        && cols[0].dot(cols[1]).abs() <= 1e-4 * s * s
-        && cols[0].dot(cols[2]).abs() <= 1e-4 * s * s
-        && cols[1].dot(cols[2]).abs() <= 1e-4 * s * s;
-    ok.then_some(s)
 }
 
 /// The points `P` and the `indices` of a pbrt mesh of type `ty` whose faces (`face`) have

@@ -66,42 +66,109 @@ pub(super) fn property(v: &Value, at: &At, base: &Path, depth: usize) -> Read<pl
     })
 }
 
-/// The description of the `kind` plugin of type `type_name` that the table `value` at `at`
-/// gives (its `type` and the entries `skip` names left out), named `owner` in messages, its
-/// textures' files in `base`.
-pub(super) fn description(
-    value: &Value,
-    at: &At,
-    (kind, type_name, owner): (Kind, &str, String),
-    skip: &[&str],
-    base: &Path,
-    depth: usize,
-) -> Read<Properties> {
-    let mut d = Properties::new(Format::Toml, kind, type_name, owner, site(at));
+/// One entry of a table a description is made of: its name as written, its value, and where
+/// its key and its value are.
+pub(super) struct Entry<'a, 'i> {
+    pub(super) name: &'a str,
+    pub(super) value: &'a Value<'i>,
+    pub(super) key_at: At,
+    pub(super) at: At,
+}
+
+/// The entries of the table `value` at `at` but its `type`, in the file's order (a value that
+/// is not a table has none).
+pub(super) fn entries<'a, 'i>(value: &'a Value<'i>, at: &At) -> Vec<Entry<'a, 'i>> {
     let DeValue::Table(entries) = value.get_ref() else {
-        return Ok(d);
+        return Vec::new();
     };
     let mut keys: Vec<_> = entries.iter().collect();
     keys.sort_by_key(|(key, _)| key.span().start);
-    for (key, v) in keys {
-        let name: &str = key.get_ref();
-        if name == "type" || skip.contains(&name) {
-            continue;
-        }
-        let key_at = At {
-            field: child(&at.field, name),
-            span: key.span(),
-        };
-        let value_at = At {
-            field: key_at.field.clone(),
-            span: v.span(),
-        };
+    keys.into_iter()
+        .filter(|(key, _)| key.get_ref() != "type")
+        .map(|(key, v)| {
+            let name: &str = key.get_ref();
+            let key_at = At {
+                field: child(&at.field, name),
+                span: key.span(),
+            };
+            let value_at = At {
+                field: key_at.field.clone(),
+                span: v.span(),
+            };
+            Entry {
+                name,
+                value: v,
+                key_at,
+                at: value_at,
+            }
+        })
+        .collect()
+}
+
+/// The `type` of the table `value` at `path`, one of `kinds` (`family` names them in
+/// messages), `default` where it has none; a value that is not a table is an error saying it
+/// should be `what` (`a classic material`).
+pub(super) fn type_or<'k>(
+    value: &Value,
+    path: &str,
+    (family, kinds): (&str, &[(&'k str, &'k str)]),
+    default: &'k str,
+    what: &str,
+) -> Read<&'k str> {
+    let DeValue::Table(entries) = value.get_ref() else {
+        return Err(Problem {
+            span: value.span(),
+            field: path.to_string(),
+            message: format!(
+                "expected a table ({what}), found {}",
+                describe(value.get_ref())
+            ),
+        });
+    };
+    match entries.get("type") {
+        Some(_) => tag(value, path, family, kinds),
+        None => Ok(default),
+    }
+}
+
+/// An empty description of the `kind` plugin of type `type_name` given at `at`, named `owner`
+/// in messages.
+pub(super) fn empty((kind, type_name, owner): (Kind, &str, String), at: &At) -> Properties {
+    Properties::new(Format::Toml, kind, type_name, owner, site(at))
+}
+
+impl Entry<'_, '_> {
+    /// Adds this entry to `d` as the property `name` of value `value`.
+    pub(super) fn push_as(&self, d: &mut Properties, name: &str, value: plugin::Value) {
         d.push(Property::new(
             name,
-            property(v, &value_at, base, depth)?,
-            describe(v.get_ref()),
-            [site(&key_at), site(&value_at), site(&value_at)],
+            value,
+            describe(self.value.get_ref()),
+            [site(&self.key_at), site(&self.at), site(&self.at)],
         ));
+    }
+
+    /// Adds this entry to `d` under its own name, its value read as [`property`] reads one
+    /// (textures `depth` deep, their files in `base`).
+    pub(super) fn push(&self, d: &mut Properties, base: &Path, depth: usize) -> Read<()> {
+        let value = property(self.value, &self.at, base, depth)?;
+        self.push_as(d, self.name, value);
+        Ok(())
+    }
+}
+
+/// The description of the `kind` plugin of type `type_name` that the table `value` at `at`
+/// gives (its `type` left out), named `owner` in messages, its textures' files in `base`.
+pub(super) fn description(
+    value: &Value,
+    at: &At,
+    header: (Kind, &str, String),
+    base: &Path,
+    depth: usize,
+) -> Read<Properties> {
+    let mut d = empty(header, at);
+    for e in entries(value, at) {
+        e.push(&mut d, base, depth)?;
     }
     Ok(d)
 }
@@ -121,14 +188,8 @@ pub(super) fn texture(value: &Value, at: &At, base: &Path, depth: usize) -> Read
             "textures nest more than {MAX_NESTING} deep, the limit for a scene"
         )));
     }
-    let d = description(
-        value,
-        at,
-        (Kind::Texture, kind, format!("a {kind} texture")),
-        &[],
-        base,
-        depth + 1,
-    )?;
+    let header = (Kind::Texture, kind, format!("a {kind} texture"));
+    let d = description(value, at, header, base, depth + 1)?;
     let texture = plugin::texture::texture(&d, &|name| Ok(base.join(name)))?;
     Ok(Arc::new(texture))
 }

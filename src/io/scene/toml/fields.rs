@@ -205,6 +205,22 @@ impl<'a, 'i> Table<'a, 'i> {
         Ok(table)
     }
 
+    /// `entries` for reading the fields of `schema` it has, leaving the others to be checked
+    /// by whoever reads them (a plugin's constructor, against its parameter table).
+    pub(super) fn unchecked(
+        entries: &'a DeTable<'i>,
+        path: String,
+        span: Span,
+        schema: &'static Schema,
+    ) -> Self {
+        Self {
+            entries,
+            path,
+            span,
+            schema,
+        }
+    }
+
     /// `value`, which must be a table, read as a `schema`.
     pub(super) fn new(value: &'a Value<'i>, path: String, schema: &'static Schema) -> Read<Self> {
         match value.get_ref() {

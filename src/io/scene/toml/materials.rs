@@ -5,11 +5,11 @@
 //! them). Materials made of others (`blendbsdf`, `mask`, `twosided`) name them: `bsdfs = ["a",
 //! "b"]`, `bsdf = "a"`, in any order in the file; a material that contains itself is an error.
 
-use super::description::{property, site};
-use super::fields::{At, Problem, Read, Table, Value, child, describe, list, tag};
+use super::description::{self, empty, property};
+use super::fields::{At, Problem, Read, Table, Text, Value, child, describe, list};
 use crate::io::scene::suggest::did_you_mean;
 use crate::material::Material;
-use crate::plugin::{self, Format, Kind, Nested, Properties, Property};
+use crate::plugin::{self, Format, Kind, Nested};
 use std::collections::HashMap;
 use std::path::Path;
 use toml::de::DeValue;
@@ -135,64 +135,40 @@ impl<'a, 'i> Materials<'a, 'i> {
         let kinds: Vec<(&str, &str)> = plugin::bsdf::types(Format::Toml)
             .map(|name| (name, name))
             .collect();
+        let kind = description::type_or(
+            value,
+            &path,
+            ("material", &kinds),
+            "classic",
+            "a classic material",
+        )?;
         let DeValue::Table(entries) = value.get_ref() else {
-            return Err(Problem {
-                span: value.span(),
-                field: path,
-                message: format!(
-                    "expected a table (a classic material), found {}",
-                    describe(value.get_ref())
-                ),
-            });
-        };
-        let kind = match entries.get("type") {
-            Some(_) => tag(value, &path, "material", &kinds)?,
-            None => "classic",
+            unreachable!("`type_or` found a table");
         };
         let composite = plugin::bsdf::COMPOSITES.contains(&kind);
-        let mut d = Properties::new(
-            Format::Toml,
-            Kind::Bsdf,
-            kind,
-            format!("a {kind} material"),
-            site(&At {
-                field: path.clone(),
-                span: value.span(),
-            }),
-        );
-        let mut keys: Vec<_> = entries.iter().collect();
-        keys.sort_by_key(|(key, _)| key.span().start);
-        for (key, v) in keys {
-            let written: &str = key.get_ref();
-            if written == "type" || (composite && matches!(written, "bsdf" | "bsdfs")) {
+        let at = At {
+            field: path.clone(),
+            span: value.span(),
+        };
+        let mut d = empty((Kind::Bsdf, kind, format!("a {kind} material")), &at);
+        for e in description::entries(value, &at) {
+            if composite && matches!(e.name, "bsdf" | "bsdfs") {
                 continue;
             }
             let name = ALIASES
                 .iter()
-                .find(|&&(t, toml, _)| t == kind && toml == written)
-                .map_or(written, |&(_, _, mitsuba)| mitsuba);
-            let key_at = At {
-                field: child(&path, written),
-                span: key.span(),
-            };
-            let at = At {
-                field: key_at.field.clone(),
-                span: v.span(),
-            };
+                .find(|&&(t, toml, _)| t == kind && toml == e.name)
+                .map_or(e.name, |&(_, _, mitsuba)| mitsuba);
             if let Some(&(_, toml, mitsuba)) = ALIASES.iter().find(|a| a.0 == kind && a.2 == name)
                 && d.has(name)
             {
-                return Err(at.problem(format!(
+                return Err(e.at.problem(format!(
                     "`{toml}` (TOML's name) and `{mitsuba}` (Mitsuba's) are one parameter, \
                      given twice: give one of the two"
                 )));
             }
-            d.push(Property::new(
-                name,
-                property(v, &at, self.base, 0)?,
-                describe(v.get_ref()),
-                [site(&key_at), site(&at), site(&at)],
-            ));
+            let value = property(e.value, &e.at, self.base, 0)?;
+            e.push_as(&mut d, name, value);
         }
         let nested = self.nested(kind, entries, &path, value)?;
         Ok(plugin::bsdf::material(&d, nested)?)
@@ -248,7 +224,7 @@ impl<'a, 'i> Materials<'a, 'i> {
             .map(|(name, at)| {
                 Ok(Nested {
                     value: self.named(name, &at)?,
-                    site: site(&at),
+                    site: description::site(&at),
                     label: format!("material {name:?}"),
                 })
             })
@@ -306,6 +282,32 @@ impl<'a, 'i> Materials<'a, 'i> {
 }
 
 /// Names in order, for messages.
+/// The index of the entry of `[{section}]` that the text `name` names (a `what`, such as
+/// "material"); an error at it naming the nearest name the section defines.
+pub(super) fn named<T: Copy>(
+    name: &Text,
+    index: &HashMap<&str, T>,
+    (what, section): (&str, &str),
+) -> Read<T> {
+    index.get(name.value).copied().ok_or_else(|| {
+        let message = if index.is_empty() {
+            format!(
+                "no {what} named {:?}: the scene has no {section}",
+                name.value
+            )
+        } else {
+            let names = sorted(index.keys().copied());
+            format!(
+                "no {what} named {:?}{}; {section} defines {}",
+                name.value,
+                did_you_mean(name.value, names.iter().copied(), "\""),
+                list(names.iter().copied(), "\"")
+            )
+        };
+        name.at.problem(message)
+    })
+}
+
 pub(super) fn sorted<'k>(names: impl Iterator<Item = &'k str>) -> Vec<&'k str> {
     let mut v: Vec<&str> = names.collect();
     v.sort_unstable();

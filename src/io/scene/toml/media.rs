@@ -5,13 +5,12 @@
 //! named in `phase` (and its `g`). Shapes name them in `interior` and `exterior`, the camera
 //! in `medium`.
 
-use super::description::{property, site};
-use super::fields::{At, Problem, Read, Table, child, describe, list, tag};
-use super::materials::{named_sections, sorted};
-use crate::io::scene::suggest::did_you_mean;
+use super::description::{self, empty};
+use super::fields::{At, Read, Table, child};
+use super::materials::{named, named_sections};
 use crate::medium::grid::{GridVolume, read_vol};
 use crate::medium::{Medium, Volume};
-use crate::plugin::{self, Format, Kind, Properties, Property};
+use crate::plugin::{self, Kind};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -41,58 +40,22 @@ pub(super) fn read_media<'a>(
     for (key, value) in entries {
         let name: &'a str = key.get_ref();
         let path = child("media", name);
-        let DeValue::Table(fields) = value.get_ref() else {
-            return Err(Problem {
-                span: value.span(),
-                field: path,
-                message: format!(
-                    "expected a table (a medium), found {}",
-                    describe(value.get_ref())
-                ),
-            });
+        let kind =
+            description::type_or(value, &path, ("medium", &kinds), "homogeneous", "a medium")?;
+        let at = At {
+            field: path.clone(),
+            span: value.span(),
         };
-        let kind = match fields.get("type") {
-            Some(_) => tag(value, &path, "medium", &kinds)?,
-            None => "homogeneous",
-        };
-        let mut d = Properties::new(
-            Format::Toml,
-            Kind::Medium,
-            kind,
-            format!("a {kind} medium"),
-            site(&At {
-                field: path.clone(),
-                span: value.span(),
-            }),
-        );
-        let mut keys: Vec<_> = fields.iter().collect();
-        keys.sort_by_key(|(key, _)| key.span().start);
-        for (key, v) in keys {
-            let written: &str = key.get_ref();
-            if written == "type" {
-                continue;
-            }
-            let key_at = At {
-                field: child(&path, written),
-                span: key.span(),
-            };
-            let at = At {
-                field: key_at.field.clone(),
-                span: v.span(),
-            };
-            let value = match (kind, written, v.get_ref()) {
+        let mut d = empty((Kind::Medium, kind, format!("a {kind} medium")), &at);
+        for e in description::entries(value, &at) {
+            match (kind, e.name, e.value.get_ref()) {
                 // A grid volume: a Mitsuba .vol file, on the box the file gives.
                 ("heterogeneous", "sigma_t" | "albedo", DeValue::String(file)) => {
-                    plugin::Value::Volume(Arc::new(grid_volume(base, file, &at)?))
+                    let grid = grid_volume(base, file.as_ref(), &e.at)?;
+                    e.push_as(&mut d, e.name, plugin::Value::Volume(Arc::new(grid)));
                 }
-                _ => property(v, &at, base, 0)?,
-            };
-            d.push(Property::new(
-                written,
-                value,
-                describe(v.get_ref()),
-                [site(&key_at), site(&at), site(&at)],
-            ));
+                _ => e.push(&mut d, base, 0)?,
+            }
         }
         index.insert(name, media.len() as u32);
         media.push(plugin::medium::medium(&d, None)?);
@@ -105,18 +68,5 @@ pub(super) fn named_medium(t: &Table, name: &str, media: &HashMap<&str, u32>) ->
     let Some(text) = t.text(name)? else {
         return Ok(None);
     };
-    media.get(text.value).copied().map(Some).ok_or_else(|| {
-        let message = if media.is_empty() {
-            format!("no medium named {:?}: the scene has no [media]", text.value)
-        } else {
-            let names = sorted(media.keys().copied());
-            format!(
-                "no medium named {:?}{}; [media] defines {}",
-                text.value,
-                did_you_mean(text.value, names.iter().copied(), "\""),
-                list(names.iter().copied(), "\"")
-            )
-        };
-        text.at.problem(message)
-    })
+    named(&text, media, ("medium", "[media]")).map(Some)
 }
