@@ -199,7 +199,7 @@ fn light_value(name: &str, kind: &str, v: f32) -> (String, String) {
             format!("direction = [{v}, -{g}, {b}]"),
             format!("<vector name=\"direction\" x=\"{v}\" y=\"-{g}\" z=\"{b}\"/>"),
         ),
-        (_, "colour") => (
+        (_, k) if k.starts_with("colour") => (
             format!("{name} = [{v}, {g}, {b}]"),
             format!("<rgb name=\"{name}\" value=\"{v}, {g}, {b}\"/>"),
         ),

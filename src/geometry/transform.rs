@@ -3,34 +3,6 @@
 use super::{Aabb, Ray, Vec3};
 use glam::{Affine3A, EulerRot, Mat3A, Quat};
 
-/// A placement as its parts: a scale along the shape's own axes, a rotation in degrees (about
-/// x, then y, then z, in the fixed world frame) and a translation, as TOML's `transform`
-/// tables give one. Kept in parts so that a shape's own size composes into the scale exactly
-/// as [`Transform::from_srt`] composes it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Srt {
-    /// The scale along the shape's own axes.
-    pub scale: Vec3,
-    /// The rotation in degrees.
-    pub rotate_degrees: Vec3,
-    /// The translation.
-    pub translate: Vec3,
-}
-
-impl Srt {
-    /// No placement at all.
-    pub const IDENTITY: Self = Self {
-        scale: Vec3::ONE,
-        rotate_degrees: Vec3::ZERO,
-        translate: Vec3::ZERO,
-    };
-
-    /// The transform of a canonical shape scaled by `size` first; `None` if it is degenerate.
-    pub fn with_size(&self, size: Vec3) -> Option<Transform> {
-        Transform::from_srt(self.scale * size, self.rotate_degrees, self.translate)
-    }
-}
-
 /// An invertible affine map from a shape's object space to world space, kept together with its
 /// inverse and the matrix that carries normals.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -134,5 +106,33 @@ impl Transform {
             out = out.grow(self.point_to_world(corner));
         }
         out
+    }
+}
+
+/// A placement as its parts: a scale along the shape's own axes, a rotation in degrees (about
+/// x, then y, then z, in the fixed world frame) and a translation, as TOML's `transform`
+/// tables give one. Kept in parts so that a shape's own size composes into the scale exactly
+/// as [`Transform::from_srt`] composes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Srt {
+    /// The scale along the shape's own axes.
+    pub scale: Vec3,
+    /// The rotation in degrees.
+    pub rotate_degrees: Vec3,
+    /// The translation.
+    pub translate: Vec3,
+}
+
+impl Srt {
+    /// No placement at all.
+    pub const IDENTITY: Self = Self {
+        scale: Vec3::ONE,
+        rotate_degrees: Vec3::ZERO,
+        translate: Vec3::ZERO,
+    };
+
+    /// The transform of a canonical shape scaled by `size` first; `None` if it is degenerate.
+    pub fn with_size(&self, size: Vec3) -> Option<Transform> {
+        Transform::from_srt(self.scale * size, self.rotate_degrees, self.translate)
     }
 }

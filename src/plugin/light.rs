@@ -22,34 +22,15 @@ use crate::spectrum::SpectrumUse;
 use crate::texture::{Bitmap, BitmapOptions, ColorValue, Texture, Textured};
 use std::path::Path;
 
-parameter_table!(
-    /// The parameters of `point`.
-    POINT = "../light/point.md"
-);
-parameter_table!(
-    /// The parameters of `spot`.
-    SPOT = "../light/spot.md"
-);
-parameter_table!(
-    /// The parameters of `directional`.
-    DIRECTIONAL = "../light/directional.md"
-);
-parameter_table!(
-    /// The parameters of `constant`.
-    CONSTANT = "../light/constant.md"
-);
-parameter_table!(
-    /// The parameters of `envmap`.
-    ENVMAP = "../light/envmap.md"
-);
-parameter_table!(
-    /// The parameters of `projector`.
-    PROJECTOR = "../light/projector.md"
-);
-parameter_table!(
-    /// The parameters of `area`, the emitter of a shape ([`area`]).
-    AREA = "../light/area.md"
-);
+parameter_tables! {
+    POINT = "../light/point.md",
+    SPOT = "../light/spot.md",
+    DIRECTIONAL = "../light/directional.md",
+    CONSTANT = "../light/constant.md",
+    ENVMAP = "../light/envmap.md",
+    PROJECTOR = "../light/projector.md",
+    AREA = "../light/area.md",
+}
 
 /// The light types this constructor builds, in the order messages list them, each with its
 /// parameter table ([`super::parameters`]) and the formats that read it.
@@ -233,7 +214,7 @@ fn spot(p: &Properties) -> Read<Light> {
         }
     };
     if let Some((t, at)) = &texture {
-        check_emitting_texture(p, "texture", t, at)?;
+        check_emitting_texture("a spot light's `texture`", t, at)?;
     }
     let (cutoff_ok, cutoff_rule): (fn(f32) -> bool, _) = match p.format {
         Format::Toml => (
@@ -351,19 +332,18 @@ fn emitted_file(files: Files, name: &str, at: &Site, what: &str) -> Read<ColorVa
 }
 
 /// A texture that light is emitted through (a spot's, a projector's, an area light's
-/// radiance): nowhere negative, and no mesh attribute (caustic binds those to a BSDF's mesh).
-fn check_emitting_texture(p: &Properties, name: &str, t: &Texture, at: &Site) -> Read<()> {
+/// radiance), which messages name `what`: nowhere negative, and no mesh attribute (caustic
+/// binds those to a BSDF's mesh).
+fn check_emitting_texture(what: &str, t: &Texture, at: &Site) -> Read<()> {
     if has_mesh_attribute(t) {
         return Err(at.problem(format!(
-            "`{name}` of {} is or holds a \"mesh_attribute\": caustic reads mesh attributes on \
-             BSDF parameters only",
-            p.owner
+            "{what} is or holds a \"mesh_attribute\": caustic reads mesh attributes on BSDF \
+             parameters only"
         )));
     }
     if min_value(t) < 0.0 {
         return Err(at.problem(format!(
-            "`{name}` of {} must be at least 0 everywhere, and the texture has negative values",
-            p.owner
+            "{what} must be at least 0 everywhere, and the texture has negative values"
         )));
     }
     Ok(())
@@ -376,7 +356,7 @@ fn textured_emission(p: &Properties, name: &str, default: Rgb) -> Read<ColorValu
         None => Ok(Textured::Constant(default)),
         Some((Textured::Constant(c), _)) => Ok(Textured::Constant(c)),
         Some((Textured::Texture(t), at)) => {
-            check_emitting_texture(p, name, &t, &at)?;
+            check_emitting_texture(&format!("`{name}`"), &t, &at)?;
             Ok(Textured::Texture(t))
         }
     }

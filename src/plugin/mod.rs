@@ -14,14 +14,16 @@
 //! names the file, line and field; unknown parameters (with "did you mean") are found here,
 //! once, against the plugin's table.
 
-/// Declares a plugin's parameter table: the Markdown file `$file` (a path from `src/plugin/`)
-/// as the constant `$name`, which is also its documentation, so that the table the docs show
-/// and the one unknown parameters are checked against are one ([`parameters`]).
-macro_rules! parameter_table {
-    ($(#[$doc:meta])* $name:ident = $file:literal) => {
-        $(#[$doc])*
-        #[doc = include_str!($file)]
-        pub const $name: &str = include_str!($file);
+/// Declares plugins' parameter tables: each Markdown file (a path from `src/plugin/`) as a
+/// constant, which is also its documentation, so that the table the docs show and the one
+/// unknown parameters are checked against are one ([`parameters`]).
+macro_rules! parameter_tables {
+    ($($name:ident = $file:literal,)*) => {
+        $(
+            #[doc = concat!("The parameter table `", $file, "` (a path from `src/plugin/`):\n\n")]
+            #[doc = include_str!($file)]
+            pub const $name: &str = include_str!($file);
+        )*
     };
 }
 

@@ -22,54 +22,20 @@ use crate::geometry::{Transform, Vec3};
 use crate::io::mesh::{ObjOptions, load_obj, load_obj_with, load_ply, serialized};
 use glam::{Affine3A, Quat};
 
-parameter_table!(
-    /// The parameters of `sphere`.
-    SPHERE = "../geometry/shape/sphere.md"
-);
-parameter_table!(
-    /// The parameters of `rectangle`.
-    RECTANGLE = "../geometry/shape/rectangle.md"
-);
-parameter_table!(
-    /// The parameters of `disk`.
-    DISK = "../geometry/shape/disk.md"
-);
-parameter_table!(
-    /// The parameters of `cylinder`.
-    CYLINDER = "../geometry/shape/cylinder.md"
-);
-parameter_table!(
-    /// The parameters of TOML's `cone`.
-    CONE = "../geometry/shape/cone.md"
-);
-parameter_table!(
-    /// The parameters of TOML's `box`.
-    BOX = "../geometry/shape/box.md"
-);
-parameter_table!(
-    /// The parameters of Mitsuba's `cube`.
-    CUBE = "../geometry/shape/cube.md"
-);
-parameter_table!(
-    /// The parameters of TOML's `plane`.
-    PLANE = "../geometry/shape/plane.md"
-);
-parameter_table!(
-    /// The parameters of TOML's `mesh`.
-    MESH = "../geometry/shape/mesh.md"
-);
-parameter_table!(
-    /// The parameters of Mitsuba's `obj`.
-    OBJ = "../geometry/shape/obj.md"
-);
-parameter_table!(
-    /// The parameters of Mitsuba's `ply`.
-    PLY = "../geometry/shape/ply.md"
-);
-parameter_table!(
-    /// The parameters of Mitsuba's `serialized`.
-    SERIALIZED = "../geometry/shape/serialized.md"
-);
+parameter_tables! {
+    SPHERE = "../geometry/shape/sphere.md",
+    RECTANGLE = "../geometry/shape/rectangle.md",
+    DISK = "../geometry/shape/disk.md",
+    CYLINDER = "../geometry/shape/cylinder.md",
+    CONE = "../geometry/shape/cone.md",
+    BOX = "../geometry/shape/box.md",
+    CUBE = "../geometry/shape/cube.md",
+    PLANE = "../geometry/shape/plane.md",
+    MESH = "../geometry/shape/mesh.md",
+    OBJ = "../geometry/shape/obj.md",
+    PLY = "../geometry/shape/ply.md",
+    SERIALIZED = "../geometry/shape/serialized.md",
+}
 
 const BOTH: Formats = Formats::Both;
 const MITSUBA: Formats = Formats::Only(Format::Mitsuba);

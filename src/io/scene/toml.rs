@@ -371,7 +371,7 @@ fn read_camera(t: &Table) -> Read<(Camera, Rgb, u32)> {
 /// one the Mitsuba reader calls too).
 fn read_light(value: &Value, path: String, base: &Path) -> Read<Light> {
     let kinds: Vec<(&str, &str)> = plugin::light::types().map(|n| (n, n)).collect();
-    let kind = tag(value, &path, "light", &kinds)?;
+    let (kind, _) = tag(value, &path, "light", &kinds)?;
     let at = At {
         field: path,
         span: value.span(),
@@ -398,10 +398,7 @@ fn read_shape(
     base: &Path,
 ) -> Read<Object> {
     let kinds: Vec<(&str, &str)> = plugin::shape::types(Format::Toml).map(|n| (n, n)).collect();
-    let kind = tag(value, &path, "shape", &kinds)?;
-    let DeValue::Table(fields) = value.get_ref() else {
-        unreachable!("`tag` found a table");
-    };
+    let (kind, fields) = tag(value, &path, "shape", &kinds)?;
     let at = At {
         field: path.clone(),
         span: value.span(),

@@ -347,15 +347,7 @@ impl<'a> Props<'a> {
             let tag = c.tag();
             if PROPERTY_TAGS.contains(&tag) {
                 let prop = read_property(c)?;
-                if let Some(first) = props.iter().find(|p| p.name == prop.name) {
-                    return Err(c.problem(format!(
-                        "`{}` is given twice in {} (first at {})",
-                        prop.name,
-                        owner.describe(),
-                        c.place_of(&first.el)
-                    )));
-                }
-                props.push(prop);
+                add_once(&mut props, prop, &owner)?;
             } else if tag == "ref" {
                 c.check_attrs(&["id", "name"], &["id"])?;
                 let id = c.required("id")?;
@@ -377,15 +369,7 @@ impl<'a> Props<'a> {
                 })?;
                 if target.tag() == "texture" && c.attr("name").is_some() {
                     let prop = texture_property(c, target)?;
-                    if let Some(first) = props.iter().find(|p| p.name == prop.name) {
-                        return Err(c.problem(format!(
-                            "`{}` is given twice in {} (first at {})",
-                            prop.name,
-                            owner.describe(),
-                            c.place_of(&first.el)
-                        )));
-                    }
-                    props.push(prop);
+                    add_once(&mut props, prop, &owner)?;
                     continue;
                 }
                 if !nested.contains(&target.tag()) {
@@ -407,15 +391,7 @@ impl<'a> Props<'a> {
                 });
             } else if tag == "texture" && c.attr("name").is_some() {
                 let prop = texture_property(c, c)?;
-                if let Some(first) = props.iter().find(|p| p.name == prop.name) {
-                    return Err(c.problem(format!(
-                        "`{}` is given twice in {} (first at {})",
-                        prop.name,
-                        owner.describe(),
-                        c.place_of(&first.el)
-                    )));
-                }
-                props.push(prop);
+                add_once(&mut props, prop, &owner)?;
             } else if OBJECT_TAGS.contains(&tag) {
                 if !nested.contains(&tag) {
                     let why = match tag {
@@ -598,6 +574,21 @@ impl<'a> Props<'a> {
         }
         Ok(())
     }
+}
+
+/// Adds `prop` to the properties of `owner`, where no property of its name is yet: a name
+/// given twice is an error at the second.
+fn add_once<'a>(props: &mut Vec<Prop<'a>>, prop: Prop<'a>, owner: &El) -> Read<()> {
+    if let Some(first) = props.iter().find(|p| p.name == prop.name) {
+        return Err(prop.el.problem(format!(
+            "`{}` is given twice in {} (first at {})",
+            prop.name,
+            owner.describe(),
+            prop.el.place_of(&first.el)
+        )));
+    }
+    props.push(prop);
+    Ok(())
 }
 
 /// `; it may contain <bsdf>, <emitter>` for messages about misplaced objects.

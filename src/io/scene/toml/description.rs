@@ -15,7 +15,7 @@ use crate::plugin::{self, Format, Kind, Properties, Property, Site};
 use crate::texture::Texture;
 use std::path::Path;
 use std::sync::Arc;
-use toml::de::DeValue;
+use toml::de::{DeTable, DeValue};
 
 impl From<plugin::Problem> for Problem {
     fn from(p: plugin::Problem) -> Self {
@@ -106,28 +106,16 @@ pub(super) fn entries<'a, 'i>(value: &'a Value<'i>, at: &At) -> Vec<Entry<'a, 'i
 }
 
 /// The `type` of the table `value` at `path`, one of `kinds` (`family` names them in
-/// messages), `default` where it has none; a value that is not a table is an error saying it
-/// should be `what` (`a classic material`).
-pub(super) fn type_or<'k>(
-    value: &Value,
+/// messages), `default` where it has none; with the table's entries.
+pub(super) fn type_or<'k, 'a, 'i>(
+    value: &'a Value<'i>,
     path: &str,
     (family, kinds): (&str, &[(&'k str, &'k str)]),
     default: &'k str,
-    what: &str,
-) -> Read<&'k str> {
-    let DeValue::Table(entries) = value.get_ref() else {
-        return Err(Problem {
-            span: value.span(),
-            field: path.to_string(),
-            message: format!(
-                "expected a table ({what}), found {}",
-                describe(value.get_ref())
-            ),
-        });
-    };
-    match entries.get("type") {
-        Some(_) => tag(value, path, family, kinds),
-        None => Ok(default),
+) -> Read<(&'k str, &'a DeTable<'i>)> {
+    match value.get_ref() {
+        DeValue::Table(entries) if !entries.contains_key("type") => Ok((default, entries)),
+        _ => tag(value, path, family, kinds),
     }
 }
 
@@ -182,7 +170,7 @@ pub(super) fn texture(value: &Value, at: &At, base: &Path, depth: usize) -> Read
     let kinds: Vec<(&str, &str)> = plugin::texture::types(Format::Toml)
         .map(|name| (name, name))
         .collect();
-    let kind = tag(value, &at.field, "texture", &kinds)?;
+    let (kind, _) = tag(value, &at.field, "texture", &kinds)?;
     if depth >= MAX_NESTING {
         return Err(at.problem(format!(
             "textures nest more than {MAX_NESTING} deep, the limit for a scene"

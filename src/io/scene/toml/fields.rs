@@ -483,14 +483,14 @@ pub(super) fn number(value: &Value, at: &At) -> Read<f32> {
     }
 }
 
-/// The kind named by the `type` of the table `value` at `path`, one of `kinds`; `family`
-/// (`shape`, `light`) names them in messages.
-pub(super) fn tag<K: Copy>(
-    value: &Value,
+/// The kind named by the `type` of the table `value` at `path`, one of `kinds`, with the
+/// table's entries; `family` (`shape`, `light`) names them in messages.
+pub(super) fn tag<'a, 'i, K: Copy>(
+    value: &'a Value<'i>,
     path: &str,
     family: &str,
     kinds: &[(&str, K)],
-) -> Read<K> {
+) -> Read<(K, &'a DeTable<'i>)> {
     let names = || kinds.iter().map(|(name, _)| *name);
     let DeValue::Table(entries) = value.get_ref() else {
         return Err(Problem {
@@ -526,7 +526,7 @@ pub(super) fn tag<K: Copy>(
     kinds
         .iter()
         .find(|(n, _)| n == name)
-        .map(|&(_, kind)| kind)
+        .map(|&(_, kind)| (kind, entries))
         .ok_or_else(|| {
             at.problem(format!(
                 "unknown {family} type {name:?}{}; expected one of {}",

@@ -135,16 +135,7 @@ impl<'a, 'i> Materials<'a, 'i> {
         let kinds: Vec<(&str, &str)> = plugin::bsdf::types(Format::Toml)
             .map(|name| (name, name))
             .collect();
-        let kind = description::type_or(
-            value,
-            &path,
-            ("material", &kinds),
-            "classic",
-            "a classic material",
-        )?;
-        let DeValue::Table(entries) = value.get_ref() else {
-            unreachable!("`type_or` found a table");
-        };
+        let (kind, entries) = description::type_or(value, &path, ("material", &kinds), "classic")?;
         let composite = plugin::bsdf::COMPOSITES.contains(&kind);
         let at = At {
             field: path.clone(),

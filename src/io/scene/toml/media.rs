@@ -40,8 +40,7 @@ pub(super) fn read_media<'a>(
     for (key, value) in entries {
         let name: &'a str = key.get_ref();
         let path = child("media", name);
-        let kind =
-            description::type_or(value, &path, ("medium", &kinds), "homogeneous", "a medium")?;
+        let (kind, _) = description::type_or(value, &path, ("medium", &kinds), "homogeneous")?;
         let at = At {
             field: path.clone(),
             span: value.span(),
