@@ -43,6 +43,16 @@ pub enum Filter {
 }
 
 impl Filter {
+    /// The plugin names of Mitsuba's filters, each of which [`Self::mitsuba_default`] knows.
+    pub const MITSUBA_NAMES: [&str; 6] = [
+        "box",
+        "tent",
+        "gaussian",
+        "mitchell",
+        "catmullrom",
+        "lanczos",
+    ];
+
     /// Mitsuba's defaults of each filter, by its plugin name.
     pub fn mitsuba_default(name: &str) -> Option<Filter> {
         Some(match name {
@@ -238,14 +248,7 @@ impl FilterSampler {
 mod tests {
     use super::*;
 
-    const ALL: [&str; 6] = [
-        "box",
-        "tent",
-        "gaussian",
-        "mitchell",
-        "catmullrom",
-        "lanczos",
-    ];
+    const ALL: [&str; 6] = Filter::MITSUBA_NAMES;
 
     /// ∫ f over the support, by the midpoint rule.
     fn integral(f: &Filter) -> f64 {

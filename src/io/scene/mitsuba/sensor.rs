@@ -319,19 +319,7 @@ impl Reader {
     fn rfilter(&mut self, nested: Nested) -> Read<Filter> {
         let el = nested.obj;
         self.render_parts_used.insert(el.id());
-        let kind = plugin_type(
-            &el,
-            "reconstruction filter",
-            &[
-                "box",
-                "tent",
-                "gaussian",
-                "mitchell",
-                "catmullrom",
-                "lanczos",
-            ],
-            &[],
-        )?;
+        let kind = plugin_type(&el, "reconstruction filter", &Filter::MITSUBA_NAMES, &[])?;
         let props = Props::read(el, &[])?;
         let mut filter = Filter::mitsuba_default(kind).expect("a filter Mitsuba has");
         match &mut filter {
