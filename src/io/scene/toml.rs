@@ -414,8 +414,8 @@ fn read_shape(
         "interior" | "exterior" => bounds_media,
         _ => false,
     };
-    let takes_transform = plugin::parameters(plugin::shape::parameters(kind).expect("a shape"))
-        .any(|p| p.name == "transform");
+    let takes_transform = plugin::shape::parameters(kind)
+        .is_some_and(|table| plugin::parameters(table).any(|p| p.name == "transform"));
     let owner = format!("a {kind}");
     let mut d = description::empty((Kind::Shape, kind, owner.clone()), &at);
     let mut emission = description::empty((Kind::Light, "area", owner), &at);
@@ -432,9 +432,10 @@ fn read_shape(
     }
     let files = |name: &str| Ok(base.join(name));
     let geometry = plugin::shape::shape(&d, &files)?;
-    let emission = match emission.has("emission") {
-        true => Some(plugin::light::area(&emission, &files)?),
-        false => None,
+    let emission = if emission.has("emission") {
+        Some(plugin::light::area(&emission, &files)?)
+    } else {
+        None
     };
     Ok(Object {
         shape: geometry.shape,
