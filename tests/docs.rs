@@ -246,6 +246,14 @@ fn sections<'d>(doc: &'d str, chapter: &str) -> Vec<&'d str> {
     rest[..end].split("\n### ").skip(1).collect()
 }
 
+/// The section of `sections` headed `` `type = "kind"` `` (a `what`: texture, light...).
+fn type_section<'d>(sections: &[&'d str], kind: &str, what: &str) -> &'d str {
+    sections
+        .iter()
+        .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
+        .unwrap_or_else(|| panic!("docs/scene-format.md has no {what} section {kind}"))
+}
+
 /// The first-column names of the field rows (`| `name` | ...`) of a section.
 fn field_names(section: &str) -> BTreeSet<String> {
     section
@@ -273,9 +281,9 @@ fn mitsuba_row(doc: &str, element: &str, kind: &str) -> String {
 
 /// Every parameter a plugin's table has for Mitsuba is named in its row of `docs/mitsuba.md`
 /// (the rows are prose: they name values too, so the check is one way).
-fn check_mitsuba_rows(element: &str, types: &[(&str, &'static str)]) {
+fn check_mitsuba_rows<'k>(element: &str, types: impl IntoIterator<Item = (&'k str, &'static str)>) {
     let doc = std::fs::read_to_string(root().join("docs/mitsuba.md")).unwrap();
-    for &(kind, table) in types {
+    for (kind, table) in types {
         let named = names_in(&mitsuba_row(&doc, element, kind));
         for p in read_in(table, Format::Mitsuba) {
             assert!(
@@ -292,18 +300,14 @@ fn the_docs_list_every_texture_parameter() {
     let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
     let sections = sections(&doc, "Textures");
     for kind in types(Format::Toml) {
-        let section = sections
-            .iter()
-            .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
-            .unwrap_or_else(|| panic!("docs/scene-format.md has no texture section {kind}"));
+        let section = type_section(&sections, kind, "texture");
         assert_eq!(
             field_names(section),
             read_in(parameters(kind).unwrap(), Format::Toml),
             "docs/scene-format.md, texture {kind}"
         );
     }
-    let mitsuba: Vec<_> = TYPES.iter().map(|&(n, t, _)| (n, t)).collect();
-    check_mitsuba_rows("`<texture>`", &mitsuba);
+    check_mitsuba_rows("`<texture>`", TYPES.iter().map(|&(n, t, _)| (n, t)));
 }
 
 #[test]
@@ -321,8 +325,8 @@ fn the_docs_list_every_medium_parameter() {
         .collect();
     read.insert("type".to_string());
     assert_eq!(field_names(fields), read, "docs/scene-format.md, [media]");
-    check_mitsuba_rows("`<medium>`", TYPES);
-    check_mitsuba_rows("`<phase>`", PHASE_TYPES);
+    check_mitsuba_rows("`<medium>`", TYPES.iter().copied());
+    check_mitsuba_rows("`<phase>`", PHASE_TYPES.iter().copied());
 }
 
 #[test]
@@ -331,10 +335,7 @@ fn the_docs_list_every_light_parameter() {
     let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
     let sections = sections(&doc, "`[[lights]]`");
     for &(kind, _, _) in TYPES {
-        let section = sections
-            .iter()
-            .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
-            .unwrap_or_else(|| panic!("docs/scene-format.md has no light section {kind}"));
+        let section = type_section(&sections, kind, "light");
         let mut read = read_in(parameters(kind).unwrap(), Format::Toml);
         read.insert("type".to_string());
         assert_eq!(
@@ -343,8 +344,7 @@ fn the_docs_list_every_light_parameter() {
             "docs/scene-format.md, light {kind}"
         );
     }
-    let mitsuba: Vec<_> = TYPES.iter().map(|&(n, t, _)| (n, t)).collect();
-    check_mitsuba_rows("`<emitter>`", &mitsuba);
+    check_mitsuba_rows("`<emitter>`", TYPES.iter().map(|&(n, t, _)| (n, t)));
 }
 
 #[test]
@@ -355,10 +355,7 @@ fn the_docs_list_every_shape_parameter() {
     // What a shape's entry gives its object, not its shape: read by the TOML reader itself.
     let of_object = ["material", "emission", "interior", "exterior"];
     for kind in types(Format::Toml) {
-        let section = sections
-            .iter()
-            .find(|s| s.lines().next().unwrap() == format!("`type = \"{kind}\"`"))
-            .unwrap_or_else(|| panic!("docs/scene-format.md has no shape section {kind}"));
+        let section = type_section(&sections, kind, "shape");
         let mut named = field_names(section);
         assert!(named.remove("material"), "{kind}: `material` is not listed");
         named.retain(|n| !of_object.contains(&n.as_str()));
@@ -368,12 +365,11 @@ fn the_docs_list_every_shape_parameter() {
             "docs/scene-format.md, shape {kind}"
         );
     }
-    let mitsuba: Vec<_> = TYPES
+    let mitsuba = TYPES
         .iter()
         .filter(|&&(_, _, f)| f != Formats::Only(Format::Toml))
-        .map(|&(n, t, _)| (n, t))
-        .collect();
-    check_mitsuba_rows("`<shape>`", &mitsuba);
+        .map(|&(n, t, _)| (n, t));
+    check_mitsuba_rows("`<shape>`", mitsuba);
 }
 
 /// The area emitter's table: Mitsuba's `radiance` in its row, TOML's `emission` in every
@@ -381,7 +377,7 @@ fn the_docs_list_every_shape_parameter() {
 #[test]
 fn the_docs_list_the_area_emitters_parameters() {
     use caustic::plugin::light::AREA;
-    check_mitsuba_rows("`<emitter>` in a `<shape>`", &[("area", AREA)]);
+    check_mitsuba_rows("`<emitter>` in a `<shape>`", [("area", AREA)]);
     assert_eq!(
         read_in(AREA, Format::Toml),
         BTreeSet::from(["emission".to_string()])

@@ -265,6 +265,12 @@ fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
     assert!(tested >= 10, "{tested} parameters tested");
 }
 
+/// That `e` is at line `line` of the scene and names `field`.
+#[track_caller]
+fn assert_at(e: &SceneError, line: usize, field: &str) {
+    assert_eq!((e.line, e.field.as_str()), (line, field), "{e}");
+}
+
 #[test]
 fn bad_lights_fail_at_their_field_in_both_formats() {
     let toml_error = |lights: &str| {
@@ -274,25 +280,13 @@ fn bad_lights_fail_at_their_field_in_both_formats() {
     let e = toml_error(
         "[[lights]]\ntype = \"spot\"\nposition = [0, 1, 0]\nlook_at = [0, 0, 0]\ncutof_angle = 30\n",
     );
-    assert_eq!(
-        (e.line, e.field.as_str()),
-        (8, "lights[0].cutof_angle"),
-        "{e}"
-    );
+    assert_at(&e, 8, "lights[0].cutof_angle");
     assert!(e.message.contains("(did you mean `cutoff_angle`?)"), "{e}");
     let e = toml_error("[[lights]]\ntype = \"constant\"\nradiance = [1, -1, 1]\n");
-    assert_eq!(
-        (e.line, e.field.as_str()),
-        (6, "lights[0].radiance[1]"),
-        "{e}"
-    );
+    assert_at(&e, 6, "lights[0].radiance[1]");
     assert!(e.message.contains("at least 0"), "{e}");
     let e = toml_error("[[lights]]\ntype = \"directional\"\ndirection = [0, 0, 0]\n");
-    assert_eq!(
-        (e.line, e.field.as_str()),
-        (6, "lights[0].direction"),
-        "{e}"
-    );
+    assert_at(&e, 6, "lights[0].direction");
     assert!(e.message.contains("non-zero direction"), "{e}");
     let e = toml_error("[[lights]]\ntype = \"point\"\nposition = [0, 1, 0]\nto_world = 1\n");
     assert_eq!(e.field, "lights[0].to_world", "{e}");
@@ -415,7 +409,7 @@ fn bad_shapes_fail_at_their_field_in_both_formats() {
         toml::parse(&text, &folder().join("t.toml")).expect_err("the scene loaded")
     };
     let e = toml_error("type = \"cylinder\"\nemission = [1, 1, 1]\n");
-    assert_eq!((e.line, e.field.as_str()), (8, "shapes[0].emission"), "{e}");
+    assert_at(&e, 8, "shapes[0].emission");
     assert!(e.message.contains("unknown field `emission`"), "{e}");
     let e = toml_error("type = \"rectangle\"\nsize = [1, 0, 1]\n");
     assert_eq!(e.field, "shapes[0].size[1]", "{e}");

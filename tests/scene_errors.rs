@@ -24,6 +24,14 @@ fn error(text: &str) -> SceneError {
     e
 }
 
+/// A scene with a glass sphere centred at the origin whose entry ends with the lines `rest`
+/// (at line 11 on).
+fn glass_sphere(rest: &str) -> String {
+    scene(&format!(
+        "{GLASS}[[shapes]]\ntype = \"sphere\"\nmaterial = \"glass\"\ncenter = [0.0, 0.0, 0.0]\n{rest}"
+    ))
+}
+
 /// Checks that `e` is at `line`:`column` about `field`, and that its message contains `words`.
 #[track_caller]
 fn assert_error(e: &SceneError, line: usize, column: usize, field: &str, words: &str) {
@@ -85,14 +93,7 @@ fn every_shipped_scene_is_valid() {
 
 #[test]
 fn missing_field_is_reported_at_the_table_that_lacks_it() {
-    let e = error(&scene(&format!(
-        "{GLASS}\
-[[shapes]]
-type = \"sphere\"
-material = \"glass\"
-center = [0.0, 0.0, 0.0]
-"
-    )));
+    let e = error(&glass_sphere(""));
     assert_error(&e, 7, 1, "shapes[0].radius", "missing field `radius`");
 
     let e = error("[camera]\nposition = [0.0, 0.0, 10.0]\n");
@@ -131,15 +132,7 @@ fn unknown_field_in_the_camera() {
 
 #[test]
 fn unknown_field_in_a_shape() {
-    let e = error(&scene(&format!(
-        "{GLASS}\
-[[shapes]]
-type = \"sphere\"
-material = \"glass\"
-center = [0.0, 0.0, 0.0]
-radus = 1.0
-"
-    )));
+    let e = error(&glass_sphere("radus = 1.0\n"));
     assert_error(&e, 11, 1, "shapes[0].radus", "did you mean `radius`?");
 }
 
@@ -164,16 +157,7 @@ transform = {{ translate = [0, 1, 0], rotation = [0, 45, 0] }}
 
 #[test]
 fn map_scale_is_only_for_planes() {
-    let e = error(&scene(&format!(
-        "{GLASS}\
-[[shapes]]
-type = \"sphere\"
-material = \"glass\"
-center = [0.0, 0.0, 0.0]
-radius = 1.0
-map_scale = 0.5
-"
-    )));
+    let e = error(&glass_sphere("radius = 1.0\nmap_scale = 0.5\n"));
     assert_error(&e, 12, 1, "shapes[0].map_scale", "only planes");
 }
 
@@ -199,15 +183,7 @@ fn unknown_field_in_a_light() {
 
 #[test]
 fn wrong_type_is_reported_at_the_value() {
-    let e = error(&scene(&format!(
-        "{GLASS}\
-[[shapes]]
-type = \"sphere\"
-material = \"glass\"
-center = [0.0, 0.0, 0.0]
-radius = \"big\"
-"
-    )));
+    let e = error(&glass_sphere("radius = \"big\"\n"));
     assert_error(
         &e,
         11,
@@ -231,15 +207,7 @@ radius = \"big\"
 
 #[test]
 fn negative_radius() {
-    let e = error(&scene(&format!(
-        "{GLASS}\
-[[shapes]]
-type = \"sphere\"
-material = \"glass\"
-center = [0.0, 0.0, 0.0]
-radius = -1.0
-"
-    )));
+    let e = error(&glass_sphere("radius = -1.0\n"));
     assert_error(
         &e,
         11,
