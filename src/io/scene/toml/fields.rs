@@ -205,6 +205,22 @@ impl<'a, 'i> Table<'a, 'i> {
         Ok(table)
     }
 
+    /// `entries` for reading the fields of `schema` it has, leaving the others to be checked
+    /// by whoever reads them (a plugin's constructor, against its parameter table).
+    pub(super) fn unchecked(
+        entries: &'a DeTable<'i>,
+        path: String,
+        span: Span,
+        schema: &'static Schema,
+    ) -> Self {
+        Self {
+            entries,
+            path,
+            span,
+            schema,
+        }
+    }
+
     /// `value`, which must be a table, read as a `schema`.
     pub(super) fn new(value: &'a Value<'i>, path: String, schema: &'static Schema) -> Read<Self> {
         match value.get_ref() {
@@ -467,14 +483,14 @@ pub(super) fn number(value: &Value, at: &At) -> Read<f32> {
     }
 }
 
-/// The kind named by the `type` of the table `value` at `path`, one of `kinds`; `family`
-/// (`shape`, `light`) names them in messages.
-pub(super) fn tag<K: Copy>(
-    value: &Value,
+/// The kind named by the `type` of the table `value` at `path`, one of `kinds`, with the
+/// table's entries; `family` (`shape`, `light`) names them in messages.
+pub(super) fn tag<'a, 'i, K: Copy>(
+    value: &'a Value<'i>,
     path: &str,
     family: &str,
     kinds: &[(&str, K)],
-) -> Read<K> {
+) -> Read<(K, &'a DeTable<'i>)> {
     let names = || kinds.iter().map(|(name, _)| *name);
     let DeValue::Table(entries) = value.get_ref() else {
         return Err(Problem {
@@ -510,7 +526,7 @@ pub(super) fn tag<K: Copy>(
     kinds
         .iter()
         .find(|(n, _)| n == name)
-        .map(|&(_, kind)| kind)
+        .map(|&(_, kind)| (kind, entries))
         .ok_or_else(|| {
             at.problem(format!(
                 "unknown {family} type {name:?}{}; expected one of {}",
