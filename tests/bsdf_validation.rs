@@ -3,13 +3,14 @@
 //! lights) rendered by caustic's progressive integrator and compared with Mitsuba's renders of
 //! the same files (`path` for surfaces seen through their glossy and delta lobes, `ptracer` for
 //! the rough glass's caustic; made by `tests/reference/make_references.sh`, noise in their
-//! JSON); and `mesh_attributes.xml`, the `mesh_attribute` and `rawconstant` textures.
+//! JSON); `mesh_attributes.xml`, the `mesh_attribute` and `rawconstant` textures; and
+//! `area_emitters.xml`, area lights seen at grazing angles.
 //!
 //! As in `tests/validation.rs`: two renders with different seeds, their mean compared over the
 //! pixels the reference can see (a `ptracer` reference is black where the camera sees a
 //! delta-only surface directly): the image mean within 2 % of the reference's, and the
 //! energy-weighted relative RMSE within `sqrt(σ_ref² + σ_ours²) + 5 %`, `σ` each image's own
-//! noise. A few minutes in all, so behind `#[ignore]` (but for the tiny `mesh_attributes`):
+//! noise. A few minutes in all, so behind `#[ignore]` (but for the tiny `mesh_attributes` and `area_emitters`):
 //! `cargo test --release --test integration bsdf_validation:: -- --ignored`.
 
 use caustic::compare::{compare, specular_mask};
@@ -121,6 +122,19 @@ fn normal_and_bump_maps_match_mitsuba() {
 fn mesh_attributes_match_mitsuba() {
     check(&Case {
         name: "mesh_attributes",
+        passes: 16,
+        light_traced: false,
+    });
+}
+
+/// Area lights seen from the floor at grazing angles, one with a bitmap radiance, and an
+/// emitting sphere without a BSDF (black in Mitsuba 3), direct light only
+/// (`area_emitters.xml`, 64 × 48): cheap, so not ignored. Shadow rays that met the light's own
+/// plane early made this floor 9 % dark.
+#[test]
+fn area_emitters_at_grazing_angles_match_mitsuba() {
+    check(&Case {
+        name: "area_emitters",
         passes: 16,
         light_traced: false,
     });
