@@ -172,8 +172,8 @@ struct Overrides {
     #[arg(long)]
     caustic_map: Option<bool>,
     /// Spectral rendering: four wavelengths a path and a photon, so that dispersive glass
-    /// splits light into its colours (docs/spectral.md; the whitted integrator only; sets the
-    /// scene's `spectral`).
+    /// splits light into its colours (docs/spectral.md; the whitted and vcm integrators; sets
+    /// the scene's `spectral`).
     #[arg(long)]
     spectral: bool,
 }

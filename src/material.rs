@@ -402,6 +402,45 @@ impl Material {
         }
     }
 
+    /// The material as it scatters light of wavelength `lambda` nm: a copy with its dispersive
+    /// indices taken there (nested materials likewise), or `None` where no index varies. A
+    /// spectral integrator that carries one wavelength through a dispersive surface samples and
+    /// evaluates this copy, so that every technique sees the same interface (docs/spectral.md).
+    pub fn at_wavelength(&self, lambda: f32) -> Option<Material> {
+        let d = self.dispersion()?;
+        let nested = |m: &Material| m.at_wavelength(lambda).unwrap_or_else(|| m.clone());
+        let mut out = self.clone();
+        match &mut out {
+            Material::Classic(m) => m.refractive_index = d.eta(lambda).max(1.0),
+            Material::Dielectric(m) => {
+                m.int_ior = d.int.at(lambda);
+                m.ext_ior = d.ext.at(lambda);
+            }
+            Material::RoughDielectric(m) => m.eta = d.eta(lambda),
+            Material::ThinDielectric(m) => m.eta = d.eta(lambda),
+            Material::Blend(b) => {
+                b.first = nested(&b.first);
+                b.second = nested(&b.second);
+            }
+            Material::Mask(m) => m.material = nested(&m.material),
+            Material::TwoSided(t) => {
+                t.front = nested(&t.front);
+                t.back = nested(&t.back);
+            }
+            Material::NormalMap(m) => m.material = nested(&m.material),
+            Material::BumpMap(m) => m.material = nested(&m.material),
+            Material::Diffuse(_)
+            | Material::Conductor(_)
+            | Material::RoughConductor(_)
+            | Material::Plastic(_)
+            | Material::RoughPlastic(_)
+            | Material::Principled(_)
+            | Material::PrincipledThin(_)
+            | Material::Null(_) => return None,
+        }
+        Some(out)
+    }
+
     /// The fraction of light scattered diffusely at normal incidence, for the classic view and
     /// for aiming: the Lambertian albedo (seen from the front).
     pub fn diffuse_albedo(&self) -> Rgb {

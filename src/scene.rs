@@ -325,17 +325,26 @@ impl SceneHit<'_> {
 }
 
 impl Scene {
-    /// Whether the settings can be rendered as asked: spectral mode is the Whitted
-    /// integrator's only, for now (the error says so).
+    /// Whether the settings can be rendered as asked: spectral mode is built for the Whitted
+    /// and the combined (`vcm`) integrators, the latter in scenes without participating media
+    /// (the error says so).
     pub fn check_spectral(&self) -> Result<(), String> {
-        if self.settings.spectral && self.settings.integrator != Integrator::Whitted {
-            return Err(format!(
-                "spectral mode is implemented for the whitted integrator only, not {:?} \
-                 (render with --integrator whitted, or without --spectral)",
-                self.settings.integrator
-            ));
+        if !self.settings.spectral {
+            return Ok(());
         }
-        Ok(())
+        match self.settings.integrator {
+            Integrator::Whitted => Ok(()),
+            Integrator::Vcm if !self.has_media() => Ok(()),
+            Integrator::Vcm => Err(
+                "spectral mode with the vcm integrator does not follow participating media yet \
+                 (render this scene without --spectral)"
+                    .into(),
+            ),
+            other => Err(format!(
+                "spectral mode is implemented for the whitted and vcm integrators only, not \
+                 {other:?} (render with --integrator vcm or whitted, or without --spectral)"
+            )),
+        }
     }
 
     /// The one warning of an RGB render of a scene with indices that vary with wavelength

@@ -40,6 +40,7 @@ mod render;
 mod scene_errors;
 mod scene_format;
 mod spectral;
+mod spectral_vcm;
 mod tev;
 mod toml_materials;
 mod until;

@@ -15,7 +15,7 @@ use caustic::spectrum::ior::{Dispersion, Ior};
 use caustic::spectrum::sampled::{Sampled, Wavelengths};
 
 /// Lossless classic glass (everything refracts) of index `ior`.
-fn lossless(ior: Ior) -> Material {
+pub(crate) fn lossless(ior: Ior) -> Material {
     let Material::Classic(mut m) = crate::common::lossless_glass(ior.rgb_index()) else {
         unreachable!()
     };
@@ -24,14 +24,14 @@ fn lossless(ior: Ior) -> Material {
 }
 
 /// The prism's apex angle and the incidence on its first face.
-const APEX_DEGREES: f32 = 60.0;
-const INCIDENCE_DEGREES: f32 = 70.0;
+pub(crate) const APEX_DEGREES: f32 = 60.0;
+pub(crate) const INCIDENCE_DEGREES: f32 = 70.0;
 /// The screen: the plane x = SCREEN_X, facing the prism.
-const SCREEN_X: f32 = 4.0;
+pub(crate) const SCREEN_X: f32 = 4.0;
 
 /// A 60° prism of SF11 (cross-section in the x–y plane: base from (−0.5, 0) to (0.5, 0), apex
 /// above, extruded along z) before a matte screen.
-fn prism_scene() -> Scene {
+pub(crate) fn prism_scene() -> Scene {
     let h = 0.5 * (APEX_DEGREES.to_radians() * 0.5).tan().recip();
     let section = [
         Vec3::new(-0.5, 0.0, 0.0),
@@ -68,7 +68,7 @@ fn prism_scene() -> Scene {
 }
 
 /// 2-D direction of angle `degrees` from +x.
-fn dir2(degrees: f32) -> Vec3 {
+pub(crate) fn dir2(degrees: f32) -> Vec3 {
     let a = degrees.to_radians();
     Vec3::new(a.cos(), a.sin(), 0.0)
 }
@@ -77,7 +77,7 @@ fn dir2(degrees: f32) -> Vec3 {
 /// the screen, by the prism formulas: `sin θ₁ = n sin θ₂`, `θ₃ = A − θ₂`, `sin θ₄ = n sin θ₃`,
 /// the ray inside from the first face to the second, then straight to the screen. Also the
 /// deviation `θ₁ + θ₄ − A`.
-fn snell_landing(n: f32) -> (f32, f32) {
+pub(crate) fn snell_landing(n: f32) -> (f32, f32) {
     let a = APEX_DEGREES;
     let theta1 = INCIDENCE_DEGREES.to_radians();
     let theta2 = (theta1.sin() / n).asin();
@@ -157,7 +157,7 @@ fn a_prism_bends_each_wavelength_by_snells_law_and_red_least() {
 }
 
 /// A point light over a slab of SF11 over a matte floor.
-fn slab_scene(ior: Ior, photons: u64) -> Scene {
+pub(crate) fn slab_scene(ior: Ior, photons: u64) -> Scene {
     let mut scene =
         crate::common::ball_over_floor(1.0, 1.5, -1.0, Vec3::new(0.3, 4.0, 0.2), photons);
     scene.lights = vec![point_light(Vec3::new(0.3, 4.0, 0.2), 1.0)];

@@ -13,7 +13,7 @@ use std::path::Path;
 
 /// An area-lit box room, as `glass` says with a glass ball beside a diffuse one, or with two
 /// diffuse balls.
-fn room(glass: bool) -> Scene {
+pub(crate) fn room(glass: bool) -> Scene {
     let ball = if glass { "glass" } else { "white" };
     let text = format!(
         r#"
@@ -89,7 +89,7 @@ material = "red"
 }
 
 /// The mean luminance of `scene` rendered with `techniques` over `passes` passes.
-fn mean_with(scene: &Scene, techniques: &str, passes: u32) -> f64 {
+pub(crate) fn mean_with(scene: &Scene, techniques: &str, passes: u32) -> f64 {
     let mut scene = scene.clone();
     scene.settings.techniques = Techniques::parse(techniques).unwrap();
     let image = RenderOptions::new()
@@ -106,7 +106,7 @@ fn mean_luminance(image: &Image) -> f64 {
 }
 
 /// Asserts that `value` is within `tolerance` (relative) of `reference`.
-fn assert_close(what: &str, value: f64, reference: f64, tolerance: f64) {
+pub(crate) fn assert_close(what: &str, value: f64, reference: f64, tolerance: f64) {
     let ratio = value / reference;
     eprintln!("{what}: mean {value:.5} against {reference:.5}, ratio {ratio:.4}");
     assert!(
@@ -168,7 +168,7 @@ fn a_double_count_shows_in_the_mean() {
 /// A camera inside a closed diffuse sphere of reflectance 0.5 and radius 1 with a point light
 /// of intensity π at its centre: every wall point is lit by E = π directly, and the walls light
 /// each other, so that L = (E/π)(ρ + ρ² + …) = ρ / (1 − ρ) = 1 everywhere.
-fn furnace() -> Scene {
+pub(crate) fn furnace() -> Scene {
     // `furnace.rs`'s sphere, its camera at a quarter of the pixels, rendered by vcm to any
     // depth.
     let mut scene = crate::furnace::furnace(false);

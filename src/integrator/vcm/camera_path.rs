@@ -3,6 +3,7 @@
 //! and merging with every light vertex within the pass's radius — each weighed against all the
 //! other techniques that could have made the same path ([`super::mis`]).
 
+use super::band::{Band, HERO_JOIN, Throughput};
 use super::grid::VertexGrid;
 use super::light_path::{Chunk, LightPaths, LightVertex};
 use super::mis::{MAX_VERTICES, Technique, VertexPdf};
@@ -41,26 +42,33 @@ impl Chain {
 }
 
 /// Where the camera path stands at a vertex: what the connections and merges there need.
-struct At<'s> {
+struct At<'s, T> {
     hit: Hit,
     frame: SurfaceFrame,
     wo: Vec3,
+    /// The material as the pass scatters by it ([`Band::material`]).
     material: &'s Material,
+    /// Whether it is a dispersive material taken at the hero's index.
+    dispersive: bool,
+    /// Whether the path carries its hero alone (it met a dispersive material, this one
+    /// included).
+    hero_only: bool,
     /// The vertex's index on the camera path (1 for the first hit).
     index: usize,
     /// `|cos|` at the vertex before it over the squared distance to it.
     prev_g: f32,
-    beta: Rgb,
+    beta: T,
     stage: Stage,
 }
 
 impl Vcm<'_> {
     /// One camera path through `ray`, with the pass's light paths (`own` the one it connects
     /// to) and their merging grid.
-    pub(super) fn trace_camera(
+    pub(super) fn trace_camera<B: Band>(
         &self,
+        band: &B,
         ray: &Ray,
-        lights: &LightPaths,
+        lights: &LightPaths<B::Value>,
         own: usize,
         grid: &VertexGrid,
         rng: &mut Rng,
@@ -79,7 +87,8 @@ impl Vcm<'_> {
             delta: false,
         };
         let mut ray = *ray;
-        let mut beta = Rgb::ONE;
+        let mut beta = B::Value::ONE;
+        let mut hero_only = false;
         let mut eta_scale = 1.0f32;
         let mut stage = Stage::Specular { through: false };
         let mut since_store: Option<u32> = None;
@@ -98,6 +107,7 @@ impl Vcm<'_> {
         loop {
             let Some(found) = scene.intersect(&ray, f32::INFINITY) else {
                 self.escaped(
+                    band,
                     &mut out,
                     &ray,
                     &chain,
@@ -112,13 +122,18 @@ impl Vcm<'_> {
                 break;
             };
             let hit = found.hit;
-            let material = scene.material_of(found.object);
+            let (material, dispersive) =
+                band.material(found.object.material, scene.material_of(found.object));
             let front = ray.dir.dot(hit.normal) < 0.0;
             if j == 1 {
                 out.record_first_hit(&hit, material);
             }
             if !front {
-                beta *= material.transmittance(hit.t);
+                beta *= band.reflectance(material.transmittance(hit.t));
+            }
+            if dispersive && !hero_only {
+                beta.keep_hero_only();
+                hero_only = true;
             }
             let d2 = (hit.point - prev_point)
                 .length_squared()
@@ -132,6 +147,7 @@ impl Vcm<'_> {
             let prev_g = prev_cos / d2;
             if front && found.object.emission.is_some() {
                 self.hit_emitter(
+                    band,
                     &mut out,
                     &found,
                     &chain,
@@ -159,23 +175,25 @@ impl Vcm<'_> {
                     frame,
                     wo,
                     material,
+                    dispersive,
+                    hero_only,
                     index: j,
                     prev_g,
                     beta,
                     stage,
                 };
                 if self.techniques.next_event {
-                    self.next_event(&mut out, &at, &chain, rng);
+                    self.next_event(band, &mut out, &at, &chain, rng);
                 }
                 if self.techniques.connect
                     && let Some((chunk, vertices)) = lights.path(own)
                 {
                     for y in vertices {
-                        self.connect(&mut out, &at, &chain, y, chunk);
+                        self.connect(band, &mut out, &at, &chain, y, chunk);
                     }
                 }
                 if self.techniques.merge {
-                    self.merge(&mut out, &at, &chain, lights, grid);
+                    self.merge(band, &mut out, &at, &chain, lights, grid);
                 }
             }
             let ctx = frame.context(BsdfContext::RADIANCE);
@@ -195,7 +213,7 @@ impl Vcm<'_> {
             } else {
                 material.pdf(sample.wi, wo, ctx) * prev_g
             };
-            beta *= sample.weight;
+            beta *= band.bsdf(sample.weight, dispersive);
             if sample.lobe.contains(Lobes::TRANSMISSION) {
                 eta_scale *= sample.eta * sample.eta;
             }
@@ -211,11 +229,11 @@ impl Vcm<'_> {
             {
                 stage = Stage::Specular { through: true };
             }
-            if !positive(beta.max_element()) || !beta.is_finite() {
+            if !positive(beta.largest()) || !beta.finite() {
                 break;
             }
             if j as u32 >= scene.settings.rr_depth {
-                let q = (beta * eta_scale).max_element().min(0.95);
+                let q = (beta * eta_scale).largest().min(0.95);
                 if rng.next_f32() >= q {
                     break;
                 }
@@ -244,15 +262,16 @@ impl Vcm<'_> {
 
     /// An emitter the camera path hit at its vertex `j` (coming from `prev_point`).
     #[allow(clippy::too_many_arguments)]
-    fn hit_emitter(
+    fn hit_emitter<B: Band>(
         &self,
+        band: &B,
         out: &mut PathSample,
         found: &SceneHit<'_>,
         chain: &Chain,
         j: usize,
         prev_point: Vec3,
         prev_g: f32,
-        beta: Rgb,
+        beta: B::Value,
         stage: Stage,
         since_store: Option<u32>,
     ) {
@@ -262,7 +281,7 @@ impl Vcm<'_> {
         };
         let hit = &found.hit;
         let radiance = emitted.eval_with(|| TexPoint::new(found.surface().uv, hit.prim));
-        let value = beta * radiance;
+        let value = band.to_rgb(beta * band.illuminant(radiance));
         if j == 1 {
             if !self.hide_emitters {
                 out.emission += value;
@@ -296,8 +315,9 @@ impl Vcm<'_> {
 
     /// The background and the lights at infinity a camera path that left the scene sees.
     #[allow(clippy::too_many_arguments)]
-    fn escaped(
+    fn escaped<B: Band>(
         &self,
+        band: &B,
         out: &mut PathSample,
         ray: &Ray,
         chain: &Chain,
@@ -305,20 +325,20 @@ impl Vcm<'_> {
         direction_pdf: Option<f32>,
         prev_point: Vec3,
         prev_cos: f32,
-        beta: Rgb,
+        beta: B::Value,
         stage: Stage,
         since_store: Option<u32>,
     ) {
         let scene = self.scene;
         if since_store.is_none() && !(j == 1 && self.hide_emitters) {
-            out.emission += beta * scene.background;
+            out.emission += band.to_rgb(beta * band.illuminant(scene.background));
         }
         for &k in &self.seen_at_infinity {
             let radiance = scene.lights[k].radiance_at_infinity(ray.dir);
             if !positive(radiance.max_element()) {
                 continue;
             }
-            let value = beta * radiance;
+            let value = band.to_rgb(beta * band.illuminant(radiance));
             if j == 1 {
                 if !self.hide_emitters {
                     out.emission += value;
@@ -346,7 +366,14 @@ impl Vcm<'_> {
     }
 
     /// Next-event estimation at a camera vertex: one light, chosen by flux, one point on it.
-    fn next_event(&self, out: &mut PathSample, at: &At<'_>, chain: &Chain, rng: &mut Rng) {
+    fn next_event<B: Band>(
+        &self,
+        band: &B,
+        out: &mut PathSample,
+        at: &At<'_, B::Value>,
+        chain: &Chain,
+        rng: &mut Rng,
+    ) {
         let scene = self.scene;
         let (u_light, u) = (rng.next_f32(), (rng.next_f32(), rng.next_f32()));
         let Some(k) = self.emitters.choose(u_light) else {
@@ -399,25 +426,29 @@ impl Vcm<'_> {
             .full_path(&path[..n], Some((end.nee, hittable)))
             .weight(Technique::Connect(1), self.techniques);
         let pick = self.emitters.pick(k);
-        let value = at.beta * f * ls.contribution * (wi.z.abs() * weight / pick);
-        if !positive(value.max_element()) || !value.is_finite() {
+        let value = at.beta
+            * band.bsdf(f, at.dispersive)
+            * band.illuminant(ls.contribution)
+            * (wi.z.abs() * weight / pick);
+        if !positive(value.largest()) || !value.finite() {
             return;
         }
         let (shadow, distance) = ls.shadow_ray(at.hit.point, at.hit.normal);
         if scene.occluded(&shadow, distance) {
             return;
         }
-        add(out, at.stage, false, false, value);
+        add(out, at.stage, false, false, band.to_rgb(value));
     }
 
     /// A connection between a camera vertex and the light path's vertex `y`.
-    fn connect(
+    fn connect<B: Band>(
         &self,
+        band: &B,
         out: &mut PathSample,
-        at: &At<'_>,
+        at: &At<'_, B::Value>,
         chain: &Chain,
-        y: &LightVertex,
-        chunk: &Chunk,
+        y: &LightVertex<B::Value>,
+        chunk: &Chunk<B::Value>,
     ) {
         let scene = self.scene;
         let i = y.index as usize;
@@ -444,7 +475,9 @@ impl Vcm<'_> {
         if !y.frame.consistent(-dir, wi_l) {
             return;
         }
-        let material_y = scene.material_of(&scene.objects[y.object as usize]);
+        let object_y = &scene.objects[y.object as usize];
+        let (material_y, dispersive_y) =
+            band.material(object_y.material, scene.material_of(object_y));
         let ctx_l = y.frame.context(BsdfContext::IMPORTANCE);
         let f_l = material_y.eval(y.wo, wi_l, ctx_l);
         if !positive(f_l.max_element()) {
@@ -466,32 +499,40 @@ impl Vcm<'_> {
             .weight(Technique::Connect(i + 1), self.techniques);
         let geometry = wi_c.z.abs() * wi_l.z.abs() / d2;
         let correction = shading_correction(&y.hit, y.wo_world, -dir);
-        let value = at.beta * f_c * f_l * y.throughput * (geometry * correction * weight);
-        if !positive(value.max_element()) || !value.is_finite() {
+        let mut value = at.beta
+            * band.bsdf(f_c, at.dispersive)
+            * band.bsdf(f_l, dispersive_y)
+            * y.throughput
+            * (geometry * correction * weight);
+        if at.hero_only && y.hero_only {
+            value *= HERO_JOIN;
+        }
+        if !positive(value.largest()) || !value.finite() {
             return;
         }
         let (shadow, distance) = Ray::spawn_to(at.hit.point, at.hit.normal, y.hit.point);
         if scene.occluded(&shadow, distance) {
             return;
         }
-        add(out, at.stage, y.caustic, true, value);
+        add(out, at.stage, y.caustic, true, band.to_rgb(value));
     }
 
     /// Merging at a camera vertex: every light vertex within the pass's radius.
-    fn merge(
+    fn merge<B: Band>(
         &self,
+        band: &B,
         out: &mut PathSample,
-        at: &At<'_>,
+        at: &At<'_, B::Value>,
         chain: &Chain,
-        lights: &LightPaths,
+        lights: &LightPaths<B::Value>,
         grid: &VertexGrid,
     ) {
         let j = at.index;
         let ctx = at.frame.context(BsdfContext::RADIANCE);
-        let mut caustic = Rgb::ZERO;
-        let mut direct = Rgb::ZERO;
-        let mut indirect = Rgb::ZERO;
-        let mut contrast = Rgb::ZERO;
+        let mut caustic = B::Value::ZERO;
+        let mut direct = B::Value::ZERO;
+        let mut indirect = B::Value::ZERO;
+        let mut contrast = B::Value::ZERO;
         let inner_radius2 = self.merge_radius2 * 0.5;
         let mut path = [VertexPdf::default(); MAX_VERTICES];
         grid.for_each_within(&lights.points, at.hit.point, |index, distance2| {
@@ -529,7 +570,10 @@ impl Vcm<'_> {
             let weight = self
                 .full_path(&path[..n], Some(y.light_end))
                 .weight(Technique::Merge(i), self.techniques);
-            let value = f * y.throughput * weight;
+            let mut value = band.bsdf(f, at.dispersive) * y.throughput * weight;
+            if at.hero_only && y.hero_only {
+                value *= HERO_JOIN;
+            }
             // The same vertex in the estimate at radius r/√2, whose kernel is twice as tall.
             contrast += if distance2 <= inner_radius2 {
                 -value
@@ -545,9 +589,9 @@ impl Vcm<'_> {
             }
         });
         let scale = at.beta * (1.0 / (self.merge_area as f32 * self.light_paths as f32));
-        add(out, at.stage, true, true, caustic * scale);
-        add(out, at.stage, false, false, direct * scale);
-        add(out, at.stage, false, true, indirect * scale);
-        out.radius_contrast += contrast * scale;
+        add(out, at.stage, true, true, band.to_rgb(caustic * scale));
+        add(out, at.stage, false, false, band.to_rgb(direct * scale));
+        add(out, at.stage, false, true, band.to_rgb(indirect * scale));
+        out.radius_contrast += band.to_rgb(contrast * scale);
     }
 }

@@ -2,6 +2,7 @@
 //! merging, and each joined to the camera on the way (light tracing), its value splatted into
 //! the pixels it lands in.
 
+use super::band::{Band, Throughput};
 use super::lights::Emitted;
 use super::medium_photons::MediumPhotons;
 use super::mis::{FullPath, Technique, VertexPdf};
@@ -19,9 +20,9 @@ use rayon::prelude::*;
 const CHUNK: u64 = 1024;
 
 /// A vertex of a light path where connections and merging can start (a surface with a
-/// density lobe).
+/// density lobe), its flux weight in RGB or per wavelength (`T`, [`Band::Value`]).
 #[derive(Clone, Copy, Debug)]
-pub struct LightVertex {
+pub struct LightVertex<T = Rgb> {
     /// The hit.
     pub hit: Hit,
     /// The material's frame there, seen from the direction the path arrived from.
@@ -31,7 +32,10 @@ pub struct LightVertex {
     /// Towards the vertex before it, world.
     pub wo_world: Vec3,
     /// The path's flux weight on arrival (its photon power, times the light path count).
-    pub throughput: Rgb,
+    pub throughput: T,
+    /// Whether the path dropped its secondary wavelengths on the way (it met a dispersive
+    /// material, this vertex's included: `vcm/band.rs`); never in RGB.
+    pub hero_only: bool,
     /// The object hit.
     pub object: u32,
     /// Where the path's densities start in [`LightPaths::pdfs`].
@@ -65,10 +69,9 @@ pub struct Splat {
 /// Every light path of one pass, kept in the chunks they were traced in (and their buffers
 /// kept from pass to pass: gathering them into one array, and the fresh pages every pass,
 /// were a fifth of a pass's time on the Cornell box).
-#[derive(Default)]
-pub struct LightPaths {
+pub struct LightPaths<T = Rgb> {
     /// Chunk `c` holds paths `c · CHUNK ..`.
-    pub chunks: Vec<Chunk>,
+    pub chunks: Vec<Chunk<T>>,
     /// The positions of the vertices merging can use (reached by a delta scattering), for the
     /// merging grid.
     pub points: Vec<Vec3>,
@@ -78,11 +81,21 @@ pub struct LightPaths {
     pub media: MediumPhotons,
 }
 
+impl<T> Default for LightPaths<T> {
+    fn default() -> Self {
+        Self {
+            chunks: Vec::new(),
+            points: Vec::new(),
+            mergeable: Vec::new(),
+            media: MediumPhotons::default(),
+        }
+    }
+}
+
 /// The paths of one chunk.
-#[derive(Default)]
-pub struct Chunk {
+pub struct Chunk<T = Rgb> {
     /// The stored vertices, path by path.
-    pub vertices: Vec<LightVertex>,
+    pub vertices: Vec<LightVertex<T>>,
     /// Per path, the range of its stored vertices in `vertices`.
     pub ranges: Vec<(u32, u32)>,
     /// The densities of every vertex of every path, light first.
@@ -91,7 +104,18 @@ pub struct Chunk {
     pub splats: Vec<Splat>,
 }
 
-impl Chunk {
+impl<T> Default for Chunk<T> {
+    fn default() -> Self {
+        Self {
+            vertices: Vec::new(),
+            ranges: Vec::new(),
+            pdfs: Vec::new(),
+            splats: Vec::new(),
+        }
+    }
+}
+
+impl<T> Chunk<T> {
     fn clear(&mut self) {
         self.vertices.clear();
         self.ranges.clear();
@@ -100,10 +124,10 @@ impl Chunk {
     }
 }
 
-impl LightPaths {
+impl<T> LightPaths<T> {
     /// The chunk holding light path `k`, and that path's stored vertices.
     #[inline]
-    pub fn path(&self, k: usize) -> Option<(&Chunk, &[LightVertex])> {
+    pub fn path(&self, k: usize) -> Option<(&Chunk<T>, &[LightVertex<T>])> {
         let chunk = self.chunks.get(k / CHUNK as usize)?;
         let &(a, b) = chunk.ranges.get(k % CHUNK as usize)?;
         Some((chunk, &chunk.vertices[a as usize..b as usize]))
@@ -121,8 +145,14 @@ impl LightPaths {
 }
 
 impl Vcm<'_> {
-    /// Traces pass `pass`'s light paths into `out` (whose buffers are reused).
-    pub(super) fn trace_light_paths(&self, pass: u32, out: &mut LightPaths) {
+    /// Traces pass `pass`'s light paths into `out` (whose buffers are reused), carrying light
+    /// in `band`'s terms.
+    pub(super) fn trace_light_paths<B: Band>(
+        &self,
+        band: &B,
+        pass: u32,
+        out: &mut LightPaths<B::Value>,
+    ) {
         let count = self.light_paths;
         let chunks = count.div_ceil(CHUNK) as usize;
         out.chunks.resize_with(chunks, Chunk::default);
@@ -134,7 +164,7 @@ impl Vcm<'_> {
                 chunk.clear();
                 let c = c as u64;
                 for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
-                    self.trace_light_path(pass, k, chunk);
+                    self.trace_light_path(band, pass, k, chunk);
                 }
             });
         out.points.clear();
@@ -151,7 +181,7 @@ impl Vcm<'_> {
 
     /// Light path `k` of pass `pass`, appended to `chunk` (its range there is empty when the
     /// light sends nothing).
-    fn trace_light_path(&self, pass: u32, k: u64, chunk: &mut Chunk) {
+    fn trace_light_path<B: Band>(&self, band: &B, pass: u32, k: u64, chunk: &mut Chunk<B::Value>) {
         let first = chunk.vertices.len() as u32;
         let pdf_start = chunk.pdfs.len() as u32;
         let scene = self.scene;
@@ -165,13 +195,20 @@ impl Vcm<'_> {
             self.emitters.emit(scene, light, u, &mut rng)
         });
         if let Some(emitted) = emitted {
-            self.walk(emitted, pdf_start, &mut rng, chunk);
+            self.walk(band, emitted, pdf_start, &mut rng, chunk);
         }
         chunk.ranges.push((first, chunk.vertices.len() as u32));
     }
 
     /// Follows a light path from its light.
-    fn walk(&self, emitted: Emitted, pdf_start: u32, rng: &mut Rng, chunk: &mut Chunk) {
+    fn walk<B: Band>(
+        &self,
+        band: &B,
+        emitted: Emitted,
+        pdf_start: u32,
+        rng: &mut Rng,
+        chunk: &mut Chunk<B::Value>,
+    ) {
         let scene = self.scene;
         chunk.pdfs.push(VertexPdf {
             fwd: emitted.fwd0,
@@ -179,7 +216,8 @@ impl Vcm<'_> {
             delta: false,
         });
         let mut ray = emitted.ray;
-        let mut beta = emitted.throughput;
+        let mut beta = band.illuminant(emitted.throughput);
+        let mut hero_only = false;
         let mut prev_point = emitted.point;
         let mut prev_cos = emitted.cos;
         let mut prev_infinite = emitted.infinite;
@@ -190,9 +228,14 @@ impl Vcm<'_> {
         let mut index = 1usize;
         while let Some(found) = scene.intersect(&ray, f32::INFINITY) {
             let hit = found.hit;
-            let material = scene.material_of(found.object);
+            let (material, dispersive) =
+                band.material(found.object.material, scene.material_of(found.object));
             if ray.dir.dot(hit.normal) > 0.0 {
-                beta *= material.transmittance(hit.t);
+                beta *= band.reflectance(material.transmittance(hit.t));
+            }
+            if dispersive && !hero_only {
+                beta.keep_hero_only();
+                hero_only = true;
             }
             let d2 = (hit.point - prev_point)
                 .length_squared()
@@ -218,6 +261,7 @@ impl Vcm<'_> {
                     wo,
                     wo_world,
                     throughput: beta,
+                    hero_only,
                     object: found.object_index as u32,
                     pdfs: pdf_start,
                     index: index as u16,
@@ -228,7 +272,8 @@ impl Vcm<'_> {
                 // Light tracing: the path so far plus the segment to the camera.
                 if self.techniques.light && (index as u32) < self.max_segments {
                     let pdfs = &chunk.pdfs[pdf_start as usize..];
-                    if let Some(splat) = self.connect_to_camera(&vertex, material, pdfs) {
+                    let at = (material, dispersive);
+                    if let Some(splat) = self.connect_to_camera(band, &vertex, at, pdfs) {
                         chunk.splats.push(splat);
                     }
                 }
@@ -266,8 +311,8 @@ impl Vcm<'_> {
                 }
                 weight /= q;
             }
-            beta *= weight;
-            if !positive(beta.max_element()) || !beta.is_finite() {
+            beta *= band.bsdf(weight, dispersive);
+            if !positive(beta.largest()) || !beta.finite() {
                 break;
             }
             direction_pdf = (!delta).then_some(sample.pdf);
@@ -281,10 +326,11 @@ impl Vcm<'_> {
 
     /// Light tracing from `vertex` (whose path's densities, light first, end with it in
     /// `pdfs`): its value at the camera, weighted, or `None` where the camera does not see it.
-    fn connect_to_camera(
+    fn connect_to_camera<B: Band>(
         &self,
-        vertex: &LightVertex,
-        material: &crate::material::Material,
+        band: &B,
+        vertex: &LightVertex<B::Value>,
+        (material, dispersive): (&crate::material::Material, bool),
         pdfs: &[VertexPdf],
     ) -> Option<Splat> {
         let scene = self.scene;
@@ -320,12 +366,13 @@ impl Vcm<'_> {
             return None;
         }
         let value = vertex.throughput
-            * f
+            * band.bsdf(f, dispersive)
             * (wi.z.abs() * shading_correction(hit, vertex.wo_world, dir) * conn.pdf / d2 * weight
                 / self.light_paths as f32);
-        if !positive(value.max_element()) || !value.is_finite() {
+        if !positive(value.largest()) || !value.finite() {
             return None;
         }
+        let value = band.to_rgb(value);
         let (shadow, distance) =
             Ray::spawn_to(hit.point, hit.normal, hit.point + dir * conn.distance);
         if scene.occluded(&shadow, distance) {
@@ -377,7 +424,7 @@ pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
     }
     vcm.light_paths = all.min(pilot);
     let radius = vcm.begin_pass(0);
-    let mut paths = LightPaths::default();
+    let mut paths = LightPaths::<Rgb>::default();
     if vcm.volumetric {
         let radii = (radius, vcm.volume_radius(0));
         vcm.trace_medium_photons(0, radii, &mut paths.media);
@@ -387,7 +434,7 @@ pub fn light_path_bytes(scene: &Scene, pilot: u64) -> (f64, bool) {
             vcm.light_paths == all,
         );
     }
-    vcm.trace_light_paths(0, &mut paths);
+    vcm.trace_light_paths(&super::band::RgbBand, 0, &mut paths);
     let chunks = &paths.chunks;
     let bytes = paths.vertex_count() * (size_of::<LightVertex>() + 4)
         + paths.points.len() * (size_of::<Vec3>() + 8 + 4)

@@ -40,6 +40,7 @@
 //! are the progressive integrator's; `caustic` holds every caustic path (light → delta
 //! surfaces → a density-lobe surface → …), whichever technique found it.
 
+pub mod band;
 mod camera_path;
 mod grid;
 mod light_path;

@@ -2,9 +2,11 @@
 //! splats) and their merging grid at the radius `r_i`, then one camera path per pixel; and its
 //! passes behind the shared pass interface ([`VcmPasses`]).
 
+use super::band::{Band, RgbBand, SpectralBand};
 use super::grid::VertexGrid;
 use super::light_path::{LightPaths, Splat};
 use super::{Component, DOMAIN_CAMERA, Vcm};
+use crate::color::Rgb;
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
 use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
@@ -13,6 +15,7 @@ use crate::integrator::pixel_samples::PixelSamples;
 use crate::integrator::progressive::{PathSample, accumulate, assemble};
 use crate::progress::Progress;
 use crate::scene::Scene;
+use crate::spectrum::sampled::Sampled;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -29,12 +32,37 @@ struct PassOutput {
     light_vertices: u64,
 }
 
+/// The light paths' buffers, kept from pass to pass, of the band the passes carry light in.
+#[derive(Default)]
+struct Buffers {
+    rgb: LightPaths<Rgb>,
+    spectral: LightPaths<Sampled>,
+}
+
 impl Vcm<'_> {
-    /// Renders pass `pass`; `None` once `should_stop` (asked per image tile) says so.
+    /// Renders pass `pass`, in RGB or at the pass's wavelengths (`vcm/band.rs`); `None` once
+    /// `should_stop` (asked per image tile) says so.
     fn render_pass(
         &mut self,
         pass: u32,
-        lights: &mut LightPaths,
+        buffers: &mut Buffers,
+        should_stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<PassOutput> {
+        // Spectral mode does not follow media (`Scene::check_spectral` refuses the scene).
+        if self.scene.settings.spectral && !self.volumetric {
+            let band = SpectralBand::for_pass(self, pass);
+            self.render_pass_in(&band, pass, &mut buffers.spectral, should_stop)
+        } else {
+            self.render_pass_in(&RgbBand, pass, &mut buffers.rgb, should_stop)
+        }
+    }
+
+    /// Renders pass `pass` with light carried in `band`'s terms.
+    fn render_pass_in<B: Band>(
+        &mut self,
+        band: &B,
+        pass: u32,
+        lights: &mut LightPaths<B::Value>,
         should_stop: &(dyn Fn() -> bool + Sync),
     ) -> Option<PassOutput> {
         let radius = self.begin_pass(pass);
@@ -45,7 +73,7 @@ impl Vcm<'_> {
                 this.trace_medium_photons(pass, radii, &mut lights.media);
             }
         } else {
-            this.trace_light_paths(pass, lights);
+            this.trace_light_paths(band, pass, lights);
         }
         let points: &[crate::geometry::Vec3] = if this.techniques.merge && !this.volumetric {
             &lights.points
@@ -64,7 +92,11 @@ impl Vcm<'_> {
                 }
                 let x0 = (tile % tiles_x) * TILE;
                 let y0 = (tile / tiles_x) * TILE;
-                Some((x0, y0, this.render_tile(lights, &grid, pass, (x0, y0))))
+                Some((
+                    x0,
+                    y0,
+                    this.render_tile(band, lights, &grid, pass, (x0, y0)),
+                ))
             })
             .collect();
         let light_vertices = lights.vertex_count() as u64;
@@ -86,9 +118,10 @@ impl Vcm<'_> {
 
     /// The samples of the tile whose corner is `(x0, y0)`, row by row: one camera path a
     /// pixel, placed as the progressive integrator places its samples.
-    fn render_tile(
+    fn render_tile<B: Band>(
         &self,
-        lights: &LightPaths,
+        band: &B,
+        lights: &LightPaths<B::Value>,
         grid: &VertexGrid,
         pass: u32,
         (x0, y0): (u32, u32),
@@ -114,7 +147,7 @@ impl Vcm<'_> {
                 };
                 let mut sum = PathSample::default();
                 samples.for_each((x, y), 1, |ray, weight, rng| {
-                    let sample = self.trace_camera(ray, lights, own, grid, rng);
+                    let sample = self.trace_camera(band, ray, lights, own, grid, rng);
                     accumulate(&mut sum, &sample, weight);
                 });
                 out.push(sum);
@@ -178,7 +211,7 @@ pub struct VcmPasses<'a> {
     vcm: Vcm<'a>,
     scene: &'a Scene,
     /// The light paths' buffers, kept from pass to pass (what they hold is each pass's own).
-    lights: LightPaths,
+    lights: Buffers,
 }
 
 impl<'a> VcmPasses<'a> {
@@ -187,7 +220,7 @@ impl<'a> VcmPasses<'a> {
         Self {
             vcm: Vcm::new(scene),
             scene,
-            lights: LightPaths::default(),
+            lights: Buffers::default(),
         }
     }
 }

@@ -1,0 +1,306 @@
+//! The combined integrator (`vcm`) in spectral mode (docs/spectral.md): without dispersion it
+//! renders the RGB mode's image within noise and the white furnace's one; a prism bends each
+//! pass's hero wavelength to where Snell's law sends it, red least; white light through a
+//! lossless dispersive slab comes out white; and the passes, each with its own wavelengths,
+//! do not depend on the thread count or on how they are split into parts.
+
+use crate::spectral::{APEX_DEGREES, INCIDENCE_DEGREES, SCREEN_X, dir2, prism_scene};
+use caustic::color::{Rgb, luminance};
+use caustic::compare::compare;
+use caustic::film::Image;
+use caustic::geometry::{Frame, Vec3};
+use caustic::integrator::vcm::band::pass_wavelengths;
+use caustic::light::Light;
+use caustic::light::SpotLight;
+use caustic::render::RenderOptions;
+use caustic::scene::{Integrator, Scene};
+use caustic::spectrum::ior::Ior;
+
+/// `scene` over `passes` passes (its own seed).
+fn render(scene: &Scene, passes: u32) -> Image {
+    RenderOptions::new()
+        .passes(passes)
+        .render(scene)
+        .unwrap()
+        .image()
+}
+
+/// The mean of each channel over the image.
+fn channel_means(image: &Image) -> Rgb {
+    image.pixels.iter().fold(Rgb::ZERO, |s, p| s + *p) / image.pixels.len() as f32
+}
+
+#[test]
+fn without_dispersion_spectral_vcm_renders_the_rgb_image_within_noise() {
+    // The area-lit room of `vcm.rs` with its red walls and ball (upsampled reflectances) and a
+    // glass ball of one index. 256 passes: the passes' wavelengths leave a colour cast over
+    // the whole image that falls as 1/passes (docs/spectral.md), about 1 % at 64 passes.
+    let mut scene = crate::vcm::room(true);
+    let passes = 256;
+    let rgb_a = render(&scene, passes);
+    let mut other_seed = scene.clone();
+    other_seed.settings.seed = 11;
+    let rgb_b = render(&other_seed, passes);
+    scene.settings.spectral = true;
+    let spectral = render(&scene, passes);
+    let (m_rgb, m_spectral) = (channel_means(&rgb_a), channel_means(&spectral));
+    let rgb_noise = compare(&rgb_b, &rgb_a, None, 0.0).relative_rmse;
+    let spectral_error = compare(&spectral, &rgb_a, None, 0.0).relative_rmse;
+    eprintln!(
+        "means: RGB {m_rgb}, spectral {m_spectral}; relative RMSE against the RGB render: \
+         another RGB seed {rgb_noise:.4}, spectral {spectral_error:.4}"
+    );
+    // The means within 1.5 % per channel (the red channel carries the upsampled red walls).
+    for c in 0..3 {
+        let ratio = m_spectral[c] / m_rgb[c];
+        assert!((ratio - 1.0).abs() < 0.015, "channel {c}: ratio {ratio}");
+    }
+    // Per pixel, the spectral render differs from the RGB one as little as another RGB render
+    // does, within a quarter more (the passes' wavelengths add a little colour noise).
+    assert!(
+        spectral_error < 1.25 * rgb_noise,
+        "spectral {spectral_error} against RGB noise {rgb_noise}"
+    );
+}
+
+#[test]
+fn the_white_furnace_integrates_to_one_in_spectral_mode() {
+    let mut scene = crate::vcm::furnace();
+    scene.settings.spectral = true;
+    for (techniques, passes, tolerance) in
+        [("all", 32, 0.01), ("nee,bpt", 32, 0.01), ("lt", 128, 0.02)]
+    {
+        let mean = crate::vcm::mean_with(&scene, techniques, passes);
+        crate::vcm::assert_close(techniques, mean, 1.0, tolerance);
+    }
+    // And white: the grey walls under the white light, each channel within 1 %.
+    let means = channel_means(&render(&scene, 32));
+    assert!((means - Rgb::ONE).abs().max_element() < 0.01, "{means}");
+}
+
+/// `prism_scene`'s prism lit by a narrow spot along the ray `snell_landing` follows, seen by
+/// a pinhole camera facing the screen: 1/128 of a unit a pixel on the screen.
+fn prism_in_vcm() -> Scene {
+    let mut scene = prism_scene();
+    let h = 0.5 / (APEX_DEGREES.to_radians() * 0.5).tan();
+    let entry = (Vec3::new(-0.5, 0.0, 0.0) + Vec3::new(0.0, h, 0.0)) * 0.5;
+    let dir = dir2(-APEX_DEGREES / 2.0 + INCIDENCE_DEGREES);
+    let cone = 0.2f32.to_radians();
+    scene.lights = vec![Light::Spot(SpotLight {
+        position: entry - dir * 2.0,
+        frame: Frame::from_normal(dir),
+        intensity: Rgb::splat(1.0),
+        cutoff: cone,
+        beam_width: cone,
+        texture: None,
+    })];
+    // Between the extreme landings (360 and 830 nm), 2 units of screen in 256 pixels.
+    let sf11 = Ior::glass("sf11").unwrap();
+    let middle = 0.5
+        * (crate::spectral::snell_landing(sf11.at(360.0)).0
+            + crate::spectral::snell_landing(sf11.at(830.0)).0);
+    let distance = 3.0;
+    scene.camera = caustic::camera::Camera::pinhole(
+        Vec3::new(SCREEN_X - distance, middle, 0.0),
+        Vec3::new(SCREEN_X, middle, 0.0),
+        Vec3::Y,
+        2.0 * (1.0f32 / distance).atan().to_degrees(),
+        256,
+        256,
+    );
+    scene.settings.integrator = Integrator::Vcm;
+    scene.settings.spectral = true;
+    scene.settings.photons_per_pass = Some(20_000);
+    scene.settings.initial_radius = Some(0.01);
+    scene.settings.max_depth = 4;
+    scene
+}
+
+#[test]
+fn a_prism_bends_each_pass_s_hero_by_snells_law_and_red_least() {
+    let scene = prism_in_vcm();
+    let sf11 = Ior::glass("sf11").unwrap();
+    let rays = scene.camera.rays();
+    let passes = 8;
+    // Per pass: its hero, where its spot's light lands in the image (its luminance
+    // centroid) and where Snell's law for the hero's index puts the central ray.
+    let mut landings = Vec::new();
+    for pass in 0..passes {
+        let lambda = pass_wavelengths(&scene, pass).hero();
+        let (y, deviation) = crate::spectral::snell_landing(sf11.at(lambda));
+        let expected = rays
+            .connect(Vec3::new(SCREEN_X, y, 0.0), 0.0)
+            .expect("the screen point is in view");
+        let image = RenderOptions::new()
+            .passes(passes)
+            .pass_range(pass..pass + 1)
+            .render(&scene)
+            .unwrap()
+            .image();
+        let (mut sum, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
+        for py in 0..image.height {
+            for px in 0..image.width {
+                let w = f64::from(luminance(image.get(px, py)).max(0.0));
+                sum += w;
+                sx += w * (f64::from(px) + 0.5);
+                sy += w * (f64::from(py) + 0.5);
+            }
+        }
+        assert!(sum > 0.0, "pass {pass} ({lambda} nm) lit the screen");
+        let (cx, cy) = ((sx / sum) as f32, (sy / sum) as f32);
+        eprintln!(
+            "pass {pass}: hero {lambda:.1} nm, n = {:.5}, deviation {deviation:.3}°, spot at \
+             ({cx:.2}, {cy:.2}), Snell's law ({:.2}, {:.2})",
+            sf11.at(lambda),
+            expected.x,
+            expected.y
+        );
+        assert!(
+            (cy - expected.y).abs() < 1.0 && (cx - expected.x).abs() < 1.0,
+            "{lambda} nm: the spot at ({cx}, {cy}), Snell's law says ({}, {})",
+            expected.x,
+            expected.y
+        );
+        landings.push((lambda, deviation, cy));
+    }
+    // Longer wavelengths deviate less and land higher on the screen (smaller image rows), each
+    // more than a pixel from the next; the heroes span the visible range.
+    landings.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for pair in landings.windows(2) {
+        let ((l0, d0, y0), (l1, d1, y1)) = (pair[0], pair[1]);
+        assert!(d1 < d0, "{l1} nm deviates less than {l0} nm");
+        if l1 - l0 > 10.0 {
+            assert!(
+                y1 < y0 - 1.0,
+                "{l1} nm lands above {l0} nm: rows {y1}, {y0}"
+            );
+        }
+    }
+    assert!(landings[0].0 < 500.0 && landings[passes as usize - 1].0 > 600.0);
+}
+
+#[test]
+fn white_light_through_a_lossless_dispersive_slab_comes_out_white_in_vcm() {
+    // A point light over a tilted lossless SF11 slab over a white floor: the floor under the
+    // slab is lit through it (light tracing and merging, the hero alone after the slab), the
+    // rest directly (all four wavelengths).
+    let mut scene = crate::spectral::slab_scene(Ior::glass("sf11").unwrap(), 0);
+    scene.settings.integrator = Integrator::Vcm;
+    scene.settings.max_depth = 6;
+    let passes = 64;
+    let rgb = channel_means(&render(&scene, passes));
+    scene.settings.spectral = true;
+    let spectral = channel_means(&render(&scene, passes));
+    eprintln!("image means: RGB {rgb}, spectral {spectral}");
+    assert!(rgb.y > 0.0 && (rgb.x - rgb.y).abs() < 1e-3 * rgb.y);
+    // Each channel within 1 % of the RGB render's (whose one index is SF11's at 550 nm).
+    for c in 0..3 {
+        let ratio = spectral[c] / rgb[c];
+        assert!((ratio - 1.0).abs() < 0.01, "channel {c}: ratio {ratio}");
+    }
+}
+
+#[test]
+fn spectral_vcm_passes_do_not_depend_on_threads_or_on_the_split_into_parts() {
+    let mut scene = crate::vcm::room(true);
+    scene.settings.spectral = true;
+    let (one, two) = crate::common::two_passes_on_one_and_two_threads(&scene);
+    assert_eq!(one.image().pixels, two.image().pixels);
+    // The passes differ in their wavelengths.
+    assert_ne!(pass_wavelengths(&scene, 0), pass_wavelengths(&scene, 1));
+    // Passes 0..4 are the mean of passes 0..1 and 1..4, as `caustic merge` adds them.
+    let range = |r: std::ops::Range<u32>| {
+        RenderOptions::new()
+            .passes(4)
+            .pass_range(r)
+            .render(&scene)
+            .unwrap()
+            .image()
+    };
+    let (whole, first, rest) = (range(0..4), range(0..1), range(1..4));
+    for ((w, a), b) in whole.pixels.iter().zip(&first.pixels).zip(&rest.pixels) {
+        let merged = (*a + *b * 3.0) / 4.0;
+        assert!(
+            (merged - *w).abs().max_element() <= 2e-6 * w.abs().max_element() + 1e-12,
+            "{merged} against {w}"
+        );
+    }
+    // The same through the command line: parts rendered with --pass-range, merged.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("spectral-vcm-parts");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let caustic = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
+            .args(args)
+            .output()
+            .expect("the binary runs");
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    let part = |name: &str, range: &str| {
+        let out = dir.join(name);
+        let small = [
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "--spp",
+            "1",
+            "--photons",
+            "3000",
+        ];
+        let mut args = vec!["render", "seed-spheres-pbr", "-o", out.to_str().unwrap()];
+        args.extend_from_slice(&small);
+        args.extend_from_slice(&[
+            "--integrator",
+            "vcm",
+            "--spectral",
+            "--passes",
+            "4",
+            "--pass-range",
+            range,
+        ]);
+        caustic(&args);
+        out
+    };
+    let whole = part("whole.exr", "0..4");
+    let parts = [part("a.exr", "0..1"), part("b.exr", "1..4")];
+    let merged = dir.join("merged.exr");
+    caustic(&[
+        "merge",
+        parts[0].to_str().unwrap(),
+        parts[1].to_str().unwrap(),
+        "-o",
+        merged.to_str().unwrap(),
+    ]);
+    let (_, whole) = caustic::io::part::read_part(&whole).unwrap();
+    let (_, merged) = caustic::io::part::read_part(&merged).unwrap();
+    for (a, b) in merged.mean.pixels.iter().zip(&whole.mean.pixels) {
+        assert!(
+            (*a - *b).abs().max_element()
+                <= 2e-6 * a.abs().max_element().max(b.abs().max_element()) + 1e-12,
+            "{a} against {b}"
+        );
+    }
+}
+
+#[test]
+fn spectral_vcm_is_refused_in_media_and_other_integrators_name_where_it_is_built() {
+    let mut scene = crate::vcm::room(false);
+    scene.settings.spectral = true;
+    assert!(scene.check_spectral().is_ok());
+    scene.settings.integrator = Integrator::Progressive;
+    let e = scene.check_spectral().unwrap_err();
+    assert!(e.contains("whitted and vcm"), "{e}");
+    let builtin = caustic::scenes::find("volumetric-caustic").unwrap();
+    let path = std::path::Path::new("volumetric-caustic.toml");
+    let mut media = caustic::io::scene::toml::parse(builtin.source, path).unwrap();
+    assert!(media.has_media());
+    media.settings.integrator = Integrator::Vcm;
+    media.settings.spectral = true;
+    let e = media.check_spectral().unwrap_err();
+    assert!(e.contains("participating media"), "{e}");
+}
