@@ -304,3 +304,82 @@ fn spectral_vcm_is_refused_in_media_and_other_integrators_name_where_it_is_built
     let e = media.check_spectral().unwrap_err();
     assert!(e.contains("participating media"), "{e}");
 }
+
+/// An area light over a ball of SF11 over a white floor, the camera looking through the ball
+/// at the floor: most pixels see the floor's caustic through the glass, a path whose light
+/// half and camera half both pass the dispersive ball.
+fn ball_seen_through(techniques: &str) -> Scene {
+    let text = r#"
+[camera]
+position = [0.0, 3.2, 2.2]
+look_at = [0.0, 0.8, 0.0]
+up = [0.0, 1.0, 0.0]
+fov = 32.0
+width = 32
+height = 24
+background = [0.0, 0.0, 0.0]
+
+[render]
+integrator = "vcm"
+max_depth = 8
+seed = 5
+
+[materials.floor]
+type = "diffuse"
+reflectance = [0.8, 0.8, 0.8]
+
+[materials.flint]
+type = "dielectric"
+int_ior = "sf11"
+
+[materials.lamp]
+type = "diffuse"
+reflectance = [0.0, 0.0, 0.0]
+
+[[shapes]]
+type = "rectangle"
+material = "floor"
+size = [8.0, 8.0, 1.0]
+transform = { rotate = [-90.0, 0.0, 0.0] }
+
+[[shapes]]
+type = "sphere"
+center = [0.0, 1.0, 0.0]
+radius = 0.8
+material = "flint"
+
+[[shapes]]
+type = "rectangle"
+material = "lamp"
+size = [1.0, 1.0, 1.0]
+transform = { rotate = [90.0, 0.0, 0.0], translate = [0.3, 4.0, 0.2] }
+emission = [20.0, 20.0, 20.0]
+"#;
+    let mut scene =
+        caustic::io::scene::toml::parse(text, std::path::Path::new("ball.toml")).unwrap();
+    // (A TOML scene's `spectral = true` is still the Whitted mode's alone: docs/spectral.md.)
+    scene.settings.spectral = true;
+    scene.settings.techniques = caustic::scene::Techniques::parse(techniques).unwrap();
+    scene
+}
+
+#[test]
+fn joined_paths_whose_halves_both_kept_their_hero_count_it_once() {
+    // Merging and connections join a camera path that passed the ball to a light path that
+    // did: both halves carry the hero alone, times four each, and the join counts the four
+    // once. Path tracing with next-event estimation and light tracing never join two halves;
+    // with every technique on, the joins take most of the caustic seen through the ball, so a
+    // join that counted the factor twice (or not at all) would move the mean far off.
+    let passes = 128;
+    let without_joins = luminance(channel_means(&render(&ball_seen_through("pt,nee,lt"), passes)));
+    let all = luminance(channel_means(&render(&ball_seen_through("all"), passes)));
+    let merges = luminance(channel_means(&render(&ball_seen_through("vm"), passes)));
+    eprintln!(
+        "image mean: without joins {without_joins:.5}, every technique {all:.5}; merging alone \
+         {merges:.5}"
+    );
+    // Merging alone (weighted as within all techniques) is a large part of the image.
+    assert!(merges > 0.05 * all, "{merges} of {all}");
+    let ratio = all / without_joins;
+    assert!((ratio - 1.0).abs() < 0.03, "every technique against no joins: {ratio}");
+}
