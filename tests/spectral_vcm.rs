@@ -371,15 +371,22 @@ fn joined_paths_whose_halves_both_kept_their_hero_count_it_once() {
     // with every technique on, the joins take most of the caustic seen through the ball, so a
     // join that counted the factor twice (or not at all) would move the mean far off.
     let passes = 128;
-    let without_joins = luminance(channel_means(&render(&ball_seen_through("pt,nee,lt"), passes)));
+    let without_joins = luminance(channel_means(&render(
+        &ball_seen_through("pt,nee,lt"),
+        passes,
+    )));
     let all = luminance(channel_means(&render(&ball_seen_through("all"), passes)));
     let merges = luminance(channel_means(&render(&ball_seen_through("vm"), passes)));
     eprintln!(
         "image mean: without joins {without_joins:.5}, every technique {all:.5}; merging alone \
          {merges:.5}"
     );
-    // Merging alone (weighted as within all techniques) is a large part of the image.
+    // Merging alone (weighted as within all techniques) carries a share of the image (8.6 %
+    // when written), so a join counted wrongly shows in the mean.
     assert!(merges > 0.05 * all, "{merges} of {all}");
     let ratio = all / without_joins;
-    assert!((ratio - 1.0).abs() < 0.03, "every technique against no joins: {ratio}");
+    assert!(
+        (ratio - 1.0).abs() < 0.03,
+        "every technique against no joins: {ratio}"
+    );
 }

@@ -855,7 +855,11 @@ fn shadow_rays_to_it_stop_before_it(case: &Case) {
         // target, grazing as often as not.
         let toward = (target.point - origin).normalize();
         let side = random_dir(&mut rng).cross(toward).normalize();
-        let cos = if i % 2 == 0 { 0.01 + 0.1 * rng.next_f32() } else { rng.next_f32().max(0.01) };
+        let cos = if i % 2 == 0 {
+            0.01 + 0.1 * rng.next_f32()
+        } else {
+            rng.next_f32().max(0.01)
+        };
         let normal = toward * cos + side * (1.0 - cos * cos).sqrt();
         let (shadow, distance) = Ray::spawn_to(origin, normal, target.point);
         let blocking = case.shape.intersect(&shadow, distance);
