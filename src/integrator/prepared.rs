@@ -21,7 +21,9 @@ pub enum Prepared<'a> {
     /// Path tracing with a progressive caustic map; a pass is one sample per pixel.
     Progressive(ProgressivePasses<'a>),
     /// Vertex connection and merging; a pass is one light path and one camera path per pixel.
-    Vcm(VcmPasses<'a>),
+    /// Boxed: its state (RGB and spectral buffers) is twice the others', and a prepared
+    /// integrator is made once per render, so the indirection costs nothing.
+    Vcm(Box<VcmPasses<'a>>),
 }
 
 impl<'a> Prepared<'a> {
@@ -33,7 +35,7 @@ impl<'a> Prepared<'a> {
                 Self::PhotonMapping(WholeRenders::new(scene, photon_mapping::render))
             }
             Integrator::Progressive => Self::Progressive(ProgressivePasses::new(scene)),
-            Integrator::Vcm => Self::Vcm(VcmPasses::new(scene)),
+            Integrator::Vcm => Self::Vcm(Box::new(VcmPasses::new(scene))),
         }
     }
 }
