@@ -10,7 +10,7 @@ use caustic::material::Material;
 use caustic::photon::spectral::{SpectralPhoton, trace_wavelengths};
 use caustic::progress::Progress;
 use caustic::sampling::Rng;
-use caustic::scene::{Object, Scene};
+use caustic::scene::{Integrator, Object, Scene};
 use caustic::spectrum::ior::{Dispersion, Ior};
 use caustic::spectrum::sampled::{Sampled, Wavelengths};
 
@@ -383,6 +383,8 @@ fn toml_scenes_read_dispersive_indices_and_the_spectral_switch() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("spectral") && e.contains("whitted"), "{e}");
+    let s = parse(text("", "spectral = true\nintegrator = \"vcm\"")).unwrap();
+    assert!(s.settings.spectral && s.settings.integrator == Integrator::Vcm);
 }
 
 /// Runs `caustic render SCENE -o OUTPUT` plus `extra` on a tiny image.

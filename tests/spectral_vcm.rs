@@ -390,3 +390,55 @@ fn joined_paths_whose_halves_both_kept_their_hero_count_it_once() {
         "every technique against no joins: {ratio}"
     );
 }
+
+/// caustic's spectral `vcm` against Mitsuba 3's spectral variant (`llvm_ad_spectral`
+/// `ptracer`, `tests/reference/spectral/seed_spheres_pbr.exr`) on the physically based seed
+/// scene, which has no dispersion but saturated colours: a red ball and a green glass ball
+/// (transmittance (0.2, 1, 0.2) at each of its two interfaces). Spectrally, the square of the
+/// glass's upsampled spectrum is not the upsampled square of its RGB, so the green caustic of a
+/// spectral renderer is not an RGB renderer's: the comparison is with Mitsuba's spectral image,
+/// over 4 × 4 blocks as `validation.rs` compares, within its noise + 3 %, the image and the
+/// caustic's means within 1 %. And the test can tell: the RGB reference's caustic differs
+/// from the spectral one by more than the allowance.
+#[test]
+fn the_seed_scene_matches_mitsuba_s_spectral_variant() {
+    use crate::support::{Reference, block_mask, blocks};
+    use caustic::compare::region_mean;
+    // The green caustic under the glass ball (the rectangle validation.rs names).
+    let caustic = (214, 128, 250, 157);
+    let mut reference = Reference::load("spectral/seed_spheres_pbr");
+    reference.scene.settings.integrator = Integrator::Vcm;
+    reference.scene.settings.spectral = true;
+    let rendered = RenderOptions::new()
+        .passes(64)
+        .render(&reference.scene)
+        .unwrap();
+    let image = rendered.image();
+    let mask = &reference.mask;
+    let whole = compare(&image, &reference.image, Some(mask), 0.0);
+    let block = compare(
+        &blocks(&image),
+        &blocks(&reference.image),
+        Some(&block_mask(mask, image.width)),
+        0.0,
+    );
+    let allowed = reference.block_noise + 0.03;
+    let caustic_ratio = region_mean(&image, Some(mask), caustic)
+        / region_mean(&reference.image, Some(mask), caustic);
+    let rgb = Reference::load("seed_spheres_pbr");
+    let rgb_caustic_ratio = region_mean(&rgb.image, Some(mask), caustic)
+        / region_mean(&reference.image, Some(mask), caustic);
+    eprintln!(
+        "spectral vcm against Mitsuba's spectral image: 4x4-block relative RMSE {:.4} (allowed \
+         {allowed:.4}), per pixel {:.4}, mean ratio {:.4}, caustic ratio {caustic_ratio:.4}; \
+         Mitsuba's RGB caustic over its spectral one {rgb_caustic_ratio:.4}",
+        block.relative_rmse, whole.relative_rmse, whole.mean_ratio
+    );
+    assert!((whole.mean_ratio - 1.0).abs() <= 0.01, "{}", whole.mean_ratio);
+    assert!((caustic_ratio - 1.0).abs() <= 0.01, "{caustic_ratio}");
+    assert!(block.relative_rmse <= allowed, "{} over {allowed}", block.relative_rmse);
+    assert!(
+        (rgb_caustic_ratio - 1.0).abs() > 0.03,
+        "the RGB and spectral references agree ({rgb_caustic_ratio}): the test cannot tell"
+    );
+}

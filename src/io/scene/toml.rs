@@ -552,10 +552,11 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
     let rr_depth = t.integer("rr_depth", defaults.rr_depth, 1..=MAX_DEPTH)?;
     let caustic_map = t.boolean("caustic_map", defaults.caustic_map)?;
     let spectral = t.boolean("spectral", defaults.spectral)?;
-    if spectral && integrator != Integrator::Whitted {
+    // The scene's media are not read yet: `Scene::check_spectral` refuses vcm with media.
+    if spectral && !matches!(integrator, Integrator::Whitted | Integrator::Vcm) {
         return Err(t.at("spectral").problem(
-            "spectral mode is implemented for the whitted integrator only, for now: set \
-             integrator = \"whitted\" or leave spectral out",
+            "spectral mode is implemented for the whitted and vcm integrators only, for now: \
+             set integrator = \"whitted\" or \"vcm\", or leave spectral out",
         ));
     }
     let layers = read_layers(t, integrator)?;
