@@ -434,11 +434,57 @@ fn the_seed_scene_matches_mitsuba_s_spectral_variant() {
          Mitsuba's RGB caustic over its spectral one {rgb_caustic_ratio:.4}",
         block.relative_rmse, whole.relative_rmse, whole.mean_ratio
     );
-    assert!((whole.mean_ratio - 1.0).abs() <= 0.01, "{}", whole.mean_ratio);
+    assert!(
+        (whole.mean_ratio - 1.0).abs() <= 0.01,
+        "{}",
+        whole.mean_ratio
+    );
     assert!((caustic_ratio - 1.0).abs() <= 0.01, "{caustic_ratio}");
-    assert!(block.relative_rmse <= allowed, "{} over {allowed}", block.relative_rmse);
+    assert!(
+        block.relative_rmse <= allowed,
+        "{} over {allowed}",
+        block.relative_rmse
+    );
     assert!(
         (rgb_caustic_ratio - 1.0).abs() > 0.03,
         "the RGB and spectral references agree ({rgb_caustic_ratio}): the test cannot tell"
     );
+}
+
+/// The pixels of `image` whose colour is far from grey: the largest channel over the sum
+/// above 0.5 (grey is 1/3), among the pixels brighter than the image's mean.
+fn strongly_coloured_pixels(image: &Image) -> usize {
+    let sums = image.pixels.iter().map(|p| p[0] + p[1] + p[2]);
+    let bright = sums.sum::<f32>() / image.pixels.len() as f32;
+    (image.pixels.iter())
+        .filter(|p| {
+            let sum = p[0] + p[1] + p[2];
+            sum > bright && p[0].max(p[1]).max(p[2]) / sum > 0.5
+        })
+        .count()
+}
+
+#[test]
+fn the_diamond_shows_its_fire_in_spectral_mode_and_none_in_rgb() {
+    // scenes/spectral/diamond.toml, small: white lights, a colourless stone and a grey floor,
+    // so every colour in the image is dispersion's. In RGB the stone takes one index and its
+    // flashes are white.
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/spectral/diamond.toml");
+    let mut scene = caustic::io::scene::load_scene(&path).unwrap();
+    assert!(scene.settings.spectral && scene.settings.integrator == Integrator::Vcm);
+    scene.camera.width = 100;
+    scene.camera.height = 75;
+    let spectral = render(&scene, 16);
+    scene.settings.spectral = false;
+    let rgb = render(&scene, 16);
+    let (fire, none) = (
+        strongly_coloured_pixels(&spectral),
+        strongly_coloured_pixels(&rgb),
+    );
+    eprintln!("strongly coloured pixels: spectral {fire}, RGB {none}");
+    assert!(spectral.pixels.iter().all(|p| p.is_finite()));
+    // 14 when written (of 7500 pixels; the stone covers about 900).
+    assert!(fire >= 5, "spectral: {fire}");
+    assert_eq!(none, 0, "RGB");
 }
