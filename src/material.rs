@@ -29,7 +29,7 @@ pub use crate::bsdf::rough_plastic::RoughPlastic;
 pub use crate::bsdf::thin_dielectric::ThinDielectric;
 pub use crate::bsdf::{DeltaBranch, DeltaBranches};
 
-use crate::bsdf::{Bsdf, BsdfContext, BsdfSample, ClassicParts, Lobes, flip_side};
+use crate::bsdf::{Bsdf, BsdfContext, BsdfSample, ClassicParts, Lobes, Uniforms, flip_side};
 use crate::color::{Rgb, luminance};
 use crate::geometry::Vec3;
 use crate::plugin::{Format, Nested, Properties, Read};
@@ -269,52 +269,46 @@ impl Material {
     }
 
     /// A direction drawn in proportion (as nearly as the material can) to `f · |cos θi|`:
-    /// `u_lobe` chooses among lobes, `u` places the direction in the chosen one.
+    /// `u.lobe` chooses among lobes, `u.dir` places the direction in the chosen one.
     #[inline]
-    pub fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        ctx: BsdfContext,
-    ) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
         if self.seen_from_back(ctx) {
-            let mut s = self.sample(flip_side(wo), u_lobe, u, ctx.front())?;
+            let mut s = self.sample(flip_side(wo), u, ctx.front())?;
             s.wi = flip_side(s.wi);
             return Some(s);
         }
         let mask = ctx.mask;
         match self {
-            Material::Classic(m) => m.sample(wo, u_lobe, u, mask, ctx.mode),
+            Material::Classic(m) => m.sample(wo, u, mask, ctx.mode),
             Material::Diffuse(d) if mask.contains(Lobes::DIFFUSE_REFLECTION) => {
-                d.sample(wo, u, ctx.at)
+                d.sample(wo, u.dir, ctx.at)
             }
-            Material::Dielectric(d) => d.sample(wo, u_lobe, mask, ctx.mode, ctx.at),
+            Material::Dielectric(d) => d.sample(wo, u.lobe, mask, ctx.mode, ctx.at),
             Material::Conductor(c) if mask.contains(Lobes::DELTA_REFLECTION) => {
                 c.sample(wo, ctx.at)
             }
             Material::RoughConductor(c) if mask.contains(Lobes::GLOSSY_REFLECTION) => {
-                c.sample(wo, u, ctx.at)
+                c.sample(wo, u.dir, ctx.at)
             }
-            Material::RoughDielectric(d) => d.sample(wo, u_lobe, u, mask, ctx.mode, ctx.at),
-            Material::Plastic(p) => p.sample(wo, u_lobe, u, mask, ctx.at),
-            Material::RoughPlastic(p) => p.sample(wo, u_lobe, u, mask, ctx.at),
-            Material::ThinDielectric(t) => t.sample(wo, u_lobe, mask, ctx.at),
+            Material::RoughDielectric(d) => d.sample(wo, u, mask, ctx.mode, ctx.at),
+            Material::Plastic(p) => p.sample(wo, u, mask, ctx.at),
+            Material::RoughPlastic(p) => p.sample(wo, u, mask, ctx.at),
+            Material::ThinDielectric(t) => t.sample(wo, u.lobe, mask, ctx.at),
             Material::Principled(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.sample(wo, u_lobe, u, ctx.mode, ctx.at)
+                p.sample(wo, u, ctx.mode, ctx.at)
             }
             Material::PrincipledThin(p) if mask.intersects(Lobes::DIFFUSE | Lobes::GLOSSY) => {
-                p.sample(wo, u_lobe, u, ctx.at)
+                p.sample(wo, u, ctx.at)
             }
-            Material::Blend(b) => b.sample(wo, u_lobe, u, ctx),
+            Material::Blend(b) => b.sample(wo, u, ctx),
             Material::Null(n) => n.sample(wo, ctx),
-            Material::Mask(m) => m.sample(wo, u_lobe, u, ctx),
+            Material::Mask(m) => m.sample(wo, u, ctx),
             Material::TwoSided(t) => {
                 let (side, ctx) = t.side(ctx);
-                side.sample(wo, u_lobe, u, ctx)
+                side.sample(wo, u, ctx)
             }
-            Material::NormalMap(m) => m.perturbed(wo, ctx).sample(wo, u_lobe, u, ctx),
-            Material::BumpMap(m) => m.perturbed(wo, ctx).sample(wo, u_lobe, u, ctx),
+            Material::NormalMap(m) => m.perturbed(wo, ctx).sample(wo, u, ctx),
+            Material::BumpMap(m) => m.perturbed(wo, ctx).sample(wo, u, ctx),
             _ => None,
         }
     }
@@ -596,8 +590,8 @@ impl Bsdf for Material {
     }
 
     #[inline]
-    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample> {
-        Material::sample(self, wo, u_lobe, u, ctx)
+    fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
+        Material::sample(self, wo, u, ctx)
     }
 
     #[inline]
@@ -635,14 +629,7 @@ mod tests {
     use super::*;
 
     fn glass() -> Material {
-        Material::Dielectric(Dielectric {
-            dispersion: None,
-            int_ior: 1.5,
-            ext_ior: 1.0,
-            absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE.into(),
-            specular_transmittance: Rgb::ONE.into(),
-        })
+        Material::Dielectric(Dielectric::clear(1.5))
     }
 
     #[test]
@@ -667,8 +654,15 @@ mod tests {
         let below = Vec3::new(0.0, 0.6, -0.8);
         assert_eq!(d.eval(below, Vec3::Z, BsdfContext::RADIANCE), Rgb::ZERO);
         assert!(
-            d.sample(below, 0.5, (0.5, 0.5), BsdfContext::RADIANCE)
-                .is_none()
+            d.sample(
+                below,
+                Uniforms {
+                    lobe: 0.5,
+                    dir: (0.5, 0.5)
+                },
+                BsdfContext::RADIANCE
+            )
+            .is_none()
         );
         let two = Material::Diffuse(Diffuse {
             reflectance: Rgb::splat(0.5).into(),

@@ -12,7 +12,7 @@
 //! and 16-bit images, which Mitsuba decodes from sRGB approximately (5·10⁻⁴ more).
 
 use crate::support::json_vec3 as vec3;
-use caustic::bsdf::{BsdfContext, Lobes, LocalSurface, TransportMode, flip_side};
+use caustic::bsdf::{BsdfContext, Lobes, LocalSurface, TransportMode, Uniforms, flip_side};
 use caustic::color::Rgb;
 use caustic::geometry::{Vec2, Vec3};
 use caustic::material::Material;
@@ -241,7 +241,11 @@ fn bsdfs_evaluate_as_mitsuba_evaluates_them() {
             };
             let ctx = context(mode, back_side, s);
             let u_lobe = s["u_lobe"].as_f64().unwrap() as f32;
-            let sampled = material.sample(wo, u_lobe, (0.5, 0.5), ctx);
+            let u = Uniforms {
+                lobe: u_lobe,
+                dir: (0.5, 0.5),
+            };
+            let sampled = material.sample(wo, u, ctx);
             let weight = rgb(&s["weight"]);
             // Mitsuba masks a sample a bump map bends below the surface by a zero weight;
             // caustic draws none.

@@ -8,7 +8,7 @@
 //! | `weight` | [`Blend::weight`] |
 //! | two nested `<bsdf>` | [`Blend::first`], [`Blend::second`] |
 
-use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranches};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranches, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::plugin::{ByFormat, Nested, Properties, Read};
@@ -97,25 +97,20 @@ impl<M: Bsdf> Blend<M> {
         p
     }
 
-    /// One of the two, chosen by the weight (`u_lobe ≤ w`: the second, as in Mitsuba).
-    pub fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        ctx: BsdfContext,
-    ) -> Option<BsdfSample> {
+    /// One of the two, chosen by the weight (`u.lobe ≤ w`: the second, as in Mitsuba).
+    pub fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
         let w = self.w(ctx);
-        let (chosen, u_lobe, p) = if u_lobe <= w && w > 0.0 {
-            (&self.second, u_lobe / w, w)
+        let (chosen, u_lobe, p) = if u.lobe <= w && w > 0.0 {
+            (&self.second, u.lobe / w, w)
         } else {
             (
                 &self.first,
-                ((u_lobe - w) / (1.0 - w)).clamp(0.0, 1.0),
+                ((u.lobe - w) / (1.0 - w)).clamp(0.0, 1.0),
                 1.0 - w,
             )
         };
-        let mut s = chosen.sample(wo, u_lobe.min(1.0 - f32::EPSILON), u, ctx)?;
+        let lobe = u_lobe.min(1.0 - f32::EPSILON);
+        let mut s = chosen.sample(wo, Uniforms { lobe, ..u }, ctx)?;
         if s.is_delta() {
             // Chosen with probability p, carrying p of the light: the weight stands.
             s.pdf *= p;
@@ -160,14 +155,7 @@ mod tests {
             k: Rgb::new(3.6, 2.6, 2.3).into(),
             specular_reflectance: Rgb::ONE.into(),
         });
-        let glass = Material::Dielectric(Dielectric {
-            dispersion: None,
-            int_ior: 1.5,
-            ext_ior: 1.0,
-            absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE.into(),
-            specular_transmittance: Rgb::ONE.into(),
-        });
+        let glass = Material::Dielectric(Dielectric::clear(1.5));
         for (weight, first, second) in [
             (0.3, diffuse.clone(), metal.clone()),
             (0.6, metal, glass.clone()),

@@ -5,7 +5,7 @@
 //! seed gives the weights). A transparent classic surface has no diffuse part.
 
 use super::dielectric::DeltaBranch;
-use super::{BsdfSample, Lobes, TransportMode, reflect_local, refract_local};
+use super::{BsdfSample, Lobes, TransportMode, Uniforms, reflect_local, refract_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::plugin::{Properties, Read};
@@ -264,18 +264,17 @@ impl ClassicMaterial {
     pub fn sample(
         &self,
         wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
+        u: Uniforms,
         mask: Lobes,
         mode: TransportMode,
     ) -> Option<BsdfSample> {
         let (p_diffuse, p_mirror, p_transmit) = self.choice(mask);
         let (diffuse, mirror, transmit) = self.parts();
-        if u_lobe < p_diffuse {
+        if u.lobe < p_diffuse {
             if wo.z <= 0.0 {
                 return None;
             }
-            let wi = cosine_hemisphere(u.0, u.1);
+            let wi = cosine_hemisphere(u.dir.0, u.dir.1);
             if wi.z <= 0.0 {
                 return None;
             }
@@ -287,7 +286,7 @@ impl ClassicMaterial {
                 eta: 1.0,
             });
         }
-        if u_lobe < p_diffuse + p_mirror {
+        if u.lobe < p_diffuse + p_mirror {
             return Some(BsdfSample {
                 wi: reflect_local(wo),
                 weight: Rgb::splat(mirror / p_mirror),
@@ -404,8 +403,12 @@ mod tests {
         let n = 4096;
         let mut sum = Rgb::ZERO;
         for i in 0..n {
-            let u = (i as f32 + 0.5) / n as f32;
-            if let Some(s) = m.sample(wo, u, (0.3, 0.6), Lobes::ALL, TransportMode::Importance) {
+            let lobe = (i as f32 + 0.5) / n as f32;
+            let u = Uniforms {
+                lobe,
+                dir: (0.3, 0.6),
+            };
+            if let Some(s) = m.sample(wo, u, Lobes::ALL, TransportMode::Importance) {
                 sum += s.weight;
             }
         }

@@ -10,7 +10,7 @@
 //! | nested `<bsdf>` | [`Mask::material`] |
 
 use super::blend::NESTED;
-use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Lobes, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::plugin::{Nested, Properties, Read};
@@ -84,22 +84,16 @@ impl<M: Bsdf> Mask<M> {
     }
 
     /// The nested material with probability `opacity`, straight through otherwise.
-    pub fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        ctx: BsdfContext,
-    ) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
         let p = self.nested_probability(ctx);
         let opacity = self.opacity_at(ctx);
-        if u_lobe < p {
-            let mut s = self.material.sample(
-                wo,
-                u_lobe / p,
-                u,
-                ctx.only(ctx.mask.intersection(SCATTERING)),
-            )?;
+        if u.lobe < p {
+            let nested_u = Uniforms {
+                lobe: u.lobe / p,
+                ..u
+            };
+            let scattering = ctx.only(ctx.mask.intersection(SCATTERING));
+            let mut s = self.material.sample(wo, nested_u, scattering)?;
             s.weight *= opacity / p;
             s.pdf *= p;
             return Some(s);
@@ -172,8 +166,10 @@ mod tests {
         let s = clear
             .sample(
                 Vec3::new(0.6, 0.0, 0.8),
-                0.5,
-                (0.5, 0.5),
+                Uniforms {
+                    lobe: 0.5,
+                    dir: (0.5, 0.5),
+                },
                 BsdfContext::RADIANCE,
             )
             .unwrap();

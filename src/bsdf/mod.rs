@@ -45,6 +45,7 @@ pub use surface_frame::SurfaceFrame;
 
 use crate::color::Rgb;
 use crate::geometry::{Frame, SurfaceCoords, Vec3};
+use crate::sampling::Rng;
 use crate::texture::TexPoint;
 
 /// What is being carried along a path.
@@ -204,6 +205,27 @@ impl std::ops::BitOrAssign for Lobes {
     }
 }
 
+/// The uniform numbers in [0, 1) one BSDF sample takes: one value, so that every sampler, and
+/// every composite passing them on to the material it chose, takes them alike.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Uniforms {
+    /// Chooses among the lobes (a composite rescales it for the part it chose).
+    pub lobe: f32,
+    /// Places the direction in the chosen lobe.
+    pub dir: (f32, f32),
+}
+
+impl Uniforms {
+    /// Three numbers from `rng`, the lobe's first: the order the integrators have always drawn
+    /// them in, which every render depends on.
+    #[inline]
+    pub fn draw(rng: &mut Rng) -> Self {
+        let lobe = rng.next_f32();
+        let dir = (rng.next_f32(), rng.next_f32());
+        Self { lobe, dir }
+    }
+}
+
 /// A direction drawn from a BSDF.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfSample {
@@ -221,6 +243,20 @@ pub struct BsdfSample {
 }
 
 impl BsdfSample {
+    /// A sample of `lobe` with no change of index (η = 1: a reflection, or a pass through a
+    /// thin sheet), none unless `weight` is finite: a sampler's last step, where a weight
+    /// `f · |cos θi| / pdf` that overflowed is refused.
+    #[inline]
+    pub fn if_finite(wi: Vec3, weight: Rgb, pdf: f32, lobe: Lobes) -> Option<Self> {
+        weight.is_finite().then_some(BsdfSample {
+            wi,
+            weight,
+            pdf,
+            lobe,
+            eta: 1.0,
+        })
+    }
+
     /// Whether the sample came from a delta or null lobe (no density to weigh by MIS).
     #[inline]
     pub fn is_delta(&self) -> bool {
@@ -457,7 +493,7 @@ pub trait Bsdf {
     /// The density, in solid angle, with which [`Self::sample`] returns `wi`.
     fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32;
     /// A direction drawn in proportion (as nearly as it can) to `f · |cos θi|`.
-    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample>;
+    fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample>;
     /// Every delta direction with its full weight.
     fn delta_branches(&self, wo: Vec3, ctx: BsdfContext) -> DeltaBranches;
 }

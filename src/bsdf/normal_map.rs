@@ -89,6 +89,7 @@ impl<M: Bsdf> NormalMap<M> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bsdf::Uniforms;
     use crate::bsdf::testing::{check_material_in, wo_at};
     use crate::color::Rgb;
     use crate::geometry::Vec2;
@@ -197,7 +198,11 @@ mod tests {
         let want = n * (2.0 * n.dot(wo)) - wo;
         assert!((b.wi - want).length() < 1e-4, "{} vs {want}", b.wi);
         // Light overhead of the bent normal is not shadowed much; the sampler agrees.
-        let s = m.sample(wo, 0.5, (0.5, 0.5), ctx).unwrap();
+        let u = Uniforms {
+            lobe: 0.5,
+            dir: (0.5, 0.5),
+        };
+        let s = m.sample(wo, u, ctx).unwrap();
         assert!((s.wi - want).length() < 1e-4);
         assert!((s.weight - b.weight).abs().max_element() < 1e-6);
         assert!(s.weight.x > 0.9 && s.weight.x <= 1.0, "{}", s.weight);

@@ -55,6 +55,7 @@ impl Null {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bsdf::Uniforms;
     use crate::bsdf::testing::check_material;
     use crate::material::Material;
 
@@ -64,7 +65,14 @@ mod tests {
         check_material(&Material::Null(Null), true);
         let wo = Vec3::new(0.3, -0.2, 0.9).normalize();
         let s = Material::Null(Null)
-            .sample(wo, 0.5, (0.1, 0.7), BsdfContext::RADIANCE)
+            .sample(
+                wo,
+                Uniforms {
+                    lobe: 0.5,
+                    dir: (0.1, 0.7),
+                },
+                BsdfContext::RADIANCE,
+            )
             .unwrap();
         assert_eq!(s.wi, -wo);
         assert_eq!(s.weight, Rgb::ONE);

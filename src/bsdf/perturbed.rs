@@ -15,7 +15,7 @@
 //! These adapters are not reciprocal, exactly as Mitsuba's are not: the side test and the
 //! shadowing term look at `wi` only, and the frame's flip at `wo` only.
 
-use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, flip_side};
+use super::{Bsdf, BsdfContext, BsdfSample, DeltaBranch, DeltaBranches, Uniforms, flip_side};
 use crate::color::Rgb;
 use crate::geometry::{Frame, Vec3};
 use crate::plugin::{Nested, Properties, Read};
@@ -212,17 +212,11 @@ impl<'a, M: Bsdf> Perturbed<'a, M> {
 
     /// A direction from the nested material's sampler, turned back from the perturbed frame;
     /// none where it lands on the wrong side of the unperturbed surface.
-    pub fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        ctx: BsdfContext,
-    ) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
         let wo_p = self.frame.to_local(self.front(wo));
         let (ctx, turned) = self.nested_view(wo_p, ctx);
         let turn = |w| if turned { flip_side(w) } else { w };
-        let mut s = self.nested.sample(turn(wo_p), u_lobe, u, ctx)?;
+        let mut s = self.nested.sample(turn(wo_p), u, ctx)?;
         let wi_p = turn(s.wi);
         let wi = self.frame.to_world(wi_p);
         if wi_p.z * wi.z <= 0.0 {

@@ -20,7 +20,7 @@
 use super::dielectric::DeltaBranch;
 use super::dielectric::EXT_IOR;
 use super::fresnel::{fresnel, fresnel_diffuse_reflectance};
-use super::{BsdfSample, Lobes, reflect_local};
+use super::{BsdfSample, Lobes, Uniforms, reflect_local};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::plugin::{ByFormat, Properties, Read};
@@ -151,14 +151,7 @@ impl Plastic {
 
     /// The mirror with a probability steered by the Fresnel reflectance and the mean
     /// reflectances, else a cosine-distributed direction.
-    pub fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        mask: Lobes,
-        at: TexPoint,
-    ) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: Uniforms, mask: Lobes, at: TexPoint) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
@@ -171,7 +164,7 @@ impl Plastic {
             (true, true) => self.specular_probability(wo.z),
         };
         let f_o = fresnel(wo.z, self.eta).reflectance;
-        if u_lobe < p_specular {
+        if u.lobe < p_specular {
             return Some(BsdfSample {
                 wi: reflect_local(wo),
                 weight: self.specular_reflectance.eval(at) * (f_o / p_specular),
@@ -180,7 +173,7 @@ impl Plastic {
                 eta: 1.0,
             });
         }
-        let wi = cosine_hemisphere(u.0, u.1);
+        let wi = cosine_hemisphere(u.dir.0, u.dir.1);
         if wi.z <= 0.0 {
             return None;
         }

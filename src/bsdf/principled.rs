@@ -29,7 +29,7 @@
 
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, MicrofacetKind};
-use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
+use super::{BsdfSample, ClassicParts, Lobes, TransportMode, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::plugin::{Properties, Read};
@@ -341,12 +341,11 @@ impl Principled {
     pub fn sample(
         &self,
         wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
+        u: Uniforms,
         mode: TransportMode,
         at: TexPoint,
     ) -> Option<BsdfSample> {
-        self.at(at).sample(wo, u_lobe, u, mode)
+        self.at(at).sample(wo, u, mode)
     }
 }
 
@@ -736,13 +735,7 @@ impl Params {
 
     /// A direction from one lobe, chosen by the sampling rates and the Fresnel reflectance at
     /// a sampled main-lobe facet; the weight is `f · |cos θi| / pdf` of the whole BSDF.
-    fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        mode: TransportMode,
-    ) -> Option<BsdfSample> {
+    fn sample(&self, wo: Vec3, u: Uniforms, mode: TransportMode) -> Option<BsdfSample> {
         let cos_o = wo.z;
         if cos_o == 0.0 || !wo.is_finite() {
             return None;
@@ -754,20 +747,23 @@ impl Params {
         }
         let distribution = self.distribution();
         let wo_up = if cos_o < 0.0 { -wo } else { wo };
-        let (m, _) = distribution.sample(wo_up, u);
+        let (m, _) = distribution.sample(wo_up, u.dir);
         let fr = fresnel(wo.dot(m), self.eta);
         let lobe = self.lobe(front, fr.reflectance);
-        let (wi, kind) = if u_lobe < lobe.p_diffuse {
-            (cosine_hemisphere(u.0, u.1), Lobes::DIFFUSE_REFLECTION)
-        } else if self.has.clearcoat && u_lobe < lobe.p_diffuse + lobe.p_clearcoat {
-            let m_cc = self.clearcoat_distribution().sample(u);
+        let (wi, kind) = if u.lobe < lobe.p_diffuse {
+            (
+                cosine_hemisphere(u.dir.0, u.dir.1),
+                Lobes::DIFFUSE_REFLECTION,
+            )
+        } else if self.has.clearcoat && u.lobe < lobe.p_diffuse + lobe.p_clearcoat {
+            let m_cc = self.clearcoat_distribution().sample(u.dir);
             let wi = reflect_about(wo, m_cc);
             if !compatible(m_cc, wo, wi, cos_o, true) {
                 return None;
             }
             (wi, Lobes::GLOSSY_REFLECTION)
         } else if self.has.spec_trans
-            && u_lobe < lobe.p_diffuse + lobe.p_clearcoat + lobe.p_transmit
+            && u.lobe < lobe.p_diffuse + lobe.p_clearcoat + lobe.p_transmit
         {
             let wi = refract_about(wo, m, fr.cos_theta_t, fr.eta_ti);
             if !compatible(m, wo, wi, cos_o, false) || cos_o * wi.z >= 0.0 {

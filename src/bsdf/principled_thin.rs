@@ -36,7 +36,7 @@ use super::principled::{
     calc_schlick, compatible, diffuse_lobe, ggx_distribution, schlick_r0_eta, schlick_weight,
     sheen_colour, tint_colour,
 };
-use super::{BsdfSample, ClassicParts, Lobes};
+use super::{BsdfSample, ClassicParts, Lobes, Uniforms};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
@@ -327,8 +327,8 @@ impl PrincipledThin {
 
     /// A direction from one lobe, chosen by the sampling rates; the weight is
     /// `f · |cos θi| / pdf` of the whole BSDF.
-    pub fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), at: TexPoint) -> Option<BsdfSample> {
-        self.at(at).sample(wo, u_lobe, u)
+    pub fn sample(&self, wo: Vec3, u: Uniforms, at: TexPoint) -> Option<BsdfSample> {
+        self.at(at).sample(wo, u)
     }
 }
 
@@ -489,22 +489,22 @@ impl Params {
     }
 
     /// A direction from one lobe; the weight is `f · |cos θi| / pdf` of the whole BSDF.
-    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32)) -> Option<BsdfSample> {
+    fn sample(&self, wo: Vec3, u: Uniforms) -> Option<BsdfSample> {
         if wo.z == 0.0 || !wo.is_finite() {
             return None;
         }
         let c = self.choice()?;
         let sign = wo.z.signum();
         let up = wo * sign;
-        let (wi, lobe) = if self.has.spec_trans && u_lobe < c.spec_reflect {
-            let (m, _) = self.reflect_distribution().sample(up, u);
+        let (wi, lobe) = if self.has.spec_trans && u.lobe < c.spec_reflect {
+            let (m, _) = self.reflect_distribution().sample(up, u.dir);
             let wi = reflect_about(up, m);
             if wi.z <= 0.0 || !compatible(m, up, wi, up.z, true) {
                 return None;
             }
             (wi, Lobes::GLOSSY_REFLECTION)
-        } else if self.has.spec_trans && u_lobe < c.spec_reflect + c.spec_trans {
-            let (m, _) = self.transmit_distribution().sample(up, u);
+        } else if self.has.spec_trans && u.lobe < c.spec_reflect + c.spec_trans {
+            let (m, _) = self.transmit_distribution().sample(up, u.dir);
             let r = reflect_about(up, m);
             // Straight through the sheet: the facet's reflection, turned to the other side.
             let wi = Vec3::new(r.x, r.y, -r.z);
@@ -512,10 +512,16 @@ impl Params {
                 return None;
             }
             (wi, Lobes::GLOSSY_TRANSMISSION)
-        } else if u_lobe < c.spec_reflect + c.spec_trans + c.diff_reflect || !self.has.diff_trans {
-            (cosine_hemisphere(u.0, u.1), Lobes::DIFFUSE_REFLECTION)
+        } else if u.lobe < c.spec_reflect + c.spec_trans + c.diff_reflect || !self.has.diff_trans {
+            (
+                cosine_hemisphere(u.dir.0, u.dir.1),
+                Lobes::DIFFUSE_REFLECTION,
+            )
         } else {
-            (-cosine_hemisphere(u.0, u.1), Lobes::DIFFUSE_TRANSMISSION)
+            (
+                -cosine_hemisphere(u.dir.0, u.dir.1),
+                Lobes::DIFFUSE_TRANSMISSION,
+            )
         };
         if wi.z == 0.0 {
             return None;
@@ -526,13 +532,7 @@ impl Params {
             return None;
         }
         let weight = self.eval(wo, wi) * (wi.z.abs() / pdf);
-        weight.is_finite().then_some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            lobe,
-            eta: 1.0,
-        })
+        BsdfSample::if_finite(wi, weight, pdf, lobe)
     }
 }
 
@@ -700,11 +700,11 @@ mod tests {
             let wo = wo_at(theta);
             let (mut transmitted, mut close) = (0, 0);
             for k in 0..256 {
-                let u = (
+                let dir = (
                     (k as f32 + 0.5) / 256.0,
                     ((k * 37) % 256) as f32 / 256.0 + 0.002,
                 );
-                let Some(s) = pane.sample(wo, 0.75, u) else {
+                let Some(s) = pane.sample(wo, Uniforms { lobe: 0.75, dir }) else {
                     continue;
                 };
                 assert_eq!(s.lobe, Lobes::GLOSSY_TRANSMISSION);

@@ -152,7 +152,9 @@ pub(crate) fn reflection_pdf(distribution: &Microfacet, wo: Vec3, wi: Vec3, h: V
 mod tests {
     use super::*;
     use crate::bsdf::microfacet::MicrofacetKind;
-    use crate::bsdf::testing::{assert_lossless_as_roughness_vanishes, check_material};
+    use crate::bsdf::testing::{
+        assert_lossless_as_roughness_vanishes, at_every_roughness, check_material,
+    };
     use crate::material::Material;
 
     fn metal(kind: MicrofacetKind, au: f32, av: f32, visible: bool) -> Material {
@@ -187,20 +189,9 @@ mod tests {
     #[test]
     #[ignore]
     fn rough_conductors_pass_every_test_at_every_roughness() {
-        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
-            for (au, av) in [
-                (0.02, 0.02),
-                (0.05, 0.05),
-                (0.3, 0.3),
-                (0.9, 0.9),
-                (0.1, 0.5),
-                (0.6, 0.15),
-            ] {
-                for visible in [true, false] {
-                    check_material(&metal(kind, au, av, visible), true);
-                }
-            }
-        }
+        at_every_roughness(&[(0.1, 0.5), (0.6, 0.15)], |kind, au, av, visible| {
+            check_material(&metal(kind, au, av, visible), true);
+        });
     }
 
     #[test]
@@ -209,22 +200,14 @@ mod tests {
         // Single-scattering microfacets lose the light that would bounce between facets, more
         // the rougher and the more grazing; as α → 0 nothing is lost.
         let angles = [0.0f32, 30.0, 60.0, 80.0];
-        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
-            let alphas = [0.8f32, 0.4, 0.1, 0.01, 0.001];
-            assert_lossless_as_roughness_vanishes(
-                &format!("{kind:?}"),
-                &alphas,
-                &angles,
-                1e-3,
-                |alpha| {
-                    Material::RoughConductor(RoughConductor {
-                        distribution: Microfacet::new(kind, alpha, alpha).into(),
-                        eta: Rgb::ZERO.into(),
-                        k: Rgb::ONE.into(),
-                        specular_reflectance: Rgb::ONE.into(),
-                    })
-                },
-            );
-        }
+        let alphas = [0.8f32, 0.4, 0.1, 0.01, 0.001];
+        assert_lossless_as_roughness_vanishes(&alphas, &angles, 1e-3, |kind, alpha| {
+            Material::RoughConductor(RoughConductor {
+                distribution: Microfacet::new(kind, alpha, alpha).into(),
+                eta: Rgb::ZERO.into(),
+                k: Rgb::ONE.into(),
+                specular_reflectance: Rgb::ONE.into(),
+            })
+        });
     }
 }

@@ -20,7 +20,7 @@
 use super::dielectric::{absorption, tints};
 use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
-use super::{BsdfSample, ClassicParts, Lobes, TransportMode};
+use super::{BsdfSample, ClassicParts, Lobes, TransportMode, Uniforms};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
@@ -173,8 +173,7 @@ impl RoughDielectric {
     pub fn sample(
         &self,
         wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
+        u: Uniforms,
         mask: Lobes,
         mode: TransportMode,
         at: TexPoint,
@@ -188,7 +187,7 @@ impl RoughDielectric {
             return None;
         }
         let distribution = self.sampling_distribution(wo, at);
-        let (m, mut pdf) = distribution.sample(flip_up(wo), u);
+        let (m, mut pdf) = distribution.sample(flip_up(wo), u.dir);
         // A facet turned away from wo (possible when all normals are sampled) scatters nothing.
         if pdf <= 0.0 || wo.dot(m) * wo.z <= 0.0 {
             return None;
@@ -196,7 +195,7 @@ impl RoughDielectric {
         let fr = fresnel(wo.dot(m), self.eta);
         let f = fr.reflectance;
         let (reflect, mut weight) = if has_r && has_t {
-            let reflect = u_lobe <= f;
+            let reflect = u.lobe <= f;
             pdf *= if reflect { f } else { 1.0 - f };
             (reflect, Rgb::ONE)
         } else if has_r {
@@ -278,7 +277,9 @@ mod tests {
     use super::*;
     use crate::bsdf::BsdfContext;
     use crate::bsdf::microfacet::MicrofacetKind;
-    use crate::bsdf::testing::{albedos, assert_lossless_as_roughness_vanishes, check_material};
+    use crate::bsdf::testing::{
+        albedos, assert_lossless_as_roughness_vanishes, at_every_roughness, check_material,
+    };
     use crate::material::Material;
 
     fn glass(kind: MicrofacetKind, au: f32, av: f32, eta: f32, visible: bool) -> Material {
@@ -315,21 +316,11 @@ mod tests {
     #[test]
     #[ignore]
     fn rough_dielectrics_pass_every_test_at_every_roughness() {
-        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
-            for (au, av) in [
-                (0.02, 0.02),
-                (0.05, 0.05),
-                (0.3, 0.3),
-                (0.9, 0.9),
-                (0.1, 0.4),
-            ] {
-                for eta in [1.5, 1.0 / 1.33, 2.4] {
-                    for visible in [true, false] {
-                        check_material(&glass(kind, au, av, eta, visible), true);
-                    }
-                }
+        at_every_roughness(&[(0.1, 0.4)], |kind, au, av, visible| {
+            for eta in [1.5, 1.0 / 1.33, 2.4] {
+                check_material(&glass(kind, au, av, eta, visible), true);
             }
-        }
+        });
     }
 
     #[test]
@@ -337,16 +328,10 @@ mod tests {
         // Importance through a lossless interface is conserved; the microfacet model loses
         // only what single scattering leaves out, less and less as α → 0, from either side.
         let angles = [0.0f32, 40.0, 75.0, 110.0, 150.0, 180.0];
-        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
-            let alphas = [0.6f32, 0.2, 0.05, 0.01, 0.001];
-            assert_lossless_as_roughness_vanishes(
-                &format!("{kind:?}"),
-                &alphas,
-                &angles,
-                2e-3,
-                |alpha| glass(kind, alpha, alpha, 1.5, true),
-            );
-        }
+        let alphas = [0.6f32, 0.2, 0.05, 0.01, 0.001];
+        assert_lossless_as_roughness_vanishes(&alphas, &angles, 2e-3, |kind, alpha| {
+            glass(kind, alpha, alpha, 1.5, true)
+        });
     }
 
     #[test]

@@ -21,7 +21,7 @@ use super::fresnel::{fresnel, reflect_about, refract_about};
 use super::microfacet::{Microfacet, Roughness};
 use super::plastic::{Plastic, mean, sampling_weight};
 use super::rough_conductor::reflection_pdf;
-use super::{BsdfSample, ClassicParts, Lobes};
+use super::{BsdfSample, ClassicParts, Lobes, Uniforms};
 use crate::color::Rgb;
 use crate::color::luminance;
 use crate::geometry::Vec3;
@@ -196,14 +196,7 @@ impl RoughPlastic {
     }
 
     /// The coating's reflection about a sampled normal, or a cosine-distributed direction.
-    pub fn sample(
-        &self,
-        wo: Vec3,
-        u_lobe: f32,
-        u: (f32, f32),
-        mask: Lobes,
-        at: TexPoint,
-    ) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, u: Uniforms, mask: Lobes, at: TexPoint) -> Option<BsdfSample> {
         if wo.z <= 0.0 {
             return None;
         }
@@ -212,12 +205,15 @@ impl RoughPlastic {
         if !has_s && !has_d {
             return None;
         }
-        let specular = u_lobe < self.specular_probability(wo.z, mask);
+        let specular = u.lobe < self.specular_probability(wo.z, mask);
         let (wi, lobe) = if specular {
-            let (m, _) = self.distribution.sample(wo, u);
+            let (m, _) = self.distribution.sample(wo, u.dir);
             (reflect_about(wo, m), Lobes::GLOSSY_REFLECTION)
         } else {
-            (cosine_hemisphere(u.0, u.1), Lobes::DIFFUSE_REFLECTION)
+            (
+                cosine_hemisphere(u.dir.0, u.dir.1),
+                Lobes::DIFFUSE_REFLECTION,
+            )
         };
         if wi.z <= 0.0 {
             return None;
@@ -227,13 +223,7 @@ impl RoughPlastic {
             return None;
         }
         let weight = self.eval(wo, wi, mask, at) * (wi.z / pdf);
-        weight.is_finite().then_some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            lobe,
-            eta: 1.0,
-        })
+        BsdfSample::if_finite(wi, weight, pdf, lobe)
     }
 }
 

@@ -3,9 +3,10 @@
 //! for two-sided materials. Apart from the BSDF vocabulary in `bsdf/mod.rs` because it asks the
 //! material what it needs, and the materials are built from that vocabulary.
 
-use super::{BsdfContext, LocalSurface};
+use super::{BsdfContext, BsdfSample, LocalSurface, Uniforms};
 use crate::geometry::{Frame, Hit, SurfaceCoords, Vec3};
 use crate::material::Material;
+use crate::sampling::Rng;
 use crate::texture::TexPoint;
 
 /// The local frame a material is evaluated in at a hit, seen from one side.
@@ -135,5 +136,21 @@ impl SurfaceFrame {
     #[inline]
     pub fn consistent(&self, w_world: Vec3, w_local: Vec3) -> bool {
         (w_world.dot(self.geometric) > 0.0) == (w_local.z > 0.0)
+    }
+
+    /// A direction `material` samples from `wo` in `ctx` with three numbers from `rng`
+    /// ([`Uniforms::draw`]), and that direction in the world: none where the material samples
+    /// none or the direction is not [`consistent`](Self::consistent). A path's next step.
+    #[inline]
+    pub fn sample(
+        &self,
+        material: &Material,
+        wo: Vec3,
+        ctx: BsdfContext,
+        rng: &mut Rng,
+    ) -> Option<(BsdfSample, Vec3)> {
+        let sample = material.sample(wo, Uniforms::draw(rng), ctx)?;
+        let dir = self.to_world(sample.wi);
+        self.consistent(dir, sample.wi).then_some((sample, dir))
     }
 }

@@ -4,7 +4,8 @@
 //! - each non-delta sample's weight is `eval · |cos| / pdf`, its pdf what `pdf` says;
 //! - a white furnace: the expected sample weight (the albedo) is at most 1.
 
-use super::{BsdfContext, BsdfSample, Lobes};
+use super::microfacet::MicrofacetKind;
+use super::{BsdfContext, BsdfSample, Lobes, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::Vec3;
 use crate::material::Material;
@@ -123,7 +124,7 @@ pub trait UnderTest: std::fmt::Debug {
     /// The density of `sample`.
     fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32;
     /// A sampled direction.
-    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample>;
+    fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample>;
     /// The kinds of lobe it has.
     fn lobes(&self) -> Lobes;
 }
@@ -135,8 +136,8 @@ impl UnderTest for Material {
     fn pdf(&self, wo: Vec3, wi: Vec3, ctx: BsdfContext) -> f32 {
         Material::pdf(self, wo, wi, ctx)
     }
-    fn sample(&self, wo: Vec3, u_lobe: f32, u: (f32, f32), ctx: BsdfContext) -> Option<BsdfSample> {
-        Material::sample(self, wo, u_lobe, u, ctx)
+    fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
+        Material::sample(self, wo, u, ctx)
     }
     fn lobes(&self) -> Lobes {
         Material::lobes(self)
@@ -168,10 +169,9 @@ fn density_sampler<'a>(
 ) -> impl FnMut() -> Option<Vec3> + 'a {
     let mut rng = Rng::for_item(seed, 77, 0);
     move || {
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
+        let u = Uniforms::draw(&mut rng);
         material
-            .sample(wo, u_lobe, u, ctx)
+            .sample(wo, u, ctx)
             .filter(|s| !s.is_delta() && s.pdf > 0.0)
             .map(|s| s.wi)
     }
@@ -284,9 +284,8 @@ pub fn albedo_with_error(
     let mut sum = Rgb::ZERO;
     let mut sum2 = Rgb::ZERO;
     for _ in 0..samples {
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
-        if let Some(s) = material.sample(wo, u_lobe, u, ctx) {
+        let u = Uniforms::draw(&mut rng);
+        if let Some(s) = material.sample(wo, u, ctx) {
             sum += s.weight;
             sum2 += s.weight * s.weight;
         }
@@ -312,9 +311,8 @@ pub fn sample_consistency(
 ) -> Result<(), String> {
     let mut rng = Rng::for_item(9, 79, 0);
     for _ in 0..samples {
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
-        let Some(s) = material.sample(wo, u_lobe, u, ctx) else {
+        let u = Uniforms::draw(&mut rng);
+        let Some(s) = material.sample(wo, u, ctx) else {
             continue;
         };
         if !(s.weight.is_finite() && s.weight.min_element() >= 0.0 && s.pdf > 0.0) {
@@ -370,8 +368,13 @@ pub fn reciprocity_in(material: &dyn UnderTest, base: BsdfContext) -> Result<(),
         let a = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32());
         let b = crate::sampling::uniform_sphere(rng.next_f32(), rng.next_f32());
         pairs.push((a, b));
-        let u = (rng.next_f32(), rng.next_f32());
-        if let Some(s) = material.sample(a, rng.next_f32(), u, radiance) {
+        // The direction's numbers before the lobe's: this check's own stream.
+        let dir = (rng.next_f32(), rng.next_f32());
+        let u = Uniforms {
+            lobe: rng.next_f32(),
+            dir,
+        };
+        if let Some(s) = material.sample(a, u, radiance) {
             if !s.is_delta() {
                 pairs.push((a, s.wi));
             }
@@ -413,12 +416,46 @@ pub fn albedos(material: &Material, angles: &[f32], ctx: BsdfContext) -> Vec<(f3
         .collect()
 }
 
-/// The furnace of a lossless microfacet model as its roughness vanishes: `material(α)`, for
-/// each of `alphas` (decreasing), keeps at most all the importance from each of `angles`
-/// (within 3σ), loses no more than at the rougher α before it (the light single scattering
-/// leaves out shrinks with α), and at α ≤ 0.001 keeps all of it within `smooth_tolerance`.
+/// Calls `check(kind, αu, αv, visible)` for both distributions at roughnesses from 0.02 to 0.9
+/// (four isotropic ones, then the `anisotropic` pairs), with visible normals sampled and with
+/// all normals: the microfacet models' exhaustive runs.
+pub fn at_every_roughness(
+    anisotropic: &[(f32, f32)],
+    mut check: impl FnMut(MicrofacetKind, f32, f32, bool),
+) {
+    let isotropic = [(0.02, 0.02), (0.05, 0.05), (0.3, 0.3), (0.9, 0.9)];
+    for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
+        for &(au, av) in isotropic.iter().chain(anisotropic) {
+            for visible in [true, false] {
+                check(kind, au, av, visible);
+            }
+        }
+    }
+}
+
+/// The furnace of a lossless microfacet model as its roughness vanishes, for both
+/// distributions: `material(kind, α)`, for each of `alphas` (decreasing), keeps at most all
+/// the importance from each of `angles` (within 3σ), loses no more than at the rougher α
+/// before it (the light single scattering leaves out shrinks with α), and at α ≤ 0.001 keeps
+/// all of it within `smooth_tolerance`.
 #[track_caller]
 pub fn assert_lossless_as_roughness_vanishes(
+    alphas: &[f32],
+    angles: &[f32],
+    smooth_tolerance: f32,
+    material: impl Fn(MicrofacetKind, f32) -> Material,
+) {
+    for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
+        let what = format!("{kind:?}");
+        assert_lossless_for(&what, alphas, angles, smooth_tolerance, |alpha| {
+            material(kind, alpha)
+        });
+    }
+}
+
+/// [`assert_lossless_as_roughness_vanishes`] for one distribution, `what`.
+#[track_caller]
+fn assert_lossless_for(
     what: &str,
     alphas: &[f32],
     angles: &[f32],
@@ -674,16 +711,10 @@ mod tests {
                 _ => p,
             }
         }
-        fn sample(
-            &self,
-            wo: Vec3,
-            u_lobe: f32,
-            u: (f32, f32),
-            ctx: BsdfContext,
-        ) -> Option<BsdfSample> {
+        fn sample(&self, wo: Vec3, u: Uniforms, ctx: BsdfContext) -> Option<BsdfSample> {
             let mut s = match &self.defect {
                 Defect::SamplerFrom(other) => {
-                    let mut s = other.sample(wo, u_lobe, u, ctx)?;
+                    let mut s = other.sample(wo, u, ctx)?;
                     s.pdf = self.pdf(wo, s.wi, ctx);
                     if s.pdf <= 0.0 {
                         return None;
@@ -691,7 +722,7 @@ mod tests {
                     s.weight = self.eval(wo, s.wi, ctx) * (s.wi.z.abs() / s.pdf);
                     return Some(s);
                 }
-                _ => self.material.sample(wo, u_lobe, u, self.ctx(ctx))?,
+                _ => self.material.sample(wo, u, self.ctx(ctx))?,
             };
             match self.defect {
                 Defect::PdfScaled(k) => s.pdf *= k,
@@ -839,14 +870,7 @@ mod tests {
     #[test]
     fn lossless_smooth_dielectric_and_perfect_mirror_have_albedo_one() {
         use crate::material::{Conductor, Dielectric};
-        let glass = Material::Dielectric(Dielectric {
-            dispersion: None,
-            int_ior: 1.5,
-            ext_ior: 1.0,
-            absorption: Rgb::ZERO,
-            specular_reflectance: Rgb::ONE.into(),
-            specular_transmittance: Rgb::ONE.into(),
-        });
+        let glass = Material::Dielectric(Dielectric::clear(1.5));
         for theta in [0.0f32, 45.0, 80.0, 120.0, 170.0] {
             let a = albedo(&glass, wo_at(theta), 20_000, BsdfContext::IMPORTANCE);
             assert!((a - Rgb::ONE).abs().max_element() < 1e-6, "{theta}: {a}");

@@ -14,7 +14,7 @@
 use super::Photon;
 use super::aim::Targets;
 use super::trace::{Emission, emission_for, emit, next_surface, photons_per_light, survives};
-use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::bsdf::{BsdfContext, SurfaceFrame, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::Ray;
 use crate::sampling::{Rng, hammersley, mix64};
@@ -154,10 +154,8 @@ pub fn trace_caustic_photon(
         let wo_world = -ray.dir;
         let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
         let wo = frame.to_local(wo_world);
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
-        let Some(sample) = material.sample(wo, u_lobe, u, frame.context(BsdfContext::IMPORTANCE))
-        else {
+        let u = Uniforms::draw(rng);
+        let Some(sample) = material.sample(wo, u, frame.context(BsdfContext::IMPORTANCE)) else {
             return;
         };
         if !sample.is_delta() {

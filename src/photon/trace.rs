@@ -12,7 +12,7 @@
 use super::Photon;
 use super::fate::{ClassicFate, classic_fate};
 use super::store::{EncodedChunk, PhotonStore, StoredPhotons};
-use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::bsdf::{BsdfContext, SurfaceFrame, Uniforms};
 use crate::color::{Rgb, luminance};
 use crate::geometry::{Ray, Vec3};
 use crate::light::Light;
@@ -463,10 +463,9 @@ pub fn trace_physical(
         let wo_world = -ray.dir;
         let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
         let wo = frame.to_local(wo_world);
-        let u_lobe = rng.next_f32();
-        let u = (rng.next_f32(), rng.next_f32());
+        let u = Uniforms::draw(rng);
         let ctx = frame.context(BsdfContext::IMPORTANCE);
-        let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+        let Some(sample) = material.sample(wo, u, ctx) else {
             return;
         };
         let dir = frame.to_world(sample.wi);

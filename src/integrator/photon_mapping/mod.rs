@@ -17,7 +17,7 @@
 //! power, is compressed crossing into a denser medium), conductors mirror. Shadow rays are
 //! blocked by glass: light through glass is what the caustic map carries.
 
-use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame};
+use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::{Hit, Ray, Vec3};
 use crate::material::Material;
@@ -183,10 +183,9 @@ impl<'a> PhotonMapping<'a> {
             let rays = settings.final_gather_rays.max(1);
             let mut sum = Rgb::ZERO;
             for _ in 0..rays {
-                let u_lobe = rng.next_f32();
-                let u = (rng.next_f32(), rng.next_f32());
+                let u = Uniforms::draw(rng);
                 let ctx = surface.frame.context(DENSITY);
-                let Some(s) = surface.material.sample(surface.wo, u_lobe, u, ctx) else {
+                let Some(s) = surface.material.sample(surface.wo, u, ctx) else {
                     continue;
                 };
                 let dir = surface.frame.to_world(s.wi);
@@ -257,9 +256,12 @@ impl<'a> PhotonMapping<'a> {
                 let caustic = self.caustic(&hit, &surface, scratch);
                 return throughput * (indirect + caustic);
             }
-            let u_lobe = rng.next_f32();
+            let u = Uniforms {
+                lobe: rng.next_f32(),
+                dir: (0.5, 0.5),
+            };
             let ctx = surface.frame.context(BsdfContext::RADIANCE);
-            let Some(s) = material.sample(surface.wo, u_lobe, (0.5, 0.5), ctx) else {
+            let Some(s) = material.sample(surface.wo, u, ctx) else {
                 return Rgb::ZERO;
             };
             let dir = surface.frame.to_world(s.wi);

@@ -439,16 +439,10 @@ impl<'a> Progressive<'a> {
                 out.radius_contrast += beta * contrast;
             }
 
-            let u_lobe = rng.next_f32();
-            let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, frame.context(BsdfContext::RADIANCE))
-            else {
+            let ctx = frame.context(BsdfContext::RADIANCE);
+            let Some((sample, dir)) = frame.sample(material, wo, ctx, rng) else {
                 break;
             };
-            let dir = frame.to_world(sample.wi);
-            if !frame.consistent(dir, sample.wi) {
-                break;
-            }
             beta *= sample.weight;
             if sample.lobe.contains(crate::bsdf::Lobes::TRANSMISSION) {
                 eta_scale *= sample.eta * sample.eta;

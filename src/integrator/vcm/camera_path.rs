@@ -197,15 +197,9 @@ impl Vcm<'_> {
                 }
             }
             let ctx = frame.context(BsdfContext::RADIANCE);
-            let u_lobe = rng.next_f32();
-            let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+            let Some((sample, dir)) = frame.sample(material, wo, ctx, rng) else {
                 break;
             };
-            let dir = frame.to_world(sample.wi);
-            if !frame.consistent(dir, sample.wi) {
-                break;
-            }
             let delta = sample.is_delta();
             chain.pdfs[j].delta = delta;
             chain.pdfs[j - 1].rev = if delta {

@@ -8,7 +8,7 @@ use super::medium_photons::MediumPhotons;
 use super::mis::{FullPath, Technique, VertexPdf};
 use super::positive;
 use super::{Component, DOMAIN_LIGHT, Vcm, shading_correction};
-use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::bsdf::{BsdfContext, SurfaceFrame, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::{Hit, Ray, Vec3};
 use crate::sampling::Rng;
@@ -284,9 +284,8 @@ impl Vcm<'_> {
                 break;
             }
             let ctx = frame.context(BsdfContext::IMPORTANCE);
-            let u_lobe = rng.next_f32();
-            let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+            let u = Uniforms::draw(rng);
+            let Some(sample) = material.sample(wo, u, ctx) else {
                 break;
             };
             let dir = frame.to_world(sample.wi);

@@ -27,7 +27,7 @@
 
 use super::grid::VertexGrid;
 use super::{DOMAIN_LIGHT, Vcm, positive, shading_correction};
-use crate::bsdf::{BsdfContext, SurfaceFrame};
+use crate::bsdf::{BsdfContext, SurfaceFrame, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::{Ray, Vec3};
 use crate::material::Material;
@@ -321,9 +321,8 @@ impl Vcm<'_> {
             let frame = SurfaceFrame::for_material(&hit, || found.surface(), wo_world, material);
             let wo = frame.to_local(wo_world);
             let ctx = frame.context(BsdfContext::IMPORTANCE);
-            let u_lobe = rng.next_f32();
-            let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+            let u = Uniforms::draw(&mut rng);
+            let Some(sample) = material.sample(wo, u, ctx) else {
                 return;
             };
             // A scattering with a density on a surface that stores no photons (a glossy

@@ -212,15 +212,9 @@ impl Vcm<'_> {
                 let at = (material, &frame, wo, hit.normal);
                 self.merge_on_surface(&mut out, photons, hit.point, at, depth + 1, beta);
             }
-            let u_lobe = rng.next_f32();
-            let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+            let Some((sample, dir)) = frame.sample(material, wo, ctx, rng) else {
                 break;
             };
-            let dir = frame.to_world(sample.wi);
-            if !frame.consistent(dir, sample.wi) {
-                break;
-            }
             beta *= sample.weight;
             if sample.lobe.contains(crate::bsdf::Lobes::TRANSMISSION) {
                 eta_scale *= sample.eta * sample.eta;
