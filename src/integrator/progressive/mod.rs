@@ -81,8 +81,10 @@ use crate::texture::TexPoint;
 use rayon::prelude::*;
 
 mod passes;
-pub(crate) use passes::assemble;
+mod tiles;
+pub(crate) use passes::one_sample_pass;
 pub use passes::{PassOutput, ProgressivePasses, RenderTotals, render, render_all};
+pub(crate) use tiles::{assemble, render_tiles, tile_sums};
 
 /// Random-stream domain of the camera samples.
 const DOMAIN_PIXELS: u64 = 12;
@@ -344,8 +346,7 @@ impl<'a> Progressive<'a> {
 
     /// The caustic radius of pass `pass` (0-based).
     pub fn radius(&self, pass: u32) -> f32 {
-        let n = f64::from(pass) + 1.0;
-        (f64::from(self.initial_radius) * n.powf((f64::from(self.alpha) - 1.0) / 2.0)) as f32
+        pass_radius(self.initial_radius, self.alpha, pass)
     }
 
     /// The first pass's radius.
@@ -646,6 +647,14 @@ pub(crate) fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
     sum.depth += s.depth;
     sum.position += s.position;
     sum.radius_contrast += s.radius_contrast * weight;
+}
+
+/// The radius of pass `pass` (0-based) of a progressive estimate on surfaces that starts at
+/// `initial` and shrinks by `alpha`: `r_i = r_0 · (i + 1)^((α − 1)/2)`, in double precision.
+/// The progressive and the combined integrators' passes shrink alike.
+pub(crate) fn pass_radius(initial: f32, alpha: f32, pass: u32) -> f32 {
+    let n = f64::from(pass) + 1.0;
+    (f64::from(initial) * n.powf((f64::from(alpha) - 1.0) / 2.0)) as f32
 }
 
 pub(crate) fn scale(sum: &mut PathSample, k: f32) {

@@ -2,9 +2,9 @@
 //! batch of caustic photons at the radius `r_i`, then camera samples through the path tracer;
 //! and its passes behind the shared pass interface ([`ProgressivePasses`]).
 
-use super::{DOMAIN_PIXELS, PathSample, Progressive, accumulate, scale};
-use crate::color::Rgb;
-use crate::film::{Image, Layer, LayerKind, LayerPixels};
+use super::tiles::{assemble, render_tiles, tile_sums};
+use super::{DOMAIN_PIXELS, PathSample, Progressive, scale};
+use crate::film::{Image, Layer};
 use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
 use crate::integrator::passes::{PassContext, PassImage, PassRenderer, PhaseTimes, RenderStats};
@@ -13,11 +13,7 @@ use crate::photon::caustic::trace_caustic_pass;
 use crate::photon::grid::PhotonGrid;
 use crate::progress::Progress;
 use crate::scene::Scene;
-use rayon::prelude::*;
 use std::time::Instant;
-
-/// A rendered tile: its corner and its pixels' samples row by row.
-type Tile = (u32, u32, Vec<PathSample>);
 
 /// Renders every pass of `scene` one after the other and returns the mean image with the
 /// totals (the pass loop of the command line, with its stopping rules and merges, is
@@ -105,7 +101,7 @@ pub struct RenderTotals {
     pub final_radius: f32,
 }
 
-/// One pass's image and figures.
+/// One pass's image and figures (the combined integrator's passes make one too).
 pub struct PassOutput {
     /// The pass's image (the mean of its samples per pixel).
     pub image: Image,
@@ -117,9 +113,9 @@ pub struct PassOutput {
     /// Per pixel, the luminance of the caustic map's radius contrast, when the pass uses the
     /// map ([`PassImage::radius_contrast`]).
     pub radius_contrast: Option<Vec<f32>>,
-    /// Caustic photons emitted.
+    /// Caustic photons emitted (the combined integrator's: its light paths).
     pub photons_emitted: u64,
-    /// Caustic photons stored.
+    /// Caustic photons stored (the combined integrator's: its light vertices).
     pub photons_stored: u64,
 }
 
@@ -143,23 +139,14 @@ impl Progressive<'_> {
         let (photons_emitted, photons_stored) = (photons.emitted, photons.photons.len() as u64);
         drop(photons);
         let (width, height) = (scene.camera.width, scene.camera.height);
-        let tiles_x = width.div_ceil(TILE);
-        let tiles_y = height.div_ceil(TILE);
         let spp = samples_per_pass.max(1);
-        let bar = progress.phase("camera", u64::from(tiles_x * tiles_y));
-        let tiles: Option<Vec<Tile>> = (0..tiles_x * tiles_y)
-            .into_par_iter()
-            .map(|tile| {
-                if should_stop() {
-                    return None;
-                }
-                let x0 = (tile % tiles_x) * TILE;
-                let y0 = (tile / tiles_x) * TILE;
-                let out = self.render_tile(&grid, pass, spp, (x0, y0));
-                bar.inc(1);
-                Some((x0, y0, out))
-            })
-            .collect();
+        let tile_count = width.div_ceil(TILE) * height.div_ceil(TILE);
+        let bar = progress.phase("camera", u64::from(tile_count));
+        let tiles = render_tiles((width, height), should_stop, |corner| {
+            let out = self.render_tile(&grid, pass, spp, corner);
+            bar.inc(1);
+            out
+        });
         bar.finish();
         let (image, layers, contrast) = assemble(
             scene.camera.width,
@@ -177,87 +164,28 @@ impl Progressive<'_> {
         })
     }
 
-    /// The samples of the tile whose corner is `(x0, y0)` in pass `pass`, row by row: `spp`
+    /// The samples of the tile whose corner is `corner` in pass `pass`, row by row: `spp`
     /// camera paths a pixel, their filter-weighted mean.
     fn render_tile(
         &self,
         grid: &PhotonGrid,
         pass: u32,
         spp: u32,
-        (x0, y0): (u32, u32),
+        corner: (u32, u32),
     ) -> Vec<PathSample> {
         let scene = self.scene;
-        let (width, height) = (scene.camera.width, scene.camera.height);
+        let size = (scene.camera.width, scene.camera.height);
         let rays = scene.camera.rays();
-        let samples = PixelSamples::new(
-            &rays,
-            &self.filter,
-            (scene.settings.seed, DOMAIN_PIXELS),
-            pass,
-            width,
-        );
-        let x1 = (x0 + TILE).min(width);
-        let y1 = (y0 + TILE).min(height);
-        let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let mut sum = PathSample::default();
-                samples.for_each((x, y), spp, |ray, weight, rng| {
-                    let sample = self.trace(ray, grid, rng);
-                    accumulate(&mut sum, &sample, weight);
-                });
-                scale(&mut sum, 1.0 / spp as f32);
-                out.push(sum);
-            }
+        let streams = (scene.settings.seed, DOMAIN_PIXELS);
+        let samples = PixelSamples::new(&rays, &self.filter, streams, pass, size.0);
+        let mut out = tile_sums(&samples, corner, size, spp, |_, ray, rng| {
+            self.trace(ray, grid, rng)
+        });
+        for sum in &mut out {
+            scale(sum, 1.0 / spp as f32);
         }
         out
     }
-}
-
-/// A pass's image and render layers (`layers`, the variance layer left to the accumulator)
-/// from its tiles of samples, each tile its corner and its pixels row by row, and the
-/// luminance of each pixel's [`PathSample::radius_contrast`]: the progressive and the
-/// combined integrators' passes alike.
-pub(crate) fn assemble(
-    width: u32,
-    height: u32,
-    layers: &[LayerKind],
-    tiles: Vec<(u32, u32, Vec<PathSample>)>,
-) -> (Image, Vec<Layer>, Vec<f32>) {
-    let mut image = Image::new(width, height);
-    let n = image.pixels.len();
-    let mut contrast = vec![0.0; n];
-    let kinds: Vec<LayerKind> = (layers.iter().copied())
-        .filter(|k| *k != LayerKind::Variance)
-        .collect();
-    let mut layers: Vec<Layer> = kinds
-        .iter()
-        .map(|k| Layer {
-            name: k.name().to_string(),
-            pixels: if *k == LayerKind::Depth {
-                LayerPixels::Y(vec![0.0; n])
-            } else {
-                LayerPixels::Rgb(vec![Rgb::ZERO; n])
-            },
-        })
-        .collect();
-    for (x0, y0, samples) in tiles {
-        let tile_width = (x0 + TILE).min(width) - x0;
-        for (i, s) in samples.into_iter().enumerate() {
-            let x = x0 + i as u32 % tile_width;
-            let y = y0 + i as u32 / tile_width;
-            let p = (y * width + x) as usize;
-            image.pixels[p] = s.beauty();
-            contrast[p] = crate::color::luminance(s.radius_contrast);
-            for (layer, kind) in layers.iter_mut().zip(&kinds) {
-                match &mut layer.pixels {
-                    LayerPixels::Y(values) => values[p] = s.depth,
-                    LayerPixels::Rgb(values) => values[p] = s.layer(*kind),
-                }
-            }
-        }
-    }
-    (image, layers, contrast)
 }
 
 /// The passes of the progressive integrator: pass `i` is its pass `i` at one sample per pixel
@@ -281,26 +209,39 @@ impl<'a> ProgressivePasses<'a> {
 
 impl PassRenderer for ProgressivePasses<'_> {
     fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        let start = Instant::now();
-        let rays_before = crate::counters::rays_traced();
-        // A pass of one sample per pixel is short: the passes bar is progress enough (and the
-        // camera bars of hundreds of passes would pile up).
-        let out = self
-            .progressive
-            .render_pass(index, 1, &Progress::hidden(), &|| context.should_stop())?;
-        let total_ms = start.elapsed().as_secs_f64() * 1e3;
-        Some(PassImage {
-            image: out.image,
-            layers: out.layers,
-            radius: Some(out.radius),
-            radius_contrast: out.radius_contrast,
-            stats: RenderStats::one_sample_pass(
-                (self.scene.camera.width, self.scene.camera.height),
-                (out.photons_emitted, out.photons_stored),
-                (self.progressive.initial_radius(), out.radius),
-                crate::counters::rays_traced() - rays_before,
-                total_ms,
-            ),
+        let size = (self.scene.camera.width, self.scene.camera.height);
+        let progressive = &self.progressive;
+        one_sample_pass(size, progressive.initial_radius(), || {
+            // A pass of one sample per pixel is short: the passes bar is progress enough (and
+            // the camera bars of hundreds of passes would pile up).
+            progressive.render_pass(index, 1, &Progress::hidden(), &|| context.should_stop())
         })
     }
+}
+
+/// A pass of one sample per pixel from `render`, timed and its rays counted, behind the shared
+/// pass interface: the progressive and the combined integrators' passes alike. `size` is the
+/// image's, `initial_radius` the first pass's radius.
+pub(crate) fn one_sample_pass(
+    size: (u32, u32),
+    initial_radius: f32,
+    render: impl FnOnce() -> Option<PassOutput>,
+) -> Option<PassImage> {
+    let start = Instant::now();
+    let rays_before = crate::counters::rays_traced();
+    let out = render()?;
+    let total_ms = start.elapsed().as_secs_f64() * 1e3;
+    Some(PassImage {
+        image: out.image,
+        layers: out.layers,
+        radius: Some(out.radius),
+        radius_contrast: out.radius_contrast,
+        stats: RenderStats::one_sample_pass(
+            size,
+            (out.photons_emitted, out.photons_stored),
+            (initial_radius, out.radius),
+            crate::counters::rays_traced() - rays_before,
+            total_ms,
+        ),
+    })
 }

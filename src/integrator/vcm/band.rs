@@ -73,6 +73,15 @@ pub trait Throughput:
     /// Drops the secondary wavelengths: zero, the hero times their number (spectral values;
     /// RGB has none, and never reaches a dispersive material as such).
     fn keep_hero_only(&mut self);
+    /// [`Self::keep_hero_only`] the first time a path meets a `dispersive` material, which
+    /// `hero_only` then records: past it the other wavelengths would have gone elsewhere.
+    #[inline]
+    fn keep_hero_past(&mut self, dispersive: bool, hero_only: &mut bool) {
+        if dispersive && !*hero_only {
+            self.keep_hero_only();
+            *hero_only = true;
+        }
+    }
     /// The hero's value alone, unscaled: what a value computed at the hero's index is worth at
     /// the other wavelengths, which the path no longer carries.
     fn hero_part(self) -> Self;

@@ -8,6 +8,7 @@ use super::grid::VertexGrid;
 use super::light_path::{Chunk, LightPaths, LightVertex};
 use super::mis::{MAX_VERTICES, Technique, VertexPdf};
 use super::positive;
+use super::walks::segment_length2;
 use super::{Vcm, add, shading_correction};
 use crate::bsdf::{BsdfContext, Lobes, SurfaceFrame};
 use crate::color::Rgb;
@@ -131,13 +132,8 @@ impl Vcm<'_> {
             if !front {
                 beta *= band.reflectance(material.transmittance(hit.t));
             }
-            if dispersive && !hero_only {
-                beta.keep_hero_only();
-                hero_only = true;
-            }
-            let d2 = (hit.point - prev_point)
-                .length_squared()
-                .max(f32::MIN_POSITIVE);
+            beta.keep_hero_past(dispersive, &mut hero_only);
+            let d2 = segment_length2(prev_point, hit.point);
             let cos_here = ray.dir.dot(hit.normal).abs();
             chain.pdfs[j] = VertexPdf {
                 fwd: direction_pdf.map_or(1.0, |p| p * cos_here / d2),

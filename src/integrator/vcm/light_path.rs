@@ -7,17 +7,13 @@ use super::lights::Emitted;
 use super::medium_photons::MediumPhotons;
 use super::mis::{FullPath, Technique, VertexPdf};
 use super::positive;
+use super::walks::{CHUNK, segment_length2, trace_in_chunks};
 use super::{Component, DOMAIN_LIGHT, Vcm, shading_correction};
 use crate::bsdf::{BsdfContext, SurfaceFrame, Uniforms};
 use crate::color::Rgb;
 use crate::geometry::{Hit, Ray, Vec3};
 use crate::sampling::Rng;
 use crate::scene::Scene;
-use rayon::prelude::*;
-
-/// Light paths traced per parallel work item; fixed, so that the pass does not depend on the
-/// thread count.
-const CHUNK: u64 = 1024;
 
 /// A vertex of a light path where connections and merging can start (a surface with a
 /// density lobe), its flux weight in RGB or per wavelength (`T`, [`Band::Value`]).
@@ -153,20 +149,12 @@ impl Vcm<'_> {
         pass: u32,
         out: &mut LightPaths<B::Value>,
     ) {
-        let count = self.light_paths;
-        let chunks = count.div_ceil(CHUNK) as usize;
-        out.chunks.resize_with(chunks, Chunk::default);
-        out.chunks.truncate(chunks);
-        out.chunks
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                chunk.clear();
-                let c = c as u64;
-                for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
-                    self.trace_light_path(band, pass, k, chunk);
-                }
-            });
+        trace_in_chunks(&mut out.chunks, self.light_paths, |chunk, paths| {
+            chunk.clear();
+            for k in paths {
+                self.trace_light_path(band, pass, k, chunk);
+            }
+        });
         out.points.clear();
         out.mergeable.clear();
         for (c, chunk) in out.chunks.iter().enumerate() {
@@ -233,13 +221,8 @@ impl Vcm<'_> {
             if ray.dir.dot(hit.normal) > 0.0 {
                 beta *= band.reflectance(material.transmittance(hit.t));
             }
-            if dispersive && !hero_only {
-                beta.keep_hero_only();
-                hero_only = true;
-            }
-            let d2 = (hit.point - prev_point)
-                .length_squared()
-                .max(f32::MIN_POSITIVE);
+            beta.keep_hero_past(dispersive, &mut hero_only);
+            let d2 = segment_length2(prev_point, hit.point);
             let cos_here = ray.dir.dot(hit.normal).abs();
             let prev_g = if prev_infinite { 1.0 } else { 1.0 / d2 };
             let fwd = match direction_pdf {

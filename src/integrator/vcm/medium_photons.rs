@@ -26,6 +26,7 @@
 //! ([`Vcm::pilot_volume_radius`]).
 
 use super::grid::VertexGrid;
+use super::walks::{material_or_crossing, trace_in_chunks};
 use super::{DOMAIN_LIGHT, Vcm, positive, shading_correction};
 use crate::bsdf::{BsdfContext, SurfaceFrame, Uniforms};
 use crate::color::Rgb;
@@ -33,11 +34,6 @@ use crate::geometry::{Ray, Vec3};
 use crate::material::Material;
 use crate::sampling::Rng;
 use crate::scene::Scene;
-use rayon::prelude::*;
-
-/// Photon paths traced per parallel work item; fixed, so that a pass does not depend on the
-/// thread count.
-const CHUNK: u64 = 1024;
 
 /// How many volume photons the first pass's volume radius takes in, where they are.
 const NEIGHBOURS: usize = 8;
@@ -198,21 +194,13 @@ impl Vcm<'_> {
         (radius, volume_radius): (f32, f32),
         out: &mut MediumPhotons,
     ) {
-        let count = self.light_paths;
-        let chunks = count.div_ceil(CHUNK) as usize;
-        out.chunks.resize_with(chunks, PhotonChunk::default);
-        out.chunks.truncate(chunks);
-        out.chunks
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                chunk.surface.clear();
-                chunk.volume.clear();
-                let c = c as u64;
-                for k in c * CHUNK..((c + 1) * CHUNK).min(count) {
-                    self.trace_medium_photon(pass, k, chunk);
-                }
-            });
+        trace_in_chunks(&mut out.chunks, self.light_paths, |chunk, paths| {
+            chunk.surface.clear();
+            chunk.volume.clear();
+            for k in paths {
+                self.trace_medium_photon(pass, k, chunk);
+            }
+        });
         out.surface_points.clear();
         out.surface.clear();
         out.volume_points.clear();
@@ -292,15 +280,11 @@ impl Vcm<'_> {
             let Some(found) = found else {
                 return;
             };
-            let hit = found.hit;
-            let material = scene.material_of(found.object);
-            if let Material::Null(_) = material {
-                medium = found.object.media.after(medium, ray.dir, hit.normal);
-                ray = Ray::spawn(hit.point, hit.normal, ray.dir);
-                crossings += 1;
+            let crossing = (&mut medium, &mut ray, &mut crossings);
+            let Some(material) = material_or_crossing(scene, &found, crossing) else {
                 continue;
-            }
-            crossings = 0;
+            };
+            let hit = found.hit;
             if ray.dir.dot(hit.normal) > 0.0 {
                 beta *= material.transmittance(hit.t);
             }

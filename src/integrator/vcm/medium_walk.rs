@@ -22,6 +22,7 @@
 //! path tracer cannot hit a delta light), so no weight is needed between them.
 
 use super::medium_photons::MediumPhotons;
+use super::walks::material_or_crossing;
 use super::{Vcm, is_hittable_light, positive};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
@@ -141,15 +142,11 @@ impl Vcm<'_> {
                 self.escaped_in_media(&mut out, &ray, beta, path, last_pdf);
                 break;
             };
-            let hit = found.hit;
-            let material = scene.material_of(found.object);
-            if let Material::Null(_) = material {
-                medium = found.object.media.after(medium, ray.dir, hit.normal);
-                ray = Ray::spawn(hit.point, hit.normal, ray.dir);
-                crossings += 1;
+            let crossing = (&mut medium, &mut ray, &mut crossings);
+            let Some(material) = material_or_crossing(scene, &found, crossing) else {
                 continue;
-            }
-            crossings = 0;
+            };
+            let hit = found.hit;
             if !recorded {
                 out.record_first_hit(&hit, material);
                 recorded = true;

@@ -49,6 +49,7 @@ mod medium_photons;
 mod medium_walk;
 pub mod mis;
 mod passes;
+mod walks;
 
 pub use light_path::light_path_bytes;
 pub use passes::{VcmPasses, render};
@@ -56,7 +57,7 @@ pub use passes::{VcmPasses, render};
 use crate::camera::CameraRays;
 use crate::color::Rgb;
 use crate::filter::FilterSampler;
-use crate::integrator::progressive::{PathSample, Progressive, Stage};
+use crate::integrator::progressive::{PathSample, Progressive, Stage, pass_radius};
 use crate::light::Light;
 use crate::photon::trace::shading_correction;
 use crate::scene::{Scene, Techniques};
@@ -197,8 +198,7 @@ impl<'a> Vcm<'a> {
 
     /// The merging radius of pass `pass` (0-based).
     pub fn radius(&self, pass: u32) -> f32 {
-        let n = f64::from(pass) + 1.0;
-        (f64::from(self.initial_radius) * n.powf((f64::from(self.alpha) - 1.0) / 2.0)) as f32
+        pass_radius(self.initial_radius, self.alpha, pass)
     }
 
     /// The first pass's radius.

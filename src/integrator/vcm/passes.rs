@@ -8,29 +8,15 @@ use super::light_path::{LightPaths, Splat};
 use super::{Component, DOMAIN_CAMERA, Vcm};
 use crate::color::Rgb;
 use crate::film::{Image, Layer, LayerKind, LayerPixels};
-use crate::integrator::camera_pass::TILE;
 use crate::integrator::default_passes;
-use crate::integrator::passes::{PassContext, PassImage, PassRenderer, RenderStats};
+use crate::integrator::passes::{PassContext, PassImage, PassRenderer};
 use crate::integrator::pixel_samples::PixelSamples;
-use crate::integrator::progressive::{PathSample, accumulate, assemble};
+use crate::integrator::progressive::{
+    PassOutput, PathSample, assemble, one_sample_pass, render_tiles, tile_sums,
+};
 use crate::progress::Progress;
 use crate::scene::Scene;
 use crate::spectrum::sampled::Sampled;
-use rayon::prelude::*;
-use std::time::Instant;
-
-/// A rendered tile: its corner and its pixels' samples row by row.
-type Tile = (u32, u32, Vec<PathSample>);
-
-/// One pass's image and figures.
-struct PassOutput {
-    image: Image,
-    layers: Vec<Layer>,
-    radius: f32,
-    radius_contrast: Option<Vec<f32>>,
-    light_paths: u64,
-    light_vertices: u64,
-}
 
 /// The light paths' buffers, kept from pass to pass, of the band the passes carry light in.
 #[derive(Default)]
@@ -82,26 +68,11 @@ impl Vcm<'_> {
         };
         let grid = VertexGrid::build(points, radius);
         let (width, height) = (this.scene.camera.width, this.scene.camera.height);
-        let tiles_x = width.div_ceil(TILE);
-        let tiles_y = height.div_ceil(TILE);
-        let tiles: Option<Vec<Tile>> = (0..tiles_x * tiles_y)
-            .into_par_iter()
-            .map(|tile| {
-                if should_stop() {
-                    return None;
-                }
-                let x0 = (tile % tiles_x) * TILE;
-                let y0 = (tile / tiles_x) * TILE;
-                Some((
-                    x0,
-                    y0,
-                    this.render_tile(band, lights, &grid, pass, (x0, y0)),
-                ))
-            })
-            .collect();
+        let tiles = render_tiles((width, height), should_stop, |corner| {
+            this.render_tile(band, lights, &grid, pass, corner)
+        });
         let light_vertices = lights.vertex_count() as u64;
         tiles.map(|tiles| {
-            let (width, height) = (this.scene.camera.width, this.scene.camera.height);
             let (mut image, mut layers, contrast) =
                 assemble(width, height, &this.scene.settings.layers, tiles);
             this.apply_splats(lights.splats(), &mut image, &mut layers);
@@ -110,13 +81,13 @@ impl Vcm<'_> {
                 layers,
                 radius,
                 radius_contrast: this.techniques.merge.then_some(contrast),
-                light_paths: this.light_paths,
-                light_vertices,
+                photons_emitted: this.light_paths,
+                photons_stored: light_vertices,
             }
         })
     }
 
-    /// The samples of the tile whose corner is `(x0, y0)`, row by row: one camera path a
+    /// The samples of the tile whose corner is `corner`, row by row: one camera path a
     /// pixel, placed as the progressive integrator places its samples.
     fn render_tile<B: Band>(
         &self,
@@ -124,36 +95,24 @@ impl Vcm<'_> {
         lights: &LightPaths<B::Value>,
         grid: &VertexGrid,
         pass: u32,
-        (x0, y0): (u32, u32),
+        corner: (u32, u32),
     ) -> Vec<PathSample> {
         let scene = self.scene;
-        let (width, height) = (scene.camera.width, scene.camera.height);
-        let samples = PixelSamples::new(
-            &self.rays,
-            &self.filter,
-            (scene.settings.seed, DOMAIN_CAMERA),
-            pass,
-            width,
-        );
-        let x1 = (x0 + TILE).min(width);
-        let y1 = (y0 + TILE).min(height);
-        let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);
-        for y in y0..y1 {
-            for x in x0..x1 {
-                let pixel = u64::from(y) * u64::from(width) + u64::from(x);
-                let own = match self.light_paths {
-                    0 => usize::MAX,
-                    n => (pixel % n) as usize,
-                };
-                let mut sum = PathSample::default();
-                samples.for_each((x, y), 1, |ray, weight, rng| {
-                    let sample = self.trace_camera(band, ray, lights, own, grid, rng);
-                    accumulate(&mut sum, &sample, weight);
-                });
-                out.push(sum);
+        let size = (scene.camera.width, scene.camera.height);
+        let streams = (scene.settings.seed, DOMAIN_CAMERA);
+        let samples = PixelSamples::new(&self.rays, &self.filter, streams, pass, size.0);
+        // The light path the camera paths of pixel (x, y) connect to: the pixels take the
+        // pass's light paths in turn (none to take without light paths).
+        let own_path = |(x, y): (u32, u32)| {
+            let pixel = u64::from(y) * u64::from(size.0) + u64::from(x);
+            match self.light_paths {
+                0 => usize::MAX,
+                n => (pixel % n) as usize,
             }
-        }
-        out
+        };
+        tile_sums(&samples, corner, size, 1, |pixel, ray, rng| {
+            self.trace_camera(band, ray, lights, own_path(pixel), grid, rng)
+        })
     }
 
     /// Adds light tracing's splats, in path order, to the image and to the layers of their
@@ -227,24 +186,10 @@ impl<'a> VcmPasses<'a> {
 
 impl PassRenderer for VcmPasses<'_> {
     fn render_pass(&mut self, index: u32, context: &PassContext<'_>) -> Option<PassImage> {
-        let start = Instant::now();
-        let rays_before = crate::counters::rays_traced();
-        let out = self
-            .vcm
-            .render_pass(index, &mut self.lights, &|| context.should_stop())?;
-        let total_ms = start.elapsed().as_secs_f64() * 1e3;
-        Some(PassImage {
-            image: out.image,
-            layers: out.layers,
-            radius: Some(out.radius),
-            radius_contrast: out.radius_contrast,
-            stats: RenderStats::one_sample_pass(
-                (self.scene.camera.width, self.scene.camera.height),
-                (out.light_paths, out.light_vertices),
-                (self.vcm.initial_radius(), out.radius),
-                crate::counters::rays_traced() - rays_before,
-                total_ms,
-            ),
+        let size = (self.scene.camera.width, self.scene.camera.height);
+        let (vcm, lights) = (&mut self.vcm, &mut self.lights);
+        one_sample_pass(size, vcm.initial_radius(), || {
+            vcm.render_pass(index, lights, &|| context.should_stop())
         })
     }
 }

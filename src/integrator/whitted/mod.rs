@@ -160,6 +160,15 @@ impl<'a> Whitted<'a> {
         color
     }
 
+    /// The illumination map the caustic of object `object_index` is read from: its own, where
+    /// the scene looks caustics up in illumination maps and the object has one.
+    fn illumination_map(&self, object_index: usize) -> Option<&IlluminationMap> {
+        if self.scene.settings.caustic_lookup != CausticLookup::IlluminationMap {
+            return None;
+        }
+        self.caustics.illumination.get(object_index)?.as_ref()
+    }
+
     /// The caustic term at a non-transparent surface point.
     fn caustic(
         &self,
@@ -168,12 +177,10 @@ impl<'a> Whitted<'a> {
         m: &ClassicMaterial,
         scratch: &mut Vec<Neighbor>,
     ) -> Rgb {
-        let settings = &self.scene.settings;
-        if settings.caustic_lookup == CausticLookup::IlluminationMap
-            && let Some(Some(map)) = self.caustics.illumination.get(object_index)
-        {
+        if let Some(map) = self.illumination_map(object_index) {
             return m.color * m.diffuse * map.irradiance(at.position);
         }
+        let settings = &self.scene.settings;
         seed_caustic(
             self.caustics.map,
             at,

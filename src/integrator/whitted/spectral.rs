@@ -23,7 +23,6 @@ use crate::optics::{reflect, refract};
 use crate::photon::estimate::{ShadingPoint, seed_caustic_parts};
 use crate::photon::map::Neighbor;
 use crate::sampling::Rng;
-use crate::scene::CausticLookup;
 use crate::spectrum::sampled::{
     Sampled, WAVELENGTHS, Wavelengths, illuminant, reflectance, to_rgb,
 };
@@ -147,12 +146,10 @@ impl Whitted<'_> {
         wavelengths: &Wavelengths,
         scratch: &mut Vec<Neighbor>,
     ) -> Sampled {
-        let settings = &self.scene.settings;
-        if settings.caustic_lookup == CausticLookup::IlluminationMap
-            && let Some(Some(map)) = self.caustics.illumination.get(object_index)
-        {
+        if let Some(map) = self.illumination_map(object_index) {
             return colour * illuminant(map.irradiance(at.position), wavelengths) * m.diffuse;
         }
+        let settings = &self.scene.settings;
         let (diffuse, phong) = seed_caustic_parts(
             self.caustics.map,
             at,
