@@ -6,10 +6,7 @@ use std::process::{Command, Output};
 
 /// A fresh, empty directory for one test, under cargo's scratch directory for tests.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_errors-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::support::fresh_dir(&format!("cli_errors-{name}"))
 }
 
 /// Runs `caustic render SCENE -o OUTPUT` plus `extra`.
@@ -68,8 +65,11 @@ radius = 1.0
 #[test]
 fn a_bad_value_names_file_line_column_and_field_and_writes_nothing() {
     let dir = scratch("bad-value");
-    let scene = dir.join("bad.toml");
-    std::fs::write(&scene, TINY.replace("radius = 1.0", "radius = -1.0")).unwrap();
+    let scene = crate::support::write_in(
+        &dir,
+        "bad.toml",
+        TINY.replace("radius = 1.0", "radius = -1.0"),
+    );
     let output = dir.join("out.png");
     let out = render(&scene, &output, &[]);
     let place = format!("{}:26:10: shapes[1].radius: ", scene.display());
@@ -79,8 +79,11 @@ fn a_bad_value_names_file_line_column_and_field_and_writes_nothing() {
 #[test]
 fn an_unknown_field_is_an_error() {
     let dir = scratch("unknown-field");
-    let scene = dir.join("bad.toml");
-    std::fs::write(&scene, TINY.replace("diffuse = 0.8", "difuse = 0.8")).unwrap();
+    let scene = crate::support::write_in(
+        &dir,
+        "bad.toml",
+        TINY.replace("diffuse = 0.8", "difuse = 0.8"),
+    );
     let output = dir.join("out.png");
     let out = render(&scene, &output, &[]);
     let place = format!("{}:11:1: materials.floor.difuse: ", scene.display());
@@ -90,8 +93,11 @@ fn an_unknown_field_is_an_error() {
 #[test]
 fn a_file_that_is_not_toml_is_an_error() {
     let dir = scratch("not-toml");
-    let scene = dir.join("notes.toml");
-    std::fs::write(&scene, "# a scene\nsphere at the origin, radius 1\n").unwrap();
+    let scene = crate::support::write_in(
+        &dir,
+        "notes.toml",
+        "# a scene\nsphere at the origin, radius 1\n",
+    );
     let output = dir.join("out.png");
     let out = render(&scene, &output, &[]);
     let place = format!("{}:2:8: -: not valid TOML", scene.display());
@@ -110,8 +116,7 @@ fn a_missing_scene_file_is_an_error() {
 #[test]
 fn an_unknown_output_format_is_an_error_before_rendering() {
     let dir = scratch("output-format");
-    let scene = dir.join("tiny.toml");
-    std::fs::write(&scene, TINY).unwrap();
+    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
     let output = dir.join("out.bmp");
     let out = render(&scene, &output, &[]);
     assert_rejected(&out, &output, &["out.bmp", "unsupported image format"]);
@@ -120,8 +125,7 @@ fn an_unknown_output_format_is_an_error_before_rendering() {
 #[test]
 fn a_missing_output_folder_is_an_error_before_rendering() {
     let dir = scratch("output-folder");
-    let scene = dir.join("tiny.toml");
-    std::fs::write(&scene, TINY).unwrap();
+    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
     let output = dir.join("no-such-folder").join("out.png");
     let out = render(&scene, &output, &[]);
     assert_rejected(&out, &output, &["no-such-folder", "does not exist"]);
@@ -130,8 +134,7 @@ fn a_missing_output_folder_is_an_error_before_rendering() {
 #[test]
 fn a_tiny_render_succeeds_and_leaves_only_the_image() {
     let dir = scratch("tiny-render");
-    let scene = dir.join("tiny.toml");
-    std::fs::write(&scene, TINY).unwrap();
+    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
     let output = dir.join("out.png");
     let out = render(
         &scene,
@@ -207,14 +210,13 @@ fn bad_mitsuba_materials_name_file_line_and_element() {
         ),
     ];
     for (bsdf, words) in cases {
-        let scene = dir.join("scene.xml");
-        std::fs::write(
-            &scene,
+        let scene = crate::support::write_in(
+            &dir,
+            "scene.xml",
             format!(
                 "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
             ),
-        )
-        .unwrap();
+        );
         let output = dir.join("out.exr");
         let out = render(&scene, &output, &[]);
         assert_rejected(&out, &output, &words);
@@ -224,14 +226,13 @@ fn bad_mitsuba_materials_name_file_line_and_element() {
 #[test]
 fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
     let dir = scratch("scene-layers");
-    let scene = dir.join("layers.toml");
-    std::fs::write(
-        &scene,
+    let scene = crate::support::write_in(
+        &dir,
+        "layers.toml",
         format!(
             "{TINY}\n[render]\nintegrator = \"progressive\"\nlayers = [\"caustic\", \"depth\"]\n"
         ),
-    )
-    .unwrap();
+    );
     let small = ["--width", "16", "--height", "12", "--passes", "2"];
     let with = |more: &[&'static str]| [&small[..], more].concat();
     let png = dir.join("out.png");
@@ -296,8 +297,7 @@ fn warnings(out: &Output) -> Vec<String> {
 #[test]
 fn a_flag_that_does_not_apply_to_the_integrator_is_one_warning() {
     let dir = scratch("inapplicable-flags");
-    let scene = dir.join("tiny.toml");
-    std::fs::write(&scene, TINY).unwrap();
+    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
     let progressive_scene = dir.join("progressive.toml");
     let text = TINY.replace(
         "[[lights]]",

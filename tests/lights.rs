@@ -634,13 +634,12 @@ fn bad_toml_lights_are_errors_at_their_field() {
 fn a_missing_environment_map_exits_with_2() {
     let dir = std::env::temp_dir().join(format!("caustic-lights-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let scene = dir.join("scene.xml");
-    std::fs::write(
-        &scene,
+    let scene = crate::support::write_in(
+        &dir,
+        "scene.xml",
         "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<emitter type=\"envmap\">\n\
          <string name=\"filename\" value=\"missing.exr\"/>\n</emitter>\n</scene>\n",
-    )
-    .unwrap();
+    );
     let out = dir.join("out.exr");
     let run = crate::common::render_command(&scene, &out);
     let stderr = String::from_utf8_lossy(&run.stderr);

@@ -572,8 +572,7 @@ fn a_grid_medium_is_tracked_to_the_analytic_transmittance() {
         "type = \"heterogeneous\"\nsigma_t = \"ink.vol\"\nalbedo = 0.0",
         d,
     );
-    let path = dir.join("slab.toml");
-    std::fs::write(&path, &scene_text).unwrap();
+    let path = crate::support::write_in(&dir, "slab.toml", &scene_text);
     let scene = load_scene(&path).unwrap();
     assert!(matches!(
         scene.media[0],
@@ -636,8 +635,7 @@ fn a_mitsuba_gridvolume_is_read_and_a_bad_one_is_a_located_error() {
 </scene>"#
         )
     };
-    let path = dir.join("smoke.xml");
-    std::fs::write(&path, scene("smoke.vol")).unwrap();
+    let path = crate::support::write_in(&dir, "smoke.xml", scene("smoke.vol"));
     let s = load_scene(&path).unwrap();
     let caustic::medium::Medium::Heterogeneous(m) = &s.media[0] else {
         panic!("a heterogeneous medium");

@@ -236,20 +236,12 @@ fn the_parameters_scene_needs_its_parameters() {
         ],
         (24, 16),
     );
-    let run = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(suite().join("parameters.xml"))
-        .args(["-o", "/nonexistent-folder/out.png"])
-        .output()
-        .unwrap();
+    let scene = suite().join("parameters.xml");
+    let scene = scene.to_str().unwrap();
+    let run = crate::support::caustic(&["render", scene, "-o", "/nonexistent-folder/out.png"]);
     assert_eq!(run.status.code(), Some(2));
-    let run = Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(suite().join("parameters.xml"))
-        .arg("-o")
-        .arg(Path::new(env!("CARGO_TARGET_TMPDIR")).join("unused.png"))
-        .output()
-        .unwrap();
+    let unused = Path::new(env!("CARGO_TARGET_TMPDIR")).join("unused.png");
+    let run = crate::support::caustic(&["render", scene, "-o", unused.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(

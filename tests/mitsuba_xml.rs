@@ -104,10 +104,7 @@ fn normal_seen(shape: &Shape, origin: Vec3, dir: Vec3) -> Vec3 {
 
 /// A fresh directory for files a test writes.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("mitsuba_xml-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::support::fresh_dir(&format!("mitsuba_xml-{name}"))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1100,9 +1097,9 @@ fn the_shipped_reference_scenes_load() {
 #[test]
 fn the_command_line_renders_an_xml_scene() {
     let dir = scratch("cli");
-    let scene = dir.join("tiny.xml");
-    std::fs::write(
-        &scene,
+    let scene = crate::support::write_in(
+        &dir,
+        "tiny.xml",
         scene_xml(
             r#"<sensor type="perspective">
                 <float name="fov" value="40"/>
@@ -1117,22 +1114,18 @@ fn the_command_line_renders_an_xml_scene() {
             <shape type="rectangle"><transform name="to_world"><scale value="5"/><rotate x="1" angle="-90"/></transform></shape>
             <shape type="sphere"><point name="center" value="0, 1, 0"/><bsdf type="dielectric"/></shape>"#,
         ),
-    )
-    .unwrap();
-    let output = dir.join("out.png");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .arg("render")
-        .arg(&scene)
-        .arg("-o")
-        .arg(&output)
-        .args(["--photons", "2000", "--threads", "1"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
     );
+    let output = dir.join("out.png");
+    crate::support::caustic_succeeds(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+        "--photons",
+        "2000",
+        "--threads",
+        "1",
+    ]);
     assert!(output.exists());
 }
 
@@ -1613,12 +1606,10 @@ fn malformed_xml_is_an_error_at_its_position() {
 #[test]
 fn load_scene_dispatches_on_the_extension() {
     let dir = scratch("dispatch");
-    let path = dir.join("scene.XML");
-    std::fs::write(&path, scene_xml(r#"<shape type="sphere"/>"#)).unwrap();
+    let path = crate::support::write_in(&dir, "scene.XML", scene_xml(r#"<shape type="sphere"/>"#));
     let scene = caustic::io::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.objects.len(), 1);
-    let path = dir.join("bad.xml");
-    std::fs::write(&path, scene_xml(r#"<shape type="spere"/>"#)).unwrap();
+    let path = crate::support::write_in(&dir, "bad.xml", scene_xml(r#"<shape type="spere"/>"#));
     let e = caustic::io::scene::load_scene(&path).err().unwrap();
     assert!(
         e.to_string()
@@ -1967,12 +1958,11 @@ fn command_line_parameters_override_defaults() {
     o.define("a=1").unwrap();
     assert!(o.define("a=2").unwrap_err().contains("twice"));
     // A TOML scene has no parameters.
-    let toml = dir.join("scene.toml");
-    std::fs::write(
-        &toml,
+    let toml = crate::support::write_in(
+        &dir,
+        "scene.toml",
         "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\n",
-    )
-    .unwrap();
+    );
     let e = scene_error(&toml, &["a=1"]);
     assert!(e.message.contains("Mitsuba scenes"), "{e}");
 }
@@ -2500,21 +2490,22 @@ fn deep_nesting_is_refused_without_exhausting_the_stack() {
 fn the_command_line_refuses_the_nested_file_with_exit_2() {
     let dir = scratch("deep-cli");
     let n = 200_000;
-    let path = dir.join("deep.xml");
-    std::fs::write(
-        &path,
+    let path = crate::support::write_in(
+        &dir,
+        "deep.xml",
         format!(
             "<scene version=\"3.0.0\">{}{}</scene>",
             "<shape type=\"sphere\">".repeat(n),
             "</shape>".repeat(n)
         ),
-    )
-    .unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .args(["render", path.to_str().unwrap(), "-o"])
-        .arg(dir.join("out.png"))
-        .output()
-        .unwrap();
+    );
+    let output = dir.join("out.png");
+    let out = crate::support::caustic(&[
+        "render",
+        path.to_str().unwrap(),
+        "-o",
+        output.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(

@@ -2,6 +2,7 @@
 //! merge, the checks that refuse parts of different renders, thread-count independence, the
 //! time budget and error target, signals and checkpoints.
 
+use crate::support::{SMALL, caustic, caustic_succeeds};
 use caustic::io::image::{read_exr_header, read_exr_layers};
 use caustic::io::part::{PartHeader, read_part};
 use caustic::render::RenderOptions;
@@ -11,33 +12,7 @@ use std::time::{Duration, Instant};
 
 /// A fresh, empty directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("passes-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// The physically based seed scene, small and quick: a pass takes milliseconds.
-const SMALL: &[&str] = &[
-    "--width",
-    "32",
-    "--height",
-    "24",
-    "--spp",
-    "1",
-    "--photons",
-    "3000",
-    "--global-photons",
-    "1500",
-    "--final-gather-rays",
-    "1",
-];
-
-fn caustic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    crate::support::fresh_dir(&format!("passes-{name}"))
 }
 
 /// `caustic render seed-spheres-pbr SMALL -o OUT EXTRA`, which must succeed.
@@ -45,13 +20,7 @@ fn render(out: &Path, extra: &[&str]) -> Output {
     let mut args = vec!["render", "seed-spheres-pbr", "-o", out.to_str().unwrap()];
     args.extend_from_slice(SMALL);
     args.extend_from_slice(extra);
-    let o = caustic(&args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o
+    caustic_succeeds(&args)
 }
 
 fn merge(out: &Path, parts: &[PathBuf]) -> Output {
@@ -164,12 +133,11 @@ fn parts_of_different_renders_overlapping_or_missing_are_refused_naming_the_file
 
     // Another scene: the seed scene with its light moved.
     let source = caustic::scenes::find("seed-spheres-pbr").unwrap().source;
-    let moved = dir.join("moved.toml");
-    std::fs::write(
-        &moved,
+    let moved = crate::support::write_in(
+        &dir,
+        "moved.toml",
         source.replace("position = [0.0, 19.0, 0.0]", "position = [0.0, 18.0, 0.0]"),
-    )
-    .unwrap();
+    );
     assert_ne!(std::fs::read_to_string(&moved).unwrap(), source);
     let other_scene = part(&dir, "other-scene", moved.to_str().unwrap(), "3..6", &[]);
     assert_refused(

@@ -380,20 +380,12 @@ fn light_layers_add_up_to_the_image_and_the_caustic_layer_is_the_caustic_map() {
 fn layers_are_written_with_the_agreed_channel_names() {
     let dir = std::env::temp_dir().join(format!("caustic-layers-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let scene_file = dir.join("room.toml");
-    std::fs::write(&scene_file, ROOM).unwrap();
+    let scene_file = crate::support::write_in(&dir, "room.toml", ROOM);
     let out = dir.join("room.exr");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
-        .args(["render", scene_file.to_str().unwrap(), "-o"])
-        .arg(&out)
-        .args(["--passes", "3", "--layers", "all"])
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let (scene, exr) = (scene_file.to_str().unwrap(), out.to_str().unwrap());
+    crate::support::caustic_succeeds(&[
+        "render", scene, "-o", exr, "--passes", "3", "--layers", "all",
+    ]);
     let read = caustic::io::image::read_exr_layers(&out).unwrap();
     let mut names: Vec<String> = read.layers.iter().map(|l| l.name.clone()).collect();
     names.sort();

@@ -303,13 +303,11 @@ fn scene_text(case: &Case, mesh: &Path) -> String {
 fn mesh_file() -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("random_scenes");
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("tetrahedron.obj");
-    std::fs::write(
-        &path,
+    crate::support::write_in(
+        &dir,
+        "tetrahedron.obj",
         "v 1 1 1\nv -1 -1 1\nv -1 1 -1\nv 1 -1 -1\nf 1 2 4\nf 1 3 2\nf 1 4 3\nf 2 3 4\n",
     )
-    .unwrap();
-    path
 }
 
 #[test]

@@ -8,10 +8,7 @@ use std::process::{Command, Output};
 
 /// A fresh, empty directory for one test, under cargo's scratch directory for tests.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("reliability-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::support::fresh_dir(&format!("reliability-{name}"))
 }
 
 fn caustic(args: &[&std::ffi::OsStr], env: &[(&str, &str)]) -> Output {
@@ -63,8 +60,7 @@ fn count_that_fits(out: &Output, flag: &str) -> u64 {
 #[track_caller]
 fn assert_mesh_refused(dir: &Path, file: &str, bytes: impl AsRef<[u8]>, words: &[&str]) {
     std::fs::write(dir.join(file), bytes).unwrap();
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(Some(file))).unwrap();
+    let scene = crate::support::write_in(dir, "scene.toml", scene_with_mesh(Some(file)));
     let out = render(&scene, &dir.join("out.png"), &[]);
     assert_refused(&out, dir, 2, words);
 }
@@ -120,12 +116,11 @@ fn scene_with_mesh(file: Option<&str>) -> String {
 #[test]
 fn a_bad_toml_scene_is_refused_at_its_line() {
     let dir = scratch("toml");
-    let scene = dir.join("bad.toml");
-    std::fs::write(
-        &scene,
+    let scene = crate::support::write_in(
+        &dir,
+        "bad.toml",
         scene_with_mesh(None).replace("radius = 1.0", "radius = -1.0"),
-    )
-    .unwrap();
+    );
     let out = render(&scene, &dir.join("out.png"), &[]);
     assert_refused(&out, &dir, 1, &["bad.toml:25:", "shapes[0].radius"]);
 }
@@ -133,12 +128,11 @@ fn a_bad_toml_scene_is_refused_at_its_line() {
 #[test]
 fn a_bad_mitsuba_scene_is_refused_at_its_line() {
     let dir = scratch("xml");
-    let scene = dir.join("bad.xml");
-    std::fs::write(
-        &scene,
+    let scene = crate::support::write_in(
+        &dir,
+        "bad.xml",
         "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <float name=\"radius\" value=\"-2\"/>\n  </shape>\n</scene>\n",
-    )
-    .unwrap();
+    );
     let out = render(&scene, &dir.join("out.exr"), &[]);
     assert_refused(&out, &dir, 1, &["bad.xml:3:", "radius"]);
 }
@@ -203,8 +197,7 @@ fn too_many_lights_are_refused_at_the_first_one_too_many() {
     for _ in 0..10_001 {
         text += "\n[[lights]]\ntype = \"point\"\nposition = [0.0, 6.0, 0.0]\nenergy = 1.0\n";
     }
-    let scene = dir.join("many.toml");
-    std::fs::write(&scene, text).unwrap();
+    let scene = crate::support::write_in(&dir, "many.toml", text);
     let out = render(&scene, &dir.join("out.png"), &[]);
     // One light in the base scene, so the 10 000th added is lights[10000]: each takes 5 lines.
     let line = lights_before + 2 + 9_999 * 5;
@@ -294,8 +287,7 @@ fn bad_input_images_are_refused_with_the_file_named() {
 #[test]
 fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
     let dir = scratch("memory");
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(None) + FLOOR).unwrap();
+    let scene = crate::support::write_in(&dir, "scene.toml", scene_with_mesh(None) + FLOOR);
     let output = dir.join("out.png");
     let words = ["200 MiB", "CAUSTIC_MEMORY_LIMIT"];
     let fits = refused_at_200_mib(&dir, &scene, &output, "--photons", &words);
@@ -318,8 +310,7 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
 #[test]
 fn a_refusal_names_the_size_of_every_part_and_what_does_not_fit() {
     let dir = scratch("memory-parts");
-    let scene = dir.join("scene.toml");
-    std::fs::write(&scene, scene_with_mesh(None) + FLOOR).unwrap();
+    let scene = crate::support::write_in(&dir, "scene.toml", scene_with_mesh(None) + FLOOR);
     let output = dir.join("out.png");
     let refuse = |limit: &str, extra: &[&str]| {
         let mut args: Vec<&std::ffi::OsStr> = vec![
@@ -408,9 +399,9 @@ fn the_estimate_counts_the_scenes_textures() {
     image::RgbImage::from_fn(w, h, |x, y| image::Rgb([(x * 4) as u8, (y * 8) as u8, 128]))
         .save(dir.join("wood.png"))
         .unwrap();
-    let scene = dir.join("scene.xml");
-    std::fs::write(
-        &scene,
+    let scene = crate::support::write_in(
+        &dir,
+        "scene.xml",
         r#"<scene version="3.0.0">
   <sensor type="perspective">
     <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
@@ -423,8 +414,7 @@ fn the_estimate_counts_the_scenes_textures() {
     </bsdf>
   </shape>
 </scene>"#,
-    )
-    .unwrap();
+    );
     let out = render(&scene, &dir.join("out.exr"), &["--json", "--passes", "1"]);
     assert_eq!(
         out.status.code(),

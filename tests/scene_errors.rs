@@ -251,8 +251,7 @@ fn not_toml_at_all() {
 fn not_text_at_all() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("scene_errors-binary");
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("image.toml");
-    std::fs::write(&path, b"# ok\n\x89PNG\r\n").unwrap();
+    let path = crate::support::write_in(&dir, "image.toml", b"# ok\n\x89PNG\r\n");
     let Err(LoadError::Scene(e)) = load_scene(&path) else {
         panic!("a binary file should be a scene error");
     };

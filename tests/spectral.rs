@@ -413,14 +413,12 @@ fn render_cli(
 
 #[test]
 fn the_command_line_warns_once_in_rgb_and_refuses_spectral_where_it_is_not_built() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("spectral-cli");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::support::fresh_dir("spectral-cli");
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     // The ball scene without its `spectral = true`: an RGB render, one warning.
     let text = std::fs::read_to_string(root.join("scenes/spectral/dispersive-ball.toml")).unwrap();
-    let rgb_scene = dir.join("ball-rgb.toml");
-    std::fs::write(&rgb_scene, text.replace("spectral = true\n", "")).unwrap();
+    let rgb_scene =
+        crate::support::write_in(&dir, "ball-rgb.toml", text.replace("spectral = true\n", ""));
     let out = render_cli(&rgb_scene, &dir.join("rgb.png"), &[]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");

@@ -226,34 +226,11 @@ fn spectral_vcm_passes_do_not_depend_on_threads_or_on_the_split_into_parts() {
         );
     }
     // The same through the command line: parts rendered with --pass-range, merged.
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("spectral-vcm-parts");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let caustic = |args: &[&str]| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_caustic"))
-            .args(args)
-            .output()
-            .expect("the binary runs");
-        assert!(
-            out.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-    };
+    let dir = crate::support::fresh_dir("spectral-vcm-parts");
     let part = |name: &str, range: &str| {
         let out = dir.join(name);
-        let small = [
-            "--width",
-            "32",
-            "--height",
-            "24",
-            "--spp",
-            "1",
-            "--photons",
-            "3000",
-        ];
         let mut args = vec!["render", "seed-spheres-pbr", "-o", out.to_str().unwrap()];
-        args.extend_from_slice(&small);
+        args.extend_from_slice(crate::support::SMALL);
         args.extend_from_slice(&[
             "--integrator",
             "vcm",
@@ -263,13 +240,13 @@ fn spectral_vcm_passes_do_not_depend_on_threads_or_on_the_split_into_parts() {
             "--pass-range",
             range,
         ]);
-        caustic(&args);
+        crate::support::caustic_succeeds(&args);
         out
     };
     let whole = part("whole.exr", "0..4");
     let parts = [part("a.exr", "0..1"), part("b.exr", "1..4")];
     let merged = dir.join("merged.exr");
-    caustic(&[
+    crate::support::caustic_succeeds(&[
         "merge",
         parts[0].to_str().unwrap(),
         parts[1].to_str().unwrap(),

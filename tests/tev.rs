@@ -336,10 +336,7 @@ fn close_image_reaches_the_viewer() {
 
 /// A fresh, empty directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("tev-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::support::fresh_dir(&format!("tev-{name}"))
 }
 
 fn caustic(args: &[&str]) -> std::process::Output {

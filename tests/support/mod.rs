@@ -1,5 +1,6 @@
 //! The Mitsuba 3 references of `tests/reference/` and the comparisons the validation,
-//! convergence and `--until` tests make with them.
+//! convergence and `--until` tests make with them; and what many test files do alike: a fresh
+//! scratch folder, a file written into it, the `caustic` binary run on the command line.
 #![allow(dead_code)]
 
 use caustic::color::{Rgb, luminance};
@@ -8,7 +9,8 @@ use caustic::film::Image;
 use caustic::io::image::read_exr;
 use caustic::io::scene::load_scene;
 use caustic::scene::Scene;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 /// Side of the pixel blocks the CI-budget comparisons average over.
 pub const BLOCK: u32 = 4;
@@ -177,4 +179,58 @@ pub fn expected_cases(dir: &Path, min: usize) -> Vec<serde_json::Value> {
         cases.len()
     );
     cases
+}
+
+/// A fresh, empty folder `name` under cargo's scratch folder for tests (what was there is
+/// removed first).
+pub fn fresh_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `contents` written to the file `name` in `dir`: its path.
+pub fn write_in(dir: &Path, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, contents).unwrap();
+    path
+}
+
+/// Options that make the physically based seed scene small and quick on the command line: a
+/// pass takes milliseconds (the photon-mapping ones are the other integrators' to ignore).
+pub const SMALL: &[&str] = &[
+    "--width",
+    "32",
+    "--height",
+    "24",
+    "--spp",
+    "1",
+    "--photons",
+    "3000",
+    "--global-photons",
+    "1500",
+    "--final-gather-rays",
+    "1",
+];
+
+/// The `caustic` binary run with `args`, which must start (how it exits is the caller's to
+/// judge).
+pub fn caustic(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_caustic"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// [`caustic`] with `args`, which must succeed.
+#[track_caller]
+pub fn caustic_succeeds(args: &[&str]) -> Output {
+    let out = caustic(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
 }
