@@ -18,13 +18,7 @@ outdir=$(cd "$1" && pwd) indices=$2
 [ -f "$outdir/run.env" ] || { echo "rerun.sh: $outdir/run.env: not a folder of deploy/slurm/submit.sh" >&2; exit 2; }
 # shellcheck source=/dev/null
 source "$outdir/run.env"
-array=$(sbatch --parsable --job-name=caustic-render --array="$indices" \
-  --cpus-per-task="$CPUS" --output="$outdir/logs/render-%A_%a.out" \
-  "$here/render.sbatch" "$outdir")
-array=${array%%;*}
-merge=$(sbatch --parsable --job-name=caustic-merge --dependency="afterok:$array" \
-  --kill-on-invalid-dep=yes --output="$outdir/logs/merge-%j.out" \
-  "$here/merge.sbatch" "$outdir")
-merge=${merge%%;*}
-printf 'render %s\nmerge %s\n' "$array" "$merge" >>"$outdir/jobs"
+# shellcheck source=deploy/slurm/jobs.sh
+source "$here/jobs.sh"
+submit_render_and_merge "$outdir" "$indices" "$CPUS"
 echo "submitted: re-run of tasks $indices as array job $array, merge job $merge"

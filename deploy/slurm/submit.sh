@@ -113,14 +113,8 @@ rm -f "$outdir/.check.exr"
   printf ' )\n'
 } >"$outdir/run.env"
 
-array=$(sbatch --parsable --job-name=caustic-render --array="0-$((tasks - 1))" \
-  --cpus-per-task="$cpus" --output="$outdir/logs/render-%A_%a.out" \
-  "$here/render.sbatch" "$outdir")
-array=${array%%;*}
-merge=$(sbatch --parsable --job-name=caustic-merge --dependency="afterok:$array" \
-  --kill-on-invalid-dep=yes --output="$outdir/logs/merge-%j.out" \
-  "$here/merge.sbatch" "$outdir")
-merge=${merge%%;*}
-printf 'render %s\nmerge %s\n' "$array" "$merge" >>"$outdir/jobs"
+# shellcheck source=deploy/slurm/jobs.sh
+source "$here/jobs.sh"
+submit_render_and_merge "$outdir" "0-$((tasks - 1))" "$cpus"
 echo "submitted: render array job $array ($tasks tasks of $passes passes), merge job $merge"
 echo "result: $outdir/image.exr; logs: $outdir/logs/"
