@@ -22,6 +22,7 @@
 //! path tracer cannot hit a delta light), so no weight is needed between them.
 
 use super::medium_photons::MediumPhotons;
+use super::walks::material_or_crossing;
 use super::{Vcm, is_hittable_light, positive};
 use crate::bsdf::{BsdfContext, SurfaceFrame};
 use crate::color::Rgb;
@@ -141,15 +142,11 @@ impl Vcm<'_> {
                 self.escaped_in_media(&mut out, &ray, beta, path, last_pdf);
                 break;
             };
-            let hit = found.hit;
-            let material = scene.material_of(found.object);
-            if let Material::Null(_) = material {
-                medium = found.object.media.after(medium, ray.dir, hit.normal);
-                ray = Ray::spawn(hit.point, hit.normal, ray.dir);
-                crossings += 1;
+            let crossing = (&mut medium, &mut ray, &mut crossings);
+            let Some(material) = material_or_crossing(scene, &found, crossing) else {
                 continue;
-            }
-            crossings = 0;
+            };
+            let hit = found.hit;
             if !recorded {
                 out.record_first_hit(&hit, material);
                 recorded = true;
@@ -212,15 +209,9 @@ impl Vcm<'_> {
                 let at = (material, &frame, wo, hit.normal);
                 self.merge_on_surface(&mut out, photons, hit.point, at, depth + 1, beta);
             }
-            let u_lobe = rng.next_f32();
-            let u = (rng.next_f32(), rng.next_f32());
-            let Some(sample) = material.sample(wo, u_lobe, u, ctx) else {
+            let Some((sample, dir)) = frame.sample(material, wo, ctx, rng) else {
                 break;
             };
-            let dir = frame.to_world(sample.wi);
-            if !frame.consistent(dir, sample.wi) {
-                break;
-            }
             beta *= sample.weight;
             if sample.lobe.contains(crate::bsdf::Lobes::TRANSMISSION) {
                 eta_scale *= sample.eta * sample.eta;
