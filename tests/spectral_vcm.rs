@@ -461,7 +461,7 @@ fn the_diamond_shows_its_fire_in_spectral_mode_and_none_in_rgb() {
     );
     eprintln!("strongly coloured pixels: spectral {fire}, RGB {none}");
     assert!(spectral.pixels.iter().all(|p| p.is_finite()));
-    // 14 when written (of 7500 pixels; the stone covers about 900).
+    // 16 with the dim sky of 2026-12-25 (14 without; of 7500 pixels; the stone covers about 900).
     assert!(fire >= 5, "spectral: {fire}");
     assert_eq!(none, 0, "RGB");
 }

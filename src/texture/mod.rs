@@ -15,6 +15,7 @@ pub mod bitmap;
 mod cache;
 pub mod checkerboard;
 mod decode;
+mod huge_pages;
 mod lookup;
 pub mod mesh_attribute;
 pub mod raw_constant;

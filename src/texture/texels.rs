@@ -14,6 +14,7 @@
 //! quarter of the bytes spreads it over fewer lines and pages, and an 8k² RGB texture holds
 //! 200 MB rather than 800.
 
+use super::huge_pages::on_huge_pages;
 use crate::color::Rgb;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -160,8 +161,8 @@ impl Texels {
     pub(super) fn new(width: usize, height: usize, channels: Channels, values: Values) -> Self {
         debug_assert_eq!(values.len(), width * height * channels.count());
         let store = match values {
-            Values::Linear(v) => Store::Linear(v.into_boxed_slice()),
-            Values::Bytes(v, table) => Store::Bytes(v.into_boxed_slice(), table),
+            Values::Linear(v) => Store::Linear(on_huge_pages(v)),
+            Values::Bytes(v, table) => Store::Bytes(on_huge_pages(v), table),
         };
         let mut texels = Self {
             width,
