@@ -172,8 +172,8 @@ struct Overrides {
     #[arg(long)]
     caustic_map: Option<bool>,
     /// Spectral rendering: four wavelengths a path and a photon, so that dispersive glass
-    /// splits light into its colours (docs/spectral.md; the whitted and vcm integrators; sets
-    /// the scene's `spectral`).
+    /// splits light into its colours (docs/spectral.md; the whitted and vcm integrators, and
+    /// vcm in place of progressive unless --integrator names it; sets the scene's `spectral`).
     #[arg(long)]
     spectral: bool,
 }
@@ -684,6 +684,11 @@ fn load_render_scene(args: &RenderArgs) -> Result<Scene, Failure> {
     for w in args.overrides.inapplicable(&scene, &[]) {
         eprintln!("warning: {w}");
     }
+    if args.overrides.integrator.is_none()
+        && let Some(note) = scene.spectral_integrator()
+    {
+        eprintln!("note: {note}");
+    }
     scene
         .check_spectral()
         .map_err(|e| input(anyhow::anyhow!(e)))?;
@@ -1050,16 +1055,6 @@ const MAP_FLAGS: &[(&str, Integrator)] = &[
     ("photons-per-pass", Integrator::Progressive),
 ];
 
-/// The name `--integrator` gives `integrator`.
-fn integrator_name(integrator: Integrator) -> &'static str {
-    match integrator {
-        Integrator::Whitted => "whitted",
-        Integrator::PhotonMapping => "photon-mapping",
-        Integrator::Progressive => "progressive",
-        Integrator::Vcm => "vcm",
-    }
-}
-
 impl Overrides {
     /// The flags of [`INTEGRATOR_FLAGS`] given on the command line (without their dashes).
     fn integrator_specific(&self) -> Vec<&'static str> {
@@ -1112,7 +1107,7 @@ fn inapplicable_flags(
     caustic_map_flag: bool,
 ) -> Vec<String> {
     let integrator = settings.integrator;
-    let name = integrator_name(integrator);
+    let name = integrator.name();
     let mut warnings = Vec::new();
     for flag in INTEGRATOR_FLAGS {
         if !given.contains(&flag.name) {

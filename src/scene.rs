@@ -45,6 +45,18 @@ pub enum Integrator {
     Vcm,
 }
 
+impl Integrator {
+    /// The name scenes and the command line give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Whitted => "whitted",
+            Integrator::PhotonMapping => "photon-mapping",
+            Integrator::Progressive => "progressive",
+            Integrator::Vcm => "vcm",
+        }
+    }
+}
+
 /// The sampling techniques of the combined integrator (`"vcm"`): any subset may be switched
 /// on (`--techniques`, `[render] techniques`); each path is weighed among those that can
 /// sample it, so switching one off changes the noise, never the mean, as long as some
@@ -342,9 +354,27 @@ impl Scene {
             ),
             other => Err(format!(
                 "spectral mode is implemented for the whitted and vcm integrators only, not \
-                 {other:?} (render with --integrator vcm or whitted, or without --spectral)"
+                 {} (render with --integrator vcm or whitted, or without --spectral)",
+                other.name()
             )),
         }
+    }
+
+    /// Asked for spectral mode without naming an integrator, a scene whose integrator is
+    /// `progressive` (every Mitsuba scene's, whatever its `<integrator>`) renders with `vcm`,
+    /// which has a spectral mode and the same expected image; the note that says so. `None`
+    /// where nothing changes (RGB, another integrator, or media, which spectral `vcm` does not
+    /// follow yet: `check_spectral` refuses those with its reason).
+    pub fn spectral_integrator(&mut self) -> Option<String> {
+        let switch = self.settings.spectral
+            && self.settings.integrator == Integrator::Progressive
+            && !self.has_media();
+        switch.then(|| {
+            self.settings.integrator = Integrator::Vcm;
+            "spectral mode: rendering with the vcm integrator (progressive has no spectral \
+             mode; vcm renders the same expected image; --integrator chooses another)"
+                .to_string()
+        })
     }
 
     /// The one warning of an RGB render of a scene with indices that vary with wavelength

@@ -448,3 +448,42 @@ fn the_command_line_warns_once_in_rgb_and_refuses_spectral_where_it_is_not_built
     assert!(stderr.contains("whitted"), "{stderr}");
     assert!(!refused.exists());
 }
+
+#[test]
+fn a_mitsuba_scene_asked_for_spectral_renders_with_vcm_and_says_so() {
+    // Mitsuba scenes render with `progressive`, which has no spectral mode: `--spectral`
+    // without `--integrator` takes `vcm` (one note); named, `progressive` is still refused.
+    let dir = crate::support::fresh_dir("spectral-mitsuba-cli");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = root.join("tests/reference/cornell_caustic.xml");
+    let image = dir.join("spectral.exr");
+    let out = render_cli(&scene, &image, &["--spectral", "--passes", "1"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert_eq!(
+        stderr.matches("rendering with the vcm integrator").count(),
+        1,
+        "{stderr}"
+    );
+    let pixels = caustic::io::image::read_exr(&image)
+        .expect("the image was written")
+        .pixels;
+    assert!(pixels.iter().all(|p| p.is_finite()));
+    assert!(
+        pixels.iter().any(|p| p.max_element() > 0.0),
+        "the box is lit"
+    );
+    // In RGB nothing changes and nothing is said.
+    let out = render_cli(&scene, &dir.join("rgb.exr"), &["--passes", "1"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("vcm"), "{stderr}");
+    let refused = dir.join("refused.exr");
+    let out = render_cli(
+        &scene,
+        &refused,
+        &["--spectral", "--integrator", "progressive"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!refused.exists());
+}
