@@ -194,28 +194,22 @@ impl Targets {
         v: f32,
         pick: f32,
     ) -> Result<Option<(Vec3, f32)>, ()> {
-        let (cones, count, total) = self.cones_from(position)?;
-        let cones = &cones[..count];
-        if cones.is_empty() {
+        let total = self.solid_angle_from(position)?;
+        let Some(last) = self.cones_from(position).last() else {
             return Ok(None);
-        }
+        };
         let target = pick * total;
         let mut cumulative = 0.0;
-        let mut chosen = cones.len() - 1;
-        for (j, c) in cones.iter().enumerate() {
+        let mut chosen = last;
+        for c in self.cones_from(position) {
             cumulative += c.solid_angle;
             if target < cumulative {
-                chosen = j;
+                chosen = c;
                 break;
             }
         }
-        let cone = &cones[chosen];
-        let dir = cone.frame.to_world(uniform_cone(u, v, cone.cos_max));
-        let covering = cones
-            .iter()
-            .filter(|c| c.frame.n.dot(dir) >= c.cos_max)
-            .count()
-            .max(1);
+        let dir = Frame::from_normal(chosen.axis).to_world(uniform_cone(u, v, chosen.cos_max));
+        let covering = self.covering(position, dir).max(1);
         Ok(Some((dir, total / covering as f32)))
     }
 
@@ -224,48 +218,65 @@ impl Targets {
     /// `Err(())` where that sampler gives up (and the light's own density takes over).
     #[allow(clippy::result_unit_err)]
     pub fn pdf_from(&self, position: Vec3, dir: Vec3) -> Result<f32, ()> {
-        let (cones, count, total) = self.cones_from(position)?;
-        if count == 0 {
+        let total = self.solid_angle_from(position)?;
+        if self.spheres.is_empty() {
             return Ok(0.0);
         }
-        let covering = cones[..count]
-            .iter()
-            .filter(|c| c.frame.n.dot(dir) >= c.cos_max)
-            .count();
-        Ok(covering as f32 / total)
+        Ok(self.covering(position, dir) as f32 / total)
     }
 
-    /// The cones of the targets seen from `position` (the first `count` of the array) and
-    /// their total solid angle; `Err(())` when aiming cannot help from there (inside a
-    /// bounding sphere, or the cones covering a hemisphere).
-    fn cones_from(&self, position: Vec3) -> Result<([Cone; MAX_AREA_TARGETS], usize, f32), ()> {
-        let mut cones = [Cone {
-            frame: Frame::from_normal(Vec3::Z),
-            cos_max: 1.0,
-            solid_angle: 0.0,
-        }; MAX_AREA_TARGETS];
+    /// The total solid angle of the targets' cones seen from `position`; `Err(())` when aiming
+    /// cannot help from there (inside a bounding sphere, or the cones covering a hemisphere).
+    fn solid_angle_from(&self, position: Vec3) -> Result<f32, ()> {
         let mut total = 0.0;
-        for (cone, &(center, radius)) in cones.iter_mut().zip(&self.spheres) {
-            let to_center = center - position;
-            let distance = to_center.length();
-            if distance <= radius {
-                return Err(());
-            }
-            let sin_max = radius / distance;
-            let cos_max = (1.0 - sin_max * sin_max).max(0.0).sqrt();
-            let solid_angle = 2.0 * PI * (1.0 - cos_max);
-            *cone = Cone {
-                frame: Frame::from_normal(to_center / distance),
-                cos_max,
-                solid_angle,
-            };
-            total += solid_angle;
+        for &target in &self.spheres {
+            total += SeenCone::of(position, target).ok_or(())?.solid_angle;
         }
-        let count = self.spheres.len();
-        if count > 0 && total >= 2.0 * PI {
+        if !self.spheres.is_empty() && total >= 2.0 * PI {
             return Err(());
         }
-        Ok((cones, count, total))
+        Ok(total)
+    }
+
+    /// The targets' cones seen from `position`, in order (after [`Targets::solid_angle_from`]
+    /// has found `position` outside every bounding sphere). Computed afresh at each use
+    /// rather than kept: an area light's photon asks from a new point every time.
+    fn cones_from(&self, position: Vec3) -> impl Iterator<Item = SeenCone> + '_ {
+        (self.spheres.iter()).filter_map(move |&target| SeenCone::of(position, target))
+    }
+
+    /// How many of the targets' cones from `position` hold the unit direction `dir`.
+    fn covering(&self, position: Vec3, dir: Vec3) -> usize {
+        (self.cones_from(position))
+            .filter(|c| c.axis.dot(dir) >= c.cos_max)
+            .count()
+    }
+}
+
+/// A target's cone of directions seen from a point: its axis, the cosine of its half-angle
+/// and its solid angle (no frame: only the chosen cone needs one, to sample in).
+#[derive(Clone, Copy, Debug)]
+struct SeenCone {
+    axis: Vec3,
+    cos_max: f32,
+    solid_angle: f32,
+}
+
+impl SeenCone {
+    /// The cone of the sphere `(center, radius)` from `position`; `None` inside it.
+    fn of(position: Vec3, (center, radius): (Vec3, f32)) -> Option<Self> {
+        let to_center = center - position;
+        let distance = to_center.length();
+        if distance <= radius {
+            return None;
+        }
+        let sin_max = radius / distance;
+        let cos_max = (1.0 - sin_max * sin_max).max(0.0).sqrt();
+        Some(Self {
+            axis: to_center / distance,
+            cos_max,
+            solid_angle: 2.0 * PI * (1.0 - cos_max),
+        })
     }
 }
 

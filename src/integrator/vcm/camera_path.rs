@@ -82,6 +82,7 @@ impl Vcm<'_> {
         let mut chain = Chain {
             pdfs: [VertexPdf::default(); MAX_VERTICES],
         };
+        let mut scratch = [VertexPdf::default(); MAX_VERTICES];
         chain.pdfs[0] = VertexPdf {
             fwd: 1.0,
             rev: 0.0,
@@ -185,7 +186,7 @@ impl Vcm<'_> {
                     && let Some((chunk, vertices)) = lights.path(own)
                 {
                     for y in vertices {
-                        self.connect(band, &mut out, &at, &chain, y, chunk);
+                        self.connect(band, &mut out, (&at, &chain), y, chunk, &mut scratch);
                     }
                 }
                 if self.techniques.merge {
@@ -430,15 +431,17 @@ impl Vcm<'_> {
         add(out, at.stage, false, false, band.to_rgb(value));
     }
 
-    /// A connection between a camera vertex and the light path's vertex `y`.
+    /// A connection between a camera vertex and the light path's vertex `y`; `path` is room
+    /// for the joined path's densities (every entry the weights read is written here first:
+    /// kept from connection to connection rather than cleared for each).
     fn connect<B: Band>(
         &self,
         band: &B,
         out: &mut PathSample,
-        at: &At<'_, B::Value>,
-        chain: &Chain,
+        (at, chain): (&At<'_, B::Value>, &Chain),
         y: &LightVertex<B::Value>,
         chunk: &Chunk<B::Value>,
+        path: &mut [VertexPdf; MAX_VERTICES],
     ) {
         let scene = self.scene;
         let i = y.index as usize;
@@ -474,10 +477,9 @@ impl Vcm<'_> {
             return;
         }
         let n = i + j + 2;
-        let mut path = [VertexPdf::default(); MAX_VERTICES];
         let start = y.pdfs as usize;
         path[..=i].copy_from_slice(&chunk.pdfs[start..=start + i]);
-        chain.write(&mut path, i + 1, j);
+        chain.write(path, i + 1, j);
         path[i].delta = false;
         path[i + 1].delta = false;
         path[i].rev = at.material.pdf(at.wo, wi_c, ctx_c) * dir.dot(y.hit.normal).abs() / d2;

@@ -80,15 +80,28 @@ pub struct FullPath<'a> {
 impl FullPath<'_> {
     /// The power-heuristic weight of `technique` among the ones `on` allows.
     pub fn weight(&self, technique: Technique, on: Techniques) -> f32 {
-        let v = self.vertices;
-        let n = v.len();
+        let n = self.vertices.len();
         if n < 2 {
             return 1.0;
         }
-        // prefix[s] = Π_{j<s} fwd_j (with v_0's emission density), suffix[s] = Π_{j≥s} rev_j.
-        let mut prefix = [0f64; MAX_VERTICES + 1];
-        let mut suffix = [0f64; MAX_VERTICES + 1];
         let n = n.min(MAX_VERTICES);
+        // The products fit in a short array for the paths most scenes make; sized for the
+        // longest only when needed (a weight is computed per connection and merge, and
+        // clearing the long arrays each time was a tenth of its cost).
+        if n < SHORT_PATH {
+            self.weight_within::<SHORT_PATH>(technique, on, n)
+        } else {
+            self.weight_within::<{ MAX_VERTICES + 1 }>(technique, on, n)
+        }
+    }
+
+    /// [`FullPath::weight`] for a path of `n` vertices, `n < N`.
+    #[inline]
+    fn weight_within<const N: usize>(&self, technique: Technique, on: Techniques, n: usize) -> f32 {
+        let v = self.vertices;
+        // prefix[s] = Π_{j<s} fwd_j (with v_0's emission density), suffix[s] = Π_{j≥s} rev_j.
+        let mut prefix = [0f64; N];
+        let mut suffix = [0f64; N];
         prefix[0] = 1.0;
         for j in 0..n {
             prefix[j + 1] = prefix[j] * f64::from(v[j].fwd);
@@ -97,43 +110,25 @@ impl FullPath<'_> {
         for j in (0..n).rev() {
             suffix[j] = suffix[j + 1] * f64::from(v[j].rev);
         }
-        let density = |t: Technique| -> Option<f64> {
-            match t {
-                Technique::Connect(0) => (on.path && self.hittable).then(|| suffix[0]),
-                Technique::Connect(1) => (on.next_event && n >= 3 && !v[1].delta)
-                    .then(|| f64::from(self.nee) * suffix[1]),
-                Technique::Connect(s) if s == n - 1 => {
-                    (on.light && self.camera_connectable && n >= 3 && !v[n - 2].delta).then(|| {
-                        let scale = if v[n - 3].delta {
-                            1.0
-                        } else {
-                            LIGHT_TRACING_SCALE
-                        };
-                        scale * self.light_paths * prefix[n - 1] * suffix[n - 1]
-                    })
-                }
-                Technique::Connect(s) if s < n - 1 => {
-                    (on.connect && !v[s - 1].delta && !v[s].delta).then(|| prefix[s] * suffix[s])
-                }
-                Technique::Connect(_) => None,
-                Technique::Merge(i) => {
-                    (on.merge && i >= 1 && i + 2 <= n && !v[i].delta && v[i - 1].delta)
-                        .then(|| self.light_paths * self.merge_area * prefix[i + 1] * suffix[i])
-                }
-            }
+        let densities = Densities {
+            path: self,
+            on,
+            n,
+            prefix: &prefix[..=n],
+            suffix: &suffix[..=n],
         };
-        let Some(own) = density(technique) else {
+        let Some(own) = densities.of(technique) else {
             return 0.0;
         };
         let own2 = own * own;
         let mut sum = 0.0f64;
         for s in 0..n {
-            if let Some(p) = density(Technique::Connect(s)) {
+            if let Some(p) = densities.of(Technique::Connect(s)) {
                 sum += p * p;
             }
         }
         for i in 1..n.saturating_sub(1) {
-            if let Some(p) = density(Technique::Merge(i)) {
+            if let Some(p) = densities.of(Technique::Merge(i)) {
                 sum += p * p;
             }
         }
@@ -143,6 +138,55 @@ impl FullPath<'_> {
             return if sum > 0.0 || own2 > 0.0 { 0.0 } else { 1.0 };
         }
         (own2 / sum) as f32
+    }
+}
+
+/// Paths shorter than this many vertices have their weights computed in short arrays.
+const SHORT_PATH: usize = 17;
+
+/// What the density of each technique for one path is made of.
+struct Densities<'p, 'v> {
+    path: &'p FullPath<'v>,
+    on: Techniques,
+    /// The path's vertex count (at most [`MAX_VERTICES`]).
+    n: usize,
+    /// `prefix[s] = Π_{j<s} fwd_j`, `n + 1` of them.
+    prefix: &'p [f64],
+    /// `suffix[s] = Π_{j≥s} rev_j`, `n + 1` of them.
+    suffix: &'p [f64],
+}
+
+impl Densities<'_, '_> {
+    /// The density of the path under technique `t`; `None` where `t` is off or cannot
+    /// sample it.
+    #[inline(always)]
+    fn of(&self, t: Technique) -> Option<f64> {
+        let (path, on, n) = (self.path, self.on, self.n);
+        let (v, prefix, suffix) = (path.vertices, self.prefix, self.suffix);
+        match t {
+            Technique::Connect(0) => (on.path && path.hittable).then(|| suffix[0]),
+            Technique::Connect(1) => {
+                (on.next_event && n >= 3 && !v[1].delta).then(|| f64::from(path.nee) * suffix[1])
+            }
+            Technique::Connect(s) if s == n - 1 => {
+                (on.light && path.camera_connectable && n >= 3 && !v[n - 2].delta).then(|| {
+                    let scale = if v[n - 3].delta {
+                        1.0
+                    } else {
+                        LIGHT_TRACING_SCALE
+                    };
+                    scale * path.light_paths * prefix[n - 1] * suffix[n - 1]
+                })
+            }
+            Technique::Connect(s) if s < n - 1 => {
+                (on.connect && !v[s - 1].delta && !v[s].delta).then(|| prefix[s] * suffix[s])
+            }
+            Technique::Connect(_) => None,
+            Technique::Merge(i) => {
+                (on.merge && i >= 1 && i + 2 <= n && !v[i].delta && v[i - 1].delta)
+                    .then(|| path.light_paths * path.merge_area * prefix[i + 1] * suffix[i])
+            }
+        }
     }
 }
 
