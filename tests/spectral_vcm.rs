@@ -465,3 +465,50 @@ fn the_diamond_shows_its_fire_in_spectral_mode_and_none_in_rgb() {
     assert!(fire >= 5, "spectral: {fire}");
     assert_eq!(none, 0, "RGB");
 }
+
+/// An area-lit scene in spectral mode against Mitsuba's `llvm_ad_spectral`: the tutorials'
+/// Cornell box with a glass ball (`tests/reference/spectral/cornell_caustic.*`, 3072 samples
+/// per pixel, noise 2.27 %, 0.52 % over 4 × 4 blocks): the image mean within 1 %, the 4 × 4
+/// blocks within the reference's noise + 3 % (2.7 % against 3.6 % allowed when written).
+/// Where the seed scene's test has a point light, here next-event estimation, connections and
+/// light tracing from an area light carry the pass's wavelengths. Mitsuba's RGB and spectral
+/// images of this box agree to 0.8 % over blocks, so this checks spectral `vcm`'s weights and
+/// noise with an area light, not colours that only a spectral renderer gets right (the seed
+/// scene's test does that).
+#[test]
+fn the_cornell_box_matches_mitsuba_s_spectral_variant() {
+    use crate::support::{Reference, block_mask, blocks};
+    let mut reference = Reference::load("spectral/cornell_caustic");
+    reference.scene.settings.integrator = Integrator::Vcm;
+    reference.scene.settings.spectral = true;
+    let rendered = RenderOptions::new()
+        .passes(48)
+        .render(&reference.scene)
+        .unwrap();
+    let image = rendered.image();
+    let mask = &reference.mask;
+    let whole = compare(&image, &reference.image, Some(mask), 0.0);
+    let block = compare(
+        &blocks(&image),
+        &blocks(&reference.image),
+        Some(&block_mask(mask, image.width)),
+        0.0,
+    );
+    let allowed = reference.block_noise + 0.03;
+    eprintln!(
+        "spectral vcm against Mitsuba's spectral Cornell box: 4x4-block relative RMSE {:.4} \
+         (allowed {allowed:.4}), per pixel {:.4}, mean ratio {:.4}",
+        block.relative_rmse, whole.relative_rmse, whole.mean_ratio
+    );
+    assert!(image.pixels.iter().all(|p| p.is_finite()));
+    assert!(
+        (whole.mean_ratio - 1.0).abs() <= 0.01,
+        "{}",
+        whole.mean_ratio
+    );
+    assert!(
+        block.relative_rmse <= allowed,
+        "{} over {allowed}",
+        block.relative_rmse
+    );
+}
