@@ -95,6 +95,9 @@ pub enum LayerKind {
     Specular,
     /// Emitters and the background seen directly or through mirrors and glass.
     Emission,
+    /// Light scattered towards the camera by a participating medium at the first non-delta
+    /// scattering it sees (fog, smoke, murky water; the volumetric caustic is `caustic`'s).
+    Volume,
     /// The diffuse albedo of the first diffuse or glossy surface seen.
     Albedo,
     /// The shading normal at the first hit, world space.
@@ -109,12 +112,13 @@ pub enum LayerKind {
 
 impl LayerKind {
     /// Every layer, in the order they are written.
-    pub const ALL: [LayerKind; 10] = [
+    pub const ALL: [LayerKind; 11] = [
         LayerKind::Direct,
         LayerKind::Caustic,
         LayerKind::Indirect,
         LayerKind::Specular,
         LayerKind::Emission,
+        LayerKind::Volume,
         LayerKind::Albedo,
         LayerKind::Normal,
         LayerKind::Depth,
@@ -130,6 +134,7 @@ impl LayerKind {
             LayerKind::Indirect => "indirect",
             LayerKind::Specular => "specular",
             LayerKind::Emission => "emission",
+            LayerKind::Volume => "volume",
             LayerKind::Albedo => "albedo",
             LayerKind::Normal => "normal",
             LayerKind::Depth => "depth",
@@ -163,7 +168,7 @@ impl LayerKind {
         Ok(kinds)
     }
 
-    /// Whether the layer is a share of the beauty image's light (the five sum to it).
+    /// Whether the layer is a share of the beauty image's light (the six sum to it).
     pub fn is_light(self) -> bool {
         matches!(
             self,
@@ -172,6 +177,7 @@ impl LayerKind {
                 | LayerKind::Indirect
                 | LayerKind::Specular
                 | LayerKind::Emission
+                | LayerKind::Volume
         )
     }
 }

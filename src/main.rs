@@ -217,8 +217,8 @@ struct RenderArgs {
     #[arg(long, value_name = "A..B", value_parser = parse_pass_range)]
     pass_range: Option<Range<u32>>,
     /// Render layers to write into the output EXR beside the image: a comma-separated list
-    /// of direct, caustic, indirect, specular, emission, albedo, normal, depth, position,
-    /// variance, or `all` (progressive integrator; see docs/layers.md). Overrides the scene's
+    /// of direct, caustic, indirect, specular, emission, volume, albedo, normal, depth,
+    /// position, variance, or `all` (progressive integrator; see docs/layers.md). Overrides the scene's
     /// `[render] layers`; `none` writes none.
     #[arg(long, value_delimiter = ',', value_name = "LAYERS")]
     layers: Option<Vec<String>>,

@@ -660,3 +660,56 @@ fn a_mitsuba_gridvolume_is_read_and_a_bad_one_is_a_located_error() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The `volume` layer: what the fog scatters towards the camera at the first scattering the
+/// camera path meets. In the furnace's cloud behind a null boundary, every path either leaves
+/// to the sky without scattering (`emission`) or scatters in the cloud first (`volume`): no
+/// storing surface is there, so the surface layers stay black, the six light layers sum to the
+/// image, and the cloud's light is in `volume`.
+#[test]
+fn the_volume_layer_holds_the_light_the_fog_scatters() {
+    use caustic::film::{LayerKind, LayerPixels};
+    let mut scene = furnace("type = \"null\"");
+    scene.settings.layers = LayerKind::ALL.to_vec();
+    let rendered = RenderOptions::new().passes(4).render(&scene).unwrap();
+    let image = rendered.image();
+    let layers = rendered.layers();
+    let rgb = |name: &str| match &layers.iter().find(|l| l.name == name).unwrap().pixels {
+        LayerPixels::Rgb(v) => v.clone(),
+        LayerPixels::Y(_) => panic!("{name} is RGB"),
+    };
+    let light = [
+        "direct", "caustic", "indirect", "specular", "emission", "volume",
+    ]
+    .map(rgb);
+    for (i, pixel) in image.pixels.iter().enumerate() {
+        let sum: Rgb = light.iter().map(|l| l[i]).sum();
+        assert!(
+            (sum - *pixel).abs().max_element() <= 1e-5 * pixel.max_element().max(1.0),
+            "pixel {i}: layers {sum} vs image {pixel}"
+        );
+    }
+    let total = |layer: &[Rgb]| layer.iter().map(|p| f64::from(luminance(*p))).sum::<f64>();
+    let image_total = total(&image.pixels);
+    for (name, layer) in ["direct", "indirect", "specular"]
+        .iter()
+        .zip([&light[0], &light[2], &light[3]])
+    {
+        assert_eq!(total(layer), 0.0, "{name}: no storing surface in the scene");
+    }
+    let volume = total(&light[5]);
+    // The cloud covers about half the image and scatters most of what crosses it (optical
+    // depth 2 to 5 through its middle).
+    assert!(
+        volume > 0.25 * image_total,
+        "volume {volume} of {image_total}"
+    );
+    // The centre pixel looks through the cloud's middle: nearly all of it is scattered light.
+    let centre = 12 * 24 + 12;
+    assert!(
+        luminance(light[5][centre]) > 0.8 * luminance(image.pixels[centre]),
+        "centre: volume {} of {}",
+        light[5][centre],
+        image.pixels[centre]
+    );
+}

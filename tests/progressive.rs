@@ -342,15 +342,18 @@ fn light_layers_add_up_to_the_image_and_the_caustic_layer_is_the_caustic_map() {
     assert_eq!(
         names,
         [
-            "direct", "caustic", "indirect", "specular", "emission", "albedo", "normal", "depth",
-            "position"
+            "direct", "caustic", "indirect", "specular", "emission", "volume", "albedo", "normal",
+            "depth", "position"
         ]
     );
     let rgb = |name: &str| match &out.layers.iter().find(|l| l.name == name).unwrap().pixels {
         LayerPixels::Rgb(v) => v.clone(),
         LayerPixels::Y(_) => panic!("{name} is RGB"),
     };
-    let light = ["direct", "caustic", "indirect", "specular", "emission"].map(rgb);
+    let light = [
+        "direct", "caustic", "indirect", "specular", "emission", "volume",
+    ]
+    .map(rgb);
     let mut caustic_total = 0.0;
     for (i, pixel) in out.image.pixels.iter().enumerate() {
         let sum: Rgb = light.iter().map(|l| l[i]).sum();
@@ -393,7 +396,7 @@ fn layers_are_written_with_the_agreed_channel_names() {
         names,
         [
             "albedo", "caustic", "depth", "direct", "emission", "indirect", "normal", "position",
-            "specular", "variance"
+            "specular", "variance", "volume"
         ]
     );
     let depth = read.layers.iter().find(|l| l.name == "depth").unwrap();

@@ -130,7 +130,7 @@ def render(
     does; the progressive integrator renders them. They come back as a dict from name to a
     ``float32`` array of shape (height, width, 3), (height, width, 1) for ``depth``, each the
     mean of the passes like the image (``variance`` the variance of the image's mean, from the
-    passes' spread). The five light layers (direct, caustic, indirect, specular, emission)
+    passes' spread). The six light layers (direct, caustic, indirect, specular, emission, volume)
     sum to the image. An unknown name, or layers with another integrator, is a
     ``ValueError`` naming it. Without ``layers`` no layers are rendered, whatever the scene
     file's ``[render] layers`` says (that is for the command line's output file).

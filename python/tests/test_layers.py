@@ -9,7 +9,7 @@ import caustic
 
 #: The physically based seed scene, rendered by the progressive integrator.
 SCENE = "seed-spheres-pbr"
-LIGHT = ("direct", "caustic", "indirect", "specular", "emission")
+LIGHT = ("direct", "caustic", "indirect", "specular", "emission", "volume")
 
 
 def small(**kw):
@@ -26,7 +26,7 @@ def all_layers():
 def test_layers_all_gives_every_layer_as_float32_height_by_width_by_channels(all_layers):
     image, stats, layers = all_layers
     assert list(layers) == list(caustic.LAYERS)
-    assert len(caustic.LAYERS) == 10 and caustic.LAYERS[:5] == LIGHT
+    assert len(caustic.LAYERS) == 11 and caustic.LAYERS[:6] == LIGHT
     for name, layer in layers.items():
         assert layer.dtype == np.float32, name
         assert layer.shape == ((36, 48, 1) if name == "depth" else (36, 48, 3)), name
@@ -40,7 +40,7 @@ def test_the_light_layers_sum_to_the_image_to_float_rounding(all_layers):
     parts = [layers[name].astype(np.float64) for name in LIGHT]
     total = sum(parts)
     # Each layer and the image are means in double precision rounded to float32 once: the
-    # sum of five such roundings is off by at most a few units in the last place of the
+    # sum of six such roundings is off by at most a few units in the last place of the
     # largest values.
     bound = 4 * np.finfo(np.float32).eps * (sum(np.abs(p) for p in parts) + np.abs(image))
     assert (np.abs(total - image) <= bound + 1e-30).all(), np.abs(total - image).max()

@@ -118,6 +118,9 @@ pub struct PathSample {
     /// Light at the first storing surface when the camera sees it through delta surfaces
     /// (mirrored or refracted), caustic map aside.
     pub specular: Rgb,
+    /// Light the camera path found after its first non-delta scattering was in a
+    /// participating medium (the combined integrator's volumetric paths; merging aside).
+    pub volume: Rgb,
     /// The diffuse albedo of the first storing surface (seen through delta surfaces).
     pub albedo: Rgb,
     /// Shading normal at the first hit (zero if the ray escapes).
@@ -148,7 +151,7 @@ impl PathSample {
     /// The beauty value: the sum of the light components.
     #[inline]
     pub fn beauty(&self) -> Rgb {
-        self.emission + self.direct + self.caustic + self.indirect + self.specular
+        self.emission + self.direct + self.caustic + self.indirect + self.specular + self.volume
     }
 
     /// The value of an RGB layer (zero for depth and variance, which are not colours of a
@@ -159,6 +162,7 @@ impl PathSample {
             LayerKind::Caustic => self.caustic,
             LayerKind::Indirect => self.indirect,
             LayerKind::Specular => self.specular,
+            LayerKind::Volume => self.volume,
             LayerKind::Emission => self.emission,
             LayerKind::Albedo => self.albedo,
             LayerKind::Normal => self.normal,
@@ -642,6 +646,7 @@ pub(crate) fn accumulate(sum: &mut PathSample, s: &PathSample, weight: f32) {
     sum.caustic += s.caustic * weight;
     sum.indirect += s.indirect * weight;
     sum.specular += s.specular * weight;
+    sum.volume += s.volume * weight;
     sum.albedo += s.albedo;
     sum.normal += s.normal;
     sum.depth += s.depth;
@@ -663,6 +668,7 @@ pub(crate) fn scale(sum: &mut PathSample, k: f32) {
     sum.caustic *= k;
     sum.indirect *= k;
     sum.specular *= k;
+    sum.volume *= k;
     sum.albedo *= k;
     sum.normal *= k;
     sum.depth *= k;
@@ -677,5 +683,6 @@ pub(crate) fn sanitize_sample(s: &mut PathSample) {
     s.caustic = sanitize(s.caustic);
     s.indirect = sanitize(s.indirect);
     s.specular = sanitize(s.specular);
+    s.volume = sanitize(s.volume);
     s.radius_contrast = sanitize(s.radius_contrast);
 }

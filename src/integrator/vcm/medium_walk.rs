@@ -88,6 +88,9 @@ impl Vcm<'_> {
         // Non-delta scatterings so far, and whether a delta one came before the first.
         let mut stored = 0u32;
         let mut seen_through = false;
+        // Whether the first non-delta scattering was in a medium (its light is the `volume`
+        // layer's).
+        let mut in_medium = false;
         // The solid-angle density of the last non-delta scattering's direction, and where it was.
         let mut last_pdf = 0.0f32;
         let mut last_point = ray.origin;
@@ -119,13 +122,15 @@ impl Vcm<'_> {
                             medium: m,
                         };
                         let value = self.next_event_in_media(p, at, medium, rng);
-                        add_found(&mut out, stored + 1, seen_through, beta * value);
+                        let first = (seen_through, stored == 0 || in_medium);
+                        add_found(&mut out, stored + 1, first, beta * value);
                     }
                     if self.techniques.merge {
                         self.merge_in_volume(&mut out, photons, (p, ray.dir, m), depth, beta);
                     }
                     let sample = phase.sample(ray.dir, (rng.next_f32(), rng.next_f32()));
                     last_delta = false;
+                    in_medium |= stored == 0;
                     stored += 1;
                     last_pdf = sample.pdf;
                     last_point = p;
@@ -138,7 +143,7 @@ impl Vcm<'_> {
                 }
             }
             let Some(found) = found else {
-                let path = (depth, stored, seen_through, last_delta);
+                let path = (depth, stored, (seen_through, in_medium), last_delta);
                 self.escaped_in_media(&mut out, &ray, beta, path, last_pdf);
                 break;
             };
@@ -184,7 +189,8 @@ impl Vcm<'_> {
                     power(last_pdf, light_pdf)
                 };
                 if weight > 0.0 {
-                    add_found(&mut out, stored, seen_through, beta * radiance * weight);
+                    let first = (seen_through, in_medium);
+                    add_found(&mut out, stored, first, beta * radiance * weight);
                 }
             }
             if depth + 1 >= self.max_segments {
@@ -202,7 +208,12 @@ impl Vcm<'_> {
                     media: found.object.media,
                 };
                 let value = self.next_event_in_media(hit.point, at, medium, rng);
-                add_found(&mut out, stored + 1, seen_through, beta * value);
+                add_found(
+                    &mut out,
+                    stored + 1,
+                    (seen_through, in_medium),
+                    beta * value,
+                );
             }
             let ctx = frame.context(BsdfContext::RADIANCE);
             if self.techniques.merge && material.stores_photons() {
@@ -260,7 +271,7 @@ impl Vcm<'_> {
         out: &mut PathSample,
         ray: &Ray,
         beta: Rgb,
-        (depth, stored, seen_through, last_delta): (u32, u32, bool, bool),
+        (depth, stored, first, last_delta): (u32, u32, (bool, bool), bool),
         last_pdf: f32,
     ) {
         let scene = self.scene;
@@ -284,7 +295,7 @@ impl Vcm<'_> {
                 power(last_pdf, light_pdf)
             };
             if weight > 0.0 {
-                add_found(out, stored, seen_through, beta * radiance * weight);
+                add_found(out, stored, first, beta * radiance * weight);
             }
         }
     }
@@ -403,15 +414,17 @@ impl Vcm<'_> {
 }
 
 /// Adds light a path found with `stored` non-delta scatterings (the one it was found at
-/// included): `emission` with none (an emitter seen directly or through delta scatterings),
-/// `direct` (or `specular`, when the camera sees that scattering through delta ones,
-/// `seen_through`) with one, `indirect` with more.
+/// included): `emission` with none (an emitter seen directly or through delta scatterings);
+/// `volume` when the first was in a medium (`first.1`); otherwise `direct` (or `specular`,
+/// when the camera sees that scattering through delta ones, `first.0`) with one, `indirect`
+/// with more.
 #[inline]
-fn add_found(out: &mut PathSample, stored: u32, seen_through: bool, value: Rgb) {
-    match (stored, seen_through) {
+fn add_found(out: &mut PathSample, stored: u32, first: (bool, bool), value: Rgb) {
+    match (stored, first) {
         (0, _) => out.emission += value,
-        (1, false) => out.direct += value,
-        (1, true) => out.specular += value,
+        (_, (_, true)) => out.volume += value,
+        (1, (false, _)) => out.direct += value,
+        (1, (true, _)) => out.specular += value,
         _ => out.indirect += value,
     }
 }
