@@ -11,48 +11,52 @@ pub struct BuiltinScene {
     pub source: &'static str,
 }
 
+/// The built-in scene `scenes/NAME.toml`, called NAME: the file name and the name given on
+/// the command line cannot differ.
+macro_rules! builtin {
+    ($name:literal, $summary:literal) => {
+        BuiltinScene {
+            name: $name,
+            summary: $summary,
+            source: include_str!(concat!("../scenes/", $name, ".toml")),
+        }
+    };
+}
+
 /// Every built-in scene.
 pub const BUILTIN: &[BuiltinScene] = &[
-    BuiltinScene {
-        name: "seed-spheres",
-        summary: "the paper's two spheres over a plane: a green glass ball and a red one",
-        source: include_str!("../scenes/seed-spheres.toml"),
-    },
-    BuiltinScene {
-        name: "seed-cylinder",
-        summary: "a glass cylinder on its side, focusing a bright line on the floor",
-        source: include_str!("../scenes/seed-cylinder.toml"),
-    },
-    BuiltinScene {
-        name: "seed-box",
-        summary: "a tilted glass box throwing prism-like bright patches",
-        source: include_str!("../scenes/seed-box.toml"),
-    },
-    BuiltinScene {
-        name: "seed-cone",
-        summary: "a glass cone standing on its base, with a ring caustic",
-        source: include_str!("../scenes/seed-cone.toml"),
-    },
-    BuiltinScene {
-        name: "seed-all",
-        summary: "all four transparent shapes in a row, each with its caustic",
-        source: include_str!("../scenes/seed-all.toml"),
-    },
-    BuiltinScene {
-        name: "seed-spheres-pbr",
-        summary: "the seed scene, physically based: linear radiance, caustic and global maps",
-        source: include_str!("../scenes/seed-spheres-pbr.toml"),
-    },
-    BuiltinScene {
-        name: "seed-cylinder-pbr",
-        summary: "the cylinder scene, physically based: a glass rod focusing a sharp line",
-        source: include_str!("../scenes/seed-cylinder-pbr.toml"),
-    },
-    BuiltinScene {
-        name: "volumetric-caustic",
-        summary: "a spot light's cone focused by a glass ball into a box of fog",
-        source: include_str!("../scenes/volumetric-caustic.toml"),
-    },
+    builtin!(
+        "seed-spheres",
+        "the paper's two spheres over a plane: a green glass ball and a red one"
+    ),
+    builtin!(
+        "seed-cylinder",
+        "a glass cylinder on its side, focusing a bright line on the floor"
+    ),
+    builtin!(
+        "seed-box",
+        "a tilted glass box throwing prism-like bright patches"
+    ),
+    builtin!(
+        "seed-cone",
+        "a glass cone standing on its base, with a ring caustic"
+    ),
+    builtin!(
+        "seed-all",
+        "all four transparent shapes in a row, each with its caustic"
+    ),
+    builtin!(
+        "seed-spheres-pbr",
+        "the seed scene, physically based: linear radiance, caustic and global maps"
+    ),
+    builtin!(
+        "seed-cylinder-pbr",
+        "the cylinder scene, physically based: a glass rod focusing a sharp line"
+    ),
+    builtin!(
+        "volumetric-caustic",
+        "a spot light's cone focused by a glass ball into a box of fog"
+    ),
 ];
 
 /// The built-in scene called `name`.

@@ -13,7 +13,7 @@
 //! noise. A few minutes in all, so behind `#[ignore]` (but for the tiny `mesh_attributes` and `area_emitters`):
 //! `cargo test --release --test integration bsdf_validation:: -- --ignored`.
 
-use caustic::compare::{compare, specular_mask};
+use caustic::compare::specular_mask;
 use caustic::film::Image;
 use caustic::io::image::read_exr;
 use caustic::io::scene::load_scene;
@@ -57,11 +57,11 @@ fn check(case: &Case) {
     let reference = read_exr(Path::new(&format!("tests/reference/{}.exr", case.name))).unwrap();
     let (a, mask) = render_case(case, 1);
     let (b, _) = render_case(case, 2);
-    let sigma_ours = compare(&a, &b, Some(&mask), 0.0).energy_rel_rmse / 2.0;
-    let mean = crate::support::mean_of(&a, &b);
-    let c = compare(&mean, &reference, Some(&mask), 0.0);
     let sigma_ref = reference_noise(case.name);
-    let allowed = crate::support::allowed_error(sigma_ref, sigma_ours);
+    let two = crate::support::two_renders_against((&a, &b), &reference, &mask, sigma_ref, |c| {
+        c.energy_rel_rmse
+    });
+    let (c, sigma_ours, allowed) = (two.comparison, two.sigma_ours, two.allowed);
     eprintln!(
         "{}: mean ratio {:.4}, energy rel RMSE {:.4} (allowed {allowed:.4}: σ_ref {sigma_ref:.4}, \
          σ_ours {sigma_ours:.4}), per-pixel {:.4} (robust {:.4}), 4x4 {:.4}",

@@ -165,11 +165,7 @@ fn a_tiny_render_succeeds_and_leaves_only_the_image() {
 fn bad_mitsuba_materials_name_file_line_and_element() {
     let dir = scratch("mitsuba-materials");
     // A JPEG's start-of-image marker and then nothing a decoder can read.
-    std::fs::write(
-        dir.join("broken.jpg"),
-        b"\xff\xd8\xff\xe0 not really a JPEG",
-    )
-    .unwrap();
+    crate::support::write_in(&dir, "broken.jpg", b"\xff\xd8\xff\xe0 not really a JPEG");
     let cases = [
         (
             r#"<bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="missing.png"/></texture></bsdf>"#,

@@ -236,6 +236,11 @@ fn read_in(table: &'static str, format: Format) -> BTreeSet<String> {
         .collect()
 }
 
+/// `docs/scene-format.md`, read once for the tests that check its chapters.
+static SCENE_FORMAT: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap()
+});
+
 /// The `### ` sections of `doc` under its `## {chapter}` heading, each with its heading.
 fn sections<'d>(doc: &'d str, chapter: &str) -> Vec<&'d str> {
     let start = doc
@@ -297,8 +302,7 @@ fn check_mitsuba_rows<'k>(element: &str, types: impl IntoIterator<Item = (&'k st
 #[test]
 fn the_docs_list_every_texture_parameter() {
     use caustic::plugin::texture::{TYPES, parameters, types};
-    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
-    let sections = sections(&doc, "Textures");
+    let sections = sections(&SCENE_FORMAT, "Textures");
     for kind in types(Format::Toml) {
         let section = type_section(&sections, kind, "texture");
         assert_eq!(
@@ -313,8 +317,7 @@ fn the_docs_list_every_texture_parameter() {
 #[test]
 fn the_docs_list_every_medium_parameter() {
     use caustic::plugin::medium::{PHASE_TYPES, TYPES};
-    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
-    let sections = sections(&doc, "`[media.NAME]`");
+    let sections = sections(&SCENE_FORMAT, "`[media.NAME]`");
     let fields = sections
         .iter()
         .find(|s| s.starts_with("A medium's fields"))
@@ -332,8 +335,7 @@ fn the_docs_list_every_medium_parameter() {
 #[test]
 fn the_docs_list_every_light_parameter() {
     use caustic::plugin::light::{TYPES, parameters};
-    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
-    let sections = sections(&doc, "`[[lights]]`");
+    let sections = sections(&SCENE_FORMAT, "`[[lights]]`");
     for &(kind, _, _) in TYPES {
         let section = type_section(&sections, kind, "light");
         let mut read = read_in(parameters(kind).unwrap(), Format::Toml);
@@ -350,8 +352,7 @@ fn the_docs_list_every_light_parameter() {
 #[test]
 fn the_docs_list_every_shape_parameter() {
     use caustic::plugin::shape::{TYPES, parameters, types};
-    let doc = std::fs::read_to_string(root().join("docs/scene-format.md")).unwrap();
-    let sections = sections(&doc, "`[[shapes]]`");
+    let sections = sections(&SCENE_FORMAT, "`[[shapes]]`");
     // What a shape's entry gives its object, not its shape: read by the TOML reader itself.
     let of_object = ["material", "emission", "interior", "exterior"];
     for kind in types(Format::Toml) {

@@ -18,7 +18,7 @@
 //! runs the same comparisons with many more passes (minutes).
 
 use caustic::color::luminance;
-use caustic::compare::{compare, region_mean, specular_mask};
+use caustic::compare::{region_mean, specular_mask};
 use caustic::film::Image;
 use caustic::io::image::{ExrCompression, read_exr, write_exr};
 use caustic::io::scene::{load_scene, toml as scene_toml};
@@ -248,13 +248,11 @@ fn check(case: &Case, passes: u32, caustic_tolerance: f64) {
     let reference = read_exr(&reference_path(case.name, "exr")).unwrap();
     let (a, mask) = render_case(case, passes, 1);
     let (b, _) = render_case(case, passes, 2);
-    // Our noise in the headline metric, from two independent renders: the mean of the two
-    // has σ ≈ rmse(a − b) / 2.
-    let sigma_ours = compare(&a, &b, Some(&mask), 0.0).relative_rmse / 2.0;
-    let mean = crate::support::mean_of(&a, &b);
-    let c = compare(&mean, &reference, Some(&mask), 0.0);
     let sigma_ref = reference_noise(case.name);
-    let allowed = crate::support::allowed_error(sigma_ref, sigma_ours);
+    let two = crate::support::two_renders_against((&a, &b), &reference, &mask, sigma_ref, |c| {
+        c.relative_rmse
+    });
+    let (mean, c, sigma_ours, allowed) = (two.mean, two.comparison, two.sigma_ours, two.allowed);
     eprintln!(
         "{}: {passes} passes × 2, mean ratio {:.4}, relative RMSE {:.4} (allowed {allowed:.4}: \
          σ_ref {sigma_ref:.4}, σ_ours {sigma_ours:.4}), {} pixels compared",

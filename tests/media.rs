@@ -567,7 +567,7 @@ fn a_grid_medium_is_tracked_to_the_analytic_transmittance() {
     };
     let data: Vec<f32> = (0..4 * 4 * 4).flat_map(|_| sigma).collect();
     let bytes = caustic::medium::grid::write_vol([4, 4, 4], 3, bounds, &data);
-    std::fs::write(dir.join("ink.vol"), bytes).unwrap();
+    crate::support::write_in(&dir, "ink.vol", bytes);
     let scene_text = back_lit_slab_text(
         "type = \"heterogeneous\"\nsigma_t = \"ink.vol\"\nalbedo = 0.0",
         d,
@@ -593,7 +593,7 @@ fn a_grid_medium_is_tracked_to_the_analytic_transmittance() {
     // A .vol whose header disagrees with its size is an error at the field that names it.
     let mut bytes = std::fs::read(dir.join("ink.vol")).unwrap();
     bytes.truncate(bytes.len() - 4);
-    std::fs::write(dir.join("ink.vol"), bytes).unwrap();
+    crate::support::write_in(&dir, "ink.vol", bytes);
     let e = load_scene(&path).unwrap_err().to_string();
     eprintln!("{e}");
     let line = 1 + scene_text
@@ -617,11 +617,11 @@ fn a_mitsuba_gridvolume_is_read_and_a_bad_one_is_a_located_error() {
         max: caustic::geometry::Vec3::ONE,
     };
     let data: Vec<f32> = (0..8).map(|i| i as f32).collect();
-    std::fs::write(
-        dir.join("smoke.vol"),
+    crate::support::write_in(
+        &dir,
+        "smoke.vol",
         caustic::medium::grid::write_vol([2, 2, 2], 1, unit, &data),
-    )
-    .unwrap();
+    );
     let scene = |file: &str| {
         format!(
             r#"<scene version="3.0.0">
@@ -646,11 +646,11 @@ fn a_mitsuba_gridvolume_is_read_and_a_bad_one_is_a_located_error() {
     let p = caustic::geometry::Vec3::splat(1.5);
     assert_eq!(m.sigma_t.eval(p), Rgb::splat(7.0));
     assert_eq!(m.albedo.eval(p), Rgb::new(0.9, 0.8, 0.7));
-    std::fs::write(
-        dir.join("short.vol"),
+    crate::support::write_in(
+        &dir,
+        "short.vol",
         &caustic::medium::grid::write_vol([2, 2, 2], 1, unit, &data)[..70],
-    )
-    .unwrap();
+    );
     std::fs::write(&path, scene("short.vol")).unwrap();
     let e = load_scene(&path).unwrap_err().to_string();
     eprintln!("{e}");

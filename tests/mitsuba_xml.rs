@@ -571,19 +571,19 @@ fn cylinders_run_from_p0_to_p1_and_are_open() {
 #[test]
 fn meshes_are_read_relative_to_the_scene_and_placed() {
     let dir = scratch("meshes");
-    std::fs::write(
-        dir.join("tri.obj"),
+    crate::support::write_in(
+        &dir,
+        "tri.obj",
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n",
-    )
-    .unwrap();
+    );
     std::fs::create_dir_all(dir.join("sub")).unwrap();
-    std::fs::write(
-        dir.join("sub/quad.ply"),
+    crate::support::write_in(
+        &dir,
+        "sub/quad.ply",
         "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
          property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
          0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
-    )
-    .unwrap();
+    );
     let text = scene_xml(
         r#"<shape type="obj">
             <string name="filename" value="tri.obj"/>
@@ -2527,11 +2527,11 @@ fn element_count_limit() {
         )],
     );
     let includes = "<include filename=\"part.xml\"/>".repeat(1001);
-    std::fs::write(
-        dir.join("main.xml"),
+    crate::support::write_in(
+        &dir,
+        "main.xml",
         format!("<scene version=\"3.0.0\">{includes}</scene>"),
-    )
-    .unwrap();
+    );
     let e = scene_error(&dir.join("main.xml"), &[]);
     assert!(e.message.contains("more than 1000000 elements"), "{e}");
 }

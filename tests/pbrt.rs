@@ -388,11 +388,11 @@ fn bad_input_is_refused_at_its_file_and_line() {
 #[test]
 fn an_error_in_an_included_file_names_that_file() {
     let dir = work_dir("pbrt-cli");
-    std::fs::write(
-        dir.join("geometry.pbrt"),
+    crate::support::write_in(
+        &dir,
+        "geometry.pbrt",
         "# shapes\nShape \"sphere\" \"float radius\" -1\n",
-    )
-    .unwrap();
+    );
     let (code, stderr, _) = run(
         "includer.pbrt",
         &format!("{CAMERA}WorldBegin\nInclude \"geometry.pbrt\"\n"),
@@ -406,11 +406,11 @@ fn an_error_in_an_included_file_names_that_file() {
 #[test]
 fn includes_and_imports_read_their_files_in_place() {
     let dir = work_dir("pbrt");
-    std::fs::write(
-        dir.join("parts.pbrt"),
+    crate::support::write_in(
+        &dir,
+        "parts.pbrt",
         "Material \"dielectric\"\nTranslate 0 1 0\nShape \"sphere\"\n",
-    )
-    .unwrap();
+    );
     let included = load_text(
         "include_in_place.pbrt",
         &format!("{CAMERA}WorldBegin\nInclude \"parts.pbrt\"\nShape \"sphere\"\n"),
@@ -426,7 +426,7 @@ fn includes_and_imports_read_their_files_in_place() {
     assert_eq!((centre(&included, 0), centre(&included, 1)), (1.0, 1.0));
     assert_eq!((centre(&imported, 0), centre(&imported, 1)), (1.0, 0.0));
     // A file including itself is caught.
-    std::fs::write(dir.join("loop.pbrt"), "Include \"loop.pbrt\"\n").unwrap();
+    crate::support::write_in(&dir, "loop.pbrt", "Include \"loop.pbrt\"\n");
     let e = load_text(
         "loop_main.pbrt",
         &format!("{CAMERA}WorldBegin\nInclude \"loop.pbrt\"\n"),

@@ -248,15 +248,8 @@ fn every_shared_light_parameter_means_the_same_in_toml_and_mitsuba() {
             }
             _ => {}
         }
-        let text = format!("{CAMERA}{toml}");
-        let from_toml = toml::parse(&text, &folder().join("t.toml"))
-            .unwrap_or_else(|e| panic!("{kind}: {e}\n{text}"));
-        let scene = format!(
-            "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>\
-             <emitter type=\"{kind}\">{xml}</emitter></scene>"
-        );
-        let from_mitsuba = mitsuba::parse(&scene, &folder().join("t.xml"))
-            .unwrap_or_else(|e| panic!("{kind}: {e}\n{scene}"));
+        let (from_toml, from_mitsuba, scene) =
+            read_both(kind, &format!("{CAMERA}{toml}"), "emitter", &xml);
         assert_eq!(
             from_toml.lights, from_mitsuba.lights,
             "{kind}:\n{toml}\n{scene}"
@@ -312,15 +305,27 @@ fn shapes(
         "{CAMERA}[materials.m]\ntype = \"diffuse\"\n[[shapes]]\ntype = \"{kind}\"\n\
          material = \"m\"\n{toml_body}"
     );
-    let from_toml = toml::parse(&text, &folder().join("t.toml"))
-        .unwrap_or_else(|e| panic!("{kind}: {e}\n{text}"));
+    let (from_toml, from_mitsuba, _) = read_both(kind, &text, "shape", xml_body);
+    (from_toml, from_mitsuba)
+}
+
+/// The TOML scene `toml_text`, and the Mitsuba scene of one `<ELEMENT type="KIND">` holding
+/// `xml_body`, both of which must load: the two, and the Mitsuba scene's text.
+fn read_both(
+    kind: &str,
+    toml_text: &str,
+    element: &str,
+    xml_body: &str,
+) -> (caustic::scene::Scene, caustic::scene::Scene, String) {
+    let from_toml = toml::parse(toml_text, &folder().join("t.toml"))
+        .unwrap_or_else(|e| panic!("{kind}: {e}\n{toml_text}"));
     let scene = format!(
         "<scene version=\"3.0.0\"><sensor type=\"perspective\"/>\
-         <shape type=\"{kind}\">{xml_body}</shape></scene>"
+         <{element} type=\"{kind}\">{xml_body}</{element}></scene>"
     );
     let from_mitsuba = mitsuba::parse(&scene, &folder().join("t.xml"))
         .unwrap_or_else(|e| panic!("{kind}: {e}\n{scene}"));
-    (from_toml, from_mitsuba)
+    (from_toml, from_mitsuba, scene)
 }
 
 /// The shapes both formats have, with their shared parameters given (values whose

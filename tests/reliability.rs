@@ -436,7 +436,7 @@ fn the_estimate_counts_the_scenes_textures() {
 fn the_output_may_not_be_an_input_or_a_directory() {
     let dir = scratch("outputs");
     let obj = "v -5 -1 -5\nv 5 -1 -5\nv 0 -1 5\nf 1 3 2\n";
-    std::fs::write(dir.join("floor.obj"), obj).unwrap();
+    crate::support::write_in(&dir, "floor.obj", obj);
     // A scene file whose name is an image's: any name but .xml is read as TOML.
     let scene = dir.join("scene.exr");
     let text = scene_with_mesh(Some("floor.obj"));

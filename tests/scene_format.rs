@@ -71,7 +71,7 @@ material = "glass"
 fn physically_based_scene_reads_every_part() {
     let dir = std::env::temp_dir().join(format!("caustic-scene-format-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("tri.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    crate::support::write_in(&dir, "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     let file = dir.join("scene.toml");
     let scene = parse(SCENE, &file).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();

@@ -265,13 +265,18 @@ pub fn write_part(
     )
 }
 
+/// The error that the file at `path` is not a part, and why.
+fn not_a_part_at(path: &Path) -> impl Fn(String) -> PartError + Copy + '_ {
+    move |why| PartError::NotAPart {
+        path: path.to_path_buf(),
+        why,
+    }
+}
+
 /// Reads a part's header (no pixels) and checks that it holds the statistics layers.
 pub fn read_part_header(path: &Path) -> Result<(PartHeader, ExrHeader), PartError> {
     let exr = super::image::read_exr_header(path)?;
-    let not_a_part = |why: String| PartError::NotAPart {
-        path: path.to_path_buf(),
-        why,
-    };
+    let not_a_part = not_a_part_at(path);
     let header = PartHeader::from_attributes(&exr.attributes).map_err(not_a_part)?;
     for channel in [
         "mean_residual.R",
@@ -298,10 +303,7 @@ pub fn read_part_header(path: &Path) -> Result<(PartHeader, ExrHeader), PartErro
 /// Reads a whole part.
 pub fn read_part(path: &Path) -> Result<(PartHeader, PassStatistics), PartError> {
     let file = super::image::read_exr_layers(path)?;
-    let not_a_part = |why: String| PartError::NotAPart {
-        path: path.to_path_buf(),
-        why,
-    };
+    let not_a_part = not_a_part_at(path);
     let header = PartHeader::from_attributes(&file.attributes).map_err(not_a_part)?;
     let mut mean_residual = None;
     let mut sqdev = None;

@@ -98,6 +98,13 @@ impl Heterogeneous {
         self.sigma_t_at(p) * self.albedo.eval(p)
     }
 
+    /// The next tentative collision after `t` along a ray, at the majorant's exponential
+    /// free-flight distance: delta and ratio tracking step alike.
+    #[inline]
+    fn next_tentative(&self, t: f32, rng: &mut Rng) -> f32 {
+        t - (1.0 - rng.next_f32()).max(f32::MIN_POSITIVE).ln() / self.majorant
+    }
+
     /// Delta tracking over `[0, t_max]` ([`super::Medium::sample_distance`]).
     pub fn sample_distance(&self, ray: &Ray, t_max: f32, rng: &mut Rng) -> FreeFlight {
         let pass = |weight: Rgb| FreeFlight {
@@ -112,7 +119,7 @@ impl Heterogeneous {
         let mut weight = Rgb::ONE;
         let mut t = t0;
         for _ in 0..MAX_STEPS {
-            t -= (1.0 - rng.next_f32()).max(f32::MIN_POSITIVE).ln() / majorant;
+            t = self.next_tentative(t, rng);
             if t >= t1 {
                 return pass(weight);
             }
@@ -138,16 +145,15 @@ impl Heterogeneous {
         let Some((t0, t1)) = self.interval(ray, distance) else {
             return Rgb::ONE;
         };
-        let majorant = self.majorant;
         let mut tr = Rgb::ONE;
         let mut t = t0;
         for _ in 0..MAX_STEPS {
-            t -= (1.0 - rng.next_f32()).max(f32::MIN_POSITIVE).ln() / majorant;
+            t = self.next_tentative(t, rng);
             if t >= t1 {
                 return tr;
             }
             let sigma_t = self.sigma_t.eval(ray.at(t)) * self.scale;
-            tr *= Rgb::ONE - sigma_t / majorant;
+            tr *= Rgb::ONE - sigma_t / self.majorant;
             if tr.max_element() <= 0.0 {
                 return Rgb::ZERO;
             }

@@ -32,6 +32,7 @@ pub mod fov;
 pub mod light;
 pub mod medium;
 pub mod shape;
+pub mod taken;
 pub mod texture;
 pub mod transform;
 
@@ -369,20 +370,12 @@ impl Properties {
     /// Fails at the first property no constructor read (one its table has, but that the
     /// values of others made meaningless).
     pub fn finish(&self) -> Read<()> {
-        match self.props.iter().find(|p| !p.used.get()) {
-            None => Ok(()),
-            Some(p) => Err(p.key.problem(format!(
-                "`{}` is not read by {} with the other parameters given",
-                p.name, self.owner
-            ))),
-        }
+        taken::refuse_untaken(&self.props, &self.owner)
     }
 
     /// The property `name`, marked as read.
     pub fn get(&self, name: &str) -> Option<&Property> {
-        let p = self.props.iter().find(|p| p.name == name)?;
-        p.used.set(true);
-        Some(p)
+        taken::take(&self.props, name)
     }
 
     /// The value of `name`, if given, without reading it (for a constructor whose reading of
@@ -756,4 +749,10 @@ pub fn quoted<'k>(items: impl IntoIterator<Item = &'k str>) -> String {
         .map(|i| format!("`{i}`"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+impl taken::Taken for Property {
+    fn entry(&self) -> (&str, &Site, &Cell<bool>) {
+        (&self.name, &self.key, &self.used)
+    }
 }

@@ -56,39 +56,57 @@ pub struct UnknownName {
     /// What was given.
     pub found: String,
     /// The valid values, quoted and listed.
-    pub expected: &'static str,
+    pub expected: String,
+}
+
+/// Mitsuba's names of the filter types.
+const FILTER_TYPES: &[(&str, FilterType)] = &[
+    ("bilinear", FilterType::Bilinear),
+    ("nearest", FilterType::Nearest),
+];
+
+/// Mitsuba's names of the wrap modes.
+const WRAP_MODES: &[(&str, WrapMode)] = &[
+    ("repeat", WrapMode::Repeat),
+    ("mirror", WrapMode::Mirror),
+    ("clamp", WrapMode::Clamp),
+];
+
+/// The value `names` gives the name `s`, or the error listing the names there are.
+fn by_name<T: Copy>(s: &str, names: &[(&str, T)]) -> Result<T, UnknownName> {
+    if let Some(&(_, value)) = names.iter().find(|(name, _)| *name == s) {
+        return Ok(value);
+    }
+    let quoted: Vec<String> = names
+        .iter()
+        .map(|(name, _)| format!("\"{name}\""))
+        .collect();
+    let expected = match quoted.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    };
+    Err(UnknownName {
+        found: s.to_string(),
+        expected,
+    })
 }
 
 impl FromStr for FilterType {
     type Err = UnknownName;
 
-    /// Mitsuba's names: `bilinear`, `nearest`.
+    /// Mitsuba's names ([`FILTER_TYPES`]).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "bilinear" => Ok(Self::Bilinear),
-            "nearest" => Ok(Self::Nearest),
-            _ => Err(UnknownName {
-                found: s.to_string(),
-                expected: "\"bilinear\" or \"nearest\"",
-            }),
-        }
+        by_name(s, FILTER_TYPES)
     }
 }
 
 impl FromStr for WrapMode {
     type Err = UnknownName;
 
-    /// Mitsuba's names: `repeat`, `mirror`, `clamp`.
+    /// Mitsuba's names ([`WRAP_MODES`]).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "repeat" => Ok(Self::Repeat),
-            "mirror" => Ok(Self::Mirror),
-            "clamp" => Ok(Self::Clamp),
-            _ => Err(UnknownName {
-                found: s.to_string(),
-                expected: "\"repeat\", \"mirror\" or \"clamp\"",
-            }),
-        }
+        by_name(s, WRAP_MODES)
     }
 }
 
@@ -720,28 +738,33 @@ mod tests {
             e.to_string(),
             "\"linear\" is not a valid value: must be one of \"bilinear\" or \"nearest\""
         );
+        let e = "wrap".parse::<WrapMode>().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "\"wrap\" is not a valid value: must be one of \"repeat\", \"mirror\" or \"clamp\""
+        );
     }
 
     #[test]
     fn missing_and_broken_files_are_named() {
         let dir = scratch("bad");
-        let missing = dir.join("missing.png");
-        let e = Bitmap::from_file(&missing, &Default::default()).unwrap_err();
+        // The file `name`, holding `bytes` if given, read: the error, which names the file.
+        let refused = |name: &str, bytes: Option<&[u8]>| {
+            let path = dir.join(name);
+            if let Some(bytes) = bytes {
+                std::fs::write(&path, bytes).unwrap();
+            }
+            let e = Bitmap::from_file(&path, &Default::default()).unwrap_err();
+            assert!(
+                e.to_string().starts_with(&path.display().to_string()),
+                "{e}"
+            );
+            e
+        };
+        let e = refused("missing.png", None);
         assert!(matches!(e, TextureError::Io { .. }));
-        assert!(
-            e.to_string().starts_with(&missing.display().to_string()),
-            "{e}"
-        );
-        let broken = dir.join("broken.png");
-        std::fs::write(&broken, b"\x89PNG\r\n\x1a\nnot really").unwrap();
-        let e = Bitmap::from_file(&broken, &Default::default()).unwrap_err();
-        assert!(
-            e.to_string().starts_with(&broken.display().to_string()),
-            "{e}"
-        );
-        let text = dir.join("notes.txt");
-        std::fs::write(&text, b"hello").unwrap();
-        let e = Bitmap::from_file(&text, &Default::default()).unwrap_err();
+        refused("broken.png", Some(b"\x89PNG\r\n\x1a\nnot really"));
+        let e = refused("notes.txt", Some(b"hello"));
         assert!(e.to_string().contains("not an image format"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }

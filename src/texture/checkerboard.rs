@@ -58,14 +58,21 @@ impl<C: Lookup> Checkerboard<C> {
         above(t.x) == above(t.y)
     }
 
+    /// The value of the check `uv` lies on, and the other one.
+    #[inline]
+    fn checks(&self, uv: Vec2) -> (&C, &C) {
+        if self.on_color0(uv) {
+            (&self.color0, &self.color1)
+        } else {
+            (&self.color1, &self.color0)
+        }
+    }
+
     /// The colour at `at` (the nested values are looked up at `at` too).
     #[inline]
     pub fn eval_rgb(&self, at: TexPoint) -> Rgb {
-        if self.on_color0(at.uv) {
-            self.color0.eval(at)
-        } else {
-            self.color1.eval(at)
-        }
+        let (on, _) = self.checks(at.uv);
+        on.eval(at)
     }
 
     /// The scalar at `uv` as Mitsuba 3.9's `eval_1` computes it, which picks the checks the
@@ -74,11 +81,8 @@ impl<C: Lookup> Checkerboard<C> {
     /// what Mitsuba renders.
     #[inline]
     pub fn eval_scalar(&self, at: TexPoint) -> f32 {
-        if self.on_color0(at.uv) {
-            self.color1.eval_scalar(at)
-        } else {
-            self.color0.eval_scalar(at)
-        }
+        let (_, off) = self.checks(at.uv);
+        off.eval_scalar(at)
     }
 
     /// The mean: the two values weigh alike.

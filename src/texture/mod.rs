@@ -148,33 +148,66 @@ impl<T> Textured<T> {
     }
 }
 
+/// What a [`Textured`] value holds, a colour or a scalar: how a texture gives one.
+pub trait TexturedValue: Copy {
+    /// The value of `texture` at `at`.
+    fn of(texture: &Texture, at: TexPoint) -> Self;
+    /// The mean value of `texture`.
+    fn mean_of(texture: &Texture) -> Self;
+}
+
+impl TexturedValue for Rgb {
+    #[inline]
+    fn of(texture: &Texture, at: TexPoint) -> Self {
+        texture.eval_rgb(at)
+    }
+
+    fn mean_of(texture: &Texture) -> Self {
+        texture.mean()
+    }
+}
+
+/// A scalar texture's mean is the luminance of its mean colour.
+impl TexturedValue for f32 {
+    #[inline]
+    fn of(texture: &Texture, at: TexPoint) -> Self {
+        texture.eval_scalar(at)
+    }
+
+    fn mean_of(texture: &Texture) -> Self {
+        luminance(texture.mean())
+    }
+}
+
+impl<T: TexturedValue> Textured<T> {
+    /// The value at `at`.
+    #[inline]
+    pub fn eval(&self, at: TexPoint) -> T {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => T::of(t, at),
+        }
+    }
+
+    /// The value at `at`, which `at` computes only if the value is a texture.
+    #[inline]
+    pub fn eval_with(&self, at: impl FnOnce() -> TexPoint) -> T {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => T::of(t, at()),
+        }
+    }
+
+    /// The mean value.
+    pub fn mean(&self) -> T {
+        match self {
+            Textured::Constant(c) => *c,
+            Textured::Texture(t) => T::mean_of(t),
+        }
+    }
+}
+
 impl Textured<Rgb> {
-    /// The colour at `at`.
-    #[inline]
-    pub fn eval(&self, at: TexPoint) -> Rgb {
-        match self {
-            Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_rgb(at),
-        }
-    }
-
-    /// The colour at `at`, which `at` computes only if the value is a texture.
-    #[inline]
-    pub fn eval_with(&self, at: impl FnOnce() -> TexPoint) -> Rgb {
-        match self {
-            Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_rgb(at()),
-        }
-    }
-
-    /// The mean colour.
-    pub fn mean(&self) -> Rgb {
-        match self {
-            Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.mean(),
-        }
-    }
-
     /// As a scalar parameter, as Mitsuba's `eval_1`: a constant colour gives the mean of its
     /// channels (Mitsuba's `rgb` value does), a texture its [`Texture::eval_scalar`].
     pub fn eval_scalar(&self, at: TexPoint) -> f32 {
@@ -204,34 +237,6 @@ impl Lookup for Textured<Rgb> {
         match self {
             Textured::Constant(c) => c.max_element(),
             Textured::Texture(t) => t.max_value(),
-        }
-    }
-}
-
-impl Textured<f32> {
-    /// The scalar at `at`.
-    #[inline]
-    pub fn eval(&self, at: TexPoint) -> f32 {
-        match self {
-            Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_scalar(at),
-        }
-    }
-
-    /// The scalar at `at`, which `at` computes only if the value is a texture.
-    #[inline]
-    pub fn eval_with(&self, at: impl FnOnce() -> TexPoint) -> f32 {
-        match self {
-            Textured::Constant(c) => *c,
-            Textured::Texture(t) => t.eval_scalar(at()),
-        }
-    }
-
-    /// The mean value.
-    pub fn mean(&self) -> f32 {
-        match self {
-            Textured::Constant(c) => *c,
-            Textured::Texture(t) => luminance(t.mean()),
         }
     }
 }

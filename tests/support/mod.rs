@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use caustic::color::{Rgb, luminance};
-use caustic::compare::specular_mask;
+use caustic::compare::{Comparison, compare, specular_mask};
 use caustic::film::Image;
 use caustic::io::image::read_exr;
 use caustic::io::scene::load_scene;
@@ -140,6 +140,38 @@ pub fn mean_of(a: &Image, b: &Image) -> Image {
 /// 5 % for what neither covers (the references' own bias, the filters' differences).
 pub fn allowed_error(sigma_ref: f64, sigma_ours: f64) -> f64 {
     (sigma_ref * sigma_ref + sigma_ours * sigma_ours).sqrt() + 0.05
+}
+
+/// Two independent renders of a reference's scene, their mean judged against the reference.
+pub struct TwoRenders {
+    /// The pixel-wise mean of the two ([`mean_of`]).
+    pub mean: Image,
+    /// The mean against the reference.
+    pub comparison: Comparison,
+    /// Our noise in the metric judged: the mean of two renders has σ ≈ rmse(a − b) / 2.
+    pub sigma_ours: f64,
+    /// The error allowed in that metric ([`allowed_error`]).
+    pub allowed: f64,
+}
+
+/// Renders `a` and `b` of one scene against `reference` over the pixels `mask` leaves in, in
+/// the metric `metric` picks of a [`Comparison`], the reference's own noise in it `sigma_ref`.
+pub fn two_renders_against(
+    (a, b): (&Image, &Image),
+    reference: &Image,
+    mask: &[bool],
+    sigma_ref: f64,
+    metric: fn(&Comparison) -> f64,
+) -> TwoRenders {
+    let sigma_ours = metric(&compare(a, b, Some(mask), 0.0)) / 2.0;
+    let mean = mean_of(a, b);
+    let comparison = compare(&mean, reference, Some(mask), 0.0);
+    TwoRenders {
+        mean,
+        comparison,
+        sigma_ours,
+        allowed: allowed_error(sigma_ref, sigma_ours),
+    }
 }
 
 /// A render against its reference: the image means within 2 % (`mean_ratio`, ours over

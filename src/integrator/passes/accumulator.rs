@@ -150,13 +150,11 @@ impl Accumulator {
             .collect()
     }
 
-    /// Checks size and layers (in any order) against another image's.
-    fn check(
-        &self,
-        width: u32,
-        height: u32,
-        layers: &[(String, usize)],
-    ) -> Result<(), AccumulateError> {
+    /// Checks size and layers (in any order) against another image's (of `image`'s size, with
+    /// `layers`).
+    fn check(&self, image: &Image, layers: &[Layer]) -> Result<(), AccumulateError> {
+        let (width, height) = (image.width, image.height);
+        let layers = layer_shapes(layers);
         if (width, height) != (self.width, self.height) {
             return Err(AccumulateError::Size(
                 self.width,
@@ -172,7 +170,7 @@ impl Accumulator {
         if ours != theirs {
             return Err(AccumulateError::Layers(
                 describe_layers(&ours),
-                describe_layers(layers),
+                describe_layers(&layers),
             ));
         }
         Ok(())
@@ -181,11 +179,7 @@ impl Accumulator {
     /// Adds the image of pass `index` (Welford's update, per pixel, in `f64`). Non-finite
     /// values, which a pass must not produce, count as 0.
     pub fn add(&mut self, index: u32, pass: &PassImage) -> Result<(), AccumulateError> {
-        self.check(
-            pass.image.width,
-            pass.image.height,
-            &layer_shapes(&pass.layers),
-        )?;
+        self.check(&pass.image, &pass.layers)?;
         let pixels = self.mean.len();
         if let Some(bad) = pass.layers.iter().find(|l| l.pixels.len() != pixels) {
             return Err(AccumulateError::Length(bad.pixels.len(), pixels));
@@ -211,44 +205,59 @@ impl Accumulator {
                 }
                 replicate[r] += (x[3] - replicate[r]) / nr;
             });
-        if n == 1.0 && pass.radius_contrast.is_some() {
+        self.update_contrast(n == 1.0, &pass.radius_contrast, |mean, &x| {
+            let x = if x.is_finite() { x as f64 } else { 0.0 };
+            mean[0] += (x - mean[0]) / n;
+            mean[1 + r] += (x - mean[1 + r]) / nr;
+        });
+        self.update_layers(&pass.layers, |mean, x| {
+            let x = if x.is_finite() { x as f64 } else { 0.0 };
+            *mean += (x - *mean) / n;
+        });
+        Ok(())
+    }
+
+    /// Folds a pass's (or part's) radius contrast `values` into the per-pixel means with
+    /// `update`: the means start with the `first` that has them, and are given up (`None`) as
+    /// soon as one lacks them, since a mean over some of the passes would mislead.
+    fn update_contrast<T: Sync>(
+        &mut self,
+        first: bool,
+        values: &Option<Vec<T>>,
+        update: impl Fn(&mut [f64; 1 + REPLICATES], &T) + Sync + Send,
+    ) {
+        let pixels = self.mean.len();
+        if first && values.is_some() {
             self.contrast = Some(vec![[0.0; 1 + REPLICATES]; pixels]);
         }
-        match (&mut self.contrast, &pass.radius_contrast) {
+        match (&mut self.contrast, values) {
             (Some(means), Some(values)) if values.len() == pixels => {
                 means
                     .par_iter_mut()
                     .zip(values.par_iter())
-                    .for_each(|(mean, &x)| {
-                        let x = if x.is_finite() { x as f64 } else { 0.0 };
-                        mean[0] += (x - mean[0]) / n;
-                        mean[1 + r] += (x - mean[1 + r]) / nr;
-                    });
+                    .for_each(|(mean, x)| update(mean, x));
             }
             _ => self.contrast = None,
         }
+    }
+
+    /// Folds each of `layers` into the running means of the layer of its name with `update`
+    /// (of a mean and a value).
+    fn update_layers(&mut self, layers: &[Layer], update: impl Fn(&mut f64, f32) + Sync + Send) {
         for sum in &mut self.layers {
-            let layer = named(&pass.layers, &sum.name);
+            let layer = named(layers, &sum.name);
             let values = layer_values(&layer.pixels);
             sum.mean
                 .par_iter_mut()
                 .zip(values.par_iter())
-                .for_each(|(mean, &x)| {
-                    let x = if x.is_finite() { x as f64 } else { 0.0 };
-                    *mean += (x - *mean) / n;
-                });
+                .for_each(|(mean, &x)| update(mean, x));
         }
-        Ok(())
     }
 
     /// Adds the statistics of another run of passes, disjoint from those accumulated (Chan,
     /// Golub and LeVeque's pairwise formula: exact up to rounding, in any order).
     pub fn combine(&mut self, other: &PassStatistics) -> Result<(), AccumulateError> {
-        self.check(
-            other.mean.width,
-            other.mean.height,
-            &layer_shapes(&other.layers),
-        )?;
+        self.check(&other.mean, &other.layers)?;
         let pixels = self.mean.len();
         for len in [
             other.mean_residual.len(),
@@ -282,25 +291,14 @@ impl Accumulator {
         for (ours, theirs) in self.replicate_passes.iter_mut().zip(other.replicate_passes) {
             *ours += theirs;
         }
-        if na == 0.0 && other.radius_contrast.is_some() {
-            self.contrast = Some(vec![[0.0; 1 + REPLICATES]; pixels]);
-        }
-        match (&mut self.contrast, &other.radius_contrast) {
-            (Some(means), Some(theirs)) if theirs.len() == pixels => {
-                means
-                    .par_iter_mut()
-                    .zip(theirs.par_iter())
-                    .for_each(|(mean, t)| {
-                        let m = t[0] as f64;
-                        mean[0] += (m - mean[0]) * (nb / n);
-                        for r in 0..REPLICATES {
-                            let theirs = m + t[1 + r] as f64;
-                            mean[1 + r] += (theirs - mean[1 + r]) * weights[r];
-                        }
-                    });
+        self.update_contrast(na == 0.0, &other.radius_contrast, |mean, t| {
+            let m = t[0] as f64;
+            mean[0] += (m - mean[0]) * (nb / n);
+            for r in 0..REPLICATES {
+                let theirs = m + t[1 + r] as f64;
+                mean[1 + r] += (theirs - mean[1 + r]) * weights[r];
             }
-            _ => self.contrast = None,
-        }
+        });
         self.mean
             .par_iter_mut()
             .zip(self.m2.par_iter_mut())
@@ -339,14 +337,9 @@ impl Accumulator {
                     }
                 },
             );
-        for sum in &mut self.layers {
-            let layer = named(&other.layers, &sum.name);
-            let values = layer_values(&layer.pixels);
-            sum.mean
-                .par_iter_mut()
-                .zip(values.par_iter())
-                .for_each(|(mean, &x)| *mean += (x as f64 - *mean) * (nb / n));
-        }
+        self.update_layers(&other.layers, |mean, x| {
+            *mean += (x as f64 - *mean) * (nb / n)
+        });
         Ok(())
     }
 

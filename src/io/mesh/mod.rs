@@ -907,6 +907,19 @@ mod tests {
             std::fs::write(&path, bytes).unwrap();
             path
         }
+
+        /// `bytes` written to `name` and read with `load` (`load_obj` or `load_ply`), which
+        /// must refuse them: the file's path and the error's text.
+        fn refused(
+            &self,
+            name: &str,
+            bytes: &[u8],
+            load: fn(&Path, &Transform) -> Result<Mesh, MeshError>,
+        ) -> (PathBuf, String) {
+            let path = self.write(name, bytes);
+            let e = load(&path, &Transform::IDENTITY).unwrap_err().to_string();
+            (path, e)
+        }
     }
 
     impl Drop for TempDir {
@@ -990,26 +1003,22 @@ f 5 6 8 7
     #[test]
     fn obj_errors_name_the_file_and_line() {
         let dir = TempDir::new("obj-errors");
-        let path = dir.write("bad.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n");
-        let e = load_obj(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
+        let (path, e) = dir.refused(
+            "bad.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n",
+            load_obj,
+        );
         assert!(e.starts_with(&format!("{}:3: ", path.display())), "{e}");
         assert!(e.contains("position"), "{e}");
 
-        let path = dir.write(
+        let (path, e) = dir.refused(
             "range.obj",
             b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n",
+            load_obj,
         );
-        let e = load_obj(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
         assert!(e.starts_with(&format!("{}:5: ", path.display())), "{e}");
 
-        let path = dir.write("empty.obj", b"# nothing\nv 0 0 0\n");
-        let e = load_obj(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
+        let (path, e) = dir.refused("empty.obj", b"# nothing\nv 0 0 0\n", load_obj);
         assert_eq!(e, format!("{}: the mesh has no triangles", path.display()));
 
         let missing = dir.0.join("missing.obj");
@@ -1076,14 +1085,19 @@ f 5 6 8 7
         );
     }
 
+    /// The PLY `format` line's name: ASCII, or binary in the given byte order.
+    fn ply_format(binary: bool, big_endian: bool) -> &'static str {
+        match (binary, big_endian) {
+            (false, _) => "ascii",
+            (true, false) => "binary_little_endian",
+            (true, true) => "binary_big_endian",
+        }
+    }
+
     /// A binary PLY of one triangle (plus a quad): float positions, `ushort` then `uint`
     /// index lists, in the given byte order.
     fn triangle_ply_binary(big_endian: bool) -> Vec<u8> {
-        let format = if big_endian {
-            "binary_big_endian"
-        } else {
-            "binary_little_endian"
-        };
+        let format = ply_format(true, big_endian);
         let mut bytes = format!(
             "ply\nformat {format} 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
              property float z\nelement face 2\nproperty list uchar ushort vertex_indices\n\
@@ -1142,10 +1156,7 @@ f 5 6 8 7
         }
         // Cut short: the error names the element.
         let bytes = triangle_ply_binary(false);
-        let path = dir.write("short.ply", &bytes[..bytes.len() - 3]);
-        let e = load_ply(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
+        let (path, e) = dir.refused("short.ply", &bytes[..bytes.len() - 3], load_ply);
         assert!(
             e.starts_with(&path.display().to_string()) && e.contains("face"),
             "{e}"
@@ -1159,10 +1170,7 @@ f 5 6 8 7
                       property float y\nproperty float z\nelement face 2\n\
                       property list uchar uint vertex_index\nend_header\n";
         let check = |name: &str, body: &str, line: Option<usize>, what: &str| {
-            let path = dir.write(name, format!("{header}{body}").as_bytes());
-            let e = load_ply(&path, &Transform::IDENTITY)
-                .unwrap_err()
-                .to_string();
+            let (path, e) = dir.refused(name, format!("{header}{body}").as_bytes(), load_ply);
             let at = match line {
                 Some(l) => format!("{}:{l}: ", path.display()),
                 None => format!("{}: ", path.display()),
@@ -1196,19 +1204,14 @@ f 5 6 8 7
             "end of file",
         );
 
-        let path = dir.write(
+        let (_, e) = dir.refused(
             "nox.ply",
             b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nend_header\n0\n",
+            load_ply,
         );
-        let e = load_ply(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
         assert!(e.contains("no `x` property"), "{e}");
 
-        let path = dir.write("notply.ply", b"solid stl\n");
-        let e = load_ply(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
+        let (path, e) = dir.refused("notply.ply", b"solid stl\n", load_ply);
         assert!(e.starts_with(&format!("{}:1: ", path.display())), "{e}");
     }
 
@@ -1232,11 +1235,7 @@ f 5 6 8 7
             [0, 0, 0],
         ];
         let faces: [(&[u32], f32); 2] = [(&[0, 1, 2, 3], 0.25), (&[1, 4, 2], 0.75)];
-        let format = if binary {
-            "binary_little_endian"
-        } else {
-            "ascii"
-        };
+        let format = ply_format(binary, false);
         let mut out = format!(
             "ply\nformat {format} 1.0\nelement vertex 5\nproperty float x\nproperty float y\n\
              property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n\
@@ -1420,10 +1419,7 @@ f 5 6 8 7
         );
         let zeros = vec!["0"; MAX_MESH_ATTRIBUTES + 1].join(" ");
         let body = format!("0 0 0 {zeros}\n1 0 0 {zeros}\n0 1 0 {zeros}\n3 0 1 2\n");
-        let path = dir.write("many.ply", format!("{header}{body}").as_bytes());
-        let e = load_ply(&path, &Transform::IDENTITY)
-            .unwrap_err()
-            .to_string();
+        let (_, e) = dir.refused("many.ply", format!("{header}{body}").as_bytes(), load_ply);
         assert!(e.contains("a mesh may have at most 16"), "{e}");
     }
 }

@@ -427,6 +427,21 @@ mod tests {
         );
     }
 
+    /// A file of one single-precision mesh whose header claims `vertices` vertices and one
+    /// triangle, and holds nothing after the header.
+    fn one_mesh_claiming(vertices: u64) -> Vec<u8> {
+        let mut body = Vec::new();
+        body.extend_from_slice(&SINGLE_PRECISION.to_le_bytes());
+        body.push(0);
+        body.extend_from_slice(&vertices.to_le_bytes());
+        body.extend_from_slice(&1u64.to_le_bytes());
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+        std::io::Write::write_all(&mut z, &body).unwrap();
+        let mut file = vec![0x1C, 0x04, 4, 0];
+        file.extend_from_slice(&z.finish().unwrap());
+        file
+    }
+
     #[test]
     fn bad_files_are_refused_with_the_reason() {
         let bytes = write_serialized(&[quad()], false);
@@ -441,26 +456,10 @@ mod tests {
         let e = err(cut, 0);
         assert!(e.contains("end inside") || e.contains("damaged"), "{e}");
         // A header claiming a billion vertices is refused before anything is allocated.
-        let mut body = Vec::new();
-        body.extend_from_slice(&SINGLE_PRECISION.to_le_bytes());
-        body.push(0);
-        body.extend_from_slice(&1_000_000_000u64.to_le_bytes());
-        body.extend_from_slice(&1u64.to_le_bytes());
-        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
-        std::io::Write::write_all(&mut z, &body).unwrap();
-        let mut huge = vec![0x1C, 0x04, 4, 0];
-        huge.extend_from_slice(&z.finish().unwrap());
+        let huge = one_mesh_claiming(1_000_000_000);
         assert!(err(&huge, 0).contains("more than the limit of 50000000"));
         // Counts within the limit that the data do not back: the arrays end early.
-        let mut body = Vec::new();
-        body.extend_from_slice(&SINGLE_PRECISION.to_le_bytes());
-        body.push(0);
-        body.extend_from_slice(&1_000_000u64.to_le_bytes());
-        body.extend_from_slice(&1u64.to_le_bytes());
-        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
-        std::io::Write::write_all(&mut z, &body).unwrap();
-        let mut short = vec![0x1C, 0x04, 4, 0];
-        short.extend_from_slice(&z.finish().unwrap());
+        let short = one_mesh_claiming(1_000_000);
         assert!(err(&short, 0).contains("end inside the vertex positions"));
     }
 }

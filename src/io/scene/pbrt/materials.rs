@@ -365,11 +365,7 @@ impl Builder<'_, '_> {
 
     fn conductor(&mut self) -> Read<Material> {
         let alphas = self.alphas()?;
-        let ty = if alphas.is_some() {
-            "roughconductor"
-        } else {
-            "conductor"
-        };
+        let ty = rough_or_smooth(&alphas, "roughconductor", "conductor");
         let mut props = self.props(ty, "conductor");
         if let Some((c, at)) = self.p.color("reflectance")? {
             if self.p.has("eta") || self.p.has("k") {
@@ -477,11 +473,7 @@ impl Builder<'_, '_> {
     fn coated_diffuse(&mut self) -> Read<Material> {
         let (eta, eta_at) = self.eta()?;
         let alphas = self.alphas()?;
-        let ty = if alphas.is_some() {
-            "roughplastic"
-        } else {
-            "plastic"
-        };
+        let ty = rough_or_smooth(&alphas, "roughplastic", "plastic");
         let mut props = self.props(ty, "coateddiffuse");
         if let Some((v, at)) = self.color("reflectance", SpectrumUse::Reflectance)? {
             self.put(&mut props, "diffuse_reflectance", v, &at);
@@ -555,4 +547,16 @@ impl Builder<'_, '_> {
         self.put(&mut props, "weight", weight, &at);
         self.finish(&props, nested)
     }
+}
+
+/// Mitsuba's plugin `rough` where pbrt's roughness gives microfacet α ([`alphas`]), its smooth
+/// counterpart `smooth` where the surface is smooth.
+///
+/// [`alphas`]: Builder::alphas
+fn rough_or_smooth<T>(
+    alphas: &Option<T>,
+    rough: &'static str,
+    smooth: &'static str,
+) -> &'static str {
+    if alphas.is_some() { rough } else { smooth }
 }

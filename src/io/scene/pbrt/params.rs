@@ -8,6 +8,7 @@
 use super::tokens::{Kind, Token, site};
 use crate::geometry::{Vec2, Vec3};
 use crate::io::scene::suggest::did_you_mean;
+use crate::plugin::taken::{self, Taken};
 use crate::plugin::{Problem, Read, Site};
 use std::cell::Cell;
 
@@ -193,20 +194,12 @@ impl Params {
 
     /// Refuses the first parameter no reader used.
     pub fn finish(&self) -> Read<()> {
-        match self.list.iter().find(|p| !p.used.get()) {
-            None => Ok(()),
-            Some(p) => Err(p.decl.problem(format!(
-                "`{}` is not read by {} with the other parameters given",
-                p.name, self.owner
-            ))),
-        }
+        taken::refuse_untaken(&self.list, &self.owner)
     }
 
     /// The parameter `name`, marked as used.
     pub fn get(&self, name: &str) -> Option<&Param> {
-        let p = self.list.iter().find(|p| p.name == name)?;
-        p.used.set(true);
-        Some(p)
+        taken::take(&self.list, name)
     }
 
     /// Whether `name` is given (without using it).
@@ -639,6 +632,12 @@ fn typed(ty: &'static str, raw: Vec<(Raw, usize)>, at: &Site) -> Read<Values> {
             }
             Ok(Values::Numbers(v))
         }
+    }
+}
+
+impl Taken for Param {
+    fn entry(&self) -> (&str, &Site, &Cell<bool>) {
+        (&self.name, &self.decl, &self.used)
     }
 }
 

@@ -191,13 +191,19 @@ impl Upgrade<'_> {
         }
     }
 
+    /// The first child of `id` that `is` holds for.
+    fn child(&self, id: NodeId, is: impl Fn(NodeId) -> bool) -> Option<NodeId> {
+        self.node(id).children.iter().copied().find(|&c| is(c))
+    }
+
     /// The child whose `name` is `name` (a parameter, or a named nested object).
     fn param(&self, id: NodeId, name: &str) -> Option<NodeId> {
-        self.node(id)
-            .children
-            .iter()
-            .copied()
-            .find(|&c| self.attr(c, "name") == Some(name))
+        self.child(id, |c| self.attr(c, "name") == Some(name))
+    }
+
+    /// The first nested texture of `id`, given in place or by reference.
+    fn child_texture(&self, id: NodeId) -> Option<NodeId> {
+        self.child(id, |c| self.tag(c) == "texture" || self.tag(c) == "ref")
     }
 
     fn remove_child(&mut self, parent: NodeId, child: NodeId) {
@@ -331,14 +337,19 @@ impl Upgrade<'_> {
                 ),
             ));
         }
+        self.attr_number(p, "value", value)
+    }
+
+    /// The attribute `name` of `id`, whose text is `value`, as a finite number.
+    fn attr_number(&self, id: NodeId, name: &str, value: &str) -> Read<f64> {
         value
             .trim()
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
             .ok_or_else(|| {
-                self.attr_loc(p, "value")
-                    .problem(format!("`value` must be a number, found {value:?}"))
+                self.attr_loc(id, name)
+                    .problem(format!("`{name}` must be a number, found {value:?}"))
             })
     }
 

@@ -103,12 +103,7 @@ impl Upgrade<'_> {
                 );
             }
             "adaptive" | "irrcache" => {
-                let inner = self
-                    .node(id)
-                    .children
-                    .iter()
-                    .copied()
-                    .find(|&c| self.tag(c) == "integrator");
+                let inner = self.child(id, |c| self.tag(c) == "integrator");
                 let Some(inner) = inner else {
                     return Err(self.problem(
                         id,
@@ -499,12 +494,7 @@ impl Upgrade<'_> {
                 );
             }
             "scale" => {
-                let inner = self
-                    .node(id)
-                    .children
-                    .iter()
-                    .copied()
-                    .find(|&c| self.tag(c) == "texture" || self.tag(c) == "ref");
+                let inner = self.child_texture(id);
                 let scale = self.number_param(id, "scale")?;
                 match (inner, scale) {
                     (Some(inner), None) | (Some(inner), Some((1.0, _))) => {
@@ -1111,21 +1101,11 @@ impl Upgrade<'_> {
 
     /// A `bumpmap` whose height texture is 0.6's `scale` texture: the bump map's own `scale`.
     fn bump_scale(&mut self, id: NodeId) -> Read<()> {
-        let scaled = self
-            .node(id)
-            .children
-            .iter()
-            .copied()
-            .find(|&c| self.tag(c) == "texture" && self.kind(c) == "scale");
+        let scaled = self.child(id, |c| self.tag(c) == "texture" && self.kind(c) == "scale");
         let Some(scaled) = scaled else {
             return Ok(());
         };
-        let inner = self
-            .node(scaled)
-            .children
-            .iter()
-            .copied()
-            .find(|&c| self.tag(c) == "texture" || self.tag(c) == "ref");
+        let inner = self.child_texture(scaled);
         let Some(inner) = inner else {
             return Err(self.problem(scaled, "a \"scale\" texture needs the texture it scales"));
         };

@@ -97,15 +97,7 @@ impl Upgrade<'_> {
                     })?;
                 let scale = match self.attr(id, "scale").map(str::to_string) {
                     None => 1.0,
-                    Some(s) => s
-                        .trim()
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|s| s.is_finite())
-                        .ok_or_else(|| {
-                            self.attr_loc(id, "scale")
-                                .problem(format!("`scale` must be a number, found {s:?}"))
-                        })?,
+                    Some(s) => self.attr_number(id, "scale", &s)?,
                 };
                 let rgb = blackbody_rgb(kelvin).map(|c| (c * scale) as f32);
                 self.remove_attr(id, "temperature");
