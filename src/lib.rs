@@ -35,6 +35,7 @@ pub mod material;
 pub mod medium;
 pub mod memory;
 pub mod merge;
+pub mod numbers;
 pub mod object;
 pub mod optics;
 pub mod photon;

@@ -15,6 +15,7 @@
 //! module imports none of its children, and they may import it, so the tree of rooms has no
 //! circle (`tests/architecture.rs` checks every file of the crate).
 
+pub mod exr_layer;
 pub mod image;
 pub mod mesh;
 pub mod output;

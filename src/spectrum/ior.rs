@@ -17,6 +17,7 @@
 //! scenes render as Mitsuba renders them, and any other dispersive index at its value at
 //! [`RGB_WAVELENGTH`] (550 nm), with one warning ([`Ior::warns_in_rgb`]).
 
+use crate::numbers::{finite, list_items};
 use std::sync::Arc;
 
 /// The wavelength (nm) at which an RGB render takes a dispersive index: 550 nm, the middle of
@@ -348,14 +349,9 @@ fn parse_formula(
     count: std::ops::RangeInclusive<usize>,
 ) -> Result<Vec<f64>, String> {
     let rest = rest.trim_start().trim_start_matches(':');
-    let values: Vec<f64> = rest
-        .split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|s| !s.is_empty())
+    let values: Vec<f64> = list_items(rest)
         .map(|s| {
-            s.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("{s:?} is not a number in the {name} coefficients"))
+            finite(s).ok_or_else(|| format!("{s:?} is not a number in the {name} coefficients"))
         })
         .collect::<Result<_, _>>()?;
     if !count.contains(&values.len()) {

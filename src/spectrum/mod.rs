@@ -50,10 +50,7 @@ impl Spectrum {
     /// separated by commas and/or white space. The error says what is wrong, in Mitsuba's
     /// words where it has them.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let tokens: Vec<&str> = text
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|t| !t.is_empty())
-            .collect();
+        let tokens: Vec<&str> = crate::numbers::list_items(text).collect();
         if tokens.len() == 1 && !tokens[0].contains(':') {
             let v: f64 = tokens[0].parse().map_err(|_| {
                 format!("could not parse the uniform spectrum value {:?}", tokens[0])

@@ -8,6 +8,7 @@
 
 use super::texels::Values;
 use super::texels::{Channels, MAX_TEXELS, TextureError};
+use crate::io::exr_layer::read_first_layer;
 use std::path::Path;
 use std::sync::LazyLock;
 
@@ -169,7 +170,6 @@ fn read_image(path: &Path, raw: bool) -> Result<Decoded, TextureError> {
 /// Reads the first layer of an OpenEXR file: its `R`, `G`, `B` channels, or a `Y` channel
 /// alone (greyscale); `A` and other channels are ignored. Values are linear.
 fn read_exr(path: &Path) -> Result<Decoded, TextureError> {
-    use exr::prelude::*;
     let fail = |message: String| TextureError::Decode {
         path: path.to_path_buf(),
         message,
@@ -188,13 +188,10 @@ fn read_exr(path: &Path) -> Result<Decoded, TextureError> {
             height: size.height() as u64,
         });
     }
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
+    // As exr's `from_file` reads: the file buffered.
+    let image = std::fs::File::open(path)
+        .map_err(exr::error::Error::from)
+        .and_then(|file| read_first_layer(std::io::BufReader::new(file)))
         .map_err(|e| fail(format!("not a valid OpenEXR file: {e}")))?;
     let layer = image.layer_data;
     let (w, h) = (layer.size.width(), layer.size.height());

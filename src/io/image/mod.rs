@@ -615,16 +615,9 @@ pub fn read_exr_header(path: &Path) -> Result<ExrHeader, ReadError> {
 /// `NAME.R/.G/.B` or `NAME.Y` (samples of any type, as 32-bit floats). Other channels are
 /// ignored; a file without root `R`, `G`, `B` is refused.
 pub fn read_exr_layers(path: &Path) -> Result<LayeredImage, ReadError> {
-    use exr::prelude::*;
     let bytes = read_input(path)?;
     check_exr_sizes(&bytes, path)?;
-    let image = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_buffered(std::io::Cursor::new(&bytes[..]))
+    let image = crate::io::exr_layer::read_first_layer(std::io::Cursor::new(&bytes[..]))
         .map_err(|e| read_error(path, e))?;
     let layer = image.layer_data;
     let (width, height) = (layer.size.0, layer.size.1);

@@ -237,9 +237,7 @@ fn shorten(s: &str) -> String {
 
 /// The numbers of a list attribute (`"1, 2, 3"` or `"1 2 3"`).
 pub(super) fn numbers(el: &El, attr: &Attr) -> Read<Vec<f32>> {
-    attr.value
-        .split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|t| !t.is_empty())
+    crate::numbers::list_items(&attr.value)
         .map(|t| parse_f32(el, attr, t))
         .collect()
 }

@@ -30,6 +30,7 @@ mod plugins;
 mod values;
 
 use super::document::{Attr, Doc, Loc, Node, NodeId, Problem, Read};
+use crate::numbers::finite;
 use std::collections::HashSet;
 
 /// Upgrades every element of the scene's Mitsuba 0.x files in place and returns the warnings
@@ -342,15 +343,10 @@ impl Upgrade<'_> {
 
     /// The attribute `name` of `id`, whose text is `value`, as a finite number.
     fn attr_number(&self, id: NodeId, name: &str, value: &str) -> Read<f64> {
-        value
-            .trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| {
-                self.attr_loc(id, name)
-                    .problem(format!("`{name}` must be a number, found {value:?}"))
-            })
+        finite(value.trim()).ok_or_else(|| {
+            self.attr_loc(id, name)
+                .problem(format!("`{name}` must be a number, found {value:?}"))
+        })
     }
 
     /// The number of the parameter `name` of `id`, if it is given.

@@ -5,6 +5,7 @@
 use super::{NodeId, Outcome, Upgrade, num};
 use crate::io::scene::mitsuba::NAMED_IORS;
 use crate::io::scene::mitsuba::document::Read;
+use crate::numbers::{finite, list_items};
 use crate::spectrum::NamedConductor;
 
 /// Why the progressive integrator's sampling replaces a 0.6 integrator's sampling parameters.
@@ -1023,10 +1024,8 @@ impl Upgrade<'_> {
         let Some((list, wp)) = self.string_param(id, "weights") else {
             return Err(self.problem(id, "a \"mixturebsdf\" needs its `weights`"));
         };
-        let weights: Vec<f64> = list
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|t| !t.is_empty())
-            .map(|t| t.parse::<f64>().ok().filter(|w| w.is_finite() && *w >= 0.0))
+        let weights: Vec<f64> = list_items(&list)
+            .map(|t| finite::<f64>(t).filter(|w| *w >= 0.0))
             .collect::<Option<Vec<f64>>>()
             .ok_or_else(|| {
                 self.attr_loc(wp, "value").problem(format!(

@@ -16,6 +16,7 @@
 
 use super::{NodeId, Outcome, Upgrade};
 use crate::io::scene::mitsuba::document::Read;
+use crate::numbers::{finite, list_items};
 use crate::spectrum::{Spectrum, list_to_srgb};
 use crate::texture::srgb_to_linear;
 
@@ -155,17 +156,12 @@ impl Upgrade<'_> {
 
     /// The numbers of a value, separated by commas and/or spaces.
     fn numbers(&self, id: NodeId, value: &str) -> Read<Vec<f32>> {
-        value
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|t| !t.is_empty())
+        list_items(value)
             .map(|t| {
-                t.parse::<f32>()
-                    .ok()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        self.attr_loc(id, "value")
-                            .problem(format!("{t:?} is not a number, in {value:?}"))
-                    })
+                finite(t).ok_or_else(|| {
+                    self.attr_loc(id, "value")
+                        .problem(format!("{t:?} is not a number, in {value:?}"))
+                })
             })
             .collect()
     }
