@@ -24,10 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or_else(|| "build_scene.exr".into());
 
     let materials = vec![
-        Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.6).into(),
-            two_sided: false,
-        }),
+        Material::Diffuse(Diffuse::new(Rgb::splat(0.6))),
         Material::Dielectric(Dielectric::clear(1.5)),
     ];
     let scene = Scene {

@@ -41,14 +41,20 @@ pub fn sanitize(c: Rgb) -> Rgb {
     }
 }
 
+/// That a transfer curve (sRGB's either way) keeps black black and white white.
+#[cfg(test)]
+pub(crate) fn assert_keeps_black_and_white(curve: fn(f32) -> f32) {
+    assert_eq!(curve(0.0), 0.0);
+    assert!((curve(1.0) - 1.0).abs() < 1e-6);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn srgb_curve_hits_known_points() {
-        assert_eq!(linear_to_srgb(0.0), 0.0);
-        assert!((linear_to_srgb(1.0) - 1.0).abs() < 1e-6);
+        assert_keeps_black_and_white(linear_to_srgb);
         // 18 % grey encodes to about 46 %.
         assert!((linear_to_srgb(0.18) - 0.4613).abs() < 1e-3);
     }

@@ -644,10 +644,7 @@ mod tests {
 
     #[test]
     fn one_sided_surfaces_are_black_from_behind() {
-        let d = Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5).into(),
-            two_sided: false,
-        });
+        let d = Material::Diffuse(Diffuse::new(Rgb::splat(0.5)));
         assert_eq!(d.as_classic(1.0, false).color, Rgb::ZERO);
         assert_eq!(d.as_classic(1.0, true).color, Rgb::splat(0.5));
         // In the local frame the back is z < 0: nothing reflects there.
@@ -676,13 +673,7 @@ mod tests {
     fn photons_are_stored_on_surfaces_with_a_density_only() {
         assert!(!glass().stores_photons());
         assert!(!Material::Conductor(Conductor::mirror(Rgb::ONE)).stores_photons());
-        assert!(
-            Material::Diffuse(Diffuse {
-                reflectance: Rgb::splat(0.5).into(),
-                two_sided: false
-            })
-            .stores_photons()
-        );
+        assert!(Material::Diffuse(Diffuse::new(Rgb::splat(0.5))).stores_photons());
         let transparent = Material::Classic(ClassicMaterial {
             dispersion: None,
             transparency: 0.7,

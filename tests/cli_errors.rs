@@ -9,6 +9,11 @@ fn scratch(name: &str) -> PathBuf {
     crate::support::fresh_dir(&format!("cli_errors-{name}"))
 }
 
+/// [`scratch`] holding `contents` as the file `file`: the folder and the file's path.
+fn scratch_with(name: &str, file: &str, contents: impl AsRef<[u8]>) -> (PathBuf, PathBuf) {
+    crate::support::fresh_dir_with(&format!("cli_errors-{name}"), file, contents)
+}
+
 /// Runs `caustic render SCENE -o OUTPUT` plus `extra`.
 fn render(scene: &Path, output: &Path, extra: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_caustic"))
@@ -62,42 +67,41 @@ center = [0.0, 0.0, 0.0]
 radius = 1.0
 "#;
 
-#[test]
-fn a_bad_value_names_file_line_column_and_field_and_writes_nothing() {
-    let dir = scratch("bad-value");
-    let scene = crate::support::write_in(
-        &dir,
-        "bad.toml",
-        TINY.replace("radius = 1.0", "radius = -1.0"),
-    );
+/// [`TINY`] with one field changed (`edit`: what is replaced and by what), rendered: refused at
+/// `place` (line, column and field, after the file's path) with `message`.
+#[track_caller]
+fn assert_edit_rejected(name: &str, edit: (&str, &str), place: &str, message: &str) {
+    let (dir, scene) = scratch_with(name, "bad.toml", TINY.replace(edit.0, edit.1));
     let output = dir.join("out.png");
     let out = render(&scene, &output, &[]);
-    let place = format!("{}:26:10: shapes[1].radius: ", scene.display());
-    assert_rejected(&out, &output, &[&place, "must be greater than 0"]);
+    let place = format!("{}:{place}", scene.display());
+    assert_rejected(&out, &output, &[&place, message]);
+}
+
+#[test]
+fn a_bad_value_names_file_line_column_and_field_and_writes_nothing() {
+    let edit = ("radius = 1.0", "radius = -1.0");
+    assert_edit_rejected(
+        "bad-value",
+        edit,
+        "26:10: shapes[1].radius: ",
+        "must be greater than 0",
+    );
 }
 
 #[test]
 fn an_unknown_field_is_an_error() {
-    let dir = scratch("unknown-field");
-    let scene = crate::support::write_in(
-        &dir,
-        "bad.toml",
-        TINY.replace("diffuse = 0.8", "difuse = 0.8"),
+    let (edit, place) = (
+        ("diffuse = 0.8", "difuse = 0.8"),
+        "11:1: materials.floor.difuse: ",
     );
-    let output = dir.join("out.png");
-    let out = render(&scene, &output, &[]);
-    let place = format!("{}:11:1: materials.floor.difuse: ", scene.display());
-    assert_rejected(&out, &output, &[&place, "did you mean `diffuse`?"]);
+    assert_edit_rejected("unknown-field", edit, place, "did you mean `diffuse`?");
 }
 
 #[test]
 fn a_file_that_is_not_toml_is_an_error() {
-    let dir = scratch("not-toml");
-    let scene = crate::support::write_in(
-        &dir,
-        "notes.toml",
-        "# a scene\nsphere at the origin, radius 1\n",
-    );
+    let text = "# a scene\nsphere at the origin, radius 1\n";
+    let (dir, scene) = scratch_with("not-toml", "notes.toml", text);
     let output = dir.join("out.png");
     let out = render(&scene, &output, &[]);
     let place = format!("{}:2:8: -: not valid TOML", scene.display());
@@ -115,8 +119,7 @@ fn a_missing_scene_file_is_an_error() {
 
 #[test]
 fn an_unknown_output_format_is_an_error_before_rendering() {
-    let dir = scratch("output-format");
-    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
+    let (dir, scene) = scratch_with("output-format", "tiny.toml", TINY);
     let output = dir.join("out.bmp");
     let out = render(&scene, &output, &[]);
     assert_rejected(&out, &output, &["out.bmp", "unsupported image format"]);
@@ -124,8 +127,7 @@ fn an_unknown_output_format_is_an_error_before_rendering() {
 
 #[test]
 fn a_missing_output_folder_is_an_error_before_rendering() {
-    let dir = scratch("output-folder");
-    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
+    let (dir, scene) = scratch_with("output-folder", "tiny.toml", TINY);
     let output = dir.join("no-such-folder").join("out.png");
     let out = render(&scene, &output, &[]);
     assert_rejected(&out, &output, &["no-such-folder", "does not exist"]);
@@ -133,8 +135,7 @@ fn a_missing_output_folder_is_an_error_before_rendering() {
 
 #[test]
 fn a_tiny_render_succeeds_and_leaves_only_the_image() {
-    let dir = scratch("tiny-render");
-    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
+    let (dir, scene) = scratch_with("tiny-render", "tiny.toml", TINY);
     let output = dir.join("out.png");
     let out = render(
         &scene,
@@ -221,9 +222,8 @@ fn bad_mitsuba_materials_name_file_line_and_element() {
 
 #[test]
 fn a_scenes_render_layers_need_an_exr_and_the_command_line_overrides_them() {
-    let dir = scratch("scene-layers");
-    let scene = crate::support::write_in(
-        &dir,
+    let (dir, scene) = scratch_with(
+        "scene-layers",
         "layers.toml",
         format!(
             "{TINY}\n[render]\nintegrator = \"progressive\"\nlayers = [\"caustic\", \"depth\"]\n"
@@ -292,8 +292,7 @@ fn warnings(out: &Output) -> Vec<String> {
 /// (issue 16); the integrator chosen by the scene or by --integrator.
 #[test]
 fn a_flag_that_does_not_apply_to_the_integrator_is_one_warning() {
-    let dir = scratch("inapplicable-flags");
-    let scene = crate::support::write_in(&dir, "tiny.toml", TINY);
+    let (dir, scene) = scratch_with("inapplicable-flags", "tiny.toml", TINY);
     let progressive_scene = dir.join("progressive.toml");
     let text = TINY.replace(
         "[[lights]]",

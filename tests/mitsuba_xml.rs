@@ -107,6 +107,11 @@ fn scratch(name: &str) -> PathBuf {
     crate::support::fresh_dir(&format!("mitsuba_xml-{name}"))
 }
 
+/// [`scratch`] holding `contents` as the file `file`: the folder and the file's path.
+fn scratch_with(name: &str, file: &str, contents: impl AsRef<[u8]>) -> (PathBuf, PathBuf) {
+    crate::support::fresh_dir_with(&format!("mitsuba_xml-{name}"), file, contents)
+}
+
 // ---------------------------------------------------------------------------------------------
 // Camera
 // ---------------------------------------------------------------------------------------------
@@ -570,12 +575,8 @@ fn cylinders_run_from_p0_to_p1_and_are_open() {
 
 #[test]
 fn meshes_are_read_relative_to_the_scene_and_placed() {
-    let dir = scratch("meshes");
-    crate::support::write_in(
-        &dir,
-        "tri.obj",
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n",
-    );
+    let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n";
+    let (dir, _) = scratch_with("meshes", "tri.obj", tri);
     std::fs::create_dir_all(dir.join("sub")).unwrap();
     crate::support::write_in(
         &dir,
@@ -637,12 +638,7 @@ fn meshes_are_read_relative_to_the_scene_and_placed() {
 /// floor back into the image, 2–3 % of its brightness, where Mitsuba's is its emission alone.
 #[test]
 fn emitting_shapes_without_a_bsdf_are_black_as_in_mitsuba_3() {
-    let diffuse = |r: f32| {
-        Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(r).into(),
-            two_sided: false,
-        })
-    };
+    let diffuse = |r: f32| Material::Diffuse(Diffuse::new(Rgb::splat(r)));
     let body = r#"<shape type="rectangle"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape>
         <shape type="sphere"/>"#;
     let scene = load_body(body);
@@ -661,10 +657,7 @@ fn shapes_default_to_a_one_sided_grey_diffuse() {
     assert_eq!(scene.objects[0].material, scene.objects[1].material);
     assert_eq!(
         scene.materials[0],
-        Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.5).into(),
-            two_sided: false
-        })
+        Material::Diffuse(Diffuse::new(Rgb::splat(0.5)))
     );
     let (c, r) = sphere(&scene, 0);
     assert_eq!((c, r), (Vec3::ZERO, 1.0));
@@ -696,12 +689,7 @@ fn bsdfs_and_their_defaults() {
             <rgb name="specular_transmittance" value="0.2, 1, 0.2"/>
         </bsdf></shape>"#,
     );
-    let diffuse = |r: Rgb| {
-        Material::Diffuse(Diffuse {
-            reflectance: r.into(),
-            two_sided: false,
-        })
-    };
+    let diffuse = |r: Rgb| Material::Diffuse(Diffuse::new(r));
     assert_eq!(*material_of(&scene, 0), diffuse(Rgb::splat(0.5)));
     assert_eq!(*material_of(&scene, 1), diffuse(Rgb::new(0.1, 0.2, 0.3)));
     assert_eq!(*material_of(&scene, 2), diffuse(Rgb::splat(0.25)));
@@ -807,10 +795,7 @@ fn twosided_wraps_a_diffuse_or_a_conductor() {
     );
     assert_eq!(
         *material_of(&scene, 2),
-        Material::Diffuse(Diffuse {
-            reflectance: Rgb::splat(0.8).into(),
-            two_sided: false
-        })
+        Material::Diffuse(Diffuse::new(Rgb::splat(0.8)))
     );
     let text = scene_xml(
         r#"<shape type="sphere"><bsdf type="twosided"><bsdf type="dielectric"/></bsdf></shape>"#,
@@ -1096,9 +1081,8 @@ fn the_shipped_reference_scenes_load() {
 
 #[test]
 fn the_command_line_renders_an_xml_scene() {
-    let dir = scratch("cli");
-    let scene = crate::support::write_in(
-        &dir,
+    let (dir, scene) = scratch_with(
+        "cli",
         "tiny.xml",
         scene_xml(
             r#"<sensor type="perspective">
@@ -1605,8 +1589,8 @@ fn malformed_xml_is_an_error_at_its_position() {
 
 #[test]
 fn load_scene_dispatches_on_the_extension() {
-    let dir = scratch("dispatch");
-    let path = crate::support::write_in(&dir, "scene.XML", scene_xml(r#"<shape type="sphere"/>"#));
+    let text = scene_xml(r#"<shape type="sphere"/>"#);
+    let (dir, path) = scratch_with("dispatch", "scene.XML", text);
     let scene = caustic::io::scene::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(scene.objects.len(), 1);
     let path = crate::support::write_in(&dir, "bad.xml", scene_xml(r#"<shape type="spere"/>"#));

@@ -388,11 +388,8 @@ fn bad_input_is_refused_at_its_file_and_line() {
 #[test]
 fn an_error_in_an_included_file_names_that_file() {
     let dir = work_dir("pbrt-cli");
-    crate::support::write_in(
-        &dir,
-        "geometry.pbrt",
-        "# shapes\nShape \"sphere\" \"float radius\" -1\n",
-    );
+    let geometry = "# shapes\nShape \"sphere\" \"float radius\" -1\n";
+    crate::support::write_in(&dir, "geometry.pbrt", geometry);
     let (code, stderr, _) = run(
         "includer.pbrt",
         &format!("{CAMERA}WorldBegin\nInclude \"geometry.pbrt\"\n"),
@@ -406,21 +403,16 @@ fn an_error_in_an_included_file_names_that_file() {
 #[test]
 fn includes_and_imports_read_their_files_in_place() {
     let dir = work_dir("pbrt");
-    crate::support::write_in(
-        &dir,
-        "parts.pbrt",
-        "Material \"dielectric\"\nTranslate 0 1 0\nShape \"sphere\"\n",
-    );
-    let included = load_text(
-        "include_in_place.pbrt",
-        &format!("{CAMERA}WorldBegin\nInclude \"parts.pbrt\"\nShape \"sphere\"\n"),
-    )
-    .unwrap();
-    let imported = load_text(
-        "import_in_place.pbrt",
-        &format!("{CAMERA}WorldBegin\nImport \"parts.pbrt\"\nShape \"sphere\"\n"),
-    )
-    .unwrap();
+    let parts = "Material \"dielectric\"\nTranslate 0 1 0\nShape \"sphere\"\n";
+    crate::support::write_in(&dir, "parts.pbrt", parts);
+    let [included, imported] = ["Include", "Import"].map(|directive| {
+        let text = format!("{CAMERA}WorldBegin\n{directive} \"parts.pbrt\"\nShape \"sphere\"\n");
+        load_text(
+            &format!("{}_in_place.pbrt", directive.to_lowercase()),
+            &text,
+        )
+        .unwrap()
+    });
     let centre = |l: &Loaded, i: usize| l.scene.objects[i].shape.bounds().unwrap().center().y;
     // An Include's transform stays in force after it; an Import's does not.
     assert_eq!((centre(&included, 0), centre(&included, 1)), (1.0, 1.0));

@@ -11,6 +11,11 @@ fn scratch(name: &str) -> PathBuf {
     crate::support::fresh_dir(&format!("reliability-{name}"))
 }
 
+/// [`scratch`] holding `contents` as the file `file`: the folder and the file's path.
+fn scratch_with(name: &str, file: &str, contents: impl AsRef<[u8]>) -> (PathBuf, PathBuf) {
+    crate::support::fresh_dir_with(&format!("reliability-{name}"), file, contents)
+}
+
 fn caustic(args: &[&std::ffi::OsStr], env: &[(&str, &str)]) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_caustic"));
     command.args(args);
@@ -115,24 +120,17 @@ fn scene_with_mesh(file: Option<&str>) -> String {
 
 #[test]
 fn a_bad_toml_scene_is_refused_at_its_line() {
-    let dir = scratch("toml");
-    let scene = crate::support::write_in(
-        &dir,
-        "bad.toml",
-        scene_with_mesh(None).replace("radius = 1.0", "radius = -1.0"),
-    );
+    let text = scene_with_mesh(None).replace("radius = 1.0", "radius = -1.0");
+    let (dir, scene) = scratch_with("toml", "bad.toml", text);
     let out = render(&scene, &dir.join("out.png"), &[]);
     assert_refused(&out, &dir, 1, &["bad.toml:25:", "shapes[0].radius"]);
 }
 
 #[test]
 fn a_bad_mitsuba_scene_is_refused_at_its_line() {
-    let dir = scratch("xml");
-    let scene = crate::support::write_in(
-        &dir,
-        "bad.xml",
-        "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    <float name=\"radius\" value=\"-2\"/>\n  </shape>\n</scene>\n",
-    );
+    let text = "<scene version=\"3.0.0\">\n  <shape type=\"sphere\">\n    \
+                <float name=\"radius\" value=\"-2\"/>\n  </shape>\n</scene>\n";
+    let (dir, scene) = scratch_with("xml", "bad.xml", text);
     let out = render(&scene, &dir.join("out.exr"), &[]);
     assert_refused(&out, &dir, 1, &["bad.xml:3:", "radius"]);
 }
@@ -286,8 +284,7 @@ fn bad_input_images_are_refused_with_the_file_named() {
 
 #[test]
 fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
-    let dir = scratch("memory");
-    let scene = crate::support::write_in(&dir, "scene.toml", scene_with_mesh(None) + FLOOR);
+    let (dir, scene) = scratch_with("memory", "scene.toml", scene_with_mesh(None) + FLOOR);
     let output = dir.join("out.png");
     let words = ["200 MiB", "CAUSTIC_MEMORY_LIMIT"];
     let fits = refused_at_200_mib(&dir, &scene, &output, "--photons", &words);
@@ -309,8 +306,7 @@ fn a_photon_count_that_cannot_fit_is_refused_with_the_estimate() {
 /// when not even a render without caustic photons fits, its largest part or the limit itself.
 #[test]
 fn a_refusal_names_the_size_of_every_part_and_what_does_not_fit() {
-    let dir = scratch("memory-parts");
-    let scene = crate::support::write_in(&dir, "scene.toml", scene_with_mesh(None) + FLOOR);
+    let (dir, scene) = scratch_with("memory-parts", "scene.toml", scene_with_mesh(None) + FLOOR);
     let output = dir.join("out.png");
     let refuse = |limit: &str, extra: &[&str]| {
         let mut args: Vec<&std::ffi::OsStr> = vec![

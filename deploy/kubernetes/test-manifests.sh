@@ -29,16 +29,9 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-say() { echo "test-manifests: $*" >&2; }
-fail() {
-  say "FAILED: $*"
-  exit 1
-}
-
-if [ -z "${CAUSTIC:-}" ]; then
-  (cd "$repo" && cargo build --release --locked --quiet)
-  CAUSTIC=$repo/target/release/caustic
-fi
+test_name=test-manifests
+# shellcheck source=../testing.sh
+. "$repo/deploy/testing.sh"
 export CAUSTIC
 
 venv=$repo/target/kubernetes-venv

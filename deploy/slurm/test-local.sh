@@ -35,17 +35,10 @@ export PATH=$PATH:/usr/sbin:/sbin
 
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 timeout=${TIMEOUT:-300}
-say() { echo "test-local: $*" >&2; }
-fail() {
-  say "FAILED: $*"
-  exit 1
-}
-
-# --- The binary (built as the caller, before any sudo) ---------------------------------------
-if [ -z "${CAUSTIC:-}" ]; then
-  (cd "$repo" && cargo build --release --locked --quiet)
-  CAUSTIC=$repo/target/release/caustic
-fi
+# --- say, fail and the binary (built as the caller, before any sudo) -------------------------
+test_name=test-local
+# shellcheck source=../testing.sh
+. "$repo/deploy/testing.sh"
 [ -x "$CAUSTIC" ] || fail "no caustic binary at $CAUSTIC"
 CAUSTIC=$(cd "$(dirname "$CAUSTIC")" && pwd)/$(basename "$CAUSTIC")
 export CAUSTIC
@@ -241,6 +234,19 @@ same_image() {
   awk -v r="$rmse" -v m="$ratio" 'BEGIN { d = m - 1; exit !(r <= 1e-6 && d <= 1e-6 && -d <= 1e-6) }'
 }
 
+# After a refused merge that wrote no image: re-runs task $2 of the submission in $1 through
+# deploy/slurm/rerun.sh and waits for the merge it queues (left in $array and $merge), which
+# must complete.
+rerun_and_merge() {
+  [ ! -e "$1/image.exr" ] || fail "the refused merge wrote an image"
+  "$repo/deploy/slurm/rerun.sh" "$1" "$2" >&2
+  array=$(jobs_of "$1" render) merge=$(jobs_of "$1" merge)
+  local s
+  s=$(wait_job "$merge")
+  say "re-run of task $2: render $array: $(job_state "$array"); merge $merge: $s"
+  [ "$s" = COMPLETED ] || { cat "$1"/logs/* >&2; fail "merge after the re-run ended $s"; }
+}
+
 # A shipped scene, tiny: 8 progressive passes of 64x48 in 4 tasks of 2 passes.
 scene=seed-spheres-pbr
 passes=8
@@ -286,12 +292,7 @@ if [ "$s" != FAILED ] || [ "$code" != ExitCode=2:0 ]; then
   fail "the merge with a part missing ended $s $code, not FAILED with exit code 2"
 fi
 grep -q 'passes 4..6 are missing' "$run2/logs/merge-by-hand.out" || fail "the merge did not name passes 4..6"
-[ ! -e "$run2/image.exr" ] || fail "the refused merge wrote an image"
-"$repo/deploy/slurm/rerun.sh" "$run2" 2 >&2
-array=$(jobs_of "$run2" render) merge=$(jobs_of "$run2" merge)
-s=$(wait_job "$merge")
-say "re-run of task 2: render $array: $(job_state "$array"); merge $merge: $s"
-[ "$s" = COMPLETED ] || { cat "$run2"/logs/* >&2; fail "merge after the re-run ended $s"; }
+rerun_and_merge "$run2" 2
 cmp "$run2/part-00000004-00000006.exr" "$run1/part-00000004-00000006.exr" ||
   fail "the re-run task's part differs from the first submission's"
 say "the re-run part is byte-identical to the first submission's"
@@ -336,12 +337,7 @@ say "merge with the stopped part: exit $code: $(head -1 "$run3/logs/merge-stoppe
 if [ "$code" -ne 2 ] || [ -z "$missing" ] || [ "$missing" = "passes $half3..$passes3 are missing" ]; then
   fail "the merge did not refuse with exit 2 naming the passes the stopped task lacks"
 fi
-[ ! -e "$run3/image.exr" ] || fail "the refused merge wrote an image"
-"$repo/deploy/slurm/rerun.sh" "$run3" 1 >&2
-array=$(jobs_of "$run3" render) merge=$(jobs_of "$run3" merge)
-s=$(wait_job "$merge")
-say "re-run of task 1: render $array: $(job_state "$array"); merge $merge: $s"
-[ "$s" = COMPLETED ] || { cat "$run3"/logs/* >&2; fail "merge after the re-run ended $s"; }
+rerun_and_merge "$run3" 1
 grep -q "\"pass_range\":\\[0,$passes3\\]" "$run3"/logs/merge-"$merge".out ||
   fail "the merge after the re-run does not hold passes 0..$passes3"
 

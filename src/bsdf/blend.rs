@@ -145,10 +145,7 @@ mod tests {
 
     #[test]
     fn blends_pass_every_test() {
-        let diffuse = Material::Diffuse(Diffuse {
-            reflectance: Rgb::new(0.2, 0.6, 0.4).into(),
-            two_sided: false,
-        });
+        let diffuse = Material::Diffuse(Diffuse::new(Rgb::new(0.2, 0.6, 0.4)));
         let metal = Material::RoughConductor(RoughConductor {
             distribution: Microfacet::new(MicrofacetKind::Ggx, 0.2, 0.2).into(),
             eta: Rgb::new(0.27, 0.68, 1.32).into(),

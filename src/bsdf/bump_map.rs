@@ -125,13 +125,7 @@ mod tests {
 
     #[test]
     fn the_bent_normal_follows_the_slopes() {
-        let b = bumped(
-            Material::Diffuse(Diffuse {
-                reflectance: Rgb::splat(0.5).into(),
-                two_sided: false,
-            }),
-            2.0,
-        );
+        let b = bumped(Material::Diffuse(Diffuse::new(Rgb::splat(0.5))), 2.0);
         let at = crate::texture::TexPoint::from(Vec2::new(0.3, 0.55));
         let ctx = BsdfContext {
             at,

@@ -26,6 +26,14 @@ pub struct Diffuse {
 }
 
 impl Diffuse {
+    /// A one-sided reflector of `reflectance` (as Mitsuba's `diffuse` is).
+    pub fn new(reflectance: impl Into<ColorValue>) -> Self {
+        Self {
+            reflectance: reflectance.into(),
+            two_sided: false,
+        }
+    }
+
     /// Mitsuba's `diffuse` from its description ([`PARAMETERS`]).
     pub fn from_properties(p: &Properties) -> Read<Self> {
         Ok(Self {

@@ -141,10 +141,9 @@ mod tests {
             1.49,
             false,
         )));
-        let leaf = Material::TwoSided(Box::new(TwoSided::both(Material::Diffuse(Diffuse {
-            reflectance: Rgb::new(0.2, 0.7, 0.1).into(),
-            two_sided: false,
-        }))));
+        let leaf = Material::TwoSided(Box::new(TwoSided::both(Material::Diffuse(Diffuse::new(
+            Rgb::new(0.2, 0.7, 0.1),
+        )))));
         for (opacity, inner) in [(0.3, plastic), (0.8, leaf.clone())] {
             let m = Material::Mask(Box::new(Mask {
                 opacity: opacity.into(),

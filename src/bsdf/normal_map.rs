@@ -164,10 +164,7 @@ mod tests {
 
     #[test]
     fn normal_mapped_materials_pass_every_test() {
-        let diffuse = Material::Diffuse(Diffuse {
-            reflectance: Rgb::new(0.9, 0.6, 0.3).into(),
-            two_sided: false,
-        });
+        let diffuse = Material::Diffuse(Diffuse::new(Rgb::new(0.9, 0.6, 0.3)));
         let metal = Material::RoughConductor(RoughConductor {
             distribution: Microfacet::new(MicrofacetKind::Beckmann, 0.2, 0.2).into(),
             eta: Rgb::ZERO.into(),

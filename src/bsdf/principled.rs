@@ -505,6 +505,12 @@ impl Gtr1 {
     }
 }
 
+/// `value` where its part is switched `on`, 0 where it is off (whatever the value says).
+#[inline]
+fn if_on(on: bool, value: f32) -> f32 {
+    if on { value } else { 0.0 }
+}
+
 /// The lobe weights and selection probabilities at one incidence.
 struct Lobe {
     bsdf: f32,
@@ -517,20 +523,12 @@ struct Lobe {
 impl Params {
     #[inline]
     fn metallic(&self) -> f32 {
-        if self.has.metallic {
-            self.metallic
-        } else {
-            0.0
-        }
+        if_on(self.has.metallic, self.metallic)
     }
 
     #[inline]
     fn spec_trans(&self) -> f32 {
-        if self.has.spec_trans {
-            self.spec_trans
-        } else {
-            0.0
-        }
+        if_on(self.has.spec_trans, self.spec_trans)
     }
 
     /// The main specular distribution (Mitsuba's `calc_dist_params`).
@@ -819,6 +817,13 @@ mod tests {
     use crate::bsdf::testing::{albedos, check_material, check_material_but_energy};
     use crate::material::Material;
 
+    /// The parts `switch` switches on, the others off.
+    fn parts(switch: impl FnOnce(&mut PrincipledParts)) -> PrincipledParts {
+        let mut parts = PrincipledParts::default();
+        switch(&mut parts);
+        parts
+    }
+
     fn all_parts() -> PrincipledParts {
         PrincipledParts {
             anisotropic: true,
@@ -858,10 +863,7 @@ mod tests {
                 spec_trans: 1.0.into(),
                 roughness: 0.3.into(),
                 eta: 1.45,
-                has: PrincipledParts {
-                    spec_trans: true,
-                    ..PrincipledParts::default()
-                },
+                has: parts(|p| p.spec_trans = true),
                 ..Principled::default()
             },
         ];
@@ -885,10 +887,7 @@ mod tests {
             base_color: Rgb::ONE.into(),
             metallic: 1.0.into(),
             roughness: 0.01.into(),
-            has: PrincipledParts {
-                metallic: true,
-                ..PrincipledParts::default()
-            },
+            has: parts(|p| p.metallic = true),
             ..Principled::default()
         }));
         // Clear glass: the dielectric lobes of a rough dielectric, tinted by √1.
@@ -897,10 +896,7 @@ mod tests {
             spec_trans: 1.0.into(),
             roughness: 0.01.into(),
             eta: 1.5,
-            has: PrincipledParts {
-                spec_trans: true,
-                ..PrincipledParts::default()
-            },
+            has: parts(|p| p.spec_trans = true),
             ..Principled::default()
         }));
         for m in [metal, glass] {
@@ -932,11 +928,10 @@ mod tests {
             roughness: 0.05.into(),
             clearcoat: 1.0.into(),
             clearcoat_gloss: 1.0.into(),
-            has: PrincipledParts {
-                metallic: true,
-                clearcoat: true,
-                ..PrincipledParts::default()
-            },
+            has: parts(|p| {
+                p.metallic = true;
+                p.clearcoat = true;
+            }),
             ..Principled::default()
         }));
         let (_, a, e) = albedos(&coated, &[0.0], BsdfContext::IMPORTANCE)[0];

@@ -543,6 +543,13 @@ mod tests {
     use crate::bsdf::testing::{albedos, check_material_but_energy, check_material_in, wo_at};
     use crate::material::Material;
 
+    /// The parts `switch` switches on, the others off.
+    fn parts(switch: impl FnOnce(&mut ThinParts)) -> ThinParts {
+        let mut parts = ThinParts::default();
+        switch(&mut parts);
+        parts
+    }
+
     fn thin(p: PrincipledThin) -> Material {
         Material::PrincipledThin(Box::new(p))
     }
@@ -557,13 +564,12 @@ mod tests {
             spec_trans: 0.8.into(),
             diff_trans: 0.3.into(),
             eta: 1.33.into(),
-            has: ThinParts {
-                spec_tint: true,
-                anisotropic: true,
-                spec_trans: true,
-                diff_trans: true,
-                ..ThinParts::default()
-            },
+            has: parts(|p| {
+                p.spec_tint = true;
+                p.anisotropic = true;
+                p.spec_trans = true;
+                p.diff_trans = true;
+            }),
             ..PrincipledThin::default()
         }
     }
@@ -608,10 +614,7 @@ mod tests {
                 roughness: 0.1.into(),
                 spec_trans: 0.9.into(),
                 eta: 1.5.into(),
-                has: ThinParts {
-                    spec_trans: true,
-                    ..ThinParts::default()
-                },
+                has: parts(|p| p.spec_trans = true),
                 ..PrincipledThin::default()
             },
             // Diffuse transmission only, and a diffuse reflection beside it.
@@ -619,10 +622,7 @@ mod tests {
                 base_color: Rgb::new(0.3, 0.7, 0.5).into(),
                 roughness: 0.3.into(),
                 diff_trans: 1.5.into(),
-                has: ThinParts {
-                    diff_trans: true,
-                    ..ThinParts::default()
-                },
+                has: parts(|p| p.diff_trans = true),
                 ..PrincipledThin::default()
             },
         ];
@@ -644,10 +644,7 @@ mod tests {
             roughness: 0.01.into(),
             spec_trans: 1.0.into(),
             eta: 1.5.into(),
-            has: ThinParts {
-                spec_trans: true,
-                ..ThinParts::default()
-            },
+            has: parts(|p| p.spec_trans = true),
             ..PrincipledThin::default()
         });
         // A white Lambertian transmitter (`diff_trans` = 2: all of the diffuse part is
@@ -655,10 +652,7 @@ mod tests {
         let translucent = thin(PrincipledThin {
             base_color: Rgb::ONE.into(),
             diff_trans: 2.0.into(),
-            has: ThinParts {
-                diff_trans: true,
-                ..ThinParts::default()
-            },
+            has: parts(|p| p.diff_trans = true),
             ..PrincipledThin::default()
         });
         for ctx in [BsdfContext::IMPORTANCE, BsdfContext::RADIANCE] {
@@ -691,10 +685,7 @@ mod tests {
             flatness: 0.0,
             diff_trans: 0.0,
             rates: ThinSamplingRates::default(),
-            has: ThinParts {
-                spec_trans: true,
-                ..ThinParts::default()
-            },
+            has: parts(|p| p.spec_trans = true),
         };
         for theta in [0.0f32, 35.0, 70.0, 150.0] {
             let wo = wo_at(theta);
@@ -751,10 +742,7 @@ mod tests {
             base_color: Rgb::ONE.into(),
             roughness: 1.0.into(),
             sheen: 1.0.into(),
-            has: ThinParts {
-                sheen: true,
-                ..ThinParts::default()
-            },
+            has: parts(|p| p.sheen = true),
             ..PrincipledThin::default()
         });
         let (_, a, e) = albedos(&rough_white, &[85.0], BsdfContext::IMPORTANCE)[0];

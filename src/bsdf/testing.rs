@@ -842,10 +842,7 @@ mod tests {
     fn smooth_and_diffuse_materials_pass_every_test() {
         use crate::material::{Conductor, Dielectric};
         let materials = [
-            Material::Diffuse(Diffuse {
-                reflectance: Rgb::new(0.9, 0.5, 0.1).into(),
-                two_sided: false,
-            }),
+            Material::Diffuse(Diffuse::new(Rgb::new(0.9, 0.5, 0.1))),
             Material::Classic(ClassicMaterial {
                 dispersion: None,
                 reflectivity: 0.3,

@@ -93,10 +93,7 @@ mod tests {
 
     fn red_and_gold() -> Material {
         Material::TwoSided(Box::new(TwoSided {
-            front: Material::Diffuse(Diffuse {
-                reflectance: Rgb::new(0.7, 0.1, 0.1).into(),
-                two_sided: false,
-            }),
+            front: Material::Diffuse(Diffuse::new(Rgb::new(0.7, 0.1, 0.1))),
             back: Material::RoughConductor(RoughConductor {
                 distribution: Microfacet::new(MicrofacetKind::Ggx, 0.3, 0.1).into(),
                 eta: Rgb::new(0.143, 0.375, 1.442).into(),

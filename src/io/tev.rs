@@ -181,6 +181,13 @@ impl Writer {
         self.bytes.extend_from_slice(&v.to_le_bytes());
     }
 
+    /// What every packet but `CloseImage` begins with: whether tev is to focus the image, and
+    /// the image's name (or path).
+    fn focus_and_name(&mut self, grab_focus: bool, name: &str) -> Result<(), EncodeError> {
+        self.bool(grab_focus);
+        self.str(name)
+    }
+
     fn str(&mut self, s: &str) -> Result<(), EncodeError> {
         if s.as_bytes().contains(&0) {
             return Err(EncodeError::NulInName(s.to_string()));
@@ -221,8 +228,7 @@ impl Packet {
                 height,
                 channels,
             } => {
-                w.bool(*grab_focus);
-                w.str(name)?;
+                w.focus_and_name(*grab_focus, name)?;
                 w.i32("image width", *width)?;
                 w.i32("image height", *height)?;
                 w.i32("channel count", channels.len() as u32)?;
@@ -240,8 +246,7 @@ impl Packet {
                 height,
             } => {
                 let pixels = *width as usize * *height as usize;
-                w.bool(*grab_focus);
-                w.str(name)?;
+                w.focus_and_name(*grab_focus, name)?;
                 w.i32("channel count", channels.len() as u32)?;
                 for (c, plane) in channels {
                     if plane.len() != pixels {
@@ -277,13 +282,11 @@ impl Packet {
                 channel_selector,
                 grab_focus,
             } => {
-                w.bool(*grab_focus);
-                w.str(path)?;
+                w.focus_and_name(*grab_focus, path)?;
                 w.str(channel_selector)?;
             }
             Packet::ReloadImage { name, grab_focus } => {
-                w.bool(*grab_focus);
-                w.str(name)?;
+                w.focus_and_name(*grab_focus, name)?;
             }
         }
         w.finish()

@@ -230,8 +230,7 @@ mod tests {
 
     #[test]
     fn srgb_decoding_follows_the_formula() {
-        assert_eq!(srgb_to_linear(0.0), 0.0);
-        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
+        crate::color::assert_keeps_black_and_white(srgb_to_linear);
         // The linear segment and the power segment meet at 0.04045.
         assert!((srgb_to_linear(0.04045) - 0.04045 / 12.92).abs() < 1e-7);
         let v: f32 = 128.0 / 255.0;

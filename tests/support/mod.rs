@@ -222,6 +222,14 @@ pub fn fresh_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// A fresh folder `dir` ([`fresh_dir`]) holding `contents` as the file `name`: the folder and
+/// the file's path.
+pub fn fresh_dir_with(dir: &str, name: &str, contents: impl AsRef<[u8]>) -> (PathBuf, PathBuf) {
+    let dir = fresh_dir(dir);
+    let file = write_in(&dir, name, contents);
+    (dir, file)
+}
+
 /// `contents` written to the file `name` in `dir`: its path.
 pub fn write_in(dir: &Path, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
     let path = dir.join(name);

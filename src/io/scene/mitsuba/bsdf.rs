@@ -110,10 +110,8 @@ impl Reader {
     /// The material `slot` holds, or a new diffuse one of the given reflectance.
     fn diffuse_once(&mut self, slot: Option<usize>, reflectance: f32) -> usize {
         slot.unwrap_or_else(|| {
-            self.materials.push(Material::Diffuse(Diffuse {
-                reflectance: Rgb::splat(reflectance).into(),
-                two_sided: false,
-            }));
+            self.materials
+                .push(Material::Diffuse(Diffuse::new(Rgb::splat(reflectance))));
             self.materials.len() - 1
         })
     }

@@ -336,14 +336,12 @@ impl Reader {
         let at = &args.at;
         match name {
             "Material" => {
-                let ty = args.string(pos, "a material type")?;
-                let params = self.params(args, pos, format!("Material \"{ty}\""))?;
+                let (ty, params) = self.named_params(args, pos, "Material", "a material type")?;
                 let m = self.material(&ty, &params, at)?;
                 self.state.material = Some(m);
             }
             "MakeNamedMaterial" => {
-                let n = args.string(pos, "a name")?;
-                let params = self.params(args, pos, format!("MakeNamedMaterial \"{n}\""))?;
+                let (n, params) = self.named_params(args, pos, "MakeNamedMaterial", "a name")?;
                 self.named_material(&n, &params, at)?;
             }
             "NamedMaterial" => {
@@ -360,13 +358,11 @@ impl Reader {
                 self.texture(&n, &ty, &class, &params, at)?;
             }
             "Shape" => {
-                let ty = args.string(pos, "a shape type")?;
-                let params = self.params(args, pos, format!("Shape \"{ty}\""))?;
+                let (ty, params) = self.named_params(args, pos, "Shape", "a shape type")?;
                 self.shape(&ty, &params, at)?;
             }
             "LightSource" => {
-                let ty = args.string(pos, "a light type")?;
-                let params = self.params(args, pos, format!("LightSource \"{ty}\""))?;
+                let (ty, params) = self.named_params(args, pos, "LightSource", "a light type")?;
                 if self.building.is_some() {
                     return Err(
                         at.problem("a light inside ObjectBegin: pbrt-v4 does not instance lights")
@@ -376,8 +372,8 @@ impl Reader {
                 self.lights.push(light);
             }
             "AreaLightSource" => {
-                let ty = args.string(pos, "an area light type")?;
-                let params = self.params(args, pos, format!("AreaLightSource \"{ty}\""))?;
+                let (ty, params) =
+                    self.named_params(args, pos, "AreaLightSource", "an area light type")?;
                 self.state.area = Some(self.area_light(&ty, &params, at)?);
             }
             "ObjectBegin" => {
@@ -446,6 +442,21 @@ impl Reader {
     /// The parameter list after a directive's positional arguments.
     fn params(&self, args: &Args, pos: &mut usize, owner: String) -> Read<Params> {
         Params::parse(args.tokens, pos, args.file, owner, args.at.clone())
+    }
+
+    /// The string that begins the arguments of `directive` (a type or a name, `what` in the
+    /// error when it is missing) and the parameters after it, which messages name as
+    /// `directive "string"`.
+    fn named_params(
+        &self,
+        args: &Args,
+        pos: &mut usize,
+        directive: &str,
+        what: &str,
+    ) -> Read<(String, Params)> {
+        let name = args.string(pos, what)?;
+        let params = self.params(args, pos, format!("{directive} \"{name}\""))?;
+        Ok((name, params))
     }
 
     /// Refuses a world directive before `WorldBegin`.
