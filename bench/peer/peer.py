@@ -543,6 +543,24 @@ def stop_after(p, args):
     return p["relative_rmse_corrected"] < args.stop_fraction * min(TARGETS)
 
 
+def ladder(args, budgets, unit, first_seed, point):
+    """The points of a ladder of `budgets` (spp or passes, `unit` in messages), the i-th measured
+    by `point(budget, first_seed + i)`; it stops before a point predicted to take more than
+    --max-point-seconds and after one whose corrected error is small enough. Returns the points
+    and why it stopped early (None if it did not)."""
+    points, done = [], []
+    for i, budget in enumerate(budgets):
+        guess = predict(done, budget)
+        if guess > args.max_point_seconds:
+            return points, f"{budget} {unit} predicted {guess:.0f} s > --max-point-seconds {args.max_point_seconds:g}"
+        p = point(budget, first_seed + i)
+        done.append((budget, p["seconds"]))
+        points.append(p)
+        if stop_after(p, args):
+            return points, f"after {budget} {unit}: corrected error below {args.stop_fraction:g} × the smallest target"
+    return points, None
+
+
 def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma, first_index=0):
     xml = REPO / spec["xml"]
     scene = load_scene(mi, spec, spec["mitsuba_integrator"])
@@ -558,13 +576,8 @@ def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma, first_index=0):
     # Warm-up: the first call JIT-compiles the kernels; no timed call includes that.
     _, warmup, _ = render(args.mitsuba_spp[0], WARMUP_SEED)
     log(f"mitsuba {spec['mitsuba_integrator']} warm-up render ({args.mitsuba_spp[0]} spp, JIT compile): {warmup:.2f} s")
-    points, done, stopped = [], [], None
-    for i, spp in enumerate(args.mitsuba_spp):
-        guess = predict(done, spp)
-        if guess > args.max_point_seconds:
-            stopped = f"{spp} spp predicted {guess:.0f} s > --max-point-seconds {args.max_point_seconds:g}"
-            break
-        seed = MITSUBA_LADDER_SEED + first_index + i
+
+    def point(spp, seed):
         exr = work / f"mitsuba-{spp}spp.exr"
 
         def run(r):
@@ -574,14 +587,12 @@ def mitsuba_ladder(mi, dr, np, args, spec, ref, work, sigma, first_index=0):
             return t, cpu, None
 
         timing, _ = timed_runs(args, run)
-        done.append((spp, timing["seconds"]))
         p = {"spp": spp, "seed": seed, **timing, **metrics(compare(args.caustic, exr, ref, mask_scene), sigma)}
-        points.append(p)
         log(f"mitsuba {spp:5d} spp: {p['seconds']:7.2f} s (CPU {p['cpu_seconds']:.2f} s)  relative RMSE "
             f"{100 * p['relative_rmse']:.2f} % (corrected {100 * p['relative_rmse_corrected']:.2f} %)")
-        if stop_after(p, args):
-            stopped = f"after {spp} spp: corrected error below {args.stop_fraction:g} × the smallest target"
-            break
+        return p
+
+    points, stopped = ladder(args, args.mitsuba_spp, "spp", MITSUBA_LADDER_SEED + first_index, point)
     return {"integrator": spec["mitsuba_integrator"], "warmup_seconds": warmup, "points": points, "stopped": stopped}
 
 
@@ -592,13 +603,8 @@ def caustic_ladder(args, spec, ref, work, sigma, first_index=0):
     defines = [x for k, v in spec["defines"].items() for x in ("-D", f"{k}={v}")]
     subprocess.run([str(args.caustic), "render", str(xml), "-o", str(work / "warmup.exr"), "--passes", "1",
                     "--json", *defines, *args.caustic_arg], check=True, capture_output=True)
-    points, done, stopped = [], [], None
-    for i, passes in enumerate(args.caustic_passes):
-        guess = predict(done, passes)
-        if guess > args.max_point_seconds:
-            stopped = f"{passes} passes predicted {guess:.0f} s > --max-point-seconds {args.max_point_seconds:g}"
-            break
-        seed = CAUSTIC_LADDER_SEED + first_index + i
+
+    def point(passes, seed):
         exr = work / f"caustic-{passes}passes.exr"
 
         def run(r):
@@ -612,7 +618,6 @@ def caustic_ladder(args, spec, ref, work, sigma, first_index=0):
 
         timing, summary = timed_runs(args, run)
         stats = summary["stats"]
-        done.append((passes, timing["seconds"]))
         p = {"passes": passes, "seed": seed, **timing,
              "render_total_seconds": summary["times"]["total_ms"] / 1000,
              "pass_mean_seconds": summary["times"]["pass_mean_ms"] / 1000,
@@ -620,14 +625,13 @@ def caustic_ladder(args, spec, ref, work, sigma, first_index=0):
              "initial_radius": stats.get("initial_radius"), "radius": summary.get("radius"),
              "photons_emitted": stats.get("photons_emitted"), "photons_stored": stats.get("photons_stored"),
              **metrics(compare(args.caustic, exr, ref, mask_scene), sigma)}
-        points.append(p)
         est = p["error_estimate"]
         log(f"caustic {passes:5d} passes: {p['seconds']:7.2f} s (CPU {p['cpu_seconds']:.2f} s)  relative RMSE "
             f"{100 * p['relative_rmse']:.2f} % (corrected {100 * p['relative_rmse_corrected']:.2f} %; "
             f"its estimate {'—' if est is None else f'{100 * est:.2f} %'})")
-        if stop_after(p, args):
-            stopped = f"after {passes} passes: corrected error below {args.stop_fraction:g} × the smallest target"
-            break
+        return p
+
+    points, stopped = ladder(args, args.caustic_passes, "passes", CAUSTIC_LADDER_SEED + first_index, point)
     return {"args": args.caustic_arg, "points": points, "stopped": stopped}
 
 

@@ -32,6 +32,7 @@ pub mod fov;
 pub mod light;
 pub mod medium;
 pub mod shape;
+pub mod site;
 pub mod taken;
 pub mod texture;
 pub mod transform;
@@ -44,6 +45,8 @@ use crate::spectrum::{Spectrum, SpectrumUse};
 use crate::texture::{AttributeUse, ColorValue, ScalarValue, Texture, Textured};
 use std::cell::{Cell, RefCell};
 use std::sync::Arc;
+
+pub use site::{Problem, Read, Site};
 
 /// The scene format a description was read from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,41 +76,6 @@ pub enum Kind {
     /// and emitter it is given are the object's, read by the front-end).
     Shape,
 }
-
-/// Where something was written: the file (an index the reader gives meaning to), the byte it
-/// starts at and its field path (`materials.glass.int_ior`,
-/// `scene/shape/bsdf/float[@name='int_ior']`).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Site {
-    /// The file, as the reader numbers its files (TOML scenes have one, 0).
-    pub file: u32,
-    /// Byte offset in the file.
-    pub offset: usize,
-    /// The field path, in the format's notation.
-    pub field: String,
-}
-
-impl Site {
-    /// A problem at this place.
-    pub fn problem(&self, message: impl Into<String>) -> Problem {
-        Problem {
-            site: self.clone(),
-            message: message.into(),
-        }
-    }
-}
-
-/// What is wrong with a description, and where.
-#[derive(Clone, Debug)]
-pub struct Problem {
-    /// Where.
-    pub site: Site,
-    /// What.
-    pub message: String,
-}
-
-/// The result of reading a description.
-pub type Read<T> = Result<T, Problem>;
 
 /// A value as a scene file gave it.
 #[derive(Clone, Debug)]

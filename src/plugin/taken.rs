@@ -2,7 +2,7 @@
 //! a pbrt directive's parameters): which entries a reader took, so that one none took is an
 //! error at its name rather than a value silently ignored.
 
-use super::{Read, Site};
+use super::site::{Read, Site};
 use std::cell::Cell;
 
 /// An entry of such a list.
