@@ -5,6 +5,7 @@
 use super::{NodeId, Outcome, Upgrade, num};
 use crate::io::scene::mitsuba::NAMED_IORS;
 use crate::io::scene::mitsuba::document::Read;
+use crate::numbers::{finite, list_items};
 use crate::spectrum::NamedConductor;
 
 /// Why the progressive integrator's sampling replaces a 0.6 integrator's sampling parameters.
@@ -103,12 +104,7 @@ impl Upgrade<'_> {
                 );
             }
             "adaptive" | "irrcache" => {
-                let inner = self
-                    .node(id)
-                    .children
-                    .iter()
-                    .copied()
-                    .find(|&c| self.tag(c) == "integrator");
+                let inner = self.child(id, |c| self.tag(c) == "integrator");
                 let Some(inner) = inner else {
                     return Err(self.problem(
                         id,
@@ -499,12 +495,7 @@ impl Upgrade<'_> {
                 );
             }
             "scale" => {
-                let inner = self
-                    .node(id)
-                    .children
-                    .iter()
-                    .copied()
-                    .find(|&c| self.tag(c) == "texture" || self.tag(c) == "ref");
+                let inner = self.child_texture(id);
                 let scale = self.number_param(id, "scale")?;
                 match (inner, scale) {
                     (Some(inner), None) | (Some(inner), Some((1.0, _))) => {
@@ -1033,10 +1024,8 @@ impl Upgrade<'_> {
         let Some((list, wp)) = self.string_param(id, "weights") else {
             return Err(self.problem(id, "a \"mixturebsdf\" needs its `weights`"));
         };
-        let weights: Vec<f64> = list
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|t| !t.is_empty())
-            .map(|t| t.parse::<f64>().ok().filter(|w| w.is_finite() && *w >= 0.0))
+        let weights: Vec<f64> = list_items(&list)
+            .map(|t| finite::<f64>(t).filter(|w| *w >= 0.0))
             .collect::<Option<Vec<f64>>>()
             .ok_or_else(|| {
                 self.attr_loc(wp, "value").problem(format!(
@@ -1111,21 +1100,11 @@ impl Upgrade<'_> {
 
     /// A `bumpmap` whose height texture is 0.6's `scale` texture: the bump map's own `scale`.
     fn bump_scale(&mut self, id: NodeId) -> Read<()> {
-        let scaled = self
-            .node(id)
-            .children
-            .iter()
-            .copied()
-            .find(|&c| self.tag(c) == "texture" && self.kind(c) == "scale");
+        let scaled = self.child(id, |c| self.tag(c) == "texture" && self.kind(c) == "scale");
         let Some(scaled) = scaled else {
             return Ok(());
         };
-        let inner = self
-            .node(scaled)
-            .children
-            .iter()
-            .copied()
-            .find(|&c| self.tag(c) == "texture" || self.tag(c) == "ref");
+        let inner = self.child_texture(scaled);
         let Some(inner) = inner else {
             return Err(self.problem(scaled, "a \"scale\" texture needs the texture it scales"));
         };
