@@ -95,7 +95,7 @@ fn by_name<T: Copy>(s: &str, names: &[(&str, T)]) -> Result<T, UnknownName> {
 impl FromStr for FilterType {
     type Err = UnknownName;
 
-    /// Mitsuba's names ([`FILTER_TYPES`]).
+    /// Mitsuba's names (`FILTER_TYPES`).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         by_name(s, FILTER_TYPES)
     }
@@ -104,7 +104,7 @@ impl FromStr for FilterType {
 impl FromStr for WrapMode {
     type Err = UnknownName;
 
-    /// Mitsuba's names ([`WRAP_MODES`]).
+    /// Mitsuba's names (`WRAP_MODES`).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         by_name(s, WRAP_MODES)
     }
