@@ -77,17 +77,11 @@ impl ProjectionMap {
             let center = bounds.center();
             // A little margin so that rounding never clips a grazing photon.
             let radius = 0.5 * (bounds.max - bounds.min).length() * 1.001;
-            let to_center = center - position;
-            let distance = to_center.length();
-            if distance <= radius {
-                return None;
-            }
-            let sin_max = radius / distance;
-            let cos_max = (1.0 - sin_max * sin_max).max(0.0).sqrt();
+            let seen = SeenCone::of(position, (center, radius))?;
             cones.push(Cone {
-                frame: Frame::from_normal(to_center / distance),
-                cos_max,
-                solid_angle: 2.0 * PI * (1.0 - cos_max),
+                frame: Frame::from_normal(seen.axis),
+                cos_max: seen.cos_max,
+                solid_angle: seen.solid_angle,
             });
         }
         if cones.is_empty() {
