@@ -61,15 +61,6 @@ fn files(dir: &Path, extension: &str) -> Vec<PathBuf> {
     files
 }
 
-fn name_of(integrator: Integrator) -> &'static str {
-    match integrator {
-        Integrator::Whitted => "whitted",
-        Integrator::PhotonMapping => "photon-mapping",
-        Integrator::Progressive => "progressive",
-        Integrator::Vcm => "vcm",
-    }
-}
-
 /// One line per render: `relative/path integrator digest`.
 fn record() -> String {
     let mut out = String::new();
@@ -134,7 +125,7 @@ fn record() -> String {
                 }
             }
             let relative = path.strip_prefix(root()).unwrap().display().to_string();
-            writeln!(out, "{relative} {} {}", name_of(integrator), digest.hex()).unwrap();
+            writeln!(out, "{relative} {} {}", integrator.name(), digest.hex()).unwrap();
         }
     }
     out
