@@ -919,12 +919,8 @@ impl Overrides {
             scene.settings.global_photons = p;
         }
         if let Some(name) = &self.integrator {
-            scene.settings.integrator = match name.as_str() {
-                "progressive" => Integrator::Progressive,
-                "vcm" => Integrator::Vcm,
-                "photon-mapping" => Integrator::PhotonMapping,
-                _ => Integrator::Whitted,
-            };
+            // clap allows only the names of `Integrator::NAMES`.
+            scene.settings.integrator = Integrator::from_name(name).unwrap_or_default();
         }
         if let Some(list) = &self.techniques {
             scene.settings.techniques = caustic::scene::Techniques::parse(list)

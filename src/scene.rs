@@ -46,14 +46,27 @@ pub enum Integrator {
 }
 
 impl Integrator {
+    /// Every integrator with the name scenes and the command line give it: the one table the
+    /// TOML reader, `--integrator` and messages read.
+    pub const NAMES: &[(&str, Integrator)] = &[
+        ("whitted", Integrator::Whitted),
+        ("photon-mapping", Integrator::PhotonMapping),
+        ("progressive", Integrator::Progressive),
+        ("vcm", Integrator::Vcm),
+    ];
+
     /// The name scenes and the command line give it.
     pub fn name(self) -> &'static str {
-        match self {
-            Integrator::Whitted => "whitted",
-            Integrator::PhotonMapping => "photon-mapping",
-            Integrator::Progressive => "progressive",
-            Integrator::Vcm => "vcm",
-        }
+        (Self::NAMES.iter())
+            .find(|(_, i)| *i == self)
+            .map_or("whitted", |(name, _)| name)
+    }
+
+    /// The integrator of a name in [`Integrator::NAMES`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        (Self::NAMES.iter())
+            .find(|(n, _)| *n == name)
+            .map(|&(_, i)| i)
     }
 }
 

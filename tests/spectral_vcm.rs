@@ -380,16 +380,17 @@ fn joined_paths_whose_halves_both_kept_their_hero_count_it_once() {
 #[test]
 fn the_seed_scene_matches_mitsuba_s_spectral_variant() {
     use crate::support::Reference;
+    use crate::support::{VcmComparison, vcm_against_reference};
     use caustic::compare::region_mean;
     // The green caustic under the glass ball (the rectangle validation.rs names).
     let caustic = (214, 128, 250, 157);
-    let SpectralComparison {
+    let VcmComparison {
         reference,
         image,
         whole,
         block,
         allowed,
-    } = against_spectral_reference("spectral/seed_spheres_pbr", 64);
+    } = vcm_against_reference("spectral/seed_spheres_pbr", 64, true);
     let mask = &reference.mask;
     let caustic_ratio = region_mean(&image, Some(mask), caustic)
         / region_mean(&reference.image, Some(mask), caustic);
@@ -468,13 +469,14 @@ fn the_diamond_shows_its_fire_in_spectral_mode_and_none_in_rgb() {
 /// scene's test does that).
 #[test]
 fn the_cornell_box_matches_mitsuba_s_spectral_variant() {
-    let SpectralComparison {
+    use crate::support::{VcmComparison, vcm_against_reference};
+    let VcmComparison {
         image,
         whole,
         block,
         allowed,
         ..
-    } = against_spectral_reference("spectral/cornell_caustic", 48);
+    } = vcm_against_reference("spectral/cornell_caustic", 48, true);
     eprintln!(
         "spectral vcm against Mitsuba's spectral Cornell box: 4x4-block relative RMSE {:.4} \
          (allowed {allowed:.4}), per pixel {:.4}, mean ratio {:.4}",
@@ -491,46 +493,4 @@ fn the_cornell_box_matches_mitsuba_s_spectral_variant() {
         "{} over {allowed}",
         block.relative_rmse
     );
-}
-
-/// Spectral `vcm`'s render of a Mitsuba spectral reference against it.
-struct SpectralComparison {
-    reference: crate::support::Reference,
-    image: Image,
-    /// Over the pixels the reference sees.
-    whole: caustic::compare::Comparison,
-    /// Over 4 × 4 block means.
-    block: caustic::compare::Comparison,
-    /// The blocks' allowance: the reference's block noise + 3 %.
-    allowed: f64,
-}
-
-/// Renders the reference `name` (`tests/reference/NAME.*`) with `vcm --spectral` for `passes`
-/// passes and compares it, whole and over 4 × 4 blocks.
-fn against_spectral_reference(name: &str, passes: u32) -> SpectralComparison {
-    use crate::support::{Reference, block_mask, blocks};
-    let mut reference = Reference::load(name);
-    reference.scene.settings.integrator = Integrator::Vcm;
-    reference.scene.settings.spectral = true;
-    let image = RenderOptions::new()
-        .passes(passes)
-        .render(&reference.scene)
-        .unwrap()
-        .image();
-    let mask = &reference.mask;
-    let whole = compare(&image, &reference.image, Some(mask), 0.0);
-    let block = compare(
-        &blocks(&image),
-        &blocks(&reference.image),
-        Some(&block_mask(mask, image.width)),
-        0.0,
-    );
-    let allowed = reference.block_noise + 0.03;
-    SpectralComparison {
-        reference,
-        image,
-        whole,
-        block,
-        allowed,
-    }
 }

@@ -253,24 +253,16 @@ fn the_combination_matches_mitsuba_on_the_validation_scenes() {
         ("mirror_and_glass", (80, 40, 140, 82), 16),
         ("cornell_caustic", (225, 190, 260, 212), 32),
     ] {
-        let mut reference = Reference::load(name);
-        reference.scene.settings.integrator = Integrator::Vcm;
-        let image = RenderOptions::new()
-            .passes(passes)
-            .render(&reference.scene)
-            .unwrap()
-            .image();
+        let crate::support::VcmComparison {
+            reference,
+            image,
+            whole,
+            block,
+            allowed,
+        } = crate::support::vcm_against_reference(name, passes, false);
         let mask = &reference.mask;
-        let whole = compare(&image, &reference.image, Some(mask), 0.0);
-        let block = compare(
-            &blocks(&image),
-            &blocks(&reference.image),
-            Some(&block_mask(mask, image.width)),
-            0.0,
-        );
         let caustic_ratio = region_mean(&image, Some(mask), caustic)
             / region_mean(&reference.image, Some(mask), caustic);
-        let allowed = reference.block_noise + 0.03;
         eprintln!(
             "{name} ({passes} passes): 4x4 block error {:.4} (allowed {allowed:.4}), per pixel {:.4}, mean ratio {:.4}, caustic ratio {caustic_ratio:.4}",
             block.relative_rmse, whole.relative_rmse, whole.mean_ratio

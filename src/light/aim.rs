@@ -189,19 +189,21 @@ impl Targets {
         pick: f32,
     ) -> Result<Option<(Vec3, f32)>, ()> {
         let total = self.solid_angle_from(position)?;
-        let Some(last) = self.cones_from(position).last() else {
-            return Ok(None);
-        };
         let target = pick * total;
         let mut cumulative = 0.0;
-        let mut chosen = last;
+        // The first cone whose running sum passes the target (the last one if rounding
+        // keeps the sum below it).
+        let mut chosen = None;
         for c in self.cones_from(position) {
+            chosen = Some(c);
             cumulative += c.solid_angle;
             if target < cumulative {
-                chosen = c;
                 break;
             }
         }
+        let Some(chosen) = chosen else {
+            return Ok(None);
+        };
         let dir = Frame::from_normal(chosen.axis).to_world(uniform_cone(u, v, chosen.cos_max));
         let covering = self.covering(position, dir).max(1);
         Ok(Some((dir, total / covering as f32)))

@@ -274,3 +274,44 @@ pub fn caustic_succeeds(args: &[&str]) -> Output {
     );
     out
 }
+
+/// The combined integrator's render of a Mitsuba reference against it.
+pub struct VcmComparison {
+    pub reference: Reference,
+    pub image: Image,
+    /// Over the pixels the reference sees.
+    pub whole: Comparison,
+    /// Over 4 × 4 block means.
+    pub block: Comparison,
+    /// The blocks' allowance: the reference's block noise + 3 %.
+    pub allowed: f64,
+}
+
+/// Renders the reference `name` (`tests/reference/NAME.*`) with `vcm` (in spectral mode if
+/// `spectral`) for `passes` passes and compares it, whole and over 4 × 4 blocks.
+pub fn vcm_against_reference(name: &str, passes: u32, spectral: bool) -> VcmComparison {
+    let mut reference = Reference::load(name);
+    reference.scene.settings.integrator = caustic::scene::Integrator::Vcm;
+    reference.scene.settings.spectral = spectral;
+    let image = caustic::render::RenderOptions::new()
+        .passes(passes)
+        .render(&reference.scene)
+        .unwrap()
+        .image();
+    let mask = &reference.mask;
+    let whole = compare(&image, &reference.image, Some(mask), 0.0);
+    let block = compare(
+        &blocks(&image),
+        &blocks(&reference.image),
+        Some(&block_mask(mask, image.width)),
+        0.0,
+    );
+    let allowed = reference.block_noise + 0.03;
+    VcmComparison {
+        reference,
+        image,
+        whole,
+        block,
+        allowed,
+    }
+}

@@ -148,14 +148,6 @@ const TRANSFORM: Schema = Schema {
     fields: &["translate", "rotate", "scale"],
 };
 
-/// The values of `integrator`.
-const INTEGRATORS: &[(&str, Integrator)] = &[
-    ("whitted", Integrator::Whitted),
-    ("photon-mapping", Integrator::PhotonMapping),
-    ("progressive", Integrator::Progressive),
-    ("vcm", Integrator::Vcm),
-];
-
 /// The camera models of `[camera] model`.
 #[derive(Clone, Copy)]
 enum CameraModel {
@@ -517,7 +509,7 @@ fn read_render(t: &Table, objects: &[Object]) -> Read<RenderSettings> {
         t,
         "integrator",
         "integrator",
-        INTEGRATORS,
+        Integrator::NAMES,
         defaults.integrator,
     )?;
     check_zero_depth(t, max_depth, integrator)?;
